@@ -1,0 +1,65 @@
+# fingercap: build, install dependencies, test, benchmark, run.
+#   make deps   install the Debian packages the build and tests need (a no-op when present)
+#   make        build ./fingercap
+#   make check  run the test suite
+#   make bench  run the benchmarks
+#   make run    deps + build + the main job (results under outputs/)
+
+DEBIAN_PKGS := gcc make pkg-config libgsl-dev libinih-dev libcmocka-dev
+
+CC      ?= cc
+CFLAGS  ?= -O2 -g
+CFLAGS  += -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror=implicit-function-declaration -Isrc \
+           -DFC_POSTURE_DIR='"$(CURDIR)/postures"'
+PKGS    := gsl inih
+LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih) -lm
+CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+
+LIB_SRC := $(filter-out src/main.c,$(wildcard src/*.c))
+LIB_OBJ := $(LIB_SRC:.c=.o)
+TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
+TEST_OBJ := $(TEST_SRC:.c=.o)
+HDRS    := $(wildcard src/*.h) tests/fc_test.h
+
+.PHONY: all deps check bench run clean
+
+all: fingercap
+
+deps:
+	@missing=""; for p in $(DEBIAN_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	if [ -n "$$missing" ]; then \
+	  echo "installing:$$missing"; \
+	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
+	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
+	else echo "deps: all Debian packages present"; fi
+
+src/%.o: src/%.c $(HDRS)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+tests/%.o: tests/%.c $(HDRS)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+src/libfingercap.a: $(LIB_OBJ)
+	ar rcs $@ $^
+
+fingercap: src/main.o src/libfingercap.a
+	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
+
+tests/run_tests: $(TEST_OBJ) src/libfingercap.a
+	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
+
+tests/bench: tests/bench.o src/libfingercap.a
+	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
+
+check: fingercap tests/run_tests
+	@cd tests && FINGERCAP=../fingercap ./run_tests
+
+bench: tests/bench
+	./tests/bench
+
+run: deps fingercap
+	@mkdir -p outputs
+	./tests/run_main_job.sh
+
+clean:
+	rm -f src/*.o src/*.a tests/*.o tests/run_tests tests/bench fingercap

@@ -1,0 +1,94 @@
+/* fc_dyn.h: the dynamic model (MODEL.md section 2: joint inertias, node masses, damping, joint
+ * friction of section 6, range-of-motion stops) integrated by fixed-step RK4 (the dissertation's)
+ * or GSL's multistep BDF with the analytic Jacobian; protocols (at time t tendon X goes to
+ * condition C); and loading sequences run as successive quasi-static equilibria with stick-slip
+ * friction. States are positions (joint angles, node displacements) and their rates; elongations
+ * follow from them exactly, so slack is exact (the elongation-state form of the appendix is this
+ * system's time derivative). */
+#ifndef FC_DYN_H
+#define FC_DYN_H
+
+#include <stdio.h>
+
+#include "fc_solve.h"
+
+#define FC_MAXSTEPS 64
+
+typedef struct {
+  int nsteps;
+  double t[FC_MAXSTEPS];              /* s */
+  fc_input in[FC_MAXSTEPS][FC_NT];    /* complete input set from each step on */
+  double ramp_s;                      /* changes ramp linearly over this time */
+  double t_end;                       /* s */
+  fc_load load;                       /* start posture, contact, rest angles */
+  char path[512];
+} fc_protocol;
+
+/* protocol / sequence file: [protocol] start, contact, rest, ramp_s, end_s; [step N] t_s, TENDON = SPEC */
+int fc_protocol_load(const fc_model *m, const char *path, fc_protocol *p, char *err, size_t errsz);
+/* drive at time t (inputs ramped between steps) */
+void fc_protocol_drive(const fc_model *m, const fc_protocol *p, double t, fc_drive *d);
+
+typedef enum { FC_RK4 = 0, FC_BDF } fc_integrator;
+typedef struct {
+  fc_integrator integrator;
+  double dt;        /* RK4 step (s); 0 = from the model's fastest rate */
+  double t_end;     /* s; 0 = the protocol's */
+  double t_sample;  /* output interval (s) */
+  int friction;
+  double atol, rtol; /* BDF tolerances */
+} fc_sim_opts;
+void fc_sim_opts_default(fc_sim_opts *o);
+
+/* the state vector y = [q (4), x (nn), w (4), xdot (nn)] */
+typedef struct {
+  const fc_model *m;
+  const fc_load *ld;
+  const fc_protocol *p; /* time-varying drive, or NULL for the constant drive below */
+  fc_drive drive;
+  fc_drive drive0;      /* with p == NULL: ramp from drive0 to drive over ramp_s */
+  double ramp_s;
+  int friction;
+  long nrhs;
+} fc_sys;
+
+int fc_sys_dim(const fc_model *m);
+/* dy/dt; returns 0 */
+int fc_sys_rhs(double t, const double *y, double *dydt, void *sys);
+/* analytic Jacobian df/dy (row-major n x n) and df/dt */
+int fc_sys_jac(double t, const double *y, double *dfdy, double *dfdt, void *sys);
+/* total mechanical energy (elastic + kinetic, N mm) and the power put in by the inputs (N mm/s) */
+void fc_sys_energy(const fc_sys *s, double t, const double *y, double *E, double *Pin, double *Pdiss);
+/* largest stable RK4 step for this model */
+double fc_rk4_dt(const fc_model *m);
+/* enforce the range-of-motion stops after a step */
+void fc_sys_stops(const fc_model *m, double *y);
+
+/* one RK4 step */
+void fc_rk4_step(fc_sys *s, double t, double dt, double *y);
+
+/* integrate from the unloaded state at ld->q_ref to steady state under the drive of ld->in,
+ * ramped over ramp_s, stopping when every |dq/dt| < wtol (rad/s) after the ramp, or at t_max.
+ * v gets q and x. Returns 0, or -1 when t_max was reached first. */
+int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, double dt, double ramp_s, double wtol,
+                  double t_max, double *v, double *t_stop, long *nrhs);
+
+/* run a protocol and write a CSV time series (angles, tensions, node displacements) */
+int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, FILE *out, char *err, size_t errsz);
+
+/* quasi-static sequences: continuation between drives; friction as stick-slip (MODEL.md 6) */
+typedef struct {
+  int stuck[FC_NJ];
+  double tau_f[FC_NJ];  /* friction torque acting at the end, N mm */
+  int iterations;
+} fc_seq_result;
+int fc_solve_path_friction(const fc_model *m, const fc_load *ld, const fc_drive *da, const fc_drive *db, double *v,
+                           fc_info *info, fc_seq_result *sr);
+/* a single solve with friction: loading from the initial state with stick-slip */
+int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_state *st, fc_seq_result *sr);
+/* run every step of a sequence file; one CSV row per step */
+int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE *out, char *err, size_t errsz);
+/* the same, returning the posture after each step (q[step][joint], rad) */
+int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]);
+
+#endif

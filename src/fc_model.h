@@ -1,0 +1,131 @@
+/* fc_model.h: the finger model as data (MODEL.md sections 2-4): joints, input tendons, nodes
+ * and the table of elastic elements with their joint crossings. A model is built once (built-in
+ * set or parameter file), validated, and then only read: every solver takes `const fc_model *`.
+ * Units inside: mm, N, s, rad (stiffness N/mm, joint stiffness N mm/rad, mass N s^2/mm). */
+#ifndef FC_MODEL_H
+#define FC_MODEL_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#define FC_VERSION "0.1.0"
+
+#define FC_NJ 4      /* joints: ab, mcp, pip, dip */
+#define FC_NT 6      /* input tendons */
+#define FC_MAXN 12   /* nodes at most */
+#define FC_MAXE 40   /* elements at most */
+#define FC_MAXV (FC_NJ + FC_MAXN)
+#define FC_MAXTAB 64 /* points of a `table` crossing */
+#define FC_NAMELEN 16
+
+enum { FC_AB = 0, FC_MCP, FC_PIP, FC_DIP };
+enum { FC_FDP = 0, FC_FDS, FC_ED, FC_LUM, FC_DI, FC_PI };
+
+extern const char *const fc_joint_name[FC_NJ];  /* "ab","mcp","pip","dip" */
+extern const char *const fc_tendon_name[FC_NT]; /* "FDP","FDS","ED","LUM","DI","PI" */
+extern const char *const fc_bone_name[3];       /* "proximal","middle","distal" */
+
+/* crossing forms of MODEL.md section 3 */
+typedef enum {
+  FC_FORM_NONE = 0,
+  FC_FORM_CONST,  /* p0 = r */
+  FC_FORM_LINEAR, /* p0 = b, p1 = h: e = (b + h q) q */
+  FC_FORM_PULLEY, /* p0 = d, p1 = a */
+  FC_FORM_BROOK,  /* p0 = d, p1 = y */
+  FC_FORM_TABLE   /* monotone cubic (Steffen) through (angle, r) points */
+} fc_form;
+
+typedef struct {
+  fc_form form;
+  double p[2];
+  int ntab;
+  double tab_q[FC_MAXTAB]; /* rad, increasing */
+  double tab_r[FC_MAXTAB]; /* mm */
+  void *interp;            /* gsl_interp *, owned by the model, built by fc_model_finish */
+} fc_cross;
+
+/* an element end: an input tendon's excursion, a node, or a bone insertion (x = 0) */
+typedef enum { FC_END_INPUT = 0, FC_END_NODE, FC_END_BONE } fc_end_kind;
+typedef struct {
+  fc_end_kind kind;
+  int idx; /* tendon, node or bone index */
+} fc_end;
+
+typedef struct {
+  char name[FC_NAMELEN];
+  fc_end from, to;
+  double K; /* N/mm */
+  fc_cross cross[FC_NJ];
+} fc_element;
+
+typedef struct fc_model {
+  char name[32];
+  double seg[3]; /* proximal, middle, distal segment lengths, mm */
+  /* joints */
+  double q0[FC_NJ];   /* rest angles, rad */
+  double kj[FC_NJ];   /* N mm/rad */
+  double bj[FC_NJ];   /* N mm s/rad */
+  double Ij[FC_NJ];   /* N s^2 mm (inertia) */
+  double qmin[FC_NJ], qmax[FC_NJ]; /* rad */
+  int ab_coupling;    /* flexion-dependent ab-ad range (MODEL.md 4.3) */
+  double ab_full_mcp, ab_end_mcp, ab_end_lim; /* rad: full range below ab_full_mcp, +-ab_end_lim at ab_end_mcp */
+  /* friction (MODEL.md section 6) */
+  int friction;       /* default on/off for this set */
+  double fric_c[FC_NJ], fric_mus[FC_NJ], fric_muk[FC_NJ]; /* N mm, mm, mm */
+  /* tendons */
+  double fmax[FC_NT]; /* N */
+  double fmin;        /* N, effort-input floor */
+  double K_soft;      /* N/mm, soft attachment */
+  /* nodes */
+  int nn;
+  char node_name[FC_MAXN][FC_NAMELEN];
+  double node_mass;    /* N s^2/mm */
+  double node_damping; /* N s/mm */
+  /* elements */
+  int ne;
+  fc_element el[FC_MAXE];
+  /* contact defaults */
+  double k_env; /* N/mm */
+  double k_rot; /* N mm/rad */
+  /* solver options */
+  double tol_joint; /* N mm */
+  double tol_node;  /* N */
+  int max_iter;
+  double cont_dq_max; /* rad, largest posture change accepted in one continuation step */
+  double cont_h_min;  /* smallest continuation step */
+  /* derived by fc_model_finish */
+  int input_el[FC_NT]; /* element fed by each input tendon */
+  int convex;          /* every crossing `const`: energy convex, minimum unique without contact */
+  uint64_t checksum;   /* FNV-1a of the canonical parameter text */
+} fc_model;
+
+/* built-in sets: "human", "brook", "vc1998", "act". Returns 0 or -1 (unknown name). */
+int fc_model_builtin(fc_model *m, const char *name);
+/* load a parameter file (INI). Returns 0, or -1 with "file:line: field: message" in err. */
+int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz);
+/* a built-in name or a file path */
+int fc_model_open(fc_model *m, const char *name_or_path, char *err, size_t errsz);
+/* derive constants and validate (ranges, forms valid over the range of motion). 0 or -1. */
+int fc_model_finish(fc_model *m, char *err, size_t errsz);
+/* deep copy (tables get their own interpolators) */
+int fc_model_copy(fc_model *dst, const fc_model *src);
+void fc_model_free(fc_model *m); /* frees interpolators; the struct itself is the caller's */
+/* the complete set in the file format; returns a malloc'd string */
+char *fc_model_print(const fc_model *m);
+
+/* excursion e(q) (mm), moment arm r = de/dq (mm) and dr/dq (mm/rad) of one crossing */
+void fc_cross_eval(const fc_cross *c, double q, double *e, double *r, double *dr);
+/* parse "const 12.0", "linear b h", "pulley d a", "brook d y", "table deg:r deg:r ..." */
+int fc_cross_parse(fc_cross *c, const char *s, char *err, size_t errsz);
+/* print in the same syntax */
+void fc_cross_format(const fc_cross *c, char *buf, size_t n);
+
+int fc_node_index(const fc_model *m, const char *name);
+int fc_element_index(const fc_model *m, const char *name);
+int fc_tendon_index(const char *name);
+int fc_joint_index(const char *name);
+
+/* flexion-dependent ab-ad limit (rad, symmetric) at an MCP angle */
+double fc_ab_limit(const fc_model *m, double q_mcp);
+
+#endif

@@ -1,0 +1,265 @@
+/* fc_net.c: elongations, tensions, the potential energy with its gradient and Hessian, all by
+ * walking the element table (MODEL.md sections 2, 5, 7). */
+#include "fc_net.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+const char *const fc_contact_name[4] = {"none", "pin", "weld", "plane"};
+
+void fc_load_init(const fc_model *m, fc_load *ld) {
+  memset(ld, 0, sizeof *ld);
+  for (int t = 0; t < FC_NT; t++) ld->in[t].kind = FC_IN_SOFT;
+  memcpy(ld->q_ref, m->q0, sizeof ld->q_ref);
+  memcpy(ld->q_rest, m->q0, sizeof ld->q_rest);
+  ld->k_env = m->k_env;
+  ld->k_rot = m->k_rot;
+  fc_load_prepare(m, ld);
+}
+
+void fc_load_prepare(const fc_model *m, fc_load *ld) {
+  for (int e = 0; e < m->ne; e++)
+    for (int j = 0; j < FC_NJ; j++) {
+      double ex, r, dr;
+      fc_cross_eval(&m->el[e].cross[j], ld->q_ref[j], &ex, &r, &dr);
+      ld->e_ref[e][j] = ex;
+    }
+  fc_kin k;
+  fc_kin_eval(m, ld->q_ref, &k);
+  memcpy(ld->p0, k.tip, sizeof ld->p0);
+  memcpy(ld->R0, k.R, sizeof ld->R0);
+}
+
+void fc_drive_at(const fc_model *m, const fc_input in[FC_NT], double lambda, fc_drive *d) {
+  for (int t = 0; t < FC_NT; t++) {
+    double Kel = m->el[m->input_el[t]].K;
+    d->effort[t] = 0; d->X[t] = 0; d->K[t] = Kel; d->F[t] = 0;
+    switch (in[t].kind) {
+    case FC_IN_PULL: d->X[t] = lambda * in[t].value; break;
+    case FC_IN_SOFT: d->K[t] = m->K_soft; break;
+    case FC_IN_HARD: break;
+    case FC_IN_WEIGHT: {
+      double F = in[t].value > m->fmin ? in[t].value : m->fmin;
+      d->effort[t] = 1; d->F[t] = m->fmin + lambda * (F - m->fmin);
+      break;
+    }
+    case FC_IN_FREE: d->effort[t] = 1; d->F[t] = m->fmin; break;
+    }
+  }
+}
+
+void fc_drive_lerp(const fc_drive *a, const fc_drive *b, double lambda, fc_drive *out) {
+  fc_drive r;
+  for (int t = 0; t < FC_NT; t++) {
+    r.effort[t] = b->effort[t];
+    r.K[t] = b->K[t];
+    r.X[t] = a->X[t] + lambda * (b->X[t] - a->X[t]);
+    /* a tendon switched from a flow to an effort input starts from the 1 mN floor */
+    double Fa = a->effort[t] ? a->F[t] : (b->F[t] < 1e-3 ? b->F[t] : 1e-3);
+    r.F[t] = Fa + lambda * (b->F[t] - Fa);
+  }
+  *out = r;
+}
+
+int fc_nvars(const fc_model *m) { return FC_NJ + m->nn; }
+
+/* w_c = tr([e_c]x M) for M = R R0^T: d tr(R0^T R)/dq_i = z_i . w */
+static void skew_trace(const double M[9], double w[3]) {
+  /* tr([a]x M) = a . (M_12 - M_21, M_20 - M_02, M_01 - M_10) with [a]x = [[0,-a2,a1],[a2,0,-a0],[-a1,a0,0]] */
+  w[0] = M[5] - M[7];
+  w[1] = M[6] - M[2];
+  w[2] = M[1] - M[3];
+}
+
+double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, const double *v,
+                     double *g, double *H, fc_netout *out) {
+  const int nv = FC_NJ + m->nn;
+  const double *q = v, *x = v + FC_NJ;
+  double U = 0;
+  if (g) memset(g, 0, sizeof(double) * (size_t)nv);
+  if (H) memset(H, 0, sizeof(double) * (size_t)(nv * nv));
+  if (out) { memset(out->tau_tendon, 0, sizeof out->tau_tendon); }
+
+  // every element: elongation from its two ends and its crossings
+  for (int k = 0; k < m->ne; k++) {
+    const fc_element *el = &m->el[k];
+    double exc = 0, r[FC_NJ], drr[FC_NJ];
+    for (int j = 0; j < FC_NJ; j++) {
+      if (el->cross[j].form == FC_FORM_NONE) { r[j] = 0; drr[j] = 0; continue; }
+      double e;
+      fc_cross_eval(&el->cross[j], q[j], &e, &r[j], &drr[j]);
+      exc += e - ld->e_ref[k][j];
+    }
+    int ip = el->from.kind == FC_END_NODE ? FC_NJ + el->from.idx : -1; /* variable index of the proximal end */
+    int id = el->to.kind == FC_END_NODE ? FC_NJ + el->to.idx : -1;
+    double xd = id >= 0 ? x[el->to.idx] : 0;
+    double T, delta, K;
+    if (el->from.kind == FC_END_INPUT && dr->effort[el->from.idx]) {
+      // effort input: the tension is prescribed, U = -F (x_dist + excursion)
+      int t = el->from.idx;
+      T = dr->F[t];
+      K = el->K;
+      delta = T / K;
+      U -= T * (xd + exc);
+      if (out) out->xin[t] = xd + exc + delta;
+      if (g) {
+        for (int j = 0; j < FC_NJ; j++) g[j] -= T * r[j];
+        if (id >= 0) g[id] -= T;
+      }
+      if (H) for (int j = 0; j < FC_NJ; j++) H[j * nv + j] -= T * drr[j];
+    } else {
+      double xp;
+      if (el->from.kind == FC_END_INPUT) { xp = dr->X[el->from.idx]; K = dr->K[el->from.idx]; if (out) out->xin[el->from.idx] = xp; }
+      else { xp = x[el->from.idx]; K = el->K; }
+      delta = xp - xd - exc;
+      // slack elements carry no tension
+      T = delta > 0 ? K * delta : 0;
+      /* at delta = 0 exactly (the unstrained start) the element counts as taut in the Hessian:
+         the one-sided (generalised) Hessian that lets Newton see the stiffness it is about to load */
+      if (delta >= 0) {
+        U += 0.5 * K * delta * delta;
+        /* d delta / dv: -r on the crossed joints, +1 on the proximal node, -1 on the distal node */
+        if (g) {
+          for (int j = 0; j < FC_NJ; j++) g[j] -= T * r[j];
+          if (ip >= 0) g[ip] += T;
+          if (id >= 0) g[id] -= T;
+        }
+        if (H) {
+          double a[FC_MAXV] = {0};
+          int idx[FC_NJ + 2], na = 0;
+          for (int j = 0; j < FC_NJ; j++) if (r[j] != 0 || drr[j] != 0) { a[j] = -r[j]; idx[na++] = j; }
+          if (ip >= 0) { a[ip] += 1; idx[na++] = ip; }
+          if (id >= 0) { a[id] -= 1; idx[na++] = id; }
+          for (int s = 0; s < na; s++)
+            for (int u = 0; u < na; u++) H[idx[s] * nv + idx[u]] += K * a[idx[s]] * a[idx[u]];
+          for (int j = 0; j < FC_NJ; j++) H[j * nv + j] -= T * drr[j];
+        }
+      }
+    }
+    if (out) {
+      out->delta[k] = delta; out->T[k] = T;
+      for (int j = 0; j < FC_NJ; j++) { out->r[k][j] = r[j]; out->tau_tendon[j] += r[j] * T; }
+    }
+  }
+
+  // joint springs about their rest angles, and constant external torques
+  for (int j = 0; j < FC_NJ; j++) {
+    double d = q[j] - ld->q_rest[j];
+    U += 0.5 * m->kj[j] * d * d - ld->tau_ext[j] * q[j];
+    if (g) g[j] += m->kj[j] * d - ld->tau_ext[j];
+    if (H) H[j * nv + j] += m->kj[j];
+  }
+
+  // fingertip contact
+  if (out) { memset(out->f_env, 0, sizeof out->f_env); memset(out->m_env, 0, sizeof out->m_env); }
+  if (ld->contact != FC_CONTACT_NONE || out) {
+    fc_kin kk;
+    fc_kin *kin = out ? &out->kin : &kk;
+    fc_kin_eval(m, q, kin);
+    if (ld->contact != FC_CONTACT_NONE) {
+      double d[3] = {kin->tip[0] - ld->p0[0], kin->tip[1] - ld->p0[1], kin->tip[2] - ld->p0[2]};
+      double fe[3] = {0, 0, 0}; /* d U / d tip */
+      double kp[3][3] = {{0}};  /* d^2 U / d tip^2 */
+      if (ld->contact == FC_CONTACT_PLANE) {
+        double s = -(ld->n[0] * d[0] + ld->n[1] * d[1] + ld->n[2] * d[2]); /* penetration */
+        if (s > 0) {
+          U += 0.5 * ld->k_env * s * s;
+          for (int c = 0; c < 3; c++) fe[c] = -ld->k_env * s * ld->n[c];
+          for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) kp[a][b] = ld->k_env * ld->n[a] * ld->n[b];
+        }
+      } else {
+        U += 0.5 * ld->k_env * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
+        for (int c = 0; c < 3; c++) { fe[c] = ld->k_env * d[c]; kp[c][c] = ld->k_env; }
+      }
+      if (out) for (int c = 0; c < 3; c++) out->f_env[c] = -fe[c];
+      double Hp[FC_NJ][FC_NJ][3];
+      int needH = H != NULL;
+      if (needH) fc_kin_hess(kin, Hp);
+      for (int i = 0; i < FC_NJ; i++) {
+        if (g) for (int c = 0; c < 3; c++) g[i] += kin->J[c][i] * fe[c];
+        if (needH)
+          for (int j = 0; j < FC_NJ; j++) {
+            double h = 0;
+            for (int a = 0; a < 3; a++) {
+              h += fe[a] * Hp[i][j][a];
+              for (int b = 0; b < 3; b++) h += kin->J[a][i] * kp[a][b] * kin->J[b][j];
+            }
+            H[i * nv + j] += h;
+          }
+      }
+      if (ld->contact == FC_CONTACT_WELD) {
+        /* rotation: U = k_rot/2 (3 - tr(R0^T R)); dR/dq_i = [z_i]x R, d2R/dq_i dq_j = [z_i]x [z_j]x R (i <= j) */
+        double M[9];
+        for (int a = 0; a < 3; a++)
+          for (int b = 0; b < 3; b++) {
+            double s = 0;
+            for (int c = 0; c < 3; c++) s += kin->R[3 * a + c] * ld->R0[3 * b + c];
+            M[3 * a + b] = s;
+          }
+        double tr = M[0] + M[4] + M[8], w[3];
+        skew_trace(M, w);
+        U += 0.5 * ld->k_rot * (3 - tr);
+        for (int i = 0; i < FC_NJ; i++) {
+          double zi_w = kin->z[i][0] * w[0] + kin->z[i][1] * w[1] + kin->z[i][2] * w[2];
+          if (g) g[i] -= 0.5 * ld->k_rot * zi_w;
+        }
+        if (out) for (int c = 0; c < 3; c++) out->m_env[c] = 0.5 * ld->k_rot * w[c];
+        if (H)
+          for (int i = 0; i < FC_NJ; i++)
+            for (int j = i; j < FC_NJ; j++) {
+              /* d^2 tr(R0^T R) / dq_i dq_j = tr([z_i]x [z_j]x M) */
+              double A[9], zi[3], zj[3];
+              memcpy(zi, kin->z[i], sizeof zi); memcpy(zj, kin->z[j], sizeof zj);
+              double Si[9] = {0, -zi[2], zi[1], zi[2], 0, -zi[0], -zi[1], zi[0], 0};
+              double Sj[9] = {0, -zj[2], zj[1], zj[2], 0, -zj[0], -zj[1], zj[0], 0};
+              for (int a = 0; a < 3; a++)
+                for (int b = 0; b < 3; b++) { double s = 0; for (int c = 0; c < 3; c++) s += Si[3 * a + c] * Sj[3 * c + b]; A[3 * a + b] = s; }
+              double t = 0;
+              for (int a = 0; a < 3; a++) for (int c = 0; c < 3; c++) t += A[3 * a + c] * M[3 * c + a];
+              double h = -0.5 * ld->k_rot * t;
+              H[i * nv + j] += h;
+              if (j != i) H[j * nv + i] += h;
+            }
+      }
+    }
+  }
+  return U;
+}
+
+int fc_input_parse(const char *s, fc_input *in, char *err, size_t errsz) {
+  char *e;
+  in->value = 0;
+  if (!strcmp(s, "soft")) { in->kind = FC_IN_SOFT; return 0; }
+  if (!strcmp(s, "hard")) { in->kind = FC_IN_HARD; return 0; }
+  if (!strcmp(s, "free")) { in->kind = FC_IN_FREE; return 0; }
+  if (!strncmp(s, "pull:", 5) || !strncmp(s, "weight:", 7)) {
+    int pull = s[0] == 'p';
+    const char *p = s + (pull ? 5 : 7);
+    errno = 0;
+    double v = strtod(p, &e);
+    if (e == p || *e || errno || !isfinite(v) || (!pull && v < 0)) {
+      snprintf(err, errsz, "'%s': expected %s", s, pull ? "pull:MM with a finite number of mm" : "weight:N with a finite tension >= 0 N");
+      return -1;
+    }
+    if (pull && fabs(v) > 100) { snprintf(err, errsz, "'%s': pull outside -100..100 mm", s); return -1; }
+    in->kind = pull ? FC_IN_PULL : FC_IN_WEIGHT;
+    in->value = v;
+    return 0;
+  }
+  snprintf(err, errsz, "'%s': expected pull:MM, soft, hard, weight:N or free", s);
+  return -1;
+}
+
+void fc_input_format(const fc_input *in, char *buf, size_t n) {
+  switch (in->kind) {
+  case FC_IN_PULL: snprintf(buf, n, "pull:%g", in->value); break;
+  case FC_IN_WEIGHT: snprintf(buf, n, "weight:%g", in->value); break;
+  case FC_IN_HARD: snprintf(buf, n, "hard"); break;
+  case FC_IN_FREE: snprintf(buf, n, "free"); break;
+  default: snprintf(buf, n, "soft");
+  }
+}

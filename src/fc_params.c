@@ -1,0 +1,279 @@
+/* fc_params.c: reading a parameter file (the INI text that fc_model_print writes) through inih.
+ * The file holds a complete set, the network table included, so it can change the topology.
+ * Errors name the file, the line and the field, and say what was expected. */
+#include "fc_model.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ini.h>
+
+static const double DEG = M_PI / 180.0;
+
+typedef struct {
+  fc_model *m;
+  const char *path;
+  int line;           /* line being read (counted by our reader) */
+  char err[512];
+  int err_line;
+  /* what was seen, for the "missing" check */
+  int seen_model, seen_nodes, seen_segments;
+  int seen_joint[FC_NJ], joint_line[FC_NJ];
+  int seen_tendon[FC_NT];
+  int el_line[FC_MAXE], el_has[FC_MAXE]; /* bit 0 from, 1 to, 2 stiffness */
+  int cross_line[FC_MAXE][FC_NJ];
+  char el_from[FC_MAXE][FC_NAMELEN], el_to[FC_MAXE][FC_NAMELEN];
+  int cur_el;
+} loader;
+
+typedef struct { FILE *f; loader *L; } stream;
+
+static char *reader(char *str, int num, void *s) {
+  stream *st = s;
+  char *r = fgets(str, num, st->f);
+  if (r) st->L->line++;
+  return r;
+}
+
+static int fail(loader *L, const char *section, const char *name, const char *fmt, const char *value, const char *what) {
+  if (L->err[0]) return 0;
+  L->err_line = L->line;
+  char buf[300];
+  snprintf(buf, sizeof buf, fmt, value, what);
+  snprintf(L->err, sizeof L->err, "[%s] %s = %s: %s", section, name, value, buf);
+  return 0;
+}
+
+static int num(loader *L, const char *sec, const char *name, const char *v, double *out, double lo, double hi, const char *unit) {
+  char *e;
+  errno = 0;
+  double x = strtod(v, &e);
+  while (*e && isspace((unsigned char)*e)) e++;
+  if (e == v || *e || errno == ERANGE || !isfinite(x)) {
+    char what[96];
+    snprintf(what, sizeof what, "expected a finite number (%s)", unit);
+    if (!L->err[0]) { L->err_line = L->line; snprintf(L->err, sizeof L->err, "[%s] %s = %s: %s", sec, name, v, what); }
+    return -1;
+  }
+  if (x < lo || x > hi) {
+    if (!L->err[0]) { L->err_line = L->line; snprintf(L->err, sizeof L->err, "[%s] %s = %s: outside %g..%g %s", sec, name, v, lo, hi, unit); }
+    return -1;
+  }
+  *out = x;
+  return 0;
+}
+
+static int onoff(loader *L, const char *sec, const char *name, const char *v, int *out) {
+  if (!strcmp(v, "on") || !strcmp(v, "yes") || !strcmp(v, "true") || !strcmp(v, "1")) { *out = 1; return 0; }
+  if (!strcmp(v, "off") || !strcmp(v, "no") || !strcmp(v, "false") || !strcmp(v, "0")) { *out = 0; return 0; }
+  return fail(L, sec, name, "%s%s", "", "expected on or off") - 1;
+}
+
+static int unknown(loader *L, const char *sec, const char *name, const char *v) {
+  if (!L->err[0]) { L->err_line = L->line; snprintf(L->err, sizeof L->err, "[%s] %s = %s: unknown key", sec, name, v); }
+  return 0;
+}
+
+static int handler(void *user, const char *section, const char *name, const char *value) {
+  loader *L = user;
+  fc_model *m = L->m;
+  const double BIG = 1e12;
+  if (L->err[0]) return 0;
+  if (!name) return 1; /* a section header alone (inih >= 53 with INI_CALL_HANDLER_ON_NEW_SECTION) */
+  if (!strcmp(section, "model")) {
+    L->seen_model = 1;
+    int r = 0;
+    if (!strcmp(name, "name")) snprintf(m->name, sizeof m->name, "%s", value);
+    else if (!strcmp(name, "segments_mm")) {
+      char *e; const char *s = value;
+      for (int i = 0; i < 3; i++) {
+        errno = 0;
+        m->seg[i] = strtod(s, &e);
+        if (e == s || !isfinite(m->seg[i]) || m->seg[i] <= 0) return fail(L, section, name, "%s%s", "", "expected three lengths > 0 (mm)");
+        s = e;
+      }
+      while (isspace((unsigned char)*s)) s++;
+      if (*s) return fail(L, section, name, "%s%s", "", "expected three lengths > 0 (mm)");
+      L->seen_segments = 1;
+    }
+    else if (!strcmp(name, "node_mass_mg")) { r = num(L, section, name, value, &m->node_mass, 1e-9, 1e9, "mg"); m->node_mass *= 1e-9; }
+    else if (!strcmp(name, "node_damping_Ns_per_mm")) r = num(L, section, name, value, &m->node_damping, 0, BIG, "N s/mm");
+    else if (!strcmp(name, "soft_stiffness_N_per_mm")) r = num(L, section, name, value, &m->K_soft, 1e-12, BIG, "N/mm");
+    else if (!strcmp(name, "min_tension_N")) r = num(L, section, name, value, &m->fmin, 1e-12, BIG, "N");
+    else if (!strcmp(name, "ab_coupling")) r = onoff(L, section, name, value, &m->ab_coupling);
+    else if (!strcmp(name, "ab_full_below_mcp_deg")) { r = num(L, section, name, value, &m->ab_full_mcp, -180, 180, "deg"); m->ab_full_mcp *= DEG; }
+    else if (!strcmp(name, "ab_end_mcp_deg")) { r = num(L, section, name, value, &m->ab_end_mcp, -180, 180, "deg"); m->ab_end_mcp *= DEG; }
+    else if (!strcmp(name, "ab_end_limit_deg")) { r = num(L, section, name, value, &m->ab_end_lim, 0, 180, "deg"); m->ab_end_lim *= DEG; }
+    else if (!strcmp(name, "friction")) r = onoff(L, section, name, value, &m->friction);
+    else if (!strcmp(name, "contact_stiffness_N_per_mm")) r = num(L, section, name, value, &m->k_env, 1e-12, BIG, "N/mm");
+    else if (!strcmp(name, "weld_rot_stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->k_rot, 1e-12, BIG, "N mm/rad");
+    else if (!strcmp(name, "nodes")) {
+      m->nn = 0;
+      char buf[512];
+      snprintf(buf, sizeof buf, "%s", value);
+      for (char *tok = strtok(buf, " \t,"); tok; tok = strtok(NULL, " \t,")) {
+        if (m->nn >= FC_MAXN) return fail(L, section, name, "%s%s", "", "too many nodes");
+        if (strlen(tok) >= FC_NAMELEN) return fail(L, section, name, "%s%s", "", "node name too long");
+        if (fc_tendon_index(tok) >= 0 || !strcmp(tok, "proximal") || !strcmp(tok, "middle") || !strcmp(tok, "distal") || fc_node_index(m, tok) >= 0)
+          return fail(L, section, name, "%s%s", "", "node names must be unique and differ from tendon and bone names");
+        snprintf(m->node_name[m->nn++], FC_NAMELEN, "%s", tok);
+      }
+      L->seen_nodes = 1;
+    }
+    else return unknown(L, section, name, value);
+    return r ? 0 : 1;
+  }
+  if (!strcmp(section, "solver")) {
+    int r = 0; double x;
+    if (!strcmp(name, "tol_joint_Nmm")) r = num(L, section, name, value, &m->tol_joint, 1e-15, 1e3, "N mm");
+    else if (!strcmp(name, "tol_node_N")) r = num(L, section, name, value, &m->tol_node, 1e-15, 1e3, "N");
+    else if (!strcmp(name, "max_iter")) { r = num(L, section, name, value, &x, 1, 1e6, "iterations"); m->max_iter = (int)x; }
+    else if (!strcmp(name, "continuation_max_step_deg")) { r = num(L, section, name, value, &m->cont_dq_max, 1e-6, 180, "deg"); m->cont_dq_max *= DEG; }
+    else if (!strcmp(name, "continuation_min_step")) r = num(L, section, name, value, &m->cont_h_min, 1e-15, 0.5, "fraction of the load");
+    else return unknown(L, section, name, value);
+    return r ? 0 : 1;
+  }
+  if (!strncmp(section, "joint ", 6)) {
+    int j = fc_joint_index(section + 6);
+    if (j < 0) return fail(L, section, name, "%s%s", "", "unknown joint (expected joint ab, mcp, pip or dip)");
+    if (!L->seen_joint[j]) L->joint_line[j] = L->line;
+    L->seen_joint[j] = 1;
+    int r; double x;
+    if (!strcmp(name, "rest_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->q0[j] = x * DEG; }
+    else if (!strcmp(name, "stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->kj[j], 1e-12, BIG, "N mm/rad, > 0");
+    else if (!strcmp(name, "damping_Nmms_per_rad")) r = num(L, section, name, value, &m->bj[j], 0, BIG, "N mm s/rad");
+    else if (!strcmp(name, "inertia_gmm2")) { r = num(L, section, name, value, &x, 1e-12, BIG, "g mm^2"); m->Ij[j] = x * 1e-6; }
+    else if (!strcmp(name, "min_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->qmin[j] = x * DEG; }
+    else if (!strcmp(name, "max_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->qmax[j] = x * DEG; }
+    else if (!strcmp(name, "friction_c_Nmm")) r = num(L, section, name, value, &m->fric_c[j], 0, BIG, "N mm");
+    else if (!strcmp(name, "friction_mus_mm")) r = num(L, section, name, value, &m->fric_mus[j], 0, BIG, "mm");
+    else if (!strcmp(name, "friction_muk_mm")) r = num(L, section, name, value, &m->fric_muk[j], 0, BIG, "mm");
+    else return unknown(L, section, name, value);
+    return r ? 0 : 1;
+  }
+  if (!strncmp(section, "tendon ", 7)) {
+    int t = fc_tendon_index(section + 7);
+    if (t < 0) return fail(L, section, name, "%s%s", "", "unknown tendon (expected FDP, FDS, ED, LUM, DI or PI)");
+    if (!strcmp(name, "max_force_N")) { L->seen_tendon[t] = 1; return num(L, section, name, value, &m->fmax[t], 1e-12, BIG, "N, > 0") ? 0 : 1; }
+    return unknown(L, section, name, value);
+  }
+  if (!strncmp(section, "element ", 8)) {
+    const char *en = section + 8;
+    int e = fc_element_index(m, en);
+    if (e < 0) {
+      if (m->ne >= FC_MAXE) return fail(L, section, name, "%s%s", "", "too many elements");
+      if (strlen(en) >= FC_NAMELEN || !*en) return fail(L, section, name, "%s%s", "", "element name empty or too long");
+      e = m->ne++;
+      memset(&m->el[e], 0, sizeof m->el[e]);
+      snprintf(m->el[e].name, FC_NAMELEN, "%s", en);
+      L->el_line[e] = L->line;
+    }
+    if (!strcmp(name, "from") || !strcmp(name, "to")) {
+      if (strlen(value) >= FC_NAMELEN) return fail(L, section, name, "%s%s", "", "name too long");
+      snprintf(!strcmp(name, "from") ? L->el_from[e] : L->el_to[e], FC_NAMELEN, "%s", value);
+      L->el_has[e] |= !strcmp(name, "from") ? 1 : 2;
+      return 1;
+    }
+    if (!strcmp(name, "stiffness_N_per_mm")) { L->el_has[e] |= 4; return num(L, section, name, value, &m->el[e].K, 1e-12, BIG, "N/mm, > 0") ? 0 : 1; }
+    int j = fc_joint_index(name);
+    if (j >= 0) {
+      char msg[256];
+      if (fc_cross_parse(&m->el[e].cross[j], value, msg, sizeof msg)) return fail(L, section, name, "%s%s", "", msg);
+      L->cross_line[e][j] = L->line;
+      return 1;
+    }
+    return unknown(L, section, name, value);
+  }
+  return fail(L, section, name, "%s%s", "", "unknown section (expected model, solver, joint J, tendon T, element E)");
+}
+
+static int resolve_end(const fc_model *m, const char *s, fc_end *out) {
+  int i;
+  if ((i = fc_tendon_index(s)) >= 0) { out->kind = FC_END_INPUT; out->idx = i; return 0; }
+  if ((i = fc_node_index(m, s)) >= 0) { out->kind = FC_END_NODE; out->idx = i; return 0; }
+  for (i = 0; i < 3; i++) if (!strcmp(fc_bone_name[i], s)) { out->kind = FC_END_BONE; out->idx = i; return 0; }
+  return -1;
+}
+
+int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz) {
+  loader *L = calloc(1, sizeof *L);
+  if (!L) { snprintf(err, errsz, "%s: out of memory", path); return -1; }
+  memset(m, 0, sizeof *m);
+  /* solver options and the few model options a file may leave out take the built-in values */
+  fc_model def;
+  fc_model_builtin(&def, "human");
+  m->tol_joint = def.tol_joint; m->tol_node = def.tol_node; m->max_iter = def.max_iter;
+  m->cont_dq_max = def.cont_dq_max; m->cont_h_min = def.cont_h_min;
+  m->ab_full_mcp = def.ab_full_mcp; m->ab_end_mcp = def.ab_end_mcp; m->ab_end_lim = def.ab_end_lim;
+  m->node_damping = def.node_damping; m->k_rot = def.k_rot; m->k_env = def.k_env;
+  m->K_soft = def.K_soft; m->fmin = def.fmin; m->node_mass = def.node_mass;
+  fc_model_free(&def);
+  snprintf(m->name, sizeof m->name, "file");
+  L->m = m; L->path = path;
+  FILE *f = fopen(path, "r");
+  if (!f) { snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno)); free(L); return -1; }
+  stream st = {f, L};
+  int rc = ini_parse_stream(reader, &st, handler, L);
+  fclose(f);
+  int ret = -1;
+  if (L->err[0]) { snprintf(err, errsz, "%s:%d: %s", path, L->err_line, L->err); goto out; }
+  if (rc > 0) { snprintf(err, errsz, "%s:%d: not INI syntax (expected [section] or key = value)", path, rc); goto out; }
+  if (rc < 0) { snprintf(err, errsz, "%s: cannot read", path); goto out; }
+  if (!L->seen_model || !L->seen_segments || !L->seen_nodes) { snprintf(err, errsz, "%s: [model] needs segments_mm and nodes", path); goto out; }
+  for (int j = 0; j < FC_NJ; j++) if (!L->seen_joint[j]) { snprintf(err, errsz, "%s: missing section [joint %s]", path, fc_joint_name[j]); goto out; }
+  for (int t = 0; t < FC_NT; t++) if (!L->seen_tendon[t]) { snprintf(err, errsz, "%s: missing [tendon %s] max_force_N", path, fc_tendon_name[t]); goto out; }
+  if (m->ne == 0) { snprintf(err, errsz, "%s: no [element] sections", path); goto out; }
+  for (int e = 0; e < m->ne; e++) {
+    static const char *need[3] = {"from", "to", "stiffness_N_per_mm"};
+    for (int k = 0; k < 3; k++)
+      if (!(L->el_has[e] & (1 << k))) { snprintf(err, errsz, "%s:%d: [element %s]: missing %s", path, L->el_line[e], m->el[e].name, need[k]); goto out; }
+    if (resolve_end(m, L->el_from[e], &m->el[e].from) || resolve_end(m, L->el_to[e], &m->el[e].to)) {
+      snprintf(err, errsz, "%s:%d: [element %s]: from = %s, to = %s: expected a tendon (FDP FDS ED LUM DI PI), a node of [model] nodes, or a bone (proximal middle distal)",
+               path, L->el_line[e], m->el[e].name, L->el_from[e], L->el_to[e]);
+      goto out;
+    }
+  }
+  char msg[400];
+  if (fc_model_finish(m, msg, sizeof msg)) {
+    /* point at the element's line where the message names one */
+    int line = 0;
+    for (int e = 0; e < m->ne && !line; e++) {
+      char key[64];
+      snprintf(key, sizeof key, "element %s", m->el[e].name);
+      if (!strncmp(msg, key, strlen(key)) && (msg[strlen(key)] == ':' || msg[strlen(key)] == ',')) {
+        line = L->el_line[e];
+        for (int j = 0; j < FC_NJ; j++) {
+          char kj[80];
+          snprintf(kj, sizeof kj, "%s, joint %s", key, fc_joint_name[j]);
+          if (!strncmp(msg, kj, strlen(kj)) && L->cross_line[e][j]) line = L->cross_line[e][j];
+        }
+      }
+    }
+    for (int j = 0; j < FC_NJ && !line; j++) {
+      char key[64];
+      snprintf(key, sizeof key, "joint %s:", fc_joint_name[j]);
+      if (!strncmp(msg, key, strlen(key))) line = L->joint_line[j];
+    }
+    if (line) snprintf(err, errsz, "%s:%d: %s", path, line, msg);
+    else snprintf(err, errsz, "%s: %s", path, msg);
+    goto out;
+  }
+  ret = 0;
+out:
+  if (ret) fc_model_free(m);
+  free(L);
+  return ret;
+}
+
+int fc_model_open(fc_model *m, const char *name_or_path, char *err, size_t errsz) {
+  if (fc_model_builtin(m, name_or_path) == 0) return 0;
+  if (!strchr(name_or_path, '/') && !strchr(name_or_path, '.')) {
+    snprintf(err, errsz, "--model %s: not a built-in set (human, brook, vc1998, act) nor a file path", name_or_path);
+    return -1;
+  }
+  return fc_model_load(m, name_or_path, err, errsz);
+}

@@ -1,0 +1,390 @@
+/* main.c: the fingercap command line. Library code never exits; this file alone chooses exit
+ * status: 0 success, 2 bad input (message names the place), 3 the solver did not converge. */
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fc_dyn.h"
+#include "fc_io.h"
+#include "fc_model.h"
+#include "fc_posture.h"
+#include "fc_solve.h"
+
+static const double DEG = M_PI / 180.0;
+#define EXIT_BADINPUT 2
+#define EXIT_NOCONV 3
+
+static int bad(const char *fmt, const char *a, const char *b) {
+  fprintf(stderr, "fingercap: ");
+  fprintf(stderr, fmt, a, b);
+  fputc('\n', stderr);
+  fc_out_cleanup_all();
+  return EXIT_BADINPUT;
+}
+
+static const char *USAGE =
+    "usage:\n"
+    "  fingercap solve [--model M] [--from POSTURE] [--lock POSTURE] [--contact weld|pin|plane:NX,NY,NZ]\n"
+    "                  [--kenv N_PER_MM] [--krot NMM_PER_RAD] [--rest contact|anatomical] [--friction] [--json]\n"
+    "                  TENDON=SPEC ...\n"
+    "      SPEC: pull:MM | soft | hard | weight:N | free      (tendons not named are soft)\n"
+    "  fingercap simulate [--model M] [--integrator rk4|bdf] [--dt S] [--until S] [--friction] [--out FILE] PROTOCOL\n"
+    "  fingercap sequence [--model M] [--friction] [--out FILE] SEQUENCE\n"
+    "  fingercap params [--model M]\n"
+    "  fingercap --help | CMD --help | --version\n"
+    "TENDON is one of FDP FDS ED LUM DI PI. M is a built-in set (human, brook, vc1998, act) or a\n"
+    "parameter file. POSTURE is ab,mcp,pip,dip in degrees, a name from postures/, or a file.\n";
+
+/* ------------------------------------------------------------------ common options */
+
+typedef struct {
+  const char *model;
+  fc_model m;
+  int have_model;
+} common;
+
+static int load_model(common *c, char *err, size_t n) {
+  if (c->have_model) return 0;
+  if (fc_model_open(&c->m, c->model ? c->model : "human", err, n)) return -1;
+  c->have_model = 1;
+  return 0;
+}
+
+static int parse_double(const char *s, double *v, double lo, double hi) {
+  char *e;
+  errno = 0;
+  *v = strtod(s, &e);
+  return !(e != s && !*e && !errno && isfinite(*v) && *v >= lo && *v <= hi);
+}
+
+static int parse_tendon_arg(const char *arg, fc_input in[FC_NT], int seen[FC_NT], char *err, size_t n) {
+  const char *eq = strchr(arg, '=');
+  if (!eq) { snprintf(err, n, "'%s': expected TENDON=SPEC (TENDON one of FDP FDS ED LUM DI PI)", arg); return -1; }
+  char name[16];
+  size_t k = (size_t)(eq - arg);
+  if (k >= sizeof name) k = sizeof name - 1;
+  memcpy(name, arg, k); name[k] = 0;
+  int t = fc_tendon_index(name);
+  if (t < 0) { snprintf(err, n, "'%s': unknown tendon '%s' (expected FDP FDS ED LUM DI PI)", arg, name); return -1; }
+  if (seen[t]) { snprintf(err, n, "'%s': tendon %s given twice", arg, name); return -1; }
+  seen[t] = 1;
+  char msg[200];
+  if (fc_input_parse(eq + 1, &in[t], msg, sizeof msg)) { snprintf(err, n, "%s: %s", name, msg); return -1; }
+  return 0;
+}
+
+/* ------------------------------------------------------------------ solve */
+
+static void print_state_text(FILE *f, const fc_model *m, const fc_load *ld, int locked, const fc_state *st) {
+  const fc_netout *o = &st->net;
+  fc_prov_write(f, "# ");
+  fprintf(f, "status: %s; iterations %d in %d continuation steps; largest residual %.3g N mm (joints), %.3g N (nodes)\n",
+          fc_status_str(st->info.status), st->info.iterations, st->info.steps, st->info.residual_joint, st->info.residual_node);
+  if (st->info.snap) fprintf(f, "snap-through: the posture jumped between branches at %.4g of the load\n", st->info.snap_lambda);
+  fprintf(f, "inputs:");
+  for (int t = 0; t < FC_NT; t++) { char b[32]; fc_input_format(&ld->in[t], b, sizeof b); fprintf(f, " %s=%s", fc_tendon_name[t], b); }
+  fprintf(f, "\nposture (deg):");
+  for (int j = 0; j < FC_NJ; j++) fprintf(f, " %s %.4f", fc_joint_name[j], st->v[j] / DEG);
+  fprintf(f, "%s\n", locked ? "  (locked)" : "");
+  for (int j = 0; j < FC_NJ; j++)
+    if (st->info.on_limit[j]) fprintf(f, "  %s rests on its %s limit\n", fc_joint_name[j], st->info.on_limit[j] == 2 ? "flexion-dependent ab-ad" : st->info.on_limit[j] < 0 ? "lower" : "upper");
+  fprintf(f, "%-6s %12s %12s %12s", "elem", "tension_N", "elong_mm", "slack_mm");
+  for (int j = 0; j < FC_NJ; j++) fprintf(f, "  r_%s_mm", fc_joint_name[j]);
+  fputc('\n', f);
+  for (int k = 0; k < m->ne; k++) {
+    fprintf(f, "%-6s %12.6f %12.6f %12.6f", m->el[k].name, o->T[k], o->delta[k], o->delta[k] < 0 ? -o->delta[k] : 0.0);
+    for (int j = 0; j < FC_NJ; j++) fprintf(f, " %9.4f", o->r[k][j]);
+    fputc('\n', f);
+  }
+  double ps = 0, ts = 0;
+  for (int k = 0; k < m->ne; k++) {
+    if (m->el[k].to.kind == FC_END_BONE && m->el[k].to.idx == 1 && m->el[k].from.kind == FC_END_NODE) ps += o->T[k];
+    if (m->el[k].to.kind == FC_END_BONE && m->el[k].to.idx == 2 && m->el[k].from.kind == FC_END_NODE) ts += o->T[k];
+  }
+  fprintf(f, "proximal slip %.6f N, terminal slip %.6f N\n", ps, ts);
+  fprintf(f, "input excursions (mm):");
+  for (int t = 0; t < FC_NT; t++) fprintf(f, " %s %.4f", fc_tendon_name[t], o->xin[t]);
+  fprintf(f, "\nnode displacements (mm):");
+  for (int n = 0; n < m->nn; n++) fprintf(f, " %s %.5f", m->node_name[n], st->v[FC_NJ + n]);
+  fprintf(f, "\ntendon joint torques (N mm):");
+  for (int j = 0; j < FC_NJ; j++) fprintf(f, " %s %.4f", fc_joint_name[j], o->tau_tendon[j]);
+  fprintf(f, "\nfingertip (mm, base frame): %.4f %.4f %.4f\n", o->kin.tip[0], o->kin.tip[1], o->kin.tip[2]);
+  if (ld->contact) {
+    fprintf(f, "contact %s, k_env %g N/mm%s\n", fc_contact_name[ld->contact], ld->k_env, ld->contact == FC_CONTACT_WELD ? "" : "");
+    if (ld->contact == FC_CONTACT_WELD) fprintf(f, "weld rotational stiffness %g N mm/rad\n", ld->k_rot);
+    fprintf(f, "fingertip force on the environment (N), tared:    base %9.4f %9.4f %9.4f   distal %9.4f %9.4f %9.4f\n",
+            st->ft_base[0], st->ft_base[1], st->ft_base[2], st->ft_dist[0], st->ft_dist[1], st->ft_dist[2]);
+    fprintf(f, "fingertip force on the environment (N), measured: base %9.4f %9.4f %9.4f   distal %9.4f %9.4f %9.4f\n",
+            st->f_base[0], st->f_base[1], st->f_base[2], st->f_dist[0], st->f_dist[1], st->f_dist[2]);
+    if (ld->contact == FC_CONTACT_WELD)
+      fprintf(f, "weld moment on the environment (N mm, about the tip), tared: base %9.4f %9.4f %9.4f\n", st->mt_base[0], st->mt_base[1], st->mt_base[2]);
+  }
+  if (locked || st->info.on_limit[0] || st->info.on_limit[1] || st->info.on_limit[2] || st->info.on_limit[3]) {
+    fprintf(f, "reaction torques applied by the %s (N mm, + flexes/abducts):", locked ? "lock" : "limits");
+    for (int j = 0; j < FC_NJ; j++) fprintf(f, " %s %.4f", fc_joint_name[j], st->reaction[j]);
+    fputc('\n', f);
+  }
+}
+
+static void json_vec(FILE *f, const double *v) { fprintf(f, "[%.10g, %.10g, %.10g]", v[0], v[1], v[2]); }
+
+static void print_state_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_state *st) {
+  const fc_netout *o = &st->net;
+  fprintf(f, "{\"fingercap\": \"%s\", \"model\": \"%s\", \"params_checksum\": \"fnv1a64:%016llx\",\n", FC_VERSION, m->name, (unsigned long long)m->checksum);
+  fprintf(f, " \"command\": \"");
+  for (const char *p = fc_prov_command(); *p; p++) { if (*p == '"' || *p == '\\') fputc('\\', f); fputc(*p, f); }
+  fprintf(f, "\",\n \"q_deg\": {");
+  for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.10g", j ? ", " : "", fc_joint_name[j], st->v[j] / DEG);
+  fprintf(f, "},\n \"tension_N\": {");
+  for (int k = 0; k < m->ne; k++) fprintf(f, "%s\"%s\": %.10g", k ? ", " : "", m->el[k].name, o->T[k]);
+  double ps = 0, ts = 0;
+  for (int k = 0; k < m->ne; k++) {
+    if (m->el[k].to.kind == FC_END_BONE && m->el[k].to.idx == 1 && m->el[k].from.kind == FC_END_NODE) ps += o->T[k];
+    if (m->el[k].to.kind == FC_END_BONE && m->el[k].to.idx == 2 && m->el[k].from.kind == FC_END_NODE) ts += o->T[k];
+  }
+  fprintf(f, "},\n \"proximal_slip_N\": %.10g, \"terminal_slip_N\": %.10g,\n \"slack_mm\": {", ps, ts);
+  for (int k = 0; k < m->ne; k++) fprintf(f, "%s\"%s\": %.10g", k ? ", " : "", m->el[k].name, o->delta[k] < 0 ? -o->delta[k] : 0.0);
+  fprintf(f, "},\n \"moment_arm_mm\": {");
+  for (int k = 0; k < m->ne; k++) {
+    fprintf(f, "%s\"%s\": {", k ? ", " : "", m->el[k].name);
+    int first = 1;
+    for (int j = 0; j < FC_NJ; j++)
+      if (m->el[k].cross[j].form != FC_FORM_NONE) { fprintf(f, "%s\"%s\": %.10g", first ? "" : ", ", fc_joint_name[j], o->r[k][j]); first = 0; }
+    fprintf(f, "}");
+  }
+  fprintf(f, "},\n \"excursion_mm\": {");
+  for (int t = 0; t < FC_NT; t++) fprintf(f, "%s\"%s\": %.10g", t ? ", " : "", fc_tendon_name[t], o->xin[t]);
+  fprintf(f, "},\n \"tip_mm\": ");
+  json_vec(f, o->kin.tip);
+  if (ld->contact) {
+    fprintf(f, ",\n \"contact\": \"%s\", \"k_env_N_per_mm\": %g, \"k_rot_Nmm_per_rad\": %g", fc_contact_name[ld->contact], ld->k_env, ld->k_rot);
+    fprintf(f, ",\n \"tip_force_N\": {\"base\": "); json_vec(f, st->ft_base);
+    fprintf(f, ", \"distal\": "); json_vec(f, st->ft_dist);
+    fprintf(f, "},\n \"tip_force_measured_N\": {\"base\": "); json_vec(f, st->f_base);
+    fprintf(f, ", \"distal\": "); json_vec(f, st->f_dist);
+    fprintf(f, "}");
+    if (ld->contact == FC_CONTACT_WELD) {
+      fprintf(f, ",\n \"tip_moment_Nmm\": {\"base\": "); json_vec(f, st->mt_base);
+      fprintf(f, ", \"distal\": "); json_vec(f, st->mt_dist);
+      fprintf(f, "}");
+    }
+  } else {
+    fprintf(f, ",\n \"tip_force_N\": null");
+  }
+  fprintf(f, ",\n \"reaction_Nmm\": {");
+  for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.10g", j ? ", " : "", fc_joint_name[j], st->reaction[j]);
+  fprintf(f, "},\n \"on_limit\": {");
+  for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": \"%s\"", j ? ", " : "", fc_joint_name[j],
+                                          st->info.on_limit[j] == 0 ? "none" : st->info.on_limit[j] == 2 ? "ab_coupling" : st->info.on_limit[j] < 0 ? "lower" : "upper");
+  fprintf(f, "},\n \"converged\": %s, \"status\": \"%s\", \"iterations\": %d, \"continuation_steps\": %d,\n",
+          st->info.status == FC_CONVERGED ? "true" : "false", fc_status_str(st->info.status), st->info.iterations, st->info.steps);
+  fprintf(f, " \"residual\": %.6g, \"residual_joint_Nmm\": %.6g, \"residual_node_N\": %.6g, \"snap_through\": %s}\n",
+          st->info.residual_joint > st->info.residual_node ? st->info.residual_joint : st->info.residual_node,
+          st->info.residual_joint, st->info.residual_node, st->info.snap ? "true" : "false");
+}
+
+static int parse_contact(const char *s, fc_load *ld, char *err, size_t n) {
+  if (!strcmp(s, "pin")) ld->contact = FC_CONTACT_PIN;
+  else if (!strcmp(s, "weld")) ld->contact = FC_CONTACT_WELD;
+  else if (!strncmp(s, "plane:", 6)) {
+    double v[3];
+    const char *p = s + 6;
+    for (int i = 0; i < 3; i++) {
+      char *e;
+      errno = 0;
+      v[i] = strtod(p, &e);
+      if (e == p || errno || !isfinite(v[i]) || (i < 2 && *e != ',') || (i == 2 && *e)) {
+        snprintf(err, n, "--contact %s: expected plane:NX,NY,NZ (the surface's outward normal, base frame)", s);
+        return -1;
+      }
+      p = e + 1;
+    }
+    double norm = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
+    if (!(norm > 1e-12)) { snprintf(err, n, "--contact %s: the normal must not be zero", s); return -1; }
+    for (int i = 0; i < 3; i++) ld->n[i] = v[i] / norm;
+    ld->contact = FC_CONTACT_PLANE;
+  } else {
+    snprintf(err, n, "--contact %s: expected weld, pin or plane:NX,NY,NZ", s);
+    return -1;
+  }
+  return 0;
+}
+
+static int cmd_solve(int argc, char **argv, int a0) {
+  common c = {0};
+  const char *from = NULL, *lock = NULL, *contact = NULL, *rest = "contact";
+  double kenv = -1, krot = -1;
+  int json = 0, friction = 0;
+  fc_input in[FC_NT];
+  int seen[FC_NT] = {0};
+  const char *targs[64];
+  int nt = 0;
+  char err[1024];
+  for (int i = a0; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
+    else if (!strcmp(a, "--json")) json = 1;
+    else if (!strcmp(a, "--friction")) friction = 1;
+    else if (!strncmp(a, "--", 2)) {
+      if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
+      const char *v = argv[++i];
+      if (!strcmp(a, "--model")) c.model = v;
+      else if (!strcmp(a, "--from")) from = v;
+      else if (!strcmp(a, "--lock")) lock = v;
+      else if (!strcmp(a, "--contact")) contact = v;
+      else if (!strcmp(a, "--rest")) { if (strcmp(v, "contact") && strcmp(v, "anatomical")) return bad("--rest %s: expected contact or anatomical%s", v, ""); rest = v; }
+      else if (!strcmp(a, "--kenv")) { if (parse_double(v, &kenv, 1e-6, 1e9)) return bad("--kenv %s: expected a stiffness in N/mm, 1e-6..1e9%s", v, ""); }
+      else if (!strcmp(a, "--krot")) { if (parse_double(v, &krot, 1e-6, 1e12)) return bad("--krot %s: expected a stiffness in N mm/rad%s", v, ""); }
+      else return bad("solve: unknown option %s (see fingercap solve --help)%s", a, "");
+    } else {
+      if (nt < 64) targs[nt++] = a;
+    }
+  }
+  if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
+  fc_model *m = &c.m;
+  fc_load ld;
+  fc_load_init(m, &ld);
+  for (int t = 0; t < nt; t++)
+    if (parse_tendon_arg(targs[t], ld.in, seen, err, sizeof err)) return bad("%s%s", err, "");
+  (void)in;
+  if (lock && (from || contact)) return bad("solve: --lock holds the posture; it does not combine with %s%s", from ? "--from" : "--contact", "");
+  const char *post = lock ? lock : from;
+  if (post && fc_posture_parse(m, post, ld.q_ref, err, sizeof err)) return bad("%s%s", err, "");
+  if (contact) {
+    if (parse_contact(contact, &ld, err, sizeof err)) return bad("%s%s", err, "");
+    if (!strcmp(rest, "contact")) memcpy(ld.q_rest, ld.q_ref, sizeof ld.q_rest);
+  }
+  if (kenv > 0) ld.k_env = kenv;
+  if (krot > 0) ld.k_rot = krot;
+  fc_load_prepare(m, &ld);
+  fc_prov_set(argc, argv, m->name, m->checksum, 0);
+  fc_state st;
+  int s;
+  if (friction || m->friction) {
+    if (!friction) friction = 1;
+    fc_seq_result sr;
+    s = fc_seq_solve_friction(m, &ld, lock != NULL, &st, &sr);
+  } else {
+    s = fc_solve(m, &ld, lock != NULL, &st);
+  }
+  if (s != FC_CONVERGED) {
+    fprintf(stderr, "fingercap: solve: %s after %d iterations (largest residual %.3g N mm, %.3g N); no result is reported\n",
+            fc_status_str(s), st.info.iterations, st.info.residual_joint, st.info.residual_node);
+    if (json) printf("{\"converged\": false, \"status\": \"%s\", \"iterations\": %d, \"residual\": %.6g}\n", fc_status_str(s), st.info.iterations,
+                     st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node);
+    fc_model_free(m);
+    return EXIT_NOCONV;
+  }
+  if (json) print_state_json(stdout, m, &ld, &st);
+  else print_state_text(stdout, m, &ld, lock != NULL, &st);
+  fc_model_free(m);
+  return 0;
+}
+
+/* ------------------------------------------------------------------ params */
+
+static int cmd_params(int argc, char **argv, int a0) {
+  common c = {0};
+  char err[1024];
+  for (int i = a0; i < argc; i++) {
+    if (!strcmp(argv[i], "--help")) { fputs(USAGE, stdout); return 0; }
+    if (!strcmp(argv[i], "--model") && i + 1 < argc) c.model = argv[++i];
+    else return bad("params: unknown argument %s%s", argv[i], "");
+  }
+  if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
+  char *t = fc_model_print(&c.m);
+  fputs(t, stdout);
+  printf("# checksum fnv1a64:%016llx\n", (unsigned long long)c.m.checksum);
+  free(t);
+  fc_model_free(&c.m);
+  return 0;
+}
+
+/* ------------------------------------------------------------------ simulate, sequence */
+
+static int cmd_simulate(int argc, char **argv, int a0) {
+  common c = {0};
+  fc_sim_opts o;
+  fc_sim_opts_default(&o);
+  const char *out = "-", *proto = NULL;
+  char err[1024];
+  for (int i = a0; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
+    else if (!strcmp(a, "--friction")) o.friction = 1;
+    else if (!strncmp(a, "--", 2)) {
+      if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
+      const char *v = argv[++i];
+      if (!strcmp(a, "--model")) c.model = v;
+      else if (!strcmp(a, "--integrator")) {
+        if (!strcmp(v, "rk4")) o.integrator = FC_RK4; else if (!strcmp(v, "bdf")) o.integrator = FC_BDF;
+        else return bad("--integrator %s: expected rk4 or bdf%s", v, "");
+      } else if (!strcmp(a, "--dt")) { if (parse_double(v, &o.dt, 1e-12, 1)) return bad("--dt %s: expected a time step in s, 1e-12..1%s", v, ""); }
+      else if (!strcmp(a, "--until")) { if (parse_double(v, &o.t_end, 1e-9, 1e4)) return bad("--until %s: expected an end time in s%s", v, ""); }
+      else if (!strcmp(a, "--sample")) { if (parse_double(v, &o.t_sample, 1e-9, 1e4)) return bad("--sample %s: expected an output interval in s%s", v, ""); }
+      else if (!strcmp(a, "--out")) out = v;
+      else return bad("simulate: unknown option %s%s", a, "");
+    } else if (!proto) proto = a;
+    else return bad("simulate: one PROTOCOL file expected, got also %s%s", a, "");
+  }
+  if (!proto) return bad("simulate: missing PROTOCOL file (see fingercap simulate --help)%s%s", "", "");
+  if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
+  if (c.m.friction) o.friction = 1;
+  fc_protocol p;
+  if (fc_protocol_load(&c.m, proto, &p, err, sizeof err)) { fc_model_free(&c.m); return bad("%s%s", err, ""); }
+  if (o.t_end <= 0) o.t_end = p.t_end;
+  fc_prov_set(argc, argv, c.m.name, c.m.checksum, 0);
+  fc_out fo;
+  if (fc_out_open(&fo, out)) { fc_model_free(&c.m); return bad("--out %s: cannot write%s", out, ""); }
+  int s = fc_simulate(&c.m, &p, &o, fo.f, err, sizeof err);
+  if (s) { fc_out_abort(&fo); fc_model_free(&c.m); fprintf(stderr, "fingercap: simulate: %s\n", err); return EXIT_NOCONV; }
+  if (fc_out_commit(&fo)) { fc_model_free(&c.m); return bad("--out %s: write failed%s", out, ""); }
+  fc_model_free(&c.m);
+  return 0;
+}
+
+static int cmd_sequence(int argc, char **argv, int a0) {
+  common c = {0};
+  int friction = -1;
+  const char *out = "-", *seqf = NULL;
+  char err[1024];
+  for (int i = a0; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
+    else if (!strcmp(a, "--friction")) friction = 1;
+    else if (!strcmp(a, "--no-friction")) friction = 0;
+    else if (!strncmp(a, "--", 2)) {
+      if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
+      const char *v = argv[++i];
+      if (!strcmp(a, "--model")) c.model = v;
+      else if (!strcmp(a, "--out")) out = v;
+      else return bad("sequence: unknown option %s%s", a, "");
+    } else if (!seqf) seqf = a;
+    else return bad("sequence: one SEQUENCE file expected, got also %s%s", a, "");
+  }
+  if (!seqf) return bad("sequence: missing SEQUENCE file%s%s", "", "");
+  if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
+  if (friction < 0) friction = c.m.friction;
+  fc_protocol p;
+  if (fc_protocol_load(&c.m, seqf, &p, err, sizeof err)) { fc_model_free(&c.m); return bad("%s%s", err, ""); }
+  fc_prov_set(argc, argv, c.m.name, c.m.checksum, 0);
+  fc_out fo;
+  if (fc_out_open(&fo, out)) { fc_model_free(&c.m); return bad("--out %s: cannot write%s", out, ""); }
+  int s = fc_sequence_run(&c.m, &p, friction, fo.f, err, sizeof err);
+  if (s) { fc_out_abort(&fo); fc_model_free(&c.m); fprintf(stderr, "fingercap: sequence: %s\n", err); return EXIT_NOCONV; }
+  if (fc_out_commit(&fo)) { fc_model_free(&c.m); return bad("--out %s: write failed%s", out, ""); }
+  fc_model_free(&c.m);
+  return 0;
+}
+
+int main(int argc, char **argv) {
+  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
+  if (!strcmp(argv[1], "--version")) { printf("fingercap %s\n", FC_VERSION); return 0; }
+  if (!strcmp(argv[1], "solve")) return cmd_solve(argc, argv, 2);
+  if (!strcmp(argv[1], "params")) return cmd_params(argc, argv, 2);
+  if (!strcmp(argv[1], "simulate")) return cmd_simulate(argc, argv, 2);
+  if (!strcmp(argv[1], "sequence")) return cmd_sequence(argc, argv, 2);
+  return bad("unknown command '%s' (expected solve, simulate, sequence, params; see fingercap --help)%s", argv[1], "");
+}
