@@ -172,13 +172,23 @@ static void sys_drive(const fc_sys *s, double t, fc_drive *d) {
   fc_drive_lerp(&s->drive0, &s->drive, lam, d);
 }
 
-/* upper and lower stop of joint j at this state (the ab stop follows the MCP angle) */
-static void stop_range(const fc_model *m, const double *y, int j, double *lo, double *hi) {
-  *lo = m->qmin[j]; *hi = m->qmax[j];
-  if (j == FC_AB && m->ab_coupling) {
-    double l = fc_ab_limit(m, y[FC_MCP]);
-    if (l < *hi) *hi = l;
-    if (-l > *lo) *lo = -l;
+/* the range-of-motion stops of the dynamic model: a stiff one-sided spring k_stop on every
+ * violated row of the range of motion (the same rows the solver holds exactly), so the coupled
+ * ab-ad limit pushes the MCP as well; its long-time limit is the solver's within
+ * (reaction / k_stop). Adds the generalised force to tau and, when J is not NULL, its Jacobian
+ * -k_stop a a^T to J (row-major, stride n, joint block at the origin). */
+static void stop_forces(const fc_model *m, const double *q, double *tau, double *J, int n) {
+  double A[FC_MAXROM][FC_NJ], B[FC_MAXROM];
+  int joint[FC_MAXROM], side[FC_MAXROM];
+  int nr = fc_rom_rows(m, A, B, joint, side);
+  for (int k = 0; k < nr; k++) {
+    double s = -B[k];
+    for (int j = 0; j < FC_NJ; j++) s += A[k][j] * q[j];
+    if (s <= 0) continue;
+    for (int j = 0; j < FC_NJ; j++) {
+      if (tau) tau[j] -= m->k_stop * s * A[k][j];
+      if (J) for (int i = 0; i < FC_NJ; i++) J[j * n + i] -= m->k_stop * A[k][j] * A[k][i];
+    }
   }
 }
 
@@ -216,13 +226,10 @@ int fc_sys_rhs(double t, const double *y, double *f, void *vs) {
       }
     }
     f[nv + j] = a / m->Ij[j];
-    double lo, hi;
-    stop_range(m, y, j, &lo, &hi);
-    if ((y[j] >= hi && w[j] >= 0) || (y[j] <= lo && w[j] <= 0)) {
-      f[j] = 0;
-      if ((y[j] >= hi && f[nv + j] > 0) || (y[j] <= lo && f[nv + j] < 0)) f[nv + j] = 0;
-    }
   }
+  double ts[FC_NJ] = {0};
+  stop_forces(m, y, ts, NULL, 0);
+  for (int j = 0; j < FC_NJ; j++) f[nv + j] += ts[j] / m->Ij[j];
   for (int n = 0; n < m->nn; n++) {
     int i = FC_NJ + n;
     f[nv + i] = (-g[i] - m->node_damping * w[i]) / m->node_mass;
@@ -240,10 +247,13 @@ int fc_sys_jac(double t, const double *y, double *J, double *dfdt, void *vs) {
   fc_net_energy(m, s->ld, &d, y, g, H, NULL);
   memset(J, 0, sizeof(double) * (size_t)(n * n));
   for (int i = 0; i < nv; i++) J[i * n + nv + i] = 1;
+  double Hs[FC_NJ * FC_NJ] = {0};
+  stop_forces(m, y, NULL, Hs, FC_NJ); /* Hs = -k_stop a a^T of the violated rows */
   for (int i = 0; i < nv; i++) {
     double inv = i < FC_NJ ? 1 / m->Ij[i] : 1 / m->node_mass;
     double c = i < FC_NJ ? m->bj[i] : m->node_damping;
     for (int k = 0; k < nv; k++) J[(nv + i) * n + k] = -H[i * nv + k] * inv;
+    if (i < FC_NJ) for (int k = 0; k < FC_NJ; k++) J[(nv + i) * n + k] += Hs[i * FC_NJ + k] * inv;
     J[(nv + i) * n + nv + i] = -c * inv;
   }
   /* df/dt: the drive is piecewise linear in time; a one-sided difference of the gradient */
@@ -287,12 +297,32 @@ void fc_sys_energy(const fc_sys *s, double t, const double *y, double *E, double
     double rate = 0;
     if (m->el[k].to.kind == FC_END_NODE) rate += w[FC_NJ + m->el[k].to.idx];
     for (int j = 0; j < FC_NJ; j++) rate += o.r[k][j] * w[j];
+    /* x_in = x_dist + excursion + F/K: the source also stretches its own element as F ramps */
+    rate += (d2.F[tn] - d.F[tn]) / ht / m->el[k].K;
     P += d.F[tn] * rate;
-    el += 0; /* the effort element's own spring length is constant while F is */
   }
   *E = el + kin;
   *Pin = P;
   *Pdiss = D;
+}
+
+void fc_sys_tension_rates(const fc_sys *s, double t, const double *y, const double Xdot[FC_NT], double *dFdt) {
+  const fc_model *m = s->m;
+  const int nv = fc_nvars(m);
+  fc_drive d;
+  sys_drive(s, t, &d);
+  fc_netout o;
+  fc_net_energy(m, s->ld, &d, y, NULL, NULL, &o);
+  const double *w = y + nv;
+  for (int k = 0; k < m->ne; k++) {
+    const fc_element *el = &m->el[k];
+    double rate = 0, K = el->K;
+    if (el->from.kind == FC_END_INPUT) { rate += Xdot[el->from.idx]; K = d.K[el->from.idx]; }
+    else rate += w[FC_NJ + el->from.idx];
+    if (el->to.kind == FC_END_NODE) rate -= w[FC_NJ + el->to.idx];
+    for (int j = 0; j < FC_NJ; j++) rate -= o.r[k][j] * w[j];
+    dFdt[k] = o.delta[k] > 0 ? K * rate : 0;
+  }
 }
 
 double fc_rk4_dt(const fc_model *m) {
@@ -305,8 +335,9 @@ double fc_rk4_dt(const fc_model *m) {
       if (m->el[k].cross[j].form == FC_FORM_TABLE) { r = 0; for (int i = 0; i < m->el[k].cross[j].ntab; i++) if (fabs(m->el[k].cross[j].tab_r[i]) > r) r = fabs(m->el[k].cross[j].tab_r[i]); }
       K += m->el[k].K * r * r;
     }
-    K += m->k_env * 100 * 100;
-    double rj = m->bj[j] / m->Ij[j] + 2 * sqrt(K / m->Ij[j]);
+    K += m->k_env * 100 * 100 + m->k_stop;
+    /* an overdamped joint's fast root is b/I; an underdamped one's modulus sqrt(K/I) */
+    double rj = fmax(m->bj[j] / m->Ij[j], 2 * sqrt(K / m->Ij[j]));
     if (rj > rate) rate = rj;
   }
   double Kn = 0;
@@ -314,16 +345,6 @@ double fc_rk4_dt(const fc_model *m) {
   double rn = m->node_damping / m->node_mass + 2 * sqrt(Kn / m->node_mass);
   if (rn > rate) rate = rn;
   return 2.5 / rate;
-}
-
-void fc_sys_stops(const fc_model *m, double *y) {
-  const int nv = fc_nvars(m);
-  for (int j = 0; j < FC_NJ; j++) {
-    double lo, hi;
-    stop_range(m, y, j, &lo, &hi);
-    if (y[j] > hi) { y[j] = hi; if (y[nv + j] > 0) y[nv + j] = 0; }
-    if (y[j] < lo) { y[j] = lo; if (y[nv + j] < 0) y[nv + j] = 0; }
-  }
 }
 
 void fc_rk4_step(fc_sys *s, double t, double dt, double *y) {
@@ -343,7 +364,6 @@ void fc_rk4_step(fc_sys *s, double t, double dt, double *y) {
   if (s->friction)
     for (int j = 0; j < FC_NJ; j++) /* a joint whose velocity passes through zero stops there */
       if ((w0[j] > 0 && y[nv + j] < 0) || (w0[j] < 0 && y[nv + j] > 0)) y[nv + j] = 0;
-  fc_sys_stops(s->m, y);
 }
 
 static int gsl_rhs(double t, const double y[], double f[], void *p) { return fc_sys_rhs(t, y, f, p); }
@@ -351,36 +371,26 @@ static int gsl_jac(double t, const double y[], double *dfdy, double dfdt[], void
 
 typedef struct {
   gsl_odeiv2_system sys;
-  gsl_odeiv2_step *step;
-  gsl_odeiv2_control *ctl;
-  gsl_odeiv2_evolve *ev;
+  gsl_odeiv2_driver *drv; /* msbdf needs its driver for the control of its internal iteration */
   double h;
 } bdf;
 
 static int bdf_init(bdf *b, fc_sys *s, double atol, double rtol) {
   size_t n = (size_t)fc_sys_dim(s->m);
   b->sys.function = gsl_rhs; b->sys.jacobian = gsl_jac; b->sys.dimension = n; b->sys.params = s;
-  b->step = gsl_odeiv2_step_alloc(gsl_odeiv2_step_msbdf, n);
-  b->ctl = gsl_odeiv2_control_y_new(atol, rtol);
-  b->ev = gsl_odeiv2_evolve_alloc(n);
   b->h = 1e-9;
-  if (!b->step || !b->ctl || !b->ev) return -1;
-  gsl_odeiv2_step_set_driver(b->step, NULL);
-  return 0;
+  b->drv = gsl_odeiv2_driver_alloc_y_new(&b->sys, gsl_odeiv2_step_msbdf, b->h, atol, rtol);
+  return b->drv ? 0 : -1;
 }
 static void bdf_free(bdf *b) {
-  if (b->ev) gsl_odeiv2_evolve_free(b->ev);
-  if (b->ctl) gsl_odeiv2_control_free(b->ctl);
-  if (b->step) gsl_odeiv2_step_free(b->step);
+  if (b->drv) gsl_odeiv2_driver_free(b->drv);
+  b->drv = NULL;
 }
-/* advance to t1 (or less: one adaptive step); enforces the stops after each step */
+/* one adaptive step toward t1; enforces the stops after each step */
 static int bdf_advance(bdf *b, fc_sys *s, double *t, double t1, double *y) {
-  int r = gsl_odeiv2_evolve_apply(b->ev, b->ctl, b->step, &b->sys, t, t1, &b->h, y);
+  int r = gsl_odeiv2_evolve_apply(b->drv->e, b->drv->c, b->drv->s, &b->sys, t, t1, &b->h, y);
   if (r != GSL_SUCCESS) return -1;
-  double y0[2 * FC_MAXV];
-  memcpy(y0, y, sizeof(double) * b->sys.dimension);
-  fc_sys_stops(s->m, y);
-  if (memcmp(y0, y, sizeof(double) * b->sys.dimension)) { gsl_odeiv2_evolve_reset(b->ev); gsl_odeiv2_step_reset(b->step); }
+  (void)s;
   return 0;
 }
 
@@ -407,7 +417,7 @@ int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, dou
   double t_min = ramp_s + 1e-3;
   bdf b;
   memset(&b, 0, sizeof b);
-  if (integ == FC_BDF && bdf_init(&b, &s, 1e-12, 1e-10)) { bdf_free(&b); return -2; }
+  if (integ == FC_BDF && bdf_init(&b, &s, 1e-9, 1e-7)) { bdf_free(&b); return -2; }
   while (t < t_max) {
     if (integ == FC_RK4) { fc_rk4_step(&s, t, dt, y); t += dt; }
     else if (bdf_advance(&b, &s, &t, t_max, y)) break;

@@ -59,10 +59,12 @@ int fc_sys_rhs(double t, const double *y, double *dydt, void *sys);
 int fc_sys_jac(double t, const double *y, double *dfdy, double *dfdt, void *sys);
 /* total mechanical energy (elastic + kinetic, N mm) and the power put in by the inputs (N mm/s) */
 void fc_sys_energy(const fc_sys *s, double t, const double *y, double *E, double *Pin, double *Pdiss);
+/* network-built tension rates dF_k/dt = K_k d(delta_k)/dt of the taut elements, walking the
+ * table (elongation rate = rate of the proximal end - rate of the distal end - sum_j r_kj w_j),
+ * with Xdot the flow inputs' excursion rates (mm/s); slack elements get 0 */
+void fc_sys_tension_rates(const fc_sys *s, double t, const double *y, const double Xdot[FC_NT], double *dFdt);
 /* largest stable RK4 step for this model */
 double fc_rk4_dt(const fc_model *m);
-/* enforce the range-of-motion stops after a step */
-void fc_sys_stops(const fc_model *m, double *y);
 
 /* one RK4 step */
 void fc_rk4_step(fc_sys *s, double t, double dt, double *y);

@@ -199,7 +199,7 @@ static void shared_values(fc_model *m) {
   m->K_soft = 0.1;
   m->node_mass = 1e-9;     /* 1.0 mg */
   m->node_damping = 6e-4;  /* N s/mm */
-  m->k_env = 50; m->k_rot = 5e4;
+  m->k_env = 50; m->k_rot = 5e4; m->k_stop = 1e8;
   m->tol_joint = 1e-8; m->tol_node = 1e-9; m->max_iter = 100;
   m->cont_dq_max = 5 * DEG; m->cont_h_min = 1e-6;
 }
@@ -325,6 +325,32 @@ double fc_ab_limit(const fc_model *m, double q_mcp) {
   return full + s * (m->ab_end_lim - full);
 }
 
+int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[], int joint[], int side[]) {
+  int n = 0;
+  for (int j = 0; j < FC_NJ; j++)
+    for (int s = -1; s <= 1; s += 2) {
+      memset(a[n], 0, sizeof(double) * FC_NJ);
+      a[n][j] = s;
+      b[n] = s < 0 ? -m->qmin[j] : m->qmax[j];
+      joint[n] = j; side[n] = s;
+      n++;
+    }
+  if (m->ab_coupling) {
+    /* |q_ab| <= full + s (q_mcp - full_mcp) with s < 0: the rows +-q_ab - s q_mcp <= full - s
+       full_mcp, looser than the box below full_mcp */
+    double full = m->qmax[FC_AB] < -m->qmin[FC_AB] ? m->qmax[FC_AB] : -m->qmin[FC_AB];
+    double s = (m->ab_end_lim - full) / (m->ab_end_mcp - m->ab_full_mcp);
+    for (int sg = 1; sg >= -1; sg -= 2) {
+      memset(a[n], 0, sizeof(double) * FC_NJ);
+      a[n][FC_AB] = sg; a[n][FC_MCP] = -s;
+      b[n] = full - s * m->ab_full_mcp;
+      joint[n] = FC_AB; side[n] = 2;
+      n++;
+    }
+  }
+  return n;
+}
+
 /* ---------------------------------------------------------------- finish, validate */
 
 static void free_interps(fc_model *m) {
@@ -349,7 +375,7 @@ int fc_model_finish(fc_model *m, char *err, size_t errsz) {
   }
   for (int j = 0; j < 3; j++) if (!(m->seg[j] > 0)) { set_err(err, errsz, "segment %d length must be > 0 mm", j + 1); return -1; }
   for (int t = 0; t < FC_NT; t++) if (!(m->fmax[t] > 0)) { set_err(err, errsz, "tendon %s: max force must be > 0 N", fc_tendon_name[t]); return -1; }
-  if (!(m->fmin > 0) || !(m->K_soft > 0) || !(m->node_mass > 0) || !(m->node_damping >= 0) || !(m->k_env > 0) || !(m->k_rot > 0)) {
+  if (!(m->fmin > 0) || !(m->K_soft > 0) || !(m->node_mass > 0) || !(m->node_damping >= 0) || !(m->k_env > 0) || !(m->k_rot > 0) || !(m->k_stop > 0)) {
     set_err(err, errsz, "model: min tension, soft stiffness, node mass, contact stiffnesses must be > 0"); return -1;
   }
   if (!(m->tol_joint > 0) || !(m->tol_node > 0) || m->max_iter < 1 || !(m->cont_dq_max > 0) || !(m->cont_h_min > 0 && m->cont_h_min < 1)) {
@@ -480,6 +506,7 @@ char *fc_model_print(const fc_model *m) {
   sb_printf(&b, "friction = %s\n", m->friction ? "on" : "off");
   sb_printf(&b, "contact_stiffness_N_per_mm = %.12g\n", m->k_env);
   sb_printf(&b, "weld_rot_stiffness_Nmm_per_rad = %.12g\n", m->k_rot);
+  sb_printf(&b, "rom_stop_stiffness_Nmm_per_rad = %.12g\n", m->k_stop);
   sb_printf(&b, "nodes =");
   for (int n = 0; n < m->nn; n++) sb_printf(&b, " %s", m->node_name[n]);
   sb_printf(&b, "\n\n[solver]\ntol_joint_Nmm = %.12g\ntol_node_N = %.12g\nmax_iter = %d\n", m->tol_joint, m->tol_node, m->max_iter);

@@ -87,6 +87,7 @@ typedef struct fc_model {
   /* contact defaults */
   double k_env; /* N/mm */
   double k_rot; /* N mm/rad */
+  double k_stop; /* N mm/rad, the dynamic model's range-of-motion stops (penalty springs) */
   /* solver options */
   double tol_joint; /* N mm */
   double tol_node;  /* N */
@@ -125,6 +126,12 @@ int fc_element_index(const fc_model *m, const char *name);
 int fc_tendon_index(const char *name);
 int fc_joint_index(const char *name);
 
+/* the range of motion as linear rows a . q <= b over the four joints: the box (lower, upper per
+ * joint) and, with the coupling on, the two rows of the flexion-dependent ab-ad limit. Returns
+ * the number of rows (at most FC_MAXROM); joint[] and side[] (-1 lower, +1 upper, 2 coupled)
+ * say what each row is. */
+#define FC_MAXROM 10
+int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[], int joint[], int side[]);
 /* flexion-dependent ab-ad limit (rad, symmetric) at an MCP angle */
 double fc_ab_limit(const fc_model *m, double q_mcp);
 

@@ -39,12 +39,10 @@ static char *reader(char *str, int num, void *s) {
   return r;
 }
 
-static int fail(loader *L, const char *section, const char *name, const char *fmt, const char *value, const char *what) {
+static int fail(loader *L, const char *section, const char *name, const char *value, const char *what) {
   if (L->err[0]) return 0;
   L->err_line = L->line;
-  char buf[300];
-  snprintf(buf, sizeof buf, fmt, value, what);
-  snprintf(L->err, sizeof L->err, "[%s] %s = %s: %s", section, name, value, buf);
+  snprintf(L->err, sizeof L->err, "[%s] %s = %s: %s", section, name, value, what);
   return 0;
 }
 
@@ -70,7 +68,7 @@ static int num(loader *L, const char *sec, const char *name, const char *v, doub
 static int onoff(loader *L, const char *sec, const char *name, const char *v, int *out) {
   if (!strcmp(v, "on") || !strcmp(v, "yes") || !strcmp(v, "true") || !strcmp(v, "1")) { *out = 1; return 0; }
   if (!strcmp(v, "off") || !strcmp(v, "no") || !strcmp(v, "false") || !strcmp(v, "0")) { *out = 0; return 0; }
-  return fail(L, sec, name, "%s%s", "", "expected on or off") - 1;
+  return fail(L, sec, name, v, "expected on or off") - 1;
 }
 
 static int unknown(loader *L, const char *sec, const char *name, const char *v) {
@@ -93,11 +91,11 @@ static int handler(void *user, const char *section, const char *name, const char
       for (int i = 0; i < 3; i++) {
         errno = 0;
         m->seg[i] = strtod(s, &e);
-        if (e == s || !isfinite(m->seg[i]) || m->seg[i] <= 0) return fail(L, section, name, "%s%s", "", "expected three lengths > 0 (mm)");
+        if (e == s || !isfinite(m->seg[i]) || m->seg[i] <= 0) return fail(L, section, name, value, "expected three lengths > 0 (mm)");
         s = e;
       }
       while (isspace((unsigned char)*s)) s++;
-      if (*s) return fail(L, section, name, "%s%s", "", "expected three lengths > 0 (mm)");
+      if (*s) return fail(L, section, name, value, "expected three lengths > 0 (mm)");
       L->seen_segments = 1;
     }
     else if (!strcmp(name, "node_mass_mg")) { r = num(L, section, name, value, &m->node_mass, 1e-9, 1e9, "mg"); m->node_mass *= 1e-9; }
@@ -111,15 +109,16 @@ static int handler(void *user, const char *section, const char *name, const char
     else if (!strcmp(name, "friction")) r = onoff(L, section, name, value, &m->friction);
     else if (!strcmp(name, "contact_stiffness_N_per_mm")) r = num(L, section, name, value, &m->k_env, 1e-12, BIG, "N/mm");
     else if (!strcmp(name, "weld_rot_stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->k_rot, 1e-12, BIG, "N mm/rad");
+    else if (!strcmp(name, "rom_stop_stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->k_stop, 1e-12, BIG, "N mm/rad");
     else if (!strcmp(name, "nodes")) {
       m->nn = 0;
       char buf[512];
       snprintf(buf, sizeof buf, "%s", value);
       for (char *tok = strtok(buf, " \t,"); tok; tok = strtok(NULL, " \t,")) {
-        if (m->nn >= FC_MAXN) return fail(L, section, name, "%s%s", "", "too many nodes");
-        if (strlen(tok) >= FC_NAMELEN) return fail(L, section, name, "%s%s", "", "node name too long");
+        if (m->nn >= FC_MAXN) return fail(L, section, name, value, "too many nodes");
+        if (strlen(tok) >= FC_NAMELEN) return fail(L, section, name, value, "node name too long");
         if (fc_tendon_index(tok) >= 0 || !strcmp(tok, "proximal") || !strcmp(tok, "middle") || !strcmp(tok, "distal") || fc_node_index(m, tok) >= 0)
-          return fail(L, section, name, "%s%s", "", "node names must be unique and differ from tendon and bone names");
+          return fail(L, section, name, value, "node names must be unique and differ from tendon and bone names");
         snprintf(m->node_name[m->nn++], FC_NAMELEN, "%s", tok);
       }
       L->seen_nodes = 1;
@@ -139,7 +138,7 @@ static int handler(void *user, const char *section, const char *name, const char
   }
   if (!strncmp(section, "joint ", 6)) {
     int j = fc_joint_index(section + 6);
-    if (j < 0) return fail(L, section, name, "%s%s", "", "unknown joint (expected joint ab, mcp, pip or dip)");
+    if (j < 0) return fail(L, section, name, value, "unknown joint (expected joint ab, mcp, pip or dip)");
     if (!L->seen_joint[j]) L->joint_line[j] = L->line;
     L->seen_joint[j] = 1;
     int r; double x;
@@ -157,7 +156,7 @@ static int handler(void *user, const char *section, const char *name, const char
   }
   if (!strncmp(section, "tendon ", 7)) {
     int t = fc_tendon_index(section + 7);
-    if (t < 0) return fail(L, section, name, "%s%s", "", "unknown tendon (expected FDP, FDS, ED, LUM, DI or PI)");
+    if (t < 0) return fail(L, section, name, value, "unknown tendon (expected FDP, FDS, ED, LUM, DI or PI)");
     if (!strcmp(name, "max_force_N")) { L->seen_tendon[t] = 1; return num(L, section, name, value, &m->fmax[t], 1e-12, BIG, "N, > 0") ? 0 : 1; }
     return unknown(L, section, name, value);
   }
@@ -165,15 +164,15 @@ static int handler(void *user, const char *section, const char *name, const char
     const char *en = section + 8;
     int e = fc_element_index(m, en);
     if (e < 0) {
-      if (m->ne >= FC_MAXE) return fail(L, section, name, "%s%s", "", "too many elements");
-      if (strlen(en) >= FC_NAMELEN || !*en) return fail(L, section, name, "%s%s", "", "element name empty or too long");
+      if (m->ne >= FC_MAXE) return fail(L, section, name, value, "too many elements");
+      if (strlen(en) >= FC_NAMELEN || !*en) return fail(L, section, name, value, "element name empty or too long");
       e = m->ne++;
       memset(&m->el[e], 0, sizeof m->el[e]);
       snprintf(m->el[e].name, FC_NAMELEN, "%s", en);
       L->el_line[e] = L->line;
     }
     if (!strcmp(name, "from") || !strcmp(name, "to")) {
-      if (strlen(value) >= FC_NAMELEN) return fail(L, section, name, "%s%s", "", "name too long");
+      if (strlen(value) >= FC_NAMELEN) return fail(L, section, name, value, "name too long");
       snprintf(!strcmp(name, "from") ? L->el_from[e] : L->el_to[e], FC_NAMELEN, "%s", value);
       L->el_has[e] |= !strcmp(name, "from") ? 1 : 2;
       return 1;
@@ -182,13 +181,13 @@ static int handler(void *user, const char *section, const char *name, const char
     int j = fc_joint_index(name);
     if (j >= 0) {
       char msg[256];
-      if (fc_cross_parse(&m->el[e].cross[j], value, msg, sizeof msg)) return fail(L, section, name, "%s%s", "", msg);
+      if (fc_cross_parse(&m->el[e].cross[j], value, msg, sizeof msg)) return fail(L, section, name, value, msg);
       L->cross_line[e][j] = L->line;
       return 1;
     }
     return unknown(L, section, name, value);
   }
-  return fail(L, section, name, "%s%s", "", "unknown section (expected model, solver, joint J, tendon T, element E)");
+  return fail(L, section, name, value, "unknown section (expected model, solver, joint J, tendon T, element E)");
 }
 
 static int resolve_end(const fc_model *m, const char *s, fc_end *out) {
@@ -209,7 +208,7 @@ int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz) {
   m->tol_joint = def.tol_joint; m->tol_node = def.tol_node; m->max_iter = def.max_iter;
   m->cont_dq_max = def.cont_dq_max; m->cont_h_min = def.cont_h_min;
   m->ab_full_mcp = def.ab_full_mcp; m->ab_end_mcp = def.ab_end_mcp; m->ab_end_lim = def.ab_end_lim;
-  m->node_damping = def.node_damping; m->k_rot = def.k_rot; m->k_env = def.k_env;
+  m->node_damping = def.node_damping; m->k_rot = def.k_rot; m->k_env = def.k_env; m->k_stop = def.k_stop;
   m->K_soft = def.K_soft; m->fmin = def.fmin; m->node_mass = def.node_mass;
   fc_model_free(&def);
   snprintf(m->name, sizeof m->name, "file");

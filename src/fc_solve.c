@@ -3,6 +3,7 @@
  * not convex, Armijo backtracking for the kinks at slack, and adaptive load continuation. */
 #include "fc_solve.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -41,18 +42,16 @@ static void add_row(cons *c, const int *fixed, const double *v, int i0, double a
 }
 
 static void build_cons(const fc_model *m, const int *fixed, const double *v, cons *c) {
+  double A[FC_MAXROM][FC_NJ], B[FC_MAXROM];
+  int joint[FC_MAXROM], side[FC_MAXROM];
+  int n = fc_rom_rows(m, A, B, joint, side);
   c->n = 0;
-  for (int j = 0; j < FC_NJ; j++) {
-    add_row(c, fixed, v, j, -1, -1, 0, -m->qmin[j], j, -1);
-    add_row(c, fixed, v, j, 1, -1, 0, m->qmax[j], j, 1);
-  }
-  if (m->ab_coupling) {
-    /* |q_ab| <= full + s (q_mcp - full_mcp) with s < 0 beyond full_mcp: the two rows
-       +-q_ab - s q_mcp <= full - s full_mcp (looser than the box below full_mcp) */
-    double full = m->qmax[FC_AB] < -m->qmin[FC_AB] ? m->qmax[FC_AB] : -m->qmin[FC_AB];
-    double s = (m->ab_end_lim - full) / (m->ab_end_mcp - m->ab_full_mcp);
-    add_row(c, fixed, v, FC_AB, 1, FC_MCP, -s, full - s * m->ab_full_mcp, FC_AB, 2);
-    add_row(c, fixed, v, FC_AB, -1, FC_MCP, -s, full - s * m->ab_full_mcp, FC_AB, 2);
+  for (int k = 0; k < n; k++) {
+    int i0 = -1, i1 = -1;
+    double a0 = 0, a1 = 0;
+    for (int j = 0; j < FC_NJ; j++)
+      if (A[k][j] != 0) { if (i0 < 0) { i0 = j; a0 = A[k][j]; } else { i1 = j; a1 = A[k][j]; } }
+    add_row(c, fixed, v, i0, a0, i1, a1, B[k], joint[k], side[k]);
   }
 }
 
@@ -86,15 +85,31 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
   int act[MAXC];
   for (int k = 0; k < c.n; k++) act[k] = c.b[k] - row_dot(&c, k, v) <= 1e-12;
 
+  /* the joint tolerance, widened to the rounding of a stiff contact: the contact torque is
+     k_env (p - p0) with p ~ 100 mm, so its last bits are k_env L^2 eps */
+  double L = m->seg[0] + m->seg[1] + m->seg[2];
+  double tol_j = m->tol_joint, tol_n = m->tol_node;
+  if (ld->contact != FC_CONTACT_NONE) tol_j += 100 * DBL_EPSILON * (ld->k_env * L * L + ld->k_rot);
+  /* and relative to the load: 1e-11 of the largest input tension (and its torque over a 20 mm
+     moment arm), where an element resting exactly at its slack length makes Newton hop across
+     the kink at the last bits */
+  double Tmax = 0;
+  for (int t = 0; t < FC_NT; t++) {
+    double T = dr->effort[t] ? dr->F[t] : dr->K[t] * fabs(dr->X[t]);
+    if (T > Tmax) Tmax = T;
+  }
+  tol_n += 1e-11 * Tmax;
+  tol_j += 1e-11 * Tmax * 20;
   double g[FC_MAXV], H[FC_MAXV * FC_MAXV];
-  double Hr[FC_MAXV * FC_MAXV], y[FC_MAXV], Z[MAXC][FC_MAXV], d[FC_MAXV], mu[MAXC];
+  double Hr[FC_MAXV * FC_MAXV], d[FC_MAXV], mu[MAXC];
   double vt[FC_MAXV];
   info->status = FC_NOT_CONVERGED;
   int it;
   for (it = 0; it < m->max_iter; it++) {
     double U = fc_net_energy(m, ld, dr, v, g, H, NULL);
 
-    // reduced Hessian, made positive definite by a diagonal shift where it is not
+    // reduced Hessian, made positive definite by a diagonal shift where it is not (the Cholesky
+    // factorisation is the test)
     double dmax = 0;
     for (int a = 0; a < nf; a++) if (fabs(H[fr[a] * nv + fr[a]]) > dmax) dmax = fabs(H[fr[a] * nv + fr[a]]);
     double tau = 1e-13 * (dmax > 1 ? dmax : 1);
@@ -108,54 +123,49 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     }
     double gr[FC_MAXV];
     for (int a = 0; a < nf; a++) gr[a] = g[fr[a]];
-    gsl_vector_view yv = gsl_vector_view_array(y, (size_t)nf);
-    gsl_vector_const_view gv = gsl_vector_const_view_array(gr, (size_t)nf);
-    if (nf) gsl_linalg_cholesky_solve(&Hv.matrix, &gv.vector, &yv.vector);
 
-    // step on the working set; a constraint whose multiplier is negative is released
+    // step on the working set: the KKT system [Hs A^T; A 0] [d; mu] = [-g; r] solved by LU, so
+    // that the step keeps every working constraint to rounding; a constraint whose multiplier is
+    // negative is released and the system solved again
     int w[MAXC], nw;
     for (;;) {
       nw = 0;
       for (int k = 0; k < c.n; k++) if (act[k]) w[nw++] = k;
-      double S[MAXC * MAXC], rhs[MAXC];
-      for (int p = 0; p < nw; p++) {
-        double arow[FC_MAXV] = {0};
-        int k = w[p];
-        arow[pos[c.i[k][0]]] = c.a[k][0];
-        if (c.i[k][1] >= 0) arow[pos[c.i[k][1]]] = c.a[k][1];
-        gsl_vector_view av = gsl_vector_view_array(arow, (size_t)nf);
-        gsl_vector_view zv = gsl_vector_view_array(Z[p], (size_t)nf);
-        gsl_linalg_cholesky_solve(&Hv.matrix, &av.vector, &zv.vector);
+      const int nk = nf + nw;
+      double KK[(FC_MAXV + MAXC) * (FC_MAXV + MAXC)], rhs[FC_MAXV + MAXC], sol[FC_MAXV + MAXC];
+      size_t perm_data[FC_MAXV + MAXC];
+      memset(KK, 0, sizeof(double) * (size_t)(nk * nk));
+      for (int a = 0; a < nf; a++) {
+        for (int b = 0; b < nf; b++) KK[a * nk + b] = H[fr[a] * nv + fr[b]] + (a == b ? tau : 0);
+        rhs[a] = -gr[a];
       }
       for (int p = 0; p < nw; p++) {
         int k = w[p];
-        double ay = c.a[k][0] * y[pos[c.i[k][0]]] + (c.i[k][1] >= 0 ? c.a[k][1] * y[pos[c.i[k][1]]] : 0);
-        rhs[p] = -ay - (c.b[k] - row_dot(&c, k, v));
-        for (int q2 = 0; q2 < nw; q2++) {
-          double s = c.a[k][0] * Z[q2][pos[c.i[k][0]]] + (c.i[k][1] >= 0 ? c.a[k][1] * Z[q2][pos[c.i[k][1]]] : 0);
-          S[p * nw + q2] = s;
+        for (int e = 0; e < 2; e++) {
+          if (c.i[k][e] < 0) continue;
+          int col = pos[c.i[k][e]];
+          KK[(nf + p) * nk + col] = c.a[k][e];
+          KK[col * nk + nf + p] = c.a[k][e];
         }
-        S[p * nw + p] += 1e-14;
+        rhs[nf + p] = c.b[k] - row_dot(&c, k, v);
       }
-      if (nw) {
-        gsl_matrix_view Sv = gsl_matrix_view_array(S, (size_t)nw, (size_t)nw);
-        gsl_vector_view rv = gsl_vector_view_array(rhs, (size_t)nw);
-        gsl_vector_view mv = gsl_vector_view_array(mu, (size_t)nw);
-        gsl_permutation *unused = NULL;
-        (void)unused;
-        if (gsl_linalg_cholesky_decomp1(&Sv.matrix) != GSL_SUCCESS) { info->status = FC_LINE_SEARCH; goto done; }
-        gsl_linalg_cholesky_solve(&Sv.matrix, &rv.vector, &mv.vector);
+      gsl_matrix_view Kv = gsl_matrix_view_array(KK, (size_t)nk, (size_t)nk);
+      gsl_vector_view rv = gsl_vector_view_array(rhs, (size_t)nk), sv = gsl_vector_view_array(sol, (size_t)nk);
+      gsl_permutation perm = {(size_t)nk, perm_data};
+      int sgn;
+      if (gsl_linalg_LU_decomp(&Kv.matrix, &perm, &sgn) || gsl_linalg_LU_solve(&Kv.matrix, &perm, &rv.vector, &sv.vector)) {
+        /* dependent working constraints: drop the newest and try again */
+        if (nw == 0) { info->status = FC_LINE_SEARCH; goto done; }
+        act[w[nw - 1]] = 0;
+        continue;
       }
+      for (int a = 0; a < nf; a++) d[a] = sol[a];
+      for (int p = 0; p < nw; p++) mu[p] = sol[nf + p];
       int worst = -1;
       double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
       for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
       if (worst < 0) break;
       act[w[worst]] = 0;
-    }
-    for (int a = 0; a < nf; a++) {
-      double s = -y[a];
-      for (int p = 0; p < nw; p++) s -= Z[p][a] * mu[p];
-      d[a] = s;
     }
 
     // equilibrium residual of every free equation: g + A^T mu
@@ -173,7 +183,7 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     }
     info->residual_joint = rj;
     info->residual_node = rn;
-    if (rj <= m->tol_joint && rn <= m->tol_node) { info->status = FC_CONVERGED; break; }
+    if (rj <= tol_j && rn <= tol_n) { info->status = FC_CONVERGED; break; }
 
     // the largest step that keeps every inactive constraint
     double full[FC_MAXV] = {0};
@@ -214,6 +224,10 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
         alpha = amax;
         for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
       } else { info->status = FC_LINE_SEARCH; break; }
+    }
+    if (getenv("FC_DEBUG") && atoi(getenv("FC_DEBUG")) > 1) {
+      for (int a = 0; a < nf; a++) fprintf(stderr, " [%d] v %.15g g %.3g res %.3g d %.3g\n", fr[a], v[fr[a]], gr[a], res[a], d[a]);
+      for (int p = 0; p < nw; p++) fprintf(stderr, " con %d mu %.6g slack %.3g\n", w[p], mu[p], c.b[w[p]] - row_dot(&c, w[p], v));
     }
     if (getenv("FC_DEBUG")) fprintf(stderr, "it %d U %.12g rj %.3g rn %.3g tau %.3g alpha %.3g amax %.3g nw %d gd %.3g\n", it, U, rj, rn, tau, alpha, amax, nw, gd);
     memcpy(v, vt, sizeof(double) * (size_t)nv);
@@ -263,7 +277,7 @@ void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
   fc_net_energy(m, ld, dr, st->v, g, NULL, &st->net);
   (void)nv;
   for (int j = 0; j < FC_NJ; j++)
-    st->reaction[j] = ((fixed && fixed[j]) || st->info.on_limit[j]) ? g[j] : 0;
+    st->reaction[j] = ((fixed && fixed[j]) || st->info.on_limit[j] || (j == FC_MCP && st->info.on_limit[FC_AB] == 2)) ? g[j] : 0;
   finish_forces(m, ld, st);
 }
 

@@ -1,0 +1,113 @@
+/* bench.c: speed of the direct steady-state solver against integrating the dynamics to steady
+ * state (the dissertation's method), all measured in this one run (issue 2, section 9).
+ *   (a) direct solve from rest, 1000 seeded random tension inputs (each tendon 0..its maximal force)
+ *   (b) direct solve warm-started along a path through the same inputs
+ *   (c) RK4 to steady state (every |dq/dt| < 1e-3 rad/s) on the first 20
+ *   (d) the stiff BDF integrator to the same criterion on the first 20
+ * Prints a table and one "bench: NAME VALUE UNIT" line per figure. */
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <gsl/gsl_rng.h>
+
+#include "fc_dyn.h"
+
+static double now(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return t.tv_sec + 1e-9 * t.tv_nsec;
+}
+static int cmpd(const void *a, const void *b) { double x = *(const double *)a, y = *(const double *)b; return (x > y) - (x < y); }
+
+int main(int argc, char **argv) {
+  int n = 1000, ndyn = argc > 1 ? atoi(argv[1]) : 20;
+  unsigned long seed = 1;
+  fc_model m;
+  fc_model_builtin(&m, "human");
+  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(rng, seed);
+  static fc_load loads[1000];
+  for (int i = 0; i < n; i++) {
+    fc_load_init(&m, &loads[i]);
+    for (int t = 0; t < FC_NT; t++) { loads[i].in[t].kind = FC_IN_WEIGHT; loads[i].in[t].value = m.fmax[t] * gsl_rng_uniform(rng); }
+  }
+  gsl_rng_free(rng);
+  static fc_state cold[1000];
+  static double tcold[1000], twarm[1000];
+  int fails = 0, iters = 0;
+  /* (a) */
+  for (int rep = 0; rep < 3; rep++) /* the median of the best of three repetitions */
+    for (int i = 0; i < n; i++) {
+      double t0 = now();
+      int s = fc_solve(&m, &loads[i], 0, &cold[i]);
+      double dt = now() - t0;
+      if (rep == 0) { tcold[i] = dt; fails += s != FC_CONVERGED; iters += cold[i].info.iterations; }
+      else if (dt < tcold[i]) tcold[i] = dt;
+    }
+  double total_a = 0;
+  for (int i = 0; i < n; i++) total_a += tcold[i];
+  /* (b) */
+  fc_state w = cold[0];
+  int wfails = 0, witers = 0;
+  double wdiff = 0;
+  double t0 = now();
+  for (int i = 0; i < n; i++) {
+    double t1 = now();
+    wfails += fc_solve_warm(&m, &loads[i], &w) != FC_CONVERGED;
+    twarm[i] = now() - t1;
+    witers += w.info.iterations;
+    for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - cold[i].v[j]) > wdiff) wdiff = fabs(w.v[j] - cold[i].v[j]);
+  }
+  double total_b = now() - t0;
+  double med_a[1000], med_b[1000];
+  memcpy(med_a, tcold, sizeof med_a);
+  memcpy(med_b, twarm, sizeof med_b);
+  qsort(med_a, (size_t)n, sizeof(double), cmpd);
+  qsort(med_b, (size_t)n, sizeof(double), cmpd);
+  /* (c), (d) */
+  double tc = 0, td = 0, diff_c = 0, diff_d = 0;
+  long rhs_c = 0, rhs_d = 0;
+  int nc_fail = 0, nd_fail = 0;
+  for (int i = 0; i < ndyn; i++) {
+    double v[FC_MAXV], ts;
+    long nr;
+    double t1 = now();
+    nc_fail += fc_sim_steady(&m, &loads[i], FC_RK4, 0, 0, 1e-3, 5.0, v, &ts, &nr) != 0;
+    tc += now() - t1;
+    rhs_c += nr;
+    for (int j = 0; j < FC_NJ; j++) if (fabs(v[j] - cold[i].v[j]) > diff_c) diff_c = fabs(v[j] - cold[i].v[j]);
+    t1 = now();
+    nd_fail += fc_sim_steady(&m, &loads[i], FC_BDF, 0, 0, 1e-3, 5.0, v, &ts, &nr) != 0;
+    td += now() - t1;
+    rhs_d += nr;
+    for (int j = 0; j < FC_NJ; j++) if (fabs(v[j] - cold[i].v[j]) > diff_d) diff_d = fabs(v[j] - cold[i].v[j]);
+    fprintf(stderr, "dynamics %d/%d rk4 %ld bdf %ld rhs\n", i + 1, ndyn, rhs_c, rhs_d);
+  }
+  fprintf(stderr, "\n");
+  double rate_a = n / total_a, rate_b = n / total_b, rate_c = ndyn / tc, rate_d = ndyn / td;
+  const double D = 180 / M_PI;
+  printf("fingercap %s benchmark: model %s, %d random tension inputs (seed %lu), every tendon a hanging weight 0..Fmax\n", FC_VERSION, m.name, n, seed);
+  printf("%-44s %14s %12s %10s\n", "method", "solves/s", "median_us", "failures");
+  printf("%-44s %14.0f %12.2f %10d\n", "(a) direct, from rest", rate_a, 1e6 * med_a[n / 2], fails);
+  printf("%-44s %14.0f %12.2f %10d\n", "(b) direct, warm start along the path", rate_b, 1e6 * med_b[n / 2], wfails);
+  printf("%-44s %14.3f %12.0f %10d\n", "(c) RK4 to |dq/dt| < 1e-3 rad/s (first 20)", rate_c, 1e6 * tc / ndyn, nc_fail);
+  printf("%-44s %14.1f %12.0f %10d\n", "(d) BDF (GSL msbdf, analytic Jacobian)", rate_d, 1e6 * td / ndyn, nd_fail);
+  printf("mean Newton iterations: %.2f from rest, %.2f warm; RK4 step %.3g s, %.0f rhs per run; BDF %.0f rhs per run\n",
+         (double)iters / n, (double)witers / n, fc_rk4_dt(&m), (double)rhs_c / ndyn, (double)rhs_d / ndyn);
+  printf("largest angle difference: (a) vs (c) %.2g deg, (a) vs (d) %.2g deg, (a) vs (b) %.2g deg\n", diff_c * D, diff_d * D, wdiff * D);
+  printf("bench: direct_median_us %.2f us\n", 1e6 * med_a[n / 2]);
+  printf("bench: direct_solves_per_s %.0f 1/s\n", rate_a);
+  printf("bench: warm_median_us %.2f us\n", 1e6 * med_b[n / 2]);
+  printf("bench: warm_solves_per_s %.0f 1/s\n", rate_b);
+  printf("bench: rk4_solves_per_s %.4g 1/s\n", rate_c);
+  printf("bench: bdf_solves_per_s %.4g 1/s\n", rate_d);
+  printf("bench: ratio_rk4 %.0f x\n", rate_a / rate_c);
+  printf("bench: ratio_bdf %.0f x\n", rate_a / rate_d);
+  printf("bench: max_angle_diff_deg %.2g deg\n", diff_c * D);
+  printf("bench: max_angle_diff_bdf_deg %.2g deg\n", diff_d * D);
+  fc_model_free(&m);
+  return fails || wfails ? 1 : 0;
+}

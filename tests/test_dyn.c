@@ -1,0 +1,229 @@
+/* test_dyn.c: the dynamic model. The network-built right-hand side equals the dissertation's
+ * explicit 35-state equations (MODEL.md appendix); the undamped model balances power; the direct
+ * solver equals the long-time limit of both integrators; friction makes the order of pulls
+ * matter, and without it the order does not. */
+#include "fc_test.h"
+
+/* the explicit appendix equations for the default topology, in tension form */
+static void explicit_rhs(const fc_model *m, const double *q, const double *w, const double *vn, const double *F,
+                         const double *T, const double *Xd, const double r[FC_MAXE][FC_NJ], double *dF, double *dT,
+                         double *dv, double *dw) {
+#define E_(name) fc_element_index(m, name)
+#define K_(name) m->el[E_(name)].K
+#define R(name, j) r[E_(name)][j]
+#define FF(name) F[E_(name)]
+  enum { T_ = 0, IP23, ID23, L23, EP3, ED3 };
+  double w1 = w[FC_MCP], w1ab = w[FC_AB], w2 = w[FC_PIP], w3 = w[FC_DIP];
+  (void)q;
+  dF[E_("P")] = K_("P") * (Xd[FC_FDP] - R("P", 1) * w1 - R("P", 0) * w1ab - R("P", 2) * w2 - R("P", 3) * w3);
+  dF[E_("S")] = K_("S") * (Xd[FC_FDS] - R("S", 1) * w1 - R("S", 0) * w1ab - R("S", 2) * w2);
+  dF[E_("E")] = K_("E") * (Xd[FC_ED] - R("E", 1) * w1 - R("E", 0) * w1ab - vn[T_]);
+  dF[E_("E2")] = K_("E2") * (vn[T_] - R("E2", 2) * w2);
+  dF[E_("EP3")] = K_("EP3") * (vn[T_] - R("EP3", 2) * w2 - vn[EP3]);
+  dF[E_("ED3")] = K_("ED3") * (vn[T_] - R("ED3", 2) * w2 - vn[ED3]);
+  dF[E_("TP3")] = K_("TP3") * (vn[EP3] - R("TP3", 3) * w3);
+  dF[E_("TD3")] = K_("TD3") * (vn[ED3] - R("TD3", 3) * w3);
+  dF[E_("IP")] = K_("IP") * (Xd[FC_PI] - R("IP", 1) * w1 - R("IP", 0) * w1ab - vn[IP23]);
+  dF[E_("IP2")] = K_("IP2") * (vn[IP23] - R("IP2", 2) * w2);
+  dF[E_("IP3")] = K_("IP3") * (vn[IP23] - vn[EP3] - R("IP3", 2) * w2);
+  dF[E_("ID")] = K_("ID") * (Xd[FC_DI] - R("ID", 1) * w1 - R("ID", 0) * w1ab - vn[ID23]);
+  dF[E_("ID2")] = K_("ID2") * (vn[ID23] - R("ID2", 2) * w2);
+  dF[E_("ID3")] = K_("ID3") * (vn[ID23] - R("ID3", 2) * w2 - vn[ED3]);
+  dF[E_("L")] = K_("L") * (Xd[FC_LUM] - R("L", 1) * w1 - R("L", 0) * w1ab - vn[L23]);
+  dF[E_("L2")] = K_("L2") * (vn[L23] - R("L2", 2) * w2);
+  dF[E_("L3")] = K_("L3") * (vn[L23] - vn[ED3] - R("L3", 2) * w2);
+  for (int j = 0; j < FC_NJ; j++) dT[j] = m->kj[j] * w[j];
+  double mm = m->node_mass, c = m->node_damping;
+  dv[T_] = (FF("E") - FF("E2") - FF("EP3") - FF("ED3") - c * vn[T_]) / mm;
+  dv[IP23] = (FF("IP") - FF("IP2") - FF("IP3") - c * vn[IP23]) / mm;
+  dv[ID23] = (FF("ID") - FF("ID2") - FF("ID3") - c * vn[ID23]) / mm;
+  dv[L23] = (FF("L") - FF("L2") - FF("L3") - c * vn[L23]) / mm;
+  dv[EP3] = (FF("EP3") + FF("IP3") - FF("TP3") - c * vn[EP3]) / mm;
+  dv[ED3] = (FF("ED3") + FF("ID3") + FF("L3") - FF("TD3") - c * vn[ED3]) / mm;
+  double re2 = R("E2", 2);
+  dw[FC_MCP] = (R("P", 1) * FF("P") + R("S", 1) * FF("S") + R("E", 1) * FF("E") + R("IP", 1) * FF("IP") + R("ID", 1) * FF("ID") + R("L", 1) * FF("L") - T[FC_MCP] - m->bj[FC_MCP] * w1) / m->Ij[FC_MCP];
+  dw[FC_AB] = (R("P", 0) * FF("P") + R("S", 0) * FF("S") + R("E", 0) * FF("E") + R("IP", 0) * FF("IP") + R("ID", 0) * FF("ID") + R("L", 0) * FF("L") - T[FC_AB] - m->bj[FC_AB] * w1ab) / m->Ij[FC_AB];
+  dw[FC_PIP] = (R("P", 2) * FF("P") + R("S", 2) * FF("S") + re2 * (FF("E2") + FF("IP2") + FF("ID2") + FF("L2")) + R("IP3", 2) * FF("IP3") + R("ID3", 2) * FF("ID3") + R("L3", 2) * FF("L3") + R("ED3", 2) * FF("ED3") + R("EP3", 2) * FF("EP3") - T[FC_PIP] - m->bj[FC_PIP] * w2) / m->Ij[FC_PIP];
+  dw[FC_DIP] = (R("P", 3) * FF("P") + R("TP3", 3) * (FF("TP3") + FF("TD3")) - T[FC_DIP] - m->bj[FC_DIP] * w3) / m->Ij[FC_DIP];
+#undef E_
+#undef K_
+#undef R
+#undef FF
+}
+
+static void test_rhs_equals_explicit_35_state(void **unused) {
+  (void)unused;
+  const char *sets[] = {"human", "brook"};
+  for (int s = 0; s < 2; s++) {
+    fc_model m;
+    load_builtin(&m, sets[s]);
+    fc_load ld;
+    fc_load_init(&m, &ld);
+    set_inputs(&ld, "FDP=pull:5 FDS=pull:5 ED=pull:5 LUM=pull:5 DI=pull:5 PI=pull:5");
+    fc_load_prepare(&m, &ld);
+    fc_sys sys;
+    memset(&sys, 0, sizeof sys);
+    sys.m = &m; sys.ld = &ld; sys.ramp_s = 0;
+    fc_drive_at(&m, ld.in, 1, &sys.drive);
+    sys.drive0 = sys.drive;
+    const int nv = fc_nvars(&m);
+    /* every element taut: hood nodes 3 mm, band nodes 1 mm, a posture and velocities off rest */
+    double y[2 * FC_MAXV] = {0};
+    double qq[4] = {0.03, 0.5, 0.47, 0.2}, xn[6] = {3, 3, 3, 3, 1, 1};
+    for (int j = 0; j < 4; j++) y[j] = ld.q_ref[j] + (qq[j] - ld.q_ref[j]) * 0.02;
+    for (int i = 0; i < 6; i++) { y[FC_NJ + i] = xn[i]; y[nv + FC_NJ + i] = 0.1 * (i + 1) - 0.3; }
+    for (int j = 0; j < 4; j++) y[nv + j] = 0.2 * (j + 1) - 0.5;
+    double f[2 * FC_MAXV], dFn[FC_MAXE], Xd[FC_NT] = {1, -2, 0.5, 3, -1, 2};
+    fc_sys_rhs(0, y, f, &sys);
+    fc_sys_tension_rates(&sys, 0, y, Xd, dFn);
+    fc_drive d;
+    fc_drive_at(&m, ld.in, 1, &d);
+    fc_netout o;
+    fc_net_energy(&m, &ld, &d, y, NULL, NULL, &o);
+    for (int k = 0; k < m.ne; k++) assert_true(o.delta[k] > 0);
+    double T[FC_NJ], dF[FC_MAXE], dT[FC_NJ], dv[6], dw[FC_NJ];
+    for (int j = 0; j < FC_NJ; j++) T[j] = m.kj[j] * (y[j] - ld.q_rest[j]);
+    explicit_rhs(&m, y, y + nv, y + nv + FC_NJ, o.T, T, Xd, o.r, dF, dT, dv, dw);
+    for (int k = 0; k < m.ne; k++) assert_float_equal(dFn[k], dF[k], 1e-9 * (1 + fabs(dF[k])));
+    for (int i = 0; i < 6; i++) assert_float_equal(f[nv + FC_NJ + i], dv[i], 1e-9 * (1 + fabs(dv[i])));
+    for (int j = 0; j < FC_NJ; j++) {
+      assert_float_equal(f[nv + j], dw[j], 1e-9 * (1 + fabs(dw[j])));
+      assert_float_equal(f[j], y[nv + j], 0);                    /* dq/dt = w */
+      assert_float_equal(m.kj[j] * f[j], dT[j], 1e-12);          /* dT/dt = K_j w */
+    }
+    fc_model_free(&m);
+  }
+}
+
+static void test_power_balance(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  /* undamped joints, lightly damped nodes (their dissipation is counted) */
+  fc_load ld;
+  fc_load_init(&m, &ld);
+  set_inputs(&ld, "FDP=pull:2 ED=weight:3 DI=hard");
+  fc_load_prepare(&m, &ld);
+  fc_sys sys;
+  memset(&sys, 0, sizeof sys);
+  sys.m = &m; sys.ld = &ld; sys.ramp_s = 2e-3;
+  fc_drive_at(&m, ld.in, 0, &sys.drive0);
+  fc_drive_at(&m, ld.in, 1, &sys.drive);
+  for (int j = 0; j < FC_NJ; j++) m.bj[j] = 0.01;
+  const int nv = fc_nvars(&m);
+  double y[2 * FC_MAXV] = {0};
+  memcpy(y, ld.q_ref, sizeof ld.q_ref);
+  double dt = fc_rk4_dt(&m) * 0.1, t = 0, E0, P, D, E, work = 0;
+  fc_sys_energy(&sys, 0, y, &E0, &P, &D);
+  double Pprev = P - D;
+  long n = (long)(3e-3 / dt);
+  for (long i = 0; i < n; i++) {
+    fc_rk4_step(&sys, t, dt, y);
+    t += dt;
+    fc_sys_energy(&sys, t, y, &E, &P, &D);
+    work += 0.5 * dt * (Pprev + P - D);
+    Pprev = P - D;
+  }
+  (void)nv;
+  assert_true(fabs(work) > 0.1);                 /* the inputs did real work */
+  if (!(fabs(E - E0 - work) < 2e-3 * fabs(work))) fail_msg("stored %g, work in %g", E - E0, work);
+  fc_model_free(&m);
+}
+
+typedef struct { const char *set, *specs, *posture; int contact; } dcase;
+
+static void test_direct_equals_long_time_limit(void **unused) {
+  (void)unused;
+  const dcase cases[] = {
+      {"human", "FDP=weight:10 ED=weight:5", NULL, 0},
+      {"human", "FDP=pull:5", NULL, 0},                        /* extensors slack */
+      {"human", "ED=pull:6", NULL, 0},                         /* PIP on its 0 deg stop */
+      {"human", "FDS=weight:15 PI=weight:5 DI=free", NULL, 0},
+      {"human", "LUM=weight:6 ED=weight:4 FDP=free", NULL, 0},
+      {"human", "DI=weight:20 FDP=weight:5", NULL, 0},
+      {"vc1998", "DI=weight:10 ED=weight:6 FDS=weight:4", NULL, 0},
+      {"brook", "FDP=weight:8 ED=weight:4", NULL, 0},
+      {"brook", "FDS=pull:3 LUM=pull:1", NULL, 0},
+      {"human", "FDP=weight:10 ED=free FDS=free LUM=free DI=free PI=free", "flexed", FC_CONTACT_PIN},
+      {"human", "FDP=weight:8 DI=weight:5", "flexed", FC_CONTACT_WELD},
+  };
+  for (int c = 0; c < FC_N(cases); c++) {
+    fc_model m;
+    load_builtin(&m, cases[c].set);
+    fc_load ld;
+    fc_load_init(&m, &ld);
+    set_inputs(&ld, cases[c].specs);
+    char err[256];
+    if (cases[c].posture) { assert_int_equal(fc_posture_parse(&m, cases[c].posture, ld.q_ref, err, sizeof err), 0); memcpy(ld.q_rest, ld.q_ref, sizeof ld.q_rest); }
+    ld.contact = (fc_contact_kind)cases[c].contact;
+    fc_load_prepare(&m, &ld);
+    fc_state st;
+    assert_int_equal(fc_solve(&m, &ld, 0, &st), FC_CONVERGED);
+    for (int integ = 0; integ < 2; integ++) {
+      if (getenv("FC_SKIP_RK4") && integ == FC_RK4) continue;
+      double v[FC_MAXV], ts;
+      long nr;
+      int r = fc_sim_steady(&m, &ld, (fc_integrator)integ, 0, 0.03, 1e-5, 3.0, v, &ts, &nr);
+      if (r) fail_msg("case %d %s: no steady state by 3 s", c, integ ? "bdf" : "rk4");
+      if (getenv("FC_TEST_VERBOSE")) fprintf(stderr, "case %d %s: steady at %.3f s, %ld rhs\n", c, integ ? "bdf" : "rk4", ts, nr);
+      double dq = 0, dT = 0;
+      for (int j = 0; j < FC_NJ; j++) if (fabs(v[j] - st.v[j]) > dq) dq = fabs(v[j] - st.v[j]);
+      fc_drive d;
+      fc_drive_at(&m, ld.in, 1, &d);
+      fc_netout o;
+      fc_net_energy(&m, &ld, &d, v, NULL, NULL, &o);
+      for (int k = 0; k < m.ne; k++) if (fabs(o.T[k] - st.net.T[k]) > dT) dT = fabs(o.T[k] - st.net.T[k]);
+      if (dq / DEG > 0.01 || dT > 1e-3) fail_msg("case %d (%s %s) %s: angle diff %.3g deg, tension diff %.3g N", c, cases[c].set, cases[c].specs, integ ? "bdf" : "rk4", dq / DEG, dT);
+    }
+    fc_model_free(&m);
+  }
+}
+
+static void three_pulls(const fc_model *m, const int order[3], double q[FC_NJ]) {
+  fc_protocol p;
+  memset(&p, 0, sizeof p);
+  fc_load_init(m, &p.load);
+  p.nsteps = 6;
+  for (int s = 0; s < 6; s++) {
+    if (s) memcpy(p.in[s], p.in[s - 1], sizeof p.in[0]);
+    else for (int t = 0; t < FC_NT; t++) p.in[0][t].kind = FC_IN_SOFT;
+    p.in[s][order[s % 3]].kind = FC_IN_PULL;
+    p.in[s][order[s % 3]].value = 3.0 * (s / 3 + 1);
+  }
+  double qs[6][FC_NJ];
+  assert_int_equal(fc_sequence_postures(m, &p, m->friction, qs), 0);
+  memcpy(q, qs[5], sizeof(double) * FC_NJ);
+}
+
+static void test_friction_order(void **unused) {
+  (void)unused;
+  /* [FDS, ED, PI] in the orders ED-FDS-PI and PI-ED-FDS (MODEL.md 8) */
+  const int o1[3] = {FC_ED, FC_FDS, FC_PI}, o2[3] = {FC_PI, FC_ED, FC_FDS};
+  fc_model m;
+  load_builtin(&m, "act");
+  assert_true(m.friction);
+  double a[FC_NJ], b[FC_NJ];
+  three_pulls(&m, o1, a);
+  three_pulls(&m, o2, b);
+  double d = 0;
+  for (int j = 0; j < FC_NJ; j++) if (fabs(a[j] - b[j]) > d) d = fabs(a[j] - b[j]);
+  assert_true(d > 0.2 * DEG); /* with friction the history shows */
+  m.friction = 0;
+  three_pulls(&m, o1, a);
+  three_pulls(&m, o2, b);
+  d = 0;
+  for (int j = 0; j < FC_NJ; j++) if (fabs(a[j] - b[j]) > d) d = fabs(a[j] - b[j]);
+  assert_true(d < 1e-8); /* without it the final state is the unique minimum */
+  fc_model_free(&m);
+}
+
+int test_dyn_group(int *n) {
+  const struct CMUnitTest t[] = {
+      cmocka_unit_test(test_rhs_equals_explicit_35_state),
+      cmocka_unit_test(test_power_balance),
+      cmocka_unit_test(test_friction_order),
+      cmocka_unit_test(test_direct_equals_long_time_limit),
+  };
+  *n = FC_N(t);
+  return cmocka_run_group_tests_name("dynamic model", t, NULL, NULL);
+}

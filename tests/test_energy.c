@@ -1,0 +1,119 @@
+/* test_energy.c: the energy's gradient and Hessian equal finite differences of the energy and
+ * gradient (every set, every contact, slack and taut elements, effort and flow inputs); the tip
+ * Jacobian and its second derivatives equal finite differences of the kinematics. */
+#include "fc_test.h"
+
+/* a reproducible state away from kinks: posture near q_ref plus offsets, nodes spread */
+static void some_state(const fc_model *m, const fc_load *ld, int seed, double *v) {
+  unsigned s = 12345u + 7919u * (unsigned)seed;
+  for (int i = 0; i < fc_nvars(m); i++) {
+    s = s * 1103515245u + 12345u;
+    double u = ((s >> 8) & 0xffff) / 65535.0 - 0.5;
+    v[i] = i < FC_NJ ? ld->q_ref[i] + 0.3 * u : 2.0 * u;
+  }
+}
+
+static int check_derivatives(const fc_model *m, const fc_load *ld, const fc_drive *d, const double *v0) {
+  const int nv = fc_nvars(m);
+  double v[FC_MAXV], g[FC_MAXV], H[FC_MAXV * FC_MAXV], gp[FC_MAXV], gm[FC_MAXV];
+  memcpy(v, v0, sizeof(double) * (size_t)nv);
+  fc_netout o;
+  fc_net_energy(m, ld, d, v, g, H, &o);
+  /* skip states within the step of a kink (an element exactly at delta = 0) */
+  for (int k = 0; k < m->ne; k++) if (fabs(o.delta[k]) < 1e-4) return 0;
+  for (int i = 0; i < nv; i++) {
+    double h = 1e-6;
+    v[i] = v0[i] + h;
+    double Up = fc_net_energy(m, ld, d, v, gp, NULL, NULL);
+    v[i] = v0[i] - h;
+    double Um = fc_net_energy(m, ld, d, v, gm, NULL, NULL);
+    v[i] = v0[i];
+    double fd = (Up - Um) / (2 * h);
+    if (fabs(fd - g[i]) > 1e-5 * (1 + fabs(g[i]))) fail_msg("%s contact %d: dU/dv%d %g vs fd %g", m->name, ld->contact, i, g[i], fd);
+    for (int k = 0; k < nv; k++) {
+      double fdh = (gp[k] - gm[k]) / (2 * h);
+      if (fabs(fdh - H[k * nv + i]) > 1e-5 * (1 + fabs(H[k * nv + i]))) fail_msg("%s contact %d: H[%d][%d] %g vs fd %g", m->name, ld->contact, k, i, H[k * nv + i], fdh);
+    }
+  }
+  /* symmetric */
+  for (int i = 0; i < nv; i++)
+    for (int k = 0; k < i; k++) assert_float_equal(H[i * nv + k], H[k * nv + i], 1e-9 * (1 + fabs(H[i * nv + k])));
+  return 1;
+}
+
+static void test_gradient_hessian_fd(void **st) {
+  (void)st;
+  const char *sets[] = {"human", "brook", "vc1998"};
+  const char *inputs[] = {"FDP=pull:3 ED=pull:1 DI=hard", "FDP=weight:10 ED=weight:5 LUM=free PI=weight:2", "FDS=pull:2 LUM=pull:1 PI=soft DI=weight:4"};
+  int checked = 0;
+  for (int si = 0; si < FC_N(sets); si++) {
+    fc_model m;
+    load_builtin(&m, sets[si]);
+    for (int c = 0; c < 4; c++)
+      for (int ii = 0; ii < FC_N(inputs); ii++) {
+        fc_load ld;
+        fc_load_init(&m, &ld);
+        ld.q_ref[FC_MCP] = 40 * DEG; ld.q_ref[FC_PIP] = 50 * DEG;
+        ld.contact = (fc_contact_kind)c;
+        ld.n[0] = 0; ld.n[1] = -1; ld.n[2] = 0; /* a surface below the palm side of the tip */
+        set_inputs(&ld, inputs[ii]);
+        fc_load_prepare(&m, &ld);
+        fc_drive d;
+        fc_drive_at(&m, ld.in, 0.7, &d);
+        for (int s = 0; s < 6; s++) {
+          double v[FC_MAXV];
+          some_state(&m, &ld, s + 10 * ii, v);
+          if (c == FC_CONTACT_PLANE) v[FC_MCP] += 0.1; /* press into the plane */
+          checked += check_derivatives(&m, &ld, &d, v);
+        }
+      }
+    fc_model_free(&m);
+  }
+  assert_true(checked >= 100); /* most states are away from kinks */
+}
+
+static void test_kinematics_fd(void **st) {
+  (void)st;
+  fc_model m;
+  load_builtin(&m, "human");
+  double q[4] = {0.1, 0.6, 0.8, 0.3};
+  fc_kin k, kp, km;
+  fc_kin_eval(&m, q, &k);
+  double Hq[FC_NJ][FC_NJ][3];
+  fc_kin_hess(&k, Hq);
+  for (int j = 0; j < FC_NJ; j++) {
+    double h = 1e-6, qq[4];
+    memcpy(qq, q, sizeof qq); qq[j] += h; fc_kin_eval(&m, qq, &kp);
+    memcpy(qq, q, sizeof qq); qq[j] -= h; fc_kin_eval(&m, qq, &km);
+    for (int c = 0; c < 3; c++) {
+      assert_float_equal(k.J[c][j], (kp.tip[c] - km.tip[c]) / (2 * h), 1e-6);
+      for (int i = 0; i < FC_NJ; i++) assert_float_equal(Hq[i][j][c], (kp.J[c][i] - km.J[c][i]) / (2 * h), 1e-5);
+    }
+  }
+  /* frames: straight finger points along x, length 97 mm; flexion moves the tip palmar (+y),
+     abduction radial (+z) */
+  double z[4] = {0, 0, 0, 0};
+  fc_kin_eval(&m, z, &k);
+  assert_float_equal(k.tip[0], 97, 1e-12);
+  assert_float_equal(k.tip[1], 0, 1e-12);
+  double fl[4] = {0, 0.2, 0, 0}, ab[4] = {0.2, 0, 0, 0};
+  fc_kin_eval(&m, fl, &k);
+  assert_true(k.tip[1] > 10);
+  fc_kin_eval(&m, ab, &k);
+  assert_true(k.tip[2] > 10);
+  /* distal frame at the straight posture is the base frame */
+  fc_kin_eval(&m, z, &k);
+  double vb[3] = {0, 1, 0}, vd[3];
+  fc_kin_to_distal(&k, vb, vd);
+  assert_float_equal(vd[1], 1, 1e-15);
+  fc_model_free(&m);
+}
+
+int test_energy_group(int *n) {
+  const struct CMUnitTest t[] = {
+      cmocka_unit_test(test_gradient_hessian_fd),
+      cmocka_unit_test(test_kinematics_fd),
+  };
+  *n = FC_N(t);
+  return cmocka_run_group_tests_name("energy and kinematics", t, NULL, NULL);
+}

@@ -1,0 +1,185 @@
+/* test_params.c: the parameter file format: every built-in set survives print -> load -> print
+ * unchanged (values and checksum), a file can change the topology, and every bad file is
+ * rejected with its file, line and field named. */
+#include "fc_test.h"
+
+#include <unistd.h>
+
+static char tmpdir[256];
+
+static int setup(void **st) {
+  (void)st;
+  snprintf(tmpdir, sizeof tmpdir, "/tmp/fc_test_params_XXXXXX");
+  return mkdtemp(tmpdir) ? 0 : -1;
+}
+static int teardown(void **st) {
+  (void)st;
+  char cmd[300];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
+  return system(cmd) == 0 ? 0 : -1;
+}
+
+static void write_file(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+}
+
+static void test_round_trip(void **unused) {
+  (void)unused;
+  const char *sets[] = {"human", "brook", "vc1998", "act"};
+  for (int s = 0; s < FC_N(sets); s++) {
+    fc_model a, b;
+    load_builtin(&a, sets[s]);
+    char *t1 = fc_model_print(&a);
+    char path[300], err[512];
+    snprintf(path, sizeof path, "%s/%s.ini", tmpdir, sets[s]);
+    write_file(path, t1);
+    if (fc_model_load(&b, path, err, sizeof err)) fail_msg("%s", err);
+    char *t2 = fc_model_print(&b);
+    assert_string_equal(t1, t2);
+    assert_true(a.checksum == b.checksum);
+    assert_int_equal(a.ne, b.ne);
+    assert_int_equal(a.nn, b.nn);
+    for (int k = 0; k < a.ne; k++) {
+      assert_string_equal(a.el[k].name, b.el[k].name);
+      assert_float_equal(a.el[k].K, b.el[k].K, 0);
+      for (int j = 0; j < FC_NJ; j++) {
+        assert_int_equal(a.el[k].cross[j].form, b.el[k].cross[j].form);
+        assert_float_equal(a.el[k].cross[j].p[0], b.el[k].cross[j].p[0], 1e-12);
+        assert_float_equal(a.el[k].cross[j].p[1], b.el[k].cross[j].p[1], 1e-12);
+      }
+    }
+    for (int j = 0; j < FC_NJ; j++) { assert_float_equal(a.q0[j], b.q0[j], 1e-14); assert_float_equal(a.qmax[j], b.qmax[j], 1e-14); }
+    free(t1); free(t2);
+    fc_model_free(&a); fc_model_free(&b);
+  }
+  /* different sets have different checksums */
+  fc_model h, v;
+  load_builtin(&h, "human"); load_builtin(&v, "vc1998");
+  assert_true(h.checksum != v.checksum);
+  fc_model_free(&h); fc_model_free(&v);
+}
+
+/* replace the first occurrence of `from` in the human set's text by `to`, write it, load it */
+static int load_edited(const char *from, const char *to, char *err, size_t n, int *line_of_edit) {
+  fc_model m;
+  load_builtin(&m, "human");
+  char *t = fc_model_print(&m);
+  fc_model_free(&m);
+  char *p = strstr(t, from);
+  assert_non_null(p);
+  size_t pre = (size_t)(p - t);
+  char *out = malloc(strlen(t) + strlen(to) + 1);
+  memcpy(out, t, pre);
+  strcpy(out + pre, to);
+  strcat(out, p + strlen(from));
+  int line = 1;
+  for (size_t i = 0; i < pre; i++) if (t[i] == '\n') line++;
+  if (line_of_edit) *line_of_edit = line;
+  char path[300];
+  snprintf(path, sizeof path, "%s/edited.ini", tmpdir);
+  write_file(path, out);
+  free(t); free(out);
+  fc_model r;
+  int rc = fc_model_load(&r, path, err, n);
+  if (!rc) fc_model_free(&r);
+  return rc;
+}
+
+static void expect_error(const char *from, const char *to, const char *must_contain, int check_line) {
+  char err[512], want[64];
+  int line;
+  assert_int_equal(load_edited(from, to, err, sizeof err, &line), -1);
+  if (!strstr(err, must_contain)) fail_msg("error '%s' does not contain '%s'", err, must_contain);
+  if (check_line) {
+    /* the line of the edit, or of the first key below an edited section header */
+    char want2[64];
+    snprintf(want, sizeof want, "edited.ini:%d:", line);
+    snprintf(want2, sizeof want2, "edited.ini:%d:", line + 1);
+    if (!strstr(err, want) && !(to[0] == '[' && strstr(err, want2))) fail_msg("error '%s' does not name line %d", err, line);
+  }
+}
+
+static void test_bad_files(void **unused) {
+  (void)unused;
+  expect_error("rest_deg = 26", "rest_deg = abc", "expected a finite number", 1);
+  expect_error("rest_deg = 26", "rest_deg = nan", "expected a finite number", 1);
+  expect_error("max_deg = 110", "max_deg = 500", "outside", 1);
+  expect_error("rest_deg = 26", "rest_dge = 26", "unknown key", 1);
+  expect_error("[tendon LUM]", "[tendon LUMB]", "unknown tendon", 1);
+  expect_error("stiffness_N_per_mm = 120", "stiffness_N_per_mm = -120", "outside", 1);
+  expect_error("to = ep3", "to = ep4", "expected a tendon", 0);
+  expect_error("pip = const 6.5", "pip = pulley 10 2", "geometric limit", 1);
+  expect_error("pip = const 6.5", "pip = table 0:6 30:6.5 60:7", "range of motion", 1);
+  expect_error("pip = const 6.5", "pip = elastic 6.5", "expected a crossing form", 1);
+  expect_error("min_deg = 0\nmax_deg = 110", "min_deg = 110\nmax_deg = 0", "range min", 0);
+  expect_error("[joint dip]", "[joint dop]", "unknown joint", 1);
+  expect_error("nodes = t ip23 id23 L23 ep3 ed3", "nodes = t ip23 id23 L23 ep3 ed3 spare", "node spare", 0);
+  /* a file that is not INI */
+  char err[512];
+  fc_model m;
+  assert_int_equal(fc_model_load(&m, "data/bad_syntax.ini", err, sizeof err), -1);
+  assert_non_null(strstr(err, "data/bad_syntax.ini:3:"));
+  assert_int_equal(fc_model_load(&m, "data/does_not_exist.ini", err, sizeof err), -1);
+  assert_non_null(strstr(err, "cannot open"));
+  assert_int_equal(fc_model_open(&m, "humanoid", err, sizeof err), -1);
+  assert_non_null(strstr(err, "not a built-in set"));
+}
+
+static void test_topology_from_file(void **unused) {
+  (void)unused;
+  /* the vc1998 topology written out and read back is the built-in vc1998 */
+  fc_model v, r;
+  load_builtin(&v, "vc1998");
+  char *t = fc_model_print(&v);
+  char path[300], err[512];
+  snprintf(path, sizeof path, "%s/vc.ini", tmpdir);
+  write_file(path, t);
+  free(t);
+  assert_int_equal(fc_model_load(&r, path, err, sizeof err), 0);
+  assert_true(r.checksum == v.checksum);
+  /* and a file can add an element: a second lumbrical slip into the radial band */
+  FILE *f = fopen(path, "a");
+  fputs("\n[element L4]\nfrom = L23\nto = ed3\nstiffness_N_per_mm = 40\npip = const -2.54\n", f);
+  fclose(f);
+  fc_model_free(&r);
+  assert_int_equal(fc_model_load(&r, path, err, sizeof err), 0);
+  assert_int_equal(r.ne, 16);
+  assert_true(r.checksum != v.checksum);
+  fc_model_free(&r); fc_model_free(&v);
+}
+
+static void test_postures(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  double q[4];
+  char err[512];
+  assert_int_equal(fc_posture_parse(&m, "hook", q, err, sizeof err), 0);
+  assert_float_equal(q[FC_MCP], -30 * DEG, 1e-12);
+  assert_float_equal(q[FC_PIP], 95 * DEG, 1e-12);
+  assert_int_equal(fc_posture_parse(&m, "0,45,45,10", q, err, sizeof err), 0);
+  assert_float_equal(q[FC_PIP], 45 * DEG, 1e-12);
+  assert_int_equal(fc_posture_parse(&m, "data/bad_posture.ini", q, err, sizeof err), -1);
+  assert_non_null(strstr(err, "data/bad_posture.ini:5: pip_deg = 130: outside 0..110 deg"));
+  assert_int_equal(fc_posture_parse(&m, "0,45,45", q, err, sizeof err), -1);
+  assert_int_equal(fc_posture_parse(&m, "0,45,nan,10", q, err, sizeof err), -1);
+  assert_int_equal(fc_posture_parse(&m, "no_such_posture", q, err, sizeof err), -1);
+  /* ab beyond the flexion-dependent limit at MCP 90 */
+  assert_int_equal(fc_posture_parse(&m, "10,90,0,0", q, err, sizeof err), -1);
+  assert_non_null(strstr(err, "flexion-dependent"));
+  fc_model_free(&m);
+}
+
+int test_params_group(int *n) {
+  const struct CMUnitTest t[] = {
+      cmocka_unit_test(test_round_trip),
+      cmocka_unit_test(test_bad_files),
+      cmocka_unit_test(test_topology_from_file),
+      cmocka_unit_test(test_postures),
+  };
+  *n = FC_N(t);
+  return cmocka_run_group_tests_name("parameter files and postures", t, setup, teardown);
+}

@@ -1,0 +1,307 @@
+/* test_solver.c: the steady-state solver: equilibrium at the solved state, anatomy of each
+ * tendon, limits and their reaction torques, locked postures, contact balance and convergence in
+ * k_env, warm starts, the vc1998 topology, and that an unconverged solve is never a result. */
+#include "fc_test.h"
+
+static int solve_specs(const fc_model *m, const char *specs, fc_state *st) {
+  fc_load ld;
+  fc_load_init(m, &ld);
+  set_inputs(&ld, specs);
+  fc_load_prepare(m, &ld);
+  return fc_solve(m, &ld, 0, st);
+}
+
+/* the equilibrium equations at the state, recomputed from scratch */
+static void assert_equilibrium(const fc_model *m, const fc_load *ld, const fc_state *st, int locked) {
+  fc_drive d;
+  fc_drive_at(m, ld->in, 1, &d);
+  double g[FC_MAXV];
+  fc_netout o;
+  fc_net_energy(m, ld, &d, st->v, g, NULL, &o);
+  for (int i = FC_NJ; i < fc_nvars(m); i++) assert_true(fabs(g[i]) < 1e-7);
+  for (int j = 0; j < FC_NJ; j++) {
+    if (locked) { assert_float_equal(st->reaction[j], g[j], 1e-9); continue; }
+    int coupled = j == FC_MCP && st->info.on_limit[FC_AB] == 2; /* the ab-ad limit also pushes the MCP */
+    if (!st->info.on_limit[j] && !coupled) assert_true(fabs(g[j]) < 1e-6);
+  }
+  /* joint torque balance written out: tendons - springs + J^T f (+ weld moment) + limit = 0 */
+  for (int j = 0; j < FC_NJ; j++) {
+    double bal = o.tau_tendon[j] - m->kj[j] * (st->v[j] - ld->q_rest[j]) + st->reaction[j];
+    for (int c = 0; c < 3; c++) bal += o.kin.J[c][j] * o.f_env[c] + o.kin.Jw[c][j] * o.m_env[c];
+    assert_true(fabs(bal) < 1e-6);
+  }
+}
+
+static void test_anatomy(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  fc_state st;
+  double *q = st.v;
+  const double *q0 = m.q0;
+  /* FDP flexes MCP, PIP and DIP */
+  assert_int_equal(solve_specs(&m, "FDP=pull:5", &st), FC_CONVERGED);
+  assert_true(q[FC_MCP] > q0[FC_MCP] + 0.05 && q[FC_PIP] > q0[FC_PIP] + 0.05 && q[FC_DIP] > q0[FC_DIP] + 0.05);
+  /* with FDP pulled, soft antagonists stretch (ED carries K_soft times its stretch) */
+  assert_true(st.net.T[fc_element_index(&m, "E")] > 0);
+  assert_float_equal(st.net.T[fc_element_index(&m, "E")], m.K_soft * st.net.delta[fc_element_index(&m, "E")], 1e-12);
+  /* and a disconnected tendon carries only the 1 mN minimum */
+  assert_int_equal(solve_specs(&m, "FDP=pull:5 ED=free LUM=free", &st), FC_CONVERGED);
+  assert_float_equal(st.net.T[fc_element_index(&m, "E")], m.fmin, 1e-15);
+  assert_float_equal(st.net.T[fc_element_index(&m, "L")], m.fmin, 1e-15);
+  /* FDS flexes MCP and PIP, and does not cross the DIP */
+  assert_int_equal(solve_specs(&m, "FDS=pull:5", &st), FC_CONVERGED);
+  assert_true(q[FC_MCP] > q0[FC_MCP] + 0.05 && q[FC_PIP] > q0[FC_PIP] + 0.05);
+  assert_float_equal(st.net.r[fc_element_index(&m, "S")][FC_DIP], 0, 0);
+  assert_true(fabs(q[FC_DIP] - q0[FC_DIP]) < 0.5 * (q[FC_PIP] - q0[FC_PIP]));
+  /* ED extends MCP, PIP and DIP */
+  assert_int_equal(solve_specs(&m, "ED=pull:3", &st), FC_CONVERGED);
+  assert_true(q[FC_MCP] < q0[FC_MCP] - 0.05 && q[FC_PIP] < q0[FC_PIP] - 0.02 && q[FC_DIP] < q0[FC_DIP] - 0.01);
+  /* LUM, DI and PI flex the MCP and extend PIP and DIP */
+  const char *intr[3] = {"LUM=weight:8", "DI=weight:8", "PI=weight:8"};
+  double ab[3];
+  for (int i = 0; i < 3; i++) {
+    assert_int_equal(solve_specs(&m, intr[i], &st), FC_CONVERGED);
+    assert_true(q[FC_MCP] > q0[FC_MCP] + 0.005);
+    assert_true(q[FC_PIP] < q0[FC_PIP] - 0.005);
+    assert_true(q[FC_DIP] < q0[FC_DIP] - 0.002);
+    ab[i] = q[FC_AB];
+  }
+  /* DI abducts, PI adducts */
+  assert_true(ab[1] > 0.05);
+  assert_true(ab[2] < -0.05);
+  fc_model_free(&m);
+}
+
+static void test_equilibrium_and_limits(void **unused) {
+  (void)unused;
+  const char *sets[] = {"human", "brook", "vc1998"};
+  const char *cases[] = {"FDP=pull:5", "ED=pull:8", "FDP=weight:20 FDS=weight:10 ED=weight:3", "DI=weight:40 FDP=weight:30",
+                         "LUM=pull:4 ED=hard", "FDS=pull:10 PI=weight:5 DI=free", "ED=weight:30 FDP=free FDS=free"};
+  for (int s = 0; s < FC_N(sets); s++) {
+    fc_model m;
+    load_builtin(&m, sets[s]);
+    for (int c = 0; c < FC_N(cases); c++) {
+      fc_load ld;
+      fc_load_init(&m, &ld);
+      set_inputs(&ld, cases[c]);
+      fc_load_prepare(&m, &ld);
+      fc_state st;
+      int r = fc_solve(&m, &ld, 0, &st);
+      if (r != FC_CONVERGED) fail_msg("%s %s: %s", sets[s], cases[c], fc_status_str(r));
+      assert_true(st.info.residual_joint < 1e-6 && st.info.residual_node < 1e-7);
+      assert_equilibrium(&m, &ld, &st, 0);
+      /* inside the range of motion */
+      for (int j = 0; j < FC_NJ; j++) assert_true(st.v[j] >= m.qmin[j] - 1e-12 && st.v[j] <= m.qmax[j] + 1e-12);
+      assert_true(fabs(st.v[FC_AB]) <= fc_ab_limit(&m, st.v[FC_MCP]) + 1e-9);
+      /* a limit pushes only into the range */
+      for (int j = 0; j < FC_NJ; j++) {
+        if (st.info.on_limit[j] == -1) assert_true(st.reaction[j] >= -1e-9);
+        if (st.info.on_limit[j] == 1) assert_true(st.reaction[j] <= 1e-9);
+      }
+    }
+    fc_model_free(&m);
+  }
+  /* ED pulled hard extends the PIP onto its 0 deg stop, which pushes back into flexion */
+  fc_model m;
+  load_builtin(&m, "human");
+  fc_state st;
+  assert_int_equal(solve_specs(&m, "ED=pull:8", &st), FC_CONVERGED);
+  assert_int_equal(st.info.on_limit[FC_PIP], -1);
+  assert_float_equal(st.v[FC_PIP], 0, 1e-12);
+  assert_true(st.reaction[FC_PIP] > 0.1);
+  /* strong DI with the MCP flexed past 50 deg: ab rests on the flexion-dependent limit */
+  assert_int_equal(solve_specs(&m, "DI=weight:60 FDP=weight:40 FDS=weight:40", &st), FC_CONVERGED);
+  assert_true(st.v[FC_MCP] > 55 * DEG);
+  assert_float_equal(st.v[FC_AB], fc_ab_limit(&m, st.v[FC_MCP]), 1e-9);
+  assert_true(st.v[FC_AB] < 20 * DEG - 1e-3);
+  assert_int_equal(st.info.on_limit[FC_AB], 2);
+  fc_model_free(&m);
+}
+
+static void test_locked_reactions(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  fc_load ld;
+  fc_load_init(&m, &ld);
+  double q[4] = {0, 45 * DEG, 45 * DEG, 10 * DEG};
+  memcpy(ld.q_ref, q, sizeof q);
+  set_inputs(&ld, "ED=weight:20 DI=weight:10 PI=weight:10");
+  fc_load_prepare(&m, &ld);
+  fc_state st;
+  assert_int_equal(fc_solve(&m, &ld, 1, &st), FC_CONVERGED);
+  for (int j = 0; j < FC_NJ; j++) assert_float_equal(st.v[j], q[j], 0);
+  assert_equilibrium(&m, &ld, &st, 1);
+  /* the lock holds what the tendons and the springs (about the anatomical rest) do not */
+  for (int j = 0; j < FC_NJ; j++) assert_float_equal(st.reaction[j], m.kj[j] * (q[j] - m.q0[j]) - st.net.tau_tendon[j], 1e-8);
+  /* ED and the interossei all pull the hood: tension reaches both slips */
+  double prox = 0, term = 0;
+  const char *ps[] = {"E2", "IP2", "ID2", "L2"}, *ts[] = {"TP3", "TD3"};
+  for (int i = 0; i < 4; i++) prox += st.net.T[fc_element_index(&m, ps[i])];
+  for (int i = 0; i < 2; i++) term += st.net.T[fc_element_index(&m, ts[i])];
+  assert_true(prox > 1 && term > 1);
+  /* force balance at every node: in = out */
+  for (int n = 0; n < m.nn; n++) {
+    double bal = 0;
+    for (int k = 0; k < m.ne; k++) {
+      if (m.el[k].to.kind == FC_END_NODE && m.el[k].to.idx == n) bal += st.net.T[k];
+      if (m.el[k].from.kind == FC_END_NODE && m.el[k].from.idx == n) bal -= st.net.T[k];
+    }
+    assert_true(fabs(bal) < 1e-8);
+  }
+  fc_model_free(&m);
+}
+
+static void contact_force(const fc_model *m, fc_contact_kind c, double kenv, const char *specs, fc_state *st) {
+  fc_load ld;
+  fc_load_init(m, &ld);
+  double q[4] = {0, 45 * DEG, 45 * DEG, 10 * DEG};
+  memcpy(ld.q_ref, q, sizeof q);
+  memcpy(ld.q_rest, q, sizeof q);
+  ld.contact = c;
+  ld.k_env = kenv;
+  set_inputs(&ld, specs);
+  fc_load_prepare(m, &ld);
+  int r = fc_solve(m, &ld, 0, st);
+  if (r != FC_CONVERGED) fail_msg("contact %d k %g: %s", c, kenv, fc_status_str(r));
+  assert_equilibrium(m, &ld, st, 0);
+}
+
+static void test_contact_balance_and_convergence(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  const char *specs = "FDP=weight:20 ED=free FDS=free LUM=free DI=free PI=free";
+  for (int c = FC_CONTACT_PIN; c <= FC_CONTACT_WELD; c++) {
+    double f[4][3], ks[4] = {50, 500, 5000, 50000};
+    for (int i = 0; i < 4; i++) {
+      fc_state st;
+      contact_force(&m, (fc_contact_kind)c, ks[i], specs, &st);
+      memcpy(f[i], st.ft_base, sizeof f[i]);
+    }
+    double d01 = 0, d23 = 0, mag = 0;
+    for (int a = 0; a < 3; a++) { d01 += pow(f[1][a] - f[0][a], 2); d23 += pow(f[3][a] - f[2][a], 2); mag += f[3][a] * f[3][a]; }
+    d01 = sqrt(d01); d23 = sqrt(d23); mag = sqrt(mag);
+    assert_true(mag > 1);
+    assert_true(d23 < d01);
+    assert_true(d23 < 0.01 * mag);
+  }
+  /* a plane facing the pulp (its normal along -y_d at the posture): FDP presses into it with a
+     normal force only; ED pulls the tip away, it lifts off and the plane carries nothing */
+  fc_kin k;
+  double q[4] = {0, 45 * DEG, 45 * DEG, 10 * DEG};
+  fc_kin_eval(&m, q, &k);
+  const char *press[2] = {"FDP=weight:20", "ED=weight:20"};
+  for (int i = 0; i < 2; i++) {
+    fc_load ld;
+    fc_load_init(&m, &ld);
+    memcpy(ld.q_ref, q, sizeof q); memcpy(ld.q_rest, q, sizeof q);
+    ld.contact = FC_CONTACT_PLANE;
+    for (int c = 0; c < 3; c++) ld.n[c] = -k.R[3 * c + 1];
+    set_inputs(&ld, press[i]);
+    fc_load_prepare(&m, &ld);
+    fc_state st;
+    assert_int_equal(fc_solve(&m, &ld, 0, &st), FC_CONVERGED);
+    assert_equilibrium(&m, &ld, &st, 0);
+    /* the force is along the normal: no tangential part on a frictionless plane */
+    double fn = -(st.f_base[0] * ld.n[0] + st.f_base[1] * ld.n[1] + st.f_base[2] * ld.n[2]);
+    double ft = sqrt(pow(st.f_base[0] + fn * ld.n[0], 2) + pow(st.f_base[1] + fn * ld.n[1], 2) + pow(st.f_base[2] + fn * ld.n[2], 2));
+    assert_true(ft < 1e-9);
+    if (i == 0) assert_true(fn > 1);
+    else assert_float_equal(fn, 0, 0);
+  }
+  fc_model_free(&m);
+}
+
+static void test_warm_start_matches(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  fc_load ld;
+  fc_load_init(&m, &ld);
+  set_inputs(&ld, "FDP=weight:10 ED=weight:5");
+  fc_load_prepare(&m, &ld);
+  fc_state a, b;
+  assert_int_equal(fc_solve(&m, &ld, 0, &a), FC_CONVERGED);
+  b = a;
+  set_inputs(&ld, "FDP=weight:14 ED=weight:3 DI=weight:6");
+  assert_int_equal(fc_solve_warm(&m, &ld, &b), FC_CONVERGED);
+  assert_int_equal(fc_solve(&m, &ld, 0, &a), FC_CONVERGED);
+  /* postures and tensions agree (a node whose elements are all slack has no unique position) */
+  for (int j = 0; j < FC_NJ; j++) assert_float_equal(a.v[j], b.v[j], 1e-9);
+  for (int k = 0; k < m.ne; k++) assert_float_equal(a.net.T[k], b.net.T[k], 1e-7);
+  assert_true(b.info.iterations <= a.info.iterations + 2);
+  fc_model_free(&m);
+}
+
+static void test_vc1998_topology(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "vc1998");
+  assert_int_equal(m.ne, 15);
+  assert_int_equal(m.nn, 5);
+  assert_int_equal(fc_node_index(&m, "id23"), -1);
+  int id = fc_element_index(&m, "ID");
+  assert_int_equal(m.el[id].to.kind, FC_END_BONE);
+  assert_int_equal(m.el[id].to.idx, 0);
+  /* DI no longer reaches the PIP: pulling it alone moves the PIP only through the soft ED
+     stretched by the MCP flexion, a tenth of what it does through the hood */
+  fc_state st;
+  assert_int_equal(solve_specs(&m, "DI=weight:20", &st), FC_CONVERGED);
+  double dpip_vc = st.v[FC_PIP] - m.q0[FC_PIP];
+  assert_true(st.v[FC_AB] > 0.05);
+  assert_float_equal(st.net.T[fc_element_index(&m, "ID")], 20, 1e-12);
+  fc_model_free(&m);
+  /* in the default topology it extends them */
+  load_builtin(&m, "human");
+  assert_int_equal(solve_specs(&m, "DI=weight:20", &st), FC_CONVERGED);
+  double dpip = st.v[FC_PIP] - m.q0[FC_PIP];
+  assert_true(dpip < -0.01);
+  assert_true(fabs(dpip_vc) < 0.1 * fabs(dpip));
+  fc_model_free(&m);
+}
+
+static void test_unconverged_is_not_a_result(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "brook");
+  m.max_iter = 1;
+  fc_state st;
+  int r = solve_specs(&m, "FDP=pull:10 ED=weight:5", &st);
+  assert_true(r != FC_CONVERGED);
+  assert_true(st.info.status != FC_CONVERGED);
+  fc_model_free(&m);
+}
+
+static void test_brook_continuation(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "brook");
+  assert_false(m.convex);
+  fc_state st;
+  assert_int_equal(solve_specs(&m, "FDP=pull:12 ED=soft", &st), FC_CONVERGED);
+  assert_true(st.info.steps > 1); /* a large flexion is followed in steps */
+  assert_true(st.v[FC_PIP] > 60 * DEG);
+  fc_load ld;
+  fc_load_init(&m, &ld);
+  set_inputs(&ld, "FDP=pull:12 ED=soft");
+  fc_load_prepare(&m, &ld);
+  assert_equilibrium(&m, &ld, &st, 0);
+  fc_model_free(&m);
+}
+
+int test_solver_group(int *n) {
+  const struct CMUnitTest t[] = {
+      cmocka_unit_test(test_anatomy),
+      cmocka_unit_test(test_equilibrium_and_limits),
+      cmocka_unit_test(test_locked_reactions),
+      cmocka_unit_test(test_contact_balance_and_convergence),
+      cmocka_unit_test(test_warm_start_matches),
+      cmocka_unit_test(test_vc1998_topology),
+      cmocka_unit_test(test_unconverged_is_not_a_result),
+      cmocka_unit_test(test_brook_continuation),
+  };
+  *n = FC_N(t);
+  return cmocka_run_group_tests_name("steady-state solver", t, NULL, NULL);
+}
