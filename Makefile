@@ -57,9 +57,29 @@ check: fingercap tests/run_tests
 bench: tests/bench
 	./tests/bench
 
+# the main job on the built-in default model: until the analyses exist, every shipped posture
+# solved locked under extensor loads and pinned under FDP, the example protocol simulated with both
+# integrators, the example sequences with and without friction, and the parameter set itself
+OUT := outputs/core
+LOADS_LOCKED := ED=weight:10 DI=weight:5 PI=weight:5 FDP=free FDS=free LUM=free
+LOADS_PIN := FDP=weight:20 ED=free FDS=free LUM=free DI=free PI=free
 run: deps fingercap
-	@mkdir -p outputs
-	./tests/run_main_job.sh
+	@mkdir -p $(OUT)
+	./fingercap params --out $(OUT)/params_human.ini
+	@for p in postures/*.ini; do n=$$(basename $$p .ini); \
+	  echo "solve $$n"; \
+	  ./fingercap solve --lock $$p $(LOADS_LOCKED) --json --out $(OUT)/locked_$$n.json || exit 1; \
+	  ./fingercap solve --from $$p --contact pin $(LOADS_PIN) --out $(OUT)/pin_fdp20_$$n.txt || exit 1; \
+	  ./fingercap solve --from $$p --contact weld $(LOADS_PIN) --json --out $(OUT)/weld_fdp20_$$n.json || exit 1; \
+	done
+	./fingercap simulate --integrator bdf --out $(OUT)/flex_extend_bdf.csv analysis/flex_extend.ini
+	./fingercap simulate --integrator rk4 --sample 0.002 --out $(OUT)/flex_extend_rk4.csv analysis/flex_extend.ini
+	@for s in analysis/multi_*.ini; do n=$$(basename $$s .ini); \
+	  echo "sequence $$n"; \
+	  ./fingercap sequence --out $(OUT)/$${n}_nofriction.csv $$s || exit 1; \
+	  ./fingercap sequence --model act --friction --out $(OUT)/$${n}_friction.csv $$s || exit 1; \
+	done
+	@echo "results in $(OUT)/"
 
 clean:
 	rm -f src/*.o src/*.a tests/*.o tests/run_tests tests/bench fingercap

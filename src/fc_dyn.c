@@ -389,6 +389,7 @@ static void bdf_free(bdf *b) {
 /* one adaptive step toward t1; enforces the stops after each step */
 static int bdf_advance(bdf *b, fc_sys *s, double *t, double t1, double *y) {
   int r = gsl_odeiv2_evolve_apply(b->drv->e, b->drv->c, b->drv->s, &b->sys, t, t1, &b->h, y);
+  if (r != GSL_SUCCESS && getenv("FC_DEBUG")) fprintf(stderr, "bdf: %s at t %.17g h %g\n", gsl_strerror(r), *t, b->h);
   if (r != GSL_SUCCESS) return -1;
   (void)s;
   return 0;
@@ -475,10 +476,19 @@ int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, F
     }
     if (t >= t_end - 1e-15) break;
     double t1 = t_next < t_end ? t_next : t_end;
+    /* the drive has kinks where a step starts and where its ramp ends: integrate up to each
+       exactly and restart the multistep history there */
+    int at_break = 0;
+    for (int k = 0; k < p->nsteps; k++) {
+      double bk[2] = {p->t[k], p->t[k] + p->ramp_s};
+      for (int e = 0; e < 2; e++)
+        if (bk[e] > t + 1e-15 && bk[e] <= t1) { t1 = bk[e]; at_break = 1; }
+    }
     if (o->integrator == FC_RK4) {
       while (t < t1 - 1e-15) { double h = dt < t1 - t ? dt : t1 - t; fc_rk4_step(&s, t, h, y); t += h; }
     } else {
       while (t < t1 - 1e-15) if (bdf_advance(&b, &s, &t, t1, y)) { snprintf(err, errsz, "BDF integration failed at t = %g s", t); ret = -1; goto done; }
+      if (at_break) { gsl_odeiv2_driver_reset(b.drv); b.h = 1e-9; }
     }
     for (int i = 0; i < 2 * nv; i++) if (!isfinite(y[i])) { snprintf(err, errsz, "the state became non-finite at t = %g s (time step too large?)", t); ret = -1; goto done; }
   }

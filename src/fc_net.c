@@ -56,7 +56,9 @@ void fc_drive_lerp(const fc_drive *a, const fc_drive *b, double lambda, fc_drive
   fc_drive r;
   for (int t = 0; t < FC_NT; t++) {
     r.effort[t] = b->effort[t];
-    r.K[t] = b->K[t];
+    /* a flow input's stiffness ramps too (soft 0.1 -> pull 100 N/mm), so a tendon that turns
+       active while stretched takes up its load over the ramp, not in one jump */
+    r.K[t] = (!a->effort[t] && !b->effort[t]) ? a->K[t] + lambda * (b->K[t] - a->K[t]) : b->K[t];
     r.X[t] = a->X[t] + lambda * (b->X[t] - a->X[t]);
     /* a tendon switched from a flow to an effort input starts from the 1 mN floor */
     double Fa = a->effort[t] ? a->F[t] : (b->F[t] < 1e-3 ? b->F[t] : 1e-3);

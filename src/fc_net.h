@@ -59,7 +59,7 @@ void fc_load_init(const fc_model *m, fc_load *ld);
 /* after setting q_ref / contact: excursions at q_ref, contact anchor at the tip of q_ref */
 void fc_load_prepare(const fc_model *m, fc_load *ld);
 void fc_drive_at(const fc_model *m, const fc_input in[FC_NT], double lambda, fc_drive *d);
-/* linear blend of two drives (stiffness and effort flags from b) */
+/* linear blend of two drives (flow stiffness blended too; effort flags from b) */
 void fc_drive_lerp(const fc_drive *a, const fc_drive *b, double lambda, fc_drive *out);
 
 int fc_nvars(const fc_model *m);

@@ -28,11 +28,13 @@ static const char *USAGE =
     "usage:\n"
     "  fingercap solve [--model M] [--from POSTURE] [--lock POSTURE] [--contact weld|pin|plane:NX,NY,NZ]\n"
     "                  [--kenv N_PER_MM] [--krot NMM_PER_RAD] [--rest contact|anatomical] [--friction] [--json]\n"
+    "                  [--out FILE]\n"
     "                  TENDON=SPEC ...\n"
     "      SPEC: pull:MM | soft | hard | weight:N | free      (tendons not named are soft)\n"
-    "  fingercap simulate [--model M] [--integrator rk4|bdf] [--dt S] [--until S] [--friction] [--out FILE] PROTOCOL\n"
-    "  fingercap sequence [--model M] [--friction] [--out FILE] SEQUENCE\n"
-    "  fingercap params [--model M]\n"
+    "  fingercap simulate [--model M] [--integrator rk4|bdf] [--dt S] [--until S] [--sample S] [--friction]\n"
+    "                     [--out FILE] PROTOCOL\n"
+    "  fingercap sequence [--model M] [--friction|--no-friction] [--out FILE] SEQUENCE\n"
+    "  fingercap params [--model M] [--out FILE]\n"
     "  fingercap --help | CMD --help | --version\n"
     "TENDON is one of FDP FDS ED LUM DI PI. M is a built-in set (human, brook, vc1998, act) or a\n"
     "parameter file. POSTURE is ab,mcp,pip,dip in degrees, a name from postures/, or a file.\n";
@@ -214,7 +216,7 @@ static int parse_contact(const char *s, fc_load *ld, char *err, size_t n) {
 
 static int cmd_solve(int argc, char **argv, int a0) {
   common c = {0};
-  const char *from = NULL, *lock = NULL, *contact = NULL, *rest = "contact";
+  const char *from = NULL, *lock = NULL, *contact = NULL, *rest = "contact", *out = "-";
   double kenv = -1, krot = -1;
   int json = 0, friction = 0;
   fc_input in[FC_NT];
@@ -234,6 +236,7 @@ static int cmd_solve(int argc, char **argv, int a0) {
       else if (!strcmp(a, "--from")) from = v;
       else if (!strcmp(a, "--lock")) lock = v;
       else if (!strcmp(a, "--contact")) contact = v;
+      else if (!strcmp(a, "--out")) out = v;
       else if (!strcmp(a, "--rest")) { if (strcmp(v, "contact") && strcmp(v, "anatomical")) return bad("--rest %s: expected contact or anatomical%s", v, ""); rest = v; }
       else if (!strcmp(a, "--kenv")) { if (parse_double(v, &kenv, 1e-6, 1e9)) return bad("--kenv %s: expected a stiffness in N/mm, 1e-6..1e9%s", v, ""); }
       else if (!strcmp(a, "--krot")) { if (parse_double(v, &krot, 1e-6, 1e12)) return bad("--krot %s: expected a stiffness in N mm/rad%s", v, ""); }
@@ -277,9 +280,12 @@ static int cmd_solve(int argc, char **argv, int a0) {
     fc_model_free(m);
     return EXIT_NOCONV;
   }
-  if (json) print_state_json(stdout, m, &ld, &st);
-  else print_state_text(stdout, m, &ld, lock != NULL, &st);
+  fc_out fo;
+  if (fc_out_open(&fo, out)) { fc_model_free(m); return bad("--out %s: cannot write%s", out, ""); }
+  if (json) print_state_json(fo.f, m, &ld, &st);
+  else print_state_text(fo.f, m, &ld, lock != NULL, &st);
   fc_model_free(m);
+  if (fc_out_commit(&fo)) return bad("--out %s: write failed%s", out, "");
   return 0;
 }
 
@@ -288,17 +294,22 @@ static int cmd_solve(int argc, char **argv, int a0) {
 static int cmd_params(int argc, char **argv, int a0) {
   common c = {0};
   char err[1024];
+  const char *out = "-";
   for (int i = a0; i < argc; i++) {
     if (!strcmp(argv[i], "--help")) { fputs(USAGE, stdout); return 0; }
     if (!strcmp(argv[i], "--model") && i + 1 < argc) c.model = argv[++i];
+    else if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
     else return bad("params: unknown argument %s%s", argv[i], "");
   }
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
+  fc_out fo;
+  if (fc_out_open(&fo, out)) { fc_model_free(&c.m); return bad("--out %s: cannot write%s", out, ""); }
   char *t = fc_model_print(&c.m);
-  fputs(t, stdout);
-  printf("# checksum fnv1a64:%016llx\n", (unsigned long long)c.m.checksum);
+  fputs(t, fo.f);
+  fprintf(fo.f, "# checksum fnv1a64:%016llx\n", (unsigned long long)c.m.checksum);
   free(t);
   fc_model_free(&c.m);
+  if (fc_out_commit(&fo)) return bad("--out %s: write failed%s", out, "");
   return 0;
 }
 
