@@ -5,21 +5,27 @@
 #   make bench  run the benchmarks
 #   make run    deps + build + the main job (results under outputs/)
 
-DEBIAN_PKGS := gcc make pkg-config libgsl-dev libinih-dev libcmocka-dev
+DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libglpk-dev libcgal-dev libgmp-dev \
+               libmpfr-dev libplplot-dev libpng-dev
 
 CC      ?= cc
 CFLAGS  ?= -O2 -g
-CFLAGS  += -std=c11 -D_DEFAULT_SOURCE -Wall -Wextra -Werror=implicit-function-declaration -Isrc \
+CXX     ?= g++
+CXXFLAGS ?= -O2 -g
+COMMON  := -Wall -Wextra -Isrc -Ianalysis -fopenmp
+CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -DFC_POSTURE_DIR='"$(CURDIR)/postures"'
-PKGS    := gsl inih
-LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih) -lm
+CXXFLAGS += -std=c++17 $(COMMON) -DCGAL_DISABLE_ROUNDING_MATH_CHECK
+PKGS    := gsl inih plplot libpng
+LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16) -lglpk -lgmp -lmpfr -lm
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+LD      := $(CXX) -fopenmp
 
-LIB_SRC := $(filter-out src/main.c,$(wildcard src/*.c))
-LIB_OBJ := $(LIB_SRC:.c=.o)
+LIB_SRC := $(filter-out src/main.c,$(wildcard src/*.c)) $(wildcard analysis/*.c)
+LIB_OBJ := $(LIB_SRC:.c=.o) src/fc_hull.o
 TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(TEST_SRC:.c=.o)
-HDRS    := $(wildcard src/*.h) tests/fc_test.h
+HDRS    := $(wildcard src/*.h) $(wildcard analysis/*.h) tests/fc_test.h
 
 .PHONY: all deps check bench run clean
 
@@ -36,6 +42,12 @@ deps:
 src/%.o: src/%.c $(HDRS)
 	$(CC) $(CFLAGS) -c $< -o $@
 
+analysis/%.o: analysis/%.c $(HDRS)
+	$(CC) $(CFLAGS) -c $< -o $@
+
+src/fc_hull.o: src/fc_hull.cpp src/fc_hull.h
+	$(CXX) $(CXXFLAGS) -c $< -o $@
+
 tests/%.o: tests/%.c $(HDRS)
 	$(CC) $(CFLAGS) -c $< -o $@
 
@@ -43,13 +55,13 @@ src/libfingercap.a: $(LIB_OBJ)
 	ar rcs $@ $^
 
 fingercap: src/main.o src/libfingercap.a
-	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
+	$(LD) -o $@ $^ $(LDLIBS)
 
 tests/run_tests: $(TEST_OBJ) src/libfingercap.a
-	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
+	$(LD) -o $@ $^ $(LDLIBS) -lcmocka
 
 tests/bench: tests/bench.o src/libfingercap.a
-	$(CC) $(CFLAGS) -o $@ $^ $(LDLIBS)
+	$(LD) -o $@ $^ $(LDLIBS)
 
 check: fingercap tests/run_tests
 	@cd tests && FINGERCAP=../fingercap ./run_tests
@@ -57,8 +69,9 @@ check: fingercap tests/run_tests
 bench: tests/bench
 	./tests/bench
 
-# the main job on the built-in default model: until the analyses exist, every shipped posture
-# solved locked under extensor loads and pinned under FDP, the example protocol simulated with both
+# the main job on the built-in default model: the example analyses of analysis/ (force polytopes,
+# reachable set, coupling envelope) into outputs/NAME/, and the core checks into outputs/core/:
+# every shipped posture solved locked and pinned, the example protocol simulated with both
 # integrators, the example sequences with and without friction, and the parameter set itself
 OUT := outputs/core
 LOADS_LOCKED := ED=weight:10 DI=weight:5 PI=weight:5 FDP=free FDS=free LUM=free
@@ -79,7 +92,10 @@ run: deps fingercap
 	  ./fingercap sequence --out $(OUT)/$${n}_nofriction.csv $$s || exit 1; \
 	  ./fingercap sequence --model act --friction --out $(OUT)/$${n}_friction.csv $$s || exit 1; \
 	done
-	@echo "results in $(OUT)/"
+	@for a in analysis/forces_*.ini analysis/reach_*.ini analysis/coupling_*.ini; do \
+	  echo "analysis $$a"; ./fingercap run $$a --force > /dev/null || exit 1; \
+	done
+	@echo "results in outputs/"
 
 clean:
-	rm -f src/*.o src/*.a tests/*.o tests/run_tests tests/bench fingercap
+	rm -f src/*.o src/*.a analysis/*.o tests/*.o tests/run_tests tests/bench fingercap

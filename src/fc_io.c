@@ -6,6 +6,7 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <sys/stat.h>
 #include <unistd.h>
 
 #include "fc_model.h"
@@ -27,10 +28,26 @@ void fc_prov_set(int argc, char **argv, const char *model_name, uint64_t checksu
 
 const char *fc_prov_command(void) { return prov_cmd; }
 
+void fc_prov_model(const char *model_name, uint64_t checksum, long seed) {
+  snprintf(prov_model, sizeof prov_model, "%s", model_name);
+  prov_sum = checksum;
+  prov_seed = seed;
+}
+
 void fc_prov_write(FILE *f, const char *prefix) {
   fprintf(f, "%sfingercap %s | model %s | params fnv1a64:%016llx | seed %ld\n", prefix, FC_VERSION, prov_model,
           (unsigned long long)prov_sum, prov_seed);
   fprintf(f, "%scommand: %s\n", prefix, prov_cmd);
+}
+
+int fc_prov_chunks(const char *keys[], const char *values[], char bufs[][512]) {
+  keys[0] = "Software"; snprintf(bufs[0], 512, "fingercap %s", FC_VERSION);
+  keys[1] = "fingercap model"; snprintf(bufs[1], 512, "%s", prov_model);
+  keys[2] = "fingercap params checksum"; snprintf(bufs[2], 512, "fnv1a64:%016llx", (unsigned long long)prov_sum);
+  keys[3] = "fingercap seed"; snprintf(bufs[3], 512, "%ld", prov_seed);
+  keys[4] = "fingercap command"; snprintf(bufs[4], 512, "%.500s", prov_cmd);
+  for (int i = 0; i < 5; i++) values[i] = bufs[i];
+  return 5;
 }
 
 #define MAXOPEN 64
@@ -81,6 +98,26 @@ void fc_out_abort(fc_out *o) {
 void fc_out_cleanup_all(void) {
   for (int i = 0; i < MAXOPEN; i++)
     if (open_list[i] && open_list[i]->tmp[0]) { remove(open_list[i]->tmp); open_list[i] = NULL; }
+}
+
+int fc_outdir_prepare(const char *dir, int force, char *err, size_t errsz) {
+  struct stat st;
+  if (stat(dir, &st) == 0) {
+    if (!S_ISDIR(st.st_mode)) { snprintf(err, errsz, "%s: exists and is not a folder", dir); return -1; }
+    if (!force) { snprintf(err, errsz, "%s: the output folder exists; pass --force to overwrite it", dir); return -1; }
+    return 0;
+  }
+  char buf[1024];
+  snprintf(buf, sizeof buf, "%s", dir);
+  for (char *p = buf + 1; *p; p++)
+    if (*p == '/') { *p = 0; mkdir(buf, 0777); *p = '/'; }
+  if (mkdir(buf, 0777) && errno != EEXIST) { snprintf(err, errsz, "%s: cannot create: %s", dir, strerror(errno)); return -1; }
+  return 0;
+}
+
+const char *fc_path(char *buf, size_t n, const char *dir, const char *name) {
+  snprintf(buf, n, "%s/%s", dir, name);
+  return buf;
 }
 
 void fc_progress(const char *what, long done, long total) {

@@ -16,8 +16,13 @@ typedef struct {
 /* the run's provenance, set once by main */
 void fc_prov_set(int argc, char **argv, const char *model_name, uint64_t checksum, long seed);
 const char *fc_prov_command(void);
+/* update the model and seed once they are known */
+void fc_prov_model(const char *model_name, uint64_t checksum, long seed);
 /* "# fingercap 0.1.0 | model human fnv1a64:... | seed 1 | command: ..." lines with a prefix */
 void fc_prov_write(FILE *f, const char *prefix);
+
+/* the provenance as PNG text chunks: fills keys/values (pointing into bufs), returns the count */
+int fc_prov_chunks(const char *keys[], const char *values[], char bufs[][512]);
 
 /* path "-" writes to stdout directly */
 int fc_out_open(fc_out *o, const char *path);
@@ -25,6 +30,12 @@ int fc_out_commit(fc_out *o);  /* fclose + rename; -1 on any write error (the fi
 void fc_out_abort(fc_out *o);  /* remove the temporary file */
 /* remove every uncommitted temporary file (signal handler and error exits) */
 void fc_out_cleanup_all(void);
+
+/* an output folder: created (with parents) when missing; an existing one is refused unless
+   force. 0, or -1 with message. */
+int fc_outdir_prepare(const char *dir, int force, char *err, size_t errsz);
+/* a file in a folder: "dir/name" into buf */
+const char *fc_path(char *buf, size_t n, const char *dir, const char *name);
 
 /* progress bar on stderr when it is a terminal; silent otherwise */
 void fc_progress(const char *what, long done, long total);

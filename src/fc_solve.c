@@ -108,16 +108,20 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
   for (it = 0; it < m->max_iter; it++) {
     double U = fc_net_energy(m, ld, dr, v, g, H, NULL);
 
-    // reduced Hessian, made positive definite by a diagonal shift where it is not (the Cholesky
-    // factorisation is the test)
+    // the Hessian on the directions the working set leaves free (a variable held by an active
+    // bound is out), made positive definite by a diagonal shift where it is not: the Cholesky
+    // factorisation is the test. Curvature along a held direction does not matter there.
     double dmax = 0;
     for (int a = 0; a < nf; a++) if (fabs(H[fr[a] * nv + fr[a]]) > dmax) dmax = fabs(H[fr[a] * nv + fr[a]]);
     double tau = 1e-13 * (dmax > 1 ? dmax : 1);
-    gsl_matrix_view Hv = gsl_matrix_view_array(Hr, (size_t)nf, (size_t)nf);
+    int held[FC_MAXV] = {0}, sub[FC_MAXV], ns = 0;
+    for (int k = 0; k < c.n; k++) if (act[k] && c.i[k][1] < 0) held[pos[c.i[k][0]]] = 1;
+    for (int a = 0; a < nf; a++) if (!held[a]) sub[ns++] = a;
+    gsl_matrix_view Hv = gsl_matrix_view_array(Hr, (size_t)ns, (size_t)ns);
     for (int tries = 0;; tries++) {
-      for (int a = 0; a < nf; a++)
-        for (int b = 0; b < nf; b++) Hr[a * nf + b] = H[fr[a] * nv + fr[b]] + (a == b ? tau : 0);
-      if (nf == 0 || gsl_linalg_cholesky_decomp1(&Hv.matrix) == GSL_SUCCESS) break;
+      for (int a = 0; a < ns; a++)
+        for (int b = 0; b < ns; b++) Hr[a * ns + b] = H[fr[sub[a]] * nv + fr[sub[b]]] + (a == b ? tau : 0);
+      if (ns == 0 || gsl_linalg_cholesky_decomp1(&Hv.matrix) == GSL_SUCCESS) break;
       if (tries > 60) { info->status = FC_LINE_SEARCH; goto done; }
       tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
     }
@@ -285,7 +289,7 @@ int fc_solve_path(const fc_model *m, const fc_load *ld, const fc_drive *da, cons
                   double *v, fc_info *inf) {
   const int nv = fc_nvars(m);
   double lam = 0, h = 1;
-  int code = FC_CONVERGED;
+  int code = FC_CONVERGED, tries = 0;
   while (lam < 1) {
     double lt = lam + h > 1 ? 1 : lam + h;
     fc_drive dt;
@@ -296,15 +300,19 @@ int fc_solve_path(const fc_model *m, const fc_load *ld, const fc_drive *da, cons
     int s = fc_solve_at(m, ld, &dt, fixed, vt, inf);
     double dq = 0;
     for (int j = 0; j < FC_NJ; j++) if (fabs(vt[j] - v[j]) > dq) dq = fabs(vt[j] - v[j]);
-    if (s == FC_CONVERGED && (dq <= m->cont_dq_max || h <= m->cont_h_min)) {
+    /* a step that still moves the posture by more than the limit at 1e-3 of the load is a jump
+       between branches (snap-through): taken, and reported */
+    const double h_snap = 1e-3;
+    if (s == FC_CONVERGED && (dq <= m->cont_dq_max || h <= h_snap)) {
       if (dq > m->cont_dq_max) { inf->snap = 1; inf->snap_lambda = lt; }
       memcpy(v, vt, sizeof(double) * (size_t)nv);
       lam = lt;
       inf->steps++;
       if (inf->iterations - its0 <= 6 && dq < 0.5 * m->cont_dq_max) h *= 2;
     } else {
-      if (h <= m->cont_h_min) { code = s != FC_CONVERGED ? s : FC_CONT_FAILED; break; }
-      h *= 0.25;
+      if (h <= m->cont_h_min || ++tries > 4000) { code = s != FC_CONVERGED ? s : FC_CONT_FAILED; break; }
+      h *= s == FC_CONVERGED ? 0.5 : 0.25;
+      if (s == FC_CONVERGED && h < h_snap) h = h_snap;
       if (h < m->cont_h_min) h = m->cont_h_min;
     }
   }

@@ -11,6 +11,7 @@
 #include "fc_model.h"
 #include "fc_posture.h"
 #include "fc_solve.h"
+#include "fc_run.h"
 
 static const double DEG = M_PI / 180.0;
 #define EXIT_BADINPUT 2
@@ -35,6 +36,13 @@ static const char *USAGE =
     "                     [--out FILE] PROTOCOL\n"
     "  fingercap sequence [--model M] [--friction|--no-friction] [--out FILE] SEQUENCE\n"
     "  fingercap params [--model M] [--out FILE]\n"
+    "  fingercap run ANALYSIS.ini [--out DIR] [--threads N] [--seed S] [--samples N] [--model M] [--force]\n"
+    "  fingercap forces --posture P [--without T,...] [--bounds FILE] [--contact pin|weld] [--kenv K] [--passive]\n"
+    "                   [--samples N] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
+    "  fingercap reach [--samples N] [--space tension|excursion] [--excursion-max MM] [--without T,...]\n"
+    "                  [--bounds FILE] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
+    "  fingercap coupling [--fingers N] [--arm-pm MM] [--stiff-pm NMM] [--fdp-pull MM] [--ed-pull MM] [--steps N]\n"
+    "                     [--samples N] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
     "  fingercap --help | CMD --help | --version\n"
     "TENDON is one of FDP FDS ED LUM DI PI. M is a built-in set (human, brook, vc1998, act) or a\n"
     "parameter file. POSTURE is ab,mcp,pip,dip in degrees, a name from postures/, or a file.\n";
@@ -390,6 +398,71 @@ static int cmd_sequence(int argc, char **argv, int a0) {
   return 0;
 }
 
+/* ------------------------------------------------------------------ analyses */
+
+static int whole(const char *s, long lo, long hi, long *v) {
+  double x;
+  if (parse_double(s, &x, (double)lo, (double)hi) || x != floor(x)) return 1;
+  *v = (long)x;
+  return 0;
+}
+
+static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
+  fc_job j;
+  char err[1200];
+  fc_job_type type = !strcmp(cmd, "forces") ? FC_JOB_FORCES : !strcmp(cmd, "reach") ? FC_JOB_REACH : FC_JOB_COUPLING;
+  int from_file = !strcmp(cmd, "run");
+  fc_job_default(&j, type);
+  int i = a0;
+  if (from_file) {
+    if (i >= argc || !strncmp(argv[i], "--", 2)) {
+      if (i < argc && !strcmp(argv[i], "--help")) { fputs(USAGE, stdout); return 0; }
+      return bad("run: missing ANALYSIS.ini (see fingercap --help)%s%s", "", "");
+    }
+    if (fc_job_load(argv[i], &j, err, sizeof err)) return bad("%s%s", err, "");
+    i++;
+  }
+  for (; i < argc; i++) {
+    const char *a = argv[i];
+    long n;
+    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
+    if (!strcmp(a, "--force")) { j.force = 1; continue; }
+    if (!strcmp(a, "--json")) { j.json = 1; continue; }
+    if (!strcmp(a, "--passive") && type == FC_JOB_FORCES && !from_file) { j.passive = 1; continue; }
+    if (strncmp(a, "--", 2)) return bad("%s: unexpected argument %s", cmd, a);
+    if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
+    const char *v = argv[++i];
+    if (!strcmp(a, "--model")) snprintf(j.model, sizeof j.model, "%s", v);
+    else if (!strcmp(a, "--out")) snprintf(j.out, sizeof j.out, "%s", v);
+    else if (!strcmp(a, "--threads")) { if (whole(v, 1, 256, &n)) return bad("--threads %s: expected 1..256%s", v, ""); j.threads = (int)n; }
+    else if (!strcmp(a, "--seed")) { if (whole(v, 0, 2147483647L, &n)) return bad("--seed %s: expected a whole number >= 0%s", v, ""); j.seed = n; }
+    else if (!strcmp(a, "--samples")) { if (whole(v, 0, 100000000L, &n)) return bad("--samples %s: expected a whole number of samples%s", v, ""); j.samples = (int)n; }
+    else if (from_file) return bad("run: option %s belongs in the analysis file%s", a, "");
+    else if (!strcmp(a, "--posture") && type == FC_JOB_FORCES) snprintf(j.posture, sizeof j.posture, "%s", v);
+    else if (!strcmp(a, "--without") && type != FC_JOB_COUPLING) { if (fc_job_without(v, j.without, err, sizeof err)) return bad("--without %s: %s", v, err); }
+    else if (!strcmp(a, "--bounds") && type != FC_JOB_COUPLING) { if (fc_job_bounds(v, j.tlo, j.thi, err, sizeof err)) return bad("%s%s", err, ""); }
+    else if (!strcmp(a, "--contact") && type == FC_JOB_FORCES) {
+      if (!strcmp(v, "pin")) j.contact = FC_CONTACT_PIN; else if (!strcmp(v, "weld")) j.contact = FC_CONTACT_WELD;
+      else return bad("--contact %s: expected pin or weld%s", v, "");
+    }
+    else if (!strcmp(a, "--kenv") && type == FC_JOB_FORCES) { if (parse_double(v, &j.k_env, 1e-6, 1e9)) return bad("--kenv %s: expected a stiffness in N/mm%s", v, ""); }
+    else if (!strcmp(a, "--space") && type == FC_JOB_REACH) { if (strcmp(v, "tension") && strcmp(v, "excursion")) return bad("--space %s: expected tension or excursion%s", v, ""); j.space_excursion = !strcmp(v, "excursion"); }
+    else if (!strcmp(a, "--excursion-max") && type == FC_JOB_REACH) { if (parse_double(v, &j.exc_max, 1e-6, 50)) return bad("--excursion-max %s: expected 0 < mm <= 50%s", v, ""); }
+    else if (!strcmp(a, "--fingers") && type == FC_JOB_COUPLING) { if (whole(v, 1, 1000000, &n)) return bad("--fingers %s: expected 1..1e6%s", v, ""); j.fingers = (int)n; }
+    else if (!strcmp(a, "--arm-pm") && type == FC_JOB_COUPLING) { if (parse_double(v, &j.arm_pm, 0, 10)) return bad("--arm-pm %s: expected 0..10 mm%s", v, ""); }
+    else if (!strcmp(a, "--stiff-pm") && type == FC_JOB_COUPLING) { if (parse_double(v, &j.stiff_pm, 0, 1e4)) return bad("--stiff-pm %s: expected 0..1e4 N mm/rad%s", v, ""); }
+    else if (!strcmp(a, "--fdp-pull") && type == FC_JOB_COUPLING) { if (parse_double(v, &j.pull_fdp, 1e-6, 50)) return bad("--fdp-pull %s: expected 0 < mm <= 50%s", v, ""); }
+    else if (!strcmp(a, "--ed-pull") && type == FC_JOB_COUPLING) { if (parse_double(v, &j.pull_ed, 1e-6, 50)) return bad("--ed-pull %s: expected 0 < mm <= 50%s", v, ""); }
+    else if (!strcmp(a, "--steps") && type == FC_JOB_COUPLING) { if (whole(v, 2, 10000, &n)) return bad("--steps %s: expected 2..10000%s", v, ""); j.steps = (int)n; }
+    else return bad("%s: unknown option %s", cmd, a);
+  }
+  fc_prov_set(argc, argv, j.model, 0, j.seed);
+  int rc = fc_job_run(&j, stdout, err, sizeof err);
+  if (rc == 2) return bad("%s%s", err, "");
+  if (rc) { fprintf(stderr, "fingercap: %s: %s\n", cmd, err); fc_out_cleanup_all(); }
+  return rc;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
   if (!strcmp(argv[1], "--version")) { printf("fingercap %s\n", FC_VERSION); return 0; }
@@ -397,5 +470,7 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "params")) return cmd_params(argc, argv, 2);
   if (!strcmp(argv[1], "simulate")) return cmd_simulate(argc, argv, 2);
   if (!strcmp(argv[1], "sequence")) return cmd_sequence(argc, argv, 2);
-  return bad("unknown command '%s' (expected solve, simulate, sequence, params; see fingercap --help)%s", argv[1], "");
+  if (!strcmp(argv[1], "run") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
+    return cmd_analysis(argc, argv, 2, argv[1]);
+  return bad("unknown command '%s' (expected solve, simulate, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
 }

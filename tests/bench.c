@@ -14,6 +14,8 @@
 #include <gsl/gsl_rng.h>
 
 #include "fc_dyn.h"
+#include "fc_forces.h"
+#include "fc_reach.h"
 
 static double now(void) {
   struct timespec t;
@@ -108,6 +110,59 @@ int main(int argc, char **argv) {
   printf("bench: ratio_bdf %.0f x\n", rate_a / rate_d);
   printf("bench: max_angle_diff_deg %.2g deg\n", diff_c * D);
   printf("bench: max_angle_diff_bdf_deg %.2g deg\n", diff_d * D);
+  // issue 3: one posture's zonotope hull and all its LPs; reachable-set throughput; nonlinear set
+  {
+    fc_forces_opts o;
+    fc_forces_opts_default(&m, &o);
+    o.nsamples = 0;
+    fc_forces r;
+    char err[256];
+    if (fc_forces_run(&m, &o, &r, err, sizeof err)) { printf("forces failed: %s\n", err); return 1; }
+    static double dirs[226][3];
+    int nd = fc_directions(dirs, 200);
+    double best = 1e300;
+    for (int rep = 0; rep < 5; rep++) {
+      double t1 = now();
+      double *fv, *tv, v, t[FC_NT];
+      int nv = fc_fmap_vertices(&r.compliant.map, &fv, &tv);
+      fc_hull h;
+      fc_hull3(fv, nv, &h, err, sizeof err);
+      for (int k = 0; k < nd; k++) fc_fmap_support(&r.compliant.map, dirs[k], &v, t);
+      for (int k = 0; k < 12; k++) { double d[3] = {0, 0, 0}; d[(k / 2) % 3] = k % 2 ? -1 : 1; fc_fmap_support(&r.compliant.map, d, &v, t); }
+      for (int k = 0; k < 6; k++) { double d[3] = {0, 0, 0}; d[k / 2] = k % 2 ? -1 : 1; fc_fmap_strict(&r.compliant.map, d, &v, t); }
+      double target[3] = {0, 5, 0};
+      fc_fmap_min_effort(&r.compliant.map, target, m.fmax, 0, &v, t);
+      fc_fmap_min_effort(&r.compliant.map, target, m.fmax, 1, &v, t);
+      double dt = now() - t1;
+      if (dt < best) best = dt;
+      fc_hull_free(&h); free(fv); free(tv);
+    }
+    fc_forces_free(&r);
+    double t1 = now();
+    o.nsamples = 10000; o.threads = 2;
+    if (fc_forces_run(&m, &o, &r, err, sizeof err)) { printf("forces failed: %s\n", err); return 1; }
+    double tnl = now() - t1;
+    fc_forces_free(&r);
+    double lo[FC_NT], hi[FC_NT];
+    for (int t = 0; t < FC_NT; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+    fc_reach rr;
+    t1 = now();
+    fc_reach_run(&m, 20000, 0, lo, hi, 1, 1, &rr, err, sizeof err);
+    double t1t = now() - t1;
+    fc_reach_free(&rr);
+    t1 = now();
+    fc_reach_run(&m, 100000, 0, lo, hi, 1, 2, &rr, err, sizeof err);
+    double t2t = now() - t1;
+    int rfail = rr.nfail;
+    fc_reach_free(&rr);
+    printf("\nanalyses: zonotope hull + %d support LPs + 6 strict + 2 least-effort LPs %.3f ms; reach 20000 samples on 1 thread %.2f s, 1e5 on 2 threads %.2f s (%d failed); nonlinear set 1e4 samples %.2f s\n",
+           nd + 12, best * 1e3, t1t, t2t, rfail, tnl);
+    printf("bench: polytope_ms %.3f ms\n", best * 1e3);
+    printf("bench: reach_solves_per_s_1t %.0f 1/s\n", 20000 / t1t);
+    printf("bench: reach_solves_per_s_2t %.0f 1/s\n", 100000 / t2t);
+    printf("bench: reach_1e5_s %.2f s\n", t2t);
+    printf("bench: nonlinear_1e4_s %.2f s\n", tnl);
+  }
   fc_model_free(&m);
   return fails || wfails ? 1 : 0;
 }

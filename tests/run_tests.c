@@ -2,7 +2,7 @@
 #include "fc_test.h"
 
 int main(void) {
-  int (*groups[])(int *) = {test_forms_group, test_energy_group, test_params_group, test_solver_group, test_cli_group, test_dyn_group};
+  int (*groups[])(int *) = {test_forms_group, test_energy_group, test_params_group, test_solver_group, test_cli_group, test_analysis_group, test_dyn_group};
   int total = 0, failed = 0;
   for (int g = 0; g < FC_N(groups); g++) {
     int n = 0;

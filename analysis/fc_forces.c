@@ -1,0 +1,403 @@
+/* fc_forces.c: the two feasible-force definitions at a posture as affine maps of the tension box,
+ * their vertices and hulls, the full model at the box corners and at Sobol samples, and the LPs
+ * (maximal force along a direction, strictly in a direction, least effort for a target). */
+#include "fc_forces.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_qrng.h>
+
+#include "fc_lp.h"
+
+void fc_forces_opts_default(const fc_model *m, fc_forces_opts *o) {
+  memset(o, 0, sizeof *o);
+  for (int t = 0; t < FC_NT; t++) { o->tlo[t] = m->fmin; o->thi[t] = m->fmax[t]; }
+  o->q[FC_MCP] = 45 * M_PI / 180; o->q[FC_PIP] = 45 * M_PI / 180; o->q[FC_DIP] = 10 * M_PI / 180;
+  o->contact = FC_CONTACT_PIN;
+  o->k_env = m->k_env;
+  o->t_lin = 10;
+  o->nsamples = 1000;
+  o->threads = 1;
+}
+
+/* ------------------------------------------------------------------ the full model */
+
+/* tendon torques of the extensor network locked at q under tensions t (N mm) */
+static int locked_tau(const fc_model *m, const double q[FC_NJ], const double t[FC_NT], double tau[FC_NJ]) {
+  fc_load ld;
+  fc_load_init(m, &ld);
+  memcpy(ld.q_ref, q, sizeof ld.q_ref);
+  for (int i = 0; i < FC_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
+  fc_load_prepare(m, &ld);
+  fc_state st;
+  if (fc_solve(m, &ld, 1, &st) != FC_CONVERGED) return -1;
+  memcpy(tau, st.net.tau_tendon, sizeof(double) * FC_NJ);
+  return 0;
+}
+
+/* the compliant definition's truth: the fingertip in contact at q, tensions t as hanging weights,
+   joints free against their springs (resting at q): the tared force, base frame */
+static int contact_force(const fc_model *m, const fc_forces_opts *o, const double t[FC_NT], double f[3], double q_out[FC_NJ]) {
+  fc_load ld;
+  fc_load_init(m, &ld);
+  memcpy(ld.q_ref, o->q, sizeof ld.q_ref);
+  memcpy(ld.q_rest, o->q, sizeof ld.q_rest);
+  ld.contact = o->contact;
+  ld.k_env = o->k_env;
+  for (int i = 0; i < FC_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
+  fc_load_prepare(m, &ld);
+  fc_state st;
+  if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) return -1;
+  memcpy(f, st.ft_base, sizeof(double) * 3);
+  if (q_out) memcpy(q_out, st.v, sizeof(double) * FC_NJ);
+  return 0;
+}
+
+/* ------------------------------------------------------------------ small linear algebra */
+
+static double det3(const double A[3][3]) {
+  return A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+         A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+}
+
+/* the null vector of the 3x4 Jacobian: signed 3x3 minors, normalised */
+static void null_of_J(const double J[3][FC_NJ], double n[FC_NJ]) {
+  double s = 0;
+  for (int k = 0; k < FC_NJ; k++) {
+    double A[3][3];
+    for (int r = 0; r < 3; r++) for (int c = 0, cc = 0; c < FC_NJ; c++) if (c != k) A[r][cc++] = J[r][c];
+    n[k] = (k % 2 ? -1 : 1) * det3(A);
+    s += n[k] * n[k];
+  }
+  s = sqrt(s);
+  for (int k = 0; k < FC_NJ; k++) n[k] /= s > 0 ? s : 1;
+}
+
+/* P = (J J^T)^-1 J: the force whose J^T f is a torque in the range of J^T */
+static int pinv_J(const double J[3][FC_NJ], double P[3][FC_NJ]) {
+  double A[3][3], B[3][3];
+  for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) { double s = 0; for (int k = 0; k < FC_NJ; k++) s += J[a][k] * J[b][k]; A[a][b] = s; }
+  double d = det3(A);
+  if (fabs(d) < 1e-12) return -1;
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      int a1 = (b + 1) % 3, a2 = (b + 2) % 3, b1 = (a + 1) % 3, b2 = (a + 2) % 3;
+      B[a][b] = (A[a1][b1] * A[a2][b2] - A[a1][b2] * A[a2][b1]) / d;
+    }
+  for (int a = 0; a < 3; a++) for (int k = 0; k < FC_NJ; k++) { double s = 0; for (int b = 0; b < 3; b++) s += B[a][b] * J[b][k]; P[a][k] = s; }
+  return 0;
+}
+
+static void fmap_eval(const fc_fmap *fm, const double t[FC_NT], double f[3]) {
+  for (int c = 0; c < 3; c++) { double s = fm->f0[c]; for (int i = 0; i < FC_NT; i++) s += fm->F[c][i] * t[i]; f[c] = s; }
+}
+
+/* ------------------------------------------------------------------ vertices */
+
+int fc_fmap_vertices(const fc_fmap *fm, double **forces, double **tensions) {
+  const int nc = 1 << FC_NT;
+  double *fv = malloc(sizeof(double) * 3 * (size_t)(FC_NT * nc));
+  double *tv = malloc(sizeof(double) * FC_NT * (size_t)(FC_NT * nc));
+  if (!fv || !tv) { free(fv); free(tv); return -1; }
+  int n = 0;
+  if (fm->nE == 0) {
+    // a zonotope: the images of the box's corners
+    for (int k = 0; k < nc; k++) {
+      double t[FC_NT];
+      for (int i = 0; i < FC_NT; i++) t[i] = (k >> i) & 1 ? fm->thi[i] : fm->tlo[i];
+      fmap_eval(fm, t, fv + 3 * n);
+      memcpy(tv + FC_NT * n, t, sizeof t);
+      n++;
+    }
+  } else {
+    // the box cut by the hyperplane E t = e: its vertices lie on the box's edges (and corners)
+    for (int i = 0; i < FC_NT; i++) /* the free coordinate along the edge */
+      for (int k = 0; k < nc; k++) {
+        if ((k >> i) & 1) continue;
+        double t[FC_NT], s = fm->e;
+        for (int j = 0; j < FC_NT; j++) if (j != i) { t[j] = (k >> j) & 1 ? fm->thi[j] : fm->tlo[j]; s -= fm->E[j] * t[j]; }
+        if (fm->thi[i] == fm->tlo[i]) {
+          /* a fixed tendon: its "edge" is a point, on the plane only if the residual vanishes */
+          t[i] = fm->tlo[i];
+          if (fabs(s - fm->E[i] * t[i]) > 1e-9 * (1 + fabs(fm->e))) continue;
+        } else {
+          if (fabs(fm->E[i]) < 1e-300) continue;
+          t[i] = s / fm->E[i];
+          double tol = 1e-12 * (fm->thi[i] - fm->tlo[i]);
+          if (t[i] < fm->tlo[i] - tol || t[i] > fm->thi[i] + tol) continue;
+          if (t[i] < fm->tlo[i]) t[i] = fm->tlo[i];
+          if (t[i] > fm->thi[i]) t[i] = fm->thi[i];
+        }
+        fmap_eval(fm, t, fv + 3 * n);
+        memcpy(tv + FC_NT * n, t, sizeof t);
+        n++;
+      }
+  }
+  *forces = fv;
+  *tensions = tv;
+  return n;
+}
+
+/* ------------------------------------------------------------------ LPs */
+
+/* variables t (6) and, when extra, one more; rows: the equality E, then caller rows on f */
+static int lp_over_box(const fc_fmap *fm, const double c_t[FC_NT], int nrows, const double (*rows_f)[3], const double *rhs_f,
+                       int maximize, double *obj, double t[FC_NT]) {
+  double A[8 * FC_NT], rlo[8], rhi[8];
+  int m = 0;
+  if (fm->nE) { for (int i = 0; i < FC_NT; i++) A[m * FC_NT + i] = fm->E[i]; rlo[m] = rhi[m] = fm->e; m++; }
+  for (int r = 0; r < nrows; r++) {
+    /* row . f = rhs  ->  (row F) t = rhs - row . f0 */
+    double b = rhs_f[r];
+    for (int c = 0; c < 3; c++) b -= rows_f[r][c] * fm->f0[c];
+    for (int i = 0; i < FC_NT; i++) { double s = 0; for (int c = 0; c < 3; c++) s += rows_f[r][c] * fm->F[c][i]; A[m * FC_NT + i] = s; }
+    rlo[m] = rhi[m] = b;
+    m++;
+  }
+  fc_lp lp = {FC_NT, m, c_t, A, rlo, rhi, fm->tlo, fm->thi, maximize};
+  double x[FC_NT];
+  int s = fc_lp_solve(&lp, x, obj);
+  if (s == FC_LP_OPTIMAL) memcpy(t, x, sizeof x);
+  return s == FC_LP_OPTIMAL ? 0 : s == FC_LP_INFEASIBLE ? 1 : -1;
+}
+
+int fc_fmap_support(const fc_fmap *fm, const double d[3], double *val, double t[FC_NT]) {
+  double c[FC_NT];
+  for (int i = 0; i < FC_NT; i++) c[i] = d[0] * fm->F[0][i] + d[1] * fm->F[1][i] + d[2] * fm->F[2][i];
+  double obj;
+  int s = lp_over_box(fm, c, 0, NULL, NULL, 1, &obj, t);
+  if (s == 0) *val = obj + d[0] * fm->f0[0] + d[1] * fm->f0[1] + d[2] * fm->f0[2];
+  return s;
+}
+
+static void orthonormal_pair(const double d[3], double u1[3], double u2[3]) {
+  double a[3] = {1, 0, 0};
+  if (fabs(d[0]) > 0.6) { a[0] = 0; a[1] = 1; }
+  double s = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
+  for (int c = 0; c < 3; c++) u1[c] = a[c] - s * d[c];
+  double n = sqrt(u1[0] * u1[0] + u1[1] * u1[1] + u1[2] * u1[2]);
+  for (int c = 0; c < 3; c++) u1[c] /= n;
+  u2[0] = d[1] * u1[2] - d[2] * u1[1];
+  u2[1] = d[2] * u1[0] - d[0] * u1[2];
+  u2[2] = d[0] * u1[1] - d[1] * u1[0];
+}
+
+int fc_fmap_strict(const fc_fmap *fm, const double d[3], double *val, double t[FC_NT]) {
+  double u[2][3], rhs[2] = {0, 0};
+  orthonormal_pair(d, u[0], u[1]);
+  double c[FC_NT];
+  for (int i = 0; i < FC_NT; i++) c[i] = d[0] * fm->F[0][i] + d[1] * fm->F[1][i] + d[2] * fm->F[2][i];
+  double obj;
+  int s = lp_over_box(fm, c, 2, (const double(*)[3])u, rhs, 1, &obj, t);
+  if (s != 0) return s;
+  *val = obj + d[0] * fm->f0[0] + d[1] * fm->f0[1] + d[2] * fm->f0[2];
+  /* the line meets the set only at or behind zero: no force in that direction */
+  if (*val <= 1e-9) return 1;
+  return 0;
+}
+
+int fc_fmap_min_effort(const fc_fmap *fm, const double target[3], const double fmax[FC_NT], int which, double *val, double t[FC_NT]) {
+  static const double I3[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
+  if (which == 0) {
+    double c[FC_NT];
+    for (int i = 0; i < FC_NT; i++) c[i] = 1 / fmax[i];
+    return lp_over_box(fm, c, 3, I3, target, 0, val, t);
+  }
+  /* minimise s with t_i / Fmax_i <= s: variables (t, s) */
+  const int n = FC_NT + 1;
+  double A[12 * 7], rlo[12], rhi[12], c[7] = {0}, xlo[7], xhi[7], x[7];
+  int m = 0;
+  for (int i = 0; i < FC_NT; i++) { xlo[i] = fm->tlo[i]; xhi[i] = fm->thi[i]; }
+  xlo[FC_NT] = 0; xhi[FC_NT] = 1e6; c[FC_NT] = 1;
+  memset(A, 0, sizeof A);
+  if (fm->nE) { for (int i = 0; i < FC_NT; i++) A[m * n + i] = fm->E[i]; rlo[m] = rhi[m] = fm->e; m++; }
+  for (int r = 0; r < 3; r++) {
+    for (int i = 0; i < FC_NT; i++) A[m * n + i] = fm->F[r][i];
+    rlo[m] = rhi[m] = target[r] - fm->f0[r];
+    m++;
+  }
+  for (int i = 0; i < FC_NT; i++) { A[m * n + i] = 1 / fmax[i]; A[m * n + FC_NT] = -1; rlo[m] = -1e30; rhi[m] = 0; m++; }
+  fc_lp lp = {n, m, c, A, rlo, rhi, xlo, xhi, 0};
+  int s = fc_lp_solve(&lp, x, val);
+  if (s == FC_LP_OPTIMAL) memcpy(t, x, sizeof(double) * FC_NT);
+  return s == FC_LP_OPTIMAL ? 0 : s == FC_LP_INFEASIBLE ? 1 : -1;
+}
+
+int fc_directions(double (*d)[3], int n_fib) {
+  int n = 0;
+  for (int a = -1; a <= 1; a++)
+    for (int b = -1; b <= 1; b++)
+      for (int c = -1; c <= 1; c++) {
+        if (!a && !b && !c) continue;
+        double s = sqrt((double)(a * a + b * b + c * c));
+        d[n][0] = a / s; d[n][1] = b / s; d[n][2] = c / s;
+        n++;
+      }
+  const double ga = M_PI * (3 - sqrt(5.0));
+  for (int i = 0; i < n_fib; i++) {
+    double z = 1 - 2 * (i + 0.5) / n_fib, r = sqrt(1 - z * z);
+    d[n][0] = r * cos(ga * i); d[n][1] = r * sin(ga * i); d[n][2] = z;
+    n++;
+  }
+  return n;
+}
+
+/* ------------------------------------------------------------------ the analysis */
+
+static int finish_set(fc_fset *s, char *err, size_t errsz) {
+  s->nverts = fc_fmap_vertices(&s->map, &s->verts, &s->vtens);
+  if (s->nverts < 0) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (s->nverts == 0) { memset(&s->hull, 0, sizeof s->hull); s->hull.dim = -1; return 0; } /* empty: no tension satisfies the equality */
+  return fc_hull3(s->verts, s->nverts, &s->hull, err, errsz);
+}
+
+int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz) {
+  memset(r, 0, sizeof *r);
+  r->opt = *o;
+  fc_kin k;
+  fc_kin_eval(m, o->q, &k);
+  memcpy(r->J, k.J, sizeof r->J);
+  memcpy(r->R, k.R, sizeof r->R);
+  double t0[FC_NT];
+  /* the linearisation point is uniform t_lin whatever the bounds: the maps are the finger's at
+     this posture, the bounds only the box they are applied to (so a smaller box, a removed
+     tendon, can never give a larger set) */
+  for (int i = 0; i < FC_NT; i++) t0[i] = o->t_lin;
+
+  // static: the locked network's torque map (piecewise linear; exact in the slack pattern at t0)
+  double tau0[FC_NJ];
+  if (locked_tau(m, o->q, t0, tau0)) { snprintf(err, errsz, "the locked network did not converge at the linearisation point"); return -1; }
+  for (int i = 0; i < FC_NT; i++) {
+    double t1[FC_NT], tau1[FC_NJ], h = 1e-3 * o->t_lin;
+    memcpy(t1, t0, sizeof t1);
+    t1[i] += h;
+    if (locked_tau(m, o->q, t1, tau1)) { snprintf(err, errsz, "the locked network did not converge"); return -1; }
+    for (int j = 0; j < FC_NJ; j++) r->M[j][i] = (tau1[j] - tau0[j]) / h;
+  }
+  double tau_off[FC_NJ];
+  for (int j = 0; j < FC_NJ; j++) {
+    double s = tau0[j];
+    for (int i = 0; i < FC_NT; i++) s -= r->M[j][i] * t0[i];
+    tau_off[j] = s + (o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0);
+  }
+  double n[FC_NJ], P[3][FC_NJ];
+  null_of_J(r->J, n);
+  if (pinv_J(r->J, P)) { snprintf(err, errsz, "the fingertip Jacobian is singular at this posture"); return -1; }
+  fc_fmap *sm = &r->stat.map;
+  memcpy(sm->tlo, o->tlo, sizeof sm->tlo);
+  memcpy(sm->thi, o->thi, sizeof sm->thi);
+  sm->nE = 1;
+  sm->e = 0;
+  for (int j = 0; j < FC_NJ; j++) sm->e -= n[j] * tau_off[j];
+  for (int i = 0; i < FC_NT; i++) {
+    double s = 0;
+    for (int j = 0; j < FC_NJ; j++) s += n[j] * r->M[j][i];
+    sm->E[i] = s;
+    for (int c = 0; c < 3; c++) { double u = 0; for (int j = 0; j < FC_NJ; j++) u += P[c][j] * r->M[j][i]; sm->F[c][i] = u; }
+  }
+  for (int c = 0; c < 3; c++) { double u = 0; for (int j = 0; j < FC_NJ; j++) u += P[c][j] * tau_off[j]; sm->f0[c] = u; }
+  if (finish_set(&r->stat, err, errsz)) return -1;
+  // the network at every static vertex against the linear map (slack changes the sharing)
+  for (int v = 0; v < r->stat.nverts; v++) {
+    double tau[FC_NJ];
+    if (locked_tau(m, o->q, r->stat.vtens + FC_NT * v, tau)) continue;
+    double dev = 0;
+    for (int j = 0; j < FC_NJ; j++) {
+      double lin = tau_off[j] - (o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0);
+      for (int i = 0; i < FC_NT; i++) lin += r->M[j][i] * r->stat.vtens[FC_NT * v + i];
+      dev += (tau[j] - lin) * (tau[j] - lin);
+    }
+    /* as a force: the torque error through the pseudo-inverse's scale (N per N mm) */
+    double pn = 0;
+    for (int c = 0; c < 3; c++) for (int j = 0; j < FC_NJ; j++) pn += P[c][j] * P[c][j];
+    dev = sqrt(dev) * sqrt(pn);
+    if (dev > r->stat.check_dev) r->stat.check_dev = dev;
+  }
+
+  // compliant: tangent of the full contact steady state at t0, through the tare
+  double f0[3], fp[3], fm_[3];
+  if (contact_force(m, o, t0, f0, r->q_reached)) { snprintf(err, errsz, "the contact steady state did not converge at the linearisation point"); return -1; }
+  fc_fmap *cm = &r->compliant.map;
+  memcpy(cm->tlo, o->tlo, sizeof cm->tlo);
+  memcpy(cm->thi, o->thi, sizeof cm->thi);
+  cm->nE = 0;
+  double G2[3][FC_NT];
+  for (int pass = 0; pass < 2; pass++) {
+    double h = (pass ? 1e-2 : 1e-3) * o->t_lin;
+    for (int i = 0; i < FC_NT; i++) {
+      double t1[FC_NT];
+      memcpy(t1, t0, sizeof t1);
+      t1[i] = t0[i] + h;
+      if (contact_force(m, o, t1, fp, NULL)) { snprintf(err, errsz, "the contact steady state did not converge"); return -1; }
+      t1[i] = t0[i] - h;
+      if (contact_force(m, o, t1, fm_, NULL)) { snprintf(err, errsz, "the contact steady state did not converge"); return -1; }
+      for (int c = 0; c < 3; c++) (pass ? G2 : cm->F)[c][i] = (fp[c] - fm_[c]) / (2 * h);
+    }
+  }
+  for (int c = 0; c < 3; c++)
+    for (int i = 0; i < FC_NT; i++) if (fabs(G2[c][i] - cm->F[c][i]) > r->lin_step_check) r->lin_step_check = fabs(G2[c][i] - cm->F[c][i]);
+  /* the tangent of the tared force: f(t) = f_tared(t0) + G (t - t0) */
+  for (int c = 0; c < 3; c++) { double s = f0[c]; for (int i = 0; i < FC_NT; i++) s -= cm->F[c][i] * t0[i]; cm->f0[c] = s; }
+  if (finish_set(&r->compliant, err, errsz)) return -1;
+
+  // the full model at the corners and at Sobol samples of the box: the nonlinear set
+  const int nc = r->compliant.nverts, ns = o->nsamples;
+  double *tens = malloc(sizeof(double) * FC_NT * (size_t)(nc + ns));
+  r->nl_forces = malloc(sizeof(double) * 3 * (size_t)(nc + ns));
+  int *ok = calloc((size_t)(nc + ns), sizeof(int));
+  if (!tens || !r->nl_forces || !ok) { free(tens); free(ok); snprintf(err, errsz, "out of memory"); return -1; }
+  memcpy(tens, r->compliant.vtens, sizeof(double) * FC_NT * (size_t)nc);
+  if (ns > 0) {
+    gsl_qrng *qr = gsl_qrng_alloc(gsl_qrng_sobol, FC_NT);
+    for (int s = 0; s < ns; s++) {
+      double u[FC_NT];
+      gsl_qrng_get(qr, u);
+      for (int i = 0; i < FC_NT; i++) tens[FC_NT * (nc + s) + i] = o->tlo[i] + u[i] * (o->thi[i] - o->tlo[i]);
+    }
+    gsl_qrng_free(qr);
+  }
+  const int ntot = nc + ns;
+  int done = 0;
+#pragma omp parallel for schedule(dynamic, 8) num_threads(o->threads > 0 ? o->threads : 1)
+  for (int s = 0; s < ntot; s++) {
+    ok[s] = contact_force(m, o, tens + FC_NT * s, r->nl_forces + 3 * s, NULL) == 0;
+#pragma omp atomic
+    done++;
+  }
+  (void)done;
+  /* compact the converged ones; every sample must converge, or it is reported */
+  int nok = 0, nbad = 0;
+  for (int s = 0; s < ntot; s++) {
+    if (!ok[s]) {
+      nbad++;
+      if (getenv("FC_DEBUG")) { fprintf(stderr, "failed:"); for (int i = 0; i < FC_NT; i++) fprintf(stderr, " %s=weight:%g", fc_tendon_name[i], tens[FC_NT * s + i]); fprintf(stderr, "\n"); }
+      continue;
+    }
+    if (s < nc) {
+      double lin[3], dv = 0;
+      fmap_eval(cm, tens + FC_NT * s, lin);
+      for (int c = 0; c < 3; c++) dv += (lin[c] - r->nl_forces[3 * s + c]) * (lin[c] - r->nl_forces[3 * s + c]);
+      if (sqrt(dv) > r->compliant.check_dev) r->compliant.check_dev = sqrt(dv);
+    }
+    memmove(r->nl_forces + 3 * nok, r->nl_forces + 3 * s, sizeof(double) * 3);
+    nok++;
+  }
+  free(tens);
+  free(ok);
+  r->n_nonlinear = nok;
+  if (nbad) { snprintf(err, errsz, "%d of %d full-model contact solves did not converge", nbad, ntot); return -1; }
+  return fc_hull3(r->nl_forces, nok, &r->nonlinear, err, errsz);
+}
+
+void fc_forces_free(fc_forces *r) {
+  fc_hull_free(&r->compliant.hull);
+  fc_hull_free(&r->stat.hull);
+  fc_hull_free(&r->nonlinear);
+  free(r->compliant.verts); free(r->compliant.vtens);
+  free(r->stat.verts); free(r->stat.vtens);
+  free(r->nl_forces);
+  memset(r, 0, sizeof *r);
+}

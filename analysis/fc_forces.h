@@ -1,0 +1,78 @@
+/* fc_forces.h: feasible fingertip force sets at a posture (MODEL.md section 7, issue 3 section 2),
+ * in the two definitions:
+ *   compliant: the finger on a pin (or weld) through a stiff spring, joints free: the force is the
+ *     steady state's, an affine function of the tensions near the posture (the tangent of the
+ *     tared force at uniform 10 N); the tension box maps onto a zonotope; the full model at the
+ *     box corners and at Sobol samples gives the true (nonlinear) set;
+ *   static (Valero-Cuevas 1998): the posture held, J^T f = tau(t) with tau from the extensor
+ *     network solved at the locked posture; since J^T is 4x3, tau must lie in its range: one
+ *     equality on the tensions.
+ * Both are an affine map f = F t + f0 of the tension box, with 0 or 1 equality rows E t = e. */
+#ifndef FC_FORCES_H
+#define FC_FORCES_H
+
+#include "fc_hull.h"
+#include "fc_solve.h"
+
+typedef struct {
+  double F[3][FC_NT]; /* N per N, base frame */
+  double f0[3];       /* N */
+  int nE;             /* 0 or 1 */
+  double E[FC_NT], e;
+  double tlo[FC_NT], thi[FC_NT];
+} fc_fmap;
+
+typedef struct {
+  double q[FC_NJ];              /* posture, rad */
+  double tlo[FC_NT], thi[FC_NT];/* tension bounds, N (a removed tendon: lo = hi = floor) */
+  fc_contact_kind contact;      /* compliant mode: pin or weld */
+  double k_env;
+  int passive;                  /* static mode: include the passive joint torques */
+  double t_lin;                 /* tension of the linearisation point, N */
+  int nsamples;                 /* nonlinear set: Sobol samples (0: corners only) */
+  int threads;
+} fc_forces_opts;
+
+typedef struct {
+  fc_fmap map;
+  fc_hull hull;
+  int nverts;                   /* polytope vertices before hulling */
+  double *verts;                /* nverts x 3 forces, N */
+  double *vtens;                /* nverts x 6 tensions, N */
+  double check_dev;             /* largest deviation of the map from the full model at its vertices (N) */
+} fc_fset;
+
+typedef struct {
+  fc_forces_opts opt;
+  fc_fset compliant, stat;
+  double M[FC_NJ][FC_NT];       /* locked-network torque map, N mm per N */
+  double J[3][FC_NJ];           /* tip Jacobian at the posture, mm/rad */
+  double R[9];                  /* distal frame at the posture */
+  double q_reached[FC_NJ];      /* compliant: posture reached at the linearisation point */
+  fc_hull nonlinear;            /* hull of the full model's forces (corners + samples) */
+  int n_nonlinear;
+  double *nl_forces;            /* n_nonlinear x 3 */
+  double lin_step_check;        /* |G(h) - G(10 h)|, the finite-difference check of G (N/N) */
+} fc_forces;
+
+/* the whole analysis at one posture; 0, or -1 with message */
+int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz);
+void fc_forces_free(fc_forces *r);
+void fc_forces_opts_default(const fc_model *m, fc_forces_opts *o);
+
+/* LPs over the tension box (GLPK); each returns 0 optimal, 1 infeasible, -1 error */
+/* max d . f */
+int fc_fmap_support(const fc_fmap *fm, const double d[3], double *val, double t[FC_NT]);
+/* max d . f with f parallel to d (u1 . f = u2 . f = 0); infeasible when the line misses the set
+   or reaches it only on the other side of zero */
+int fc_fmap_strict(const fc_fmap *fm, const double d[3], double *val, double t[FC_NT]);
+/* tensions giving f = target with least effort: minimise sum t_i/Fmax_i (which = 0) or the
+   largest t_i/Fmax_i (which = 1) */
+int fc_fmap_min_effort(const fc_fmap *fm, const double target[3], const double fmax[FC_NT], int which, double *val, double t[FC_NT]);
+/* vertices of the image of the box (with the equality row, where the box's edges cross it) */
+int fc_fmap_vertices(const fc_fmap *fm, double **forces, double **tensions);
+
+/* the directions of the issue: 26 axis and diagonal directions, a Fibonacci sphere of n */
+int fc_directions(double (*d)[3], int n_fib);
+
+#endif

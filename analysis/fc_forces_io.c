@@ -1,0 +1,350 @@
+/* fc_forces_io.c: what a force-polytope run writes: per mode (compliant/, static/) the vertices,
+ * facets, OBJ mesh, the maximal force along every direction with its tensions, the strict
+ * maxima; the three orthogonal projections with the hull outlines and a shaded 3-D view as PNG;
+ * the JSON summary; report.md with the key figures and the images. */
+#include "fc_forces_io.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fc_io.h"
+#include "fc_plot.h"
+
+static const char *const strict_name[6] = {"palmar", "dorsal", "radial", "ulnar", "distal", "proximal"};
+/* distal-frame axis and sign of each strict direction */
+static const int strict_axis[6] = {1, 1, 2, 2, 0, 0};
+static const int strict_sign[6] = {1, -1, 1, -1, 1, -1};
+
+void fc_forces_summarise(const fc_model *m, const fc_forces *r, int mode, fc_forces_summary *s) {
+  const fc_fset *fs = mode ? &r->stat : &r->compliant;
+  memset(s, 0, sizeof *s);
+  for (int k = 0; k < 6; k++) {
+    double d[3];
+    for (int c = 0; c < 3; c++) d[c] = strict_sign[k] * r->R[3 * c + strict_axis[k]];
+    s->strict_ok[k] = fc_fmap_strict(&fs->map, d, &s->strict[k], s->strict_t[k]) == 0;
+  }
+  for (int k = 0; k < 6; k++) {
+    double d[3] = {0, 0, 0};
+    d[k / 2] = k % 2 ? -1 : 1;
+    s->support_ok[k] = fc_fmap_support(&fs->map, d, &s->support[k], s->support_t[k]) == 0;
+  }
+  (void)m;
+}
+
+/* ------------------------------------------------------------------ tables */
+
+static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, const char *dir, char *err, size_t errsz) {
+  const fc_fset *fs = mode ? &r->stat : &r->compliant;
+  const fc_hull *h = &fs->hull;
+  char p[1100];
+  fc_out o;
+  fc_kin k;
+  fc_kin_eval(m, r->opt.q, &k);
+  // vertices
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "vertices.csv"))) goto bad;
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "# %s feasible force set: hull vertices (force the finger exerts on the environment, tared)\n", mode ? "static" : "compliant");
+  fprintf(o.f, "fx_base_N,fy_base_N,fz_base_N,fx_distal_N,fy_distal_N,fz_distal_N\n");
+  for (int i = 0; i < h->nv; i++) {
+    double vd[3];
+    fc_kin_to_distal(&k, h->v + 3 * i, vd);
+    fprintf(o.f, "%.9g,%.9g,%.9g,%.9g,%.9g,%.9g\n", h->v[3 * i], h->v[3 * i + 1], h->v[3 * i + 2], vd[0], vd[1], vd[2]);
+  }
+  if (fc_out_commit(&o)) goto bad;
+  // facets (triangles of the hull, indices into vertices.csv from 0)
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "facets.csv"))) goto bad;
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "# triangulated hull facets, outward, vertex indices into vertices.csv (first row 0)\nv0,v1,v2\n");
+  for (int i = 0; i < h->nf; i++) fprintf(o.f, "%d,%d,%d\n", h->f[3 * i], h->f[3 * i + 1], h->f[3 * i + 2]);
+  if (fc_out_commit(&o)) goto bad;
+  // OBJ mesh
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "polytope.obj"))) goto bad;
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "# %s feasible force set, N, base frame\n", mode ? "static" : "compliant");
+  for (int i = 0; i < h->nv; i++) fprintf(o.f, "v %.9g %.9g %.9g\n", h->v[3 * i], h->v[3 * i + 1], h->v[3 * i + 2]);
+  for (int i = 0; i < h->nf; i++) fprintf(o.f, "f %d %d %d\n", h->f[3 * i] + 1, h->f[3 * i + 1] + 1, h->f[3 * i + 2] + 1);
+  if (fc_out_commit(&o)) goto bad;
+  // every direction's maximal force and its tensions
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "directions.csv"))) goto bad;
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "# maximal force along each direction (GLPK over the tension box); 'strict' rows: all orthogonal components zero\n");
+  fprintf(o.f, "set,name,dx_base,dy_base,dz_base,max_force_N,hull_support_N");
+  for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",%s_N", fc_tendon_name[t]);
+  fputc('\n', o.f);
+  {
+    static double dirs[26 + 200][3];
+    int nd = fc_directions(dirs, 200);
+    for (int i = 0; i < nd + 12; i++) {
+      double d[3];
+      const char *set, *name = "";
+      char nm[32];
+      if (i < nd) { memcpy(d, dirs[i], sizeof d); set = i < 26 ? "axes_diagonals" : "fibonacci"; snprintf(nm, sizeof nm, "%d", i); name = nm; }
+      else if (i < nd + 6) { int a = i - nd; d[0] = d[1] = d[2] = 0; d[a / 2] = a % 2 ? -1 : 1; set = "base_axes"; name = (const char *[]){"+x", "-x", "+y", "-y", "+z", "-z"}[a]; }
+      else { int a = i - nd - 6; for (int c = 0; c < 3; c++) d[c] = strict_sign[a] * r->R[3 * c + strict_axis[a]]; set = "distal_axes"; name = strict_name[a]; }
+      double v, t[FC_NT];
+      int s = fc_fmap_support(&fs->map, d, &v, t);
+      fprintf(o.f, "%s,%s,%.6f,%.6f,%.6f,", set, name, d[0], d[1], d[2]);
+      if (s) fprintf(o.f, "infeasible,");
+      else fprintf(o.f, "%.9g,", v);
+      fprintf(o.f, "%.9g", h->nv ? fc_hull_support(h, d) : NAN);
+      for (int tt = 0; tt < FC_NT; tt++) fprintf(o.f, ",%.6g", s ? NAN : t[tt]);
+      fputc('\n', o.f);
+    }
+    fc_forces_summary sm;
+    fc_forces_summarise(m, r, mode, &sm);
+    for (int a = 0; a < 6; a++) {
+      double d[3];
+      for (int c = 0; c < 3; c++) d[c] = strict_sign[a] * r->R[3 * c + strict_axis[a]];
+      fprintf(o.f, "strict,%s,%.6f,%.6f,%.6f,", strict_name[a], d[0], d[1], d[2]);
+      if (sm.strict_ok[a]) fprintf(o.f, "%.9g,", sm.strict[a]); else fprintf(o.f, "infeasible,");
+      fprintf(o.f, ",");
+      for (int tt = 0; tt < FC_NT; tt++) { if (sm.strict_ok[a]) fprintf(o.f, "%.6g", sm.strict_t[a][tt]); if (tt < FC_NT - 1) fputc(',', o.f); }
+      fputc('\n', o.f);
+    }
+  }
+  if (fc_out_commit(&o)) goto bad;
+  return 0;
+bad:
+  fc_out_abort(&o);
+  snprintf(err, errsz, "%s: cannot write", p);
+  return -1;
+}
+
+/* ------------------------------------------------------------------ plots */
+
+static int plot_projections(const fc_forces *r, int mode, const char *path, char *err, size_t errsz) {
+  const fc_fset *fs = mode ? &r->stat : &r->compliant;
+  const fc_hull *h = &fs->hull;
+  static const char *ax[3] = {"f#dx#u (N, distal +)", "f#dy#u (N, palmar +)", "f#dz#u (N, radial +)"};
+  static const int pr[3][2] = {{0, 1}, {0, 2}, {1, 2}};
+  fc_plot pl;
+  if (fc_plot_begin(&pl, 1500, 560, 3, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  int npts = h->nv + (mode ? 0 : r->n_nonlinear);
+  double *xy = malloc(sizeof(double) * 2 * (size_t)(npts + 1)), *poly = malloc(sizeof(double) * 2 * (size_t)(npts + 2));
+  double *px = malloc(sizeof(double) * (size_t)(npts + 2)), *py = malloc(sizeof(double) * (size_t)(npts + 2));
+  for (int p = 0; p < 3; p++) {
+    int a = pr[p][0], b = pr[p][1];
+    /* common limits from every point shown */
+    double lo = 1e300, hi = -1e300;
+    for (int i = 0; i < h->nv; i++) for (int c = 0; c < 2; c++) { double v = h->v[3 * i + pr[p][c]]; if (v < lo) lo = v; if (v > hi) hi = v; }
+    if (!mode) for (int i = 0; i < r->n_nonlinear; i++) for (int c = 0; c < 2; c++) { double v = r->nl_forces[3 * i + pr[p][c]]; if (v < lo) lo = v; if (v > hi) hi = v; }
+    if (!(hi > lo)) { lo = -1; hi = 1; }
+    double mg = 0.08 * (hi - lo);
+    char title[128];
+    snprintf(title, sizeof title, "%s: %c-%c (base frame)", mode ? "static" : "compliant", "xyz"[a], "xyz"[b]);
+    fc_plot_panel(&pl, lo - mg, hi + mg, lo - mg, hi + mg, 1, ax[a], ax[b], title);
+    if (!mode && r->n_nonlinear > 2) {
+      for (int i = 0; i < r->n_nonlinear; i++) { px[i] = r->nl_forces[3 * i + a]; py[i] = r->nl_forces[3 * i + b]; }
+      fc_plot_points(&pl, r->n_nonlinear, px, py, FC_C_GRAY, 0.35);
+      for (int i = 0; i < r->n_nonlinear; i++) { xy[2 * i] = px[i]; xy[2 * i + 1] = py[i]; }
+      double ar;
+      int np = fc_hull2(xy, r->n_nonlinear, poly, &ar);
+      for (int i = 0; i <= np; i++) { px[i] = poly[2 * (i % np)]; py[i] = poly[2 * (i % np) + 1]; }
+      fc_plot_line(&pl, np + 1, px, py, FC_C_ORANGE, 2, 1);
+    }
+    for (int i = 0; i < h->nv; i++) { xy[2 * i] = h->v[3 * i + a]; xy[2 * i + 1] = h->v[3 * i + b]; }
+    double ar;
+    int np = h->nv > 2 ? fc_hull2(xy, h->nv, poly, &ar) : 0;
+    for (int i = 0; i < h->nv; i++) { px[i] = xy[2 * i]; py[i] = xy[2 * i + 1]; }
+    fc_plot_points(&pl, h->nv, px, py, FC_C_BLUE, 0.6);
+    if (np > 1) {
+      for (int i = 0; i <= np; i++) { px[i] = poly[2 * (i % np)]; py[i] = poly[2 * (i % np) + 1]; }
+      fc_plot_line(&pl, np + 1, px, py, FC_C_BLUE, 2, 0);
+    }
+    double ox[1] = {0}, oy[1] = {0};
+    fc_plot_points(&pl, 1, ox, oy, FC_C_BLACK, 1.0);
+    if (p == 0) {
+      int corner;
+      {
+        int nn = 0;
+        for (int i = 0; i < h->nv; i++) { px[nn] = h->v[3 * i + a]; py[nn] = h->v[3 * i + b]; nn++; }
+        if (!mode) for (int i = 0; i < r->n_nonlinear && nn < npts; i++) { px[nn] = r->nl_forces[3 * i + a]; py[nn] = r->nl_forces[3 * i + b]; nn++; }
+        corner = fc_plot_best_corner(px, py, nn, lo - mg, hi + mg, lo - mg, hi + mg);
+      }
+      if (!mode) {
+        const char *lt[3] = {"zonotope (linear map)", "full model, hull", "full model, samples"};
+        const int lc[3] = {FC_C_BLUE, FC_C_ORANGE, FC_C_GRAY}, lk[3] = {0, 0, 1};
+        fc_plot_legend(&pl, 3, lt, lc, lk, corner);
+      } else {
+        const char *lt[1] = {"static set (J#uT#d f = #gt(t))"};
+        const int lc[1] = {FC_C_BLUE}, lk[1] = {0};
+        fc_plot_legend(&pl, 1, lt, lc, lk, corner);
+      }
+    }
+  }
+  free(xy); free(poly); free(px); free(py);
+  return fc_plot_end(&pl, path, err, errsz);
+}
+
+static int plot_view3d(const fc_forces *r, int mode, const char *path, char *err, size_t errsz) {
+  const fc_hull *h = mode ? &r->stat.hull : &r->compliant.hull;
+  fc_plot pl;
+  if (fc_plot_begin(&pl, 800, 700, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  /* view: azimuth 35 deg about z, elevation 25 deg; screen u right, w up, depth toward the eye */
+  double az = 35 * M_PI / 180, el = 25 * M_PI / 180;
+  double U[3] = {-sin(az), cos(az), 0};
+  double E[3] = {cos(el) * cos(az), cos(el) * sin(az), sin(el)};
+  double W[3] = {E[1] * U[2] - E[2] * U[1], E[2] * U[0] - E[0] * U[2], E[0] * U[1] - E[1] * U[0]};
+  double lo = 1e300, hi = -1e300;
+  double *su = malloc(sizeof(double) * (size_t)(h->nv + 1)), *sw = malloc(sizeof(double) * (size_t)(h->nv + 1)), *sd = malloc(sizeof(double) * (size_t)(h->nv + 1));
+  for (int i = 0; i < h->nv; i++) {
+    const double *v = h->v + 3 * i;
+    su[i] = U[0] * v[0] + U[1] * v[1] + U[2] * v[2];
+    sw[i] = W[0] * v[0] + W[1] * v[1] + W[2] * v[2];
+    sd[i] = E[0] * v[0] + E[1] * v[1] + E[2] * v[2];
+    lo = fmin(lo, fmin(su[i], sw[i]));
+    hi = fmax(hi, fmax(su[i], sw[i]));
+  }
+  if (!(hi > lo)) { lo = -1; hi = 1; }
+  double mg = 0.1 * (hi - lo);
+  char title[160];
+  snprintf(title, sizeof title, "%s feasible force set (N), view azimuth 35#uo#d, elevation 25#uo#d", mode ? "static" : "compliant");
+  fc_plot_panel(&pl, lo - mg, hi + mg, lo - mg, hi + mg, 1, "screen horizontal (N)", "screen vertical (N)", title);
+  /* painter's algorithm: far facets first, shaded by the light from the eye's upper left */
+  int *ord = malloc(sizeof(int) * (size_t)(h->nf + 1));
+  double *depth = malloc(sizeof(double) * (size_t)(h->nf + 1));
+  for (int f = 0; f < h->nf; f++) { ord[f] = f; depth[f] = sd[h->f[3 * f]] + sd[h->f[3 * f + 1]] + sd[h->f[3 * f + 2]]; }
+  for (int i = 1; i < h->nf; i++) { int o = ord[i], j = i; while (j > 0 && depth[ord[j - 1]] > depth[o]) { ord[j] = ord[j - 1]; j--; } ord[j] = o; }
+  double L[3] = {E[0] + 0.4 * W[0] - 0.3 * U[0], E[1] + 0.4 * W[1] - 0.3 * U[1], E[2] + 0.4 * W[2] - 0.3 * U[2]};
+  double ln = sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
+  for (int c = 0; c < 3; c++) L[c] /= ln;
+  for (int i = 0; i < h->nf; i++) {
+    const int *t = h->f + 3 * ord[i];
+    const double *a = h->v + 3 * t[0], *b = h->v + 3 * t[1], *c = h->v + 3 * t[2];
+    double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+    double nrm[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+    double nn = sqrt(nrm[0] * nrm[0] + nrm[1] * nrm[1] + nrm[2] * nrm[2]);
+    if (nn <= 0) continue;
+    double facing = (nrm[0] * E[0] + nrm[1] * E[1] + nrm[2] * E[2]) / nn;
+    double sh = 0.25 + 0.75 * fmax(0, (nrm[0] * L[0] + nrm[1] * L[1] + nrm[2] * L[2]) / nn);
+    if (facing < 0) sh *= 0.5;
+    double x[4] = {su[t[0]], su[t[1]], su[t[2]], su[t[0]]}, y[4] = {sw[t[0]], sw[t[1]], sw[t[2]], sw[t[0]]};
+    fc_plot_fill(&pl, 3, x, y, (int)(70 * sh + 30), (int)(130 * sh + 40), (int)(220 * sh + 30));
+    fc_plot_line(&pl, 4, x, y, FC_C_BLACK, 0.5, 0);
+  }
+  /* the base axes from the origin, 25% of the extent */
+  double len = 0.25 * (hi - lo);
+  const char *an[3] = {"x", "y", "z"};
+  for (int a = 0; a < 3; a++) {
+    double x[2] = {0, len * U[a]}, y[2] = {0, len * W[a]};
+    fc_plot_line(&pl, 2, x, y, FC_C_RED, 2, 0);
+    fc_plot_text(&pl, x[1] * 1.1, y[1] * 1.1, 0.5, an[a]);
+  }
+  free(ord); free(depth); free(su); free(sw); free(sd);
+  return fc_plot_end(&pl, path, err, errsz);
+}
+
+/* ------------------------------------------------------------------ JSON and report */
+
+static void json_set(FILE *f, const fc_model *m, const fc_forces *r, int mode) {
+  const fc_fset *fs = mode ? &r->stat : &r->compliant;
+  fc_forces_summary s;
+  fc_forces_summarise(m, r, mode, &s);
+  fprintf(f, "{\"volume_N3\": %.9g, \"area_N2\": %.9g, \"length_N\": %.9g, \"dimension\": %d,\n   \"vertices_N\": [", fs->hull.volume, fs->hull.area, fs->hull.length, fs->hull.dim);
+  for (int i = 0; i < fs->hull.nv; i++) fprintf(f, "%s[%.9g, %.9g, %.9g]", i ? ", " : "", fs->hull.v[3 * i], fs->hull.v[3 * i + 1], fs->hull.v[3 * i + 2]);
+  fprintf(f, "],\n   \"max_strict_N\": {");
+  for (int k = 0; k < 6; k++) {
+    fprintf(f, "%s\"%s\": ", k ? ", " : "", strict_name[k]);
+    if (!s.strict_ok[k]) { fprintf(f, "null"); continue; }
+    fprintf(f, "{\"force\": %.9g, \"tensions_N\": {", s.strict[k]);
+    for (int t = 0; t < FC_NT; t++) fprintf(f, "%s\"%s\": %.9g", t ? ", " : "", fc_tendon_name[t], s.strict_t[k][t]);
+    fprintf(f, "}}");
+  }
+  fprintf(f, "},\n   \"support_N\": {");
+  static const char *sn[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
+  for (int k = 0; k < 6; k++) { fprintf(f, "%s\"%s\": ", k ? ", " : "", sn[k]); if (s.support_ok[k]) fprintf(f, "%.9g", s.support[k]); else fprintf(f, "null"); }
+  fprintf(f, "},\n   \"map_check_N\": %.6g", fs->check_dev);
+  if (!mode) {
+    fprintf(f, ",\n   \"map\": {\"G\": [");
+    for (int c = 0; c < 3; c++) {
+      fprintf(f, "%s[", c ? ", " : "");
+      for (int t = 0; t < FC_NT; t++) fprintf(f, "%s%.9g", t ? ", " : "", fs->map.F[c][t]);
+      fprintf(f, "]");
+    }
+    fprintf(f, "], \"f0\": [%.9g, %.9g, %.9g]}", fs->map.f0[0], fs->map.f0[1], fs->map.f0[2]);
+    fprintf(f, ",\n   \"q_reached_deg\": {\"ab\": %.6f, \"mcp\": %.6f, \"pip\": %.6f, \"dip\": %.6f}", r->q_reached[0] * 180 / M_PI,
+            r->q_reached[1] * 180 / M_PI, r->q_reached[2] * 180 / M_PI, r->q_reached[3] * 180 / M_PI);
+    fprintf(f, ",\n   \"nonlinear\": {\"samples\": %d, \"volume_N3\": %.9g, \"ratio_to_zonotope\": %.6g, \"largest_corner_deviation_N\": %.6g}",
+            r->n_nonlinear, r->nonlinear.volume, fs->hull.volume > 0 ? r->nonlinear.volume / fs->hull.volume : NAN, fs->check_dev);
+  }
+  fprintf(f, "}");
+}
+
+void fc_forces_json(FILE *f, const fc_model *m, const fc_forces *r) {
+  fprintf(f, "{\"fingercap\": \"%s\", \"model\": \"%s\", \"params_checksum\": \"fnv1a64:%016llx\",\n", FC_VERSION, m->name, (unsigned long long)m->checksum);
+  fprintf(f, " \"posture_deg\": {\"ab\": %.6f, \"mcp\": %.6f, \"pip\": %.6f, \"dip\": %.6f},\n", r->opt.q[0] * 180 / M_PI, r->opt.q[1] * 180 / M_PI,
+          r->opt.q[2] * 180 / M_PI, r->opt.q[3] * 180 / M_PI);
+  fprintf(f, " \"contact\": \"%s\", \"k_env_N_per_mm\": %g, \"k_rot_Nmm_per_rad\": %g,\n", fc_contact_name[r->opt.contact], r->opt.k_env, m->k_rot);
+  fprintf(f, " \"compliant\": ");
+  json_set(f, m, r, 0);
+  fprintf(f, ",\n \"static\": ");
+  json_set(f, m, r, 1);
+  fprintf(f, "}\n");
+}
+
+int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, const char *name, char *err, size_t errsz) {
+  char sub[1100], p[1200];
+  for (int mode = 0; mode < 2; mode++) {
+    snprintf(sub, sizeof sub, "%s/%s", dir, mode ? "static" : "compliant");
+    if (fc_outdir_prepare(sub, 1, err, errsz)) return -1;
+    if (write_mode_tables(m, r, mode, sub, err, errsz)) return -1;
+    if (plot_projections(r, mode, fc_path(p, sizeof p, sub, "projections.png"), err, errsz)) return -1;
+    if (plot_view3d(r, mode, fc_path(p, sizeof p, sub, "view3d.png"), err, errsz)) return -1;
+  }
+  fc_out o;
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "summary.json"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  fc_forces_json(o.f, m, r);
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  // the full model's forces (the nonlinear set)
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "nonlinear_forces.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "# full-model contact steady states at the box corners and at Sobol samples (tared, base frame)\nfx_N,fy_N,fz_N\n");
+  for (int i = 0; i < r->n_nonlinear; i++) fprintf(o.f, "%.9g,%.9g,%.9g\n", r->nl_forces[3 * i], r->nl_forces[3 * i + 1], r->nl_forces[3 * i + 2]);
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  // report
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  FILE *f = o.f;
+  fprintf(f, "# Feasible fingertip forces: %s\n\n", name);
+  fc_prov_write(f, "    ");
+  fprintf(f, "\nPosture (deg): ab %.1f, MCP %.1f, PIP %.1f, DIP %.1f. Model `%s`. Tension bounds (N):", r->opt.q[0] * 180 / M_PI,
+          r->opt.q[1] * 180 / M_PI, r->opt.q[2] * 180 / M_PI, r->opt.q[3] * 180 / M_PI, m->name);
+  for (int t = 0; t < FC_NT; t++) fprintf(f, " %s %.3g..%.4g%s", fc_tendon_name[t], r->opt.tlo[t], r->opt.thi[t], r->opt.tlo[t] == r->opt.thi[t] ? " (removed)" : "");
+  fprintf(f, ". Forces are what the finger exerts on the environment, tared, in N.\n\n");
+  fprintf(f, "| | compliant (%s, k_env %g N/mm%s) | static (J^T f = tau(t)%s) |\n|---|---|---|\n", fc_contact_name[r->opt.contact], r->opt.k_env,
+          r->opt.contact == FC_CONTACT_WELD ? ", k_rot 5e4 N mm/rad" : "", r->opt.passive ? ", passive torques included" : "");
+  fprintf(f, "| dimension | %d | %d |\n", r->compliant.hull.dim, r->stat.hull.dim);
+  fprintf(f, "| volume (N^3) | %.4g | %.4g |\n| surface area (N^2) | %.4g | %.4g |\n", r->compliant.hull.volume, r->stat.hull.volume, r->compliant.hull.area, r->stat.hull.area);
+  fprintf(f, "| hull vertices / facets | %d / %d | %d / %d |\n", r->compliant.hull.nv, r->compliant.hull.nf, r->stat.hull.nv, r->stat.hull.nf);
+  fc_forces_summary s0, s1;
+  fc_forces_summarise(m, r, 0, &s0);
+  fc_forces_summarise(m, r, 1, &s1);
+  for (int k = 0; k < 6; k++) {
+    fprintf(f, "| max strictly %s (distal frame) | ", strict_name[k]);
+    if (s0.strict_ok[k]) fprintf(f, "%.4g", s0.strict[k]); else fprintf(f, "infeasible");
+    fprintf(f, " | ");
+    if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]); else fprintf(f, "infeasible");
+    fprintf(f, " |\n");
+  }
+  fprintf(f, "| largest deviation of the linear map from the full model at its vertices (N) | %.3g (box corners) | %.3g (network re-solved at each vertex) |\n\n",
+          r->compliant.check_dev, r->stat.check_dev);
+  fprintf(f, "Compliant map (tangent of the tared force at uniform %g N tensions), f = G t + f0, N per N, columns", r->opt.t_lin);
+  for (int t = 0; t < FC_NT; t++) fprintf(f, " %s", fc_tendon_name[t]);
+  fprintf(f, ":\n\n");
+  for (int c = 0; c < 3; c++) {
+    fprintf(f, "    f%c: ", "xyz"[c]);
+    for (int t = 0; t < FC_NT; t++) fprintf(f, "%9.5f ", r->compliant.map.F[c][t]);
+    fprintf(f, "  f0 %.3g\n", r->compliant.map.f0[c]);
+  }
+  fprintf(f, "\nPosture reached under the pin at the linearisation point (deg): %.2f %.2f %.2f %.2f (a pinned four-joint finger drifts along its folding motion).\n",
+          r->q_reached[0] * 180 / M_PI, r->q_reached[1] * 180 / M_PI, r->q_reached[2] * 180 / M_PI, r->q_reached[3] * 180 / M_PI);
+  fprintf(f, "Finite-difference check of G (steps 0.01 and 0.1 N): largest difference %.2g N/N.\n\n", r->lin_step_check);
+  fprintf(f, "Nonlinear set: %d full-model steady states (64 box corners and Sobol samples of the box): volume %.4g N^3, %.3g times the zonotope's.\n\n",
+          r->n_nonlinear, r->nonlinear.volume, r->compliant.hull.volume > 0 ? r->nonlinear.volume / r->compliant.hull.volume : NAN);
+  fprintf(f, "![compliant projections](compliant/projections.png)\n\n![compliant 3-D](compliant/view3d.png)\n\n");
+  fprintf(f, "![static projections](static/projections.png)\n\n![static 3-D](static/view3d.png)\n\n");
+  fprintf(f, "Tables: `compliant/` and `static/` each hold vertices.csv, facets.csv, polytope.obj, directions.csv; nonlinear_forces.csv; summary.json.\n");
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  return 0;
+}

@@ -1,0 +1,171 @@
+/* fc_job.c: analysis files (INI through inih) and their checks. */
+#include "fc_job.h"
+
+#include <ctype.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <ini.h>
+
+void fc_job_default(fc_job *j, fc_job_type type) {
+  memset(j, 0, sizeof *j);
+  j->type = type;
+  snprintf(j->model, sizeof j->model, "human");
+  snprintf(j->posture, sizeof j->posture, "flexed");
+  for (int t = 0; t < FC_NT; t++) { j->tlo[t] = NAN; j->thi[t] = NAN; }
+  j->contact = FC_CONTACT_PIN;
+  j->samples = type == FC_JOB_FORCES ? 1000 : type == FC_JOB_REACH ? 20000 : 0;
+  j->threads = 1;
+  j->seed = 1;
+  j->exc_max = 10;
+  j->fingers = 100;
+  j->arm_pm = 2;
+  j->stiff_pm = 40;
+  j->pull_fdp = 12;
+  j->pull_ed = 6;
+  j->steps = 60;
+  snprintf(j->name, sizeof j->name, "%s", type == FC_JOB_FORCES ? "forces" : type == FC_JOB_REACH ? "reach" : "coupling");
+}
+
+typedef struct {
+  fc_job *j;
+  FILE *f;
+  int line, err_line, seen_type;
+  char err[400];
+  double *blo, *bhi; /* bounds-only files */
+} jl;
+
+static char *rd(char *s, int n, void *u) {
+  jl *L = u;
+  char *r = fgets(s, n, L->f);
+  if (r) L->line++;
+  return r;
+}
+
+static int jerr(jl *L, const char *sec, const char *name, const char *val, const char *what) {
+  if (!L->err[0]) { L->err_line = L->line; snprintf(L->err, sizeof L->err, "[%s] %s = %s: %s", sec, name, val, what); }
+  return 0;
+}
+
+static int num(const char *v, double *x) {
+  char *e;
+  errno = 0;
+  *x = strtod(v, &e);
+  while (*e && isspace((unsigned char)*e)) e++;
+  return e == v || *e || errno || !isfinite(*x);
+}
+
+/* "FDP_min_N" / "FDP_max_N" */
+static int bound_key(jl *L, const char *sec, const char *name, const char *val, double *lo, double *hi) {
+  for (int t = 0; t < FC_NT; t++) {
+    size_t n = strlen(fc_tendon_name[t]);
+    if (strncmp(name, fc_tendon_name[t], n) || name[n] != '_') continue;
+    double x;
+    if (num(val, &x) || x < 0) return jerr(L, sec, name, val, "expected a tension >= 0 N") - 1;
+    if (!strcmp(name + n, "_min_N")) { lo[t] = x; return 1; }
+    if (!strcmp(name + n, "_max_N")) { hi[t] = x; return 1; }
+  }
+  return 0;
+}
+
+static int handler(void *u, const char *sec, const char *name, const char *val) {
+  jl *L = u;
+  fc_job *j = L->j;
+  double x;
+  if (L->err[0]) return 0;
+  if (!name) return 1;
+  if (L->blo) { /* a bounds file */
+    if (strcmp(sec, "bounds")) return jerr(L, sec, name, val, "unknown section (expected [bounds])");
+    int r = bound_key(L, sec, name, val, L->blo, L->bhi);
+    if (r == 0) return jerr(L, sec, name, val, "unknown key (expected TENDON_min_N or TENDON_max_N)");
+    return r > 0;
+  }
+  if (!strcmp(sec, "analysis")) {
+    if (!strcmp(name, "type")) {
+      if (!strcmp(val, "forces")) j->type = FC_JOB_FORCES;
+      else if (!strcmp(val, "reach")) j->type = FC_JOB_REACH;
+      else if (!strcmp(val, "coupling")) j->type = FC_JOB_COUPLING;
+      else return jerr(L, sec, name, val, "expected forces, reach or coupling");
+      fc_job tmp;
+      fc_job_default(&tmp, j->type);
+      j->samples = tmp.samples;
+      snprintf(j->name, sizeof j->name, "%s", tmp.name);
+      L->seen_type = 1;
+    } else if (!strcmp(name, "name")) {
+      for (const char *p = val; *p; p++) if (!isalnum((unsigned char)*p) && *p != '_' && *p != '-') return jerr(L, sec, name, val, "expected letters, digits, _ or -");
+      snprintf(j->name, sizeof j->name, "%s", val);
+    } else if (!strcmp(name, "model")) snprintf(j->model, sizeof j->model, "%s", val);
+    else if (!strcmp(name, "out")) snprintf(j->out, sizeof j->out, "%s", val);
+    else if (!strcmp(name, "posture")) snprintf(j->posture, sizeof j->posture, "%s", val);
+    else if (!strcmp(name, "samples")) { if (num(val, &x) || x < 1 || x > 1e8 || x != floor(x)) return jerr(L, sec, name, val, "expected a whole number of samples, 1..1e8"); j->samples = (int)x; }
+    else if (!strcmp(name, "seed")) { if (num(val, &x) || x < 0 || x != floor(x)) return jerr(L, sec, name, val, "expected a whole number >= 0"); j->seed = (long)x; }
+    else if (!strcmp(name, "threads")) { if (num(val, &x) || x < 1 || x > 256 || x != floor(x)) return jerr(L, sec, name, val, "expected 1..256 threads"); j->threads = (int)x; }
+    else if (!strcmp(name, "without")) { char m[200]; if (fc_job_without(val, j->without, m, sizeof m)) return jerr(L, sec, name, val, m); }
+    else if (!strcmp(name, "contact")) {
+      if (!strcmp(val, "pin")) j->contact = FC_CONTACT_PIN; else if (!strcmp(val, "weld")) j->contact = FC_CONTACT_WELD;
+      else return jerr(L, sec, name, val, "expected pin or weld");
+    }
+    else if (!strcmp(name, "kenv_N_per_mm")) { if (num(val, &x) || x <= 0) return jerr(L, sec, name, val, "expected a stiffness > 0 N/mm"); j->k_env = x; }
+    else if (!strcmp(name, "passive")) { if (strcmp(val, "on") && strcmp(val, "off")) return jerr(L, sec, name, val, "expected on or off"); j->passive = !strcmp(val, "on"); }
+    else if (!strcmp(name, "space")) { if (strcmp(val, "tension") && strcmp(val, "excursion")) return jerr(L, sec, name, val, "expected tension or excursion"); j->space_excursion = !strcmp(val, "excursion"); }
+    else if (!strcmp(name, "excursion_max_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->exc_max = x; }
+    else if (!strcmp(name, "fingers")) { if (num(val, &x) || x < 1 || x > 1e6 || x != floor(x)) return jerr(L, sec, name, val, "expected a whole number of fingers, 1..1e6"); j->fingers = (int)x; }
+    else if (!strcmp(name, "moment_arm_pm_mm")) { if (num(val, &x) || x < 0 || x > 10) return jerr(L, sec, name, val, "expected 0..10 mm"); j->arm_pm = x; }
+    else if (!strcmp(name, "stiffness_pm_Nmm_per_rad")) { if (num(val, &x) || x < 0 || x > 1e4) return jerr(L, sec, name, val, "expected 0..1e4 N mm/rad"); j->stiff_pm = x; }
+    else if (!strcmp(name, "fdp_pull_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->pull_fdp = x; }
+    else if (!strcmp(name, "ed_pull_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->pull_ed = x; }
+    else if (!strcmp(name, "steps")) { if (num(val, &x) || x < 2 || x > 10000 || x != floor(x)) return jerr(L, sec, name, val, "expected 2..10000 steps"); j->steps = (int)x; }
+    else if (!strcmp(name, "description")) return 1;
+    else return jerr(L, sec, name, val, "unknown key");
+    return 1;
+  }
+  if (!strcmp(sec, "bounds")) {
+    int r = bound_key(L, sec, name, val, j->tlo, j->thi);
+    if (r == 0) return jerr(L, sec, name, val, "unknown key (expected TENDON_min_N or TENDON_max_N)");
+    return r > 0;
+  }
+  return jerr(L, sec, name, val, "unknown section (expected [analysis] or [bounds])");
+}
+
+static int parse(const char *path, jl *L, char *err, size_t errsz) {
+  L->f = fopen(path, "r");
+  if (!L->f) { snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno)); return -1; }
+  int rc = ini_parse_stream(rd, L, handler, L);
+  fclose(L->f);
+  if (L->err[0]) { snprintf(err, errsz, "%s:%d: %s", path, L->err_line, L->err); return -1; }
+  if (rc) { snprintf(err, errsz, "%s:%d: not INI syntax", path, rc); return -1; }
+  return 0;
+}
+
+int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz) {
+  jl L;
+  memset(&L, 0, sizeof L);
+  fc_job_default(j, FC_JOB_FORCES);
+  L.j = j;
+  if (parse(path, &L, err, errsz)) return -1;
+  if (!L.seen_type) { snprintf(err, errsz, "%s: [analysis] type is missing (forces, reach or coupling)", path); return -1; }
+  return 0;
+}
+
+int fc_job_bounds(const char *path, double tlo[FC_NT], double thi[FC_NT], char *err, size_t errsz) {
+  jl L;
+  fc_job dummy;
+  memset(&L, 0, sizeof L);
+  L.j = &dummy;
+  L.blo = tlo; L.bhi = thi;
+  return parse(path, &L, err, errsz);
+}
+
+int fc_job_without(const char *list, int without[FC_NT], char *err, size_t errsz) {
+  char buf[256];
+  snprintf(buf, sizeof buf, "%s", list);
+  for (char *tok = strtok(buf, ", "); tok; tok = strtok(NULL, ", ")) {
+    int t = fc_tendon_index(tok);
+    if (t < 0) { snprintf(err, errsz, "unknown tendon '%s' (expected FDP FDS ED LUM DI PI)", tok); return -1; }
+    without[t] = 1;
+  }
+  return 0;
+}

@@ -1,0 +1,42 @@
+/* fc_job.h: an analysis run as a user describes it, from an analysis file (INI) or from the
+ * command line: its type (forces, reach, coupling), model, posture, tension bounds, sample
+ * counts, seed, threads and output folder. Validated completely before anything is written. */
+#ifndef FC_JOB_H
+#define FC_JOB_H
+
+#include <stddef.h>
+
+#include "fc_net.h"
+
+typedef enum { FC_JOB_FORCES = 0, FC_JOB_REACH, FC_JOB_COUPLING } fc_job_type;
+
+typedef struct {
+  fc_job_type type;
+  char name[64];
+  char model[512];
+  char out[512];
+  char posture[512];
+  double tlo[FC_NT], thi[FC_NT]; /* N; NAN = the model's default */
+  int without[FC_NT];
+  fc_contact_kind contact;
+  double k_env;                  /* 0 = the model's */
+  int passive;
+  int samples, threads, force, json;
+  long seed;
+  int space_excursion;           /* reach: sample excursions instead of tensions */
+  double exc_max;                /* reach: excursion box 0..exc_max mm */
+  int fingers;                   /* coupling population */
+  double arm_pm, stiff_pm;       /* coupling: moment arms +-mm, joint stiffness +-N mm/rad */
+  double pull_fdp, pull_ed;      /* coupling protocol: FDP pull to flex, ED pull to extend (mm) */
+  int steps;                     /* coupling: steady states per branch */
+} fc_job;
+
+void fc_job_default(fc_job *j, fc_job_type type);
+/* read an analysis file; 0, or -1 with "file:line: field: message" */
+int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz);
+/* "FDP,LUM" into without[]; 0 or -1 */
+int fc_job_without(const char *list, int without[FC_NT], char *err, size_t errsz);
+/* a [bounds] file: FDP_min_N = ..., FDP_max_N = ... */
+int fc_job_bounds(const char *path, double tlo[FC_NT], double thi[FC_NT], char *err, size_t errsz);
+
+#endif

@@ -1,0 +1,52 @@
+/* fc_reach.h: reachable joint sets of the free finger (issue 3 section 3) and PIP:DIP coupling
+ * envelopes of a population of perturbed fingers (section 4). */
+#ifndef FC_REACH_H
+#define FC_REACH_H
+
+#include <stdio.h>
+
+#include "fc_hull.h"
+#include "fc_solve.h"
+
+typedef struct {
+  int n;                 /* samples */
+  int excursion;         /* sampled space: 0 tensions (weights), 1 excursions (pulls) */
+  double lo[FC_NT], hi[FC_NT];
+  double *in;            /* n x 6 inputs (N or mm) */
+  double *q;             /* n x 4 angles, rad */
+  double *tip;           /* n x 3 fingertip, mm */
+  int *status;           /* n solver statuses */
+  int nfail;
+  /* figures */
+  double vol_mpd_deg3, occ_mpd_deg3;        /* convex hull of (MCP, PIP, DIP) and its 5-deg occupancy estimate */
+  double area_pd_deg2, area_mp_deg2, area_am_deg2;   /* 2-D hulls (PIP,DIP), (MCP,PIP), (ab,MCP) */
+  double occ_pd_deg2, occ_mp_deg2, occ_am_deg2;      /* 2-deg occupancy estimates */
+  double vol_tip_mm3, occ_tip_mm3, area_sag_mm2, occ_sag_mm2; /* fingertip workspace; sagittal (x, y) */
+} fc_reach;
+
+/* sample with a Sobol sequence (skipping `seed` points, so seeds give different but reproducible
+   sets), solve every steady state (OpenMP over samples, one state per thread); byte-identical
+   results whatever the thread count */
+int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
+                 int threads, fc_reach *r, char *err, size_t errsz);
+void fc_reach_free(fc_reach *r);
+int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const char *name, char *err, size_t errsz);
+
+typedef struct {
+  int nf, steps;
+  double *pip, *dip;     /* nf x 2 branches x (steps+1), rad (NAN where a step failed) */
+  int *ok;               /* nf: the finger's protocol converged */
+  double bin_deg;
+  int nbins;
+  double *env;           /* 2 branches x nbins x 6: count, min, p5, median, p95, max (deg) */
+  double slope_nominal, slope_p5, slope_med, slope_p95; /* DIP:PIP, flexion branch */
+  double reach_poly[2 * 512];                           /* reachable (PIP, DIP) hull of the nominal finger, deg */
+  int reach_np;
+} fc_coupling;
+
+int fc_coupling_run(const fc_model *m, int nfingers, double arm_pm, double stiff_pm, double pull_fdp, double pull_ed,
+                    int steps, long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz);
+void fc_coupling_free(fc_coupling *c);
+int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, const char *name, char *err, size_t errsz);
+
+#endif

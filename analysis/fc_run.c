@@ -1,0 +1,77 @@
+/* fc_run.c: the job runner behind `fingercap run`, `forces`, `reach` and `coupling`. */
+#include "fc_run.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <string.h>
+
+#include "fc_forces.h"
+#include "fc_forces_io.h"
+#include "fc_io.h"
+#include "fc_posture.h"
+#include "fc_reach.h"
+
+int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
+  fc_model m;
+  if (fc_model_open(&m, j->model, err, errsz)) return 2;
+  fc_prov_model(m.name, m.checksum, j->seed);
+  int rc = 2;
+  double q[FC_NJ];
+  char msg[1024];
+  // tension bounds: [1 mN, maximal force] unless given; a removed tendon is held at the floor
+  double lo[FC_NT], hi[FC_NT];
+  for (int t = 0; t < FC_NT; t++) {
+    lo[t] = isnan(j->tlo[t]) ? m.fmin : (j->tlo[t] < m.fmin ? m.fmin : j->tlo[t]);
+    hi[t] = isnan(j->thi[t]) ? m.fmax[t] : j->thi[t];
+    if (!(hi[t] >= lo[t])) { snprintf(err, errsz, "bounds of %s: %g..%g N is empty or reversed (the floor is %g N)", fc_tendon_name[t], lo[t], hi[t], m.fmin); goto out; }
+    if (j->without[t]) lo[t] = hi[t] = m.fmin;
+  }
+  if (j->type == FC_JOB_FORCES && fc_posture_parse(&m, j->posture, q, msg, sizeof msg)) { snprintf(err, errsz, "%s", msg); goto out; }
+  if (j->type == FC_JOB_REACH && j->samples < 3) { snprintf(err, errsz, "samples = %d: a reachable set needs at least 3", j->samples); goto out; }
+  if (j->type == FC_JOB_FORCES && j->samples < 1) { snprintf(err, errsz, "samples = %d: the nonlinear force set needs at least 1 sample", j->samples); goto out; }
+  if (j->type == FC_JOB_COUPLING && j->fingers < 1) { snprintf(err, errsz, "fingers = %d: need at least 1", j->fingers); goto out; }
+  char dir[600];
+  if (j->out[0]) snprintf(dir, sizeof dir, "%s", j->out);
+  else snprintf(dir, sizeof dir, "outputs/%s", j->name);
+  int write_files = !(j->json && !j->out[0]);
+  if (write_files && fc_outdir_prepare(dir, j->force, err, errsz)) goto out;
+  rc = 3;
+  if (j->type == FC_JOB_FORCES) {
+    fc_forces_opts o;
+    fc_forces_opts_default(&m, &o);
+    memcpy(o.q, q, sizeof q);
+    memcpy(o.tlo, lo, sizeof lo); memcpy(o.thi, hi, sizeof hi);
+    o.contact = j->contact;
+    if (j->k_env > 0) o.k_env = j->k_env;
+    o.passive = j->passive;
+    o.nsamples = j->samples;
+    o.threads = j->threads;
+    fc_forces r;
+    if (fc_forces_run(&m, &o, &r, err, errsz)) { fc_forces_free(&r); goto out; }
+    if (j->json && json_out) fc_forces_json(json_out, &m, &r);
+    if (write_files && fc_forces_write(&m, &r, dir, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
+    fc_forces_free(&r);
+  } else if (j->type == FC_JOB_REACH) {
+    fc_reach r;
+    double elo[FC_NT], ehi[FC_NT];
+    for (int t = 0; t < FC_NT; t++) { elo[t] = 0; ehi[t] = j->without[t] ? 0 : j->exc_max; }
+    if (fc_reach_run(&m, j->samples, j->space_excursion, j->space_excursion ? elo : lo, j->space_excursion ? ehi : hi, j->seed, j->threads, &r, err, errsz)) { fc_reach_free(&r); goto out; }
+    if (write_files && fc_reach_write(&m, &r, dir, j->name, err, errsz)) { fc_reach_free(&r); goto out; }
+    if (j->json && json_out)
+      fprintf(json_out, "{\"samples\": %d, \"failed\": %d, \"hull_mcp_pip_dip_deg3\": %.6g, \"occupancy_mcp_pip_dip_deg3\": %.6g, \"area_pip_dip_deg2\": %.6g, \"area_mcp_pip_deg2\": %.6g, \"area_ab_mcp_deg2\": %.6g, \"tip_volume_mm3\": %.6g, \"tip_sagittal_mm2\": %.6g}\n",
+              r.n, r.nfail, r.vol_mpd_deg3, r.occ_mpd_deg3, r.area_pd_deg2, r.area_mp_deg2, r.area_am_deg2, r.vol_tip_mm3, r.area_sag_mm2);
+    fc_reach_free(&r);
+  } else {
+    fc_coupling c;
+    int rs = j->samples > 0 ? j->samples : 2000;
+    if (fc_coupling_run(&m, j->fingers, j->arm_pm, j->stiff_pm, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err, errsz)) { fc_coupling_free(&c); goto out; }
+    if (write_files && fc_coupling_write(&m, &c, dir, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
+    if (j->json && json_out) fprintf(json_out, "{\"fingers\": %d, \"slope_nominal\": %.6g, \"slope_p5\": %.6g, \"slope_median\": %.6g, \"slope_p95\": %.6g}\n", c.nf, c.slope_nominal, c.slope_p5, c.slope_med, c.slope_p95);
+    fc_coupling_free(&c);
+  }
+  if (write_files && !j->json) printf("results in %s/\n", dir);
+  rc = 0;
+out:
+  fc_model_free(&m);
+  return rc;
+}

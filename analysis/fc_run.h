@@ -1,0 +1,13 @@
+/* fc_run.h: running an analysis job: every input checked first (model, posture, bounds,
+ * counts), the output folder prepared only then, the analysis run and its files written. */
+#ifndef FC_RUN_H
+#define FC_RUN_H
+
+#include <stdio.h>
+
+#include "fc_job.h"
+
+/* returns an exit status: 0 done, 2 bad input (message in err), 3 the computation failed */
+int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz);
+
+#endif

@@ -1,0 +1,174 @@
+/* fc_plot.c: the PLplot adapter (memory device, Hershey fonts) and PNG output with provenance. */
+#include "fc_plot.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <fcntl.h>
+#include <plplot.h>
+#include <unistd.h>
+
+#include "fc_io.h"
+#include "fc_png.h"
+
+static const int palette[10][3] = {{255, 255, 255}, {0, 0, 0}, {200, 30, 30}, {30, 70, 200}, {20, 140, 60},
+                                   {120, 120, 120}, {230, 130, 20}, {130, 40, 160}, {215, 215, 215}, {0, 160, 190}};
+
+int fc_plot_begin(fc_plot *p, int w, int h, int nx, int ny) {
+  p->w = w; p->h = h; p->nx = nx; p->ny = ny;
+  p->rgb = malloc((size_t)w * (size_t)h * 3);
+  if (!p->rgb) return -1;
+  memset(p->rgb, 255, (size_t)w * (size_t)h * 3);
+  /* the mem device fills in software and says so on stderr at every fill (legends, bands): that
+     notice is not for the user, so PLplot's stderr goes to /dev/null until fc_plot_end */
+  fflush(stderr);
+  p->saved_fd = dup(2);
+  int null = open("/dev/null", O_WRONLY);
+  if (p->saved_fd >= 0 && null >= 0) dup2(null, 2);
+  if (null >= 0) close(null);
+  plsdev("mem");
+  /* a fine device resolution so that the software fill's scan lines are one pixel apart */
+  plspage(2000, 2000, w, h, 0, 0);
+  plsmem(w, h, p->rgb);
+  for (int i = 0; i < 10; i++) plscol0(i, palette[i][0], palette[i][1], palette[i][2]);
+  plssub(nx, ny);
+  plinit();
+  plfontld(1);
+  return 0;
+}
+
+void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xl, const char *yl, const char *title) {
+  (void)p;
+  plcol0(FC_C_BLACK);
+  plwidth(1);
+  plschr(0, p->nx * p->ny > 2 ? 0.8 : p->nx * p->ny > 1 ? 0.9 : 1.0);
+  plenv(x0, x1, y0, y1, equal ? 1 : 0, 2); /* axes box with a grid */
+  pllab(xl, yl, title);
+}
+
+void fc_plot_points(fc_plot *p, int n, const double *x, const double *y, int color, double size) {
+  (void)p;
+  plcol0(color);
+  plssym(0, size);
+  plpoin(n, x, y, 17); /* filled dot */
+  plssym(0, 1);
+}
+
+void fc_plot_line(fc_plot *p, int n, const double *x, const double *y, int color, double width, int dashed) {
+  (void)p;
+  plcol0(color);
+  plwidth(width);
+  pllsty(dashed ? 2 : 1);
+  plline(n, x, y);
+  pllsty(1);
+  plwidth(1);
+}
+
+/* solid polygon fill straight into the image (the mem device's own fill is a hatch): world
+   coordinates through the current viewport to pixels, even-odd scan lines */
+void fc_plot_fill(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b) {
+  if (n < 3) return;
+  PLFLT wx0, wx1, wy0, wy1, dx0, dx1, dy0, dy1;
+  plgvpw(&wx0, &wx1, &wy0, &wy1);
+  plgvpd(&dx0, &dx1, &dy0, &dy1);
+  double *px = malloc(sizeof(double) * (size_t)n), *py = malloc(sizeof(double) * (size_t)n);
+  double ymin = 1e300, ymax = -1e300;
+  for (int i = 0; i < n; i++) {
+    px[i] = (dx0 + (x[i] - wx0) / (wx1 - wx0) * (dx1 - dx0)) * p->w;
+    py[i] = (1 - (dy0 + (y[i] - wy0) / (wy1 - wy0) * (dy1 - dy0))) * p->h;
+    if (py[i] < ymin) ymin = py[i];
+    if (py[i] > ymax) ymax = py[i];
+  }
+  /* clip to the viewport */
+  int cx0 = (int)(dx0 * p->w), cx1 = (int)(dx1 * p->w), cy0 = (int)((1 - dy1) * p->h), cy1 = (int)((1 - dy0) * p->h);
+  int y0 = (int)ceil(ymin - 0.5), y1 = (int)floor(ymax - 0.5);
+  if (y0 < cy0) y0 = cy0;
+  if (y1 > cy1) y1 = cy1;
+  double *xs = malloc(sizeof(double) * (size_t)n);
+  for (int yy = y0; yy <= y1; yy++) {
+    double yc = yy + 0.5;
+    int k = 0;
+    for (int i = 0; i < n; i++) {
+      int j = (i + 1) % n;
+      if ((py[i] <= yc) != (py[j] <= yc)) xs[k++] = px[i] + (yc - py[i]) / (py[j] - py[i]) * (px[j] - px[i]);
+    }
+    for (int a = 1; a < k; a++) { double v = xs[a]; int c = a; while (c > 0 && xs[c - 1] > v) { xs[c] = xs[c - 1]; c--; } xs[c] = v; }
+    for (int a = 0; a + 1 < k; a += 2) {
+      int xa = (int)ceil(xs[a] - 0.5), xb = (int)floor(xs[a + 1] - 0.5);
+      if (xa < cx0) xa = cx0;
+      if (xb > cx1) xb = cx1;
+      for (int xx = xa; xx <= xb; xx++) {
+        if (xx < 0 || xx >= p->w || yy < 0 || yy >= p->h) continue;
+        unsigned char *q = p->rgb + ((size_t)yy * (size_t)p->w + (size_t)xx) * 3;
+        q[0] = (unsigned char)r; q[1] = (unsigned char)g; q[2] = (unsigned char)b;
+      }
+    }
+  }
+  free(px); free(py); free(xs);
+}
+
+void fc_plot_legend(fc_plot *p, int n, const char *const *text, const int *color, const int *kind, int corner) {
+  (void)p;
+  PLINT opt[16], tc[16], lc[16], ls[16], sc[16], bc[16], bp[16];
+  PLFLT lw[16], ss[16], bs[16], bw[16];
+  const char *sym[16];
+  if (n > 16) n = 16;
+  for (int i = 0; i < n; i++) {
+    opt[i] = kind[i] == 0 ? PL_LEGEND_LINE : kind[i] == 1 ? PL_LEGEND_SYMBOL : PL_LEGEND_COLOR_BOX;
+    tc[i] = FC_C_BLACK; lc[i] = color[i]; ls[i] = 1; lw[i] = 2; sc[i] = color[i]; ss[i] = 1; sym[i] = "#(727)";
+    bc[i] = color[i]; bp[i] = 0; bs[i] = 0.5; bw[i] = 1;
+  }
+  PLINT ns[16];
+  for (int i = 0; i < n; i++) ns[i] = 3;
+  PLFLT lw_out, lh_out;
+  plschr(0, 0.7);
+  pllegend(&lw_out, &lh_out, PL_LEGEND_BOUNDING_BOX,
+           (corner & 1 ? PL_POSITION_BOTTOM : PL_POSITION_TOP) | (corner & 2 ? PL_POSITION_LEFT : PL_POSITION_RIGHT) | PL_POSITION_INSIDE,
+           0.02, 0.02, 0.1, FC_C_BG, FC_C_BLACK, 1, 0, 0, n, opt, 1.0, 0.7, 2.0, 0, tc, (const char *const *)text,
+           bc, bp, bs, bw, lc, ls, lw, sc, ss, ns, (const char *const *)sym);
+}
+
+void fc_plot_text(fc_plot *p, double x, double y, double just, const char *s) {
+  (void)p;
+  plcol0(FC_C_BLACK);
+  plschr(0, 0.7);
+  plptex(x, y, 1, 0, just, s);
+}
+
+int fc_plot_end(fc_plot *p, const char *path, char *err, size_t errsz) {
+  plend();
+  fflush(stderr);
+  if (p->saved_fd >= 0) { dup2(p->saved_fd, 2); close(p->saved_fd); p->saved_fd = -1; }
+  const char *keys[8], *vals[8];
+  char bufs[8][512];
+  int n = fc_prov_chunks(keys, vals, bufs);
+  int r = fc_png_write(path, p->rgb, p->w, p->h, keys, vals, n, err, errsz);
+  free(p->rgb);
+  p->rgb = NULL;
+  return r;
+}
+
+int fc_plot_best_corner(const double *x, const double *y, int n, double x0, double x1, double y0, double y1) {
+  int cnt[4] = {0, 0, 0, 0};
+  for (int i = 0; i < n; i++) {
+    double u = (x[i] - x0) / (x1 - x0), v = (y[i] - y0) / (y1 - y0);
+    for (int c = 0; c < 4; c++) {
+      int inx = c & 2 ? u < 0.45 : u > 0.55, iny = c & 1 ? v < 0.35 : v > 0.65;
+      if (inx && iny) cnt[c]++;
+    }
+  }
+  int best = 0;
+  for (int c = 1; c < 4; c++) if (cnt[c] < cnt[best]) best = c;
+  return best;
+}
+
+void fc_plot_limits(const double *v, int n, int stride, double *lo, double *hi) {
+  double a = 1e300, b = -1e300;
+  for (int i = 0; i < n; i++) { double x = v[(size_t)i * (size_t)stride]; if (x < a) a = x; if (x > b) b = x; }
+  if (n == 0) { a = 0; b = 1; }
+  double m = 0.08 * (b - a);
+  if (m <= 0) m = fabs(a) > 0 ? 0.1 * fabs(a) : 1;
+  *lo = a - m; *hi = b + m;
+}

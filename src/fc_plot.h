@@ -1,0 +1,37 @@
+/* fc_plot.h: plots drawn with PLplot into memory (its "mem" device; the only file that includes
+ * plplot.h) and written as PNG with the run's provenance in text chunks. One plot at a time. */
+#ifndef FC_PLOT_H
+#define FC_PLOT_H
+
+#include <stddef.h>
+
+enum { FC_C_BG = 0, FC_C_BLACK, FC_C_RED, FC_C_BLUE, FC_C_GREEN, FC_C_GRAY, FC_C_ORANGE, FC_C_PURPLE, FC_C_LIGHT, FC_C_CYAN };
+
+typedef struct {
+  int w, h, nx, ny;
+  unsigned char *rgb;
+  int saved_fd; /* stderr while PLplot draws */
+} fc_plot;
+
+/* an image of w x h pixels divided into nx x ny panels */
+int fc_plot_begin(fc_plot *p, int w, int h, int nx, int ny);
+/* start the next panel: axes box with limits, labels (with units) and title; equal != 0 keeps
+   the aspect ratio 1 */
+void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xlabel,
+                   const char *ylabel, const char *title);
+void fc_plot_points(fc_plot *p, int n, const double *x, const double *y, int color, double size);
+void fc_plot_line(fc_plot *p, int n, const double *x, const double *y, int color, double width, int dashed);
+void fc_plot_fill(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b);
+/* a legend inside the panel; kind 0 line, 1 point, 2 filled box; corner 0 top-right,
+   1 bottom-right, 2 top-left, 3 bottom-left */
+void fc_plot_legend(fc_plot *p, int n, const char *const *text, const int *color, const int *kind, int corner);
+/* the corner of the panel [x0,x1]x[y0,y1] with the fewest points, for the legend */
+int fc_plot_best_corner(const double *x, const double *y, int n, double x0, double x1, double y0, double y1);
+void fc_plot_text(fc_plot *p, double x, double y, double just, const char *s);
+/* finish and write the PNG (0, or -1 with message) */
+int fc_plot_end(fc_plot *p, const char *path, char *err, size_t errsz);
+
+/* helpers: nice axis limits around data with a margin */
+void fc_plot_limits(const double *v, int n, int stride, double *lo, double *hi);
+
+#endif

@@ -1,0 +1,281 @@
+/* test_analysis.c: the analyses of issue 3. Every LP optimum equals the hull's support value;
+ * static vertices satisfy the equality; the linear map matches the full model on a small box; a
+ * known linear map of a box gives the known volume and flat sets their dimension; removing a
+ * tendon never grows a set; infeasible strict directions and targets are reported as such; the
+ * reachable set is the same whatever the thread count; bad analysis input exits 2 and writes
+ * nothing. */
+#include "fc_test.h"
+
+#include <sys/stat.h>
+#include <sys/wait.h>
+#include <unistd.h>
+
+#include "fc_forces.h"
+#include "fc_reach.h"
+
+static fc_model M;
+static fc_forces R;
+
+static int setup(void **st) {
+  (void)st;
+  if (fc_model_builtin(&M, "human")) return -1;
+  fc_forces_opts o;
+  fc_forces_opts_default(&M, &o);
+  o.nsamples = 50;
+  char err[256];
+  return fc_forces_run(&M, &o, &R, err, sizeof err) ? -1 : 0;
+}
+static int teardown(void **st) {
+  (void)st;
+  fc_forces_free(&R);
+  fc_model_free(&M);
+  return 0;
+}
+
+static void test_lp_equals_hull_support(void **unused) {
+  (void)unused;
+  static double d[226][3];
+  int nd = fc_directions(d, 200);
+  assert_int_equal(nd, 226);
+  for (int mode = 0; mode < 2; mode++) {
+    const fc_fset *s = mode ? &R.stat : &R.compliant;
+    assert_int_equal(s->hull.dim, 3);
+    double scale = 0;
+    for (int i = 0; i < s->hull.nv; i++) for (int c = 0; c < 3; c++) scale = fmax(scale, fabs(s->hull.v[3 * i + c]));
+    for (int k = 0; k < nd; k++) {
+      double v, t[FC_NT];
+      assert_int_equal(fc_fmap_support(&s->map, d[k], &v, t), 0);
+      double h = fc_hull_support(&s->hull, d[k]);
+      if (fabs(v - h) > 1e-6 * scale) fail_msg("mode %d direction %d: LP %.12g, hull %.12g", mode, k, v, h);
+      /* the optimal tensions lie in the box */
+      for (int i = 0; i < FC_NT; i++) assert_true(t[i] >= s->map.tlo[i] - 1e-9 && t[i] <= s->map.thi[i] + 1e-9);
+    }
+  }
+}
+
+static void test_static_vertices_satisfy_the_equality(void **unused) {
+  (void)unused;
+  const fc_fset *s = &R.stat;
+  assert_true(s->nverts >= 4);
+  double En = 0;
+  for (int i = 0; i < FC_NT; i++) En += fabs(s->map.E[i]) * s->map.thi[i];
+  for (int v = 0; v < s->nverts; v++) {
+    const double *t = s->vtens + FC_NT * v;
+    double r = -s->map.e;
+    for (int i = 0; i < FC_NT; i++) { r += s->map.E[i] * t[i]; assert_true(t[i] >= s->map.tlo[i] - 1e-9 && t[i] <= s->map.thi[i] + 1e-9); }
+    assert_true(fabs(r) < 1e-9 * (1 + En));
+    /* and J^T f equals the torque: f is a force the posture can hold exactly */
+    double tau[FC_NJ] = {0}, jf[FC_NJ] = {0};
+    for (int j = 0; j < FC_NJ; j++) for (int i = 0; i < FC_NT; i++) tau[j] += R.M[j][i] * t[i];
+    for (int j = 0; j < FC_NJ; j++) for (int c = 0; c < 3; c++) jf[j] += R.J[c][j] * s->verts[3 * v + c];
+    for (int j = 0; j < FC_NJ; j++) assert_true(fabs(jf[j] - tau[j]) < 1e-6 * (1 + fabs(tau[j])));
+  }
+}
+
+static void test_small_box_linear_matches_full_model(void **unused) {
+  (void)unused;
+  fc_forces_opts o;
+  fc_forces_opts_default(&M, &o);
+  for (int t = 0; t < FC_NT; t++) { o.tlo[t] = 9.5; o.thi[t] = 10.5; }
+  o.nsamples = 0;
+  fc_forces r;
+  char err[256];
+  assert_int_equal(fc_forces_run(&M, &o, &r, err, sizeof err), 0);
+  double fmag = 0;
+  for (int v = 0; v < r.compliant.nverts; v++) fmag = fmax(fmag, sqrt(pow(r.compliant.verts[3 * v], 2) + pow(r.compliant.verts[3 * v + 1], 2) + pow(r.compliant.verts[3 * v + 2], 2)));
+  assert_true(fmag > 1);
+  if (!(r.compliant.check_dev < 0.01 * fmag)) fail_msg("largest corner deviation %g N of forces up to %g N", r.compliant.check_dev, fmag);
+  fc_forces_free(&r);
+}
+
+static void test_known_map_volume_and_flat_sets(void **unused) {
+  (void)unused;
+  fc_fmap fm;
+  memset(&fm, 0, sizeof fm);
+  for (int i = 0; i < FC_NT; i++) { fm.tlo[i] = 0; fm.thi[i] = 0; }
+  fm.F[0][0] = 1; fm.F[1][1] = 1; fm.F[2][2] = 1;
+  fm.thi[0] = 2; fm.thi[1] = 3; fm.thi[2] = 4;
+  double *fv, *tv;
+  int n = fc_fmap_vertices(&fm, &fv, &tv);
+  fc_hull h;
+  char err[128];
+  assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
+  assert_int_equal(h.dim, 3);
+  assert_float_equal(h.volume, 24, 1e-9);
+  assert_float_equal(h.area, 2 * (6 + 8 + 12), 1e-9);
+  fc_hull_free(&h); free(fv); free(tv);
+  /* a fourth generator along (1,1,1) on [0,1]: the zonotope grows by the box's projected area */
+  fm.F[0][3] = fm.F[1][3] = fm.F[2][3] = 1; fm.thi[3] = 1;
+  n = fc_fmap_vertices(&fm, &fv, &tv);
+  assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
+  assert_float_equal(h.volume, 24 + (3 * 4 + 2 * 4 + 2 * 3), 1e-9); /* |det| of each generator triple */
+  fc_hull_free(&h); free(fv); free(tv);
+  /* two generators only: a flat set, its dimension and area, not a crash */
+  fm.thi[2] = 0; fm.thi[3] = 0;
+  n = fc_fmap_vertices(&fm, &fv, &tv);
+  assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
+  assert_int_equal(h.dim, 2);
+  assert_float_equal(h.area, 6, 1e-9);
+  assert_float_equal(h.volume, 0, 0);
+  fc_hull_free(&h); free(fv); free(tv);
+  fm.thi[1] = 0;
+  n = fc_fmap_vertices(&fm, &fv, &tv);
+  assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
+  assert_int_equal(h.dim, 1);
+  assert_float_equal(h.length, 2, 1e-12);
+  fc_hull_free(&h); free(fv); free(tv);
+  /* LPs on the known map: a strict direction the set cannot reach, and least-effort tensions */
+  fm.thi[0] = 2; fm.thi[1] = 3; fm.thi[2] = 4; fm.thi[3] = 0;
+  double v, t[FC_NT], fmax[FC_NT] = {2, 3, 4, 1, 1, 1};
+  double neg[3] = {-1, 0, 0}, pos[3] = {1, 0, 0};
+  assert_int_equal(fc_fmap_strict(&fm, neg, &v, t), 1);
+  assert_int_equal(fc_fmap_strict(&fm, pos, &v, t), 0);
+  assert_float_equal(v, 2, 1e-9);
+  double target[3] = {1, 1.5, 2};
+  assert_int_equal(fc_fmap_min_effort(&fm, target, fmax, 0, &v, t), 0);
+  assert_float_equal(v, 1.5, 1e-9);
+  assert_int_equal(fc_fmap_min_effort(&fm, target, fmax, 1, &v, t), 0);
+  assert_float_equal(v, 0.5, 1e-9);
+  double far[3] = {5, 0, 0};
+  assert_int_equal(fc_fmap_min_effort(&fm, far, fmax, 0, &v, t), 1);
+}
+
+static void test_removing_a_tendon_never_grows(void **unused) {
+  (void)unused;
+  const int drop[3] = {FC_LUM, FC_DI, FC_ED};
+  for (int k = 0; k < 3; k++) {
+    fc_forces_opts o;
+    fc_forces_opts_default(&M, &o);
+    o.nsamples = 0;
+    o.tlo[drop[k]] = o.thi[drop[k]] = M.fmin;
+    fc_forces r;
+    char err[256];
+    assert_int_equal(fc_forces_run(&M, &o, &r, err, sizeof err), 0);
+    if (!(r.compliant.hull.volume <= R.compliant.hull.volume * (1 + 1e-9))) fail_msg("without %s compliant %g > %g", fc_tendon_name[drop[k]], r.compliant.hull.volume, R.compliant.hull.volume);
+    double sv = r.stat.hull.dim == 3 ? r.stat.hull.volume : 0;
+    if (!(sv <= R.stat.hull.volume * (1 + 1e-9))) fail_msg("without %s static %g > %g", fc_tendon_name[drop[k]], sv, R.stat.hull.volume);
+    /* and every support value shrinks or stays */
+    static double d[226][3];
+    int nd = fc_directions(d, 200);
+    for (int i = 0; i < nd; i++) {
+      double a, b, t[FC_NT];
+      assert_int_equal(fc_fmap_support(&r.compliant.map, d[i], &a, t), 0);
+      assert_int_equal(fc_fmap_support(&R.compliant.map, d[i], &b, t), 0);
+      assert_true(a <= b + 1e-9);
+    }
+    fc_forces_free(&r);
+  }
+}
+
+static void test_reach_same_for_any_thread_count(void **unused) {
+  (void)unused;
+  double lo[FC_NT], hi[FC_NT];
+  for (int t = 0; t < FC_NT; t++) { lo[t] = M.fmin; hi[t] = M.fmax[t]; }
+  fc_reach a, b;
+  char err[256];
+  assert_int_equal(fc_reach_run(&M, 600, 0, lo, hi, 7, 1, &a, err, sizeof err), 0);
+  assert_int_equal(fc_reach_run(&M, 600, 0, lo, hi, 7, 2, &b, err, sizeof err), 0);
+  assert_int_equal(memcmp(a.q, b.q, sizeof(double) * FC_NJ * 600), 0);
+  assert_int_equal(memcmp(a.in, b.in, sizeof(double) * FC_NT * 600), 0);
+  assert_float_equal(a.vol_mpd_deg3, b.vol_mpd_deg3, 0);
+  assert_int_equal(a.nfail, 0);
+  assert_true(a.vol_mpd_deg3 > 1000);
+  /* the occupancy estimate never exceeds the convex hull by more than the cells' rim */
+  assert_true(a.occ_pd_deg2 <= a.area_pd_deg2 * 1.5 + 400);
+  /* another seed gives another sample set */
+  fc_reach c;
+  assert_int_equal(fc_reach_run(&M, 600, 0, lo, hi, 8, 2, &c, err, sizeof err), 0);
+  assert_int_not_equal(memcmp(a.in, c.in, sizeof(double) * FC_NT * 600), 0);
+  fc_reach_free(&a); fc_reach_free(&b); fc_reach_free(&c);
+}
+
+static void test_coupling_nominal_and_population(void **unused) {
+  (void)unused;
+  fc_coupling c;
+  char err[256];
+  assert_int_equal(fc_coupling_run(&M, 12, 2, 40, 12, 6, 30, 3, 2, 300, &c, err, sizeof err), 0);
+  /* the nominal finger flexes PIP and DIP together: a positive DIP:PIP slope */
+  assert_true(c.slope_nominal > 0.2);
+  assert_true(c.slope_p5 <= c.slope_med && c.slope_med <= c.slope_p95);
+  int any = 0;
+  for (int b = 0; b < c.nbins; b++) {
+    const double *e = c.env + (size_t)b * 6;
+    if (e[0] == 0) continue;
+    any++;
+    assert_true(e[1] <= e[2] + 1e-12 && e[2] <= e[3] + 1e-12 && e[3] <= e[4] + 1e-12 && e[4] <= e[5] + 1e-12);
+  }
+  assert_true(any > 5);
+  fc_coupling_free(&c);
+}
+
+static int run_cli(const char *args) {
+  char cmd[1500];
+  const char *exe = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
+  snprintf(cmd, sizeof cmd, "%s %s > /dev/null 2> /tmp/fc_analysis_err.txt < /dev/null", exe, args);
+  int rc = system(cmd);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+static int err_has(const char *s) {
+  FILE *f = fopen("/tmp/fc_analysis_err.txt", "r");
+  char buf[4096] = {0};
+  if (f) { size_t k = fread(buf, 1, sizeof buf - 1, f); buf[k] = 0; fclose(f); }
+  return strstr(buf, s) != NULL;
+}
+static int exists(const char *p) { struct stat s; return stat(p, &s) == 0; }
+
+static void test_analysis_bad_input(void **unused) {
+  (void)unused;
+  char dir[128], args[600];
+  snprintf(dir, sizeof dir, "/tmp/fc_analysis_out_%d", (int)getpid());
+  struct { const char *args; const char *msg; } bad[] = {
+      {"forces --posture no_such_posture", "cannot open"},
+      {"forces --posture 0,45,45,130", "dip = 130 deg: outside"},
+      {"forces --without FPL", "unknown tendon 'FPL'"},
+      {"forces --bounds data/bounds_reversed.ini", "FDS: 30..10 N is empty or reversed"},
+      {"reach --samples 0", "needs at least 3"},
+      {"forces --samples 0", "at least 1 sample"},
+      {"run data/analysis_bad_key.ini", "data/analysis_bad_key.ini:5: [analysis] sample_count = 100: unknown key"},
+      {"run data/does_not_exist.ini", "cannot open"},
+      {"coupling --fingers 0", "--fingers 0"},
+      {"reach --space velocity", "expected tension or excursion"},
+  };
+  for (int i = 0; i < FC_N(bad); i++) {
+    snprintf(args, sizeof args, "%s --out %s", bad[i].args, dir);
+    int rc = run_cli(args);
+    if (rc != 2 || !err_has(bad[i].msg)) fail_msg("'%s': exit %d, message lacks '%s'", args, rc, bad[i].msg);
+    assert_false(exists(dir)); /* nothing written */
+  }
+  /* an existing folder is not overwritten without --force */
+  snprintf(args, sizeof args, "run data/analysis_small_forces.ini --out %s", dir);
+  assert_int_equal(run_cli(args), 0);
+  char f[300];
+  snprintf(f, sizeof f, "%s/compliant/vertices.csv", dir);
+  assert_true(exists(f));
+  snprintf(f, sizeof f, "%s/static/projections.png", dir);
+  assert_true(exists(f));
+  assert_int_equal(run_cli(args), 2);
+  assert_true(err_has("pass --force"));
+  snprintf(args, sizeof args, "run data/analysis_small_forces.ini --out %s --force", dir);
+  assert_int_equal(run_cli(args), 0);
+  /* the PNG carries the provenance in text chunks */
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "grep -c 'fingercap params checksum' %s/static/projections.png > /dev/null", dir);
+  assert_int_equal(system(cmd), 0);
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  assert_int_equal(system(cmd), 0);
+}
+
+int test_analysis_group(int *n) {
+  const struct CMUnitTest t[] = {
+      cmocka_unit_test(test_lp_equals_hull_support),
+      cmocka_unit_test(test_static_vertices_satisfy_the_equality),
+      cmocka_unit_test(test_small_box_linear_matches_full_model),
+      cmocka_unit_test(test_known_map_volume_and_flat_sets),
+      cmocka_unit_test(test_removing_a_tendon_never_grows),
+      cmocka_unit_test(test_reach_same_for_any_thread_count),
+      cmocka_unit_test(test_coupling_nominal_and_population),
+      cmocka_unit_test(test_analysis_bad_input),
+  };
+  *n = FC_N(t);
+  return cmocka_run_group_tests_name("analyses", t, setup, teardown);
+}
