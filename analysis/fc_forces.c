@@ -194,8 +194,9 @@ int fc_fmap_strict(const fc_fmap *fm, const double d[3], double *val, double t[F
   int s = lp_over_box(fm, c, 2, (const double(*)[3])u, rhs, 1, &obj, t);
   if (s != 0) return s;
   *val = obj + d[0] * fm->f0[0] + d[1] * fm->f0[1] + d[2] * fm->f0[2];
-  /* the line meets the set only at or behind zero: no force in that direction */
-  if (*val <= 1e-9) return 1;
+  /* the line meets the set only at or behind zero, or below the 1 mN floor tension's own forces:
+     no force in that direction */
+  if (*val <= 1e-3) return 1;
   return 0;
 }
 

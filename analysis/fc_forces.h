@@ -63,8 +63,8 @@ void fc_forces_opts_default(const fc_model *m, fc_forces_opts *o);
 /* LPs over the tension box (GLPK); each returns 0 optimal, 1 infeasible, -1 error */
 /* max d . f */
 int fc_fmap_support(const fc_fmap *fm, const double d[3], double *val, double t[FC_NT]);
-/* max d . f with f parallel to d (u1 . f = u2 . f = 0); infeasible when the line misses the set
-   or reaches it only on the other side of zero */
+/* max d . f with f parallel to d (u1 . f = u2 . f = 0); infeasible when the line misses the set,
+   reaches it only on the other side of zero, or only below 1 mN */
 int fc_fmap_strict(const fc_fmap *fm, const double d[3], double *val, double t[FC_NT]);
 /* tensions giving f = target with least effort: minimise sum t_i/Fmax_i (which = 0) or the
    largest t_i/Fmax_i (which = 1) */

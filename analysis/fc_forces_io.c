@@ -315,7 +315,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   fprintf(f, "| | compliant (%s, k_env %g N/mm%s) | static (J^T f = tau(t)%s) |\n|---|---|---|\n", fc_contact_name[r->opt.contact], r->opt.k_env,
           r->opt.contact == FC_CONTACT_WELD ? ", k_rot 5e4 N mm/rad" : "", r->opt.passive ? ", passive torques included" : "");
   fprintf(f, "| dimension | %d | %d |\n", r->compliant.hull.dim, r->stat.hull.dim);
-  fprintf(f, "| volume (N^3) | %.4g | %.4g |\n| surface area (N^2) | %.4g | %.4g |\n", r->compliant.hull.volume, r->stat.hull.volume, r->compliant.hull.area, r->stat.hull.area);
+  fprintf(f, "| volume (N^3) | %.4g | %.4g |\n| surface area (N^2; the polygon's area when flat) | %.4g | %.4g |\n", r->compliant.hull.volume, r->stat.hull.volume, r->compliant.hull.area, r->stat.hull.area);
   fprintf(f, "| hull vertices / facets | %d / %d | %d / %d |\n", r->compliant.hull.nv, r->compliant.hull.nf, r->stat.hull.nv, r->stat.hull.nf);
   fc_forces_summary s0, s1;
   fc_forces_summarise(m, r, 0, &s0);

@@ -67,7 +67,7 @@ extern "C" int fc_hull3(const double *pts, int n, fc_hull *h, char *err, size_t 
     principal(pts, n, c, s, V);
     double scale = s[0] > 0 ? s[0] : 1;
     int dim = 0;
-    for (int k = 0; k < 3; k++) if (s[k] > 1e-9 * scale && s[0] > 1e-300) dim = k + 1;
+    for (int k = 0; k < 3; k++) if (s[k] > 1e-7 * scale && s[0] > 1e-300) dim = k + 1; /* thinner than 1e-7 of its size: flat */
     h->dim = dim;
     if (dim == 3) {
       std::vector<P3> in;
