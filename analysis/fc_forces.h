@@ -31,6 +31,8 @@ typedef struct {
   double t_lin;                 /* tension of the linearisation point, N */
   int nsamples;                 /* nonlinear set: Sobol samples (0: corners only) */
   int threads;
+  int have_target;              /* least-effort tensions for this force (base frame, N) */
+  double target[3];
 } fc_forces_opts;
 
 typedef struct {

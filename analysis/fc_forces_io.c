@@ -256,6 +256,20 @@ static void json_set(FILE *f, const fc_model *m, const fc_forces *r, int mode) {
   static const char *sn[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
   for (int k = 0; k < 6; k++) { fprintf(f, "%s\"%s\": ", k ? ", " : "", sn[k]); if (s.support_ok[k]) fprintf(f, "%.9g", s.support[k]); else fprintf(f, "null"); }
   fprintf(f, "},\n   \"map_check_N\": %.6g", fs->check_dev);
+  if (r->opt.have_target) {
+    static const char *obj[2] = {"min_sum", "min_max"};
+    fprintf(f, ",\n   \"min_effort\": {\"target_N\": [%.6g, %.6g, %.6g]", r->opt.target[0], r->opt.target[1], r->opt.target[2]);
+    for (int w = 0; w < 2; w++) {
+      double v, t[FC_NT];
+      int st = fc_fmap_min_effort(&fs->map, r->opt.target, m->fmax, w, &v, t);
+      fprintf(f, ", \"%s\": ", obj[w]);
+      if (st) { fprintf(f, "null"); continue; }
+      fprintf(f, "{\"objective\": %.9g, \"tensions_N\": {", v);
+      for (int k = 0; k < FC_NT; k++) fprintf(f, "%s\"%s\": %.9g", k ? ", " : "", fc_tendon_name[k], t[k]);
+      fprintf(f, "}}");
+    }
+    fprintf(f, "}");
+  }
   if (!mode) {
     fprintf(f, ",\n   \"map\": {\"G\": [");
     for (int c = 0; c < 3; c++) {
@@ -329,6 +343,24 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   }
   fprintf(f, "| largest deviation of the linear map from the full model at its vertices (N) | %.3g (box corners) | %.3g (network re-solved at each vertex) |\n\n",
           r->compliant.check_dev, r->stat.check_dev);
+  if (r->opt.have_target) {
+    fprintf(f, "Least-effort tensions for the fingertip force (%.4g, %.4g, %.4g) N (base frame), GLPK:\n\n| definition | objective | value |", r->opt.target[0], r->opt.target[1], r->opt.target[2]);
+    for (int t = 0; t < FC_NT; t++) fprintf(f, " %s (N) |", fc_tendon_name[t]);
+    fprintf(f, "\n|---|---|---|");
+    for (int t = 0; t < FC_NT; t++) fprintf(f, "---|");
+    fprintf(f, "\n");
+    for (int mode = 0; mode < 2; mode++)
+      for (int w = 0; w < 2; w++) {
+        double v, t[FC_NT];
+        int st = fc_fmap_min_effort(mode ? &r->stat.map : &r->compliant.map, r->opt.target, m->fmax, w, &v, t);
+        fprintf(f, "| %s | %s | ", mode ? "static" : "compliant", w ? "min max t/Fmax" : "min sum t/Fmax");
+        if (st) { fprintf(f, "infeasible |"); for (int k = 0; k < FC_NT; k++) fprintf(f, " |"); fprintf(f, "\n"); continue; }
+        fprintf(f, "%.4g |", v);
+        for (int k = 0; k < FC_NT; k++) fprintf(f, " %.4g |", t[k]);
+        fprintf(f, "\n");
+      }
+    fprintf(f, "\n");
+  }
   fprintf(f, "Compliant map (tangent of the tared force at uniform %g N tensions), f = G t + f0, N per N, columns", r->opt.t_lin);
   for (int t = 0; t < FC_NT; t++) fprintf(f, " %s", fc_tendon_name[t]);
   fprintf(f, ":\n\n");

@@ -118,6 +118,11 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     else if (!strcmp(name, "fdp_pull_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->pull_fdp = x; }
     else if (!strcmp(name, "ed_pull_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->pull_ed = x; }
     else if (!strcmp(name, "steps")) { if (num(val, &x) || x < 2 || x > 10000 || x != floor(x)) return jerr(L, sec, name, val, "expected 2..10000 steps"); j->steps = (int)x; }
+    else if (!strcmp(name, "target_N")) {
+      if (sscanf(val, "%lf , %lf , %lf", &j->target[0], &j->target[1], &j->target[2]) != 3 || !isfinite(j->target[0] + j->target[1] + j->target[2]))
+        return jerr(L, sec, name, val, "expected FX, FY, FZ in N (base frame)");
+      j->have_target = 1;
+    }
     else if (!strcmp(name, "description")) return 1;
     else return jerr(L, sec, name, val, "unknown key");
     return 1;

@@ -29,6 +29,8 @@ typedef struct {
   double arm_pm, stiff_pm;       /* coupling: moment arms +-mm, joint stiffness +-N mm/rad */
   double pull_fdp, pull_ed;      /* coupling protocol: FDP pull to flex, ED pull to extend (mm) */
   int steps;                     /* coupling: steady states per branch */
+  int have_target;               /* forces: least-effort tensions for this fingertip force */
+  double target[3];              /* N, base frame */
 } fc_job;
 
 void fc_job_default(fc_job *j, fc_job_type type);

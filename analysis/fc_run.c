@@ -46,6 +46,8 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     o.passive = j->passive;
     o.nsamples = j->samples;
     o.threads = j->threads;
+    o.have_target = j->have_target;
+    memcpy(o.target, j->target, sizeof o.target);
     fc_forces r;
     if (fc_forces_run(&m, &o, &r, err, errsz)) { fc_forces_free(&r); goto out; }
     if (j->json && json_out) fc_forces_json(json_out, &m, &r);

@@ -175,7 +175,7 @@ static void sys_drive(const fc_sys *s, double t, fc_drive *d) {
 /* the range-of-motion stops of the dynamic model: a stiff one-sided spring k_stop on every
  * violated row of the range of motion (the same rows the solver holds exactly), so the coupled
  * ab-ad limit pushes the MCP as well; its long-time limit is the solver's within
- * (reaction / k_stop). Adds the generalised force to tau and, when J is not NULL, its Jacobian
+ * (reaction / k_stop + s0 / 2). Adds the generalised force to tau and, when J is not NULL, its Jacobian
  * -k_stop a a^T to J (row-major, stride n, joint block at the origin). */
 static void stop_forces(const fc_model *m, const double *q, double *tau, double *J, int n) {
   double A[FC_MAXROM][FC_NJ], B[FC_MAXROM];
@@ -185,9 +185,14 @@ static void stop_forces(const fc_model *m, const double *q, double *tau, double 
     double s = -B[k];
     for (int j = 0; j < FC_NJ; j++) s += A[k][j] * q[j];
     if (s <= 0) continue;
+    /* smoothed onset over the first s0 of penetration (force k s^2 / 2 s0, then k (s - s0/2)):
+       the stiffness then rises continuously, which a stiff integrator needs to step across it */
+    const double s0 = 1e-5;
+    double F = s < s0 ? 0.5 * m->k_stop * s * s / s0 : m->k_stop * (s - 0.5 * s0);
+    double dF = s < s0 ? m->k_stop * s / s0 : m->k_stop;
     for (int j = 0; j < FC_NJ; j++) {
-      if (tau) tau[j] -= m->k_stop * s * A[k][j];
-      if (J) for (int i = 0; i < FC_NJ; i++) J[j * n + i] -= m->k_stop * A[k][j] * A[k][i];
+      if (tau) tau[j] -= F * A[k][j];
+      if (J) for (int i = 0; i < FC_NJ; i++) J[j * n + i] -= dF * A[k][j] * A[k][i];
     }
   }
 }

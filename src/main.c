@@ -38,6 +38,7 @@ static const char *USAGE =
     "  fingercap params [--model M] [--out FILE]\n"
     "  fingercap run ANALYSIS.ini [--out DIR] [--threads N] [--seed S] [--samples N] [--model M] [--force]\n"
     "  fingercap forces --posture P [--without T,...] [--bounds FILE] [--contact pin|weld] [--kenv K] [--passive]\n"
+    "                   [--target FX,FY,FZ]\n"
     "                   [--samples N] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
     "  fingercap reach [--samples N] [--space tension|excursion] [--excursion-max MM] [--without T,...]\n"
     "                  [--bounds FILE] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
@@ -444,6 +445,16 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
     else if (!strcmp(a, "--contact") && type == FC_JOB_FORCES) {
       if (!strcmp(v, "pin")) j.contact = FC_CONTACT_PIN; else if (!strcmp(v, "weld")) j.contact = FC_CONTACT_WELD;
       else return bad("--contact %s: expected pin or weld%s", v, "");
+    }
+    else if (!strcmp(a, "--target") && type == FC_JOB_FORCES) {
+      char *e1, *e2, *e3;
+      j.target[0] = strtod(v, &e1);
+      if (*e1 != ',') return bad("--target %s: expected FX,FY,FZ in N (base frame)%s", v, "");
+      j.target[1] = strtod(e1 + 1, &e2);
+      if (*e2 != ',') return bad("--target %s: expected FX,FY,FZ in N (base frame)%s", v, "");
+      j.target[2] = strtod(e2 + 1, &e3);
+      if (*e3 || !isfinite(j.target[0] + j.target[1] + j.target[2])) return bad("--target %s: expected FX,FY,FZ in N (base frame)%s", v, "");
+      j.have_target = 1;
     }
     else if (!strcmp(a, "--kenv") && type == FC_JOB_FORCES) { if (parse_double(v, &j.k_env, 1e-6, 1e9)) return bad("--kenv %s: expected a stiffness in N/mm%s", v, ""); }
     else if (!strcmp(a, "--space") && type == FC_JOB_REACH) { if (strcmp(v, "tension") && strcmp(v, "excursion")) return bad("--space %s: expected tension or excursion%s", v, ""); j.space_excursion = !strcmp(v, "excursion"); }

@@ -86,7 +86,7 @@ int main(int argc, char **argv) {
     td += now() - t1;
     rhs_d += nr;
     for (int j = 0; j < FC_NJ; j++) if (fabs(v[j] - cold[i].v[j]) > diff_d) diff_d = fabs(v[j] - cold[i].v[j]);
-    fprintf(stderr, "dynamics %d/%d rk4 %ld bdf %ld rhs\n", i + 1, ndyn, rhs_c, rhs_d);
+    fprintf(stderr, "dynamics %d/%d: cumulative rhs evaluations rk4 %ld, bdf %ld\n", i + 1, ndyn, rhs_c, rhs_d);
   }
   fprintf(stderr, "\n");
   double rate_a = n / total_a, rate_b = n / total_b, rate_c = ndyn / tc, rate_d = ndyn / td;
@@ -95,7 +95,9 @@ int main(int argc, char **argv) {
   printf("%-44s %14s %12s %10s\n", "method", "solves/s", "median_us", "failures");
   printf("%-44s %14.0f %12.2f %10d\n", "(a) direct, from rest", rate_a, 1e6 * med_a[n / 2], fails);
   printf("%-44s %14.0f %12.2f %10d\n", "(b) direct, warm start along the path", rate_b, 1e6 * med_b[n / 2], wfails);
-  printf("%-44s %14.3f %12.0f %10d\n", "(c) RK4 to |dq/dt| < 1e-3 rad/s (first 20)", rate_c, 1e6 * tc / ndyn, nc_fail);
+  char lab[64];
+  snprintf(lab, sizeof lab, "(c) RK4 to |dq/dt| < 1e-3 rad/s (first %d)", ndyn);
+  printf("%-44s %14.3f %12.0f %10d\n", lab, rate_c, 1e6 * tc / ndyn, nc_fail);
   printf("%-44s %14.1f %12.0f %10d\n", "(d) BDF (GSL msbdf, analytic Jacobian)", rate_d, 1e6 * td / ndyn, nd_fail);
   printf("mean Newton iterations: %.2f from rest, %.2f warm; RK4 step %.3g s, %.0f rhs per run; BDF %.0f rhs per run\n",
          (double)iters / n, (double)witers / n, fc_rk4_dt(&m), (double)rhs_c / ndyn, (double)rhs_d / ndyn);
