@@ -8,9 +8,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_qrng.h>
 
 #include "fc_lp.h"
+#include "fc_reach.h"
 
 void fc_forces_opts_default(const fc_model *m, fc_forces_opts *o) {
   memset(o, 0, sizeof *o);
@@ -352,13 +352,12 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
   if (!tens || !r->nl_forces || !ok) { free(tens); free(ok); snprintf(err, errsz, "out of memory"); return -1; }
   memcpy(tens, r->compliant.vtens, sizeof(double) * FC_NT * (size_t)nc);
   if (ns > 0) {
-    gsl_qrng *qr = gsl_qrng_alloc(gsl_qrng_sobol, FC_NT);
-    for (int s = 0; s < ns; s++) {
-      double u[FC_NT];
-      gsl_qrng_get(qr, u);
-      for (int i = 0; i < FC_NT; i++) tens[FC_NT * (nc + s) + i] = o->tlo[i] + u[i] * (o->thi[i] - o->tlo[i]);
-    }
-    gsl_qrng_free(qr);
+    double *u = malloc(sizeof(double) * FC_NT * (size_t)ns);
+    if (!u) { free(tens); free(ok); snprintf(err, errsz, "out of memory"); return -1; }
+    fc_sobol_points(ns, FC_NT, o->seed, u);
+    for (int s = 0; s < ns; s++)
+      for (int i = 0; i < FC_NT; i++) tens[FC_NT * (nc + s) + i] = o->tlo[i] + u[FC_NT * s + i] * (o->thi[i] - o->tlo[i]);
+    free(u);
   }
   const int ntot = nc + ns;
   int done = 0;

@@ -30,6 +30,7 @@ typedef struct {
   int passive;                  /* static mode: include the passive joint torques */
   double t_lin;                 /* tension of the linearisation point, N */
   int nsamples;                 /* nonlinear set: Sobol samples (0: corners only) */
+  long seed;                    /* shifts the Sobol samples (0: the plain sequence) */
   int threads;
   int have_target;              /* least-effort tensions for this force (base frame, N) */
   double target[3];

@@ -19,7 +19,7 @@
 static const double D = 180 / M_PI;
 
 /* Sobol points with a seeded random shift (Cranley-Patterson): reproducible, seed-dependent */
-static void sobol_points(int n, int dim, long seed, double *u) {
+void fc_sobol_points(int n, int dim, long seed, double *u) {
   gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, (unsigned)dim);
   gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(r, (unsigned long)seed);
@@ -69,7 +69,7 @@ int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT]
   r->tip = malloc(sizeof(double) * 3 * (size_t)n);
   r->status = malloc(sizeof(int) * (size_t)n);
   if (!r->in || !r->q || !r->tip || !r->status) { snprintf(err, errsz, "out of memory for %d samples", n); return -1; }
-  sobol_points(n, FC_NT, seed, r->in);
+  fc_sobol_points(n, FC_NT, seed, r->in);
   for (int i = 0; i < n; i++)
     for (int t = 0; t < FC_NT; t++) r->in[FC_NT * i + t] = lo[t] + r->in[FC_NT * i + t] * (hi[t] - lo[t]);
   long done = 0;

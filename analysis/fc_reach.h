@@ -8,6 +8,10 @@
 #include "fc_hull.h"
 #include "fc_solve.h"
 
+/* n Sobol points in [0,1)^dim (row-major into u), shifted modulo 1 by a random vector drawn
+   from the seed (Cranley-Patterson); seed 0 is the plain sequence */
+void fc_sobol_points(int n, int dim, long seed, double *u);
+
 typedef struct {
   int n;                 /* samples */
   int excursion;         /* sampled space: 0 tensions (weights), 1 excursions (pulls) */

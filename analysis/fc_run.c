@@ -45,6 +45,7 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     if (j->k_env > 0) o.k_env = j->k_env;
     o.passive = j->passive;
     o.nsamples = j->samples;
+    o.seed = j->seed;
     o.threads = j->threads;
     o.have_target = j->have_target;
     memcpy(o.target, j->target, sizeof o.target);

@@ -187,6 +187,18 @@ static void test_reach_same_for_any_thread_count(void **unused) {
   assert_int_equal(fc_reach_run(&M, 600, 0, lo, hi, 8, 2, &c, err, sizeof err), 0);
   assert_int_not_equal(memcmp(a.in, c.in, sizeof(double) * FC_NT * 600), 0);
   fc_reach_free(&a); fc_reach_free(&b); fc_reach_free(&c);
+  /* the nonlinear force set too */
+  fc_forces_opts o;
+  fc_forces_opts_default(&M, &o);
+  o.nsamples = 80; o.seed = 5;
+  fc_forces f1, f2;
+  o.threads = 1;
+  assert_int_equal(fc_forces_run(&M, &o, &f1, err, sizeof err), 0);
+  o.threads = 2;
+  assert_int_equal(fc_forces_run(&M, &o, &f2, err, sizeof err), 0);
+  assert_int_equal(f1.n_nonlinear, f2.n_nonlinear);
+  assert_int_equal(memcmp(f1.nl_forces, f2.nl_forces, sizeof(double) * 3 * (size_t)f1.n_nonlinear), 0);
+  fc_forces_free(&f1); fc_forces_free(&f2);
 }
 
 static void test_coupling_nominal_and_population(void **unused) {
