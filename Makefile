@@ -63,10 +63,16 @@ tests/run_tests: $(TEST_OBJ) src/libfingercap.a
 tests/bench: tests/bench.o src/libfingercap.a
 	$(LD) -o $@ $^ $(LDLIBS)
 
-check: fingercap tests/run_tests
+# check and run install what is missing first, then build in a fresh make (so that pkg-config
+# sees the packages just installed)
+check:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory fingercap tests/run_tests
 	@cd tests && FINGERCAP=../fingercap ./run_tests
 
-bench: tests/bench
+bench:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory tests/bench
 	./tests/bench
 
 # the main job on the built-in default model: the example analyses of analysis/ (force polytopes,
@@ -76,7 +82,9 @@ bench: tests/bench
 OUT := outputs/core
 LOADS_LOCKED := ED=weight:10 DI=weight:5 PI=weight:5 FDP=free FDS=free LUM=free
 LOADS_PIN := FDP=weight:20 ED=free FDS=free LUM=free DI=free PI=free
-run: deps fingercap
+run:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory fingercap
 	@mkdir -p $(OUT)
 	./fingercap params --out $(OUT)/params_human.ini
 	@for p in postures/*.ini; do n=$$(basename $$p .ini); \
