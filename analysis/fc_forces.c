@@ -246,9 +246,24 @@ int fc_directions(double (*d)[3], int n_fib) {
   return n;
 }
 
+const char *const fc_strict_name[6] = {"palmar", "dorsal", "radial", "ulnar", "distal", "proximal"};
+
+void fc_strict_direction(const double R[9], int k, double d[3]) {
+  static const int axis[6] = {1, 1, 2, 2, 0, 0}, sign[6] = {1, -1, 1, -1, 1, -1};
+  for (int c = 0; c < 3; c++) d[c] = sign[k] * R[3 * c + axis[k]];
+}
+
 /* ------------------------------------------------------------------ the analysis */
 
-static int finish_set(fc_fset *s, char *err, size_t errsz) {
+static int finish_set(fc_fset *s, const double R[9], char *err, size_t errsz) {
+  fc_forces_summary *sm = &s->sum;
+  for (int k = 0; k < 6; k++) {
+    double d[3], e[3] = {0, 0, 0};
+    fc_strict_direction(R, k, d);
+    sm->strict_ok[k] = fc_fmap_strict(&s->map, d, &sm->strict[k], sm->strict_t[k]) == 0;
+    e[k / 2] = k % 2 ? -1 : 1;
+    sm->support_ok[k] = fc_fmap_support(&s->map, e, &sm->support[k], sm->support_t[k]) == 0;
+  }
   s->nverts = fc_fmap_vertices(&s->map, &s->verts, &s->vtens);
   if (s->nverts < 0) { snprintf(err, errsz, "out of memory"); return -1; }
   if (s->nverts == 0) { memset(&s->hull, 0, sizeof s->hull); s->hull.dim = -1; return 0; } /* empty: no tension satisfies the equality */
@@ -300,7 +315,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
     for (int c = 0; c < 3; c++) { double u = 0; for (int j = 0; j < FC_NJ; j++) u += P[c][j] * r->M[j][i]; sm->F[c][i] = u; }
   }
   for (int c = 0; c < 3; c++) { double u = 0; for (int j = 0; j < FC_NJ; j++) u += P[c][j] * tau_off[j]; sm->f0[c] = u; }
-  if (finish_set(&r->stat, err, errsz)) return -1;
+  if (finish_set(&r->stat, r->R, err, errsz)) return -1;
   // the network at every static vertex against the linear map (slack changes the sharing)
   for (int v = 0; v < r->stat.nverts; v++) {
     double tau[FC_NJ];
@@ -342,7 +357,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
     for (int i = 0; i < FC_NT; i++) if (fabs(G2[c][i] - cm->F[c][i]) > r->lin_step_check) r->lin_step_check = fabs(G2[c][i] - cm->F[c][i]);
   /* the tangent of the tared force: f(t) = f_tared(t0) + G (t - t0) */
   for (int c = 0; c < 3; c++) { double s = f0[c]; for (int i = 0; i < FC_NT; i++) s -= cm->F[c][i] * t0[i]; cm->f0[c] = s; }
-  if (finish_set(&r->compliant, err, errsz)) return -1;
+  if (finish_set(&r->compliant, r->R, err, errsz)) return -1;
 
   // the full model at the corners and at Sobol samples of the box: the nonlinear set
   const int nc = r->compliant.nverts, ns = o->nsamples;
@@ -360,22 +375,12 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
     free(u);
   }
   const int ntot = nc + ns;
-  int done = 0;
 #pragma omp parallel for schedule(dynamic, 8) num_threads(o->threads > 0 ? o->threads : 1)
-  for (int s = 0; s < ntot; s++) {
-    ok[s] = contact_force(m, o, tens + FC_NT * s, r->nl_forces + 3 * s, NULL) == 0;
-#pragma omp atomic
-    done++;
-  }
-  (void)done;
+  for (int s = 0; s < ntot; s++) ok[s] = contact_force(m, o, tens + FC_NT * s, r->nl_forces + 3 * s, NULL) == 0;
   /* compact the converged ones; every sample must converge, or it is reported */
-  int nok = 0, nbad = 0;
+  int nok = 0, nbad = 0, first_bad = -1;
   for (int s = 0; s < ntot; s++) {
-    if (!ok[s]) {
-      nbad++;
-      if (getenv("FC_DEBUG")) { fprintf(stderr, "failed:"); for (int i = 0; i < FC_NT; i++) fprintf(stderr, " %s=weight:%g", fc_tendon_name[i], tens[FC_NT * s + i]); fprintf(stderr, "\n"); }
-      continue;
-    }
+    if (!ok[s]) { if (first_bad < 0) first_bad = s; nbad++; continue; }
     if (s < nc) {
       double lin[3], dv = 0;
       fmap_eval(cm, tens + FC_NT * s, lin);
@@ -385,10 +390,14 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
     memmove(r->nl_forces + 3 * nok, r->nl_forces + 3 * s, sizeof(double) * 3);
     nok++;
   }
+  r->n_nonlinear = nok;
+  if (nbad) {
+    size_t k = (size_t)snprintf(err, errsz, "%d of %d full-model contact solves did not converge; the first at", nbad, ntot);
+    for (int i = 0; i < FC_NT && k < errsz; i++) k += (size_t)snprintf(err + k, errsz - k, " %s=weight:%g", fc_tendon_name[i], tens[FC_NT * first_bad + i]);
+  }
   free(tens);
   free(ok);
-  r->n_nonlinear = nok;
-  if (nbad) { snprintf(err, errsz, "%d of %d full-model contact solves did not converge", nbad, ntot); return -1; }
+  if (nbad) return -1;
   return fc_hull3(r->nl_forces, nok, &r->nonlinear, err, errsz);
 }
 

@@ -36,9 +36,18 @@ typedef struct {
   double target[3];
 } fc_forces_opts;
 
+/* the LP figures every output shows, computed once per set */
+typedef struct {
+  int strict_ok[6];
+  double strict[6], strict_t[6][FC_NT];   /* palmar dorsal radial ulnar distal proximal (distal frame) */
+  int support_ok[6];
+  double support[6], support_t[6][FC_NT]; /* +x -x +y -y +z -z (base frame) */
+} fc_forces_summary;
+
 typedef struct {
   fc_fmap map;
   fc_hull hull;
+  fc_forces_summary sum;
   int nverts;                   /* polytope vertices before hulling */
   double *verts;                /* nverts x 3 forces, N */
   double *vtens;                /* nverts x 6 tensions, N */
@@ -74,6 +83,11 @@ int fc_fmap_strict(const fc_fmap *fm, const double d[3], double *val, double t[F
 int fc_fmap_min_effort(const fc_fmap *fm, const double target[3], const double fmax[FC_NT], int which, double *val, double t[FC_NT]);
 /* vertices of the image of the box (with the equality row, where the box's edges cross it) */
 int fc_fmap_vertices(const fc_fmap *fm, double **forces, double **tensions);
+
+/* strict direction k (palmar, dorsal, radial, ulnar, distal, proximal: the distal frame's axes)
+   as a base-frame vector, for the distal frame R */
+extern const char *const fc_strict_name[6];
+void fc_strict_direction(const double R[9], int k, double d[3]);
 
 /* the directions of the issue: 26 axis and diagonal directions, a Fibonacci sphere of n */
 int fc_directions(double (*d)[3], int n_fib);

@@ -12,27 +12,6 @@
 #include "fc_io.h"
 #include "fc_plot.h"
 
-static const char *const strict_name[6] = {"palmar", "dorsal", "radial", "ulnar", "distal", "proximal"};
-/* distal-frame axis and sign of each strict direction */
-static const int strict_axis[6] = {1, 1, 2, 2, 0, 0};
-static const int strict_sign[6] = {1, -1, 1, -1, 1, -1};
-
-void fc_forces_summarise(const fc_model *m, const fc_forces *r, int mode, fc_forces_summary *s) {
-  const fc_fset *fs = mode ? &r->stat : &r->compliant;
-  memset(s, 0, sizeof *s);
-  for (int k = 0; k < 6; k++) {
-    double d[3];
-    for (int c = 0; c < 3; c++) d[c] = strict_sign[k] * r->R[3 * c + strict_axis[k]];
-    s->strict_ok[k] = fc_fmap_strict(&fs->map, d, &s->strict[k], s->strict_t[k]) == 0;
-  }
-  for (int k = 0; k < 6; k++) {
-    double d[3] = {0, 0, 0};
-    d[k / 2] = k % 2 ? -1 : 1;
-    s->support_ok[k] = fc_fmap_support(&fs->map, d, &s->support[k], s->support_t[k]) == 0;
-  }
-  (void)m;
-}
-
 /* ------------------------------------------------------------------ tables */
 
 static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, const char *dir, char *err, size_t errsz) {
@@ -82,7 +61,7 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
       char nm[32];
       if (i < nd) { memcpy(d, dirs[i], sizeof d); set = i < 26 ? "axes_diagonals" : "fibonacci"; snprintf(nm, sizeof nm, "%d", i); name = nm; }
       else if (i < nd + 6) { int a = i - nd; d[0] = d[1] = d[2] = 0; d[a / 2] = a % 2 ? -1 : 1; set = "base_axes"; name = (const char *[]){"+x", "-x", "+y", "-y", "+z", "-z"}[a]; }
-      else { int a = i - nd - 6; for (int c = 0; c < 3; c++) d[c] = strict_sign[a] * r->R[3 * c + strict_axis[a]]; set = "distal_axes"; name = strict_name[a]; }
+      else { int a = i - nd - 6; fc_strict_direction(r->R, a, d); set = "distal_axes"; name = fc_strict_name[a]; }
       double v, t[FC_NT];
       int s = fc_fmap_support(&fs->map, d, &v, t);
       fprintf(o.f, "%s,%s,%.6f,%.6f,%.6f,", set, name, d[0], d[1], d[2]);
@@ -92,15 +71,14 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
       for (int tt = 0; tt < FC_NT; tt++) fprintf(o.f, ",%.6g", s ? NAN : t[tt]);
       fputc('\n', o.f);
     }
-    fc_forces_summary sm;
-    fc_forces_summarise(m, r, mode, &sm);
+    const fc_forces_summary *sm = &fs->sum;
     for (int a = 0; a < 6; a++) {
       double d[3];
-      for (int c = 0; c < 3; c++) d[c] = strict_sign[a] * r->R[3 * c + strict_axis[a]];
-      fprintf(o.f, "strict,%s,%.6f,%.6f,%.6f,", strict_name[a], d[0], d[1], d[2]);
-      if (sm.strict_ok[a]) fprintf(o.f, "%.9g,", sm.strict[a]); else fprintf(o.f, "infeasible,");
+      fc_strict_direction(r->R, a, d);
+      fprintf(o.f, "strict,%s,%.6f,%.6f,%.6f,", fc_strict_name[a], d[0], d[1], d[2]);
+      if (sm->strict_ok[a]) fprintf(o.f, "%.9g,", sm->strict[a]); else fprintf(o.f, "infeasible,");
       fprintf(o.f, ",");
-      for (int tt = 0; tt < FC_NT; tt++) { if (sm.strict_ok[a]) fprintf(o.f, "%.6g", sm.strict_t[a][tt]); if (tt < FC_NT - 1) fputc(',', o.f); }
+      for (int tt = 0; tt < FC_NT; tt++) { if (sm->strict_ok[a]) fprintf(o.f, "%.6g", sm->strict_t[a][tt]); if (tt < FC_NT - 1) fputc(',', o.f); }
       fputc('\n', o.f);
     }
   }
@@ -120,21 +98,26 @@ static int plot_projections(const fc_forces *r, int mode, const char *path, char
   static const char *ax[3] = {"f#dx#u (N, distal +)", "f#dy#u (N, palmar +)", "f#dz#u (N, radial +)"};
   static const int pr[3][2] = {{0, 1}, {0, 2}, {1, 2}};
   fc_plot pl;
-  if (fc_plot_begin(&pl, 1500, 560, 3, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, 1200, 1150, 2, 2)) { snprintf(err, errsz, "out of memory"); return -1; }
   int npts = h->nv + (mode ? 0 : r->n_nonlinear);
   double *xy = malloc(sizeof(double) * 2 * (size_t)(npts + 1)), *poly = malloc(sizeof(double) * 2 * (size_t)(npts + 2));
   double *px = malloc(sizeof(double) * (size_t)(npts + 2)), *py = malloc(sizeof(double) * (size_t)(npts + 2));
+  /* limits of each panel */
+  double plo[3], phi[3];
   for (int p = 0; p < 3; p++) {
-    int a = pr[p][0], b = pr[p][1];
-    /* common limits from every point shown */
     double lo = 1e300, hi = -1e300;
-    for (int i = 0; i < h->nv; i++) for (int c = 0; c < 2; c++) { double v = h->v[3 * i + pr[p][c]]; if (v < lo) lo = v; if (v > hi) hi = v; }
-    if (!mode) for (int i = 0; i < r->n_nonlinear; i++) for (int c = 0; c < 2; c++) { double v = r->nl_forces[3 * i + pr[p][c]]; if (v < lo) lo = v; if (v > hi) hi = v; }
+    for (int i = 0; i < h->nv; i++) for (int c = 0; c < 2; c++) { lo = fmin(lo, h->v[3 * i + pr[p][c]]); hi = fmax(hi, h->v[3 * i + pr[p][c]]); }
+    if (!mode) for (int i = 0; i < r->n_nonlinear; i++) for (int c = 0; c < 2; c++) { lo = fmin(lo, r->nl_forces[3 * i + pr[p][c]]); hi = fmax(hi, r->nl_forces[3 * i + pr[p][c]]); }
     if (!(hi > lo)) { lo = -1; hi = 1; }
     double mg = 0.08 * (hi - lo);
+    plo[p] = lo - mg; phi[p] = hi + mg;
+  }
+  for (int p = 0; p < 3; p++) {
+    int a = pr[p][0], b = pr[p][1];
+    double lo = plo[p], hi = phi[p];
     char title[128];
     snprintf(title, sizeof title, "%s: %c-%c (base frame)", mode ? "static" : "compliant", "xyz"[a], "xyz"[b]);
-    fc_plot_panel(&pl, lo - mg, hi + mg, lo - mg, hi + mg, 1, ax[a], ax[b], title);
+    fc_plot_panel(&pl, lo, hi, lo, hi, 1, ax[a], ax[b], title);
     if (!mode && r->n_nonlinear > 2) {
       for (int i = 0; i < r->n_nonlinear; i++) { px[i] = r->nl_forces[3 * i + a]; py[i] = r->nl_forces[3 * i + b]; }
       fc_plot_points(&pl, r->n_nonlinear, px, py, FC_C_GRAY, 0.35);
@@ -155,25 +138,33 @@ static int plot_projections(const fc_forces *r, int mode, const char *path, char
     }
     double ox[1] = {0}, oy[1] = {0};
     fc_plot_points(&pl, 1, ox, oy, FC_C_BLACK, 1.0);
-    if (p == 0) {
-      int corner;
-      {
-        int nn = 0;
-        for (int i = 0; i < h->nv; i++) { px[nn] = h->v[3 * i + a]; py[nn] = h->v[3 * i + b]; nn++; }
-        if (!mode) for (int i = 0; i < r->n_nonlinear && nn < npts; i++) { px[nn] = r->nl_forces[3 * i + a]; py[nn] = r->nl_forces[3 * i + b]; nn++; }
-        corner = fc_plot_best_corner(px, py, nn, lo - mg, hi + mg, lo - mg, hi + mg);
-      }
-      if (!mode) {
-        const char *lt[3] = {"zonotope (linear map)", "full model, hull", "full model, samples"};
-        const int lc[3] = {FC_C_BLUE, FC_C_ORANGE, FC_C_GRAY}, lk[3] = {0, 0, 1};
-        fc_plot_legend(&pl, 3, lt, lc, lk, corner);
-      } else {
-        const char *lt[1] = {"static set (J#uT#d f = #gt(t))"};
-        const int lc[1] = {FC_C_BLUE}, lk[1] = {0};
-        fc_plot_legend(&pl, 1, lt, lc, lk, corner);
-      }
-    }
   }
+  /* the fourth panel: the legend and the set's figures */
+  fc_plot_blank_panel(&pl, mode ? "static set: J#uT#d f = #gt(t), posture held" : "compliant set: fingertip in contact, joints free");
+  if (!mode) {
+    const char *lt[3] = {"linear map: zonotope", "full model: hull", "full model: steady states"};
+    const int lc[3] = {FC_C_BLUE, FC_C_ORANGE, FC_C_GRAY}, lk[3] = {0, 0, 1};
+    fc_plot_legend(&pl, 3, lt, lc, lk, 2);
+  } else {
+    const char *lt[1] = {"static set: vertices and hull"};
+    const int lc[1] = {FC_C_BLUE}, lk[1] = {0};
+    fc_plot_legend(&pl, 1, lt, lc, lk, 2);
+  }
+  char line[160];
+  snprintf(line, sizeof line, "dimension %d, %d vertices", h->dim, h->nv);
+  fc_plot_text(&pl, 0.04, 0.58, 0, line);
+  snprintf(line, sizeof line, "volume %.4g N#u3#d, %s %.4g N#u2#d", h->volume, h->dim == 3 ? "surface area" : "area", h->area);
+  fc_plot_text(&pl, 0.04, 0.51, 0, line);
+  if (!mode) {
+    snprintf(line, sizeof line, "full model: %d steady states", r->n_nonlinear);
+    fc_plot_text(&pl, 0.04, 0.42, 0, line);
+    snprintf(line, sizeof line, "their hull: %.4g N#u3#d", r->nonlinear.volume);
+    fc_plot_text(&pl, 0.04, 0.35, 0, line);
+    snprintf(line, sizeof line, "largest corner deviation: %.3g N", fs->check_dev);
+    fc_plot_text(&pl, 0.04, 0.28, 0, line);
+  }
+  fc_plot_text(&pl, 0.04, 0.17, 0, "forces on the environment, tared");
+  fc_plot_text(&pl, 0.04, 0.10, 0, "black dot: zero force");
   free(xy); free(poly); free(px); free(py);
   return fc_plot_end(&pl, path, err, errsz);
 }
@@ -200,7 +191,8 @@ static int plot_view3d(const fc_forces *r, int mode, const char *path, char *err
   if (!(hi > lo)) { lo = -1; hi = 1; }
   double mg = 0.1 * (hi - lo);
   char title[160];
-  snprintf(title, sizeof title, "%s feasible force set (N), view azimuth 35#uo#d, elevation 25#uo#d", mode ? "static" : "compliant");
+  snprintf(title, sizeof title, "%s feasible force set (N)%s, view azimuth 35#uo#d, elevation 25#uo#d", mode ? "static" : "compliant",
+           h->dim == 2 ? ", flat" : h->dim == 1 ? ", a segment" : "");
   fc_plot_panel(&pl, lo - mg, hi + mg, lo - mg, hi + mg, 1, "screen horizontal (N)", "screen vertical (N)", title);
   /* painter's algorithm: far facets first, shaded by the light from the eye's upper left */
   int *ord = malloc(sizeof(int) * (size_t)(h->nf + 1));
@@ -224,6 +216,15 @@ static int plot_view3d(const fc_forces *r, int mode, const char *path, char *err
     fc_plot_fill(&pl, 3, x, y, (int)(70 * sh + 30), (int)(130 * sh + 40), (int)(220 * sh + 30));
     fc_plot_line(&pl, 4, x, y, FC_C_BLACK, 0.5, 0);
   }
+  /* a flat set has no facets: its polygon (the hull's vertices are in order in their plane) or
+     segment is drawn instead */
+  if (h->dim < 3 && h->nv >= 2) {
+    double *x = malloc(sizeof(double) * (size_t)(h->nv + 1)), *y = malloc(sizeof(double) * (size_t)(h->nv + 1));
+    for (int i = 0; i <= h->nv; i++) { x[i] = su[i % h->nv]; y[i] = sw[i % h->nv]; }
+    if (h->nv >= 3) fc_plot_fill(&pl, h->nv, x, y, 110, 160, 230);
+    fc_plot_line(&pl, h->nv >= 3 ? h->nv + 1 : 2, x, y, FC_C_BLACK, 1.5, 0);
+    free(x); free(y);
+  }
   /* the base axes from the origin, 25% of the extent */
   double len = 0.25 * (hi - lo);
   const char *an[3] = {"x", "y", "z"};
@@ -240,13 +241,12 @@ static int plot_view3d(const fc_forces *r, int mode, const char *path, char *err
 
 static void json_set(FILE *f, const fc_model *m, const fc_forces *r, int mode) {
   const fc_fset *fs = mode ? &r->stat : &r->compliant;
-  fc_forces_summary s;
-  fc_forces_summarise(m, r, mode, &s);
+  const fc_forces_summary s = fs->sum;
   fprintf(f, "{\"volume_N3\": %.9g, \"area_N2\": %.9g, \"length_N\": %.9g, \"dimension\": %d,\n   \"vertices_N\": [", fs->hull.volume, fs->hull.area, fs->hull.length, fs->hull.dim);
   for (int i = 0; i < fs->hull.nv; i++) fprintf(f, "%s[%.9g, %.9g, %.9g]", i ? ", " : "", fs->hull.v[3 * i], fs->hull.v[3 * i + 1], fs->hull.v[3 * i + 2]);
   fprintf(f, "],\n   \"max_strict_N\": {");
   for (int k = 0; k < 6; k++) {
-    fprintf(f, "%s\"%s\": ", k ? ", " : "", strict_name[k]);
+    fprintf(f, "%s\"%s\": ", k ? ", " : "", fc_strict_name[k]);
     if (!s.strict_ok[k]) { fprintf(f, "null"); continue; }
     fprintf(f, "{\"force\": %.9g, \"tensions_N\": {", s.strict[k]);
     for (int t = 0; t < FC_NT; t++) fprintf(f, "%s\"%s\": %.9g", t ? ", " : "", fc_tendon_name[t], s.strict_t[k][t]);
@@ -331,11 +331,9 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   fprintf(f, "| dimension | %d | %d |\n", r->compliant.hull.dim, r->stat.hull.dim);
   fprintf(f, "| volume (N^3) | %.4g | %.4g |\n| surface area (N^2; the polygon's area when flat) | %.4g | %.4g |\n", r->compliant.hull.volume, r->stat.hull.volume, r->compliant.hull.area, r->stat.hull.area);
   fprintf(f, "| hull vertices / facets | %d / %d | %d / %d |\n", r->compliant.hull.nv, r->compliant.hull.nf, r->stat.hull.nv, r->stat.hull.nf);
-  fc_forces_summary s0, s1;
-  fc_forces_summarise(m, r, 0, &s0);
-  fc_forces_summarise(m, r, 1, &s1);
+  const fc_forces_summary s0 = r->compliant.sum, s1 = r->stat.sum;
   for (int k = 0; k < 6; k++) {
-    fprintf(f, "| max strictly %s (distal frame) | ", strict_name[k]);
+    fprintf(f, "| max strictly %s (distal frame) | ", fc_strict_name[k]);
     if (s0.strict_ok[k]) fprintf(f, "%.4g", s0.strict[k]); else fprintf(f, "infeasible");
     fprintf(f, " | ");
     if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]); else fprintf(f, "infeasible");

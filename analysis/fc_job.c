@@ -2,13 +2,12 @@
 #include "fc_job.h"
 
 #include <ctype.h>
-#include <errno.h>
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
-#include <ini.h>
+#include "fc_ini.h"
 
 void fc_job_default(fc_job *j, fc_job_type type) {
   memset(j, 0, sizeof *j);
@@ -31,32 +30,17 @@ void fc_job_default(fc_job *j, fc_job_type type) {
 }
 
 typedef struct {
+  fc_ini ini; /* first: the handler's user pointer is this struct */
   fc_job *j;
-  FILE *f;
-  int line, err_line, seen_type;
-  char err[400];
+  int seen_type;
   double *blo, *bhi; /* bounds-only files */
 } jl;
 
-static char *rd(char *s, int n, void *u) {
-  jl *L = u;
-  char *r = fgets(s, n, L->f);
-  if (r) L->line++;
-  return r;
-}
-
 static int jerr(jl *L, const char *sec, const char *name, const char *val, const char *what) {
-  if (!L->err[0]) { L->err_line = L->line; snprintf(L->err, sizeof L->err, "[%s] %s = %s: %s", sec, name, val, what); }
-  return 0;
+  return fc_ini_fail(&L->ini, sec, name, val, what);
 }
 
-static int num(const char *v, double *x) {
-  char *e;
-  errno = 0;
-  *x = strtod(v, &e);
-  while (*e && isspace((unsigned char)*e)) e++;
-  return e == v || *e || errno || !isfinite(*x);
-}
+static int num(const char *v, double *x) { return fc_parse_number(v, x) != 0; }
 
 /* "FDP_min_N" / "FDP_max_N" */
 static int bound_key(jl *L, const char *sec, const char *name, const char *val, double *lo, double *hi) {
@@ -75,7 +59,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   jl *L = u;
   fc_job *j = L->j;
   double x;
-  if (L->err[0]) return 0;
+  if (L->ini.err[0]) return 0;
   if (!name) return 1;
   if (L->blo) { /* a bounds file */
     if (strcmp(sec, "bounds")) return jerr(L, sec, name, val, "unknown section (expected [bounds])");
@@ -135,15 +119,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   return jerr(L, sec, name, val, "unknown section (expected [analysis] or [bounds])");
 }
 
-static int parse(const char *path, jl *L, char *err, size_t errsz) {
-  L->f = fopen(path, "r");
-  if (!L->f) { snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno)); return -1; }
-  int rc = ini_parse_stream(rd, L, handler, L);
-  fclose(L->f);
-  if (L->err[0]) { snprintf(err, errsz, "%s:%d: %s", path, L->err_line, L->err); return -1; }
-  if (rc) { snprintf(err, errsz, "%s:%d: not INI syntax", path, rc); return -1; }
-  return 0;
-}
+static int parse(const char *path, jl *L, char *err, size_t errsz) { return fc_ini_parse(path, &L->ini, handler, err, errsz); }
 
 int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz) {
   jl L;

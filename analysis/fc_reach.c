@@ -111,7 +111,7 @@ int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT]
   fc_hull h;
   if (nok && fc_hull3(mpd, nok, &h, err, errsz) == 0) { r->vol_mpd_deg3 = h.volume; fc_hull_free(&h); }
   if (nok && fc_hull3(tp, nok, &h, err, errsz) == 0) { r->vol_tip_mm3 = h.volume; fc_hull_free(&h); }
-  const int c3[3] = {0, 1, 2}, cpd[2] = {1, 2}, cmp[2] = {0, 1}, cam[2] = {0, 1}, cxy[2] = {0, 1};
+  const int c3[3] = {0, 1, 2}, cxy[2] = {0, 1};
   r->occ_mpd_deg3 = occupancy(mpd, nok, 3, c3, 3, 5.0);
   r->occ_tip_mm3 = occupancy(tp, nok, 3, c3, 3, 2.0);
   r->area_pd_deg2 = hull2_of(q, nok, FC_NJ, FC_PIP, FC_DIP, D, NULL, NULL);
@@ -123,7 +123,6 @@ int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT]
   r->occ_mp_deg2 = occupancy(q, nok, FC_NJ, (const int[]){FC_MCP, FC_PIP}, 2, 2.0);
   r->occ_am_deg2 = occupancy(q, nok, FC_NJ, (const int[]){FC_AB, FC_MCP}, 2, 2.0);
   r->occ_sag_mm2 = occupancy(tp, nok, 3, cxy, 2, 1.0);
-  (void)cpd; (void)cmp; (void)cam;
   free(mpd); free(q); free(tp);
   return 0;
 }
@@ -148,7 +147,7 @@ static void scatter_panel(fc_plot *pl, const double *x, const double *y, int n, 
   if (np) fc_plot_line(pl, np + 1, px, py, FC_C_RED, 2, 0);
   const char *lt[2] = {"steady states", "convex hull"};
   const int lc[2] = {FC_C_BLUE, FC_C_RED}, lk[2] = {1, 0};
-  fc_plot_legend(pl, 2, lt, lc, lk, fc_plot_best_corner(x, y, n, x0, x1, y0, y1));
+  fc_plot_legend(pl, 2, lt, lc, lk, fc_plot_best_corner(x, y, n, x0, x1, y0, y1, NULL));
   free(xy); free(poly); free(px); free(py);
 }
 
@@ -378,9 +377,23 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, 
     fc_plot pl;
     fc_plot_begin(&pl, 1400, 650, 2, 1);
     double *x = malloc(sizeof(double) * (size_t)(2 * c->nbins + 2)), *y = malloc(sizeof(double) * (size_t)(2 * c->nbins + 2));
+    /* one legend, in the panel and corner the curves leave most free */
+    int leg_panel = 0, leg_corner = 0, leg_count = 1 << 30;
+    for (int br = 0; br < 2; br++) {
+      int k3 = 0, cnt;
+      double *cx = malloc(sizeof(double) * (size_t)(c->steps + 1 + 2 * c->nbins)), *cy = malloc(sizeof(double) * (size_t)(c->steps + 1 + 2 * c->nbins));
+      for (int s = 0; s <= c->steps; s++) { cx[k3] = c->pip[br * (c->steps + 1) + s] * D; cy[k3] = c->dip[br * (c->steps + 1) + s] * D; k3++; }
+      for (int b = 0; b < c->nbins; b++) {
+        const double *e = c->env + (size_t)(br * c->nbins + b) * 6;
+        if (e[0] > 0) { cx[k3] = (b + 0.5) * c->bin_deg; cy[k3] = e[1]; k3++; cx[k3] = (b + 0.5) * c->bin_deg; cy[k3] = e[5]; k3++; }
+      }
+      int corner = fc_plot_best_corner(cx, cy, k3, 0, 110, -10, 90, &cnt);
+      if (cnt < leg_count) { leg_count = cnt; leg_panel = br; leg_corner = corner; }
+      free(cx); free(cy);
+    }
     for (int br = 0; br < 2; br++) {
       char t[128];
-      snprintf(t, sizeof t, "PIP:DIP coupling, %s branch (%d fingers)", bn[br], c->nf);
+      snprintf(t, sizeof t, "PIP:DIP, %s branch, %d fingers", bn[br], c->nf);
       double ymin = -10, ymax = 90;
       fc_plot_panel(&pl, 0, 110, ymin, ymax, 0, "PIP flexion (deg)", "DIP flexion (deg)", t);
       if (c->reach_np > 2) {
@@ -404,7 +417,7 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, 
       free(px); free(py);
       const char *lt[4] = {"nominal finger", "population 5-95%", "population min/max", "reachable (tension sampling)"};
       const int lc[4] = {FC_C_BLACK, FC_C_ORANGE, FC_C_ORANGE, FC_C_CYAN}, lk[4] = {0, 2, 0, 0};
-      fc_plot_legend(&pl, 4, lt, lc, lk, br ? 2 : 0);
+      if (br == leg_panel) fc_plot_legend(&pl, 4, lt, lc, lk, leg_corner);
     }
     free(x); free(y);
     if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "coupling.png"), err, errsz)) return -1;

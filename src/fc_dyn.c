@@ -11,8 +11,8 @@
 
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_odeiv2.h>
-#include <ini.h>
 
+#include "fc_ini.h"
 #include "fc_io.h"
 #include "fc_posture.h"
 
@@ -21,42 +21,26 @@ static const double DEG = M_PI / 180.0;
 /* ------------------------------------------------------------------ protocol files */
 
 typedef struct {
+  fc_ini ini; /* first: the handler's user pointer is this struct */
   const fc_model *m;
   fc_protocol *p;
-  FILE *f;
-  int line, err_line;
-  char err[400];
-  int step_set[FC_MAXSTEPS][FC_NT];
   int step_has_t[FC_MAXSTEPS];
-  int cur;
+  int cur;              /* the step being read */
+  char cur_section[64]; /* its section name */
   char contact[64], start[256], rest[32];
   double kenv;
 } pload;
 
-static char *prd(char *s, int n, void *u) {
-  pload *L = u;
-  char *r = fgets(s, n, L->f);
-  if (r) L->line++;
-  return r;
-}
-
 static int perr(pload *L, const char *sec, const char *name, const char *val, const char *what) {
-  if (!L->err[0]) { L->err_line = L->line; snprintf(L->err, sizeof L->err, "[%s] %s = %s: %s", sec, name, val, what); }
-  return 0;
+  return fc_ini_fail(&L->ini, sec, name, val, what);
 }
 
-static int pnum(const char *v, double *x) {
-  char *e;
-  errno = 0;
-  *x = strtod(v, &e);
-  while (*e && isspace((unsigned char)*e)) e++;
-  return e == v || *e || errno || !isfinite(*x);
-}
+static int pnum(const char *v, double *x) { return fc_parse_number(v, x) != 0; }
 
 static int phandler(void *u, const char *sec, const char *name, const char *val) {
   pload *L = u;
   fc_protocol *p = L->p;
-  if (L->err[0]) return 0;
+  if (L->ini.err[0]) return 0;
   if (!name) return 1;
   double x;
   if (!strcmp(sec, "protocol")) {
@@ -74,11 +58,10 @@ static int phandler(void *u, const char *sec, const char *name, const char *val)
   }
   if (!strncmp(sec, "step ", 5)) {
     /* a new step section starts a new step, carrying the previous inputs forward */
-    static char last[64];
-    if (L->cur < 0 || strcmp(last, sec)) {
+    if (L->cur < 0 || strcmp(L->cur_section, sec)) {
       if (p->nsteps >= FC_MAXSTEPS) return perr(L, sec, name, val, "too many steps");
       L->cur = p->nsteps++;
-      snprintf(last, sizeof last, "%s", sec);
+      snprintf(L->cur_section, sizeof L->cur_section, "%s", sec);
       if (L->cur > 0) memcpy(p->in[L->cur], p->in[L->cur - 1], sizeof p->in[0]);
       else for (int t = 0; t < FC_NT; t++) p->in[0][t].kind = FC_IN_SOFT, p->in[0][t].value = 0;
     }
@@ -105,12 +88,7 @@ int fc_protocol_load(const fc_model *m, const char *path, fc_protocol *p, char *
   L.m = m; L.p = p; L.cur = -1;
   p->ramp_s = 0.02;
   snprintf(p->path, sizeof p->path, "%s", path);
-  L.f = fopen(path, "r");
-  if (!L.f) { snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno)); return -1; }
-  int rc = ini_parse_stream(prd, &L, phandler, &L);
-  fclose(L.f);
-  if (L.err[0]) { snprintf(err, errsz, "%s:%d: %s", path, L.err_line, L.err); return -1; }
-  if (rc) { snprintf(err, errsz, "%s:%d: not INI syntax", path, rc); return -1; }
+  if (fc_ini_parse(path, &L.ini, phandler, err, errsz)) return -1;
   if (p->nsteps == 0) { snprintf(err, errsz, "%s: no [step] sections (expected at least one step with TENDON = SPEC)", path); return -1; }
   /* steps without a time follow the previous one by a ramp plus settling time */
   for (int s = 0; s < p->nsteps; s++)
@@ -179,8 +157,7 @@ static void sys_drive(const fc_sys *s, double t, fc_drive *d) {
  * -k_stop a a^T to J (row-major, stride n, joint block at the origin). */
 static void stop_forces(const fc_model *m, const double *q, double *tau, double *J, int n) {
   double A[FC_MAXROM][FC_NJ], B[FC_MAXROM];
-  int joint[FC_MAXROM], side[FC_MAXROM];
-  int nr = fc_rom_rows(m, A, B, joint, side);
+  int nr = fc_rom_rows(m, A, B);
   for (int k = 0; k < nr; k++) {
     double s = -B[k];
     for (int j = 0; j < FC_NJ; j++) s += A[k][j] * q[j];
@@ -391,13 +368,9 @@ static void bdf_free(bdf *b) {
   if (b->drv) gsl_odeiv2_driver_free(b->drv);
   b->drv = NULL;
 }
-/* one adaptive step toward t1; enforces the stops after each step */
-static int bdf_advance(bdf *b, fc_sys *s, double *t, double t1, double *y) {
-  int r = gsl_odeiv2_evolve_apply(b->drv->e, b->drv->c, b->drv->s, &b->sys, t, t1, &b->h, y);
-  if (r != GSL_SUCCESS && getenv("FC_DEBUG")) fprintf(stderr, "bdf: %s at t %.17g h %g\n", gsl_strerror(r), *t, b->h);
-  if (r != GSL_SUCCESS) return -1;
-  (void)s;
-  return 0;
+/* one adaptive step toward t1 (GSL's status: 0 or its error code) */
+static int bdf_advance(bdf *b, double *t, double t1, double *y) {
+  return gsl_odeiv2_evolve_apply(b->drv->e, b->drv->c, b->drv->s, &b->sys, t, t1, &b->h, y);
 }
 
 static void init_state(const fc_model *m, const fc_load *ld, double *y) {
@@ -426,7 +399,7 @@ int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, dou
   if (integ == FC_BDF && bdf_init(&b, &s, 1e-9, 1e-7)) { bdf_free(&b); return -2; }
   while (t < t_max) {
     if (integ == FC_RK4) { fc_rk4_step(&s, t, dt, y); t += dt; }
-    else if (bdf_advance(&b, &s, &t, t_max, y)) break;
+    else if (bdf_advance(&b, &t, t_max, y)) break;
     if (t > t_min) {
       int steady = 1;
       for (int j = 0; j < FC_NJ; j++) if (fabs(y[nv + j]) >= wtol) { steady = 0; break; }
@@ -492,7 +465,10 @@ int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, F
     if (o->integrator == FC_RK4) {
       while (t < t1 - 1e-15) { double h = dt < t1 - t ? dt : t1 - t; fc_rk4_step(&s, t, h, y); t += h; }
     } else {
-      while (t < t1 - 1e-15) if (bdf_advance(&b, &s, &t, t1, y)) { snprintf(err, errsz, "BDF integration failed at t = %g s", t); ret = -1; goto done; }
+      while (t < t1 - 1e-15) {
+        int r = bdf_advance(&b, &t, t1, y);
+        if (r) { snprintf(err, errsz, "BDF integration failed at t = %g s (GSL: %s, step %.3g s)", t, gsl_strerror(r), b.h); ret = -1; goto done; }
+      }
       if (at_break) { gsl_odeiv2_driver_reset(b.drv); b.h = 1e-9; }
     }
     for (int i = 0; i < 2 * nv; i++) if (!isfinite(y[i])) { snprintf(err, errsz, "the state became non-finite at t = %g s (time step too large?)", t); ret = -1; goto done; }
@@ -606,7 +582,6 @@ int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_s
 }
 
 int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]) {
-  const int nv = fc_nvars(m);
   double v[FC_MAXV] = {0};
   memcpy(v, p->load.q_ref, sizeof p->load.q_ref);
   fc_drive da, db;
@@ -621,7 +596,6 @@ int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, 
     memcpy(q[s], v, sizeof(double) * FC_NJ);
     da = db;
   }
-  (void)nv;
   return 0;
 }
 

@@ -52,10 +52,6 @@ void fc_kin_eval(const fc_model *m, const double q[FC_NJ], fc_kin *k) {
     cross3(k->z[j], d, c);
     for (int r = 0; r < 3; r++) { k->J[r][j] = c[r]; k->Jw[r][j] = k->z[j][r]; }
   }
-  for (int c = 0; c < 3; c++) {
-    k->pts[0][c] = k->o[FC_MCP][c]; k->pts[1][c] = k->o[FC_PIP][c]; k->pts[2][c] = k->o[FC_DIP][c];
-    k->pts[3][c] = p[c]; k->pts[4][c] = 0;
-  }
 }
 
 void fc_kin_hess(const fc_kin *k, double H[FC_NJ][FC_NJ][3]) {

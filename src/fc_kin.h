@@ -14,7 +14,6 @@ typedef struct {
   double R[9];            /* distal-phalanx frame, row-major; columns x_d, y_d, z_d */
   double J[3][FC_NJ];     /* d tip / d q, mm/rad */
   double Jw[3][FC_NJ];    /* angular velocity Jacobian (the axes), 1/rad */
-  double pts[5][3];       /* MCP, PIP, DIP, tip, and the ab axis origin repeated: bone polyline */
 } fc_kin;
 
 void fc_kin_eval(const fc_model *m, const double q[FC_NJ], fc_kin *k);

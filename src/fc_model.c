@@ -325,14 +325,13 @@ double fc_ab_limit(const fc_model *m, double q_mcp) {
   return full + s * (m->ab_end_lim - full);
 }
 
-int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[], int joint[], int side[]) {
+int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[]) {
   int n = 0;
   for (int j = 0; j < FC_NJ; j++)
     for (int s = -1; s <= 1; s += 2) {
       memset(a[n], 0, sizeof(double) * FC_NJ);
       a[n][j] = s;
       b[n] = s < 0 ? -m->qmin[j] : m->qmax[j];
-      joint[n] = j; side[n] = s;
       n++;
     }
   if (m->ab_coupling) {
@@ -344,7 +343,6 @@ int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[], int joint[], i
       memset(a[n], 0, sizeof(double) * FC_NJ);
       a[n][FC_AB] = sg; a[n][FC_MCP] = -s;
       b[n] = full - s * m->ab_full_mcp;
-      joint[n] = FC_AB; side[n] = 2;
       n++;
     }
   }

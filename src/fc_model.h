@@ -128,10 +128,9 @@ int fc_joint_index(const char *name);
 
 /* the range of motion as linear rows a . q <= b over the four joints: the box (lower, upper per
  * joint) and, with the coupling on, the two rows of the flexion-dependent ab-ad limit. Returns
- * the number of rows (at most FC_MAXROM); joint[] and side[] (-1 lower, +1 upper, 2 coupled)
- * say what each row is. */
+ * the number of rows (at most FC_MAXROM). */
 #define FC_MAXROM 10
-int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[], int joint[], int side[]);
+int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[]);
 /* flexion-dependent ab-ad limit (rad, symmetric) at an MCP angle */
 double fc_ab_limit(const fc_model *m, double q_mcp);
 

@@ -67,6 +67,10 @@ int fc_nvars(const fc_model *m);
 double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, const double *v,
                      double *g, double *H, fc_netout *out);
 
+/* proximal-slip and terminal-slip tensions (N): the elements from a node inserting on the middle
+   and on the distal phalanx (E2+IP2+ID2+L2 and TP3+TD3 in the default network) */
+void fc_net_slips(const fc_model *m, const fc_netout *o, double *proximal, double *terminal);
+
 /* parse a tendon spec "pull:MM | soft | hard | weight:N | free"; 0 or -1 with message */
 int fc_input_parse(const char *s, fc_input *in, char *err, size_t errsz);
 void fc_input_format(const fc_input *in, char *buf, size_t n);

@@ -10,55 +10,38 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <ini.h>
+#include "fc_ini.h"
 
 static const double DEG = M_PI / 180.0;
 
 typedef struct {
+  fc_ini ini; /* first: the handler's user pointer is this struct */
   fc_model *m;
-  const char *path;
-  int line;           /* line being read (counted by our reader) */
-  char err[512];
-  int err_line;
-  /* what was seen, for the "missing" check */
+  /* what was seen, for the "missing" check, and where */
   int seen_model, seen_nodes, seen_segments;
   int seen_joint[FC_NJ], joint_line[FC_NJ];
   int seen_tendon[FC_NT];
   int el_line[FC_MAXE], el_has[FC_MAXE]; /* bit 0 from, 1 to, 2 stiffness */
   int cross_line[FC_MAXE][FC_NJ];
   char el_from[FC_MAXE][FC_NAMELEN], el_to[FC_MAXE][FC_NAMELEN];
-  int cur_el;
 } loader;
 
-typedef struct { FILE *f; loader *L; } stream;
-
-static char *reader(char *str, int num, void *s) {
-  stream *st = s;
-  char *r = fgets(str, num, st->f);
-  if (r) st->L->line++;
-  return r;
-}
-
 static int fail(loader *L, const char *section, const char *name, const char *value, const char *what) {
-  if (L->err[0]) return 0;
-  L->err_line = L->line;
-  snprintf(L->err, sizeof L->err, "[%s] %s = %s: %s", section, name, value, what);
-  return 0;
+  return fc_ini_fail(&L->ini, section, name, value, what);
 }
 
+/* a number within lo..hi (in the unit named) */
 static int num(loader *L, const char *sec, const char *name, const char *v, double *out, double lo, double hi, const char *unit) {
-  char *e;
-  errno = 0;
-  double x = strtod(v, &e);
-  while (*e && isspace((unsigned char)*e)) e++;
-  if (e == v || *e || errno == ERANGE || !isfinite(x)) {
-    char what[96];
+  double x;
+  char what[128];
+  if (fc_parse_number(v, &x)) {
     snprintf(what, sizeof what, "expected a finite number (%s)", unit);
-    if (!L->err[0]) { L->err_line = L->line; snprintf(L->err, sizeof L->err, "[%s] %s = %s: %s", sec, name, v, what); }
+    fail(L, sec, name, v, what);
     return -1;
   }
   if (x < lo || x > hi) {
-    if (!L->err[0]) { L->err_line = L->line; snprintf(L->err, sizeof L->err, "[%s] %s = %s: outside %g..%g %s", sec, name, v, lo, hi, unit); }
+    snprintf(what, sizeof what, "outside %g..%g %s", lo, hi, unit);
+    fail(L, sec, name, v, what);
     return -1;
   }
   *out = x;
@@ -71,16 +54,13 @@ static int onoff(loader *L, const char *sec, const char *name, const char *v, in
   return fail(L, sec, name, v, "expected on or off") - 1;
 }
 
-static int unknown(loader *L, const char *sec, const char *name, const char *v) {
-  if (!L->err[0]) { L->err_line = L->line; snprintf(L->err, sizeof L->err, "[%s] %s = %s: unknown key", sec, name, v); }
-  return 0;
-}
+static int unknown(loader *L, const char *sec, const char *name, const char *v) { return fail(L, sec, name, v, "unknown key"); }
 
 static int handler(void *user, const char *section, const char *name, const char *value) {
   loader *L = user;
   fc_model *m = L->m;
   const double BIG = 1e12;
-  if (L->err[0]) return 0;
+  if (L->ini.err[0]) return 0;
   if (!name) return 1; /* a section header alone (inih >= 53 with INI_CALL_HANDLER_ON_NEW_SECTION) */
   if (!strcmp(section, "model")) {
     L->seen_model = 1;
@@ -139,7 +119,7 @@ static int handler(void *user, const char *section, const char *name, const char
   if (!strncmp(section, "joint ", 6)) {
     int j = fc_joint_index(section + 6);
     if (j < 0) return fail(L, section, name, value, "unknown joint (expected joint ab, mcp, pip or dip)");
-    if (!L->seen_joint[j]) L->joint_line[j] = L->line;
+    if (!L->seen_joint[j]) L->joint_line[j] = L->ini.line;
     L->seen_joint[j] = 1;
     int r; double x;
     if (!strcmp(name, "rest_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->q0[j] = x * DEG; }
@@ -169,7 +149,7 @@ static int handler(void *user, const char *section, const char *name, const char
       e = m->ne++;
       memset(&m->el[e], 0, sizeof m->el[e]);
       snprintf(m->el[e].name, FC_NAMELEN, "%s", en);
-      L->el_line[e] = L->line;
+      L->el_line[e] = L->ini.line;
     }
     if (!strcmp(name, "from") || !strcmp(name, "to")) {
       if (strlen(value) >= FC_NAMELEN) return fail(L, section, name, value, "name too long");
@@ -182,7 +162,7 @@ static int handler(void *user, const char *section, const char *name, const char
     if (j >= 0) {
       char msg[256];
       if (fc_cross_parse(&m->el[e].cross[j], value, msg, sizeof msg)) return fail(L, section, name, value, msg);
-      L->cross_line[e][j] = L->line;
+      L->cross_line[e][j] = L->ini.line;
       return 1;
     }
     return unknown(L, section, name, value);
@@ -212,16 +192,9 @@ int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz) {
   m->K_soft = def.K_soft; m->fmin = def.fmin; m->node_mass = def.node_mass;
   fc_model_free(&def);
   snprintf(m->name, sizeof m->name, "file");
-  L->m = m; L->path = path;
-  FILE *f = fopen(path, "r");
-  if (!f) { snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno)); free(L); return -1; }
-  stream st = {f, L};
-  int rc = ini_parse_stream(reader, &st, handler, L);
-  fclose(f);
+  L->m = m;
   int ret = -1;
-  if (L->err[0]) { snprintf(err, errsz, "%s:%d: %s", path, L->err_line, L->err); goto out; }
-  if (rc > 0) { snprintf(err, errsz, "%s:%d: not INI syntax (expected [section] or key = value)", path, rc); goto out; }
-  if (rc < 0) { snprintf(err, errsz, "%s: cannot read", path); goto out; }
+  if (fc_ini_parse(path, &L->ini, handler, err, errsz)) goto out;
   if (!L->seen_model || !L->seen_segments || !L->seen_nodes) { snprintf(err, errsz, "%s: [model] needs segments_mm and nodes", path); goto out; }
   for (int j = 0; j < FC_NJ; j++) if (!L->seen_joint[j]) { snprintf(err, errsz, "%s: missing section [joint %s]", path, fc_joint_name[j]); goto out; }
   for (int t = 0; t < FC_NT; t++) if (!L->seen_tendon[t]) { snprintf(err, errsz, "%s: missing [tendon %s] max_force_N", path, fc_tendon_name[t]); goto out; }

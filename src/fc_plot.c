@@ -48,6 +48,17 @@ void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int e
   pllab(xl, yl, title);
 }
 
+void fc_plot_blank_panel(fc_plot *p, const char *title) {
+  (void)p;
+  plcol0(FC_C_BLACK);
+  plschr(0, p->nx * p->ny > 2 ? 0.8 : 1.0);
+  /* the whole subpage as a 0..1 window, no box or axes: for legends and notes */
+  pladv(0);
+  plvpor(0.02, 0.98, 0.04, 0.90);
+  plwind(0, 1, 0, 1);
+  plmtex("t", 1.5, 0.5, 0.5, title);
+}
+
 void fc_plot_points(fc_plot *p, int n, const double *x, const double *y, int color, double size) {
   (void)p;
   plcol0(color);
@@ -109,25 +120,47 @@ void fc_plot_fill(fc_plot *p, int n, const double *x, const double *y, int r, in
   free(px); free(py); free(xs);
 }
 
+/* a legend drawn in world coordinates in one corner of the current panel: a white box, then per
+   entry a sample (line, dot or filled box) and its text */
 void fc_plot_legend(fc_plot *p, int n, const char *const *text, const int *color, const int *kind, int corner) {
-  (void)p;
-  PLINT opt[16], tc[16], lc[16], ls[16], sc[16], bc[16], bp[16];
-  PLFLT lw[16], ss[16], bs[16], bw[16];
-  const char *sym[16];
-  if (n > 16) n = 16;
+  PLFLT x0, x1, y0, y1;
+  plgvpw(&x0, &x1, &y0, &y1);
+  double W = x1 - x0, H = y1 - y0, lh = 0.065 * H, sw = 0.08 * W;
+  /* the box fits the longest text: PLplot's character height (mm) in pixels of this subpage;
+     a Hershey character is about 0.8 of its height wide */
+  plschr(0, 0.65);
+  PLFLT dx0, dx1, dy0, dy1, sx0, sx1, sy0, sy1, cdef, cht;
+  plgvpd(&dx0, &dx1, &dy0, &dy1);
+  plgspa(&sx0, &sx1, &sy0, &sy1);
+  plgchr(&cdef, &cht);
+  double px_per_mm = (sx1 > sx0) ? ((double)p->w / p->nx) / (sx1 - sx0) : 1;
+  double vp_px = (dx1 - dx0) * p->w, tmax = 0;
+  for (int i = 0; i < n; i++) { double l = 0.8 * cht * px_per_mm * (double)strlen(text[i]); if (l > tmax) tmax = l; }
+  double boxw = 0.06 * W + sw + (vp_px > 0 ? tmax / vp_px * W : 0.5 * W);
+  if (boxw > 0.96 * W) boxw = 0.96 * W;
+  double boxh = lh * n + 0.03 * H;
+  int right = !(corner & 2), top = !(corner & 1);
+  double bx0 = right ? x1 - 0.02 * W - boxw : x0 + 0.02 * W;
+  double by1 = top ? y1 - 0.02 * H : y0 + 0.02 * H + boxh;
+  double bx[5] = {bx0, bx0 + boxw, bx0 + boxw, bx0, bx0}, by[5] = {by1, by1, by1 - boxh, by1 - boxh, by1};
+  fc_plot_fill(p, 4, bx, by, 255, 255, 255);
+  fc_plot_line(p, 5, bx, by, FC_C_BLACK, 1, 0);
   for (int i = 0; i < n; i++) {
-    opt[i] = kind[i] == 0 ? PL_LEGEND_LINE : kind[i] == 1 ? PL_LEGEND_SYMBOL : PL_LEGEND_COLOR_BOX;
-    tc[i] = FC_C_BLACK; lc[i] = color[i]; ls[i] = 1; lw[i] = 2; sc[i] = color[i]; ss[i] = 1; sym[i] = "#(727)";
-    bc[i] = color[i]; bp[i] = 0; bs[i] = 0.5; bw[i] = 1;
+    double yc = by1 - 0.015 * H - lh * (i + 0.5), xs = bx0 + 0.02 * W;
+    if (kind[i] == 0) {
+      double lx[2] = {xs, xs + sw}, ly[2] = {yc, yc};
+      fc_plot_line(p, 2, lx, ly, color[i], 2, 0);
+    } else if (kind[i] == 1) {
+      double px[1] = {xs + 0.5 * sw}, py[1] = {yc};
+      fc_plot_points(p, 1, px, py, color[i], 0.8);
+    } else {
+      double fx[4] = {xs, xs + sw, xs + sw, xs}, fy[4] = {yc + 0.25 * lh, yc + 0.25 * lh, yc - 0.25 * lh, yc - 0.25 * lh};
+      const int *rgb = palette[color[i]];
+      fc_plot_fill(p, 4, fx, fy, rgb[0], rgb[1], rgb[2]);
+    }
+    plcol0(FC_C_BLACK);
+    plptex(xs + sw + 0.02 * W, yc - 0.012 * H, 1, 0, 0, text[i]);
   }
-  PLINT ns[16];
-  for (int i = 0; i < n; i++) ns[i] = 3;
-  PLFLT lw_out, lh_out;
-  plschr(0, 0.7);
-  pllegend(&lw_out, &lh_out, PL_LEGEND_BOUNDING_BOX,
-           (corner & 1 ? PL_POSITION_BOTTOM : PL_POSITION_TOP) | (corner & 2 ? PL_POSITION_LEFT : PL_POSITION_RIGHT) | PL_POSITION_INSIDE,
-           0.02, 0.02, 0.1, FC_C_BG, FC_C_BLACK, 1, 0, 0, n, opt, 1.0, 0.7, 2.0, 0, tc, (const char *const *)text,
-           bc, bp, bs, bw, lc, ls, lw, sc, ss, ns, (const char *const *)sym);
 }
 
 void fc_plot_text(fc_plot *p, double x, double y, double just, const char *s) {
@@ -150,7 +183,7 @@ int fc_plot_end(fc_plot *p, const char *path, char *err, size_t errsz) {
   return r;
 }
 
-int fc_plot_best_corner(const double *x, const double *y, int n, double x0, double x1, double y0, double y1) {
+int fc_plot_best_corner(const double *x, const double *y, int n, double x0, double x1, double y0, double y1, int *count) {
   int cnt[4] = {0, 0, 0, 0};
   for (int i = 0; i < n; i++) {
     double u = (x[i] - x0) / (x1 - x0), v = (y[i] - y0) / (y1 - y0);
@@ -161,6 +194,7 @@ int fc_plot_best_corner(const double *x, const double *y, int n, double x0, doub
   }
   int best = 0;
   for (int c = 1; c < 4; c++) if (cnt[c] < cnt[best]) best = c;
+  if (count) *count = cnt[best];
   return best;
 }
 

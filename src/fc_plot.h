@@ -19,14 +19,17 @@ int fc_plot_begin(fc_plot *p, int w, int h, int nx, int ny);
    the aspect ratio 1 */
 void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xlabel,
                    const char *ylabel, const char *title);
+/* start the next panel with no axes, world coordinates 0..1: legends and text */
+void fc_plot_blank_panel(fc_plot *p, const char *title);
 void fc_plot_points(fc_plot *p, int n, const double *x, const double *y, int color, double size);
 void fc_plot_line(fc_plot *p, int n, const double *x, const double *y, int color, double width, int dashed);
 void fc_plot_fill(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b);
 /* a legend inside the panel; kind 0 line, 1 point, 2 filled box; corner 0 top-right,
    1 bottom-right, 2 top-left, 3 bottom-left */
 void fc_plot_legend(fc_plot *p, int n, const char *const *text, const int *color, const int *kind, int corner);
-/* the corner of the panel [x0,x1]x[y0,y1] with the fewest points, for the legend */
-int fc_plot_best_corner(const double *x, const double *y, int n, double x0, double x1, double y0, double y1);
+/* the corner of the panel [x0,x1]x[y0,y1] with the fewest points, for the legend; *count (when
+   not NULL) gets how many points lie there, to choose between panels */
+int fc_plot_best_corner(const double *x, const double *y, int n, double x0, double x1, double y0, double y1, int *count);
 void fc_plot_text(fc_plot *p, double x, double y, double just, const char *s);
 /* finish and write the PNG (0, or -1 with message) */
 int fc_plot_end(fc_plot *p, const char *path, char *err, size_t errsz);

@@ -9,7 +9,9 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <ini.h>
+#include <unistd.h>
+
+#include "fc_ini.h"
 
 #ifndef FC_POSTURE_DIR
 #define FC_POSTURE_DIR "postures"
@@ -23,44 +25,28 @@ const char *fc_posture_dir(void) {
 }
 
 typedef struct {
-  FILE *f;
-  int line, err_line, seen[FC_NJ], line_of[FC_NJ];
+  fc_ini ini; /* first: the handler's user pointer is this struct */
+  int seen[FC_NJ], line_of[FC_NJ];
   double q[FC_NJ];
-  char err[256];
 } pl;
-
-static char *prd(char *s, int n, void *u) {
-  pl *p = u;
-  char *r = fgets(s, n, p->f);
-  if (r) p->line++;
-  return r;
-}
 
 static int ph(void *u, const char *sec, const char *name, const char *value) {
   pl *p = u;
-  if (p->err[0] || !name) return p->err[0] ? 0 : 1;
-  if (strcmp(sec, "posture")) { p->err_line = p->line; snprintf(p->err, sizeof p->err, "[%s]: unknown section (expected [posture])", sec); return 0; }
+  if (p->ini.err[0]) return 0;
+  if (!name) return 1;
+  if (strcmp(sec, "posture")) return fc_ini_fail(&p->ini, sec, name, value, "unknown section (expected [posture])");
   if (!strcmp(name, "name") || !strcmp(name, "description")) return 1;
   for (int j = 0; j < FC_NJ; j++) {
     char key[16];
     snprintf(key, sizeof key, "%s_deg", fc_joint_name[j]);
     if (!strcmp(name, key)) {
-      char *e;
-      errno = 0;
-      double x = strtod(value, &e);
-      while (*e && isspace((unsigned char)*e)) e++;
-      if (e == value || *e || errno || !isfinite(x)) {
-        p->err_line = p->line;
-        snprintf(p->err, sizeof p->err, "%s = %s: expected an angle in degrees", name, value);
-        return 0;
-      }
-      p->q[j] = x * DEG; p->seen[j] = 1; p->line_of[j] = p->line;
+      double x;
+      if (fc_parse_number(value, &x)) return fc_ini_fail(&p->ini, sec, name, value, "expected an angle in degrees");
+      p->q[j] = x * DEG; p->seen[j] = 1; p->line_of[j] = p->ini.line;
       return 1;
     }
   }
-  p->err_line = p->line;
-  snprintf(p->err, sizeof p->err, "%s = %s: unknown key (expected ab_deg, mcp_deg, pip_deg, dip_deg, name, description)", name, value);
-  return 0;
+  return fc_ini_fail(&p->ini, sec, name, value, "unknown key (expected ab_deg, mcp_deg, pip_deg, dip_deg, name, description)");
 }
 
 static int check_rom(const fc_model *m, const double q[FC_NJ], const char *where, const int *lines, char *err, size_t errsz) {
@@ -101,15 +87,11 @@ int fc_posture_parse(const fc_model *m, const char *spec, double q[FC_NJ], char 
   else snprintf(path, sizeof path, "%s/%s.ini", fc_posture_dir(), spec);
   pl p;
   memset(&p, 0, sizeof p);
-  p.f = fopen(path, "r");
-  if (!p.f) {
+  if (access(path, R_OK) != 0) {
     snprintf(err, errsz, "posture '%s': cannot open %s: %s (expected ab,mcp,pip,dip in degrees, a name from %s/, or a file)", spec, path, strerror(errno), fc_posture_dir());
     return -1;
   }
-  int rc = ini_parse_stream(prd, &p, ph, &p);
-  fclose(p.f);
-  if (p.err[0]) { snprintf(err, errsz, "%s:%d: %s", path, p.err_line, p.err); return -1; }
-  if (rc) { snprintf(err, errsz, "%s:%d: not INI syntax", path, rc); return -1; }
+  if (fc_ini_parse(path, &p.ini, ph, err, errsz)) return -1;
   for (int j = 0; j < FC_NJ; j++)
     if (!p.seen[j]) { snprintf(err, errsz, "%s: [posture] missing %s_deg", path, fc_joint_name[j]); return -1; }
   memcpy(q, p.q, sizeof p.q);

@@ -27,10 +27,9 @@ typedef struct {
   int n;
   int i[MAXC][2];
   double a[MAXC][2], b[MAXC];
-  int joint[MAXC], side[MAXC]; /* for reporting: side -1 lower, +1 upper, 2 coupled */
 } cons;
 
-static void add_row(cons *c, const int *fixed, const double *v, int i0, double a0, int i1, double a1, double b, int joint, int side) {
+static void add_row(cons *c, const int *fixed, const double *v, int i0, double a0, int i1, double a1, double b) {
   /* fixed variables move to the right-hand side */
   if (i0 >= 0 && fixed && fixed[i0]) { b -= a0 * v[i0]; i0 = -1; }
   if (i1 >= 0 && fixed && fixed[i1]) { b -= a1 * v[i1]; i1 = -1; }
@@ -38,20 +37,18 @@ static void add_row(cons *c, const int *fixed, const double *v, int i0, double a
   if (i0 < 0) { i0 = i1; a0 = a1; i1 = -1; a1 = 0; }
   int k = c->n++;
   c->i[k][0] = i0; c->a[k][0] = a0; c->i[k][1] = i1; c->a[k][1] = a1; c->b[k] = b;
-  c->joint[k] = joint; c->side[k] = side;
 }
 
 static void build_cons(const fc_model *m, const int *fixed, const double *v, cons *c) {
   double A[FC_MAXROM][FC_NJ], B[FC_MAXROM];
-  int joint[FC_MAXROM], side[FC_MAXROM];
-  int n = fc_rom_rows(m, A, B, joint, side);
+  int n = fc_rom_rows(m, A, B);
   c->n = 0;
   for (int k = 0; k < n; k++) {
     int i0 = -1, i1 = -1;
     double a0 = 0, a1 = 0;
     for (int j = 0; j < FC_NJ; j++)
       if (A[k][j] != 0) { if (i0 < 0) { i0 = j; a0 = A[k][j]; } else { i1 = j; a1 = A[k][j]; } }
-    add_row(c, fixed, v, i0, a0, i1, a1, B[k], joint[k], side[k]);
+    add_row(c, fixed, v, i0, a0, i1, a1, B[k]);
   }
 }
 
@@ -229,17 +226,12 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
         for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
       } else { info->status = FC_LINE_SEARCH; break; }
     }
-    if (getenv("FC_DEBUG") && atoi(getenv("FC_DEBUG")) > 1) {
-      for (int a = 0; a < nf; a++) fprintf(stderr, " [%d] v %.15g g %.3g res %.3g d %.3g\n", fr[a], v[fr[a]], gr[a], res[a], d[a]);
-      for (int p = 0; p < nw; p++) fprintf(stderr, " con %d mu %.6g slack %.3g\n", w[p], mu[p], c.b[w[p]] - row_dot(&c, w[p], v));
-    }
-    if (getenv("FC_DEBUG")) fprintf(stderr, "it %d U %.12g rj %.3g rn %.3g tau %.3g alpha %.3g amax %.3g nw %d gd %.3g\n", it, U, rj, rn, tau, alpha, amax, nw, gd);
     memcpy(v, vt, sizeof(double) * (size_t)nv);
     if (block >= 0 && alpha == amax) act[block] = 1;
     project(m, fixed, v);
   }
 done:
-  info->iterations += it + (info->status == FC_CONVERGED ? 0 : 0);
+  info->iterations += it;
   for (int j = 0; j < FC_NJ; j++) {
     info->on_limit[j] = 0;
     if (fixed && fixed[j]) continue;
@@ -252,8 +244,7 @@ done:
   return info->status;
 }
 
-static void finish_forces(const fc_model *m, const fc_load *ld, fc_state *st) {
-  (void)m;
+static void finish_forces(const fc_load *ld, fc_state *st) {
   for (int c = 0; c < 3; c++) { st->f_base[c] = -st->net.f_env[c]; st->m_base[c] = -st->net.m_env[c]; }
   if (ld->contact == FC_CONTACT_NONE) {
     memset(st->f_base, 0, sizeof st->f_base); memset(st->m_base, 0, sizeof st->m_base);
@@ -266,7 +257,6 @@ static void finish_forces(const fc_model *m, const fc_load *ld, fc_state *st) {
 }
 
 void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st) {
-  const int nv = fc_nvars(m);
   double g[FC_MAXV];
   if (v0) {
     fc_drive d0;
@@ -279,10 +269,9 @@ void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
     }
   }
   fc_net_energy(m, ld, dr, st->v, g, NULL, &st->net);
-  (void)nv;
   for (int j = 0; j < FC_NJ; j++)
     st->reaction[j] = ((fixed && fixed[j]) || st->info.on_limit[j] || (j == FC_MCP && st->info.on_limit[FC_AB] == 2)) ? g[j] : 0;
-  finish_forces(m, ld, st);
+  finish_forces(ld, st);
 }
 
 int fc_solve_path(const fc_model *m, const fc_load *ld, const fc_drive *da, const fc_drive *db, const int *fixed,

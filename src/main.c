@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "fc_dyn.h"
+#include "fc_ini.h"
 #include "fc_io.h"
 #include "fc_model.h"
 #include "fc_posture.h"
@@ -64,10 +65,7 @@ static int load_model(common *c, char *err, size_t n) {
 }
 
 static int parse_double(const char *s, double *v, double lo, double hi) {
-  char *e;
-  errno = 0;
-  *v = strtod(s, &e);
-  return !(e != s && !*e && !errno && isfinite(*v) && *v >= lo && *v <= hi);
+  return fc_parse_number(s, v) || !(*v >= lo && *v <= hi);
 }
 
 static int parse_tendon_arg(const char *arg, fc_input in[FC_NT], int seen[FC_NT], char *err, size_t n) {
@@ -109,11 +107,8 @@ static void print_state_text(FILE *f, const fc_model *m, const fc_load *ld, int 
     for (int j = 0; j < FC_NJ; j++) fprintf(f, " %9.4f", o->r[k][j]);
     fputc('\n', f);
   }
-  double ps = 0, ts = 0;
-  for (int k = 0; k < m->ne; k++) {
-    if (m->el[k].to.kind == FC_END_BONE && m->el[k].to.idx == 1 && m->el[k].from.kind == FC_END_NODE) ps += o->T[k];
-    if (m->el[k].to.kind == FC_END_BONE && m->el[k].to.idx == 2 && m->el[k].from.kind == FC_END_NODE) ts += o->T[k];
-  }
+  double ps, ts;
+  fc_net_slips(m, o, &ps, &ts);
   fprintf(f, "proximal slip %.6f N, terminal slip %.6f N\n", ps, ts);
   fprintf(f, "input excursions (mm):");
   for (int t = 0; t < FC_NT; t++) fprintf(f, " %s %.4f", fc_tendon_name[t], o->xin[t]);
@@ -150,11 +145,8 @@ static void print_state_json(FILE *f, const fc_model *m, const fc_load *ld, cons
   for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.10g", j ? ", " : "", fc_joint_name[j], st->v[j] / DEG);
   fprintf(f, "},\n \"tension_N\": {");
   for (int k = 0; k < m->ne; k++) fprintf(f, "%s\"%s\": %.10g", k ? ", " : "", m->el[k].name, o->T[k]);
-  double ps = 0, ts = 0;
-  for (int k = 0; k < m->ne; k++) {
-    if (m->el[k].to.kind == FC_END_BONE && m->el[k].to.idx == 1 && m->el[k].from.kind == FC_END_NODE) ps += o->T[k];
-    if (m->el[k].to.kind == FC_END_BONE && m->el[k].to.idx == 2 && m->el[k].from.kind == FC_END_NODE) ts += o->T[k];
-  }
+  double ps, ts;
+  fc_net_slips(m, o, &ps, &ts);
   fprintf(f, "},\n \"proximal_slip_N\": %.10g, \"terminal_slip_N\": %.10g,\n \"slack_mm\": {", ps, ts);
   for (int k = 0; k < m->ne; k++) fprintf(f, "%s\"%s\": %.10g", k ? ", " : "", m->el[k].name, o->delta[k] < 0 ? -o->delta[k] : 0.0);
   fprintf(f, "},\n \"moment_arm_mm\": {");
@@ -228,7 +220,6 @@ static int cmd_solve(int argc, char **argv, int a0) {
   const char *from = NULL, *lock = NULL, *contact = NULL, *rest = "contact", *out = "-";
   double kenv = -1, krot = -1;
   int json = 0, friction = 0;
-  fc_input in[FC_NT];
   int seen[FC_NT] = {0};
   const char *targs[64];
   int nt = 0;
@@ -260,7 +251,6 @@ static int cmd_solve(int argc, char **argv, int a0) {
   fc_load_init(m, &ld);
   for (int t = 0; t < nt; t++)
     if (parse_tendon_arg(targs[t], ld.in, seen, err, sizeof err)) return bad("%s%s", err, "");
-  (void)in;
   if (lock && (from || contact)) return bad("solve: --lock holds the posture; it does not combine with %s%s", from ? "--from" : "--contact", "");
   const char *post = lock ? lock : from;
   if (post && fc_posture_parse(m, post, ld.q_ref, err, sizeof err)) return bad("%s%s", err, "");
@@ -275,7 +265,6 @@ static int cmd_solve(int argc, char **argv, int a0) {
   fc_state st;
   int s;
   if (friction || m->friction) {
-    if (!friction) friction = 1;
     fc_seq_result sr;
     s = fc_seq_solve_friction(m, &ld, lock != NULL, &st, &sr);
   } else {
