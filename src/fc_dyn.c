@@ -581,7 +581,7 @@ int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_s
   return s;
 }
 
-int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]) {
+int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*vout)[FC_MAXV], int (*stuck)[FC_NJ]) {
   double v[FC_MAXV] = {0};
   memcpy(v, p->load.q_ref, sizeof p->load.q_ref);
   fc_drive da, db;
@@ -589,14 +589,24 @@ int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, 
   for (int s = 0; s < p->nsteps; s++) {
     fc_drive_at(m, p->in[s], 1, &db);
     fc_info inf = {0};
-    fc_seq_result sr;
+    fc_seq_result sr = {{0}, {0}, 0};
     int r = friction ? fc_solve_path_friction(m, &p->load, &da, &db, v, &inf, &sr)
                      : fc_solve_path(m, &p->load, &da, &db, NULL, v, &inf);
     if (r != FC_CONVERGED) return -1 - s;
-    memcpy(q[s], v, sizeof(double) * FC_NJ);
+    memcpy(vout[s], v, sizeof v);
+    if (stuck) for (int j = 0; j < FC_NJ; j++) stuck[s][j] = friction ? sr.stuck[j] : 0;
     da = db;
   }
   return 0;
+}
+
+int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]) {
+  double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p->nsteps > 0 ? p->nsteps : 1));
+  if (!v) return -1;
+  int r = fc_sequence_states(m, p, friction, v, NULL);
+  if (r == 0) for (int s = 0; s < p->nsteps; s++) memcpy(q[s], v[s], sizeof(double) * FC_NJ);
+  free(v);
+  return r;
 }
 
 int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE *out, char *err, size_t errsz) {

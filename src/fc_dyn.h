@@ -90,6 +90,9 @@ int fc_solve_path_friction(const fc_model *m, const fc_load *ld, const fc_drive 
 int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_state *st, fc_seq_result *sr);
 /* run every step of a sequence file; one CSV row per step */
 int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE *out, char *err, size_t errsz);
+/* the same, returning the state vector after each step (v[step], q then nodes) and which joints
+   stuck (friction); 0, or -1 - step where a step failed */
+int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*v)[FC_MAXV], int (*stuck)[FC_NJ]);
 /* the same, returning the posture after each step (q[step][joint], rad) */
 int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]);
 

@@ -206,3 +206,123 @@ void fc_plot_limits(const double *v, int n, int stride, double *lo, double *hi) 
   if (m <= 0) m = fabs(a) > 0 ? 0.1 * fabs(a) : 1;
   *lo = a - m; *hi = b + m;
 }
+
+/* the mem device draws one-pixel lines whatever plwidth says: a wide solid line is filled as one
+   quadrilateral per segment, its width in pixels */
+static void thick_line(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b, double width) {
+  PLFLT wx0, wx1, wy0, wy1, dx0, dx1, dy0, dy1;
+  plgvpw(&wx0, &wx1, &wy0, &wy1);
+  plgvpd(&dx0, &dx1, &dy0, &dy1);
+  double sx = (dx1 - dx0) * p->w / (wx1 - wx0), sy = (dy1 - dy0) * p->h / (wy1 - wy0); /* pixels per world unit */
+  for (int i = 0; i + 1 < n; i++) {
+    double ux = (x[i + 1] - x[i]) * sx, uy = (y[i + 1] - y[i]) * sy, L = sqrt(ux * ux + uy * uy);
+    if (L < 1e-9) continue;
+    double nx = -uy / L * 0.5 * width / sx, ny = ux / L * 0.5 * width / sy;
+    /* extend by half a width so that consecutive segments join */
+    double ex = ux / L * 0.5 * width / sx * 0.8, ey = uy / L * 0.5 * width / sy * 0.8;
+    double qx[4] = {x[i] - ex + nx, x[i + 1] + ex + nx, x[i + 1] + ex - nx, x[i] - ex - nx};
+    double qy[4] = {y[i] - ey + ny, y[i + 1] + ey + ny, y[i + 1] + ey - ny, y[i] - ey - ny};
+    fc_plot_fill(p, 4, qx, qy, r, g, b);
+  }
+}
+
+void fc_plot_line_rgb(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b, double width, int dashed) {
+  if (width > 1.5 && !dashed) { thick_line(p, n, x, y, r, g, b, width); return; }
+  plscol0(15, r, g, b);
+  plcol0(15);
+  pllsty(dashed ? 2 : 1);
+  plline(n, x, y);
+  pllsty(1);
+}
+
+void fc_plot_arrow(fc_plot *p, double x0, double y0, double x1, double y1, int color, double width) {
+  PLFLT wx0, wx1, wy0, wy1;
+  plgvpw(&wx0, &wx1, &wy0, &wy1);
+  double lx[2] = {x0, x1}, ly[2] = {y0, y1};
+  fc_plot_line(p, 2, lx, ly, color, width, 0);
+  /* the head in screen-proportional units, so it keeps its shape in unequal axes */
+  double sx = wx1 - wx0, sy = wy1 - wy0;
+  double ux = (x1 - x0) / sx, uy = (y1 - y0) / sy, L = sqrt(ux * ux + uy * uy);
+  if (L < 1e-9) return;
+  ux /= L; uy /= L;
+  double h = 0.035 < 0.4 * L ? 0.035 : 0.4 * L;
+  double hx[3] = {x1, x1 - (h * ux - 0.5 * h * uy) * sx, x1 - (h * ux + 0.5 * h * uy) * sx};
+  double hy[3] = {y1, y1 - (h * uy + 0.5 * h * ux) * sy, y1 - (h * uy - 0.5 * h * ux) * sy};
+  const int *c = palette[color];
+  fc_plot_fill(p, 3, hx, hy, c[0], c[1], c[2]);
+}
+
+void fc_plot_ramp(double u, int rgb[3]) {
+  /* a few stops of viridis, linearly interpolated */
+  static const double st[6][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {190, 223, 38}, {253, 231, 37}};
+  if (!(u >= 0)) u = 0;
+  if (u > 1) u = 1;
+  double s = u * 5;
+  int i = (int)s;
+  if (i > 4) i = 4;
+  double f = s - i;
+  for (int c = 0; c < 3; c++) rgb[c] = (int)lround(st[i][c] + f * (st[i + 1][c] - st[i][c]));
+}
+
+void fc_plot_colorbar(fc_plot *p, double x0, double x1, double y0, double y1, double vmin, double vmax, const char *title) {
+  int nb = 64;
+  for (int i = 0; i < nb; i++) {
+    double a = y0 + (y1 - y0) * i / nb, b = y0 + (y1 - y0) * (i + 1) / nb;
+    double fx[4] = {x0, x1, x1, x0}, fy[4] = {a, a, b, b};
+    int c[3];
+    fc_plot_ramp((i + 0.5) / nb, c);
+    fc_plot_fill(p, 4, fx, fy, c[0], c[1], c[2]);
+  }
+  double bx[5] = {x0, x1, x1, x0, x0}, by[5] = {y0, y0, y1, y1, y0};
+  fc_plot_line(p, 5, bx, by, FC_C_BLACK, 1, 0);
+  plcol0(FC_C_BLACK);
+  plschr(0, 0.6);
+  for (int k = 0; k <= 4; k++) {
+    char buf[32];
+    double v = vmin + (vmax - vmin) * k / 4, y = y0 + (y1 - y0) * k / 4;
+    snprintf(buf, sizeof buf, "%.3g", v);
+    plptex(x1 + 0.15 * (x1 - x0), y, 1, 0, 0, buf);
+  }
+  plptex(0.5 * (x0 + x1), y1 + 0.04 * (y1 - y0), 1, 0, 0.5, title);
+}
+
+void fc_plot_heatmap(fc_plot *p, int nx, int ny, const double *z, double x0, double dx, double y0, double dy, double vmin,
+                     double vmax) {
+  for (int i = 0; i < nx; i++)
+    for (int j = 0; j < ny; j++) {
+      double v = z[i * ny + j];
+      if (isnan(v)) continue;
+      double xc = x0 + i * dx, yc = y0 + j * dy;
+      double fx[4] = {xc - 0.5 * dx, xc + 0.5 * dx, xc + 0.5 * dx, xc - 0.5 * dx};
+      double fy[4] = {yc - 0.5 * dy, yc - 0.5 * dy, yc + 0.5 * dy, yc + 0.5 * dy};
+      int c[3];
+      fc_plot_ramp(vmax > vmin ? (v - vmin) / (vmax - vmin) : 0.5, c);
+      fc_plot_fill(p, 4, fx, fy, c[0], c[1], c[2]);
+    }
+}
+
+typedef struct { double x0, dx, y0, dy; } grid_map;
+static void grid_tr(PLFLT x, PLFLT y, PLFLT *tx, PLFLT *ty, PLPointer d) {
+  const grid_map *g = d;
+  *tx = g->x0 + x * g->dx;
+  *ty = g->y0 + y * g->dy;
+}
+
+void fc_plot_contours(fc_plot *p, int nx, int ny, const double *z, double x0, double dx, double y0, double dy,
+                      const double *levels, int nlev, int color) {
+  (void)p;
+  if (nx < 2 || ny < 2 || nlev < 1) return;
+  double vmin = 1e300;
+  for (int i = 0; i < nx * ny; i++) if (!isnan(z[i]) && z[i] < vmin) vmin = z[i];
+  PLFLT **f = malloc(sizeof(PLFLT *) * (size_t)nx);
+  for (int i = 0; i < nx; i++) {
+    f[i] = malloc(sizeof(PLFLT) * (size_t)ny);
+    for (int j = 0; j < ny; j++) f[i][j] = isnan(z[i * ny + j]) ? vmin : z[i * ny + j];
+  }
+  grid_map g = {x0, dx, y0, dy};
+  plcol0(color);
+  plwidth(1);
+  plcont((PLFLT_MATRIX)f, nx, ny, 1, nx, 1, ny, levels, nlev, grid_tr, &g);
+  for (int i = 0; i < nx; i++) free(f[i]);
+  free(f);
+}

@@ -12,6 +12,7 @@
 #include "fc_model.h"
 #include "fc_posture.h"
 #include "fc_solve.h"
+#include "fc_render.h"
 #include "fc_run.h"
 
 static const double DEG = M_PI / 180.0;
@@ -33,6 +34,9 @@ static const char *USAGE =
     "                  [--out FILE]\n"
     "                  TENDON=SPEC ...\n"
     "      SPEC: pull:MM | soft | hard | weight:N | free      (tendons not named are soft)\n"
+    "  fingercap render [the options and TENDON=SPEC of solve] --out FILE.png\n"
+    "  fingercap render --posture POSTURE [--model M] --out FILE.png\n"
+    "  fingercap render --frames SEQUENCE [--model M] [--friction] --out DIR [--force]\n"
     "  fingercap simulate [--model M] [--integrator rk4|bdf] [--dt S] [--until S] [--sample S] [--friction]\n"
     "                     [--out FILE] PROTOCOL\n"
     "  fingercap sequence [--model M] [--friction|--no-friction] [--out FILE] SEQUENCE\n"
@@ -215,11 +219,16 @@ static int parse_contact(const char *s, fc_load *ld, char *err, size_t n) {
   return 0;
 }
 
-static int cmd_solve(int argc, char **argv, int a0) {
+static int render_frames(const fc_model *m, const char *seqf, int friction, const char *dir, int force);
+
+/* solve, or (render != 0) solve and draw: `render` also takes --posture (a bare posture, nothing
+   solved) and --frames SEQUENCE (every step of a sequence, into a folder) */
+static int cmd_solve(int argc, char **argv, int a0, int render) {
   common c = {0};
-  const char *from = NULL, *lock = NULL, *contact = NULL, *rest = "contact", *out = "-";
+  const char *from = NULL, *lock = NULL, *contact = NULL, *rest = "contact", *out = render ? NULL : "-";
+  const char *bare = NULL, *frames = NULL;
   double kenv = -1, krot = -1;
-  int json = 0, friction = 0;
+  int json = 0, friction = 0, force = 0;
   int seen[FC_NT] = {0};
   const char *targs[64];
   int nt = 0;
@@ -227,12 +236,15 @@ static int cmd_solve(int argc, char **argv, int a0) {
   for (int i = a0; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    else if (!strcmp(a, "--json")) json = 1;
+    else if (!strcmp(a, "--json") && !render) json = 1;
     else if (!strcmp(a, "--friction")) friction = 1;
+    else if (!strcmp(a, "--force") && render) force = 1;
     else if (!strncmp(a, "--", 2)) {
       if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
       const char *v = argv[++i];
       if (!strcmp(a, "--model")) c.model = v;
+      else if (render && !strcmp(a, "--posture")) bare = v;
+      else if (render && !strcmp(a, "--frames")) frames = v;
       else if (!strcmp(a, "--from")) from = v;
       else if (!strcmp(a, "--lock")) lock = v;
       else if (!strcmp(a, "--contact")) contact = v;
@@ -240,13 +252,33 @@ static int cmd_solve(int argc, char **argv, int a0) {
       else if (!strcmp(a, "--rest")) { if (strcmp(v, "contact") && strcmp(v, "anatomical")) return bad("--rest %s: expected contact or anatomical%s", v, ""); rest = v; }
       else if (!strcmp(a, "--kenv")) { if (parse_double(v, &kenv, 1e-6, 1e9)) return bad("--kenv %s: expected a stiffness in N/mm, 1e-6..1e9%s", v, ""); }
       else if (!strcmp(a, "--krot")) { if (parse_double(v, &krot, 1e-6, 1e12)) return bad("--krot %s: expected a stiffness in N mm/rad%s", v, ""); }
-      else return bad("solve: unknown option %s (see fingercap solve --help)%s", a, "");
+      else return bad("%s: unknown option %s (see fingercap --help)", render ? "render" : "solve", a);
     } else {
       if (nt < 64) targs[nt++] = a;
     }
   }
+  if (render && !out) return bad("render: --out FILE.png is needed (--out DIR with --frames)%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   fc_model *m = &c.m;
+  if (frames) {
+    if (bare || lock || from || contact || nt) { fc_model_free(m); return bad("render --frames: the sequence file holds the posture and the loads; %s does not combine with it%s", bare ? "--posture" : lock ? "--lock" : from ? "--from" : contact ? "--contact" : "a tendon spec", ""); }
+    int r = render_frames(m, frames, friction || m->friction, out, force);
+    fc_model_free(m);
+    return r;
+  }
+  if (bare) {
+    if (lock || from || contact || nt) { fc_model_free(m); return bad("render --posture draws a bare posture; it does not combine with %s%s", lock ? "--lock" : from ? "--from" : contact ? "--contact" : "tendon specs", ""); }
+    double q[FC_NJ];
+    if (fc_posture_parse(m, bare, q, err, sizeof err)) { fc_model_free(m); return bad("%s%s", err, ""); }
+    fc_prov_set(argc, argv, m->name, m->checksum, 0);
+    fc_netout o;
+    fc_render_bare(m, q, &o);
+    fc_render_opts ro = {bare, NULL, 0};
+    int r = fc_render_png(m, &o, q, &ro, out, err, sizeof err);
+    fc_model_free(m);
+    if (r) return bad("render: %s%s", err, "");
+    return 0;
+  }
   fc_load ld;
   fc_load_init(m, &ld);
   for (int t = 0; t < nt; t++)
@@ -278,12 +310,53 @@ static int cmd_solve(int argc, char **argv, int a0) {
     fc_model_free(m);
     return EXIT_NOCONV;
   }
+  if (render) {
+    char title[160];
+    snprintf(title, sizeof title, "%s%s", m->name, lock ? " locked" : ld.contact ? " in contact" : "");
+    fc_render_opts ro = {title, ld.contact ? st.f_base : NULL, 0};
+    int r = fc_render_png(m, &st.net, st.v, &ro, out, err, sizeof err);
+    fc_model_free(m);
+    if (r) return bad("render: %s%s", err, "");
+    return 0;
+  }
   fc_out fo;
   if (fc_out_open(&fo, out)) { fc_model_free(m); return bad("--out %s: cannot write%s", out, ""); }
   if (json) print_state_json(fo.f, m, &ld, &st);
   else print_state_text(fo.f, m, &ld, lock != NULL, &st);
   fc_model_free(m);
   if (fc_out_commit(&fo)) return bad("--out %s: write failed%s", out, "");
+  return 0;
+}
+
+static int render_frames(const fc_model *m, const char *seqf, int friction, const char *dir, int force) {
+  char err[1024];
+  fc_protocol p;
+  if (fc_protocol_load(m, seqf, &p, err, sizeof err)) return bad("%s%s", err, "");
+  if (fc_outdir_prepare(dir, force, err, sizeof err)) return bad("%s%s", err, "");
+  double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p.nsteps + 1));
+  memset(v[0], 0, sizeof v[0]);
+  memcpy(v[0], p.load.q_ref, sizeof p.load.q_ref);
+  int r = fc_sequence_states(m, &p, friction, v + 1, NULL);
+  if (r) { free(v); fprintf(stderr, "fingercap: render --frames: step %d of %s did not converge\n", -r, seqf); return EXIT_NOCONV; }
+  /* one colour scale for the whole motion */
+  double tmax = 0;
+  fc_netout o[FC_MAXSTEPS + 1];
+  for (int s = 0; s <= p.nsteps; s++) {
+    fc_drive d;
+    fc_drive_at(m, p.in[s > 0 ? s - 1 : 0], s > 0 ? 1 : 0, &d);
+    fc_net_energy(m, &p.load, &d, v[s], NULL, NULL, &o[s]);
+    for (int k = 0; k < m->ne; k++) if (o[s].T[k] > tmax) tmax = o[s].T[k];
+  }
+  for (int s = 0; s <= p.nsteps; s++) {
+    char path[1200], title[160];
+    snprintf(path, sizeof path, "%s/frame_%03d.png", dir, s);
+    snprintf(title, sizeof title, "step %d of %d%s", s, p.nsteps, friction ? " (friction)" : "");
+    fc_render_opts ro = {title, NULL, tmax};
+    if (fc_render_png(m, &o[s], v[s], &ro, path, err, sizeof err)) { free(v); return bad("render: %s%s", err, ""); }
+    fc_progress("frames", s + 1, p.nsteps + 1);
+  }
+  free(v);
+  printf("%d frames in %s/\n", p.nsteps + 1, dir);
   return 0;
 }
 
@@ -466,11 +539,12 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
   if (!strcmp(argv[1], "--version")) { printf("fingercap %s\n", FC_VERSION); return 0; }
-  if (!strcmp(argv[1], "solve")) return cmd_solve(argc, argv, 2);
+  if (!strcmp(argv[1], "solve")) return cmd_solve(argc, argv, 2, 0);
+  if (!strcmp(argv[1], "render")) return cmd_solve(argc, argv, 2, 1);
   if (!strcmp(argv[1], "params")) return cmd_params(argc, argv, 2);
   if (!strcmp(argv[1], "simulate")) return cmd_simulate(argc, argv, 2);
   if (!strcmp(argv[1], "sequence")) return cmd_sequence(argc, argv, 2);
   if (!strcmp(argv[1], "run") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
     return cmd_analysis(argc, argv, 2, argv[1]);
-  return bad("unknown command '%s' (expected solve, simulate, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
+  return bad("unknown command '%s' (expected solve, render, simulate, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
 }
