@@ -4,6 +4,7 @@
 #   make check  run the test suite
 #   make bench  run the benchmarks
 #   make run    deps + build + the main job (results under outputs/)
+#   make validate  the validation experiments and their report (outputs/validation/report.md)
 
 DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libglpk-dev libcgal-dev libgmp-dev \
                libmpfr-dev libplplot-dev libpng-dev
@@ -27,7 +28,7 @@ TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(TEST_SRC:.c=.o)
 HDRS    := $(wildcard src/*.h) $(wildcard analysis/*.h) tests/fc_test.h
 
-.PHONY: all deps check bench run clean
+.PHONY: all deps check bench run validate clean
 
 all: fingercap
 
@@ -100,10 +101,18 @@ run:
 	  ./fingercap sequence --out $(OUT)/$${n}_nofriction.csv $$s || exit 1; \
 	  ./fingercap sequence --model act --friction --out $(OUT)/$${n}_friction.csv $$s || exit 1; \
 	done
+	./fingercap validate --force --out outputs/validation analysis/validate_*.ini
 	@for a in analysis/forces_*.ini analysis/reach_*.ini analysis/coupling_*.ini; do \
 	  echo "analysis $$a"; ./fingercap run $$a --force > /dev/null || exit 1; \
 	done
 	@echo "results in outputs/"
+
+# the validation experiments of MODEL.md section 8 (analysis/validate_*.ini), with the human and
+# brook sets, into outputs/validation/report.md
+validate:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory fingercap
+	./fingercap validate --force --out outputs/validation analysis/validate_*.ini
 
 clean:
 	rm -f src/*.o src/*.a analysis/*.o tests/*.o tests/run_tests tests/bench fingercap

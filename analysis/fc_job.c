@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fc_experiment.h"
 #include "fc_ini.h"
 
 void fc_job_default(fc_job *j, fc_job_type type) {
@@ -26,7 +27,12 @@ void fc_job_default(fc_job *j, fc_job_type type) {
   j->pull_fdp = 12;
   j->pull_ed = 6;
   j->steps = 60;
-  snprintf(j->name, sizeof j->name, "%s", type == FC_JOB_FORCES ? "forces" : type == FC_JOB_REACH ? "reach" : "coupling");
+  snprintf(j->name, sizeof j->name, "%s", type == FC_JOB_FORCES ? "forces" : type == FC_JOB_REACH ? "reach" : type == FC_JOB_COUPLING ? "coupling" : type == FC_JOB_MAP ? "map" : "experiment");
+  if (type == FC_JOB_EXPERIMENT) j->fingers = 200;
+  snprintf(j->models, sizeof j->models, "human, brook");
+  j->mcp_lo = -30; j->mcp_hi = 90; j->pip_lo = 0; j->pip_hi = 110; j->step_deg = 5;
+  j->dip_ratio = 2.0 / 3.0; j->dip_deg = 10;
+  if (type == FC_JOB_MAP) j->threads = 2;
 }
 
 typedef struct {
@@ -72,10 +78,14 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       if (!strcmp(val, "forces")) j->type = FC_JOB_FORCES;
       else if (!strcmp(val, "reach")) j->type = FC_JOB_REACH;
       else if (!strcmp(val, "coupling")) j->type = FC_JOB_COUPLING;
-      else return jerr(L, sec, name, val, "expected forces, reach or coupling");
+      else if (!strcmp(val, "experiment")) j->type = FC_JOB_EXPERIMENT;
+      else if (!strcmp(val, "map")) j->type = FC_JOB_MAP;
+      else return jerr(L, sec, name, val, "expected forces, reach, coupling, experiment or map");
       fc_job tmp;
       fc_job_default(&tmp, j->type);
       j->samples = tmp.samples;
+      j->fingers = tmp.fingers;
+      j->threads = tmp.threads;
       snprintf(j->name, sizeof j->name, "%s", tmp.name);
       L->seen_type = 1;
     } else if (!strcmp(name, "name")) {
@@ -107,6 +117,35 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
         return jerr(L, sec, name, val, "expected FX, FY, FZ in N (base frame)");
       j->have_target = 1;
     }
+    else if (!strcmp(name, "experiment")) {
+      int k = fc_exp_index(val);
+      if (k < 0) return jerr(L, sec, name, val, "expected extensor, coupling, excursion, multi, tipforce, schemes or pinch");
+      j->experiment = k;
+    }
+    else if (!strcmp(name, "models")) {
+      char buf[512];
+      snprintf(buf, sizeof buf, "%s", val);
+      int n = 0;
+      for (char *tok = strtok(buf, ", "); tok; tok = strtok(NULL, ", ")) n++;
+      if (n < 1 || n > 4) return jerr(L, sec, name, val, "expected 1 to 4 parameter sets, comma-separated");
+      snprintf(j->models, sizeof j->models, "%s", val);
+    }
+    else if (!strcmp(name, "quick")) { if (strcmp(val, "on") && strcmp(val, "off")) return jerr(L, sec, name, val, "expected on or off"); j->quick = !strcmp(val, "on"); }
+    else if (!strcmp(name, "mcp_deg") || !strcmp(name, "pip_deg")) {
+      double a, b;
+      char tail;
+      if (sscanf(val, "%lf .. %lf %c", &a, &b, &tail) != 2 || !(b > a)) return jerr(L, sec, name, val, "expected a range LO..HI in degrees with LO < HI");
+      if (name[0] == 'm') { j->mcp_lo = a; j->mcp_hi = b; } else { j->pip_lo = a; j->pip_hi = b; }
+    }
+    else if (!strcmp(name, "step_deg")) { if (num(val, &x) || !(x >= 0.5 && x <= 60)) return jerr(L, sec, name, val, "expected a grid step of 0.5..60 degrees"); j->step_deg = x; }
+    else if (!strcmp(name, "dip")) {
+      double r;
+      char tail;
+      if (sscanf(val, "ratio %lf %c", &r, &tail) == 1 && r >= 0 && r <= 2) { j->dip_fixed = 0; j->dip_ratio = r; }
+      else if (sscanf(val, "fixed %lf %c", &r, &tail) == 1 && isfinite(r)) { j->dip_fixed = 1; j->dip_deg = r; }
+      else return jerr(L, sec, name, val, "expected 'ratio R' (DIP = R x PIP, 0..2) or 'fixed DEG'");
+    }
+    else if (!strcmp(name, "set")) { if (strcmp(val, "compliant") && strcmp(val, "static")) return jerr(L, sec, name, val, "expected compliant or static"); j->map_static = !strcmp(val, "static"); }
     else if (!strcmp(name, "description")) return 1;
     else return jerr(L, sec, name, val, "unknown key");
     return 1;
@@ -127,7 +166,7 @@ int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz) {
   fc_job_default(j, FC_JOB_FORCES);
   L.j = j;
   if (parse(path, &L, err, errsz)) return -1;
-  if (!L.seen_type) { snprintf(err, errsz, "%s: [analysis] type is missing (forces, reach or coupling)", path); return -1; }
+  if (!L.seen_type) { snprintf(err, errsz, "%s: [analysis] type is missing (forces, reach, coupling, experiment or map)", path); return -1; }
   return 0;
 }
 

@@ -8,7 +8,7 @@
 
 #include "fc_net.h"
 
-typedef enum { FC_JOB_FORCES = 0, FC_JOB_REACH, FC_JOB_COUPLING } fc_job_type;
+typedef enum { FC_JOB_FORCES = 0, FC_JOB_REACH, FC_JOB_COUPLING, FC_JOB_EXPERIMENT, FC_JOB_MAP } fc_job_type;
 
 typedef struct {
   fc_job_type type;
@@ -31,6 +31,15 @@ typedef struct {
   int steps;                     /* coupling: steady states per branch */
   int have_target;               /* forces: least-effort tensions for this fingertip force */
   double target[3];              /* N, base frame */
+  /* experiment (a protocol of MODEL.md section 8) */
+  int experiment;                /* FC_EXP_* of fc_experiment.h */
+  char models[512];              /* comma-separated sets it runs with */
+  int quick;                     /* reduced size (the test suite) */
+  /* map: posture grid */
+  double mcp_lo, mcp_hi, pip_lo, pip_hi, step_deg; /* deg */
+  int dip_fixed;                 /* 0: DIP = dip_ratio x PIP; 1: DIP = dip_deg */
+  double dip_ratio, dip_deg;
+  int map_static;                /* 0: the compliant zonotope; 1: the static set */
 } fc_job;
 
 void fc_job_default(fc_job *j, fc_job_type type);

@@ -5,6 +5,7 @@
 #include <stdio.h>
 #include <string.h>
 
+#include "fc_experiment.h"
 #include "fc_forces.h"
 #include "fc_forces_io.h"
 #include "fc_io.h"
@@ -33,6 +34,11 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
   char dir[600];
   if (j->out[0]) snprintf(dir, sizeof dir, "%s", j->out);
   else snprintf(dir, sizeof dir, "outputs/%s", j->name);
+  if (j->type == FC_JOB_EXPERIMENT) { /* checks its inputs itself, before writing */
+    rc = fc_validate(j, 1, dir, j->force, err, errsz);
+    if (rc == 0) printf("results in %s/\n", dir);
+    goto out;
+  }
   int write_files = !(j->json && !j->out[0]);
   if (write_files && fc_outdir_prepare(dir, j->force, err, errsz)) goto out;
   rc = 3;

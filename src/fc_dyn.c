@@ -490,7 +490,7 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
   double vprev[FC_MAXV];
   memcpy(vprev, v, sizeof(double) * (size_t)nv);
   int dir[FC_NJ] = {0};
-  for (int round = 0; round < 40; round++) {
+  for (int round = 0; round < 60; round++) {
     int fixed[FC_MAXV] = {0};
     for (int j = 0; j < FC_NJ; j++) fixed[j] = stuck[j];
     double vt[FC_MAXV];
@@ -527,8 +527,26 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
       if (stuck[j]) {
         double excess = fabs(g[j]) - ts; /* the lock must apply g_j; friction can give ts */
         int at_stop = (v[j] <= m->qmin[j] + 1e-12 && g[j] > 0) || (v[j] >= m->qmax[j] - 1e-12 && g[j] < 0);
+        if (j == FC_AB && m->ab_coupling && !stuck[FC_MCP] && fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9 && v[FC_AB] != 0) {
+          /* held by friction on the flexion-dependent limit: the MCP flexing pushes it inward
+             through the collateral ligaments (the row), so it slides with kinetic friction */
+          stuck[j] = 0; dir[j] = v[FC_AB] > 0 ? -1 : 1;
+          tauf[j] = -dir[j] * (m->fric_c[j] + m->fric_muk[j] * crossing_tension(m, &o, j));
+          changed = 1;
+          continue;
+        }
         if (excess > 1e-9 && !at_stop && excess > wexcess) { wexcess = excess; worst = j; }
       } else if ((v[j] - vprev[j]) * dir[j] < -1e-12) {
+        if ((j == FC_AB && m->ab_coupling && fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9 && fabs(v[FC_AB]) < fabs(vprev[FC_AB])) || round >= 20) {
+          /* on the flexion-dependent limit and pushed inward by it: it slides that way, kinetic
+             friction against that motion. After 20 rounds of sticking and releasing the same
+             joints (the coupled limit passes torque between ab and MCP, which the per-joint
+             static check does not see), every slipping joint is let slide the way it goes. */
+          dir[j] = -dir[j];
+          tauf[j] = -dir[j] * (m->fric_c[j] + m->fric_muk[j] * crossing_tension(m, &o, j));
+          changed = 1;
+          continue;
+        }
         stuck[j] = 1; v[j] = vprev[j]; changed = 1;
       }
     }
@@ -598,6 +616,16 @@ int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, do
     da = db;
   }
   return 0;
+}
+
+int fc_sequence_postures_partial(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]) {
+  double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p->nsteps > 0 ? p->nsteps : 1));
+  if (!v) return 1;
+  int r = fc_sequence_states(m, p, friction, v, NULL);
+  int ok = r == 0 ? p->nsteps : -1 - r; /* steps that converged */
+  for (int s = 0; s < ok; s++) memcpy(q[s], v[s], sizeof(double) * FC_NJ);
+  free(v);
+  return r == 0 ? 0 : ok + 1;
 }
 
 int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]) {

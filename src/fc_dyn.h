@@ -95,5 +95,8 @@ int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE 
 int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*v)[FC_MAXV], int (*stuck)[FC_NJ]);
 /* the same, returning the posture after each step (q[step][joint], rad) */
 int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]);
+/* the same, keeping the steps before a failure: 0 all converged, or the number (1-based) of the
+   first step that did not */
+int fc_sequence_postures_partial(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]);
 
 #endif

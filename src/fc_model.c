@@ -74,6 +74,19 @@ void fc_cross_eval(const fc_cross *c, double q, double *e, double *r, double *dr
   }
 }
 
+void fc_model_act_friction(fc_model *m) {
+  m->friction = 1;
+  for (int j = 0; j < FC_NJ; j++) { m->fric_c[j] = 1.0; m->fric_mus[j] = 0.6; m->fric_muk[j] = 0.4; }
+}
+
+void fc_cross_scale(fc_cross *c, double s) {
+  /* every form's excursion is linear in its parameters (brook: d q + 2 y (...)), so scaling them
+     scales e, r and dr/dq exactly */
+  c->p[0] *= s;
+  c->p[1] *= s;
+  for (int i = 0; i < c->ntab; i++) c->tab_r[i] *= s;
+}
+
 static void set_err(char *err, size_t n, const char *fmt, ...) {
   if (!err || !n) return;
   va_list ap;
@@ -283,8 +296,7 @@ int fc_model_builtin(fc_model *m, const char *name) {
     human_arms(&a);
     build_network(m, &a, strcmp(name, "vc1998") != 0);
     if (!strcmp(name, "act")) {
-      m->friction = 1;
-      for (int j = 0; j < FC_NJ; j++) { m->fric_c[j] = 1.0; m->fric_mus[j] = 0.6; m->fric_muk[j] = 0.4; }
+      fc_model_act_friction(m);
     }
   } else if (!strcmp(name, "brook")) {
     m->seg[0] = 50.8; m->seg[1] = 25.4; m->seg[2] = 19.05;

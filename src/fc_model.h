@@ -116,6 +116,12 @@ char *fc_model_print(const fc_model *m);
 
 /* excursion e(q) (mm), moment arm r = de/dq (mm) and dr/dq (mm/rad) of one crossing */
 void fc_cross_eval(const fc_cross *c, double q, double *e, double *r, double *dr);
+/* scale a crossing's moment arm (and excursion) by s at every angle; for a table the caller
+   runs fc_model_finish again to rebuild its interpolator */
+void fc_cross_scale(fc_cross *c, double s);
+/* the `act` set's illustrative joint friction (MODEL.md 4.3) switched on in m; the caller runs
+   fc_model_finish again for the checksum */
+void fc_model_act_friction(fc_model *m);
 /* parse "const 12.0", "linear b h", "pulley d a", "brook d y", "table deg:r deg:r ..." */
 int fc_cross_parse(fc_cross *c, const char *s, char *err, size_t errsz);
 /* print in the same syntax */

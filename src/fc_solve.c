@@ -69,6 +69,13 @@ static void project(const fc_model *m, const int *fixed, double *v) {
     double lim = fc_ab_limit(m, v[FC_MCP]);
     if (v[FC_AB] > lim) v[FC_AB] = lim;
     if (v[FC_AB] < -lim) v[FC_AB] = -lim;
+  } else if (m->ab_coupling && !(fixed && fixed[FC_MCP])) {
+    /* ab held (a stuck joint): the MCP may flex only as far as the limit allows at that ab */
+    double full = fc_ab_limit(m, m->ab_full_mcp), a = fabs(v[FC_AB]);
+    if (a > fc_ab_limit(m, v[FC_MCP]) && full > m->ab_end_lim) {
+      double q = m->ab_full_mcp + (full - a) / (full - m->ab_end_lim) * (m->ab_end_mcp - m->ab_full_mcp);
+      if (v[FC_MCP] > q) v[FC_MCP] = q;
+    }
   }
 }
 

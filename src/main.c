@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "fc_dyn.h"
+#include "fc_experiment.h"
 #include "fc_ini.h"
 #include "fc_io.h"
 #include "fc_model.h"
@@ -49,6 +50,7 @@ static const char *USAGE =
     "                  [--bounds FILE] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
     "  fingercap coupling [--fingers N] [--arm-pm MM] [--stiff-pm NMM] [--fdp-pull MM] [--ed-pull MM] [--steps N]\n"
     "                     [--samples N] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
+    "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
     "  fingercap --help | CMD --help | --version\n"
     "TENDON is one of FDP FDS ED LUM DI PI. M is a built-in set (human, brook, vc1998, act) or a\n"
     "parameter file. POSTURE is ab,mcp,pip,dip in degrees, a name from postures/, or a file.\n";
@@ -536,6 +538,43 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
   return rc;
 }
 
+/* ------------------------------------------------------------------ validate */
+
+static int cmd_validate(int argc, char **argv, int a0) {
+  const char *out = "outputs/validation";
+  int quick = 0, force = 0;
+  long threads = 0;
+  const char *files[64];
+  int nf = 0;
+  char err[1200];
+  for (int i = a0; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
+    else if (!strcmp(a, "--quick")) quick = 1;
+    else if (!strcmp(a, "--force")) force = 1;
+    else if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
+    else if (!strcmp(a, "--threads") && i + 1 < argc) { if (whole(argv[++i], 1, 256, &threads)) return bad("--threads %s: expected 1..256%s", argv[i], ""); }
+    else if (!strncmp(a, "--", 2)) return bad("validate: unknown option %s%s", a, "");
+    else if (nf < 64) files[nf++] = a;
+    else return bad("validate: at most 64 experiment files%s%s", "", "");
+  }
+  if (!nf) return bad("validate: no experiment files (make validate runs analysis/validate_*.ini)%s%s", "", "");
+  fc_job *jobs = calloc((size_t)nf, sizeof *jobs);
+  for (int i = 0; i < nf; i++) {
+    if (fc_job_load(files[i], &jobs[i], err, sizeof err)) { free(jobs); return bad("%s%s", err, ""); }
+    if (jobs[i].type != FC_JOB_EXPERIMENT) { free(jobs); return bad("%s: [analysis] type = experiment expected (validate runs experiments)%s", files[i], ""); }
+    if (quick) jobs[i].quick = 1;
+    if (threads) jobs[i].threads = (int)threads;
+  }
+  fc_prov_set(argc, argv, "validation", 0, jobs[0].seed);
+  int rc = fc_validate(jobs, nf, out, force, err, sizeof err);
+  free(jobs);
+  if (rc == 2) return bad("%s%s", err, "");
+  if (rc) { fprintf(stderr, "fingercap: validate: %s\n", err); fc_out_cleanup_all(); return rc; }
+  printf("report in %s/report.md\n", out);
+  return 0;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
   if (!strcmp(argv[1], "--version")) { printf("fingercap %s\n", FC_VERSION); return 0; }
@@ -544,7 +583,8 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "params")) return cmd_params(argc, argv, 2);
   if (!strcmp(argv[1], "simulate")) return cmd_simulate(argc, argv, 2);
   if (!strcmp(argv[1], "sequence")) return cmd_sequence(argc, argv, 2);
+  if (!strcmp(argv[1], "validate")) return cmd_validate(argc, argv, 2);
   if (!strcmp(argv[1], "run") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
     return cmd_analysis(argc, argv, 2, argv[1]);
-  return bad("unknown command '%s' (expected solve, render, simulate, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
+  return bad("unknown command '%s' (expected solve, render, simulate, validate, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
 }

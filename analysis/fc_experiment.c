@@ -1,0 +1,790 @@
+/* fc_experiment.c: the validation experiments of MODEL.md section 8 and their report. */
+#include "fc_experiment.h"
+
+#include <math.h>
+#include <stdint.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_fit.h>
+
+#include "fc_dyn.h"
+#include "fc_io.h"
+#include "fc_plot.h"
+#include "fc_posture.h"
+#include "fc_reach.h"
+#include "fc_render.h"
+
+static const double DEG = M_PI / 180.0;
+static const double G = 9.81; /* m/s^2: kg to N */
+
+const char *const fc_exp_name[FC_EXP_N] = {"extensor", "coupling", "excursion", "multi", "tipforce", "schemes", "pinch"};
+
+int fc_exp_index(const char *name) {
+  for (int k = 0; k < FC_EXP_N; k++) if (!strcmp(name, fc_exp_name[k])) return k;
+  return -1;
+}
+
+static const int tendon_color[FC_NT] = {FC_C_RED, FC_C_ORANGE, FC_C_BLUE, FC_C_GREEN, FC_C_PURPLE, FC_C_CYAN};
+static const int joint_color[FC_NJ] = {FC_C_GRAY, FC_C_RED, FC_C_BLUE, FC_C_GREEN};
+static const int model_color[4] = {FC_C_BLUE, FC_C_RED, FC_C_GREEN, FC_C_PURPLE};
+
+#define MAXM 4
+typedef struct {
+  const fc_job *j;
+  const char *dir;
+  FILE *md;
+  int nm;
+  fc_model m[MAXM];  /* the sets */
+  fc_model mf[MAXM]; /* the same with the ACT friction values */
+  uint64_t combined; /* checksum of all sets together, for figures that show them all */
+  char names[128];
+  char *err;
+  size_t errsz;
+} xctx;
+
+/* ------------------------------------------------------------------ helpers */
+
+static int open_models(xctx *x) {
+  char buf[512];
+  snprintf(buf, sizeof buf, "%s", x->j->models);
+  x->nm = 0;
+  x->combined = 1469598103934665603ULL;
+  x->names[0] = 0;
+  for (char *tok = strtok(buf, ", "); tok && x->nm < MAXM; tok = strtok(NULL, ", ")) {
+    fc_model *m = &x->m[x->nm];
+    if (fc_model_open(m, tok, x->err, x->errsz)) return -1;
+    if (fc_model_copy(&x->mf[x->nm], m)) { snprintf(x->err, x->errsz, "out of memory"); fc_model_free(m); return -1; }
+    fc_model_act_friction(&x->mf[x->nm]);
+    if (fc_model_finish(&x->mf[x->nm], x->err, x->errsz)) { fc_model_free(m); fc_model_free(&x->mf[x->nm]); return -1; }
+    x->combined = (x->combined ^ m->checksum) * 1099511628211ULL;
+    size_t l = strlen(x->names);
+    snprintf(x->names + l, sizeof x->names - l, "%s%s", l ? "+" : "", m->name);
+    x->nm++;
+  }
+  return 0;
+}
+
+static void close_models(xctx *x) {
+  for (int i = 0; i < x->nm; i++) { fc_model_free(&x->m[i]); fc_model_free(&x->mf[i]); }
+  x->nm = 0;
+}
+
+/* provenance of a file about one set, or (i < 0) about all of them */
+static void prov_for(xctx *x, int i) {
+  if (i >= 0) fc_prov_model(x->m[i].name, x->m[i].checksum, x->j->seed);
+  else fc_prov_model(x->names, x->combined, x->j->seed);
+}
+
+static int csv_open(xctx *x, fc_out *o, const char *file, int i) {
+  char p[1100];
+  prov_for(x, i);
+  if (fc_out_open(o, fc_path(p, sizeof p, x->dir, file))) { snprintf(x->err, x->errsz, "%s: cannot write", p); return -1; }
+  fc_prov_write(o->f, "# ");
+  return 0;
+}
+
+static int csv_close(xctx *x, fc_out *o) {
+  if (fc_out_commit(o)) { snprintf(x->err, x->errsz, "%s: write failed", o->path); return -1; }
+  return 0;
+}
+
+static int plot_end(xctx *x, fc_plot *p, const char *file, int i) {
+  char path[1100];
+  prov_for(x, i);
+  return fc_plot_end(p, fc_path(path, sizeof path, x->dir, file), x->err, x->errsz);
+}
+
+static void set_posture(const double deg[FC_NJ], double q[FC_NJ]) {
+  for (int j = 0; j < FC_NJ; j++) q[j] = deg[j] * DEG;
+}
+
+/* a free-finger protocol from the rest posture with nsteps steps, every tendon soft */
+static void rest_protocol(const fc_model *m, fc_protocol *p, int nsteps) {
+  memset(p, 0, sizeof *p);
+  fc_load_init(m, &p->load);
+  fc_load_prepare(m, &p->load);
+  p->nsteps = nsteps;
+  for (int s = 0; s < nsteps; s++) {
+    p->t[s] = s;
+    for (int t = 0; t < FC_NT; t++) p->in[s][t].kind = FC_IN_SOFT;
+  }
+  snprintf(p->path, sizeof p->path, "(built in)");
+}
+
+static void render_state(xctx *x, const fc_model *m, const fc_state *st, const double *force, const char *title, const char *file) {
+  fc_plot p;
+  char path[1100];
+  fc_render_opts ro = {title, force, 0};
+  fc_prov_model(m->name, m->checksum, x->j->seed);
+  if (fc_plot_begin(&p, 800, 980, 1, 2)) return;
+  fc_render_panels(&p, m, &st->net, st->v, &ro);
+  char e2[256];
+  fc_plot_end(&p, fc_path(path, sizeof path, x->dir, file), e2, sizeof e2);
+}
+
+static void md_models(xctx *x) {
+  fprintf(x->md, "Parameter sets:");
+  for (int i = 0; i < x->nm; i++) fprintf(x->md, " `%s` (fnv1a64:%016llx)%s", x->m[i].name, (unsigned long long)x->m[i].checksum, i + 1 < x->nm ? "," : "");
+  fprintf(x->md, ".\n\n");
+}
+
+/* ------------------------------------------------------------------ 1. extensor tension distribution */
+
+static int x_extensor(xctx *x) {
+  static const double full[] = {0, 0.5, 1, 2, 3, 4, 5, 6, 8, 10, 12}, quick[] = {0, 1, 4, 12};
+  const double *ratio = x->j->quick ? quick : full;
+  int nr = x->j->quick ? 4 : 11;
+  static const double post[FC_NJ] = {0, 45, 45, 10};
+  double res[MAXM][11][3]; /* proximal, terminal, ratio */
+  fc_state keep;
+  for (int i = 0; i < x->nm; i++)
+    for (int r = 0; r < nr; r++) {
+      const fc_model *m = &x->m[i];
+      fc_load ld;
+      fc_load_init(m, &ld);
+      set_posture(post, ld.q_ref);
+      double ed = 40.0 / (1 + ratio[r]), io = 0.5 * (40.0 - ed);
+      ld.in[FC_FDP].kind = ld.in[FC_FDS].kind = ld.in[FC_LUM].kind = FC_IN_FREE;
+      ld.in[FC_ED] = (fc_input){FC_IN_WEIGHT, ed};
+      ld.in[FC_DI] = ld.in[FC_PI] = ratio[r] > 0 ? (fc_input){FC_IN_WEIGHT, io} : (fc_input){FC_IN_FREE, 0};
+      fc_load_prepare(m, &ld);
+      fc_state st;
+      int s = fc_solve(m, &ld, 1, &st);
+      if (s != FC_CONVERGED) { snprintf(x->err, x->errsz, "extensor: %s, ratio %g: %s", m->name, ratio[r], fc_status_str(s)); return 3; }
+      fc_net_slips(m, &st.net, &res[i][r][0], &res[i][r][1]);
+      res[i][r][2] = res[i][r][1] > 0 ? res[i][r][0] / res[i][r][1] : NAN;
+      if (i == 0 && ratio[r] == 1) keep = st;
+    }
+  fc_out o;
+  if (csv_open(x, &o, "extensor.csv", -1)) return 3;
+  fprintf(o.f, "# locked at ab 0, MCP 45, PIP 45, DIP 10 deg; ED = 40/(1+ratio) N, DI = PI = the rest halved (1 mN floor at 0:1); FDP, FDS, LUM free\n");
+  fprintf(o.f, "model,io_ed_ratio,ED_N,DI_N,PI_N,proximal_slip_N,terminal_slip_N,proximal_over_terminal\n");
+  for (int i = 0; i < x->nm; i++)
+    for (int r = 0; r < nr; r++) {
+      double ed = 40.0 / (1 + ratio[r]), io = ratio[r] > 0 ? 0.5 * (40 - ed) : x->m[i].fmin;
+      fprintf(o.f, "%s,%g,%.6g,%.6g,%.6g,%.6f,%.6f,%.6f\n", x->m[i].name, ratio[r], ed, io, io, res[i][r][0], res[i][r][1], res[i][r][2]);
+    }
+  if (csv_close(x, &o)) return 3;
+  /* figure */
+  fc_plot p;
+  if (fc_plot_begin(&p, 900, 650, 1, 1)) return 3;
+  double ymax = 0;
+  for (int i = 0; i < x->nm; i++) for (int r = 0; r < nr; r++) if (res[i][r][2] > ymax) ymax = res[i][r][2];
+  fc_plot_panel(&p, -0.3, ratio[nr - 1] + 0.5, 0, 1.1 * ymax + 0.1, 0, "(DI+PI) : ED tension ratio", "proximal slip / terminal slip",
+                "Extensor tension distribution (locked 0/45/45/10 deg, 40 N in all)");
+  const char *lt[MAXM];
+  int lc[MAXM], lk[MAXM];
+  for (int i = 0; i < x->nm; i++) {
+    double xs[11], ys[11];
+    for (int r = 0; r < nr; r++) { xs[r] = ratio[r]; ys[r] = res[i][r][2]; }
+    fc_plot_line(&p, nr, xs, ys, model_color[i], 2, 0);
+    fc_plot_points(&p, nr, xs, ys, model_color[i], 0.8);
+    lt[i] = x->m[i].name; lc[i] = model_color[i]; lk[i] = 0;
+  }
+  fc_plot_legend(&p, x->nm, lt, lc, lk, 3);
+  if (plot_end(x, &p, "extensor.png", -1)) return 3;
+  render_state(x, &x->m[0], &keep, NULL, "extensor 1:1", "extensor_posture.png");
+  /* section */
+  FILE *f = x->md;
+  fprintf(f, "## Extensor tension distribution\n\n");
+  fprintf(f, "Posture locked at ab 0, MCP 45, PIP 45, DIP 10 deg; DI = PI; 40 N in all (ED = 40/(1+ratio), DI = PI = the rest halved; "
+             "at 0:1 DI and PI are at the 1 mN floor); FDP, FDS and LUM free. Proximal slip = the elements inserting on the middle "
+             "phalanx (E2 + IP2 + ID2 + L2), terminal slip = those on the distal phalanx (TP3 + TD3). ");
+  md_models(x);
+  fprintf(f, "| (DI+PI):ED |");
+  for (int i = 0; i < x->nm; i++) fprintf(f, " %s proximal (N) | %s terminal (N) | %s ratio |", x->m[i].name, x->m[i].name, x->m[i].name);
+  fprintf(f, "\n|---|");
+  for (int i = 0; i < x->nm; i++) fprintf(f, "---|---|---|");
+  fprintf(f, "\n");
+  for (int r = 0; r < nr; r++) {
+    fprintf(f, "| %g:1 |", ratio[r]);
+    for (int i = 0; i < x->nm; i++) fprintf(f, " %.3f | %.3f | %.3f |", res[i][r][0], res[i][r][1], res[i][r][2]);
+    fprintf(f, "\n");
+  }
+  if (x->nm > 1) {
+    double dmax = 0;
+    for (int i = 1; i < x->nm; i++) for (int r = 0; r < nr; r++) if (fabs(res[i][r][2] - res[0][r][2]) > dmax) dmax = fabs(res[i][r][2] - res[0][r][2]);
+    fprintf(f, "\nLargest difference of the ratio between the sets: %.3g. ", dmax);
+    if (dmax < 1e-9)
+      fprintf(f, "The sets agree exactly, as they must: the posture is locked at the run's reference posture, so no joint "
+                 "excursion enters the elongations and the split follows from the network's topology and stiffnesses alone, "
+                 "which the sets share; the moment-arm model cannot matter here.");
+    fprintf(f, "\n");
+  }
+  fprintf(f, "\n![extensor tension distribution](extensor.png)\n\n![the locked posture at 1:1, %s](extensor_posture.png)\n\n"
+             "Table: `extensor.csv`.\n\n", x->m[0].name);
+  return 0;
+}
+
+/* ------------------------------------------------------------------ 2. PIP:DIP coupling */
+
+static int x_coupling(xctx *x) {
+  const fc_job *j = x->j;
+  int nf = j->quick ? (j->fingers < 4 ? j->fingers : 4) : j->fingers, steps = j->quick ? 12 : j->steps;
+  int rs = j->quick ? 200 : (j->samples > 0 ? j->samples : 2000);
+  double slope[MAXM][4];
+  int nok[MAXM];
+  for (int i = 0; i < x->nm; i++) {
+    fc_coupling c;
+    if (fc_coupling_run(&x->m[i], nf, j->arm_pm, j->stiff_pm, j->pull_fdp, j->pull_ed, steps, j->seed, j->threads, rs, &c, x->err, x->errsz)) {
+      fc_coupling_free(&c);
+      return 3;
+    }
+    char sub[1100];
+    snprintf(sub, sizeof sub, "%s/coupling_%s", x->dir, x->m[i].name);
+    prov_for(x, i);
+    int r = fc_outdir_prepare(sub, 1, x->err, x->errsz) || fc_coupling_write(&x->m[i], &c, sub, "coupling", x->err, x->errsz);
+    slope[i][0] = c.slope_nominal; slope[i][1] = c.slope_p5; slope[i][2] = c.slope_med; slope[i][3] = c.slope_p95;
+    nok[i] = 0;
+    for (int k = 0; k < c.nf; k++) nok[i] += c.ok[k] == 1;
+    fc_coupling_free(&c);
+    if (r) return 3;
+  }
+  FILE *f = x->md;
+  fprintf(f, "## PIP:DIP coupling\n\n");
+  fprintf(f, "From rest, FDP pulled to %g mm (flexion), then released while ED is pulled to %g mm (extension), the others soft, %d "
+             "steady states per branch; a population of %d fingers (finger 0 nominal) with every moment arm perturbed uniformly "
+             "within +-%g mm and every joint stiffness within +-%g N mm/rad (seed %ld). Slope = least-squares DIP:PIP on the "
+             "flexion branch. ", j->pull_fdp, j->pull_ed, steps, nf, j->arm_pm, j->stiff_pm, j->seed);
+  md_models(x);
+  fprintf(f, "| set | fingers completed | DIP:PIP nominal | population 5%% | median | 95%% |\n|---|---|---|---|---|---|\n");
+  for (int i = 0; i < x->nm; i++)
+    fprintf(f, "| %s | %d of %d | %.3f | %.3f | %.3f | %.3f |\n", x->m[i].name, nok[i], nf, slope[i][0], slope[i][1], slope[i][2], slope[i][3]);
+  fprintf(f, "\n");
+  for (int i = 0; i < x->nm; i++)
+    fprintf(f, "![coupling, %s](coupling_%s/coupling.png)\n\n", x->m[i].name, x->m[i].name);
+  fprintf(f, "Curves and envelopes: `coupling_SET/curves.csv`, `coupling_SET/envelope.csv`.\n\n");
+  return 0;
+}
+
+/* ------------------------------------------------------------------ 3. single-tendon excursion */
+
+static int x_excursion(xctx *x) {
+  int nl = x->j->quick ? 3 : 7;             /* levels including 0 */
+  double dx = x->j->quick ? 9 : 3;          /* mm */
+  /* q[model][friction][tendon][level][joint] */
+  double (*q)[2][FC_NT][7][FC_NJ] = calloc((size_t)x->nm, sizeof *q);
+  char fails[2048] = "";
+  if (!q) return 3;
+  for (int i = 0; i < x->nm; i++)
+    for (int fr = 0; fr < 2; fr++)
+      for (int t = 0; t < FC_NT; t++) {
+        const fc_model *m = fr ? &x->mf[i] : &x->m[i];
+        fc_protocol p;
+        rest_protocol(m, &p, nl - 1);
+        for (int s = 0; s < nl - 1; s++) p.in[s][t] = (fc_input){FC_IN_PULL, dx * (s + 1)};
+        memcpy(q[i][fr][t][0], p.load.q_ref, sizeof q[i][fr][t][0]);
+        int r = fc_sequence_postures_partial(m, &p, fr, q[i][fr][t] + 1);
+        if (r) {
+          /* reported, not hidden: the levels from the failed one on are left out */
+          size_t l = strlen(fails);
+          snprintf(fails + l, sizeof fails - l, "%s%s, %s pulled to %g mm, friction %s", l ? "; " : "", m->name, fc_tendon_name[t], dx * r, fr ? "on" : "off");
+          for (int k = r; k < nl; k++) for (int jj = 0; jj < FC_NJ; jj++) q[i][fr][t][k][jj] = NAN;
+        }
+      }
+  fc_out o;
+  if (csv_open(x, &o, "excursion.csv", -1)) { free(q); return 3; }
+  fprintf(o.f, "# from rest (0/27/26/10 deg), one tendon pulled in %g mm steps, the others soft; friction on = the act set's illustrative values (f_c 1 N mm, mu_s 0.6 mm, mu_k 0.4 mm), quasi-static stick-slip\n", dx);
+  fprintf(o.f, "model,friction,tendon,excursion_mm,ab_deg,mcp_deg,pip_deg,dip_deg\n");
+  for (int i = 0; i < x->nm; i++)
+    for (int fr = 0; fr < 2; fr++)
+      for (int t = 0; t < FC_NT; t++)
+        for (int l = 0; l < nl; l++)
+          fprintf(o.f, "%s,%s,%s,%g,%.5f,%.5f,%.5f,%.5f\n", x->m[i].name, fr ? "on" : "off", fc_tendon_name[t], dx * l,
+                  q[i][fr][t][l][0] / DEG, q[i][fr][t][l][1] / DEG, q[i][fr][t][l][2] / DEG, q[i][fr][t][l][3] / DEG);
+  if (csv_close(x, &o)) { free(q); return 3; }
+  FILE *f = x->md;
+  fprintf(f, "## Single-tendon excursion\n\n");
+  fprintf(f, "From rest, each tendon in turn pulled 0 to %g mm in %g mm steps (`pull`), the others `soft`, without friction and with "
+             "the `act` friction values (f_c 1 N mm, mu_s 0.6 mm, mu_k 0.4 mm at every joint: illustrative, not fitted) as a "
+             "quasi-static stick-slip sequence. One figure per set, one panel per tendon; solid lines without friction, dashed "
+             "with. ", dx * (nl - 1), dx);
+  md_models(x);
+  for (int i = 0; i < x->nm; i++) {
+    fc_plot p;
+    if (fc_plot_begin(&p, 1200, 1150, 2, 3)) { free(q); return 3; }
+    for (int t = 0; t < FC_NT; t++) {
+      double lo = 1e9, hi = -1e9;
+      for (int fr = 0; fr < 2; fr++) for (int l = 0; l < nl; l++) for (int jj = 0; jj < FC_NJ; jj++) {
+        double v = q[i][fr][t][l][jj] / DEG;
+        if (isnan(v)) continue;
+        if (v < lo) lo = v;
+        if (v > hi) hi = v;
+      }
+      char title[96];
+      snprintf(title, sizeof title, "%s: %s pulled", x->m[i].name, fc_tendon_name[t]);
+      fc_plot_panel(&p, 0, dx * (nl - 1), lo - 5, hi + 5, 0, "excursion (mm)", "angle (deg)", title);
+      for (int fr = 0; fr < 2; fr++)
+        for (int jj = 0; jj < FC_NJ; jj++) {
+          double xs[7], ys[7];
+          int nv = 0;
+          for (int l = 0; l < nl && !isnan(q[i][fr][t][l][jj]); l++, nv++) { xs[l] = dx * l; ys[l] = q[i][fr][t][l][jj] / DEG; }
+          fc_plot_line(&p, nv, xs, ys, joint_color[jj], 2, fr);
+          if (!fr) fc_plot_points(&p, nv, xs, ys, joint_color[jj], 0.6);
+        }
+      if (t == 0) {
+        const char *lt[6] = {"ab", "MCP", "PIP", "DIP", "solid: no friction", "dashed: friction"};
+        int lc[6] = {joint_color[0], joint_color[1], joint_color[2], joint_color[3], FC_C_BLACK, FC_C_BLACK}, lk[6] = {0, 0, 0, 0, 0, 1};
+        fc_plot_legend(&p, 6, lt, lc, lk, 2);
+      }
+    }
+    char file[96];
+    snprintf(file, sizeof file, "excursion_%s.png", x->m[i].name);
+    if (plot_end(x, &p, file, i)) { free(q); return 3; }
+    fprintf(f, "![single-tendon excursion, %s](%s)\n\n", x->m[i].name, file);
+  }
+  fprintf(f, "Angles at the largest excursion (deg, ab/MCP/PIP/DIP), without | with friction:\n\n| tendon |");
+  for (int i = 0; i < x->nm; i++) fprintf(f, " %s | %s friction |", x->m[i].name, x->m[i].name);
+  fprintf(f, "\n|---|");
+  for (int i = 0; i < x->nm; i++) fprintf(f, "---|---|");
+  fprintf(f, "\n");
+  for (int t = 0; t < FC_NT; t++) {
+    fprintf(f, "| %s |", fc_tendon_name[t]);
+    for (int i = 0; i < x->nm; i++)
+      for (int fr = 0; fr < 2; fr++) {
+        const double *a = q[i][fr][t][nl - 1];
+        fprintf(f, " %.1f / %.1f / %.1f / %.1f |", a[0] / DEG, a[1] / DEG, a[2] / DEG, a[3] / DEG);
+      }
+    fprintf(f, "\n");
+  }
+  if (fails[0]) fprintf(f, "\n**Did not converge** (those levels and the ones after are left out of the tables and figures, and are NaN in the CSV): %s. "
+                          "The quasi-static stick-slip solver can cycle when the ab joint rides the flexion-dependent ab-ad limit.\n", fails);
+  fprintf(f, "\nEvery level: `excursion.csv`.\n\n");
+  free(q);
+  return 0;
+}
+
+/* ------------------------------------------------------------------ 4. multi-tendon sequences */
+
+static const int ORDERS[9][3] = {
+    {FC_ED, FC_FDS, FC_PI}, {FC_FDS, FC_ED, FC_PI}, {FC_PI, FC_ED, FC_FDS},
+    {FC_FDS, FC_LUM, FC_PI}, {FC_LUM, FC_FDS, FC_PI}, {FC_PI, FC_FDS, FC_LUM},
+    {FC_ED, FC_FDP, FC_DI}, {FC_DI, FC_ED, FC_FDP}, {FC_FDP, FC_DI, FC_ED}};
+
+static void order_name(int o, char *buf, size_t n) {
+  snprintf(buf, n, "%s,%s,%s", fc_tendon_name[ORDERS[o][0]], fc_tendon_name[ORDERS[o][1]], fc_tendon_name[ORDERS[o][2]]);
+}
+
+static int x_multi(xctx *x) {
+  int nset = 3, per = x->j->quick ? 1 : 3;
+  double (*q)[2][9][7][FC_NJ] = calloc((size_t)x->nm, sizeof *q);
+  char fails[2048] = "";
+  if (!q) return 3;
+  for (int i = 0; i < x->nm; i++)
+    for (int fr = 0; fr < 2; fr++)
+      for (int st = 0; st < nset; st++)
+        for (int k = 0; k < per; k++) {
+          int o = st * 3 + k;
+          const fc_model *m = fr ? &x->mf[i] : &x->m[i];
+          fc_protocol p;
+          rest_protocol(m, &p, 6);
+          double pull[FC_NT] = {0};
+          for (int s = 0; s < 6; s++) {
+            pull[ORDERS[o][s % 3]] += 3;
+            for (int c = 0; c < 3; c++) {
+              int t = ORDERS[o][c];
+              p.in[s][t] = pull[t] > 0 ? (fc_input){FC_IN_PULL, pull[t]} : (fc_input){FC_IN_SOFT, 0};
+            }
+          }
+          memcpy(q[i][fr][o][0], p.load.q_ref, sizeof q[i][fr][o][0]);
+          int r = fc_sequence_postures_partial(m, &p, fr, q[i][fr][o] + 1);
+          if (r) {
+            char on[32];
+            order_name(o, on, sizeof on);
+            size_t l = strlen(fails);
+            snprintf(fails + l, sizeof fails - l, "%s%s, order %s, level %d, friction %s", l ? "; " : "", m->name, on, r, fr ? "on" : "off");
+            for (int k = r; k < 7; k++) for (int jj = 0; jj < FC_NJ; jj++) q[i][fr][o][k][jj] = NAN;
+          }
+        }
+  fc_out out;
+  if (csv_open(x, &out, "multi.csv", -1)) { free(q); return 3; }
+  fprintf(out.f, "# from rest; each tendon of the order pulled 3 mm in turn, the sequence twice (six levels); a tendon of the set not yet pulled is soft, as are the other three\n");
+  fprintf(out.f, "model,friction,order,level,ab_deg,mcp_deg,pip_deg,dip_deg\n");
+  for (int i = 0; i < x->nm; i++)
+    for (int fr = 0; fr < 2; fr++)
+      for (int st = 0; st < nset; st++)
+        for (int k = 0; k < per; k++) {
+          int o = st * 3 + k;
+          char on[32];
+          order_name(o, on, sizeof on);
+          for (int l = 0; l < 7; l++)
+            fprintf(out.f, "%s,%s,\"%s\",%d,%.5f,%.5f,%.5f,%.5f\n", x->m[i].name, fr ? "on" : "off", on, l, q[i][fr][o][l][0] / DEG,
+                    q[i][fr][o][l][1] / DEG, q[i][fr][o][l][2] / DEG, q[i][fr][o][l][3] / DEG);
+        }
+  if (csv_close(x, &out)) { free(q); return 3; }
+  FILE *f = x->md;
+  fprintf(f, "## Multi-tendon excursion sequences\n\n");
+  fprintf(f, "From rest, each tendon of the order pulled 3 mm in turn and the sequence done twice (six levels, 6 mm each at the "
+             "end); every tendon not (yet) pulled is `soft`. Without friction the "
+             "final posture cannot depend on the order (the energy has one minimum); with the `act` friction values it may. "
+             "Figures: one per set of tendons, a panel per joint, a colour per order; solid without friction, dashed with. ");
+  md_models(x);
+  static const int ocol[3] = {FC_C_RED, FC_C_BLUE, FC_C_GREEN};
+  for (int i = 0; i < x->nm; i++)
+    for (int st = 0; st < nset; st++) {
+      fc_plot p;
+      if (fc_plot_begin(&p, 1300, 480, 3, 1)) { free(q); return 3; }
+      for (int jj = 1; jj < FC_NJ; jj++) {
+        double lo = 1e9, hi = -1e9;
+        for (int fr = 0; fr < 2; fr++) for (int k = 0; k < per; k++) for (int l = 0; l < 7; l++) {
+          double v = q[i][fr][st * 3 + k][l][jj] / DEG;
+          if (isnan(v)) continue;
+          if (v < lo) lo = v;
+          if (v > hi) hi = v;
+        }
+        char title[96];
+        snprintf(title, sizeof title, "%s: %s", x->m[i].name, fc_joint_name[jj]);
+        fc_plot_panel(&p, 0, 6, lo - 3, hi + 3, 0, "level", "angle (deg)", title);
+        const char *lt[3];
+        char names[3][32];
+        int lc[3], lk[3];
+        for (int k = 0; k < per; k++) {
+          int o = st * 3 + k;
+          for (int fr = 0; fr < 2; fr++) {
+            double xs[7], ys[7];
+            int nv = 0;
+            for (int l = 0; l < 7 && !isnan(q[i][fr][o][l][jj]); l++, nv++) { xs[l] = l; ys[l] = q[i][fr][o][l][jj] / DEG; }
+            fc_plot_line(&p, nv, xs, ys, ocol[k], 2, fr);
+            if (!fr) fc_plot_points(&p, nv, xs, ys, ocol[k], 0.6);
+          }
+          order_name(o, names[k], sizeof names[k]);
+          lt[k] = names[k]; lc[k] = ocol[k]; lk[k] = 0;
+        }
+        if (jj == 1) fc_plot_legend(&p, per, lt, lc, lk, 1);
+      }
+      char file[96];
+      snprintf(file, sizeof file, "multi_%s_set%d.png", x->m[i].name, st + 1);
+      if (plot_end(x, &p, file, i)) { free(q); return 3; }
+      fprintf(f, "### %s, set %d\n\n| order | friction | level | ab | MCP | PIP | DIP |\n|---|---|---|---|---|---|---|\n", x->m[i].name, st + 1);
+      for (int k = 0; k < per; k++)
+        for (int fr = 0; fr < 2; fr++)
+          for (int l = 0; l < 7; l++) {
+            char on[32];
+            order_name(st * 3 + k, on, sizeof on);
+            const double *a = q[i][fr][st * 3 + k][l];
+            fprintf(f, "| %s | %s | %d | %.2f | %.2f | %.2f | %.2f |\n", on, fr ? "on" : "off", l, a[0] / DEG, a[1] / DEG, a[2] / DEG, a[3] / DEG);
+          }
+      /* how much the order changes the final posture */
+      double spread[2] = {0, 0};
+      for (int fr = 0; fr < 2; fr++)
+        for (int a = 0; a < per; a++)
+          for (int b = a + 1; b < per; b++)
+            for (int jj = 0; jj < FC_NJ; jj++) {
+              double d = fabs(q[i][fr][st * 3 + a][6][jj] - q[i][fr][st * 3 + b][6][jj]) / DEG;
+              if (d > spread[fr]) spread[fr] = d;
+            }
+      fprintf(f, "\nLargest difference of the final posture between orders: %.4f deg without friction, %.4f deg with.\n\n"
+                 "![set %d, %s](%s)\n\n", spread[0], spread[1], st + 1, x->m[i].name, file);
+    }
+  if (fails[0]) fprintf(f, "**Did not converge** (left out from that level on; NaN in the CSV): %s. The quasi-static stick-slip "
+                          "solver can cycle when the ab joint rides the flexion-dependent ab-ad limit.\n\n", fails);
+  fprintf(f, "Every level: `multi.csv`.\n\n");
+  free(q);
+  return 0;
+}
+
+/* ------------------------------------------------------------------ 5, 6. fingertip force */
+
+#define MAXCASE 32
+typedef struct {
+  char label[48];
+  int color;
+  fc_input in[FC_NT];
+} lcase;
+
+static int tip_cases(xctx *x, int schemes, lcase *c) {
+  int n = 0;
+  if (!schemes) {
+    for (int t = 0; t < FC_NT; t++) {
+      double lo = t == FC_LUM ? 0.2 : 1.0, hi = t == FC_LUM ? 0.6 : t == FC_ED ? 2.5 : 3.0, st = t == FC_LUM ? 0.1 : 0.5;
+      if (x->j->quick) st = hi - lo;
+      for (double kg = lo; kg <= hi + 1e-9; kg += st) {
+        lcase *k = &c[n++];
+        snprintf(k->label, sizeof k->label, "%s %.1f kg", fc_tendon_name[t], kg);
+        k->color = tendon_color[t];
+        for (int u = 0; u < FC_NT; u++) k->in[u] = (fc_input){FC_IN_FREE, 0};
+        k->in[t] = (fc_input){FC_IN_WEIGHT, kg * G};
+      }
+    }
+  } else {
+    static const char *nm[4] = {"ED, DI, PI 0.5 kg", "ED raised to 1.0 kg", "DI raised to 1.0 kg", "PI raised to 1.0 kg"};
+    static const int col[4] = {FC_C_BLACK, FC_C_BLUE, FC_C_PURPLE, FC_C_CYAN};
+    for (int s = 0; s < 4; s++) {
+      lcase *k = &c[n++];
+      snprintf(k->label, sizeof k->label, "%s", nm[s]);
+      k->color = col[s];
+      for (int u = 0; u < FC_NT; u++) k->in[u] = (fc_input){FC_IN_FREE, 0};
+      k->in[FC_ED] = (fc_input){FC_IN_WEIGHT, (s == 1 ? 1.0 : 0.5) * G};
+      k->in[FC_DI] = (fc_input){FC_IN_WEIGHT, (s == 2 ? 1.0 : 0.5) * G};
+      k->in[FC_PI] = (fc_input){FC_IN_WEIGHT, (s == 3 ? 1.0 : 0.5) * G};
+    }
+  }
+  return n;
+}
+
+static int x_tipforce(xctx *x, int schemes) {
+  static const double post[2][FC_NJ] = {{0, 45, 45, 10}, {0, -30, 95, 10}};
+  static const char *pname[2] = {"flexed", "hook"};
+  const char *tag = schemes ? "schemes" : "tipforce";
+  lcase cs[MAXCASE];
+  int nc = tip_cases(x, schemes, cs);
+  /* f[model][posture][contact pin/weld][case][base xyz, distal xyz] */
+  double (*F)[2][2][MAXCASE][6] = calloc((size_t)x->nm, sizeof *F);
+  if (!F) return 3;
+  fc_state keep[2];
+  for (int i = 0; i < x->nm; i++)
+    for (int pp = 0; pp < 2; pp++)
+      for (int ct = 0; ct < 2; ct++)
+        for (int c = 0; c < nc; c++) {
+          const fc_model *m = &x->m[i];
+          fc_load ld;
+          fc_load_init(m, &ld);
+          set_posture(post[pp], ld.q_ref);
+          memcpy(ld.q_rest, ld.q_ref, sizeof ld.q_rest);
+          ld.contact = ct ? FC_CONTACT_WELD : FC_CONTACT_PIN;
+          memcpy(ld.in, cs[c].in, sizeof ld.in);
+          fc_load_prepare(m, &ld);
+          fc_state st;
+          int s = fc_solve(m, &ld, 0, &st);
+          if (s != FC_CONVERGED) {
+            snprintf(x->err, x->errsz, "%s: %s, %s posture, %s, %s: %s", tag, m->name, pname[pp], fc_contact_name[ld.contact], cs[c].label, fc_status_str(s));
+            free(F);
+            return 3;
+          }
+          memcpy(F[i][pp][ct][c], st.ft_base, sizeof st.ft_base);
+          memcpy(F[i][pp][ct][c] + 3, st.ft_dist, sizeof st.ft_dist);
+          if (i == 0 && ct == 0 && c == (schemes ? 0 : 2)) keep[pp] = st;
+        }
+  fc_out o;
+  char file[96];
+  snprintf(file, sizeof file, "%s.csv", tag);
+  if (csv_open(x, &o, file, -1)) { free(F); return 3; }
+  fprintf(o.f, "# tared fingertip force the finger exerts on the environment (N); joint springs resting at the contact posture; k_env and k_rot of each set\n");
+  fprintf(o.f, "model,posture,contact,load,fx_base_N,fy_base_N,fz_base_N,fx_distal_N,fy_distal_N,fz_distal_N\n");
+  for (int i = 0; i < x->nm; i++)
+    for (int pp = 0; pp < 2; pp++)
+      for (int ct = 0; ct < 2; ct++)
+        for (int c = 0; c < nc; c++) {
+          const double *v = F[i][pp][ct][c];
+          fprintf(o.f, "%s,%s,%s,\"%s\",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", x->m[i].name, pname[pp], ct ? "weld" : "pin", cs[c].label, v[0], v[1], v[2], v[3], v[4], v[5]);
+        }
+  if (csv_close(x, &o)) { free(F); return 3; }
+  FILE *f = x->md;
+  if (!schemes) {
+    fprintf(f, "## Fingertip force, single-tendon hanging loads\n\n");
+    fprintf(f, "Postures flexed (ab 0, MCP 45, PIP 45, DIP 10 deg) and extended hook (ab 0, MCP -30, PIP 95, DIP 10); fingertip "
+               "pinned (a 3-D spring, k_env = %g N/mm), and welded for comparison (k_rot = %g N mm/rad) as on the ACT test bench; "
+               "one tendon loaded by a hanging mass (g = 9.81 m/s^2), the others free (1 mN); joint springs resting at the "
+               "posture; tared force the finger exerts on the environment, in the base frame (x distal, y palmar, z radial) and "
+               "the distal-phalanx frame. ", x->m[0].k_env, x->m[0].k_rot);
+  } else {
+    fprintf(f, "## Fingertip force, extensor-mechanism loading schemes\n\n");
+    fprintf(f, "The same postures and contacts; ED, DI and PI all 0.5 kg, then each in turn raised to 1.0 kg (four schemes); FDP, FDS "
+               "and LUM free. ");
+  }
+  md_models(x);
+  for (int i = 0; i < x->nm; i++)
+    for (int pp = 0; pp < 2; pp++) {
+      fprintf(f, "### %s, %s posture\n\n| load | pin: base x, y, z (N) | pin: distal x, y, z (N) | weld: base x, y, z (N) | weld: distal x, y, z (N) |\n|---|---|---|---|---|\n",
+              x->m[i].name, pname[pp]);
+      for (int c = 0; c < nc; c++) {
+        const double *a = F[i][pp][0][c], *b = F[i][pp][1][c];
+        fprintf(f, "| %s | %.2f, %.2f, %.2f | %.2f, %.2f, %.2f | %.2f, %.2f, %.2f | %.2f, %.2f, %.2f |\n", cs[c].label, a[0], a[1], a[2], a[3], a[4],
+                a[5], b[0], b[1], b[2], b[3], b[4], b[5]);
+      }
+      /* force-vector figure: x-y and x-z of the base frame; pin as arrows, weld as dots */
+      fc_plot p;
+      if (fc_plot_begin(&p, 1200, 560, 2, 1)) { free(F); return 3; }
+      for (int pl = 0; pl < 2; pl++) {
+        int b = pl ? 2 : 1;
+        double xs[2 * MAXCASE + 1], ys[2 * MAXCASE + 1];
+        int n = 0;
+        xs[n] = 0; ys[n++] = 0;
+        for (int ct = 0; ct < 2; ct++) for (int c = 0; c < nc; c++) { xs[n] = F[i][pp][ct][c][0]; ys[n++] = F[i][pp][ct][c][b]; }
+        double x0, x1, y0, y1;
+        fc_plot_limits(xs, n, 1, &x0, &x1);
+        fc_plot_limits(ys, n, 1, &y0, &y1);
+        char title[128];
+        snprintf(title, sizeof title, "%s %s, x-%c: arrows pin, dots weld", x->m[i].name, pname[pp], pl ? 'z' : 'y');
+        fc_plot_panel(&p, x0, x1, y0, y1, 0, "fx, distal (N)", pl ? "fz, radial (N)" : "fy, palmar (N)", title);
+        for (int c = 0; c < nc; c++) {
+          fc_plot_arrow(&p, 0, 0, F[i][pp][0][c][0], F[i][pp][0][c][b], cs[c].color, 1.5);
+          double px[1] = {F[i][pp][1][c][0]}, py[1] = {F[i][pp][1][c][b]};
+          fc_plot_points(&p, 1, px, py, cs[c].color, 0.9);
+        }
+        if (pl == 0) {
+          const char *lt[FC_NT + 4];
+          int lc[FC_NT + 4], lk[FC_NT + 4], nl = 0;
+          if (!schemes) for (int t = 0; t < FC_NT; t++) { lt[nl] = fc_tendon_name[t]; lc[nl] = tendon_color[t]; lk[nl++] = 0; }
+          else for (int c = 0; c < nc; c++) { lt[nl] = cs[c].label; lc[nl] = cs[c].color; lk[nl++] = 0; }
+          fc_plot_legend(&p, nl, lt, lc, lk, fc_plot_best_corner(xs, ys, n, x0, x1, y0, y1, NULL));
+        }
+      }
+      snprintf(file, sizeof file, "%s_%s_%s.png", tag, x->m[i].name, pname[pp]);
+      if (plot_end(x, &p, file, i)) { free(F); return 3; }
+      fprintf(f, "\n![%s %s %s](%s)\n\n", tag, x->m[i].name, pname[pp], file);
+    }
+  for (int pp = 0; pp < 2; pp++) {
+    snprintf(file, sizeof file, "%s_posture_%s.png", tag, pname[pp]);
+    char title[96];
+    snprintf(title, sizeof title, "%s, %s pinned", pname[pp], schemes ? cs[0].label : cs[2].label);
+    render_state(x, &x->m[0], &keep[pp], keep[pp].f_base, title, file);
+    fprintf(f, "![%s posture, %s, pinned](%s)\n\n", pname[pp], x->m[0].name, file);
+  }
+  fprintf(f, "Every case: `%s.csv`.\n\n", tag);
+  free(F);
+  return 0;
+}
+
+/* ------------------------------------------------------------------ 7. FDS tension vs fingertip force in a pinch */
+
+static int x_pinch(xctx *x) {
+  static const double scale[3] = {0.8, 1.0, 1.2};
+  int nl = x->j->quick ? 3 : 8;
+  double dT = x->j->quick ? 10 : 5;
+  double q[FC_NJ];
+  char msg[512];
+  if (fc_posture_parse(&x->m[0], x->j->posture, q, msg, sizeof msg)) { snprintf(x->err, x->errsz, "%s", msg); return 2; }
+  double T[MAXM][3][9], Fn[MAXM][3][9], slope[MAXM][3], icpt[MAXM][3], r2[MAXM][3];
+  fc_state keep;
+  int have_keep = 0;
+  for (int i = 0; i < x->nm; i++)
+    for (int sc = 0; sc < 3; sc++) {
+      fc_model m;
+      if (fc_model_copy(&m, &x->m[i])) return 3;
+      int e = m.input_el[FC_FDS];
+      for (int jj = 0; jj < FC_NJ; jj++) if (m.el[e].cross[jj].form != FC_FORM_NONE) fc_cross_scale(&m.el[e].cross[jj], scale[sc]);
+      if (fc_model_finish(&m, x->err, x->errsz)) { fc_model_free(&m); return 3; }
+      fc_kin k;
+      fc_kin_eval(&m, q, &k);
+      double nrm[3] = {-k.R[1], -k.R[4], -k.R[7]}; /* minus the distal frame's palmar axis: the surface under the pad */
+      T[i][sc][0] = 0; Fn[i][sc][0] = 0;
+      for (int l = 1; l <= nl; l++) {
+        fc_load ld;
+        fc_load_init(&m, &ld);
+        memcpy(ld.q_ref, q, sizeof q);
+        memcpy(ld.q_rest, q, sizeof q);
+        ld.contact = FC_CONTACT_PLANE;
+        memcpy(ld.n, nrm, sizeof nrm);
+        for (int t = 0; t < FC_NT; t++) ld.in[t] = (fc_input){FC_IN_FREE, 0};
+        ld.in[FC_FDS] = (fc_input){FC_IN_WEIGHT, dT * l};
+        fc_load_prepare(&m, &ld);
+        fc_state st;
+        int s = fc_solve(&m, &ld, 0, &st);
+        if (s != FC_CONVERGED) {
+          snprintf(x->err, x->errsz, "pinch: %s, FDS moment arms x%.1f, FDS %g N: %s", m.name, scale[sc], dT * l, fc_status_str(s));
+          fc_model_free(&m);
+          return 3;
+        }
+        T[i][sc][l] = dT * l;
+        Fn[i][sc][l] = -(st.ft_base[0] * nrm[0] + st.ft_base[1] * nrm[1] + st.ft_base[2] * nrm[2]);
+        if (i == 0 && sc == 1 && l == nl) { keep = st; have_keep = 1; }
+      }
+      double c0, c1, cov00, cov01, cov11, ss;
+      gsl_fit_linear(T[i][sc], 1, Fn[i][sc], 1, (size_t)nl + 1, &c0, &c1, &cov00, &cov01, &cov11, &ss);
+      double mean = 0, tot = 0;
+      for (int l = 0; l <= nl; l++) mean += Fn[i][sc][l] / (nl + 1);
+      for (int l = 0; l <= nl; l++) tot += (Fn[i][sc][l] - mean) * (Fn[i][sc][l] - mean);
+      slope[i][sc] = c1; icpt[i][sc] = c0; r2[i][sc] = tot > 0 ? 1 - ss / tot : 1;
+      fc_model_free(&m);
+    }
+  fc_out o;
+  if (csv_open(x, &o, "pinch.csv", -1)) return 3;
+  fprintf(o.f, "# posture %s; fingertip on a frictionless plane under the pad (normal = minus the distal frame's palmar axis); FDS a hanging load, the others free; normal force = tared force on the plane along its inward normal\n", x->j->posture);
+  fprintf(o.f, "model,fds_arm_scale,fds_tension_N,normal_force_N\n");
+  for (int i = 0; i < x->nm; i++)
+    for (int sc = 0; sc < 3; sc++)
+      for (int l = 0; l <= nl; l++) fprintf(o.f, "%s,%.1f,%g,%.6f\n", x->m[i].name, scale[sc], T[i][sc][l], Fn[i][sc][l]);
+  if (csv_close(x, &o)) return 3;
+  fc_plot p;
+  if (fc_plot_begin(&p, 900, 650, 1, 1)) return 3;
+  double fmax = 0;
+  for (int i = 0; i < x->nm; i++) for (int sc = 0; sc < 3; sc++) for (int l = 0; l <= nl; l++) if (Fn[i][sc][l] > fmax) fmax = Fn[i][sc][l];
+  fc_plot_panel(&p, 0, dT * nl * 1.05, 0, 1.1 * fmax + 0.1, 0, "FDS tension (N)", "fingertip normal force (N)", "FDS tension against pinch force");
+  const char *lt[3 * MAXM];
+  char names[3 * MAXM][48];
+  int lc[3 * MAXM], lk[3 * MAXM], nl2 = 0;
+  static const int scol[3] = {FC_C_BLUE, FC_C_BLACK, FC_C_RED};
+  for (int i = 0; i < x->nm; i++)
+    for (int sc = 0; sc < 3; sc++) {
+      fc_plot_line(&p, nl + 1, T[i][sc], Fn[i][sc], scol[sc], 2, i > 0);
+      fc_plot_points(&p, nl + 1, T[i][sc], Fn[i][sc], scol[sc], 0.6);
+      snprintf(names[nl2], sizeof names[nl2], "%s, FDS arms x%.1f", x->m[i].name, scale[sc]);
+      lt[nl2] = names[nl2]; lc[nl2] = scol[sc]; lk[nl2++] = i > 0 ? 1 : 0;
+    }
+  fc_plot_legend(&p, nl2, lt, lc, lk, 2);
+  if (plot_end(x, &p, "pinch.png", -1)) return 3;
+  if (have_keep) render_state(x, &x->m[0], &keep, keep.f_base, "pinch", "pinch_posture.png");
+  FILE *f = x->md;
+  fprintf(f, "## FDS tension against fingertip force in a pinch\n\n");
+  fprintf(f, "Posture `%s` (ab %.0f, MCP %.0f, PIP %.0f, DIP %.0f deg); the fingertip on a frictionless plane under the pad (its "
+             "normal is minus the distal phalanx's palmar axis), joint springs resting at the posture; FDS a hanging load of 0 to "
+             "%g N, the other tendons free; every FDS moment arm scaled by 0.8, 1.0 and 1.2. Slope = least-squares normal force "
+             "per newton of FDS tension (through every level, the unloaded state included). ",
+          x->j->posture, q[0] / DEG, q[1] / DEG, q[2] / DEG, q[3] / DEG, dT * nl);
+  md_models(x);
+  fprintf(f, "| set | FDS arms | slope (N/N) | intercept (N) | r^2 |\n|---|---|---|---|---|\n");
+  for (int i = 0; i < x->nm; i++)
+    for (int sc = 0; sc < 3; sc++) fprintf(f, "| %s | x%.1f | %.4f | %.3f | %.5f |\n", x->m[i].name, scale[sc], slope[i][sc], icpt[i][sc], r2[i][sc]);
+  fprintf(f, "\n![FDS tension against pinch force](pinch.png)\n\n");
+  if (have_keep) fprintf(f, "![the pinch at %g N, %s](pinch_posture.png)\n\n", dT * nl, x->m[0].name);
+  fprintf(f, "Every level: `pinch.csv`.\n\n");
+  return 0;
+}
+
+/* ------------------------------------------------------------------ driver */
+
+int fc_exp_run(const fc_job *j, const char *dir, FILE *md, char *err, size_t errsz) {
+  xctx x;
+  memset(&x, 0, sizeof x);
+  x.j = j; x.dir = dir; x.md = md; x.err = err; x.errsz = errsz;
+  if (open_models(&x)) return 2;
+  int rc;
+  switch (j->experiment) {
+  case FC_EXP_EXTENSOR: rc = x_extensor(&x); break;
+  case FC_EXP_COUPLING: rc = x_coupling(&x); break;
+  case FC_EXP_EXCURSION: rc = x_excursion(&x); break;
+  case FC_EXP_MULTI: rc = x_multi(&x); break;
+  case FC_EXP_TIPFORCE: rc = x_tipforce(&x, 0); break;
+  case FC_EXP_SCHEMES: rc = x_tipforce(&x, 1); break;
+  default: rc = x_pinch(&x); break;
+  }
+  close_models(&x);
+  return rc;
+}
+
+int fc_validate(const fc_job *jobs, int n, const char *dir, int force, char *err, size_t errsz) {
+  /* every input first: the sets open, the postures parse */
+  for (int i = 0; i < n; i++) {
+    if (jobs[i].type != FC_JOB_EXPERIMENT) { snprintf(err, errsz, "%s: not an experiment (type = experiment expected)", jobs[i].name); return 2; }
+    xctx x;
+    memset(&x, 0, sizeof x);
+    x.j = &jobs[i]; x.err = err; x.errsz = errsz;
+    if (open_models(&x)) return 2;
+    double q[FC_NJ];
+    char msg[512];
+    int bad = jobs[i].experiment == FC_EXP_PINCH && fc_posture_parse(&x.m[0], jobs[i].posture, q, msg, sizeof msg);
+    close_models(&x);
+    if (bad) { snprintf(err, errsz, "%s: %s", jobs[i].name, msg); return 2; }
+  }
+  if (fc_outdir_prepare(dir, force, err, errsz)) return 2;
+  char path[1100];
+  fc_out o;
+  if (fc_out_open(&o, fc_path(path, sizeof path, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", path); return 3; }
+  fprintf(o.f, "# fingercap validation report\n\n");
+  fprintf(o.f, "The experiment protocols of the dissertation's validation set (MODEL.md section 8), each run with every parameter "
+               "set named (by default `human`, constant moment arms, and `brook`, angle-dependent), so that one can see how much "
+               "each conclusion depends on the moment-arm model.%s\n\n", jobs[0].quick ? " **Reduced size (quick): not the full protocols.**" : "");
+  fprintf(o.f, "```\nfingercap %s | seed %ld | parameter sets and their checksums in each section; figures showing "
+               "several sets carry a combined checksum\ncommand: %s\n```\n\nContents:", FC_VERSION, jobs[0].seed, fc_prov_command());
+  for (int i = 0; i < n; i++) fprintf(o.f, " %s`%s` (%s)", i ? "; " : "", jobs[i].name, fc_exp_name[jobs[i].experiment]);
+  fprintf(o.f, ".\n\n");
+  for (int i = 0; i < n; i++) {
+    int rc = fc_exp_run(&jobs[i], dir, o.f, err, errsz);
+    if (rc) { fc_out_abort(&o); return rc; }
+    fc_progress("validation", i + 1, n);
+  }
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", path); return 3; }
+  return 0;
+}
