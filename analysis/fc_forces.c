@@ -298,6 +298,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
     double s = tau0[j];
     for (int i = 0; i < FC_NT; i++) s -= r->M[j][i] * t0[i];
     tau_off[j] = s + (o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0);
+    r->tau_off[j] = tau_off[j];
   }
   double n[FC_NJ], P[3][FC_NJ];
   null_of_J(r->J, n);
@@ -359,6 +360,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
   for (int c = 0; c < 3; c++) { double s = f0[c]; for (int i = 0; i < FC_NT; i++) s -= cm->F[c][i] * t0[i]; cm->f0[c] = s; }
   if (finish_set(&r->compliant, r->R, err, errsz)) return -1;
 
+  if (o->linear_only) return 0;
   // the full model at the corners and at Sobol samples of the box: the nonlinear set
   const int nc = r->compliant.nverts, ns = o->nsamples;
   double *tens = malloc(sizeof(double) * FC_NT * (size_t)(nc + ns));

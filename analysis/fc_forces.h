@@ -34,6 +34,7 @@ typedef struct {
   int threads;
   int have_target;              /* least-effort tensions for this force (base frame, N) */
   double target[3];
+  int linear_only;              /* skip the full model at the corners and samples (maps, designs) */
 } fc_forces_opts;
 
 /* the LP figures every output shows, computed once per set */
@@ -58,6 +59,7 @@ typedef struct {
   fc_forces_opts opt;
   fc_fset compliant, stat;
   double M[FC_NJ][FC_NT];       /* locked-network torque map, N mm per N */
+  double tau_off[FC_NJ];        /* tau(t) = M t + tau_off (passive torques in it when asked), N mm */
   double J[3][FC_NJ];           /* tip Jacobian at the posture, mm/rad */
   double R[9];                  /* distal frame at the posture */
   double q_reached[FC_NJ];      /* compliant: posture reached at the linearisation point */

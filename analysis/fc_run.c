@@ -9,6 +9,7 @@
 #include "fc_forces.h"
 #include "fc_forces_io.h"
 #include "fc_io.h"
+#include "fc_map.h"
 #include "fc_posture.h"
 #include "fc_reach.h"
 
@@ -37,6 +38,25 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
   if (j->type == FC_JOB_EXPERIMENT) { /* checks its inputs itself, before writing */
     rc = fc_validate(j, 1, dir, j->force, err, errsz);
     if (rc == 0) printf("results in %s/\n", dir);
+    goto out;
+  }
+  if (j->type == FC_JOB_MAP) { /* the grid is checked, then computed, and only then the folder made */
+    fc_forces_opts o;
+    fc_forces_opts_default(&m, &o);
+    memcpy(o.tlo, lo, sizeof lo); memcpy(o.thi, hi, sizeof hi);
+    o.contact = j->contact;
+    if (j->k_env > 0) o.k_env = j->k_env;
+    o.passive = j->passive;
+    fc_map mp;
+    int r = fc_map_run(&m, &o, j->mcp_lo, j->mcp_hi, j->pip_lo, j->pip_hi, j->step_deg, j->dip_fixed, j->dip_ratio, j->dip_deg, j->map_static, j->threads, &mp, err, errsz);
+    if (r) { fc_map_free(&mp); rc = r == -2 ? 2 : 3; goto out; }
+    if (fc_outdir_prepare(dir, j->force, err, errsz)) { fc_map_free(&mp); goto out; }
+    rc = 3;
+    if (fc_map_write(&m, &mp, dir, j->name, err, errsz)) { fc_map_free(&mp); goto out; }
+    if (j->json && json_out) fprintf(json_out, "{\"postures\": %d, \"failed\": %d}\n", mp.nm * mp.np, mp.nfail);
+    fc_map_free(&mp);
+    printf("results in %s/\n", dir);
+    rc = 0;
     goto out;
   }
   int write_files = !(j->json && !j->out[0]);

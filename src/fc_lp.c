@@ -8,7 +8,7 @@
 
 static int silent(void *info, const char *s) { (void)info; (void)s; return 1; }
 
-int fc_lp_solve(const fc_lp *p, double *x, double *obj) {
+static int lp_solve(const fc_lp *p, double *x, double *obj) {
   glp_term_hook(silent, NULL);
   glp_prob *lp = glp_create_prob();
   glp_set_obj_dir(lp, p->maximize ? GLP_MAX : GLP_MIN);
@@ -52,4 +52,12 @@ int fc_lp_solve(const fc_lp *p, double *x, double *obj) {
   free(ia); free(ja); free(ar);
   glp_delete_prob(lp);
   return status;
+}
+
+/* GLPK is not reentrant unless built so (and then only per thread): one LP at a time */
+int fc_lp_solve(const fc_lp *p, double *x, double *obj) {
+  int r;
+#pragma omp critical(fc_glpk)
+  r = lp_solve(p, x, obj);
+  return r;
 }

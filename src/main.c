@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "fc_dyn.h"
+#include "fc_design.h"
 #include "fc_experiment.h"
 #include "fc_ini.h"
 #include "fc_io.h"
@@ -50,6 +51,9 @@ static const char *USAGE =
     "                  [--bounds FILE] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
     "  fingercap coupling [--fingers N] [--arm-pm MM] [--stiff-pm NMM] [--fdp-pull MM] [--ed-pull MM] [--steps N]\n"
     "                     [--samples N] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
+    "  fingercap map [--mcp LO..HI] [--pip LO..HI] [--step DEG] [--dip ratio:R|fixed:DEG] [--set compliant|static]\n"
+    "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
+    "  fingercap design DESIGN.ini [--model M] [--out DIR] [--force]\n"
     "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
     "  fingercap --help | CMD --help | --version\n"
     "TENDON is one of FDP FDS ED LUM DI PI. M is a built-in set (human, brook, vc1998, act) or a\n"
@@ -475,7 +479,7 @@ static int whole(const char *s, long lo, long hi, long *v) {
 static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
   fc_job j;
   char err[1200];
-  fc_job_type type = !strcmp(cmd, "forces") ? FC_JOB_FORCES : !strcmp(cmd, "reach") ? FC_JOB_REACH : FC_JOB_COUPLING;
+  fc_job_type type = !strcmp(cmd, "forces") ? FC_JOB_FORCES : !strcmp(cmd, "reach") ? FC_JOB_REACH : !strcmp(cmd, "map") ? FC_JOB_MAP : FC_JOB_COUPLING;
   int from_file = !strcmp(cmd, "run");
   fc_job_default(&j, type);
   int i = a0;
@@ -504,6 +508,25 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
     else if (!strcmp(a, "--samples")) { if (whole(v, 0, 100000000L, &n)) return bad("--samples %s: expected a whole number of samples%s", v, ""); j.samples = (int)n; }
     else if (from_file) return bad("run: option %s belongs in the analysis file%s", a, "");
     else if (!strcmp(a, "--posture") && type == FC_JOB_FORCES) snprintf(j.posture, sizeof j.posture, "%s", v);
+    else if (type == FC_JOB_MAP && (!strcmp(a, "--mcp") || !strcmp(a, "--pip"))) {
+      double lo, hi;
+      char tail;
+      if (sscanf(v, "%lf..%lf%c", &lo, &hi, &tail) != 2 || !(hi > lo)) return bad("%s %s: expected LO..HI in degrees, LO < HI", a, v);
+      if (a[2] == 'm') { j.mcp_lo = lo; j.mcp_hi = hi; } else { j.pip_lo = lo; j.pip_hi = hi; }
+    }
+    else if (type == FC_JOB_MAP && !strcmp(a, "--step")) { if (parse_double(v, &j.step_deg, 0.5, 60)) return bad("--step %s: expected 0.5..60 degrees%s", v, ""); }
+    else if (type == FC_JOB_MAP && !strcmp(a, "--dip")) {
+      double r;
+      char tail;
+      if (sscanf(v, "ratio:%lf%c", &r, &tail) == 1 && r >= 0 && r <= 2) { j.dip_fixed = 0; j.dip_ratio = r; }
+      else if (sscanf(v, "fixed:%lf%c", &r, &tail) == 1 && isfinite(r)) { j.dip_fixed = 1; j.dip_deg = r; }
+      else return bad("--dip %s: expected ratio:R (DIP = R x PIP, 0..2) or fixed:DEG%s", v, "");
+    }
+    else if (type == FC_JOB_MAP && !strcmp(a, "--set")) { if (strcmp(v, "compliant") && strcmp(v, "static")) return bad("--set %s: expected compliant or static%s", v, ""); j.map_static = !strcmp(v, "static"); }
+    else if (!strcmp(a, "--contact") && type == FC_JOB_MAP) {
+      if (!strcmp(v, "pin")) j.contact = FC_CONTACT_PIN; else if (!strcmp(v, "weld")) j.contact = FC_CONTACT_WELD;
+      else return bad("--contact %s: expected pin or weld%s", v, "");
+    }
     else if (!strcmp(a, "--without") && type != FC_JOB_COUPLING) { if (fc_job_without(v, j.without, err, sizeof err)) return bad("--without %s: %s", v, err); }
     else if (!strcmp(a, "--bounds") && type != FC_JOB_COUPLING) { if (fc_job_bounds(v, j.tlo, j.thi, err, sizeof err)) return bad("%s%s", err, ""); }
     else if (!strcmp(a, "--contact") && type == FC_JOB_FORCES) {
@@ -575,6 +598,58 @@ static int cmd_validate(int argc, char **argv, int a0) {
   return 0;
 }
 
+/* ------------------------------------------------------------------ design */
+
+static int cmd_design(int argc, char **argv, int a0) {
+  const char *file = NULL, *out = NULL, *model = NULL;
+  int force = 0;
+  char err[1200];
+  for (int i = a0; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
+    else if (!strcmp(a, "--force")) force = 1;
+    else if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
+    else if (!strcmp(a, "--model") && i + 1 < argc) model = argv[++i];
+    else if (!strncmp(a, "--", 2)) return bad("design: unknown option %s%s", a, "");
+    else if (!file) file = a;
+    else return bad("design: one DESIGN.ini expected, got also %s%s", a, "");
+  }
+  if (!file) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
+  /* the file names its model, and its postures are read with it: read once for the name */
+  fc_model m;
+  fc_design_in *d = calloc(1, sizeof *d);
+  fc_design_out *r = calloc(1, sizeof *r);
+  if (!d || !r) { free(d); free(r); return bad("out of memory%s%s", "", ""); }
+  int rc = EXIT_BADINPUT;
+  if (fc_model_open(&m, "human", err, sizeof err)) goto bad_in;
+  if (fc_design_load(file, &m, d, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
+  if (model) snprintf(d->model, sizeof d->model, "%s", model);
+  if (strcmp(d->model, "human")) {
+    fc_model_free(&m);
+    char keep[512];
+    snprintf(keep, sizeof keep, "%s", d->model);
+    if (fc_model_open(&m, keep, err, sizeof err)) goto bad_in;
+    if (fc_design_load(file, &m, d, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
+    snprintf(d->model, sizeof d->model, "%s", keep);
+  }
+  fc_prov_set(argc, argv, m.name, m.checksum, 0);
+  if (fc_design_run(&m, d, r, err, sizeof err)) { fc_design_free(r); fc_model_free(&m); fprintf(stderr, "fingercap: design: %s\n", err); free(d); free(r); return EXIT_NOCONV; }
+  char dir[700];
+  if (out) snprintf(dir, sizeof dir, "%s", out);
+  else snprintf(dir, sizeof dir, "outputs/design/%s", d->name);
+  if (fc_outdir_prepare(dir, force, err, sizeof err)) { fc_design_free(r); fc_model_free(&m); goto bad_in; }
+  rc = fc_design_write(&m, d, r, dir, err, sizeof err) ? EXIT_NOCONV : 0;
+  if (rc) { fprintf(stderr, "fingercap: design: %s\n", err); fc_out_cleanup_all(); }
+  else printf("report in %s/report.md\n", dir);
+  fc_design_free(r);
+  fc_model_free(&m);
+  free(d); free(r);
+  return rc;
+bad_in:
+  free(d); free(r);
+  return bad("%s%s", err, "");
+}
+
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
   if (!strcmp(argv[1], "--version")) { printf("fingercap %s\n", FC_VERSION); return 0; }
@@ -584,7 +659,8 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "simulate")) return cmd_simulate(argc, argv, 2);
   if (!strcmp(argv[1], "sequence")) return cmd_sequence(argc, argv, 2);
   if (!strcmp(argv[1], "validate")) return cmd_validate(argc, argv, 2);
-  if (!strcmp(argv[1], "run") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
+  if (!strcmp(argv[1], "design")) return cmd_design(argc, argv, 2);
+  if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
     return cmd_analysis(argc, argv, 2, argv[1]);
-  return bad("unknown command '%s' (expected solve, render, simulate, validate, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
+  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
 }

@@ -1,0 +1,447 @@
+/* fc_design.c: the exoskeleton design report (see fc_design.h). */
+#include "fc_design.h"
+
+#include <ctype.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fc_ini.h"
+#include "fc_io.h"
+#include "fc_lp.h"
+#include "fc_plot.h"
+#include "fc_posture.h"
+#include "fc_render.h"
+
+static const double DEG = M_PI / 180.0;
+static const char *const AJ[3] = {"MCP", "PIP", "DIP"};
+
+/* ------------------------------------------------------------------ the design file */
+
+typedef struct {
+  fc_ini ini;
+  fc_design_in *d;
+  const fc_model *m;
+  int seen[FC_DES_MAXP];
+} dl;
+
+static int parse_forces(dl *L, int k, const char *val, char *msg, size_t n) {
+  fc_design_in *d = L->d;
+  char buf[512];
+  snprintf(buf, sizeof buf, "%s", val);
+  fc_kin kin;
+  fc_kin_eval(L->m, d->q[k], &kin);
+  d->nf[k] = 0;
+  for (char *tok = strtok(buf, "|"); tok; tok = strtok(NULL, "|")) {
+    while (*tok == ' ') tok++;
+    size_t l = strlen(tok);
+    while (l && tok[l - 1] == ' ') tok[--l] = 0;
+    if (d->nf[k] >= FC_DES_MAXF) { snprintf(msg, n, "at most %d forces per posture", FC_DES_MAXF); return -1; }
+    double *f = d->f[k][d->nf[k]];
+    char name[32], tail;
+    double mag;
+    if (sscanf(tok, "%31[a-z]:%lf%c", name, &mag, &tail) == 2) {
+      int dir = -1;
+      for (int s = 0; s < 6; s++) if (!strcmp(name, fc_strict_name[s])) dir = s;
+      if (dir < 0 || !(mag >= 0) || !isfinite(mag)) { snprintf(msg, n, "'%s': expected DIRECTION:N with DIRECTION one of palmar dorsal radial ulnar distal proximal (the distal phalanx's frame) and N >= 0", tok); return -1; }
+      double u[3];
+      fc_strict_direction(kin.R, dir, u);
+      for (int c = 0; c < 3; c++) f[c] = mag * u[c];
+    } else if (sscanf(tok, "%lf , %lf , %lf %c", &f[0], &f[1], &f[2], &tail) == 3 && isfinite(f[0] + f[1] + f[2])) {
+    } else {
+      snprintf(msg, n, "'%s': expected DIRECTION:N (e.g. palmar:10) or FX,FY,FZ in N (base frame); several separated by |", tok);
+      return -1;
+    }
+    snprintf(d->fdesc[k][d->nf[k]], sizeof d->fdesc[k][0], "%.63s", tok);
+    d->nf[k]++;
+  }
+  if (!d->nf[k]) { snprintf(msg, n, "no force given"); return -1; }
+  return 0;
+}
+
+static int triple(const char *v, double x[3], int allow_inf) {
+  char a[3][32], tail;
+  if (sscanf(v, " %31[^,] , %31[^,] , %31s %c", a[0], a[1], a[2], &tail) != 3) return -1;
+  for (int i = 0; i < 3; i++) {
+    if (allow_inf && (!strcmp(a[i], "none") || !strcmp(a[i], "inf"))) { x[i] = INFINITY; continue; }
+    if (fc_parse_number(a[i], &x[i]) || x[i] < 0) return -1;
+  }
+  return 0;
+}
+
+static int handler(void *u, const char *sec, const char *name, const char *val) {
+  dl *L = u;
+  fc_design_in *d = L->d;
+  if (L->ini.err[0]) return 0;
+  if (!name) return 1;
+  char msg[400];
+  double x;
+  if (!strcmp(sec, "design")) {
+    if (!strcmp(name, "name")) {
+      for (const char *p = val; *p; p++) if (!(isalnum((unsigned char)*p) || *p == '_' || *p == '-')) return fc_ini_fail(&L->ini, sec, name, val, "expected letters, digits, _ or -");
+      snprintf(d->name, sizeof d->name, "%s", val);
+    } else if (!strcmp(name, "model")) snprintf(d->model, sizeof d->model, "%s", val);
+    else if (!strcmp(name, "out")) snprintf(d->out, sizeof d->out, "%s", val);
+    else if (!strcmp(name, "weights")) { if (triple(val, d->w, 0)) return fc_ini_fail(&L->ini, sec, name, val, "expected three weights >= 0 (MCP, PIP, DIP)"); }
+    else if (!strcmp(name, "limit_Nmm")) { if (triple(val, d->lim, 1)) return fc_ini_fail(&L->ini, sec, name, val, "expected three torque limits >= 0 N mm or none (MCP, PIP, DIP)"); }
+    else if (!strcmp(name, "passive")) { if (strcmp(val, "on") && strcmp(val, "off")) return fc_ini_fail(&L->ini, sec, name, val, "expected on or off"); d->passive = !strcmp(val, "on"); }
+    else if (!strcmp(name, "between")) { if (fc_parse_number(val, &x) || x < 0 || x > 6 || x != floor(x)) return fc_ini_fail(&L->ini, sec, name, val, "expected 0..6 postures between consecutive ones"); d->between = (int)x; }
+    else if (!strcmp(name, "description")) return 1;
+    else return fc_ini_fail(&L->ini, sec, name, val, "unknown key");
+    return 1;
+  }
+  if (!strcmp(sec, "tendons")) {
+    int t = fc_tendon_index(name);
+    if (t < 0) return fc_ini_fail(&L->ini, sec, name, val, "unknown tendon (expected FDP FDS ED LUM DI PI)");
+    if (fc_parse_number(val, &x) || x < 0 || x > 1) return fc_ini_fail(&L->ini, sec, name, val, "expected the fraction of the maximal force left, 0 (removed) .. 1");
+    d->frac[t] = x;
+    return 1;
+  }
+  int k;
+  char tail;
+  if (sscanf(sec, "posture %d%c", &k, &tail) == 1 && k >= 1 && k <= FC_DES_MAXP) {
+    k--;
+    if (!strcmp(name, "posture")) {
+      if (fc_posture_parse(L->m, val, d->q[k], msg, sizeof msg)) return fc_ini_fail(&L->ini, sec, name, val, msg);
+      snprintf(d->pname[k], sizeof d->pname[k], "%.127s", val);
+      L->seen[k] |= 1;
+    } else if (!strcmp(name, "force")) {
+      if (!(L->seen[k] & 1)) return fc_ini_fail(&L->ini, sec, name, val, "give posture before force (the direction names use its distal frame)");
+      if (parse_forces(L, k, val, msg, sizeof msg)) return fc_ini_fail(&L->ini, sec, name, val, msg);
+      L->seen[k] |= 2;
+    } else return fc_ini_fail(&L->ini, sec, name, val, "unknown key (expected posture or force)");
+    if (k + 1 > d->np) d->np = k + 1;
+    return 1;
+  }
+  return fc_ini_fail(&L->ini, sec, name, val, "unknown section (expected [design], [tendons] or [posture N], N = 1..16)");
+}
+
+int fc_design_load(const char *path, const fc_model *m, fc_design_in *d, char *err, size_t errsz) {
+  memset(d, 0, sizeof *d);
+  snprintf(d->name, sizeof d->name, "design");
+  snprintf(d->model, sizeof d->model, "human");
+  for (int t = 0; t < FC_NT; t++) d->frac[t] = 1;
+  for (int j = 0; j < 3; j++) { d->w[j] = 1; d->lim[j] = INFINITY; }
+  d->between = 3;
+  dl L;
+  memset(&L, 0, sizeof L);
+  L.d = d; L.m = m;
+  if (fc_ini_parse(path, &L.ini, handler, err, errsz)) return -1;
+  if (d->np < 1) { snprintf(err, errsz, "%s: no [posture N] sections", path); return -1; }
+  for (int k = 0; k < d->np; k++)
+    if (L.seen[k] != 3) { snprintf(err, errsz, "%s: [posture %d] is missing or lacks %s", path, k + 1, (L.seen[k] & 1) ? "force" : "posture"); return -1; }
+  return 0;
+}
+
+/* ------------------------------------------------------------------ the LPs */
+
+/* variables: t (6), a+ (3), a- (3); rows: M t + [0; a+ - a-] = J^T f - tau_off (4) */
+int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ], const double J[3][FC_NJ], const double f[3],
+                        const double tlo[FC_NT], const double thi[FC_NT], const double fmax[FC_NT], const double w[3],
+                        const double lim[3], double assist[3], double t[FC_NT]) {
+  enum { NV = FC_NT + 6 };
+  double c[NV], A[FC_NJ * NV], rlo[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
+  memset(A, 0, sizeof A);
+  for (int i = 0; i < FC_NT; i++) { c[i] = 1e-6 / fmax[i]; xlo[i] = tlo[i]; xhi[i] = thi[i]; } /* least effort breaks ties */
+  for (int j = 0; j < 3; j++) {
+    c[FC_NT + j] = c[FC_NT + 3 + j] = w[j] > 0 ? w[j] : 1e-9;
+    xlo[FC_NT + j] = xlo[FC_NT + 3 + j] = 0;
+    xhi[FC_NT + j] = xhi[FC_NT + 3 + j] = isfinite(lim[j]) ? lim[j] : 1e12;
+  }
+  for (int j = 0; j < FC_NJ; j++) {
+    for (int i = 0; i < FC_NT; i++) A[j * NV + i] = M[j][i];
+    if (j >= 1) { A[j * NV + FC_NT + j - 1] = 1; A[j * NV + FC_NT + 3 + j - 1] = -1; }
+    double jt = 0;
+    for (int k = 0; k < 3; k++) jt += J[k][j] * f[k];
+    rlo[j] = jt - tau_off[j];
+  }
+  fc_lp lp = {NV, FC_NJ, c, A, rlo, rlo, xlo, xhi, 0};
+  int s = fc_lp_solve(&lp, x, &obj);
+  if (s != FC_LP_OPTIMAL) return s == FC_LP_INFEASIBLE ? 1 : -1;
+  for (int j = 0; j < 3; j++) assist[j] = x[FC_NT + j] - x[FC_NT + 3 + j];
+  memcpy(t, x, sizeof(double) * FC_NT);
+  return 0;
+}
+
+/* support of the force set with assist bounded by amax: max d . f over f, t, a */
+static int support_with_assist(const fc_forces *fs, const double amax[3], const double d[3], double fout[3]) {
+  enum { NV = 3 + FC_NT + 3 };
+  double c[NV] = {0}, A[FC_NJ * NV], rlo[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
+  memset(A, 0, sizeof A);
+  for (int k = 0; k < 3; k++) { c[k] = d[k]; xlo[k] = -1e5; xhi[k] = 1e5; }
+  for (int i = 0; i < FC_NT; i++) { xlo[3 + i] = fs->opt.tlo[i]; xhi[3 + i] = fs->opt.thi[i]; }
+  for (int j = 0; j < 3; j++) { xlo[3 + FC_NT + j] = -amax[j]; xhi[3 + FC_NT + j] = amax[j]; }
+  for (int j = 0; j < FC_NJ; j++) {
+    for (int k = 0; k < 3; k++) A[j * NV + k] = fs->J[k][j];
+    for (int i = 0; i < FC_NT; i++) A[j * NV + 3 + i] = -fs->M[j][i];
+    if (j >= 1) A[j * NV + 3 + FC_NT + j - 1] = -1;
+    rlo[j] = fs->tau_off[j];
+  }
+  fc_lp lp = {NV, FC_NJ, c, A, rlo, rlo, xlo, xhi, 1};
+  if (fc_lp_solve(&lp, x, &obj) != FC_LP_OPTIMAL) return -1;
+  memcpy(fout, x, sizeof(double) * 3);
+  return 0;
+}
+
+/* hold q as a free-finger equilibrium: M t + tau_off + [0; a] = K (q - q0) */
+static int hold_lp(const fc_model *m, const fc_forces *fs, const double q[FC_NJ], const fc_design_in *d, double a[3], double t[FC_NT]) {
+  double tau_spring[FC_NJ], toff[FC_NJ], zero[3] = {0, 0, 0}, Jz[3][FC_NJ];
+  memset(Jz, 0, sizeof Jz);
+  for (int j = 0; j < FC_NJ; j++) {
+    tau_spring[j] = m->kj[j] * (q[j] - m->q0[j]);
+    /* tau_off without the passive torques (they are the springs here) */
+    toff[j] = fs->tau_off[j] - (d->passive ? -m->kj[j] * (q[j] - m->q0[j]) : 0) - tau_spring[j];
+  }
+  (void)zero;
+  return fc_design_assist_lp(fs->M, toff, Jz, zero, fs->opt.tlo, fs->opt.thi, m->fmax, d->w, d->lim, a, t);
+}
+
+static int forces_at(const fc_model *m, const fc_design_in *d, const double q[FC_NJ], fc_forces *fs, char *err, size_t errsz) {
+  fc_forces_opts o;
+  fc_forces_opts_default(m, &o);
+  memcpy(o.q, q, sizeof o.q);
+  for (int t = 0; t < FC_NT; t++) {
+    o.tlo[t] = m->fmin;
+    o.thi[t] = d->frac[t] * m->fmax[t] > m->fmin ? d->frac[t] * m->fmax[t] : m->fmin;
+  }
+  o.passive = d->passive;
+  o.nsamples = 0;
+  o.linear_only = 1;
+  o.threads = 1;
+  return fc_forces_run(m, &o, fs, err, errsz);
+}
+
+int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, char *err, size_t errsz) {
+  memset(r, 0, sizeof *r);
+  static const double zero[3] = {0, 0, 0};
+  double best = -1;
+  r->worst = 0;
+  for (int k = 0; k < d->np; k++) {
+    char e2[512];
+    if (forces_at(m, d, d->q[k], &r->at[k], e2, sizeof e2)) { snprintf(err, errsz, "posture %d (%s): %s", k + 1, d->pname[k], e2); return -1; }
+    const fc_forces *fs = &r->at[k];
+    r->feasible[k] = 1;
+    for (int i = 0; i < d->nf[k]; i++) {
+      fc_design_force *o = &r->fr[k][i];
+      const double *f = d->f[k][i];
+      double a[3], t[FC_NT];
+      int s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->stat.map.tlo, fs->stat.map.thi, m->fmax, d->w, zero, a, t);
+      if (s < 0) { snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
+      o->alone_ok = s == 0;
+      double mag = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), cap = 0, tt[FC_NT];
+      if (mag > 0) {
+        double u[3] = {f[0] / mag, f[1] / mag, f[2] / mag};
+        if (fc_fmap_strict(&fs->stat.map, u, &cap, tt) != 0) cap = 0;
+      }
+      o->capacity = cap;
+      o->margin = cap - mag;
+      s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->stat.map.tlo, fs->stat.map.thi, m->fmax, d->w, d->lim, o->assist, o->t);
+      if (s < 0) { snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
+      o->assist_ok = s == 0;
+      if (!o->assist_ok) { r->feasible[k] = 0; for (int j = 0; j < 3; j++) o->assist[j] = NAN; continue; }
+      for (int j = 0; j < 3; j++) if (fabs(o->assist[j]) > r->need[k][j]) r->need[k][j] = fabs(o->assist[j]);
+    }
+    double score = r->feasible[k] ? d->w[0] * r->need[k][0] + d->w[1] * r->need[k][1] + d->w[2] * r->need[k][2] : INFINITY;
+    if (score > best) { best = score; r->worst = k; }
+    if (r->feasible[k]) for (int j = 0; j < 3; j++) if (r->need[k][j] > r->peak[j]) r->peak[j] = r->need[k][j];
+  }
+  /* the path: each posture and `between` postures on the straight line to the next */
+  r->npath = 0;
+  r->path_ok = 1;
+  for (int k = 0; k < d->np; k++) {
+    int nb = k + 1 < d->np ? d->between + 1 : 1;
+    for (int s = 0; s < nb; s++) {
+      double *q = r->pq[r->npath], f = (double)s / (d->between + 1);
+      for (int j = 0; j < FC_NJ; j++) q[j] = d->q[k][j] + (k + 1 < d->np ? f * (d->q[k + 1][j] - d->q[k][j]) : 0);
+      fc_forces fs;
+      char e2[512];
+      int i = r->npath++;
+      r->pdev[i] = NAN;
+      if (forces_at(m, d, q, &fs, e2, sizeof e2)) { r->phold[i] = 0; r->path_ok = 0; fc_forces_free(&fs); continue; }
+      double t[FC_NT];
+      r->phold[i] = hold_lp(m, &fs, q, d, r->pa[i], t) == 0;
+      fc_forces_free(&fs);
+      if (!r->phold[i]) { r->path_ok = 0; for (int j = 0; j < 3; j++) r->pa[i][j] = NAN; continue; }
+      /* the full model: from rest, those tensions as hanging loads and the assist as joint torques */
+      fc_load ld;
+      fc_load_init(m, &ld);
+      for (int u = 0; u < FC_NT; u++) ld.in[u] = (fc_input){FC_IN_WEIGHT, t[u]};
+      for (int j = 0; j < 3; j++) ld.tau_ext[j + 1] = r->pa[i][j];
+      fc_load_prepare(m, &ld);
+      fc_state st;
+      if (fc_solve(m, &ld, 0, &st) == FC_CONVERGED) {
+        double dev = 0;
+        for (int j = 0; j < FC_NJ; j++) if (fabs(st.v[j] - q[j]) > dev) dev = fabs(st.v[j] - q[j]);
+        r->pdev[i] = dev / DEG;
+      }
+    }
+  }
+  return 0;
+}
+
+void fc_design_free(fc_design_out *r) {
+  for (int k = 0; k < FC_DES_MAXP; k++) fc_forces_free(&r->at[k]);
+}
+
+/* ------------------------------------------------------------------ the report */
+
+int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const char *dir, char *err, size_t errsz) {
+  char p[1100];
+  fc_out o;
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "design.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "posture,name,force,fx_N,fy_N,fz_N,alone_feasible,capacity_N,margin_N,assist_feasible,assist_mcp_Nmm,assist_pip_Nmm,assist_dip_Nmm");
+  for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",T_%s_N", fc_tendon_name[t]);
+  fprintf(o.f, "\n");
+  for (int k = 0; k < d->np; k++)
+    for (int i = 0; i < d->nf[k]; i++) {
+      const fc_design_force *x = &r->fr[k][i];
+      fprintf(o.f, "%d,%s,\"%s\",%.6g,%.6g,%.6g,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g", k + 1, d->pname[k], d->fdesc[k][i], d->f[k][i][0], d->f[k][i][1], d->f[k][i][2],
+              x->alone_ok, x->capacity, x->margin, x->assist_ok, x->assist[0], x->assist[1], x->assist[2]);
+      for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",%.6g", x->assist_ok ? x->t[t] : NAN);
+      fprintf(o.f, "\n");
+    }
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "path.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "point,ab_deg,mcp_deg,pip_deg,dip_deg,held,hold_mcp_Nmm,hold_pip_Nmm,hold_dip_Nmm,full_model_error_deg\n");
+  for (int i = 0; i < r->npath; i++)
+    fprintf(o.f, "%d,%.4f,%.4f,%.4f,%.4f,%d,%.6g,%.6g,%.6g,%.6g\n", i, r->pq[i][0] / DEG, r->pq[i][1] / DEG, r->pq[i][2] / DEG, r->pq[i][3] / DEG, r->phold[i],
+            r->pa[i][0], r->pa[i][1], r->pa[i][2], r->pdev[i]);
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  /* assist along the sequence */
+  fc_plot pl;
+  if (fc_plot_begin(&pl, 900, 600, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  double amax = 1;
+  for (int k = 0; k < d->np; k++) for (int j = 0; j < 3; j++) if (r->need[k][j] > amax) amax = r->need[k][j];
+  fc_plot_panel(&pl, 0.5, d->np + 0.5, 0, 1.15 * amax, 0, "posture in the sequence", "assist torque |tau| (N mm)", "Smallest assist per joint along the sequence");
+  static const int jc[3] = {FC_C_RED, FC_C_BLUE, FC_C_GREEN};
+  for (int j = 0; j < 3; j++) {
+    double xs[FC_DES_MAXP], ys[FC_DES_MAXP];
+    int n = 0;
+    for (int k = 0; k < d->np; k++) if (r->feasible[k]) { xs[n] = k + 1; ys[n++] = r->need[k][j]; }
+    fc_plot_line(&pl, n, xs, ys, jc[j], 2, 0);
+    fc_plot_points(&pl, n, xs, ys, jc[j], 0.9);
+  }
+  for (int k = 0; k < d->np; k++) if (!r->feasible[k]) { double xs[1] = {k + 1}, ys[1] = {0.05 * amax}; fc_plot_points(&pl, 1, xs, ys, FC_C_BLACK, 1.5); fc_plot_text(&pl, k + 1, 0.09 * amax, 0.5, "infeasible"); }
+  const char *lt[3] = {"MCP", "PIP", "DIP"};
+  int lc[3] = {FC_C_RED, FC_C_BLUE, FC_C_GREEN}, lk[3] = {0, 0, 0};
+  fc_plot_legend(&pl, 3, lt, lc, lk, 2);
+  if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "assist.png"), err, errsz)) return -1;
+  /* force sets with and without assist at the worst posture, x-y and x-z */
+  const fc_forces *fw = &r->at[r->worst];
+  if (fc_plot_begin(&pl, 1200, 560, 2, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  for (int pv = 0; pv < 2; pv++) {
+    int b = pv ? 2 : 1;
+    enum { ND = 72 };
+    double with[2 * ND], without[2 * (ND + 400)], poly[2 * (ND + 400)], area;
+    int nw = 0, nwo = 0;
+    for (int s = 0; s < ND; s++) {
+      double a = 2 * M_PI * s / ND, dd[3] = {0, 0, 0}, f[3];
+      dd[0] = cos(a); dd[b] = sin(a);
+      if (support_with_assist(fw, r->peak, dd, f) == 0) { with[2 * nw] = f[0]; with[2 * nw + 1] = f[b]; nw++; }
+    }
+    for (int v = 0; v < fw->stat.nverts && nwo < ND + 400; v++) { without[2 * nwo] = fw->stat.verts[3 * v]; without[2 * nwo + 1] = fw->stat.verts[3 * v + b]; nwo++; }
+    double all[2 * (2 * ND + 400) + 8];
+    int na = 0;
+    for (int i = 0; i < nw; i++) { all[na++] = with[2 * i]; all[na++] = with[2 * i + 1]; }
+    for (int i = 0; i < nwo; i++) { all[na++] = without[2 * i]; all[na++] = without[2 * i + 1]; }
+    for (int i = 0; i < d->nf[r->worst]; i++) { all[na++] = d->f[r->worst][i][0]; all[na++] = d->f[r->worst][i][b]; }
+    double x0, x1, y0, y1;
+    fc_plot_limits(all, na / 2, 2, &x0, &x1);
+    fc_plot_limits(all + 1, na / 2, 2, &y0, &y1);
+    char title[128];
+    snprintf(title, sizeof title, "posture %d (%s), x-%c", r->worst + 1, d->pname[r->worst], pv ? 'z' : 'y');
+    fc_plot_panel(&pl, x0, x1, y0, y1, 0, "fx, distal (N)", pv ? "fz, radial (N)" : "fy, palmar (N)", title);
+    if (nw >= 3) {
+      int nh = fc_hull2(with, nw, poly, &area);
+      double px[2 * ND + 1], py[2 * ND + 1];
+      for (int i = 0; i < nh; i++) { px[i] = poly[2 * i]; py[i] = poly[2 * i + 1]; }
+      fc_plot_fill(&pl, nh, px, py, 190, 215, 245);
+      px[nh] = px[0]; py[nh] = py[0];
+      fc_plot_line(&pl, nh + 1, px, py, FC_C_BLUE, 1, 0);
+    }
+    if (nwo >= 3) {
+      int nh = fc_hull2(without, nwo, poly, &area);
+      double px[ND + 401], py[ND + 401];
+      for (int i = 0; i < nh; i++) { px[i] = poly[2 * i]; py[i] = poly[2 * i + 1]; }
+      fc_plot_fill(&pl, nh, px, py, 250, 200, 170);
+      px[nh] = px[0]; py[nh] = py[0];
+      fc_plot_line(&pl, nh + 1, px, py, FC_C_RED, 1, 0);
+    } else if (nwo >= 1) {
+      double px[ND + 400], py[ND + 400];
+      for (int i = 0; i < nwo; i++) { px[i] = without[2 * i]; py[i] = without[2 * i + 1]; }
+      fc_plot_line(&pl, nwo, px, py, FC_C_RED, 2, 0);
+    }
+    for (int i = 0; i < d->nf[r->worst]; i++) fc_plot_arrow(&pl, 0, 0, d->f[r->worst][i][0], d->f[r->worst][i][b], FC_C_BLACK, 1.5);
+    if (pv == 0) {
+      const char *t2[3] = {"tendons alone", "with the peak assist", "required force"};
+      int c2[3] = {FC_C_RED, FC_C_BLUE, FC_C_BLACK}, k2[3] = {2, 2, 0};
+      fc_plot_legend(&pl, 3, t2, c2, k2, fc_plot_best_corner(all, all + 1, 0, x0, x1, y0, y1, NULL));
+    }
+  }
+  if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "polytopes_worst.png"), err, errsz)) return -1;
+  /* every posture drawn with its first required force */
+  for (int k = 0; k < d->np; k++) {
+    fc_netout no;
+    fc_render_bare(m, d->q[k], &no);
+    char title[160], file[64];
+    snprintf(title, sizeof title, "posture %d, %s", k + 1, d->pname[k]);
+    fc_render_opts ro = {title, d->f[k][0], 0};
+    snprintf(file, sizeof file, "posture_%02d.png", k + 1);
+    if (fc_render_png(m, &no, d->q[k], &ro, fc_path(p, sizeof p, dir, file), err, errsz)) return -1;
+  }
+  /* report */
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  FILE *f = o.f;
+  fprintf(f, "# Exoskeleton design report `%s`\n\n```\n", d->name);
+  fc_prov_write(f, "");
+  fprintf(f, "```\n\nModel `%s`. Static force definition (MODEL.md 7: the posture held, J^T f = tau(t), tau from the extensor "
+             "network solved at the locked posture; passive joint torques %s). Tendon scenario:", m->name, d->passive ? "included" : "left out");
+  for (int t = 0; t < FC_NT; t++) fprintf(f, " %s %s%s", fc_tendon_name[t], d->frac[t] == 0 ? "removed" : d->frac[t] == 1 ? "full" : "", t + 1 < FC_NT ? "," : ".");
+  for (int t = 0; t < FC_NT; t++) if (d->frac[t] > 0 && d->frac[t] < 1) fprintf(f, " %s at %.0f%% of %g N.", fc_tendon_name[t], 100 * d->frac[t], m->fmax[t]);
+  fprintf(f, " Assist: weights %g, %g, %g (MCP, PIP, DIP) on |tau|; limits", d->w[0], d->w[1], d->w[2]);
+  for (int j = 0; j < 3; j++) { if (isfinite(d->lim[j])) fprintf(f, " %g", d->lim[j]); else fprintf(f, " none"); fprintf(f, "%s", j < 2 ? "," : " N mm.\n\n"); }
+  fprintf(f, "For each required force: whether the tendons alone deliver it (LP over the tension box), the largest force "
+             "the finger can push along that direction (strict maximum) and the margin (positive) or deficit (negative), "
+             "and the smallest assistive torques (N mm, positive flexing) that make it feasible: an LP with the assist as "
+             "extra variables minimising their weighted magnitudes. The exoskeleton acts on MCP, PIP and DIP flexion only: the ab-ad "
+             "equation must be met by the tendons, so a force needing more ab-ad torque than they give stays infeasible. With the "
+             "static definition even a zero force asks the tendons' 1 mN floors to balance exactly; \"alone: no\" at zero force "
+             "means only that (assist about 0.01 N mm).\n\n");
+  fprintf(f, "| # | posture | force | alone | capacity (N) | margin (N) | assist MCP | PIP | DIP |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (int k = 0; k < d->np; k++)
+    for (int i = 0; i < d->nf[k]; i++) {
+      const fc_design_force *x = &r->fr[k][i];
+      fprintf(f, "| %d | %s | %s | %s | %.2f | %+.2f |", k + 1, d->pname[k], d->fdesc[k][i], x->alone_ok ? "yes" : "no", x->capacity, x->margin);
+      if (x->assist_ok) fprintf(f, " %.1f | %.1f | %.1f |\n", x->assist[0], x->assist[1], x->assist[2]);
+      else fprintf(f, " **infeasible within the limits** | | |\n");
+    }
+  fprintf(f, "\nPeak assist over the sequence (N mm): MCP %.1f, PIP %.1f, DIP %.1f.", r->peak[0], r->peak[1], r->peak[2]);
+  int ninf = 0;
+  for (int k = 0; k < d->np; k++) ninf += !r->feasible[k];
+  if (ninf) fprintf(f, " **%d posture(s) cannot be made feasible within the torque limits**; the peak is over the others.", ninf);
+  fprintf(f, "\n\n![assist along the sequence](assist.png)\n\n");
+  fprintf(f, "Force sets at posture %d (%s, the largest weighted assist%s), tendons alone (static set) and with the peak assist "
+             "(|tau_j| up to the peak at each joint), projected on the x-y and x-z planes of the base frame; arrows: the "
+             "required forces.\n\n![force sets with and without assist](polytopes_worst.png)\n\n",
+          r->worst + 1, d->pname[r->worst], r->feasible[r->worst] ? "" : "; infeasible");
+  fprintf(f, "## Reachable path\n\nEach posture and %d on the straight line to the next must be held as a free-finger steady "
+             "state by the available tendons plus assist (LP: M t + tau_off + assist = K (q - q_rest), assist within the limits); "
+             "the full model is then solved from rest with those tensions as hanging loads and the assist as joint torques, "
+             "and the largest joint error of the posture it reaches is shown (the torque map is exact only in the slack "
+             "pattern of 10 N tensions, and the free finger's network strains from rest, not from the held posture).\n\n",
+          d->between);
+  fprintf(f, "| point | ab / MCP / PIP / DIP (deg) | held | hold assist MCP / PIP / DIP (N mm) | full model error (deg) |\n|---|---|---|---|---|\n");
+  for (int i = 0; i < r->npath; i++)
+    fprintf(f, "| %d | %.1f / %.1f / %.1f / %.1f | %s | %.1f / %.1f / %.1f | %.3g |\n", i, r->pq[i][0] / DEG, r->pq[i][1] / DEG, r->pq[i][2] / DEG,
+            r->pq[i][3] / DEG, r->phold[i] ? "yes" : "**no**", r->pa[i][0], r->pa[i][1], r->pa[i][2], r->pdev[i]);
+  fprintf(f, "\nPath %s.\n\n", r->path_ok ? "reachable: every point held" : "**not reachable within the limits**");
+  fprintf(f, "## Postures\n\n");
+  for (int k = 0; k < d->np; k++) fprintf(f, "![posture %d, %s](posture_%02d.png)\n\n", k + 1, d->pname[k], k + 1);
+  fprintf(f, "Tables: `design.csv`, `path.csv`.\n");
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  (void)AJ;
+  return 0;
+}

@@ -1,0 +1,75 @@
+/* fc_design.h: the exoskeleton design report (issue 4 section 3). A sequence of postures, the
+ * fingertip force each must deliver, a tendon scenario (tendons removed or weakened to a fraction
+ * of their maximal force); per posture whether the finger alone can deliver the force (an LP over
+ * the static definition, J^T f = M t + tau_off, tensions in their box), the margin or deficit, and
+ * the smallest assistive joint torques at MCP, PIP and DIP (an LP with the assist torques as extra
+ * variables, minimising their weighted sum of magnitudes, optional per-joint limits); across the
+ * sequence the peak assist per joint and the reachable-path check: every posture and the
+ * postures between them held as a free-finger steady state by the available tendons plus assist
+ * (an LP against the joint springs), verified by solving the full model with those tensions and
+ * torques. */
+#ifndef FC_DESIGN_H
+#define FC_DESIGN_H
+
+#include <stddef.h>
+
+#include "fc_forces.h"
+
+#define FC_DES_MAXP 16
+#define FC_DES_MAXF 4
+
+typedef struct {
+  char name[64];
+  char model[512];
+  char out[512];
+  double frac[FC_NT];            /* tendon scenario: fraction of the maximal force (1 all, 0 removed) */
+  double w[3];                   /* weights of |assist| at MCP, PIP, DIP */
+  double lim[3];                 /* |assist| limits, N mm (INFINITY: none) */
+  int passive;                   /* include the passive joint torques in the force LPs */
+  int between;                   /* postures checked between consecutive ones (path check) */
+  int np;
+  char pname[FC_DES_MAXP][128];
+  double q[FC_DES_MAXP][FC_NJ];  /* rad */
+  int nf[FC_DES_MAXP];
+  double f[FC_DES_MAXP][FC_DES_MAXF][3]; /* required forces, base frame, N */
+  char fdesc[FC_DES_MAXP][FC_DES_MAXF][64];
+  int force;
+} fc_design_in;
+
+typedef struct {
+  int alone_ok;                  /* the finger alone delivers it */
+  double capacity;               /* largest force along the required direction (N; 0 when none) */
+  double margin;                 /* capacity - required magnitude (negative: deficit) */
+  int assist_ok;                 /* feasible with assist within the limits */
+  double assist[3];              /* MCP, PIP, DIP, N mm (+ flexes) */
+  double t[FC_NT];               /* tensions of that solution */
+} fc_design_force;
+
+typedef struct {
+  fc_design_force fr[FC_DES_MAXP][FC_DES_MAXF];
+  double need[FC_DES_MAXP][3];   /* per posture, the largest |assist| over its forces */
+  int feasible[FC_DES_MAXP];     /* every force of the posture feasible with assist */
+  double peak[3];
+  int worst;                     /* posture with the largest weighted assist (or the first infeasible) */
+  /* path: postures and the ones between */
+  int npath;
+  double pq[FC_DES_MAXP * 8][FC_NJ];
+  int phold[FC_DES_MAXP * 8];    /* held (LP feasible) */
+  double pa[FC_DES_MAXP * 8][3]; /* hold assist, N mm */
+  double pdev[FC_DES_MAXP * 8];  /* full model's posture from rest under those inputs: largest joint error, deg (NAN: not solved) */
+  int path_ok;
+  fc_forces at[FC_DES_MAXP];     /* static sets of the scenario at each posture */
+} fc_design_out;
+
+int fc_design_load(const char *path, const fc_model *m_for_postures, fc_design_in *d, char *err, size_t errsz);
+/* the smallest weighted assist for force f at a posture with torque map M, tau_off and Jacobian J:
+   returns 0 feasible (assist and tensions filled), 1 infeasible, -1 error; lim may hold INFINITY.
+   With lim all zero it is the finger-alone feasibility. */
+int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ], const double J[3][FC_NJ], const double f[3],
+                        const double tlo[FC_NT], const double thi[FC_NT], const double fmax[FC_NT], const double w[3],
+                        const double lim[3], double assist[3], double t[FC_NT]);
+int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, char *err, size_t errsz);
+void fc_design_free(fc_design_out *r);
+int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const char *dir, char *err, size_t errsz);
+
+#endif

@@ -1,0 +1,37 @@
+/* fc_map.h: force capability across postures (issue 4 section 2). A grid of postures (MCP by PIP,
+ * DIP from a coupling rule or fixed, ab 0); at each, the feasible force set of fc_forces (the
+ * compliant zonotope by default, or the static set): its volume, the largest strictly palmar,
+ * distal and dorsal forces, and the condition number of its linear map. OpenMP over postures,
+ * one result slot per posture, so the grid is the same whatever the thread count. */
+#ifndef FC_MAP_H
+#define FC_MAP_H
+
+#include <stddef.h>
+
+#include "fc_forces.h"
+
+enum { FC_MAP_VOLUME = 0, FC_MAP_PALMAR, FC_MAP_DISTAL, FC_MAP_DORSAL, FC_MAP_COND, FC_MAP_NQ };
+extern const char *const fc_map_qname[FC_MAP_NQ];
+
+typedef struct {
+  int nm, np;                     /* MCP and PIP grid sizes */
+  double mcp0, pip0, step;        /* deg */
+  int dip_fixed;
+  double dip_ratio, dip_deg;
+  int use_static;
+  double *val;                    /* (nm * np) x FC_MAP_NQ; NAN where infeasible (strict) or failed */
+  double *dip;                    /* DIP used at each posture, deg */
+  int *ok;                        /* the posture's analysis succeeded */
+  int nfail;
+  char first_fail[256];
+} fc_map;
+
+/* grid from lo to hi (deg, inclusive) by step */
+int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, double mcp_hi, double pip_lo, double pip_hi,
+               double step, int dip_fixed, double dip_ratio, double dip_deg, int use_static, int threads, fc_map *r, char *err,
+               size_t errsz);
+void fc_map_free(fc_map *r);
+/* grid.csv, one heat map per quantity (contours, the maximum marked), report.md */
+int fc_map_write(const fc_model *m, const fc_map *r, const char *dir, const char *name, char *err, size_t errsz);
+
+#endif
