@@ -18,7 +18,7 @@ CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declar
            -DFC_POSTURE_DIR='"$(CURDIR)/postures"'
 CXXFLAGS += -std=c++17 $(COMMON) -DCGAL_DISABLE_ROUNDING_MATH_CHECK
 PKGS    := gsl inih plplot libpng
-LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16) -lglpk -lgmp -lmpfr -lm
+LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16) -lglpk -lgmpxx -lgmp -lmpfr -lm
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LD      := $(CXX) -fopenmp
 
@@ -102,9 +102,12 @@ run:
 	  ./fingercap sequence --model act --friction --out $(OUT)/$${n}_friction.csv $$s || exit 1; \
 	done
 	./fingercap validate --force --out outputs/validation analysis/validate_*.ini
-	@for a in analysis/forces_*.ini analysis/reach_*.ini analysis/coupling_*.ini; do \
+	@for a in analysis/forces_*.ini analysis/reach_*.ini analysis/coupling_*.ini analysis/map_*.ini; do \
 	  echo "analysis $$a"; ./fingercap run $$a --force > /dev/null || exit 1; \
 	done
+	@for d in analysis/design_*.ini; do echo "design $$d"; ./fingercap design $$d --force > /dev/null || exit 1; done
+	./fingercap render --from flexed --contact pin FDP=weight:20 DI=weight:10 --out $(OUT)/render_flexed_pin.png
+	./fingercap render --frames analysis/multi_ED_FDS_PI.ini --out outputs/frames_multi_ED_FDS_PI --force > /dev/null
 	@echo "results in outputs/"
 
 # the validation experiments of MODEL.md section 8 (analysis/validate_*.ini), with the human and

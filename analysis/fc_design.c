@@ -33,6 +33,7 @@ static int parse_forces(dl *L, int k, const char *val, char *msg, size_t n) {
   fc_kin kin;
   fc_kin_eval(L->m, d->q[k], &kin);
   d->nf[k] = 0;
+  if (!strcmp(val, "none")) return 0; /* only held on the way (the path check) */
   for (char *tok = strtok(buf, "|"); tok; tok = strtok(NULL, "|")) {
     while (*tok == ' ') tok++;
     size_t l = strlen(tok);
@@ -56,7 +57,7 @@ static int parse_forces(dl *L, int k, const char *val, char *msg, size_t n) {
     snprintf(d->fdesc[k][d->nf[k]], sizeof d->fdesc[k][0], "%.63s", tok);
     d->nf[k]++;
   }
-  if (!d->nf[k]) { snprintf(msg, n, "no force given"); return -1; }
+  if (!d->nf[k]) { snprintf(msg, n, "no force given (none: the posture is only held)"); return -1; }
   return 0;
 }
 
@@ -86,6 +87,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     else if (!strcmp(name, "weights")) { if (triple(val, d->w, 0)) return fc_ini_fail(&L->ini, sec, name, val, "expected three weights >= 0 (MCP, PIP, DIP)"); }
     else if (!strcmp(name, "limit_Nmm")) { if (triple(val, d->lim, 1)) return fc_ini_fail(&L->ini, sec, name, val, "expected three torque limits >= 0 N mm or none (MCP, PIP, DIP)"); }
     else if (!strcmp(name, "passive")) { if (strcmp(val, "on") && strcmp(val, "off")) return fc_ini_fail(&L->ini, sec, name, val, "expected on or off"); d->passive = !strcmp(val, "on"); }
+    else if (!strcmp(name, "ab")) { if (strcmp(val, "free") && strcmp(val, "held")) return fc_ini_fail(&L->ini, sec, name, val, "expected free (the tendons balance ab-ad) or held (the exoskeleton's frame does)"); d->ab_held = !strcmp(val, "held"); }
     else if (!strcmp(name, "between")) { if (fc_parse_number(val, &x) || x < 0 || x > 6 || x != floor(x)) return fc_ini_fail(&L->ini, sec, name, val, "expected 0..6 postures between consecutive ones"); d->between = (int)x; }
     else if (!strcmp(name, "description")) return 1;
     else return fc_ini_fail(&L->ini, sec, name, val, "unknown key");
@@ -139,9 +141,9 @@ int fc_design_load(const char *path, const fc_model *m, fc_design_in *d, char *e
 /* variables: t (6), a+ (3), a- (3); rows: M t + [0; a+ - a-] = J^T f - tau_off (4) */
 int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ], const double J[3][FC_NJ], const double f[3],
                         const double tlo[FC_NT], const double thi[FC_NT], const double fmax[FC_NT], const double w[3],
-                        const double lim[3], double assist[3], double t[FC_NT]) {
+                        const double lim[3], double ab_tol, double assist[3], double t[FC_NT]) {
   enum { NV = FC_NT + 6 };
-  double c[NV], A[FC_NJ * NV], rlo[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
+  double c[NV], A[FC_NJ * NV], rlo[FC_NJ], rhi[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
   memset(A, 0, sizeof A);
   for (int i = 0; i < FC_NT; i++) { c[i] = 1e-6 / fmax[i]; xlo[i] = tlo[i]; xhi[i] = thi[i]; } /* least effort breaks ties */
   for (int j = 0; j < 3; j++) {
@@ -154,9 +156,12 @@ int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ
     if (j >= 1) { A[j * NV + FC_NT + j - 1] = 1; A[j * NV + FC_NT + 3 + j - 1] = -1; }
     double jt = 0;
     for (int k = 0; k < 3; k++) jt += J[k][j] * f[k];
-    rlo[j] = jt - tau_off[j];
+    rlo[j] = rhi[j] = jt - tau_off[j];
   }
-  fc_lp lp = {NV, FC_NJ, c, A, rlo, rlo, xlo, xhi, 0};
+  double tol = isfinite(ab_tol) ? ab_tol : 1e12;
+  rlo[FC_AB] -= tol;
+  rhi[FC_AB] += tol;
+  fc_lp lp = {NV, FC_NJ, c, A, rlo, rhi, xlo, xhi, 0};
   int s = fc_lp_solve(&lp, x, &obj);
   if (s != FC_LP_OPTIMAL) return s == FC_LP_INFEASIBLE ? 1 : -1;
   for (int j = 0; j < 3; j++) assist[j] = x[FC_NT + j] - x[FC_NT + 3 + j];
@@ -164,10 +169,32 @@ int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ
   return 0;
 }
 
+/* the largest s >= 0 with s u deliverable by the tendons alone (ab-ad within ab_tol) */
+static int capacity_lp(const fc_forces *fs, const double u[3], double ab_tol, double *cap) {
+  enum { NV = FC_NT + 1 };
+  double c[NV] = {0}, A[FC_NJ * NV], rlo[FC_NJ], rhi[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
+  for (int i = 0; i < FC_NT; i++) { xlo[i] = fs->opt.tlo[i]; xhi[i] = fs->opt.thi[i]; }
+  xlo[FC_NT] = 0; xhi[FC_NT] = 1e5; c[FC_NT] = 1;
+  for (int j = 0; j < FC_NJ; j++) {
+    double ju = 0;
+    for (int k = 0; k < 3; k++) ju += fs->J[k][j] * u[k];
+    for (int i = 0; i < FC_NT; i++) A[j * NV + i] = -fs->M[j][i];
+    A[j * NV + FC_NT] = ju;
+    rlo[j] = rhi[j] = fs->tau_off[j];
+  }
+  double tol = isfinite(ab_tol) ? ab_tol : 1e12;
+  rlo[FC_AB] -= tol;
+  rhi[FC_AB] += tol;
+  fc_lp lp = {NV, FC_NJ, c, A, rlo, rhi, xlo, xhi, 1};
+  int s = fc_lp_solve(&lp, x, &obj);
+  *cap = s == FC_LP_OPTIMAL ? x[FC_NT] : 0;
+  return s == FC_LP_OPTIMAL ? 0 : 1;
+}
+
 /* support of the force set with assist bounded by amax: max d . f over f, t, a */
-static int support_with_assist(const fc_forces *fs, const double amax[3], const double d[3], double fout[3]) {
+static int support_with_assist(const fc_forces *fs, const double amax[3], double ab_tol, const double d[3], double fout[3]) {
   enum { NV = 3 + FC_NT + 3 };
-  double c[NV] = {0}, A[FC_NJ * NV], rlo[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
+  double c[NV] = {0}, A[FC_NJ * NV], rlo[FC_NJ], rhi[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
   memset(A, 0, sizeof A);
   for (int k = 0; k < 3; k++) { c[k] = d[k]; xlo[k] = -1e5; xhi[k] = 1e5; }
   for (int i = 0; i < FC_NT; i++) { xlo[3 + i] = fs->opt.tlo[i]; xhi[3 + i] = fs->opt.thi[i]; }
@@ -176,12 +203,21 @@ static int support_with_assist(const fc_forces *fs, const double amax[3], const 
     for (int k = 0; k < 3; k++) A[j * NV + k] = fs->J[k][j];
     for (int i = 0; i < FC_NT; i++) A[j * NV + 3 + i] = -fs->M[j][i];
     if (j >= 1) A[j * NV + 3 + FC_NT + j - 1] = -1;
-    rlo[j] = fs->tau_off[j];
+    rlo[j] = rhi[j] = fs->tau_off[j];
   }
-  fc_lp lp = {NV, FC_NJ, c, A, rlo, rlo, xlo, xhi, 1};
+  double tol = isfinite(ab_tol) ? ab_tol : 1e12;
+  rlo[FC_AB] -= tol;
+  rhi[FC_AB] += tol;
+  fc_lp lp = {NV, FC_NJ, c, A, rlo, rhi, xlo, xhi, 1};
   if (fc_lp_solve(&lp, x, &obj) != FC_LP_OPTIMAL) return -1;
   memcpy(fout, x, sizeof(double) * 3);
   return 0;
+}
+
+double fc_design_ab_tol(const fc_model *m, const fc_forces *fs) {
+  double s = 0;
+  for (int i = 0; i < FC_NT; i++) s += m->fmin * fabs(fs->M[FC_AB][i]);
+  return s;
 }
 
 /* hold q as a free-finger equilibrium: M t + tau_off + [0; a] = K (q - q0) */
@@ -194,7 +230,7 @@ static int hold_lp(const fc_model *m, const fc_forces *fs, const double q[FC_NJ]
     toff[j] = fs->tau_off[j] - (d->passive ? -m->kj[j] * (q[j] - m->q0[j]) : 0) - tau_spring[j];
   }
   (void)zero;
-  return fc_design_assist_lp(fs->M, toff, Jz, zero, fs->opt.tlo, fs->opt.thi, m->fmax, d->w, d->lim, a, t);
+  return fc_design_assist_lp(fs->M, toff, Jz, zero, fs->opt.tlo, fs->opt.thi, m->fmax, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, fs), a, t);
 }
 
 static int forces_at(const fc_model *m, const fc_design_in *d, const double q[FC_NJ], fc_forces *fs, char *err, size_t errsz) {
@@ -226,25 +262,39 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       fc_design_force *o = &r->fr[k][i];
       const double *f = d->f[k][i];
       double a[3], t[FC_NT];
-      int s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->stat.map.tlo, fs->stat.map.thi, m->fmax, d->w, zero, a, t);
+      double abt = d->ab_held ? INFINITY : fc_design_ab_tol(m, fs);
+      int s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->stat.map.tlo, fs->stat.map.thi, m->fmax, d->w, zero, abt, a, t);
       if (s < 0) { snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
       o->alone_ok = s == 0;
-      double mag = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), cap = 0, tt[FC_NT];
+      double mag = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), cap = 0;
       if (mag > 0) {
         double u[3] = {f[0] / mag, f[1] / mag, f[2] / mag};
-        if (fc_fmap_strict(&fs->stat.map, u, &cap, tt) != 0) cap = 0;
+        capacity_lp(fs, u, abt, &cap);
       }
       o->capacity = cap;
       o->margin = cap - mag;
-      s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->stat.map.tlo, fs->stat.map.thi, m->fmax, d->w, d->lim, o->assist, o->t);
+      s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->stat.map.tlo, fs->stat.map.thi, m->fmax, d->w, d->lim, abt, o->assist, o->t);
       if (s < 0) { snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
       o->assist_ok = s == 0;
-      if (!o->assist_ok) { r->feasible[k] = 0; for (int j = 0; j < 3; j++) o->assist[j] = NAN; continue; }
+      if (!o->assist_ok) {
+        static const double inf3[3] = {INFINITY, INFINITY, INFINITY};
+        double a2[3], t2[FC_NT];
+        o->ab_bound = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->stat.map.tlo, fs->stat.map.thi, m->fmax, d->w, inf3, abt, a2, t2) != 0;
+        r->feasible[k] = 0;
+        r->ninfeasible++;
+        for (int j = 0; j < 3; j++) o->assist[j] = NAN;
+        continue;
+      }
       for (int j = 0; j < 3; j++) if (fabs(o->assist[j]) > r->need[k][j]) r->need[k][j] = fabs(o->assist[j]);
+      double res = 0;
+      for (int c = 0; c < 3; c++) res += fs->J[c][FC_AB] * f[c];
+      res -= fs->tau_off[FC_AB];
+      for (int i = 0; i < FC_NT; i++) res -= fs->M[FC_AB][i] * o->t[i];
+      o->ab_frame = res;
     }
-    double score = r->feasible[k] ? d->w[0] * r->need[k][0] + d->w[1] * r->need[k][1] + d->w[2] * r->need[k][2] : INFINITY;
+    double score = d->w[0] * r->need[k][0] + d->w[1] * r->need[k][1] + d->w[2] * r->need[k][2];
     if (score > best) { best = score; r->worst = k; }
-    if (r->feasible[k]) for (int j = 0; j < 3; j++) if (r->need[k][j] > r->peak[j]) r->peak[j] = r->need[k][j];
+    for (int j = 0; j < 3; j++) if (r->need[k][j] > r->peak[j]) r->peak[j] = r->need[k][j];
   }
   /* the path: each posture and `between` postures on the straight line to the next */
   r->npath = 0;
@@ -291,14 +341,14 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "design.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   fc_prov_write(o.f, "# ");
-  fprintf(o.f, "posture,name,force,fx_N,fy_N,fz_N,alone_feasible,capacity_N,margin_N,assist_feasible,assist_mcp_Nmm,assist_pip_Nmm,assist_dip_Nmm");
+  fprintf(o.f, "posture,name,force,fx_N,fy_N,fz_N,alone_feasible,capacity_N,margin_N,assist_feasible,assist_mcp_Nmm,assist_pip_Nmm,assist_dip_Nmm,ab_frame_Nmm");
   for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",T_%s_N", fc_tendon_name[t]);
   fprintf(o.f, "\n");
   for (int k = 0; k < d->np; k++)
     for (int i = 0; i < d->nf[k]; i++) {
       const fc_design_force *x = &r->fr[k][i];
-      fprintf(o.f, "%d,%s,\"%s\",%.6g,%.6g,%.6g,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g", k + 1, d->pname[k], d->fdesc[k][i], d->f[k][i][0], d->f[k][i][1], d->f[k][i][2],
-              x->alone_ok, x->capacity, x->margin, x->assist_ok, x->assist[0], x->assist[1], x->assist[2]);
+      fprintf(o.f, "%d,%s,\"%s\",%.6g,%.6g,%.6g,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g", k + 1, d->pname[k], d->fdesc[k][i], d->f[k][i][0], d->f[k][i][1], d->f[k][i][2],
+              x->alone_ok, x->capacity, x->margin, x->assist_ok, x->assist[0], x->assist[1], x->assist[2], x->assist_ok ? x->ab_frame : NAN);
       for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",%.6g", x->assist_ok ? x->t[t] : NAN);
       fprintf(o.f, "\n");
     }
@@ -320,11 +370,11 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   for (int j = 0; j < 3; j++) {
     double xs[FC_DES_MAXP], ys[FC_DES_MAXP];
     int n = 0;
-    for (int k = 0; k < d->np; k++) if (r->feasible[k]) { xs[n] = k + 1; ys[n++] = r->need[k][j]; }
+    for (int k = 0; k < d->np; k++) { xs[n] = k + 1; ys[n++] = r->need[k][j]; }
     fc_plot_line(&pl, n, xs, ys, jc[j], 2, 0);
     fc_plot_points(&pl, n, xs, ys, jc[j], 0.9);
   }
-  for (int k = 0; k < d->np; k++) if (!r->feasible[k]) { double xs[1] = {k + 1}, ys[1] = {0.05 * amax}; fc_plot_points(&pl, 1, xs, ys, FC_C_BLACK, 1.5); fc_plot_text(&pl, k + 1, 0.09 * amax, 0.5, "infeasible"); }
+  for (int k = 0; k < d->np; k++) if (!r->feasible[k]) { double xs[1] = {k + 1}, ys[1] = {0.05 * amax}; fc_plot_points(&pl, 1, xs, ys, FC_C_BLACK, 1.5); fc_plot_text(&pl, k + 1, 0.09 * amax, 0.5, "a force infeasible"); }
   const char *lt[3] = {"MCP", "PIP", "DIP"};
   int lc[3] = {FC_C_RED, FC_C_BLUE, FC_C_GREEN}, lk[3] = {0, 0, 0};
   fc_plot_legend(&pl, 3, lt, lc, lk, 2);
@@ -335,15 +385,17 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   for (int pv = 0; pv < 2; pv++) {
     int b = pv ? 2 : 1;
     enum { ND = 72 };
-    double with[2 * ND], without[2 * (ND + 400)], poly[2 * (ND + 400)], area;
+    double with[2 * ND], without[2 * ND], poly[2 * ND], area;
     int nw = 0, nwo = 0;
+    static const double none[3] = {0, 0, 0};
+    double abt = d->ab_held ? INFINITY : fc_design_ab_tol(m, fw);
     for (int s = 0; s < ND; s++) {
       double a = 2 * M_PI * s / ND, dd[3] = {0, 0, 0}, f[3];
       dd[0] = cos(a); dd[b] = sin(a);
-      if (support_with_assist(fw, r->peak, dd, f) == 0) { with[2 * nw] = f[0]; with[2 * nw + 1] = f[b]; nw++; }
+      if (support_with_assist(fw, r->peak, abt, dd, f) == 0) { with[2 * nw] = f[0]; with[2 * nw + 1] = f[b]; nw++; }
+      if (support_with_assist(fw, none, abt, dd, f) == 0) { without[2 * nwo] = f[0]; without[2 * nwo + 1] = f[b]; nwo++; }
     }
-    for (int v = 0; v < fw->stat.nverts && nwo < ND + 400; v++) { without[2 * nwo] = fw->stat.verts[3 * v]; without[2 * nwo + 1] = fw->stat.verts[3 * v + b]; nwo++; }
-    double all[2 * (2 * ND + 400) + 8];
+    double all[2 * (2 * ND) + 16];
     int na = 0;
     for (int i = 0; i < nw; i++) { all[na++] = with[2 * i]; all[na++] = with[2 * i + 1]; }
     for (int i = 0; i < nwo; i++) { all[na++] = without[2 * i]; all[na++] = without[2 * i + 1]; }
@@ -364,13 +416,13 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     }
     if (nwo >= 3) {
       int nh = fc_hull2(without, nwo, poly, &area);
-      double px[ND + 401], py[ND + 401];
+      double px[ND + 1], py[ND + 1];
       for (int i = 0; i < nh; i++) { px[i] = poly[2 * i]; py[i] = poly[2 * i + 1]; }
       fc_plot_fill(&pl, nh, px, py, 250, 200, 170);
       px[nh] = px[0]; py[nh] = py[0];
       fc_plot_line(&pl, nh + 1, px, py, FC_C_RED, 1, 0);
     } else if (nwo >= 1) {
-      double px[ND + 400], py[ND + 400];
+      double px[ND], py[ND];
       for (int i = 0; i < nwo; i++) { px[i] = without[2 * i]; py[i] = without[2 * i + 1]; }
       fc_plot_line(&pl, nwo, px, py, FC_C_RED, 2, 0);
     }
@@ -406,27 +458,29 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   fprintf(f, "For each required force: whether the tendons alone deliver it (LP over the tension box), the largest force "
              "the finger can push along that direction (strict maximum) and the margin (positive) or deficit (negative), "
              "and the smallest assistive torques (N mm, positive flexing) that make it feasible: an LP with the assist as "
-             "extra variables minimising their weighted magnitudes. The exoskeleton acts on MCP, PIP and DIP flexion only: the ab-ad "
-             "equation must be met by the tendons, so a force needing more ab-ad torque than they give stays infeasible. With the "
-             "static definition even a zero force asks the tendons' 1 mN floors to balance exactly; \"alone: no\" at zero force "
-             "means only that (assist about 0.01 N mm).\n\n");
-  fprintf(f, "| # | posture | force | alone | capacity (N) | margin (N) | assist MCP | PIP | DIP |\n|---|---|---|---|---|---|---|---|---|\n");
+             "extra variables minimising their weighted magnitudes. The exoskeleton assists MCP, PIP and DIP flexion; ");
+  if (d->ab_held) fprintf(f, "its frame holds ab-ad (`ab = held`), so the ab-ad equation is not a constraint.\n\n");
+  else fprintf(f, "ab-ad is free (`ab = free`): the tendons must balance it, within the torque their 1 mN floors make there "
+                  "(about 0.02 N mm, the model's resolution), so a force needing more ab-ad torque than they give stays "
+                  "infeasible whatever the assist.\n\n");
+  fprintf(f, "| # | posture | force | alone | capacity (N) | margin (N) | assist MCP | PIP | DIP | ab-ad %s (N mm) |\n|---|---|---|---|---|---|---|---|---|---|\n",
+          d->ab_held ? "on the frame" : "residual");
   for (int k = 0; k < d->np; k++)
     for (int i = 0; i < d->nf[k]; i++) {
       const fc_design_force *x = &r->fr[k][i];
-      fprintf(f, "| %d | %s | %s | %s | %.2f | %+.2f |", k + 1, d->pname[k], d->fdesc[k][i], x->alone_ok ? "yes" : "no", x->capacity, x->margin);
-      if (x->assist_ok) fprintf(f, " %.1f | %.1f | %.1f |\n", x->assist[0], x->assist[1], x->assist[2]);
-      else fprintf(f, " **infeasible within the limits** | | |\n");
+      if (x->capacity >= 0.999e5) /* the frame carries it: no tendon limit along this direction */
+        fprintf(f, "| %d | %s | %s | %s | unbounded (the frame) | | ", k + 1, d->pname[k], d->fdesc[k][i], x->alone_ok ? "yes" : "no");
+      else fprintf(f, "| %d | %s | %s | %s | %.2f | %+.2f |", k + 1, d->pname[k], d->fdesc[k][i], x->alone_ok ? "yes" : "no", x->capacity, x->margin);
+      if (x->assist_ok) fprintf(f, " %.1f | %.1f | %.1f | %.3g |\n", x->assist[0], x->assist[1], x->assist[2], x->ab_frame);
+      else fprintf(f, " **infeasible %s** | | | |\n", x->ab_bound ? "at any assist: the tendons cannot balance ab-ad" : "within the limits");
     }
   fprintf(f, "\nPeak assist over the sequence (N mm): MCP %.1f, PIP %.1f, DIP %.1f.", r->peak[0], r->peak[1], r->peak[2]);
-  int ninf = 0;
-  for (int k = 0; k < d->np; k++) ninf += !r->feasible[k];
-  if (ninf) fprintf(f, " **%d posture(s) cannot be made feasible within the torque limits**; the peak is over the others.", ninf);
+  if (r->ninfeasible) fprintf(f, " **%d required force(s) cannot be made feasible**; the peak is over the others.", r->ninfeasible);
   fprintf(f, "\n\n![assist along the sequence](assist.png)\n\n");
-  fprintf(f, "Force sets at posture %d (%s, the largest weighted assist%s), tendons alone (static set) and with the peak assist "
+  fprintf(f, "Force sets at posture %d (%s, the largest weighted assist), tendons alone (static set) and with the peak assist "
              "(|tau_j| up to the peak at each joint), projected on the x-y and x-z planes of the base frame; arrows: the "
              "required forces.\n\n![force sets with and without assist](polytopes_worst.png)\n\n",
-          r->worst + 1, d->pname[r->worst], r->feasible[r->worst] ? "" : "; infeasible");
+          r->worst + 1, d->pname[r->worst]);
   fprintf(f, "## Reachable path\n\nEach posture and %d on the straight line to the next must be held as a free-finger steady "
              "state by the available tendons plus assist (LP: M t + tau_off + assist = K (q - q_rest), assist within the limits); "
              "the full model is then solved from rest with those tensions as hanging loads and the assist as joint torques, "

@@ -27,6 +27,7 @@ typedef struct {
   double lim[3];                 /* |assist| limits, N mm (INFINITY: none) */
   int passive;                   /* include the passive joint torques in the force LPs */
   int between;                   /* postures checked between consecutive ones (path check) */
+  int ab_held;                   /* the exoskeleton's frame holds ab-ad (else the tendons must balance it) */
   int np;
   char pname[FC_DES_MAXP][128];
   double q[FC_DES_MAXP][FC_NJ];  /* rad */
@@ -41,15 +42,18 @@ typedef struct {
   double capacity;               /* largest force along the required direction (N; 0 when none) */
   double margin;                 /* capacity - required magnitude (negative: deficit) */
   int assist_ok;                 /* feasible with assist within the limits */
+  int ab_bound;                  /* infeasible even with unlimited assist: the ab-ad equation */
   double assist[3];              /* MCP, PIP, DIP, N mm (+ flexes) */
   double t[FC_NT];               /* tensions of that solution */
+  double ab_frame;               /* ab-ad torque left to the frame (ab held) or the residual within the resolution, N mm */
 } fc_design_force;
 
 typedef struct {
   fc_design_force fr[FC_DES_MAXP][FC_DES_MAXF];
   double need[FC_DES_MAXP][3];   /* per posture, the largest |assist| over its forces */
   int feasible[FC_DES_MAXP];     /* every force of the posture feasible with assist */
-  double peak[3];
+  double peak[3];                /* over every feasible force of the sequence */
+  int ninfeasible;               /* forces that no assist within the limits makes feasible */
   int worst;                     /* posture with the largest weighted assist (or the first infeasible) */
   /* path: postures and the ones between */
   int npath;
@@ -64,10 +68,13 @@ typedef struct {
 int fc_design_load(const char *path, const fc_model *m_for_postures, fc_design_in *d, char *err, size_t errsz);
 /* the smallest weighted assist for force f at a posture with torque map M, tau_off and Jacobian J:
    returns 0 feasible (assist and tensions filled), 1 infeasible, -1 error; lim may hold INFINITY.
-   With lim all zero it is the finger-alone feasibility. */
+   With lim all zero it is the finger-alone feasibility. The ab-ad equation holds within ab_tol
+   (N mm; INFINITY when the exoskeleton's frame holds ab-ad). */
 int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ], const double J[3][FC_NJ], const double f[3],
                         const double tlo[FC_NT], const double thi[FC_NT], const double fmax[FC_NT], const double w[3],
-                        const double lim[3], double assist[3], double t[FC_NT]);
+                        const double lim[3], double ab_tol, double assist[3], double t[FC_NT]);
+/* the resolution of the ab-ad equation: the torque the 1 mN floors of every tendon can make there */
+double fc_design_ab_tol(const fc_model *m, const fc_forces *fs);
 int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, char *err, size_t errsz);
 void fc_design_free(fc_design_out *r);
 int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const char *dir, char *err, size_t errsz);

@@ -367,7 +367,7 @@ static void order_name(int o, char *buf, size_t n) {
 }
 
 static int x_multi(xctx *x) {
-  int nset = 3, per = x->j->quick ? 1 : 3;
+  int nset = 3, per = x->j->quick ? 2 : 3;
   double (*q)[2][9][7][FC_NJ] = calloc((size_t)x->nm, sizeof *q);
   char fails[2048] = "";
   if (!q) return 3;

@@ -10,9 +10,13 @@
 #include <cstdio>
 #include <cstdlib>
 #include <cstring>
+#include <algorithm>
+#include <array>
 #include <exception>
 #include <map>
 #include <vector>
+
+#include <gmpxx.h>
 
 extern "C" {
 #include "fc_hull.h"
@@ -23,6 +27,92 @@ typedef CGAL::Exact_predicates_inexact_constructions_kernel K;
 typedef K::Point_3 P3;
 typedef K::Point_2 P2;
 typedef CGAL::Surface_mesh<P3> Mesh;
+
+// The hull as a canonical polytope. CGAL's convex_hull_3 orders its output by pointer-keyed maps,
+// so the triangles, their order and the triangulation of coplanar facets change from call to call
+// (and with the thread that allocates); their double-precision volume then differs in the last
+// bits. Here: vertices sorted, triangles grouped into facets by their exact (rational) normal
+// direction, each facet re-triangulated as a fan from its smallest vertex, facets sorted; volume
+// and area vectors summed in exact rationals. The result depends on the point set alone.
+typedef mpq_class Q;
+struct QV { Q x, y, z; };
+static QV qsub(const QV &a, const QV &b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
+static QV qcross(const QV &a, const QV &b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
+static Q qdot(const QV &a, const QV &b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+
+static int canonical_hull(const Mesh &m, fc_hull *h) {
+  std::vector<std::array<double, 3>> pv;
+  for (Mesh::Vertex_index vi : m.vertices()) { const P3 &p = m.point(vi); pv.push_back({p.x(), p.y(), p.z()}); }
+  std::vector<std::array<double, 3>> sorted = pv;
+  std::sort(sorted.begin(), sorted.end());
+  std::map<Mesh::Vertex_index, int> idx;
+  {
+    int k = 0;
+    for (Mesh::Vertex_index vi : m.vertices()) {
+      idx[vi] = (int)(std::lower_bound(sorted.begin(), sorted.end(), pv[k]) - sorted.begin());
+      k++;
+    }
+  }
+  const int nv = (int)sorted.size();
+  std::vector<QV> q(nv);
+  for (int i = 0; i < nv; i++) q[i] = {Q(sorted[i][0]), Q(sorted[i][1]), Q(sorted[i][2])};
+  struct Facet { QV n; std::vector<int> v; QV area; };
+  std::vector<Facet> fac;
+  for (Mesh::Face_index f : m.faces()) {
+    int t[3], j = 0;
+    for (Mesh::Vertex_index vi : CGAL::vertices_around_face(m.halfedge(f), m)) if (j < 3) t[j++] = idx[vi];
+    if (j != 3) return -1;
+    QV n = qcross(qsub(q[t[1]], q[t[0]]), qsub(q[t[2]], q[t[0]]));
+    int g = -1;
+    for (size_t a = 0; a < fac.size() && g < 0; a++) {
+      QV c = qcross(fac[a].n, n);
+      if (c.x == 0 && c.y == 0 && c.z == 0 && qdot(fac[a].n, n) > 0) g = (int)a;
+    }
+    if (g < 0) { fac.push_back({n, {}, {0, 0, 0}}); g = (int)fac.size() - 1; }
+    for (int k = 0; k < 3; k++) fac[g].v.push_back(t[k]);
+    fac[g].area = {fac[g].area.x + n.x, fac[g].area.y + n.y, fac[g].area.z + n.z};
+  }
+  for (Facet &F : fac) { std::sort(F.v.begin(), F.v.end()); F.v.erase(std::unique(F.v.begin(), F.v.end()), F.v.end()); }
+  std::sort(fac.begin(), fac.end(), [](const Facet &a, const Facet &b) { return a.v < b.v; });
+  // fans, counter-clockwise seen from outside (around the facet's normal)
+  std::vector<int> tri;
+  for (const Facet &F : fac) {
+    double nd[3] = {F.n.x.get_d(), F.n.y.get_d(), F.n.z.get_d()}, c[3] = {0, 0, 0};
+    for (int v : F.v) for (int k = 0; k < 3; k++) c[k] += sorted[v][k] / F.v.size();
+    double u[3] = {sorted[F.v[0]][0] - c[0], sorted[F.v[0]][1] - c[1], sorted[F.v[0]][2] - c[2]};
+    double w[3] = {nd[1] * u[2] - nd[2] * u[1], nd[2] * u[0] - nd[0] * u[2], nd[0] * u[1] - nd[1] * u[0]};
+    std::vector<std::pair<double, int>> ang;
+    for (int v : F.v) {
+      double d[3] = {sorted[v][0] - c[0], sorted[v][1] - c[1], sorted[v][2] - c[2]};
+      double a = std::atan2(d[0] * w[0] + d[1] * w[1] + d[2] * w[2], d[0] * u[0] + d[1] * u[1] + d[2] * u[2]);
+      ang.push_back({v == F.v[0] ? -10.0 : a, v});
+    }
+    std::sort(ang.begin(), ang.end());
+    for (size_t k = 1; k + 1 < ang.size(); k++) {
+      int a = ang[0].second, b = ang[k].second, cc = ang[k + 1].second;
+      QV n = qcross(qsub(q[b], q[a]), qsub(q[cc], q[a]));
+      if (qdot(n, F.n) < 0) std::swap(b, cc);
+      tri.push_back(a); tri.push_back(b); tri.push_back(cc);
+    }
+  }
+  Q vol = 0;
+  for (size_t k = 0; k < tri.size(); k += 3) {
+    QV a = qsub(q[tri[k]], q[0]), b = qsub(q[tri[k + 1]], q[0]), c = qsub(q[tri[k + 2]], q[0]);
+    vol += qdot(a, qcross(b, c));
+  }
+  h->volume = std::fabs(Q(vol / 6).get_d());
+  double area = 0;
+  for (const Facet &F : fac) area += 0.5 * std::sqrt(qdot(F.area, F.area).get_d());
+  h->area = area;
+  h->nv = nv;
+  h->nf = (int)tri.size() / 3;
+  h->v = (double *)std::malloc(sizeof(double) * 3 * (nv ? nv : 1));
+  h->f = (int *)std::malloc(sizeof(int) * (tri.empty() ? 1 : tri.size()));
+  if (!h->v || !h->f) return -2;
+  for (int i = 0; i < nv; i++) for (int k = 0; k < 3; k++) h->v[3 * i + k] = sorted[i][k];
+  for (size_t k = 0; k < tri.size(); k++) h->f[k] = tri[k];
+  return 0;
+}
 
 // principal axes of the centred points: singular values s[3], axes V (columns)
 static void principal(const double *pts, int n, double c[3], double s[3], double V[9]) {
@@ -74,26 +164,8 @@ extern "C" int fc_hull3(const double *pts, int n, fc_hull *h, char *err, size_t 
       for (int i = 0; i < n; i++) in.push_back(P3(pts[3 * i], pts[3 * i + 1], pts[3 * i + 2]));
       Mesh m;
       CGAL::convex_hull_3(in.begin(), in.end(), m);
-      h->volume = CGAL::Polygon_mesh_processing::volume(m);
-      h->area = CGAL::Polygon_mesh_processing::area(m);
-      std::map<Mesh::Vertex_index, int> idx;
-      h->nv = (int)m.number_of_vertices();
-      h->nf = (int)m.number_of_faces();
-      h->v = (double *)std::malloc(sizeof(double) * 3 * (h->nv ? h->nv : 1));
-      h->f = (int *)std::malloc(sizeof(int) * 3 * (h->nf ? h->nf : 1));
-      if (!h->v || !h->f) { fc_hull_free(h); std::snprintf(err, errsz, "out of memory"); return -1; }
-      int k = 0;
-      for (Mesh::Vertex_index vi : m.vertices()) {
-        const P3 &p = m.point(vi);
-        h->v[3 * k] = p.x(); h->v[3 * k + 1] = p.y(); h->v[3 * k + 2] = p.z();
-        idx[vi] = k++;
-      }
-      int fi = 0;
-      for (Mesh::Face_index f : m.faces()) {
-        int j = 0;
-        for (Mesh::Vertex_index vi : CGAL::vertices_around_face(m.halfedge(f), m)) if (j < 3) h->f[3 * fi + j++] = idx[vi];
-        fi++;
-      }
+      int r = canonical_hull(m, h);
+      if (r) { fc_hull_free(h); std::snprintf(err, errsz, r == -2 ? "out of memory" : "the hull has a face that is not a triangle"); return -1; }
       return 0;
     }
     // flat sets: the extreme points in the set's own plane or line

@@ -28,6 +28,7 @@ int test_dyn_group(int *ntests);
 int test_params_group(int *ntests);
 int test_cli_group(int *ntests);
 int test_analysis_group(int *ntests);
+int test_reports_group(int *ntests);
 
 #define FC_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
 

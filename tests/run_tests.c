@@ -1,12 +1,19 @@
-/* run_tests.c: every test group, then one summary line "N passed, N failed". */
+/* run_tests.c: every test group (or only those named on the command line), then one summary
+ * line "N passed, N failed". */
 #include "fc_test.h"
 
-int main(void) {
-  int (*groups[])(int *) = {test_forms_group, test_energy_group, test_params_group, test_solver_group, test_cli_group, test_analysis_group, test_dyn_group};
+int main(int argc, char **argv) {
+  struct { const char *name; int (*run)(int *); } groups[] = {
+      {"forms", test_forms_group},   {"energy", test_energy_group},     {"params", test_params_group},
+      {"solver", test_solver_group}, {"cli", test_cli_group},           {"analysis", test_analysis_group},
+      {"reports", test_reports_group}, {"dyn", test_dyn_group}};
   int total = 0, failed = 0;
   for (int g = 0; g < FC_N(groups); g++) {
+    int want = argc < 2;
+    for (int a = 1; a < argc; a++) if (!strcmp(argv[a], groups[g].name)) want = 1;
+    if (!want) continue;
     int n = 0;
-    failed += groups[g](&n);
+    failed += groups[g].run(&n);
     total += n;
   }
   printf("\nall groups: %d passed, %d failed\n", total - failed, failed);
