@@ -522,26 +522,43 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
     fc_net_energy(m, &ld, d, v, g, NULL, &o);
     int changed = 0, worst = -1;
     double wexcess = 0;
-    for (int j = 0; j < FC_NJ; j++) {
-      double ts = m->fric_c[j] + m->fric_mus[j] * crossing_tension(m, &o, j);
-      if (stuck[j]) {
-        double excess = fabs(g[j]) - ts; /* the lock must apply g_j; friction can give ts */
-        int at_stop = (v[j] <= m->qmin[j] + 1e-12 && g[j] > 0) || (v[j] >= m->qmax[j] - 1e-12 && g[j] < 0);
-        if (j == FC_AB && m->ab_coupling && !stuck[FC_MCP] && fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9 && v[FC_AB] != 0) {
-          /* held by friction on the flexion-dependent limit: the MCP flexing pushes it inward
-             through the collateral ligaments (the row), so it slides with kinetic friction */
-          stuck[j] = 0; dir[j] = v[FC_AB] > 0 ? -1 : 1;
-          tauf[j] = -dir[j] * (m->fric_c[j] + m->fric_muk[j] * crossing_tension(m, &o, j));
-          changed = 1;
-          continue;
+    /* the flexion-dependent ab-ad limit, when ab rides it above the MCP angle of full range: the
+       row a . q <= b, a = (sign ab, c), couples the locks of ab and MCP through its reaction
+       lambda >= 0 (the collateral ligaments push ab inward and the MCP toward extension) */
+    double ts[FC_NJ], L[FC_NJ], a_ab = 0, a_m = 0, lam = 0;
+    int row = m->ab_coupling && v[FC_AB] != 0 && v[FC_MCP] > m->ab_full_mcp && fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9;
+    for (int j = 0; j < FC_NJ; j++) { ts[j] = m->fric_c[j] + m->fric_mus[j] * crossing_tension(m, &o, j); L[j] = g[j]; }
+    if (row) {
+      a_ab = v[FC_AB] > 0 ? 1 : -1;
+      a_m = (fc_ab_limit(m, m->ab_full_mcp) - m->ab_end_lim) / (m->ab_end_mcp - m->ab_full_mcp);
+      if (stuck[FC_AB] && stuck[FC_MCP]) {
+        /* both held: the lambda that best keeps both locks within static friction (the ends of
+           the two feasible intervals are the candidates) */
+        double cand[5] = {0, (ts[FC_AB] - g[FC_AB]) / a_ab, (-ts[FC_AB] - g[FC_AB]) / a_ab, (ts[FC_MCP] - g[FC_MCP]) / a_m, (-ts[FC_MCP] - g[FC_MCP]) / a_m};
+        double bestx = INFINITY;
+        for (int c = 0; c < 5; c++) {
+          if (!(cand[c] >= 0)) continue;
+          double e1 = fabs(g[FC_AB] + cand[c] * a_ab) - ts[FC_AB], e2 = fabs(g[FC_MCP] + cand[c] * a_m) - ts[FC_MCP];
+          double x = e1 > e2 ? e1 : e2;
+          if (x < bestx - 1e-12) { bestx = x; lam = cand[c]; }
         }
+      } else if (stuck[FC_AB]) {
+        /* the MCP slides against the row: its reaction from the MCP's equation */
+        lam = -(g[FC_MCP] - tauf[FC_MCP]) / a_m;
+        if (lam < 0) lam = 0;
+      }
+      if (stuck[FC_AB]) L[FC_AB] = g[FC_AB] + lam * a_ab;
+      if (stuck[FC_MCP]) L[FC_MCP] = g[FC_MCP] + lam * a_m;
+    }
+    for (int j = 0; j < FC_NJ; j++) {
+      if (stuck[j]) {
+        double excess = fabs(L[j]) - ts[j]; /* the lock must apply L_j; friction can give ts */
+        int at_stop = (v[j] <= m->qmin[j] + 1e-12 && L[j] > 0) || (v[j] >= m->qmax[j] - 1e-12 && L[j] < 0);
         if (excess > 1e-9 && !at_stop && excess > wexcess) { wexcess = excess; worst = j; }
-      } else if ((v[j] - vprev[j]) * dir[j] < -1e-12) {
-        if ((j == FC_AB && m->ab_coupling && fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9 && fabs(v[FC_AB]) < fabs(vprev[FC_AB])) || round >= 20) {
+      } else if ((v[j] - vprev[j]) * dir[j] < -1e-9) {
+        if (j == FC_AB && row && fabs(v[FC_AB]) < fabs(vprev[FC_AB])) {
           /* on the flexion-dependent limit and pushed inward by it: it slides that way, kinetic
-             friction against that motion. After 20 rounds of sticking and releasing the same
-             joints (the coupled limit passes torque between ab and MCP, which the per-joint
-             static check does not see), every slipping joint is let slide the way it goes. */
+             friction against that motion */
           dir[j] = -dir[j];
           tauf[j] = -dir[j] * (m->fric_c[j] + m->fric_muk[j] * crossing_tension(m, &o, j));
           changed = 1;
@@ -552,12 +569,12 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
     }
     if (worst >= 0) {
       /* release the most overloaded joint first: releasing one changes the others' loads */
-      stuck[worst] = 0; dir[worst] = g[worst] > 0 ? -1 : 1;
+      stuck[worst] = 0; dir[worst] = L[worst] > 0 ? -1 : 1;
       tauf[worst] = -dir[worst] * (m->fric_c[worst] + m->fric_muk[worst] * crossing_tension(m, &o, worst));
       changed = 1;
     }
     if (!changed) {
-      for (int j = 0; j < FC_NJ; j++) if (stuck[j]) tauf[j] = g[j]; /* static friction holds the joint */
+      for (int j = 0; j < FC_NJ; j++) if (stuck[j]) tauf[j] = L[j]; /* static friction holds the joint */
       return FC_CONVERGED;
     }
   }
