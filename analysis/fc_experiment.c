@@ -325,7 +325,7 @@ static int x_excursion(xctx *x) {
         }
       if (t == 0) {
         const char *lt[6] = {"ab", "MCP", "PIP", "DIP", "solid: no friction", "dashed: friction"};
-        int lc[6] = {joint_color[0], joint_color[1], joint_color[2], joint_color[3], FC_C_BLACK, FC_C_BLACK}, lk[6] = {0, 0, 0, 0, 0, 1};
+        int lc[6] = {joint_color[0], joint_color[1], joint_color[2], joint_color[3], FC_C_BLACK, FC_C_BLACK}, lk[6] = {0, 0, 0, 0, 0, 3};
         fc_plot_legend(&p, 6, lt, lc, lk, 2);
       }
     }
@@ -436,9 +436,9 @@ static int x_multi(xctx *x) {
         char title[96];
         snprintf(title, sizeof title, "%s: %s", x->m[i].name, fc_joint_name[jj]);
         fc_plot_panel(&p, 0, 6, lo - 3, hi + 3, 0, "level", "angle (deg)", title);
-        const char *lt[3];
+        const char *lt[5];
         char names[3][32];
-        int lc[3], lk[3];
+        int lc[5], lk[5];
         for (int k = 0; k < per; k++) {
           int o = st * 3 + k;
           for (int fr = 0; fr < 2; fr++) {
@@ -451,7 +451,9 @@ static int x_multi(xctx *x) {
           order_name(o, names[k], sizeof names[k]);
           lt[k] = names[k]; lc[k] = ocol[k]; lk[k] = 0;
         }
-        if (jj == 1) fc_plot_legend(&p, per, lt, lc, lk, 1);
+        lt[per] = "no friction"; lc[per] = FC_C_BLACK; lk[per] = 0;
+        lt[per + 1] = "friction"; lc[per + 1] = FC_C_BLACK; lk[per + 1] = 3;
+        if (jj == 1) fc_plot_legend(&p, per + 2, lt, lc, lk, 1);
       }
       char file[96];
       snprintf(file, sizeof file, "multi_%s_set%d.png", x->m[i].name, st + 1);
@@ -711,7 +713,7 @@ static int x_pinch(xctx *x) {
       fc_plot_line(&p, nl + 1, T[i][sc], Fn[i][sc], scol[sc], 2, i > 0);
       fc_plot_points(&p, nl + 1, T[i][sc], Fn[i][sc], scol[sc], 0.6);
       snprintf(names[nl2], sizeof names[nl2], "%s, FDS arms x%.1f", x->m[i].name, scale[sc]);
-      lt[nl2] = names[nl2]; lc[nl2] = scol[sc]; lk[nl2++] = i > 0 ? 1 : 0;
+      lt[nl2] = names[nl2]; lc[nl2] = scol[sc]; lk[nl2++] = i > 0 ? 3 : 0;
     }
   fc_plot_legend(&p, nl2, lt, lc, lk, 2);
   if (plot_end(x, &p, "pinch.png", -1)) return 3;

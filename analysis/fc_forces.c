@@ -40,7 +40,7 @@ static int locked_tau(const fc_model *m, const double q[FC_NJ], const double t[F
 
 /* the compliant definition's truth: the fingertip in contact at q, tensions t as hanging weights,
    joints free against their springs (resting at q): the tared force, base frame */
-static int contact_force(const fc_model *m, const fc_forces_opts *o, const double t[FC_NT], double f[3], double q_out[FC_NJ]) {
+int fc_forces_contact_state(const fc_model *m, const fc_forces_opts *o, const double t[FC_NT], fc_state *st) {
   fc_load ld;
   fc_load_init(m, &ld);
   memcpy(ld.q_ref, o->q, sizeof ld.q_ref);
@@ -49,8 +49,12 @@ static int contact_force(const fc_model *m, const fc_forces_opts *o, const doubl
   ld.k_env = o->k_env;
   for (int i = 0; i < FC_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
   fc_load_prepare(m, &ld);
+  return fc_solve(m, &ld, 0, st) == FC_CONVERGED ? 0 : -1;
+}
+
+static int contact_force(const fc_model *m, const fc_forces_opts *o, const double t[FC_NT], double f[3], double q_out[FC_NJ]) {
   fc_state st;
-  if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) return -1;
+  if (fc_forces_contact_state(m, o, t, &st)) return -1;
   memcpy(f, st.ft_base, sizeof(double) * 3);
   if (q_out) memcpy(q_out, st.v, sizeof(double) * FC_NJ);
   return 0;
@@ -80,8 +84,10 @@ static void null_of_J(const double J[3][FC_NJ], double n[FC_NJ]) {
 static int pinv_J(const double J[3][FC_NJ], double P[3][FC_NJ]) {
   double A[3][3], B[3][3];
   for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) { double s = 0; for (int k = 0; k < FC_NJ; k++) s += J[a][k] * J[b][k]; A[a][b] = s; }
-  double d = det3(A);
-  if (fabs(d) < 1e-12) return -1;
+  double d = det3(A), tr = A[0][0] + A[1][1] + A[2][2];
+  /* singular relative to the Jacobian's own scale: det(J J^T) is the product of the squared
+     singular values, tr^3 bounds it; below 1e-15 of that the straight finger's rank 2 shows */
+  if (!(fabs(d) > 1e-15 * tr * tr * tr)) return -1;
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < 3; b++) {
       int a1 = (b + 1) % 3, a2 = (b + 2) % 3, b1 = (a + 1) % 3, b2 = (a + 2) % 3;
@@ -270,20 +276,10 @@ static int finish_set(fc_fset *s, const double R[9], char *err, size_t errsz) {
   return fc_hull3(s->verts, s->nverts, &s->hull, err, errsz);
 }
 
-int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz) {
-  memset(r, 0, sizeof *r);
-  r->opt = *o;
-  fc_kin k;
-  fc_kin_eval(m, o->q, &k);
-  memcpy(r->J, k.J, sizeof r->J);
-  memcpy(r->R, k.R, sizeof r->R);
-  double t0[FC_NT];
-  /* the linearisation point is uniform t_lin whatever the bounds: the maps are the finger's at
-     this posture, the bounds only the box they are applied to (so a smaller box, a removed
-     tendon, can never give a larger set) */
-  for (int i = 0; i < FC_NT; i++) t0[i] = o->t_lin;
-
-  // static: the locked network's torque map (piecewise linear; exact in the slack pattern at t0)
+/* the locked network's torque map at the posture, tau(t) = M t + tau_off (piecewise linear; exact
+   in the slack pattern at t0) */
+static int torque_map(const fc_model *m, const fc_forces_opts *o, const double t0[FC_NT], fc_forces *r, char *err, size_t errsz) {
+  /* computed even where the static set is undefined (the design LPs use it) */
   double tau0[FC_NJ];
   if (locked_tau(m, o->q, t0, tau0)) { snprintf(err, errsz, "the locked network did not converge at the linearisation point"); return -1; }
   for (int i = 0; i < FC_NT; i++) {
@@ -293,16 +289,21 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
     if (locked_tau(m, o->q, t1, tau1)) { snprintf(err, errsz, "the locked network did not converge"); return -1; }
     for (int j = 0; j < FC_NJ; j++) r->M[j][i] = (tau1[j] - tau0[j]) / h;
   }
-  double tau_off[FC_NJ];
+  double *tau_off = r->tau_off;
   for (int j = 0; j < FC_NJ; j++) {
     double s = tau0[j];
     for (int i = 0; i < FC_NT; i++) s -= r->M[j][i] * t0[i];
     tau_off[j] = s + (o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0);
-    r->tau_off[j] = tau_off[j];
   }
+  return 0;
+}
+
+/* the static set: J^T f = M t + tau_off, f = P tau on the range of J^T, one equality on t */
+static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz) {
+  const double *tau_off = r->tau_off;
   double n[FC_NJ], P[3][FC_NJ];
   null_of_J(r->J, n);
-  if (pinv_J(r->J, P)) { snprintf(err, errsz, "the fingertip Jacobian is singular at this posture"); return -1; }
+  pinv_J(r->J, P);
   fc_fmap *sm = &r->stat.map;
   memcpy(sm->tlo, o->tlo, sizeof sm->tlo);
   memcpy(sm->thi, o->thi, sizeof sm->thi);
@@ -334,6 +335,29 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
     if (dev > r->stat.check_dev) r->stat.check_dev = dev;
   }
 
+  return 0;
+}
+
+int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz) {
+  memset(r, 0, sizeof *r);
+  r->opt = *o;
+  fc_kin k;
+  fc_kin_eval(m, o->q, &k);
+  memcpy(r->J, k.J, sizeof r->J);
+  memcpy(r->R, k.R, sizeof r->R);
+  double t0[FC_NT];
+  /* the linearisation point is uniform t_lin whatever the bounds: the maps are the finger's at
+     this posture, the bounds only the box they are applied to (so a smaller box, a removed
+     tendon, can never give a larger set) */
+  for (int i = 0; i < FC_NT; i++) t0[i] = o->t_lin;
+
+  double Pchk[3][FC_NJ];
+  r->stat_undefined = !o->compliant_only && pinv_J(r->J, Pchk) != 0;
+  if (r->stat_undefined) r->stat.hull.dim = -1;
+  if (!o->compliant_only) {
+    if (torque_map(m, o, t0, r, err, errsz)) return -1;
+    if (!r->stat_undefined && static_set(m, o, r, err, errsz)) return -1;
+  }
   // compliant: tangent of the full contact steady state at t0, through the tare
   double f0[3], fp[3], fm_[3];
   if (contact_force(m, o, t0, f0, r->q_reached)) { snprintf(err, errsz, "the contact steady state did not converge at the linearisation point"); return -1; }

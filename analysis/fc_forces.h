@@ -35,6 +35,7 @@ typedef struct {
   int have_target;              /* least-effort tensions for this force (base frame, N) */
   double target[3];
   int linear_only;              /* skip the full model at the corners and samples (maps, designs) */
+  int compliant_only;           /* skip the static set (maps of the compliant set) */
 } fc_forces_opts;
 
 /* the LP figures every output shows, computed once per set */
@@ -67,12 +68,16 @@ typedef struct {
   int n_nonlinear;
   double *nl_forces;            /* n_nonlinear x 3 */
   double lin_step_check;        /* |G(h) - G(10 h)|, the finite-difference check of G (N/N) */
+  int stat_undefined;           /* the static set does not exist here: J has rank 2 (a straight finger) */
 } fc_forces;
 
 /* the whole analysis at one posture; 0, or -1 with message */
 int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz);
 void fc_forces_free(fc_forces *r);
 void fc_forces_opts_default(const fc_model *m, fc_forces_opts *o);
+/* the compliant definition's steady state: the tip in contact at o->q, tensions t as hanging
+   weights, joint springs resting at the posture; 0 or -1 (not converged) */
+int fc_forces_contact_state(const fc_model *m, const fc_forces_opts *o, const double t[FC_NT], fc_state *st);
 
 /* LPs over the tension box (GLPK); each returns 0 optimal, 1 infeasible, -1 error */
 /* max d . f */

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "fc_io.h"
+#include "fc_render.h"
 #include "fc_plot.h"
 
 /* ------------------------------------------------------------------ tables */
@@ -294,13 +295,14 @@ void fc_forces_json(FILE *f, const fc_model *m, const fc_forces *r) {
   fprintf(f, " \"compliant\": ");
   json_set(f, m, r, 0);
   fprintf(f, ",\n \"static\": ");
-  json_set(f, m, r, 1);
+  if (r->stat_undefined) fprintf(f, "null, \"static_undefined\": \"the fingertip Jacobian has rank 2 at this posture (J^T f = tau has no solution for a general tau)\"");
+  else json_set(f, m, r, 1);
   fprintf(f, "}\n");
 }
 
 int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, const char *name, char *err, size_t errsz) {
   char sub[1100], p[1200];
-  for (int mode = 0; mode < 2; mode++) {
+  for (int mode = 0; mode < 2 - r->stat_undefined; mode++) {
     snprintf(sub, sizeof sub, "%s/%s", dir, mode ? "static" : "compliant");
     if (fc_outdir_prepare(sub, 1, err, errsz)) return -1;
     if (write_mode_tables(m, r, mode, sub, err, errsz)) return -1;
@@ -317,6 +319,20 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   fprintf(o.f, "# full-model contact steady states at the box corners and at Sobol samples (tared, base frame)\nfx_N,fy_N,fz_N\n");
   for (int i = 0; i < r->n_nonlinear; i++) fprintf(o.f, "%.9g,%.9g,%.9g\n", r->nl_forces[3 * i], r->nl_forces[3 * i + 1], r->nl_forces[3 * i + 2]);
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  // the posture, drawn at the linearisation point (every tension at t_lin, tip in contact)
+  int drawn = 0;
+  {
+    double t0[FC_NT];
+    for (int i = 0; i < FC_NT; i++) t0[i] = r->opt.t_lin;
+    fc_state st;
+    if (fc_forces_contact_state(m, &r->opt, t0, &st) == 0) {
+      char title[96];
+      snprintf(title, sizeof title, "%s, all %g N", name, r->opt.t_lin);
+      fc_render_opts ro = {title, st.f_base, 0};
+      if (fc_render_png(m, &st.net, st.v, &ro, fc_path(p, sizeof p, dir, "posture.png"), err, errsz)) return -1;
+      drawn = 1;
+    }
+  }
   // report
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   FILE *f = o.f;
@@ -328,26 +344,33 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   fprintf(f, ". Forces are what the finger exerts on the environment, tared, in N.\n\n");
   fprintf(f, "| | compliant (%s, k_env %g N/mm%s) | static (J^T f = tau(t)%s) |\n|---|---|---|\n", fc_contact_name[r->opt.contact], r->opt.k_env,
           r->opt.contact == FC_CONTACT_WELD ? ", k_rot 5e4 N mm/rad" : "", r->opt.passive ? ", passive torques included" : "");
-  fprintf(f, "| dimension | %d | %d |\n", r->compliant.hull.dim, r->stat.hull.dim);
-  fprintf(f, "| volume (N^3) | %.4g | %.4g |\n| surface area (N^2; the polygon's area when flat) | %.4g | %.4g |\n", r->compliant.hull.volume, r->stat.hull.volume, r->compliant.hull.area, r->stat.hull.area);
-  fprintf(f, "| hull vertices / facets | %d / %d | %d / %d |\n", r->compliant.hull.nv, r->compliant.hull.nf, r->stat.hull.nv, r->stat.hull.nf);
+  const int U = r->stat_undefined;
+  if (U) fprintf(f, "| the static set | (see the left) | **undefined here**: the fingertip Jacobian has rank 2 (the straight finger), so J^T f = tau has no solution for a general tau |\n");
+  char b1[64];
+#define SCOL(...) (U ? "-" : (snprintf(b1, sizeof b1, __VA_ARGS__), b1))
+  fprintf(f, "| dimension | %d | %s |\n", r->compliant.hull.dim, SCOL("%d", r->stat.hull.dim));
+  fprintf(f, "| volume (N^3) | %.4g | %s |\n", r->compliant.hull.volume, SCOL("%.4g", r->stat.hull.volume));
+  fprintf(f, "| surface area (N^2; the polygon's area when flat) | %.4g | %s |\n", r->compliant.hull.area, SCOL("%.4g", r->stat.hull.area));
+  fprintf(f, "| hull vertices / facets | %d / %d | %s |\n", r->compliant.hull.nv, r->compliant.hull.nf, SCOL("%d / %d", r->stat.hull.nv, r->stat.hull.nf));
   const fc_forces_summary s0 = r->compliant.sum, s1 = r->stat.sum;
   for (int k = 0; k < 6; k++) {
     fprintf(f, "| max strictly %s (distal frame) | ", fc_strict_name[k]);
     if (s0.strict_ok[k]) fprintf(f, "%.4g", s0.strict[k]); else fprintf(f, "infeasible");
     fprintf(f, " | ");
-    if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]); else fprintf(f, "infeasible");
+    if (U) fprintf(f, "-");
+    else if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]); else fprintf(f, "infeasible");
     fprintf(f, " |\n");
   }
-  fprintf(f, "| largest deviation of the linear map from the full model at its vertices (N) | %.3g (box corners) | %.3g (network re-solved at each vertex) |\n\n",
-          r->compliant.check_dev, r->stat.check_dev);
+  fprintf(f, "| largest deviation of the linear map from the full model at its vertices (N) | %.3g (box corners) | %s |\n\n",
+          r->compliant.check_dev, SCOL("%.3g (network re-solved at each vertex)", r->stat.check_dev));
+#undef SCOL
   if (r->opt.have_target) {
     fprintf(f, "Least-effort tensions for the fingertip force (%.4g, %.4g, %.4g) N (base frame), GLPK:\n\n| definition | objective | value |", r->opt.target[0], r->opt.target[1], r->opt.target[2]);
     for (int t = 0; t < FC_NT; t++) fprintf(f, " %s (N) |", fc_tendon_name[t]);
     fprintf(f, "\n|---|---|---|");
     for (int t = 0; t < FC_NT; t++) fprintf(f, "---|");
     fprintf(f, "\n");
-    for (int mode = 0; mode < 2; mode++)
+    for (int mode = 0; mode < 2 - U; mode++)
       for (int w = 0; w < 2; w++) {
         double v, t[FC_NT];
         int st = fc_fmap_min_effort(mode ? &r->stat.map : &r->compliant.map, r->opt.target, m->fmax, w, &v, t);
@@ -367,13 +390,14 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
     for (int t = 0; t < FC_NT; t++) fprintf(f, "%9.5f ", r->compliant.map.F[c][t]);
     fprintf(f, "  f0 %.3g\n", r->compliant.map.f0[c]);
   }
+  if (drawn) fprintf(f, "\n![the finger at the linearisation point, every tendon at %g N, in contact](posture.png)\n", r->opt.t_lin);
   fprintf(f, "\nPosture reached under the pin at the linearisation point (deg): %.2f %.2f %.2f %.2f (a pinned four-joint finger drifts along its folding motion).\n",
           r->q_reached[0] * 180 / M_PI, r->q_reached[1] * 180 / M_PI, r->q_reached[2] * 180 / M_PI, r->q_reached[3] * 180 / M_PI);
   fprintf(f, "Finite-difference check of G (steps 0.01 and 0.1 N): largest difference %.2g N/N.\n\n", r->lin_step_check);
   fprintf(f, "Nonlinear set: %d full-model steady states (64 box corners and Sobol samples of the box): volume %.4g N^3, %.3g times the zonotope's.\n\n",
           r->n_nonlinear, r->nonlinear.volume, r->compliant.hull.volume > 0 ? r->nonlinear.volume / r->compliant.hull.volume : NAN);
   fprintf(f, "![compliant projections](compliant/projections.png)\n\n![compliant 3-D](compliant/view3d.png)\n\n");
-  fprintf(f, "![static projections](static/projections.png)\n\n![static 3-D](static/view3d.png)\n\n");
+  if (!r->stat_undefined) fprintf(f, "![static projections](static/projections.png)\n\n![static 3-D](static/view3d.png)\n\n");
   fprintf(f, "Tables: `compliant/` and `static/` each hold vertices.csv, facets.csv, polytope.obj, directions.csv; nonlinear_forces.csv; summary.json.\n");
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   return 0;

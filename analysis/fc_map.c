@@ -69,6 +69,7 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
     o.q[FC_AB] = 0; o.q[FC_MCP] = mcp * DEG; o.q[FC_PIP] = pip * DEG; o.q[FC_DIP] = dip * DEG;
     o.nsamples = 0;
     o.linear_only = 1;
+    o.compliant_only = !use_static;
     o.threads = 1;
     o.have_target = 0;
     fc_forces f;

@@ -526,7 +526,7 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
        row a . q <= b, a = (sign ab, c), couples the locks of ab and MCP through its reaction
        lambda >= 0 (the collateral ligaments push ab inward and the MCP toward extension) */
     double ts[FC_NJ], L[FC_NJ], a_ab = 0, a_m = 0, lam = 0;
-    int row = m->ab_coupling && v[FC_AB] != 0 && v[FC_MCP] > m->ab_full_mcp && fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9;
+    int row = m->ab_coupling && v[FC_AB] != 0 && v[FC_MCP] >= m->ab_full_mcp - 1e-9 && fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9;
     for (int j = 0; j < FC_NJ; j++) { ts[j] = m->fric_c[j] + m->fric_mus[j] * crossing_tension(m, &o, j); L[j] = g[j]; }
     if (row) {
       a_ab = v[FC_AB] > 0 ? 1 : -1;

@@ -147,9 +147,9 @@ void fc_plot_legend(fc_plot *p, int n, const char *const *text, const int *color
   fc_plot_line(p, 5, bx, by, FC_C_BLACK, 1, 0);
   for (int i = 0; i < n; i++) {
     double yc = by1 - 0.015 * H - lh * (i + 0.5), xs = bx0 + 0.02 * W;
-    if (kind[i] == 0) {
+    if (kind[i] == 0 || kind[i] == 3) {
       double lx[2] = {xs, xs + sw}, ly[2] = {yc, yc};
-      fc_plot_line(p, 2, lx, ly, color[i], 2, 0);
+      fc_plot_line(p, 2, lx, ly, color[i], 2, kind[i] == 3);
     } else if (kind[i] == 1) {
       double px[1] = {xs + 0.5 * sw}, py[1] = {yc};
       fc_plot_points(p, 1, px, py, color[i], 0.8);

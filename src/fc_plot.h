@@ -24,7 +24,7 @@ void fc_plot_blank_panel(fc_plot *p, const char *title);
 void fc_plot_points(fc_plot *p, int n, const double *x, const double *y, int color, double size);
 void fc_plot_line(fc_plot *p, int n, const double *x, const double *y, int color, double width, int dashed);
 void fc_plot_fill(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b);
-/* a legend inside the panel; kind 0 line, 1 point, 2 filled box; corner 0 top-right,
+/* a legend inside the panel; kind 0 line, 1 point, 2 filled box, 3 dashed line; corner 0 top-right,
    1 bottom-right, 2 top-left, 3 bottom-left */
 void fc_plot_legend(fc_plot *p, int n, const char *const *text, const int *color, const int *kind, int corner);
 /* the corner of the panel [x0,x1]x[y0,y1] with the fewest points, for the legend; *count (when

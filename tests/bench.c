@@ -15,6 +15,7 @@
 
 #include "fc_dyn.h"
 #include "fc_forces.h"
+#include "fc_map.h"
 #include "fc_reach.h"
 
 static double now(void) {
@@ -164,6 +165,20 @@ int main(int argc, char **argv) {
     printf("bench: reach_solves_per_s_2t %.0f 1/s\n", 100000 / t2t);
     printf("bench: reach_1e5_s %.2f s\n", t2t);
     printf("bench: nonlinear_1e4_s %.2f s\n", tnl);
+    /* the force-capability map, default 25 x 23 grid, on 1 and 2 threads (issue 4: < 1 min on 2) */
+    fc_forces_opts mo;
+    fc_forces_opts_default(&m, &mo);
+    fc_map mp;
+    double tm[2];
+    for (int th = 1; th <= 2; th++) {
+      t1 = now();
+      if (fc_map_run(&m, &mo, -30, 90, 0, 110, 5, 0, 2.0 / 3.0, 0, 0, th, &mp, err, sizeof err)) { printf("map failed: %s\n", err); return 1; }
+      tm[th - 1] = now() - t1;
+      if (th == 2) printf("\nmap: %d x %d postures, %d failed; %.2f s on 1 thread, %.2f s on 2 (speed-up %.2fx; target < 60 s on 2)\n", mp.nm, mp.np, mp.nfail, tm[0], tm[1], tm[0] / tm[1]);
+      fc_map_free(&mp);
+    }
+    printf("bench: map_25x23_1t_s %.2f s\n", tm[0]);
+    printf("bench: map_25x23_2t_s %.2f s\n", tm[1]);
   }
   fc_model_free(&m);
   return fails || wfails ? 1 : 0;
