@@ -18,7 +18,7 @@ CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declar
            -DFC_POSTURE_DIR='"$(CURDIR)/postures"'
 CXXFLAGS += -std=c++17 $(COMMON) -DCGAL_DISABLE_ROUNDING_MATH_CHECK
 PKGS    := gsl inih plplot libpng
-LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16) -lglpk -lgmpxx -lgmp -lmpfr -lm
+LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16) -lglpk -lgmp -lmpfr -lm
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LD      := $(CXX) -fopenmp
 

@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include <gsl/gsl_fit.h>
+#include <unistd.h>
 
 #include "fc_dyn.h"
 #include "fc_io.h"
@@ -252,8 +253,14 @@ static int x_coupling(xctx *x) {
   for (int i = 0; i < x->nm; i++)
     fprintf(f, "| %s | %d of %d | %.3f | %.3f | %.3f | %.3f |\n", x->m[i].name, nok[i], nf, slope[i][0], slope[i][1], slope[i][2], slope[i][3]);
   fprintf(f, "\n");
-  for (int i = 0; i < x->nm; i++)
+  for (int i = 0; i < x->nm; i++) {
     fprintf(f, "![coupling, %s](coupling_%s/coupling.png)\n\n", x->m[i].name, x->m[i].name);
+    char pf[1100];
+    snprintf(pf, sizeof pf, "%s/coupling_%s/posture_extended.png", x->dir, x->m[i].name);
+    if (access(pf, F_OK) == 0)
+      fprintf(f, "![%s, end of flexion](coupling_%s/posture_flexed.png) ![%s, end of extension](coupling_%s/posture_extended.png)\n\n", x->m[i].name,
+              x->m[i].name, x->m[i].name, x->m[i].name);
+  }
   fprintf(f, "Curves and envelopes: `coupling_SET/curves.csv`, `coupling_SET/envelope.csv`.\n\n");
   return 0;
 }

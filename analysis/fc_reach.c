@@ -14,6 +14,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "fc_io.h"
+#include "fc_render.h"
 #include "fc_plot.h"
 
 static const double D = 180 / M_PI;
@@ -186,6 +187,23 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const 
     free(a); free(b);
     if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "reach.png"), err, errsz)) return -1;
   }
+  /* the most flexed and the most extended steady states (sum of MCP, PIP, DIP), drawn */
+  int ext[2] = {-1, -1};
+  for (int i = 0; i < r->n; i++) {
+    if (r->status[i] != FC_CONVERGED) continue;
+    double s = r->q[FC_NJ * i + 1] + r->q[FC_NJ * i + 2] + r->q[FC_NJ * i + 3];
+    if (ext[0] < 0 || s > r->q[FC_NJ * ext[0] + 1] + r->q[FC_NJ * ext[0] + 2] + r->q[FC_NJ * ext[0] + 3]) ext[0] = i;
+    if (ext[1] < 0 || s < r->q[FC_NJ * ext[1] + 1] + r->q[FC_NJ * ext[1] + 2] + r->q[FC_NJ * ext[1] + 3]) ext[1] = i;
+  }
+  for (int e = 0; e < 2 && ext[0] >= 0; e++) {
+    fc_load ld;
+    fc_load_init(m, &ld);
+    for (int t = 0; t < FC_NT; t++) { ld.in[t].kind = r->excursion ? FC_IN_PULL : FC_IN_WEIGHT; ld.in[t].value = r->in[FC_NT * ext[e] + t]; }
+    fc_state st;
+    if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) continue;
+    fc_render_opts ro = {e ? "most extended sample" : "most flexed sample", NULL, 0};
+    if (fc_render_png(m, &st.net, st.v, &ro, fc_path(p, sizeof p, dir, e ? "posture_extended.png" : "posture_flexed.png"), err, errsz)) return -1;
+  }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) goto bad;
   fprintf(o.f, "# Reachable joint set: %s\n\n", name);
   fc_prov_write(o.f, "    ");
@@ -199,6 +217,7 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const 
   fprintf(o.f, "| fingertip workspace volume | %.4g mm^3 | %.4g mm^3 (2 mm) |\n", r->vol_tip_mm3, r->occ_tip_mm3);
   fprintf(o.f, "| fingertip sagittal area | %.4g mm^2 | %.4g mm^2 (1 mm) |\n\n", r->area_sag_mm2, r->occ_sag_mm2);
   fprintf(o.f, "The occupancy estimate counts grid cells holding a sample: it does not fill in non-convex gaps, and it under-counts where samples are sparse.\n\n![reach](reach.png)\n");
+  if (ext[0] >= 0) fprintf(o.f, "\nThe most flexed and the most extended samples (largest and smallest MCP + PIP + DIP):\n\n![most flexed](posture_flexed.png)\n\n![most extended](posture_extended.png)\n");
   if (fc_out_commit(&o)) goto bad;
   return 0;
 bad:
@@ -260,6 +279,7 @@ int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, d
                     int steps, long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz) {
   memset(c, 0, sizeof *c);
   c->nf = nf; c->steps = steps; c->bin_deg = 2;
+  c->pull_fdp = pull_fdp; c->pull_ed = pull_ed;
   const int per = 2 * (steps + 1);
   c->pip = malloc(sizeof(double) * (size_t)(nf * per));
   c->dip = malloc(sizeof(double) * (size_t)(nf * per));
@@ -422,6 +442,35 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, 
     free(x); free(y);
     if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "coupling.png"), err, errsz)) return -1;
   }
+  /* the nominal finger at the end of each branch, drawn (the same continuation as trace) */
+  int drawn = 0;
+  {
+    fc_load ld;
+    fc_load_init(m, &ld);
+    fc_input a[FC_NT], b[FC_NT], cc[FC_NT];
+    for (int t = 0; t < FC_NT; t++) { a[t] = b[t] = cc[t] = (fc_input){FC_IN_SOFT, 0}; }
+    b[FC_FDP] = (fc_input){FC_IN_PULL, c->pull_fdp};
+    cc[FC_ED] = (fc_input){FC_IN_PULL, c->pull_ed};
+    fc_drive da, db, dc;
+    fc_drive_at(m, a, 1, &da);
+    fc_drive_at(m, b, 1, &db);
+    fc_drive_at(m, cc, 1, &dc);
+    double v[FC_MAXV] = {0};
+    memcpy(v, ld.q_ref, sizeof ld.q_ref);
+    fc_info inf = {0};
+    if (fc_solve_path(m, &ld, &da, &db, NULL, v, &inf) == FC_CONVERGED) {
+      fc_netout no;
+      fc_net_energy(m, &ld, &db, v, NULL, NULL, &no);
+      fc_render_opts ro = {"end of flexion (FDP pulled)", NULL, 0};
+      if (fc_render_png(m, &no, v, &ro, fc_path(p, sizeof p, dir, "posture_flexed.png"), err, errsz)) return -1;
+      if (fc_solve_path(m, &ld, &db, &dc, NULL, v, &inf) == FC_CONVERGED) {
+        fc_net_energy(m, &ld, &dc, v, NULL, NULL, &no);
+        fc_render_opts r2 = {"end of extension (ED pulled)", NULL, 0};
+        if (fc_render_png(m, &no, v, &r2, fc_path(p, sizeof p, dir, "posture_extended.png"), err, errsz)) return -1;
+        drawn = 1;
+      }
+    }
+  }
   int nok = 0;
   for (int i = 0; i < c->nf; i++) nok += c->ok[i];
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) goto bad;
@@ -430,6 +479,7 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, 
   fprintf(o.f, "\n%d virtual fingers of model `%s` (finger 0 nominal; the others with every moment arm and joint stiffness perturbed uniformly, seeded); %d completed the protocol.\n\n", c->nf, m->name, nok);
   fprintf(o.f, "DIP:PIP slope of the flexion branch (least squares): nominal %.3f; population 5%% %.3f, median %.3f, 95%% %.3f.\n\n", c->slope_nominal, c->slope_p5, c->slope_med, c->slope_p95);
   fprintf(o.f, "![coupling](coupling.png)\n\nTables: curves.csv (every finger), envelope.csv (per %.0f-deg PIP bin).\n", c->bin_deg);
+  if (drawn) fprintf(o.f, "\nThe nominal finger at the end of each branch:\n\n![end of flexion](posture_flexed.png)\n\n![end of extension](posture_extended.png)\n");
   if (fc_out_commit(&o)) goto bad;
   return 0;
 bad:

@@ -38,6 +38,7 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const 
 
 typedef struct {
   int nf, steps;
+  double pull_fdp, pull_ed;  /* the protocol, mm */
   double *pip, *dip;     /* nf x 2 branches x (steps+1), rad (NAN where a step failed) */
   int *ok;               /* nf: the finger's protocol converged */
   double bin_deg;

@@ -16,7 +16,6 @@
 #include <map>
 #include <vector>
 
-#include <gmpxx.h>
 
 extern "C" {
 #include "fc_hull.h"
@@ -30,57 +29,85 @@ typedef CGAL::Surface_mesh<P3> Mesh;
 
 // The hull as a canonical polytope. CGAL's convex_hull_3 orders its output by pointer-keyed maps,
 // so the triangles, their order and the triangulation of coplanar facets change from call to call
-// (and with the thread that allocates); their double-precision volume then differs in the last
-// bits. Here: vertices sorted, triangles grouped into facets by their exact (rational) normal
-// direction, each facet re-triangulated as a fan from its smallest vertex, facets sorted; volume
-// and area vectors summed in exact rationals. The result depends on the point set alone.
-typedef mpq_class Q;
-struct QV { Q x, y, z; };
-static QV qsub(const QV &a, const QV &b) { return {a.x - b.x, a.y - b.y, a.z - b.z}; }
-static QV qcross(const QV &a, const QV &b) { return {a.y * b.z - a.z * b.y, a.z * b.x - a.x * b.z, a.x * b.y - a.y * b.x}; }
-static Q qdot(const QV &a, const QV &b) { return a.x * b.x + a.y * b.y + a.z * b.z; }
+// (and with the thread that allocates); the volume summed over them then differs in the last
+// bits. Here: vertices sorted; triangles merged into the polytope's facets where the exact
+// predicate CGAL::coplanar says two neighbours lie in one plane; each facet re-triangulated as a
+// fan from its smallest vertex; facets sorted; volume and area summed in that order. The result
+// depends on the point set alone.
+static int find_root(std::vector<int> &u, int i) {
+  while (u[i] != i) { u[i] = u[u[i]]; i = u[i]; }
+  return i;
+}
 
 static int canonical_hull(const Mesh &m, fc_hull *h) {
   std::vector<std::array<double, 3>> pv;
   for (Mesh::Vertex_index vi : m.vertices()) { const P3 &p = m.point(vi); pv.push_back({p.x(), p.y(), p.z()}); }
   std::vector<std::array<double, 3>> sorted = pv;
   std::sort(sorted.begin(), sorted.end());
-  std::map<Mesh::Vertex_index, int> idx;
+  std::vector<int> vid(m.number_of_vertices() + 1, -1);
   {
     int k = 0;
     for (Mesh::Vertex_index vi : m.vertices()) {
-      idx[vi] = (int)(std::lower_bound(sorted.begin(), sorted.end(), pv[k]) - sorted.begin());
+      vid[(size_t)vi] = (int)(std::lower_bound(sorted.begin(), sorted.end(), pv[k]) - sorted.begin());
       k++;
     }
   }
   const int nv = (int)sorted.size();
-  std::vector<QV> q(nv);
-  for (int i = 0; i < nv; i++) q[i] = {Q(sorted[i][0]), Q(sorted[i][1]), Q(sorted[i][2])};
-  struct Facet { QV n; std::vector<int> v; QV area; };
-  std::vector<Facet> fac;
+  /* faces, and the union of coplanar neighbours */
+  std::vector<std::array<int, 3>> tri3;
+  std::vector<int> fidx(m.number_of_faces() + 1, -1);
   for (Mesh::Face_index f : m.faces()) {
-    int t[3], j = 0;
-    for (Mesh::Vertex_index vi : CGAL::vertices_around_face(m.halfedge(f), m)) if (j < 3) t[j++] = idx[vi];
+    std::array<int, 3> t;
+    int j = 0;
+    for (Mesh::Vertex_index vi : CGAL::vertices_around_face(m.halfedge(f), m)) { if (j < 3) t[j] = vid[(size_t)vi]; j++; }
     if (j != 3) return -1;
-    QV n = qcross(qsub(q[t[1]], q[t[0]]), qsub(q[t[2]], q[t[0]]));
-    int g = -1;
-    for (size_t a = 0; a < fac.size() && g < 0; a++) {
-      QV c = qcross(fac[a].n, n);
-      if (c.x == 0 && c.y == 0 && c.z == 0 && qdot(fac[a].n, n) > 0) g = (int)a;
-    }
-    if (g < 0) { fac.push_back({n, {}, {0, 0, 0}}); g = (int)fac.size() - 1; }
-    for (int k = 0; k < 3; k++) fac[g].v.push_back(t[k]);
-    fac[g].area = {fac[g].area.x + n.x, fac[g].area.y + n.y, fac[g].area.z + n.z};
+    fidx[(size_t)f] = (int)tri3.size();
+    tri3.push_back(t);
   }
-  for (Facet &F : fac) { std::sort(F.v.begin(), F.v.end()); F.v.erase(std::unique(F.v.begin(), F.v.end()), F.v.end()); }
+  std::vector<int> uf(tri3.size());
+  for (size_t i = 0; i < uf.size(); i++) uf[i] = (int)i;
+  for (Mesh::Edge_index e : m.edges()) {
+    Mesh::Halfedge_index h0 = m.halfedge(e), h1 = m.opposite(h0);
+    if (m.is_border(h0) || m.is_border(h1)) continue;
+    const P3 &p = m.point(m.source(h0)), &q = m.point(m.target(h0));
+    const P3 &r = m.point(m.target(m.next(h0))), &t = m.point(m.target(m.next(h1)));
+    if (CGAL::coplanar(p, q, r, t)) {
+      int a = find_root(uf, fidx[(size_t)m.face(h0)]), b = find_root(uf, fidx[(size_t)m.face(h1)]);
+      if (a != b) uf[a] < uf[b] ? uf[b] = a : uf[a] = b;
+    }
+  }
+  std::map<int, std::vector<int>> groups; /* root -> faces */
+  for (size_t i = 0; i < tri3.size(); i++) groups[find_root(uf, (int)i)].push_back((int)i);
+  struct Facet { std::vector<int> v; int face; };
+  std::vector<Facet> fac;
+  for (auto &g : groups) {
+    Facet F;
+    for (int fi : g.second) for (int k = 0; k < 3; k++) F.v.push_back(tri3[fi][k]);
+    std::sort(F.v.begin(), F.v.end());
+    F.v.erase(std::unique(F.v.begin(), F.v.end()), F.v.end());
+    /* the face of the group with the smallest sorted triple, for the outward sense */
+    int best = g.second[0];
+    std::array<int, 3> bk = tri3[best];
+    std::sort(bk.begin(), bk.end());
+    for (int fi : g.second) { std::array<int, 3> k = tri3[fi]; std::sort(k.begin(), k.end()); if (k < bk) { bk = k; best = fi; } }
+    F.face = best;
+    fac.push_back(F);
+  }
   std::sort(fac.begin(), fac.end(), [](const Facet &a, const Facet &b) { return a.v < b.v; });
-  // fans, counter-clockwise seen from outside (around the facet's normal)
+  auto sub = [&](int a, int b, double d[3]) { for (int k = 0; k < 3; k++) d[k] = sorted[a][k] - sorted[b][k]; };
+  auto cross = [](const double a[3], const double b[3], double c[3]) {
+    c[0] = a[1] * b[2] - a[2] * b[1]; c[1] = a[2] * b[0] - a[0] * b[2]; c[2] = a[0] * b[1] - a[1] * b[0];
+  };
   std::vector<int> tri;
   for (const Facet &F : fac) {
-    double nd[3] = {F.n.x.get_d(), F.n.y.get_d(), F.n.z.get_d()}, c[3] = {0, 0, 0};
+    /* the facet's outward normal from its own triangle (CGAL orients faces outward) */
+    const std::array<int, 3> &t = tri3[F.face];
+    double e1[3], e2[3], nd[3];
+    sub(t[1], t[0], e1); sub(t[2], t[0], e2); cross(e1, e2, nd);
+    double c[3] = {0, 0, 0};
     for (int v : F.v) for (int k = 0; k < 3; k++) c[k] += sorted[v][k] / F.v.size();
-    double u[3] = {sorted[F.v[0]][0] - c[0], sorted[F.v[0]][1] - c[1], sorted[F.v[0]][2] - c[2]};
-    double w[3] = {nd[1] * u[2] - nd[2] * u[1], nd[2] * u[0] - nd[0] * u[2], nd[0] * u[1] - nd[1] * u[0]};
+    double u[3] = {sorted[F.v[0]][0] - c[0], sorted[F.v[0]][1] - c[1], sorted[F.v[0]][2] - c[2]}, w[3];
+    cross(nd, u, w);
     std::vector<std::pair<double, int>> ang;
     for (int v : F.v) {
       double d[3] = {sorted[v][0] - c[0], sorted[v][1] - c[1], sorted[v][2] - c[2]};
@@ -88,21 +115,19 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
       ang.push_back({v == F.v[0] ? -10.0 : a, v});
     }
     std::sort(ang.begin(), ang.end());
-    for (size_t k = 1; k + 1 < ang.size(); k++) {
-      int a = ang[0].second, b = ang[k].second, cc = ang[k + 1].second;
-      QV n = qcross(qsub(q[b], q[a]), qsub(q[cc], q[a]));
-      if (qdot(n, F.n) < 0) std::swap(b, cc);
-      tri.push_back(a); tri.push_back(b); tri.push_back(cc);
-    }
+    for (size_t k = 1; k + 1 < ang.size(); k++) { tri.push_back(ang[0].second); tri.push_back(ang[k].second); tri.push_back(ang[k + 1].second); }
   }
-  Q vol = 0;
+  double vol = 0, area = 0;
   for (size_t k = 0; k < tri.size(); k += 3) {
-    QV a = qsub(q[tri[k]], q[0]), b = qsub(q[tri[k + 1]], q[0]), c = qsub(q[tri[k + 2]], q[0]);
-    vol += qdot(a, qcross(b, c));
+    double a[3], b[3], cc[3], x[3];
+    sub(tri[k], 0, a); sub(tri[k + 1], 0, b); sub(tri[k + 2], 0, cc);
+    cross(b, cc, x);
+    vol += a[0] * x[0] + a[1] * x[1] + a[2] * x[2];
+    double e1[3], e2[3], n[3];
+    sub(tri[k + 1], tri[k], e1); sub(tri[k + 2], tri[k], e2); cross(e1, e2, n);
+    area += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   }
-  h->volume = std::fabs(Q(vol / 6).get_d());
-  double area = 0;
-  for (const Facet &F : fac) area += 0.5 * std::sqrt(qdot(F.area, F.area).get_d());
+  h->volume = std::fabs(vol) / 6;
   h->area = area;
   h->nv = nv;
   h->nf = (int)tri.size() / 3;
