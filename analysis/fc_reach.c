@@ -230,17 +230,22 @@ bad:
 
 /* one finger's protocol: FDP pulled from 0 to pull_fdp (others soft), then FDP released while ED
    is pulled to pull_ed, as successive steady states; (PIP, DIP) at every step */
+/* the protocol's three drives: rest (all soft), FDP pulled, ED pulled with FDP released */
+static void protocol_drives(const fc_model *m, double pull_fdp, double pull_ed, fc_drive *da, fc_drive *db, fc_drive *dc) {
+  fc_input a[FC_NT], b[FC_NT], c[FC_NT];
+  for (int t = 0; t < FC_NT; t++) a[t] = b[t] = c[t] = (fc_input){FC_IN_SOFT, 0};
+  b[FC_FDP] = (fc_input){FC_IN_PULL, pull_fdp};
+  c[FC_ED] = (fc_input){FC_IN_PULL, pull_ed};
+  fc_drive_at(m, a, 1, da);
+  fc_drive_at(m, b, 1, db);
+  fc_drive_at(m, c, 1, dc);
+}
+
 static int trace(const fc_model *m, double pull_fdp, double pull_ed, int steps, double *pip, double *dip) {
   fc_load ld;
   fc_load_init(m, &ld);
-  fc_input a[FC_NT], b[FC_NT], c[FC_NT];
-  for (int t = 0; t < FC_NT; t++) { a[t].kind = b[t].kind = c[t].kind = FC_IN_SOFT; a[t].value = b[t].value = c[t].value = 0; }
-  b[FC_FDP].kind = FC_IN_PULL; b[FC_FDP].value = pull_fdp;
-  c[FC_ED].kind = FC_IN_PULL; c[FC_ED].value = pull_ed;
   fc_drive da, db, dc;
-  fc_drive_at(m, a, 1, &da);
-  fc_drive_at(m, b, 1, &db);
-  fc_drive_at(m, c, 1, &dc);
+  protocol_drives(m, pull_fdp, pull_ed, &da, &db, &dc);
   double v[FC_MAXV] = {0};
   memcpy(v, ld.q_ref, sizeof ld.q_ref);
   for (int br = 0; br < 2; br++) {
@@ -447,14 +452,8 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, 
   {
     fc_load ld;
     fc_load_init(m, &ld);
-    fc_input a[FC_NT], b[FC_NT], cc[FC_NT];
-    for (int t = 0; t < FC_NT; t++) { a[t] = b[t] = cc[t] = (fc_input){FC_IN_SOFT, 0}; }
-    b[FC_FDP] = (fc_input){FC_IN_PULL, c->pull_fdp};
-    cc[FC_ED] = (fc_input){FC_IN_PULL, c->pull_ed};
     fc_drive da, db, dc;
-    fc_drive_at(m, a, 1, &da);
-    fc_drive_at(m, b, 1, &db);
-    fc_drive_at(m, cc, 1, &dc);
+    protocol_drives(m, c->pull_fdp, c->pull_ed, &da, &db, &dc);
     double v[FC_MAXV] = {0};
     memcpy(v, ld.q_ref, sizeof ld.q_ref);
     fc_info inf = {0};

@@ -112,6 +112,7 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
     for (int v : F.v) {
       double d[3] = {sorted[v][0] - c[0], sorted[v][1] - c[1], sorted[v][2] - c[2]};
       double a = std::atan2(d[0] * w[0] + d[1] * w[1] + d[2] * w[2], d[0] * u[0] + d[1] * u[1] + d[2] * u[2]);
+      if (a <= 0) a += 2 * M_PI; /* counter-clockwise from the first vertex: (0, 2 pi] */
       ang.push_back({v == F.v[0] ? -10.0 : a, v});
     }
     std::sort(ang.begin(), ang.end());

@@ -12,6 +12,8 @@
 #include <string.h>
 
 #include <cmocka.h>
+#include <sys/stat.h>
+#include <sys/wait.h>
 
 #include "fc_dyn.h"
 #include "fc_model.h"
@@ -48,5 +50,28 @@ static inline void set_inputs(fc_load *ld, const char *specs) {
     assert_int_equal(fc_input_parse(eq + 1, &ld->in[t], err, sizeof err), 0);
   }
 }
+
+/* run "fingercap ARGS" (the binary in $FINGERCAP, else ../fingercap) with stdout to outf and
+   stderr to errf; returns the exit status */
+static inline int fc_run_cli(const char *args, const char *outf, const char *errf) {
+  char cmd[2048];
+  const char *exe = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
+  snprintf(cmd, sizeof cmd, "%s %s > %s 2> %s < /dev/null", exe, args, outf, errf);
+  int rc = system(cmd);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/* the file (text, or binary such as a PNG's text chunks) contains s */
+static inline int fc_file_has(const char *path, const char *s) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return 0;
+  static char buf[1 << 21];
+  size_t k = fread(buf, 1, sizeof buf, f), n = strlen(s);
+  fclose(f);
+  for (size_t i = 0; i + n <= k; i++) if (!memcmp(buf + i, s, n)) return 1;
+  return 0;
+}
+
+static inline int fc_exists(const char *p) { struct stat st; return stat(p, &st) == 0; }
 
 #endif

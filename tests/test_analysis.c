@@ -220,20 +220,10 @@ static void test_coupling_nominal_and_population(void **unused) {
   fc_coupling_free(&c);
 }
 
-static int run_cli(const char *args) {
-  char cmd[1500];
-  const char *exe = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
-  snprintf(cmd, sizeof cmd, "%s %s > /dev/null 2> /tmp/fc_analysis_err.txt < /dev/null", exe, args);
-  int rc = system(cmd);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-static int err_has(const char *s) {
-  FILE *f = fopen("/tmp/fc_analysis_err.txt", "r");
-  char buf[4096] = {0};
-  if (f) { size_t k = fread(buf, 1, sizeof buf - 1, f); buf[k] = 0; fclose(f); }
-  return strstr(buf, s) != NULL;
-}
-static int exists(const char *p) { struct stat s; return stat(p, &s) == 0; }
+#define ERRF "/tmp/fc_analysis_err.txt"
+static int run_cli(const char *args) { return fc_run_cli(args, "/dev/null", ERRF); }
+static int err_has(const char *s) { return fc_file_has(ERRF, s); }
+
 
 static void test_analysis_bad_input(void **unused) {
   (void)unused;
@@ -255,16 +245,16 @@ static void test_analysis_bad_input(void **unused) {
     snprintf(args, sizeof args, "%s --out %s", bad[i].args, dir);
     int rc = run_cli(args);
     if (rc != 2 || !err_has(bad[i].msg)) fail_msg("'%s': exit %d, message lacks '%s'", args, rc, bad[i].msg);
-    assert_false(exists(dir)); /* nothing written */
+    assert_false(fc_exists(dir)); /* nothing written */
   }
   /* an existing folder is not overwritten without --force */
   snprintf(args, sizeof args, "run data/analysis_small_forces.ini --out %s", dir);
   assert_int_equal(run_cli(args), 0);
   char f[300];
   snprintf(f, sizeof f, "%s/compliant/vertices.csv", dir);
-  assert_true(exists(f));
+  assert_true(fc_exists(f));
   snprintf(f, sizeof f, "%s/static/projections.png", dir);
-  assert_true(exists(f));
+  assert_true(fc_exists(f));
   assert_int_equal(run_cli(args), 2);
   assert_true(err_has("pass --force"));
   snprintf(args, sizeof args, "run data/analysis_small_forces.ini --out %s --force", dir);

@@ -36,7 +36,6 @@ static int run(const char *args, char *buf, size_t n) {
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
-static int exists(const char *p) { struct stat s; return stat(p, &s) == 0; }
 
 static void expect_bad(const char *args, const char *must) {
   char buf[8192];
@@ -72,13 +71,13 @@ static void test_no_partial_output(void **unused) {
   snprintf(out, sizeof out, "%s/series.csv", tmp);
   snprintf(args, sizeof args, "simulate --out %s data/bad_protocol.ini", out);
   expect_bad(args, "data/bad_protocol.ini:5: [step 1] FPL = pull:3: unknown key");
-  assert_false(exists(out));
+  assert_false(fc_exists(out));
   snprintf(args, sizeof args, "sequence --out %s data/bad_protocol.ini", out);
   expect_bad(args, "bad_protocol.ini:5:");
-  assert_false(exists(out));
+  assert_false(fc_exists(out));
   snprintf(args, sizeof args, "simulate --out %s --model data/bad_syntax.ini data/protocol_flex.ini", out);
   expect_bad(args, "bad_syntax.ini:3:");
-  assert_false(exists(out));
+  assert_false(fc_exists(out));
   /* no temporary files left either */
   char cmd[400];
   snprintf(cmd, sizeof cmd, "ls %s | grep -c tmp > /dev/null", tmp);

@@ -7,8 +7,6 @@
  * reported as infeasible; the renderer puts a tendon at its moment arm from the joint. */
 #include "fc_test.h"
 
-#include <sys/stat.h>
-#include <sys/wait.h>
 #include <unistd.h>
 
 #include "fc_design.h"
@@ -17,25 +15,8 @@
 #include "fc_map.h"
 #include "fc_render.h"
 
-static int exists(const char *p) { struct stat s; return stat(p, &s) == 0; }
-
-static int run_cli(const char *args) {
-  char cmd[1500];
-  const char *exe = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
-  snprintf(cmd, sizeof cmd, "%s %s > /tmp/fc_reports_out.txt 2> /tmp/fc_reports_err.txt < /dev/null", exe, args);
-  int rc = system(cmd);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
-}
-/* the file (text or binary, such as a PNG's text chunks) contains s */
-static int file_has(const char *path, const char *s) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return 0;
-  static char buf[1 << 21];
-  size_t k = fread(buf, 1, sizeof buf, f), n = strlen(s);
-  fclose(f);
-  for (size_t i = 0; i + n <= k; i++) if (!memcmp(buf + i, s, n)) return 1;
-  return 0;
-}
+#define ERRF "/tmp/fc_reports_err.txt"
+static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_reports_out.txt", ERRF); }
 
 /* rows of a CSV (comment lines skipped, header skipped): calls row(fields, n, user) */
 static int csv_rows(const char *path, void (*row)(char **fl, int n, void *u), void *u) {
@@ -76,7 +57,7 @@ static void run_experiment(const char *file, const char *dir) {
   if (rc) fail_msg("%s: %s", file, err);
   char p[400];
   snprintf(p, sizeof p, "%s/report.md", dir);
-  assert_true(exists(p));
+  assert_true(fc_exists(p));
 }
 
 /* ---- extensor: the proximal:terminal ratio grows with the interossei's share */
@@ -100,7 +81,7 @@ static void test_experiment_extensor(void **u) {
   assert_true(csv_rows(p, ext_row, &m) >= 8); /* 4 ratios x 2 sets */
   assert_int_equal(m.bad, 0);
   snprintf(p, sizeof p, "%s/extensor.png", d);
-  assert_true(exists(p));
+  assert_true(fc_exists(p));
   rmdir_r(d);
 }
 
@@ -110,9 +91,9 @@ static void test_experiment_coupling(void **u) {
   tmpdir(d, sizeof d, "cpl");
   run_experiment("../analysis/validate_2_coupling.ini", d);
   snprintf(p, sizeof p, "%s/coupling_human/envelope.csv", d);
-  assert_true(exists(p));
+  assert_true(fc_exists(p));
   snprintf(p, sizeof p, "%s/report.md", d);
-  assert_true(file_has(p, "| human | 4 of 4 |"));
+  assert_true(fc_file_has(p, "| human | 4 of 4 |"));
   rmdir_r(d);
 }
 
@@ -149,7 +130,7 @@ static void test_experiment_excursion(void **u) {
   assert_int_equal(e.bad, 0);
   assert_true(e.fr_diff > 0); /* friction leaves the finger elsewhere at some level */
   snprintf(p, sizeof p, "%s/excursion_brook.png", d);
-  assert_true(exists(p));
+  assert_true(fc_exists(p));
   rmdir_r(d);
 }
 
@@ -186,7 +167,7 @@ static void test_experiment_multi(void **u) {
   assert_int_equal(m.no, 6); /* 3 sets x 2 orders at reduced size */
   assert_true(m.spread < 1e-3);
   snprintf(p, sizeof p, "%s/multi_human_set3.png", d);
-  assert_true(exists(p));
+  assert_true(fc_exists(p));
   rmdir_r(d);
 }
 
@@ -221,7 +202,7 @@ static void test_experiment_tipforce(void **u) {
   assert_int_equal(t.bad, 0);
   for (int k = 0; k < FC_NT; k++) assert_true(t.first[k] > 0.01);
   snprintf(p, sizeof p, "%s/tipforce_posture_hook.png", d);
-  assert_true(exists(p));
+  assert_true(fc_exists(p));
   rmdir_r(d);
 }
 
@@ -231,9 +212,9 @@ static void test_experiment_schemes(void **u) {
   tmpdir(d, sizeof d, "sch");
   run_experiment("../analysis/validate_6_schemes.ini", d);
   snprintf(p, sizeof p, "%s/schemes.csv", d);
-  assert_true(file_has(p, "ED raised to 1.0 kg"));
+  assert_true(fc_file_has(p, "ED raised to 1.0 kg"));
   snprintf(p, sizeof p, "%s/report.md", d);
-  assert_true(file_has(p, "### brook, hook posture"));
+  assert_true(fc_file_has(p, "### brook, hook posture"));
   rmdir_r(d);
 }
 
@@ -292,7 +273,7 @@ static void test_report_builder(void **u) {
     if (sscanf(s + 2, "%199[^)]", name) != 1) continue;
     char fp[400];
     snprintf(fp, sizeof fp, "%s/%s", d, name);
-    if (!exists(fp)) fail_msg("report links %s, which was not written", name);
+    if (!fc_exists(fp)) fail_msg("report links %s, which was not written", name);
     links++;
   }
   assert_true(links >= 4);
@@ -307,15 +288,15 @@ static void test_validate_bad_input(void **u) {
   tmpdir(d, sizeof d, "bad");
   snprintf(args, sizeof args, "validate --quick --out %s ../analysis/forces_flexed.ini", d);
   assert_int_equal(run_cli(args), 2);
-  assert_true(file_has("/tmp/fc_reports_err.txt", "type = experiment expected"));
-  assert_false(exists(d));
+  assert_true(fc_file_has(ERRF, "type = experiment expected"));
+  assert_false(fc_exists(d));
   snprintf(args, sizeof args, "validate --quick --out %s data/experiment_bad.ini", d);
   assert_int_equal(run_cli(args), 2);
-  assert_true(file_has("/tmp/fc_reports_err.txt", "data/experiment_bad.ini:4: [analysis] experiment = tendon_glide: expected extensor"));
-  assert_false(exists(d));
+  assert_true(fc_file_has(ERRF, "data/experiment_bad.ini:4: [analysis] experiment = tendon_glide: expected extensor"));
+  assert_false(fc_exists(d));
   snprintf(args, sizeof args, "validate --quick --out %s data/experiment_bad_model.ini", d);
   assert_int_equal(run_cli(args), 2);
-  assert_false(exists(d));
+  assert_false(fc_exists(d));
 }
 
 /* ---- maps: thread count does not matter; a grid point equals `forces` at that posture */
@@ -349,9 +330,9 @@ static void test_map_threads_and_agreement(void **u) {
   assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
   assert_int_equal(fc_map_write(&m, &a, d, "t", err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/map_palmar_N.png", d);
-  assert_true(exists(p));
+  assert_true(fc_exists(p));
   snprintf(p, sizeof p, "%s/grid.csv", d);
-  assert_true(file_has(p, "mcp_deg,pip_deg,dip_deg,ok,volume_N3"));
+  assert_true(fc_file_has(p, "mcp_deg,pip_deg,dip_deg,ok,volume_N3"));
   rmdir_r(d);
   /* a grid outside the range of motion is bad input, found before any work */
   fc_map c;
@@ -411,8 +392,8 @@ static void test_design_known_answer(void **u) {
   assert_int_equal(fc_outdir_prepare(dir, 1, err, sizeof err), 0);
   assert_int_equal(fc_design_write(&m, d, r, dir, err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/report.md", dir);
-  assert_true(file_has(p, "**infeasible within the limits**"));
-  assert_true(file_has(p, "1 required force(s) cannot be made feasible"));
+  assert_true(fc_file_has(p, "**infeasible within the limits**"));
+  assert_true(fc_file_has(p, "1 required force(s) cannot be made feasible"));
   rmdir_r(dir);
   fc_design_free(r);
   free(d); free(r);
@@ -427,24 +408,24 @@ static void test_design_cli(void **u) {
   snprintf(args, sizeof args, "design ../analysis/design_key_pinch.ini --out %s", d);
   assert_int_equal(run_cli(args), 0);
   snprintf(p, sizeof p, "%s/report.md", d);
-  assert_true(file_has(p, "LUM removed, DI removed, PI removed"));
-  assert_true(file_has(p, "## Reachable path"));
+  assert_true(fc_file_has(p, "LUM removed, DI removed, PI removed"));
+  assert_true(fc_file_has(p, "## Reachable path"));
   snprintf(p, sizeof p, "%s/polytopes_worst.png", d);
-  assert_true(exists(p));
+  assert_true(fc_exists(p));
   snprintf(p, sizeof p, "%s/posture_03.png", d);
-  assert_true(exists(p));
+  assert_true(fc_exists(p));
   rmdir_r(d);
   snprintf(args, sizeof args, "design data/design_low_limits.ini --out %s", d);
   assert_int_equal(run_cli(args), 0);
   snprintf(p, sizeof p, "%s/report.md", d);
-  assert_true(file_has(p, "**infeasible within the limits**"));
+  assert_true(fc_file_has(p, "**infeasible within the limits**"));
   snprintf(p, sizeof p, "%s/design.csv", d);
-  assert_true(file_has(p, ",0,nan,nan,nan"));
+  assert_true(fc_file_has(p, ",0,nan,nan,nan"));
   rmdir_r(d);
   snprintf(args, sizeof args, "design data/design_bad.ini --out %s", d);
   assert_int_equal(run_cli(args), 2);
-  assert_true(file_has("/tmp/fc_reports_err.txt", "data/design_bad.ini:6: [tendons] LUM = 1.5: expected the fraction"));
-  assert_false(exists(d));
+  assert_true(fc_file_has(ERRF, "data/design_bad.ini:6: [tendons] LUM = 1.5: expected the fraction"));
+  assert_false(fc_exists(d));
 }
 
 /* ---- render: a tendon crosses a joint at its moment arm, on the side its sign says */
@@ -472,15 +453,15 @@ static void test_render_paths_and_cli(void **u) {
   snprintf(args, sizeof args, "render --from flexed --contact pin FDP=weight:10 --out %s/a.png", d);
   assert_int_equal(run_cli(args), 0);
   snprintf(p, sizeof p, "%s/a.png", d);
-  assert_true(file_has(p, "fingercap params checksum"));
+  assert_true(fc_file_has(p, "fingercap params checksum"));
   snprintf(args, sizeof args, "render --frames data/sequence_three_pulls.ini --out %s/frames", d);
   assert_int_equal(run_cli(args), 0);
   snprintf(p, sizeof p, "%s/frames/frame_003.png", d);
-  assert_true(exists(p));
+  assert_true(fc_exists(p));
   snprintf(args, sizeof args, "render --posture 0,45,45,130 --out %s/b.png", d);
   assert_int_equal(run_cli(args), 2);
   snprintf(p, sizeof p, "%s/b.png", d);
-  assert_false(exists(p));
+  assert_false(fc_exists(p));
   rmdir_r(d);
 }
 
