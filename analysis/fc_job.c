@@ -48,6 +48,18 @@ static int jerr(jl *L, const char *sec, const char *name, const char *val, const
 
 static int num(const char *v, double *x) { return fc_parse_number(v, x) != 0; }
 
+int fc_parse_range(const char *s, double *lo, double *hi) {
+  const char *dd = strstr(s, "..");
+  if (!dd) return -1;
+  char a[64];
+  size_t n = (size_t)(dd - s);
+  if (n >= sizeof a) return -1;
+  memcpy(a, s, n);
+  a[n] = 0;
+  if (fc_parse_number(a, lo) || fc_parse_number(dd + 2, hi) || !(*hi > *lo)) return -1;
+  return 0;
+}
+
 /* "FDP_min_N" / "FDP_max_N" */
 static int bound_key(jl *L, const char *sec, const char *name, const char *val, double *lo, double *hi) {
   for (int t = 0; t < FC_NT; t++) {
@@ -133,8 +145,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     else if (!strcmp(name, "quick")) { if (strcmp(val, "on") && strcmp(val, "off")) return jerr(L, sec, name, val, "expected on or off"); j->quick = !strcmp(val, "on"); }
     else if (!strcmp(name, "mcp_deg") || !strcmp(name, "pip_deg")) {
       double a, b;
-      char tail;
-      if (sscanf(val, "%lf .. %lf %c", &a, &b, &tail) != 2 || !(b > a)) return jerr(L, sec, name, val, "expected a range LO..HI in degrees with LO < HI");
+      if (fc_parse_range(val, &a, &b)) return jerr(L, sec, name, val, "expected a range LO..HI in degrees with LO < HI");
       if (name[0] == 'm') { j->mcp_lo = a; j->mcp_hi = b; } else { j->pip_lo = a; j->pip_hi = b; }
     }
     else if (!strcmp(name, "step_deg")) { if (num(val, &x) || !(x >= 0.5 && x <= 60)) return jerr(L, sec, name, val, "expected a grid step of 0.5..60 degrees"); j->step_deg = x; }

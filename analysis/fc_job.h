@@ -47,6 +47,8 @@ void fc_job_default(fc_job *j, fc_job_type type);
 int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz);
 /* "FDP,LUM" into without[]; 0 or -1 */
 int fc_job_without(const char *list, int without[FC_NT], char *err, size_t errsz);
+/* "LO..HI" (blanks allowed) with LO < HI: 0, or -1 */
+int fc_parse_range(const char *s, double *lo, double *hi);
 /* a [bounds] file: FDP_min_N = ..., FDP_max_N = ... */
 int fc_job_bounds(const char *path, double tlo[FC_NT], double thi[FC_NT], char *err, size_t errsz);
 

@@ -13,10 +13,11 @@
 #include "fc_render.h"
 
 static const double DEG = M_PI / 180.0;
-const char *const fc_map_qname[FC_MAP_NQ] = {"volume_N3", "palmar_N", "distal_N", "dorsal_N", "condition"};
+const char *const fc_map_qname[FC_MAP_NQ] = {"volume_N3", "palmar_N", "distal_N", "dorsal_N", "condition", "full_volume_N3", "deviation_N"};
 static const char *const qtitle[FC_MAP_NQ] = {"force-set volume (N^3)", "largest strictly palmar force (N)",
                                               "largest strictly distal force (N)", "largest strictly dorsal force (N)",
-                                              "condition number of the force map"};
+                                              "condition number of the force map", "full model at the box corners: hull volume (N^3)",
+                                              "largest deviation of the linear map from the full model (N)"};
 
 static double condition(const double F[3][FC_NT]) {
   gsl_matrix *A = gsl_matrix_alloc(FC_NT, 3), *V = gsl_matrix_alloc(3, 3);
@@ -82,6 +83,27 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
       v[FC_MAP_DORSAL] = s->sum.strict_ok[1] ? s->sum.strict[1] : NAN;
       v[FC_MAP_DISTAL] = s->sum.strict_ok[4] ? s->sum.strict[4] : NAN;
       v[FC_MAP_COND] = condition(s->map.F);
+      if (use_static) v[FC_MAP_DEV] = s->check_dev;
+      else {
+        /* the full model at the box corners (the zonotope's preimages), against the map */
+        double *fc = malloc(sizeof(double) * 3 * (size_t)s->nverts), dev = 0;
+        int nc = 0, bad = 0;
+        for (int c = 0; fc && c < s->nverts; c++) {
+          fc_state st;
+          if (fc_forces_contact_state(m, &o, s->vtens + FC_NT * c, &st)) { bad++; continue; }
+          double d2 = 0;
+          for (int a3 = 0; a3 < 3; a3++) { fc[3 * nc + a3] = st.ft_base[a3]; d2 += (st.ft_base[a3] - s->verts[3 * c + a3]) * (st.ft_base[a3] - s->verts[3 * c + a3]); }
+          if (sqrt(d2) > dev) dev = sqrt(d2);
+          nc++;
+        }
+        fc_hull h;
+        char e2[128];
+        if (nc >= 4 && fc_hull3(fc, nc, &h, e2, sizeof e2) == 0) { v[FC_MAP_FULLVOL] = h.volume; fc_hull_free(&h); }
+        v[FC_MAP_DEV] = nc ? dev : NAN;
+        free(fc);
+#pragma omp atomic
+        r->ncorner_fail += bad;
+      }
       r->ok[k] = 1;
     }
     fc_forces_free(&f);
@@ -199,11 +221,18 @@ int fc_map_write(const fc_model *m, const fc_map *r, const char *dir, const char
   if (r->dip_fixed) fprintf(o.f, "DIP fixed at %g deg.\n\n", r->dip_deg);
   else fprintf(o.f, "DIP = %.3f x PIP, clipped to the DIP range.\n\n", r->dip_ratio);
   if (r->nfail) fprintf(o.f, "**%d postures failed** (left blank); the first: %s\n\n", r->nfail, r->first_fail);
+  if (!r->use_static)
+    fprintf(o.f, "How good the linear map is: at every posture the full model is solved at the 64 corners of the tension box "
+                 "(%d of %d solves did not converge and are left out); the hull of those forces and the largest distance of a "
+                 "corner from the zonotope's vertex are mapped too. Where the deviation is large, read the zonotope's figures as "
+                 "the tangent's, not the finger's (run `fingercap forces` there for the nonlinear set).\n\n",
+            r->ncorner_fail, 64 * (r->nm * r->np - r->nfail));
+  else fprintf(o.f, "How good the linear map is: the network is re-solved at every vertex of the static set; the largest deviation (as a force) is mapped.\n\n");
   fprintf(o.f, "| quantity | largest | at MCP / PIP / DIP (deg) |\n|---|---|---|\n");
   for (int q = 0; q < FC_MAP_NQ; q++) {
     if (best[q] < 0) { fprintf(o.f, "| %s | infeasible everywhere | |\n", qtitle[q]); continue; }
     int k = best[q];
-    fprintf(o.f, "| %s | %.4g | %g / %g / %g |\n", qtitle[q], r->val[(size_t)FC_MAP_NQ * k + q], r->mcp0 + (k / r->np) * r->step,
+    fprintf(o.f, "| %s | %.4g | %g / %g / %.4g |\n", qtitle[q], r->val[(size_t)FC_MAP_NQ * k + q], r->mcp0 + (k / r->np) * r->step,
             r->pip0 + (k % r->np) * r->step, r->dip[k]);
   }
   fprintf(o.f, "\n");

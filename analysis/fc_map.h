@@ -1,7 +1,10 @@
 /* fc_map.h: force capability across postures (issue 4 section 2). A grid of postures (MCP by PIP,
  * DIP from a coupling rule or fixed, ab 0); at each, the feasible force set of fc_forces (the
  * compliant zonotope by default, or the static set): its volume, the largest strictly palmar,
- * distal and dorsal forces, and the condition number of its linear map. OpenMP over postures,
+ * distal and dorsal forces, and the condition number of its linear map; and how far the linear
+ * map is from the full model there (compliant: the full steady states at the 64 box corners, their
+ * hull's volume and the largest corner deviation; static: the network re-solved at the set's
+ * vertices). OpenMP over postures,
  * one result slot per posture, so the grid is the same whatever the thread count. */
 #ifndef FC_MAP_H
 #define FC_MAP_H
@@ -10,7 +13,7 @@
 
 #include "fc_forces.h"
 
-enum { FC_MAP_VOLUME = 0, FC_MAP_PALMAR, FC_MAP_DISTAL, FC_MAP_DORSAL, FC_MAP_COND, FC_MAP_NQ };
+enum { FC_MAP_VOLUME = 0, FC_MAP_PALMAR, FC_MAP_DISTAL, FC_MAP_DORSAL, FC_MAP_COND, FC_MAP_FULLVOL, FC_MAP_DEV, FC_MAP_NQ };
 extern const char *const fc_map_qname[FC_MAP_NQ];
 
 typedef struct {
@@ -24,6 +27,7 @@ typedef struct {
   int *ok;                        /* the posture's analysis succeeded */
   int nfail;
   char first_fail[256];
+  int ncorner_fail;               /* full-model corner solves that did not converge (left out) */
 } fc_map;
 
 /* grid from lo to hi (deg, inclusive) by step */

@@ -510,8 +510,7 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
     else if (!strcmp(a, "--posture") && type == FC_JOB_FORCES) snprintf(j.posture, sizeof j.posture, "%s", v);
     else if (type == FC_JOB_MAP && (!strcmp(a, "--mcp") || !strcmp(a, "--pip"))) {
       double lo, hi;
-      char tail;
-      if (sscanf(v, "%lf..%lf%c", &lo, &hi, &tail) != 2 || !(hi > lo)) return bad("%s %s: expected LO..HI in degrees, LO < HI", a, v);
+      if (fc_parse_range(v, &lo, &hi)) return bad("%s %s: expected LO..HI in degrees, LO < HI", a, v);
       if (a[2] == 'm') { j.mcp_lo = lo; j.mcp_hi = hi; } else { j.pip_lo = lo; j.pip_hi = hi; }
     }
     else if (type == FC_JOB_MAP && !strcmp(a, "--step")) { if (parse_double(v, &j.step_deg, 0.5, 60)) return bad("--step %s: expected 0.5..60 degrees%s", v, ""); }

@@ -334,6 +334,16 @@ static void test_map_threads_and_agreement(void **u) {
   snprintf(p, sizeof p, "%s/grid.csv", d);
   assert_true(fc_file_has(p, "mcp_deg,pip_deg,dip_deg,ok,volume_N3"));
   rmdir_r(d);
+  /* from the command line: bad grids exit 2 and write nothing */
+  char args[400];
+  snprintf(args, sizeof args, "map --mcp -40..0 --out %s", d);
+  assert_int_equal(run_cli(args), 2);
+  assert_true(fc_file_has(ERRF, "leaves the range of motion"));
+  assert_false(fc_exists(d));
+  snprintf(args, sizeof args, "map --dip sometimes --out %s", d);
+  assert_int_equal(run_cli(args), 2);
+  assert_true(fc_file_has(ERRF, "expected ratio:R"));
+  assert_false(fc_exists(d));
   /* a grid outside the range of motion is bad input, found before any work */
   fc_map c;
   assert_int_equal(fc_map_run(&m, &o, -40, 0, 0, 20, 10, 0, 0.5, 0, 0, 1, &c, err, sizeof err), -2);
