@@ -15,7 +15,6 @@
 #include "fc_render.h"
 
 static const double DEG = M_PI / 180.0;
-static const char *const AJ[3] = {"MCP", "PIP", "DIP"};
 
 /* ------------------------------------------------------------------ the design file */
 
@@ -170,10 +169,10 @@ int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ
 }
 
 /* the largest s >= 0 with s u deliverable by the tendons alone (ab-ad within ab_tol) */
-static int capacity_lp(const fc_forces *fs, const double u[3], double ab_tol, double *cap) {
+static int capacity_lp(const fc_tmap *fs, const double u[3], double ab_tol, double *cap) {
   enum { NV = FC_NT + 1 };
   double c[NV] = {0}, A[FC_NJ * NV], rlo[FC_NJ], rhi[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
-  for (int i = 0; i < FC_NT; i++) { xlo[i] = fs->opt.tlo[i]; xhi[i] = fs->opt.thi[i]; }
+  for (int i = 0; i < FC_NT; i++) { xlo[i] = fs->tlo[i]; xhi[i] = fs->thi[i]; }
   xlo[FC_NT] = 0; xhi[FC_NT] = 1e5; c[FC_NT] = 1;
   for (int j = 0; j < FC_NJ; j++) {
     double ju = 0;
@@ -192,12 +191,12 @@ static int capacity_lp(const fc_forces *fs, const double u[3], double ab_tol, do
 }
 
 /* support of the force set with assist bounded by amax: max d . f over f, t, a */
-static int support_with_assist(const fc_forces *fs, const double amax[3], double ab_tol, const double d[3], double fout[3]) {
+static int support_with_assist(const fc_tmap *fs, const double amax[3], double ab_tol, const double d[3], double fout[3]) {
   enum { NV = 3 + FC_NT + 3 };
   double c[NV] = {0}, A[FC_NJ * NV], rlo[FC_NJ], rhi[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
   memset(A, 0, sizeof A);
   for (int k = 0; k < 3; k++) { c[k] = d[k]; xlo[k] = -1e5; xhi[k] = 1e5; }
-  for (int i = 0; i < FC_NT; i++) { xlo[3 + i] = fs->opt.tlo[i]; xhi[3 + i] = fs->opt.thi[i]; }
+  for (int i = 0; i < FC_NT; i++) { xlo[3 + i] = fs->tlo[i]; xhi[3 + i] = fs->thi[i]; }
   for (int j = 0; j < 3; j++) { xlo[3 + FC_NT + j] = -amax[j]; xhi[3 + FC_NT + j] = amax[j]; }
   for (int j = 0; j < FC_NJ; j++) {
     for (int k = 0; k < 3; k++) A[j * NV + k] = fs->J[k][j];
@@ -214,38 +213,34 @@ static int support_with_assist(const fc_forces *fs, const double amax[3], double
   return 0;
 }
 
-double fc_design_ab_tol(const fc_model *m, const fc_forces *fs) {
+double fc_design_ab_tol(const fc_model *m, const fc_tmap *fs) {
   double s = 0;
   for (int i = 0; i < FC_NT; i++) s += m->fmin * fabs(fs->M[FC_AB][i]);
   return s;
 }
 
 /* hold q as a free-finger equilibrium: M t + tau_off + [0; a] = K (q - q0) */
-static int hold_lp(const fc_model *m, const fc_forces *fs, const double q[FC_NJ], const fc_design_in *d, double a[3], double t[FC_NT]) {
-  double tau_spring[FC_NJ], toff[FC_NJ], zero[3] = {0, 0, 0}, Jz[3][FC_NJ];
+static int hold_lp(const fc_model *m, const fc_tmap *fs, const double q[FC_NJ], const fc_design_in *d, double a[3], double t[FC_NT]) {
+  double tau_spring[FC_NJ], toff[FC_NJ], zero[3] = {0, 0, 0}, Jz[3][FC_NJ]; /* no tip force */
   memset(Jz, 0, sizeof Jz);
   for (int j = 0; j < FC_NJ; j++) {
     tau_spring[j] = m->kj[j] * (q[j] - m->q0[j]);
     /* tau_off without the passive torques (they are the springs here) */
     toff[j] = fs->tau_off[j] - (d->passive ? -m->kj[j] * (q[j] - m->q0[j]) : 0) - tau_spring[j];
   }
-  (void)zero;
-  return fc_design_assist_lp(fs->M, toff, Jz, zero, fs->opt.tlo, fs->opt.thi, m->fmax, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, fs), a, t);
+  return fc_design_assist_lp(fs->M, toff, Jz, zero, fs->tlo, fs->thi, m->fmax, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, fs), a, t);
 }
 
-static int forces_at(const fc_model *m, const fc_design_in *d, const double q[FC_NJ], fc_forces *fs, char *err, size_t errsz) {
+/* the torque map at q with the scenario's tension box (a removed tendon held at the 1 mN floor) */
+static int map_at(const fc_model *m, const fc_design_in *d, const double q[FC_NJ], fc_tmap *tm, char *err, size_t errsz) {
   fc_forces_opts o;
   fc_forces_opts_default(m, &o);
-  memcpy(o.q, q, sizeof o.q);
+  if (fc_torque_map(m, q, o.t_lin, d->passive, tm, err, errsz)) return -1;
   for (int t = 0; t < FC_NT; t++) {
-    o.tlo[t] = m->fmin;
-    o.thi[t] = d->frac[t] * m->fmax[t] > m->fmin ? d->frac[t] * m->fmax[t] : m->fmin;
+    tm->tlo[t] = m->fmin;
+    tm->thi[t] = d->frac[t] * m->fmax[t] > m->fmin ? d->frac[t] * m->fmax[t] : m->fmin;
   }
-  o.passive = d->passive;
-  o.nsamples = 0;
-  o.linear_only = 1;
-  o.threads = 1;
-  return fc_forces_run(m, &o, fs, err, errsz);
+  return 0;
 }
 
 int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, char *err, size_t errsz) {
@@ -255,15 +250,15 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
   r->worst = 0;
   for (int k = 0; k < d->np; k++) {
     char e2[512];
-    if (forces_at(m, d, d->q[k], &r->at[k], e2, sizeof e2)) { snprintf(err, errsz, "posture %d (%s): %s", k + 1, d->pname[k], e2); return -1; }
-    const fc_forces *fs = &r->at[k];
+    if (map_at(m, d, d->q[k], &r->at[k], e2, sizeof e2)) { snprintf(err, errsz, "posture %d (%s): %s", k + 1, d->pname[k], e2); return -1; }
+    const fc_tmap *fs = &r->at[k];
     r->feasible[k] = 1;
     for (int i = 0; i < d->nf[k]; i++) {
       fc_design_force *o = &r->fr[k][i];
       const double *f = d->f[k][i];
       double a[3], t[FC_NT];
       double abt = d->ab_held ? INFINITY : fc_design_ab_tol(m, fs);
-      int s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->stat.map.tlo, fs->stat.map.thi, m->fmax, d->w, zero, abt, a, t);
+      int s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, zero, abt, a, t);
       if (s < 0) { snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
       o->alone_ok = s == 0;
       double mag = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), cap = 0;
@@ -273,13 +268,13 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       }
       o->capacity = cap;
       o->margin = cap - mag;
-      s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->stat.map.tlo, fs->stat.map.thi, m->fmax, d->w, d->lim, abt, o->assist, o->t);
+      s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, d->lim, abt, o->assist, o->t);
       if (s < 0) { snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
       o->assist_ok = s == 0;
       if (!o->assist_ok) {
         static const double inf3[3] = {INFINITY, INFINITY, INFINITY};
         double a2[3], t2[FC_NT];
-        o->ab_bound = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->stat.map.tlo, fs->stat.map.thi, m->fmax, d->w, inf3, abt, a2, t2) != 0;
+        o->ab_bound = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, inf3, abt, a2, t2) != 0;
         r->feasible[k] = 0;
         r->ninfeasible++;
         for (int j = 0; j < 3; j++) o->assist[j] = NAN;
@@ -304,14 +299,13 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
     for (int s = 0; s < nb; s++) {
       double *q = r->pq[r->npath], f = (double)s / (d->between + 1);
       for (int j = 0; j < FC_NJ; j++) q[j] = d->q[k][j] + (k + 1 < d->np ? f * (d->q[k + 1][j] - d->q[k][j]) : 0);
-      fc_forces fs;
+      fc_tmap fs;
       char e2[512];
       int i = r->npath++;
       r->pdev[i] = NAN;
-      if (forces_at(m, d, q, &fs, e2, sizeof e2)) { r->phold[i] = 0; r->path_ok = 0; fc_forces_free(&fs); continue; }
+      if (map_at(m, d, q, &fs, e2, sizeof e2)) { r->phold[i] = 0; r->path_ok = 0; continue; }
       double t[FC_NT];
       r->phold[i] = hold_lp(m, &fs, q, d, r->pa[i], t) == 0;
-      fc_forces_free(&fs);
       if (!r->phold[i]) { r->path_ok = 0; for (int j = 0; j < 3; j++) r->pa[i][j] = NAN; continue; }
       /* the full model: from rest, those tensions as hanging loads and the assist as joint torques */
       fc_load ld;
@@ -328,10 +322,6 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
     }
   }
   return 0;
-}
-
-void fc_design_free(fc_design_out *r) {
-  for (int k = 0; k < FC_DES_MAXP; k++) fc_forces_free(&r->at[k]);
 }
 
 /* ------------------------------------------------------------------ the report */
@@ -380,7 +370,7 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   fc_plot_legend(&pl, 3, lt, lc, lk, 2);
   if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "assist.png"), err, errsz)) return -1;
   /* force sets with and without assist at the worst posture, x-y and x-z */
-  const fc_forces *fw = &r->at[r->worst];
+  const fc_tmap *fw = &r->at[r->worst];
   if (fc_plot_begin(&pl, 1200, 560, 2, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
   for (int pv = 0; pv < 2; pv++) {
     int b = pv ? 2 : 1;
@@ -496,6 +486,5 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   for (int k = 0; k < d->np; k++) fprintf(f, "![posture %d, %s](posture_%02d.png)\n\n", k + 1, d->pname[k], k + 1);
   fprintf(f, "Tables: `design.csv`, `path.csv`.\n");
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
-  (void)AJ;
   return 0;
 }

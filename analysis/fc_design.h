@@ -62,7 +62,7 @@ typedef struct {
   double pa[FC_DES_MAXP * 8][3]; /* hold assist, N mm */
   double pdev[FC_DES_MAXP * 8];  /* full model's posture from rest under those inputs: largest joint error, deg (NAN: not solved) */
   int path_ok;
-  fc_forces at[FC_DES_MAXP];     /* static sets of the scenario at each posture */
+  fc_tmap at[FC_DES_MAXP];       /* torque maps at each posture, with the scenario's tension box */
 } fc_design_out;
 
 int fc_design_load(const char *path, const fc_model *m_for_postures, fc_design_in *d, char *err, size_t errsz);
@@ -74,9 +74,8 @@ int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ
                         const double tlo[FC_NT], const double thi[FC_NT], const double fmax[FC_NT], const double w[3],
                         const double lim[3], double ab_tol, double assist[3], double t[FC_NT]);
 /* the resolution of the ab-ad equation: the torque the 1 mN floors of every tendon can make there */
-double fc_design_ab_tol(const fc_model *m, const fc_forces *fs);
+double fc_design_ab_tol(const fc_model *m, const fc_tmap *tm);
 int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, char *err, size_t errsz);
-void fc_design_free(fc_design_out *r);
 int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const char *dir, char *err, size_t errsz);
 
 #endif

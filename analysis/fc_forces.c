@@ -276,25 +276,36 @@ static int finish_set(fc_fset *s, const double R[9], char *err, size_t errsz) {
   return fc_hull3(s->verts, s->nverts, &s->hull, err, errsz);
 }
 
-/* the locked network's torque map at the posture, tau(t) = M t + tau_off (piecewise linear; exact
-   in the slack pattern at t0) */
-static int torque_map(const fc_model *m, const fc_forces_opts *o, const double t0[FC_NT], fc_forces *r, char *err, size_t errsz) {
-  /* computed even where the static set is undefined (the design LPs use it) */
-  double tau0[FC_NJ];
-  if (locked_tau(m, o->q, t0, tau0)) { snprintf(err, errsz, "the locked network did not converge at the linearisation point"); return -1; }
+int fc_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int passive, fc_tmap *tm, char *err, size_t errsz) {
+  memcpy(tm->q, q, sizeof tm->q);
+  fc_kin k;
+  fc_kin_eval(m, q, &k);
+  memcpy(tm->J, k.J, sizeof tm->J);
+  memcpy(tm->R, k.R, sizeof tm->R);
+  double t0[FC_NT], tau0[FC_NJ];
+  for (int i = 0; i < FC_NT; i++) { t0[i] = t_lin; tm->tlo[i] = m->fmin; tm->thi[i] = m->fmax[i]; }
+  if (locked_tau(m, q, t0, tau0)) { snprintf(err, errsz, "the locked network did not converge at the linearisation point"); return -1; }
   for (int i = 0; i < FC_NT; i++) {
-    double t1[FC_NT], tau1[FC_NJ], h = 1e-3 * o->t_lin;
+    double t1[FC_NT], tau1[FC_NJ], h = 1e-3 * t_lin;
     memcpy(t1, t0, sizeof t1);
     t1[i] += h;
-    if (locked_tau(m, o->q, t1, tau1)) { snprintf(err, errsz, "the locked network did not converge"); return -1; }
-    for (int j = 0; j < FC_NJ; j++) r->M[j][i] = (tau1[j] - tau0[j]) / h;
+    if (locked_tau(m, q, t1, tau1)) { snprintf(err, errsz, "the locked network did not converge"); return -1; }
+    for (int j = 0; j < FC_NJ; j++) tm->M[j][i] = (tau1[j] - tau0[j]) / h;
   }
-  double *tau_off = r->tau_off;
   for (int j = 0; j < FC_NJ; j++) {
     double s = tau0[j];
-    for (int i = 0; i < FC_NT; i++) s -= r->M[j][i] * t0[i];
-    tau_off[j] = s + (o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0);
+    for (int i = 0; i < FC_NT; i++) s -= tm->M[j][i] * t0[i];
+    tm->tau_off[j] = s + (passive ? -m->kj[j] * (q[j] - m->q0[j]) : 0);
   }
+  return 0;
+}
+
+/* the torque map into the analysis (computed even where the static set is undefined) */
+static int torque_map(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz) {
+  fc_tmap tm;
+  if (fc_torque_map(m, o->q, o->t_lin, o->passive, &tm, err, errsz)) return -1;
+  memcpy(r->M, tm.M, sizeof r->M);
+  memcpy(r->tau_off, tm.tau_off, sizeof r->tau_off);
   return 0;
 }
 
@@ -355,7 +366,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
   r->stat_undefined = !o->compliant_only && pinv_J(r->J, Pchk) != 0;
   if (r->stat_undefined) r->stat.hull.dim = -1;
   if (!o->compliant_only) {
-    if (torque_map(m, o, t0, r, err, errsz)) return -1;
+    if (torque_map(m, o, r, err, errsz)) return -1;
     if (!r->stat_undefined && static_set(m, o, r, err, errsz)) return -1;
   }
   // compliant: tangent of the full contact steady state at t0, through the tare

@@ -71,6 +71,18 @@ typedef struct {
   int stat_undefined;           /* the static set does not exist here: J has rank 2 (a straight finger) */
 } fc_forces;
 
+/* the static definition's ingredients at a posture: tau(t) = M t + tau_off from the extensor
+   network solved locked there (exact in the slack pattern of uniform t_lin), and the tip Jacobian */
+typedef struct {
+  double q[FC_NJ];
+  double M[FC_NJ][FC_NT];       /* N mm per N */
+  double tau_off[FC_NJ];        /* N mm (passive joint torques in it when asked) */
+  double J[3][FC_NJ];           /* mm/rad */
+  double R[9];                  /* distal frame */
+  double tlo[FC_NT], thi[FC_NT];/* the tension box it is used with, N */
+} fc_tmap;
+int fc_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int passive, fc_tmap *tm, char *err, size_t errsz);
+
 /* the whole analysis at one posture; 0, or -1 with message */
 int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz);
 void fc_forces_free(fc_forces *r);

@@ -632,15 +632,15 @@ static int cmd_design(int argc, char **argv, int a0) {
     snprintf(d->model, sizeof d->model, "%s", keep);
   }
   fc_prov_set(argc, argv, m.name, m.checksum, 0);
-  if (fc_design_run(&m, d, r, err, sizeof err)) { fc_design_free(r); fc_model_free(&m); fprintf(stderr, "fingercap: design: %s\n", err); free(d); free(r); return EXIT_NOCONV; }
+  if (fc_design_run(&m, d, r, err, sizeof err)) { fc_model_free(&m); fprintf(stderr, "fingercap: design: %s\n", err); free(d); free(r); return EXIT_NOCONV; }
   char dir[700];
   if (out) snprintf(dir, sizeof dir, "%s", out);
   else snprintf(dir, sizeof dir, "outputs/design/%s", d->name);
-  if (fc_outdir_prepare(dir, force, err, sizeof err)) { fc_design_free(r); fc_model_free(&m); goto bad_in; }
+  if (fc_outdir_prepare(dir, force, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
   rc = fc_design_write(&m, d, r, dir, err, sizeof err) ? EXIT_NOCONV : 0;
   if (rc) { fprintf(stderr, "fingercap: design: %s\n", err); fc_out_cleanup_all(); }
   else printf("report in %s/report.md\n", dir);
-  fc_design_free(r);
+ 
   fc_model_free(&m);
   free(d); free(r);
   return rc;

@@ -357,7 +357,7 @@ static void test_map_threads_and_agreement(void **u) {
 /* ---- design: every tendon removed, a push along the middle phalanx at MCP 0, PIP 30, DIP 0:
    its line passes through the PIP and DIP centres, so only the MCP needs assist, equal to the
    force times the MCP's distance from the line (L1 sin 30 deg) */
-static void one_joint_design(fc_design_in *d, const fc_model *m, double lim_mcp) {
+static void one_joint_design(fc_design_in *d, double lim_mcp) {
   memset(d, 0, sizeof *d);
   snprintf(d->name, sizeof d->name, "t");
   for (int t = 0; t < FC_NT; t++) d->frac[t] = 0;
@@ -371,7 +371,6 @@ static void one_joint_design(fc_design_in *d, const fc_model *m, double lim_mcp)
   d->f[0][0][0] = 10 * cos(30 * DEG);
   d->f[0][0][1] = 10 * sin(30 * DEG);
   snprintf(d->fdesc[0][0], sizeof d->fdesc[0][0], "along the middle phalanx");
-  (void)m;
 }
 static void test_design_known_answer(void **u) {
   (void)u;
@@ -379,7 +378,7 @@ static void test_design_known_answer(void **u) {
   load_builtin(&m, "human");
   fc_design_in *d = calloc(1, sizeof *d);
   fc_design_out *r = calloc(1, sizeof *r);
-  one_joint_design(d, &m, INFINITY);
+  one_joint_design(d, INFINITY);
   char err[512];
   assert_int_equal(fc_design_run(&m, d, r, err, sizeof err), 0);
   const fc_design_force *x = &r->fr[0][0];
@@ -389,10 +388,10 @@ static void test_design_known_answer(void **u) {
   if (fabs(x->assist[0] - expect) > 0.2 || fabs(x->assist[1]) > 0.2 || fabs(x->assist[2]) > 0.2)
     fail_msg("assist %g %g %g N mm, expected %g 0 0", x->assist[0], x->assist[1], x->assist[2], expect);
   assert_true(fabs(r->peak[0] - fabs(x->assist[0])) < 1e-9);
-  fc_design_free(r);
+
   /* the same with the MCP assist limited below it: infeasible, reported as such */
   memset(r, 0, sizeof *r);
-  one_joint_design(d, &m, 100);
+  one_joint_design(d, 100);
   assert_int_equal(fc_design_run(&m, d, r, err, sizeof err), 0);
   assert_false(r->fr[0][0].assist_ok);
   assert_false(r->feasible[0]);
@@ -405,7 +404,7 @@ static void test_design_known_answer(void **u) {
   assert_true(fc_file_has(p, "**infeasible within the limits**"));
   assert_true(fc_file_has(p, "1 required force(s) cannot be made feasible"));
   rmdir_r(dir);
-  fc_design_free(r);
+
   free(d); free(r);
   fc_model_free(&m);
 }
