@@ -30,7 +30,10 @@ int test_dyn_group(int *ntests);
 int test_params_group(int *ntests);
 int test_cli_group(int *ntests);
 int test_analysis_group(int *ntests);
-int test_reports_group(int *ntests);
+int test_experiment_group(int *ntests);
+int test_map_group(int *ntests);
+int test_design_group(int *ntests);
+int test_render_group(int *ntests);
 
 #define FC_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
 

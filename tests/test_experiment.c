@@ -1,22 +1,17 @@
-/* test_reports.c: issue 4. Every validation experiment's analysis file runs at reduced size and
- * its tables obey the physics they report (tension distribution monotone in the interossei's
- * share, flexors flex, order matters only through friction, tip force grows with the load, the
- * pinch slope grows with the FDS moment arm); the report builder on a tiny run links only files it
- * wrote; force maps are the same on 1 and 2 threads and agree with `forces` at a posture; the
- * design LP's known answer (a one-joint deficit = force x moment arm) and an infeasible design
- * reported as infeasible; the renderer puts a tendon at its moment arm from the joint. */
+/* test_experiment.c: the validation experiments (fc_experiment). Every experiment's analysis file
+ * runs at reduced size and its tables obey the physics they report: the tension distribution
+ * grows with the interossei's share, flexors flex and extensors extend, order matters only through
+ * friction, tip force grows with the load and is one vector in both frames, the pinch slope grows
+ * with the FDS moment arm; the report builder on a tiny run links only files it wrote; bad
+ * experiment files exit 2 and write nothing. */
 #include "fc_test.h"
 
 #include <unistd.h>
 
-#include "fc_design.h"
 #include "fc_experiment.h"
-#include "fc_io.h"
-#include "fc_map.h"
-#include "fc_render.h"
 
-#define ERRF "/tmp/fc_reports_err.txt"
-static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_reports_out.txt", ERRF); }
+#define ERRF "/tmp/fc_experiment_err.txt"
+static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_experiment_out.txt", ERRF); }
 
 /* rows of a CSV (comment lines skipped, header skipped): calls row(fields, n, user) */
 static int csv_rows(const char *path, void (*row)(char **fl, int n, void *u), void *u) {
@@ -44,7 +39,7 @@ static int csv_rows(const char *path, void (*row)(char **fl, int n, void *u), vo
   return n;
 }
 
-static void tmpdir(char *buf, size_t n, const char *tag) { snprintf(buf, n, "/tmp/fc_reports_%s_%d", tag, (int)getpid()); }
+static void tmpdir(char *buf, size_t n, const char *tag) { snprintf(buf, n, "/tmp/fc_experiment_%s_%d", tag, (int)getpid()); }
 static void rmdir_r(const char *d) { char c[300]; snprintf(c, sizeof c, "rm -rf %s", d); assert_int_equal(system(c), 0); }
 
 static void run_experiment(const char *file, const char *dir) {
@@ -299,182 +294,7 @@ static void test_validate_bad_input(void **u) {
   assert_false(fc_exists(d));
 }
 
-/* ---- maps: thread count does not matter; a grid point equals `forces` at that posture */
-static void test_map_threads_and_agreement(void **u) {
-  (void)u;
-  fc_model m;
-  load_builtin(&m, "human");
-  fc_forces_opts o;
-  fc_forces_opts_default(&m, &o);
-  fc_map a, b;
-  char err[512];
-  assert_int_equal(fc_map_run(&m, &o, 0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 1, &a, err, sizeof err), 0);
-  assert_int_equal(fc_map_run(&m, &o, 0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 2, &b, err, sizeof err), 0);
-  assert_int_equal(a.nm * a.np, 9);
-  assert_int_equal(a.nfail, 0);
-  assert_memory_equal(a.val, b.val, sizeof(double) * FC_MAP_NQ * 9);
-  /* the middle point, MCP 20, PIP 40, DIP 26.67 */
-  fc_forces r;
-  o.q[0] = 0; o.q[1] = 20 * DEG; o.q[2] = 40 * DEG; o.q[3] = 40 * (2.0 / 3.0) * DEG;
-  o.nsamples = 0;
-  o.linear_only = 1;
-  assert_int_equal(fc_forces_run(&m, &o, &r, err, sizeof err), 0);
-  const double *v = a.val + FC_MAP_NQ * 4;
-  assert_true(fabs(v[FC_MAP_VOLUME] - r.compliant.hull.volume) <= 1e-9 * r.compliant.hull.volume);
-  assert_true(r.compliant.sum.strict_ok[0] && fabs(v[FC_MAP_PALMAR] - r.compliant.sum.strict[0]) < 1e-9);
-  assert_true(v[FC_MAP_COND] >= 1);
-  fc_forces_free(&r);
-  /* written: the grid and a heat map per quantity */
-  char d[128], p[300];
-  tmpdir(d, sizeof d, "map");
-  assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
-  assert_int_equal(fc_map_write(&m, &a, d, "t", err, sizeof err), 0);
-  snprintf(p, sizeof p, "%s/map_palmar_N.png", d);
-  assert_true(fc_exists(p));
-  snprintf(p, sizeof p, "%s/grid.csv", d);
-  assert_true(fc_file_has(p, "mcp_deg,pip_deg,dip_deg,ok,volume_N3"));
-  rmdir_r(d);
-  /* from the command line: bad grids exit 2 and write nothing */
-  char args[400];
-  snprintf(args, sizeof args, "map --mcp -40..0 --out %s", d);
-  assert_int_equal(run_cli(args), 2);
-  assert_true(fc_file_has(ERRF, "leaves the range of motion"));
-  assert_false(fc_exists(d));
-  snprintf(args, sizeof args, "map --dip sometimes --out %s", d);
-  assert_int_equal(run_cli(args), 2);
-  assert_true(fc_file_has(ERRF, "expected ratio:R"));
-  assert_false(fc_exists(d));
-  /* a grid outside the range of motion is bad input, found before any work */
-  fc_map c;
-  assert_int_equal(fc_map_run(&m, &o, -40, 0, 0, 20, 10, 0, 0.5, 0, 0, 1, &c, err, sizeof err), -2);
-  assert_non_null(strstr(err, "leaves the range of motion"));
-  fc_map_free(&c);
-  fc_map_free(&a);
-  fc_map_free(&b);
-  fc_model_free(&m);
-}
-
-/* ---- design: every tendon removed, a push along the middle phalanx at MCP 0, PIP 30, DIP 0:
-   its line passes through the PIP and DIP centres, so only the MCP needs assist, equal to the
-   force times the MCP's distance from the line (L1 sin 30 deg) */
-static void one_joint_design(fc_design_in *d, double lim_mcp) {
-  memset(d, 0, sizeof *d);
-  snprintf(d->name, sizeof d->name, "t");
-  for (int t = 0; t < FC_NT; t++) d->frac[t] = 0;
-  for (int j = 0; j < 3; j++) { d->w[j] = 1; d->lim[j] = INFINITY; }
-  d->lim[0] = lim_mcp;
-  d->between = 1;
-  d->np = 1;
-  snprintf(d->pname[0], sizeof d->pname[0], "0,0,30,0");
-  d->q[0][2] = 30 * DEG;
-  d->nf[0] = 1;
-  d->f[0][0][0] = 10 * cos(30 * DEG);
-  d->f[0][0][1] = 10 * sin(30 * DEG);
-  snprintf(d->fdesc[0][0], sizeof d->fdesc[0][0], "along the middle phalanx");
-}
-static void test_design_known_answer(void **u) {
-  (void)u;
-  fc_model m;
-  load_builtin(&m, "human");
-  fc_design_in *d = calloc(1, sizeof *d);
-  fc_design_out *r = calloc(1, sizeof *r);
-  one_joint_design(d, INFINITY);
-  char err[512];
-  assert_int_equal(fc_design_run(&m, d, r, err, sizeof err), 0);
-  const fc_design_force *x = &r->fr[0][0];
-  double expect = 10 * m.seg[0] * sin(30 * DEG); /* 250 N mm */
-  assert_false(x->alone_ok);
-  assert_true(x->assist_ok);
-  if (fabs(x->assist[0] - expect) > 0.2 || fabs(x->assist[1]) > 0.2 || fabs(x->assist[2]) > 0.2)
-    fail_msg("assist %g %g %g N mm, expected %g 0 0", x->assist[0], x->assist[1], x->assist[2], expect);
-  assert_true(fabs(r->peak[0] - fabs(x->assist[0])) < 1e-9);
-
-  /* the same with the MCP assist limited below it: infeasible, reported as such */
-  memset(r, 0, sizeof *r);
-  one_joint_design(d, 100);
-  assert_int_equal(fc_design_run(&m, d, r, err, sizeof err), 0);
-  assert_false(r->fr[0][0].assist_ok);
-  assert_false(r->feasible[0]);
-  assert_true(isnan(r->fr[0][0].assist[0]));
-  char dir[128], p[300];
-  tmpdir(dir, sizeof dir, "des");
-  assert_int_equal(fc_outdir_prepare(dir, 1, err, sizeof err), 0);
-  assert_int_equal(fc_design_write(&m, d, r, dir, err, sizeof err), 0);
-  snprintf(p, sizeof p, "%s/report.md", dir);
-  assert_true(fc_file_has(p, "**infeasible within the limits**"));
-  assert_true(fc_file_has(p, "1 required force(s) cannot be made feasible"));
-  rmdir_r(dir);
-
-  free(d); free(r);
-  fc_model_free(&m);
-}
-
-/* ---- design from the command line: the worked example; an infeasible limit; bad input */
-static void test_design_cli(void **u) {
-  (void)u;
-  char d[128], args[500], p[300];
-  tmpdir(d, sizeof d, "dcli");
-  snprintf(args, sizeof args, "design ../analysis/design_key_pinch.ini --out %s", d);
-  assert_int_equal(run_cli(args), 0);
-  snprintf(p, sizeof p, "%s/report.md", d);
-  assert_true(fc_file_has(p, "LUM removed, DI removed, PI removed"));
-  assert_true(fc_file_has(p, "## Reachable path"));
-  snprintf(p, sizeof p, "%s/polytopes_worst.png", d);
-  assert_true(fc_exists(p));
-  snprintf(p, sizeof p, "%s/posture_03.png", d);
-  assert_true(fc_exists(p));
-  rmdir_r(d);
-  snprintf(args, sizeof args, "design data/design_low_limits.ini --out %s", d);
-  assert_int_equal(run_cli(args), 0);
-  snprintf(p, sizeof p, "%s/report.md", d);
-  assert_true(fc_file_has(p, "**infeasible within the limits**"));
-  snprintf(p, sizeof p, "%s/design.csv", d);
-  assert_true(fc_file_has(p, ",0,nan,nan,nan"));
-  rmdir_r(d);
-  snprintf(args, sizeof args, "design data/design_bad.ini --out %s", d);
-  assert_int_equal(run_cli(args), 2);
-  assert_true(fc_file_has(ERRF, "data/design_bad.ini:6: [tendons] LUM = 1.5: expected the fraction"));
-  assert_false(fc_exists(d));
-}
-
-/* ---- render: a tendon crosses a joint at its moment arm, on the side its sign says */
-static void test_render_paths_and_cli(void **u) {
-  (void)u;
-  fc_model m;
-  load_builtin(&m, "human");
-  double q[FC_NJ] = {0, 0, 0, 0};
-  fc_netout o;
-  fc_render_bare(&m, q, &o);
-  int kp = fc_element_index(&m, "P"), ke = fc_element_index(&m, "E");
-  double pts[24][3];
-  int n = fc_render_path(&m, &o, kp, pts);
-  int found = 0;
-  for (int i = 0; i < n; i++) if (fabs(pts[i][0]) < 1e-9 && fabs(pts[i][1] - 12.0) < 1e-9) found = 1; /* FDP: 12 mm palmar at the MCP */
-  assert_true(found);
-  found = 0;
-  n = fc_render_path(&m, &o, ke, pts);
-  for (int i = 0; i < n; i++) if (fabs(pts[i][0]) < 1e-9 && fabs(pts[i][1] + 7.77) < 1e-9) found = 1; /* ED: 7.77 mm dorsal */
-  assert_true(found);
-  fc_model_free(&m);
-  char d[128], args[500], p[300];
-  tmpdir(d, sizeof d, "rnd");
-  assert_int_equal(mkdir(d, 0755), 0);
-  snprintf(args, sizeof args, "render --from flexed --contact pin FDP=weight:10 --out %s/a.png", d);
-  assert_int_equal(run_cli(args), 0);
-  snprintf(p, sizeof p, "%s/a.png", d);
-  assert_true(fc_file_has(p, "fingercap params checksum"));
-  snprintf(args, sizeof args, "render --frames data/sequence_three_pulls.ini --out %s/frames", d);
-  assert_int_equal(run_cli(args), 0);
-  snprintf(p, sizeof p, "%s/frames/frame_003.png", d);
-  assert_true(fc_exists(p));
-  snprintf(args, sizeof args, "render --posture 0,45,45,130 --out %s/b.png", d);
-  assert_int_equal(run_cli(args), 2);
-  snprintf(p, sizeof p, "%s/b.png", d);
-  assert_false(fc_exists(p));
-  rmdir_r(d);
-}
-
-int test_reports_group(int *n) {
+int test_experiment_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_experiment_extensor),
       cmocka_unit_test(test_experiment_coupling),
@@ -485,11 +305,7 @@ int test_reports_group(int *n) {
       cmocka_unit_test(test_experiment_pinch),
       cmocka_unit_test(test_report_builder),
       cmocka_unit_test(test_validate_bad_input),
-      cmocka_unit_test(test_map_threads_and_agreement),
-      cmocka_unit_test(test_design_known_answer),
-      cmocka_unit_test(test_design_cli),
-      cmocka_unit_test(test_render_paths_and_cli),
   };
   *n = FC_N(t);
-  return cmocka_run_group_tests_name("reports", t, NULL, NULL);
+  return cmocka_run_group_tests_name("experiments", t, NULL, NULL);
 }

@@ -1,0 +1,103 @@
+/* test_design.c: the exoskeleton design (fc_design). The LP's known answer (a one-joint deficit
+ * equal to force times moment arm), an assist limit below it reported infeasible (not as a
+ * number), the worked example from the command line, and a bad design file. */
+#include "fc_test.h"
+
+#include <unistd.h>
+
+#include "fc_design.h"
+#include "fc_io.h"
+
+#define ERRF "/tmp/fc_design_err.txt"
+static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_design_out.txt", ERRF); }
+static void tmpdir(char *buf, size_t n, const char *tag) { snprintf(buf, n, "/tmp/fc_design_%s_%d", tag, (int)getpid()); }
+static void rmdir_r(const char *d) { char c[300]; snprintf(c, sizeof c, "rm -rf %s", d); assert_int_equal(system(c), 0); }
+
+/* ---- design: every tendon removed, a push along the middle phalanx at MCP 0, PIP 30, DIP 0:
+   its line passes through the PIP and DIP centres, so only the MCP needs assist, equal to the
+   force times the MCP's distance from the line (L1 sin 30 deg) */
+static void one_joint_design(fc_design_in *d, double lim_mcp) {
+  memset(d, 0, sizeof *d);
+  snprintf(d->name, sizeof d->name, "t");
+  for (int t = 0; t < FC_NT; t++) d->frac[t] = 0;
+  for (int j = 0; j < 3; j++) { d->w[j] = 1; d->lim[j] = INFINITY; }
+  d->lim[0] = lim_mcp;
+  d->between = 1;
+  d->np = 1;
+  snprintf(d->pname[0], sizeof d->pname[0], "0,0,30,0");
+  d->q[0][2] = 30 * DEG;
+  d->nf[0] = 1;
+  d->f[0][0][0] = 10 * cos(30 * DEG);
+  d->f[0][0][1] = 10 * sin(30 * DEG);
+  snprintf(d->fdesc[0][0], sizeof d->fdesc[0][0], "along the middle phalanx");
+}
+static void test_design_known_answer(void **u) {
+  (void)u;
+  fc_model m;
+  load_builtin(&m, "human");
+  fc_design_in *d = calloc(1, sizeof *d);
+  fc_design_out *r = calloc(1, sizeof *r);
+  one_joint_design(d, INFINITY);
+  char err[512];
+  assert_int_equal(fc_design_run(&m, d, r, err, sizeof err), 0);
+  const fc_design_force *x = &r->fr[0][0];
+  double expect = 10 * m.seg[0] * sin(30 * DEG); /* 250 N mm */
+  assert_false(x->alone_ok);
+  assert_true(x->assist_ok);
+  if (fabs(x->assist[0] - expect) > 0.2 || fabs(x->assist[1]) > 0.2 || fabs(x->assist[2]) > 0.2)
+    fail_msg("assist %g %g %g N mm, expected %g 0 0", x->assist[0], x->assist[1], x->assist[2], expect);
+  assert_true(fabs(r->peak[0] - fabs(x->assist[0])) < 1e-9);
+
+  /* the same with the MCP assist limited below it: infeasible, reported as such */
+  memset(r, 0, sizeof *r);
+  one_joint_design(d, 100);
+  assert_int_equal(fc_design_run(&m, d, r, err, sizeof err), 0);
+  assert_false(r->fr[0][0].assist_ok);
+  assert_false(r->feasible[0]);
+  assert_true(isnan(r->fr[0][0].assist[0]));
+  char dir[128], p[300];
+  tmpdir(dir, sizeof dir, "des");
+  assert_int_equal(fc_outdir_prepare(dir, 1, err, sizeof err), 0);
+  assert_int_equal(fc_design_write(&m, d, r, dir, err, sizeof err), 0);
+  snprintf(p, sizeof p, "%s/report.md", dir);
+  assert_true(fc_file_has(p, "**infeasible within the limits**"));
+  assert_true(fc_file_has(p, "1 required force(s) cannot be made feasible"));
+  rmdir_r(dir);
+
+  free(d); free(r);
+  fc_model_free(&m);
+}
+
+/* ---- design from the command line: the worked example; an infeasible limit; bad input */
+static void test_design_cli(void **u) {
+  (void)u;
+  char d[128], args[500], p[300];
+  tmpdir(d, sizeof d, "dcli");
+  snprintf(args, sizeof args, "design ../analysis/design_key_pinch.ini --out %s", d);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "LUM removed, DI removed, PI removed"));
+  assert_true(fc_file_has(p, "## Reachable path"));
+  snprintf(p, sizeof p, "%s/polytopes_worst.png", d);
+  assert_true(fc_exists(p));
+  snprintf(p, sizeof p, "%s/posture_03.png", d);
+  assert_true(fc_exists(p));
+  rmdir_r(d);
+  snprintf(args, sizeof args, "design data/design_low_limits.ini --out %s", d);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "**infeasible within the limits**"));
+  snprintf(p, sizeof p, "%s/design.csv", d);
+  assert_true(fc_file_has(p, ",0,nan,nan,nan"));
+  rmdir_r(d);
+  snprintf(args, sizeof args, "design data/design_bad.ini --out %s", d);
+  assert_int_equal(run_cli(args), 2);
+  assert_true(fc_file_has(ERRF, "data/design_bad.ini:6: [tendons] LUM = 1.5: expected the fraction"));
+  assert_false(fc_exists(d));
+}
+
+int test_design_group(int *n) {
+  const struct CMUnitTest t[] = {cmocka_unit_test(test_design_known_answer), cmocka_unit_test(test_design_cli)};
+  *n = FC_N(t);
+  return cmocka_run_group_tests_name("design", t, NULL, NULL);
+}

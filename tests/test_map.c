@@ -1,0 +1,75 @@
+/* test_map.c: force-capability maps (fc_map). The grid is the same on 1 and 2 threads, a grid
+ * point equals `forces` at that posture, the files are written, and grids outside the range of
+ * motion are bad input (exit 2, nothing written). */
+#include "fc_test.h"
+
+#include <unistd.h>
+
+#include "fc_io.h"
+#include "fc_map.h"
+
+#define ERRF "/tmp/fc_map_err.txt"
+static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_map_out.txt", ERRF); }
+static void tmpdir(char *buf, size_t n, const char *tag) { snprintf(buf, n, "/tmp/fc_map_%s_%d", tag, (int)getpid()); }
+static void rmdir_r(const char *d) { char c[300]; snprintf(c, sizeof c, "rm -rf %s", d); assert_int_equal(system(c), 0); }
+
+/* ---- maps: thread count does not matter; a grid point equals `forces` at that posture */
+static void test_map_threads_and_agreement(void **u) {
+  (void)u;
+  fc_model m;
+  load_builtin(&m, "human");
+  fc_forces_opts o;
+  fc_forces_opts_default(&m, &o);
+  fc_map a, b;
+  char err[512];
+  assert_int_equal(fc_map_run(&m, &o, 0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 1, &a, err, sizeof err), 0);
+  assert_int_equal(fc_map_run(&m, &o, 0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 2, &b, err, sizeof err), 0);
+  assert_int_equal(a.nm * a.np, 9);
+  assert_int_equal(a.nfail, 0);
+  assert_memory_equal(a.val, b.val, sizeof(double) * FC_MAP_NQ * 9);
+  /* the middle point, MCP 20, PIP 40, DIP 26.67 */
+  fc_forces r;
+  o.q[0] = 0; o.q[1] = 20 * DEG; o.q[2] = 40 * DEG; o.q[3] = 40 * (2.0 / 3.0) * DEG;
+  o.nsamples = 0;
+  o.linear_only = 1;
+  assert_int_equal(fc_forces_run(&m, &o, &r, err, sizeof err), 0);
+  const double *v = a.val + FC_MAP_NQ * 4;
+  assert_true(fabs(v[FC_MAP_VOLUME] - r.compliant.hull.volume) <= 1e-9 * r.compliant.hull.volume);
+  assert_true(r.compliant.sum.strict_ok[0] && fabs(v[FC_MAP_PALMAR] - r.compliant.sum.strict[0]) < 1e-9);
+  assert_true(v[FC_MAP_COND] >= 1);
+  fc_forces_free(&r);
+  /* written: the grid and a heat map per quantity */
+  char d[128], p[300];
+  tmpdir(d, sizeof d, "map");
+  assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
+  assert_int_equal(fc_map_write(&m, &a, d, "t", err, sizeof err), 0);
+  snprintf(p, sizeof p, "%s/map_palmar_N.png", d);
+  assert_true(fc_exists(p));
+  snprintf(p, sizeof p, "%s/grid.csv", d);
+  assert_true(fc_file_has(p, "mcp_deg,pip_deg,dip_deg,ok,volume_N3"));
+  rmdir_r(d);
+  /* from the command line: bad grids exit 2 and write nothing */
+  char args[400];
+  snprintf(args, sizeof args, "map --mcp -40..0 --out %s", d);
+  assert_int_equal(run_cli(args), 2);
+  assert_true(fc_file_has(ERRF, "leaves the range of motion"));
+  assert_false(fc_exists(d));
+  snprintf(args, sizeof args, "map --dip sometimes --out %s", d);
+  assert_int_equal(run_cli(args), 2);
+  assert_true(fc_file_has(ERRF, "expected ratio:R"));
+  assert_false(fc_exists(d));
+  /* a grid outside the range of motion is bad input, found before any work */
+  fc_map c;
+  assert_int_equal(fc_map_run(&m, &o, -40, 0, 0, 20, 10, 0, 0.5, 0, 0, 1, &c, err, sizeof err), -2);
+  assert_non_null(strstr(err, "leaves the range of motion"));
+  fc_map_free(&c);
+  fc_map_free(&a);
+  fc_map_free(&b);
+  fc_model_free(&m);
+}
+
+int test_map_group(int *n) {
+  const struct CMUnitTest t[] = {cmocka_unit_test(test_map_threads_and_agreement)};
+  *n = FC_N(t);
+  return cmocka_run_group_tests_name("map", t, NULL, NULL);
+}
