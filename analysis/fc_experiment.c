@@ -138,6 +138,7 @@ static int x_extensor(xctx *x) {
   int nr = x->j->quick ? 4 : 11;
   static const double post[FC_NJ] = {0, 45, 45, 10};
   double res[MAXM][11][3]; /* proximal, terminal, ratio */
+  char slack[MAXM][11][160];
   fc_state keep;
   for (int i = 0; i < x->nm; i++)
     for (int r = 0; r < nr; r++) {
@@ -154,6 +155,12 @@ static int x_extensor(xctx *x) {
       int s = fc_solve(m, &ld, 1, &st);
       if (s != FC_CONVERGED) { snprintf(x->err, x->errsz, "extensor: %s, ratio %g: %s", m->name, ratio[r], fc_status_str(s)); return 3; }
       fc_net_slips(m, &st.net, &res[i][r][0], &res[i][r][1]);
+      slack[i][r][0] = 0;
+      for (int k = 0; k < m->ne; k++)
+        if (st.net.delta[k] < 0) {
+          size_t l = strlen(slack[i][r]);
+          snprintf(slack[i][r] + l, sizeof slack[i][r] - l, "%s%s", l ? " " : "", m->el[k].name);
+        }
       res[i][r][2] = res[i][r][1] > 0 ? res[i][r][0] / res[i][r][1] : NAN;
       if (i == 0 && ratio[r] == 1) keep = st;
     }
@@ -211,6 +218,16 @@ static int x_extensor(xctx *x) {
       fprintf(f, "The sets agree exactly, as they must: the posture is locked at the run's reference posture, so no joint "
                  "excursion enters the elongations and the split follows from the network's topology and stiffnesses alone, "
                  "which the sets share; the moment-arm model cannot matter here.");
+    fprintf(f, "\n");
+  }
+  fprintf(f, "\nSlack elements (the distribution is piecewise linear in the ratio: its slope changes where one goes slack):\n\n| (DI+PI):ED |");
+  for (int i = 0; i < x->nm; i++) fprintf(f, " %s |", x->m[i].name);
+  fprintf(f, "\n|---|");
+  for (int i = 0; i < x->nm; i++) fprintf(f, "---|");
+  fprintf(f, "\n");
+  for (int r = 0; r < nr; r++) {
+    fprintf(f, "| %g:1 |", ratio[r]);
+    for (int i = 0; i < x->nm; i++) fprintf(f, " %s |", slack[i][r][0] ? slack[i][r] : "none");
     fprintf(f, "\n");
   }
   fprintf(f, "\n![extensor tension distribution](extensor.png)\n\n![the locked posture at 1:1, %s](extensor_posture.png)\n\n"

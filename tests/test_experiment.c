@@ -55,28 +55,42 @@ static void run_experiment(const char *file, const char *dir) {
   assert_true(fc_exists(p));
 }
 
-/* ---- extensor: the proximal:terminal ratio grows with the interossei's share */
-typedef struct { char model[16]; double last; int n, bad; } mono;
+/* ---- extensor: every newton put in leaves through one of the slips (the posture is locked, the
+   nodes massless: the tensions into the network equal those onto the bones); with ED alone the
+   split follows the stiffnesses: E2 against the two lateral chains EP3-TP3 and ED3-TD3 in series */
+typedef struct { double split0; int n, bad, have0; } ext;
 static void ext_row(char **fl, int n, void *u) {
-  mono *m = u;
+  ext *e = u;
   assert_true(n >= 8);
-  if (strcmp(fl[0], m->model)) { snprintf(m->model, sizeof m->model, "%s", fl[0]); m->last = -1; }
-  double r = atof(fl[7]);
-  if (!(r >= m->last - 1e-9) || !(atof(fl[6]) > 0)) m->bad++;
-  m->last = r;
-  m->n++;
+  /* ED, DI, PI and LUM's 1 mN floor enter the network (FDP and FDS insert on bones directly) */
+  double ratio = atof(fl[1]), in = atof(fl[2]) + atof(fl[3]) + atof(fl[4]) + 0.001;
+  double prox = atof(fl[5]), term = atof(fl[6]);
+  if (fabs(prox + term - in) > 1e-4) e->bad++;
+  if (ratio == 0 && !strcmp(fl[0], "human")) { e->split0 = atof(fl[7]); e->have0 = 1; }
+  e->n++;
 }
 static void test_experiment_extensor(void **u) {
   (void)u;
   char d[128], p[300];
   tmpdir(d, sizeof d, "ext");
   run_experiment("../analysis/validate_1_extensor.ini", d);
-  mono m = {"", -1, 0, 0};
+  ext e = {0, 0, 0, 0};
   snprintf(p, sizeof p, "%s/extensor.csv", d);
-  assert_true(csv_rows(p, ext_row, &m) >= 8); /* 4 ratios x 2 sets */
-  assert_int_equal(m.bad, 0);
+  assert_true(csv_rows(p, ext_row, &e) >= 8); /* 4 ratios x 2 sets */
+  assert_int_equal(e.bad, 0);
+  fc_model m;
+  load_builtin(&m, "human");
+  double K[6];
+  const char *nm[6] = {"E2", "EP3", "TP3", "ED3", "TD3", "E"};
+  for (int k = 0; k < 6; k++) { int i = fc_element_index(&m, nm[k]); assert_true(i >= 0); K[k] = m.el[i].K; }
+  double chains = 1 / (1 / K[1] + 1 / K[2]) + 1 / (1 / K[3] + 1 / K[4]);
+  assert_true(e.have0);
+  assert_true(fabs(e.split0 - K[0] / chains) < 1e-3);
+  fc_model_free(&m);
   snprintf(p, sizeof p, "%s/extensor.png", d);
   assert_true(fc_exists(p));
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "slack"));
   rmdir_r(d);
 }
 
