@@ -804,7 +804,7 @@ int fc_validate(const fc_job *jobs, int n, const char *dir, int force, char *err
                "each conclusion depends on the moment-arm model.%s\n\n", jobs[0].quick ? " **Reduced size (quick): not the full protocols.**" : "");
   fprintf(o.f, "```\nfingercap %s | seed %ld | parameter sets and their checksums in each section; figures showing "
                "several sets carry a combined checksum\ncommand: %s\n```\n\nContents:", FC_VERSION, jobs[0].seed, fc_prov_command());
-  for (int i = 0; i < n; i++) fprintf(o.f, " %s`%s` (%s)", i ? "; " : "", jobs[i].name, fc_exp_name[jobs[i].experiment]);
+  for (int i = 0; i < n; i++) fprintf(o.f, "%s`%s` (%s)", i ? "; " : " ", jobs[i].name, fc_exp_name[jobs[i].experiment]);
   fprintf(o.f, ".\n\n");
   for (int i = 0; i < n; i++) {
     int rc = fc_exp_run(&jobs[i], dir, o.f, err, errsz);
