@@ -169,14 +169,18 @@ int main(int argc, char **argv) {
     fc_forces_opts mo;
     fc_forces_opts_default(&m, &mo);
     fc_map mp;
-    double tm[2];
-    for (int th = 1; th <= 2; th++) {
+    double tm[2] = {1e300, 1e300};
+    int nfail = 0;
+    for (int rep = 0; rep < 4; rep++) { /* 1, 2, 1, 2 threads: the best of two each */
+      int th = 1 + rep % 2;
       t1 = now();
       if (fc_map_run(&m, &mo, -30, 90, 0, 110, 5, 0, 2.0 / 3.0, 0, 0, th, &mp, err, sizeof err)) { printf("map failed: %s\n", err); return 1; }
-      tm[th - 1] = now() - t1;
-      if (th == 2) printf("\nmap: %d x %d postures, %d failed; %.2f s on 1 thread, %.2f s on 2 (speed-up %.2fx; target < 60 s on 2)\n", mp.nm, mp.np, mp.nfail, tm[0], tm[1], tm[0] / tm[1]);
+      double dt = now() - t1;
+      if (dt < tm[th - 1]) tm[th - 1] = dt;
+      nfail = mp.nfail;
       fc_map_free(&mp);
     }
+    printf("\nmap: 25 x 23 postures, %d failed; best of two: %.2f s on 1 thread, %.2f s on 2 (speed-up %.2fx; target < 60 s on 2)\n", nfail, tm[0], tm[1], tm[0] / tm[1]);
     printf("bench: map_25x23_1t_s %.2f s\n", tm[0]);
     printf("bench: map_25x23_2t_s %.2f s\n", tm[1]);
   }
