@@ -426,10 +426,22 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "polytopes_worst.png"), err, errsz)) return -1;
   /* every posture drawn with its first required force */
   for (int k = 0; k < d->np; k++) {
+    /* with the tensions of the first force's assisted solution (the network solved locked), or
+       bare when there is none */
     fc_netout no;
-    fc_render_bare(m, d->q[k], &no);
+    int tensed = 0;
+    if (d->nf[k] > 0 && r->fr[k][0].assist_ok) {
+      fc_load ld;
+      fc_load_init(m, &ld);
+      memcpy(ld.q_ref, d->q[k], sizeof ld.q_ref);
+      for (int t = 0; t < FC_NT; t++) ld.in[t] = (fc_input){FC_IN_WEIGHT, r->fr[k][0].t[t]};
+      fc_load_prepare(m, &ld);
+      fc_state st;
+      if (fc_solve(m, &ld, 1, &st) == FC_CONVERGED) { no = st.net; tensed = 1; }
+    }
+    if (!tensed) fc_render_bare(m, d->q[k], &no);
     char title[160], file[64];
-    snprintf(title, sizeof title, "posture %d, %s", k + 1, d->pname[k]);
+    snprintf(title, sizeof title, "posture %d, %s%s", k + 1, d->pname[k], tensed ? ", assisted tensions" : "");
     fc_render_opts ro = {title, d->f[k][0], 0};
     snprintf(file, sizeof file, "posture_%02d.png", k + 1);
     if (fc_render_png(m, &no, d->q[k], &ro, fc_path(p, sizeof p, dir, file), err, errsz)) return -1;
@@ -482,7 +494,7 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     fprintf(f, "| %d | %.1f / %.1f / %.1f / %.1f | %s | %.1f / %.1f / %.1f | %.3g |\n", i, r->pq[i][0] / DEG, r->pq[i][1] / DEG, r->pq[i][2] / DEG,
             r->pq[i][3] / DEG, r->phold[i] ? "yes" : "**no**", r->pa[i][0], r->pa[i][1], r->pa[i][2], r->pdev[i]);
   fprintf(f, "\nPath %s.\n\n", r->path_ok ? "reachable: every point held" : "**not reachable within the limits**");
-  fprintf(f, "## Postures\n\n");
+  fprintf(f, "## Postures\n\nEach posture with its first required force (the arrow) and, where that force is feasible, the tendon tensions of the assisted solution (the network solved at the locked posture).\n\n");
   for (int k = 0; k < d->np; k++) fprintf(f, "![posture %d, %s](posture_%02d.png)\n\n", k + 1, d->pname[k], k + 1);
   fprintf(f, "Tables: `design.csv`, `path.csv`.\n");
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }

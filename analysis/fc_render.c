@@ -249,9 +249,8 @@ void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const d
     if (tmax < 1e-3) tmax = 1;
   }
   char t1[256], t2[256];
-  snprintf(t1, sizeof t1, "%s side view: ab %.1f, MCP %.1f, PIP %.1f, DIP %.1f deg", ro->title ? ro->title : "",
-           q[0] / DEG, q[1] / DEG, q[2] / DEG, q[3] / DEG);
-  snprintf(t2, sizeof t2, "top view (dashed: slack)");
+  snprintf(t1, sizeof t1, "%s%sside view", ro->title ? ro->title : "", ro->title && ro->title[0] ? ": " : "");
+  snprintf(t2, sizeof t2, "top view; ab %.1f, MCP %.1f, PIP %.1f, DIP %.1f deg; dashed: slack", q[0] / DEG, q[1] / DEG, q[2] / DEG, q[3] / DEG);
   view(p, m, o, &c, &L, ro, 1, -1, 1, t1, tmax);
   view(p, m, o, &c, &L, ro, 2, 1, 0, t2, tmax);
 }
