@@ -2,6 +2,7 @@
 #include "fc_experiment.h"
 
 #include <math.h>
+#include <stdarg.h>
 #include <stdint.h>
 #include <stdlib.h>
 #include <string.h>
@@ -42,6 +43,8 @@ typedef struct {
   char names[128];
   char *err;
   size_t errsz;
+  char *sum;         /* one line comparing the first two sets is appended here (may be NULL) */
+  size_t sumsz;
 } xctx;
 
 /* ------------------------------------------------------------------ helpers */
@@ -122,6 +125,16 @@ static void render_state(xctx *x, const fc_model *m, const fc_state *st, const d
   fc_render_panels(&p, m, &st->net, st->v, &ro);
   char e2[256];
   fc_plot_end(&p, fc_path(path, sizeof path, x->dir, file), e2, sizeof e2);
+}
+
+/* the experiment's line of the cross-set summary */
+static void summary(xctx *x, const char *fmt, ...) {
+  if (!x->sum || x->nm < 2) return;
+  size_t l = strlen(x->sum);
+  va_list ap;
+  va_start(ap, fmt);
+  vsnprintf(x->sum + l, x->sumsz - l, fmt, ap);
+  va_end(ap);
 }
 
 static void md_models(xctx *x) {
@@ -214,6 +227,8 @@ static int x_extensor(xctx *x) {
     double dmax = 0;
     for (int i = 1; i < x->nm; i++) for (int r = 0; r < nr; r++) if (fabs(res[i][r][2] - res[0][r][2]) > dmax) dmax = fabs(res[i][r][2] - res[0][r][2]);
     fprintf(f, "\nLargest difference of the ratio between the sets: %.3g. ", dmax);
+    summary(x, "- **Extensor distribution**: the proximal:terminal ratio differs by at most %.3g between `%s` and `%s`%s.\n", dmax, x->m[0].name,
+            x->m[1].name, dmax < 1e-9 ? " (none can: the posture is locked at its reference, so no moment arm enters)" : "");
     if (dmax < 1e-9)
       fprintf(f, "The sets agree exactly, as they must: the posture is locked at the run's reference posture, so no joint "
                  "excursion enters the elongations and the split follows from the network's topology and stiffnesses alone, "
@@ -270,6 +285,9 @@ static int x_coupling(xctx *x) {
   for (int i = 0; i < x->nm; i++)
     fprintf(f, "| %s | %d of %d | %.3f | %.3f | %.3f | %.3f |\n", x->m[i].name, nok[i], nf, slope[i][0], slope[i][1], slope[i][2], slope[i][3]);
   fprintf(f, "\n");
+  if (x->nm > 1)
+    summary(x, "- **PIP:DIP coupling**: nominal DIP:PIP slope %.3f (`%s`) against %.3f (`%s`); population 5-95%% %.2f-%.2f against %.2f-%.2f.\n",
+            slope[0][0], x->m[0].name, slope[1][0], x->m[1].name, slope[0][1], slope[0][3], slope[1][1], slope[1][3]);
   for (int i = 0; i < x->nm; i++) {
     fprintf(f, "![coupling, %s](coupling_%s/coupling.png)\n\n", x->m[i].name, x->m[i].name);
     char pf[1100];
@@ -374,6 +392,17 @@ static int x_excursion(xctx *x) {
   }
   if (fails[0]) fprintf(f, "\n**Did not converge** (those levels and the ones after are left out of the tables and figures, and are NaN in the CSV): %s. "
                           "The quasi-static stick-slip solver can cycle when the ab joint rides the flexion-dependent ab-ad limit.\n", fails);
+  if (x->nm > 1) {
+    double dm = 0;
+    int tm = 0, jm = 0;
+    for (int t = 0; t < FC_NT; t++)
+      for (int l = 0; l < nl; l++)
+        for (int jj = 0; jj < FC_NJ; jj++) {
+          double dd = fabs(q[0][0][t][l][jj] - q[1][0][t][l][jj]) / DEG;
+          if (dd > dm) { dm = dd; tm = t; jm = jj; }
+        }
+    summary(x, "- **Single-tendon excursion** (no friction): the sets' joint angles differ by up to %.1f deg (%s under %s).\n", dm, fc_joint_name[jm], fc_tendon_name[tm]);
+  }
   fprintf(f, "\nEvery level: `excursion.csv`.\n\n");
   free(q);
   return 0;
@@ -505,6 +534,13 @@ static int x_multi(xctx *x) {
     }
   if (fails[0]) fprintf(f, "**Did not converge** (left out from that level on; NaN in the CSV): %s. The quasi-static stick-slip "
                           "solver can cycle when the ab joint rides the flexion-dependent ab-ad limit.\n\n", fails);
+  if (x->nm > 1) {
+    double dm = 0;
+    for (int o = 0; o < 9; o++)
+      if (o % 3 < per)
+        for (int jj = 0; jj < FC_NJ; jj++) { double dd = fabs(q[0][0][o][6][jj] - q[1][0][o][6][jj]) / DEG; if (dd > dm) dm = dd; }
+    summary(x, "- **Multi-tendon sequences** (no friction): the sets' final postures differ by up to %.1f deg.\n", dm);
+  }
   fprintf(f, "Every level: `multi.csv`.\n\n");
   free(q);
   return 0;
@@ -658,6 +694,22 @@ static int x_tipforce(xctx *x, int schemes) {
     render_state(x, &x->m[0], &keep[pp], keep[pp].f_base, title, file);
     fprintf(f, "![%s posture, %s, pinned](%s)\n\n", pname[pp], x->m[0].name, file);
   }
+  if (x->nm > 1) {
+    double rmin = INFINITY, rmax = 0, amax = 0;
+    for (int pp = 0; pp < 2; pp++)
+      for (int c = 0; c < nc; c++) {
+        const double *a = F[0][pp][0][c], *b = F[1][pp][0][c];
+        double na = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]), nb = sqrt(b[0] * b[0] + b[1] * b[1] + b[2] * b[2]);
+        if (na < 1e-6 || nb < 1e-6) continue;
+        double r = nb / na, cs = (a[0] * b[0] + a[1] * b[1] + a[2] * b[2]) / (na * nb);
+        if (r < rmin) rmin = r;
+        if (r > rmax) rmax = r;
+        double ang = acos(cs > 1 ? 1 : cs < -1 ? -1 : cs) / DEG;
+        if (ang > amax) amax = ang;
+      }
+    summary(x, "- **Tip force, %s** (pinned): |f| of `%s` is %.2f to %.2f times that of `%s`; the directions differ by up to %.0f deg.\n",
+            schemes ? "extensor schemes" : "single tendons", x->m[1].name, rmin, rmax, x->m[0].name, amax);
+  }
   fprintf(f, "Every case: `%s.csv`.\n\n", tag);
   free(F);
   return 0;
@@ -754,6 +806,9 @@ static int x_pinch(xctx *x) {
   for (int i = 0; i < x->nm; i++)
     for (int sc = 0; sc < 3; sc++) fprintf(f, "| %s | x%.1f | %.4f | %.3f | %.5f |\n", x->m[i].name, scale[sc], slope[i][sc], icpt[i][sc], r2[i][sc]);
   fprintf(f, "\n![FDS tension against pinch force](pinch.png)\n\n");
+  if (x->nm > 1)
+    summary(x, "- **FDS pinch**: slope %.3f N/N (`%s`) against %.3f (`%s`) at nominal FDS arms; scaling the arms by 0.8-1.2 moves it %.3f-%.3f and %.3f-%.3f.\n",
+            slope[0][1], x->m[0].name, slope[1][1], x->m[1].name, slope[0][0], slope[0][2], slope[1][0], slope[1][2]);
   if (have_keep) fprintf(f, "![the pinch at %g N, %s](pinch_posture.png)\n\n", dT * nl, x->m[0].name);
   fprintf(f, "Every level: `pinch.csv`.\n\n");
   return 0;
@@ -761,10 +816,11 @@ static int x_pinch(xctx *x) {
 
 /* ------------------------------------------------------------------ driver */
 
-int fc_exp_run(const fc_job *j, const char *dir, FILE *md, char *err, size_t errsz) {
+int fc_exp_run(const fc_job *j, const char *dir, FILE *md, char *sum, size_t sumsz, char *err, size_t errsz) {
   xctx x;
   memset(&x, 0, sizeof x);
   x.j = j; x.dir = dir; x.md = md; x.err = err; x.errsz = errsz;
+  x.sum = sum; x.sumsz = sumsz;
   if (open_models(&x)) return 2;
   int rc;
   switch (j->experiment) {
@@ -806,11 +862,14 @@ int fc_validate(const fc_job *jobs, int n, const char *dir, int force, char *err
                "several sets carry a combined checksum\ncommand: %s\n```\n\nContents:", FC_VERSION, jobs[0].seed, fc_prov_command());
   for (int i = 0; i < n; i++) fprintf(o.f, "%s`%s` (%s)", i ? "; " : " ", jobs[i].name, fc_exp_name[jobs[i].experiment]);
   fprintf(o.f, ".\n\n");
+  char sum[8192] = "";
   for (int i = 0; i < n; i++) {
-    int rc = fc_exp_run(&jobs[i], dir, o.f, err, errsz);
+    int rc = fc_exp_run(&jobs[i], dir, o.f, sum, sizeof sum, err, errsz);
     if (rc) { fc_out_abort(&o); return rc; }
     fc_progress("validation", i + 1, n);
   }
+  if (sum[0])
+    fprintf(o.f, "## How much the moment-arm model matters\n\nThe first two parameter sets of each experiment against each other:\n\n%s\n", sum);
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", path); return 3; }
   return 0;
 }

@@ -14,8 +14,9 @@ extern const char *const fc_exp_name[FC_EXP_N];
 int fc_exp_index(const char *name);
 
 /* run one experiment: its tables (CSV) and figures (PNG) into dir, its section of the report
-   (markdown, figures linked relative to dir) into md. Returns 0, 2 bad input, 3 a solve failed. */
-int fc_exp_run(const fc_job *j, const char *dir, FILE *md, char *err, size_t errsz);
+   (markdown, figures linked relative to dir) into md, and one line comparing its first two
+   parameter sets appended to sum (when not NULL). Returns 0, 2 bad input, 3 a solve failed. */
+int fc_exp_run(const fc_job *j, const char *dir, FILE *md, char *sum, size_t sumsz, char *err, size_t errsz);
 
 /* the validation report: every job (experiments only) into dir, and dir/report.md with every
    section. Inputs are all checked before anything is written. Returns 0, 2 or 3. */

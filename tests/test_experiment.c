@@ -249,6 +249,10 @@ static void test_experiment_pinch(void **u) {
     assert_true(q.fmax[m][0] > 0.5);
     assert_true(q.fmax[m][1] > q.fmax[m][0] && q.fmax[m][2] > q.fmax[m][1]);
   }
+  /* two sets: the report compares them */
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "## How much the moment-arm model matters"));
+  assert_true(fc_file_has(p, "- **FDS pinch**: slope"));
   rmdir_r(d);
 }
 
@@ -286,6 +290,7 @@ static void test_report_builder(void **u) {
     links++;
   }
   assert_true(links >= 4);
+  assert_null(strstr(buf, "## How much the moment-arm model matters")); /* one set: nothing to compare */
   /* a second run into the same folder without force is refused */
   assert_int_equal(fc_validate(j, 2, d, 0, err, sizeof err), 2);
   rmdir_r(d);
