@@ -591,8 +591,8 @@ static int x_tipforce(xctx *x, int schemes) {
   const char *tag = schemes ? "schemes" : "tipforce";
   lcase cs[MAXCASE];
   int nc = tip_cases(x, schemes, cs);
-  /* f[model][posture][contact pin/weld][case][base xyz, distal xyz] */
-  double (*F)[2][2][MAXCASE][6] = calloc((size_t)x->nm, sizeof *F);
+  /* f[model][posture][contact pin/weld][case][base xyz, distal xyz, weld moment xyz (base, about the tip)] */
+  double (*F)[2][2][MAXCASE][9] = calloc((size_t)x->nm, sizeof *F);
   if (!F) return 3;
   fc_state keep[2];
   for (int i = 0; i < x->nm; i++)
@@ -616,20 +616,22 @@ static int x_tipforce(xctx *x, int schemes) {
           }
           memcpy(F[i][pp][ct][c], st.ft_base, sizeof st.ft_base);
           memcpy(F[i][pp][ct][c] + 3, st.ft_dist, sizeof st.ft_dist);
+          for (int a3 = 0; a3 < 3; a3++) F[i][pp][ct][c][6 + a3] = ct ? st.mt_base[a3] : NAN;
           if (i == 0 && ct == 0 && c == (schemes ? 0 : 2)) keep[pp] = st;
         }
   fc_out o;
   char file[96];
   snprintf(file, sizeof file, "%s.csv", tag);
   if (csv_open(x, &o, file, -1)) { free(F); return 3; }
-  fprintf(o.f, "# tared fingertip force the finger exerts on the environment (N); joint springs resting at the contact posture; k_env and k_rot of each set\n");
-  fprintf(o.f, "model,posture,contact,load,fx_base_N,fy_base_N,fz_base_N,fx_distal_N,fy_distal_N,fz_distal_N\n");
+  fprintf(o.f, "# tared fingertip force the finger exerts on the environment (N); weld: also its moment about the tip (N mm, base frame; out-of-plane parts depend on k_env:k_rot); joint springs resting at the contact posture; k_env and k_rot of each set\n");
+  fprintf(o.f, "model,posture,contact,load,fx_base_N,fy_base_N,fz_base_N,fx_distal_N,fy_distal_N,fz_distal_N,mx_base_Nmm,my_base_Nmm,mz_base_Nmm\n");
   for (int i = 0; i < x->nm; i++)
     for (int pp = 0; pp < 2; pp++)
       for (int ct = 0; ct < 2; ct++)
         for (int c = 0; c < nc; c++) {
           const double *v = F[i][pp][ct][c];
-          fprintf(o.f, "%s,%s,%s,\"%s\",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f\n", x->m[i].name, pname[pp], ct ? "weld" : "pin", cs[c].label, v[0], v[1], v[2], v[3], v[4], v[5]);
+          fprintf(o.f, "%s,%s,%s,\"%s\",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6g,%.6g,%.6g\n", x->m[i].name, pname[pp], ct ? "weld" : "pin", cs[c].label, v[0], v[1],
+                  v[2], v[3], v[4], v[5], v[6], v[7], v[8]);
         }
   if (csv_close(x, &o)) { free(F); return 3; }
   FILE *f = x->md;

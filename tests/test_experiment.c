@@ -184,7 +184,7 @@ static void test_experiment_multi(void **u) {
 typedef struct { double last[FC_NT]; double first[FC_NT]; int bad, n; } tipf;
 static void tip_row(char **fl, int n, void *u) {
   tipf *t = u;
-  assert_int_equal(n, 10);
+  assert_int_equal(n, 13);
   if (strcmp(fl[0], "human") || strcmp(fl[1], "flexed") || strcmp(fl[2], "pin")) return;
   char name[8];
   double kg;
