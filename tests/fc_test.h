@@ -14,6 +14,7 @@
 #include <cmocka.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <unistd.h>
 
 #include "fc_dyn.h"
 #include "fc_model.h"
@@ -76,5 +77,15 @@ static inline int fc_file_has(const char *path, const char *s) {
 }
 
 static inline int fc_exists(const char *p) { struct stat st; return stat(p, &st) == 0; }
+
+/* a scratch folder name of this test process ("/tmp/fc_GROUP_TAG_PID"), and its removal */
+static inline void fc_tmpdir(char *buf, size_t n, const char *group, const char *tag) {
+  snprintf(buf, n, "/tmp/fc_%s_%s_%d", group, tag, (int)getpid());
+}
+static inline void fc_rmdir(const char *d) {
+  char c[600];
+  snprintf(c, sizeof c, "rm -rf %s", d);
+  assert_int_equal(system(c), 0);
+}
 
 #endif

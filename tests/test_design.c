@@ -3,15 +3,11 @@
  * number), the worked example from the command line, and a bad design file. */
 #include "fc_test.h"
 
-#include <unistd.h>
-
 #include "fc_design.h"
 #include "fc_io.h"
 
 #define ERRF "/tmp/fc_design_err.txt"
 static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_design_out.txt", ERRF); }
-static void tmpdir(char *buf, size_t n, const char *tag) { snprintf(buf, n, "/tmp/fc_design_%s_%d", tag, (int)getpid()); }
-static void rmdir_r(const char *d) { char c[300]; snprintf(c, sizeof c, "rm -rf %s", d); assert_int_equal(system(c), 0); }
 
 /* ---- design: every tendon removed, a push along the middle phalanx at MCP 0, PIP 30, DIP 0:
    its line passes through the PIP and DIP centres, so only the MCP needs assist, equal to the
@@ -56,13 +52,13 @@ static void test_design_known_answer(void **u) {
   assert_false(r->feasible[0]);
   assert_true(isnan(r->fr[0][0].assist[0]));
   char dir[128], p[300];
-  tmpdir(dir, sizeof dir, "des");
+  fc_tmpdir(dir, sizeof dir, "design", "des");
   assert_int_equal(fc_outdir_prepare(dir, 1, err, sizeof err), 0);
   assert_int_equal(fc_design_write(&m, d, r, dir, err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/report.md", dir);
   assert_true(fc_file_has(p, "**infeasible within the limits**"));
   assert_true(fc_file_has(p, "1 required force(s) cannot be made feasible"));
-  rmdir_r(dir);
+  fc_rmdir(dir);
 
   free(d); free(r);
   fc_model_free(&m);
@@ -72,7 +68,7 @@ static void test_design_known_answer(void **u) {
 static void test_design_cli(void **u) {
   (void)u;
   char d[128], args[500], p[300];
-  tmpdir(d, sizeof d, "dcli");
+  fc_tmpdir(d, sizeof d, "design", "dcli");
   snprintf(args, sizeof args, "design ../analysis/design_key_pinch.ini --out %s", d);
   assert_int_equal(run_cli(args), 0);
   snprintf(p, sizeof p, "%s/report.md", d);
@@ -82,14 +78,14 @@ static void test_design_cli(void **u) {
   assert_true(fc_exists(p));
   snprintf(p, sizeof p, "%s/posture_03.png", d);
   assert_true(fc_exists(p));
-  rmdir_r(d);
+  fc_rmdir(d);
   snprintf(args, sizeof args, "design data/design_low_limits.ini --out %s", d);
   assert_int_equal(run_cli(args), 0);
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "**infeasible within the limits**"));
   snprintf(p, sizeof p, "%s/design.csv", d);
   assert_true(fc_file_has(p, ",0,nan,nan,nan"));
-  rmdir_r(d);
+  fc_rmdir(d);
   snprintf(args, sizeof args, "design data/design_bad.ini --out %s", d);
   assert_int_equal(run_cli(args), 2);
   assert_true(fc_file_has(ERRF, "data/design_bad.ini:6: [tendons] LUM = 1.5: expected the fraction"));

@@ -6,8 +6,6 @@
  * experiment files exit 2 and write nothing. */
 #include "fc_test.h"
 
-#include <unistd.h>
-
 #include "fc_experiment.h"
 
 #define ERRF "/tmp/fc_experiment_err.txt"
@@ -39,8 +37,6 @@ static int csv_rows(const char *path, void (*row)(char **fl, int n, void *u), vo
   return n;
 }
 
-static void tmpdir(char *buf, size_t n, const char *tag) { snprintf(buf, n, "/tmp/fc_experiment_%s_%d", tag, (int)getpid()); }
-static void rmdir_r(const char *d) { char c[300]; snprintf(c, sizeof c, "rm -rf %s", d); assert_int_equal(system(c), 0); }
 
 static void run_experiment(const char *file, const char *dir) {
   fc_job j;
@@ -72,7 +68,7 @@ static void ext_row(char **fl, int n, void *u) {
 static void test_experiment_extensor(void **u) {
   (void)u;
   char d[128], p[300];
-  tmpdir(d, sizeof d, "ext");
+  fc_tmpdir(d, sizeof d, "experiment", "ext");
   run_experiment("../analysis/validate_1_extensor.ini", d);
   ext e = {0, 0, 0, 0};
   snprintf(p, sizeof p, "%s/extensor.csv", d);
@@ -91,19 +87,19 @@ static void test_experiment_extensor(void **u) {
   assert_true(fc_exists(p));
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "slack"));
-  rmdir_r(d);
+  fc_rmdir(d);
 }
 
 static void test_experiment_coupling(void **u) {
   (void)u;
   char d[128], p[300];
-  tmpdir(d, sizeof d, "cpl");
+  fc_tmpdir(d, sizeof d, "experiment", "cpl");
   run_experiment("../analysis/validate_2_coupling.ini", d);
   snprintf(p, sizeof p, "%s/coupling_human/envelope.csv", d);
   assert_true(fc_exists(p));
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "| human | 4 of 4 |"));
-  rmdir_r(d);
+  fc_rmdir(d);
 }
 
 /* ---- excursion: FDP flexes PIP and DIP monotonically, ED extends MCP; friction changes something */
@@ -127,7 +123,7 @@ static void exc_row(char **fl, int n, void *u) {
 static void test_experiment_excursion(void **u) {
   (void)u;
   char d[128], p[300];
-  tmpdir(d, sizeof d, "exc");
+  fc_tmpdir(d, sizeof d, "experiment", "exc");
   run_experiment("../analysis/validate_3_excursion.ini", d);
   exc e;
   memset(&e, 0, sizeof e);
@@ -140,7 +136,7 @@ static void test_experiment_excursion(void **u) {
   assert_true(e.fr_diff > 0); /* friction leaves the finger elsewhere at some level */
   snprintf(p, sizeof p, "%s/excursion_brook.png", d);
   assert_true(fc_exists(p));
-  rmdir_r(d);
+  fc_rmdir(d);
 }
 
 /* ---- multi: without friction the final posture does not depend on the order */
@@ -167,7 +163,7 @@ static void multi_row(char **fl, int n, void *u) {
 static void test_experiment_multi(void **u) {
   (void)u;
   char d[128], p[300];
-  tmpdir(d, sizeof d, "mlt");
+  fc_tmpdir(d, sizeof d, "experiment", "mlt");
   run_experiment("../analysis/validate_4_multi.ini", d);
   mlt m;
   memset(&m, 0, sizeof m);
@@ -177,7 +173,7 @@ static void test_experiment_multi(void **u) {
   assert_true(m.spread < 1e-3);
   snprintf(p, sizeof p, "%s/multi_human_set3.png", d);
   assert_true(fc_exists(p));
-  rmdir_r(d);
+  fc_rmdir(d);
 }
 
 /* ---- tip force: grows with the hanging load (pin), each tendon */
@@ -201,7 +197,7 @@ static void tip_row(char **fl, int n, void *u) {
 static void test_experiment_tipforce(void **u) {
   (void)u;
   char d[128], p[300];
-  tmpdir(d, sizeof d, "tip");
+  fc_tmpdir(d, sizeof d, "experiment", "tip");
   run_experiment("../analysis/validate_5_tipforce.ini", d);
   tipf t;
   memset(&t, 0, sizeof t);
@@ -212,19 +208,19 @@ static void test_experiment_tipforce(void **u) {
   for (int k = 0; k < FC_NT; k++) assert_true(t.first[k] > 0.01);
   snprintf(p, sizeof p, "%s/tipforce_posture_hook.png", d);
   assert_true(fc_exists(p));
-  rmdir_r(d);
+  fc_rmdir(d);
 }
 
 static void test_experiment_schemes(void **u) {
   (void)u;
   char d[128], p[300];
-  tmpdir(d, sizeof d, "sch");
+  fc_tmpdir(d, sizeof d, "experiment", "sch");
   run_experiment("../analysis/validate_6_schemes.ini", d);
   snprintf(p, sizeof p, "%s/schemes.csv", d);
   assert_true(fc_file_has(p, "ED raised to 1.0 kg"));
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "### brook, hook posture"));
-  rmdir_r(d);
+  fc_rmdir(d);
 }
 
 /* ---- pinch: a longer FDS moment arm gives more force per newton */
@@ -239,7 +235,7 @@ static void pinch_row(char **fl, int n, void *u) {
 static void test_experiment_pinch(void **u) {
   (void)u;
   char d[128], p[300];
-  tmpdir(d, sizeof d, "pin");
+  fc_tmpdir(d, sizeof d, "experiment", "pin");
   run_experiment("../analysis/validate_7_pinch.ini", d);
   pin q;
   memset(&q, 0, sizeof q);
@@ -253,14 +249,14 @@ static void test_experiment_pinch(void **u) {
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "## How much the moment-arm model matters"));
   assert_true(fc_file_has(p, "- **FDS pinch**: slope"));
-  rmdir_r(d);
+  fc_rmdir(d);
 }
 
 /* ---- the report builder on a tiny run: sections in order, every figure it links exists */
 static void test_report_builder(void **u) {
   (void)u;
   char d[128], err[1024];
-  tmpdir(d, sizeof d, "rep");
+  fc_tmpdir(d, sizeof d, "experiment", "rep");
   fc_job j[2];
   assert_int_equal(fc_job_load("../analysis/validate_1_extensor.ini", &j[0], err, sizeof err), 0);
   assert_int_equal(fc_job_load("../analysis/validate_7_pinch.ini", &j[1], err, sizeof err), 0);
@@ -293,13 +289,13 @@ static void test_report_builder(void **u) {
   assert_null(strstr(buf, "## How much the moment-arm model matters")); /* one set: nothing to compare */
   /* a second run into the same folder without force is refused */
   assert_int_equal(fc_validate(j, 2, d, 0, err, sizeof err), 2);
-  rmdir_r(d);
+  fc_rmdir(d);
 }
 
 static void test_validate_bad_input(void **u) {
   (void)u;
   char d[128], args[400];
-  tmpdir(d, sizeof d, "bad");
+  fc_tmpdir(d, sizeof d, "experiment", "bad");
   snprintf(args, sizeof args, "validate --quick --out %s ../analysis/forces_flexed.ini", d);
   assert_int_equal(run_cli(args), 2);
   assert_true(fc_file_has(ERRF, "type = experiment expected"));

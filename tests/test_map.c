@@ -3,15 +3,11 @@
  * motion are bad input (exit 2, nothing written). */
 #include "fc_test.h"
 
-#include <unistd.h>
-
 #include "fc_io.h"
 #include "fc_map.h"
 
 #define ERRF "/tmp/fc_map_err.txt"
 static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_map_out.txt", ERRF); }
-static void tmpdir(char *buf, size_t n, const char *tag) { snprintf(buf, n, "/tmp/fc_map_%s_%d", tag, (int)getpid()); }
-static void rmdir_r(const char *d) { char c[300]; snprintf(c, sizeof c, "rm -rf %s", d); assert_int_equal(system(c), 0); }
 
 /* ---- maps: thread count does not matter; a grid point equals `forces` at that posture */
 static void test_map_threads_and_agreement(void **u) {
@@ -40,14 +36,14 @@ static void test_map_threads_and_agreement(void **u) {
   fc_forces_free(&r);
   /* written: the grid and a heat map per quantity */
   char d[128], p[300];
-  tmpdir(d, sizeof d, "map");
+  fc_tmpdir(d, sizeof d, "map", "map");
   assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
   assert_int_equal(fc_map_write(&m, &a, d, "t", err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/map_palmar_N.png", d);
   assert_true(fc_exists(p));
   snprintf(p, sizeof p, "%s/grid.csv", d);
   assert_true(fc_file_has(p, "mcp_deg,pip_deg,dip_deg,ok,volume_N3"));
-  rmdir_r(d);
+  fc_rmdir(d);
   /* from the command line: bad grids exit 2 and write nothing */
   char args[400];
   snprintf(args, sizeof args, "map --mcp -40..0 --out %s", d);

@@ -3,14 +3,10 @@
  * sequence, and refuses a bad posture without writing. */
 #include "fc_test.h"
 
-#include <unistd.h>
-
 #include "fc_render.h"
 
 #define ERRF "/tmp/fc_render_err.txt"
 static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_render_out.txt", ERRF); }
-static void tmpdir(char *buf, size_t n, const char *tag) { snprintf(buf, n, "/tmp/fc_render_%s_%d", tag, (int)getpid()); }
-static void rmdir_r(const char *d) { char c[300]; snprintf(c, sizeof c, "rm -rf %s", d); assert_int_equal(system(c), 0); }
 
 /* ---- render: a tendon crosses a joint at its moment arm, on the side its sign says */
 static void test_render_paths_and_cli(void **u) {
@@ -32,7 +28,7 @@ static void test_render_paths_and_cli(void **u) {
   assert_true(found);
   fc_model_free(&m);
   char d[128], args[500], p[300];
-  tmpdir(d, sizeof d, "rnd");
+  fc_tmpdir(d, sizeof d, "render", "rnd");
   assert_int_equal(mkdir(d, 0755), 0);
   snprintf(args, sizeof args, "render --from flexed --contact pin FDP=weight:10 --out %s/a.png", d);
   assert_int_equal(run_cli(args), 0);
@@ -46,7 +42,7 @@ static void test_render_paths_and_cli(void **u) {
   assert_int_equal(run_cli(args), 2);
   snprintf(p, sizeof p, "%s/b.png", d);
   assert_false(fc_exists(p));
-  rmdir_r(d);
+  fc_rmdir(d);
 }
 
 int test_render_group(int *n) {
