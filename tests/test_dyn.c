@@ -217,11 +217,37 @@ static void test_friction_order(void **unused) {
   fc_model_free(&m);
 }
 
+/* friction while ab rides the flexion-dependent ab-ad limit: LUM pulled to 18 mm drives the MCP
+   past 50 deg with ab against its limit; the collateral ligaments (the row) push ab inward as the
+   MCP flexes, whatever friction holds it. Every step converges, every posture keeps the limit, and
+   friction leaves the finger elsewhere than without it at some step. */
+static void test_friction_on_the_ab_limit(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "act");
+  char err[512];
+  fc_protocol p;
+  assert_int_equal(fc_protocol_load(&m, "data/sequence_lum_pull.ini", &p, err, sizeof err), 0);
+  double qf[8][FC_NJ], q0[8][FC_NJ];
+  assert_int_equal(fc_sequence_postures(&m, &p, 1, qf), 0);
+  assert_int_equal(fc_sequence_postures(&m, &p, 0, q0), 0);
+  double diff = 0, above50 = 0;
+  for (int s = 0; s < p.nsteps; s++) {
+    assert_true(fabs(qf[s][FC_AB]) <= fc_ab_limit(&m, qf[s][FC_MCP]) + 1e-9);
+    if (qf[s][FC_MCP] > above50) above50 = qf[s][FC_MCP];
+    for (int j = 0; j < FC_NJ; j++) if (fabs(qf[s][j] - q0[s][j]) > diff) diff = fabs(qf[s][j] - q0[s][j]);
+  }
+  assert_true(above50 > 60 * DEG); /* the case arises: MCP well past the limit's onset */
+  assert_true(diff > 0.1 * DEG);
+  fc_model_free(&m);
+}
+
 int test_dyn_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_rhs_equals_explicit_35_state),
       cmocka_unit_test(test_power_balance),
       cmocka_unit_test(test_friction_order),
+      cmocka_unit_test(test_friction_on_the_ab_limit),
       cmocka_unit_test(test_direct_equals_long_time_limit),
   };
   *n = FC_N(t);
