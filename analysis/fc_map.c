@@ -18,6 +18,8 @@ static const char *const qtitle[FC_MAP_NQ] = {"force-set volume (N^3)", "largest
                                               "largest strictly distal force (N)", "largest strictly dorsal force (N)",
                                               "condition number of the force map", "full model at the box corners: hull volume (N^3)",
                                               "largest deviation of the linear map from the full model (N)"};
+static const char *const qshort[FC_MAP_NQ] = {"set volume (N^3)", "max strictly palmar (N)", "max strictly distal (N)", "max strictly dorsal (N)",
+                                              "condition of the map", "full model, corner hull volume (N^3)", "linear vs full model, corners (N)"};
 
 static double condition(const double F[3][FC_NT]) {
   gsl_matrix *A = gsl_matrix_alloc(FC_NT, 3), *V = gsl_matrix_alloc(3, 3);
@@ -163,7 +165,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const char *dir, const char
     double x0 = r->mcp0 - 0.5 * r->step, x1 = r->mcp0 + (r->nm - 0.5) * r->step;
     double y0 = r->pip0 - 0.5 * r->step, y1 = r->pip0 + (r->np - 0.5) * r->step;
     char title[160];
-    snprintf(title, sizeof title, "%s%s, %s set (white: infeasible)", q == FC_MAP_COND ? "log10 " : "", qtitle[q], r->use_static ? "static" : "compliant");
+    snprintf(title, sizeof title, "%s%s, %s (white: none)", q == FC_MAP_COND ? "log10 " : "", qshort[q], r->use_static ? "static" : "compliant");
     double W = x1 - x0;
     fc_plot_panel(&pl, x0, x1 + 0.25 * W, y0, y1, 0, "MCP flexion (deg)", "PIP flexion (deg)", title);
     fc_plot_heatmap(&pl, r->nm, r->np, z, r->mcp0, r->step, r->pip0, r->step, lo, hi);
