@@ -669,6 +669,8 @@ static int x_tipforce(xctx *x, int schemes) {
         double x0, x1, y0, y1;
         fc_plot_limits(xs, n, 1, &x0, &x1);
         fc_plot_limits(ys, n, 1, &y0, &y1);
+        /* room above the data for the legend (x-y panel) */
+        if (pl == 0) y1 += 0.5 * (y1 - y0);
         char title[128];
         snprintf(title, sizeof title, "%s %s, x-%c: arrows pin, dots weld", x->m[i].name, pname[pp], pl ? 'z' : 'y');
         fc_plot_panel(&p, x0, x1, y0, y1, 0, "fx, distal (N)", pl ? "fz, radial (N)" : "fy, palmar (N)", title);
@@ -682,7 +684,12 @@ static int x_tipforce(xctx *x, int schemes) {
           int lc[FC_NT + 4], lk[FC_NT + 4], nl = 0;
           if (!schemes) for (int t = 0; t < FC_NT; t++) { lt[nl] = fc_tendon_name[t]; lc[nl] = tendon_color[t]; lk[nl++] = 0; }
           else for (int c = 0; c < nc; c++) { lt[nl] = cs[c].label; lc[nl] = cs[c].color; lk[nl++] = 0; }
-          fc_plot_legend(&p, nl, lt, lc, lk, fc_plot_best_corner(xs, ys, n, x0, x1, y0, y1, NULL));
+          int cr, cl;
+          /* the emptier of the two top corners */
+          double mid = 0.5 * (x0 + x1);
+          cr = cl = 0;
+          for (int k = 0; k < n; k++) if (ys[k] > y0 + 0.6 * (y1 - y0)) { if (xs[k] > mid) cr++; else cl++; }
+          fc_plot_legend(&p, nl, lt, lc, lk, cr <= cl ? 0 : 2);
         }
       }
       snprintf(file, sizeof file, "%s_%s_%s.png", tag, x->m[i].name, pname[pp]);
