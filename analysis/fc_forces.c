@@ -371,7 +371,9 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
   }
   // compliant: tangent of the full contact steady state at t0, through the tare
   double f0[3], fp[3], fm_[3];
-  if (contact_force(m, o, t0, f0, r->q_reached)) { snprintf(err, errsz, "the contact steady state did not converge at the linearisation point"); return -1; }
+  if (fc_forces_contact_state(m, o, t0, &r->lin_state)) { snprintf(err, errsz, "the contact steady state did not converge at the linearisation point"); return -1; }
+  memcpy(f0, r->lin_state.ft_base, sizeof f0);
+  memcpy(r->q_reached, r->lin_state.v, sizeof r->q_reached);
   fc_fmap *cm = &r->compliant.map;
   memcpy(cm->tlo, o->tlo, sizeof cm->tlo);
   memcpy(cm->thi, o->thi, sizeof cm->thi);

@@ -64,6 +64,7 @@ typedef struct {
   double J[3][FC_NJ];           /* tip Jacobian at the posture, mm/rad */
   double R[9];                  /* distal frame at the posture */
   double q_reached[FC_NJ];      /* compliant: posture reached at the linearisation point */
+  fc_state lin_state;           /* compliant: the contact steady state there (tensions for pictures) */
   fc_hull nonlinear;            /* hull of the full model's forces (corners + samples) */
   int n_nonlinear;
   double *nl_forces;            /* n_nonlinear x 3 */

@@ -320,18 +320,11 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   for (int i = 0; i < r->n_nonlinear; i++) fprintf(o.f, "%.9g,%.9g,%.9g\n", r->nl_forces[3 * i], r->nl_forces[3 * i + 1], r->nl_forces[3 * i + 2]);
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   // the posture, drawn at the linearisation point (every tension at t_lin, tip in contact)
-  int drawn = 0;
   {
-    double t0[FC_NT];
-    for (int i = 0; i < FC_NT; i++) t0[i] = r->opt.t_lin;
-    fc_state st;
-    if (fc_forces_contact_state(m, &r->opt, t0, &st) == 0) {
-      char title[96];
-      snprintf(title, sizeof title, "%s, all %g N", name, r->opt.t_lin);
-      fc_render_opts ro = {title, st.f_base, 0};
-      if (fc_render_png(m, &st.net, st.v, &ro, fc_path(p, sizeof p, dir, "posture.png"), err, errsz)) return -1;
-      drawn = 1;
-    }
+    char title[96];
+    snprintf(title, sizeof title, "%s, all %g N", name, r->opt.t_lin);
+    fc_render_opts ro = {title, r->lin_state.f_base, 0};
+    if (fc_render_png(m, &r->lin_state.net, r->lin_state.v, &ro, fc_path(p, sizeof p, dir, "posture.png"), err, errsz)) return -1;
   }
   // report
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
@@ -390,7 +383,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
     for (int t = 0; t < FC_NT; t++) fprintf(f, "%9.5f ", r->compliant.map.F[c][t]);
     fprintf(f, "  f0 %.3g\n", r->compliant.map.f0[c]);
   }
-  if (drawn) fprintf(f, "\n![the finger at the linearisation point, every tendon at %g N, in contact](posture.png)\n", r->opt.t_lin);
+  fprintf(f, "\n![the finger at the linearisation point, every tendon at %g N, in contact](posture.png)\n", r->opt.t_lin);
   fprintf(f, "\nPosture reached under the pin at the linearisation point (deg): %.2f %.2f %.2f %.2f (a pinned four-joint finger drifts along its folding motion).\n",
           r->q_reached[0] * 180 / M_PI, r->q_reached[1] * 180 / M_PI, r->q_reached[2] * 180 / M_PI, r->q_reached[3] * 180 / M_PI);
   fprintf(f, "Finite-difference check of G (steps 0.01 and 0.1 N): largest difference %.2g N/N.\n\n", r->lin_step_check);

@@ -88,9 +88,9 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
       if (use_static) v[FC_MAP_DEV] = s->check_dev;
       else {
         /* the full model at the box corners (the zonotope's preimages), against the map */
-        double *fc = malloc(sizeof(double) * 3 * (size_t)s->nverts), dev = 0;
+        double fc[3 * 64], dev = 0; /* the box's 2^6 corners */
         int nc = 0, bad = 0;
-        for (int c = 0; fc && c < s->nverts; c++) {
+        for (int c = 0; c < s->nverts && c < 64; c++) {
           fc_state st;
           if (fc_forces_contact_state(m, &o, s->vtens + FC_NT * c, &st)) { bad++; continue; }
           double d2 = 0;
@@ -102,7 +102,6 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
         char e2[128];
         if (nc >= 4 && fc_hull3(fc, nc, &h, e2, sizeof e2) == 0) { v[FC_MAP_FULLVOL] = h.volume; fc_hull_free(&h); }
         v[FC_MAP_DEV] = nc ? dev : NAN;
-        free(fc);
 #pragma omp atomic
         r->ncorner_fail += bad;
       }

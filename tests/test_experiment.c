@@ -51,6 +51,15 @@ static void run_experiment(const char *file, const char *dir) {
   assert_true(fc_exists(p));
 }
 
+/* run an experiment file at reduced size into a scratch folder d and read one of its tables */
+static int run_table(const char *file, const char *tag, const char *table, char *d, size_t dn, void (*row)(char **fl, int n, void *u), void *u) {
+  fc_tmpdir(d, dn, "experiment", tag);
+  run_experiment(file, d);
+  char p[400];
+  snprintf(p, sizeof p, "%s/%s", d, table);
+  return csv_rows(p, row, u);
+}
+
 /* ---- extensor: every newton put in leaves through one of the slips (the posture is locked, the
    nodes massless: the tensions into the network equal those onto the bones); with ED alone the
    split follows the stiffnesses: E2 against the two lateral chains EP3-TP3 and ED3-TD3 in series */
@@ -68,11 +77,8 @@ static void ext_row(char **fl, int n, void *u) {
 static void test_experiment_extensor(void **u) {
   (void)u;
   char d[128], p[300];
-  fc_tmpdir(d, sizeof d, "experiment", "ext");
-  run_experiment("../analysis/validate_1_extensor.ini", d);
   ext e = {0, 0, 0, 0};
-  snprintf(p, sizeof p, "%s/extensor.csv", d);
-  assert_true(csv_rows(p, ext_row, &e) >= 8); /* 4 ratios x 2 sets */
+  assert_true(run_table("../analysis/validate_1_extensor.ini", "ext", "extensor.csv", d, sizeof d, ext_row, &e) >= 8); /* 4 ratios x 2 sets */
   assert_int_equal(e.bad, 0);
   fc_model m;
   load_builtin(&m, "human");
@@ -123,14 +129,11 @@ static void exc_row(char **fl, int n, void *u) {
 static void test_experiment_excursion(void **u) {
   (void)u;
   char d[128], p[300];
-  fc_tmpdir(d, sizeof d, "experiment", "exc");
-  run_experiment("../analysis/validate_3_excursion.ini", d);
   exc e;
   memset(&e, 0, sizeof e);
   for (int a = 0; a < 2; a++) for (int t = 0; t < FC_NT; t++) { e.prev[0][a][t][0] = -1e9; e.prev[0][a][t][1] = -1e9; }
   for (int a = 0; a < 2; a++) e.prev[0][a][FC_ED][0] = 1e9;
-  snprintf(p, sizeof p, "%s/excursion.csv", d);
-  assert_true(csv_rows(p, exc_row, &e) > 0);
+  assert_true(run_table("../analysis/validate_3_excursion.ini", "exc", "excursion.csv", d, sizeof d, exc_row, &e) > 0);
   assert_true(e.n >= 30);
   assert_int_equal(e.bad, 0);
   assert_true(e.fr_diff > 0); /* friction leaves the finger elsewhere at some level */
@@ -151,7 +154,6 @@ static void multi_row(char **fl, int n, void *u) {
   double q[4] = {atof(fl[4]), atof(fl[5]), atof(fl[6]), atof(fl[7])};
   for (int i = 0; i < m->no; i++) {
     int same = 1;
-    for (const char *t = fc_tendon_name[0]; t; t = NULL) (void)t;
     /* same set: same three names in any order */
     char a[32], b[32];
     snprintf(a, sizeof a, "%s", m->ord[i]); snprintf(b, sizeof b, "%s", key);
@@ -163,12 +165,9 @@ static void multi_row(char **fl, int n, void *u) {
 static void test_experiment_multi(void **u) {
   (void)u;
   char d[128], p[300];
-  fc_tmpdir(d, sizeof d, "experiment", "mlt");
-  run_experiment("../analysis/validate_4_multi.ini", d);
   mlt m;
   memset(&m, 0, sizeof m);
-  snprintf(p, sizeof p, "%s/multi.csv", d);
-  assert_true(csv_rows(p, multi_row, &m) > 0);
+  assert_true(run_table("../analysis/validate_4_multi.ini", "mlt", "multi.csv", d, sizeof d, multi_row, &m) > 0);
   assert_int_equal(m.no, 6); /* 3 sets x 2 orders at reduced size */
   assert_true(m.spread < 1e-3);
   snprintf(p, sizeof p, "%s/multi_human_set3.png", d);
@@ -197,12 +196,9 @@ static void tip_row(char **fl, int n, void *u) {
 static void test_experiment_tipforce(void **u) {
   (void)u;
   char d[128], p[300];
-  fc_tmpdir(d, sizeof d, "experiment", "tip");
-  run_experiment("../analysis/validate_5_tipforce.ini", d);
   tipf t;
   memset(&t, 0, sizeof t);
-  snprintf(p, sizeof p, "%s/tipforce.csv", d);
-  assert_true(csv_rows(p, tip_row, &t) > 0);
+  assert_true(run_table("../analysis/validate_5_tipforce.ini", "tip", "tipforce.csv", d, sizeof d, tip_row, &t) > 0);
   assert_int_equal(t.n, 12); /* 6 tendons x 2 loads at reduced size */
   assert_int_equal(t.bad, 0);
   for (int k = 0; k < FC_NT; k++) assert_true(t.first[k] > 0.01);
@@ -235,12 +231,9 @@ static void pinch_row(char **fl, int n, void *u) {
 static void test_experiment_pinch(void **u) {
   (void)u;
   char d[128], p[300];
-  fc_tmpdir(d, sizeof d, "experiment", "pin");
-  run_experiment("../analysis/validate_7_pinch.ini", d);
   pin q;
   memset(&q, 0, sizeof q);
-  snprintf(p, sizeof p, "%s/pinch.csv", d);
-  assert_true(csv_rows(p, pinch_row, &q) > 0);
+  assert_true(run_table("../analysis/validate_7_pinch.ini", "pin", "pinch.csv", d, sizeof d, pinch_row, &q) > 0);
   for (int m = 0; m < 2; m++) {
     assert_true(q.fmax[m][0] > 0.5);
     assert_true(q.fmax[m][1] > q.fmax[m][0] && q.fmax[m][2] > q.fmax[m][1]);
