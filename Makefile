@@ -7,7 +7,7 @@
 #   make validate  the validation experiments and their report (outputs/validation/report.md)
 
 DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libglpk-dev libcgal-dev libgmp-dev \
-               libmpfr-dev libplplot-dev libpng-dev
+               libmpfr-dev libplplot-dev libpng-dev libnlopt-dev
 
 CC      ?= cc
 CFLAGS  ?= -O2 -g
@@ -17,8 +17,8 @@ COMMON  := -Wall -Wextra -Isrc -Ianalysis -fopenmp
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -DFC_POSTURE_DIR='"$(CURDIR)/postures"'
 CXXFLAGS += -std=c++17 $(COMMON) -DCGAL_DISABLE_ROUNDING_MATH_CHECK
-PKGS    := gsl inih plplot libpng
-LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16) -lglpk -lgmp -lmpfr -lm
+PKGS    := gsl inih plplot libpng nlopt
+LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt) -lglpk -lgmp -lmpfr -lm
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LD      := $(CXX) -fopenmp
 

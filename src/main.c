@@ -9,6 +9,8 @@
 #include "fc_dyn.h"
 #include "fc_design.h"
 #include "fc_experiment.h"
+#include "fc_fit.h"
+#include "fc_fit_io.h"
 #include "fc_ini.h"
 #include "fc_io.h"
 #include "fc_model.h"
@@ -55,6 +57,7 @@ static const char *USAGE =
     "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
     "  fingercap design DESIGN.ini [--model M] [--out DIR] [--force]\n"
     "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
+    "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--out DIR] [--force] [--threads N] [--quick]\n"
     "  fingercap --help | CMD --help | --version\n"
     "TENDON is one of FDP FDS ED LUM DI PI. M is a built-in set (human, brook, vc1998, act) or a\n"
     "parameter file. POSTURE is ab,mcp,pip,dip in degrees, a name from postures/, or a file.\n";
@@ -649,6 +652,89 @@ bad_in:
   return bad("%s%s", err, "");
 }
 
+/* ------------------------------------------------------------------ fit */
+
+static int cmd_fit(int argc, char **argv, int a0) {
+  const char *file = NULL, *out = NULL, *model = NULL, *topos = NULL;
+  int force = 0, quick = 0;
+  long threads = 1;
+  char err[1500];
+  for (int i = a0; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
+    else if (!strcmp(a, "--force")) force = 1;
+    else if (!strcmp(a, "--quick")) quick = 1;
+    else if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
+    else if (!strcmp(a, "--model") && i + 1 < argc) model = argv[++i];
+    else if (!strcmp(a, "--topologies") && i + 1 < argc) topos = argv[++i];
+    else if (!strcmp(a, "--threads") && i + 1 < argc) { if (whole(argv[++i], 1, 256, &threads)) return bad("--threads %s: expected 1..256%s", argv[i], ""); }
+    else if (!strncmp(a, "--", 2)) return bad("fit: unknown option %s%s", a, "");
+    else if (!file) file = a;
+    else return bad("fit: one FIT.ini expected, got also %s%s", a, "");
+  }
+  if (!file) return bad("fit: missing FIT.ini (see fingercap --help)%s%s", "", "");
+  // the topologies to rank: every one is loaded (and its names resolved) before anything runs
+  char tlist[16][512];
+  int nt = 0;
+  if (topos) {
+    char buf[4096];
+    snprintf(buf, sizeof buf, "%s", topos);
+    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+      if (nt == 16) return bad("--topologies: at most 16 models%s%s", "", "");
+      snprintf(tlist[nt++], sizeof tlist[0], "%s", tok);
+    }
+    if (nt < 2) return bad("--topologies %s: name at least two models to rank%s", topos, "");
+  }
+  fc_fitspec *specs = calloc((size_t)(nt ? nt : 1), sizeof *specs);
+  fc_model *models = calloc((size_t)(nt ? nt : 1), sizeof *models);
+  fc_fit_topo *tr = calloc((size_t)(nt ? nt : 1), sizeof *tr);
+  if (!specs || !models || !tr) { free(specs); free(models); free(tr); return bad("out of memory%s%s", "", ""); }
+  int nload = nt ? nt : 1, rc = EXIT_BADINPUT;
+  int loaded = 0;
+  for (int k = 0; k < nload; k++) {
+    if (fc_fit_load_all(file, nt ? tlist[k] : model, &specs[k], &models[k], err, sizeof err)) goto done_bad;
+    loaded++;
+    specs[k].threads = (int)threads;
+    if (quick) { specs[k].quick = 1; specs[k].global_evals = specs[k].global_evals / 10; if (specs[k].local_iters > 20) specs[k].local_iters = 20; }
+  }
+  char dir[700];
+  if (out) snprintf(dir, sizeof dir, "%s", out);
+  else snprintf(dir, sizeof dir, "outputs/fit/%s", specs[0].name);
+  if (!force) {
+    FILE *probe = fopen(dir, "r");
+    if (probe) { fclose(probe); snprintf(err, sizeof err, "%s: the output folder exists; pass --force to overwrite it", dir); goto done_bad; }
+  }
+  fc_prov_set(argc, argv, models[0].name, models[0].checksum, specs[0].seed);
+  // every topology's fit (the first one's is the report's main fit)
+  for (int k = 0; k < nload; k++) {
+    snprintf(tr[k].model, sizeof tr[k].model, "%s", nt ? tlist[k] : models[k].name);
+    tr[k].checksum = models[k].checksum;
+    if (nt) fc_progress("fit topologies", k, nt);
+    tr[k].ok = fc_fit_run(&models[k], &specs[k], &tr[k].r, tr[k].err, sizeof tr[k].err) == 0;
+    if (!tr[k].ok && k == 0) { fprintf(stderr, "fingercap: fit: %s\n", tr[k].err); rc = EXIT_NOCONV; goto done; }
+  }
+  if (nt) fc_progress("fit topologies", nt, nt);
+  if (fc_outdir_prepare(dir, force, err, sizeof err)) goto done_bad;
+  fc_prov_model(models[0].name, models[0].checksum, specs[0].seed);
+  if (fc_fit_write(&models[0], &specs[0], &tr[0].r, nt ? tr : NULL, nt, dir, err, sizeof err)) {
+    fprintf(stderr, "fingercap: fit: %s\n", err);
+    fc_out_cleanup_all();
+    rc = EXIT_NOCONV;
+    goto done;
+  }
+  printf("report in %s/report.md\n", dir);
+  rc = 0;
+  goto done;
+done_bad:
+  fprintf(stderr, "fingercap: %s\n", err);
+  fc_out_cleanup_all();
+done:
+  for (int k = 0; k < nload; k++) fc_fit_result_free(&tr[k].r);
+  for (int k = 0; k < loaded; k++) { fc_fitspec_free(&specs[k]); fc_model_free(&models[k]); }
+  free(specs); free(models); free(tr);
+  return rc;
+}
+
 int main(int argc, char **argv) {
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
   if (!strcmp(argv[1], "--version")) { printf("fingercap %s\n", FC_VERSION); return 0; }
@@ -659,7 +745,8 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "sequence")) return cmd_sequence(argc, argv, 2);
   if (!strcmp(argv[1], "validate")) return cmd_validate(argc, argv, 2);
   if (!strcmp(argv[1], "design")) return cmd_design(argc, argv, 2);
+  if (!strcmp(argv[1], "fit")) return cmd_fit(argc, argv, 2);
   if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
     return cmd_analysis(argc, argv, 2, argv[1]);
-  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
+  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
 }

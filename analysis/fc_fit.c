@@ -1,0 +1,356 @@
+/* fc_fit.c: the fit (fc_fit.h): weighted, prior-regularised least squares over the box of bounds,
+ * a global phase (NLopt CRS2-LM, seeded) and a local phase (GSL's trust-region Levenberg-Marquardt
+ * in the variables u with p = c + h sin u, which keeps p inside its bounds), the Gauss-Newton
+ * covariance and the data's identifiability from the Jacobian at the optimum, and
+ * cross-validation by refitting without each fold. Jacobians are central differences of the
+ * residuals (each row's prediction is a converged steady state, or an LP optimum for maximal
+ * forces). */
+#include "fc_fit.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <time.h>
+
+#include <gsl/gsl_blas.h>
+#include <gsl/gsl_linalg.h>
+#include <gsl/gsl_multifit_nlinear.h>
+#include <gsl/gsl_rng.h>
+
+#include "fc_opt.h"
+
+#define FAIL_RES 100.0 /* scaled residual of a row whose prediction failed */
+
+typedef struct {
+  const fc_model *base;
+  const fc_fitspec *s;
+  const int *active;   /* per row: in the training set */
+  int nv, np, nres;
+  int *off;            /* value offset of each row */
+  double *pred;
+  int *ok;
+  int evals;
+  /* local phase */
+  double c[FC_FIT_MAXP], h[FC_FIT_MAXP];
+} fitctx;
+
+static double sqr(double x) { return x * x; }
+
+/* the residual vector: nv data values (0 for rows out of the training set), then np prior rows */
+static int residuals(fitctx *c, const double *p, double *res) {
+  const fc_fitspec *s = c->s;
+  fc_model m;
+  char err[300];
+  c->evals++;
+  if (fc_fitpar_apply(c->base, s->par, c->np, p, &m, err, sizeof err)) {
+    for (int i = 0; i < c->nres; i++) res[i] = 1e3;
+    return -1;
+  }
+  fc_fit_predict(&m, s, c->pred, c->ok);
+  fc_model_free(&m);
+  for (int r = 0; r < s->nrow; r++) {
+    const fc_fitrow *row = &s->row[r];
+    double w = sqrt(s->set[row->set].weight);
+    for (int v = 0; v < row->nv; v++) {
+      int i = c->off[r] + v;
+      if (c->active && !c->active[r]) res[i] = 0;
+      else if (!c->ok[r]) res[i] = FAIL_RES;
+      else res[i] = w * (c->pred[i] - row->y[v]) / row->sd[v];
+    }
+  }
+  for (int k = 0; k < c->np; k++) res[c->nv + k] = s->par[k].has_prior ? (p[k] - s->par[k].mu) / s->par[k].sd : 0;
+  return 0;
+}
+
+static double cost_of(fitctx *c, const double *p, double *res) {
+  residuals(c, p, res);
+  double S = 0;
+  for (int i = 0; i < c->nres; i++) S += res[i] * res[i];
+  return S;
+}
+
+typedef struct { fitctx *c; double *res; } gwrap;
+static double global_fn(int n, const double *x, void *u) {
+  (void)n;
+  gwrap *g = u;
+  return cost_of(g->c, x, g->res);
+}
+
+/* central differences of the residuals in p (one-sided at a bound): J (nres x np, row-major) */
+static void jacobian(fitctx *c, const double *p, double *J) {
+  const int n = c->nres, np = c->np;
+  double *rp = malloc(sizeof(double) * (size_t)n * 2), *rm = rp + n;
+  double q[FC_FIT_MAXP];
+  for (int k = 0; k < np; k++) {
+    const fc_fitpar *pk = &c->s->par[k];
+    double h = 1e-5 * fmax(fabs(p[k]), 1e-2 * (pk->hi - pk->lo));
+    double a = p[k] - h, b = p[k] + h;
+    if (a < pk->lo) a = p[k];
+    if (b > pk->hi) b = p[k];
+    memcpy(q, p, sizeof(double) * (size_t)np);
+    q[k] = b; residuals(c, q, rp);
+    q[k] = a; residuals(c, q, rm);
+    for (int i = 0; i < n; i++) J[i * np + k] = (rp[i] - rm[i]) / (b - a);
+  }
+  free(rp);
+}
+
+/* ------------------------------------------------------------------ local phase (GSL) */
+
+static void u_to_p(const fitctx *c, const gsl_vector *u, double *p) {
+  for (int k = 0; k < c->np; k++) p[k] = c->c[k] + c->h[k] * sin(gsl_vector_get(u, (size_t)k));
+}
+
+static int lm_f(const gsl_vector *u, void *data, gsl_vector *f) {
+  fitctx *c = data;
+  double p[FC_FIT_MAXP];
+  u_to_p(c, u, p);
+  residuals(c, p, f->data);
+  return GSL_SUCCESS;
+}
+
+static int lm_df(const gsl_vector *u, void *data, gsl_matrix *Jm) {
+  fitctx *c = data;
+  double p[FC_FIT_MAXP];
+  u_to_p(c, u, p);
+  double *J = malloc(sizeof(double) * (size_t)(c->nres * c->np));
+  jacobian(c, p, J);
+  for (int i = 0; i < c->nres; i++)
+    for (int k = 0; k < c->np; k++) gsl_matrix_set(Jm, (size_t)i, (size_t)k, J[i * c->np + k] * c->h[k] * cos(gsl_vector_get(u, (size_t)k)));
+  free(J);
+  return GSL_SUCCESS;
+}
+
+static int local_phase(fitctx *c, double *p, int maxiter, int *iters) {
+  const int np = c->np, n = c->nres;
+  gsl_vector *u = gsl_vector_alloc((size_t)np);
+  for (int k = 0; k < np; k++) {
+    const fc_fitpar *pk = &c->s->par[k];
+    c->c[k] = 0.5 * (pk->lo + pk->hi);
+    c->h[k] = 0.5 * (pk->hi - pk->lo);
+    double z = (p[k] - c->c[k]) / c->h[k];
+    /* off the bound a little: sin has no slope at +-pi/2 */
+    if (z > 1 - 1e-9) z = 1 - 1e-9;
+    if (z < -1 + 1e-9) z = -1 + 1e-9;
+    gsl_vector_set(u, (size_t)k, asin(z));
+  }
+  gsl_multifit_nlinear_fdf fdf;
+  fdf.f = lm_f; fdf.df = lm_df; fdf.fvv = NULL;
+  fdf.n = (size_t)n; fdf.p = (size_t)np; fdf.params = c;
+  gsl_multifit_nlinear_parameters prm = gsl_multifit_nlinear_default_parameters();
+  gsl_multifit_nlinear_workspace *w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &prm, (size_t)n, (size_t)np);
+  int info = 0, rc = 0;
+  if (!w || gsl_multifit_nlinear_init(u, &fdf, w)) rc = -1;
+  else {
+    int st = gsl_multifit_nlinear_driver((size_t)maxiter, 1e-10, 1e-10, 1e-12, NULL, NULL, &info, w);
+    (void)st; /* the iteration cap or a stalled step still leaves the best point found */
+    *iters = (int)gsl_multifit_nlinear_niter(w);
+    u_to_p(c, gsl_multifit_nlinear_position(w), p);
+  }
+  if (w) gsl_multifit_nlinear_free(w);
+  gsl_vector_free(u);
+  return rc;
+}
+
+/* global then local from the base values; p gets the optimum */
+static int optimise(fitctx *c, double *p, int *gevals, int *liters, char *err, size_t errsz) {
+  const fc_fitspec *s = c->s;
+  double *res = malloc(sizeof(double) * (size_t)c->nres);
+  for (int k = 0; k < c->np; k++) p[k] = s->par[k].base;
+  double S0 = cost_of(c, p, res);
+  int ev0 = c->evals;
+  if (s->global_evals > 0) {
+    double lo[FC_FIT_MAXP], hi[FC_FIT_MAXP], x[FC_FIT_MAXP], fx;
+    for (int k = 0; k < c->np; k++) { lo[k] = s->par[k].lo; hi[k] = s->par[k].hi; x[k] = p[k]; }
+    gwrap g = {c, res};
+    if (fc_opt_global(c->np, lo, hi, x, global_fn, &g, s->global_evals, (unsigned long)s->seed, &fx, err, errsz)) { free(res); return -1; }
+    /* CRS2 keeps the base point in its population only by chance: never worse than the start */
+    if (fx < S0) memcpy(p, x, sizeof(double) * (size_t)c->np);
+  }
+  *gevals = c->evals - ev0;
+  int it = 0;
+  if (local_phase(c, p, s->local_iters, &it)) { free(res); snprintf(err, errsz, "the local least-squares phase could not start"); return -1; }
+  *liters = it;
+  free(res);
+  return 0;
+}
+
+/* ------------------------------------------------------------------ covariance, identifiability */
+
+/* pseudo-inverse of A^T A (A: n x np) into C, through the SVD of A; singular values into sv and
+   right vectors into V (columns); returns the numerical rank */
+static int svd_normal(const double *A, int n, int np, double *C, double *sv, double (*V)[FC_FIT_MAXP]) {
+  int rows = n > np ? n : np;
+  gsl_matrix *U = gsl_matrix_calloc((size_t)rows, (size_t)np), *Vm = gsl_matrix_alloc((size_t)np, (size_t)np);
+  gsl_vector *S = gsl_vector_alloc((size_t)np), *wk = gsl_vector_alloc((size_t)np);
+  for (int i = 0; i < n; i++) for (int k = 0; k < np; k++) gsl_matrix_set(U, (size_t)i, (size_t)k, A[i * np + k]);
+  gsl_linalg_SV_decomp(U, Vm, S, wk);
+  double smax = gsl_vector_get(S, 0);
+  int rank = 0;
+  for (int k = 0; k < np; k++) {
+    sv[k] = gsl_vector_get(S, (size_t)k);
+    for (int a = 0; a < np; a++) V[a][k] = gsl_matrix_get(Vm, (size_t)a, (size_t)k);
+    if (sv[k] > 1e-10 * smax && sv[k] > 0) rank++;
+  }
+  for (int a = 0; a < np; a++)
+    for (int b = 0; b < np; b++) {
+      double v = 0;
+      int inf = 0;
+      for (int k = 0; k < np; k++) {
+        if (sv[k] > 1e-10 * smax && sv[k] > 0) v += V[a][k] * V[b][k] / (sv[k] * sv[k]);
+        else if (a == b && fabs(V[a][k]) > 1e-6) inf = 1;
+      }
+      C[a * np + b] = inf ? INFINITY : v;
+    }
+  gsl_matrix_free(U); gsl_matrix_free(Vm); gsl_vector_free(S); gsl_vector_free(wk);
+  return rank;
+}
+
+static void analyse(fitctx *c, fc_fit_result *r) {
+  const int np = c->np, nv = c->nv, n = c->nres;
+  double *J = malloc(sizeof(double) * (size_t)(n * np));
+  jacobian(c, r->p, J);
+  double C[FC_FIT_MAXP * FC_FIT_MAXP], sv[FC_FIT_MAXP], V[FC_FIT_MAXP][FC_FIT_MAXP];
+  // with the priors: the posterior covariance
+  svd_normal(J, n, np, C, sv, V);
+  for (int k = 0; k < np; k++) r->se[k] = sqrt(C[k * np + k]);
+  for (int a = 0; a < np; a++)
+    for (int b = 0; b < np; b++) r->corr[a][b] = C[a * np + b] / (r->se[a] * r->se[b]);
+  // the data alone, columns in units of each parameter's prior spread
+  double *Jd = calloc((size_t)(nv * np) + 1, sizeof(double));
+  for (int i = 0; i < nv; i++)
+    for (int k = 0; k < np; k++) {
+      const fc_fitpar *pk = &c->s->par[k];
+      double sc = pk->has_prior ? pk->sd : 0.25 * (pk->hi - pk->lo);
+      Jd[i * np + k] = J[i * np + k] * sc;
+    }
+  double Cd[FC_FIT_MAXP * FC_FIT_MAXP];
+  svd_normal(Jd, nv, np, Cd, r->sv, r->sv_vec);
+  for (int k = 0; k < np; k++) {
+    const fc_fitpar *pk = &c->s->par[k];
+    double sc = pk->has_prior ? pk->sd : 0.25 * (pk->hi - pk->lo);
+    double sd_scaled = sqrt(Cd[k * np + k]); /* in prior spreads */
+    r->se_data[k] = sd_scaled * sc;
+    /* the data determine a parameter when they alone pin it down better than its prior spread */
+    r->unidentified[k] = !(sd_scaled < 1);
+    r->at_bound[k] = r->p[k] <= pk->lo + 1e-6 * (pk->hi - pk->lo) ? -1 : r->p[k] >= pk->hi - 1e-6 * (pk->hi - pk->lo) ? 1 : 0;
+  }
+  free(Jd);
+  free(J);
+}
+
+/* ------------------------------------------------------------------ the run */
+
+static double rms_rows(const fc_fitspec *s, const int *off, const double *pred, const int *ok, const int *sel) {
+  double S = 0;
+  int n = 0;
+  for (int r = 0; r < s->nrow; r++) {
+    if (sel && !sel[r]) continue;
+    for (int v = 0; v < s->row[r].nv; v++) {
+      double e = ok[r] ? (pred[off[r] + v] - s->row[r].y[v]) / s->row[r].sd[v] : FAIL_RES;
+      S += e * e; n++;
+    }
+  }
+  return n ? sqrt(S / n) : NAN;
+}
+
+int fc_fit_model(const fc_model *base, const fc_fitspec *s, const double *p, fc_model *out, char *err, size_t errsz) {
+  if (fc_fitpar_apply(base, s->par, s->npar, p, out, err, errsz)) return -1;
+  snprintf(out->name, sizeof out->name, "%.31s", s->name);
+  /* the checksum follows the name: finish again */
+  if (fc_model_finish(out, err, errsz)) { fc_model_free(out); return -1; }
+  return 0;
+}
+
+int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char *err, size_t errsz) {
+  memset(r, 0, sizeof *r);
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  const int nv = fc_fit_nvalues(s), np = s->npar;
+  fitctx c = {0};
+  c.base = base; c.s = s; c.nv = nv; c.np = np; c.nres = nv + np;
+  c.off = malloc(sizeof(int) * (size_t)s->nrow);
+  c.pred = malloc(sizeof(double) * (size_t)nv);
+  c.ok = malloc(sizeof(int) * (size_t)s->nrow);
+  r->np = np; r->nv = nv;
+  r->pred0 = malloc(sizeof(double) * (size_t)nv); r->pred = malloc(sizeof(double) * (size_t)nv); r->pred_cv = malloc(sizeof(double) * (size_t)nv);
+  r->ok0 = malloc(sizeof(int) * (size_t)s->nrow); r->ok = malloc(sizeof(int) * (size_t)s->nrow); r->ok_cv = malloc(sizeof(int) * (size_t)s->nrow);
+  r->fold_of_row = malloc(sizeof(int) * (size_t)s->nrow);
+  double *res = malloc(sizeof(double) * (size_t)c.nres);
+  int *active = malloc(sizeof(int) * (size_t)s->nrow);
+  if (!c.off || !c.pred || !c.ok || !r->pred0 || !r->pred || !r->pred_cv || !r->ok0 || !r->ok || !r->ok_cv || !r->fold_of_row || !res || !active) {
+    snprintf(err, errsz, "out of memory");
+    goto fail;
+  }
+  for (int i = 0, o = 0; i < s->nrow; i++) { c.off[i] = o; o += s->row[i].nv; }
+  // the base model's predictions and cost
+  for (int k = 0; k < np; k++) r->p0[k] = s->par[k].base;
+  r->cost0 = cost_of(&c, r->p0, res);
+  memcpy(r->pred0, c.pred, sizeof(double) * (size_t)nv);
+  memcpy(r->ok0, c.ok, sizeof(int) * (size_t)s->nrow);
+  // the fit on every row
+  if (optimise(&c, r->p, &r->global_evals, &r->local_iters, err, errsz)) goto fail;
+  r->cost = cost_of(&c, r->p, res);
+  memcpy(r->pred, c.pred, sizeof(double) * (size_t)nv);
+  memcpy(r->ok, c.ok, sizeof(int) * (size_t)s->nrow);
+  r->chi2_data = 0;
+  for (int i = 0; i < nv; i++) r->chi2_data += sqr(res[i]);
+  analyse(&c, r);
+  r->train_rms = rms_rows(s, c.off, r->pred, r->ok, NULL);
+  // cross-validation: the folds over the conditions (rows)
+  int ngroups = s->nrow;
+  if (s->cv_kfold == 0) { r->nfold = ngroups; for (int i = 0; i < s->nrow; i++) r->fold_of_row[i] = i; }
+  else {
+    r->nfold = s->cv_kfold < ngroups ? s->cv_kfold : ngroups;
+    int *perm = malloc(sizeof(int) * (size_t)ngroups);
+    for (int i = 0; i < ngroups; i++) perm[i] = i;
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, (unsigned long)s->seed);
+    for (int i = ngroups - 1; i > 0; i--) { int j = (int)gsl_rng_uniform_int(g, (unsigned long)(i + 1)); int t = perm[i]; perm[i] = perm[j]; perm[j] = t; }
+    gsl_rng_free(g);
+    for (int i = 0; i < ngroups; i++) r->fold_of_row[perm[i]] = i % r->nfold;
+    free(perm);
+  }
+  if (r->nfold > 64) r->nfold = 64; /* fold_rms has room for 64; more conditions share folds */
+  for (int i = 0; i < s->nrow; i++) r->fold_of_row[i] %= r->nfold;
+  if (s->nrow < 2) { snprintf(err, errsz, "cross-validation needs at least two conditions (rows)"); goto fail; }
+  for (int f = 0; f < r->nfold; f++) {
+    for (int i = 0; i < s->nrow; i++) active[i] = r->fold_of_row[i] != f;
+    c.active = active;
+    double pf[FC_FIT_MAXP];
+    int ge, li;
+    if (optimise(&c, pf, &ge, &li, err, errsz)) goto fail;
+    residuals(&c, pf, res);
+    for (int i = 0; i < s->nrow; i++) {
+      if (active[i]) continue;
+      r->ok_cv[i] = c.ok[i];
+      for (int v = 0; v < s->row[i].nv; v++) r->pred_cv[c.off[i] + v] = c.pred[c.off[i] + v];
+    }
+    int *sel = malloc(sizeof(int) * (size_t)s->nrow);
+    for (int i = 0; i < s->nrow; i++) sel[i] = !active[i];
+    r->fold_rms[f] = rms_rows(s, c.off, r->pred_cv, r->ok_cv, sel);
+    free(sel);
+    c.active = NULL;
+  }
+  r->cv_rms = rms_rows(s, c.off, r->pred_cv, r->ok_cv, NULL);
+  {
+    double k = np, n = nv;
+    r->aicc = r->chi2_data + 2 * k + (n - k - 1 > 0 ? 2 * k * (k + 1) / (n - k - 1) : INFINITY);
+  }
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  r->seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  free(c.off); free(c.pred); free(c.ok); free(res); free(active);
+  return 0;
+fail:
+  free(c.off); free(c.pred); free(c.ok); free(res); free(active);
+  fc_fit_result_free(r);
+  return -1;
+}
+
+void fc_fit_result_free(fc_fit_result *r) {
+  free(r->pred0); free(r->pred); free(r->pred_cv);
+  free(r->ok0); free(r->ok); free(r->ok_cv); free(r->fold_of_row);
+  r->pred0 = r->pred = r->pred_cv = NULL;
+  r->ok0 = r->ok = r->ok_cv = r->fold_of_row = NULL;
+}

@@ -1,0 +1,180 @@
+/* fc_fit.h: calibration. A fit file names a base model, measurement files, the free parameters
+ * (bounds and priors), per-file weights, a cross-validation scheme and a seed; the fit minimises
+ *   S(p) = sum_rows w_set ((pred_i(p) - y_i) / sd_i)^2 + sum_params ((p_k - mu_k) / s_k)^2
+ * over the box of bounds: a seeded global phase (NLopt's CRS2 with local mutation), then a local
+ * Gauss-Newton / Levenberg-Marquardt phase (GSL's nonlinear least squares), the covariance from
+ * the Jacobian at the optimum, and the cross-validated error (each fold refitted without its rows).
+ * Compute only: fc_fit_io writes the files. */
+#ifndef FC_FIT_H
+#define FC_FIT_H
+
+#include <stddef.h>
+#include <stdint.h>
+
+#include "fc_net.h"
+
+/* ------------------------------------------------------------------ free parameters */
+
+typedef enum {
+  FC_P_ELEM_K = 0,  /* element stiffness, N/mm */
+  FC_P_CROSS0,      /* a crossing's first coefficient (const r, linear b, pulley d, brook d), mm */
+  FC_P_CROSS1,      /* its second (linear h, pulley a, brook y), mm */
+  FC_P_CROSS_SCALE, /* a multiplier of the crossing's moment arm at every angle (any form) */
+  FC_P_JOINT_K,     /* joint stiffness, N mm/rad */
+  FC_P_JOINT_REST,  /* joint rest angle (the value in deg) */
+  FC_P_FMAX,        /* tendon maximal force, N */
+  FC_P_SEGMENT,     /* segment length, mm */
+  FC_P_KENV,        /* contact stiffness, N/mm */
+  FC_P_KROT,        /* weld rotational stiffness, N mm/rad */
+  FC_P_GROUP        /* a multiplier of several of the above (base 1) */
+} fc_pkind;
+
+#define FC_FIT_MAXP 32
+#define FC_GROUP_MAX 16
+
+typedef struct {
+  char name[64];      /* as the user writes it: "P.mcp", "EP3.K", "joint.pip.K", "group.bands" */
+  fc_pkind kind;
+  int el, joint, idx; /* element, joint, tendon or segment index, as the kind needs */
+  int nmem;           /* group: member parameters (kinds other than group) */
+  char mem_name[FC_GROUP_MAX][64];
+  fc_pkind mem_kind[FC_GROUP_MAX];
+  int mem_el[FC_GROUP_MAX], mem_joint[FC_GROUP_MAX], mem_idx[FC_GROUP_MAX];
+  double base;        /* value in the base model (1 for multipliers) */
+  double lo, hi;      /* bounds */
+  int has_prior;
+  double mu, sd;      /* prior */
+  int line;           /* where the fit file declares it */
+} fc_fitpar;
+
+/* resolve a parameter name against a model: fills kind, indices and base; 0, or -1 with a
+   message saying what names are possible */
+int fc_fitpar_resolve(const fc_model *m, const char *name, fc_fitpar *p, char *err, size_t errsz);
+/* the model with parameter values p[np] applied to a copy of base (direct values first, then
+   multipliers); dst is finished (validated). 0, or -1 with message. dst must be freed. */
+int fc_fitpar_apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err, size_t errsz);
+
+/* ------------------------------------------------------------------ measurements */
+
+typedef enum {
+  FC_DK_TIPFORCE = 0, /* fingertip force vector under a loading at a posture, in a data frame */
+  FC_DK_ANGLES,       /* joint angles (changes) reached by a free finger under a loading */
+  FC_DK_TENSION,      /* element or slip tensions (or their ratio) under a locked loading */
+  FC_DK_MAXFORCE,     /* maximal strict-direction force at a posture */
+  FC_DK_EXCURSION     /* a tendon's excursion over a joint motion */
+} fc_dkind;
+extern const char *const fc_dkind_name[5];
+
+#define FC_ROW_MAXV 4
+typedef struct {
+  int set;               /* index of its data set */
+  int line;              /* line in the CSV */
+  char label[48];        /* "FDP 3 kg", "palmar", ... */
+  int group;             /* cross-validation group (a condition) */
+  double q[FC_NJ];       /* posture (tipforce, tension, maxforce) or start posture (angles, excursion), rad */
+  double q_to[FC_NJ];    /* excursion: end posture, rad */
+  fc_input in[FC_NT];    /* the loading */
+  int nv;                /* values in this row */
+  double y[FC_ROW_MAXV], sd[FC_ROW_MAXV];
+  char vname[FC_ROW_MAXV][24]; /* "X_N", "mcp_extension_deg", ... */
+  double vsign[FC_ROW_MAXV];   /* angles: +1 flexion column, -1 extension column */
+  int vjoint[FC_ROW_MAXV];     /* angles: the joint of each value */
+  int dir;               /* maxforce: strict direction 0..5 (palmar dorsal radial ulnar distal proximal) */
+  int tendon;            /* excursion: the tendon */
+  char quantity[32];     /* tension: an element name, "proximal", "terminal" or "A/B" */
+} fc_fitrow;
+
+typedef struct {
+  char name[48];
+  char file[512];
+  uint64_t checksum;     /* FNV-1a of the file's bytes */
+  fc_dkind kind;
+  double weight;
+  fc_contact_kind contact;
+  double frame[9];       /* data vector = frame * base-frame vector (a rotation, row-major) */
+  char frame_text[64];
+  int static_def;        /* maxforce: 1 static (posture held), 0 compliant */
+  int without[FC_NT];    /* maxforce: tendons held at the floor */
+  double q_from[FC_NJ], q_to[FC_NJ]; /* excursion: the motion when the file does not give it */
+  int have_from, have_to;
+  int line;              /* where the fit file declares it */
+} fc_fitset;
+
+/* ------------------------------------------------------------------ the fit */
+
+typedef struct {
+  char name[64];
+  char path[512];            /* the fit file */
+  uint64_t checksum;         /* of the fit file */
+  char model[512];           /* base model (built-in name or file) */
+  long seed;
+  int global_evals;          /* evaluations of the global phase (0: local only) */
+  int local_iters;           /* iterations of the local phase */
+  int cv_kfold;              /* 0: leave one condition out; K: K folds over the conditions */
+  double prior_spread;       /* default prior sd, a fraction of |base| */
+  int npar;
+  fc_fitpar par[FC_FIT_MAXP];
+  int nset;
+  fc_fitset set[8];
+  int nrow;
+  fc_fitrow *row;            /* malloc'd */
+  int threads;
+  int quick;                 /* reduced effort (tests) */
+} fc_fitspec;
+
+/* read a fit file and its data files, open its base model (or model, when not NULL) into m and
+   resolve every name against it: 0, or -1 with "file:line: field: message" (m is then not open) */
+int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model *m, char *err, size_t errsz);
+void fc_fitspec_free(fc_fitspec *s);
+
+/* predictions of every row for the model m: pred[nv per row, packed in row order]; ok[r] = 0
+   where a solve did not converge or a maximum is infeasible. Returns the count of failures. */
+int fc_fit_predict(const fc_model *m, const fc_fitspec *s, double *pred, int *ok);
+/* number of residual values (data only) */
+int fc_fit_nvalues(const fc_fitspec *s);
+
+typedef struct {
+  double cost;               /* S at the optimum */
+  double p[FC_FIT_MAXP];
+  int status;                /* 0 ok */
+  int evals;
+} fc_fit_opt;
+
+typedef struct {
+  int np, nv;
+  double p0[FC_FIT_MAXP];    /* start (base values) */
+  double p[FC_FIT_MAXP];     /* fitted */
+  double se[FC_FIT_MAXP];    /* standard errors (Gauss-Newton covariance, data and priors) */
+  double se_data[FC_FIT_MAXP]; /* from the data rows alone (inf where the data cannot determine it) */
+  double corr[FC_FIT_MAXP][FC_FIT_MAXP];
+  double sv[FC_FIT_MAXP];    /* singular values of the data Jacobian (columns scaled by the prior sd) */
+  double sv_vec[FC_FIT_MAXP][FC_FIT_MAXP]; /* right singular vectors (columns) */
+  int unidentified[FC_FIT_MAXP]; /* the data cannot determine it */
+  int at_bound[FC_FIT_MAXP];
+  double cost0, cost;        /* S at the start and at the optimum */
+  double chi2_data;          /* data part at the optimum */
+  int global_evals, local_iters;
+  double *pred0, *pred;      /* nv: base model and fitted predictions */
+  int *ok0, *ok;             /* per row */
+  /* cross-validation */
+  int nfold;
+  int *fold_of_row;          /* nrow */
+  double *pred_cv;           /* nv: each row predicted by the fit without its fold */
+  int *ok_cv;
+  double fold_rms[64];       /* rms scaled residual of each fold's held-out rows */
+  double cv_rms, train_rms;  /* rms scaled residual over all held-out / training values */
+  double aicc;
+  double seconds;
+} fc_fit_result;
+
+/* the whole fit (global, local, covariance, cross-validation). 0, or -1 with message. */
+int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char *err, size_t errsz);
+void fc_fit_result_free(fc_fit_result *r);
+/* the fitted model (base with r->p applied) */
+int fc_fit_model(const fc_model *base, const fc_fitspec *s, const double *p, fc_model *out, char *err, size_t errsz);
+
+/* ACT-style force errors of a tipforce row: angle between measured and predicted projections on
+   the data's X-Y and X-Z planes (deg) and the magnitude error in % of the measured magnitude */
+void fc_fit_force_errors(const double *y, const double *pred, double *ang_xy, double *ang_xz, double *mag_pct);
+
+#endif

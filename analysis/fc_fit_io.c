@@ -1,0 +1,361 @@
+/* fc_fit_io.c: a fit's outputs: the fitted parameter file (every command takes it with --model),
+ * report.md, parameters.csv, residuals.csv, and the figures (force vectors measured and predicted
+ * in the data's X-Y and X-Z planes, parity of every value, parameter shifts with error bars). */
+#include "fc_fit_io.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fc_io.h"
+#include "fc_plot.h"
+
+static const char *pkind_unit(fc_pkind k) {
+  switch (k) {
+  case FC_P_ELEM_K: return "N/mm";
+  case FC_P_CROSS0: case FC_P_CROSS1: case FC_P_SEGMENT: return "mm";
+  case FC_P_JOINT_K: return "N mm/rad";
+  case FC_P_JOINT_REST: return "deg";
+  case FC_P_FMAX: return "N";
+  case FC_P_KENV: return "N/mm";
+  case FC_P_KROT: return "N mm/rad";
+  default: return "x";
+  }
+}
+
+static int offset_of(const fc_fitspec *s, int row) {
+  int o = 0;
+  for (int r = 0; r < row; r++) o += s->row[r].nv;
+  return o;
+}
+
+/* mean ACT-style errors over the tipforce rows: XY angle, XZ angle, magnitude % */
+static int force_summary(const fc_fitspec *s, const double *pred, const int *ok, double out[3]) {
+  int n = 0;
+  out[0] = out[1] = out[2] = 0;
+  for (int r = 0; r < s->nrow; r++) {
+    if (s->set[s->row[r].set].kind != FC_DK_TIPFORCE || !ok[r]) continue;
+    double a, b, c;
+    fc_fit_force_errors(s->row[r].y, pred + offset_of(s, r), &a, &b, &c);
+    out[0] += a; out[1] += b; out[2] += c; n++;
+  }
+  if (n) for (int i = 0; i < 3; i++) out[i] /= n;
+  return n;
+}
+
+static int write_params(const fc_model *fitted, const fc_fitspec *s, const char *dir, char *err, size_t errsz) {
+  char p[1100];
+  fc_out o;
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "params.ini"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "# fitted by `fingercap fit` from %s (fnv1a64:%016llx) on the base model %s\n", s->path, (unsigned long long)s->checksum, s->model);
+  for (int k = 0; k < s->nset; k++)
+    fprintf(o.f, "# data [%s]: %s (%s, fnv1a64:%016llx)\n", s->set[k].name, s->set[k].file, fc_dkind_name[s->set[k].kind], (unsigned long long)s->set[k].checksum);
+  fprintf(o.f, "# see report.md beside this file for what it was fitted to and how well it predicts what it was not fitted to\n");
+  char *txt = fc_model_print(fitted);
+  if (!txt) { fc_out_abort(&o); snprintf(err, errsz, "out of memory"); return -1; }
+  fputs(txt, o.f);
+  free(txt);
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  return 0;
+}
+
+static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const char *dir, char *err, size_t errsz) {
+  char p[1100];
+  fc_out o;
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "parameters.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "# se: Gauss-Newton standard error with the priors; se_data: from the data alone (inf: not determined); shift in prior SDs\n");
+  fprintf(o.f, "name,unit,lo,hi,prior_mean,prior_sd,base,fitted,se,se_data,shift_prior_sd,determined_by_data,at_bound\n");
+  for (int k = 0; k < s->npar; k++) {
+    const fc_fitpar *q = &s->par[k];
+    fprintf(o.f, "%s,%s,%.6g,%.6g,%.6g,%.6g,%.8g,%.8g,%.4g,%.4g,%.4g,%d,%d\n", q->name, pkind_unit(q->kind), q->lo, q->hi, q->has_prior ? q->mu : NAN,
+            q->has_prior ? q->sd : NAN, r->p0[k], r->p[k], r->se[k], r->se_data[k], q->has_prior ? (r->p[k] - q->mu) / q->sd : NAN,
+            !r->unidentified[k], r->at_bound[k]);
+  }
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "residuals.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "# one line per measured value: base model, fitted model, and the cross-validated prediction (the fit without the value's fold); "
+               "scaled residuals are (prediction - measured) / sd; NaN where a solve did not converge\n");
+  fprintf(o.f, "set,kind,csv_line,label,value,fold,measured,sd,base,fitted,cv,scaled_base,scaled_fitted,scaled_cv\n");
+  for (int i = 0; i < s->nrow; i++) {
+    const fc_fitrow *w = &s->row[i];
+    int off = offset_of(s, i);
+    for (int v = 0; v < w->nv; v++) {
+      double b = r->ok0[i] ? r->pred0[off + v] : NAN, f = r->ok[i] ? r->pred[off + v] : NAN, c = r->ok_cv[i] ? r->pred_cv[off + v] : NAN;
+      fprintf(o.f, "%s,%s,%d,%s,%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g\n", s->set[w->set].name, fc_dkind_name[s->set[w->set].kind], w->line, w->label,
+              w->vname[v], r->fold_of_row[i], w->y[v], w->sd[v], b, f, c, (b - w->y[v]) / w->sd[v], (f - w->y[v]) / w->sd[v], (c - w->y[v]) / w->sd[v]);
+    }
+  }
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  return 0;
+}
+
+/* ------------------------------------------------------------------ figures */
+
+static int fig_forces(const fc_fitspec *s, const fc_fit_result *r, const char *dir, char *err, size_t errsz) {
+  int rows[64], n = 0;
+  for (int i = 0; i < s->nrow && n < 64; i++) if (s->set[s->row[i].set].kind == FC_DK_TIPFORCE) rows[n++] = i;
+  if (!n) return 0;
+  fc_plot pl;
+  if (fc_plot_begin(&pl, 1200, 560, 2, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  static const int cols[3] = {FC_C_BLACK, FC_C_RED, FC_C_BLUE};
+  for (int pane = 0; pane < 2; pane++) {
+    int b = pane ? 2 : 1; /* the second axis: Y or Z */
+    double lim = 0;
+    for (int k = 0; k < n; k++) {
+      const fc_fitrow *w = &s->row[rows[k]];
+      int off = offset_of(s, rows[k]);
+      double vals[6] = {w->y[0], w->y[b], r->pred[off], r->pred[off + b], r->pred_cv[off], r->pred_cv[off + b]};
+      for (int v = 0; v < 6; v++) if (isfinite(vals[v]) && fabs(vals[v]) > lim) lim = fabs(vals[v]);
+    }
+    lim = lim > 0 ? 1.15 * lim : 1;
+    fc_plot_panel(&pl, -lim, lim, -lim, lim, 1, "X (N)", pane ? "Z (N)" : "Y (N)", pane ? "data frame X-Z" : "data frame X-Y");
+    for (int k = 0; k < n; k++) {
+      const fc_fitrow *w = &s->row[rows[k]];
+      int off = offset_of(s, rows[k]);
+      const double *v3[3] = {w->y, r->pred + off, r->pred_cv + off};
+      const int *okv[3] = {NULL, r->ok, r->ok_cv};
+      for (int c = 0; c < 3; c++) {
+        if (okv[c] && !okv[c][rows[k]]) continue;
+        fc_plot_arrow(&pl, 0, 0, v3[c][0], v3[c][b], cols[c], c ? 1.5 : 2.5);
+      }
+      char lab[64];
+      snprintf(lab, sizeof lab, "%.12s", w->label);
+      char *sp = strchr(lab, ' ');
+      if (sp) *sp = 0;
+      fc_plot_text(&pl, w->y[0] * 1.06, w->y[b] * 1.06, w->y[0] < 0 ? 1 : 0, lab);
+    }
+    if (!pane) {
+      const char *txt[3] = {"measured", "fitted", "cross-validated"};
+      int kind[3] = {0, 0, 0};
+      fc_plot_legend(&pl, 3, txt, cols, kind, 3);
+    }
+  }
+  char p[1100];
+  return fc_plot_end(&pl, fc_path(p, sizeof p, dir, "forces.png"), err, errsz);
+}
+
+static int fig_parity(const fc_fitspec *s, const fc_fit_result *r, const char *dir, char *err, size_t errsz) {
+  int nv = r->nv;
+  double *x = malloc(sizeof(double) * (size_t)nv * 3), *yf = x + nv, *yc = x + 2 * nv;
+  int nf = 0, nc = 0;
+  double lo = INFINITY, hi = -INFINITY;
+  double *xf = malloc(sizeof(double) * (size_t)nv * 2), *xc = xf + nv;
+  for (int i = 0; i < s->nrow; i++) {
+    int off = offset_of(s, i);
+    for (int v = 0; v < s->row[i].nv; v++) {
+      /* in units of each value's uncertainty: one picture for forces, angles and lengths */
+      double m = s->row[i].y[v] / s->row[i].sd[v];
+      if (r->ok[i]) { xf[nf] = m; yf[nf++] = r->pred[off + v] / s->row[i].sd[v]; }
+      if (r->ok_cv[i]) { xc[nc] = m; yc[nc++] = r->pred_cv[off + v] / s->row[i].sd[v]; }
+      double c[3] = {m, r->ok[i] ? r->pred[off + v] / s->row[i].sd[v] : m, r->ok_cv[i] ? r->pred_cv[off + v] / s->row[i].sd[v] : m};
+      for (int a = 0; a < 3; a++) { if (c[a] < lo) lo = c[a]; if (c[a] > hi) hi = c[a]; }
+    }
+  }
+  double pad = 0.08 * (hi - lo + 1e-9);
+  lo -= pad; hi += pad;
+  fc_plot pl;
+  if (fc_plot_begin(&pl, 700, 660, 1, 1)) { free(x); free(xf); snprintf(err, errsz, "out of memory"); return -1; }
+  fc_plot_panel(&pl, lo, hi, lo, hi, 1, "measured / sd", "predicted / sd", "parity (every value, in its own sd)");
+  double dx[2] = {lo, hi};
+  fc_plot_line(&pl, 2, dx, dx, FC_C_GRAY, 1, 1);
+  fc_plot_points(&pl, nf, xf, yf, FC_C_RED, 1.4);
+  fc_plot_points(&pl, nc, xc, yc, FC_C_BLUE, 1.0);
+  const char *txt[2] = {"fitted", "cross-validated"};
+  int cols[2] = {FC_C_RED, FC_C_BLUE}, kind[2] = {1, 1};
+  fc_plot_legend(&pl, 2, txt, cols, kind, 2);
+  char p[1100];
+  int rc = fc_plot_end(&pl, fc_path(p, sizeof p, dir, "parity.png"), err, errsz);
+  free(x); free(xf);
+  return rc;
+}
+
+static int fig_shifts(const fc_fitspec *s, const fc_fit_result *r, const char *dir, char *err, size_t errsz) {
+  int np = s->npar;
+  double lim = 3;
+  double xs[FC_FIT_MAXP], ys[FC_FIT_MAXP], e[FC_FIT_MAXP];
+  for (int k = 0; k < np; k++) {
+    const fc_fitpar *q = &s->par[k];
+    double sc = q->has_prior ? q->sd : 0.25 * (q->hi - q->lo);
+    double mu = q->has_prior ? q->mu : r->p0[k];
+    xs[k] = (r->p[k] - mu) / sc;
+    e[k] = r->se[k] / sc;
+    ys[k] = np - k;
+    if (fabs(xs[k]) + e[k] > lim) lim = fabs(xs[k]) + e[k];
+  }
+  fc_plot pl;
+  if (fc_plot_begin(&pl, 900, 120 + 34 * np, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  fc_plot_panel(&pl, -1.15 * lim - 0.45 * lim, 1.15 * lim, 0.3, np + 0.7, 0, "shift from the prior mean, in prior SDs (bars: +- 1 standard error)", "", "fitted parameters");
+  double zx[2] = {0, 0}, zy[2] = {0.3, np + 0.7};
+  fc_plot_line(&pl, 2, zx, zy, FC_C_GRAY, 1, 1);
+  for (int k = 0; k < np; k++) {
+    double bx[2] = {xs[k] - e[k], xs[k] + e[k]}, by[2] = {ys[k], ys[k]};
+    if (isfinite(e[k])) fc_plot_line(&pl, 2, bx, by, r->unidentified[k] ? FC_C_GRAY : FC_C_BLUE, 2, 0);
+    fc_plot_points(&pl, 1, &xs[k], &ys[k], r->unidentified[k] ? FC_C_GRAY : FC_C_RED, 1.6);
+    char lab[80];
+    snprintf(lab, sizeof lab, "%s%s", s->par[k].name, r->unidentified[k] ? " (not determined)" : "");
+    fc_plot_text(&pl, -1.15 * lim - 0.42 * lim, ys[k], 0, lab);
+  }
+  char p[1100];
+  return fc_plot_end(&pl, fc_path(p, sizeof p, dir, "shifts.png"), err, errsz);
+}
+
+/* ------------------------------------------------------------------ report */
+
+int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_fit_topo *topo, int ntopo,
+                 const char *dir, char *err, size_t errsz) {
+  fc_model fitted;
+  if (fc_fit_model(base, s, r->p, &fitted, err, errsz)) return -1;
+  int rc = write_params(&fitted, s, dir, err, errsz);
+  uint64_t fsum = fitted.checksum;
+  fc_model_free(&fitted);
+  if (rc || write_tables(s, r, dir, err, errsz)) return -1;
+  if (fig_forces(s, r, dir, err, errsz) || fig_parity(s, r, dir, err, errsz) || fig_shifts(s, r, dir, err, errsz)) return -1;
+  char p[1100];
+  fc_out o;
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  FILE *f = o.f;
+  fprintf(f, "# Fit `%s`\n\n```\n", s->name);
+  fc_prov_write(f, "");
+  fprintf(f, "```\n\n");
+  fprintf(f, "Fit file `%s` (fnv1a64:%016llx), seed %ld. Base model `%s` (fnv1a64:%016llx). Fitted parameter set: `params.ini` "
+             "(fnv1a64:%016llx), usable as `--model %s/params.ini` by every command.\n\n",
+          s->path, (unsigned long long)s->checksum, s->seed, base->name, (unsigned long long)base->checksum, (unsigned long long)fsum, dir);
+  fprintf(f, "## What it was fitted to\n\n| data set | kind | file | rows | values | weight | set-up | fnv1a64 |\n|---|---|---|---|---|---|---|---|\n");
+  for (int k = 0; k < s->nset; k++) {
+    const fc_fitset *d = &s->set[k];
+    int nr = 0, nv = 0;
+    for (int i = 0; i < s->nrow; i++) if (s->row[i].set == k) { nr++; nv += s->row[i].nv; }
+    char setup[200] = "";
+    if (d->kind == FC_DK_TIPFORCE) snprintf(setup, sizeof setup, "%s contact, data frame %s of the base frame", fc_contact_name[d->contact], d->frame_text);
+    else if (d->kind == FC_DK_MAXFORCE) snprintf(setup, sizeof setup, "%s definition%s", d->static_def ? "static (exact over slack patterns)" : "compliant (tangent zonotope)", d->static_def ? "" : "");
+    else if (d->kind == FC_DK_ANGLES) snprintf(setup, sizeof setup, "free finger, change from the unloaded steady state");
+    else if (d->kind == FC_DK_TENSION) snprintf(setup, sizeof setup, "posture locked");
+    else snprintf(setup, sizeof setup, "tendon excursion over a joint motion");
+    fprintf(f, "| %s | %s | `%s` | %d | %d | %g | %s | %016llx |\n", d->name, fc_dkind_name[d->kind], d->file, nr, nv, d->weight, setup, (unsigned long long)d->checksum);
+  }
+  fprintf(f, "\nThe fit minimises S = sum w ((prediction - measured) / sd)^2 + sum ((p - prior mean) / prior sd)^2 over the box of bounds: "
+             "a global phase (NLopt CRS2-LM, %d evaluations, seeded %ld), then a local one (GSL trust-region Levenberg-Marquardt, %d "
+             "iterations, in variables that keep every parameter inside its bounds). Jacobians are central differences of the "
+             "residuals; each prediction is a converged steady state (maximal forces: the best LP optimum over the network's slack "
+             "patterns). Standard errors are the Gauss-Newton covariance at the optimum (data and priors); a parameter is **not "
+             "determined by the data** when the data alone would pin it down less well than its prior spread.\n\n",
+          r->global_evals, s->seed, r->local_iters);
+  fprintf(f, "S: %.4g at the base model, %.4g fitted (data part %.4g over %d values). RMS scaled residual: training %.3f, "
+             "**cross-validated %.3f** (%s, %d folds). AICc %.4g with %d free parameters. %.1f s.\n\n",
+          r->cost0, r->cost, r->chi2_data, r->nv, r->train_rms, r->cv_rms, s->cv_kfold ? "k folds over the conditions" : "leave one condition out",
+          r->nfold, r->aicc, r->np, r->seconds);
+  double e0[3], e1[3], e2[3];
+  if (force_summary(s, r->pred0, r->ok0, e0)) {
+    force_summary(s, r->pred, r->ok, e1);
+    force_summary(s, r->pred_cv, r->ok_cv, e2);
+    fprintf(f, "Fingertip force vectors, mean over the rows (angle between measured and predicted projections; magnitude error in %% of the measured):\n\n"
+               "| model | X-Y angle (deg) | X-Z angle (deg) | magnitude (%%) |\n|---|---|---|---|\n"
+               "| base `%s` | %.1f | %.1f | %.1f |\n| fitted (on all rows) | %.1f | %.1f | %.1f |\n| cross-validated | %.1f | %.1f | %.1f |\n\n",
+            base->name, e0[0], e0[1], e0[2], e1[0], e1[1], e1[2], e2[0], e2[1], e2[2]);
+  }
+  fprintf(f, "## Parameters\n\n| parameter | unit | bounds | prior | base | fitted | SE | SE from data alone | shift (prior SDs) | |\n|---|---|---|---|---|---|---|---|---|---|\n");
+  int nunid = 0;
+  for (int k = 0; k < s->npar; k++) {
+    const fc_fitpar *q = &s->par[k];
+    char pr[64] = "none";
+    if (q->has_prior) snprintf(pr, sizeof pr, "%.4g +- %.3g", q->mu, q->sd);
+    char sh[32] = "";
+    if (q->has_prior) snprintf(sh, sizeof sh, "%+.2f", (r->p[k] - q->mu) / q->sd);
+    const char *flag = r->unidentified[k] ? "not determined by the data" : "";
+    nunid += r->unidentified[k];
+    fprintf(f, "| `%s` | %s | %.4g..%.4g | %s | %.4g | %.4g | %.3g | %.3g | %s | %s%s |\n", q->name, pkind_unit(q->kind), q->lo, q->hi, pr, r->p0[k], r->p[k],
+            r->se[k], r->se_data[k], sh, flag, r->at_bound[k] ? (r->at_bound[k] < 0 ? " at lower bound" : " at upper bound") : "");
+  }
+  fprintf(f, "\n![parameter shifts](shifts.png)\n\n");
+  fprintf(f, "Singular values of the data Jacobian (columns in prior SDs): ");
+  for (int k = 0; k < s->npar; k++) fprintf(f, "%s%.3g", k ? ", " : "", r->sv[k]);
+  fprintf(f, ". ");
+  if (nunid) {
+    /* the direction the data see least */
+    int kmin = s->npar - 1;
+    fprintf(f, "%d of %d parameters are not determined by these data; the weakest direction (singular value %.3g) is", nunid, s->npar, r->sv[kmin]);
+    for (int k = 0; k < s->npar; k++) if (fabs(r->sv_vec[k][kmin]) > 0.2) fprintf(f, " %+.2f `%s`", r->sv_vec[k][kmin], s->par[k].name);
+    fprintf(f, ": there the fitted values are the priors' as much as the data's.\n\n");
+  } else fprintf(f, "Every parameter is determined by the data.\n\n");
+  fprintf(f, "Correlations (fitted, with priors):\n\n| |");
+  for (int k = 0; k < s->npar; k++) fprintf(f, " %d |", k + 1);
+  fprintf(f, "\n|---|");
+  for (int k = 0; k < s->npar; k++) fprintf(f, "---|");
+  fprintf(f, "\n");
+  for (int a = 0; a < s->npar; a++) {
+    fprintf(f, "| %d `%s` |", a + 1, s->par[a].name);
+    for (int b = 0; b < s->npar; b++) fprintf(f, " %.2f |", r->corr[a][b]);
+    fprintf(f, "\n");
+  }
+  fprintf(f, "\n## Residuals\n\nMeasured, base model, fitted, and cross-validated (predicted by the fit made without the row's fold).\n\n"
+             "| set | row (CSV line) | value | measured | sd | base | fitted | cross-validated | fold |\n|---|---|---|---|---|---|---|---|---|\n");
+  for (int i = 0; i < s->nrow; i++) {
+    const fc_fitrow *w = &s->row[i];
+    int off = offset_of(s, i);
+    for (int v = 0; v < w->nv; v++) {
+      char b[32] = "not converged", c1[32] = "not converged", c2[32] = "not converged";
+      if (r->ok0[i]) snprintf(b, sizeof b, "%.4g", r->pred0[off + v]);
+      if (r->ok[i]) snprintf(c1, sizeof c1, "%.4g", r->pred[off + v]);
+      if (r->ok_cv[i]) snprintf(c2, sizeof c2, "%.4g", r->pred_cv[off + v]);
+      fprintf(f, "| %s | %s (%d) | %s | %.4g | %.3g | %s | %s | %s | %d |\n", s->set[w->set].name, w->label, w->line, w->vname[v], w->y[v], w->sd[v], b, c1, c2, r->fold_of_row[i] + 1);
+    }
+  }
+  int any_force = 0;
+  for (int i = 0; i < s->nrow; i++) any_force |= s->set[s->row[i].set].kind == FC_DK_TIPFORCE;
+  if (any_force) {
+    fprintf(f, "\nPer force row: angle errors (deg) in X-Y / X-Z and magnitude error (%%), fitted and cross-validated:\n\n| row | fitted | cross-validated |\n|---|---|---|\n");
+    for (int i = 0; i < s->nrow; i++) {
+      if (s->set[s->row[i].set].kind != FC_DK_TIPFORCE) continue;
+      int off = offset_of(s, i);
+      double a, b, c, a2, b2, c2;
+      fc_fit_force_errors(s->row[i].y, r->pred + off, &a, &b, &c);
+      fc_fit_force_errors(s->row[i].y, r->pred_cv + off, &a2, &b2, &c2);
+      fprintf(f, "| %s | %.1f / %.1f / %.1f | %.1f / %.1f / %.1f |\n", s->row[i].label, a, b, c, a2, b2, c2);
+    }
+    fprintf(f, "\n![measured and predicted force vectors](forces.png)\n");
+  }
+  fprintf(f, "\n![parity](parity.png)\n\n## Cross-validation\n\n| fold | held-out rows | RMS scaled residual |\n|---|---|---|\n");
+  for (int k = 0; k < r->nfold; k++) {
+    fprintf(f, "| %d |", k + 1);
+    for (int i = 0; i < s->nrow; i++) if (r->fold_of_row[i] == k) fprintf(f, " %s;", s->row[i].label);
+    fprintf(f, " | %.3f |\n", r->fold_rms[k]);
+  }
+  fprintf(f, "\nEach fold is refitted from the base values (global and local phase) without its rows. A parameter that only the held-out "
+             "rows inform goes back to its prior in that fold, so the cross-validated error is what these data can vouch for: a "
+             "parameter seen by one condition alone (a tendon's own moment arms under a single-tendon load) is not validated by "
+             "the others.\n\n");
+  if (ntopo > 0) {
+    fprintf(f, "## Topologies\n\nThe same fit (parameters, data, priors, seed) with each network, ranked by cross-validated error:\n\n"
+               "| rank | model | fnv1a64 | CV RMS | training RMS | free parameters | AICc |\n|---|---|---|---|---|---|---|\n");
+    int order[16];
+    for (int i = 0; i < ntopo; i++) order[i] = i;
+    for (int i = 0; i < ntopo; i++)
+      for (int j = i + 1; j < ntopo; j++) {
+        double a = topo[order[i]].ok ? topo[order[i]].r.cv_rms : INFINITY, b = topo[order[j]].ok ? topo[order[j]].r.cv_rms : INFINITY;
+        if (b < a) { int t = order[i]; order[i] = order[j]; order[j] = t; }
+      }
+    for (int i = 0; i < ntopo; i++) {
+      const fc_fit_topo *t = &topo[order[i]];
+      if (!t->ok) { fprintf(f, "| - | `%s` | | failed: %s | | | |\n", t->model, t->err); continue; }
+      fprintf(f, "| %d | `%s` | %016llx | %.3f | %.3f | %d | %.4g |\n", i + 1, t->model, (unsigned long long)t->checksum, t->r.cv_rms, t->r.train_rms, t->r.np, t->r.aicc);
+    }
+    fprintf(f, "\nAICc = chi2 + 2k + 2k(k+1)/(n-k-1) with the data's chi2 at each optimum, k free parameters and n measured values.\n\n");
+  }
+  fprintf(f, "Tables: `parameters.csv`, `residuals.csv`%s.\n", ntopo ? ", `topologies.csv`" : "");
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  if (ntopo > 0) {
+    if (fc_out_open(&o, fc_path(p, sizeof p, dir, "topologies.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+    fc_prov_write(o.f, "# ");
+    fprintf(o.f, "model,checksum,ok,cv_rms,train_rms,free_parameters,aicc,chi2_data\n");
+    for (int i = 0; i < ntopo; i++)
+      fprintf(o.f, "%s,fnv1a64:%016llx,%d,%.6g,%.6g,%d,%.6g,%.6g\n", topo[i].model, (unsigned long long)topo[i].checksum, topo[i].ok,
+              topo[i].ok ? topo[i].r.cv_rms : NAN, topo[i].ok ? topo[i].r.train_rms : NAN, topo[i].r.np, topo[i].ok ? topo[i].r.aicc : NAN,
+              topo[i].ok ? topo[i].r.chi2_data : NAN);
+    if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  }
+  return 0;
+}

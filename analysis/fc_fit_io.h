@@ -1,0 +1,21 @@
+/* fc_fit_io.h: writing a fit's results (fc_fit.h) into a folder: params.ini (the fitted set, with
+ * the fit file's and data files' checksums), report.md, parameters.csv, residuals.csv,
+ * topologies.csv (with --topologies) and the figures forces.png, parity.png, shifts.png. */
+#ifndef FC_FIT_IO_H
+#define FC_FIT_IO_H
+
+#include "fc_fit.h"
+
+/* one topology's fit, for the ranking */
+typedef struct {
+  char model[512];
+  uint64_t checksum;
+  int ok;
+  char err[300];
+  fc_fit_result r;
+} fc_fit_topo;
+
+int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_fit_topo *topo, int ntopo,
+                 const char *dir, char *err, size_t errsz);
+
+#endif

@@ -1,0 +1,239 @@
+/* fc_static.c: the exact static force set over the network's slack patterns (fc_static.h):
+ * pattern search by depth-first LP feasibility, and maxima as the best per-pattern LP. */
+#include "fc_static.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include "fc_forces.h"
+#include "fc_kin.h"
+#include "fc_lp.h"
+
+#define BIGX 1e4 /* mm: node displacements are far inside this */
+#define BIGT 1e5 /* N */
+#define BIGF 1e5 /* N */
+
+/* assignment of the internal elements: 0 undecided, 1 taut, 2 slack */
+typedef struct {
+  const fc_model *m;
+  const fc_static_set *s;
+  double r[FC_MAXE][FC_NJ]; /* moment arms at q */
+  double J[3][FC_NJ];
+  int ntot;                 /* variables: t, x, T (internal), f */
+} lpctx;
+
+static int var_t(int i) { return i; }
+static int var_x(const lpctx *c, int n) { (void)c; return FC_NT + n; }
+static int var_T(const lpctx *c, int k) { return FC_NT + c->m->nn + k; }
+static int var_f(const lpctx *c, int a) { return FC_NT + c->m->nn + c->s->ni + a; }
+
+/* solve the LP of an assignment; obj d (NULL: feasibility); strict adds f parallel to d */
+static int solve_assign(const lpctx *c, const int *assign, const double *d, int strict, double *val, double *xsol) {
+  const fc_model *m = c->m;
+  const fc_static_set *s = c->s;
+  const int n = c->ntot;
+  const int maxrows = m->nn + 2 * s->ni + FC_NJ + 2;
+  double *A = calloc((size_t)(maxrows * n), sizeof(double));
+  double rlo[FC_MAXE * 2 + FC_MAXN + FC_NJ + 2], rhi[FC_MAXE * 2 + FC_MAXN + FC_NJ + 2];
+  double xlo[FC_NT + FC_MAXN + FC_MAXE + 3], xhi[FC_NT + FC_MAXN + FC_MAXE + 3], cc[FC_NT + FC_MAXN + FC_MAXE + 3];
+  if (!A) return -1;
+  memset(cc, 0, sizeof cc);
+  for (int i = 0; i < FC_NT; i++) { xlo[i] = s->tlo[i]; xhi[i] = s->thi[i]; }
+  for (int k = 0; k < m->nn; k++) { xlo[var_x(c, k)] = -BIGX; xhi[var_x(c, k)] = BIGX; }
+  for (int k = 0; k < s->ni; k++) { xlo[var_T(c, k)] = 0; xhi[var_T(c, k)] = assign[k] == 2 ? 0 : BIGT; }
+  for (int a = 0; a < 3; a++) { xlo[var_f(c, a)] = -BIGF; xhi[var_f(c, a)] = BIGF; }
+  int row = 0;
+  // the internal index of each element (-1 for input elements)
+  int inner[FC_MAXE];
+  for (int e = 0; e < m->ne; e++) inner[e] = -1;
+  for (int k = 0; k < s->ni; k++) inner[s->el[k]] = k;
+  // node balance: what arrives minus what leaves
+  for (int nd = 0; nd < m->nn; nd++) {
+    double *a = A + row * n;
+    for (int e = 0; e < m->ne; e++) {
+      const fc_element *el = &m->el[e];
+      double sg = 0;
+      if (el->to.kind == FC_END_NODE && el->to.idx == nd) sg += 1;
+      if (el->from.kind == FC_END_NODE && el->from.idx == nd) sg -= 1;
+      if (sg == 0) continue;
+      if (el->from.kind == FC_END_INPUT) a[var_t(el->from.idx)] += sg;
+      else a[var_T(c, inner[e])] += sg;
+    }
+    rlo[row] = rhi[row] = 0;
+    row++;
+  }
+  // each internal element: T = K delta (taut), T >= K delta (undecided), and the sign of delta
+  for (int k = 0; k < s->ni; k++) {
+    const fc_element *el = &m->el[s->el[k]];
+    double K = el->K;
+    /* T - K (x_from - x_to) */
+    double *a = A + row * n;
+    a[var_T(c, k)] = 1;
+    a[var_x(c, el->from.idx)] -= K;
+    if (el->to.kind == FC_END_NODE) a[var_x(c, el->to.idx)] += K;
+    if (assign[k] == 1) { rlo[row] = rhi[row] = 0; row++; }
+    else if (assign[k] == 0) { rlo[row] = 0; rhi[row] = BIGT * 10; row++; }
+    else memset(a, 0, sizeof(double) * (size_t)n); /* slack: T fixed at 0 by its bounds */
+    if (assign[k]) {
+      double *b = A + row * n;
+      b[var_x(c, el->from.idx)] = 1;
+      if (el->to.kind == FC_END_NODE) b[var_x(c, el->to.idx)] = -1;
+      if (assign[k] == 1) { rlo[row] = 0; rhi[row] = 2 * BIGX; }
+      else { rlo[row] = -2 * BIGX; rhi[row] = 0; }
+      row++;
+    }
+  }
+  // J^T f = tau(t, T)
+  for (int j = 0; j < FC_NJ; j++) {
+    double *a = A + row * n;
+    for (int e = 0; e < m->ne; e++) {
+      double r = c->r[e][j];
+      if (r == 0) continue;
+      if (m->el[e].from.kind == FC_END_INPUT) a[var_t(m->el[e].from.idx)] += r;
+      else a[var_T(c, inner[e])] += r;
+    }
+    for (int q = 0; q < 3; q++) a[var_f(c, q)] = -c->J[q][j];
+    rlo[row] = rhi[row] = 0;
+    row++;
+  }
+  if (d) {
+    for (int a = 0; a < 3; a++) cc[var_f(c, a)] = d[a];
+    if (strict) {
+      /* two unit vectors orthogonal to d */
+      double u1[3], u2[3], e[3] = {1, 0, 0};
+      if (fabs(d[0]) > 0.6) { e[0] = 0; e[1] = 1; }
+      double sd = e[0] * d[0] + e[1] * d[1] + e[2] * d[2];
+      for (int a = 0; a < 3; a++) u1[a] = e[a] - sd * d[a];
+      double nu = sqrt(u1[0] * u1[0] + u1[1] * u1[1] + u1[2] * u1[2]);
+      for (int a = 0; a < 3; a++) u1[a] /= nu;
+      u2[0] = d[1] * u1[2] - d[2] * u1[1]; u2[1] = d[2] * u1[0] - d[0] * u1[2]; u2[2] = d[0] * u1[1] - d[1] * u1[0];
+      for (int q = 0; q < 2; q++) {
+        double *a = A + row * n;
+        for (int b = 0; b < 3; b++) a[var_f(c, b)] = q ? u2[b] : u1[b];
+        rlo[row] = rhi[row] = 0;
+        row++;
+      }
+    }
+  }
+  fc_lp lp = {n, row, cc, A, rlo, rhi, xlo, xhi, 1};
+  double obj = 0;
+  int st = fc_lp_solve(&lp, xsol, &obj);
+  free(A);
+  if (val) *val = obj;
+  return st;
+}
+
+static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
+  c->m = m; c->s = s;
+  for (int e = 0; e < m->ne; e++)
+    for (int j = 0; j < FC_NJ; j++) {
+      double ex, dr;
+      c->r[e][j] = 0;
+      if (m->el[e].cross[j].form != FC_FORM_NONE) fc_cross_eval(&m->el[e].cross[j], s->q[j], &ex, &c->r[e][j], &dr);
+    }
+  fc_kin k;
+  fc_kin_eval(m, s->q, &k);
+  memcpy(c->J, k.J, sizeof c->J);
+  c->ntot = FC_NT + m->nn + s->ni + 3;
+  /* rank of J: det(J J^T) against its scale */
+  double A[3][3];
+  for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) { double v = 0; for (int j = 0; j < FC_NJ; j++) v += k.J[a][j] * k.J[b][j]; A[a][b] = v; }
+  double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) + A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  double tr = A[0][0] + A[1][1] + A[2][2];
+  return fabs(det) > 1e-15 * tr * tr * tr ? 0 : -2;
+}
+
+typedef struct { lpctx *c; fc_static_set *s; int assign[FC_MAXE]; int err; } dfs_t;
+
+static void dfs(dfs_t *D, int k) {
+  if (D->err) return;
+  double x[FC_NT + FC_MAXN + FC_MAXE + 3];
+  D->s->lps++;
+  int st = solve_assign(D->c, D->assign, NULL, 0, NULL, x);
+  if (st == FC_LP_INFEASIBLE) return;
+  if (st != FC_LP_OPTIMAL) { D->err = 1; return; }
+  if (k == D->s->ni) {
+    if (D->s->npat == FC_STATIC_MAXPAT) { D->err = 1; return; }
+    unsigned p = 0;
+    for (int i = 0; i < D->s->ni; i++) if (D->assign[i] == 2) p |= 1u << i;
+    D->s->pat[D->s->npat++] = p;
+    return;
+  }
+  for (int a = 1; a <= 2; a++) { D->assign[k] = a; dfs(D, k + 1); }
+  D->assign[k] = 0;
+}
+
+int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s) {
+  memset(s, 0, sizeof *s);
+  memcpy(s->q, q, sizeof s->q);
+  memcpy(s->tlo, tlo, sizeof s->tlo);
+  memcpy(s->thi, thi, sizeof s->thi);
+  for (int e = 0; e < m->ne; e++) if (m->el[e].from.kind == FC_END_NODE) s->el[s->ni++] = e;
+  if (s->ni > 30) return -1;
+  lpctx c;
+  int rk = ctx_init(&c, m, s);
+  if (rk) return rk;
+  s->rank_ok = 1;
+  s->pat = malloc(sizeof(unsigned) * FC_STATIC_MAXPAT);
+  if (!s->pat) return -1;
+  dfs_t D = {&c, s, {0}, 0};
+  dfs(&D, 0);
+  if (D.err) { free(s->pat); s->pat = NULL; s->npat = 0; return -1; }
+  return 0;
+}
+
+void fc_static_free(fc_static_set *s) {
+  free(s->pat);
+  s->pat = NULL;
+  s->npat = 0;
+}
+
+int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], int strict, double *val, double t[FC_NT],
+                  unsigned *pattern, double f[3]) {
+  lpctx c;
+  if (ctx_init(&c, m, s)) return -1;
+  int found = 0;
+  double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + 3], xb[FC_NT + FC_MAXN + FC_MAXE + 3];
+  unsigned bp = 0;
+  for (int p = 0; p < s->npat; p++) {
+    int assign[FC_MAXE];
+    for (int i = 0; i < s->ni; i++) assign[i] = (s->pat[p] >> i) & 1u ? 2 : 1;
+    double v;
+    int st = solve_assign(&c, assign, d, strict, &v, x);
+    if (st == FC_LP_INFEASIBLE) continue;
+    if (st != FC_LP_OPTIMAL) return -1;
+    /* ties within rounding keep the first pattern: the order is the search's, deterministic */
+    if (!found || v > best + 1e-9 * (1 + fabs(best))) { best = v; bp = s->pat[p]; memcpy(xb, x, sizeof x); found = 1; }
+  }
+  if (!found) return 1;
+  if (strict && best <= 1e-3) return 1;
+  *val = best;
+  if (t) memcpy(t, xb, sizeof(double) * FC_NT);
+  if (pattern) *pattern = bp;
+  if (f) for (int a = 0; a < 3; a++) f[a] = xb[var_f(&c, a)];
+  return 0;
+}
+
+int fc_static_strict(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], int k,
+                     double *val, double t[FC_NT], unsigned *pattern) {
+  fc_static_set s;
+  int rc = fc_static_prepare(m, q, tlo, thi, &s);
+  if (rc) { fc_static_free(&s); return -1; }
+  fc_kin kin;
+  fc_kin_eval(m, q, &kin);
+  double d[3];
+  fc_strict_direction(kin.R, k, d);
+  rc = fc_static_max(m, &s, d, 1, val, t, pattern, NULL);
+  fc_static_free(&s);
+  return rc;
+}
+
+void fc_static_pattern_text(const fc_model *m, const fc_static_set *s, unsigned pattern, char *buf, size_t n) {
+  size_t k = 0;
+  buf[0] = 0;
+  for (int i = 0; i < s->ni && k < n; i++)
+    if ((pattern >> i) & 1u) k += (size_t)snprintf(buf + k, n - k, "%s%s", k ? " " : "", m->el[s->el[i]].name);
+  if (!k) snprintf(buf, n, "none");
+}

@@ -1,0 +1,47 @@
+/* fc_static.h: the static feasible force set made exact over the extensor network's slack
+ * patterns. With the posture held at the reference, an element from a node has elongation
+ * x_from - x_to and tension K max(., 0): the tensions are a piecewise-linear function of the
+ * input tensions, linear on each slack pattern. For one pattern every condition is linear in
+ * (t, x, T, f): node balance, T = K delta with delta >= 0 (taut) or T = 0 with delta <= 0
+ * (slack), J^T f = sum_k r_k T_k. The set is the union over the patterns the tension box can
+ * reach; a maximum over it is the largest of the per-pattern LP optima. The patterns are found by
+ * a depth-first search that prunes with the relaxation T >= 0, T >= K delta of the undecided
+ * elements. */
+#ifndef FC_STATIC_H
+#define FC_STATIC_H
+
+#include "fc_model.h"
+
+#define FC_STATIC_MAXPAT 4096
+
+typedef struct {
+  double q[FC_NJ];
+  double tlo[FC_NT], thi[FC_NT];
+  int ni;                       /* elements from a node (the ones that can go slack) */
+  int el[FC_MAXE];              /* their indices */
+  int npat;
+  unsigned *pat;                /* feasible patterns: bit i set = internal element el[i] slack */
+  int lps;                      /* LPs solved to find them */
+  int rank_ok;                  /* J has rank 3 (the set exists) */
+} fc_static_set;
+
+/* the feasible patterns at a posture for a tension box: 0, -1 (out of memory or LP error), -2
+   (J has rank 2: no static set at this posture) */
+int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s);
+void fc_static_free(fc_static_set *s);
+
+/* max d . f over the set; strict != 0 also asks f parallel to d. 0 optimal, 1 infeasible (for
+   strict: no force along d above 1 mN), -1 error. t (tensions) and *pattern where the optimum
+   lies (when not NULL), f the force (base frame, when not NULL). */
+int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], int strict, double *val, double t[FC_NT],
+                  unsigned *pattern, double f[3]);
+
+/* one call: the strict maximum in distal-frame direction k (palmar, dorsal, radial, ulnar,
+   distal, proximal) at q over [tlo, thi] */
+int fc_static_strict(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], int k,
+                     double *val, double t[FC_NT], unsigned *pattern);
+
+/* the names of the slack elements of a pattern, "EP3 ED3" (or "none") */
+void fc_static_pattern_text(const fc_model *m, const fc_static_set *s, unsigned pattern, char *buf, size_t n);
+
+#endif
