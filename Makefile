@@ -15,7 +15,7 @@ CXX     ?= g++
 CXXFLAGS ?= -O2 -g
 COMMON  := -Wall -Wextra -Isrc -Ianalysis -fopenmp
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
-           -DFC_POSTURE_DIR='"$(CURDIR)/postures"'
+           -DFC_POSTURE_DIR='"$(CURDIR)/postures"' -DFC_MODEL_DIR='"$(CURDIR)/analysis/models"'
 CXXFLAGS += -std=c++17 $(COMMON) -DCGAL_DISABLE_ROUNDING_MATH_CHECK
 PKGS    := gsl inih plplot libpng nlopt
 LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt) -lglpk -lgmp -lmpfr -lm
@@ -28,7 +28,7 @@ TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(TEST_SRC:.c=.o)
 HDRS    := $(wildcard src/*.h) $(wildcard analysis/*.h) tests/fc_test.h
 
-.PHONY: all deps check bench run validate clean
+.PHONY: all deps check bench run validate calibrate clean
 
 all: fingercap
 
@@ -116,6 +116,17 @@ validate:
 	@$(MAKE) --no-print-directory deps
 	@$(MAKE) --no-print-directory fingercap
 	./fingercap validate --force --out outputs/validation analysis/validate_*.ini
+
+# the shipped calibrated sets: each fit file of analysis/calibration/ (with its data in
+# analysis/calibration/data/) fitted into outputs/fit/NAME/, and its parameter file, report,
+# tables and figures copied to analysis/models/NAME/, where --model NAME finds them
+calibrate:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory fingercap
+	@for f in analysis/calibration/*.ini; do n=$$(basename $$f .ini); \
+	  echo "fit $$n"; ./fingercap fit $$f --force --threads 2 --out outputs/fit/$$n > /dev/null || exit 1; \
+	  mkdir -p analysis/models/$$n && cp outputs/fit/$$n/*.ini outputs/fit/$$n/*.md outputs/fit/$$n/*.csv outputs/fit/$$n/*.png analysis/models/$$n/ || exit 1; \
+	done
 
 clean:
 	rm -f src/*.o src/*.a analysis/*.o tests/*.o tests/run_tests tests/bench fingercap

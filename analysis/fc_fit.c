@@ -199,7 +199,7 @@ static int svd_normal(const double *A, int n, int np, double *C, double *sv, dou
       int inf = 0;
       for (int k = 0; k < np; k++) {
         if (sv[k] > 1e-10 * smax && sv[k] > 0) v += V[a][k] * V[b][k] / (sv[k] * sv[k]);
-        else if (a == b && fabs(V[a][k]) > 1e-6) inf = 1;
+        else if (a == b && fabs(V[a][k]) > 0.1) inf = 1; /* loads on a direction the data do not see */
       }
       C[a * np + b] = inf ? INFINITY : v;
     }

@@ -242,12 +242,15 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
              "iterations, in variables that keep every parameter inside its bounds). Jacobians are central differences of the "
              "residuals; each prediction is a converged steady state (maximal forces: the best LP optimum over the network's slack "
              "patterns). Standard errors are the Gauss-Newton covariance at the optimum (data and priors); a parameter is **not "
-             "determined by the data** when the data alone would pin it down less well than its prior spread.\n\n",
+             "determined by the data** when the data alone would pin it down less well than its prior spread (its standard error from the data rows alone, with directions the data do not see at all (singular value below 1e-10 of the largest) counted as infinite for every parameter loading on them by more than 0.1, exceeds its prior SD).\n\n",
           r->global_evals, s->seed, r->local_iters);
+  char aicc[64];
+  if (isfinite(r->aicc)) snprintf(aicc, sizeof aicc, "AICc %.4g", r->aicc);
+  else snprintf(aicc, sizeof aicc, "AICc undefined (needs more values than free parameters + 1)");
   fprintf(f, "S: %.4g at the base model, %.4g fitted (data part %.4g over %d values). RMS scaled residual: training %.3f, "
-             "**cross-validated %.3f** (%s, %d folds). AICc %.4g with %d free parameters. %.1f s.\n\n",
+             "**cross-validated %.3f** (%s, %d folds). %s with %d free parameters. %.1f s.\n\n",
           r->cost0, r->cost, r->chi2_data, r->nv, r->train_rms, r->cv_rms, s->cv_kfold ? "k folds over the conditions" : "leave one condition out",
-          r->nfold, r->aicc, r->np, r->seconds);
+          r->nfold, aicc, r->np, r->seconds);
   double e0[3], e1[3], e2[3];
   if (force_summary(s, r->pred0, r->ok0, e0)) {
     force_summary(s, r->pred, r->ok, e1);

@@ -21,6 +21,7 @@
 #include "fc_forces.h"
 #include "fc_ini.h"
 #include "fc_job.h"
+#include "fc_kin.h"
 #include "fc_posture.h"
 #include "fc_solve.h"
 #include "fc_static.h"
@@ -73,8 +74,14 @@ static int whole(const char *v, long lo, long hi, long *out) {
   return 0;
 }
 
-static int fit_handler(void *user, const char *sec, const char *name, const char *val) {
+static int fit_handler(void *user, const char *sec, const char *name, const char *raw) {
   fitloader *L = user;
+  /* an inline comment: '#' after a blank ends the value */
+  char val[1024];
+  snprintf(val, sizeof val, "%s", raw ? raw : "");
+  for (char *h = val; (h = strchr(h, '#')); h++)
+    if (h == val || isspace((unsigned char)h[-1])) { *h = 0; break; }
+  for (size_t n = strlen(val); n && isspace((unsigned char)val[n - 1]);) val[--n] = 0;
   fc_fitspec *s = L->s;
   if (L->ini.err[0]) return 0;
   if (!name) return 1;
@@ -730,15 +737,45 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
   return -1;
 }
 
+/* static maxima: one pattern search per set and posture serves all its directions */
+static void predict_static(const fc_model *m, const fc_fitspec *s, const int *offs, double *pred, int *ok) {
+  fc_static_set ss;
+  int have = 0, hset = -1;
+  for (int r = 0; r < s->nrow; r++) {
+    const fc_fitrow *w = &s->row[r];
+    const fc_fitset *d = &s->set[w->set];
+    if (d->kind != FC_DK_MAXFORCE || !d->static_def) continue;
+    if (!have || hset != w->set || memcmp(ss.q, w->q, sizeof ss.q)) {
+      if (have) fc_static_free(&ss);
+      double tlo[FC_NT], thi[FC_NT];
+      for (int t = 0; t < FC_NT; t++) { tlo[t] = m->fmin; thi[t] = d->without[t] ? m->fmin : m->fmax[t]; }
+      have = fc_static_prepare(m, w->q, tlo, thi, &ss) == 0;
+      if (!have) { fc_static_free(&ss); ok[r] = 0; continue; }
+      hset = w->set;
+    }
+    fc_kin k;
+    fc_kin_eval(m, w->q, &k);
+    double dir[3], v;
+    fc_strict_direction(k.R, w->dir, dir);
+    ok[r] = fc_static_max(m, &ss, dir, 1, &v, NULL, NULL, NULL) == 0;
+    pred[offs[r]] = ok[r] ? v : NAN;
+  }
+  if (have) fc_static_free(&ss);
+}
+
 int fc_fit_predict(const fc_model *m, const fc_fitspec *s, double *pred, int *ok) {
   int off[1024], nfail = 0, o = 0;
   int *offs = s->nrow <= 1024 ? off : malloc(sizeof(int) * (size_t)s->nrow);
   for (int r = 0; r < s->nrow; r++) { offs[r] = o; o += s->row[r].nv; }
-#pragma omp parallel for schedule(dynamic, 1) reduction(+ : nfail) num_threads(s->threads > 0 ? s->threads : 1)
+  predict_static(m, s, offs, pred, ok);
+#pragma omp parallel for schedule(dynamic, 1) num_threads(s->threads > 0 ? s->threads : 1)
   for (int r = 0; r < s->nrow; r++) {
+    const fc_fitset *d = &s->set[s->row[r].set];
+    if (d->kind == FC_DK_MAXFORCE && d->static_def) continue;
     ok[r] = predict_row(m, s, &s->row[r], pred + offs[r]) == 0;
-    if (!ok[r]) { for (int v = 0; v < s->row[r].nv; v++) pred[offs[r] + v] = NAN; nfail++; }
   }
+  for (int r = 0; r < s->nrow; r++)
+    if (!ok[r]) { for (int v = 0; v < s->row[r].nv; v++) pred[offs[r] + v] = NAN; nfail++; }
   if (offs != off) free(offs);
   return nfail;
 }

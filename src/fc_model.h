@@ -104,8 +104,11 @@ typedef struct fc_model {
 int fc_model_builtin(fc_model *m, const char *name);
 /* load a parameter file (INI). Returns 0, or -1 with "file:line: field: message" in err. */
 int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz);
-/* a built-in name or a file path */
+/* a built-in name, a shipped set's name (NAME/params.ini or NAME.ini in fc_model_dir()), or a
+   file path */
 int fc_model_open(fc_model *m, const char *name_or_path, char *err, size_t errsz);
+/* the folder of shipped parameter sets: $FINGERCAP_MODELS, else the source tree's analysis/models */
+const char *fc_model_dir(void);
 /* derive constants and validate (ranges, forms valid over the range of motion). 0 or -1. */
 int fc_model_finish(fc_model *m, char *err, size_t errsz);
 /* deep copy (tables get their own interpolators) */

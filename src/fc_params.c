@@ -12,6 +12,10 @@
 
 #include "fc_ini.h"
 
+#ifndef FC_MODEL_DIR
+#define FC_MODEL_DIR "analysis/models"
+#endif
+
 static const double DEG = M_PI / 180.0;
 
 typedef struct {
@@ -241,10 +245,21 @@ out:
   return ret;
 }
 
+const char *fc_model_dir(void) {
+  const char *e = getenv("FINGERCAP_MODELS");
+  return e && *e ? e : FC_MODEL_DIR;
+}
+
 int fc_model_open(fc_model *m, const char *name_or_path, char *err, size_t errsz) {
   if (fc_model_builtin(m, name_or_path) == 0) return 0;
   if (!strchr(name_or_path, '/') && !strchr(name_or_path, '.')) {
-    snprintf(err, errsz, "--model %s: not a built-in set (human, brook, vc1998, act) nor a file path", name_or_path);
+    // a shipped set: a calibrated one (NAME/params.ini) or a topology variant (NAME.ini)
+    char p[1024];
+    snprintf(p, sizeof p, "%s/%s/params.ini", fc_model_dir(), name_or_path);
+    FILE *f = fopen(p, "r");
+    if (!f) { snprintf(p, sizeof p, "%s/%s.ini", fc_model_dir(), name_or_path); f = fopen(p, "r"); }
+    if (f) { fclose(f); return fc_model_load(m, p, err, errsz); }
+    snprintf(err, errsz, "--model %s: not a built-in set (human, brook, vc1998, act), a shipped set of %s, nor a file path", name_or_path, fc_model_dir());
     return -1;
   }
   return fc_model_load(m, name_or_path, err, errsz);

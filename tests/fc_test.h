@@ -35,6 +35,7 @@ int test_experiment_group(int *ntests);
 int test_map_group(int *ntests);
 int test_design_group(int *ntests);
 int test_render_group(int *ntests);
+int test_fit_group(int *ntests);
 
 #define FC_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
 

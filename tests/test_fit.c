@@ -1,0 +1,330 @@
+/* test_fit.c: calibration (fc_fit) and the exact static set (fc_static). The static set's optimum
+ * is a real network state (the network solved with the LP's tensions gives the LP's force); a fit
+ * to data generated from a known perturbed model recovers it within two standard errors and flags
+ * the parameter the data cannot see; data generated from each of three networks rank their own
+ * network first; bad fit files exit 2 naming file and line and write nothing. */
+#include "fc_test.h"
+
+#include <gsl/gsl_randist.h>
+#include <gsl/gsl_rng.h>
+
+#include "fc_fit.h"
+#include "fc_fit_io.h"
+#include "fc_forces.h"
+#include "fc_io.h"
+#include "fc_kin.h"
+#include "fc_static.h"
+
+#define ERRF "/tmp/fc_fit_err.txt"
+static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_fit_out.txt", ERRF); }
+
+/* f with J^T f = tau (least squares; exact when tau is in the range of J^T), and the residual */
+static double force_of_torque(const double J[3][FC_NJ], const double tau[FC_NJ], double f[3]) {
+  double A[3][3], b[3];
+  for (int a = 0; a < 3; a++) {
+    b[a] = 0;
+    for (int j = 0; j < FC_NJ; j++) b[a] += J[a][j] * tau[j];
+    for (int c = 0; c < 3; c++) { A[a][c] = 0; for (int j = 0; j < FC_NJ; j++) A[a][c] += J[a][j] * J[c][j]; }
+  }
+  /* Cramer's rule */
+  double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) + A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  for (int k = 0; k < 3; k++) {
+    double M[3][3];
+    memcpy(M, A, sizeof M);
+    for (int a = 0; a < 3; a++) M[a][k] = b[a];
+    f[k] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
+  }
+  double r = 0;
+  for (int j = 0; j < FC_NJ; j++) { double s = -tau[j]; for (int a = 0; a < 3; a++) s += J[a][j] * f[a]; r = fmax(r, fabs(s)); }
+  return r;
+}
+
+/* ---- the exact static set: every optimum is the network's own state */
+static void test_static_exact_vertices(void **u) {
+  (void)u;
+  const char *sets[2] = {"human", "brook"};
+  for (int si = 0; si < 2; si++) {
+    fc_model m;
+    load_builtin(&m, sets[si]);
+    double q[FC_NJ] = {0, 45 * DEG, 45 * DEG, 10 * DEG}, lo[FC_NT], hi[FC_NT];
+    for (int t = 0; t < FC_NT; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+    fc_static_set s;
+    assert_int_equal(fc_static_prepare(&m, q, lo, hi, &s), 0);
+    assert_true(s.npat >= 2); /* slack patterns matter: more than the all-taut one */
+    fc_kin k;
+    fc_kin_eval(&m, q, &k);
+    double dirs[32][3];
+    int nd = fc_directions(dirs, 0); /* the 26 axis and diagonal directions */
+    for (int d = 0; d < nd + 6; d++) {
+      double dir[3], val, t[FC_NT], f[3];
+      unsigned pat;
+      int strict = d >= nd;
+      if (strict) fc_strict_direction(k.R, d - nd, dir); else memcpy(dir, dirs[d], sizeof dir);
+      int rc = fc_static_max(&m, &s, dir, strict, &val, t, &pat, f);
+      if (strict && rc == 1) continue;
+      assert_int_equal(rc, 0);
+      // the network locked at q under these tensions (hanging weights): its torque, as a force
+      fc_load ld;
+      fc_load_init(&m, &ld);
+      memcpy(ld.q_ref, q, sizeof ld.q_ref);
+      for (int i = 0; i < FC_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
+      fc_load_prepare(&m, &ld);
+      fc_state st;
+      assert_int_equal(fc_solve(&m, &ld, 1, &st), FC_CONVERGED);
+      double fn[3];
+      double res = force_of_torque(k.J, st.net.tau_tendon, fn);
+      assert_true(res < 1e-6 * (1 + fabs(val)) * 100); /* tau(t) lies in the range of J^T: a static force exists */
+      for (int a = 0; a < 3; a++) assert_true(fabs(fn[a] - f[a]) < 1e-6);
+      assert_true(fabs(dir[0] * f[0] + dir[1] * f[1] + dir[2] * f[2] - val) < 1e-9 * (1 + fabs(val)));
+      // the slack elements of the pattern are slack in the network's solution, the others taut
+      for (int i = 0; i < s.ni; i++) {
+        double T = st.net.T[s.el[i]];
+        if ((pat >> i) & 1u) assert_true(T < 1e-6);
+        else assert_true(st.net.delta[s.el[i]] > -1e-9);
+      }
+    }
+    fc_static_free(&s);
+    // the linear torque map of uniform 10 N is not the network: the exact palmar maximum differs
+    double v;
+    assert_int_equal(fc_static_strict(&m, q, lo, hi, 0, &v, NULL, NULL), 0);
+    fc_forces_opts o;
+    fc_forces_opts_default(&m, &o);
+    o.linear_only = 1;
+    fc_forces r;
+    char err[300];
+    assert_int_equal(fc_forces_run(&m, &o, &r, err, sizeof err), 0);
+    assert_true(fabs(v - r.stat.sum.strict[0]) > 1e-3);
+    fc_forces_free(&r);
+    fc_model_free(&m);
+  }
+}
+
+/* ---- synthetic data: rows of a CSV template predicted by a model, plus seeded noise */
+static void write_synthetic(const char *dir, const char *name, const fc_model *truth, double noise_sd, unsigned long seed) {
+  char p[600], fit[600], err[1200];
+  // the template: two postures, each single-tendon load, forces 0 for now
+  snprintf(p, sizeof p, "%s/%s.csv", dir, name);
+  FILE *f = fopen(p, "w");
+  assert_non_null(f);
+  static const char *post[2] = {"0,45,45,10", "0,-30,95,10"};
+  static const char *ten[6] = {"FDP", "FDS", "ED", "LUM", "DI", "PI"};
+  static const double kg[6] = {3, 3, 2.5, 0.6, 3, 3};
+  fprintf(f, "# synthetic\ntendon,load_kg,ab_deg,mcp_deg,pip_deg,dip_deg,X_N,Y_N,Z_N,X_sd_N,Y_sd_N,Z_sd_N\n");
+  for (int a = 0; a < 2; a++)
+    for (int t = 0; t < 6; t++) fprintf(f, "%s,%g,%s,0,0,0,%g,%g,%g\n", ten[t], kg[t], post[a], noise_sd, noise_sd, noise_sd);
+  fclose(f);
+  snprintf(fit, sizeof fit, "%s/gen.ini", dir);
+  f = fopen(fit, "w");
+  fprintf(f, "[fit]\nname = gen\n[data d]\nfile = %s.csv\nkind = tipforce\ncontact = weld\n[free]\nE.mcp = -14..-3\n", name);
+  fclose(f);
+  fc_fitspec s;
+  fc_model m;
+  assert_int_equal(fc_fit_load_all(fit, NULL, &s, &m, err, sizeof err), 0);
+  int nv = fc_fit_nvalues(&s);
+  double *pred = malloc(sizeof(double) * (size_t)nv);
+  int *ok = malloc(sizeof(int) * (size_t)s.nrow);
+  assert_int_equal(fc_fit_predict(truth, &s, pred, ok), 0);
+  gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(g, seed);
+  f = fopen(p, "w");
+  fprintf(f, "# synthetic: generated by the test suite from a known model, noise sd %g N\n", noise_sd);
+  fprintf(f, "tendon,load_kg,ab_deg,mcp_deg,pip_deg,dip_deg,X_N,Y_N,Z_N,X_sd_N,Y_sd_N,Z_sd_N\n");
+  for (int r = 0, o = 0; r < s.nrow; r++, o += 3) {
+    fprintf(f, "%s,%g,%s", ten[r % 6], kg[r % 6], post[r / 6]);
+    for (int c = 0; c < 3; c++) fprintf(f, ",%.9g", pred[o + c] + gsl_ran_gaussian(g, noise_sd));
+    fprintf(f, ",%g,%g,%g\n", noise_sd, noise_sd, noise_sd);
+  }
+  fclose(f);
+  gsl_rng_free(g);
+  free(pred); free(ok);
+  fc_fitspec_free(&s);
+  fc_model_free(&m);
+}
+
+static void set_param(fc_model *m, const char *name, double value) {
+  fc_fitpar p = {0};
+  char err[300];
+  assert_int_equal(fc_fitpar_resolve(m, name, &p, err, sizeof err), 0);
+  fc_model out;
+  assert_int_equal(fc_fitpar_apply(m, &p, 1, &value, &out, err, sizeof err), 0);
+  fc_model_free(m);
+  *m = out;
+}
+
+/* ---- recovery: moment arms +-20 %, lateral bands x2, noise at the ACT file's SDs */
+static void test_fit_synthetic_recovery(void **u) {
+  (void)u;
+  char d[128], fit[300], err[1200];
+  fc_tmpdir(d, sizeof d, "fit", "recover");
+  assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
+  fc_model truth;
+  load_builtin(&truth, "human");
+  const char *names[4] = {"P.mcp", "S.pip", "ID.mcp", "group.bands"};
+  double tv[4] = {12 * 1.2, 5.85 * 0.8, 2.0 * 1.2, 2.0};
+  set_param(&truth, "P.mcp", tv[0]);
+  set_param(&truth, "S.pip", tv[1]);
+  set_param(&truth, "ID.mcp", tv[2]);
+  for (int i = 0; i < truth.ne; i++) /* the lateral bands, twice as stiff */
+    if (!strcmp(truth.el[i].name, "EP3") || !strcmp(truth.el[i].name, "ED3") || !strcmp(truth.el[i].name, "IP3") || !strcmp(truth.el[i].name, "ID3") || !strcmp(truth.el[i].name, "L3")) truth.el[i].K *= 2;
+  assert_int_equal(fc_model_finish(&truth, err, sizeof err), 0);
+  write_synthetic(d, "data", &truth, 0.4, 7);
+  snprintf(fit, sizeof fit, "%s/recover.ini", d);
+  FILE *f = fopen(fit, "w");
+  fprintf(f, "[fit]\nname = recover\nmodel = human\nseed = 3\ncv = folds:3\nglobal_evals = 150\nlocal_iters = 40\n"
+             "[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n"
+             "[group bands]\nmembers = EP3.K, ED3.K, IP3.K, ID3.K, L3.K\n"
+             "[free]\nP.mcp = 6..20 | prior none\nS.pip = 2..10 | prior none\nID.mcp = -2..6 | prior none\ngroup.bands = 0.3..5 | prior none\n"
+             "LUM.fmax = 5..30\n");
+  fclose(f);
+  fc_fitspec s;
+  fc_model base;
+  assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), 0);
+  fc_fit_result r;
+  assert_int_equal(fc_fit_run(&base, &s, &r, err, sizeof err), 0);
+  for (int k = 0; k < 4; k++) {
+    assert_string_equal(s.par[k].name, names[k]);
+    assert_false(r.unidentified[k]);
+    assert_true(r.se[k] > 0 && r.se[k] < 0.25 * fabs(tv[k])); /* determined, not merely uncertain */
+    if (fabs(r.p[k] - tv[k]) > 2 * r.se[k]) fail_msg("%s: fitted %g, true %g, SE %g", names[k], r.p[k], tv[k], r.se[k]);
+  }
+  /* a maximal force cannot show in tip forces under hanging loads: flagged, and left at its prior */
+  assert_true(r.unidentified[4]);
+  assert_true(fabs(r.p[4] - 12.6) < 1e-3);
+  assert_true(r.cost < r.cost0);
+  assert_true(r.cv_rms >= r.train_rms * 0.5 && r.cv_rms < 3); /* near the noise: about 1 */
+  // the writer: the files, the fitted set loads with --model, its provenance names the fit file
+  assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, d, err, sizeof err), 0);
+  char p[400];
+  static const char *files[] = {"params.ini", "report.md", "parameters.csv", "residuals.csv", "forces.png", "parity.png", "shifts.png"};
+  for (int i = 0; i < FC_N(files); i++) { snprintf(p, sizeof p, "%s/%s", d, files[i]); assert_true(fc_exists(p)); }
+  snprintf(p, sizeof p, "%s/params.ini", d);
+  fc_model fitted;
+  assert_int_equal(fc_model_load(&fitted, p, err, sizeof err), 0);
+  assert_string_equal(fitted.name, "recover");
+  assert_true(fabs(fitted.el[fc_element_index(&fitted, "P")].cross[FC_MCP].p[0] - r.p[0]) < 1e-6);
+  assert_true(fc_file_has(p, "recover.ini (fnv1a64:"));
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "not determined by the data"));
+  assert_true(fc_file_has(p, "cross-validated"));
+  fc_model_free(&fitted);
+  fc_fit_result_free(&r);
+  fc_fitspec_free(&s);
+  fc_model_free(&base);
+  fc_model_free(&truth);
+  fc_rmdir(d);
+}
+
+/* ---- topology selection: data from each of three networks rank their own first */
+static void test_fit_topology_selection(void **u) {
+  (void)u;
+  const char *variants[3] = {"human", "vc1998", "interossei_bands"};
+  char d[128], fit[300], err[1200];
+  fc_tmpdir(d, sizeof d, "fit", "topo");
+  for (int g = 0; g < 3; g++) {
+    assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
+    fc_model truth;
+    assert_int_equal(fc_model_open(&truth, variants[g], err, sizeof err), 0);
+    write_synthetic(d, "data", &truth, 0.2, 11 + g);
+    fc_model_free(&truth);
+    snprintf(fit, sizeof fit, "%s/topo.ini", d);
+    FILE *f = fopen(fit, "w");
+    fprintf(f, "[fit]\nname = topo\nseed = 2\ncv = folds:3\nglobal_evals = 40\nlocal_iters = 15\n"
+               "[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n[free]\nE.mcp = -12..-4\nP.mcp = 8..16\n");
+    fclose(f);
+    double cv[3];
+    for (int v = 0; v < 3; v++) {
+      fc_fitspec s;
+      fc_model base;
+      assert_int_equal(fc_fit_load_all(fit, variants[v], &s, &base, err, sizeof err), 0);
+      fc_fit_result r;
+      assert_int_equal(fc_fit_run(&base, &s, &r, err, sizeof err), 0);
+      cv[v] = r.cv_rms;
+      fc_fit_result_free(&r);
+      fc_fitspec_free(&s);
+      fc_model_free(&base);
+    }
+    for (int v = 0; v < 3; v++)
+      if (v != g && !(cv[g] < cv[v])) fail_msg("data from %s: CV %g, but %s has %g", variants[g], cv[g], variants[v], cv[v]);
+  }
+  fc_rmdir(d);
+}
+
+/* ---- bad fit files: exit 2, file:line, nothing written */
+static void test_fit_bad_files(void **u) {
+  (void)u;
+  char d[128], out[200], fit[300], cmd[800];
+  fc_tmpdir(d, sizeof d, "fit", "bad");
+  char err[300];
+  assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
+  snprintf(out, sizeof out, "%s/out", d);
+  FILE *f;
+  char csv[300];
+  snprintf(csv, sizeof csv, "%s/d.csv", d);
+  f = fopen(csv, "w");
+  fprintf(f, "# x\ntendon,load_kg,X_N,Y_N,Z_N\nFDP,3,1,2,3\n");
+  fclose(f);
+  snprintf(csv, sizeof csv, "%s/nox.csv", d);
+  f = fopen(csv, "w");
+  fprintf(f, "tendon,load_kg,Y_N,Z_N\nFDP,3,2,3\n");
+  fclose(f);
+  snprintf(csv, sizeof csv, "%s/badpost.csv", d);
+  f = fopen(csv, "w");
+  fprintf(f, "tendon,load_kg,ab_deg,mcp_deg,pip_deg,dip_deg,X_N,Y_N,Z_N\nFDP,3,0,45,130,10,1,2,3\n");
+  fclose(f);
+  struct { const char *body; const char *expect; } cases[] = {
+      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nNOPE.mcp = 1..2\n", "bad.ini:9: [free] NOPE.mcp"},
+      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nP.mcp = 20..5\n", "bad.ini:9: [free] P.mcp = 20..5"},
+      {"[fit]\nname = b\n[data a]\nfile = nox.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nP.mcp = 5..20\n", "nox.csv:1: missing column X_N"},
+      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nframe = 1 0 0 0 2 0 0 0 1\nsd = 1\n[free]\nP.mcp = 5..20\n", "bad.ini:7: [data a] frame"},
+      {"[fit]\nname = b\n[data a]\nfile = badpost.csv\nkind = tipforce\nsd = 1\n[free]\nP.mcp = 5..20\n", "badpost.csv:2: posture"},
+      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\n[free]\nP.mcp = 5..20\n", "d.csv:3: no uncertainty for X_N"},
+      {"[fit]\nname = b\nname = c\n", "bad.ini:3: [fit] name = c: given twice"},
+  };
+  for (int i = 0; i < FC_N(cases); i++) {
+    snprintf(fit, sizeof fit, "%s/bad.ini", d);
+    f = fopen(fit, "w");
+    fputs(cases[i].body, f);
+    fclose(f);
+    snprintf(cmd, sizeof cmd, "fit %s --out %s", fit, out);
+    int rc = run_cli(cmd);
+    if (rc != 2 || !fc_file_has(ERRF, cases[i].expect)) {
+      char buf[600] = "";
+      FILE *e = fopen(ERRF, "r");
+      if (e) { size_t k = fread(buf, 1, sizeof buf - 1, e); buf[k] = 0; fclose(e); }
+      fail_msg("case %d: exit %d, expected 2 and '%s', got: %s", i, rc, cases[i].expect, buf);
+    }
+    assert_false(fc_exists(out));
+  }
+  fc_rmdir(d);
+}
+
+/* ---- the shipped ACT fit runs from the command line (reduced) and its set is usable */
+static void test_fit_cli_act(void **u) {
+  (void)u;
+  char d[128], cmd[600], p[300];
+  fc_tmpdir(d, sizeof d, "fit", "cli");
+  snprintf(cmd, sizeof cmd, "fit ../analysis/calibration/act-fit.ini --quick --threads 2 --out %s", d);
+  assert_int_equal(run_cli(cmd), 0);
+  snprintf(p, sizeof p, "%s/forces.png", d);
+  assert_true(fc_file_has(p, "act-fit.ini --quick"));
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "| base `human` | 16.4 | 20.4 | 23.0 |")); /* the literature set's errors on the ACT data */
+  snprintf(cmd, sizeof cmd, "solve --model %s/params.ini --from flexed --contact weld FDP=weight:29.43 --json", d);
+  assert_int_equal(run_cli(cmd), 0);
+  /* a second run without --force is refused */
+  snprintf(cmd, sizeof cmd, "fit ../analysis/calibration/act-fit.ini --quick --out %s", d);
+  assert_int_equal(run_cli(cmd), 2);
+  fc_rmdir(d);
+}
+
+int test_fit_group(int *ntests) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_static_exact_vertices),
+      cmocka_unit_test(test_fit_synthetic_recovery),
+      cmocka_unit_test(test_fit_topology_selection),
+      cmocka_unit_test(test_fit_bad_files),
+      cmocka_unit_test(test_fit_cli_act),
+  };
+  *ntests = FC_N(tests);
+  return cmocka_run_group_tests_name("fit", tests, NULL, NULL);
+}
