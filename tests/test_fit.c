@@ -184,7 +184,9 @@ static void test_fit_synthetic_recovery(void **u) {
   for (int k = 0; k < 4; k++) {
     assert_string_equal(s.par[k].name, names[k]);
     assert_false(r.unidentified[k]);
-    assert_true(r.se[k] > 0 && r.se[k] < 0.25 * fabs(tv[k])); /* determined, not merely uncertain */
+    /* moment arms are seen directly; the bands' stiffness only through how the network shares load */
+    double rel = k == 3 ? 0.5 : 0.25;
+    if (!(r.se[k] > 0 && r.se[k] < rel * fabs(tv[k]))) fail_msg("%s: SE %g of a true %g: not determined", names[k], r.se[k], tv[k]);
     if (fabs(r.p[k] - tv[k]) > 2 * r.se[k]) fail_msg("%s: fitted %g, true %g, SE %g", names[k], r.p[k], tv[k], r.se[k]);
   }
   /* a maximal force cannot show in tip forces under hanging loads: flagged, and left at its prior */
