@@ -110,7 +110,7 @@ run:
 	./fingercap render --frames analysis/multi_ED_FDS_PI.ini --out outputs/frames_multi_ED_FDS_PI --force > /dev/null
 	@echo "results in outputs/"
 
-# the validation experiments of MODEL.md section 8 (analysis/validate_*.ini), with the human and
+# the validation experiments of docs/model.md section 8 (analysis/validate_*.ini), with the human and
 # brook sets, into outputs/validation/report.md
 validate:
 	@$(MAKE) --no-print-directory deps

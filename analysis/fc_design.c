@@ -451,7 +451,7 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   FILE *f = o.f;
   fprintf(f, "# Exoskeleton design report `%s`\n\n```\n", d->name);
   fc_prov_write(f, "");
-  fprintf(f, "```\n\nModel `%s`. Static force definition (MODEL.md 7: the posture held, J^T f = tau(t), tau from the extensor "
+  fprintf(f, "```\n\nModel `%s`. Static force definition (docs/model.md 7: the posture held, J^T f = tau(t), tau from the extensor "
              "network solved at the locked posture; passive joint torques %s). Tendon scenario:", m->name, d->passive ? "included" : "left out");
   for (int t = 0; t < FC_NT; t++) fprintf(f, " %s %s%s", fc_tendon_name[t], d->frac[t] == 0 ? "removed" : d->frac[t] == 1 ? "full" : "", t + 1 < FC_NT ? "," : ".");
   for (int t = 0; t < FC_NT; t++) if (d->frac[t] > 0 && d->frac[t] < 1) fprintf(f, " %s at %.0f%% of %g N.", fc_tendon_name[t], 100 * d->frac[t], m->fmax[t]);

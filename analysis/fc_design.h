@@ -1,4 +1,4 @@
-/* fc_design.h: the exoskeleton design report (issue 4 section 3). A sequence of postures, the
+/* fc_design.h: the exoskeleton design report. A sequence of postures, the
  * fingertip force each must deliver, a tendon scenario (tendons removed or weakened to a fraction
  * of their maximal force); per posture whether the finger alone can deliver the force (an LP over
  * the static definition, J^T f = M t + tau_off, tensions in their box), the margin or deficit, and

@@ -1,4 +1,4 @@
-/* fc_experiment.c: the validation experiments of MODEL.md section 8 and their report. */
+/* fc_experiment.c: the validation experiments of docs/model.md section 8 and their report. */
 #include "fc_experiment.h"
 
 #include <math.h>
@@ -864,7 +864,7 @@ int fc_validate(const fc_job *jobs, int n, const char *dir, int force, char *err
   fc_out o;
   if (fc_out_open(&o, fc_path(path, sizeof path, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", path); return 3; }
   fprintf(o.f, "# fingercap validation report\n\n");
-  fprintf(o.f, "The experiment protocols of the dissertation's validation set (MODEL.md section 8), each run with every parameter "
+  fprintf(o.f, "The experiment protocols of the dissertation's validation set (docs/model.md section 8), each run with every parameter "
                "set named (by default `human`, constant moment arms, and `brook`, angle-dependent), so that one can see how much "
                "each conclusion depends on the moment-arm model.%s\n\n", jobs[0].quick ? " **Reduced size (quick): not the full protocols.**" : "");
   fprintf(o.f, "```\nfingercap %s | seed %ld | parameter sets and their checksums in each section; figures showing "

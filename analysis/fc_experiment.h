@@ -1,4 +1,4 @@
-/* fc_experiment.h: the dissertation's validation experiments (MODEL.md section 8) as analyses,
+/* fc_experiment.h: the dissertation's validation experiments (docs/model.md section 8) as analyses,
  * each run with one or more parameter sets (human and brook by default) so that the report shows
  * how much a conclusion depends on the moment-arm model, and the validation report that gathers
  * them (`fingercap validate`, `make validate`). */

@@ -11,6 +11,7 @@
 
 #include "fc_lp.h"
 #include "fc_reach.h"
+#include "fc_static.h"
 
 void fc_forces_opts_default(const fc_model *m, fc_forces_opts *o) {
   memset(o, 0, sizeof *o);
@@ -368,6 +369,22 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
   if (!o->compliant_only) {
     if (torque_map(m, o, r, err, errsz)) return -1;
     if (!r->stat_undefined && static_set(m, o, r, err, errsz)) return -1;
+    if (!r->stat_undefined) {
+      // the strict maxima exact over the slack patterns (the linear map above is one pattern's)
+      fc_static_set ss;
+      if (fc_static_prepare(m, o->q, o->tlo, o->thi, &ss)) { fc_static_free(&ss); snprintf(err, errsz, "the slack-pattern search of the static set failed"); return -1; }
+      r->exact_npat = ss.npat;
+      for (int k = 0; k < 6; k++) {
+        double d[3];
+        unsigned pat = 0;
+        fc_strict_direction(r->R, k, d);
+        int st = fc_static_max(m, &ss, d, 1, &r->exact[k], r->exact_t[k], &pat, NULL);
+        if (st < 0) { fc_static_free(&ss); snprintf(err, errsz, "an LP of the exact static set failed"); return -1; }
+        r->exact_ok[k] = st == 0;
+        if (st == 0) fc_static_pattern_text(m, &ss, pat, r->exact_slack[k], sizeof r->exact_slack[k]);
+      }
+      fc_static_free(&ss);
+    }
   }
   // compliant: tangent of the full contact steady state at t0, through the tare
   double f0[3], fp[3], fm_[3];

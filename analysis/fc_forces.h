@@ -1,4 +1,4 @@
-/* fc_forces.h: feasible fingertip force sets at a posture (MODEL.md section 7, issue 3 section 2),
+/* fc_forces.h: feasible fingertip force sets at a posture ((docs/model.md section 7),
  * in the two definitions:
  *   compliant: the finger on a pin (or weld) through a stiff spring, joints free: the force is the
  *     steady state's, an affine function of the tensions near the posture (the tangent of the
@@ -70,6 +70,12 @@ typedef struct {
   double *nl_forces;            /* n_nonlinear x 3 */
   double lin_step_check;        /* |G(h) - G(10 h)|, the finite-difference check of G (N/N) */
   int stat_undefined;           /* the static set does not exist here: J has rank 2 (a straight finger) */
+  /* the static set's strict maxima made exact over the network's slack patterns (fc_static.h):
+     the largest per-pattern LP optimum, its tensions and the pattern (slack elements) bounding it */
+  int exact_npat;               /* slack patterns the tension box reaches */
+  int exact_ok[6];
+  double exact[6], exact_t[6][FC_NT];
+  char exact_slack[6][160];
 } fc_forces;
 
 /* the static definition's ingredients at a posture: tau(t) = M t + tau_off from the extensor

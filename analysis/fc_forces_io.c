@@ -296,7 +296,18 @@ void fc_forces_json(FILE *f, const fc_model *m, const fc_forces *r) {
   json_set(f, m, r, 0);
   fprintf(f, ",\n \"static\": ");
   if (r->stat_undefined) fprintf(f, "null, \"static_undefined\": \"the fingertip Jacobian has rank 2 at this posture (J^T f = tau has no solution for a general tau)\"");
-  else json_set(f, m, r, 1);
+  else {
+    json_set(f, m, r, 1);
+    fprintf(f, ",\n \"static_exact\": {\"patterns\": %d, \"max_strict_N\": {", r->exact_npat);
+    for (int k = 0; k < 6; k++) {
+      fprintf(f, "%s\"%s\": ", k ? ", " : "", fc_strict_name[k]);
+      if (!r->exact_ok[k]) { fprintf(f, "null"); continue; }
+      fprintf(f, "{\"force\": %.9g, \"slack\": \"%s\", \"tensions_N\": {", r->exact[k], r->exact_slack[k]);
+      for (int t = 0; t < FC_NT; t++) fprintf(f, "%s\"%s\": %.9g", t ? ", " : "", fc_tendon_name[t], r->exact_t[k][t]);
+      fprintf(f, "}}");
+    }
+    fprintf(f, "}}");
+  }
   fprintf(f, "}\n");
 }
 
@@ -357,6 +368,23 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   fprintf(f, "| largest deviation of the linear map from the full model at its vertices (N) | %.3g (box corners) | %s |\n\n",
           r->compliant.check_dev, SCOL("%.3g (network re-solved at each vertex)", r->stat.check_dev));
 #undef SCOL
+  if (!U) {
+    fprintf(f, "Static strict maxima **exact over the extensor network's slack patterns** (the union over the %d patterns the tension box "
+               "reaches; each pattern's network is linear, so each maximum is the best of one LP per pattern). The static polytope "
+               "above and its tables use the torque map of uniform %g N, which is one pattern's:\n\n"
+               "| direction | exact (N) | torque map of %g N (N) | slack elements at the optimum | tensions at the optimum (N) |\n|---|---|---|---|---|\n",
+            r->exact_npat, r->opt.t_lin, r->opt.t_lin);
+    for (int k = 0; k < 6; k++) {
+      fprintf(f, "| %s | ", fc_strict_name[k]);
+      if (r->exact_ok[k]) fprintf(f, "%.4g", r->exact[k]); else fprintf(f, "infeasible");
+      fprintf(f, " | ");
+      if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]); else fprintf(f, "infeasible");
+      fprintf(f, " | %s |", r->exact_ok[k] ? r->exact_slack[k] : "");
+      if (r->exact_ok[k]) for (int t = 0; t < FC_NT; t++) fprintf(f, " %s %.4g", fc_tendon_name[t], r->exact_t[k][t]);
+      fprintf(f, " |\n");
+    }
+    fprintf(f, "\n");
+  }
   if (r->opt.have_target) {
     fprintf(f, "Least-effort tensions for the fingertip force (%.4g, %.4g, %.4g) N (base frame), GLPK:\n\n| definition | objective | value |", r->opt.target[0], r->opt.target[1], r->opt.target[2]);
     for (int t = 0; t < FC_NT; t++) fprintf(f, " %s (N) |", fc_tendon_name[t]);

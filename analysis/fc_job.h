@@ -31,7 +31,7 @@ typedef struct {
   int steps;                     /* coupling: steady states per branch */
   int have_target;               /* forces: least-effort tensions for this fingertip force */
   double target[3];              /* N, base frame */
-  /* experiment (a protocol of MODEL.md section 8) */
+  /* experiment (a protocol of docs/model.md section 8) */
   int experiment;                /* FC_EXP_* of fc_experiment.h */
   char models[512];              /* comma-separated sets it runs with */
   int quick;                     /* reduced size (the test suite) */

@@ -84,6 +84,11 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
       v[FC_MAP_PALMAR] = s->sum.strict_ok[0] ? s->sum.strict[0] : NAN;
       v[FC_MAP_DORSAL] = s->sum.strict_ok[1] ? s->sum.strict[1] : NAN;
       v[FC_MAP_DISTAL] = s->sum.strict_ok[4] ? s->sum.strict[4] : NAN;
+      if (use_static) { /* the static maxima exact over the network's slack patterns */
+        v[FC_MAP_PALMAR] = f.exact_ok[0] ? f.exact[0] : NAN;
+        v[FC_MAP_DORSAL] = f.exact_ok[1] ? f.exact[1] : NAN;
+        v[FC_MAP_DISTAL] = f.exact_ok[4] ? f.exact[4] : NAN;
+      }
       v[FC_MAP_COND] = condition(s->map.F);
       if (use_static) v[FC_MAP_DEV] = s->check_dev;
       else {

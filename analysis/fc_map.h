@@ -1,4 +1,4 @@
-/* fc_map.h: force capability across postures (issue 4 section 2). A grid of postures (MCP by PIP,
+/* fc_map.h: force capability across postures. A grid of postures (MCP by PIP,
  * DIP from a coupling rule or fixed, ab 0); at each, the feasible force set of fc_forces (the
  * compliant zonotope by default, or the static set): its volume, the largest strictly palmar,
  * distal and dorsal forces, and the condition number of its linear map; and how far the linear

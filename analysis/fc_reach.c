@@ -1,6 +1,6 @@
 /* fc_reach.c: reachable sets (Sobol samples of the tension or excursion box, a steady state at
  * each, convex hulls and occupancy estimates) and PIP:DIP coupling envelopes (a seeded population
- * of perturbed fingers, each traced through the flexion-extension protocol of MODEL.md 8). */
+ * of perturbed fingers, each traced through the flexion-extension protocol of docs/model.md 8). */
 #include "fc_reach.h"
 
 #include <math.h>

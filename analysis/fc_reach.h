@@ -1,4 +1,4 @@
-/* fc_reach.h: reachable joint sets of the free finger (issue 3 section 3) and PIP:DIP coupling
+/* fc_reach.h: reachable joint sets of the free finger and PIP:DIP coupling
  * envelopes of a population of perturbed fingers (section 4). */
 #ifndef FC_REACH_H
 #define FC_REACH_H

@@ -1,4 +1,4 @@
-/* fc_render.h: pictures of the finger (issue 4 section 4). A side view (x distal, y palmar drawn
+/* fc_render.h: pictures of the finger. A side view (x distal, y palmar drawn
  * downward) and a top view (x distal, z radial) of the bones and joints, the tendons and the
  * extensor network drawn along schematic paths, coloured by tension (with a colour bar), slack
  * elements dashed, and the fingertip force arrow when in contact.

@@ -174,7 +174,7 @@ static void stop_forces(const fc_model *m, const double *q, double *tau, double 
   }
 }
 
-/* sum of the tensions of the elements crossing joint j (MODEL.md 6) */
+/* sum of the tensions of the elements crossing joint j (docs/model.md 6) */
 static double crossing_tension(const fc_model *m, const fc_netout *o, int j) {
   double s = 0;
   for (int k = 0; k < m->ne; k++) if (m->el[k].cross[j].form != FC_FORM_NONE) s += o->T[k];

@@ -1,4 +1,4 @@
-/* fc_dyn.h: the dynamic model (MODEL.md section 2: joint inertias, node masses, damping, joint
+/* fc_dyn.h: the dynamic model (docs/model.md section 2: joint inertias, node masses, damping, joint
  * friction of section 6, range-of-motion stops) integrated by fixed-step RK4 (the dissertation's)
  * or GSL's multistep BDF with the analytic Jacobian; protocols (at time t tendon X goes to
  * condition C); and loading sequences run as successive quasi-static equilibria with stick-slip
@@ -78,7 +78,7 @@ int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, dou
 /* run a protocol and write a CSV time series (angles, tensions, node displacements) */
 int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, FILE *out, char *err, size_t errsz);
 
-/* quasi-static sequences: continuation between drives; friction as stick-slip (MODEL.md 6) */
+/* quasi-static sequences: continuation between drives; friction as stick-slip (docs/model.md 6) */
 typedef struct {
   int stuck[FC_NJ];
   double tau_f[FC_NJ];  /* friction torque acting at the end, N mm */

@@ -1,5 +1,5 @@
 /* fc_kin.c: forward kinematics, tip Jacobian (z_j x (p - o_j)) and its second derivatives
- * (z_i x (z_j x (p - o_j)) for i proximal to j), MODEL.md section 7. */
+ * (z_i x (z_j x (p - o_j)) for i proximal to j), docs/model.md section 7. */
 #include "fc_kin.h"
 
 #include <math.h>

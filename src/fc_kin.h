@@ -1,4 +1,4 @@
-/* fc_kin.h: forward kinematics of the index finger (MODEL.md section 7). Base frame on the
+/* fc_kin.h: forward kinematics of the index finger (docs/model.md section 7). Base frame on the
  * metacarpal, origin at the MCP centre: x distal, y palmar, z = x cross y (radial, right hand).
  * MCP ab-ad (about -y: abduction moves the tip radially) then flexion about the local z; PIP and
  * DIP flex about the same local z. Lengths mm, angles rad. */

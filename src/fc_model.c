@@ -1,4 +1,4 @@
-/* fc_model.c: the crossing forms of MODEL.md section 3 (excursion, moment arm as its exact
+/* fc_model.c: the crossing forms of docs/model.md section 3 (excursion, moment arm as its exact
  * derivative, and the moment arm's derivative for the Hessian), the built-in parameter sets of
  * section 4 (human, brook, vc1998, act), validation over the range of motion, and the canonical
  * text form of a set with its checksum. */
@@ -193,7 +193,7 @@ static fc_end IN(int t) { fc_end e = {FC_END_INPUT, t}; return e; }
 static fc_end ND(int n) { fc_end e = {FC_END_NODE, n}; return e; }
 static fc_end BN(int b) { fc_end e = {FC_END_BONE, b}; return e; }
 
-/* values shared by all sets (MODEL.md 4.3) */
+/* values shared by all sets (docs/model.md 4.3) */
 static void shared_values(fc_model *m) {
   const double q0[4] = {0, 27, 26, 10}, k[4] = {580, 580, 290, 120}, b[4] = {3.1, 3.1, 3.3, 0.9};
   const double lo[4] = {-20, -30, 0, -10}, hi[4] = {20, 90, 110, 90};
@@ -219,7 +219,7 @@ static void shared_values(fc_model *m) {
 
 enum { N_T = 0, N_IP23, N_ID23, N_L23, N_EP3, N_ED3 };
 
-/* the network of MODEL.md section 2 with the values of one set */
+/* the network of docs/model.md section 2 with the values of one set */
 typedef struct {
   fc_cross p[4], s[4], e[2], id[2], ip[2], l[2];
   fc_cross central, radial, ulnar, terminal;

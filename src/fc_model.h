@@ -1,4 +1,4 @@
-/* fc_model.h: the finger model as data (MODEL.md sections 2-4): joints, input tendons, nodes
+/* fc_model.h: the finger model as data (docs/model.md sections 2-4): joints, input tendons, nodes
  * and the table of elastic elements with their joint crossings. A model is built once (built-in
  * set or parameter file), validated, and then only read: every solver takes `const fc_model *`.
  * Units inside: mm, N, s, rad (stiffness N/mm, joint stiffness N mm/rad, mass N s^2/mm). */
@@ -25,7 +25,7 @@ extern const char *const fc_joint_name[FC_NJ];  /* "ab","mcp","pip","dip" */
 extern const char *const fc_tendon_name[FC_NT]; /* "FDP","FDS","ED","LUM","DI","PI" */
 extern const char *const fc_bone_name[3];       /* "proximal","middle","distal" */
 
-/* crossing forms of MODEL.md section 3 */
+/* crossing forms of docs/model.md section 3 */
 typedef enum {
   FC_FORM_NONE = 0,
   FC_FORM_CONST,  /* p0 = r */
@@ -67,9 +67,9 @@ typedef struct fc_model {
   double bj[FC_NJ];   /* N mm s/rad */
   double Ij[FC_NJ];   /* N s^2 mm (inertia) */
   double qmin[FC_NJ], qmax[FC_NJ]; /* rad */
-  int ab_coupling;    /* flexion-dependent ab-ad range (MODEL.md 4.3) */
+  int ab_coupling;    /* flexion-dependent ab-ad range (docs/model.md 4.3) */
   double ab_full_mcp, ab_end_mcp, ab_end_lim; /* rad: full range below ab_full_mcp, +-ab_end_lim at ab_end_mcp */
-  /* friction (MODEL.md section 6) */
+  /* friction (docs/model.md section 6) */
   int friction;       /* default on/off for this set */
   double fric_c[FC_NJ], fric_mus[FC_NJ], fric_muk[FC_NJ]; /* N mm, mm, mm */
   /* tendons */
@@ -122,7 +122,7 @@ void fc_cross_eval(const fc_cross *c, double q, double *e, double *r, double *dr
 /* scale a crossing's moment arm (and excursion) by s at every angle; for a table the caller
    runs fc_model_finish again to rebuild its interpolator */
 void fc_cross_scale(fc_cross *c, double s);
-/* the `act` set's illustrative joint friction (MODEL.md 4.3) switched on in m; the caller runs
+/* the `act` set's illustrative joint friction (docs/model.md 4.3) switched on in m; the caller runs
    fc_model_finish again for the checksum */
 void fc_model_act_friction(fc_model *m);
 /* parse "const 12.0", "linear b h", "pulley d a", "brook d y", "table deg:r deg:r ..." */

@@ -1,5 +1,5 @@
 /* fc_net.c: elongations, tensions, the potential energy with its gradient and Hessian, all by
- * walking the element table (MODEL.md sections 2, 5, 7). */
+ * walking the element table (docs/model.md sections 2, 5, 7). */
 #include "fc_net.h"
 
 #include <ctype.h>

@@ -1,4 +1,4 @@
-/* fc_net.h: the network as a potential (MODEL.md sections 2 and 5). For a posture q and node
+/* fc_net.h: the network as a potential (docs/model.md sections 2 and 5). For a posture q and node
  * displacements x, every element's elongation delta = x_prox - x_dist - sum_j (e_kj(q_j) -
  * e_kj(qref_j)), its tension K max(delta, 0), and the energy
  *   U = sum_k K/2 max(delta,0)^2 + sum_j K_j/2 (q_j - qrest_j)^2 - sum_effort F (x_dist + excursion)

@@ -1,5 +1,5 @@
 /* fc_solve.c: Newton with an active set on the range-of-motion constraints (box plus the
- * flexion-dependent ab-ad limit, MODEL.md 4.3/5), a modified-Cholesky Hessian where the energy is
+ * flexion-dependent ab-ad limit, docs/model.md 4.3/5), a modified-Cholesky Hessian where the energy is
  * not convex, Armijo backtracking for the kinks at slack, and adaptive load continuation. */
 #include "fc_solve.h"
 

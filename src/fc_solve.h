@@ -1,4 +1,4 @@
-/* fc_solve.h: the steady-state solver of MODEL.md section 5. The steady state is the minimum of
+/* fc_solve.h: the steady-state solver of docs/model.md section 5. The steady state is the minimum of
  * the potential energy (fc_net.h) over the joint angles and node displacements, inside the range
  * of motion (a box plus the flexion-dependent ab-ad limit, a linear inequality), found by Newton's
  * method with the exact gradient and Hessian, an active set for the limits and a line search for

@@ -1,5 +1,5 @@
 /* bench.c: speed of the direct steady-state solver against integrating the dynamics to steady
- * state (the dissertation's method), all measured in this one run (issue 2, section 9).
+ * state (the dissertation's method), all measured in this one run.
  *   (a) direct solve from rest, 1000 seeded random tension inputs (each tendon 0..its maximal force)
  *   (b) direct solve warm-started along a path through the same inputs
  *   (c) RK4 to steady state (every |dq/dt| < 1e-3 rad/s) on the first 20
@@ -14,7 +14,10 @@
 #include <gsl/gsl_rng.h>
 
 #include "fc_dyn.h"
+#include "fc_fit.h"
 #include "fc_forces.h"
+#include "fc_kin.h"
+#include "fc_static.h"
 #include "fc_map.h"
 #include "fc_reach.h"
 
@@ -113,7 +116,7 @@ int main(int argc, char **argv) {
   printf("bench: ratio_bdf %.0f x\n", rate_a / rate_d);
   printf("bench: max_angle_diff_deg %.2g deg\n", diff_c * D);
   printf("bench: max_angle_diff_bdf_deg %.2g deg\n", diff_d * D);
-  // issue 3: one posture's zonotope hull and all its LPs; reachable-set throughput; nonlinear set
+  // one posture's zonotope hull and all its LPs; reachable-set throughput; nonlinear set
   {
     fc_forces_opts o;
     fc_forces_opts_default(&m, &o);
@@ -165,7 +168,7 @@ int main(int argc, char **argv) {
     printf("bench: reach_solves_per_s_2t %.0f 1/s\n", 100000 / t2t);
     printf("bench: reach_1e5_s %.2f s\n", t2t);
     printf("bench: nonlinear_1e4_s %.2f s\n", tnl);
-    /* the force-capability map, default 25 x 23 grid, on 1 and 2 threads (issue 4: < 1 min on 2) */
+    /* the force-capability map, default 25 x 23 grid, on 1 and 2 threads (< 1 min on 2) */
     fc_forces_opts mo;
     fc_forces_opts_default(&m, &mo);
     fc_map mp;
@@ -183,6 +186,44 @@ int main(int argc, char **argv) {
     printf("\nmap: 25 x 23 postures, %d failed; best of two: %.2f s on 1 thread, %.2f s on 2 (speed-up %.2fx; target < 60 s on 2)\n", nfail, tm[0], tm[1], tm[0] / tm[1]);
     printf("bench: map_25x23_1t_s %.2f s\n", tm[0]);
     printf("bench: map_25x23_2t_s %.2f s\n", tm[1]);
+    /* the static strict maxima: the torque map of uniform 10 N (one slack pattern) against the
+       exact set over every pattern the box reaches, at 45/45/10 */
+    double q[FC_NJ] = {0, 45 * M_PI / 180, 45 * M_PI / 180, 10 * M_PI / 180}, tl = 1e300, te = 1e300;
+    int npat = 0;
+    for (int rep = 0; rep < 3; rep++) {
+      t1 = now();
+      fc_tmap tmp;
+      fc_torque_map(&m, q, 10, 0, &tmp, err, sizeof err);
+      double dt = now() - t1;
+      if (dt < tl) tl = dt;
+      t1 = now();
+      fc_static_set ss;
+      fc_static_prepare(&m, q, lo, hi, &ss);
+      npat = ss.npat;
+      fc_kin kk;
+      fc_kin_eval(&m, q, &kk);
+      for (int k = 0; k < 6; k++) { double d[3], v; fc_strict_direction(kk.R, k, d); fc_static_max(&m, &ss, d, 1, &v, NULL, NULL, NULL); }
+      fc_static_free(&ss);
+      dt = now() - t1;
+      if (dt < te) te = dt;
+    }
+    printf("\nstatic set at 45/45/10: torque map %.3f ms; exact over %d slack patterns with its 6 strict maxima %.2f ms (%.0fx)\n", tl * 1e3, npat, te * 1e3, te / tl);
+    printf("bench: static_exact_ms %.2f ms\n", te * 1e3);
+    printf("bench: static_exact_ratio %.0f x\n", te / tl);
+    /* the shipped ACT fit with its cross-validation, on two threads */
+    fc_fitspec fs;
+    fc_model fb;
+    fc_fit_result fr;
+    if (fc_fit_load_all("analysis/calibration/act-fit.ini", NULL, &fs, &fb, err, sizeof err)) { printf("fit failed: %s\n", err); return 1; }
+    fs.threads = 2;
+    t1 = now();
+    if (fc_fit_run(&fb, &fs, &fr, err, sizeof err)) { printf("fit failed: %s\n", err); return 1; }
+    double tf = now() - t1;
+    printf("fit: act-fit, %d free parameters, %d values, %d folds: %.1f s (target < 60 s on two cores); CV RMS %.3f\n", fs.npar, fr.nv, fr.nfold, tf, fr.cv_rms);
+    printf("bench: fit_act_s %.1f s\n", tf);
+    fc_fit_result_free(&fr);
+    fc_fitspec_free(&fs);
+    fc_model_free(&fb);
   }
   fc_model_free(&m);
   return fails || wfails ? 1 : 0;

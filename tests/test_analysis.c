@@ -1,4 +1,4 @@
-/* test_analysis.c: the analyses of issue 3. Every LP optimum equals the hull's support value;
+/* test_analysis.c: the analyses. Every LP optimum equals the hull's support value;
  * static vertices satisfy the equality; the linear map matches the full model on a small box; a
  * known linear map of a box gives the known volume and flat sets their dimension; removing a
  * tendon never grows a set; infeasible strict directions and targets are reported as such; the

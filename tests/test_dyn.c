@@ -1,5 +1,5 @@
 /* test_dyn.c: the dynamic model. The network-built right-hand side equals the dissertation's
- * explicit 35-state equations (MODEL.md appendix); the undamped model balances power; the direct
+ * explicit 35-state equations (docs/model.md appendix); the undamped model balances power; the direct
  * solver equals the long-time limit of both integrators; friction makes the order of pulls
  * matter, and without it the order does not. */
 #include "fc_test.h"
@@ -197,7 +197,7 @@ static void three_pulls(const fc_model *m, const int order[3], double q[FC_NJ]) 
 
 static void test_friction_order(void **unused) {
   (void)unused;
-  /* [FDS, ED, PI] in the orders ED-FDS-PI and PI-ED-FDS (MODEL.md 8) */
+  /* [FDS, ED, PI] in the orders ED-FDS-PI and PI-ED-FDS (docs/model.md 8) */
   const int o1[3] = {FC_ED, FC_FDS, FC_PI}, o2[3] = {FC_PI, FC_ED, FC_FDS};
   fc_model m;
   load_builtin(&m, "act");

@@ -1,4 +1,4 @@
-/* test_forms.c: every crossing form of MODEL.md section 3: the moment arm is the exact derivative
+/* test_forms.c: every crossing form of docs/model.md section 3: the moment arm is the exact derivative
  * of the excursion, dr/dq the derivative of the moment arm, the brook series joins the closed form,
  * and forms invalid over the range of motion are rejected. */
 #include "fc_test.h"
