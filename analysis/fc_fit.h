@@ -95,8 +95,6 @@ typedef struct {
   char frame_text[64];
   int static_def;        /* maxforce: 1 static (posture held), 0 compliant */
   int without[FC_NT];    /* maxforce: tendons held at the floor */
-  double q_from[FC_NJ], q_to[FC_NJ]; /* excursion: the motion when the file does not give it */
-  int have_from, have_to;
   int line;              /* where the fit file declares it */
 } fc_fitset;
 
@@ -132,13 +130,6 @@ void fc_fitspec_free(fc_fitspec *s);
 int fc_fit_predict(const fc_model *m, const fc_fitspec *s, double *pred, int *ok);
 /* number of residual values (data only) */
 int fc_fit_nvalues(const fc_fitspec *s);
-
-typedef struct {
-  double cost;               /* S at the optimum */
-  double p[FC_FIT_MAXP];
-  int status;                /* 0 ok */
-  int evals;
-} fc_fit_opt;
 
 typedef struct {
   int np, nv;

@@ -698,14 +698,9 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
     return 0;
   }
   case FC_DK_MAXFORCE: {
+    /* the compliant definition (static rows are predicted by predict_static, one pattern search a posture) */
     double tlo[FC_NT], thi[FC_NT];
     for (int t = 0; t < FC_NT; t++) { tlo[t] = m->fmin; thi[t] = d->without[t] ? m->fmin : m->fmax[t]; }
-    if (d->static_def) {
-      double val;
-      if (fc_static_strict(m, r->q, tlo, thi, r->dir, &val, NULL, NULL) != 0) return -1;
-      out[0] = val;
-      return 0;
-    }
     fc_forces_opts o;
     fc_forces_opts_default(m, &o);
     memcpy(o.q, r->q, sizeof o.q);
