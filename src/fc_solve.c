@@ -251,6 +251,66 @@ done:
   return info->status;
 }
 
+int fc_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
+                  int np, const double *G, double *D) {
+  const int nv = fc_nvars(m);
+  int fr[FC_MAXV], nf = 0, pos[FC_MAXV];
+  double H[FC_MAXV * FC_MAXV];
+  fc_net_energy(m, ld, dr, v, NULL, H, NULL);
+  /* a node every element of which is slack has no equation: it is held (its elements carry no
+     tension whichever way it moves) */
+  int hold[FC_MAXV] = {0};
+  for (int i = 0; i < nv; i++) {
+    hold[i] = fixed ? fixed[i] : 0;
+    if (i < FC_NJ || hold[i]) continue;
+    int any = 0;
+    for (int b = 0; b < nv; b++) if (H[i * nv + b] != 0) any = 1;
+    hold[i] = !any;
+  }
+  /* a joint on a bound stays on it (D = 0 exactly); the two-variable ab-ad limit, when active,
+     is a row of the KKT system */
+  cons c;
+  build_cons(m, hold, v, &c);
+  for (int k = 0; k < c.n; k++)
+    if (c.i[k][1] < 0 && c.b[k] - row_dot(&c, k, v) <= 1e-9) hold[c.i[k][0]] = 1;
+  build_cons(m, hold, v, &c);
+  nf = 0;
+  for (int i = 0; i < nv; i++) { pos[i] = -1; if (!hold[i]) { pos[i] = nf; fr[nf++] = i; } }
+  int w[MAXC], nw = 0;
+  for (int k = 0; k < c.n; k++) if (c.b[k] - row_dot(&c, k, v) <= 1e-9) w[nw++] = k;
+  const int nk = nf + nw;
+  double KK[(FC_MAXV + MAXC) * (FC_MAXV + MAXC)];
+  memset(KK, 0, sizeof(double) * (size_t)(nk * nk));
+  for (int a = 0; a < nf; a++)
+    for (int b = 0; b < nf; b++) KK[a * nk + b] = H[fr[a] * nv + fr[b]];
+  for (int p = 0; p < nw; p++)
+    for (int e = 0; e < 2; e++) {
+      int k = w[p];
+      if (c.i[k][e] < 0) continue;
+      int col = pos[c.i[k][e]];
+      KK[(nf + p) * nk + col] = c.a[k][e];
+      KK[col * nk + nf + p] = c.a[k][e];
+    }
+  gsl_matrix_view Kv = gsl_matrix_view_array(KK, (size_t)nk, (size_t)nk);
+  size_t perm_data[FC_MAXV + MAXC];
+  gsl_permutation perm = {(size_t)nk, perm_data};
+  int sgn;
+  if (gsl_linalg_LU_decomp(&Kv.matrix, &perm, &sgn)) return -1;
+  /* a zero pivot: the equilibrium does not determine the state (the solver's tiny shift is not
+     used here, so the answer is the system's, not the regularisation's) */
+  double dmax = 0;
+  for (int a = 0; a < nk; a++) if (fabs(KK[a * nk + a]) > dmax) dmax = fabs(KK[a * nk + a]);
+  for (int a = 0; a < nk; a++) if (fabs(KK[a * nk + a]) <= 1e-14 * dmax) return -1;
+  for (int k = 0; k < np; k++) {
+    double rhs[FC_MAXV + MAXC] = {0}, sol[FC_MAXV + MAXC];
+    for (int a = 0; a < nf; a++) rhs[a] = -G[k * nv + fr[a]];
+    gsl_vector_view rv = gsl_vector_view_array(rhs, (size_t)nk), sv = gsl_vector_view_array(sol, (size_t)nk);
+    if (gsl_linalg_LU_solve(&Kv.matrix, &perm, &rv.vector, &sv.vector)) return -1;
+    for (int i = 0; i < nv; i++) D[k * nv + i] = pos[i] >= 0 ? sol[pos[i]] : 0;
+  }
+  return 0;
+}
+
 static void finish_forces(const fc_load *ld, fc_state *st) {
   for (int c = 0; c < 3; c++) { st->f_base[c] = -st->net.f_env[c]; st->m_base[c] = -st->net.m_env[c]; }
   if (ld->contact == FC_CONTACT_NONE) {

@@ -57,6 +57,15 @@ int fc_solve(const fc_model *m, const fc_load *ld, int locked, fc_state *st);
  * nearby loads); st->v holds the start on entry. */
 int fc_solve_warm(const fc_model *m, const fc_load *ld, fc_state *st);
 
+/* the implicit function theorem at a converged state v: with G[k][nv] the partial derivatives of
+ * the energy gradient with respect to parameter k at fixed v (k < np), the state's derivatives
+ * D[k][nv] = dv/dp_k solve [H A^T; A 0] [D_k; dmu] = [-G_k; 0] with H the exact Hessian on the free
+ * variables and A the range-of-motion constraints active at v (a fixed variable has D = 0; a
+ * joint on a limit stays on it). Valid where no element sits exactly at its slack length.
+ * Returns 0, or -1 when the system is singular (a node whose elements are all slack). */
+int fc_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
+                  int np, const double *G, double *D);
+
 /* fill st->net, reactions and forces from st->v (and the tare from v0 when not NULL) */
 void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st);
 

@@ -18,6 +18,7 @@
 #include "fc_solve.h"
 #include "fc_render.h"
 #include "fc_run.h"
+#include "fc_sens.h"
 
 static const double DEG = M_PI / 180.0;
 #define EXIT_BADINPUT 2
@@ -35,7 +36,7 @@ static const char *USAGE =
     "usage:\n"
     "  fingercap solve [--model M] [--from POSTURE] [--lock POSTURE] [--contact weld|pin|plane:NX,NY,NZ]\n"
     "                  [--kenv N_PER_MM] [--krot NMM_PER_RAD] [--rest contact|anatomical] [--friction] [--json]\n"
-    "                  [--out FILE]\n"
+    "                  [--sens PARAM,...] [--out FILE]\n"
     "                  TENDON=SPEC ...\n"
     "      SPEC: pull:MM | soft | hard | weight:N | free      (tendons not named are soft)\n"
     "  fingercap render [the options and TENDON=SPEC of solve] --out FILE.png\n"
@@ -149,7 +150,38 @@ static void print_state_text(FILE *f, const fc_model *m, const fc_load *ld, int 
 
 static void json_vec(FILE *f, const double *v) { fprintf(f, "[%.10g, %.10g, %.10g]", v[0], v[1], v[2]); }
 
-static void print_state_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_state *st) {
+/* the sensitivities of --sens: d(angle)/dp in deg per unit, d(tip force)/dp, d(tension)/dp */
+static void print_sens_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_fitpar *par, const fc_sens *sv) {
+  fprintf(f, ",\n \"sensitivities\": {\"method\": \"implicit function theorem (exact Hessian, active limits); partial derivatives of the equilibrium equations by central differences at the fixed state\"");
+  for (int k = 0; k < sv->np; k++) {
+    fprintf(f, ",\n  \"%s\": {\"d_q_deg\": {", par[k].name);
+    for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.10g", j ? ", " : "", fc_joint_name[j], sv->dv[k][j] / DEG);
+    fprintf(f, "}, \"d_tension_N\": {");
+    for (int e = 0; e < m->ne; e++) fprintf(f, "%s\"%s\": %.10g", e ? ", " : "", m->el[e].name, sv->dT[k][e]);
+    fprintf(f, "}, \"d_excursion_mm\": {");
+    for (int t = 0; t < FC_NT; t++) fprintf(f, "%s\"%s\": %.10g", t ? ", " : "", fc_tendon_name[t], sv->dxin[k][t]);
+    fprintf(f, "}");
+    if (ld->contact) { fprintf(f, ", \"d_tip_force_measured_N\": "); json_vec(f, sv->dtip[k]); }
+    fprintf(f, "}");
+  }
+  fprintf(f, "}");
+}
+
+static void print_sens_text(FILE *f, const fc_model *m, const fc_load *ld, const fc_fitpar *par, const fc_sens *sv) {
+  (void)m;
+  fprintf(f, "\nsensitivities (implicit function theorem), per unit of each parameter:\n");
+  fprintf(f, "%-24s %12s %12s %12s %12s", "parameter", "d_ab_deg", "d_mcp_deg", "d_pip_deg", "d_dip_deg");
+  if (ld->contact) fprintf(f, " %12s %12s %12s", "d_fx_N", "d_fy_N", "d_fz_N");
+  fprintf(f, "\n");
+  for (int k = 0; k < sv->np; k++) {
+    fprintf(f, "%-24s", par[k].name);
+    for (int j = 0; j < FC_NJ; j++) fprintf(f, " %12.6g", sv->dv[k][j] / DEG);
+    if (ld->contact) for (int c = 0; c < 3; c++) fprintf(f, " %12.6g", sv->dtip[k][c]);
+    fprintf(f, "\n");
+  }
+}
+
+static void print_state_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_state *st, const fc_fitpar *par, const fc_sens *sv) {
   const fc_netout *o = &st->net;
   fprintf(f, "{\"fingercap\": \"%s\", \"model\": \"%s\", \"params_checksum\": \"fnv1a64:%016llx\",\n", FC_VERSION, m->name, (unsigned long long)m->checksum);
   fprintf(f, " \"command\": \"");
@@ -196,9 +228,11 @@ static void print_state_json(FILE *f, const fc_model *m, const fc_load *ld, cons
                                           st->info.on_limit[j] == 0 ? "none" : st->info.on_limit[j] == 2 ? "ab_coupling" : st->info.on_limit[j] < 0 ? "lower" : "upper");
   fprintf(f, "},\n \"converged\": %s, \"status\": \"%s\", \"iterations\": %d, \"continuation_steps\": %d,\n",
           st->info.status == FC_CONVERGED ? "true" : "false", fc_status_str(st->info.status), st->info.iterations, st->info.steps);
-  fprintf(f, " \"residual\": %.6g, \"residual_joint_Nmm\": %.6g, \"residual_node_N\": %.6g, \"snap_through\": %s}\n",
+  fprintf(f, " \"residual\": %.6g, \"residual_joint_Nmm\": %.6g, \"residual_node_N\": %.6g, \"snap_through\": %s",
           st->info.residual_joint > st->info.residual_node ? st->info.residual_joint : st->info.residual_node,
           st->info.residual_joint, st->info.residual_node, st->info.snap ? "true" : "false");
+  if (sv) print_sens_json(f, m, ld, par, sv);
+  fprintf(f, "}\n");
 }
 
 static int parse_contact(const char *s, fc_load *ld, char *err, size_t n) {
@@ -235,7 +269,7 @@ static int render_frames(const fc_model *m, const char *seqf, int friction, cons
 static int cmd_solve(int argc, char **argv, int a0, int render) {
   common c = {0};
   const char *from = NULL, *lock = NULL, *contact = NULL, *rest = "contact", *out = render ? NULL : "-";
-  const char *bare = NULL, *frames = NULL;
+  const char *bare = NULL, *frames = NULL, *sens = NULL;
   double kenv = -1, krot = -1;
   int json = 0, friction = 0, force = 0;
   int seen[FC_NT] = {0};
@@ -258,6 +292,7 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
       else if (!strcmp(a, "--lock")) lock = v;
       else if (!strcmp(a, "--contact")) contact = v;
       else if (!strcmp(a, "--out")) out = v;
+      else if (!render && !strcmp(a, "--sens")) sens = v;
       else if (!strcmp(a, "--rest")) { if (strcmp(v, "contact") && strcmp(v, "anatomical")) return bad("--rest %s: expected contact or anatomical%s", v, ""); rest = v; }
       else if (!strcmp(a, "--kenv")) { if (parse_double(v, &kenv, 1e-6, 1e9)) return bad("--kenv %s: expected a stiffness in N/mm, 1e-6..1e9%s", v, ""); }
       else if (!strcmp(a, "--krot")) { if (parse_double(v, &krot, 1e-6, 1e12)) return bad("--krot %s: expected a stiffness in N mm/rad%s", v, ""); }
@@ -328,10 +363,35 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
     if (r) return bad("render: %s%s", err, "");
     return 0;
   }
+  static fc_fitpar spar[FC_FIT_MAXP];
+  static fc_sens sv;
+  int nsp = 0;
+  if (sens) {
+    if (friction || m->friction) { fc_model_free(m); return bad("--sens: sensitivities are of a frictionless steady state; drop --friction%s%s", "", ""); }
+    char buf[1024];
+    snprintf(buf, sizeof buf, "%s", sens);
+    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+      if (nsp == FC_FIT_MAXP) { fc_model_free(m); return bad("--sens: at most 32 parameters%s%s", "", ""); }
+      memset(&spar[nsp], 0, sizeof spar[nsp]);
+      if (!strncmp(tok, "group.", 6) || fc_fitpar_resolve(m, tok, &spar[nsp], err, sizeof err)) {
+        if (!strncmp(tok, "group.", 6)) snprintf(err, sizeof err, "'%s': --sens takes plain parameter names, not groups", tok);
+        fc_model_free(m);
+        return bad("--sens: %s%s", err, "");
+      }
+      nsp++;
+    }
+    fc_sens_ws *ws = fc_sens_alloc(m);
+    int r = ws ? fc_sens_state(ws, &ld, lock != NULL, &st, spar, nsp, &sv, err, sizeof err) : -1;
+    fc_sens_free(ws);
+    if (r) { fc_model_free(m); fprintf(stderr, "fingercap: solve --sens: %s\n", ws ? err : "out of memory"); return EXIT_NOCONV; }
+  }
   fc_out fo;
   if (fc_out_open(&fo, out)) { fc_model_free(m); return bad("--out %s: cannot write%s", out, ""); }
-  if (json) print_state_json(fo.f, m, &ld, &st);
-  else print_state_text(fo.f, m, &ld, lock != NULL, &st);
+  if (json) print_state_json(fo.f, m, &ld, &st, spar, sens ? &sv : NULL);
+  else {
+    print_state_text(fo.f, m, &ld, lock != NULL, &st);
+    if (sens) print_sens_text(fo.f, m, &ld, spar, &sv);
+  }
   fc_model_free(m);
   if (fc_out_commit(&fo)) return bad("--out %s: write failed%s", out, "");
   return 0;

@@ -20,6 +20,7 @@
 #include "fc_static.h"
 #include "fc_map.h"
 #include "fc_reach.h"
+#include "fc_sens.h"
 
 static double now(void) {
   struct timespec t;
@@ -210,6 +211,37 @@ int main(int argc, char **argv) {
     printf("\nstatic set at 45/45/10: torque map %.3f ms; exact over %d slack patterns with its 6 strict maxima %.2f ms (%.0fx)\n", tl * 1e3, npat, te * 1e3, te / tl);
     printf("bench: static_exact_ms %.2f ms\n", te * 1e3);
     printf("bench: static_exact_ratio %.0f x\n", te / tl);
+    /* parameter sensitivities (implicit function theorem) of a steady state, six parameters,
+       over the first 200 random loads: the total of solve + sensitivities against the solve */
+    {
+      const char *pn[6] = {"P.mcp", "P.pip", "E2.K", "EP3.K", "joint.pip.K", "joint.mcp.rest_deg"};
+      fc_fitpar par[6];
+      memset(par, 0, sizeof par);
+      for (int k = 0; k < 6; k++) if (fc_fitpar_resolve(&m, pn[k], &par[k], err, sizeof err)) { printf("sens: %s\n", err); return 1; }
+      fc_sens_ws *ws = fc_sens_alloc(&m);
+      static fc_sens sv;
+      double ts = 0, tp = 0;
+      int nsf = 0;
+      for (int i = 0; i < 200; i++) {
+        double bs = 1e300, bp = 1e300;
+        for (int rep = 0; rep < 3; rep++) {
+          fc_state st;
+          t1 = now();
+          fc_solve(&m, &loads[i], 0, &st);
+          double t2 = now();
+          int r = fc_sens_state(ws, &loads[i], 0, &st, par, 6, &sv, err, sizeof err);
+          double t3 = now();
+          if (rep == 0) nsf += r != 0;
+          if (t2 - t1 < bs) bs = t2 - t1;
+          if (t3 - t2 < bp) bp = t3 - t2;
+        }
+        ts += bs; tp += bp;
+      }
+      fc_sens_free(ws);
+      printf("\nsensitivities: 6 parameters on 200 loads (%d singular): solve %.2f us, sensitivities %.2f us, ratio %.2f (target < 3)\n",
+             nsf, 1e6 * ts / 200, 1e6 * tp / 200, (ts + tp) / ts);
+      printf("bench: sensitivity_ratio %.2f x\n", (ts + tp) / ts);
+    }
     /* the shipped ACT fit with its cross-validation, on two threads */
     fc_fitspec fs;
     fc_model fb;

@@ -36,6 +36,7 @@ int test_map_group(int *ntests);
 int test_design_group(int *ntests);
 int test_render_group(int *ntests);
 int test_fit_group(int *ntests);
+int test_sens_group(int *ntests);
 
 #define FC_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
 

@@ -1,0 +1,160 @@
+/* fc_sens.c: parameter sensitivities of steady states (see fc_sens.h). */
+#include "fc_sens.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_interp.h>
+
+static const double DEG = M_PI / 180.0;
+
+struct fc_sens_ws {
+  fc_model m;
+};
+
+fc_sens_ws *fc_sens_alloc(const fc_model *m) {
+  fc_sens_ws *ws = malloc(sizeof *ws);
+  if (!ws) return NULL;
+  if (fc_model_copy(&ws->m, m)) { free(ws); return NULL; }
+  return ws;
+}
+
+void fc_sens_free(fc_sens_ws *ws) {
+  if (!ws) return;
+  fc_model_free(&ws->m);
+  free(ws);
+}
+
+/* what a parameter touches, saved before a perturbation and put back after it */
+typedef struct {
+  fc_cross cross;
+  double K, kj, q0, fmax, seg, k_env, k_rot;
+} saved;
+
+static void save(const fc_model *m, const fc_fitpar *p, saved *s) {
+  if (p->el >= 0) { s->K = m->el[p->el].K; if (p->joint >= 0) s->cross = m->el[p->el].cross[p->joint]; }
+  if (p->joint >= 0) { s->kj = m->kj[p->joint]; s->q0 = m->q0[p->joint]; }
+  if (p->kind == FC_P_FMAX) s->fmax = m->fmax[p->idx];
+  if (p->kind == FC_P_SEGMENT) s->seg = m->seg[p->idx];
+  s->k_env = m->k_env;
+  s->k_rot = m->k_rot;
+}
+
+static void reinterp(fc_cross *c) {
+  if (c->form == FC_FORM_TABLE && c->interp) gsl_interp_init(c->interp, c->tab_q, c->tab_r, (size_t)c->ntab);
+}
+
+static void restore(fc_model *m, const fc_fitpar *p, const saved *s) {
+  if (p->el >= 0) {
+    m->el[p->el].K = s->K;
+    if (p->joint >= 0) {
+      void *ip = m->el[p->el].cross[p->joint].interp;
+      m->el[p->el].cross[p->joint] = s->cross;
+      m->el[p->el].cross[p->joint].interp = ip;
+      reinterp(&m->el[p->el].cross[p->joint]);
+    }
+  }
+  if (p->joint >= 0) { m->kj[p->joint] = s->kj; m->q0[p->joint] = s->q0; }
+  if (p->kind == FC_P_FMAX) m->fmax[p->idx] = s->fmax;
+  if (p->kind == FC_P_SEGMENT) m->seg[p->idx] = s->seg;
+  m->k_env = s->k_env;
+  m->k_rot = s->k_rot;
+}
+
+/* the parameter's value set to base + d (a scale: 1 + d) */
+static void perturb(fc_model *m, const fc_fitpar *p, const saved *s, double d) {
+  switch (p->kind) {
+  case FC_P_ELEM_K: m->el[p->el].K = s->K + d; break;
+  case FC_P_CROSS0: m->el[p->el].cross[p->joint].p[0] = s->cross.p[0] + d; break;
+  case FC_P_CROSS1: m->el[p->el].cross[p->joint].p[1] = s->cross.p[1] + d; break;
+  case FC_P_CROSS_SCALE: {
+    fc_cross *c = &m->el[p->el].cross[p->joint];
+    fc_cross_scale(c, 1 + d);
+    reinterp(c);
+    break;
+  }
+  case FC_P_JOINT_K: m->kj[p->joint] = s->kj + d; break;
+  case FC_P_JOINT_REST: m->q0[p->joint] = s->q0 + d * DEG; break;
+  case FC_P_FMAX: m->fmax[p->idx] = s->fmax + d; break;
+  case FC_P_SEGMENT: m->seg[p->idx] = s->seg + d; break;
+  case FC_P_KENV: m->k_env = s->k_env + d; break;
+  case FC_P_KROT: m->k_rot = s->k_rot + d; break;
+  default: break;
+  }
+}
+
+/* the load for the perturbed model: what followed the base model follows it */
+static void follow(const fc_model *mp, const fc_fitpar *p, const saved *s, const fc_load *ld, fc_load *out) {
+  *out = *ld;
+  if (p->kind == FC_P_JOINT_REST && ld->q_rest[p->joint] == s->q0) out->q_rest[p->joint] = mp->q0[p->joint];
+  if (p->kind == FC_P_JOINT_REST && ld->q_ref[p->joint] == s->q0) out->q_ref[p->joint] = mp->q0[p->joint];
+  if (p->kind == FC_P_KENV && ld->k_env == s->k_env) out->k_env = mp->k_env;
+  if (p->kind == FC_P_KROT && ld->k_rot == s->k_rot) out->k_rot = mp->k_rot;
+  fc_load_prepare(mp, out);
+}
+
+int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state *st, const fc_fitpar *par, int np,
+                  fc_sens *out, char *err, size_t errsz) {
+  fc_model *m = &ws->m;
+  const int nv = fc_nvars(m);
+  if (np > FC_FIT_MAXP) { snprintf(err, errsz, "at most %d parameters", FC_FIT_MAXP); return -1; }
+  int fixed[FC_MAXV] = {0};
+  if (locked) for (int j = 0; j < FC_NJ; j++) fixed[j] = 1;
+  memset(out, 0, sizeof *out);
+  out->np = np;
+  out->nv = nv;
+  double Gl[FC_FIT_MAXP * FC_MAXV], Dl[FC_FIT_MAXP * FC_MAXV];
+  for (int k = 0; k < np; k++) {
+    const fc_fitpar *p = &par[k];
+    if (p->kind == FC_P_GROUP) { snprintf(err, errsz, "%s: sensitivities are per plain parameter, not per group", p->name); return -1; }
+    saved s;
+    save(m, p, &s);
+    double base = p->kind == FC_P_CROSS_SCALE ? 1 : p->base;
+    double h = 1e-6 * (fabs(base) > 1e-3 ? fabs(base) : 1e-3);
+    if (p->kind == FC_P_JOINT_REST) h = 1e-4; /* deg */
+    out->step[k] = h;
+    double gp[FC_MAXV], gm[FC_MAXV];
+    for (int sgn = 1; sgn >= -1; sgn -= 2) {
+      perturb(m, p, &s, sgn * h);
+      fc_load lp;
+      follow(m, p, &s, ld, &lp);
+      fc_drive dr;
+      fc_drive_at(m, lp.in, 1, &dr);
+      fc_net_energy(m, &lp, &dr, st->v, sgn > 0 ? gp : gm, NULL, NULL);
+      restore(m, p, &s);
+    }
+    for (int i = 0; i < nv; i++) Gl[k * nv + i] = (gp[i] - gm[i]) / (2 * h);
+  }
+  fc_drive dr;
+  fc_drive_at(m, ld->in, 1, &dr);
+  if (fc_state_sens(m, ld, &dr, fixed, st->v, np, Gl, Dl)) {
+    snprintf(err, errsz, "the equilibrium is singular here (a node whose elements are all slack): no sensitivity");
+    return -1;
+  }
+  // derived quantities along the tangent (dv/dp, 1) of the solution path
+  for (int k = 0; k < np; k++) {
+    const fc_fitpar *p = &par[k];
+    saved s;
+    save(m, p, &s);
+    double h = out->step[k];
+    fc_netout o[2];
+    for (int side = 0; side < 2; side++) {
+      double sg = side ? -1 : 1, vt[FC_MAXV];
+      for (int i = 0; i < nv; i++) vt[i] = st->v[i] + sg * h * Dl[k * nv + i];
+      perturb(m, p, &s, sg * h);
+      fc_load lp;
+      follow(m, p, &s, ld, &lp);
+      fc_drive d;
+      fc_drive_at(m, lp.in, 1, &d);
+      fc_net_energy(m, &lp, &d, vt, NULL, NULL, &o[side]);
+      restore(m, p, &s);
+    }
+    for (int i = 0; i < nv; i++) out->dv[k][i] = Dl[k * nv + i];
+    for (int e = 0; e < m->ne; e++) out->dT[k][e] = (o[0].T[e] - o[1].T[e]) / (2 * h);
+    for (int t = 0; t < FC_NT; t++) out->dxin[k][t] = (o[0].xin[t] - o[1].xin[t]) / (2 * h);
+    for (int c = 0; c < 3; c++) out->dtip[k][c] = ld->contact ? -(o[0].f_env[c] - o[1].f_env[c]) / (2 * h) : 0;
+  }
+  return 0;
+}
