@@ -26,6 +26,29 @@
 #include "fc_solve.h"
 #include "fc_static.h"
 
+
+/* the elements a tendon runs through to its bone when it does not branch: its input element,
+   then through each node that only passes it on (one element arriving, one leaving; a muscle
+   that originates there does not change the tendon's path) to the next, ending on a bone. Returns their count (path may be NULL), or -1 where the
+   tendon ends in the network. */
+static int tendon_path(const fc_model *m, int t, int *path) {
+  int e = m->input_el[t], n = 0;
+  while (n < FC_MAXE) {
+    if (path) path[n] = e;
+    n++;
+    const fc_element *el = &m->el[e];
+    if (el->to.kind == FC_END_BONE) return n;
+    int nd = el->to.idx, next = -1, count = 0;
+    for (int k = 0; k < m->ne; k++) {
+      if (m->el[k].from.kind == FC_END_NODE && m->el[k].from.idx == nd) { next = k; count++; }
+      if (m->el[k].to.kind == FC_END_NODE && m->el[k].to.idx == nd && k != e) count += 2; /* something joins here */
+    }
+    if (count != 1) return -1;
+    e = next;
+  }
+  return -1;
+}
+
 static const double DEG = M_PI / 180.0;
 static const double G_ACC = 9.81;
 
@@ -507,8 +530,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     if (d->kind == FC_DK_EXCURSION) {
       int t = fc_tendon_index(cells[tc]);
       if (t < 0) { char pr[64]; printable(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI", path, ln, pr); goto out; }
-      const fc_element *el = &m->el[m->input_el[t]];
-      if (el->to.kind != FC_END_BONE) { snprintf(err, errsz, "%s:%d: tendon %s: its element %s ends in the extensor network; excursion data are taken only for tendons that insert on a bone", path, ln, cells[tc], el->name); goto out; }
+      if (tendon_path(m, t, NULL) < 0) { snprintf(err, errsz, "%s:%d: tendon %s: its element %s ends in the extensor network; excursion data are taken only for tendons that run to a bone without branching", path, ln, cells[tc], m->el[m->input_el[t]].name); goto out; }
       r->tendon = t;
       memcpy(r->q, qfrom, sizeof r->q);
       memcpy(r->q_to, qto, sizeof r->q_to);
@@ -716,14 +738,18 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
     return ok ? 0 : -1;
   }
   case FC_DK_EXCURSION: {
-    const fc_element *el = &m->el[m->input_el[r->tendon]];
+    int path[FC_MAXE];
+    int np = tendon_path(m, r->tendon, path);
     double x = 0;
-    for (int j = 0; j < FC_NJ; j++) {
-      if (el->cross[j].form == FC_FORM_NONE) continue;
-      double e0, e1, rr, dd;
-      fc_cross_eval(&el->cross[j], r->q[j], &e0, &rr, &dd);
-      fc_cross_eval(&el->cross[j], r->q_to[j], &e1, &rr, &dd);
-      x += e1 - e0;
+    for (int k = 0; k < np; k++) {
+      const fc_element *el = &m->el[path[k]];
+      for (int j = 0; j < FC_NJ; j++) {
+        if (el->cross[j].form == FC_FORM_NONE) continue;
+        double e0, e1, rr, dd;
+        fc_cross_eval(&el->cross[j], r->q[j], &e0, &rr, &dd);
+        fc_cross_eval(&el->cross[j], r->q_to[j], &e1, &rr, &dd);
+        x += e1 - e0;
+      }
     }
     out[0] = x;
     return 0;

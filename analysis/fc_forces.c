@@ -290,7 +290,13 @@ int fc_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int pa
     double t1[FC_NT], tau1[FC_NJ], h = 1e-3 * t_lin;
     memcpy(t1, t0, sizeof t1);
     t1[i] += h;
-    if (locked_tau(m, q, t1, tau1)) { snprintf(err, errsz, "the locked network did not converge"); return -1; }
+    /* a tendon whose tension cannot rise alone (a lumbrical that draws its force from the FDP
+       tendon, at equal tensions) is differenced backward */
+    if (locked_tau(m, q, t1, tau1)) {
+      t1[i] = t0[i] - h;
+      h = -h;
+      if (locked_tau(m, q, t1, tau1)) { snprintf(err, errsz, "the locked network did not converge"); return -1; }
+    }
     for (int j = 0; j < FC_NJ; j++) tm->M[j][i] = (tau1[j] - tau0[j]) / h;
   }
   for (int j = 0; j < FC_NJ; j++) {
@@ -402,10 +408,16 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
       double t1[FC_NT];
       memcpy(t1, t0, sizeof t1);
       t1[i] = t0[i] + h;
-      if (contact_force(m, o, t1, fp, NULL)) { snprintf(err, errsz, "the contact steady state did not converge"); return -1; }
+      int bp = contact_force(m, o, t1, fp, NULL) != 0;
       t1[i] = t0[i] - h;
-      if (contact_force(m, o, t1, fm_, NULL)) { snprintf(err, errsz, "the contact steady state did not converge"); return -1; }
-      for (int c = 0; c < 3; c++) (pass ? G2 : cm->F)[c][i] = (fp[c] - fm_[c]) / (2 * h);
+      int bm = contact_force(m, o, t1, fm_, NULL) != 0;
+      /* one side only where the other has no steady state (a lumbrical drawing its force from
+         FDP cannot exceed it): a one-sided difference */
+      if (bp && bm) { snprintf(err, errsz, "the contact steady state did not converge"); return -1; }
+      double hs = 2 * h;
+      if (bp) { memcpy(fp, f0, sizeof fp); hs = h; }
+      if (bm) { memcpy(fm_, f0, sizeof fm_); hs = h; }
+      for (int c = 0; c < 3; c++) (pass ? G2 : cm->F)[c][i] = (fp[c] - fm_[c]) / hs;
     }
   }
   for (int c = 0; c < 3; c++)
@@ -450,6 +462,13 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
   if (nbad) {
     size_t k = (size_t)snprintf(err, errsz, "%d of %d full-model contact solves did not converge; the first at", nbad, ntot);
     for (int i = 0; i < FC_NT && k < errsz; i++) k += (size_t)snprintf(err + k, errsz - k, " %s=weight:%g", fc_tendon_name[i], tens[FC_NT * first_bad + i]);
+    for (int e = 0; e < m->ne && k < errsz; e++)
+      if (m->el[e].origin) {
+        const char *tn = fc_tendon_name[m->el[e].from.idx];
+        k += (size_t)snprintf(err + k, errsz - k, " (%s's muscle originates on node %s of the network: a loading where it pulls harder than the tendon it arises from has no steady state; bound that tendon's minimum at least to %s's maximum with --bounds)",
+                              tn, m->node_name[m->el[e].origin - 1], tn);
+        break;
+      }
   }
   free(tens);
   free(ok);

@@ -57,6 +57,7 @@ static int solve_assign(const lpctx *c, const int *assign, const double *d, int 
       double sg = 0;
       if (el->to.kind == FC_END_NODE && el->to.idx == nd) sg += 1;
       if (el->from.kind == FC_END_NODE && el->from.idx == nd) sg -= 1;
+      if (el->origin == nd + 1) sg -= 1; /* a muscle originating on this node pulls it distally */
       if (sg == 0) continue;
       if (el->from.kind == FC_END_INPUT) a[var_t(el->from.idx)] += sg;
       else a[var_T(c, inner[e])] += sg;
@@ -71,14 +72,14 @@ static int solve_assign(const lpctx *c, const int *assign, const double *d, int 
     /* T - K (x_from - x_to) */
     double *a = A + row * n;
     a[var_T(c, k)] = 1;
-    a[var_x(c, el->from.idx)] -= K;
+    if (el->from.kind == FC_END_NODE) a[var_x(c, el->from.idx)] -= K; /* a bone end does not move */
     if (el->to.kind == FC_END_NODE) a[var_x(c, el->to.idx)] += K;
     if (assign[k] == 1) { rlo[row] = rhi[row] = 0; row++; }
     else if (assign[k] == 0) { rlo[row] = 0; rhi[row] = BIGT * 10; row++; }
     else memset(a, 0, sizeof(double) * (size_t)n); /* slack: T fixed at 0 by its bounds */
     if (assign[k]) {
       double *b = A + row * n;
-      b[var_x(c, el->from.idx)] = 1;
+      if (el->from.kind == FC_END_NODE) b[var_x(c, el->from.idx)] = 1;
       if (el->to.kind == FC_END_NODE) b[var_x(c, el->to.idx)] = -1;
       if (assign[k] == 1) { rlo[row] = 0; rhi[row] = 2 * BIGX; }
       else { rlo[row] = -2 * BIGX; rhi[row] = 0; }
@@ -170,7 +171,7 @@ int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo
   memcpy(s->q, q, sizeof s->q);
   memcpy(s->tlo, tlo, sizeof s->tlo);
   memcpy(s->thi, thi, sizeof s->thi);
-  for (int e = 0; e < m->ne; e++) if (m->el[e].from.kind == FC_END_NODE) s->el[s->ni++] = e;
+  for (int e = 0; e < m->ne; e++) if (m->el[e].from.kind != FC_END_INPUT) s->el[s->ni++] = e;
   if (s->ni > 30) return -1;
   lpctx c;
   int rk = ctx_init(&c, m, s);

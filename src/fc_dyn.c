@@ -278,6 +278,7 @@ void fc_sys_energy(const fc_sys *s, double t, const double *y, double *E, double
     /* d/dt (x_dist + excursion) = xdot_dist + sum r w */
     double rate = 0;
     if (m->el[k].to.kind == FC_END_NODE) rate += w[FC_NJ + m->el[k].to.idx];
+    if (m->el[k].origin) rate -= w[FC_NJ + m->el[k].origin - 1];
     for (int j = 0; j < FC_NJ; j++) rate += o.r[k][j] * w[j];
     /* x_in = x_dist + excursion + F/K: the source also stretches its own element as F ramps */
     rate += (d2.F[tn] - d.F[tn]) / ht / m->el[k].K;
@@ -299,8 +300,11 @@ void fc_sys_tension_rates(const fc_sys *s, double t, const double *y, const doub
   for (int k = 0; k < m->ne; k++) {
     const fc_element *el = &m->el[k];
     double rate = 0, K = el->K;
-    if (el->from.kind == FC_END_INPUT) { rate += Xdot[el->from.idx]; K = d.K[el->from.idx]; }
-    else rate += w[FC_NJ + el->from.idx];
+    if (el->from.kind == FC_END_INPUT) {
+      rate += Xdot[el->from.idx];
+      K = d.K[el->from.idx];
+      if (el->origin) rate += w[FC_NJ + el->origin - 1];
+    } else if (el->from.kind == FC_END_NODE) rate += w[FC_NJ + el->from.idx];
     if (el->to.kind == FC_END_NODE) rate -= w[FC_NJ + el->to.idx];
     for (int j = 0; j < FC_NJ; j++) rate -= o.r[k][j] * w[j];
     dFdt[k] = o.delta[k] > 0 ? K * rate : 0;

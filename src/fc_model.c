@@ -398,7 +398,8 @@ int fc_model_finish(fc_model *m, char *err, size_t errsz) {
   for (int e = 0; e < m->ne; e++) {
     fc_element *el = &m->el[e];
     if (!(el->K > 0)) { set_err(err, errsz, "element %s: stiffness must be > 0 N/mm", el->name); return -1; }
-    if (el->from.kind == FC_END_BONE) { set_err(err, errsz, "element %s: 'from' must be a tendon or a node, not a bone", el->name); return -1; }
+    if (el->from.kind == FC_END_BONE && el->to.kind == FC_END_BONE) { set_err(err, errsz, "element %s: joins two bones (one end must be a node)", el->name); return -1; }
+    if (el->origin && (el->from.kind != FC_END_INPUT || el->origin > m->nn)) { set_err(err, errsz, "element %s: a moving origin needs a tendon input and a node", el->name); return -1; }
     if (el->to.kind == FC_END_INPUT) { set_err(err, errsz, "element %s: 'to' must be a node or a bone, not a tendon", el->name); return -1; }
     if (el->from.kind == FC_END_NODE && el->to.kind == FC_END_NODE && el->from.idx == el->to.idx) {
       set_err(err, errsz, "element %s: joins node %s to itself", el->name, m->node_name[el->from.idx]); return -1;
@@ -447,6 +448,7 @@ int fc_model_finish(fc_model *m, char *err, size_t errsz) {
     for (int e = 0; e < m->ne; e++) {
       if (m->el[e].to.kind == FC_END_NODE && m->el[e].to.idx == n) in++;
       if (m->el[e].from.kind == FC_END_NODE && m->el[e].from.idx == n) out++;
+      if (m->el[e].origin == n + 1) out++;
     }
     if (!in || !out) { set_err(err, errsz, "node %s: needs at least one element arriving and one leaving (has %d, %d)", m->node_name[n], in, out); return -1; }
   }
@@ -531,6 +533,7 @@ char *fc_model_print(const fc_model *m) {
   for (int e = 0; e < m->ne; e++) {
     const fc_element *el = &m->el[e];
     sb_printf(&b, "\n[element %s]\nfrom = %s\nto = %s\nstiffness_N_per_mm = %.12g\n", el->name, end_name(m, el->from), end_name(m, el->to), el->K);
+    if (el->origin) sb_printf(&b, "origin = %s\n", m->node_name[el->origin - 1]);
     for (int j = 0; j < FC_NJ; j++) {
       if (el->cross[j].form == FC_FORM_NONE) continue;
       char buf[FC_MAXTAB * 48];

@@ -44,7 +44,8 @@ typedef struct {
   void *interp;            /* gsl_interp *, owned by the model, built by fc_model_finish */
 } fc_cross;
 
-/* an element end: an input tendon's excursion, a node, or a bone insertion (x = 0) */
+/* an element end: an input tendon's excursion, a node, or a bone (x = 0: an insertion, or the
+   fixed origin of a passive band such as the oblique retinacular ligament) */
 typedef enum { FC_END_INPUT = 0, FC_END_NODE, FC_END_BONE } fc_end_kind;
 typedef struct {
   fc_end_kind kind;
@@ -56,6 +57,9 @@ typedef struct {
   fc_end from, to;
   double K; /* N/mm */
   fc_cross cross[FC_NJ];
+  /* an input element only: 1 + the node its muscle originates on (the origin moves with that
+     node: a lumbrical on the FDP tendon), 0 for a fixed origin */
+  int origin;
 } fc_element;
 
 typedef struct fc_model {

@@ -96,7 +96,9 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
       fc_cross_eval(&el->cross[j], q[j], &e, &r[j], &drr[j]);
       exc += e - ld->e_ref[k][j];
     }
-    int ip = el->from.kind == FC_END_NODE ? FC_NJ + el->from.idx : -1; /* variable index of the proximal end */
+    /* variable index of the proximal end: a node, or the node a tendon's muscle originates on */
+    int ip = el->from.kind == FC_END_NODE ? FC_NJ + el->from.idx : el->origin ? FC_NJ + el->origin - 1 : -1;
+    double xo = el->origin ? x[el->origin - 1] : 0; /* the moving origin's displacement */
     int id = el->to.kind == FC_END_NODE ? FC_NJ + el->to.idx : -1;
     double xd = id >= 0 ? x[el->to.idx] : 0;
     double T, delta, K;
@@ -106,16 +108,18 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
       T = dr->F[t];
       K = el->K;
       delta = T / K;
-      U -= T * (xd + exc);
-      if (out) out->xin[t] = xd + exc + delta;
+      U -= T * (xd + exc - xo);
+      if (out) out->xin[t] = xd + exc + delta - xo;
       if (g) {
         for (int j = 0; j < FC_NJ; j++) g[j] -= T * r[j];
         if (id >= 0) g[id] -= T;
+        if (ip >= 0) g[ip] += T;
       }
       if (H) for (int j = 0; j < FC_NJ; j++) H[j * nv + j] -= T * drr[j];
     } else {
       double xp;
-      if (el->from.kind == FC_END_INPUT) { xp = dr->X[el->from.idx]; K = dr->K[el->from.idx]; if (out) out->xin[el->from.idx] = xp; }
+      if (el->from.kind == FC_END_INPUT) { xp = dr->X[el->from.idx] + xo; K = dr->K[el->from.idx]; if (out) out->xin[el->from.idx] = dr->X[el->from.idx]; }
+      else if (el->from.kind == FC_END_BONE) { xp = 0; K = el->K; }
       else { xp = x[el->from.idx]; K = el->K; }
       delta = xp - xd - exc;
       // slack elements carry no tension

@@ -27,7 +27,7 @@ typedef struct {
   int seen_tendon[FC_NT];
   int el_line[FC_MAXE], el_has[FC_MAXE]; /* bit 0 from, 1 to, 2 stiffness */
   int cross_line[FC_MAXE][FC_NJ];
-  char el_from[FC_MAXE][FC_NAMELEN], el_to[FC_MAXE][FC_NAMELEN];
+  char el_from[FC_MAXE][FC_NAMELEN], el_to[FC_MAXE][FC_NAMELEN], el_origin[FC_MAXE][FC_NAMELEN];
 } loader;
 
 static int fail(loader *L, const char *section, const char *name, const char *value, const char *what) {
@@ -161,6 +161,12 @@ static int handler(void *user, const char *section, const char *name, const char
       L->el_has[e] |= !strcmp(name, "from") ? 1 : 2;
       return 1;
     }
+    if (!strcmp(name, "origin")) {
+      if (strlen(value) >= FC_NAMELEN || !*value) return fail(L, section, name, value, "expected a node name");
+      if (L->el_origin[e][0]) return fail(L, section, name, value, "given twice");
+      snprintf(L->el_origin[e], FC_NAMELEN, "%s", value);
+      return 1;
+    }
     if (!strcmp(name, "stiffness_N_per_mm")) { L->el_has[e] |= 4; return num(L, section, name, value, &m->el[e].K, 1e-12, BIG, "N/mm, > 0") ? 0 : 1; }
     int j = fc_joint_index(name);
     if (j >= 0) {
@@ -211,6 +217,15 @@ int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz) {
       snprintf(err, errsz, "%s:%d: [element %s]: from = %s, to = %s: expected a tendon (FDP FDS ED LUM DI PI), a node of [model] nodes, or a bone (proximal middle distal)",
                path, L->el_line[e], m->el[e].name, L->el_from[e], L->el_to[e]);
       goto out;
+    }
+    if (L->el_origin[e][0]) {
+      int nd = fc_node_index(m, L->el_origin[e]);
+      if (nd < 0 || m->el[e].from.kind != FC_END_INPUT) {
+        snprintf(err, errsz, "%s:%d: [element %s]: origin = %s: %s", path, L->el_line[e], m->el[e].name, L->el_origin[e],
+                 nd < 0 ? "expected a node of [model] nodes" : "only an element fed by a tendon (from = TENDON) has a moving origin");
+        goto out;
+      }
+      m->el[e].origin = nd + 1;
     }
   }
   char msg[400];
