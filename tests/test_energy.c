@@ -43,12 +43,15 @@ static int check_derivatives(const fc_model *m, const fc_load *ld, const fc_driv
 
 static void test_gradient_hessian_fd(void **st) {
   (void)st;
-  const char *sets[] = {"human", "brook", "vc1998"};
+  /* the built-in sets and the shipped topology variants with a moving muscle origin and with
+     bands from a bone */
+  const char *sets[] = {"human", "brook", "vc1998", "lum_from_fdp", "orl"};
   const char *inputs[] = {"FDP=pull:3 ED=pull:1 DI=hard", "FDP=weight:10 ED=weight:5 LUM=free PI=weight:2", "FDS=pull:2 LUM=pull:1 PI=soft DI=weight:4"};
   int checked = 0;
   for (int si = 0; si < FC_N(sets); si++) {
     fc_model m;
-    load_builtin(&m, sets[si]);
+    char err[300];
+    assert_int_equal(fc_model_open(&m, sets[si], err, sizeof err), 0);
     for (int c = 0; c < 4; c++)
       for (int ii = 0; ii < FC_N(inputs); ii++) {
         fc_load ld;
@@ -69,7 +72,7 @@ static void test_gradient_hessian_fd(void **st) {
       }
     fc_model_free(&m);
   }
-  assert_true(checked >= 100); /* most states are away from kinks */
+  assert_true(checked >= 160); /* most states are away from kinks */
 }
 
 static void test_kinematics_fd(void **st) {

@@ -216,6 +216,70 @@ static void test_fit_synthetic_recovery(void **u) {
   fc_rmdir(d);
 }
 
+/* ---- the topology variants' physics: a lumbrical drawing its force from FDP, and oblique
+   retinacular ligaments coupling PIP extension to DIP extension */
+static double tension_of(const fc_model *m, const fc_state *st, const char *el) {
+  int e = fc_element_index(m, el);
+  assert_true(e >= 0);
+  return st->net.T[e];
+}
+
+static void test_topology_variants(void **u) {
+  (void)u;
+  char err[300];
+  fc_model lf, orl, hu;
+  assert_int_equal(fc_model_open(&lf, "lum_from_fdp", err, sizeof err), 0);
+  assert_int_equal(fc_model_open(&orl, "orl", err, sizeof err), 0);
+  load_builtin(&hu, "human");
+  fc_load ld;
+  fc_state st;
+  // the FDP tendon above the origin carries FDP's tension, below it FDP's minus LUM's
+  fc_load_init(&lf, &ld);
+  set_inputs(&ld, "FDP=weight:10 LUM=weight:4 ED=weight:3");
+  fc_load_prepare(&lf, &ld);
+  assert_int_equal(fc_solve(&lf, &ld, 0, &st), FC_CONVERGED);
+  assert_float_equal(tension_of(&lf, &st, "P0"), 10, 1e-9);
+  assert_float_equal(tension_of(&lf, &st, "L"), 4, 1e-9);
+  assert_float_equal(tension_of(&lf, &st, "P"), 6, 1e-7);
+  // pulling FDP moves the lumbrical's origin: with LUM held (hard) the lumbrical stretches
+  fc_load_init(&lf, &ld);
+  set_inputs(&ld, "FDP=pull:3 LUM=hard FDS=free ED=free DI=free PI=free");
+  memcpy(ld.q_ref, (double[FC_NJ]){0, 45 * DEG, 45 * DEG, 10 * DEG}, sizeof ld.q_ref);
+  fc_load_prepare(&lf, &ld);
+  assert_int_equal(fc_solve(&lf, &ld, 1, &st), FC_CONVERGED);
+  assert_true(tension_of(&lf, &st, "L") > 1); /* a detached lumbrical (human) would stay at rest */
+  fc_load_init(&hu, &ld);
+  set_inputs(&ld, "FDP=pull:3 LUM=hard FDS=free ED=free DI=free PI=free");
+  memcpy(ld.q_ref, (double[FC_NJ]){0, 45 * DEG, 45 * DEG, 10 * DEG}, sizeof ld.q_ref);
+  fc_load_prepare(&hu, &ld);
+  assert_int_equal(fc_solve(&hu, &ld, 1, &st), FC_CONVERGED);
+  assert_true(tension_of(&hu, &st, "L") < 1e-6);
+  // a lumbrical pulling harder than FDP has no steady state: reported, never a false answer
+  fc_load_init(&lf, &ld);
+  set_inputs(&ld, "FDP=weight:2 LUM=weight:6");
+  fc_load_prepare(&lf, &ld);
+  assert_int_not_equal(fc_solve(&lf, &ld, 0, &st), FC_CONVERGED);
+  // the ORL: extending the PIP tightens it, and it extends the DIP further than without it
+  fc_state sh, so;
+  const char *ext = "FDP=free FDS=free LUM=free DI=free PI=free ED=weight:20";
+  fc_load_init(&hu, &ld); set_inputs(&ld, ext); fc_load_prepare(&hu, &ld);
+  assert_int_equal(fc_solve(&hu, &ld, 0, &sh), FC_CONVERGED);
+  fc_load_init(&orl, &ld); set_inputs(&ld, ext); fc_load_prepare(&orl, &ld);
+  assert_int_equal(fc_solve(&orl, &ld, 0, &so), FC_CONVERGED);
+  assert_true(so.v[FC_PIP] < 26 * DEG); /* the PIP extended from its rest */
+  assert_true(tension_of(&orl, &so, "ORLu") > 0.05 && tension_of(&orl, &so, "ORLr") > 0.05);
+  assert_true(so.v[FC_DIP] < sh.v[FC_DIP] - 0.2 * DEG);
+  // flexing the PIP slackens it
+  const char *flex = "FDS=weight:10";
+  fc_load_init(&orl, &ld); set_inputs(&ld, flex); fc_load_prepare(&orl, &ld);
+  assert_int_equal(fc_solve(&orl, &ld, 0, &so), FC_CONVERGED);
+  assert_true(so.v[FC_PIP] > 30 * DEG);
+  assert_true(so.net.delta[fc_element_index(&orl, "ORLu")] < 0);
+  fc_model_free(&lf);
+  fc_model_free(&orl);
+  fc_model_free(&hu);
+}
+
 /* ---- topology selection: data from each of three networks rank their own first */
 static void test_fit_topology_selection(void **u) {
   (void)u;
@@ -323,6 +387,7 @@ int test_fit_group(int *ntests) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_static_exact_vertices),
       cmocka_unit_test(test_fit_synthetic_recovery),
+      cmocka_unit_test(test_topology_variants),
       cmocka_unit_test(test_fit_topology_selection),
       cmocka_unit_test(test_fit_bad_files),
       cmocka_unit_test(test_fit_cli_act),
