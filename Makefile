@@ -102,7 +102,7 @@ run:
 	  ./fingercap sequence --model act --friction --out $(OUT)/$${n}_friction.csv $$s || exit 1; \
 	done
 	./fingercap validate --force --out outputs/validation analysis/validate_*.ini
-	@for a in analysis/forces_*.ini analysis/reach_*.ini analysis/coupling_*.ini analysis/map_*.ini; do \
+	@for a in analysis/forces_*.ini analysis/reach_*.ini analysis/coupling_*.ini analysis/map_*.ini analysis/fit_*.ini; do \
 	  echo "analysis $$a"; ./fingercap run $$a --force > /dev/null || exit 1; \
 	done
 	@for d in analysis/design_*.ini; do echo "design $$d"; ./fingercap design $$d --force > /dev/null || exit 1; done

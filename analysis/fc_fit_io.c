@@ -362,3 +362,64 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
   }
   return 0;
 }
+
+int fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads, int quick,
+               char *err, size_t errsz) {
+  // the topologies to rank: every one is loaded (and its names resolved) before anything runs
+  char tlist[16][512];
+  int nt = 0;
+  if (topos) {
+    char buf[4096];
+    snprintf(buf, sizeof buf, "%s", topos);
+    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+      if (nt == 16) { snprintf(err, errsz, "--topologies: at most 16 models"); return 2; }
+      snprintf(tlist[nt++], sizeof tlist[0], "%s", tok);
+    }
+    if (nt < 2) { snprintf(err, errsz, "--topologies %s: name at least two models to rank", topos); return 2; }
+  }
+  fc_fitspec *specs = calloc((size_t)(nt ? nt : 1), sizeof *specs);
+  fc_model *models = calloc((size_t)(nt ? nt : 1), sizeof *models);
+  fc_fit_topo *tr = calloc((size_t)(nt ? nt : 1), sizeof *tr);
+  if (!specs || !models || !tr) { free(specs); free(models); free(tr); snprintf(err, errsz, "out of memory"); return 2; }
+  int nload = nt ? nt : 1, rc = 2;
+  int loaded = 0;
+  for (int k = 0; k < nload; k++) {
+    if (fc_fit_load_all(file, nt ? tlist[k] : model, &specs[k], &models[k], err, errsz)) goto done_bad;
+    loaded++;
+    specs[k].threads = threads;
+    if (quick) { specs[k].quick = 1; specs[k].global_evals = specs[k].global_evals / 10; if (specs[k].local_iters > 20) specs[k].local_iters = 20; }
+  }
+  char dir[700];
+  if (out) snprintf(dir, sizeof dir, "%s", out);
+  else snprintf(dir, sizeof dir, "outputs/fit/%s", specs[0].name);
+  if (!force) {
+    FILE *probe = fopen(dir, "r");
+    if (probe) { fclose(probe); snprintf(err, errsz, "%s: the output folder exists; pass --force to overwrite it", dir); goto done_bad; }
+  }
+  fc_prov_model(models[0].name, models[0].checksum, specs[0].seed);
+  // every topology's fit (the first one's is the report's main fit)
+  for (int k = 0; k < nload; k++) {
+    snprintf(tr[k].model, sizeof tr[k].model, "%s", nt ? tlist[k] : models[k].name);
+    tr[k].checksum = models[k].checksum;
+    if (nt) fc_progress("fit topologies", k, nt);
+    tr[k].ok = fc_fit_run(&models[k], &specs[k], &tr[k].r, tr[k].err, sizeof tr[k].err) == 0;
+    if (!tr[k].ok && k == 0) { snprintf(err, errsz, "fit: %s", tr[k].err); rc = 3; goto done; }
+  }
+  if (nt) fc_progress("fit topologies", nt, nt);
+  if (fc_outdir_prepare(dir, force, err, errsz)) goto done_bad;
+  fc_prov_model(models[0].name, models[0].checksum, specs[0].seed);
+  if (fc_fit_write(&models[0], &specs[0], &tr[0].r, nt ? tr : NULL, nt, dir, err, errsz)) {
+    rc = 3;
+    goto done;
+  }
+  printf("report in %s/report.md\n", dir);
+  rc = 0;
+  goto done;
+done_bad:
+  rc = 2;
+done:
+  for (int k = 0; k < nload; k++) fc_fit_result_free(&tr[k].r);
+  for (int k = 0; k < loaded; k++) { fc_fitspec_free(&specs[k]); fc_model_free(&models[k]); }
+  free(specs); free(models); free(tr);
+  return rc;
+}

@@ -27,7 +27,7 @@ void fc_job_default(fc_job *j, fc_job_type type) {
   j->pull_fdp = 12;
   j->pull_ed = 6;
   j->steps = 60;
-  snprintf(j->name, sizeof j->name, "%s", type == FC_JOB_FORCES ? "forces" : type == FC_JOB_REACH ? "reach" : type == FC_JOB_COUPLING ? "coupling" : type == FC_JOB_MAP ? "map" : "experiment");
+  snprintf(j->name, sizeof j->name, "%s", type == FC_JOB_FORCES ? "forces" : type == FC_JOB_REACH ? "reach" : type == FC_JOB_COUPLING ? "coupling" : type == FC_JOB_MAP ? "map" : type == FC_JOB_FIT ? "fit" : "experiment");
   if (type == FC_JOB_EXPERIMENT) j->fingers = 200;
   snprintf(j->models, sizeof j->models, "human, brook");
   j->mcp_lo = -30; j->mcp_hi = 90; j->pip_lo = 0; j->pip_hi = 110; j->step_deg = 5;
@@ -92,7 +92,8 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       else if (!strcmp(val, "coupling")) j->type = FC_JOB_COUPLING;
       else if (!strcmp(val, "experiment")) j->type = FC_JOB_EXPERIMENT;
       else if (!strcmp(val, "map")) j->type = FC_JOB_MAP;
-      else return jerr(L, sec, name, val, "expected forces, reach, coupling, experiment or map");
+      else if (!strcmp(val, "fit")) j->type = FC_JOB_FIT;
+      else return jerr(L, sec, name, val, "expected forces, reach, coupling, experiment, map or fit");
       fc_job tmp;
       fc_job_default(&tmp, j->type);
       j->samples = tmp.samples;
@@ -103,7 +104,15 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     } else if (!strcmp(name, "name")) {
       for (const char *p = val; *p; p++) if (!isalnum((unsigned char)*p) && *p != '_' && *p != '-') return jerr(L, sec, name, val, "expected letters, digits, _ or -");
       snprintf(j->name, sizeof j->name, "%s", val);
-    } else if (!strcmp(name, "model")) snprintf(j->model, sizeof j->model, "%s", val);
+    } else if (!strcmp(name, "model")) { snprintf(j->model, sizeof j->model, "%s", val); j->model_given = 1; }
+    else if (!strcmp(name, "fit")) {
+      if (strlen(val) >= sizeof j->fit) return jerr(L, sec, name, val, "path too long");
+      snprintf(j->fit, sizeof j->fit, "%s", val);
+    }
+    else if (!strcmp(name, "topologies")) {
+      if (strlen(val) >= sizeof j->topologies) return jerr(L, sec, name, val, "list too long");
+      snprintf(j->topologies, sizeof j->topologies, "%s", val);
+    }
     else if (!strcmp(name, "out")) snprintf(j->out, sizeof j->out, "%s", val);
     else if (!strcmp(name, "posture")) snprintf(j->posture, sizeof j->posture, "%s", val);
     else if (!strcmp(name, "samples")) { if (num(val, &x) || x < 1 || x > 1e8 || x != floor(x)) return jerr(L, sec, name, val, "expected a whole number of samples, 1..1e8"); j->samples = (int)x; }
@@ -177,7 +186,9 @@ int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz) {
   fc_job_default(j, FC_JOB_FORCES);
   L.j = j;
   if (parse(path, &L, err, errsz)) return -1;
-  if (!L.seen_type) { snprintf(err, errsz, "%s: [analysis] type is missing (forces, reach, coupling, experiment or map)", path); return -1; }
+  if (!L.seen_type) { snprintf(err, errsz, "%s: [analysis] type is missing (forces, reach, coupling, experiment, map or fit)", path); return -1; }
+  if (j->type == FC_JOB_FIT && !j->fit[0]) { snprintf(err, errsz, "%s: [analysis] type = fit needs fit = FIT.ini", path); return -1; }
+  if (j->type != FC_JOB_FIT && (j->fit[0] || j->topologies[0])) { snprintf(err, errsz, "%s: [analysis] fit and topologies belong to type = fit", path); return -1; }
   return 0;
 }
 

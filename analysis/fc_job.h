@@ -8,7 +8,7 @@
 
 #include "fc_net.h"
 
-typedef enum { FC_JOB_FORCES = 0, FC_JOB_REACH, FC_JOB_COUPLING, FC_JOB_EXPERIMENT, FC_JOB_MAP } fc_job_type;
+typedef enum { FC_JOB_FORCES = 0, FC_JOB_REACH, FC_JOB_COUPLING, FC_JOB_EXPERIMENT, FC_JOB_MAP, FC_JOB_FIT } fc_job_type;
 
 typedef struct {
   fc_job_type type;
@@ -40,6 +40,10 @@ typedef struct {
   int dip_fixed;                 /* 0: DIP = dip_ratio x PIP; 1: DIP = dip_deg */
   double dip_ratio, dip_deg;
   int map_static;                /* 0: the compliant zonotope; 1: the static set */
+  /* fit: a fit file, optionally its base model replaced (model_given) or topologies ranked */
+  char fit[512];
+  char topologies[1024];
+  int model_given;
 } fc_job;
 
 void fc_job_default(fc_job *j, fc_job_type type);

@@ -564,7 +564,7 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
     if (strncmp(a, "--", 2)) return bad("%s: unexpected argument %s", cmd, a);
     if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
     const char *v = argv[++i];
-    if (!strcmp(a, "--model")) snprintf(j.model, sizeof j.model, "%s", v);
+    if (!strcmp(a, "--model")) { snprintf(j.model, sizeof j.model, "%s", v); j.model_given = 1; }
     else if (!strcmp(a, "--out")) snprintf(j.out, sizeof j.out, "%s", v);
     else if (!strcmp(a, "--threads")) { if (whole(v, 1, 256, &n)) return bad("--threads %s: expected 1..256%s", v, ""); j.threads = (int)n; }
     else if (!strcmp(a, "--seed")) { if (whole(v, 0, 2147483647L, &n)) return bad("--seed %s: expected a whole number >= 0%s", v, ""); j.seed = n; }
@@ -733,65 +733,9 @@ static int cmd_fit(int argc, char **argv, int a0) {
     else return bad("fit: one FIT.ini expected, got also %s%s", a, "");
   }
   if (!file) return bad("fit: missing FIT.ini (see fingercap --help)%s%s", "", "");
-  // the topologies to rank: every one is loaded (and its names resolved) before anything runs
-  char tlist[16][512];
-  int nt = 0;
-  if (topos) {
-    char buf[4096];
-    snprintf(buf, sizeof buf, "%s", topos);
-    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-      if (nt == 16) return bad("--topologies: at most 16 models%s%s", "", "");
-      snprintf(tlist[nt++], sizeof tlist[0], "%s", tok);
-    }
-    if (nt < 2) return bad("--topologies %s: name at least two models to rank%s", topos, "");
-  }
-  fc_fitspec *specs = calloc((size_t)(nt ? nt : 1), sizeof *specs);
-  fc_model *models = calloc((size_t)(nt ? nt : 1), sizeof *models);
-  fc_fit_topo *tr = calloc((size_t)(nt ? nt : 1), sizeof *tr);
-  if (!specs || !models || !tr) { free(specs); free(models); free(tr); return bad("out of memory%s%s", "", ""); }
-  int nload = nt ? nt : 1, rc = EXIT_BADINPUT;
-  int loaded = 0;
-  for (int k = 0; k < nload; k++) {
-    if (fc_fit_load_all(file, nt ? tlist[k] : model, &specs[k], &models[k], err, sizeof err)) goto done_bad;
-    loaded++;
-    specs[k].threads = (int)threads;
-    if (quick) { specs[k].quick = 1; specs[k].global_evals = specs[k].global_evals / 10; if (specs[k].local_iters > 20) specs[k].local_iters = 20; }
-  }
-  char dir[700];
-  if (out) snprintf(dir, sizeof dir, "%s", out);
-  else snprintf(dir, sizeof dir, "outputs/fit/%s", specs[0].name);
-  if (!force) {
-    FILE *probe = fopen(dir, "r");
-    if (probe) { fclose(probe); snprintf(err, sizeof err, "%s: the output folder exists; pass --force to overwrite it", dir); goto done_bad; }
-  }
-  fc_prov_set(argc, argv, models[0].name, models[0].checksum, specs[0].seed);
-  // every topology's fit (the first one's is the report's main fit)
-  for (int k = 0; k < nload; k++) {
-    snprintf(tr[k].model, sizeof tr[k].model, "%s", nt ? tlist[k] : models[k].name);
-    tr[k].checksum = models[k].checksum;
-    if (nt) fc_progress("fit topologies", k, nt);
-    tr[k].ok = fc_fit_run(&models[k], &specs[k], &tr[k].r, tr[k].err, sizeof tr[k].err) == 0;
-    if (!tr[k].ok && k == 0) { fprintf(stderr, "fingercap: fit: %s\n", tr[k].err); rc = EXIT_NOCONV; goto done; }
-  }
-  if (nt) fc_progress("fit topologies", nt, nt);
-  if (fc_outdir_prepare(dir, force, err, sizeof err)) goto done_bad;
-  fc_prov_model(models[0].name, models[0].checksum, specs[0].seed);
-  if (fc_fit_write(&models[0], &specs[0], &tr[0].r, nt ? tr : NULL, nt, dir, err, sizeof err)) {
-    fprintf(stderr, "fingercap: fit: %s\n", err);
-    fc_out_cleanup_all();
-    rc = EXIT_NOCONV;
-    goto done;
-  }
-  printf("report in %s/report.md\n", dir);
-  rc = 0;
-  goto done;
-done_bad:
-  fprintf(stderr, "fingercap: %s\n", err);
-  fc_out_cleanup_all();
-done:
-  for (int k = 0; k < nload; k++) fc_fit_result_free(&tr[k].r);
-  for (int k = 0; k < loaded; k++) { fc_fitspec_free(&specs[k]); fc_model_free(&models[k]); }
-  free(specs); free(models); free(tr);
+  fc_prov_set(argc, argv, "", 0, 0);
+  int rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, err, sizeof err);
+  if (rc) { fprintf(stderr, "fingercap: %s\n", err); fc_out_cleanup_all(); }
   return rc;
 }
 

@@ -380,7 +380,28 @@ static void test_fit_cli_act(void **u) {
   /* a second run without --force is refused */
   snprintf(cmd, sizeof cmd, "fit ../analysis/calibration/act-fit.ini --quick --out %s", d);
   assert_int_equal(run_cli(cmd), 2);
+  /* the same fit as an analysis file (type = fit) gives the same fitted set */
+  char a[300], d2[200];
+  snprintf(d2, sizeof d2, "%s_run", d);
+  snprintf(a, sizeof a, "%s/fit.ini", d);
+  FILE *f = fopen(a, "w");
+  fprintf(f, "[analysis]\ntype = fit\nfit = ../analysis/calibration/act-fit.ini\nquick = on\nthreads = 2\nout = %s\n", d2);
+  fclose(f);
+  snprintf(cmd, sizeof cmd, "run %s", a);
+  assert_int_equal(run_cli(cmd), 0);
+  snprintf(cmd, sizeof cmd, "cmp -s <(grep -v '^#' %s/params.ini) <(grep -v '^#' %s/params.ini)", d, d2);
+  char sh[900];
+  snprintf(sh, sizeof sh, "bash -c \"%s\"", cmd);
+  assert_int_equal(system(sh), 0);
+  /* type = fit without its fit file is refused, naming the file */
+  f = fopen(a, "w");
+  fprintf(f, "[analysis]\ntype = fit\n");
+  fclose(f);
+  snprintf(cmd, sizeof cmd, "run %s", a);
+  assert_int_equal(run_cli(cmd), 2);
+  assert_true(fc_file_has(ERRF, "type = fit needs fit = FIT.ini"));
   fc_rmdir(d);
+  fc_rmdir(d2);
 }
 
 int test_fit_group(int *ntests) {
