@@ -118,6 +118,15 @@ typedef struct {
   fc_fitrow *row;            /* malloc'd */
   int threads;
   int quick;                 /* reduced effort (tests) */
+  /* the next experiment (fit --propose): [propose] postures, the largest tendon load, loadings
+     scored per posture, contact, and parameter samples drawn from the fitted covariance */
+  int nprop_post;
+  double prop_q[16][FC_NJ];
+  char prop_post[16][48];
+  double prop_max_N;
+  int prop_samples;
+  int prop_contact;          /* -1: the first tipforce set's, else weld */
+  int prop_models;
 } fc_fitspec;
 
 /* read a fit file and its data files, open its base model (or model, when not NULL) into m and
@@ -163,6 +172,38 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
 void fc_fit_result_free(fc_fit_result *r);
 /* the fitted model (base with r->p applied) */
 int fc_fit_model(const fc_model *base, const fc_fitspec *s, const double *p, fc_model *out, char *err, size_t errsz);
+
+/* ------------------------------------------------------------------ the next experiment */
+
+#define FC_PROP_MAX 64
+#define FC_PROP_MODELS 64
+typedef struct {
+  char posture[48];
+  double q[FC_NJ];
+  double t[FC_NT];           /* tendon loads, N (0: free) */
+  double spread;             /* rms distance of the candidate models' forces from their mean, N */
+  double mean[3], lo[3], hi[3]; /* base frame, N: mean and the candidates' range per axis */
+  double pred[16][3];        /* by topology: each model's force */
+} fc_proposal;
+
+typedef struct {
+  int n;                     /* proposals listed, largest spread first */
+  fc_proposal p[FC_PROP_MAX];
+  int nmodels;               /* candidate models */
+  int by_topology;           /* 1: the ranked topologies' fits; 0: samples from the fitted covariance */
+  char model_name[16][64];
+  int ncand, nskip;          /* loadings scored; left out because a candidate had no steady state */
+  int contact;
+  double max_N;
+} fc_proposals;
+
+/* the parameter vectors of k models drawn from the fit's Gauss-Newton covariance (seeded, each
+   clipped to the bounds): p[k][np] */
+int fc_fit_sample_params(const fc_fitspec *s, const fc_fit_result *r, int k, long seed, double (*p)[FC_FIT_MAXP]);
+/* the loadings (single tendons at the largest load, then Sobol combinations within it, at each
+   [propose] posture) where the candidate models' fingertip forces disagree most; the nwant
+   largest, no two nearly the same loading at one posture. 0, or -1 with message. */
+int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec *s, int nwant, fc_proposals *out, char *err, size_t errsz);
 
 /* ACT-style force errors of a tipforce row: angle between measured and predicted projections on
    the data's X-Y and X-Z planes (deg) and the magnitude error in % of the measured magnitude */

@@ -205,8 +205,67 @@ static int fig_shifts(const fc_fitspec *s, const fc_fit_result *r, const char *d
 
 /* ------------------------------------------------------------------ report */
 
+static const char *const contact_word[4] = {"none", "pin", "weld", "plane"};
+
+/* the loading of a proposal as `solve` arguments */
+static void prop_loading(const fc_proposal *p, char *buf, size_t n) {
+  size_t k = 0;
+  buf[0] = 0;
+  for (int t = 0; t < FC_NT && k < n; t++)
+    if (p->t[t] > 0) k += (size_t)snprintf(buf + k, n - k, "%s%s=weight:%.3g", k ? " " : "", fc_tendon_name[t], p->t[t]);
+}
+
+static int write_proposals(const fc_fitspec *s, const fc_proposals *pr, const char *dir, FILE *rep, char *err, size_t errsz) {
+  fprintf(rep, "\n## Next experiment\n\n");
+  fprintf(rep, "Candidate models: %s (%d). Candidate loadings: at each of the %d [propose] postures, each tendon alone at %g N (or its maximal force "
+               "if lower) and %d Sobol combinations of all six within 0..%g N, the fingertip %s; %d scored, %d left out because a "
+               "candidate model has no steady state there. Listed: the loadings where the candidates' predicted fingertip forces "
+               "(base frame) disagree most, as the rms distance from their mean, no two nearly the same loading (cosine > 0.98) at "
+               "one posture. Measuring these tells the candidates apart best.\n\n",
+          pr->by_topology ? "the ranked topologies' fitted sets" : "parameter vectors drawn from the fit's Gauss-Newton covariance (seeded, clipped to the bounds)",
+          pr->nmodels, s->nprop_post, pr->max_N, s->prop_samples, pr->max_N, contact_word[pr->contact], pr->ncand, pr->nskip);
+  if (pr->by_topology) {
+    fprintf(rep, "Models: ");
+    for (int m = 0; m < pr->nmodels && m < 16; m++) fprintf(rep, "%s%d `%s`", m ? ", " : "", m + 1, pr->model_name[m]);
+    fprintf(rep, ".\n\n");
+  }
+  fprintf(rep, "| rank | posture | loading | spread (N) | mean force x, y, z (N) | range x | range y | range z |\n|---|---|---|---|---|---|---|---|\n");
+  for (int i = 0; i < pr->n; i++) {
+    const fc_proposal *p = &pr->p[i];
+    char ld[256];
+    prop_loading(p, ld, sizeof ld);
+    fprintf(rep, "| %d | %s | %s | %.3g | %.3g, %.3g, %.3g | %.3g..%.3g | %.3g..%.3g | %.3g..%.3g |\n", i + 1, p->posture, ld, p->spread,
+            p->mean[0], p->mean[1], p->mean[2], p->lo[0], p->hi[0], p->lo[1], p->hi[1], p->lo[2], p->hi[2]);
+  }
+  fprintf(rep, "\nTable: `proposals.csv` (with each topology's prediction).\n");
+  char path[1100];
+  fc_out o;
+  if (fc_out_open(&o, fc_path(path, sizeof path, dir, "proposals.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
+  fc_prov_write(o.f, "# ");
+  fprintf(o.f, "# contact %s; forces in the base frame; candidates: %s\n", contact_word[pr->contact], pr->by_topology ? "topologies" : "covariance samples");
+  fprintf(o.f, "rank,posture,ab_deg,mcp_deg,pip_deg,dip_deg");
+  for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",%s_N", fc_tendon_name[t]);
+  fprintf(o.f, ",spread_N,mean_x_N,mean_y_N,mean_z_N,min_x_N,max_x_N,min_y_N,max_y_N,min_z_N,max_z_N");
+  if (pr->by_topology)
+    for (int m = 0; m < pr->nmodels && m < 16; m++) fprintf(o.f, ",%s_x_N,%s_y_N,%s_z_N", pr->model_name[m], pr->model_name[m], pr->model_name[m]);
+  fprintf(o.f, "\n");
+  for (int i = 0; i < pr->n; i++) {
+    const fc_proposal *p = &pr->p[i];
+    fprintf(o.f, "%d,%s", i + 1, p->posture);
+    for (int j = 0; j < FC_NJ; j++) fprintf(o.f, ",%.6g", p->q[j] * 180 / M_PI);
+    for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",%.6g", p->t[t]);
+    fprintf(o.f, ",%.6g,%.6g,%.6g,%.6g", p->spread, p->mean[0], p->mean[1], p->mean[2]);
+    for (int a = 0; a < 3; a++) fprintf(o.f, ",%.6g,%.6g", p->lo[a], p->hi[a]);
+    if (pr->by_topology)
+      for (int m = 0; m < pr->nmodels && m < 16; m++) fprintf(o.f, ",%.6g,%.6g,%.6g", p->pred[m][0], p->pred[m][1], p->pred[m][2]);
+    fprintf(o.f, "\n");
+  }
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
+  return 0;
+}
+
 int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_fit_topo *topo, int ntopo,
-                 const char *dir, char *err, size_t errsz) {
+                 const fc_proposals *prop, const char *dir, char *err, size_t errsz) {
   fc_model fitted;
   if (fc_fit_model(base, s, r->p, &fitted, err, errsz)) return -1;
   int rc = write_params(&fitted, s, dir, err, errsz);
@@ -349,6 +408,7 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     fprintf(f, "\nAICc = chi2 + 2k + 2k(k+1)/(n-k-1) with the data's chi2 at each optimum, k free parameters and n measured values.\n\n");
   }
   fprintf(f, "Tables: `parameters.csv`, `residuals.csv`%s.\n", ntopo ? ", `topologies.csv`" : "");
+  if (prop && write_proposals(s, prop, dir, f, err, errsz)) { fc_out_abort(&o); return -1; }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
   if (ntopo > 0) {
     if (fc_out_open(&o, fc_path(p, sizeof p, dir, "topologies.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
@@ -363,8 +423,38 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
   return 0;
 }
 
+/* the candidate models of --propose: the topologies' fits, or samples from the covariance */
+static int propose(const fc_model *models, const fc_fitspec *specs, const fc_fit_topo *tr, int nt, int nwant, fc_proposals *pr,
+                   char *err, size_t errsz) {
+  static fc_model cand[FC_PROP_MODELS];
+  const fc_model *cp[FC_PROP_MODELS];
+  int nc = 0, by_topo = nt >= 2;
+  char names[16][64];
+  if (by_topo) {
+    for (int k = 0; k < nt && nc < 16; k++) {
+      if (!tr[k].ok || fc_fit_model(&models[k], &specs[k], tr[k].r.p, &cand[nc], err, errsz)) continue;
+      snprintf(names[nc], sizeof names[nc], "%.63s", tr[k].model);
+      cp[nc] = &cand[nc];
+      nc++;
+    }
+  } else {
+    static double P[FC_PROP_MODELS][FC_FIT_MAXP];
+    if (fc_fit_sample_params(&specs[0], &tr[0].r, specs[0].prop_models, specs[0].seed, P)) { snprintf(err, errsz, "out of memory"); return -1; }
+    for (int k = 0; k < specs[0].prop_models; k++) {
+      if (fc_fit_model(&models[0], &specs[0], P[k], &cand[nc], err, errsz)) continue; /* a sample the model rejects */
+      cp[nc] = &cand[nc];
+      nc++;
+    }
+  }
+  int rc = fc_fit_propose(cp, nc, &specs[0], nwant, pr, err, errsz);
+  pr->by_topology = by_topo;
+  for (int k = 0; k < nc && k < 16; k++) if (by_topo) memcpy(pr->model_name[k], names[k], sizeof pr->model_name[k]);
+  for (int k = 0; k < nc; k++) fc_model_free(&cand[k]);
+  return rc;
+}
+
 int fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads, int quick,
-               char *err, size_t errsz) {
+               int nprop, char *err, size_t errsz) {
   // the topologies to rank: every one is loaded (and its names resolved) before anything runs
   char tlist[16][512];
   int nt = 0;
@@ -406,13 +496,26 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
     if (!tr[k].ok && k == 0) { snprintf(err, errsz, "fit: %s", tr[k].err); rc = 3; goto done; }
   }
   if (nt) fc_progress("fit topologies", nt, nt);
+  static fc_proposals pr;
+  if (nprop > 0) {
+    if (nt == 1 || (nt && !tr[0].ok)) { snprintf(err, errsz, "--propose: the topologies' fits failed"); rc = 3; goto done; }
+    if (propose(models, specs, tr, nt, nprop, &pr, err, errsz)) { rc = 3; goto done; }
+  }
   if (fc_outdir_prepare(dir, force, err, errsz)) goto done_bad;
   fc_prov_model(models[0].name, models[0].checksum, specs[0].seed);
-  if (fc_fit_write(&models[0], &specs[0], &tr[0].r, nt ? tr : NULL, nt, dir, err, errsz)) {
+  if (fc_fit_write(&models[0], &specs[0], &tr[0].r, nt ? tr : NULL, nt, nprop > 0 ? &pr : NULL, dir, err, errsz)) {
     rc = 3;
     goto done;
   }
   printf("report in %s/report.md\n", dir);
+  if (nprop > 0) {
+    printf("next experiment (%s): the loadings where the candidates disagree most\n", pr.by_topology ? "topologies" : "covariance samples");
+    for (int i = 0; i < pr.n; i++) {
+      char ld[256];
+      prop_loading(&pr.p[i], ld, sizeof ld);
+      printf("%3d  %-16s %-60s spread %.3g N\n", i + 1, pr.p[i].posture, ld, pr.p[i].spread);
+    }
+  }
   rc = 0;
   goto done;
 done_bad:

@@ -73,6 +73,8 @@ typedef struct {
   int group_line[FC_FIT_MAXP];
   int ngroup;
   int seen_fit;
+  char prop_postures[1024];
+  int prop_line;
   char seen_keys[64][80];
   int nseen;
 } fitloader;
@@ -186,6 +188,18 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     s->par[k].line = L->ini.line;
     return 1;
   }
+  if (!strcmp(sec, "propose")) {
+    if (!strcmp(name, "postures")) { snprintf(L->prop_postures, sizeof L->prop_postures, "%s", val); L->prop_line = L->ini.line; }
+    else if (!strcmp(name, "max_N")) { if (fc_parse_number(val, &x) || !(x > 0 && x <= 1000)) return ffail(L, sec, name, val, "expected the largest tendon load, 0 < N <= 1000"); s->prop_max_N = x; }
+    else if (!strcmp(name, "samples")) { if (whole(val, 0, 100000, &n)) return ffail(L, sec, name, val, "expected 0..100000 loadings per posture"); s->prop_samples = (int)n; }
+    else if (!strcmp(name, "models")) { if (whole(val, 2, FC_PROP_MODELS, &n)) return ffail(L, sec, name, val, "expected 2..64 parameter samples"); s->prop_models = (int)n; }
+    else if (!strcmp(name, "contact")) {
+      if (!strcmp(val, "pin")) s->prop_contact = FC_CONTACT_PIN;
+      else if (!strcmp(val, "weld")) s->prop_contact = FC_CONTACT_WELD;
+      else return ffail(L, sec, name, val, "expected pin or weld");
+    } else return ffail(L, sec, name, val, "unknown key (postures, max_N, samples, models, contact)");
+    return 1;
+  }
   if (!strncmp(sec, "group ", 6)) {
     if (strcmp(name, "members")) return ffail(L, sec, name, val, "unknown key (members = NAME, NAME, ...)");
     if (L->ngroup == FC_FIT_MAXP) return ffail(L, sec, name, val, "too many groups");
@@ -194,7 +208,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     L->group_line[L->ngroup++] = L->ini.line;
     return 1;
   }
-  return ffail(L, sec, name, val, "unknown section (expected [fit], [data NAME], [free], [group NAME])");
+  return ffail(L, sec, name, val, "unknown section (expected [fit], [data NAME], [free], [group NAME], [propose])");
 }
 
 /* "LO..HI" then optionally "| prior MEAN +- SD" or "| prior none" */
@@ -573,6 +587,10 @@ static void fit_defaults(fc_fitspec *s, const char *path) {
   s->local_iters = 100;
   s->prior_spread = 0.25;
   s->threads = 1;
+  s->prop_max_N = 30;
+  s->prop_samples = 128;
+  s->prop_contact = -1;
+  s->prop_models = 24;
 }
 
 int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model *m, char *err, size_t errsz) {
@@ -642,6 +660,32 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
   }
   if (!s->nrow) { snprintf(err, errsz, "%s: the data files hold no rows", path); goto bad_model; }
   if (s->global_evals < 0) s->global_evals = 60 * s->npar;
+  // the next experiment's postures: named, or the distinct postures of the force data
+  if (L->prop_postures[0]) {
+    char buf[1024], *save = NULL;
+    snprintf(buf, sizeof buf, "%s", L->prop_postures);
+    for (char *tok = strtok_r(buf, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
+      char msg[300];
+      if (s->nprop_post == 16) { snprintf(err, errsz, "%s:%d: [propose] postures: at most 16", path, L->prop_line); goto bad_model; }
+      if (fc_posture_parse(m, tok, s->prop_q[s->nprop_post], msg, sizeof msg)) { snprintf(err, errsz, "%s:%d: [propose] postures = %s: %s", path, L->prop_line, tok, msg); goto bad_model; }
+      snprintf(s->prop_post[s->nprop_post++], sizeof s->prop_post[0], "%.47s", tok);
+    }
+  } else {
+    for (int r = 0; r < s->nrow && s->nprop_post < 16; r++) {
+      fc_dkind k = s->set[s->row[r].set].kind;
+      if (k != FC_DK_TIPFORCE && k != FC_DK_MAXFORCE) continue;
+      int seen = 0;
+      for (int i = 0; i < s->nprop_post; i++) if (!memcmp(s->prop_q[i], s->row[r].q, sizeof s->prop_q[i])) seen = 1;
+      if (seen) continue;
+      memcpy(s->prop_q[s->nprop_post], s->row[r].q, sizeof s->prop_q[0]);
+      snprintf(s->prop_post[s->nprop_post++], sizeof s->prop_post[0], "%.0f,%.0f,%.0f,%.0f", s->row[r].q[0] / DEG, s->row[r].q[1] / DEG, s->row[r].q[2] / DEG, s->row[r].q[3] / DEG);
+    }
+    if (!s->nprop_post) { fc_posture_parse(m, "flexed", s->prop_q[0], err, errsz); snprintf(s->prop_post[s->nprop_post++], sizeof s->prop_post[0], "flexed"); }
+  }
+  if (s->prop_contact < 0) {
+    s->prop_contact = FC_CONTACT_WELD;
+    for (int k = 0; k < s->nset; k++) if (s->set[k].kind == FC_DK_TIPFORCE) { s->prop_contact = s->set[k].contact; break; }
+  }
   rc = 0;
   goto out;
 bad_model:

@@ -109,6 +109,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       if (strlen(val) >= sizeof j->fit) return jerr(L, sec, name, val, "path too long");
       snprintf(j->fit, sizeof j->fit, "%s", val);
     }
+    else if (!strcmp(name, "propose")) { if (num(val, &x) || x < 0 || x > 64 || x != floor(x)) return jerr(L, sec, name, val, "expected 0..64 loadings"); j->propose = (int)x; }
     else if (!strcmp(name, "topologies")) {
       if (strlen(val) >= sizeof j->topologies) return jerr(L, sec, name, val, "list too long");
       snprintf(j->topologies, sizeof j->topologies, "%s", val);

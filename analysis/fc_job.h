@@ -44,6 +44,7 @@ typedef struct {
   char fit[512];
   char topologies[1024];
   int model_given;
+  int propose;                   /* fit: the next experiment's loadings to list (0: none) */
 } fc_job;
 
 void fc_job_default(fc_job *j, fc_job_type type);

@@ -17,7 +17,7 @@
 int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
   if (j->type == FC_JOB_FIT) /* the fit file names its base model; model = replaces it */
     return fc_fit_job(j->fit, j->model_given ? j->model : NULL, j->topologies[0] ? j->topologies : NULL, j->out[0] ? j->out : NULL,
-                      j->force, j->threads, j->quick, err, errsz);
+                      j->force, j->threads, j->quick, j->propose, err, errsz);
   fc_model m;
   if (fc_model_open(&m, j->model, err, errsz)) return 2;
   fc_prov_model(m.name, m.checksum, j->seed);

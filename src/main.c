@@ -58,7 +58,7 @@ static const char *USAGE =
     "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
     "  fingercap design DESIGN.ini [--model M] [--out DIR] [--force]\n"
     "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
-    "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--out DIR] [--force] [--threads N] [--quick]\n"
+    "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--propose N] [--out DIR] [--force] [--threads N] [--quick]\n"
     "  fingercap --help | CMD --help | --version\n"
     "TENDON is one of FDP FDS ED LUM DI PI. M is a built-in set (human, brook, vc1998, act) or a\n"
     "parameter file. POSTURE is ab,mcp,pip,dip in degrees, a name from postures/, or a file.\n";
@@ -717,7 +717,7 @@ bad_in:
 static int cmd_fit(int argc, char **argv, int a0) {
   const char *file = NULL, *out = NULL, *model = NULL, *topos = NULL;
   int force = 0, quick = 0;
-  long threads = 1;
+  long threads = 1, nprop = 0;
   char err[1500];
   for (int i = a0; i < argc; i++) {
     const char *a = argv[i];
@@ -727,6 +727,7 @@ static int cmd_fit(int argc, char **argv, int a0) {
     else if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
     else if (!strcmp(a, "--model") && i + 1 < argc) model = argv[++i];
     else if (!strcmp(a, "--topologies") && i + 1 < argc) topos = argv[++i];
+    else if (!strcmp(a, "--propose") && i + 1 < argc) { if (whole(argv[++i], 1, 64, &nprop)) return bad("--propose %s: expected 1..64 loadings%s", argv[i], ""); }
     else if (!strcmp(a, "--threads") && i + 1 < argc) { if (whole(argv[++i], 1, 256, &threads)) return bad("--threads %s: expected 1..256%s", argv[i], ""); }
     else if (!strncmp(a, "--", 2)) return bad("fit: unknown option %s%s", a, "");
     else if (!file) file = a;
@@ -734,7 +735,7 @@ static int cmd_fit(int argc, char **argv, int a0) {
   }
   if (!file) return bad("fit: missing FIT.ini (see fingercap --help)%s%s", "", "");
   fc_prov_set(argc, argv, "", 0, 0);
-  int rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, err, sizeof err);
+  int rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, err, sizeof err);
   if (rc) { fprintf(stderr, "fingercap: %s\n", err); fc_out_cleanup_all(); }
   return rc;
 }

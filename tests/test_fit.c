@@ -195,7 +195,7 @@ static void test_fit_synthetic_recovery(void **u) {
   assert_true(r.cost < r.cost0);
   assert_true(r.cv_rms >= r.train_rms * 0.5 && r.cv_rms < 3); /* near the noise: about 1 */
   // the writer: the files, the fitted set loads with --model, its provenance names the fit file
-  assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, d, err, sizeof err), 0);
+  assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, NULL, d, err, sizeof err), 0);
   char p[400];
   static const char *files[] = {"params.ini", "report.md", "parameters.csv", "residuals.csv", "forces.png", "parity.png", "shifts.png"};
   for (int i = 0; i < FC_N(files); i++) { snprintf(p, sizeof p, "%s/%s", d, files[i]); assert_true(fc_exists(p)); }
@@ -364,13 +364,64 @@ static void test_fit_bad_files(void **u) {
   fc_rmdir(d);
 }
 
+/* ---- the next experiment: two models that differ only in DI's MCP moment arm disagree only
+   where DI pulls, so the single-tendon loading proposed first is DI's, and no other alone */
+static void test_fit_propose(void **u) {
+  (void)u;
+  char d[128], err[600], fit[300];
+  fc_tmpdir(d, sizeof d, "fit", "prop");
+  assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
+  fc_model truth;
+  load_builtin(&truth, "human");
+  write_synthetic(d, "data", &truth, 0.2, 5);
+  fc_model_free(&truth);
+  snprintf(fit, sizeof fit, "%s/p.ini", d);
+  FILE *f = fopen(fit, "w");
+  fprintf(f, "[fit]\nname = p\n[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n[free]\nID.mcp = 1..4\n"
+             "[propose]\npostures = flexed 0,30,60,20\nsamples = 0\nmax_N = 20\n");
+  fclose(f);
+  fc_fitspec s;
+  fc_model base;
+  assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), 0);
+  assert_int_equal(s.nprop_post, 2);
+  double p1 = 3.0;
+  fc_model other;
+  assert_int_equal(fc_fitpar_apply(&base, s.par, 1, &p1, &other, err, sizeof err), 0);
+  const fc_model *cand[2] = {&base, &other};
+  static fc_proposals pr;
+  assert_int_equal(fc_fit_propose(cand, 2, &s, 12, &pr, err, sizeof err), 0);
+  assert_int_equal(pr.ncand, 12); /* six single tendons at two postures */
+  assert_true(pr.n >= 1);
+  assert_true(pr.p[0].t[FC_DI] == 20);
+  for (int t = 0; t < FC_NT; t++) if (t != FC_DI) assert_true(pr.p[0].t[t] == 0);
+  assert_true(pr.p[0].spread > 0.05);
+  /* every other single-tendon loading predicts the same force in both models */
+  for (int i = 0; i < pr.n; i++) if (pr.p[i].t[FC_DI] == 0) assert_true(pr.p[i].spread < 1e-6);
+  fc_model_free(&other);
+  fc_model_free(&base);
+  fc_fitspec_free(&s);
+  /* a bad [propose] key names its line */
+  f = fopen(fit, "w");
+  fprintf(f, "[fit]\nname = p\n[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n[free]\nID.mcp = 1..4\n[propose]\npostures = flexed 0,30,160,20\n");
+  fclose(f);
+  assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), -1);
+  assert_non_null(strstr(err, "p.ini:10: [propose] postures = 0,30,160,20"));
+  fc_rmdir(d);
+}
+
 /* ---- the shipped ACT fit runs from the command line (reduced) and its set is usable */
 static void test_fit_cli_act(void **u) {
   (void)u;
   char d[128], cmd[600], p[300];
   fc_tmpdir(d, sizeof d, "fit", "cli");
-  snprintf(cmd, sizeof cmd, "fit ../analysis/calibration/act-fit.ini --quick --threads 2 --out %s", d);
+  snprintf(cmd, sizeof cmd, "fit ../analysis/calibration/act-fit.ini --quick --threads 2 --propose 3 --out %s", d);
   assert_int_equal(run_cli(cmd), 0);
+  snprintf(p, sizeof p, "%s/proposals.csv", d);
+  assert_true(fc_file_has(p, "rank,posture,ab_deg"));
+  assert_true(fc_file_has(p, "\n3,"));
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "## Next experiment"));
+  assert_true(fc_file_has(p, "drawn from the fit's Gauss-Newton covariance"));
   snprintf(p, sizeof p, "%s/forces.png", d);
   assert_true(fc_file_has(p, "act-fit.ini --quick"));
   snprintf(p, sizeof p, "%s/report.md", d);
@@ -411,6 +462,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_topology_variants),
       cmocka_unit_test(test_fit_topology_selection),
       cmocka_unit_test(test_fit_bad_files),
+      cmocka_unit_test(test_fit_propose),
       cmocka_unit_test(test_fit_cli_act),
   };
   *ntests = FC_N(tests);
