@@ -277,6 +277,123 @@ static int finish_set(fc_fset *s, const double R[9], char *err, size_t errsz) {
   return fc_hull3(s->verts, s->nverts, &s->hull, err, errsz);
 }
 
+/* the whole static set exact: its maxima along the 26 axis and diagonal directions, a Fibonacci
+   sphere of 100, the base axes and the strict directions, each the best over the slack patterns;
+   then, until no facet of their hull has a support point beyond it, the maxima along every
+   facet's outward normal (so the hull is the set's convex hull, not an inner approximation);
+   every support point checked against the network re-solved with its tensions */
+#define EXACT_MAXPTS 2000
+static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz) {
+  static const int NFIB = 100;
+  double (*dirs)[3] = malloc(sizeof(double[3]) * (26 + 100 + 12));
+  fc_fset *es = &r->stat_exact;
+  memset(es, 0, sizeof *es);
+  int nd = dirs ? fc_directions(dirs, NFIB) : 0;
+  es->verts = malloc(sizeof(double) * 3 * EXACT_MAXPTS);
+  es->vtens = malloc(sizeof(double) * FC_NT * EXACT_MAXPTS);
+  r->exact_vpat = malloc(sizeof(unsigned) * EXACT_MAXPTS);
+  if (!dirs || !es->verts || !es->vtens || !r->exact_vpat) { free(dirs); snprintf(err, errsz, "out of memory"); return -1; }
+  for (int a = 0; a < 6; a++) { memset(dirs[nd + a], 0, sizeof dirs[0]); dirs[nd + a][a / 2] = a % 2 ? -1 : 1; }
+  for (int a = 0; a < 6; a++) fc_strict_direction(r->R, a, dirs[nd + 6 + a]);
+  const int ntot = nd + 12;
+  r->exact_ndir = ntot;
+  int n = 0;
+  for (int k = 0; k < ntot; k++) {
+    double v, f[3], t[FC_NT];
+    unsigned pat = 0;
+    int st = fc_static_max(m, &r->ss, dirs[k], 0, &v, t, &pat, f);
+    if (st < 0) { free(dirs); snprintf(err, errsz, "an LP of the exact static set failed"); return -1; }
+    if (k >= nd && k < nd + 6) { es->sum.support_ok[k - nd] = st == 0; if (st == 0) { es->sum.support[k - nd] = v; memcpy(es->sum.support_t[k - nd], t, sizeof t); } }
+    if (st) continue;
+    memcpy(es->verts + 3 * n, f, sizeof f);
+    memcpy(es->vtens + FC_NT * n, t, sizeof t);
+    r->exact_vpat[n] = pat;
+    n++;
+  }
+  free(dirs);
+  /* facet refinement: a facet whose outward normal has a support point beyond it by more than
+     1e-7 of the set's size gains that point */
+  double scale = 0;
+  for (int i = 0; i < 3 * n; i++) scale = fmax(scale, fabs(es->verts[i]));
+  /* facets that survive a round were checked already: their normals are remembered */
+  double (*seen)[4] = malloc(sizeof(double[4]) * 4 * EXACT_MAXPTS);
+  int nseen = 0;
+  if (!seen) { snprintf(err, errsz, "out of memory"); return -1; }
+  for (int round = 0; round < 30 && n >= 4; round++) {
+    fc_hull h;
+    if (fc_hull3(es->verts, n, &h, err, errsz)) { free(seen); return -1; }
+    if (h.dim < 3) { fc_hull_free(&h); break; }
+    int added = 0;
+    for (int fi = 0; fi < h.nf && n < EXACT_MAXPTS; fi++) {
+      const double *a = h.v + 3 * h.f[3 * fi], *b = h.v + 3 * h.f[3 * fi + 1], *c = h.v + 3 * h.f[3 * fi + 2];
+      double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      double nn[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
+      double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+      if (!(len > 0)) continue;
+      for (int k = 0; k < 3; k++) nn[k] /= len;
+      double off = nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2], v, f[3], t[FC_NT];
+      int known = 0;
+      for (int k = 0; k < nseen && !known; k++)
+        known = fabs(seen[k][0] - nn[0]) < 1e-12 && fabs(seen[k][1] - nn[1]) < 1e-12 && fabs(seen[k][2] - nn[2]) < 1e-12 && fabs(seen[k][3] - off) < 1e-9 * (1 + scale);
+      if (known) continue;
+      if (nseen < 4 * EXACT_MAXPTS) { memcpy(seen[nseen], nn, sizeof nn); seen[nseen++][3] = off; }
+      unsigned pat = 0;
+      int st = fc_static_max(m, &r->ss, nn, 0, &v, t, &pat, f);
+      if (st < 0) { free(seen); fc_hull_free(&h); snprintf(err, errsz, "an LP of the exact static set failed"); return -1; }
+      if (st || v <= off + 1e-7 * scale) continue;
+      memcpy(es->verts + 3 * n, f, sizeof f);
+      memcpy(es->vtens + FC_NT * n, t, sizeof t);
+      r->exact_vpat[n] = pat;
+      n++;
+      added++;
+      r->exact_ndir++;
+    }
+    fc_hull_free(&h);
+    if (!added) break;
+  }
+  free(seen);
+  for (int k = 0; k < 6; k++) {
+    es->sum.strict_ok[k] = r->exact_ok[k];
+    es->sum.strict[k] = r->exact[k];
+    memcpy(es->sum.strict_t[k], r->exact_t[k], sizeof r->exact_t[k]);
+  }
+  es->nverts = n;
+  memcpy(es->map.tlo, o->tlo, sizeof es->map.tlo);
+  memcpy(es->map.thi, o->thi, sizeof es->map.thi);
+  /* the network re-solved (locked) with each support point's tensions: J^T f must equal its
+     torque plus the passive torques */
+  double P[3][FC_NJ];
+  pinv_J(r->J, P);
+  for (int v = 0; v < n; v++) {
+    double tau[FC_NJ];
+    if (locked_tau(m, o->q, es->vtens + FC_NT * v, tau)) { es->check_dev = INFINITY; continue; }
+    double fr[3] = {0, 0, 0}, dev = 0;
+    for (int j = 0; j < FC_NJ; j++) tau[j] += r->ss.tau_extra[j];
+    for (int c = 0; c < 3; c++) for (int j = 0; j < FC_NJ; j++) fr[c] += P[c][j] * tau[j];
+    for (int c = 0; c < 3; c++) dev += (fr[c] - es->verts[3 * v + c]) * (fr[c] - es->verts[3 * v + c]);
+    if (sqrt(dev) > es->check_dev) es->check_dev = sqrt(dev);
+  }
+  r->have_exact_set = 1;
+  if (n == 0) { es->hull.dim = -1; return 0; }
+  return fc_hull3(es->verts, n, &es->hull, err, errsz);
+}
+
+const fc_fset *fc_forces_static_shown(const fc_forces *r) { return r->have_exact_set ? &r->stat_exact : &r->stat; }
+
+int fc_forces_static_support(const fc_model *m, const fc_forces *r, const double d[3], double *val, double t[FC_NT], long *pattern) {
+  if (pattern) *pattern = -1;
+  if (!r->have_exact_set) return fc_fmap_support(&r->stat.map, d, val, t);
+  unsigned p = 0;
+  int st = fc_static_max(m, &r->ss, d, 0, val, t, &p, NULL);
+  if (st == 0 && pattern) *pattern = (long)p;
+  return st;
+}
+
+int fc_forces_static_min_effort(const fc_model *m, const fc_forces *r, const double target[3], int which, double *val, double t[FC_NT]) {
+  if (!r->have_exact_set) return fc_fmap_min_effort(&r->stat.map, target, m->fmax, which, val, t);
+  return fc_static_min_effort(m, &r->ss, target, which, val, t, NULL);
+}
+
 int fc_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int passive, fc_tmap *tm, char *err, size_t errsz) {
   memcpy(tm->q, q, sizeof tm->q);
   fc_kin k;
@@ -378,7 +495,9 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
     if (!r->stat_undefined) {
       // the strict maxima exact over the slack patterns (the linear map above is one pattern's)
       fc_static_set ss;
-      if (fc_static_prepare(m, o->q, o->tlo, o->thi, &ss)) { fc_static_free(&ss); snprintf(err, errsz, "the slack-pattern search of the static set failed"); return -1; }
+      double tau_p[FC_NJ];
+      for (int j = 0; j < FC_NJ; j++) tau_p[j] = o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0;
+      if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, &ss)) { fc_static_free(&ss); snprintf(err, errsz, "the slack-pattern search of the static set failed"); return -1; }
       r->exact_npat = ss.npat;
       for (int k = 0; k < 6; k++) {
         double d[3];
@@ -389,7 +508,10 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
         r->exact_ok[k] = st == 0;
         if (st == 0) fc_static_pattern_text(m, &ss, pat, r->exact_slack[k], sizeof r->exact_slack[k]);
       }
-      fc_static_free(&ss);
+      if (!o->linear_only) {
+        r->ss = ss;
+        if (exact_set(m, o, r, err, errsz)) return -1;
+      } else fc_static_free(&ss);
     }
   }
   // compliant: tangent of the full contact steady state at t0, through the tare
@@ -479,6 +601,9 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
 void fc_forces_free(fc_forces *r) {
   fc_hull_free(&r->compliant.hull);
   fc_hull_free(&r->stat.hull);
+  fc_hull_free(&r->stat_exact.hull);
+  free(r->stat_exact.verts); free(r->stat_exact.vtens); free(r->exact_vpat);
+  fc_static_free(&r->ss);
   fc_hull_free(&r->nonlinear);
   free(r->compliant.verts); free(r->compliant.vtens);
   free(r->stat.verts); free(r->stat.vtens);

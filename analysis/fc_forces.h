@@ -12,6 +12,7 @@
 #define FC_FORCES_H
 
 #include "fc_hull.h"
+#include "fc_static.h"
 #include "fc_solve.h"
 
 typedef struct {
@@ -76,6 +77,16 @@ typedef struct {
   int exact_ok[6];
   double exact[6], exact_t[6][FC_NT];
   char exact_slack[6][160];
+  /* the whole static set exact (not in maps, which set linear_only): the hull of its maxima along
+     exact_ndir directions, each the best over every slack pattern; stat_exact.verts / vtens are
+     those support points and their tensions, exact_vpat their patterns, stat_exact.sum the
+     strict and axis maxima, stat_exact.check_dev the largest gap between a support point and the
+     network re-solved with its tensions (N). ss: the pattern search, kept for more LPs. */
+  int have_exact_set;
+  fc_fset stat_exact;
+  unsigned *exact_vpat;
+  int exact_ndir;
+  fc_static_set ss;
 } fc_forces;
 
 /* the static definition's ingredients at a posture: tau(t) = M t + tau_off from the extensor
@@ -114,6 +125,13 @@ int fc_fmap_vertices(const fc_fmap *fm, double **forces, double **tensions);
    as a base-frame vector, for the distal frame R */
 extern const char *const fc_strict_name[6];
 void fc_strict_direction(const double R[9], int k, double d[3]);
+
+/* the static set's LPs, exact where the analysis has the whole set (have_exact_set), else over the
+   torque map: max d . f (0 optimal, 1 infeasible, -1 error; *pattern -1 from the torque map) */
+int fc_forces_static_support(const fc_model *m, const fc_forces *r, const double d[3], double *val, double t[FC_NT], long *pattern);
+int fc_forces_static_min_effort(const fc_model *m, const fc_forces *r, const double target[3], int which, double *val, double t[FC_NT]);
+/* the static set as shown: the exact one when computed, else the torque map's */
+const fc_fset *fc_forces_static_shown(const fc_forces *r);
 
 /* the directions of the issue: 26 axis and diagonal directions, a Fibonacci sphere of n */
 int fc_directions(double (*d)[3], int n_fib);

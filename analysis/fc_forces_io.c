@@ -16,7 +16,7 @@
 /* ------------------------------------------------------------------ tables */
 
 static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, const char *dir, char *err, size_t errsz) {
-  const fc_fset *fs = mode ? &r->stat : &r->compliant;
+  const fc_fset *fs = mode ? fc_forces_static_shown(r) : &r->compliant;
   const fc_hull *h = &fs->hull;
   char p[1100];
   fc_out o;
@@ -25,7 +25,8 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
   // vertices
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "vertices.csv"))) goto bad;
   fc_prov_write(o.f, "# ");
-  fprintf(o.f, "# %s feasible force set: hull vertices (force the finger exerts on the environment, tared)\n", mode ? "static" : "compliant");
+  fprintf(o.f, "# %s feasible force set: hull vertices (force the finger exerts on the environment, tared)\n",
+          !mode ? "compliant" : r->have_exact_set ? "static (exact over the slack patterns: the hull of the maxima along every direction)" : "static (torque map)");
   fprintf(o.f, "fx_base_N,fy_base_N,fz_base_N,fx_distal_N,fy_distal_N,fz_distal_N\n");
   for (int i = 0; i < h->nv; i++) {
     double vd[3];
@@ -49,9 +50,11 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
   // every direction's maximal force and its tensions
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "directions.csv"))) goto bad;
   fc_prov_write(o.f, "# ");
-  fprintf(o.f, "# maximal force along each direction (GLPK over the tension box); 'strict' rows: all orthogonal components zero\n");
+  fprintf(o.f, "# maximal force along each direction (GLPK over the tension box%s); 'strict' rows: all orthogonal components zero\n",
+          mode && r->have_exact_set ? ", the best LP over the slack patterns" : "");
   fprintf(o.f, "set,name,dx_base,dy_base,dz_base,max_force_N,hull_support_N");
   for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",%s_N", fc_tendon_name[t]);
+  if (mode && r->have_exact_set) fprintf(o.f, ",slack_elements");
   fputc('\n', o.f);
   {
     static double dirs[26 + 200][3];
@@ -64,12 +67,18 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
       else if (i < nd + 6) { int a = i - nd; d[0] = d[1] = d[2] = 0; d[a / 2] = a % 2 ? -1 : 1; set = "base_axes"; name = (const char *[]){"+x", "-x", "+y", "-y", "+z", "-z"}[a]; }
       else { int a = i - nd - 6; fc_strict_direction(r->R, a, d); set = "distal_axes"; name = fc_strict_name[a]; }
       double v, t[FC_NT];
-      int s = fc_fmap_support(&fs->map, d, &v, t);
+      long pat = -1;
+      int s = mode ? fc_forces_static_support(m, r, d, &v, t, &pat) : fc_fmap_support(&fs->map, d, &v, t);
       fprintf(o.f, "%s,%s,%.6f,%.6f,%.6f,", set, name, d[0], d[1], d[2]);
       if (s) fprintf(o.f, "infeasible,");
       else fprintf(o.f, "%.9g,", v);
       fprintf(o.f, "%.9g", h->nv ? fc_hull_support(h, d) : NAN);
       for (int tt = 0; tt < FC_NT; tt++) fprintf(o.f, ",%.6g", s ? NAN : t[tt]);
+      if (mode && r->have_exact_set) {
+        char sl[200] = "";
+        if (!s && pat >= 0) fc_static_pattern_text(m, &r->ss, (unsigned)pat, sl, sizeof sl);
+        fprintf(o.f, ",%s", sl);
+      }
       fputc('\n', o.f);
     }
     const fc_forces_summary *sm = &fs->sum;
@@ -94,7 +103,7 @@ bad:
 /* ------------------------------------------------------------------ plots */
 
 static int plot_projections(const fc_forces *r, int mode, const char *path, char *err, size_t errsz) {
-  const fc_fset *fs = mode ? &r->stat : &r->compliant;
+  const fc_fset *fs = mode ? fc_forces_static_shown(r) : &r->compliant;
   const fc_hull *h = &fs->hull;
   static const char *ax[3] = {"f#dx#u (N, distal +)", "f#dy#u (N, palmar +)", "f#dz#u (N, radial +)"};
   static const int pr[3][2] = {{0, 1}, {0, 2}, {1, 2}};
@@ -171,7 +180,7 @@ static int plot_projections(const fc_forces *r, int mode, const char *path, char
 }
 
 static int plot_view3d(const fc_forces *r, int mode, const char *path, char *err, size_t errsz) {
-  const fc_hull *h = mode ? &r->stat.hull : &r->compliant.hull;
+  const fc_hull *h = mode ? &fc_forces_static_shown(r)->hull : &r->compliant.hull;
   fc_plot pl;
   if (fc_plot_begin(&pl, 800, 700, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
   /* view: azimuth 35 deg about z, elevation 25 deg; screen u right, w up, depth toward the eye */
@@ -241,7 +250,7 @@ static int plot_view3d(const fc_forces *r, int mode, const char *path, char *err
 /* ------------------------------------------------------------------ JSON and report */
 
 static void json_set(FILE *f, const fc_model *m, const fc_forces *r, int mode) {
-  const fc_fset *fs = mode ? &r->stat : &r->compliant;
+  const fc_fset *fs = mode ? fc_forces_static_shown(r) : &r->compliant;
   const fc_forces_summary s = fs->sum;
   fprintf(f, "{\"volume_N3\": %.9g, \"area_N2\": %.9g, \"length_N\": %.9g, \"dimension\": %d,\n   \"vertices_N\": [", fs->hull.volume, fs->hull.area, fs->hull.length, fs->hull.dim);
   for (int i = 0; i < fs->hull.nv; i++) fprintf(f, "%s[%.9g, %.9g, %.9g]", i ? ", " : "", fs->hull.v[3 * i], fs->hull.v[3 * i + 1], fs->hull.v[3 * i + 2]);
@@ -262,7 +271,7 @@ static void json_set(FILE *f, const fc_model *m, const fc_forces *r, int mode) {
     fprintf(f, ",\n   \"min_effort\": {\"target_N\": [%.6g, %.6g, %.6g]", r->opt.target[0], r->opt.target[1], r->opt.target[2]);
     for (int w = 0; w < 2; w++) {
       double v, t[FC_NT];
-      int st = fc_fmap_min_effort(&fs->map, r->opt.target, m->fmax, w, &v, t);
+      int st = mode ? fc_forces_static_min_effort(m, r, r->opt.target, w, &v, t) : fc_fmap_min_effort(&fs->map, r->opt.target, m->fmax, w, &v, t);
       fprintf(f, ", \"%s\": ", obj[w]);
       if (st) { fprintf(f, "null"); continue; }
       fprintf(f, "{\"objective\": %.9g, \"tensions_N\": {", v);
@@ -270,6 +279,11 @@ static void json_set(FILE *f, const fc_model *m, const fc_forces *r, int mode) {
       fprintf(f, "}}");
     }
     fprintf(f, "}");
+  }
+  if (mode) {
+    fprintf(f, ",\n   \"exact\": %s", r->have_exact_set ? "true" : "false");
+    if (r->have_exact_set)
+      fprintf(f, ", \"directions\": %d, \"torque_map\": {\"volume_N3\": %.9g, \"vertices\": %d}", r->exact_ndir, r->stat.hull.volume, r->stat.hull.nv);
   }
   if (!mode) {
     fprintf(f, ",\n   \"map\": {\"G\": [");
@@ -352,26 +366,31 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   if (U) fprintf(f, "| the static set | (see the left) | **undefined here**: the fingertip Jacobian has rank 2 (the straight finger), so J^T f = tau has no solution for a general tau |\n");
   char b1[64];
 #define SCOL(...) (U ? "-" : (snprintf(b1, sizeof b1, __VA_ARGS__), b1))
-  fprintf(f, "| dimension | %d | %s |\n", r->compliant.hull.dim, SCOL("%d", r->stat.hull.dim));
-  fprintf(f, "| volume (N^3) | %.4g | %s |\n", r->compliant.hull.volume, SCOL("%.4g", r->stat.hull.volume));
-  fprintf(f, "| surface area (N^2; the polygon's area when flat) | %.4g | %s |\n", r->compliant.hull.area, SCOL("%.4g", r->stat.hull.area));
-  fprintf(f, "| hull vertices / facets | %d / %d | %s |\n", r->compliant.hull.nv, r->compliant.hull.nf, SCOL("%d / %d", r->stat.hull.nv, r->stat.hull.nf));
-  const fc_forces_summary s0 = r->compliant.sum, s1 = r->stat.sum;
+  const fc_fset *ss = fc_forces_static_shown(r);
+  if (!U && r->have_exact_set)
+    fprintf(f, "| the static column | | **exact over the extensor network's %d slack patterns**: the hull of the set's maxima along %d directions, each the best LP over the patterns (the torque map of uniform %g N, one pattern's, is compared below) |\n",
+            r->exact_npat, r->exact_ndir, r->opt.t_lin);
+  fprintf(f, "| dimension | %d | %s |\n", r->compliant.hull.dim, SCOL("%d", ss->hull.dim));
+  fprintf(f, "| volume (N^3) | %.4g | %s |\n", r->compliant.hull.volume, SCOL("%.4g", ss->hull.volume));
+  fprintf(f, "| surface area (N^2; the polygon's area when flat) | %.4g | %s |\n", r->compliant.hull.area, SCOL("%.4g", ss->hull.area));
+  fprintf(f, "| hull vertices / facets | %d / %d | %s |\n", r->compliant.hull.nv, r->compliant.hull.nf, SCOL("%d / %d", ss->hull.nv, ss->hull.nf));
+  if (!U && r->have_exact_set) fprintf(f, "| static volume by the torque map of %g N (N^3) | | %.4g |\n", r->opt.t_lin, r->stat.hull.volume);
+  const fc_forces_summary s0 = r->compliant.sum, s1 = r->stat.sum, s1x = ss->sum;
   for (int k = 0; k < 6; k++) {
     fprintf(f, "| max strictly %s (distal frame) | ", fc_strict_name[k]);
     if (s0.strict_ok[k]) fprintf(f, "%.4g", s0.strict[k]); else fprintf(f, "infeasible");
     fprintf(f, " | ");
     if (U) fprintf(f, "-");
-    else if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]); else fprintf(f, "infeasible");
+    else if (s1x.strict_ok[k]) fprintf(f, "%.4g", s1x.strict[k]); else fprintf(f, "infeasible");
     fprintf(f, " |\n");
   }
   fprintf(f, "| largest deviation of the linear map from the full model at its vertices (N) | %.3g (box corners) | %s |\n\n",
-          r->compliant.check_dev, SCOL("%.3g (network re-solved at each vertex)", r->stat.check_dev));
+          r->compliant.check_dev, SCOL(r->have_exact_set ? "%.3g (every support point's tensions, network re-solved)" : "%.3g (network re-solved at each vertex)", ss->check_dev));
 #undef SCOL
   if (!U) {
     fprintf(f, "Static strict maxima **exact over the extensor network's slack patterns** (the union over the %d patterns the tension box "
-               "reaches; each pattern's network is linear, so each maximum is the best of one LP per pattern). The static polytope "
-               "above and its tables use the torque map of uniform %g N, which is one pattern's:\n\n"
+               "reaches; each pattern's network is linear, so each maximum is the best of one LP per pattern), against the torque "
+               "map of uniform %g N, which is one pattern's:\n\n"
                "| direction | exact (N) | torque map of %g N (N) | slack elements at the optimum | tensions at the optimum (N) |\n|---|---|---|---|---|\n",
             r->exact_npat, r->opt.t_lin, r->opt.t_lin);
     for (int k = 0; k < 6; k++) {
@@ -394,7 +413,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
     for (int mode = 0; mode < 2 - U; mode++)
       for (int w = 0; w < 2; w++) {
         double v, t[FC_NT];
-        int st = fc_fmap_min_effort(mode ? &r->stat.map : &r->compliant.map, r->opt.target, m->fmax, w, &v, t);
+        int st = mode ? fc_forces_static_min_effort(m, r, r->opt.target, w, &v, t) : fc_fmap_min_effort(&r->compliant.map, r->opt.target, m->fmax, w, &v, t);
         fprintf(f, "| %s | %s | ", mode ? "static" : "compliant", w ? "min max t/Fmax" : "min sum t/Fmax");
         if (st) { fprintf(f, "infeasible |"); for (int k = 0; k < FC_NT; k++) fprintf(f, " |"); fprintf(f, "\n"); continue; }
         fprintf(f, "%.4g |", v);

@@ -28,22 +28,42 @@ static int var_t(int i) { return i; }
 static int var_x(const lpctx *c, int n) { (void)c; return FC_NT + n; }
 static int var_T(const lpctx *c, int k) { return FC_NT + c->m->nn + k; }
 static int var_f(const lpctx *c, int a) { return FC_NT + c->m->nn + c->s->ni + a; }
+static int var_z(const lpctx *c) { return FC_NT + c->m->nn + c->s->ni + 3; } /* the largest t/Fmax */
+
+/* what an LP asks beyond feasibility: max d . f (strict: f parallel to d), or, with f fixed at a
+   target, the least effort (sum or largest of t_i / fmax_i) */
+typedef struct {
+  const double *d;
+  int strict;
+  const double *target;
+  int effort;              /* 0 none, 1 min sum t/fmax, 2 min max t/fmax */
+} lpgoal;
+
+static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double *val, double *xsol);
 
 /* solve the LP of an assignment; obj d (NULL: feasibility); strict adds f parallel to d */
 static int solve_assign(const lpctx *c, const int *assign, const double *d, int strict, double *val, double *xsol) {
+  lpgoal g = {d, strict, NULL, 0};
+  return solve_goal(c, assign, &g, val, xsol);
+}
+
+static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double *val, double *xsol) {
+  const double *d = g->d;
+  const int strict = g->strict;
   const fc_model *m = c->m;
   const fc_static_set *s = c->s;
   const int n = c->ntot;
-  const int maxrows = m->nn + 2 * s->ni + FC_NJ + 2;
+  const int maxrows = m->nn + 2 * s->ni + FC_NJ + 2 + FC_NT;
   double *A = calloc((size_t)(maxrows * n), sizeof(double));
-  double rlo[FC_MAXE * 2 + FC_MAXN + FC_NJ + 2], rhi[FC_MAXE * 2 + FC_MAXN + FC_NJ + 2];
-  double xlo[FC_NT + FC_MAXN + FC_MAXE + 3], xhi[FC_NT + FC_MAXN + FC_MAXE + 3], cc[FC_NT + FC_MAXN + FC_MAXE + 3];
+  double rlo[FC_MAXE * 2 + FC_MAXN + FC_NJ + 2 + FC_NT], rhi[FC_MAXE * 2 + FC_MAXN + FC_NJ + 2 + FC_NT];
+  double xlo[FC_NT + FC_MAXN + FC_MAXE + 4], xhi[FC_NT + FC_MAXN + FC_MAXE + 4], cc[FC_NT + FC_MAXN + FC_MAXE + 4];
   if (!A) return -1;
   memset(cc, 0, sizeof cc);
   for (int i = 0; i < FC_NT; i++) { xlo[i] = s->tlo[i]; xhi[i] = s->thi[i]; }
   for (int k = 0; k < m->nn; k++) { xlo[var_x(c, k)] = -BIGX; xhi[var_x(c, k)] = BIGX; }
   for (int k = 0; k < s->ni; k++) { xlo[var_T(c, k)] = 0; xhi[var_T(c, k)] = assign[k] == 2 ? 0 : BIGT; }
-  for (int a = 0; a < 3; a++) { xlo[var_f(c, a)] = -BIGF; xhi[var_f(c, a)] = BIGF; }
+  for (int a = 0; a < 3; a++) { xlo[var_f(c, a)] = g->target ? g->target[a] : -BIGF; xhi[var_f(c, a)] = g->target ? g->target[a] : BIGF; }
+  xlo[var_z(c)] = 0; xhi[var_z(c)] = g->effort == 2 ? 1e6 : 0;
   int row = 0;
   // the internal index of each element (-1 for input elements)
   int inner[FC_MAXE];
@@ -96,8 +116,22 @@ static int solve_assign(const lpctx *c, const int *assign, const double *d, int 
       else a[var_T(c, inner[e])] += r;
     }
     for (int q = 0; q < 3; q++) a[var_f(c, q)] = -c->J[q][j];
-    rlo[row] = rhi[row] = 0;
+    rlo[row] = rhi[row] = -s->tau_extra[j]; /* J^T f = tau(t, T) + the passive torques when asked */
     row++;
+  }
+  if (g->effort) {
+    const double *fm = c->m->fmax;
+    if (g->effort == 1) for (int i = 0; i < FC_NT; i++) cc[var_t(i)] = -1 / fm[i]; /* maximise minus the effort */
+    else {
+      cc[var_z(c)] = -1;
+      for (int i = 0; i < FC_NT; i++) {
+        double *a = A + row * n;
+        a[var_t(i)] = 1 / fm[i];
+        a[var_z(c)] = -1;
+        rlo[row] = -2 * BIGT; rhi[row] = 0;
+        row++;
+      }
+    }
   }
   if (d) {
     for (int a = 0; a < 3; a++) cc[var_f(c, a)] = d[a];
@@ -137,7 +171,7 @@ static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
   fc_kin k;
   fc_kin_eval(m, s->q, &k);
   memcpy(c->J, k.J, sizeof c->J);
-  c->ntot = FC_NT + m->nn + s->ni + 3;
+  c->ntot = FC_NT + m->nn + s->ni + 4;
   /* rank of J: det(J J^T) against its scale */
   double A[3][3];
   for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) { double v = 0; for (int j = 0; j < FC_NJ; j++) v += k.J[a][j] * k.J[b][j]; A[a][b] = v; }
@@ -150,7 +184,7 @@ typedef struct { lpctx *c; fc_static_set *s; int assign[FC_MAXE]; int err; } dfs
 
 static void dfs(dfs_t *D, int k) {
   if (D->err) return;
-  double x[FC_NT + FC_MAXN + FC_MAXE + 3];
+  double x[FC_NT + FC_MAXN + FC_MAXE + 4];
   D->s->lps++;
   int st = solve_assign(D->c, D->assign, NULL, 0, NULL, x);
   if (st == FC_LP_INFEASIBLE) return;
@@ -167,7 +201,13 @@ static void dfs(dfs_t *D, int k) {
 }
 
 int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s) {
+  return fc_static_prepare_tau(m, q, tlo, thi, NULL, s);
+}
+
+int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                          const double tau_extra[FC_NJ], fc_static_set *s) {
   memset(s, 0, sizeof *s);
+  if (tau_extra) memcpy(s->tau_extra, tau_extra, sizeof s->tau_extra);
   memcpy(s->q, q, sizeof s->q);
   memcpy(s->tlo, tlo, sizeof s->tlo);
   memcpy(s->thi, thi, sizeof s->thi);
@@ -196,7 +236,7 @@ int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], 
   lpctx c;
   if (ctx_init(&c, m, s)) return -1;
   int found = 0;
-  double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + 3], xb[FC_NT + FC_MAXN + FC_MAXE + 3];
+  double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + 4], xb[FC_NT + FC_MAXN + FC_MAXE + 4];
   unsigned bp = 0;
   for (int p = 0; p < s->npat; p++) {
     int assign[FC_MAXE];
@@ -214,6 +254,30 @@ int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], 
   if (t) memcpy(t, xb, sizeof(double) * FC_NT);
   if (pattern) *pattern = bp;
   if (f) for (int a = 0; a < 3; a++) f[a] = xb[var_f(&c, a)];
+  return 0;
+}
+
+int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val, double t[FC_NT],
+                         unsigned *pattern) {
+  lpctx c;
+  if (ctx_init(&c, m, s)) return -1;
+  lpgoal g = {NULL, 0, target, which ? 2 : 1};
+  int found = 0;
+  double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + 4], xb[FC_NT + FC_MAXN + FC_MAXE + 4];
+  unsigned bp = 0;
+  for (int p = 0; p < s->npat; p++) {
+    int assign[FC_MAXE];
+    for (int i = 0; i < s->ni; i++) assign[i] = (s->pat[p] >> i) & 1u ? 2 : 1;
+    double v;
+    int st = solve_goal(&c, assign, &g, &v, x);
+    if (st == FC_LP_INFEASIBLE) continue;
+    if (st != FC_LP_OPTIMAL) return -1;
+    if (!found || v > best + 1e-9 * (1 + fabs(best))) { best = v; bp = s->pat[p]; memcpy(xb, x, sizeof x); found = 1; }
+  }
+  if (!found) return 1;
+  *val = -best;
+  if (t) memcpy(t, xb, sizeof(double) * FC_NT);
+  if (pattern) *pattern = bp;
   return 0;
 }
 

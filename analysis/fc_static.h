@@ -23,12 +23,23 @@ typedef struct {
   unsigned *pat;                /* feasible patterns: bit i set = internal element el[i] slack */
   int lps;                      /* LPs solved to find them */
   int rank_ok;                  /* J has rank 3 (the set exists) */
+  double tau_extra[FC_NJ];      /* torques added to the tendons' (the passive joint torques), N mm */
 } fc_static_set;
 
 /* the feasible patterns at a posture for a tension box: 0, -1 (out of memory or LP error), -2
    (J has rank 2: no static set at this posture) */
 int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s);
+/* the same with torques added to the tendons' at every point (J^T f = tau(t) + tau_extra: the
+   passive joint torques of the posture); tau_extra NULL for none */
+int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                          const double tau_extra[FC_NJ], fc_static_set *s);
 void fc_static_free(fc_static_set *s);
+
+/* tensions giving the fingertip force target (base frame) with the least effort over the set:
+   which 0 minimises sum t_i/fmax_i, 1 the largest t_i/fmax_i. 0 optimal (*val the effort), 1
+   infeasible, -1 error. */
+int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val, double t[FC_NT],
+                         unsigned *pattern);
 
 /* max d . f over the set; strict != 0 also asks f parallel to d. 0 optimal, 1 infeasible (for
    strict: no force along d above 1 mN), -1 error. t (tensions) and *pattern where the optimum

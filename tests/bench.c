@@ -211,6 +211,34 @@ int main(int argc, char **argv) {
     printf("\nstatic set at 45/45/10: torque map %.3f ms; exact over %d slack patterns with its 6 strict maxima %.2f ms (%.0fx)\n", tl * 1e3, npat, te * 1e3, te / tl);
     printf("bench: static_exact_ms %.2f ms\n", te * 1e3);
     printf("bench: static_exact_ratio %.0f x\n", te / tl);
+    /* the whole forces analysis at 45/45/10 (no samples): with the exact static set (its convex
+       hull refined over every facet) against the same with the torque map only */
+    {
+      fc_forces_opts fo;
+      fc_forces_opts_default(&m, &fo);
+      memcpy(fo.q, q, sizeof fo.q);
+      fo.nsamples = 0;
+      double tx = 1e300, tt = 1e300;
+      int nv = 0;
+      for (int rep = 0; rep < 3; rep++) {
+        fc_forces fr2;
+        t1 = now();
+        if (fc_forces_run(&m, &fo, &fr2, err, sizeof err)) { printf("forces failed: %s\n", err); return 1; }
+        double dt = now() - t1;
+        if (dt < tx) tx = dt;
+        nv = fr2.stat_exact.hull.nv;
+        fc_forces_free(&fr2);
+        fo.linear_only = 1;
+        t1 = now();
+        if (fc_forces_run(&m, &fo, &fr2, err, sizeof err)) { printf("forces failed: %s\n", err); return 1; }
+        dt = now() - t1;
+        if (dt < tt) tt = dt;
+        fc_forces_free(&fr2);
+        fo.linear_only = 0;
+      }
+      printf("forces at 45/45/10 without samples: %.0f ms with the exact static set (%d hull vertices), %.1f ms without it (linear_only: no exact static set, no full-model corner solves)\n", tx * 1e3, nv, tt * 1e3);
+      printf("bench: forces_exact_static_ms %.0f ms\n", tx * 1e3);
+    }
     /* parameter sensitivities (implicit function theorem) of a steady state, six parameters,
        over the first 200 random loads: the total of solve + sensitivities against the solve */
     {

@@ -5,6 +5,7 @@
  * network first; bad fit files exit 2 naming file and line and write nothing. */
 #include "fc_test.h"
 
+#include <gsl/gsl_linalg.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 
@@ -280,6 +281,128 @@ static void test_topology_variants(void **u) {
   fc_model_free(&hu);
 }
 
+/* ---- the whole static set exact: every hull vertex is the network's own state, no facet has a
+   support point beyond it, and network states sampled at random all lie inside it */
+static void locked_torque(const fc_model *m, const double q[FC_NJ], const double t[FC_NT], double tau[FC_NJ]) {
+  fc_load ld;
+  fc_load_init(m, &ld);
+  memcpy(ld.q_ref, q, sizeof ld.q_ref);
+  for (int i = 0; i < FC_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
+  fc_load_prepare(m, &ld);
+  fc_state st;
+  assert_int_equal(fc_solve(m, &ld, 1, &st), FC_CONVERGED);
+  memcpy(tau, st.net.tau_tendon, sizeof(double) * FC_NJ);
+}
+
+static void test_static_exact_polytope(void **u) {
+  (void)u;
+  const char *sets[2] = {"human", "brook"};
+  for (int si = 0; si < 2; si++) {
+    fc_model m;
+    load_builtin(&m, sets[si]);
+    fc_forces_opts o;
+    fc_forces_opts_default(&m, &o);
+    double q[FC_NJ] = {0, 45 * DEG, 45 * DEG, 10 * DEG};
+    memcpy(o.q, q, sizeof q);
+    o.nsamples = 0;
+    fc_forces r;
+    char err[300];
+    assert_int_equal(fc_forces_run(&m, &o, &r, err, sizeof err), 0);
+    assert_true(r.have_exact_set);
+    const fc_fset *es = &r.stat_exact;
+    const fc_hull *h = &es->hull;
+    assert_int_equal(h->dim, 3);
+    /* every support point: the network solved with its tensions gives its force (1e-6 N) */
+    assert_true(es->check_dev < 1e-6);
+    /* every hull vertex is one of those points, with tensions inside the box */
+    for (int i = 0; i < h->nv; i++) {
+      int found = 0;
+      for (int k = 0; k < es->nverts && !found; k++) {
+        double d = 0;
+        for (int c = 0; c < 3; c++) d += fabs(h->v[3 * i + c] - es->verts[3 * k + c]);
+        if (d < 1e-9) {
+          found = 1;
+          for (int t = 0; t < FC_NT; t++) assert_true(es->vtens[FC_NT * k + t] >= o.tlo[t] - 1e-9 && es->vtens[FC_NT * k + t] <= o.thi[t] + 1e-9);
+        }
+      }
+      assert_true(found);
+    }
+    /* complete: along each facet's outward normal the exact maximum is the facet itself */
+    double scale = 0;
+    for (int i = 0; i < 3 * h->nv; i++) scale = fmax(scale, fabs(h->v[i]));
+    for (int fi = 0; fi < h->nf; fi++) {
+      const double *a = h->v + 3 * h->f[3 * fi], *b = h->v + 3 * h->f[3 * fi + 1], *c = h->v + 3 * h->f[3 * fi + 2];
+      double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+      double nn[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+      double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+      if (!(len > 1e-9 * scale * scale)) continue; /* a sliver of a coplanar face: no normal of its own */
+      for (int k = 0; k < 3; k++) nn[k] /= len;
+      double v, t[FC_NT];
+      long pat;
+      assert_int_equal(fc_forces_static_support(&m, &r, nn, &v, t, &pat), 0);
+      if (!(v <= nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2] + 1e-6 * scale)) fail_msg("%s facet %d of %d: support %.9g beyond the facet %.9g (scale %g)", sets[si], fi, h->nf, v, nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2], scale);
+    }
+    /* brute force: random tensions with one tendon's tension found by bisection so that the
+       torque lies in the range of J^T (the static equality); each such network state's force
+       lies inside the exact hull */
+    fc_kin k;
+    fc_kin_eval(&m, q, &k);
+    double JJ[3][3], nvec[FC_NJ];
+    (void)JJ;
+    /* the null vector of J^T (J n = 0) by the cross products of J's rows in 4-D: least squares */
+    {
+      gsl_matrix *A = gsl_matrix_alloc(FC_NJ, FC_NJ), *V = gsl_matrix_alloc(FC_NJ, FC_NJ);
+      gsl_vector *S = gsl_vector_alloc(FC_NJ), *w = gsl_vector_alloc(FC_NJ);
+      gsl_matrix_set_zero(A);
+      for (int a = 0; a < 3; a++) for (int j = 0; j < FC_NJ; j++) gsl_matrix_set(A, (size_t)a, (size_t)j, k.J[a][j]);
+      gsl_linalg_SV_decomp(A, V, S, w);
+      for (int j = 0; j < FC_NJ; j++) nvec[j] = gsl_matrix_get(V, (size_t)j, FC_NJ - 1);
+      gsl_matrix_free(A); gsl_matrix_free(V); gsl_vector_free(S); gsl_vector_free(w);
+    }
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, 7);
+    int inside = 0, tried = 0;
+    double far_out = 0;
+    for (int s = 0; s < 200; s++) {
+      double t[FC_NT];
+      /* box corners (the set's boundary comes from the box's edges), one tendon then moved */
+      for (int i = 0; i < FC_NT; i++) t[i] = gsl_rng_uniform(g) < 0.5 ? o.tlo[i] : o.thi[i];
+      int adj = (int)gsl_rng_uniform_int(g, FC_NT);
+      double lo = o.tlo[adj], hi = o.thi[adj], tau[FC_NJ], glo, ghi;
+      t[adj] = lo; locked_torque(&m, q, t, tau); glo = 0; for (int j = 0; j < FC_NJ; j++) glo += nvec[j] * tau[j];
+      t[adj] = hi; locked_torque(&m, q, t, tau); ghi = 0; for (int j = 0; j < FC_NJ; j++) ghi += nvec[j] * tau[j];
+      if ((glo > 0) == (ghi > 0)) continue;
+      for (int it = 0; it < 60; it++) {
+        t[adj] = 0.5 * (lo + hi);
+        locked_torque(&m, q, t, tau);
+        double gm = 0;
+        for (int j = 0; j < FC_NJ; j++) gm += nvec[j] * tau[j];
+        if ((gm > 0) == (glo > 0)) lo = t[adj]; else hi = t[adj];
+      }
+      double f[3];
+      double res = force_of_torque(k.J, tau, f);
+      assert_true(res < 1e-6 * (1 + fabs(tau[0]) + fabs(tau[1]) + fabs(tau[2]) + fabs(tau[3])));
+      tried++;
+      double worst = -1e300;
+      for (int fi = 0; fi < h->nf; fi++) {
+        const double *a = h->v + 3 * h->f[3 * fi], *b = h->v + 3 * h->f[3 * fi + 1], *c = h->v + 3 * h->f[3 * fi + 2];
+        double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
+        double nn[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+        double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+        if (!(len > 1e-9 * scale * scale)) continue;
+        double dd = (nn[0] * (f[0] - a[0]) + nn[1] * (f[1] - a[1]) + nn[2] * (f[2] - a[2])) / len;
+        if (dd > worst) worst = dd;
+      }
+      if (worst <= 1e-6) inside++;
+      far_out = fmax(far_out, worst);
+    }
+    gsl_rng_free(g);
+    if (tried < 30 || inside != tried) fail_msg("%s: %d of %d sampled static states inside the exact hull (worst %.3g N outside)", sets[si], inside, tried, far_out);
+    fc_forces_free(&r);
+    fc_model_free(&m);
+  }
+}
+
 /* ---- topology selection: data from each of three networks rank their own first */
 static void test_fit_topology_selection(void **u) {
   (void)u;
@@ -459,6 +582,7 @@ int test_fit_group(int *ntests) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_static_exact_vertices),
       cmocka_unit_test(test_fit_synthetic_recovery),
+      cmocka_unit_test(test_static_exact_polytope),
       cmocka_unit_test(test_topology_variants),
       cmocka_unit_test(test_fit_topology_selection),
       cmocka_unit_test(test_fit_bad_files),
