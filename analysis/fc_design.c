@@ -231,6 +231,71 @@ static int hold_lp(const fc_model *m, const fc_tmap *fs, const double q[FC_NJ], 
   return fc_design_assist_lp(fs->M, toff, Jz, zero, fs->tlo, fs->thi, m->fmax, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, fs), a, t);
 }
 
+/* ---- the same LPs exact over the network's slack patterns (fc_static): the best over every
+   pattern the box reaches (searched without the torque balance, which assist relaxes) */
+static int exact_prepare(const fc_model *m, const fc_tmap *tm, const double tau_extra[FC_NJ], fc_static_set *ss) {
+  int rc = fc_static_prepare_tau(m, tm->q, tm->tlo, tm->thi, tau_extra, 1, ss);
+  if (rc) fc_static_free(ss);
+  return rc;
+}
+
+/* smallest weighted assist (lim all zero: the finger alone) for force f */
+static int exact_assist(const fc_model *m, const fc_static_set *ss, const double f[3], const double w[3], const double lim[3], double ab_tol,
+                        double assist[3], double t[FC_NT]) {
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  g.target = f;
+  g.assist = lim[0] > 0 || lim[1] > 0 || lim[2] > 0;
+  for (int j = 0; j < 3; j++) { g.w[j] = w[j]; g.lim[j] = lim[j]; }
+  g.ab_tol = ab_tol;
+  g.tie = 1e-6; /* least effort breaks ties */
+  double v, a[3];
+  int st = fc_static_solve(m, ss, &g, &v, t, a, NULL, NULL);
+  if (st == 0) for (int j = 0; j < 3; j++) assist[j] = g.assist ? a[j] : 0;
+  return st;
+}
+
+/* the largest force along u the tendons alone deliver */
+static int exact_capacity(const fc_model *m, const fc_static_set *ss, const double u[3], double ab_tol, double *cap) {
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  g.d = u;
+  g.strict = 1;
+  g.ab_tol = ab_tol;
+  double v;
+  int st = fc_static_solve(m, ss, &g, &v, NULL, NULL, NULL, NULL);
+  *cap = st == 0 ? v : 0;
+  return st;
+}
+
+/* support of the force set with assist bounded by amax */
+static int exact_support(const fc_model *m, const fc_static_set *ss, const double amax[3], double ab_tol, const double d[3], double fout[3]) {
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  g.d = d;
+  g.assist = amax[0] > 0 || amax[1] > 0 || amax[2] > 0;
+  for (int j = 0; j < 3; j++) { g.w[j] = 1e-9; g.lim[j] = amax[j]; }
+  g.ab_tol = ab_tol;
+  double v;
+  return fc_static_solve(m, ss, &g, &v, NULL, NULL, fout, NULL) == 0 ? 0 : -1;
+}
+
+/* the ab-ad torque the network leaves for the frame: J^T f - tau(t) - tau_extra at the ab-ad axis,
+   tau(t) the network locked at q with those tensions */
+static double ab_residual(const fc_model *m, const double q[FC_NJ], const double J[3][FC_NJ], const double f[3], const double t[FC_NT],
+                          double tau_extra_ab) {
+  fc_load ld;
+  fc_load_init(m, &ld);
+  memcpy(ld.q_ref, q, sizeof ld.q_ref);
+  for (int i = 0; i < FC_NT; i++) ld.in[i] = (fc_input){FC_IN_WEIGHT, t[i]};
+  fc_load_prepare(m, &ld);
+  fc_state st;
+  if (fc_solve(m, &ld, 1, &st) != FC_CONVERGED) return NAN;
+  double res = -tau_extra_ab - st.net.tau_tendon[FC_AB];
+  for (int c = 0; c < 3; c++) res += J[c][FC_AB] * f[c];
+  return res;
+}
+
 /* the torque map at q with the scenario's tension box (a removed tendon held at the 1 mN floor) */
 static int map_at(const fc_model *m, const fc_design_in *d, const double q[FC_NJ], fc_tmap *tm, char *err, size_t errsz) {
   fc_forces_opts o;
@@ -253,40 +318,50 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
     if (map_at(m, d, d->q[k], &r->at[k], e2, sizeof e2)) { snprintf(err, errsz, "posture %d (%s): %s", k + 1, d->pname[k], e2); return -1; }
     const fc_tmap *fs = &r->at[k];
     r->feasible[k] = 1;
+    /* the exact set (the torque map's LPs where it cannot be built: a straight finger) */
+    double tau_p[FC_NJ];
+    for (int j = 0; j < FC_NJ; j++) tau_p[j] = d->passive ? -m->kj[j] * (d->q[k][j] - m->q0[j]) : 0;
+    fc_static_set ss;
+    r->exact[k] = exact_prepare(m, fs, tau_p, &ss) == 0;
+    r->npat[k] = r->exact[k] ? ss.npat : 0;
+    static const double inf3[3] = {INFINITY, INFINITY, INFINITY};
     for (int i = 0; i < d->nf[k]; i++) {
       fc_design_force *o = &r->fr[k][i];
       const double *f = d->f[k][i];
       double a[3], t[FC_NT];
       double abt = d->ab_held ? INFINITY : fc_design_ab_tol(m, fs);
-      int s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, zero, abt, a, t);
-      if (s < 0) { snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
+      int s = r->exact[k] ? exact_assist(m, &ss, f, d->w, zero, abt, a, t) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, zero, abt, a, t);
+      if (s < 0) { if (r->exact[k]) fc_static_free(&ss); snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
       o->alone_ok = s == 0;
       double mag = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), cap = 0;
       if (mag > 0) {
         double u[3] = {f[0] / mag, f[1] / mag, f[2] / mag};
-        capacity_lp(fs, u, abt, &cap);
+        if (r->exact[k]) exact_capacity(m, &ss, u, abt, &cap); else capacity_lp(fs, u, abt, &cap);
       }
       o->capacity = cap;
       o->margin = cap - mag;
-      s = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, d->lim, abt, o->assist, o->t);
-      if (s < 0) { snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
+      s = r->exact[k] ? exact_assist(m, &ss, f, d->w, d->lim, abt, o->assist, o->t) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, d->lim, abt, o->assist, o->t);
+      if (s < 0) { if (r->exact[k]) fc_static_free(&ss); snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
       o->assist_ok = s == 0;
       if (!o->assist_ok) {
-        static const double inf3[3] = {INFINITY, INFINITY, INFINITY};
         double a2[3], t2[FC_NT];
-        o->ab_bound = fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, inf3, abt, a2, t2) != 0;
+        o->ab_bound = (r->exact[k] ? exact_assist(m, &ss, f, d->w, inf3, abt, a2, t2) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, inf3, abt, a2, t2)) != 0;
         r->feasible[k] = 0;
         r->ninfeasible++;
         for (int j = 0; j < 3; j++) o->assist[j] = NAN;
         continue;
       }
       for (int j = 0; j < 3; j++) if (fabs(o->assist[j]) > r->need[k][j]) r->need[k][j] = fabs(o->assist[j]);
-      double res = 0;
-      for (int c = 0; c < 3; c++) res += fs->J[c][FC_AB] * f[c];
-      res -= fs->tau_off[FC_AB];
-      for (int i = 0; i < FC_NT; i++) res -= fs->M[FC_AB][i] * o->t[i];
-      o->ab_frame = res;
+      if (r->exact[k]) o->ab_frame = ab_residual(m, d->q[k], fs->J, f, o->t, tau_p[FC_AB]);
+      else {
+        double res = 0;
+        for (int c = 0; c < 3; c++) res += fs->J[c][FC_AB] * f[c];
+        res -= fs->tau_off[FC_AB];
+        for (int i = 0; i < FC_NT; i++) res -= fs->M[FC_AB][i] * o->t[i];
+        o->ab_frame = res;
+      }
     }
+    if (r->exact[k]) fc_static_free(&ss);
     double score = d->w[0] * r->need[k][0] + d->w[1] * r->need[k][1] + d->w[2] * r->need[k][2];
     if (score > best) { best = score; r->worst = k; }
     for (int j = 0; j < 3; j++) if (r->need[k][j] > r->peak[j]) r->peak[j] = r->need[k][j];
@@ -305,7 +380,15 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       r->pdev[i] = NAN;
       if (map_at(m, d, q, &fs, e2, sizeof e2)) { r->phold[i] = 0; r->path_ok = 0; continue; }
       double t[FC_NT];
-      r->phold[i] = hold_lp(m, &fs, q, d, r->pa[i], t) == 0;
+      /* held against the joint springs by tendons and assist, exact over the slack patterns */
+      double tau_s[FC_NJ];
+      for (int j = 0; j < FC_NJ; j++) tau_s[j] = -m->kj[j] * (q[j] - m->q0[j]);
+      fc_static_set ss;
+      if (exact_prepare(m, &fs, tau_s, &ss) == 0) {
+        static const double zf[3] = {0, 0, 0};
+        r->phold[i] = exact_assist(m, &ss, zf, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, &fs), r->pa[i], t) == 0;
+        fc_static_free(&ss);
+      } else r->phold[i] = hold_lp(m, &fs, q, d, r->pa[i], t) == 0;
       if (!r->phold[i]) { r->path_ok = 0; for (int j = 0; j < 3; j++) r->pa[i][j] = NAN; continue; }
       /* the full model: from rest, those tensions as hanging loads and the assist as joint torques */
       fc_load ld;
@@ -379,12 +462,17 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     int nw = 0, nwo = 0;
     static const double none[3] = {0, 0, 0};
     double abt = d->ab_held ? INFINITY : fc_design_ab_tol(m, fw);
+    double tau_p[FC_NJ];
+    for (int j = 0; j < FC_NJ; j++) tau_p[j] = d->passive ? -m->kj[j] * (fw->q[j] - m->q0[j]) : 0;
+    fc_static_set ss;
+    int ex = r->exact[r->worst] && exact_prepare(m, fw, tau_p, &ss) == 0;
     for (int s = 0; s < ND; s++) {
       double a = 2 * M_PI * s / ND, dd[3] = {0, 0, 0}, f[3];
       dd[0] = cos(a); dd[b] = sin(a);
-      if (support_with_assist(fw, r->peak, abt, dd, f) == 0) { with[2 * nw] = f[0]; with[2 * nw + 1] = f[b]; nw++; }
-      if (support_with_assist(fw, none, abt, dd, f) == 0) { without[2 * nwo] = f[0]; without[2 * nwo + 1] = f[b]; nwo++; }
+      if ((ex ? exact_support(m, &ss, r->peak, abt, dd, f) : support_with_assist(fw, r->peak, abt, dd, f)) == 0) { with[2 * nw] = f[0]; with[2 * nw + 1] = f[b]; nw++; }
+      if ((ex ? exact_support(m, &ss, none, abt, dd, f) : support_with_assist(fw, none, abt, dd, f)) == 0) { without[2 * nwo] = f[0]; without[2 * nwo + 1] = f[b]; nwo++; }
     }
+    if (ex) fc_static_free(&ss);
     double all[2 * (2 * ND) + 16];
     int na = 0;
     for (int i = 0; i < nw; i++) { all[na++] = with[2 * i]; all[na++] = with[2 * i + 1]; }
@@ -457,10 +545,20 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   for (int t = 0; t < FC_NT; t++) if (d->frac[t] > 0 && d->frac[t] < 1) fprintf(f, " %s at %.0f%% of %g N.", fc_tendon_name[t], 100 * d->frac[t], m->fmax[t]);
   fprintf(f, " Assist: weights %g, %g, %g (MCP, PIP, DIP) on |tau|; limits", d->w[0], d->w[1], d->w[2]);
   for (int j = 0; j < 3; j++) { if (isfinite(d->lim[j])) fprintf(f, " %g", d->lim[j]); else fprintf(f, " none"); fprintf(f, "%s", j < 2 ? "," : " N mm.\n\n"); }
+  int nex = 0;
+  for (int k = 0; k < d->np; k++) nex += r->exact[k];
   fprintf(f, "For each required force: whether the tendons alone deliver it (LP over the tension box), the largest force "
              "the finger can push along that direction (strict maximum) and the margin (positive) or deficit (negative), "
              "and the smallest assistive torques (N mm, positive flexing) that make it feasible: an LP with the assist as "
-             "extra variables minimising their weighted magnitudes. The exoskeleton assists MCP, PIP and DIP flexion; ");
+             "extra variables minimising their weighted magnitudes. ");
+  if (nex == d->np)
+    fprintf(f, "Every LP is **exact over the extensor network's slack patterns** (the network is linear on each; the answer "
+               "is the best over every pattern the tension box reaches, searched without the torque balance that the assist "
+               "relaxes):");
+  else fprintf(f, "The LPs are exact over the network's slack patterns at %d of %d postures; the others (a straight finger, where "
+                  "the pattern search needs a rank-3 Jacobian) use the torque map of uniform 10 N:", nex, d->np);
+  for (int k = 0; k < d->np; k++) if (r->exact[k]) fprintf(f, " posture %d, %d patterns%s", k + 1, r->npat[k], k + 1 < d->np ? ";" : ".");
+  fprintf(f, " The exoskeleton assists MCP, PIP and DIP flexion; ");
   if (d->ab_held) fprintf(f, "its frame holds ab-ad (`ab = held`), so the ab-ad equation is not a constraint.\n\n");
   else fprintf(f, "ab-ad is free (`ab = free`): the tendons must balance it, within the torque their 1 mN floors make there "
                   "(about 0.02 N mm, the model's resolution), so a force needing more ab-ad torque than they give stays "
@@ -484,10 +582,10 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
              "required forces.\n\n![force sets with and without assist](polytopes_worst.png)\n\n",
           r->worst + 1, d->pname[r->worst]);
   fprintf(f, "## Reachable path\n\nEach posture and %d on the straight line to the next must be held as a free-finger steady "
-             "state by the available tendons plus assist (LP: M t + tau_off + assist = K (q - q_rest), assist within the limits); "
-             "the full model is then solved from rest with those tensions as hanging loads and the assist as joint torques, "
-             "and the largest joint error of the posture it reaches is shown (the torque map is exact only in the slack "
-             "pattern of 10 N tensions, and the free finger's network strains from rest, not from the held posture).\n\n",
+             "state by the available tendons plus assist (LP, exact over the slack patterns: tau(t) + assist = K (q - q_rest), "
+             "assist within the limits); the full model is then solved from rest with those tensions as hanging loads and the "
+             "assist as joint torques, and the largest joint error of the posture it reaches is shown (the free finger's "
+             "network strains from rest, not from the held posture, and the LP's optimum is one of many tension sets).\n\n",
           d->between);
   fprintf(f, "| point | ab / MCP / PIP / DIP (deg) | held | hold assist MCP / PIP / DIP (N mm) | full model error (deg) |\n|---|---|---|---|---|\n");
   for (int i = 0; i < r->npath; i++)

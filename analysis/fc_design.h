@@ -63,6 +63,8 @@ typedef struct {
   double pdev[FC_DES_MAXP * 8];  /* full model's posture from rest under those inputs: largest joint error, deg (NAN: not solved) */
   int path_ok;
   fc_tmap at[FC_DES_MAXP];       /* torque maps at each posture, with the scenario's tension box */
+  int exact[FC_DES_MAXP];        /* the posture's LPs exact over the network's slack patterns (else the torque map's) */
+  int npat[FC_DES_MAXP];         /* slack patterns the box reaches there */
 } fc_design_out;
 
 int fc_design_load(const char *path, const fc_model *m_for_postures, fc_design_in *d, char *err, size_t errsz);

@@ -187,17 +187,20 @@ static int fig_shifts(const fc_fitspec *s, const fc_fit_result *r, const char *d
     if (fabs(xs[k]) + e[k] > lim) lim = fabs(xs[k]) + e[k];
   }
   fc_plot pl;
-  if (fc_plot_begin(&pl, 900, 120 + 34 * np, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
-  fc_plot_panel(&pl, -1.15 * lim - 0.45 * lim, 1.15 * lim, 0.3, np + 0.7, 0, "shift from the prior mean, in prior SDs (bars: +- 1 standard error)", "", "fitted parameters");
+  if (fc_plot_begin(&pl, 1000, 140 + 34 * np, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  static char labs[FC_FIT_MAXP][96];
+  const char *lp[FC_FIT_MAXP];
+  for (int k = 0; k < np; k++) {
+    snprintf(labs[k], sizeof labs[k], "%s%s", s->par[k].name, r->unidentified[k] ? " (not determined)" : "");
+    lp[k] = labs[k];
+  }
+  fc_plot_panel_rows(&pl, -1.15 * lim, 1.15 * lim, np, lp, 0.33, "shift from the prior mean (prior SDs); bars +-1 standard error; grey: not determined", "fitted parameters");
   double zx[2] = {0, 0}, zy[2] = {0.3, np + 0.7};
   fc_plot_line(&pl, 2, zx, zy, FC_C_GRAY, 1, 1);
   for (int k = 0; k < np; k++) {
     double bx[2] = {xs[k] - e[k], xs[k] + e[k]}, by[2] = {ys[k], ys[k]};
     if (isfinite(e[k])) fc_plot_line(&pl, 2, bx, by, r->unidentified[k] ? FC_C_GRAY : FC_C_BLUE, 2, 0);
     fc_plot_points(&pl, 1, &xs[k], &ys[k], r->unidentified[k] ? FC_C_GRAY : FC_C_RED, 1.6);
-    char lab[80];
-    snprintf(lab, sizeof lab, "%s%s", s->par[k].name, r->unidentified[k] ? " (not determined)" : "");
-    fc_plot_text(&pl, -1.15 * lim - 0.42 * lim, ys[k], 0, lab);
   }
   char p[1100];
   return fc_plot_end(&pl, fc_path(p, sizeof p, dir, "shifts.png"), err, errsz);

@@ -497,7 +497,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
       fc_static_set ss;
       double tau_p[FC_NJ];
       for (int j = 0; j < FC_NJ; j++) tau_p[j] = o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0;
-      if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, &ss)) { fc_static_free(&ss); snprintf(err, errsz, "the slack-pattern search of the static set failed"); return -1; }
+      if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 0, &ss)) { fc_static_free(&ss); snprintf(err, errsz, "the slack-pattern search of the static set failed"); return -1; }
       r->exact_npat = ss.npat;
       for (int k = 0; k < 6; k++) {
         double d[3];

@@ -29,21 +29,19 @@ static int var_x(const lpctx *c, int n) { (void)c; return FC_NT + n; }
 static int var_T(const lpctx *c, int k) { return FC_NT + c->m->nn + k; }
 static int var_f(const lpctx *c, int a) { return FC_NT + c->m->nn + c->s->ni + a; }
 static int var_z(const lpctx *c) { return FC_NT + c->m->nn + c->s->ni + 3; } /* the largest t/Fmax */
+static int var_a(const lpctx *c, int j, int neg) { return FC_NT + c->m->nn + c->s->ni + 4 + j + 3 * neg; } /* assist a+ / a- */
+#define NXTRA 10 /* f (3), z, a+ (3), a- (3) */
 
-/* what an LP asks beyond feasibility: max d . f (strict: f parallel to d), or, with f fixed at a
-   target, the least effort (sum or largest of t_i / fmax_i) */
-typedef struct {
-  const double *d;
-  int strict;
-  const double *target;
-  int effort;              /* 0 none, 1 min sum t/fmax, 2 min max t/fmax */
-} lpgoal;
+typedef fc_static_goal lpgoal;
 
 static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double *val, double *xsol);
 
 /* solve the LP of an assignment; obj d (NULL: feasibility); strict adds f parallel to d */
 static int solve_assign(const lpctx *c, const int *assign, const double *d, int strict, double *val, double *xsol) {
-  lpgoal g = {d, strict, NULL, 0};
+  lpgoal g;
+  memset(&g, 0, sizeof g);
+  g.d = d;
+  g.strict = strict;
   return solve_goal(c, assign, &g, val, xsol);
 }
 
@@ -56,7 +54,7 @@ static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double
   const int maxrows = m->nn + 2 * s->ni + FC_NJ + 2 + FC_NT;
   double *A = calloc((size_t)(maxrows * n), sizeof(double));
   double rlo[FC_MAXE * 2 + FC_MAXN + FC_NJ + 2 + FC_NT], rhi[FC_MAXE * 2 + FC_MAXN + FC_NJ + 2 + FC_NT];
-  double xlo[FC_NT + FC_MAXN + FC_MAXE + 4], xhi[FC_NT + FC_MAXN + FC_MAXE + 4], cc[FC_NT + FC_MAXN + FC_MAXE + 4];
+  double xlo[FC_NT + FC_MAXN + FC_MAXE + NXTRA], xhi[FC_NT + FC_MAXN + FC_MAXE + NXTRA], cc[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
   if (!A) return -1;
   memset(cc, 0, sizeof cc);
   for (int i = 0; i < FC_NT; i++) { xlo[i] = s->tlo[i]; xhi[i] = s->thi[i]; }
@@ -64,6 +62,13 @@ static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double
   for (int k = 0; k < s->ni; k++) { xlo[var_T(c, k)] = 0; xhi[var_T(c, k)] = assign[k] == 2 ? 0 : BIGT; }
   for (int a = 0; a < 3; a++) { xlo[var_f(c, a)] = g->target ? g->target[a] : -BIGF; xhi[var_f(c, a)] = g->target ? g->target[a] : BIGF; }
   xlo[var_z(c)] = 0; xhi[var_z(c)] = g->effort == 2 ? 1e6 : 0;
+  for (int j = 0; j < 3; j++)
+    for (int ng = 0; ng < 2; ng++) {
+      xlo[var_a(c, j, ng)] = 0;
+      xhi[var_a(c, j, ng)] = g->assist ? (isfinite(g->lim[j]) && g->lim[j] < 1e6 ? g->lim[j] : 1e6) : 0; /* 1 kN m: no limit, and a scale GLPK keeps accurate */
+      cc[var_a(c, j, ng)] = g->assist ? -(g->w[j] > 0 ? g->w[j] : 1e-9) : 0; /* maximise minus the weighted assist */
+    }
+  if (g->tie > 0) for (int i = 0; i < FC_NT; i++) cc[var_t(i)] -= g->tie / m->fmax[i];
   int row = 0;
   // the internal index of each element (-1 for input elements)
   int inner[FC_MAXE];
@@ -116,7 +121,14 @@ static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double
       else a[var_T(c, inner[e])] += r;
     }
     for (int q = 0; q < 3; q++) a[var_f(c, q)] = -c->J[q][j];
-    rlo[row] = rhi[row] = -s->tau_extra[j]; /* J^T f = tau(t, T) + the passive torques when asked */
+    /* J^T f = tau(t, T) + the passive torques when asked + the assist at MCP, PIP, DIP */
+    if (j >= 1) { a[var_a(c, j - 1, 0)] = 1; a[var_a(c, j - 1, 1)] = -1; }
+    rlo[row] = rhi[row] = -s->tau_extra[j];
+    if (j == FC_AB && g->ab_tol > 0) { /* the ab-ad balance may miss by ab_tol (a frame takes it) */
+      double tol = isfinite(g->ab_tol) && g->ab_tol < 1e6 ? g->ab_tol : 1e6;
+      rlo[row] -= tol; rhi[row] += tol;
+    }
+    if (s->torque_free) memset(a, 0, sizeof(double) * (size_t)n), rlo[row] = rhi[row] = 0; /* the pattern search of a torque-free set */
     row++;
   }
   if (g->effort) {
@@ -171,7 +183,7 @@ static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
   fc_kin k;
   fc_kin_eval(m, s->q, &k);
   memcpy(c->J, k.J, sizeof c->J);
-  c->ntot = FC_NT + m->nn + s->ni + 4;
+  c->ntot = FC_NT + m->nn + s->ni + NXTRA;
   /* rank of J: det(J J^T) against its scale */
   double A[3][3];
   for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) { double v = 0; for (int j = 0; j < FC_NJ; j++) v += k.J[a][j] * k.J[b][j]; A[a][b] = v; }
@@ -184,7 +196,7 @@ typedef struct { lpctx *c; fc_static_set *s; int assign[FC_MAXE]; int err; } dfs
 
 static void dfs(dfs_t *D, int k) {
   if (D->err) return;
-  double x[FC_NT + FC_MAXN + FC_MAXE + 4];
+  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
   D->s->lps++;
   int st = solve_assign(D->c, D->assign, NULL, 0, NULL, x);
   if (st == FC_LP_INFEASIBLE) return;
@@ -201,13 +213,14 @@ static void dfs(dfs_t *D, int k) {
 }
 
 int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s) {
-  return fc_static_prepare_tau(m, q, tlo, thi, NULL, s);
+  return fc_static_prepare_tau(m, q, tlo, thi, NULL, 0, s);
 }
 
 int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
-                          const double tau_extra[FC_NJ], fc_static_set *s) {
+                          const double tau_extra[FC_NJ], int torque_free, fc_static_set *s) {
   memset(s, 0, sizeof *s);
   if (tau_extra) memcpy(s->tau_extra, tau_extra, sizeof s->tau_extra);
+  s->torque_free = torque_free;
   memcpy(s->q, q, sizeof s->q);
   memcpy(s->tlo, tlo, sizeof s->tlo);
   memcpy(s->thi, thi, sizeof s->thi);
@@ -221,6 +234,7 @@ int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double
   if (!s->pat) return -1;
   dfs_t D = {&c, s, {0}, 0};
   dfs(&D, 0);
+  s->torque_free = 0; /* the search is done: the LPs over the patterns keep their torque rows */
   if (D.err) { free(s->pat); s->pat = NULL; s->npat = 0; return -1; }
   return 0;
 }
@@ -236,7 +250,7 @@ int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], 
   lpctx c;
   if (ctx_init(&c, m, s)) return -1;
   int found = 0;
-  double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + 4], xb[FC_NT + FC_MAXN + FC_MAXE + 4];
+  double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
   unsigned bp = 0;
   for (int p = 0; p < s->npat; p++) {
     int assign[FC_MAXE];
@@ -257,28 +271,42 @@ int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], 
   return 0;
 }
 
-int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val, double t[FC_NT],
-                         unsigned *pattern) {
+int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_goal *g, double *val, double t[FC_NT], double a[3],
+                    double f[3], unsigned *pattern) {
   lpctx c;
   if (ctx_init(&c, m, s)) return -1;
-  lpgoal g = {NULL, 0, target, which ? 2 : 1};
   int found = 0;
-  double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + 4], xb[FC_NT + FC_MAXN + FC_MAXE + 4];
+  double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
   unsigned bp = 0;
   for (int p = 0; p < s->npat; p++) {
     int assign[FC_MAXE];
     for (int i = 0; i < s->ni; i++) assign[i] = (s->pat[p] >> i) & 1u ? 2 : 1;
     double v;
-    int st = solve_goal(&c, assign, &g, &v, x);
+    int st = solve_goal(&c, assign, g, &v, x);
     if (st == FC_LP_INFEASIBLE) continue;
     if (st != FC_LP_OPTIMAL) return -1;
+    /* ties within rounding keep the first pattern: the order is the search's, deterministic */
     if (!found || v > best + 1e-9 * (1 + fabs(best))) { best = v; bp = s->pat[p]; memcpy(xb, x, sizeof x); found = 1; }
   }
   if (!found) return 1;
-  *val = -best;
+  if (g->strict && best <= 1e-3) return 1;
+  *val = best;
   if (t) memcpy(t, xb, sizeof(double) * FC_NT);
+  if (a) for (int j = 0; j < 3; j++) a[j] = xb[var_a(&c, j, 0)] - xb[var_a(&c, j, 1)];
+  if (f) for (int k = 0; k < 3; k++) f[k] = xb[var_f(&c, k)];
   if (pattern) *pattern = bp;
   return 0;
+}
+
+int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val, double t[FC_NT],
+                         unsigned *pattern) {
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  g.target = target;
+  g.effort = which ? 2 : 1;
+  int st = fc_static_solve(m, s, &g, val, t, NULL, NULL, pattern);
+  if (st == 0) *val = -*val;
+  return st;
 }
 
 int fc_static_strict(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], int k,

@@ -24,16 +24,37 @@ typedef struct {
   int lps;                      /* LPs solved to find them */
   int rank_ok;                  /* J has rank 3 (the set exists) */
   double tau_extra[FC_NJ];      /* torques added to the tendons' (the passive joint torques), N mm */
+  int torque_free;              /* during the search only: patterns reachable whatever the torque balance */
 } fc_static_set;
 
 /* the feasible patterns at a posture for a tension box: 0, -1 (out of memory or LP error), -2
    (J has rank 2: no static set at this posture) */
 int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s);
 /* the same with torques added to the tendons' at every point (J^T f = tau(t) + tau_extra: the
-   passive joint torques of the posture); tau_extra NULL for none */
+   passive joint torques of the posture; tau_extra NULL for none). torque_free: keep every pattern
+   the box reaches whatever the torque balance, for LPs that relax it (assist torques, an ab-ad
+   tolerance) */
 int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
-                          const double tau_extra[FC_NJ], fc_static_set *s);
+                          const double tau_extra[FC_NJ], int torque_free, fc_static_set *s);
 void fc_static_free(fc_static_set *s);
+
+/* one LP family over the set, the best over the patterns: maximise d . f (strict: f parallel to
+   d; d NULL: no force term), with f fixed at target when given, minus the effort (1: sum t/fmax,
+   2: the largest t/fmax), minus sum_j w_j |a_j| for assist torques a at MCP, PIP, DIP (|a_j| <=
+   lim_j) when assist, minus tie * sum t/fmax; the ab-ad balance within ab_tol (N mm, 0 exact).
+   0 optimal (*val the objective; t, a, f, *pattern when not NULL), 1 infeasible, -1 error. */
+typedef struct {
+  const double *d;
+  int strict;
+  const double *target;
+  int effort;
+  int assist;
+  double w[3], lim[3];
+  double ab_tol;
+  double tie;
+} fc_static_goal;
+int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_goal *g, double *val, double t[FC_NT], double a[3],
+                    double f[3], unsigned *pattern);
 
 /* tensions giving the fingertip force target (base frame) with the least effort over the set:
    which 0 minimises sum t_i/fmax_i, 1 the largest t_i/fmax_i. 0 optimal (*val the effort), 1

@@ -1,5 +1,7 @@
-/* fc_lp.c: the GLPK adapter: builds the problem, runs the primal simplex (presolve on, terminal
- * output off), and maps GLPK's status onto fc_lp's. */
+/* fc_lp.c: the GLPK adapter: builds the problem, runs the primal simplex (terminal output off, an
+ * iteration limit, no presolve: GLPK's presolver loses digits, up to 1e-4 N in a static set's
+ * support points, where the plain simplex keeps them to 1e-10; a problem it wanders in is retried scaled with the dual simplex,
+ * then in exact arithmetic), and maps GLPK's status onto fc_lp's. */
 #include "fc_lp.h"
 
 #include <stdlib.h>
@@ -33,8 +35,22 @@ static int lp_solve(const fc_lp *p, double *x, double *obj) {
   glp_smcp parm;
   glp_init_smcp(&parm);
   parm.msg_lev = GLP_MSG_OFF;
-  parm.presolve = GLP_ON;
+  parm.presolve = GLP_OFF;
+  parm.it_lim = 50000;
   int r = glp_simplex(lp, &parm);
+  if (r == GLP_EITLIM || r == GLP_ESING || r == GLP_ECOND || r == GLP_EFAIL) {
+    /* a badly scaled or degenerate problem the primal simplex wanders in: scaled, from a fresh
+       basis, by the dual simplex, then, if that fails too, in exact rational arithmetic */
+    glp_scale_prob(lp, GLP_SF_AUTO);
+    glp_adv_basis(lp, 0);
+    parm.presolve = GLP_OFF;
+    parm.meth = GLP_DUALP;
+    r = glp_simplex(lp, &parm);
+    if (r != 0 || (glp_get_status(lp) != GLP_OPT && glp_get_status(lp) != GLP_NOFEAS && glp_get_status(lp) != GLP_UNBND)) {
+      glp_std_basis(lp);
+      r = glp_exact(lp, &parm);
+    }
+  }
   int status;
   if (r == GLP_ENOPFS || r == GLP_ENODFS) status = r == GLP_ENOPFS ? FC_LP_INFEASIBLE : FC_LP_UNBOUNDED;
   else if (r != 0) status = FC_LP_ERROR;

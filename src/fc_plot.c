@@ -48,6 +48,21 @@ void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int e
   pllab(xl, yl, title);
 }
 
+void fc_plot_panel_rows(fc_plot *p, double x0, double x1, int n, const char *const *labels, double left, const char *xl, const char *title) {
+  (void)p;
+  plcol0(FC_C_BLACK);
+  plwidth(1);
+  plschr(0, 0.75);
+  pladv(0);
+  plvpor(left, 0.97, 0.10, 0.90);
+  double y0 = 0.3, y1 = n + 0.7;
+  plwind(x0, x1, y0, y1);
+  plbox("bcgnst", 0, 0, "bc", 0, 0);
+  plmtex("b", 3.0, 0.5 - 0.5 * left / (0.97 - left), 0.5, xl); /* centred on the page: the labels take the left */
+  plmtex("t", 1.5, 0.5, 0.5, title);
+  for (int k = 0; k < n; k++) plmtex("lv", 0.8, ((n - k) - y0) / (y1 - y0), 1.0, labels[k]);
+}
+
 void fc_plot_blank_panel(fc_plot *p, const char *title) {
   (void)p;
   plcol0(FC_C_BLACK);

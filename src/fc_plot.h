@@ -19,6 +19,10 @@ int fc_plot_begin(fc_plot *p, int w, int h, int nx, int ny);
    the aspect ratio 1 */
 void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xlabel,
                    const char *ylabel, const char *title);
+/* a one-panel plot of n labelled rows (row k at y = n - k, top first): x axis with grid, the
+   labels in the left margin (a fraction left of the width), no y axis */
+void fc_plot_panel_rows(fc_plot *p, double x0, double x1, int n, const char *const *labels, double left, const char *xlabel,
+                        const char *title);
 /* start the next panel with no axes, world coordinates 0..1: legends and text */
 void fc_plot_blank_panel(fc_plot *p, const char *title);
 void fc_plot_points(fc_plot *p, int n, const double *x, const double *y, int color, double size);

@@ -4,6 +4,8 @@
 #include "fc_test.h"
 
 #include "fc_design.h"
+#include "fc_kin.h"
+#include "fc_static.h"
 #include "fc_io.h"
 
 #define ERRF "/tmp/fc_design_err.txt"
@@ -65,6 +67,67 @@ static void test_design_known_answer(void **u) {
 }
 
 /* ---- design from the command line: the worked example; an infeasible limit; bad input */
+/* ---- the design's LPs are exact over the slack patterns: the capacity equals the exact static
+   set's strict maximum along the force, and the assist with the LP's tensions is a network
+   state (J^T f = tau(t) + assist at MCP, PIP, DIP, the network solved locked with those tensions) */
+static void test_design_exact(void **u) {
+  (void)u;
+  fc_model m;
+  load_builtin(&m, "human");
+  fc_design_in *d = calloc(1, sizeof *d);
+  fc_design_out *r = calloc(1, sizeof *r);
+  snprintf(d->name, sizeof d->name, "x");
+  for (int t = 0; t < FC_NT; t++) d->frac[t] = 1;
+  d->frac[FC_LUM] = d->frac[FC_DI] = d->frac[FC_PI] = 0;
+  for (int j = 0; j < 3; j++) { d->w[j] = 1; d->lim[j] = INFINITY; }
+  d->ab_held = 1;
+  d->np = 1;
+  snprintf(d->pname[0], sizeof d->pname[0], "0,45,45,10");
+  double q[FC_NJ] = {0, 45 * DEG, 45 * DEG, 10 * DEG};
+  memcpy(d->q[0], q, sizeof q);
+  fc_kin k;
+  fc_kin_eval(&m, q, &k);
+  double pal[3];
+  fc_strict_direction(k.R, 0, pal);
+  d->nf[0] = 1;
+  for (int c = 0; c < 3; c++) d->f[0][0][c] = 20 * pal[c];
+  char err[512];
+  assert_int_equal(fc_design_run(&m, d, r, err, sizeof err), 0);
+  assert_true(r->exact[0]);
+  const fc_design_force *x = &r->fr[0][0];
+  assert_true(x->assist_ok);
+  /* the capacity is the exact strict palmar maximum of the same tension box (ab-ad on the frame:
+     the ab-ad row free, so compare with a set whose ab-ad torque is balanced by anything) */
+  double lo[FC_NT], hi[FC_NT];
+  for (int t = 0; t < FC_NT; t++) { lo[t] = m.fmin; hi[t] = d->frac[t] > 0 ? m.fmax[t] : m.fmin; }
+  fc_static_set ss;
+  assert_int_equal(fc_static_prepare_tau(&m, q, lo, hi, NULL, 1, &ss), 0);
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  g.d = pal; g.strict = 1; g.ab_tol = INFINITY;
+  double cap;
+  assert_int_equal(fc_static_solve(&m, &ss, &g, &cap, NULL, NULL, NULL, NULL), 0);
+  fc_static_free(&ss);
+  if (fabs(cap - x->capacity) > 1e-6 * (1 + cap)) fail_msg("capacity %.9g, exact strict maximum %.9g", x->capacity, cap);
+  assert_true(x->capacity < 20); /* the finger alone falls short: assist is needed */
+  /* the LP's tensions and assist hold the force as the network's own state */
+  fc_load ld;
+  fc_load_init(&m, &ld);
+  memcpy(ld.q_ref, q, sizeof ld.q_ref);
+  for (int t = 0; t < FC_NT; t++) ld.in[t] = (fc_input){FC_IN_WEIGHT, x->t[t]};
+  fc_load_prepare(&m, &ld);
+  fc_state st;
+  assert_int_equal(fc_solve(&m, &ld, 1, &st), FC_CONVERGED);
+  for (int j = 1; j < FC_NJ; j++) {
+    double jf = 0;
+    for (int c = 0; c < 3; c++) jf += k.J[c][j] * d->f[0][0][c];
+    double rhs = st.net.tau_tendon[j] + x->assist[j - 1];
+    if (fabs(jf - rhs) > 1e-6 * (1 + fabs(jf))) fail_msg("joint %d: J^T f %.9g, tendons + assist %.9g", j, jf, rhs);
+  }
+  free(d); free(r);
+  fc_model_free(&m);
+}
+
 static void test_design_cli(void **u) {
   (void)u;
   char d[128], args[500], p[300];
@@ -93,7 +156,7 @@ static void test_design_cli(void **u) {
 }
 
 int test_design_group(int *n) {
-  const struct CMUnitTest t[] = {cmocka_unit_test(test_design_known_answer), cmocka_unit_test(test_design_cli)};
+  const struct CMUnitTest t[] = {cmocka_unit_test(test_design_known_answer), cmocka_unit_test(test_design_exact), cmocka_unit_test(test_design_cli)};
   *n = FC_N(t);
   return cmocka_run_group_tests_name("design", t, NULL, NULL);
 }
