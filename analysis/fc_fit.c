@@ -2,9 +2,9 @@
  * a global phase (NLopt CRS2-LM, seeded) and a local phase (GSL's trust-region Levenberg-Marquardt
  * in the variables u with p = c + h sin u, which keeps p inside its bounds), the Gauss-Newton
  * covariance and the data's identifiability from the Jacobian at the optimum, and
- * cross-validation by refitting without each fold. Jacobians are central differences of the
- * residuals (each row's prediction is a converged steady state, or an LP optimum for maximal
- * forces). */
+ * cross-validation by refitting without each fold. Jacobians: the steady-state rows by the
+ * implicit function theorem (fc_fit_predict_grad), LP maxima and excursions by central
+ * differences of the residuals (all by differences when a plain parameter is also a group's). */
 #include "fc_fit.h"
 
 #include <math.h>
@@ -33,6 +33,7 @@ typedef struct {
   int evals;
   /* local phase */
   double c[FC_FIT_MAXP], h[FC_FIT_MAXP];
+  int ift;             /* Jacobians by the implicit function theorem where the rows allow */
 } fitctx;
 
 static double sqr(double x) { return x * x; }
@@ -78,7 +79,7 @@ static double global_fn(int n, const double *x, void *u) {
 }
 
 /* central differences of the residuals in p (one-sided at a bound): J (nres x np, row-major) */
-static void jacobian(fitctx *c, const double *p, double *J) {
+static void jacobian_fd(fitctx *c, const double *p, double *J) {
   const int n = c->nres, np = c->np;
   double *rp = malloc(sizeof(double) * (size_t)n * 2), *rm = rp + n;
   double q[FC_FIT_MAXP];
@@ -94,6 +95,116 @@ static void jacobian(fitctx *c, const double *p, double *J) {
     for (int i = 0; i < n; i++) J[i * np + k] = (rp[i] - rm[i]) / (b - a);
   }
   free(rp);
+}
+
+/* a plain free parameter that is also a group's member makes the model's value a product of two
+   free parameters: the derivatives are then taken by differences */
+static int ift_usable(const fc_fitspec *s) {
+  for (int k = 0; k < s->npar; k++) {
+    const fc_fitpar *a = &s->par[k];
+    if (a->kind == FC_P_GROUP) continue;
+    for (int g = 0; g < s->npar; g++) {
+      const fc_fitpar *b = &s->par[g];
+      if (b->kind != FC_P_GROUP) continue;
+      for (int i = 0; i < b->nmem; i++)
+        if (b->mem_el[i] == a->el && b->mem_joint[i] == a->joint && b->mem_idx[i] == a->idx &&
+            (b->mem_kind[i] == a->kind || (a->el >= 0 && a->joint >= 0 && b->mem_el[i] >= 0))) return 0;
+    }
+  }
+  return 1;
+}
+
+/* the steady-state rows by the implicit function theorem, the others (LP maxima, excursions) by
+   central differences of their own predictions */
+static int jacobian_ift(fitctx *c, const double *p, double *J) {
+  const fc_fitspec *s = c->s;
+  const int np = c->np, n = c->nres;
+  fc_model m;
+  char err[300];
+  if (fc_fitpar_apply(c->base, s->par, np, p, &m, err, sizeof err)) return -1;
+  memset(J, 0, sizeof(double) * (size_t)n * (size_t)np);
+  int nfd = 0, bad = 0;
+  for (int r = 0; r < s->nrow; r++) if (!fc_fit_row_has_grad(s, r) && !(c->active && !c->active[r])) nfd++;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(s->threads > 0 ? s->threads : 1) reduction(+ : bad)
+  for (int r = 0; r < s->nrow; r++) {
+    if (!fc_fit_row_has_grad(s, r) || (c->active && !c->active[r])) continue;
+    const fc_fitrow *row = &s->row[r];
+    double out[FC_ROW_MAXV], d[FC_ROW_MAXV * FC_FIT_MAXP];
+    int rc = fc_fit_predict_grad(&m, s, r, p, out, d);
+    if (rc == 1) { bad++; continue; }
+    if (rc < 0) continue; /* no steady state: the residual is the constant FAIL_RES */
+    double w = sqrt(s->set[row->set].weight);
+    for (int v = 0; v < row->nv; v++)
+      for (int k = 0; k < np; k++) J[(c->off[r] + v) * np + k] = w * d[v * np + k] / row->sd[v];
+  }
+  fc_model_free(&m);
+  if (bad) return -1;
+  if (nfd) {
+    /* the other rows: a spec of just them, differenced */
+    fc_fitspec sub = *s;
+    sub.row = malloc(sizeof(fc_fitrow) * (size_t)nfd);
+    int *map = malloc(sizeof(int) * (size_t)nfd), *sub_off = malloc(sizeof(int) * (size_t)nfd), nv = 0;
+    if (!sub.row || !map || !sub_off) { free(sub.row); free(map); free(sub_off); return -1; }
+    sub.nrow = 0;
+    for (int r = 0; r < s->nrow; r++)
+      if (!fc_fit_row_has_grad(s, r) && !(c->active && !c->active[r])) { map[sub.nrow] = r; sub_off[sub.nrow] = nv; nv += s->row[r].nv; sub.row[sub.nrow++] = s->row[r]; }
+    double *pp = malloc(sizeof(double) * (size_t)nv * 2);
+    int *okp = malloc(sizeof(int) * (size_t)nfd * 2);
+    double q[FC_FIT_MAXP];
+    int fail = !pp || !okp;
+    for (int k = 0; k < np && !fail; k++) {
+      const fc_fitpar *pk = &s->par[k];
+      double h = 1e-5 * fmax(fabs(p[k]), 1e-2 * (pk->hi - pk->lo));
+      double a = p[k] - h, b = p[k] + h;
+      if (a < pk->lo) a = p[k];
+      if (b > pk->hi) b = p[k];
+      memcpy(q, p, sizeof(double) * (size_t)np);
+      for (int side = 0; side < 2 && !fail; side++) {
+        q[k] = side ? a : b;
+        fc_model mm;
+        if (fc_fitpar_apply(c->base, s->par, np, q, &mm, err, sizeof err)) { fail = 1; break; }
+        fc_fit_predict(&mm, &sub, pp + side * nv, okp + side * nfd);
+        fc_model_free(&mm);
+      }
+      for (int i = 0; i < sub.nrow && !fail; i++) {
+        const fc_fitrow *row = &sub.row[i];
+        double w = sqrt(s->set[row->set].weight);
+        for (int v = 0; v < row->nv; v++) {
+          double rp = okp[i] ? w * (pp[sub_off[i] + v] - row->y[v]) / row->sd[v] : FAIL_RES;
+          double rm = okp[nfd + i] ? w * (pp[nv + sub_off[i] + v] - row->y[v]) / row->sd[v] : FAIL_RES;
+          J[(c->off[map[i]] + v) * np + k] = (rp - rm) / (b - a);
+        }
+      }
+    }
+    free(pp); free(okp); free(sub.row); free(map); free(sub_off);
+    if (fail) return -1;
+  }
+  for (int k = 0; k < np; k++) J[(c->nv + k) * np + k] = s->par[k].has_prior ? 1 / s->par[k].sd : 0;
+  return 0;
+}
+
+static void jacobian(fitctx *c, const double *p, double *J) {
+  if (c->ift && jacobian_ift(c, p, J) == 0) return;
+  jacobian_fd(c, p, J);
+}
+
+int fc_fit_jacobian(const fc_model *base, const fc_fitspec *s, const double *p, int ift, double *J) {
+  fitctx c;
+  memset(&c, 0, sizeof c);
+  c.base = base; c.s = s;
+  c.np = s->npar;
+  c.nv = fc_fit_nvalues(s);
+  c.nres = c.nv + c.np;
+  c.off = malloc(sizeof(int) * (size_t)s->nrow);
+  c.pred = malloc(sizeof(double) * (size_t)c.nv);
+  c.ok = malloc(sizeof(int) * (size_t)s->nrow);
+  if (!c.off || !c.pred || !c.ok) { free(c.off); free(c.pred); free(c.ok); return -1; }
+  for (int i = 0, o = 0; i < s->nrow; i++) { c.off[i] = o; o += s->row[i].nv; }
+  int rc = 0;
+  if (ift) { c.ift = ift_usable(s); rc = c.ift ? jacobian_ift(&c, p, J) : -1; }
+  else jacobian_fd(&c, p, J);
+  free(c.off); free(c.pred); free(c.ok);
+  return rc;
 }
 
 /* ------------------------------------------------------------------ local phase (GSL) */
@@ -270,6 +381,8 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
   const int nv = fc_fit_nvalues(s), np = s->npar;
   fitctx c = {0};
   c.base = base; c.s = s; c.nv = nv; c.np = np; c.nres = nv + np;
+  c.ift = ift_usable(s);
+  r->ift = c.ift;
   c.off = malloc(sizeof(int) * (size_t)s->nrow);
   c.pred = malloc(sizeof(double) * (size_t)nv);
   c.ok = malloc(sizeof(int) * (size_t)s->nrow);

@@ -137,6 +137,16 @@ void fc_fitspec_free(fc_fitspec *s);
 /* predictions of every row for the model m: pred[nv per row, packed in row order]; ok[r] = 0
    where a solve did not converge or a maximum is infeasible. Returns the count of failures. */
 int fc_fit_predict(const fc_model *m, const fc_fitspec *s, double *pred, int *ok);
+/* rows whose prediction is a steady state (tipforce, angles, tension) have derivatives by the
+   implicit function theorem: fc_fit_predict_grad gives row's values out[nv] and d[nv x np]
+   (per unit of each free parameter at the values p the model m was made with). 0, 1 (no
+   derivative there: a singular equilibrium or another kind), -1 (no steady state). */
+int fc_fit_row_has_grad(const fc_fitspec *s, int row);
+int fc_fit_predict_grad(const fc_model *m, const fc_fitspec *s, int row, const double *p, double *out, double *d);
+/* the Jacobian of the scaled residuals (data values, then one prior row per parameter) at p:
+   ift != 0 takes the steady-state rows' derivatives from fc_fit_predict_grad and central
+   differences for the rest (LP maxima, excursions); ift == 0 central differences for all */
+int fc_fit_jacobian(const fc_model *base, const fc_fitspec *s, const double *p, int ift, double *J);
 /* number of residual values (data only) */
 int fc_fit_nvalues(const fc_fitspec *s);
 
@@ -154,6 +164,7 @@ typedef struct {
   double cost0, cost;        /* S at the start and at the optimum */
   double chi2_data;          /* data part at the optimum */
   int global_evals, local_iters;
+  int ift;                   /* the local phase's Jacobians by the implicit function theorem (steady-state rows) */
   double *pred0, *pred;      /* nv: base model and fitted predictions */
   int *ok0, *ok;             /* per row */
   /* cross-validation */

@@ -300,12 +300,18 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     fprintf(f, "| %s | %s | `%s` | %d | %d | %g | %s | %016llx |\n", d->name, fc_dkind_name[d->kind], d->file, nr, nv, d->weight, setup, (unsigned long long)d->checksum);
   }
   fprintf(f, "\nThe fit minimises S = sum w ((prediction - measured) / sd)^2 + sum ((p - prior mean) / prior sd)^2 over the box of bounds: "
-             "a global phase (NLopt CRS2-LM, %d evaluations, seeded %ld), then a local one (GSL trust-region Levenberg-Marquardt, %d "
-             "iterations, in variables that keep every parameter inside its bounds). Jacobians are central differences of the "
-             "residuals; each prediction is a converged steady state (maximal forces: the best LP optimum over the network's slack "
+             "a global phase (NLopt CRS2-LM, %d evaluations, seeded %ld), then a local one (GSL trust-region Levenberg-Marquardt, in "
+             "variables that keep every parameter inside its bounds). %s %d local iterations. "
+             "Each prediction is a converged steady state (maximal forces: the best LP optimum over the network's slack "
              "patterns). Standard errors are the Gauss-Newton covariance at the optimum (data and priors); a parameter is **not "
              "determined by the data** when the data alone would pin it down less well than its prior spread (its standard error from the data rows alone, with directions the data do not see at all (singular value below 1e-10 of the largest) counted as infinite for every parameter loading on them by more than 0.1, exceeds its prior SD).\n\n",
-          r->global_evals, s->seed, r->local_iters);
+          r->global_evals, s->seed,
+          r->ift ? "Jacobians: the steady-state rows (fingertip forces, angles, tensions) by the implicit function theorem on the "
+                   "equilibrium (the exact Hessian with the active limits; docs/model.md section 9), the maximal forces (LP optima, "
+                   "piecewise linear in the parameters) and excursions by central differences of the residuals."
+                 : "Jacobians are central differences of the residuals (a free parameter is also a group's member, so the "
+                   "model's value is a product of two free parameters).",
+          r->local_iters);
   char aicc[64];
   if (isfinite(r->aicc)) snprintf(aicc, sizeof aicc, "AICc %.4g", r->aicc);
   else snprintf(aicc, sizeof aicc, "AICc undefined (needs more values than free parameters + 1)");

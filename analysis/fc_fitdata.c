@@ -21,6 +21,7 @@
 #include "fc_forces.h"
 #include "fc_ini.h"
 #include "fc_job.h"
+#include "fc_sens.h"
 #include "fc_kin.h"
 #include "fc_posture.h"
 #include "fc_solve.h"
@@ -800,6 +801,118 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
   }
   }
   return -1;
+}
+
+/* ---- predictions with their parameter derivatives, by the implicit function theorem */
+
+int fc_fit_row_has_grad(const fc_fitspec *s, int row) {
+  fc_dkind k = s->set[s->row[row].set].kind;
+  return k == FC_DK_TIPFORCE || k == FC_DK_ANGLES || k == FC_DK_TENSION;
+}
+
+/* d quantity / dp from element tension derivatives dT (the same rule as quantity_of) */
+static double dquantity(const fc_model *m, const double *dT, const char *q) {
+  int prox = !strcmp(q, "proximal"), term = !strcmp(q, "terminal");
+  if (prox || term) {
+    double s = 0;
+    for (int k = 0; k < m->ne; k++) {
+      const fc_element *el = &m->el[k];
+      if (el->from.kind != FC_END_NODE || el->to.kind != FC_END_BONE) continue;
+      if ((prox && el->to.idx == 1) || (term && el->to.idx == 2)) s += dT[k];
+    }
+    return s;
+  }
+  int e = fc_element_index(m, q);
+  return e >= 0 ? dT[e] : NAN;
+}
+
+int fc_fit_predict_grad(const fc_model *m, const fc_fitspec *s, int row, const double *p, double *out, double *d) {
+  const fc_fitrow *r = &s->row[row];
+  const fc_fitset *ds = &s->set[r->set];
+  const int np = s->npar;
+  double conv[FC_FIT_MAXP];
+  for (int k = 0; k < np; k++) conv[k] = (s->par[k].kind == FC_P_CROSS_SCALE || s->par[k].kind == FC_P_GROUP) ? 1 / p[k] : 1;
+  fc_sens_ws *ws = fc_sens_alloc(m);
+  fc_sens *S1 = malloc(sizeof *S1), *S0 = malloc(sizeof *S0);
+  int rc = -1;
+  char err[200];
+  if (!ws || !S1 || !S0) goto done;
+  fc_load ld, l0;
+  fc_state st, s0;
+  switch (ds->kind) {
+  case FC_DK_TIPFORCE: {
+    fc_load_init(m, &ld);
+    memcpy(ld.q_ref, r->q, sizeof ld.q_ref);
+    memcpy(ld.q_rest, r->q, sizeof ld.q_rest);
+    ld.contact = ds->contact;
+    memcpy(ld.in, r->in, sizeof ld.in);
+    fc_load_prepare(m, &ld);
+    if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) goto done;
+    /* the tare: the unloaded state, every input at the floor (the load's own start) */
+    l0 = ld;
+    for (int t = 0; t < FC_NT; t++) l0.in[t] = (fc_input){FC_IN_FREE, 0};
+    if (fc_solve(m, &l0, 0, &s0) != FC_CONVERGED) goto done;
+    for (int a = 0; a < 3; a++) if (fabs(s0.f_base[a] - st.f0_base[a]) > 1e-7 * (1 + fabs(st.f0_base[a]))) { rc = 1; goto done; }
+    if (fc_sens_state(ws, &ld, 0, &st, s->par, np, S1, err, sizeof err) || fc_sens_state(ws, &l0, 0, &s0, s->par, np, S0, err, sizeof err)) { rc = 1; goto done; }
+    for (int a = 0; a < 3; a++) {
+      out[a] = ds->frame[3 * a] * st.ft_base[0] + ds->frame[3 * a + 1] * st.ft_base[1] + ds->frame[3 * a + 2] * st.ft_base[2];
+      for (int k = 0; k < np; k++) {
+        double v = 0;
+        for (int b = 0; b < 3; b++) v += ds->frame[3 * a + b] * (S1->dtip[k][b] - S0->dtip[k][b]);
+        d[a * np + k] = v * conv[k];
+      }
+    }
+    rc = 0;
+    break;
+  }
+  case FC_DK_ANGLES: {
+    fc_load_init(m, &l0);
+    memcpy(l0.q_ref, r->q, sizeof l0.q_ref);
+    fc_load_prepare(m, &l0);
+    if (fc_solve(m, &l0, 0, &s0) != FC_CONVERGED) goto done;
+    ld = l0;
+    memcpy(ld.in, r->in, sizeof ld.in);
+    if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) goto done;
+    if (fc_sens_state(ws, &ld, 0, &st, s->par, np, S1, err, sizeof err) || fc_sens_state(ws, &l0, 0, &s0, s->par, np, S0, err, sizeof err)) { rc = 1; goto done; }
+    for (int v = 0; v < r->nv; v++) {
+      int j = r->vjoint[v];
+      out[v] = r->vsign[v] * (st.v[j] - s0.v[j]) / DEG;
+      for (int k = 0; k < np; k++) d[v * np + k] = r->vsign[v] * (S1->dv[k][j] - S0->dv[k][j]) / DEG * conv[k];
+    }
+    rc = 0;
+    break;
+  }
+  case FC_DK_TENSION: {
+    fc_load_init(m, &ld);
+    memcpy(ld.q_ref, r->q, sizeof ld.q_ref);
+    memcpy(ld.in, r->in, sizeof ld.in);
+    fc_load_prepare(m, &ld);
+    if (fc_solve(m, &ld, 1, &st) != FC_CONVERGED) goto done;
+    if (fc_sens_state(ws, &ld, 1, &st, s->par, np, S1, err, sizeof err)) { rc = 1; goto done; }
+    const char *sl = strchr(r->quantity, '/');
+    if (sl) {
+      char a[32];
+      snprintf(a, sizeof a, "%.*s", (int)(sl - r->quantity), r->quantity);
+      double num = quantity_of(m, &st.net, a), den = quantity_of(m, &st.net, sl + 1);
+      if (!(fabs(den) > 1e-9)) goto done;
+      out[0] = num / den;
+      for (int k = 0; k < np; k++) {
+        double dn = dquantity(m, S1->dT[k], a), dd = dquantity(m, S1->dT[k], sl + 1);
+        d[k] = (dn * den - num * dd) / (den * den) * conv[k];
+      }
+    } else {
+      out[0] = quantity_of(m, &st.net, r->quantity);
+      for (int k = 0; k < np; k++) d[k] = dquantity(m, S1->dT[k], r->quantity) * conv[k];
+    }
+    rc = 0;
+    break;
+  }
+  default: rc = 1;
+  }
+done:
+  fc_sens_free(ws);
+  free(S1); free(S0);
+  return rc;
 }
 
 /* static maxima: one pattern search per set and posture serves all its directions */

@@ -27,17 +27,21 @@ void fc_sens_free(fc_sens_ws *ws) {
   free(ws);
 }
 
-/* what a parameter touches, saved before a perturbation and put back after it */
+/* what one plain parameter (an atom: a group's member, or the parameter itself) touches, saved
+   before a perturbation and put back after it */
 typedef struct {
+  fc_pkind kind;
+  int el, joint, idx;
   fc_cross cross;
   double K, kj, q0, fmax, seg, k_env, k_rot;
 } saved;
 
-static void save(const fc_model *m, const fc_fitpar *p, saved *s) {
-  if (p->el >= 0) { s->K = m->el[p->el].K; if (p->joint >= 0) s->cross = m->el[p->el].cross[p->joint]; }
-  if (p->joint >= 0) { s->kj = m->kj[p->joint]; s->q0 = m->q0[p->joint]; }
-  if (p->kind == FC_P_FMAX) s->fmax = m->fmax[p->idx];
-  if (p->kind == FC_P_SEGMENT) s->seg = m->seg[p->idx];
+static void save(const fc_model *m, fc_pkind kind, int el, int joint, int idx, saved *s) {
+  s->kind = kind; s->el = el; s->joint = joint; s->idx = idx;
+  if (el >= 0) { s->K = m->el[el].K; if (joint >= 0) s->cross = m->el[el].cross[joint]; }
+  if (joint >= 0) { s->kj = m->kj[joint]; s->q0 = m->q0[joint]; }
+  if (kind == FC_P_FMAX) s->fmax = m->fmax[idx];
+  if (kind == FC_P_SEGMENT) s->seg = m->seg[idx];
   s->k_env = m->k_env;
   s->k_rot = m->k_rot;
 }
@@ -46,52 +50,79 @@ static void reinterp(fc_cross *c) {
   if (c->form == FC_FORM_TABLE && c->interp) gsl_interp_init(c->interp, c->tab_q, c->tab_r, (size_t)c->ntab);
 }
 
-static void restore(fc_model *m, const fc_fitpar *p, const saved *s) {
-  if (p->el >= 0) {
-    m->el[p->el].K = s->K;
-    if (p->joint >= 0) {
-      void *ip = m->el[p->el].cross[p->joint].interp;
-      m->el[p->el].cross[p->joint] = s->cross;
-      m->el[p->el].cross[p->joint].interp = ip;
-      reinterp(&m->el[p->el].cross[p->joint]);
+static void restore(fc_model *m, const saved *s) {
+  if (s->el >= 0) {
+    m->el[s->el].K = s->K;
+    if (s->joint >= 0) {
+      void *ip = m->el[s->el].cross[s->joint].interp;
+      m->el[s->el].cross[s->joint] = s->cross;
+      m->el[s->el].cross[s->joint].interp = ip;
+      reinterp(&m->el[s->el].cross[s->joint]);
     }
   }
-  if (p->joint >= 0) { m->kj[p->joint] = s->kj; m->q0[p->joint] = s->q0; }
-  if (p->kind == FC_P_FMAX) m->fmax[p->idx] = s->fmax;
-  if (p->kind == FC_P_SEGMENT) m->seg[p->idx] = s->seg;
+  if (s->joint >= 0) { m->kj[s->joint] = s->kj; m->q0[s->joint] = s->q0; }
+  if (s->kind == FC_P_FMAX) m->fmax[s->idx] = s->fmax;
+  if (s->kind == FC_P_SEGMENT) m->seg[s->idx] = s->seg;
   m->k_env = s->k_env;
   m->k_rot = s->k_rot;
 }
 
-/* the parameter's value set to base + d (a scale: 1 + d) */
-static void perturb(fc_model *m, const fc_fitpar *p, const saved *s, double d) {
-  switch (p->kind) {
-  case FC_P_ELEM_K: m->el[p->el].K = s->K + d; break;
-  case FC_P_CROSS0: m->el[p->el].cross[p->joint].p[0] = s->cross.p[0] + d; break;
-  case FC_P_CROSS1: m->el[p->el].cross[p->joint].p[1] = s->cross.p[1] + d; break;
-  case FC_P_CROSS_SCALE: {
-    fc_cross *c = &m->el[p->el].cross[p->joint];
-    fc_cross_scale(c, 1 + d);
-    reinterp(c);
-    break;
+/* the atom's value set to its saved value + d, or (rel: a group member, a scale) times 1 + d */
+static void perturb(fc_model *m, const saved *s, double d, int rel) {
+  if (rel || s->kind == FC_P_CROSS_SCALE) {
+    if (s->kind == FC_P_CROSS0 || s->kind == FC_P_CROSS1 || s->kind == FC_P_CROSS_SCALE) {
+      fc_cross *c = &m->el[s->el].cross[s->joint];
+      fc_cross_scale(c, 1 + d);
+      reinterp(c);
+      return;
+    }
+    switch (s->kind) {
+    case FC_P_ELEM_K: m->el[s->el].K = s->K * (1 + d); break;
+    case FC_P_JOINT_K: m->kj[s->joint] = s->kj * (1 + d); break;
+    case FC_P_FMAX: m->fmax[s->idx] = s->fmax * (1 + d); break;
+    case FC_P_SEGMENT: m->seg[s->idx] = s->seg * (1 + d); break;
+    case FC_P_KENV: m->k_env = s->k_env * (1 + d); break;
+    case FC_P_KROT: m->k_rot = s->k_rot * (1 + d); break;
+    default: break;
+    }
+    return;
   }
-  case FC_P_JOINT_K: m->kj[p->joint] = s->kj + d; break;
-  case FC_P_JOINT_REST: m->q0[p->joint] = s->q0 + d * DEG; break;
-  case FC_P_FMAX: m->fmax[p->idx] = s->fmax + d; break;
-  case FC_P_SEGMENT: m->seg[p->idx] = s->seg + d; break;
+  switch (s->kind) {
+  case FC_P_ELEM_K: m->el[s->el].K = s->K + d; break;
+  case FC_P_CROSS0: m->el[s->el].cross[s->joint].p[0] = s->cross.p[0] + d; break;
+  case FC_P_CROSS1: m->el[s->el].cross[s->joint].p[1] = s->cross.p[1] + d; break;
+  case FC_P_JOINT_K: m->kj[s->joint] = s->kj + d; break;
+  case FC_P_JOINT_REST: m->q0[s->joint] = s->q0 + d * DEG; break;
+  case FC_P_FMAX: m->fmax[s->idx] = s->fmax + d; break;
+  case FC_P_SEGMENT: m->seg[s->idx] = s->seg + d; break;
   case FC_P_KENV: m->k_env = s->k_env + d; break;
   case FC_P_KROT: m->k_rot = s->k_rot + d; break;
   default: break;
   }
 }
 
+/* a parameter's atoms: itself, or a group's members (each scaled) */
+typedef struct { int n, rel; saved a[FC_GROUP_MAX]; } atoms;
+
+static void atoms_save(const fc_model *m, const fc_fitpar *p, atoms *A) {
+  if (p->kind == FC_P_GROUP) {
+    A->n = p->nmem; A->rel = 1;
+    for (int i = 0; i < p->nmem; i++) save(m, p->mem_kind[i], p->mem_el[i], p->mem_joint[i], p->mem_idx[i], &A->a[i]);
+  } else { A->n = 1; A->rel = 0; save(m, p->kind, p->el, p->joint, p->idx, &A->a[0]); }
+}
+static void atoms_perturb(fc_model *m, const atoms *A, double d) { for (int i = 0; i < A->n; i++) perturb(m, &A->a[i], d, A->rel); }
+static void atoms_restore(fc_model *m, const atoms *A) { for (int i = A->n - 1; i >= 0; i--) restore(m, &A->a[i]); }
+
 /* the load for the perturbed model: what followed the base model follows it */
-static void follow(const fc_model *mp, const fc_fitpar *p, const saved *s, const fc_load *ld, fc_load *out) {
+static void follow(const fc_model *mp, const atoms *A, const fc_load *ld, fc_load *out) {
   *out = *ld;
-  if (p->kind == FC_P_JOINT_REST && ld->q_rest[p->joint] == s->q0) out->q_rest[p->joint] = mp->q0[p->joint];
-  if (p->kind == FC_P_JOINT_REST && ld->q_ref[p->joint] == s->q0) out->q_ref[p->joint] = mp->q0[p->joint];
-  if (p->kind == FC_P_KENV && ld->k_env == s->k_env) out->k_env = mp->k_env;
-  if (p->kind == FC_P_KROT && ld->k_rot == s->k_rot) out->k_rot = mp->k_rot;
+  for (int i = 0; i < A->n; i++) {
+    const saved *s = &A->a[i];
+    if (s->kind == FC_P_JOINT_REST && ld->q_rest[s->joint] == s->q0) out->q_rest[s->joint] = mp->q0[s->joint];
+    if (s->kind == FC_P_JOINT_REST && ld->q_ref[s->joint] == s->q0) out->q_ref[s->joint] = mp->q0[s->joint];
+    if (s->kind == FC_P_KENV && ld->k_env == s->k_env) out->k_env = mp->k_env;
+    if (s->kind == FC_P_KROT && ld->k_rot == s->k_rot) out->k_rot = mp->k_rot;
+  }
   fc_load_prepare(mp, out);
 }
 
@@ -108,22 +139,36 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
   double Gl[FC_FIT_MAXP * FC_MAXV], Dl[FC_FIT_MAXP * FC_MAXV];
   for (int k = 0; k < np; k++) {
     const fc_fitpar *p = &par[k];
-    if (p->kind == FC_P_GROUP) { snprintf(err, errsz, "%s: sensitivities are per plain parameter, not per group", p->name); return -1; }
-    saved s;
-    save(m, p, &s);
-    double base = p->kind == FC_P_CROSS_SCALE ? 1 : p->base;
+    atoms A;
+    atoms_save(m, p, &A);
+    /* a relative step for scales and groups (the derivative is per unit of 1 + d) */
+    double base = (p->kind == FC_P_CROSS_SCALE || p->kind == FC_P_GROUP) ? 1 : p->base;
+    if (!A.rel && p->kind != FC_P_CROSS_SCALE) {
+      /* the current value, not the base model's: the workspace may hold a fitted model */
+      switch (p->kind) {
+      case FC_P_ELEM_K: base = A.a[0].K; break;
+      case FC_P_CROSS0: base = A.a[0].cross.p[0]; break;
+      case FC_P_CROSS1: base = A.a[0].cross.p[1]; break;
+      case FC_P_JOINT_K: base = A.a[0].kj; break;
+      case FC_P_FMAX: base = A.a[0].fmax; break;
+      case FC_P_SEGMENT: base = A.a[0].seg; break;
+      case FC_P_KENV: base = A.a[0].k_env; break;
+      case FC_P_KROT: base = A.a[0].k_rot; break;
+      default: break;
+      }
+    }
     double h = 1e-6 * (fabs(base) > 1e-3 ? fabs(base) : 1e-3);
     if (p->kind == FC_P_JOINT_REST) h = 1e-4; /* deg */
     out->step[k] = h;
     double gp[FC_MAXV], gm[FC_MAXV];
     for (int sgn = 1; sgn >= -1; sgn -= 2) {
-      perturb(m, p, &s, sgn * h);
+      atoms_perturb(m, &A, sgn * h);
       fc_load lp;
-      follow(m, p, &s, ld, &lp);
+      follow(m, &A, ld, &lp);
       fc_drive dr;
       fc_drive_at(m, lp.in, 1, &dr);
       fc_net_energy(m, &lp, &dr, st->v, sgn > 0 ? gp : gm, NULL, NULL);
-      restore(m, p, &s);
+      atoms_restore(m, &A);
     }
     for (int i = 0; i < nv; i++) Gl[k * nv + i] = (gp[i] - gm[i]) / (2 * h);
   }
@@ -136,20 +181,20 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
   // derived quantities along the tangent (dv/dp, 1) of the solution path
   for (int k = 0; k < np; k++) {
     const fc_fitpar *p = &par[k];
-    saved s;
-    save(m, p, &s);
+    atoms A;
+    atoms_save(m, p, &A);
     double h = out->step[k];
     fc_netout o[2];
     for (int side = 0; side < 2; side++) {
       double sg = side ? -1 : 1, vt[FC_MAXV];
       for (int i = 0; i < nv; i++) vt[i] = st->v[i] + sg * h * Dl[k * nv + i];
-      perturb(m, p, &s, sg * h);
+      atoms_perturb(m, &A, sg * h);
       fc_load lp;
-      follow(m, p, &s, ld, &lp);
+      follow(m, &A, ld, &lp);
       fc_drive d;
       fc_drive_at(m, lp.in, 1, &d);
       fc_net_energy(m, &lp, &d, vt, NULL, NULL, &o[side]);
-      restore(m, p, &s);
+      atoms_restore(m, &A);
     }
     for (int i = 0; i < nv; i++) out->dv[k][i] = Dl[k * nv + i];
     for (int e = 0; e < m->ne; e++) out->dT[k][e] = (o[0].T[e] - o[1].T[e]) / (2 * h);

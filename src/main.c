@@ -374,7 +374,7 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
       if (nsp == FC_FIT_MAXP) { fc_model_free(m); return bad("--sens: at most 32 parameters%s%s", "", ""); }
       memset(&spar[nsp], 0, sizeof spar[nsp]);
       if (!strncmp(tok, "group.", 6) || fc_fitpar_resolve(m, tok, &spar[nsp], err, sizeof err)) {
-        if (!strncmp(tok, "group.", 6)) snprintf(err, sizeof err, "'%s': --sens takes plain parameter names, not groups", tok);
+        if (!strncmp(tok, "group.", 6)) snprintf(err, sizeof err, "'%s': --sens takes plain parameter names (a group is defined in a fit file)", tok);
         fc_model_free(m);
         return bad("--sens: %s%s", err, "");
       }

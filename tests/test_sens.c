@@ -131,6 +131,48 @@ static void test_sens_locked(void **u) {
   assert_true(moved >= 2);
 }
 
+/* the fit's Jacobian by the implicit function theorem equals central differences of full solves,
+   for the shipped fits (fingertip forces under a weld; angles of free fingers, maximal forces and
+   excursions, which are differenced either way), away from the base values and with a group */
+static void test_sens_fit_jacobian(void **u) {
+  (void)u;
+  const char *files[2] = {"../analysis/calibration/act-fit.ini", "../analysis/calibration/human-fit.ini"};
+  for (int fi = 0; fi < 2; fi++) {
+    fc_fitspec s;
+    fc_model b;
+    char err[1000];
+    assert_int_equal(fc_fit_load_all(files[fi], NULL, &s, &b, err, sizeof err), 0);
+    s.threads = 2;
+    int n = fc_fit_nvalues(&s) + s.npar, np = s.npar, ngrad = 0, ngroup = 0;
+    for (int r = 0; r < s.nrow; r++) ngrad += fc_fit_row_has_grad(&s, r);
+    for (int k = 0; k < np; k++) ngroup += s.par[k].kind == FC_P_GROUP;
+    assert_true(ngrad >= (fi == 0 ? 6 : 1)); /* the ACT forces; the cadaver extension angles */
+    double *J1 = malloc(sizeof(double) * (size_t)(n * np)), *J0 = malloc(sizeof(double) * (size_t)(n * np)), p[FC_FIT_MAXP];
+    for (int k = 0; k < np; k++) {
+      p[k] = s.par[k].base * (s.par[k].kind == FC_P_GROUP ? 1.1 : 1.05);
+      if (p[k] > s.par[k].hi) p[k] = s.par[k].hi;
+      if (p[k] < s.par[k].lo) p[k] = s.par[k].lo;
+    }
+    assert_int_equal(fc_fit_jacobian(&b, &s, p, 1, J1), 0);
+    assert_int_equal(fc_fit_jacobian(&b, &s, p, 0, J0), 0);
+    int nonzero = 0;
+    for (int k = 0; k < np; k++) {
+      double sc = 0;
+      for (int i = 0; i < n; i++) sc = fmax(sc, fabs(J0[i * np + k]));
+      for (int i = 0; i < n; i++) {
+        if (fabs(J0[i * np + k]) > 1e-6 * sc) nonzero++;
+        if (fabs(J1[i * np + k] - J0[i * np + k]) > 1e-5 * sc + 1e-12)
+          fail_msg("%s: d residual %d / d %s: IFT %.9g, differences %.9g (column scale %.3g)", files[fi], i, s.par[k].name, J1[i * np + k], J0[i * np + k], sc);
+      }
+    }
+    assert_true(nonzero > np); /* the comparison is not between zeros */
+    if (fi == 0) assert_true(ngroup >= 1);
+    free(J1); free(J0);
+    fc_fitspec_free(&s);
+    fc_model_free(&b);
+  }
+}
+
 /* the command line: `solve --sens` prints the library's numbers; a bad name is refused */
 static void test_sens_cli(void **u) {
   (void)u;
@@ -162,13 +204,14 @@ static void test_sens_cli(void **u) {
   assert_int_equal(fc_run_cli("solve FDP=weight:10 --sens Q.dip", outf, errf), 2);
   assert_true(fc_file_has(errf, "'Q' is no element"));
   assert_int_equal(fc_run_cli("solve FDP=weight:10 --sens group.bands", outf, errf), 2);
-  assert_true(fc_file_has(errf, "not groups"));
+  assert_true(fc_file_has(errf, "plain parameter names"));
 }
 
 int test_sens_group(int *ntests) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_sens_free), cmocka_unit_test(test_sens_limited),
-      cmocka_unit_test(test_sens_contact), cmocka_unit_test(test_sens_locked), cmocka_unit_test(test_sens_cli)};
+      cmocka_unit_test(test_sens_contact), cmocka_unit_test(test_sens_locked), cmocka_unit_test(test_sens_fit_jacobian),
+      cmocka_unit_test(test_sens_cli)};
   *ntests = FC_N(t);
   return cmocka_run_group_tests_name("sens", t, NULL, NULL);
 }
