@@ -284,14 +284,9 @@ static int exact_support(const fc_model *m, const fc_static_set *ss, const doubl
    tau(t) the network locked at q with those tensions */
 static double ab_residual(const fc_model *m, const double q[FC_NJ], const double J[3][FC_NJ], const double f[3], const double t[FC_NT],
                           double tau_extra_ab) {
-  fc_load ld;
-  fc_load_init(m, &ld);
-  memcpy(ld.q_ref, q, sizeof ld.q_ref);
-  for (int i = 0; i < FC_NT; i++) ld.in[i] = (fc_input){FC_IN_WEIGHT, t[i]};
-  fc_load_prepare(m, &ld);
-  fc_state st;
-  if (fc_solve(m, &ld, 1, &st) != FC_CONVERGED) return NAN;
-  double res = -tau_extra_ab - st.net.tau_tendon[FC_AB];
+  double tau[FC_NJ];
+  if (fc_locked_torque(m, q, t, tau)) return NAN;
+  double res = -tau_extra_ab - tau[FC_AB];
   for (int c = 0; c < 3; c++) res += J[c][FC_AB] * f[c];
   return res;
 }

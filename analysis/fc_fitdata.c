@@ -720,39 +720,41 @@ static double quantity_of(const fc_model *m, const fc_netout *o, const char *q) 
   return e >= 0 ? o->T[e] : NAN;
 }
 
+/* the load of a steady-state row: tipforce in contact at its posture (joint springs resting
+   there); angles from its start (loaded: the row's inputs; unloaded: the defaults); tension at
+   its posture (solved locked) */
+static void row_load(const fc_model *m, const fc_fitspec *s, const fc_fitrow *r, int loaded, fc_load *ld) {
+  const fc_fitset *d = &s->set[r->set];
+  fc_load_init(m, ld);
+  memcpy(ld->q_ref, r->q, sizeof ld->q_ref);
+  if (d->kind == FC_DK_TIPFORCE) { memcpy(ld->q_rest, r->q, sizeof ld->q_rest); ld->contact = d->contact; }
+  if (loaded) memcpy(ld->in, r->in, sizeof ld->in);
+  fc_load_prepare(m, ld);
+}
+
 static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *r, double *out) {
   const fc_fitset *d = &s->set[r->set];
   fc_load ld;
   fc_state st;
   switch (d->kind) {
   case FC_DK_TIPFORCE: {
-    fc_load_init(m, &ld);
-    memcpy(ld.q_ref, r->q, sizeof ld.q_ref);
-    memcpy(ld.q_rest, r->q, sizeof ld.q_rest);
-    ld.contact = d->contact;
-    memcpy(ld.in, r->in, sizeof ld.in);
-    fc_load_prepare(m, &ld);
+    row_load(m, s, r, 1, &ld);
     if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) return -1;
     for (int a = 0; a < 3; a++) out[a] = d->frame[3 * a] * st.ft_base[0] + d->frame[3 * a + 1] * st.ft_base[1] + d->frame[3 * a + 2] * st.ft_base[2];
     return 0;
   }
   case FC_DK_ANGLES: {
     /* the change from the unloaded finger's steady state reached from the same start */
-    fc_load_init(m, &ld);
-    memcpy(ld.q_ref, r->q, sizeof ld.q_ref);
-    fc_load_prepare(m, &ld);
+    row_load(m, s, r, 0, &ld);
     fc_state s0;
     if (fc_solve(m, &ld, 0, &s0) != FC_CONVERGED) return -1;
-    memcpy(ld.in, r->in, sizeof ld.in);
+    row_load(m, s, r, 1, &ld);
     if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) return -1;
     for (int v = 0; v < r->nv; v++) out[v] = r->vsign[v] * (st.v[r->vjoint[v]] - s0.v[r->vjoint[v]]) / DEG;
     return 0;
   }
   case FC_DK_TENSION: {
-    fc_load_init(m, &ld);
-    memcpy(ld.q_ref, r->q, sizeof ld.q_ref);
-    memcpy(ld.in, r->in, sizeof ld.in);
-    fc_load_prepare(m, &ld);
+    row_load(m, s, r, 1, &ld);
     if (fc_solve(m, &ld, 1, &st) != FC_CONVERGED) return -1;
     const char *sl = strchr(r->quantity, '/');
     if (sl) {
@@ -841,12 +843,7 @@ int fc_fit_predict_grad(const fc_model *m, const fc_fitspec *s, int row, const d
   fc_state st, s0;
   switch (ds->kind) {
   case FC_DK_TIPFORCE: {
-    fc_load_init(m, &ld);
-    memcpy(ld.q_ref, r->q, sizeof ld.q_ref);
-    memcpy(ld.q_rest, r->q, sizeof ld.q_rest);
-    ld.contact = ds->contact;
-    memcpy(ld.in, r->in, sizeof ld.in);
-    fc_load_prepare(m, &ld);
+    row_load(m, s, r, 1, &ld);
     if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) goto done;
     /* the tare: the unloaded state, every input at the floor (the load's own start) */
     l0 = ld;
@@ -866,12 +863,9 @@ int fc_fit_predict_grad(const fc_model *m, const fc_fitspec *s, int row, const d
     break;
   }
   case FC_DK_ANGLES: {
-    fc_load_init(m, &l0);
-    memcpy(l0.q_ref, r->q, sizeof l0.q_ref);
-    fc_load_prepare(m, &l0);
+    row_load(m, s, r, 0, &l0);
     if (fc_solve(m, &l0, 0, &s0) != FC_CONVERGED) goto done;
-    ld = l0;
-    memcpy(ld.in, r->in, sizeof ld.in);
+    row_load(m, s, r, 1, &ld);
     if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) goto done;
     if (fc_sens_state(ws, &ld, 0, &st, s->par, np, S1, err, sizeof err) || fc_sens_state(ws, &l0, 0, &s0, s->par, np, S0, err, sizeof err)) { rc = 1; goto done; }
     for (int v = 0; v < r->nv; v++) {
@@ -883,10 +877,7 @@ int fc_fit_predict_grad(const fc_model *m, const fc_fitspec *s, int row, const d
     break;
   }
   case FC_DK_TENSION: {
-    fc_load_init(m, &ld);
-    memcpy(ld.q_ref, r->q, sizeof ld.q_ref);
-    memcpy(ld.in, r->in, sizeof ld.in);
-    fc_load_prepare(m, &ld);
+    row_load(m, s, r, 1, &ld);
     if (fc_solve(m, &ld, 1, &st) != FC_CONVERGED) goto done;
     if (fc_sens_state(ws, &ld, 1, &st, s->par, np, S1, err, sizeof err)) { rc = 1; goto done; }
     const char *sl = strchr(r->quantity, '/');

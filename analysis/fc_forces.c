@@ -27,7 +27,7 @@ void fc_forces_opts_default(const fc_model *m, fc_forces_opts *o) {
 /* ------------------------------------------------------------------ the full model */
 
 /* tendon torques of the extensor network locked at q under tensions t (N mm) */
-static int locked_tau(const fc_model *m, const double q[FC_NJ], const double t[FC_NT], double tau[FC_NJ]) {
+int fc_locked_torque(const fc_model *m, const double q[FC_NJ], const double t[FC_NT], double tau[FC_NJ]) {
   fc_load ld;
   fc_load_init(m, &ld);
   memcpy(ld.q_ref, q, sizeof ld.q_ref);
@@ -366,7 +366,7 @@ static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, c
   pinv_J(r->J, P);
   for (int v = 0; v < n; v++) {
     double tau[FC_NJ];
-    if (locked_tau(m, o->q, es->vtens + FC_NT * v, tau)) { es->check_dev = INFINITY; continue; }
+    if (fc_locked_torque(m, o->q, es->vtens + FC_NT * v, tau)) { es->check_dev = INFINITY; continue; }
     double fr[3] = {0, 0, 0}, dev = 0;
     for (int j = 0; j < FC_NJ; j++) tau[j] += r->ss.tau_extra[j];
     for (int c = 0; c < 3; c++) for (int j = 0; j < FC_NJ; j++) fr[c] += P[c][j] * tau[j];
@@ -402,17 +402,17 @@ int fc_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int pa
   memcpy(tm->R, k.R, sizeof tm->R);
   double t0[FC_NT], tau0[FC_NJ];
   for (int i = 0; i < FC_NT; i++) { t0[i] = t_lin; tm->tlo[i] = m->fmin; tm->thi[i] = m->fmax[i]; }
-  if (locked_tau(m, q, t0, tau0)) { snprintf(err, errsz, "the locked network did not converge at the linearisation point"); return -1; }
+  if (fc_locked_torque(m, q, t0, tau0)) { snprintf(err, errsz, "the locked network did not converge at the linearisation point"); return -1; }
   for (int i = 0; i < FC_NT; i++) {
     double t1[FC_NT], tau1[FC_NJ], h = 1e-3 * t_lin;
     memcpy(t1, t0, sizeof t1);
     t1[i] += h;
     /* a tendon whose tension cannot rise alone (a lumbrical that draws its force from the FDP
        tendon, at equal tensions) is differenced backward */
-    if (locked_tau(m, q, t1, tau1)) {
+    if (fc_locked_torque(m, q, t1, tau1)) {
       t1[i] = t0[i] - h;
       h = -h;
-      if (locked_tau(m, q, t1, tau1)) { snprintf(err, errsz, "the locked network did not converge"); return -1; }
+      if (fc_locked_torque(m, q, t1, tau1)) { snprintf(err, errsz, "the locked network did not converge"); return -1; }
     }
     for (int j = 0; j < FC_NJ; j++) tm->M[j][i] = (tau1[j] - tau0[j]) / h;
   }
@@ -456,7 +456,7 @@ static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, 
   // the network at every static vertex against the linear map (slack changes the sharing)
   for (int v = 0; v < r->stat.nverts; v++) {
     double tau[FC_NJ];
-    if (locked_tau(m, o->q, r->stat.vtens + FC_NT * v, tau)) continue;
+    if (fc_locked_torque(m, o->q, r->stat.vtens + FC_NT * v, tau)) continue;
     double dev = 0;
     for (int j = 0; j < FC_NJ; j++) {
       double lin = tau_off[j] - (o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0);

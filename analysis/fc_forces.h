@@ -101,6 +101,10 @@ typedef struct {
 } fc_tmap;
 int fc_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int passive, fc_tmap *tm, char *err, size_t errsz);
 
+/* the tendons' joint torques with the network locked at q and tensions t as hanging weights (the
+   network's own state): 0, or -1 when it does not converge */
+int fc_locked_torque(const fc_model *m, const double q[FC_NJ], const double t[FC_NT], double tau[FC_NJ]);
+
 /* the whole analysis at one posture; 0, or -1 with message */
 int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz);
 void fc_forces_free(fc_forces *r);

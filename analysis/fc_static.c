@@ -247,28 +247,11 @@ void fc_static_free(fc_static_set *s) {
 
 int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], int strict, double *val, double t[FC_NT],
                   unsigned *pattern, double f[3]) {
-  lpctx c;
-  if (ctx_init(&c, m, s)) return -1;
-  int found = 0;
-  double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
-  unsigned bp = 0;
-  for (int p = 0; p < s->npat; p++) {
-    int assign[FC_MAXE];
-    for (int i = 0; i < s->ni; i++) assign[i] = (s->pat[p] >> i) & 1u ? 2 : 1;
-    double v;
-    int st = solve_assign(&c, assign, d, strict, &v, x);
-    if (st == FC_LP_INFEASIBLE) continue;
-    if (st != FC_LP_OPTIMAL) return -1;
-    /* ties within rounding keep the first pattern: the order is the search's, deterministic */
-    if (!found || v > best + 1e-9 * (1 + fabs(best))) { best = v; bp = s->pat[p]; memcpy(xb, x, sizeof x); found = 1; }
-  }
-  if (!found) return 1;
-  if (strict && best <= 1e-3) return 1;
-  *val = best;
-  if (t) memcpy(t, xb, sizeof(double) * FC_NT);
-  if (pattern) *pattern = bp;
-  if (f) for (int a = 0; a < 3; a++) f[a] = xb[var_f(&c, a)];
-  return 0;
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  g.d = d;
+  g.strict = strict;
+  return fc_static_solve(m, s, &g, val, t, NULL, f, pattern);
 }
 
 int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_goal *g, double *val, double t[FC_NT], double a[3],

@@ -284,14 +284,7 @@ static void test_topology_variants(void **u) {
 /* ---- the whole static set exact: every hull vertex is the network's own state, no facet has a
    support point beyond it, and network states sampled at random all lie inside it */
 static void locked_torque(const fc_model *m, const double q[FC_NJ], const double t[FC_NT], double tau[FC_NJ]) {
-  fc_load ld;
-  fc_load_init(m, &ld);
-  memcpy(ld.q_ref, q, sizeof ld.q_ref);
-  for (int i = 0; i < FC_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
-  fc_load_prepare(m, &ld);
-  fc_state st;
-  assert_int_equal(fc_solve(m, &ld, 1, &st), FC_CONVERGED);
-  memcpy(tau, st.net.tau_tendon, sizeof(double) * FC_NJ);
+  assert_int_equal(fc_locked_torque(m, q, t, tau), 0);
 }
 
 static void test_static_exact_polytope(void **u) {
