@@ -1,6 +1,7 @@
 /* test_sens.c: parameter sensitivities of steady states (fc_sens) against central finite
  * differences of full solves: a free finger (brook's nonlinear moment arms), a joint held on its
- * limit, a welded tip and a locked posture. The derivatives of the posture, the element tensions
+ * limit, a welded and a pinned tip, a locked posture, the topology variants (a moving muscle
+ * origin, bands from a bone), and the fit's Jacobian built from them. The derivatives of the posture, the element tensions
  * and the fingertip force must agree to 1e-5 of their size. */
 #include "fc_test.h"
 
@@ -46,7 +47,8 @@ static void agree(const char *what, const char *par, const double *ift, const do
 
 static void check_case(const sens_case *c, int expect_limit, int *moved) {
   fc_model m;
-  load_builtin(&m, c->model);
+  char merr[300];
+  assert_int_equal(fc_model_open(&m, c->model, merr, sizeof merr), 0);
   m.tol_joint = 1e-12; /* the reference differences need tight solves */
   m.tol_node = 1e-13;
   char err[512];
@@ -119,6 +121,22 @@ static void test_sens_contact(void **u) {
                    {"contact.k_env", "segment.distal", "S.pip", "ID.mcp", NULL, NULL}};
   moved = 0;
   check_case(&pin, -1, &moved);
+  assert_true(moved >= 2);
+}
+
+/* the topology variants: a muscle whose origin moves with a node (the lumbrical on FDP), and
+   passive bands from a bone (the oblique retinacular ligaments) */
+static void test_sens_variants(void **u) {
+  (void)u;
+  int moved = 0;
+  sens_case lf = {"lum_from_fdp", "FDP=weight:12 LUM=weight:5 ED=weight:3 DI=weight:2 PI=weight:2", NULL, FC_CONTACT_NONE, 0,
+                  {"L.mcp", "P0.K", "P.pip", "L.K", NULL, NULL}};
+  check_case(&lf, -1, &moved);
+  assert_true(moved >= 2);
+  moved = 0;
+  sens_case orl = {"orl", "FDP=free FDS=free LUM=free DI=free PI=free ED=weight:20", NULL, FC_CONTACT_NONE, 0,
+                   {"ORLu.K", "ORLu.pip", "ORLr.K", "TP3.dip", NULL, NULL}};
+  check_case(&orl, -1, &moved);
   assert_true(moved >= 2);
 }
 
@@ -210,7 +228,7 @@ static void test_sens_cli(void **u) {
 int test_sens_group(int *ntests) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_sens_free), cmocka_unit_test(test_sens_limited),
-      cmocka_unit_test(test_sens_contact), cmocka_unit_test(test_sens_locked), cmocka_unit_test(test_sens_fit_jacobian),
+      cmocka_unit_test(test_sens_contact), cmocka_unit_test(test_sens_locked), cmocka_unit_test(test_sens_variants), cmocka_unit_test(test_sens_fit_jacobian),
       cmocka_unit_test(test_sens_cli)};
   *ntests = FC_N(t);
   return cmocka_run_group_tests_name("sens", t, NULL, NULL);
