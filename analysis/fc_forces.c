@@ -508,7 +508,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
         r->exact_ok[k] = st == 0;
         if (st == 0) fc_static_pattern_text(m, &ss, pat, r->exact_slack[k], sizeof r->exact_slack[k]);
       }
-      if (!o->linear_only) {
+      if (!o->linear_only || o->exact_static) {
         r->ss = ss;
         if (exact_set(m, o, r, err, errsz)) return -1;
       } else fc_static_free(&ss);

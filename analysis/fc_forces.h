@@ -36,6 +36,7 @@ typedef struct {
   int have_target;              /* least-effort tensions for this force (base frame, N) */
   double target[3];
   int linear_only;              /* skip the full model at the corners and samples (maps, designs) */
+  int exact_static;             /* the whole static set exact even with linear_only (static maps) */
   int compliant_only;           /* skip the static set (maps of the compliant set) */
 } fc_forces_opts;
 

@@ -73,6 +73,7 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
     o.nsamples = 0;
     o.linear_only = 1;
     o.compliant_only = !use_static;
+    o.exact_static = use_static; /* the static set's volume exact over the slack patterns */
     o.threads = 1;
     o.have_target = 0;
     fc_forces f;
@@ -80,7 +81,7 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
     for (int q = 0; q < FC_MAP_NQ; q++) v[q] = NAN;
     if (fc_forces_run(m, &o, &f, msg[k], sizeof msg[k]) == 0) {
       const fc_fset *s = use_static ? &f.stat : &f.compliant;
-      v[FC_MAP_VOLUME] = s->hull.volume;
+      v[FC_MAP_VOLUME] = use_static ? fc_forces_static_shown(&f)->hull.volume : s->hull.volume;
       v[FC_MAP_PALMAR] = s->sum.strict_ok[0] ? s->sum.strict[0] : NAN;
       v[FC_MAP_DORSAL] = s->sum.strict_ok[1] ? s->sum.strict[1] : NAN;
       v[FC_MAP_DISTAL] = s->sum.strict_ok[4] ? s->sum.strict[4] : NAN;
@@ -90,7 +91,7 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
         v[FC_MAP_DISTAL] = f.exact_ok[4] ? f.exact[4] : NAN;
       }
       v[FC_MAP_COND] = condition(s->map.F);
-      if (use_static) v[FC_MAP_DEV] = s->check_dev;
+      if (use_static) v[FC_MAP_DEV] = fc_forces_static_shown(&f)->check_dev;
       else {
         /* the full model at the box corners (the zonotope's preimages), against the map */
         double fc[3 * 64], dev = 0; /* the box's 2^6 corners */
@@ -233,7 +234,11 @@ int fc_map_write(const fc_model *m, const fc_map *r, const char *dir, const char
                  "corner from the zonotope's vertex are mapped too. Where the deviation is large, read the zonotope's figures as "
                  "the tangent's, not the finger's (run `fingercap forces` there for the nonlinear set).\n\n",
             r->ncorner_fail, 64 * (r->nm * r->np - r->nfail));
-  else fprintf(o.f, "How good the linear map is: the network is re-solved at every vertex of the static set; the largest deviation (as a force) is mapped.\n\n");
+  else fprintf(o.f, "The static set is **exact over the extensor network's slack patterns** at every posture: its volume is that of its "
+                  "convex hull (the maxima along 138 directions, each the best LP over the patterns the box reaches, refined until no "
+                  "facet has a support point beyond it), its strict maxima the best LP over the patterns; the condition number is the "
+                  "torque map's of uniform 10 N (one pattern's linear map). The network is re-solved with the tensions of every support "
+                  "point; the largest gap (as a force) is mapped.\n\n");
   fprintf(o.f, "| quantity | largest | at MCP / PIP / DIP (deg) |\n|---|---|---|\n");
   for (int q = 0; q < FC_MAP_NQ; q++) {
     if (best[q] < 0) { fprintf(o.f, "| %s | infeasible everywhere | |\n", qtitle[q]); continue; }
