@@ -34,6 +34,24 @@ static void test_map_threads_and_agreement(void **u) {
   assert_true(r.compliant.sum.strict_ok[0] && fabs(v[FC_MAP_PALMAR] - r.compliant.sum.strict[0]) < 1e-9);
   assert_true(v[FC_MAP_COND] >= 1);
   fc_forces_free(&r);
+  /* the static map: the volume and palmar maximum of the exact set of `forces` at that posture,
+     the same on two threads */
+  fc_map sa, sb;
+  fc_forces_opts_default(&m, &o);
+  assert_int_equal(fc_map_run(&m, &o, 0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 1, 1, &sa, err, sizeof err), 0);
+  assert_int_equal(fc_map_run(&m, &o, 0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 1, 2, &sb, err, sizeof err), 0);
+  assert_memory_equal(sa.val, sb.val, sizeof(double) * FC_MAP_NQ * 9);
+  o.q[0] = 0; o.q[1] = 20 * DEG; o.q[2] = 40 * DEG; o.q[3] = 40 * (2.0 / 3.0) * DEG;
+  o.nsamples = 0;
+  assert_int_equal(fc_forces_run(&m, &o, &r, err, sizeof err), 0);
+  assert_true(r.have_exact_set);
+  v = sa.val + FC_MAP_NQ * 4;
+  assert_true(fabs(v[FC_MAP_VOLUME] - r.stat_exact.hull.volume) <= 1e-9 * r.stat_exact.hull.volume);
+  assert_true(fabs(v[FC_MAP_VOLUME] - r.stat.hull.volume) > 1e-3 * r.stat.hull.volume); /* not the torque map's */
+  assert_true(fabs(v[FC_MAP_PALMAR] - r.exact[0]) < 1e-9);
+  assert_true(v[FC_MAP_DEV] < 1e-6);
+  fc_forces_free(&r);
+  fc_map_free(&sa); fc_map_free(&sb);
   /* written: the grid and a heat map per quantity */
   char d[128], p[300];
   fc_tmpdir(d, sizeof d, "map", "map");
