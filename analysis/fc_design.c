@@ -72,6 +72,10 @@ static int triple(const char *v, double x[3], int allow_inf) {
 
 static int handler(void *u, const char *sec, const char *name, const char *val) {
   dl *L = u;
+  if (!L->m) { /* the first reading: only the model's name */
+    if (name && !strcmp(sec, "design") && !strcmp(name, "model")) snprintf(L->d->model, sizeof L->d->model, "%s", val);
+    return 1;
+  }
   fc_design_in *d = L->d;
   if (L->ini.err[0]) return 0;
   if (!name) return 1;
@@ -93,8 +97,12 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     return 1;
   }
   if (!strcmp(sec, "tendons")) {
-    int t = fc_tendon_index(name);
-    if (t < 0) return fc_ini_fail(&L->ini, sec, name, val, "unknown tendon (expected FDP FDS ED LUM DI PI)");
+    const fc_model *m = L->m;
+    int t = fc_tendon_index(m, name);
+    char names[160], msg[200];
+    fc_tendon_list(m, names, sizeof names);
+    snprintf(msg, sizeof msg, "unknown tendon (expected %s)", names);
+    if (t < 0) return fc_ini_fail(&L->ini, sec, name, val, msg);
     if (fc_parse_number(val, &x) || x < 0 || x > 1) return fc_ini_fail(&L->ini, sec, name, val, "expected the fraction of the maximal force left, 0 (removed) .. 1");
     d->frac[t] = x;
     return 1;
@@ -122,13 +130,14 @@ int fc_design_load(const char *path, const fc_model *m, fc_design_in *d, char *e
   memset(d, 0, sizeof *d);
   snprintf(d->name, sizeof d->name, "design");
   snprintf(d->model, sizeof d->model, "human");
-  for (int t = 0; t < FC_NT; t++) d->frac[t] = 1;
+  for (int t = 0; m && t < m->nt; t++) d->frac[t] = 1;
   for (int j = 0; j < 3; j++) { d->w[j] = 1; d->lim[j] = INFINITY; }
   d->between = 3;
   dl L;
   memset(&L, 0, sizeof L);
   L.d = d; L.m = m;
   if (fc_ini_parse(path, &L.ini, handler, err, errsz)) return -1;
+  if (!m) return 0; /* the model's name only (m NULL): read again with the model */
   if (d->np < 1) { snprintf(err, errsz, "%s: no [posture N] sections", path); return -1; }
   for (int k = 0; k < d->np; k++)
     if (L.seen[k] != 3) { snprintf(err, errsz, "%s: [posture %d] is missing or lacks %s", path, k + 1, (L.seen[k] & 1) ? "force" : "posture"); return -1; }
@@ -144,7 +153,8 @@ int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ
   enum { NV = FC_NT + 6 };
   double c[NV], A[FC_NJ * NV], rlo[FC_NJ], rhi[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
   memset(A, 0, sizeof A);
-  for (int i = 0; i < FC_NT; i++) { c[i] = 1e-6 / fmax[i]; xlo[i] = tlo[i]; xhi[i] = thi[i]; } /* least effort breaks ties */
+  /* least effort breaks ties; a slot past the model's tendons (fmax 0) is a variable fixed at 0 */
+  for (int i = 0; i < FC_NT; i++) { c[i] = fmax[i] > 0 ? 1e-6 / fmax[i] : 0; xlo[i] = fmax[i] > 0 ? tlo[i] : 0; xhi[i] = fmax[i] > 0 ? thi[i] : 0; }
   for (int j = 0; j < 3; j++) {
     c[FC_NT + j] = c[FC_NT + 3 + j] = w[j] > 0 ? w[j] : 1e-9;
     xlo[FC_NT + j] = xlo[FC_NT + 3 + j] = 0;
@@ -172,7 +182,7 @@ int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ
 static int capacity_lp(const fc_tmap *fs, const double u[3], double ab_tol, double *cap) {
   enum { NV = FC_NT + 1 };
   double c[NV] = {0}, A[FC_NJ * NV], rlo[FC_NJ], rhi[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
-  for (int i = 0; i < FC_NT; i++) { xlo[i] = fs->tlo[i]; xhi[i] = fs->thi[i]; }
+  for (int i = 0; i < FC_NT; i++) { xlo[i] = fs->tlo[i]; xhi[i] = fs->thi[i]; } /* zero past the model's tendons */
   xlo[FC_NT] = 0; xhi[FC_NT] = 1e5; c[FC_NT] = 1;
   for (int j = 0; j < FC_NJ; j++) {
     double ju = 0;
@@ -215,7 +225,7 @@ static int support_with_assist(const fc_tmap *fs, const double amax[3], double a
 
 double fc_design_ab_tol(const fc_model *m, const fc_tmap *fs) {
   double s = 0;
-  for (int i = 0; i < FC_NT; i++) s += m->fmin * fabs(fs->M[FC_AB][i]);
+  for (int i = 0; i < m->nt; i++) s += m->fmin * fabs(fs->M[FC_AB][i]);
   return s;
 }
 
@@ -296,7 +306,7 @@ static int map_at(const fc_model *m, const fc_design_in *d, const double q[FC_NJ
   fc_forces_opts o;
   fc_forces_opts_default(m, &o);
   if (fc_torque_map(m, q, o.t_lin, d->passive, tm, err, errsz)) return -1;
-  for (int t = 0; t < FC_NT; t++) {
+  for (int t = 0; t < m->nt; t++) {
     tm->tlo[t] = m->fmin;
     tm->thi[t] = d->frac[t] * m->fmax[t] > m->fmin ? d->frac[t] * m->fmax[t] : m->fmin;
   }
@@ -352,7 +362,7 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
         double res = 0;
         for (int c = 0; c < 3; c++) res += fs->J[c][FC_AB] * f[c];
         res -= fs->tau_off[FC_AB];
-        for (int i = 0; i < FC_NT; i++) res -= fs->M[FC_AB][i] * o->t[i];
+        for (int i = 0; i < m->nt; i++) res -= fs->M[FC_AB][i] * o->t[i];
         o->ab_frame = res;
       }
     }
@@ -388,7 +398,7 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       /* the full model: from rest, those tensions as hanging loads and the assist as joint torques */
       fc_load ld;
       fc_load_init(m, &ld);
-      for (int u = 0; u < FC_NT; u++) ld.in[u] = (fc_input){FC_IN_WEIGHT, t[u]};
+      for (int u = 0; u < m->nt; u++) ld.in[u] = (fc_input){FC_IN_WEIGHT, t[u]};
       for (int j = 0; j < 3; j++) ld.tau_ext[j + 1] = r->pa[i][j];
       fc_load_prepare(m, &ld);
       fc_state st;
@@ -410,14 +420,14 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "design.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   fc_prov_write(o.f, "# ");
   fprintf(o.f, "posture,name,force,fx_N,fy_N,fz_N,alone_feasible,capacity_N,margin_N,assist_feasible,assist_mcp_Nmm,assist_pip_Nmm,assist_dip_Nmm,ab_frame_Nmm");
-  for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",T_%s_N", fc_tendon_name[t]);
+  for (int t = 0; t < m->nt; t++) fprintf(o.f, ",T_%s_N", m->tname[t]);
   fprintf(o.f, "\n");
   for (int k = 0; k < d->np; k++)
     for (int i = 0; i < d->nf[k]; i++) {
       const fc_design_force *x = &r->fr[k][i];
       fprintf(o.f, "%d,%s,\"%s\",%.6g,%.6g,%.6g,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g", k + 1, d->pname[k], d->fdesc[k][i], d->f[k][i][0], d->f[k][i][1], d->f[k][i][2],
               x->alone_ok, x->capacity, x->margin, x->assist_ok, x->assist[0], x->assist[1], x->assist[2], x->assist_ok ? x->ab_frame : NAN);
-      for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",%.6g", x->assist_ok ? x->t[t] : NAN);
+      for (int t = 0; t < m->nt; t++) fprintf(o.f, ",%.6g", x->assist_ok ? x->t[t] : NAN);
       fprintf(o.f, "\n");
     }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
@@ -517,7 +527,7 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
       fc_load ld;
       fc_load_init(m, &ld);
       memcpy(ld.q_ref, d->q[k], sizeof ld.q_ref);
-      for (int t = 0; t < FC_NT; t++) ld.in[t] = (fc_input){FC_IN_WEIGHT, r->fr[k][0].t[t]};
+      for (int t = 0; t < m->nt; t++) ld.in[t] = (fc_input){FC_IN_WEIGHT, r->fr[k][0].t[t]};
       fc_load_prepare(m, &ld);
       fc_state st;
       if (fc_solve(m, &ld, 1, &st) == FC_CONVERGED) { no = st.net; tensed = 1; }
@@ -536,8 +546,8 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   fc_prov_write(f, "");
   fprintf(f, "```\n\nModel `%s`. Static force definition (docs/model.md 7: the posture held, J^T f = tau(t), tau from the extensor "
              "network solved at the locked posture; passive joint torques %s). Tendon scenario:", m->name, d->passive ? "included" : "left out");
-  for (int t = 0; t < FC_NT; t++) fprintf(f, " %s %s%s", fc_tendon_name[t], d->frac[t] == 0 ? "removed" : d->frac[t] == 1 ? "full" : "", t + 1 < FC_NT ? "," : ".");
-  for (int t = 0; t < FC_NT; t++) if (d->frac[t] > 0 && d->frac[t] < 1) fprintf(f, " %s at %.0f%% of %g N.", fc_tendon_name[t], 100 * d->frac[t], m->fmax[t]);
+  for (int t = 0; t < m->nt; t++) fprintf(f, " %s %s%s", m->tname[t], d->frac[t] == 0 ? "removed" : d->frac[t] == 1 ? "full" : "", t + 1 < m->nt ? "," : ".");
+  for (int t = 0; t < m->nt; t++) if (d->frac[t] > 0 && d->frac[t] < 1) fprintf(f, " %s at %.0f%% of %g N.", m->tname[t], 100 * d->frac[t], m->fmax[t]);
   fprintf(f, " Assist: weights %g, %g, %g (MCP, PIP, DIP) on |tau|; limits", d->w[0], d->w[1], d->w[2]);
   for (int j = 0; j < 3; j++) { if (isfinite(d->lim[j])) fprintf(f, " %g", d->lim[j]); else fprintf(f, " none"); fprintf(f, "%s", j < 2 ? "," : " N mm.\n\n"); }
   int nex = 0;

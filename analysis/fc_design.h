@@ -67,6 +67,8 @@ typedef struct {
   int npat[FC_DES_MAXP];         /* slack patterns the box reaches there */
 } fc_design_out;
 
+/* read a design file; with m NULL only its model's name (d->model), to open that model and read
+   the file again with it (the postures and tendons are the model's) */
 int fc_design_load(const char *path, const fc_model *m_for_postures, fc_design_in *d, char *err, size_t errsz);
 /* the smallest weighted assist for force f at a posture with torque map M, tau_off and Jacobian J:
    returns 0 feasible (assist and tensions filled), 1 infeasible, -1 error; lim may hold INFINITY.

@@ -27,6 +27,8 @@ int fc_exp_index(const char *name) {
   return -1;
 }
 
+/* the protocols are the dissertation's, for the six tendons FDP FDS ED LUM DI PI */
+#define NSTD 6
 static const int tendon_color[FC_NT] = {FC_C_RED, FC_C_ORANGE, FC_C_BLUE, FC_C_GREEN, FC_C_PURPLE, FC_C_CYAN};
 static const int joint_color[FC_NJ] = {FC_C_GRAY, FC_C_RED, FC_C_BLUE, FC_C_GREEN};
 static const int model_color[4] = {FC_C_BLUE, FC_C_RED, FC_C_GREEN, FC_C_PURPLE};
@@ -111,7 +113,7 @@ static void rest_protocol(const fc_model *m, fc_protocol *p, int nsteps) {
   p->nsteps = nsteps;
   for (int s = 0; s < nsteps; s++) {
     p->t[s] = s;
-    for (int t = 0; t < FC_NT; t++) p->in[s][t].kind = FC_IN_SOFT;
+    for (int t = 0; t < NSTD; t++) p->in[s][t].kind = FC_IN_SOFT;
   }
   snprintf(p->path, sizeof p->path, "(built in)");
 }
@@ -311,7 +313,7 @@ static int x_excursion(xctx *x) {
   if (!q) return 3;
   for (int i = 0; i < x->nm; i++)
     for (int fr = 0; fr < 2; fr++)
-      for (int t = 0; t < FC_NT; t++) {
+      for (int t = 0; t < NSTD; t++) {
         const fc_model *m = fr ? &x->mf[i] : &x->m[i];
         fc_protocol p;
         rest_protocol(m, &p, nl - 1);
@@ -321,7 +323,7 @@ static int x_excursion(xctx *x) {
         if (r) {
           /* reported, not hidden: the levels from the failed one on are left out */
           size_t l = strlen(fails);
-          snprintf(fails + l, sizeof fails - l, "%s%s, %s pulled to %g mm, friction %s", l ? "; " : "", m->name, fc_tendon_name[t], dx * r, fr ? "on" : "off");
+          snprintf(fails + l, sizeof fails - l, "%s%s, %s pulled to %g mm, friction %s", l ? "; " : "", m->name, fc_std_tendon[t], dx * r, fr ? "on" : "off");
           for (int k = r; k < nl; k++) for (int jj = 0; jj < FC_NJ; jj++) q[i][fr][t][k][jj] = NAN;
         }
       }
@@ -331,9 +333,9 @@ static int x_excursion(xctx *x) {
   fprintf(o.f, "model,friction,tendon,excursion_mm,ab_deg,mcp_deg,pip_deg,dip_deg\n");
   for (int i = 0; i < x->nm; i++)
     for (int fr = 0; fr < 2; fr++)
-      for (int t = 0; t < FC_NT; t++)
+      for (int t = 0; t < NSTD; t++)
         for (int l = 0; l < nl; l++)
-          fprintf(o.f, "%s,%s,%s,%g,%.5f,%.5f,%.5f,%.5f\n", x->m[i].name, fr ? "on" : "off", fc_tendon_name[t], dx * l,
+          fprintf(o.f, "%s,%s,%s,%g,%.5f,%.5f,%.5f,%.5f\n", x->m[i].name, fr ? "on" : "off", fc_std_tendon[t], dx * l,
                   q[i][fr][t][l][0] / DEG, q[i][fr][t][l][1] / DEG, q[i][fr][t][l][2] / DEG, q[i][fr][t][l][3] / DEG);
   if (csv_close(x, &o)) { free(q); return 3; }
   FILE *f = x->md;
@@ -346,7 +348,7 @@ static int x_excursion(xctx *x) {
   for (int i = 0; i < x->nm; i++) {
     fc_plot p;
     if (fc_plot_begin(&p, 1200, 1150, 2, 3)) { free(q); return 3; }
-    for (int t = 0; t < FC_NT; t++) {
+    for (int t = 0; t < NSTD; t++) {
       double lo = 1e9, hi = -1e9;
       for (int fr = 0; fr < 2; fr++) for (int l = 0; l < nl; l++) for (int jj = 0; jj < FC_NJ; jj++) {
         double v = q[i][fr][t][l][jj] / DEG;
@@ -355,7 +357,7 @@ static int x_excursion(xctx *x) {
         if (v > hi) hi = v;
       }
       char title[96];
-      snprintf(title, sizeof title, "%s: %s pulled", x->m[i].name, fc_tendon_name[t]);
+      snprintf(title, sizeof title, "%s: %s pulled", x->m[i].name, fc_std_tendon[t]);
       fc_plot_panel(&p, 0, dx * (nl - 1), lo - 5, hi + 5, 0, "excursion (mm)", "angle (deg)", title);
       for (int fr = 0; fr < 2; fr++)
         for (int jj = 0; jj < FC_NJ; jj++) {
@@ -381,8 +383,8 @@ static int x_excursion(xctx *x) {
   fprintf(f, "\n|---|");
   for (int i = 0; i < x->nm; i++) fprintf(f, "---|---|");
   fprintf(f, "\n");
-  for (int t = 0; t < FC_NT; t++) {
-    fprintf(f, "| %s |", fc_tendon_name[t]);
+  for (int t = 0; t < NSTD; t++) {
+    fprintf(f, "| %s |", fc_std_tendon[t]);
     for (int i = 0; i < x->nm; i++)
       for (int fr = 0; fr < 2; fr++) {
         const double *a = q[i][fr][t][nl - 1];
@@ -395,13 +397,13 @@ static int x_excursion(xctx *x) {
   if (x->nm > 1) {
     double dm = 0;
     int tm = 0, jm = 0;
-    for (int t = 0; t < FC_NT; t++)
+    for (int t = 0; t < NSTD; t++)
       for (int l = 0; l < nl; l++)
         for (int jj = 0; jj < FC_NJ; jj++) {
           double dd = fabs(q[0][0][t][l][jj] - q[1][0][t][l][jj]) / DEG;
           if (dd > dm) { dm = dd; tm = t; jm = jj; }
         }
-    summary(x, "- **Single-tendon excursion** (no friction): the sets' joint angles differ by up to %.1f deg (%s under %s).\n", dm, fc_joint_name[jm], fc_tendon_name[tm]);
+    summary(x, "- **Single-tendon excursion** (no friction): the sets' joint angles differ by up to %.1f deg (%s under %s).\n", dm, fc_joint_name[jm], fc_std_tendon[tm]);
   }
   fprintf(f, "\nEvery level: `excursion.csv`.\n\n");
   free(q);
@@ -416,7 +418,7 @@ static const int ORDERS[9][3] = {
     {FC_ED, FC_FDP, FC_DI}, {FC_DI, FC_ED, FC_FDP}, {FC_FDP, FC_DI, FC_ED}};
 
 static void order_name(int o, char *buf, size_t n) {
-  snprintf(buf, n, "%s,%s,%s", fc_tendon_name[ORDERS[o][0]], fc_tendon_name[ORDERS[o][1]], fc_tendon_name[ORDERS[o][2]]);
+  snprintf(buf, n, "%s,%s,%s", fc_std_tendon[ORDERS[o][0]], fc_std_tendon[ORDERS[o][1]], fc_std_tendon[ORDERS[o][2]]);
 }
 
 static int x_multi(xctx *x) {
@@ -558,14 +560,14 @@ typedef struct {
 static int tip_cases(xctx *x, int schemes, lcase *c) {
   int n = 0;
   if (!schemes) {
-    for (int t = 0; t < FC_NT; t++) {
+    for (int t = 0; t < NSTD; t++) {
       double lo = t == FC_LUM ? 0.2 : 1.0, hi = t == FC_LUM ? 0.6 : t == FC_ED ? 2.5 : 3.0, st = t == FC_LUM ? 0.1 : 0.5;
       if (x->j->quick) st = hi - lo;
       for (double kg = lo; kg <= hi + 1e-9; kg += st) {
         lcase *k = &c[n++];
-        snprintf(k->label, sizeof k->label, "%s %.1f kg", fc_tendon_name[t], kg);
+        snprintf(k->label, sizeof k->label, "%s %.1f kg", fc_std_tendon[t], kg);
         k->color = tendon_color[t];
-        for (int u = 0; u < FC_NT; u++) k->in[u] = (fc_input){FC_IN_FREE, 0};
+        for (int u = 0; u < NSTD; u++) k->in[u] = (fc_input){FC_IN_FREE, 0};
         k->in[t] = (fc_input){FC_IN_WEIGHT, kg * G};
       }
     }
@@ -576,7 +578,7 @@ static int tip_cases(xctx *x, int schemes, lcase *c) {
       lcase *k = &c[n++];
       snprintf(k->label, sizeof k->label, "%s", nm[s]);
       k->color = col[s];
-      for (int u = 0; u < FC_NT; u++) k->in[u] = (fc_input){FC_IN_FREE, 0};
+      for (int u = 0; u < NSTD; u++) k->in[u] = (fc_input){FC_IN_FREE, 0};
       k->in[FC_ED] = (fc_input){FC_IN_WEIGHT, (s == 1 ? 1.0 : 0.5) * G};
       k->in[FC_DI] = (fc_input){FC_IN_WEIGHT, (s == 2 ? 1.0 : 0.5) * G};
       k->in[FC_PI] = (fc_input){FC_IN_WEIGHT, (s == 3 ? 1.0 : 0.5) * G};
@@ -682,7 +684,7 @@ static int x_tipforce(xctx *x, int schemes) {
         if (pl == 0) {
           const char *lt[FC_NT + 4];
           int lc[FC_NT + 4], lk[FC_NT + 4], nl = 0;
-          if (!schemes) for (int t = 0; t < FC_NT; t++) { lt[nl] = fc_tendon_name[t]; lc[nl] = tendon_color[t]; lk[nl++] = 0; }
+          if (!schemes) for (int t = 0; t < NSTD; t++) { lt[nl] = fc_std_tendon[t]; lc[nl] = tendon_color[t]; lk[nl++] = 0; }
           else for (int c = 0; c < nc; c++) { lt[nl] = cs[c].label; lc[nl] = cs[c].color; lk[nl++] = 0; }
           int cr, cl;
           /* the emptier of the two top corners */
@@ -754,7 +756,7 @@ static int x_pinch(xctx *x) {
         memcpy(ld.q_rest, q, sizeof q);
         ld.contact = FC_CONTACT_PLANE;
         memcpy(ld.n, nrm, sizeof nrm);
-        for (int t = 0; t < FC_NT; t++) ld.in[t] = (fc_input){FC_IN_FREE, 0};
+        for (int t = 0; t < NSTD; t++) ld.in[t] = (fc_input){FC_IN_FREE, 0};
         ld.in[FC_FDS] = (fc_input){FC_IN_WEIGHT, dT * l};
         fc_load_prepare(&m, &ld);
         fc_state st;
@@ -853,6 +855,17 @@ int fc_validate(const fc_job *jobs, int n, const char *dir, int force, char *err
     memset(&x, 0, sizeof x);
     x.j = &jobs[i]; x.err = err; x.errsz = errsz;
     if (open_models(&x)) return 2;
+    /* the protocols load the six tendons by their roles */
+    for (int k = 0; k < x.nm; k++) {
+      int std = x.m[k].nt == NSTD;
+      for (int t = 0; std && t < NSTD; t++) std = !strcmp(x.m[k].tname[t], fc_std_tendon[t]);
+      if (!std) {
+        snprintf(err, errsz, "%s: model %s: the validation protocols are defined for the six tendons FDP FDS ED LUM DI PI in that order (this set has %d)",
+                 jobs[i].name, x.m[k].name, x.m[k].nt);
+        close_models(&x);
+        return 2;
+      }
+    }
     double q[FC_NJ];
     char msg[512];
     int bad = jobs[i].experiment == FC_EXP_PINCH && fc_posture_parse(&x.m[0], jobs[i].posture, q, msg, sizeof msg);

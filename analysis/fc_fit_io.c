@@ -211,14 +211,14 @@ static int fig_shifts(const fc_fitspec *s, const fc_fit_result *r, const char *d
 static const char *const contact_word[4] = {"none", "pin", "weld", "plane"};
 
 /* the loading of a proposal as `solve` arguments */
-static void prop_loading(const fc_proposal *p, char *buf, size_t n) {
+static void prop_loading(const fc_model *m, const fc_proposal *p, char *buf, size_t n) {
   size_t k = 0;
   buf[0] = 0;
-  for (int t = 0; t < FC_NT && k < n; t++)
-    if (p->t[t] > 0) k += (size_t)snprintf(buf + k, n - k, "%s%s=weight:%.3g", k ? " " : "", fc_tendon_name[t], p->t[t]);
+  for (int t = 0; t < m->nt && k < n; t++)
+    if (p->t[t] > 0) k += (size_t)snprintf(buf + k, n - k, "%s%s=weight:%.3g", k ? " " : "", m->tname[t], p->t[t]);
 }
 
-static int write_proposals(const fc_fitspec *s, const fc_proposals *pr, const char *dir, FILE *rep, char *err, size_t errsz) {
+static int write_proposals(const fc_model *m, const fc_fitspec *s, const fc_proposals *pr, const char *dir, FILE *rep, char *err, size_t errsz) {
   fprintf(rep, "\n## Next experiment\n\n");
   fprintf(rep, "Candidate models: %s (%d). Candidate loadings: at each of the %d [propose] postures, each tendon alone at %g N (or its maximal force "
                "if lower) and %d Sobol combinations of all six within 0..%g N, the fingertip %s; %d scored, %d left out because a "
@@ -236,7 +236,7 @@ static int write_proposals(const fc_fitspec *s, const fc_proposals *pr, const ch
   for (int i = 0; i < pr->n; i++) {
     const fc_proposal *p = &pr->p[i];
     char ld[256];
-    prop_loading(p, ld, sizeof ld);
+    prop_loading(m, p, ld, sizeof ld);
     fprintf(rep, "| %d | %s | %s | %.3g | %.3g, %.3g, %.3g | %.3g..%.3g | %.3g..%.3g | %.3g..%.3g |\n", i + 1, p->posture, ld, p->spread,
             p->mean[0], p->mean[1], p->mean[2], p->lo[0], p->hi[0], p->lo[1], p->hi[1], p->lo[2], p->hi[2]);
   }
@@ -247,7 +247,7 @@ static int write_proposals(const fc_fitspec *s, const fc_proposals *pr, const ch
   fc_prov_write(o.f, "# ");
   fprintf(o.f, "# contact %s; forces in the base frame; candidates: %s\n", contact_word[pr->contact], pr->by_topology ? "topologies" : "covariance samples");
   fprintf(o.f, "rank,posture,ab_deg,mcp_deg,pip_deg,dip_deg");
-  for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",%s_N", fc_tendon_name[t]);
+  for (int t = 0; t < m->nt; t++) fprintf(o.f, ",%s_N", m->tname[t]);
   fprintf(o.f, ",spread_N,mean_x_N,mean_y_N,mean_z_N,min_x_N,max_x_N,min_y_N,max_y_N,min_z_N,max_z_N");
   if (pr->by_topology)
     for (int m = 0; m < pr->nmodels && m < 16; m++) fprintf(o.f, ",%s_x_N,%s_y_N,%s_z_N", pr->model_name[m], pr->model_name[m], pr->model_name[m]);
@@ -256,7 +256,7 @@ static int write_proposals(const fc_fitspec *s, const fc_proposals *pr, const ch
     const fc_proposal *p = &pr->p[i];
     fprintf(o.f, "%d,%s", i + 1, p->posture);
     for (int j = 0; j < FC_NJ; j++) fprintf(o.f, ",%.6g", p->q[j] * 180 / M_PI);
-    for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",%.6g", p->t[t]);
+    for (int t = 0; t < m->nt; t++) fprintf(o.f, ",%.6g", p->t[t]);
     fprintf(o.f, ",%.6g,%.6g,%.6g,%.6g", p->spread, p->mean[0], p->mean[1], p->mean[2]);
     for (int a = 0; a < 3; a++) fprintf(o.f, ",%.6g,%.6g", p->lo[a], p->hi[a]);
     if (pr->by_topology)
@@ -417,7 +417,7 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     fprintf(f, "\nAICc = chi2 + 2k + 2k(k+1)/(n-k-1) with the data's chi2 at each optimum, k free parameters and n measured values.\n\n");
   }
   fprintf(f, "Tables: `parameters.csv`, `residuals.csv`%s.\n", ntopo ? ", `topologies.csv`" : "");
-  if (prop && write_proposals(s, prop, dir, f, err, errsz)) { fc_out_abort(&o); return -1; }
+  if (prop && write_proposals(base, s, prop, dir, f, err, errsz)) { fc_out_abort(&o); return -1; }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
   if (ntopo > 0) {
     if (fc_out_open(&o, fc_path(p, sizeof p, dir, "topologies.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
@@ -521,7 +521,7 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
     printf("next experiment (%s): the loadings where the candidates disagree most\n", pr.by_topology ? "topologies" : "covariance samples");
     for (int i = 0; i < pr.n; i++) {
       char ld[256];
-      prop_loading(&pr.p[i], ld, sizeof ld);
+      prop_loading(&models[0], &pr.p[i], ld, sizeof ld);
       printf("%3d  %-16s %-60s spread %.3g N\n", i + 1, pr.p[i].posture, ld, pr.p[i].spread);
     }
   }

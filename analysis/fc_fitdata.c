@@ -337,7 +337,7 @@ static int path_join(char *out, size_t n, const char *fitpath, const char *rel) 
 
 typedef struct { char name[16]; int tendon; double fmax; } alias_t;
 
-static int parse_alias(const char *s, alias_t *a, int *na) {
+static int parse_alias(const fc_model *m, const char *s, alias_t *a, int *na) {
   char buf[256];
   snprintf(buf, sizeof buf, "%s", s);
   *na = 0;
@@ -348,7 +348,10 @@ static int parse_alias(const char *s, alias_t *a, int *na) {
     *c1 = 0;
     char *c2 = strchr(c1 + 1, ':');
     if (c2) *c2 = 0;
-    int t = fc_tendon_index(c1 + 1);
+    /* a data tendon that the model has as its own (EDC in a set with EDC and EIP apart) needs no
+       alias: the entry is left out and the model's tendon is used */
+    if (fc_tendon_index(m, tok) >= 0) continue;
+    int t = fc_tendon_index(m, c1 + 1);
     if (t < 0 || strlen(tok) >= 16) return -1;
     snprintf(a[*na].name, sizeof a[*na].name, "%s", tok);
     a[*na].tendon = t;
@@ -377,7 +380,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
   d->checksum = fnv_file(f);
   alias_t al[MAXALIAS];
   int nal = 0;
-  if (K->alias[0] && parse_alias(K->alias, al, &nal)) {
+  if (K->alias[0] && parse_alias(m, K->alias, al, &nal)) {
     fclose(f);
     snprintf(err, errsz, "%s:%d: [data %s] alias = %s: expected NAME:TENDON[:MAX_N], ... (e.g. EDC:ED:48.7)", s->path, K->line_alias, d->name, K->alias);
     return -1;
@@ -441,7 +444,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     r->line = ln;
     r->group = s->nrow;
     r->tendon = -1;
-    for (int t = 0; t < FC_NT; t++) r->in[t].kind = FC_IN_FREE;
+    for (int t = 0; t < m->nt; t++) r->in[t].kind = FC_IN_FREE;
     // a number cell, with its place in messages
 #define CELL_NUM(idx, dst, what)                                                                                           \
   do {                                                                                                                     \
@@ -467,9 +470,9 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     int tc = col_index(&h, "tendon");
     if (d->kind != FC_DK_MAXFORCE && d->kind != FC_DK_EXCURSION) {
       int any = 0;
-      for (int t = 0; t < FC_NT; t++) {
+      for (int t = 0; t < m->nt; t++) {
         char nm[16];
-        snprintf(nm, sizeof nm, "%s_N", fc_tendon_name[t]);
+        snprintf(nm, sizeof nm, "%s_N", m->tname[t]);
         int c = col_index(&h, nm);
         if (c < 0) continue;
         double F;
@@ -478,7 +481,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
         r->in[t].kind = FC_IN_WEIGHT; r->in[t].value = F; any = 1;
       }
       if (tc >= 0) {
-        int t = fc_tendon_index(cells[tc]);
+        int t = fc_tendon_index(m, cells[tc]);
         double fmax_alias = NAN;
         for (int a = 0; a < nal; a++) if (!strcmp(al[a].name, cells[tc])) { t = al[a].tendon; fmax_alias = al[a].fmax; }
         if (t < 0) { char pr[64]; printable(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI (or a name given in alias =)", path, ln, pr); goto out; }
@@ -488,7 +491,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
         else if (cn >= 0) { CELL_NUM(cn, v, "a tension in N"); F = v; }
         else if (cf >= 0) { CELL_NUM(cf, v, "a fraction 0..1"); if (!(v >= 0 && v <= 1)) { snprintf(err, errsz, "%s:%d: load_fraction_of_max = %g: expected 0..1", path, ln, v); goto out; } F = v * (isnan(fmax_alias) ? m->fmax[t] : fmax_alias); }
         else { snprintf(err, errsz, "%s:%d: missing column load_kg, load_N or load_fraction_of_max for the tendon's load", path, ln); goto out; }
-        if (!(F >= 0 && F <= 10 * m->fmax[t])) { snprintf(err, errsz, "%s:%d: load %g N on %s: outside 0..%g N", path, ln, F, fc_tendon_name[t], 10 * m->fmax[t]); goto out; }
+        if (!(F >= 0 && F <= 10 * m->fmax[t])) { snprintf(err, errsz, "%s:%d: load %g N on %s: outside 0..%g N", path, ln, F, m->tname[t], 10 * m->fmax[t]); goto out; }
         r->in[t].kind = FC_IN_WEIGHT; r->in[t].value = F; any = 1;
         snprintf(r->label, sizeof r->label, "%s %.3g N", cells[tc], F);
       }
@@ -496,7 +499,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       if (!r->label[0]) {
         size_t q = 0;
         for (int t = 0; t < FC_NT && q < sizeof r->label; t++)
-          if (r->in[t].kind == FC_IN_WEIGHT) q += (size_t)snprintf(r->label + q, sizeof r->label - q, "%s%s %.3g", q ? " " : "", fc_tendon_name[t], r->in[t].value);
+          if (r->in[t].kind == FC_IN_WEIGHT) q += (size_t)snprintf(r->label + q, sizeof r->label - q, "%s%s %.3g", q ? " " : "", m->tname[t], r->in[t].value);
       }
     }
     // the values and their uncertainties
@@ -543,7 +546,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       snprintf(r->label, sizeof r->label, "%s", fc_strict_name[r->dir]);
     }
     if (d->kind == FC_DK_EXCURSION) {
-      int t = fc_tendon_index(cells[tc]);
+      int t = fc_tendon_index(m, cells[tc]);
       if (t < 0) { char pr[64]; printable(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI", path, ln, pr); goto out; }
       if (tendon_path(m, t, NULL) < 0) { snprintf(err, errsz, "%s:%d: tendon %s: its element %s ends in the extensor network; excursion data are taken only for tendons that run to a bone without branching", path, ln, cells[tc], m->el[m->input_el[t]].name); goto out; }
       r->tendon = t;
@@ -655,7 +658,7 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
     }
     if (L->keys[k].without[0]) {
       char msg[200];
-      if (fc_job_without(L->keys[k].without, d->without, msg, sizeof msg)) { snprintf(err, errsz, "%s: [data %s] without = %s: %s", path, d->name, L->keys[k].without, msg); goto bad_model; }
+      if (fc_tendon_set(m, L->keys[k].without, d->without, msg, sizeof msg)) { snprintf(err, errsz, "%s: [data %s] without = %s: %s", path, d->name, L->keys[k].without, msg); goto bad_model; }
     }
     if (read_set(m, s, k, &L->keys[k], err, errsz)) goto bad_model;
   }
@@ -769,7 +772,7 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
   case FC_DK_MAXFORCE: {
     /* the compliant definition (static rows are predicted by predict_static, one pattern search a posture) */
     double tlo[FC_NT], thi[FC_NT];
-    for (int t = 0; t < FC_NT; t++) { tlo[t] = m->fmin; thi[t] = d->without[t] ? m->fmin : m->fmax[t]; }
+    for (int t = 0; t < m->nt; t++) { tlo[t] = m->fmin; thi[t] = d->without[t] ? m->fmin : m->fmax[t]; }
     fc_forces_opts o;
     fc_forces_opts_default(m, &o);
     memcpy(o.q, r->q, sizeof o.q);
@@ -847,7 +850,7 @@ int fc_fit_predict_grad(const fc_model *m, const fc_fitspec *s, int row, const d
     if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) goto done;
     /* the tare: the unloaded state, every input at the floor (the load's own start) */
     l0 = ld;
-    for (int t = 0; t < FC_NT; t++) l0.in[t] = (fc_input){FC_IN_FREE, 0};
+    for (int t = 0; t < m->nt; t++) l0.in[t] = (fc_input){FC_IN_FREE, 0};
     if (fc_solve(m, &l0, 0, &s0) != FC_CONVERGED) goto done;
     for (int a = 0; a < 3; a++) if (fabs(s0.f_base[a] - st.f0_base[a]) > 1e-7 * (1 + fabs(st.f0_base[a]))) { rc = 1; goto done; }
     if (fc_sens_state(ws, &ld, 0, &st, s->par, np, S1, err, sizeof err) || fc_sens_state(ws, &l0, 0, &s0, s->par, np, S0, err, sizeof err)) { rc = 1; goto done; }
@@ -917,7 +920,7 @@ static void predict_static(const fc_model *m, const fc_fitspec *s, const int *of
     if (!have || hset != w->set || memcmp(ss.q, w->q, sizeof ss.q)) {
       if (have) fc_static_free(&ss);
       double tlo[FC_NT], thi[FC_NT];
-      for (int t = 0; t < FC_NT; t++) { tlo[t] = m->fmin; thi[t] = d->without[t] ? m->fmin : m->fmax[t]; }
+      for (int t = 0; t < m->nt; t++) { tlo[t] = m->fmin; thi[t] = d->without[t] ? m->fmin : m->fmax[t]; }
       have = fc_static_prepare(m, w->q, tlo, thi, &ss) == 0;
       if (!have) { fc_static_free(&ss); ok[r] = 0; continue; }
       hset = w->set;

@@ -57,7 +57,7 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
     snprintf(err, errsz, "'%s': expected contact.k_env or contact.k_rot", name);
     return -1;
   }
-  int t = fc_tendon_index(a);
+  int t = fc_tendon_index(m, a);
   if (t >= 0 && !strcmp(b, "fmax") && !c[0]) { *kind = FC_P_FMAX; *idx = t; return 0; }
   int e = fc_element_index(m, a);
   if (e < 0) {

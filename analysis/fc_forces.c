@@ -15,7 +15,7 @@
 
 void fc_forces_opts_default(const fc_model *m, fc_forces_opts *o) {
   memset(o, 0, sizeof *o);
-  for (int t = 0; t < FC_NT; t++) { o->tlo[t] = m->fmin; o->thi[t] = m->fmax[t]; }
+  for (int t = 0; t < m->nt; t++) { o->tlo[t] = m->fmin; o->thi[t] = m->fmax[t]; }
   o->q[FC_MCP] = 45 * M_PI / 180; o->q[FC_PIP] = 45 * M_PI / 180; o->q[FC_DIP] = 10 * M_PI / 180;
   o->contact = FC_CONTACT_PIN;
   o->k_env = m->k_env;
@@ -31,7 +31,7 @@ int fc_locked_torque(const fc_model *m, const double q[FC_NJ], const double t[FC
   fc_load ld;
   fc_load_init(m, &ld);
   memcpy(ld.q_ref, q, sizeof ld.q_ref);
-  for (int i = 0; i < FC_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
+  for (int i = 0; i < m->nt; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
   fc_load_prepare(m, &ld);
   fc_state st;
   if (fc_solve(m, &ld, 1, &st) != FC_CONVERGED) return -1;
@@ -48,7 +48,7 @@ int fc_forces_contact_state(const fc_model *m, const fc_forces_opts *o, const do
   memcpy(ld.q_rest, o->q, sizeof ld.q_rest);
   ld.contact = o->contact;
   ld.k_env = o->k_env;
-  for (int i = 0; i < FC_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
+  for (int i = 0; i < m->nt; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
   fc_load_prepare(m, &ld);
   return fc_solve(m, &ld, 0, st) == FC_CONVERGED ? 0 : -1;
 }
@@ -99,13 +99,13 @@ static int pinv_J(const double J[3][FC_NJ], double P[3][FC_NJ]) {
 }
 
 static void fmap_eval(const fc_fmap *fm, const double t[FC_NT], double f[3]) {
-  for (int c = 0; c < 3; c++) { double s = fm->f0[c]; for (int i = 0; i < FC_NT; i++) s += fm->F[c][i] * t[i]; f[c] = s; }
+  for (int c = 0; c < 3; c++) { double s = fm->f0[c]; for (int i = 0; i < fm->nt; i++) s += fm->F[c][i] * t[i]; f[c] = s; }
 }
 
 /* ------------------------------------------------------------------ vertices */
 
 int fc_fmap_vertices(const fc_fmap *fm, double **forces, double **tensions) {
-  const int nc = 1 << FC_NT;
+  const int nc = 1 << fm->nt;
   double *fv = malloc(sizeof(double) * 3 * (size_t)(FC_NT * nc));
   double *tv = malloc(sizeof(double) * FC_NT * (size_t)(FC_NT * nc));
   if (!fv || !tv) { free(fv); free(tv); return -1; }
@@ -113,19 +113,19 @@ int fc_fmap_vertices(const fc_fmap *fm, double **forces, double **tensions) {
   if (fm->nE == 0) {
     // a zonotope: the images of the box's corners
     for (int k = 0; k < nc; k++) {
-      double t[FC_NT];
-      for (int i = 0; i < FC_NT; i++) t[i] = (k >> i) & 1 ? fm->thi[i] : fm->tlo[i];
+      double t[FC_NT] = {0};
+      for (int i = 0; i < fm->nt; i++) t[i] = (k >> i) & 1 ? fm->thi[i] : fm->tlo[i];
       fmap_eval(fm, t, fv + 3 * n);
       memcpy(tv + FC_NT * n, t, sizeof t);
       n++;
     }
   } else {
     // the box cut by the hyperplane E t = e: its vertices lie on the box's edges (and corners)
-    for (int i = 0; i < FC_NT; i++) /* the free coordinate along the edge */
+    for (int i = 0; i < fm->nt; i++) /* the free coordinate along the edge */
       for (int k = 0; k < nc; k++) {
         if ((k >> i) & 1) continue;
         double t[FC_NT], s = fm->e;
-        for (int j = 0; j < FC_NT; j++) if (j != i) { t[j] = (k >> j) & 1 ? fm->thi[j] : fm->tlo[j]; s -= fm->E[j] * t[j]; }
+        for (int j = 0; j < fm->nt; j++) if (j != i) { t[j] = (k >> j) & 1 ? fm->thi[j] : fm->tlo[j]; s -= fm->E[j] * t[j]; }
         if (fm->thi[i] == fm->tlo[i]) {
           /* a fixed tendon: its "edge" is a point, on the plane only if the residual vanishes */
           t[i] = fm->tlo[i];
@@ -153,14 +153,14 @@ int fc_fmap_vertices(const fc_fmap *fm, double **forces, double **tensions) {
 /* variables t (6) and, when extra, one more; rows: the equality E, then caller rows on f */
 static int lp_over_box(const fc_fmap *fm, const double c_t[FC_NT], int nrows, const double (*rows_f)[3], const double *rhs_f,
                        int maximize, double *obj, double t[FC_NT]) {
-  double A[8 * FC_NT], rlo[8], rhi[8];
+  double A[8 * FC_NT] = {0}, rlo[8], rhi[8]; /* columns past the model's tendons stay zero */
   int m = 0;
-  if (fm->nE) { for (int i = 0; i < FC_NT; i++) A[m * FC_NT + i] = fm->E[i]; rlo[m] = rhi[m] = fm->e; m++; }
+  if (fm->nE) { for (int i = 0; i < fm->nt; i++) A[m * FC_NT + i] = fm->E[i]; rlo[m] = rhi[m] = fm->e; m++; }
   for (int r = 0; r < nrows; r++) {
     /* row . f = rhs  ->  (row F) t = rhs - row . f0 */
     double b = rhs_f[r];
     for (int c = 0; c < 3; c++) b -= rows_f[r][c] * fm->f0[c];
-    for (int i = 0; i < FC_NT; i++) { double s = 0; for (int c = 0; c < 3; c++) s += rows_f[r][c] * fm->F[c][i]; A[m * FC_NT + i] = s; }
+    for (int i = 0; i < fm->nt; i++) { double s = 0; for (int c = 0; c < 3; c++) s += rows_f[r][c] * fm->F[c][i]; A[m * FC_NT + i] = s; }
     rlo[m] = rhi[m] = b;
     m++;
   }
@@ -172,8 +172,8 @@ static int lp_over_box(const fc_fmap *fm, const double c_t[FC_NT], int nrows, co
 }
 
 int fc_fmap_support(const fc_fmap *fm, const double d[3], double *val, double t[FC_NT]) {
-  double c[FC_NT];
-  for (int i = 0; i < FC_NT; i++) c[i] = d[0] * fm->F[0][i] + d[1] * fm->F[1][i] + d[2] * fm->F[2][i];
+  double c[FC_NT] = {0};
+  for (int i = 0; i < fm->nt; i++) c[i] = d[0] * fm->F[0][i] + d[1] * fm->F[1][i] + d[2] * fm->F[2][i];
   double obj;
   int s = lp_over_box(fm, c, 0, NULL, NULL, 1, &obj, t);
   if (s == 0) *val = obj + d[0] * fm->f0[0] + d[1] * fm->f0[1] + d[2] * fm->f0[2];
@@ -195,8 +195,8 @@ static void orthonormal_pair(const double d[3], double u1[3], double u2[3]) {
 int fc_fmap_strict(const fc_fmap *fm, const double d[3], double *val, double t[FC_NT]) {
   double u[2][3], rhs[2] = {0, 0};
   orthonormal_pair(d, u[0], u[1]);
-  double c[FC_NT];
-  for (int i = 0; i < FC_NT; i++) c[i] = d[0] * fm->F[0][i] + d[1] * fm->F[1][i] + d[2] * fm->F[2][i];
+  double c[FC_NT] = {0};
+  for (int i = 0; i < fm->nt; i++) c[i] = d[0] * fm->F[0][i] + d[1] * fm->F[1][i] + d[2] * fm->F[2][i];
   double obj;
   int s = lp_over_box(fm, c, 2, (const double(*)[3])u, rhs, 1, &obj, t);
   if (s != 0) return s;
@@ -210,24 +210,24 @@ int fc_fmap_strict(const fc_fmap *fm, const double d[3], double *val, double t[F
 int fc_fmap_min_effort(const fc_fmap *fm, const double target[3], const double fmax[FC_NT], int which, double *val, double t[FC_NT]) {
   static const double I3[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   if (which == 0) {
-    double c[FC_NT];
-    for (int i = 0; i < FC_NT; i++) c[i] = 1 / fmax[i];
+    double c[FC_NT] = {0};
+    for (int i = 0; i < fm->nt; i++) c[i] = 1 / fmax[i];
     return lp_over_box(fm, c, 3, I3, target, 0, val, t);
   }
   /* minimise s with t_i / Fmax_i <= s: variables (t, s) */
   const int n = FC_NT + 1;
-  double A[12 * 7], rlo[12], rhi[12], c[7] = {0}, xlo[7], xhi[7], x[7];
+  double A[(FC_NT + 4) * (FC_NT + 1)], rlo[FC_NT + 4], rhi[FC_NT + 4], c[FC_NT + 1] = {0}, xlo[FC_NT + 1] = {0}, xhi[FC_NT + 1] = {0}, x[FC_NT + 1];
   int m = 0;
-  for (int i = 0; i < FC_NT; i++) { xlo[i] = fm->tlo[i]; xhi[i] = fm->thi[i]; }
+  for (int i = 0; i < fm->nt; i++) { xlo[i] = fm->tlo[i]; xhi[i] = fm->thi[i]; }
   xlo[FC_NT] = 0; xhi[FC_NT] = 1e6; c[FC_NT] = 1;
   memset(A, 0, sizeof A);
-  if (fm->nE) { for (int i = 0; i < FC_NT; i++) A[m * n + i] = fm->E[i]; rlo[m] = rhi[m] = fm->e; m++; }
+  if (fm->nE) { for (int i = 0; i < fm->nt; i++) A[m * n + i] = fm->E[i]; rlo[m] = rhi[m] = fm->e; m++; }
   for (int r = 0; r < 3; r++) {
-    for (int i = 0; i < FC_NT; i++) A[m * n + i] = fm->F[r][i];
+    for (int i = 0; i < fm->nt; i++) A[m * n + i] = fm->F[r][i];
     rlo[m] = rhi[m] = target[r] - fm->f0[r];
     m++;
   }
-  for (int i = 0; i < FC_NT; i++) { A[m * n + i] = 1 / fmax[i]; A[m * n + FC_NT] = -1; rlo[m] = -1e30; rhi[m] = 0; m++; }
+  for (int i = 0; i < fm->nt; i++) { A[m * n + i] = 1 / fmax[i]; A[m * n + FC_NT] = -1; rlo[m] = -1e30; rhi[m] = 0; m++; }
   fc_lp lp = {n, m, c, A, rlo, rhi, xlo, xhi, 0};
   int s = fc_lp_solve(&lp, x, val);
   if (s == FC_LP_OPTIMAL) memcpy(t, x, sizeof(double) * FC_NT);
@@ -358,6 +358,7 @@ static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, c
     memcpy(es->sum.strict_t[k], r->exact_t[k], sizeof r->exact_t[k]);
   }
   es->nverts = n;
+  es->map.nt = m->nt;
   memcpy(es->map.tlo, o->tlo, sizeof es->map.tlo);
   memcpy(es->map.thi, o->thi, sizeof es->map.thi);
   /* the network re-solved (locked) with each support point's tensions: J^T f must equal its
@@ -395,15 +396,16 @@ int fc_forces_static_min_effort(const fc_model *m, const fc_forces *r, const dou
 }
 
 int fc_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int passive, fc_tmap *tm, char *err, size_t errsz) {
+  memset(tm, 0, sizeof *tm); /* the columns past the model's tendons stay zero */
   memcpy(tm->q, q, sizeof tm->q);
   fc_kin k;
   fc_kin_eval(m, q, &k);
   memcpy(tm->J, k.J, sizeof tm->J);
   memcpy(tm->R, k.R, sizeof tm->R);
-  double t0[FC_NT], tau0[FC_NJ];
-  for (int i = 0; i < FC_NT; i++) { t0[i] = t_lin; tm->tlo[i] = m->fmin; tm->thi[i] = m->fmax[i]; }
+  double t0[FC_NT] = {0}, tau0[FC_NJ];
+  for (int i = 0; i < m->nt; i++) { t0[i] = t_lin; tm->tlo[i] = m->fmin; tm->thi[i] = m->fmax[i]; }
   if (fc_locked_torque(m, q, t0, tau0)) { snprintf(err, errsz, "the locked network did not converge at the linearisation point"); return -1; }
-  for (int i = 0; i < FC_NT; i++) {
+  for (int i = 0; i < m->nt; i++) {
     double t1[FC_NT], tau1[FC_NJ], h = 1e-3 * t_lin;
     memcpy(t1, t0, sizeof t1);
     t1[i] += h;
@@ -418,7 +420,7 @@ int fc_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int pa
   }
   for (int j = 0; j < FC_NJ; j++) {
     double s = tau0[j];
-    for (int i = 0; i < FC_NT; i++) s -= tm->M[j][i] * t0[i];
+    for (int i = 0; i < m->nt; i++) s -= tm->M[j][i] * t0[i];
     tm->tau_off[j] = s + (passive ? -m->kj[j] * (q[j] - m->q0[j]) : 0);
   }
   return 0;
@@ -440,12 +442,13 @@ static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, 
   null_of_J(r->J, n);
   pinv_J(r->J, P);
   fc_fmap *sm = &r->stat.map;
+  sm->nt = m->nt;
   memcpy(sm->tlo, o->tlo, sizeof sm->tlo);
   memcpy(sm->thi, o->thi, sizeof sm->thi);
   sm->nE = 1;
   sm->e = 0;
   for (int j = 0; j < FC_NJ; j++) sm->e -= n[j] * tau_off[j];
-  for (int i = 0; i < FC_NT; i++) {
+  for (int i = 0; i < m->nt; i++) {
     double s = 0;
     for (int j = 0; j < FC_NJ; j++) s += n[j] * r->M[j][i];
     sm->E[i] = s;
@@ -460,7 +463,7 @@ static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, 
     double dev = 0;
     for (int j = 0; j < FC_NJ; j++) {
       double lin = tau_off[j] - (o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0);
-      for (int i = 0; i < FC_NT; i++) lin += r->M[j][i] * r->stat.vtens[FC_NT * v + i];
+      for (int i = 0; i < m->nt; i++) lin += r->M[j][i] * r->stat.vtens[FC_NT * v + i];
       dev += (tau[j] - lin) * (tau[j] - lin);
     }
     /* as a force: the torque error through the pseudo-inverse's scale (N per N mm) */
@@ -473,18 +476,21 @@ static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, 
   return 0;
 }
 
-int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz) {
+int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, char *err, size_t errsz) {
   memset(r, 0, sizeof *r);
+  fc_forces_opts oo = *o_in;
+  for (int t = m->nt; t < FC_NT; t++) oo.tlo[t] = oo.thi[t] = 0; /* no tendon past the model's */
+  const fc_forces_opts *o = &oo;
   r->opt = *o;
   fc_kin k;
   fc_kin_eval(m, o->q, &k);
   memcpy(r->J, k.J, sizeof r->J);
   memcpy(r->R, k.R, sizeof r->R);
-  double t0[FC_NT];
+  double t0[FC_NT] = {0};
   /* the linearisation point is uniform t_lin whatever the bounds: the maps are the finger's at
      this posture, the bounds only the box they are applied to (so a smaller box, a removed
      tendon, can never give a larger set) */
-  for (int i = 0; i < FC_NT; i++) t0[i] = o->t_lin;
+  for (int i = 0; i < m->nt; i++) t0[i] = o->t_lin;
 
   double Pchk[3][FC_NJ];
   r->stat_undefined = !o->compliant_only && pinv_J(r->J, Pchk) != 0;
@@ -520,13 +526,14 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
   memcpy(f0, r->lin_state.ft_base, sizeof f0);
   memcpy(r->q_reached, r->lin_state.v, sizeof r->q_reached);
   fc_fmap *cm = &r->compliant.map;
+  cm->nt = m->nt;
   memcpy(cm->tlo, o->tlo, sizeof cm->tlo);
   memcpy(cm->thi, o->thi, sizeof cm->thi);
   cm->nE = 0;
   double G2[3][FC_NT];
   for (int pass = 0; pass < 2; pass++) {
     double h = (pass ? 1e-2 : 1e-3) * o->t_lin;
-    for (int i = 0; i < FC_NT; i++) {
+    for (int i = 0; i < m->nt; i++) {
       double t1[FC_NT];
       memcpy(t1, t0, sizeof t1);
       t1[i] = t0[i] + h;
@@ -543,9 +550,9 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
     }
   }
   for (int c = 0; c < 3; c++)
-    for (int i = 0; i < FC_NT; i++) if (fabs(G2[c][i] - cm->F[c][i]) > r->lin_step_check) r->lin_step_check = fabs(G2[c][i] - cm->F[c][i]);
+    for (int i = 0; i < m->nt; i++) if (fabs(G2[c][i] - cm->F[c][i]) > r->lin_step_check) r->lin_step_check = fabs(G2[c][i] - cm->F[c][i]);
   /* the tangent of the tared force: f(t) = f_tared(t0) + G (t - t0) */
-  for (int c = 0; c < 3; c++) { double s = f0[c]; for (int i = 0; i < FC_NT; i++) s -= cm->F[c][i] * t0[i]; cm->f0[c] = s; }
+  for (int c = 0; c < 3; c++) { double s = f0[c]; for (int i = 0; i < m->nt; i++) s -= cm->F[c][i] * t0[i]; cm->f0[c] = s; }
   if (finish_set(&r->compliant, r->R, err, errsz)) return -1;
 
   if (o->linear_only) return 0;
@@ -561,7 +568,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
     if (!u) { free(tens); free(ok); snprintf(err, errsz, "out of memory"); return -1; }
     fc_sobol_points(ns, FC_NT, o->seed, u);
     for (int s = 0; s < ns; s++)
-      for (int i = 0; i < FC_NT; i++) tens[FC_NT * (nc + s) + i] = o->tlo[i] + u[FC_NT * s + i] * (o->thi[i] - o->tlo[i]);
+      for (int i = 0; i < m->nt; i++) tens[FC_NT * (nc + s) + i] = o->tlo[i] + u[FC_NT * s + i] * (o->thi[i] - o->tlo[i]);
     free(u);
   }
   const int ntot = nc + ns;
@@ -583,10 +590,10 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char
   r->n_nonlinear = nok;
   if (nbad) {
     size_t k = (size_t)snprintf(err, errsz, "%d of %d full-model contact solves did not converge; the first at", nbad, ntot);
-    for (int i = 0; i < FC_NT && k < errsz; i++) k += (size_t)snprintf(err + k, errsz - k, " %s=weight:%g", fc_tendon_name[i], tens[FC_NT * first_bad + i]);
+    for (int i = 0; i < m->nt && k < errsz; i++) k += (size_t)snprintf(err + k, errsz - k, " %s=weight:%g", m->tname[i], tens[FC_NT * first_bad + i]);
     for (int e = 0; e < m->ne && k < errsz; e++)
       if (m->el[e].origin) {
-        const char *tn = fc_tendon_name[m->el[e].from.idx];
+        const char *tn = m->tname[m->el[e].from.idx];
         k += (size_t)snprintf(err + k, errsz - k, " (%s's muscle originates on node %s of the network: a loading where it pulls harder than the tendon it arises from has no steady state; bound that tendon's minimum at least to %s's maximum with --bounds)",
                               tn, m->node_name[m->el[e].origin - 1], tn);
         break;

@@ -16,6 +16,7 @@
 #include "fc_solve.h"
 
 typedef struct {
+  int nt;             /* the model's tendons (the columns past them are zero) */
   double F[3][FC_NT]; /* N per N, base frame */
   double f0[3];       /* N */
   int nE;             /* 0 or 1 */

@@ -53,7 +53,7 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
   fprintf(o.f, "# maximal force along each direction (GLPK over the tension box%s); 'strict' rows: all orthogonal components zero\n",
           mode && r->have_exact_set ? ", the best LP over the slack patterns" : "");
   fprintf(o.f, "set,name,dx_base,dy_base,dz_base,max_force_N,hull_support_N");
-  for (int t = 0; t < FC_NT; t++) fprintf(o.f, ",%s_N", fc_tendon_name[t]);
+  for (int t = 0; t < m->nt; t++) fprintf(o.f, ",%s_N", m->tname[t]);
   if (mode && r->have_exact_set) fprintf(o.f, ",slack_elements");
   fputc('\n', o.f);
   {
@@ -73,7 +73,7 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
       if (s) fprintf(o.f, "infeasible,");
       else fprintf(o.f, "%.9g,", v);
       fprintf(o.f, "%.9g", h->nv ? fc_hull_support(h, d) : NAN);
-      for (int tt = 0; tt < FC_NT; tt++) fprintf(o.f, ",%.6g", s ? NAN : t[tt]);
+      for (int tt = 0; tt < m->nt; tt++) fprintf(o.f, ",%.6g", s ? NAN : t[tt]);
       if (mode && r->have_exact_set) {
         char sl[200] = "";
         if (!s && pat >= 0) fc_static_pattern_text(m, &r->ss, (unsigned)pat, sl, sizeof sl);
@@ -88,7 +88,7 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
       fprintf(o.f, "strict,%s,%.6f,%.6f,%.6f,", fc_strict_name[a], d[0], d[1], d[2]);
       if (sm->strict_ok[a]) fprintf(o.f, "%.9g,", sm->strict[a]); else fprintf(o.f, "infeasible,");
       fprintf(o.f, ",");
-      for (int tt = 0; tt < FC_NT; tt++) { if (sm->strict_ok[a]) fprintf(o.f, "%.6g", sm->strict_t[a][tt]); if (tt < FC_NT - 1) fputc(',', o.f); }
+      for (int tt = 0; tt < m->nt; tt++) { if (sm->strict_ok[a]) fprintf(o.f, "%.6g", sm->strict_t[a][tt]); if (tt < m->nt - 1) fputc(',', o.f); }
       fputc('\n', o.f);
     }
   }
@@ -259,7 +259,7 @@ static void json_set(FILE *f, const fc_model *m, const fc_forces *r, int mode) {
     fprintf(f, "%s\"%s\": ", k ? ", " : "", fc_strict_name[k]);
     if (!s.strict_ok[k]) { fprintf(f, "null"); continue; }
     fprintf(f, "{\"force\": %.9g, \"tensions_N\": {", s.strict[k]);
-    for (int t = 0; t < FC_NT; t++) fprintf(f, "%s\"%s\": %.9g", t ? ", " : "", fc_tendon_name[t], s.strict_t[k][t]);
+    for (int t = 0; t < m->nt; t++) fprintf(f, "%s\"%s\": %.9g", t ? ", " : "", m->tname[t], s.strict_t[k][t]);
     fprintf(f, "}}");
   }
   fprintf(f, "},\n   \"support_N\": {");
@@ -275,7 +275,7 @@ static void json_set(FILE *f, const fc_model *m, const fc_forces *r, int mode) {
       fprintf(f, ", \"%s\": ", obj[w]);
       if (st) { fprintf(f, "null"); continue; }
       fprintf(f, "{\"objective\": %.9g, \"tensions_N\": {", v);
-      for (int k = 0; k < FC_NT; k++) fprintf(f, "%s\"%s\": %.9g", k ? ", " : "", fc_tendon_name[k], t[k]);
+      for (int k = 0; k < m->nt; k++) fprintf(f, "%s\"%s\": %.9g", k ? ", " : "", m->tname[k], t[k]);
       fprintf(f, "}}");
     }
     fprintf(f, "}");
@@ -289,7 +289,7 @@ static void json_set(FILE *f, const fc_model *m, const fc_forces *r, int mode) {
     fprintf(f, ",\n   \"map\": {\"G\": [");
     for (int c = 0; c < 3; c++) {
       fprintf(f, "%s[", c ? ", " : "");
-      for (int t = 0; t < FC_NT; t++) fprintf(f, "%s%.9g", t ? ", " : "", fs->map.F[c][t]);
+      for (int t = 0; t < m->nt; t++) fprintf(f, "%s%.9g", t ? ", " : "", fs->map.F[c][t]);
       fprintf(f, "]");
     }
     fprintf(f, "], \"f0\": [%.9g, %.9g, %.9g]}", fs->map.f0[0], fs->map.f0[1], fs->map.f0[2]);
@@ -317,7 +317,7 @@ void fc_forces_json(FILE *f, const fc_model *m, const fc_forces *r) {
       fprintf(f, "%s\"%s\": ", k ? ", " : "", fc_strict_name[k]);
       if (!r->exact_ok[k]) { fprintf(f, "null"); continue; }
       fprintf(f, "{\"force\": %.9g, \"slack\": \"%s\", \"tensions_N\": {", r->exact[k], r->exact_slack[k]);
-      for (int t = 0; t < FC_NT; t++) fprintf(f, "%s\"%s\": %.9g", t ? ", " : "", fc_tendon_name[t], r->exact_t[k][t]);
+      for (int t = 0; t < m->nt; t++) fprintf(f, "%s\"%s\": %.9g", t ? ", " : "", m->tname[t], r->exact_t[k][t]);
       fprintf(f, "}}");
     }
     fprintf(f, "}}");
@@ -358,7 +358,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   fc_prov_write(f, "    ");
   fprintf(f, "\nPosture (deg): ab %.1f, MCP %.1f, PIP %.1f, DIP %.1f. Model `%s`. Tension bounds (N):", r->opt.q[0] * 180 / M_PI,
           r->opt.q[1] * 180 / M_PI, r->opt.q[2] * 180 / M_PI, r->opt.q[3] * 180 / M_PI, m->name);
-  for (int t = 0; t < FC_NT; t++) fprintf(f, " %s %.3g..%.4g%s", fc_tendon_name[t], r->opt.tlo[t], r->opt.thi[t], r->opt.tlo[t] == r->opt.thi[t] ? " (removed)" : "");
+  for (int t = 0; t < m->nt; t++) fprintf(f, " %s %.3g..%.4g%s", m->tname[t], r->opt.tlo[t], r->opt.thi[t], r->opt.tlo[t] == r->opt.thi[t] ? " (removed)" : "");
   fprintf(f, ". Forces are what the finger exerts on the environment, tared, in N.\n\n");
   fprintf(f, "| | compliant (%s, k_env %g N/mm%s) | static (J^T f = tau(t)%s) |\n|---|---|---|\n", fc_contact_name[r->opt.contact], r->opt.k_env,
           r->opt.contact == FC_CONTACT_WELD ? ", k_rot 5e4 N mm/rad" : "", r->opt.passive ? ", passive torques included" : "");
@@ -399,35 +399,35 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
       fprintf(f, " | ");
       if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]); else fprintf(f, "infeasible");
       fprintf(f, " | %s |", r->exact_ok[k] ? r->exact_slack[k] : "");
-      if (r->exact_ok[k]) for (int t = 0; t < FC_NT; t++) fprintf(f, " %s %.4g", fc_tendon_name[t], r->exact_t[k][t]);
+      if (r->exact_ok[k]) for (int t = 0; t < m->nt; t++) fprintf(f, " %s %.4g", m->tname[t], r->exact_t[k][t]);
       fprintf(f, " |\n");
     }
     fprintf(f, "\n");
   }
   if (r->opt.have_target) {
     fprintf(f, "Least-effort tensions for the fingertip force (%.4g, %.4g, %.4g) N (base frame), GLPK:\n\n| definition | objective | value |", r->opt.target[0], r->opt.target[1], r->opt.target[2]);
-    for (int t = 0; t < FC_NT; t++) fprintf(f, " %s (N) |", fc_tendon_name[t]);
+    for (int t = 0; t < m->nt; t++) fprintf(f, " %s (N) |", m->tname[t]);
     fprintf(f, "\n|---|---|---|");
-    for (int t = 0; t < FC_NT; t++) fprintf(f, "---|");
+    for (int t = 0; t < m->nt; t++) fprintf(f, "---|");
     fprintf(f, "\n");
     for (int mode = 0; mode < 2 - U; mode++)
       for (int w = 0; w < 2; w++) {
         double v, t[FC_NT];
         int st = mode ? fc_forces_static_min_effort(m, r, r->opt.target, w, &v, t) : fc_fmap_min_effort(&r->compliant.map, r->opt.target, m->fmax, w, &v, t);
         fprintf(f, "| %s | %s | ", mode ? "static" : "compliant", w ? "min max t/Fmax" : "min sum t/Fmax");
-        if (st) { fprintf(f, "infeasible |"); for (int k = 0; k < FC_NT; k++) fprintf(f, " |"); fprintf(f, "\n"); continue; }
+        if (st) { fprintf(f, "infeasible |"); for (int k = 0; k < m->nt; k++) fprintf(f, " |"); fprintf(f, "\n"); continue; }
         fprintf(f, "%.4g |", v);
-        for (int k = 0; k < FC_NT; k++) fprintf(f, " %.4g |", t[k]);
+        for (int k = 0; k < m->nt; k++) fprintf(f, " %.4g |", t[k]);
         fprintf(f, "\n");
       }
     fprintf(f, "\n");
   }
   fprintf(f, "Compliant map (tangent of the tared force at uniform %g N tensions), f = G t + f0, N per N, columns", r->opt.t_lin);
-  for (int t = 0; t < FC_NT; t++) fprintf(f, " %s", fc_tendon_name[t]);
+  for (int t = 0; t < m->nt; t++) fprintf(f, " %s", m->tname[t]);
   fprintf(f, ":\n\n");
   for (int c = 0; c < 3; c++) {
     fprintf(f, "    f%c: ", "xyz"[c]);
-    for (int t = 0; t < FC_NT; t++) fprintf(f, "%9.5f ", r->compliant.map.F[c][t]);
+    for (int t = 0; t < m->nt; t++) fprintf(f, "%9.5f ", r->compliant.map.F[c][t]);
     fprintf(f, "  f0 %.3g\n", r->compliant.map.f0[c]);
   }
   fprintf(f, "\n![the finger at the linearisation point, every tendon at %g N, in contact](posture.png)\n", r->opt.t_lin);

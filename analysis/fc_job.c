@@ -62,9 +62,10 @@ int fc_parse_range(const char *s, double *lo, double *hi) {
 
 /* "FDP_min_N" / "FDP_max_N" */
 static int bound_key(jl *L, const char *sec, const char *name, const char *val, double *lo, double *hi) {
+  /* by the known tendon names (fc_known_tendon): the model is opened later */
   for (int t = 0; t < FC_NT; t++) {
-    size_t n = strlen(fc_tendon_name[t]);
-    if (strncmp(name, fc_tendon_name[t], n) || name[n] != '_') continue;
+    size_t n = strlen(fc_known_tendon[t]);
+    if (strncmp(name, fc_known_tendon[t], n) || name[n] != '_') continue;
     double x;
     if (num(val, &x) || x < 0) return jerr(L, sec, name, val, "expected a tension >= 0 N") - 1;
     if (!strcmp(name + n, "_min_N")) { lo[t] = x; return 1; }
@@ -206,8 +207,8 @@ int fc_job_without(const char *list, int without[FC_NT], char *err, size_t errsz
   char buf[256];
   snprintf(buf, sizeof buf, "%s", list);
   for (char *tok = strtok(buf, ", "); tok; tok = strtok(NULL, ", ")) {
-    int t = fc_tendon_index(tok);
-    if (t < 0) { snprintf(err, errsz, "unknown tendon '%s' (expected FDP FDS ED LUM DI PI)", tok); return -1; }
+    int t = fc_known_tendon_index(tok);
+    if (t < 0) { snprintf(err, errsz, "unknown tendon '%s' (expected FDP FDS ED LUM DI PI, or EDC, EIP)", tok); return -1; }
     without[t] = 1;
   }
   return 0;

@@ -50,7 +50,8 @@ typedef struct {
 void fc_job_default(fc_job *j, fc_job_type type);
 /* read an analysis file; 0, or -1 with "file:line: field: message" */
 int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz);
-/* "FDP,LUM" into without[]; 0 or -1 */
+/* "FDP,LUM" into without[] (indexed by fc_known_tendon, like tlo / thi: the job is read before
+   its model is open; fc_job_run maps them onto the model's tendons by name); 0 or -1 */
 int fc_job_without(const char *list, int without[FC_NT], char *err, size_t errsz);
 /* "LO..HI" (blanks allowed) with LO < HI: 0, or -1 */
 int fc_parse_range(const char *s, double *lo, double *hi);

@@ -24,7 +24,7 @@ static const char *const qshort[FC_MAP_NQ] = {"set volume (N^3)", "max strictly 
 static double condition(const double F[3][FC_NT]) {
   gsl_matrix *A = gsl_matrix_alloc(FC_NT, 3), *V = gsl_matrix_alloc(3, 3);
   gsl_vector *S = gsl_vector_alloc(3), *w = gsl_vector_alloc(3);
-  for (int i = 0; i < FC_NT; i++) for (int c = 0; c < 3; c++) gsl_matrix_set(A, i, c, F[c][i]);
+  for (int i = 0; i < FC_NT; i++) for (int c = 0; c < 3; c++) gsl_matrix_set(A, i, c, F[c][i]); /* zero past the model's tendons */
   gsl_linalg_SV_decomp(A, V, S, w);
   double s0 = gsl_vector_get(S, 0), s2 = gsl_vector_get(S, 2);
   gsl_matrix_free(A); gsl_matrix_free(V); gsl_vector_free(S); gsl_vector_free(w);
@@ -94,9 +94,9 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
       if (use_static) v[FC_MAP_DEV] = fc_forces_static_shown(&f)->check_dev;
       else {
         /* the full model at the box corners (the zonotope's preimages), against the map */
-        double fc[3 * 64], dev = 0; /* the box's 2^6 corners */
+        double fc[3 * 256], dev = 0; /* the box's 2^nt corners */
         int nc = 0, bad = 0;
-        for (int c = 0; c < s->nverts && c < 64; c++) {
+        for (int c = 0; c < s->nverts && c < 256; c++) {
           fc_state st;
           if (fc_forces_contact_state(m, &o, s->vtens + FC_NT * c, &st)) { bad++; continue; }
           double d2 = 0;

@@ -65,7 +65,9 @@ static int by_spread(const void *a, const void *b) {
 int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec *s, int nwant, fc_proposals *out, char *err, size_t errsz) {
   if (nmodels < 2) { snprintf(err, errsz, "--propose needs at least two candidate models"); return -1; }
   if (nwant > FC_PROP_MAX) nwant = FC_PROP_MAX;
-  const int nper = FC_NT + s->prop_samples;
+  const fc_model *m = models[0];
+  const int nt = m->nt;
+  const int nper = nt + s->prop_samples;
   const int nc = nper * s->nprop_post;
   // the candidate loadings as rows of a tipforce data set (identity frame, the chosen contact)
   fc_fitspec c = *s;
@@ -80,19 +82,20 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
   c.nrow = nc;
   c.row = calloc((size_t)nc, sizeof *c.row);
   double *u = malloc(sizeof(double) * FC_NT * (size_t)(s->prop_samples > 0 ? s->prop_samples : 1));
+  memset(c.row, 0, sizeof *c.row * (size_t)(c.row ? nc : 0));
   double *pred = malloc(sizeof(double) * 3 * (size_t)nc * (size_t)nmodels);
   int *ok = malloc(sizeof(int) * (size_t)nc * (size_t)nmodels);
   scored *sc = malloc(sizeof(scored) * (size_t)nc);
   if (!c.row || !u || !pred || !ok || !sc) { free(c.row); free(u); free(pred); free(ok); free(sc); snprintf(err, errsz, "out of memory"); return -1; }
-  if (s->prop_samples > 0) fc_sobol_points(s->prop_samples, FC_NT, s->seed, u);
+  if (s->prop_samples > 0) fc_sobol_points(s->prop_samples, nt, s->seed, u);
   for (int ip = 0; ip < s->nprop_post; ip++)
     for (int k = 0; k < nper; k++) {
       fc_fitrow *r = &c.row[ip * nper + k];
       r->set = 0;
       memcpy(r->q, s->prop_q[ip], sizeof r->q);
-      for (int t = 0; t < FC_NT; t++) {
-        double hi = fmin(s->prop_max_N, models[0]->fmax[t]);
-        double w = k < FC_NT ? (t == k ? hi : 0) : u[FC_NT * (k - FC_NT) + t] * hi;
+      for (int t = 0; t < m->nt; t++) {
+        double hi = fmin(s->prop_max_N, m->fmax[t]);
+        double w = k < nt ? (t == k ? hi : 0) : u[nt * (k - nt) + t] * hi;
         r->in[t].kind = w > 0 ? FC_IN_WEIGHT : FC_IN_FREE;
         r->in[t].value = w;
       }
@@ -122,13 +125,13 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
     const fc_fitrow *r = &c.row[sc[k].idx];
     int ip = sc[k].idx / nper;
     double t[FC_NT], nt = 0;
-    for (int i = 0; i < FC_NT; i++) { t[i] = r->in[i].kind == FC_IN_WEIGHT ? r->in[i].value : 0; nt += t[i] * t[i]; }
+    for (int i = 0; i < m->nt; i++) { t[i] = r->in[i].kind == FC_IN_WEIGHT ? r->in[i].value : 0; nt += t[i] * t[i]; }
     /* not nearly the loading of one already listed at the same posture */
     int dup = 0;
     for (int j = 0; j < out->n && !dup; j++) {
       if (strcmp(out->p[j].posture, s->prop_post[ip])) continue;
       double d = 0, nj = 0;
-      for (int i = 0; i < FC_NT; i++) { d += t[i] * out->p[j].t[i]; nj += out->p[j].t[i] * out->p[j].t[i]; }
+      for (int i = 0; i < m->nt; i++) { d += t[i] * out->p[j].t[i]; nj += out->p[j].t[i] * out->p[j].t[i]; }
       if (d > 0.98 * sqrt(nt * nj)) dup = 1;
     }
     if (dup) continue;

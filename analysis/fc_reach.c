@@ -72,7 +72,7 @@ int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT]
   if (!r->in || !r->q || !r->tip || !r->status) { snprintf(err, errsz, "out of memory for %d samples", n); return -1; }
   fc_sobol_points(n, FC_NT, seed, r->in);
   for (int i = 0; i < n; i++)
-    for (int t = 0; t < FC_NT; t++) r->in[FC_NT * i + t] = lo[t] + r->in[FC_NT * i + t] * (hi[t] - lo[t]);
+    for (int t = 0; t < m->nt; t++) r->in[FC_NT * i + t] = lo[t] + r->in[FC_NT * i + t] * (hi[t] - lo[t]);
   long done = 0;
 #pragma omp parallel num_threads(threads > 0 ? threads : 1)
   {
@@ -81,7 +81,7 @@ int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT]
 #pragma omp for schedule(dynamic, 64)
     for (int i = 0; i < n; i++) {
       fc_load_init(m, &ld);
-      for (int t = 0; t < FC_NT; t++) {
+      for (int t = 0; t < m->nt; t++) {
         ld.in[t].kind = excursion ? FC_IN_PULL : FC_IN_WEIGHT;
         ld.in[t].value = r->in[FC_NT * i + t];
       }
@@ -158,10 +158,10 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const 
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "samples.csv"))) goto bad;
   fc_prov_write(o.f, "# ");
   fprintf(o.f, "# reachable set: Sobol samples of the %s box (shifted by the seed), free finger from rest\n", r->excursion ? "excursion (pull, mm)" : "tension (hanging weight, N)");
-  for (int t = 0; t < FC_NT; t++) fprintf(o.f, "%s_%s,", fc_tendon_name[t], r->excursion ? "mm" : "N");
+  for (int t = 0; t < m->nt; t++) fprintf(o.f, "%s_%s,", m->tname[t], r->excursion ? "mm" : "N");
   fprintf(o.f, "ab_deg,mcp_deg,pip_deg,dip_deg,tip_x_mm,tip_y_mm,tip_z_mm,converged\n");
   for (int i = 0; i < r->n; i++) {
-    for (int t = 0; t < FC_NT; t++) fprintf(o.f, "%.6f,", r->in[FC_NT * i + t]);
+    for (int t = 0; t < m->nt; t++) fprintf(o.f, "%.6f,", r->in[FC_NT * i + t]);
     for (int j = 0; j < FC_NJ; j++) fprintf(o.f, "%.6f,", r->q[FC_NJ * i + j] * D);
     fprintf(o.f, "%.5f,%.5f,%.5f,%d\n", r->tip[3 * i], r->tip[3 * i + 1], r->tip[3 * i + 2], r->status[i] == FC_CONVERGED);
   }
@@ -198,7 +198,7 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const 
   for (int e = 0; e < 2 && ext[0] >= 0; e++) {
     fc_load ld;
     fc_load_init(m, &ld);
-    for (int t = 0; t < FC_NT; t++) { ld.in[t].kind = r->excursion ? FC_IN_PULL : FC_IN_WEIGHT; ld.in[t].value = r->in[FC_NT * ext[e] + t]; }
+    for (int t = 0; t < m->nt; t++) { ld.in[t].kind = r->excursion ? FC_IN_PULL : FC_IN_WEIGHT; ld.in[t].value = r->in[FC_NT * ext[e] + t]; }
     fc_state st;
     if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) continue;
     fc_render_opts ro = {e ? "most extended sample" : "most flexed sample", NULL, 0};
@@ -233,9 +233,13 @@ bad:
 /* the protocol's three drives: rest (all soft), FDP pulled, ED pulled with FDP released */
 static void protocol_drives(const fc_model *m, double pull_fdp, double pull_ed, fc_drive *da, fc_drive *db, fc_drive *dc) {
   fc_input a[FC_NT], b[FC_NT], c[FC_NT];
-  for (int t = 0; t < FC_NT; t++) a[t] = b[t] = c[t] = (fc_input){FC_IN_SOFT, 0};
-  b[FC_FDP] = (fc_input){FC_IN_PULL, pull_fdp};
-  c[FC_ED] = (fc_input){FC_IN_PULL, pull_ed};
+  for (int t = 0; t < m->nt; t++) a[t] = b[t] = c[t] = (fc_input){FC_IN_SOFT, 0};
+  /* by name: FDP, and the extensor (ED, or EDC and EIP together where the set has them apart) */
+  int fdp = fc_tendon_index(m, "FDP"), ed = fc_tendon_index(m, "ED"), edc = fc_tendon_index(m, "EDC"), eip = fc_tendon_index(m, "EIP");
+  if (fdp >= 0) b[fdp] = (fc_input){FC_IN_PULL, pull_fdp};
+  if (ed >= 0) c[ed] = (fc_input){FC_IN_PULL, pull_ed};
+  if (edc >= 0) c[edc] = (fc_input){FC_IN_PULL, pull_ed};
+  if (eip >= 0) c[eip] = (fc_input){FC_IN_PULL, pull_ed};
   fc_drive_at(m, a, 1, da);
   fc_drive_at(m, b, 1, db);
   fc_drive_at(m, c, 1, dc);
@@ -283,6 +287,10 @@ static void perturb(fc_model *f, gsl_rng *rng, double pm, double spm) {
 int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, double pull_fdp, double pull_ed,
                     int steps, long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz) {
   memset(c, 0, sizeof *c);
+  if (fc_tendon_index(m, "FDP") < 0 || (fc_tendon_index(m, "ED") < 0 && fc_tendon_index(m, "EDC") < 0)) {
+    snprintf(err, errsz, "the coupling protocol pulls FDP, then the extensor (ED, or EDC and EIP): model %s lacks them", m->name);
+    return -2;
+  }
   c->nf = nf; c->steps = steps; c->bin_deg = 2;
   c->pull_fdp = pull_fdp; c->pull_ed = pull_ed;
   const int per = 2 * (steps + 1);
@@ -354,7 +362,7 @@ int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, d
   if (reach_samples > 0) {
     fc_reach r;
     double lo[FC_NT], hi[FC_NT];
-    for (int t = 0; t < FC_NT; t++) { lo[t] = m->fmin; hi[t] = m->fmax[t]; }
+    for (int t = 0; t < m->nt; t++) { lo[t] = m->fmin; hi[t] = m->fmax[t]; }
     if (fc_reach_run(m, reach_samples, 0, lo, hi, seed, threads, &r, err, errsz) == 0) {
       double *q = malloc(sizeof(double) * FC_NJ * (size_t)r.n);
       int k = 0;

@@ -25,12 +25,26 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
   double q[FC_NJ];
   char msg[1024];
   // tension bounds: [1 mN, maximal force] unless given; a removed tendon is held at the floor
-  double lo[FC_NT], hi[FC_NT];
-  for (int t = 0; t < FC_NT; t++) {
-    lo[t] = isnan(j->tlo[t]) ? m.fmin : (j->tlo[t] < m.fmin ? m.fmin : j->tlo[t]);
-    hi[t] = isnan(j->thi[t]) ? m.fmax[t] : j->thi[t];
-    if (!(hi[t] >= lo[t])) { snprintf(err, errsz, "bounds of %s: %g..%g N is empty or reversed (the floor is %g N)", fc_tendon_name[t], lo[t], hi[t], m.fmin); goto out; }
-    if (j->without[t]) lo[t] = hi[t] = m.fmin;
+  double lo[FC_NT] = {0}, hi[FC_NT] = {0};
+  int without[FC_NT] = {0};
+  /* the job's settings are by known tendon name: each must name one of the model's tendons */
+  for (int k = 0; k < FC_NT; k++) {
+    if (isnan(j->tlo[k]) && isnan(j->thi[k]) && !j->without[k]) continue;
+    if (fc_tendon_index(&m, fc_known_tendon[k]) < 0) {
+      char names[160];
+      fc_tendon_list(&m, names, sizeof names);
+      snprintf(err, errsz, "tendon %s (in the bounds or without) is not a tendon of model %s (%s)", fc_known_tendon[k], m.name, names);
+      goto out;
+    }
+  }
+  for (int t = 0; t < m.nt; t++) {
+    int k = fc_known_tendon_index(m.tname[t]);
+    double jlo = k >= 0 ? j->tlo[k] : NAN, jhi = k >= 0 ? j->thi[k] : NAN;
+    without[t] = k >= 0 && j->without[k];
+    lo[t] = isnan(jlo) ? m.fmin : (jlo < m.fmin ? m.fmin : jlo);
+    hi[t] = isnan(jhi) ? m.fmax[t] : jhi;
+    if (!(hi[t] >= lo[t])) { snprintf(err, errsz, "bounds of %s: %g..%g N is empty or reversed (the floor is %g N)", m.tname[t], lo[t], hi[t], m.fmin); goto out; }
+    if (without[t]) lo[t] = hi[t] = m.fmin;
   }
   if (j->type == FC_JOB_FORCES && fc_posture_parse(&m, j->posture, q, msg, sizeof msg)) { snprintf(err, errsz, "%s", msg); goto out; }
   if (j->type == FC_JOB_REACH && j->samples < 3) { snprintf(err, errsz, "samples = %d: a reachable set needs at least 3", j->samples); goto out; }
@@ -87,7 +101,7 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
   } else if (j->type == FC_JOB_REACH) {
     fc_reach r;
     double elo[FC_NT], ehi[FC_NT];
-    for (int t = 0; t < FC_NT; t++) { elo[t] = 0; ehi[t] = j->without[t] ? 0 : j->exc_max; }
+    for (int t = 0; t < FC_NT; t++) { elo[t] = 0; ehi[t] = t < m.nt && !without[t] ? j->exc_max : 0; }
     if (fc_reach_run(&m, j->samples, j->space_excursion, j->space_excursion ? elo : lo, j->space_excursion ? ehi : hi, j->seed, j->threads, &r, err, errsz)) { fc_reach_free(&r); goto out; }
     if (write_files && fc_reach_write(&m, &r, dir, j->name, err, errsz)) { fc_reach_free(&r); goto out; }
     if (j->json && json_out)

@@ -198,7 +198,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     }
     for (int i = 0; i < nv; i++) out->dv[k][i] = Dl[k * nv + i];
     for (int e = 0; e < m->ne; e++) out->dT[k][e] = (o[0].T[e] - o[1].T[e]) / (2 * h);
-    for (int t = 0; t < FC_NT; t++) out->dxin[k][t] = (o[0].xin[t] - o[1].xin[t]) / (2 * h);
+    for (int t = 0; t < m->nt; t++) out->dxin[k][t] = (o[0].xin[t] - o[1].xin[t]) / (2 * h);
     for (int c = 0; c < 3; c++) out->dtip[k][c] = ld->contact ? -(o[0].f_env[c] - o[1].f_env[c]) / (2 * h) : 0;
   }
   return 0;

@@ -57,7 +57,7 @@ static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double
   double xlo[FC_NT + FC_MAXN + FC_MAXE + NXTRA], xhi[FC_NT + FC_MAXN + FC_MAXE + NXTRA], cc[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
   if (!A) return -1;
   memset(cc, 0, sizeof cc);
-  for (int i = 0; i < FC_NT; i++) { xlo[i] = s->tlo[i]; xhi[i] = s->thi[i]; }
+  for (int i = 0; i < FC_NT; i++) { xlo[i] = s->tlo[i]; xhi[i] = s->thi[i]; } /* zero past the model's tendons */
   for (int k = 0; k < m->nn; k++) { xlo[var_x(c, k)] = -BIGX; xhi[var_x(c, k)] = BIGX; }
   for (int k = 0; k < s->ni; k++) { xlo[var_T(c, k)] = 0; xhi[var_T(c, k)] = assign[k] == 2 ? 0 : BIGT; }
   for (int a = 0; a < 3; a++) { xlo[var_f(c, a)] = g->target ? g->target[a] : -BIGF; xhi[var_f(c, a)] = g->target ? g->target[a] : BIGF; }
@@ -68,7 +68,7 @@ static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double
       xhi[var_a(c, j, ng)] = g->assist ? (isfinite(g->lim[j]) && g->lim[j] < 1e6 ? g->lim[j] : 1e6) : 0; /* 1 kN m: no limit, and a scale GLPK keeps accurate */
       cc[var_a(c, j, ng)] = g->assist ? -(g->w[j] > 0 ? g->w[j] : 1e-9) : 0; /* maximise minus the weighted assist */
     }
-  if (g->tie > 0) for (int i = 0; i < FC_NT; i++) cc[var_t(i)] -= g->tie / m->fmax[i];
+  if (g->tie > 0) for (int i = 0; i < m->nt; i++) cc[var_t(i)] -= g->tie / m->fmax[i];
   int row = 0;
   // the internal index of each element (-1 for input elements)
   int inner[FC_MAXE];
@@ -133,10 +133,10 @@ static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double
   }
   if (g->effort) {
     const double *fm = c->m->fmax;
-    if (g->effort == 1) for (int i = 0; i < FC_NT; i++) cc[var_t(i)] = -1 / fm[i]; /* maximise minus the effort */
+    if (g->effort == 1) for (int i = 0; i < m->nt; i++) cc[var_t(i)] = -1 / fm[i]; /* maximise minus the effort */
     else {
       cc[var_z(c)] = -1;
-      for (int i = 0; i < FC_NT; i++) {
+      for (int i = 0; i < m->nt; i++) {
         double *a = A + row * n;
         a[var_t(i)] = 1 / fm[i];
         a[var_z(c)] = -1;
@@ -224,6 +224,7 @@ int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double
   memcpy(s->q, q, sizeof s->q);
   memcpy(s->tlo, tlo, sizeof s->tlo);
   memcpy(s->thi, thi, sizeof s->thi);
+  for (int t = m->nt; t < FC_NT; t++) s->tlo[t] = s->thi[t] = 0; /* no tendon there: fixed at zero */
   for (int e = 0; e < m->ne; e++) if (m->el[e].from.kind != FC_END_INPUT) s->el[s->ni++] = e;
   if (s->ni > 30) return -1;
   lpctx c;

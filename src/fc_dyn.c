@@ -72,8 +72,13 @@ static int phandler(void *u, const char *sec, const char *name, const char *val)
       p->t[s] = x; L->step_has_t[s] = 1;
       return 1;
     }
-    int t = fc_tendon_index(name);
-    if (t < 0) return perr(L, sec, name, val, "unknown key (expected t_s or a tendon FDP FDS ED LUM DI PI)");
+    int t = fc_tendon_index(L->m, name);
+    if (t < 0) {
+      char names[160], msg[220];
+      fc_tendon_list(L->m, names, sizeof names);
+      snprintf(msg, sizeof msg, "unknown key (expected t_s or a tendon of the model: %s)", names);
+      return perr(L, sec, name, val, msg);
+    }
     char msg[200];
     if (fc_input_parse(val, &p->in[s][t], msg, sizeof msg)) return perr(L, sec, name, val, msg);
     return 1;
@@ -272,7 +277,7 @@ void fc_sys_energy(const fc_sys *s, double t, const double *y, double *E, double
   /* input power: flow inputs T X'; effort inputs F times the rate of their path length */
   double ht = 1e-7;
   sys_drive(s, t + ht, &d2);
-  for (int tn = 0; tn < FC_NT; tn++) {
+  for (int tn = 0; tn < m->nt; tn++) {
     int k = m->input_el[tn];
     if (!d.effort[tn]) { P += o.T[k] * (d2.X[tn] - d.X[tn]) / ht; continue; }
     /* d/dt (x_dist + excursion) = xdot_dist + sum r w */
@@ -666,7 +671,7 @@ int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE 
   fc_prov_write(out, "# ");
   fprintf(out, "# sequence %s: quasi-static equilibria, friction %s; sequence %s\n", m->name, friction ? "on (stick-slip)" : "off", p->path);
   fprintf(out, "step");
-  for (int t = 0; t < FC_NT; t++) fprintf(out, ",%s", fc_tendon_name[t]);
+  for (int t = 0; t < m->nt; t++) fprintf(out, ",%s", m->tname[t]);
   for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%s_deg", fc_joint_name[j]);
   for (int k = 0; k < m->ne; k++) fprintf(out, ",T_%s_N", m->el[k].name);
   for (int j = 0; j < FC_NJ; j++) fprintf(out, ",stuck_%s", fc_joint_name[j]);
@@ -681,7 +686,7 @@ int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE 
     fc_netout o;
     fc_net_energy(m, &p->load, &db, v, NULL, NULL, &o);
     fprintf(out, "%d", s + 1);
-    for (int t = 0; t < FC_NT; t++) { char b[32]; fc_input_format(&p->in[s][t], b, sizeof b); fprintf(out, ",%s", b); }
+    for (int t = 0; t < m->nt; t++) { char b[32]; fc_input_format(&p->in[s][t], b, sizeof b); fprintf(out, ",%s", b); }
     for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%.6f", v[j] / DEG);
     for (int k = 0; k < m->ne; k++) fprintf(out, ",%.6f", o.T[k]);
     for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%d", friction ? sr.stuck[j] : 0);

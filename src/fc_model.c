@@ -16,7 +16,30 @@
 #include <gsl/gsl_interp.h>
 
 const char *const fc_joint_name[FC_NJ] = {"ab", "mcp", "pip", "dip"};
-const char *const fc_tendon_name[FC_NT] = {"FDP", "FDS", "ED", "LUM", "DI", "PI"};
+const char *const fc_std_tendon[6] = {"FDP", "FDS", "ED", "LUM", "DI", "PI"};
+const char *const fc_known_tendon[FC_NT] = {"FDP", "FDS", "ED", "LUM", "DI", "PI", "EDC", "EIP"};
+
+int fc_known_tendon_index(const char *name) {
+  for (int i = 0; i < FC_NT; i++) if (!strcmp(fc_known_tendon[i], name)) return i;
+  return -1;
+}
+
+int fc_tendon_set(const fc_model *m, const char *list, int flags[], char *err, size_t errsz) {
+  char buf[256], names[160];
+  snprintf(buf, sizeof buf, "%s", list);
+  for (char *tok = strtok(buf, ", "); tok; tok = strtok(NULL, ", ")) {
+    int t = fc_tendon_index(m, tok);
+    if (t < 0) { fc_tendon_list(m, names, sizeof names); snprintf(err, errsz, "unknown tendon '%s' (model %s has %s)", tok, m->name, names); return -1; }
+    flags[t] = 1;
+  }
+  return 0;
+}
+
+void fc_tendon_list(const fc_model *m, char *buf, size_t n) {
+  size_t k = 0;
+  buf[0] = 0;
+  for (int t = 0; t < m->nt && k < n; t++) k += (size_t)snprintf(buf + k, n - k, "%s%s", t ? " " : "", m->tname[t]);
+}
 const char *const fc_bone_name[3] = {"proximal", "middle", "distal"};
 
 static const double DEG = M_PI / 180.0;
@@ -207,7 +230,8 @@ static void shared_values(fc_model *m) {
   m->ab_coupling = 1;
   m->ab_full_mcp = 50 * DEG; m->ab_end_mcp = 90 * DEG; m->ab_end_lim = 5 * DEG;
   m->friction = 0;
-  for (int t = 0; t < FC_NT; t++) m->fmax[t] = fmax[t];
+  m->nt = 6;
+  for (int t = 0; t < m->nt; t++) { snprintf(m->tname[t], FC_NAMELEN, "%s", fc_std_tendon[t]); m->fmax[t] = fmax[t]; }
   m->fmin = 1e-3;
   m->K_soft = 0.1;
   m->node_mass = 1e-9;     /* 1.0 mg */
@@ -321,8 +345,8 @@ int fc_element_index(const fc_model *m, const char *name) {
   for (int i = 0; i < m->ne; i++) if (!strcmp(m->el[i].name, name)) return i;
   return -1;
 }
-int fc_tendon_index(const char *name) {
-  for (int i = 0; i < FC_NT; i++) if (!strcmp(fc_tendon_name[i], name)) return i;
+int fc_tendon_index(const fc_model *m, const char *name) {
+  for (int i = 0; i < m->nt; i++) if (!strcmp(m->tname[i], name)) return i;
   return -1;
 }
 int fc_joint_index(const char *name) {
@@ -384,7 +408,7 @@ int fc_model_finish(fc_model *m, char *err, size_t errsz) {
     set_err(err, errsz, "ab coupling: need full-range MCP angle < end MCP angle and end limit >= 0"); return -1;
   }
   for (int j = 0; j < 3; j++) if (!(m->seg[j] > 0)) { set_err(err, errsz, "segment %d length must be > 0 mm", j + 1); return -1; }
-  for (int t = 0; t < FC_NT; t++) if (!(m->fmax[t] > 0)) { set_err(err, errsz, "tendon %s: max force must be > 0 N", fc_tendon_name[t]); return -1; }
+  for (int t = 0; t < m->nt; t++) if (!(m->fmax[t] > 0)) { set_err(err, errsz, "tendon %s: max force must be > 0 N", m->tname[t]); return -1; }
   if (!(m->fmin > 0) || !(m->K_soft > 0) || !(m->node_mass > 0) || !(m->node_damping >= 0) || !(m->k_env > 0) || !(m->k_rot > 0) || !(m->k_stop > 0)) {
     set_err(err, errsz, "model: min tension, soft stiffness, node mass, contact stiffnesses must be > 0"); return -1;
   }
@@ -392,7 +416,7 @@ int fc_model_finish(fc_model *m, char *err, size_t errsz) {
     set_err(err, errsz, "solver: tolerances must be > 0, max_iter >= 1, 0 < continuation min step < 1"); return -1;
   }
   /* network */
-  for (int t = 0; t < FC_NT; t++) m->input_el[t] = -1;
+  for (int t = 0; t < m->nt; t++) m->input_el[t] = -1;
   m->convex = 1;
   free_interps(m);
   for (int e = 0; e < m->ne; e++) {
@@ -405,7 +429,7 @@ int fc_model_finish(fc_model *m, char *err, size_t errsz) {
       set_err(err, errsz, "element %s: joins node %s to itself", el->name, m->node_name[el->from.idx]); return -1;
     }
     if (el->from.kind == FC_END_INPUT) {
-      if (m->input_el[el->from.idx] >= 0) { set_err(err, errsz, "element %s: tendon %s already feeds element %s", el->name, fc_tendon_name[el->from.idx], m->el[m->input_el[el->from.idx]].name); return -1; }
+      if (m->input_el[el->from.idx] >= 0) { set_err(err, errsz, "element %s: tendon %s already feeds element %s", el->name, m->tname[el->from.idx], m->el[m->input_el[el->from.idx]].name); return -1; }
       m->input_el[el->from.idx] = e;
     }
     for (int j = 0; j < FC_NJ; j++) {
@@ -440,8 +464,8 @@ int fc_model_finish(fc_model *m, char *err, size_t errsz) {
       }
     }
   }
-  for (int t = 0; t < FC_NT; t++)
-    if (m->input_el[t] < 0) { set_err(err, errsz, "tendon %s feeds no element (need one element with from = %s)", fc_tendon_name[t], fc_tendon_name[t]); return -1; }
+  for (int t = 0; t < m->nt; t++)
+    if (m->input_el[t] < 0) { set_err(err, errsz, "tendon %s feeds no element (need one element with from = %s)", m->tname[t], m->tname[t]); return -1; }
   /* every node must be reached from an input and lead on to something (no dangling mass) */
   for (int n = 0; n < m->nn; n++) {
     int in = 0, out = 0;
@@ -496,7 +520,7 @@ static void sb_printf(sbuf *b, const char *fmt, ...) {
 
 static const char *end_name(const fc_model *m, fc_end e) {
   switch (e.kind) {
-  case FC_END_INPUT: return fc_tendon_name[e.idx];
+  case FC_END_INPUT: return m->tname[e.idx];
   case FC_END_NODE: return m->node_name[e.idx];
   default: return fc_bone_name[e.idx];
   }
@@ -529,7 +553,7 @@ char *fc_model_print(const fc_model *m) {
     sb_printf(&b, "inertia_gmm2 = %.12g\nmin_deg = %.12g\nmax_deg = %.12g\n", m->Ij[j] * 1e6, m->qmin[j] / DEG, m->qmax[j] / DEG);
     sb_printf(&b, "friction_c_Nmm = %.12g\nfriction_mus_mm = %.12g\nfriction_muk_mm = %.12g\n", m->fric_c[j], m->fric_mus[j], m->fric_muk[j]);
   }
-  for (int t = 0; t < FC_NT; t++) sb_printf(&b, "\n[tendon %s]\nmax_force_N = %.12g\n", fc_tendon_name[t], m->fmax[t]);
+  for (int t = 0; t < m->nt; t++) sb_printf(&b, "\n[tendon %s]\nmax_force_N = %.12g\n", m->tname[t], m->fmax[t]);
   for (int e = 0; e < m->ne; e++) {
     const fc_element *el = &m->el[e];
     sb_printf(&b, "\n[element %s]\nfrom = %s\nto = %s\nstiffness_N_per_mm = %.12g\n", el->name, end_name(m, el->from), end_name(m, el->to), el->K);

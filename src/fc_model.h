@@ -11,7 +11,7 @@
 #define FC_VERSION "0.1.0"
 
 #define FC_NJ 4      /* joints: ab, mcp, pip, dip */
-#define FC_NT 6      /* input tendons */
+#define FC_NT 8      /* input tendons at most (a model has nt: six by default, seven with EDC and EIP) */
 #define FC_MAXN 12   /* nodes at most */
 #define FC_MAXE 40   /* elements at most */
 #define FC_MAXV (FC_NJ + FC_MAXN)
@@ -22,7 +22,11 @@ enum { FC_AB = 0, FC_MCP, FC_PIP, FC_DIP };
 enum { FC_FDP = 0, FC_FDS, FC_ED, FC_LUM, FC_DI, FC_PI };
 
 extern const char *const fc_joint_name[FC_NJ];  /* "ab","mcp","pip","dip" */
-extern const char *const fc_tendon_name[FC_NT]; /* "FDP","FDS","ED","LUM","DI","PI" */
+extern const char *const fc_std_tendon[6]; /* the default six: "FDP","FDS","ED","LUM","DI","PI" */
+/* the tendon names an analysis or bounds file may use before a model is open (the six, then EDC
+   and EIP): jobs index their per-tendon settings by this list */
+extern const char *const fc_known_tendon[FC_NT];
+int fc_known_tendon_index(const char *name);
 extern const char *const fc_bone_name[3];       /* "proximal","middle","distal" */
 
 /* crossing forms of docs/model.md section 3 */
@@ -77,6 +81,8 @@ typedef struct fc_model {
   int friction;       /* default on/off for this set */
   double fric_c[FC_NJ], fric_mus[FC_NJ], fric_muk[FC_NJ]; /* N mm, mm, mm */
   /* tendons */
+  int nt;                             /* input tendons */
+  char tname[FC_NT][FC_NAMELEN];      /* their names, in the order of the [tendon] sections */
   double fmax[FC_NT]; /* N */
   double fmin;        /* N, effort-input floor */
   double K_soft;      /* N/mm, soft attachment */
@@ -136,7 +142,11 @@ void fc_cross_format(const fc_cross *c, char *buf, size_t n);
 
 int fc_node_index(const fc_model *m, const char *name);
 int fc_element_index(const fc_model *m, const char *name);
-int fc_tendon_index(const char *name);
+int fc_tendon_index(const fc_model *m, const char *name);
+/* "FDP,LUM" (commas or blanks) into flags[t] = 1 for the model's tendons: 0, or -1 with message */
+int fc_tendon_set(const fc_model *m, const char *list, int flags[], char *err, size_t errsz);
+/* "FDP FDS ED LUM DI PI": the model's tendon names, for messages */
+void fc_tendon_list(const fc_model *m, char *buf, size_t n);
 int fc_joint_index(const char *name);
 
 /* the range of motion as linear rows a . q <= b over the four joints: the box (lower, upper per

@@ -13,7 +13,7 @@ const char *const fc_contact_name[4] = {"none", "pin", "weld", "plane"};
 
 void fc_load_init(const fc_model *m, fc_load *ld) {
   memset(ld, 0, sizeof *ld);
-  for (int t = 0; t < FC_NT; t++) ld->in[t].kind = FC_IN_SOFT;
+  for (int t = 0; t < m->nt; t++) ld->in[t].kind = FC_IN_SOFT;
   memcpy(ld->q_ref, m->q0, sizeof ld->q_ref);
   memcpy(ld->q_rest, m->q0, sizeof ld->q_rest);
   ld->k_env = m->k_env;
@@ -35,7 +35,8 @@ void fc_load_prepare(const fc_model *m, fc_load *ld) {
 }
 
 void fc_drive_at(const fc_model *m, const fc_input in[FC_NT], double lambda, fc_drive *d) {
-  for (int t = 0; t < FC_NT; t++) {
+  memset(d, 0, sizeof *d); /* the slots past the model's tendons stay zero */
+  for (int t = 0; t < m->nt; t++) {
     double Kel = m->el[m->input_el[t]].K;
     d->effort[t] = 0; d->X[t] = 0; d->K[t] = Kel; d->F[t] = 0;
     switch (in[t].kind) {
@@ -54,7 +55,7 @@ void fc_drive_at(const fc_model *m, const fc_input in[FC_NT], double lambda, fc_
 
 void fc_drive_lerp(const fc_drive *a, const fc_drive *b, double lambda, fc_drive *out) {
   fc_drive r;
-  for (int t = 0; t < FC_NT; t++) {
+  for (int t = 0; t < FC_NT; t++) { /* unused slots are zero in both */
     r.effort[t] = b->effort[t];
     /* a flow input's stiffness ramps too (soft 0.1 -> pull 100 N/mm), so a tendon that turns
        active while stretched takes up its load over the ramp, not in one jump */

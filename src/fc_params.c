@@ -25,6 +25,7 @@ typedef struct {
   int seen_model, seen_nodes, seen_segments;
   int seen_joint[FC_NJ], joint_line[FC_NJ];
   int seen_tendon[FC_NT];
+  int tendon_line[FC_NT];
   int el_line[FC_MAXE], el_has[FC_MAXE]; /* bit 0 from, 1 to, 2 stiffness */
   int cross_line[FC_MAXE][FC_NJ];
   char el_from[FC_MAXE][FC_NAMELEN], el_to[FC_MAXE][FC_NAMELEN], el_origin[FC_MAXE][FC_NAMELEN];
@@ -101,7 +102,7 @@ static int handler(void *user, const char *section, const char *name, const char
       for (char *tok = strtok(buf, " \t,"); tok; tok = strtok(NULL, " \t,")) {
         if (m->nn >= FC_MAXN) return fail(L, section, name, value, "too many nodes");
         if (strlen(tok) >= FC_NAMELEN) return fail(L, section, name, value, "node name too long");
-        if (fc_tendon_index(tok) >= 0 || !strcmp(tok, "proximal") || !strcmp(tok, "middle") || !strcmp(tok, "distal") || fc_node_index(m, tok) >= 0)
+        if (fc_tendon_index(m, tok) >= 0 || !strcmp(tok, "proximal") || !strcmp(tok, "middle") || !strcmp(tok, "distal") || fc_node_index(m, tok) >= 0)
           return fail(L, section, name, value, "node names must be unique and differ from tendon and bone names");
         snprintf(m->node_name[m->nn++], FC_NAMELEN, "%s", tok);
       }
@@ -139,8 +140,16 @@ static int handler(void *user, const char *section, const char *name, const char
     return r ? 0 : 1;
   }
   if (!strncmp(section, "tendon ", 7)) {
-    int t = fc_tendon_index(section + 7);
-    if (t < 0) return fail(L, section, name, value, "unknown tendon (expected FDP, FDS, ED, LUM, DI or PI)");
+    int t = fc_tendon_index(m, section + 7);
+    if (t < 0) { /* a new tendon: the list is the [tendon] sections in their order */
+      const char *tn = section + 7;
+      if (m->nt >= FC_NT) return fail(L, section, name, value, "too many tendons (at most 8)");
+      if (!*tn || strlen(tn) >= FC_NAMELEN) return fail(L, section, name, value, "a tendon name of 1 to 15 letters or digits");
+      for (const char *q = tn; *q; q++) if (!isalnum((unsigned char)*q)) return fail(L, section, name, value, "a tendon name of letters or digits");
+      t = m->nt;
+      snprintf(m->tname[m->nt++], FC_NAMELEN, "%s", tn);
+      L->tendon_line[t] = L->ini.line;
+    }
     if (!strcmp(name, "max_force_N")) { L->seen_tendon[t] = 1; return num(L, section, name, value, &m->fmax[t], 1e-12, BIG, "N, > 0") ? 0 : 1; }
     return unknown(L, section, name, value);
   }
@@ -182,7 +191,7 @@ static int handler(void *user, const char *section, const char *name, const char
 
 static int resolve_end(const fc_model *m, const char *s, fc_end *out) {
   int i;
-  if ((i = fc_tendon_index(s)) >= 0) { out->kind = FC_END_INPUT; out->idx = i; return 0; }
+  if ((i = fc_tendon_index(m, s)) >= 0) { out->kind = FC_END_INPUT; out->idx = i; return 0; }
   if ((i = fc_node_index(m, s)) >= 0) { out->kind = FC_END_NODE; out->idx = i; return 0; }
   for (i = 0; i < 3; i++) if (!strcmp(fc_bone_name[i], s)) { out->kind = FC_END_BONE; out->idx = i; return 0; }
   return -1;
@@ -207,15 +216,25 @@ int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz) {
   if (fc_ini_parse(path, &L->ini, handler, err, errsz)) goto out;
   if (!L->seen_model || !L->seen_segments || !L->seen_nodes) { snprintf(err, errsz, "%s: [model] needs segments_mm and nodes", path); goto out; }
   for (int j = 0; j < FC_NJ; j++) if (!L->seen_joint[j]) { snprintf(err, errsz, "%s: missing section [joint %s]", path, fc_joint_name[j]); goto out; }
-  for (int t = 0; t < FC_NT; t++) if (!L->seen_tendon[t]) { snprintf(err, errsz, "%s: missing [tendon %s] max_force_N", path, fc_tendon_name[t]); goto out; }
+  if (m->nt < 1) { snprintf(err, errsz, "%s: no [tendon NAME] section (the input tendons, each with max_force_N)", path); goto out; }
+  for (int t = 0; t < m->nt; t++) if (!L->seen_tendon[t]) { snprintf(err, errsz, "%s: missing [tendon %s] max_force_N", path, m->tname[t]); goto out; }
   if (m->ne == 0) { snprintf(err, errsz, "%s: no [element] sections", path); goto out; }
+  /* every tendon feeds an element (a misspelt section name shows here, at its line) */
+  for (int t = 0; t < m->nt; t++) {
+    int fed = 0;
+    for (int e = 0; e < m->ne; e++) if (!strcmp(L->el_from[e], m->tname[t])) fed = 1;
+    if (!fed) { snprintf(err, errsz, "%s:%d: [tendon %s]: unknown tendon: no element starts at it (from = %s)", path, L->tendon_line[t], m->tname[t], m->tname[t]); goto out; }
+  }
   for (int e = 0; e < m->ne; e++) {
     static const char *need[3] = {"from", "to", "stiffness_N_per_mm"};
     for (int k = 0; k < 3; k++)
       if (!(L->el_has[e] & (1 << k))) { snprintf(err, errsz, "%s:%d: [element %s]: missing %s", path, L->el_line[e], m->el[e].name, need[k]); goto out; }
     if (resolve_end(m, L->el_from[e], &m->el[e].from) || resolve_end(m, L->el_to[e], &m->el[e].to)) {
-      snprintf(err, errsz, "%s:%d: [element %s]: from = %s, to = %s: expected a tendon (FDP FDS ED LUM DI PI), a node of [model] nodes, or a bone (proximal middle distal)",
-               path, L->el_line[e], m->el[e].name, L->el_from[e], L->el_to[e]);
+      char names[160];
+      fc_tendon_list(m, names, sizeof names);
+      int bad_from = resolve_end(m, L->el_from[e], &m->el[e].from) != 0;
+      snprintf(err, errsz, "%s:%d: [element %s]: %s = %s: expected a tendon (the [tendon] sections: %s), a node of [model] nodes, or a bone (proximal middle distal)",
+               path, L->el_line[e], m->el[e].name, bad_from ? "from" : "to", bad_from ? L->el_from[e] : L->el_to[e], names);
       goto out;
     }
     if (L->el_origin[e][0]) {

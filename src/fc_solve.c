@@ -98,7 +98,7 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
      moment arm), where an element resting exactly at its slack length makes Newton hop across
      the kink at the last bits */
   double Tmax = 0;
-  for (int t = 0; t < FC_NT; t++) {
+  for (int t = 0; t < m->nt; t++) {
     double T = dr->effort[t] ? dr->F[t] : dr->K[t] * fabs(dr->X[t]);
     if (T > Tmax) Tmax = T;
   }

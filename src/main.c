@@ -60,7 +60,8 @@ static const char *USAGE =
     "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
     "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--propose N] [--out DIR] [--force] [--threads N] [--quick]\n"
     "  fingercap --help | CMD --help | --version\n"
-    "TENDON is one of FDP FDS ED LUM DI PI. M is a built-in set (human, brook, vc1998, act) or a\n"
+    "TENDON is a tendon of the model (FDP FDS ED LUM DI PI in the built-in sets). M is a built-in set\n"
+    "(human, brook, vc1998, act), a shipped set (analysis/models/) or a\n"
     "parameter file. POSTURE is ab,mcp,pip,dip in degrees, a name from postures/, or a file.\n";
 
 /* ------------------------------------------------------------------ common options */
@@ -82,15 +83,17 @@ static int parse_double(const char *s, double *v, double lo, double hi) {
   return fc_parse_number(s, v) || !(*v >= lo && *v <= hi);
 }
 
-static int parse_tendon_arg(const char *arg, fc_input in[FC_NT], int seen[FC_NT], char *err, size_t n) {
+static int parse_tendon_arg(const fc_model *m, const char *arg, fc_input in[FC_NT], int seen[FC_NT], char *err, size_t n) {
+  char names[160];
+  fc_tendon_list(m, names, sizeof names);
   const char *eq = strchr(arg, '=');
-  if (!eq) { snprintf(err, n, "'%s': expected TENDON=SPEC (TENDON one of FDP FDS ED LUM DI PI)", arg); return -1; }
+  if (!eq) { snprintf(err, n, "'%s': expected TENDON=SPEC (TENDON one of %s)", arg, names); return -1; }
   char name[16];
   size_t k = (size_t)(eq - arg);
   if (k >= sizeof name) k = sizeof name - 1;
   memcpy(name, arg, k); name[k] = 0;
-  int t = fc_tendon_index(name);
-  if (t < 0) { snprintf(err, n, "'%s': unknown tendon '%s' (expected FDP FDS ED LUM DI PI)", arg, name); return -1; }
+  int t = fc_tendon_index(m, name);
+  if (t < 0) { snprintf(err, n, "'%s': unknown tendon '%s' (expected %s)", arg, name, names); return -1; }
   if (seen[t]) { snprintf(err, n, "'%s': tendon %s given twice", arg, name); return -1; }
   seen[t] = 1;
   char msg[200];
@@ -107,7 +110,7 @@ static void print_state_text(FILE *f, const fc_model *m, const fc_load *ld, int 
           fc_status_str(st->info.status), st->info.iterations, st->info.steps, st->info.residual_joint, st->info.residual_node);
   if (st->info.snap) fprintf(f, "snap-through: the posture jumped between branches at %.4g of the load\n", st->info.snap_lambda);
   fprintf(f, "inputs:");
-  for (int t = 0; t < FC_NT; t++) { char b[32]; fc_input_format(&ld->in[t], b, sizeof b); fprintf(f, " %s=%s", fc_tendon_name[t], b); }
+  for (int t = 0; t < m->nt; t++) { char b[32]; fc_input_format(&ld->in[t], b, sizeof b); fprintf(f, " %s=%s", m->tname[t], b); }
   fprintf(f, "\nposture (deg):");
   for (int j = 0; j < FC_NJ; j++) fprintf(f, " %s %.4f", fc_joint_name[j], st->v[j] / DEG);
   fprintf(f, "%s\n", locked ? "  (locked)" : "");
@@ -125,7 +128,7 @@ static void print_state_text(FILE *f, const fc_model *m, const fc_load *ld, int 
   fc_net_slips(m, o, &ps, &ts);
   fprintf(f, "proximal slip %.6f N, terminal slip %.6f N\n", ps, ts);
   fprintf(f, "input excursions (mm):");
-  for (int t = 0; t < FC_NT; t++) fprintf(f, " %s %.4f", fc_tendon_name[t], o->xin[t]);
+  for (int t = 0; t < m->nt; t++) fprintf(f, " %s %.4f", m->tname[t], o->xin[t]);
   fprintf(f, "\nnode displacements (mm):");
   for (int n = 0; n < m->nn; n++) fprintf(f, " %s %.5f", m->node_name[n], st->v[FC_NJ + n]);
   fprintf(f, "\ntendon joint torques (N mm):");
@@ -159,7 +162,7 @@ static void print_sens_json(FILE *f, const fc_model *m, const fc_load *ld, const
     fprintf(f, "}, \"d_tension_N\": {");
     for (int e = 0; e < m->ne; e++) fprintf(f, "%s\"%s\": %.10g", e ? ", " : "", m->el[e].name, sv->dT[k][e]);
     fprintf(f, "}, \"d_excursion_mm\": {");
-    for (int t = 0; t < FC_NT; t++) fprintf(f, "%s\"%s\": %.10g", t ? ", " : "", fc_tendon_name[t], sv->dxin[k][t]);
+    for (int t = 0; t < m->nt; t++) fprintf(f, "%s\"%s\": %.10g", t ? ", " : "", m->tname[t], sv->dxin[k][t]);
     fprintf(f, "}");
     if (ld->contact) { fprintf(f, ", \"d_tip_force_measured_N\": "); json_vec(f, sv->dtip[k]); }
     fprintf(f, "}");
@@ -203,7 +206,7 @@ static void print_state_json(FILE *f, const fc_model *m, const fc_load *ld, cons
     fprintf(f, "}");
   }
   fprintf(f, "},\n \"excursion_mm\": {");
-  for (int t = 0; t < FC_NT; t++) fprintf(f, "%s\"%s\": %.10g", t ? ", " : "", fc_tendon_name[t], o->xin[t]);
+  for (int t = 0; t < m->nt; t++) fprintf(f, "%s\"%s\": %.10g", t ? ", " : "", m->tname[t], o->xin[t]);
   fprintf(f, "},\n \"tip_mm\": ");
   json_vec(f, o->kin.tip);
   if (ld->contact) {
@@ -326,7 +329,7 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
   fc_load ld;
   fc_load_init(m, &ld);
   for (int t = 0; t < nt; t++)
-    if (parse_tendon_arg(targs[t], ld.in, seen, err, sizeof err)) return bad("%s%s", err, "");
+    if (parse_tendon_arg(m, targs[t], ld.in, seen, err, sizeof err)) return bad("%s%s", err, "");
   if (lock && (from || contact)) return bad("solve: --lock holds the posture; it does not combine with %s%s", from ? "--from" : "--contact", "");
   const char *post = lock ? lock : from;
   if (post && fc_posture_parse(m, post, ld.q_ref, err, sizeof err)) return bad("%s%s", err, "");
@@ -683,11 +686,9 @@ static int cmd_design(int argc, char **argv, int a0) {
   fc_design_out *r = calloc(1, sizeof *r);
   if (!d || !r) { free(d); free(r); return bad("out of memory%s%s", "", ""); }
   int rc = EXIT_BADINPUT;
-  if (fc_model_open(&m, "human", err, sizeof err)) goto bad_in;
-  if (fc_design_load(file, &m, d, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
+  if (fc_design_load(file, NULL, d, err, sizeof err)) goto bad_in; /* the model's name only */
   if (model) snprintf(d->model, sizeof d->model, "%s", model);
-  if (strcmp(d->model, "human")) {
-    fc_model_free(&m);
+  {
     char keep[512];
     snprintf(keep, sizeof keep, "%s", d->model);
     if (fc_model_open(&m, keep, err, sizeof err)) goto bad_in;

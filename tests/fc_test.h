@@ -22,6 +22,7 @@
 #include "fc_solve.h"
 
 #define DEG (M_PI / 180.0)
+#define FC_STD_NT 6 /* the tests' sets have the six standard tendons */
 
 /* each test file exports one group runner: returns failures, sets *ntests */
 int test_forms_group(int *ntests);
@@ -50,7 +51,7 @@ static inline void set_inputs(fc_load *ld, const char *specs) {
     char *eq = strchr(tok, '=');
     assert_non_null(eq);
     *eq = 0;
-    int t = fc_tendon_index(tok);
+    int t = fc_known_tendon_index(tok);
     assert_true(t >= 0);
     char err[128];
     assert_int_equal(fc_input_parse(eq + 1, &ld->in[t], err, sizeof err), 0);

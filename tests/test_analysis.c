@@ -48,7 +48,7 @@ static void test_lp_equals_hull_support(void **unused) {
       double h = fc_hull_support(&s->hull, d[k]);
       if (fabs(v - h) > 1e-6 * scale) fail_msg("mode %d direction %d: LP %.12g, hull %.12g", mode, k, v, h);
       /* the optimal tensions lie in the box */
-      for (int i = 0; i < FC_NT; i++) assert_true(t[i] >= s->map.tlo[i] - 1e-9 && t[i] <= s->map.thi[i] + 1e-9);
+      for (int i = 0; i < FC_STD_NT; i++) assert_true(t[i] >= s->map.tlo[i] - 1e-9 && t[i] <= s->map.thi[i] + 1e-9);
     }
   }
 }
@@ -58,15 +58,15 @@ static void test_static_vertices_satisfy_the_equality(void **unused) {
   const fc_fset *s = &R.stat;
   assert_true(s->nverts >= 4);
   double En = 0;
-  for (int i = 0; i < FC_NT; i++) En += fabs(s->map.E[i]) * s->map.thi[i];
+  for (int i = 0; i < FC_STD_NT; i++) En += fabs(s->map.E[i]) * s->map.thi[i];
   for (int v = 0; v < s->nverts; v++) {
     const double *t = s->vtens + FC_NT * v;
     double r = -s->map.e;
-    for (int i = 0; i < FC_NT; i++) { r += s->map.E[i] * t[i]; assert_true(t[i] >= s->map.tlo[i] - 1e-9 && t[i] <= s->map.thi[i] + 1e-9); }
+    for (int i = 0; i < FC_STD_NT; i++) { r += s->map.E[i] * t[i]; assert_true(t[i] >= s->map.tlo[i] - 1e-9 && t[i] <= s->map.thi[i] + 1e-9); }
     assert_true(fabs(r) < 1e-9 * (1 + En));
     /* and J^T f equals the torque: f is a force the posture can hold exactly */
     double tau[FC_NJ] = {0}, jf[FC_NJ] = {0};
-    for (int j = 0; j < FC_NJ; j++) for (int i = 0; i < FC_NT; i++) tau[j] += R.M[j][i] * t[i];
+    for (int j = 0; j < FC_NJ; j++) for (int i = 0; i < FC_STD_NT; i++) tau[j] += R.M[j][i] * t[i];
     for (int j = 0; j < FC_NJ; j++) for (int c = 0; c < 3; c++) jf[j] += R.J[c][j] * s->verts[3 * v + c];
     for (int j = 0; j < FC_NJ; j++) assert_true(fabs(jf[j] - tau[j]) < 1e-6 * (1 + fabs(tau[j])));
   }
@@ -76,7 +76,7 @@ static void test_small_box_linear_matches_full_model(void **unused) {
   (void)unused;
   fc_forces_opts o;
   fc_forces_opts_default(&M, &o);
-  for (int t = 0; t < FC_NT; t++) { o.tlo[t] = 9.5; o.thi[t] = 10.5; }
+  for (int t = 0; t < FC_STD_NT; t++) { o.tlo[t] = 9.5; o.thi[t] = 10.5; }
   o.nsamples = 0;
   fc_forces r;
   char err[256];
@@ -92,7 +92,8 @@ static void test_known_map_volume_and_flat_sets(void **unused) {
   (void)unused;
   fc_fmap fm;
   memset(&fm, 0, sizeof fm);
-  for (int i = 0; i < FC_NT; i++) { fm.tlo[i] = 0; fm.thi[i] = 0; }
+  fm.nt = FC_STD_NT;
+  for (int i = 0; i < FC_STD_NT; i++) { fm.tlo[i] = 0; fm.thi[i] = 0; }
   fm.F[0][0] = 1; fm.F[1][1] = 1; fm.F[2][2] = 1;
   fm.thi[0] = 2; fm.thi[1] = 3; fm.thi[2] = 4;
   double *fv, *tv;
@@ -151,9 +152,9 @@ static void test_removing_a_tendon_never_grows(void **unused) {
     fc_forces r;
     char err[256];
     assert_int_equal(fc_forces_run(&M, &o, &r, err, sizeof err), 0);
-    if (!(r.compliant.hull.volume <= R.compliant.hull.volume * (1 + 1e-9))) fail_msg("without %s compliant %g > %g", fc_tendon_name[drop[k]], r.compliant.hull.volume, R.compliant.hull.volume);
+    if (!(r.compliant.hull.volume <= R.compliant.hull.volume * (1 + 1e-9))) fail_msg("without %s compliant %g > %g", fc_std_tendon[drop[k]], r.compliant.hull.volume, R.compliant.hull.volume);
     double sv = r.stat.hull.dim == 3 ? r.stat.hull.volume : 0;
-    if (!(sv <= R.stat.hull.volume * (1 + 1e-9))) fail_msg("without %s static %g > %g", fc_tendon_name[drop[k]], sv, R.stat.hull.volume);
+    if (!(sv <= R.stat.hull.volume * (1 + 1e-9))) fail_msg("without %s static %g > %g", fc_std_tendon[drop[k]], sv, R.stat.hull.volume);
     /* and every support value shrinks or stays */
     static double d[226][3];
     int nd = fc_directions(d, 200);
@@ -170,7 +171,7 @@ static void test_removing_a_tendon_never_grows(void **unused) {
 static void test_reach_same_for_any_thread_count(void **unused) {
   (void)unused;
   double lo[FC_NT], hi[FC_NT];
-  for (int t = 0; t < FC_NT; t++) { lo[t] = M.fmin; hi[t] = M.fmax[t]; }
+  for (int t = 0; t < FC_STD_NT; t++) { lo[t] = M.fmin; hi[t] = M.fmax[t]; }
   fc_reach a, b;
   char err[256];
   assert_int_equal(fc_reach_run(&M, 600, 0, lo, hi, 7, 1, &a, err, sizeof err), 0);

@@ -17,7 +17,7 @@ static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_design_o
 static void one_joint_design(fc_design_in *d, double lim_mcp) {
   memset(d, 0, sizeof *d);
   snprintf(d->name, sizeof d->name, "t");
-  for (int t = 0; t < FC_NT; t++) d->frac[t] = 0;
+  for (int t = 0; t < FC_STD_NT; t++) d->frac[t] = 0;
   for (int j = 0; j < 3; j++) { d->w[j] = 1; d->lim[j] = INFINITY; }
   d->lim[0] = lim_mcp;
   d->between = 1;
@@ -77,7 +77,7 @@ static void test_design_exact(void **u) {
   fc_design_in *d = calloc(1, sizeof *d);
   fc_design_out *r = calloc(1, sizeof *r);
   snprintf(d->name, sizeof d->name, "x");
-  for (int t = 0; t < FC_NT; t++) d->frac[t] = 1;
+  for (int t = 0; t < FC_STD_NT; t++) d->frac[t] = 1;
   d->frac[FC_LUM] = d->frac[FC_DI] = d->frac[FC_PI] = 0;
   for (int j = 0; j < 3; j++) { d->w[j] = 1; d->lim[j] = INFINITY; }
   d->ab_held = 1;
@@ -99,7 +99,7 @@ static void test_design_exact(void **u) {
   /* the capacity is the exact strict palmar maximum of the same tension box (ab-ad on the frame:
      the ab-ad row free, so compare with a set whose ab-ad torque is balanced by anything) */
   double lo[FC_NT], hi[FC_NT];
-  for (int t = 0; t < FC_NT; t++) { lo[t] = m.fmin; hi[t] = d->frac[t] > 0 ? m.fmax[t] : m.fmin; }
+  for (int t = 0; t < FC_STD_NT; t++) { lo[t] = m.fmin; hi[t] = d->frac[t] > 0 ? m.fmax[t] : m.fmin; }
   fc_static_set ss;
   assert_int_equal(fc_static_prepare_tau(&m, q, lo, hi, NULL, 1, &ss), 0);
   fc_static_goal g;
@@ -114,7 +114,7 @@ static void test_design_exact(void **u) {
   fc_load ld;
   fc_load_init(&m, &ld);
   memcpy(ld.q_ref, q, sizeof ld.q_ref);
-  for (int t = 0; t < FC_NT; t++) ld.in[t] = (fc_input){FC_IN_WEIGHT, x->t[t]};
+  for (int t = 0; t < FC_STD_NT; t++) ld.in[t] = (fc_input){FC_IN_WEIGHT, x->t[t]};
   fc_load_prepare(&m, &ld);
   fc_state st;
   assert_int_equal(fc_solve(&m, &ld, 1, &st), FC_CONVERGED);

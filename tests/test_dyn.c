@@ -186,7 +186,7 @@ static void three_pulls(const fc_model *m, const int order[3], double q[FC_NJ]) 
   p.nsteps = 6;
   for (int s = 0; s < 6; s++) {
     if (s) memcpy(p.in[s], p.in[s - 1], sizeof p.in[0]);
-    else for (int t = 0; t < FC_NT; t++) p.in[0][t].kind = FC_IN_SOFT;
+    else for (int t = 0; t < FC_STD_NT; t++) p.in[0][t].kind = FC_IN_SOFT;
     p.in[s][order[s % 3]].kind = FC_IN_PULL;
     p.in[s][order[s % 3]].value = 3.0 * (s / 3 + 1);
   }

@@ -114,7 +114,7 @@ static void exc_row(char **fl, int n, void *u) {
   exc *e = u;
   assert_int_equal(n, 8);
   if (strcmp(fl[0], "human")) return;
-  int fr = !strcmp(fl[1], "on"), t = fc_tendon_index(fl[2]);
+  int fr = !strcmp(fl[1], "on"), t = fc_known_tendon_index(fl[2]);
   double x = atof(fl[3]), pip = atof(fl[6]), dip = atof(fl[7]), mcp = atof(fl[5]);
   int lvl = (int)lround(x / 9);
   if (isnan(pip)) return;
@@ -131,7 +131,7 @@ static void test_experiment_excursion(void **u) {
   char d[128], p[300];
   exc e;
   memset(&e, 0, sizeof e);
-  for (int a = 0; a < 2; a++) for (int t = 0; t < FC_NT; t++) { e.prev[0][a][t][0] = -1e9; e.prev[0][a][t][1] = -1e9; }
+  for (int a = 0; a < 2; a++) for (int t = 0; t < FC_STD_NT; t++) { e.prev[0][a][t][0] = -1e9; e.prev[0][a][t][1] = -1e9; }
   for (int a = 0; a < 2; a++) e.prev[0][a][FC_ED][0] = 1e9;
   assert_true(run_table("../analysis/validate_3_excursion.ini", "exc", "excursion.csv", d, sizeof d, exc_row, &e) > 0);
   assert_true(e.n >= 30);
@@ -184,7 +184,7 @@ static void tip_row(char **fl, int n, void *u) {
   char name[8];
   double kg;
   assert_int_equal(sscanf(fl[3], "%7s %lf", name, &kg), 2);
-  int k = fc_tendon_index(name);
+  int k = fc_known_tendon_index(name);
   double fb = sqrt(atof(fl[4]) * atof(fl[4]) + atof(fl[5]) * atof(fl[5]) + atof(fl[6]) * atof(fl[6]));
   double fd = sqrt(atof(fl[7]) * atof(fl[7]) + atof(fl[8]) * atof(fl[8]) + atof(fl[9]) * atof(fl[9]));
   if (fabs(fb - fd) > 1e-4 * (1 + fb)) t->bad++; /* the two frames hold the same vector */
@@ -201,7 +201,7 @@ static void test_experiment_tipforce(void **u) {
   assert_true(run_table("../analysis/validate_5_tipforce.ini", "tip", "tipforce.csv", d, sizeof d, tip_row, &t) > 0);
   assert_int_equal(t.n, 12); /* 6 tendons x 2 loads at reduced size */
   assert_int_equal(t.bad, 0);
-  for (int k = 0; k < FC_NT; k++) assert_true(t.first[k] > 0.01);
+  for (int k = 0; k < FC_STD_NT; k++) assert_true(t.first[k] > 0.01);
   snprintf(p, sizeof p, "%s/tipforce_posture_hook.png", d);
   assert_true(fc_exists(p));
   fc_rmdir(d);

@@ -48,7 +48,7 @@ static void test_static_exact_vertices(void **u) {
     fc_model m;
     load_builtin(&m, sets[si]);
     double q[FC_NJ] = {0, 45 * DEG, 45 * DEG, 10 * DEG}, lo[FC_NT], hi[FC_NT];
-    for (int t = 0; t < FC_NT; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+    for (int t = 0; t < FC_STD_NT; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
     fc_static_set s;
     assert_int_equal(fc_static_prepare(&m, q, lo, hi, &s), 0);
     assert_true(s.npat >= 2); /* slack patterns matter: more than the all-taut one */
@@ -68,7 +68,7 @@ static void test_static_exact_vertices(void **u) {
       fc_load ld;
       fc_load_init(&m, &ld);
       memcpy(ld.q_ref, q, sizeof ld.q_ref);
-      for (int i = 0; i < FC_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
+      for (int i = 0; i < FC_STD_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
       fc_load_prepare(&m, &ld);
       fc_state st;
       assert_int_equal(fc_solve(&m, &ld, 1, &st), FC_CONVERGED);
@@ -315,7 +315,7 @@ static void test_static_exact_polytope(void **u) {
         for (int c = 0; c < 3; c++) d += fabs(h->v[3 * i + c] - es->verts[3 * k + c]);
         if (d < 1e-9) {
           found = 1;
-          for (int t = 0; t < FC_NT; t++) assert_true(es->vtens[FC_NT * k + t] >= o.tlo[t] - 1e-9 && es->vtens[FC_NT * k + t] <= o.thi[t] + 1e-9);
+          for (int t = 0; t < FC_STD_NT; t++) assert_true(es->vtens[FC_NT * k + t] >= o.tlo[t] - 1e-9 && es->vtens[FC_NT * k + t] <= o.thi[t] + 1e-9);
         }
       }
       assert_true(found);
@@ -359,7 +359,7 @@ static void test_static_exact_polytope(void **u) {
     for (int s = 0; s < 200; s++) {
       double t[FC_NT];
       /* box corners (the set's boundary comes from the box's edges), one tendon then moved */
-      for (int i = 0; i < FC_NT; i++) t[i] = gsl_rng_uniform(g) < 0.5 ? o.tlo[i] : o.thi[i];
+      for (int i = 0; i < FC_STD_NT; i++) t[i] = gsl_rng_uniform(g) < 0.5 ? o.tlo[i] : o.thi[i];
       int adj = (int)gsl_rng_uniform_int(g, FC_NT);
       double lo = o.tlo[adj], hi = o.thi[adj], tau[FC_NJ], glo, ghi;
       t[adj] = lo; locked_torque(&m, q, t, tau); glo = 0; for (int j = 0; j < FC_NJ; j++) glo += nvec[j] * tau[j];
@@ -394,6 +394,107 @@ static void test_static_exact_polytope(void **u) {
     fc_forces_free(&r);
     fc_model_free(&m);
   }
+}
+
+/* ---- seven tendons (EDC and EIP apart): the tendon list is data, and the set runs through the
+   commands; with EIP = 0.8625 EDC the two make exactly the lumped ED's torques */
+static void test_seven_tendons(void **u) {
+  (void)u;
+  char err[600];
+  fc_model s7, hu;
+  assert_int_equal(fc_model_open(&s7, "edc_eip", err, sizeof err), 0);
+  load_builtin(&hu, "human");
+  assert_int_equal(s7.nt, 7);
+  assert_int_equal(fc_tendon_index(&s7, "EIP"), 6);
+  assert_int_equal(fc_tendon_index(&s7, "ED"), -1);
+  /* the same steady state as the lumped ED, free and welded */
+  for (int c = 0; c < 2; c++) {
+    fc_load l7, lh;
+    fc_state a, b;
+    fc_load_init(&s7, &l7);
+    fc_load_init(&hu, &lh);
+    l7.in[fc_tendon_index(&s7, "EDC")] = (fc_input){FC_IN_WEIGHT, 10};
+    l7.in[fc_tendon_index(&s7, "EIP")] = (fc_input){FC_IN_WEIGHT, 8.625};
+    l7.in[FC_FDP] = lh.in[FC_FDP] = (fc_input){FC_IN_WEIGHT, 6};
+    lh.in[FC_ED] = (fc_input){FC_IN_WEIGHT, 18.625};
+    if (c) {
+      double q[FC_NJ] = {0, 45 * DEG, 45 * DEG, 10 * DEG};
+      memcpy(l7.q_ref, q, sizeof q); memcpy(l7.q_rest, q, sizeof q); l7.contact = FC_CONTACT_WELD;
+      memcpy(lh.q_ref, q, sizeof q); memcpy(lh.q_rest, q, sizeof q); lh.contact = FC_CONTACT_WELD;
+    }
+    fc_load_prepare(&s7, &l7);
+    fc_load_prepare(&hu, &lh);
+    assert_int_equal(fc_solve(&s7, &l7, 0, &a), FC_CONVERGED);
+    assert_int_equal(fc_solve(&hu, &lh, 0, &b), FC_CONVERGED);
+    for (int j = 0; j < FC_NJ; j++) assert_float_equal(a.v[j], b.v[j], 1e-9);
+    /* the measured force (the tare differs: seven 1 mN floors against six) */
+    for (int k = 0; k < 3; k++) assert_float_equal(a.f_base[k], b.f_base[k], 1e-7);
+  }
+  /* the force sets: a box of seven tensions (2^7 corners), the static set exact */
+  fc_forces_opts o;
+  fc_forces_opts_default(&s7, &o);
+  double q[FC_NJ] = {0, 45 * DEG, 45 * DEG, 10 * DEG};
+  memcpy(o.q, q, sizeof q);
+  o.nsamples = 0;
+  fc_forces r;
+  assert_int_equal(fc_forces_run(&s7, &o, &r, err, sizeof err), 0);
+  assert_int_equal(r.compliant.nverts, 128);
+  assert_true(r.have_exact_set && r.stat_exact.hull.dim == 3 && r.stat_exact.check_dev < 1e-6);
+  /* EIP held at its floor: a smaller set, never a larger one */
+  fc_forces r2;
+  o.thi[6] = o.tlo[6] = s7.fmin;
+  assert_int_equal(fc_forces_run(&s7, &o, &r2, err, sizeof err), 0);
+  assert_true(r2.stat_exact.hull.volume < r.stat_exact.hull.volume);
+  assert_true(r2.compliant.hull.volume < r.compliant.hull.volume);
+  fc_forces_free(&r); fc_forces_free(&r2);
+  fc_model_free(&s7);
+  fc_model_free(&hu);
+  /* the commands */
+  char d[128], cmd[900], p[300];
+  fc_tmpdir(d, sizeof d, "fit", "seven");
+  assert_int_equal(run_cli("solve --model edc_eip EIP=weight:5 FDP=weight:3 --json"), 0);
+  assert_true(fc_file_has("/tmp/fc_fit_out.txt", "\"EIP\": "));
+  snprintf(cmd, sizeof cmd, "forces --model edc_eip --posture flexed --samples 20 --out %s/f", d);
+  assert_int_equal(run_cli(cmd), 0);
+  snprintf(p, sizeof p, "%s/f/static/directions.csv", d);
+  assert_true(fc_file_has(p, "EDC_N,LUM_N,DI_N,PI_N,EIP_N"));
+  snprintf(cmd, sizeof cmd, "reach --model edc_eip --samples 200 --without EIP --out %s/r", d);
+  assert_int_equal(run_cli(cmd), 0);
+  snprintf(cmd, sizeof cmd, "coupling --model edc_eip --fingers 3 --samples 100 --out %s/c", d);
+  assert_int_equal(run_cli(cmd), 0);
+  snprintf(cmd, sizeof cmd, "forces --posture flexed --without EIP --out %s/bad", d);
+  assert_int_equal(run_cli(cmd), 2);
+  assert_true(fc_file_has(ERRF, "EIP (in the bounds or without) is not a tendon of model human"));
+  snprintf(p, sizeof p, "%s/bad", d);
+  assert_false(fc_exists(p));
+  /* the validation protocols are the six lumped tendons': refused, naming why */
+  snprintf(p, sizeof p, "%s/v.ini", d);
+  FILE *f = fopen(p, "w");
+  fprintf(f, "[analysis]\ntype = experiment\nexperiment = extensor\nmodels = edc_eip\n");
+  fclose(f);
+  snprintf(cmd, sizeof cmd, "validate --quick --out %s/v %s", d, p);
+  assert_int_equal(run_cli(cmd), 2);
+  assert_true(fc_file_has(ERRF, "defined for the six tendons FDP FDS ED LUM DI PI"));
+  /* a fit: the cadaver extension data load EDC and EIP apart, no alias needed */
+  snprintf(p, sizeof p, "%s/fit.ini", d);
+  fc_fitspec s;
+  fc_model b;
+  char cwd[512];
+  assert_non_null(getcwd(cwd, sizeof cwd));
+  f = fopen(p, "w");
+  fprintf(f, "[fit]\nname = s7\nmodel = edc_eip\n[data ext]\nfile = %s/../analysis/calibration/data/nimbarte2008_extensor_loading.csv\n"
+             "kind = angles\nalias = EDC:ED:48.7, EIP:ED:39.2\nsd = 3\n[free]\nE.mcp = -14..-3\nEI.mcp = -14..-3\njoint.mcp.K = 20..1500\n", cwd);
+  fclose(f);
+  assert_int_equal(fc_fit_load_all(p, NULL, &s, &b, err, sizeof err), 0);
+  assert_int_equal(s.nrow, 2);
+  assert_int_equal(s.row[0].in[fc_tendon_index(&b, "EDC")].kind, FC_IN_WEIGHT);
+  assert_int_equal(s.row[1].in[fc_tendon_index(&b, "EIP")].kind, FC_IN_WEIGHT);
+  assert_float_equal(s.row[1].in[fc_tendon_index(&b, "EIP")].value, 3.92, 1e-9); /* 10 % of the set's own 39.2 N */
+  fc_fitspec_free(&s);
+  fc_model_free(&b);
+  snprintf(cmd, sizeof cmd, "fit %s --quick --out %s/fit", p, d);
+  assert_int_equal(run_cli(cmd), 0);
+  fc_rmdir(d);
 }
 
 /* ---- topology selection: data from each of three networks rank their own first */
@@ -509,7 +610,7 @@ static void test_fit_propose(void **u) {
   assert_int_equal(pr.ncand, 12); /* six single tendons at two postures */
   assert_true(pr.n >= 1);
   assert_true(pr.p[0].t[FC_DI] == 20);
-  for (int t = 0; t < FC_NT; t++) if (t != FC_DI) assert_true(pr.p[0].t[t] == 0);
+  for (int t = 0; t < FC_STD_NT; t++) if (t != FC_DI) assert_true(pr.p[0].t[t] == 0);
   assert_true(pr.p[0].spread > 0.05);
   /* every other single-tendon loading predicts the same force in both models */
   for (int i = 0; i < pr.n; i++) if (pr.p[i].t[FC_DI] == 0) assert_true(pr.p[i].spread < 1e-6);
@@ -577,6 +678,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_fit_synthetic_recovery),
       cmocka_unit_test(test_static_exact_polytope),
       cmocka_unit_test(test_topology_variants),
+      cmocka_unit_test(test_seven_tendons),
       cmocka_unit_test(test_fit_topology_selection),
       cmocka_unit_test(test_fit_bad_files),
       cmocka_unit_test(test_fit_propose),
