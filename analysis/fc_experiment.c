@@ -28,7 +28,7 @@ int fc_exp_index(const char *name) {
 }
 
 /* the protocols are the dissertation's, for the six tendons FDP FDS ED LUM DI PI */
-#define NSTD 6
+#define NSTD FC_NSTD
 static const int tendon_color[FC_NT] = {FC_C_RED, FC_C_ORANGE, FC_C_BLUE, FC_C_GREEN, FC_C_PURPLE, FC_C_CYAN};
 static const int joint_color[FC_NJ] = {FC_C_GRAY, FC_C_RED, FC_C_BLUE, FC_C_GREEN};
 static const int model_color[4] = {FC_C_BLUE, FC_C_RED, FC_C_GREEN, FC_C_PURPLE};

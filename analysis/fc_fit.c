@@ -7,6 +7,8 @@
  * differences of the residuals (all by differences when a plain parameter is also a group's). */
 #include "fc_fit.h"
 
+#include <omp.h>
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -19,6 +21,7 @@
 #include <gsl/gsl_rng.h>
 
 #include "fc_opt.h"
+#include "fc_sens.h"
 
 #define FAIL_RES 100.0 /* scaled residual of a row whose prediction failed */
 
@@ -78,17 +81,22 @@ static double global_fn(int n, const double *x, void *u) {
   return cost_of(g->c, x, g->res);
 }
 
+/* the difference step of parameter k at p: [a, b] around p[k], one-sided at a bound */
+static void fd_step(const fc_fitpar *pk, double pk_val, double *a, double *b) {
+  double h = 1e-5 * fmax(fabs(pk_val), 1e-2 * (pk->hi - pk->lo));
+  *a = pk_val - h; *b = pk_val + h;
+  if (*a < pk->lo) *a = pk_val;
+  if (*b > pk->hi) *b = pk_val;
+}
+
 /* central differences of the residuals in p (one-sided at a bound): J (nres x np, row-major) */
 static void jacobian_fd(fitctx *c, const double *p, double *J) {
   const int n = c->nres, np = c->np;
   double *rp = malloc(sizeof(double) * (size_t)n * 2), *rm = rp + n;
   double q[FC_FIT_MAXP];
   for (int k = 0; k < np; k++) {
-    const fc_fitpar *pk = &c->s->par[k];
-    double h = 1e-5 * fmax(fabs(p[k]), 1e-2 * (pk->hi - pk->lo));
-    double a = p[k] - h, b = p[k] + h;
-    if (a < pk->lo) a = p[k];
-    if (b > pk->hi) b = p[k];
+    double a, b;
+    fd_step(&c->s->par[k], p[k], &a, &b);
     memcpy(q, p, sizeof(double) * (size_t)np);
     q[k] = b; residuals(c, q, rp);
     q[k] = a; residuals(c, q, rm);
@@ -125,18 +133,23 @@ static int jacobian_ift(fitctx *c, const double *p, double *J) {
   memset(J, 0, sizeof(double) * (size_t)n * (size_t)np);
   int nfd = 0, bad = 0;
   for (int r = 0; r < s->nrow; r++) if (!fc_fit_row_has_grad(s, r) && !(c->active && !c->active[r])) nfd++;
-#pragma omp parallel for schedule(dynamic, 1) num_threads(s->threads > 0 ? s->threads : 1) reduction(+ : bad)
+  /* one sensitivity workspace (a mutable copy of the model) per thread */
+  const int nth = s->threads > 0 ? s->threads : 1;
+  fc_sens_ws *ws[256] = {0};
+  for (int i = 0; i < nth && i < 256; i++) if (!(ws[i] = fc_sens_alloc(&m))) bad++;
+#pragma omp parallel for schedule(dynamic, 1) num_threads(nth) reduction(+ : bad)
   for (int r = 0; r < s->nrow; r++) {
-    if (!fc_fit_row_has_grad(s, r) || (c->active && !c->active[r])) continue;
+    if (bad || !fc_fit_row_has_grad(s, r) || (c->active && !c->active[r])) continue;
     const fc_fitrow *row = &s->row[r];
     double out[FC_ROW_MAXV], d[FC_ROW_MAXV * FC_FIT_MAXP];
-    int rc = fc_fit_predict_grad(&m, s, r, p, out, d);
+    int rc = fc_fit_predict_grad(&m, ws[omp_get_thread_num()], s, r, p, out, d);
     if (rc == 1) { bad++; continue; }
     if (rc < 0) continue; /* no steady state: the residual is the constant FAIL_RES */
     double w = sqrt(s->set[row->set].weight);
     for (int v = 0; v < row->nv; v++)
       for (int k = 0; k < np; k++) J[(c->off[r] + v) * np + k] = w * d[v * np + k] / row->sd[v];
   }
+  for (int i = 0; i < nth && i < 256; i++) fc_sens_free(ws[i]);
   fc_model_free(&m);
   if (bad) return -1;
   if (nfd) {
@@ -153,11 +166,8 @@ static int jacobian_ift(fitctx *c, const double *p, double *J) {
     double q[FC_FIT_MAXP];
     int fail = !pp || !okp;
     for (int k = 0; k < np && !fail; k++) {
-      const fc_fitpar *pk = &s->par[k];
-      double h = 1e-5 * fmax(fabs(p[k]), 1e-2 * (pk->hi - pk->lo));
-      double a = p[k] - h, b = p[k] + h;
-      if (a < pk->lo) a = p[k];
-      if (b > pk->hi) b = p[k];
+      double a, b;
+      fd_step(&s->par[k], p[k], &a, &b);
       memcpy(q, p, sizeof(double) * (size_t)np);
       for (int side = 0; side < 2 && !fail; side++) {
         q[k] = side ? a : b;

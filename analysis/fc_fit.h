@@ -13,6 +13,8 @@
 
 #include "fc_net.h"
 
+typedef struct fc_sens_ws fc_sens_ws;
+
 /* ------------------------------------------------------------------ free parameters */
 
 typedef enum {
@@ -139,10 +141,11 @@ void fc_fitspec_free(fc_fitspec *s);
 int fc_fit_predict(const fc_model *m, const fc_fitspec *s, double *pred, int *ok);
 /* rows whose prediction is a steady state (tipforce, angles, tension) have derivatives by the
    implicit function theorem: fc_fit_predict_grad gives row's values out[nv] and d[nv x np]
-   (per unit of each free parameter at the values p the model m was made with). 0, 1 (no
+   (per unit of each free parameter at the values p the model m was made with; ws a workspace of
+   m from fc_sens_alloc, one per thread). 0, 1 (no
    derivative there: a singular equilibrium or another kind), -1 (no steady state). */
 int fc_fit_row_has_grad(const fc_fitspec *s, int row);
-int fc_fit_predict_grad(const fc_model *m, const fc_fitspec *s, int row, const double *p, double *out, double *d);
+int fc_fit_predict_grad(const fc_model *m, fc_sens_ws *ws, const fc_fitspec *s, int row, const double *p, double *out, double *d);
 /* the Jacobian of the scaled residuals (data values, then one prior row per parameter) at p:
    ift != 0 takes the steady-state rows' derivatives from fc_fit_predict_grad and central
    differences for the rest (LP maxima, excursions); ift == 0 central differences for all */

@@ -817,27 +817,20 @@ int fc_fit_row_has_grad(const fc_fitspec *s, int row) {
 
 /* d quantity / dp from element tension derivatives dT (the same rule as quantity_of) */
 static double dquantity(const fc_model *m, const double *dT, const char *q) {
-  int prox = !strcmp(q, "proximal"), term = !strcmp(q, "terminal");
-  if (prox || term) {
-    double s = 0;
-    for (int k = 0; k < m->ne; k++) {
-      const fc_element *el = &m->el[k];
-      if (el->from.kind != FC_END_NODE || el->to.kind != FC_END_BONE) continue;
-      if ((prox && el->to.idx == 1) || (term && el->to.idx == 2)) s += dT[k];
-    }
-    return s;
-  }
+  double prox, term;
+  fc_net_slips_of(m, dT, &prox, &term);
+  if (!strcmp(q, "proximal")) return prox;
+  if (!strcmp(q, "terminal")) return term;
   int e = fc_element_index(m, q);
   return e >= 0 ? dT[e] : NAN;
 }
 
-int fc_fit_predict_grad(const fc_model *m, const fc_fitspec *s, int row, const double *p, double *out, double *d) {
+int fc_fit_predict_grad(const fc_model *m, fc_sens_ws *ws, const fc_fitspec *s, int row, const double *p, double *out, double *d) {
   const fc_fitrow *r = &s->row[row];
   const fc_fitset *ds = &s->set[r->set];
   const int np = s->npar;
   double conv[FC_FIT_MAXP];
   for (int k = 0; k < np; k++) conv[k] = (s->par[k].kind == FC_P_CROSS_SCALE || s->par[k].kind == FC_P_GROUP) ? 1 / p[k] : 1;
-  fc_sens_ws *ws = fc_sens_alloc(m);
   fc_sens *S1 = malloc(sizeof *S1), *S0 = malloc(sizeof *S0);
   int rc = -1;
   char err[200];
@@ -904,7 +897,6 @@ int fc_fit_predict_grad(const fc_model *m, const fc_fitspec *s, int row, const d
   default: rc = 1;
   }
 done:
-  fc_sens_free(ws);
   free(S1); free(S0);
   return rc;
 }

@@ -126,6 +126,17 @@ static void follow(const fc_model *mp, const atoms *A, const fc_load *ld, fc_loa
   fc_load_prepare(mp, out);
 }
 
+/* the energy gradient (g) or the network's outputs (o) at state v with the parameter moved by d */
+static void eval_moved(fc_model *m, const atoms *A, double d, const fc_load *ld, const double *v, double *g, fc_netout *o) {
+  atoms_perturb(m, A, d);
+  fc_load lp;
+  follow(m, A, ld, &lp);
+  fc_drive dr;
+  fc_drive_at(m, lp.in, 1, &dr);
+  fc_net_energy(m, &lp, &dr, v, g, NULL, o);
+  atoms_restore(m, A);
+}
+
 int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state *st, const fc_fitpar *par, int np,
                   fc_sens *out, char *err, size_t errsz) {
   fc_model *m = &ws->m;
@@ -161,15 +172,8 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     if (p->kind == FC_P_JOINT_REST) h = 1e-4; /* deg */
     out->step[k] = h;
     double gp[FC_MAXV], gm[FC_MAXV];
-    for (int sgn = 1; sgn >= -1; sgn -= 2) {
-      atoms_perturb(m, &A, sgn * h);
-      fc_load lp;
-      follow(m, &A, ld, &lp);
-      fc_drive dr;
-      fc_drive_at(m, lp.in, 1, &dr);
-      fc_net_energy(m, &lp, &dr, st->v, sgn > 0 ? gp : gm, NULL, NULL);
-      atoms_restore(m, &A);
-    }
+    eval_moved(m, &A, h, ld, st->v, gp, NULL);
+    eval_moved(m, &A, -h, ld, st->v, gm, NULL);
     for (int i = 0; i < nv; i++) Gl[k * nv + i] = (gp[i] - gm[i]) / (2 * h);
   }
   fc_drive dr;
@@ -188,13 +192,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     for (int side = 0; side < 2; side++) {
       double sg = side ? -1 : 1, vt[FC_MAXV];
       for (int i = 0; i < nv; i++) vt[i] = st->v[i] + sg * h * Dl[k * nv + i];
-      atoms_perturb(m, &A, sg * h);
-      fc_load lp;
-      follow(m, &A, ld, &lp);
-      fc_drive d;
-      fc_drive_at(m, lp.in, 1, &d);
-      fc_net_energy(m, &lp, &d, vt, NULL, NULL, &o[side]);
-      atoms_restore(m, &A);
+      eval_moved(m, &A, sg * h, ld, vt, NULL, &o[side]);
     }
     for (int i = 0; i < nv; i++) out->dv[k][i] = Dl[k * nv + i];
     for (int e = 0; e < m->ne; e++) out->dT[k][e] = (o[0].T[e] - o[1].T[e]) / (2 * h);

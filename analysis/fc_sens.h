@@ -28,7 +28,6 @@ typedef struct {
 } fc_sens;
 
 /* a mutable copy of the model, reused across calls (it is perturbed and restored in place) */
-typedef struct fc_sens_ws fc_sens_ws;
 fc_sens_ws *fc_sens_alloc(const fc_model *m);
 void fc_sens_free(fc_sens_ws *ws);
 

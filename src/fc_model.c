@@ -16,7 +16,7 @@
 #include <gsl/gsl_interp.h>
 
 const char *const fc_joint_name[FC_NJ] = {"ab", "mcp", "pip", "dip"};
-const char *const fc_std_tendon[6] = {"FDP", "FDS", "ED", "LUM", "DI", "PI"};
+const char *const fc_std_tendon[FC_NSTD] = {"FDP", "FDS", "ED", "LUM", "DI", "PI"};
 const char *const fc_known_tendon[FC_NT] = {"FDP", "FDS", "ED", "LUM", "DI", "PI", "EDC", "EIP"};
 
 int fc_known_tendon_index(const char *name) {
@@ -230,7 +230,7 @@ static void shared_values(fc_model *m) {
   m->ab_coupling = 1;
   m->ab_full_mcp = 50 * DEG; m->ab_end_mcp = 90 * DEG; m->ab_end_lim = 5 * DEG;
   m->friction = 0;
-  m->nt = 6;
+  m->nt = FC_NSTD;
   for (int t = 0; t < m->nt; t++) { snprintf(m->tname[t], FC_NAMELEN, "%s", fc_std_tendon[t]); m->fmax[t] = fmax[t]; }
   m->fmin = 1e-3;
   m->K_soft = 0.1;

@@ -22,7 +22,8 @@ enum { FC_AB = 0, FC_MCP, FC_PIP, FC_DIP };
 enum { FC_FDP = 0, FC_FDS, FC_ED, FC_LUM, FC_DI, FC_PI };
 
 extern const char *const fc_joint_name[FC_NJ];  /* "ab","mcp","pip","dip" */
-extern const char *const fc_std_tendon[6]; /* the default six: "FDP","FDS","ED","LUM","DI","PI" */
+#define FC_NSTD 6    /* the built-in sets' tendons */
+extern const char *const fc_std_tendon[FC_NSTD]; /* "FDP","FDS","ED","LUM","DI","PI" */
 /* the tendon names an analysis or bounds file may use before a model is open (the six, then EDC
    and EIP): jobs index their per-tendon settings by this list */
 extern const char *const fc_known_tendon[FC_NT];

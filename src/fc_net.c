@@ -237,15 +237,17 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
   return U;
 }
 
-void fc_net_slips(const fc_model *m, const fc_netout *o, double *proximal, double *terminal) {
+void fc_net_slips_of(const fc_model *m, const double *T, double *proximal, double *terminal) {
   *proximal = *terminal = 0;
   for (int k = 0; k < m->ne; k++) {
     const fc_element *el = &m->el[k];
     if (el->from.kind != FC_END_NODE || el->to.kind != FC_END_BONE) continue;
-    if (el->to.idx == 1) *proximal += o->T[k];
-    if (el->to.idx == 2) *terminal += o->T[k];
+    if (el->to.idx == 1) *proximal += T[k];
+    if (el->to.idx == 2) *terminal += T[k];
   }
 }
+
+void fc_net_slips(const fc_model *m, const fc_netout *o, double *proximal, double *terminal) { fc_net_slips_of(m, o->T, proximal, terminal); }
 
 int fc_input_parse(const char *s, fc_input *in, char *err, size_t errsz) {
   char *e;

@@ -70,6 +70,8 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
 /* proximal-slip and terminal-slip tensions (N): the elements from a node inserting on the middle
    and on the distal phalanx (E2+IP2+ID2+L2 and TP3+TD3 in the default network) */
 void fc_net_slips(const fc_model *m, const fc_netout *o, double *proximal, double *terminal);
+/* the same sums over any per-element array (tensions, or their derivatives) */
+void fc_net_slips_of(const fc_model *m, const double *T, double *proximal, double *terminal);
 
 /* parse a tendon spec "pull:MM | soft | hard | weight:N | free"; 0 or -1 with message */
 int fc_input_parse(const char *s, fc_input *in, char *err, size_t errsz);

@@ -37,6 +37,7 @@ typedef struct {
   double ft_base[3], ft_dist[3];       /* tared: minus the unloaded state's force */
   double mt_base[3], mt_dist[3];
   double f0_base[3], m0_base[3];       /* the unloaded state's force and moment */
+  double v0[FC_MAXV];                  /* the unloaded state (the start of the loading, the tare) */
   fc_info info;
 } fc_state;
 

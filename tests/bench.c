@@ -39,7 +39,7 @@ int main(int argc, char **argv) {
   static fc_load loads[1000];
   for (int i = 0; i < n; i++) {
     fc_load_init(&m, &loads[i]);
-    for (int t = 0; t < 6; t++) { loads[i].in[t].kind = FC_IN_WEIGHT; loads[i].in[t].value = m.fmax[t] * gsl_rng_uniform(rng); }
+    for (int t = 0; t < m.nt; t++) { loads[i].in[t].kind = FC_IN_WEIGHT; loads[i].in[t].value = m.fmax[t] * gsl_rng_uniform(rng); }
   }
   gsl_rng_free(rng);
   static fc_state cold[1000];
@@ -151,7 +151,7 @@ int main(int argc, char **argv) {
     double tnl = now() - t1;
     fc_forces_free(&r);
     double lo[FC_NT], hi[FC_NT];
-    for (int t = 0; t < 6; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+    for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
     fc_reach rr;
     t1 = now();
     fc_reach_run(&m, 20000, 0, lo, hi, 1, 1, &rr, err, sizeof err);

@@ -22,7 +22,7 @@
 #include "fc_solve.h"
 
 #define DEG (M_PI / 180.0)
-#define FC_STD_NT 6 /* the tests' sets have the six standard tendons */
+#define FC_STD_NT FC_NSTD /* the tests' sets have the six standard tendons */
 
 /* each test file exports one group runner: returns failures, sets *ntests */
 int test_forms_group(int *ntests);
