@@ -1,80 +1,154 @@
 # fingercap: build, install dependencies, test, benchmark, run.
 #   make deps   install the Debian packages the build and tests need (a no-op when present)
 #   make        build ./fingercap
-#   make check  run the test suite
+#   make check  run the test suite (SANITIZE=1: on the ASan + UBSan build, leaks checked)
+#   make sweep  the solver over 20000 random loadings (SWEEP_CASES=100000 for more)
+#   make fuzz   every parser under AFL++ for FUZZ_SECONDS each
+#   make check-outputs  make run, then no output may hold a non-finite number
 #   make bench  run the benchmarks
 #   make run    deps + build + the main job (results under outputs/)
 #   make validate  the validation experiments and their report (outputs/validation/report.md)
 
 DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libglpk-dev libcgal-dev libgmp-dev \
                libmpfr-dev libplplot-dev libpng-dev libnlopt-dev
+# the fuzzers (make fuzz) and the sanitizers' leak checker (make check SANITIZE=1)
+TOOL_PKGS   := afl++ clang libclang-rt-14-dev
 
+# B: where objects and binaries go. The plain build keeps them beside the sources (./fingercap);
+# SANITIZE=1 builds everything again with AddressSanitizer and UndefinedBehaviorSanitizer (leak
+# checking on) under build/sanitize/; the fuzzing build (make fuzz) is under build/fuzz/.
+SANITIZE ?= 0
+ifeq ($(SANITIZE),1)
+B        := build/sanitize/
+SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-omit-frame-pointer
+CFLAGS   := -O1 -g $(SANFLAGS)
+CXXFLAGS := -O1 -g $(SANFLAGS)
+endif
+B       ?=
 CC      ?= cc
 CFLAGS  ?= -O2 -g
 CXX     ?= g++
 CXXFLAGS ?= -O2 -g
-COMMON  := -Wall -Wextra -Isrc -Ianalysis -fopenmp
+OPENMP  ?= -fopenmp
+COMMON  := -Wall -Wextra -Isrc -Ianalysis $(OPENMP)
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -DFC_POSTURE_DIR='"$(CURDIR)/postures"' -DFC_MODEL_DIR='"$(CURDIR)/analysis/models"'
 CXXFLAGS += -std=c++17 $(COMMON) -DCGAL_DISABLE_ROUNDING_MATH_CHECK
 PKGS    := gsl inih plplot libpng nlopt
 LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt) -lglpk -lgmp -lmpfr -lm
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-LD      := $(CXX) -fopenmp
+LINK    ?= $(CXX)
+LDFLAGS += $(OPENMP) $(SANFLAGS)
 
 LIB_SRC := $(filter-out src/main.c,$(wildcard src/*.c)) $(wildcard analysis/*.c)
-LIB_OBJ := $(LIB_SRC:.c=.o) src/fc_hull.o
+LIB_OBJ := $(addprefix $(B),$(LIB_SRC:.c=.o) src/fc_hull.o)
 TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
-TEST_OBJ := $(TEST_SRC:.c=.o)
+TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
 HDRS    := $(wildcard src/*.h) $(wildcard analysis/*.h) tests/fc_test.h
 
-.PHONY: all deps check bench run validate calibrate clean
+.PHONY: all deps tool-deps install-pkgs check check-outputs bench run validate calibrate clean sweep fuzz
 
-all: fingercap
+all: $(B)fingercap
 
 deps:
-	@missing=""; for p in $(DEBIAN_PKGS); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
+	@$(MAKE) --no-print-directory install-pkgs PKGLIST="$(DEBIAN_PKGS)"
+
+tool-deps:
+	@$(MAKE) --no-print-directory install-pkgs PKGLIST="$(TOOL_PKGS)"
+
+install-pkgs:
+	@missing=""; for p in $(PKGLIST); do dpkg -s $$p >/dev/null 2>&1 || missing="$$missing $$p"; done; \
 	if [ -n "$$missing" ]; then \
 	  echo "installing:$$missing"; \
 	  SUDO=""; [ "$$(id -u)" = 0 ] || SUDO=sudo; \
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
-	else echo "deps: all Debian packages present"; fi
+	else echo "deps: all Debian packages present ($(words $(PKGLIST)))"; fi
 
-src/%.o: src/%.c $(HDRS)
+$(B)src/%.o: src/%.c $(HDRS)
+	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-analysis/%.o: analysis/%.c $(HDRS)
+$(B)analysis/%.o: analysis/%.c $(HDRS)
+	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-src/fc_hull.o: src/fc_hull.cpp src/fc_hull.h
+$(B)src/fc_hull.o: src/fc_hull.cpp src/fc_hull.h
+	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) -c $< -o $@
 
-tests/%.o: tests/%.c $(HDRS)
+$(B)tests/%.o: tests/%.c $(HDRS)
+	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-src/libfingercap.a: $(LIB_OBJ)
+$(B)src/libfingercap.a: $(LIB_OBJ)
 	ar rcs $@ $^
 
-fingercap: src/main.o src/libfingercap.a
-	$(LD) -o $@ $^ $(LDLIBS)
+$(B)fingercap: $(B)src/main.o $(B)src/libfingercap.a
+	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-tests/run_tests: $(TEST_OBJ) src/libfingercap.a
-	$(LD) -o $@ $^ $(LDLIBS) -lcmocka
+$(B)tests/run_tests: $(TEST_OBJ) $(B)src/libfingercap.a
+	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
 
-tests/bench: tests/bench.o src/libfingercap.a
-	$(LD) -o $@ $^ $(LDLIBS)
+$(B)tests/bench: $(B)tests/bench.o $(B)src/libfingercap.a
+	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(B)tests/sweep: $(B)tests/sweep.o $(B)src/libfingercap.a
+	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(B)tests/fuzz/fuzz: $(B)tests/fuzz/fuzz.o $(B)src/libfingercap.a
+	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 # check and run install what is missing first, then build in a fresh make (so that pkg-config
-# sees the packages just installed)
+# sees the packages just installed). SANITIZE=1: the same suite on the sanitized build (every
+# fingercap the tests start is the sanitized one too); a sanitizer report fails the test.
 check:
 	@$(MAKE) --no-print-directory deps
-	@$(MAKE) --no-print-directory fingercap tests/run_tests
-	@cd tests && FINGERCAP=../fingercap ./run_tests
+	@$(MAKE) --no-print-directory $(B)fingercap $(B)tests/run_tests $(B)tests/sweep
+	@cd tests && FINGERCAP=$(CURDIR)/$(B)fingercap SWEEP=$(CURDIR)/$(B)tests/sweep \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(CURDIR)/$(B)tests/run_tests
+
+# the main job, then a scan of everything it wrote: no table, report or JSON file holds a
+# non-finite number (tests/scan_outputs.sh)
+check-outputs: run
+	@tests/scan_outputs.sh outputs
+
+# the solver over random loadings (tests/sweep.c): SWEEP_CASES cases from seed SWEEP_SEED; every
+# case that does not converge is listed with the command line that repeats it
+SWEEP_CASES ?= 20000
+SWEEP_SEED ?= 1
+sweep:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory $(B)tests/sweep
+	./$(B)tests/sweep --cases $(SWEEP_CASES) --seed $(SWEEP_SEED)
+
+# fuzzing (AFL++, persistent mode): every parser's harness (tests/fuzz/fuzz.c) built with
+# afl-clang-fast under build/fuzz/, run FUZZ_SECONDS per target from the seed corpus of
+# tests/fuzz/corpus/TARGET/; fails when a target found a crash or a hang (they are kept in
+# build/fuzz/out/TARGET/default/crashes, hangs). A crash replays with any build:
+# build/fuzz/tests/fuzz/fuzz TARGET < FILE.
+FUZZ_SECONDS ?= 60
+FUZZ_TARGETS := params posture analysis bounds protocol design fit fitcsv spec
+fuzz:
+	@$(MAKE) --no-print-directory tool-deps
+	@$(MAKE) --no-print-directory B=build/fuzz/ CC=afl-clang-fast LINK=afl-clang-fast++ OPENMP= build/fuzz/tests/fuzz/fuzz
+	@fail=0; for t in $(FUZZ_TARGETS); do \
+	  rm -rf build/fuzz/out/$$t; mkdir -p build/fuzz/out; \
+	  AFL_SKIP_CPUFREQ=1 AFL_NO_UI=1 AFL_I_DONT_CARE_ABOUT_MISSING_CRASHES=1 AFL_NO_AFFINITY=1 \
+	    afl-fuzz -V $(FUZZ_SECONDS) -t 2000 -i tests/fuzz/corpus/$$t -o build/fuzz/out/$$t -- build/fuzz/tests/fuzz/fuzz $$t > build/fuzz/out/$$t.log 2>&1 \
+	    || { echo "fuzz $$t: afl-fuzz failed (build/fuzz/out/$$t.log)"; tail -5 build/fuzz/out/$$t.log; fail=1; continue; }; \
+	  execs=$$(sed -n 's/^execs_done *: *//p' build/fuzz/out/$$t/default/fuzzer_stats); \
+	  crashes=$$(ls build/fuzz/out/$$t/default/crashes 2>/dev/null | grep -vc README); \
+	  hangs=$$(ls build/fuzz/out/$$t/default/hangs 2>/dev/null | wc -l); \
+	  echo "fuzz $$t: $$execs inputs in $(FUZZ_SECONDS) s, $$crashes crashes, $$hangs hangs"; \
+	  [ "$$crashes" = 0 ] && [ "$$hangs" = 0 ] || fail=1; \
+	done; exit $$fail
 
 bench:
 	@$(MAKE) --no-print-directory deps
-	@$(MAKE) --no-print-directory tests/bench
+	@$(MAKE) --no-print-directory tests/bench tests/sweep
 	./tests/bench
+	./tests/sweep --cases $(SWEEP_CASES) --seed $(SWEEP_SEED) --bench
 
 # the main job on the built-in default model: the example analyses of analysis/ (force polytopes,
 # reachable set, coupling envelope) into outputs/NAME/, and the core checks into outputs/core/:
@@ -129,4 +203,4 @@ calibrate:
 	done
 
 clean:
-	rm -f src/*.o src/*.a analysis/*.o tests/*.o tests/run_tests tests/bench fingercap
+	rm -rf src/*.o src/*.a analysis/*.o tests/*.o tests/fuzz/*.o tests/run_tests tests/bench tests/sweep fingercap build

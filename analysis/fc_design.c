@@ -44,13 +44,13 @@ static int parse_forces(dl *L, int k, const char *val, char *msg, size_t n) {
     if (sscanf(tok, "%31[a-z]:%lf%c", name, &mag, &tail) == 2) {
       int dir = -1;
       for (int s = 0; s < 6; s++) if (!strcmp(name, fc_strict_name[s])) dir = s;
-      if (dir < 0 || !(mag >= 0) || !isfinite(mag)) { snprintf(msg, n, "'%s': expected DIRECTION:N with DIRECTION one of palmar dorsal radial ulnar distal proximal (the distal phalanx's frame) and N >= 0", tok); return -1; }
+      if (dir < 0 || !(mag >= 0 && mag <= 1e4)) { snprintf(msg, n, "'%s': expected DIRECTION:N with DIRECTION one of palmar dorsal radial ulnar distal proximal (the distal phalanx's frame) and N in 0..10000", tok); return -1; }
       double u[3];
       fc_strict_direction(kin.R, dir, u);
       for (int c = 0; c < 3; c++) f[c] = mag * u[c];
-    } else if (sscanf(tok, "%lf , %lf , %lf %c", &f[0], &f[1], &f[2], &tail) == 3 && isfinite(f[0] + f[1] + f[2])) {
+    } else if (sscanf(tok, "%lf , %lf , %lf %c", &f[0], &f[1], &f[2], &tail) == 3 && fabs(f[0]) <= 1e4 && fabs(f[1]) <= 1e4 && fabs(f[2]) <= 1e4) {
     } else {
-      snprintf(msg, n, "'%s': expected DIRECTION:N (e.g. palmar:10) or FX,FY,FZ in N (base frame); several separated by |", tok);
+      snprintf(msg, n, "'%s': expected DIRECTION:N (e.g. palmar:10) or FX,FY,FZ in N (base frame, each within +-10000); several separated by |", tok);
       return -1;
     }
     snprintf(d->fdesc[k][d->nf[k]], sizeof d->fdesc[k][0], "%.63s", tok);
@@ -65,7 +65,7 @@ static int triple(const char *v, double x[3], int allow_inf) {
   if (sscanf(v, " %31[^,] , %31[^,] , %31s %c", a[0], a[1], a[2], &tail) != 3) return -1;
   for (int i = 0; i < 3; i++) {
     if (allow_inf && (!strcmp(a[i], "none") || !strcmp(a[i], "inf"))) { x[i] = INFINITY; continue; }
-    if (fc_parse_number(a[i], &x[i]) || x[i] < 0) return -1;
+    if (fc_parse_number(a[i], &x[i]) || x[i] < 0 || x[i] > 1e6) return -1;
   }
   return 0;
 }
@@ -87,8 +87,8 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       snprintf(d->name, sizeof d->name, "%s", val);
     } else if (!strcmp(name, "model")) snprintf(d->model, sizeof d->model, "%s", val);
     else if (!strcmp(name, "out")) snprintf(d->out, sizeof d->out, "%s", val);
-    else if (!strcmp(name, "weights")) { if (triple(val, d->w, 0)) return fc_ini_fail(&L->ini, sec, name, val, "expected three weights >= 0 (MCP, PIP, DIP)"); }
-    else if (!strcmp(name, "limit_Nmm")) { if (triple(val, d->lim, 1)) return fc_ini_fail(&L->ini, sec, name, val, "expected three torque limits >= 0 N mm or none (MCP, PIP, DIP)"); }
+    else if (!strcmp(name, "weights")) { if (triple(val, d->w, 0)) return fc_ini_fail(&L->ini, sec, name, val, "expected three weights of 0..1e6 (MCP, PIP, DIP)"); }
+    else if (!strcmp(name, "limit_Nmm")) { if (triple(val, d->lim, 1)) return fc_ini_fail(&L->ini, sec, name, val, "expected three torque limits of 0..1e6 N mm or none (MCP, PIP, DIP)"); }
     else if (!strcmp(name, "passive")) { if (strcmp(val, "on") && strcmp(val, "off")) return fc_ini_fail(&L->ini, sec, name, val, "expected on or off"); d->passive = !strcmp(val, "on"); }
     else if (!strcmp(name, "ab")) { if (strcmp(val, "free") && strcmp(val, "held")) return fc_ini_fail(&L->ini, sec, name, val, "expected free (the tendons balance ab-ad) or held (the exoskeleton's frame does)"); d->ab_held = !strcmp(val, "held"); }
     else if (!strcmp(name, "between")) { if (fc_parse_number(val, &x) || x < 0 || x > 6 || x != floor(x)) return fc_ini_fail(&L->ini, sec, name, val, "expected 0..6 postures between consecutive ones"); d->between = (int)x; }

@@ -269,7 +269,7 @@ static int x_coupling(xctx *x) {
     char sub[1100];
     snprintf(sub, sizeof sub, "%s/coupling_%s", x->dir, x->m[i].name);
     prov_for(x, i);
-    int r = fc_outdir_prepare(sub, 1, x->err, x->errsz) || fc_coupling_write(&x->m[i], &c, sub, "coupling", x->err, x->errsz);
+    int r = fc_mkdirs(sub, x->err, x->errsz) || fc_coupling_write(&x->m[i], &c, sub, "coupling", x->err, x->errsz);
     slope[i][0] = c.slope_nominal; slope[i][1] = c.slope_p5; slope[i][2] = c.slope_med; slope[i][3] = c.slope_p95;
     nok[i] = 0;
     for (int k = 0; k < c.nf; k++) nok[i] += c.ok[k] == 1;
@@ -392,7 +392,7 @@ static int x_excursion(xctx *x) {
       }
     fprintf(f, "\n");
   }
-  if (fails[0]) fprintf(f, "\n**Did not converge** (those levels and the ones after are left out of the tables and figures, and are NaN in the CSV): %s. "
+  if (fails[0]) fprintf(f, "\n**Did not converge** (those levels and the ones after are left out of the tables and figures, and are empty in the CSV): %s. "
                           "The quasi-static stick-slip solver can cycle when the ab joint rides the flexion-dependent ab-ad limit.\n", fails);
   if (x->nm > 1) {
     double dm = 0;
@@ -534,7 +534,7 @@ static int x_multi(xctx *x) {
       fprintf(f, "\nLargest difference of the final posture between orders: %.4f deg without friction, %.4f deg with.\n\n"
                  "![set %d, %s](%s)\n\n", spread[0], spread[1], st + 1, x->m[i].name, file);
     }
-  if (fails[0]) fprintf(f, "**Did not converge** (left out from that level on; NaN in the CSV): %s. The quasi-static stick-slip "
+  if (fails[0]) fprintf(f, "**Did not converge** (left out from that level on; empty in the CSV): %s. The quasi-static stick-slip "
                           "solver can cycle when the ab joint rides the flexion-dependent ab-ad limit.\n\n", fails);
   if (x->nm > 1) {
     double dm = 0;
@@ -872,10 +872,12 @@ int fc_validate(const fc_job *jobs, int n, const char *dir, int force, char *err
     close_models(&x);
     if (bad) { snprintf(err, errsz, "%s: %s", jobs[i].name, msg); return 2; }
   }
-  if (fc_outdir_prepare(dir, force, err, errsz)) return 2;
-  char path[1100];
+  fc_outdir od;
+  if (fc_outdir_begin(&od, dir, force, err, errsz)) return 2;
+  const char *sd = od.stage; /* written there, renamed to dir when complete */
+  char path[1200];
   fc_out o;
-  if (fc_out_open(&o, fc_path(path, sizeof path, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", path); return 3; }
+  if (fc_out_open(&o, fc_path(path, sizeof path, sd, "report.md"))) { snprintf(err, errsz, "%s: cannot write", path); fc_outdir_abort(&od); return 3; }
   fprintf(o.f, "# fingercap validation report\n\n");
   fprintf(o.f, "The experiment protocols of the dissertation's validation set (docs/model.md section 8), each run with every parameter "
                "set named (by default `human`, constant moment arms, and `brook`, angle-dependent), so that one can see how much "
@@ -886,12 +888,12 @@ int fc_validate(const fc_job *jobs, int n, const char *dir, int force, char *err
   fprintf(o.f, ".\n\n");
   char sum[8192] = "";
   for (int i = 0; i < n; i++) {
-    int rc = fc_exp_run(&jobs[i], dir, o.f, sum, sizeof sum, err, errsz);
-    if (rc) { fc_out_abort(&o); return rc; }
+    int rc = fc_exp_run(&jobs[i], sd, o.f, sum, sizeof sum, err, errsz);
+    if (rc) { fc_out_abort(&o); fc_outdir_abort(&od); return rc; }
     fc_progress("validation", i + 1, n);
   }
   if (sum[0])
     fprintf(o.f, "## How much the moment-arm model matters\n\nThe first two parameter sets of each experiment against each other:\n\n%s\n", sum);
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", path); return 3; }
-  return 0;
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", path); fc_outdir_abort(&od); return 3; }
+  return fc_outdir_commit(&od, err, errsz) ? 3 : 0;
 }

@@ -7,7 +7,11 @@
  * differences of the residuals (all by differences when a plain parameter is also a group's). */
 #include "fc_fit.h"
 
+#ifdef _OPENMP
 #include <omp.h>
+#else
+static int omp_get_thread_num(void) { return 0; } /* a build without OpenMP: one thread */
+#endif
 
 #include <math.h>
 #include <stdio.h>

@@ -66,7 +66,7 @@ static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const char 
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "parameters.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   fc_prov_write(o.f, "# ");
-  fprintf(o.f, "# se: Gauss-Newton standard error with the priors; se_data: from the data alone (inf: not determined); shift in prior SDs\n");
+  fprintf(o.f, "# se: Gauss-Newton standard error with the priors; se_data: from the data alone (empty: not determined); shift in prior SDs\n");
   fprintf(o.f, "name,unit,lo,hi,prior_mean,prior_sd,base,fitted,se,se_data,shift_prior_sd,determined_by_data,at_bound\n");
   for (int k = 0; k < s->npar; k++) {
     const fc_fitpar *q = &s->par[k];
@@ -78,7 +78,7 @@ static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const char 
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "residuals.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   fc_prov_write(o.f, "# ");
   fprintf(o.f, "# one line per measured value: base model, fitted model, and the cross-validated prediction (the fit without the value's fold); "
-               "scaled residuals are (prediction - measured) / sd; NaN where a solve did not converge\n");
+               "scaled residuals are (prediction - measured) / sd; empty where a solve did not converge\n");
   fprintf(o.f, "set,kind,csv_line,label,value,fold,measured,sd,base,fitted,cv,scaled_base,scaled_fitted,scaled_cv\n");
   for (int i = 0; i < s->nrow; i++) {
     const fc_fitrow *w = &s->row[i];
@@ -493,7 +493,7 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
   else snprintf(dir, sizeof dir, "outputs/fit/%s", specs[0].name);
   if (!force) {
     FILE *probe = fopen(dir, "r");
-    if (probe) { fclose(probe); snprintf(err, errsz, "%s: the output folder exists; pass --force to overwrite it", dir); goto done_bad; }
+    if (probe) { fclose(probe); snprintf(err, errsz, "%s: the output folder exists; pass --force to replace it", dir); goto done_bad; }
   }
   fc_prov_model(models[0].name, models[0].checksum, specs[0].seed);
   // every topology's fit (the first one's is the report's main fit)
@@ -510,9 +510,12 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
     if (nt == 1 || (nt && !tr[0].ok)) { snprintf(err, errsz, "--propose: the topologies' fits failed"); rc = 3; goto done; }
     if (propose(models, specs, tr, nt, nprop, &pr, err, errsz)) { rc = 3; goto done; }
   }
-  if (fc_outdir_prepare(dir, force, err, errsz)) goto done_bad;
+  fc_outdir od;
+  if (fc_outdir_begin(&od, dir, force, err, errsz)) goto done_bad;
   fc_prov_model(models[0].name, models[0].checksum, specs[0].seed);
-  if (fc_fit_write(&models[0], &specs[0], &tr[0].r, nt ? tr : NULL, nt, nprop > 0 ? &pr : NULL, dir, err, errsz)) {
+  if (fc_fit_write(&models[0], &specs[0], &tr[0].r, nt ? tr : NULL, nt, nprop > 0 ? &pr : NULL, od.stage, err, errsz) ||
+      fc_outdir_commit(&od, err, errsz)) {
+    fc_outdir_abort(&od);
     rc = 3;
     goto done;
   }

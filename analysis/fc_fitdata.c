@@ -76,21 +76,10 @@ typedef struct {
   int seen_fit;
   char prop_postures[1024];
   int prop_line;
-  char seen_keys[64][80];
-  int nseen;
 } fitloader;
 
 static int ffail(fitloader *L, const char *sec, const char *name, const char *val, const char *what) {
   return fc_ini_fail(&L->ini, sec, name, val, what);
-}
-
-/* a key may appear once per section */
-static int dup_key(fitloader *L, const char *sec, const char *name) {
-  char k[80];
-  snprintf(k, sizeof k, "%s\x1f%s", sec, name);
-  for (int i = 0; i < L->nseen; i++) if (!strcmp(L->seen_keys[i], k)) return 1;
-  if (L->nseen < 64) snprintf(L->seen_keys[L->nseen++], sizeof L->seen_keys[0], "%s", k);
-  return 0;
 }
 
 static int whole(const char *v, long lo, long hi, long *out) {
@@ -111,7 +100,6 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
   fc_fitspec *s = L->s;
   if (L->ini.err[0]) return 0;
   if (!name) return 1;
-  if (dup_key(L, sec, name)) return ffail(L, sec, name, val, "given twice in this section");
   long n;
   double x;
   if (!strcmp(sec, "fit")) {

@@ -329,7 +329,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   char sub[1100], p[1200];
   for (int mode = 0; mode < 2 - r->stat_undefined; mode++) {
     snprintf(sub, sizeof sub, "%s/%s", dir, mode ? "static" : "compliant");
-    if (fc_outdir_prepare(sub, 1, err, errsz)) return -1;
+    if (fc_mkdirs(sub, err, errsz)) return -1;
     if (write_mode_tables(m, r, mode, sub, err, errsz)) return -1;
     if (plot_projections(r, mode, fc_path(p, sizeof p, sub, "projections.png"), err, errsz)) return -1;
     if (plot_view3d(r, mode, fc_path(p, sizeof p, sub, "view3d.png"), err, errsz)) return -1;

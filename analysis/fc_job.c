@@ -39,7 +39,7 @@ typedef struct {
   fc_ini ini; /* first: the handler's user pointer is this struct */
   fc_job *j;
   int seen_type;
-  double *blo, *bhi; /* bounds-only files */
+  int bounds_only; /* a bounds file (--bounds) */
 } jl;
 
 static int jerr(jl *L, const char *sec, const char *name, const char *val, const char *what) {
@@ -61,17 +61,22 @@ int fc_parse_range(const char *s, double *lo, double *hi) {
 }
 
 /* "FDP_min_N" / "FDP_max_N" */
-static int bound_key(jl *L, const char *sec, const char *name, const char *val, double *lo, double *hi) {
+static int bound_key(jl *L, const char *sec, const char *name, const char *val) {
   /* by the known tendon names (fc_known_tendon): the model is opened later */
   for (int t = 0; t < FC_NT; t++) {
     size_t n = strlen(fc_known_tendon[t]);
     if (strncmp(name, fc_known_tendon[t], n) || name[n] != '_') continue;
     double x;
-    if (num(val, &x) || x < 0) return jerr(L, sec, name, val, "expected a tension >= 0 N") - 1;
-    if (!strcmp(name + n, "_min_N")) { lo[t] = x; return 1; }
-    if (!strcmp(name + n, "_max_N")) { hi[t] = x; return 1; }
+    if (num(val, &x) || x < 0 || x > 1e4) return jerr(L, sec, name, val, "expected a tension of 0..10000 N") - 1;
+    if (!strcmp(name + n, "_min_N")) { L->j->tlo[t] = x; L->j->line_tlo[t] = L->ini.line; return 1; }
+    if (!strcmp(name + n, "_max_N")) { L->j->thi[t] = x; L->j->line_thi[t] = L->ini.line; return 1; }
   }
   return 0;
+}
+
+void fc_job_where(const char *file, int line, char *buf, size_t n) {
+  if (file && file[0] && line > 0) snprintf(buf, n, "%s:%d: ", file, line);
+  else if (n) buf[0] = 0;
 }
 
 static int handler(void *u, const char *sec, const char *name, const char *val) {
@@ -80,9 +85,9 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   double x;
   if (L->ini.err[0]) return 0;
   if (!name) return 1;
-  if (L->blo) { /* a bounds file */
+  if (L->bounds_only) { /* a bounds file */
     if (strcmp(sec, "bounds")) return jerr(L, sec, name, val, "unknown section (expected [bounds])");
-    int r = bound_key(L, sec, name, val, L->blo, L->bhi);
+    int r = bound_key(L, sec, name, val);
     if (r == 0) return jerr(L, sec, name, val, "unknown key (expected TENDON_min_N or TENDON_max_N)");
     return r > 0;
   }
@@ -116,7 +121,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       snprintf(j->topologies, sizeof j->topologies, "%s", val);
     }
     else if (!strcmp(name, "out")) snprintf(j->out, sizeof j->out, "%s", val);
-    else if (!strcmp(name, "posture")) snprintf(j->posture, sizeof j->posture, "%s", val);
+    else if (!strcmp(name, "posture")) { snprintf(j->posture, sizeof j->posture, "%s", val); j->line_posture = L->ini.line; }
     else if (!strcmp(name, "samples")) { if (num(val, &x) || x < 1 || x > 1e8 || x != floor(x)) return jerr(L, sec, name, val, "expected a whole number of samples, 1..1e8"); j->samples = (int)x; }
     else if (!strcmp(name, "seed")) { if (num(val, &x) || x < 0 || x != floor(x)) return jerr(L, sec, name, val, "expected a whole number >= 0"); j->seed = (long)x; }
     else if (!strcmp(name, "threads")) { if (num(val, &x) || x < 1 || x > 256 || x != floor(x)) return jerr(L, sec, name, val, "expected 1..256 threads"); j->threads = (int)x; }
@@ -125,7 +130,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       if (!strcmp(val, "pin")) j->contact = FC_CONTACT_PIN; else if (!strcmp(val, "weld")) j->contact = FC_CONTACT_WELD;
       else return jerr(L, sec, name, val, "expected pin or weld");
     }
-    else if (!strcmp(name, "kenv_N_per_mm")) { if (num(val, &x) || x <= 0) return jerr(L, sec, name, val, "expected a stiffness > 0 N/mm"); j->k_env = x; }
+    else if (!strcmp(name, "kenv_N_per_mm")) { if (num(val, &x) || !(x >= 1e-6 && x <= 1e9)) return jerr(L, sec, name, val, "expected a stiffness of 1e-6..1e9 N/mm"); j->k_env = x; }
     else if (!strcmp(name, "passive")) { if (strcmp(val, "on") && strcmp(val, "off")) return jerr(L, sec, name, val, "expected on or off"); j->passive = !strcmp(val, "on"); }
     else if (!strcmp(name, "space")) { if (strcmp(val, "tension") && strcmp(val, "excursion")) return jerr(L, sec, name, val, "expected tension or excursion"); j->space_excursion = !strcmp(val, "excursion"); }
     else if (!strcmp(name, "excursion_max_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->exc_max = x; }
@@ -136,8 +141,8 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     else if (!strcmp(name, "ed_pull_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->pull_ed = x; }
     else if (!strcmp(name, "steps")) { if (num(val, &x) || x < 2 || x > 10000 || x != floor(x)) return jerr(L, sec, name, val, "expected 2..10000 steps"); j->steps = (int)x; }
     else if (!strcmp(name, "target_N")) {
-      if (sscanf(val, "%lf , %lf , %lf", &j->target[0], &j->target[1], &j->target[2]) != 3 || !isfinite(j->target[0] + j->target[1] + j->target[2]))
-        return jerr(L, sec, name, val, "expected FX, FY, FZ in N (base frame)");
+      if (sscanf(val, "%lf , %lf , %lf", &j->target[0], &j->target[1], &j->target[2]) != 3 || !(fabs(j->target[0]) <= 1e4 && fabs(j->target[1]) <= 1e4 && fabs(j->target[2]) <= 1e4))
+        return jerr(L, sec, name, val, "expected FX, FY, FZ in N (base frame), each within +-10000");
       j->have_target = 1;
     }
     else if (!strcmp(name, "experiment")) {
@@ -158,13 +163,14 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       double a, b;
       if (fc_parse_range(val, &a, &b)) return jerr(L, sec, name, val, "expected a range LO..HI in degrees with LO < HI");
       if (name[0] == 'm') { j->mcp_lo = a; j->mcp_hi = b; } else { j->pip_lo = a; j->pip_hi = b; }
+      if (!j->line_grid) j->line_grid = L->ini.line;
     }
     else if (!strcmp(name, "step_deg")) { if (num(val, &x) || !(x >= 0.5 && x <= 60)) return jerr(L, sec, name, val, "expected a grid step of 0.5..60 degrees"); j->step_deg = x; }
     else if (!strcmp(name, "dip")) {
       double r;
       char tail;
       if (sscanf(val, "ratio %lf %c", &r, &tail) == 1 && r >= 0 && r <= 2) { j->dip_fixed = 0; j->dip_ratio = r; }
-      else if (sscanf(val, "fixed %lf %c", &r, &tail) == 1 && isfinite(r)) { j->dip_fixed = 1; j->dip_deg = r; }
+      else if (sscanf(val, "fixed %lf %c", &r, &tail) == 1 && isfinite(r)) { j->dip_fixed = 1; j->dip_deg = r; j->line_dip = L->ini.line; }
       else return jerr(L, sec, name, val, "expected 'ratio R' (DIP = R x PIP, 0..2) or 'fixed DEG'");
     }
     else if (!strcmp(name, "set")) { if (strcmp(val, "compliant") && strcmp(val, "static")) return jerr(L, sec, name, val, "expected compliant or static"); j->map_static = !strcmp(val, "static"); }
@@ -173,7 +179,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     return 1;
   }
   if (!strcmp(sec, "bounds")) {
-    int r = bound_key(L, sec, name, val, j->tlo, j->thi);
+    int r = bound_key(L, sec, name, val);
     if (r == 0) return jerr(L, sec, name, val, "unknown key (expected TENDON_min_N or TENDON_max_N)");
     return r > 0;
   }
@@ -187,6 +193,8 @@ int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz) {
   memset(&L, 0, sizeof L);
   fc_job_default(j, FC_JOB_FORCES);
   L.j = j;
+  snprintf(j->src, sizeof j->src, "%s", path);
+  snprintf(j->bsrc, sizeof j->bsrc, "%s", path);
   if (parse(path, &L, err, errsz)) return -1;
   if (!L.seen_type) { snprintf(err, errsz, "%s: [analysis] type is missing (forces, reach, coupling, experiment, map or fit)", path); return -1; }
   if (j->type == FC_JOB_FIT && !j->fit[0]) { snprintf(err, errsz, "%s: [analysis] type = fit needs fit = FIT.ini", path); return -1; }
@@ -194,12 +202,12 @@ int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz) {
   return 0;
 }
 
-int fc_job_bounds(const char *path, double tlo[FC_NT], double thi[FC_NT], char *err, size_t errsz) {
+int fc_job_bounds(const char *path, fc_job *j, char *err, size_t errsz) {
   jl L;
-  fc_job dummy;
   memset(&L, 0, sizeof L);
-  L.j = &dummy;
-  L.blo = tlo; L.bhi = thi;
+  L.j = j;
+  L.bounds_only = 1;
+  snprintf(j->bsrc, sizeof j->bsrc, "%s", path);
   return parse(path, &L, err, errsz);
 }
 

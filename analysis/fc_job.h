@@ -45,7 +45,15 @@ typedef struct {
   char topologies[1024];
   int model_given;
   int propose;                   /* fit: the next experiment's loadings to list (0: none) */
+  /* where the settings came from, for the messages of checks made once the model is open: the
+     analysis file and the line of each key (0: the command line), and the file of the bounds */
+  char src[512], bsrc[512];
+  int line_posture, line_grid, line_dip;
+  int line_tlo[FC_NT], line_thi[FC_NT];
 } fc_job;
+
+/* "FILE:LINE: " for a setting read from a file at that line, "" for one from the command line */
+void fc_job_where(const char *file, int line, char *buf, size_t n);
 
 void fc_job_default(fc_job *j, fc_job_type type);
 /* read an analysis file; 0, or -1 with "file:line: field: message" */
@@ -56,6 +64,6 @@ int fc_job_without(const char *list, int without[FC_NT], char *err, size_t errsz
 /* "LO..HI" (blanks allowed) with LO < HI: 0, or -1 */
 int fc_parse_range(const char *s, double *lo, double *hi);
 /* a [bounds] file: FDP_min_N = ..., FDP_max_N = ... */
-int fc_job_bounds(const char *path, double tlo[FC_NT], double thi[FC_NT], char *err, size_t errsz);
+int fc_job_bounds(const char *path, fc_job *j, char *err, size_t errsz);
 
 #endif

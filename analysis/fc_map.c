@@ -138,7 +138,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const char *dir, const char
   int n = r->nm * r->np;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "grid.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   fc_prov_write(o.f, "# ");
-  fprintf(o.f, "# force capability per posture, %s set; ab 0; DIP %s; strict maxima NaN where infeasible\n", r->use_static ? "static" : "compliant",
+  fprintf(o.f, "# force capability per posture, %s set; ab 0; DIP %s; strict maxima empty where infeasible\n", r->use_static ? "static" : "compliant",
           r->dip_fixed ? "fixed" : "from the coupling rule");
   fprintf(o.f, "mcp_deg,pip_deg,dip_deg,ok");
   for (int q = 0; q < FC_MAP_NQ; q++) fprintf(o.f, ",%s", fc_map_qname[q]);

@@ -19,6 +19,8 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     return fc_fit_job(j->fit, j->model_given ? j->model : NULL, j->topologies[0] ? j->topologies : NULL, j->out[0] ? j->out : NULL,
                       j->force, j->threads, j->quick, j->propose, err, errsz);
   fc_model m;
+  fc_outdir od; /* the output folder, staged until complete */
+  memset(&od, 0, sizeof od);
   if (fc_model_open(&m, j->model, err, errsz)) return 2;
   fc_prov_model(m.name, m.checksum, j->seed);
   int rc = 2;
@@ -43,10 +45,20 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     without[t] = k >= 0 && j->without[k];
     lo[t] = isnan(jlo) ? m.fmin : (jlo < m.fmin ? m.fmin : jlo);
     hi[t] = isnan(jhi) ? m.fmax[t] : jhi;
-    if (!(hi[t] >= lo[t])) { snprintf(err, errsz, "bounds of %s: %g..%g N is empty or reversed (the floor is %g N)", m.tname[t], lo[t], hi[t], m.fmin); goto out; }
+    if (!(hi[t] >= lo[t])) {
+      char at[600];
+      fc_job_where(j->bsrc, k >= 0 ? (j->line_tlo[k] > j->line_thi[k] ? j->line_tlo[k] : j->line_thi[k]) : 0, at, sizeof at);
+      snprintf(err, errsz, "%sbounds of %s: %g..%g N is empty or reversed (the floor is %g N)", at, m.tname[t], lo[t], hi[t], m.fmin);
+      goto out;
+    }
     if (without[t]) lo[t] = hi[t] = m.fmin;
   }
-  if (j->type == FC_JOB_FORCES && fc_posture_parse(&m, j->posture, q, msg, sizeof msg)) { snprintf(err, errsz, "%s", msg); goto out; }
+  if (j->type == FC_JOB_FORCES && fc_posture_parse(&m, j->posture, q, msg, sizeof msg)) {
+    char at[600];
+    fc_job_where(j->src, j->line_posture, at, sizeof at);
+    snprintf(err, errsz, "%s%s%s", at, at[0] ? "[analysis] posture: " : "", msg);
+    goto out;
+  }
   if (j->type == FC_JOB_REACH && j->samples < 3) { snprintf(err, errsz, "samples = %d: a reachable set needs at least 3", j->samples); goto out; }
   if (j->type == FC_JOB_FORCES && j->samples < 1) { snprintf(err, errsz, "samples = %d: the nonlinear force set needs at least 1 sample", j->samples); goto out; }
   if (j->type == FC_JOB_COUPLING && j->fingers < 1) { snprintf(err, errsz, "fingers = %d: need at least 1", j->fingers); goto out; }
@@ -67,10 +79,16 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     o.passive = j->passive;
     fc_map mp;
     int r = fc_map_run(&m, &o, j->mcp_lo, j->mcp_hi, j->pip_lo, j->pip_hi, j->step_deg, j->dip_fixed, j->dip_ratio, j->dip_deg, j->map_static, j->threads, &mp, err, errsz);
+    if (r == -2 && (j->line_grid || j->line_dip)) { /* the grid or the DIP rule: where it was given */
+      char at[600], m2[1024];
+      fc_job_where(j->src, strncmp(err, "dip", 3) ? j->line_grid : j->line_dip, at, sizeof at);
+      snprintf(m2, sizeof m2, "%s%s", at, err);
+      snprintf(err, errsz, "%s", m2);
+    }
     if (r) { fc_map_free(&mp); rc = r == -2 ? 2 : 3; goto out; }
-    if (fc_outdir_prepare(dir, j->force, err, errsz)) { fc_map_free(&mp); goto out; }
+    if (fc_outdir_begin(&od, dir, j->force, err, errsz)) { fc_map_free(&mp); goto out; }
     rc = 3;
-    if (fc_map_write(&m, &mp, dir, j->name, err, errsz)) { fc_map_free(&mp); goto out; }
+    if (fc_map_write(&m, &mp, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, err, errsz)) { fc_map_free(&mp); goto out; }
     if (j->json && json_out) fprintf(json_out, "{\"postures\": %d, \"failed\": %d}\n", mp.nm * mp.np, mp.nfail);
     fc_map_free(&mp);
     printf("results in %s/\n", dir);
@@ -78,7 +96,9 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     goto out;
   }
   int write_files = !(j->json && !j->out[0]);
-  if (write_files && fc_outdir_prepare(dir, j->force, err, errsz)) goto out;
+  /* the folder is staged: it appears, complete, only at the end (an interrupted run leaves none) */
+  if (write_files && fc_outdir_begin(&od, dir, j->force, err, errsz)) goto out;
+  const char *sd = od.stage;
   rc = 3;
   if (j->type == FC_JOB_FORCES) {
     fc_forces_opts o;
@@ -96,14 +116,14 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     fc_forces r;
     if (fc_forces_run(&m, &o, &r, err, errsz)) { fc_forces_free(&r); goto out; }
     if (j->json && json_out) fc_forces_json(json_out, &m, &r);
-    if (write_files && fc_forces_write(&m, &r, dir, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
+    if (write_files && fc_forces_write(&m, &r, sd, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
     fc_forces_free(&r);
   } else if (j->type == FC_JOB_REACH) {
     fc_reach r;
     double elo[FC_NT], ehi[FC_NT];
     for (int t = 0; t < FC_NT; t++) { elo[t] = 0; ehi[t] = t < m.nt && !without[t] ? j->exc_max : 0; }
     if (fc_reach_run(&m, j->samples, j->space_excursion, j->space_excursion ? elo : lo, j->space_excursion ? ehi : hi, j->seed, j->threads, &r, err, errsz)) { fc_reach_free(&r); goto out; }
-    if (write_files && fc_reach_write(&m, &r, dir, j->name, err, errsz)) { fc_reach_free(&r); goto out; }
+    if (write_files && fc_reach_write(&m, &r, sd, j->name, err, errsz)) { fc_reach_free(&r); goto out; }
     if (j->json && json_out)
       fprintf(json_out, "{\"samples\": %d, \"failed\": %d, \"hull_mcp_pip_dip_deg3\": %.6g, \"occupancy_mcp_pip_dip_deg3\": %.6g, \"area_pip_dip_deg2\": %.6g, \"area_mcp_pip_deg2\": %.6g, \"area_ab_mcp_deg2\": %.6g, \"tip_volume_mm3\": %.6g, \"tip_sagittal_mm2\": %.6g}\n",
               r.n, r.nfail, r.vol_mpd_deg3, r.occ_mpd_deg3, r.area_pd_deg2, r.area_mp_deg2, r.area_am_deg2, r.vol_tip_mm3, r.area_sag_mm2);
@@ -112,13 +132,15 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     fc_coupling c;
     int rs = j->samples > 0 ? j->samples : 2000;
     if (fc_coupling_run(&m, j->fingers, j->arm_pm, j->stiff_pm, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err, errsz)) { fc_coupling_free(&c); goto out; }
-    if (write_files && fc_coupling_write(&m, &c, dir, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
+    if (write_files && fc_coupling_write(&m, &c, sd, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
     if (j->json && json_out) fprintf(json_out, "{\"fingers\": %d, \"slope_nominal\": %.6g, \"slope_p5\": %.6g, \"slope_median\": %.6g, \"slope_p95\": %.6g}\n", c.nf, c.slope_nominal, c.slope_p5, c.slope_med, c.slope_p95);
     fc_coupling_free(&c);
   }
+  if (write_files && fc_outdir_commit(&od, err, errsz)) goto out;
   if (write_files && !j->json) printf("results in %s/\n", dir);
   rc = 0;
 out:
+  if (rc) fc_outdir_abort(&od);
   fc_model_free(&m);
   return rc;
 }

@@ -28,6 +28,7 @@ typedef struct {
   int cur;              /* the step being read */
   char cur_section[64]; /* its section name */
   char contact[64], start[256], rest[32];
+  int contact_line, start_line;
   double kenv;
 } pload;
 
@@ -44,14 +45,14 @@ static int phandler(void *u, const char *sec, const char *name, const char *val)
   if (!name) return 1;
   double x;
   if (!strcmp(sec, "protocol")) {
-    if (!strcmp(name, "start")) snprintf(L->start, sizeof L->start, "%s", val);
-    else if (!strcmp(name, "contact")) snprintf(L->contact, sizeof L->contact, "%s", val);
+    if (!strcmp(name, "start")) { snprintf(L->start, sizeof L->start, "%s", val); L->start_line = L->ini.line; }
+    else if (!strcmp(name, "contact")) { snprintf(L->contact, sizeof L->contact, "%s", val); L->contact_line = L->ini.line; }
     else if (!strcmp(name, "rest")) {
       if (strcmp(val, "contact") && strcmp(val, "anatomical")) return perr(L, sec, name, val, "expected contact or anatomical");
       snprintf(L->rest, sizeof L->rest, "%s", val);
     } else if (!strcmp(name, "ramp_s")) { if (pnum(val, &x) || x < 0 || x > 1e4) return perr(L, sec, name, val, "expected a ramp time >= 0 s"); p->ramp_s = x; }
     else if (!strcmp(name, "end_s")) { if (pnum(val, &x) || x <= 0 || x > 1e4) return perr(L, sec, name, val, "expected an end time > 0 s"); p->t_end = x; }
-    else if (!strcmp(name, "kenv_N_per_mm")) { if (pnum(val, &x) || x <= 0) return perr(L, sec, name, val, "expected a stiffness > 0 N/mm"); L->kenv = x; }
+    else if (!strcmp(name, "kenv_N_per_mm")) { if (pnum(val, &x) || !(x >= 1e-6 && x <= 1e9)) return perr(L, sec, name, val, "expected a stiffness of 1e-6..1e9 N/mm"); L->kenv = x; }
     else if (!strcmp(name, "description") || !strcmp(name, "name")) return 1;
     else return perr(L, sec, name, val, "unknown key (expected start, contact, rest, ramp_s, end_s, kenv_N_per_mm, description)");
     return 1;
@@ -59,6 +60,14 @@ static int phandler(void *u, const char *sec, const char *name, const char *val)
   if (!strncmp(sec, "step ", 5)) {
     /* a new step section starts a new step, carrying the previous inputs forward */
     if (L->cur < 0 || strcmp(L->cur_section, sec)) {
+      /* steps are numbered 1, 2, 3, ... in the order they are applied */
+      char *e;
+      long n = strtol(sec + 5, &e, 10);
+      if (e == sec + 5 || *e || n != p->nsteps + 1) {
+        char msg[160];
+        snprintf(msg, sizeof msg, "a step numbered out of order (expected [step %d]: steps are numbered 1, 2, 3, ... in order)", p->nsteps + 1);
+        return fc_ini_fail_section(&L->ini, sec, msg);
+      }
       if (p->nsteps >= FC_MAXSTEPS) return perr(L, sec, name, val, "too many steps");
       L->cur = p->nsteps++;
       snprintf(L->cur_section, sizeof L->cur_section, "%s", sec);
@@ -102,19 +111,19 @@ int fc_protocol_load(const fc_model *m, const char *path, fc_protocol *p, char *
   memcpy(p->load.in, p->in[p->nsteps - 1], sizeof p->load.in);
   if (L.start[0]) {
     char msg[600];
-    if (fc_posture_parse(m, L.start, p->load.q_ref, msg, sizeof msg)) { snprintf(err, errsz, "%s: [protocol] start: %s", path, msg); return -1; }
+    if (fc_posture_parse(m, L.start, p->load.q_ref, msg, sizeof msg)) { snprintf(err, errsz, "%s:%d: [protocol] start: %s", path, L.start_line, msg); return -1; }
   }
   if (L.contact[0] && strcmp(L.contact, "none")) {
     if (!strcmp(L.contact, "pin")) p->load.contact = FC_CONTACT_PIN;
     else if (!strcmp(L.contact, "weld")) p->load.contact = FC_CONTACT_WELD;
     else if (!strncmp(L.contact, "plane:", 6)) {
       double n[3];
-      if (sscanf(L.contact + 6, "%lf,%lf,%lf", &n[0], &n[1], &n[2]) != 3) { snprintf(err, errsz, "%s: [protocol] contact = %s: expected plane:NX,NY,NZ", path, L.contact); return -1; }
+      if (sscanf(L.contact + 6, "%lf,%lf,%lf", &n[0], &n[1], &n[2]) != 3) { snprintf(err, errsz, "%s:%d: [protocol] contact = %s: expected plane:NX,NY,NZ", path, L.contact_line, L.contact); return -1; }
       double nn = sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
-      if (!(nn > 0)) { snprintf(err, errsz, "%s: [protocol] contact = %s: zero normal", path, L.contact); return -1; }
+      if (!(nn > 0)) { snprintf(err, errsz, "%s:%d: [protocol] contact = %s: zero normal", path, L.contact_line, L.contact); return -1; }
       for (int i = 0; i < 3; i++) p->load.n[i] = n[i] / nn;
       p->load.contact = FC_CONTACT_PLANE;
-    } else { snprintf(err, errsz, "%s: [protocol] contact = %s: expected none, pin, weld or plane:NX,NY,NZ", path, L.contact); return -1; }
+    } else { snprintf(err, errsz, "%s:%d: [protocol] contact = %s: expected none, pin, weld or plane:NX,NY,NZ", path, L.contact_line, L.contact); return -1; }
     if (strcmp(L.rest, "anatomical")) memcpy(p->load.q_rest, p->load.q_ref, sizeof p->load.q_rest);
   }
   if (L.kenv > 0) p->load.k_env = L.kenv;

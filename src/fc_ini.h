@@ -9,18 +9,36 @@
 
 #include <ini.h>
 
+typedef struct fc_ini_seen fc_ini_seen;
 typedef struct {
   FILE *f;
   int line;      /* the line being read, for the handler */
   int err_line;  /* where the first error was */
   char err[512]; /* the first error, without file and line */
+  /* what the reader itself checks before the handler sees a key: no section twice, no key twice
+     in a section, no line continued by indentation, only printable text */
+  ini_handler h;
+  fc_ini_seen *seen;
+  int nseen, capseen;
+  char cur[128];
+  int indented;  /* the line being read starts with a blank */
+  int sec_line;  /* the line of the latest [section] header */
 } fc_ini;
 
 /* parse path with handler h, whose user pointer is the caller's struct beginning with an fc_ini.
-   0, or -1 with "path: cannot open", "path:line: message" or "path:line: not INI syntax". */
+   0, or -1 with "path: cannot open", "path:line: message" or "path:line: not INI syntax".
+   Refused before the handler sees them: a section that appears twice, a key given twice in a
+   section (the last value would silently win), an indented line (inih would take it as the
+   previous value's continuation), a control character or a byte that is not UTF-8 text (shown
+   escaped, never echoed raw). */
 int fc_ini_parse(const char *path, fc_ini *ctx, ini_handler h, char *err, size_t errsz);
 /* record the first error at the current line; returns 0 (what a handler returns to stop) */
 int fc_ini_fail(fc_ini *ctx, const char *section, const char *name, const char *value, const char *what);
+/* the same, at the line of the current section's header ("[section]: what") */
+int fc_ini_fail_section(fc_ini *ctx, const char *section, const char *what);
+/* s with every control character and every byte that is not part of well-formed UTF-8 written
+   as \xHH (line ends dropped), cut to fit out (n bytes) */
+void fc_escape(const char *s, char *out, size_t n);
 /* a finite number, surrounding blanks allowed: 0, or -1 */
 int fc_parse_number(const char *s, double *x);
 

@@ -1,12 +1,17 @@
 /* fc_io.c: atomic outputs, provenance, progress. */
+#define _XOPEN_SOURCE 700
 #include "fc_io.h"
 
+#include <dirent.h>
 #include <errno.h>
+#include <ftw.h>
 #include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/stat.h>
+#include <sys/wait.h>
 #include <unistd.h>
 
 #include "fc_model.h"
@@ -52,16 +57,9 @@ int fc_prov_chunks(const char *keys[], const char *values[], char bufs[][512]) {
 
 #define MAXOPEN 64
 static fc_out *open_list[MAXOPEN];
-
-static void on_signal(int sig) {
-  fc_out_cleanup_all();
-  signal(sig, SIG_DFL);
-  raise(sig);
-}
+static fc_outdir *stage_list[8];
 
 int fc_out_open(fc_out *o, const char *path) {
-  static int handlers;
-  if (!handlers) { signal(SIGINT, on_signal); signal(SIGTERM, on_signal); handlers = 1; }
   memset(o, 0, sizeof *o);
   snprintf(o->path, sizeof o->path, "%s", path);
   if (!strcmp(path, "-")) { o->f = stdout; return 0; }
@@ -76,11 +74,61 @@ static void unlist(fc_out *o) {
   for (int i = 0; i < MAXOPEN; i++) if (open_list[i] == o) open_list[i] = NULL;
 }
 
+/* a table's field that is not a finite number ("nan", "-inf", ...) */
+static int nonfinite_field(const char *a, size_t n) {
+  while (n && (*a == ' ' || *a == '+' || *a == '-')) { a++; n--; }
+  while (n && a[n - 1] == ' ') n--;
+  static const char *w[3] = {"nan", "inf", "infinity"};
+  for (int i = 0; i < 3; i++)
+    if (n == strlen(w[i]) && !strncasecmp(a, w[i], n)) return 1;
+  return 0;
+}
+
+/* every table (a .csv file) writes a value that is not a finite number (a missing measurement,
+   an infeasible posture, a quantity the data do not determine) as an empty field: rewritten
+   here, once for every writer, before the file is put in place. Comment lines stay as written. */
+static int csv_blank_nonfinite(const char *src, const char *dst) {
+  FILE *in = fopen(src, "r"), *out = in ? fopen(dst, "w") : NULL;
+  if (!out) { if (in) fclose(in); return -1; }
+  char *line = NULL;
+  size_t cap = 0;
+  ssize_t len;
+  while ((len = getline(&line, &cap, in)) > 0) {
+    if (line[0] == '#') { fwrite(line, 1, (size_t)len, out); continue; }
+    size_t a = 0;
+    int quoted = 0;
+    for (size_t i = 0; i <= (size_t)len; i++) {
+      char c = i < (size_t)len ? line[i] : 0;
+      if (c == '"') quoted = !quoted;
+      if ((c == ',' && !quoted) || c == '\n' || c == 0) {
+        if (!nonfinite_field(line + a, i - a)) fwrite(line + a, 1, i - a, out);
+        if (c) fputc(c, out);
+        a = i + 1;
+        if (c == '\n' || c == 0) break;
+      }
+    }
+  }
+  free(line);
+  int bad = ferror(in) || ferror(out);
+  fclose(in);
+  bad |= fclose(out) != 0;
+  return bad ? -1 : 0;
+}
+
 int fc_out_commit(fc_out *o) {
   if (o->f == stdout) { fflush(stdout); return ferror(stdout) ? -1 : 0; }
   int bad = ferror(o->f);
   bad |= fclose(o->f) != 0;
   o->f = NULL;
+  size_t pl = strlen(o->path);
+  if (!bad && pl > 4 && !strcmp(o->path + pl - 4, ".csv")) {
+    char t2[1200];
+    snprintf(t2, sizeof t2, "%s.b", o->tmp);
+    bad = csv_blank_nonfinite(o->tmp, t2) != 0;
+    remove(o->tmp);
+    if (bad) remove(t2);
+    else bad = rename(t2, o->tmp) != 0;
+  }
   if (!bad && rename(o->tmp, o->path) == 0) { unlist(o); return 0; }
   remove(o->tmp);
   unlist(o);
@@ -95,24 +143,129 @@ void fc_out_abort(fc_out *o) {
   unlist(o);
 }
 
-void fc_out_cleanup_all(void) {
-  for (int i = 0; i < MAXOPEN; i++)
-    if (open_list[i] && open_list[i]->tmp[0]) { remove(open_list[i]->tmp); open_list[i] = NULL; }
+/* rm -rf from a signal handler: fork, exec and wait are async-signal-safe, a directory walk is not */
+static void remove_tree_async(const char *path) {
+  pid_t pid = fork();
+  if (pid == 0) {
+    execl("/bin/rm", "rm", "-rf", "--", path, (char *)NULL);
+    _exit(127);
+  }
+  if (pid > 0) { int st; while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {} }
 }
 
-int fc_outdir_prepare(const char *dir, int force, char *err, size_t errsz) {
-  struct stat st;
-  if (stat(dir, &st) == 0) {
-    if (!S_ISDIR(st.st_mode)) { snprintf(err, errsz, "%s: exists and is not a folder", dir); return -1; }
-    if (!force) { snprintf(err, errsz, "%s: the output folder exists; pass --force to overwrite it", dir); return -1; }
-    return 0;
-  }
-  char buf[1024];
+void fc_out_cleanup_all(void) {
+  for (int i = 0; i < MAXOPEN; i++)
+    if (open_list[i] && open_list[i]->tmp[0]) { unlink(open_list[i]->tmp); open_list[i] = NULL; }
+  for (int i = 0; i < 8; i++)
+    if (stage_list[i]) { remove_tree_async(stage_list[i]->stage); stage_list[i] = NULL; }
+}
+
+static int rm_entry(const char *p, const struct stat *sb, int flag, struct FTW *ftw) {
+  (void)sb; (void)flag; (void)ftw;
+  return remove(p);
+}
+
+static int remove_tree(const char *path) { return nftw(path, rm_entry, 16, FTW_DEPTH | FTW_PHYS); }
+
+int fc_mkdirs(const char *dir, char *err, size_t errsz) {
+  char buf[1100];
   snprintf(buf, sizeof buf, "%s", dir);
   for (char *p = buf + 1; *p; p++)
     if (*p == '/') { *p = 0; mkdir(buf, 0777); *p = '/'; }
   if (mkdir(buf, 0777) && errno != EEXIST) { snprintf(err, errsz, "%s: cannot create: %s", dir, strerror(errno)); return -1; }
+  struct stat st;
+  if (stat(buf, &st) || !S_ISDIR(st.st_mode)) { snprintf(err, errsz, "%s: exists and is not a folder", dir); return -1; }
   return 0;
+}
+
+static const char MARK[] = ".fingercap-output";
+
+/* a staging folder DIR.partial-PID left by a run that no longer exists (killed): removed */
+static void remove_stale_stages(const char *dir) {
+  char parent[1100], base[1100];
+  const char *sl = strrchr(dir, '/');
+  if (sl) { snprintf(parent, sizeof parent, "%.*s", (int)(sl - dir), dir); snprintf(base, sizeof base, "%s", sl + 1); }
+  else { snprintf(parent, sizeof parent, "."); snprintf(base, sizeof base, "%s", dir); }
+  if (!parent[0]) snprintf(parent, sizeof parent, "/");
+  DIR *d = opendir(parent);
+  if (!d) return;
+  struct dirent *e;
+  size_t bl = strlen(base);
+  while ((e = readdir(d))) {
+    if (strncmp(e->d_name, base, bl) || strncmp(e->d_name + bl, ".partial-", 9)) continue;
+    char *end;
+    long pid = strtol(e->d_name + bl + 9, &end, 10);
+    if (*end || pid <= 0) continue;
+    if (pid == (long)getpid() || kill((pid_t)pid, 0) == 0 || errno != ESRCH) continue;
+    char p[1700];
+    snprintf(p, sizeof p, "%s/%s", parent, e->d_name);
+    remove_tree(p);
+  }
+  closedir(d);
+}
+
+int fc_outdir_begin(fc_outdir *o, const char *dir, int force, char *err, size_t errsz) {
+  memset(o, 0, sizeof *o);
+  size_t n = strlen(dir);
+  while (n > 1 && dir[n - 1] == '/') n--; /* "out/" is "out" */
+  snprintf(o->dir, sizeof o->dir, "%.*s", (int)n, dir);
+  struct stat st;
+  if (stat(o->dir, &st) == 0) {
+    if (!S_ISDIR(st.st_mode)) { snprintf(err, errsz, "%s: exists and is not a folder", o->dir); return -1; }
+    if (!force) { snprintf(err, errsz, "%s: the output folder exists; pass --force to replace it", o->dir); return -1; }
+    /* --force replaces a folder fingercap wrote (its mark inside), or an empty one; never another */
+    char mk[1200];
+    snprintf(mk, sizeof mk, "%s/%s", o->dir, MARK);
+    DIR *d = opendir(o->dir);
+    int empty = 1;
+    struct dirent *e;
+    while (d && (e = readdir(d))) if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) { empty = 0; break; }
+    if (d) closedir(d);
+    if (!empty && access(mk, F_OK) != 0) {
+      snprintf(err, errsz, "%s: exists and is not a fingercap output folder (no %s in it); --force replaces only fingercap's own folders: remove it or choose another --out", o->dir, MARK);
+      return -1;
+    }
+    o->replace = 1;
+  }
+  remove_stale_stages(o->dir);
+  snprintf(o->stage, sizeof o->stage, "%s.partial-%ld", o->dir, (long)getpid());
+  remove_tree(o->stage);
+  if (fc_mkdirs(o->stage, err, errsz)) return -1;
+  for (int i = 0; i < 8; i++) if (!stage_list[i]) { stage_list[i] = o; break; }
+  return 0;
+}
+
+static void unstage(fc_outdir *o) {
+  for (int i = 0; i < 8; i++) if (stage_list[i] == o) stage_list[i] = NULL;
+}
+
+int fc_outdir_commit(fc_outdir *o, char *err, size_t errsz) {
+  char mk[1200];
+  snprintf(mk, sizeof mk, "%s/%s", o->stage, MARK);
+  FILE *f = fopen(mk, "w");
+  if (f) { fc_prov_write(f, ""); fclose(f); }
+  char old[1200] = "";
+  if (o->replace) {
+    snprintf(old, sizeof old, "%s.old-%ld", o->dir, (long)getpid());
+    remove_tree(old);
+    if (rename(o->dir, old)) { snprintf(err, errsz, "%s: cannot replace: %s", o->dir, strerror(errno)); fc_outdir_abort(o); return -1; }
+  }
+  if (rename(o->stage, o->dir)) {
+    snprintf(err, errsz, "%s: cannot create: %s", o->dir, strerror(errno));
+    if (old[0]) rename(old, o->dir);
+    fc_outdir_abort(o);
+    return -1;
+  }
+  unstage(o);
+  if (old[0]) remove_tree(old);
+  return 0;
+}
+
+void fc_outdir_abort(fc_outdir *o) {
+  if (!o->stage[0]) return;
+  remove_tree(o->stage);
+  unstage(o);
+  o->stage[0] = 0;
 }
 
 const char *fc_path(char *buf, size_t n, const char *dir, const char *name) {

@@ -28,12 +28,25 @@ int fc_prov_chunks(const char *keys[], const char *values[], char bufs[][512]);
 int fc_out_open(fc_out *o, const char *path);
 int fc_out_commit(fc_out *o);  /* fclose + rename; -1 on any write error (the file is removed) */
 void fc_out_abort(fc_out *o);  /* remove the temporary file */
-/* remove every uncommitted temporary file (signal handler and error exits) */
+/* remove every uncommitted temporary file and staging folder: async-signal-safe, for the
+   command line's signal handlers (the library installs none) and its error exits */
 void fc_out_cleanup_all(void);
 
-/* an output folder: created (with parents) when missing; an existing one is refused unless
-   force. 0, or -1 with message. */
-int fc_outdir_prepare(const char *dir, int force, char *err, size_t errsz);
+/* an output folder that appears only when complete: its files are written into a staging folder
+   DIR.partial-PID beside it (stage), renamed to DIR by fc_outdir_commit. An existing DIR is
+   refused unless force, and force replaces only a folder fingercap wrote (it holds the mark
+   file .fingercap-output, with the run's provenance) or an empty one. A staging folder whose
+   run no longer exists (killed) is removed by the next run. 0, or -1 with a message. */
+typedef struct {
+  char dir[1024];
+  char stage[1100];
+  int replace;
+} fc_outdir;
+int fc_outdir_begin(fc_outdir *o, const char *dir, int force, char *err, size_t errsz);
+int fc_outdir_commit(fc_outdir *o, char *err, size_t errsz);
+void fc_outdir_abort(fc_outdir *o); /* remove the staging folder */
+/* a folder and its parents (a sub-folder of a staging folder); 0, or -1 with a message */
+int fc_mkdirs(const char *dir, char *err, size_t errsz);
 /* a file in a folder: "dir/name" into buf */
 const char *fc_path(char *buf, size_t n, const char *dir, const char *name);
 

@@ -207,9 +207,13 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
             for (int c = 0; c < 3; c++) s += kin->R[3 * a + c] * ld->R0[3 * b + c];
             M[3 * a + b] = s;
           }
-        double tr = M[0] + M[4] + M[8], w[3];
+        double w[3];
         skew_trace(M, w);
-        U += 0.5 * ld->k_rot * (3 - tr);
+        /* 3 - tr(R0^T R) = |R - R0|^2 / 2, summed from the differences: 3 - tr would lose its
+           last bits to cancellation (k_rot eps, far above the energy changes near a minimum) */
+        double dd = 0;
+        for (int a = 0; a < 9; a++) dd += (kin->R[a] - ld->R0[a]) * (kin->R[a] - ld->R0[a]);
+        U += 0.25 * ld->k_rot * dd;
         for (int i = 0; i < FC_NJ; i++) {
           double zi_w = kin->z[i][0] * w[0] + kin->z[i][1] * w[1] + kin->z[i][2] * w[2];
           if (g) g[i] -= 0.5 * ld->k_rot * zi_w;
@@ -265,6 +269,7 @@ int fc_input_parse(const char *s, fc_input *in, char *err, size_t errsz) {
       return -1;
     }
     if (pull && fabs(v) > 100) { snprintf(err, errsz, "'%s': pull outside -100..100 mm", s); return -1; }
+    if (!pull && v > 1e4) { snprintf(err, errsz, "'%s': weight outside 0..10000 N", s); return -1; }
     in->kind = pull ? FC_IN_PULL : FC_IN_WEIGHT;
     in->value = v;
     return 0;

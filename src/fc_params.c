@@ -23,7 +23,7 @@ typedef struct {
   fc_model *m;
   /* what was seen, for the "missing" check, and where */
   int seen_model, seen_nodes, seen_segments;
-  int seen_joint[FC_NJ], joint_line[FC_NJ];
+  int seen_joint[FC_NJ], joint_line[FC_NJ], rest_line[FC_NJ];
   int seen_tendon[FC_NT];
   int tendon_line[FC_NT];
   int el_line[FC_MAXE], el_has[FC_MAXE]; /* bit 0 from, 1 to, 2 stiffness */
@@ -64,7 +64,6 @@ static int unknown(loader *L, const char *sec, const char *name, const char *v) 
 static int handler(void *user, const char *section, const char *name, const char *value) {
   loader *L = user;
   fc_model *m = L->m;
-  const double BIG = 1e12;
   if (L->ini.err[0]) return 0;
   if (!name) return 1; /* a section header alone (inih >= 53 with INI_CALL_HANDLER_ON_NEW_SECTION) */
   if (!strcmp(section, "model")) {
@@ -76,25 +75,25 @@ static int handler(void *user, const char *section, const char *name, const char
       for (int i = 0; i < 3; i++) {
         errno = 0;
         m->seg[i] = strtod(s, &e);
-        if (e == s || !isfinite(m->seg[i]) || m->seg[i] <= 0) return fail(L, section, name, value, "expected three lengths > 0 (mm)");
+        if (e == s || !isfinite(m->seg[i]) || !(m->seg[i] >= 1 && m->seg[i] <= 1000)) return fail(L, section, name, value, "expected three bone lengths of 1..1000 mm");
         s = e;
       }
       while (isspace((unsigned char)*s)) s++;
-      if (*s) return fail(L, section, name, value, "expected three lengths > 0 (mm)");
+      if (*s) return fail(L, section, name, value, "expected three bone lengths of 1..1000 mm");
       L->seen_segments = 1;
     }
     else if (!strcmp(name, "node_mass_mg")) { r = num(L, section, name, value, &m->node_mass, 1e-9, 1e9, "mg"); m->node_mass *= 1e-9; }
-    else if (!strcmp(name, "node_damping_Ns_per_mm")) r = num(L, section, name, value, &m->node_damping, 0, BIG, "N s/mm");
-    else if (!strcmp(name, "soft_stiffness_N_per_mm")) r = num(L, section, name, value, &m->K_soft, 1e-12, BIG, "N/mm");
-    else if (!strcmp(name, "min_tension_N")) r = num(L, section, name, value, &m->fmin, 1e-12, BIG, "N");
+    else if (!strcmp(name, "node_damping_Ns_per_mm")) r = num(L, section, name, value, &m->node_damping, 0, 1e6, "N s/mm");
+    else if (!strcmp(name, "soft_stiffness_N_per_mm")) r = num(L, section, name, value, &m->K_soft, 1e-9, 1e6, "N/mm");
+    else if (!strcmp(name, "min_tension_N")) r = num(L, section, name, value, &m->fmin, 1e-9, 10, "N");
     else if (!strcmp(name, "ab_coupling")) r = onoff(L, section, name, value, &m->ab_coupling);
     else if (!strcmp(name, "ab_full_below_mcp_deg")) { r = num(L, section, name, value, &m->ab_full_mcp, -180, 180, "deg"); m->ab_full_mcp *= DEG; }
     else if (!strcmp(name, "ab_end_mcp_deg")) { r = num(L, section, name, value, &m->ab_end_mcp, -180, 180, "deg"); m->ab_end_mcp *= DEG; }
     else if (!strcmp(name, "ab_end_limit_deg")) { r = num(L, section, name, value, &m->ab_end_lim, 0, 180, "deg"); m->ab_end_lim *= DEG; }
     else if (!strcmp(name, "friction")) r = onoff(L, section, name, value, &m->friction);
-    else if (!strcmp(name, "contact_stiffness_N_per_mm")) r = num(L, section, name, value, &m->k_env, 1e-12, BIG, "N/mm");
-    else if (!strcmp(name, "weld_rot_stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->k_rot, 1e-12, BIG, "N mm/rad");
-    else if (!strcmp(name, "rom_stop_stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->k_stop, 1e-12, BIG, "N mm/rad");
+    else if (!strcmp(name, "contact_stiffness_N_per_mm")) r = num(L, section, name, value, &m->k_env, 1e-6, 1e7, "N/mm");
+    else if (!strcmp(name, "weld_rot_stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->k_rot, 1e-6, 1e10, "N mm/rad");
+    else if (!strcmp(name, "rom_stop_stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->k_stop, 1e-6, 1e12, "N mm/rad");
     else if (!strcmp(name, "nodes")) {
       m->nn = 0;
       char buf[512];
@@ -127,15 +126,15 @@ static int handler(void *user, const char *section, const char *name, const char
     if (!L->seen_joint[j]) L->joint_line[j] = L->ini.line;
     L->seen_joint[j] = 1;
     int r; double x;
-    if (!strcmp(name, "rest_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->q0[j] = x * DEG; }
-    else if (!strcmp(name, "stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->kj[j], 1e-12, BIG, "N mm/rad, > 0");
-    else if (!strcmp(name, "damping_Nmms_per_rad")) r = num(L, section, name, value, &m->bj[j], 0, BIG, "N mm s/rad");
-    else if (!strcmp(name, "inertia_gmm2")) { r = num(L, section, name, value, &x, 1e-12, BIG, "g mm^2"); m->Ij[j] = x * 1e-6; }
+    if (!strcmp(name, "rest_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->q0[j] = x * DEG; L->rest_line[j] = L->ini.line; }
+    else if (!strcmp(name, "stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->kj[j], 1e-9, 1e9, "N mm/rad");
+    else if (!strcmp(name, "damping_Nmms_per_rad")) r = num(L, section, name, value, &m->bj[j], 0, 1e9, "N mm s/rad");
+    else if (!strcmp(name, "inertia_gmm2")) { r = num(L, section, name, value, &x, 1e-9, 1e9, "g mm^2"); m->Ij[j] = x * 1e-6; }
     else if (!strcmp(name, "min_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->qmin[j] = x * DEG; }
     else if (!strcmp(name, "max_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->qmax[j] = x * DEG; }
-    else if (!strcmp(name, "friction_c_Nmm")) r = num(L, section, name, value, &m->fric_c[j], 0, BIG, "N mm");
-    else if (!strcmp(name, "friction_mus_mm")) r = num(L, section, name, value, &m->fric_mus[j], 0, BIG, "mm");
-    else if (!strcmp(name, "friction_muk_mm")) r = num(L, section, name, value, &m->fric_muk[j], 0, BIG, "mm");
+    else if (!strcmp(name, "friction_c_Nmm")) r = num(L, section, name, value, &m->fric_c[j], 0, 1e6, "N mm");
+    else if (!strcmp(name, "friction_mus_mm")) r = num(L, section, name, value, &m->fric_mus[j], 0, 100, "mm");
+    else if (!strcmp(name, "friction_muk_mm")) r = num(L, section, name, value, &m->fric_muk[j], 0, 100, "mm");
     else return unknown(L, section, name, value);
     return r ? 0 : 1;
   }
@@ -150,7 +149,7 @@ static int handler(void *user, const char *section, const char *name, const char
       snprintf(m->tname[m->nt++], FC_NAMELEN, "%s", tn);
       L->tendon_line[t] = L->ini.line;
     }
-    if (!strcmp(name, "max_force_N")) { L->seen_tendon[t] = 1; return num(L, section, name, value, &m->fmax[t], 1e-12, BIG, "N, > 0") ? 0 : 1; }
+    if (!strcmp(name, "max_force_N")) { L->seen_tendon[t] = 1; return num(L, section, name, value, &m->fmax[t], 1e-6, 1e5, "N") ? 0 : 1; }
     return unknown(L, section, name, value);
   }
   if (!strncmp(section, "element ", 8)) {
@@ -176,7 +175,7 @@ static int handler(void *user, const char *section, const char *name, const char
       snprintf(L->el_origin[e], FC_NAMELEN, "%s", value);
       return 1;
     }
-    if (!strcmp(name, "stiffness_N_per_mm")) { L->el_has[e] |= 4; return num(L, section, name, value, &m->el[e].K, 1e-12, BIG, "N/mm, > 0") ? 0 : 1; }
+    if (!strcmp(name, "stiffness_N_per_mm")) { L->el_has[e] |= 4; return num(L, section, name, value, &m->el[e].K, 1e-9, 1e6, "N/mm") ? 0 : 1; }
     int j = fc_joint_index(name);
     if (j >= 0) {
       char msg[256];
@@ -219,6 +218,13 @@ int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz) {
   if (m->nt < 1) { snprintf(err, errsz, "%s: no [tendon NAME] section (the input tendons, each with max_force_N)", path); goto out; }
   for (int t = 0; t < m->nt; t++) if (!L->seen_tendon[t]) { snprintf(err, errsz, "%s: missing [tendon %s] max_force_N", path, m->tname[t]); goto out; }
   if (m->ne == 0) { snprintf(err, errsz, "%s: no [element] sections", path); goto out; }
+  /* the rest posture inside the range of motion (where the joint springs are relaxed) */
+  for (int j = 0; j < FC_NJ; j++)
+    if (m->qmin[j] < m->qmax[j] && (m->q0[j] < m->qmin[j] - 1e-12 || m->q0[j] > m->qmax[j] + 1e-12)) {
+      snprintf(err, errsz, "%s:%d: [joint %s] rest_deg = %g: outside the joint's range %g..%g deg", path,
+               L->rest_line[j] ? L->rest_line[j] : L->joint_line[j], fc_joint_name[j], m->q0[j] / DEG, m->qmin[j] / DEG, m->qmax[j] / DEG);
+      goto out;
+    }
   /* every tendon feeds an element (a misspelt section name shows here, at its line) */
   for (int t = 0; t < m->nt; t++) {
     int fed = 0;

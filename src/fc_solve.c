@@ -79,6 +79,89 @@ static void project(const fc_model *m, const int *fixed, double *v) {
   }
 }
 
+/* is H + tau I positive definite on the directions the working set leaves free? A variable an
+   active bound holds is out; an active two-variable row (the ab-ad limit) enters as a penalty
+   rho a a^T, which makes the test one on the row's null space (the curvature across the limit,
+   often negative where the loads push into it, does not matter). The Cholesky factorisation is
+   the test; work holds nf * nf doubles. */
+static int pd_on_working_set(const cons *c, const int *act, const int *pos, const int *fr, int nf, int nv, const double *H,
+                             double tau, double dmax, double *work) {
+  int held[FC_MAXV] = {0}, sub[FC_MAXV], at[FC_MAXV], ns = 0;
+  for (int k = 0; k < c->n; k++) if (act[k] && c->i[k][1] < 0) held[pos[c->i[k][0]]] = 1;
+  for (int a = 0; a < nf; a++) { at[a] = -1; if (!held[a]) { at[a] = ns; sub[ns++] = a; } }
+  if (!ns) return 1;
+  for (int a = 0; a < ns; a++)
+    for (int b = 0; b < ns; b++) work[a * ns + b] = H[fr[sub[a]] * nv + fr[sub[b]]] + (a == b ? tau : 0);
+  for (int k = 0; k < c->n; k++) {
+    if (!act[k] || c->i[k][1] < 0) continue;
+    int s0 = at[pos[c->i[k][0]]], s1 = at[pos[c->i[k][1]]];
+    double a0 = c->a[k][0], a1 = c->a[k][1], rho = 1e3 * (dmax > 1 ? dmax : 1) / (a0 * a0 + a1 * a1);
+    if (s0 >= 0) work[s0 * ns + s0] += rho * a0 * a0;
+    if (s1 >= 0) work[s1 * ns + s1] += rho * a1 * a1;
+    if (s0 >= 0 && s1 >= 0) { work[s0 * ns + s1] += rho * a0 * a1; work[s1 * ns + s0] += rho * a0 * a1; }
+  }
+  gsl_matrix_view Hv = gsl_matrix_view_array(work, (size_t)ns, (size_t)ns);
+  return gsl_linalg_cholesky_decomp1(&Hv.matrix) == GSL_SUCCESS;
+}
+
+/* the equations' residual for the step length near a solution: the gradient on the free
+   variables less its least-squares combination of the active rows' normals (g - A^T mu with mu
+   the multipliers that fit g best), each equation in units of its tolerance; extra is one more
+   row taken as active (the bound a step stops at), -1 for none */
+static double pg_merit(const cons *c, const int *act, int extra, const int *pos, const int *fr, int nf, const double *g,
+                       double tol_j, double tol_n) {
+  double r[FC_MAXV], A[MAXC][FC_MAXV], M[MAXC * MAXC], y[MAXC];
+  int nw = 0;
+  for (int a = 0; a < nf; a++) r[a] = g[fr[a]];
+  for (int k = 0; k < c->n; k++) {
+    if (!act[k] && k != extra) continue;
+    for (int a = 0; a < nf; a++) A[nw][a] = 0;
+    A[nw][pos[c->i[k][0]]] = c->a[k][0];
+    if (c->i[k][1] >= 0) A[nw][pos[c->i[k][1]]] = c->a[k][1];
+    nw++;
+  }
+  if (nw) {
+    for (int p = 0; p < nw; p++) {
+      y[p] = 0;
+      for (int a = 0; a < nf; a++) y[p] += A[p][a] * r[a];
+      for (int q = 0; q < nw; q++) { double s = 0; for (int a = 0; a < nf; a++) s += A[p][a] * A[q][a]; M[p * nw + q] = s; }
+    }
+    gsl_matrix_view Mv = gsl_matrix_view_array(M, (size_t)nw, (size_t)nw);
+    gsl_vector_view yv = gsl_vector_view_array(y, (size_t)nw);
+    /* dependent rows (both ab-ad limits at a straight MCP): the residual is left as it is */
+    if (gsl_linalg_cholesky_decomp1(&Mv.matrix) == GSL_SUCCESS && gsl_linalg_cholesky_svx(&Mv.matrix, &yv.vector) == GSL_SUCCESS)
+      for (int p = 0; p < nw; p++)
+        for (int a = 0; a < nf; a++) r[a] -= A[p][a] * y[p];
+  }
+  double m = 0;
+  for (int a = 0; a < nf; a++) { double x = r[a] / (fr[a] < FC_NJ ? tol_j : tol_n); m += x * x; }
+  return m;
+}
+
+void fc_solve_tolerances(const fc_model *m, const fc_load *ld, const fc_drive *dr, double *tol_j, double *tol_n) {
+  /* the rounding floor of the equations, from the stiffest terms in play: a contact torque is
+     J^T k_env (p - p0) with p ~ L, so its last bits are k_env L^2 eps; the weld's rotational
+     torque has bits of k_rot eps; an element's tension K (x_p - x_d - excursion) has bits of
+     K eps times the lengths it is made of (L), and its torque those times a moment arm (at most
+     L / 5) */
+  double L = m->seg[0] + m->seg[1] + m->seg[2];
+  double Kmax = 0, Tmax = 0;
+  for (int e = 0; e < m->ne; e++) if (m->el[e].K > Kmax) Kmax = m->el[e].K;
+  for (int t = 0; t < m->nt; t++) {
+    if (!dr->effort[t] && dr->K[t] > Kmax) Kmax = dr->K[t];
+    double T = dr->effort[t] ? dr->F[t] : dr->K[t] * fabs(dr->X[t]);
+    if (T > Tmax) Tmax = T;
+  }
+  double fj = Kmax * L * L / 5, fn = Kmax * L;
+  if (ld->contact != FC_CONTACT_NONE) { fj += ld->k_env * L * L; fn += ld->k_env * L; }
+  if (ld->contact == FC_CONTACT_WELD) fj += ld->k_rot;
+  /* the floor with a margin of 100 (a sum of tens of terms), on top of the set's absolute
+     tolerances; and 1e-11 of the largest input tension (with its torque over a 20 mm arm),
+     a relative tolerance for heavy loads */
+  *tol_j = m->tol_joint + 100 * DBL_EPSILON * fj + 1e-11 * Tmax * 20;
+  *tol_n = m->tol_node + 100 * DBL_EPSILON * fn + 1e-11 * Tmax;
+}
+
 int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, double *v, fc_info *info) {
   const int nv = fc_nvars(m);
   int fr[FC_MAXV], nf = 0, pos[FC_MAXV];
@@ -89,21 +172,8 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
   int act[MAXC];
   for (int k = 0; k < c.n; k++) act[k] = c.b[k] - row_dot(&c, k, v) <= 1e-12;
 
-  /* the joint tolerance, widened to the rounding of a stiff contact: the contact torque is
-     k_env (p - p0) with p ~ 100 mm, so its last bits are k_env L^2 eps */
-  double L = m->seg[0] + m->seg[1] + m->seg[2];
-  double tol_j = m->tol_joint, tol_n = m->tol_node;
-  if (ld->contact != FC_CONTACT_NONE) tol_j += 100 * DBL_EPSILON * (ld->k_env * L * L + ld->k_rot);
-  /* and relative to the load: 1e-11 of the largest input tension (and its torque over a 20 mm
-     moment arm), where an element resting exactly at its slack length makes Newton hop across
-     the kink at the last bits */
-  double Tmax = 0;
-  for (int t = 0; t < m->nt; t++) {
-    double T = dr->effort[t] ? dr->F[t] : dr->K[t] * fabs(dr->X[t]);
-    if (T > Tmax) Tmax = T;
-  }
-  tol_n += 1e-11 * Tmax;
-  tol_j += 1e-11 * Tmax * 20;
+  double tol_j, tol_n;
+  fc_solve_tolerances(m, ld, dr, &tol_j, &tol_n);
   double g[FC_MAXV], H[FC_MAXV * FC_MAXV];
   double Hr[FC_MAXV * FC_MAXV], d[FC_MAXV], mu[MAXC];
   double vt[FC_MAXV];
@@ -118,24 +188,21 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     double dmax = 0;
     for (int a = 0; a < nf; a++) if (fabs(H[fr[a] * nv + fr[a]]) > dmax) dmax = fabs(H[fr[a] * nv + fr[a]]);
     double tau = 1e-13 * (dmax > 1 ? dmax : 1);
-    int held[FC_MAXV] = {0}, sub[FC_MAXV], ns = 0;
-    for (int k = 0; k < c.n; k++) if (act[k] && c.i[k][1] < 0) held[pos[c.i[k][0]]] = 1;
-    for (int a = 0; a < nf; a++) if (!held[a]) sub[ns++] = a;
-    gsl_matrix_view Hv = gsl_matrix_view_array(Hr, (size_t)ns, (size_t)ns);
-    for (int tries = 0;; tries++) {
-      for (int a = 0; a < ns; a++)
-        for (int b = 0; b < ns; b++) Hr[a * ns + b] = H[fr[sub[a]] * nv + fr[sub[b]]] + (a == b ? tau : 0);
-      if (ns == 0 || gsl_linalg_cholesky_decomp1(&Hv.matrix) == GSL_SUCCESS) break;
+    double gr[FC_MAXV];
+    for (int a = 0; a < nf; a++) gr[a] = g[fr[a]];
+    int act_in[MAXC];
+    memcpy(act_in, act, sizeof act_in);
+    int w[MAXC], nw, shifts = 0;
+  shifted:
+    memcpy(act, act_in, sizeof act_in);
+    for (int tries = 0; !pd_on_working_set(&c, act, pos, fr, nf, nv, H, tau, dmax, Hr); tries++) {
       if (tries > 60) { info->status = FC_LINE_SEARCH; goto done; }
       tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
     }
-    double gr[FC_MAXV];
-    for (int a = 0; a < nf; a++) gr[a] = g[fr[a]];
 
     // step on the working set: the KKT system [Hs A^T; A 0] [d; mu] = [-g; r] solved by LU, so
     // that the step keeps every working constraint to rounding; a constraint whose multiplier is
     // negative is released and the system solved again
-    int w[MAXC], nw;
     for (;;) {
       nw = 0;
       for (int k = 0; k < c.n; k++) if (act[k]) w[nw++] = k;
@@ -191,7 +258,29 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     }
     info->residual_joint = rj;
     info->residual_node = rn;
+#ifdef FC_SOLVE_DEBUG
+    fprintf(stderr, "it %d U %.17g rj %.3e rn %.3e tol %.2e %.2e nw %d tau %.3e\n", it, U, rj, rn, tol_j, tol_n, nw, tau);
+#endif
     if (rj <= tol_j && rn <= tol_n) { info->status = FC_CONVERGED; break; }
+
+    /* the step must see positive curvature: the shift made the Hessian positive definite on the
+       variables the bounds active at the start leave free, but a bound released above, or the
+       two-variable ab-ad row, can leave a direction of negative curvature (an uphill step, then
+       a zero-length one at the bound it runs into, for ever). A larger shift, and the step turns
+       towards steepest descent. */
+    {
+      double dHd = 0, dd = 0;
+      for (int a = 0; a < nf; a++) {
+        dd += d[a] * d[a];
+        for (int b = 0; b < nf; b++) dHd += d[a] * (H[fr[a] * nv + fr[b]] + (a == b ? tau : 0)) * d[b];
+      }
+      int released = memcmp(act, act_in, sizeof(int) * (size_t)c.n) != 0;
+      if ((released && !pd_on_working_set(&c, act, pos, fr, nf, nv, H, tau, dmax, Hr)) || (dd > 0 && !(dHd > 0))) {
+        if (++shifts > 40) { info->status = FC_LINE_SEARCH; break; }
+        tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
+        goto shifted;
+      }
+    }
 
     // the largest step that keeps every inactive constraint
     double full[FC_MAXV] = {0};
@@ -214,25 +303,38 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     }
     double gd = 0;
     for (int a = 0; a < nf; a++) gd += gr[a] * d[a];
-    // backtracking (Armijo) on the true energy: the kinks at slack make the model piecewise
+    /* the step length. Far from the solution: backtracking (Armijo) on the true energy, which
+       the kinks at slack make piecewise. Near it (every residual within 1e6 tolerances) the
+       energy's change falls below its own rounding (a 3000 N mm energy has bits of 1e-13, a
+       Newton step there changes it by less) and the piecewise Hessian can send Newton back and
+       forth across a kink: there the step must shrink the equations' residual instead (the
+       gradient on the working set, in units of the tolerances), the merit of Newton's method
+       for equations, which rounding does not hide and a cycle cannot keep. */
     double alpha = amax;
     int ok = 0;
-    /* a predicted decrease below the rounding of U: the Newton step is taken as it is */
-    int tiny = -gd <= 1e-13 * (1 + fabs(U));
-    if (tiny) { for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i]; ok = 1; }
+    int near = rj <= 1e6 * tol_j && rn <= 1e6 * tol_n;
+    if (near) {
+      double m0 = pg_merit(&c, act, -1, pos, fr, nf, g, tol_j, tol_n), gt[FC_MAXV];
+      for (int ls = 0; ls < 30; ls++) {
+        for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
+        project(m, fixed, vt);
+        fc_net_energy(m, ld, dr, vt, gt, NULL, NULL);
+        double mt = pg_merit(&c, act, alpha == amax ? block : -1, pos, fr, nf, gt, tol_j, tol_n);
+        if (mt <= (1 - 1e-4 * alpha) * m0) { ok = 1; break; }
+        alpha *= 0.5;
+      }
+      if (!ok) alpha = amax;
+    }
     for (int ls = 0; ls < 40 && !ok; ls++) {
       for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
       double Ut = fc_net_energy(m, ld, dr, vt, NULL, NULL, NULL);
       if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; break; }
       alpha *= 0.5;
     }
-    if (!ok) {
-      /* near the solution the decrease is below rounding: take the step when it is that small */
-      if (-gd <= 1e-11 * (1 + fabs(U))) {
-        alpha = amax;
-        for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
-      } else { info->status = FC_LINE_SEARCH; break; }
-    }
+    if (!ok) { info->status = FC_LINE_SEARCH; break; }
+#ifdef FC_SOLVE_DEBUG
+    fprintf(stderr, "   amax %.3e block %d alpha %.3e gd %.3e near %d\n", amax, block, alpha, gd, near);
+#endif
     memcpy(v, vt, sizeof(double) * (size_t)nv);
     if (block >= 0 && alpha == amax) act[block] = 1;
     project(m, fixed, v);

@@ -41,6 +41,12 @@ typedef struct {
   fc_info info;
 } fc_state;
 
+/* the convergence tolerances at a drive: the set's tol_joint / tol_node plus the rounding floor
+ * of the equations, taken from the stiffest terms actually in play (the contact spring over the
+ * finger's length, the weld's rotational stiffness, the stiffest element over the lengths its
+ * elongation is made of) and 1e-11 of the largest input tension. N mm and N. */
+void fc_solve_tolerances(const fc_model *m, const fc_load *ld, const fc_drive *dr, double *tol_j, double *tol_n);
+
 /* Newton at one fixed drive, from v (updated in place). fixed[i] != 0 holds variable i.
  * Returns the status; info gets iterations and residuals. */
 int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, double *v, fc_info *info);

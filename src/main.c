@@ -2,6 +2,7 @@
  * status: 0 success, 2 bad input (message names the place), 3 the solver did not converge. */
 #include <errno.h>
 #include <math.h>
+#include <signal.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -25,11 +26,35 @@ static const double DEG = M_PI / 180.0;
 #define EXIT_NOCONV 3
 
 static int bad(const char *fmt, const char *a, const char *b) {
-  fprintf(stderr, "fingercap: ");
-  fprintf(stderr, fmt, a, b);
-  fputc('\n', stderr);
+  /* the message quotes what the user gave: shown escaped, never raw bytes on the terminal */
+  char msg[4096], esc[8192];
+  snprintf(msg, sizeof msg, fmt, a, b);
+  fc_escape(msg, esc, sizeof esc);
+  fprintf(stderr, "fingercap: %s\n", esc);
   fc_out_cleanup_all();
   return EXIT_BADINPUT;
+}
+
+/* SIGINT, SIGTERM, SIGHUP: remove what is half-written (temporary files, staging folders), then
+   die of the signal as the shell expects. A signal ignored when fingercap started (nohup, a
+   background job) stays ignored. */
+static void on_signal(int sig) {
+  fc_out_cleanup_all();
+  signal(sig, SIG_DFL);
+  raise(sig);
+}
+
+static void install_signal_handlers(void) {
+  const int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+  for (int i = 0; i < 3; i++) {
+    struct sigaction old;
+    if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN) continue;
+    struct sigaction sa;
+    memset(&sa, 0, sizeof sa);
+    sa.sa_handler = on_signal;
+    sigemptyset(&sa.sa_mask);
+    sigaction(sigs[i], &sa, NULL);
+  }
 }
 
 static const char *USAGE =
@@ -404,12 +429,13 @@ static int render_frames(const fc_model *m, const char *seqf, int friction, cons
   char err[1024];
   fc_protocol p;
   if (fc_protocol_load(m, seqf, &p, err, sizeof err)) return bad("%s%s", err, "");
-  if (fc_outdir_prepare(dir, force, err, sizeof err)) return bad("%s%s", err, "");
+  fc_outdir od;
+  if (fc_outdir_begin(&od, dir, force, err, sizeof err)) return bad("%s%s", err, "");
   double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p.nsteps + 1));
   memset(v[0], 0, sizeof v[0]);
   memcpy(v[0], p.load.q_ref, sizeof p.load.q_ref);
   int r = fc_sequence_states(m, &p, friction, v + 1, NULL);
-  if (r) { free(v); fprintf(stderr, "fingercap: render --frames: step %d of %s did not converge\n", -r, seqf); return EXIT_NOCONV; }
+  if (r) { free(v); fc_outdir_abort(&od); fprintf(stderr, "fingercap: render --frames: step %d of %s did not converge\n", -r, seqf); return EXIT_NOCONV; }
   /* one colour scale for the whole motion */
   double tmax = 0;
   fc_netout o[FC_MAXSTEPS + 1];
@@ -421,13 +447,14 @@ static int render_frames(const fc_model *m, const char *seqf, int friction, cons
   }
   for (int s = 0; s <= p.nsteps; s++) {
     char path[1200], title[160];
-    snprintf(path, sizeof path, "%s/frame_%03d.png", dir, s);
+    snprintf(path, sizeof path, "%s/frame_%03d.png", od.stage, s);
     snprintf(title, sizeof title, "step %d of %d%s", s, p.nsteps, friction ? " (friction)" : "");
     fc_render_opts ro = {title, NULL, tmax};
-    if (fc_render_png(m, &o[s], v[s], &ro, path, err, sizeof err)) { free(v); return bad("render: %s%s", err, ""); }
+    if (fc_render_png(m, &o[s], v[s], &ro, path, err, sizeof err)) { free(v); fc_outdir_abort(&od); return bad("render: %s%s", err, ""); }
     fc_progress("frames", s + 1, p.nsteps + 1);
   }
   free(v);
+  if (fc_outdir_commit(&od, err, sizeof err)) return bad("render: %s%s", err, "");
   printf("%d frames in %s/\n", p.nsteps + 1, dir);
   return 0;
 }
@@ -593,7 +620,7 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
       else return bad("--contact %s: expected pin or weld%s", v, "");
     }
     else if (!strcmp(a, "--without") && type != FC_JOB_COUPLING) { if (fc_job_without(v, j.without, err, sizeof err)) return bad("--without %s: %s", v, err); }
-    else if (!strcmp(a, "--bounds") && type != FC_JOB_COUPLING) { if (fc_job_bounds(v, j.tlo, j.thi, err, sizeof err)) return bad("%s%s", err, ""); }
+    else if (!strcmp(a, "--bounds") && type != FC_JOB_COUPLING) { if (fc_job_bounds(v, &j, err, sizeof err)) return bad("%s%s", err, ""); }
     else if (!strcmp(a, "--contact") && type == FC_JOB_FORCES) {
       if (!strcmp(v, "pin")) j.contact = FC_CONTACT_PIN; else if (!strcmp(v, "weld")) j.contact = FC_CONTACT_WELD;
       else return bad("--contact %s: expected pin or weld%s", v, "");
@@ -605,7 +632,7 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
       j.target[1] = strtod(e1 + 1, &e2);
       if (*e2 != ',') return bad("--target %s: expected FX,FY,FZ in N (base frame)%s", v, "");
       j.target[2] = strtod(e2 + 1, &e3);
-      if (*e3 || !isfinite(j.target[0] + j.target[1] + j.target[2])) return bad("--target %s: expected FX,FY,FZ in N (base frame)%s", v, "");
+      if (*e3 || !(fabs(j.target[0]) <= 1e4 && fabs(j.target[1]) <= 1e4 && fabs(j.target[2]) <= 1e4)) return bad("--target %s: expected FX,FY,FZ in N (base frame), each within +-10000%s", v, "");
       j.have_target = 1;
     }
     else if (!strcmp(a, "--kenv") && type == FC_JOB_FORCES) { if (parse_double(v, &j.k_env, 1e-6, 1e9)) return bad("--kenv %s: expected a stiffness in N/mm%s", v, ""); }
@@ -700,9 +727,10 @@ static int cmd_design(int argc, char **argv, int a0) {
   char dir[700];
   if (out) snprintf(dir, sizeof dir, "%s", out);
   else snprintf(dir, sizeof dir, "outputs/design/%s", d->name);
-  if (fc_outdir_prepare(dir, force, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
-  rc = fc_design_write(&m, d, r, dir, err, sizeof err) ? EXIT_NOCONV : 0;
-  if (rc) { fprintf(stderr, "fingercap: design: %s\n", err); fc_out_cleanup_all(); }
+  fc_outdir od;
+  if (fc_outdir_begin(&od, dir, force, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
+  rc = fc_design_write(&m, d, r, od.stage, err, sizeof err) || fc_outdir_commit(&od, err, sizeof err) ? EXIT_NOCONV : 0;
+  if (rc) { fprintf(stderr, "fingercap: design: %s\n", err); fc_out_cleanup_all(); fc_outdir_abort(&od); }
   else printf("report in %s/report.md\n", dir);
  
   fc_model_free(&m);
@@ -742,6 +770,7 @@ static int cmd_fit(int argc, char **argv, int a0) {
 }
 
 int main(int argc, char **argv) {
+  install_signal_handlers();
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
   if (!strcmp(argv[1], "--version")) { printf("fingercap %s\n", FC_VERSION); return 0; }
   if (!strcmp(argv[1], "solve")) return cmd_solve(argc, argv, 2, 0);

@@ -55,7 +55,7 @@ static void test_design_known_answer(void **u) {
   assert_true(isnan(r->fr[0][0].assist[0]));
   char dir[128], p[300];
   fc_tmpdir(dir, sizeof dir, "design", "des");
-  assert_int_equal(fc_outdir_prepare(dir, 1, err, sizeof err), 0);
+  assert_int_equal(fc_mkdirs(dir, err, sizeof err), 0);
   assert_int_equal(fc_design_write(&m, d, r, dir, err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/report.md", dir);
   assert_true(fc_file_has(p, "**infeasible within the limits**"));
@@ -147,7 +147,7 @@ static void test_design_cli(void **u) {
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "**infeasible within the limits**"));
   snprintf(p, sizeof p, "%s/design.csv", d);
-  assert_true(fc_file_has(p, ",0,nan,nan,nan"));
+  assert_true(fc_file_has(p, ",0,,,,"));
   fc_rmdir(d);
   snprintf(args, sizeof args, "design data/design_bad.ini --out %s", d);
   assert_int_equal(run_cli(args), 2);

@@ -157,7 +157,7 @@ static void test_fit_synthetic_recovery(void **u) {
   (void)u;
   char d[128], fit[300], err[1200];
   fc_tmpdir(d, sizeof d, "fit", "recover");
-  assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
   fc_model truth;
   load_builtin(&truth, "human");
   const char *names[4] = {"P.mcp", "S.pip", "ID.mcp", "group.bands"};
@@ -504,7 +504,7 @@ static void test_fit_topology_selection(void **u) {
   char d[128], fit[300], err[1200];
   fc_tmpdir(d, sizeof d, "fit", "topo");
   for (int g = 0; g < 3; g++) {
-    assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
+    assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
     fc_model truth;
     assert_int_equal(fc_model_open(&truth, variants[g], err, sizeof err), 0);
     write_synthetic(d, "data", &truth, 0.2, 11 + g);
@@ -538,7 +538,7 @@ static void test_fit_bad_files(void **u) {
   char d[128], out[200], fit[300], cmd[800];
   fc_tmpdir(d, sizeof d, "fit", "bad");
   char err[300];
-  assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
   snprintf(out, sizeof out, "%s/out", d);
   FILE *f;
   char csv[300];
@@ -561,7 +561,7 @@ static void test_fit_bad_files(void **u) {
       {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nframe = 1 0 0 0 2 0 0 0 1\nsd = 1\n[free]\nP.mcp = 5..20\n", "bad.ini:7: [data a] frame"},
       {"[fit]\nname = b\n[data a]\nfile = badpost.csv\nkind = tipforce\nsd = 1\n[free]\nP.mcp = 5..20\n", "badpost.csv:2: posture"},
       {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\n[free]\nP.mcp = 5..20\n", "d.csv:3: no uncertainty for X_N"},
-      {"[fit]\nname = b\nname = c\n", "bad.ini:3: [fit] name = c: given twice"},
+      {"[fit]\nname = b\nname = c\n", "bad.ini:3: [fit] name = c: name is given a second time in [fit] (first at line 2)"},
   };
   for (int i = 0; i < FC_N(cases); i++) {
     snprintf(fit, sizeof fit, "%s/bad.ini", d);
@@ -587,7 +587,7 @@ static void test_fit_propose(void **u) {
   (void)u;
   char d[128], err[600], fit[300];
   fc_tmpdir(d, sizeof d, "fit", "prop");
-  assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
   fc_model truth;
   load_builtin(&truth, "human");
   write_synthetic(d, "data", &truth, 0.2, 5);

@@ -55,7 +55,7 @@ static void test_map_threads_and_agreement(void **u) {
   /* written: the grid and a heat map per quantity */
   char d[128], p[300];
   fc_tmpdir(d, sizeof d, "map", "map");
-  assert_int_equal(fc_outdir_prepare(d, 1, err, sizeof err), 0);
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
   assert_int_equal(fc_map_write(&m, &a, d, "t", err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/map_palmar_N.png", d);
   assert_true(fc_exists(p));

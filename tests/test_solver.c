@@ -291,6 +291,74 @@ static void test_brook_continuation(void **unused) {
   fc_model_free(&m);
 }
 
+/* the solve of a case written as fingercap's command line ("--model M --from P --contact C
+   SPECS"), parsed as the command line parses it */
+static int solve_line(const char *line, fc_model *m, fc_load *ld, fc_state *st) {
+  char buf[512], model[32] = "human", from[64] = "", contact[16] = "", specs[400] = "";
+  snprintf(buf, sizeof buf, "%s", line);
+  for (char *tok = strtok(buf, " "); tok; tok = strtok(NULL, " ")) {
+    if (!strcmp(tok, "--model")) snprintf(model, sizeof model, "%s", strtok(NULL, " "));
+    else if (!strcmp(tok, "--from")) snprintf(from, sizeof from, "%s", strtok(NULL, " "));
+    else if (!strcmp(tok, "--contact")) snprintf(contact, sizeof contact, "%s", strtok(NULL, " "));
+    else { strcat(specs, specs[0] ? " " : ""); strcat(specs, tok); }
+  }
+  load_builtin(m, model);
+  fc_load_init(m, ld);
+  char err[256];
+  assert_int_equal(fc_posture_parse(m, from, ld->q_ref, err, sizeof err), 0);
+  if (contact[0]) {
+    ld->contact = !strcmp(contact, "weld") ? FC_CONTACT_WELD : FC_CONTACT_PIN;
+    memcpy(ld->q_rest, ld->q_ref, sizeof ld->q_rest);
+  }
+  set_inputs(ld, specs);
+  fc_load_prepare(m, ld);
+  return fc_solve(m, ld, 0, st);
+}
+
+/* cases that once stopped short of convergence, each now a converged true equilibrium:
+   a finger welded where it rests, unloaded (the weld's energy 3 - tr(R0^T R) lost its last bits,
+   the line search saw no decrease); a brook finger pinned with a weight and two pulls (an
+   uphill step after a bound was released, then zero-length steps for 1800 iterations); heavier
+   brook loads that took thousands of iterations at a tiny step (the Hessian shifted by 85 N mm
+   because the ab-ad limit's curvature counted); and kinks at slack that made Newton hop back and
+   forth (now the step must shrink the equations' residual) */
+static void test_hard_cases_converge(void **unused) {
+  (void)unused;
+  static const char *cases[] = {
+      "--from 17.118,48.171,31.835,62.912 --contact weld FDP=free",
+      "--model brook --from 2.495,80.485,1.284,49.535 --contact pin FDP=weight:61.3055 FDS=pull:13.6490 ED=pull:2.6680 LUM=hard DI=free PI=free",
+      "--from 10.038,66.383,65.830,59.132 --contact weld FDP=hard FDS=pull:9.6294 ED=soft LUM=pull:12.2099 DI=weight:1.8465 PI=pull:14.4996",
+      "--from -18.670,37.118,68.423,87.629 --contact weld FDP=hard FDS=pull:13.6215 ED=free LUM=pull:4.3666 DI=free PI=hard",
+      "--model brook --from 5.539,80.141,14.529,21.379 --contact pin FDP=hard FDS=pull:13.9164 ED=soft LUM=hard DI=free PI=hard",
+      "--model brook --from 8.990,77.964,53.318,11.024 --contact weld FDP=soft FDS=soft ED=free LUM=weight:77.9734 DI=soft PI=pull:11.7610",
+  };
+  for (int c = 0; c < FC_N(cases); c++) {
+    fc_model m;
+    fc_load ld;
+    fc_state st;
+    int s = solve_line(cases[c], &m, &ld, &st);
+    if (s != FC_CONVERGED) fprintf(stderr, "case %d: %s\n", c, fc_status_str(s));
+    assert_int_equal(s, FC_CONVERGED);
+    assert_true(st.info.iterations < 1000);
+    assert_equilibrium(&m, &ld, &st, 0);
+    if (c == 0) /* welded where it rests, nothing pulling: it stays (within 0.05 deg) */
+      for (int j = 0; j < FC_NJ; j++) assert_true(fabs(st.v[j] - ld.q_ref[j]) < 0.05 * DEG);
+    fc_model_free(&m);
+  }
+}
+
+/* the seeded sweep of random loadings (tests/sweep.c) reduced to 2000 cases: every model and
+   contact converges in at least 99.9 % of its cases (that is, all of them at this size) */
+static void test_sweep_reduced(void **unused) {
+  (void)unused;
+  char cmd[1200];
+  snprintf(cmd, sizeof cmd, "%s --cases 2000 --seed 11 --min-pct 99.9 > /tmp/fc_sweep.txt 2>&1", getenv("SWEEP") ? getenv("SWEEP") : "./sweep");
+  int rc = system(cmd);
+  if (!(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)) { int r2 = system("cat /tmp/fc_sweep.txt >&2"); (void)r2; }
+  assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
+  assert_true(fc_file_has("/tmp/fc_sweep.txt", "0 of 2000 cases did not converge"));
+}
+
 int test_solver_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_anatomy),
@@ -301,6 +369,8 @@ int test_solver_group(int *n) {
       cmocka_unit_test(test_vc1998_topology),
       cmocka_unit_test(test_unconverged_is_not_a_result),
       cmocka_unit_test(test_brook_continuation),
+      cmocka_unit_test(test_hard_cases_converge),
+      cmocka_unit_test(test_sweep_reduced),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("steady-state solver", t, NULL, NULL);
