@@ -100,11 +100,12 @@ $(B)tests/fuzz/fuzz: $(B)tests/fuzz/fuzz.o $(B)src/libfingercap.a
 
 # check and run install what is missing first, then build in a fresh make (so that pkg-config
 # sees the packages just installed). SANITIZE=1: the same suite on the sanitized build (every
-# fingercap the tests start is the sanitized one too); a sanitizer report fails the test.
+# fingercap the tests start is the sanitized one too); a sanitizer report fails the test. The
+# one long RK4 integration (minutes under the sanitizers) is left to the plain run.
 check:
 	@$(MAKE) --no-print-directory deps
 	@$(MAKE) --no-print-directory $(B)fingercap $(B)tests/run_tests $(B)tests/sweep
-	@cd tests && FINGERCAP=$(CURDIR)/$(B)fingercap SWEEP=$(CURDIR)/$(B)tests/sweep \
+	@cd tests && FINGERCAP=$(CURDIR)/$(B)fingercap SWEEP=$(CURDIR)/$(B)tests/sweep $(if $(filter 1,$(SANITIZE)),FC_SKIP_RK4=1) \
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(CURDIR)/$(B)tests/run_tests
 

@@ -106,8 +106,8 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     L->seen_fit = 1;
     if (!strcmp(name, "name")) {
       if (!*val || strlen(val) >= sizeof s->name || strpbrk(val, "/ \t")) return ffail(L, sec, name, val, "expected a name without blanks or '/'");
-      snprintf(s->name, sizeof s->name, "%s", val);
-    } else if (!strcmp(name, "model")) snprintf(s->model, sizeof s->model, "%s", val);
+      if (fc_ini_copy(&L->ini, s->name, sizeof s->name, sec, name, val)) return 0;
+    } else if (!strcmp(name, "model")) { if (fc_ini_copy(&L->ini, s->model, sizeof s->model, sec, name, val)) return 0; }
     else if (!strcmp(name, "seed")) { if (whole(val, 0, 2147483647L, &n)) return ffail(L, sec, name, val, "expected a whole number 0..2^31-1"); s->seed = n; }
     else if (!strcmp(name, "global_evals")) { if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations"); s->global_evals = (int)n; }
     else if (!strcmp(name, "local_iters")) { if (whole(val, 1, 10000, &n)) return ffail(L, sec, name, val, "expected 1..10000 iterations"); s->local_iters = (int)n; }
@@ -141,7 +141,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     }
     fc_fitset *d = &s->set[k];
     setkeys *K = &L->keys[k];
-    if (!strcmp(name, "file")) snprintf(d->file, sizeof d->file, "%s", val);
+    if (!strcmp(name, "file")) { if (fc_ini_copy(&L->ini, d->file, sizeof d->file, sec, name, val)) return 0; }
     else if (!strcmp(name, "kind")) {
       int f = -1;
       for (int i = 0; i < 5; i++) if (!strcmp(val, fc_dkind_name[i])) f = i;
@@ -156,14 +156,14 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
       if (!strcmp(val, "static")) d->static_def = 1;
       else if (!strcmp(val, "compliant")) d->static_def = 0;
       else return ffail(L, sec, name, val, "expected static or compliant");
-    } else if (!strcmp(name, "posture")) { snprintf(K->posture, sizeof K->posture, "%s", val); K->line_posture = L->ini.line; }
-    else if (!strcmp(name, "start")) { snprintf(K->start, sizeof K->start, "%s", val); K->line_posture = L->ini.line; }
-    else if (!strcmp(name, "from")) { snprintf(K->from, sizeof K->from, "%s", val); K->line_from = L->ini.line; }
-    else if (!strcmp(name, "to")) { snprintf(K->to, sizeof K->to, "%s", val); K->line_to = L->ini.line; }
-    else if (!strcmp(name, "frame")) { snprintf(K->frame, sizeof K->frame, "%s", val); K->line_frame = L->ini.line; }
-    else if (!strcmp(name, "without")) snprintf(K->without, sizeof K->without, "%s", val);
-    else if (!strcmp(name, "skip")) snprintf(K->skip, sizeof K->skip, "%s", val);
-    else if (!strcmp(name, "alias")) { snprintf(K->alias, sizeof K->alias, "%s", val); K->line_alias = L->ini.line; }
+    } else if (!strcmp(name, "posture")) { if (fc_ini_copy(&L->ini, K->posture, sizeof K->posture, sec, name, val)) return 0; K->line_posture = L->ini.line; }
+    else if (!strcmp(name, "start")) { if (fc_ini_copy(&L->ini, K->start, sizeof K->start, sec, name, val)) return 0; K->line_posture = L->ini.line; }
+    else if (!strcmp(name, "from")) { if (fc_ini_copy(&L->ini, K->from, sizeof K->from, sec, name, val)) return 0; K->line_from = L->ini.line; }
+    else if (!strcmp(name, "to")) { if (fc_ini_copy(&L->ini, K->to, sizeof K->to, sec, name, val)) return 0; K->line_to = L->ini.line; }
+    else if (!strcmp(name, "frame")) { if (fc_ini_copy(&L->ini, K->frame, sizeof K->frame, sec, name, val)) return 0; K->line_frame = L->ini.line; }
+    else if (!strcmp(name, "without")) { if (fc_ini_copy(&L->ini, K->without, sizeof K->without, sec, name, val)) return 0; }
+    else if (!strcmp(name, "skip")) { if (fc_ini_copy(&L->ini, K->skip, sizeof K->skip, sec, name, val)) return 0; }
+    else if (!strcmp(name, "alias")) { if (fc_ini_copy(&L->ini, K->alias, sizeof K->alias, sec, name, val)) return 0; K->line_alias = L->ini.line; }
     else if (!strcmp(name, "sd")) { if (fc_parse_number(val, &x) || !(x > 0)) return ffail(L, sec, name, val, "expected an uncertainty > 0 in the data's unit"); K->sd = x; }
     else return ffail(L, sec, name, val, "unknown key (file, kind, weight, posture, start, from, to, contact, frame, definition, without, skip, alias, sd)");
     return 1;
@@ -172,13 +172,13 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     if (s->npar == FC_FIT_MAXP) return ffail(L, sec, name, val, "at most 32 free parameters");
     int k = s->npar++;
     memset(&s->par[k], 0, sizeof s->par[k]);
-    snprintf(s->par[k].name, sizeof s->par[k].name, "%s", name);
-    snprintf(L->par_spec[k], sizeof L->par_spec[k], "%s", val);
+    if (fc_ini_copy(&L->ini, s->par[k].name, sizeof s->par[k].name, sec, name, name)) return 0;
+    if (fc_ini_copy(&L->ini, L->par_spec[k], sizeof L->par_spec[k], sec, name, val)) return 0;
     s->par[k].line = L->ini.line;
     return 1;
   }
   if (!strcmp(sec, "propose")) {
-    if (!strcmp(name, "postures")) { snprintf(L->prop_postures, sizeof L->prop_postures, "%s", val); L->prop_line = L->ini.line; }
+    if (!strcmp(name, "postures")) { if (fc_ini_copy(&L->ini, L->prop_postures, sizeof L->prop_postures, sec, name, val)) return 0; L->prop_line = L->ini.line; }
     else if (!strcmp(name, "max_N")) { if (fc_parse_number(val, &x) || !(x > 0 && x <= 1000)) return ffail(L, sec, name, val, "expected the largest tendon load, 0 < N <= 1000"); s->prop_max_N = x; }
     else if (!strcmp(name, "samples")) { if (whole(val, 0, 100000, &n)) return ffail(L, sec, name, val, "expected 0..100000 loadings per posture"); s->prop_samples = (int)n; }
     else if (!strcmp(name, "models")) { if (whole(val, 2, FC_PROP_MODELS, &n)) return ffail(L, sec, name, val, "expected 2..64 parameter samples"); s->prop_models = (int)n; }
@@ -193,7 +193,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     if (strcmp(name, "members")) return ffail(L, sec, name, val, "unknown key (members = NAME, NAME, ...)");
     if (L->ngroup == FC_FIT_MAXP) return ffail(L, sec, name, val, "too many groups");
     snprintf(L->group_name[L->ngroup], sizeof L->group_name[0], "%s", sec + 6);
-    snprintf(L->group_members[L->ngroup], sizeof L->group_members[0], "%s", val);
+    if (fc_ini_copy(&L->ini, L->group_members[L->ngroup], sizeof L->group_members[0], sec, name, val)) return 0;
     L->group_line[L->ngroup++] = L->ini.line;
     return 1;
   }

@@ -34,6 +34,7 @@ static double condition(const double F[3][FC_NT]) {
 int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, double mcp_hi, double pip_lo, double pip_hi,
                double step, int dip_fixed, double dip_ratio, double dip_deg, int use_static, int threads, fc_map *r, char *err,
                size_t errsz) {
+  (void)threads; /* used by the OpenMP pragmas only */
   memset(r, 0, sizeof *r);
   r->nm = (int)floor((mcp_hi - mcp_lo) / step + 1e-9) + 1;
   r->np = (int)floor((pip_hi - pip_lo) / step + 1e-9) + 1;

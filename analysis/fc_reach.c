@@ -62,6 +62,7 @@ static double hull2_of(const double *pts, int n, int stride, int a, int b, doubl
 
 int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
                  int threads, fc_reach *r, char *err, size_t errsz) {
+  (void)threads; /* used by the OpenMP pragmas only */
   memset(r, 0, sizeof *r);
   r->n = n; r->excursion = excursion;
   memcpy(r->lo, lo, sizeof r->lo); memcpy(r->hi, hi, sizeof r->hi);

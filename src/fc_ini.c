@@ -131,6 +131,18 @@ int fc_ini_fail(fc_ini *c, const char *section, const char *name, const char *va
   return 0;
 }
 
+int fc_ini_copy(fc_ini *c, char *dst, size_t n, const char *section, const char *name, const char *value) {
+  size_t k = strlen(value);
+  if (k >= n) {
+    char msg[96];
+    snprintf(msg, sizeof msg, "too long (at most %zu characters)", n - 1);
+    fc_ini_fail(c, section, name, value, msg);
+    return -1;
+  }
+  memcpy(dst, value, k + 1);
+  return 0;
+}
+
 int fc_ini_fail_section(fc_ini *c, const char *section, const char *what) {
   if (!c->err[0]) {
     c->err_line = c->sec_line ? c->sec_line : c->line;

@@ -34,6 +34,9 @@ typedef struct {
 int fc_ini_parse(const char *path, fc_ini *ctx, ini_handler h, char *err, size_t errsz);
 /* record the first error at the current line; returns 0 (what a handler returns to stop) */
 int fc_ini_fail(fc_ini *ctx, const char *section, const char *name, const char *value, const char *what);
+/* copy a value into a field of n bytes: 0, or -1 with the error recorded when it does not fit
+   (a value is never cut short silently) */
+int fc_ini_copy(fc_ini *ctx, char *dst, size_t n, const char *section, const char *name, const char *value);
 /* the same, at the line of the current section's header ("[section]: what") */
 int fc_ini_fail_section(fc_ini *ctx, const char *section, const char *what);
 /* s with every control character and every byte that is not part of well-formed UTF-8 written
