@@ -161,6 +161,9 @@ LOADS_PIN := FDP=weight:20 ED=free FDS=free LUM=free DI=free PI=free
 run:
 	@$(MAKE) --no-print-directory deps
 	@$(MAKE) --no-print-directory fingercap
+	@# outputs/ from a fingercap that did not mark its folders (.fingercap-output): regenerated whole
+	@if [ -d outputs ] && ! find outputs -name .fingercap-output | grep -q . && find outputs -mindepth 1 -type d | grep -q .; then \
+	  echo "outputs/: folders of an older fingercap (unmarked), removed"; find outputs -mindepth 1 -maxdepth 1 -type d -exec rm -rf {} +; fi
 	@mkdir -p $(OUT)
 	./fingercap params --out $(OUT)/params_human.ini
 	@for p in postures/*.ini; do n=$$(basename $$p .ini); \

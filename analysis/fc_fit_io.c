@@ -285,7 +285,8 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
   fprintf(f, "```\n\n");
   fprintf(f, "Fit file `%s` (fnv1a64:%016llx), seed %ld. Base model `%s` (fnv1a64:%016llx). Fitted parameter set: `params.ini` "
              "(fnv1a64:%016llx), usable as `--model %s/params.ini` by every command.\n\n",
-          s->path, (unsigned long long)s->checksum, s->seed, base->name, (unsigned long long)base->checksum, (unsigned long long)fsum, dir);
+          s->path, (unsigned long long)s->checksum, s->seed, base->name, (unsigned long long)base->checksum, (unsigned long long)fsum,
+          fc_outdir_shown(dir));
   fprintf(f, "## What it was fitted to\n\n| data set | kind | file | rows | values | weight | set-up | fnv1a64 |\n|---|---|---|---|---|---|---|---|\n");
   for (int k = 0; k < s->nset; k++) {
     const fc_fitset *d = &s->set[k];

@@ -306,16 +306,6 @@ static uint64_t fnv_file(FILE *f) {
 }
 
 /* a printable copy of untrusted text, for messages */
-static void printable(const char *s, char *out, size_t n) {
-  size_t k = 0;
-  for (; *s && k + 5 < n; s++) {
-    unsigned char c = (unsigned char)*s;
-    if (c >= 32 && c < 127) out[k++] = (char)c;
-    else k += (size_t)snprintf(out + k, n - k, "\\x%02x", c);
-  }
-  out[k] = 0;
-}
-
 static int path_join(char *out, size_t n, const char *fitpath, const char *rel) {
   if (rel[0] == '/') return snprintf(out, n, "%s", rel) >= (int)n ? -1 : 0;
   const char *slash = strrchr(fitpath, '/');
@@ -397,7 +387,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     while (isspace((unsigned char)*p)) p++;
     if (!*p || *p == '#') continue;
     for (char *c = p; *c; c++)
-      if ((unsigned char)*c < 32 && *c != '\t') { char pr[200]; printable(p, pr, sizeof pr); snprintf(err, errsz, "%s:%d: non-printable character in '%s'", path, ln, pr); goto out; }
+      if ((unsigned char)*c < 32 && *c != '\t') { char pr[200]; fc_escape(p, pr, sizeof pr); snprintf(err, errsz, "%s:%d: non-printable character in '%s'", path, ln, pr); goto out; }
     char *cells[MAXCOL];
     int nc = split(p, cells, MAXCOL);
     if (nc < 0) { snprintf(err, errsz, "%s:%d: more than %d columns", path, ln, MAXCOL); goto out; }
@@ -437,7 +427,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
 #define CELL_NUM(idx, dst, what)                                                                                           \
   do {                                                                                                                     \
     if (fc_parse_number(cells[idx], &(dst))) {                                                                             \
-      char pr_[120]; printable(cells[idx], pr_, sizeof pr_);                                                               \
+      char pr_[120]; fc_escape(cells[idx], pr_, sizeof pr_);                                                               \
       snprintf(err, errsz, "%s:%d: %s = '%s': expected %s", path, ln, h.col[idx], pr_, what); goto out;                    \
     }                                                                                                                      \
   } while (0)
@@ -472,7 +462,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
         int t = fc_tendon_index(m, cells[tc]);
         double fmax_alias = NAN;
         for (int a = 0; a < nal; a++) if (!strcmp(al[a].name, cells[tc])) { t = al[a].tendon; fmax_alias = al[a].fmax; }
-        if (t < 0) { char pr[64]; printable(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI (or a name given in alias =)", path, ln, pr); goto out; }
+        if (t < 0) { char pr[64]; fc_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI (or a name given in alias =)", path, ln, pr); goto out; }
         int ck = col_index(&h, "load_kg"), cn = col_index(&h, "load_N"), cf = col_index(&h, "load_fraction_of_max");
         double F = NAN, v;
         if (ck >= 0) { CELL_NUM(ck, v, "a mass in kg"); F = v * G_ACC; }
@@ -530,12 +520,12 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       /* the data's medial / lateral for an index finger: ulnar / radial */
       if (!strcmp(cells[dc], "medial")) r->dir = 3;
       if (!strcmp(cells[dc], "lateral")) r->dir = 2;
-      if (r->dir < 0) { char pr[64]; printable(cells[dc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: direction = '%s': expected palmar, dorsal, radial, ulnar, distal or proximal", path, ln, pr); goto out; }
+      if (r->dir < 0) { char pr[64]; fc_escape(cells[dc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: direction = '%s': expected palmar, dorsal, radial, ulnar, distal or proximal", path, ln, pr); goto out; }
       snprintf(r->label, sizeof r->label, "%s", fc_strict_name[r->dir]);
     }
     if (d->kind == FC_DK_EXCURSION) {
       int t = fc_tendon_index(m, cells[tc]);
-      if (t < 0) { char pr[64]; printable(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI", path, ln, pr); goto out; }
+      if (t < 0) { char pr[64]; fc_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI", path, ln, pr); goto out; }
       if (tendon_path(m, t, NULL) < 0) { snprintf(err, errsz, "%s:%d: tendon %s: its element %s ends in the extensor network; excursion data are taken only for tendons that run to a bone without branching", path, ln, cells[tc], m->el[m->input_el[t]].name); goto out; }
       r->tendon = t;
       memcpy(r->q, qfrom, sizeof r->q);
@@ -552,7 +542,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       for (int e = 0; e < (b[0] ? 2 : 1); e++) {
         const char *nm = e ? b : a;
         if (strcmp(nm, "proximal") && strcmp(nm, "terminal") && fc_element_index(m, nm) < 0) {
-          char pr[64]; printable(nm, pr, sizeof pr);
+          char pr[64]; fc_escape(nm, pr, sizeof pr);
           snprintf(err, errsz, "%s:%d: quantity = '%s': expected an element of model %s, proximal, terminal, or A/B", path, ln, pr, m->name); goto out;
         }
       }

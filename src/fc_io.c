@@ -235,6 +235,12 @@ int fc_outdir_begin(fc_outdir *o, const char *dir, int force, char *err, size_t 
   return 0;
 }
 
+const char *fc_outdir_shown(const char *dir) {
+  for (int i = 0; i < 8; i++)
+    if (stage_list[i] && !strcmp(stage_list[i]->stage, dir)) return stage_list[i]->dir;
+  return dir;
+}
+
 static void unstage(fc_outdir *o) {
   for (int i = 0; i < 8; i++) if (stage_list[i] == o) stage_list[i] = NULL;
 }

@@ -45,6 +45,8 @@ typedef struct {
 int fc_outdir_begin(fc_outdir *o, const char *dir, int force, char *err, size_t errsz);
 int fc_outdir_commit(fc_outdir *o, char *err, size_t errsz);
 void fc_outdir_abort(fc_outdir *o); /* remove the staging folder */
+/* the folder a writer should name in what it writes: DIR for its staging folder, else dir */
+const char *fc_outdir_shown(const char *dir);
 /* a folder and its parents (a sub-folder of a staging folder); 0, or -1 with a message */
 int fc_mkdirs(const char *dir, char *err, size_t errsz);
 /* a file in a folder: "dir/name" into buf */

@@ -494,6 +494,11 @@ static void test_seven_tendons(void **u) {
   fc_model_free(&b);
   snprintf(cmd, sizeof cmd, "fit %s --quick --out %s/fit", p, d);
   assert_int_equal(run_cli(cmd), 0);
+  /* the report names the folder the set is in (not the staging folder it was written in) */
+  char rep[300], use[400];
+  snprintf(rep, sizeof rep, "%s/fit/report.md", d);
+  snprintf(use, sizeof use, "usable as `--model %s/fit/params.ini`", d);
+  assert_true(fc_file_has(rep, use));
   fc_rmdir(d);
 }
 

@@ -269,6 +269,9 @@ static void test_interrupted_runs(void **unused) {
     char p[700];
     snprintf(p, sizeof p, "%s/%s/.fingercap-output", tmp, runs[r].dir);
     assert_true(fc_exists(p));
+    /* what it wrote names the folder, never the staging folder it was written in */
+    snprintf(cmd, sizeof cmd, "grep -rq 'partial-' %s/%s", tmp, runs[r].dir);
+    assert_int_not_equal(system(cmd), 0);
     /* and the next plain rerun is refused, the one with --force replaces it */
     assert_int_equal(run(small, buf, sizeof buf), 2);
     assert_non_null(strstr(buf, "pass --force"));
