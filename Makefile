@@ -10,7 +10,7 @@
 #   make validate  the validation experiments and their report (outputs/validation/report.md)
 
 DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libglpk-dev libcgal-dev libgmp-dev \
-               libmpfr-dev libplplot-dev libpng-dev libnlopt-dev
+               libmpfr-dev libplplot-dev libpng-dev libnlopt-dev libmicrohttpd-dev chromium
 # the fuzzers (make fuzz) and the sanitizers' leak checker (make check SANITIZE=1)
 TOOL_PKGS   := afl++ clang libclang-rt-14-dev
 
@@ -32,10 +32,10 @@ CXXFLAGS ?= -O2 -g
 OPENMP  ?= -fopenmp
 COMMON  := -Wall -Wextra -Isrc -Ianalysis $(OPENMP)
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
-           -DFC_POSTURE_DIR='"$(CURDIR)/postures"' -DFC_MODEL_DIR='"$(CURDIR)/analysis/models"'
+           -DFC_POSTURE_DIR='"$(CURDIR)/postures"' -DFC_MODEL_DIR='"$(CURDIR)/analysis/models"' -DFC_WEB_DIR='"$(CURDIR)/web"'
 CXXFLAGS += -std=c++17 $(COMMON) -DCGAL_DISABLE_ROUNDING_MATH_CHECK
-PKGS    := gsl inih plplot libpng nlopt
-LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt) -lglpk -lgmp -lmpfr -lm
+PKGS    := gsl inih plplot libpng nlopt libmicrohttpd
+LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt -lmicrohttpd) -lglpk -lgmp -lmpfr -lm -lpthread
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LINK    ?= $(CXX)
 LDFLAGS += $(OPENMP) $(SANFLAGS)
@@ -52,6 +52,10 @@ all: $(B)fingercap
 
 deps:
 	@$(MAKE) --no-print-directory install-pkgs PKGLIST="$(DEBIAN_PKGS)"
+	@# the explorer's browser side (three.js) and its test driver (playwright-core), pinned in web/package-lock.json
+	@command -v npm > /dev/null || $(MAKE) --no-print-directory install-pkgs PKGLIST="nodejs npm"
+	@if [ ! -f web/node_modules/three/build/three.module.js ] || [ ! -d web/node_modules/playwright-core ]; then \
+	  echo "installing web/node_modules (npm ci)"; cd web && npm ci --no-audit --no-fund --loglevel=error; fi
 
 tool-deps:
 	@$(MAKE) --no-print-directory install-pkgs PKGLIST="$(TOOL_PKGS)"
@@ -108,6 +112,7 @@ check:
 	@cd tests && FINGERCAP=$(CURDIR)/$(B)fingercap SWEEP=$(CURDIR)/$(B)tests/sweep $(if $(filter 1,$(SANITIZE)),FC_SKIP_RK4=1) \
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(CURDIR)/$(B)tests/run_tests
+	@ASAN_OPTIONS=detect_leaks=1 node tests/browser/explore.mjs --fingercap $(CURDIR)/$(B)fingercap
 
 # the main job, then a scan of everything it wrote: no table, report or JSON file holds a
 # non-finite number (tests/scan_outputs.sh)
@@ -129,7 +134,7 @@ sweep:
 # build/fuzz/out/TARGET/default/crashes, hangs). A crash replays with any build:
 # build/fuzz/tests/fuzz/fuzz TARGET < FILE.
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS := params posture analysis bounds protocol design fit fitcsv spec
+FUZZ_TARGETS := params posture analysis bounds protocol design fit fitcsv spec request
 fuzz:
 	@$(MAKE) --no-print-directory tool-deps
 	@$(MAKE) --no-print-directory B=build/fuzz/ CC=afl-clang-fast LINK=afl-clang-fast++ OPENMP= build/fuzz/tests/fuzz/fuzz
@@ -150,6 +155,7 @@ bench:
 	@$(MAKE) --no-print-directory tests/bench tests/sweep
 	./tests/bench
 	./tests/sweep --cases $(SWEEP_CASES) --seed $(SWEEP_SEED) --bench
+	node tests/browser/explore.mjs --bench
 
 # the main job on the built-in default model: the example analyses of analysis/ (force polytopes,
 # reachable set, coupling envelope) into outputs/NAME/, and the core checks into outputs/core/:

@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -10,6 +11,7 @@
 #include "fc_dyn.h"
 #include "fc_design.h"
 #include "fc_experiment.h"
+#include "fc_explore.h"
 #include "fc_fit.h"
 #include "fc_fit_io.h"
 #include "fc_ini.h"
@@ -83,6 +85,7 @@ static const char *USAGE =
     "  fingercap map [--mcp LO..HI] [--pip LO..HI] [--step DEG] [--dip ratio:R|fixed:DEG] [--set compliant|static]\n"
     "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
     "  fingercap design DESIGN.ini [--model M] [--out DIR] [--force]\n"
+    "  fingercap explore [--model M] [--port P] [--listen ADDR] [--models-dir DIR] [--open]\n"
     "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
     "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--propose N] [--out DIR] [--force] [--threads N] [--quick]\n"
     "  fingercap --help | CMD --help | --version\n"
@@ -328,6 +331,54 @@ static int render_frames(const fc_model *m, const char *seqf, int friction, cons
   free(v);
   if (fc_outdir_commit(&od, err, sizeof err)) return bad("render: %s%s", err, "");
   printf("%d frames in %s/\n", p.nsteps + 1, dir);
+  return 0;
+}
+
+/* ------------------------------------------------------------------ explore */
+
+static volatile sig_atomic_t explore_stop;
+static void on_stop(int sig) { (void)sig; explore_stop = 1; }
+
+static int cmd_explore(int argc, char **argv, int a0) {
+  const char *model = "human", *listen = "127.0.0.1", *models_dir = fc_model_dir();
+  double port = 8080;
+  int open_page = 0;
+  for (int i = a0; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
+    if (!strcmp(a, "--open")) { open_page = 1; continue; }
+    if (i + 1 >= argc) return bad("%s: needs a value (see fingercap --help)%s", a, "");
+    const char *v = argv[++i];
+    if (!strcmp(a, "--model")) model = v;
+    else if (!strcmp(a, "--listen")) listen = v;
+    else if (!strcmp(a, "--models-dir")) models_dir = v;
+    else if (!strcmp(a, "--port")) { if (parse_double(v, &port, 0, 65535) || port != floor(port)) return bad("--port %s: expected a port 0..65535 (0: any free one)%s", v, ""); }
+    else return bad("explore: unknown option %s (see fingercap --help)%s", a, "");
+  }
+  static fc_explore x;
+  char err[1600];
+  if (fc_explore_init(&x, fc_web_dir(), models_dir, model, err, sizeof err)) return bad("explore: %s%s", err, "");
+  fc_http *srv = fc_http_start(listen, (int)port, fc_explore_handle, &x, err, sizeof err);
+  if (!srv) { fc_explore_free(&x); return bad("explore: %s%s", err, ""); }
+  /* Ctrl-C (or SIGTERM) stops the server: the requests in flight finish, then it shuts down */
+  struct sigaction sa;
+  memset(&sa, 0, sizeof sa);
+  sa.sa_handler = on_stop;
+  sigemptyset(&sa.sa_mask);
+  struct sigaction old;
+  if (sigaction(SIGINT, NULL, &old) == 0 && old.sa_handler != SIG_IGN) sigaction(SIGINT, &sa, NULL);
+  sigaction(SIGTERM, &sa, NULL);
+  printf("fingercap explore: http://%s:%d/ (model %s; models from %s; Ctrl-C stops)\n", listen, fc_http_port(srv), model, models_dir);
+  fflush(stdout);
+  if (open_page) {
+    char cmd[600];
+    snprintf(cmd, sizeof cmd, "xdg-open http://%s:%d/ > /dev/null 2>&1 &", listen, fc_http_port(srv));
+    if (system(cmd) != 0) fprintf(stderr, "fingercap explore: could not open a browser; open the address above\n");
+  }
+  while (!explore_stop) pause();
+  fc_http_stop(srv);
+  fc_explore_free(&x);
+  printf("fingercap explore: stopped\n");
   return 0;
 }
 
@@ -653,7 +704,8 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "validate")) return cmd_validate(argc, argv, 2);
   if (!strcmp(argv[1], "design")) return cmd_design(argc, argv, 2);
   if (!strcmp(argv[1], "fit")) return cmd_fit(argc, argv, 2);
+  if (!strcmp(argv[1], "explore")) return cmd_explore(argc, argv, 2);
   if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
     return cmd_analysis(argc, argv, 2, argv[1]);
-  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
+  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
 }

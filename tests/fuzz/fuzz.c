@@ -2,13 +2,15 @@
  * afl-clang-fast by `make fuzz`), or, built with any compiler, a replay of one input from stdin
  * (`fuzz TARGET < FILE`), which is how a crash AFL++ finds is reproduced and debugged.
  *
- *   fuzz params | posture | analysis | bounds | protocol | design | fit | fitcsv | spec
+ *   fuzz params | posture | analysis | bounds | protocol | design | fit | fitcsv | spec | request
  *
  * The file parsers read paths, so each input is written to a scratch file first (in /dev/shm
  * when there is one) and parsed from there. `spec` takes the input as the command line's
  * values: a tendon spec (pull:MM, weight:N, ...), a posture (four angles or a name), a crossing
  * form, a range LO..HI and a tendon list, split at its first newlines. `fitcsv` takes the input
- * as a fit's measurement table (the data file of a fixed fit file, fingertip forces).
+ * as a fit's measurement table (the data file of a fixed fit file, fingertip forces). `request`
+ * takes it as the explorer's request: PATH?KEY=VALUE&... (split as the server splits it, after
+ * libmicrohttpd's decoding), handled by the explorer's API with the repository's page.
  *
  * A parser either accepts its input or refuses it with a message; it must never crash, hang,
  * read or write out of bounds (the sanitizers check the replay build), or leak. */
@@ -20,6 +22,7 @@
 #include "fc_design.h"
 #include "fc_dyn.h"
 #include "fc_fit.h"
+#include "fc_explore.h"
 #include "fc_job.h"
 #include "fc_model.h"
 #include "fc_net.h"
@@ -75,6 +78,33 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
     fc_job_without(part[4], without, err, sizeof err);
     return;
   }
+  if (!strcmp(target, "request")) {
+    static fc_explore x;
+    static int ready;
+    if (!ready) {
+      if (fc_explore_init(&x, fc_web_dir(), fc_model_dir(), "human", err, sizeof err)) { fprintf(stderr, "fuzz: %s\n", err); exit(2); }
+      ready = 1;
+    }
+    char s[8192];
+    if (len >= sizeof s) len = sizeof s - 1;
+    memcpy(s, buf, len);
+    s[len] = 0;
+    const char *keys[FC_HTTP_MAXARGS], *vals[FC_HTTP_MAXARGS];
+    int n = 0;
+    char *q = strchr(s, '?');
+    if (q) {
+      *q++ = 0;
+      for (char *tok = strtok(q, "&"); tok && n < FC_HTTP_MAXARGS; tok = strtok(NULL, "&")) {
+        char *eq = strchr(tok, '=');
+        if (eq) *eq++ = 0;
+        keys[n] = tok; vals[n] = eq ? eq : ""; n++;
+      }
+    }
+    fc_http_reply r = {0, NULL, NULL, 0, NULL};
+    fc_explore_handle(&x, "GET", s, n, keys, vals, &r);
+    free(r.body);
+    return;
+  }
   write_input(buf, len);
   if (!strcmp(target, "params")) {
     fc_model m;
@@ -102,13 +132,13 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
     if (!strcmp(target, "fitcsv")) fit = fitini;
     if (fc_fit_load_all(fit, NULL, &s, &m, err, sizeof err) == 0) { fc_fitspec_free(&s); fc_model_free(&m); }
   } else {
-    fprintf(stderr, "fuzz: unknown target %s (params posture analysis bounds protocol design fit fitcsv spec)\n", target);
+    fprintf(stderr, "fuzz: unknown target %s (params posture analysis bounds protocol design fit fitcsv spec request)\n", target);
     exit(2);
   }
 }
 
 int main(int argc, char **argv) {
-  if (argc != 2) { fprintf(stderr, "usage: fuzz params|posture|analysis|bounds|protocol|design|fit|fitcsv|spec [< input]\n"); return 2; }
+  if (argc != 2) { fprintf(stderr, "usage: fuzz params|posture|analysis|bounds|protocol|design|fit|fitcsv|spec|request [< input]\n"); return 2; }
   if (fc_model_builtin(&human, "human")) return 2;
   const char *shm = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
   snprintf(path, sizeof path, "%s/fc_fuzz_%s_%ld.%s", shm, argv[1], (long)getpid(), strcmp(argv[1], "fitcsv") ? "ini" : "csv");

@@ -1,0 +1,506 @@
+/* fc_explore.c: the explorer's API (fc_explore.h). */
+#include "fc_explore.h"
+
+#include <ctype.h>
+#include <dirent.h>
+#include <errno.h>
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+#include <sys/stat.h>
+
+#include "fc_dyn.h"
+#include "fc_forces.h"
+#include "fc_forces_io.h"
+#include "fc_hull.h"
+#include "fc_ini.h"
+#include "fc_posture.h"
+#include "fc_reach.h"
+#include "fc_render.h"
+#include "fc_solve_io.h"
+
+#ifndef FC_WEB_DIR
+#define FC_WEB_DIR "web"
+#endif
+
+static const double DEG = M_PI / 180.0;
+static const char *const BUILTIN[] = {"human", "brook", "vc1998", "act"};
+
+const char *fc_web_dir(void) {
+  const char *e = getenv("FINGERCAP_WEB");
+  return e && *e ? e : FC_WEB_DIR;
+}
+
+/* ---------------------------------------------------------------- models */
+
+/* a name the models folder offers: letters, digits, '_', '-' and '.', no path */
+static int plain_name(const char *s) {
+  if (!*s || strlen(s) > 200 || s[0] == '.') return 0;
+  for (const char *p = s; *p; p++)
+    if (!isalnum((unsigned char)*p) && *p != '_' && *p != '-' && *p != '.') return 0;
+  return strstr(s, "..") == NULL;
+}
+
+static int is_builtin(const char *s) {
+  for (size_t i = 0; i < sizeof BUILTIN / sizeof *BUILTIN; i++) if (!strcmp(s, BUILTIN[i])) return 1;
+  return 0;
+}
+
+/* the file of a model of the models folder: NAME.ini or NAME/params.ini; 0 or -1 */
+static int model_file(const fc_explore *x, const char *name, char *path, size_t n) {
+  struct stat st;
+  snprintf(path, n, "%s/%s.ini", x->models_dir, name);
+  if (stat(path, &st) == 0 && S_ISREG(st.st_mode)) return 0;
+  snprintf(path, n, "%s/%s/params.ini", x->models_dir, name);
+  if (stat(path, &st) == 0 && S_ISREG(st.st_mode)) return 0;
+  return -1;
+}
+
+/* the model of that name, read once and kept (read-only afterwards) */
+static const fc_model *get_model(fc_explore *x, const char *name, char *err, size_t errsz) {
+  if (!name || !*name) name = x->default_model;
+  const fc_model *found = NULL;
+  pthread_mutex_lock(&x->lock);
+  for (int i = 0; i < x->nm; i++) if (!strcmp(x->mname[i], name)) found = x->m[i];
+  pthread_mutex_unlock(&x->lock);
+  if (found) return found;
+  fc_model *m = calloc(1, sizeof *m);
+  if (!m) { snprintf(err, errsz, "out of memory"); return NULL; }
+  char path[1400], msg[1024];
+  int rc;
+  if (is_builtin(name)) rc = fc_model_builtin(m, name);
+  else if (!strcmp(name, x->default_model) && !plain_name(name)) rc = fc_model_open(m, name, msg, sizeof msg) ? -2 : 0;
+  else if (!plain_name(name)) { snprintf(err, errsz, "model '%.200s': expected a built-in set or a model name of the models folder (no path)", name); free(m); return NULL; }
+  else if (model_file(x, name, path, sizeof path)) { snprintf(err, errsz, "model '%.200s': no such model (see /api/models)", name); free(m); return NULL; }
+  else rc = fc_model_load(m, path, msg, sizeof msg) ? -2 : 0;
+  if (rc) { snprintf(err, errsz, "model '%.200s': %s", name, rc == -2 ? msg : "cannot build"); free(m); return NULL; }
+  pthread_mutex_lock(&x->lock);
+  for (int i = 0; i < x->nm; i++)
+    if (!strcmp(x->mname[i], name)) { found = x->m[i]; break; } /* another request was quicker */
+  if (!found && x->nm < FC_EXPLORE_MAXMODELS) {
+    snprintf(x->mname[x->nm], sizeof x->mname[0], "%s", name);
+    x->m[x->nm++] = m;
+    found = m;
+    m = NULL;
+  }
+  pthread_mutex_unlock(&x->lock);
+  if (m) { fc_model_free(m); free(m); }
+  if (!found) snprintf(err, errsz, "too many models open (at most %d)", FC_EXPLORE_MAXMODELS);
+  return found;
+}
+
+int fc_explore_init(fc_explore *x, const char *web_dir, const char *models_dir, const char *default_model, char *err, size_t errsz) {
+  memset(x, 0, sizeof *x);
+  pthread_mutex_init(&x->lock, NULL);
+  snprintf(x->web_dir, sizeof x->web_dir, "%s", web_dir);
+  snprintf(x->models_dir, sizeof x->models_dir, "%s", models_dir);
+  snprintf(x->default_model, sizeof x->default_model, "%s", default_model);
+  char p[1200];
+  snprintf(p, sizeof p, "%s/index.html", web_dir);
+  struct stat st;
+  if (stat(p, &st)) { snprintf(err, errsz, "%s: the explorer's page is missing (FINGERCAP_WEB names its folder)", p); return -1; }
+  snprintf(p, sizeof p, "%s/node_modules/three/build/three.module.js", web_dir);
+  if (stat(p, &st)) { snprintf(err, errsz, "%s: three.js is not installed (make deps installs it)", p); return -1; }
+  char msg[1200];
+  if (!get_model(x, default_model, msg, sizeof msg)) { snprintf(err, errsz, "%s", msg); return -1; }
+  return 0;
+}
+
+void fc_explore_free(fc_explore *x) {
+  for (int i = 0; i < x->nm; i++) { fc_model_free(x->m[i]); free(x->m[i]); }
+  x->nm = 0;
+  pthread_mutex_destroy(&x->lock);
+}
+
+/* ---------------------------------------------------------------- replies */
+
+typedef struct {
+  char *buf;
+  size_t len;
+  FILE *f;
+} mem;
+
+static FILE *mem_open(mem *b) { b->buf = NULL; b->len = 0; b->f = open_memstream(&b->buf, &b->len); return b->f; }
+
+static void mem_reply(mem *b, fc_http_reply *out, int status) {
+  fclose(b->f);
+  out->status = status;
+  out->ctype = "application/json";
+  out->body = b->buf;
+  out->len = b->len;
+}
+
+static const char *arg(int n, const char *const *k, const char *const *v, const char *key) {
+  for (int i = 0; i < n; i++) if (!strcmp(k[i], key)) return v[i];
+  return NULL;
+}
+
+/* every argument must be one the call knows (or a tendon of the model, where tendons is set) */
+static int check_args(int n, const char *const *k, const char *const *known, const fc_model *tendons, char *err, size_t errsz) {
+  for (int i = 0; i < n; i++) {
+    int ok = 0;
+    for (int j = 0; known[j]; j++) if (!strcmp(k[i], known[j])) ok = 1;
+    if (!ok && tendons && fc_tendon_index(tendons, k[i]) >= 0) ok = 1;
+    for (int j = 0; j < i && ok; j++) if (!strcmp(k[i], k[j])) { snprintf(err, errsz, "argument %.60s given twice", k[i]); return -1; }
+    if (!ok) {
+      char esc[200];
+      fc_escape(k[i], esc, sizeof esc);
+      snprintf(err, errsz, "unknown argument '%.100s'", esc);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+static int onoff(const char *v, int *out) {
+  if (!v) { *out = 0; return 0; }
+  if (!strcmp(v, "1") || !strcmp(v, "on") || !strcmp(v, "true")) { *out = 1; return 0; }
+  if (!strcmp(v, "0") || !strcmp(v, "off") || !strcmp(v, "false") || !*v) { *out = 0; return 0; }
+  return -1;
+}
+
+static void json_vec(FILE *f, const double *v) { fprintf(f, "[%.9g, %.9g, %.9g]", v[0], v[1], v[2]); }
+
+/* the command line argument as the shell reads it: quoted when it holds anything but plain characters */
+static void shell_word(FILE *f, const char *s) {
+  int plain = *s != 0;
+  for (const char *p = s; *p; p++) if (!isalnum((unsigned char)*p) && !strchr(",.:=_-/+", *p)) plain = 0;
+  if (plain) { fputs(s, f); return; }
+  fputc('\'', f);
+  for (const char *p = s; *p; p++) { if (*p == '\'') fputs("'\\''", f); else fputc(*p, f); }
+  fputc('\'', f);
+}
+
+/* ---------------------------------------------------------------- /api/models, /api/postures */
+
+static void api_models(fc_explore *x, fc_http_reply *out) {
+  mem b;
+  FILE *f = mem_open(&b);
+  char q[600];
+  fprintf(f, "{\"default\": %s, \"models_dir\": %s, \"models\": [", fc_json_string(x->default_model, q, sizeof q), fc_json_string(x->models_dir, q + 300, 300));
+  char names[64][256];
+  int n = 0;
+  for (size_t i = 0; i < sizeof BUILTIN / sizeof *BUILTIN; i++) snprintf(names[n++], sizeof names[0], "%s", BUILTIN[i]);
+  if (!is_builtin(x->default_model)) snprintf(names[n++], sizeof names[0], "%s", x->default_model);
+  DIR *d = opendir(x->models_dir);
+  struct dirent *e;
+  char found[64][256];
+  int nf = 0;
+  while (d && (e = readdir(d)) && nf < 64) {
+    char nm[256], p[1400];
+    snprintf(nm, sizeof nm, "%s", e->d_name);
+    size_t l = strlen(nm);
+    if (l > 4 && !strcmp(nm + l - 4, ".ini")) nm[l - 4] = 0;
+    if (!plain_name(nm) || is_builtin(nm) || !strcmp(nm, x->default_model) || model_file(x, nm, p, sizeof p)) continue;
+    int dup = 0;
+    for (int i = 0; i < nf; i++) if (!strcmp(found[i], nm)) dup = 1;
+    if (!dup) snprintf(found[nf++], sizeof found[0], "%s", nm);
+  }
+  if (d) closedir(d);
+  /* the folder's in name order, so the list is the same on every machine */
+  for (int i = 1; i < nf; i++)
+    for (int j = i; j > 0 && strcmp(found[j - 1], found[j]) > 0; j--) { char t[256]; memcpy(t, found[j], 256); memcpy(found[j], found[j - 1], 256); memcpy(found[j - 1], t, 256); }
+  for (int i = 0; i < nf && n < 64; i++) memcpy(names[n++], found[i], sizeof names[0]);
+  int first = 1;
+  for (int i = 0; i < n; i++) {
+    char err[1200];
+    const fc_model *m = get_model(x, names[i], err, sizeof err);
+    if (!m) continue; /* a file that does not load is not offered */
+    fprintf(f, "%s\n  {\"name\": %s, \"kind\": \"%s\", \"checksum\": \"fnv1a64:%016llx\", \"tendons\": [", first ? "" : ",", fc_json_string(names[i], q, sizeof q),
+            is_builtin(names[i]) ? "built-in" : "file", (unsigned long long)m->checksum);
+    first = 0;
+    for (int t = 0; t < m->nt; t++) fprintf(f, "%s{\"name\": \"%s\", \"max_force_N\": %.6g}", t ? ", " : "", m->tname[t], m->fmax[t]);
+    fprintf(f, "], \"range_deg\": {");
+    for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": [%.6g, %.6g]", j ? ", " : "", fc_joint_name[j], m->qmin[j] / DEG, m->qmax[j] / DEG);
+    fprintf(f, "}, \"rest_deg\": {");
+    for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.6g", j ? ", " : "", fc_joint_name[j], m->q0[j] / DEG);
+    fprintf(f, "}}");
+  }
+  fprintf(f, "\n]}\n");
+  mem_reply(&b, out, 200);
+}
+
+static void api_postures(fc_explore *x, fc_http_reply *out) {
+  char err[1200];
+  const fc_model *m = get_model(x, x->default_model, err, sizeof err);
+  mem b;
+  FILE *f = mem_open(&b);
+  fprintf(f, "{\"postures\": [");
+  DIR *d = opendir(fc_posture_dir());
+  struct dirent *e;
+  char names[64][256];
+  int n = 0;
+  while (d && (e = readdir(d)) && n < 64) {
+    size_t l = strlen(e->d_name);
+    if (l < 5 || strcmp(e->d_name + l - 4, ".ini") || !plain_name(e->d_name)) continue;
+    snprintf(names[n], sizeof names[0], "%.*s", (int)(l - 4), e->d_name);
+    n++;
+  }
+  if (d) closedir(d);
+  for (int i = 1; i < n; i++)
+    for (int j = i; j > 0 && strcmp(names[j - 1], names[j]) > 0; j--) { char t[256]; memcpy(t, names[j], 256); memcpy(names[j], names[j - 1], 256); memcpy(names[j - 1], t, 256); }
+  int first = 1;
+  for (int i = 0; i < n && m; i++) {
+    double q[FC_NJ];
+    char msg[1200];
+    if (fc_posture_parse(m, names[i], q, msg, sizeof msg)) continue;
+    char qn[300];
+    fprintf(f, "%s\n  {\"name\": %s, \"deg\": {", first ? "" : ",", fc_json_string(names[i], qn, sizeof qn));
+    first = 0;
+    for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.6g", j ? ", " : "", fc_joint_name[j], q[j] / DEG);
+    fprintf(f, "}}");
+  }
+  fprintf(f, "\n]}\n");
+  mem_reply(&b, out, 200);
+}
+
+/* ---------------------------------------------------------------- /api/solve */
+
+static void api_solve(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
+  char err[1400];
+  const fc_model *m = get_model(x, arg(n, k, v, "model"), err, sizeof err);
+  if (!m) { fc_http_error(out, 400, err); return; }
+  static const char *const known[] = {"model", "from", "lock", "contact", "friction", "kenv", NULL};
+  if (check_args(n, k, known, m, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  int lock, friction;
+  if (onoff(arg(n, k, v, "lock"), &lock)) { fc_http_error(out, 400, "lock: expected 0 or 1"); return; }
+  if (onoff(arg(n, k, v, "friction"), &friction)) { fc_http_error(out, 400, "friction: expected 0 or 1"); return; }
+  const char *from = arg(n, k, v, "from"), *contact = arg(n, k, v, "contact"), *kenv_s = arg(n, k, v, "kenv");
+  if (contact && (!*contact || !strcmp(contact, "none"))) contact = NULL;
+  if (lock && contact) { fc_http_error(out, 400, "lock holds the posture; it does not combine with contact"); return; }
+  if (from && !*from) from = NULL;
+  if (from && strchr(from, '/')) { fc_http_error(out, 400, "from: a named posture or four angles ab,mcp,pip,dip (no file paths)"); return; }
+  double kenv = -1;
+  if (kenv_s && (fc_parse_number(kenv_s, &kenv) || !(kenv >= 1e-6 && kenv <= 1e9))) { fc_http_error(out, 400, "kenv: expected a stiffness in N/mm, 1e-6..1e9"); return; }
+  char specs[FC_NT][64];
+  const char *sp[FC_NT];
+  int ns = 0;
+  for (int t = 0; t < m->nt; t++) {
+    const char *s = arg(n, k, v, m->tname[t]);
+    if (!s) continue;
+    snprintf(specs[ns], sizeof specs[0], "%s=%.48s", m->tname[t], s);
+    sp[ns] = specs[ns];
+    ns++;
+  }
+  fc_solve_req rq = {lock ? NULL : from, lock ? (from ? from : "flexed") : NULL, contact, "contact", kenv, -1, sp, ns};
+  fc_load ld;
+  if (fc_solve_req_load(m, &rq, &ld, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  /* the equivalent command line */
+  char *cmd = NULL;
+  size_t cl = 0;
+  FILE *cf = open_memstream(&cmd, &cl);
+  fprintf(cf, "fingercap solve");
+  const char *mn = arg(n, k, v, "model");
+  if (mn && *mn && strcmp(mn, "human")) { fprintf(cf, " --model "); shell_word(cf, mn); }
+  if (rq.lock) { fprintf(cf, " --lock "); shell_word(cf, rq.lock); }
+  if (rq.from) { fprintf(cf, " --from "); shell_word(cf, rq.from); }
+  if (contact) { fprintf(cf, " --contact "); shell_word(cf, contact); }
+  if (kenv > 0) fprintf(cf, " --kenv %g", kenv);
+  if (friction) fprintf(cf, " --friction");
+  for (int i = 0; i < ns; i++) { fputc(' ', cf); shell_word(cf, sp[i]); }
+  fprintf(cf, " --json");
+  fclose(cf);
+  fc_state st;
+  int s;
+  if (friction || m->friction) {
+    fc_seq_result sr;
+    s = fc_seq_solve_friction(m, &ld, lock, &st, &sr);
+  } else {
+    s = fc_solve(m, &ld, lock, &st);
+  }
+  mem b;
+  FILE *f = mem_open(&b);
+  char q[2400];
+  if (s != FC_CONVERGED) {
+    fprintf(f, "{\"converged\": false, \"status\": \"%s\", \"iterations\": %d, \"residual\": %.6g, \"command\": %s}\n", fc_status_str(s), st.info.iterations,
+            st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node, fc_json_string(cmd, q, sizeof q));
+    free(cmd);
+    mem_reply(&b, out, 200);
+    return;
+  }
+  /* the fields of solve --json, then what the page draws */
+  char *sj = NULL;
+  size_t sl = 0;
+  FILE *sf = open_memstream(&sj, &sl);
+  fc_state_json(sf, m, &ld, &st, cmd, NULL, NULL);
+  fclose(sf);
+  while (sl && (sj[sl - 1] == '\n' || sj[sl - 1] == '}')) { int brace = sj[sl - 1] == '}'; sj[--sl] = 0; if (brace) break; }
+  fputs(sj, f);
+  free(sj);
+  free(cmd);
+  const fc_netout *o = &st.net;
+  fprintf(f, ",\n \"geometry\": {\"joints_mm\": [");
+  for (int j = 0; j < FC_NJ; j++) { fprintf(f, "%s", j ? ", " : ""); json_vec(f, o->kin.o[j]); }
+  fprintf(f, "], \"axes\": [");
+  for (int j = 0; j < FC_NJ; j++) { fprintf(f, "%s", j ? ", " : ""); json_vec(f, o->kin.z[j]); }
+  fprintf(f, "], \"tip_mm\": ");
+  json_vec(f, o->kin.tip);
+  fprintf(f, ", \"distal_frame\": [");
+  for (int i = 0; i < 9; i++) fprintf(f, "%s%.9g", i ? ", " : "", o->kin.R[i]);
+  fprintf(f, "], \"force_base_N\": ");
+  if (ld.contact) json_vec(f, st.f_base); else fprintf(f, "null");
+  fprintf(f, ", \"elements\": [");
+  for (int e = 0; e < m->ne; e++) {
+    double pts[24][3];
+    int np = fc_render_path(m, o, e, pts);
+    fprintf(f, "%s\n  {\"name\": \"%s\", \"tension_N\": %.9g, \"slack\": %s, \"path_mm\": [", e ? "," : "", m->el[e].name, o->T[e], o->delta[e] < 0 ? "true" : "false");
+    for (int i = 0; i < np; i++) { fprintf(f, "%s", i ? ", " : ""); json_vec(f, pts[i]); }
+    fprintf(f, "]}");
+  }
+  fprintf(f, "]}}\n");
+  mem_reply(&b, out, 200);
+}
+
+/* ---------------------------------------------------------------- /api/forces */
+
+static void api_forces(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
+  char err[1400];
+  const fc_model *m = get_model(x, arg(n, k, v, "model"), err, sizeof err);
+  if (!m) { fc_http_error(out, 400, err); return; }
+  static const char *const known[] = {"model", "posture", "contact", "set", NULL};
+  if (check_args(n, k, known, NULL, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  const char *post = arg(n, k, v, "posture"), *contact = arg(n, k, v, "contact"), *set = arg(n, k, v, "set");
+  if (!post || !*post) { fc_http_error(out, 400, "posture: needed (a named posture or four angles ab,mcp,pip,dip)"); return; }
+  if (strchr(post, '/')) { fc_http_error(out, 400, "posture: a named posture or four angles ab,mcp,pip,dip (no file paths)"); return; }
+  fc_forces_opts o;
+  fc_forces_opts_default(m, &o);
+  if (fc_posture_parse(m, post, o.q, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  if (!contact || !strcmp(contact, "pin")) o.contact = FC_CONTACT_PIN;
+  else if (!strcmp(contact, "weld")) o.contact = FC_CONTACT_WELD;
+  else { fc_http_error(out, 400, "contact: expected pin or weld"); return; }
+  if (set && strcmp(set, "compliant") && strcmp(set, "static") && strcmp(set, "both")) { fc_http_error(out, 400, "set: expected compliant, static or both"); return; }
+  o.linear_only = 1; /* the tangent sets: what follows a slider; `fingercap forces` gives the nonlinear and exact ones */
+  o.compliant_only = set && !strcmp(set, "compliant");
+  o.nsamples = 0;
+  o.threads = 1;
+  fc_forces r;
+  if (fc_forces_run(m, &o, &r, err, sizeof err)) { fc_forces_free(&r); fc_http_error(out, 422, err); return; }
+  mem b;
+  FILE *f = mem_open(&b);
+  char *fj = NULL;
+  size_t fl = 0;
+  FILE *ff = open_memstream(&fj, &fl);
+  fc_forces_json(ff, m, &r);
+  fclose(ff);
+  while (fl && (fj[fl - 1] == '\n' || fj[fl - 1] == '}')) { int brace = fj[fl - 1] == '}'; fj[--fl] = 0; if (brace) break; }
+  fputs(fj, f);
+  free(fj);
+  char cmd[1200], q[1400];
+  char *c = NULL;
+  size_t cl = 0;
+  FILE *cf = open_memstream(&c, &cl);
+  fprintf(cf, "fingercap forces");
+  const char *mn = arg(n, k, v, "model");
+  if (mn && *mn && strcmp(mn, "human")) { fprintf(cf, " --model "); shell_word(cf, mn); }
+  fprintf(cf, " --posture "); shell_word(cf, post);
+  fprintf(cf, " --contact %s --json", o.contact == FC_CONTACT_WELD ? "weld" : "pin");
+  fclose(cf);
+  snprintf(cmd, sizeof cmd, "%s", c);
+  free(c);
+  fprintf(f, ",\n \"definition\": \"the tangent sets at the posture: the compliant zonotope and the static set of the torque map (fingercap forces adds the full model's corners and samples and the exact static set)\",\n \"command\": %s}\n",
+          fc_json_string(cmd, q, sizeof q));
+  fc_forces_free(&r);
+  mem_reply(&b, out, 200);
+}
+
+/* ---------------------------------------------------------------- /api/reach */
+
+static void api_reach(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
+  char err[1400];
+  const fc_model *m = get_model(x, arg(n, k, v, "model"), err, sizeof err);
+  if (!m) { fc_http_error(out, 400, err); return; }
+  static const char *const known[] = {"model", "samples", NULL};
+  if (check_args(n, k, known, NULL, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  double ns = 1000;
+  const char *s = arg(n, k, v, "samples");
+  if (s && (fc_parse_number(s, &ns) || ns != floor(ns) || ns < 16 || ns > 20000)) { fc_http_error(out, 400, "samples: expected a whole number 16..20000"); return; }
+  double lo[FC_NT] = {0}, hi[FC_NT] = {0};
+  for (int t = 0; t < m->nt; t++) { lo[t] = m->fmin; hi[t] = m->fmax[t]; }
+  fc_reach r;
+  if (fc_reach_run(m, (int)ns, 0, lo, hi, 1, 1, &r, err, sizeof err)) { fc_reach_free(&r); fc_http_error(out, 422, err); return; }
+  double *xy = malloc(sizeof(double) * 2 * (size_t)r.n), *poly = malloc(sizeof(double) * 2 * (size_t)(r.n + 1));
+  int np = 0;
+  for (int i = 0; i < r.n; i++)
+    if (r.status[i] == FC_CONVERGED) { xy[2 * np] = r.q[4 * i + FC_PIP] / DEG; xy[2 * np + 1] = r.q[4 * i + FC_DIP] / DEG; np++; }
+  double area = 0;
+  int nh = np >= 3 ? fc_hull2(xy, np, poly, &area) : 0;
+  mem b;
+  FILE *f = mem_open(&b);
+  fprintf(f, "{\"model\": \"%s\", \"samples\": %d, \"converged\": %d, \"space\": \"tension (every tendon a weight between 1 mN and its maximal force; Sobol, seed 1)\",\n \"pip_dip_deg\": [", m->name, r.n, np);
+  for (int i = 0; i < np; i++) fprintf(f, "%s[%.4f, %.4f]", i ? ", " : "", xy[2 * i], xy[2 * i + 1]);
+  fprintf(f, "],\n \"hull_deg\": [");
+  for (int i = 0; i < nh; i++) fprintf(f, "%s[%.4f, %.4f]", i ? ", " : "", poly[2 * i], poly[2 * i + 1]);
+  fprintf(f, "], \"area_deg2\": %.6g,\n \"command\": \"fingercap reach%s%s --samples %d\"}\n", area, strcmp(m->name, "human") ? " --model " : "",
+          strcmp(m->name, "human") ? m->name : "", r.n);
+  free(xy); free(poly);
+  fc_reach_free(&r);
+  mem_reply(&b, out, 200);
+}
+
+/* ---------------------------------------------------------------- the page's files */
+
+static const char *ctype_of(const char *path) {
+  const char *e = strrchr(path, '.');
+  if (!e) return "application/octet-stream";
+  if (!strcmp(e, ".html")) return "text/html; charset=utf-8";
+  if (!strcmp(e, ".js")) return "text/javascript; charset=utf-8";
+  if (!strcmp(e, ".css")) return "text/css; charset=utf-8";
+  if (!strcmp(e, ".json")) return "application/json";
+  return "application/octet-stream";
+}
+
+static void send_file(const char *path, fc_http_reply *out) {
+  FILE *f = fopen(path, "rb");
+  if (!f) { fc_http_error(out, 404, "not found"); return; }
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  if (n < 0 || n > 16 * 1024 * 1024) { fclose(f); fc_http_error(out, 500, "file too large"); return; }
+  out->body = malloc((size_t)n + 1);
+  out->len = out->body ? fread(out->body, 1, (size_t)n, f) : 0;
+  fclose(f);
+  out->status = 200;
+  out->ctype = ctype_of(path);
+  out->cache = "no-cache";
+}
+
+/* /vendor/three.module.js and /vendor/addons/DIR/FILE.js: three.js's own files, by checked name */
+static int vendor_path(const fc_explore *x, const char *url, char *p, size_t n) {
+  if (!strcmp(url, "/vendor/three.module.js")) { snprintf(p, n, "%s/node_modules/three/build/three.module.js", x->web_dir); return 0; }
+  const char *pre = "/vendor/addons/";
+  if (strncmp(url, pre, strlen(pre))) return -1;
+  const char *rel = url + strlen(pre);
+  size_t l = strlen(rel);
+  if (l < 4 || l > 120 || strcmp(rel + l - 3, ".js") || strstr(rel, "..") || rel[0] == '/') return -1;
+  for (const char *c = rel; *c; c++) if (!isalnum((unsigned char)*c) && !strchr("_-./", *c)) return -1;
+  snprintf(p, n, "%s/node_modules/three/examples/jsm/%s", x->web_dir, rel);
+  return 0;
+}
+
+void fc_explore_handle(void *cls, const char *method, const char *path, int nargs, const char *const *keys, const char *const *vals,
+                       fc_http_reply *out) {
+  (void)method;
+  fc_explore *x = cls;
+  if (!strncmp(path, "/api/", 5)) {
+    if (!strcmp(path, "/api/solve")) api_solve(x, nargs, keys, vals, out);
+    else if (!strcmp(path, "/api/forces")) api_forces(x, nargs, keys, vals, out);
+    else if (!strcmp(path, "/api/reach")) api_reach(x, nargs, keys, vals, out);
+    else if (!strcmp(path, "/api/models")) api_models(x, out);
+    else if (!strcmp(path, "/api/postures")) api_postures(x, out);
+    else {
+      char esc[300], msg[400];
+      fc_escape(path, esc, sizeof esc);
+      snprintf(msg, sizeof msg, "no such call %.200s (the API: /api/solve, /api/forces, /api/reach, /api/models, /api/postures)", esc);
+      fc_http_error(out, 404, msg);
+    }
+    return;
+  }
+  static const char *const page[] = {"/index.html", "/explore.js", "/style.css"};
+  char p[1400];
+  if (!strcmp(path, "/")) path = "/index.html";
+  for (size_t i = 0; i < sizeof page / sizeof *page; i++)
+    if (!strcmp(path, page[i])) { snprintf(p, sizeof p, "%s%s", x->web_dir, page[i]); send_file(p, out); return; }
+  if (!vendor_path(x, path, p, sizeof p)) { send_file(p, out); return; }
+  fc_http_error(out, 404, "not found");
+}

@@ -1,0 +1,205 @@
+// explore.mjs: fingercap explore in a real browser (Debian's Chromium, driven by playwright-core;
+// no browser download). Run from the repository's top folder:
+//
+//   node tests/browser/explore.mjs [--bench] [--fingercap PATH] [--out DIR]
+//
+// The test starts the server on a free port, loads the page and checks what a user sees against
+// the command line: angles after FDP = weight 10 N equal `fingercap solve --json` within 0.01 deg,
+// a slider dragged through several values ends where the command line says, the force set's
+// volume is the one `fingercap forces --json` prints, switching model and contact works, a
+// screenshot is saved; then the API's errors, path traversal, an oversized request, concurrent
+// requests from several clients, and Ctrl-C. Prints "explore: N passed, M failed"; exit 1 on a
+// failure. --bench measures the round trip (slider event -> solve -> JSON -> drawn frame) and the
+// force set's and prints `bench: explore_solve_roundtrip_ms` and `bench: explore_forces_ms`.
+import { spawn, execFileSync } from 'node:child_process';
+import { mkdirSync, existsSync, statSync } from 'node:fs';
+import { createRequire } from 'node:module';
+import path from 'node:path';
+
+const require = createRequire(import.meta.url);
+const root = path.resolve(path.dirname(new URL(import.meta.url).pathname), '..', '..');
+const { chromium } = require(path.join(root, 'web', 'node_modules', 'playwright-core'));
+
+const argv = process.argv.slice(2);
+const opt = (name, def) => { const i = argv.indexOf(name); return i >= 0 ? argv[i + 1] : def; };
+const bench = argv.includes('--bench');
+const exe = path.resolve(opt('--fingercap', process.env.FINGERCAP || path.join(root, 'fingercap')));
+const out = opt('--out', `/tmp/fc_explore_test_${process.pid}`);
+mkdirSync(out, { recursive: true });
+
+let passed = 0, failed = 0;
+function check(ok, what, detail = '') {
+  if (ok) passed++;
+  else { failed++; console.error(`FAIL ${what}${detail ? ': ' + detail : ''}`); }
+}
+const cli = (...args) => JSON.parse(execFileSync(exe, args, { encoding: 'utf8' }));
+
+// ---------------------------------------------------------------- the server
+function startServer() {
+  return new Promise((resolve, reject) => {
+    const srv = spawn(exe, ['explore', '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    let text = '';
+    srv.stdout.on('data', (d) => {
+      text += d;
+      const m = text.match(/http:\/\/[0-9.]+:\d+\//);
+      if (m) resolve({ srv, url: m[0], log: () => text });
+    });
+    srv.stderr.on('data', (d) => { text += d; });
+    srv.on('exit', (code) => reject(new Error(`the server exited (${code}): ${text}`)));
+    setTimeout(() => reject(new Error('the server did not start: ' + text)), 10000);
+  });
+}
+
+const launch = () => chromium.launch({
+  executablePath: process.env.CHROMIUM || '/usr/bin/chromium',
+  headless: true,
+  args: ['--no-sandbox', '--disable-gpu', '--use-angle=swiftshader', '--enable-unsafe-swiftshader', '--disable-quic', '--no-first-run',
+    '--disable-background-networking', '--disable-component-update', '--disable-sync'],
+});
+
+async function idle(page) {
+  // the page is idle when no solve is in flight or pending
+  await page.waitForFunction(() => window.fcIdle === true, null, { timeout: 15000 });
+}
+
+async function setTendon(page, name, kind, value) {
+  await page.selectOption('#kind_' + name, kind);
+  if (value !== undefined) await page.fill('#val_' + name, String(value)), await page.dispatchEvent('#val_' + name, 'change');
+  await idle(page);
+}
+
+async function angles(page) {
+  const a = {};
+  for (const j of ['ab', 'mcp', 'pip', 'dip']) a[j] = Number(await page.textContent('#ang_' + j));
+  return a;
+}
+
+function within(a, b, tol) { return ['ab', 'mcp', 'pip', 'dip'].every((j) => Math.abs(a[j] - b[j]) <= tol); }
+
+async function run() {
+  const { srv, url } = await startServer();
+  const browser = await launch();
+  try {
+    const page = await browser.newPage({ viewport: { width: 1400, height: 850 } });
+    const errors = [];
+    page.on('pageerror', (e) => errors.push(e.message));
+    await page.goto(url);
+    await page.waitForFunction(() => window.fcReady === true, null, { timeout: 20000 });
+    check((await page.textContent('#status')).startsWith('converged'), 'the first solve converges');
+
+    if (bench) {
+      await setTendon(page, 'FDP', 'weight', 5);
+      const times = [];
+      for (let i = 0; i < 60; i++) {
+        const before = await page.evaluate(() => window.fcTimings.solve.length);
+        await page.evaluate((v) => { const s = document.getElementById('slide_FDP'); s.value = v; s.dispatchEvent(new Event('input')); }, 5 + (i % 20));
+        await page.waitForFunction((n) => window.fcTimings.solve.length > n, before);
+        times.push(await page.evaluate(() => window.fcTimings.solve[window.fcTimings.solve.length - 1]));
+      }
+      times.sort((x, y) => x - y);
+      const med = (a) => { const b = [...a].sort((x, y) => x - y); return b[b.length >> 1]; };
+      const tm = await page.evaluate(() => window.fcTimings);
+      console.log(`explore: of which the request (solve + JSON + fetch) ${med(tm.fetch.slice(-60)).toFixed(2)} ms, building and drawing the scene ${med(tm.draw.slice(-60)).toFixed(2)} ms (median; Chromium's software WebGL)`);
+      console.log(`bench: explore_solve_roundtrip_ms ${times[times.length >> 1].toFixed(2)} (median of 60 slider events; p90 ${times[Math.floor(0.9 * times.length)].toFixed(2)}; target < 16)`);
+      await page.check('#show_compliant');
+      await page.check('#show_static');
+      const ft = [];
+      for (let i = 0; i < 20; i++) {
+        const before = await page.evaluate(() => window.fcTimings.forces.length);
+        await page.evaluate((v) => { const s = document.getElementById('slide_FDP'); s.value = v; s.dispatchEvent(new Event('input')); }, 6 + i);
+        await page.waitForFunction((n) => window.fcTimings.forces.length > n, before, { timeout: 20000 });
+        ft.push(await page.evaluate(() => window.fcTimings.forces[window.fcTimings.forces.length - 1]));
+      }
+      ft.sort((x, y) => x - y);
+      console.log(`bench: explore_forces_ms ${ft[ft.length >> 1].toFixed(2)} (median of 20: solve then both force sets drawn; target < 100)`);
+      return;
+    }
+
+    // FDP as a 10 N weight: the angles shown are the command line's
+    await setTendon(page, 'FDP', 'weight', 10);
+    const shown = await angles(page);
+    const ref = cli('solve', '--from', 'flexed', 'FDP=weight:10', '--json').q_deg;
+    check(within(shown, ref, 0.01), 'FDP weight 10 N: the angles equal fingercap solve --json within 0.01 deg', JSON.stringify({ shown, ref }));
+    // and the command box's command gives those angles too
+    const cmd = (await page.inputValue('#cmdline')).trim();
+    check(cmd.startsWith('fingercap solve') && cmd.includes('FDP=weight:10'), 'the command box shows the solve', cmd);
+    const words = cmd.split(/\s+/).slice(1);
+    check(within(shown, cli(...words).q_deg, 0.01), 'the command box\'s command reproduces the angles');
+
+    // a slider dragged through several values: the page follows and ends where the last value is
+    for (const v of [12, 18, 25, 31, 40, 55, 20]) await page.evaluate((x) => { const s = document.getElementById('slide_FDP'); s.value = x; s.dispatchEvent(new Event('input')); }, v);
+    await idle(page);
+    const after = await angles(page);
+    const ref20 = cli('solve', '--from', 'flexed', 'FDP=weight:20', '--json').q_deg;
+    check(within(after, ref20, 0.01), 'after a drag through 12..55 N the page shows the last value (20 N)', JSON.stringify({ after, ref20 }));
+
+    // the force set at the current posture: its volume is the command line's
+    await page.check('#show_compliant');
+    await page.waitForFunction(() => /volume/.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });
+    const info = await page.textContent('#forces_info');
+    const vol = Number(info.match(/compliant: volume ([0-9.e+]+)/)[1]);
+    const post = ['ab', 'mcp', 'pip', 'dip'].map((j) => after[j].toFixed(4)).join(',');
+    const fref = cli('forces', '--posture', post, '--contact', 'pin', '--samples', '1', '--json').compliant.volume_N3;
+    check(Math.abs(vol - fref) <= 2e-3 * fref, 'the compliant force set\'s volume is fingercap forces\' (4 digits)', `${vol} vs ${fref}`);
+    await page.check('#show_static');
+    await page.waitForFunction(() => /static: volume/.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });
+    check(true, 'the static force set is drawn');
+    await page.check('#show_reach');
+    await page.waitForFunction(() => !document.getElementById('reach').hidden, null, { timeout: 20000 });
+
+    // another model and contact
+    await page.selectOption('#model', 'brook');
+    await idle(page);
+    await page.selectOption('#contact', 'weld');
+    await idle(page);
+    check((await page.textContent('#status')).startsWith('converged'), 'brook, welded: converged', await page.textContent('#status'));
+    const bc = (await page.inputValue('#cmdline')).trim();
+    check(bc.includes('--model brook') && bc.includes('--contact weld'), 'the command box follows the model and contact', bc);
+    check(within(await angles(page), cli(...bc.split(/\s+/).slice(1)).q_deg, 0.01), 'brook, welded: the angles are the command line\'s');
+    await page.screenshot({ path: path.join(out, 'explore.png') });
+    check(existsSync(path.join(out, 'explore.png')) && statSync(path.join(out, 'explore.png')).size > 10000, 'a screenshot is saved', path.join(out, 'explore.png'));
+    // a value the server refuses (a pull beyond 100 mm): the error shows, the last state stays drawn
+    await page.selectOption('#kind_FDS', 'pull');
+    await page.fill('#val_FDS', '150');
+    await page.dispatchEvent('#val_FDS', 'change');
+    await idle(page);
+    check(/error|stale/.test(await page.textContent('#status')), 'a bad value: the status says so, the last state stays drawn', await page.textContent('#status'));
+    check(errors.length === 0, 'no script error in the page', errors.join('; '));
+  } finally {
+    await browser.close();
+  }
+
+  // ---------------------------------------------------------------- the API from a script
+  const get = async (p) => { const r = await fetch(url + p.replace(/^\//, '')); let body = null; try { body = await r.json(); } catch (e) { /* not JSON */ } return { status: r.status, body }; };
+  let r = await get('/api/solve?FDP=weight:abc');
+  check(r.status === 400 && /expected weight:N/.test(r.body.error), 'a bad spec: 400 with the message', JSON.stringify(r));
+  r = await get('/api/solve?SPAM=1');
+  check(r.status === 400 && /unknown argument/.test(r.body.error), 'an unknown argument: 400');
+  r = await get('/api/solve?model=../../../etc/passwd');
+  check(r.status === 400 && /no path/.test(r.body.error), 'a model path outside the folder: refused');
+  r = await get('/api/solve?model=edc_eip&EDC=weight:5');
+  check(r.status === 200 && r.body.converged === true, 'a model of the models folder by name');
+  for (const p of ['/vendor/addons/../../../../etc/passwd', '/vendor/addons/%2e%2e/%2e%2e/package.json', '/..%2f..%2fetc/passwd', '/web/index.html', '/api/nothing'])
+    check((await get(p)).status === 404, 'refused: ' + p);
+  r = await get('/api/solve?from=' + 'x'.repeat(100000));
+  check(r.status >= 400 && r.status < 500, 'an oversized request: refused', String(r.status));
+  check((await get('/api/solve?FDP=weight:3')).status === 200, 'the server keeps serving after bad requests');
+  const post = await fetch(url + 'api/solve', { method: 'POST', body: 'x' });
+  check(post.status === 405, 'POST: 405');
+  // several clients at once: each answer is its own request's
+  const loads = [2, 4, 6, 8, 10, 12, 14, 16];
+  const par = await Promise.all(loads.map((w) => get(`/api/solve?from=flexed&contact=pin&FDP=weight:${w}`)));
+  const seq = [];
+  for (const w of loads) seq.push(await get(`/api/solve?from=flexed&contact=pin&FDP=weight:${w}`));
+  check(par.every((x, i) => JSON.stringify(x.body.q_deg) === JSON.stringify(seq[i].body.q_deg) && x.body.tension_N.P === loads[i]), 'concurrent requests are independent');
+  // Ctrl-C stops the server cleanly
+  const stopped = new Promise((res) => srv.on('exit', (code, sig) => res({ code, sig })));
+  srv.kill('SIGINT');
+  const st = await stopped;
+  check(st.code === 0, 'Ctrl-C stops the server (exit 0)', JSON.stringify(st));
+}
+
+run().then(() => {
+  if (!bench) console.log(`explore: ${passed} passed, ${failed} failed`);
+  process.exit(failed ? 1 : 0);
+}).catch((e) => { console.error('explore: ' + (e.stack || e.message)); process.exit(1); });
