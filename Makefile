@@ -10,7 +10,7 @@
 #   make validate  the validation experiments and their report (outputs/validation/report.md)
 
 DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libglpk-dev libcgal-dev libgmp-dev \
-               libmpfr-dev libplplot-dev libpng-dev libnlopt-dev libmicrohttpd-dev chromium
+               libmpfr-dev libplplot-dev libpng-dev libnlopt-dev libmicrohttpd-dev chromium python3-numpy python3-pytest python3-matplotlib
 # the fuzzers (make fuzz) and the sanitizers' leak checker (make check SANITIZE=1)
 TOOL_PKGS   := afl++ clang libclang-rt-14-dev
 
@@ -32,8 +32,8 @@ CXXFLAGS ?= -O2 -g
 OPENMP  ?= -fopenmp
 COMMON  := -Wall -Wextra -Isrc -Ianalysis $(OPENMP)
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
-           -DFC_POSTURE_DIR='"$(CURDIR)/postures"' -DFC_MODEL_DIR='"$(CURDIR)/analysis/models"' -DFC_WEB_DIR='"$(CURDIR)/web"'
-CXXFLAGS += -std=c++17 $(COMMON) -DCGAL_DISABLE_ROUNDING_MATH_CHECK
+           -fPIC
+CXXFLAGS += -std=c++17 $(COMMON) -fPIC -DCGAL_DISABLE_ROUNDING_MATH_CHECK
 PKGS    := gsl inih plplot libpng nlopt libmicrohttpd
 LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt -lmicrohttpd) -lglpk -lgmp -lmpfr -lm -lpthread
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
@@ -46,9 +46,13 @@ TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
 HDRS    := $(wildcard src/*.h) $(wildcard analysis/*.h) tests/fc_test.h
 
-.PHONY: all deps tool-deps install-pkgs check check-outputs bench run validate calibrate clean sweep fuzz
+.PHONY: all lib install uninstall check-install python-check deps tool-deps install-pkgs check check-outputs bench run validate calibrate clean sweep fuzz
 
-all: $(B)fingercap
+all: $(B)fingercap $(B)src/libfingercap.so
+
+VERSION := $(shell sed -n 's/^\#define FC_VERSION "\(.*\)"/\1/p' src/fc_model.h)
+SOVER   := 0
+lib: $(B)src/libfingercap.so
 
 deps:
 	@$(MAKE) --no-print-directory install-pkgs PKGLIST="$(DEBIAN_PKGS)"
@@ -87,6 +91,14 @@ $(B)tests/%.o: tests/%.c $(HDRS)
 $(B)src/libfingercap.a: $(LIB_OBJ)
 	ar rcs $@ $^
 
+# the shared library: only fingercap.h's functions exported, soname libfingercap.so.0
+$(B)src/libfingercap.so.$(VERSION): $(LIB_OBJ) src/fingercap.map
+	$(LINK) -shared -Wl,-soname,libfingercap.so.$(SOVER) -Wl,--version-script=src/fingercap.map $(LDFLAGS) -o $@ $(LIB_OBJ) $(LDLIBS)
+
+$(B)src/libfingercap.so: $(B)src/libfingercap.so.$(VERSION)
+	ln -sf libfingercap.so.$(VERSION) $(B)src/libfingercap.so.$(SOVER)
+	ln -sf libfingercap.so.$(SOVER) $@
+
 $(B)fingercap: $(B)src/main.o $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
@@ -102,6 +114,44 @@ $(B)tests/sweep: $(B)tests/sweep.o $(B)src/libfingercap.a
 $(B)tests/fuzz/fuzz: $(B)tests/fuzz/fuzz.o $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
+# make install PREFIX=/usr/local DESTDIR=: the program, the shared library (with its soname links),
+# fingercap.h, fingercap.pc, the man page, and the data the program finds at run time relative to
+# PREFIX (PREFIX/share/fingercap: postures, the shipped parameter sets, the explorer's page with its
+# three.js). make uninstall removes exactly those.
+PREFIX ?= /usr/local
+SHARE  := $(DESTDIR)$(PREFIX)/share/fingercap
+THREE_FILES := build/three.module.js examples/jsm/controls/OrbitControls.js examples/jsm/geometries/ConvexGeometry.js \
+               examples/jsm/math/ConvexHull.js LICENSE package.json
+install: fingercap src/libfingercap.so
+	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/share/man/man1 \
+	  $(SHARE)/postures $(SHARE)/models $(SHARE)/web
+	install -m 755 fingercap $(DESTDIR)$(PREFIX)/bin/fingercap
+	install -m 644 src/libfingercap.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/
+	ln -sf libfingercap.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libfingercap.so.$(SOVER)
+	ln -sf libfingercap.so.$(SOVER) $(DESTDIR)$(PREFIX)/lib/libfingercap.so
+	install -m 644 src/fingercap.h $(DESTDIR)$(PREFIX)/include/fingercap.h
+	sed -e 's|@PREFIX@|$(PREFIX)|' -e 's|@VERSION@|$(VERSION)|' src/fingercap.pc.in > $(DESTDIR)$(PREFIX)/lib/pkgconfig/fingercap.pc
+	install -m 644 docs/fingercap.1 $(DESTDIR)$(PREFIX)/share/man/man1/fingercap.1
+	install -m 644 postures/*.ini $(SHARE)/postures/
+	cp -R analysis/models/. $(SHARE)/models/
+	install -m 644 web/index.html web/explore.js web/style.css web/THIRD_PARTY.md $(SHARE)/web/
+	@for f in $(THREE_FILES); do install -D -m 644 web/node_modules/three/$$f $(SHARE)/web/node_modules/three/$$f || exit 1; done
+
+uninstall:
+	rm -f $(DESTDIR)$(PREFIX)/bin/fingercap $(DESTDIR)$(PREFIX)/lib/libfingercap.so $(DESTDIR)$(PREFIX)/lib/libfingercap.so.$(SOVER) \
+	  $(DESTDIR)$(PREFIX)/lib/libfingercap.so.$(VERSION) $(DESTDIR)$(PREFIX)/include/fingercap.h \
+	  $(DESTDIR)$(PREFIX)/lib/pkgconfig/fingercap.pc $(DESTDIR)$(PREFIX)/share/man/man1/fingercap.1
+	rm -rf $(SHARE)
+
+# a staged install (DESTDIR), the example program built against it with pkg-config and run, the
+# installed program run from there (its data found relative to its prefix), then uninstalled
+check-install:
+	@tests/install_test.sh
+
+# the Python package over the shared library: pytest compares every call with the command line
+python-check: src/libfingercap.so fingercap
+	@cd python && FINGERCAP=$(CURDIR)/fingercap FINGERCAP_LIB=$(CURDIR)/src/libfingercap.so /usr/bin/python3 -m pytest -q tests
+
 # check and run install what is missing first, then build in a fresh make (so that pkg-config
 # sees the packages just installed). SANITIZE=1: the same suite on the sanitized build (every
 # fingercap the tests start is the sanitized one too); a sanitizer report fails the test. The
@@ -113,6 +163,7 @@ check:
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(CURDIR)/$(B)tests/run_tests
 	@ASAN_OPTIONS=detect_leaks=1 node tests/browser/explore.mjs --fingercap $(CURDIR)/$(B)fingercap
+	@if [ "$(SANITIZE)" != 1 ]; then $(MAKE) --no-print-directory src/libfingercap.so && tests/install_test.sh && $(MAKE) --no-print-directory python-check; fi
 
 # the main job, then a scan of everything it wrote: no table, report or JSON file holds a
 # non-finite number (tests/scan_outputs.sh)

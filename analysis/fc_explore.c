@@ -8,6 +8,8 @@
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+
+#include "fc_paths.h"
 #include <sys/stat.h>
 
 #include "fc_dyn.h"
@@ -20,16 +22,13 @@
 #include "fc_render.h"
 #include "fc_solve_io.h"
 
-#ifndef FC_WEB_DIR
-#define FC_WEB_DIR "web"
-#endif
 
 static const double DEG = M_PI / 180.0;
 static const char *const BUILTIN[] = {"human", "brook", "vc1998", "act"};
 
 const char *fc_web_dir(void) {
   const char *e = getenv("FINGERCAP_WEB");
-  return e && *e ? e : FC_WEB_DIR;
+  return e && *e ? e : fc_data_dir("web");
 }
 
 /* ---------------------------------------------------------------- models */
@@ -93,15 +92,17 @@ static const fc_model *get_model(fc_explore *x, const char *name, char *err, siz
 int fc_explore_init(fc_explore *x, const char *web_dir, const char *models_dir, const char *default_model, char *err, size_t errsz) {
   memset(x, 0, sizeof *x);
   pthread_mutex_init(&x->lock, NULL);
-  snprintf(x->web_dir, sizeof x->web_dir, "%s", web_dir);
+  snprintf(x->web_dir, sizeof x->web_dir, "%s", web_dir ? web_dir : "");
   snprintf(x->models_dir, sizeof x->models_dir, "%s", models_dir);
   snprintf(x->default_model, sizeof x->default_model, "%s", default_model);
-  char p[1200];
-  snprintf(p, sizeof p, "%s/index.html", web_dir);
-  struct stat st;
-  if (stat(p, &st)) { snprintf(err, errsz, "%s: the explorer's page is missing (FINGERCAP_WEB names its folder)", p); return -1; }
-  snprintf(p, sizeof p, "%s/node_modules/three/build/three.module.js", web_dir);
-  if (stat(p, &st)) { snprintf(err, errsz, "%s: three.js is not installed (make deps installs it)", p); return -1; }
+  if (web_dir) { /* the page (NULL: the API only, as the library serves it) */
+    char p[1200];
+    snprintf(p, sizeof p, "%s/index.html", web_dir);
+    struct stat st;
+    if (stat(p, &st)) { snprintf(err, errsz, "%s: the explorer's page is missing (FINGERCAP_WEB names its folder)", p); return -1; }
+    snprintf(p, sizeof p, "%s/node_modules/three/build/three.module.js", web_dir);
+    if (stat(p, &st)) { snprintf(err, errsz, "%s: three.js is not installed (make deps installs it)", p); return -1; }
+  }
   char msg[1200];
   if (!get_model(x, default_model, msg, sizeof msg)) { snprintf(err, errsz, "%s", msg); return -1; }
   return 0;
@@ -496,6 +497,7 @@ void fc_explore_handle(void *cls, const char *method, const char *path, int narg
     }
     return;
   }
+  if (!x->web_dir[0]) { fc_http_error(out, 404, "not found (no page: the API only)"); return; }
   static const char *const page[] = {"/index.html", "/explore.js", "/style.css"};
   char p[1400];
   if (!strcmp(path, "/")) path = "/index.html";

@@ -38,7 +38,8 @@ typedef struct {
   fc_model *m[FC_EXPLORE_MAXMODELS];
 } fc_explore;
 
-/* 0, or -1 with a message (the default model does not open, the page's files are missing) */
+/* 0, or -1 with a message (the default model does not open, the page's files are missing);
+   web_dir NULL serves the API only */
 int fc_explore_init(fc_explore *x, const char *web_dir, const char *models_dir, const char *default_model, char *err, size_t errsz);
 void fc_explore_free(fc_explore *x);
 

@@ -10,11 +10,10 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fc_paths.h"
+
 #include "fc_ini.h"
 
-#ifndef FC_MODEL_DIR
-#define FC_MODEL_DIR "analysis/models"
-#endif
 
 static const double DEG = M_PI / 180.0;
 
@@ -287,7 +286,7 @@ out:
 
 const char *fc_model_dir(void) {
   const char *e = getenv("FINGERCAP_MODELS");
-  return e && *e ? e : FC_MODEL_DIR;
+  return e && *e ? e : fc_data_dir("models");
 }
 
 int fc_model_open(fc_model *m, const char *name_or_path, char *err, size_t errsz) {

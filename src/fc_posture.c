@@ -9,19 +9,18 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fc_paths.h"
+
 #include <unistd.h>
 
 #include "fc_ini.h"
 
-#ifndef FC_POSTURE_DIR
-#define FC_POSTURE_DIR "postures"
-#endif
 
 static const double DEG = M_PI / 180.0;
 
 const char *fc_posture_dir(void) {
   const char *e = getenv("FINGERCAP_POSTURES");
-  return e && *e ? e : FC_POSTURE_DIR;
+  return e && *e ? e : fc_data_dir("postures");
 }
 
 typedef struct {

@@ -1,0 +1,240 @@
+"""fingercap: the tendon model of the index finger from Python.
+
+A thin layer over libfingercap (the shared library; its C interface is fingercap.h) through
+ctypes: every call is the library's, the numbers are the command line's, and results come back as
+numpy arrays.
+
+    import fingercap
+    m = fingercap.Model.builtin("human")
+    s = m.solve(FDP="weight:10", start="flexed")       # the free finger
+    s.angles_deg, s.tensions, s.slack_mm, s.moment_arms_mm
+    w = m.solve(FDP="weight:20", start="flexed", contact="pin")
+    w.tip_force_N                                       # tared, base frame
+    f = m.forces("flexed", contact="pin")
+    f.compliant.vertices_N, f.compliant.volume_N3, f.static.max_strict_N["palmar"]
+    r = m.reach(samples=1000)                           # the reachable (PIP, DIP) region
+
+Errors of the library (a bad argument, a solve that does not converge) are raised as
+fingercap.Error with the library's message. The library is found from $FINGERCAP_LIB, beside this
+package in a source tree (src/libfingercap.so), or where the system keeps libraries. ctypes drops
+the GIL for the duration of every library call, so long calls (force sets, reachable regions) run
+in parallel from several Python threads.
+"""
+import ctypes
+import ctypes.util
+import json
+import os
+import threading
+
+import numpy as np
+
+__all__ = ["Error", "NotConverged", "Model", "version"]
+
+JOINTS = ("ab", "mcp", "pip", "dip")
+
+
+class Error(Exception):
+    """A call the library refused, with its message."""
+
+
+class NotConverged(Error):
+    """A computation that did not converge (no result is reported)."""
+
+
+def _find_library():
+    env = os.environ.get("FINGERCAP_LIB")
+    if env:
+        return env
+    here = os.path.dirname(os.path.abspath(__file__))
+    for p in (os.path.join(here, "..", "..", "src", "libfingercap.so"), os.path.join(here, "libfingercap.so")):
+        if os.path.exists(p):
+            return p
+    found = ctypes.util.find_library("fingercap")
+    if not found:
+        raise ImportError("libfingercap not found: set FINGERCAP_LIB, build it (make src/libfingercap.so) or install it (make install)")
+    return found
+
+
+_lib = ctypes.CDLL(_find_library())
+_lib.fingercap_version.restype = ctypes.c_char_p
+_lib.fingercap_strerror.restype = ctypes.c_char_p
+_lib.fingercap_strerror.argtypes = [ctypes.c_int]
+_lib.fingercap_open.restype = ctypes.c_void_p
+_lib.fingercap_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_ulong]
+_lib.fingercap_close.argtypes = [ctypes.c_void_p]
+_lib.fingercap_free.argtypes = [ctypes.c_void_p]
+_lib.fingercap_call.restype = ctypes.c_int
+_lib.fingercap_call.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.POINTER(ctypes.c_char_p),
+                                ctypes.POINTER(ctypes.c_char_p), ctypes.POINTER(ctypes.c_void_p)]
+
+
+def version():
+    """The library's version, "0.1.0"."""
+    return _lib.fingercap_version().decode()
+
+
+class _Context:
+    """One library context for the whole process (the library is thread-safe)."""
+    _ctx = None
+    _lock = threading.Lock()
+
+    @classmethod
+    def get(cls):
+        with cls._lock:
+            if cls._ctx is None:
+                err = ctypes.create_string_buffer(1024)
+                c = _lib.fingercap_open(b"human", None, err, len(err))
+                if not c:
+                    raise Error(err.value.decode())
+                cls._ctx = c
+            return cls._ctx
+
+
+def _call(call, **args):
+    keys = [k.encode() for k in args]
+    vals = [str(v).encode() for v in args.values()]
+    K = (ctypes.c_char_p * max(1, len(keys)))(*keys)
+    V = (ctypes.c_char_p * max(1, len(vals)))(*vals)
+    out = ctypes.c_void_p()
+    rc = _lib.fingercap_call(_Context.get(), call.encode(), len(keys), K, V, ctypes.byref(out))
+    text = ctypes.string_at(out.value).decode() if out.value else "{}"
+    _lib.fingercap_free(out)
+    doc = json.loads(text)
+    if rc == 3:
+        raise NotConverged(doc.get("error") or "{} did not converge: {}".format(call, doc.get("status", "")))
+    if rc != 0:
+        raise Error(doc.get("error") or _lib.fingercap_strerror(rc).decode())
+    return doc
+
+
+def _posture(p):
+    """a posture name, or four angles in degrees"""
+    if isinstance(p, str):
+        return p
+    a = np.asarray(p, dtype=float).ravel()
+    if a.size != 4:
+        raise ValueError("a posture is a name or four angles ab, mcp, pip, dip in degrees")
+    return ",".join("%.10g" % x for x in a)
+
+
+class State:
+    """A steady state: what `fingercap solve --json` prints, as arrays.
+
+    angles_deg (4: ab, mcp, pip, dip), elements (names), tensions (N), slack_mm, moment_arms_mm
+    (elements x 4, 0 where an element does not cross a joint), excursions_mm (per tendon),
+    tip_mm, tip_force_N (tared, base frame; None without contact), reactions_Nmm, and raw (the
+    whole JSON document)."""
+
+    def __init__(self, doc):
+        self.raw = doc
+        self.angles_deg = np.array([doc["q_deg"][j] for j in JOINTS])
+        self.elements = list(doc["tension_N"].keys())
+        self.tensions = np.array([doc["tension_N"][e] for e in self.elements])
+        self.slack_mm = np.array([doc["slack_mm"][e] for e in self.elements])
+        self.moment_arms_mm = np.array([[doc["moment_arm_mm"][e].get(j, 0.0) for j in JOINTS] for e in self.elements])
+        self.tendons = list(doc["excursion_mm"].keys())
+        self.excursions_mm = np.array([doc["excursion_mm"][t] for t in self.tendons])
+        self.tip_mm = np.array(doc["tip_mm"])
+        tf = doc.get("tip_force_N")
+        self.tip_force_N = np.array(tf["base"]) if tf else None
+        self.tip_force_distal_N = np.array(tf["distal"]) if tf else None
+        self.reactions_Nmm = np.array([doc["reaction_Nmm"][j] for j in JOINTS])
+        self.proximal_slip_N = doc["proximal_slip_N"]
+        self.terminal_slip_N = doc["terminal_slip_N"]
+        self.iterations = doc["iterations"]
+        self.command = doc["command"]
+
+    def tension(self, element):
+        return float(self.tensions[self.elements.index(element)])
+
+
+class ForceSet:
+    """One feasible fingertip force set: vertices_N (n x 3, base frame), volume_N3, max_strict_N
+    (the largest force strictly along each distal direction, None where there is none) and
+    support_N (along the base axes)."""
+
+    def __init__(self, doc):
+        self.raw = doc
+        self.vertices_N = np.array(doc["vertices_N"], dtype=float).reshape(-1, 3)
+        self.volume_N3 = doc["volume_N3"]
+        self.max_strict_N = {k: (v["force"] if v else None) for k, v in doc["max_strict_N"].items()}
+        self.support_N = dict(doc["support_N"])
+
+
+class Forces:
+    """The force sets at a posture: compliant and static (None where the static set does not
+    exist: a straight finger), as `fingercap forces --json` prints them (the tangent sets)."""
+
+    def __init__(self, doc):
+        self.raw = doc
+        self.posture_deg = np.array([doc["posture_deg"][j] for j in JOINTS])
+        self.compliant = ForceSet(doc["compliant"])
+        self.static = ForceSet(doc["static"]) if doc.get("static") else None
+        self.command = doc["command"]
+
+
+class Reach:
+    """The reachable (PIP, DIP) region of the free finger: points_deg (n x 2), hull_deg, area_deg2."""
+
+    def __init__(self, doc):
+        self.raw = doc
+        self.points_deg = np.array(doc["pip_dip_deg"], dtype=float).reshape(-1, 2)
+        self.hull_deg = np.array(doc["hull_deg"], dtype=float).reshape(-1, 2)
+        self.area_deg2 = doc["area_deg2"]
+        self.samples = doc["samples"]
+
+
+class Model:
+    """A parameter set: a built-in one (human, brook, vc1998, act) or a shipped one by name
+    (edc_eip, act-fit, ...)."""
+
+    def __init__(self, name):
+        self.name = name
+        info = [m for m in _call("models")["models"] if m["name"] == name]
+        if not info:
+            raise Error("model '%s': not a built-in set nor a shipped one" % name)
+        self.info = info[0]
+        self.tendons = [t["name"] for t in self.info["tendons"]]
+        self.max_force_N = np.array([t["max_force_N"] for t in self.info["tendons"]])
+        self.checksum = self.info["checksum"]
+
+    @classmethod
+    def builtin(cls, name="human"):
+        return cls(name)
+
+    @classmethod
+    def load(cls, name):
+        """a parameter set shipped with fingercap (its models folder), by name"""
+        return cls(name)
+
+    def params(self):
+        """the model's tendons, their maximal forces, the ranges and rest angles (degrees)"""
+        return dict(self.info)
+
+    def solve(self, start=None, lock=False, contact=None, friction=False, **tendons):
+        """the steady state: TENDON=SPEC for each tendon given ("pull:5", "weight:10", "soft",
+        "hard", "free"); start a posture name or four angles; contact None, "pin", "weld" or
+        "plane:NX,NY,NZ"; lock holds the posture at start"""
+        args = {"model": self.name}
+        if start is not None:
+            args["from"] = _posture(start)
+        if lock:
+            args["lock"] = 1
+        if contact:
+            args["contact"] = contact
+        if friction:
+            args["friction"] = 1
+        for t, spec in tendons.items():
+            args[t] = spec
+        doc = _call("solve", **args)
+        if not doc.get("converged", False):
+            raise NotConverged("solve did not converge (%s, residual %g): no result is reported" % (doc.get("status"), doc.get("residual", float("nan"))))
+        return State(doc)
+
+    def forces(self, posture, contact="pin", which="both"):
+        """the feasible fingertip force sets at a posture (a name or four angles)"""
+        return Forces(_call("forces", model=self.name, posture=_posture(posture), contact=contact, set=which))
+
+    def reach(self, samples=1000):
+        """the reachable (PIP, DIP) region of the free finger from Sobol tension samples"""
+        return Reach(_call("reach", model=self.name, samples=int(samples)))

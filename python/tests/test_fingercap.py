@@ -1,0 +1,123 @@
+"""The Python package against the command line: every call's numbers equal what `fingercap ...
+--json` prints for the same inputs."""
+import json
+import os
+import subprocess
+import threading
+
+import numpy as np
+import pytest
+
+import sys
+sys.path.insert(0, os.path.join(os.path.dirname(__file__), ".."))
+import fingercap  # noqa: E402
+
+EXE = os.environ.get("FINGERCAP", os.path.join(os.path.dirname(__file__), "..", "..", "fingercap"))
+
+
+def cli(*args):
+    return json.loads(subprocess.run([EXE, *args], check=True, capture_output=True, text=True).stdout)
+
+
+def test_version():
+    assert fingercap.version() == cli("solve", "--json")["fingercap"]
+
+
+@pytest.mark.parametrize("model,start,contact,specs", [
+    ("human", "flexed", None, {"FDP": "weight:10"}),
+    ("human", "flexed", "pin", {"FDP": "weight:20", "DI": "weight:5"}),
+    ("brook", "0,45,45,10", "weld", {"ED": "pull:2", "FDS": "weight:8"}),
+    ("vc1998", None, None, {"DI": "weight:10", "ED": "weight:6"}),
+])
+def test_solve_equals_cli(model, start, contact, specs):
+    m = fingercap.Model.builtin(model)
+    s = m.solve(start=start, contact=contact, **specs)
+    args = ["solve", "--model", model, "--json"] + (["--from", start] if start else []) + (["--contact", contact] if contact else [])
+    args += ["%s=%s" % kv for kv in specs.items()]
+    ref = cli(*args)
+    np.testing.assert_allclose(s.angles_deg, [ref["q_deg"][j] for j in fingercap.JOINTS], atol=1e-9)
+    np.testing.assert_allclose(s.tensions, [ref["tension_N"][e] for e in s.elements], atol=1e-9)
+    np.testing.assert_allclose(s.slack_mm, [ref["slack_mm"][e] for e in s.elements], atol=1e-9)
+    assert s.moment_arms_mm.shape == (len(s.elements), 4)
+    assert s.moment_arms_mm[s.elements.index("P"), 1] == pytest.approx(ref["moment_arm_mm"]["P"]["mcp"])
+    if contact:
+        np.testing.assert_allclose(s.tip_force_N, ref["tip_force_N"]["base"], atol=1e-9)
+    else:
+        assert s.tip_force_N is None
+    # and the command it reports is that solve
+    assert s.command.startswith("fingercap solve")
+
+
+def test_locked_reactions_balance():
+    m = fingercap.Model.builtin("human")
+    s = m.solve(start="flexed", lock=True, ED="weight:10", DI="weight:5")
+    ref = cli("solve", "--lock", "flexed", "ED=weight:10", "DI=weight:5", "--json")
+    np.testing.assert_allclose(s.reactions_Nmm, [ref["reaction_Nmm"][j] for j in fingercap.JOINTS], atol=1e-9)
+    np.testing.assert_allclose(s.angles_deg, [0, 45, 45, 10], atol=1e-12)
+
+
+def test_forces_equal_cli():
+    m = fingercap.Model.builtin("human")
+    f = m.forces("flexed", contact="pin")
+    ref = cli("forces", "--posture", "flexed", "--contact", "pin", "--samples", "1", "--json")
+    assert f.compliant.volume_N3 == pytest.approx(ref["compliant"]["volume_N3"], rel=1e-9)
+    assert f.compliant.max_strict_N["palmar"] == pytest.approx(ref["compliant"]["max_strict_N"]["palmar"]["force"], rel=1e-9)
+    assert f.compliant.vertices_N.shape[1] == 3 and len(f.compliant.vertices_N) >= 8
+    # every vertex of the compliant set is inside its own support bounds
+    assert f.compliant.vertices_N[:, 0].max() <= f.compliant.support_N["+x"] + 1e-9
+    assert f.static is not None and f.static.volume_N3 > 0
+
+
+def test_example_plots(tmp_path):
+    out = tmp_path / "force_set.png"
+    ex = os.path.join(os.path.dirname(__file__), "..", "examples", "plot_force_set.py")
+    subprocess.run([sys.executable, ex, str(out)], check=True, capture_output=True)
+    assert out.stat().st_size > 10000
+
+
+def test_reach():
+    r = fingercap.Model.builtin("human").reach(samples=500)
+    assert r.points_deg.shape[1] == 2 and len(r.points_deg) > 400
+    assert r.area_deg2 > 1000
+    # the hull holds every point (PIP within the range of motion)
+    assert r.points_deg[:, 0].min() >= -1e-9 and r.points_deg[:, 0].max() <= 110 + 1e-9
+
+
+def test_params_and_shipped_models():
+    m = fingercap.Model.load("edc_eip")
+    ref = cli("solve", "--model", "edc_eip", "--json", "EDC=weight:5")
+    assert m.tendons == list(ref["excursion_mm"].keys()) and "EIP" in m.tendons and len(m.tendons) == 7
+    s = m.solve(EDC="weight:5", EIP="weight:4")
+    assert np.isclose(s.tensions, 5).any() and np.isclose(s.tensions, 4).any()  # the two inputs' elements
+    p = fingercap.Model.builtin("human").params()
+    assert p["range_deg"]["pip"] == [0, 110]
+
+
+def test_errors_are_raised_with_the_message():
+    m = fingercap.Model.builtin("human")
+    with pytest.raises(fingercap.Error, match="expected weight:N"):
+        m.solve(FDP="weight:abc")
+    with pytest.raises(fingercap.Error, match="unknown tendon|unknown argument"):
+        m.solve(FPL="pull:1")
+    with pytest.raises(fingercap.Error, match="outside"):
+        m.forces("0,45,45,300")
+    with pytest.raises(fingercap.Error):
+        fingercap.Model.load("../etc/passwd")
+
+
+def test_threads_in_parallel_give_the_same_answers():
+    m = fingercap.Model.builtin("human")
+    loads = [2, 4, 6, 8, 10, 12]
+    seq = [m.solve(start="flexed", contact="pin", FDP="weight:%d" % w).angles_deg for w in loads]
+    par = [None] * len(loads)
+
+    def work(i):
+        par[i] = m.solve(start="flexed", contact="pin", FDP="weight:%d" % loads[i]).angles_deg
+
+    ts = [threading.Thread(target=work, args=(i,)) for i in range(len(loads))]
+    for t in ts:
+        t.start()
+    for t in ts:
+        t.join()
+    for a, b in zip(seq, par):
+        np.testing.assert_array_equal(a, b)

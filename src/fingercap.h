@@ -1,0 +1,66 @@
+/* fingercap.h: the public C interface of libfingercap (link with `pkg-config --cflags --libs
+ * fingercap`).
+ *
+ * The interface is the calls of `fingercap explore`'s JSON API, made in-process: a call names what
+ * to compute and gives its arguments as key/value strings (the query of the HTTP API), and gets
+ * back the same JSON document the server sends. Every result a user of the command line knows is
+ * there, with the same field names as `fingercap solve --json` and `fingercap forces --json`:
+ *
+ *   "solve"    model, from, lock, contact, friction, kenv, TENDON=SPEC...  the steady state
+ *   "forces"   model, posture, contact, set                                 the force sets
+ *   "reach"    model, samples                                               the (PIP, DIP) region
+ *   "models"                                                                the parameter sets
+ *   "postures"                                                              the named postures
+ *
+ * (docs/model.md describes the model; README.md, section explore, every argument.)
+ *
+ * Ownership: a context is made by fingercap_open and freed by fingercap_close; a result string is
+ * the caller's, freed with fingercap_free. Thread safety: one context may serve calls from several
+ * threads at once (each call works on its own state; parameter sets are read once, under a lock,
+ * and shared read-only). The library installs no signal handler, prints nothing and never exits.
+ */
+#ifndef FINGERCAP_H
+#define FINGERCAP_H
+
+#ifdef __cplusplus
+extern "C" {
+#endif
+
+#define FINGERCAP_VERSION_MAJOR 0
+#define FINGERCAP_VERSION_MINOR 1
+#define FINGERCAP_VERSION_PATCH 0
+
+/* return codes */
+enum {
+  FINGERCAP_OK = 0,
+  FINGERCAP_EBADINPUT = 2,   /* an argument the model cannot use; the JSON says which and why */
+  FINGERCAP_ENOCONV = 3,     /* the computation did not converge (a solve's JSON has "converged": false) */
+  FINGERCAP_ENOTFOUND = 4,   /* no such call */
+  FINGERCAP_ENOMEM = 5,
+  FINGERCAP_EINVAL = 6       /* a NULL where a value is needed */
+};
+
+/* "0.1.0" */
+const char *fingercap_version(void);
+/* a sentence for a return code */
+const char *fingercap_strerror(int code);
+
+typedef struct fingercap_ctx fingercap_ctx;
+
+/* a context whose default model is default_model ("human" when NULL) and whose parameter files
+   come from models_dir (NULL: the shipped ones, found beside the library); NULL on failure, with
+   the reason in err (errsz bytes) when err is not NULL */
+fingercap_ctx *fingercap_open(const char *default_model, const char *models_dir, char *err, unsigned long errsz);
+void fingercap_close(fingercap_ctx *c);
+
+/* one call: nargs key/value pairs; *json_out receives the answer (always JSON, {"error": ...}
+   when the code is not FINGERCAP_OK), to be freed with fingercap_free */
+int fingercap_call(fingercap_ctx *c, const char *call, int nargs, const char *const *keys, const char *const *values,
+                   char **json_out);
+void fingercap_free(void *p);
+
+#ifdef __cplusplus
+}
+#endif
+
+#endif
