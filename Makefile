@@ -30,7 +30,8 @@ CFLAGS  ?= -O2 -g
 CXX     ?= g++
 CXXFLAGS ?= -O2 -g
 OPENMP  ?= -fopenmp
-COMMON  := -Wall -Wextra -Isrc -Ianalysis $(OPENMP)
+# -MMD -MP: every object's header dependencies, written beside it (.d) and read below
+COMMON  := -Wall -Wextra -Isrc -Ianalysis $(OPENMP) -MMD -MP
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -fPIC
 CXXFLAGS += -std=c++17 $(COMMON) -fPIC -DCGAL_DISABLE_ROUNDING_MATH_CHECK
@@ -44,7 +45,7 @@ LIB_SRC := $(filter-out src/main.c,$(wildcard src/*.c)) $(wildcard analysis/*.c)
 LIB_OBJ := $(addprefix $(B),$(LIB_SRC:.c=.o) src/fc_hull.o)
 TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
-HDRS    := $(wildcard src/*.h) $(wildcard analysis/*.h) tests/fc_test.h
+-include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(B)src/main.d $(B)tests/bench.d $(B)tests/sweep.d $(B)tests/fuzz/fuzz.d
 
 .PHONY: all lib install uninstall check-install python-check deps tool-deps install-pkgs check check-outputs bench run validate calibrate clean sweep fuzz
 
@@ -72,19 +73,19 @@ install-pkgs:
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
 	else echo "deps: all Debian packages present ($(words $(PKGLIST)))"; fi
 
-$(B)src/%.o: src/%.c $(HDRS)
+$(B)src/%.o: src/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(B)analysis/%.o: analysis/%.c $(HDRS)
+$(B)analysis/%.o: analysis/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -c $< -o $@
 
-$(B)src/fc_hull.o: src/fc_hull.cpp src/fc_hull.h
+$(B)src/fc_hull.o: src/fc_hull.cpp
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) -c $< -o $@
 
-$(B)tests/%.o: tests/%.c $(HDRS)
+$(B)tests/%.o: tests/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) -c $< -o $@
 
@@ -264,4 +265,4 @@ calibrate:
 	done
 
 clean:
-	rm -rf src/*.o src/*.a analysis/*.o tests/*.o tests/fuzz/*.o tests/run_tests tests/bench tests/sweep fingercap build
+	rm -rf src/*.o src/*.d src/*.a src/*.so* analysis/*.o analysis/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/run_tests tests/bench tests/sweep fingercap build
