@@ -182,6 +182,52 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
   for (it = 0; it < m->max_iter; it++) {
     double U = fc_net_energy(m, ld, dr, v, g, H, NULL);
 
+    /* a free cluster of nodes: taut elements may join them to each other, but nothing taut holds
+       the cluster to a bone, an input or a joint (moving it rigidly is a null direction of H),
+       while a force pulls it (a free tendon's floor tension): the energy is linear along that
+       motion until an element turns taut, so the cluster slides there, just past that kink, in
+       one step. Newton cannot: the shifted Hessian makes the step huge and the line search creeps. */
+    int slid = 0;
+    {
+      int comp[FC_MAXN], nn = nv - FC_NJ;
+      for (int a = 0; a < nn; a++) comp[a] = a;
+      for (int a = 0; a < nn; a++)
+        for (int b = a + 1; b < nn; b++)
+          if (H[(FC_NJ + a) * nv + FC_NJ + b] != 0) { int ca = comp[a], cb = comp[b]; for (int k = 0; k < nn; k++) if (comp[k] == cb) comp[k] = ca; }
+      double hmax = 0;
+      for (int i = 0; i < nv * nv; i++) if (fabs(H[i]) > hmax) hmax = fabs(H[i]);
+      for (int c = 0; c < nn; c++) {
+        int any = 0, held = 0;
+        double gs = 0;
+        for (int a = 0; a < nn; a++) if (comp[a] == c) { any = 1; gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
+        if (!any || held || fabs(gs) <= tol_n) continue;
+        int rigid = 1; /* H times the cluster's rigid motion is zero */
+        for (int r = 0; r < nv && rigid; r++) {
+          double h = 0;
+          for (int a = 0; a < nn; a++) if (comp[a] == c) h += H[r * nv + FC_NJ + a];
+          if (fabs(h) > 1e-12 * (hmax > 1 ? hmax : 1)) rigid = 0;
+        }
+        if (!rigid) continue;
+        static __thread fc_netout o;
+        fc_net_energy(m, ld, dr, v, NULL, NULL, &o);
+        const double dir = gs > 0 ? -1 : 1; /* downhill */
+        double t = INFINITY;
+        for (int e = 0; e < m->ne; e++) {
+          const fc_element *el = &m->el[e];
+          if (el->from.kind == FC_END_INPUT && dr->effort[el->from.idx]) continue; /* a prescribed tension */
+          /* d delta / d (rigid motion): +1 for a proximal end (or a moving origin) in the cluster, -1 for a distal one */
+          double sg = 0;
+          if ((el->from.kind == FC_END_NODE && comp[el->from.idx] == c) || (el->origin && comp[el->origin - 1] == c)) sg += 1;
+          if (el->to.kind == FC_END_NODE && comp[el->to.idx] == c) sg -= 1;
+          if (sg * dir > 0 && o.delta[e] < 0 && -o.delta[e] / fabs(sg) < t) t = -o.delta[e] / fabs(sg);
+        }
+        if (!(t < 1e3)) continue; /* nothing would stop it: left to Newton, reported if it fails */
+        for (int a = 0; a < nn; a++) if (comp[a] == c) v[FC_NJ + a] += dir * (t * (1 + 1e-9) + 1e-12);
+        slid = 1;
+      }
+    }
+    if (slid) continue;
+
     // the Hessian on the directions the working set leaves free (a variable held by an active
     // bound is out), made positive definite by a diagonal shift where it is not: the Cholesky
     // factorisation is the test. Curvature along a held direction does not matter there.

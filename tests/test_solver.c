@@ -320,8 +320,8 @@ static int solve_line(const char *line, fc_model *m, fc_load *ld, fc_state *st) 
    the line search saw no decrease); a brook finger pinned with a weight and two pulls (an
    uphill step after a bound was released, then zero-length steps for 1800 iterations); heavier
    brook loads that took thousands of iterations at a tiny step (the Hessian shifted by 85 N mm
-   because the ab-ad limit's curvature counted); and kinks at slack that made Newton hop back and
-   forth (now the step must shrink the equations' residual) */
+   because the ab-ad limit's curvature counted); kinks at slack that made Newton hop back and
+   forth (now the step must shrink the equations' residual); and free clusters of nodes */
 static void test_hard_cases_converge(void **unused) {
   (void)unused;
   static const char *cases[] = {
@@ -331,6 +331,12 @@ static void test_hard_cases_converge(void **unused) {
       "--from -18.670,37.118,68.423,87.629 --contact weld FDP=hard FDS=pull:13.6215 ED=free LUM=pull:4.3666 DI=free PI=hard",
       "--model brook --from 5.539,80.141,14.529,21.379 --contact pin FDP=hard FDS=pull:13.9164 ED=soft LUM=hard DI=free PI=hard",
       "--model brook --from 8.990,77.964,53.318,11.024 --contact weld FDP=soft FDS=soft ED=free LUM=weight:77.9734 DI=soft PI=pull:11.7610",
+      /* a cluster of nodes that nothing taut holds, pulled by a free tendon's 1 mN (it slides to
+         where an element turns taut) */
+      "--from -1.895,78.301,49.668,51.178 FDP=hard FDS=free ED=free LUM=free DI=hard PI=pull:4.7606",
+      "--from -14.424,29.970,51.900,-5.610 FDP=pull:0.0619 FDS=hard ED=soft LUM=hard DI=free PI=weight:93.7343",
+      "--model brook --from -9.692,-13.411,99.763,63.028 FDP=soft FDS=pull:10.9274 ED=weight:74.1324 LUM=hard DI=free PI=free",
+      "--model brook --from 5.179,88.323,107.563,56.088 FDP=hard FDS=free ED=hard LUM=soft DI=weight:57.0193 PI=free",
   };
   for (int c = 0; c < FC_N(cases); c++) {
     fc_model m;
