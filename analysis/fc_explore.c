@@ -17,6 +17,7 @@
 #include "fc_forces_io.h"
 #include "fc_hull.h"
 #include "fc_ini.h"
+#include "fc_lp.h"
 #include "fc_posture.h"
 #include "fc_reach.h"
 #include "fc_render.h"
@@ -376,7 +377,7 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   o.nsamples = 0;
   o.threads = 1;
   fc_forces r;
-  if (fc_forces_run(m, &o, &r, err, sizeof err)) { fc_forces_free(&r); fc_http_error(out, 422, err); return; }
+  if (fc_forces_run(m, &o, &r, err, sizeof err)) { fc_forces_free(&r); fc_lp_thread_release(); fc_http_error(out, 422, err); return; }
   mem b;
   FILE *f = mem_open(&b);
   char *fj = NULL;
@@ -402,6 +403,7 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   fprintf(f, ",\n \"definition\": \"the tangent sets at the posture: the compliant zonotope and the static set of the torque map (fingercap forces adds the full model's corners and samples and the exact static set)\",\n \"command\": %s}\n",
           fc_json_string(cmd, q, sizeof q));
   fc_forces_free(&r);
+  fc_lp_thread_release(); /* this worker thread's GLPK environment: the thread may end with the server */
   mem_reply(&b, out, 200);
 }
 

@@ -77,3 +77,5 @@ int fc_lp_solve(const fc_lp *p, double *x, double *obj) {
   r = lp_solve(p, x, obj);
   return r;
 }
+
+void fc_lp_thread_release(void) { glp_free_env(); }

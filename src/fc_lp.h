@@ -17,4 +17,8 @@ enum { FC_LP_OPTIMAL = 0, FC_LP_INFEASIBLE = 1, FC_LP_UNBOUNDED = 2, FC_LP_ERROR
 /* x (n) and *obj at the optimum */
 int fc_lp_solve(const fc_lp *p, double *x, double *obj);
 
+/* free the calling thread's GLPK environment (GLPK keeps one per thread until freed): for a
+   thread that ends while the program goes on (a server's worker); the next LP remakes it */
+void fc_lp_thread_release(void);
+
 #endif
