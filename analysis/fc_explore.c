@@ -174,6 +174,44 @@ static void shell_word(FILE *f, const char *s) {
   fputc('\'', f);
 }
 
+/* the call's model, every argument checked against the call's (and, with tendons, the model's
+   tendon names); NULL with the 400 reply made */
+static const fc_model *api_model(fc_explore *x, int n, const char *const *k, const char *const *v, const char *const *known, int tendons,
+                                 fc_http_reply *out) {
+  char err[1400];
+  const fc_model *m = get_model(x, arg(n, k, v, "model"), err, sizeof err);
+  if (!m) { fc_http_error(out, 400, err); return NULL; }
+  if (check_args(n, k, known, tendons ? m : NULL, err, sizeof err)) { fc_http_error(out, 400, err); return NULL; }
+  return m;
+}
+
+/* a JSON object written by a writer (fc_state_json, fc_forces_json) into f, open: its closing
+   brace left off, so that fields can follow */
+static void json_open_copy(FILE *f, void (*writer)(FILE *, const void *), const void *arg_) {
+  char *t = NULL;
+  size_t l = 0;
+  FILE *tf = open_memstream(&t, &l);
+  writer(tf, arg_);
+  fclose(tf);
+  while (l && (t[l - 1] == '\n' || t[l - 1] == ' ')) t[--l] = 0;
+  if (l && t[l - 1] == '}') t[--l] = 0;
+  fputs(t, f);
+  free(t);
+}
+
+typedef struct { const fc_model *m; const fc_load *ld; const fc_state *st; const char *cmd; } state_args;
+static void write_state(FILE *f, const void *a) { const state_args *s = a; fc_state_json(f, s->m, s->ld, s->st, s->cmd, NULL, NULL); }
+typedef struct { const fc_model *m; const fc_forces *r; } forces_args;
+static void write_forces(FILE *f, const void *a) { const forces_args *s = a; fc_forces_json(f, s->m, s->r); }
+
+/* the equivalent command line, begun: "fingercap SUB [--model M]" into a memory stream */
+static FILE *cmd_open(char **buf, size_t *len, const char *sub, const char *model) {
+  FILE *cf = open_memstream(buf, len);
+  fprintf(cf, "fingercap %s", sub);
+  if (model && *model && strcmp(model, "human")) { fprintf(cf, " --model "); shell_word(cf, model); }
+  return cf;
+}
+
 /* ---------------------------------------------------------------- /api/models, /api/postures */
 
 static void api_models(fc_explore *x, fc_http_reply *out) {
@@ -260,11 +298,10 @@ static void api_postures(fc_explore *x, fc_http_reply *out) {
 /* ---------------------------------------------------------------- /api/solve */
 
 static void api_solve(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
-  char err[1400];
-  const fc_model *m = get_model(x, arg(n, k, v, "model"), err, sizeof err);
-  if (!m) { fc_http_error(out, 400, err); return; }
   static const char *const known[] = {"model", "from", "lock", "contact", "friction", "kenv", NULL};
-  if (check_args(n, k, known, m, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  const fc_model *m = api_model(x, n, k, v, known, 1, out);
+  if (!m) return;
+  char err[1400];
   int lock, friction;
   if (onoff(arg(n, k, v, "lock"), &lock)) { fc_http_error(out, 400, "lock: expected 0 or 1"); return; }
   if (onoff(arg(n, k, v, "friction"), &friction)) { fc_http_error(out, 400, "friction: expected 0 or 1"); return; }
@@ -291,10 +328,7 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
   /* the equivalent command line */
   char *cmd = NULL;
   size_t cl = 0;
-  FILE *cf = open_memstream(&cmd, &cl);
-  fprintf(cf, "fingercap solve");
-  const char *mn = arg(n, k, v, "model");
-  if (mn && *mn && strcmp(mn, "human")) { fprintf(cf, " --model "); shell_word(cf, mn); }
+  FILE *cf = cmd_open(&cmd, &cl, "solve", arg(n, k, v, "model"));
   if (rq.lock) { fprintf(cf, " --lock "); shell_word(cf, rq.lock); }
   if (rq.from) { fprintf(cf, " --from "); shell_word(cf, rq.from); }
   if (contact) { fprintf(cf, " --contact "); shell_word(cf, contact); }
@@ -322,14 +356,8 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
     return;
   }
   /* the fields of solve --json, then what the page draws */
-  char *sj = NULL;
-  size_t sl = 0;
-  FILE *sf = open_memstream(&sj, &sl);
-  fc_state_json(sf, m, &ld, &st, cmd, NULL, NULL);
-  fclose(sf);
-  while (sl && (sj[sl - 1] == '\n' || sj[sl - 1] == '}')) { int brace = sj[sl - 1] == '}'; sj[--sl] = 0; if (brace) break; }
-  fputs(sj, f);
-  free(sj);
+  state_args sa = {m, &ld, &st, cmd};
+  json_open_copy(f, write_state, &sa);
   free(cmd);
   const fc_netout *o = &st.net;
   fprintf(f, ",\n \"geometry\": {\"joints_mm\": [");
@@ -357,11 +385,10 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
 /* ---------------------------------------------------------------- /api/forces */
 
 static void api_forces(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
-  char err[1400];
-  const fc_model *m = get_model(x, arg(n, k, v, "model"), err, sizeof err);
-  if (!m) { fc_http_error(out, 400, err); return; }
   static const char *const known[] = {"model", "posture", "contact", "set", NULL};
-  if (check_args(n, k, known, NULL, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  const fc_model *m = api_model(x, n, k, v, known, 0, out);
+  if (!m) return;
+  char err[1400];
   const char *post = arg(n, k, v, "posture"), *contact = arg(n, k, v, "contact"), *set = arg(n, k, v, "set");
   if (!post || !*post) { fc_http_error(out, 400, "posture: needed (a named posture or four angles ab,mcp,pip,dip)"); return; }
   if (strchr(post, '/')) { fc_http_error(out, 400, "posture: a named posture or four angles ab,mcp,pip,dip (no file paths)"); return; }
@@ -380,21 +407,12 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   if (fc_forces_run(m, &o, &r, err, sizeof err)) { fc_forces_free(&r); fc_lp_thread_release(); fc_http_error(out, 422, err); return; }
   mem b;
   FILE *f = mem_open(&b);
-  char *fj = NULL;
-  size_t fl = 0;
-  FILE *ff = open_memstream(&fj, &fl);
-  fc_forces_json(ff, m, &r);
-  fclose(ff);
-  while (fl && (fj[fl - 1] == '\n' || fj[fl - 1] == '}')) { int brace = fj[fl - 1] == '}'; fj[--fl] = 0; if (brace) break; }
-  fputs(fj, f);
-  free(fj);
+  forces_args fa = {m, &r};
+  json_open_copy(f, write_forces, &fa);
   char cmd[1200], q[1400];
   char *c = NULL;
   size_t cl = 0;
-  FILE *cf = open_memstream(&c, &cl);
-  fprintf(cf, "fingercap forces");
-  const char *mn = arg(n, k, v, "model");
-  if (mn && *mn && strcmp(mn, "human")) { fprintf(cf, " --model "); shell_word(cf, mn); }
+  FILE *cf = cmd_open(&c, &cl, "forces", arg(n, k, v, "model"));
   fprintf(cf, " --posture "); shell_word(cf, post);
   fprintf(cf, " --contact %s --json", o.contact == FC_CONTACT_WELD ? "weld" : "pin");
   fclose(cf);
@@ -410,11 +428,10 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
 /* ---------------------------------------------------------------- /api/reach */
 
 static void api_reach(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
-  char err[1400];
-  const fc_model *m = get_model(x, arg(n, k, v, "model"), err, sizeof err);
-  if (!m) { fc_http_error(out, 400, err); return; }
   static const char *const known[] = {"model", "samples", NULL};
-  if (check_args(n, k, known, NULL, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  const fc_model *m = api_model(x, n, k, v, known, 0, out);
+  if (!m) return;
+  char err[1400];
   double ns = 1000;
   const char *s = arg(n, k, v, "samples");
   if (s && (fc_parse_number(s, &ns) || ns != floor(ns) || ns < 16 || ns > 20000)) { fc_http_error(out, 400, "samples: expected a whole number 16..20000"); return; }

@@ -82,6 +82,39 @@ static inline int fc_file_has(const char *path, const char *s) {
 
 static inline int fc_exists(const char *p) { struct stat st; return stat(p, &st) == 0; }
 
+/* a scratch folder of its own for a test group ("/tmp/fc_test_NAME_XXXXXX" made in buf), and its
+   removal; 0 or -1 (what cmocka's setup and teardown return) */
+static inline int fc_scratch_make(char *buf, size_t n, const char *name) {
+  snprintf(buf, n, "/tmp/fc_test_%s_XXXXXX", name);
+  return mkdtemp(buf) ? 0 : -1;
+}
+static inline int fc_scratch_remove(const char *dir) {
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  return system(cmd) == 0 ? 0 : -1;
+}
+
+/* "EXE ARGS" run in the folder cwd (NULL: here) with stdout and stderr into the file out, and read
+   back into buf (n bytes); the exit status */
+static inline int fc_run_capture(const char *exe, const char *cwd, const char *args, const char *out, char *buf, size_t n) {
+  char cmd[8192];
+  snprintf(cmd, sizeof cmd, "%s%s%s%s %s > %s 2>&1 < /dev/null", cwd ? "cd " : "", cwd ? cwd : "", cwd ? " && " : "", exe, args, out);
+  int rc = system(cmd);
+  FILE *f = fopen(out, "r");
+  size_t k = f ? fread(buf, 1, n - 1, f) : 0;
+  buf[k] = 0;
+  if (f) fclose(f);
+  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+}
+
+/* a file with that text */
+static inline void fc_write_file(const char *path, const char *text) {
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+}
+
 /* a scratch folder name of this test process ("/tmp/fc_GROUP_TAG_PID"), and its removal */
 static inline void fc_tmpdir(char *buf, size_t n, const char *group, const char *tag) {
   snprintf(buf, n, "/tmp/fc_%s_%s_%d", group, tag, (int)getpid());

@@ -13,27 +13,18 @@ static int setup(void **st) {
   (void)st;
   exe = getenv("FINGERCAP");
   if (!exe) exe = "../fingercap";
-  snprintf(tmp, sizeof tmp, "/tmp/fc_test_cli_XXXXXX");
-  return mkdtemp(tmp) ? 0 : -1;
+  return fc_scratch_make(tmp, sizeof tmp, "cli");
 }
 static int teardown(void **st) {
   (void)st;
-  char cmd[300];
-  snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
-  return system(cmd) == 0 ? 0 : -1;
+  return fc_scratch_remove(tmp);
 }
 
 /* run "fingercap ARGS", capture stdout+stderr into buf; returns the exit status */
 static int run(const char *args, char *buf, size_t n) {
-  char cmd[2048], out[300];
+  char out[300];
   snprintf(out, sizeof out, "%s/out.txt", tmp);
-  snprintf(cmd, sizeof cmd, "%s %s > %s 2>&1 < /dev/null", exe, args, out);
-  int rc = system(cmd);
-  FILE *f = fopen(out, "r");
-  size_t k = f ? fread(buf, 1, n - 1, f) : 0;
-  buf[k] = 0;
-  if (f) fclose(f);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return fc_run_capture(exe, NULL, args, out, buf, n);
 }
 
 

@@ -9,22 +9,13 @@ static char tmpdir[256];
 
 static int setup(void **st) {
   (void)st;
-  snprintf(tmpdir, sizeof tmpdir, "/tmp/fc_test_params_XXXXXX");
-  return mkdtemp(tmpdir) ? 0 : -1;
+  return fc_scratch_make(tmpdir, sizeof tmpdir, "params");
 }
 static int teardown(void **st) {
   (void)st;
-  char cmd[300];
-  snprintf(cmd, sizeof cmd, "rm -rf %s", tmpdir);
-  return system(cmd) == 0 ? 0 : -1;
+  return fc_scratch_remove(tmpdir);
 }
 
-static void write_file(const char *path, const char *text) {
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
 
 static void test_round_trip(void **unused) {
   (void)unused;
@@ -35,7 +26,7 @@ static void test_round_trip(void **unused) {
     char *t1 = fc_model_print(&a);
     char path[300], err[512];
     snprintf(path, sizeof path, "%s/%s.ini", tmpdir, sets[s]);
-    write_file(path, t1);
+    fc_write_file(path, t1);
     if (fc_model_load(&b, path, err, sizeof err)) fail_msg("%s", err);
     char *t2 = fc_model_print(&b);
     assert_string_equal(t1, t2);
@@ -80,7 +71,7 @@ static int load_edited(const char *from, const char *to, char *err, size_t n, in
   if (line_of_edit) *line_of_edit = line;
   char path[300];
   snprintf(path, sizeof path, "%s/edited.ini", tmpdir);
-  write_file(path, out);
+  fc_write_file(path, out);
   free(t); free(out);
   fc_model r;
   int rc = fc_model_load(&r, path, err, n);
@@ -136,7 +127,7 @@ static void test_topology_from_file(void **unused) {
   char *t = fc_model_print(&v);
   char path[300], err[512];
   snprintf(path, sizeof path, "%s/vc.ini", tmpdir);
-  write_file(path, t);
+  fc_write_file(path, t);
   free(t);
   assert_int_equal(fc_model_load(&r, path, err, sizeof err), 0);
   assert_true(r.checksum == v.checksum);

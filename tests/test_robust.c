@@ -22,34 +22,19 @@ static int setup(void **st) {
   const char *e = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
   if (!realpath(e, abs_exe)) return -1;
   exe = abs_exe;
-  snprintf(tmp, sizeof tmp, "/tmp/fc_test_robust_XXXXXX");
-  return mkdtemp(tmp) ? 0 : -1;
+  return fc_scratch_make(tmp, sizeof tmp, "robust");
 }
 static int teardown(void **st) {
   (void)st;
-  char cmd[300];
-  snprintf(cmd, sizeof cmd, "rm -rf %s", tmp);
-  return system(cmd) == 0 ? 0 : -1;
+  return fc_scratch_remove(tmp);
 }
 
-static void write_file(const char *path, const char *text) {
-  FILE *f = fopen(path, "w");
-  assert_non_null(f);
-  fputs(text, f);
-  fclose(f);
-}
 
 /* "fingercap ARGS" with stdout+stderr into buf; the exit status */
 static int run(const char *args, char *buf, size_t n) {
-  char cmd[4096], out[300];
+  char out[300];
   snprintf(out, sizeof out, "%s/out.txt", tmp);
-  snprintf(cmd, sizeof cmd, "cd %s && %s %s > %s 2>&1 < /dev/null", tmp, exe, args, out);
-  int rc = system(cmd);
-  FILE *f = fopen(out, "r");
-  size_t k = f ? fread(buf, 1, n - 1, f) : 0;
-  buf[k] = 0;
-  if (f) fclose(f);
-  return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+  return fc_run_capture(exe, tmp, args, out, buf, n);
 }
 
 /* exit 2, the message names what it must, and the output folder or file was not made */
@@ -118,7 +103,7 @@ static void test_parameter_limits(void **unused) {
   /* a posture file with a key twice */
   char p[600];
   snprintf(p, sizeof p, "%s/post.ini", tmp);
-  write_file(p, "[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\npip_deg = 50\ndip_deg = 10\n");
+  fc_write_file(p, "[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\npip_deg = 50\ndip_deg = 10\n");
   expect_bad("solve --from post.ini FDP=weight:5", "post.ini:5: [posture] pip_deg = 50: pip_deg is given a second time", NULL);
 }
 
@@ -136,7 +121,7 @@ static void test_protocol_steps(void **unused) {
   };
   for (int i = 0; i < FC_N(cases); i++) {
     snprintf(p, sizeof p, "%s/prot.ini", tmp);
-    write_file(p, cases[i].body);
+    fc_write_file(p, cases[i].body);
     expect_bad("simulate --out series.csv prot.ini", cases[i].must, "series.csv");
     expect_bad("sequence --out series.csv prot.ini", cases[i].must, "series.csv");
   }
@@ -146,24 +131,24 @@ static void test_analysis_limits(void **unused) {
   (void)unused;
   char p[600];
   snprintf(p, sizeof p, "%s/a.ini", tmp);
-  write_file(p, "[analysis]\ntype = forces\nposture = flexed\n[bounds]\nFDP_max_N = 1e308\n");
+  fc_write_file(p, "[analysis]\ntype = forces\nposture = flexed\n[bounds]\nFDP_max_N = 1e308\n");
   expect_bad("run a.ini --out res", "a.ini:5: [bounds] FDP_max_N = 1e308: expected a tension of 0..10000 N", "res");
-  write_file(p, "[analysis]\ntype = forces\nposture = flexed\n[bounds]\nFDP_min_N = 30\nFDP_max_N = 10\n");
+  fc_write_file(p, "[analysis]\ntype = forces\nposture = flexed\n[bounds]\nFDP_min_N = 30\nFDP_max_N = 10\n");
   expect_bad("run a.ini --out res", "a.ini:6: bounds of FDP: 30..10 N is empty or reversed", "res");
-  write_file(p, "[analysis]\ntype = forces\nposture = 0,45,45,300\n");
+  fc_write_file(p, "[analysis]\ntype = forces\nposture = 0,45,45,300\n");
   expect_bad("run a.ini --out res", "a.ini:3: [analysis] posture:", "res");
-  write_file(p, "[analysis]\ntype = map\nmcp_deg = -60..90\npip_deg = 0..100\n");
+  fc_write_file(p, "[analysis]\ntype = map\nmcp_deg = -60..90\npip_deg = 0..100\n");
   expect_bad("run a.ini --out res", "a.ini:3: the grid MCP -60..90", "res");
-  write_file(p, "[analysis]\ntype = forces\ntype = reach\n");
+  fc_write_file(p, "[analysis]\ntype = forces\ntype = reach\n");
   expect_bad("run a.ini --out res", "type is given a second time in [analysis]", "res");
   snprintf(p, sizeof p, "%s/b.ini", tmp);
-  write_file(p, "[bounds]\nDI_max_N = 1e308\n");
+  fc_write_file(p, "[bounds]\nDI_max_N = 1e308\n");
   expect_bad("forces --posture flexed --bounds b.ini --out res", "b.ini:2: [bounds] DI_max_N = 1e308", "res");
-  write_file(p, "[bounds]\nDI_min_N = 20\nDI_max_N = 5\n");
+  fc_write_file(p, "[bounds]\nDI_min_N = 20\nDI_max_N = 5\n");
   expect_bad("forces --posture flexed --bounds b.ini --out res", "b.ini:3: bounds of DI: 20..5 N", "res");
   /* a design force beyond 10 kN */
   snprintf(p, sizeof p, "%s/d.ini", tmp);
-  write_file(p, "[design]\nname = x\n[posture 1]\nposture = flexed\nforce = palmar:1e308\n");
+  fc_write_file(p, "[design]\nname = x\n[posture 1]\nposture = flexed\nforce = palmar:1e308\n");
   expect_bad("design d.ini --out res", "d.ini:5: [posture 1] force = palmar:1e308", "res");
 }
 
@@ -283,7 +268,7 @@ static void test_interrupted_runs(void **unused) {
   snprintf(p, sizeof p, "%s/mine", tmp);
   mkdir(p, 0777);
   snprintf(p, sizeof p, "%s/mine/notes.txt", tmp);
-  write_file(p, "my notes\n");
+  fc_write_file(p, "my notes\n");
   assert_int_equal(run("reach --samples 100 --out mine --force", buf, sizeof buf), 2);
   assert_non_null(strstr(buf, "not a fingercap output folder"));
   assert_true(fc_exists(p));
