@@ -31,7 +31,15 @@ CXX     ?= g++
 CXXFLAGS ?= -O2 -g
 OPENMP  ?= -fopenmp
 # -MMD -MP: every object's header dependencies, written beside it (.d) and read below
-COMMON  := -Wall -Wextra -Isrc -Ianalysis $(OPENMP) -MMD -MP
+COMMON  := -Wall -Wextra $(OPENMP) -MMD -MP
+# each layer sees only its own headers and those below it, so that a wrong include fails to build:
+# the model core (src/core: model, parameters, kinematics, energy, solver, dynamics, postures, the
+# INI reader, outputs), the adapters of the outside libraries (src/adapters), the analyses
+# (analysis/, with the public header src/fingercap.h), the command line (src/cli)
+INC_CORE     := -Isrc/core
+INC_ADAPTERS := $(INC_CORE) -Isrc/adapters
+INC_ANALYSIS := $(INC_ADAPTERS) -Ianalysis -Isrc
+INC_ALL      := $(INC_ANALYSIS) -Isrc/cli
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -fPIC
 CXXFLAGS += -std=c++17 $(COMMON) -fPIC -DCGAL_DISABLE_ROUNDING_MATH_CHECK
@@ -41,17 +49,17 @@ CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LINK    ?= $(CXX)
 LDFLAGS += $(OPENMP) $(SANFLAGS)
 
-LIB_SRC := $(filter-out src/main.c,$(wildcard src/*.c)) $(wildcard analysis/*.c)
-LIB_OBJ := $(addprefix $(B),$(LIB_SRC:.c=.o) src/fc_hull.o)
+LIB_SRC := $(wildcard src/core/*.c) $(wildcard src/adapters/*.c) $(wildcard analysis/*.c)
+LIB_OBJ := $(addprefix $(B),$(LIB_SRC:.c=.o) src/adapters/fc_hull.o)
 TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
--include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(B)src/main.d $(B)tests/bench.d $(B)tests/sweep.d $(B)tests/fuzz/fuzz.d
+-include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(B)src/cli/main.d $(B)tests/bench.d $(B)tests/sweep.d $(B)tests/fuzz/fuzz.d
 
 .PHONY: all lib install uninstall check-install python-check deps tool-deps install-pkgs check check-outputs bench run validate calibrate clean sweep fuzz
 
 all: $(B)fingercap $(B)src/libfingercap.so
 
-VERSION := $(shell sed -n 's/^\#define FC_VERSION "\(.*\)"/\1/p' src/fc_model.h)
+VERSION := $(shell sed -n 's/^\#define FC_VERSION "\(.*\)"/\1/p' src/core/fc_model.h)
 SOVER   := 0
 lib: $(B)src/libfingercap.so
 
@@ -73,21 +81,29 @@ install-pkgs:
 	  $$SUDO apt-get update -qq && DEBIAN_FRONTEND=noninteractive $$SUDO apt-get install -y -qq --no-install-recommends $$missing; \
 	else echo "deps: all Debian packages present ($(words $(PKGLIST)))"; fi
 
-$(B)src/%.o: src/%.c
+$(B)src/core/%.o: src/core/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(INC_CORE) -c $< -o $@
+
+$(B)src/adapters/%.o: src/adapters/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC_ADAPTERS) -c $< -o $@
+
+$(B)src/adapters/fc_hull.o: src/adapters/fc_hull.cpp
+	@mkdir -p $(@D)
+	$(CXX) $(CXXFLAGS) $(INC_ADAPTERS) -c $< -o $@
 
 $(B)analysis/%.o: analysis/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(INC_ANALYSIS) -c $< -o $@
 
-$(B)src/fc_hull.o: src/fc_hull.cpp
+$(B)src/cli/%.o: src/cli/%.c
 	@mkdir -p $(@D)
-	$(CXX) $(CXXFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(INC_ALL) -c $< -o $@
 
 $(B)tests/%.o: tests/%.c
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(INC_ALL) -c $< -o $@
 
 $(B)src/libfingercap.a: $(LIB_OBJ)
 	ar rcs $@ $^
@@ -100,7 +116,7 @@ $(B)src/libfingercap.so: $(B)src/libfingercap.so.$(VERSION)
 	ln -sf libfingercap.so.$(VERSION) $(B)src/libfingercap.so.$(SOVER)
 	ln -sf libfingercap.so.$(SOVER) $@
 
-$(B)fingercap: $(B)src/main.o $(B)src/libfingercap.a
+$(B)fingercap: $(B)src/cli/main.o $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 $(B)tests/run_tests: $(TEST_OBJ) $(B)src/libfingercap.a
@@ -109,8 +125,14 @@ $(B)tests/run_tests: $(TEST_OBJ) $(B)src/libfingercap.a
 $(B)tests/bench: $(B)tests/bench.o $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
-$(B)tests/sweep: $(B)tests/sweep.o $(B)src/libfingercap.a
-	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+# the model core as its own library (GSL, inih and the C library only); the sweep links it alone
+CORE_OBJ := $(addprefix $(B),$(patsubst %.c,%.o,$(wildcard src/core/*.c)))
+CORE_LIBS := $(shell pkg-config --libs gsl inih 2>/dev/null || echo -lgsl -lgslcblas -linih) -lm -lpthread
+$(B)src/core/libfingercap-core.a: $(CORE_OBJ)
+	ar rcs $@ $^
+
+$(B)tests/sweep: $(B)tests/sweep.o $(B)src/core/libfingercap-core.a
+	$(CC) $(CFLAGS) -o $@ $^ $(CORE_LIBS)
 
 $(B)tests/fuzz/fuzz: $(B)tests/fuzz/fuzz.o $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
@@ -164,7 +186,7 @@ check:
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(CURDIR)/$(B)tests/run_tests
 	@ASAN_OPTIONS=detect_leaks=1 node tests/browser/explore.mjs --fingercap $(CURDIR)/$(B)fingercap
-	@if [ "$(SANITIZE)" != 1 ]; then $(MAKE) --no-print-directory src/libfingercap.so && tests/install_test.sh && $(MAKE) --no-print-directory python-check; fi
+	@if [ "$(SANITIZE)" != 1 ]; then tests/layers.sh && $(MAKE) --no-print-directory src/libfingercap.so && tests/install_test.sh && $(MAKE) --no-print-directory python-check; fi
 
 # the main job, then a scan of everything it wrote: no table, report or JSON file holds a
 # non-finite number (tests/scan_outputs.sh)
@@ -265,4 +287,4 @@ calibrate:
 	done
 
 clean:
-	rm -rf src/*.o src/*.d src/*.a src/*.so* analysis/*.o analysis/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/run_tests tests/bench tests/sweep fingercap build
+	rm -rf src/*.a src/*.so* src/*/*.o src/*/*.d analysis/*.o analysis/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/run_tests tests/bench tests/sweep fingercap build
