@@ -19,7 +19,7 @@ const char *fingercap_strerror(int code) {
   case FINGERCAP_OK: return "success";
   case FINGERCAP_EBADINPUT: return "bad input (the answer's \"error\" says which argument and why)";
   case FINGERCAP_ENOCONV: return "the computation did not converge";
-  case FINGERCAP_ENOTFOUND: return "no such call (solve, forces, reach, models, postures)";
+  case FINGERCAP_ENOTFOUND: return "no such call (solve, forces, reach, coupling, models, postures)";
   case FINGERCAP_ENOMEM: return "out of memory";
   case FINGERCAP_EINVAL: return "a required argument is NULL";
   default: return "unknown return code";

@@ -458,6 +458,52 @@ static void api_reach(fc_explore *x, int n, const char *const *k, const char *co
   mem_reply(&b, out, 200);
 }
 
+/* ---------------------------------------------------------------- /api/coupling */
+
+static int num_arg(int n, const char *const *k, const char *const *v, const char *key, double def, double lo, double hi, int whole, double *out) {
+  const char *s = arg(n, k, v, key);
+  *out = def;
+  if (!s) return 0;
+  return fc_parse_number(s, out) || !(*out >= lo && *out <= hi) || (whole && *out != floor(*out)) ? -1 : 0;
+}
+
+static void api_coupling(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
+  static const char *const known[] = {"model", "fingers", "seed", "arm_pm", "stiff_pm", "steps", NULL};
+  const fc_model *m = api_model(x, n, k, v, known, 0, out);
+  if (!m) return;
+  double nf, seed, arm, stiff, steps;
+  if (num_arg(n, k, v, "fingers", 20, 1, 2000, 1, &nf)) { fc_http_error(out, 400, "fingers: expected a whole number 1..2000"); return; }
+  if (num_arg(n, k, v, "seed", 1, 0, 2147483647.0, 1, &seed)) { fc_http_error(out, 400, "seed: expected a whole number >= 0"); return; }
+  if (num_arg(n, k, v, "arm_pm", 2, 0, 10, 0, &arm)) { fc_http_error(out, 400, "arm_pm: expected 0..10 mm"); return; }
+  if (num_arg(n, k, v, "stiff_pm", 40, 0, 1e4, 0, &stiff)) { fc_http_error(out, 400, "stiff_pm: expected 0..1e4 N mm/rad"); return; }
+  if (num_arg(n, k, v, "steps", 60, 2, 10000, 1, &steps)) { fc_http_error(out, 400, "steps: expected 2..10000"); return; }
+  fc_coupling c;
+  char err[1400];
+  if (fc_coupling_run(m, (int)nf, arm, stiff, 12, 6, (int)steps, (long)seed, 1, 0, &c, err, sizeof err)) {
+    fc_coupling_free(&c);
+    fc_http_error(out, 422, err);
+    return;
+  }
+  mem b;
+  FILE *f = mem_open(&b);
+  int ok = 0;
+  for (int i = 0; i < c.nf; i++) ok += c.ok[i] == 1;
+  fprintf(f, "{\"model\": \"%s\", \"fingers\": %d, \"converged\": %d, \"slope_nominal\": %.9g, \"slope_p5\": %.9g, \"slope_median\": %.9g, \"slope_p95\": %.9g,\n \"bin_deg\": %g, \"envelope_flexion\": [",
+          m->name, c.nf, ok, c.slope_nominal, c.slope_p5, c.slope_med, c.slope_p95, c.bin_deg);
+  int first = 1;
+  for (int bin = 0; bin < c.nbins; bin++) {
+    const double *e = &c.env[6 * bin]; /* the flexion branch: count, min, p5, median, p95, max of DIP at this PIP bin */
+    if (!(e[0] > 0)) continue;
+    fprintf(f, "%s[%.4g, %.0f, %.6g, %.6g, %.6g, %.6g, %.6g]", first ? "" : ", ", (bin + 0.5) * c.bin_deg, e[0], e[1], e[2], e[3], e[4], e[5]);
+    first = 0;
+  }
+  fprintf(f, "],\n \"envelope_columns\": [\"pip_deg\", \"count\", \"dip_min_deg\", \"dip_p5_deg\", \"dip_median_deg\", \"dip_p95_deg\", \"dip_max_deg\"],\n"
+             " \"command\": \"fingercap coupling%s%s --fingers %d --seed %ld --arm-pm %g --stiff-pm %g --steps %d\"}\n",
+          strcmp(m->name, "human") ? " --model " : "", strcmp(m->name, "human") ? m->name : "", c.nf, (long)seed, arm, stiff, (int)steps);
+  fc_coupling_free(&c);
+  mem_reply(&b, out, 200);
+}
+
 /* ---------------------------------------------------------------- the page's files */
 
 static const char *ctype_of(const char *path) {
@@ -506,12 +552,13 @@ void fc_explore_handle(void *cls, const char *method, const char *path, int narg
     if (!strcmp(path, "/api/solve")) api_solve(x, nargs, keys, vals, out);
     else if (!strcmp(path, "/api/forces")) api_forces(x, nargs, keys, vals, out);
     else if (!strcmp(path, "/api/reach")) api_reach(x, nargs, keys, vals, out);
+    else if (!strcmp(path, "/api/coupling")) api_coupling(x, nargs, keys, vals, out);
     else if (!strcmp(path, "/api/models")) api_models(x, out);
     else if (!strcmp(path, "/api/postures")) api_postures(x, out);
     else {
       char esc[300], msg[400];
       fc_escape(path, esc, sizeof esc);
-      snprintf(msg, sizeof msg, "no such call %.200s (the API: /api/solve, /api/forces, /api/reach, /api/models, /api/postures)", esc);
+      snprintf(msg, sizeof msg, "no such call %.200s (the API: /api/solve, /api/forces, /api/reach, /api/coupling, /api/models, /api/postures)", esc);
       fc_http_error(out, 404, msg);
     }
     return;

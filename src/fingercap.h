@@ -9,6 +9,7 @@
  *   "solve"    model, from, lock, contact, friction, kenv, TENDON=SPEC...  the steady state
  *   "forces"   model, posture, contact, set                                 the force sets
  *   "reach"    model, samples                                               the (PIP, DIP) region
+ *   "coupling" model, fingers, seed, arm_pm, stiff_pm, steps                PIP:DIP slopes, envelope
  *   "models"                                                                the parameter sets
  *   "postures"                                                              the named postures
  *

@@ -13,6 +13,7 @@ numpy arrays.
     f = m.forces("flexed", contact="pin")
     f.compliant.vertices_N, f.compliant.volume_N3, f.static.max_strict_N["palmar"]
     r = m.reach(samples=1000)                           # the reachable (PIP, DIP) region
+    c = m.coupling(fingers=20)                          # PIP:DIP slopes and envelope
 
 Errors of the library (a bad argument, a solve that does not converge) are raised as
 fingercap.Error with the library's message. The library is found from $FINGERCAP_LIB, beside this
@@ -184,6 +185,21 @@ class Reach:
         self.samples = doc["samples"]
 
 
+class Coupling:
+    """The PIP:DIP coupling of a population of perturbed fingers under the coupling protocol (FDP
+    pulled to flex, then released while the extensor pulls): the DIP:PIP slopes (nominal finger,
+    5th, 50th and 95th percentiles) and the flexion branch's envelope (envelope: rows of PIP,
+    count, DIP min, p5, median, p95, max, in degrees)."""
+
+    def __init__(self, doc):
+        self.raw = doc
+        self.slope_nominal = doc["slope_nominal"]
+        self.slope_p5, self.slope_median, self.slope_p95 = doc["slope_p5"], doc["slope_median"], doc["slope_p95"]
+        self.envelope = np.array(doc["envelope_flexion"], dtype=float).reshape(-1, 7)
+        self.fingers, self.converged = doc["fingers"], doc["converged"]
+        self.command = doc["command"]
+
+
 class Model:
     """A parameter set: a built-in one (human, brook, vc1998, act) or a shipped one by name
     (edc_eip, act-fit, ...)."""
@@ -234,6 +250,11 @@ class Model:
     def forces(self, posture, contact="pin", which="both"):
         """the feasible fingertip force sets at a posture (a name or four angles)"""
         return Forces(_call("forces", model=self.name, posture=_posture(posture), contact=contact, set=which))
+
+    def coupling(self, fingers=20, seed=1, arm_pm=2.0, stiff_pm=40.0, steps=60):
+        """the PIP:DIP coupling of fingers perturbed around this one (moment arms +-arm_pm mm,
+        joint stiffnesses +-stiff_pm N mm/rad, uniformly; finger 0 the nominal one)"""
+        return Coupling(_call("coupling", model=self.name, fingers=int(fingers), seed=int(seed), arm_pm=arm_pm, stiff_pm=stiff_pm, steps=int(steps)))
 
     def reach(self, samples=1000):
         """the reachable (PIP, DIP) region of the free finger from Sobol tension samples"""

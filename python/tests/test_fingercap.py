@@ -75,6 +75,17 @@ def test_example_plots(tmp_path):
     assert out.stat().st_size > 10000
 
 
+def test_coupling_equals_cli():
+    c = fingercap.Model.builtin("human").coupling(fingers=12, seed=3)
+    ref = cli("coupling", "--fingers", "12", "--seed", "3", "--json")
+    for k in ("slope_nominal", "slope_p5", "slope_median", "slope_p95"):
+        assert getattr(c, k) == pytest.approx(ref[k], rel=1e-5)  # the command line prints 6 digits
+    assert c.envelope.shape[1] == 7 and (c.envelope[:, 1] >= 1).all()
+    # the envelope is ordered: min <= p5 <= median <= p95 <= max at every PIP
+    e = c.envelope
+    assert (e[:, 2] <= e[:, 3] + 1e-9).all() and (e[:, 3] <= e[:, 4] + 1e-9).all() and (e[:, 4] <= e[:, 5] + 1e-9).all() and (e[:, 5] <= e[:, 6] + 1e-9).all()
+
+
 def test_reach():
     r = fingercap.Model.builtin("human").reach(samples=500)
     assert r.points_deg.shape[1] == 2 and len(r.points_deg) > 400
