@@ -208,7 +208,7 @@ sweep:
 # build/fuzz/out/TARGET/default/crashes, hangs). A crash replays with any build:
 # build/fuzz/tests/fuzz/fuzz TARGET < FILE.
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS := params posture analysis bounds protocol design fit fitcsv spec request
+FUZZ_TARGETS := params posture analysis bounds protocol design fit fitcsv population spec request
 fuzz:
 	@$(MAKE) --no-print-directory tool-deps
 	@$(MAKE) --no-print-directory B=build/fuzz/ CC=afl-clang-fast LINK=afl-clang-fast++ OPENMP= build/fuzz/tests/fuzz/fuzz
@@ -264,6 +264,7 @@ run:
 	  echo "analysis $$a"; ./fingercap run $$a --force > /dev/null || exit 1; \
 	done
 	@for d in analysis/design_*.ini; do echo "design $$d"; ./fingercap design $$d --force > /dev/null || exit 1; done
+	@for p in analysis/population_*.ini; do echo "population $$p"; ./fingercap population $$p --force > /dev/null || exit 1; done
 	./fingercap render --from flexed --contact pin FDP=weight:20 DI=weight:10 --out $(OUT)/render_flexed_pin.png
 	./fingercap render --frames analysis/multi_ED_FDS_PI.ini --out outputs/frames_multi_ED_FDS_PI --force > /dev/null
 	@echo "results in outputs/"

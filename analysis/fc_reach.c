@@ -24,7 +24,7 @@ void fc_sobol_points(int n, int dim, long seed, double *u) {
   gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, (unsigned)dim);
   gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(r, (unsigned long)seed);
-  double shift[16];
+  double shift[64]; /* GSL's Sobol sequence has at most 40 dimensions */
   for (int k = 0; k < dim; k++) shift[k] = seed ? gsl_rng_uniform(r) : 0;
   for (int i = 0; i < n; i++) {
     gsl_qrng_get(q, u + (size_t)dim * i);

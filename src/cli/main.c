@@ -17,6 +17,7 @@
 #include "fc_ini.h"
 #include "fc_io.h"
 #include "fc_model.h"
+#include "fc_population.h"
 #include "fc_posture.h"
 #include "fc_solve.h"
 #include "fc_solve_io.h"
@@ -86,6 +87,7 @@ static const char *USAGE =
     "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
     "  fingercap design DESIGN.ini [--model M] [--out DIR] [--force]\n"
     "  fingercap explore [--model M] [--port P] [--listen ADDR] [--models-dir DIR] [--open]\n"
+    "  fingercap population POP.ini [--out DIR] [--force] [--threads N]\n"
     "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
     "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--propose N] [--out DIR] [--force] [--threads N] [--quick]\n"
     "  fingercap --help | CMD --help | --version\n"
@@ -110,6 +112,13 @@ static int load_model(common *c, char *err, size_t n) {
 
 static int parse_double(const char *s, double *v, double lo, double hi) {
   return fc_parse_number(s, v) || !(*v >= lo && *v <= hi);
+}
+
+static int whole(const char *s, long lo, long hi, long *v) {
+  double x;
+  if (parse_double(s, &x, (double)lo, (double)hi) || x != floor(x)) return 1;
+  *v = (long)x;
+  return 0;
 }
 
 /* ------------------------------------------------------------------ solve */
@@ -382,6 +391,43 @@ static int cmd_explore(int argc, char **argv, int a0) {
   return 0;
 }
 
+/* ------------------------------------------------------------------ population */
+
+static int cmd_population(int argc, char **argv, int a0) {
+  const char *file = NULL, *out = NULL;
+  int force = 0;
+  long threads = 0;
+  for (int i = a0; i < argc; i++) {
+    const char *a = argv[i];
+    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
+    if (!strcmp(a, "--force")) { force = 1; continue; }
+    if (!strncmp(a, "--", 2)) {
+      if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
+      const char *v = argv[++i];
+      if (!strcmp(a, "--out")) out = v;
+      else if (!strcmp(a, "--threads")) { if (whole(v, 1, 256, &threads)) return bad("--threads %s: expected 1..256%s", v, ""); }
+      else return bad("population: unknown option %s (see fingercap --help)%s", a, "");
+    } else if (!file) file = a;
+    else return bad("population: one population file (got %s and %s)", file, a);
+  }
+  if (!file) return bad("population: needs a population file (POP.ini)%s%s", "", "");
+  static fc_population pop;
+  fc_model m;
+  char err[1600];
+  if (fc_population_load(file, &pop, &m, err, sizeof err)) return bad("%s%s", err, "");
+  fc_prov_set(argc, argv, m.name, m.checksum, pop.seed);
+  char dir[700];
+  if (out) snprintf(dir, sizeof dir, "%s", out);
+  else snprintf(dir, sizeof dir, "outputs/population/%s", pop.name);
+  fc_outdir od;
+  if (fc_outdir_begin(&od, dir, force, err, sizeof err)) { fc_model_free(&m); return bad("%s%s", err, ""); }
+  int rc = fc_population_run(&m, &pop, od.stage, (int)threads, err, sizeof err) || fc_outdir_commit(&od, err, sizeof err);
+  fc_model_free(&m);
+  if (rc) { fc_outdir_abort(&od); fprintf(stderr, "fingercap: population: %s\n", err); return EXIT_NOCONV; }
+  printf("results in %s/\n", dir);
+  return 0;
+}
+
 /* ------------------------------------------------------------------ params */
 
 static int cmd_params(int argc, char **argv, int a0) {
@@ -485,12 +531,6 @@ static int cmd_sequence(int argc, char **argv, int a0) {
 
 /* ------------------------------------------------------------------ analyses */
 
-static int whole(const char *s, long lo, long hi, long *v) {
-  double x;
-  if (parse_double(s, &x, (double)lo, (double)hi) || x != floor(x)) return 1;
-  *v = (long)x;
-  return 0;
-}
 
 static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
   fc_job j;
@@ -705,7 +745,8 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "design")) return cmd_design(argc, argv, 2);
   if (!strcmp(argv[1], "fit")) return cmd_fit(argc, argv, 2);
   if (!strcmp(argv[1], "explore")) return cmd_explore(argc, argv, 2);
+  if (!strcmp(argv[1], "population")) return cmd_population(argc, argv, 2);
   if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
     return cmd_analysis(argc, argv, 2, argv[1]);
-  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
+  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, population, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
 }

@@ -2,7 +2,7 @@
  * afl-clang-fast by `make fuzz`), or, built with any compiler, a replay of one input from stdin
  * (`fuzz TARGET < FILE`), which is how a crash AFL++ finds is reproduced and debugged.
  *
- *   fuzz params | posture | analysis | bounds | protocol | design | fit | fitcsv | spec | request
+ *   fuzz params | posture | analysis | bounds | protocol | design | fit | fitcsv | population | spec | request
  *
  * The file parsers read paths, so each input is written to a scratch file first (in /dev/shm
  * when there is one) and parsed from there. `spec` takes the input as the command line's
@@ -26,6 +26,7 @@
 #include "fc_job.h"
 #include "fc_model.h"
 #include "fc_net.h"
+#include "fc_population.h"
 #include "fc_posture.h"
 
 #ifndef __AFL_FUZZ_TESTCASE_LEN
@@ -125,6 +126,10 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
   } else if (!strcmp(target, "design")) {
     static fc_design_in d;
     fc_design_load(path, &human, &d, err, sizeof err);
+  } else if (!strcmp(target, "population")) {
+    static fc_population pp;
+    fc_model m;
+    if (fc_population_load(path, &pp, &m, err, sizeof err) == 0) fc_model_free(&m);
   } else if (!strcmp(target, "fit") || !strcmp(target, "fitcsv")) {
     static fc_fitspec s;
     fc_model m;
@@ -132,13 +137,13 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
     if (!strcmp(target, "fitcsv")) fit = fitini;
     if (fc_fit_load_all(fit, NULL, &s, &m, err, sizeof err) == 0) { fc_fitspec_free(&s); fc_model_free(&m); }
   } else {
-    fprintf(stderr, "fuzz: unknown target %s (params posture analysis bounds protocol design fit fitcsv spec request)\n", target);
+    fprintf(stderr, "fuzz: unknown target %s (params posture analysis bounds protocol design fit fitcsv population spec request)\n", target);
     exit(2);
   }
 }
 
 int main(int argc, char **argv) {
-  if (argc != 2) { fprintf(stderr, "usage: fuzz params|posture|analysis|bounds|protocol|design|fit|fitcsv|spec|request [< input]\n"); return 2; }
+  if (argc != 2) { fprintf(stderr, "usage: fuzz params|posture|analysis|bounds|protocol|design|fit|fitcsv|population|spec|request [< input]\n"); return 2; }
   if (fc_model_builtin(&human, "human")) return 2;
   const char *shm = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
   snprintf(path, sizeof path, "%s/fc_fuzz_%s_%ld.%s", shm, argv[1], (long)getpid(), strcmp(argv[1], "fitcsv") ? "ini" : "csv");

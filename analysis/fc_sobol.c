@@ -1,0 +1,92 @@
+/* fc_sobol.c: fc_sobol.h. */
+#include "fc_sobol.h"
+
+#include <math.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_rng.h>
+#include <gsl/gsl_sort.h>
+
+#include "fc_reach.h"
+
+void fc_saltelli_design(int n, int k, long seed, double *u) {
+  double *ab = malloc(sizeof(double) * (size_t)n * 2 * (size_t)k);
+  /* skip the sequence's first point (all zeros) */
+  double *tmp = malloc(sizeof(double) * (size_t)(n + 1) * 2 * (size_t)k);
+  fc_sobol_points(n + 1, 2 * k, seed, tmp);
+  memcpy(ab, tmp + 2 * k, sizeof(double) * (size_t)n * 2 * (size_t)k);
+  free(tmp);
+  for (int j = 0; j < n; j++)
+    for (int c = 0; c < k; c++) {
+      double a = ab[(size_t)j * 2 * k + c], b = ab[(size_t)j * 2 * k + k + c];
+      u[(size_t)j * k + c] = a;                 /* A */
+      u[((size_t)n + j) * k + c] = b;           /* B */
+      for (int i = 0; i < k; i++) u[((size_t)(2 + i) * n + j) * k + c] = c == i ? b : a; /* AB_i */
+    }
+  free(ab);
+}
+
+/* the estimators on the rows idx[0..m) */
+static int estimate(int n, int k, const double *f, const int *idx, int m, double *var, double *s1, double *st) {
+  double mean = 0;
+  for (int t = 0; t < m; t++) mean += f[idx[t]] + f[n + idx[t]];
+  mean /= 2.0 * m;
+  double v = 0;
+  for (int t = 0; t < m; t++) { double a = f[idx[t]] - mean, b = f[n + idx[t]] - mean; v += a * a + b * b; }
+  v /= 2.0 * m - 1;
+  if (!(v > 0)) return -1;
+  *var = v;
+  for (int i = 0; i < k; i++) {
+    double sb = 0, sa = 0;
+    for (int t = 0; t < m; t++) {
+      int j = idx[t];
+      double fab = f[(size_t)(2 + i) * n + j];
+      sb += (f[n + j] - fab) * (f[n + j] - fab);
+      sa += (f[j] - fab) * (f[j] - fab);
+    }
+    s1[i] = (v - sb / (2.0 * m)) / v;
+    st[i] = sa / (2.0 * m) / v;
+  }
+  return 0;
+}
+
+int fc_sobol_indices(int n, int k, const double *f, int nboot, long seed, fc_sobol_result *r) {
+  memset(r, 0, sizeof *r);
+  r->k = k;
+  int *idx = malloc(sizeof(int) * (size_t)n), m = 0;
+  for (int j = 0; j < n; j++) {
+    int ok = isfinite(f[j]) && isfinite(f[n + j]);
+    for (int i = 0; i < k && ok; i++) ok = isfinite(f[(size_t)(2 + i) * n + j]);
+    if (ok) idx[m++] = j;
+  }
+  r->n_used = m;
+  if (m < 8 || k > 32 || estimate(n, k, f, idx, m, &r->var, r->s1, r->st)) { free(idx); return -1; }
+  for (int i = 0; i < k; i++) { r->s1_lo[i] = r->s1_hi[i] = r->s1[i]; r->st_lo[i] = r->st_hi[i] = r->st[i]; }
+  if (nboot > 0) {
+    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(g, (unsigned long)seed + 1);
+    int *bi = malloc(sizeof(int) * (size_t)m);
+    double *bs1 = malloc(sizeof(double) * (size_t)nboot * k), *bst = malloc(sizeof(double) * (size_t)nboot * k);
+    int nb = 0;
+    for (int b = 0; b < nboot; b++) {
+      for (int t = 0; t < m; t++) bi[t] = idx[gsl_rng_uniform_int(g, (unsigned long)m)];
+      double v, s1[32], st[32];
+      if (estimate(n, k, f, bi, m, &v, s1, st)) continue;
+      for (int i = 0; i < k; i++) { bs1[(size_t)i * nboot + nb] = s1[i]; bst[(size_t)i * nboot + nb] = st[i]; }
+      nb++;
+    }
+    for (int i = 0; i < k && nb > 1; i++) {
+      double *a = bs1 + (size_t)i * nboot, *c = bst + (size_t)i * nboot;
+      gsl_sort(a, 1, (size_t)nb);
+      gsl_sort(c, 1, (size_t)nb);
+      int lo = (int)floor(0.025 * (nb - 1)), hi = (int)ceil(0.975 * (nb - 1));
+      r->s1_lo[i] = a[lo]; r->s1_hi[i] = a[hi];
+      r->st_lo[i] = c[lo]; r->st_hi[i] = c[hi];
+    }
+    free(bi); free(bs1); free(bst);
+    gsl_rng_free(g);
+  }
+  free(idx);
+  return 0;
+}
