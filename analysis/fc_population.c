@@ -2,12 +2,12 @@
 #include "fc_population.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include <gsl/gsl_cdf.h>
-#include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
 
 #include "fc_forces.h"
@@ -277,44 +277,137 @@ static const char *dist_text(const fc_dist *d, char *buf, size_t n) {
   return buf;
 }
 
-int fc_population_run(const fc_model *base, const fc_population *p, const char *dir, int threads, char *err, size_t errsz) {
-  if (threads <= 0) threads = p->threads;
+/* the u in [0,1) of finger j's parameter k: a hash of (seed, j, k) (splitmix64), so that any
+   finger can be drawn on its own (a shard draws its fingers only, the same as the whole run) */
+static double unit_of(long seed, long j, int k) {
+  uint64_t z = (uint64_t)seed * 0x9E3779B97F4A7C15ull ^ ((uint64_t)j + 1) * 0xBF58476D1CE4E5B9ull ^ ((uint64_t)k + 1) * 0x94D049BB133111EBull;
+  for (int r = 0; r < 2; r++) {
+    z += 0x9E3779B97F4A7C15ull;
+    z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
+    z = (z ^ (z >> 27)) * 0x94D049BB133111EBull;
+    z ^= z >> 31;
+  }
+  return (double)(z >> 11) * 0x1.0p-53;
+}
+
+/* a value as the tables print it (%.10g read back): what every summary is computed from, so that
+   a merge of shards, which reads the tables, gives the whole run's summaries to the last digit */
+static double as_printed(double v) {
+  if (!isfinite(v)) return NAN;
+  char b[40];
+  snprintf(b, sizeof b, "%.10g", v);
+  return strtod(b, NULL);
+}
+
+static void fingers_header(FILE *f, const fc_population *p) {
+  fc_prov_write(f, "# ");
+  fprintf(f, "# one finger a row: its parameters (drawn from the file's distributions, seed %ld) and outputs; empty where an analysis did not converge\nfinger", p->seed);
+  for (int k = 0; k < p->np; k++) fprintf(f, ",%s", p->par[k].name);
+  for (int k = 0; k < p->nout; k++) fprintf(f, ",%s", p->out[k].name);
+  fprintf(f, "\n");
+}
+
+/* fingers f0..f1-1 into fingers.csv, their outputs (as printed) into all[k * nall + j] */
+static int run_fingers(const fc_model *base, const fc_population *p, const char *dir, long f0, long f1, int threads, double *all, long nall,
+                       char *err, size_t errsz) {
   const int np = p->np, no = p->nout;
   char path[1200];
   fc_out fo;
   if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "fingers.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
-  fc_prov_write(fo.f, "# ");
-  fprintf(fo.f, "# one finger a row: its parameters (drawn from the file's distributions, seed %ld) and outputs; empty where an analysis did not converge\nfinger", p->seed);
-  for (int k = 0; k < np; k++) fprintf(fo.f, ",%s", p->par[k].name);
-  for (int k = 0; k < no; k++) fprintf(fo.f, ",%s", p->out[k].name);
-  fprintf(fo.f, "\n");
-  /* the outputs are kept for the percentiles (one double each); the parameters are not */
-  double *all = malloc(sizeof(double) * (size_t)p->fingers * (size_t)no);
+  fingers_header(fo.f, p);
   double *x = malloc(sizeof(double) * CHUNK * (size_t)np), *y = malloc(sizeof(double) * CHUNK * (size_t)no);
-  if (!all || !x || !y) { free(all); free(x); free(y); fc_out_abort(&fo); snprintf(err, errsz, "out of memory"); return -1; }
-  gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
-  gsl_rng_set(g, (unsigned long)p->seed);
-  for (long c0 = 0; c0 < p->fingers; c0 += CHUNK) {
-    int n = (int)(p->fingers - c0 < CHUNK ? p->fingers - c0 : CHUNK);
+  if (!x || !y) { free(x); free(y); fc_out_abort(&fo); snprintf(err, errsz, "out of memory"); return -1; }
+  for (long c0 = f0; c0 < f1; c0 += CHUNK) {
+    int n = (int)(f1 - c0 < CHUNK ? f1 - c0 : CHUNK);
     for (int i = 0; i < n; i++)
-      for (int k = 0; k < np; k++) x[(size_t)i * np + k] = fc_dist_quantile(&p->dist[k], gsl_rng_uniform(g));
+      for (int k = 0; k < np; k++) x[(size_t)i * np + k] = fc_dist_quantile(&p->dist[k], unit_of(p->seed, c0 + i, k));
     eval_rows(base, p, n, x, y, threads);
     for (int i = 0; i < n; i++) {
       fprintf(fo.f, "%ld", c0 + i);
       for (int k = 0; k < np; k++) csv_num(fo.f, x[(size_t)i * np + k]);
-      for (int k = 0; k < no; k++) { csv_num(fo.f, y[(size_t)i * no + k]); all[(size_t)k * p->fingers + c0 + i] = y[(size_t)i * no + k]; }
+      for (int k = 0; k < no; k++) { csv_num(fo.f, y[(size_t)i * no + k]); all[(size_t)k * nall + (c0 + i - f0)] = as_printed(y[(size_t)i * no + k]); }
       fprintf(fo.f, "\n");
     }
-    fc_progress("population", c0 + n, p->fingers);
+    fc_progress("population", c0 + n - f0, f1 - f0);
   }
-  gsl_rng_free(g);
   free(x); free(y);
-  if (fc_out_commit(&fo)) { free(all); snprintf(err, errsz, "%s: write failed", path); return -1; }
+  if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
+  return 0;
+}
+
+/* the Sobol design's rows r0..r1-1 evaluated: ys[(r - r0) * nout + k] (as printed) */
+static int run_sobol_rows(const fc_model *base, const fc_population *p, long r0, long r1, int threads, double *ys, char *err, size_t errsz) {
+  const int np = p->np, no = p->nout, n = p->sobol_n;
+  const long rows = (long)n * (np + 2);
+  double *u = malloc(sizeof(double) * (size_t)rows * np), *xs = malloc(sizeof(double) * (size_t)(r1 - r0 > 0 ? r1 - r0 : 1) * np);
+  if (!u || !xs) { free(u); free(xs); snprintf(err, errsz, "out of memory"); return -1; }
+  fc_saltelli_design(n, np, p->seed, u);
+  for (long i = r0; i < r1; i++)
+    for (int k = 0; k < np; k++) xs[(size_t)(i - r0) * np + k] = fc_dist_quantile(&p->dist[k], u[(size_t)i * np + k]);
+  for (long c0 = r0; c0 < r1; c0 += CHUNK) {
+    int m = (int)(r1 - c0 < CHUNK ? r1 - c0 : CHUNK);
+    eval_rows(base, p, m, xs + (size_t)(c0 - r0) * np, ys + (size_t)(c0 - r0) * no, threads);
+    fc_progress("sobol", c0 + m - r0, r1 - r0);
+  }
+  for (long i = 0; i < (r1 - r0) * no; i++) ys[i] = as_printed(ys[i]);
+  free(u); free(xs);
+  return 0;
+}
+
+static int write_summary(const fc_model *base, const fc_population *p, const char *dir, const double *all, const double *ys, char *err, size_t errsz);
+
+int fc_population_run(const fc_model *base, const fc_population *p, const char *dir, int threads, int shard, int nshards, char *err, size_t errsz) {
+  if (threads <= 0) threads = p->threads;
+  if (nshards < 1) nshards = 1;
+  const int no = p->nout;
+  const long f0 = p->fingers * shard / nshards, f1 = p->fingers * (shard + 1) / nshards;
+  const long rows = p->sobol_n > 0 ? (long)p->sobol_n * (p->np + 2) : 0, r0 = rows * shard / nshards, r1 = rows * (shard + 1) / nshards;
+  double *all = malloc(sizeof(double) * (size_t)(f1 - f0 > 0 ? f1 - f0 : 1) * (size_t)no);
+  double *ys = rows ? malloc(sizeof(double) * (size_t)(r1 - r0 > 0 ? r1 - r0 : 1) * (size_t)no) : NULL;
+  if (!all || (rows && !ys)) { free(all); free(ys); snprintf(err, errsz, "out of memory"); return -1; }
+  int rc = run_fingers(base, p, dir, f0, f1, threads, all, f1 - f0, err, errsz);
+  if (!rc && rows) rc = run_sobol_rows(base, p, r0, r1, threads, ys, err, errsz);
+  if (!rc && nshards > 1) {
+    /* a shard: its fingers, its Sobol rows' values and what it is; fingercap merge makes the rest */
+    char path[1200];
+    fc_out fo;
+    if (rows) {
+      if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "sobol_values.csv"))) { snprintf(err, errsz, "%s: cannot write", path); rc = -1; }
+      else {
+        fc_prov_write(fo.f, "# ");
+        fprintf(fo.f, "row");
+        for (int k = 0; k < no; k++) fprintf(fo.f, ",%s", p->out[k].name);
+        fprintf(fo.f, "\n");
+        for (long i = r0; i < r1; i++) {
+          fprintf(fo.f, "%ld", i);
+          for (int k = 0; k < no; k++) csv_num(fo.f, ys[(size_t)(i - r0) * no + k]);
+          fprintf(fo.f, "\n");
+        }
+        if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); rc = -1; }
+      }
+    }
+    if (!rc && fc_out_open(&fo, fc_path(path, sizeof path, dir, "shard.txt")) == 0) {
+      fc_prov_write(fo.f, "# ");
+      fprintf(fo.f, "shard %d of %d\nfingers %ld %ld of %ld\nsobol_rows %ld %ld of %ld\n", shard, nshards, f0, f1, p->fingers, r0, r1, rows);
+      if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); rc = -1; }
+    }
+  } else if (!rc) rc = write_summary(base, p, dir, all, ys, err, errsz);
+  free(all); free(ys);
+  return rc;
+}
+
+/* percentiles.csv, sobol.csv and report.md from every finger's outputs all[k * fingers + j] and
+   the Sobol rows' values ys (NULL without [sobol]) */
+static int write_summary(const fc_model *base, const fc_population *p, const char *dir, const double *all, const double *ys, char *err, size_t errsz) {
+  const int np = p->np, no = p->nout;
+  char path[1200];
+  fc_out fo;
   // percentiles and requirements
   static const double pq[5] = {0.05, 0.25, 0.5, 0.75, 0.95};
   double stats[FC_POP_MAXOUT][12];
   long nconv[FC_POP_MAXOUT], nreq[FC_POP_MAXOUT];
   double *tmp = malloc(sizeof(double) * (size_t)p->fingers);
+  if (!tmp) { snprintf(err, errsz, "out of memory"); return -1; }
   for (int k = 0; k < no; k++) {
     long m = 0;
     double s = 0, s2 = 0;
@@ -341,7 +434,6 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
     }
   }
   free(tmp);
-  free(all);
   if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "percentiles.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
   fc_prov_write(fo.f, "# ");
   fprintf(fo.f, "# every output over the fingers whose analysis converged (percentiles by linear interpolation); share_meeting: of all fingers, those reaching [require]\n");
@@ -358,21 +450,12 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
   fc_sobol_result sr[FC_POP_MAXOUT];
   int sobol_ok[FC_POP_MAXOUT] = {0};
   long sobol_rows = 0;
-  if (p->sobol_n > 0) {
+  if (p->sobol_n > 0 && ys) {
     const int n = p->sobol_n;
     sobol_rows = (long)n * (np + 2);
-    double *u = malloc(sizeof(double) * (size_t)sobol_rows * np), *xs = malloc(sizeof(double) * (size_t)sobol_rows * np);
-    double *ys = malloc(sizeof(double) * (size_t)sobol_rows * no), *f = malloc(sizeof(double) * (size_t)sobol_rows);
-    if (!u || !xs || !ys || !f) { free(u); free(xs); free(ys); free(f); snprintf(err, errsz, "out of memory"); return -1; }
-    fc_saltelli_design(n, np, p->seed, u);
-    for (long i = 0; i < sobol_rows; i++)
-      for (int k = 0; k < np; k++) xs[(size_t)i * np + k] = fc_dist_quantile(&p->dist[k], u[(size_t)i * np + k]);
-    for (long c0 = 0; c0 < sobol_rows; c0 += CHUNK) {
-      int m = (int)(sobol_rows - c0 < CHUNK ? sobol_rows - c0 : CHUNK);
-      eval_rows(base, p, m, xs + (size_t)c0 * np, ys + (size_t)c0 * no, threads);
-      fc_progress("sobol", c0 + m, sobol_rows);
-    }
-    if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "sobol.csv"))) { free(u); free(xs); free(ys); free(f); snprintf(err, errsz, "%s: cannot write", path); return -1; }
+    double *f = malloc(sizeof(double) * (size_t)sobol_rows);
+    if (!f) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "sobol.csv"))) { free(f); snprintf(err, errsz, "%s: cannot write", path); return -1; }
     fc_prov_write(fo.f, "# ");
     fprintf(fo.f, "# first-order (S1) and total (ST) Sobol indices of each output in each parameter: Saltelli sampling, %d base samples (%ld evaluations), Jansen estimators, %d bootstrap resamples (2.5..97.5 %% intervals)\n",
             n, sobol_rows, p->sobol_boot);
@@ -389,7 +472,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
         fprintf(fo.f, ",%d\n", sr[k].n_used);
       }
     }
-    free(u); free(xs); free(ys); free(f);
+    free(f);
     if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
   }
   // the report
@@ -428,4 +511,128 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
   if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
   (void)DEG;
   return 0;
+}
+
+/* ---------------------------------------------------------------- merging shards */
+
+typedef struct {
+  char dir[1024];
+  long f0, f1, r0, r1;
+} shardinfo;
+
+static int cmp_shard(const void *a, const void *b) {
+  const shardinfo *x = a, *y = b;
+  return (x->f0 > y->f0) - (x->f0 < y->f0);
+}
+
+/* the data lines of a shard's table (comments and the header skipped), each handed to fn */
+static int each_row(const char *path, int (*fn)(void *, char *), void *cls, char *err, size_t errsz) {
+  FILE *f = fopen(path, "r");
+  if (!f) { snprintf(err, errsz, "%s: cannot open", path); return -1; }
+  char *line = NULL;
+  size_t cap = 0;
+  int header = 1, rc = 0;
+  while (getline(&line, &cap, f) > 0) {
+    if (line[0] == '#') continue;
+    if (header) { header = 0; continue; }
+    if ((rc = fn(cls, line))) break;
+  }
+  free(line);
+  fclose(f);
+  if (rc) snprintf(err, errsz, "%s: a row that is not this population's", path);
+  return rc;
+}
+
+typedef struct {
+  const fc_population *p;
+  FILE *out;
+  double *all, *ys;
+  long next, lo, hi, nall;
+} mergectx;
+
+/* the k-th comma field of a line as a number (NAN when empty) */
+static double field_num(const char *line, int k) {
+  const char *c = line;
+  for (int i = 0; i < k && c; i++) { c = strchr(c, ','); if (c) c++; }
+  if (!c || *c == ',' || *c == '\n' || !*c) return NAN;
+  return strtod(c, NULL);
+}
+
+static int finger_row(void *u, char *line) {
+  mergectx *m = u;
+  long j = strtol(line, NULL, 10);
+  if (j != m->next || j < m->lo || j >= m->hi) return -1;
+  m->next++;
+  fputs(line, m->out);
+  for (int k = 0; k < m->p->nout; k++) m->all[(size_t)k * m->nall + j] = field_num(line, 1 + m->p->np + k);
+  return 0;
+}
+
+static int sobol_row(void *u, char *line) {
+  mergectx *m = u;
+  long r = strtol(line, NULL, 10);
+  if (r != m->next || r < m->lo || r >= m->hi) return -1;
+  m->next++;
+  for (int k = 0; k < m->p->nout; k++) m->ys[(size_t)r * m->p->nout + k] = field_num(line, 1 + k);
+  return 0;
+}
+
+int fc_population_merge(const fc_model *base, const fc_population *p, const char *const *shards, int nshards, const char *dir, char *err, size_t errsz) {
+  shardinfo *si = calloc((size_t)nshards, sizeof *si);
+  if (!si) { snprintf(err, errsz, "out of memory"); return -1; }
+  const long rows = p->sobol_n > 0 ? (long)p->sobol_n * (p->np + 2) : 0;
+  int rc = -1;
+  for (int i = 0; i < nshards; i++) {
+    char path[1200];
+    snprintf(si[i].dir, sizeof si[i].dir, "%s", shards[i]);
+    snprintf(path, sizeof path, "%s/shard.txt", shards[i]);
+    FILE *f = fopen(path, "r");
+    if (!f) { snprintf(err, errsz, "%s: not a shard of fingercap population --shard (no shard.txt)", shards[i]); goto out; }
+    char line[512];
+    long nf = -1, nr = -1;
+    while (fgets(line, sizeof line, f)) {
+      sscanf(line, "fingers %ld %ld of %ld", &si[i].f0, &si[i].f1, &nf);
+      sscanf(line, "sobol_rows %ld %ld of %ld", &si[i].r0, &si[i].r1, &nr);
+    }
+    fclose(f);
+    if (nf != p->fingers || nr != rows) { snprintf(err, errsz, "%s: a shard of another population (%ld fingers, %ld Sobol rows; this file has %ld and %ld)", shards[i], nf, nr, p->fingers, rows); goto out; }
+  }
+  qsort(si, (size_t)nshards, sizeof *si, cmp_shard);
+  for (int i = 0; i < nshards; i++) {
+    long want = i ? si[i - 1].f1 : 0;
+    if (si[i].f0 != want) { snprintf(err, errsz, "%s: the shards do not cover the fingers once each (expected one starting at finger %ld)", si[i].dir, want); goto out; }
+  }
+  if (si[nshards - 1].f1 != p->fingers) { snprintf(err, errsz, "the shards end at finger %ld of %ld: one is missing", si[nshards - 1].f1, p->fingers); goto out; }
+  {
+    double *all = malloc(sizeof(double) * (size_t)p->fingers * (size_t)p->nout), *ys = rows ? malloc(sizeof(double) * (size_t)rows * (size_t)p->nout) : NULL;
+    char path[1200];
+    fc_out fo;
+    if (!all || (rows && !ys) || fc_out_open(&fo, fc_path(path, sizeof path, dir, "fingers.csv"))) { free(all); free(ys); snprintf(err, errsz, "%s: cannot write", dir); goto out; }
+    fingers_header(fo.f, p);
+    mergectx m = {p, fo.f, all, ys, 0, 0, 0, p->fingers};
+    int bad = 0;
+    for (int i = 0; i < nshards && !bad; i++) {
+      char fp[1200];
+      snprintf(fp, sizeof fp, "%s/fingers.csv", si[i].dir);
+      m.lo = si[i].f0; m.hi = si[i].f1; m.next = si[i].f0;
+      bad = each_row(fp, finger_row, &m, err, errsz) || m.next != si[i].f1;
+      if (bad && !err[0]) snprintf(err, errsz, "%s: rows missing", fp);
+    }
+    if (!bad && rows) {
+      /* the Sobol rows: the shards' slices, in order of their first row */
+      for (int i = 0; i < nshards && !bad; i++) {
+        char fp[1200];
+        snprintf(fp, sizeof fp, "%s/sobol_values.csv", si[i].dir);
+        m.lo = si[i].r0; m.hi = si[i].r1; m.next = si[i].r0;
+        bad = each_row(fp, sobol_row, &m, err, errsz) || m.next != si[i].r1;
+        if (i && si[i].r0 != si[i - 1].r1) { snprintf(err, errsz, "%s: the Sobol rows do not join", si[i].dir); bad = 1; }
+      }
+    }
+    if (bad || fc_out_commit(&fo)) { if (bad) fc_out_abort(&fo); free(all); free(ys); if (!err[0]) snprintf(err, errsz, "%s: write failed", path); goto out; }
+    rc = write_summary(base, p, dir, all, ys, err, errsz);
+    free(all); free(ys);
+  }
+out:
+  free(si);
+  return rc;
 }

@@ -13,10 +13,11 @@
  *   [require]     OUTPUT = VALUE          (the share of fingers whose output is at least VALUE)
  *   [sobol]       samples = N, bootstrap = B   (first-order and total indices of every output)
  *
- * Fingers are drawn from a seeded Mersenne twister in a fixed order, chunk by chunk, and evaluated
- * in parallel within a chunk; every table is written in finger order, so the results are the same
- * byte for byte whatever the thread count, and memory stays bounded whatever the number of
- * fingers. A finger whose analysis does not converge has an empty value and is counted. */
+ * Finger j's parameters are a hash of (seed, j) through each distribution's inverse, so any finger
+ * can be drawn alone (a shard draws the whole run's fingers); fingers are evaluated in parallel
+ * within chunks and written in finger order, so the results are the same byte for byte whatever
+ * the thread count or the sharding. A finger whose analysis does not converge has an empty value
+ * and is counted. */
 #ifndef FC_POPULATION_H
 #define FC_POPULATION_H
 
@@ -73,8 +74,15 @@ double fc_dist_quantile(const fc_dist *d, double u);
 int fc_population_eval(const fc_model *base, const fc_population *p, const double *x, double *y);
 
 /* run it and write fingers.csv, percentiles.csv, sobol.csv (with [sobol]) and report.md into dir
-   (a folder being written, as fc_outdir gives); threads > 0 overrides the file's. 0, or -1 (3: a
-   failure of the run) with message */
-int fc_population_run(const fc_model *base, const fc_population *p, const char *dir, int threads, char *err, size_t errsz);
+   (a folder being written, as fc_outdir gives); threads > 0 overrides the file's. With nshards > 1,
+   only shard `shard` (0-based): its slice of the fingers and of the Sobol rows into fingers.csv,
+   sobol_values.csv and shard.txt, for fc_population_merge. Finger j's parameters depend on the
+   seed and j only, so a shard draws exactly the whole run's fingers. 0, or -1 with message */
+int fc_population_run(const fc_model *base, const fc_population *p, const char *dir, int threads, int shard, int nshards, char *err, size_t errsz);
+
+/* join the shards' folders (any order; together every finger and Sobol row exactly once) into dir:
+   the whole run's fingers.csv, percentiles.csv, sobol.csv and report.md, the same values to the
+   last digit. 0, or -1 with message (a missing, repeated or foreign shard) */
+int fc_population_merge(const fc_model *base, const fc_population *p, const char *const *shards, int nshards, const char *dir, char *err, size_t errsz);
 
 #endif

@@ -82,11 +82,12 @@ static const char *POP =
     "[output palmar]\nkind = maxforce\ndirection = palmar\nposture = flexed\ndefinition = static\n"
     "[output slope]\nkind = coupling_slope\n[require]\npalmar = 4\n[sobol]\nsamples = 16\nbootstrap = 20\n";
 
-/* the same tables on one thread and on two (byte for byte, the provenance's command line apart);
-   every finger converges; a bad file exits 2 naming its line, and writes nothing */
+/* the same tables on one thread and on two (byte for byte, the provenance's command line apart),
+   and from three shards merged; every finger converges; a bad file, a missing or repeated shard
+   exits 2 naming what is wrong, and writes nothing */
 static void test_population_threads_and_errors(void **unused) {
   (void)unused;
-  char d[128], p[300], a1[600], a2[600];
+  char d[128], p[300], a1[1200], a2[1200];
   fc_tmpdir(d, sizeof d, "population", "pop");
   mkdir(d, 0777);
   snprintf(p, sizeof p, "%s/p.ini", d);
@@ -106,6 +107,27 @@ static void test_population_threads_and_errors(void **unused) {
   }
   snprintf(p, sizeof p, "%s/t1/percentiles.csv", d);
   assert_true(fc_file_has(p, "palmar,24,24,"));
+  /* three shards (--shard I/3), merged in any order: the whole run's tables, byte for byte but
+     the provenance */
+  for (int i = 0; i < 3; i++) {
+    snprintf(a1, sizeof a1, "population %s/p.ini --out %s/s%d --shard %d/3", d, d, i, i);
+    assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  }
+  snprintf(a1, sizeof a1, "merge %s/p.ini %s/s2 %s/s0 %s/s1 --out %s/m", d, d, d, d, d);
+  assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  for (int i = 0; i < 3; i++) {
+    char sh[1200];
+    snprintf(sh, sizeof sh, "bash -c \"cmp -s <(grep -v '^#' %s/t1/%s) <(grep -v '^#' %s/m/%s)\"", d, files[i], d, files[i]);
+    if (system(sh) != 0) fail_msg("%s: the merged shards differ from the whole run", files[i]);
+  }
+  /* a shard missing, or one given twice: refused */
+  snprintf(a1, sizeof a1, "merge %s/p.ini %s/s0 %s/s2 --out %s/m2", d, d, d, d);
+  assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
+  assert_true(fc_file_has("/tmp/fc_pop_err.txt", "do not cover the fingers once each"));
+  snprintf(a1, sizeof a1, "merge %s/p.ini %s/s0 %s/s1 %s/s1 %s/s2 --out %s/m2", d, d, d, d, d, d);
+  assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
+  snprintf(p, sizeof p, "%s/m2", d);
+  assert_false(fc_exists(p));
   snprintf(p, sizeof p, "%s/t1/report.md", d);
   assert_true(fc_file_has(p, "## Global sensitivity"));
   /* bad files */

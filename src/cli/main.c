@@ -87,7 +87,8 @@ static const char *USAGE =
     "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
     "  fingercap design DESIGN.ini [--model M] [--out DIR] [--force]\n"
     "  fingercap explore [--model M] [--port P] [--listen ADDR] [--models-dir DIR] [--open]\n"
-    "  fingercap population POP.ini [--out DIR] [--force] [--threads N]\n"
+    "  fingercap population POP.ini [--out DIR] [--force] [--threads N] [--shard I/N]\n"
+    "  fingercap merge POP.ini SHARD_DIR... [--out DIR] [--force]\n"
     "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
     "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--propose N] [--out DIR] [--force] [--threads N] [--quick]\n"
     "  fingercap --help | CMD --help | --version\n"
@@ -393,10 +394,13 @@ static int cmd_explore(int argc, char **argv, int a0) {
 
 /* ------------------------------------------------------------------ population */
 
-static int cmd_population(int argc, char **argv, int a0) {
+/* population POP.ini [--out DIR] [--force] [--threads N] [--shard I/N]; and merge POP.ini SHARD...
+   (shards from --shard, joined into the whole run's tables) */
+static int cmd_population(int argc, char **argv, int a0, int merge) {
   const char *file = NULL, *out = NULL;
-  int force = 0;
-  long threads = 0;
+  const char *shards[256];
+  int force = 0, nsh = 0;
+  long threads = 0, shard = 0, nshards = 1;
   for (int i = a0; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
@@ -405,12 +409,19 @@ static int cmd_population(int argc, char **argv, int a0) {
       if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
       const char *v = argv[++i];
       if (!strcmp(a, "--out")) out = v;
-      else if (!strcmp(a, "--threads")) { if (whole(v, 1, 256, &threads)) return bad("--threads %s: expected 1..256%s", v, ""); }
-      else return bad("population: unknown option %s (see fingercap --help)%s", a, "");
+      else if (!merge && !strcmp(a, "--threads")) { if (whole(v, 1, 256, &threads)) return bad("--threads %s: expected 1..256%s", v, ""); }
+      else if (!merge && !strcmp(a, "--shard")) {
+        char tail;
+        if (sscanf(v, "%ld/%ld%c", &shard, &nshards, &tail) != 2 || nshards < 1 || nshards > 100000 || shard < 0 || shard >= nshards)
+          return bad("--shard %s: expected I/N with 0 <= I < N (the I-th of N slices)%s", v, "");
+      }
+      else return bad("%s: unknown option %s (see fingercap --help)", merge ? "merge" : "population", a);
     } else if (!file) file = a;
+    else if (merge && nsh < 256) shards[nsh++] = a;
     else return bad("population: one population file (got %s and %s)", file, a);
   }
-  if (!file) return bad("population: needs a population file (POP.ini)%s%s", "", "");
+  if (!file) return bad("%s: needs a population file (POP.ini)%s", merge ? "merge" : "population", "");
+  if (merge && !nsh) return bad("merge: name the shards' folders after the population file%s%s", "", "");
   static fc_population pop;
   fc_model m;
   char err[1600];
@@ -418,12 +429,15 @@ static int cmd_population(int argc, char **argv, int a0) {
   fc_prov_set(argc, argv, m.name, m.checksum, pop.seed);
   char dir[700];
   if (out) snprintf(dir, sizeof dir, "%s", out);
+  else if (nshards > 1) snprintf(dir, sizeof dir, "outputs/population/%s.shard%ldof%ld", pop.name, shard, nshards);
   else snprintf(dir, sizeof dir, "outputs/population/%s", pop.name);
   fc_outdir od;
   if (fc_outdir_begin(&od, dir, force, err, sizeof err)) { fc_model_free(&m); return bad("%s%s", err, ""); }
-  int rc = fc_population_run(&m, &pop, od.stage, (int)threads, err, sizeof err) || fc_outdir_commit(&od, err, sizeof err);
+  int rc = merge ? fc_population_merge(&m, &pop, shards, nsh, od.stage, err, sizeof err)
+                 : fc_population_run(&m, &pop, od.stage, (int)threads, (int)shard, (int)nshards, err, sizeof err);
+  if (!rc) rc = fc_outdir_commit(&od, err, sizeof err);
   fc_model_free(&m);
-  if (rc) { fc_outdir_abort(&od); fprintf(stderr, "fingercap: population: %s\n", err); return EXIT_NOCONV; }
+  if (rc) { fc_outdir_abort(&od); fprintf(stderr, "fingercap: %s: %s\n", merge ? "merge" : "population", err); return merge ? EXIT_BADINPUT : EXIT_NOCONV; }
   printf("results in %s/\n", dir);
   return 0;
 }
@@ -745,8 +759,9 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "design")) return cmd_design(argc, argv, 2);
   if (!strcmp(argv[1], "fit")) return cmd_fit(argc, argv, 2);
   if (!strcmp(argv[1], "explore")) return cmd_explore(argc, argv, 2);
-  if (!strcmp(argv[1], "population")) return cmd_population(argc, argv, 2);
+  if (!strcmp(argv[1], "population")) return cmd_population(argc, argv, 2, 0);
+  if (!strcmp(argv[1], "merge")) return cmd_population(argc, argv, 2, 1);
   if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
     return cmd_analysis(argc, argv, 2, argv[1]);
-  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, population, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
+  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, population, merge, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
 }
