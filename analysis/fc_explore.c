@@ -451,8 +451,13 @@ static void api_reach(fc_explore *x, int n, const char *const *k, const char *co
   for (int i = 0; i < np; i++) fprintf(f, "%s[%.4f, %.4f]", i ? ", " : "", xy[2 * i], xy[2 * i + 1]);
   fprintf(f, "],\n \"hull_deg\": [");
   for (int i = 0; i < nh; i++) fprintf(f, "%s[%.4f, %.4f]", i ? ", " : "", poly[2 * i], poly[2 * i + 1]);
-  fprintf(f, "], \"area_deg2\": %.6g,\n \"command\": \"fingercap reach%s%s --samples %d\"}\n", area, strcmp(m->name, "human") ? " --model " : "",
-          strcmp(m->name, "human") ? m->name : "", r.n);
+  char *c = NULL, q[1400];
+  size_t cl = 0;
+  FILE *cf = cmd_open(&c, &cl, "reach", arg(n, k, v, "model"));
+  fprintf(cf, " --samples %d", r.n);
+  fclose(cf);
+  fprintf(f, "], \"area_deg2\": %.6g,\n \"command\": %s}\n", area, fc_json_string(c, q, sizeof q));
+  free(c);
   free(xy); free(poly);
   fc_reach_free(&r);
   mem_reply(&b, out, 200);
@@ -497,9 +502,14 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
     fprintf(f, "%s[%.4g, %.0f, %.6g, %.6g, %.6g, %.6g, %.6g]", first ? "" : ", ", (bin + 0.5) * c.bin_deg, e[0], e[1], e[2], e[3], e[4], e[5]);
     first = 0;
   }
+  char *cmd = NULL, q[1400];
+  size_t cl = 0;
+  FILE *cf = cmd_open(&cmd, &cl, "coupling", arg(n, k, v, "model"));
+  fprintf(cf, " --fingers %d --seed %ld --arm-pm %g --stiff-pm %g --steps %d --json", c.nf, (long)seed, arm, stiff, (int)steps);
+  fclose(cf);
   fprintf(f, "],\n \"envelope_columns\": [\"pip_deg\", \"count\", \"dip_min_deg\", \"dip_p5_deg\", \"dip_median_deg\", \"dip_p95_deg\", \"dip_max_deg\"],\n"
-             " \"command\": \"fingercap coupling%s%s --fingers %d --seed %ld --arm-pm %g --stiff-pm %g --steps %d\"}\n",
-          strcmp(m->name, "human") ? " --model " : "", strcmp(m->name, "human") ? m->name : "", c.nf, (long)seed, arm, stiff, (int)steps);
+             " \"command\": %s}\n", fc_json_string(cmd, q, sizeof q));
+  free(cmd);
   fc_coupling_free(&c);
   mem_reply(&b, out, 200);
 }

@@ -17,7 +17,6 @@
 #include "fc_posture.h"
 #include "fc_reach.h"
 
-static const double DEG = M_PI / 180.0;
 #define CHUNK 256
 
 /* ---------------------------------------------------------------- the file */
@@ -26,7 +25,8 @@ typedef struct {
   fc_ini ini; /* first: the handler's user pointer */
   fc_population *p;
   const fc_model *m;
-  int seen_pop, par_has_dist[FC_POP_MAXP], par_line[FC_POP_MAXP], out_line[FC_POP_MAXOUT], out_has_kind[FC_POP_MAXOUT];
+  int model_only; /* the first pass: [population] model alone (the postures need the model) */
+  int par_has_dist[FC_POP_MAXP], par_line[FC_POP_MAXP], out_line[FC_POP_MAXOUT], out_has_kind[FC_POP_MAXOUT];
   char req_name[FC_POP_MAXOUT][64];
   double req_val[FC_POP_MAXOUT];
   int req_line[FC_POP_MAXOUT], nreq;
@@ -69,8 +69,11 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   if (L->ini.err[0]) return 0;
   if (!name) return 1;
   long n;
+  if (L->model_only) {
+    if (!strcmp(sec, "population") && !strcmp(name, "model") && fc_ini_copy(&L->ini, p->model, sizeof p->model, sec, name, val)) return 0;
+    return 1;
+  }
   if (!strcmp(sec, "population")) {
-    L->seen_pop = 1;
     if (!strcmp(name, "name")) {
       for (const char *c = val; *c; c++) if (!(*c == '_' || *c == '-' || (*c >= '0' && *c <= '9') || (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z'))) return pfail(L, sec, name, val, "expected letters, digits, _ or -");
       if (fc_ini_copy(&L->ini, p->name, sizeof p->name, sec, name, val)) return 0;
@@ -156,27 +159,17 @@ int fc_population_load(const char *path, fc_population *p, fc_model *m, char *er
   snprintf(p->name, sizeof p->name, "population");
   snprintf(p->model, sizeof p->model, "human");
   p->fingers = 100; p->seed = 1; p->threads = 1; p->sobol_boot = 200;
-  /* the model first (the postures of the outputs are checked against it) */
-  {
-    FILE *f = fopen(path, "r");
-    if (!f) { snprintf(err, errsz, "%s: cannot open", path); return -1; }
-    char line[1024];
-    while (fgets(line, sizeof line, f)) {
-      char key[32], val[512];
-      if (sscanf(line, " %31[a-z] = %511[^\n#]", key, val) == 2 && !strcmp(key, "model")) {
-        size_t l = strlen(val);
-        while (l && (val[l - 1] == ' ' || val[l - 1] == '\t' || val[l - 1] == '\r')) val[--l] = 0;
-        snprintf(p->model, sizeof p->model, "%s", val);
-        break;
-      }
-    }
-    fclose(f);
-  }
-  char msg[1200];
-  if (fc_model_open(m, p->model, msg, sizeof msg)) { snprintf(err, errsz, "%s: model = %s: %s", path, p->model, msg); return -1; }
   popl *L = calloc(1, sizeof *L);
-  if (!L) { fc_model_free(m); snprintf(err, errsz, "out of memory"); return -1; }
-  L->p = p; L->m = m;
+  if (!L) { snprintf(err, errsz, "out of memory"); return -1; }
+  L->p = p;
+  /* the model first (the postures of the outputs are checked against it): a pass of the reader
+     that takes [population] model alone, then the whole file */
+  L->model_only = 1;
+  if (fc_ini_parse(path, &L->ini, handler, err, errsz)) { free(L); return -1; }
+  char msg[1200];
+  if (fc_model_open(m, p->model, msg, sizeof msg)) { snprintf(err, errsz, "%s: model = %s: %s", path, p->model, msg); free(L); return -1; }
+  L->model_only = 0;
+  L->m = m;
   int rc = -1;
   if (fc_ini_parse(path, &L->ini, handler, err, errsz)) goto out;
   if (!p->np) { snprintf(err, errsz, "%s: no [param NAME] section: a population varies at least one parameter", path); goto out; }
@@ -509,7 +502,6 @@ static int write_summary(const fc_model *base, const fc_population *p, const cha
       }
   }
   if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
-  (void)DEG;
   return 0;
 }
 

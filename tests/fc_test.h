@@ -108,6 +108,14 @@ static inline int fc_run_capture(const char *exe, const char *cwd, const char *a
   return WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
 }
 
+/* the fingercap the tests run ($FINGERCAP, else ../fingercap), as an absolute path (a run may start
+   in a scratch folder); NULL when it is not there */
+static inline const char *fc_test_exe(void) {
+  static char abs_exe[4096];
+  const char *e = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
+  return realpath(e, abs_exe) ? abs_exe : NULL;
+}
+
 /* a file with that text */
 static inline void fc_write_file(const char *path, const char *text) {
   FILE *f = fopen(path, "w");

@@ -11,8 +11,7 @@ static const char *exe;
 
 static int setup(void **st) {
   (void)st;
-  exe = getenv("FINGERCAP");
-  if (!exe) exe = "../fingercap";
+  if (!(exe = fc_test_exe())) return -1;
   return fc_scratch_make(tmp, sizeof tmp, "cli");
 }
 static int teardown(void **st) {

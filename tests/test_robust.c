@@ -17,11 +17,7 @@ static const char *exe;
 
 static int setup(void **st) {
   (void)st;
-  /* absolute: the runs below start in the scratch folder */
-  static char abs_exe[1024];
-  const char *e = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
-  if (!realpath(e, abs_exe)) return -1;
-  exe = abs_exe;
+  if (!(exe = fc_test_exe())) return -1; /* absolute: the runs below start in the scratch folder */
   return fc_scratch_make(tmp, sizeof tmp, "robust");
 }
 static int teardown(void **st) {
