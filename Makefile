@@ -10,7 +10,8 @@
 #   make validate  the validation experiments and their report (outputs/validation/report.md)
 
 DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libglpk-dev libcgal-dev libgmp-dev \
-               libmpfr-dev libplplot-dev libpng-dev libnlopt-dev libmicrohttpd-dev chromium python3-numpy python3-pytest python3-matplotlib
+               libmpfr-dev libplplot-dev libpng-dev libnlopt-dev libmicrohttpd-dev libopenmpi-dev openmpi-bin chromium python3-numpy \
+               python3-pytest python3-matplotlib
 # the fuzzers (make fuzz) and the sanitizers' leak checker (make check SANITIZE=1)
 TOOL_PKGS   := afl++ clang libclang-rt-14-dev
 
@@ -49,11 +50,22 @@ CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LINK    ?= $(CXX)
 LDFLAGS += $(OPENMP) $(SANFLAGS)
 
-LIB_SRC := $(wildcard src/core/*.c) $(wildcard src/adapters/*.c) $(wildcard analysis/*.c)
+# Open MPI (distributed population runs): used when pkg-config finds it (make deps installs it),
+# MPI=0 to build without; never in the sanitizer build (its leaks are Open MPI's). Its adapter is
+# linked into the command line only, so the library and its users never load MPI.
+ifeq ($(SANITIZE),1)
+MPI ?= 0
+endif
+MPI     ?= $(shell pkg-config --exists ompi-c 2>/dev/null && echo 1 || echo 0)
+ifeq ($(MPI),1)
+MPI_CFLAGS := -DFC_HAVE_MPI $(shell pkg-config --cflags ompi-c)
+MPI_LIBS   := $(shell pkg-config --libs ompi-c)
+endif
+LIB_SRC := $(wildcard src/core/*.c) $(filter-out src/adapters/fc_mpi.c,$(wildcard src/adapters/*.c)) $(wildcard analysis/*.c)
 LIB_OBJ := $(addprefix $(B),$(LIB_SRC:.c=.o) src/adapters/fc_hull.o)
 TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
--include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(B)src/cli/main.d $(B)tests/bench.d $(B)tests/sweep.d $(B)tests/fuzz/fuzz.d
+-include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(B)src/adapters/fc_mpi.d $(B)src/cli/main.d $(B)tests/bench.d $(B)tests/sweep.d $(B)tests/fuzz/fuzz.d
 
 .PHONY: all lib install uninstall check-install python-check deps tool-deps install-pkgs check check-outputs bench run validate calibrate clean sweep fuzz
 
@@ -89,6 +101,10 @@ $(B)src/adapters/%.o: src/adapters/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(INC_ADAPTERS) -c $< -o $@
 
+$(B)src/adapters/fc_mpi.o: src/adapters/fc_mpi.c Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC_ADAPTERS) $(MPI_CFLAGS) -c $< -o $@
+
 $(B)src/adapters/fc_hull.o: src/adapters/fc_hull.cpp
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $(INC_ADAPTERS) -c $< -o $@
@@ -116,8 +132,8 @@ $(B)src/libfingercap.so: $(B)src/libfingercap.so.$(VERSION)
 	ln -sf libfingercap.so.$(VERSION) $(B)src/libfingercap.so.$(SOVER)
 	ln -sf libfingercap.so.$(SOVER) $@
 
-$(B)fingercap: $(B)src/cli/main.o $(B)src/libfingercap.a
-	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+$(B)fingercap: $(B)src/cli/main.o $(B)src/adapters/fc_mpi.o $(B)src/libfingercap.a
+	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(MPI_LIBS)
 
 $(B)tests/run_tests: $(TEST_OBJ) $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka

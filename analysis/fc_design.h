@@ -18,7 +18,7 @@
 #define FC_DES_MAXP 16
 #define FC_DES_MAXF 4
 
-typedef struct {
+typedef struct fc_design_in {
   char name[64];
   char model[512];
   char out[512];

@@ -306,13 +306,6 @@ static uint64_t fnv_file(FILE *f) {
 }
 
 /* a printable copy of untrusted text, for messages */
-static int path_join(char *out, size_t n, const char *fitpath, const char *rel) {
-  if (rel[0] == '/') return snprintf(out, n, "%s", rel) >= (int)n ? -1 : 0;
-  const char *slash = strrchr(fitpath, '/');
-  if (!slash) return snprintf(out, n, "%s", rel) >= (int)n ? -1 : 0;
-  return snprintf(out, n, "%.*s/%s", (int)(slash - fitpath), fitpath, rel) >= (int)n ? -1 : 0;
-}
-
 typedef struct { char name[16]; int tendon; double fmax; } alias_t;
 
 static int parse_alias(const fc_model *m, const char *s, alias_t *a, int *na) {
@@ -352,7 +345,7 @@ static int in_list(const char *list, const char *name) {
 static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, char *err, size_t errsz) {
   fc_fitset *d = &s->set[k];
   char path[1024], msg[600];
-  if (path_join(path, sizeof path, s->path, d->file)) { snprintf(err, errsz, "%s:%d: [data %s] file: path too long", s->path, d->line, d->name); return -1; }
+  if (fc_path_beside(path, sizeof path, s->path, d->file)) { snprintf(err, errsz, "%s:%d: [data %s] file: path too long", s->path, d->line, d->name); return -1; }
   FILE *f = fopen(path, "r");
   if (!f) { snprintf(err, errsz, "%s:%d: [data %s] file = %s: cannot open %s: %s", s->path, d->line, d->name, d->file, path, strerror(errno)); return -1; }
   d->checksum = fnv_file(f);

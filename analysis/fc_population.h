@@ -1,28 +1,32 @@
 /* fc_population.h: a population of fingers around a parameter set, and what its variability does
- * to the analyses (fingercap population POP.ini).
+ * to the analyses (fingercap population POP.ini; the file's form is in docs/population.md).
  *
  * A population file names a base model, a number of fingers, a seed, and distributions over named
- * parameters (the names of the fit: P.mcp, joint.pip.K, FDP.fmax, segment.middle, ...):
+ * parameters (the names of the fit: P.mcp, joint.pip.K, FDP.fmax, segment.middle, ...), or a CSV
+ * of measured specimens:
  *
- *   [population]  name, model, fingers, seed, threads
+ *   [population]  name, model, fingers, seed, threads, checkpoint (fingers between checkpoints),
+ *                 specimens = FILE.csv (a header of parameter names, a finger a row)
  *   [param NAME]  dist = uniform LO..HI | normal MEAN SD [LO..HI] | lognormal MEDIAN SIGMA [LO..HI]
  *                 (SIGMA of the logarithm; a range truncates the distribution)
- *   [output NAME] kind = maxforce, direction = palmar|dorsal|radial|ulnar|distal|proximal,
- *                 posture = P, definition = static (exact) | compliant, contact = pin|weld
- *                 kind = coupling_slope   (the DIP:PIP slope of the coupling protocol's flexion)
+ *   [correlation] NAME1, NAME2 = RHO      (Spearman rank correlation, through a Gaussian copula)
+ *   [output NAME] kind = maxforce | volume | coupling_slope | coupling_dip | reach_area |
+ *                        assist | alone (see docs/population.md for each kind's keys)
  *   [require]     OUTPUT = VALUE          (the share of fingers whose output is at least VALUE)
  *   [sobol]       samples = N, bootstrap = B   (first-order and total indices of every output)
+ *   [morris]      trajectories = R, levels = P (elementary effects: mu*, mu, sigma)
  *
  * Finger j's parameters are a hash of (seed, j) through each distribution's inverse, so any finger
- * can be drawn alone (a shard draws the whole run's fingers); fingers are evaluated in parallel
- * within chunks and written in finger order, so the results are the same byte for byte whatever
- * the thread count or the sharding. A finger whose analysis does not converge has an empty value
- * and is counted. */
+ * can be drawn alone (a shard, a rank or a resumed run draws the whole run's fingers); fingers are
+ * evaluated in parallel and written in finger order, so the results are the same byte for byte
+ * whatever the thread count, the ranks or the sharding. A finger whose analysis does not converge
+ * has an empty value, is left out of the statistics and is counted and named in the report. */
 #ifndef FC_POPULATION_H
 #define FC_POPULATION_H
 
 #include <stddef.h>
 
+#include "fc_comm.h"
 #include "fc_fit.h"
 #include "fc_sobol.h"
 
@@ -30,7 +34,9 @@
 #define FC_POP_MAXOUT 16
 
 typedef enum { FC_DIST_UNIFORM = 0, FC_DIST_NORMAL, FC_DIST_LOGNORMAL } fc_dist_kind;
-typedef enum { FC_OUT_MAXFORCE = 0, FC_OUT_COUPLING } fc_out_kind;
+typedef enum { FC_OUT_MAXFORCE = 0, FC_OUT_COUPLING, FC_OUT_VOLUME, FC_OUT_COUPLING_DIP, FC_OUT_REACH_AREA, FC_OUT_ASSIST, FC_OUT_ALONE } fc_out_kind;
+
+struct fc_design_in;
 
 typedef struct {
   fc_dist_kind kind;
@@ -46,6 +52,11 @@ typedef struct {
   double q[4];
   int static_def;          /* 1 exact static set, 0 compliant */
   int contact;             /* compliant: FC_CONTACT_PIN or WELD */
+  double pip_deg;          /* coupling_dip: the PIP angle the DIP angle is read at */
+  int samples;             /* reach_area: Sobol samples of the excursion box */
+  int joint;               /* assist: 0 MCP, 1 PIP, 2 DIP */
+  char design[1024];       /* assist, alone: the design file */
+  struct fc_design_in *des;/* read at load, on the base model (owned) */
   int has_req;
   double req;              /* at least this much */
 } fc_pop_out;
@@ -60,11 +71,31 @@ typedef struct {
   int nout;
   fc_pop_out out[FC_POP_MAXOUT];
   int sobol_n, sobol_boot;
+  int morris_r, morris_levels;       /* [morris]: trajectories (0: none), grid levels */
+  int has_corr;
+  double corr[FC_POP_MAXP][FC_POP_MAXP];   /* Spearman rank correlations asked for */
+  double chol[FC_POP_MAXP][FC_POP_MAXP];   /* the Gaussian copula's Cholesky factor (lower) */
+  long checkpoint;                   /* fingers between checkpoints */
+  char specimens[1024];              /* a CSV of measured fingers ("" none) */
+  double *spec;                      /* fingers x np values from it (owned) */
 } fc_population;
 
 /* read a population file, resolving its names on the base model (opened into m, to be freed);
    0, or -1 with file:line: field: what was expected */
 int fc_population_load(const char *path, fc_population *p, fc_model *m, char *err, size_t errsz);
+
+/* what fc_population_load allocated */
+void fc_population_free(fc_population *p);
+
+/* finger j's parameters (np values): the specimens' row j, or the distributions at the hash of
+   (seed, j), rank-correlated when asked */
+void fc_population_draw(const fc_population *p, long j, double *x);
+
+/* Morris trajectory t: each input's base level (0..levels-1), its step's sign (+1, -1: a step of
+   levels/2 levels, half the unit interval), and the order the inputs are stepped in */
+void fc_morris_trajectory(const fc_population *p, long t, int *base, int *sign, int *order);
+/* Morris design: row m (of trajectories x (np + 1)) in the unit cube, u[np] */
+void fc_morris_row(const fc_population *p, long m, double *u);
 
 /* the value of u in [0,1) under the distribution (its inverse cumulative distribution) */
 double fc_dist_quantile(const fc_dist *d, double u);
@@ -73,12 +104,29 @@ double fc_dist_quantile(const fc_dist *d, double u);
    failed); 0, or -1 when the parameters make an invalid model */
 int fc_population_eval(const fc_model *base, const fc_population *p, const double *x, double *y);
 
-/* run it and write fingers.csv, percentiles.csv, sobol.csv (with [sobol]) and report.md into dir
-   (a folder being written, as fc_outdir gives); threads > 0 overrides the file's. With nshards > 1,
-   only shard `shard` (0-based): its slice of the fingers and of the Sobol rows into fingers.csv,
-   sobol_values.csv and shard.txt, for fc_population_merge. Finger j's parameters depend on the
-   seed and j only, so a shard draws exactly the whole run's fingers. 0, or -1 with message */
-int fc_population_run(const fc_model *base, const fc_population *p, const char *dir, int threads, int shard, int nshards, char *err, size_t errsz);
+typedef struct {
+  int threads;             /* > 0 overrides the file's */
+  int shard, nshards;      /* the shard-th of nshards slices (0 and 1: the whole run) */
+  const char *checkpoint;  /* a folder kept between runs, holding the checkpoint (NULL: none) */
+  int resume;              /* continue from the checkpoint in it */
+  long every;              /* fingers between checkpoints (0: the file's) */
+  const fc_comm *comm;     /* ranks sharing the work (NULL: this process alone) */
+} fc_pop_run_opts;
+
+/* run it and write fingers.csv, percentiles.csv, sobol.csv / morris.csv (with [sobol] /
+   [morris]), figures and report.md into dir (a folder being written, as fc_outdir gives).
+   With nshards > 1, only the shard's slice of the fingers and of the design rows, into
+   fingers.csv, sobol_values.csv, morris_values.csv and shard.txt, for fc_population_merge.
+   With a checkpoint folder, the rows done are kept there (appended, and a checkpoint state
+   written atomically every `every` fingers), and resume continues from it: the tables are then
+   the uninterrupted run's, byte for byte (their provenance the run that began them). With comm,
+   rank 0 (dir given) hands out chunks of rows to every rank on request and writes them in order;
+   the other ranks (dir NULL) evaluate what they are given. 0, or -1 with message */
+int fc_population_run(const fc_model *base, const fc_population *p, const char *dir, const fc_pop_run_opts *o, char *err, size_t errsz);
+
+/* the checkpoint in folder ck: 1 with the fingers and rows done (*done of *total) when it is
+   this population's, 0 when there is none, -1 (with message) when it belongs to another run */
+int fc_population_checkpoint_info(const fc_model *base, const fc_population *p, const fc_pop_run_opts *o, long *done, long *total, char *err, size_t errsz);
 
 /* join the shards' folders (any order; together every finger and Sobol row exactly once) into dir:
    the whole run's fingers.csv, percentiles.csv, sobol.csv and report.md, the same values to the

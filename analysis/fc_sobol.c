@@ -10,21 +10,51 @@
 
 #include "fc_reach.h"
 
-void fc_saltelli_design(int n, int k, long seed, double *u) {
-  double *ab = malloc(sizeof(double) * (size_t)n * 2 * (size_t)k);
+void fc_saltelli_points(int n, int k, long seed, double *ab) {
   /* skip the sequence's first point (all zeros) */
   double *tmp = malloc(sizeof(double) * (size_t)(n + 1) * 2 * (size_t)k);
   fc_sobol_points(n + 1, 2 * k, seed, tmp);
   memcpy(ab, tmp + 2 * k, sizeof(double) * (size_t)n * 2 * (size_t)k);
   free(tmp);
-  for (int j = 0; j < n; j++)
-    for (int c = 0; c < k; c++) {
-      double a = ab[(size_t)j * 2 * k + c], b = ab[(size_t)j * 2 * k + k + c];
-      u[(size_t)j * k + c] = a;                 /* A */
-      u[((size_t)n + j) * k + c] = b;           /* B */
-      for (int i = 0; i < k; i++) u[((size_t)(2 + i) * n + j) * k + c] = c == i ? b : a; /* AB_i */
-    }
+}
+
+void fc_saltelli_row(int n, int k, const double *ab, long r, double *u) {
+  long blk = r / n, j = r % n;
+  const double *a = ab + (size_t)j * 2 * k, *b = a + k;
+  for (int c = 0; c < k; c++) u[c] = blk == 0 ? a[c] : blk == 1 ? b[c] : (c == blk - 2 ? b[c] : a[c]);
+}
+
+void fc_saltelli_design(int n, int k, long seed, double *u) {
+  double *ab = malloc(sizeof(double) * (size_t)n * 2 * (size_t)k);
+  fc_saltelli_points(n, k, seed, ab);
+  for (long r = 0; r < (long)n * (k + 2); r++) fc_saltelli_row(n, k, ab, r, u + (size_t)r * k);
   free(ab);
+}
+
+int fc_morris_effects(int r, int k, const double *f, const int *order, const double *step, fc_morris_result *out) {
+  memset(out, 0, sizeof *out);
+  out->k = k;
+  for (int i = 0; i < k; i++) {
+    double s = 0, sa = 0, s2 = 0;
+    int m = 0;
+    for (int t = 0; t < r; t++) {
+      /* the trajectory's move that changed input i: its step s (1..k) */
+      int st = -1;
+      for (int q = 0; q < k; q++) if (order[(size_t)t * k + q] == i) st = q + 1;
+      if (st < 0) continue;
+      double y0 = f[(size_t)t * (k + 1) + st - 1], y1 = f[(size_t)t * (k + 1) + st];
+      if (!isfinite(y0) || !isfinite(y1)) continue;
+      double ee = (y1 - y0) / step[(size_t)t * k + i];
+      s += ee; sa += fabs(ee); s2 += ee * ee; m++;
+    }
+    out->used[i] = m;
+    if (!m) { out->mu[i] = out->mu_star[i] = out->sigma[i] = NAN; continue; }
+    out->mu[i] = s / m;
+    out->mu_star[i] = sa / m;
+    out->sigma[i] = m > 1 ? sqrt(fmax(0, (s2 - s * s / m) / (m - 1))) : 0;
+  }
+  for (int i = 0; i < k; i++) if (out->used[i] >= 2) return 0;
+  return -1;
 }
 
 /* the estimators on the rows idx[0..m) */

@@ -13,6 +13,12 @@
 #ifndef FC_SOBOL_H
 #define FC_SOBOL_H
 
+/* the design's base points: n rows of a 2k-dimensional Sobol sequence (A's k columns, then B's),
+   ab (n x 2k); seed shifts the sequence (Cranley-Patterson, seed 0 none) */
+void fc_saltelli_points(int n, int k, long seed, double *ab);
+/* row r of the design (A, B, AB_1 .. AB_k, n rows each) from the base points: u[k] */
+void fc_saltelli_row(int n, int k, const double *ab, long r, double *u);
+
 /* the design: u (N (k + 2) x k, row-major) in [0,1): N rows of A, then N of B, then N of each AB_i;
    seed shifts the Sobol sequence (Cranley-Patterson, seed 0 none) */
 void fc_saltelli_design(int n, int k, long seed, double *u);
@@ -27,5 +33,22 @@ typedef struct {
 /* indices from the values f (N (k + 2), in the design's row order); nboot resamples (0: no
    intervals); 0, or -1 when fewer than 8 rows have every value or their variance is zero */
 int fc_sobol_indices(int n, int k, const double *f, int nboot, long seed, fc_sobol_result *r);
+
+/* Morris screening (Morris 1991; mu* of Campolongo et al. 2007): r trajectories of k + 1 points,
+ * each point one input's step away from the one before, every input stepped once per trajectory.
+ * The elementary effect of input i on trajectory t is (f after its step - f before) / step; mu* is
+ * the mean of their magnitudes (the input's importance), mu their mean, sigma their standard
+ * deviation (interactions and non-linearity). A trajectory whose two values around a step are
+ * missing (NAN) leaves that effect out. */
+typedef struct {
+  int k;
+  int used[32];                  /* effects that went into each input's figures */
+  double mu_star[32], mu[32], sigma[32];
+} fc_morris_result;
+
+/* f: r (k + 1) values, trajectory by trajectory; order[t k + q]: the input stepped at move q + 1
+   of trajectory t; step[t k + i]: that step of input i (signed, in the units the effects are per).
+   0, or -1 when no input has two effects */
+int fc_morris_effects(int r, int k, const double *f, const int *order, const double *step, fc_morris_result *out);
 
 #endif

@@ -17,7 +17,8 @@
 #include "fc_ini.h"
 #include "fc_io.h"
 #include "fc_model.h"
-#include "fc_population.h"
+#include "fc_mpi.h"
+#include "fc_popjob.h"
 #include "fc_posture.h"
 #include "fc_solve.h"
 #include "fc_solve_io.h"
@@ -86,8 +87,10 @@ static const char *USAGE =
     "  fingercap map [--mcp LO..HI] [--pip LO..HI] [--step DEG] [--dip ratio:R|fixed:DEG] [--set compliant|static]\n"
     "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
     "  fingercap design DESIGN.ini [--model M] [--out DIR] [--force]\n"
+    "  fingercap design DESIGN.ini --population POP.ini [--out DIR] [--force] [--threads N] [--resume]\n"
     "  fingercap explore [--model M] [--port P] [--listen ADDR] [--models-dir DIR] [--open]\n"
-    "  fingercap population POP.ini [--out DIR] [--force] [--threads N] [--shard I/N]\n"
+    "  fingercap population POP.ini [--out DIR] [--force] [--threads N] [--shard I/N] [--resume] [--checkpoint K]\n"
+    "  mpirun -np N fingercap population POP.ini ...   (built with Open MPI: the ranks share the run)\n"
     "  fingercap merge POP.ini SHARD_DIR... [--out DIR] [--force]\n"
     "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
     "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--propose N] [--out DIR] [--force] [--threads N] [--quick]\n"
@@ -394,51 +397,65 @@ static int cmd_explore(int argc, char **argv, int a0) {
 
 /* ------------------------------------------------------------------ population */
 
-/* population POP.ini [--out DIR] [--force] [--threads N] [--shard I/N]; and merge POP.ini SHARD...
-   (shards from --shard, joined into the whole run's tables) */
-static int cmd_population(int argc, char **argv, int a0, int merge) {
-  const char *file = NULL, *out = NULL;
+/* population POP.ini [--out DIR] [--force] [--threads N] [--shard I/N] [--resume] [--checkpoint K];
+   design DESIGN.ini --population POP.ini (design set); and merge POP.ini SHARD... (shards from
+   --shard, joined into the whole run's tables). Under mpirun, every rank runs this: rank 0 reads,
+   writes and hands out the work, the others evaluate. */
+static int cmd_population(int argc, char **argv, int a0, int merge, const char *design) {
+  const char *file = NULL;
   const char *shards[256];
-  int force = 0, nsh = 0;
-  long threads = 0, shard = 0, nshards = 1;
+  int nsh = 0;
+  long threads = 0, shard = 0, nshards = 1, every = 0;
+  fc_popjob_opts o = {0};
   for (int i = a0; i < argc; i++) {
     const char *a = argv[i];
     if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    if (!strcmp(a, "--force")) { force = 1; continue; }
+    if (!strcmp(a, "--force")) { o.force = 1; continue; }
+    if (!merge && !strcmp(a, "--resume")) { o.resume = 1; continue; }
     if (!strncmp(a, "--", 2)) {
       if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
       const char *v = argv[++i];
-      if (!strcmp(a, "--out")) out = v;
+      if (!strcmp(a, "--out")) o.out = v;
+      else if (design && !strcmp(a, "--population")) file = v;
       else if (!merge && !strcmp(a, "--threads")) { if (whole(v, 1, 256, &threads)) return bad("--threads %s: expected 1..256%s", v, ""); }
-      else if (!merge && !strcmp(a, "--shard")) {
+      else if (!merge && !strcmp(a, "--checkpoint")) { if (whole(v, 1, 1e9, &every)) return bad("--checkpoint %s: expected the rows between checkpoints, 1..1e9%s", v, ""); }
+      else if (!merge && !design && !strcmp(a, "--shard")) {
         char tail;
         if (sscanf(v, "%ld/%ld%c", &shard, &nshards, &tail) != 2 || nshards < 1 || nshards > 100000 || shard < 0 || shard >= nshards)
           return bad("--shard %s: expected I/N with 0 <= I < N (the I-th of N slices)%s", v, "");
       }
-      else return bad("%s: unknown option %s (see fingercap --help)", merge ? "merge" : "population", a);
-    } else if (!file) file = a;
+      else return bad("%s: unknown option %s (see fingercap --help)", merge ? "merge" : design ? "design" : "population", a);
+    } else if (design) { if (a != design) return bad("design: one DESIGN.ini expected, got also %s%s", a, ""); }
+    else if (!file) file = a;
     else if (merge && nsh < 256) shards[nsh++] = a;
     else return bad("population: one population file (got %s and %s)", file, a);
   }
-  if (!file) return bad("%s: needs a population file (POP.ini)%s", merge ? "merge" : "population", "");
-  if (merge && !nsh) return bad("merge: name the shards' folders after the population file%s%s", "", "");
-  static fc_population pop;
-  fc_model m;
-  char err[1600];
-  if (fc_population_load(file, &pop, &m, err, sizeof err)) return bad("%s%s", err, "");
-  fc_prov_set(argc, argv, m.name, m.checksum, pop.seed);
-  char dir[700];
-  if (out) snprintf(dir, sizeof dir, "%s", out);
-  else if (nshards > 1) snprintf(dir, sizeof dir, "outputs/population/%s.shard%ldof%ld", pop.name, shard, nshards);
-  else snprintf(dir, sizeof dir, "outputs/population/%s", pop.name);
-  fc_outdir od;
-  if (fc_outdir_begin(&od, dir, force, err, sizeof err)) { fc_model_free(&m); return bad("%s%s", err, ""); }
-  int rc = merge ? fc_population_merge(&m, &pop, shards, nsh, od.stage, err, sizeof err)
-                 : fc_population_run(&m, &pop, od.stage, (int)threads, (int)shard, (int)nshards, err, sizeof err);
-  if (!rc) rc = fc_outdir_commit(&od, err, sizeof err);
-  fc_model_free(&m);
-  if (rc) { fc_outdir_abort(&od); fprintf(stderr, "fingercap: %s: %s\n", merge ? "merge" : "population", err); return merge ? EXIT_BADINPUT : EXIT_NOCONV; }
-  printf("results in %s/\n", dir);
+  if (!file) return bad("%s: needs a population file (%s)", merge ? "merge" : design ? "design" : "population", design ? "--population POP.ini" : "POP.ini");
+  char err[1600], shown[800];
+  if (merge) {
+    if (!nsh) return bad("merge: name the shards' folders after the population file%s%s", "", "");
+    fc_prov_set(argc, argv, "", 0, 0);
+    int rc = fc_population_merge_job(file, shards, nsh, o.out, o.force, shown, sizeof shown, err, sizeof err);
+    if (rc) { fprintf(stderr, "fingercap: merge: %s\n", err); return EXIT_BADINPUT; }
+    printf("results in %s/\n", shown);
+    return 0;
+  }
+  /* a distributed run: MPI started only under a launcher */
+  int launched = fc_mpi_launched();
+  const fc_comm *comm = fc_mpi_start(NULL, NULL);
+  if (!comm && launched > 1)
+    return bad("population: started by an MPI launcher as %s processes, but this fingercap was built without MPI (make deps, then make: Open MPI is found by pkg-config)%s",
+               (snprintf(err, sizeof err, "%d", launched), err), "");
+  const int rank = comm ? comm->rank : 0;
+  o.threads = (int)threads; o.shard = (int)shard; o.nshards = (int)nshards; o.every = every; o.design = design; o.comm = comm;
+  if (comm && nshards > 1) { fc_mpi_stop(); return bad("population: --shard is for separate processes; under mpirun the ranks share the run%s%s", "", ""); }
+  fc_prov_set(argc, argv, "", 0, 0);
+  int rc = fc_population_job(file, &o, shown, sizeof shown, err, sizeof err);
+  if (rc && rank == 0) fprintf(stderr, "fingercap: %s: %s\n", design ? "design" : "population", err);
+  if (rc == 3 && comm && comm->size > 1) comm->abort(rc); /* a run that failed midway: the other ranks may wait for work */
+  fc_mpi_stop();
+  if (rc) return rc == 2 ? EXIT_BADINPUT : EXIT_NOCONV;
+  if (rank == 0) printf("results in %s/\n", shown);
   return 0;
 }
 
@@ -670,6 +687,18 @@ static int cmd_validate(int argc, char **argv, int a0) {
 /* ------------------------------------------------------------------ design */
 
 static int cmd_design(int argc, char **argv, int a0) {
+  /* --population POP.ini: the design over a population's fingers */
+  for (int i = a0; i < argc; i++)
+    if (!strcmp(argv[i], "--population")) {
+      const char *df = NULL;
+      for (int k = a0; k < argc; k++) {
+        if (!strcmp(argv[k], "--force") || !strcmp(argv[k], "--resume")) continue;
+        if (!strncmp(argv[k], "--", 2)) { k++; continue; }
+        if (!df) df = argv[k];
+      }
+      if (!df) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
+      return cmd_population(argc, argv, a0, 0, df);
+    }
   const char *file = NULL, *out = NULL, *model = NULL;
   int force = 0;
   char err[1200];
@@ -759,8 +788,8 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "design")) return cmd_design(argc, argv, 2);
   if (!strcmp(argv[1], "fit")) return cmd_fit(argc, argv, 2);
   if (!strcmp(argv[1], "explore")) return cmd_explore(argc, argv, 2);
-  if (!strcmp(argv[1], "population")) return cmd_population(argc, argv, 2, 0);
-  if (!strcmp(argv[1], "merge")) return cmd_population(argc, argv, 2, 1);
+  if (!strcmp(argv[1], "population")) return cmd_population(argc, argv, 2, 0, NULL);
+  if (!strcmp(argv[1], "merge")) return cmd_population(argc, argv, 2, 1, NULL);
   if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
     return cmd_analysis(argc, argv, 2, argv[1]);
   return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, population, merge, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");

@@ -158,3 +158,10 @@ int fc_parse_number(const char *s, double *x) {
   while (*e && isspace((unsigned char)*e)) e++;
   return (e == s || *e || errno == ERANGE || !isfinite(*x)) ? -1 : 0;
 }
+
+int fc_path_beside(char *out, size_t n, const char *file, const char *rel) {
+  if (rel[0] == '/') return snprintf(out, n, "%s", rel) >= (int)n ? -1 : 0;
+  const char *slash = strrchr(file, '/');
+  if (!slash) return snprintf(out, n, "%s", rel) >= (int)n ? -1 : 0;
+  return snprintf(out, n, "%.*s/%s", (int)(slash - file), file, rel) >= (int)n ? -1 : 0;
+}

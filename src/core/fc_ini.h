@@ -44,5 +44,7 @@ int fc_ini_fail_section(fc_ini *ctx, const char *section, const char *what);
 void fc_escape(const char *s, char *out, size_t n);
 /* a finite number, surrounding blanks allowed: 0, or -1 */
 int fc_parse_number(const char *s, double *x);
+/* a file a file names: rel itself when absolute, else rel in the folder of `file`; -1 when too long */
+int fc_path_beside(char *out, size_t n, const char *file, const char *rel);
 
 #endif

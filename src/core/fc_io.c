@@ -12,6 +12,7 @@
 #include <strings.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
+#include <time.h>
 #include <unistd.h>
 
 #include "fc_model.h"
@@ -32,6 +33,8 @@ void fc_prov_set(int argc, char **argv, const char *model_name, uint64_t checksu
 }
 
 const char *fc_prov_command(void) { return prov_cmd; }
+
+void fc_prov_restore_command(const char *command) { snprintf(prov_cmd, sizeof prov_cmd, "%s", command); }
 
 void fc_prov_model(const char *model_name, uint64_t checksum, long seed) {
   snprintf(prov_model, sizeof prov_model, "%s", model_name);
@@ -167,6 +170,8 @@ static int rm_entry(const char *p, const struct stat *sb, int flag, struct FTW *
 
 static int remove_tree(const char *path) { return nftw(path, rm_entry, 16, FTW_DEPTH | FTW_PHYS); }
 
+int fc_remove_tree(const char *path) { return remove_tree(path); }
+
 int fc_mkdirs(const char *dir, char *err, size_t errsz) {
   char buf[1100];
   snprintf(buf, sizeof buf, "%s", dir);
@@ -281,12 +286,32 @@ const char *fc_path(char *buf, size_t n, const char *dir, const char *name) {
 
 void fc_progress(const char *what, long done, long total) {
   static int tty = -1;
+  static char label[32];
+  static long done0, last_done;
+  static struct timespec t0, last;
   if (tty < 0) tty = isatty(2);
   if (!tty || total <= 0) return;
-  int w = 40, k = (int)(w * done / total);
+  struct timespec now;
+  clock_gettime(CLOCK_MONOTONIC, &now);
+  /* a new bar (another label, or counting from the start again): its rate from here */
+  if (strncmp(label, what, sizeof label - 1) || done < last_done) {
+    snprintf(label, sizeof label, "%s", what);
+    done0 = done; t0 = now; last.tv_sec = 0;
+  }
+  last_done = done;
+  double since = (double)(now.tv_sec - last.tv_sec) + 1e-9 * (double)(now.tv_nsec - last.tv_nsec);
+  if (done < total && since < 0.1) return; /* at most ten redraws a second */
+  last = now;
+  double el = (double)(now.tv_sec - t0.tv_sec) + 1e-9 * (double)(now.tv_nsec - t0.tv_nsec);
+  int w = 30, k = (int)(w * done / total);
   fprintf(stderr, "\r%-12s [", what);
   for (int i = 0; i < w; i++) fputc(i < k ? '#' : '.', stderr);
-  fprintf(stderr, "] %3d%%", (int)(100 * done / total));
+  fprintf(stderr, "] %3d%% %ld/%ld", (int)(100 * done / total), done, total);
+  if (el > 0.5 && done > done0) {
+    double rate = (double)(done - done0) / el, eta = (double)(total - done) / rate;
+    if (done < total) fprintf(stderr, "  %.3g/s  ETA %ld:%02ld:%02ld ", rate, (long)eta / 3600, (long)eta / 60 % 60, (long)eta % 60);
+    else fprintf(stderr, "  %.3g/s  in %ld:%02ld:%02ld ", rate, (long)el / 3600, (long)el / 60 % 60, (long)el % 60);
+  }
   if (done >= total) fputc('\n', stderr);
   fflush(stderr);
 }

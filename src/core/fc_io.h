@@ -16,6 +16,9 @@ typedef struct {
 /* the run's provenance, set once by main */
 void fc_prov_set(int argc, char **argv, const char *model_name, uint64_t checksum, long seed);
 const char *fc_prov_command(void);
+/* the command line of the provenance replaced (a resumed run's tables carry the command that
+   began them) */
+void fc_prov_restore_command(const char *command);
 /* update the model and seed once they are known */
 void fc_prov_model(const char *model_name, uint64_t checksum, long seed);
 /* "# fingercap 0.1.0 | model human fnv1a64:... | seed 1 | command: ..." lines with a prefix */
@@ -54,5 +57,7 @@ const char *fc_path(char *buf, size_t n, const char *dir, const char *name);
 
 /* progress bar on stderr when it is a terminal; silent otherwise */
 void fc_progress(const char *what, long done, long total);
+/* remove a folder and everything in it (0, or -1) */
+int fc_remove_tree(const char *path);
 
 #endif

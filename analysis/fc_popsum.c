@@ -1,0 +1,400 @@
+/* fc_popsum.c: fc_popsum.h. */
+#include "fc_popsum.h"
+
+#include <math.h>
+#include <stdio.h>
+#include <stdlib.h>
+#include <string.h>
+
+#include <gsl/gsl_sort.h>
+
+#include "fc_design.h"
+#include "fc_forces.h"
+#include "fc_io.h"
+#include "fc_plot.h"
+
+static void csv_num(FILE *f, double v) { if (isfinite(v)) fprintf(f, ",%.10g", v); else fprintf(f, ","); }
+
+static int cmp_nan_last(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  int fx = isfinite(x), fy = isfinite(y);
+  if (fx != fy) return fy - fx;
+  if (!fx) return 0;
+  return (x > y) - (x < y);
+}
+
+long fc_popsum_sorted(double *v, long n) {
+  qsort(v, (size_t)n, sizeof *v, cmp_nan_last);
+  long m = 0;
+  while (m < n && isfinite(v[m])) m++;
+  return m;
+}
+
+double fc_popsum_quantile(const double *s, long m, double q) {
+  if (m <= 0) return NAN;
+  double h = q * (double)(m - 1);
+  long lo = (long)floor(h);
+  return lo + 1 < m ? s[lo] + (h - (double)lo) * (s[lo + 1] - s[lo]) : s[lo];
+}
+
+static const char *dist_text(const fc_dist *d, char *buf, size_t n) {
+  if (d->kind == FC_DIST_UNIFORM) snprintf(buf, n, "uniform %g..%g", d->a, d->b);
+  else snprintf(buf, n, "%s %g %g%s", d->kind == FC_DIST_NORMAL ? "normal" : "lognormal", d->a, d->b, isfinite(d->lo) || isfinite(d->hi) ? " (truncated)" : "");
+  return buf;
+}
+
+/* what an output is, in words */
+static void out_text(const fc_pop_out *o, char *def, size_t n) {
+  switch (o->kind) {
+  case FC_OUT_MAXFORCE:
+    snprintf(def, n, "largest strictly %s force at %s, N (%s)", fc_strict_name[o->dir], o->posture,
+             o->static_def ? "exact static set" : o->contact == FC_CONTACT_WELD ? "compliant, welded" : "compliant, pinned");
+    break;
+  case FC_OUT_VOLUME:
+    snprintf(def, n, "volume of the feasible force set at %s, N^3 (%s)", o->posture, o->static_def ? "exact static set" : "compliant, linear");
+    break;
+  case FC_OUT_COUPLING: snprintf(def, n, "DIP:PIP slope of the coupling protocol's flexion branch"); break;
+  case FC_OUT_COUPLING_DIP: snprintf(def, n, "DIP angle at PIP %g deg on the coupling protocol's flexion branch, deg", o->pip_deg); break;
+  case FC_OUT_REACH_AREA: snprintf(def, n, "area of the reachable (PIP, DIP) set, %d tension samples, deg^2", o->samples); break;
+  case FC_OUT_ASSIST: snprintf(def, n, "peak %s assist torque over design `%.200s`, N mm (empty: infeasible even with assist)", o->joint == 0 ? "MCP" : o->joint == 1 ? "PIP" : "DIP", o->design); break;
+  case FC_OUT_ALONE: snprintf(def, n, "1 when the tendons alone deliver every force of design `%.200s`, else 0", o->design); break;
+  }
+}
+
+typedef struct {
+  long conv, meet;
+  double mean, sd, q[9]; /* min p1 p5 p25 p50 p75 p95 p99 max */
+} ostat;
+
+static const double QS[9] = {0, 0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99, 1};
+
+/* ---------------------------------------------------------------- figures */
+
+static int grid_of(int n, int *nx, int *ny) {
+  *nx = n <= 1 ? 1 : n <= 4 ? 2 : n <= 9 ? 3 : 4;
+  *ny = (n + *nx - 1) / *nx;
+  return *nx * *ny;
+}
+
+/* a histogram of every output with its 5th, 50th and 95th percentiles and its requirement */
+static int fig_distributions(const fc_population *p, const double *all, const ostat *st, const char *dir, char *err, size_t errsz) {
+  int nx, ny;
+  grid_of(p->nout, &nx, &ny);
+  fc_plot pl;
+  if (fc_plot_begin(&pl, 480 * nx, 360 * ny, nx, ny)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
+  for (int k = 0; k < p->nout; k++) {
+    const ostat *s = &st[k];
+    char title[200], xl[200];
+    snprintf(title, sizeof title, "%s: %ld of %ld fingers", p->out[k].name, s->conv, p->fingers);
+    static const char *const unit[] = {"force (N)", "DIP:PIP slope", "volume (N^3)", "DIP (deg)", "area (deg^2)", "assist torque (N mm)", "served alone (1) or not (0)"};
+    snprintf(xl, sizeof xl, "%s", unit[p->out[k].kind]);
+    if (!s->conv) { fc_plot_blank_panel(&pl, title); fc_plot_text(&pl, 0.5, 0.5, 0.5, "no finger converged"); continue; }
+    double lo = s->q[0], hi = s->q[8];
+    if (!(hi > lo)) { lo -= 0.5; hi += 0.5; }
+    enum { NB = 30 };
+    double cnt[NB] = {0}, w = (hi - lo) / NB, cmax = 0;
+    for (long j = 0; j < p->fingers; j++) {
+      double v = all[(size_t)k * p->fingers + j];
+      if (!isfinite(v)) continue;
+      int b = (int)((v - lo) / w);
+      if (b >= NB) b = NB - 1;
+      if (b < 0) b = 0;
+      cnt[b]++;
+    }
+    for (int b = 0; b < NB; b++) if (cnt[b] > cmax) cmax = cnt[b];
+    fc_plot_panel(&pl, lo - w, hi + w, 0, cmax * 1.15, 0, xl, "fingers", title);
+    for (int b = 0; b < NB; b++) {
+      if (!cnt[b]) continue;
+      double bx[4] = {lo + b * w, lo + (b + 1) * w, lo + (b + 1) * w, lo + b * w}, by[4] = {0, 0, cnt[b], cnt[b]};
+      fc_plot_fill(&pl, 4, bx, by, 150, 180, 215);
+    }
+    const double qv[3] = {s->q[2], s->q[4], s->q[6]};
+    for (int q = 0; q < 3; q++) {
+      double lx[2] = {qv[q], qv[q]}, ly[2] = {0, cmax * 1.1};
+      fc_plot_line(&pl, 2, lx, ly, FC_C_BLACK, q == 1 ? 2 : 1, q != 1);
+    }
+    if (p->out[k].has_req) {
+      double lx[2] = {p->out[k].req, p->out[k].req}, ly[2] = {0, cmax * 1.1};
+      fc_plot_line(&pl, 2, lx, ly, FC_C_RED, 2, 0);
+    }
+    const char *lt[3] = {"median", "5th, 95th percentiles", "required"};
+    const int lc[3] = {FC_C_BLACK, FC_C_BLACK, FC_C_RED}, lk[3] = {0, 3, 0};
+    fc_plot_legend(&pl, p->out[k].has_req ? 3 : 2, lt, lc, lk, 0);
+  }
+  for (int k = p->nout; k < nx * ny; k++) fc_plot_blank_panel(&pl, "");
+  char path[1200];
+  return fc_plot_end(&pl, fc_path(path, sizeof path, dir, "distributions.png"), err, errsz);
+}
+
+/* the DIP angle's percentile bands over the PIP angles of the coupling_dip outputs */
+static int fig_coupling_band(const fc_population *p, const ostat *st, const char *dir, char *err, size_t errsz) {
+  int idx[FC_POP_MAXOUT], n = 0;
+  for (int k = 0; k < p->nout; k++) if (p->out[k].kind == FC_OUT_COUPLING_DIP && st[k].conv > 0) idx[n++] = k;
+  if (n < 2) return 0;
+  for (int i = 1; i < n; i++) for (int j = i; j > 0 && p->out[idx[j]].pip_deg < p->out[idx[j - 1]].pip_deg; j--) { int t = idx[j]; idx[j] = idx[j - 1]; idx[j - 1] = t; }
+  double x[2 * FC_POP_MAXOUT], y[2 * FC_POP_MAXOUT], med[FC_POP_MAXOUT], px[FC_POP_MAXOUT], ymin = 1e9, ymax = -1e9;
+  for (int i = 0; i < n; i++) {
+    px[i] = p->out[idx[i]].pip_deg; med[i] = st[idx[i]].q[4];
+    if (st[idx[i]].q[1] < ymin) ymin = st[idx[i]].q[1];
+    if (st[idx[i]].q[7] > ymax) ymax = st[idx[i]].q[7];
+  }
+  fc_plot pl;
+  if (fc_plot_begin(&pl, 640, 480, 1, 1)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
+  fc_plot_panel(&pl, px[0] - 5, px[n - 1] + 5, ymin - 5, ymax + 5, 0, "PIP (deg)", "DIP (deg)", "DIP:PIP coupling across the population");
+  static const int band[3][2] = {{1, 7}, {2, 6}, {3, 5}};
+  static const int shade[3] = {225, 195, 160};
+  for (int b = 0; b < 3; b++) {
+    for (int i = 0; i < n; i++) { x[i] = px[i]; y[i] = st[idx[i]].q[band[b][0]]; x[2 * n - 1 - i] = px[i]; y[2 * n - 1 - i] = st[idx[i]].q[band[b][1]]; }
+    fc_plot_fill(&pl, 2 * n, x, y, shade[b], shade[b], 255);
+  }
+  fc_plot_line(&pl, n, px, med, FC_C_BLUE, 2, 0);
+  const char *lt[4] = {"median", "25th-75th percentile", "5th-95th", "1st-99th"};
+  const int lc[4] = {FC_C_BLUE, FC_C_BLUE, FC_C_CYAN, FC_C_LIGHT}, lk[4] = {0, 2, 2, 2};
+  fc_plot_legend(&pl, 4, lt, lc, lk, 2);
+  char path[1200];
+  return fc_plot_end(&pl, fc_path(path, sizeof path, dir, "coupling_band.png"), err, errsz);
+}
+
+/* per output: a row per parameter, S1 and ST with their intervals */
+static int fig_sobol(const fc_population *p, const fc_sobol_result *sr, const int *ok, const char *dir, char *err, size_t errsz) {
+  for (int k = 0; k < p->nout; k++) {
+    if (!ok[k]) continue;
+    fc_plot pl;
+    if (fc_plot_begin(&pl, 720, 120 + 44 * p->np, 1, 1)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
+    const char *lab[FC_POP_MAXP];
+    for (int j = 0; j < p->np; j++) lab[j] = p->par[j].name;
+    char title[160];
+    snprintf(title, sizeof title, "Sobol indices of %s", p->out[k].name);
+    fc_plot_panel_rows(&pl, -0.05, 1.05, p->np, lab, 0.25, "index (bars: first-order S1, total ST; lines: 95 % bootstrap intervals)", title);
+    for (int j = 0; j < p->np; j++) {
+      double yc = p->np - j;
+      const double v[2] = {sr[k].s1[j], sr[k].st[j]}, lo[2] = {sr[k].s1_lo[j], sr[k].st_lo[j]}, hi[2] = {sr[k].s1_hi[j], sr[k].st_hi[j]};
+      for (int q = 0; q < 2; q++) {
+        double y0 = yc + (q ? -0.32 : 0.02), y1 = yc + (q ? -0.02 : 0.32), vv = fmax(0, v[q]);
+        double bx[4] = {0, vv, vv, 0}, by[4] = {y0, y0, y1, y1};
+        if (q) fc_plot_fill(&pl, 4, bx, by, 240, 160, 60); else fc_plot_fill(&pl, 4, bx, by, 90, 130, 200);
+        double lx[2] = {lo[q], hi[q]}, ly[2] = {(y0 + y1) / 2, (y0 + y1) / 2};
+        if (isfinite(lo[q]) && isfinite(hi[q])) fc_plot_line(&pl, 2, lx, ly, FC_C_BLACK, 1.5, 0);
+      }
+    }
+    const char *lt[2] = {"S1 (first-order)", "ST (total)"};
+    const int lc[2] = {FC_C_BLUE, FC_C_ORANGE}, lk[2] = {2, 2};
+    fc_plot_legend(&pl, 2, lt, lc, lk, 1);
+    char name[200], path[1400];
+    snprintf(name, sizeof name, "sobol_%s.png", p->out[k].name);
+    if (fc_plot_end(&pl, fc_path(path, sizeof path, dir, name), err, errsz)) return -1;
+  }
+  return 0;
+}
+
+/* per output: mu* against sigma, a point per parameter */
+static int fig_morris(const fc_population *p, const fc_morris_result *mr, const int *ok, const char *dir, char *err, size_t errsz) {
+  for (int k = 0; k < p->nout; k++) {
+    if (!ok[k]) continue;
+    double xs[FC_POP_MAXP], ys[FC_POP_MAXP], xm = 0, ym = 0;
+    int n = 0;
+    for (int j = 0; j < p->np; j++)
+      if (isfinite(mr[k].mu_star[j])) { xs[n] = mr[k].mu_star[j]; ys[n] = mr[k].sigma[j]; if (xs[n] > xm) xm = xs[n]; if (ys[n] > ym) ym = ys[n]; n++; }
+    if (!(xm > 0)) xm = 1;
+    if (!(ym > 0)) ym = 1;
+    fc_plot pl;
+    if (fc_plot_begin(&pl, 640, 480, 1, 1)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
+    char title[160], xl[160];
+    snprintf(title, sizeof title, "Morris screening of %s (%d trajectories)", p->out[k].name, p->morris_r);
+    snprintf(xl, sizeof xl, "mu* (mean |change| as the input moves across half its distribution)");
+    fc_plot_panel(&pl, 0, xm * 1.25, 0, ym * 1.25, 0, xl, "sigma (interactions, non-linearity)", title);
+    fc_plot_points(&pl, n, xs, ys, FC_C_BLUE, 1.2);
+    for (int j = 0, i = 0; j < p->np; j++) if (isfinite(mr[k].mu_star[j])) { fc_plot_text(&pl, xs[i] + 0.02 * xm, ys[i] + 0.02 * ym, 0, p->par[j].name); i++; }
+    char name[200], path[1400];
+    snprintf(name, sizeof name, "morris_%s.png", p->out[k].name);
+    if (fc_plot_end(&pl, fc_path(path, sizeof path, dir, name), err, errsz)) return -1;
+  }
+  return 0;
+}
+
+/* ---------------------------------------------------------------- the tables and the report */
+
+int fc_popsum_write(const fc_model *base, const fc_population *p, const char *dir, const double *all, const double *ys, const double *ym,
+                    const fc_popsum_info *info, char *err, size_t errsz) {
+  const int np = p->np, no = p->nout;
+  char path[1200];
+  fc_out fo;
+  ostat st[FC_POP_MAXOUT];
+  double *tmp = malloc(sizeof(double) * (size_t)p->fingers);
+  if (!tmp) { snprintf(err, errsz, "out of memory"); return -1; }
+  for (int k = 0; k < no; k++) {
+    ostat *s = &st[k];
+    memset(s, 0, sizeof *s);
+    double sum = 0, s2 = 0;
+    for (long i = 0; i < p->fingers; i++) {
+      double v = all[(size_t)k * p->fingers + i];
+      tmp[i] = v;
+      if (!isfinite(v)) continue;
+      sum += v; s2 += v * v;
+      if (p->out[k].has_req && v >= p->out[k].req) s->meet++;
+    }
+    long m = s->conv = fc_popsum_sorted(tmp, p->fingers);
+    s->mean = m ? sum / m : NAN;
+    s->sd = m > 1 ? sqrt(fmax(0, (s2 - sum * sum / m) / (m - 1))) : m ? 0 : NAN;
+    for (int q = 0; q < 9; q++) s->q[q] = fc_popsum_quantile(tmp, m, QS[q]);
+  }
+  free(tmp);
+  if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "percentiles.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
+  fc_prov_write(fo.f, "# ");
+  fprintf(fo.f, "# every output over the fingers whose analysis converged (failed: the others, left out; percentiles by linear interpolation between order statistics); "
+                "share_meeting: of all fingers, those reaching [require]\n");
+  fprintf(fo.f, "output,fingers,converged,failed,mean,sd,min,p1,p5,p25,p50,p75,p95,p99,max,required,share_meeting\n");
+  for (int k = 0; k < no; k++) {
+    fprintf(fo.f, "%s,%ld,%ld,%ld", p->out[k].name, p->fingers, st[k].conv, p->fingers - st[k].conv);
+    csv_num(fo.f, st[k].mean); csv_num(fo.f, st[k].sd);
+    for (int q = 0; q < 9; q++) csv_num(fo.f, st[k].q[q]);
+    if (p->out[k].has_req) { csv_num(fo.f, p->out[k].req); csv_num(fo.f, (double)st[k].meet / (double)p->fingers); }
+    else fprintf(fo.f, ",,");
+    fprintf(fo.f, "\n");
+  }
+  if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
+  // Sobol indices
+  fc_sobol_result sr[FC_POP_MAXOUT];
+  int sobol_ok[FC_POP_MAXOUT] = {0};
+  long sobol_rows = p->sobol_n > 0 ? (long)p->sobol_n * (np + 2) : 0;
+  if (sobol_rows && ys) {
+    double *f = malloc(sizeof(double) * (size_t)sobol_rows);
+    if (!f) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "sobol.csv"))) { free(f); snprintf(err, errsz, "%s: cannot write", path); return -1; }
+    fc_prov_write(fo.f, "# ");
+    fprintf(fo.f, "# first-order (S1) and total (ST) Sobol indices of each output in each parameter: Saltelli sampling, %d base samples (%ld evaluations), Jansen estimators, %d bootstrap resamples (2.5..97.5 %% intervals); inputs independent\n",
+            p->sobol_n, sobol_rows, p->sobol_boot);
+    fprintf(fo.f, "output,parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi,rows_used\n");
+    for (int k = 0; k < no; k++) {
+      for (long i = 0; i < sobol_rows; i++) f[i] = ys[(size_t)i * no + k];
+      sobol_ok[k] = fc_sobol_indices(p->sobol_n, np, f, p->sobol_boot, p->seed, &sr[k]) == 0;
+      for (int j = 0; j < np; j++) {
+        fprintf(fo.f, "%s,%s", p->out[k].name, p->par[j].name);
+        if (sobol_ok[k]) {
+          double v[6] = {sr[k].s1[j], sr[k].s1_lo[j], sr[k].s1_hi[j], sr[k].st[j], sr[k].st_lo[j], sr[k].st_hi[j]};
+          for (int q = 0; q < 6; q++) csv_num(fo.f, v[q]);
+        } else fprintf(fo.f, ",,,,,,");
+        fprintf(fo.f, ",%d\n", sr[k].n_used);
+      }
+    }
+    free(f);
+    if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
+  }
+  // Morris effects
+  fc_morris_result mr[FC_POP_MAXOUT];
+  int morris_ok[FC_POP_MAXOUT] = {0};
+  long mrows = (long)p->morris_r * (np + 1);
+  if (mrows && ym) {
+    int *order = malloc(sizeof(int) * (size_t)p->morris_r * np);
+    double *step = malloc(sizeof(double) * (size_t)p->morris_r * np), *f = malloc(sizeof(double) * (size_t)mrows);
+    if (!order || !step || !f) { free(order); free(step); free(f); snprintf(err, errsz, "out of memory"); return -1; }
+    for (int t = 0; t < p->morris_r; t++) {
+      int b[FC_POP_MAXP], sg[FC_POP_MAXP];
+      fc_morris_trajectory(p, t, b, sg, order + (size_t)t * np);
+      for (int j = 0; j < np; j++) step[(size_t)t * np + j] = sg[j]; /* the effect: the change over the step, signed as an upward move */
+    }
+    if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "morris.csv"))) { free(order); free(step); free(f); snprintf(err, errsz, "%s: cannot write", path); return -1; }
+    fc_prov_write(fo.f, "# ");
+    fprintf(fo.f, "# Morris elementary effects of each output in each parameter: %d trajectories on %d levels (%ld evaluations); an effect is the change of the output "
+                  "when the parameter's quantile moves up by a half (levels/2 of its %d equally likely slices), the others held; mu_star: mean magnitude, mu: mean, sigma: standard deviation\n",
+            p->morris_r, p->morris_levels, mrows, p->morris_levels);
+    fprintf(fo.f, "output,parameter,mu_star,mu,sigma,effects_used\n");
+    for (int k = 0; k < no; k++) {
+      for (long i = 0; i < mrows; i++) f[i] = ym[(size_t)i * no + k];
+      morris_ok[k] = fc_morris_effects(p->morris_r, np, f, order, step, &mr[k]) == 0;
+      for (int j = 0; j < np; j++) {
+        fprintf(fo.f, "%s,%s", p->out[k].name, p->par[j].name);
+        csv_num(fo.f, mr[k].mu_star[j]); csv_num(fo.f, mr[k].mu[j]); csv_num(fo.f, mr[k].sigma[j]);
+        fprintf(fo.f, ",%d\n", mr[k].used[j]);
+      }
+    }
+    free(order); free(step); free(f);
+    if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
+  }
+  // figures
+  if (fig_distributions(p, all, st, dir, err, errsz) || fig_coupling_band(p, st, dir, err, errsz) || fig_sobol(p, sr, sobol_ok, dir, err, errsz) ||
+      fig_morris(p, mr, morris_ok, dir, err, errsz))
+    return -1;
+  // the report
+  if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
+  FILE *r = fo.f;
+  fprintf(r, "# Population `%s`\n\n```\n", p->name);
+  fc_prov_write(r, "");
+  fprintf(r, "```\n\nPopulation file `%s`; base model `%s` (fnv1a64:%016llx); %ld fingers %s.", p->path, base->name, (unsigned long long)base->checksum, p->fingers,
+          p->specimens[0] ? "measured (the specimens' file)" : "drawn");
+  if (!p->specimens[0]) fprintf(r, " Seed %ld.", p->seed);
+  if (info && info->resumed) fprintf(r, " The run was interrupted and resumed from its checkpoint at row %ld; its tables are the uninterrupted run's, and their provenance names the command that began it.", info->resumed_at);
+  fprintf(r, "\n\n");
+  if (p->specimens[0]) fprintf(r, "Specimens: `%s`, a finger a row, parameters `", p->specimens);
+  if (p->specimens[0]) { for (int k = 0; k < np; k++) fprintf(r, "%s%s", k ? "`, `" : "", p->par[k].name); fprintf(r, "`.\n"); }
+  else {
+    fprintf(r, "| parameter | base | distribution |\n|---|---|---|\n");
+    for (int k = 0; k < np; k++) { char b[160]; fprintf(r, "| `%s` | %.6g | %s |\n", p->par[k].name, p->par[k].base, dist_text(&p->dist[k], b, sizeof b)); }
+  }
+  if (p->has_corr) {
+    fprintf(r, "\nRank correlations (Spearman; drawn through a Gaussian copula, so that each parameter keeps its distribution):\n\n");
+    for (int i = 0; i < np; i++) for (int j = i + 1; j < np; j++) if (p->corr[i][j] != 0) fprintf(r, "- `%s`, `%s`: %g\n", p->par[i].name, p->par[j].name, p->corr[i][j]);
+  }
+  fprintf(r, "\n## Outputs\n\n| output | definition | converged | mean | sd | p5 | p50 | p95 | p99 | required | share meeting it |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  for (int k = 0; k < no; k++) {
+    const fc_pop_out *o = &p->out[k];
+    char def[300];
+    out_text(o, def, sizeof def);
+    fprintf(r, "| `%s` | %s | %ld of %ld | %.4g | %.3g | %.4g | %.4g | %.4g | %.4g |", o->name, def, st[k].conv, p->fingers, st[k].mean, st[k].sd, st[k].q[2], st[k].q[4], st[k].q[6], st[k].q[7]);
+    if (o->has_req) fprintf(r, " >= %g | %.1f %% |\n", o->req, 100.0 * (double)st[k].meet / (double)p->fingers);
+    else fprintf(r, " | |\n");
+  }
+  /* the fingers that failed, by name: never silently left out */
+  int anyfail = 0;
+  for (int k = 0; k < no; k++) if (st[k].conv < p->fingers) anyfail = 1;
+  if (anyfail) {
+    fprintf(r, "\n### Fingers left out\n\nThese fingers' analyses did not converge (or, for an assist output, no assist within the design's limits serves them); "
+               "their values are empty in `fingers.csv` and they are left out of every statistic above (the shares meeting a requirement count them as not meeting it).\n\n");
+    for (int k = 0; k < no; k++) {
+      if (st[k].conv == p->fingers) continue;
+      fprintf(r, "- `%s`: %ld finger%s:", p->out[k].name, p->fingers - st[k].conv, p->fingers - st[k].conv > 1 ? "s" : "");
+      int shown = 0;
+      for (long j = 0; j < p->fingers && shown < 30; j++) if (!isfinite(all[(size_t)k * p->fingers + j])) fprintf(r, "%s %ld", shown++ ? "," : "", j);
+      fprintf(r, "%s\n", p->fingers - st[k].conv > 30 ? ", ... (every one in fingers.csv)" : "");
+    }
+  }
+  fprintf(r, "\nTables: `fingers.csv` (every finger), `percentiles.csv` (with p1, p25, p75, min and max). Figure: `distributions.png`");
+  {
+    int nd = 0;
+    for (int k = 0; k < no; k++) nd += p->out[k].kind == FC_OUT_COUPLING_DIP && st[k].conv > 0;
+    if (nd >= 2) fprintf(r, ", `coupling_band.png` (the DIP angle's percentile bands over PIP)");
+  }
+  fprintf(r, ".\n");
+  int ndes = 0;
+  for (int k = 0; k < no; k++) ndes += p->out[k].kind == FC_OUT_ASSIST;
+  if (ndes) {
+    fprintf(r, "\n## Assist the population needs\n\nThe peak assist torque per joint over the design's postures and forces, for the finger at each percentile of the "
+               "population (among the fingers some assist within the limits serves; the others are listed above):\n\n| output | p50 | p95 | p99 | max | not served even with assist |\n|---|---|---|---|---|---|\n");
+    for (int k = 0; k < no; k++)
+      if (p->out[k].kind == FC_OUT_ASSIST)
+        fprintf(r, "| `%s` | %.4g | %.4g | %.4g | %.4g | %ld of %ld |\n", p->out[k].name, st[k].q[4], st[k].q[6], st[k].q[7], st[k].q[8], p->fingers - st[k].conv, p->fingers);
+    for (int k = 0; k < no; k++)
+      if (p->out[k].kind == FC_OUT_ALONE) fprintf(r, "\nThe tendons alone deliver every force of the design for %.1f %% of the fingers (`%s`).\n", 100 * st[k].mean * st[k].conv / (double)p->fingers, p->out[k].name);
+  }
+  if (sobol_rows) {
+    fprintf(r, "\n## Global sensitivity: Sobol indices\n\nFirst-order (S1) and total (ST) Sobol indices: Saltelli sampling with %d base samples (%ld evaluations), Jansen estimators, "
+               "%d bootstrap resamples for the 95 %% intervals (`sobol.csv`, `sobol_OUTPUT.png`). The inputs are independent here (the indices are of the distributions, not of any rank correlation).\n\n"
+               "| output | parameter | S1 | ST |\n|---|---|---|---|\n",
+            p->sobol_n, sobol_rows, p->sobol_boot);
+    for (int k = 0; k < no; k++)
+      for (int j = 0; j < np; j++) {
+        if (!sobol_ok[k]) { fprintf(r, "| `%s` | `%s` | (too few converged rows) | |\n", p->out[k].name, p->par[j].name); continue; }
+        fprintf(r, "| `%s` | `%s` | %.3f [%.3f, %.3f] | %.3f [%.3f, %.3f] |\n", p->out[k].name, p->par[j].name, sr[k].s1[j], sr[k].s1_lo[j], sr[k].s1_hi[j], sr[k].st[j],
+                sr[k].st_lo[j], sr[k].st_hi[j]);
+      }
+  }
+  if (mrows) {
+    fprintf(r, "\n## Screening: Morris elementary effects\n\n%d trajectories on %d levels (%ld evaluations; `morris.csv`, `morris_OUTPUT.png`). mu*: the mean magnitude of the change of the output when "
+               "the parameter moves across half its distribution; sigma: how much that change varies (interactions, non-linearity).\n\n| output | parameter | mu* | mu | sigma |\n|---|---|---|---|---|\n",
+            p->morris_r, p->morris_levels, mrows);
+    for (int k = 0; k < no; k++)
+      for (int j = 0; j < np; j++) fprintf(r, "| `%s` | `%s` | %.4g | %.4g | %.4g |\n", p->out[k].name, p->par[j].name, mr[k].mu_star[j], mr[k].mu[j], mr[k].sigma[j]);
+  }
+  if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
+  return 0;
+}
