@@ -242,9 +242,10 @@ fuzz:
 
 bench:
 	@$(MAKE) --no-print-directory deps
-	@$(MAKE) --no-print-directory tests/bench tests/sweep
+	@$(MAKE) --no-print-directory tests/bench tests/sweep fingercap
 	./tests/bench
 	./tests/sweep --cases $(SWEEP_CASES) --seed $(SWEEP_SEED) --bench
+	FINGERCAP=./fingercap bash tests/bench_population.sh
 	node tests/browser/explore.mjs --bench
 
 # the main job on the built-in default model: the example analyses of analysis/ (force polytopes,

@@ -476,6 +476,29 @@ static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, 
   return 0;
 }
 
+/* the slack-pattern search of the static set at the posture, with the passive torques when asked */
+static int exact_prepare(const fc_model *m, const fc_forces_opts *o, fc_static_set *ss) {
+  double tau_p[FC_NJ];
+  for (int j = 0; j < FC_NJ; j++) tau_p[j] = o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0;
+  return fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 0, ss);
+}
+
+int fc_forces_exact_strict(const fc_model *m, const fc_forces_opts *o_in, int k, double *val) {
+  fc_forces_opts oo = *o_in;
+  for (int t = m->nt; t < FC_NT; t++) oo.tlo[t] = oo.thi[t] = 0;
+  fc_kin kin;
+  fc_kin_eval(m, oo.q, &kin);
+  double P[3][FC_NJ], d[3], t[FC_NT];
+  if (pinv_J(kin.J, P) != 0) return 1; /* no static set: a straight finger */
+  fc_static_set ss;
+  if (exact_prepare(m, &oo, &ss)) { fc_static_free(&ss); return -1; }
+  fc_strict_direction(kin.R, k, d);
+  unsigned pat = 0;
+  int st = fc_static_max(m, &ss, d, 1, val, t, &pat, NULL);
+  fc_static_free(&ss);
+  return st;
+}
+
 int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, char *err, size_t errsz) {
   memset(r, 0, sizeof *r);
   fc_forces_opts oo = *o_in;
@@ -501,9 +524,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
     if (!r->stat_undefined) {
       // the strict maxima exact over the slack patterns (the linear map above is one pattern's)
       fc_static_set ss;
-      double tau_p[FC_NJ];
-      for (int j = 0; j < FC_NJ; j++) tau_p[j] = o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0;
-      if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 0, &ss)) { fc_static_free(&ss); snprintf(err, errsz, "the slack-pattern search of the static set failed"); return -1; }
+      if (exact_prepare(m, o, &ss)) { fc_static_free(&ss); snprintf(err, errsz, "the slack-pattern search of the static set failed"); return -1; }
       r->exact_npat = ss.npat;
       for (int k = 0; k < 6; k++) {
         double d[3];

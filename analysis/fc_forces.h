@@ -107,6 +107,11 @@ int fc_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int pa
    network's own state): 0, or -1 when it does not converge */
 int fc_locked_torque(const fc_model *m, const double q[FC_NJ], const double t[FC_NT], double tau[FC_NJ]);
 
+/* the static set's strict maximum along direction k alone, exact over the slack patterns (what
+   fc_forces_run gives as exact[k], for one direction and without the rest of the analysis):
+   0 with *val, 1 none (infeasible, or no static set at a straight finger), -1 error */
+int fc_forces_exact_strict(const fc_model *m, const fc_forces_opts *o, int k, double *val);
+
 /* the whole analysis at one posture; 0, or -1 with message */
 int fc_forces_run(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz);
 void fc_forces_free(fc_forces *r);

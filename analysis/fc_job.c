@@ -27,7 +27,7 @@ void fc_job_default(fc_job *j, fc_job_type type) {
   j->pull_fdp = 12;
   j->pull_ed = 6;
   j->steps = 60;
-  snprintf(j->name, sizeof j->name, "%s", type == FC_JOB_FORCES ? "forces" : type == FC_JOB_REACH ? "reach" : type == FC_JOB_COUPLING ? "coupling" : type == FC_JOB_MAP ? "map" : type == FC_JOB_FIT ? "fit" : "experiment");
+  snprintf(j->name, sizeof j->name, "%s", type == FC_JOB_FORCES ? "forces" : type == FC_JOB_REACH ? "reach" : type == FC_JOB_COUPLING ? "coupling" : type == FC_JOB_MAP ? "map" : type == FC_JOB_FIT ? "fit" : type == FC_JOB_POPULATION ? "population" : "experiment");
   if (type == FC_JOB_EXPERIMENT) j->fingers = 200;
   snprintf(j->models, sizeof j->models, "human, brook");
   j->mcp_lo = -30; j->mcp_hi = 90; j->pip_lo = 0; j->pip_hi = 110; j->step_deg = 5;
@@ -99,7 +99,8 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       else if (!strcmp(val, "experiment")) j->type = FC_JOB_EXPERIMENT;
       else if (!strcmp(val, "map")) j->type = FC_JOB_MAP;
       else if (!strcmp(val, "fit")) j->type = FC_JOB_FIT;
-      else return jerr(L, sec, name, val, "expected forces, reach, coupling, experiment, map or fit");
+      else if (!strcmp(val, "population")) j->type = FC_JOB_POPULATION;
+      else return jerr(L, sec, name, val, "expected forces, reach, coupling, experiment, map, fit or population");
       fc_job tmp;
       fc_job_default(&tmp, j->type);
       j->samples = tmp.samples;
@@ -114,6 +115,9 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     else if (!strcmp(name, "fit")) {
       if (strlen(val) >= sizeof j->fit) return jerr(L, sec, name, val, "path too long");
       snprintf(j->fit, sizeof j->fit, "%s", val);
+    }
+    else if (!strcmp(name, "population")) {
+      if (fc_path_beside(j->population, sizeof j->population, j->src, val)) return jerr(L, sec, name, val, "path too long");
     }
     else if (!strcmp(name, "propose")) { if (num(val, &x) || x < 0 || x > 64 || x != floor(x)) return jerr(L, sec, name, val, "expected 0..64 loadings"); j->propose = (int)x; }
     else if (!strcmp(name, "topologies")) {
@@ -196,7 +200,11 @@ int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz) {
   snprintf(j->src, sizeof j->src, "%s", path);
   snprintf(j->bsrc, sizeof j->bsrc, "%s", path);
   if (parse(path, &L, err, errsz)) return -1;
-  if (!L.seen_type) { snprintf(err, errsz, "%s: [analysis] type is missing (forces, reach, coupling, experiment, map or fit)", path); return -1; }
+  if (!L.seen_type) { snprintf(err, errsz, "%s: [analysis] type is missing (forces, reach, coupling, experiment, map, fit or population)", path); return -1; }
+  if ((j->type == FC_JOB_POPULATION) != (j->population[0] != 0)) {
+    snprintf(err, errsz, "%s: [analysis] %s", path, j->population[0] ? "population = FILE belongs to type = population" : "type = population needs population = POP.ini");
+    return -1;
+  }
   if (j->type == FC_JOB_FIT && !j->fit[0]) { snprintf(err, errsz, "%s: [analysis] type = fit needs fit = FIT.ini", path); return -1; }
   if (j->type != FC_JOB_FIT && (j->fit[0] || j->topologies[0])) { snprintf(err, errsz, "%s: [analysis] fit and topologies belong to type = fit", path); return -1; }
   return 0;

@@ -8,7 +8,7 @@
 
 #include "fc_net.h"
 
-typedef enum { FC_JOB_FORCES = 0, FC_JOB_REACH, FC_JOB_COUPLING, FC_JOB_EXPERIMENT, FC_JOB_MAP, FC_JOB_FIT } fc_job_type;
+typedef enum { FC_JOB_FORCES = 0, FC_JOB_REACH, FC_JOB_COUPLING, FC_JOB_EXPERIMENT, FC_JOB_MAP, FC_JOB_FIT, FC_JOB_POPULATION } fc_job_type;
 
 typedef struct {
   fc_job_type type;
@@ -42,6 +42,8 @@ typedef struct {
   int map_static;                /* 0: the compliant zonotope; 1: the static set */
   /* fit: a fit file, optionally its base model replaced (model_given) or topologies ranked */
   char fit[512];
+  /* population: a population file (beside the analysis file when relative) */
+  char population[1100];
   char topologies[1024];
   int model_given;
   int propose;                   /* fit: the next experiment's loadings to list (0: none) */

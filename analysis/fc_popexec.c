@@ -353,7 +353,10 @@ static void add_pending(master *M, long i0, int n, const double *y) {
 static int take(master *M, long *i0) {
   prun *R = M->R;
   if (M->next >= R->total) return 0;
-  long n = R->total - M->next < MPI_CHUNK ? R->total - M->next : MPI_CHUNK;
+  /* guided: smaller chunks as the rows run out, so that the ranks finish together */
+  long left = R->total - M->next, n = left / (2 * M->c->size);
+  if (n > MPI_CHUNK) n = MPI_CHUNK;
+  if (n < 1) n = 1;
   if (R->ck) {
     long b = (M->next / R->every + 1) * R->every; /* checkpoints at multiples of every (from the resumed row too) */
     if (M->next + n > b) n = b - M->next;

@@ -54,7 +54,7 @@ static void out_text(const fc_pop_out *o, char *def, size_t n) {
     snprintf(def, n, "volume of the feasible force set at %s, N^3 (%s)", o->posture, o->static_def ? "exact static set" : "compliant, linear");
     break;
   case FC_OUT_COUPLING: snprintf(def, n, "DIP:PIP slope of the coupling protocol's flexion branch"); break;
-  case FC_OUT_COUPLING_DIP: snprintf(def, n, "DIP angle at PIP %g deg on the coupling protocol's flexion branch, deg", o->pip_deg); break;
+  case FC_OUT_COUPLING_DIP: snprintf(def, n, "DIP angle at PIP %g deg on the coupling protocol's flexion branch, deg (empty where the branch does not reach it)", o->pip_deg); break;
   case FC_OUT_REACH_AREA: snprintf(def, n, "area of the reachable (PIP, DIP) set, %d tension samples, deg^2", o->samples); break;
   case FC_OUT_ASSIST: snprintf(def, n, "peak %s assist torque over design `%.200s`, N mm (empty: infeasible even with assist)", o->joint == 0 ? "MCP" : o->joint == 1 ? "PIP" : "DIP", o->design); break;
   case FC_OUT_ALONE: snprintf(def, n, "1 when the tendons alone deliver every force of design `%.200s`, else 0", o->design); break;
@@ -148,9 +148,8 @@ static int fig_coupling_band(const fc_population *p, const ostat *st, const char
     fc_plot_fill(&pl, 2 * n, x, y, shade[b], shade[b], 255);
   }
   fc_plot_line(&pl, n, px, med, FC_C_BLUE, 2, 0);
-  const char *lt[4] = {"median", "25th-75th percentile", "5th-95th", "1st-99th"};
-  const int lc[4] = {FC_C_BLUE, FC_C_BLUE, FC_C_CYAN, FC_C_LIGHT}, lk[4] = {0, 2, 2, 2};
-  fc_plot_legend(&pl, 4, lt, lc, lk, 2);
+  fc_plot_text(&pl, px[0] - 4, ymax + 2, 0, "median; bands (darker inward): 1-99, 5-95, 25-75 %");
+  fc_plot_text(&pl, px[0] - 4, ymax - 1, 0, "(of the fingers whose flexion reaches each PIP)");
   char path[1200];
   return fc_plot_end(&pl, fc_path(path, sizeof path, dir, "coupling_band.png"), err, errsz);
 }
@@ -348,7 +347,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const char *di
   int anyfail = 0;
   for (int k = 0; k < no; k++) if (st[k].conv < p->fingers) anyfail = 1;
   if (anyfail) {
-    fprintf(r, "\n### Fingers left out\n\nThese fingers' analyses did not converge (or, for an assist output, no assist within the design's limits serves them); "
+    fprintf(r, "\n### Fingers left out\n\nThese fingers' analyses gave no value: a solve did not converge, the drawn parameters made an invalid model (outside the limits the model takes), a coupling branch did not reach the PIP angle asked, or, for an assist output, no assist within the design's limits serves them; "
                "their values are empty in `fingers.csv` and they are left out of every statistic above (the shares meeting a requirement count them as not meeting it).\n\n");
     for (int k = 0; k < no; k++) {
       if (st[k].conv == p->fingers) continue;

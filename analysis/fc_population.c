@@ -414,6 +414,11 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
       /* the maxima from the LPs alone; the static volume needs the whole exact set */
       fo.linear_only = !(o->kind == FC_OUT_VOLUME && o->static_def);
       fo.compliant_only = !o->static_def;
+      if (o->kind == FC_OUT_MAXFORCE && o->static_def) { /* one direction's LPs alone */
+        double v;
+        if (fc_forces_exact_strict(&m, &fo, o->dir, &v) == 0) y[k] = v;
+        continue;
+      }
       fc_forces r;
       if (fc_forces_run(&m, &fo, &r, err, sizeof err) == 0) {
         if (o->kind == FC_OUT_VOLUME) {

@@ -11,6 +11,7 @@
 #include "fc_forces_io.h"
 #include "fc_io.h"
 #include "fc_map.h"
+#include "fc_popjob.h"
 #include "fc_posture.h"
 #include "fc_reach.h"
 
@@ -18,6 +19,15 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
   if (j->type == FC_JOB_FIT) /* the fit file names its base model; model = replaces it */
     return fc_fit_job(j->fit, j->model_given ? j->model : NULL, j->topologies[0] ? j->topologies : NULL, j->out[0] ? j->out : NULL,
                       j->force, j->threads, j->quick, j->propose, err, errsz);
+  if (j->type == FC_JOB_POPULATION) {
+    fc_popjob_opts o = {0};
+    o.out = j->out[0] ? j->out : NULL;
+    o.force = j->force;
+    char shown[800];
+    int rc = fc_population_job(j->population, &o, shown, sizeof shown, err, errsz);
+    if (!rc) printf("results in %s/\n", shown);
+    return rc;
+  }
   fc_model m;
   fc_outdir od; /* the output folder, staged until complete */
   memset(&od, 0, sizeof od);

@@ -110,6 +110,9 @@ int main(int argc, char **argv) {
   printf("bench: direct_median_us %.2f us\n", 1e6 * med_a[n / 2]);
   printf("bench: direct_solves_per_s %.0f 1/s\n", rate_a);
   printf("bench: warm_median_us %.2f us\n", 1e6 * med_b[n / 2]);
+  /* the same two figures under the names the population work tracks them by */
+  printf("bench: solve_median_us %.2f us (target <= 5)\n", 1e6 * med_a[n / 2]);
+  printf("bench: solve_warm_median_us %.2f us (target <= 2)\n", 1e6 * med_b[n / 2]);
   printf("bench: warm_solves_per_s %.0f 1/s\n", rate_b);
   printf("bench: rk4_solves_per_s %.4g 1/s\n", rate_c);
   printf("bench: bdf_solves_per_s %.4g 1/s\n", rate_d);

@@ -6,6 +6,8 @@
 #include "fc_population.h"
 #include "fc_sobol.h"
 
+#include <time.h>
+
 static double ishigami(const double *x) {
   const double a = 7, b = 0.1;
   return sin(x[0]) + a * sin(x[1]) * sin(x[1]) + b * pow(x[2], 4) * sin(x[0]);
@@ -150,12 +152,320 @@ static void test_population_threads_and_errors(void **unused) {
   fc_rmdir(d);
 }
 
+/* Morris: on f = sum a_i u_i every elementary effect is a_i / 2 (a step is half the unit
+   interval), so mu* = |a_i| / 2 and sigma = 0; on f = u0 u1 the effects of u0 and u1 vary
+   (sigma > 0) and the unused inputs have none */
+static void test_morris(void **unused) {
+  (void)unused;
+  static fc_population p;
+  memset(&p, 0, sizeof p);
+  p.np = 4; p.morris_r = 24; p.morris_levels = 4; p.seed = 3;
+  const int r = p.morris_r, k = p.np;
+  const double a[4] = {2, -1, 0.5, 0};
+  double *f = malloc(sizeof(double) * (size_t)r * (k + 1)), *g = malloc(sizeof(double) * (size_t)r * (k + 1)), step[24 * 4];
+  int order[24 * 4];
+  for (long m = 0; m < (long)r * (k + 1); m++) {
+    double u[4];
+    fc_morris_row(&p, m, u);
+    for (int c = 0; c < 4; c++) assert_true(u[c] > 0 && u[c] < 1);
+    f[m] = 0;
+    for (int c = 0; c < 4; c++) f[m] += a[c] * u[c];
+    g[m] = u[0] * u[1];
+  }
+  for (int t = 0; t < r; t++) {
+    int b[4], sg[4];
+    fc_morris_trajectory(&p, t, b, sg, order + t * k);
+    for (int c = 0; c < k; c++) step[t * k + c] = sg[c];
+    /* every input stepped once */
+    int seen = 0;
+    for (int q = 0; q < k; q++) seen |= 1 << order[t * k + q];
+    assert_int_equal(seen, 15);
+  }
+  fc_morris_result mr;
+  assert_int_equal(fc_morris_effects(r, k, f, order, step, &mr), 0);
+  for (int c = 0; c < 4; c++) {
+    assert_float_equal(mr.mu_star[c], fabs(a[c]) / 2, 1e-12);
+    assert_float_equal(mr.mu[c], a[c] / 2, 1e-12);
+    assert_float_equal(mr.sigma[c], 0, 1e-12);
+    assert_int_equal(mr.used[c], r);
+  }
+  assert_int_equal(fc_morris_effects(r, k, g, order, step, &mr), 0);
+  assert_true(mr.sigma[0] > 0.01 && mr.sigma[1] > 0.01 && mr.mu_star[0] > 0.1);
+  assert_float_equal(mr.mu_star[2], 0, 1e-15);
+  assert_float_equal(mr.mu_star[3], 0, 1e-15);
+  free(f); free(g);
+}
+
+/* Spearman's rank correlation of two columns */
+static double spearman(const double *x, const double *y, int n) {
+  double *rx = malloc(sizeof(double) * n), *ry = malloc(sizeof(double) * n);
+  for (int i = 0; i < n; i++) {
+    int cx = 0, cy = 0;
+    for (int j = 0; j < n; j++) { cx += x[j] < x[i]; cy += y[j] < y[i]; }
+    rx[i] = cx; ry[i] = cy;
+  }
+  double m = (n - 1) / 2.0, sxy = 0, sxx = 0, syy = 0;
+  for (int i = 0; i < n; i++) { sxy += (rx[i] - m) * (ry[i] - m); sxx += (rx[i] - m) * (rx[i] - m); syy += (ry[i] - m) * (ry[i] - m); }
+  free(rx); free(ry);
+  return sxy / sqrt(sxx * syy);
+}
+
+/* rank correlations through the Gaussian copula: the drawn fingers' Spearman correlation is the
+   one asked for, each parameter keeps its distribution; a matrix no distribution has is refused
+   with its line */
+static void test_correlation(void **unused) {
+  (void)unused;
+  char d[128], p[300], err[1200];
+  fc_tmpdir(d, sizeof d, "population", "corr");
+  mkdir(d, 0777);
+  snprintf(p, sizeof p, "%s/c.ini", d);
+  fc_write_file(p, "[population]\nfingers = 3000\n[param P.mcp]\ndist = uniform 10..14\n[param IP.mcp]\ndist = normal 4 0.4\n[param ED.fmax]\ndist = lognormal 88 0.2\n"
+                   "[correlation]\nP.mcp, IP.mcp = 0.6\nIP.mcp, ED.fmax = -0.3\n[output x]\nkind = coupling_slope\n");
+  static fc_population pop;
+  fc_model m;
+  assert_int_equal(fc_population_load(p, &pop, &m, err, sizeof err), 0);
+  const int n = 3000;
+  double *x = malloc(sizeof(double) * 3 * n), c0[3000], c1[3000], c2[3000], mean0 = 0;
+  for (int j = 0; j < n; j++) {
+    fc_population_draw(&pop, j, x + 3 * j);
+    c0[j] = x[3 * j]; c1[j] = x[3 * j + 1]; c2[j] = x[3 * j + 2];
+    assert_true(c0[j] >= 10 && c0[j] <= 14);
+    mean0 += c0[j] / n;
+  }
+  assert_float_equal(spearman(c0, c1, n), 0.6, 0.04);
+  assert_float_equal(spearman(c1, c2, n), -0.3, 0.04);
+  assert_float_equal(spearman(c0, c2, n), 0, 0.08); /* implied through IP.mcp, about -0.18 */
+  assert_float_equal(mean0, 12, 0.06);               /* the marginal kept: uniform */
+  free(x);
+  fc_population_free(&pop);
+  fc_model_free(&m);
+  fc_write_file(p, "[population]\n[param P.mcp]\ndist = uniform 10..14\n[param IP.mcp]\ndist = uniform 3..5\n[param ED.fmax]\ndist = uniform 80..90\n"
+                   "[correlation]\nP.mcp, IP.mcp = 0.9\nP.mcp, ED.fmax = 0.9\nIP.mcp, ED.fmax = -0.9\n[output x]\nkind = coupling_slope\n");
+  assert_int_equal(fc_population_load(p, &pop, &m, err, sizeof err), -1);
+  if (!strstr(err, "c.ini:9: [correlation]") || !strstr(err, "positive definite")) fail_msg("%s", err);
+  fc_write_file(p, "[population]\n[param P.mcp]\ndist = uniform 10..14\n[correlation]\nP.mcp, Q.mcp = 0.5\n[output x]\nkind = coupling_slope\n");
+  assert_int_equal(fc_population_load(p, &pop, &m, err, sizeof err), -1);
+  if (!strstr(err, "c.ini:5: [correlation] P.mcp, Q.mcp")) fail_msg("%s", err);
+  fc_rmdir(d);
+}
+
+/* a population of measured specimens: the table holds their values; a specimen at the base
+   model's value gives the plain design's assist torque to the last digit (design --population
+   and design agree); a bad specimens file names its line and column */
+static void test_specimens_and_design(void **unused) {
+  (void)unused;
+  char d[128], p[300], a[1600], err[1200];
+  fc_tmpdir(d, sizeof d, "population", "spec");
+  mkdir(d, 0777);
+  fc_model m;
+  load_builtin(&m, "human");
+  fc_fitpar fp;
+  assert_int_equal(fc_fitpar_resolve(&m, "P.mcp", &fp, err, sizeof err), 0);
+  fc_model_free(&m);
+  char csv[400];
+  snprintf(csv, sizeof csv, "# measured\nP.mcp, ED.fmax\n%.17g, 87.9\n11.0, 80\n13.5, 95\n", fp.base);
+  snprintf(p, sizeof p, "%s/s.csv", d);
+  fc_write_file(p, csv);
+  snprintf(p, sizeof p, "%s/s.ini", d);
+  fc_write_file(p, "[population]\nname = s\nspecimens = s.csv\n[output slope]\nkind = coupling_slope\n");
+  snprintf(a, sizeof a, "design ../analysis/design_key_pinch.ini --population %s --out %s/dp", p, d);
+  if (fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt")) fail_msg("design --population failed");
+  snprintf(a, sizeof a, "design ../analysis/design_key_pinch.ini --out %s/d1", d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  /* the plain design's peak PIP assist: the largest assist_pip_Nmm of design.csv */
+  char dcsv[300], fcsv[300];
+  snprintf(dcsv, sizeof dcsv, "%s/d1/design.csv", d);
+  FILE *f = fopen(dcsv, "r");
+  assert_non_null(f);
+  char line[2000];
+  double peak = 0;
+  int col = -1;
+  while (fgets(line, sizeof line, f)) {
+    if (line[0] == '#') continue;
+    char *save = NULL, *t = strtok_r(line, ",", &save);
+    for (int c = 0; t; c++, t = strtok_r(NULL, ",", &save)) {
+      if (col < 0 && !strcmp(t, "assist_pip_Nmm")) col = c;
+      else if (c == col && col >= 0) peak = fmax(peak, atof(t));
+    }
+  }
+  fclose(f);
+  assert_true(col > 0 && peak > 10);
+  /* the population's first finger is the base model */
+  snprintf(fcsv, sizeof fcsv, "%s/dp/fingers.csv", d);
+  f = fopen(fcsv, "r");
+  assert_non_null(f);
+  double v[7] = {0};
+  int row = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (line[0] == '#' || !strncmp(line, "finger", 6)) continue;
+    if (row++ == 0) assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6]), 7);
+  }
+  fclose(f);
+  assert_int_equal(row, 3);
+  assert_float_equal(v[1], fp.base, 1e-9);
+  assert_float_equal(v[2], 87.9, 1e-12);
+  assert_float_equal(v[4], peak, 1e-4 * peak); /* finger, P.mcp, ED.fmax, assist_mcp, assist_pip */
+  snprintf(p, sizeof p, "%s/dp/report.md", d);
+  assert_true(fc_file_has(p, "## Assist the population needs"));
+  snprintf(p, sizeof p, "%s/dp/percentiles.csv", d);
+  assert_true(fc_file_has(p, "assist_pip,3,3,0,"));
+  /* bad specimens */
+  snprintf(p, sizeof p, "%s/s.csv", d);
+  fc_write_file(p, "P.mcp, ED.fmax\n12, 88\n12, x\n");
+  snprintf(a, sizeof a, "population %s/s.ini --out %s/bad", d, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
+  assert_true(fc_file_has("/tmp/fc_pop_err.txt", "s.csv:3: column 2 (ED.fmax)"));
+  fc_write_file(p, "P.nope\n12\n");
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
+  assert_true(fc_file_has("/tmp/fc_pop_err.txt", "s.csv:1: column 1 (P.nope)"));
+  snprintf(p, sizeof p, "%s/bad", d);
+  assert_false(fc_exists(p));
+  fc_rmdir(d);
+}
+
+static const char *POPK =
+    "[population]\nname = k\nmodel = human\nfingers = 36\nseed = 9\nthreads = 2\ncheckpoint = 2\n"
+    "[param P.mcp]\ndist = uniform 10..14\n[param ED.fmax]\ndist = lognormal 88 0.2\n"
+    "[output palmar]\nkind = maxforce\ndirection = palmar\nposture = flexed\n[output dip40]\nkind = coupling_dip\npip = 40\n"
+    "[output slope]\nkind = coupling_slope\n[morris]\ntrajectories = 6\n[sobol]\nsamples = 8\nbootstrap = 10\n";
+
+static int same_tables(const char *d1, const char *d2) {
+  static const char *files[] = {"fingers.csv", "percentiles.csv", "sobol.csv", "morris.csv"};
+  for (int i = 0; i < 4; i++) {
+    char sh[1200];
+    snprintf(sh, sizeof sh, "bash -c \"cmp -s <(grep -v '^# command' %s/%s) <(grep -v '^# command' %s/%s)\"", d1, files[i], d2, files[i]);
+    if (system(sh) != 0) { fprintf(stderr, "%s differs between %s and %s\n", files[i], d1, d2); return 0; }
+  }
+  return 1;
+}
+
+/* a run killed with SIGKILL at three random moments and resumed each time gives the uninterrupted
+   run's tables byte for byte; a checkpoint is kept, not silently discarded, when --resume is
+   forgotten */
+static void test_resume_after_kill(void **unused) {
+  (void)unused;
+  char d[128], p[300], a[1600];
+  fc_tmpdir(d, sizeof d, "population", "kill");
+  mkdir(d, 0777);
+  snprintf(p, sizeof p, "%s/k.ini", d);
+  fc_write_file(p, POPK);
+  const char *exe = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
+  snprintf(a, sizeof a, "population %s --out %s/ref", p, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  /* how long the whole run takes, to kill it within that */
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  snprintf(a, sizeof a, "population %s --out %s/timing", p, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  double whole = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+  srand((unsigned)time(NULL) ^ (unsigned)getpid());
+  int kills = 0;
+  for (int i = 0; i < 3; i++) {
+    /* the i-th kill somewhere in the i-th third of what is left */
+    double at = whole * (0.15 + 0.25 * i + 0.2 * rand() / (double)RAND_MAX);
+    char sh[2400];
+    snprintf(sh, sizeof sh, "%s population %s --out %s/run --resume > /dev/null 2> /tmp/fc_pop_err.txt & pid=$!; sleep %.3f; kill -9 $pid 2> /dev/null && { wait $pid; exit 9; }; wait $pid",
+             exe, p, d, at * (i ? 0.5 : 1));
+    int rc = system(sh);
+    if (WIFEXITED(rc) && WEXITSTATUS(rc) == 9) kills++;
+  }
+  if (!kills) fail_msg("the run ended before every kill (whole run %.2f s)", whole);
+  char ck[300];
+  snprintf(ck, sizeof ck, "%s/run.checkpoint/checkpoint.txt", d);
+  snprintf(a, sizeof a, "%s/run", d);
+  if (!fc_exists(a)) {
+    /* killed: without --resume the checkpoint is kept and the run refused */
+    assert_true(fc_exists(ck));
+    snprintf(a, sizeof a, "population %s --out %s/run", p, d);
+    assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
+    assert_true(fc_file_has("/tmp/fc_pop_err.txt", "pass --resume to continue it"));
+    snprintf(a, sizeof a, "population %s --out %s/run --resume", p, d);
+    assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  }
+  assert_false(fc_exists(ck)); /* gone with the finished run */
+  snprintf(a, sizeof a, "%s/run", d);
+  char r[300];
+  snprintf(r, sizeof r, "%s/ref", d);
+  if (!same_tables(r, a)) fail_msg("the resumed run (%d kills) differs from the uninterrupted one", kills);
+  fc_rmdir(d);
+}
+
+/* two MPI ranks (and three, on two threads) give the one process's tables byte for byte */
+static void test_mpi_ranks(void **unused) {
+  (void)unused;
+  if (getenv("FC_SKIP_MPI") || system("command -v mpirun > /dev/null 2>&1") != 0) { fprintf(stderr, "    (skipped: no MPI build or no mpirun)\n"); return; }
+  char d[128], p[300], a[1600];
+  fc_tmpdir(d, sizeof d, "population", "mpi");
+  mkdir(d, 0777);
+  snprintf(p, sizeof p, "%s/k.ini", d);
+  fc_write_file(p, POPK);
+  snprintf(a, sizeof a, "population %s --out %s/one --threads 1", p, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  const char *exe = fc_test_exe();
+  assert_non_null(exe);
+  static const char *runs[] = {"-np 2 %s population %s --out %s/two --threads 1", "-np 3 %s population %s --out %s/three --threads 2 --checkpoint 3"};
+  static const char *outs[] = {"two", "three"};
+  for (int i = 0; i < 2; i++) {
+    char args[1200], sh[1800];
+    snprintf(args, sizeof args, runs[i], exe, p, d);
+    snprintf(sh, sizeof sh, "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe %s > /tmp/fc_pop_mpi.txt 2>&1", args);
+    if (system(sh) != 0) fail_msg("mpirun %s failed (see /tmp/fc_pop_mpi.txt)", args);
+    char o1[300], o2[300];
+    snprintf(o1, sizeof o1, "%s/one", d);
+    snprintf(o2, sizeof o2, "%s/%s", d, outs[i]);
+    if (!same_tables(o1, o2)) fail_msg("%s ranks differ from one process", outs[i]);
+  }
+  fc_rmdir(d);
+}
+
+/* members whose model is invalid (a middle phalanx below the 1 mm the model takes) are reported
+   (empty values, the failed count, their numbers in the report) and left out of the statistics */
+static void test_failed_members(void **unused) {
+  (void)unused;
+  char d[128], p[300], a[1600];
+  fc_tmpdir(d, sizeof d, "population", "fail");
+  mkdir(d, 0777);
+  snprintf(p, sizeof p, "%s/f.ini", d);
+  fc_write_file(p, "[population]\nname = f\nfingers = 12\nseed = 4\n[param segment.middle]\ndist = uniform -30..30\n[output slope]\nkind = coupling_slope\n");
+  snprintf(a, sizeof a, "population %s --out %s/o", p, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  snprintf(p, sizeof p, "%s/o/fingers.csv", d);
+  FILE *f = fopen(p, "r");
+  assert_non_null(f);
+  char line[600];
+  int empty = 0, rows = 0;
+  double x;
+  while (fgets(line, sizeof line, f)) {
+    if (line[0] == '#' || !strncmp(line, "finger", 6)) continue;
+    rows++;
+    char *c = strrchr(line, ',');
+    if (sscanf(strchr(line, ',') + 1, "%lf", &x) == 1 && x < 1) { empty++; assert_true(c[1] == '\n'); }
+  }
+  fclose(f);
+  assert_int_equal(rows, 12);
+  assert_true(empty > 0 && empty < 12);
+  char want[100];
+  snprintf(want, sizeof want, "slope,12,%d,%d,", 12 - empty, empty);
+  snprintf(p, sizeof p, "%s/o/percentiles.csv", d);
+  if (!fc_file_has(p, want)) fail_msg("percentiles.csv does not hold '%s'", want);
+  snprintf(p, sizeof p, "%s/o/report.md", d);
+  assert_true(fc_file_has(p, "### Fingers left out"));
+  fc_rmdir(d);
+}
+
 int test_population_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_sobol_ishigami),
       cmocka_unit_test(test_sobol_linear),
       cmocka_unit_test(test_dist_quantiles),
       cmocka_unit_test(test_population_threads_and_errors),
+      cmocka_unit_test(test_morris),
+      cmocka_unit_test(test_correlation),
+      cmocka_unit_test(test_specimens_and_design),
+      cmocka_unit_test(test_resume_after_kill),
+      cmocka_unit_test(test_mpi_ranks),
+      cmocka_unit_test(test_failed_members),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("populations and global sensitivity", t, NULL, NULL);

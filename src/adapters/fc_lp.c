@@ -70,8 +70,19 @@ static int lp_solve(const fc_lp *p, double *x, double *obj) {
   return status;
 }
 
-/* GLPK is not reentrant unless built so (and then only per thread): one LP at a time */
+/* GLPK keeps its state in an environment that is per thread when it is built re-entrant (thread
+   local storage, the default since 4.61 where the compiler has it: glp_config("TLS") says so);
+   every LP here is made, solved and deleted on one thread, so LPs then run on every thread at
+   once. A GLPK built without it has one environment for the process: one LP at a time. */
 int fc_lp_solve(const fc_lp *p, double *x, double *obj) {
+  static _Atomic int reentrant = -1;
+  if (reentrant < 0) {
+    int r0;
+#pragma omp critical(fc_glpk)
+    r0 = glp_config("TLS") != NULL;
+    reentrant = r0;
+  }
+  if (reentrant) return lp_solve(p, x, obj);
   int r;
 #pragma omp critical(fc_glpk)
   r = lp_solve(p, x, obj);

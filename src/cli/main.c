@@ -778,7 +778,7 @@ static int cmd_fit(int argc, char **argv, int a0) {
 int main(int argc, char **argv) {
   install_signal_handlers();
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
-  if (!strcmp(argv[1], "--version")) { printf("fingercap %s\n", FC_VERSION); return 0; }
+  if (!strcmp(argv[1], "--version")) { printf("fingercap %s\nmpi %s\n", FC_VERSION, fc_mpi_built() ? "yes" : "no"); return 0; }
   if (!strcmp(argv[1], "solve")) return cmd_solve(argc, argv, 2, 0);
   if (!strcmp(argv[1], "render")) return cmd_solve(argc, argv, 2, 1);
   if (!strcmp(argv[1], "params")) return cmd_params(argc, argv, 2);

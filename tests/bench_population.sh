@@ -1,0 +1,80 @@
+#!/bin/bash
+# bench_population.sh: the population engine's figures (make bench), each measured in this run:
+# fingers per second on one thread, two threads and two MPI ranks (the parallel efficiencies
+# against the one-thread rate), a Saltelli design's time on two cores, and the peak memory.
+# Prints "bench: NAME VALUE UNIT" lines.
+set -e
+FC=${FINGERCAP:-./fingercap}
+D=$(mktemp -d /tmp/fc_bench_pop_XXXXXX)
+trap 'rm -rf "$D"' EXIT
+export OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none
+
+# ten parameters (each around the human set's value), the flexed posture's exact static palmar maximum and the coupling slope
+params() {
+  cat <<'P'
+[param P.mcp]
+dist = normal 12 1.2 9..15
+[param P.pip]
+dist = normal 6.5 0.65 4.5..8.5
+[param ID.mcp]
+dist = uniform 1.5..2.5
+[param IP.mcp]
+dist = uniform 3..5
+[param L.mcp]
+dist = uniform 6..8
+[param joint.mcp.K]
+dist = lognormal 580 0.3
+[param joint.pip.K]
+dist = lognormal 290 0.3
+[param joint.dip.K]
+dist = lognormal 120 0.3
+[param ED.fmax]
+dist = normal 87.9 10 60..110
+[param FDP.fmax]
+dist = normal 143.5 14 100..190
+[output palmar]
+kind = maxforce
+direction = palmar
+posture = flexed
+[output slope]
+kind = coupling_slope
+P
+}
+pop() { printf '[population]\nname = b\nmodel = human\nfingers = %s\nseed = 1\nthreads = 1\n' "$1"; params; }
+
+calc() { awk "BEGIN { print $* }"; }
+secs() { local t0 t1; t0=$(date +%s.%N); "$@" > /dev/null; t1=$(date +%s.%N); calc "$t1 - $t0"; }
+
+N=800
+pop $N > "$D/p.ini"
+t1=$(secs "$FC" population "$D/p.ini" --out "$D/t1" --threads 1)
+t2=$(secs "$FC" population "$D/p.ini" --out "$D/t2" --threads 2)
+r1=$(calc "$N / $t1"); r2=$(calc "$N / $t2")
+printf 'bench: population_fingers_per_s_1t %.1f 1/s\n' "$r1"
+printf 'bench: population_fingers_per_s_2t %.1f 1/s\n' "$r2"
+printf 'bench: population_efficiency_2t %.0f %%\n' "$(calc "100 * $r2 / (2 * $r1)")"
+if command -v mpirun > /dev/null && "$FC" --version | grep -q "mpi yes"; then
+  tm=$(secs mpirun --oversubscribe -np 2 "$FC" population "$D/p.ini" --out "$D/m2" --threads 1)
+  rm=$(calc "$N / $tm")
+  printf 'bench: population_fingers_per_s_2ranks %.1f 1/s\n' "$rm"
+  printf 'bench: population_efficiency_2ranks %.0f %% (target >= 90; the whole mpirun, its start included)\n' "$(calc "100 * $rm / (2 * $r1)")"
+  cmp -s <(grep -v '^#' "$D/t1/fingers.csv") <(grep -v '^#' "$D/m2/fingers.csv") && echo "bench: population_2ranks_identical yes" || echo "bench: population_2ranks_identical NO"
+else
+  echo "bench: population_fingers_per_s_2ranks (not built with MPI)"
+fi
+
+# Saltelli with N base samples over the ten parameters: N (10 + 2) evaluations on two cores
+S=500
+{ printf '[population]\nname = s\nmodel = human\nfingers = 1\nseed = 1\nthreads = 2\n'; params; printf '[sobol]\nsamples = %s\nbootstrap = 100\n' $S; } > "$D/s.ini"
+ts=$(secs "$FC" population "$D/s.ini" --out "$D/s")
+printf 'bench: sobol_n%s_s %.1f s (%s evaluations, two threads)\n' $S "$ts" $((S * 12))
+printf 'bench: sobol_1e5_s %.0f s (N = 10^4, 1.2e5 evaluations: extrapolated from N = %s, the time being linear in the rows)\n' "$(calc "$ts * 10000 / $S")" $S
+
+# peak memory: the per-finger tables are streamed; what grows is one double per finger and output
+rss() { python3 -c 'import resource,subprocess,sys; subprocess.run(sys.argv[1:],stdout=subprocess.DEVNULL,check=True); print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)' "$@"; }
+mem_pop() { printf '[population]\nname = m\nmodel = human\nfingers = %s\nseed = 1\nthreads = 2\n[param P.mcp]\ndist = uniform 10..14\n[output slope]\nkind = coupling_slope\n' "$1"; }
+mem_pop 2000 > "$D/m1.ini"; mem_pop 20000 > "$D/m2.ini"
+k1=$(rss "$FC" population "$D/m1.ini" --out "$D/mm1"); k2=$(rss "$FC" population "$D/m2.ini" --out "$D/mm2")
+printf 'bench: population_peak_rss_2e3_MB %.1f MB\n' "$(calc "$k1 / 1024")"
+printf 'bench: population_peak_rss_2e4_MB %.1f MB\n' "$(calc "$k2 / 1024")"
+printf 'bench: population_peak_rss_1e6_MB %.0f MB (target < 200; extrapolated linearly from the two runs above)\n' "$(calc "($k1 + ($k2 - $k1) * (1000000 - 2000) / 18000) / 1024")"
