@@ -267,7 +267,33 @@ static void test_specimens_and_design(void **unused) {
   snprintf(p, sizeof p, "%s/s.csv", d);
   fc_write_file(p, csv);
   snprintf(p, sizeof p, "%s/s.ini", d);
-  fc_write_file(p, "[population]\nname = s\nspecimens = s.csv\n[output slope]\nkind = coupling_slope\n");
+  fc_write_file(p, "[population]\nname = s\nspecimens = s.csv\n[output slope]\nkind = coupling_slope\n[output vol]\nkind = volume\ndefinition = compliant\nposture = flexed\n");
+  /* the base finger's compliant force set volume: the population's first finger and forces --json */
+  snprintf(a, sizeof a, "population %s --out %s/pv", p, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  {
+    char fj[300], pv[300], buf[1 << 16];
+    snprintf(fj, sizeof fj, "%s/f.json", d);
+    assert_int_equal(fc_run_cli("forces --posture flexed --json", fj, "/tmp/fc_pop_err.txt"), 0);
+    snprintf(pv, sizeof pv, "%s/pv/fingers.csv", d);
+    FILE *g = fopen(fj, "r");
+    assert_non_null(g);
+    size_t nb = fread(buf, 1, sizeof buf - 1, g);
+    buf[nb] = 0;
+    fclose(g);
+    const char *c = strstr(buf, "\"compliant\"");
+    assert_non_null(c);
+    c = strstr(c, "\"volume_N3\":");
+    assert_non_null(c);
+    double vj = atof(c + 12), vp = NAN;
+    g = fopen(pv, "r");
+    assert_non_null(g);
+    char ln[1000];
+    while (fgets(ln, sizeof ln, g)) if (!strncmp(ln, "0,", 2)) { char *q = strrchr(ln, ','); vp = atof(q + 1); }
+    fclose(g);
+    assert_true(vj > 1000);
+    assert_float_equal(vp, vj, 1e-6 * vj);
+  }
   snprintf(a, sizeof a, "design ../analysis/design_key_pinch.ini --population %s --out %s/dp", p, d);
   if (fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt")) fail_msg("design --population failed");
   snprintf(a, sizeof a, "design ../analysis/design_key_pinch.ini --out %s/d1", d);
@@ -305,6 +331,7 @@ static void test_specimens_and_design(void **unused) {
   assert_float_equal(v[1], fp.base, 1e-9);
   assert_float_equal(v[2], 87.9, 1e-12);
   assert_float_equal(v[4], peak, 1e-4 * peak); /* finger, P.mcp, ED.fmax, assist_mcp, assist_pip */
+  assert_float_equal(v[3], 0, 1e-9);           /* the key pinch needs no MCP assist */
   snprintf(p, sizeof p, "%s/dp/report.md", d);
   assert_true(fc_file_has(p, "## Assist the population needs"));
   snprintf(p, sizeof p, "%s/dp/percentiles.csv", d);

@@ -129,7 +129,7 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
   } else if (!strcmp(target, "population")) {
     static fc_population pp;
     fc_model m;
-    if (fc_population_load(path, &pp, &m, err, sizeof err) == 0) fc_model_free(&m);
+    if (fc_population_load(path, &pp, &m, err, sizeof err) == 0) { fc_population_free(&pp); fc_model_free(&m); }
   } else if (!strcmp(target, "fit") || !strcmp(target, "fitcsv")) {
     static fc_fitspec s;
     fc_model m;
