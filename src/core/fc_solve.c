@@ -11,6 +11,8 @@
 
 #include <gsl/gsl_linalg.h>
 
+#include "fc_dense.h"
+
 const char *fc_status_str(int s) {
   switch (s) {
   case FC_CONVERGED: return "converged";
@@ -84,14 +86,20 @@ static void project(const fc_model *m, const int *fixed, double *v) {
    rho a a^T, which makes the test one on the row's null space (the curvature across the limit,
    often negative where the loads push into it, does not matter). The Cholesky factorisation is
    the test; work holds nf * nf doubles. */
-static int pd_on_working_set(const cons *c, const int *act, const int *pos, const int *fr, int nf, int nv, const double *H,
-                             double tau, double dmax, double *work) {
+static int pd_on_working_set(const cons *c, const int *act, const int *pos, int nf, const double *Hf, double tau, double dmax, double *work) {
   int held[FC_MAXV] = {0}, sub[FC_MAXV], at[FC_MAXV], ns = 0;
   for (int k = 0; k < c->n; k++) if (act[k] && c->i[k][1] < 0) held[pos[c->i[k][0]]] = 1;
   for (int a = 0; a < nf; a++) { at[a] = -1; if (!held[a]) { at[a] = ns; sub[ns++] = a; } }
   if (!ns) return 1;
-  for (int a = 0; a < ns; a++)
-    for (int b = 0; b < ns; b++) work[a * ns + b] = H[fr[sub[a]] * nv + fr[sub[b]]] + (a == b ? tau : 0);
+  if (ns == nf) { /* nothing held: the free variables' Hessian as it is */
+    memcpy(work, Hf, sizeof(double) * (size_t)(nf * nf));
+    for (int a = 0; a < nf; a++) work[a * nf + a] += tau;
+  } else
+    for (int a = 0; a < ns; a++) {
+      const double *row = Hf + sub[a] * nf;
+      for (int b = 0; b < ns; b++) work[a * ns + b] = row[sub[b]];
+      work[a * ns + a] += tau;
+    }
   for (int k = 0; k < c->n; k++) {
     if (!act[k] || c->i[k][1] < 0) continue;
     int s0 = at[pos[c->i[k][0]]], s1 = at[pos[c->i[k][1]]];
@@ -100,8 +108,7 @@ static int pd_on_working_set(const cons *c, const int *act, const int *pos, cons
     if (s1 >= 0) work[s1 * ns + s1] += rho * a1 * a1;
     if (s0 >= 0 && s1 >= 0) { work[s0 * ns + s1] += rho * a0 * a1; work[s1 * ns + s0] += rho * a0 * a1; }
   }
-  gsl_matrix_view Hv = gsl_matrix_view_array(work, (size_t)ns, (size_t)ns);
-  return gsl_linalg_cholesky_decomp1(&Hv.matrix) == GSL_SUCCESS;
+  return fc_chol(work, ns) == 0;
 }
 
 /* the equations' residual for the step length near a solution: the gradient on the free
@@ -126,12 +133,12 @@ static double pg_merit(const cons *c, const int *act, int extra, const int *pos,
       for (int a = 0; a < nf; a++) y[p] += A[p][a] * r[a];
       for (int q = 0; q < nw; q++) { double s = 0; for (int a = 0; a < nf; a++) s += A[p][a] * A[q][a]; M[p * nw + q] = s; }
     }
-    gsl_matrix_view Mv = gsl_matrix_view_array(M, (size_t)nw, (size_t)nw);
-    gsl_vector_view yv = gsl_vector_view_array(y, (size_t)nw);
     /* dependent rows (both ab-ad limits at a straight MCP): the residual is left as it is */
-    if (gsl_linalg_cholesky_decomp1(&Mv.matrix) == GSL_SUCCESS && gsl_linalg_cholesky_svx(&Mv.matrix, &yv.vector) == GSL_SUCCESS)
+    if (fc_chol(M, nw) == 0) {
+      fc_chol_solve(M, nw, y);
       for (int p = 0; p < nw; p++)
         for (int a = 0; a < nf; a++) r[a] -= A[p][a] * y[p];
+    }
   }
   double m = 0;
   for (int a = 0; a < nf; a++) { double x = r[a] / (fr[a] < FC_NJ ? tol_j : tol_n); m += x * x; }
@@ -194,13 +201,13 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
       for (int a = 0; a < nn; a++)
         for (int b = a + 1; b < nn; b++)
           if (H[(FC_NJ + a) * nv + FC_NJ + b] != 0) { int ca = comp[a], cb = comp[b]; for (int k = 0; k < nn; k++) if (comp[k] == cb) comp[k] = ca; }
-      double hmax = 0;
-      for (int i = 0; i < nv * nv; i++) if (fabs(H[i]) > hmax) hmax = fabs(H[i]);
+      double hmax = -1; /* the largest Hessian entry: found when a cluster needs it */
       for (int c = 0; c < nn; c++) {
         int any = 0, held = 0;
         double gs = 0;
         for (int a = 0; a < nn; a++) if (comp[a] == c) { any = 1; gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
         if (!any || held || fabs(gs) <= tol_n) continue;
+        if (hmax < 0) { hmax = 0; for (int i = 0; i < nv * nv; i++) if (fabs(H[i]) > hmax) hmax = fabs(H[i]); }
         int rigid = 1; /* H times the cluster's rigid motion is zero */
         for (int r = 0; r < nv && rigid; r++) {
           double h = 0;
@@ -234,14 +241,15 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     double dmax = 0;
     for (int a = 0; a < nf; a++) if (fabs(H[fr[a] * nv + fr[a]]) > dmax) dmax = fabs(H[fr[a] * nv + fr[a]]);
     double tau = 1e-13 * (dmax > 1 ? dmax : 1);
-    double gr[FC_MAXV];
+    double gr[FC_MAXV], Hf[FC_MAXV * FC_MAXV]; /* g and H on the free variables */
+    for (int a = 0; a < nf; a++) for (int b = 0; b < nf; b++) Hf[a * nf + b] = H[fr[a] * nv + fr[b]];
     for (int a = 0; a < nf; a++) gr[a] = g[fr[a]];
     int act_in[MAXC];
     memcpy(act_in, act, sizeof act_in);
     int w[MAXC], nw, shifts = 0;
   shifted:
     memcpy(act, act_in, sizeof act_in);
-    for (int tries = 0; !pd_on_working_set(&c, act, pos, fr, nf, nv, H, tau, dmax, Hr); tries++) {
+    for (int tries = 0; !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr); tries++) {
       if (tries > 60) { info->status = FC_LINE_SEARCH; goto done; }
       tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
     }
@@ -249,15 +257,23 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     // step on the working set: the KKT system [Hs A^T; A 0] [d; mu] = [-g; r] solved by LU, so
     // that the step keeps every working constraint to rounding; a constraint whose multiplier is
     // negative is released and the system solved again
-    for (;;) {
+    for (int pass = 0;; pass++) {
       nw = 0;
       for (int k = 0; k < c.n; k++) if (act[k]) w[nw++] = k;
       const int nk = nf + nw;
+      if (nw == 0 && pass == 0) {
+        /* no working constraint: the system is the shifted Hessian, whose Cholesky factor the
+           test above has just made (on every free variable, none being held) */
+        for (int a = 0; a < nf; a++) d[a] = -gr[a];
+        fc_chol_solve(Hr, nf, d);
+        break;
+      }
       double KK[(FC_MAXV + MAXC) * (FC_MAXV + MAXC)], rhs[FC_MAXV + MAXC], sol[FC_MAXV + MAXC];
-      size_t perm_data[FC_MAXV + MAXC];
+      int perm_data[FC_MAXV + MAXC];
       memset(KK, 0, sizeof(double) * (size_t)(nk * nk));
       for (int a = 0; a < nf; a++) {
-        for (int b = 0; b < nf; b++) KK[a * nk + b] = H[fr[a] * nv + fr[b]] + (a == b ? tau : 0);
+        for (int b = 0; b < nf; b++) KK[a * nk + b] = Hf[a * nf + b];
+        KK[a * nk + a] += tau;
         rhs[a] = -gr[a];
       }
       for (int p = 0; p < nw; p++) {
@@ -270,16 +286,13 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
         }
         rhs[nf + p] = c.b[k] - row_dot(&c, k, v);
       }
-      gsl_matrix_view Kv = gsl_matrix_view_array(KK, (size_t)nk, (size_t)nk);
-      gsl_vector_view rv = gsl_vector_view_array(rhs, (size_t)nk), sv = gsl_vector_view_array(sol, (size_t)nk);
-      gsl_permutation perm = {(size_t)nk, perm_data};
-      int sgn;
-      if (gsl_linalg_LU_decomp(&Kv.matrix, &perm, &sgn) || gsl_linalg_LU_solve(&Kv.matrix, &perm, &rv.vector, &sv.vector)) {
+      if (fc_lu(KK, nk, perm_data)) {
         /* dependent working constraints: drop the newest and try again */
         if (nw == 0) { info->status = FC_LINE_SEARCH; goto done; }
         act[w[nw - 1]] = 0;
         continue;
       }
+      fc_lu_solve(KK, nk, perm_data, rhs, sol);
       for (int a = 0; a < nf; a++) d[a] = sol[a];
       for (int p = 0; p < nw; p++) mu[p] = sol[nf + p];
       int worst = -1;
@@ -318,10 +331,12 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
       double dHd = 0, dd = 0;
       for (int a = 0; a < nf; a++) {
         dd += d[a] * d[a];
-        for (int b = 0; b < nf; b++) dHd += d[a] * (H[fr[a] * nv + fr[b]] + (a == b ? tau : 0)) * d[b];
+        double hd = tau * d[a];
+        for (int b = 0; b < nf; b++) hd += Hf[a * nf + b] * d[b];
+        dHd += d[a] * hd;
       }
       int released = memcmp(act, act_in, sizeof(int) * (size_t)c.n) != 0;
-      if ((released && !pd_on_working_set(&c, act, pos, fr, nf, nv, H, tau, dmax, Hr)) || (dd > 0 && !(dHd > 0))) {
+      if ((released && !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr)) || (dd > 0 && !(dHd > 0))) {
         if (++shifts > 40) { info->status = FC_LINE_SEARCH; break; }
         tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
         goto shifted;
