@@ -488,8 +488,9 @@ static void finish_forces(const fc_load *ld, fc_state *st) {
 
 void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st) {
   double g[FC_MAXV];
-  if (v0) {
-    memcpy(st->v0, v0, sizeof st->v0);
+  if (v0) memcpy(st->v0, v0, sizeof st->v0);
+  if (v0 && !ld->contact) for (int c = 0; c < 3; c++) st->f0_base[c] = st->m0_base[c] = 0; /* no contact, no tare */
+  else if (v0) {
     fc_drive d0;
     fc_drive_at(m, ld->in, 0, &d0);
     fc_netout o0;
