@@ -10,7 +10,7 @@
 #   make validate  the validation experiments and their report (outputs/validation/report.md)
 
 DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libglpk-dev libcgal-dev libgmp-dev \
-               libmpfr-dev libplplot-dev libpng-dev libnlopt-dev libmicrohttpd-dev libopenmpi-dev openmpi-bin chromium python3-numpy \
+               libmpfr-dev libplplot-dev plplot-driver-cairo fonts-dejavu-core libpng-dev libnlopt-dev libmicrohttpd-dev libopenmpi-dev openmpi-bin chromium python3-numpy \
                python3-pytest python3-matplotlib
 # the fuzzers (make fuzz) and the sanitizers' leak checker (make check SANITIZE=1)
 TOOL_PKGS   := afl++ clang libclang-rt-14-dev

@@ -1,4 +1,5 @@
-/* fc_plot.c: the PLplot adapter (memory device, Hershey fonts) and PNG output with provenance. */
+/* fc_plot.c: the PLplot adapter (its cairo memory device: anti-aliased lines and fills, the
+ * system's fonts) and PNG output with provenance. */
 #include "fc_plot.h"
 
 #include <math.h>
@@ -6,9 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <fcntl.h>
 #include <plplot.h>
-#include <unistd.h>
 
 #include "fc_io.h"
 #include "fc_png.h"
@@ -18,24 +17,15 @@ static const int palette[10][3] = {{255, 255, 255}, {0, 0, 0}, {200, 30, 30}, {3
 
 int fc_plot_begin(fc_plot *p, int w, int h, int nx, int ny) {
   p->w = w; p->h = h; p->nx = nx; p->ny = ny;
-  p->rgb = malloc((size_t)w * (size_t)h * 3);
+  /* RGBA, which the memcairo device draws on (white, opaque) */
+  p->rgb = malloc((size_t)w * (size_t)h * 4);
   if (!p->rgb) return -1;
-  memset(p->rgb, 255, (size_t)w * (size_t)h * 3);
-  /* the mem device fills in software and says so on stderr at every fill (legends, bands): that
-     notice is not for the user, so PLplot's stderr goes to /dev/null until fc_plot_end */
-  fflush(stderr);
-  p->saved_fd = dup(2);
-  int null = open("/dev/null", O_WRONLY);
-  if (p->saved_fd >= 0 && null >= 0) dup2(null, 2);
-  if (null >= 0) close(null);
-  plsdev("mem");
-  /* a fine device resolution so that the software fill's scan lines are one pixel apart */
-  plspage(2000, 2000, w, h, 0, 0);
-  plsmem(w, h, p->rgb);
+  memset(p->rgb, 255, (size_t)w * (size_t)h * 4);
+  plsdev("memcairo");
+  plsmema(w, h, p->rgb);
   for (int i = 0; i < 10; i++) plscol0(i, palette[i][0], palette[i][1], palette[i][2]);
   plssub(nx, ny);
   plinit();
-  plfontld(1);
   return 0;
 }
 
@@ -92,47 +82,13 @@ void fc_plot_line(fc_plot *p, int n, const double *x, const double *y, int color
   plwidth(1);
 }
 
-/* solid polygon fill straight into the image (the mem device's own fill is a hatch): world
-   coordinates through the current viewport to pixels, even-odd scan lines */
 void fc_plot_fill(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b) {
+  (void)p;
   if (n < 3) return;
-  PLFLT wx0, wx1, wy0, wy1, dx0, dx1, dy0, dy1;
-  plgvpw(&wx0, &wx1, &wy0, &wy1);
-  plgvpd(&dx0, &dx1, &dy0, &dy1);
-  double *px = malloc(sizeof(double) * (size_t)n), *py = malloc(sizeof(double) * (size_t)n);
-  double ymin = 1e300, ymax = -1e300;
-  for (int i = 0; i < n; i++) {
-    px[i] = (dx0 + (x[i] - wx0) / (wx1 - wx0) * (dx1 - dx0)) * p->w;
-    py[i] = (1 - (dy0 + (y[i] - wy0) / (wy1 - wy0) * (dy1 - dy0))) * p->h;
-    if (py[i] < ymin) ymin = py[i];
-    if (py[i] > ymax) ymax = py[i];
-  }
-  /* clip to the viewport */
-  int cx0 = (int)(dx0 * p->w), cx1 = (int)(dx1 * p->w), cy0 = (int)((1 - dy1) * p->h), cy1 = (int)((1 - dy0) * p->h);
-  int y0 = (int)ceil(ymin - 0.5), y1 = (int)floor(ymax - 0.5);
-  if (y0 < cy0) y0 = cy0;
-  if (y1 > cy1) y1 = cy1;
-  double *xs = malloc(sizeof(double) * (size_t)n);
-  for (int yy = y0; yy <= y1; yy++) {
-    double yc = yy + 0.5;
-    int k = 0;
-    for (int i = 0; i < n; i++) {
-      int j = (i + 1) % n;
-      if ((py[i] <= yc) != (py[j] <= yc)) xs[k++] = px[i] + (yc - py[i]) / (py[j] - py[i]) * (px[j] - px[i]);
-    }
-    for (int a = 1; a < k; a++) { double v = xs[a]; int c = a; while (c > 0 && xs[c - 1] > v) { xs[c] = xs[c - 1]; c--; } xs[c] = v; }
-    for (int a = 0; a + 1 < k; a += 2) {
-      int xa = (int)ceil(xs[a] - 0.5), xb = (int)floor(xs[a + 1] - 0.5);
-      if (xa < cx0) xa = cx0;
-      if (xb > cx1) xb = cx1;
-      for (int xx = xa; xx <= xb; xx++) {
-        if (xx < 0 || xx >= p->w || yy < 0 || yy >= p->h) continue;
-        unsigned char *q = p->rgb + ((size_t)yy * (size_t)p->w + (size_t)xx) * 3;
-        q[0] = (unsigned char)r; q[1] = (unsigned char)g; q[2] = (unsigned char)b;
-      }
-    }
-  }
-  free(px); free(py); free(xs);
+  plscol0(15, r, g, b);
+  plcol0(15);
+  plpsty(0); /* solid */
+  plfill(n, x, y);
 }
 
 /* a legend drawn in world coordinates in one corner of the current panel: a white box, then per
@@ -187,12 +143,13 @@ void fc_plot_text(fc_plot *p, double x, double y, double just, const char *s) {
 
 int fc_plot_end(fc_plot *p, const char *path, char *err, size_t errsz) {
   plend();
-  fflush(stderr);
-  if (p->saved_fd >= 0) { dup2(p->saved_fd, 2); close(p->saved_fd); p->saved_fd = -1; }
+  /* RGBA to RGB in place (the image is opaque) */
+  const size_t n = (size_t)p->w * (size_t)p->h;
+  for (size_t i = 0; i < n; i++) { p->rgb[3 * i] = p->rgb[4 * i]; p->rgb[3 * i + 1] = p->rgb[4 * i + 1]; p->rgb[3 * i + 2] = p->rgb[4 * i + 2]; }
   const char *keys[8], *vals[8];
   char bufs[8][512];
-  int n = fc_prov_chunks(keys, vals, bufs);
-  int r = fc_png_write(path, p->rgb, p->w, p->h, keys, vals, n, err, errsz);
+  int k = fc_prov_chunks(keys, vals, bufs);
+  int r = fc_png_write(path, p->rgb, p->w, p->h, keys, vals, k, err, errsz);
   free(p->rgb);
   p->rgb = NULL;
   return r;
@@ -222,32 +179,15 @@ void fc_plot_limits(const double *v, int n, int stride, double *lo, double *hi) 
   *lo = a - m; *hi = b + m;
 }
 
-/* the mem device draws one-pixel lines whatever plwidth says: a wide solid line is filled as one
-   quadrilateral per segment, its width in pixels */
-static void thick_line(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b, double width) {
-  PLFLT wx0, wx1, wy0, wy1, dx0, dx1, dy0, dy1;
-  plgvpw(&wx0, &wx1, &wy0, &wy1);
-  plgvpd(&dx0, &dx1, &dy0, &dy1);
-  double sx = (dx1 - dx0) * p->w / (wx1 - wx0), sy = (dy1 - dy0) * p->h / (wy1 - wy0); /* pixels per world unit */
-  for (int i = 0; i + 1 < n; i++) {
-    double ux = (x[i + 1] - x[i]) * sx, uy = (y[i + 1] - y[i]) * sy, L = sqrt(ux * ux + uy * uy);
-    if (L < 1e-9) continue;
-    double nx = -uy / L * 0.5 * width / sx, ny = ux / L * 0.5 * width / sy;
-    /* extend by half a width so that consecutive segments join */
-    double ex = ux / L * 0.5 * width / sx * 0.8, ey = uy / L * 0.5 * width / sy * 0.8;
-    double qx[4] = {x[i] - ex + nx, x[i + 1] + ex + nx, x[i + 1] + ex - nx, x[i] - ex - nx};
-    double qy[4] = {y[i] - ey + ny, y[i + 1] + ey + ny, y[i + 1] + ey - ny, y[i] - ey - ny};
-    fc_plot_fill(p, 4, qx, qy, r, g, b);
-  }
-}
-
 void fc_plot_line_rgb(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b, double width, int dashed) {
-  if (width > 1.5 && !dashed) { thick_line(p, n, x, y, r, g, b, width); return; }
+  (void)p;
   plscol0(15, r, g, b);
   plcol0(15);
+  plwidth(width);
   pllsty(dashed ? 2 : 1);
   plline(n, x, y);
   pllsty(1);
+  plwidth(1);
 }
 
 void fc_plot_arrow(fc_plot *p, double x0, double y0, double x1, double y1, int color, double width) {

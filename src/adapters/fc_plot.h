@@ -1,4 +1,4 @@
-/* fc_plot.h: plots drawn with PLplot into memory (its "mem" device; the only file that includes
+/* fc_plot.h: plots drawn with PLplot into memory (its "memcairo" device; the only file that includes
  * plplot.h) and written as PNG with the run's provenance in text chunks. One plot at a time. */
 #ifndef FC_PLOT_H
 #define FC_PLOT_H
@@ -9,8 +9,7 @@ enum { FC_C_BG = 0, FC_C_BLACK, FC_C_RED, FC_C_BLUE, FC_C_GREEN, FC_C_GRAY, FC_C
 
 typedef struct {
   int w, h, nx, ny;
-  unsigned char *rgb;
-  int saved_fd; /* stderr while PLplot draws */
+  unsigned char *rgb; /* RGBA while drawing, RGB when written */
 } fc_plot;
 
 /* an image of w x h pixels divided into nx x ny panels */
