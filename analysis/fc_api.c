@@ -27,6 +27,7 @@ const char *fingercap_strerror(int code) {
 }
 
 fingercap_ctx *fingercap_open(const char *default_model, const char *models_dir, char *err, unsigned long errsz) {
+  fc_gsl_errors_returned(); /* fingercap checks every GSL status: GSL must not abort the caller */
   fingercap_ctx *c = calloc(1, sizeof *c);
   char msg[1400];
   if (!c) { if (err && errsz) snprintf(err, errsz, "out of memory"); return NULL; }

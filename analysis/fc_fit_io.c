@@ -464,7 +464,7 @@ static int propose(const fc_model *models, const fc_fitspec *specs, const fc_fit
 }
 
 int fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads, int quick,
-               int nprop, char *err, size_t errsz) {
+               int nprop, FILE *msg, char *err, size_t errsz) {
   // the topologies to rank: every one is loaded (and its names resolved) before anything runs
   char tlist[16][512];
   int nt = 0;
@@ -520,13 +520,13 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
     rc = 3;
     goto done;
   }
-  printf("report in %s/report.md\n", dir);
-  if (nprop > 0) {
-    printf("next experiment (%s): the loadings where the candidates disagree most\n", pr.by_topology ? "topologies" : "covariance samples");
+  if (msg) fprintf(msg, "report in %s/report.md\n", dir);
+  if (nprop > 0 && msg) {
+    fprintf(msg, "next experiment (%s): the loadings where the candidates disagree most\n", pr.by_topology ? "topologies" : "covariance samples");
     for (int i = 0; i < pr.n; i++) {
       char ld[256];
       prop_loading(&models[0], &pr.p[i], ld, sizeof ld);
-      printf("%3d  %-16s %-60s spread %.3g N\n", i + 1, pr.p[i].posture, ld, pr.p[i].spread);
+      fprintf(msg, "%3d  %-16s %-60s spread %.3g N\n", i + 1, pr.p[i].posture, ld, pr.p[i].spread);
     }
   }
   rc = 0;

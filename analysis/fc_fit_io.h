@@ -4,6 +4,8 @@
 #ifndef FC_FIT_IO_H
 #define FC_FIT_IO_H
 
+#include <stdio.h>
+
 #include "fc_fit.h"
 
 /* one topology's fit, for the ranking */
@@ -22,9 +24,10 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
 /* the whole of `fingercap fit`: load the fit file against the base model (or model, or each of
    the comma-separated topologies), fit, cross-validate, rank, and write the folder (out, or
    outputs/fit/NAME; refused when it exists unless force); with nprop > 0 also the nprop loadings
-   where the candidate models disagree most. Returns 0, 2 (bad input, nothing written) or 3 (the
-   base fit failed), with a message in err. */
+   where the candidate models disagree most. What it did (the report's path, the proposals) goes
+   to msg (NULL: nowhere). Returns 0, 2 (bad input, nothing written) or 3 (the base fit failed),
+   with a message in err. */
 int fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads, int quick,
-               int nprop, char *err, size_t errsz);
+               int nprop, FILE *msg, char *err, size_t errsz);
 
 #endif

@@ -499,6 +499,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
   }
   if (resumed && resume_parts(&R, &st, err, errsz)) goto out;
   if (R.ck && !resumed && write_state(&R)) { snprintf(err, errsz, "%s: cannot write the checkpoint", R.ck); goto out; }
+  fc_progress("population", R.done, R.total); /* the bar's start, for its rate */
   if (c) rc = run_master(&R, c, threads, err, errsz);
   else rc = run_local(&R, threads, err, errsz);
   if (rc) goto out;

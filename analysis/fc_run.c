@@ -15,17 +15,17 @@
 #include "fc_posture.h"
 #include "fc_reach.h"
 
-int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
+int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz) {
   if (j->type == FC_JOB_FIT) /* the fit file names its base model; model = replaces it */
     return fc_fit_job(j->fit, j->model_given ? j->model : NULL, j->topologies[0] ? j->topologies : NULL, j->out[0] ? j->out : NULL,
-                      j->force, j->threads, j->quick, j->propose, err, errsz);
+                      j->force, j->threads, j->quick, j->propose, out, err, errsz);
   if (j->type == FC_JOB_POPULATION) {
     fc_popjob_opts o = {0};
     o.out = j->out[0] ? j->out : NULL;
     o.force = j->force;
     char shown[800];
     int rc = fc_population_job(j->population, &o, shown, sizeof shown, err, errsz);
-    if (!rc) printf("results in %s/\n", shown);
+    if (!rc && out) fprintf(out, "results in %s/\n", shown);
     return rc;
   }
   fc_model m;
@@ -77,7 +77,7 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
   else snprintf(dir, sizeof dir, "outputs/%s", j->name);
   if (j->type == FC_JOB_EXPERIMENT) { /* checks its inputs itself, before writing */
     rc = fc_validate(j, 1, dir, j->force, err, errsz);
-    if (rc == 0) printf("results in %s/\n", dir);
+    if (rc == 0 && out) fprintf(out, "results in %s/\n", dir);
     goto out;
   }
   if (j->type == FC_JOB_MAP) { /* the grid is checked, then computed, and only then the folder made */
@@ -99,9 +99,9 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     if (fc_outdir_begin(&od, dir, j->force, err, errsz)) { fc_map_free(&mp); goto out; }
     rc = 3;
     if (fc_map_write(&m, &mp, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, err, errsz)) { fc_map_free(&mp); goto out; }
-    if (j->json && json_out) fprintf(json_out, "{\"postures\": %d, \"failed\": %d}\n", mp.nm * mp.np, mp.nfail);
+    if (j->json && out) fprintf(out, "{\"postures\": %d, \"failed\": %d}\n", mp.nm * mp.np, mp.nfail);
     fc_map_free(&mp);
-    printf("results in %s/\n", dir);
+    if (out) fprintf(out, "results in %s/\n", dir);
     rc = 0;
     goto out;
   }
@@ -125,7 +125,7 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     memcpy(o.target, j->target, sizeof o.target);
     fc_forces r;
     if (fc_forces_run(&m, &o, &r, err, errsz)) { fc_forces_free(&r); goto out; }
-    if (j->json && json_out) fc_forces_json(json_out, &m, &r);
+    if (j->json && out) fc_forces_json(out, &m, &r);
     if (write_files && fc_forces_write(&m, &r, sd, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
     fc_forces_free(&r);
   } else if (j->type == FC_JOB_REACH) {
@@ -134,8 +134,8 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     for (int t = 0; t < FC_NT; t++) { elo[t] = 0; ehi[t] = t < m.nt && !without[t] ? j->exc_max : 0; }
     if (fc_reach_run(&m, j->samples, j->space_excursion, j->space_excursion ? elo : lo, j->space_excursion ? ehi : hi, j->seed, j->threads, &r, err, errsz)) { fc_reach_free(&r); goto out; }
     if (write_files && fc_reach_write(&m, &r, sd, j->name, err, errsz)) { fc_reach_free(&r); goto out; }
-    if (j->json && json_out)
-      fprintf(json_out, "{\"samples\": %d, \"failed\": %d, \"hull_mcp_pip_dip_deg3\": %.6g, \"occupancy_mcp_pip_dip_deg3\": %.6g, \"area_pip_dip_deg2\": %.6g, \"area_mcp_pip_deg2\": %.6g, \"area_ab_mcp_deg2\": %.6g, \"tip_volume_mm3\": %.6g, \"tip_sagittal_mm2\": %.6g}\n",
+    if (j->json && out)
+      fprintf(out, "{\"samples\": %d, \"failed\": %d, \"hull_mcp_pip_dip_deg3\": %.6g, \"occupancy_mcp_pip_dip_deg3\": %.6g, \"area_pip_dip_deg2\": %.6g, \"area_mcp_pip_deg2\": %.6g, \"area_ab_mcp_deg2\": %.6g, \"tip_volume_mm3\": %.6g, \"tip_sagittal_mm2\": %.6g}\n",
               r.n, r.nfail, r.vol_mpd_deg3, r.occ_mpd_deg3, r.area_pd_deg2, r.area_mp_deg2, r.area_am_deg2, r.vol_tip_mm3, r.area_sag_mm2);
     fc_reach_free(&r);
   } else {
@@ -143,11 +143,11 @@ int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz) {
     int rs = j->samples > 0 ? j->samples : 2000;
     if (fc_coupling_run(&m, j->fingers, j->arm_pm, j->stiff_pm, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err, errsz)) { fc_coupling_free(&c); goto out; }
     if (write_files && fc_coupling_write(&m, &c, sd, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
-    if (j->json && json_out) fprintf(json_out, "{\"fingers\": %d, \"slope_nominal\": %.6g, \"slope_p5\": %.6g, \"slope_median\": %.6g, \"slope_p95\": %.6g}\n", c.nf, c.slope_nominal, c.slope_p5, c.slope_med, c.slope_p95);
+    if (j->json && out) fprintf(out, "{\"fingers\": %d, \"slope_nominal\": %.6g, \"slope_p5\": %.6g, \"slope_median\": %.6g, \"slope_p95\": %.6g}\n", c.nf, c.slope_nominal, c.slope_p5, c.slope_med, c.slope_p95);
     fc_coupling_free(&c);
   }
   if (write_files && fc_outdir_commit(&od, err, errsz)) goto out;
-  if (write_files && !j->json) printf("results in %s/\n", dir);
+  if (write_files && !j->json && out) fprintf(out, "results in %s/\n", dir);
   rc = 0;
 out:
   if (rc) fc_outdir_abort(&od);

@@ -7,7 +7,9 @@
 
 #include "fc_job.h"
 
-/* returns an exit status: 0 done, 2 bad input (message in err), 3 the computation failed */
-int fc_job_run(const fc_job *j, FILE *json_out, char *err, size_t errsz);
+/* returns an exit status: 0 done, 2 bad input (message in err), 3 the computation failed. The
+   job's JSON (with json) and what it did (the folder written) go to out (NULL: nowhere); the
+   library itself prints nothing */
+int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz);
 
 #endif

@@ -50,7 +50,9 @@ typedef struct fingercap_ctx fingercap_ctx;
 
 /* a context whose default model is default_model ("human" when NULL) and whose parameter files
    come from models_dir (NULL: the shipped ones, found beside the library); NULL on failure, with
-   the reason in err (errsz bytes) when err is not NULL */
+   the reason in err (errsz bytes) when err is not NULL. It turns GSL's abort-on-error handler off
+   for the process (gsl_set_error_handler_off): fingercap checks the status of every GSL call, and
+   a GSL error must come back as an error code, not end the program */
 fingercap_ctx *fingercap_open(const char *default_model, const char *models_dir, char *err, unsigned long errsz);
 void fingercap_close(fingercap_ctx *c);
 

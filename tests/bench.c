@@ -30,6 +30,7 @@ static double now(void) {
 static int cmpd(const void *a, const void *b) { double x = *(const double *)a, y = *(const double *)b; return (x > y) - (x < y); }
 
 int main(int argc, char **argv) {
+  fc_gsl_errors_returned();
   int n = 1000, ndyn = argc > 1 ? atoi(argv[1]) : 20;
   unsigned long seed = 1;
   fc_model m;

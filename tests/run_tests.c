@@ -3,6 +3,7 @@
 #include "fc_test.h"
 
 int main(int argc, char **argv) {
+  fc_gsl_errors_returned();
   struct { const char *name; int (*run)(int *); } groups[] = {
       {"forms", test_forms_group},   {"energy", test_energy_group},     {"params", test_params_group},
       {"solver", test_solver_group}, {"cli", test_cli_group},           {"analysis", test_analysis_group},

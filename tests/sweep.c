@@ -52,6 +52,7 @@ typedef struct {
 } group;
 
 int main(int argc, char **argv) {
+  fc_gsl_errors_returned();
   long cases = 20000;
   unsigned long seed = 1;
   double min_pct = 99.9, max_ms = 0, slow_ms = 0;

@@ -98,6 +98,23 @@ static void test_population_threads_and_errors(void **unused) {
   snprintf(a2, sizeof a2, "population %s --out %s/t2 --threads 2", p, d);
   assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
   assert_int_equal(fc_run_cli(a2, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  /* quiet when stderr is not a terminal; a progress bar with the rate and the time left when it is */
+  {
+    FILE *e = fopen("/tmp/fc_pop_err.txt", "r");
+    assert_non_null(e);
+    assert_int_equal(fgetc(e), EOF);
+    fclose(e);
+    char sh[5000];
+    const char *exe = fc_test_exe();
+    assert_non_null(exe);
+    snprintf(sh, sizeof sh, "script -qec '%s population %s --out %s/tty' /dev/null > %s/tty.txt 2>&1", exe, p, d, d);
+    if (system("command -v script > /dev/null") == 0) {
+      assert_int_equal(system(sh), 0);
+      char tt[300];
+      snprintf(tt, sizeof tt, "%s/tty.txt", d);
+      if (!fc_file_has(tt, "population   [") || !fc_file_has(tt, "/s  in ")) fail_msg("no progress bar with its rate on a terminal (%s)", tt);
+    }
+  }
   static const char *files[] = {"fingers.csv", "percentiles.csv", "sobol.csv"};
   for (int i = 0; i < 3; i++) {
     char c[900];

@@ -770,13 +770,15 @@ static int cmd_fit(int argc, char **argv, int a0) {
   }
   if (!file) return bad("fit: missing FIT.ini (see fingercap --help)%s%s", "", "");
   fc_prov_set(argc, argv, "", 0, 0);
-  int rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, err, sizeof err);
+  int rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, stdout, err, sizeof err);
   if (rc) { fprintf(stderr, "fingercap: %s\n", err); fc_out_cleanup_all(); }
   return rc;
 }
 
 int main(int argc, char **argv) {
   install_signal_handlers();
+  fc_gsl_errors_returned();
+  fc_progress_enable(1); /* on stderr, when it is a terminal */
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
   if (!strcmp(argv[1], "--version")) { printf("fingercap %s\nmpi %s\n", FC_VERSION, fc_mpi_built() ? "yes" : "no"); return 0; }
   if (!strcmp(argv[1], "solve")) return cmd_solve(argc, argv, 2, 0);

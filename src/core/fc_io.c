@@ -284,8 +284,12 @@ const char *fc_path(char *buf, size_t n, const char *dir, const char *name) {
   return buf;
 }
 
+static int progress_on;
+void fc_progress_enable(int on) { progress_on = on; }
+
 void fc_progress(const char *what, long done, long total) {
   static int tty = -1;
+  if (!progress_on) return;
   static char label[32];
   static long done0, last_done;
   static struct timespec t0, last;
@@ -300,14 +304,14 @@ void fc_progress(const char *what, long done, long total) {
   }
   last_done = done;
   double since = (double)(now.tv_sec - last.tv_sec) + 1e-9 * (double)(now.tv_nsec - last.tv_nsec);
-  if (done < total && since < 0.1) return; /* at most ten redraws a second */
+  if (done > done0 && done < total && since < 0.1) return; /* at most ten redraws a second */
   last = now;
   double el = (double)(now.tv_sec - t0.tv_sec) + 1e-9 * (double)(now.tv_nsec - t0.tv_nsec);
   int w = 30, k = (int)(w * done / total);
   fprintf(stderr, "\r%-12s [", what);
   for (int i = 0; i < w; i++) fputc(i < k ? '#' : '.', stderr);
   fprintf(stderr, "] %3d%% %ld/%ld", (int)(100 * done / total), done, total);
-  if (el > 0.5 && done > done0) {
+  if (done > done0 && el > 0 && (el > 0.5 || done >= total)) {
     double rate = (double)(done - done0) / el, eta = (double)(total - done) / rate;
     if (done < total) fprintf(stderr, "  %.3g/s  ETA %ld:%02ld:%02ld ", rate, (long)eta / 3600, (long)eta / 60 % 60, (long)eta % 60);
     else fprintf(stderr, "  %.3g/s  in %ld:%02ld:%02ld ", rate, (long)el / 3600, (long)el / 60 % 60, (long)el % 60);

@@ -57,6 +57,8 @@ const char *fc_path(char *buf, size_t n, const char *dir, const char *name);
 
 /* progress bar on stderr when it is a terminal; silent otherwise */
 void fc_progress(const char *what, long done, long total);
+/* progress bars on (the command line turns them on; a library caller's process stays quiet) */
+void fc_progress_enable(int on);
 /* remove a folder and everything in it (0, or -1) */
 int fc_remove_tree(const char *path);
 

@@ -393,8 +393,9 @@ static void free_interps(fc_model *m) {
       if (m->el[e].cross[j].interp) { gsl_interp_free(m->el[e].cross[j].interp); m->el[e].cross[j].interp = NULL; }
 }
 
+void fc_gsl_errors_returned(void) { gsl_set_error_handler_off(); }
+
 int fc_model_finish(fc_model *m, char *err, size_t errsz) {
-  gsl_set_error_handler_off();
   /* joints */
   for (int j = 0; j < FC_NJ; j++) {
     if (!(m->qmin[j] < m->qmax[j])) { set_err(err, errsz, "joint %s: range min %g >= max %g deg", fc_joint_name[j], m->qmin[j] / DEG, m->qmax[j] / DEG); return -1; }

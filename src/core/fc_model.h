@@ -122,6 +122,11 @@ int fc_model_open(fc_model *m, const char *name_or_path, char *err, size_t errsz
 const char *fc_model_dir(void);
 /* derive constants and validate (ranges, forms valid over the range of motion). 0 or -1. */
 int fc_model_finish(fc_model *m, char *err, size_t errsz);
+/* GSL's default error handler aborts the process; fingercap checks the status of every GSL call
+   instead, so a program calls this once before using it (the command line's main, the tests'
+   mains, fingercap_open): GSL's handler turned off for the process. Not done behind a caller's
+   back by any other function. */
+void fc_gsl_errors_returned(void);
 /* deep copy (tables get their own interpolators) */
 int fc_model_copy(fc_model *dst, const fc_model *src);
 void fc_model_free(fc_model *m); /* frees interpolators; the struct itself is the caller's */

@@ -143,6 +143,7 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
 }
 
 int main(int argc, char **argv) {
+  fc_gsl_errors_returned();
   if (argc != 2) { fprintf(stderr, "usage: fuzz params|posture|analysis|bounds|protocol|design|fit|fitcsv|population|spec|request [< input]\n"); return 2; }
   if (fc_model_builtin(&human, "human")) return 2;
   const char *shm = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
