@@ -414,7 +414,51 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
 
 /* ------------------------------------------------------------------ the report */
 
-int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const char *dir, char *err, size_t errsz) {
+int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_out *r, fc_design_figs *g, char *err, size_t errsz) {
+  memset(g, 0, sizeof *g);
+  /* the force sets with and without the peak assist at the worst posture: support points in ND
+     directions of the x-y and x-z planes */
+  const fc_tmap *fw = &r->at[r->worst];
+  for (int pv = 0; pv < 2; pv++) {
+    int b = pv ? 2 : 1;
+    enum { ND = FC_DES_ND };
+    static const double none[3] = {0, 0, 0};
+    double abt = d->ab_held ? INFINITY : fc_design_ab_tol(m, fw);
+    double tau_p[FC_NJ];
+    for (int j = 0; j < FC_NJ; j++) tau_p[j] = d->passive ? -m->kj[j] * (fw->q[j] - m->q0[j]) : 0;
+    fc_static_set ss;
+    int ex = r->exact[r->worst] && exact_prepare(m, fw, tau_p, &ss) == 0;
+    for (int s = 0; s < ND; s++) {
+      double a = 2 * M_PI * s / ND, dd[3] = {0, 0, 0}, f[3];
+      dd[0] = cos(a); dd[b] = sin(a);
+      if ((ex ? exact_support(m, &ss, r->peak, abt, dd, f) : support_with_assist(fw, r->peak, abt, dd, f)) == 0) {
+        g->with[pv][2 * g->nwith[pv]] = f[0]; g->with[pv][2 * g->nwith[pv] + 1] = f[b]; g->nwith[pv]++;
+      }
+      if ((ex ? exact_support(m, &ss, none, abt, dd, f) : support_with_assist(fw, none, abt, dd, f)) == 0) {
+        g->without[pv][2 * g->nwithout[pv]] = f[0]; g->without[pv][2 * g->nwithout[pv] + 1] = f[b]; g->nwithout[pv]++;
+      }
+    }
+    if (ex) fc_static_free(&ss);
+  }
+  /* every posture's network, with the tensions of its first force's assisted solution (solved
+     locked), or bare when there is none */
+  for (int k = 0; k < d->np; k++) {
+    if (d->nf[k] > 0 && r->fr[k][0].assist_ok) {
+      fc_load ld;
+      fc_load_init(m, &ld);
+      memcpy(ld.q_ref, d->q[k], sizeof ld.q_ref);
+      for (int t = 0; t < m->nt; t++) ld.in[t] = (fc_input){FC_IN_WEIGHT, r->fr[k][0].t[t]};
+      fc_load_prepare(m, &ld);
+      fc_state st;
+      if (fc_solve(m, &ld, 1, &st) == FC_CONVERGED) { g->net[k] = st.net; g->tensed[k] = 1; }
+    }
+    if (!g->tensed[k]) fc_render_bare(m, d->q[k], &g->net[k]);
+  }
+  (void)err; (void)errsz;
+  return 0;
+}
+
+int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g, const char *dir, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "design.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
@@ -458,26 +502,13 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   fc_plot_legend(&pl, 3, lt, lc, lk, 2);
   if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "assist.png"), err, errsz)) return -1;
   /* force sets with and without assist at the worst posture, x-y and x-z */
-  const fc_tmap *fw = &r->at[r->worst];
   if (fc_plot_begin(&pl, 1200, 560, 2, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
   for (int pv = 0; pv < 2; pv++) {
     int b = pv ? 2 : 1;
-    enum { ND = 72 };
-    double with[2 * ND], without[2 * ND], poly[2 * ND], area;
-    int nw = 0, nwo = 0;
-    static const double none[3] = {0, 0, 0};
-    double abt = d->ab_held ? INFINITY : fc_design_ab_tol(m, fw);
-    double tau_p[FC_NJ];
-    for (int j = 0; j < FC_NJ; j++) tau_p[j] = d->passive ? -m->kj[j] * (fw->q[j] - m->q0[j]) : 0;
-    fc_static_set ss;
-    int ex = r->exact[r->worst] && exact_prepare(m, fw, tau_p, &ss) == 0;
-    for (int s = 0; s < ND; s++) {
-      double a = 2 * M_PI * s / ND, dd[3] = {0, 0, 0}, f[3];
-      dd[0] = cos(a); dd[b] = sin(a);
-      if ((ex ? exact_support(m, &ss, r->peak, abt, dd, f) : support_with_assist(fw, r->peak, abt, dd, f)) == 0) { with[2 * nw] = f[0]; with[2 * nw + 1] = f[b]; nw++; }
-      if ((ex ? exact_support(m, &ss, none, abt, dd, f) : support_with_assist(fw, none, abt, dd, f)) == 0) { without[2 * nwo] = f[0]; without[2 * nwo + 1] = f[b]; nwo++; }
-    }
-    if (ex) fc_static_free(&ss);
+    enum { ND = FC_DES_ND };
+    const double *with = g->with[pv], *without = g->without[pv];
+    double poly[2 * ND], area;
+    const int nw = g->nwith[pv], nwo = g->nwithout[pv];
     double all[2 * (2 * ND) + 16];
     int na = 0;
     for (int i = 0; i < nw; i++) { all[na++] = with[2 * i]; all[na++] = with[2 * i + 1]; }
@@ -519,25 +550,12 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "polytopes_worst.png"), err, errsz)) return -1;
   /* every posture drawn with its first required force */
   for (int k = 0; k < d->np; k++) {
-    /* with the tensions of the first force's assisted solution (the network solved locked), or
-       bare when there is none */
-    fc_netout no;
-    int tensed = 0;
-    if (d->nf[k] > 0 && r->fr[k][0].assist_ok) {
-      fc_load ld;
-      fc_load_init(m, &ld);
-      memcpy(ld.q_ref, d->q[k], sizeof ld.q_ref);
-      for (int t = 0; t < m->nt; t++) ld.in[t] = (fc_input){FC_IN_WEIGHT, r->fr[k][0].t[t]};
-      fc_load_prepare(m, &ld);
-      fc_state st;
-      if (fc_solve(m, &ld, 1, &st) == FC_CONVERGED) { no = st.net; tensed = 1; }
-    }
-    if (!tensed) fc_render_bare(m, d->q[k], &no);
+    const int tensed = g->tensed[k];
     char title[160], file[64];
     snprintf(title, sizeof title, "posture %d, %s%s", k + 1, d->pname[k], tensed ? ", assisted tensions" : "");
     fc_render_opts ro = {title, d->f[k][0], 0};
     snprintf(file, sizeof file, "posture_%02d.png", k + 1);
-    if (fc_render_png(m, &no, d->q[k], &ro, fc_path(p, sizeof p, dir, file), err, errsz)) return -1;
+    if (fc_render_png(m, &g->net[k], d->q[k], &ro, fc_path(p, sizeof p, dir, file), err, errsz)) return -1;
   }
   /* report */
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }

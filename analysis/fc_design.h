@@ -80,6 +80,18 @@ int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ
 /* the resolution of the ab-ad equation: the torque the 1 mN floors of every tendon can make there */
 double fc_design_ab_tol(const fc_model *m, const fc_tmap *tm);
 int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, char *err, size_t errsz);
-int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const char *dir, char *err, size_t errsz);
+/* what the figures draw, computed (not written): the force sets with and without the peak
+   assist at the worst posture (support points along FC_DES_ND directions in the x-y and x-z
+   planes), and each posture's network under its first force's assisted tensions */
+#define FC_DES_ND 72
+typedef struct {
+  int nwith[2], nwithout[2];
+  double with[2][2 * FC_DES_ND], without[2][2 * FC_DES_ND]; /* (fx, fy) or (fx, fz) pairs, N */
+  int tensed[FC_DES_MAXP];                                   /* net[k] under assisted tensions (else bare) */
+  fc_netout net[FC_DES_MAXP];
+} fc_design_figs;
+int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_out *r, fc_design_figs *g, char *err, size_t errsz);
+/* the tables, figures and report from the results (writes only) */
+int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g, const char *dir, char *err, size_t errsz);
 
 #endif

@@ -126,6 +126,25 @@ int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT]
   r->occ_am_deg2 = occupancy(q, nok, FC_NJ, (const int[]){FC_AB, FC_MCP}, 2, 2.0);
   r->occ_sag_mm2 = occupancy(tp, nok, 3, cxy, 2, 1.0);
   free(mpd); free(q); free(tp);
+  /* the most flexed and the most extended samples (sum of MCP, PIP, DIP), solved again for the
+     networks the pictures draw */
+  int ext[2] = {-1, -1};
+  for (int i = 0; i < r->n; i++) {
+    if (r->status[i] != FC_CONVERGED) continue;
+    double s = r->q[FC_NJ * i + 1] + r->q[FC_NJ * i + 2] + r->q[FC_NJ * i + 3];
+    if (ext[0] < 0 || s > r->q[FC_NJ * ext[0] + 1] + r->q[FC_NJ * ext[0] + 2] + r->q[FC_NJ * ext[0] + 3]) ext[0] = i;
+    if (ext[1] < 0 || s < r->q[FC_NJ * ext[1] + 1] + r->q[FC_NJ * ext[1] + 2] + r->q[FC_NJ * ext[1] + 3]) ext[1] = i;
+  }
+  for (int e = 0; e < 2 && ext[0] >= 0; e++) {
+    fc_load ld;
+    fc_load_init(m, &ld);
+    for (int t = 0; t < m->nt; t++) { ld.in[t].kind = r->excursion ? FC_IN_PULL : FC_IN_WEIGHT; ld.in[t].value = r->in[FC_NT * ext[e] + t]; }
+    fc_state st;
+    if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) continue;
+    r->ext_ok[e] = 1;
+    memcpy(r->ext_v[e], st.v, sizeof r->ext_v[e]);
+    r->ext_net[e] = st.net;
+  }
   return 0;
 }
 
@@ -188,22 +207,9 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const 
     free(a); free(b);
     if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "reach.png"), err, errsz)) return -1;
   }
-  /* the most flexed and the most extended steady states (sum of MCP, PIP, DIP), drawn */
-  int ext[2] = {-1, -1};
-  for (int i = 0; i < r->n; i++) {
-    if (r->status[i] != FC_CONVERGED) continue;
-    double s = r->q[FC_NJ * i + 1] + r->q[FC_NJ * i + 2] + r->q[FC_NJ * i + 3];
-    if (ext[0] < 0 || s > r->q[FC_NJ * ext[0] + 1] + r->q[FC_NJ * ext[0] + 2] + r->q[FC_NJ * ext[0] + 3]) ext[0] = i;
-    if (ext[1] < 0 || s < r->q[FC_NJ * ext[1] + 1] + r->q[FC_NJ * ext[1] + 2] + r->q[FC_NJ * ext[1] + 3]) ext[1] = i;
-  }
-  for (int e = 0; e < 2 && ext[0] >= 0; e++) {
-    fc_load ld;
-    fc_load_init(m, &ld);
-    for (int t = 0; t < m->nt; t++) { ld.in[t].kind = r->excursion ? FC_IN_PULL : FC_IN_WEIGHT; ld.in[t].value = r->in[FC_NT * ext[e] + t]; }
-    fc_state st;
-    if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) continue;
+  for (int e = 0; e < 2 && r->ext_ok[0] && r->ext_ok[1]; e++) {
     fc_render_opts ro = {e ? "most extended sample" : "most flexed sample", NULL, 0};
-    if (fc_render_png(m, &st.net, st.v, &ro, fc_path(p, sizeof p, dir, e ? "posture_extended.png" : "posture_flexed.png"), err, errsz)) return -1;
+    if (fc_render_png(m, &r->ext_net[e], r->ext_v[e], &ro, fc_path(p, sizeof p, dir, e ? "posture_extended.png" : "posture_flexed.png"), err, errsz)) return -1;
   }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) goto bad;
   fprintf(o.f, "# Reachable joint set: %s\n\n", name);
@@ -218,7 +224,7 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const 
   fprintf(o.f, "| fingertip workspace volume | %.4g mm^3 | %.4g mm^3 (2 mm) |\n", r->vol_tip_mm3, r->occ_tip_mm3);
   fprintf(o.f, "| fingertip sagittal area | %.4g mm^2 | %.4g mm^2 (1 mm) |\n\n", r->area_sag_mm2, r->occ_sag_mm2);
   fprintf(o.f, "The occupancy estimate counts grid cells holding a sample: it does not fill in non-convex gaps, and it under-counts where samples are sparse.\n\n![reach](reach.png)\n");
-  if (ext[0] >= 0) fprintf(o.f, "\nThe most flexed and the most extended samples (largest and smallest MCP + PIP + DIP):\n\n![most flexed](posture_flexed.png)\n\n![most extended](posture_extended.png)\n");
+  if (r->ext_ok[0] && r->ext_ok[1]) fprintf(o.f, "\nThe most flexed and the most extended samples (largest and smallest MCP + PIP + DIP):\n\n![most flexed](posture_flexed.png)\n\n![most extended](posture_extended.png)\n");
   if (fc_out_commit(&o)) goto bad;
   return 0;
 bad:
@@ -359,6 +365,26 @@ int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, d
   c->slope_med = gsl_stats_quantile_from_sorted_data(sl, 1, (size_t)ns, 0.5);
   c->slope_p95 = gsl_stats_quantile_from_sorted_data(sl, 1, (size_t)ns, 0.95);
   free(sl); free(vals);
+  /* the nominal finger at the end of each branch (the same continuation as trace) */
+  {
+    fc_load ld;
+    fc_load_init(m, &ld);
+    fc_drive da, db, dc;
+    protocol_drives(m, c->pull_fdp, c->pull_ed, &da, &db, &dc);
+    double v[FC_MAXV] = {0};
+    memcpy(v, ld.q_ref, sizeof ld.q_ref);
+    fc_info inf = {0};
+    if (fc_solve_path(m, &ld, &da, &db, NULL, v, &inf) == FC_CONVERGED) {
+      fc_net_energy(m, &ld, &db, v, NULL, NULL, &c->end_net[0]);
+      memcpy(c->end_v[0], v, sizeof c->end_v[0]);
+      c->end_ok[0] = 1;
+      if (fc_solve_path(m, &ld, &db, &dc, NULL, v, &inf) == FC_CONVERGED) {
+        fc_net_energy(m, &ld, &dc, v, NULL, NULL, &c->end_net[1]);
+        memcpy(c->end_v[1], v, sizeof c->end_v[1]);
+        c->end_ok[1] = 1;
+      }
+    }
+  }
   // the nominal finger's reachable (PIP, DIP) region from tension sampling
   if (reach_samples > 0) {
     fc_reach r;
@@ -456,28 +482,10 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, 
     free(x); free(y);
     if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "coupling.png"), err, errsz)) return -1;
   }
-  /* the nominal finger at the end of each branch, drawn (the same continuation as trace) */
-  int drawn = 0;
-  {
-    fc_load ld;
-    fc_load_init(m, &ld);
-    fc_drive da, db, dc;
-    protocol_drives(m, c->pull_fdp, c->pull_ed, &da, &db, &dc);
-    double v[FC_MAXV] = {0};
-    memcpy(v, ld.q_ref, sizeof ld.q_ref);
-    fc_info inf = {0};
-    if (fc_solve_path(m, &ld, &da, &db, NULL, v, &inf) == FC_CONVERGED) {
-      fc_netout no;
-      fc_net_energy(m, &ld, &db, v, NULL, NULL, &no);
-      fc_render_opts ro = {"end of flexion (FDP pulled)", NULL, 0};
-      if (fc_render_png(m, &no, v, &ro, fc_path(p, sizeof p, dir, "posture_flexed.png"), err, errsz)) return -1;
-      if (fc_solve_path(m, &ld, &db, &dc, NULL, v, &inf) == FC_CONVERGED) {
-        fc_net_energy(m, &ld, &dc, v, NULL, NULL, &no);
-        fc_render_opts r2 = {"end of extension (ED pulled)", NULL, 0};
-        if (fc_render_png(m, &no, v, &r2, fc_path(p, sizeof p, dir, "posture_extended.png"), err, errsz)) return -1;
-        drawn = 1;
-      }
-    }
+  int drawn = c->end_ok[0] && c->end_ok[1];
+  for (int e = 0; e < 2 && drawn; e++) {
+    fc_render_opts ro = {e ? "end of extension (ED pulled)" : "end of flexion (FDP pulled)", NULL, 0};
+    if (fc_render_png(m, &c->end_net[e], c->end_v[e], &ro, fc_path(p, sizeof p, dir, e ? "posture_extended.png" : "posture_flexed.png"), err, errsz)) return -1;
   }
   int nok = 0;
   for (int i = 0; i < c->nf; i++) nok += c->ok[i];

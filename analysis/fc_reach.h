@@ -26,6 +26,11 @@ typedef struct {
   double area_pd_deg2, area_mp_deg2, area_am_deg2;   /* 2-D hulls (PIP,DIP), (MCP,PIP), (ab,MCP) */
   double occ_pd_deg2, occ_mp_deg2, occ_am_deg2;      /* 2-deg occupancy estimates */
   double vol_tip_mm3, occ_tip_mm3, area_sag_mm2, occ_sag_mm2; /* fingertip workspace; sagittal (x, y) */
+  /* the most flexed and the most extended samples (sum of MCP, PIP, DIP), solved again for their
+     networks (the pictures') */
+  int ext_ok[2];
+  double ext_v[2][FC_MAXV];
+  fc_netout ext_net[2];
 } fc_reach;
 
 /* sample with a Sobol sequence (skipping `seed` points, so seeds give different but reproducible
@@ -47,6 +52,11 @@ typedef struct {
   double slope_nominal, slope_p5, slope_med, slope_p95; /* DIP:PIP, flexion branch */
   double reach_poly[2 * 512];                           /* reachable (PIP, DIP) hull of the nominal finger, deg */
   int reach_np;
+  /* the nominal finger at the end of each branch (flexion, extension), by one continuation from
+     rest each (the pictures') */
+  int end_ok[2];
+  double end_v[2][FC_MAXV];
+  fc_netout end_net[2];
 } fc_coupling;
 
 int fc_coupling_run(const fc_model *m, int nfingers, double arm_pm, double stiff_pm, double pull_fdp, double pull_ed,

@@ -735,7 +735,9 @@ static int cmd_design(int argc, char **argv, int a0) {
   else snprintf(dir, sizeof dir, "outputs/design/%s", d->name);
   fc_outdir od;
   if (fc_outdir_begin(&od, dir, force, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
-  rc = fc_design_write(&m, d, r, od.stage, err, sizeof err) || fc_outdir_commit(&od, err, sizeof err) ? EXIT_NOCONV : 0;
+  fc_design_figs *g = calloc(1, sizeof *g);
+  rc = !g || fc_design_figures(&m, d, r, g, err, sizeof err) || fc_design_write(&m, d, r, g, od.stage, err, sizeof err) || fc_outdir_commit(&od, err, sizeof err) ? EXIT_NOCONV : 0;
+  free(g);
   if (rc) { fprintf(stderr, "fingercap: design: %s\n", err); fc_out_cleanup_all(); fc_outdir_abort(&od); }
   else printf("report in %s/report.md\n", dir);
  
