@@ -162,7 +162,12 @@ static int onoff(const char *v, int *out) {
   return -1;
 }
 
-static void json_vec(FILE *f, const double *v) { fprintf(f, "[%.9g, %.9g, %.9g]", v[0], v[1], v[2]); }
+/* a vector of three in %.9g */
+static void vec9(fc_json *j, const char *key, const double *v) {
+  fc_json_arr(j, key);
+  for (int c = 0; c < 3; c++) fc_json_numf(j, NULL, "%.9g", v[c]);
+  fc_json_end(j);
+}
 
 /* the command line argument as the shell reads it: quoted when it holds anything but plain characters */
 static void shell_word(FILE *f, const char *s) {
@@ -185,25 +190,6 @@ static const fc_model *api_model(fc_explore *x, int n, const char *const *k, con
   return m;
 }
 
-/* a JSON object written by a writer (fc_state_json, fc_forces_json) into f, open: its closing
-   brace left off, so that fields can follow */
-static void json_open_copy(FILE *f, void (*writer)(FILE *, const void *), const void *arg_) {
-  char *t = NULL;
-  size_t l = 0;
-  FILE *tf = open_memstream(&t, &l);
-  writer(tf, arg_);
-  fclose(tf);
-  while (l && (t[l - 1] == '\n' || t[l - 1] == ' ')) t[--l] = 0;
-  if (l && t[l - 1] == '}') t[--l] = 0;
-  fputs(t, f);
-  free(t);
-}
-
-typedef struct { const fc_model *m; const fc_load *ld; const fc_state *st; const char *cmd; } state_args;
-static void write_state(FILE *f, const void *a) { const state_args *s = a; fc_state_json(f, s->m, s->ld, s->st, s->cmd, NULL, NULL); }
-typedef struct { const fc_model *m; const fc_forces *r; } forces_args;
-static void write_forces(FILE *f, const void *a) { const forces_args *s = a; fc_forces_json(f, s->m, s->r); }
-
 /* the equivalent command line, begun: "fingercap SUB [--model M]" into a memory stream */
 static FILE *cmd_open(char **buf, size_t *len, const char *sub, const char *model) {
   FILE *cf = open_memstream(buf, len);
@@ -217,8 +203,12 @@ static FILE *cmd_open(char **buf, size_t *len, const char *sub, const char *mode
 static void api_models(fc_explore *x, fc_http_reply *out) {
   mem b;
   FILE *f = mem_open(&b);
-  char q[600];
-  fprintf(f, "{\"default\": %s, \"models_dir\": %s, \"models\": [", fc_json_string(x->default_model, q, sizeof q), fc_json_string(x->models_dir, q + 300, 300));
+  fc_json js, *j = &js;
+  fc_json_begin(j, f, 0);
+  fc_json_obj(j, NULL);
+  fc_json_str(j, "default", x->default_model);
+  fc_json_str(j, "models_dir", x->models_dir);
+  fc_json_arr(j, "models");
   char names[64][256];
   int n = 0;
   for (size_t i = 0; i < sizeof BUILTIN / sizeof *BUILTIN; i++) snprintf(names[n++], sizeof names[0], "%s", BUILTIN[i]);
@@ -242,22 +232,29 @@ static void api_models(fc_explore *x, fc_http_reply *out) {
   for (int i = 1; i < nf; i++)
     for (int j = i; j > 0 && strcmp(found[j - 1], found[j]) > 0; j--) { char t[256]; memcpy(t, found[j], 256); memcpy(found[j], found[j - 1], 256); memcpy(found[j - 1], t, 256); }
   for (int i = 0; i < nf && n < 64; i++) memcpy(names[n++], found[i], sizeof names[0]);
-  int first = 1;
   for (int i = 0; i < n; i++) {
     char err[1200];
     const fc_model *m = get_model(x, names[i], err, sizeof err);
     if (!m) continue; /* a file that does not load is not offered */
-    fprintf(f, "%s\n  {\"name\": %s, \"kind\": \"%s\", \"checksum\": \"fnv1a64:%016llx\", \"tendons\": [", first ? "" : ",", fc_json_string(names[i], q, sizeof q),
-            is_builtin(names[i]) ? "built-in" : "file", (unsigned long long)m->checksum);
-    first = 0;
-    for (int t = 0; t < m->nt; t++) fprintf(f, "%s{\"name\": \"%s\", \"max_force_N\": %.6g}", t ? ", " : "", m->tname[t], m->fmax[t]);
-    fprintf(f, "], \"range_deg\": {");
-    for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": [%.6g, %.6g]", j ? ", " : "", fc_joint_name[j], m->qmin[j] / DEG, m->qmax[j] / DEG);
-    fprintf(f, "}, \"rest_deg\": {");
-    for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.6g", j ? ", " : "", fc_joint_name[j], m->q0[j] / DEG);
-    fprintf(f, "}}");
+    char sum[40];
+    snprintf(sum, sizeof sum, "fnv1a64:%016llx", (unsigned long long)m->checksum);
+    fc_json_obj(j, NULL);
+    fc_json_str(j, "name", names[i]);
+    fc_json_str(j, "kind", is_builtin(names[i]) ? "built-in" : "file");
+    fc_json_str(j, "checksum", sum);
+    fc_json_arr(j, "tendons");
+    for (int t = 0; t < m->nt; t++) { fc_json_obj(j, NULL); fc_json_str(j, "name", m->tname[t]); fc_json_numf(j, "max_force_N", "%.6g", m->fmax[t]); fc_json_end(j); }
+    fc_json_end(j);
+    fc_json_obj(j, "range_deg");
+    for (int q = 0; q < FC_NJ; q++) { fc_json_arr(j, fc_joint_name[q]); fc_json_numf(j, NULL, "%.6g", m->qmin[q] / DEG); fc_json_numf(j, NULL, "%.6g", m->qmax[q] / DEG); fc_json_end(j); }
+    fc_json_end(j);
+    fc_json_obj(j, "rest_deg");
+    for (int q = 0; q < FC_NJ; q++) fc_json_numf(j, fc_joint_name[q], "%.6g", m->q0[q] / DEG);
+    fc_json_end(j);
+    fc_json_end(j);
   }
-  fprintf(f, "\n]}\n");
+  fc_json_end(j);
+  fc_json_end(j);
   mem_reply(&b, out, 200);
 }
 
@@ -266,7 +263,10 @@ static void api_postures(fc_explore *x, fc_http_reply *out) {
   const fc_model *m = get_model(x, x->default_model, err, sizeof err);
   mem b;
   FILE *f = mem_open(&b);
-  fprintf(f, "{\"postures\": [");
+  fc_json js, *j = &js;
+  fc_json_begin(j, f, 0);
+  fc_json_obj(j, NULL);
+  fc_json_arr(j, "postures");
   DIR *d = opendir(fc_posture_dir());
   struct dirent *e;
   char names[64][256];
@@ -280,18 +280,19 @@ static void api_postures(fc_explore *x, fc_http_reply *out) {
   if (d) closedir(d);
   for (int i = 1; i < n; i++)
     for (int j = i; j > 0 && strcmp(names[j - 1], names[j]) > 0; j--) { char t[256]; memcpy(t, names[j], 256); memcpy(names[j], names[j - 1], 256); memcpy(names[j - 1], t, 256); }
-  int first = 1;
   for (int i = 0; i < n && m; i++) {
     double q[FC_NJ];
     char msg[1200];
     if (fc_posture_parse(m, names[i], q, msg, sizeof msg)) continue;
-    char qn[300];
-    fprintf(f, "%s\n  {\"name\": %s, \"deg\": {", first ? "" : ",", fc_json_string(names[i], qn, sizeof qn));
-    first = 0;
-    for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.6g", j ? ", " : "", fc_joint_name[j], q[j] / DEG);
-    fprintf(f, "}}");
+    fc_json_obj(j, NULL);
+    fc_json_str(j, "name", names[i]);
+    fc_json_obj(j, "deg");
+    for (int a = 0; a < FC_NJ; a++) fc_json_numf(j, fc_joint_name[a], "%.6g", q[a] / DEG);
+    fc_json_end(j);
+    fc_json_end(j);
   }
-  fprintf(f, "\n]}\n");
+  fc_json_end(j);
+  fc_json_end(j);
   mem_reply(&b, out, 200);
 }
 
@@ -347,38 +348,53 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
   }
   mem b;
   FILE *f = mem_open(&b);
-  char q[2400];
+  fc_json js, *j = &js;
+  fc_json_begin(j, f, 1);
+  fc_json_obj(j, NULL);
   if (s != FC_CONVERGED) {
-    fprintf(f, "{\"converged\": false, \"status\": \"%s\", \"iterations\": %d, \"residual\": %.6g, \"command\": %s}\n", fc_status_str(s), st.info.iterations,
-            st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node, fc_json_string(cmd, q, sizeof q));
+    fc_json_bool(j, "converged", 0);
+    fc_json_str(j, "status", fc_status_str(s));
+    fc_json_int(j, "iterations", st.info.iterations);
+    fc_json_numf(j, "residual", "%.6g", st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node);
+    fc_json_str(j, "command", cmd);
+    fc_json_end(j);
     free(cmd);
     mem_reply(&b, out, 200);
     return;
   }
   /* the fields of solve --json, then what the page draws */
-  state_args sa = {m, &ld, &st, cmd};
-  json_open_copy(f, write_state, &sa);
+  fc_state_json_fields(j, m, &ld, &st, cmd, NULL, NULL);
   free(cmd);
   const fc_netout *o = &st.net;
-  fprintf(f, ",\n \"geometry\": {\"joints_mm\": [");
-  for (int j = 0; j < FC_NJ; j++) { fprintf(f, "%s", j ? ", " : ""); json_vec(f, o->kin.o[j]); }
-  fprintf(f, "], \"axes\": [");
-  for (int j = 0; j < FC_NJ; j++) { fprintf(f, "%s", j ? ", " : ""); json_vec(f, o->kin.z[j]); }
-  fprintf(f, "], \"tip_mm\": ");
-  json_vec(f, o->kin.tip);
-  fprintf(f, ", \"distal_frame\": [");
-  for (int i = 0; i < 9; i++) fprintf(f, "%s%.9g", i ? ", " : "", o->kin.R[i]);
-  fprintf(f, "], \"force_base_N\": ");
-  if (ld.contact) json_vec(f, st.f_base); else fprintf(f, "null");
-  fprintf(f, ", \"elements\": [");
+  fc_json_obj(j, "geometry");
+  fc_json_arr(j, "joints_mm");
+  for (int a = 0; a < FC_NJ; a++) vec9(j, NULL, o->kin.o[a]);
+  fc_json_end(j);
+  fc_json_arr(j, "axes");
+  for (int a = 0; a < FC_NJ; a++) vec9(j, NULL, o->kin.z[a]);
+  fc_json_end(j);
+  vec9(j, "tip_mm", o->kin.tip);
+  fc_json_arr(j, "distal_frame");
+  for (int i = 0; i < 9; i++) fc_json_numf(j, NULL, "%.9g", o->kin.R[i]);
+  fc_json_end(j);
+  if (ld.contact) vec9(j, "force_base_N", st.f_base);
+  else fc_json_null(j, "force_base_N");
+  fc_json_arr(j, "elements");
   for (int e = 0; e < m->ne; e++) {
     double pts[24][3];
     int np = fc_render_path(m, o, e, pts);
-    fprintf(f, "%s\n  {\"name\": \"%s\", \"tension_N\": %.9g, \"slack\": %s, \"path_mm\": [", e ? "," : "", m->el[e].name, o->T[e], o->delta[e] < 0 ? "true" : "false");
-    for (int i = 0; i < np; i++) { fprintf(f, "%s", i ? ", " : ""); json_vec(f, pts[i]); }
-    fprintf(f, "]}");
+    fc_json_obj(j, NULL);
+    fc_json_str(j, "name", m->el[e].name);
+    fc_json_numf(j, "tension_N", "%.9g", o->T[e]);
+    fc_json_bool(j, "slack", o->delta[e] < 0);
+    fc_json_arr(j, "path_mm");
+    for (int i = 0; i < np; i++) vec9(j, NULL, pts[i]);
+    fc_json_end(j);
+    fc_json_end(j);
   }
-  fprintf(f, "]}}\n");
+  fc_json_end(j);
+  fc_json_end(j);
+  fc_json_end(j);
   mem_reply(&b, out, 200);
 }
 
@@ -407,9 +423,11 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   if (fc_forces_run(m, &o, &r, err, sizeof err)) { fc_forces_free(&r); fc_lp_thread_release(); fc_http_error(out, 422, err); return; }
   mem b;
   FILE *f = mem_open(&b);
-  forces_args fa = {m, &r};
-  json_open_copy(f, write_forces, &fa);
-  char cmd[1200], q[1400];
+  fc_json js, *j = &js;
+  fc_json_begin(j, f, 1);
+  fc_json_obj(j, NULL);
+  fc_forces_json_fields(j, m, &r);
+  char cmd[1200];
   char *c = NULL;
   size_t cl = 0;
   FILE *cf = cmd_open(&c, &cl, "forces", arg(n, k, v, "model"));
@@ -418,8 +436,9 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   fclose(cf);
   snprintf(cmd, sizeof cmd, "%s", c);
   free(c);
-  fprintf(f, ",\n \"definition\": \"the tangent sets at the posture: the compliant zonotope and the static set of the torque map (fingercap forces adds the full model's corners and samples and the exact static set)\",\n \"command\": %s}\n",
-          fc_json_string(cmd, q, sizeof q));
+  fc_json_str(j, "definition", "the tangent sets at the posture: the compliant zonotope and the static set of the torque map (fingercap forces adds the full model's corners and samples and the exact static set)");
+  fc_json_str(j, "command", cmd);
+  fc_json_end(j);
   fc_forces_free(&r);
   fc_lp_thread_release(); /* this worker thread's GLPK environment: the thread may end with the server */
   mem_reply(&b, out, 200);
@@ -447,16 +466,27 @@ static void api_reach(fc_explore *x, int n, const char *const *k, const char *co
   int nh = np >= 3 ? fc_hull2(xy, np, poly, &area) : 0;
   mem b;
   FILE *f = mem_open(&b);
-  fprintf(f, "{\"model\": \"%s\", \"samples\": %d, \"converged\": %d, \"space\": \"tension (every tendon a weight between 1 mN and its maximal force; Sobol, seed 1)\",\n \"pip_dip_deg\": [", m->name, r.n, np);
-  for (int i = 0; i < np; i++) fprintf(f, "%s[%.4f, %.4f]", i ? ", " : "", xy[2 * i], xy[2 * i + 1]);
-  fprintf(f, "],\n \"hull_deg\": [");
-  for (int i = 0; i < nh; i++) fprintf(f, "%s[%.4f, %.4f]", i ? ", " : "", poly[2 * i], poly[2 * i + 1]);
-  char *c = NULL, q[1400];
+  fc_json js, *j = &js;
+  fc_json_begin(j, f, 1);
+  fc_json_obj(j, NULL);
+  fc_json_str(j, "model", m->name);
+  fc_json_int(j, "samples", r.n);
+  fc_json_int(j, "converged", np);
+  fc_json_str(j, "space", "tension (every tendon a weight between 1 mN and its maximal force; Sobol, seed 1)");
+  fc_json_arr(j, "pip_dip_deg");
+  for (int i = 0; i < np; i++) { fc_json_arr(j, NULL); fc_json_numf(j, NULL, "%.4f", xy[2 * i]); fc_json_numf(j, NULL, "%.4f", xy[2 * i + 1]); fc_json_end(j); }
+  fc_json_end(j);
+  fc_json_arr(j, "hull_deg");
+  for (int i = 0; i < nh; i++) { fc_json_arr(j, NULL); fc_json_numf(j, NULL, "%.4f", poly[2 * i]); fc_json_numf(j, NULL, "%.4f", poly[2 * i + 1]); fc_json_end(j); }
+  fc_json_end(j);
+  char *c = NULL;
   size_t cl = 0;
   FILE *cf = cmd_open(&c, &cl, "reach", arg(n, k, v, "model"));
   fprintf(cf, " --samples %d", r.n);
   fclose(cf);
-  fprintf(f, "], \"area_deg2\": %.6g,\n \"command\": %s}\n", area, fc_json_string(c, q, sizeof q));
+  fc_json_numf(j, "area_deg2", "%.6g", area);
+  fc_json_str(j, "command", c);
+  fc_json_end(j);
   free(c);
   free(xy); free(poly);
   fc_reach_free(&r);
@@ -493,22 +523,39 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
   FILE *f = mem_open(&b);
   int ok = 0;
   for (int i = 0; i < c.nf; i++) ok += c.ok[i] == 1;
-  fprintf(f, "{\"model\": \"%s\", \"fingers\": %d, \"converged\": %d, \"slope_nominal\": %.9g, \"slope_p5\": %.9g, \"slope_median\": %.9g, \"slope_p95\": %.9g,\n \"bin_deg\": %g, \"envelope_flexion\": [",
-          m->name, c.nf, ok, c.slope_nominal, c.slope_p5, c.slope_med, c.slope_p95, c.bin_deg);
-  int first = 1;
+  fc_json js, *j = &js;
+  fc_json_begin(j, f, 1);
+  fc_json_obj(j, NULL);
+  fc_json_str(j, "model", m->name);
+  fc_json_int(j, "fingers", c.nf);
+  fc_json_int(j, "converged", ok);
+  fc_json_numf(j, "slope_nominal", "%.9g", c.slope_nominal);
+  fc_json_numf(j, "slope_p5", "%.9g", c.slope_p5);
+  fc_json_numf(j, "slope_median", "%.9g", c.slope_med);
+  fc_json_numf(j, "slope_p95", "%.9g", c.slope_p95);
+  fc_json_numf(j, "bin_deg", "%g", c.bin_deg);
+  fc_json_arr(j, "envelope_flexion");
   for (int bin = 0; bin < c.nbins; bin++) {
     const double *e = &c.env[6 * bin]; /* the flexion branch: count, min, p5, median, p95, max of DIP at this PIP bin */
     if (!(e[0] > 0)) continue;
-    fprintf(f, "%s[%.4g, %.0f, %.6g, %.6g, %.6g, %.6g, %.6g]", first ? "" : ", ", (bin + 0.5) * c.bin_deg, e[0], e[1], e[2], e[3], e[4], e[5]);
-    first = 0;
+    fc_json_arr(j, NULL);
+    fc_json_numf(j, NULL, "%.4g", (bin + 0.5) * c.bin_deg);
+    fc_json_numf(j, NULL, "%.0f", e[0]);
+    for (int q = 1; q < 6; q++) fc_json_numf(j, NULL, "%.6g", e[q]);
+    fc_json_end(j);
   }
-  char *cmd = NULL, q[1400];
+  fc_json_end(j);
+  char *cmd = NULL;
   size_t cl = 0;
   FILE *cf = cmd_open(&cmd, &cl, "coupling", arg(n, k, v, "model"));
   fprintf(cf, " --fingers %d --seed %ld --arm-pm %g --stiff-pm %g --steps %d --json", c.nf, (long)seed, arm, stiff, (int)steps);
   fclose(cf);
-  fprintf(f, "],\n \"envelope_columns\": [\"pip_deg\", \"count\", \"dip_min_deg\", \"dip_p5_deg\", \"dip_median_deg\", \"dip_p95_deg\", \"dip_max_deg\"],\n"
-             " \"command\": %s}\n", fc_json_string(cmd, q, sizeof q));
+  static const char *const cols[] = {"pip_deg", "count", "dip_min_deg", "dip_p5_deg", "dip_median_deg", "dip_p95_deg", "dip_max_deg"};
+  fc_json_arr(j, "envelope_columns");
+  for (int q = 0; q < 7; q++) fc_json_str(j, NULL, cols[q]);
+  fc_json_end(j);
+  fc_json_str(j, "command", cmd);
+  fc_json_end(j);
   free(cmd);
   fc_coupling_free(&c);
   mem_reply(&b, out, 200);

@@ -10,6 +10,7 @@
 #include <string.h>
 
 #include "fc_io.h"
+#include "fc_json.h"
 #include "fc_render.h"
 #include "fc_plot.h"
 
@@ -249,80 +250,138 @@ static int plot_view3d(const fc_forces *r, int mode, const char *path, char *err
 
 /* ------------------------------------------------------------------ JSON and report */
 
-static void json_set(FILE *f, const fc_model *m, const fc_forces *r, int mode) {
+/* tensions by tendon name */
+static void tensions(fc_json *j, const char *key, const fc_model *m, const double *t) {
+  fc_json_obj(j, key);
+  for (int k = 0; k < m->nt; k++) fc_json_numf(j, m->tname[k], "%.9g", t[k]);
+  fc_json_end(j);
+}
+
+static void posture_deg(fc_json *j, const char *key, const double *q) {
+  fc_json_obj(j, key);
+  for (int k = 0; k < FC_NJ; k++) fc_json_numf(j, fc_joint_name[k], "%.6f", q[k] * 180 / M_PI);
+  fc_json_end(j);
+}
+
+static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode) {
   const fc_fset *fs = mode ? fc_forces_static_shown(r) : &r->compliant;
   const fc_forces_summary s = fs->sum;
-  fprintf(f, "{\"volume_N3\": %.9g, \"area_N2\": %.9g, \"length_N\": %.9g, \"dimension\": %d,\n   \"vertices_N\": [", fs->hull.volume, fs->hull.area, fs->hull.length, fs->hull.dim);
-  for (int i = 0; i < fs->hull.nv; i++) fprintf(f, "%s[%.9g, %.9g, %.9g]", i ? ", " : "", fs->hull.v[3 * i], fs->hull.v[3 * i + 1], fs->hull.v[3 * i + 2]);
-  fprintf(f, "],\n   \"max_strict_N\": {");
-  for (int k = 0; k < 6; k++) {
-    fprintf(f, "%s\"%s\": ", k ? ", " : "", fc_strict_name[k]);
-    if (!s.strict_ok[k]) { fprintf(f, "null"); continue; }
-    fprintf(f, "{\"force\": %.9g, \"tensions_N\": {", s.strict[k]);
-    for (int t = 0; t < m->nt; t++) fprintf(f, "%s\"%s\": %.9g", t ? ", " : "", m->tname[t], s.strict_t[k][t]);
-    fprintf(f, "}}");
+  fc_json_numf(j, "volume_N3", "%.9g", fs->hull.volume);
+  fc_json_numf(j, "area_N2", "%.9g", fs->hull.area);
+  fc_json_numf(j, "length_N", "%.9g", fs->hull.length);
+  fc_json_int(j, "dimension", fs->hull.dim);
+  fc_json_arr(j, "vertices_N");
+  for (int i = 0; i < fs->hull.nv; i++) {
+    fc_json_arr(j, NULL);
+    for (int c = 0; c < 3; c++) fc_json_numf(j, NULL, "%.9g", fs->hull.v[3 * i + c]);
+    fc_json_end(j);
   }
-  fprintf(f, "},\n   \"support_N\": {");
+  fc_json_end(j);
+  fc_json_obj(j, "max_strict_N");
+  for (int k = 0; k < 6; k++) {
+    if (!s.strict_ok[k]) { fc_json_null(j, fc_strict_name[k]); continue; }
+    fc_json_obj(j, fc_strict_name[k]);
+    fc_json_numf(j, "force", "%.9g", s.strict[k]);
+    tensions(j, "tensions_N", m, s.strict_t[k]);
+    fc_json_end(j);
+  }
+  fc_json_end(j);
   static const char *sn[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
-  for (int k = 0; k < 6; k++) { fprintf(f, "%s\"%s\": ", k ? ", " : "", sn[k]); if (s.support_ok[k]) fprintf(f, "%.9g", s.support[k]); else fprintf(f, "null"); }
-  fprintf(f, "},\n   \"map_check_N\": %.6g", fs->check_dev);
+  fc_json_obj(j, "support_N");
+  for (int k = 0; k < 6; k++) { if (s.support_ok[k]) fc_json_numf(j, sn[k], "%.9g", s.support[k]); else fc_json_null(j, sn[k]); }
+  fc_json_end(j);
+  fc_json_numf(j, "map_check_N", "%.6g", fs->check_dev);
   if (r->opt.have_target) {
     static const char *obj[2] = {"min_sum", "min_max"};
-    fprintf(f, ",\n   \"min_effort\": {\"target_N\": [%.6g, %.6g, %.6g]", r->opt.target[0], r->opt.target[1], r->opt.target[2]);
+    fc_json_obj(j, "min_effort");
+    fc_json_arr(j, "target_N");
+    for (int c = 0; c < 3; c++) fc_json_numf(j, NULL, "%.6g", r->opt.target[c]);
+    fc_json_end(j);
     for (int w = 0; w < 2; w++) {
       double v, t[FC_NT];
       int st = mode ? fc_forces_static_min_effort(m, r, r->opt.target, w, &v, t) : fc_fmap_min_effort(&fs->map, r->opt.target, m->fmax, w, &v, t);
-      fprintf(f, ", \"%s\": ", obj[w]);
-      if (st) { fprintf(f, "null"); continue; }
-      fprintf(f, "{\"objective\": %.9g, \"tensions_N\": {", v);
-      for (int k = 0; k < m->nt; k++) fprintf(f, "%s\"%s\": %.9g", k ? ", " : "", m->tname[k], t[k]);
-      fprintf(f, "}}");
+      if (st) { fc_json_null(j, obj[w]); continue; }
+      fc_json_obj(j, obj[w]);
+      fc_json_numf(j, "objective", "%.9g", v);
+      tensions(j, "tensions_N", m, t);
+      fc_json_end(j);
     }
-    fprintf(f, "}");
+    fc_json_end(j);
   }
   if (mode) {
-    fprintf(f, ",\n   \"exact\": %s", r->have_exact_set ? "true" : "false");
-    if (r->have_exact_set)
-      fprintf(f, ", \"directions\": %d, \"torque_map\": {\"volume_N3\": %.9g, \"vertices\": %d}", r->exact_ndir, r->stat.hull.volume, r->stat.hull.nv);
-  }
-  if (!mode) {
-    fprintf(f, ",\n   \"map\": {\"G\": [");
-    for (int c = 0; c < 3; c++) {
-      fprintf(f, "%s[", c ? ", " : "");
-      for (int t = 0; t < m->nt; t++) fprintf(f, "%s%.9g", t ? ", " : "", fs->map.F[c][t]);
-      fprintf(f, "]");
+    fc_json_bool(j, "exact", r->have_exact_set);
+    if (r->have_exact_set) {
+      fc_json_int(j, "directions", r->exact_ndir);
+      fc_json_obj(j, "torque_map");
+      fc_json_numf(j, "volume_N3", "%.9g", r->stat.hull.volume);
+      fc_json_int(j, "vertices", r->stat.hull.nv);
+      fc_json_end(j);
     }
-    fprintf(f, "], \"f0\": [%.9g, %.9g, %.9g]}", fs->map.f0[0], fs->map.f0[1], fs->map.f0[2]);
-    fprintf(f, ",\n   \"q_reached_deg\": {\"ab\": %.6f, \"mcp\": %.6f, \"pip\": %.6f, \"dip\": %.6f}", r->q_reached[0] * 180 / M_PI,
-            r->q_reached[1] * 180 / M_PI, r->q_reached[2] * 180 / M_PI, r->q_reached[3] * 180 / M_PI);
-    fprintf(f, ",\n   \"nonlinear\": {\"samples\": %d, \"volume_N3\": %.9g, \"ratio_to_zonotope\": %.6g, \"largest_corner_deviation_N\": %.6g}",
-            r->n_nonlinear, r->nonlinear.volume, fs->hull.volume > 0 ? r->nonlinear.volume / fs->hull.volume : NAN, fs->check_dev);
+  } else {
+    fc_json_obj(j, "map");
+    fc_json_arr(j, "G");
+    for (int c = 0; c < 3; c++) {
+      fc_json_arr(j, NULL);
+      for (int t = 0; t < m->nt; t++) fc_json_numf(j, NULL, "%.9g", fs->map.F[c][t]);
+      fc_json_end(j);
+    }
+    fc_json_end(j);
+    fc_json_arr(j, "f0");
+    for (int c = 0; c < 3; c++) fc_json_numf(j, NULL, "%.9g", fs->map.f0[c]);
+    fc_json_end(j);
+    fc_json_end(j);
+    posture_deg(j, "q_reached_deg", r->q_reached);
+    fc_json_obj(j, "nonlinear");
+    fc_json_int(j, "samples", r->n_nonlinear);
+    fc_json_numf(j, "volume_N3", "%.9g", r->nonlinear.volume);
+    fc_json_numf(j, "ratio_to_zonotope", "%.6g", fs->hull.volume > 0 ? r->nonlinear.volume / fs->hull.volume : NAN);
+    fc_json_numf(j, "largest_corner_deviation_N", "%.6g", fs->check_dev);
+    fc_json_end(j);
   }
-  fprintf(f, "}");
 }
 
 void fc_forces_json(FILE *f, const fc_model *m, const fc_forces *r) {
-  fprintf(f, "{\"fingercap\": \"%s\", \"model\": \"%s\", \"params_checksum\": \"fnv1a64:%016llx\",\n", FC_VERSION, m->name, (unsigned long long)m->checksum);
-  fprintf(f, " \"posture_deg\": {\"ab\": %.6f, \"mcp\": %.6f, \"pip\": %.6f, \"dip\": %.6f},\n", r->opt.q[0] * 180 / M_PI, r->opt.q[1] * 180 / M_PI,
-          r->opt.q[2] * 180 / M_PI, r->opt.q[3] * 180 / M_PI);
-  fprintf(f, " \"contact\": \"%s\", \"k_env_N_per_mm\": %g, \"k_rot_Nmm_per_rad\": %g,\n", fc_contact_name[r->opt.contact], r->opt.k_env, m->k_rot);
-  fprintf(f, " \"compliant\": ");
-  json_set(f, m, r, 0);
-  fprintf(f, ",\n \"static\": ");
-  if (r->stat_undefined) fprintf(f, "null, \"static_undefined\": \"the fingertip Jacobian has rank 2 at this posture (J^T f = tau has no solution for a general tau)\"");
-  else {
-    json_set(f, m, r, 1);
-    fprintf(f, ",\n \"static_exact\": {\"patterns\": %d, \"max_strict_N\": {", r->exact_npat);
+  fc_json js;
+  fc_json_begin(&js, f, 1);
+  fc_json_obj(&js, NULL);
+  fc_forces_json_fields(&js, m, r);
+  fc_json_end(&js);
+}
+
+void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
+  char sum[40];
+  snprintf(sum, sizeof sum, "fnv1a64:%016llx", (unsigned long long)m->checksum);
+  fc_json_str(j, "fingercap", FC_VERSION);
+  fc_json_str(j, "model", m->name);
+  fc_json_str(j, "params_checksum", sum);
+  posture_deg(j, "posture_deg", r->opt.q);
+  fc_json_str(j, "contact", fc_contact_name[r->opt.contact]);
+  fc_json_numf(j, "k_env_N_per_mm", "%g", r->opt.k_env);
+  fc_json_numf(j, "k_rot_Nmm_per_rad", "%g", m->k_rot);
+  fc_json_obj(j, "compliant");
+  json_set(j, m, r, 0);
+  fc_json_end(j);
+  if (r->stat_undefined) {
+    fc_json_null(j, "static");
+    fc_json_str(j, "static_undefined", "the fingertip Jacobian has rank 2 at this posture (J^T f = tau has no solution for a general tau)");
+  } else {
+    fc_json_obj(j, "static");
+    json_set(j, m, r, 1);
+    fc_json_end(j);
+    fc_json_obj(j, "static_exact");
+    fc_json_int(j, "patterns", r->exact_npat);
+    fc_json_obj(j, "max_strict_N");
     for (int k = 0; k < 6; k++) {
-      fprintf(f, "%s\"%s\": ", k ? ", " : "", fc_strict_name[k]);
-      if (!r->exact_ok[k]) { fprintf(f, "null"); continue; }
-      fprintf(f, "{\"force\": %.9g, \"slack\": \"%s\", \"tensions_N\": {", r->exact[k], r->exact_slack[k]);
-      for (int t = 0; t < m->nt; t++) fprintf(f, "%s\"%s\": %.9g", t ? ", " : "", m->tname[t], r->exact_t[k][t]);
-      fprintf(f, "}}");
+      if (!r->exact_ok[k]) { fc_json_null(j, fc_strict_name[k]); continue; }
+      fc_json_obj(j, fc_strict_name[k]);
+      fc_json_numf(j, "force", "%.9g", r->exact[k]);
+      fc_json_str(j, "slack", r->exact_slack[k]);
+      tensions(j, "tensions_N", m, r->exact_t[k]);
+      fc_json_end(j);
     }
-    fprintf(f, "}}");
+    fc_json_end(j);
+    fc_json_end(j);
   }
-  fprintf(f, "}\n");
 }
 
 int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, const char *name, char *err, size_t errsz) {

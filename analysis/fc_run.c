@@ -10,6 +10,7 @@
 #include "fc_forces.h"
 #include "fc_forces_io.h"
 #include "fc_io.h"
+#include "fc_json.h"
 #include "fc_map.h"
 #include "fc_popjob.h"
 #include "fc_posture.h"
@@ -99,7 +100,14 @@ int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz) {
     if (fc_outdir_begin(&od, dir, j->force, err, errsz)) { fc_map_free(&mp); goto out; }
     rc = 3;
     if (fc_map_write(&m, &mp, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, err, errsz)) { fc_map_free(&mp); goto out; }
-    if (j->json && out) fprintf(out, "{\"postures\": %d, \"failed\": %d}\n", mp.nm * mp.np, mp.nfail);
+    if (j->json && out) {
+      fc_json js;
+      fc_json_begin(&js, out, 0);
+      fc_json_obj(&js, NULL);
+      fc_json_int(&js, "postures", mp.nm * mp.np);
+      fc_json_int(&js, "failed", mp.nfail);
+      fc_json_end(&js);
+    }
     fc_map_free(&mp);
     if (out) fprintf(out, "results in %s/\n", dir);
     rc = 0;
@@ -134,16 +142,34 @@ int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz) {
     for (int t = 0; t < FC_NT; t++) { elo[t] = 0; ehi[t] = t < m.nt && !without[t] ? j->exc_max : 0; }
     if (fc_reach_run(&m, j->samples, j->space_excursion, j->space_excursion ? elo : lo, j->space_excursion ? ehi : hi, j->seed, j->threads, &r, err, errsz)) { fc_reach_free(&r); goto out; }
     if (write_files && fc_reach_write(&m, &r, sd, j->name, err, errsz)) { fc_reach_free(&r); goto out; }
-    if (j->json && out)
-      fprintf(out, "{\"samples\": %d, \"failed\": %d, \"hull_mcp_pip_dip_deg3\": %.6g, \"occupancy_mcp_pip_dip_deg3\": %.6g, \"area_pip_dip_deg2\": %.6g, \"area_mcp_pip_deg2\": %.6g, \"area_ab_mcp_deg2\": %.6g, \"tip_volume_mm3\": %.6g, \"tip_sagittal_mm2\": %.6g}\n",
-              r.n, r.nfail, r.vol_mpd_deg3, r.occ_mpd_deg3, r.area_pd_deg2, r.area_mp_deg2, r.area_am_deg2, r.vol_tip_mm3, r.area_sag_mm2);
+    if (j->json && out) {
+      fc_json js;
+      fc_json_begin(&js, out, 0);
+      fc_json_obj(&js, NULL);
+      fc_json_int(&js, "samples", r.n);
+      fc_json_int(&js, "failed", r.nfail);
+      const char *const key[7] = {"hull_mcp_pip_dip_deg3", "occupancy_mcp_pip_dip_deg3", "area_pip_dip_deg2", "area_mcp_pip_deg2", "area_ab_mcp_deg2", "tip_volume_mm3", "tip_sagittal_mm2"};
+      const double val[7] = {r.vol_mpd_deg3, r.occ_mpd_deg3, r.area_pd_deg2, r.area_mp_deg2, r.area_am_deg2, r.vol_tip_mm3, r.area_sag_mm2};
+      for (int q = 0; q < 7; q++) fc_json_numf(&js, key[q], "%.6g", val[q]);
+      fc_json_end(&js);
+    }
     fc_reach_free(&r);
   } else {
     fc_coupling c;
     int rs = j->samples > 0 ? j->samples : 2000;
     if (fc_coupling_run(&m, j->fingers, j->arm_pm, j->stiff_pm, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err, errsz)) { fc_coupling_free(&c); goto out; }
     if (write_files && fc_coupling_write(&m, &c, sd, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
-    if (j->json && out) fprintf(out, "{\"fingers\": %d, \"slope_nominal\": %.6g, \"slope_p5\": %.6g, \"slope_median\": %.6g, \"slope_p95\": %.6g}\n", c.nf, c.slope_nominal, c.slope_p5, c.slope_med, c.slope_p95);
+    if (j->json && out) {
+      fc_json js;
+      fc_json_begin(&js, out, 0);
+      fc_json_obj(&js, NULL);
+      fc_json_int(&js, "fingers", c.nf);
+      fc_json_numf(&js, "slope_nominal", "%.6g", c.slope_nominal);
+      fc_json_numf(&js, "slope_p5", "%.6g", c.slope_p5);
+      fc_json_numf(&js, "slope_median", "%.6g", c.slope_med);
+      fc_json_numf(&js, "slope_p95", "%.6g", c.slope_p95);
+      fc_json_end(&js);
+    }
     fc_coupling_free(&c);
   }
   if (write_files && fc_outdir_commit(&od, err, errsz)) goto out;

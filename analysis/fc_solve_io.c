@@ -7,6 +7,7 @@
 #include <string.h>
 
 #include "fc_io.h"
+#include "fc_json.h"
 #include "fc_posture.h"
 
 static const double DEG = M_PI / 180.0;
@@ -74,77 +75,102 @@ int fc_solve_req_load(const fc_model *m, const fc_solve_req *r, fc_load *ld, cha
   return 0;
 }
 
-static void json_vec(FILE *f, const double *v) { fprintf(f, "[%.10g, %.10g, %.10g]", v[0], v[1], v[2]); }
-
 /* the sensitivities of --sens: d(angle)/dp in deg per unit, d(tip force)/dp, d(tension)/dp */
-static void print_sens_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_fitpar *par, const fc_sens *sv) {
-  fprintf(f, ",\n \"sensitivities\": {\"method\": \"implicit function theorem (exact Hessian, active limits); partial derivatives of the equilibrium equations by central differences at the fixed state\"");
+static void sens_json(fc_json *j, const fc_model *m, const fc_load *ld, const fc_fitpar *par, const fc_sens *sv) {
+  fc_json_obj(j, "sensitivities");
+  fc_json_str(j, "method", "implicit function theorem (exact Hessian, active limits); partial derivatives of the equilibrium equations by central differences at the fixed state");
   for (int k = 0; k < sv->np; k++) {
-    fprintf(f, ",\n  \"%s\": {\"d_q_deg\": {", par[k].name);
-    for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.10g", j ? ", " : "", fc_joint_name[j], sv->dv[k][j] / DEG);
-    fprintf(f, "}, \"d_tension_N\": {");
-    for (int e = 0; e < m->ne; e++) fprintf(f, "%s\"%s\": %.10g", e ? ", " : "", m->el[e].name, sv->dT[k][e]);
-    fprintf(f, "}, \"d_excursion_mm\": {");
-    for (int t = 0; t < m->nt; t++) fprintf(f, "%s\"%s\": %.10g", t ? ", " : "", m->tname[t], sv->dxin[k][t]);
-    fprintf(f, "}");
-    if (ld->contact) { fprintf(f, ", \"d_tip_force_measured_N\": "); json_vec(f, sv->dtip[k]); }
-    fprintf(f, "}");
+    fc_json_obj(j, par[k].name);
+    fc_json_obj(j, "d_q_deg");
+    for (int q = 0; q < FC_NJ; q++) fc_json_num(j, fc_joint_name[q], sv->dv[k][q] / DEG);
+    fc_json_end(j);
+    fc_json_obj(j, "d_tension_N");
+    for (int e = 0; e < m->ne; e++) fc_json_num(j, m->el[e].name, sv->dT[k][e]);
+    fc_json_end(j);
+    fc_json_obj(j, "d_excursion_mm");
+    for (int t = 0; t < m->nt; t++) fc_json_num(j, m->tname[t], sv->dxin[k][t]);
+    fc_json_end(j);
+    if (ld->contact) fc_json_vec(j, "d_tip_force_measured_N", sv->dtip[k], 3);
+    fc_json_end(j);
   }
-  fprintf(f, "}");
+  fc_json_end(j);
+}
+
+/* a base-frame and a distal-frame vector */
+static void frames(fc_json *j, const char *key, const double *base, const double *dist) {
+  fc_json_obj(j, key);
+  fc_json_vec(j, "base", base, 3);
+  fc_json_vec(j, "distal", dist, 3);
+  fc_json_end(j);
 }
 
 void fc_state_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command, const fc_fitpar *par,
                    const fc_sens *sv) {
+  fc_json js;
+  fc_json_begin(&js, f, 1);
+  fc_json_obj(&js, NULL);
+  fc_state_json_fields(&js, m, ld, st, command, par, sv);
+  fc_json_end(&js);
+}
+
+void fc_state_json_fields(fc_json *j, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command, const fc_fitpar *par,
+                          const fc_sens *sv) {
   const fc_netout *o = &st->net;
-  fprintf(f, "{\"fingercap\": \"%s\", \"model\": \"%s\", \"params_checksum\": \"fnv1a64:%016llx\",\n", FC_VERSION, m->name, (unsigned long long)m->checksum);
-  fprintf(f, " \"command\": \"");
-  for (const char *p = command ? command : ""; *p; p++) { if (*p == '"' || *p == '\\') fputc('\\', f); fputc(*p, f); }
-  fprintf(f, "\",\n \"q_deg\": {");
-  for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.10g", j ? ", " : "", fc_joint_name[j], st->v[j] / DEG);
-  fprintf(f, "},\n \"tension_N\": {");
-  for (int k = 0; k < m->ne; k++) fprintf(f, "%s\"%s\": %.10g", k ? ", " : "", m->el[k].name, o->T[k]);
+  char sum[40];
+  snprintf(sum, sizeof sum, "fnv1a64:%016llx", (unsigned long long)m->checksum);
+  fc_json_str(j, "fingercap", FC_VERSION);
+  fc_json_str(j, "model", m->name);
+  fc_json_str(j, "params_checksum", sum);
+  fc_json_str(j, "command", command ? command : "");
+  fc_json_obj(j, "q_deg");
+  for (int q = 0; q < FC_NJ; q++) fc_json_num(j, fc_joint_name[q], st->v[q] / DEG);
+  fc_json_end(j);
+  fc_json_obj(j, "tension_N");
+  for (int k = 0; k < m->ne; k++) fc_json_num(j, m->el[k].name, o->T[k]);
+  fc_json_end(j);
   double ps, ts;
   fc_net_slips(m, o, &ps, &ts);
-  fprintf(f, "},\n \"proximal_slip_N\": %.10g, \"terminal_slip_N\": %.10g,\n \"slack_mm\": {", ps, ts);
-  for (int k = 0; k < m->ne; k++) fprintf(f, "%s\"%s\": %.10g", k ? ", " : "", m->el[k].name, o->delta[k] < 0 ? -o->delta[k] : 0.0);
-  fprintf(f, "},\n \"moment_arm_mm\": {");
+  fc_json_num(j, "proximal_slip_N", ps);
+  fc_json_num(j, "terminal_slip_N", ts);
+  fc_json_obj(j, "slack_mm");
+  for (int k = 0; k < m->ne; k++) fc_json_num(j, m->el[k].name, o->delta[k] < 0 ? -o->delta[k] : 0.0);
+  fc_json_end(j);
+  fc_json_obj(j, "moment_arm_mm");
   for (int k = 0; k < m->ne; k++) {
-    fprintf(f, "%s\"%s\": {", k ? ", " : "", m->el[k].name);
-    int first = 1;
-    for (int j = 0; j < FC_NJ; j++)
-      if (m->el[k].cross[j].form != FC_FORM_NONE) { fprintf(f, "%s\"%s\": %.10g", first ? "" : ", ", fc_joint_name[j], o->r[k][j]); first = 0; }
-    fprintf(f, "}");
+    fc_json_obj(j, m->el[k].name);
+    for (int q = 0; q < FC_NJ; q++)
+      if (m->el[k].cross[q].form != FC_FORM_NONE) fc_json_num(j, fc_joint_name[q], o->r[k][q]);
+    fc_json_end(j);
   }
-  fprintf(f, "},\n \"excursion_mm\": {");
-  for (int t = 0; t < m->nt; t++) fprintf(f, "%s\"%s\": %.10g", t ? ", " : "", m->tname[t], o->xin[t]);
-  fprintf(f, "},\n \"tip_mm\": ");
-  json_vec(f, o->kin.tip);
+  fc_json_end(j);
+  fc_json_obj(j, "excursion_mm");
+  for (int t = 0; t < m->nt; t++) fc_json_num(j, m->tname[t], o->xin[t]);
+  fc_json_end(j);
+  fc_json_vec(j, "tip_mm", o->kin.tip, 3);
   if (ld->contact) {
-    fprintf(f, ",\n \"contact\": \"%s\", \"k_env_N_per_mm\": %g, \"k_rot_Nmm_per_rad\": %g", fc_contact_name[ld->contact], ld->k_env, ld->k_rot);
-    fprintf(f, ",\n \"tip_force_N\": {\"base\": "); json_vec(f, st->ft_base);
-    fprintf(f, ", \"distal\": "); json_vec(f, st->ft_dist);
-    fprintf(f, "},\n \"tip_force_measured_N\": {\"base\": "); json_vec(f, st->f_base);
-    fprintf(f, ", \"distal\": "); json_vec(f, st->f_dist);
-    fprintf(f, "}");
-    if (ld->contact == FC_CONTACT_WELD) {
-      fprintf(f, ",\n \"tip_moment_Nmm\": {\"base\": "); json_vec(f, st->mt_base);
-      fprintf(f, ", \"distal\": "); json_vec(f, st->mt_dist);
-      fprintf(f, "}");
-    }
-  } else {
-    fprintf(f, ",\n \"tip_force_N\": null");
-  }
-  fprintf(f, ",\n \"reaction_Nmm\": {");
-  for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": %.10g", j ? ", " : "", fc_joint_name[j], st->reaction[j]);
-  fprintf(f, "},\n \"on_limit\": {");
-  for (int j = 0; j < FC_NJ; j++) fprintf(f, "%s\"%s\": \"%s\"", j ? ", " : "", fc_joint_name[j],
-                                          st->info.on_limit[j] == 0 ? "none" : st->info.on_limit[j] == 2 ? "ab_coupling" : st->info.on_limit[j] < 0 ? "lower" : "upper");
-  fprintf(f, "},\n \"converged\": %s, \"status\": \"%s\", \"iterations\": %d, \"continuation_steps\": %d,\n",
-          st->info.status == FC_CONVERGED ? "true" : "false", fc_status_str(st->info.status), st->info.iterations, st->info.steps);
-  fprintf(f, " \"residual\": %.6g, \"residual_joint_Nmm\": %.6g, \"residual_node_N\": %.6g, \"snap_through\": %s",
-          st->info.residual_joint > st->info.residual_node ? st->info.residual_joint : st->info.residual_node,
-          st->info.residual_joint, st->info.residual_node, st->info.snap ? "true" : "false");
-  if (sv && sv->np > 0) print_sens_json(f, m, ld, par, sv);
-  fprintf(f, "}\n");
+    fc_json_str(j, "contact", fc_contact_name[ld->contact]);
+    fc_json_numf(j, "k_env_N_per_mm", "%g", ld->k_env);
+    fc_json_numf(j, "k_rot_Nmm_per_rad", "%g", ld->k_rot);
+    frames(j, "tip_force_N", st->ft_base, st->ft_dist);
+    frames(j, "tip_force_measured_N", st->f_base, st->f_dist);
+    if (ld->contact == FC_CONTACT_WELD) frames(j, "tip_moment_Nmm", st->mt_base, st->mt_dist);
+  } else
+    fc_json_null(j, "tip_force_N");
+  fc_json_obj(j, "reaction_Nmm");
+  for (int q = 0; q < FC_NJ; q++) fc_json_num(j, fc_joint_name[q], st->reaction[q]);
+  fc_json_end(j);
+  fc_json_obj(j, "on_limit");
+  for (int q = 0; q < FC_NJ; q++)
+    fc_json_str(j, fc_joint_name[q], st->info.on_limit[q] == 0 ? "none" : st->info.on_limit[q] == 2 ? "ab_coupling" : st->info.on_limit[q] < 0 ? "lower" : "upper");
+  fc_json_end(j);
+  fc_json_bool(j, "converged", st->info.status == FC_CONVERGED);
+  fc_json_str(j, "status", fc_status_str(st->info.status));
+  fc_json_int(j, "iterations", st->info.iterations);
+  fc_json_int(j, "continuation_steps", st->info.steps);
+  fc_json_numf(j, "residual", "%.6g", st->info.residual_joint > st->info.residual_node ? st->info.residual_joint : st->info.residual_node);
+  fc_json_numf(j, "residual_joint_Nmm", "%.6g", st->info.residual_joint);
+  fc_json_numf(j, "residual_node_N", "%.6g", st->info.residual_node);
+  fc_json_bool(j, "snap_through", st->info.snap);
+  if (sv && sv->np > 0) sens_json(j, m, ld, par, sv);
 }
 

@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "fc_fit.h"
+#include "fc_json.h"
 #include "fc_sens.h"
 #include "fc_solve.h"
 
@@ -30,6 +31,9 @@ int fc_contact_parse(const char *s, fc_load *ld, char *err, size_t errsz);
 /* the state as JSON (the fields of `solve --json`): provenance with the command line given,
    angles, tensions, slips, slack, moment arms, excursions, tip, contact forces, reactions, limits,
    convergence; with par and sv (np > 0) the sensitivities too */
+/* the same fields into an object the writer j has open (for replies that add their own) */
+void fc_state_json_fields(fc_json *j, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command, const fc_fitpar *par,
+                          const fc_sens *sv);
 void fc_state_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command,
                    const fc_fitpar *par, const fc_sens *sv);
 

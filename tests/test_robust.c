@@ -7,6 +7,7 @@
 #include "fc_test.h"
 
 #include "fc_io.h"
+#include "fc_json.h"
 
 #include <signal.h>
 #include <sys/types.h>
@@ -281,9 +282,53 @@ static void test_ignored_sigint(void **unused) {
   assert_true(fc_exists(p));
 }
 
+/* the JSON writer: separators and nesting, keys and strings escaped, a number that is not finite
+   written as null (so that every output parses), the given number formats */
+static void test_json_writer(void **unused) {
+  (void)unused;
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  fc_json j;
+  fc_json_begin(&j, f, 0);
+  fc_json_obj(&j, NULL);
+  fc_json_num(&j, "a", 1.5);
+  fc_json_str(&j, "s\"k", "q\"\\\n\x01\x7f");
+  fc_json_num(&j, "nan", NAN);
+  fc_json_numf(&j, "inf", "%.3f", INFINITY);
+  fc_json_arr(&j, "arr");
+  fc_json_int(&j, NULL, 1);
+  fc_json_arr(&j, NULL);
+  fc_json_numf(&j, NULL, "%.2f", 2);
+  fc_json_bool(&j, NULL, 0);
+  fc_json_end(&j);
+  fc_json_obj(&j, NULL);
+  fc_json_end(&j);
+  fc_json_null(&j, NULL);
+  fc_json_end(&j);
+  fc_json_end(&j);
+  fclose(f);
+  assert_string_equal(buf, "{\"a\": 1.5, \"s\\\"k\": \"q\\\"\\\\\\n\\u0001\\u007f\", \"nan\": null, \"inf\": null, \"arr\": [1, [2.00, false], {}, null]}\n");
+  free(buf);
+  /* the readable form: the top level's members one a line */
+  f = open_memstream(&buf, &len);
+  fc_json_begin(&j, f, 1);
+  fc_json_obj(&j, NULL);
+  fc_json_int(&j, "x", 1);
+  fc_json_obj(&j, "y");
+  fc_json_int(&j, "z", 2);
+  fc_json_int(&j, "w", 3);
+  fc_json_end(&j);
+  fc_json_end(&j);
+  fclose(f);
+  assert_string_equal(buf, "{\"x\": 1,\n \"y\": {\"z\": 2, \"w\": 3}}\n");
+  free(buf);
+}
+
 int test_robust_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_parameter_limits),
+      cmocka_unit_test(test_json_writer),
       cmocka_unit_test(test_protocol_steps),
       cmocka_unit_test(test_analysis_limits),
       cmocka_unit_test(test_tables_have_no_nonfinite),

@@ -1,6 +1,8 @@
 /* fc_http.c: libmicrohttpd behind fc_http.h. */
 #include "fc_http.h"
 
+#include "fc_json.h"
+
 #include <arpa/inet.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
@@ -121,22 +123,18 @@ void fc_http_text(fc_http_reply *out, int status, const char *ctype, const char 
   else out->len = 0;
 }
 
-char *fc_json_string(const char *s, char *buf, size_t n) {
-  size_t k = 0;
-  if (n < 3) { if (n) buf[0] = 0; return buf; }
-  buf[k++] = '"';
-  for (const unsigned char *p = (const unsigned char *)s; *p && k + 8 < n; p++) {
-    if (*p == '"' || *p == '\\') { buf[k++] = '\\'; buf[k++] = (char)*p; }
-    else if (*p < 0x20 || *p == 0x7f) k += (size_t)snprintf(buf + k, n - k, "\\u%04x", *p);
-    else buf[k++] = (char)*p;
-  }
-  buf[k++] = '"';
-  buf[k] = 0;
-  return buf;
-}
-
 void fc_http_error(fc_http_reply *out, int status, const char *msg) {
-  char q[1400], body[1500];
-  snprintf(body, sizeof body, "{\"error\": %s, \"status\": %d}\n", fc_json_string(msg, q, sizeof q), status);
+  char *body = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&body, &len);
+  if (!f) { fc_http_text(out, 500, "application/json", "{\"error\": \"out of memory\", \"status\": 500}\n"); return; }
+  fc_json j;
+  fc_json_begin(&j, f, 0);
+  fc_json_obj(&j, NULL);
+  fc_json_str(&j, "error", msg);
+  fc_json_int(&j, "status", status);
+  fc_json_end(&j);
+  fclose(f);
   fc_http_text(out, status, "application/json", body);
+  free(body);
 }

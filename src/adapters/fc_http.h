@@ -34,7 +34,5 @@ void fc_http_stop(fc_http *s);
 void fc_http_text(fc_http_reply *out, int status, const char *ctype, const char *text);
 /* a JSON error reply {"error": msg} with the message escaped for JSON */
 void fc_http_error(fc_http_reply *out, int status, const char *msg);
-/* s as a JSON string (with the quotes) into buf; returns buf */
-char *fc_json_string(const char *s, char *buf, size_t n);
 
 #endif

@@ -17,6 +17,7 @@
 #include "fc_ini.h"
 #include "fc_io.h"
 #include "fc_model.h"
+#include "fc_json.h"
 #include "fc_mpi.h"
 #include "fc_popjob.h"
 #include "fc_posture.h"
@@ -265,8 +266,16 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
   if (s != FC_CONVERGED) {
     fprintf(stderr, "fingercap: solve: %s after %d iterations (largest residual %.3g N mm, %.3g N); no result is reported\n",
             fc_status_str(s), st.info.iterations, st.info.residual_joint, st.info.residual_node);
-    if (json) printf("{\"converged\": false, \"status\": \"%s\", \"iterations\": %d, \"residual\": %.6g}\n", fc_status_str(s), st.info.iterations,
-                     st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node);
+    if (json) {
+      fc_json j;
+      fc_json_begin(&j, stdout, 0);
+      fc_json_obj(&j, NULL);
+      fc_json_bool(&j, "converged", 0);
+      fc_json_str(&j, "status", fc_status_str(s));
+      fc_json_int(&j, "iterations", st.info.iterations);
+      fc_json_numf(&j, "residual", "%.6g", st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node);
+      fc_json_end(&j);
+    }
     fc_model_free(m);
     return EXIT_NOCONV;
   }

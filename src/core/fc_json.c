@@ -1,0 +1,72 @@
+/* fc_json.c: fc_json.h. */
+#include "fc_json.h"
+
+#include <math.h>
+
+void fc_json_escape(FILE *f, const char *s) {
+  for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
+    if (*p == '"' || *p == '\\') { fputc('\\', f); fputc(*p, f); }
+    else if (*p == '\n') fputs("\\n", f);
+    else if (*p == '\t') fputs("\\t", f);
+    else if (*p == '\r') fputs("\\r", f);
+    else if (*p < 0x20 || *p == 0x7f) fprintf(f, "\\u%04x", *p);
+    else fputc(*p, f);
+  }
+}
+
+/* the separator and key before a value */
+static void lead(fc_json *j, const char *key) {
+  int d = j->depth;
+  if (d > 0 && j->count[d - 1]++) fputs(j->lines && d == 1 ? ",\n " : ", ", j->f);
+  if (key) { fputc('"', j->f); fc_json_escape(j->f, key); fputs("\": ", j->f); }
+}
+
+void fc_json_begin(fc_json *j, FILE *f, int lines) {
+  j->f = f;
+  j->depth = 0;
+  j->lines = lines;
+  for (int i = 0; i < 32; i++) j->count[i] = 0;
+}
+
+static void open_(fc_json *j, const char *key, char c) {
+  lead(j, key);
+  fputc(c, j->f);
+  if (j->depth < 32) { j->count[j->depth] = 0; j->kind[j->depth] = c == '['; }
+  j->depth++;
+}
+
+void fc_json_obj(fc_json *j, const char *key) { open_(j, key, '{'); }
+void fc_json_arr(fc_json *j, const char *key) { open_(j, key, '['); }
+
+void fc_json_end(fc_json *j) {
+  if (j->depth <= 0) return;
+  j->depth--;
+  fputc(j->kind[j->depth] ? ']' : '}', j->f);
+  if (j->depth == 0) fputc('\n', j->f);
+}
+
+void fc_json_num(fc_json *j, const char *key, double v) { fc_json_numf(j, key, "%.10g", v); }
+
+void fc_json_numf(fc_json *j, const char *key, const char *fmt, double v) {
+  lead(j, key);
+  if (isfinite(v)) fprintf(j->f, fmt, v);
+  else fputs("null", j->f);
+}
+
+void fc_json_int(fc_json *j, const char *key, long v) { lead(j, key); fprintf(j->f, "%ld", v); }
+
+void fc_json_str(fc_json *j, const char *key, const char *s) {
+  lead(j, key);
+  fputc('"', j->f);
+  fc_json_escape(j->f, s);
+  fputc('"', j->f);
+}
+
+void fc_json_bool(fc_json *j, const char *key, int b) { lead(j, key); fputs(b ? "true" : "false", j->f); }
+void fc_json_null(fc_json *j, const char *key) { lead(j, key); fputs("null", j->f); }
+
+void fc_json_vec(fc_json *j, const char *key, const double *v, int n) {
+  fc_json_arr(j, key);
+  for (int i = 0; i < n; i++) fc_json_num(j, NULL, v[i]);
+  fc_json_end(j);
+}
