@@ -438,7 +438,13 @@ static void test_resume_after_kill(void **unused) {
 /* two MPI ranks (and three, on two threads) give the one process's tables byte for byte */
 static void test_mpi_ranks(void **unused) {
   (void)unused;
-  if (getenv("FC_SKIP_MPI") || system("command -v mpirun > /dev/null 2>&1") != 0) { fprintf(stderr, "    (skipped: no MPI build or no mpirun)\n"); return; }
+  const char *fx = fc_test_exe();
+  char probe[4200];
+  snprintf(probe, sizeof probe, "%s --version | grep -q 'mpi yes'", fx ? fx : "false");
+  if (getenv("FC_SKIP_MPI") || system("command -v mpirun > /dev/null 2>&1") != 0 || system(probe) != 0) {
+    fprintf(stderr, "    (skipped: this fingercap is built without MPI (the sanitizer build, or make MPI=0), or there is no mpirun)\n");
+    return;
+  }
   char d[128], p[300], a[1600];
   fc_tmpdir(d, sizeof d, "population", "mpi");
   mkdir(d, 0777);
