@@ -164,10 +164,73 @@ static void test_postures(void **unused) {
   fc_model_free(&m);
 }
 
+/* every field of the parameter table: a value outside its limits (or not on/off, or not whole)
+   in the printed human set is refused with the file's line, the key and the unit; the value at
+   its limit is taken and prints back as it was given */
+static void test_field_table(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  char *txt = fc_model_print(&m);
+  char path[200], err[1200];
+  snprintf(path, sizeof path, "/tmp/fc_params_table_%d.ini", (int)getpid());
+  for (int k = 0; k < fc_npfields; k++) {
+    const fc_pfield *p = &fc_pfields[k];
+    /* the key's first line in its section */
+    char sec[40], *at = NULL;
+    snprintf(sec, sizeof sec, "\n[%s", p->section);
+    char *s0 = strstr(txt, sec);
+    assert_non_null(s0);
+    char key[80];
+    snprintf(key, sizeof key, "\n%s = ", p->key);
+    at = strstr(s0, key);
+    if (!at) { fail_msg("%s: not printed in [%s]", p->key, p->section); return; }
+    char *eol = strchr(at + 1, '\n');
+    int line = 1;
+    for (char *c = txt; c <= at; c++) line += *c == '\n';
+    for (int pass = 0; pass < 2; pass++) {
+      char val[64];
+      if (p->type == FC_PF_ONOFF) snprintf(val, sizeof val, "%s", pass ? "off" : "maybe");
+      else if (p->type == FC_PF_INT) snprintf(val, sizeof val, "%s", pass ? "7" : "2.5");
+      else snprintf(val, sizeof val, "%.17g", pass ? p->hi : (p->hi > 0 ? p->hi * 2 + 1 : p->hi + 1));
+      FILE *f = fopen(path, "w");
+      fprintf(f, "%.*s\n%s = %s%s", (int)(at - txt), txt, p->key, val, eol);
+      fclose(f);
+      fc_model g;
+      int rc = fc_model_load(&g, path, err, sizeof err);
+      if (pass == 0) {
+        char want[200];
+        snprintf(want, sizeof want, ":%d: ", line);
+        if (rc == 0 || !strstr(err, want) || !strstr(err, p->key) || (p->type == FC_PF_NUM && !strstr(err, p->unit)))
+          fail_msg("%s = %s: expected a refusal at line %d naming the key and %s, got %d: %s", p->key, val, line, p->unit, rc, rc ? err : "");
+      } else {
+        /* at the limit: taken (the set may still be refused as a whole, e.g. a rest angle outside its range) */
+        if (rc == 0) {
+          char *t2 = fc_model_print(&g);
+          char want[200];
+          if (p->type == FC_PF_NUM) snprintf(want, sizeof want, "\n%s = %.12g\n", p->key, p->hi);
+          else snprintf(want, sizeof want, "\n%s = %s\n", p->key, val);
+          if (!strstr(t2, want)) fail_msg("%s: printed back differently (wanted '%s')", p->key, want + 1);
+          free(t2);
+          fc_model_free(&g);
+        } else {
+          char own[120];
+          snprintf(own, sizeof own, "outside %g..%g %s", p->lo, p->hi, p->unit);
+          if (strstr(err, own)) fail_msg("%s = %s: the limit itself refused: %s", p->key, val, err);
+        }
+      }
+    }
+  }
+  unlink(path);
+  free(txt);
+  fc_model_free(&m);
+}
+
 int test_params_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_round_trip),
       cmocka_unit_test(test_bad_files),
+      cmocka_unit_test(test_field_table),
       cmocka_unit_test(test_topology_from_file),
       cmocka_unit_test(test_postures),
   };

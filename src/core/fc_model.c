@@ -527,37 +527,43 @@ static const char *end_name(const fc_model *m, fc_end e) {
   }
 }
 
+/* the table's fields of section kind, item i, one a line */
+static void print_fields(sbuf *b, const fc_model *m, const char *kind, int item) {
+  for (int k = 0; k < fc_npfields; k++) {
+    const fc_pfield *p = &fc_pfields[k];
+    if (strcmp(p->section, kind)) continue;
+    const char *base = (const char *)m + p->off + (size_t)item * p->stride;
+    if (p->type == FC_PF_ONOFF) sb_printf(b, "%s = %s\n", p->key, *(const int *)base ? "on" : "off");
+    else if (p->type == FC_PF_INT) sb_printf(b, "%s = %d\n", p->key, *(const int *)base);
+    else {
+      double v = *(const double *)base;
+      sb_printf(b, "%s = %.12g\n", p->key, p->print_mul != 0 ? v * p->print_mul : v / p->scale);
+    }
+  }
+}
+
 char *fc_model_print(const fc_model *m) {
   sbuf b = {0};
   sb_printf(&b, "# fingercap %s parameter set '%s' (units in key names; angles in degrees)\n", FC_VERSION, m->name);
   sb_printf(&b, "[model]\nname = %s\n", m->name);
   sb_printf(&b, "segments_mm = %.12g %.12g %.12g\n", m->seg[0], m->seg[1], m->seg[2]);
-  sb_printf(&b, "node_mass_mg = %.12g\n", m->node_mass * 1e9);
-  sb_printf(&b, "node_damping_Ns_per_mm = %.12g\n", m->node_damping);
-  sb_printf(&b, "soft_stiffness_N_per_mm = %.12g\n", m->K_soft);
-  sb_printf(&b, "min_tension_N = %.12g\n", m->fmin);
-  sb_printf(&b, "ab_coupling = %s\n", m->ab_coupling ? "on" : "off");
-  sb_printf(&b, "ab_full_below_mcp_deg = %.12g\n", m->ab_full_mcp / DEG);
-  sb_printf(&b, "ab_end_mcp_deg = %.12g\n", m->ab_end_mcp / DEG);
-  sb_printf(&b, "ab_end_limit_deg = %.12g\n", m->ab_end_lim / DEG);
-  sb_printf(&b, "friction = %s\n", m->friction ? "on" : "off");
-  sb_printf(&b, "contact_stiffness_N_per_mm = %.12g\n", m->k_env);
-  sb_printf(&b, "weld_rot_stiffness_Nmm_per_rad = %.12g\n", m->k_rot);
-  sb_printf(&b, "rom_stop_stiffness_Nmm_per_rad = %.12g\n", m->k_stop);
+  print_fields(&b, m, "model", 0);
   sb_printf(&b, "nodes =");
   for (int n = 0; n < m->nn; n++) sb_printf(&b, " %s", m->node_name[n]);
-  sb_printf(&b, "\n\n[solver]\ntol_joint_Nmm = %.12g\ntol_node_N = %.12g\nmax_iter = %d\n", m->tol_joint, m->tol_node, m->max_iter);
-  sb_printf(&b, "continuation_max_step_deg = %.12g\ncontinuation_min_step = %.12g\n", m->cont_dq_max / DEG, m->cont_h_min);
+  sb_printf(&b, "\n\n[solver]\n");
+  print_fields(&b, m, "solver", 0);
   for (int j = 0; j < FC_NJ; j++) {
-    sb_printf(&b, "\n[joint %s]\nrest_deg = %.12g\nstiffness_Nmm_per_rad = %.12g\ndamping_Nmms_per_rad = %.12g\n",
-              fc_joint_name[j], m->q0[j] / DEG, m->kj[j], m->bj[j]);
-    sb_printf(&b, "inertia_gmm2 = %.12g\nmin_deg = %.12g\nmax_deg = %.12g\n", m->Ij[j] * 1e6, m->qmin[j] / DEG, m->qmax[j] / DEG);
-    sb_printf(&b, "friction_c_Nmm = %.12g\nfriction_mus_mm = %.12g\nfriction_muk_mm = %.12g\n", m->fric_c[j], m->fric_mus[j], m->fric_muk[j]);
+    sb_printf(&b, "\n[joint %s]\n", fc_joint_name[j]);
+    print_fields(&b, m, "joint", j);
   }
-  for (int t = 0; t < m->nt; t++) sb_printf(&b, "\n[tendon %s]\nmax_force_N = %.12g\n", m->tname[t], m->fmax[t]);
+  for (int t = 0; t < m->nt; t++) {
+    sb_printf(&b, "\n[tendon %s]\n", m->tname[t]);
+    print_fields(&b, m, "tendon", t);
+  }
   for (int e = 0; e < m->ne; e++) {
     const fc_element *el = &m->el[e];
-    sb_printf(&b, "\n[element %s]\nfrom = %s\nto = %s\nstiffness_N_per_mm = %.12g\n", el->name, end_name(m, el->from), end_name(m, el->to), el->K);
+    sb_printf(&b, "\n[element %s]\nfrom = %s\nto = %s\n", el->name, end_name(m, el->from), end_name(m, el->to));
+    print_fields(&b, m, "element", e);
     if (el->origin) sb_printf(&b, "origin = %s\n", m->node_name[el->origin - 1]);
     for (int j = 0; j < FC_NJ; j++) {
       if (el->cross[j].form == FC_FORM_NONE) continue;

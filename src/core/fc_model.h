@@ -122,6 +122,25 @@ int fc_model_open(fc_model *m, const char *name_or_path, char *err, size_t errsz
 const char *fc_model_dir(void);
 /* derive constants and validate (ranges, forms valid over the range of motion). 0 or -1. */
 int fc_model_finish(fc_model *m, char *err, size_t errsz);
+
+/* the parameter file's scalar fields, one table that drives reading (units, limits), printing
+   and the error messages: the [model] and [solver] keys, and the per-joint, per-tendon and
+   per-element ones. The structured keys (segments_mm, nodes, an element's ends and crossings)
+   are read and printed by their own code. The file's value times scale is the model's. */
+typedef enum { FC_PF_NUM = 0, FC_PF_INT, FC_PF_ONOFF } fc_pf_type;
+typedef struct {
+  const char *section;  /* "model", "solver", or per item "joint", "tendon", "element" */
+  const char *key;
+  fc_pf_type type;
+  size_t off;           /* offsetof the field (a double, or an int) in fc_model; per item the first's */
+  size_t stride;        /* per item: bytes from one item's field to the next's */
+  double scale;         /* the model's unit per the file's */
+  double print_mul;     /* printed as the model's value times this (0: divided by scale) */
+  double lo, hi;        /* in the file's unit */
+  const char *unit;
+} fc_pfield;
+extern const fc_pfield fc_pfields[];
+extern const int fc_npfields;
 /* GSL's default error handler aborts the process; fingercap checks the status of every GSL call
    instead, so a program calls this once before using it (the command line's main, the tests'
    mains, fingercap_open): GSL's handler turned off for the process. Not done behind a caller's

@@ -4,6 +4,7 @@
 #include "fc_model.h"
 
 #include <ctype.h>
+#include <stddef.h>
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
@@ -16,6 +17,42 @@
 
 
 static const double DEG = M_PI / 180.0;
+
+#define M_(f) offsetof(fc_model, f)
+#define J_(f) offsetof(fc_model, f), sizeof(double)
+const fc_pfield fc_pfields[] = {
+    {"model", "node_mass_mg", FC_PF_NUM, M_(node_mass), 0, 1e-9, 1e9, 1e-9, 1e9, "mg"},
+    {"model", "node_damping_Ns_per_mm", FC_PF_NUM, M_(node_damping), 0, 1, 0, 0, 1e6, "N s/mm"},
+    {"model", "soft_stiffness_N_per_mm", FC_PF_NUM, M_(K_soft), 0, 1, 0, 1e-9, 1e6, "N/mm"},
+    {"model", "min_tension_N", FC_PF_NUM, M_(fmin), 0, 1, 0, 1e-9, 10, "N"},
+    {"model", "ab_coupling", FC_PF_ONOFF, M_(ab_coupling), 0, 1, 0, 0, 1, ""},
+    {"model", "ab_full_below_mcp_deg", FC_PF_NUM, M_(ab_full_mcp), 0, M_PI / 180.0, 0, -180, 180, "deg"},
+    {"model", "ab_end_mcp_deg", FC_PF_NUM, M_(ab_end_mcp), 0, M_PI / 180.0, 0, -180, 180, "deg"},
+    {"model", "ab_end_limit_deg", FC_PF_NUM, M_(ab_end_lim), 0, M_PI / 180.0, 0, 0, 180, "deg"},
+    {"model", "friction", FC_PF_ONOFF, M_(friction), 0, 1, 0, 0, 1, ""},
+    {"model", "contact_stiffness_N_per_mm", FC_PF_NUM, M_(k_env), 0, 1, 0, 1e-6, 1e7, "N/mm"},
+    {"model", "weld_rot_stiffness_Nmm_per_rad", FC_PF_NUM, M_(k_rot), 0, 1, 0, 1e-6, 1e10, "N mm/rad"},
+    {"model", "rom_stop_stiffness_Nmm_per_rad", FC_PF_NUM, M_(k_stop), 0, 1, 0, 1e-6, 1e12, "N mm/rad"},
+    {"solver", "tol_joint_Nmm", FC_PF_NUM, M_(tol_joint), 0, 1, 0, 1e-15, 1e3, "N mm"},
+    {"solver", "tol_node_N", FC_PF_NUM, M_(tol_node), 0, 1, 0, 1e-15, 1e3, "N"},
+    {"solver", "max_iter", FC_PF_INT, M_(max_iter), 0, 1, 0, 1, 1e6, "iterations"},
+    {"solver", "continuation_max_step_deg", FC_PF_NUM, M_(cont_dq_max), 0, M_PI / 180.0, 0, 1e-6, 180, "deg"},
+    {"solver", "continuation_min_step", FC_PF_NUM, M_(cont_h_min), 0, 1, 0, 1e-15, 0.5, "fraction of the load"},
+    {"joint", "rest_deg", FC_PF_NUM, J_(q0), M_PI / 180.0, 0, -180, 180, "deg"},
+    {"joint", "stiffness_Nmm_per_rad", FC_PF_NUM, J_(kj), 1, 0, 1e-9, 1e9, "N mm/rad"},
+    {"joint", "damping_Nmms_per_rad", FC_PF_NUM, J_(bj), 1, 0, 0, 1e9, "N mm s/rad"},
+    {"joint", "inertia_gmm2", FC_PF_NUM, J_(Ij), 1e-6, 1e6, 1e-9, 1e9, "g mm^2"},
+    {"joint", "min_deg", FC_PF_NUM, J_(qmin), M_PI / 180.0, 0, -180, 180, "deg"},
+    {"joint", "max_deg", FC_PF_NUM, J_(qmax), M_PI / 180.0, 0, -180, 180, "deg"},
+    {"joint", "friction_c_Nmm", FC_PF_NUM, J_(fric_c), 1, 0, 0, 1e6, "N mm"},
+    {"joint", "friction_mus_mm", FC_PF_NUM, J_(fric_mus), 1, 0, 0, 100, "mm"},
+    {"joint", "friction_muk_mm", FC_PF_NUM, J_(fric_muk), 1, 0, 0, 100, "mm"},
+    {"tendon", "max_force_N", FC_PF_NUM, J_(fmax), 1, 0, 1e-6, 1e5, "N"},
+    {"element", "stiffness_N_per_mm", FC_PF_NUM, offsetof(fc_model, el) + offsetof(fc_element, K), sizeof(fc_element), 1, 0, 1e-9, 1e6, "N/mm"},
+};
+const int fc_npfields = (int)(sizeof fc_pfields / sizeof fc_pfields[0]);
+#undef M_
+#undef J_
 
 typedef struct {
   fc_ini ini; /* first: the handler's user pointer is this struct */
@@ -60,6 +97,25 @@ static int onoff(loader *L, const char *sec, const char *name, const char *v, in
 
 static int unknown(loader *L, const char *sec, const char *name, const char *v) { return fail(L, sec, name, v, "unknown key"); }
 
+/* a key of the table in section kind ("model", "joint", ...) for item i: 1 read, 0 failed (the
+   message set), -1 not a key of the table */
+static int table_field(loader *L, const char *kind, int item, const char *sec, const char *name, const char *v) {
+  for (int k = 0; k < fc_npfields; k++) {
+    const fc_pfield *p = &fc_pfields[k];
+    if (strcmp(p->section, kind) || strcmp(p->key, name)) continue;
+    char *base = (char *)L->m + p->off + (size_t)item * p->stride;
+    if (p->type == FC_PF_ONOFF) return onoff(L, sec, name, v, (int *)base) ? 0 : 1;
+    double x;
+    if (num(L, sec, name, v, &x, p->lo, p->hi, p->unit)) return 0;
+    if (p->type == FC_PF_INT) {
+      if (x != floor(x)) return fail(L, sec, name, v, "expected a whole number");
+      *(int *)base = (int)x;
+    } else *(double *)base = x * p->scale;
+    return 1;
+  }
+  return -1;
+}
+
 static int handler(void *user, const char *section, const char *name, const char *value) {
   loader *L = user;
   fc_model *m = L->m;
@@ -81,18 +137,6 @@ static int handler(void *user, const char *section, const char *name, const char
       if (*s) return fail(L, section, name, value, "expected three bone lengths of 1..1000 mm");
       L->seen_segments = 1;
     }
-    else if (!strcmp(name, "node_mass_mg")) { r = num(L, section, name, value, &m->node_mass, 1e-9, 1e9, "mg"); m->node_mass *= 1e-9; }
-    else if (!strcmp(name, "node_damping_Ns_per_mm")) r = num(L, section, name, value, &m->node_damping, 0, 1e6, "N s/mm");
-    else if (!strcmp(name, "soft_stiffness_N_per_mm")) r = num(L, section, name, value, &m->K_soft, 1e-9, 1e6, "N/mm");
-    else if (!strcmp(name, "min_tension_N")) r = num(L, section, name, value, &m->fmin, 1e-9, 10, "N");
-    else if (!strcmp(name, "ab_coupling")) r = onoff(L, section, name, value, &m->ab_coupling);
-    else if (!strcmp(name, "ab_full_below_mcp_deg")) { r = num(L, section, name, value, &m->ab_full_mcp, -180, 180, "deg"); m->ab_full_mcp *= DEG; }
-    else if (!strcmp(name, "ab_end_mcp_deg")) { r = num(L, section, name, value, &m->ab_end_mcp, -180, 180, "deg"); m->ab_end_mcp *= DEG; }
-    else if (!strcmp(name, "ab_end_limit_deg")) { r = num(L, section, name, value, &m->ab_end_lim, 0, 180, "deg"); m->ab_end_lim *= DEG; }
-    else if (!strcmp(name, "friction")) r = onoff(L, section, name, value, &m->friction);
-    else if (!strcmp(name, "contact_stiffness_N_per_mm")) r = num(L, section, name, value, &m->k_env, 1e-6, 1e7, "N/mm");
-    else if (!strcmp(name, "weld_rot_stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->k_rot, 1e-6, 1e10, "N mm/rad");
-    else if (!strcmp(name, "rom_stop_stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->k_stop, 1e-6, 1e12, "N mm/rad");
     else if (!strcmp(name, "nodes")) {
       m->nn = 0;
       char buf[512];
@@ -106,36 +150,21 @@ static int handler(void *user, const char *section, const char *name, const char
       }
       L->seen_nodes = 1;
     }
-    else return unknown(L, section, name, value);
+    else { int t = table_field(L, "model", 0, section, name, value); return t < 0 ? unknown(L, section, name, value) : t; }
     return r ? 0 : 1;
   }
   if (!strcmp(section, "solver")) {
-    int r = 0; double x;
-    if (!strcmp(name, "tol_joint_Nmm")) r = num(L, section, name, value, &m->tol_joint, 1e-15, 1e3, "N mm");
-    else if (!strcmp(name, "tol_node_N")) r = num(L, section, name, value, &m->tol_node, 1e-15, 1e3, "N");
-    else if (!strcmp(name, "max_iter")) { r = num(L, section, name, value, &x, 1, 1e6, "iterations"); m->max_iter = (int)x; }
-    else if (!strcmp(name, "continuation_max_step_deg")) { r = num(L, section, name, value, &m->cont_dq_max, 1e-6, 180, "deg"); m->cont_dq_max *= DEG; }
-    else if (!strcmp(name, "continuation_min_step")) r = num(L, section, name, value, &m->cont_h_min, 1e-15, 0.5, "fraction of the load");
-    else return unknown(L, section, name, value);
-    return r ? 0 : 1;
+    int t = table_field(L, "solver", 0, section, name, value);
+    return t < 0 ? unknown(L, section, name, value) : t;
   }
   if (!strncmp(section, "joint ", 6)) {
     int j = fc_joint_index(section + 6);
     if (j < 0) return fail(L, section, name, value, "unknown joint (expected joint ab, mcp, pip or dip)");
     if (!L->seen_joint[j]) L->joint_line[j] = L->ini.line;
     L->seen_joint[j] = 1;
-    int r; double x;
-    if (!strcmp(name, "rest_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->q0[j] = x * DEG; L->rest_line[j] = L->ini.line; }
-    else if (!strcmp(name, "stiffness_Nmm_per_rad")) r = num(L, section, name, value, &m->kj[j], 1e-9, 1e9, "N mm/rad");
-    else if (!strcmp(name, "damping_Nmms_per_rad")) r = num(L, section, name, value, &m->bj[j], 0, 1e9, "N mm s/rad");
-    else if (!strcmp(name, "inertia_gmm2")) { r = num(L, section, name, value, &x, 1e-9, 1e9, "g mm^2"); m->Ij[j] = x * 1e-6; }
-    else if (!strcmp(name, "min_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->qmin[j] = x * DEG; }
-    else if (!strcmp(name, "max_deg")) { r = num(L, section, name, value, &x, -180, 180, "deg"); m->qmax[j] = x * DEG; }
-    else if (!strcmp(name, "friction_c_Nmm")) r = num(L, section, name, value, &m->fric_c[j], 0, 1e6, "N mm");
-    else if (!strcmp(name, "friction_mus_mm")) r = num(L, section, name, value, &m->fric_mus[j], 0, 100, "mm");
-    else if (!strcmp(name, "friction_muk_mm")) r = num(L, section, name, value, &m->fric_muk[j], 0, 100, "mm");
-    else return unknown(L, section, name, value);
-    return r ? 0 : 1;
+    if (!strcmp(name, "rest_deg")) L->rest_line[j] = L->ini.line;
+    int t = table_field(L, "joint", j, section, name, value);
+    return t < 0 ? unknown(L, section, name, value) : t;
   }
   if (!strncmp(section, "tendon ", 7)) {
     int t = fc_tendon_index(m, section + 7);
@@ -148,8 +177,9 @@ static int handler(void *user, const char *section, const char *name, const char
       snprintf(m->tname[m->nt++], FC_NAMELEN, "%s", tn);
       L->tendon_line[t] = L->ini.line;
     }
-    if (!strcmp(name, "max_force_N")) { L->seen_tendon[t] = 1; return num(L, section, name, value, &m->fmax[t], 1e-6, 1e5, "N") ? 0 : 1; }
-    return unknown(L, section, name, value);
+    if (!strcmp(name, "max_force_N")) L->seen_tendon[t] = 1;
+    int r = table_field(L, "tendon", t, section, name, value);
+    return r < 0 ? unknown(L, section, name, value) : r;
   }
   if (!strncmp(section, "element ", 8)) {
     const char *en = section + 8;
@@ -174,7 +204,7 @@ static int handler(void *user, const char *section, const char *name, const char
       snprintf(L->el_origin[e], FC_NAMELEN, "%s", value);
       return 1;
     }
-    if (!strcmp(name, "stiffness_N_per_mm")) { L->el_has[e] |= 4; return num(L, section, name, value, &m->el[e].K, 1e-9, 1e6, "N/mm") ? 0 : 1; }
+    if (!strcmp(name, "stiffness_N_per_mm")) { L->el_has[e] |= 4; return table_field(L, "element", e, section, name, value); }
     int j = fc_joint_index(name);
     if (j >= 0) {
       char msg[256];
