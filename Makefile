@@ -65,7 +65,7 @@ LIB_SRC := $(wildcard src/core/*.c) $(filter-out src/adapters/fc_mpi.c,$(wildcar
 LIB_OBJ := $(addprefix $(B),$(LIB_SRC:.c=.o) src/adapters/fc_hull.o)
 TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
--include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(B)src/adapters/fc_mpi.d $(B)src/cli/main.d $(B)tests/bench.d $(B)tests/sweep.d $(B)tests/fuzz/fuzz.d
+-include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(B)src/adapters/fc_mpi.d $(patsubst %.c,$(B)%.d,$(wildcard src/cli/*.c)) $(B)tests/bench.d $(B)tests/sweep.d $(B)tests/fuzz/fuzz.d
 
 .PHONY: all lib install uninstall check-install python-check deps tool-deps install-pkgs check check-outputs bench run validate calibrate clean sweep fuzz
 
@@ -132,7 +132,8 @@ $(B)src/libfingercap.so: $(B)src/libfingercap.so.$(VERSION)
 	ln -sf libfingercap.so.$(VERSION) $(B)src/libfingercap.so.$(SOVER)
 	ln -sf libfingercap.so.$(SOVER) $@
 
-$(B)fingercap: $(B)src/cli/main.o $(B)src/adapters/fc_mpi.o $(B)src/libfingercap.a
+CLI_OBJ := $(addprefix $(B),$(patsubst %.c,%.o,$(wildcard src/cli/*.c)))
+$(B)fingercap: $(CLI_OBJ) $(B)src/adapters/fc_mpi.o $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(MPI_LIBS)
 
 $(B)tests/run_tests: $(TEST_OBJ) $(B)src/libfingercap.a

@@ -18,6 +18,7 @@
 #include "fc_io.h"
 #include "fc_model.h"
 #include "fc_json.h"
+#include "fc_opts.h"
 #include "fc_mpi.h"
 #include "fc_popjob.h"
 #include "fc_posture.h"
@@ -115,17 +116,6 @@ static int load_model(common *c, char *err, size_t n) {
   return 0;
 }
 
-static int parse_double(const char *s, double *v, double lo, double hi) {
-  return fc_parse_number(s, v) || !(*v >= lo && *v <= hi);
-}
-
-static int whole(const char *s, long lo, long hi, long *v) {
-  double x;
-  if (parse_double(s, &x, (double)lo, (double)hi) || x != floor(x)) return 1;
-  *v = (long)x;
-  return 0;
-}
-
 /* ------------------------------------------------------------------ solve */
 
 static void print_state_text(FILE *f, const fc_model *m, const fc_load *ld, int locked, const fc_state *st) {
@@ -203,31 +193,25 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
   const char *targs[64];
   int nt = 0;
   char err[1024];
-  for (int i = a0; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    else if (!strcmp(a, "--json") && !render) json = 1;
-    else if (!strcmp(a, "--friction")) friction = 1;
-    else if (!strcmp(a, "--force") && render) force = 1;
-    else if (!strncmp(a, "--", 2)) {
-      if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
-      const char *v = argv[++i];
-      if (!strcmp(a, "--model")) c.model = v;
-      else if (render && !strcmp(a, "--posture")) bare = v;
-      else if (render && !strcmp(a, "--frames")) frames = v;
-      else if (!strcmp(a, "--from")) from = v;
-      else if (!strcmp(a, "--lock")) lock = v;
-      else if (!strcmp(a, "--contact")) contact = v;
-      else if (!strcmp(a, "--out")) out = v;
-      else if (!render && !strcmp(a, "--sens")) sens = v;
-      else if (!strcmp(a, "--rest")) { if (strcmp(v, "contact") && strcmp(v, "anatomical")) return bad("--rest %s: expected contact or anatomical%s", v, ""); rest = v; }
-      else if (!strcmp(a, "--kenv")) { if (parse_double(v, &kenv, 1e-6, 1e9)) return bad("--kenv %s: expected a stiffness in N/mm, 1e-6..1e9%s", v, ""); }
-      else if (!strcmp(a, "--krot")) { if (parse_double(v, &krot, 1e-6, 1e12)) return bad("--krot %s: expected a stiffness in N mm/rad%s", v, ""); }
-      else return bad("%s: unknown option %s (see fingercap --help)", render ? "render" : "solve", a);
-    } else {
-      if (nt < 64) targs[nt++] = a;
-    }
-  }
+  const fc_opt opts[] = {
+      FC_OPT_F(render ? "" : "--json", &json),
+      FC_OPT_F("--friction", &friction),
+      FC_OPT_F(render ? "--force" : "", &force),
+      FC_OPT_S("--model", &c.model),
+      FC_OPT_S(render ? "--posture" : "", &bare),
+      FC_OPT_S(render ? "--frames" : "", &frames),
+      FC_OPT_S("--from", &from),
+      FC_OPT_S("--lock", &lock),
+      FC_OPT_S("--contact", &contact),
+      FC_OPT_S("--out", &out),
+      FC_OPT_S(render ? "" : "--sens", &sens),
+      FC_OPT_C("--rest", &rest, "contact|anatomical"),
+      FC_OPT_N("--kenv", &kenv, 1e-6, 1e9, "a stiffness in N/mm, 1e-6..1e9"),
+      FC_OPT_N("--krot", &krot, 1e-6, 1e12, "a stiffness in N mm/rad, 1e-6..1e12"),
+      FC_OPT_END,
+  };
+  int pr = fc_opts_parse(render ? "render" : "solve", argc, argv, a0, opts, targs, 64, &nt, NULL, USAGE, bad);
+  if (pr) return pr == 1 ? 0 : pr;
   if (render && !out) return bad("render: --out FILE.png is needed (--out DIR with --frames)%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   fc_model *m = &c.m;
@@ -363,20 +347,19 @@ static void on_stop(int sig) { (void)sig; explore_stop = 1; }
 
 static int cmd_explore(int argc, char **argv, int a0) {
   const char *model = "human", *listen = "127.0.0.1", *models_dir = fc_model_dir();
-  double port = 8080;
-  int open_page = 0;
-  for (int i = a0; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    if (!strcmp(a, "--open")) { open_page = 1; continue; }
-    if (i + 1 >= argc) return bad("%s: needs a value (see fingercap --help)%s", a, "");
-    const char *v = argv[++i];
-    if (!strcmp(a, "--model")) model = v;
-    else if (!strcmp(a, "--listen")) listen = v;
-    else if (!strcmp(a, "--models-dir")) models_dir = v;
-    else if (!strcmp(a, "--port")) { if (parse_double(v, &port, 0, 65535) || port != floor(port)) return bad("--port %s: expected a port 0..65535 (0: any free one)%s", v, ""); }
-    else return bad("explore: unknown option %s (see fingercap --help)%s", a, "");
-  }
+  long port = 8080;
+  int open_page = 0, npos;
+  const char *pos[1];
+  const fc_opt opts[] = {
+      FC_OPT_F("--open", &open_page),
+      FC_OPT_S("--model", &model),
+      FC_OPT_S("--listen", &listen),
+      FC_OPT_S("--models-dir", &models_dir),
+      FC_OPT_W("--port", &port, 0, 65535, "a port 0..65535 (0: any free one)"),
+      FC_OPT_END,
+  };
+  int pr = fc_opts_parse("explore", argc, argv, a0, opts, pos, 0, &npos, NULL, USAGE, bad);
+  if (pr) return pr == 1 ? 0 : pr;
   static fc_explore x;
   char err[1600];
   if (fc_explore_init(&x, fc_web_dir(), models_dir, model, err, sizeof err)) return bad("explore: %s%s", err, "");
@@ -410,35 +393,42 @@ static int cmd_explore(int argc, char **argv, int a0) {
    design DESIGN.ini --population POP.ini (design set); and merge POP.ini SHARD... (shards from
    --shard, joined into the whole run's tables). Under mpirun, every rank runs this: rank 0 reads,
    writes and hands out the work, the others evaluate. */
-static int cmd_population(int argc, char **argv, int a0, int merge, const char *design) {
-  const char *file = NULL;
-  const char *shards[256];
-  int nsh = 0;
-  long threads = 0, shard = 0, nshards = 1, every = 0;
-  fc_popjob_opts o = {0};
-  for (int i = a0; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    if (!strcmp(a, "--force")) { o.force = 1; continue; }
-    if (!merge && !strcmp(a, "--resume")) { o.resume = 1; continue; }
-    if (!strncmp(a, "--", 2)) {
-      if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
-      const char *v = argv[++i];
-      if (!strcmp(a, "--out")) o.out = v;
-      else if (design && !strcmp(a, "--population")) file = v;
-      else if (!merge && !strcmp(a, "--threads")) { if (whole(v, 1, 256, &threads)) return bad("--threads %s: expected 1..256%s", v, ""); }
-      else if (!merge && !strcmp(a, "--checkpoint")) { if (whole(v, 1, 1e9, &every)) return bad("--checkpoint %s: expected the rows between checkpoints, 1..1e9%s", v, ""); }
-      else if (!merge && !design && !strcmp(a, "--shard")) {
-        char tail;
-        if (sscanf(v, "%ld/%ld%c", &shard, &nshards, &tail) != 2 || nshards < 1 || nshards > 100000 || shard < 0 || shard >= nshards)
-          return bad("--shard %s: expected I/N with 0 <= I < N (the I-th of N slices)%s", v, "");
-      }
-      else return bad("%s: unknown option %s (see fingercap --help)", merge ? "merge" : design ? "design" : "population", a);
-    } else if (design) { if (a != design) return bad("design: one DESIGN.ini expected, got also %s%s", a, ""); }
-    else if (!file) file = a;
-    else if (merge && nsh < 256) shards[nsh++] = a;
-    else return bad("population: one population file (got %s and %s)", file, a);
+/* --shard I/N into ctx (long[2]) */
+static int shard_arg(void *ctx, const char *v, char *err, unsigned long errsz) {
+  long *sh = ctx, i, n;
+  char tail;
+  if (sscanf(v, "%ld/%ld%c", &i, &n, &tail) != 2 || n < 1 || n > 100000 || i < 0 || i >= n) {
+    snprintf(err, errsz, "expected I/N with 0 <= I < N (the I-th of N slices)");
+    return -1;
   }
+  sh[0] = i; sh[1] = n;
+  return 0;
+}
+
+static int cmd_population(int argc, char **argv, int a0, int merge, const char *design) {
+  const char *file = NULL, *pos[257];
+  const char *const *shards = pos + 1;
+  int npos = 0, force = 0, resume = 0;
+  long threads = 0, shard = 0, nshards = 1, every = 0;
+  long sh[2] = {0, 1};
+  fc_popjob_opts o = {0};
+  const fc_opt opts[] = {
+      FC_OPT_F("--force", &force),
+      FC_OPT_F(merge ? "" : "--resume", &resume),
+      FC_OPT_S("--out", &o.out),
+      FC_OPT_S(design ? "--population" : "", &file),
+      FC_OPT_W(merge ? "" : "--threads", &threads, 1, 256, "1..256"),
+      FC_OPT_W(merge ? "" : "--checkpoint", &every, 1, 1e9, "the rows between checkpoints, 1..1e9"),
+      FC_OPT_CB(merge || design ? "" : "--shard", shard_arg),
+      FC_OPT_END,
+  };
+  const char *cmd = merge ? "merge" : design ? "design" : "population";
+  int pr = fc_opts_parse(cmd, argc, argv, a0, opts, pos, design ? 1 : merge ? 257 : 1, &npos, sh, USAGE, bad);
+  if (pr) return pr == 1 ? 0 : pr;
+  shard = sh[0]; nshards = sh[1];
+  o.force = force; o.resume = resume;
+  if (!design && npos) file = pos[0];
+  int nsh = npos > 1 ? npos - 1 : 0;
   if (!file) return bad("%s: needs a population file (%s)", merge ? "merge" : design ? "design" : "population", design ? "--population POP.ini" : "POP.ini");
   char err[1600], shown[800];
   if (merge) {
@@ -473,13 +463,11 @@ static int cmd_population(int argc, char **argv, int a0, int merge, const char *
 static int cmd_params(int argc, char **argv, int a0) {
   common c = {0};
   char err[1024];
-  const char *out = "-";
-  for (int i = a0; i < argc; i++) {
-    if (!strcmp(argv[i], "--help")) { fputs(USAGE, stdout); return 0; }
-    if (!strcmp(argv[i], "--model") && i + 1 < argc) c.model = argv[++i];
-    else if (!strcmp(argv[i], "--out") && i + 1 < argc) out = argv[++i];
-    else return bad("params: unknown argument %s%s", argv[i], "");
-  }
+  const char *out = "-", *pos[1];
+  int npos;
+  const fc_opt opts[] = {FC_OPT_S("--model", &c.model), FC_OPT_S("--out", &out), FC_OPT_END};
+  int pr = fc_opts_parse("params", argc, argv, a0, opts, pos, 0, &npos, NULL, USAGE, bad);
+  if (pr) return pr == 1 ? 0 : pr;
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   fc_out fo;
   if (fc_out_open(&fo, out)) { fc_model_free(&c.m); return bad("--out %s: cannot write%s", out, ""); }
@@ -498,27 +486,22 @@ static int cmd_simulate(int argc, char **argv, int a0) {
   common c = {0};
   fc_sim_opts o;
   fc_sim_opts_default(&o);
-  const char *out = "-", *proto = NULL;
+  const char *out = "-", *proto = NULL, *integ = NULL;
   char err[1024];
-  for (int i = a0; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    else if (!strcmp(a, "--friction")) o.friction = 1;
-    else if (!strncmp(a, "--", 2)) {
-      if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
-      const char *v = argv[++i];
-      if (!strcmp(a, "--model")) c.model = v;
-      else if (!strcmp(a, "--integrator")) {
-        if (!strcmp(v, "rk4")) o.integrator = FC_RK4; else if (!strcmp(v, "bdf")) o.integrator = FC_BDF;
-        else return bad("--integrator %s: expected rk4 or bdf%s", v, "");
-      } else if (!strcmp(a, "--dt")) { if (parse_double(v, &o.dt, 1e-12, 1)) return bad("--dt %s: expected a time step in s, 1e-12..1%s", v, ""); }
-      else if (!strcmp(a, "--until")) { if (parse_double(v, &o.t_end, 1e-9, 1e4)) return bad("--until %s: expected an end time in s%s", v, ""); }
-      else if (!strcmp(a, "--sample")) { if (parse_double(v, &o.t_sample, 1e-9, 1e4)) return bad("--sample %s: expected an output interval in s%s", v, ""); }
-      else if (!strcmp(a, "--out")) out = v;
-      else return bad("simulate: unknown option %s%s", a, "");
-    } else if (!proto) proto = a;
-    else return bad("simulate: one PROTOCOL file expected, got also %s%s", a, "");
-  }
+  int npos;
+  const fc_opt opts[] = {
+      FC_OPT_F("--friction", &o.friction),
+      FC_OPT_S("--model", &c.model),
+      FC_OPT_C("--integrator", &integ, "rk4|bdf"),
+      FC_OPT_N("--dt", &o.dt, 1e-12, 1, "a time step in s, 1e-12..1"),
+      FC_OPT_N("--until", &o.t_end, 1e-9, 1e4, "an end time in s, 1e-9..1e4"),
+      FC_OPT_N("--sample", &o.t_sample, 1e-9, 1e4, "an output interval in s, 1e-9..1e4"),
+      FC_OPT_S("--out", &out),
+      FC_OPT_END,
+  };
+  int pr = fc_opts_parse("simulate", argc, argv, a0, opts, &proto, 1, &npos, NULL, USAGE, bad);
+  if (pr) return pr == 1 ? 0 : pr;
+  if (integ) o.integrator = !strcmp(integ, "rk4") ? FC_RK4 : FC_BDF;
   if (!proto) return bad("simulate: missing PROTOCOL file (see fingercap simulate --help)%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   if (c.m.friction) o.friction = 1;
@@ -537,23 +520,18 @@ static int cmd_simulate(int argc, char **argv, int a0) {
 
 static int cmd_sequence(int argc, char **argv, int a0) {
   common c = {0};
-  int friction = -1;
+  int friction = -1, npos;
   const char *out = "-", *seqf = NULL;
   char err[1024];
-  for (int i = a0; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    else if (!strcmp(a, "--friction")) friction = 1;
-    else if (!strcmp(a, "--no-friction")) friction = 0;
-    else if (!strncmp(a, "--", 2)) {
-      if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
-      const char *v = argv[++i];
-      if (!strcmp(a, "--model")) c.model = v;
-      else if (!strcmp(a, "--out")) out = v;
-      else return bad("sequence: unknown option %s%s", a, "");
-    } else if (!seqf) seqf = a;
-    else return bad("sequence: one SEQUENCE file expected, got also %s%s", a, "");
-  }
+  const fc_opt opts[] = {
+      FC_OPT_F("--friction", &friction),
+      FC_OPT_UF("--no-friction", &friction),
+      FC_OPT_S("--model", &c.model),
+      FC_OPT_S("--out", &out),
+      FC_OPT_END,
+  };
+  int pr = fc_opts_parse("sequence", argc, argv, a0, opts, &seqf, 1, &npos, NULL, USAGE, bad);
+  if (pr) return pr == 1 ? 0 : pr;
   if (!seqf) return bad("sequence: missing SEQUENCE file%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   if (friction < 0) friction = c.m.friction;
@@ -572,6 +550,38 @@ static int cmd_sequence(int argc, char **argv, int a0) {
 /* ------------------------------------------------------------------ analyses */
 
 
+/* the analysis options with a syntax of their own; ctx is the job */
+static int job_range(const char *v, double *lo, double *hi, char *err, unsigned long errsz) {
+  if (fc_parse_range(v, lo, hi)) { snprintf(err, errsz, "expected LO..HI in degrees, LO < HI"); return -1; }
+  return 0;
+}
+static int job_mcp_range(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return job_range(v, &j->mcp_lo, &j->mcp_hi, err, errsz); }
+static int job_pip_range(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return job_range(v, &j->pip_lo, &j->pip_hi, err, errsz); }
+static int job_dip(void *ctx, const char *v, char *err, unsigned long errsz) {
+  fc_job *j = ctx;
+  double r;
+  char tail;
+  if (sscanf(v, "ratio:%lf%c", &r, &tail) == 1 && r >= 0 && r <= 2) { j->dip_fixed = 0; j->dip_ratio = r; return 0; }
+  if (sscanf(v, "fixed:%lf%c", &r, &tail) == 1 && isfinite(r)) { j->dip_fixed = 1; j->dip_deg = r; return 0; }
+  snprintf(err, errsz, "expected ratio:R (DIP = R x PIP, 0..2) or fixed:DEG");
+  return -1;
+}
+static int job_without(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return fc_job_without(v, j->without, err, errsz); }
+static int job_bounds(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return fc_job_bounds(v, j, err, errsz); }
+static int job_target(void *ctx, const char *v, char *err, unsigned long errsz) {
+  fc_job *j = ctx;
+  char *e1, *e2, *e3;
+  j->target[0] = strtod(v, &e1);
+  if (*e1 == ',') j->target[1] = strtod(e1 + 1, &e2); else e2 = e1;
+  if (*e1 == ',' && *e2 == ',') j->target[2] = strtod(e2 + 1, &e3); else e3 = e2;
+  if (*e1 != ',' || *e2 != ',' || *e3 || !(fabs(j->target[0]) <= 1e4 && fabs(j->target[1]) <= 1e4 && fabs(j->target[2]) <= 1e4)) {
+    snprintf(err, errsz, "expected FX,FY,FZ in N (base frame), each within +-10000");
+    return -1;
+  }
+  j->have_target = 1;
+  return 0;
+}
+
 static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
   fc_job j;
   char err[1200];
@@ -587,68 +597,57 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
     if (fc_job_load(argv[i], &j, err, sizeof err)) return bad("%s%s", err, "");
     i++;
   }
-  for (; i < argc; i++) {
-    const char *a = argv[i];
-    long n;
-    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    if (!strcmp(a, "--force")) { j.force = 1; continue; }
-    if (!strcmp(a, "--json")) { j.json = 1; continue; }
-    if (!strcmp(a, "--passive") && type == FC_JOB_FORCES && !from_file) { j.passive = 1; continue; }
-    if (strncmp(a, "--", 2)) return bad("%s: unexpected argument %s", cmd, a);
-    if (i + 1 >= argc) return bad("%s: needs a value%s", a, "");
-    const char *v = argv[++i];
-    if (!strcmp(a, "--model")) { snprintf(j.model, sizeof j.model, "%s", v); j.model_given = 1; }
-    else if (!strcmp(a, "--out")) snprintf(j.out, sizeof j.out, "%s", v);
-    else if (!strcmp(a, "--threads")) { if (whole(v, 1, 256, &n)) return bad("--threads %s: expected 1..256%s", v, ""); j.threads = (int)n; }
-    else if (!strcmp(a, "--seed")) { if (whole(v, 0, 2147483647L, &n)) return bad("--seed %s: expected a whole number >= 0%s", v, ""); j.seed = n; }
-    else if (!strcmp(a, "--samples")) { if (whole(v, 0, 100000000L, &n)) return bad("--samples %s: expected a whole number of samples%s", v, ""); j.samples = (int)n; }
-    else if (from_file) return bad("run: option %s belongs in the analysis file%s", a, "");
-    else if (!strcmp(a, "--posture") && type == FC_JOB_FORCES) snprintf(j.posture, sizeof j.posture, "%s", v);
-    else if (type == FC_JOB_MAP && (!strcmp(a, "--mcp") || !strcmp(a, "--pip"))) {
-      double lo, hi;
-      if (fc_parse_range(v, &lo, &hi)) return bad("%s %s: expected LO..HI in degrees, LO < HI", a, v);
-      if (a[2] == 'm') { j.mcp_lo = lo; j.mcp_hi = hi; } else { j.pip_lo = lo; j.pip_hi = hi; }
-    }
-    else if (type == FC_JOB_MAP && !strcmp(a, "--step")) { if (parse_double(v, &j.step_deg, 0.5, 60)) return bad("--step %s: expected 0.5..60 degrees%s", v, ""); }
-    else if (type == FC_JOB_MAP && !strcmp(a, "--dip")) {
-      double r;
-      char tail;
-      if (sscanf(v, "ratio:%lf%c", &r, &tail) == 1 && r >= 0 && r <= 2) { j.dip_fixed = 0; j.dip_ratio = r; }
-      else if (sscanf(v, "fixed:%lf%c", &r, &tail) == 1 && isfinite(r)) { j.dip_fixed = 1; j.dip_deg = r; }
-      else return bad("--dip %s: expected ratio:R (DIP = R x PIP, 0..2) or fixed:DEG%s", v, "");
-    }
-    else if (type == FC_JOB_MAP && !strcmp(a, "--set")) { if (strcmp(v, "compliant") && strcmp(v, "static")) return bad("--set %s: expected compliant or static%s", v, ""); j.map_static = !strcmp(v, "static"); }
-    else if (!strcmp(a, "--contact") && type == FC_JOB_MAP) {
-      if (!strcmp(v, "pin")) j.contact = FC_CONTACT_PIN; else if (!strcmp(v, "weld")) j.contact = FC_CONTACT_WELD;
-      else return bad("--contact %s: expected pin or weld%s", v, "");
-    }
-    else if (!strcmp(a, "--without") && type != FC_JOB_COUPLING) { if (fc_job_without(v, j.without, err, sizeof err)) return bad("--without %s: %s", v, err); }
-    else if (!strcmp(a, "--bounds") && type != FC_JOB_COUPLING) { if (fc_job_bounds(v, &j, err, sizeof err)) return bad("%s%s", err, ""); }
-    else if (!strcmp(a, "--contact") && type == FC_JOB_FORCES) {
-      if (!strcmp(v, "pin")) j.contact = FC_CONTACT_PIN; else if (!strcmp(v, "weld")) j.contact = FC_CONTACT_WELD;
-      else return bad("--contact %s: expected pin or weld%s", v, "");
-    }
-    else if (!strcmp(a, "--target") && type == FC_JOB_FORCES) {
-      char *e1, *e2, *e3;
-      j.target[0] = strtod(v, &e1);
-      if (*e1 != ',') return bad("--target %s: expected FX,FY,FZ in N (base frame)%s", v, "");
-      j.target[1] = strtod(e1 + 1, &e2);
-      if (*e2 != ',') return bad("--target %s: expected FX,FY,FZ in N (base frame)%s", v, "");
-      j.target[2] = strtod(e2 + 1, &e3);
-      if (*e3 || !(fabs(j.target[0]) <= 1e4 && fabs(j.target[1]) <= 1e4 && fabs(j.target[2]) <= 1e4)) return bad("--target %s: expected FX,FY,FZ in N (base frame), each within +-10000%s", v, "");
-      j.have_target = 1;
-    }
-    else if (!strcmp(a, "--kenv") && type == FC_JOB_FORCES) { if (parse_double(v, &j.k_env, 1e-6, 1e9)) return bad("--kenv %s: expected a stiffness in N/mm%s", v, ""); }
-    else if (!strcmp(a, "--space") && type == FC_JOB_REACH) { if (strcmp(v, "tension") && strcmp(v, "excursion")) return bad("--space %s: expected tension or excursion%s", v, ""); j.space_excursion = !strcmp(v, "excursion"); }
-    else if (!strcmp(a, "--excursion-max") && type == FC_JOB_REACH) { if (parse_double(v, &j.exc_max, 1e-6, 50)) return bad("--excursion-max %s: expected 0 < mm <= 50%s", v, ""); }
-    else if (!strcmp(a, "--fingers") && type == FC_JOB_COUPLING) { if (whole(v, 1, 1000000, &n)) return bad("--fingers %s: expected 1..1e6%s", v, ""); j.fingers = (int)n; }
-    else if (!strcmp(a, "--arm-pm") && type == FC_JOB_COUPLING) { if (parse_double(v, &j.arm_pm, 0, 10)) return bad("--arm-pm %s: expected 0..10 mm%s", v, ""); }
-    else if (!strcmp(a, "--stiff-pm") && type == FC_JOB_COUPLING) { if (parse_double(v, &j.stiff_pm, 0, 1e4)) return bad("--stiff-pm %s: expected 0..1e4 N mm/rad%s", v, ""); }
-    else if (!strcmp(a, "--fdp-pull") && type == FC_JOB_COUPLING) { if (parse_double(v, &j.pull_fdp, 1e-6, 50)) return bad("--fdp-pull %s: expected 0 < mm <= 50%s", v, ""); }
-    else if (!strcmp(a, "--ed-pull") && type == FC_JOB_COUPLING) { if (parse_double(v, &j.pull_ed, 1e-6, 50)) return bad("--ed-pull %s: expected 0 < mm <= 50%s", v, ""); }
-    else if (!strcmp(a, "--steps") && type == FC_JOB_COUPLING) { if (whole(v, 2, 10000, &n)) return bad("--steps %s: expected 2..10000%s", v, ""); j.steps = (int)n; }
-    else return bad("%s: unknown option %s", cmd, a);
-  }
+  /* the options every analysis takes, then each command's own (an analysis file holds its own:
+     run takes the common ones alone) */
+  const int F = type == FC_JOB_FORCES && !from_file, R = type == FC_JOB_REACH && !from_file, M = type == FC_JOB_MAP && !from_file,
+            C = type == FC_JOB_COUPLING && !from_file;
+  long threads = -1, seed = -1, samples = -1, fingers = -1, steps = -1;
+  const char *model = NULL, *out = NULL, *posture = NULL, *set = NULL, *contact = NULL, *space = NULL;
+  const char *pos[1];
+  int npos;
+  const fc_opt opts[] = {
+      FC_OPT_F("--force", &j.force),
+      FC_OPT_F("--json", &j.json),
+      FC_OPT_F(F ? "--passive" : "", &j.passive),
+      FC_OPT_S("--model", &model),
+      FC_OPT_S("--out", &out),
+      FC_OPT_W("--threads", &threads, 1, 256, "1..256"),
+      FC_OPT_W("--seed", &seed, 0, 2147483647.0, "a whole number >= 0"),
+      FC_OPT_W("--samples", &samples, 0, 1e8, "a whole number of samples, 0..1e8"),
+      FC_OPT_S(F ? "--posture" : "", &posture),
+      FC_OPT_CB(M ? "--mcp" : "", job_mcp_range),
+      FC_OPT_CB(M ? "--pip" : "", job_pip_range),
+      FC_OPT_N(M ? "--step" : "", &j.step_deg, 0.5, 60, "0.5..60 degrees"),
+      FC_OPT_CB(M ? "--dip" : "", job_dip),
+      FC_OPT_C(M ? "--set" : "", &set, "compliant|static"),
+      FC_OPT_C(M || F ? "--contact" : "", &contact, "pin|weld"),
+      FC_OPT_CB(F || R || M ? "--without" : "", job_without),
+      FC_OPT_CB(F || R || M ? "--bounds" : "", job_bounds),
+      FC_OPT_CB(F ? "--target" : "", job_target),
+      FC_OPT_N(F ? "--kenv" : "", &j.k_env, 1e-6, 1e9, "a stiffness in N/mm, 1e-6..1e9"),
+      FC_OPT_C(R ? "--space" : "", &space, "tension|excursion"),
+      FC_OPT_N(R ? "--excursion-max" : "", &j.exc_max, 1e-6, 50, "0 < mm <= 50"),
+      FC_OPT_W(C ? "--fingers" : "", &fingers, 1, 1e6, "1..1e6"),
+      FC_OPT_N(C ? "--arm-pm" : "", &j.arm_pm, 0, 10, "0..10 mm"),
+      FC_OPT_N(C ? "--stiff-pm" : "", &j.stiff_pm, 0, 1e4, "0..1e4 N mm/rad"),
+      FC_OPT_N(C ? "--fdp-pull" : "", &j.pull_fdp, 1e-6, 50, "0 < mm <= 50"),
+      FC_OPT_N(C ? "--ed-pull" : "", &j.pull_ed, 1e-6, 50, "0 < mm <= 50"),
+      FC_OPT_W(C ? "--steps" : "", &steps, 2, 10000, "2..10000"),
+      FC_OPT_END,
+  };
+  int pr = fc_opts_parse(cmd, argc, argv, i, opts, pos, 0, &npos, &j, USAGE, bad);
+  if (pr) return pr == 1 ? 0 : pr;
+  if (model) { snprintf(j.model, sizeof j.model, "%s", model); j.model_given = 1; }
+  if (out) snprintf(j.out, sizeof j.out, "%s", out);
+  if (posture) snprintf(j.posture, sizeof j.posture, "%s", posture);
+  if (threads >= 0) j.threads = (int)threads;
+  if (seed >= 0) j.seed = seed;
+  if (samples >= 0) j.samples = (int)samples;
+  if (fingers >= 0) j.fingers = (int)fingers;
+  if (steps >= 0) j.steps = (int)steps;
+  if (set) j.map_static = !strcmp(set, "static");
+  if (contact) j.contact = !strcmp(contact, "weld") ? FC_CONTACT_WELD : FC_CONTACT_PIN;
+  if (space) j.space_excursion = !strcmp(space, "excursion");
   fc_prov_set(argc, argv, j.model, 0, j.seed);
   int rc = fc_job_run(&j, stdout, err, sizeof err);
   if (rc == 2) return bad("%s%s", err, "");
@@ -665,17 +664,15 @@ static int cmd_validate(int argc, char **argv, int a0) {
   const char *files[64];
   int nf = 0;
   char err[1200];
-  for (int i = a0; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    else if (!strcmp(a, "--quick")) quick = 1;
-    else if (!strcmp(a, "--force")) force = 1;
-    else if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
-    else if (!strcmp(a, "--threads") && i + 1 < argc) { if (whole(argv[++i], 1, 256, &threads)) return bad("--threads %s: expected 1..256%s", argv[i], ""); }
-    else if (!strncmp(a, "--", 2)) return bad("validate: unknown option %s%s", a, "");
-    else if (nf < 64) files[nf++] = a;
-    else return bad("validate: at most 64 experiment files%s%s", "", "");
-  }
+  const fc_opt opts[] = {
+      FC_OPT_F("--quick", &quick),
+      FC_OPT_F("--force", &force),
+      FC_OPT_S("--out", &out),
+      FC_OPT_W("--threads", &threads, 1, 256, "1..256"),
+      FC_OPT_END,
+  };
+  int pr = fc_opts_parse("validate", argc, argv, a0, opts, files, 64, &nf, NULL, USAGE, bad);
+  if (pr) return pr == 1 ? 0 : pr;
   if (!nf) return bad("validate: no experiment files (make validate runs analysis/validate_*.ini)%s%s", "", "");
   fc_job *jobs = calloc((size_t)nf, sizeof *jobs);
   for (int i = 0; i < nf; i++) {
@@ -709,18 +706,11 @@ static int cmd_design(int argc, char **argv, int a0) {
       return cmd_population(argc, argv, a0, 0, df);
     }
   const char *file = NULL, *out = NULL, *model = NULL;
-  int force = 0;
+  int force = 0, npos;
   char err[1200];
-  for (int i = a0; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    else if (!strcmp(a, "--force")) force = 1;
-    else if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
-    else if (!strcmp(a, "--model") && i + 1 < argc) model = argv[++i];
-    else if (!strncmp(a, "--", 2)) return bad("design: unknown option %s%s", a, "");
-    else if (!file) file = a;
-    else return bad("design: one DESIGN.ini expected, got also %s%s", a, "");
-  }
+  const fc_opt opts[] = {FC_OPT_F("--force", &force), FC_OPT_S("--out", &out), FC_OPT_S("--model", &model), FC_OPT_END};
+  int pr = fc_opts_parse("design", argc, argv, a0, opts, &file, 1, &npos, NULL, USAGE, bad);
+  if (pr) return pr == 1 ? 0 : pr;
   if (!file) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
   /* the file names its model, and its postures are read with it: read once for the name */
   fc_model m;
@@ -765,20 +755,19 @@ static int cmd_fit(int argc, char **argv, int a0) {
   int force = 0, quick = 0;
   long threads = 1, nprop = 0;
   char err[1500];
-  for (int i = a0; i < argc; i++) {
-    const char *a = argv[i];
-    if (!strcmp(a, "--help")) { fputs(USAGE, stdout); return 0; }
-    else if (!strcmp(a, "--force")) force = 1;
-    else if (!strcmp(a, "--quick")) quick = 1;
-    else if (!strcmp(a, "--out") && i + 1 < argc) out = argv[++i];
-    else if (!strcmp(a, "--model") && i + 1 < argc) model = argv[++i];
-    else if (!strcmp(a, "--topologies") && i + 1 < argc) topos = argv[++i];
-    else if (!strcmp(a, "--propose") && i + 1 < argc) { if (whole(argv[++i], 1, 64, &nprop)) return bad("--propose %s: expected 1..64 loadings%s", argv[i], ""); }
-    else if (!strcmp(a, "--threads") && i + 1 < argc) { if (whole(argv[++i], 1, 256, &threads)) return bad("--threads %s: expected 1..256%s", argv[i], ""); }
-    else if (!strncmp(a, "--", 2)) return bad("fit: unknown option %s%s", a, "");
-    else if (!file) file = a;
-    else return bad("fit: one FIT.ini expected, got also %s%s", a, "");
-  }
+  int npos;
+  const fc_opt opts[] = {
+      FC_OPT_F("--force", &force),
+      FC_OPT_F("--quick", &quick),
+      FC_OPT_S("--out", &out),
+      FC_OPT_S("--model", &model),
+      FC_OPT_S("--topologies", &topos),
+      FC_OPT_W("--propose", &nprop, 1, 64, "1..64 loadings"),
+      FC_OPT_W("--threads", &threads, 1, 256, "1..256"),
+      FC_OPT_END,
+  };
+  int pr = fc_opts_parse("fit", argc, argv, a0, opts, &file, 1, &npos, NULL, USAGE, bad);
+  if (pr) return pr == 1 ? 0 : pr;
   if (!file) return bad("fit: missing FIT.ini (see fingercap --help)%s%s", "", "");
   fc_prov_set(argc, argv, "", 0, 0);
   int rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, stdout, err, sizeof err);

@@ -1,0 +1,43 @@
+/* fc_opts.h: the command line's options as tables: each command lists its options (name, kind,
+ * where the value goes, its limits and what is expected), and one parser reads argv against the
+ * table, with one set of messages: an unknown option, a missing value, a value out of its range,
+ * each naming what was given and what was expected. */
+#ifndef FC_OPTS_H
+#define FC_OPTS_H
+
+typedef enum {
+  FC_OPT_FLAG = 0, /* int *: set to 1 */
+  FC_OPT_UNFLAG,   /* int *: set to 0 (--no-friction) */
+  FC_OPT_STR,      /* const char **: the value */
+  FC_OPT_WHOLE,    /* long *: a whole number in lo..hi */
+  FC_OPT_NUM,      /* double *: a finite number in lo..hi */
+  FC_OPT_CHOICE,   /* const char **: one of the |-separated words of what */
+  FC_OPT_CALL      /* a callback (the option's own syntax): call(ctx, value, err, errsz), 0 or -1 with err */
+} fc_opt_kind;
+
+typedef struct {
+  const char *name; /* "--out"; "" leaves the entry out (an option a variant of the command lacks) */
+  fc_opt_kind kind;
+  void *dst;
+  double lo, hi;
+  const char *what; /* what the value must be, for the message (CHOICE: "contact|anatomical") */
+  int (*call)(void *ctx, const char *v, char *err, unsigned long errsz);
+} fc_opt;
+
+/* the table's entries */
+#define FC_OPT_F(n, d) {(n), FC_OPT_FLAG, (d), 0, 0, NULL, NULL}
+#define FC_OPT_UF(n, d) {(n), FC_OPT_UNFLAG, (d), 0, 0, NULL, NULL}
+#define FC_OPT_S(n, d) {(n), FC_OPT_STR, (d), 0, 0, NULL, NULL}
+#define FC_OPT_W(n, d, lo, hi, what) {(n), FC_OPT_WHOLE, (d), (lo), (hi), (what), NULL}
+#define FC_OPT_N(n, d, lo, hi, what) {(n), FC_OPT_NUM, (d), (lo), (hi), (what), NULL}
+#define FC_OPT_C(n, d, what) {(n), FC_OPT_CHOICE, (d), 0, 0, (what), NULL}
+#define FC_OPT_CB(n, fn) {(n), FC_OPT_CALL, NULL, 0, 0, NULL, (fn)}
+#define FC_OPT_END {NULL, FC_OPT_FLAG, NULL, 0, 0, NULL, NULL}
+
+/* argv[a0..argc) against opts (ended by a NULL name): options set, the other words into pos (at
+   most maxpos, more refused). --help prints usage. Returns 0, 1 (help shown), or what report
+   returns after reporting the error (the command line's bad(): its message, exit status 2). */
+int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *opts, const char **pos, int maxpos, int *npos,
+                  void *ctx, const char *usage, int (*report)(const char *fmt, const char *a, const char *b));
+
+#endif
