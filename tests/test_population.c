@@ -8,6 +8,14 @@
 
 #include <time.h>
 
+/* a scratch folder of the test (d) holding one file (p) with the text */
+static void scratch_with(char *d, size_t dn, char *p, size_t pn, const char *tag, const char *file, const char *text) {
+  fc_tmpdir(d, dn, "population", tag);
+  mkdir(d, 0777);
+  snprintf(p, pn, "%s/%s", d, file);
+  fc_write_file(p, text);
+}
+
 static double ishigami(const double *x) {
   const double a = 7, b = 0.1;
   return sin(x[0]) + a * sin(x[1]) * sin(x[1]) + b * pow(x[2], 4) * sin(x[0]);
@@ -90,10 +98,7 @@ static const char *POP =
 static void test_population_threads_and_errors(void **unused) {
   (void)unused;
   char d[128], p[300], a1[1200], a2[1200];
-  fc_tmpdir(d, sizeof d, "population", "pop");
-  mkdir(d, 0777);
-  snprintf(p, sizeof p, "%s/p.ini", d);
-  fc_write_file(p, POP);
+  scratch_with(d, sizeof d, p, sizeof p, "pop", "p.ini", POP);
   snprintf(a1, sizeof a1, "population %s --out %s/t1 --threads 1", p, d);
   snprintf(a2, sizeof a2, "population %s --out %s/t2 --threads 2", p, d);
   assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
@@ -233,10 +238,7 @@ static double spearman(const double *x, const double *y, int n) {
 static void test_correlation(void **unused) {
   (void)unused;
   char d[128], p[300], err[1200];
-  fc_tmpdir(d, sizeof d, "population", "corr");
-  mkdir(d, 0777);
-  snprintf(p, sizeof p, "%s/c.ini", d);
-  fc_write_file(p, "[population]\nfingers = 3000\n[param P.mcp]\ndist = uniform 10..14\n[param IP.mcp]\ndist = normal 4 0.4\n[param ED.fmax]\ndist = lognormal 88 0.2\n"
+  scratch_with(d, sizeof d, p, sizeof p, "corr", "c.ini", "[population]\nfingers = 3000\n[param P.mcp]\ndist = uniform 10..14\n[param IP.mcp]\ndist = normal 4 0.4\n[param ED.fmax]\ndist = lognormal 88 0.2\n"
                    "[correlation]\nP.mcp, IP.mcp = 0.6\nIP.mcp, ED.fmax = -0.3\n[output x]\nkind = coupling_slope\n");
   static fc_population pop;
   fc_model m;
@@ -389,10 +391,7 @@ static int same_tables(const char *d1, const char *d2) {
 static void test_resume_after_kill(void **unused) {
   (void)unused;
   char d[128], p[300], a[1600];
-  fc_tmpdir(d, sizeof d, "population", "kill");
-  mkdir(d, 0777);
-  snprintf(p, sizeof p, "%s/k.ini", d);
-  fc_write_file(p, POPK);
+  scratch_with(d, sizeof d, p, sizeof p, "kill", "k.ini", POPK);
   const char *exe = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
   snprintf(a, sizeof a, "population %s --out %s/ref", p, d);
   assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
@@ -446,10 +445,7 @@ static void test_mpi_ranks(void **unused) {
     return;
   }
   char d[128], p[300], a[1600];
-  fc_tmpdir(d, sizeof d, "population", "mpi");
-  mkdir(d, 0777);
-  snprintf(p, sizeof p, "%s/k.ini", d);
-  fc_write_file(p, POPK);
+  scratch_with(d, sizeof d, p, sizeof p, "mpi", "k.ini", POPK);
   snprintf(a, sizeof a, "population %s --out %s/one --threads 1", p, d);
   assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
   const char *exe = fc_test_exe();
@@ -474,10 +470,7 @@ static void test_mpi_ranks(void **unused) {
 static void test_failed_members(void **unused) {
   (void)unused;
   char d[128], p[300], a[1600];
-  fc_tmpdir(d, sizeof d, "population", "fail");
-  mkdir(d, 0777);
-  snprintf(p, sizeof p, "%s/f.ini", d);
-  fc_write_file(p, "[population]\nname = f\nfingers = 12\nseed = 4\n[param segment.middle]\ndist = uniform -30..30\n[output slope]\nkind = coupling_slope\n");
+  scratch_with(d, sizeof d, p, sizeof p, "fail", "f.ini", "[population]\nname = f\nfingers = 12\nseed = 4\n[param segment.middle]\ndist = uniform -30..30\n[output slope]\nkind = coupling_slope\n");
   snprintf(a, sizeof a, "population %s --out %s/o", p, d);
   assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
   snprintf(p, sizeof p, "%s/o/fingers.csv", d);
