@@ -99,4 +99,7 @@ int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, 
    first step that did not */
 int fc_sequence_postures_partial(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]);
 
+/* the tension an element pulls with across joint j (for the friction's normal load) */
+double fc_crossing_tension(const fc_model *m, const fc_netout *o, int j);
+
 #endif
