@@ -77,4 +77,6 @@ mem_pop 2000 > "$D/m1.ini"; mem_pop 20000 > "$D/m2.ini"
 k1=$(rss "$FC" population "$D/m1.ini" --out "$D/mm1"); k2=$(rss "$FC" population "$D/m2.ini" --out "$D/mm2")
 printf 'bench: population_peak_rss_2e3_MB %.1f MB\n' "$(calc "$k1 / 1024")"
 printf 'bench: population_peak_rss_2e4_MB %.1f MB\n' "$(calc "$k2 / 1024")"
-printf 'bench: population_peak_rss_1e6_MB %.0f MB (target < 200; extrapolated linearly from the two runs above)\n' "$(calc "($k1 + ($k2 - $k1) * (1000000 - 2000) / 18000) / 1024")"
+# what grows with the fingers: one double per finger and output (for the percentiles), and as
+# many again while they are sorted; the rest is streamed. 10^6 fingers: the 2e4 run's peak plus that
+printf 'bench: population_peak_rss_1e6_MB %.0f MB (target < 200; the peak of the 2e4 run plus 16 bytes per finger and output for the 980000 more: an estimate, not a run)\n' "$(calc "$k2 / 1024 + 16 * 980000 / 1048576")"
