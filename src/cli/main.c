@@ -315,7 +315,7 @@ static int render_frames(const fc_model *m, const char *seqf, int friction, cons
   double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p.nsteps + 1));
   memset(v[0], 0, sizeof v[0]);
   memcpy(v[0], p.load.q_ref, sizeof p.load.q_ref);
-  int r = fc_sequence_states(m, &p, friction, v + 1, NULL);
+  int r = fc_sequence_states(m, &p, friction, v + 1, NULL, NULL);
   if (r) { free(v); fc_outdir_abort(&od); fprintf(stderr, "fingercap: render --frames: step %d of %s did not converge\n", -r, seqf); return EXIT_NOCONV; }
   /* one colour scale for the whole motion */
   double tmax = 0;

@@ -92,7 +92,7 @@ int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_s
 int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE *out, char *err, size_t errsz);
 /* the same, returning the state vector after each step (v[step], q then nodes) and which joints
    stuck (friction); 0, or -1 - step where a step failed */
-int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*v)[FC_MAXV], int (*stuck)[FC_NJ]);
+int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*v)[FC_MAXV], int (*stuck)[FC_NJ], double *resid);
 /* the same, returning the posture after each step (q[step][joint], rad) */
 int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]);
 /* the same, keeping the steps before a failure: 0 all converged, or the number (1-based) of the

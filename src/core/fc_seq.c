@@ -151,7 +151,7 @@ int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_s
   return s;
 }
 
-int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*vout)[FC_MAXV], int (*stuck)[FC_NJ]) {
+int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*vout)[FC_MAXV], int (*stuck)[FC_NJ], double *resid) {
   double v[FC_MAXV] = {0};
   memcpy(v, p->load.q_ref, sizeof p->load.q_ref);
   fc_drive da, db;
@@ -165,6 +165,8 @@ int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, do
     if (r != FC_CONVERGED) return -1 - s;
     memcpy(vout[s], v, sizeof v);
     if (stuck) for (int j = 0; j < FC_NJ; j++) stuck[s][j] = friction ? sr.stuck[j] : 0;
+    if (resid) resid[s] = inf.residual_joint;
+    fc_progress("sequence", s + 1, p->nsteps);
     da = db;
   }
   return 0;
@@ -173,7 +175,7 @@ int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, do
 int fc_sequence_postures_partial(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]) {
   double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p->nsteps > 0 ? p->nsteps : 1));
   if (!v) return 1;
-  int r = fc_sequence_states(m, p, friction, v, NULL);
+  int r = fc_sequence_states(m, p, friction, v, NULL, NULL);
   int ok = r == 0 ? p->nsteps : -1 - r; /* steps that converged */
   for (int s = 0; s < ok; s++) memcpy(q[s], v[s], sizeof(double) * FC_NJ);
   free(v);
@@ -183,17 +185,24 @@ int fc_sequence_postures_partial(const fc_model *m, const fc_protocol *p, int fr
 int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]) {
   double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p->nsteps > 0 ? p->nsteps : 1));
   if (!v) return -1;
-  int r = fc_sequence_states(m, p, friction, v, NULL);
+  int r = fc_sequence_states(m, p, friction, v, NULL, NULL);
   if (r == 0) for (int s = 0; s < p->nsteps; s++) memcpy(q[s], v[s], sizeof(double) * FC_NJ);
   free(v);
   return r;
 }
 
 int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE *out, char *err, size_t errsz) {
-  double v[FC_MAXV] = {0};
-  memcpy(v, p->load.q_ref, sizeof p->load.q_ref);
-  fc_drive da, db;
-  fc_drive_at(m, p->in[0], 0, &da);
+  /* the steps traced first (fc_sequence_states), then their table */
+  const int n = p->nsteps > 0 ? p->nsteps : 1;
+  double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)n), *resid = malloc(sizeof(double) * (size_t)n);
+  int (*stuck)[FC_NJ] = malloc(sizeof(int[FC_NJ]) * (size_t)n);
+  if (!v || !resid || !stuck) { free(v); free(resid); free(stuck); snprintf(err, errsz, "out of memory"); return -1; }
+  int r = fc_sequence_states(m, p, friction, v, stuck, resid);
+  if (r) {
+    snprintf(err, errsz, "step %d: the quasi-static equilibrium did not converge", -r);
+    free(v); free(resid); free(stuck);
+    return -1;
+  }
   fc_prov_write(out, "# ");
   fprintf(out, "# sequence %s: quasi-static equilibria, friction %s; sequence %s\n", m->name, friction ? "on (stick-slip)" : "off", p->path);
   fprintf(out, "step");
@@ -203,22 +212,17 @@ int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE 
   for (int j = 0; j < FC_NJ; j++) fprintf(out, ",stuck_%s", fc_joint_name[j]);
   fprintf(out, ",residual_Nmm\n");
   for (int s = 0; s < p->nsteps; s++) {
+    fc_drive db;
     fc_drive_at(m, p->in[s], 1, &db);
-    fc_info inf = {0};
-    fc_seq_result sr = {{0}, {0}, 0};
-    int r = friction ? fc_solve_path_friction(m, &p->load, &da, &db, v, &inf, &sr)
-                     : fc_solve_path(m, &p->load, &da, &db, NULL, v, &inf);
-    if (r != FC_CONVERGED) { snprintf(err, errsz, "step %d: %s", s + 1, fc_status_str(r)); return -1; }
     fc_netout o;
-    fc_net_energy(m, &p->load, &db, v, NULL, NULL, &o);
+    fc_net_energy(m, &p->load, &db, v[s], NULL, NULL, &o);
     fprintf(out, "%d", s + 1);
     for (int t = 0; t < m->nt; t++) { char b[32]; fc_input_format(&p->in[s][t], b, sizeof b); fprintf(out, ",%s", b); }
-    for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%.6f", v[j] / DEG);
+    for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%.6f", v[s][j] / DEG);
     for (int k = 0; k < m->ne; k++) fprintf(out, ",%.6f", o.T[k]);
-    for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%d", friction ? sr.stuck[j] : 0);
-    fprintf(out, ",%.3g\n", inf.residual_joint);
-    fc_progress("sequence", s + 1, p->nsteps);
-    da = db;
+    for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%d", stuck[s][j]);
+    fprintf(out, ",%.3g\n", resid[s]);
   }
+  free(v); free(resid); free(stuck);
   return 0;
 }
