@@ -203,7 +203,16 @@ static int fig_morris(const fc_population *p, const fc_morris_result *mr, const 
     snprintf(xl, sizeof xl, "mu* (mean |change| as the input moves across half its distribution)");
     fc_plot_panel(&pl, 0, xm * 1.25, 0, ym * 1.25, 0, xl, "sigma (interactions, non-linearity)", title);
     fc_plot_points(&pl, n, xs, ys, FC_C_BLUE, 1.2);
-    for (int j = 0, i = 0; j < p->np; j++) if (isfinite(mr[k].mu_star[j])) { fc_plot_text(&pl, xs[i] + 0.02 * xm, ys[i] + 0.02 * ym, 0, p->par[j].name); i++; }
+    /* labels beside their points, stacked where points (nearly) coincide */
+    double ly[FC_POP_MAXP];
+    for (int j = 0, i = 0; j < p->np; j++) {
+      if (!isfinite(mr[k].mu_star[j])) continue;
+      ly[i] = ys[i] + 0.02 * ym;
+      for (int q = 0; q < i; q++)
+        if (fabs(xs[q] - xs[i]) < 0.15 * xm && fabs(ly[q] - ly[i]) < 0.05 * ym) { ly[i] = ly[q] + 0.06 * ym; q = -1; }
+      fc_plot_text(&pl, xs[i] + 0.02 * xm, ly[i], 0, p->par[j].name);
+      i++;
+    }
     char name[200], path[1400];
     snprintf(name, sizeof name, "morris_%s.png", p->out[k].name);
     if (fc_plot_end(&pl, fc_path(path, sizeof path, dir, name), err, errsz)) return -1;
