@@ -587,16 +587,29 @@ static int tip_cases(xctx *x, int schemes, lcase *c) {
   return n;
 }
 
-static int x_tipforce(xctx *x, int schemes) {
-  static const double post[2][FC_NJ] = {{0, 45, 45, 10}, {0, -30, 95, 10}};
-  static const char *pname[2] = {"flexed", "hook"};
-  const char *tag = schemes ? "schemes" : "tipforce";
+/* the tip-force experiments' results: per model, posture (flexed, hook), contact (pin, weld) and
+   case, the tared force (base xyz, distal xyz) and the weld's moment (base xyz, about the tip);
+   the first model's pinned states drawn */
+typedef struct {
   lcase cs[MAXCASE];
-  int nc = tip_cases(x, schemes, cs);
-  /* f[model][posture][contact pin/weld][case][base xyz, distal xyz, weld moment xyz (base, about the tip)] */
-  double (*F)[2][2][MAXCASE][9] = calloc((size_t)x->nm, sizeof *F);
-  if (!F) return 3;
+  int nc;
+  double (*F)[2][2][MAXCASE][9];
   fc_state keep[2];
+} tipres;
+
+static const double tip_post[2][FC_NJ] = {{0, 45, 45, 10}, {0, -30, 95, 10}};
+static const char *const tip_pname[2] = {"flexed", "hook"};
+
+/* every case solved (computes only): 0, or 3 with the message */
+static int tip_compute(xctx *x, int schemes, tipres *res) {
+  const double (*post)[FC_NJ] = tip_post;
+  const char *const *pname = tip_pname;
+  const char *tag = schemes ? "schemes" : "tipforce";
+  lcase *cs = res->cs;
+  int nc = res->nc = tip_cases(x, schemes, cs);
+  double (*F)[2][2][MAXCASE][9] = res->F = calloc((size_t)x->nm, sizeof *F);
+  if (!F) return 3;
+  fc_state *keep = res->keep;
   for (int i = 0; i < x->nm; i++)
     for (int pp = 0; pp < 2; pp++)
       for (int ct = 0; ct < 2; ct++)
@@ -614,6 +627,7 @@ static int x_tipforce(xctx *x, int schemes) {
           if (s != FC_CONVERGED) {
             snprintf(x->err, x->errsz, "%s: %s, %s posture, %s, %s: %s", tag, m->name, pname[pp], fc_contact_name[ld.contact], cs[c].label, fc_status_str(s));
             free(F);
+            res->F = NULL;
             return 3;
           }
           memcpy(F[i][pp][ct][c], st.ft_base, sizeof st.ft_base);
@@ -621,10 +635,21 @@ static int x_tipforce(xctx *x, int schemes) {
           for (int a3 = 0; a3 < 3; a3++) F[i][pp][ct][c][6 + a3] = ct ? st.mt_base[a3] : NAN;
           if (i == 0 && ct == 0 && c == (schemes ? 0 : 2)) keep[pp] = st;
         }
+  return 0;
+}
+
+/* the table, the report's section and the figures from the results (writes only) */
+static int tip_write(xctx *x, int schemes, const tipres *res) {
+  const char *const *pname = tip_pname;
+  const char *tag = schemes ? "schemes" : "tipforce";
+  const lcase *cs = res->cs;
+  const int nc = res->nc;
+  double (*F)[2][2][MAXCASE][9] = res->F;
+  const fc_state *keep = res->keep;
   fc_out o;
   char file[96];
   snprintf(file, sizeof file, "%s.csv", tag);
-  if (csv_open(x, &o, file, -1)) { free(F); return 3; }
+  if (csv_open(x, &o, file, -1)) { return 3; }
   fprintf(o.f, "# tared fingertip force the finger exerts on the environment (N); weld: also its moment about the tip (N mm, base frame; out-of-plane parts depend on k_env:k_rot); joint springs resting at the contact posture; k_env and k_rot of each set\n");
   fprintf(o.f, "model,posture,contact,load,fx_base_N,fy_base_N,fz_base_N,fx_distal_N,fy_distal_N,fz_distal_N,mx_base_Nmm,my_base_Nmm,mz_base_Nmm\n");
   for (int i = 0; i < x->nm; i++)
@@ -635,7 +660,7 @@ static int x_tipforce(xctx *x, int schemes) {
           fprintf(o.f, "%s,%s,%s,\"%s\",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6g,%.6g,%.6g\n", x->m[i].name, pname[pp], ct ? "weld" : "pin", cs[c].label, v[0], v[1],
                   v[2], v[3], v[4], v[5], v[6], v[7], v[8]);
         }
-  if (csv_close(x, &o)) { free(F); return 3; }
+  if (csv_close(x, &o)) { return 3; }
   FILE *f = x->md;
   if (!schemes) {
     fprintf(f, "## Fingertip force, single-tendon hanging loads\n\n");
@@ -661,7 +686,7 @@ static int x_tipforce(xctx *x, int schemes) {
       }
       /* force-vector figure: x-y and x-z of the base frame; pin as arrows, weld as dots */
       fc_plot p;
-      if (fc_plot_begin(&p, 1200, 560, 2, 1)) { free(F); return 3; }
+      if (fc_plot_begin(&p, 1200, 560, 2, 1)) { return 3; }
       for (int pl = 0; pl < 2; pl++) {
         int b = pl ? 2 : 1;
         double xs[2 * MAXCASE + 1], ys[2 * MAXCASE + 1];
@@ -695,13 +720,13 @@ static int x_tipforce(xctx *x, int schemes) {
         }
       }
       snprintf(file, sizeof file, "%s_%s_%s.png", tag, x->m[i].name, pname[pp]);
-      if (plot_end(x, &p, file, i)) { free(F); return 3; }
+      if (plot_end(x, &p, file, i)) { return 3; }
       fprintf(f, "\n![%s %s %s](%s)\n\n", tag, x->m[i].name, pname[pp], file);
     }
   for (int pp = 0; pp < 2; pp++) {
     snprintf(file, sizeof file, "%s_posture_%s.png", tag, pname[pp]);
     char title[96];
-    snprintf(title, sizeof title, "%s, %s pinned", pname[pp], schemes ? cs[0].label : cs[2].label);
+    snprintf(title, sizeof title, "%s, %.60s pinned", pname[pp], schemes ? cs[0].label : cs[2].label);
     render_state(x, &x->m[0], &keep[pp], keep[pp].f_base, title, file);
     fprintf(f, "![%s posture, %s, pinned](%s)\n\n", pname[pp], x->m[0].name, file);
   }
@@ -722,9 +747,17 @@ static int x_tipforce(xctx *x, int schemes) {
             schemes ? "extensor schemes" : "single tendons", x->m[1].name, rmin, rmax, x->m[0].name, amax);
   }
   fprintf(f, "Every case: `%s.csv`.\n\n", tag);
-  free(F);
   return 0;
 }
+
+static int x_tipforce(xctx *x, int schemes) {
+  tipres res;
+  int rc = tip_compute(x, schemes, &res);
+  if (!rc) rc = tip_write(x, schemes, &res);
+  free(res.F);
+  return rc;
+}
+
 
 /* ------------------------------------------------------------------ 7. FDS tension vs fingertip force in a pinch */
 
