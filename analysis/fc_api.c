@@ -1,12 +1,16 @@
 /* fc_api.c: fingercap.h over the explorer's API (fc_explore.h), without the HTTP server. */
 #include "fingercap.h"
 
+#include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fc_explore.h"
 #include "fc_model.h"
+
+/* the typed state holds every tendon and element a model can have, by their names' length */
+_Static_assert(FC_NT <= FINGERCAP_MAX_TENDONS && FC_MAXE <= FINGERCAP_MAX_ELEMENTS && FC_NAMELEN <= 16, "fingercap_state too small for the model's limits");
 
 struct fingercap_ctx {
   fc_explore x;
@@ -67,4 +71,40 @@ int fingercap_call(fingercap_ctx *c, const char *call, int nargs, const char *co
   if (r.status == 404) return FINGERCAP_ENOTFOUND;
   if (r.status == 422) return FINGERCAP_ENOCONV;
   return FINGERCAP_EBADINPUT;
+}
+
+int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const char *const *values, fingercap_state *out, char *err,
+                    unsigned long errsz) {
+  if (!c || !out || nargs < 0 || (nargs > 0 && (!keys || !values))) return FINGERCAP_EINVAL;
+  for (int i = 0; i < nargs; i++) if (!keys[i] || !values[i]) return FINGERCAP_EINVAL;
+  memset(out, 0, sizeof *out);
+  char msg[1400];
+  const fc_model *m = NULL;
+  fc_load ld;
+  fc_state st;
+  int status;
+  char *cmd = NULL;
+  if (fc_explore_solve(&c->x, nargs, keys, values, &m, &ld, &st, &status, &cmd, msg, sizeof msg)) {
+    if (err && errsz) snprintf(err, errsz, "%s", msg);
+    return FINGERCAP_EBADINPUT;
+  }
+  free(cmd);
+  const fc_netout *o = &st.net;
+  out->converged = status == FC_CONVERGED;
+  snprintf(out->status, sizeof out->status, "%s", fc_status_str(status));
+  out->iterations = st.info.iterations;
+  out->residual = st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node;
+  for (int j = 0; j < 4; j++) out->q_deg[j] = st.v[j] * 180 / M_PI;
+  for (int a = 0; a < 3; a++) out->tip_mm[a] = o->kin.tip[a];
+  out->contact = ld.contact != FC_CONTACT_NONE;
+  for (int a = 0; a < 3; a++) out->tip_force_N[a] = out->contact ? st.ft_base[a] : 0;
+  out->ntendons = m->nt < FINGERCAP_MAX_TENDONS ? m->nt : FINGERCAP_MAX_TENDONS;
+  for (int t = 0; t < out->ntendons; t++) { snprintf(out->tendon[t], sizeof out->tendon[t], "%s", m->tname[t]); out->excursion_mm[t] = o->xin[t]; }
+  out->nelements = m->ne < FINGERCAP_MAX_ELEMENTS ? m->ne : FINGERCAP_MAX_ELEMENTS;
+  for (int e = 0; e < out->nelements; e++) {
+    snprintf(out->element[e], sizeof out->element[e], "%s", m->el[e].name);
+    out->tension_N[e] = o->T[e];
+    out->slack_mm[e] = o->delta[e] < 0 ? -o->delta[e] : 0;
+  }
+  return out->converged ? FINGERCAP_OK : FINGERCAP_ENOCONV;
 }

@@ -298,21 +298,24 @@ static void api_postures(fc_explore *x, fc_http_reply *out) {
 
 /* ---------------------------------------------------------------- /api/solve */
 
-static void api_solve(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
+int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *const *v, const fc_model **mout, fc_load *ld, fc_state *st, int *status,
+                     char **cmdout, char *err, size_t errsz) {
   static const char *const known[] = {"model", "from", "lock", "contact", "friction", "kenv", NULL};
-  const fc_model *m = api_model(x, n, k, v, known, 1, out);
-  if (!m) return;
-  char err[1400];
+  *cmdout = NULL;
+  const fc_model *m = get_model(x, arg(n, k, v, "model"), err, errsz);
+  if (!m) return 400;
+  if (check_args(n, k, known, m, err, errsz)) return 400;
+  *mout = m;
   int lock, friction;
-  if (onoff(arg(n, k, v, "lock"), &lock)) { fc_http_error(out, 400, "lock: expected 0 or 1"); return; }
-  if (onoff(arg(n, k, v, "friction"), &friction)) { fc_http_error(out, 400, "friction: expected 0 or 1"); return; }
+  if (onoff(arg(n, k, v, "lock"), &lock)) { snprintf(err, errsz, "lock: expected 0 or 1"); return 400; }
+  if (onoff(arg(n, k, v, "friction"), &friction)) { snprintf(err, errsz, "friction: expected 0 or 1"); return 400; }
   const char *from = arg(n, k, v, "from"), *contact = arg(n, k, v, "contact"), *kenv_s = arg(n, k, v, "kenv");
   if (contact && (!*contact || !strcmp(contact, "none"))) contact = NULL;
-  if (lock && contact) { fc_http_error(out, 400, "lock holds the posture; it does not combine with contact"); return; }
+  if (lock && contact) { snprintf(err, errsz, "lock holds the posture; it does not combine with contact"); return 400; }
   if (from && !*from) from = NULL;
-  if (from && strchr(from, '/')) { fc_http_error(out, 400, "from: a named posture or four angles ab,mcp,pip,dip (no file paths)"); return; }
+  if (from && strchr(from, '/')) { snprintf(err, errsz, "from: a named posture or four angles ab,mcp,pip,dip (no file paths)"); return 400; }
   double kenv = -1;
-  if (kenv_s && (fc_parse_number(kenv_s, &kenv) || !(kenv >= 1e-6 && kenv <= 1e9))) { fc_http_error(out, 400, "kenv: expected a stiffness in N/mm, 1e-6..1e9"); return; }
+  if (kenv_s && (fc_parse_number(kenv_s, &kenv) || !(kenv >= 1e-6 && kenv <= 1e9))) { snprintf(err, errsz, "kenv: expected a stiffness in N/mm, 1e-6..1e9"); return 400; }
   char specs[FC_NT][64];
   const char *sp[FC_NT];
   int ns = 0;
@@ -324,8 +327,7 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
     ns++;
   }
   fc_solve_req rq = {lock ? NULL : from, lock ? (from ? from : "flexed") : NULL, contact, "contact", kenv, -1, sp, ns};
-  fc_load ld;
-  if (fc_solve_req_load(m, &rq, &ld, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  if (fc_solve_req_load(m, &rq, ld, err, errsz)) return 400;
   /* the equivalent command line */
   char *cmd = NULL;
   size_t cl = 0;
@@ -338,14 +340,24 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
   for (int i = 0; i < ns; i++) { fputc(' ', cf); shell_word(cf, sp[i]); }
   fprintf(cf, " --json");
   fclose(cf);
-  fc_state st;
-  int s;
+  *cmdout = cmd;
   if (friction || m->friction) {
     fc_seq_result sr;
-    s = fc_seq_solve_friction(m, &ld, lock, &st, &sr);
+    *status = fc_seq_solve_friction(m, ld, lock, st, &sr);
   } else {
-    s = fc_solve(m, &ld, lock, &st);
+    *status = fc_solve(m, ld, lock, st);
   }
+  return 0;
+}
+
+static void api_solve(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
+  char err[1400];
+  const fc_model *m = NULL;
+  fc_load ld;
+  fc_state st;
+  int s;
+  char *cmd;
+  if (fc_explore_solve(x, n, k, v, &m, &ld, &st, &s, &cmd, err, sizeof err)) { fc_http_error(out, 400, err); return; }
   mem b;
   FILE *f = mem_open(&b);
   fc_json js, *j = &js;

@@ -62,6 +62,34 @@ int fingercap_call(fingercap_ctx *c, const char *call, int nargs, const char *co
                    char **json_out);
 void fingercap_free(void *p);
 
+/* the steady state as numbers: the typed form of the "solve" call, for C and C++ programs that
+   would rather not parse JSON (the same arguments; the same values as the JSON's fields of the
+   same names) */
+#define FINGERCAP_MAX_TENDONS 8
+#define FINGERCAP_MAX_ELEMENTS 40
+typedef struct {
+  int converged;                 /* 1; 0: the fields hold the last iterate (and the status says why) */
+  char status[32];               /* "converged", "line search failed", ... */
+  int iterations;
+  double residual;               /* the largest equation residual (N mm at a joint, or N at a node) */
+  double q_deg[4];               /* ab, mcp, pip, dip */
+  double tip_mm[3];              /* the fingertip, base frame */
+  int contact;                   /* 1: tip_force_N is the tared force on the environment (base frame) */
+  double tip_force_N[3];
+  int ntendons;
+  char tendon[FINGERCAP_MAX_TENDONS][16];
+  double excursion_mm[FINGERCAP_MAX_TENDONS];
+  int nelements;
+  char element[FINGERCAP_MAX_ELEMENTS][16];
+  double tension_N[FINGERCAP_MAX_ELEMENTS];
+  double slack_mm[FINGERCAP_MAX_ELEMENTS];
+} fingercap_state;
+
+/* one solve into *out: FINGERCAP_OK, FINGERCAP_ENOCONV (out holds the last iterate), or
+   FINGERCAP_EBADINPUT with the reason in err (errsz bytes) */
+int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const char *const *values, fingercap_state *out, char *err,
+                    unsigned long errsz);
+
 #ifdef __cplusplus
 }
 #endif

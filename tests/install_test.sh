@@ -29,6 +29,10 @@ out=$(LD_LIBRARY_PATH="$root/lib" ./solve) || fail "the example failed: $out"
 ref=$("$top/fingercap" solve --from flexed FDP=weight:10 --json | sed -n 's/.*"mcp": \([-0-9.e]*\).*/\1/p' | head -1)
 mcp=$(echo "$out" | sed -n 's/.*mcp \([-0-9.]*\) pip.*/\1/p')
 awk -v a="$mcp" -v b="$ref" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < 1e-3) }' || fail "the example's MCP $mcp is not the command line's $ref"
+# the typed call gives the same MCP angle
+tmcp=$(echo "$out" | sed -n 's/^typed: mcp \([-0-9.]*\) deg.*/\1/p')
+[ -n "$tmcp" ] || fail "the example's typed solve printed nothing"
+awk -v a="$tmcp" -v b="$ref" 'BEGIN { d = a - b; if (d < 0) d = -d; exit !(d < 1e-3) }' || fail "the typed solve's MCP $tmcp is not the command line's $ref"
 # the installed program finds its postures and models under its prefix
 "$root/bin/fingercap" solve --from key_pinch --model act-fit FDP=weight:5 > "$stage/s.txt" || fail "the installed fingercap cannot find its postures or models"
 grep -q "status: converged" "$stage/s.txt" || fail "the installed fingercap's solve"

@@ -2,6 +2,8 @@
  * the place, and leaves no output file behind; results carry their provenance. */
 #include "fc_test.h"
 
+#include "fingercap.h"
+
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -102,9 +104,62 @@ static void test_outputs_carry_provenance(void **unused) {
   assert_int_equal(system(cmd), 0);
 }
 
+/* the public API's typed solve gives the JSON call's numbers (angles, tensions, slack, excursions,
+   the tip force with contact) and the same refusals */
+static void test_api_typed_solve(void **unused) {
+  (void)unused;
+  char err[1500];
+  fingercap_ctx *c = fingercap_open("human", NULL, err, sizeof err);
+  assert_non_null(c);
+  const char *k[] = {"from", "FDP", "ED", "contact"}, *v[] = {"flexed", "weight:10", "weight:5", "pin"};
+  for (int withc = 0; withc < 2; withc++) {
+    int n = withc ? 4 : 3;
+    char *json = NULL;
+    assert_int_equal(fingercap_call(c, "solve", n, k, v, &json), FINGERCAP_OK);
+    fingercap_state st;
+    assert_int_equal(fingercap_solve(c, n, k, v, &st, err, sizeof err), FINGERCAP_OK);
+    assert_true(st.converged);
+    assert_string_equal(st.status, "converged");
+    static const char *jn[4] = {"ab", "mcp", "pip", "dip"};
+    const char *q = strstr(json, "\"q_deg\"");
+    assert_non_null(q);
+    for (int j = 0; j < 4; j++) {
+      char key[16];
+      snprintf(key, sizeof key, "\"%s\": ", jn[j]);
+      const char *p = strstr(q, key);
+      assert_non_null(p);
+      assert_float_equal(st.q_deg[j], atof(p + strlen(key)), 1e-8);
+    }
+    const char *t = strstr(json, "\"tension_N\"");
+    assert_non_null(t);
+    assert_true(st.nelements > 6 && st.ntendons == 6);
+    for (int e = 0; e < st.nelements; e++) {
+      char key[40];
+      snprintf(key, sizeof key, "\"%s\": ", st.element[e]);
+      const char *p = strstr(t, key);
+      assert_non_null(p);
+      assert_float_equal(st.tension_N[e], atof(p + strlen(key)), 1e-7 * (1 + fabs(st.tension_N[e])));
+      assert_true(st.slack_mm[e] >= 0);
+    }
+    assert_int_equal(st.contact, withc);
+    if (withc) assert_true(sqrt(st.tip_force_N[0] * st.tip_force_N[0] + st.tip_force_N[1] * st.tip_force_N[1] + st.tip_force_N[2] * st.tip_force_N[2]) > 0.1);
+    fingercap_free(json);
+  }
+  /* refusals: an unknown tendon, a file path as a posture */
+  const char *bk[] = {"XYZ"}, *bv[] = {"weight:1"};
+  fingercap_state st;
+  assert_int_equal(fingercap_solve(c, 1, bk, bv, &st, err, sizeof err), FINGERCAP_EBADINPUT);
+  assert_non_null(strstr(err, "XYZ"));
+  const char *pk[] = {"from"}, *pv[] = {"/etc/passwd"};
+  assert_int_equal(fingercap_solve(c, 1, pk, pv, &st, err, sizeof err), FINGERCAP_EBADINPUT);
+  assert_int_equal(fingercap_solve(c, 1, NULL, pv, &st, err, sizeof err), FINGERCAP_EINVAL);
+  fingercap_close(c);
+}
+
 int test_cli_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_bad_input_exit_2),
+      cmocka_unit_test(test_api_typed_solve),
       cmocka_unit_test(test_no_partial_output),
       cmocka_unit_test(test_outputs_carry_provenance),
   };

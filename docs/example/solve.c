@@ -4,7 +4,8 @@
  *
  * It solves the free finger with FDP as a 10 N weight from the flexed posture (what
  * `fingercap solve --from flexed FDP=weight:10 --json` prints), then the force sets at that
- * posture, and prints a few fields of each JSON answer. */
+ * posture, and prints a few fields of each JSON answer; then the same solve through the typed
+ * call (fingercap_solve: numbers in a struct, no JSON to read). */
 #include <stdio.h>
 #include <string.h>
 
@@ -35,6 +36,10 @@ int main(void) {
   if (rc != FINGERCAP_OK) { fprintf(stderr, "forces: %s\n", fingercap_strerror(rc)); fingercap_free(json); fingercap_close(c); return 1; }
   printf("compliant force set at flexed: %.6g N^3\n", field(json, "volume_N3"));
   fingercap_free(json);
+  fingercap_state st;
+  rc = fingercap_solve(c, 2, keys, vals, &st, err, sizeof err);
+  if (rc != FINGERCAP_OK) { fprintf(stderr, "fingercap_solve: %s: %s\n", fingercap_strerror(rc), err); fingercap_close(c); return 1; }
+  printf("typed: mcp %.4f deg, %s after %d iterations; FDP's excursion %.4f mm\n", st.q_deg[1], st.status, st.iterations, st.excursion_mm[0]);
   fingercap_close(c);
   return 0;
 }
