@@ -125,6 +125,12 @@ typedef struct {
 
 static FILE *mem_open(mem *b) { b->buf = NULL; b->len = 0; b->f = open_memstream(&b->buf, &b->len); return b->f; }
 
+/* a JSON reply begun: the memory stream, the writer on it, the top-level object open */
+static void reply_open(mem *b, fc_json *j, int lines) {
+  fc_json_begin(j, mem_open(b), lines);
+  fc_json_obj(j, NULL);
+}
+
 static void mem_reply(mem *b, fc_http_reply *out, int status) {
   fclose(b->f);
   out->status = status;
@@ -202,10 +208,8 @@ static FILE *cmd_open(char **buf, size_t *len, const char *sub, const char *mode
 
 static void api_models(fc_explore *x, fc_http_reply *out) {
   mem b;
-  FILE *f = mem_open(&b);
   fc_json js, *j = &js;
-  fc_json_begin(j, f, 0);
-  fc_json_obj(j, NULL);
+  reply_open(&b, j, 0);
   fc_json_str(j, "default", x->default_model);
   fc_json_str(j, "models_dir", x->models_dir);
   fc_json_arr(j, "models");
@@ -262,10 +266,8 @@ static void api_postures(fc_explore *x, fc_http_reply *out) {
   char err[1200];
   const fc_model *m = get_model(x, x->default_model, err, sizeof err);
   mem b;
-  FILE *f = mem_open(&b);
   fc_json js, *j = &js;
-  fc_json_begin(j, f, 0);
-  fc_json_obj(j, NULL);
+  reply_open(&b, j, 0);
   fc_json_arr(j, "postures");
   DIR *d = opendir(fc_posture_dir());
   struct dirent *e;
@@ -359,10 +361,8 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
   char *cmd;
   if (fc_explore_solve(x, n, k, v, &m, &ld, &st, &s, &cmd, err, sizeof err)) { fc_http_error(out, 400, err); return; }
   mem b;
-  FILE *f = mem_open(&b);
   fc_json js, *j = &js;
-  fc_json_begin(j, f, 1);
-  fc_json_obj(j, NULL);
+  reply_open(&b, j, 1);
   if (s != FC_CONVERGED) {
     fc_json_bool(j, "converged", 0);
     fc_json_str(j, "status", fc_status_str(s));
@@ -434,10 +434,8 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   fc_forces r;
   if (fc_forces_run(m, &o, &r, err, sizeof err)) { fc_forces_free(&r); fc_lp_thread_release(); fc_http_error(out, 422, err); return; }
   mem b;
-  FILE *f = mem_open(&b);
   fc_json js, *j = &js;
-  fc_json_begin(j, f, 1);
-  fc_json_obj(j, NULL);
+  reply_open(&b, j, 1);
   fc_forces_json_fields(j, m, &r);
   char cmd[1200];
   char *c = NULL;
@@ -477,10 +475,8 @@ static void api_reach(fc_explore *x, int n, const char *const *k, const char *co
   double area = 0;
   int nh = np >= 3 ? fc_hull2(xy, np, poly, &area) : 0;
   mem b;
-  FILE *f = mem_open(&b);
   fc_json js, *j = &js;
-  fc_json_begin(j, f, 1);
-  fc_json_obj(j, NULL);
+  reply_open(&b, j, 1);
   fc_json_str(j, "model", m->name);
   fc_json_int(j, "samples", r.n);
   fc_json_int(j, "converged", np);
@@ -532,12 +528,10 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
     return;
   }
   mem b;
-  FILE *f = mem_open(&b);
   int ok = 0;
   for (int i = 0; i < c.nf; i++) ok += c.ok[i] == 1;
   fc_json js, *j = &js;
-  fc_json_begin(j, f, 1);
-  fc_json_obj(j, NULL);
+  reply_open(&b, j, 1);
   fc_json_str(j, "model", m->name);
   fc_json_int(j, "fingers", c.nf);
   fc_json_int(j, "converged", ok);

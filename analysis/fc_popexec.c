@@ -95,8 +95,6 @@ static void eval_chunk(const prun *R, long i0, int n, double *y, int threads, po
 
 /* ---------------------------------------------------------------- writing rows, checkpoints */
 
-static void csv_num(FILE *f, double v) { if (isfinite(v)) fprintf(f, ",%.10g", v); else fprintf(f, ","); }
-
 /* a value as the tables print it (%.10g read back): what every summary is computed from, so that
    a merge of shards or a resumed run, which read the tables back, gives the same summaries */
 static double as_printed(double v) {
@@ -167,8 +165,8 @@ static void deliver(prun *R, long i0, int n, const double *y) {
       fc_population_draw(p, R->f0 + r, x);
       FILE *f = R->part[PART_FINGERS];
       fprintf(f, "%ld", R->f0 + r);
-      for (int k = 0; k < p->np; k++) csv_num(f, x[k]);
-      for (int k = 0; k < no; k++) { csv_num(f, yr[k]); R->all[(size_t)k * R->nf + r] = as_printed(yr[k]); }
+      for (int k = 0; k < p->np; k++) fc_pop_csv_num(f, x[k]);
+      for (int k = 0; k < no; k++) { fc_pop_csv_num(f, yr[k]); R->all[(size_t)k * R->nf + r] = as_printed(yr[k]); }
       fprintf(f, "\n");
     } else {
       int sob = r < R->nf + R->nr;
@@ -176,7 +174,7 @@ static void deliver(prun *R, long i0, int n, const double *y) {
       double *dst = sob ? R->ys + (size_t)(r - R->nf) * no : R->ym + (size_t)(r - R->nf - R->nr) * no;
       FILE *f = R->part[sob ? PART_SOBOL : PART_MORRIS];
       fprintf(f, "%ld", j);
-      for (int k = 0; k < no; k++) { csv_num(f, yr[k]); dst[k] = as_printed(yr[k]); }
+      for (int k = 0; k < no; k++) { fc_pop_csv_num(f, yr[k]); dst[k] = as_printed(yr[k]); }
       fprintf(f, "\n");
     }
   }

@@ -16,11 +16,7 @@ static int design_outputs(fc_population *p, const fc_model *m, const char *desig
   if (!d) { snprintf(err, errsz, "out of memory"); return -1; }
   char msg[1200];
   if (fc_design_load(design, m, d, msg, sizeof msg)) { free(d); snprintf(err, errsz, "%s", msg); return -1; }
-  for (int k = 0; k < p->nout; k++) { /* the file's own designs (outputs may share one) */
-    int shared = 0;
-    for (int i = 0; i < k; i++) shared |= p->out[i].des == p->out[k].des;
-    if (!shared) free(p->out[k].des);
-  }
+  fc_population_free_designs(p); /* the file's own */
   static const char *const jn[3] = {"mcp", "pip", "dip"};
   p->nout = 4;
   for (int k = 0; k < 4; k++) {
@@ -29,10 +25,8 @@ static int design_outputs(fc_population *p, const fc_model *m, const char *desig
     snprintf(o->design, sizeof o->design, "%s", design);
     if (k < 3) { snprintf(o->name, sizeof o->name, "assist_%s", jn[k]); o->kind = FC_OUT_ASSIST; o->joint = k; }
     else { snprintf(o->name, sizeof o->name, "alone"); o->kind = FC_OUT_ALONE; o->has_req = 1; o->req = 1; }
-    /* one copy of the design, owned by the first output */
-    o->des = k ? NULL : d;
+    o->des = d; /* one design for the four (freed once: fc_population_free_designs) */
   }
-  for (int k = 1; k < 4; k++) p->out[k].des = d;
   return 0;
 }
 

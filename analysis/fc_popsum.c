@@ -13,8 +13,6 @@
 #include "fc_io.h"
 #include "fc_plot.h"
 
-static void csv_num(FILE *f, double v) { if (isfinite(v)) fprintf(f, ",%.10g", v); else fprintf(f, ","); }
-
 static int cmp_nan_last(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   int fx = isfinite(x), fy = isfinite(y);
@@ -126,7 +124,8 @@ static int fig_distributions(const fc_population *p, const double *all, const os
   return fc_plot_end(&pl, fc_path(path, sizeof path, dir, "distributions.png"), err, errsz);
 }
 
-/* the DIP angle's percentile bands over the PIP angles of the coupling_dip outputs */
+/* the DIP angle's percentile bands over the PIP angles of the coupling_dip outputs: 1 drawn, 0
+   not (fewer than two such outputs with values), -1 error */
 static int fig_coupling_band(const fc_population *p, const ostat *st, const char *dir, char *err, size_t errsz) {
   int idx[FC_POP_MAXOUT], n = 0;
   for (int k = 0; k < p->nout; k++) if (p->out[k].kind == FC_OUT_COUPLING_DIP && st[k].conv > 0) idx[n++] = k;
@@ -151,7 +150,7 @@ static int fig_coupling_band(const fc_population *p, const ostat *st, const char
   fc_plot_text(&pl, px[0] - 4, ymax + 2, 0, "median; bands (darker inward): 1-99, 5-95, 25-75 %");
   fc_plot_text(&pl, px[0] - 4, ymax - 1, 0, "(of the fingers whose flexion reaches each PIP)");
   char path[1200];
-  return fc_plot_end(&pl, fc_path(path, sizeof path, dir, "coupling_band.png"), err, errsz);
+  return fc_plot_end(&pl, fc_path(path, sizeof path, dir, "coupling_band.png"), err, errsz) ? -1 : 1;
 }
 
 /* per output: a row per parameter, S1 and ST with their intervals */
@@ -254,9 +253,9 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const char *di
   fprintf(fo.f, "output,fingers,converged,failed,mean,sd,min,p1,p5,p25,p50,p75,p95,p99,max,required,share_meeting\n");
   for (int k = 0; k < no; k++) {
     fprintf(fo.f, "%s,%ld,%ld,%ld", p->out[k].name, p->fingers, st[k].conv, p->fingers - st[k].conv);
-    csv_num(fo.f, st[k].mean); csv_num(fo.f, st[k].sd);
-    for (int q = 0; q < 9; q++) csv_num(fo.f, st[k].q[q]);
-    if (p->out[k].has_req) { csv_num(fo.f, p->out[k].req); csv_num(fo.f, (double)st[k].meet / (double)p->fingers); }
+    fc_pop_csv_num(fo.f, st[k].mean); fc_pop_csv_num(fo.f, st[k].sd);
+    for (int q = 0; q < 9; q++) fc_pop_csv_num(fo.f, st[k].q[q]);
+    if (p->out[k].has_req) { fc_pop_csv_num(fo.f, p->out[k].req); fc_pop_csv_num(fo.f, (double)st[k].meet / (double)p->fingers); }
     else fprintf(fo.f, ",,");
     fprintf(fo.f, "\n");
   }
@@ -280,7 +279,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const char *di
         fprintf(fo.f, "%s,%s", p->out[k].name, p->par[j].name);
         if (sobol_ok[k]) {
           double v[6] = {sr[k].s1[j], sr[k].s1_lo[j], sr[k].s1_hi[j], sr[k].st[j], sr[k].st_lo[j], sr[k].st_hi[j]};
-          for (int q = 0; q < 6; q++) csv_num(fo.f, v[q]);
+          for (int q = 0; q < 6; q++) fc_pop_csv_num(fo.f, v[q]);
         } else fprintf(fo.f, ",,,,,,");
         fprintf(fo.f, ",%d\n", sr[k].n_used);
       }
@@ -312,7 +311,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const char *di
       morris_ok[k] = fc_morris_effects(p->morris_r, np, f, order, step, &mr[k]) == 0;
       for (int j = 0; j < np; j++) {
         fprintf(fo.f, "%s,%s", p->out[k].name, p->par[j].name);
-        csv_num(fo.f, mr[k].mu_star[j]); csv_num(fo.f, mr[k].mu[j]); csv_num(fo.f, mr[k].sigma[j]);
+        fc_pop_csv_num(fo.f, mr[k].mu_star[j]); fc_pop_csv_num(fo.f, mr[k].mu[j]); fc_pop_csv_num(fo.f, mr[k].sigma[j]);
         fprintf(fo.f, ",%d\n", mr[k].used[j]);
       }
     }
@@ -320,9 +319,8 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const char *di
     if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
   }
   // figures
-  if (fig_distributions(p, all, st, dir, err, errsz) || fig_coupling_band(p, st, dir, err, errsz) || fig_sobol(p, sr, sobol_ok, dir, err, errsz) ||
-      fig_morris(p, mr, morris_ok, dir, err, errsz))
-    return -1;
+  int band = fig_distributions(p, all, st, dir, err, errsz) ? -1 : fig_coupling_band(p, st, dir, err, errsz);
+  if (band < 0 || fig_sobol(p, sr, sobol_ok, dir, err, errsz) || fig_morris(p, mr, morris_ok, dir, err, errsz)) return -1;
   // the report
   if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
   FILE *r = fo.f;
@@ -367,11 +365,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const char *di
     }
   }
   fprintf(r, "\nTables: `fingers.csv` (every finger), `percentiles.csv` (with p1, p25, p75, min and max). Figure: `distributions.png`");
-  {
-    int nd = 0;
-    for (int k = 0; k < no; k++) nd += p->out[k].kind == FC_OUT_COUPLING_DIP && st[k].conv > 0;
-    if (nd >= 2) fprintf(r, ", `coupling_band.png` (the DIP angle's percentile bands over PIP)");
-  }
+  if (band) fprintf(r, ", `coupling_band.png` (the DIP angle's percentile bands over PIP)");
   fprintf(r, ".\n");
   int ndes = 0;
   for (int k = 0; k < no; k++) ndes += p->out[k].kind == FC_OUT_ASSIST;

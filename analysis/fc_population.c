@@ -357,13 +357,22 @@ out:
   return rc;
 }
 
-void fc_population_free(fc_population *p) {
+void fc_pop_csv_num(FILE *f, double v) {
+  if (isfinite(v)) fprintf(f, ",%.10g", v);
+  else fputc(',', f);
+}
+
+void fc_population_free_designs(fc_population *p) {
   for (int k = 0; k < p->nout; k++) {
     int shared = 0; /* outputs may share one design */
     for (int i = 0; i < k; i++) shared |= p->out[i].des == p->out[k].des;
     if (!shared) free(p->out[k].des);
   }
   for (int k = 0; k < p->nout; k++) p->out[k].des = NULL;
+}
+
+void fc_population_free(fc_population *p) {
+  fc_population_free_designs(p);
   free(p->spec);
   p->spec = NULL;
 }

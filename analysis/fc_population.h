@@ -25,6 +25,7 @@
 #define FC_POPULATION_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "fc_comm.h"
 #include "fc_fit.h"
@@ -90,6 +91,12 @@ void fc_population_free(fc_population *p);
 /* finger j's parameters (np values): the specimens' row j, or the distributions at the hash of
    (seed, j), rank-correlated when asked */
 void fc_population_draw(const fc_population *p, long j, double *x);
+
+/* ",%.10g" of v, or "," alone when it is not finite (the population's tables and their parts) */
+void fc_pop_csv_num(FILE *f, double v);
+
+/* the outputs' design files, freed (outputs may share one) */
+void fc_population_free_designs(fc_population *p);
 
 /* Morris trajectory t: each input's base level (0..levels-1), its step's sign (+1, -1: a step of
    levels/2 levels, half the unit interval), and the order the inputs are stepped in */

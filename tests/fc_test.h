@@ -89,6 +89,13 @@ static inline int fc_scratch_make(char *buf, size_t n, const char *name) {
   snprintf(buf, n, "/tmp/fc_test_%s_XXXXXX", name);
   return mkdtemp(buf) ? 0 : -1;
 }
+/* a command-line test group's start: the program's absolute path (the runs may start in the
+   scratch folder) and the scratch folder; 0 or -1 */
+static inline const char *fc_test_exe(void);
+static inline int fc_cli_group_setup(char *tmp, size_t n, const char *name, const char **exe) {
+  if (!(*exe = fc_test_exe())) return -1;
+  return fc_scratch_make(tmp, n, name);
+}
 static inline int fc_scratch_remove(const char *dir) {
   char cmd[600];
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);

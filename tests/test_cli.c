@@ -13,8 +13,7 @@ static const char *exe;
 
 static int setup(void **st) {
   (void)st;
-  if (!(exe = fc_test_exe())) return -1;
-  return fc_scratch_make(tmp, sizeof tmp, "cli");
+  return fc_cli_group_setup(tmp, sizeof tmp, "cli", &exe);
 }
 static int teardown(void **st) {
   (void)st;

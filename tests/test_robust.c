@@ -18,8 +18,7 @@ static const char *exe;
 
 static int setup(void **st) {
   (void)st;
-  if (!(exe = fc_test_exe())) return -1; /* absolute: the runs below start in the scratch folder */
-  return fc_scratch_make(tmp, sizeof tmp, "robust");
+  return fc_cli_group_setup(tmp, sizeof tmp, "robust", &exe);
 }
 static int teardown(void **st) {
   (void)st;

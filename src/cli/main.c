@@ -405,7 +405,7 @@ static int shard_arg(void *ctx, const char *v, char *err, unsigned long errsz) {
   return 0;
 }
 
-static int cmd_population(int argc, char **argv, int a0, int merge, const char *design) {
+static int cmd_population(int argc, char **argv, int a0, int merge, int design) {
   const char *file = NULL, *pos[257];
   const char *const *shards = pos + 1;
   int npos = 0, force = 0, resume = 0;
@@ -429,6 +429,7 @@ static int cmd_population(int argc, char **argv, int a0, int merge, const char *
   o.force = force; o.resume = resume;
   if (!design && npos) file = pos[0];
   int nsh = npos > 1 ? npos - 1 : 0;
+  if (design && !npos) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
   if (!file) return bad("%s: needs a population file (%s)", merge ? "merge" : design ? "design" : "population", design ? "--population POP.ini" : "POP.ini");
   char err[1600], shown[800];
   if (merge) {
@@ -446,7 +447,7 @@ static int cmd_population(int argc, char **argv, int a0, int merge, const char *
     return bad("population: started by an MPI launcher as %s processes, but this fingercap was built without MPI (make deps, then make: Open MPI is found by pkg-config)%s",
                (snprintf(err, sizeof err, "%d", launched), err), "");
   const int rank = comm ? comm->rank : 0;
-  o.threads = (int)threads; o.shard = (int)shard; o.nshards = (int)nshards; o.every = every; o.design = design; o.comm = comm;
+  o.threads = (int)threads; o.shard = (int)shard; o.nshards = (int)nshards; o.every = every; o.design = design ? pos[0] : NULL; o.comm = comm;
   if (comm && nshards > 1) { fc_mpi_stop(); return bad("population: --shard is for separate processes; under mpirun the ranks share the run%s%s", "", ""); }
   fc_prov_set(argc, argv, "", 0, 0);
   int rc = fc_population_job(file, &o, shown, sizeof shown, err, sizeof err);
@@ -695,16 +696,7 @@ static int cmd_validate(int argc, char **argv, int a0) {
 static int cmd_design(int argc, char **argv, int a0) {
   /* --population POP.ini: the design over a population's fingers */
   for (int i = a0; i < argc; i++)
-    if (!strcmp(argv[i], "--population")) {
-      const char *df = NULL;
-      for (int k = a0; k < argc; k++) {
-        if (!strcmp(argv[k], "--force") || !strcmp(argv[k], "--resume")) continue;
-        if (!strncmp(argv[k], "--", 2)) { k++; continue; }
-        if (!df) df = argv[k];
-      }
-      if (!df) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
-      return cmd_population(argc, argv, a0, 0, df);
-    }
+    if (!strcmp(argv[i], "--population")) return cmd_population(argc, argv, a0, 0, 1);
   const char *file = NULL, *out = NULL, *model = NULL;
   int force = 0, npos;
   char err[1200];
@@ -790,8 +782,8 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "design")) return cmd_design(argc, argv, 2);
   if (!strcmp(argv[1], "fit")) return cmd_fit(argc, argv, 2);
   if (!strcmp(argv[1], "explore")) return cmd_explore(argc, argv, 2);
-  if (!strcmp(argv[1], "population")) return cmd_population(argc, argv, 2, 0, NULL);
-  if (!strcmp(argv[1], "merge")) return cmd_population(argc, argv, 2, 1, NULL);
+  if (!strcmp(argv[1], "population")) return cmd_population(argc, argv, 2, 0, 0);
+  if (!strcmp(argv[1], "merge")) return cmd_population(argc, argv, 2, 1, 0);
   if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
     return cmd_analysis(argc, argv, 2, argv[1]);
   return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, population, merge, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
