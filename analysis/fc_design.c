@@ -458,11 +458,11 @@ int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_
   return 0;
 }
 
-int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g, const char *dir, char *err, size_t errsz) {
+int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "design.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "posture,name,force,fx_N,fy_N,fz_N,alone_feasible,capacity_N,margin_N,assist_feasible,assist_mcp_Nmm,assist_pip_Nmm,assist_dip_Nmm,ab_frame_Nmm");
   for (int t = 0; t < m->nt; t++) fprintf(o.f, ",T_%s_N", m->tname[t]);
   fprintf(o.f, "\n");
@@ -476,7 +476,7 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "path.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "point,ab_deg,mcp_deg,pip_deg,dip_deg,held,hold_mcp_Nmm,hold_pip_Nmm,hold_dip_Nmm,full_model_error_deg\n");
   for (int i = 0; i < r->npath; i++)
     fprintf(o.f, "%d,%.4f,%.4f,%.4f,%.4f,%d,%.6g,%.6g,%.6g,%.6g\n", i, r->pq[i][0] / DEG, r->pq[i][1] / DEG, r->pq[i][2] / DEG, r->pq[i][3] / DEG, r->phold[i],
@@ -484,7 +484,7 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
   /* assist along the sequence */
   fc_plot pl;
-  if (fc_plot_begin(&pl, 900, 600, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 900, 600, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
   double amax = 1;
   for (int k = 0; k < d->np; k++) for (int j = 0; j < 3; j++) if (r->need[k][j] > amax) amax = r->need[k][j];
   fc_plot_panel(&pl, 0.5, d->np + 0.5, 0, 1.15 * amax, 0, "posture in the sequence", "assist torque |tau| (N mm)", "Smallest assist per joint along the sequence");
@@ -502,7 +502,7 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   fc_plot_legend(&pl, 3, lt, lc, lk, 2);
   if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "assist.png"), err, errsz)) return -1;
   /* force sets with and without assist at the worst posture, x-y and x-z */
-  if (fc_plot_begin(&pl, 1200, 560, 2, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 1200, 560, 2, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
   for (int pv = 0; pv < 2; pv++) {
     int b = pv ? 2 : 1;
     enum { ND = FC_DES_ND };
@@ -555,13 +555,13 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     snprintf(title, sizeof title, "posture %d, %s%s", k + 1, d->pname[k], tensed ? ", assisted tensions" : "");
     fc_render_opts ro = {title, d->f[k][0], 0};
     snprintf(file, sizeof file, "posture_%02d.png", k + 1);
-    if (fc_render_png(m, &g->net[k], d->q[k], &ro, fc_path(p, sizeof p, dir, file), err, errsz)) return -1;
+    if (fc_render_png(m, &g->net[k], d->q[k], &ro, pv, fc_path(p, sizeof p, dir, file), err, errsz)) return -1;
   }
   /* report */
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   FILE *f = o.f;
   fprintf(f, "# Exoskeleton design report `%s`\n\n```\n", d->name);
-  fc_prov_write(f, "");
+  fc_prov_write(f, pv, "");
   fprintf(f, "```\n\nModel `%s`. Static force definition (docs/model.md 7: the posture held, J^T f = tau(t), tau from the extensor "
              "network solved at the locked posture; passive joint torques %s). Tendon scenario:", m->name, d->passive ? "included" : "left out");
   for (int t = 0; t < m->nt; t++) fprintf(f, " %s %s%s", m->tname[t], d->frac[t] == 0 ? "removed" : d->frac[t] == 1 ? "full" : "", t + 1 < m->nt ? "," : ".");

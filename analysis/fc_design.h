@@ -14,6 +14,7 @@
 #include <stddef.h>
 
 #include "fc_forces.h"
+#include "fc_io.h"
 
 #define FC_DES_MAXP 16
 #define FC_DES_MAXF 4
@@ -92,6 +93,6 @@ typedef struct {
 } fc_design_figs;
 int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_out *r, fc_design_figs *g, char *err, size_t errsz);
 /* the tables, figures and report from the results (writes only) */
-int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g, const char *dir, char *err, size_t errsz);
+int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g, const fc_prov *pv, const char *dir, char *err, size_t errsz);
 
 #endif

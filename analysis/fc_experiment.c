@@ -36,6 +36,7 @@ static const int model_color[4] = {FC_C_BLUE, FC_C_RED, FC_C_GREEN, FC_C_PURPLE}
 #define MAXM 4
 typedef struct {
   const fc_job *j;
+  fc_prov pv;        /* the run's provenance, its model and seed set for each file (prov_for) */
   const char *dir;
   FILE *md;
   int nm;
@@ -78,15 +79,15 @@ static void close_models(xctx *x) {
 
 /* provenance of a file about one set, or (i < 0) about all of them */
 static void prov_for(xctx *x, int i) {
-  if (i >= 0) fc_prov_model(x->m[i].name, x->m[i].checksum, x->j->seed);
-  else fc_prov_model(x->names, x->combined, x->j->seed);
+  if (i >= 0) fc_prov_model(&x->pv, x->m[i].name, x->m[i].checksum, x->j->seed);
+  else fc_prov_model(&x->pv, x->names, x->combined, x->j->seed);
 }
 
 static int csv_open(xctx *x, fc_out *o, const char *file, int i) {
   char p[1100];
   prov_for(x, i);
   if (fc_out_open(o, fc_path(p, sizeof p, x->dir, file))) { snprintf(x->err, x->errsz, "%s: cannot write", p); return -1; }
-  fc_prov_write(o->f, "# ");
+  fc_prov_write(o->f, &x->pv, "# ");
   return 0;
 }
 
@@ -122,8 +123,8 @@ static void render_state(xctx *x, const fc_model *m, const fc_state *st, const d
   fc_plot p;
   char path[1100];
   fc_render_opts ro = {title, force, 0};
-  fc_prov_model(m->name, m->checksum, x->j->seed);
-  if (fc_plot_begin(&p, 800, 980, 1, 2)) return;
+  fc_prov_model(&x->pv, m->name, m->checksum, x->j->seed);
+  if (fc_plot_begin(&p, &x->pv, 800, 980, 1, 2)) return;
   fc_render_panels(&p, m, &st->net, st->v, &ro);
   char e2[256];
   fc_plot_end(&p, fc_path(path, sizeof path, x->dir, file), e2, sizeof e2);
@@ -147,14 +148,23 @@ static void md_models(xctx *x) {
 
 /* ------------------------------------------------------------------ 1. extensor tension distribution */
 
-static int x_extensor(xctx *x) {
-  static const double full[] = {0, 0.5, 1, 2, 3, 4, 5, 6, 8, 10, 12}, quick[] = {0, 1, 4, 12};
-  const double *ratio = x->j->quick ? quick : full;
-  int nr = x->j->quick ? 4 : 11;
-  static const double post[FC_NJ] = {0, 45, 45, 10};
+/* per set and (DI+PI):ED ratio: the proximal and terminal slips and their ratio, the slack
+   elements; the first set's state at 1:1 drawn */
+typedef struct {
+  const double *ratio;
+  int nr;
   double res[MAXM][11][3]; /* proximal, terminal, ratio */
   char slack[MAXM][11][160];
   fc_state keep;
+} extres;
+
+static int extensor_compute(xctx *x, extres *e) {
+  static const double full[] = {0, 0.5, 1, 2, 3, 4, 5, 6, 8, 10, 12}, quick[] = {0, 1, 4, 12};
+  const double *ratio = e->ratio = x->j->quick ? quick : full;
+  int nr = e->nr = x->j->quick ? 4 : 11;
+  static const double post[FC_NJ] = {0, 45, 45, 10};
+  double (*res)[11][3] = e->res;
+  char (*slack)[11][160] = e->slack;
   for (int i = 0; i < x->nm; i++)
     for (int r = 0; r < nr; r++) {
       const fc_model *m = &x->m[i];
@@ -177,8 +187,16 @@ static int x_extensor(xctx *x) {
           snprintf(slack[i][r] + l, sizeof slack[i][r] - l, "%s%s", l ? " " : "", m->el[k].name);
         }
       res[i][r][2] = res[i][r][1] > 0 ? res[i][r][0] / res[i][r][1] : NAN;
-      if (i == 0 && ratio[r] == 1) keep = st;
+      if (i == 0 && ratio[r] == 1) e->keep = st;
     }
+  return 0;
+}
+
+static int extensor_write(xctx *x, const extres *e) {
+  const double *ratio = e->ratio;
+  const int nr = e->nr;
+  const double (*res)[11][3] = e->res;
+  const char (*slack)[11][160] = e->slack;
   fc_out o;
   if (csv_open(x, &o, "extensor.csv", -1)) return 3;
   fprintf(o.f, "# locked at ab 0, MCP 45, PIP 45, DIP 10 deg; ED = 40/(1+ratio) N, DI = PI = the rest halved (1 mN floor at 0:1); FDP, FDS, LUM free\n");
@@ -191,7 +209,7 @@ static int x_extensor(xctx *x) {
   if (csv_close(x, &o)) return 3;
   /* figure */
   fc_plot p;
-  if (fc_plot_begin(&p, 900, 650, 1, 1)) return 3;
+  if (fc_plot_begin(&p, &x->pv, 900, 650, 1, 1)) return 3;
   double ymax = 0;
   for (int i = 0; i < x->nm; i++) for (int r = 0; r < nr; r++) if (res[i][r][2] > ymax) ymax = res[i][r][2];
   fc_plot_panel(&p, -0.3, ratio[nr - 1] + 0.5, 0, 1.1 * ymax + 0.1, 0, "(DI+PI) : ED tension ratio", "proximal slip / terminal slip",
@@ -207,7 +225,7 @@ static int x_extensor(xctx *x) {
   }
   fc_plot_legend(&p, x->nm, lt, lc, lk, 3);
   if (plot_end(x, &p, "extensor.png", -1)) return 3;
-  render_state(x, &x->m[0], &keep, NULL, "extensor 1:1", "extensor_posture.png");
+  render_state(x, &x->m[0], &e->keep, NULL, "extensor 1:1", "extensor_posture.png");
   /* section */
   FILE *f = x->md;
   fprintf(f, "## Extensor tension distribution\n\n");
@@ -252,29 +270,51 @@ static int x_extensor(xctx *x) {
   return 0;
 }
 
+static int x_extensor(xctx *x) {
+  extres *e = malloc(sizeof *e);
+  if (!e) return 3;
+  int rc = extensor_compute(x, e);
+  if (!rc) rc = extensor_write(x, e);
+  free(e);
+  return rc;
+}
+
 /* ------------------------------------------------------------------ 2. PIP:DIP coupling */
 
-static int x_coupling(xctx *x) {
+/* per set, its population's coupling (fc_coupling_run) */
+typedef struct {
+  int nf, steps, n; /* fingers, steps per branch, sets computed */
+  fc_coupling c[MAXM];
+} coupres;
+
+static int coupling_compute(xctx *x, coupres *e) {
   const fc_job *j = x->j;
-  int nf = j->quick ? (j->fingers < 4 ? j->fingers : 4) : j->fingers, steps = j->quick ? 12 : j->steps;
+  e->nf = j->quick ? (j->fingers < 4 ? j->fingers : 4) : j->fingers;
+  e->steps = j->quick ? 12 : j->steps;
   int rs = j->quick ? 200 : (j->samples > 0 ? j->samples : 2000);
+  for (e->n = 0; e->n < x->nm; e->n++)
+    if (fc_coupling_run(&x->m[e->n], e->nf, j->arm_pm, j->stiff_pm, j->pull_fdp, j->pull_ed, e->steps, j->seed, j->threads, rs, &e->c[e->n], x->err,
+                        x->errsz)) {
+      fc_coupling_free(&e->c[e->n]);
+      return 3;
+    }
+  return 0;
+}
+
+static int coupling_write(xctx *x, const coupres *e) {
+  const fc_job *j = x->j;
+  const int nf = e->nf, steps = e->steps;
   double slope[MAXM][4];
   int nok[MAXM];
   for (int i = 0; i < x->nm; i++) {
-    fc_coupling c;
-    if (fc_coupling_run(&x->m[i], nf, j->arm_pm, j->stiff_pm, j->pull_fdp, j->pull_ed, steps, j->seed, j->threads, rs, &c, x->err, x->errsz)) {
-      fc_coupling_free(&c);
-      return 3;
-    }
+    const fc_coupling *c = &e->c[i];
     char sub[1100];
     snprintf(sub, sizeof sub, "%s/coupling_%s", x->dir, x->m[i].name);
     prov_for(x, i);
-    int r = fc_mkdirs(sub, x->err, x->errsz) || fc_coupling_write(&x->m[i], &c, sub, "coupling", x->err, x->errsz);
-    slope[i][0] = c.slope_nominal; slope[i][1] = c.slope_p5; slope[i][2] = c.slope_med; slope[i][3] = c.slope_p95;
+    if (fc_mkdirs(sub, x->err, x->errsz) || fc_coupling_write(&x->m[i], c, &x->pv, sub, "coupling", x->err, x->errsz)) return 3;
+    slope[i][0] = c->slope_nominal; slope[i][1] = c->slope_p5; slope[i][2] = c->slope_med; slope[i][3] = c->slope_p95;
     nok[i] = 0;
-    for (int k = 0; k < c.nf; k++) nok[i] += c.ok[k] == 1;
-    fc_coupling_free(&c);
-    if (r) return 3;
+    for (int k = 0; k < c->nf; k++) nok[i] += c->ok[k] == 1;
   }
   FILE *f = x->md;
   fprintf(f, "## PIP:DIP coupling\n\n");
@@ -302,14 +342,33 @@ static int x_coupling(xctx *x) {
   return 0;
 }
 
+static int x_coupling(xctx *x) {
+  coupres *e = calloc(1, sizeof *e);
+  if (!e) return 3;
+  int rc = coupling_compute(x, e);
+  if (!rc) rc = coupling_write(x, e);
+  for (int i = 0; i < e->n; i++) fc_coupling_free(&e->c[i]);
+  free(e);
+  return rc;
+}
+
 /* ------------------------------------------------------------------ 3. single-tendon excursion */
 
-static int x_excursion(xctx *x) {
-  int nl = x->j->quick ? 3 : 7;             /* levels including 0 */
-  double dx = x->j->quick ? 9 : 3;          /* mm */
-  /* q[model][friction][tendon][level][joint] */
-  double (*q)[2][FC_NT][7][FC_NJ] = calloc((size_t)x->nm, sizeof *q);
-  char fails[2048] = "";
+/* per set, friction off and on, tendon and level: the posture (NAN from a level that did not
+   converge on), and the list of those that did not */
+typedef struct {
+  int nl;    /* levels including 0 */
+  double dx; /* mm per level */
+  double (*q)[2][FC_NT][7][FC_NJ]; /* q[model][friction][tendon][level][joint] */
+  char fails[2048];
+} excres;
+
+static int excursion_compute(xctx *x, excres *e) {
+  int nl = e->nl = x->j->quick ? 3 : 7;
+  double dx = e->dx = x->j->quick ? 9 : 3;
+  double (*q)[2][FC_NT][7][FC_NJ] = e->q = calloc((size_t)x->nm, sizeof *q);
+  char *fails = e->fails;
+  fails[0] = 0;
   if (!q) return 3;
   for (int i = 0; i < x->nm; i++)
     for (int fr = 0; fr < 2; fr++)
@@ -323,12 +382,20 @@ static int x_excursion(xctx *x) {
         if (r) {
           /* reported, not hidden: the levels from the failed one on are left out */
           size_t l = strlen(fails);
-          snprintf(fails + l, sizeof fails - l, "%s%s, %s pulled to %g mm, friction %s", l ? "; " : "", m->name, fc_std_tendon[t], dx * r, fr ? "on" : "off");
+          snprintf(fails + l, sizeof e->fails - l, "%s%s, %s pulled to %g mm, friction %s", l ? "; " : "", m->name, fc_std_tendon[t], dx * r, fr ? "on" : "off");
           for (int k = r; k < nl; k++) for (int jj = 0; jj < FC_NJ; jj++) q[i][fr][t][k][jj] = NAN;
         }
       }
+  return 0;
+}
+
+static int excursion_write(xctx *x, const excres *e) {
+  const int nl = e->nl;
+  const double dx = e->dx;
+  double (*q)[2][FC_NT][7][FC_NJ] = e->q;
+  const char *fails = e->fails;
   fc_out o;
-  if (csv_open(x, &o, "excursion.csv", -1)) { free(q); return 3; }
+  if (csv_open(x, &o, "excursion.csv", -1)) return 3;
   fprintf(o.f, "# from rest (0/27/26/10 deg), one tendon pulled in %g mm steps, the others soft; friction on = the act set's illustrative values (f_c 1 N mm, mu_s 0.6 mm, mu_k 0.4 mm), quasi-static stick-slip\n", dx);
   fprintf(o.f, "model,friction,tendon,excursion_mm,ab_deg,mcp_deg,pip_deg,dip_deg\n");
   for (int i = 0; i < x->nm; i++)
@@ -337,7 +404,7 @@ static int x_excursion(xctx *x) {
         for (int l = 0; l < nl; l++)
           fprintf(o.f, "%s,%s,%s,%g,%.5f,%.5f,%.5f,%.5f\n", x->m[i].name, fr ? "on" : "off", fc_std_tendon[t], dx * l,
                   q[i][fr][t][l][0] / DEG, q[i][fr][t][l][1] / DEG, q[i][fr][t][l][2] / DEG, q[i][fr][t][l][3] / DEG);
-  if (csv_close(x, &o)) { free(q); return 3; }
+  if (csv_close(x, &o)) return 3;
   FILE *f = x->md;
   fprintf(f, "## Single-tendon excursion\n\n");
   fprintf(f, "From rest, each tendon in turn pulled 0 to %g mm in %g mm steps (`pull`), the others `soft`, without friction and with "
@@ -347,7 +414,7 @@ static int x_excursion(xctx *x) {
   md_models(x);
   for (int i = 0; i < x->nm; i++) {
     fc_plot p;
-    if (fc_plot_begin(&p, 1200, 1150, 2, 3)) { free(q); return 3; }
+    if (fc_plot_begin(&p, &x->pv, 1200, 1150, 2, 3)) return 3;
     for (int t = 0; t < NSTD; t++) {
       double lo = 1e9, hi = -1e9;
       for (int fr = 0; fr < 2; fr++) for (int l = 0; l < nl; l++) for (int jj = 0; jj < FC_NJ; jj++) {
@@ -375,7 +442,7 @@ static int x_excursion(xctx *x) {
     }
     char file[96];
     snprintf(file, sizeof file, "excursion_%s.png", x->m[i].name);
-    if (plot_end(x, &p, file, i)) { free(q); return 3; }
+    if (plot_end(x, &p, file, i)) return 3;
     fprintf(f, "![single-tendon excursion, %s](%s)\n\n", x->m[i].name, file);
   }
   fprintf(f, "Angles at the largest excursion (deg, ab/MCP/PIP/DIP), without | with friction:\n\n| tendon |");
@@ -406,8 +473,17 @@ static int x_excursion(xctx *x) {
     summary(x, "- **Single-tendon excursion** (no friction): the sets' joint angles differ by up to %.1f deg (%s under %s).\n", dm, fc_joint_name[jm], fc_std_tendon[tm]);
   }
   fprintf(f, "\nEvery level: `excursion.csv`.\n\n");
-  free(q);
   return 0;
+}
+
+static int x_excursion(xctx *x) {
+  excres *e = calloc(1, sizeof *e);
+  if (!e) return 3;
+  int rc = excursion_compute(x, e);
+  if (!rc) rc = excursion_write(x, e);
+  free(e->q);
+  free(e);
+  return rc;
 }
 
 /* ------------------------------------------------------------------ 4. multi-tendon sequences */
@@ -421,10 +497,19 @@ static void order_name(int o, char *buf, size_t n) {
   snprintf(buf, n, "%s,%s,%s", fc_std_tendon[ORDERS[o][0]], fc_std_tendon[ORDERS[o][1]], fc_std_tendon[ORDERS[o][2]]);
 }
 
-static int x_multi(xctx *x) {
-  int nset = 3, per = x->j->quick ? 2 : 3;
-  double (*q)[2][9][7][FC_NJ] = calloc((size_t)x->nm, sizeof *q);
-  char fails[2048] = "";
+/* per set, friction off and on, order and level (0 = rest, then six): the posture (NAN from a
+   level that did not converge on), and the list of those that did not */
+typedef struct {
+  int per;                     /* orders per set of tendons */
+  double (*q)[2][9][7][FC_NJ]; /* q[model][friction][order][level][joint] */
+  char fails[2048];
+} multires;
+
+static int multi_compute(xctx *x, multires *e) {
+  int nset = 3, per = e->per = x->j->quick ? 2 : 3;
+  double (*q)[2][9][7][FC_NJ] = e->q = calloc((size_t)x->nm, sizeof *q);
+  char *fails = e->fails;
+  fails[0] = 0;
   if (!q) return 3;
   for (int i = 0; i < x->nm; i++)
     for (int fr = 0; fr < 2; fr++)
@@ -448,12 +533,19 @@ static int x_multi(xctx *x) {
             char on[32];
             order_name(o, on, sizeof on);
             size_t l = strlen(fails);
-            snprintf(fails + l, sizeof fails - l, "%s%s, order %s, level %d, friction %s", l ? "; " : "", m->name, on, r, fr ? "on" : "off");
+            snprintf(fails + l, sizeof e->fails - l, "%s%s, order %s, level %d, friction %s", l ? "; " : "", m->name, on, r, fr ? "on" : "off");
             for (int k = r; k < 7; k++) for (int jj = 0; jj < FC_NJ; jj++) q[i][fr][o][k][jj] = NAN;
           }
         }
+  return 0;
+}
+
+static int multi_write(xctx *x, const multires *e) {
+  const int nset = 3, per = e->per;
+  double (*q)[2][9][7][FC_NJ] = e->q;
+  const char *fails = e->fails;
   fc_out out;
-  if (csv_open(x, &out, "multi.csv", -1)) { free(q); return 3; }
+  if (csv_open(x, &out, "multi.csv", -1)) return 3;
   fprintf(out.f, "# from rest; each tendon of the order pulled 3 mm in turn, the sequence twice (six levels); a tendon of the set not yet pulled is soft, as are the other three\n");
   fprintf(out.f, "model,friction,order,level,ab_deg,mcp_deg,pip_deg,dip_deg\n");
   for (int i = 0; i < x->nm; i++)
@@ -467,7 +559,7 @@ static int x_multi(xctx *x) {
             fprintf(out.f, "%s,%s,\"%s\",%d,%.5f,%.5f,%.5f,%.5f\n", x->m[i].name, fr ? "on" : "off", on, l, q[i][fr][o][l][0] / DEG,
                     q[i][fr][o][l][1] / DEG, q[i][fr][o][l][2] / DEG, q[i][fr][o][l][3] / DEG);
         }
-  if (csv_close(x, &out)) { free(q); return 3; }
+  if (csv_close(x, &out)) return 3;
   FILE *f = x->md;
   fprintf(f, "## Multi-tendon excursion sequences\n\n");
   fprintf(f, "From rest, each tendon of the order pulled 3 mm in turn and the sequence done twice (six levels, 6 mm each at the "
@@ -479,7 +571,7 @@ static int x_multi(xctx *x) {
   for (int i = 0; i < x->nm; i++)
     for (int st = 0; st < nset; st++) {
       fc_plot p;
-      if (fc_plot_begin(&p, 1300, 480, 3, 1)) { free(q); return 3; }
+      if (fc_plot_begin(&p, &x->pv, 1300, 480, 3, 1)) return 3;
       for (int jj = 1; jj < FC_NJ; jj++) {
         double lo = 1e9, hi = -1e9;
         for (int fr = 0; fr < 2; fr++) for (int k = 0; k < per; k++) for (int l = 0; l < 7; l++) {
@@ -512,7 +604,7 @@ static int x_multi(xctx *x) {
       }
       char file[96];
       snprintf(file, sizeof file, "multi_%s_set%d.png", x->m[i].name, st + 1);
-      if (plot_end(x, &p, file, i)) { free(q); return 3; }
+      if (plot_end(x, &p, file, i)) return 3;
       fprintf(f, "### %s, set %d\n\n| order | friction | level | ab | MCP | PIP | DIP |\n|---|---|---|---|---|---|---|\n", x->m[i].name, st + 1);
       for (int k = 0; k < per; k++)
         for (int fr = 0; fr < 2; fr++)
@@ -544,8 +636,17 @@ static int x_multi(xctx *x) {
     summary(x, "- **Multi-tendon sequences** (no friction): the sets' final postures differ by up to %.1f deg.\n", dm);
   }
   fprintf(f, "Every level: `multi.csv`.\n\n");
-  free(q);
   return 0;
+}
+
+static int x_multi(xctx *x) {
+  multires *e = calloc(1, sizeof *e);
+  if (!e) return 3;
+  int rc = multi_compute(x, e);
+  if (!rc) rc = multi_write(x, e);
+  free(e->q);
+  free(e);
+  return rc;
 }
 
 /* ------------------------------------------------------------------ 5, 6. fingertip force */
@@ -686,7 +787,7 @@ static int tip_write(xctx *x, int schemes, const tipres *res) {
       }
       /* force-vector figure: x-y and x-z of the base frame; pin as arrows, weld as dots */
       fc_plot p;
-      if (fc_plot_begin(&p, 1200, 560, 2, 1)) { return 3; }
+      if (fc_plot_begin(&p, &x->pv, 1200, 560, 2, 1)) { return 3; }
       for (int pl = 0; pl < 2; pl++) {
         int b = pl ? 2 : 1;
         double xs[2 * MAXCASE + 1], ys[2 * MAXCASE + 1];
@@ -761,22 +862,34 @@ static int x_tipforce(xctx *x, int schemes) {
 
 /* ------------------------------------------------------------------ 7. FDS tension vs fingertip force in a pinch */
 
-static int x_pinch(xctx *x) {
-  static const double scale[3] = {0.8, 1.0, 1.2};
-  int nl = x->j->quick ? 3 : 8;
-  double dT = x->j->quick ? 10 : 5;
+static const double pinch_scale[3] = {0.8, 1.0, 1.2}; /* of every FDS moment arm */
+
+/* per set, FDS moment-arm scale and level: the FDS tension and the normal force, and the
+   least-squares line through them; the first set's last nominal state drawn */
+typedef struct {
+  int nl;    /* levels after the unloaded one */
+  double dT; /* N per level */
   double q[FC_NJ];
-  char msg[512];
-  if (fc_posture_parse(&x->m[0], x->j->posture, q, msg, sizeof msg)) { snprintf(x->err, x->errsz, "%s", msg); return 2; }
   double T[MAXM][3][9], Fn[MAXM][3][9], slope[MAXM][3], icpt[MAXM][3], r2[MAXM][3];
   fc_state keep;
-  int have_keep = 0;
+  int have_keep;
+} pinchres;
+
+static int pinch_compute(xctx *x, pinchres *e) {
+  const double *scale = pinch_scale;
+  int nl = e->nl = x->j->quick ? 3 : 8;
+  double dT = e->dT = x->j->quick ? 10 : 5;
+  double *q = e->q;
+  char msg[512];
+  if (fc_posture_parse(&x->m[0], x->j->posture, q, msg, sizeof msg)) { snprintf(x->err, x->errsz, "%s", msg); return 2; }
+  double (*T)[3][9] = e->T, (*Fn)[3][9] = e->Fn, (*slope)[3] = e->slope, (*icpt)[3] = e->icpt, (*r2)[3] = e->r2;
+  e->have_keep = 0;
   for (int i = 0; i < x->nm; i++)
     for (int sc = 0; sc < 3; sc++) {
       fc_model m;
       if (fc_model_copy(&m, &x->m[i])) return 3;
-      int e = m.input_el[FC_FDS];
-      for (int jj = 0; jj < FC_NJ; jj++) if (m.el[e].cross[jj].form != FC_FORM_NONE) fc_cross_scale(&m.el[e].cross[jj], scale[sc]);
+      int fds = m.input_el[FC_FDS];
+      for (int jj = 0; jj < FC_NJ; jj++) if (m.el[fds].cross[jj].form != FC_FORM_NONE) fc_cross_scale(&m.el[fds].cross[jj], scale[sc]);
       if (fc_model_finish(&m, x->err, x->errsz)) { fc_model_free(&m); return 3; }
       fc_kin k;
       fc_kin_eval(&m, q, &k);
@@ -785,8 +898,8 @@ static int x_pinch(xctx *x) {
       for (int l = 1; l <= nl; l++) {
         fc_load ld;
         fc_load_init(&m, &ld);
-        memcpy(ld.q_ref, q, sizeof q);
-        memcpy(ld.q_rest, q, sizeof q);
+        memcpy(ld.q_ref, q, sizeof e->q);
+        memcpy(ld.q_rest, q, sizeof e->q);
         ld.contact = FC_CONTACT_PLANE;
         memcpy(ld.n, nrm, sizeof nrm);
         for (int t = 0; t < NSTD; t++) ld.in[t] = (fc_input){FC_IN_FREE, 0};
@@ -801,7 +914,7 @@ static int x_pinch(xctx *x) {
         }
         T[i][sc][l] = dT * l;
         Fn[i][sc][l] = -(st.ft_base[0] * nrm[0] + st.ft_base[1] * nrm[1] + st.ft_base[2] * nrm[2]);
-        if (i == 0 && sc == 1 && l == nl) { keep = st; have_keep = 1; }
+        if (i == 0 && sc == 1 && l == nl) { e->keep = st; e->have_keep = 1; }
       }
       double c0, c1, cov00, cov01, cov11, ss;
       gsl_fit_linear(T[i][sc], 1, Fn[i][sc], 1, (size_t)nl + 1, &c0, &c1, &cov00, &cov01, &cov11, &ss);
@@ -811,6 +924,16 @@ static int x_pinch(xctx *x) {
       slope[i][sc] = c1; icpt[i][sc] = c0; r2[i][sc] = tot > 0 ? 1 - ss / tot : 1;
       fc_model_free(&m);
     }
+  return 0;
+}
+
+static int pinch_write(xctx *x, const pinchres *e) {
+  const double *scale = pinch_scale;
+  const int nl = e->nl;
+  const double dT = e->dT;
+  const double *q = e->q;
+  const double (*T)[3][9] = e->T, (*Fn)[3][9] = e->Fn, (*slope)[3] = e->slope, (*icpt)[3] = e->icpt, (*r2)[3] = e->r2;
+  const int have_keep = e->have_keep;
   fc_out o;
   if (csv_open(x, &o, "pinch.csv", -1)) return 3;
   fprintf(o.f, "# posture %s; fingertip on a frictionless plane under the pad (normal = minus the distal frame's palmar axis); FDS a hanging load, the others free; normal force = tared force on the plane along its inward normal\n", x->j->posture);
@@ -820,7 +943,7 @@ static int x_pinch(xctx *x) {
       for (int l = 0; l <= nl; l++) fprintf(o.f, "%s,%.1f,%g,%.6f\n", x->m[i].name, scale[sc], T[i][sc][l], Fn[i][sc][l]);
   if (csv_close(x, &o)) return 3;
   fc_plot p;
-  if (fc_plot_begin(&p, 900, 650, 1, 1)) return 3;
+  if (fc_plot_begin(&p, &x->pv, 900, 650, 1, 1)) return 3;
   double fmax = 0;
   for (int i = 0; i < x->nm; i++) for (int sc = 0; sc < 3; sc++) for (int l = 0; l <= nl; l++) if (Fn[i][sc][l] > fmax) fmax = Fn[i][sc][l];
   fc_plot_panel(&p, 0, dT * nl * 1.05, 0, 1.1 * fmax + 0.1, 0, "FDS tension (N)", "fingertip normal force (N)", "FDS tension against pinch force");
@@ -837,7 +960,7 @@ static int x_pinch(xctx *x) {
     }
   fc_plot_legend(&p, nl2, lt, lc, lk, 2);
   if (plot_end(x, &p, "pinch.png", -1)) return 3;
-  if (have_keep) render_state(x, &x->m[0], &keep, keep.f_base, "pinch", "pinch_posture.png");
+  if (have_keep) render_state(x, &x->m[0], &e->keep, e->keep.f_base, "pinch", "pinch_posture.png");
   FILE *f = x->md;
   fprintf(f, "## FDS tension against fingertip force in a pinch\n\n");
   fprintf(f, "Posture `%s` (ab %.0f, MCP %.0f, PIP %.0f, DIP %.0f deg); the fingertip on a frictionless plane under the pad (its "
@@ -858,12 +981,21 @@ static int x_pinch(xctx *x) {
   return 0;
 }
 
+static int x_pinch(xctx *x) {
+  pinchres *e = malloc(sizeof *e);
+  if (!e) return 3;
+  int rc = pinch_compute(x, e);
+  if (!rc) rc = pinch_write(x, e);
+  free(e);
+  return rc;
+}
+
 /* ------------------------------------------------------------------ driver */
 
-int fc_exp_run(const fc_job *j, const char *dir, FILE *md, char *sum, size_t sumsz, char *err, size_t errsz) {
+int fc_exp_run(const fc_job *j, const fc_prov *pv, const char *dir, FILE *md, char *sum, size_t sumsz, char *err, size_t errsz) {
   xctx x;
   memset(&x, 0, sizeof x);
-  x.j = j; x.dir = dir; x.md = md; x.err = err; x.errsz = errsz;
+  x.j = j; x.pv = *pv; x.dir = dir; x.md = md; x.err = err; x.errsz = errsz;
   x.sum = sum; x.sumsz = sumsz;
   if (open_models(&x)) return 2;
   int rc;
@@ -880,7 +1012,7 @@ int fc_exp_run(const fc_job *j, const char *dir, FILE *md, char *sum, size_t sum
   return rc;
 }
 
-int fc_validate(const fc_job *jobs, int n, const char *dir, int force, char *err, size_t errsz) {
+int fc_validate(const fc_job *jobs, int n, const fc_prov *pv, const char *dir, int force, char *err, size_t errsz) {
   /* every input first: the sets open, the postures parse */
   for (int i = 0; i < n; i++) {
     if (jobs[i].type != FC_JOB_EXPERIMENT) { snprintf(err, errsz, "%s: not an experiment (type = experiment expected)", jobs[i].name); return 2; }
@@ -916,17 +1048,17 @@ int fc_validate(const fc_job *jobs, int n, const char *dir, int force, char *err
                "set named (by default `human`, constant moment arms, and `brook`, angle-dependent), so that one can see how much "
                "each conclusion depends on the moment-arm model.%s\n\n", jobs[0].quick ? " **Reduced size (quick): not the full protocols.**" : "");
   fprintf(o.f, "```\nfingercap %s | seed %ld | parameter sets and their checksums in each section; figures showing "
-               "several sets carry a combined checksum\ncommand: %s\n```\n\nContents:", FC_VERSION, jobs[0].seed, fc_prov_command());
+               "several sets carry a combined checksum\ncommand: %s\n```\n\nContents:", FC_VERSION, jobs[0].seed, pv->command);
   for (int i = 0; i < n; i++) fprintf(o.f, "%s`%s` (%s)", i ? "; " : " ", jobs[i].name, fc_exp_name[jobs[i].experiment]);
   fprintf(o.f, ".\n\n");
   char sum[8192] = "";
   for (int i = 0; i < n; i++) {
-    int rc = fc_exp_run(&jobs[i], sd, o.f, sum, sizeof sum, err, errsz);
+    int rc = fc_exp_run(&jobs[i], pv, sd, o.f, sum, sizeof sum, err, errsz);
     if (rc) { fc_out_abort(&o); fc_outdir_abort(&od); return rc; }
     fc_progress("validation", i + 1, n);
   }
   if (sum[0])
     fprintf(o.f, "## How much the moment-arm model matters\n\nThe first two parameter sets of each experiment against each other:\n\n%s\n", sum);
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", path); fc_outdir_abort(&od); return 3; }
-  return fc_outdir_commit(&od, err, errsz) ? 3 : 0;
+  return fc_outdir_commit(&od, pv, err, errsz) ? 3 : 0;
 }

@@ -44,11 +44,11 @@ static int force_summary(const fc_fitspec *s, const double *pred, const int *ok,
   return n;
 }
 
-static int write_params(const fc_model *fitted, const fc_fitspec *s, const char *dir, char *err, size_t errsz) {
+static int write_params(const fc_model *fitted, const fc_fitspec *s, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "params.ini"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# fitted by `fingercap fit` from %s (fnv1a64:%016llx) on the base model %s\n", s->path, (unsigned long long)s->checksum, s->model);
   for (int k = 0; k < s->nset; k++)
     fprintf(o.f, "# data [%s]: %s (%s, fnv1a64:%016llx)\n", s->set[k].name, s->set[k].file, fc_dkind_name[s->set[k].kind], (unsigned long long)s->set[k].checksum);
@@ -61,11 +61,11 @@ static int write_params(const fc_model *fitted, const fc_fitspec *s, const char 
   return 0;
 }
 
-static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const char *dir, char *err, size_t errsz) {
+static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "parameters.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# se: Gauss-Newton standard error with the priors; se_data: from the data alone (empty: not determined); shift in prior SDs\n");
   fprintf(o.f, "name,unit,lo,hi,prior_mean,prior_sd,base,fitted,se,se_data,shift_prior_sd,determined_by_data,at_bound\n");
   for (int k = 0; k < s->npar; k++) {
@@ -76,7 +76,7 @@ static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const char 
   }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "residuals.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# one line per measured value: base model, fitted model, and the cross-validated prediction (the fit without the value's fold); "
                "scaled residuals are (prediction - measured) / sd; empty where a solve did not converge\n");
   fprintf(o.f, "set,kind,csv_line,label,value,fold,measured,sd,base,fitted,cv,scaled_base,scaled_fitted,scaled_cv\n");
@@ -95,12 +95,12 @@ static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const char 
 
 /* ------------------------------------------------------------------ figures */
 
-static int fig_forces(const fc_fitspec *s, const fc_fit_result *r, const char *dir, char *err, size_t errsz) {
+static int fig_forces(const fc_fitspec *s, const fc_fit_result *r, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   int rows[64], n = 0;
   for (int i = 0; i < s->nrow && n < 64; i++) if (s->set[s->row[i].set].kind == FC_DK_TIPFORCE) rows[n++] = i;
   if (!n) return 0;
   fc_plot pl;
-  if (fc_plot_begin(&pl, 1200, 560, 2, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 1200, 560, 2, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
   static const int cols[3] = {FC_C_BLACK, FC_C_RED, FC_C_BLUE};
   for (int pane = 0; pane < 2; pane++) {
     int b = pane ? 2 : 1; /* the second axis: Y or Z */
@@ -138,7 +138,7 @@ static int fig_forces(const fc_fitspec *s, const fc_fit_result *r, const char *d
   return fc_plot_end(&pl, fc_path(p, sizeof p, dir, "forces.png"), err, errsz);
 }
 
-static int fig_parity(const fc_fitspec *s, const fc_fit_result *r, const char *dir, char *err, size_t errsz) {
+static int fig_parity(const fc_fitspec *s, const fc_fit_result *r, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   int nv = r->nv;
   double *x = malloc(sizeof(double) * (size_t)nv * 3), *yf = x + nv, *yc = x + 2 * nv;
   int nf = 0, nc = 0;
@@ -158,7 +158,7 @@ static int fig_parity(const fc_fitspec *s, const fc_fit_result *r, const char *d
   double pad = 0.08 * (hi - lo + 1e-9);
   lo -= pad; hi += pad;
   fc_plot pl;
-  if (fc_plot_begin(&pl, 700, 660, 1, 1)) { free(x); free(xf); snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 700, 660, 1, 1)) { free(x); free(xf); snprintf(err, errsz, "out of memory"); return -1; }
   fc_plot_panel(&pl, lo, hi, lo, hi, 1, "measured / sd", "predicted / sd", "parity (every value, in its own sd)");
   double dx[2] = {lo, hi};
   fc_plot_line(&pl, 2, dx, dx, FC_C_GRAY, 1, 1);
@@ -173,7 +173,7 @@ static int fig_parity(const fc_fitspec *s, const fc_fit_result *r, const char *d
   return rc;
 }
 
-static int fig_shifts(const fc_fitspec *s, const fc_fit_result *r, const char *dir, char *err, size_t errsz) {
+static int fig_shifts(const fc_fitspec *s, const fc_fit_result *r, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   int np = s->npar;
   double lim = 3;
   double xs[FC_FIT_MAXP], ys[FC_FIT_MAXP], e[FC_FIT_MAXP];
@@ -187,8 +187,8 @@ static int fig_shifts(const fc_fitspec *s, const fc_fit_result *r, const char *d
     if (fabs(xs[k]) + e[k] > lim) lim = fabs(xs[k]) + e[k];
   }
   fc_plot pl;
-  if (fc_plot_begin(&pl, 1000, 140 + 34 * np, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
-  static char labs[FC_FIT_MAXP][96];
+  if (fc_plot_begin(&pl, pv, 1000, 140 + 34 * np, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  char labs[FC_FIT_MAXP][96];
   const char *lp[FC_FIT_MAXP];
   for (int k = 0; k < np; k++) {
     snprintf(labs[k], sizeof labs[k], "%s%s", s->par[k].name, r->unidentified[k] ? " (not determined)" : "");
@@ -218,7 +218,7 @@ static void prop_loading(const fc_model *m, const fc_proposal *p, char *buf, siz
     if (p->t[t] > 0) k += (size_t)snprintf(buf + k, n - k, "%s%s=weight:%.3g", k ? " " : "", m->tname[t], p->t[t]);
 }
 
-static int write_proposals(const fc_model *m, const fc_fitspec *s, const fc_proposals *pr, const char *dir, FILE *rep, char *err, size_t errsz) {
+static int write_proposals(const fc_model *m, const fc_fitspec *s, const fc_proposals *pr, const fc_prov *pv, const char *dir, FILE *rep, char *err, size_t errsz) {
   fprintf(rep, "\n## Next experiment\n\n");
   fprintf(rep, "Candidate models: %s (%d). Candidate loadings: at each of the %d [propose] postures, each tendon alone at %g N (or its maximal force "
                "if lower) and %d Sobol combinations of all six within 0..%g N, the fingertip %s; %d scored, %d left out because a "
@@ -244,7 +244,7 @@ static int write_proposals(const fc_model *m, const fc_fitspec *s, const fc_prop
   char path[1100];
   fc_out o;
   if (fc_out_open(&o, fc_path(path, sizeof path, dir, "proposals.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# contact %s; forces in the base frame; candidates: %s\n", contact_word[pr->contact], pr->by_topology ? "topologies" : "covariance samples");
   fprintf(o.f, "rank,posture,ab_deg,mcp_deg,pip_deg,dip_deg");
   for (int t = 0; t < m->nt; t++) fprintf(o.f, ",%s_N", m->tname[t]);
@@ -267,21 +267,21 @@ static int write_proposals(const fc_model *m, const fc_fitspec *s, const fc_prop
   return 0;
 }
 
-int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_fit_topo *topo, int ntopo,
+int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_fit_topo *topo, int ntopo, const fc_prov *pv,
                  const fc_proposals *prop, const char *dir, char *err, size_t errsz) {
   fc_model fitted;
   if (fc_fit_model(base, s, r->p, &fitted, err, errsz)) return -1;
-  int rc = write_params(&fitted, s, dir, err, errsz);
+  int rc = write_params(&fitted, s, pv, dir, err, errsz);
   uint64_t fsum = fitted.checksum;
   fc_model_free(&fitted);
-  if (rc || write_tables(s, r, dir, err, errsz)) return -1;
-  if (fig_forces(s, r, dir, err, errsz) || fig_parity(s, r, dir, err, errsz) || fig_shifts(s, r, dir, err, errsz)) return -1;
+  if (rc || write_tables(s, r, pv, dir, err, errsz)) return -1;
+  if (fig_forces(s, r, pv, dir, err, errsz) || fig_parity(s, r, pv, dir, err, errsz) || fig_shifts(s, r, pv, dir, err, errsz)) return -1;
   char p[1100];
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   FILE *f = o.f;
   fprintf(f, "# Fit `%s`\n\n```\n", s->name);
-  fc_prov_write(f, "");
+  fc_prov_write(f, pv, "");
   fprintf(f, "```\n\n");
   fprintf(f, "Fit file `%s` (fnv1a64:%016llx), seed %ld. Base model `%s` (fnv1a64:%016llx). Fitted parameter set: `params.ini` "
              "(fnv1a64:%016llx), usable as `--model %s/params.ini` by every command.\n\n",
@@ -418,11 +418,11 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     fprintf(f, "\nAICc = chi2 + 2k + 2k(k+1)/(n-k-1) with the data's chi2 at each optimum, k free parameters and n measured values.\n\n");
   }
   fprintf(f, "Tables: `parameters.csv`, `residuals.csv`%s.\n", ntopo ? ", `topologies.csv`" : "");
-  if (prop && write_proposals(base, s, prop, dir, f, err, errsz)) { fc_out_abort(&o); return -1; }
+  if (prop && write_proposals(base, s, prop, pv, dir, f, err, errsz)) { fc_out_abort(&o); return -1; }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
   if (ntopo > 0) {
     if (fc_out_open(&o, fc_path(p, sizeof p, dir, "topologies.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
-    fc_prov_write(o.f, "# ");
+    fc_prov_write(o.f, pv, "# ");
     fprintf(o.f, "model,checksum,ok,cv_rms,train_rms,free_parameters,aicc,chi2_data\n");
     for (int i = 0; i < ntopo; i++)
       fprintf(o.f, "%s,fnv1a64:%016llx,%d,%.6g,%.6g,%d,%.6g,%.6g\n", topo[i].model, (unsigned long long)topo[i].checksum, topo[i].ok,
@@ -436,8 +436,10 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
 /* the candidate models of --propose: the topologies' fits, or samples from the covariance */
 static int propose(const fc_model *models, const fc_fitspec *specs, const fc_fit_topo *tr, int nt, int nwant, fc_proposals *pr,
                    char *err, size_t errsz) {
-  static fc_model cand[FC_PROP_MODELS];
+  fc_model *cand = calloc(FC_PROP_MODELS, sizeof *cand); /* large: not on the stack */
+  double (*P)[FC_FIT_MAXP] = calloc(FC_PROP_MODELS, sizeof *P);
   const fc_model *cp[FC_PROP_MODELS];
+  if (!cand || !P) { free(cand); free(P); snprintf(err, errsz, "out of memory"); return -1; }
   int nc = 0, by_topo = nt >= 2;
   char names[16][64];
   if (by_topo) {
@@ -448,8 +450,7 @@ static int propose(const fc_model *models, const fc_fitspec *specs, const fc_fit
       nc++;
     }
   } else {
-    static double P[FC_PROP_MODELS][FC_FIT_MAXP];
-    if (fc_fit_sample_params(&specs[0], &tr[0].r, specs[0].prop_models, specs[0].seed, P)) { snprintf(err, errsz, "out of memory"); return -1; }
+    if (fc_fit_sample_params(&specs[0], &tr[0].r, specs[0].prop_models, specs[0].seed, P)) { free(cand); free(P); snprintf(err, errsz, "out of memory"); return -1; }
     for (int k = 0; k < specs[0].prop_models; k++) {
       if (fc_fit_model(&models[0], &specs[0], P[k], &cand[nc], err, errsz)) continue; /* a sample the model rejects */
       cp[nc] = &cand[nc];
@@ -460,11 +461,14 @@ static int propose(const fc_model *models, const fc_fitspec *specs, const fc_fit
   pr->by_topology = by_topo;
   for (int k = 0; k < nc && k < 16; k++) if (by_topo) memcpy(pr->model_name[k], names[k], sizeof pr->model_name[k]);
   for (int k = 0; k < nc; k++) fc_model_free(&cand[k]);
+  free(cand);
+  free(P);
   return rc;
 }
 
 int fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads, int quick,
-               int nprop, FILE *msg, char *err, size_t errsz) {
+               int nprop, const fc_prov *prov, FILE *msg, char *err, size_t errsz) {
+  fc_prov pv[1] = {*prov}; /* with the base model and the seed */
   // the topologies to rank: every one is loaded (and its names resolved) before anything runs
   char tlist[16][512];
   int nt = 0;
@@ -480,7 +484,8 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
   fc_fitspec *specs = calloc((size_t)(nt ? nt : 1), sizeof *specs);
   fc_model *models = calloc((size_t)(nt ? nt : 1), sizeof *models);
   fc_fit_topo *tr = calloc((size_t)(nt ? nt : 1), sizeof *tr);
-  if (!specs || !models || !tr) { free(specs); free(models); free(tr); snprintf(err, errsz, "out of memory"); return 2; }
+  fc_proposals *prp = calloc(1, sizeof *prp);
+  if (!specs || !models || !tr || !prp) { free(specs); free(models); free(tr); free(prp); snprintf(err, errsz, "out of memory"); return 2; }
   int nload = nt ? nt : 1, rc = 2;
   int loaded = 0;
   for (int k = 0; k < nload; k++) {
@@ -496,7 +501,7 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
     FILE *probe = fopen(dir, "r");
     if (probe) { fclose(probe); snprintf(err, errsz, "%s: the output folder exists; pass --force to replace it", dir); goto done_bad; }
   }
-  fc_prov_model(models[0].name, models[0].checksum, specs[0].seed);
+  fc_prov_model(pv, models[0].name, models[0].checksum, specs[0].seed);
   // every topology's fit (the first one's is the report's main fit)
   for (int k = 0; k < nload; k++) {
     snprintf(tr[k].model, sizeof tr[k].model, "%s", nt ? tlist[k] : models[k].name);
@@ -506,27 +511,26 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
     if (!tr[k].ok && k == 0) { snprintf(err, errsz, "fit: %s", tr[k].err); rc = 3; goto done; }
   }
   if (nt) fc_progress("fit topologies", nt, nt);
-  static fc_proposals pr;
+  fc_proposals *const pr = prp;
   if (nprop > 0) {
     if (nt == 1 || (nt && !tr[0].ok)) { snprintf(err, errsz, "--propose: the topologies' fits failed"); rc = 3; goto done; }
-    if (propose(models, specs, tr, nt, nprop, &pr, err, errsz)) { rc = 3; goto done; }
+    if (propose(models, specs, tr, nt, nprop, pr, err, errsz)) { rc = 3; goto done; }
   }
   fc_outdir od;
   if (fc_outdir_begin(&od, dir, force, err, errsz)) goto done_bad;
-  fc_prov_model(models[0].name, models[0].checksum, specs[0].seed);
-  if (fc_fit_write(&models[0], &specs[0], &tr[0].r, nt ? tr : NULL, nt, nprop > 0 ? &pr : NULL, od.stage, err, errsz) ||
-      fc_outdir_commit(&od, err, errsz)) {
+  if (fc_fit_write(&models[0], &specs[0], &tr[0].r, nt ? tr : NULL, nt, pv, nprop > 0 ? pr : NULL, od.stage, err, errsz) ||
+      fc_outdir_commit(&od, pv, err, errsz)) {
     fc_outdir_abort(&od);
     rc = 3;
     goto done;
   }
   if (msg) fprintf(msg, "report in %s/report.md\n", dir);
   if (nprop > 0 && msg) {
-    fprintf(msg, "next experiment (%s): the loadings where the candidates disagree most\n", pr.by_topology ? "topologies" : "covariance samples");
-    for (int i = 0; i < pr.n; i++) {
+    fprintf(msg, "next experiment (%s): the loadings where the candidates disagree most\n", pr->by_topology ? "topologies" : "covariance samples");
+    for (int i = 0; i < pr->n; i++) {
       char ld[256];
-      prop_loading(&models[0], &pr.p[i], ld, sizeof ld);
-      fprintf(msg, "%3d  %-16s %-60s spread %.3g N\n", i + 1, pr.p[i].posture, ld, pr.p[i].spread);
+      prop_loading(&models[0], &pr->p[i], ld, sizeof ld);
+      fprintf(msg, "%3d  %-16s %-60s spread %.3g N\n", i + 1, pr->p[i].posture, ld, pr->p[i].spread);
     }
   }
   rc = 0;
@@ -536,6 +540,6 @@ done_bad:
 done:
   for (int k = 0; k < nload; k++) fc_fit_result_free(&tr[k].r);
   for (int k = 0; k < loaded; k++) { fc_fitspec_free(&specs[k]); fc_model_free(&models[k]); }
-  free(specs); free(models); free(tr);
+  free(specs); free(models); free(tr); free(prp);
   return rc;
 }

@@ -7,6 +7,7 @@
 #include <stdio.h>
 
 #include "fc_fit.h"
+#include "fc_io.h"
 
 /* one topology's fit, for the ranking */
 typedef struct {
@@ -18,16 +19,16 @@ typedef struct {
 } fc_fit_topo;
 
 /* prop: the next experiment (NULL: none): a report section and proposals.csv */
-int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_fit_topo *topo, int ntopo,
+int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_fit_topo *topo, int ntopo, const fc_prov *pv,
                  const fc_proposals *prop, const char *dir, char *err, size_t errsz);
 
 /* the whole of `fingercap fit`: load the fit file against the base model (or model, or each of
    the comma-separated topologies), fit, cross-validate, rank, and write the folder (out, or
    outputs/fit/NAME; refused when it exists unless force); with nprop > 0 also the nprop loadings
    where the candidate models disagree most. What it did (the report's path, the proposals) goes
-   to msg (NULL: nowhere). Returns 0, 2 (bad input, nothing written) or 3 (the base fit failed),
+   to msg (NULL: nowhere); the files carry pv's command line with the base model and the seed. Returns 0, 2 (bad input, nothing written) or 3 (the base fit failed),
    with a message in err. */
 int fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads, int quick,
-               int nprop, FILE *msg, char *err, size_t errsz);
+               int nprop, const fc_prov *pv, FILE *msg, char *err, size_t errsz);
 
 #endif

@@ -16,7 +16,7 @@
 
 /* ------------------------------------------------------------------ tables */
 
-static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, const char *dir, char *err, size_t errsz) {
+static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   const fc_fset *fs = mode ? fc_forces_static_shown(r) : &r->compliant;
   const fc_hull *h = &fs->hull;
   char p[1100];
@@ -25,7 +25,7 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
   fc_kin_eval(m, r->opt.q, &k);
   // vertices
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "vertices.csv"))) goto bad;
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# %s feasible force set: hull vertices (force the finger exerts on the environment, tared)\n",
           !mode ? "compliant" : r->have_exact_set ? "static (exact over the slack patterns: the hull of the maxima along every direction)" : "static (torque map)");
   fprintf(o.f, "fx_base_N,fy_base_N,fz_base_N,fx_distal_N,fy_distal_N,fz_distal_N\n");
@@ -37,20 +37,20 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
   if (fc_out_commit(&o)) goto bad;
   // facets (triangles of the hull, indices into vertices.csv from 0)
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "facets.csv"))) goto bad;
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# triangulated hull facets, outward, vertex indices into vertices.csv (first row 0)\nv0,v1,v2\n");
   for (int i = 0; i < h->nf; i++) fprintf(o.f, "%d,%d,%d\n", h->f[3 * i], h->f[3 * i + 1], h->f[3 * i + 2]);
   if (fc_out_commit(&o)) goto bad;
   // OBJ mesh
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "polytope.obj"))) goto bad;
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# %s feasible force set, N, base frame\n", mode ? "static" : "compliant");
   for (int i = 0; i < h->nv; i++) fprintf(o.f, "v %.9g %.9g %.9g\n", h->v[3 * i], h->v[3 * i + 1], h->v[3 * i + 2]);
   for (int i = 0; i < h->nf; i++) fprintf(o.f, "f %d %d %d\n", h->f[3 * i] + 1, h->f[3 * i + 1] + 1, h->f[3 * i + 2] + 1);
   if (fc_out_commit(&o)) goto bad;
   // every direction's maximal force and its tensions
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "directions.csv"))) goto bad;
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# maximal force along each direction (GLPK over the tension box%s); 'strict' rows: all orthogonal components zero\n",
           mode && r->have_exact_set ? ", the best LP over the slack patterns" : "");
   fprintf(o.f, "set,name,dx_base,dy_base,dz_base,max_force_N,hull_support_N");
@@ -58,7 +58,7 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
   if (mode && r->have_exact_set) fprintf(o.f, ",slack_elements");
   fputc('\n', o.f);
   {
-    static double dirs[26 + 200][3];
+    double dirs[26 + 200][3];
     int nd = fc_directions(dirs, 200);
     for (int i = 0; i < nd + 12; i++) {
       double d[3];
@@ -103,13 +103,13 @@ bad:
 
 /* ------------------------------------------------------------------ plots */
 
-static int plot_projections(const fc_forces *r, int mode, const char *path, char *err, size_t errsz) {
+static int plot_projections(const fc_forces *r, int mode, const fc_prov *pv, const char *path, char *err, size_t errsz) {
   const fc_fset *fs = mode ? fc_forces_static_shown(r) : &r->compliant;
   const fc_hull *h = &fs->hull;
   static const char *ax[3] = {"f#dx#u (N, distal +)", "f#dy#u (N, palmar +)", "f#dz#u (N, radial +)"};
   static const int pr[3][2] = {{0, 1}, {0, 2}, {1, 2}};
   fc_plot pl;
-  if (fc_plot_begin(&pl, 1200, 1150, 2, 2)) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 1200, 1150, 2, 2)) { snprintf(err, errsz, "out of memory"); return -1; }
   int npts = h->nv + (mode ? 0 : r->n_nonlinear);
   double *xy = malloc(sizeof(double) * 2 * (size_t)(npts + 1)), *poly = malloc(sizeof(double) * 2 * (size_t)(npts + 2));
   double *px = malloc(sizeof(double) * (size_t)(npts + 2)), *py = malloc(sizeof(double) * (size_t)(npts + 2));
@@ -180,10 +180,10 @@ static int plot_projections(const fc_forces *r, int mode, const char *path, char
   return fc_plot_end(&pl, path, err, errsz);
 }
 
-static int plot_view3d(const fc_forces *r, int mode, const char *path, char *err, size_t errsz) {
+static int plot_view3d(const fc_forces *r, int mode, const fc_prov *pv, const char *path, char *err, size_t errsz) {
   const fc_hull *h = mode ? &fc_forces_static_shown(r)->hull : &r->compliant.hull;
   fc_plot pl;
-  if (fc_plot_begin(&pl, 800, 700, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 800, 700, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
   /* view: azimuth 35 deg about z, elevation 25 deg; screen u right, w up, depth toward the eye */
   double az = 35 * M_PI / 180, el = 25 * M_PI / 180;
   double U[3] = {-sin(az), cos(az), 0};
@@ -384,14 +384,14 @@ void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
   }
 }
 
-int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, const char *name, char *err, size_t errsz) {
+int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz) {
   char sub[1100], p[1200];
   for (int mode = 0; mode < 2 - r->stat_undefined; mode++) {
     snprintf(sub, sizeof sub, "%s/%s", dir, mode ? "static" : "compliant");
     if (fc_mkdirs(sub, err, errsz)) return -1;
-    if (write_mode_tables(m, r, mode, sub, err, errsz)) return -1;
-    if (plot_projections(r, mode, fc_path(p, sizeof p, sub, "projections.png"), err, errsz)) return -1;
-    if (plot_view3d(r, mode, fc_path(p, sizeof p, sub, "view3d.png"), err, errsz)) return -1;
+    if (write_mode_tables(m, r, mode, pv, sub, err, errsz)) return -1;
+    if (plot_projections(r, mode, pv, fc_path(p, sizeof p, sub, "projections.png"), err, errsz)) return -1;
+    if (plot_view3d(r, mode, pv, fc_path(p, sizeof p, sub, "view3d.png"), err, errsz)) return -1;
   }
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "summary.json"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
@@ -399,7 +399,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   // the full model's forces (the nonlinear set)
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "nonlinear_forces.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# full-model contact steady states at the box corners and at Sobol samples (tared, base frame)\nfx_N,fy_N,fz_N\n");
   for (int i = 0; i < r->n_nonlinear; i++) fprintf(o.f, "%.9g,%.9g,%.9g\n", r->nl_forces[3 * i], r->nl_forces[3 * i + 1], r->nl_forces[3 * i + 2]);
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
@@ -408,13 +408,13 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, cons
     char title[96];
     snprintf(title, sizeof title, "%s, all %g N", name, r->opt.t_lin);
     fc_render_opts ro = {title, r->lin_state.f_base, 0};
-    if (fc_render_png(m, &r->lin_state.net, r->lin_state.v, &ro, fc_path(p, sizeof p, dir, "posture.png"), err, errsz)) return -1;
+    if (fc_render_png(m, &r->lin_state.net, r->lin_state.v, &ro, pv, fc_path(p, sizeof p, dir, "posture.png"), err, errsz)) return -1;
   }
   // report
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   FILE *f = o.f;
   fprintf(f, "# Feasible fingertip forces: %s\n\n", name);
-  fc_prov_write(f, "    ");
+  fc_prov_write(f, pv, "    ");
   fprintf(f, "\nPosture (deg): ab %.1f, MCP %.1f, PIP %.1f, DIP %.1f. Model `%s`. Tension bounds (N):", r->opt.q[0] * 180 / M_PI,
           r->opt.q[1] * 180 / M_PI, r->opt.q[2] * 180 / M_PI, r->opt.q[3] * 180 / M_PI, m->name);
   for (int t = 0; t < m->nt; t++) fprintf(f, " %s %.3g..%.4g%s", m->tname[t], r->opt.tlo[t], r->opt.thi[t], r->opt.tlo[t] == r->opt.thi[t] ? " (removed)" : "");

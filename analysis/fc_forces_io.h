@@ -5,12 +5,13 @@
 #include <stdio.h>
 
 #include "fc_forces.h"
+#include "fc_io.h"
 #include "fc_json.h"
 
 void fc_forces_json(FILE *f, const fc_model *m, const fc_forces *r);
 /* the same fields into an object the writer j has open */
 void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r);
 /* everything into dir (which must exist): compliant/, static/, summary.json, report.md */
-int fc_forces_write(const fc_model *m, const fc_forces *r, const char *dir, const char *name, char *err, size_t errsz);
+int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
 
 #endif

@@ -133,12 +133,12 @@ void fc_map_free(fc_map *r) {
   r->val = NULL; r->dip = NULL; r->ok = NULL;
 }
 
-int fc_map_write(const fc_model *m, const fc_map *r, const char *dir, const char *name, char *err, size_t errsz) {
+int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   int n = r->nm * r->np;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "grid.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# force capability per posture, %s set; ab 0; DIP %s; strict maxima empty where infeasible\n", r->use_static ? "static" : "compliant",
           r->dip_fixed ? "fixed" : "from the coupling rule");
   fprintf(o.f, "mcp_deg,pip_deg,dip_deg,ok");
@@ -167,7 +167,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const char *dir, const char
     if (!(hi >= lo)) { lo = 0; hi = 1; }
     if (hi == lo) hi = lo + 1;
     fc_plot pl;
-    if (fc_plot_begin(&pl, 900, 760, 1, 1)) { free(z); snprintf(err, errsz, "out of memory"); return -1; }
+    if (fc_plot_begin(&pl, pv, 900, 760, 1, 1)) { free(z); snprintf(err, errsz, "out of memory"); return -1; }
     double x0 = r->mcp0 - 0.5 * r->step, x1 = r->mcp0 + (r->nm - 0.5) * r->step;
     double y0 = r->pip0 - 0.5 * r->step, y1 = r->pip0 + (r->np - 0.5) * r->step;
     char title[160];
@@ -214,11 +214,11 @@ int fc_map_write(const fc_model *m, const fc_map *r, const char *dir, const char
     fc_netout no;
     fc_render_bare(m, q, &no);
     fc_render_opts ro = {"largest palmar force", NULL, 0};
-    if (fc_render_png(m, &no, q, &ro, fc_path(p, sizeof p, dir, "best_palmar_posture.png"), err, errsz)) return -1;
+    if (fc_render_png(m, &no, q, &ro, pv, fc_path(p, sizeof p, dir, "best_palmar_posture.png"), err, errsz)) return -1;
   }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   fprintf(o.f, "# Force capability map `%s`\n\n```\n", name);
-  fc_prov_write(o.f, "");
+  fc_prov_write(o.f, pv, "");
   fprintf(o.f, "```\n\nModel `%s`. Grid: MCP %g..%g, PIP %g..%g by %g deg (%d x %d postures), ab 0, DIP %s. At each posture the %s "
                "force set of `fingercap forces` (tension box [1 mN, maximal force] unless bounds were given; compliant: the tangent "
                "of the pinned steady state at uniform 10 N, whose deviation from the full model at the box corners `fingercap forces` reports for one posture and the map does not recompute), its volume, the largest strictly palmar, distal and dorsal forces (LPs; "

@@ -12,6 +12,7 @@
 #include <stddef.h>
 
 #include "fc_forces.h"
+#include "fc_io.h"
 
 enum { FC_MAP_VOLUME = 0, FC_MAP_PALMAR, FC_MAP_DISTAL, FC_MAP_DORSAL, FC_MAP_COND, FC_MAP_FULLVOL, FC_MAP_DEV, FC_MAP_NQ };
 extern const char *const fc_map_qname[FC_MAP_NQ];
@@ -36,6 +37,6 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
                size_t errsz);
 void fc_map_free(fc_map *r);
 /* grid.csv, one heat map per quantity (contours, the maximum marked), report.md */
-int fc_map_write(const fc_model *m, const fc_map *r, const char *dir, const char *name, char *err, size_t errsz);
+int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
 
 #endif

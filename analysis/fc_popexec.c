@@ -58,7 +58,7 @@ typedef struct {
   double *all, *ys, *ym;  /* fingers x nout (output-major), Sobol rows x nout, Morris rows x nout */
   long done, last_ck, every;
   int ioerr;
-  char command[4096];
+  fc_prov pv;             /* the provenance of every table (a resumed run's: the command that began it) */
   uint64_t key;
 } prun;
 
@@ -104,8 +104,8 @@ static double as_printed(double v) {
   return strtod(b, NULL);
 }
 
-static void fingers_header(FILE *f, const fc_population *p) {
-  fc_prov_write(f, "# ");
+static void fingers_header(FILE *f, const fc_prov *pv, const fc_population *p) {
+  fc_prov_write(f, pv, "# ");
   fprintf(f, "# one finger a row: its parameters (%s) and outputs; empty where an analysis did not converge\nfinger",
           p->specimens[0] ? "the specimens' file" : "drawn from the file's distributions");
   for (int k = 0; k < p->np; k++) fprintf(f, ",%s", p->par[k].name);
@@ -113,8 +113,8 @@ static void fingers_header(FILE *f, const fc_population *p) {
   fprintf(f, "\n");
 }
 
-static void values_header(FILE *f, const fc_population *p) {
-  fc_prov_write(f, "# ");
+static void values_header(FILE *f, const fc_prov *pv, const fc_population *p) {
+  fc_prov_write(f, pv, "# ");
   fprintf(f, "row");
   for (int k = 0; k < p->nout; k++) fprintf(f, ",%s", p->out[k].name);
   fprintf(f, "\n");
@@ -144,7 +144,7 @@ static int write_state(prun *R) {
   FILE *f = fopen(tmp, "w");
   if (!f) return -1;
   fprintf(f, "fingercap population checkpoint\nkey %016llx\nrows %ld of %ld\nbytes %ld %ld %ld\ncommand %s\n", (unsigned long long)R->key, R->done,
-          R->total, R->bytes[0], R->bytes[1], R->bytes[2], R->command);
+          R->total, R->bytes[0], R->bytes[1], R->bytes[2], R->pv.command);
   int bad = ferror(f) != 0;
   bad |= fflush(f) != 0 || fsync(fileno(f)) != 0;
   bad |= fclose(f) != 0;
@@ -467,7 +467,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
   R.every = o->every > 0 ? o->every : p->checkpoint;
   if (R.every < 1) R.every = 1;
   R.key = run_key(base, p, o);
-  snprintf(R.command, sizeof R.command, "%s", fc_prov_command());
+  if (o->prov) R.pv = *o->prov;
   R.all = malloc(sizeof(double) * (size_t)(R.nf ? R.nf : 1) * no);
   R.ys = malloc(sizeof(double) * (size_t)(R.nr ? R.nr : 1) * no);
   R.ym = malloc(sizeof(double) * (size_t)(R.nm ? R.nm : 1) * no);
@@ -482,8 +482,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
     if (k > 0) {
       resumed = 1;
       /* the tables are the run's that began them: its command line in their provenance */
-      fc_prov_restore_command(st.command);
-      snprintf(R.command, sizeof R.command, "%s", st.command);
+      snprintf(R.pv.command, sizeof R.pv.command, "%s", st.command);
     }
   }
   for (int k = 0; k < 3; k++) {
@@ -493,7 +492,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
     snprintf(path, sizeof path, "%s/%s", R.work, part_name[k]);
     if (resumed) { if (!(R.part[k] = fopen(path, "a"))) { snprintf(err, errsz, "%s: the checkpoint's rows are missing", path); goto out; } continue; }
     if (!(R.part[k] = fopen(path, "w"))) { snprintf(err, errsz, "%s: cannot write: %s", path, strerror(errno)); goto out; }
-    if (k == PART_FINGERS) fingers_header(R.part[k], p); else values_header(R.part[k], p);
+    if (k == PART_FINGERS) fingers_header(R.part[k], &R.pv, p); else values_header(R.part[k], &R.pv, p);
   }
   if (resumed && resume_parts(&R, &st, err, errsz)) goto out;
   if (R.ck && !resumed && write_state(&R)) { snprintf(err, errsz, "%s: cannot write the checkpoint", R.ck); goto out; }
@@ -514,19 +513,19 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
       long rows = k == PART_SOBOL ? (p->sobol_n > 0) : (p->morris_r > 0);
       if (!rows) continue;
       snprintf(from, sizeof from, "%s/%s", R.work, part_name[k]);
-      if ((k == PART_SOBOL ? R.nr : R.nm) == 0) { FILE *f = fopen(from, "w"); if (f) { values_header(f, p); fclose(f); } }
+      if ((k == PART_SOBOL ? R.nr : R.nm) == 0) { FILE *f = fopen(from, "w"); if (f) { values_header(f, &R.pv, p); fclose(f); } }
       if (link_or_copy(from, fc_path(to, sizeof to, dir, vname[k]))) { snprintf(err, errsz, "%s: cannot write", to); goto out; }
     }
     fc_out fo;
     if (fc_out_open(&fo, fc_path(to, sizeof to, dir, "shard.txt"))) { snprintf(err, errsz, "%s: cannot write", to); goto out; }
-    fc_prov_write(fo.f, "# ");
+    fc_prov_write(fo.f, &R.pv, "# ");
     fprintf(fo.f, "shard %d of %d\nfingers %ld %ld of %ld\nsobol_rows %ld %ld of %ld\nmorris_rows %ld %ld of %ld\n", o->shard, o->nshards, R.f0, R.f0 + R.nf,
             p->fingers, R.r0, R.r0 + R.nr, p->sobol_n > 0 ? (long)p->sobol_n * (p->np + 2) : 0, R.m0, R.m0 + R.nm, (long)p->morris_r * (p->np + 1));
     if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", to); goto out; }
     rc = 0;
   } else {
     fc_popsum_info info = {resumed, resumed ? st.rows : 0};
-    rc = fc_popsum_write(base, p, dir, R.all, R.ys, R.ym, &info, err, errsz);
+    rc = fc_popsum_write(base, p, &R.pv, dir, R.all, R.ys, R.ym, &info, err, errsz);
   }
   if (!rc && !R.ck)
     for (int k = 0; k < 3; k++) { snprintf(from, sizeof from, "%s/%s", R.work, part_name[k]); unlink(from); }
@@ -603,7 +602,7 @@ static int merge_values(const fc_population *p, shardinfo *si, int nshards, cons
   return 0;
 }
 
-int fc_population_merge(const fc_model *base, const fc_population *p, const char *const *shards, int nshards, const char *dir, char *err, size_t errsz) {
+int fc_population_merge(const fc_model *base, const fc_population *p, const fc_prov *pv, const char *const *shards, int nshards, const char *dir, char *err, size_t errsz) {
   shardinfo *si = calloc((size_t)nshards, sizeof *si);
   if (!si) { snprintf(err, errsz, "out of memory"); return -1; }
   const long rows = p->sobol_n > 0 ? (long)p->sobol_n * (p->np + 2) : 0, mrows = (long)p->morris_r * (p->np + 1);
@@ -641,7 +640,7 @@ int fc_population_merge(const fc_model *base, const fc_population *p, const char
   char path[1200];
   fc_out fo;
   if (!all || !ys || !ym || fc_out_open(&fo, fc_path(path, sizeof path, dir, "fingers.csv"))) { snprintf(err, errsz, "%s: cannot write", dir); goto out; }
-  fingers_header(fo.f, p);
+  fingers_header(fo.f, pv, p);
   mergectx m = {p, fo.f, all, 0, 0, 0, p->fingers, 1};
   int bad = 0;
   for (int i = 0; i < nshards && !bad; i++) {
@@ -656,7 +655,7 @@ int fc_population_merge(const fc_model *base, const fc_population *p, const char
   if (bad) { fc_out_abort(&fo); goto out; }
   if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); goto out; }
   fc_popsum_info info = {0, 0};
-  rc = fc_popsum_write(base, p, dir, all, ys, ym, &info, err, errsz);
+  rc = fc_popsum_write(base, p, pv, dir, all, ys, ym, &info, err, errsz);
 out:
   free(all); free(ys); free(ym);
   free(si);

@@ -31,20 +31,24 @@ static int design_outputs(fc_population *p, const fc_model *m, const char *desig
 }
 
 int fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, size_t shownsz, char *err, size_t errsz) {
-  static fc_population pop; /* large: not on the stack */
+  fc_population *pop = calloc(1, sizeof *pop); /* large: not on the stack */
+  if (!pop) { snprintf(err, errsz, "out of memory"); return 2; }
+  fc_prov pv[1]; /* the command line's, with the model and the seed */
+  if (o->prov) pv[0] = *o->prov;
+  else memset(pv, 0, sizeof pv);
   fc_model m;
   const fc_comm *comm = o->comm && o->comm->size > 1 ? o->comm : NULL;
   const int rank = comm ? comm->rank : 0;
-  int loaded = fc_population_load(file, &pop, &m, err, errsz) == 0, ok = loaded, staged = 0, rc = 2;
-  if (ok && o->design && design_outputs(&pop, &m, o->design, err, errsz)) ok = 0;
-  fc_pop_run_opts ro = {o->threads, o->shard, o->nshards > 1 ? o->nshards : 1, NULL, o->resume, o->every, comm};
+  int loaded = fc_population_load(file, pop, &m, err, errsz) == 0, ok = loaded, staged = 0, rc = 2;
+  if (ok && o->design && design_outputs(pop, &m, o->design, err, errsz)) ok = 0;
+  fc_pop_run_opts ro = {o->threads, o->shard, o->nshards > 1 ? o->nshards : 1, NULL, o->resume, o->every, comm, pv};
   char dir[700], ck[800];
   fc_outdir od;
   if (ok && rank == 0) {
-    fc_prov_model(m.name, m.checksum, pop.seed);
+    fc_prov_model(pv, m.name, m.checksum, pop->seed);
     if (o->out) snprintf(dir, sizeof dir, "%s", o->out);
-    else if (ro.nshards > 1) snprintf(dir, sizeof dir, "outputs/population/%s.shard%dof%d", pop.name, o->shard, ro.nshards);
-    else snprintf(dir, sizeof dir, "outputs/population/%s%s", pop.name, o->design ? "_design" : "");
+    else if (ro.nshards > 1) snprintf(dir, sizeof dir, "outputs/population/%s.shard%dof%d", pop->name, o->shard, ro.nshards);
+    else snprintf(dir, sizeof dir, "outputs/population/%s%s", pop->name, o->design ? "_design" : "");
     size_t n = strlen(dir);
     while (n > 1 && dir[n - 1] == '/') dir[--n] = 0;
     snprintf(ck, sizeof ck, "%s.checkpoint", dir);
@@ -53,7 +57,7 @@ int fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, si
        and otherwise kept: a forgotten flag must not cost a long run */
     long done = 0, total = 0;
     char msg[1200];
-    int have = fc_population_checkpoint_info(&m, &pop, &ro, &done, &total, msg, sizeof msg);
+    int have = fc_population_checkpoint_info(&m, pop, &ro, &done, &total, msg, sizeof msg);
     if (have != 0 && !o->force && !(o->resume && have > 0)) {
       if (have > 0) snprintf(err, errsz, "%s: an interrupted run's checkpoint (row %ld of %ld): pass --resume to continue it, or --force to start again", ck, done, total);
       else snprintf(err, errsz, "%s; pass --force to discard it", msg);
@@ -70,8 +74,8 @@ int fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, si
     goto done;
   }
   if (!ok) goto done;
-  if (rank != 0) { rc = fc_population_run(&m, &pop, NULL, &ro, err, errsz) ? 3 : 0; goto done; }
-  if (fc_population_run(&m, &pop, od.stage, &ro, err, errsz) || fc_outdir_commit(&od, err, errsz)) {
+  if (rank != 0) { rc = fc_population_run(&m, pop, NULL, &ro, err, errsz) ? 3 : 0; goto done; }
+  if (fc_population_run(&m, pop, od.stage, &ro, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) {
     fc_outdir_abort(&od);
     rc = 3;
     goto done;
@@ -80,27 +84,31 @@ int fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, si
   snprintf(shown, shownsz, "%s", dir);
   rc = 0;
 done:
-  if (loaded) { fc_population_free(&pop); fc_model_free(&m); }
+  if (loaded) { fc_population_free(pop); fc_model_free(&m); }
+  free(pop);
   return rc;
 }
 
-int fc_population_merge_job(const char *file, const char *const *shards, int nshards, const char *out, int force, char *shown, size_t shownsz, char *err,
-                            size_t errsz) {
-  static fc_population pop;
+int fc_population_merge_job(const char *file, const char *const *shards, int nshards, const char *out, int force, const fc_prov *prov, char *shown,
+                            size_t shownsz, char *err, size_t errsz) {
+  fc_population *pop = calloc(1, sizeof *pop); /* large: not on the stack */
+  if (!pop) { snprintf(err, errsz, "out of memory"); return 2; }
+  fc_prov pv[1] = {*prov}; /* with the model and the seed */
   fc_model m;
-  if (fc_population_load(file, &pop, &m, err, errsz)) return 2;
-  fc_prov_model(m.name, m.checksum, pop.seed);
+  if (fc_population_load(file, pop, &m, err, errsz)) { free(pop); return 2; }
+  fc_prov_model(pv, m.name, m.checksum, pop->seed);
   char dir[700];
   if (out) snprintf(dir, sizeof dir, "%s", out);
-  else snprintf(dir, sizeof dir, "outputs/population/%s", pop.name);
+  else snprintf(dir, sizeof dir, "outputs/population/%s", pop->name);
   fc_outdir od;
   int rc = 2;
   if (fc_outdir_begin(&od, dir, force, err, errsz)) goto done;
-  if (fc_population_merge(&m, &pop, shards, nshards, od.stage, err, errsz) || fc_outdir_commit(&od, err, errsz)) { fc_outdir_abort(&od); goto done; }
+  if (fc_population_merge(&m, pop, pv, shards, nshards, od.stage, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) { fc_outdir_abort(&od); goto done; }
   snprintf(shown, shownsz, "%s", dir);
   rc = 0;
 done:
-  fc_population_free(&pop);
+  fc_population_free(pop);
   fc_model_free(&m);
+  free(pop);
   return rc;
 }

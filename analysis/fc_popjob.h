@@ -8,6 +8,7 @@
 #include <stddef.h>
 
 #include "fc_comm.h"
+#include "fc_io.h"
 
 typedef struct {
   const char *out;          /* output folder (NULL: outputs/population/NAME[.shardIofN]) */
@@ -18,13 +19,14 @@ typedef struct {
   long every;               /* rows between checkpoints (0: the file's, 1000 by default) */
   const char *design;       /* a design file: the population's outputs are its assist torques */
   const fc_comm *comm;      /* ranks (NULL: this process alone) */
+  const fc_prov *prov;      /* the command line recorded in the outputs (NULL: none) */
 } fc_popjob_opts;
 
 /* 0 done (the folder into shown), 2 bad input (message), 3 the run failed (message). On a
    rank other than 0 nothing is written and nothing is printed. */
 int fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, size_t shownsz, char *err, size_t errsz);
 /* the shards' folders joined into the whole run's tables: 0, 2 (message) */
-int fc_population_merge_job(const char *file, const char *const *shards, int nshards, const char *out, int force, char *shown, size_t shownsz, char *err,
-                            size_t errsz);
+int fc_population_merge_job(const char *file, const char *const *shards, int nshards, const char *out, int force, const fc_prov *prov, char *shown,
+                            size_t shownsz, char *err, size_t errsz);
 
 #endif

@@ -75,11 +75,11 @@ static int grid_of(int n, int *nx, int *ny) {
 }
 
 /* a histogram of every output with its 5th, 50th and 95th percentiles and its requirement */
-static int fig_distributions(const fc_population *p, const double *all, const ostat *st, const char *dir, char *err, size_t errsz) {
+static int fig_distributions(const fc_population *p, const double *all, const ostat *st, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   int nx, ny;
   grid_of(p->nout, &nx, &ny);
   fc_plot pl;
-  if (fc_plot_begin(&pl, 480 * nx, 360 * ny, nx, ny)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
+  if (fc_plot_begin(&pl, pv, 480 * nx, 360 * ny, nx, ny)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
   for (int k = 0; k < p->nout; k++) {
     const ostat *s = &st[k];
     char title[200], xl[200];
@@ -126,7 +126,7 @@ static int fig_distributions(const fc_population *p, const double *all, const os
 
 /* the DIP angle's percentile bands over the PIP angles of the coupling_dip outputs: 1 drawn, 0
    not (fewer than two such outputs with values), -1 error */
-static int fig_coupling_band(const fc_population *p, const ostat *st, const char *dir, char *err, size_t errsz) {
+static int fig_coupling_band(const fc_population *p, const ostat *st, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   int idx[FC_POP_MAXOUT], n = 0;
   for (int k = 0; k < p->nout; k++) if (p->out[k].kind == FC_OUT_COUPLING_DIP && st[k].conv > 0) idx[n++] = k;
   if (n < 2) return 0;
@@ -138,7 +138,7 @@ static int fig_coupling_band(const fc_population *p, const ostat *st, const char
     if (st[idx[i]].q[7] > ymax) ymax = st[idx[i]].q[7];
   }
   fc_plot pl;
-  if (fc_plot_begin(&pl, 640, 480, 1, 1)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
+  if (fc_plot_begin(&pl, pv, 640, 480, 1, 1)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
   fc_plot_panel(&pl, px[0] - 5, px[n - 1] + 5, ymin - 5, ymax + 5, 0, "PIP (deg)", "DIP (deg)", "DIP:PIP coupling across the population");
   static const int band[3][2] = {{1, 7}, {2, 6}, {3, 5}};
   static const int shade[3] = {225, 195, 160};
@@ -154,11 +154,11 @@ static int fig_coupling_band(const fc_population *p, const ostat *st, const char
 }
 
 /* per output: a row per parameter, S1 and ST with their intervals */
-static int fig_sobol(const fc_population *p, const fc_sobol_result *sr, const int *ok, const char *dir, char *err, size_t errsz) {
+static int fig_sobol(const fc_population *p, const fc_sobol_result *sr, const int *ok, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   for (int k = 0; k < p->nout; k++) {
     if (!ok[k]) continue;
     fc_plot pl;
-    if (fc_plot_begin(&pl, 720, 120 + 44 * p->np, 1, 1)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
+    if (fc_plot_begin(&pl, pv, 720, 120 + 44 * p->np, 1, 1)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
     const char *lab[FC_POP_MAXP];
     for (int j = 0; j < p->np; j++) lab[j] = p->par[j].name;
     char title[160];
@@ -186,7 +186,7 @@ static int fig_sobol(const fc_population *p, const fc_sobol_result *sr, const in
 }
 
 /* per output: mu* against sigma, a point per parameter */
-static int fig_morris(const fc_population *p, const fc_morris_result *mr, const int *ok, const char *dir, char *err, size_t errsz) {
+static int fig_morris(const fc_population *p, const fc_morris_result *mr, const int *ok, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   for (int k = 0; k < p->nout; k++) {
     if (!ok[k]) continue;
     double xs[FC_POP_MAXP], ys[FC_POP_MAXP], xm = 0, ym = 0;
@@ -196,7 +196,7 @@ static int fig_morris(const fc_population *p, const fc_morris_result *mr, const 
     if (!(xm > 0)) xm = 1;
     if (!(ym > 0)) ym = 1;
     fc_plot pl;
-    if (fc_plot_begin(&pl, 640, 480, 1, 1)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
+    if (fc_plot_begin(&pl, pv, 640, 480, 1, 1)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
     char title[160], xl[160];
     snprintf(title, sizeof title, "Morris screening of %s (%d trajectories)", p->out[k].name, p->morris_r);
     snprintf(xl, sizeof xl, "mu* (mean |change| as the input moves across half its distribution)");
@@ -221,7 +221,7 @@ static int fig_morris(const fc_population *p, const fc_morris_result *mr, const 
 
 /* ---------------------------------------------------------------- the tables and the report */
 
-int fc_popsum_write(const fc_model *base, const fc_population *p, const char *dir, const double *all, const double *ys, const double *ym,
+int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov *pv, const char *dir, const double *all, const double *ys, const double *ym,
                     const fc_popsum_info *info, char *err, size_t errsz) {
   const int np = p->np, no = p->nout;
   char path[1200];
@@ -247,7 +247,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const char *di
   }
   free(tmp);
   if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "percentiles.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
-  fc_prov_write(fo.f, "# ");
+  fc_prov_write(fo.f, pv, "# ");
   fprintf(fo.f, "# every output over the fingers whose analysis converged (failed: the others, left out; percentiles by linear interpolation between order statistics); "
                 "share_meeting: of all fingers, those reaching [require]\n");
   fprintf(fo.f, "output,fingers,converged,failed,mean,sd,min,p1,p5,p25,p50,p75,p95,p99,max,required,share_meeting\n");
@@ -268,7 +268,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const char *di
     double *f = malloc(sizeof(double) * (size_t)sobol_rows);
     if (!f) { snprintf(err, errsz, "out of memory"); return -1; }
     if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "sobol.csv"))) { free(f); snprintf(err, errsz, "%s: cannot write", path); return -1; }
-    fc_prov_write(fo.f, "# ");
+    fc_prov_write(fo.f, pv, "# ");
     fprintf(fo.f, "# first-order (S1) and total (ST) Sobol indices of each output in each parameter: Saltelli sampling, %d base samples (%ld evaluations), Jansen estimators, %d bootstrap resamples (2.5..97.5 %% intervals); inputs independent\n",
             p->sobol_n, sobol_rows, p->sobol_boot);
     fprintf(fo.f, "output,parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi,rows_used\n");
@@ -301,7 +301,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const char *di
       for (int j = 0; j < np; j++) step[(size_t)t * np + j] = sg[j]; /* the effect: the change over the step, signed as an upward move */
     }
     if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "morris.csv"))) { free(order); free(step); free(f); snprintf(err, errsz, "%s: cannot write", path); return -1; }
-    fc_prov_write(fo.f, "# ");
+    fc_prov_write(fo.f, pv, "# ");
     fprintf(fo.f, "# Morris elementary effects of each output in each parameter: %d trajectories on %d levels (%ld evaluations); an effect is the change of the output "
                   "when the parameter's quantile moves up by a half (levels/2 of its %d equally likely slices), the others held; mu_star: mean magnitude, mu: mean, sigma: standard deviation\n",
             p->morris_r, p->morris_levels, mrows, p->morris_levels);
@@ -319,13 +319,13 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const char *di
     if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
   }
   // figures
-  int band = fig_distributions(p, all, st, dir, err, errsz) ? -1 : fig_coupling_band(p, st, dir, err, errsz);
-  if (band < 0 || fig_sobol(p, sr, sobol_ok, dir, err, errsz) || fig_morris(p, mr, morris_ok, dir, err, errsz)) return -1;
+  int band = fig_distributions(p, all, st, pv, dir, err, errsz) ? -1 : fig_coupling_band(p, st, pv, dir, err, errsz);
+  if (band < 0 || fig_sobol(p, sr, sobol_ok, pv, dir, err, errsz) || fig_morris(p, mr, morris_ok, pv, dir, err, errsz)) return -1;
   // the report
   if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
   FILE *r = fo.f;
   fprintf(r, "# Population `%s`\n\n```\n", p->name);
-  fc_prov_write(r, "");
+  fc_prov_write(r, pv, "");
   fprintf(r, "```\n\nPopulation file `%s`; base model `%s` (fnv1a64:%016llx); %ld fingers %s.", p->path, base->name, (unsigned long long)base->checksum, p->fingers,
           p->specimens[0] ? "measured (the specimens' file)" : "drawn");
   if (!p->specimens[0]) fprintf(r, " Seed %ld.", p->seed);

@@ -14,7 +14,7 @@ typedef struct {
 
 /* all: fingers x nout (output-major: all[k * fingers + j]); ys: Sobol rows x nout (NULL without);
    ym: Morris rows x nout (NULL without). 0, or -1 with message */
-int fc_popsum_write(const fc_model *base, const fc_population *p, const char *dir, const double *all, const double *ys, const double *ym,
+int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov *pv, const char *dir, const double *all, const double *ys, const double *ym,
                     const fc_popsum_info *info, char *err, size_t errsz);
 
 /* the percentiles of the finite values v[n] (sorted in place; NAN last): q in [0,1], linear

@@ -28,6 +28,7 @@
 #include <stdio.h>
 
 #include "fc_comm.h"
+#include "fc_io.h"
 #include "fc_fit.h"
 #include "fc_sobol.h"
 
@@ -118,6 +119,7 @@ typedef struct {
   int resume;              /* continue from the checkpoint in it */
   long every;              /* fingers between checkpoints (0: the file's) */
   const fc_comm *comm;     /* ranks sharing the work (NULL: this process alone) */
+  const fc_prov *prov;     /* the provenance of the tables (rank 0; NULL on the others) */
 } fc_pop_run_opts;
 
 /* run it and write fingers.csv, percentiles.csv, sobol.csv / morris.csv (with [sobol] /
@@ -138,6 +140,6 @@ int fc_population_checkpoint_info(const fc_model *base, const fc_population *p, 
 /* join the shards' folders (any order; together every finger and Sobol row exactly once) into dir:
    the whole run's fingers.csv, percentiles.csv, sobol.csv and report.md, the same values to the
    last digit. 0, or -1 with message (a missing, repeated or foreign shard) */
-int fc_population_merge(const fc_model *base, const fc_population *p, const char *const *shards, int nshards, const char *dir, char *err, size_t errsz);
+int fc_population_merge(const fc_model *base, const fc_population *p, const fc_prov *pv, const char *const *shards, int nshards, const char *dir, char *err, size_t errsz);
 
 #endif

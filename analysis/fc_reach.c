@@ -172,11 +172,11 @@ static void scatter_panel(fc_plot *pl, const double *x, const double *y, int n, 
   free(xy); free(poly); free(px); free(py);
 }
 
-int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const char *name, char *err, size_t errsz) {
+int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "samples.csv"))) goto bad;
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# reachable set: Sobol samples of the %s box (shifted by the seed), free finger from rest\n", r->excursion ? "excursion (pull, mm)" : "tension (hanging weight, N)");
   for (int t = 0; t < m->nt; t++) fprintf(o.f, "%s_%s,", m->tname[t], r->excursion ? "mm" : "N");
   fprintf(o.f, "ab_deg,mcp_deg,pip_deg,dip_deg,tip_x_mm,tip_y_mm,tip_z_mm,converged\n");
@@ -191,7 +191,7 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const 
     int n = r->n;
     double *a = malloc(sizeof(double) * (size_t)n), *b = malloc(sizeof(double) * (size_t)n);
     fc_plot pl;
-    fc_plot_begin(&pl, 1400, 1200, 2, 2);
+    fc_plot_begin(&pl, pv, 1400, 1200, 2, 2);
     static const int pairs[3][2] = {{FC_PIP, FC_DIP}, {FC_MCP, FC_PIP}, {FC_AB, FC_MCP}};
     static const char *lab[4] = {"ab-ad (deg, abduction +)", "MCP flexion (deg)", "PIP flexion (deg)", "DIP flexion (deg)"};
     for (int k = 0; k < 3; k++) {
@@ -209,11 +209,11 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const 
   }
   for (int e = 0; e < 2 && r->ext_ok[0] && r->ext_ok[1]; e++) {
     fc_render_opts ro = {e ? "most extended sample" : "most flexed sample", NULL, 0};
-    if (fc_render_png(m, &r->ext_net[e], r->ext_v[e], &ro, fc_path(p, sizeof p, dir, e ? "posture_extended.png" : "posture_flexed.png"), err, errsz)) return -1;
+    if (fc_render_png(m, &r->ext_net[e], r->ext_v[e], &ro, pv, fc_path(p, sizeof p, dir, e ? "posture_extended.png" : "posture_flexed.png"), err, errsz)) return -1;
   }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) goto bad;
   fprintf(o.f, "# Reachable joint set: %s\n\n", name);
-  fc_prov_write(o.f, "    ");
+  fc_prov_write(o.f, pv, "    ");
   fprintf(o.f, "\n%d Sobol samples of the %s box, model `%s`, free finger starting at rest; %d did not converge and are left out of every figure.\n\n",
           r->n, r->excursion ? "excursion" : "tension", m->name, r->nfail);
   fprintf(o.f, "| figure | convex hull | occupancy estimate (cell) |\n|---|---|---|\n");
@@ -407,13 +407,13 @@ void fc_coupling_free(fc_coupling *c) {
   memset(c, 0, sizeof *c);
 }
 
-int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, const char *name, char *err, size_t errsz) {
+int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   const int per = 2 * (c->steps + 1);
   static const char *bn[2] = {"flexion", "extension"};
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "curves.csv"))) goto bad;
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# PIP:DIP curves; finger 0 is the nominal finger; flexion: FDP pulled, others soft; extension: FDP released, ED pulled\nfinger,branch,step,pip_deg,dip_deg\n");
   for (int i = 0; i < c->nf; i++) {
     if (!c->ok[i]) continue;
@@ -423,7 +423,7 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, 
   }
   if (fc_out_commit(&o)) goto bad;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "envelope.csv"))) goto bad;
-  fc_prov_write(o.f, "# ");
+  fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# DIP across the population per %.0f-deg PIP bin (curves linearly interpolated at the bin centre)\nbranch,pip_deg,fingers,dip_min_deg,dip_p5_deg,dip_median_deg,dip_p95_deg,dip_max_deg\n", c->bin_deg);
   for (int br = 0; br < 2; br++)
     for (int b = 0; b < c->nbins; b++) {
@@ -435,7 +435,7 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, 
   // band plot: 5-95% band, min/max dashed, nominal curve, reachable region
   {
     fc_plot pl;
-    fc_plot_begin(&pl, 1400, 650, 2, 1);
+    fc_plot_begin(&pl, pv, 1400, 650, 2, 1);
     double *x = malloc(sizeof(double) * (size_t)(2 * c->nbins + 2)), *y = malloc(sizeof(double) * (size_t)(2 * c->nbins + 2));
     /* one legend, in the panel and corner the curves leave most free */
     int leg_panel = 0, leg_corner = 0, leg_count = 1 << 30;
@@ -485,13 +485,13 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, 
   int drawn = c->end_ok[0] && c->end_ok[1];
   for (int e = 0; e < 2 && drawn; e++) {
     fc_render_opts ro = {e ? "end of extension (ED pulled)" : "end of flexion (FDP pulled)", NULL, 0};
-    if (fc_render_png(m, &c->end_net[e], c->end_v[e], &ro, fc_path(p, sizeof p, dir, e ? "posture_extended.png" : "posture_flexed.png"), err, errsz)) return -1;
+    if (fc_render_png(m, &c->end_net[e], c->end_v[e], &ro, pv, fc_path(p, sizeof p, dir, e ? "posture_extended.png" : "posture_flexed.png"), err, errsz)) return -1;
   }
   int nok = 0;
   for (int i = 0; i < c->nf; i++) nok += c->ok[i];
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) goto bad;
   fprintf(o.f, "# PIP:DIP coupling envelope: %s\n\n", name);
-  fc_prov_write(o.f, "    ");
+  fc_prov_write(o.f, pv, "    ");
   fprintf(o.f, "\n%d virtual fingers of model `%s` (finger 0 nominal; the others with every moment arm and joint stiffness perturbed uniformly, seeded); %d completed the protocol.\n\n", c->nf, m->name, nok);
   fprintf(o.f, "DIP:PIP slope of the flexion branch (least squares): nominal %.3f; population 5%% %.3f, median %.3f, 95%% %.3f.\n\n", c->slope_nominal, c->slope_p5, c->slope_med, c->slope_p95);
   fprintf(o.f, "![coupling](coupling.png)\n\nTables: curves.csv (every finger), envelope.csv (per %.0f-deg PIP bin).\n", c->bin_deg);

@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "fc_hull.h"
+#include "fc_io.h"
 #include "fc_solve.h"
 
 /* n Sobol points in [0,1)^dim (row-major into u), shifted modulo 1 by a random vector drawn
@@ -39,7 +40,7 @@ typedef struct {
 int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
                  int threads, fc_reach *r, char *err, size_t errsz);
 void fc_reach_free(fc_reach *r);
-int fc_reach_write(const fc_model *m, const fc_reach *r, const char *dir, const char *name, char *err, size_t errsz);
+int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
 
 typedef struct {
   int nf, steps;
@@ -62,6 +63,6 @@ typedef struct {
 int fc_coupling_run(const fc_model *m, int nfingers, double arm_pm, double stiff_pm, double pull_fdp, double pull_ed,
                     int steps, long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz);
 void fc_coupling_free(fc_coupling *c);
-int fc_coupling_write(const fc_model *m, const fc_coupling *c, const char *dir, const char *name, char *err, size_t errsz);
+int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
 
 #endif

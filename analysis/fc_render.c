@@ -255,10 +255,10 @@ void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const d
   view(p, m, o, &c, &L, ro, 2, 1, 0, t2, tmax);
 }
 
-int fc_render_png(const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro, const char *path,
-                  char *err, size_t errsz) {
+int fc_render_png(const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro, const fc_prov *pv,
+                  const char *path, char *err, size_t errsz) {
   fc_plot p;
-  if (fc_plot_begin(&p, 900, 1100, 1, 2)) { snprintf(err, errsz, "%s: out of memory", path); return -1; }
+  if (fc_plot_begin(&p, pv, 900, 1100, 1, 2)) { snprintf(err, errsz, "%s: out of memory", path); return -1; }
   fc_render_panels(&p, m, o, q, ro);
   return fc_plot_end(&p, path, err, errsz);
 }

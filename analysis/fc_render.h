@@ -13,6 +13,7 @@
 
 #include <stddef.h>
 
+#include "fc_io.h"
 #include "fc_net.h"
 #include "fc_plot.h"
 
@@ -26,8 +27,8 @@ typedef struct {
 void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro);
 
 /* one picture (1 column, 2 rows) written to path; 0 or -1 with message */
-int fc_render_png(const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro, const char *path,
-                  char *err, size_t errsz);
+int fc_render_png(const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro, const fc_prov *pv,
+                  const char *path, char *err, size_t errsz);
 
 /* the unloaded network at a posture (zero tensions), for drawing a bare posture */
 void fc_render_bare(const fc_model *m, const double q[FC_NJ], fc_netout *o);

@@ -16,14 +16,18 @@
 #include "fc_posture.h"
 #include "fc_reach.h"
 
-int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz) {
+int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_t errsz) {
+  fc_prov pv[1]; /* the command line's, with the job's model and seed */
+  if (prov) pv[0] = *prov;
+  else memset(pv, 0, sizeof pv);
   if (j->type == FC_JOB_FIT) /* the fit file names its base model; model = replaces it */
     return fc_fit_job(j->fit, j->model_given ? j->model : NULL, j->topologies[0] ? j->topologies : NULL, j->out[0] ? j->out : NULL,
-                      j->force, j->threads, j->quick, j->propose, out, err, errsz);
+                      j->force, j->threads, j->quick, j->propose, pv, out, err, errsz);
   if (j->type == FC_JOB_POPULATION) {
     fc_popjob_opts o = {0};
     o.out = j->out[0] ? j->out : NULL;
     o.force = j->force;
+    o.prov = pv;
     char shown[800];
     int rc = fc_population_job(j->population, &o, shown, sizeof shown, err, errsz);
     if (!rc && out) fprintf(out, "results in %s/\n", shown);
@@ -33,7 +37,7 @@ int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz) {
   fc_outdir od; /* the output folder, staged until complete */
   memset(&od, 0, sizeof od);
   if (fc_model_open(&m, j->model, err, errsz)) return 2;
-  fc_prov_model(m.name, m.checksum, j->seed);
+  fc_prov_model(pv, m.name, m.checksum, j->seed);
   int rc = 2;
   double q[FC_NJ];
   char msg[1024];
@@ -77,7 +81,7 @@ int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz) {
   if (j->out[0]) snprintf(dir, sizeof dir, "%s", j->out);
   else snprintf(dir, sizeof dir, "outputs/%s", j->name);
   if (j->type == FC_JOB_EXPERIMENT) { /* checks its inputs itself, before writing */
-    rc = fc_validate(j, 1, dir, j->force, err, errsz);
+    rc = fc_validate(j, 1, pv, dir, j->force, err, errsz);
     if (rc == 0 && out) fprintf(out, "results in %s/\n", dir);
     goto out;
   }
@@ -99,7 +103,7 @@ int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz) {
     if (r) { fc_map_free(&mp); rc = r == -2 ? 2 : 3; goto out; }
     if (fc_outdir_begin(&od, dir, j->force, err, errsz)) { fc_map_free(&mp); goto out; }
     rc = 3;
-    if (fc_map_write(&m, &mp, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, err, errsz)) { fc_map_free(&mp); goto out; }
+    if (fc_map_write(&m, &mp, pv, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) { fc_map_free(&mp); goto out; }
     if (j->json && out) {
       fc_json js;
       fc_json_begin(&js, out, 0);
@@ -134,14 +138,14 @@ int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz) {
     fc_forces r;
     if (fc_forces_run(&m, &o, &r, err, errsz)) { fc_forces_free(&r); goto out; }
     if (j->json && out) fc_forces_json(out, &m, &r);
-    if (write_files && fc_forces_write(&m, &r, sd, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
+    if (write_files && fc_forces_write(&m, &r, pv, sd, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
     fc_forces_free(&r);
   } else if (j->type == FC_JOB_REACH) {
     fc_reach r;
     double elo[FC_NT], ehi[FC_NT];
     for (int t = 0; t < FC_NT; t++) { elo[t] = 0; ehi[t] = t < m.nt && !without[t] ? j->exc_max : 0; }
     if (fc_reach_run(&m, j->samples, j->space_excursion, j->space_excursion ? elo : lo, j->space_excursion ? ehi : hi, j->seed, j->threads, &r, err, errsz)) { fc_reach_free(&r); goto out; }
-    if (write_files && fc_reach_write(&m, &r, sd, j->name, err, errsz)) { fc_reach_free(&r); goto out; }
+    if (write_files && fc_reach_write(&m, &r, pv, sd, j->name, err, errsz)) { fc_reach_free(&r); goto out; }
     if (j->json && out) {
       fc_json js;
       fc_json_begin(&js, out, 0);
@@ -158,7 +162,7 @@ int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz) {
     fc_coupling c;
     int rs = j->samples > 0 ? j->samples : 2000;
     if (fc_coupling_run(&m, j->fingers, j->arm_pm, j->stiff_pm, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err, errsz)) { fc_coupling_free(&c); goto out; }
-    if (write_files && fc_coupling_write(&m, &c, sd, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
+    if (write_files && fc_coupling_write(&m, &c, pv, sd, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
     if (j->json && out) {
       fc_json js;
       fc_json_begin(&js, out, 0);
@@ -172,7 +176,7 @@ int fc_job_run(const fc_job *j, FILE *out, char *err, size_t errsz) {
     }
     fc_coupling_free(&c);
   }
-  if (write_files && fc_outdir_commit(&od, err, errsz)) goto out;
+  if (write_files && fc_outdir_commit(&od, pv, err, errsz)) goto out;
   if (write_files && !j->json && out) fprintf(out, "results in %s/\n", dir);
   rc = 0;
 out:

@@ -43,6 +43,15 @@ int test_population_group(int *ntests);
 
 #define FC_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
 
+/* the provenance a test's writers record: the test's name as its command line, and the model */
+static inline fc_prov fc_test_prov(const char *test, const fc_model *m, long seed) {
+  char *argv[2] = {(char *)"tests/run_tests", (char *)test};
+  fc_prov p;
+  fc_prov_init(&p, 2, argv);
+  if (m) fc_prov_model(&p, m->name, m->checksum, seed);
+  return p;
+}
+
 static inline void load_builtin(fc_model *m, const char *name) { assert_int_equal(fc_model_builtin(m, name), 0); }
 
 /* a load with the given specs ("FDP=pull:5 ED=soft ...") */

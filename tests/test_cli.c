@@ -96,10 +96,15 @@ static void test_outputs_carry_provenance(void **unused) {
   assert_non_null(strstr(buf, "| seed 0"));
   assert_non_null(strstr(buf, "# command: "));
   assert_non_null(strstr(buf, "step,FDP,FDS,ED,LUM,DI,PI,ab_deg,mcp_deg,pip_deg,dip_deg"));
-  /* params round trip through the command line */
-  char p1[300], cmd[2000];
+  /* params round trip through the command line: the same file but for the command it records */
+  char p1[300], p2[300], cmd[2400];
   snprintf(p1, sizeof p1, "%s/p.ini", tmp);
-  snprintf(cmd, sizeof cmd, "%s params --model brook > %s && %s params --model %s | diff -q - %s > /dev/null", exe, p1, exe, p1, p1);
+  snprintf(p2, sizeof p2, "%s/p2.ini", tmp);
+  snprintf(cmd, sizeof cmd, "%s params --model brook --out %s && %s params --model %s --out %s", exe, p1, exe, p1, p2);
+  assert_int_equal(system(cmd), 0);
+  assert_true(fc_file_has(p1, "# command: "));
+  assert_true(fc_file_has(p1, "params --model brook --out "));
+  snprintf(cmd, sizeof cmd, "grep -v '^# command: ' %s > %s.a && grep -v '^# command: ' %s > %s.b && diff -q %s.a %s.b > /dev/null", p1, p1, p2, p2, p1, p2);
   assert_int_equal(system(cmd), 0);
 }
 

@@ -58,7 +58,8 @@ static void test_design_known_answer(void **u) {
   assert_int_equal(fc_mkdirs(dir, err, sizeof err), 0);
   static fc_design_figs g;
   assert_int_equal(fc_design_figures(&m, d, r, &g, err, sizeof err), 0);
-  assert_int_equal(fc_design_write(&m, d, r, &g, dir, err, sizeof err), 0);
+  fc_prov tp = fc_test_prov("design", &m, 0);
+  assert_int_equal(fc_design_write(&m, d, r, &g, &tp, dir, err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/report.md", dir);
   assert_true(fc_file_has(p, "**infeasible within the limits**"));
   assert_true(fc_file_has(p, "1 required force(s) cannot be made feasible"));

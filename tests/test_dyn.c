@@ -242,6 +242,48 @@ static void test_friction_on_the_ab_limit(void **unused) {
   fc_model_free(&m);
 }
 
+/* the library holds no provenance of its own: two sequences written at once on two threads, each
+   with its own command line, model and seed, record exactly theirs */
+static void test_provenance_per_call(void **unused) {
+  (void)unused;
+  fc_model m[2];
+  load_builtin(&m[0], "human");
+  load_builtin(&m[1], "brook");
+  char d[128];
+  fc_tmpdir(d, sizeof d, "dyn", "prov");
+  assert_int_equal(mkdir(d, 0755), 0);
+  int rc[2] = {-1, -1};
+#pragma omp parallel for num_threads(2)
+  for (int i = 0; i < 2; i++) {
+    char err[512], path[300], w[2][40];
+    snprintf(w[0], sizeof w[0], "run_%c", 'A' + i);
+    snprintf(w[1], sizeof w[1], "--seed=%d", 11 * (i + 1));
+    char *argv[3] = {(char *)"fingercap", w[0], w[1]};
+    fc_prov pv;
+    fc_prov_init(&pv, 3, argv);
+    fc_prov_model(&pv, m[i].name, m[i].checksum, 11 * (i + 1));
+    fc_protocol p;
+    snprintf(path, sizeof path, "%s/%d.csv", d, i);
+    FILE *f = fopen(path, "w");
+    rc[i] = !f || fc_protocol_load(&m[i], "data/sequence_three_pulls.ini", &p, err, sizeof err) || fc_sequence_run(&m[i], &p, 0, &pv, f, err, sizeof err);
+    if (f) fclose(f);
+  }
+  for (int i = 0; i < 2; i++) {
+    assert_int_equal(rc[i], 0);
+    char path[300], want[200], other[200];
+    snprintf(path, sizeof path, "%s/%d.csv", d, i);
+    snprintf(want, sizeof want, "# command: fingercap run_%c --seed=%d\n", 'A' + i, 11 * (i + 1));
+    snprintf(other, sizeof other, "run_%c", 'B' - i);
+    assert_true(fc_file_has(path, want));
+    assert_false(fc_file_has(path, other));
+    snprintf(want, sizeof want, "| model %.60s | params fnv1a64:%016llx | seed %d\n", m[i].name, (unsigned long long)m[i].checksum, 11 * (i + 1));
+    assert_true(fc_file_has(path, want));
+  }
+  fc_rmdir(d);
+  fc_model_free(&m[0]);
+  fc_model_free(&m[1]);
+}
+
 int test_dyn_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_rhs_equals_explicit_35_state),
@@ -249,6 +291,7 @@ int test_dyn_group(int *n) {
       cmocka_unit_test(test_friction_order),
       cmocka_unit_test(test_friction_on_the_ab_limit),
       cmocka_unit_test(test_direct_equals_long_time_limit),
+      cmocka_unit_test(test_provenance_per_call),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("dynamic model", t, NULL, NULL);

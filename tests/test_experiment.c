@@ -44,7 +44,8 @@ static void run_experiment(const char *file, const char *dir) {
   if (fc_job_load(file, &j, err, sizeof err)) fail_msg("%s", err);
   assert_int_equal(j.type, FC_JOB_EXPERIMENT);
   j.quick = 1;
-  int rc = fc_validate(&j, 1, dir, 1, err, sizeof err);
+  fc_prov tp = fc_test_prov("experiment", NULL, 0);
+  int rc = fc_validate(&j, 1, &tp, dir, 1, err, sizeof err);
   if (rc) fail_msg("%s: %s", file, err);
   char p[400];
   snprintf(p, sizeof p, "%s/report.md", dir);
@@ -254,7 +255,8 @@ static void test_report_builder(void **u) {
   assert_int_equal(fc_job_load("../analysis/validate_1_extensor.ini", &j[0], err, sizeof err), 0);
   assert_int_equal(fc_job_load("../analysis/validate_7_pinch.ini", &j[1], err, sizeof err), 0);
   for (int i = 0; i < 2; i++) { j[i].quick = 1; snprintf(j[i].models, sizeof j[i].models, "human"); }
-  assert_int_equal(fc_validate(j, 2, d, 0, err, sizeof err), 0);
+  fc_prov tp = fc_test_prov("experiment", NULL, 0);
+  assert_int_equal(fc_validate(j, 2, &tp, d, 0, err, sizeof err), 0);
   char p[300];
   snprintf(p, sizeof p, "%s/report.md", d);
   FILE *f = fopen(p, "r");
@@ -281,7 +283,7 @@ static void test_report_builder(void **u) {
   assert_true(links >= 4);
   assert_null(strstr(buf, "## How much the moment-arm model matters")); /* one set: nothing to compare */
   /* a second run into the same folder without force is refused */
-  assert_int_equal(fc_validate(j, 2, d, 0, err, sizeof err), 2);
+  assert_int_equal(fc_validate(j, 2, &tp, d, 0, err, sizeof err), 2);
   fc_rmdir(d);
 }
 

@@ -196,7 +196,8 @@ static void test_fit_synthetic_recovery(void **u) {
   assert_true(r.cost < r.cost0);
   assert_true(r.cv_rms >= r.train_rms * 0.5 && r.cv_rms < 3); /* near the noise: about 1 */
   // the writer: the files, the fitted set loads with --model, its provenance names the fit file
-  assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, NULL, d, err, sizeof err), 0);
+  fc_prov tp = fc_test_prov("fit", &base, s.seed);
+  assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, NULL, d, err, sizeof err), 0);
   char p[400];
   static const char *files[] = {"params.ini", "report.md", "parameters.csv", "residuals.csv", "forces.png", "parity.png", "shifts.png"};
   for (int i = 0; i < FC_N(files); i++) { snprintf(p, sizeof p, "%s/%s", d, files[i]); assert_true(fc_exists(p)); }

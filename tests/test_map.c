@@ -56,7 +56,8 @@ static void test_map_threads_and_agreement(void **u) {
   char d[128], p[300];
   fc_tmpdir(d, sizeof d, "map", "map");
   assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
-  assert_int_equal(fc_map_write(&m, &a, d, "t", err, sizeof err), 0);
+  fc_prov tp = fc_test_prov("map", &m, 0);
+  assert_int_equal(fc_map_write(&m, &a, &tp, d, "t", err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/map_palmar_N.png", d);
   assert_true(fc_exists(p));
   snprintf(p, sizeof p, "%s/grid.csv", d);

@@ -38,6 +38,12 @@ static void test_render_paths_and_cli(void **u) {
   assert_int_equal(run_cli(args), 0);
   snprintf(p, sizeof p, "%s/frames/frame_003.png", d);
   assert_true(fc_exists(p));
+  /* every frame records the command that drew it, and the model */
+  assert_true(fc_file_has(p, "render --frames data/sequence_three_pulls.ini"));
+  assert_true(fc_file_has(p, "fnv1a64:"));
+  snprintf(p, sizeof p, "%s/frames/.fingercap-output", d);
+  assert_true(fc_file_has(p, "command: "));
+  assert_true(fc_file_has(p, "render --frames"));
   snprintf(args, sizeof args, "render --posture 0,45,45,130 --out %s/b.png", d);
   assert_int_equal(run_cli(args), 2);
   snprintf(p, sizeof p, "%s/b.png", d);

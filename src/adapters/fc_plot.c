@@ -15,7 +15,8 @@
 static const int palette[10][3] = {{255, 255, 255}, {0, 0, 0}, {200, 30, 30}, {30, 70, 200}, {20, 140, 60},
                                    {120, 120, 120}, {230, 130, 20}, {130, 40, 160}, {215, 215, 215}, {0, 160, 190}};
 
-int fc_plot_begin(fc_plot *p, int w, int h, int nx, int ny) {
+int fc_plot_begin(fc_plot *p, const struct fc_prov *pv, int w, int h, int nx, int ny) {
+  p->prov = pv;
   p->w = w; p->h = h; p->nx = nx; p->ny = ny;
   /* RGBA, which the memcairo device draws on (white, opaque) */
   p->rgb = malloc((size_t)w * (size_t)h * 4);
@@ -148,7 +149,7 @@ int fc_plot_end(fc_plot *p, const char *path, char *err, size_t errsz) {
   for (size_t i = 0; i < n; i++) { p->rgb[3 * i] = p->rgb[4 * i]; p->rgb[3 * i + 1] = p->rgb[4 * i + 1]; p->rgb[3 * i + 2] = p->rgb[4 * i + 2]; }
   const char *keys[8], *vals[8];
   char bufs[8][512];
-  int k = fc_prov_chunks(keys, vals, bufs);
+  int k = fc_prov_chunks(p->prov, keys, vals, bufs);
   int r = fc_png_write(path, p->rgb, p->w, p->h, keys, vals, k, err, errsz);
   free(p->rgb);
   p->rgb = NULL;

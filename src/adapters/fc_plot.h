@@ -7,13 +7,15 @@
 
 enum { FC_C_BG = 0, FC_C_BLACK, FC_C_RED, FC_C_BLUE, FC_C_GREEN, FC_C_GRAY, FC_C_ORANGE, FC_C_PURPLE, FC_C_LIGHT, FC_C_CYAN };
 
+struct fc_prov;
 typedef struct {
+  const struct fc_prov *prov; /* written into the PNG's text chunks */
   int w, h, nx, ny;
   unsigned char *rgb; /* RGBA while drawing, RGB when written */
 } fc_plot;
 
-/* an image of w x h pixels divided into nx x ny panels */
-int fc_plot_begin(fc_plot *p, int w, int h, int nx, int ny);
+/* an image of w x h pixels divided into nx x ny panels, to carry the provenance pv */
+int fc_plot_begin(fc_plot *p, const struct fc_prov *pv, int w, int h, int nx, int ny);
 /* start the next panel: axes box with limits, labels (with units) and title; equal != 0 keeps
    the aspect ratio 1 */
 void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xlabel,

@@ -118,9 +118,9 @@ static int load_model(common *c, char *err, size_t n) {
 
 /* ------------------------------------------------------------------ solve */
 
-static void print_state_text(FILE *f, const fc_model *m, const fc_load *ld, int locked, const fc_state *st) {
+static void print_state_text(FILE *f, const fc_prov *pv, const fc_model *m, const fc_load *ld, int locked, const fc_state *st) {
   const fc_netout *o = &st->net;
-  fc_prov_write(f, "# ");
+  fc_prov_write(f, pv, "# ");
   fprintf(f, "status: %s; iterations %d in %d continuation steps; largest residual %.3g N mm (joints), %.3g N (nodes)\n",
           fc_status_str(st->info.status), st->info.iterations, st->info.steps, st->info.residual_joint, st->info.residual_node);
   if (st->info.snap) fprintf(f, "snap-through: the posture jumped between branches at %.4g of the load\n", st->info.snap_lambda);
@@ -180,11 +180,11 @@ static void print_sens_text(FILE *f, const fc_model *m, const fc_load *ld, const
   }
 }
 
-static int render_frames(const fc_model *m, const char *seqf, int friction, const char *dir, int force);
+static int render_frames(const fc_prov *pv, const fc_model *m, const char *seqf, int friction, const char *dir, int force);
 
 /* solve, or (render != 0) solve and draw: `render` also takes --posture (a bare posture, nothing
    solved) and --frames SEQUENCE (every step of a sequence, into a folder) */
-static int cmd_solve(int argc, char **argv, int a0, int render) {
+static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   common c = {0};
   const char *from = NULL, *lock = NULL, *contact = NULL, *rest = "contact", *out = render ? NULL : "-";
   const char *bare = NULL, *frames = NULL, *sens = NULL;
@@ -215,9 +215,10 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
   if (render && !out) return bad("render: --out FILE.png is needed (--out DIR with --frames)%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   fc_model *m = &c.m;
+  fc_prov_model(pv, m->name, m->checksum, 0);
   if (frames) {
     if (bare || lock || from || contact || nt) { fc_model_free(m); return bad("render --frames: the sequence file holds the posture and the loads; %s does not combine with it%s", bare ? "--posture" : lock ? "--lock" : from ? "--from" : contact ? "--contact" : "a tendon spec", ""); }
-    int r = render_frames(m, frames, friction || m->friction, out, force);
+    int r = render_frames(pv, m, frames, friction || m->friction, out, force);
     fc_model_free(m);
     return r;
   }
@@ -225,11 +226,10 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
     if (lock || from || contact || nt) { fc_model_free(m); return bad("render --posture draws a bare posture; it does not combine with %s%s", lock ? "--lock" : from ? "--from" : contact ? "--contact" : "tendon specs", ""); }
     double q[FC_NJ];
     if (fc_posture_parse(m, bare, q, err, sizeof err)) { fc_model_free(m); return bad("%s%s", err, ""); }
-    fc_prov_set(argc, argv, m->name, m->checksum, 0);
     fc_netout o;
     fc_render_bare(m, q, &o);
     fc_render_opts ro = {bare, NULL, 0};
-    int r = fc_render_png(m, &o, q, &ro, out, err, sizeof err);
+    int r = fc_render_png(m, &o, q, &ro, pv, out, err, sizeof err);
     fc_model_free(m);
     if (r) return bad("render: %s%s", err, "");
     return 0;
@@ -238,7 +238,6 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
   fc_load ld;
   fc_solve_req rq = {from, lock, contact, rest, kenv, krot, targs, nt};
   if (fc_solve_req_load(m, &rq, &ld, err, sizeof err)) return bad("%s%s", err, "");
-  fc_prov_set(argc, argv, m->name, m->checksum, 0);
   fc_state st;
   int s;
   if (friction || m->friction) {
@@ -267,7 +266,7 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
     char title[160];
     snprintf(title, sizeof title, "%s%s", m->name, lock ? " locked" : ld.contact ? " in contact" : "");
     fc_render_opts ro = {title, ld.contact ? st.f_base : NULL, 0};
-    int r = fc_render_png(m, &st.net, st.v, &ro, out, err, sizeof err);
+    int r = fc_render_png(m, &st.net, st.v, &ro, pv, out, err, sizeof err);
     fc_model_free(m);
     if (r) return bad("render: %s%s", err, "");
     return 0;
@@ -296,9 +295,9 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
   }
   fc_out fo;
   if (fc_out_open(&fo, out)) { fc_model_free(m); return bad("--out %s: cannot write%s", out, ""); }
-  if (json) fc_state_json(fo.f, m, &ld, &st, fc_prov_command(), spar, sens ? &sv : NULL);
+  if (json) fc_state_json(fo.f, m, &ld, &st, pv->command, spar, sens ? &sv : NULL);
   else {
-    print_state_text(fo.f, m, &ld, lock != NULL, &st);
+    print_state_text(fo.f, pv, m, &ld, lock != NULL, &st);
     if (sens) print_sens_text(fo.f, m, &ld, spar, &sv);
   }
   fc_model_free(m);
@@ -306,7 +305,7 @@ static int cmd_solve(int argc, char **argv, int a0, int render) {
   return 0;
 }
 
-static int render_frames(const fc_model *m, const char *seqf, int friction, const char *dir, int force) {
+static int render_frames(const fc_prov *pv, const fc_model *m, const char *seqf, int friction, const char *dir, int force) {
   char err[1024];
   fc_protocol p;
   if (fc_protocol_load(m, seqf, &p, err, sizeof err)) return bad("%s%s", err, "");
@@ -331,11 +330,11 @@ static int render_frames(const fc_model *m, const char *seqf, int friction, cons
     snprintf(path, sizeof path, "%s/frame_%03d.png", od.stage, s);
     snprintf(title, sizeof title, "step %d of %d%s", s, p.nsteps, friction ? " (friction)" : "");
     fc_render_opts ro = {title, NULL, tmax};
-    if (fc_render_png(m, &o[s], v[s], &ro, path, err, sizeof err)) { free(v); fc_outdir_abort(&od); return bad("render: %s%s", err, ""); }
+    if (fc_render_png(m, &o[s], v[s], &ro, pv, path, err, sizeof err)) { free(v); fc_outdir_abort(&od); return bad("render: %s%s", err, ""); }
     fc_progress("frames", s + 1, p.nsteps + 1);
   }
   free(v);
-  if (fc_outdir_commit(&od, err, sizeof err)) return bad("render: %s%s", err, "");
+  if (fc_outdir_commit(&od, pv, err, sizeof err)) return bad("render: %s%s", err, "");
   printf("%d frames in %s/\n", p.nsteps + 1, dir);
   return 0;
 }
@@ -405,7 +404,7 @@ static int shard_arg(void *ctx, const char *v, char *err, unsigned long errsz) {
   return 0;
 }
 
-static int cmd_population(int argc, char **argv, int a0, int merge, int design) {
+static int cmd_population(fc_prov *pv, int argc, char **argv, int a0, int merge, int design) {
   const char *file = NULL, *pos[257];
   const char *const *shards = pos + 1;
   int npos = 0, force = 0, resume = 0;
@@ -434,8 +433,7 @@ static int cmd_population(int argc, char **argv, int a0, int merge, int design) 
   char err[1600], shown[800];
   if (merge) {
     if (!nsh) return bad("merge: name the shards' folders after the population file%s%s", "", "");
-    fc_prov_set(argc, argv, "", 0, 0);
-    int rc = fc_population_merge_job(file, shards, nsh, o.out, o.force, shown, sizeof shown, err, sizeof err);
+    int rc = fc_population_merge_job(file, shards, nsh, o.out, o.force, pv, shown, sizeof shown, err, sizeof err);
     if (rc) { fprintf(stderr, "fingercap: merge: %s\n", err); return EXIT_BADINPUT; }
     printf("results in %s/\n", shown);
     return 0;
@@ -449,7 +447,7 @@ static int cmd_population(int argc, char **argv, int a0, int merge, int design) 
   const int rank = comm ? comm->rank : 0;
   o.threads = (int)threads; o.shard = (int)shard; o.nshards = (int)nshards; o.every = every; o.design = design ? pos[0] : NULL; o.comm = comm;
   if (comm && nshards > 1) { fc_mpi_stop(); return bad("population: --shard is for separate processes; under mpirun the ranks share the run%s%s", "", ""); }
-  fc_prov_set(argc, argv, "", 0, 0);
+  o.prov = pv;
   int rc = fc_population_job(file, &o, shown, sizeof shown, err, sizeof err);
   if (rc && rank == 0) fprintf(stderr, "fingercap: %s: %s\n", design ? "design" : "population", err);
   if (rc == 3 && comm && comm->size > 1) comm->abort(rc); /* a run that failed midway: the other ranks may wait for work */
@@ -461,7 +459,7 @@ static int cmd_population(int argc, char **argv, int a0, int merge, int design) 
 
 /* ------------------------------------------------------------------ params */
 
-static int cmd_params(int argc, char **argv, int a0) {
+static int cmd_params(const fc_prov *pv, int argc, char **argv, int a0) {
   common c = {0};
   char err[1024];
   const char *out = "-", *pos[1];
@@ -474,7 +472,7 @@ static int cmd_params(int argc, char **argv, int a0) {
   if (fc_out_open(&fo, out)) { fc_model_free(&c.m); return bad("--out %s: cannot write%s", out, ""); }
   char *t = fc_model_print(&c.m);
   fputs(t, fo.f);
-  fprintf(fo.f, "# checksum fnv1a64:%016llx\n", (unsigned long long)c.m.checksum);
+  fprintf(fo.f, "# checksum fnv1a64:%016llx\n# command: %s\n", (unsigned long long)c.m.checksum, pv->command);
   free(t);
   fc_model_free(&c.m);
   if (fc_out_commit(&fo)) return bad("--out %s: write failed%s", out, "");
@@ -483,7 +481,7 @@ static int cmd_params(int argc, char **argv, int a0) {
 
 /* ------------------------------------------------------------------ simulate, sequence */
 
-static int cmd_simulate(int argc, char **argv, int a0) {
+static int cmd_simulate(fc_prov *pv, int argc, char **argv, int a0) {
   common c = {0};
   fc_sim_opts o;
   fc_sim_opts_default(&o);
@@ -509,17 +507,17 @@ static int cmd_simulate(int argc, char **argv, int a0) {
   fc_protocol p;
   if (fc_protocol_load(&c.m, proto, &p, err, sizeof err)) { fc_model_free(&c.m); return bad("%s%s", err, ""); }
   if (o.t_end <= 0) o.t_end = p.t_end;
-  fc_prov_set(argc, argv, c.m.name, c.m.checksum, 0);
+  fc_prov_model(pv, c.m.name, c.m.checksum, 0);
   fc_out fo;
   if (fc_out_open(&fo, out)) { fc_model_free(&c.m); return bad("--out %s: cannot write%s", out, ""); }
-  int s = fc_simulate(&c.m, &p, &o, fo.f, err, sizeof err);
+  int s = fc_simulate(&c.m, &p, &o, pv, fo.f, err, sizeof err);
   if (s) { fc_out_abort(&fo); fc_model_free(&c.m); fprintf(stderr, "fingercap: simulate: %s\n", err); return EXIT_NOCONV; }
   if (fc_out_commit(&fo)) { fc_model_free(&c.m); return bad("--out %s: write failed%s", out, ""); }
   fc_model_free(&c.m);
   return 0;
 }
 
-static int cmd_sequence(int argc, char **argv, int a0) {
+static int cmd_sequence(fc_prov *pv, int argc, char **argv, int a0) {
   common c = {0};
   int friction = -1, npos;
   const char *out = "-", *seqf = NULL;
@@ -538,10 +536,10 @@ static int cmd_sequence(int argc, char **argv, int a0) {
   if (friction < 0) friction = c.m.friction;
   fc_protocol p;
   if (fc_protocol_load(&c.m, seqf, &p, err, sizeof err)) { fc_model_free(&c.m); return bad("%s%s", err, ""); }
-  fc_prov_set(argc, argv, c.m.name, c.m.checksum, 0);
+  fc_prov_model(pv, c.m.name, c.m.checksum, 0);
   fc_out fo;
   if (fc_out_open(&fo, out)) { fc_model_free(&c.m); return bad("--out %s: cannot write%s", out, ""); }
-  int s = fc_sequence_run(&c.m, &p, friction, fo.f, err, sizeof err);
+  int s = fc_sequence_run(&c.m, &p, friction, pv, fo.f, err, sizeof err);
   if (s) { fc_out_abort(&fo); fc_model_free(&c.m); fprintf(stderr, "fingercap: sequence: %s\n", err); return EXIT_NOCONV; }
   if (fc_out_commit(&fo)) { fc_model_free(&c.m); return bad("--out %s: write failed%s", out, ""); }
   fc_model_free(&c.m);
@@ -583,7 +581,7 @@ static int job_target(void *ctx, const char *v, char *err, unsigned long errsz) 
   return 0;
 }
 
-static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
+static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *cmd) {
   fc_job j;
   char err[1200];
   fc_job_type type = !strcmp(cmd, "forces") ? FC_JOB_FORCES : !strcmp(cmd, "reach") ? FC_JOB_REACH : !strcmp(cmd, "map") ? FC_JOB_MAP : FC_JOB_COUPLING;
@@ -649,8 +647,7 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
   if (set) j.map_static = !strcmp(set, "static");
   if (contact) j.contact = !strcmp(contact, "weld") ? FC_CONTACT_WELD : FC_CONTACT_PIN;
   if (space) j.space_excursion = !strcmp(space, "excursion");
-  fc_prov_set(argc, argv, j.model, 0, j.seed);
-  int rc = fc_job_run(&j, stdout, err, sizeof err);
+  int rc = fc_job_run(&j, pv, stdout, err, sizeof err);
   if (rc == 2) return bad("%s%s", err, "");
   if (rc) { fprintf(stderr, "fingercap: %s: %s\n", cmd, err); fc_out_cleanup_all(); }
   return rc;
@@ -658,7 +655,7 @@ static int cmd_analysis(int argc, char **argv, int a0, const char *cmd) {
 
 /* ------------------------------------------------------------------ validate */
 
-static int cmd_validate(int argc, char **argv, int a0) {
+static int cmd_validate(fc_prov *pv, int argc, char **argv, int a0) {
   const char *out = "outputs/validation";
   int quick = 0, force = 0;
   long threads = 0;
@@ -682,8 +679,8 @@ static int cmd_validate(int argc, char **argv, int a0) {
     if (quick) jobs[i].quick = 1;
     if (threads) jobs[i].threads = (int)threads;
   }
-  fc_prov_set(argc, argv, "validation", 0, jobs[0].seed);
-  int rc = fc_validate(jobs, nf, out, force, err, sizeof err);
+  fc_prov_model(pv, "validation", 0, jobs[0].seed);
+  int rc = fc_validate(jobs, nf, pv, out, force, err, sizeof err);
   free(jobs);
   if (rc == 2) return bad("%s%s", err, "");
   if (rc) { fprintf(stderr, "fingercap: validate: %s\n", err); fc_out_cleanup_all(); return rc; }
@@ -693,10 +690,10 @@ static int cmd_validate(int argc, char **argv, int a0) {
 
 /* ------------------------------------------------------------------ design */
 
-static int cmd_design(int argc, char **argv, int a0) {
+static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   /* --population POP.ini: the design over a population's fingers */
   for (int i = a0; i < argc; i++)
-    if (!strcmp(argv[i], "--population")) return cmd_population(argc, argv, a0, 0, 1);
+    if (!strcmp(argv[i], "--population")) return cmd_population(pv, argc, argv, a0, 0, 1);
   const char *file = NULL, *out = NULL, *model = NULL;
   int force = 0, npos;
   char err[1200];
@@ -719,7 +716,7 @@ static int cmd_design(int argc, char **argv, int a0) {
     if (fc_design_load(file, &m, d, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
     snprintf(d->model, sizeof d->model, "%s", keep);
   }
-  fc_prov_set(argc, argv, m.name, m.checksum, 0);
+  fc_prov_model(pv, m.name, m.checksum, 0);
   if (fc_design_run(&m, d, r, err, sizeof err)) { fc_model_free(&m); fprintf(stderr, "fingercap: design: %s\n", err); free(d); free(r); return EXIT_NOCONV; }
   char dir[700];
   if (out) snprintf(dir, sizeof dir, "%s", out);
@@ -727,7 +724,7 @@ static int cmd_design(int argc, char **argv, int a0) {
   fc_outdir od;
   if (fc_outdir_begin(&od, dir, force, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
   fc_design_figs *g = calloc(1, sizeof *g);
-  rc = !g || fc_design_figures(&m, d, r, g, err, sizeof err) || fc_design_write(&m, d, r, g, od.stage, err, sizeof err) || fc_outdir_commit(&od, err, sizeof err) ? EXIT_NOCONV : 0;
+  rc = !g || fc_design_figures(&m, d, r, g, err, sizeof err) || fc_design_write(&m, d, r, g, pv, od.stage, err, sizeof err) || fc_outdir_commit(&od, pv, err, sizeof err) ? EXIT_NOCONV : 0;
   free(g);
   if (rc) { fprintf(stderr, "fingercap: design: %s\n", err); fc_out_cleanup_all(); fc_outdir_abort(&od); }
   else printf("report in %s/report.md\n", dir);
@@ -742,7 +739,7 @@ bad_in:
 
 /* ------------------------------------------------------------------ fit */
 
-static int cmd_fit(int argc, char **argv, int a0) {
+static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
   const char *file = NULL, *out = NULL, *model = NULL, *topos = NULL;
   int force = 0, quick = 0;
   long threads = 1, nprop = 0;
@@ -761,30 +758,31 @@ static int cmd_fit(int argc, char **argv, int a0) {
   int pr = fc_opts_parse("fit", argc, argv, a0, opts, &file, 1, &npos, NULL, USAGE, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (!file) return bad("fit: missing FIT.ini (see fingercap --help)%s%s", "", "");
-  fc_prov_set(argc, argv, "", 0, 0);
-  int rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, stdout, err, sizeof err);
+  int rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, pv, stdout, err, sizeof err);
   if (rc) { fprintf(stderr, "fingercap: %s\n", err); fc_out_cleanup_all(); }
   return rc;
 }
 
 int main(int argc, char **argv) {
+  fc_prov pv; /* what every output records: the command line, then the model and seed */
+  fc_prov_init(&pv, argc, argv);
   install_signal_handlers();
   fc_gsl_errors_returned();
   fc_progress_enable(1); /* on stderr, when it is a terminal */
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
   if (!strcmp(argv[1], "--version")) { printf("fingercap %s\nmpi %s\n", FC_VERSION, fc_mpi_built() ? "yes" : "no"); return 0; }
-  if (!strcmp(argv[1], "solve")) return cmd_solve(argc, argv, 2, 0);
-  if (!strcmp(argv[1], "render")) return cmd_solve(argc, argv, 2, 1);
-  if (!strcmp(argv[1], "params")) return cmd_params(argc, argv, 2);
-  if (!strcmp(argv[1], "simulate")) return cmd_simulate(argc, argv, 2);
-  if (!strcmp(argv[1], "sequence")) return cmd_sequence(argc, argv, 2);
-  if (!strcmp(argv[1], "validate")) return cmd_validate(argc, argv, 2);
-  if (!strcmp(argv[1], "design")) return cmd_design(argc, argv, 2);
-  if (!strcmp(argv[1], "fit")) return cmd_fit(argc, argv, 2);
+  if (!strcmp(argv[1], "solve")) return cmd_solve(&pv, argc, argv, 2, 0);
+  if (!strcmp(argv[1], "render")) return cmd_solve(&pv, argc, argv, 2, 1);
+  if (!strcmp(argv[1], "params")) return cmd_params(&pv, argc, argv, 2);
+  if (!strcmp(argv[1], "simulate")) return cmd_simulate(&pv, argc, argv, 2);
+  if (!strcmp(argv[1], "sequence")) return cmd_sequence(&pv, argc, argv, 2);
+  if (!strcmp(argv[1], "validate")) return cmd_validate(&pv, argc, argv, 2);
+  if (!strcmp(argv[1], "design")) return cmd_design(&pv, argc, argv, 2);
+  if (!strcmp(argv[1], "fit")) return cmd_fit(&pv, argc, argv, 2);
   if (!strcmp(argv[1], "explore")) return cmd_explore(argc, argv, 2);
-  if (!strcmp(argv[1], "population")) return cmd_population(argc, argv, 2, 0, 0);
-  if (!strcmp(argv[1], "merge")) return cmd_population(argc, argv, 2, 1, 0);
+  if (!strcmp(argv[1], "population")) return cmd_population(&pv, argc, argv, 2, 0, 0);
+  if (!strcmp(argv[1], "merge")) return cmd_population(&pv, argc, argv, 2, 1, 0);
   if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
-    return cmd_analysis(argc, argv, 2, argv[1]);
+    return cmd_analysis(&pv, argc, argv, 2, argv[1]);
   return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, population, merge, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
 }

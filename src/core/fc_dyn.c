@@ -303,7 +303,7 @@ int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, dou
   return ret;
 }
 
-int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, FILE *out, char *err, size_t errsz) {
+int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_prov *pv, FILE *out, char *err, size_t errsz) {
   fc_sys s;
   memset(&s, 0, sizeof s);
   s.m = m; s.ld = &p->load; s.p = p; s.friction = o->friction;
@@ -313,7 +313,7 @@ int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, F
   init_state(m, &p->load, y);
   double dt = o->dt > 0 ? o->dt : fc_rk4_dt(m);
   double t_end = o->t_end > 0 ? o->t_end : p->t_end;
-  fc_prov_write(out, "# ");
+  fc_prov_write(out, pv, "# ");
   fprintf(out, "# simulate %s, integrator %s, %s, friction %s; protocol %s\n", m->name, o->integrator == FC_RK4 ? "rk4" : "bdf (gsl msbdf, analytic Jacobian)",
           o->integrator == FC_RK4 ? "fixed step" : "adaptive", o->friction ? "on" : "off", p->path);
   if (o->integrator == FC_RK4) fprintf(out, "# rk4 step %.4g s\n", dt);

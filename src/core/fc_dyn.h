@@ -10,6 +10,7 @@
 
 #include <stdio.h>
 
+#include "fc_io.h"
 #include "fc_solve.h"
 
 #define FC_MAXSTEPS 64
@@ -76,7 +77,7 @@ int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, dou
                   double t_max, double *v, double *t_stop, long *nrhs);
 
 /* run a protocol and write a CSV time series (angles, tensions, node displacements) */
-int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, FILE *out, char *err, size_t errsz);
+int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_prov *pv, FILE *out, char *err, size_t errsz);
 
 /* quasi-static sequences: continuation between drives; friction as stick-slip (docs/model.md 6) */
 typedef struct {
@@ -89,7 +90,7 @@ int fc_solve_path_friction(const fc_model *m, const fc_load *ld, const fc_drive 
 /* a single solve with friction: loading from the initial state with stick-slip */
 int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_state *st, fc_seq_result *sr);
 /* run every step of a sequence file; one CSV row per step */
-int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE *out, char *err, size_t errsz);
+int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const fc_prov *pv, FILE *out, char *err, size_t errsz);
 /* the same, returning the state vector after each step (v[step], q then nodes) and which joints
    stuck (friction); 0, or -1 - step where a step failed */
 int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*v)[FC_MAXV], int (*stuck)[FC_NJ], double *resid);

@@ -17,43 +17,31 @@
 
 #include "fc_model.h"
 
-static char prov_cmd[4096];
-static char prov_model[64];
-static uint64_t prov_sum;
-static long prov_seed;
-
-void fc_prov_set(int argc, char **argv, const char *model_name, uint64_t checksum, long seed) {
+void fc_prov_init(fc_prov *p, int argc, char **argv) {
   size_t o = 0;
-  prov_cmd[0] = 0;
-  for (int i = 0; i < argc && o < sizeof prov_cmd - 1; i++)
-    o += (size_t)snprintf(prov_cmd + o, sizeof prov_cmd - o, "%s%s", i ? " " : "", argv[i]);
-  snprintf(prov_model, sizeof prov_model, "%s", model_name);
-  prov_sum = checksum;
-  prov_seed = seed;
+  memset(p, 0, sizeof *p);
+  for (int i = 0; i < argc && o < sizeof p->command - 1; i++)
+    o += (size_t)snprintf(p->command + o, sizeof p->command - o, "%s%s", i ? " " : "", argv[i]);
 }
 
-const char *fc_prov_command(void) { return prov_cmd; }
-
-void fc_prov_restore_command(const char *command) { snprintf(prov_cmd, sizeof prov_cmd, "%s", command); }
-
-void fc_prov_model(const char *model_name, uint64_t checksum, long seed) {
-  snprintf(prov_model, sizeof prov_model, "%s", model_name);
-  prov_sum = checksum;
-  prov_seed = seed;
+void fc_prov_model(fc_prov *p, const char *model_name, uint64_t checksum, long seed) {
+  snprintf(p->model, sizeof p->model, "%s", model_name);
+  p->checksum = checksum;
+  p->seed = seed;
 }
 
-void fc_prov_write(FILE *f, const char *prefix) {
-  fprintf(f, "%sfingercap %s | model %s | params fnv1a64:%016llx | seed %ld\n", prefix, FC_VERSION, prov_model,
-          (unsigned long long)prov_sum, prov_seed);
-  fprintf(f, "%scommand: %s\n", prefix, prov_cmd);
+void fc_prov_write(FILE *f, const fc_prov *p, const char *prefix) {
+  fprintf(f, "%sfingercap %s | model %s | params fnv1a64:%016llx | seed %ld\n", prefix, FC_VERSION, p->model,
+          (unsigned long long)p->checksum, p->seed);
+  fprintf(f, "%scommand: %s\n", prefix, p->command);
 }
 
-int fc_prov_chunks(const char *keys[], const char *values[], char bufs[][512]) {
+int fc_prov_chunks(const fc_prov *p, const char *keys[], const char *values[], char bufs[][512]) {
   keys[0] = "Software"; snprintf(bufs[0], 512, "fingercap %s", FC_VERSION);
-  keys[1] = "fingercap model"; snprintf(bufs[1], 512, "%s", prov_model);
-  keys[2] = "fingercap params checksum"; snprintf(bufs[2], 512, "fnv1a64:%016llx", (unsigned long long)prov_sum);
-  keys[3] = "fingercap seed"; snprintf(bufs[3], 512, "%ld", prov_seed);
-  keys[4] = "fingercap command"; snprintf(bufs[4], 512, "%.500s", prov_cmd);
+  keys[1] = "fingercap model"; snprintf(bufs[1], 512, "%s", p->model);
+  keys[2] = "fingercap params checksum"; snprintf(bufs[2], 512, "fnv1a64:%016llx", (unsigned long long)p->checksum);
+  keys[3] = "fingercap seed"; snprintf(bufs[3], 512, "%ld", p->seed);
+  keys[4] = "fingercap command"; snprintf(bufs[4], 512, "%.500s", p->command);
   for (int i = 0; i < 5; i++) values[i] = bufs[i];
   return 5;
 }
@@ -250,11 +238,11 @@ static void unstage(fc_outdir *o) {
   for (int i = 0; i < 8; i++) if (stage_list[i] == o) stage_list[i] = NULL;
 }
 
-int fc_outdir_commit(fc_outdir *o, char *err, size_t errsz) {
+int fc_outdir_commit(fc_outdir *o, const fc_prov *pv, char *err, size_t errsz) {
   char mk[1200];
   snprintf(mk, sizeof mk, "%s/%s", o->stage, MARK);
   FILE *f = fopen(mk, "w");
-  if (f) { fc_prov_write(f, ""); fclose(f); }
+  if (f) { fc_prov_write(f, pv, ""); fclose(f); }
   char old[1200] = "";
   if (o->replace) {
     snprintf(old, sizeof old, "%s.old-%ld", o->dir, (long)getpid());

@@ -13,19 +13,24 @@ typedef struct {
   char tmp[1100];
 } fc_out;
 
-/* the run's provenance, set once by main */
-void fc_prov_set(int argc, char **argv, const char *model_name, uint64_t checksum, long seed);
-const char *fc_prov_command(void);
-/* the command line of the provenance replaced (a resumed run's tables carry the command that
-   began them) */
-void fc_prov_restore_command(const char *command);
-/* update the model and seed once they are known */
-void fc_prov_model(const char *model_name, uint64_t checksum, long seed);
-/* "# fingercap 0.1.0 | model human fnv1a64:... | seed 1 | command: ..." lines with a prefix */
-void fc_prov_write(FILE *f, const char *prefix);
-
+/* the provenance of a run: what every output records so that it can be regenerated. The command
+   line fills it; a job sets its model and seed once they are known, and hands it to every writer
+   (no global state: two runs in one process carry their own). */
+typedef struct fc_prov {
+  char command[4096]; /* the command line, words separated by spaces */
+  char model[64];     /* the model's name ("" before it is known) */
+  uint64_t checksum;  /* the parameters' FNV-1a 64 checksum */
+  long seed;
+} fc_prov;
+/* a provenance for the command line argv[0..argc) with no model yet */
+void fc_prov_init(fc_prov *p, int argc, char **argv);
+/* the model and seed, once known */
+void fc_prov_model(fc_prov *p, const char *model_name, uint64_t checksum, long seed);
+/* "# fingercap 0.1.0 | model human | params fnv1a64:... | seed 1" and "# command: ..." lines,
+   each with a prefix */
+void fc_prov_write(FILE *f, const fc_prov *p, const char *prefix);
 /* the provenance as PNG text chunks: fills keys/values (pointing into bufs), returns the count */
-int fc_prov_chunks(const char *keys[], const char *values[], char bufs[][512]);
+int fc_prov_chunks(const fc_prov *p, const char *keys[], const char *values[], char bufs[][512]);
 
 /* path "-" writes to stdout directly */
 int fc_out_open(fc_out *o, const char *path);
@@ -46,7 +51,7 @@ typedef struct {
   int replace;
 } fc_outdir;
 int fc_outdir_begin(fc_outdir *o, const char *dir, int force, char *err, size_t errsz);
-int fc_outdir_commit(fc_outdir *o, char *err, size_t errsz);
+int fc_outdir_commit(fc_outdir *o, const fc_prov *pv, char *err, size_t errsz); /* the mark file records pv */
 void fc_outdir_abort(fc_outdir *o); /* remove the staging folder */
 /* the folder a writer should name in what it writes: DIR for its staging folder, else dir */
 const char *fc_outdir_shown(const char *dir);

@@ -191,7 +191,7 @@ int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, 
   return r;
 }
 
-int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE *out, char *err, size_t errsz) {
+int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const fc_prov *pv, FILE *out, char *err, size_t errsz) {
   /* the steps traced first (fc_sequence_states), then their table */
   const int n = p->nsteps > 0 ? p->nsteps : 1;
   double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)n), *resid = malloc(sizeof(double) * (size_t)n);
@@ -203,7 +203,7 @@ int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, FILE 
     free(v); free(resid); free(stuck);
     return -1;
   }
-  fc_prov_write(out, "# ");
+  fc_prov_write(out, pv, "# ");
   fprintf(out, "# sequence %s: quasi-static equilibria, friction %s; sequence %s\n", m->name, friction ? "on (stick-slip)" : "off", p->path);
   fprintf(out, "step");
   for (int t = 0; t < m->nt; t++) fprintf(out, ",%s", m->tname[t]);
