@@ -284,6 +284,52 @@ static void test_provenance_per_call(void **unused) {
   fc_model_free(&m[1]);
 }
 
+/* a simulation computes its series apart from writing it: a sample every t_sample from 0 to t_end,
+   starting from the protocol's rest posture at zero node displacement; the CSV holds one row per
+   sample, the first and last as computed */
+static void test_simulate_series_then_table(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  char err[512];
+  fc_protocol p;
+  assert_int_equal(fc_protocol_load(&m, "../analysis/flex_extend.ini", &p, err, sizeof err), 0);
+  fc_sim_opts o;
+  fc_sim_opts_default(&o);
+  o.integrator = FC_RK4;
+  o.t_sample = 0.01;
+  o.t_end = 0.2;
+  fc_series s;
+  assert_int_equal(fc_simulate_series(&m, &p, &o, &s, err, sizeof err), 0);
+  assert_int_equal(s.ncol, 1 + FC_NJ + m.ne + m.nn);
+  assert_int_equal(s.n, 21);
+  for (long i = 0; i < s.n; i++) assert_true(fabs(s.v[i * s.ncol] - 0.01 * i) < 1e-9);
+  for (int j = 0; j < FC_NJ; j++) assert_true(fabs(s.v[1 + j] - p.load.q_ref[j] / DEG) < 1e-9);
+  for (int n = 0; n < m.nn; n++) assert_true(fabs(s.v[1 + FC_NJ + m.ne + n]) < 1e-12);
+  double moved = 0;
+  for (int j = 0; j < FC_NJ; j++) moved += fabs(s.v[(s.n - 1) * s.ncol + 1 + j] - s.v[1 + j]);
+  assert_true(moved > 1); /* degrees: the protocol moves the finger */
+  char path[] = "/tmp/fc_series_XXXXXX";
+  int fd = mkstemp(path);
+  assert_true(fd >= 0);
+  FILE *f = fdopen(fd, "w+");
+  fc_prov pv = fc_test_prov("dyn", &m, 0);
+  fc_series_write(&m, &p, &o, &s, &pv, f);
+  rewind(f);
+  char line[8192];
+  long rows = 0;
+  double t_last = -1, a_last = 0;
+  while (fgets(line, sizeof line, f))
+    if (line[0] != '#' && strncmp(line, "t_s", 3)) { rows++; assert_int_equal(sscanf(line, "%lf,%*f,%lf", &t_last, &a_last), 2); }
+  fclose(f);
+  unlink(path);
+  assert_int_equal(rows, s.n);
+  assert_true(fabs(t_last - 0.2) < 1e-6);
+  assert_true(fabs(a_last - s.v[(s.n - 1) * s.ncol + 2]) < 1e-6); /* the MCP column */
+  fc_series_free(&s);
+  fc_model_free(&m);
+}
+
 int test_dyn_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_rhs_equals_explicit_35_state),
@@ -292,6 +338,7 @@ int test_dyn_group(int *n) {
       cmocka_unit_test(test_friction_on_the_ab_limit),
       cmocka_unit_test(test_direct_equals_long_time_limit),
       cmocka_unit_test(test_provenance_per_call),
+      cmocka_unit_test(test_simulate_series_then_table),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("dynamic model", t, NULL, NULL);

@@ -303,7 +303,37 @@ int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, dou
   return ret;
 }
 
-int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_prov *pv, FILE *out, char *err, size_t errsz) {
+void fc_series_free(fc_series *s) {
+  free(s->v);
+  memset(s, 0, sizeof *s);
+}
+
+/* one sample appended: t, the angles (deg), the element tensions, the node displacements */
+static int series_add(fc_series *s, const fc_sys *sys, double t, const double *y) {
+  const fc_model *m = sys->m;
+  if (s->n == s->cap) {
+    long cap = s->cap ? 2 * s->cap : 256;
+    double *v = realloc(s->v, sizeof(double) * (size_t)cap * (size_t)s->ncol);
+    if (!v) return -1;
+    s->v = v;
+    s->cap = cap;
+  }
+  fc_drive d;
+  sys_drive(sys, t, &d);
+  fc_netout no;
+  fc_net_energy(m, sys->ld, &d, y, NULL, NULL, &no);
+  double *r = s->v + (size_t)s->n * (size_t)s->ncol;
+  r[0] = t;
+  for (int j = 0; j < FC_NJ; j++) r[1 + j] = y[j] / DEG;
+  for (int k = 0; k < m->ne; k++) r[1 + FC_NJ + k] = no.T[k];
+  for (int n = 0; n < m->nn; n++) r[1 + FC_NJ + m->ne + n] = y[FC_NJ + n];
+  s->n++;
+  return 0;
+}
+
+int fc_simulate_series(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, fc_series *out, char *err, size_t errsz) {
+  memset(out, 0, sizeof *out);
+  out->ncol = 1 + FC_NJ + m->ne + m->nn;
   fc_sys s;
   memset(&s, 0, sizeof s);
   s.m = m; s.ld = &p->load; s.p = p; s.friction = o->friction;
@@ -313,34 +343,17 @@ int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, c
   init_state(m, &p->load, y);
   double dt = o->dt > 0 ? o->dt : fc_rk4_dt(m);
   double t_end = o->t_end > 0 ? o->t_end : p->t_end;
-  fc_prov_write(out, pv, "# ");
-  fprintf(out, "# simulate %s, integrator %s, %s, friction %s; protocol %s\n", m->name, o->integrator == FC_RK4 ? "rk4" : "bdf (gsl msbdf, analytic Jacobian)",
-          o->integrator == FC_RK4 ? "fixed step" : "adaptive", o->friction ? "on" : "off", p->path);
-  if (o->integrator == FC_RK4) fprintf(out, "# rk4 step %.4g s\n", dt);
-  fprintf(out, "t_s");
-  for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%s_deg", fc_joint_name[j]);
-  for (int k = 0; k < m->ne; k++) fprintf(out, ",T_%s_N", m->el[k].name);
-  for (int n = 0; n < m->nn; n++) fprintf(out, ",x_%s_mm", m->node_name[n]);
-  fputc('\n', out);
   bdf b;
   memset(&b, 0, sizeof b);
   if (o->integrator == FC_BDF && bdf_init(&b, &s, o->atol, o->rtol)) { bdf_free(&b); snprintf(err, errsz, "out of memory"); return -1; }
   double t = 0, t_next = 0;
-  long nout = 0, ntot = (long)(t_end / o->t_sample) + 1;
+  long ntot = (long)(t_end / o->t_sample) + 1;
   int ret = 0;
   while (1) {
     if (t >= t_next - 1e-15) {
-      fc_drive d;
-      sys_drive(&s, t, &d);
-      fc_netout no;
-      fc_net_energy(m, &p->load, &d, y, NULL, NULL, &no);
-      fprintf(out, "%.6f", t);
-      for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%.6f", y[j] / DEG);
-      for (int k = 0; k < m->ne; k++) fprintf(out, ",%.6f", no.T[k]);
-      for (int n = 0; n < m->nn; n++) fprintf(out, ",%.6f", y[FC_NJ + n]);
-      fputc('\n', out);
+      if (series_add(out, &s, t, y)) { snprintf(err, errsz, "out of memory"); ret = -1; goto done; }
       t_next += o->t_sample;
-      fc_progress("simulate", ++nout, ntot);
+      fc_progress("simulate", out->n, ntot);
     }
     if (t >= t_end - 1e-15) break;
     double t1 = t_next < t_end ? t_next : t_end;
@@ -366,5 +379,32 @@ int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, c
 done:
   if (o->integrator == FC_BDF) bdf_free(&b);
   return ret;
+}
+
+void fc_series_write(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_series *s, const fc_prov *pv, FILE *out) {
+  double dt = o->dt > 0 ? o->dt : fc_rk4_dt(m);
+  fc_prov_write(out, pv, "# ");
+  fprintf(out, "# simulate %s, integrator %s, %s, friction %s; protocol %s\n", m->name, o->integrator == FC_RK4 ? "rk4" : "bdf (gsl msbdf, analytic Jacobian)",
+          o->integrator == FC_RK4 ? "fixed step" : "adaptive", o->friction ? "on" : "off", p->path);
+  if (o->integrator == FC_RK4) fprintf(out, "# rk4 step %.4g s\n", dt);
+  fprintf(out, "t_s");
+  for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%s_deg", fc_joint_name[j]);
+  for (int k = 0; k < m->ne; k++) fprintf(out, ",T_%s_N", m->el[k].name);
+  for (int n = 0; n < m->nn; n++) fprintf(out, ",x_%s_mm", m->node_name[n]);
+  fputc('\n', out);
+  for (long i = 0; i < s->n; i++) {
+    const double *r = s->v + (size_t)i * (size_t)s->ncol;
+    fprintf(out, "%.6f", r[0]);
+    for (int c = 1; c < s->ncol; c++) fprintf(out, ",%.6f", r[c]);
+    fputc('\n', out);
+  }
+}
+
+int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_prov *pv, FILE *out, char *err, size_t errsz) {
+  fc_series s;
+  int r = fc_simulate_series(m, p, o, &s, err, errsz);
+  if (!r) fc_series_write(m, p, o, &s, pv, out);
+  fc_series_free(&s);
+  return r;
 }
 

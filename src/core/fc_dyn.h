@@ -76,7 +76,19 @@ void fc_rk4_step(fc_sys *s, double t, double dt, double *y);
 int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, double dt, double ramp_s, double wtol,
                   double t_max, double *v, double *t_stop, long *nrhs);
 
-/* run a protocol and write a CSV time series (angles, tensions, node displacements) */
+/* a protocol's time series, sampled every o->t_sample s: per sample t (s), the angles (deg), the
+   element tensions (N) and the node displacements (mm) */
+typedef struct {
+  int ncol;     /* 1 + FC_NJ + ne + nn */
+  long n, cap;  /* samples, and room for them */
+  double *v;    /* n x ncol, row-major */
+} fc_series;
+/* integrate (computes only): 0, or -1 with a message (the samples up to the failure kept) */
+int fc_simulate_series(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, fc_series *out, char *err, size_t errsz);
+void fc_series_free(fc_series *s);
+/* the series as CSV, with the provenance and the run's settings in comment lines */
+void fc_series_write(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_series *s, const fc_prov *pv, FILE *out);
+/* both: run a protocol and write its CSV time series */
 int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_prov *pv, FILE *out, char *err, size_t errsz);
 
 /* quasi-static sequences: continuation between drives; friction as stick-slip (docs/model.md 6) */

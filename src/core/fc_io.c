@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <ftw.h>
 #include <signal.h>
+#include <stdatomic.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -46,9 +47,27 @@ int fc_prov_chunks(const fc_prov *p, const char *keys[], const char *values[], c
   return 5;
 }
 
+/* the files and folders not yet committed, for fc_out_cleanup_all (the command line's signal
+   handlers): lock-free slots, so that writers on several threads register and a signal handler
+   reads them safely */
 #define MAXOPEN 64
-static fc_out *open_list[MAXOPEN];
-static fc_outdir *stage_list[8];
+#define MAXSTAGE 8
+static _Atomic(void *) open_list[MAXOPEN];   /* fc_out * */
+static _Atomic(void *) stage_list[MAXSTAGE]; /* fc_outdir * */
+
+static void slot_take(_Atomic(void *) *list, int n, void *p) {
+  for (int i = 0; i < n; i++) {
+    void *none = NULL;
+    if (atomic_compare_exchange_strong(&list[i], &none, p)) return;
+  }
+}
+
+static void slot_free(_Atomic(void *) *list, int n, void *p) {
+  for (int i = 0; i < n; i++) {
+    void *mine = p;
+    if (atomic_compare_exchange_strong(&list[i], &mine, NULL)) return;
+  }
+}
 
 int fc_out_open(fc_out *o, const char *path) {
   memset(o, 0, sizeof *o);
@@ -57,12 +76,12 @@ int fc_out_open(fc_out *o, const char *path) {
   snprintf(o->tmp, sizeof o->tmp, "%s.tmp%ld", path, (long)getpid());
   o->f = fopen(o->tmp, "w");
   if (!o->f) return -1;
-  for (int i = 0; i < MAXOPEN; i++) if (!open_list[i]) { open_list[i] = o; break; }
+  slot_take(open_list, MAXOPEN, o);
   return 0;
 }
 
 static void unlist(fc_out *o) {
-  for (int i = 0; i < MAXOPEN; i++) if (open_list[i] == o) open_list[i] = NULL;
+  slot_free(open_list, MAXOPEN, o);
 }
 
 /* a table's field that is not a finite number ("nan", "-inf", ...) */
@@ -145,10 +164,14 @@ static void remove_tree_async(const char *path) {
 }
 
 void fc_out_cleanup_all(void) {
-  for (int i = 0; i < MAXOPEN; i++)
-    if (open_list[i] && open_list[i]->tmp[0]) { unlink(open_list[i]->tmp); open_list[i] = NULL; }
-  for (int i = 0; i < 8; i++)
-    if (stage_list[i]) { remove_tree_async(stage_list[i]->stage); stage_list[i] = NULL; }
+  for (int i = 0; i < MAXOPEN; i++) {
+    fc_out *o = atomic_exchange(&open_list[i], NULL);
+    if (o && o->tmp[0]) unlink(o->tmp);
+  }
+  for (int i = 0; i < MAXSTAGE; i++) {
+    fc_outdir *o = atomic_exchange(&stage_list[i], NULL);
+    if (o) remove_tree_async(o->stage);
+  }
 }
 
 static int rm_entry(const char *p, const struct stat *sb, int flag, struct FTW *ftw) {
@@ -224,18 +247,20 @@ int fc_outdir_begin(fc_outdir *o, const char *dir, int force, char *err, size_t 
   snprintf(o->stage, sizeof o->stage, "%s.partial-%ld", o->dir, (long)getpid());
   remove_tree(o->stage);
   if (fc_mkdirs(o->stage, err, errsz)) return -1;
-  for (int i = 0; i < 8; i++) if (!stage_list[i]) { stage_list[i] = o; break; }
+  slot_take(stage_list, MAXSTAGE, o);
   return 0;
 }
 
 const char *fc_outdir_shown(const char *dir) {
-  for (int i = 0; i < 8; i++)
-    if (stage_list[i] && !strcmp(stage_list[i]->stage, dir)) return stage_list[i]->dir;
+  for (int i = 0; i < MAXSTAGE; i++) {
+    fc_outdir *o = atomic_load(&stage_list[i]);
+    if (o && !strcmp(o->stage, dir)) return o->dir;
+  }
   return dir;
 }
 
 static void unstage(fc_outdir *o) {
-  for (int i = 0; i < 8; i++) if (stage_list[i] == o) stage_list[i] = NULL;
+  slot_free(stage_list, MAXSTAGE, o);
 }
 
 int fc_outdir_commit(fc_outdir *o, const fc_prov *pv, char *err, size_t errsz) {
@@ -272,17 +297,29 @@ const char *fc_path(char *buf, size_t n, const char *dir, const char *name) {
   return buf;
 }
 
-static int progress_on;
-void fc_progress_enable(int on) { progress_on = on; }
+static atomic_int progress_on;
+void fc_progress_enable(int on) { atomic_store(&progress_on, on); }
+
+/* the bar's state, drawn by one thread at a time: a thread that finds another drawing skips its
+   redraw (a bar is cosmetic), except the last one, which waits its turn */
+static atomic_flag progress_busy = ATOMIC_FLAG_INIT;
+static void progress_draw(const char *what, long done, long total);
 
 void fc_progress(const char *what, long done, long total) {
+  if (!atomic_load(&progress_on) || total <= 0) return;
+  while (atomic_flag_test_and_set(&progress_busy))
+    if (done < total) return;
+  progress_draw(what, done, total);
+  atomic_flag_clear(&progress_busy);
+}
+
+static void progress_draw(const char *what, long done, long total) {
   static int tty = -1;
-  if (!progress_on) return;
   static char label[32];
   static long done0, last_done;
   static struct timespec t0, last;
   if (tty < 0) tty = isatty(2);
-  if (!tty || total <= 0) return;
+  if (!tty) return;
   struct timespec now;
   clock_gettime(CLOCK_MONOTONIC, &now);
   /* a new bar (another label, or counting from the start again): its rate from here */
