@@ -10,7 +10,7 @@
 #   make validate  the validation experiments and their report (outputs/validation/report.md)
 
 DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libglpk-dev libcgal-dev libgmp-dev \
-               libmpfr-dev libplplot-dev plplot-driver-cairo fonts-dejavu-core libpng-dev libnlopt-dev libmicrohttpd-dev libopenmpi-dev openmpi-bin chromium python3-numpy \
+               libmpfr-dev libplplot-dev plplot-driver-cairo fonts-dejavu-core libpng-dev libnlopt-dev libmicrohttpd-dev nettle-dev libopenmpi-dev openmpi-bin chromium python3-numpy \
                python3-pytest python3-matplotlib
 # the fuzzers (make fuzz) and the sanitizers' leak checker (make check SANITIZE=1)
 TOOL_PKGS   := afl++ clang libclang-rt-14-dev
@@ -44,8 +44,8 @@ INC_ALL      := $(INC_ANALYSIS) -Isrc/cli
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -fPIC
 CXXFLAGS += -std=c++17 $(COMMON) -fPIC -DCGAL_DISABLE_ROUNDING_MATH_CHECK
-PKGS    := gsl inih plplot libpng nlopt libmicrohttpd
-LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt -lmicrohttpd) -lglpk -lgmp -lmpfr -lm -lpthread
+PKGS    := gsl inih plplot libpng nlopt libmicrohttpd nettle
+LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt -lmicrohttpd -lnettle) -lglpk -lgmp -lmpfr -lm -lpthread
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 LINK    ?= $(CXX)
 LDFLAGS += $(OPENMP) $(SANFLAGS)
@@ -225,7 +225,7 @@ sweep:
 # build/fuzz/out/TARGET/default/crashes, hangs). A crash replays with any build:
 # build/fuzz/tests/fuzz/fuzz TARGET < FILE.
 FUZZ_SECONDS ?= 60
-FUZZ_TARGETS := params posture analysis bounds protocol design fit fitcsv population spec request
+FUZZ_TARGETS := params posture analysis bounds protocol design fit fitcsv population spec request wsframe
 fuzz:
 	@$(MAKE) --no-print-directory tool-deps
 	@$(MAKE) --no-print-directory B=build/fuzz/ CC=afl-clang-fast LINK=afl-clang-fast++ OPENMP= build/fuzz/tests/fuzz/fuzz

@@ -40,6 +40,7 @@ int test_fit_group(int *ntests);
 int test_sens_group(int *ntests);
 int test_robust_group(int *ntests);
 int test_population_group(int *ntests);
+int test_http_group(int *ntests);
 
 #define FC_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
 

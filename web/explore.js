@@ -223,7 +223,45 @@ function solveQuery() {
   return q.toString();
 }
 
+// The API's calls go over one WebSocket (/api/ws: "ID /api/CALL?QUERY" answered by "ID STATUS
+// JSON"): a fetch costs the browser several milliseconds of set-up, a message about one. Without
+// the socket (refused, or closed) the calls are plain fetches.
+let socket = null, nextId = 1;
+const waiting = new Map();
+window.fcTransport = 'fetch';
+
+function openSocket() {
+  return new Promise((resolve) => {
+    let ws;
+    try { ws = new WebSocket(`ws://${location.host}/api/ws`); } catch (e) { resolve(false); return; }
+    const timer = setTimeout(() => { ws.close(); resolve(false); }, 2000);
+    ws.onopen = () => { clearTimeout(timer); socket = ws; window.fcTransport = 'websocket'; resolve(true); };
+    ws.onerror = () => { clearTimeout(timer); resolve(false); };
+    ws.onclose = () => {
+      if (socket === ws) { socket = null; window.fcTransport = 'fetch'; }
+      for (const w of waiting.values()) w.reject(new Error('the connection to the server closed'));
+      waiting.clear();
+    };
+    ws.onmessage = (e) => {
+      const t = String(e.data), a = t.indexOf(' '), b = t.indexOf(' ', a + 1);
+      const w = waiting.get(Number(t.slice(0, a)));
+      if (!w) return;
+      waiting.delete(Number(t.slice(0, a)));
+      w.resolve({ status: Number(t.slice(a + 1, b)), text: t.slice(b + 1) });
+    };
+  });
+}
+
+window.fcDropSocket = () => { if (socket) socket.close(); };
+
 async function getJSON(url) {
+  if (socket && socket.readyState === WebSocket.OPEN) {
+    const id = nextId++;
+    const r = await new Promise((resolve, reject) => { waiting.set(id, { resolve, reject }); socket.send(`${id} ${url}`); });
+    const body = JSON.parse(r.text);
+    if (r.status !== 200) throw new Error(body.error || `status ${r.status}`);
+    return body;
+  }
   const r = await fetch(url);
   const body = await r.json();
   if (!r.ok) throw new Error(body.error || r.statusText);
@@ -387,6 +425,7 @@ $('dl_png').onclick = () => { draw(); save('fingercap_view.png', 'image/png', re
 async function start() {
   resize();
   preset('side');
+  await openSocket();
   const ms = await getJSON('/api/models');
   models = ms.models;
   for (const m of models) $('model').add(new Option(m.name, m.name));

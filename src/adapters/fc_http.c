@@ -4,20 +4,35 @@
 #include "fc_json.h"
 
 #include <arpa/inet.h>
+#include <ctype.h>
+#include <errno.h>
+#include <fcntl.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 #include <sys/socket.h>
+#include <sys/uio.h>
 
 #include <microhttpd.h>
+#include <nettle/base64.h>
+#include <nettle/sha1.h>
+
+#define WS_MAXSESS 64 /* the daemon's connection limit */
 
 struct fc_http {
   struct MHD_Daemon *d;
   fc_http_handler h;
   void *cls;
+  /* the WebSocket sessions: each on its own thread, counted so that stopping waits for them */
+  pthread_mutex_t mu;
+  pthread_cond_t gone;
+  int nws, stopping;
+  MHD_socket ws_sock[WS_MAXSESS];
 };
 
 typedef struct {
@@ -33,6 +48,295 @@ static enum MHD_Result collect(void *cls, enum MHD_ValueKind kind, const char *k
   a->v[a->n] = value ? value : "";
   a->n++;
   return MHD_YES;
+}
+
+static enum MHD_Result send_reply(struct MHD_Connection *c, fc_http_reply *r);
+
+/* ---------------------------------------------------------------- query strings */
+
+static int hexval(int c) { return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1; }
+
+/* percent-decoding in place ("+" is a space, as in a form's query); a "%" not followed by two
+   hexadecimal digits stays as it is (as libmicrohttpd leaves it) */
+static void url_decode(char *s) {
+  char *o = s;
+  for (; *s; s++) {
+    if (*s == '+') *o++ = ' ';
+    else if (*s == '%' && hexval((unsigned char)s[1]) >= 0 && hexval((unsigned char)s[2]) >= 0) {
+      *o++ = (char)(hexval((unsigned char)s[1]) * 16 + hexval((unsigned char)s[2]));
+      s += 2;
+    } else *o++ = *s;
+  }
+  *o = 0;
+}
+
+int fc_http_split_query(char *q, const char **keys, const char **vals, int max) {
+  int n = 0;
+  while (q && *q) {
+    char *amp = strchr(q, '&');
+    if (amp) *amp = 0;
+    if (*q) {
+      if (n == max) return -1;
+      char *eq = strchr(q, '=');
+      if (eq) *eq++ = 0;
+      url_decode(q);
+      if (eq) url_decode(eq);
+      keys[n] = q;
+      vals[n] = eq ? eq : "";
+      n++;
+    }
+    q = amp ? amp + 1 : NULL;
+  }
+  return n;
+}
+
+/* ---------------------------------------------------------------- WebSocket (RFC 6455) */
+
+long fc_ws_frame(unsigned char *buf, size_t n, size_t max, fc_ws_frame_info *f) {
+  memset(f, 0, sizeof *f);
+  if (n < 2) return 0;
+  const int b0 = buf[0], b1 = buf[1];
+  f->fin = b0 >> 7;
+  f->op = b0 & 15;
+  if (b0 & 0x70) { f->why = "reserved bits set (no extension was agreed)"; return -1; }
+  if (!(b1 & 0x80)) { f->why = "a client's frame must be masked"; return -1; }
+  if (f->op != 0 && f->op != 1 && f->op != 2 && f->op != 8 && f->op != 9 && f->op != 10) { f->why = "unknown opcode"; return -1; }
+  size_t h = 2;
+  uint64_t len = b1 & 127;
+  if (len == 126) {
+    if (n < 4) return 0;
+    len = (uint64_t)buf[2] << 8 | buf[3];
+    h = 4;
+  } else if (len == 127) {
+    if (n < 10) return 0;
+    len = 0;
+    for (int i = 0; i < 8; i++) len = len << 8 | buf[2 + i];
+    h = 10;
+  }
+  if (f->op >= 8 && (!f->fin || len > 125)) { f->why = "a control frame must be whole and at most 125 bytes"; return -1; }
+  if (len > max) { f->why = "message too large"; f->too_large = 1; return -1; }
+  if (n < h + 4) return 0;
+  const unsigned char *mask = buf + h;
+  h += 4;
+  if (n - h < len) return 0;
+  f->payload = buf + h;
+  f->len = (size_t)len;
+  for (size_t i = 0; i < f->len; i++) f->payload[i] ^= mask[i & 3];
+  return (long)(h + len);
+}
+
+int fc_ws_accept_key(const char *key, char out[29]) {
+  static const char guid[] = "258EAFA5-E914-47DA-95CA-C5AB0DC85B11";
+  size_t kl = key ? strlen(key) : 0;
+  if (kl != 24) return -1; /* the base64 of 16 bytes */
+  struct sha1_ctx c;
+  uint8_t d[SHA1_DIGEST_SIZE];
+  sha1_init(&c);
+  sha1_update(&c, kl, (const uint8_t *)key);
+  sha1_update(&c, sizeof guid - 1, (const uint8_t *)guid);
+  sha1_digest(&c, sizeof d, d);
+  base64_encode_raw(out, sizeof d, d);
+  out[BASE64_ENCODE_RAW_LENGTH(SHA1_DIGEST_SIZE)] = 0;
+  return 0;
+}
+
+static int send_all(MHD_socket sock, const void *buf, size_t len) {
+  const char *p = buf;
+  while (len) {
+    ssize_t k = send(sock, p, len, MSG_NOSIGNAL);
+    if (k < 0 && errno == EINTR) continue;
+    if (k <= 0) return -1;
+    p += k;
+    len -= (size_t)k;
+  }
+  return 0;
+}
+
+static int ws_send(MHD_socket sock, int op, const void *data, size_t len) {
+  unsigned char h[10];
+  size_t hl = 2;
+  h[0] = (unsigned char)(0x80 | op);
+  if (len < 126) h[1] = (unsigned char)len;
+  else if (len < 65536) { h[1] = 126; h[2] = (unsigned char)(len >> 8); h[3] = (unsigned char)len; hl = 4; }
+  else { h[1] = 127; for (int i = 0; i < 8; i++) h[2 + i] = (unsigned char)((uint64_t)len >> (56 - 8 * i)); hl = 10; }
+  /* header and payload in one segment: two sends would wait on Nagle and the peer's delayed ACK */
+  struct iovec iov[2] = {{h, hl}, {(void *)data, len}};
+  struct msghdr mh;
+  memset(&mh, 0, sizeof mh);
+  mh.msg_iov = iov;
+  mh.msg_iovlen = len ? 2 : 1;
+  ssize_t k;
+  while ((k = sendmsg(sock, &mh, MSG_NOSIGNAL)) < 0 && errno == EINTR) {}
+  if (k < 0) return -1;
+  size_t sent = (size_t)k;
+  if (sent < hl) return send_all(sock, h + sent, hl - sent) || (len && send_all(sock, data, len)) ? -1 : 0;
+  sent -= hl;
+  return sent < len ? send_all(sock, (const char *)data + sent, len - sent) : 0;
+}
+
+static void ws_close(MHD_socket sock, int code, const char *why) {
+  unsigned char b[125];
+  size_t n = strlen(why);
+  if (n > 120) n = 120;
+  b[0] = (unsigned char)(code >> 8); b[1] = (unsigned char)code;
+  memcpy(b + 2, why, n);
+  ws_send(sock, 8, b, n + 2);
+}
+
+void fc_ws_call(fc_http_handler h, void *cls, char *msg, char **reply, size_t *rlen) {
+  /* "ID PATH[?QUERY]": the reply "ID STATUS BODY" */
+  char *sp = strchr(msg, ' ');
+  size_t il = sp ? (size_t)(sp - msg) : 0;
+  int idok = il > 0 && il <= 15;
+  for (size_t i = 0; idok && i < il; i++) idok = isdigit((unsigned char)msg[i]);
+  fc_http_reply r = {0, NULL, NULL, 0, NULL};
+  const char *id = "0";
+  if (!idok) fc_http_error(&r, 400, "a message is \"ID /api/CALL?QUERY\" (ID: up to 15 digits)");
+  else {
+    *sp = 0;
+    id = msg;
+    char *path = sp + 1, *q = strchr(path, '?');
+    if (q) *q++ = 0;
+    const char *k[FC_HTTP_MAXARGS], *v[FC_HTTP_MAXARGS];
+    int n = fc_http_split_query(q, k, v, FC_HTTP_MAXARGS);
+    if (strncmp(path, "/api/", 5)) fc_http_error(&r, 400, "only the /api/ calls are answered over the socket");
+    else if (n < 0) {
+      char m[96];
+      snprintf(m, sizeof m, "too many query arguments (at most %d)", FC_HTTP_MAXARGS);
+      fc_http_error(&r, 400, m);
+    } else h(cls, "GET", path, n, k, v, &r);
+  }
+  char head[48];
+  int hl = snprintf(head, sizeof head, "%s %d ", id, r.status);
+  *rlen = (size_t)hl + r.len;
+  *reply = malloc(*rlen + 1);
+  if (*reply) { memcpy(*reply, head, (size_t)hl); if (r.len) memcpy(*reply + hl, r.body, r.len); (*reply)[*rlen] = 0; }
+  else *rlen = 0;
+  free(r.body);
+}
+
+typedef struct {
+  fc_http *s;
+  struct MHD_UpgradeResponseHandle *urh;
+  MHD_socket sock;
+  unsigned char *buf; /* what has been read and not yet taken as frames */
+  size_t n, cap;
+  int slot;
+} ws_sess;
+
+static void *ws_run(void *u) {
+  ws_sess *w = u;
+  const size_t max = FC_WS_MAXMSG;
+  char *msg = malloc(max + 1); /* the message being assembled from its fragments */
+  size_t mlen = 0;
+  int in_msg = 0, ok = msg != NULL;
+  int fl = fcntl(w->sock, F_GETFL), one = 1;
+  if (fl != -1) fcntl(w->sock, F_SETFL, fl & ~O_NONBLOCK);
+  setsockopt(w->sock, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  while (ok) {
+    fc_ws_frame_info f;
+    long used = fc_ws_frame(w->buf, w->n, max, &f);
+    if (used < 0) { ws_close(w->sock, f.too_large ? 1009 : 1002, f.why); break; }
+    if (used == 0) { /* more bytes */
+      if (w->n == w->cap) {
+        size_t cap = w->cap * 2;
+        unsigned char *b = realloc(w->buf, cap);
+        if (!b) break;
+        w->buf = b; w->cap = cap;
+      }
+      ssize_t k = recv(w->sock, w->buf + w->n, w->cap - w->n, 0);
+      if (k < 0 && errno == EINTR) continue;
+      if (k <= 0) break;
+      w->n += (size_t)k;
+      continue;
+    }
+    if (f.op == 8) { ws_send(w->sock, 8, f.payload, f.len >= 2 ? 2 : 0); break; }
+    if (f.op == 9) ok = ws_send(w->sock, 10, f.payload, f.len) == 0;
+    else if (f.op == 1 || f.op == 2 || f.op == 0) {
+      if ((f.op == 0) != in_msg) { ws_close(w->sock, 1002, f.op ? "a new message inside a fragmented one" : "a continuation without a message"); break; }
+      if (f.op == 2) { ws_close(w->sock, 1003, "text messages only"); break; }
+      if (mlen + f.len > max) { ws_close(w->sock, 1009, "message too large"); break; }
+      memcpy(msg + mlen, f.payload, f.len);
+      mlen += f.len;
+      in_msg = !f.fin;
+      if (f.fin) {
+        msg[mlen] = 0;
+        char *rep;
+        size_t rl;
+        if (memchr(msg, 0, mlen)) { ws_close(w->sock, 1007, "a NUL byte in a text message"); break; }
+        fc_ws_call(w->s->h, w->s->cls, msg, &rep, &rl);
+        ok = rep && ws_send(w->sock, 1, rep, rl) == 0;
+        free(rep);
+        mlen = 0;
+      }
+    }
+    memmove(w->buf, w->buf + used, w->n - (size_t)used);
+    w->n -= (size_t)used;
+  }
+  free(msg);
+  MHD_upgrade_action(w->urh, MHD_UPGRADE_ACTION_CLOSE);
+  fc_http *s = w->s;
+  pthread_mutex_lock(&s->mu);
+  s->ws_sock[w->slot] = MHD_INVALID_SOCKET;
+  s->nws--;
+  pthread_cond_broadcast(&s->gone);
+  pthread_mutex_unlock(&s->mu);
+  free(w->buf);
+  free(w);
+  return NULL;
+}
+
+static void on_upgraded(void *cls, struct MHD_Connection *c, void *con_cls, const char *extra, size_t nextra, MHD_socket sock,
+                        struct MHD_UpgradeResponseHandle *urh) {
+  (void)c; (void)con_cls;
+  fc_http *s = cls;
+  ws_sess *w = calloc(1, sizeof *w);
+  size_t cap = 4096;
+  while (cap < nextra) cap *= 2;
+  if (w) w->buf = malloc(cap);
+  pthread_mutex_lock(&s->mu);
+  int slot = -1;
+  for (int i = 0; i < WS_MAXSESS && !s->stopping; i++) if (s->ws_sock[i] == MHD_INVALID_SOCKET) { slot = i; break; }
+  pthread_t th;
+  if (!w || !w->buf || slot < 0) goto refuse;
+  w->s = s; w->urh = urh; w->sock = sock; w->cap = cap; w->n = nextra; w->slot = slot;
+  if (nextra) memcpy(w->buf, extra, nextra);
+  s->ws_sock[slot] = sock;
+  s->nws++;
+  if (pthread_create(&th, NULL, ws_run, w)) { s->ws_sock[slot] = MHD_INVALID_SOCKET; s->nws--; goto refuse; }
+  pthread_detach(th);
+  pthread_mutex_unlock(&s->mu);
+  return;
+refuse:
+  pthread_mutex_unlock(&s->mu);
+  if (w) free(w->buf);
+  free(w);
+  MHD_upgrade_action(urh, MHD_UPGRADE_ACTION_CLOSE);
+}
+
+/* GET /api/ws with the WebSocket handshake's headers: 101 and the session, or the reason why not */
+static enum MHD_Result upgrade(fc_http *s, struct MHD_Connection *c, const char *url) {
+  fc_http_reply r = {0, NULL, NULL, 0, NULL};
+  const char *ver = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Sec-WebSocket-Version");
+  const char *key = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Sec-WebSocket-Key");
+  const char *origin = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Origin");
+  const char *host = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Host");
+  char accept[29], want[300];
+  snprintf(want, sizeof want, "http://%.280s", host ? host : "");
+  if (strcmp(url, "/api/ws")) fc_http_error(&r, 404, "the WebSocket is at /api/ws");
+  else if (origin && strcmp(origin, want)) fc_http_error(&r, 403, "a WebSocket from another origin is refused (only the page this server serves may open one)");
+  else if (!ver || strcmp(ver, "13")) fc_http_error(&r, 426, "WebSocket version 13 expected (Sec-WebSocket-Version)");
+  else if (fc_ws_accept_key(key, accept)) fc_http_error(&r, 400, "Sec-WebSocket-Key: expected the base64 of 16 bytes");
+  else {
+    struct MHD_Response *resp = MHD_create_response_for_upgrade(on_upgraded, s);
+    if (!resp) return MHD_NO;
+    MHD_add_response_header(resp, MHD_HTTP_HEADER_UPGRADE, "websocket");
+    MHD_add_response_header(resp, "Sec-WebSocket-Accept", accept);
+    enum MHD_Result ret = MHD_queue_response(c, MHD_HTTP_SWITCHING_PROTOCOLS, resp);
+    MHD_destroy_response(resp);
+    return ret;
+  }
+  return send_reply(c, &r);
 }
 
 static enum MHD_Result send_reply(struct MHD_Connection *c, fc_http_reply *r) {
@@ -61,6 +365,8 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const cha
     fc_http_error(&r, 405, "only GET requests are served");
     return send_reply(c, &r);
   }
+  const char *up = MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_UPGRADE);
+  if (up && !strcasecmp(up, "websocket")) return upgrade(s, c, url);
   args a;
   a.n = 0; a.over = 0;
   MHD_get_connection_values(c, MHD_GET_ARGUMENT_KIND, collect, &a);
@@ -92,14 +398,23 @@ fc_http *fc_http_start(const char *addr, int port, fc_http_handler h, void *cls,
   fc_http *s = calloc(1, sizeof *s);
   if (!s) { snprintf(err, errsz, "out of memory"); return NULL; }
   s->h = h; s->cls = cls;
+  pthread_mutex_init(&s->mu, NULL);
+  pthread_cond_init(&s->gone, NULL);
+  for (int i = 0; i < WS_MAXSESS; i++) s->ws_sock[i] = MHD_INVALID_SOCKET;
   /* four threads on epoll (thread per connection cost the browser milliseconds a request); a
      request line with its headers in 32 kB; at most 64 connections, 16 from one address; idle
      connections closed after 60 s */
-  s->d = MHD_start_daemon(MHD_USE_EPOLL_INTERNAL_THREAD | MHD_USE_TURBO, (uint16_t)port, NULL, NULL,
+  s->d = MHD_start_daemon(MHD_USE_EPOLL_INTERNAL_THREAD | MHD_USE_TURBO | MHD_ALLOW_UPGRADE, (uint16_t)port, NULL, NULL,
                           on_request, s, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa, MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)32768,
                           MHD_OPTION_THREAD_POOL_SIZE, 4u, MHD_OPTION_CONNECTION_LIMIT, 64u, MHD_OPTION_PER_IP_CONNECTION_LIMIT, 16u, MHD_OPTION_CONNECTION_TIMEOUT, 60u,
                           MHD_OPTION_NOTIFY_CONNECTION, on_connection, NULL, MHD_OPTION_END);
-  if (!s->d) { snprintf(err, errsz, "cannot listen on %s:%d (in use, or not an address of this machine)", addr, port); free(s); return NULL; }
+  if (!s->d) {
+    snprintf(err, errsz, "cannot listen on %s:%d (in use, or not an address of this machine)", addr, port);
+    pthread_mutex_destroy(&s->mu);
+    pthread_cond_destroy(&s->gone);
+    free(s);
+    return NULL;
+  }
   return s;
 }
 
@@ -110,7 +425,15 @@ int fc_http_port(const fc_http *s) {
 
 void fc_http_stop(fc_http *s) {
   if (!s) return;
+  /* the sessions first: their sockets shut, their threads gone, then the daemon */
+  pthread_mutex_lock(&s->mu);
+  s->stopping = 1;
+  for (int i = 0; i < WS_MAXSESS; i++) if (s->ws_sock[i] != MHD_INVALID_SOCKET) shutdown(s->ws_sock[i], SHUT_RDWR);
+  while (s->nws > 0) pthread_cond_wait(&s->gone, &s->mu);
+  pthread_mutex_unlock(&s->mu);
   MHD_stop_daemon(s->d);
+  pthread_mutex_destroy(&s->mu);
+  pthread_cond_destroy(&s->gone);
   free(s);
 }
 

@@ -1,6 +1,7 @@
 /* fc_http.h: the adapter of libmicrohttpd, a local HTTP server for fingercap explore. A pool of
  * four threads on epoll (several browser tabs are served at once; each request is handled on its own);
- * GET (and HEAD) only; the request line and headers are size-limited, a request body is refused.
+ * GET (and HEAD) only, and a WebSocket for the page's calls; the request line and headers are
+ * size-limited, a request body is refused.
  * The handler sees the path and the query arguments, already URL-decoded, and fills a reply. */
 #ifndef FC_HTTP_H
 #define FC_HTTP_H
@@ -29,6 +30,31 @@ typedef struct fc_http fc_http;
 fc_http *fc_http_start(const char *addr, int port, fc_http_handler h, void *cls, char *err, size_t errsz);
 int fc_http_port(const fc_http *s);
 void fc_http_stop(fc_http *s);
+
+/* the WebSocket at /api/ws (RFC 6455; only from the page's own origin): each text message
+   "ID /api/CALL?QUERY" is answered by the handler as the GET of that path would be, with the text
+   message "ID STATUS BODY". One connection serves a tab's calls without a request's set-up in
+   the browser; a session runs on its own thread. */
+#define FC_WS_MAXMSG 65536 /* bytes of a message; a larger one closes the session (1009) */
+
+/* "k=v&k2=v2" split in place, keys and values percent-decoded ("+" a space): the count, or -1
+   when there are more than max */
+int fc_http_split_query(char *q, const char **keys, const char **vals, int max);
+
+/* one frame of a client at buf[0..n), its payload unmasked in place: the frame's length in bytes,
+   0 when more bytes are needed, -1 when it breaks the protocol (why says how) */
+typedef struct {
+  int fin, op, too_large;
+  unsigned char *payload;
+  size_t len;
+  const char *why;
+} fc_ws_frame_info;
+long fc_ws_frame(unsigned char *buf, size_t n, size_t max, fc_ws_frame_info *f);
+/* Sec-WebSocket-Accept for a Sec-WebSocket-Key (base64 of SHA-1 of it and the RFC's GUID): 0, or
+   -1 when the key is not 24 characters */
+int fc_ws_accept_key(const char *key, char out[29]);
+/* one message handled: the reply text (malloc'd, NUL-terminated; NULL when out of memory) */
+void fc_ws_call(fc_http_handler h, void *cls, char *msg, char **reply, size_t *rlen);
 
 /* a reply: body copied from text (status, type) */
 void fc_http_text(fc_http_reply *out, int status, const char *ctype, const char *text);

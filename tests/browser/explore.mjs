@@ -12,6 +12,7 @@
 // failure. --bench measures the round trip (slider event -> solve -> JSON -> drawn frame) and the
 // force set's and prints `bench: explore_solve_roundtrip_ms` and `bench: explore_forces_ms`.
 import { spawn, execFileSync } from 'node:child_process';
+import net from 'node:net';
 import { mkdirSync, existsSync, statSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
@@ -158,6 +159,14 @@ async function run() {
     check(within(await angles(page), cli(...bc.split(/\s+/).slice(1)).q_deg, 0.01), 'brook, welded: the angles are the command line\'s');
     await page.screenshot({ path: path.join(out, 'explore.png') });
     check(existsSync(path.join(out, 'explore.png')) && statSync(path.join(out, 'explore.png')).size > 10000, 'a screenshot is saved', path.join(out, 'explore.png'));
+    // the page's calls go over its WebSocket; without it (closed) they are fetches, the same answers
+    check(await page.evaluate(() => window.fcTransport) === 'websocket', 'the page calls the API over its WebSocket');
+    const overSocket = await angles(page);
+    await page.evaluate(() => window.fcDropSocket());
+    await page.waitForFunction(() => window.fcTransport === 'fetch');
+    await page.evaluate(() => window.fcSolve());
+    await idle(page);
+    check((await page.textContent('#status')).startsWith('converged') && within(await angles(page), overSocket, 1e-9), 'without the socket: the same state by fetch');
     // a value the server refuses (a pull beyond 100 mm): the error shows, the last state stays drawn
     await page.selectOption('#kind_FDS', 'pull');
     await page.fill('#val_FDS', '150');
@@ -192,11 +201,27 @@ async function run() {
   const seq = [];
   for (const w of loads) seq.push(await get(`/api/solve?from=flexed&contact=pin&FDP=weight:${w}`));
   check(par.every((x, i) => JSON.stringify(x.body.q_deg) === JSON.stringify(seq[i].body.q_deg) && x.body.tension_N.P === loads[i]), 'concurrent requests are independent');
+  // the WebSocket: refused from another origin; a session held open while the server stops
+  const port = Number(new URL(url).port);
+  const upgrade = (origin) => new Promise((res) => {
+    const c = net.connect(port, '127.0.0.1', () => c.write(`GET /api/ws HTTP/1.1\r\nHost: 127.0.0.1:${port}\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n` +
+      `Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\nOrigin: ${origin}\r\n\r\n`));
+    let t = '';
+    c.on('data', (d) => { t += d; if (t.includes('\r\n\r\n')) res({ c, status: Number(t.split(' ')[1]) }); });
+    c.on('error', () => res({ c, status: 0 }));
+  });
+  const evil = await upgrade('http://evil.example');
+  check(evil.status === 403, 'a WebSocket from another origin: 403', String(evil.status));
+  evil.c.destroy();
+  const held = await upgrade(`http://127.0.0.1:${port}`);
+  check(held.status === 101, 'a WebSocket from the page\'s origin: 101', String(held.status));
+  const heldClosed = new Promise((res) => held.c.on('close', res));
   // Ctrl-C stops the server cleanly
   const stopped = new Promise((res) => srv.on('exit', (code, sig) => res({ code, sig })));
   srv.kill('SIGINT');
   const st = await stopped;
-  check(st.code === 0, 'Ctrl-C stops the server (exit 0)', JSON.stringify(st));
+  check(st.code === 0, 'Ctrl-C stops the server (exit 0), a WebSocket session open', JSON.stringify(st));
+  await heldClosed;
 }
 
 run().then(() => {

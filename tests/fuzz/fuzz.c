@@ -2,15 +2,17 @@
  * afl-clang-fast by `make fuzz`), or, built with any compiler, a replay of one input from stdin
  * (`fuzz TARGET < FILE`), which is how a crash AFL++ finds is reproduced and debugged.
  *
- *   fuzz params | posture | analysis | bounds | protocol | design | fit | fitcsv | population | spec | request
+ *   fuzz params | posture | analysis | bounds | protocol | design | fit | fitcsv | population | spec | request | wsframe
  *
  * The file parsers read paths, so each input is written to a scratch file first (in /dev/shm
  * when there is one) and parsed from there. `spec` takes the input as the command line's
  * values: a tendon spec (pull:MM, weight:N, ...), a posture (four angles or a name), a crossing
  * form, a range LO..HI and a tendon list, split at its first newlines. `fitcsv` takes the input
  * as a fit's measurement table (the data file of a fixed fit file, fingertip forces). `request`
- * takes it as the explorer's request: PATH?KEY=VALUE&... (split as the server splits it, after
- * libmicrohttpd's decoding), handled by the explorer's API with the repository's page.
+ * takes it as the explorer's request: PATH?KEY=VALUE&... (split and decoded as the server's
+ * WebSocket splits a message), handled by the explorer's API with the repository's page.
+ * `wsframe` takes it as the bytes a client sends on the explorer's WebSocket: frames decoded one
+ * after another as the server decodes them, each whole text message answered by the API.
  *
  * A parser either accepts its input or refuses it with a message; it must never crash, hang,
  * read or write out of bounds (the sanitizers check the replay build), or leak. */
@@ -79,31 +81,54 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
     fc_job_without(part[4], without, err, sizeof err);
     return;
   }
-  if (!strcmp(target, "request")) {
+  if (!strcmp(target, "request") || !strcmp(target, "wsframe")) {
     static fc_explore x;
     static int ready;
     if (!ready) {
       if (fc_explore_init(&x, fc_web_dir(), fc_model_dir(), "human", err, sizeof err)) { fprintf(stderr, "fuzz: %s\n", err); exit(2); }
       ready = 1;
     }
-    char s[8192];
-    if (len >= sizeof s) len = sizeof s - 1;
-    memcpy(s, buf, len);
-    s[len] = 0;
-    const char *keys[FC_HTTP_MAXARGS], *vals[FC_HTTP_MAXARGS];
-    int n = 0;
-    char *q = strchr(s, '?');
-    if (q) {
-      *q++ = 0;
-      for (char *tok = strtok(q, "&"); tok && n < FC_HTTP_MAXARGS; tok = strtok(NULL, "&")) {
-        char *eq = strchr(tok, '=');
-        if (eq) *eq++ = 0;
-        keys[n] = tok; vals[n] = eq ? eq : ""; n++;
+    if (target[0] == 'r') {
+      char s[8192];
+      if (len >= sizeof s) len = sizeof s - 1;
+      memcpy(s, buf, len);
+      s[len] = 0;
+      const char *keys[FC_HTTP_MAXARGS], *vals[FC_HTTP_MAXARGS];
+      char *q = strchr(s, '?');
+      if (q) *q++ = 0;
+      int n = fc_http_split_query(q, keys, vals, FC_HTTP_MAXARGS);
+      fc_http_reply r = {0, NULL, NULL, 0, NULL};
+      if (n >= 0) fc_explore_handle(&x, "GET", s, n, keys, vals, &r);
+      free(r.body);
+      return;
+    }
+    /* the frames, as ws_run takes them (a copy: the payload is unmasked in place) */
+    unsigned char *b = malloc(len ? len : 1);
+    char *msg = malloc(FC_WS_MAXMSG + 1);
+    size_t at = 0, mlen = 0;
+    if (b && msg) {
+      memcpy(b, buf, len);
+      fc_ws_frame_info f;
+      long used;
+      while ((used = fc_ws_frame(b + at, len - at, FC_WS_MAXMSG, &f)) > 0) {
+        at += (size_t)used;
+        if (f.op == 8) break;
+        if (f.op != 0 && f.op != 1) continue;
+        if (mlen + f.len > FC_WS_MAXMSG) break;
+        memcpy(msg + mlen, f.payload, f.len);
+        mlen += f.len;
+        if (!f.fin) continue;
+        msg[mlen] = 0;
+        if (memchr(msg, 0, mlen)) break; /* the server closes the session */
+        mlen = 0;
+        char *rep;
+        size_t rl;
+        fc_ws_call(fc_explore_handle, &x, msg, &rep, &rl);
+        free(rep);
       }
     }
-    fc_http_reply r = {0, NULL, NULL, 0, NULL};
-    fc_explore_handle(&x, "GET", s, n, keys, vals, &r);
-    free(r.body);
+    free(b);
+    free(msg);
     return;
   }
   write_input(buf, len);

@@ -1,0 +1,213 @@
+/* test_http.c: the explorer's server adapter. The WebSocket's pieces against RFC 6455 (its
+ * handshake example, frames of every length form, masking, fragments, the protocol errors) and the
+ * query splitting; then a live server on a free port: a session's calls answered as the handler
+ * answers them, a foreign origin and bad handshakes refused, and the server stopped cleanly while
+ * a session is open. */
+#include "fc_test.h"
+
+#include <arpa/inet.h>
+#include <netinet/in.h>
+#include <netinet/tcp.h>
+#include <sys/socket.h>
+
+#include "fc_http.h"
+
+/* a client's frame: FIN, opcode, masked with a fixed key */
+static size_t client_frame(unsigned char *out, int fin, int op, const void *data, size_t n) {
+  static const unsigned char key[4] = {0x37, 0xfa, 0x21, 0x3d};
+  size_t h = 0;
+  out[h++] = (unsigned char)((fin ? 0x80 : 0) | op);
+  if (n < 126) out[h++] = (unsigned char)(0x80 | n);
+  else if (n < 65536) { out[h++] = 0x80 | 126; out[h++] = (unsigned char)(n >> 8); out[h++] = (unsigned char)n; }
+  else { out[h++] = 0x80 | 127; for (int i = 0; i < 8; i++) out[h++] = (unsigned char)((uint64_t)n >> (56 - 8 * i)); }
+  memcpy(out + h, key, 4);
+  h += 4;
+  for (size_t i = 0; i < n; i++) out[h + i] = ((const unsigned char *)data)[i] ^ key[i & 3];
+  return h + n;
+}
+
+static void test_ws_frames_and_queries(void **u) {
+  (void)u;
+  char acc[29];
+  /* RFC 6455 section 1.3's example */
+  assert_int_equal(fc_ws_accept_key("dGhlIHNhbXBsZSBub25jZQ==", acc), 0);
+  assert_string_equal(acc, "s3pPLMBiTxaQ9kYGzzhZRbK+xOo=");
+  assert_int_equal(fc_ws_accept_key("short", acc), -1);
+  assert_int_equal(fc_ws_accept_key(NULL, acc), -1);
+  /* every length form, unmasked in place; a partial frame asks for more at every cut */
+  static unsigned char f[70000 + 16], text[70000];
+  for (size_t i = 0; i < sizeof text; i++) text[i] = (unsigned char)('a' + i % 26);
+  const size_t lens[4] = {0, 125, 300, 70000};
+  for (int c = 0; c < 4; c++) {
+    size_t n = client_frame(f, 1, 1, text, lens[c]);
+    fc_ws_frame_info fi;
+    for (size_t cut = 0; cut < n; cut += cut < 20 ? 1 : 997) assert_int_equal(fc_ws_frame(f, cut, 1 << 20, &fi), 0);
+    assert_int_equal(fc_ws_frame(f, n, 1 << 20, &fi), (long)n);
+    assert_int_equal(fi.len, lens[c]);
+    assert_true(fi.fin && fi.op == 1);
+    assert_memory_equal(fi.payload, text, lens[c]);
+  }
+  /* the protocol's errors */
+  fc_ws_frame_info fi;
+  size_t n = client_frame(f, 1, 1, "abc", 3);
+  f[1] &= 0x7f; /* unmasked */
+  assert_int_equal(fc_ws_frame(f, n, 100, &fi), -1);
+  assert_non_null(strstr(fi.why, "masked"));
+  n = client_frame(f, 1, 1, "abc", 3);
+  f[0] |= 0x40; /* a reserved bit */
+  assert_int_equal(fc_ws_frame(f, n, 100, &fi), -1);
+  n = client_frame(f, 1, 3, "abc", 3); /* opcode 3 */
+  assert_int_equal(fc_ws_frame(f, n, 100, &fi), -1);
+  n = client_frame(f, 0, 9, "abc", 3); /* a fragmented ping */
+  assert_int_equal(fc_ws_frame(f, n, 100, &fi), -1);
+  n = client_frame(f, 1, 9, text, 126); /* a ping over 125 bytes */
+  assert_int_equal(fc_ws_frame(f, n, 1000, &fi), -1);
+  n = client_frame(f, 1, 1, text, 300); /* over the limit: refused from the header alone */
+  assert_int_equal(fc_ws_frame(f, 4, 299, &fi), -1);
+  assert_true(fi.too_large);
+  /* a query split and decoded */
+  char q[] = "FDP=weight%3A10&ED=soft&&name=a+b%2&flag";
+  const char *k[8], *v[8];
+  assert_int_equal(fc_http_split_query(q, k, v, 8), 4);
+  assert_string_equal(k[0], "FDP"); assert_string_equal(v[0], "weight:10");
+  assert_string_equal(k[1], "ED"); assert_string_equal(v[1], "soft");
+  assert_string_equal(k[2], "name"); assert_string_equal(v[2], "a b%2");
+  assert_string_equal(k[3], "flag"); assert_string_equal(v[3], "");
+  char q2[] = "a=1&b=2&c=3";
+  assert_int_equal(fc_http_split_query(q2, k, v, 2), -1);
+  assert_int_equal(fc_http_split_query(NULL, k, v, 2), 0);
+}
+
+/* the handler: echoes the path and its arguments; /api/slow takes 50 ms */
+static void echo(void *cls, const char *method, const char *path, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
+  (void)cls;
+  if (!strcmp(path, "/api/slow")) usleep(50000);
+  if (!strcmp(path, "/api/missing")) { fc_http_error(out, 404, "no such call"); return; }
+  char b[2000];
+  size_t o = (size_t)snprintf(b, sizeof b, "%s %s", method, path);
+  for (int i = 0; i < n && o < sizeof b; i++) o += (size_t)snprintf(b + o, sizeof b - o, " %s=%s", k[i], v[i]);
+  fc_http_text(out, 200, "text/plain", b);
+}
+
+static int dial(int port) {
+  int s = socket(AF_INET, SOCK_STREAM, 0), one = 1;
+  struct sockaddr_in a;
+  memset(&a, 0, sizeof a);
+  a.sin_family = AF_INET;
+  a.sin_port = htons((uint16_t)port);
+  inet_pton(AF_INET, "127.0.0.1", &a.sin_addr);
+  assert_int_equal(connect(s, (struct sockaddr *)&a, sizeof a), 0);
+  setsockopt(s, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  struct timeval tv = {10, 0};
+  setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  return s;
+}
+
+/* the handshake with an Origin (NULL: none); the status line's code and the reply's headers */
+static int handshake(int s, int port, const char *path, const char *origin, const char *version, char *head, size_t hn) {
+  char req[1000];
+  snprintf(req, sizeof req,
+           "GET %s HTTP/1.1\r\nHost: 127.0.0.1:%d\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+           "Sec-WebSocket-Version: %s\r\n%s%s%s\r\n",
+           path, port, version, origin ? "Origin: " : "", origin ? origin : "", origin ? "\r\n" : "");
+  assert_int_equal(send(s, req, strlen(req), 0), (ssize_t)strlen(req));
+  size_t got = 0;
+  head[0] = 0;
+  while (got + 1 < hn && !strstr(head, "\r\n\r\n")) {
+    ssize_t k = recv(s, head + got, 1, 0); /* byte by byte: nothing after the headers is taken */
+    if (k <= 0) break;
+    got += (size_t)k;
+    head[got] = 0;
+  }
+  int code = 0;
+  sscanf(head, "HTTP/1.1 %d", &code);
+  return code;
+}
+
+/* one server frame: its opcode and payload (NUL-terminated) */
+static int server_frame(int s, char *buf, size_t n) {
+  unsigned char h[10];
+  if (recv(s, h, 2, MSG_WAITALL) != 2) return -1;
+  assert_false(h[1] & 0x80); /* a server's frames are not masked */
+  size_t len = h[1] & 127;
+  if (len == 126) { assert_int_equal(recv(s, h + 2, 2, MSG_WAITALL), 2); len = (size_t)h[2] << 8 | h[3]; }
+  else if (len == 127) { assert_int_equal(recv(s, h + 2, 8, MSG_WAITALL), 8); len = 0; for (int i = 0; i < 8; i++) len = len << 8 | h[2 + i]; }
+  assert_true(len < n);
+  if (len && recv(s, buf, len, MSG_WAITALL) != (ssize_t)len) return -1;
+  buf[len] = 0;
+  return h[0] & 15;
+}
+
+static void say(int s, int fin, int op, const char *text) {
+  static unsigned char f[70016];
+  size_t n = client_frame(f, fin, op, text, strlen(text));
+  assert_int_equal(send(s, f, n, 0), (ssize_t)n);
+}
+
+static void test_ws_live_server(void **u) {
+  (void)u;
+  char err[300], head[2000], buf[70000];
+  fc_http *srv = fc_http_start("127.0.0.1", 0, echo, NULL, err, sizeof err);
+  assert_non_null(srv);
+  int port = fc_http_port(srv);
+  char origin[64];
+  snprintf(origin, sizeof origin, "http://127.0.0.1:%d", port);
+  /* a session: calls answered in order, with their ids and statuses, fragments joined, pings
+     answered */
+  int s = dial(port);
+  assert_int_equal(handshake(s, port, "/api/ws", origin, "13", head, sizeof head), 101);
+  assert_non_null(strstr(head, "Sec-WebSocket-Accept: s3pPLMBiTxaQ9kYGzzhZRbK+xOo="));
+  say(s, 1, 1, "17 /api/solve?FDP=weight%3A10&ED=soft");
+  assert_int_equal(server_frame(s, buf, sizeof buf), 1);
+  assert_string_equal(buf, "17 200 GET /api/solve FDP=weight:10 ED=soft");
+  say(s, 1, 1, "18 /api/missing");
+  assert_int_equal(server_frame(s, buf, sizeof buf), 1);
+  assert_true(!strncmp(buf, "18 404 {\"error\": \"no such call\"", 31));
+  say(s, 0, 1, "19 /api/mo");
+  say(s, 1, 9, "ping!");
+  assert_int_equal(server_frame(s, buf, sizeof buf), 10);
+  assert_string_equal(buf, "ping!");
+  say(s, 1, 0, "dels?x=1");
+  assert_int_equal(server_frame(s, buf, sizeof buf), 1);
+  assert_string_equal(buf, "19 200 GET /api/models x=1");
+  say(s, 1, 1, "no id here");
+  assert_int_equal(server_frame(s, buf, sizeof buf), 1);
+  assert_true(!strncmp(buf, "0 400 ", 6));
+  say(s, 1, 1, "20 /index.html");
+  assert_int_equal(server_frame(s, buf, sizeof buf), 1);
+  assert_true(!strncmp(buf, "20 400 ", 7)); /* files are not served over the socket */
+  /* a second session at the same time is independent: the first's slow call does not hold it */
+  int s2 = dial(port);
+  assert_int_equal(handshake(s2, port, "/api/ws", NULL, "13", head, sizeof head), 101);
+  say(s, 1, 1, "21 /api/slow");
+  say(s2, 1, 1, "1 /api/fast");
+  assert_int_equal(server_frame(s2, buf, sizeof buf), 1);
+  assert_string_equal(buf, "1 200 GET /api/fast");
+  assert_int_equal(server_frame(s, buf, sizeof buf), 1);
+  assert_string_equal(buf, "21 200 GET /api/slow");
+  /* a binary message ends the session with 1003, a close is answered */
+  say(s2, 1, 2, "x");
+  assert_int_equal(server_frame(s2, buf, sizeof buf), 8);
+  assert_int_equal(((unsigned char)buf[0] << 8) | (unsigned char)buf[1], 1003);
+  close(s2);
+  /* refused handshakes: another origin, another version, another path; plain GETs still work */
+  int s3 = dial(port);
+  assert_int_equal(handshake(s3, port, "/api/ws", "http://evil.example", "13", head, sizeof head), 403);
+  close(s3);
+  s3 = dial(port);
+  assert_int_equal(handshake(s3, port, "/api/ws", origin, "8", head, sizeof head), 426);
+  close(s3);
+  s3 = dial(port);
+  assert_int_equal(handshake(s3, port, "/elsewhere", origin, "13", head, sizeof head), 404);
+  close(s3);
+  /* stopped with the first session still open: its socket is closed, the stop returns */
+  fc_http_stop(srv);
+  assert_true(server_frame(s, buf, sizeof buf) < 0 || recv(s, buf, 1, 0) <= 0);
+  close(s);
+}
+
+int test_http_group(int *n) {
+  const struct CMUnitTest t[] = {cmocka_unit_test(test_ws_frames_and_queries), cmocka_unit_test(test_ws_live_server)};
+  *n = FC_N(t);
+  return cmocka_run_group_tests_name("http", t, NULL, NULL);
+}
