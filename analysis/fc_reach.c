@@ -36,11 +36,15 @@ void fc_sobol_points(int n, int dim, long seed, double *u) {
 
 /* distinct occupied cells of a grid (cell size h) times the cell measure */
 static int cmp_u64(const void *a, const void *b) { uint64_t x = *(const uint64_t *)a, y = *(const uint64_t *)b; return (x > y) - (x < y); }
+/* the cells of side h that the points occupy, times the cell's size. Postures at a range-of-motion
+   limit (most often a multiple of the cell side) sit on a cell boundary, where rounding by an ulp
+   would pick the cell below or above: a point within 1e-7 cells of a boundary counts in the cell
+   above it, whatever the last bit */
 static double occupancy(const double *pts, int n, int stride, const int *cols, int dim, double h) {
   uint64_t *key = malloc(sizeof(uint64_t) * (size_t)(n ? n : 1));
   for (int i = 0; i < n; i++) {
     uint64_t k = 0;
-    for (int d = 0; d < dim; d++) k = k * 100003u + (uint64_t)(int64_t)(floor(pts[(size_t)stride * i + cols[d]] / h) + 50000);
+    for (int d = 0; d < dim; d++) k = k * 100003u + (uint64_t)(int64_t)(floor(pts[(size_t)stride * i + cols[d]] / h + 1e-7) + 50000);
     key[i] = k;
   }
   qsort(key, (size_t)n, sizeof *key, cmp_u64);

@@ -70,6 +70,36 @@ int main(int argc, char **argv) {
     for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - cold[i].v[j]) > wdiff) wdiff = fabs(w.v[j] - cold[i].v[j]);
   }
   double total_b = now() - t0;
+  /* (b2) warm along a path: each load a small step from the last (every weight moved by up to 1 %
+     of its tendon's maximal force), as a slider, a continuation or a neighbouring finger gives */
+  static fc_load path[1000];
+  static double tpath[1000];
+  {
+    gsl_rng *pr = gsl_rng_alloc(gsl_rng_mt19937);
+    gsl_rng_set(pr, seed + 1);
+    path[0] = loads[0];
+    for (int i = 1; i < n; i++) {
+      path[i] = path[i - 1];
+      for (int t = 0; t < m.nt; t++) {
+        double v = path[i].in[t].value + 0.01 * m.fmax[t] * (2 * gsl_rng_uniform(pr) - 1);
+        path[i].in[t].value = v < 0 ? 0 : v > m.fmax[t] ? m.fmax[t] : v;
+      }
+    }
+    gsl_rng_free(pr);
+  }
+  int pfails = 0, piters = 0;
+  for (int i = 0; i < n; i++) tpath[i] = 1e300;
+  for (int rep = 0; rep < 3; rep++) { /* the best of three passes along the path */
+    fc_state pw = cold[0];
+    for (int i = 0; i < n; i++) {
+      double t1 = now();
+      int s = fc_solve_warm(&m, &path[i], &pw);
+      double dt = now() - t1;
+      if (dt < tpath[i]) tpath[i] = dt;
+      if (rep == 0) { pfails += s != FC_CONVERGED; piters += pw.info.iterations; }
+    }
+  }
+  qsort(tpath, (size_t)n, sizeof(double), cmpd);
   double med_a[1000], med_b[1000];
   memcpy(med_a, tcold, sizeof med_a);
   memcpy(med_b, twarm, sizeof med_b);
@@ -100,20 +130,22 @@ int main(int argc, char **argv) {
   printf("fingercap %s benchmark: model %s, %d random tension inputs (seed %lu), every tendon a hanging weight 0..Fmax\n", FC_VERSION, m.name, n, seed);
   printf("%-44s %14s %12s %10s\n", "method", "solves/s", "median_us", "failures");
   printf("%-44s %14.0f %12.2f %10d\n", "(a) direct, from rest", rate_a, 1e6 * med_a[n / 2], fails);
-  printf("%-44s %14.0f %12.2f %10d\n", "(b) direct, warm start along the path", rate_b, 1e6 * med_b[n / 2], wfails);
+  printf("%-44s %14.0f %12.2f %10d\n", "(b) direct, warm from the last random load", rate_b, 1e6 * med_b[n / 2], wfails);
+  printf("%-44s %14s %12.2f %10d\n", "(b2) direct, warm along a path (1 % steps)", "", 1e6 * tpath[n / 2], pfails);
   char lab[64];
   snprintf(lab, sizeof lab, "(c) RK4 to |dq/dt| < 1e-3 rad/s (first %d)", ndyn);
   printf("%-44s %14.3f %12.0f %10d\n", lab, rate_c, 1e6 * tc / ndyn, nc_fail);
   printf("%-44s %14.1f %12.0f %10d\n", "(d) BDF (GSL msbdf, analytic Jacobian)", rate_d, 1e6 * td / ndyn, nd_fail);
-  printf("mean Newton iterations: %.2f from rest, %.2f warm; RK4 step %.3g s, %.0f rhs per run; BDF %.0f rhs per run\n",
-         (double)iters / n, (double)witers / n, fc_rk4_dt(&m), (double)rhs_c / ndyn, (double)rhs_d / ndyn);
+  printf("mean Newton iterations: %.2f from rest, %.2f warm from the last random load, %.2f along a path; RK4 step %.3g s, %.0f rhs per run; BDF %.0f rhs per run\n",
+         (double)iters / n, (double)witers / n, (double)piters / n, fc_rk4_dt(&m), (double)rhs_c / ndyn, (double)rhs_d / ndyn);
   printf("largest angle difference: (a) vs (c) %.2g deg, (a) vs (d) %.2g deg, (a) vs (b) %.2g deg\n", diff_c * D, diff_d * D, wdiff * D);
   printf("bench: direct_median_us %.2f us\n", 1e6 * med_a[n / 2]);
   printf("bench: direct_solves_per_s %.0f 1/s\n", rate_a);
   printf("bench: warm_median_us %.2f us\n", 1e6 * med_b[n / 2]);
   /* the same two figures under the names the population work tracks them by */
   printf("bench: solve_median_us %.2f us (target <= 5)\n", 1e6 * med_a[n / 2]);
-  printf("bench: solve_warm_median_us %.2f us (target <= 2)\n", 1e6 * med_b[n / 2]);
+  printf("bench: solve_warm_median_us %.2f us (target <= 2; warm from the last of independent random loads)\n", 1e6 * med_b[n / 2]);
+  printf("bench: solve_warm_path_median_us %.2f us (target <= 2; warm along a path of 1 %% steps)\n", 1e6 * tpath[n / 2]);
   printf("bench: warm_solves_per_s %.0f 1/s\n", rate_b);
   printf("bench: rk4_solves_per_s %.4g 1/s\n", rate_c);
   printf("bench: bdf_solves_per_s %.4g 1/s\n", rate_d);

@@ -68,7 +68,14 @@ S=500
 { printf '[population]\nname = s\nmodel = human\nfingers = 1\nseed = 1\nthreads = 2\n'; params; printf '[sobol]\nsamples = %s\nbootstrap = 100\n' $S; } > "$D/s.ini"
 ts=$(secs "$FC" population "$D/s.ini" --out "$D/s")
 printf 'bench: sobol_n%s_s %.1f s (%s evaluations, two threads)\n' $S "$ts" $((S * 12))
-printf 'bench: sobol_1e5_s %.0f s (N = 10^4, 1.2e5 evaluations: extrapolated from N = %s, the time being linear in the rows)\n' "$(calc "$ts * 10000 / $S")" $S
+if [ "${FC_BENCH_FULL:-0}" = 1 ]; then
+  # the whole design: N = 10^4 base samples, 1.2e5 evaluations (about 12 minutes on two cores)
+  { printf '[population]\nname = s\nmodel = human\nfingers = 1\nseed = 1\nthreads = 2\n'; params; printf '[sobol]\nsamples = 10000\nbootstrap = 100\n'; } > "$D/s4.ini"
+  ts4=$(secs "$FC" population "$D/s4.ini" --out "$D/s4")
+  printf 'bench: sobol_1e5_s %.0f s (N = 10^4, 1.2e5 evaluations, two threads: measured)\n' "$ts4"
+else
+  printf 'bench: sobol_1e5_s %.0f s (N = 10^4, 1.2e5 evaluations: extrapolated from N = %s, the time being linear in the rows; FC_BENCH_FULL=1 measures it, about 12 minutes)\n' "$(calc "$ts * 10000 / $S")" $S
+fi
 
 # peak memory: the per-finger tables are streamed; what grows is one double per finger and output
 rss() { python3 -c 'import resource,subprocess,sys; subprocess.run(sys.argv[1:],stdout=subprocess.DEVNULL,check=True); print(resource.getrusage(resource.RUSAGE_CHILDREN).ru_maxrss)' "$@"; }

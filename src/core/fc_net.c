@@ -94,7 +94,9 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
     for (int j = 0; j < FC_NJ; j++) {
       if (el->cross[j].form == FC_FORM_NONE) { r[j] = 0; drr[j] = 0; continue; }
       double e;
-      fc_cross_eval(&el->cross[j], q[j], &e, &r[j], &drr[j]);
+      const fc_cross *cr = &el->cross[j];
+      if (cr->form == FC_FORM_CONST) { e = cr->p[0] * q[j]; r[j] = cr->p[0]; drr[j] = 0; } /* the common form, inline */
+      else fc_cross_eval(cr, q[j], &e, &r[j], &drr[j]);
       exc += e - ld->e_ref[k][j];
     }
     /* variable index of the proximal end: a node, or the node a tendon's muscle originates on */
@@ -136,13 +138,17 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
           if (id >= 0) g[id] -= T;
         }
         if (H) {
-          double a[FC_MAXV] = {0};
+          /* the gradient of delta on its nonzero entries: idx[s] with a[s] */
+          double a[FC_NJ + 2];
           int idx[FC_NJ + 2], na = 0;
-          for (int j = 0; j < FC_NJ; j++) if (r[j] != 0 || drr[j] != 0) { a[j] = -r[j]; idx[na++] = j; }
-          if (ip >= 0) { a[ip] += 1; idx[na++] = ip; }
-          if (id >= 0) { a[id] -= 1; idx[na++] = id; }
-          for (int s = 0; s < na; s++)
-            for (int u = 0; u < na; u++) H[idx[s] * nv + idx[u]] += K * a[idx[s]] * a[idx[u]];
+          for (int j = 0; j < FC_NJ; j++) if (r[j] != 0 || drr[j] != 0) { a[na] = -r[j]; idx[na++] = j; }
+          if (ip >= 0) { a[na] = 1; idx[na++] = ip; }
+          if (id >= 0) { a[na] = -1; idx[na++] = id; }
+          for (int s = 0; s < na; s++) {
+            double *row = H + idx[s] * nv;
+            const double ka = K * a[s];
+            for (int u = 0; u < na; u++) row[idx[u]] += ka * a[u];
+          }
           for (int j = 0; j < FC_NJ; j++) H[j * nv + j] -= T * drr[j];
         }
       }

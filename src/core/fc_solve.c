@@ -111,6 +111,87 @@ static int pd_on_working_set(const cons *c, const int *act, const int *pos, int 
   return fc_chol(work, ns) == 0;
 }
 
+/* the step on the working set from the factor L that pd_on_working_set made on it, instead of
+   the KKT system's LU: a variable an active bound holds moves to its bound (the rounding left);
+   the others solve (Hs + rho A^T A) d + A^T mu = -g + rho A^T r on the working two-variable rows A
+   (the ab-ad limit; the penalty is the test's, and adding rho A^T times A d = r leaves the KKT
+   solution as it is), whose multipliers come from their small Schur complement; the bounds'
+   multipliers from the held rows. The KKT system's step and multipliers to rounding. 0, or -1
+   for the KKT system to sort out (a variable held twice, more than two rows, dependent rows). */
+static int ws_step(const cons *c, const int *w, int nw, const int *pos, int nf, const double *Hf, double tau, double dmax, const double *gr,
+                   const double *v, const double *L, double *d, double *mu) {
+  int held[FC_MAXV] = {0}, at[FC_MAXV], sub[FC_MAXV], ns = 0, pr[2], np = 0, hl[FC_MAXV], nh = 0;
+  for (int p = 0; p < nw; p++) {
+    int k = w[p];
+    if (c->i[k][1] >= 0) { if (np == 2) return -1; pr[np++] = p; continue; }
+    int a = pos[c->i[k][0]];
+    if (held[a]) return -1;
+    held[a] = 1;
+    hl[nh++] = a;
+  }
+  for (int a = 0; a < nf; a++) { d[a] = 0; at[a] = -1; if (!held[a]) { at[a] = ns; sub[ns++] = a; } }
+  for (int p = 0; p < nw; p++) { int k = w[p]; if (c->i[k][1] < 0) d[pos[c->i[k][0]]] = (c->b[k] - row_dot(c, k, v)) / c->a[k][0]; }
+  double f[FC_MAXV], A[2][FC_MAXV], rr[2], Z[2][FC_MAXV];
+  for (int t = 0; t < ns; t++) {
+    const double *row = Hf + sub[t] * nf;
+    double r = -gr[sub[t]];
+    for (int h = 0; h < nh; h++) r -= row[hl[h]] * d[hl[h]];
+    f[t] = r;
+  }
+  for (int q = 0; q < np; q++) {
+    int k = w[pr[q]];
+    for (int t = 0; t < ns; t++) A[q][t] = 0;
+    rr[q] = c->b[k] - row_dot(c, k, v);
+    for (int e = 0; e < 2; e++) {
+      int a = pos[c->i[k][e]];
+      if (held[a]) rr[q] -= c->a[k][e] * d[a];
+      else A[q][at[a]] += c->a[k][e];
+    }
+    double rho = 1e3 * (dmax > 1 ? dmax : 1) / (c->a[k][0] * c->a[k][0] + c->a[k][1] * c->a[k][1]);
+    for (int t = 0; t < ns; t++) f[t] += rho * A[q][t] * rr[q];
+  }
+  if (ns) fc_chol_solve(L, ns, f); /* f is z0 = M^-1 f from here */
+  double muP[2] = {0, 0};
+  if (np) {
+    double S[2][2], y[2];
+    for (int q = 0; q < np; q++) {
+      memcpy(Z[q], A[q], sizeof(double) * (size_t)ns);
+      if (ns) fc_chol_solve(L, ns, Z[q]);
+    }
+    for (int q = 0; q < np; q++) {
+      y[q] = -rr[q];
+      for (int t = 0; t < ns; t++) y[q] += A[q][t] * f[t];
+      for (int u = 0; u < np; u++) { S[q][u] = 0; for (int t = 0; t < ns; t++) S[q][u] += A[q][t] * Z[u][t]; }
+    }
+    if (np == 1) {
+      if (!(S[0][0] > 0)) return -1;
+      muP[0] = y[0] / S[0][0];
+    } else {
+      double det = S[0][0] * S[1][1] - S[0][1] * S[1][0];
+      if (!(fabs(det) > 1e-12 * fabs(S[0][0] * S[1][1]))) return -1;
+      muP[0] = (y[0] * S[1][1] - S[0][1] * y[1]) / det;
+      muP[1] = (S[0][0] * y[1] - S[1][0] * y[0]) / det;
+    }
+    for (int q = 0; q < np; q++) for (int t = 0; t < ns; t++) f[t] -= Z[q][t] * muP[q];
+  }
+  for (int t = 0; t < ns; t++) d[sub[t]] = f[t];
+  for (int q = 0; q < np; q++) mu[pr[q]] = muP[q];
+  for (int p = 0; p < nw; p++) {
+    int k = w[p];
+    if (c->i[k][1] >= 0) continue;
+    int a = pos[c->i[k][0]];
+    const double *row = Hf + a * nf;
+    double r = gr[a] + tau * d[a];
+    for (int b = 0; b < nf; b++) r += row[b] * d[b];
+    for (int q = 0; q < np; q++) {
+      int kq = w[pr[q]];
+      for (int e = 0; e < 2; e++) if (pos[c->i[kq][e]] == a) r += c->a[kq][e] * muP[q];
+    }
+    mu[p] = -r / c->a[k][0];
+  }
+  return 0;
+}
+
 /* the equations' residual for the step length near a solution: the gradient on the free
    variables less its least-squares combination of the active rows' normals (g - A^T mu with mu
    the multipliers that fit g best), each equation in units of its tolerance; extra is one more
@@ -201,13 +282,13 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
       for (int a = 0; a < nn; a++)
         for (int b = a + 1; b < nn; b++)
           if (H[(FC_NJ + a) * nv + FC_NJ + b] != 0) { int ca = comp[a], cb = comp[b]; for (int k = 0; k < nn; k++) if (comp[k] == cb) comp[k] = ca; }
-      double hmax = -1; /* the largest Hessian entry: found when a cluster needs it */
+      double hmax = -1; /* the Hessian's scale, its largest diagonal entry: found when a cluster needs it */
       for (int c = 0; c < nn; c++) {
         int any = 0, held = 0;
         double gs = 0;
         for (int a = 0; a < nn; a++) if (comp[a] == c) { any = 1; gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
         if (!any || held || fabs(gs) <= tol_n) continue;
-        if (hmax < 0) { hmax = 0; for (int i = 0; i < nv * nv; i++) if (fabs(H[i]) > hmax) hmax = fabs(H[i]); }
+        if (hmax < 0) { hmax = 0; for (int i = 0; i < nv; i++) if (fabs(H[i * nv + i]) > hmax) hmax = fabs(H[i * nv + i]); }
         int rigid = 1; /* H times the cluster's rigid motion is zero */
         for (int r = 0; r < nv && rigid; r++) {
           double h = 0;
@@ -241,9 +322,13 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     double dmax = 0;
     for (int a = 0; a < nf; a++) if (fabs(H[fr[a] * nv + fr[a]]) > dmax) dmax = fabs(H[fr[a] * nv + fr[a]]);
     double tau = 1e-13 * (dmax > 1 ? dmax : 1);
-    double gr[FC_MAXV], Hf[FC_MAXV * FC_MAXV]; /* g and H on the free variables */
-    for (int a = 0; a < nf; a++) for (int b = 0; b < nf; b++) Hf[a * nf + b] = H[fr[a] * nv + fr[b]];
-    for (int a = 0; a < nf; a++) gr[a] = g[fr[a]];
+    double grb[FC_MAXV], Hfb[FC_MAXV * FC_MAXV]; /* g and H on the free variables: g and H themselves when none is fixed */
+    const double *gr = g, *Hf = H;
+    if (nf < nv) {
+      for (int a = 0; a < nf; a++) for (int b = 0; b < nf; b++) Hfb[a * nf + b] = H[fr[a] * nv + fr[b]];
+      for (int a = 0; a < nf; a++) grb[a] = g[fr[a]];
+      gr = grb; Hf = Hfb;
+    }
     int act_in[MAXC];
     memcpy(act_in, act, sizeof act_in);
     int w[MAXC], nw, shifts = 0;
@@ -267,6 +352,16 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
         for (int a = 0; a < nf; a++) d[a] = -gr[a];
         fc_chol_solve(Hr, nf, d);
         break;
+      }
+      /* the reduced system, with the test's factor on the first pass (made on this working set)
+         and a new one after a release (if it is positive definite; else the KKT system below) */
+      if ((pass == 0 || pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr)) && ws_step(&c, w, nw, pos, nf, Hf, tau, dmax, gr, v, Hr, d, mu) == 0) {
+        int worst = -1;
+        double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
+        for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
+        if (worst < 0) break;
+        act[w[worst]] = 0;
+        continue;
       }
       double KK[(FC_MAXV + MAXC) * (FC_MAXV + MAXC)], rhs[FC_MAXV + MAXC], sol[FC_MAXV + MAXC];
       int perm_data[FC_MAXV + MAXC];

@@ -39,6 +39,7 @@ const cli = (...args) => JSON.parse(execFileSync(exe, args, { encoding: 'utf8' }
 function startServer() {
   return new Promise((resolve, reject) => {
     const srv = spawn(exe, ['explore', '--port', '0'], { stdio: ['ignore', 'pipe', 'pipe'] });
+    process.on('exit', () => { if (srv.exitCode === null) srv.kill('SIGKILL'); }); /* none left behind, whatever happens */
     let text = '';
     srv.stdout.on('data', (d) => {
       text += d;
@@ -113,6 +114,7 @@ async function run() {
       }
       ft.sort((x, y) => x - y);
       console.log(`bench: explore_forces_ms ${ft[ft.length >> 1].toFixed(2)} (median of 20: solve then both force sets drawn; target < 100)`);
+      srv.kill('SIGINT'); /* no server left behind */
       return;
     }
 
