@@ -226,7 +226,7 @@ function solveQuery() {
 // The API's calls go over one WebSocket (/api/ws: "ID /api/CALL?QUERY" answered by "ID STATUS
 // JSON"): a fetch costs the browser several milliseconds of set-up, a message about one. Without
 // the socket (refused, or closed) the calls are plain fetches.
-let socket = null, nextId = 1;
+let socket = null, nextId = 1, retryMs = 1000;
 const waiting = new Map();
 window.fcTransport = 'fetch';
 
@@ -235,12 +235,16 @@ function openSocket() {
     let ws;
     try { ws = new WebSocket(`ws://${location.host}/api/ws`); } catch (e) { resolve(false); return; }
     const timer = setTimeout(() => { ws.close(); resolve(false); }, 2000);
-    ws.onopen = () => { clearTimeout(timer); socket = ws; window.fcTransport = 'websocket'; resolve(true); };
+    ws.onopen = () => { clearTimeout(timer); socket = ws; retryMs = 1000; window.fcTransport = 'websocket'; resolve(true); };
     ws.onerror = () => { clearTimeout(timer); resolve(false); };
     ws.onclose = () => {
       if (socket === ws) { socket = null; window.fcTransport = 'fetch'; }
       for (const w of waiting.values()) w.reject(new Error('the connection to the server closed'));
       waiting.clear();
+      /* fetches meanwhile; a new socket tried after 1 s, then 2, 4, ... up to 30 s apart */
+      clearTimeout(timer);
+      setTimeout(openSocket, retryMs);
+      retryMs = Math.min(2 * retryMs, 30000);
     };
     ws.onmessage = (e) => {
       const t = String(e.data), a = t.indexOf(' '), b = t.indexOf(' ', a + 1);

@@ -169,6 +169,8 @@ async function run() {
     await page.evaluate(() => window.fcSolve());
     await idle(page);
     check((await page.textContent('#status')).startsWith('converged') && within(await angles(page), overSocket, 1e-9), 'without the socket: the same state by fetch');
+    await page.waitForFunction(() => window.fcTransport === 'websocket', null, { timeout: 10000 }).catch(() => {});
+    check(await page.evaluate(() => window.fcTransport) === 'websocket', 'the page opens a new socket after losing one');
     // a value the server refuses (a pull beyond 100 mm): the error shows, the last state stays drawn
     await page.selectOption('#kind_FDS', 'pull');
     await page.fill('#val_FDS', '150');
