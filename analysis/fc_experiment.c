@@ -995,7 +995,8 @@ static int x_pinch(xctx *x) {
 int fc_exp_run(const fc_job *j, const fc_prov *pv, const char *dir, FILE *md, char *sum, size_t sumsz, char *err, size_t errsz) {
   xctx x;
   memset(&x, 0, sizeof x);
-  x.j = j; x.pv = *pv; x.dir = dir; x.md = md; x.err = err; x.errsz = errsz;
+  x.j = j; x.dir = dir; x.md = md; x.err = err; x.errsz = errsz;
+  if (pv) x.pv = *pv;
   x.sum = sum; x.sumsz = sumsz;
   if (open_models(&x)) return 2;
   int rc;

@@ -31,13 +31,17 @@ void fc_prov_model(fc_prov *p, const char *model_name, uint64_t checksum, long s
   p->seed = seed;
 }
 
+static const fc_prov no_prov; /* what a NULL provenance writes: empty fields */
+
 void fc_prov_write(FILE *f, const fc_prov *p, const char *prefix) {
+  if (!p) p = &no_prov;
   fprintf(f, "%sfingercap %s | model %s | params fnv1a64:%016llx | seed %ld\n", prefix, FC_VERSION, p->model,
           (unsigned long long)p->checksum, p->seed);
   fprintf(f, "%scommand: %s\n", prefix, p->command);
 }
 
 int fc_prov_chunks(const fc_prov *p, const char *keys[], const char *values[], char bufs[][512]) {
+  if (!p) p = &no_prov;
   keys[0] = "Software"; snprintf(bufs[0], 512, "fingercap %s", FC_VERSION);
   keys[1] = "fingercap model"; snprintf(bufs[1], 512, "%s", p->model);
   keys[2] = "fingercap params checksum"; snprintf(bufs[2], 512, "fnv1a64:%016llx", (unsigned long long)p->checksum);

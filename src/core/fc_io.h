@@ -27,7 +27,7 @@ void fc_prov_init(fc_prov *p, int argc, char **argv);
 /* the model and seed, once known */
 void fc_prov_model(fc_prov *p, const char *model_name, uint64_t checksum, long seed);
 /* "# fingercap 0.1.0 | model human | params fnv1a64:... | seed 1" and "# command: ..." lines,
-   each with a prefix */
+   each with a prefix (p NULL: the same lines, empty) */
 void fc_prov_write(FILE *f, const fc_prov *p, const char *prefix);
 /* the provenance as PNG text chunks: fills keys/values (pointing into bufs), returns the count */
 int fc_prov_chunks(const fc_prov *p, const char *keys[], const char *values[], char bufs[][512]);
