@@ -417,6 +417,13 @@ int fc_model_finish(fc_model *m, char *err, size_t errsz) {
     set_err(err, errsz, "solver: tolerances must be > 0, max_iter >= 1, 0 < continuation min step < 1"); return -1;
   }
   /* network */
+  for (int e = 0; e < m->ne; e++) {
+    fc_element *el = &m->el[e];
+    el->ncross = 0;
+    for (int j = 0; j < FC_NJ; j++) if (el->cross[j].form != FC_FORM_NONE) el->cross_j[el->ncross++] = j;
+    el->var_from = el->from.kind == FC_END_NODE ? FC_NJ + el->from.idx : el->origin ? FC_NJ + el->origin - 1 : -1;
+    el->var_to = el->to.kind == FC_END_NODE ? FC_NJ + el->to.idx : -1;
+  }
   for (int t = 0; t < m->nt; t++) m->input_el[t] = -1;
   m->convex = 1;
   free_interps(m);

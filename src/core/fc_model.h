@@ -65,6 +65,12 @@ typedef struct {
   /* an input element only: 1 + the node its muscle originates on (the origin moves with that
      node: a lumbrical on the FDP tendon), 0 for a fixed origin */
   int origin;
+  /* derived by fc_model_finish, for the energy's inner loops: the joints it crosses (form not
+     none), in increasing order */
+  int ncross, cross_j[FC_NJ];
+  /* derived too: the variable of the proximal end (a node, or the node a tendon's muscle
+     originates on) and of the distal end, -1 for none */
+  int var_from, var_to;
 } fc_element;
 
 typedef struct fc_model {

@@ -90,9 +90,11 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
   // every element: elongation from its two ends and its crossings
   for (int k = 0; k < m->ne; k++) {
     const fc_element *el = &m->el[k];
-    double exc = 0, r[FC_NJ], drr[FC_NJ];
-    for (int j = 0; j < FC_NJ; j++) {
-      if (el->cross[j].form == FC_FORM_NONE) { r[j] = 0; drr[j] = 0; continue; }
+    double exc = 0, r[FC_NJ] = {0}, drr[FC_NJ] = {0};
+    const int nc = el->ncross;
+    const int *cj = el->cross_j;
+    for (int c = 0; c < nc; c++) {
+      const int j = cj[c];
       double e;
       const fc_cross *cr = &el->cross[j];
       if (cr->form == FC_FORM_CONST) { e = cr->p[0] * q[j]; r[j] = cr->p[0]; drr[j] = 0; } /* the common form, inline */
@@ -100,10 +102,9 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
       exc += e - ld->e_ref[k][j];
     }
     /* variable index of the proximal end: a node, or the node a tendon's muscle originates on */
-    int ip = el->from.kind == FC_END_NODE ? FC_NJ + el->from.idx : el->origin ? FC_NJ + el->origin - 1 : -1;
+    const int ip = el->var_from, id = el->var_to;
     double xo = el->origin ? x[el->origin - 1] : 0; /* the moving origin's displacement */
-    int id = el->to.kind == FC_END_NODE ? FC_NJ + el->to.idx : -1;
-    double xd = id >= 0 ? x[el->to.idx] : 0;
+    double xd = id >= 0 ? v[id] : 0;
     double T, delta, K;
     if (el->from.kind == FC_END_INPUT && dr->effort[el->from.idx]) {
       // effort input: the tension is prescribed, U = -F (x_dist + excursion)
@@ -114,11 +115,11 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
       U -= T * (xd + exc - xo);
       if (out) out->xin[t] = xd + exc + delta - xo;
       if (g) {
-        for (int j = 0; j < FC_NJ; j++) g[j] -= T * r[j];
+        for (int c = 0; c < nc; c++) g[cj[c]] -= T * r[cj[c]];
         if (id >= 0) g[id] -= T;
         if (ip >= 0) g[ip] += T;
       }
-      if (H) for (int j = 0; j < FC_NJ; j++) H[j * nv + j] -= T * drr[j];
+      if (H) for (int c = 0; c < nc; c++) H[cj[c] * nv + cj[c]] -= T * drr[cj[c]];
     } else {
       double xp;
       if (el->from.kind == FC_END_INPUT) { xp = dr->X[el->from.idx] + xo; K = dr->K[el->from.idx]; if (out) out->xin[el->from.idx] = dr->X[el->from.idx]; }
@@ -133,7 +134,7 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
         U += 0.5 * K * delta * delta;
         /* d delta / dv: -r on the crossed joints, +1 on the proximal node, -1 on the distal node */
         if (g) {
-          for (int j = 0; j < FC_NJ; j++) g[j] -= T * r[j];
+          for (int c = 0; c < nc; c++) g[cj[c]] -= T * r[cj[c]];
           if (ip >= 0) g[ip] += T;
           if (id >= 0) g[id] -= T;
         }
@@ -141,7 +142,7 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
           /* the gradient of delta on its nonzero entries: idx[s] with a[s] */
           double a[FC_NJ + 2];
           int idx[FC_NJ + 2], na = 0;
-          for (int j = 0; j < FC_NJ; j++) if (r[j] != 0 || drr[j] != 0) { a[na] = -r[j]; idx[na++] = j; }
+          for (int c = 0; c < nc; c++) { const int j = cj[c]; if (r[j] != 0 || drr[j] != 0) { a[na] = -r[j]; idx[na++] = j; } }
           if (ip >= 0) { a[na] = 1; idx[na++] = ip; }
           if (id >= 0) { a[na] = -1; idx[na++] = id; }
           for (int s = 0; s < na; s++) {
@@ -149,7 +150,7 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
             const double ka = K * a[s];
             for (int u = 0; u < na; u++) row[idx[u]] += ka * a[u];
           }
-          for (int j = 0; j < FC_NJ; j++) H[j * nv + j] -= T * drr[j];
+          for (int c = 0; c < nc; c++) H[cj[c] * nv + cj[c]] -= T * drr[cj[c]];
         }
       }
     }

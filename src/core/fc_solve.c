@@ -331,8 +331,9 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     }
     int act_in[MAXC];
     memcpy(act_in, act, sizeof act_in);
-    int w[MAXC], nw, shifts = 0;
+    int w[MAXC], nw, shifts = 0, plain;
   shifted:
+    plain = 0; /* the step solves the positive definite shifted Hessian itself */
     memcpy(act, act_in, sizeof act_in);
     for (int tries = 0; !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr); tries++) {
       if (tries > 60) { info->status = FC_LINE_SEARCH; goto done; }
@@ -351,6 +352,7 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
            test above has just made (on every free variable, none being held) */
         for (int a = 0; a < nf; a++) d[a] = -gr[a];
         fc_chol_solve(Hr, nf, d);
+        plain = 1;
         break;
       }
       /* the reduced system, with the test's factor on the first pass (made on this working set)
@@ -424,12 +426,15 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
        towards steepest descent. */
     {
       double dHd = 0, dd = 0;
-      for (int a = 0; a < nf; a++) {
-        dd += d[a] * d[a];
-        double hd = tau * d[a];
-        for (int b = 0; b < nf; b++) hd += Hf[a * nf + b] * d[b];
-        dHd += d[a] * hd;
-      }
+      if (plain) /* (H + tau) d = -g: the curvature is -g . d */
+        for (int a = 0; a < nf; a++) { dd += d[a] * d[a]; dHd -= gr[a] * d[a]; }
+      else
+        for (int a = 0; a < nf; a++) {
+          dd += d[a] * d[a];
+          double hd = tau * d[a];
+          for (int b = 0; b < nf; b++) hd += Hf[a * nf + b] * d[b];
+          dHd += d[a] * hd;
+        }
       int released = memcmp(act, act_in, sizeof(int) * (size_t)c.n) != 0;
       if ((released && !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr)) || (dd > 0 && !(dHd > 0))) {
         if (++shifts > 40) { info->status = FC_LINE_SEARCH; break; }
