@@ -10,6 +10,7 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <pthread.h>
+#include <signal.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -303,7 +304,14 @@ static void on_upgraded(void *cls, struct MHD_Connection *c, void *con_cls, cons
   if (nextra) memcpy(w->buf, extra, nextra);
   s->ws_sock[slot] = sock;
   s->nws++;
-  if (pthread_create(&th, NULL, ws_run, w)) { s->ws_sock[slot] = MHD_INVALID_SOCKET; s->nws--; goto refuse; }
+  /* the session's thread takes no signals (it inherits the mask): they go to the program's own
+     threads, as if the library had none */
+  sigset_t all, old;
+  sigfillset(&all);
+  pthread_sigmask(SIG_SETMASK, &all, &old);
+  int bad = pthread_create(&th, NULL, ws_run, w);
+  pthread_sigmask(SIG_SETMASK, &old, NULL);
+  if (bad) { s->ws_sock[slot] = MHD_INVALID_SOCKET; s->nws--; goto refuse; }
   pthread_detach(th);
   pthread_mutex_unlock(&s->mu);
   return;

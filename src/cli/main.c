@@ -3,6 +3,7 @@
 #include <errno.h>
 #include <math.h>
 #include <signal.h>
+#include <time.h>
 #include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -379,7 +380,12 @@ static int cmd_explore(int argc, char **argv, int a0) {
     snprintf(cmd, sizeof cmd, "xdg-open http://%s:%d/ > /dev/null 2>&1 &", listen, fc_http_port(srv));
     if (system(cmd) != 0) fprintf(stderr, "fingercap explore: could not open a browser; open the address above\n");
   }
-  while (!explore_stop) pause();
+  /* the handler may run on any thread (a session's among them, whose recv it only interrupts):
+     the flag is looked at ten times a second rather than waited for by pause() */
+  while (!explore_stop) {
+    struct timespec tick = {0, 100000000};
+    nanosleep(&tick, NULL);
+  }
   fc_http_stop(srv);
   fc_explore_free(&x);
   printf("fingercap explore: stopped\n");
