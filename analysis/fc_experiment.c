@@ -996,7 +996,7 @@ int fc_exp_run(const fc_job *j, const fc_prov *pv, const char *dir, FILE *md, ch
   xctx x;
   memset(&x, 0, sizeof x);
   x.j = j; x.dir = dir; x.md = md; x.err = err; x.errsz = errsz;
-  if (pv) x.pv = *pv;
+  x.pv = fc_prov_of(pv);
   x.sum = sum; x.sumsz = sumsz;
   if (open_models(&x)) return 2;
   int rc;

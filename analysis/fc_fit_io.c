@@ -468,7 +468,7 @@ static int propose(const fc_model *models, const fc_fitspec *specs, const fc_fit
 
 int fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads, int quick,
                int nprop, const fc_prov *prov, FILE *msg, char *err, size_t errsz) {
-  fc_prov pv[1] = {*prov}; /* with the base model and the seed */
+  fc_prov pv[1] = {fc_prov_of(prov)}; /* with the base model and the seed */
   // the topologies to rank: every one is loaded (and its names resolved) before anything runs
   char tlist[16][512];
   int nt = 0;

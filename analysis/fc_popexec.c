@@ -467,7 +467,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
   R.every = o->every > 0 ? o->every : p->checkpoint;
   if (R.every < 1) R.every = 1;
   R.key = run_key(base, p, o);
-  if (o->prov) R.pv = *o->prov;
+  R.pv = fc_prov_of(o->prov);
   R.all = malloc(sizeof(double) * (size_t)(R.nf ? R.nf : 1) * no);
   R.ys = malloc(sizeof(double) * (size_t)(R.nr ? R.nr : 1) * no);
   R.ym = malloc(sizeof(double) * (size_t)(R.nm ? R.nm : 1) * no);

@@ -33,9 +33,7 @@ static int design_outputs(fc_population *p, const fc_model *m, const char *desig
 int fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, size_t shownsz, char *err, size_t errsz) {
   fc_population *pop = calloc(1, sizeof *pop); /* large: not on the stack */
   if (!pop) { snprintf(err, errsz, "out of memory"); return 2; }
-  fc_prov pv[1]; /* the command line's, with the model and the seed */
-  if (o->prov) pv[0] = *o->prov;
-  else memset(pv, 0, sizeof pv);
+  fc_prov pv[1] = {fc_prov_of(o->prov)}; /* the command line's, with the model and the seed */
   fc_model m;
   const fc_comm *comm = o->comm && o->comm->size > 1 ? o->comm : NULL;
   const int rank = comm ? comm->rank : 0;
@@ -93,7 +91,7 @@ int fc_population_merge_job(const char *file, const char *const *shards, int nsh
                             size_t shownsz, char *err, size_t errsz) {
   fc_population *pop = calloc(1, sizeof *pop); /* large: not on the stack */
   if (!pop) { snprintf(err, errsz, "out of memory"); return 2; }
-  fc_prov pv[1] = {*prov}; /* with the model and the seed */
+  fc_prov pv[1] = {fc_prov_of(prov)}; /* with the model and the seed */
   fc_model m;
   if (fc_population_load(file, pop, &m, err, errsz)) { free(pop); return 2; }
   fc_prov_model(pv, m.name, m.checksum, pop->seed);

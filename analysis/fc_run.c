@@ -17,9 +17,7 @@
 #include "fc_reach.h"
 
 int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_t errsz) {
-  fc_prov pv[1]; /* the command line's, with the job's model and seed */
-  if (prov) pv[0] = *prov;
-  else memset(pv, 0, sizeof pv);
+  fc_prov pv[1] = {fc_prov_of(prov)}; /* the command line's, with the job's model and seed */
   if (j->type == FC_JOB_FIT) /* the fit file names its base model; model = replaces it */
     return fc_fit_job(j->fit, j->model_given ? j->model : NULL, j->topologies[0] ? j->topologies : NULL, j->out[0] ? j->out : NULL,
                       j->force, j->threads, j->quick, j->propose, pv, out, err, errsz);

@@ -53,6 +53,13 @@ static enum MHD_Result collect(void *cls, enum MHD_ValueKind kind, const char *k
 
 static enum MHD_Result send_reply(struct MHD_Connection *c, fc_http_reply *r);
 
+/* the one refusal of a request with more query arguments than FC_HTTP_MAXARGS */
+static void too_many_args(fc_http_reply *r) {
+  char m[96];
+  snprintf(m, sizeof m, "too many query arguments (at most %d)", FC_HTTP_MAXARGS);
+  fc_http_error(r, 400, m);
+}
+
 /* ---------------------------------------------------------------- query strings */
 
 static int hexval(int c) { return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1; }
@@ -201,11 +208,8 @@ void fc_ws_call(fc_http_handler h, void *cls, char *msg, char **reply, size_t *r
     const char *k[FC_HTTP_MAXARGS], *v[FC_HTTP_MAXARGS];
     int n = fc_http_split_query(q, k, v, FC_HTTP_MAXARGS);
     if (strncmp(path, "/api/", 5)) fc_http_error(&r, 400, "only the /api/ calls are answered over the socket");
-    else if (n < 0) {
-      char m[96];
-      snprintf(m, sizeof m, "too many query arguments (at most %d)", FC_HTTP_MAXARGS);
-      fc_http_error(&r, 400, m);
-    } else h(cls, "GET", path, n, k, v, &r);
+    else if (n < 0) too_many_args(&r);
+    else h(cls, "GET", path, n, k, v, &r);
   }
   char head[48];
   int hl = snprintf(head, sizeof head, "%s %d ", id, r.status);
@@ -379,9 +383,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const cha
   a.n = 0; a.over = 0;
   MHD_get_connection_values(c, MHD_GET_ARGUMENT_KIND, collect, &a);
   if (a.over) {
-    char msg[96];
-    snprintf(msg, sizeof msg, "too many query arguments (at most %d)", FC_HTTP_MAXARGS);
-    fc_http_error(&r, 400, msg);
+    too_many_args(&r);
     return send_reply(c, &r);
   }
   s->h(s->cls, method, url, a.n, a.k, a.v, &r);

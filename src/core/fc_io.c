@@ -18,6 +18,8 @@
 
 #include "fc_model.h"
 
+static const fc_prov no_prov; /* what a NULL provenance stands for: empty fields */
+
 void fc_prov_init(fc_prov *p, int argc, char **argv) {
   size_t o = 0;
   memset(p, 0, sizeof *p);
@@ -25,13 +27,13 @@ void fc_prov_init(fc_prov *p, int argc, char **argv) {
     o += (size_t)snprintf(p->command + o, sizeof p->command - o, "%s%s", i ? " " : "", argv[i]);
 }
 
+fc_prov fc_prov_of(const fc_prov *p) { return p ? *p : no_prov; }
+
 void fc_prov_model(fc_prov *p, const char *model_name, uint64_t checksum, long seed) {
   snprintf(p->model, sizeof p->model, "%s", model_name);
   p->checksum = checksum;
   p->seed = seed;
 }
-
-static const fc_prov no_prov; /* what a NULL provenance writes: empty fields */
 
 void fc_prov_write(FILE *f, const fc_prov *p, const char *prefix) {
   if (!p) p = &no_prov;

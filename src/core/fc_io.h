@@ -24,6 +24,9 @@ typedef struct fc_prov {
 } fc_prov;
 /* a provenance for the command line argv[0..argc) with no model yet */
 void fc_prov_init(fc_prov *p, int argc, char **argv);
+/* a job's own copy of the provenance it was given (NULL: empty fields), to set its model and
+   seed in */
+fc_prov fc_prov_of(const fc_prov *p);
 /* the model and seed, once known */
 void fc_prov_model(fc_prov *p, const char *model_name, uint64_t checksum, long seed);
 /* "# fingercap 0.1.0 | model human | params fnv1a64:... | seed 1" and "# command: ..." lines,
