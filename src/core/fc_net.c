@@ -78,85 +78,109 @@ static void skew_trace(const double M[9], double w[3]) {
   w[2] = M[1] - M[3];
 }
 
-double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, const double *v,
-                     double *g, double *H, fc_netout *out) {
-  const int nv = FC_NJ + m->nn;
-  const double *q = v, *x = v + FC_NJ;
+void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, fc_netlin *nl) {
+  nl->m = m; nl->ld = ld; nl->dr = dr;
+  nl->ne = m->ne; nl->nv = FC_NJ + m->nn;
+  for (int k = 0; k < m->ne; k++) {
+    const fc_element *el = &m->el[k];
+    fc_linel *L = &nl->el[k];
+    /* delta = x_prox - x_dist - sum_j (e_j(q_j) - e_j(qref_j)); a const crossing's e_j is r q_j */
+    double c = 0;
+    L->na = 0; L->nvar = 0; L->effort = 0; L->T = 0;
+    for (int s = 0; s < el->ncross; s++) {
+      const int j = el->cross_j[s];
+      const fc_cross *cr = &el->cross[j];
+      c += ld->e_ref[k][j];
+      if (cr->form != FC_FORM_CONST) { L->vj[L->nvar++] = j; continue; }
+      if (cr->p[0] != 0) { L->idx[L->na] = j; L->a[L->na++] = -cr->p[0]; }
+    }
+    /* the proximal end's variable (a node, or the node a tendon's muscle originates on) and the
+       distal end's */
+    if (el->var_from >= 0) { L->idx[L->na] = el->var_from; L->a[L->na++] = 1; }
+    if (el->var_to >= 0) { L->idx[L->na] = el->var_to; L->a[L->na++] = -1; }
+    L->K = el->K;
+    if (el->from.kind == FC_END_INPUT) {
+      const int t = el->from.idx;
+      /* an effort input's term is -F times its path (x_dist + excursion - x_origin), which is
+         F times this delta; a flow input's end is its prescribed excursion on its own stiffness */
+      if (dr->effort[t]) { L->effort = 1; L->T = dr->F[t]; }
+      else { c += dr->X[t]; L->K = dr->K[t]; }
+    }
+    L->c = c;
+  }
+}
+
+double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out) {
+  const fc_model *m = nl->m;
+  const fc_load *ld = nl->ld;
+  const fc_drive *dr = nl->dr;
+  const int nv = nl->nv;
+  const double *q = v;
   double U = 0;
   if (g) memset(g, 0, sizeof(double) * (size_t)nv);
   if (H) memset(H, 0, sizeof(double) * (size_t)(nv * nv));
   if (out) { memset(out->tau_tendon, 0, sizeof out->tau_tendon); }
 
   // every element: elongation from its two ends and its crossings
-  for (int k = 0; k < m->ne; k++) {
-    const fc_element *el = &m->el[k];
-    double exc = 0, r[FC_NJ] = {0}, drr[FC_NJ] = {0};
-    const int nc = el->ncross;
-    const int *cj = el->cross_j;
-    for (int c = 0; c < nc; c++) {
-      const int j = cj[c];
-      double e;
-      const fc_cross *cr = &el->cross[j];
-      if (cr->form == FC_FORM_CONST) { e = cr->p[0] * q[j]; r[j] = cr->p[0]; drr[j] = 0; } /* the common form, inline */
-      else fc_cross_eval(cr, q[j], &e, &r[j], &drr[j]);
-      exc += e - ld->e_ref[k][j];
-    }
-    /* variable index of the proximal end: a node, or the node a tendon's muscle originates on */
-    const int ip = el->var_from, id = el->var_to;
-    double xo = el->origin ? x[el->origin - 1] : 0; /* the moving origin's displacement */
-    double xd = id >= 0 ? v[id] : 0;
-    double T, delta, K;
-    if (el->from.kind == FC_END_INPUT && dr->effort[el->from.idx]) {
-      // effort input: the tension is prescribed, U = -F (x_dist + excursion)
-      int t = el->from.idx;
-      T = dr->F[t];
-      K = el->K;
-      delta = T / K;
-      U -= T * (xd + exc - xo);
-      if (out) out->xin[t] = xd + exc + delta - xo;
-      if (g) {
-        for (int c = 0; c < nc; c++) g[cj[c]] -= T * r[cj[c]];
-        if (id >= 0) g[id] -= T;
-        if (ip >= 0) g[ip] += T;
+  for (int k = 0; k < nl->ne; k++) {
+    const fc_linel *L = &nl->el[k];
+    double dl = L->c;
+    for (int s = 0; s < L->na; s++) dl += L->a[s] * v[L->idx[s]];
+    /* the crossings whose moment arm varies: their excursion, arm and its derivative at q */
+    const int *ix = L->idx;
+    const double *a = L->a;
+    int na = L->na;
+    double ab[FC_NJ + 2], rv[FC_NJ], drv[FC_NJ];
+    int ib[FC_NJ + 2];
+    if (L->nvar) {
+      memcpy(ab, a, sizeof(double) * (size_t)na);
+      memcpy(ib, ix, sizeof(int) * (size_t)na);
+      for (int s = 0; s < L->nvar; s++) {
+        const int j = L->vj[s];
+        double e;
+        fc_cross_eval(&m->el[k].cross[j], q[j], &e, &rv[s], &drv[s]);
+        dl -= e;
+        if (rv[s] != 0 || drv[s] != 0) { ab[na] = -rv[s]; ib[na++] = j; }
       }
-      if (H) for (int c = 0; c < nc; c++) H[cj[c] * nv + cj[c]] -= T * drr[cj[c]];
+      a = ab; ix = ib;
+    }
+    double T, delta;
+    if (L->effort) {
+      // effort input: the tension is prescribed, U = -F (x_dist + excursion - x_origin) = F delta
+      T = L->T;
+      delta = T / L->K;
+      U += T * dl;
+      if (out) out->xin[m->el[k].from.idx] = delta - dl;
+      if (g) for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
+      if (H) for (int s = 0; s < L->nvar; s++) H[L->vj[s] * nv + L->vj[s]] -= T * drv[s];
     } else {
-      double xp;
-      if (el->from.kind == FC_END_INPUT) { xp = dr->X[el->from.idx] + xo; K = dr->K[el->from.idx]; if (out) out->xin[el->from.idx] = dr->X[el->from.idx]; }
-      else if (el->from.kind == FC_END_BONE) { xp = 0; K = el->K; }
-      else { xp = x[el->from.idx]; K = el->K; }
-      delta = xp - xd - exc;
+      const double K = L->K;
+      delta = dl;
+      if (out && m->el[k].from.kind == FC_END_INPUT) out->xin[m->el[k].from.idx] = dr->X[m->el[k].from.idx];
       // slack elements carry no tension
       T = delta > 0 ? K * delta : 0;
       /* at delta = 0 exactly (the unstrained start) the element counts as taut in the Hessian:
          the one-sided (generalised) Hessian that lets Newton see the stiffness it is about to load */
       if (delta >= 0) {
         U += 0.5 * K * delta * delta;
-        /* d delta / dv: -r on the crossed joints, +1 on the proximal node, -1 on the distal node */
-        if (g) {
-          for (int c = 0; c < nc; c++) g[cj[c]] -= T * r[cj[c]];
-          if (ip >= 0) g[ip] += T;
-          if (id >= 0) g[id] -= T;
-        }
+        if (g) for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
         if (H) {
-          /* the gradient of delta on its nonzero entries: idx[s] with a[s] */
-          double a[FC_NJ + 2];
-          int idx[FC_NJ + 2], na = 0;
-          for (int c = 0; c < nc; c++) { const int j = cj[c]; if (r[j] != 0 || drr[j] != 0) { a[na] = -r[j]; idx[na++] = j; } }
-          if (ip >= 0) { a[na] = 1; idx[na++] = ip; }
-          if (id >= 0) { a[na] = -1; idx[na++] = id; }
           for (int s = 0; s < na; s++) {
-            double *row = H + idx[s] * nv;
+            double *row = H + ix[s] * nv;
             const double ka = K * a[s];
-            for (int u = 0; u < na; u++) row[idx[u]] += ka * a[u];
+            for (int u = 0; u < na; u++) row[ix[u]] += ka * a[u];
           }
-          for (int c = 0; c < nc; c++) H[cj[c] * nv + cj[c]] -= T * drr[cj[c]];
+          for (int s = 0; s < L->nvar; s++) H[L->vj[s] * nv + L->vj[s]] -= T * drv[s];
         }
       }
     }
     if (out) {
       out->delta[k] = delta; out->T[k] = T;
-      for (int j = 0; j < FC_NJ; j++) { out->r[k][j] = r[j]; out->tau_tendon[j] += r[j] * T; }
+      const fc_element *el = &m->el[k];
+      for (int j = 0; j < FC_NJ; j++) out->r[k][j] = 0;
+      for (int s = 0; s < el->ncross; s++) { const int j = el->cross_j[s]; if (el->cross[j].form == FC_FORM_CONST) out->r[k][j] = el->cross[j].p[0]; }
+      for (int s = 0; s < L->nvar; s++) out->r[k][L->vj[s]] = rv[s];
+      for (int j = 0; j < FC_NJ; j++) out->tau_tendon[j] += out->r[k][j] * T;
     }
   }
 
@@ -246,6 +270,13 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
     }
   }
   return U;
+}
+
+double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, const double *v,
+                     double *g, double *H, fc_netout *out) {
+  fc_netlin nl;
+  fc_netlin_build(m, ld, dr, &nl);
+  return fc_netlin_energy(&nl, v, g, H, out);
 }
 
 void fc_net_slips_of(const fc_model *m, const double *T, double *proximal, double *terminal) {

@@ -67,6 +67,31 @@ int fc_nvars(const fc_model *m);
 double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, const double *v,
                      double *g, double *H, fc_netout *out);
 
+/* the network for one model, load and drive, in the form the energy is evaluated from: every
+   element's elongation (an effort input's: its path term) is delta = c + a . v over at most six
+   variables, plus -(e_j(q_j) - e_j(qref_j)) for each crossing whose moment arm varies with the
+   angle. A `const` crossing's term is in a and c, so a convex model's energy walks the short
+   lists only. fc_net_energy builds one per call; a solver builds it once per solve and evaluates
+   it at every iterate with fc_netlin_energy (the same energy, gradient and Hessian). */
+typedef struct {
+  double c, K, T;   /* offset (mm); stiffness (N/mm); an effort input's tension (N) */
+  int effort;       /* 1: an effort input (tension T prescribed) */
+  int na;           /* the constant part of d delta / dv: a[s] on variable idx[s] */
+  int idx[FC_NJ + 2];
+  double a[FC_NJ + 2];
+  int nvar;         /* crossings whose moment arm varies: their joints */
+  int vj[FC_NJ];
+} fc_linel;
+typedef struct {
+  const fc_model *m;
+  const fc_load *ld;
+  const fc_drive *dr;
+  int ne, nv;
+  fc_linel el[FC_MAXE];
+} fc_netlin;
+void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, fc_netlin *nl);
+double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out);
+
 /* proximal-slip and terminal-slip tensions (N): the elements from a node inserting on the middle
    and on the distal phalanx (E2+IP2+ID2+L2 and TP3+TD3 in the default network) */
 void fc_net_slips(const fc_model *m, const fc_netout *o, double *proximal, double *terminal);

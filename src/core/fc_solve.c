@@ -262,13 +262,15 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
 
   double tol_j, tol_n;
   fc_solve_tolerances(m, ld, dr, &tol_j, &tol_n);
+  fc_netlin nl; /* the network in the form its energy is evaluated from, once for the solve */
+  fc_netlin_build(m, ld, dr, &nl);
   double g[FC_MAXV], H[FC_MAXV * FC_MAXV];
   double Hr[FC_MAXV * FC_MAXV], d[FC_MAXV], mu[MAXC];
   double vt[FC_MAXV];
   info->status = FC_NOT_CONVERGED;
   int it;
   for (it = 0; it < m->max_iter; it++) {
-    double U = fc_net_energy(m, ld, dr, v, g, H, NULL);
+    double U = fc_netlin_energy(&nl, v, g, H, NULL);
 
     /* a free cluster of nodes: taut elements may join them to each other, but nothing taut holds
        the cluster to a bone, an input or a joint (moving it rigidly is a null direction of H),
@@ -297,7 +299,7 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
         }
         if (!rigid) continue;
         static __thread fc_netout o;
-        fc_net_energy(m, ld, dr, v, NULL, NULL, &o);
+        fc_netlin_energy(&nl, v, NULL, NULL, &o);
         const double dir = gs > 0 ? -1 : 1; /* downhill */
         double t = INFINITY;
         for (int e = 0; e < m->ne; e++) {
@@ -479,7 +481,7 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
       for (int ls = 0; ls < 30; ls++) {
         for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
         project(m, fixed, vt);
-        fc_net_energy(m, ld, dr, vt, gt, NULL, NULL);
+        fc_netlin_energy(&nl, vt, gt, NULL, NULL);
         double mt = pg_merit(&c, act, alpha == amax ? block : -1, pos, fr, nf, gt, tol_j, tol_n);
         if (mt <= (1 - 1e-4 * alpha) * m0) { ok = 1; break; }
         alpha *= 0.5;
@@ -488,7 +490,7 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     }
     for (int ls = 0; ls < 40 && !ok; ls++) {
       for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
-      double Ut = fc_net_energy(m, ld, dr, vt, NULL, NULL, NULL);
+      double Ut = fc_netlin_energy(&nl, vt, NULL, NULL, NULL);
       if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; break; }
       alpha *= 0.5;
     }
