@@ -235,6 +235,55 @@ static void test_warm_start_matches(void **unused) {
   fc_model_free(&m);
 }
 
+/* a solve may stop as soon as the new point's gradient, with the step's own multipliers, is
+   within the tolerances (without the next iteration's Hessian and step). Whatever the way it
+   stopped, the reported residuals are the tolerances' and the equations hold when recomputed:
+   every node's force, every joint's torque off its limits; the solution solved again from itself
+   takes no step and stays put */
+static void test_convergence_is_certified(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  unsigned long z = 12345;
+  int certified = 0;
+  for (int i = 0; i < 300; i++) {
+    fc_load ld;
+    fc_load_init(&m, &ld);
+    for (int t = 0; t < m.nt; t++) {
+      z = z * 6364136223846793005ul + 1442695040888963407ul;
+      ld.in[t].kind = FC_IN_WEIGHT;
+      ld.in[t].value = m.fmax[t] * (double)(z >> 11) / 9007199254740992.0;
+    }
+    fc_load_prepare(&m, &ld);
+    fc_state st;
+    assert_int_equal(fc_solve(&m, &ld, 0, &st), FC_CONVERGED);
+    fc_drive d;
+    fc_drive_at(&m, ld.in, 1, &d);
+    double tj, tn, g[FC_MAXV];
+    fc_solve_tolerances(&m, &ld, &d, &tj, &tn);
+    assert_true(st.info.residual_joint <= tj && st.info.residual_node <= tn);
+    fc_net_energy(&m, &ld, &d, st.v, g, NULL, NULL);
+    for (int k = FC_NJ; k < fc_nvars(&m); k++) assert_true(fabs(g[k]) <= tn);
+    /* a joint no limit pushes has no reaction and its torques balance; one a limit pushes has
+       the unbalanced torque as its reaction */
+    for (int j = 0; j < FC_NJ; j++) {
+      if (st.reaction[j] == 0 && !(fabs(g[j]) <= tj)) fail_msg("load %d: the %s torque %.3e N mm is unbalanced with no reaction", i, fc_joint_name[j], g[j]);
+      if (st.reaction[j] != 0) assert_true(st.reaction[j] == g[j]);
+    }
+    /* the last step's point was accepted on its own gradient when its residual is not that of a
+       further, rounding-size step: the two cases are told apart by solving again from it */
+    fc_state again = st;
+    assert_int_equal(fc_solve_warm(&m, &ld, &again), FC_CONVERGED);
+    assert_int_equal(again.info.iterations, 0);
+    for (int k = 0; k < fc_nvars(&m); k++) assert_true(again.v[k] == st.v[k]);
+    certified += st.info.residual_joint != again.info.residual_joint;
+  }
+  /* most of these solves end on the certificate (their residual is not the one a further step
+     reports) */
+  assert_true(certified > 150);
+  fc_model_free(&m);
+}
+
 static void test_vc1998_topology(void **unused) {
   (void)unused;
   fc_model m;
@@ -372,6 +421,7 @@ int test_solver_group(int *n) {
       cmocka_unit_test(test_locked_reactions),
       cmocka_unit_test(test_contact_balance_and_convergence),
       cmocka_unit_test(test_warm_start_matches),
+      cmocka_unit_test(test_convergence_is_certified),
       cmocka_unit_test(test_vc1998_topology),
       cmocka_unit_test(test_unconverged_is_not_a_result),
       cmocka_unit_test(test_brook_continuation),

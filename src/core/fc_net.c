@@ -86,18 +86,20 @@ void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, f
     fc_linel *L = &nl->el[k];
     /* delta = x_prox - x_dist - sum_j (e_j(q_j) - e_j(qref_j)); a const crossing's e_j is r q_j */
     double c = 0;
-    L->na = 0; L->nvar = 0; L->effort = 0; L->T = 0;
+    int na = 0, nvar = 0;
+    L->effort = 0; L->T = 0;
     for (int s = 0; s < el->ncross; s++) {
       const int j = el->cross_j[s];
       const fc_cross *cr = &el->cross[j];
       c += ld->e_ref[k][j];
-      if (cr->form != FC_FORM_CONST) { L->vj[L->nvar++] = j; continue; }
-      if (cr->p[0] != 0) { L->idx[L->na] = j; L->a[L->na++] = -cr->p[0]; }
+      if (cr->form != FC_FORM_CONST) { L->vj[nvar++] = j; continue; }
+      if (cr->p[0] != 0) { L->idx[na] = j; L->a[na++] = -cr->p[0]; }
     }
     /* the proximal end's variable (a node, or the node a tendon's muscle originates on) and the
        distal end's */
-    if (el->var_from >= 0) { L->idx[L->na] = el->var_from; L->a[L->na++] = 1; }
-    if (el->var_to >= 0) { L->idx[L->na] = el->var_to; L->a[L->na++] = -1; }
+    if (el->var_from >= 0) { L->idx[na] = el->var_from; L->a[na++] = 1; }
+    if (el->var_to >= 0) { L->idx[na] = el->var_to; L->a[na++] = -1; }
+    L->na = na; L->nvar = nvar;
     L->K = el->K;
     if (el->from.kind == FC_END_INPUT) {
       const int t = el->from.idx;

@@ -226,6 +226,24 @@ static double pg_merit(const cons *c, const int *act, int extra, const int *pos,
   return m;
 }
 
+/* the equilibrium residual g + A^T mu on the free equations, its largest joint (N mm) and node (N)
+   entry: with mu >= 0 on rows the point keeps, the point's KKT certificate to that residual */
+static void kkt_residual(const cons *c, const int *w, int nw, const double *mu, const int *pos, const int *fr, int nf,
+                         const double *g, double *rj, double *rn) {
+  double res[FC_MAXV];
+  for (int a = 0; a < nf; a++) res[a] = g[fr[a]];
+  for (int p = 0; p < nw; p++) {
+    int k = w[p];
+    res[pos[c->i[k][0]]] += c->a[k][0] * mu[p];
+    if (c->i[k][1] >= 0) res[pos[c->i[k][1]]] += c->a[k][1] * mu[p];
+  }
+  *rj = *rn = 0;
+  for (int a = 0; a < nf; a++) {
+    double r = fabs(res[a]);
+    if (fr[a] < FC_NJ) { if (r > *rj) *rj = r; } else if (r > *rn) *rn = r;
+  }
+}
+
 void fc_solve_tolerances(const fc_model *m, const fc_load *ld, const fc_drive *dr, double *tol_j, double *tol_n) {
   /* the rounding floor of the equations, from the stiffest terms in play: a contact torque is
      J^T k_env (p - p0) with p ~ L, so its last bits are k_env L^2 eps; the weld's rotational
@@ -250,7 +268,11 @@ void fc_solve_tolerances(const fc_model *m, const fc_load *ld, const fc_drive *d
   *tol_n = m->tol_node + 100 * DBL_EPSILON * fn + 1e-11 * Tmax;
 }
 
-int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, double *v, fc_info *info) {
+/* fc_solve_at on the network's evaluated form nl (its model, load and drive) */
+static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *info) {
+  const fc_model *m = nlp->m;
+  const fc_load *ld = nlp->ld;
+  const fc_drive *dr = nlp->dr;
   const int nv = fc_nvars(m);
   int fr[FC_MAXV], nf = 0, pos[FC_MAXV];
   for (int i = 0; i < nv; i++) { pos[i] = -1; if (!fixed || !fixed[i]) { pos[i] = nf; fr[nf++] = i; } }
@@ -262,15 +284,13 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
 
   double tol_j, tol_n;
   fc_solve_tolerances(m, ld, dr, &tol_j, &tol_n);
-  fc_netlin nl; /* the network in the form its energy is evaluated from, once for the solve */
-  fc_netlin_build(m, ld, dr, &nl);
   double g[FC_MAXV], H[FC_MAXV * FC_MAXV];
   double Hr[FC_MAXV * FC_MAXV], d[FC_MAXV], mu[MAXC];
   double vt[FC_MAXV];
   info->status = FC_NOT_CONVERGED;
   int it;
   for (it = 0; it < m->max_iter; it++) {
-    double U = fc_netlin_energy(&nl, v, g, H, NULL);
+    double U = fc_netlin_energy(nlp, v, g, H, NULL);
 
     /* a free cluster of nodes: taut elements may join them to each other, but nothing taut holds
        the cluster to a bone, an input or a joint (moving it rigidly is a null direction of H),
@@ -279,17 +299,30 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
        one step. Newton cannot: the shifted Hessian makes the step huge and the line search creeps. */
     int slid = 0;
     {
-      int comp[FC_MAXN], nn = nv - FC_NJ;
-      for (int a = 0; a < nn; a++) comp[a] = a;
-      for (int a = 0; a < nn; a++)
-        for (int b = a + 1; b < nn; b++)
-          if (H[(FC_NJ + a) * nv + FC_NJ + b] != 0) { int ca = comp[a], cb = comp[b]; for (int k = 0; k < nn; k++) if (comp[k] == cb) comp[k] = ca; }
+      /* the clusters: components of the graph whose edges are the Hessian's nonzero node-node
+         entries (taut elements between nodes), as bit masks */
+      int comp[FC_MAXN], nn = nv - FC_NJ, ncl = 0;
+      unsigned adj[FC_MAXN] = {0}, cl[FC_MAXN];
+      for (int a = 0; a < nn; a++) {
+        const double *row = H + (FC_NJ + a) * nv + FC_NJ;
+        for (int b = a + 1; b < nn; b++) if (row[b] != 0) { adj[a] |= 1u << b; adj[b] |= 1u << a; }
+      }
+      for (int a = 0; a < nn; a++) comp[a] = -1;
+      for (int a = 0; a < nn; a++) {
+        if (comp[a] >= 0) continue;
+        unsigned mk = 1u << a, prev;
+        do { prev = mk; for (int b = 0; b < nn; b++) if (mk >> b & 1) mk |= adj[b]; } while (mk != prev);
+        for (int b = 0; b < nn; b++) if (mk >> b & 1) comp[b] = a;
+        cl[ncl++] = mk;
+      }
       double hmax = -1; /* the Hessian's scale, its largest diagonal entry: found when a cluster needs it */
-      for (int c = 0; c < nn; c++) {
-        int any = 0, held = 0;
+      for (int ci = 0; ci < ncl; ci++) {
+        const unsigned mk = cl[ci];
+        const int c = comp[__builtin_ctz(mk)];
+        int held = 0;
         double gs = 0;
-        for (int a = 0; a < nn; a++) if (comp[a] == c) { any = 1; gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
-        if (!any || held || fabs(gs) <= tol_n) continue;
+        for (int a = 0; a < nn; a++) if (mk >> a & 1) { gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
+        if (held || fabs(gs) <= tol_n) continue;
         if (hmax < 0) { hmax = 0; for (int i = 0; i < nv; i++) if (fabs(H[i * nv + i]) > hmax) hmax = fabs(H[i * nv + i]); }
         int rigid = 1; /* H times the cluster's rigid motion is zero */
         for (int r = 0; r < nv && rigid; r++) {
@@ -299,7 +332,7 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
         }
         if (!rigid) continue;
         static __thread fc_netout o;
-        fc_netlin_energy(&nl, v, NULL, NULL, &o);
+        fc_netlin_energy(nlp, v, NULL, NULL, &o);
         const double dir = gs > 0 ? -1 : 1; /* downhill */
         double t = INFINITY;
         for (int e = 0; e < m->ne; e++) {
@@ -402,18 +435,8 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     }
 
     // equilibrium residual of every free equation: g + A^T mu
-    double res[FC_MAXV];
-    for (int a = 0; a < nf; a++) res[a] = gr[a];
-    for (int p = 0; p < nw; p++) {
-      int k = w[p];
-      res[pos[c.i[k][0]]] += c.a[k][0] * mu[p];
-      if (c.i[k][1] >= 0) res[pos[c.i[k][1]]] += c.a[k][1] * mu[p];
-    }
-    double rj = 0, rn = 0;
-    for (int a = 0; a < nf; a++) {
-      double r = fabs(res[a]);
-      if (fr[a] < FC_NJ) { if (r > rj) rj = r; } else if (r > rn) rn = r;
-    }
+    double rj, rn;
+    kkt_residual(&c, w, nw, mu, pos, fr, nf, g, &rj, &rn);
     info->residual_joint = rj;
     info->residual_node = rn;
 #ifdef FC_SOLVE_DEBUG
@@ -476,22 +499,27 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     double alpha = amax;
     int ok = 0;
     int near = rj <= 1e6 * tol_j && rn <= 1e6 * tol_n;
+    double gt[FC_MAXV];
+    int have_gt = 0; /* gt is the gradient at the accepted vt */
     if (near) {
-      double m0 = pg_merit(&c, act, -1, pos, fr, nf, g, tol_j, tol_n), gt[FC_MAXV];
+      double m0 = pg_merit(&c, act, -1, pos, fr, nf, g, tol_j, tol_n);
       for (int ls = 0; ls < 30; ls++) {
         for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
         project(m, fixed, vt);
-        fc_netlin_energy(&nl, vt, gt, NULL, NULL);
+        fc_netlin_energy(nlp, vt, gt, NULL, NULL);
         double mt = pg_merit(&c, act, alpha == amax ? block : -1, pos, fr, nf, gt, tol_j, tol_n);
-        if (mt <= (1 - 1e-4 * alpha) * m0) { ok = 1; break; }
+        if (mt <= (1 - 1e-4 * alpha) * m0) { ok = have_gt = 1; break; }
         alpha *= 0.5;
       }
       if (!ok) alpha = amax;
     }
     for (int ls = 0; ls < 40 && !ok; ls++) {
       for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
-      double Ut = fc_netlin_energy(&nl, vt, NULL, NULL, NULL);
-      if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; break; }
+      /* the whole Newton step: its gradient too, for the test below */
+      const int whole = ls == 0 && alpha == 1;
+      if (whole) project(m, fixed, vt);
+      double Ut = fc_netlin_energy(nlp, vt, whole ? gt : NULL, NULL, NULL);
+      if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; have_gt = whole; break; }
       alpha *= 0.5;
     }
     if (!ok) { info->status = FC_LINE_SEARCH; break; }
@@ -501,6 +529,21 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
     memcpy(v, vt, sizeof(double) * (size_t)nv);
     if (block >= 0 && alpha == amax) act[block] = 1;
     project(m, fixed, v);
+    /* converged at the new point already? Its gradient with this step's multipliers (all >= 0,
+       on rows the step keeps; a limit the step stopped at enters with 0) is a KKT certificate:
+       within the tolerances it is the solution, and the next iteration's Hessian, factorisation
+       and step (which would find a step of rounding size) are not needed */
+    if (have_gt) {
+      double rj2, rn2;
+      kkt_residual(&c, w, nw, mu, pos, fr, nf, gt, &rj2, &rn2);
+      if (rj2 <= tol_j && rn2 <= tol_n) {
+        info->residual_joint = rj2;
+        info->residual_node = rn2;
+        info->status = FC_CONVERGED;
+        it++;
+        break;
+      }
+    }
   }
 done:
   info->iterations += it;
@@ -514,6 +557,12 @@ done:
       fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9 && !info->on_limit[FC_AB])
     info->on_limit[FC_AB] = 2;
   return info->status;
+}
+
+int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, double *v, fc_info *info) {
+  fc_netlin nl; /* the network in the form its energy is evaluated from, once for the solve */
+  fc_netlin_build(m, ld, dr, &nl);
+  return solve_at(&nl, fixed, v, info);
 }
 
 int fc_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
@@ -588,7 +637,10 @@ static void finish_forces(const fc_load *ld, fc_state *st) {
   fc_kin_to_distal(&st->net.kin, st->mt_base, st->mt_dist);
 }
 
-void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st) {
+/* fc_state_finish with the network's evaluated form at the final drive */
+static void state_finish(const fc_netlin *nl, const int *fixed, const double *v0, fc_state *st) {
+  const fc_model *m = nl->m;
+  const fc_load *ld = nl->ld;
   double g[FC_MAXV];
   if (v0) memcpy(st->v0, v0, sizeof st->v0);
   if (v0 && !ld->contact) for (int c = 0; c < 3; c++) st->f0_base[c] = st->m0_base[c] = 0; /* no contact, no tare */
@@ -602,10 +654,23 @@ void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
       st->m0_base[c] = ld->contact ? -o0.m_env[c] : 0;
     }
   }
-  fc_net_energy(m, ld, dr, st->v, g, NULL, &st->net);
+  fc_netlin_energy(nl, st->v, g, NULL, &st->net);
+  /* the flexion-dependent ab-ad limit pushes the MCP too: where ab rests on it (on_limit 2), and at
+     its corner, where the full ab range ends (ab on its box limit, the MCP held at the angle the
+     narrowing starts by the row that begins there) */
+  const double *v = st->v;
+  int coupled = st->info.on_limit[FC_AB] == 2 ||
+                (m->ab_coupling && !(fixed && (fixed[FC_AB] || fixed[FC_MCP])) && st->info.on_limit[FC_AB] &&
+                 fabs(v[FC_MCP] - m->ab_full_mcp) <= 1e-9);
   for (int j = 0; j < FC_NJ; j++)
-    st->reaction[j] = ((fixed && fixed[j]) || st->info.on_limit[j] || (j == FC_MCP && st->info.on_limit[FC_AB] == 2)) ? g[j] : 0;
+    st->reaction[j] = ((fixed && fixed[j]) || st->info.on_limit[j] || (j == FC_MCP && coupled)) ? g[j] : 0;
   finish_forces(ld, st);
+}
+
+void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st) {
+  fc_netlin nl;
+  fc_netlin_build(m, ld, dr, &nl);
+  state_finish(&nl, fixed, v0, st);
 }
 
 int fc_solve_path(const fc_model *m, const fc_load *ld, const fc_drive *da, const fc_drive *db, const int *fixed,
@@ -655,6 +720,8 @@ int fc_solve(const fc_model *m, const fc_load *ld, int locked, fc_state *st) {
   fc_drive_at(m, ld->in, 1, &d1);
   fc_info inf = {0};
   int st_code;
+  fc_netlin nl1; /* at the target drive: the last solve's and the state's */
+  fc_netlin_build(m, ld, &d1, &nl1);
 
   // the unloaded state is the start; with contact it is also the tare
   int ramp = !locked && (!m->convex || ld->contact != FC_CONTACT_NONE);
@@ -668,7 +735,7 @@ int fc_solve(const fc_model *m, const fc_load *ld, int locked, fc_state *st) {
 
   if (!ramp) {
     // convex energy (constant moment arms, no contact) or a locked posture: one minimum
-    st_code = fc_solve_at(m, ld, &d1, fixed, v, &inf);
+    st_code = solve_at(&nl1, fixed, v, &inf);
     inf.steps = 1;
   } else {
     st_code = fc_solve_path(m, ld, &d0, &d1, fixed, v, &inf);
@@ -678,7 +745,7 @@ out:
   inf.status = st_code;
   memcpy(st->v, v, sizeof(double) * (size_t)nv);
   st->info = inf;
-  fc_state_finish(m, ld, &d1, fixed, v0, st);
+  state_finish(&nl1, fixed, v0, st);
   return st_code;
 }
 
@@ -686,9 +753,11 @@ int fc_solve_warm(const fc_model *m, const fc_load *ld, fc_state *st) {
   fc_drive d1;
   fc_drive_at(m, ld->in, 1, &d1);
   fc_info inf = {0};
-  int s = fc_solve_at(m, ld, &d1, NULL, st->v, &inf);
+  fc_netlin nl;
+  fc_netlin_build(m, ld, &d1, &nl);
+  int s = solve_at(&nl, NULL, st->v, &inf);
   inf.steps = 1;
   st->info = inf;
-  fc_state_finish(m, ld, &d1, NULL, NULL, st);
+  state_finish(&nl, NULL, NULL, st);
   return s;
 }
