@@ -55,6 +55,8 @@ int fc_fitpar_resolve(const fc_model *m, const char *name, fc_fitpar *p, char *e
 /* the model with parameter values p[np] applied to a copy of base (direct values first, then
    multipliers); dst is finished (validated). 0, or -1 with message. dst must be freed. */
 int fc_fitpar_apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err, size_t errsz);
+/* the same for a population's member: its checksum is not computed (fc_model_finish_member) */
+int fc_fitpar_member(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err, size_t errsz);
 
 /* ------------------------------------------------------------------ measurements */
 

@@ -129,7 +129,15 @@ static void scale(fc_model *m, fc_pkind k, int el, int j, int idx, double s) {
   put(m, k, el, j, idx, s * value_of(m, k, el, j, idx));
 }
 
+static int apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, int member, char *err, size_t errsz);
 int fc_fitpar_apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err, size_t errsz) {
+  return apply(base, par, np, p, dst, 0, err, errsz);
+}
+int fc_fitpar_member(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err, size_t errsz) {
+  return apply(base, par, np, p, dst, 1, err, errsz);
+}
+
+static int apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, int member, char *err, size_t errsz) {
   memcpy(dst, base, sizeof *dst);
   for (int e = 0; e < dst->ne; e++)
     for (int j = 0; j < FC_NJ; j++) dst->el[e].cross[j].interp = NULL;
@@ -142,6 +150,6 @@ int fc_fitpar_apply(const fc_model *base, const fc_fitpar *par, int np, const do
     if (par[k].kind == FC_P_GROUP)
       for (int i = 0; i < par[k].nmem; i++) scale(dst, par[k].mem_kind[i], par[k].mem_el[i], par[k].mem_joint[i], par[k].mem_idx[i], p[k]);
   }
-  if (fc_model_finish(dst, err, errsz)) { fc_model_free(dst); return -1; }
+  if ((member ? fc_model_finish_member : fc_model_finish)(dst, err, errsz)) { fc_model_free(dst); return -1; }
   return 0;
 }

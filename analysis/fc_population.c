@@ -409,7 +409,7 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
   fc_model m;
   char err[512];
   for (int k = 0; k < p->nout; k++) y[k] = NAN;
-  if (fc_fitpar_apply(base, p->par, p->np, x, &m, err, sizeof err)) return -1;
+  if (fc_fitpar_member(base, p->par, p->np, x, &m, err, sizeof err)) return -1;
   fc_coupling c;
   int have_c = 0; /* the coupling protocol, run once for every output that reads it */
   for (int k = 0; k < p->nout; k++) {

@@ -256,7 +256,9 @@ static void protocol_drives(const fc_model *m, double pull_fdp, double pull_ed, 
   fc_drive_at(m, c, 1, dc);
 }
 
-static int trace(const fc_model *m, double pull_fdp, double pull_ed, int steps, double *pip, double *dip) {
+/* the protocol's two branches in steps, each step a continuation from the last; vend[2] (when
+   not NULL) gets the state at each branch's end */
+static int trace(const fc_model *m, double pull_fdp, double pull_ed, int steps, double *pip, double *dip, double (*vend)[FC_MAXV]) {
   fc_load ld;
   fc_load_init(m, &ld);
   fc_drive da, db, dc;
@@ -274,6 +276,7 @@ static int trace(const fc_model *m, double pull_fdp, double pull_ed, int steps, 
       pip[br * (steps + 1) + s] = v[FC_PIP];
       dip[br * (steps + 1) + s] = v[FC_DIP];
     }
+    if (vend) memcpy(vend[br], v, sizeof vend[br]);
   }
   return 0;
 }
@@ -321,7 +324,7 @@ int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, d
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
   for (int i = 0; i < nf; i++) {
     if (c->ok[i] < 0) { c->ok[i] = 0; continue; }
-    c->ok[i] = trace(&pop[i], pull_fdp, pull_ed, steps, c->pip + (size_t)i * per, c->dip + (size_t)i * per) == 0;
+    c->ok[i] = trace(&pop[i], pull_fdp, pull_ed, steps, c->pip + (size_t)i * per, c->dip + (size_t)i * per, i ? NULL : c->end_v) == 0;
   }
   for (int i = 0; i < nf; i++) fc_model_free(&pop[i]);
   free(pop);
@@ -369,25 +372,15 @@ int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, d
   c->slope_med = gsl_stats_quantile_from_sorted_data(sl, 1, (size_t)ns, 0.5);
   c->slope_p95 = gsl_stats_quantile_from_sorted_data(sl, 1, (size_t)ns, 0.95);
   free(sl); free(vals);
-  /* the nominal finger at the end of each branch (the same continuation as trace) */
+  /* the nominal finger at the end of each branch: its trace's last states */
   {
     fc_load ld;
     fc_load_init(m, &ld);
     fc_drive da, db, dc;
     protocol_drives(m, c->pull_fdp, c->pull_ed, &da, &db, &dc);
-    double v[FC_MAXV] = {0};
-    memcpy(v, ld.q_ref, sizeof ld.q_ref);
-    fc_info inf = {0};
-    if (fc_solve_path(m, &ld, &da, &db, NULL, v, &inf) == FC_CONVERGED) {
-      fc_net_energy(m, &ld, &db, v, NULL, NULL, &c->end_net[0]);
-      memcpy(c->end_v[0], v, sizeof c->end_v[0]);
-      c->end_ok[0] = 1;
-      if (fc_solve_path(m, &ld, &db, &dc, NULL, v, &inf) == FC_CONVERGED) {
-        fc_net_energy(m, &ld, &dc, v, NULL, NULL, &c->end_net[1]);
-        memcpy(c->end_v[1], v, sizeof c->end_v[1]);
-        c->end_ok[1] = 1;
-      }
-    }
+    fc_net_energy(m, &ld, &db, c->end_v[0], NULL, NULL, &c->end_net[0]);
+    fc_net_energy(m, &ld, &dc, c->end_v[1], NULL, NULL, &c->end_net[1]);
+    c->end_ok[0] = c->end_ok[1] = 1; /* the nominal finger's trace converged (checked above) */
   }
   // the nominal finger's reachable (PIP, DIP) region from tension sampling
   if (reach_samples > 0) {

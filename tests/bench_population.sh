@@ -85,5 +85,12 @@ k1=$(rss "$FC" population "$D/m1.ini" --out "$D/mm1"); k2=$(rss "$FC" population
 printf 'bench: population_peak_rss_2e3_MB %.1f MB\n' "$(calc "$k1 / 1024")"
 printf 'bench: population_peak_rss_2e4_MB %.1f MB\n' "$(calc "$k2 / 1024")"
 # what grows with the fingers: one double per finger and output (for the percentiles), and as
-# many again while they are sorted; the rest is streamed. 10^6 fingers: the 2e4 run's peak plus that
-printf 'bench: population_peak_rss_1e6_MB %.0f MB (target < 200; the peak of the 2e4 run plus 16 bytes per finger and output for the 980000 more: an estimate, not a run)\n' "$(calc "$k2 / 1024 + 16 * 980000 / 1048576")"
+# many again while they are sorted; the rest is streamed. 10^6 fingers: measured with
+# FC_BENCH_FULL=1 (about 16 minutes on two cores), else the 2e4 run's peak plus that
+if [ "${FC_BENCH_FULL:-0}" = 1 ]; then
+  mem_pop 1000000 > "$D/m6.ini"
+  k6=$(rss "$FC" population "$D/m6.ini" --out "$D/mm6")
+  printf 'bench: population_peak_rss_1e6_MB %.1f MB (target < 200; a 10^6-finger run, measured)\n' "$(calc "$k6 / 1024")"
+else
+  printf 'bench: population_peak_rss_1e6_MB %.0f MB (target < 200; the peak of the 2e4 run plus 16 bytes per finger and output for the 980000 more: an estimate; FC_BENCH_FULL=1 runs it)\n' "$(calc "$k2 / 1024 + 16 * 980000 / 1048576")"
+fi

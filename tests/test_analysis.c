@@ -218,6 +218,31 @@ static void test_coupling_nominal_and_population(void **unused) {
     assert_true(e[1] <= e[2] + 1e-12 && e[2] <= e[3] + 1e-12 && e[3] <= e[4] + 1e-12 && e[4] <= e[5] + 1e-12);
   }
   assert_true(any > 5);
+  /* the end states are the nominal trace's last: the same equilibria as one continuation from
+     the start to each branch's end */
+  assert_true(c.end_ok[0] && c.end_ok[1]);
+  assert_float_equal(c.end_v[0][FC_PIP], c.pip[30], 0);
+  assert_float_equal(c.end_v[1][FC_DIP], c.dip[61], 0);
+  {
+    fc_load ld;
+    fc_load_init(&M, &ld);
+    fc_drive da, db, dc;
+    fc_input in[FC_NT];
+    memcpy(in, ld.in, sizeof in);
+    in[fc_tendon_index(&M, "FDP")] = (fc_input){FC_IN_PULL, 12};
+    fc_drive_at(&M, ld.in, 0, &da);
+    fc_drive_at(&M, in, 1, &db);
+    in[fc_tendon_index(&M, "FDP")] = (fc_input){FC_IN_SOFT, 0};
+    in[fc_tendon_index(&M, "ED")] = (fc_input){FC_IN_PULL, 6};
+    fc_drive_at(&M, in, 1, &dc);
+    double v[FC_MAXV] = {0};
+    memcpy(v, ld.q_ref, sizeof ld.q_ref);
+    fc_info inf = {0};
+    assert_int_equal(fc_solve_path(&M, &ld, &da, &db, NULL, v, &inf), FC_CONVERGED);
+    for (int j = 0; j < FC_NJ; j++) assert_float_equal(v[j], c.end_v[0][j], 1e-7);
+    assert_int_equal(fc_solve_path(&M, &ld, &db, &dc, NULL, v, &inf), FC_CONVERGED);
+    for (int j = 0; j < FC_NJ; j++) assert_float_equal(v[j], c.end_v[1][j], 1e-7);
+  }
   fc_coupling_free(&c);
 }
 

@@ -53,6 +53,43 @@ static void test_round_trip(void **unused) {
   fc_model_free(&h); fc_model_free(&v);
 }
 
+/* a copy carries its source's checksum without recomputing it, and that is the one a full finish
+   of the copy computes; a member model (finished without its checksum) says 0 and is otherwise
+   the same model: the same derived structure, the same solved state */
+static void test_copy_and_member_checksums(void **unused) {
+  (void)unused;
+  const char *sets[] = {"human", "brook", "act"};
+  for (int s = 0; s < FC_N(sets); s++) {
+    fc_model a, b, c;
+    char err[256];
+    load_builtin(&a, sets[s]);
+    assert_int_equal(fc_model_copy(&b, &a), 0);
+    assert_true(b.checksum == a.checksum && a.checksum != 0);
+    assert_int_equal(fc_model_finish(&b, err, sizeof err), 0);
+    assert_true(b.checksum == a.checksum);
+    assert_int_equal(fc_model_copy(&c, &a), 0);
+    c.el[0].K *= 1.5; /* a parameter changed on a copy: finishing it gives the new set's checksum */
+    assert_int_equal(fc_model_finish(&c, err, sizeof err), 0);
+    assert_true(c.checksum != a.checksum);
+    assert_int_equal(fc_model_finish_member(&c, err, sizeof err), 0);
+    assert_true(c.checksum == 0);
+    fc_model_free(&c);
+    assert_int_equal(fc_model_copy(&c, &a), 0);
+    assert_int_equal(fc_model_finish_member(&c, err, sizeof err), 0);
+    assert_true(c.checksum == 0);
+    assert_int_equal(c.convex, a.convex);
+    fc_load ld;
+    fc_load_init(&a, &ld);
+    set_inputs(&ld, "FDP=weight:20 ED=weight:5 DI=weight:4");
+    fc_load_prepare(&a, &ld);
+    fc_state sa, sc;
+    assert_int_equal(fc_solve(&a, &ld, 0, &sa), FC_CONVERGED);
+    assert_int_equal(fc_solve(&c, &ld, 0, &sc), FC_CONVERGED);
+    for (int k = 0; k < fc_nvars(&a); k++) assert_true(sa.v[k] == sc.v[k]);
+    fc_model_free(&a); fc_model_free(&b); fc_model_free(&c);
+  }
+}
+
 /* replace the first occurrence of `from` in the human set's text by `to`, write it, load it */
 static int load_edited(const char *from, const char *to, char *err, size_t n, int *line_of_edit) {
   fc_model m;
@@ -229,6 +266,7 @@ static void test_field_table(void **unused) {
 int test_params_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_round_trip),
+      cmocka_unit_test(test_copy_and_member_checksums),
       cmocka_unit_test(test_bad_files),
       cmocka_unit_test(test_field_table),
       cmocka_unit_test(test_topology_from_file),

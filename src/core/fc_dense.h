@@ -8,19 +8,20 @@
 
 #include <math.h>
 
-/* A (n x n, row-major, symmetric) = L L^T in place (L in the lower triangle); 0, or -1 when A is
-   not positive definite */
+/* A (n x n, row-major, symmetric) = L L^T in place: L below the diagonal, and on it the
+   reciprocals 1 / L_jj (the solves multiply by them: a division's latency, on the solves'
+   dependency chain, is several multiplications'); 0, or -1 when A is not positive definite */
 static inline int fc_chol(double *A, int n) {
   for (int j = 0; j < n; j++) {
     double s = A[j * n + j];
     for (int k = 0; k < j; k++) s -= A[j * n + k] * A[j * n + k];
     if (!(s > 0)) return -1;
-    const double ljj = sqrt(s);
-    A[j * n + j] = ljj;
+    const double inv = 1 / sqrt(s);
+    A[j * n + j] = inv;
     for (int i = j + 1; i < n; i++) {
       double t = A[i * n + j];
       for (int k = 0; k < j; k++) t -= A[i * n + k] * A[j * n + k];
-      A[i * n + j] = t / ljj;
+      A[i * n + j] = t * inv;
     }
   }
   return 0;
@@ -31,12 +32,12 @@ static inline void fc_chol_solve(const double *L, int n, double *b) {
   for (int i = 0; i < n; i++) {
     double s = b[i];
     for (int k = 0; k < i; k++) s -= L[i * n + k] * b[k];
-    b[i] = s / L[i * n + i];
+    b[i] = s * L[i * n + i];
   }
   for (int i = n - 1; i >= 0; i--) {
     double s = b[i];
     for (int k = i + 1; k < n; k++) s -= L[k * n + i] * b[k];
-    b[i] = s / L[i * n + i];
+    b[i] = s * L[i * n + i];
   }
 }
 

@@ -395,7 +395,11 @@ static void free_interps(fc_model *m) {
 
 void fc_gsl_errors_returned(void) { gsl_set_error_handler_off(); }
 
-int fc_model_finish(fc_model *m, char *err, size_t errsz) {
+static int finish(fc_model *m, int checksum, char *err, size_t errsz);
+int fc_model_finish(fc_model *m, char *err, size_t errsz) { return finish(m, 1, err, errsz); }
+int fc_model_finish_member(fc_model *m, char *err, size_t errsz) { return finish(m, 0, err, errsz); }
+
+static int finish(fc_model *m, int checksum, char *err, size_t errsz) {
   /* joints */
   for (int j = 0; j < FC_NJ; j++) {
     if (!(m->qmin[j] < m->qmax[j])) { set_err(err, errsz, "joint %s: range min %g >= max %g deg", fc_joint_name[j], m->qmin[j] / DEG, m->qmax[j] / DEG); return -1; }
@@ -484,7 +488,9 @@ int fc_model_finish(fc_model *m, char *err, size_t errsz) {
     }
     if (!in || !out) { set_err(err, errsz, "node %s: needs at least one element arriving and one leaving (has %d, %d)", m->node_name[n], in, out); return -1; }
   }
-  /* checksum of the canonical text */
+  /* checksum of the canonical text (printing it is most of the work here) */
+  m->checksum = 0;
+  if (!checksum) return 0;
   char *txt = fc_model_print(m);
   if (!txt) { set_err(err, errsz, "out of memory"); return -1; }
   const char *body = strchr(txt, '\n');
@@ -501,7 +507,10 @@ int fc_model_copy(fc_model *dst, const fc_model *src) {
   for (int e = 0; e < dst->ne; e++)
     for (int j = 0; j < FC_NJ; j++) dst->el[e].cross[j].interp = NULL;
   char err[256];
-  return fc_model_finish(dst, err, sizeof err);
+  /* the same parameters, so the same checksum: src's, not printed and hashed again */
+  if (finish(dst, 0, err, sizeof err)) return -1;
+  dst->checksum = src->checksum;
+  return 0;
 }
 
 void fc_model_free(fc_model *m) {

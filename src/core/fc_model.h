@@ -128,6 +128,10 @@ int fc_model_open(fc_model *m, const char *name_or_path, char *err, size_t errsz
 const char *fc_model_dir(void);
 /* derive constants and validate (ranges, forms valid over the range of motion). 0 or -1. */
 int fc_model_finish(fc_model *m, char *err, size_t errsz);
+/* the same without the parameter checksum (left 0: printing the set for it costs more than a
+   coupling protocol's solves), for a model made, evaluated and freed inside one analysis (a
+   population's member), whose checksum nothing records */
+int fc_model_finish_member(fc_model *m, char *err, size_t errsz);
 
 /* the parameter file's scalar fields, one table that drives reading (units, limits), printing
    and the error messages: the [model] and [solver] keys, and the per-joint, per-tendon and
@@ -152,7 +156,8 @@ extern const int fc_npfields;
    mains, fingercap_open): GSL's handler turned off for the process. Not done behind a caller's
    back by any other function. */
 void fc_gsl_errors_returned(void);
-/* deep copy (tables get their own interpolators) */
+/* deep copy (tables get their own interpolators), with src's checksum: a caller that then changes
+   a parameter runs fc_model_finish on the copy */
 int fc_model_copy(fc_model *dst, const fc_model *src);
 void fc_model_free(fc_model *m); /* frees interpolators; the struct itself is the caller's */
 /* the complete set in the file format; returns a malloc'd string */

@@ -178,10 +178,9 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
     }
     if (out) {
       out->delta[k] = delta; out->T[k] = T;
-      const fc_element *el = &m->el[k];
+      /* the moment arms: -a on the joints (an arm that is zero at q is not listed) */
       for (int j = 0; j < FC_NJ; j++) out->r[k][j] = 0;
-      for (int s = 0; s < el->ncross; s++) { const int j = el->cross_j[s]; if (el->cross[j].form == FC_FORM_CONST) out->r[k][j] = el->cross[j].p[0]; }
-      for (int s = 0; s < L->nvar; s++) out->r[k][L->vj[s]] = rv[s];
+      for (int s = 0; s < na; s++) if (ix[s] < FC_NJ) out->r[k][ix[s]] = -a[s];
       for (int j = 0; j < FC_NJ; j++) out->tau_tendon[j] += out->r[k][j] * T;
     }
   }

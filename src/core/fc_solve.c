@@ -324,10 +324,13 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
         for (int a = 0; a < nn; a++) if (mk >> a & 1) { gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
         if (held || fabs(gs) <= tol_n) continue;
         if (hmax < 0) { hmax = 0; for (int i = 0; i < nv; i++) if (fabs(H[i * nv + i]) > hmax) hmax = fabs(H[i * nv + i]); }
-        int rigid = 1; /* H times the cluster's rigid motion is zero */
-        for (int r = 0; r < nv && rigid; r++) {
+        int rigid = 1; /* H times the cluster's rigid motion is zero: the cluster's own rows first
+                          (a node held by a taut element to a bone or an input is in one of them) */
+        for (int i = 0; i < nv && rigid; i++) {
+          const int r = i < nn ? FC_NJ + i : i - nn;
+          if (i < nn && !(mk >> i & 1)) continue;
           double h = 0;
-          for (int a = 0; a < nn; a++) if (comp[a] == c) h += H[r * nv + FC_NJ + a];
+          for (int a = 0; a < nn; a++) if (mk >> a & 1) h += H[r * nv + FC_NJ + a];
           if (fabs(h) > 1e-12 * (hmax > 1 ? hmax : 1)) rigid = 0;
         }
         if (!rigid) continue;
@@ -366,9 +369,8 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     }
     int act_in[MAXC];
     memcpy(act_in, act, sizeof act_in);
-    int w[MAXC], nw, shifts = 0, plain;
+    int w[MAXC], nw, shifts = 0;
   shifted:
-    plain = 0; /* the step solves the positive definite shifted Hessian itself */
     memcpy(act, act_in, sizeof act_in);
     for (int tries = 0; !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr); tries++) {
       if (tries > 60) { info->status = FC_LINE_SEARCH; goto done; }
@@ -387,7 +389,6 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
            test above has just made (on every free variable, none being held) */
         for (int a = 0; a < nf; a++) d[a] = -gr[a];
         fc_chol_solve(Hr, nf, d);
-        plain = 1;
         break;
       }
       /* the reduced system, with the test's factor on the first pass (made on this working set)
@@ -451,16 +452,19 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
        towards steepest descent. */
     {
       double dHd = 0, dd = 0;
-      if (plain) /* (H + tau) d = -g: the curvature is -g . d */
+      int released = memcmp(act, act_in, sizeof(int) * (size_t)c.n) != 0;
+      if (!released) {
+        /* (H + tau) d + A^T mu = -g with A d = r (the working rows' gaps): the curvature is
+           -g . d - mu . r, no product with H needed */
         for (int a = 0; a < nf; a++) { dd += d[a] * d[a]; dHd -= gr[a] * d[a]; }
-      else
+        for (int p = 0; p < nw; p++) dHd -= mu[p] * (c.b[w[p]] - row_dot(&c, w[p], v));
+      } else
         for (int a = 0; a < nf; a++) {
           dd += d[a] * d[a];
           double hd = tau * d[a];
           for (int b = 0; b < nf; b++) hd += Hf[a * nf + b] * d[b];
           dHd += d[a] * hd;
         }
-      int released = memcmp(act, act_in, sizeof(int) * (size_t)c.n) != 0;
       if ((released && !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr)) || (dd > 0 && !(dHd > 0))) {
         if (++shifts > 40) { info->status = FC_LINE_SEARCH; break; }
         tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
