@@ -75,6 +75,33 @@ static void test_gradient_hessian_fd(void **st) {
   assert_true(checked >= 160); /* most states are away from kinks */
 }
 
+/* at the zero-strain posture, the nodes at rest and no input pulled, every element's elongation
+   is exactly zero (each crossing's excursion is measured from its value there, term by term, so
+   no rounding is left), whatever the reference posture and the crossing forms */
+static void test_unstrained_is_exact(void **st) {
+  (void)st;
+  const char *sets[] = {"human", "brook", "vc1998", "act"};
+  const double qrefs[3][FC_NJ] = {{0, 0, 0, 0}, {0.05, 0.7, 0.9, 0.3}, {-0.1, 1.2, 0.35, 1.1}};
+  for (int s = 0; s < FC_N(sets); s++) {
+    fc_model m;
+    load_builtin(&m, sets[s]);
+    for (int r = 0; r < 3; r++) {
+      fc_load ld;
+      fc_load_init(&m, &ld);
+      for (int j = 0; j < FC_NJ; j++) ld.q_ref[j] = qrefs[r][j] < m.qmin[j] ? m.qmin[j] : qrefs[r][j] > m.qmax[j] ? m.qmax[j] : qrefs[r][j];
+      fc_load_prepare(&m, &ld);
+      fc_drive d;
+      fc_drive_at(&m, ld.in, 1, &d);
+      double v[FC_MAXV] = {0};
+      memcpy(v, ld.q_ref, sizeof ld.q_ref);
+      fc_netout o;
+      fc_net_energy(&m, &ld, &d, v, NULL, NULL, &o);
+      for (int k = 0; k < m.ne; k++) if (o.delta[k] != 0) fail_msg("%s, q_ref %d: %s elongation %.3g mm, not 0", sets[s], r, m.el[k].name, o.delta[k]);
+    }
+    fc_model_free(&m);
+  }
+}
+
 static void test_kinematics_fd(void **st) {
   (void)st;
   fc_model m;
@@ -115,6 +142,7 @@ static void test_kinematics_fd(void **st) {
 int test_energy_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_gradient_hessian_fd),
+      cmocka_unit_test(test_unstrained_is_exact),
       cmocka_unit_test(test_kinematics_fd),
   };
   *n = FC_N(t);

@@ -91,14 +91,14 @@ void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, f
     for (int s = 0; s < el->ncross; s++) {
       const int j = el->cross_j[s];
       const fc_cross *cr = &el->cross[j];
-      c += ld->e_ref[k][j];
       if (cr->form != FC_FORM_CONST) { L->vj[nvar++] = j; continue; }
-      if (cr->p[0] != 0) { L->idx[na] = j; L->a[na++] = -cr->p[0]; }
+      /* -(r q_j - r qref_j): exactly 0 at qref (r qref_j is e_ref, the same product) */
+      if (cr->p[0] != 0) { L->idx[na] = j; L->a[na] = -cr->p[0]; L->o[na++] = ld->e_ref[k][j]; }
     }
     /* the proximal end's variable (a node, or the node a tendon's muscle originates on) and the
        distal end's */
-    if (el->var_from >= 0) { L->idx[na] = el->var_from; L->a[na++] = 1; }
-    if (el->var_to >= 0) { L->idx[na] = el->var_to; L->a[na++] = -1; }
+    if (el->var_from >= 0) { L->idx[na] = el->var_from; L->a[na] = 1; L->o[na++] = 0; }
+    if (el->var_to >= 0) { L->idx[na] = el->var_to; L->a[na] = -1; L->o[na++] = 0; }
     L->na = na; L->nvar = nvar;
     L->K = el->K;
     if (el->from.kind == FC_END_INPUT) {
@@ -127,7 +127,7 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
   for (int k = 0; k < nl->ne; k++) {
     const fc_linel *L = &nl->el[k];
     double dl = L->c;
-    for (int s = 0; s < L->na; s++) dl += L->a[s] * v[L->idx[s]];
+    for (int s = 0; s < L->na; s++) dl += L->a[s] * v[L->idx[s]] + L->o[s];
     /* the crossings whose moment arm varies: their excursion, arm and its derivative at q */
     const int *ix = L->idx;
     const double *a = L->a;
@@ -141,7 +141,7 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
         const int j = L->vj[s];
         double e;
         fc_cross_eval(&m->el[k].cross[j], q[j], &e, &rv[s], &drv[s]);
-        dl -= e;
+        dl -= e - ld->e_ref[k][j];
         if (rv[s] != 0 || drv[s] != 0) { ab[na] = -rv[s]; ib[na++] = j; }
       }
       a = ab; ix = ib;

@@ -68,7 +68,7 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
                      double *g, double *H, fc_netout *out);
 
 /* the network for one model, load and drive, in the form the energy is evaluated from: every
-   element's elongation (an effort input's: its path term) is delta = c + a . v over at most six
+   element's elongation (an effort input's: its path term) is delta = c + sum_s (a_s v_s + o_s) over at most six
    variables, plus -(e_j(q_j) - e_j(qref_j)) for each crossing whose moment arm varies with the
    angle. A `const` crossing's term is in a and c, so a convex model's energy walks the short
    lists only. fc_net_energy builds one per call; a solver builds it once per solve and evaluates
@@ -76,9 +76,11 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
 typedef struct {
   double c, K, T;   /* offset (mm); stiffness (N/mm); an effort input's tension (N) */
   int effort;       /* 1: an effort input (tension T prescribed) */
-  int na;           /* the constant part of d delta / dv: a[s] on variable idx[s] */
+  int na;           /* the constant part of d delta / dv: a[s] on variable idx[s], the term being
+                       a[s] v[idx[s]] + o[s] (o: a const crossing's excursion at qref, so that the
+                       term is exactly 0 at qref; 0 for an end) */
   int idx[FC_NJ + 2];
-  double a[FC_NJ + 2];
+  double a[FC_NJ + 2], o[FC_NJ + 2];
   int nvar;         /* crossings whose moment arm varies: their joints */
   int vj[FC_NJ];
 } fc_linel;
