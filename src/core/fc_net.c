@@ -22,12 +22,16 @@ void fc_load_init(const fc_model *m, fc_load *ld) {
 }
 
 void fc_load_prepare(const fc_model *m, fc_load *ld) {
-  for (int e = 0; e < m->ne; e++)
-    for (int j = 0; j < FC_NJ; j++) {
+  for (int e = 0; e < m->ne; e++) {
+    const fc_element *el = &m->el[e];
+    for (int j = 0; j < FC_NJ; j++) ld->e_ref[e][j] = 0; /* no crossing, no excursion */
+    for (int s = 0; s < el->ncross; s++) {
+      const int j = el->cross_j[s];
       double ex, r, dr;
-      fc_cross_eval(&m->el[e].cross[j], ld->q_ref[j], &ex, &r, &dr);
+      fc_cross_eval(&el->cross[j], ld->q_ref[j], &ex, &r, &dr);
       ld->e_ref[e][j] = ex;
     }
+  }
   fc_kin k;
   fc_kin_eval(m, ld->q_ref, &k);
   memcpy(ld->p0, k.tip, sizeof ld->p0);
