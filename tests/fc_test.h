@@ -70,6 +70,13 @@ static inline void set_inputs(fc_load *ld, const char *specs) {
   }
 }
 
+/* a load of m with the inputs of specs ("FDP=weight:20 ED=pull:3"), prepared */
+static inline void load_of(const fc_model *m, fc_load *ld, const char *specs) {
+  fc_load_init(m, ld);
+  set_inputs(ld, specs);
+  fc_load_prepare(m, ld);
+}
+
 /* run "fingercap ARGS" (the binary in $FINGERCAP, else ../fingercap) with stdout to outf and
    stderr to errf; returns the exit status */
 static inline int fc_run_cli(const char *args, const char *outf, const char *errf) {

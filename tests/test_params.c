@@ -79,9 +79,7 @@ static void test_copy_and_member_checksums(void **unused) {
     assert_true(c.checksum == 0);
     assert_int_equal(c.convex, a.convex);
     fc_load ld;
-    fc_load_init(&a, &ld);
-    set_inputs(&ld, "FDP=weight:20 ED=weight:5 DI=weight:4");
-    fc_load_prepare(&a, &ld);
+    load_of(&a, &ld, "FDP=weight:20 ED=weight:5 DI=weight:4");
     fc_state sa, sc;
     assert_int_equal(fc_solve(&a, &ld, 0, &sa), FC_CONVERGED);
     assert_int_equal(fc_solve(&c, &ld, 0, &sc), FC_CONVERGED);

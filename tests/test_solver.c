@@ -5,9 +5,7 @@
 
 static int solve_specs(const fc_model *m, const char *specs, fc_state *st) {
   fc_load ld;
-  fc_load_init(m, &ld);
-  set_inputs(&ld, specs);
-  fc_load_prepare(m, &ld);
+  load_of(m, &ld, specs);
   return fc_solve(m, &ld, 0, st);
 }
 
@@ -219,9 +217,7 @@ static void test_warm_start_matches(void **unused) {
   fc_model m;
   load_builtin(&m, "human");
   fc_load ld;
-  fc_load_init(&m, &ld);
-  set_inputs(&ld, "FDP=weight:10 ED=weight:5");
-  fc_load_prepare(&m, &ld);
+  load_of(&m, &ld, "FDP=weight:10 ED=weight:5");
   fc_state a, b;
   assert_int_equal(fc_solve(&m, &ld, 0, &a), FC_CONVERGED);
   b = a;
