@@ -113,17 +113,29 @@ static void atoms_save(const fc_model *m, const fc_fitpar *p, atoms *A) {
 static void atoms_perturb(fc_model *m, const atoms *A, double d) { for (int i = 0; i < A->n; i++) perturb(m, &A->a[i], d, A->rel); }
 static void atoms_restore(fc_model *m, const atoms *A) { for (int i = A->n - 1; i >= 0; i--) restore(m, &A->a[i]); }
 
-/* the load for the perturbed model: what followed the base model follows it */
+/* the load for the perturbed model: what followed the base model follows it. What the load
+   derives from the model (fc_load_prepare: the excursions at q_ref, the tip and its frame there)
+   is derived again where the atoms change it: a moved crossing's own excursion; everything when a
+   segment or the zero-strain posture moved */
 static void follow(const fc_model *mp, const atoms *A, const fc_load *ld, fc_load *out) {
   *out = *ld;
+  int all = 0;
   for (int i = 0; i < A->n; i++) {
     const saved *s = &A->a[i];
     if (s->kind == FC_P_JOINT_REST && ld->q_rest[s->joint] == s->q0) out->q_rest[s->joint] = mp->q0[s->joint];
-    if (s->kind == FC_P_JOINT_REST && ld->q_ref[s->joint] == s->q0) out->q_ref[s->joint] = mp->q0[s->joint];
+    if (s->kind == FC_P_JOINT_REST && ld->q_ref[s->joint] == s->q0) { out->q_ref[s->joint] = mp->q0[s->joint]; all = 1; }
     if (s->kind == FC_P_KENV && ld->k_env == s->k_env) out->k_env = mp->k_env;
     if (s->kind == FC_P_KROT && ld->k_rot == s->k_rot) out->k_rot = mp->k_rot;
+    if (s->kind == FC_P_SEGMENT) all = 1;
   }
-  fc_load_prepare(mp, out);
+  if (all) { fc_load_prepare(mp, out); return; }
+  for (int i = 0; i < A->n; i++) {
+    const saved *s = &A->a[i];
+    if (s->kind != FC_P_CROSS0 && s->kind != FC_P_CROSS1 && s->kind != FC_P_CROSS_SCALE) continue;
+    double ex, r, dr;
+    fc_cross_eval(&mp->el[s->el].cross[s->joint], out->q_ref[s->joint], &ex, &r, &dr);
+    out->e_ref[s->el][s->joint] = ex;
+  }
 }
 
 /* the energy gradient (g) or the network's outputs (o) at state v with the parameter moved by d */

@@ -9,8 +9,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <gsl/gsl_linalg.h>
-
 #include "fc_dense.h"
 
 const char *fc_status_str(int s) {
@@ -609,21 +607,17 @@ int fc_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, cons
       KK[(nf + p) * nk + col] = c.a[k][e];
       KK[col * nk + nf + p] = c.a[k][e];
     }
-  gsl_matrix_view Kv = gsl_matrix_view_array(KK, (size_t)nk, (size_t)nk);
-  size_t perm_data[FC_MAXV + MAXC];
-  gsl_permutation perm = {(size_t)nk, perm_data};
-  int sgn;
-  if (gsl_linalg_LU_decomp(&Kv.matrix, &perm, &sgn)) return -1;
-  /* a zero pivot: the equilibrium does not determine the state (the solver's tiny shift is not
-     used here, so the answer is the system's, not the regularisation's) */
+  int perm[FC_MAXV + MAXC];
+  if (fc_lu(KK, nk, perm)) return -1;
+  /* a (nearly) zero pivot: the equilibrium does not determine the state (the solver's tiny shift
+     is not used here, so the answer is the system's, not the regularisation's) */
   double dmax = 0;
   for (int a = 0; a < nk; a++) if (fabs(KK[a * nk + a]) > dmax) dmax = fabs(KK[a * nk + a]);
   for (int a = 0; a < nk; a++) if (fabs(KK[a * nk + a]) <= 1e-14 * dmax) return -1;
   for (int k = 0; k < np; k++) {
     double rhs[FC_MAXV + MAXC] = {0}, sol[FC_MAXV + MAXC];
     for (int a = 0; a < nf; a++) rhs[a] = -G[k * nv + fr[a]];
-    gsl_vector_view rv = gsl_vector_view_array(rhs, (size_t)nk), sv = gsl_vector_view_array(sol, (size_t)nk);
-    if (gsl_linalg_LU_solve(&Kv.matrix, &perm, &rv.vector, &sv.vector)) return -1;
+    fc_lu_solve(KK, nk, perm, rhs, sol);
     for (int i = 0; i < nv; i++) D[k * nv + i] = pos[i] >= 0 ? sol[pos[i]] : 0;
   }
   return 0;
