@@ -306,4 +306,4 @@ calibrate:
 	done
 
 clean:
-	rm -rf src/*.a src/*.so* src/*/*.o src/*/*.d analysis/*.o analysis/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/run_tests tests/bench tests/sweep fingercap build
+	rm -rf src/*.a src/*.so* src/*/*.o src/*/*.d analysis/*.o analysis/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/fuzz/fuzz tests/run_tests tests/bench tests/sweep fingercap build

@@ -84,7 +84,6 @@ static void skew_trace(const double M[9], double w[3]) {
 
 void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, fc_netlin *nl) {
   nl->m = m; nl->ld = ld; nl->dr = dr;
-  nl->ne = m->ne; nl->nv = FC_NJ + m->nn;
   for (int k = 0; k < m->ne; k++) {
     const fc_element *el = &m->el[k];
     fc_linel *L = &nl->el[k];
@@ -120,7 +119,7 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const fc_drive *dr = nl->dr;
-  const int nv = nl->nv;
+  const int nv = FC_NJ + m->nn;
   const double *q = v;
   double U = 0;
   if (g) memset(g, 0, sizeof(double) * (size_t)nv);
@@ -128,7 +127,7 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
   if (out) { memset(out->tau_tendon, 0, sizeof out->tau_tendon); }
 
   // every element: elongation from its two ends and its crossings
-  for (int k = 0; k < nl->ne; k++) {
+  for (int k = 0; k < m->ne; k++) {
     const fc_linel *L = &nl->el[k];
     double dl = L->c;
     for (int s = 0; s < L->na; s++) dl += L->a[s] * v[L->idx[s]] + L->o[s];

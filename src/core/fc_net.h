@@ -88,8 +88,7 @@ typedef struct {
   const fc_model *m;
   const fc_load *ld;
   const fc_drive *dr;
-  int ne, nv;
-  fc_linel el[FC_MAXE];
+  fc_linel el[FC_MAXE]; /* one per element of m */
 } fc_netlin;
 void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, fc_netlin *nl);
 double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out);

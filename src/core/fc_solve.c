@@ -58,6 +58,13 @@ static double row_dot(const cons *c, int k, const double *x) {
   return s;
 }
 
+/* the flexion-dependent ab-ad limit's row holds v: ab on the limit at an MCP angle where it
+   applies (from the angle the narrowing starts at); the row then pushes the MCP too */
+static int on_ab_row(const fc_model *m, const int *fixed, const double *v) {
+  return m->ab_coupling && !(fixed && fixed[FC_AB]) && v[FC_MCP] >= m->ab_full_mcp - 1e-9 &&
+         fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9;
+}
+
 /* put v inside the feasible set: the box, then the ab-ad limit at that MCP angle */
 static void project(const fc_model *m, const int *fixed, double *v) {
   for (int j = 0; j < FC_NJ; j++) {
@@ -555,9 +562,8 @@ done:
     if (v[j] <= m->qmin[j] + 1e-9) info->on_limit[j] = -1;
     else if (v[j] >= m->qmax[j] - 1e-9) info->on_limit[j] = 1;
   }
-  if (m->ab_coupling && !(fixed && fixed[FC_AB]) && v[FC_MCP] > m->ab_full_mcp &&
-      fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9 && !info->on_limit[FC_AB])
-    info->on_limit[FC_AB] = 2;
+  /* ab on the narrowing limit (past its corner; at the corner ab is on its box limit too) */
+  if (on_ab_row(m, fixed, v) && v[FC_MCP] > m->ab_full_mcp && !info->on_limit[FC_AB]) info->on_limit[FC_AB] = 2;
   return info->status;
 }
 
@@ -654,12 +660,8 @@ static void state_finish(const fc_netlin *nl, const int *fixed, const double *v0
   }
   fc_netlin_energy(nl, st->v, g, NULL, &st->net);
   /* the flexion-dependent ab-ad limit pushes the MCP too: where ab rests on it (on_limit 2), and at
-     its corner, where the full ab range ends (ab on its box limit, the MCP held at the angle the
-     narrowing starts by the row that begins there) */
-  const double *v = st->v;
-  int coupled = st->info.on_limit[FC_AB] == 2 ||
-                (m->ab_coupling && !(fixed && (fixed[FC_AB] || fixed[FC_MCP])) && st->info.on_limit[FC_AB] &&
-                 fabs(v[FC_MCP] - m->ab_full_mcp) <= 1e-9);
+     its corner (ab on its box limit at the angle the narrowing starts, the row held there) */
+  const int coupled = on_ab_row(m, fixed, st->v);
   for (int j = 0; j < FC_NJ; j++)
     st->reaction[j] = ((fixed && fixed[j]) || st->info.on_limit[j] || (j == FC_MCP && coupled)) ? g[j] : 0;
   finish_forces(ld, st);
