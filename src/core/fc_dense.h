@@ -8,36 +8,69 @@
 
 #include <math.h>
 
+/* The Cholesky factorisation and its solves are written once, as bodies over a size N, and
+   instantiated for every size up to FC_DENSE_UNROLL with N a constant: the compiler unrolls the
+   short loops completely (their trip counts of 0 to 9 cost more in loop control than in
+   arithmetic). The operations and their order are the same at every size, so the results are the
+   same bits as the general loop's. */
+#define FC_DENSE_UNROLL 12
+
 /* A (n x n, row-major, symmetric) = L L^T in place: L below the diagonal, and on it the
    reciprocals 1 / L_jj (the solves multiply by them: a division's latency, on the solves'
    dependency chain, is several multiplications'); 0, or -1 when A is not positive definite */
-static inline int fc_chol(double *A, int n) {
-  for (int j = 0; j < n; j++) {
-    double s = A[j * n + j];
-    for (int k = 0; k < j; k++) s -= A[j * n + k] * A[j * n + k];
-    if (!(s > 0)) return -1;
-    const double inv = 1 / sqrt(s);
-    A[j * n + j] = inv;
-    for (int i = j + 1; i < n; i++) {
-      double t = A[i * n + j];
-      for (int k = 0; k < j; k++) t -= A[i * n + k] * A[j * n + k];
-      A[i * n + j] = t * inv;
-    }
-  }
+#define FC_CHOL_BODY(N)                                                          \
+  _Pragma("GCC unroll 16") for (int j = 0; j < (N); j++) {                       \
+    double s = A[j * (N) + j];                                                   \
+    _Pragma("GCC unroll 16") for (int k = 0; k < j; k++) s -= A[j * (N) + k] * A[j * (N) + k]; \
+    if (!(s > 0)) return -1;                                                     \
+    const double inv = 1 / sqrt(s);                                              \
+    A[j * (N) + j] = inv;                                                        \
+    _Pragma("GCC unroll 16") for (int i = j + 1; i < (N); i++) {                 \
+      double t = A[i * (N) + j];                                                 \
+      _Pragma("GCC unroll 16") for (int k = 0; k < j; k++) t -= A[i * (N) + k] * A[j * (N) + k]; \
+      A[i * (N) + j] = t * inv;                                                  \
+    }                                                                            \
+  }                                                                              \
   return 0;
-}
 
 /* solve L L^T x = b in place (b becomes x) with fc_chol's factor */
-static inline void fc_chol_solve(const double *L, int n, double *b) {
-  for (int i = 0; i < n; i++) {
-    double s = b[i];
-    for (int k = 0; k < i; k++) s -= L[i * n + k] * b[k];
-    b[i] = s * L[i * n + i];
+#define FC_CHOL_SOLVE_BODY(N)                                                    \
+  _Pragma("GCC unroll 16") for (int i = 0; i < (N); i++) {                       \
+    double s = b[i];                                                             \
+    _Pragma("GCC unroll 16") for (int k = 0; k < i; k++) s -= L[i * (N) + k] * b[k]; \
+    b[i] = s * L[i * (N) + i];                                                   \
+  }                                                                              \
+  _Pragma("GCC unroll 16") for (int i = (N) - 1; i >= 0; i--) {                  \
+    double s = b[i];                                                             \
+    _Pragma("GCC unroll 16") for (int k = i + 1; k < (N); k++) s -= L[k * (N) + i] * b[k]; \
+    b[i] = s * L[i * (N) + i];                                                   \
   }
-  for (int i = n - 1; i >= 0; i--) {
-    double s = b[i];
-    for (int k = i + 1; k < n; k++) s -= L[k * n + i] * b[k];
-    b[i] = s * L[i * n + i];
+
+#define FC_DENSE_SIZED(N)                                                                        \
+  static inline int fc_chol_##N(double *A) { FC_CHOL_BODY(N) }                                  \
+  static inline void fc_chol_solve_##N(const double *L, double *b) { FC_CHOL_SOLVE_BODY(N) }
+FC_DENSE_SIZED(1) FC_DENSE_SIZED(2) FC_DENSE_SIZED(3) FC_DENSE_SIZED(4) FC_DENSE_SIZED(5) FC_DENSE_SIZED(6)
+FC_DENSE_SIZED(7) FC_DENSE_SIZED(8) FC_DENSE_SIZED(9) FC_DENSE_SIZED(10) FC_DENSE_SIZED(11) FC_DENSE_SIZED(12)
+
+static inline int fc_chol(double *A, int n) {
+  switch (n) {
+  case 1: return fc_chol_1(A); case 2: return fc_chol_2(A); case 3: return fc_chol_3(A);
+  case 4: return fc_chol_4(A); case 5: return fc_chol_5(A); case 6: return fc_chol_6(A);
+  case 7: return fc_chol_7(A); case 8: return fc_chol_8(A); case 9: return fc_chol_9(A);
+  case 10: return fc_chol_10(A); case 11: return fc_chol_11(A); case 12: return fc_chol_12(A);
+  default: { FC_CHOL_BODY(n) }
+  }
+}
+
+static inline void fc_chol_solve(const double *L, int n, double *b) {
+  switch (n) {
+  case 1: fc_chol_solve_1(L, b); return; case 2: fc_chol_solve_2(L, b); return;
+  case 3: fc_chol_solve_3(L, b); return; case 4: fc_chol_solve_4(L, b); return;
+  case 5: fc_chol_solve_5(L, b); return; case 6: fc_chol_solve_6(L, b); return;
+  case 7: fc_chol_solve_7(L, b); return; case 8: fc_chol_solve_8(L, b); return;
+  case 9: fc_chol_solve_9(L, b); return; case 10: fc_chol_solve_10(L, b); return;
+  case 11: fc_chol_solve_11(L, b); return; case 12: fc_chol_solve_12(L, b); return;
+  default: { FC_CHOL_SOLVE_BODY(n) }
   }
 }
 

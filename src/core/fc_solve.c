@@ -289,13 +289,19 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
 
   double tol_j, tol_n;
   fc_solve_tolerances(m, ld, dr, &tol_j, &tol_n);
-  double g[FC_MAXV], H[FC_MAXV * FC_MAXV];
+  /* the energy's gradient and Hessian at v, and at a trial point vt: two buffers, swapped when
+     the trial is taken as it was evaluated (the next iteration then has them at no cost) */
+  double gbuf[2][FC_MAXV], Hbuf[2][FC_MAXV * FC_MAXV];
+  double *g = gbuf[0], *H = Hbuf[0], *gt = gbuf[1], *Ht = Hbuf[1];
   double Hr[FC_MAXV * FC_MAXV], d[FC_MAXV], mu[MAXC];
   double vt[FC_MAXV];
+  double U = 0;
+  int have_next = 0; /* U, g and H are already the energy's at v */
   info->status = FC_NOT_CONVERGED;
   int it;
   for (it = 0; it < m->max_iter; it++) {
-    double U = fc_netlin_energy(nlp, v, g, H, NULL);
+    if (!have_next) U = fc_netlin_energy(nlp, v, g, H, NULL);
+    have_next = 0;
 
     /* a free cluster of nodes: taut elements may join them to each other, but nothing taut holds
        the cluster to a bone, an input or a joint (moving it rigidly is a null direction of H),
@@ -304,39 +310,42 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
        one step. Newton cannot: the shifted Hessian makes the step huge and the line search creeps. */
     int slid = 0;
     {
+      /* H times a cluster's rigid motion is zero (the test below): in a node's own row, that is
+         the sum of its node entries, zero only where none of its taut elements ends on a bone or
+         an input. Those nodes (zm) are the only ones a sliding cluster can be made of. */
+      const int nn = nv - FC_NJ;
+      double hmax = 0; /* the Hessian's scale, its largest diagonal entry */
+      for (int i = 0; i < nv; i++) if (fabs(H[i * nv + i]) > hmax) hmax = fabs(H[i * nv + i]);
+      const double hz = 1e-12 * (hmax > 1 ? hmax : 1);
+      unsigned zm = 0;
+      for (int a = 0; a < nn; a++) {
+        double h = 0;
+        for (int b = 0; b < nn; b++) h += H[(FC_NJ + a) * nv + FC_NJ + b];
+        if (!(fabs(h) > hz)) zm |= 1u << a;
+      }
       /* the clusters: components of the graph whose edges are the Hessian's nonzero node-node
-         entries (taut elements between nodes), as bit masks */
-      int comp[FC_MAXN], nn = nv - FC_NJ, ncl = 0;
-      unsigned adj[FC_MAXN] = {0}, cl[FC_MAXN];
-      for (int a = 0; a < nn; a++) {
-        const double *row = H + (FC_NJ + a) * nv + FC_NJ;
-        for (int b = a + 1; b < nn; b++) if (row[b] != 0) { adj[a] |= 1u << b; adj[b] |= 1u << a; }
-      }
-      for (int a = 0; a < nn; a++) comp[a] = -1;
-      for (int a = 0; a < nn; a++) {
-        if (comp[a] >= 0) continue;
-        unsigned mk = 1u << a, prev;
+         entries (taut elements between nodes), as bit masks, in the order of their first node */
+      unsigned adj[FC_MAXN] = {0}, seen = 0;
+      if (zm)
+        for (int a = 0; a < nn; a++) {
+          const double *row = H + (FC_NJ + a) * nv + FC_NJ;
+          for (int b = a + 1; b < nn; b++) if (row[b] != 0) { adj[a] |= 1u << b; adj[b] |= 1u << a; }
+        }
+      for (int a0 = 0; a0 < nn; a0++) {
+        if (!(zm >> a0 & 1) || (seen >> a0 & 1)) continue;
+        unsigned mk = 1u << a0, prev;
         do { prev = mk; for (int b = 0; b < nn; b++) if (mk >> b & 1) mk |= adj[b]; } while (mk != prev);
-        for (int b = 0; b < nn; b++) if (mk >> b & 1) comp[b] = a;
-        cl[ncl++] = mk;
-      }
-      double hmax = -1; /* the Hessian's scale, its largest diagonal entry: found when a cluster needs it */
-      for (int ci = 0; ci < ncl; ci++) {
-        const unsigned mk = cl[ci];
-        const int c = comp[__builtin_ctz(mk)];
+        seen |= mk;
+        if (mk & ~zm) continue; /* a node of it is held to a bone or an input */
         int held = 0;
         double gs = 0;
         for (int a = 0; a < nn; a++) if (mk >> a & 1) { gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
         if (held || fabs(gs) <= tol_n) continue;
-        if (hmax < 0) { hmax = 0; for (int i = 0; i < nv; i++) if (fabs(H[i * nv + i]) > hmax) hmax = fabs(H[i * nv + i]); }
-        int rigid = 1; /* H times the cluster's rigid motion is zero: the cluster's own rows first
-                          (a node held by a taut element to a bone or an input is in one of them) */
-        for (int i = 0; i < nv && rigid; i++) {
-          const int r = i < nn ? FC_NJ + i : i - nn;
-          if (i < nn && !(mk >> i & 1)) continue;
+        int rigid = 1; /* the joints' rows too */
+        for (int j = 0; j < FC_NJ && rigid; j++) {
           double h = 0;
-          for (int a = 0; a < nn; a++) if (mk >> a & 1) h += H[r * nv + FC_NJ + a];
-          if (fabs(h) > 1e-12 * (hmax > 1 ? hmax : 1)) rigid = 0;
+          for (int a = 0; a < nn; a++) if (mk >> a & 1) h += H[j * nv + FC_NJ + a];
+          if (fabs(h) > hz) rigid = 0;
         }
         if (!rigid) continue;
         static __thread fc_netout o;
@@ -348,12 +357,12 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
           if (el->from.kind == FC_END_INPUT && dr->effort[el->from.idx]) continue; /* a prescribed tension */
           /* d delta / d (rigid motion): +1 for a proximal end (or a moving origin) in the cluster, -1 for a distal one */
           double sg = 0;
-          if ((el->from.kind == FC_END_NODE && comp[el->from.idx] == c) || (el->origin && comp[el->origin - 1] == c)) sg += 1;
-          if (el->to.kind == FC_END_NODE && comp[el->to.idx] == c) sg -= 1;
+          if ((el->from.kind == FC_END_NODE && (mk >> el->from.idx & 1)) || (el->origin && (mk >> (el->origin - 1) & 1))) sg += 1;
+          if (el->to.kind == FC_END_NODE && (mk >> el->to.idx & 1)) sg -= 1;
           if (sg * dir > 0 && o.delta[e] < 0 && -o.delta[e] / fabs(sg) < t) t = -o.delta[e] / fabs(sg);
         }
         if (!(t < 1e3)) continue; /* nothing would stop it: left to Newton, reported if it fails */
-        for (int a = 0; a < nn; a++) if (comp[a] == c) v[FC_NJ + a] += dir * (t * (1 + 1e-9) + 1e-12);
+        for (int a = 0; a < nn; a++) if (mk >> a & 1) v[FC_NJ + a] += dir * (t * (1 + 1e-9) + 1e-12);
         slid = 1;
       }
     }
@@ -483,7 +492,11 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     /* a step larger than the model's scale (0.5 rad, 20 mm) is cut back: a safeguard where the
        Hessian is nearly singular (a node whose elements are all slack) */
     double big = 0;
-    for (int i = 0; i < nv; i++) { double r = fabs(full[i]) / (i < FC_NJ ? 0.5 : 20.0); if (r > big) big = r; }
+    /* (a step within the scale on every variable leaves big <= 1: the divisions only when one is not) */
+    int over = 0;
+    for (int i = 0; i < nv; i++) over |= fabs(full[i]) > (i < FC_NJ ? 0.5 : 20.0);
+    if (over)
+      for (int i = 0; i < nv; i++) { double r = fabs(full[i]) / (i < FC_NJ ? 0.5 : 20.0); if (r > big) big = r; }
     if (big > 1) { for (int i = 0; i < nv; i++) full[i] /= big; for (int a = 0; a < nf; a++) d[a] /= big; }
     double amax = 1;
     int block = -1;
@@ -508,16 +521,18 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     double alpha = amax;
     int ok = 0;
     int near = rj <= 1e6 * tol_j && rn <= 1e6 * tol_n;
-    double gt[FC_MAXV];
     int have_gt = 0; /* gt is the gradient at the accepted vt */
+    int first = 0;   /* the accepted vt is the first trial, whose g and H are in gt and Ht */
+    double Ut = 0;
     if (near) {
       double m0 = pg_merit(&c, act, -1, pos, fr, nf, g, tol_j, tol_n);
       for (int ls = 0; ls < 30; ls++) {
         for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
         project(m, fixed, vt);
-        fc_netlin_energy(nlp, vt, gt, NULL, NULL);
+        /* the first trial, usually the one taken: its Hessian too, for the next iteration */
+        Ut = fc_netlin_energy(nlp, vt, gt, ls == 0 ? Ht : NULL, NULL);
         double mt = pg_merit(&c, act, alpha == amax ? block : -1, pos, fr, nf, gt, tol_j, tol_n);
-        if (mt <= (1 - 1e-4 * alpha) * m0) { ok = have_gt = 1; break; }
+        if (mt <= (1 - 1e-4 * alpha) * m0) { ok = have_gt = 1; first = ls == 0; break; }
         alpha *= 0.5;
       }
       if (!ok) alpha = amax;
@@ -527,8 +542,8 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       /* the whole Newton step: its gradient too, for the test below */
       const int whole = ls == 0 && alpha == 1;
       if (whole) project(m, fixed, vt);
-      double Ut = fc_netlin_energy(nlp, vt, whole ? gt : NULL, NULL, NULL);
-      if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; have_gt = whole; break; }
+      Ut = fc_netlin_energy(nlp, vt, ls == 0 ? gt : NULL, ls == 0 ? Ht : NULL, NULL);
+      if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; have_gt = whole; first = ls == 0; break; }
       alpha *= 0.5;
     }
     if (!ok) { info->status = FC_LINE_SEARCH; break; }
@@ -552,6 +567,14 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
         it++;
         break;
       }
+    }
+    /* the next iteration's energy, gradient and Hessian are the first trial's, if that was taken
+       and the projection left it as it was */
+    if (first && !memcmp(v, vt, sizeof(double) * (size_t)nv)) {
+      double *t = g; g = gt; gt = t;
+      t = H; H = Ht; Ht = t;
+      U = Ut;
+      have_next = 1;
     }
   }
 done:
