@@ -115,29 +115,47 @@ void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, f
   }
 }
 
-/* one element of constant moment arms on na variables, without per-element outputs: its energy,
-   added to g and H. The operations of the general loop below, in its order (so the same bits),
-   with na a constant at each call, which unrolls the loops over the element's variables. */
-static inline __attribute__((always_inline)) double lin_el(const fc_linel *L, const double *v, double *g, double *H, int nv, int na) {
+/* one element of constant moment arms on na variables: its energy, added to g and H, and its
+   outputs (element k of out) when out is not NULL. The operations of the general loop below, in
+   its order (so the same bits), with na a constant at each call, which unrolls the loops over the
+   element's variables. */
+static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, int k, const double *v, double *g, double *H, int nv,
+                                                           fc_netout *out, int na) {
+  const fc_linel *L = &nl->el[k];
   double dl = L->c;
   _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) dl += L->a[s] * v[L->idx[s]] + L->o[s];
   const int *ix = L->idx;
   const double *a = L->a;
+  double T, delta, Uk = 0;
   if (L->effort) {
-    const double T = L->T;
+    T = L->T;
+    delta = T; /* replaced below where it is an output */
+    Uk = T * dl;
     if (g) _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
-    return T * dl;
-  }
-  if (!(dl >= 0)) return 0;
-  const double K = L->K, T = dl > 0 ? K * dl : 0;
-  if (g) _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
-  if (H)
-    _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) {
-      double *row = H + ix[s] * nv;
-      const double ka = K * a[s];
-      _Pragma("GCC unroll 8") for (int u = 0; u < na; u++) row[ix[u]] += ka * a[u];
+    if (out) { delta = T / L->K; out->xin[nl->m->el[k].from.idx] = delta - dl; }
+  } else {
+    const double K = L->K;
+    delta = dl;
+    if (out && nl->m->el[k].from.kind == FC_END_INPUT) out->xin[nl->m->el[k].from.idx] = nl->dr->X[nl->m->el[k].from.idx];
+    T = dl > 0 ? K * dl : 0;
+    if (dl >= 0) {
+      Uk = 0.5 * K * dl * dl;
+      if (g) _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
+      if (H)
+        _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) {
+          double *row = H + ix[s] * nv;
+          const double ka = K * a[s];
+          _Pragma("GCC unroll 8") for (int u = 0; u < na; u++) row[ix[u]] += ka * a[u];
+        }
     }
-  return 0.5 * K * dl * dl;
+  }
+  if (out) {
+    out->delta[k] = delta; out->T[k] = T;
+    for (int j = 0; j < FC_NJ; j++) out->r[k][j] = 0;
+    _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) if (ix[s] < FC_NJ) out->r[k][ix[s]] = -a[s];
+    for (int j = 0; j < FC_NJ; j++) out->tau_tendon[j] += out->r[k][j] * T;
+  }
+  return Uk;
 }
 
 double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out) {
@@ -154,14 +172,14 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
   // every element: elongation from its two ends and its crossings
   for (int k = 0; k < m->ne; k++) {
     const fc_linel *L = &nl->el[k];
-    if (!out && !L->nvar) { /* constant moment arms, no per-element outputs: the short form */
+    if (!L->nvar) { /* constant moment arms: the short form */
       switch (L->na) {
-      case 1: U += lin_el(L, v, g, H, nv, 1); continue;
-      case 2: U += lin_el(L, v, g, H, nv, 2); continue;
-      case 3: U += lin_el(L, v, g, H, nv, 3); continue;
-      case 4: U += lin_el(L, v, g, H, nv, 4); continue;
-      case 5: U += lin_el(L, v, g, H, nv, 5); continue;
-      case 6: U += lin_el(L, v, g, H, nv, 6); continue;
+      case 1: U += lin_el(nl, k, v, g, H, nv, out, 1); continue;
+      case 2: U += lin_el(nl, k, v, g, H, nv, out, 2); continue;
+      case 3: U += lin_el(nl, k, v, g, H, nv, out, 3); continue;
+      case 4: U += lin_el(nl, k, v, g, H, nv, out, 4); continue;
+      case 5: U += lin_el(nl, k, v, g, H, nv, out, 5); continue;
+      case 6: U += lin_el(nl, k, v, g, H, nv, out, 6); continue;
       default: break;
       }
     }
