@@ -34,29 +34,40 @@ static int var_a(const lpctx *c, int j, int neg) { return FC_NT + c->m->nn + c->
 
 typedef fc_static_goal lpgoal;
 
-static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double *val, double *xsol);
 
-/* solve the LP of an assignment; obj d (NULL: feasibility); strict adds f parallel to d */
-static int solve_assign(const lpctx *c, const int *assign, const double *d, int strict, double *val, double *xsol) {
-  lpgoal g;
-  memset(&g, 0, sizeof g);
-  g.d = d;
-  g.strict = strict;
-  return solve_goal(c, assign, &g, val, xsol);
+/* the bounds that decide an element in the kept layout: its row T - K delta, its row delta, and
+   the upper bound of its tension (a: 0 undecided, T >= K delta with delta free; 1 taut, T = K
+   delta with delta >= 0; 2 slack, T = 0 with delta <= 0 and the first row free) */
+static void decision_bounds(int a, double *lo1, double *hi1, double *lo2, double *hi2, double *thi) {
+  *thi = a == 2 ? 0 : BIGT;
+  if (a == 1) { *lo1 = *hi1 = 0; *lo2 = 0; *hi2 = 2 * BIGX; }
+  else if (a == 2) { *lo1 = -HUGE_VAL; *hi1 = HUGE_VAL; *lo2 = -2 * BIGX; *hi2 = 0; }
+  else { *lo1 = 0; *hi1 = BIGT * 10; *lo2 = -HUGE_VAL; *hi2 = HUGE_VAL; }
 }
 
-static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double *val, double *xsol) {
+#define MAXROWS (FC_MAXE * 2 + FC_MAXN + FC_NJ + 2 + FC_NT)
+#define MAXCOLS (FC_NT + FC_MAXN + FC_MAXE + NXTRA)
+typedef struct {
+  double *A; /* rows x ntot, zeroed */
+  double rlo[MAXROWS], rhi[MAXROWS], xlo[MAXCOLS], xhi[MAXCOLS], cc[MAXCOLS];
+  int rows;
+} lprows;
+
+/* the LP of an assignment and a goal. kept: every element's two rows always there (row nn + 2k:
+   T_k - K delta_k; the next: delta_k), a decision made by their bounds and T_k's alone
+   (set_decision), so that one problem serves every assignment; else only the rows the assignment
+   needs. 0, or -1 out of memory. */
+static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kept, lprows *L) {
   const double *d = g->d;
   const int strict = g->strict;
   const fc_model *m = c->m;
   const fc_static_set *s = c->s;
   const int n = c->ntot;
   const int maxrows = m->nn + 2 * s->ni + FC_NJ + 2 + FC_NT;
-  double *A = calloc((size_t)(maxrows * n), sizeof(double));
-  double rlo[FC_MAXE * 2 + FC_MAXN + FC_NJ + 2 + FC_NT], rhi[FC_MAXE * 2 + FC_MAXN + FC_NJ + 2 + FC_NT];
-  double xlo[FC_NT + FC_MAXN + FC_MAXE + NXTRA], xhi[FC_NT + FC_MAXN + FC_MAXE + NXTRA], cc[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
-  if (!A) return -1;
-  memset(cc, 0, sizeof cc);
+  L->A = calloc((size_t)(maxrows * n), sizeof(double));
+  if (!L->A) return -1;
+  double *A = L->A, *rlo = L->rlo, *rhi = L->rhi, *xlo = L->xlo, *xhi = L->xhi, *cc = L->cc;
+  memset(cc, 0, sizeof L->cc);
   for (int i = 0; i < FC_NT; i++) { xlo[i] = s->tlo[i]; xhi[i] = s->thi[i]; } /* zero past the model's tendons */
   for (int k = 0; k < m->nn; k++) { xlo[var_x(c, k)] = -BIGX; xhi[var_x(c, k)] = BIGX; }
   for (int k = 0; k < s->ni; k++) { xlo[var_T(c, k)] = 0; xhi[var_T(c, k)] = assign[k] == 2 ? 0 : BIGT; }
@@ -99,6 +110,14 @@ static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double
     a[var_T(c, k)] = 1;
     if (el->from.kind == FC_END_NODE) a[var_x(c, el->from.idx)] -= K; /* a bone end does not move */
     if (el->to.kind == FC_END_NODE) a[var_x(c, el->to.idx)] += K;
+    if (kept) {
+      double *b = A + (row + 1) * n;
+      if (el->from.kind == FC_END_NODE) b[var_x(c, el->from.idx)] = 1;
+      if (el->to.kind == FC_END_NODE) b[var_x(c, el->to.idx)] = -1;
+      decision_bounds(assign[k], &rlo[row], &rhi[row], &rlo[row + 1], &rhi[row + 1], &xhi[var_T(c, k)]);
+      row += 2;
+      continue;
+    }
     if (assign[k] == 1) { rlo[row] = rhi[row] = 0; row++; }
     else if (assign[k] == 0) { rlo[row] = 0; rhi[row] = BIGT * 10; row++; }
     else memset(a, 0, sizeof(double) * (size_t)n); /* slack: T fixed at 0 by its bounds */
@@ -164,12 +183,29 @@ static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double
       }
     }
   }
-  fc_lp lp = {n, row, cc, A, rlo, rhi, xlo, xhi, 1};
+  L->rows = row;
+  return 0;
+}
+
+static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double *val, double *xsol) {
+  lprows L;
+  if (goal_rows(c, assign, g, 0, &L)) return -1;
+  fc_lp lp = {c->ntot, L.rows, L.cc, L.A, L.rlo, L.rhi, L.xlo, L.xhi, 1};
   double obj = 0;
   int st = fc_lp_solve(&lp, xsol, &obj);
-  free(A);
+  free(L.A);
   if (val) *val = obj;
   return st;
+}
+
+/* the goal's LP kept (goal_rows' kept layout), at the assignment given; NULL out of memory */
+static fc_lpk *kept_goal(const lpctx *c, const int *assign, const lpgoal *g) {
+  lprows L;
+  if (goal_rows(c, assign, g, 1, &L)) return NULL;
+  fc_lp lp = {c->ntot, L.rows, L.cc, L.A, L.rlo, L.rhi, L.xlo, L.xhi, 1};
+  fc_lpk *k = fc_lpk_new(&lp);
+  free(L.A);
+  return k;
 }
 
 static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
@@ -192,13 +228,24 @@ static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
   return fabs(det) > 1e-15 * tr * tr * tr ? 0 : -2;
 }
 
-typedef struct { lpctx *c; fc_static_set *s; int assign[FC_MAXE]; int err; } dfs_t;
+typedef struct { lpctx *c; fc_static_set *s; int assign[FC_MAXE]; int err; fc_lpk *lp; } dfs_t;
 
+/* element k decided (a: 1 taut, 2 slack) or undecided again (0) in a kept problem */
+static void set_decision(fc_lpk *lp, const lpctx *c, int k, int a) {
+  const int r = c->m->nn + 2 * k;
+  double lo1, hi1, lo2, hi2, thi;
+  decision_bounds(a, &lo1, &hi1, &lo2, &hi2, &thi);
+  fc_lpk_row_bounds(lp, r, lo1, hi1);
+  fc_lpk_row_bounds(lp, r + 1, lo2, hi2);
+  fc_lpk_col_bounds(lp, var_T(c, k), 0, thi);
+}
+
+/* the search below assignment D->assign (the kept LP's), whose elements before k are decided */
 static void dfs(dfs_t *D, int k) {
   if (D->err) return;
-  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
+  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], obj;
   D->s->lps++;
-  int st = solve_assign(D->c, D->assign, NULL, 0, NULL, x);
+  int st = fc_lpk_solve(D->lp, x, &obj);
   if (st == FC_LP_INFEASIBLE) return;
   if (st != FC_LP_OPTIMAL) { D->err = 1; return; }
   if (k == D->s->ni) {
@@ -208,8 +255,13 @@ static void dfs(dfs_t *D, int k) {
     D->s->pat[D->s->npat++] = p;
     return;
   }
-  for (int a = 1; a <= 2; a++) { D->assign[k] = a; dfs(D, k + 1); }
+  for (int a = 1; a <= 2; a++) {
+    D->assign[k] = a;
+    set_decision(D->lp, D->c, k, a);
+    dfs(D, k + 1);
+  }
   D->assign[k] = 0;
+  set_decision(D->lp, D->c, k, 0);
 }
 
 int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s) {
@@ -228,13 +280,20 @@ int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double
   for (int e = 0; e < m->ne; e++) if (m->el[e].from.kind != FC_END_INPUT) s->el[s->ni++] = e;
   if (s->ni > 30) return -1;
   lpctx c;
+  static const int D0[FC_MAXE] = {0}; /* every element undecided */
   int rk = ctx_init(&c, m, s);
   if (rk) return rk;
   s->rank_ok = 1;
   s->pat = malloc(sizeof(unsigned) * FC_STATIC_MAXPAT);
   if (!s->pat) return -1;
-  dfs_t D = {&c, s, {0}, 0};
+  /* the search's feasibility LP (no objective), kept: each LP of the search starts from the basis
+     of the one before it, a few simplex steps away */
+  lpgoal none;
+  memset(&none, 0, sizeof none);
+  dfs_t D = {&c, s, {0}, 0, kept_goal(&c, D0, &none)};
+  if (!D.lp) { free(s->pat); s->pat = NULL; return -1; }
   dfs(&D, 0);
+  fc_lpk_free(D.lp);
   s->torque_free = 0; /* the search is done: the LPs over the patterns keep their torque rows */
   if (D.err) { free(s->pat); s->pat = NULL; s->npat = 0; return -1; }
   return 0;
@@ -262,17 +321,32 @@ int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_g
   int found = 0;
   double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
   unsigned bp = 0;
+  /* the patterns' LPs on one kept problem, each from the basis of the one before (a few simplex
+     steps); the best pattern's LP is then solved again on its own, so that its optimum (the
+     vertex, where the optimum is not unique) is the one a single solve of it gives, whatever the
+     patterns before it */
+  int assign[FC_MAXE], cur[FC_MAXE];
+  for (int i = 0; i < s->ni; i++) cur[i] = s->npat ? ((s->pat[0] >> i) & 1u ? 2 : 1) : 1;
+  fc_lpk *lp = s->npat ? kept_goal(&c, cur, g) : NULL;
+  if (s->npat && !lp) return -1;
   for (int p = 0; p < s->npat; p++) {
-    int assign[FC_MAXE];
-    for (int i = 0; i < s->ni; i++) assign[i] = (s->pat[p] >> i) & 1u ? 2 : 1;
+    for (int i = 0; i < s->ni; i++) {
+      assign[i] = (s->pat[p] >> i) & 1u ? 2 : 1;
+      if (assign[i] != cur[i]) { set_decision(lp, &c, i, assign[i]); cur[i] = assign[i]; }
+    }
     double v;
-    int st = solve_goal(&c, assign, g, &v, x);
+    int st = fc_lpk_solve(lp, x, &v);
+    if (st != FC_LP_OPTIMAL && st != FC_LP_INFEASIBLE) st = solve_goal(&c, assign, g, &v, x); /* on its own */
     if (st == FC_LP_INFEASIBLE) continue;
-    if (st != FC_LP_OPTIMAL) return -1;
+    if (st != FC_LP_OPTIMAL) { fc_lpk_free(lp); return -1; }
     /* ties within rounding keep the first pattern: the order is the search's, deterministic */
     if (!found || v > best + 1e-9 * (1 + fabs(best))) { best = v; bp = s->pat[p]; memcpy(xb, x, sizeof x); found = 1; }
   }
+  fc_lpk_free(lp);
   if (!found) return 1;
+  for (int i = 0; i < s->ni; i++) assign[i] = (bp >> i) & 1u ? 2 : 1;
+  double v1;
+  if (solve_goal(&c, assign, g, &v1, x) == FC_LP_OPTIMAL) { best = v1; memcpy(xb, x, sizeof x); }
   if (g->strict && best <= 1e-3) return 1;
   *val = best;
   if (t) memcpy(t, xb, sizeof(double) * FC_NT);

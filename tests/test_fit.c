@@ -14,6 +14,7 @@
 #include "fc_forces.h"
 #include "fc_io.h"
 #include "fc_kin.h"
+#include "fc_lp.h"
 #include "fc_static.h"
 
 #define ERRF "/tmp/fc_fit_err.txt"
@@ -98,6 +99,83 @@ static void test_static_exact_vertices(void **u) {
     fc_forces_free(&r);
     fc_model_free(&m);
   }
+}
+
+/* ---- the pattern search (one kept LP, each solve from the basis of the one before) finds
+   exactly the feasible patterns: every one of the 2^ni slack patterns decided on its own */
+static void test_static_search_finds_every_pattern(void **u) {
+  (void)u;
+  const char *sets[2] = {"human", "brook"};
+  const double post[2][FC_NJ] = {{0, 45 * DEG, 45 * DEG, 10 * DEG}, {0, -20 * DEG, 80 * DEG, 40 * DEG}};
+  for (int si = 0; si < 2; si++)
+    for (int pi = 0; pi < 2; pi++) {
+      fc_model m;
+      load_builtin(&m, sets[si]);
+      double lo[FC_NT], hi[FC_NT];
+      for (int t = 0; t < FC_STD_NT; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+      fc_static_set s;
+      assert_int_equal(fc_static_prepare(&m, post[pi], lo, hi, &s), 0);
+      assert_true(s.ni <= 12);
+      fc_static_goal none; /* feasibility alone */
+      memset(&none, 0, sizeof none);
+      int nfeas = 0;
+      for (unsigned p = 0; p < 1u << s.ni; p++) {
+        fc_static_set one = s;
+        one.pat = &p;
+        one.npat = 1;
+        double v, t[FC_NT];
+        int rc = fc_static_solve(&m, &one, &none, &v, t, NULL, NULL, NULL);
+        assert_true(rc == 0 || rc == 1);
+        int listed = 0;
+        for (int k = 0; k < s.npat; k++) listed |= s.pat[k] == p;
+        if (listed != (rc == 0)) fail_msg("%s posture %d: pattern %#x feasible on its own %d, found by the search %d", sets[si], pi, p, rc == 0, listed);
+        nfeas += rc == 0;
+      }
+      assert_int_equal(nfeas, s.npat);
+      assert_true(s.lps < 1 << s.ni); /* the search solves fewer LPs than there are patterns */
+      fc_static_free(&s);
+      fc_model_free(&m);
+    }
+}
+
+/* ---- a kept LP solved again after its bounds change gives the optimum of the changed problem
+   solved from scratch */
+static void test_kept_lp_equals_fresh(void **u) {
+  (void)u;
+  gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(r, 5);
+  enum { N = 8, M = 6 };
+  double A[M * N], c[N], rlo[M], rhi[M], xlo[N], xhi[N];
+  for (int i = 0; i < M * N; i++) A[i] = gsl_rng_uniform(r) < 0.6 ? 2 * gsl_rng_uniform(r) - 1 : 0;
+  for (int j = 0; j < N; j++) { c[j] = 2 * gsl_rng_uniform(r) - 1; xlo[j] = -1; xhi[j] = 1; }
+  for (int i = 0; i < M; i++) { rlo[i] = -0.5; rhi[i] = 0.5; }
+  fc_lp lp = {N, M, c, A, rlo, rhi, xlo, xhi, 1};
+  fc_lpk *k = fc_lpk_new(&lp);
+  assert_non_null(k);
+  int kinds[3] = {0};
+  for (int step = 0; step < 200; step++) {
+    /* a row or a column rebounded: tighter, looser, fixed, one-sided or free */
+    int row = gsl_rng_uniform(r) < 0.5, i = (int)gsl_rng_uniform_int(r, row ? M : N), how = (int)gsl_rng_uniform_int(r, 5);
+    double a = 2 * gsl_rng_uniform(r) - 1, b = a + gsl_rng_uniform(r), lo = how == 2 ? a : how == 3 ? -HUGE_VAL : a, hi = how == 2 ? a : how == 4 ? HUGE_VAL : b;
+    if (row) { rlo[i] = lo; rhi[i] = hi; fc_lpk_row_bounds(k, i, lo, hi); }
+    else { if (!isfinite(lo)) lo = -5; if (!isfinite(hi)) hi = 5; xlo[i] = lo; xhi[i] = hi; fc_lpk_col_bounds(k, i, lo, hi); }
+    double x1[N], x2[N], o1 = 0, o2 = 0;
+    int s1 = fc_lpk_solve(k, x1, &o1), s2 = fc_lp_solve(&lp, x2, &o2);
+    assert_int_equal(s1, s2);
+    if (s1 == FC_LP_OPTIMAL) {
+      assert_true(fabs(o1 - o2) < 1e-9 * (1 + fabs(o2)));
+      for (int q = 0; q < M; q++) { /* the kept solution is feasible */
+        double rv = 0;
+        for (int j = 0; j < N; j++) rv += A[q * N + j] * x1[j];
+        assert_true(rv >= rlo[q] - 1e-9 && rv <= rhi[q] + 1e-9);
+      }
+      for (int j = 0; j < N; j++) assert_true(x1[j] >= xlo[j] - 1e-9 && x1[j] <= xhi[j] + 1e-9);
+    }
+    kinds[s1 == FC_LP_OPTIMAL ? 0 : s1 == FC_LP_INFEASIBLE ? 1 : 2]++;
+  }
+  assert_true(kinds[0] > 20 && kinds[1] > 20); /* both optimal and infeasible problems met */
+  fc_lpk_free(k);
+  gsl_rng_free(r);
 }
 
 /* ---- synthetic data: rows of a CSV template predicted by a model, plus seeded noise */
@@ -681,6 +759,8 @@ static void test_fit_cli_act(void **u) {
 int test_fit_group(int *ntests) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_static_exact_vertices),
+      cmocka_unit_test(test_static_search_finds_every_pattern),
+      cmocka_unit_test(test_kept_lp_equals_fresh),
       cmocka_unit_test(test_fit_synthetic_recovery),
       cmocka_unit_test(test_static_exact_polytope),
       cmocka_unit_test(test_topology_variants),

@@ -1,44 +1,62 @@
 /* fc_lp.c: the GLPK adapter: builds the problem, runs the primal simplex (terminal output off, an
  * iteration limit, no presolve: GLPK's presolver loses digits, up to 1e-4 N in a static set's
  * support points, where the plain simplex keeps them to 1e-10; a problem it wanders in is retried scaled with the dual simplex,
- * then in exact arithmetic), and maps GLPK's status onto fc_lp's. */
+ * then in exact arithmetic), and maps GLPK's status onto fc_lp's. A kept problem (fc_lpk) is solved
+ * again after its bounds change from the basis of its last solve: a sequence of nearby problems
+ * (a search over assignments) takes a few simplex steps each instead of a solve from scratch. */
 #include "fc_lp.h"
 
+#include <math.h>
 #include <stdlib.h>
 
 #include <glpk.h>
 
 static int silent(void *info, const char *s) { (void)info; (void)s; return 1; }
 
-static int lp_solve(const fc_lp *p, double *x, double *obj) {
+/* GLPK's bound type for lo <= v <= hi (infinite ends: one-sided or free) */
+static int bnd_type(double lo, double hi) {
+  if (lo == hi) return GLP_FX;
+  if (isinf(lo) && isinf(hi)) return GLP_FR;
+  if (isinf(lo)) return GLP_UP;
+  if (isinf(hi)) return GLP_LO;
+  return GLP_DB;
+}
+
+static glp_prob *build(const fc_lp *p) {
   glp_term_hook(silent, NULL);
   glp_prob *lp = glp_create_prob();
   glp_set_obj_dir(lp, p->maximize ? GLP_MAX : GLP_MIN);
   glp_add_cols(lp, p->n);
   for (int j = 0; j < p->n; j++) {
-    int type = p->xlo[j] == p->xhi[j] ? GLP_FX : GLP_DB;
-    glp_set_col_bnds(lp, j + 1, type, p->xlo[j], p->xhi[j]);
+    glp_set_col_bnds(lp, j + 1, bnd_type(p->xlo[j], p->xhi[j]), p->xlo[j], p->xhi[j]);
     glp_set_obj_coef(lp, j + 1, p->c[j]);
   }
   int nz = 0;
   int *ia = malloc(sizeof(int) * (size_t)(p->m * p->n + 1)), *ja = malloc(sizeof(int) * (size_t)(p->m * p->n + 1));
   double *ar = malloc(sizeof(double) * (size_t)(p->m * p->n + 1));
-  if (!ia || !ja || !ar) { free(ia); free(ja); free(ar); glp_delete_prob(lp); return FC_LP_ERROR; }
+  if (!ia || !ja || !ar) { free(ia); free(ja); free(ar); glp_delete_prob(lp); return NULL; }
   if (p->m) glp_add_rows(lp, p->m);
   for (int i = 0; i < p->m; i++) {
-    int type = p->rlo[i] == p->rhi[i] ? GLP_FX : GLP_DB;
-    glp_set_row_bnds(lp, i + 1, type, p->rlo[i], p->rhi[i]);
+    glp_set_row_bnds(lp, i + 1, bnd_type(p->rlo[i], p->rhi[i]), p->rlo[i], p->rhi[i]);
     for (int j = 0; j < p->n; j++)
       if (p->A[i * p->n + j] != 0) { nz++; ia[nz] = i + 1; ja[nz] = j + 1; ar[nz] = p->A[i * p->n + j]; }
   }
   if (nz) glp_load_matrix(lp, nz, ia, ja, ar);
+  free(ia); free(ja); free(ar);
+  return lp;
+}
+
+/* the primal simplex from the problem's current basis; x (n) and *obj at the optimum */
+static int run(glp_prob *lp, int n, double *x, double *obj, int dual) {
+  glp_term_hook(silent, NULL);
   glp_smcp parm;
   glp_init_smcp(&parm);
   parm.msg_lev = GLP_MSG_OFF;
   parm.presolve = GLP_OFF;
   parm.it_lim = 50000;
+  if (dual) parm.meth = GLP_DUALP;
   int r = glp_simplex(lp, &parm);
-  if (r == GLP_EITLIM || r == GLP_ESING || r == GLP_ECOND || r == GLP_EFAIL) {
+  if (r == GLP_EITLIM || r == GLP_ESING || r == GLP_ECOND || r == GLP_EFAIL || r == GLP_EBADB) {
     /* a badly scaled or degenerate problem the primal simplex wanders in: scaled, from a fresh
        basis, by the dual simplex, then, if that fails too, in exact rational arithmetic */
     glp_scale_prob(lp, GLP_SF_AUTO);
@@ -63,9 +81,15 @@ static int lp_solve(const fc_lp *p, double *x, double *obj) {
   }
   if (status == FC_LP_OPTIMAL) {
     *obj = glp_get_obj_val(lp);
-    for (int j = 0; j < p->n; j++) x[j] = glp_get_col_prim(lp, j + 1);
+    for (int j = 0; j < n; j++) x[j] = glp_get_col_prim(lp, j + 1);
   }
-  free(ia); free(ja); free(ar);
+  return status;
+}
+
+static int lp_solve(const fc_lp *p, double *x, double *obj) {
+  glp_prob *lp = build(p);
+  if (!lp) return FC_LP_ERROR;
+  int status = run(lp, p->n, x, obj, 0);
   glp_delete_prob(lp);
   return status;
 }
@@ -74,15 +98,9 @@ static int lp_solve(const fc_lp *p, double *x, double *obj) {
    local storage, the default since 4.61 where the compiler has it: glp_config("TLS") says so);
    every LP here is made, solved and deleted on one thread, so LPs then run on every thread at
    once. A GLPK built without it has one environment for the process: one LP at a time. */
+static int reentrant_glpk(void);
 int fc_lp_solve(const fc_lp *p, double *x, double *obj) {
-  static _Atomic int reentrant = -1;
-  if (reentrant < 0) {
-    int r0;
-#pragma omp critical(fc_glpk)
-    r0 = glp_config("TLS") != NULL;
-    reentrant = r0;
-  }
-  if (reentrant) return lp_solve(p, x, obj);
+  if (reentrant_glpk()) return lp_solve(p, x, obj);
   int r;
 #pragma omp critical(fc_glpk)
   r = lp_solve(p, x, obj);
@@ -90,3 +108,54 @@ int fc_lp_solve(const fc_lp *p, double *x, double *obj) {
 }
 
 void fc_lp_thread_release(void) { glp_free_env(); }
+
+/* a kept problem: made, solved and freed on one thread (its GLPK environment's) */
+struct fc_lpk {
+  glp_prob *lp;
+  int n;
+};
+
+static int reentrant_glpk(void) {
+  static _Atomic int reentrant = -1;
+  if (reentrant < 0) {
+    int r0;
+#pragma omp critical(fc_glpk)
+    r0 = glp_config("TLS") != NULL;
+    reentrant = r0;
+  }
+  return reentrant;
+}
+
+fc_lpk *fc_lpk_new(const fc_lp *p) {
+  fc_lpk *k = malloc(sizeof *k);
+  if (!k) return NULL;
+  k->n = p->n;
+  if (reentrant_glpk()) k->lp = build(p);
+  else {
+#pragma omp critical(fc_glpk)
+    k->lp = build(p);
+  }
+  if (!k->lp) { free(k); return NULL; }
+  return k;
+}
+
+void fc_lpk_row_bounds(fc_lpk *k, int i, double lo, double hi) { glp_set_row_bnds(k->lp, i + 1, bnd_type(lo, hi), lo, hi); }
+void fc_lpk_col_bounds(fc_lpk *k, int j, double lo, double hi) { glp_set_col_bnds(k->lp, j + 1, bnd_type(lo, hi), lo, hi); }
+
+int fc_lpk_solve(fc_lpk *k, double *x, double *obj) {
+  if (reentrant_glpk()) return run(k->lp, k->n, x, obj, 1);
+  int r;
+#pragma omp critical(fc_glpk)
+  r = run(k->lp, k->n, x, obj, 1);
+  return r;
+}
+
+void fc_lpk_free(fc_lpk *k) {
+  if (!k) return;
+  if (reentrant_glpk()) glp_delete_prob(k->lp);
+  else {
+#pragma omp critical(fc_glpk)
+    glp_delete_prob(k->lp);
+  }
+  free(k);
+}

@@ -17,6 +17,16 @@ enum { FC_LP_OPTIMAL = 0, FC_LP_INFEASIBLE = 1, FC_LP_UNBOUNDED = 2, FC_LP_ERROR
 /* x (n) and *obj at the optimum */
 int fc_lp_solve(const fc_lp *p, double *x, double *obj);
 
+/* a problem kept between solves: its row and column bounds changed (an infinite end: that side
+   free), then solved again from the basis of its last solve, with fc_lp_solve's fallbacks. Made,
+   solved and freed on one thread. NULL when out of memory. */
+typedef struct fc_lpk fc_lpk;
+fc_lpk *fc_lpk_new(const fc_lp *p);
+void fc_lpk_row_bounds(fc_lpk *k, int i, double lo, double hi); /* row i, from 0 */
+void fc_lpk_col_bounds(fc_lpk *k, int j, double lo, double hi);
+int fc_lpk_solve(fc_lpk *k, double *x, double *obj);
+void fc_lpk_free(fc_lpk *k);
+
 /* free the calling thread's GLPK environment (GLPK keeps one per thread until freed): for a
    thread that ends while the program goes on (a server's worker); the next LP remakes it */
 void fc_lp_thread_release(void);
