@@ -1,7 +1,8 @@
 /* bench.c: speed of the direct steady-state solver against integrating the dynamics to steady
  * state (the dissertation's method), all measured in this one run.
  *   (a) direct solve from rest, 1000 seeded random tension inputs (each tendon 0..its maximal force)
- *   (b) direct solve warm-started along a path through the same inputs
+ *   (b) direct solve warm-started from the solution of the previous of the same inputs (a far
+ *       start), and (b2) along a path of small steps
  *   (c) RK4 to steady state (every |dq/dt| < 1e-3 rad/s) on the first 20
  *   (d) the stiff BDF integrator to the same criterion on the first 20
  * Prints a table and one "bench: NAME VALUE UNIT" line per figure. */
@@ -47,7 +48,7 @@ int main(int argc, char **argv) {
   static double tcold[1000], twarm[1000];
   int fails = 0, iters = 0;
   /* (a) */
-  for (int rep = 0; rep < 3; rep++) /* the median of the best of three repetitions */
+  for (int rep = 0; rep < 5; rep++) /* the median of the best of five repetitions */
     for (int i = 0; i < n; i++) {
       double t0 = now();
       int s = fc_solve(&m, &loads[i], 0, &cold[i]);
@@ -58,18 +59,25 @@ int main(int argc, char **argv) {
   double total_a = 0;
   for (int i = 0; i < n; i++) total_a += tcold[i];
   /* (b) */
-  fc_state w = cold[0];
   int wfails = 0, witers = 0;
-  double wdiff = 0;
-  double t0 = now();
-  for (int i = 0; i < n; i++) {
-    double t1 = now();
-    wfails += fc_solve_warm(&m, &loads[i], &w) != FC_CONVERGED;
-    twarm[i] = now() - t1;
-    witers += w.info.iterations;
-    for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - cold[i].v[j]) > wdiff) wdiff = fabs(w.v[j] - cold[i].v[j]);
+  double wdiff = 0, total_b = 0;
+  for (int rep = 0; rep < 5; rep++) { /* five passes, each from the same start: the same solves; each one's best */
+    fc_state w = cold[0];
+    double t0 = now();
+    for (int i = 0; i < n; i++) {
+      double t1 = now();
+      int s = fc_solve_warm(&m, &loads[i], &w);
+      double dt = now() - t1;
+      if (rep == 0) {
+        twarm[i] = dt;
+        wfails += s != FC_CONVERGED;
+        witers += w.info.iterations;
+        for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - cold[i].v[j]) > wdiff) wdiff = fabs(w.v[j] - cold[i].v[j]);
+      } else if (dt < twarm[i]) twarm[i] = dt;
+    }
+    double tb = now() - t0;
+    if (rep == 0 || tb < total_b) total_b = tb;
   }
-  double total_b = now() - t0;
   /* (b2) warm along a path: each load a small step from the last (every weight moved by up to 1 %
      of its tendon's maximal force), as a slider, a continuation or a neighbouring finger gives */
   static fc_load path[1000];
@@ -89,7 +97,7 @@ int main(int argc, char **argv) {
   }
   int pfails = 0, piters = 0;
   for (int i = 0; i < n; i++) tpath[i] = 1e300;
-  for (int rep = 0; rep < 3; rep++) { /* the best of three passes along the path */
+  for (int rep = 0; rep < 5; rep++) { /* the best of five passes along the path */
     fc_state pw = cold[0];
     for (int i = 0; i < n; i++) {
       double t1 = now();
