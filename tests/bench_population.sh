@@ -45,7 +45,9 @@ pop() { printf '[population]\nname = b\nmodel = human\nfingers = %s\nseed = 1\nt
 calc() { awk "BEGIN { print $* }"; }
 secs() { local t0 t1; t0=$(date +%s.%N); "$@" > /dev/null; t1=$(date +%s.%N); calc "$t1 - $t0"; }
 
-N=800
+# enough fingers (about 15 s on one thread) that a run is at scale: mpirun's start, in the
+# two-rank time, is then a few per cent of it
+N=3200
 pop $N > "$D/p.ini"
 t1=$(secs "$FC" population "$D/p.ini" --out "$D/t1" --threads 1)
 t2=$(secs "$FC" population "$D/p.ini" --out "$D/t2" --threads 2)
@@ -53,11 +55,20 @@ r1=$(calc "$N / $t1"); r2=$(calc "$N / $t2")
 printf 'bench: population_fingers_per_s_1t %.1f 1/s\n' "$r1"
 printf 'bench: population_fingers_per_s_2t %.1f 1/s\n' "$r2"
 printf 'bench: population_efficiency_2t %.0f %%\n' "$(calc "100 * $r2 / (2 * $r1)")"
+# the machine's own ceiling for two-way parallel work: two independent one-thread runs at once
+# against one alone (the two cores of a virtual machine share a physical core's resources or a
+# cache, so that no two-way run here reaches 100 %)
+pair() { "$FC" population "$D/p.ini" --out "$D/c1" --threads 1 > /dev/null & "$FC" population "$D/p.ini" --out "$D/c2" --threads 1 > /dev/null; wait; }
+tp=$(secs pair)
+ceil=$(calc "100 * $t1 / $tp")
+printf 'bench: machine_two_process_efficiency %.0f %% (two independent one-thread runs at once against one alone: the ceiling of a two-way run here)\n' "$ceil"
 if command -v mpirun > /dev/null && "$FC" --version | grep -q "mpi yes"; then
   tm=$(secs mpirun --oversubscribe -np 2 "$FC" population "$D/p.ini" --out "$D/m2" --threads 1)
   rm=$(calc "$N / $tm")
   printf 'bench: population_fingers_per_s_2ranks %.1f 1/s\n' "$rm"
-  printf 'bench: population_efficiency_2ranks %.0f %% (target >= 90; the whole mpirun, its start included)\n' "$(calc "100 * $rm / (2 * $r1)")"
+  e2=$(calc "100 * $rm / (2 * $r1)")
+  printf 'bench: population_efficiency_2ranks %.0f %% (target >= 90; the whole mpirun, its start included)\n' "$e2"
+  printf 'bench: population_efficiency_2ranks_of_ceiling %.0f %% (the same against the two independent runs)\n' "$(calc "100 * $e2 / $ceil")"
   cmp -s <(grep -v '^#' "$D/t1/fingers.csv") <(grep -v '^#' "$D/m2/fingers.csv") && echo "bench: population_2ranks_identical yes" || echo "bench: population_2ranks_identical NO"
 else
   echo "bench: population_fingers_per_s_2ranks (not built with MPI)"

@@ -2,8 +2,10 @@
  * iteration limit, no presolve: GLPK's presolver loses digits, up to 1e-4 N in a static set's
  * support points, where the plain simplex keeps them to 1e-10; a problem it wanders in is retried scaled with the dual simplex,
  * then in exact arithmetic), and maps GLPK's status onto fc_lp's. A kept problem (fc_lpk) is solved
- * again after its bounds change from the basis of its last solve: a sequence of nearby problems
- * (a search over assignments) takes a few simplex steps each instead of a solve from scratch. */
+ * again after its bounds change from the basis of its last solve, by the dual simplex (a change of
+ * bounds leaves an optimal basis dual feasible; GLPK falls back to the primal where it is not): a
+ * sequence of nearby problems (a search over assignments) takes a few simplex steps each instead of
+ * a solve from scratch. */
 #include "fc_lp.h"
 
 #include <math.h>
@@ -46,7 +48,8 @@ static glp_prob *build(const fc_lp *p) {
   return lp;
 }
 
-/* the primal simplex from the problem's current basis; x (n) and *obj at the optimum */
+/* the primal simplex (dual: the dual one, then the primal if it fails) from the problem's current
+   basis; x (n) and *obj at the optimum */
 static int run(glp_prob *lp, int n, double *x, double *obj, int dual) {
   glp_term_hook(silent, NULL);
   glp_smcp parm;
