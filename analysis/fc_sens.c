@@ -116,8 +116,8 @@ static void atoms_restore(fc_model *m, const atoms *A) { for (int i = A->n - 1; 
 /* the load for the perturbed model: what followed the base model follows it. What the load
    derives from the model (fc_load_prepare: the excursions at q_ref, the tip and its frame there)
    is derived again where the atoms change it: a moved crossing's own excursion; everything when a
-   segment or the zero-strain posture moved */
-static void follow(const fc_model *mp, const atoms *A, const fc_load *ld, fc_load *out) {
+   segment or the zero-strain posture moved (then 1: everything the load holds may differ) */
+static int follow(const fc_model *mp, const atoms *A, const fc_load *ld, fc_load *out) {
   *out = *ld;
   int all = 0;
   for (int i = 0; i < A->n; i++) {
@@ -128,7 +128,7 @@ static void follow(const fc_model *mp, const atoms *A, const fc_load *ld, fc_loa
     if (s->kind == FC_P_KROT && ld->k_rot == s->k_rot) out->k_rot = mp->k_rot;
     if (s->kind == FC_P_SEGMENT) all = 1;
   }
-  if (all) { fc_load_prepare(mp, out); return; }
+  if (all) { fc_load_prepare(mp, out); return 1; }
   for (int i = 0; i < A->n; i++) {
     const saved *s = &A->a[i];
     if (s->kind != FC_P_CROSS0 && s->kind != FC_P_CROSS1 && s->kind != FC_P_CROSS_SCALE) continue;
@@ -136,16 +136,42 @@ static void follow(const fc_model *mp, const atoms *A, const fc_load *ld, fc_loa
     fc_cross_eval(&mp->el[s->el].cross[s->joint], out->q_ref[s->joint], &ex, &r, &dr);
     out->e_ref[s->el][s->joint] = ex;
   }
+  return 0;
 }
 
 /* the energy gradient (g) or the network's outputs (o) at state v with the parameter moved by d */
-static void eval_moved(fc_model *m, const atoms *A, double d, const fc_load *ld, const double *v, double *g, fc_netout *o) {
+static void eval_moved(fc_model *m, const atoms *A, double d, const fc_load *ld, fc_netlin *base, const double *v, double *g,
+                       fc_netout *o) {
   atoms_perturb(m, A, d);
   fc_load lp;
-  follow(m, A, ld, &lp);
+  int all = follow(m, A, ld, &lp);
   fc_drive dr;
   fc_drive_at(m, lp.in, 1, &dr);
-  fc_net_energy(m, &lp, &dr, v, g, NULL, o);
+  if (all) { /* everything the load derives may have moved: the evaluated form made whole */
+    static __thread fc_netlin nl;
+    fc_netlin_build(m, &lp, &dr, &nl);
+    fc_netlin_eval(&nl, v, g, NULL, o, 0);
+  } else {
+    /* the base model's evaluated form, with only the elements the atoms touch made again (and,
+       where the drive moved, the inputs'): the same bits as a form made whole. Put back after. */
+    fc_linel keep[FC_MAXE];
+    int kept[FC_MAXE], nk = 0;
+    const fc_load *ld0 = base->ld;
+    const fc_drive *dr0 = base->dr;
+    const int moved = memcmp(&dr, dr0, sizeof dr) != 0;
+    base->ld = &lp; base->dr = &dr;
+    for (int k = 0; k < m->ne; k++) {
+      int touched = moved && m->el[k].from.kind == FC_END_INPUT;
+      for (int i = 0; i < A->n && !touched; i++) touched = A->a[i].el == k;
+      if (!touched) continue;
+      keep[nk] = base->el[k];
+      kept[nk++] = k;
+      fc_netlin_build_el(base, k);
+    }
+    fc_netlin_eval(base, v, g, NULL, o, 0);
+    for (int i = 0; i < nk; i++) base->el[kept[i]] = keep[i];
+    base->ld = ld0; base->dr = dr0;
+  }
   atoms_restore(m, A);
 }
 
@@ -156,10 +182,19 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
   if (np > FC_FIT_MAXP) { snprintf(err, errsz, "at most %d parameters", FC_FIT_MAXP); return -1; }
   int fixed[FC_MAXV] = {0};
   if (locked) for (int j = 0; j < FC_NJ; j++) fixed[j] = 1;
-  memset(out, 0, sizeof *out);
+  /* the rows of the np parameters (the rest, 32 parameters' room, are left as they were) */
+  for (int k = 0; k < np; k++) {
+    memset(out->dv[k], 0, sizeof out->dv[k]); memset(out->dT[k], 0, sizeof out->dT[k]);
+    memset(out->dxin[k], 0, sizeof out->dxin[k]); memset(out->dtip[k], 0, sizeof out->dtip[k]);
+    out->step[k] = 0;
+  }
   out->np = np;
   out->nv = nv;
   double Gl[FC_FIT_MAXP * FC_MAXV], Dl[FC_FIT_MAXP * FC_MAXV];
+  fc_drive dr0;
+  fc_drive_at(m, ld->in, 1, &dr0);
+  static __thread fc_netlin nl0; /* the unperturbed model's evaluated form */
+  fc_netlin_build(m, ld, &dr0, &nl0);
   for (int k = 0; k < np; k++) {
     const fc_fitpar *p = &par[k];
     atoms A;
@@ -184,8 +219,8 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     if (p->kind == FC_P_JOINT_REST) h = 1e-4; /* deg */
     out->step[k] = h;
     double gp[FC_MAXV], gm[FC_MAXV];
-    eval_moved(m, &A, h, ld, st->v, gp, NULL);
-    eval_moved(m, &A, -h, ld, st->v, gm, NULL);
+    eval_moved(m, &A, h, ld, &nl0, st->v, gp, NULL);
+    eval_moved(m, &A, -h, ld, &nl0, st->v, gm, NULL);
     for (int i = 0; i < nv; i++) Gl[k * nv + i] = (gp[i] - gm[i]) / (2 * h);
   }
   fc_drive dr;
@@ -204,7 +239,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     for (int side = 0; side < 2; side++) {
       double sg = side ? -1 : 1, vt[FC_MAXV];
       for (int i = 0; i < nv; i++) vt[i] = st->v[i] + sg * h * Dl[k * nv + i];
-      eval_moved(m, &A, sg * h, ld, vt, NULL, &o[side]);
+      eval_moved(m, &A, sg * h, ld, &nl0, vt, NULL, &o[side]);
     }
     for (int i = 0; i < nv; i++) out->dv[k][i] = Dl[k * nv + i];
     for (int e = 0; e < m->ne; e++) out->dT[k][e] = (o[0].T[e] - o[1].T[e]) / (2 * h);

@@ -25,7 +25,7 @@ typedef struct {
   double dxin[FC_FIT_MAXP][FC_NT];  /* input excursions, mm per unit */
   double dtip[FC_FIT_MAXP][3];      /* measured fingertip force on the environment (base frame), N per unit */
   double step[FC_FIT_MAXP];         /* the difference step used for the partial derivatives */
-} fc_sens;
+} fc_sens; /* rows 0 .. np - 1 filled; the rows past them are left as they were */
 
 /* a mutable copy of the model, reused across calls (it is perturbed and restored in place) */
 fc_sens_ws *fc_sens_alloc(const fc_model *m);

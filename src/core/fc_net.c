@@ -84,7 +84,14 @@ static void skew_trace(const double M[9], double w[3]) {
 
 void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, fc_netlin *nl) {
   nl->m = m; nl->ld = ld; nl->dr = dr;
-  for (int k = 0; k < m->ne; k++) {
+  for (int k = 0; k < m->ne; k++) fc_netlin_build_el(nl, k);
+}
+
+void fc_netlin_build_el(fc_netlin *nl, int k) {
+  const fc_model *m = nl->m;
+  const fc_load *ld = nl->ld;
+  const fc_drive *dr = nl->dr;
+  {
     const fc_element *el = &m->el[k];
     fc_linel *L = &nl->el[k];
     /* delta = x_prox - x_dist - sum_j (e_j(q_j) - e_j(qref_j)); a const crossing's e_j is r q_j */
@@ -158,7 +165,7 @@ static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, 
   return Uk;
 }
 
-double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out) {
+double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int kin) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const fc_drive *dr = nl->dr;
@@ -252,7 +259,7 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
 
   // fingertip contact
   if (out) { memset(out->f_env, 0, sizeof out->f_env); memset(out->m_env, 0, sizeof out->m_env); }
-  if (ld->contact != FC_CONTACT_NONE || out) {
+  if (ld->contact != FC_CONTACT_NONE || (out && kin)) {
     fc_kin kk;
     fc_kin *kin = out ? &out->kin : &kk;
     fc_kin_eval(m, q, kin);
@@ -328,6 +335,10 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
     }
   }
   return U;
+}
+
+double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out) {
+  return fc_netlin_eval(nl, v, g, H, out, 1);
 }
 
 double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, const double *v,
