@@ -228,7 +228,7 @@ static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
   return fabs(det) > 1e-15 * tr * tr * tr ? 0 : -2;
 }
 
-typedef struct { lpctx *c; fc_static_set *s; int assign[FC_MAXE]; int err; fc_lpk *lp; } dfs_t;
+typedef struct { lpctx *c; fc_static_set *s; int assign[FC_MAXE]; int err; fc_lpk *lp; const lpgoal *goal; } dfs_t;
 
 /* element k decided (a: 1 taut, 2 slack) or undecided again (0) in a kept problem */
 static void set_decision(fc_lpk *lp, const lpctx *c, int k, int a) {
@@ -246,6 +246,7 @@ static void dfs(dfs_t *D, int k) {
   double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], obj;
   D->s->lps++;
   int st = fc_lpk_solve(D->lp, x, &obj);
+  if (st != FC_LP_OPTIMAL && st != FC_LP_INFEASIBLE) st = solve_goal(D->c, D->assign, D->goal, &obj, x); /* on its own */
   if (st == FC_LP_INFEASIBLE) return;
   if (st != FC_LP_OPTIMAL) { D->err = 1; return; }
   if (k == D->s->ni) {
@@ -290,7 +291,7 @@ int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double
      of the one before it, a few simplex steps away */
   lpgoal none;
   memset(&none, 0, sizeof none);
-  dfs_t D = {&c, s, {0}, 0, kept_goal(&c, D0, &none)};
+  dfs_t D = {&c, s, {0}, 0, kept_goal(&c, D0, &none), &none};
   if (!D.lp) { free(s->pat); s->pat = NULL; return -1; }
   dfs(&D, 0);
   fc_lpk_free(D.lp);

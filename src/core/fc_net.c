@@ -165,7 +165,7 @@ static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, 
   return Uk;
 }
 
-double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int kin) {
+double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int want_kin) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const fc_drive *dr = nl->dr;
@@ -259,7 +259,7 @@ double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H
 
   // fingertip contact
   if (out) { memset(out->f_env, 0, sizeof out->f_env); memset(out->m_env, 0, sizeof out->m_env); }
-  if (ld->contact != FC_CONTACT_NONE || (out && kin)) {
+  if (ld->contact != FC_CONTACT_NONE || (out && want_kin)) {
     fc_kin kk;
     fc_kin *kin = out ? &out->kin : &kk;
     fc_kin_eval(m, q, kin);

@@ -95,9 +95,9 @@ void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, f
    depends on: its stiffness, crossings, excursions at q_ref, or its input's drive) */
 void fc_netlin_build_el(fc_netlin *nl, int k);
 double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out);
-/* the same; kin 0: out's kinematics (out->kin) not wanted, and not computed where there is no
-   contact (a caller that reads only the elements' outputs) */
-double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int kin);
+/* the same; want_kin 0: out's kinematics (out->kin) not wanted, and not computed where there is
+   no contact (a caller that reads only the elements' outputs) */
+double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int want_kin);
 
 /* proximal-slip and terminal-slip tensions (N): the elements from a node inserting on the middle
    and on the distal phalanx (E2+IP2+ID2+L2 and TP3+TD3 in the default network) */

@@ -39,17 +39,16 @@ static void add_row(cons *c, const int *fixed, const double *v, int i0, double a
   c->i[k][0] = i0; c->a[k][0] = a0; c->i[k][1] = i1; c->a[k][1] = a1; c->b[k] = b;
 }
 
-/* fc_rom_rows' rows (the box, then the ab-ad limit's two), written directly as two-nonzero rows */
 static void build_cons(const fc_model *m, const int *fixed, const double *v, cons *c) {
+  double A[FC_MAXROM][FC_NJ], B[FC_MAXROM];
+  int n = fc_rom_rows(m, A, B);
   c->n = 0;
-  for (int j = 0; j < FC_NJ; j++) {
-    add_row(c, fixed, v, j, -1, -1, 0, -m->qmin[j]);
-    add_row(c, fixed, v, j, 1, -1, 0, m->qmax[j]);
-  }
-  if (m->ab_coupling) {
-    double full = m->qmax[FC_AB] < -m->qmin[FC_AB] ? m->qmax[FC_AB] : -m->qmin[FC_AB];
-    double s = (m->ab_end_lim - full) / (m->ab_end_mcp - m->ab_full_mcp);
-    for (int sg = 1; sg >= -1; sg -= 2) add_row(c, fixed, v, FC_AB, sg, s != 0 ? FC_MCP : -1, s != 0 ? -s : 0, full - s * m->ab_full_mcp);
+  for (int k = 0; k < n; k++) {
+    int i0 = -1, i1 = -1;
+    double a0 = 0, a1 = 0;
+    for (int j = 0; j < FC_NJ; j++)
+      if (A[k][j] != 0) { if (i0 < 0) { i0 = j; a0 = A[k][j]; } else { i1 = j; a1 = A[k][j]; } }
+    add_row(c, fixed, v, i0, a0, i1, a1, B[k]);
   }
 }
 
