@@ -101,23 +101,6 @@ static int lp_solve(const fc_lp *p, double *x, double *obj) {
    local storage, the default since 4.61 where the compiler has it: glp_config("TLS") says so);
    every LP here is made, solved and deleted on one thread, so LPs then run on every thread at
    once. A GLPK built without it has one environment for the process: one LP at a time. */
-static int reentrant_glpk(void);
-int fc_lp_solve(const fc_lp *p, double *x, double *obj) {
-  if (reentrant_glpk()) return lp_solve(p, x, obj);
-  int r;
-#pragma omp critical(fc_glpk)
-  r = lp_solve(p, x, obj);
-  return r;
-}
-
-void fc_lp_thread_release(void) { glp_free_env(); }
-
-/* a kept problem: made, solved and freed on one thread (its GLPK environment's) */
-struct fc_lpk {
-  glp_prob *lp;
-  int n;
-};
-
 static int reentrant_glpk(void) {
   static _Atomic int reentrant = -1;
   if (reentrant < 0) {
@@ -129,36 +112,51 @@ static int reentrant_glpk(void) {
   return reentrant;
 }
 
+/* a GLPK call on a GLPK without thread-local environments: one at a time (any call may use the
+   process's one environment) */
+#define GLPK_SERIAL(stmt)                                       \
+  do {                                                          \
+    if (reentrant_glpk()) { stmt; }                             \
+    else {                                                      \
+      _Pragma("omp critical(fc_glpk)") { stmt; }                \
+    }                                                           \
+  } while (0)
+
+int fc_lp_solve(const fc_lp *p, double *x, double *obj) {
+  int r;
+  GLPK_SERIAL(r = lp_solve(p, x, obj));
+  return r;
+}
+
+void fc_lp_thread_release(void) { glp_free_env(); }
+
+/* a kept problem: made, solved and freed on one thread (its GLPK environment's) */
+struct fc_lpk {
+  glp_prob *lp;
+  int n;
+};
+
+
 fc_lpk *fc_lpk_new(const fc_lp *p) {
   fc_lpk *k = malloc(sizeof *k);
   if (!k) return NULL;
   k->n = p->n;
-  if (reentrant_glpk()) k->lp = build(p);
-  else {
-#pragma omp critical(fc_glpk)
-    k->lp = build(p);
-  }
+  GLPK_SERIAL(k->lp = build(p));
   if (!k->lp) { free(k); return NULL; }
   return k;
 }
 
-void fc_lpk_row_bounds(fc_lpk *k, int i, double lo, double hi) { glp_set_row_bnds(k->lp, i + 1, bnd_type(lo, hi), lo, hi); }
-void fc_lpk_col_bounds(fc_lpk *k, int j, double lo, double hi) { glp_set_col_bnds(k->lp, j + 1, bnd_type(lo, hi), lo, hi); }
+void fc_lpk_row_bounds(fc_lpk *k, int i, double lo, double hi) { GLPK_SERIAL(glp_set_row_bnds(k->lp, i + 1, bnd_type(lo, hi), lo, hi)); }
+void fc_lpk_col_bounds(fc_lpk *k, int j, double lo, double hi) { GLPK_SERIAL(glp_set_col_bnds(k->lp, j + 1, bnd_type(lo, hi), lo, hi)); }
 
 int fc_lpk_solve(fc_lpk *k, double *x, double *obj) {
-  if (reentrant_glpk()) return run(k->lp, k->n, x, obj, 1);
   int r;
-#pragma omp critical(fc_glpk)
-  r = run(k->lp, k->n, x, obj, 1);
+  GLPK_SERIAL(r = run(k->lp, k->n, x, obj, 1));
   return r;
 }
 
 void fc_lpk_free(fc_lpk *k) {
   if (!k) return;
-  if (reentrant_glpk()) glp_delete_prob(k->lp);
-  else {
-#pragma omp critical(fc_glpk)
-    glp_delete_prob(k->lp);
-  }
+  GLPK_SERIAL(glp_delete_prob(k->lp));
   free(k);
 }
