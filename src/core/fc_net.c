@@ -82,12 +82,7 @@ static void skew_trace(const double M[9], double w[3]) {
   w[2] = M[1] - M[3];
 }
 
-void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, fc_netlin *nl) {
-  nl->m = m; nl->ld = ld; nl->dr = dr;
-  for (int k = 0; k < m->ne; k++) fc_netlin_build_el(nl, k);
-}
-
-void fc_netlin_build_el(fc_netlin *nl, int k) {
+static inline __attribute__((always_inline)) void build_el(fc_netlin *nl, int k) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const fc_drive *dr = nl->dr;
@@ -121,6 +116,13 @@ void fc_netlin_build_el(fc_netlin *nl, int k) {
     L->c = c;
   }
 }
+
+void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, fc_netlin *nl) {
+  nl->m = m; nl->ld = ld; nl->dr = dr;
+  for (int k = 0; k < m->ne; k++) build_el(nl, k);
+}
+
+void fc_netlin_build_el(fc_netlin *nl, int k) { build_el(nl, k); }
 
 /* one element of constant moment arms on na variables: its energy, added to g and H, and its
    outputs (element k of out) when out is not NULL. The operations of the general loop below, in

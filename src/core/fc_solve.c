@@ -492,11 +492,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     /* a step larger than the model's scale (0.5 rad, 20 mm) is cut back: a safeguard where the
        Hessian is nearly singular (a node whose elements are all slack) */
     double big = 0;
-    /* (a step within the scale on every variable leaves big <= 1: the divisions only when one is not) */
-    int over = 0;
-    for (int i = 0; i < nv; i++) over |= fabs(full[i]) > (i < FC_NJ ? 0.5 : 20.0);
-    if (over)
-      for (int i = 0; i < nv; i++) { double r = fabs(full[i]) / (i < FC_NJ ? 0.5 : 20.0); if (r > big) big = r; }
+    for (int i = 0; i < nv; i++) { double r = fabs(full[i]) / (i < FC_NJ ? 0.5 : 20.0); if (r > big) big = r; }
     if (big > 1) { for (int i = 0; i < nv; i++) full[i] /= big; for (int a = 0; a < nf; a++) d[a] /= big; }
     double amax = 1;
     int block = -1;
