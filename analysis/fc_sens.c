@@ -182,7 +182,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
   if (np > FC_FIT_MAXP) { snprintf(err, errsz, "at most %d parameters", FC_FIT_MAXP); return -1; }
   int fixed[FC_MAXV] = {0};
   if (locked) for (int j = 0; j < FC_NJ; j++) fixed[j] = 1;
-  /* the rows of the np parameters (the rest, 32 parameters' room, are left as they were) */
+  /* the np parameters' rows (the rows past them are left as they were) */
   for (int k = 0; k < np; k++) {
     memset(out->dv[k], 0, sizeof out->dv[k]); memset(out->dT[k], 0, sizeof out->dT[k]);
     memset(out->dxin[k], 0, sizeof out->dxin[k]); memset(out->dtip[k], 0, sizeof out->dtip[k]);
@@ -191,9 +191,9 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
   out->np = np;
   out->nv = nv;
   double Gl[FC_FIT_MAXP * FC_MAXV], Dl[FC_FIT_MAXP * FC_MAXV];
-  fc_drive dr0;
+  fc_drive dr0; /* the unperturbed model's drive and evaluated form */
   fc_drive_at(m, ld->in, 1, &dr0);
-  static __thread fc_netlin nl0; /* the unperturbed model's evaluated form */
+  static __thread fc_netlin nl0;
   fc_netlin_build(m, ld, &dr0, &nl0);
   for (int k = 0; k < np; k++) {
     const fc_fitpar *p = &par[k];
@@ -223,9 +223,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     eval_moved(m, &A, -h, ld, &nl0, st->v, gm, NULL);
     for (int i = 0; i < nv; i++) Gl[k * nv + i] = (gp[i] - gm[i]) / (2 * h);
   }
-  fc_drive dr;
-  fc_drive_at(m, ld->in, 1, &dr);
-  if (fc_state_sens(m, ld, &dr, fixed, st->v, np, Gl, Dl)) {
+  if (fc_state_sens(m, ld, &dr0, fixed, st->v, np, Gl, Dl)) {
     snprintf(err, errsz, "the equilibrium is singular here (a node whose elements are all slack): no sensitivity");
     return -1;
   }

@@ -9,11 +9,10 @@
 #include <math.h>
 
 /* The Cholesky factorisation and its solves are written once, as bodies over a size N, and
-   instantiated for every size up to FC_DENSE_UNROLL with N a constant: the compiler unrolls the
-   short loops completely (their trip counts of 0 to 9 cost more in loop control than in
-   arithmetic). The operations and their order are the same at every size, so the results are the
-   same bits as the general loop's. */
-#define FC_DENSE_UNROLL 12
+   instantiated for every size up to 12 with N a constant (larger sizes take the body with n): the
+   compiler unrolls the short loops completely (their trip counts of 0 to 9 cost more in loop
+   control than in arithmetic). The operations and their order are the same at every size, so the
+   results are the same bits as the general loop's. */
 
 /* A (n x n, row-major, symmetric) = L L^T in place: L below the diagonal, and on it the
    reciprocals 1 / L_jj (the solves multiply by them: a division's latency, on the solves'

@@ -82,39 +82,38 @@ static void skew_trace(const double M[9], double w[3]) {
   w[2] = M[1] - M[3];
 }
 
+/* element k of the evaluated form (fc_netlin_build's loop and fc_netlin_build_el) */
 static inline __attribute__((always_inline)) void build_el(fc_netlin *nl, int k) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const fc_drive *dr = nl->dr;
-  {
-    const fc_element *el = &m->el[k];
-    fc_linel *L = &nl->el[k];
-    /* delta = x_prox - x_dist - sum_j (e_j(q_j) - e_j(qref_j)); a const crossing's e_j is r q_j */
-    double c = 0;
-    int na = 0, nvar = 0;
-    L->effort = 0; L->T = 0;
-    for (int s = 0; s < el->ncross; s++) {
-      const int j = el->cross_j[s];
-      const fc_cross *cr = &el->cross[j];
-      if (cr->form != FC_FORM_CONST) { L->vj[nvar++] = j; continue; }
-      /* -(r q_j - r qref_j): exactly 0 at qref (r qref_j is e_ref, the same product) */
-      if (cr->p[0] != 0) { L->idx[na] = j; L->a[na] = -cr->p[0]; L->o[na++] = ld->e_ref[k][j]; }
-    }
-    /* the proximal end's variable (a node, or the node a tendon's muscle originates on) and the
-       distal end's */
-    if (el->var_from >= 0) { L->idx[na] = el->var_from; L->a[na] = 1; L->o[na++] = 0; }
-    if (el->var_to >= 0) { L->idx[na] = el->var_to; L->a[na] = -1; L->o[na++] = 0; }
-    L->na = na; L->nvar = nvar;
-    L->K = el->K;
-    if (el->from.kind == FC_END_INPUT) {
-      const int t = el->from.idx;
-      /* an effort input's term is -F times its path (x_dist + excursion - x_origin), which is
-         F times this delta; a flow input's end is its prescribed excursion on its own stiffness */
-      if (dr->effort[t]) { L->effort = 1; L->T = dr->F[t]; }
-      else { c += dr->X[t]; L->K = dr->K[t]; }
-    }
-    L->c = c;
+  const fc_element *el = &m->el[k];
+  fc_linel *L = &nl->el[k];
+  /* delta = x_prox - x_dist - sum_j (e_j(q_j) - e_j(qref_j)); a const crossing's e_j is r q_j */
+  double c = 0;
+  int na = 0, nvar = 0;
+  L->effort = 0; L->T = 0;
+  for (int s = 0; s < el->ncross; s++) {
+    const int j = el->cross_j[s];
+    const fc_cross *cr = &el->cross[j];
+    if (cr->form != FC_FORM_CONST) { L->vj[nvar++] = j; continue; }
+    /* -(r q_j - r qref_j): exactly 0 at qref (r qref_j is e_ref, the same product) */
+    if (cr->p[0] != 0) { L->idx[na] = j; L->a[na] = -cr->p[0]; L->o[na++] = ld->e_ref[k][j]; }
   }
+  /* the proximal end's variable (a node, or the node a tendon's muscle originates on) and the
+     distal end's */
+  if (el->var_from >= 0) { L->idx[na] = el->var_from; L->a[na] = 1; L->o[na++] = 0; }
+  if (el->var_to >= 0) { L->idx[na] = el->var_to; L->a[na] = -1; L->o[na++] = 0; }
+  L->na = na; L->nvar = nvar;
+  L->K = el->K;
+  if (el->from.kind == FC_END_INPUT) {
+    const int t = el->from.idx;
+    /* an effort input's term is -F times its path (x_dist + excursion - x_origin), which is
+       F times this delta; a flow input's end is its prescribed excursion on its own stiffness */
+    if (dr->effort[t]) { L->effort = 1; L->T = dr->F[t]; }
+    else { c += dr->X[t]; L->K = dr->K[t]; }
+  }
+  L->c = c;
 }
 
 void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, fc_netlin *nl) {
