@@ -279,6 +279,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
   const fc_load *ld = nlp->ld;
   const fc_drive *dr = nlp->dr;
   const int nv = fc_nvars(m);
+  const int convex = m->convex && ld->contact == FC_CONTACT_NONE; /* the energy: one minimum */
   int fr[FC_MAXV], nf = 0, pos[FC_MAXV];
   for (int i = 0; i < nv; i++) { pos[i] = -1; if (!fixed || !fixed[i]) { pos[i] = nf; fr[nf++] = i; } }
   cons c;
@@ -490,9 +491,13 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     double full[FC_MAXV] = {0};
     for (int a = 0; a < nf; a++) full[fr[a]] = d[a];
     /* a step larger than the model's scale (0.5 rad, 20 mm) is cut back: a safeguard where the
-       Hessian is nearly singular (a node whose elements are all slack) */
+       Hessian is nearly singular (a node whose elements are all slack). Not for the joints where
+       the energy is convex (constant moment arms, no contact): their springs keep the Hessian
+       regular along them, the range of motion bounds the step, and a single minimum leaves no
+       other equilibrium to jump to; the step runs to the first limit it meets in one iteration
+       instead of in 0.5 rad pieces */
     double big = 0;
-    for (int i = 0; i < nv; i++) { double r = fabs(full[i]) / (i < FC_NJ ? 0.5 : 20.0); if (r > big) big = r; }
+    for (int i = convex ? FC_NJ : 0; i < nv; i++) { double r = fabs(full[i]) / (i < FC_NJ ? 0.5 : 20.0); if (r > big) big = r; }
     if (big > 1) { for (int i = 0; i < nv; i++) full[i] /= big; for (int a = 0; a < nf; a++) d[a] /= big; }
     double amax = 1;
     int block = -1;
