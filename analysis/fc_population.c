@@ -444,7 +444,7 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
       fc_reach r;
       double lo[FC_NT], hi[FC_NT];
       for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
-      if (fc_reach_run(&m, o->samples, 0, lo, hi, p->seed, 1, &r, err, sizeof err) == 0 && r.nfail * 10 <= r.n) y[k] = r.area_pd_deg2;
+      if (fc_reach_run_figures(&m, o->samples, 0, lo, hi, p->seed, 1, FC_REACH_AREA_PD, &r, err, sizeof err) == 0 && r.nfail * 10 <= r.n) y[k] = r.area_pd_deg2;
       fc_reach_free(&r);
     } else {
       fc_design_out *r = malloc(sizeof *r);

@@ -66,6 +66,11 @@ static double hull2_of(const double *pts, int n, int stride, int a, int b, doubl
 
 int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
                  int threads, fc_reach *r, char *err, size_t errsz) {
+  return fc_reach_run_figures(m, n, excursion, lo, hi, seed, threads, FC_REACH_ALL, r, err, errsz);
+}
+
+int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
+                         int threads, int figures, fc_reach *r, char *err, size_t errsz) {
   (void)threads; /* used by the OpenMP pragmas only */
   memset(r, 0, sizeof *r);
   r->n = n; r->excursion = excursion;
@@ -81,11 +86,12 @@ int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT]
   long done = 0;
 #pragma omp parallel num_threads(threads > 0 ? threads : 1)
   {
-    fc_load ld;
+    fc_load ld, ld0;
     fc_state st;
+    fc_load_init(m, &ld0); /* the rest state's load, prepared once: a sample sets its inputs only */
 #pragma omp for schedule(dynamic, 64)
     for (int i = 0; i < n; i++) {
-      fc_load_init(m, &ld);
+      ld = ld0;
       for (int t = 0; t < m->nt; t++) {
         ld.in[t].kind = excursion ? FC_IN_PULL : FC_IN_WEIGHT;
         ld.in[t].value = r->in[FC_NT * i + t];
@@ -111,6 +117,11 @@ int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT]
     memcpy(q + FC_NJ * nok, r->q + FC_NJ * i, sizeof(double) * FC_NJ);
     memcpy(tp + 3 * nok, r->tip + 3 * i, sizeof(double) * 3);
     nok++;
+  }
+  if (figures == FC_REACH_AREA_PD) { /* the (PIP, DIP) area alone */
+    r->area_pd_deg2 = hull2_of(q, nok, FC_NJ, FC_PIP, FC_DIP, D, NULL, NULL);
+    free(q); free(tp);
+    return 0;
   }
   double *mpd = calloc((size_t)(nok ? nok : 1) * 3, sizeof(double));
   for (int i = 0; i < nok; i++) for (int k = 0; k < 3; k++) mpd[3 * i + k] = q[FC_NJ * i + 1 + k] * D;

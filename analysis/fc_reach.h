@@ -39,6 +39,12 @@ typedef struct {
    results whatever the thread count */
 int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
                  int threads, fc_reach *r, char *err, size_t errsz);
+/* the same with a choice of figures: FC_REACH_ALL (fc_reach_run's), or FC_REACH_AREA_PD, the
+   (PIP, DIP) hull's area alone (no other hull, occupancy or extreme postures: a population's
+   reach_area output) */
+enum { FC_REACH_ALL = 0, FC_REACH_AREA_PD = 1 };
+int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
+                         int threads, int figures, fc_reach *r, char *err, size_t errsz);
 void fc_reach_free(fc_reach *r);
 int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
 

@@ -187,7 +187,15 @@ static void test_reach_same_for_any_thread_count(void **unused) {
   fc_reach c;
   assert_int_equal(fc_reach_run(&M, 600, 0, lo, hi, 8, 2, &c, err, sizeof err), 0);
   assert_int_not_equal(memcmp(a.in, c.in, sizeof(double) * FC_NT * 600), 0);
-  fc_reach_free(&a); fc_reach_free(&b); fc_reach_free(&c);
+  /* the (PIP, DIP) area alone (a population's output): the same samples, states and area, and no
+     other figure made */
+  fc_reach d;
+  assert_int_equal(fc_reach_run_figures(&M, 600, 0, lo, hi, 7, 1, FC_REACH_AREA_PD, &d, err, sizeof err), 0);
+  assert_int_equal(memcmp(a.q, d.q, sizeof(double) * FC_NJ * 600), 0);
+  assert_true(d.area_pd_deg2 > 0);
+  assert_float_equal(d.area_pd_deg2, a.area_pd_deg2, 0);
+  assert_true(d.vol_mpd_deg3 == 0 && d.area_mp_deg2 == 0 && !d.ext_ok[0]);
+  fc_reach_free(&a); fc_reach_free(&b); fc_reach_free(&c); fc_reach_free(&d);
   /* the nonlinear force set too */
   fc_forces_opts o;
   fc_forces_opts_default(&M, &o);
