@@ -350,6 +350,19 @@ int fc_population_load(const char *path, fc_population *p, fc_model *m, char *er
     if (k < 0) { snprintf(err, errsz, "%s:%d: [require] %s: not an output of the file", path, L->req_line[r], L->req_name[r]); goto out; }
     p->out[k].has_req = 1; p->out[k].req = L->req_val[r];
   }
+  /* a reach_area output: the base model's samples solved once, so that each finger's start from
+     this neighbouring state, not from rest (where the energy is convex: the same equilibria) */
+  for (int k = 0; k < p->nout; k++) {
+    fc_pop_out *o = &p->out[k];
+    if (o->kind != FC_OUT_REACH_AREA || !m->convex) continue;
+    fc_reach r;
+    double lo[FC_NT], hi[FC_NT];
+    for (int t = 0; t < m->nt; t++) { lo[t] = m->fmin; hi[t] = m->fmax[t]; }
+    if (fc_reach_run_figures(m, o->samples, 0, lo, hi, p->seed, 1, FC_REACH_STATES, NULL, &r, err, errsz)) { fc_reach_free(&r); goto out; }
+    o->warm = r.v;
+    r.v = NULL;
+    fc_reach_free(&r);
+  }
   rc = 0;
 out:
   if (rc) { fc_population_free(p); fc_model_free(m); }
@@ -373,6 +386,7 @@ void fc_population_free_designs(fc_population *p) {
 
 void fc_population_free(fc_population *p) {
   fc_population_free_designs(p);
+  for (int k = 0; k < p->nout; k++) { free(p->out[k].warm); p->out[k].warm = NULL; }
   free(p->spec);
   p->spec = NULL;
 }
@@ -444,7 +458,7 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
       fc_reach r;
       double lo[FC_NT], hi[FC_NT];
       for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
-      if (fc_reach_run_figures(&m, o->samples, 0, lo, hi, p->seed, 1, FC_REACH_AREA_PD, &r, err, sizeof err) == 0 && r.nfail * 10 <= r.n) y[k] = r.area_pd_deg2;
+      if (fc_reach_run_figures(&m, o->samples, 0, lo, hi, p->seed, 1, FC_REACH_AREA_PD, o->warm, &r, err, sizeof err) == 0 && r.nfail * 10 <= r.n) y[k] = r.area_pd_deg2;
       fc_reach_free(&r);
     } else {
       fc_design_out *r = malloc(sizeof *r);

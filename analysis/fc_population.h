@@ -55,7 +55,9 @@ typedef struct {
   int static_def;          /* 1 exact static set, 0 compliant */
   int contact;             /* compliant: FC_CONTACT_PIN or WELD */
   double pip_deg;          /* coupling_dip: the PIP angle the DIP angle is read at */
-  int samples;             /* reach_area: Sobol samples of the excursion box */
+  int samples;             /* reach_area: Sobol samples of the tension box */
+  double *warm;            /* reach_area: the base model's state at each sample (owned; NULL where
+                              its energy is not convex): every finger's solves start from them */
   int joint;               /* assist: 0 MCP, 1 PIP, 2 DIP */
   char design[1024];       /* assist, alone: the design file */
   struct fc_design_in *des;/* read at load, on the base model (owned) */

@@ -66,11 +66,11 @@ static double hull2_of(const double *pts, int n, int stride, int a, int b, doubl
 
 int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
                  int threads, fc_reach *r, char *err, size_t errsz) {
-  return fc_reach_run_figures(m, n, excursion, lo, hi, seed, threads, FC_REACH_ALL, r, err, errsz);
+  return fc_reach_run_figures(m, n, excursion, lo, hi, seed, threads, FC_REACH_ALL, NULL, r, err, errsz);
 }
 
 int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
-                         int threads, int figures, fc_reach *r, char *err, size_t errsz) {
+                         int threads, int figures, const double *warm, fc_reach *r, char *err, size_t errsz) {
   (void)threads; /* used by the OpenMP pragmas only */
   memset(r, 0, sizeof *r);
   r->n = n; r->excursion = excursion;
@@ -79,7 +79,8 @@ int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double l
   r->q = malloc(sizeof(double) * FC_NJ * (size_t)n);
   r->tip = malloc(sizeof(double) * 3 * (size_t)n);
   r->status = malloc(sizeof(int) * (size_t)n);
-  if (!r->in || !r->q || !r->tip || !r->status) { snprintf(err, errsz, "out of memory for %d samples", n); return -1; }
+  if (figures == FC_REACH_STATES) r->v = malloc(sizeof(double) * FC_MAXV * (size_t)n);
+  if (!r->in || !r->q || !r->tip || !r->status || (figures == FC_REACH_STATES && !r->v)) { snprintf(err, errsz, "out of memory for %d samples", n); return -1; }
   fc_sobol_points(n, FC_NT, seed, r->in);
   for (int i = 0; i < n; i++)
     for (int t = 0; t < m->nt; t++) r->in[FC_NT * i + t] = lo[t] + r->in[FC_NT * i + t] * (hi[t] - lo[t]);
@@ -96,7 +97,15 @@ int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double l
         ld.in[t].kind = excursion ? FC_IN_PULL : FC_IN_WEIGHT;
         ld.in[t].value = r->in[FC_NT * i + t];
       }
-      r->status[i] = fc_solve(m, &ld, 0, &st);
+      /* a start given (a neighbouring finger's state) where the energy is convex, so that the
+         equilibrium is the one minimum whatever the start; from rest if that does not converge */
+      r->status[i] = FC_NOT_CONVERGED;
+      if (warm && m->convex && !excursion) {
+        memcpy(st.v, warm + (size_t)FC_MAXV * i, sizeof st.v);
+        r->status[i] = fc_solve_warm(m, &ld, &st);
+      }
+      if (r->status[i] != FC_CONVERGED) r->status[i] = fc_solve(m, &ld, 0, &st);
+      if (r->v) memcpy(r->v + (size_t)FC_MAXV * i, st.v, sizeof st.v);
       memcpy(r->q + FC_NJ * i, st.v, sizeof(double) * FC_NJ);
       memcpy(r->tip + 3 * i, st.net.kin.tip, sizeof(double) * 3);
       long d;
@@ -118,7 +127,7 @@ int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double l
     memcpy(tp + 3 * nok, r->tip + 3 * i, sizeof(double) * 3);
     nok++;
   }
-  if (figures == FC_REACH_AREA_PD) { /* the (PIP, DIP) area alone */
+  if (figures != FC_REACH_ALL) { /* the (PIP, DIP) area alone */
     r->area_pd_deg2 = hull2_of(q, nok, FC_NJ, FC_PIP, FC_DIP, D, NULL, NULL);
     free(q); free(tp);
     return 0;
@@ -164,7 +173,7 @@ int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double l
 }
 
 void fc_reach_free(fc_reach *r) {
-  free(r->in); free(r->q); free(r->tip); free(r->status);
+  free(r->in); free(r->q); free(r->tip); free(r->status); free(r->v);
   memset(r, 0, sizeof *r);
 }
 

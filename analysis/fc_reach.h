@@ -21,6 +21,7 @@ typedef struct {
   double *q;             /* n x 4 angles, rad */
   double *tip;           /* n x 3 fingertip, mm */
   int *status;           /* n solver statuses */
+  double *v;             /* n x FC_MAXV whole states (FC_REACH_STATES only; else NULL) */
   int nfail;
   /* figures */
   double vol_mpd_deg3, occ_mpd_deg3;        /* convex hull of (MCP, PIP, DIP) and its 5-deg occupancy estimate */
@@ -39,12 +40,15 @@ typedef struct {
    results whatever the thread count */
 int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
                  int threads, fc_reach *r, char *err, size_t errsz);
-/* the same with a choice of figures: FC_REACH_ALL (fc_reach_run's), or FC_REACH_AREA_PD, the
-   (PIP, DIP) hull's area alone (no other hull, occupancy or extreme postures: a population's
-   reach_area output) */
-enum { FC_REACH_ALL = 0, FC_REACH_AREA_PD = 1 };
+/* the same with a choice of figures: FC_REACH_ALL (fc_reach_run's); FC_REACH_AREA_PD, the (PIP,
+   DIP) hull's area alone (no other hull, occupancy or extreme postures: a population's reach_area
+   output); FC_REACH_STATES, that area and every sample's whole state in r->v. warm (NULL: none):
+   n x FC_MAXV states to start the samples' solves from (a neighbouring finger's, FC_REACH_STATES
+   of it), used where the model's energy is convex (one equilibrium, whatever the start) and
+   tensions are sampled; a solve from one that does not converge is done again from rest. */
+enum { FC_REACH_ALL = 0, FC_REACH_AREA_PD = 1, FC_REACH_STATES = 2 };
 int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
-                         int threads, int figures, fc_reach *r, char *err, size_t errsz);
+                         int threads, int figures, const double *warm, fc_reach *r, char *err, size_t errsz);
 void fc_reach_free(fc_reach *r);
 int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
 

@@ -3,8 +3,11 @@
  * distributions' quantiles, and a bad file refused with its line. */
 #include "fc_test.h"
 
+#include "fc_fit.h"
 #include "fc_population.h"
+#include "fc_reach.h"
 #include "fc_sobol.h"
+#include "fc_solve.h"
 
 #include <time.h>
 
@@ -171,6 +174,77 @@ static void test_population_threads_and_errors(void **unused) {
     snprintf(p, sizeof p, "%s/bad", d);
     assert_false(fc_exists(p));
   }
+  fc_rmdir(d);
+}
+
+/* a reach_area output's solves start from the base model's states at the same samples (a
+   neighbouring finger's), where the energy is convex: every finger's area is the one a reach from
+   rest gives (to the solver's tolerance), the solves take fewer iterations, one thread and two give
+   the same table; a model whose energy is not convex keeps its solves from rest */
+static void test_reach_area_from_neighbour(void **unused) {
+  (void)unused;
+  static const char *REACH =
+      "[population]\nname = r\nmodel = %s\nfingers = 6\nseed = 3\n"
+      "[param P.mcp]\ndist = uniform 10..14\n[param joint.pip.K]\ndist = lognormal 290 0.3\n[param ED.fmax]\ndist = normal 88 10 60..110\n"
+      "[output reach]\nkind = reach_area\nsamples = 64\n";
+  char d[128], p[300], text[600];
+  snprintf(text, sizeof text, REACH, "human");
+  scratch_with(d, sizeof d, p, sizeof p, "reach", "p.ini", text);
+  fc_population pop;
+  fc_model base;
+  char err[512];
+  assert_int_equal(fc_population_load(p, &pop, &base, err, sizeof err), 0);
+  assert_non_null(pop.out[0].warm);
+  long it_warm = 0, it_cold = 0;
+  for (long j = 0; j < pop.fingers; j++) {
+    double x[FC_POP_MAXP], y[FC_POP_MAXOUT];
+    fc_population_draw(&pop, j, x);
+    assert_int_equal(fc_population_eval(&base, &pop, x, y), 0);
+    fc_model m;
+    assert_int_equal(fc_fitpar_member(&base, pop.par, pop.np, x, &m, err, sizeof err), 0);
+    double lo[FC_NT] = {0}, hi[FC_NT] = {0};
+    for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+    fc_reach r;
+    assert_int_equal(fc_reach_run_figures(&m, 64, 0, lo, hi, pop.seed, 1, FC_REACH_AREA_PD, NULL, &r, err, sizeof err), 0);
+    assert_int_equal(r.nfail, 0);
+    assert_true(r.area_pd_deg2 > 100);
+    if (fabs(y[0] - r.area_pd_deg2) > 1e-8 * r.area_pd_deg2) fail_msg("finger %ld: area %.12g from the neighbour's states, %.12g from rest", j, y[0], r.area_pd_deg2);
+    fc_reach rw; /* the output is the reach from those states, bit for bit */
+    assert_int_equal(fc_reach_run_figures(&m, 64, 0, lo, hi, pop.seed, 1, FC_REACH_AREA_PD, pop.out[0].warm, &rw, err, sizeof err), 0);
+    assert_memory_equal(&rw.area_pd_deg2, &y[0], sizeof(double));
+    fc_reach_free(&rw);
+    /* the iterations of each sample's solve, from rest and from the base model's state */
+    for (int i = 0; i < 64; i++) {
+      fc_load ld;
+      fc_load_init(&m, &ld);
+      for (int t = 0; t < m.nt; t++) { ld.in[t].kind = FC_IN_WEIGHT; ld.in[t].value = r.in[FC_NT * i + t]; }
+      fc_state st;
+      assert_int_equal(fc_solve(&m, &ld, 0, &st), FC_CONVERGED);
+      it_cold += st.info.iterations;
+      memcpy(st.v, pop.out[0].warm + (size_t)FC_MAXV * i, sizeof st.v);
+      assert_int_equal(fc_solve_warm(&m, &ld, &st), FC_CONVERGED);
+      it_warm += st.info.iterations;
+    }
+    fc_reach_free(&r);
+    fc_model_free(&m);
+  }
+  if (!(it_warm < 0.6 * it_cold)) fail_msg("iterations from the neighbour's states %ld, from rest %ld", it_warm, it_cold);
+  fc_population_free(&pop);
+  fc_model_free(&base);
+  char a1[700], a2[700], sh[1200];
+  snprintf(a1, sizeof a1, "population %s --out %s/t1 --threads 1", p, d);
+  snprintf(a2, sizeof a2, "population %s --out %s/t2 --threads 2", p, d);
+  assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a2, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  snprintf(sh, sizeof sh, "bash -c \"cmp -s <(grep -v '^# command' %s/t1/fingers.csv) <(grep -v '^# command' %s/t2/fingers.csv)\"", d, d);
+  if (system(sh) != 0) fail_msg("fingers.csv differs between one thread and two");
+  /* brook's moment arms vary with the angles: no neighbour's states, solves from rest */
+  snprintf(text, sizeof text, REACH, "brook");
+  fc_write_file(p, text);
+  assert_int_equal(fc_population_load(p, &pop, &base, err, sizeof err), 0);
+  assert_null(pop.out[0].warm);
+  fc_population_free(&pop);
+  fc_model_free(&base);
   fc_rmdir(d);
 }
 
@@ -503,6 +577,7 @@ int test_population_group(int *n) {
       cmocka_unit_test(test_sobol_linear),
       cmocka_unit_test(test_dist_quantiles),
       cmocka_unit_test(test_population_threads_and_errors),
+      cmocka_unit_test(test_reach_area_from_neighbour),
       cmocka_unit_test(test_morris),
       cmocka_unit_test(test_correlation),
       cmocka_unit_test(test_specimens_and_design),
