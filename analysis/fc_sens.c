@@ -2,6 +2,7 @@
 #include "fc_sens.h"
 
 #include <math.h>
+#include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -113,64 +114,119 @@ static void atoms_save(const fc_model *m, const fc_fitpar *p, atoms *A) {
 static void atoms_perturb(fc_model *m, const atoms *A, double d) { for (int i = 0; i < A->n; i++) perturb(m, &A->a[i], d, A->rel); }
 static void atoms_restore(fc_model *m, const atoms *A) { for (int i = A->n - 1; i >= 0; i--) restore(m, &A->a[i]); }
 
-/* the load for the perturbed model: what followed the base model follows it. What the load
-   derives from the model (fc_load_prepare: the excursions at q_ref, the tip and its frame there)
-   is derived again where the atoms change it: a moved crossing's own excursion; everything when a
-   segment or the zero-strain posture moved (then 1: everything the load holds may differ) */
-static int follow(const fc_model *mp, const atoms *A, const fc_load *ld, fc_load *out) {
-  *out = *ld;
-  int all = 0;
-  for (int i = 0; i < A->n; i++) {
-    const saved *s = &A->a[i];
-    if (s->kind == FC_P_JOINT_REST && ld->q_rest[s->joint] == s->q0) out->q_rest[s->joint] = mp->q0[s->joint];
-    if (s->kind == FC_P_JOINT_REST && ld->q_ref[s->joint] == s->q0) { out->q_ref[s->joint] = mp->q0[s->joint]; all = 1; }
-    if (s->kind == FC_P_KENV && ld->k_env == s->k_env) out->k_env = mp->k_env;
-    if (s->kind == FC_P_KROT && ld->k_rot == s->k_rot) out->k_rot = mp->k_rot;
-    if (s->kind == FC_P_SEGMENT) all = 1;
+/* what a parameter moves, worked out once for a state. The load for the perturbed model: what
+   followed the base model follows it (a rest angle, the zero-strain posture, the contact's
+   stiffnesses). What the load derives from the model (fc_load_prepare: the excursions at q_ref,
+   the tip and its frame there) is derived again where the atoms change it: a moved crossing's own
+   excursion, and a joint's crossings where the zero-strain posture moves that joint's q_ref (the
+   tip there is not read without contact); everything when a segment moves, or the zero-strain
+   posture with contact (all). The evaluated form is made again for the elements whose terms that
+   moves (els), and for the inputs where the drive moves (only an input element's stiffness moves
+   it). */
+typedef struct {
+  atoms A;
+  int all;                     /* the load prepared again whole, the evaluated form made whole */
+  int qref[FC_NJ];             /* joints whose q_ref follows the zero-strain posture */
+  int drive;                   /* the drive may move */
+  int terms;                   /* the gradient's difference from the moved terms alone (no contact stiffness) */
+  int els[FC_MAXE], nel;       /* elements whose evaluated form moves (the inputs a moved drive moves apart) */
+  int ce[FC_MAXE * FC_NJ], cj[FC_MAXE * FC_NJ], nc; /* the load's excursions derived again (element, joint) */
+  unsigned jmask;              /* joints whose spring moves (a stiffness, a rest angle) */
+} pplan;
+
+static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, pplan *P) {
+  /* field by field: the atoms (a crossing's table each) are too large to clear for nothing */
+  atoms_save(m, p, &P->A);
+  P->all = P->drive = P->nel = P->nc = 0;
+  P->jmask = 0;
+  for (int j = 0; j < FC_NJ; j++) P->qref[j] = 0;
+  P->terms = 1;
+  int el_in[FC_MAXE] = {0}, cr[FC_MAXE][FC_NJ] = {{0}};
+  for (int i = 0; i < P->A.n; i++) {
+    const saved *s = &P->A.a[i];
+    if (s->kind == FC_P_JOINT_REST && ld->q_ref[s->joint] == s->q0) {
+      P->qref[s->joint] = 1;
+      if (ld->contact != FC_CONTACT_NONE) P->all = 1;
+    }
+    if (s->kind == FC_P_SEGMENT) P->all = 1;
+    if (s->kind == FC_P_KENV || s->kind == FC_P_KROT) P->terms = 0;
+    if (s->kind == FC_P_JOINT_K || s->kind == FC_P_JOINT_REST) P->jmask |= 1u << s->joint;
+    if (s->el >= 0) {
+      el_in[s->el] = 1;
+      if (s->kind == FC_P_ELEM_K && m->el[s->el].from.kind == FC_END_INPUT) P->drive = 1;
+      if (s->kind == FC_P_CROSS0 || s->kind == FC_P_CROSS1 || s->kind == FC_P_CROSS_SCALE) cr[s->el][s->joint] = 1;
+    }
   }
-  if (all) { fc_load_prepare(mp, out); return 1; }
-  for (int i = 0; i < A->n; i++) {
-    const saved *s = &A->a[i];
-    if (s->kind != FC_P_CROSS0 && s->kind != FC_P_CROSS1 && s->kind != FC_P_CROSS_SCALE) continue;
-    double ex, r, dr;
-    fc_cross_eval(&mp->el[s->el].cross[s->joint], out->q_ref[s->joint], &ex, &r, &dr);
-    out->e_ref[s->el][s->joint] = ex;
+  for (int e = 0; e < m->ne; e++)
+    for (int c = 0; c < m->el[e].ncross; c++) {
+      const int j = m->el[e].cross_j[c];
+      if (P->qref[j]) { cr[e][j] = 1; el_in[e] = 1; }
+    }
+  for (int e = 0; e < m->ne; e++) {
+    if (el_in[e]) P->els[P->nel++] = e;
+    for (int j = 0; j < FC_NJ; j++) if (cr[e][j]) { P->ce[P->nc] = e; P->cj[P->nc++] = j; }
   }
-  return 0;
 }
 
-/* the energy gradient (g) or the network's outputs (o) at state v with the parameter moved by d */
-static void eval_moved(fc_model *m, const atoms *A, double d, const fc_load *ld, fc_netlin *base, const double *v, double *g,
-                       fc_netout *o) {
+/* at state v with the parameter moved by d: the energy gradient (g), or the network's outputs (o);
+   terms (with g): only the terms the parameter moves (the elements whose form it moves, the springs
+   of the joints it is a stiffness or rest angle of), which is what a difference of two gradients
+   at the same v needs; the whole gradient where everything may move. lp: a copy of ld, left as it
+   was. */
+static void eval_moved(fc_model *m, const pplan *P, double d, const fc_load *ld, fc_load *lp, fc_netlin *base, const double *v,
+                       double *g, fc_netout *o, int terms) {
+  const atoms *A = &P->A;
   atoms_perturb(m, A, d);
-  fc_load lp;
-  int all = follow(m, A, ld, &lp);
-  fc_drive dr;
-  fc_drive_at(m, lp.in, 1, &dr);
-  if (all) { /* everything the load derives may have moved: the evaluated form made whole */
+  for (int i = 0; i < A->n; i++) {
+    const saved *s = &A->a[i];
+    if (s->kind == FC_P_JOINT_REST && ld->q_rest[s->joint] == s->q0) lp->q_rest[s->joint] = m->q0[s->joint];
+    if (s->kind == FC_P_JOINT_REST && P->qref[s->joint]) lp->q_ref[s->joint] = m->q0[s->joint];
+    if (s->kind == FC_P_KENV && ld->k_env == s->k_env) lp->k_env = m->k_env;
+    if (s->kind == FC_P_KROT && ld->k_rot == s->k_rot) lp->k_rot = m->k_rot;
+  }
+  if (P->all) { /* everything the load derives may have moved: the evaluated form made whole */
+    fc_load_prepare(m, lp);
+    fc_drive dr;
+    fc_drive_at(m, lp->in, 1, &dr);
     static __thread fc_netlin nl;
-    fc_netlin_build(m, &lp, &dr, &nl);
+    fc_netlin_build(m, lp, &dr, &nl);
     fc_netlin_eval(&nl, v, g, NULL, o, 0);
+    *lp = *ld;
   } else {
-    /* the base model's evaluated form, with only the elements the atoms touch made again (and,
-       where the drive moved, the inputs'): the same bits as a form made whole. Put back after. */
-    fc_linel keep[FC_MAXE];
-    int kept[FC_MAXE], nk = 0;
+    for (int c = 0; c < P->nc; c++) {
+      double ex, r, dr;
+      fc_cross_eval(&m->el[P->ce[c]].cross[P->cj[c]], lp->q_ref[P->cj[c]], &ex, &r, &dr);
+      lp->e_ref[P->ce[c]][P->cj[c]] = ex;
+    }
+    /* the base model's evaluated form, with only the elements the parameter moves made again:
+       the same bits as a form made whole. Put back after. */
+    fc_drive dr;
     const fc_load *ld0 = base->ld;
     const fc_drive *dr0 = base->dr;
-    const int moved = memcmp(&dr, dr0, sizeof dr) != 0;
-    base->ld = &lp; base->dr = &dr;
-    for (int k = 0; k < m->ne; k++) {
-      int touched = moved && m->el[k].from.kind == FC_END_INPUT;
-      for (int i = 0; i < A->n && !touched; i++) touched = A->a[i].el == k;
-      if (!touched) continue;
-      keep[nk] = base->el[k];
-      kept[nk++] = k;
-      fc_netlin_build_el(base, k);
+    int moved = 0;
+    if (P->drive) {
+      fc_drive_at(m, lp->in, 1, &dr);
+      moved = memcmp(&dr, dr0, sizeof dr) != 0;
     }
-    fc_netlin_eval(base, v, g, NULL, o, 0);
+    base->ld = lp;
+    if (moved) base->dr = &dr;
+    fc_linel keep[FC_MAXE];
+    int kept[FC_MAXE], nk = 0;
+    for (int i = 0; i < P->nel; i++) kept[nk++] = P->els[i];
+    if (moved)
+      for (int t = 0; t < m->nt; t++) {
+        int e = m->input_el[t], in = 0;
+        for (int i = 0; i < P->nel; i++) in |= P->els[i] == e;
+        if (!in) kept[nk++] = e;
+      }
+    for (int i = 0; i < nk; i++) { keep[i] = base->el[kept[i]]; fc_netlin_build_el(base, kept[i]); }
+    if (terms && P->terms) fc_netlin_grad_terms(base, v, kept, nk, P->jmask, g);
+    else fc_netlin_eval(base, v, g, NULL, o, 0);
     for (int i = 0; i < nk; i++) base->el[kept[i]] = keep[i];
     base->ld = ld0; base->dr = dr0;
+    for (int c = 0; c < P->nc; c++) lp->e_ref[P->ce[c]][P->cj[c]] = ld->e_ref[P->ce[c]][P->cj[c]];
+    for (int j = 0; j < FC_NJ; j++) { lp->q_rest[j] = ld->q_rest[j]; lp->q_ref[j] = ld->q_ref[j]; }
+    lp->k_env = ld->k_env; lp->k_rot = ld->k_rot;
   }
   atoms_restore(m, A);
 }
@@ -195,23 +251,26 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
   fc_drive_at(m, ld->in, 1, &dr0);
   static __thread fc_netlin nl0;
   fc_netlin_build(m, ld, &dr0, &nl0);
+  static __thread fc_load lp; /* the load the perturbed models follow, put back after each */
+  lp = *ld;
+  static __thread pplan plan[FC_FIT_MAXP];
+  for (int k = 0; k < np; k++) plan_make(m, &par[k], ld, &plan[k]);
   for (int k = 0; k < np; k++) {
     const fc_fitpar *p = &par[k];
-    atoms A;
-    atoms_save(m, p, &A);
+    const atoms *A = &plan[k].A;
     /* a relative step for scales and groups (the derivative is per unit of 1 + d) */
     double base = (p->kind == FC_P_CROSS_SCALE || p->kind == FC_P_GROUP) ? 1 : p->base;
-    if (!A.rel && p->kind != FC_P_CROSS_SCALE) {
+    if (!A->rel && p->kind != FC_P_CROSS_SCALE) {
       /* the current value, not the base model's: the workspace may hold a fitted model */
       switch (p->kind) {
-      case FC_P_ELEM_K: base = A.a[0].K; break;
-      case FC_P_CROSS0: base = A.a[0].cross.p[0]; break;
-      case FC_P_CROSS1: base = A.a[0].cross.p[1]; break;
-      case FC_P_JOINT_K: base = A.a[0].kj; break;
-      case FC_P_FMAX: base = A.a[0].fmax; break;
-      case FC_P_SEGMENT: base = A.a[0].seg; break;
-      case FC_P_KENV: base = A.a[0].k_env; break;
-      case FC_P_KROT: base = A.a[0].k_rot; break;
+      case FC_P_ELEM_K: base = A->a[0].K; break;
+      case FC_P_CROSS0: base = A->a[0].cross.p[0]; break;
+      case FC_P_CROSS1: base = A->a[0].cross.p[1]; break;
+      case FC_P_JOINT_K: base = A->a[0].kj; break;
+      case FC_P_FMAX: base = A->a[0].fmax; break;
+      case FC_P_SEGMENT: base = A->a[0].seg; break;
+      case FC_P_KENV: base = A->a[0].k_env; break;
+      case FC_P_KROT: base = A->a[0].k_rot; break;
       default: break;
       }
     }
@@ -219,8 +278,8 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     if (p->kind == FC_P_JOINT_REST) h = 1e-4; /* deg */
     out->step[k] = h;
     double gp[FC_MAXV], gm[FC_MAXV];
-    eval_moved(m, &A, h, ld, &nl0, st->v, gp, NULL);
-    eval_moved(m, &A, -h, ld, &nl0, st->v, gm, NULL);
+    eval_moved(m, &plan[k], h, ld, &lp, &nl0, st->v, gp, NULL, 1);
+    eval_moved(m, &plan[k], -h, ld, &lp, &nl0, st->v, gm, NULL, 1);
     for (int i = 0; i < nv; i++) Gl[k * nv + i] = (gp[i] - gm[i]) / (2 * h);
   }
   if (fc_state_sens(m, ld, &dr0, fixed, st->v, np, Gl, Dl)) {
@@ -229,15 +288,12 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
   }
   // derived quantities along the tangent (dv/dp, 1) of the solution path
   for (int k = 0; k < np; k++) {
-    const fc_fitpar *p = &par[k];
-    atoms A;
-    atoms_save(m, p, &A);
     double h = out->step[k];
     fc_netout o[2];
     for (int side = 0; side < 2; side++) {
       double sg = side ? -1 : 1, vt[FC_MAXV];
       for (int i = 0; i < nv; i++) vt[i] = st->v[i] + sg * h * Dl[k * nv + i];
-      eval_moved(m, &A, sg * h, ld, &nl0, vt, NULL, &o[side]);
+      eval_moved(m, &plan[k], sg * h, ld, &lp, &nl0, vt, NULL, &o[side], 0);
     }
     for (int i = 0; i < nv; i++) out->dv[k][i] = Dl[k * nv + i];
     for (int e = 0; e < m->ne; e++) out->dT[k][e] = (o[0].T[e] - o[1].T[e]) / (2 * h);

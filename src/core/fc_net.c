@@ -166,10 +166,79 @@ static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, 
   return Uk;
 }
 
-double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int want_kin) {
+/* element k's terms of the energy (returned), of g and H (when not NULL) and of out, in the
+   general form (the constant one is lin_el) */
+static double el_general(const fc_netlin *nl, int k, const double *v, double *g, double *H, int nv,
+                                                            fc_netout *out) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const fc_drive *dr = nl->dr;
+  const double *q = v;
+  double U = 0;
+  const fc_linel *L = &nl->el[k];
+  double dl = L->c;
+  for (int s = 0; s < L->na; s++) dl += L->a[s] * v[L->idx[s]] + L->o[s];
+  /* the crossings whose moment arm varies: their excursion, arm and its derivative at q */
+  const int *ix = L->idx;
+  const double *a = L->a;
+  int na = L->na;
+  double ab[FC_NJ + 2], rv[FC_NJ], drv[FC_NJ];
+  int ib[FC_NJ + 2];
+  if (L->nvar) {
+    memcpy(ab, a, sizeof(double) * (size_t)na);
+    memcpy(ib, ix, sizeof(int) * (size_t)na);
+    for (int s = 0; s < L->nvar; s++) {
+      const int j = L->vj[s];
+      double e;
+      fc_cross_eval(&m->el[k].cross[j], q[j], &e, &rv[s], &drv[s]);
+      dl -= e - ld->e_ref[k][j];
+      if (rv[s] != 0 || drv[s] != 0) { ab[na] = -rv[s]; ib[na++] = j; }
+    }
+    a = ab; ix = ib;
+  }
+  double T, delta;
+  if (L->effort) {
+    // effort input: the tension is prescribed, U = -F (x_dist + excursion - x_origin) = F delta
+    T = L->T;
+    delta = T / L->K;
+    U += T * dl;
+    if (out) out->xin[m->el[k].from.idx] = delta - dl;
+    if (g) for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
+    if (H) for (int s = 0; s < L->nvar; s++) H[L->vj[s] * nv + L->vj[s]] -= T * drv[s];
+  } else {
+    const double K = L->K;
+    delta = dl;
+    if (out && m->el[k].from.kind == FC_END_INPUT) out->xin[m->el[k].from.idx] = dr->X[m->el[k].from.idx];
+    // slack elements carry no tension
+    T = delta > 0 ? K * delta : 0;
+    /* at delta = 0 exactly (the unstrained start) the element counts as taut in the Hessian:
+       the one-sided (generalised) Hessian that lets Newton see the stiffness it is about to load */
+    if (delta >= 0) {
+      U += 0.5 * K * delta * delta;
+      if (g) for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
+      if (H) {
+        for (int s = 0; s < na; s++) {
+          double *row = H + ix[s] * nv;
+          const double ka = K * a[s];
+          for (int u = 0; u < na; u++) row[ix[u]] += ka * a[u];
+        }
+        for (int s = 0; s < L->nvar; s++) H[L->vj[s] * nv + L->vj[s]] -= T * drv[s];
+      }
+    }
+  }
+  if (out) {
+    out->delta[k] = delta; out->T[k] = T;
+    /* the moment arms: -a on the joints (an arm that is zero at q is not listed) */
+    for (int j = 0; j < FC_NJ; j++) out->r[k][j] = 0;
+    for (int s = 0; s < na; s++) if (ix[s] < FC_NJ) out->r[k][ix[s]] = -a[s];
+    for (int j = 0; j < FC_NJ; j++) out->tau_tendon[j] += out->r[k][j] * T;
+  }
+  return U;
+}
+
+double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int want_kin) {
+  const fc_model *m = nl->m;
+  const fc_load *ld = nl->ld;
   const int nv = FC_NJ + m->nn;
   const double *q = v;
   double U = 0;
@@ -191,63 +260,7 @@ double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H
       default: break;
       }
     }
-    double dl = L->c;
-    for (int s = 0; s < L->na; s++) dl += L->a[s] * v[L->idx[s]] + L->o[s];
-    /* the crossings whose moment arm varies: their excursion, arm and its derivative at q */
-    const int *ix = L->idx;
-    const double *a = L->a;
-    int na = L->na;
-    double ab[FC_NJ + 2], rv[FC_NJ], drv[FC_NJ];
-    int ib[FC_NJ + 2];
-    if (L->nvar) {
-      memcpy(ab, a, sizeof(double) * (size_t)na);
-      memcpy(ib, ix, sizeof(int) * (size_t)na);
-      for (int s = 0; s < L->nvar; s++) {
-        const int j = L->vj[s];
-        double e;
-        fc_cross_eval(&m->el[k].cross[j], q[j], &e, &rv[s], &drv[s]);
-        dl -= e - ld->e_ref[k][j];
-        if (rv[s] != 0 || drv[s] != 0) { ab[na] = -rv[s]; ib[na++] = j; }
-      }
-      a = ab; ix = ib;
-    }
-    double T, delta;
-    if (L->effort) {
-      // effort input: the tension is prescribed, U = -F (x_dist + excursion - x_origin) = F delta
-      T = L->T;
-      delta = T / L->K;
-      U += T * dl;
-      if (out) out->xin[m->el[k].from.idx] = delta - dl;
-      if (g) for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
-      if (H) for (int s = 0; s < L->nvar; s++) H[L->vj[s] * nv + L->vj[s]] -= T * drv[s];
-    } else {
-      const double K = L->K;
-      delta = dl;
-      if (out && m->el[k].from.kind == FC_END_INPUT) out->xin[m->el[k].from.idx] = dr->X[m->el[k].from.idx];
-      // slack elements carry no tension
-      T = delta > 0 ? K * delta : 0;
-      /* at delta = 0 exactly (the unstrained start) the element counts as taut in the Hessian:
-         the one-sided (generalised) Hessian that lets Newton see the stiffness it is about to load */
-      if (delta >= 0) {
-        U += 0.5 * K * delta * delta;
-        if (g) for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
-        if (H) {
-          for (int s = 0; s < na; s++) {
-            double *row = H + ix[s] * nv;
-            const double ka = K * a[s];
-            for (int u = 0; u < na; u++) row[ix[u]] += ka * a[u];
-          }
-          for (int s = 0; s < L->nvar; s++) H[L->vj[s] * nv + L->vj[s]] -= T * drv[s];
-        }
-      }
-    }
-    if (out) {
-      out->delta[k] = delta; out->T[k] = T;
-      /* the moment arms: -a on the joints (an arm that is zero at q is not listed) */
-      for (int j = 0; j < FC_NJ; j++) out->r[k][j] = 0;
-      for (int s = 0; s < na; s++) if (ix[s] < FC_NJ) out->r[k][ix[s]] = -a[s];
-      for (int j = 0; j < FC_NJ; j++) out->tau_tendon[j] += out->r[k][j] * T;
-    }
+    U += el_general(nl, k, v, g, H, nv, out);
   }
 
   // joint springs about their rest angles, and constant external torques
@@ -336,6 +349,15 @@ double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H
     }
   }
   return U;
+}
+
+void fc_netlin_grad_terms(const fc_netlin *nl, const double *v, const int *els, int nel, unsigned jmask, double *g) {
+  const fc_model *m = nl->m;
+  const int nv = FC_NJ + m->nn;
+  memset(g, 0, sizeof(double) * (size_t)nv);
+  for (int i = 0; i < nel; i++) el_general(nl, els[i], v, g, NULL, nv, NULL);
+  for (int j = 0; j < FC_NJ; j++)
+    if (jmask >> j & 1) g[j] += m->kj[j] * (v[j] - nl->ld->q_rest[j]) - nl->ld->tau_ext[j];
 }
 
 double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out) {

@@ -99,6 +99,11 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
    no contact (a caller that reads only the elements' outputs) */
 double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int want_kin);
 
+/* the part of fc_netlin_eval's gradient that the elements els[nel] (in that order) and the springs
+   (and external torques) of the joints in jmask (bit j) make; no contact term. A parameter's
+   finite difference needs the terms it moves only. */
+void fc_netlin_grad_terms(const fc_netlin *nl, const double *v, const int *els, int nel, unsigned jmask, double *g);
+
 /* proximal-slip and terminal-slip tensions (N): the elements from a node inserting on the middle
    and on the distal phalanx (E2+IP2+ID2+L2 and TP3+TD3 in the default network) */
 void fc_net_slips(const fc_model *m, const fc_netout *o, double *proximal, double *terminal);
