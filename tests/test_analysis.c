@@ -190,7 +190,7 @@ static void test_reach_same_for_any_thread_count(void **unused) {
   /* the (PIP, DIP) area alone (a population's output): the same samples, states and area, and no
      other figure made */
   fc_reach d;
-  assert_int_equal(fc_reach_run_figures(&M, 600, 0, lo, hi, 7, 1, FC_REACH_AREA_PD, &d, err, sizeof err), 0);
+  assert_int_equal(fc_reach_run_figures(&M, 600, 0, lo, hi, 7, 1, FC_REACH_AREA_PD, NULL, &d, err, sizeof err), 0);
   assert_int_equal(memcmp(a.q, d.q, sizeof(double) * FC_NJ * 600), 0);
   assert_true(d.area_pd_deg2 > 0);
   assert_float_equal(d.area_pd_deg2, a.area_pd_deg2, 0);
