@@ -2,7 +2,8 @@
  * state (the dissertation's method), all measured in this one run.
  *   (a) direct solve from rest, 1000 seeded random tension inputs (each tendon 0..its maximal force)
  *   (b) direct solve warm-started from the solution of the previous of the same inputs (a far
- *       start), and (b2) along a path of small steps
+ *       start), (b2) along a path of small steps, and (b3) on a neighbouring finger (a population
+ *       member) from the human finger's solution of the same input
  *   (c) RK4 to steady state (every |dq/dt| < 1e-3 rad/s) on the first 20
  *   (d) the stiff BDF integrator to the same criterion on the first 20
  * Prints a table and one "bench: NAME VALUE UNIT" line per figure. */
@@ -108,6 +109,48 @@ int main(int argc, char **argv) {
     }
   }
   qsort(tpath, (size_t)n, sizeof(double), cmpd);
+  /* (b3) warm from a neighbouring finger: the same loads on a population member (five parameters
+     one or two tenths off the human set's: two moment arms, three joint stiffnesses), each solve
+     started from the human finger's solution of it (a population's reach_area does this) */
+  static double tnb[1000];
+  int nbfails = 0, nbiters = 0;
+  double nbdiff = 0;
+  {
+    static const char *names[5] = {"P.mcp", "IP.mcp", "joint.mcp.K", "joint.pip.K", "joint.dip.K"};
+    static const double scale[5] = {1.1, 0.9, 0.8, 1.3, 1.2};
+    fc_fitpar par[5];
+    double x[5];
+    char err[256];
+    for (int k = 0; k < 5; k++) {
+      if (fc_fitpar_resolve(&m, names[k], &par[k], err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
+      x[k] = par[k].base * scale[k];
+    }
+    fc_model nb;
+    if (fc_fitpar_member(&m, par, 5, x, &nb, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
+    static fc_load nl[1000];
+    for (int i = 0; i < n; i++) {
+      fc_load_init(&nb, &nl[i]);
+      for (int t = 0; t < nb.nt; t++) nl[i].in[t] = loads[i].in[t];
+      tnb[i] = 1e300;
+    }
+    for (int rep = 0; rep < 5; rep++)
+      for (int i = 0; i < n; i++) {
+        fc_state w = cold[i];
+        double t1 = now();
+        int s = fc_solve_warm(&nb, &nl[i], &w);
+        double dt = now() - t1;
+        if (dt < tnb[i]) tnb[i] = dt;
+        if (rep == 0) {
+          nbfails += s != FC_CONVERGED;
+          nbiters += w.info.iterations;
+          fc_state r;
+          fc_solve(&nb, &nl[i], 0, &r);
+          for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - r.v[j]) > nbdiff) nbdiff = fabs(w.v[j] - r.v[j]);
+        }
+      }
+    fc_model_free(&nb);
+  }
+  qsort(tnb, (size_t)n, sizeof(double), cmpd);
   double med_a[1000], med_b[1000];
   memcpy(med_a, tcold, sizeof med_a);
   memcpy(med_b, twarm, sizeof med_b);
@@ -140,12 +183,14 @@ int main(int argc, char **argv) {
   printf("%-44s %14.0f %12.2f %10d\n", "(a) direct, from rest", rate_a, 1e6 * med_a[n / 2], fails);
   printf("%-44s %14.0f %12.2f %10d\n", "(b) direct, warm from the last random load", rate_b, 1e6 * med_b[n / 2], wfails);
   printf("%-44s %14s %12.2f %10d\n", "(b2) direct, warm along a path (1 % steps)", "", 1e6 * tpath[n / 2], pfails);
+  printf("%-44s %14s %12.2f %10d\n", "(b3) direct, warm from a neighbouring finger", "", 1e6 * tnb[n / 2], nbfails);
   char lab[64];
   snprintf(lab, sizeof lab, "(c) RK4 to |dq/dt| < 1e-3 rad/s (first %d)", ndyn);
   printf("%-44s %14.3f %12.0f %10d\n", lab, rate_c, 1e6 * tc / ndyn, nc_fail);
   printf("%-44s %14.1f %12.0f %10d\n", "(d) BDF (GSL msbdf, analytic Jacobian)", rate_d, 1e6 * td / ndyn, nd_fail);
-  printf("mean Newton iterations: %.2f from rest, %.2f warm from the last random load, %.2f along a path; RK4 step %.3g s, %.0f rhs per run; BDF %.0f rhs per run\n",
-         (double)iters / n, (double)witers / n, (double)piters / n, fc_rk4_dt(&m), (double)rhs_c / ndyn, (double)rhs_d / ndyn);
+  printf("mean Newton iterations: %.2f from rest, %.2f warm from the last random load, %.2f along a path, %.2f from a neighbouring finger; RK4 step %.3g s, %.0f rhs per run; BDF %.0f rhs per run\n",
+         (double)iters / n, (double)witers / n, (double)piters / n, (double)nbiters / n, fc_rk4_dt(&m), (double)rhs_c / ndyn, (double)rhs_d / ndyn);
+  printf("largest angle difference: (b3) vs the neighbour's solve from rest %.2g deg\n", nbdiff * 180 / M_PI);
   printf("largest angle difference: (a) vs (c) %.2g deg, (a) vs (d) %.2g deg, (a) vs (b) %.2g deg\n", diff_c * D, diff_d * D, wdiff * D);
   printf("bench: direct_median_us %.2f us\n", 1e6 * med_a[n / 2]);
   printf("bench: direct_solves_per_s %.0f 1/s\n", rate_a);
@@ -154,6 +199,7 @@ int main(int argc, char **argv) {
   printf("bench: solve_median_us %.2f us (target <= 5)\n", 1e6 * med_a[n / 2]);
   printf("bench: solve_warm_median_us %.2f us (target <= 2; warm from the last of independent random loads)\n", 1e6 * med_b[n / 2]);
   printf("bench: solve_warm_path_median_us %.2f us (target <= 2; warm along a path of 1 %% steps)\n", 1e6 * tpath[n / 2]);
+  printf("bench: solve_warm_neighbour_median_us %.2f us (warm from a neighbouring finger's solution of the same load, as a population's reach_area starts)\n", 1e6 * tnb[n / 2]);
   printf("bench: warm_solves_per_s %.0f 1/s\n", rate_b);
   printf("bench: rk4_solves_per_s %.4g 1/s\n", rate_c);
   printf("bench: bdf_solves_per_s %.4g 1/s\n", rate_d);
