@@ -128,7 +128,7 @@ void fc_netlin_build_el(fc_netlin *nl, int k) { build_el(nl, k); }
    its order (so the same bits), with na a constant at each call, which unrolls the loops over the
    element's variables. */
 static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, int k, const double *v, double *g, double *H, int nv,
-                                                           fc_netout *out, int na) {
+                                                           fc_netout *out, int na, uint64_t *taut) {
   const fc_linel *L = &nl->el[k];
   double dl = L->c;
   _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) dl += L->a[s] * v[L->idx[s]] + L->o[s];
@@ -147,6 +147,7 @@ static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, 
     if (out && nl->m->el[k].from.kind == FC_END_INPUT) out->xin[nl->m->el[k].from.idx] = nl->dr->X[nl->m->el[k].from.idx];
     T = dl > 0 ? K * dl : 0;
     if (dl >= 0) {
+      if (taut) *taut |= (uint64_t)1 << k;
       Uk = 0.5 * K * dl * dl;
       if (g) _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
       if (H)
@@ -168,8 +169,7 @@ static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, 
 
 /* element k's terms of the energy (returned), of g and H (when not NULL) and of out, in the
    general form (the constant one is lin_el) */
-static double el_general(const fc_netlin *nl, int k, const double *v, double *g, double *H, int nv,
-                                                            fc_netout *out) {
+static double el_general(const fc_netlin *nl, int k, const double *v, double *g, double *H, int nv, fc_netout *out, uint64_t *taut) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const fc_drive *dr = nl->dr;
@@ -214,6 +214,7 @@ static double el_general(const fc_netlin *nl, int k, const double *v, double *g,
     /* at delta = 0 exactly (the unstrained start) the element counts as taut in the Hessian:
        the one-sided (generalised) Hessian that lets Newton see the stiffness it is about to load */
     if (delta >= 0) {
+      if (taut) *taut |= (uint64_t)1 << k;
       U += 0.5 * K * delta * delta;
       if (g) for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
       if (H) {
@@ -236,7 +237,8 @@ static double el_general(const fc_netlin *nl, int k, const double *v, double *g,
   return U;
 }
 
-double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int want_kin) {
+static inline __attribute__((always_inline)) double eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out,
+                                                         int want_kin, uint64_t *taut) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const int nv = FC_NJ + m->nn;
@@ -251,16 +253,16 @@ double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H
     const fc_linel *L = &nl->el[k];
     if (!L->nvar) { /* constant moment arms: the short form */
       switch (L->na) {
-      case 1: U += lin_el(nl, k, v, g, H, nv, out, 1); continue;
-      case 2: U += lin_el(nl, k, v, g, H, nv, out, 2); continue;
-      case 3: U += lin_el(nl, k, v, g, H, nv, out, 3); continue;
-      case 4: U += lin_el(nl, k, v, g, H, nv, out, 4); continue;
-      case 5: U += lin_el(nl, k, v, g, H, nv, out, 5); continue;
-      case 6: U += lin_el(nl, k, v, g, H, nv, out, 6); continue;
+      case 1: U += lin_el(nl, k, v, g, H, nv, out, 1, taut); continue;
+      case 2: U += lin_el(nl, k, v, g, H, nv, out, 2, taut); continue;
+      case 3: U += lin_el(nl, k, v, g, H, nv, out, 3, taut); continue;
+      case 4: U += lin_el(nl, k, v, g, H, nv, out, 4, taut); continue;
+      case 5: U += lin_el(nl, k, v, g, H, nv, out, 5, taut); continue;
+      case 6: U += lin_el(nl, k, v, g, H, nv, out, 6, taut); continue;
       default: break;
       }
     }
-    U += el_general(nl, k, v, g, H, nv, out);
+    U += el_general(nl, k, v, g, H, nv, out, taut);
   }
 
   // joint springs about their rest angles, and constant external torques
@@ -351,11 +353,38 @@ double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H
   return U;
 }
 
+double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int want_kin) {
+  return eval(nl, v, g, H, out, want_kin, NULL);
+}
+
+double fc_netlin_grad_taut(const fc_netlin *nl, const double *v, double *g, uint64_t *taut) {
+  *taut = 0;
+  return eval(nl, v, g, NULL, NULL, 0, taut);
+}
+
+void fc_netlin_hess_taut(const fc_netlin *nl, uint64_t taut, double *H) {
+  /* fc_netlin_eval's Hessian sums in its order: the taut elements' (constant arms: no other
+     term), then the joints' springs */
+  const fc_model *m = nl->m;
+  const int nv = FC_NJ + m->nn;
+  memset(H, 0, sizeof(double) * (size_t)(nv * nv));
+  for (int k = 0; k < m->ne; k++) {
+    if (!(taut >> k & 1)) continue;
+    const fc_linel *L = &nl->el[k];
+    for (int s = 0; s < L->na; s++) {
+      double *row = H + L->idx[s] * nv;
+      const double ka = L->K * L->a[s];
+      for (int u = 0; u < L->na; u++) row[L->idx[u]] += ka * L->a[u];
+    }
+  }
+  for (int j = 0; j < FC_NJ; j++) H[j * nv + j] += m->kj[j];
+}
+
 void fc_netlin_grad_terms(const fc_netlin *nl, const double *v, const int *els, int nel, unsigned jmask, double *g) {
   const fc_model *m = nl->m;
   const int nv = FC_NJ + m->nn;
   memset(g, 0, sizeof(double) * (size_t)nv);
-  for (int i = 0; i < nel; i++) el_general(nl, els[i], v, g, NULL, nv, NULL);
+  for (int i = 0; i < nel; i++) el_general(nl, els[i], v, g, NULL, nv, NULL, NULL);
   for (int j = 0; j < FC_NJ; j++)
     if (jmask >> j & 1) g[j] += m->kj[j] * (v[j] - nl->ld->q_rest[j]) - nl->ld->tau_ext[j];
 }

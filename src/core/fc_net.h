@@ -98,6 +98,12 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
 /* the same; want_kin 0: out's kinematics (out->kin) not wanted, and not computed where there is
    no contact (a caller that reads only the elements' outputs) */
 double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int want_kin);
+/* where every crossing is `const` and there is no contact (the energy convex), the Hessian is a
+   function of the set of taut elements alone: U and g (g may be NULL) with that set as a bit mask
+   (bit k: element k, not an effort input, at delta >= 0); and the Hessian of a set, the same sums in
+   the same order as fc_netlin_eval's (the same bits) */
+double fc_netlin_grad_taut(const fc_netlin *nl, const double *v, double *g, uint64_t *taut);
+void fc_netlin_hess_taut(const fc_netlin *nl, uint64_t taut, double *H);
 
 /* the part of fc_netlin_eval's gradient that the elements els[nel] (in that order) and the springs
    (and external torques) of the joints in jmask (bit j) make; no contact term. A parameter's

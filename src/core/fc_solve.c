@@ -100,9 +100,9 @@ static int pd_on_working_set(const cons *c, const int *act, const int *pos, int 
     memcpy(work, Hf, sizeof(double) * (size_t)(nf * nf));
     for (int a = 0; a < nf; a++) work[a * nf + a] += tau;
   } else
-    for (int a = 0; a < ns; a++) {
+    for (int a = 0; a < ns; a++) { /* the lower triangle: all the factorisation reads */
       const double *row = Hf + sub[a] * nf;
-      for (int b = 0; b < ns; b++) work[a * ns + b] = row[sub[b]];
+      for (int b = 0; b <= a; b++) work[a * ns + b] = row[sub[b]];
       work[a * ns + a] += tau;
     }
   for (int k = 0; k < c->n; k++) {
@@ -111,7 +111,10 @@ static int pd_on_working_set(const cons *c, const int *act, const int *pos, int 
     double a0 = c->a[k][0], a1 = c->a[k][1], rho = 1e3 * (dmax > 1 ? dmax : 1) / (a0 * a0 + a1 * a1);
     if (s0 >= 0) work[s0 * ns + s0] += rho * a0 * a0;
     if (s1 >= 0) work[s1 * ns + s1] += rho * a1 * a1;
-    if (s0 >= 0 && s1 >= 0) { work[s0 * ns + s1] += rho * a0 * a1; work[s1 * ns + s0] += rho * a0 * a1; }
+    if (s0 >= 0 && s1 >= 0) { /* the lower triangle's entry */
+      if (s0 > s1) work[s0 * ns + s1] += rho * a0 * a1;
+      else work[s1 * ns + s0] += rho * a0 * a1;
+    }
   }
   return fc_chol(work, ns) == 0;
 }
@@ -298,11 +301,16 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
   double vt[FC_MAXV];
   double U = 0;
   int have_next = 0; /* U, g and H are already the energy's at v */
+  /* where the energy is convex its Hessian is a function of the taut set alone: H is summed again
+     only when the set at the iterate (taut) is not the one it holds (hmask) */
+  uint64_t taut = 0, taut_t = 0, hmask = 0;
+  int hvalid = 0;
   info->status = FC_NOT_CONVERGED;
   int it;
   for (it = 0; it < m->max_iter; it++) {
-    if (!have_next) U = fc_netlin_energy(nlp, v, g, H, NULL);
+    if (!have_next) U = convex ? fc_netlin_grad_taut(nlp, v, g, &taut) : fc_netlin_energy(nlp, v, g, H, NULL);
     have_next = 0;
+    if (convex && (!hvalid || taut != hmask)) { fc_netlin_hess_taut(nlp, taut, H); hmask = taut; hvalid = 1; }
 
     /* a free cluster of nodes: taut elements may join them to each other, but nothing taut holds
        the cluster to a bone, an input or a joint (moving it rigidly is a null direction of H),
@@ -531,7 +539,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
         for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
         project(m, fixed, vt);
         /* the first trial, usually the one taken: its Hessian too, for the next iteration */
-        Ut = fc_netlin_energy(nlp, vt, gt, ls == 0 ? Ht : NULL, NULL);
+        Ut = convex ? fc_netlin_grad_taut(nlp, vt, gt, &taut_t) : fc_netlin_energy(nlp, vt, gt, ls == 0 ? Ht : NULL, NULL);
         double mt = pg_merit(&c, act, alpha == amax ? block : -1, pos, fr, nf, gt, tol_j, tol_n);
         if (mt <= (1 - 1e-4 * alpha) * m0) { ok = have_gt = 1; first = ls == 0; break; }
         alpha *= 0.5;
@@ -543,7 +551,8 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       /* the whole Newton step: its gradient too, for the test below */
       const int whole = ls == 0 && alpha == 1;
       if (whole) project(m, fixed, vt);
-      Ut = fc_netlin_energy(nlp, vt, ls == 0 ? gt : NULL, ls == 0 ? Ht : NULL, NULL);
+      Ut = convex ? fc_netlin_grad_taut(nlp, vt, ls == 0 ? gt : NULL, &taut_t)
+                  : fc_netlin_energy(nlp, vt, ls == 0 ? gt : NULL, ls == 0 ? Ht : NULL, NULL);
       if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; have_gt = whole; first = ls == 0; break; }
       alpha *= 0.5;
     }
@@ -573,7 +582,8 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
        and the projection left it as it was */
     if (first && !memcmp(v, vt, sizeof(double) * (size_t)nv)) {
       double *t = g; g = gt; gt = t;
-      t = H; H = Ht; Ht = t;
+      if (convex) taut = taut_t; /* its Hessian made at the next iteration's start, if the set moved */
+      else { t = H; H = Ht; Ht = t; }
       U = Ut;
       have_next = 1;
     }
@@ -739,8 +749,7 @@ int fc_solve(const fc_model *m, const fc_load *ld, int locked, fc_state *st) {
   memset(&st->info, 0, sizeof st->info);
   double v[FC_MAXV] = {0}, v0[FC_MAXV];
   memcpy(v, ld->q_ref, sizeof ld->q_ref);
-  fc_drive d0, d1;
-  fc_drive_at(m, ld->in, 0, &d0);
+  fc_drive d0, d1; /* the drive unloaded (made where it is used) and loaded */
   fc_drive_at(m, ld->in, 1, &d1);
   fc_info inf = {0};
   int st_code;
@@ -750,6 +759,7 @@ int fc_solve(const fc_model *m, const fc_load *ld, int locked, fc_state *st) {
   // the unloaded state is the start; with contact it is also the tare
   int ramp = !locked && (!m->convex || ld->contact != FC_CONTACT_NONE);
   if (ld->contact != FC_CONTACT_NONE || ramp) {
+    fc_drive_at(m, ld->in, 0, &d0);
     st_code = fc_solve_at(m, ld, &d0, fixed, v, &inf);
     if (st_code != FC_CONVERGED) goto out;
   } else {
