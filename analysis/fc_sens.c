@@ -126,7 +126,7 @@ static void atoms_restore(fc_model *m, const atoms *A) { for (int i = A->n - 1; 
 typedef struct {
   atoms A;
   int all;                     /* the load prepared again whole, the evaluated form made whole */
-  int qref[FC_NJ];             /* joints whose q_ref follows the zero-strain posture */
+  int qref[FC_NJ];             /* 1: the joint's q_ref follows the zero-strain posture */
   int drive;                   /* the drive may move */
   int terms;                   /* the gradient's difference from the moved terms alone (no contact stiffness) */
   int els[FC_MAXE], nel;       /* elements whose evaluated form moves (the inputs a moved drive moves apart) */
@@ -139,32 +139,36 @@ static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, 
   atoms_save(m, p, &P->A);
   P->all = P->drive = P->nel = P->nc = 0;
   P->jmask = 0;
-  for (int j = 0; j < FC_NJ; j++) P->qref[j] = 0;
   P->terms = 1;
-  int el_in[FC_MAXE] = {0}, cr[FC_MAXE][FC_NJ] = {{0}};
+  unsigned qref = 0;          /* joints whose q_ref follows */
+  uint64_t el_in = 0;         /* elements whose form moves */
+  uint64_t cr[FC_NJ] = {0};   /* per joint, the elements whose excursion there is derived again */
   for (int i = 0; i < P->A.n; i++) {
     const saved *s = &P->A.a[i];
     if (s->kind == FC_P_JOINT_REST && ld->q_ref[s->joint] == s->q0) {
-      P->qref[s->joint] = 1;
+      qref |= 1u << s->joint;
       if (ld->contact != FC_CONTACT_NONE) P->all = 1;
     }
     if (s->kind == FC_P_SEGMENT) P->all = 1;
     if (s->kind == FC_P_KENV || s->kind == FC_P_KROT) P->terms = 0;
     if (s->kind == FC_P_JOINT_K || s->kind == FC_P_JOINT_REST) P->jmask |= 1u << s->joint;
     if (s->el >= 0) {
-      el_in[s->el] = 1;
+      el_in |= (uint64_t)1 << s->el;
       if (s->kind == FC_P_ELEM_K && m->el[s->el].from.kind == FC_END_INPUT) P->drive = 1;
-      if (s->kind == FC_P_CROSS0 || s->kind == FC_P_CROSS1 || s->kind == FC_P_CROSS_SCALE) cr[s->el][s->joint] = 1;
+      if (s->kind == FC_P_CROSS0 || s->kind == FC_P_CROSS1 || s->kind == FC_P_CROSS_SCALE) cr[s->joint] |= (uint64_t)1 << s->el;
     }
   }
-  for (int e = 0; e < m->ne; e++)
-    for (int c = 0; c < m->el[e].ncross; c++) {
-      const int j = m->el[e].cross_j[c];
-      if (P->qref[j]) { cr[e][j] = 1; el_in[e] = 1; }
-    }
+  for (int j = 0; j < FC_NJ; j++) P->qref[j] = qref >> j & 1;
+  if (qref)
+    for (int e = 0; e < m->ne; e++)
+      for (int c = 0; c < m->el[e].ncross; c++) {
+        const int j = m->el[e].cross_j[c];
+        if (qref >> j & 1) { cr[j] |= (uint64_t)1 << e; el_in |= (uint64_t)1 << e; }
+      }
   for (int e = 0; e < m->ne; e++) {
-    if (el_in[e]) P->els[P->nel++] = e;
-    for (int j = 0; j < FC_NJ; j++) if (cr[e][j]) { P->ce[P->nc] = e; P->cj[P->nc++] = j; }
+    if (!(el_in >> e & 1)) continue;
+    P->els[P->nel++] = e;
+    for (int j = 0; j < FC_NJ; j++) if (cr[j] >> e & 1) { P->ce[P->nc] = e; P->cj[P->nc++] = j; }
   }
 }
 
@@ -282,7 +286,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     eval_moved(m, &plan[k], -h, ld, &lp, &nl0, st->v, gm, NULL, 1);
     for (int i = 0; i < nv; i++) Gl[k * nv + i] = (gp[i] - gm[i]) / (2 * h);
   }
-  if (fc_state_sens(m, ld, &dr0, fixed, st->v, np, Gl, Dl)) {
+  if (fc_state_sens_nl(&nl0, fixed, st->v, np, Gl, Dl)) {
     snprintf(err, errsz, "the equilibrium is singular here (a node whose elements are all slack): no sensitivity");
     return -1;
   }

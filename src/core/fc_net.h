@@ -102,6 +102,7 @@ double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H
    function of the set of taut elements alone: U and g (g may be NULL) with that set as a bit mask
    (bit k: element k, not an effort input, at delta >= 0); and the Hessian of a set, the same sums in
    the same order as fc_netlin_eval's (the same bits) */
+_Static_assert(FC_MAXE <= 64, "a set of elements is a 64-bit mask");
 double fc_netlin_grad_taut(const fc_netlin *nl, const double *v, double *g, uint64_t *taut);
 void fc_netlin_hess_taut(const fc_netlin *nl, uint64_t taut, double *H);
 

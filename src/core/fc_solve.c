@@ -609,10 +609,17 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
 
 int fc_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
                   int np, const double *G, double *D) {
+  fc_netlin nl;
+  fc_netlin_build(m, ld, dr, &nl);
+  return fc_state_sens_nl(&nl, fixed, v, np, G, D);
+}
+
+int fc_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *v, int np, const double *G, double *D) {
+  const fc_model *m = nl->m;
   const int nv = fc_nvars(m);
   int fr[FC_MAXV], nf = 0, pos[FC_MAXV];
   double H[FC_MAXV * FC_MAXV];
-  fc_net_energy(m, ld, dr, v, NULL, H, NULL);
+  fc_netlin_energy(nl, v, NULL, H, NULL);
   /* a node every element of which is slack has no equation: it is held (its elements carry no
      tension whichever way it moves) */
   int hold[FC_MAXV] = {0};

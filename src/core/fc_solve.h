@@ -72,6 +72,8 @@ int fc_solve_warm(const fc_model *m, const fc_load *ld, fc_state *st);
  * Returns 0, or -1 when the system is singular (a node whose elements are all slack). */
 int fc_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
                   int np, const double *G, double *D);
+/* the same on the network's evaluated form (its model, load and drive) */
+int fc_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *v, int np, const double *G, double *D);
 
 /* fill st->net, reactions and forces from st->v (and the tare from v0 when not NULL) */
 void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st);
