@@ -11,22 +11,6 @@
 
 static const double DEG = M_PI / 180.0;
 
-struct fc_sens_ws {
-  fc_model m;
-};
-
-fc_sens_ws *fc_sens_alloc(const fc_model *m) {
-  fc_sens_ws *ws = malloc(sizeof *ws);
-  if (!ws) return NULL;
-  if (fc_model_copy(&ws->m, m)) { free(ws); return NULL; }
-  return ws;
-}
-
-void fc_sens_free(fc_sens_ws *ws) {
-  if (!ws) return;
-  fc_model_free(&ws->m);
-  free(ws);
-}
 
 /* what one plain parameter (an atom: a group's member, or the parameter itself) touches, saved
    before a perturbation and put back after it */
@@ -133,6 +117,25 @@ typedef struct {
   int ce[FC_MAXE * FC_NJ], cj[FC_MAXE * FC_NJ], nc; /* the load's excursions derived again (element, joint) */
   unsigned jmask;              /* joints whose spring moves (a stiffness, a rest angle) */
 } pplan;
+
+struct fc_sens_ws {
+  fc_model m;
+  fc_load lp;                   /* the load the perturbed models follow, put back after each */
+  pplan plan[FC_FIT_MAXP];      /* what each parameter moves */
+};
+
+fc_sens_ws *fc_sens_alloc(const fc_model *m) {
+  fc_sens_ws *ws = malloc(sizeof *ws);
+  if (!ws) return NULL;
+  if (fc_model_copy(&ws->m, m)) { free(ws); return NULL; }
+  return ws;
+}
+
+void fc_sens_free(fc_sens_ws *ws) {
+  if (!ws) return;
+  fc_model_free(&ws->m);
+  free(ws);
+}
 
 static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, pplan *P) {
   /* field by field: the atoms (a crossing's table each) are too large to clear for nothing */
@@ -255,9 +258,9 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
   fc_drive_at(m, ld->in, 1, &dr0);
   static __thread fc_netlin nl0;
   fc_netlin_build(m, ld, &dr0, &nl0);
-  static __thread fc_load lp; /* the load the perturbed models follow, put back after each */
-  lp = *ld;
-  static __thread pplan plan[FC_FIT_MAXP];
+  fc_load *lp = &ws->lp;
+  *lp = *ld;
+  pplan *plan = ws->plan;
   for (int k = 0; k < np; k++) plan_make(m, &par[k], ld, &plan[k]);
   for (int k = 0; k < np; k++) {
     const fc_fitpar *p = &par[k];
@@ -282,8 +285,8 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     if (p->kind == FC_P_JOINT_REST) h = 1e-4; /* deg */
     out->step[k] = h;
     double gp[FC_MAXV], gm[FC_MAXV];
-    eval_moved(m, &plan[k], h, ld, &lp, &nl0, st->v, gp, NULL, 1);
-    eval_moved(m, &plan[k], -h, ld, &lp, &nl0, st->v, gm, NULL, 1);
+    eval_moved(m, &plan[k], h, ld, lp, &nl0, st->v, gp, NULL, 1);
+    eval_moved(m, &plan[k], -h, ld, lp, &nl0, st->v, gm, NULL, 1);
     for (int i = 0; i < nv; i++) Gl[k * nv + i] = (gp[i] - gm[i]) / (2 * h);
   }
   if (fc_state_sens_nl(&nl0, fixed, st->v, np, Gl, Dl)) {
@@ -297,7 +300,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     for (int side = 0; side < 2; side++) {
       double sg = side ? -1 : 1, vt[FC_MAXV];
       for (int i = 0; i < nv; i++) vt[i] = st->v[i] + sg * h * Dl[k * nv + i];
-      eval_moved(m, &plan[k], sg * h, ld, &lp, &nl0, vt, NULL, &o[side], 0);
+      eval_moved(m, &plan[k], sg * h, ld, lp, &nl0, vt, NULL, &o[side], 0);
     }
     for (int i = 0; i < nv; i++) out->dv[k][i] = Dl[k * nv + i];
     for (int e = 0; e < m->ne; e++) out->dT[k][e] = (o[0].T[e] - o[1].T[e]) / (2 * h);
