@@ -350,8 +350,9 @@ int fc_population_load(const char *path, fc_population *p, fc_model *m, char *er
     if (k < 0) { snprintf(err, errsz, "%s:%d: [require] %s: not an output of the file", path, L->req_line[r], L->req_name[r]); goto out; }
     p->out[k].has_req = 1; p->out[k].req = L->req_val[r];
   }
-  /* a reach_area output: the base model's samples solved once, so that each finger's start from
-     this neighbouring state, not from rest (where the energy is convex: the same equilibria) */
+  /* a reach_area output: the base model's samples solved once, so that every finger's solves start
+     from these neighbouring states instead of from rest (where the energy is convex: the same
+     equilibria whatever the start) */
   for (int k = 0; k < p->nout; k++) {
     fc_pop_out *o = &p->out[k];
     if (o->kind != FC_OUT_REACH_AREA || !m->convex) continue;
