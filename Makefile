@@ -67,7 +67,7 @@ TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
 -include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(B)src/adapters/fc_mpi.d $(patsubst %.c,$(B)%.d,$(wildcard src/cli/*.c)) $(B)tests/bench.d $(B)tests/sweep.d $(B)tests/fuzz/fuzz.d
 
-.PHONY: all lib install uninstall check-install python-check deps tool-deps install-pkgs check check-outputs bench run validate calibrate clean sweep fuzz
+.PHONY: all lib install uninstall check-install python-check deps tool-deps install-pkgs check check-outputs bench bench-instr run validate calibrate clean sweep fuzz
 
 all: $(B)fingercap $(B)src/libfingercap.so
 
@@ -140,6 +140,9 @@ $(B)tests/run_tests: $(TEST_OBJ) $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
 
 $(B)tests/bench: $(B)tests/bench.o $(B)src/libfingercap.a
+	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+$(B)tests/bench_instr: $(B)tests/bench_instr.o $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 # the model core as its own library (GSL, inih and the C library only); the sweep links it alone
@@ -249,6 +252,13 @@ bench:
 	FINGERCAP=./fingercap bash tests/bench_population.sh
 	node tests/browser/explore.mjs --bench
 
+# the solver's instructions a solve (valgrind's callgrind): steady where times on a shared machine are not
+bench-instr:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory install-pkgs PKGLIST="valgrind"
+	@$(MAKE) --no-print-directory tests/bench_instr
+	bash tests/bench_instr.sh
+
 # the main job on the built-in default model: the example analyses of analysis/ (force polytopes,
 # reachable set, coupling envelope) into outputs/NAME/, and the core checks into outputs/core/:
 # every shipped posture solved locked and pinned, the example protocol simulated with both
@@ -306,4 +316,4 @@ calibrate:
 	done
 
 clean:
-	rm -rf src/*.a src/*.so* src/*/*.o src/*/*.d analysis/*.o analysis/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/fuzz/fuzz tests/run_tests tests/bench tests/sweep fingercap build
+	rm -rf src/*.a src/*.so* src/*/*.o src/*/*.d analysis/*.o analysis/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/fuzz/fuzz tests/run_tests tests/bench tests/bench_instr tests/sweep fingercap build
