@@ -13,8 +13,6 @@
 #include <string.h>
 #include <time.h>
 
-#include <gsl/gsl_rng.h>
-
 #include "fc_dyn.h"
 #include "fc_fit.h"
 #include "fc_forces.h"
@@ -23,6 +21,8 @@
 #include "fc_map.h"
 #include "fc_reach.h"
 #include "fc_sens.h"
+
+#include "bench_loads.h"
 
 static double now(void) {
   struct timespec t;
@@ -37,14 +37,8 @@ int main(int argc, char **argv) {
   unsigned long seed = 1;
   fc_model m;
   fc_model_builtin(&m, "human");
-  gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
-  gsl_rng_set(rng, seed);
   static fc_load loads[1000];
-  for (int i = 0; i < n; i++) {
-    fc_load_init(&m, &loads[i]);
-    for (int t = 0; t < m.nt; t++) { loads[i].in[t].kind = FC_IN_WEIGHT; loads[i].in[t].value = m.fmax[t] * gsl_rng_uniform(rng); }
-  }
-  gsl_rng_free(rng);
+  bench_loads(&m, seed, n, loads);
   static fc_state cold[1000];
   static double tcold[1000], twarm[1000];
   int fails = 0, iters = 0;
@@ -83,19 +77,7 @@ int main(int argc, char **argv) {
      of its tendon's maximal force), as a slider, a continuation or a neighbouring finger gives */
   static fc_load path[1000];
   static double tpath[1000];
-  {
-    gsl_rng *pr = gsl_rng_alloc(gsl_rng_mt19937);
-    gsl_rng_set(pr, seed + 1);
-    path[0] = loads[0];
-    for (int i = 1; i < n; i++) {
-      path[i] = path[i - 1];
-      for (int t = 0; t < m.nt; t++) {
-        double v = path[i].in[t].value + 0.01 * m.fmax[t] * (2 * gsl_rng_uniform(pr) - 1);
-        path[i].in[t].value = v < 0 ? 0 : v > m.fmax[t] ? m.fmax[t] : v;
-      }
-    }
-    gsl_rng_free(pr);
-  }
+  bench_path(&m, seed, n, loads, path);
   int pfails = 0, piters = 0;
   for (int i = 0; i < n; i++) tpath[i] = 1e300;
   for (int rep = 0; rep < 5; rep++) { /* the best of five passes along the path */
@@ -116,23 +98,10 @@ int main(int argc, char **argv) {
   int nbfails = 0, nbiters = 0;
   double nbdiff = 0;
   {
-    static const char *names[5] = {"P.mcp", "IP.mcp", "joint.mcp.K", "joint.pip.K", "joint.dip.K"};
-    static const double scale[5] = {1.1, 0.9, 0.8, 1.3, 1.2};
-    fc_fitpar par[5];
-    double x[5];
-    char err[256];
-    for (int k = 0; k < 5; k++) {
-      if (fc_fitpar_resolve(&m, names[k], &par[k], err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
-      x[k] = par[k].base * scale[k];
-    }
     fc_model nb;
-    if (fc_fitpar_member(&m, par, 5, x, &nb, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return 1; }
     static fc_load nl[1000];
-    for (int i = 0; i < n; i++) {
-      fc_load_init(&nb, &nl[i]);
-      for (int t = 0; t < nb.nt; t++) nl[i].in[t] = loads[i].in[t];
-      tnb[i] = 1e300;
-    }
+    if (bench_neighbour(&m, n, loads, &nb, nl)) return 1;
+    for (int i = 0; i < n; i++) tnb[i] = 1e300;
     for (int rep = 0; rep < 5; rep++)
       for (int i = 0; i < n; i++) {
         fc_state w = cold[i];
@@ -332,10 +301,9 @@ int main(int argc, char **argv) {
     /* parameter sensitivities (implicit function theorem) of a steady state, six parameters,
        over the first 200 random loads: the total of solve + sensitivities against the solve */
     {
-      const char *pn[6] = {"P.mcp", "P.pip", "E2.K", "EP3.K", "joint.pip.K", "joint.mcp.rest_deg"};
       fc_fitpar par[6];
       memset(par, 0, sizeof par);
-      for (int k = 0; k < 6; k++) if (fc_fitpar_resolve(&m, pn[k], &par[k], err, sizeof err)) { printf("sens: %s\n", err); return 1; }
+      for (int k = 0; k < 6; k++) if (fc_fitpar_resolve(&m, bench_sens_params[k], &par[k], err, sizeof err)) { printf("sens: %s\n", err); return 1; }
       fc_sens_ws *ws = fc_sens_alloc(&m);
       static fc_sens sv;
       double ts = 0, tp = 0;
