@@ -110,10 +110,11 @@ static void atoms_restore(fc_model *m, const atoms *A) { for (int i = A->n - 1; 
 typedef struct {
   atoms A;
   int all;                     /* the load prepared again whole, the evaluated form made whole */
-  int qref[FC_NJ];             /* 1: the joint's q_ref follows the zero-strain posture */
+  unsigned qref;               /* the joints whose q_ref follows the zero-strain posture (bit j) */
   int drive;                   /* the drive may move */
   int terms;                   /* the gradient's difference from the moved terms alone (no contact stiffness) */
   int els[FC_MAXE], nel;       /* elements whose evaluated form moves (the inputs a moved drive moves apart) */
+  uint64_t elmask;             /* the same as a set (bit e) */
   int ce[FC_MAXE * FC_NJ], cj[FC_MAXE * FC_NJ], nc; /* the load's excursions derived again (element, joint) */
   unsigned jmask;              /* joints whose spring moves (a stiffness, a rest angle) */
 } pplan;
@@ -141,15 +142,14 @@ static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, 
   /* field by field: the atoms (a crossing's table each) are too large to clear for nothing */
   atoms_save(m, p, &P->A);
   P->all = P->drive = P->nel = P->nc = 0;
-  P->jmask = 0;
+  P->jmask = P->qref = 0;
   P->terms = 1;
-  unsigned qref = 0;          /* joints whose q_ref follows */
   uint64_t el_in = 0;         /* elements whose form moves */
   uint64_t cr[FC_NJ] = {0};   /* per joint, the elements whose excursion there is derived again */
   for (int i = 0; i < P->A.n; i++) {
     const saved *s = &P->A.a[i];
     if (s->kind == FC_P_JOINT_REST && ld->q_ref[s->joint] == s->q0) {
-      qref |= 1u << s->joint;
+      P->qref |= 1u << s->joint;
       if (ld->contact != FC_CONTACT_NONE) P->all = 1;
     }
     if (s->kind == FC_P_SEGMENT) P->all = 1;
@@ -161,13 +161,13 @@ static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, 
       if (s->kind == FC_P_CROSS0 || s->kind == FC_P_CROSS1 || s->kind == FC_P_CROSS_SCALE) cr[s->joint] |= (uint64_t)1 << s->el;
     }
   }
-  for (int j = 0; j < FC_NJ; j++) P->qref[j] = qref >> j & 1;
-  if (qref)
+  if (P->qref)
     for (int e = 0; e < m->ne; e++)
       for (int c = 0; c < m->el[e].ncross; c++) {
         const int j = m->el[e].cross_j[c];
-        if (qref >> j & 1) { cr[j] |= (uint64_t)1 << e; el_in |= (uint64_t)1 << e; }
+        if (P->qref >> j & 1) { cr[j] |= (uint64_t)1 << e; el_in |= (uint64_t)1 << e; }
       }
+  P->elmask = el_in;
   for (int e = 0; e < m->ne; e++) {
     if (!(el_in >> e & 1)) continue;
     P->els[P->nel++] = e;
@@ -187,7 +187,7 @@ static void eval_moved(fc_model *m, const pplan *P, double d, const fc_load *ld,
   for (int i = 0; i < A->n; i++) {
     const saved *s = &A->a[i];
     if (s->kind == FC_P_JOINT_REST && ld->q_rest[s->joint] == s->q0) lp->q_rest[s->joint] = m->q0[s->joint];
-    if (s->kind == FC_P_JOINT_REST && P->qref[s->joint]) lp->q_ref[s->joint] = m->q0[s->joint];
+    if (s->kind == FC_P_JOINT_REST && (P->qref >> s->joint & 1)) lp->q_ref[s->joint] = m->q0[s->joint];
     if (s->kind == FC_P_KENV && ld->k_env == s->k_env) lp->k_env = m->k_env;
     if (s->kind == FC_P_KROT && ld->k_rot == s->k_rot) lp->k_rot = m->k_rot;
   }
@@ -221,11 +221,8 @@ static void eval_moved(fc_model *m, const pplan *P, double d, const fc_load *ld,
     int kept[FC_MAXE], nk = 0;
     for (int i = 0; i < P->nel; i++) kept[nk++] = P->els[i];
     if (moved)
-      for (int t = 0; t < m->nt; t++) {
-        int e = m->input_el[t], in = 0;
-        for (int i = 0; i < P->nel; i++) in |= P->els[i] == e;
-        if (!in) kept[nk++] = e;
-      }
+      for (int t = 0; t < m->nt; t++)
+        if (!(P->elmask >> m->input_el[t] & 1)) kept[nk++] = m->input_el[t];
     for (int i = 0; i < nk; i++) { keep[i] = base->el[kept[i]]; fc_netlin_build_el(base, kept[i]); }
     if (terms && P->terms) fc_netlin_grad_terms(base, v, kept, nk, P->jmask, g);
     else fc_netlin_eval(base, v, g, NULL, o, 0);

@@ -302,15 +302,15 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
   double U = 0;
   int have_next = 0; /* U, g and H are already the energy's at v */
   /* where the energy is convex its Hessian is a function of the taut set alone: H is summed again
-     only when the set at the iterate (taut) is not the one it holds (hmask) */
-  uint64_t taut = 0, taut_t = 0, hmask = 0;
-  int hvalid = 0;
+     only when the set at the iterate (taut) is not the one it holds (hmask; at first none: no set
+     has the bits past the model's elements) */
+  uint64_t taut = 0, taut_t = 0, hmask = ~(uint64_t)0;
   info->status = FC_NOT_CONVERGED;
   int it;
   for (it = 0; it < m->max_iter; it++) {
     if (!have_next) U = convex ? fc_netlin_grad_taut(nlp, v, g, &taut) : fc_netlin_energy(nlp, v, g, H, NULL);
     have_next = 0;
-    if (convex && (!hvalid || taut != hmask)) { fc_netlin_hess_taut(nlp, taut, H); hmask = taut; hvalid = 1; }
+    if (convex && taut != hmask) { fc_netlin_hess_taut(nlp, taut, H); hmask = taut; }
 
     /* a free cluster of nodes: taut elements may join them to each other, but nothing taut holds
        the cluster to a bone, an input or a joint (moving it rigidly is a null direction of H),
