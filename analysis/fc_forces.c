@@ -476,10 +476,15 @@ static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, 
   return 0;
 }
 
+/* the passive joint torques at the posture when asked (else none) */
+static void passive_tau(const fc_model *m, const fc_forces_opts *o, double tau_p[FC_NJ]) {
+  for (int j = 0; j < FC_NJ; j++) tau_p[j] = o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0;
+}
+
 /* the slack-pattern search of the static set at the posture, with the passive torques when asked */
 static int exact_prepare(const fc_model *m, const fc_forces_opts *o, fc_static_set *ss) {
   double tau_p[FC_NJ];
-  for (int j = 0; j < FC_NJ; j++) tau_p[j] = o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0;
+  passive_tau(m, o, tau_p);
   return fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 0, ss);
 }
 
@@ -490,13 +495,15 @@ int fc_forces_exact_strict(const fc_model *m, const fc_forces_opts *o_in, int k,
   fc_kin_eval(m, oo.q, &kin);
   double P[3][FC_NJ], d[3], t[FC_NT];
   if (pinv_J(kin.J, P) != 0) return 1; /* no static set: a straight finger */
-  fc_static_set ss;
-  if (exact_prepare(m, &oo, &ss)) { fc_static_free(&ss); return -1; }
+  /* one direction: the branch and bound, not the whole pattern search (the same maximum) */
+  double tau_p[FC_NJ];
+  passive_tau(m, &oo, tau_p);
   fc_strict_direction(kin.R, k, d);
-  unsigned pat = 0;
-  int st = fc_static_max(m, &ss, d, 1, val, t, &pat, NULL);
-  fc_static_free(&ss);
-  return st;
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  g.d = d;
+  g.strict = 1;
+  return fc_static_best(m, oo.q, oo.tlo, oo.thi, tau_p, &g, val, t, NULL, NULL, NULL, NULL);
 }
 
 int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, char *err, size_t errsz) {

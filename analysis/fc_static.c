@@ -228,8 +228,6 @@ static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
   return fabs(det) > 1e-15 * tr * tr * tr ? 0 : -2;
 }
 
-typedef struct { lpctx *c; fc_static_set *s; int assign[FC_MAXE]; int err; fc_lpk *lp; const lpgoal *goal; } dfs_t;
-
 /* element k decided (a: 1 taut, 2 slack) or undecided again (0) in a kept problem */
 static void set_decision(fc_lpk *lp, const lpctx *c, int k, int a) {
   const int r = c->m->nn + 2 * k;
@@ -240,37 +238,79 @@ static void set_decision(fc_lpk *lp, const lpctx *c, int k, int a) {
   fc_lpk_col_bounds(lp, var_T(c, k), 0, thi);
 }
 
-/* the search below assignment D->assign (the kept LP's), whose elements before k are decided */
-static void dfs(dfs_t *D, int k) {
-  if (D->err) return;
-  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], obj;
-  D->s->lps++;
-  int st = fc_lpk_solve(D->lp, x, &obj);
-  if (st != FC_LP_OPTIMAL && st != FC_LP_INFEASIBLE) st = solve_goal(D->c, D->assign, D->goal, &obj, x); /* on its own */
-  if (st == FC_LP_INFEASIBLE) return;
-  if (st != FC_LP_OPTIMAL) { D->err = 1; return; }
-  if (k == D->s->ni) {
-    if (D->s->npat == FC_STATIC_MAXPAT) { D->err = 1; return; }
+/* the depth-first search over the elements' decisions (1 taut before 2 slack, element by
+   element) on one kept LP, each solve from the basis of the one before. With a pattern list (s):
+   the feasibility LP at every node, every feasible pattern listed in the search's order. Without
+   one: one goal's best, its LP at every node, whose optimum (the undecided elements relaxed to
+   T >= 0, T >= K delta) bounds every pattern below it, so that a subtree that cannot beat the best
+   so far by fc_static_solve's tolerance is not searched (it holds no pattern that would replace
+   the best there: the leaves met are the list's patterns in its order, less ones that could not
+   be chosen). A node whose parent's solution keeps its decision has that solution, unsolved. */
+typedef struct {
+  lpctx *c;
+  const lpgoal *goal;
+  fc_lpk *lp;
+  fc_static_set *s; /* the list's set, or NULL for the best alone */
+  int assign[FC_MAXE];
+  int err, found;
+  double best;
+  unsigned bp;
+  double xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA]; /* the best leaf's solution */
+  int lps;
+} search_t;
+
+/* does the LP solution x keep element k's decision a (1 taut: T = K delta, delta >= 0; 2 slack:
+   T = 0, delta <= 0), within 1e-9 (far inside GLPK's own feasibility tolerance)? Then x is
+   optimal for the node that decides it so: its LP is the parent's with that one more condition,
+   which x meets */
+static int keeps(const lpctx *c, const double *x, int k, int a) {
+  const fc_element *el = &c->m->el[c->s->el[k]];
+  double dl = 0;
+  if (el->from.kind == FC_END_NODE) dl += x[var_x(c, el->from.idx)];
+  if (el->to.kind == FC_END_NODE) dl -= x[var_x(c, el->to.idx)];
+  const double T = x[var_T(c, k)], tol = 1e-9 * (1 + fabs(T));
+  return a == 1 ? dl >= -1e-9 && fabs(T - el->K * dl) <= tol : T <= tol && dl <= 1e-9;
+}
+
+/* the node whose elements before k are decided (S->assign, the kept LP's); xp its LP's solution
+   (objective objp) where one is known, else NULL (solved here) */
+static void search(search_t *S, int k, const double *xp, double objp) {
+  if (S->err) return;
+  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], obj = objp;
+  if (xp) memcpy(x, xp, sizeof x);
+  else {
+    S->lps++;
+    int st = fc_lpk_solve(S->lp, x, &obj);
+    if (st != FC_LP_OPTIMAL && st != FC_LP_INFEASIBLE) st = solve_goal(S->c, S->assign, S->goal, &obj, x); /* on its own */
+    if (st == FC_LP_INFEASIBLE) return;
+    if (st != FC_LP_OPTIMAL) { S->err = 1; return; }
+  }
+  if (!S->s && S->found && !(obj > S->best + 1e-9 * (1 + fabs(S->best)))) return; /* nothing below can replace the best */
+  const int ni = S->c->s->ni;
+  if (k == ni) {
     unsigned p = 0;
-    for (int i = 0; i < D->s->ni; i++) if (D->assign[i] == 2) p |= 1u << i;
-    D->s->pat[D->s->npat++] = p;
+    for (int i = 0; i < ni; i++) if (S->assign[i] == 2) p |= 1u << i;
+    if (S->s) {
+      if (S->s->npat == FC_STATIC_MAXPAT) { S->err = 1; return; }
+      S->s->pat[S->s->npat++] = p;
+      return;
+    }
+    S->best = obj; S->bp = p; S->found = 1;
+    memcpy(S->xb, x, sizeof x);
     return;
   }
   for (int a = 1; a <= 2; a++) {
-    D->assign[k] = a;
-    set_decision(D->lp, D->c, k, a);
-    dfs(D, k + 1);
+    S->assign[k] = a;
+    set_decision(S->lp, S->c, k, a);
+    search(S, k + 1, keeps(S->c, x, k, a) ? x : NULL, obj);
   }
-  D->assign[k] = 0;
-  set_decision(D->lp, D->c, k, 0);
+  S->assign[k] = 0;
+  set_decision(S->lp, S->c, k, 0);
 }
 
-int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s) {
-  return fc_static_prepare_tau(m, q, tlo, thi, NULL, 0, s);
-}
-
-int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
-                          const double tau_extra[FC_NJ], int torque_free, fc_static_set *s) {
+/* a set's posture, box, torques and elements (no patterns yet); -1 past 30 elements */
+static int set_init(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], const double tau_extra[FC_NJ],
+                    int torque_free, fc_static_set *s) {
   memset(s, 0, sizeof *s);
   if (tau_extra) memcpy(s->tau_extra, tau_extra, sizeof s->tau_extra);
   s->torque_free = torque_free;
@@ -279,7 +319,16 @@ int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double
   memcpy(s->thi, thi, sizeof s->thi);
   for (int t = m->nt; t < FC_NT; t++) s->tlo[t] = s->thi[t] = 0; /* no tendon there: fixed at zero */
   for (int e = 0; e < m->ne; e++) if (m->el[e].from.kind != FC_END_INPUT) s->el[s->ni++] = e;
-  if (s->ni > 30) return -1;
+  return s->ni > 30 ? -1 : 0;
+}
+
+int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s) {
+  return fc_static_prepare_tau(m, q, tlo, thi, NULL, 0, s);
+}
+
+int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                          const double tau_extra[FC_NJ], int torque_free, fc_static_set *s) {
+  if (set_init(m, q, tlo, thi, tau_extra, torque_free, s)) return -1;
   lpctx c;
   static const int D0[FC_MAXE] = {0}; /* every element undecided */
   int rk = ctx_init(&c, m, s);
@@ -291,12 +340,16 @@ int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double
      of the one before it, a few simplex steps away */
   lpgoal none;
   memset(&none, 0, sizeof none);
-  dfs_t D = {&c, s, {0}, 0, kept_goal(&c, D0, &none), &none};
-  if (!D.lp) { free(s->pat); s->pat = NULL; return -1; }
-  dfs(&D, 0);
-  fc_lpk_free(D.lp);
+  search_t S;
+  memset(&S, 0, sizeof S);
+  S.c = &c; S.goal = &none; S.s = s;
+  S.lp = kept_goal(&c, D0, &none);
+  if (!S.lp) { free(s->pat); s->pat = NULL; return -1; }
+  search(&S, 0, NULL, 0);
+  fc_lpk_free(S.lp);
+  s->lps = S.lps;
   s->torque_free = 0; /* the search is done: the LPs over the patterns keep their torque rows */
-  if (D.err) { free(s->pat); s->pat = NULL; s->npat = 0; return -1; }
+  if (S.err) { free(s->pat); s->pat = NULL; s->npat = 0; return -1; }
   return 0;
 }
 
@@ -357,6 +410,39 @@ int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_g
   return 0;
 }
 
+int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                   const double tau_extra[FC_NJ], const fc_static_goal *g, double *val, double t[FC_NT], double a[3], double f[3],
+                   unsigned *pattern, int *lps) {
+  fc_static_set s;
+  if (set_init(m, q, tlo, thi, tau_extra, 0, &s)) return -1;
+  lpctx c;
+  if (ctx_init(&c, m, &s)) return -1;
+  static const int D0[FC_MAXE] = {0};
+  search_t B;
+  memset(&B, 0, sizeof B);
+  B.c = &c; B.goal = g;
+  B.lp = kept_goal(&c, D0, g);
+  if (!B.lp) return -1;
+  search(&B, 0, NULL, 0);
+  fc_lpk_free(B.lp);
+  if (lps) *lps = B.lps;
+  if (B.err) return -1;
+  if (!B.found) return 1;
+  /* the best pattern's LP on its own, as fc_static_solve ends */
+  int assign[FC_MAXE];
+  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], v1, best = B.best;
+  for (int i = 0; i < s.ni; i++) assign[i] = (B.bp >> i) & 1u ? 2 : 1;
+  if (solve_goal(&c, assign, g, &v1, x) == FC_LP_OPTIMAL) best = v1;
+  else memcpy(x, B.xb, sizeof x);
+  if (g->strict && best <= 1e-3) return 1;
+  *val = best;
+  if (t) memcpy(t, x, sizeof(double) * FC_NT);
+  if (a) for (int j = 0; j < 3; j++) a[j] = x[var_a(&c, j, 0)] - x[var_a(&c, j, 1)];
+  if (f) for (int k = 0; k < 3; k++) f[k] = x[var_f(&c, k)];
+  if (pattern) *pattern = B.bp;
+  return 0;
+}
+
 int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val, double t[FC_NT],
                          unsigned *pattern) {
   fc_static_goal g;
@@ -370,16 +456,15 @@ int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double
 
 int fc_static_strict(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], int k,
                      double *val, double t[FC_NT], unsigned *pattern) {
-  fc_static_set s;
-  int rc = fc_static_prepare(m, q, tlo, thi, &s);
-  if (rc) { fc_static_free(&s); return -1; }
   fc_kin kin;
   fc_kin_eval(m, q, &kin);
   double d[3];
   fc_strict_direction(kin.R, k, d);
-  rc = fc_static_max(m, &s, d, 1, val, t, pattern, NULL);
-  fc_static_free(&s);
-  return rc;
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  g.d = d;
+  g.strict = 1;
+  return fc_static_best(m, q, tlo, thi, NULL, &g, val, t, NULL, NULL, pattern, NULL);
 }
 
 void fc_static_pattern_text(const fc_model *m, const fc_static_set *s, unsigned pattern, char *buf, size_t n) {

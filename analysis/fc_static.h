@@ -56,6 +56,15 @@ typedef struct {
 int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_goal *g, double *val, double t[FC_NT], double a[3],
                     double f[3], unsigned *pattern);
 
+/* fc_static_solve's answer for one goal at a posture (fc_static_prepare_tau's with torque_free 0,
+   then fc_static_solve) without the list of patterns: a branch and bound over the same search,
+   whose LPs bound what is below them. Far fewer LPs where one goal is wanted at a posture; *lps
+   (when not NULL) the LPs solved. The same returns as fc_static_solve, and -1 where the posture
+   has no static set (J of rank 2) too. */
+int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                   const double tau_extra[FC_NJ], const fc_static_goal *g, double *val, double t[FC_NT], double a[3], double f[3],
+                   unsigned *pattern, int *lps);
+
 /* tensions giving the fingertip force target (base frame) with the least effort over the set:
    which 0 minimises sum t_i/fmax_i, 1 the largest t_i/fmax_i. 0 optimal (*val the effort), 1
    infeasible, -1 error. */

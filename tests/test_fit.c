@@ -101,6 +101,89 @@ static void test_static_exact_vertices(void **u) {
   }
 }
 
+/* ---- one goal's branch and bound gives the pattern search's answer bit for bit: the same
+   maximum, tensions, force and pattern (ties keep the search's first) or the same status, over
+   fingers a few tenths off the set's, random postures, the strict and plain directions, with and
+   without the passive torques and with a tendon removed; and it solves fewer LPs than the search
+   and the patterns' maxima together */
+static void test_static_best_is_the_search_maximum(void **u) {
+  (void)u;
+  const char *sets[2] = {"human", "brook"};
+  static const char *names[4] = {"P.mcp", "IP.mcp", "joint.mcp.K", "joint.pip.K"};
+  gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(r, 7);
+  long lps_search = 0, lps_bb = 0;
+  int optimal = 0, infeasible = 0, tied = 0;
+  for (int si = 0; si < 2; si++) {
+    fc_model m0;
+    load_builtin(&m0, sets[si]);
+    fc_fitpar par[4];
+    char err[256];
+    for (int k = 0; k < 4; k++) assert_int_equal(fc_fitpar_resolve(&m0, names[k], &par[k], err, sizeof err), 0);
+    for (int i = 0; i < 10; i++) {
+      fc_model m;
+      double x[4];
+      for (int k = 0; k < 4; k++) x[k] = par[k].base * (0.7 + 0.6 * gsl_rng_uniform(r));
+      assert_int_equal(fc_fitpar_member(&m0, par, 4, x, &m, err, sizeof err), 0);
+      double q[FC_NJ], lo[FC_NT] = {0}, hi[FC_NT] = {0}, tau[FC_NJ];
+      for (int j = 0; j < FC_NJ; j++) q[j] = m.qmin[j] + (m.qmax[j] - m.qmin[j]) * gsl_rng_uniform(r);
+      if (i % 3 == 0) q[FC_AB] = 0;
+      for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = i % 4 == 1 && t == 2 ? m.fmin : m.fmax[t]; }
+      for (int j = 0; j < FC_NJ; j++) tau[j] = i % 2 ? -m.kj[j] * (q[j] - m.q0[j]) : 0;
+      fc_static_set s;
+      assert_int_equal(fc_static_prepare_tau(&m, q, lo, hi, tau, 0, &s), 0);
+      fc_kin kin;
+      fc_kin_eval(&m, q, &kin);
+      for (int k = 0; k < 6; k++)
+        for (int strict = 0; strict < 2; strict++) {
+          double d[3], v1 = 0, v2 = 0, t1[FC_NT] = {0}, t2[FC_NT] = {0}, f1[3] = {0}, f2[3] = {0};
+          unsigned p1 = 0, p2 = 0;
+          fc_strict_direction(kin.R, k, d);
+          int rc1 = fc_static_max(&m, &s, d, strict, &v1, t1, &p1, f1);
+          fc_static_goal g;
+          memset(&g, 0, sizeof g);
+          g.d = d;
+          g.strict = strict;
+          int lps = 0;
+          int rc2 = fc_static_best(&m, q, lo, hi, tau, &g, &v2, t2, NULL, f2, &p2, &lps);
+          assert_int_equal(rc1, rc2);
+          assert_true(rc1 == 0 || rc1 == 1);
+          if (rc1 == 0) {
+            if (memcmp(&v1, &v2, sizeof v1) || memcmp(t1, t2, sizeof t1) || memcmp(f1, f2, sizeof f1) || p1 != p2)
+              fail_msg("%s finger %d direction %d strict %d: %.17g (pattern %#x) by the search, %.17g (%#x) by the branch and bound", sets[si], i, k,
+                       strict, v1, p1, v2, p2);
+            /* a pattern past the first that gives the same maximum (the tie the search's order decides) */
+            for (int pp = 0; pp < s.npat; pp++) {
+              if (s.pat[pp] == p1) break;
+              fc_static_set one = s;
+              one.pat = &s.pat[pp];
+              one.npat = 1;
+              double v;
+              if (fc_static_solve(&m, &one, &g, &v, NULL, NULL, NULL, NULL) == 0 && fabs(v - v1) <= 1e-9 * (1 + fabs(v1))) fail_msg("an earlier pattern ties");
+            }
+            for (int pp = 0; pp < s.npat; pp++) {
+              if (s.pat[pp] == p1) continue;
+              fc_static_set one = s;
+              one.pat = &s.pat[pp];
+              one.npat = 1;
+              double v;
+              if (fc_static_solve(&m, &one, &g, &v, NULL, NULL, NULL, NULL) == 0 && fabs(v - v1) <= 1e-9 * (1 + fabs(v1))) { tied++; break; }
+            }
+            optimal++;
+          } else infeasible++;
+          lps_search += s.lps + s.npat + 1;
+          lps_bb += lps + 1;
+        }
+      fc_static_free(&s);
+      fc_model_free(&m);
+    }
+    fc_model_free(&m0);
+  }
+  gsl_rng_free(r);
+  assert_true(optimal > 100 && infeasible > 0 && tied > 0); /* every branch met: maxima, strict ones that do not exist, ties */
+  assert_true(lps_bb < 0.7 * lps_search);
+}
+
 /* ---- the pattern search (one kept LP, each solve from the basis of the one before) finds
    exactly the feasible patterns: every one of the 2^ni slack patterns decided on its own */
 static void test_static_search_finds_every_pattern(void **u) {
@@ -760,6 +843,7 @@ int test_fit_group(int *ntests) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_static_exact_vertices),
       cmocka_unit_test(test_static_search_finds_every_pattern),
+      cmocka_unit_test(test_static_best_is_the_search_maximum),
       cmocka_unit_test(test_kept_lp_equals_fresh),
       cmocka_unit_test(test_fit_synthetic_recovery),
       cmocka_unit_test(test_static_exact_polytope),
