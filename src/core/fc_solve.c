@@ -305,12 +305,18 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
      only when the set at the iterate (taut) is not the one it holds (hmask; at first none: no set
      has the bits past the model's elements) */
   uint64_t taut = 0, taut_t = 0, hmask = ~(uint64_t)0;
+  unsigned clus[FC_MAXN]; /* the free clusters of the current H */
+  int ncl = 0;
+  double dmax = 0; /* the largest diagonal entry of the free variables' H */
   info->status = FC_NOT_CONVERGED;
   int it;
   for (it = 0; it < m->max_iter; it++) {
     if (!have_next) U = convex ? fc_netlin_grad_taut(nlp, v, g, &taut) : fc_netlin_energy(nlp, v, g, H, NULL);
     have_next = 0;
-    if (convex && taut != hmask) { fc_netlin_hess_taut(nlp, taut, H); hmask = taut; }
+    /* H is new at this iterate (every iterate where the energy is not convex); what depends on it
+       alone (the free clusters below, the scale of its diagonal) is worked out again only then */
+    const int hnew = !convex || taut != hmask;
+    if (convex && hnew) { fc_netlin_hess_taut(nlp, taut, H); hmask = taut; }
 
     /* a free cluster of nodes: taut elements may join them to each other, but nothing taut holds
        the cluster to a bone, an input or a joint (moving it rigidly is a null direction of H),
@@ -318,7 +324,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
        motion until an element turns taut, so the cluster slides there, just past that kink, in
        one step. Newton cannot: the shifted Hessian makes the step huge and the line search creeps. */
     int slid = 0;
-    {
+    if (hnew) {
       /* H times a cluster's rigid motion is zero (the test below): in a node's own row, that is
          the sum of its node entries, zero only where none of its taut elements ends on a bone or
          an input. Those nodes (zm) are the only ones a sliding cluster can be made of. */
@@ -333,8 +339,11 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
         if (!(fabs(h) > hz)) zm |= 1u << a;
       }
       /* the clusters: components of the graph whose edges are the Hessian's nonzero node-node
-         entries (taut elements between nodes), as bit masks, in the order of their first node */
+         entries (taut elements between nodes), as bit masks, in the order of their first node;
+         kept (ncl) where no node of one is held to a bone or an input and the joints' rows too
+         see no force from its rigid motion */
       unsigned adj[FC_MAXN] = {0}, seen = 0;
+      ncl = 0;
       if (zm)
         for (int a = 0; a < nn; a++) {
           const double *row = H + (FC_NJ + a) * nv + FC_NJ;
@@ -346,42 +355,47 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
         do { prev = mk; for (int b = 0; b < nn; b++) if (mk >> b & 1) mk |= adj[b]; } while (mk != prev);
         seen |= mk;
         if (mk & ~zm) continue; /* a node of it is held to a bone or an input */
-        int held = 0;
-        double gs = 0;
-        for (int a = 0; a < nn; a++) if (mk >> a & 1) { gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
-        if (held || fabs(gs) <= tol_n) continue;
-        int rigid = 1; /* the joints' rows too */
+        int rigid = 1; /* the joints' rows */
         for (int j = 0; j < FC_NJ && rigid; j++) {
           double h = 0;
           for (int a = 0; a < nn; a++) if (mk >> a & 1) h += H[j * nv + FC_NJ + a];
           if (fabs(h) > hz) rigid = 0;
         }
-        if (!rigid) continue;
-        static __thread fc_netout o;
-        fc_netlin_energy(nlp, v, NULL, NULL, &o);
-        const double dir = gs > 0 ? -1 : 1; /* downhill */
-        double t = INFINITY;
-        for (int e = 0; e < m->ne; e++) {
-          const fc_element *el = &m->el[e];
-          if (el->from.kind == FC_END_INPUT && dr->effort[el->from.idx]) continue; /* a prescribed tension */
-          /* d delta / d (rigid motion): +1 for a proximal end (or a moving origin) in the cluster, -1 for a distal one */
-          double sg = 0;
-          if ((el->from.kind == FC_END_NODE && (mk >> el->from.idx & 1)) || (el->origin && (mk >> (el->origin - 1) & 1))) sg += 1;
-          if (el->to.kind == FC_END_NODE && (mk >> el->to.idx & 1)) sg -= 1;
-          if (sg * dir > 0 && o.delta[e] < 0 && -o.delta[e] / fabs(sg) < t) t = -o.delta[e] / fabs(sg);
-        }
-        if (!(t < 1e3)) continue; /* nothing would stop it: left to Newton, reported if it fails */
-        for (int a = 0; a < nn; a++) if (mk >> a & 1) v[FC_NJ + a] += dir * (t * (1 + 1e-9) + 1e-12);
-        slid = 1;
+        if (rigid) clus[ncl++] = mk;
       }
+      /* the scale of the free variables' Hessian */
+      dmax = 0;
+      for (int a = 0; a < nf; a++) if (fabs(H[fr[a] * nv + fr[a]]) > dmax) dmax = fabs(H[fr[a] * nv + fr[a]]);
+    }
+    for (int ci = 0; ci < ncl; ci++) {
+      const int nn = nv - FC_NJ;
+      const unsigned mk = clus[ci];
+      int held = 0;
+      double gs = 0;
+      for (int a = 0; a < nn; a++) if (mk >> a & 1) { gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
+      if (held || fabs(gs) <= tol_n) continue;
+      static __thread fc_netout o;
+      fc_netlin_energy(nlp, v, NULL, NULL, &o);
+      const double dir = gs > 0 ? -1 : 1; /* downhill */
+      double t = INFINITY;
+      for (int e = 0; e < m->ne; e++) {
+        const fc_element *el = &m->el[e];
+        if (el->from.kind == FC_END_INPUT && dr->effort[el->from.idx]) continue; /* a prescribed tension */
+        /* d delta / d (rigid motion): +1 for a proximal end (or a moving origin) in the cluster, -1 for a distal one */
+        double sg = 0;
+        if ((el->from.kind == FC_END_NODE && (mk >> el->from.idx & 1)) || (el->origin && (mk >> (el->origin - 1) & 1))) sg += 1;
+        if (el->to.kind == FC_END_NODE && (mk >> el->to.idx & 1)) sg -= 1;
+        if (sg * dir > 0 && o.delta[e] < 0 && -o.delta[e] / fabs(sg) < t) t = -o.delta[e] / fabs(sg);
+      }
+      if (!(t < 1e3)) continue; /* nothing would stop it: left to Newton, reported if it fails */
+      for (int a = 0; a < nn; a++) if (mk >> a & 1) v[FC_NJ + a] += dir * (t * (1 + 1e-9) + 1e-12);
+      slid = 1;
     }
     if (slid) continue;
 
     // the Hessian on the directions the working set leaves free (a variable held by an active
     // bound is out), made positive definite by a diagonal shift where it is not: the Cholesky
     // factorisation is the test. Curvature along a held direction does not matter there.
-    double dmax = 0;
-    for (int a = 0; a < nf; a++) if (fabs(H[fr[a] * nv + fr[a]]) > dmax) dmax = fabs(H[fr[a] * nv + fr[a]]);
     double tau = 1e-13 * (dmax > 1 ? dmax : 1);
     double grb[FC_MAXV], Hfb[FC_MAXV * FC_MAXV]; /* g and H on the free variables: g and H themselves when none is fixed */
     const double *gr = g, *Hf = H;
@@ -393,12 +407,14 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     int act_in[MAXC];
     memcpy(act_in, act, sizeof act_in);
     int w[MAXC], nw, shifts = 0;
+    int hr_act; /* Hr is the positive definite factor on the working set act (at this tau) */
   shifted:
     memcpy(act, act_in, sizeof act_in);
     for (int tries = 0; !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr); tries++) {
       if (tries > 60) { info->status = FC_LINE_SEARCH; goto done; }
       tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
     }
+    hr_act = 1;
 
     // step on the working set: the KKT system [Hs A^T; A 0] [d; mu] = [-g; r] solved by LU, so
     // that the step keeps every working constraint to rounding; a constraint whose multiplier is
@@ -416,12 +432,14 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       }
       /* the reduced system, with the test's factor on the first pass (made on this working set)
          and a new one after a release (if it is positive definite; else the KKT system below) */
-      if ((pass == 0 || pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr)) && ws_step(&c, w, nw, pos, nf, Hf, tau, dmax, gr, v, Hr, d, mu) == 0) {
+      if (pass > 0) hr_act = pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr);
+      if (hr_act && ws_step(&c, w, nw, pos, nf, Hf, tau, dmax, gr, v, Hr, d, mu) == 0) {
         int worst = -1;
         double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
         for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
         if (worst < 0) break;
         act[w[worst]] = 0;
+        hr_act = 0;
         continue;
       }
       double KK[(FC_MAXV + MAXC) * (FC_MAXV + MAXC)], rhs[FC_MAXV + MAXC], sol[FC_MAXV + MAXC];
@@ -446,6 +464,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
         /* dependent working constraints: drop the newest and try again */
         if (nw == 0) { info->status = FC_LINE_SEARCH; goto done; }
         act[w[nw - 1]] = 0;
+        hr_act = 0;
         continue;
       }
       fc_lu_solve(KK, nk, perm_data, rhs, sol);
@@ -456,6 +475,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
       if (worst < 0) break;
       act[w[worst]] = 0;
+      hr_act = 0;
     }
 
     // equilibrium residual of every free equation: g + A^T mu
@@ -488,7 +508,8 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
           for (int b = 0; b < nf; b++) hd += Hf[a * nf + b] * d[b];
           dHd += d[a] * hd;
         }
-      if ((released && !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr)) || (dd > 0 && !(dHd > 0))) {
+      /* (the factor the step was made with, where it is the final working set's, is that test's) */
+      if ((released && !hr_act && !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr)) || (dd > 0 && !(dHd > 0))) {
         if (++shifts > 40) { info->status = FC_LINE_SEARCH; break; }
         tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
         goto shifted;
