@@ -368,6 +368,25 @@ int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], 
   return fc_static_solve(m, s, &g, val, t, NULL, f, pattern);
 }
 
+/* the answer from the best pattern bp (its optimum best and solution xb from a kept LP): its LP
+   solved again on its own, so that its optimum (the vertex, where the optimum is not unique) is the
+   one a single solve of it gives, whatever came before (the kept LP's where that solve fails);
+   fc_static_solve's returns */
+static int best_answer(const lpctx *c, const lpgoal *g, unsigned bp, double best, double *xb, double *val, double t[FC_NT], double a[3],
+                       double f[3], unsigned *pattern) {
+  int assign[FC_MAXE];
+  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], v1;
+  for (int i = 0; i < c->s->ni; i++) assign[i] = (bp >> i) & 1u ? 2 : 1;
+  if (solve_goal(c, assign, g, &v1, x) == FC_LP_OPTIMAL) { best = v1; memcpy(xb, x, sizeof x); }
+  if (g->strict && best <= 1e-3) return 1;
+  *val = best;
+  if (t) memcpy(t, xb, sizeof(double) * FC_NT);
+  if (a) for (int j = 0; j < 3; j++) a[j] = xb[var_a(c, j, 0)] - xb[var_a(c, j, 1)];
+  if (f) for (int k = 0; k < 3; k++) f[k] = xb[var_f(c, k)];
+  if (pattern) *pattern = bp;
+  return 0;
+}
+
 int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_goal *g, double *val, double t[FC_NT], double a[3],
                     double f[3], unsigned *pattern) {
   lpctx c;
@@ -398,16 +417,7 @@ int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_g
   }
   fc_lpk_free(lp);
   if (!found) return 1;
-  for (int i = 0; i < s->ni; i++) assign[i] = (bp >> i) & 1u ? 2 : 1;
-  double v1;
-  if (solve_goal(&c, assign, g, &v1, x) == FC_LP_OPTIMAL) { best = v1; memcpy(xb, x, sizeof x); }
-  if (g->strict && best <= 1e-3) return 1;
-  *val = best;
-  if (t) memcpy(t, xb, sizeof(double) * FC_NT);
-  if (a) for (int j = 0; j < 3; j++) a[j] = xb[var_a(&c, j, 0)] - xb[var_a(&c, j, 1)];
-  if (f) for (int k = 0; k < 3; k++) f[k] = xb[var_f(&c, k)];
-  if (pattern) *pattern = bp;
-  return 0;
+  return best_answer(&c, g, bp, best, xb, val, t, a, f, pattern);
 }
 
 int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
@@ -428,19 +438,7 @@ int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC
   if (lps) *lps = B.lps;
   if (B.err) return -1;
   if (!B.found) return 1;
-  /* the best pattern's LP on its own, as fc_static_solve ends */
-  int assign[FC_MAXE];
-  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], v1, best = B.best;
-  for (int i = 0; i < s.ni; i++) assign[i] = (B.bp >> i) & 1u ? 2 : 1;
-  if (solve_goal(&c, assign, g, &v1, x) == FC_LP_OPTIMAL) best = v1;
-  else memcpy(x, B.xb, sizeof x);
-  if (g->strict && best <= 1e-3) return 1;
-  *val = best;
-  if (t) memcpy(t, x, sizeof(double) * FC_NT);
-  if (a) for (int j = 0; j < 3; j++) a[j] = x[var_a(&c, j, 0)] - x[var_a(&c, j, 1)];
-  if (f) for (int k = 0; k < 3; k++) f[k] = x[var_f(&c, k)];
-  if (pattern) *pattern = B.bp;
-  return 0;
+  return best_answer(&c, g, B.bp, B.best, B.xb, val, t, a, f, pattern);
 }
 
 int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val, double t[FC_NT],

@@ -47,7 +47,7 @@ secs() { local t0 t1; t0=$(date +%s.%N); "$@" > /dev/null; t1=$(date +%s.%N); ca
 
 # enough fingers (about 15 s on one thread) that a run is at scale: mpirun's start, in the
 # two-rank time, is then a few per cent of it
-N=3200
+N=5000
 pop $N > "$D/p.ini"
 t1=$(secs "$FC" population "$D/p.ini" --out "$D/t1" --threads 1)
 t2=$(secs "$FC" population "$D/p.ini" --out "$D/t2" --threads 2)
@@ -80,12 +80,12 @@ S=500
 ts=$(secs "$FC" population "$D/s.ini" --out "$D/s")
 printf 'bench: sobol_n%s_s %.1f s (%s evaluations, two threads)\n' $S "$ts" $((S * 12))
 if [ "${FC_BENCH_FULL:-0}" = 1 ]; then
-  # the whole design: N = 10^4 base samples, 1.2e5 evaluations (about 12 minutes on two cores)
+  # the whole design: N = 10^4 base samples, 1.2e5 evaluations (about 3 minutes on two cores)
   { printf '[population]\nname = s\nmodel = human\nfingers = 1\nseed = 1\nthreads = 2\n'; params; printf '[sobol]\nsamples = 10000\nbootstrap = 100\n'; } > "$D/s4.ini"
   ts4=$(secs "$FC" population "$D/s4.ini" --out "$D/s4")
   printf 'bench: sobol_1e5_s %.0f s (N = 10^4, 1.2e5 evaluations, two threads: measured)\n' "$ts4"
 else
-  printf 'bench: sobol_1e5_s %.0f s (N = 10^4, 1.2e5 evaluations: extrapolated from N = %s, the time being linear in the rows; FC_BENCH_FULL=1 measures it, about 12 minutes)\n' "$(calc "$ts * 10000 / $S")" $S
+  printf 'bench: sobol_1e5_s %.0f s (N = 10^4, 1.2e5 evaluations: extrapolated from N = %s, the time being linear in the rows; FC_BENCH_FULL=1 measures it, about 3 minutes)\n' "$(calc "$ts * 10000 / $S")" $S
 fi
 
 # peak memory: the per-finger tables are streamed; what grows is one double per finger and output
