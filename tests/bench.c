@@ -42,83 +42,88 @@ int main(int argc, char **argv) {
   static fc_state cold[1000];
   static double tcold[1000], twarm[1000];
   int fails = 0, iters = 0;
-  /* (a) */
-  for (int rep = 0; rep < 5; rep++) /* the median of the best of five repetitions */
-    for (int i = 0; i < n; i++) {
-      double t0 = now();
-      int s = fc_solve(&m, &loads[i], 0, &cold[i]);
-      double dt = now() - t0;
-      if (rep == 0) { tcold[i] = dt; fails += s != FC_CONVERGED; iters += cold[i].info.iterations; }
-      else if (dt < tcold[i]) tcold[i] = dt;
-    }
-  double total_a = 0;
-  for (int i = 0; i < n; i++) total_a += tcold[i];
-  /* (b) */
   int wfails = 0, witers = 0;
   double wdiff = 0, total_b = 0;
-  for (int rep = 0; rep < 5; rep++) { /* five passes, each from the same start: the same solves; each one's best */
-    fc_state w = cold[0];
-    double t0 = now();
-    for (int i = 0; i < n; i++) {
-      double t1 = now();
-      int s = fc_solve_warm(&m, &loads[i], &w);
-      double dt = now() - t1;
-      if (rep == 0) {
-        twarm[i] = dt;
-        wfails += s != FC_CONVERGED;
-        witers += w.info.iterations;
-        for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - cold[i].v[j]) > wdiff) wdiff = fabs(w.v[j] - cold[i].v[j]);
-      } else if (dt < twarm[i]) twarm[i] = dt;
-    }
-    double tb = now() - t0;
-    if (rep == 0 || tb < total_b) total_b = tb;
-  }
-  /* (b2) warm along a path: each load a small step from the last (every weight moved by up to 1 %
-     of its tendon's maximal force), as a slider, a continuation or a neighbouring finger gives */
   static fc_load path[1000];
   static double tpath[1000];
   bench_path(&m, seed, n, loads, path);
   int pfails = 0, piters = 0;
-  for (int i = 0; i < n; i++) tpath[i] = 1e300;
-  for (int rep = 0; rep < 5; rep++) { /* the best of five passes along the path */
-    fc_state pw = cold[0];
-    for (int i = 0; i < n; i++) {
-      double t1 = now();
-      int s = fc_solve_warm(&m, &path[i], &pw);
-      double dt = now() - t1;
-      if (dt < tpath[i]) tpath[i] = dt;
-      if (rep == 0) { pfails += s != FC_CONVERGED; piters += pw.info.iterations; }
-    }
-  }
-  qsort(tpath, (size_t)n, sizeof(double), cmpd);
-  /* (b3) warm from a neighbouring finger: the same loads on a population member (five parameters
-     one or two tenths off the human set's: two moment arms, three joint stiffnesses), each solve
-     started from the human finger's solution of it (a population's reach_area does this) */
   static double tnb[1000];
   int nbfails = 0, nbiters = 0;
   double nbdiff = 0;
-  {
-    fc_model nb;
-    static fc_load nl[1000];
-    if (bench_neighbour(&m, n, loads, &nb, nl)) return 1;
-    for (int i = 0; i < n; i++) tnb[i] = 1e300;
-    for (int rep = 0; rep < 5; rep++)
+  for (int i = 0; i < n; i++) tcold[i] = twarm[i] = tpath[i] = tnb[i] = 1e300;
+  /* every figure below is a solve's best time over five repetitions in each of three rounds, the
+     rounds one after another through (a) to (b3): a slow phase of the shared machine (the first
+     figures of a run came out up to 1.8 times the others') then spoils one round, not every
+     repetition; what is counted (failures, iterations, differences) is the first round's */
+  for (int round = 0; round < 3; round++) {
+    /* (a) */
+    for (int rep = 0; rep < 5; rep++) /* the median of the best of five repetitions */
       for (int i = 0; i < n; i++) {
-        fc_state w = cold[i];
-        double t1 = now();
-        int s = fc_solve_warm(&nb, &nl[i], &w);
-        double dt = now() - t1;
-        if (dt < tnb[i]) tnb[i] = dt;
-        if (rep == 0) {
-          nbfails += s != FC_CONVERGED;
-          nbiters += w.info.iterations;
-          fc_state r;
-          fc_solve(&nb, &nl[i], 0, &r);
-          for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - r.v[j]) > nbdiff) nbdiff = fabs(w.v[j] - r.v[j]);
-        }
+        double t0 = now();
+        int s = fc_solve(&m, &loads[i], 0, &cold[i]);
+        double dt = now() - t0;
+        if (round == 0 && rep == 0) { fails += s != FC_CONVERGED; iters += cold[i].info.iterations; }
+        if (dt < tcold[i]) tcold[i] = dt;
       }
-    fc_model_free(&nb);
+    /* (b) */
+    for (int rep = 0; rep < 5; rep++) { /* five passes, each from the same start: the same solves; each one's best */
+      fc_state w = cold[0];
+      double t0 = now();
+      for (int i = 0; i < n; i++) {
+        double t1 = now();
+        int s = fc_solve_warm(&m, &loads[i], &w);
+        double dt = now() - t1;
+        if (round == 0 && rep == 0) {
+          wfails += s != FC_CONVERGED;
+          witers += w.info.iterations;
+          for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - cold[i].v[j]) > wdiff) wdiff = fabs(w.v[j] - cold[i].v[j]);
+        }
+        if (dt < twarm[i]) twarm[i] = dt;
+      }
+      double tb = now() - t0;
+      if ((round == 0 && rep == 0) || tb < total_b) total_b = tb;
+    }
+    /* (b2) warm along a path: each load a small step from the last (every weight moved by up to 1 %
+       of its tendon's maximal force), as a slider, a continuation or a neighbouring finger gives */
+    for (int rep = 0; rep < 5; rep++) { /* the best of five passes along the path */
+      fc_state pw = cold[0];
+      for (int i = 0; i < n; i++) {
+        double t1 = now();
+        int s = fc_solve_warm(&m, &path[i], &pw);
+        double dt = now() - t1;
+        if (dt < tpath[i]) tpath[i] = dt;
+        if (round == 0 && rep == 0) { pfails += s != FC_CONVERGED; piters += pw.info.iterations; }
+      }
+    }
+    /* (b3) warm from a neighbouring finger: the same loads on a population member (five parameters
+       one or two tenths off the human set's: two moment arms, three joint stiffnesses), each solve
+       started from the human finger's solution of it (a population's reach_area does this) */
+    {
+      fc_model nb;
+      static fc_load nl[1000];
+      if (bench_neighbour(&m, n, loads, &nb, nl)) return 1;
+      for (int rep = 0; rep < 5; rep++)
+        for (int i = 0; i < n; i++) {
+          fc_state w = cold[i];
+          double t1 = now();
+          int s = fc_solve_warm(&nb, &nl[i], &w);
+          double dt = now() - t1;
+          if (dt < tnb[i]) tnb[i] = dt;
+          if (round == 0 && rep == 0) {
+            nbfails += s != FC_CONVERGED;
+            nbiters += w.info.iterations;
+            fc_state r;
+            fc_solve(&nb, &nl[i], 0, &r);
+            for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - r.v[j]) > nbdiff) nbdiff = fabs(w.v[j] - r.v[j]);
+          }
+        }
+      fc_model_free(&nb);
+    }
   }
+  double total_a = 0;
+  for (int i = 0; i < n; i++) total_a += tcold[i];
+  qsort(tpath, (size_t)n, sizeof(double), cmpd);
   qsort(tnb, (size_t)n, sizeof(double), cmpd);
   double med_a[1000], med_b[1000];
   memcpy(med_a, tcold, sizeof med_a);
