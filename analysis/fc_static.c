@@ -280,7 +280,10 @@ static void search(search_t *S, int k, const double *xp, double objp) {
   if (xp) memcpy(x, xp, sizeof x);
   else {
     S->lps++;
-    int st = fc_lpk_solve(S->lp, x, &obj);
+    /* the best's search stops a node's LP as soon as its optimum cannot beat the best */
+    const double floor = !S->s && S->found ? S->best + 1e-9 * (1 + fabs(S->best)) : -HUGE_VAL;
+    int st = fc_lpk_solve_above(S->lp, floor, x, &obj);
+    if (st == FC_LP_CUTOFF) return;
     if (st != FC_LP_OPTIMAL && st != FC_LP_INFEASIBLE) st = solve_goal(S->c, S->assign, S->goal, &obj, x); /* on its own */
     if (st == FC_LP_INFEASIBLE) return;
     if (st != FC_LP_OPTIMAL) { S->err = 1; return; }

@@ -222,7 +222,8 @@ static void test_static_search_finds_every_pattern(void **u) {
 }
 
 /* ---- a kept LP solved again after its bounds change gives the optimum of the changed problem
-   solved from scratch */
+   solved from scratch; solved with a floor, it stops (FC_LP_CUTOFF) exactly where that optimum is
+   below the floor, or the problem infeasible, and is solved to the same optimum where it is above */
 static void test_kept_lp_equals_fresh(void **u) {
   (void)u;
   gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
@@ -235,15 +236,27 @@ static void test_kept_lp_equals_fresh(void **u) {
   fc_lp lp = {N, M, c, A, rlo, rhi, xlo, xhi, 1};
   fc_lpk *k = fc_lpk_new(&lp);
   assert_non_null(k);
-  int kinds[3] = {0};
-  for (int step = 0; step < 200; step++) {
+  int kinds[4] = {0};
+  for (int step = 0; step < 300; step++) {
     /* a row or a column rebounded: tighter, looser, fixed, one-sided or free */
     int row = gsl_rng_uniform(r) < 0.5, i = (int)gsl_rng_uniform_int(r, row ? M : N), how = (int)gsl_rng_uniform_int(r, 5);
     double a = 2 * gsl_rng_uniform(r) - 1, b = a + gsl_rng_uniform(r), lo = how == 2 ? a : how == 3 ? -HUGE_VAL : a, hi = how == 2 ? a : how == 4 ? HUGE_VAL : b;
     if (row) { rlo[i] = lo; rhi[i] = hi; fc_lpk_row_bounds(k, i, lo, hi); }
     else { if (!isfinite(lo)) lo = -5; if (!isfinite(hi)) hi = 5; xlo[i] = lo; xhi[i] = hi; fc_lpk_col_bounds(k, i, lo, hi); }
     double x1[N], x2[N], o1 = 0, o2 = 0;
-    int s1 = fc_lpk_solve(k, x1, &o1), s2 = fc_lp_solve(&lp, x2, &o2);
+    int s2 = fc_lp_solve(&lp, x2, &o2), s1;
+    if (step % 3 == 0) s1 = fc_lpk_solve(k, x1, &o1);
+    else {
+      /* a floor 0.05 above or below the optimum (any floor where there is none) */
+      const double floor = s2 == FC_LP_OPTIMAL ? o2 + (step % 3 == 1 ? 0.05 : -0.05) : 2 * gsl_rng_uniform(r) - 1;
+      s1 = fc_lpk_solve_above(k, floor, x1, &o1);
+      if (s1 == FC_LP_CUTOFF) {
+        assert_true(s2 == FC_LP_INFEASIBLE || (s2 == FC_LP_OPTIMAL && o2 <= floor));
+        kinds[3]++;
+        continue;
+      }
+      assert_true(s2 != FC_LP_OPTIMAL || o2 > floor);
+    }
     assert_int_equal(s1, s2);
     if (s1 == FC_LP_OPTIMAL) {
       assert_true(fabs(o1 - o2) < 1e-9 * (1 + fabs(o2)));
@@ -256,7 +269,7 @@ static void test_kept_lp_equals_fresh(void **u) {
     }
     kinds[s1 == FC_LP_OPTIMAL ? 0 : s1 == FC_LP_INFEASIBLE ? 1 : 2]++;
   }
-  assert_true(kinds[0] > 20 && kinds[1] > 20); /* both optimal and infeasible problems met */
+  assert_true(kinds[0] > 20 && kinds[1] > 20 && kinds[3] > 20); /* optimal and infeasible problems met, and stopped ones */
   fc_lpk_free(k);
   gsl_rng_free(r);
 }

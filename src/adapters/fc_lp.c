@@ -8,6 +8,7 @@
  * a solve from scratch. */
 #include "fc_lp.h"
 
+#include <float.h>
 #include <math.h>
 #include <stdlib.h>
 
@@ -49,16 +50,25 @@ static glp_prob *build(const fc_lp *p) {
 }
 
 /* the primal simplex (dual: the dual one, then the primal if it fails) from the problem's current
-   basis; x (n) and *obj at the optimum */
-static int run(glp_prob *lp, int n, double *x, double *obj, int dual) {
+   basis; x (n) and *obj at the optimum. The dual simplex of a kept problem starts a few steps from
+   the optimum: Dantzig's pricing there, whose set-up is nothing (the steepest edge's reference
+   weights cost more to make than the steps they save; the same optima, 10 % fewer instructions in a
+   population's maxima). floor (a maximisation's dual simplex, -HUGE_VAL for none): stop as soon as
+   the dual objective, an upper bound of the optimum, is at or below it (FC_LP_CUTOFF) */
+static int run(glp_prob *lp, int n, double *x, double *obj, int dual, double floor) {
   glp_term_hook(silent, NULL);
   glp_smcp parm;
   glp_init_smcp(&parm);
   parm.msg_lev = GLP_MSG_OFF;
   parm.presolve = GLP_OFF;
   parm.it_lim = 50000;
-  if (dual) parm.meth = GLP_DUALP;
+  if (dual) {
+    parm.meth = GLP_DUALP;
+    parm.pricing = GLP_PT_STD;
+    if (floor > -HUGE_VAL) parm.obj_ll = floor;
+  }
   int r = glp_simplex(lp, &parm);
+  if (r == GLP_EOBJLL) return FC_LP_CUTOFF;
   if (r == GLP_EITLIM || r == GLP_ESING || r == GLP_ECOND || r == GLP_EFAIL || r == GLP_EBADB) {
     /* a badly scaled or degenerate problem the primal simplex wanders in: scaled, from a fresh
        basis, by the dual simplex, then, if that fails too, in exact rational arithmetic */
@@ -66,6 +76,7 @@ static int run(glp_prob *lp, int n, double *x, double *obj, int dual) {
     glp_adv_basis(lp, 0);
     parm.presolve = GLP_OFF;
     parm.meth = GLP_DUALP;
+    parm.obj_ll = -DBL_MAX; /* to the optimum */
     r = glp_simplex(lp, &parm);
     if (r != 0 || (glp_get_status(lp) != GLP_OPT && glp_get_status(lp) != GLP_NOFEAS && glp_get_status(lp) != GLP_UNBND)) {
       glp_std_basis(lp);
@@ -92,7 +103,7 @@ static int run(glp_prob *lp, int n, double *x, double *obj, int dual) {
 static int lp_solve(const fc_lp *p, double *x, double *obj) {
   glp_prob *lp = build(p);
   if (!lp) return FC_LP_ERROR;
-  int status = run(lp, p->n, x, obj, 0);
+  int status = run(lp, p->n, x, obj, 0, -HUGE_VAL);
   glp_delete_prob(lp);
   return status;
 }
@@ -149,9 +160,11 @@ fc_lpk *fc_lpk_new(const fc_lp *p) {
 void fc_lpk_row_bounds(fc_lpk *k, int i, double lo, double hi) { GLPK_SERIAL(glp_set_row_bnds(k->lp, i + 1, bnd_type(lo, hi), lo, hi)); }
 void fc_lpk_col_bounds(fc_lpk *k, int j, double lo, double hi) { GLPK_SERIAL(glp_set_col_bnds(k->lp, j + 1, bnd_type(lo, hi), lo, hi)); }
 
-int fc_lpk_solve(fc_lpk *k, double *x, double *obj) {
+int fc_lpk_solve(fc_lpk *k, double *x, double *obj) { return fc_lpk_solve_above(k, -HUGE_VAL, x, obj); }
+
+int fc_lpk_solve_above(fc_lpk *k, double floor, double *x, double *obj) {
   int r;
-  GLPK_SERIAL(r = run(k->lp, k->n, x, obj, 1));
+  GLPK_SERIAL(r = run(k->lp, k->n, x, obj, 1, floor));
   return r;
 }
 

@@ -13,7 +13,7 @@ typedef struct {
   int maximize;
 } fc_lp;
 
-enum { FC_LP_OPTIMAL = 0, FC_LP_INFEASIBLE = 1, FC_LP_UNBOUNDED = 2, FC_LP_ERROR = -1 };
+enum { FC_LP_OPTIMAL = 0, FC_LP_INFEASIBLE = 1, FC_LP_UNBOUNDED = 2, FC_LP_CUTOFF = 3, FC_LP_ERROR = -1 };
 /* x (n) and *obj at the optimum */
 int fc_lp_solve(const fc_lp *p, double *x, double *obj);
 
@@ -25,6 +25,10 @@ fc_lpk *fc_lpk_new(const fc_lp *p);
 void fc_lpk_row_bounds(fc_lpk *k, int i, double lo, double hi); /* row i, from 0 */
 void fc_lpk_col_bounds(fc_lpk *k, int j, double lo, double hi);
 int fc_lpk_solve(fc_lpk *k, double *x, double *obj);
+/* the same for a maximisation, stopped as soon as its optimum is shown to be at most floor (the dual
+   simplex's objective, an upper bound of it, at or below floor; an infeasible problem's too):
+   FC_LP_CUTOFF then, x and *obj not set */
+int fc_lpk_solve_above(fc_lpk *k, double floor, double *x, double *obj);
 void fc_lpk_free(fc_lpk *k);
 
 /* free the calling thread's GLPK environment (GLPK keeps one per thread until freed): for a
