@@ -249,18 +249,24 @@ static int exact_prepare(const fc_model *m, const fc_tmap *tm, const double tau_
   return rc;
 }
 
-/* smallest weighted assist (lim all zero: the finger alone) for force f */
-static int exact_assist(const fc_model *m, const fc_static_set *ss, const double f[3], const double w[3], const double lim[3], double ab_tol,
-                        double assist[3], double t[FC_NT]) {
+/* the goal of the smallest weighted assist (lim all zero: the finger alone) for force f */
+static void assist_goal(const double f[3], const double w[3], const double lim[3], double ab_tol, fc_static_goal *g) {
+  memset(g, 0, sizeof *g);
+  g->target = f;
+  g->assist = lim[0] > 0 || lim[1] > 0 || lim[2] > 0;
+  for (int j = 0; j < 3; j++) { g->w[j] = w[j]; g->lim[j] = lim[j]; }
+  g->ab_tol = ab_tol;
+  g->tie = 1e-6; /* least effort breaks ties */
+}
+
+/* smallest weighted assist for force f over the set ss; or, ss NULL, at posture tm (tension box
+   and torques tau_extra) by the branch and bound of that goal alone (the same answer) */
+static int exact_assist(const fc_model *m, const fc_static_set *ss, const fc_tmap *tm, const double tau_extra[FC_NJ], const double f[3],
+                        const double w[3], const double lim[3], double ab_tol, double assist[3], double t[FC_NT]) {
   fc_static_goal g;
-  memset(&g, 0, sizeof g);
-  g.target = f;
-  g.assist = lim[0] > 0 || lim[1] > 0 || lim[2] > 0;
-  for (int j = 0; j < 3; j++) { g.w[j] = w[j]; g.lim[j] = lim[j]; }
-  g.ab_tol = ab_tol;
-  g.tie = 1e-6; /* least effort breaks ties */
+  assist_goal(f, w, lim, ab_tol, &g);
   double v, a[3];
-  int st = fc_static_solve(m, ss, &g, &v, t, a, NULL, NULL);
+  int st = ss ? fc_static_solve(m, ss, &g, &v, t, a, NULL, NULL) : fc_static_best(m, tm->q, tm->tlo, tm->thi, tau_extra, &g, &v, t, a, NULL, NULL, NULL);
   if (st == 0) for (int j = 0; j < 3; j++) assist[j] = g.assist ? a[j] : 0;
   return st;
 }
@@ -335,7 +341,7 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       const double *f = d->f[k][i];
       double a[3], t[FC_NT];
       double abt = d->ab_held ? INFINITY : fc_design_ab_tol(m, fs);
-      int s = r->exact[k] ? exact_assist(m, &ss, f, d->w, zero, abt, a, t) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, zero, abt, a, t);
+      int s = r->exact[k] ? exact_assist(m, &ss, NULL, NULL, f, d->w, zero, abt, a, t) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, zero, abt, a, t);
       if (s < 0) { if (r->exact[k]) fc_static_free(&ss); snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
       o->alone_ok = s == 0;
       double mag = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), cap = 0;
@@ -345,12 +351,12 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       }
       o->capacity = cap;
       o->margin = cap - mag;
-      s = r->exact[k] ? exact_assist(m, &ss, f, d->w, d->lim, abt, o->assist, o->t) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, d->lim, abt, o->assist, o->t);
+      s = r->exact[k] ? exact_assist(m, &ss, NULL, NULL, f, d->w, d->lim, abt, o->assist, o->t) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, d->lim, abt, o->assist, o->t);
       if (s < 0) { if (r->exact[k]) fc_static_free(&ss); snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
       o->assist_ok = s == 0;
       if (!o->assist_ok) {
         double a2[3], t2[FC_NT];
-        o->ab_bound = (r->exact[k] ? exact_assist(m, &ss, f, d->w, inf3, abt, a2, t2) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, inf3, abt, a2, t2)) != 0;
+        o->ab_bound = (r->exact[k] ? exact_assist(m, &ss, NULL, NULL, f, d->w, inf3, abt, a2, t2) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, inf3, abt, a2, t2)) != 0;
         r->feasible[k] = 0;
         r->ninfeasible++;
         for (int j = 0; j < 3; j++) o->assist[j] = NAN;
@@ -388,12 +394,11 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       /* held against the joint springs by tendons and assist, exact over the slack patterns */
       double tau_s[FC_NJ];
       for (int j = 0; j < FC_NJ; j++) tau_s[j] = -m->kj[j] * (q[j] - m->q0[j]);
-      fc_static_set ss;
-      if (exact_prepare(m, &fs, tau_s, &ss) == 0) {
-        static const double zf[3] = {0, 0, 0};
-        r->phold[i] = exact_assist(m, &ss, zf, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, &fs), r->pa[i], t) == 0;
-        fc_static_free(&ss);
-      } else r->phold[i] = hold_lp(m, &fs, q, d, r->pa[i], t) == 0;
+      /* one goal at this posture: its branch and bound, not the pattern list */
+      static const double zf[3] = {0, 0, 0};
+      int hs = exact_assist(m, NULL, &fs, tau_s, zf, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, &fs), r->pa[i], t);
+      if (hs >= 0) r->phold[i] = hs == 0;
+      else r->phold[i] = hold_lp(m, &fs, q, d, r->pa[i], t) == 0;
       if (!r->phold[i]) { r->path_ok = 0; for (int j = 0; j < 3; j++) r->pa[i][j] = NAN; continue; }
       /* the full model: from rest, those tensions as hanging loads and the assist as joint torques */
       fc_load ld;
