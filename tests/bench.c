@@ -52,6 +52,10 @@ int main(int argc, char **argv) {
   int nbfails = 0, nbiters = 0;
   double nbdiff = 0;
   for (int i = 0; i < n; i++) tcold[i] = twarm[i] = tpath[i] = tnb[i] = 1e300;
+  /* two seconds of the same solves first, not timed: a run's first second or so came out up to
+     1.8 times slower than the rest (the shared machine's cores waking from idle) */
+  for (double t0 = now(); now() - t0 < 2.0;)
+    for (int i = 0; i < n; i++) fc_solve(&m, &loads[i], 0, &cold[i]);
   /* every figure below is a solve's best time over five repetitions in each of three rounds, the
      rounds one after another through (a) to (b3): a slow phase of the shared machine (the first
      figures of a run came out up to 1.8 times the others') then spoils one round, not every
