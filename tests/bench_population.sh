@@ -80,12 +80,12 @@ S=500
 ts=$(secs "$FC" population "$D/s.ini" --out "$D/s")
 printf 'bench: sobol_n%s_s %.1f s (%s evaluations, two threads)\n' $S "$ts" $((S * 12))
 if [ "${FC_BENCH_FULL:-0}" = 1 ]; then
-  # the whole design: N = 10^4 base samples, 1.2e5 evaluations (about 3 minutes on two cores)
+  # the whole design: N = 10^4 base samples, 1.2e5 evaluations (about 2 minutes on two cores)
   { printf '[population]\nname = s\nmodel = human\nfingers = 1\nseed = 1\nthreads = 2\n'; params; printf '[sobol]\nsamples = 10000\nbootstrap = 100\n'; } > "$D/s4.ini"
   ts4=$(secs "$FC" population "$D/s4.ini" --out "$D/s4")
   printf 'bench: sobol_1e5_s %.0f s (N = 10^4, 1.2e5 evaluations, two threads: measured)\n' "$ts4"
 else
-  printf 'bench: sobol_1e5_s %.0f s (N = 10^4, 1.2e5 evaluations: extrapolated from N = %s, the time being linear in the rows; FC_BENCH_FULL=1 measures it, about 3 minutes)\n' "$(calc "$ts * 10000 / $S")" $S
+  printf 'bench: sobol_1e5_s %.0f s (N = 10^4, 1.2e5 evaluations: extrapolated from N = %s, the time being linear in the rows; FC_BENCH_FULL=1 measures it, about 2 minutes)\n' "$(calc "$ts * 10000 / $S")" $S
 fi
 
 # peak memory: the per-finger tables are streamed; what grows is one double per finger and output
