@@ -152,23 +152,21 @@ static void test_static_best_is_the_search_maximum(void **u) {
             if (memcmp(&v1, &v2, sizeof v1) || memcmp(t1, t2, sizeof t1) || memcmp(f1, f2, sizeof f1) || p1 != p2)
               fail_msg("%s finger %d direction %d strict %d: %.17g (pattern %#x) by the search, %.17g (%#x) by the branch and bound", sets[si], i, k,
                        strict, v1, p1, v2, p2);
-            /* a pattern past the first that gives the same maximum (the tie the search's order decides) */
+            /* the patterns giving the same maximum (within the tolerance that keeps the first): none
+               before the chosen one in the search's order, and counted where one comes after it */
+            int before = 1, tie_after = 0;
             for (int pp = 0; pp < s.npat; pp++) {
-              if (s.pat[pp] == p1) break;
+              if (s.pat[pp] == p1) { before = 0; continue; }
               fc_static_set one = s;
               one.pat = &s.pat[pp];
               one.npat = 1;
               double v;
-              if (fc_static_solve(&m, &one, &g, &v, NULL, NULL, NULL, NULL) == 0 && fabs(v - v1) <= 1e-9 * (1 + fabs(v1))) fail_msg("an earlier pattern ties");
+              if (fc_static_solve(&m, &one, &g, &v, NULL, NULL, NULL, NULL) == 0 && fabs(v - v1) <= 1e-9 * (1 + fabs(v1))) {
+                if (before) fail_msg("%s finger %d direction %d: pattern %#x, before the chosen %#x, ties with it", sets[si], i, k, s.pat[pp], p1);
+                tie_after = 1;
+              }
             }
-            for (int pp = 0; pp < s.npat; pp++) {
-              if (s.pat[pp] == p1) continue;
-              fc_static_set one = s;
-              one.pat = &s.pat[pp];
-              one.npat = 1;
-              double v;
-              if (fc_static_solve(&m, &one, &g, &v, NULL, NULL, NULL, NULL) == 0 && fabs(v - v1) <= 1e-9 * (1 + fabs(v1))) { tied++; break; }
-            }
+            tied += tie_after;
             optimal++;
           } else infeasible++;
           lps_search += s.lps + s.npat + 1;
