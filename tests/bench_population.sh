@@ -1,7 +1,8 @@
 #!/bin/bash
 # bench_population.sh: the population engine's figures (make bench), each measured in this run:
 # fingers per second on one thread, two threads and two MPI ranks (the parallel efficiencies
-# against the one-thread rate), a Saltelli design's time on two cores, and the peak memory.
+# against the one-thread rate; each time the faster of two runs), a Saltelli design's time on two
+# cores, and the peak memory.
 # Prints "bench: NAME VALUE UNIT" lines.
 set -e
 FC=${FINGERCAP:-./fingercap}
@@ -44,13 +45,16 @@ pop() { printf '[population]\nname = b\nmodel = human\nfingers = %s\nseed = 1\nt
 
 calc() { awk "BEGIN { print $* }"; }
 secs() { local t0 t1; t0=$(date +%s.%N); "$@" > /dev/null; t1=$(date +%s.%N); calc "$t1 - $t0"; }
+# the faster of two runs (each run writes over the last's output): single runs of one binary on this
+# shared machine differ by up to 1.8x, the reference runs as much as the parallel ones
+best2() { local a b; a=$(secs "$@"); b=$(secs "$@"); awk "BEGIN { a = $a; b = $b; print (a < b ? a : b) }"; }
 
 # enough fingers (about 15 s on one thread) that a run is at scale: mpirun's start, in the
 # two-rank time, is then a few per cent of it
 N=5000
 pop $N > "$D/p.ini"
-t1=$(secs "$FC" population "$D/p.ini" --out "$D/t1" --threads 1)
-t2=$(secs "$FC" population "$D/p.ini" --out "$D/t2" --threads 2)
+t1=$(best2 "$FC" population "$D/p.ini" --out "$D/t1" --threads 1 --force)
+t2=$(best2 "$FC" population "$D/p.ini" --out "$D/t2" --threads 2 --force)
 r1=$(calc "$N / $t1"); r2=$(calc "$N / $t2")
 printf 'bench: population_fingers_per_s_1t %.1f 1/s\n' "$r1"
 printf 'bench: population_fingers_per_s_2t %.1f 1/s\n' "$r2"
@@ -58,12 +62,12 @@ printf 'bench: population_efficiency_2t %.0f %%\n' "$(calc "100 * $r2 / (2 * $r1
 # the machine's own ceiling for two-way parallel work: two independent one-thread runs at once
 # against one alone (the two cores of a virtual machine share a physical core's resources or a
 # cache, so that no two-way run here reaches 100 %)
-pair() { "$FC" population "$D/p.ini" --out "$D/c1" --threads 1 > /dev/null & "$FC" population "$D/p.ini" --out "$D/c2" --threads 1 > /dev/null; wait; }
-tp=$(secs pair)
+pair() { "$FC" population "$D/p.ini" --out "$D/c1" --threads 1 --force > /dev/null & "$FC" population "$D/p.ini" --out "$D/c2" --threads 1 --force > /dev/null; wait; }
+tp=$(best2 pair)
 ceil=$(calc "100 * $t1 / $tp")
 printf 'bench: machine_two_process_efficiency %.0f %% (two independent one-thread runs at once against one alone: the ceiling of a two-way run here)\n' "$ceil"
 if command -v mpirun > /dev/null && "$FC" --version | grep -q "mpi yes"; then
-  tm=$(secs mpirun --oversubscribe -np 2 "$FC" population "$D/p.ini" --out "$D/m2" --threads 1)
+  tm=$(best2 mpirun --oversubscribe -np 2 "$FC" population "$D/p.ini" --out "$D/m2" --threads 1 --force)
   rm=$(calc "$N / $tm")
   printf 'bench: population_fingers_per_s_2ranks %.1f 1/s\n' "$rm"
   e2=$(calc "100 * $rm / (2 * $r1)")
