@@ -283,6 +283,29 @@ static int finish_set(fc_fset *s, const double R[9], char *err, size_t errsz) {
    facet's outward normal (so the hull is the set's convex hull, not an inner approximation);
    every support point checked against the network re-solved with its tensions */
 #define EXACT_MAXPTS 2000
+/* directions and their maxima (fc_static_max_dirs' outputs), room for cap of them */
+typedef struct {
+  int cap;
+  double (*dir)[3], *off, *v, (*t)[FC_NT], (*f)[3];
+  unsigned *pat;
+  int *st;
+} dmax_t;
+static void dmax_free(dmax_t *D) { free(D->dir); free(D->off); free(D->v); free(D->t); free(D->f); free(D->pat); free(D->st); memset(D, 0, sizeof *D); }
+static int dmax_resize(dmax_t *D, int cap) {
+  void *p[7] = {realloc(D->dir, sizeof(double[3]) * (size_t)cap), NULL, NULL, NULL, NULL, NULL, NULL};
+  if (p[0]) D->dir = p[0];
+  if ((p[1] = realloc(D->off, sizeof(double) * (size_t)cap))) D->off = p[1];
+  if ((p[2] = realloc(D->v, sizeof(double) * (size_t)cap))) D->v = p[2];
+  if ((p[3] = realloc(D->t, sizeof(double[FC_NT]) * (size_t)cap))) D->t = p[3];
+  if ((p[4] = realloc(D->f, sizeof(double[3]) * (size_t)cap))) D->f = p[4];
+  if ((p[5] = realloc(D->pat, sizeof(unsigned) * (size_t)cap))) D->pat = p[5];
+  if ((p[6] = realloc(D->st, sizeof(int) * (size_t)cap))) D->st = p[6];
+  for (int i = 0; i < 7; i++) if (!p[i]) return -1;
+  D->cap = cap;
+  return 0;
+}
+static int dmax_alloc(dmax_t *D, int cap) { memset(D, 0, sizeof *D); return dmax_resize(D, cap); }
+static int dmax_grow(dmax_t *D) { return dmax_resize(D, 2 * D->cap); }
 static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz) {
   static const int NFIB = 100;
   double (*dirs)[3] = malloc(sizeof(double[3]) * (26 + 100 + 12));
@@ -298,16 +321,18 @@ static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, c
   const int ntot = nd + 12;
   r->exact_ndir = ntot;
   int n = 0;
+  /* the maxima along every direction, each pattern's LP kept across them (fc_static_max_dirs) */
+  dmax_t D;
+  if (dmax_alloc(&D, EXACT_MAXPTS * 2) || fc_static_max_dirs(m, &r->ss, ntot, (const double (*)[3])dirs, D.v, D.t, D.pat, D.f, D.st)) {
+    dmax_free(&D); free(dirs); snprintf(err, errsz, "an LP of the exact static set failed"); return -1;
+  }
   for (int k = 0; k < ntot; k++) {
-    double v, f[3], t[FC_NT];
-    unsigned pat = 0;
-    int st = fc_static_max(m, &r->ss, dirs[k], 0, &v, t, &pat, f);
-    if (st < 0) { free(dirs); snprintf(err, errsz, "an LP of the exact static set failed"); return -1; }
-    if (k >= nd && k < nd + 6) { es->sum.support_ok[k - nd] = st == 0; if (st == 0) { es->sum.support[k - nd] = v; memcpy(es->sum.support_t[k - nd], t, sizeof t); } }
+    const int st = D.st[k];
+    if (k >= nd && k < nd + 6) { es->sum.support_ok[k - nd] = st == 0; if (st == 0) { es->sum.support[k - nd] = D.v[k]; memcpy(es->sum.support_t[k - nd], D.t[k], sizeof D.t[k]); } }
     if (st) continue;
-    memcpy(es->verts + 3 * n, f, sizeof f);
-    memcpy(es->vtens + FC_NT * n, t, sizeof t);
-    r->exact_vpat[n] = pat;
+    memcpy(es->verts + 3 * n, D.f[k], sizeof D.f[k]);
+    memcpy(es->vtens + FC_NT * n, D.t[k], sizeof D.t[k]);
+    r->exact_vpat[n] = D.pat[k];
     n++;
   }
   free(dirs);
@@ -318,40 +343,48 @@ static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, c
   /* facets that survive a round were checked already: their normals are remembered */
   double (*seen)[4] = malloc(sizeof(double[4]) * 4 * EXACT_MAXPTS);
   int nseen = 0;
-  if (!seen) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (!seen) { dmax_free(&D); snprintf(err, errsz, "out of memory"); return -1; }
   for (int round = 0; round < 30 && n >= 4; round++) {
     fc_hull h;
-    if (fc_hull3(es->verts, n, &h, err, errsz)) { free(seen); return -1; }
+    if (fc_hull3(es->verts, n, &h, err, errsz)) { free(seen); dmax_free(&D); return -1; }
     if (h.dim < 3) { fc_hull_free(&h); break; }
-    int added = 0;
-    for (int fi = 0; fi < h.nf && n < EXACT_MAXPTS; fi++) {
+    /* the round's new facet normals (a facet split into triangles once), then their maxima at once */
+    int nc = 0;
+    for (int fi = 0; fi < h.nf; fi++) {
       const double *a = h.v + 3 * h.f[3 * fi], *b = h.v + 3 * h.f[3 * fi + 1], *c = h.v + 3 * h.f[3 * fi + 2];
       double u[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, w[3] = {c[0] - a[0], c[1] - a[1], c[2] - a[2]};
       double nn[3] = {u[1] * w[2] - u[2] * w[1], u[2] * w[0] - u[0] * w[2], u[0] * w[1] - u[1] * w[0]};
       double len = sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
       if (!(len > 0)) continue;
       for (int k = 0; k < 3; k++) nn[k] /= len;
-      double off = nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2], v, f[3], t[FC_NT];
+      double off = nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2];
       int known = 0;
       for (int k = 0; k < nseen && !known; k++)
         known = fabs(seen[k][0] - nn[0]) < 1e-12 && fabs(seen[k][1] - nn[1]) < 1e-12 && fabs(seen[k][2] - nn[2]) < 1e-12 && fabs(seen[k][3] - off) < 1e-9 * (1 + scale);
       if (known) continue;
       if (nseen < 4 * EXACT_MAXPTS) { memcpy(seen[nseen], nn, sizeof nn); seen[nseen++][3] = off; }
-      unsigned pat = 0;
-      int st = fc_static_max(m, &r->ss, nn, 0, &v, t, &pat, f);
-      if (st < 0) { free(seen); fc_hull_free(&h); snprintf(err, errsz, "an LP of the exact static set failed"); return -1; }
-      if (st || v <= off + 1e-7 * scale) continue;
-      memcpy(es->verts + 3 * n, f, sizeof f);
-      memcpy(es->vtens + FC_NT * n, t, sizeof t);
-      r->exact_vpat[n] = pat;
+      if (nc == D.cap && dmax_grow(&D)) { free(seen); fc_hull_free(&h); dmax_free(&D); snprintf(err, errsz, "out of memory"); return -1; }
+      memcpy(D.dir[nc], nn, sizeof nn);
+      D.off[nc++] = off;
+    }
+    fc_hull_free(&h);
+    if (fc_static_max_dirs(m, &r->ss, nc, (const double (*)[3])D.dir, D.v, D.t, D.pat, D.f, D.st)) {
+      free(seen); dmax_free(&D); snprintf(err, errsz, "an LP of the exact static set failed"); return -1;
+    }
+    int added = 0;
+    for (int k = 0; k < nc && n < EXACT_MAXPTS; k++) {
+      if (D.st[k] || D.v[k] <= D.off[k] + 1e-7 * scale) continue;
+      memcpy(es->verts + 3 * n, D.f[k], sizeof D.f[k]);
+      memcpy(es->vtens + FC_NT * n, D.t[k], sizeof D.t[k]);
+      r->exact_vpat[n] = D.pat[k];
       n++;
       added++;
       r->exact_ndir++;
     }
-    fc_hull_free(&h);
     if (!added) break;
   }
   free(seen);
+  dmax_free(&D);
   for (int k = 0; k < 6; k++) {
     es->sum.strict_ok[k] = r->exact_ok[k];
     es->sum.strict[k] = r->exact[k];

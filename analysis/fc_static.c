@@ -423,6 +423,49 @@ int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_g
   return best_answer(&c, g, bp, best, xb, val, t, a, f, pattern);
 }
 
+int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const double (*dirs)[3], double *val, double (*t)[FC_NT],
+                       unsigned *pattern, double (*f)[3], int *st) {
+  enum { MAXKEPT = 64 };
+  if (s->npat > MAXKEPT) { /* many patterns: one direction at a time */
+    for (int k = 0; k < nd; k++)
+      if ((st[k] = fc_static_max(m, s, dirs[k], 0, &val[k], t[k], &pattern[k], f[k])) < 0) return -1;
+    return 0;
+  }
+  lpctx c;
+  if (ctx_init(&c, m, s)) return -1;
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  fc_lpk *lp[MAXKEPT];
+  int assign[MAXKEPT][FC_MAXE], rc = 0;
+  for (int p = 0; p < s->npat; p++) {
+    for (int i = 0; i < s->ni; i++) assign[p][i] = (s->pat[p] >> i) & 1u ? 2 : 1;
+    g.d = dirs[0];
+    if (!(lp[p] = kept_goal(&c, assign[p], &g))) { for (int q = 0; q < p; q++) fc_lpk_free(lp[q]); return -1; }
+  }
+  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
+  for (int k = 0; k < nd && !rc; k++) {
+    g.d = dirs[k];
+    int found = 0;
+    double best = -HUGE_VAL;
+    unsigned bp = 0;
+    /* fc_static_solve's loop over the patterns in their order, each pattern's LP kept from the
+       direction before (only its objective changes: its basis stays primal feasible) */
+    for (int p = 0; p < s->npat; p++) {
+      for (int a = 0; a < 3; a++) fc_lpk_obj(lp[p], var_f(&c, a), dirs[k][a]);
+      double v;
+      int sp = fc_lpk_solve_primal(lp[p], x, &v);
+      if (sp != FC_LP_OPTIMAL && sp != FC_LP_INFEASIBLE) sp = solve_goal(&c, assign[p], &g, &v, x); /* on its own */
+      if (sp == FC_LP_INFEASIBLE) continue;
+      if (sp != FC_LP_OPTIMAL) { rc = -1; break; }
+      if (!found || v > best + 1e-9 * (1 + fabs(best))) { best = v; bp = s->pat[p]; memcpy(xb, x, sizeof x); found = 1; }
+    }
+    if (rc) break;
+    st[k] = found ? best_answer(&c, &g, bp, best, xb, &val[k], t[k], NULL, f[k], &pattern[k]) : 1;
+  }
+  for (int p = 0; p < s->npat; p++) fc_lpk_free(lp[p]);
+  return rc;
+}
+
 int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
                    const double tau_extra[FC_NJ], const fc_static_goal *g, double *val, double t[FC_NT], double a[3], double f[3],
                    unsigned *pattern, int *lps) {

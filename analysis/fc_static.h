@@ -77,6 +77,13 @@ int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double
 int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], int strict, double *val, double t[FC_NT],
                   unsigned *pattern, double f[3]);
 
+/* fc_static_max (not strict) along each of nd directions: val, t, pattern, f and the status st of
+   direction k as fc_static_max gives them. Each pattern's LP is kept across the directions, only
+   its objective changed, and solved again by the primal simplex from its last basis: a few steps
+   each where fc_static_max walks its one LP through every pattern. 0, or -1 (an LP error) */
+int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const double (*dirs)[3], double *val, double (*t)[FC_NT],
+                       unsigned *pattern, double (*f)[3], int *st);
+
 /* one call: the strict maximum in distal-frame direction k (palmar, dorsal, radial, ulnar,
    distal, proximal) at q over [tlo, thi] */
 int fc_static_strict(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], int k,

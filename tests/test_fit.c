@@ -182,6 +182,45 @@ static void test_static_best_is_the_search_maximum(void **u) {
   assert_true(lps_bb < 0.7 * lps_search);
 }
 
+/* ---- the maxima along many directions with each pattern's LP kept across them equal the maxima
+   one direction at a time, bit for bit (value, tensions, force, pattern, status) */
+static void test_static_max_dirs_is_one_at_a_time(void **u) {
+  (void)u;
+  const char *sets[2] = {"human", "brook"};
+  const double post[2][FC_NJ] = {{0, 45 * DEG, 45 * DEG, 10 * DEG}, {0.1, 20 * DEG, 70 * DEG, 30 * DEG}};
+  double dirs[138][3];
+  const int nd = fc_directions(dirs, 100);
+  int optimal = 0;
+  for (int si = 0; si < 2; si++)
+    for (int pi = 0; pi < 2; pi++) {
+      fc_model m;
+      load_builtin(&m, sets[si]);
+      double lo[FC_NT] = {0}, hi[FC_NT] = {0};
+      for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+      fc_static_set s;
+      assert_int_equal(fc_static_prepare(&m, post[pi], lo, hi, &s), 0);
+      static double v2[138], t2[138][FC_NT], f2[138][3];
+      static unsigned p2[138];
+      int st2[138];
+      memset(t2, 0, sizeof t2);
+      memset(f2, 0, sizeof f2);
+      assert_int_equal(fc_static_max_dirs(&m, &s, nd, (const double (*)[3])dirs, v2, t2, p2, f2, st2), 0);
+      for (int k = 0; k < nd; k++) {
+        double v1 = 0, t1[FC_NT] = {0}, f1[3] = {0};
+        unsigned p1 = 0;
+        int st1 = fc_static_max(&m, &s, dirs[k], 0, &v1, t1, &p1, f1);
+        assert_int_equal(st1, st2[k]);
+        if (st1) continue;
+        if (memcmp(&v1, &v2[k], sizeof v1) || memcmp(t1, t2[k], sizeof t1) || memcmp(f1, f2[k], sizeof f1) || p1 != p2[k])
+          fail_msg("%s posture %d direction %d: %.17g (%#x) one at a time, %.17g (%#x) kept per pattern", sets[si], pi, k, v1, p1, v2[k], p2[k]);
+        optimal++;
+      }
+      fc_static_free(&s);
+      fc_model_free(&m);
+    }
+  assert_true(optimal > 400);
+}
+
 /* ---- the pattern search (one kept LP, each solve from the basis of the one before) finds
    exactly the feasible patterns: every one of the 2^ni slack patterns decided on its own */
 static void test_static_search_finds_every_pattern(void **u) {
@@ -855,6 +894,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_static_exact_vertices),
       cmocka_unit_test(test_static_search_finds_every_pattern),
       cmocka_unit_test(test_static_best_is_the_search_maximum),
+      cmocka_unit_test(test_static_max_dirs_is_one_at_a_time),
       cmocka_unit_test(test_kept_lp_equals_fresh),
       cmocka_unit_test(test_fit_synthetic_recovery),
       cmocka_unit_test(test_static_exact_polytope),

@@ -162,6 +162,14 @@ void fc_lpk_col_bounds(fc_lpk *k, int j, double lo, double hi) { GLPK_SERIAL(glp
 
 int fc_lpk_solve(fc_lpk *k, double *x, double *obj) { return fc_lpk_solve_above(k, -HUGE_VAL, x, obj); }
 
+void fc_lpk_obj(fc_lpk *k, int j, double c) { GLPK_SERIAL(glp_set_obj_coef(k->lp, j + 1, c)); }
+
+int fc_lpk_solve_primal(fc_lpk *k, double *x, double *obj) {
+  int r;
+  GLPK_SERIAL(r = run(k->lp, k->n, x, obj, 0, -HUGE_VAL));
+  return r;
+}
+
 int fc_lpk_solve_above(fc_lpk *k, double floor, double *x, double *obj) {
   int r;
   GLPK_SERIAL(r = run(k->lp, k->n, x, obj, 1, floor));

@@ -29,6 +29,10 @@ int fc_lpk_solve(fc_lpk *k, double *x, double *obj);
    simplex's objective, an upper bound of it, at or below floor; an infeasible problem's too):
    FC_LP_CUTOFF then, x and *obj not set */
 int fc_lpk_solve_above(fc_lpk *k, double floor, double *x, double *obj);
+/* a kept problem's objective coefficient of column j changed; then solved by the primal simplex
+   from its last basis (still primal feasible, where only the objective changed) */
+void fc_lpk_obj(fc_lpk *k, int j, double c);
+int fc_lpk_solve_primal(fc_lpk *k, double *x, double *obj);
 void fc_lpk_free(fc_lpk *k);
 
 /* free the calling thread's GLPK environment (GLPK keeps one per thread until freed): for a
