@@ -323,7 +323,8 @@ static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, c
   int n = 0;
   /* the maxima along every direction, each pattern's LP kept across them (fc_static_max_dirs) */
   dmax_t D;
-  if (dmax_alloc(&D, EXACT_MAXPTS * 2) || fc_static_max_dirs(m, &r->ss, ntot, (const double (*)[3])dirs, D.v, D.t, D.pat, D.f, D.st)) {
+  if (dmax_alloc(&D, EXACT_MAXPTS * 2)) { dmax_free(&D); free(dirs); snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_static_max_dirs(m, &r->ss, ntot, (const double (*)[3])dirs, D.v, D.t, D.pat, D.f, D.st)) {
     dmax_free(&D); free(dirs); snprintf(err, errsz, "an LP of the exact static set failed"); return -1;
   }
   for (int k = 0; k < ntot; k++) {
