@@ -198,6 +198,10 @@ static int solve_goal(const lpctx *c, const int *assign, const lpgoal *g, double
   return st;
 }
 
+static int settle(int st, const lpctx *c, const int *assign, const lpgoal *g, double *obj, double *x) {
+  return st != FC_LP_OPTIMAL && st != FC_LP_INFEASIBLE ? solve_goal(c, assign, g, obj, x) : st;
+}
+
 /* the goal's LP kept (goal_rows' kept layout), at the assignment given; NULL out of memory */
 static fc_lpk *kept_goal(const lpctx *c, const int *assign, const lpgoal *g) {
   lprows L;
@@ -246,16 +250,35 @@ static void set_decision(fc_lpk *lp, const lpctx *c, int k, int a) {
    so far by fc_static_solve's tolerance is not searched (it holds no pattern that would replace
    the best there: the leaves met are the list's patterns in its order, less ones that could not
    be chosen). A node whose parent's solution keeps its decision has that solution, unsolved. */
+/* the best pattern so far of a maximum over the patterns in their order: a later pattern replaces
+   it only where it is larger by more than 1e-9 of it, so that ties within rounding keep the first
+   (the order is the search's, deterministic) */
+typedef struct {
+  int found;
+  double best;
+  unsigned bp;
+  double xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA]; /* its LP's solution */
+} bestpat;
+/* what a value must exceed to replace the best (-HUGE_VAL before there is one) */
+static double replace_above(const bestpat *B) { return B->found ? B->best + 1e-9 * (1 + fabs(B->best)) : -HUGE_VAL; }
+static void offer(bestpat *B, double v, unsigned p, const double *x) {
+  if (B->found && !(v > replace_above(B))) return;
+  B->best = v; B->bp = p; B->found = 1;
+  memcpy(B->xb, x, sizeof B->xb);
+}
+
+/* a kept LP's status for a pattern's (or node's) problem, solved again on its own where the kept
+   solve neither found the optimum nor proved it infeasible */
+static int settle(int st, const lpctx *c, const int *assign, const lpgoal *g, double *obj, double *x);
+
 typedef struct {
   lpctx *c;
   const lpgoal *goal;
   fc_lpk *lp;
   fc_static_set *s; /* the list's set, or NULL for the best alone */
   int assign[FC_MAXE];
-  int err, found;
-  double best;
-  unsigned bp;
-  double xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA]; /* the best leaf's solution */
+  int err;
+  bestpat B;
   int lps;
 } search_t;
 
@@ -281,14 +304,13 @@ static void search(search_t *S, int k, const double *xp, double objp) {
   else {
     S->lps++;
     /* the best's search stops a node's LP as soon as its optimum cannot beat the best */
-    const double floor = !S->s && S->found ? S->best + 1e-9 * (1 + fabs(S->best)) : -HUGE_VAL;
-    int st = fc_lpk_solve_above(S->lp, floor, x, &obj);
+    int st = fc_lpk_solve_above(S->lp, S->s ? -HUGE_VAL : replace_above(&S->B), x, &obj);
     if (st == FC_LP_CUTOFF) return;
-    if (st != FC_LP_OPTIMAL && st != FC_LP_INFEASIBLE) st = solve_goal(S->c, S->assign, S->goal, &obj, x); /* on its own */
+    st = settle(st, S->c, S->assign, S->goal, &obj, x);
     if (st == FC_LP_INFEASIBLE) return;
     if (st != FC_LP_OPTIMAL) { S->err = 1; return; }
   }
-  if (!S->s && S->found && !(obj > S->best + 1e-9 * (1 + fabs(S->best)))) return; /* nothing below can replace the best */
+  if (!S->s && S->B.found && !(obj > replace_above(&S->B))) return; /* nothing below can replace the best */
   const int ni = S->c->s->ni;
   if (k == ni) {
     unsigned p = 0;
@@ -298,8 +320,7 @@ static void search(search_t *S, int k, const double *xp, double objp) {
       S->s->pat[S->s->npat++] = p;
       return;
     }
-    S->best = obj; S->bp = p; S->found = 1;
-    memcpy(S->xb, x, sizeof x);
+    offer(&S->B, obj, p, x); /* (it beats the best: the test above) */
     return;
   }
   for (int a = 1; a <= 2; a++) {
@@ -371,22 +392,22 @@ int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], 
   return fc_static_solve(m, s, &g, val, t, NULL, f, pattern);
 }
 
-/* the answer from the best pattern bp (its optimum best and solution xb from a kept LP): its LP
-   solved again on its own, so that its optimum (the vertex, where the optimum is not unique) is the
-   one a single solve of it gives, whatever came before (the kept LP's where that solve fails);
+/* the answer from the best pattern B (its optimum and solution from a kept LP): its LP solved
+   again on its own, so that its optimum (the vertex, where the optimum is not unique) is the one a
+   single solve of it gives, whatever came before (the kept LP's where that solve fails);
    fc_static_solve's returns */
-static int best_answer(const lpctx *c, const lpgoal *g, unsigned bp, double best, double *xb, double *val, double t[FC_NT], double a[3],
-                       double f[3], unsigned *pattern) {
+static int best_answer(const lpctx *c, const lpgoal *g, bestpat *B, double *val, double t[FC_NT], double a[3], double f[3],
+                       unsigned *pattern) {
   int assign[FC_MAXE];
   double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], v1;
-  for (int i = 0; i < c->s->ni; i++) assign[i] = (bp >> i) & 1u ? 2 : 1;
-  if (solve_goal(c, assign, g, &v1, x) == FC_LP_OPTIMAL) { best = v1; memcpy(xb, x, sizeof x); }
-  if (g->strict && best <= 1e-3) return 1;
-  *val = best;
-  if (t) memcpy(t, xb, sizeof(double) * FC_NT);
-  if (a) for (int j = 0; j < 3; j++) a[j] = xb[var_a(c, j, 0)] - xb[var_a(c, j, 1)];
-  if (f) for (int k = 0; k < 3; k++) f[k] = xb[var_f(c, k)];
-  if (pattern) *pattern = bp;
+  for (int i = 0; i < c->s->ni; i++) assign[i] = (B->bp >> i) & 1u ? 2 : 1;
+  if (solve_goal(c, assign, g, &v1, x) == FC_LP_OPTIMAL) { B->best = v1; memcpy(B->xb, x, sizeof x); }
+  if (g->strict && B->best <= 1e-3) return 1;
+  *val = B->best;
+  if (t) memcpy(t, B->xb, sizeof(double) * FC_NT);
+  if (a) for (int j = 0; j < 3; j++) a[j] = B->xb[var_a(c, j, 0)] - B->xb[var_a(c, j, 1)];
+  if (f) for (int k = 0; k < 3; k++) f[k] = B->xb[var_f(c, k)];
+  if (pattern) *pattern = B->bp;
   return 0;
 }
 
@@ -394,9 +415,8 @@ int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_g
                     double f[3], unsigned *pattern) {
   lpctx c;
   if (ctx_init(&c, m, s)) return -1;
-  int found = 0;
-  double best = -HUGE_VAL, x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
-  unsigned bp = 0;
+  bestpat B = {0};
+  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
   /* the patterns' LPs on one kept problem, each from the basis of the one before (a few simplex
      steps); the best pattern's LP is then solved again on its own, so that its optimum (the
      vertex, where the optimum is not unique) is the one a single solve of it gives, whatever the
@@ -411,16 +431,14 @@ int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_g
       if (assign[i] != cur[i]) { set_decision(lp, &c, i, assign[i]); cur[i] = assign[i]; }
     }
     double v;
-    int st = fc_lpk_solve(lp, x, &v);
-    if (st != FC_LP_OPTIMAL && st != FC_LP_INFEASIBLE) st = solve_goal(&c, assign, g, &v, x); /* on its own */
+    int st = settle(fc_lpk_solve(lp, x, &v), &c, assign, g, &v, x);
     if (st == FC_LP_INFEASIBLE) continue;
     if (st != FC_LP_OPTIMAL) { fc_lpk_free(lp); return -1; }
-    /* ties within rounding keep the first pattern: the order is the search's, deterministic */
-    if (!found || v > best + 1e-9 * (1 + fabs(best))) { best = v; bp = s->pat[p]; memcpy(xb, x, sizeof x); found = 1; }
+    offer(&B, v, s->pat[p], x);
   }
   fc_lpk_free(lp);
-  if (!found) return 1;
-  return best_answer(&c, g, bp, best, xb, val, t, a, f, pattern);
+  if (!B.found) return 1;
+  return best_answer(&c, g, &B, val, t, a, f, pattern);
 }
 
 int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const double (*dirs)[3], double *val, double (*t)[FC_NT],
@@ -442,25 +460,22 @@ int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const 
     g.d = dirs[0];
     if (!(lp[p] = kept_goal(&c, assign[p], &g))) { for (int q = 0; q < p; q++) fc_lpk_free(lp[q]); return -1; }
   }
-  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
+  double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
   for (int k = 0; k < nd && !rc; k++) {
     g.d = dirs[k];
-    int found = 0;
-    double best = -HUGE_VAL;
-    unsigned bp = 0;
+    bestpat B = {0};
     /* fc_static_solve's loop over the patterns in their order, each pattern's LP kept from the
        direction before (only its objective changes: its basis stays primal feasible) */
     for (int p = 0; p < s->npat; p++) {
       for (int a = 0; a < 3; a++) fc_lpk_obj(lp[p], var_f(&c, a), dirs[k][a]);
       double v;
-      int sp = fc_lpk_solve_primal(lp[p], x, &v);
-      if (sp != FC_LP_OPTIMAL && sp != FC_LP_INFEASIBLE) sp = solve_goal(&c, assign[p], &g, &v, x); /* on its own */
+      int sp = settle(fc_lpk_solve_primal(lp[p], x, &v), &c, assign[p], &g, &v, x);
       if (sp == FC_LP_INFEASIBLE) continue;
       if (sp != FC_LP_OPTIMAL) { rc = -1; break; }
-      if (!found || v > best + 1e-9 * (1 + fabs(best))) { best = v; bp = s->pat[p]; memcpy(xb, x, sizeof x); found = 1; }
+      offer(&B, v, s->pat[p], x);
     }
     if (rc) break;
-    st[k] = found ? best_answer(&c, &g, bp, best, xb, &val[k], t[k], NULL, f[k], &pattern[k]) : 1;
+    st[k] = B.found ? best_answer(&c, &g, &B, &val[k], t[k], NULL, f[k], &pattern[k]) : 1;
   }
   for (int p = 0; p < s->npat; p++) fc_lpk_free(lp[p]);
   return rc;
@@ -474,17 +489,17 @@ int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC
   lpctx c;
   if (ctx_init(&c, m, &s)) return -1;
   static const int D0[FC_MAXE] = {0};
-  search_t B;
-  memset(&B, 0, sizeof B);
-  B.c = &c; B.goal = g;
-  B.lp = kept_goal(&c, D0, g);
-  if (!B.lp) return -1;
-  search(&B, 0, NULL, 0);
-  fc_lpk_free(B.lp);
-  if (lps) *lps = B.lps;
-  if (B.err) return -1;
-  if (!B.found) return 1;
-  return best_answer(&c, g, B.bp, B.best, B.xb, val, t, a, f, pattern);
+  search_t S;
+  memset(&S, 0, sizeof S);
+  S.c = &c; S.goal = g;
+  S.lp = kept_goal(&c, D0, g);
+  if (!S.lp) return -1;
+  search(&S, 0, NULL, 0);
+  fc_lpk_free(S.lp);
+  if (lps) *lps = S.lps;
+  if (S.err) return -1;
+  if (!S.B.found) return 1;
+  return best_answer(&c, g, &S.B, val, t, a, f, pattern);
 }
 
 int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val, double t[FC_NT],
