@@ -2,6 +2,7 @@
 #include "fc_population.h"
 
 #include <errno.h>
+#include <float.h>
 #include <math.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -44,6 +45,8 @@ static int whole(const char *v, double lo, double hi, long *out) {
   return 0;
 }
 
+static double range_mass(const fc_dist *d);
+
 static int parse_dist(const char *v, fc_dist *d) {
   char kind[16], range[128] = "", tail;
   double a, b;
@@ -63,6 +66,7 @@ static int parse_dist(const char *v, fc_dist *d) {
   else return -1;
   d->a = a; d->b = b;
   if (n == 4 && fc_parse_range(range, &d->lo, &d->hi)) return -1;
+  if (n == 4 && !(range_mass(d) > 0)) return -2;
   return 0;
 }
 
@@ -101,7 +105,9 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       L->par_line[k] = L->ini.line;
     }
     if (strcmp(name, "dist")) return pfail(L, sec, name, val, "unknown key (dist)");
-    if (parse_dist(val, &p->dist[k])) return pfail(L, sec, name, val, "expected uniform LO..HI, normal MEAN SD [LO..HI] or lognormal MEDIAN SIGMA [LO..HI] (SD, SIGMA > 0)");
+    int pd = parse_dist(val, &p->dist[k]);
+    if (pd == -2) return pfail(L, sec, name, val, "the range holds no probability under that distribution (too many SD from its mean for any double to tell)");
+    if (pd) return pfail(L, sec, name, val, "expected uniform LO..HI, normal MEAN SD [LO..HI] or lognormal MEDIAN SIGMA [LO..HI] (SD, SIGMA > 0)");
     L->par_has_dist[k] = 1;
     return 1;
   }
@@ -394,18 +400,47 @@ void fc_population_free(fc_population *p) {
 
 /* ---------------------------------------------------------------- sampling and one finger */
 
+/* a normal or log-normal distribution's truncation in standard units */
+static void std_range(const fc_dist *d, double *za, double *zb) {
+  if (d->kind == FC_DIST_NORMAL) { *za = (d->lo - d->a) / d->b; *zb = (d->hi - d->a) / d->b; }
+  else { *za = d->lo > 0 ? (log(d->lo) - log(d->a)) / d->b : -INFINITY; *zb = isfinite(d->hi) ? (log(d->hi) - log(d->a)) / d->b : INFINITY; }
+}
+
+/* the probability of a normal or log-normal distribution's range, from the tail it lies in (the
+   upper tail's complementary function where the range is above the median): 0 where the range
+   is too far out for any double to tell */
+static double range_mass(const fc_dist *d) {
+  double za, zb;
+  std_range(d, &za, &zb);
+  if (za > 0) return gsl_cdf_ugaussian_Q(za) - (isfinite(zb) ? gsl_cdf_ugaussian_Q(zb) : 0);
+  return (isfinite(zb) ? gsl_cdf_ugaussian_P(zb) : 1) - (isfinite(za) ? gsl_cdf_ugaussian_P(za) : 0);
+}
+
 double fc_dist_quantile(const fc_dist *d, double u) {
   if (d->kind == FC_DIST_UNIFORM) return d->a + u * (d->b - d->a);
-  /* the truncated distribution: Phi^-1(Phi(a) + u (Phi(b) - Phi(a))) in standard units */
-  double za, zb;
-  if (d->kind == FC_DIST_NORMAL) { za = (d->lo - d->a) / d->b; zb = (d->hi - d->a) / d->b; }
-  else { za = d->lo > 0 ? (log(d->lo) - log(d->a)) / d->b : -INFINITY; zb = isfinite(d->hi) ? (log(d->hi) - log(d->a)) / d->b : INFINITY; }
-  double pa = isfinite(za) ? gsl_cdf_ugaussian_P(za) : (za < 0 ? 0 : 1), pb = isfinite(zb) ? gsl_cdf_ugaussian_P(zb) : (zb < 0 ? 0 : 1);
-  double pu = pa + u * (pb - pa);
-  if (pu <= 0) pu = 1e-16;
-  if (pu >= 1) pu = 1 - 1e-16;
-  double z = gsl_cdf_ugaussian_Pinv(pu);
-  return d->kind == FC_DIST_NORMAL ? d->a + d->b * z : d->a * exp(d->b * z);
+  /* the truncated distribution: Phi^-1(Phi(a) + u (Phi(b) - Phi(a))) in standard units. Where
+     the range lies above the median, from the complementary function Q = 1 - Phi instead, the
+     same value: Phi near 1 has lost the digits that tell one value of that tail from the next
+     (a range 8 SD above the mean came out as a few values, some below the range) */
+  double za, zb, z;
+  std_range(d, &za, &zb);
+  if (za > 0) {
+    double qa = gsl_cdf_ugaussian_Q(za), qb = isfinite(zb) ? gsl_cdf_ugaussian_Q(zb) : 0;
+    double qu = qa + u * (qb - qa);
+    if (qu <= 0) qu = DBL_MIN; /* u = 1 never comes; its last step to an infinite HI */
+    z = gsl_cdf_ugaussian_Qinv(qu);
+  } else {
+    double pa = isfinite(za) ? gsl_cdf_ugaussian_P(za) : 0, pb = isfinite(zb) ? gsl_cdf_ugaussian_P(zb) : 1;
+    double pu = pa + u * (pb - pa);
+    if (pu <= 0) pu = pb < 1e-16 ? DBL_MIN : 1e-16;
+    if (pu >= 1) pu = 1 - 1e-16;
+    z = gsl_cdf_ugaussian_Pinv(pu);
+  }
+  double x = d->kind == FC_DIST_NORMAL ? d->a + d->b * z : d->a * exp(d->b * z);
+  /* the range to the last bit (the rounding of the quantile's last step) */
+  if (x < d->lo) x = d->lo;
+  if (x > d->hi) x = d->hi;
+  return x;
 }
 
 /* the DIP angle (deg) where the flexion branch's PIP angle first reaches pip (deg), linearly

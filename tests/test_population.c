@@ -11,6 +11,9 @@
 
 #include <time.h>
 
+#include <gsl/gsl_cdf.h>
+#include <gsl/gsl_randist.h>
+
 /* a scratch folder of the test (d) holding one file (p) with the text */
 static void scratch_with(char *d, size_t dn, char *p, size_t pn, const char *tag, const char *file, const char *text) {
   fc_tmpdir(d, dn, "population", tag);
@@ -87,6 +90,26 @@ static void test_dist_quantiles(void **unused) {
   assert_float_equal(fc_dist_quantile(&nrm, 0.975), 10 + 2 * 1.959964, 1e-4);
   for (double q = 0; q < 1; q += 0.05) { double x = fc_dist_quantile(&tr, q); assert_true(x >= 9 && x <= 11); }
   assert_float_equal(fc_dist_quantile(&ln, 0.5), 5, 1e-9);
+  /* a range far in a tail: every draw inside it, as many values as draws, and their mean the
+     truncated distribution's (a standard normal cut at a: phi(a) / Q(a) above a, -phi(b) / Phi(b)
+     below b). Phi near 1 had lost the digits of the upper tail: a range 8 SD above the mean
+     came out as six values, some below the range. */
+  const struct { fc_dist d; double mean; } tails[] = {
+      {{FC_DIST_NORMAL, 12, 1, 20, 30}, 12 + gsl_ran_ugaussian_pdf(8) / gsl_cdf_ugaussian_Q(8)},
+      {{FC_DIST_NORMAL, 12, 1, -INFINITY, 3}, 12 - gsl_ran_ugaussian_pdf(-9) / gsl_cdf_ugaussian_P(-9)},
+      {{FC_DIST_NORMAL, 0, 1, 30, INFINITY}, gsl_ran_ugaussian_pdf(30) / gsl_cdf_ugaussian_Q(30)},
+  };
+  for (int t = 0; t < FC_N(tails); t++) {
+    const int n = 4000;
+    double sum = 0, prev = -INFINITY;
+    for (int i = 0; i < n; i++) {
+      double x = fc_dist_quantile(&tails[t].d, (i + 0.5) / n); /* the quantile's midpoints, increasing */
+      if (!(x >= tails[t].d.lo && x <= tails[t].d.hi && x > prev)) fail_msg("tail %d: draw %d = %.17g after %.17g", t, i, x, prev);
+      prev = x;
+      sum += x;
+    }
+    assert_float_equal(sum / n, tails[t].mean, 2e-3 * (1 + fabs(tails[t].mean)));
+  }
 }
 
 static const char *POP =
@@ -161,6 +184,7 @@ static void test_population_threads_and_errors(void **unused) {
   static const struct { const char *body, *must; } bad[] = {
       {"[population]\nfingers = 0\n", "p.ini:2: [population] fingers = 0"},
       {"[population]\n[param P.mcp]\ndist = uniform 14..10\n[output x]\nkind = coupling_slope\n", "p.ini:3: [param P.mcp] dist"},
+      {"[population]\n[param P.mcp]\ndist = normal 12 1 60..70\n[output x]\nkind = coupling_slope\n", "p.ini:3: [param P.mcp] dist = normal 12 1 60..70: the range holds no probability"},
       {"[population]\n[param P.nope]\ndist = uniform 1..2\n[output x]\nkind = coupling_slope\n", "p.ini:3: [param P.nope]"},
       {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = maxforce\n", "[output x]: a maxforce output needs direction"},
       {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = coupling_slope\n[require]\ny = 3\n", "[require] y: not an output"},
