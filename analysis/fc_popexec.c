@@ -33,6 +33,7 @@
 #include <omp.h>
 #endif
 
+#include "fc_ini.h"
 #include "fc_io.h"
 #include "fc_popsum.h"
 
@@ -120,16 +121,42 @@ static void values_header(FILE *f, const fc_prov *pv, const fc_population *p) {
   fprintf(f, "\n");
 }
 
-/* the run's key: the population file's bytes, the model's checksum, the slice */
-static uint64_t run_key(const fc_model *base, const fc_population *p, const fc_pop_run_opts *o) {
-  uint64_t h = 1469598103934665603ull;
-  FILE *f = fopen(p->path, "rb");
-  int c;
-  if (f) { while ((c = getc(f)) != EOF) { h ^= (unsigned char)c; h *= 1099511628211ull; } fclose(f); }
-  long v[3] = {o->shard, o->nshards, 0};
-  unsigned char *b = (unsigned char *)v;
-  for (size_t i = 0; i < sizeof v; i++) { h ^= b[i]; h *= 1099511628211ull; }
+/* FNV-1a over n bytes, from h */
+static uint64_t fnv(uint64_t h, const void *bytes, size_t n) {
+  const unsigned char *b = bytes;
+  for (size_t i = 0; i < n; i++) { h ^= b[i]; h *= 1099511628211ull; }
+  return h;
+}
+
+static uint64_t fnv_file(uint64_t h, const char *path) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return fnv(h, "(unreadable)", 12);
+  unsigned char b[4096];
+  size_t n;
+  while ((n = fread(b, 1, sizeof b, f)) > 0) h = fnv(h, b, n);
+  fclose(f);
+  return h;
+}
+
+/* the population's key: what its every value depends on. The population file's bytes, the
+   specimens' values, each output's posture and design file, and the model's checksum: a shard,
+   a checkpoint or a resumed run of another population (an edited file, other specimens, a
+   posture or design file changed since) is refused instead of joined */
+static uint64_t pop_key(const fc_model *base, const fc_population *p) {
+  uint64_t h = fnv_file(1469598103934665603ull, p->path);
+  if (p->spec) h = fnv(h, p->spec, sizeof(double) * (size_t)p->fingers * (size_t)p->np);
+  for (int k = 0; k < p->nout; k++) {
+    h = fnv(h, p->out[k].q, sizeof p->out[k].q);
+    char dp[1200];
+    if (p->out[k].design[0]) h = fc_path_beside(dp, sizeof dp, p->path, p->out[k].design) ? fnv(h, "(long)", 6) : fnv_file(h, dp);
+  }
   return h ^ base->checksum;
+}
+
+/* the run's key: the population's and the slice */
+static uint64_t run_key(const fc_model *base, const fc_population *p, const fc_pop_run_opts *o) {
+  long v[3] = {o->shard, o->nshards, 0};
+  return fnv(pop_key(base, p), v, sizeof v);
 }
 
 static int write_state(prun *R) {
@@ -519,6 +546,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
     fc_out fo;
     if (fc_out_open(&fo, fc_path(to, sizeof to, dir, "shard.txt"))) { snprintf(err, errsz, "%s: cannot write", to); goto out; }
     fc_prov_write(fo.f, &R.pv, "# ");
+    fprintf(fo.f, "population %016llx\n", (unsigned long long)pop_key(base, p));
     fprintf(fo.f, "shard %d of %d\nfingers %ld %ld of %ld\nsobol_rows %ld %ld of %ld\nmorris_rows %ld %ld of %ld\n", o->shard, o->nshards, R.f0, R.f0 + R.nf,
             p->fingers, R.r0, R.r0 + R.nr, p->sobol_n > 0 ? (long)p->sobol_n * (p->np + 2) : 0, R.m0, R.m0 + R.nm, (long)p->morris_r * (p->np + 1));
     if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", to); goto out; }
@@ -616,12 +644,20 @@ int fc_population_merge(const fc_model *base, const fc_population *p, const fc_p
     if (!f) { snprintf(err, errsz, "%s: not a shard of fingercap population --shard (no shard.txt)", shards[i]); goto out; }
     char line[512];
     long nf = -1, nr = -1, nm = -1;
+    unsigned long long key = 0;
+    int has_key = 0;
     while (fgets(line, sizeof line, f)) {
+      if (sscanf(line, "population %llx", &key) == 1) has_key = 1;
       sscanf(line, "fingers %ld %ld of %ld", &si[i].f0, &si[i].f1, &nf);
       sscanf(line, "sobol_rows %ld %ld of %ld", &si[i].r0, &si[i].r1, &nr);
       sscanf(line, "morris_rows %ld %ld of %ld", &si[i].m0, &si[i].m1, &nm);
     }
     fclose(f);
+    if (!has_key || key != pop_key(base, p)) {
+      snprintf(err, errsz, "%s: a shard of another population (%s): the population file, its specimens, an output's posture or design file, or the model differ from the run's",
+               shards[i], has_key ? "its key differs" : "no population key in its shard.txt");
+      goto out;
+    }
     if (nf != p->fingers || nr != rows || nm != mrows) {
       snprintf(err, errsz, "%s: a shard of another population (%ld fingers, %ld Sobol and %ld Morris rows; this file has %ld, %ld and %ld)", shards[i], nf, nr, nm,
                p->fingers, rows, mrows);

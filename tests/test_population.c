@@ -119,8 +119,8 @@ static const char *POP =
     "[output slope]\nkind = coupling_slope\n[require]\npalmar = 4\n[sobol]\nsamples = 16\nbootstrap = 20\n";
 
 /* the same tables on one thread and on two (byte for byte, the provenance's command line apart),
-   and from three shards merged; every finger converges; a bad file, a missing or repeated shard
-   exits 2 naming what is wrong, and writes nothing */
+   and from three shards merged; every finger converges; a bad file, a missing, repeated or
+   foreign shard exits 2 naming what is wrong, and writes nothing */
 static void test_population_threads_and_errors(void **unused) {
   (void)unused;
   char d[128], p[300], a1[1200], a2[1200];
@@ -178,6 +178,24 @@ static void test_population_threads_and_errors(void **unused) {
   assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
   snprintf(p, sizeof p, "%s/m2", d);
   assert_false(fc_exists(p));
+  /* a shard of another population (the same file but for its seed: the same fingers, sections
+     and rows, other draws) in place of the second: refused, not joined */
+  {
+    char other[2000];
+    snprintf(other, sizeof other, "%s", POP);
+    char *sd = strstr(other, "seed = 5");
+    assert_non_null(sd);
+    sd[7] = '6';
+    snprintf(p, sizeof p, "%s/q.ini", d);
+    fc_write_file(p, other);
+    snprintf(a1, sizeof a1, "population %s/q.ini --out %s/x1 --shard 1/3", d, d);
+    assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+    snprintf(a1, sizeof a1, "merge %s/p.ini %s/s0 %s/x1 %s/s2 --out %s/m2", d, d, d, d, d);
+    assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
+    assert_true(fc_file_has("/tmp/fc_pop_err.txt", "x1: a shard of another population"));
+    snprintf(p, sizeof p, "%s/m2", d);
+    assert_false(fc_exists(p));
+  }
   snprintf(p, sizeof p, "%s/t1/report.md", d);
   assert_true(fc_file_has(p, "## Global sensitivity"));
   /* bad files */
