@@ -326,7 +326,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
   FILE *r = fo.f;
   fprintf(r, "# Population `%s`\n\n```\n", p->name);
   fc_prov_write(r, pv, "");
-  fprintf(r, "```\n\nPopulation file `%s`; base model `%s` (fnv1a64:%016llx); %ld fingers %s.", p->path, base->name, (unsigned long long)base->checksum, p->fingers,
+  fprintf(r, "```\n\nPopulation file `%s`; base model `%s` (fnv1a64:%016llx); %ld finger%s %s.", p->path, base->name, (unsigned long long)base->checksum, p->fingers, p->fingers == 1 ? "" : "s",
           p->specimens[0] ? "measured (the specimens' file)" : "drawn");
   if (!p->specimens[0]) fprintf(r, " Seed %ld.", p->seed);
   if (info && info->resumed) fprintf(r, " The run was interrupted and resumed from its checkpoint at row %ld; its tables are the uninterrupted run's, and their provenance names the command that began it.", info->resumed_at);

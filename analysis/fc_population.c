@@ -34,6 +34,7 @@ typedef struct {
   char corr_a[64][64], corr_b[64][64];
   double corr_v[64];
   int corr_line[64], ncorr, spec_line;
+  int fingers_line; /* where fingers = was given (0: not) */
 } popl;
 
 static int pfail(popl *L, const char *s, const char *n, const char *v, const char *what) { return fc_ini_fail(&L->ini, s, n, v, what); }
@@ -85,7 +86,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       for (const char *c = val; *c; c++) if (!(*c == '_' || *c == '-' || (*c >= '0' && *c <= '9') || (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z'))) return pfail(L, sec, name, val, "expected letters, digits, _ or -");
       if (fc_ini_copy(&L->ini, p->name, sizeof p->name, sec, name, val)) return 0;
     } else if (!strcmp(name, "model")) { if (fc_ini_copy(&L->ini, p->model, sizeof p->model, sec, name, val)) return 0; }
-    else if (!strcmp(name, "fingers")) { if (whole(val, 1, 1e7, &n)) return pfail(L, sec, name, val, "expected a whole number of fingers, 1..1e7"); p->fingers = n; }
+    else if (!strcmp(name, "fingers")) { if (whole(val, 1, 1e7, &n)) return pfail(L, sec, name, val, "expected a whole number of fingers, 1..1e7"); p->fingers = n; L->fingers_line = L->ini.line; }
     else if (!strcmp(name, "seed")) { if (whole(val, 0, 2147483647.0, &n)) return pfail(L, sec, name, val, "expected a whole number >= 0"); p->seed = n; }
     else if (!strcmp(name, "threads")) { if (whole(val, 1, 256, &n)) return pfail(L, sec, name, val, "expected 1..256 threads"); p->threads = (int)n; }
     else if (!strcmp(name, "checkpoint")) { if (whole(val, 1, 1e9, &n)) return pfail(L, sec, name, val, "expected the rows between checkpoints, 1..1e9"); p->checkpoint = n; }
@@ -317,7 +318,13 @@ int fc_population_load(const char *path, fc_population *p, fc_model *m, char *er
   if (p->specimens[0]) {
     if (p->np) { snprintf(err, errsz, "%s:%d: [param %s]: a population of specimens takes its parameters from their file's columns; leave out [param] sections", path, L->par_line[0], p->par[0].name); goto out; }
     if (p->sobol_n || p->morris_r || L->ncorr) { snprintf(err, errsz, "%s:%d: [population] specimens: [sobol], [morris] and [correlation] need distributions, not measured specimens", path, L->spec_line); goto out; }
+    const long asked = p->fingers;
     if (load_specimens(L, m, err, errsz)) goto out;
+    if (L->fingers_line && asked != p->fingers) {
+      snprintf(err, errsz, "%s:%d: [population] fingers = %ld: the specimens' file %s has %ld finger%s (leave fingers out with specimens, or give their count)", path,
+               L->fingers_line, asked, p->specimens, p->fingers, p->fingers == 1 ? "" : "s");
+      goto out;
+    }
   }
   if (!p->np) { snprintf(err, errsz, "%s: no [param NAME] section: a population varies at least one parameter", path); goto out; }
   if (!p->nout) { snprintf(err, errsz, "%s: no [output NAME] section: nothing to compute", path); goto out; }

@@ -482,6 +482,15 @@ static void test_specimens_and_design(void **unused) {
   assert_true(fc_file_has("/tmp/fc_pop_err.txt", "s.csv:1: column 1 (P.nope)"));
   snprintf(p, sizeof p, "%s/bad", d);
   assert_false(fc_exists(p));
+  /* a count of fingers the specimens' file does not have (it used to be taken over silently) */
+  snprintf(p, sizeof p, "%s/s.csv", d);
+  fc_write_file(p, "P.mcp, ED.fmax\n12, 88\n");
+  snprintf(p, sizeof p, "%s/s.ini", d);
+  fc_write_file(p, "[population]\nname = s\nfingers = 5\nspecimens = s.csv\n[output slope]\nkind = coupling_slope\n");
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
+  assert_true(fc_file_has("/tmp/fc_pop_err.txt", "s.ini:3: [population] fingers = 5: the specimens' file s.csv has 1 finger"));
+  snprintf(p, sizeof p, "%s/bad", d);
+  assert_false(fc_exists(p));
   fc_rmdir(d);
 }
 
