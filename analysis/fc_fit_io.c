@@ -316,10 +316,13 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
   char aicc[64];
   if (isfinite(r->aicc)) snprintf(aicc, sizeof aicc, "AICc %.4g", r->aicc);
   else snprintf(aicc, sizeof aicc, "AICc undefined (needs more values than free parameters + 1)");
+  char cvs[160];
+  if (!s->cv_kfold) snprintf(cvs, sizeof cvs, "leave one condition out, %d folds", r->nfold);
+  else if (r->nfold < s->cv_kfold) snprintf(cvs, sizeof cvs, "folds:%d asked of %d conditions: one condition a fold, %d folds", s->cv_kfold, r->nfold, r->nfold);
+  else snprintf(cvs, sizeof cvs, "%d seeded folds of the conditions", r->nfold);
   fprintf(f, "S: %.4g at the base model, %.4g fitted (data part %.4g over %d values). RMS scaled residual: training %.3f, "
-             "**cross-validated %.3f** (%s, %d folds). %s with %d free parameters. %.1f s.\n\n",
-          r->cost0, r->cost, r->chi2_data, r->nv, r->train_rms, r->cv_rms, s->cv_kfold ? "k folds over the conditions" : "leave one condition out",
-          r->nfold, aicc, r->np, r->seconds);
+             "**cross-validated %.3f** (%s). %s with %d free parameters. %.1f s.\n\n",
+          r->cost0, r->cost, r->chi2_data, r->nv, r->train_rms, r->cv_rms, cvs, aicc, r->np, r->seconds);
   double e0[3], e1[3], e2[3];
   if (force_summary(s, r->pred0, r->ok0, e0)) {
     force_summary(s, r->pred, r->ok, e1);

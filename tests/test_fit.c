@@ -421,6 +421,12 @@ static void test_fit_synthetic_recovery(void **u) {
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "not determined by the data"));
   assert_true(fc_file_has(p, "cross-validated"));
+  assert_true(fc_file_has(p, "(3 seeded folds of the conditions)"));
+  /* more folds asked than there are conditions (the fit then makes one a fold): the report says so */
+  s.cv_kfold = 64;
+  assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, NULL, d, err, sizeof err), 0);
+  assert_true(fc_file_has(p, "(folds:64 asked of 3 conditions: one condition a fold, 3 folds)"));
+  s.cv_kfold = 3;
   fc_model_free(&fitted);
   fc_fit_result_free(&r);
   fc_fitspec_free(&s);
