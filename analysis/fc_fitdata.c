@@ -20,6 +20,7 @@
 
 #include "fc_forces.h"
 #include "fc_ini.h"
+#include "fc_io.h"
 #include "fc_job.h"
 #include "fc_sens.h"
 #include "fc_kin.h"
@@ -296,15 +297,6 @@ static int col_index(const csvhead *h, const char *name) {
   return -1;
 }
 
-static uint64_t fnv_file(FILE *f) {
-  uint64_t h = 1469598103934665603ULL;
-  int c;
-  rewind(f);
-  while ((c = fgetc(f)) != EOF) { h ^= (unsigned char)c; h *= 1099511628211ULL; }
-  rewind(f);
-  return h;
-}
-
 /* a printable copy of untrusted text, for messages */
 typedef struct { char name[16]; int tendon; double fmax; } alias_t;
 
@@ -348,7 +340,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
   if (fc_path_beside(path, sizeof path, s->path, d->file)) { snprintf(err, errsz, "%s:%d: [data %s] file: path too long", s->path, d->line, d->name); return -1; }
   FILE *f = fopen(path, "r");
   if (!f) { snprintf(err, errsz, "%s:%d: [data %s] file = %s: cannot open %s: %s", s->path, d->line, d->name, d->file, path, strerror(errno)); return -1; }
-  d->checksum = fnv_file(f);
+  d->checksum = fc_fnv_stream(FC_FNV_INIT, f, NULL);
   alias_t al[MAXALIAS];
   int nal = 0;
   if (K->alias[0] && parse_alias(m, K->alias, al, &nal)) {
@@ -579,7 +571,7 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
   if (model) snprintf(s->model, sizeof s->model, "%s", model);
   {
     FILE *ff = fopen(path, "rb");
-    if (ff) { s->checksum = fnv_file(ff); fclose(ff); }
+    if (ff) { s->checksum = fc_fnv_stream(FC_FNV_INIT, ff, NULL); fclose(ff); }
   }
   if (!s->nset) { snprintf(err, errsz, "%s: no [data NAME] section: a fit needs measurements", path); goto out; }
   if (!s->npar) { snprintf(err, errsz, "%s: no [free] parameters", path); goto out; }

@@ -121,19 +121,11 @@ static void values_header(FILE *f, const fc_prov *pv, const fc_population *p) {
   fprintf(f, "\n");
 }
 
-/* FNV-1a over n bytes, from h */
-static uint64_t fnv(uint64_t h, const void *bytes, size_t n) {
-  const unsigned char *b = bytes;
-  for (size_t i = 0; i < n; i++) { h ^= b[i]; h *= 1099511628211ull; }
-  return h;
-}
-
+/* a file's bytes hashed on from h */
 static uint64_t fnv_file(uint64_t h, const char *path) {
   FILE *f = fopen(path, "rb");
-  if (!f) return fnv(h, "(unreadable)", 12);
-  unsigned char b[4096];
-  size_t n;
-  while ((n = fread(b, 1, sizeof b, f)) > 0) h = fnv(h, b, n);
+  if (!f) return fc_fnv(h, "(unreadable)", 12);
+  h = fc_fnv_stream(h, f, NULL);
   fclose(f);
   return h;
 }
@@ -143,12 +135,12 @@ static uint64_t fnv_file(uint64_t h, const char *path) {
    a checkpoint or a resumed run of another population (an edited file, other specimens, a
    posture or design file changed since) is refused instead of joined */
 static uint64_t pop_key(const fc_model *base, const fc_population *p) {
-  uint64_t h = fnv_file(1469598103934665603ull, p->path);
-  if (p->spec) h = fnv(h, p->spec, sizeof(double) * (size_t)p->fingers * (size_t)p->np);
+  uint64_t h = fnv_file(FC_FNV_INIT, p->path);
+  if (p->spec) h = fc_fnv(h, p->spec, sizeof(double) * (size_t)p->fingers * (size_t)p->np);
   for (int k = 0; k < p->nout; k++) {
-    h = fnv(h, p->out[k].q, sizeof p->out[k].q);
+    h = fc_fnv(h, p->out[k].q, sizeof p->out[k].q);
     char dp[1200];
-    if (p->out[k].design[0]) h = fc_path_beside(dp, sizeof dp, p->path, p->out[k].design) ? fnv(h, "(long)", 6) : fnv_file(h, dp);
+    if (p->out[k].design[0]) h = fc_path_beside(dp, sizeof dp, p->path, p->out[k].design) ? fc_fnv(h, "(long)", 6) : fnv_file(h, dp);
   }
   return h ^ base->checksum;
 }
@@ -156,7 +148,7 @@ static uint64_t pop_key(const fc_model *base, const fc_population *p) {
 /* the run's key: the population's and the slice */
 static uint64_t run_key(const fc_model *base, const fc_population *p, const fc_pop_run_opts *o) {
   long v[3] = {o->shard, o->nshards, 0};
-  return fnv(pop_key(base, p), v, sizeof v);
+  return fc_fnv(pop_key(base, p), v, sizeof v);
 }
 
 static int write_state(prun *R) {

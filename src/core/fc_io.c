@@ -311,6 +311,22 @@ void fc_progress_enable(int on) { atomic_store(&progress_on, on); }
 static atomic_flag progress_busy = ATOMIC_FLAG_INIT;
 static void progress_draw(const char *what, long done, long total);
 
+uint64_t fc_fnv(uint64_t h, const void *bytes, size_t n) {
+  const unsigned char *b = bytes;
+  for (size_t i = 0; i < n; i++) { h ^= b[i]; h *= 1099511628211ULL; }
+  return h;
+}
+
+uint64_t fc_fnv_stream(uint64_t h, FILE *f, int *ok) {
+  unsigned char b[4096];
+  size_t n;
+  rewind(f);
+  while ((n = fread(b, 1, sizeof b, f)) > 0) h = fc_fnv(h, b, n);
+  if (ok) *ok = !ferror(f);
+  rewind(f);
+  return h;
+}
+
 void fc_progress(const char *what, long done, long total) {
   if (!atomic_load(&progress_on) || total <= 0) return;
   while (atomic_flag_test_and_set(&progress_busy))

@@ -4,6 +4,7 @@
 #ifndef FC_IO_H
 #define FC_IO_H
 
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 
@@ -62,6 +63,13 @@ const char *fc_outdir_shown(const char *dir);
 int fc_mkdirs(const char *dir, char *err, size_t errsz);
 /* a file in a folder: "dir/name" into buf */
 const char *fc_path(char *buf, size_t n, const char *dir, const char *name);
+
+/* FNV-1a 64, the checksum every provenance names: n bytes hashed on from h (FC_FNV_INIT to
+   begin), and a file's bytes from its start (rewound after); a stream that cannot be read hashes
+   as no bytes and sets *ok to 0 when ok is given */
+#define FC_FNV_INIT 1469598103934665603ULL
+uint64_t fc_fnv(uint64_t h, const void *bytes, size_t n);
+uint64_t fc_fnv_stream(uint64_t h, FILE *f, int *ok);
 
 /* progress bar on stderr when it is a terminal; silent otherwise */
 void fc_progress(const char *what, long done, long total);

@@ -15,6 +15,8 @@
 #include <gsl/gsl_errno.h>
 #include <gsl/gsl_interp.h>
 
+#include "fc_io.h"
+
 const char *const fc_joint_name[FC_NJ] = {"ab", "mcp", "pip", "dip"};
 const char *const fc_std_tendon[FC_NSTD] = {"FDP", "FDS", "ED", "LUM", "DI", "PI"};
 const char *const fc_known_tendon[FC_NT] = {"FDP", "FDS", "ED", "LUM", "DI", "PI", "EDC", "EIP"};
@@ -495,9 +497,7 @@ static int finish(fc_model *m, int checksum, char *err, size_t errsz) {
   if (!txt) { set_err(err, errsz, "out of memory"); return -1; }
   const char *body = strchr(txt, '\n');
   body = body ? body + 1 : txt;
-  uint64_t h = 1469598103934665603ULL;
-  for (const unsigned char *p = (const unsigned char *)body; *p; p++) { h ^= *p; h *= 1099511628211ULL; }
-  m->checksum = h;
+  m->checksum = fc_fnv(FC_FNV_INIT, body, strlen(body));
   free(txt);
   return 0;
 }
