@@ -434,7 +434,7 @@ double fc_dist_quantile(const fc_dist *d, double u) {
   if (za > 0) {
     double qa = gsl_cdf_ugaussian_Q(za), qb = isfinite(zb) ? gsl_cdf_ugaussian_Q(zb) : 0;
     double qu = qa + u * (qb - qa);
-    if (qu <= 0) qu = DBL_MIN; /* u = 1 never comes; its last step to an infinite HI */
+    if (qu <= 0) qu = DBL_MIN; /* underflowed (u next to 1, HI infinite or far): the range's far end */
     z = gsl_cdf_ugaussian_Qinv(qu);
   } else {
     double pa = isfinite(za) ? gsl_cdf_ugaussian_P(za) : 0, pb = isfinite(zb) ? gsl_cdf_ugaussian_P(zb) : 1;
