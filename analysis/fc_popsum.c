@@ -41,6 +41,12 @@ static const char *dist_text(const fc_dist *d, char *buf, size_t n) {
   return buf;
 }
 
+/* a statistic in a report table: %.Ng, or an empty cell where there is none (no finger with a value) */
+static void md_num(char *b, size_t n, double v, int digits) {
+  if (isfinite(v)) snprintf(b, n, "%.*g", digits, v);
+  else b[0] = 0;
+}
+
 /* what an output is, in words */
 static void out_text(const fc_pop_out *o, char *def, size_t n) {
   switch (o->kind) {
@@ -341,12 +347,16 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     fprintf(r, "\nRank correlations (Spearman; drawn through a Gaussian copula, so that each parameter keeps its distribution):\n\n");
     for (int i = 0; i < np; i++) for (int j = i + 1; j < np; j++) if (p->corr[i][j] != 0) fprintf(r, "- `%s`, `%s`: %g\n", p->par[i].name, p->par[j].name, p->corr[i][j]);
   }
-  fprintf(r, "\n## Outputs\n\n| output | definition | converged | mean | sd | p5 | p50 | p95 | p99 | required | share meeting it |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  /* "with a value": a finger without one may have converged (a coupling branch short of the PIP
+     angle asked); the reasons are listed below the table */
+  fprintf(r, "\n## Outputs\n\n| output | definition | fingers with a value | mean | sd | p5 | p50 | p95 | p99 | required | share meeting it |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int k = 0; k < no; k++) {
     const fc_pop_out *o = &p->out[k];
-    char def[300];
+    char def[300], c[6][32];
     out_text(o, def, sizeof def);
-    fprintf(r, "| `%s` | %s | %ld of %ld | %.4g | %.3g | %.4g | %.4g | %.4g | %.4g |", o->name, def, st[k].conv, p->fingers, st[k].mean, st[k].sd, st[k].q[2], st[k].q[4], st[k].q[6], st[k].q[7]);
+    const double v[6] = {st[k].mean, st[k].sd, st[k].q[2], st[k].q[4], st[k].q[6], st[k].q[7]};
+    for (int i = 0; i < 6; i++) md_num(c[i], sizeof c[i], v[i], i == 1 ? 3 : 4);
+    fprintf(r, "| `%s` | %s | %ld of %ld | %s | %s | %s | %s | %s | %s |", o->name, def, st[k].conv, p->fingers, c[0], c[1], c[2], c[3], c[4], c[5]);
     if (o->has_req) fprintf(r, " >= %g | %.1f %% |\n", o->req, 100.0 * (double)st[k].meet / (double)p->fingers);
     else fprintf(r, " | |\n");
   }
@@ -373,8 +383,12 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     fprintf(r, "\n## Assist the population needs\n\nThe peak assist torque per joint over the design's postures and forces, for the finger at each percentile of the "
                "population (among the fingers some assist within the limits serves; the others are listed above):\n\n| output | p50 | p95 | p99 | max | not served even with assist |\n|---|---|---|---|---|---|\n");
     for (int k = 0; k < no; k++)
-      if (p->out[k].kind == FC_OUT_ASSIST)
-        fprintf(r, "| `%s` | %.4g | %.4g | %.4g | %.4g | %ld of %ld |\n", p->out[k].name, st[k].q[4], st[k].q[6], st[k].q[7], st[k].q[8], p->fingers - st[k].conv, p->fingers);
+      if (p->out[k].kind == FC_OUT_ASSIST) {
+        char c[4][32];
+        const double v[4] = {st[k].q[4], st[k].q[6], st[k].q[7], st[k].q[8]};
+        for (int i = 0; i < 4; i++) md_num(c[i], sizeof c[i], v[i], 4);
+        fprintf(r, "| `%s` | %s | %s | %s | %s | %ld of %ld |\n", p->out[k].name, c[0], c[1], c[2], c[3], p->fingers - st[k].conv, p->fingers);
+      }
     for (int k = 0; k < no; k++)
       if (p->out[k].kind == FC_OUT_ALONE) fprintf(r, "\nThe tendons alone deliver every force of the design for %.1f %% of the fingers (`%s`).\n", 100 * st[k].mean * st[k].conv / (double)p->fingers, p->out[k].name);
   }
