@@ -92,7 +92,7 @@ static int fig_distributions(const fc_population *p, const double *all, const os
     snprintf(title, sizeof title, "%s: %ld of %ld fingers", p->out[k].name, s->conv, p->fingers);
     static const char *const unit[] = {"force (N)", "DIP:PIP slope", "volume (N^3)", "DIP (deg)", "area (deg^2)", "assist torque (N mm)", "served alone (1) or not (0)"};
     snprintf(xl, sizeof xl, "%s", unit[p->out[k].kind]);
-    if (!s->conv) { fc_plot_blank_panel(&pl, title); fc_plot_text(&pl, 0.5, 0.5, 0.5, "no finger converged"); continue; }
+    if (!s->conv) { fc_plot_blank_panel(&pl, title); fc_plot_text(&pl, 0.5, 0.5, 0.5, "no finger has a value (see report.md)"); continue; }
     double lo = s->q[0], hi = s->q[8];
     if (!(hi > lo)) { lo -= 0.5; hi += 0.5; }
     enum { NB = 30 };
