@@ -399,7 +399,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
             p->sobol_n, sobol_rows, p->sobol_boot);
     for (int k = 0; k < no; k++)
       for (int j = 0; j < np; j++) {
-        if (!sobol_ok[k]) { fprintf(r, "| `%s` | `%s` | (too few converged rows) | |\n", p->out[k].name, p->par[j].name); continue; }
+        if (!sobol_ok[k]) { fprintf(r, "| `%s` | `%s` | (too few rows with a value) | |\n", p->out[k].name, p->par[j].name); continue; }
         fprintf(r, "| `%s` | `%s` | %.3f [%.3f, %.3f] | %.3f [%.3f, %.3f] |\n", p->out[k].name, p->par[j].name, sr[k].s1[j], sr[k].s1_lo[j], sr[k].s1_hi[j], sr[k].st[j],
                 sr[k].st_lo[j], sr[k].st_hi[j]);
       }
