@@ -493,8 +493,9 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   fprintf(f, "\nPosture reached under the pin at the linearisation point (deg): %.2f %.2f %.2f %.2f (a pinned four-joint finger drifts along its folding motion).\n",
           r->q_reached[0] * 180 / M_PI, r->q_reached[1] * 180 / M_PI, r->q_reached[2] * 180 / M_PI, r->q_reached[3] * 180 / M_PI);
   fprintf(f, "Finite-difference check of G (steps 0.01 and 0.1 N): largest difference %.2g N/N.\n\n", r->lin_step_check);
-  fprintf(f, "Nonlinear set: %d full-model steady states (64 box corners and Sobol samples of the box): volume %.4g N^3, %.3g times the zonotope's.\n\n",
-          r->n_nonlinear, r->nonlinear.volume, r->compliant.hull.volume > 0 ? r->nonlinear.volume / r->compliant.hull.volume : NAN);
+  fprintf(f, "Nonlinear set: %d full-model steady states (64 box corners and Sobol samples of the box): volume %.4g N^3, ", r->n_nonlinear, r->nonlinear.volume);
+  if (r->compliant.hull.volume > 0) fprintf(f, "%.3g times the zonotope's.\n\n", r->nonlinear.volume / r->compliant.hull.volume);
+  else fprintf(f, "where the zonotope is flat (dimension %d): the linear map misses what the full model reaches.\n\n", r->compliant.hull.dim);
   fprintf(f, "![compliant projections](compliant/projections.png)\n\n![compliant 3-D](compliant/view3d.png)\n\n");
   if (!r->stat_undefined) fprintf(f, "![static projections](static/projections.png)\n\n![static 3-D](static/view3d.png)\n\n");
   fprintf(f, "Tables: `compliant/` and `static/` each hold vertices.csv, facets.csv, polytope.obj, directions.csv; nonlinear_forces.csv; summary.json.\n");
