@@ -11,7 +11,8 @@ numpy arrays.
     w = m.solve(FDP="weight:20", start="flexed", contact="pin")
     w.tip_force_N                                       # tared, base frame
     f = m.forces("flexed", contact="pin")
-    f.compliant.vertices_N, f.compliant.volume_N3, f.static.max_strict_N["palmar"]
+    f.compliant.vertices_N, f.compliant.volume_N3, f.static_exact.max_strict_N["palmar"]
+    f.static.vertices_N                                 # the torque map's static set (tangent)
     r = m.reach(samples=1000)                           # the reachable (PIP, DIP) region
     c = m.coupling(fingers=20)                          # PIP:DIP slopes and envelope
 
@@ -162,15 +163,35 @@ class ForceSet:
         self.support_N = dict(doc["support_N"])
 
 
+class StaticExact:
+    """The static set's strict maxima exact over the extensor network's slack patterns (the
+    figures `fingercap forces` reports as the static set's): max_strict_N (direction -> N, None
+    where there is none), slack (direction -> the slack elements at the optimum), tensions_N
+    (direction -> tendon -> N) and patterns (how many slack patterns the tension box reaches)."""
+
+    def __init__(self, doc):
+        self.raw = doc
+        self.patterns = doc.get("patterns")
+        m = doc["max_strict_N"]
+        self.max_strict_N = {k: (v["force"] if v else None) for k, v in m.items()}
+        self.slack = {k: (v["slack"] if v else None) for k, v in m.items()}
+        self.tensions_N = {k: (dict(v["tensions_N"]) if v else None) for k, v in m.items()}
+
+
 class Forces:
-    """The force sets at a posture: compliant and static (None where the static set does not
-    exist: a straight finger), as `fingercap forces --json` prints them (the tangent sets)."""
+    """The force sets at a posture, as `fingercap forces --json` prints them: compliant (the
+    zonotope of the tangent map) and static (the torque map of uniform 10 N, one slack pattern's
+    linear map; None where the static set does not exist: a straight finger), and static_exact
+    (the static strict maxima exact over the slack patterns; None where there is no static set).
+    The torque map's maxima can miss the exact ones by up to a newton: static_exact.max_strict_N
+    is the static maximum a report names."""
 
     def __init__(self, doc):
         self.raw = doc
         self.posture_deg = np.array([doc["posture_deg"][j] for j in JOINTS])
         self.compliant = ForceSet(doc["compliant"])
         self.static = ForceSet(doc["static"]) if doc.get("static") else None
+        self.static_exact = StaticExact(doc["static_exact"]) if doc.get("static_exact") else None
         self.command = doc["command"]
 
 

@@ -66,6 +66,14 @@ def test_forces_equal_cli():
     # every vertex of the compliant set is inside its own support bounds
     assert f.compliant.vertices_N[:, 0].max() <= f.compliant.support_N["+x"] + 1e-9
     assert f.static is not None and f.static.volume_N3 > 0
+    # the exact static maxima are the command line's, with their slack elements and tensions; at
+    # this posture the exact palmar maximum is above the torque map's (4.25 against 4.01 N)
+    ex = ref["static_exact"]["max_strict_N"]
+    for d in ("palmar", "dorsal", "radial", "ulnar", "distal", "proximal"):
+        assert f.static_exact.max_strict_N[d] == pytest.approx(ex[d]["force"], rel=1e-9)
+        assert f.static_exact.slack[d] == ex[d]["slack"]
+        assert f.static_exact.tensions_N[d]["ED"] == pytest.approx(ex[d]["tensions_N"]["ED"], rel=1e-9)
+    assert f.static_exact.max_strict_N["palmar"] > f.static.max_strict_N["palmar"] + 0.1
 
 
 def test_example_plots(tmp_path):
