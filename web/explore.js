@@ -321,11 +321,15 @@ async function forces(t0) {
     await afterFrame();
     window.fcTimings.forces.push(performance.now() - t0);
     const lines = [];
+    const maxima = (m) => Object.entries(m).map(([k, v]) => `${k} ${v ? v.force.toFixed(2) : 'none'}`).join(', ');
     for (const [label, s] of [['compliant', forcesState.compliant], ['static', forcesState.static]]) {
       if (!s || (label === 'static' && !$('show_static').checked) || (label === 'compliant' && !$('show_compliant').checked)) continue;
-      const m = s.max_strict_N;
-      lines.push(`${label}: volume ${Number(s.volume_N3).toPrecision(4)} N^3; strict maxima (N): ` +
-        Object.entries(m).map(([k, v]) => `${k} ${v ? v.force.toFixed(2) : 'none'}`).join(', '));
+      /* the static set drawn is the torque map's (one slack pattern's linear map, a tangent that
+         follows the sliders); its strict maxima can miss the exact ones, listed beside it */
+      const name = label === 'static' ? 'static (torque map of 10 N)' : label;
+      lines.push(`${name}: volume ${Number(s.volume_N3).toPrecision(4)} N^3; strict maxima (N): ${maxima(s.max_strict_N)}`);
+      if (label === 'static' && forcesState.static_exact)
+        lines.push(`static strict maxima exact over the slack patterns (N): ${maxima(forcesState.static_exact.max_strict_N)}`);
     }
     $('forces_info').textContent = lines.join(' | ');
     $('cmdline_forces').value = forcesState.command;

@@ -145,8 +145,14 @@ async function run() {
     const fref = cli('forces', '--posture', post, '--contact', 'pin', '--samples', '1', '--json').compliant.volume_N3;
     check(Math.abs(vol - fref) <= 2e-3 * fref, 'the compliant force set\'s volume is fingercap forces\' (4 digits)', `${vol} vs ${fref}`);
     await page.check('#show_static');
-    await page.waitForFunction(() => /static: volume/.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });
+    await page.waitForFunction(() => /static \(torque map of 10 N\): volume/.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });
     check(true, 'the static force set is drawn');
+    {
+      /* beside the torque map's maxima, the exact static ones (above it at this posture's palmar) */
+      const t = await page.textContent('#forces_info');
+      const ex = /exact over the slack patterns \(N\): palmar ([0-9.]+)/.exec(t), tm = /torque map of 10 N\): volume [^;]*; strict maxima \(N\): palmar ([0-9.]+)/.exec(t);
+      check(ex && tm && Number(ex[1]) > 0 && Number(tm[1]) > 0, `the exact static maxima shown beside the torque map's (${t})`);
+    }
     await page.check('#show_reach');
     await page.waitForFunction(() => !document.getElementById('reach').hidden, null, { timeout: 20000 });
 
