@@ -415,6 +415,13 @@ static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, c
 
 const fc_fset *fc_forces_static_shown(const fc_forces *r) { return r->have_exact_set ? &r->stat_exact : &r->stat; }
 
+int fc_forces_static_exists(const fc_model *m, const double q[FC_NJ]) {
+  fc_kin k;
+  double P[3][FC_NJ];
+  fc_kin_eval(m, q, &k);
+  return pinv_J(k.J, P) == 0;
+}
+
 int fc_forces_static_support(const fc_model *m, const fc_forces *r, const double d[3], double *val, double t[FC_NT], long *pattern) {
   if (pattern) *pattern = -1;
   if (!r->have_exact_set) return fc_fmap_support(&r->stat.map, d, val, t);
@@ -556,8 +563,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
      tendon, can never give a larger set) */
   for (int i = 0; i < m->nt; i++) t0[i] = o->t_lin;
 
-  double Pchk[3][FC_NJ];
-  r->stat_undefined = !o->compliant_only && pinv_J(r->J, Pchk) != 0;
+  r->stat_undefined = !o->compliant_only && !fc_forces_static_exists(m, o->q);
   if (r->stat_undefined) r->stat.hull.dim = -1;
   if (!o->compliant_only) {
     if (torque_map(m, o, r, err, errsz)) return -1;

@@ -143,6 +143,9 @@ int fc_forces_static_support(const fc_model *m, const fc_forces *r, const double
 int fc_forces_static_min_effort(const fc_model *m, const fc_forces *r, const double target[3], int which, double *val, double t[FC_NT]);
 /* the static set as shown: the exact one when computed, else the torque map's */
 const fc_fset *fc_forces_static_shown(const fc_forces *r);
+/* 1 where the static set exists at posture q: the fingertip Jacobian has rank 3 (J^T f = tau
+   solvable for a general tau); 0 at a straight finger, whose Jacobian has rank 2 */
+int fc_forces_static_exists(const fc_model *m, const double q[FC_NJ]);
 
 /* the directions of the issue: 26 axis and diagonal directions, a Fibonacci sphere of n */
 int fc_directions(double (*d)[3], int n_fib);

@@ -58,8 +58,8 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
   r->val = malloc(sizeof(double) * FC_MAP_NQ * (size_t)n);
   r->dip = malloc(sizeof(double) * (size_t)n);
   r->ok = calloc((size_t)n, sizeof(int));
-  char (*msg)[256] = calloc((size_t)n, sizeof *msg);
-  if (!r->val || !r->dip || !r->ok || !msg) { free(msg); snprintf(err, errsz, "out of memory"); return -1; }
+  char (*msg)[256] = calloc((size_t)n, sizeof *msg), *undef = calloc((size_t)n, 1);
+  if (!r->val || !r->dip || !r->ok || !msg || !undef) { free(msg); free(undef); snprintf(err, errsz, "out of memory"); return -1; }
   long done = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
   for (int k = 0; k < n; k++) {
@@ -80,7 +80,13 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
     fc_forces f;
     double *v = r->val + (size_t)FC_MAP_NQ * (size_t)k;
     for (int q = 0; q < FC_MAP_NQ; q++) v[q] = NAN;
-    if (fc_forces_run(m, &o, &f, msg[k], sizeof msg[k]) == 0) {
+    const int rc = fc_forces_run(m, &o, &f, msg[k], sizeof msg[k]);
+    if (rc == 0 && use_static && f.stat_undefined) {
+      /* no static set here (J^T f = tau has no solution for a general tau): every value left
+         empty, not the empty set's zero volume */
+      r->ok[k] = 1;
+      undef[k] = 1;
+    } else if (rc == 0) {
       const fc_fset *s = use_static ? &f.stat : &f.compliant;
       v[FC_MAP_VOLUME] = use_static ? fc_forces_static_shown(&f)->hull.volume : s->hull.volume;
       v[FC_MAP_PALMAR] = s->sum.strict_ok[0] ? s->sum.strict[0] : NAN;
@@ -119,12 +125,15 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
     done++;
     fc_progress("map", done, n);
   }
-  for (int k = 0; k < n; k++)
+  for (int k = 0; k < n; k++) {
     if (!r->ok[k]) {
       if (!r->nfail) snprintf(r->first_fail, sizeof r->first_fail, "MCP %g, PIP %g: %.200s", mcp_lo + (k / r->np) * step, pip_lo + (k % r->np) * step, msg[k]);
       r->nfail++;
     }
+    if (undef[k] && !r->nundef++) snprintf(r->first_undef, sizeof r->first_undef, "MCP %g, PIP %g, DIP %.4g", mcp_lo + (k / r->np) * step, pip_lo + (k % r->np) * step, r->dip[k]);
+  }
   free(msg);
+  free(undef);
   return 0;
 }
 
@@ -156,6 +165,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const ch
   for (int q = 0; q < FC_MAP_NQ; q++) {
     double lo = INFINITY, hi = -INFINITY;
     best[q] = -1;
+    if (q == FC_MAP_FULLVOL && r->use_static) continue; /* the full model at the box corners: compliant maps only */
     for (int k = 0; k < n; k++) {
       double v = r->val[(size_t)FC_MAP_NQ * k + q];
       if (q == FC_MAP_COND && isfinite(v)) v = log10(v);
@@ -229,26 +239,32 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const ch
   if (r->dip_fixed) fprintf(o.f, "DIP fixed at %g deg.\n\n", r->dip_deg);
   else fprintf(o.f, "DIP = %.3f x PIP, clipped to the DIP range.\n\n", r->dip_ratio);
   if (r->nfail) fprintf(o.f, "**%d postures failed** (left blank); the first: %s\n\n", r->nfail, r->first_fail);
+  if (r->nundef)
+    fprintf(o.f, "**No static set at %d postures** (white in the maps, empty in `grid.csv`; the first: %s): there the finger is straight and its "
+                 "fingertip Jacobian has rank 2, so J^T f = tau has no solution for a general tau. The compliant map has a set there.\n\n",
+            r->nundef, r->first_undef);
   if (!r->use_static)
     fprintf(o.f, "How good the linear map is: at every posture the full model is solved at the 64 corners of the tension box "
                  "(%d of %d solves did not converge and are left out); the hull of those forces and the largest distance of a "
                  "corner from the zonotope's vertex are mapped too. Where the deviation is large, read the zonotope's figures as "
                  "the tangent's, not the finger's (run `fingercap forces` there for the nonlinear set).\n\n",
             r->ncorner_fail, 64 * (r->nm * r->np - r->nfail));
-  else fprintf(o.f, "The static set is **exact over the extensor network's slack patterns** at every posture: its volume is that of its "
+  else fprintf(o.f, "The static set is **exact over the extensor network's slack patterns** at every posture that has one: its volume is that of its "
                   "convex hull (the maxima along 138 directions, each the best LP over the patterns the box reaches, refined until no "
                   "facet has a support point beyond it), its strict maxima the best LP over the patterns; the condition number is the "
                   "torque map's of uniform 10 N (one pattern's linear map). The network is re-solved with the tensions of every support "
                   "point; the largest gap (as a force) is mapped.\n\n");
   fprintf(o.f, "| quantity | largest | at MCP / PIP / DIP (deg) |\n|---|---|---|\n");
   for (int q = 0; q < FC_MAP_NQ; q++) {
+    if (q == FC_MAP_FULLVOL && r->use_static) { fprintf(o.f, "| %s | (compliant maps only) | |\n", qtitle[q]); continue; }
     if (best[q] < 0) { fprintf(o.f, "| %s | infeasible everywhere | |\n", qtitle[q]); continue; }
     int k = best[q];
     fprintf(o.f, "| %s | %.4g | %g / %g / %.4g |\n", qtitle[q], r->val[(size_t)FC_MAP_NQ * k + q], r->mcp0 + (k / r->np) * r->step,
             r->pip0 + (k % r->np) * r->step, r->dip[k]);
   }
   fprintf(o.f, "\n");
-  for (int q = 0; q < FC_MAP_NQ; q++) fprintf(o.f, "![%s](map_%s.png)\n\n", qtitle[q], fc_map_qname[q]);
+  for (int q = 0; q < FC_MAP_NQ; q++)
+    if (!(q == FC_MAP_FULLVOL && r->use_static)) fprintf(o.f, "![%s](map_%s.png)\n\n", qtitle[q], fc_map_qname[q]);
   if (best[FC_MAP_PALMAR] >= 0) fprintf(o.f, "![the posture of the largest palmar force](best_palmar_posture.png)\n\n");
   fprintf(o.f, "Every posture: `grid.csv`.\n");
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }

@@ -29,6 +29,9 @@ typedef struct {
   int nfail;
   char first_fail[256];
   int ncorner_fail;               /* full-model corner solves that did not converge (left out) */
+  int nundef;                     /* static maps: postures with no static set (a straight finger:
+                                     the fingertip Jacobian of rank 2); their values NAN, ok 1 */
+  char first_undef[64];
 } fc_map;
 
 /* grid from lo to hi (deg, inclusive) by step */

@@ -346,6 +346,12 @@ int fc_population_load(const char *path, fc_population *p, fc_model *m, char *er
     if ((o->kind == FC_OUT_MAXFORCE || o->kind == FC_OUT_VOLUME) && !strcmp(o->posture, "flexed")) {
       if (fc_posture_parse(m, "flexed", o->q, msg, sizeof msg)) { snprintf(err, errsz, "%s: %s", path, msg); goto out; }
     }
+    if ((o->kind == FC_OUT_MAXFORCE || o->kind == FC_OUT_VOLUME) && o->static_def && !fc_forces_static_exists(m, o->q)) {
+      /* every finger's value would be empty: said once, here */
+      snprintf(err, errsz, "%s:%d: [output %s] posture = %s: a straight finger has no static set (its fingertip Jacobian has rank 2, so J^T f = tau has no solution for a general tau): give a bent posture, or definition = compliant",
+               path, L->out_line[k], o->name, o->posture);
+      goto out;
+    }
     if (o->kind == FC_OUT_COUPLING_DIP && !(o->pip_deg > 0)) o->pip_deg = 60;
     if (o->kind == FC_OUT_REACH_AREA && !o->samples) o->samples = 256;
     if (o->kind == FC_OUT_ASSIST || o->kind == FC_OUT_ALONE) {

@@ -52,6 +52,35 @@ static void test_map_threads_and_agreement(void **u) {
   assert_true(v[FC_MAP_DEV] < 1e-6);
   fc_forces_free(&r);
   fc_map_free(&sa); fc_map_free(&sb);
+  /* a straight finger (PIP = DIP = 0) has no static set (its fingertip Jacobian has rank 2): the
+     static map leaves those postures empty and says so, where it used to give them the empty
+     set's zero volume; the bent ones have a set */
+  {
+    fc_map su;
+    fc_forces_opts_default(&m, &o);
+    assert_int_equal(fc_map_run(&m, &o, 0, 20, 0, 20, 20, 0, 2.0 / 3.0, 0, 1, 1, &su, err, sizeof err), 0);
+    assert_int_equal(su.nm * su.np, 4);
+    assert_int_equal(su.nfail, 0);
+    assert_int_equal(su.nundef, 2);
+    for (int k = 0; k < 4; k++) {
+      const double *w = su.val + FC_MAP_NQ * k;
+      assert_true(su.ok[k]);
+      if (k % su.np == 0) { for (int q = 0; q < FC_MAP_NQ; q++) assert_true(isnan(w[q])); } /* PIP 0 */
+      else assert_true(w[FC_MAP_VOLUME] > 0);
+    }
+    char d2[128], p2[300];
+    fc_tmpdir(d2, sizeof d2, "map", "static");
+    assert_int_equal(fc_mkdirs(d2, err, sizeof err), 0);
+    fc_prov tp2 = fc_test_prov("map", &m, 0);
+    assert_int_equal(fc_map_write(&m, &su, &tp2, d2, "s", err, sizeof err), 0);
+    snprintf(p2, sizeof p2, "%s/report.md", d2);
+    assert_true(fc_file_has(p2, "**No static set at 2 postures**"));
+    assert_true(fc_file_has(p2, "(compliant maps only)"));
+    snprintf(p2, sizeof p2, "%s/map_full_volume_N3.png", d2); /* the full model at the corners: compliant maps only */
+    assert_false(fc_exists(p2));
+    fc_rmdir(d2);
+    fc_map_free(&su);
+  }
   /* written: the grid and a heat map per quantity */
   char d[128], p[300];
   fc_tmpdir(d, sizeof d, "map", "map");

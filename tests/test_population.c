@@ -203,6 +203,7 @@ static void test_population_threads_and_errors(void **unused) {
       {"[population]\nfingers = 0\n", "p.ini:2: [population] fingers = 0"},
       {"[population]\n[param P.mcp]\ndist = uniform 14..10\n[output x]\nkind = coupling_slope\n", "p.ini:3: [param P.mcp] dist"},
       {"[population]\n[param P.mcp]\ndist = normal 12 1 60..70\n[output x]\nkind = coupling_slope\n", "p.ini:3: [param P.mcp] dist = normal 12 1 60..70: the range holds no probability"},
+      {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = volume\nposture = 0,0,0,0\n", "p.ini:5: [output x] posture = 0,0,0,0: a straight finger has no static set"},
       {"[population]\n[param P.nope]\ndist = uniform 1..2\n[output x]\nkind = coupling_slope\n", "p.ini:3: [param P.nope]"},
       {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = maxforce\n", "[output x]: a maxforce output needs direction"},
       {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = coupling_slope\n[require]\ny = 3\n", "[require] y: not an output"},
