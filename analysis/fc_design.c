@@ -587,7 +587,10 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
                   "the pattern search needs a rank-3 Jacobian) use the torque map of uniform 10 N:", nex, d->np);
   for (int k = 0; k < d->np; k++) if (r->exact[k]) fprintf(f, " posture %d, %d patterns%s", k + 1, r->npat[k], k + 1 < d->np ? ";" : ".");
   fprintf(f, " The exoskeleton assists MCP, PIP and DIP flexion; ");
-  if (d->ab_held) fprintf(f, "its frame holds ab-ad (`ab = held`), so the ab-ad equation is not a constraint.\n\n");
+  if (d->ab_held)
+    fprintf(f, "its frame holds ab-ad (`ab = held`), so the ab-ad equation is not a constraint. A capacity is then the finger's with a frame "
+               "of any strength: along a direction the flexion joints barely resist (radial, ulnar) only their torques limit it, and it "
+               "can come out in kilonewtons, carried as ab-ad torque by the frame (the last column gives that torque at the required force).\n\n");
   else fprintf(f, "ab-ad is free (`ab = free`): the tendons must balance it, within the torque their 1 mN floors make there "
                   "(about 0.02 N mm, the model's resolution), so a force needing more ab-ad torque than they give stays "
                   "infeasible whatever the assist.\n\n");
