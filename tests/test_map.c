@@ -10,6 +10,15 @@
 static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_map_out.txt", ERRF); }
 
 /* ---- maps: thread count does not matter; a grid point equals `forces` at that posture */
+/* a map written into a new scratch folder d (tag: its name there and the map's) */
+static void write_map(const fc_model *m, const fc_map *r, const char *tag, char *d, size_t dn) {
+  char err[512];
+  fc_tmpdir(d, dn, "map", tag);
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
+  fc_prov tp = fc_test_prov("map", m, 0);
+  assert_int_equal(fc_map_write(m, r, &tp, d, tag, err, sizeof err), 0);
+}
+
 static void test_map_threads_and_agreement(void **u) {
   (void)u;
   fc_model m;
@@ -69,10 +78,7 @@ static void test_map_threads_and_agreement(void **u) {
       else assert_true(w[FC_MAP_VOLUME] > 0);
     }
     char d2[128], p2[300];
-    fc_tmpdir(d2, sizeof d2, "map", "static");
-    assert_int_equal(fc_mkdirs(d2, err, sizeof err), 0);
-    fc_prov tp2 = fc_test_prov("map", &m, 0);
-    assert_int_equal(fc_map_write(&m, &su, &tp2, d2, "s", err, sizeof err), 0);
+    write_map(&m, &su, "static", d2, sizeof d2);
     snprintf(p2, sizeof p2, "%s/report.md", d2);
     assert_true(fc_file_has(p2, "**No static set at 2 postures**"));
     assert_true(fc_file_has(p2, "(compliant maps only)"));
@@ -83,10 +89,7 @@ static void test_map_threads_and_agreement(void **u) {
   }
   /* written: the grid and a heat map per quantity */
   char d[128], p[300];
-  fc_tmpdir(d, sizeof d, "map", "map");
-  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
-  fc_prov tp = fc_test_prov("map", &m, 0);
-  assert_int_equal(fc_map_write(&m, &a, &tp, d, "t", err, sizeof err), 0);
+  write_map(&m, &a, "map", d, sizeof d);
   snprintf(p, sizeof p, "%s/map_palmar_N.png", d);
   assert_true(fc_exists(p));
   snprintf(p, sizeof p, "%s/grid.csv", d);
