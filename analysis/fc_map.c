@@ -142,6 +142,9 @@ void fc_map_free(fc_map *r) {
   r->val = NULL; r->dip = NULL; r->ok = NULL;
 }
 
+/* quantity q has values in this map: the full model at the box corners is the compliant maps' only */
+static int mapped(const fc_map *r, int q) { return !(q == FC_MAP_FULLVOL && r->use_static); }
+
 int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
@@ -165,7 +168,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const ch
   for (int q = 0; q < FC_MAP_NQ; q++) {
     double lo = INFINITY, hi = -INFINITY;
     best[q] = -1;
-    if (q == FC_MAP_FULLVOL && r->use_static) continue; /* the full model at the box corners: compliant maps only */
+    if (!mapped(r, q)) continue;
     for (int k = 0; k < n; k++) {
       double v = r->val[(size_t)FC_MAP_NQ * k + q];
       if (q == FC_MAP_COND && isfinite(v)) v = log10(v);
@@ -256,7 +259,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const ch
                   "point; the largest gap (as a force) is mapped.\n\n");
   fprintf(o.f, "| quantity | largest | at MCP / PIP / DIP (deg) |\n|---|---|---|\n");
   for (int q = 0; q < FC_MAP_NQ; q++) {
-    if (q == FC_MAP_FULLVOL && r->use_static) { fprintf(o.f, "| %s | (compliant maps only) | |\n", qtitle[q]); continue; }
+    if (!mapped(r, q)) { fprintf(o.f, "| %s | (compliant maps only) | |\n", qtitle[q]); continue; }
     if (best[q] < 0) { fprintf(o.f, "| %s | infeasible everywhere | |\n", qtitle[q]); continue; }
     int k = best[q];
     fprintf(o.f, "| %s | %.4g | %g / %g / %.4g |\n", qtitle[q], r->val[(size_t)FC_MAP_NQ * k + q], r->mcp0 + (k / r->np) * r->step,
@@ -264,7 +267,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const ch
   }
   fprintf(o.f, "\n");
   for (int q = 0; q < FC_MAP_NQ; q++)
-    if (!(q == FC_MAP_FULLVOL && r->use_static)) fprintf(o.f, "![%s](map_%s.png)\n\n", qtitle[q], fc_map_qname[q]);
+    if (mapped(r, q)) fprintf(o.f, "![%s](map_%s.png)\n\n", qtitle[q], fc_map_qname[q]);
   if (best[FC_MAP_PALMAR] >= 0) fprintf(o.f, "![the posture of the largest palmar force](best_palmar_posture.png)\n\n");
   fprintf(o.f, "Every posture: `grid.csv`.\n");
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
