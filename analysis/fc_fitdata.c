@@ -340,7 +340,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
   if (fc_path_beside(path, sizeof path, s->path, d->file)) { snprintf(err, errsz, "%s:%d: [data %s] file: path too long", s->path, d->line, d->name); return -1; }
   FILE *f = fopen(path, "r");
   if (!f) { snprintf(err, errsz, "%s:%d: [data %s] file = %s: cannot open %s: %s", s->path, d->line, d->name, d->file, path, strerror(errno)); return -1; }
-  d->checksum = fc_fnv_stream(FC_FNV_INIT, f, NULL);
+  d->checksum = fc_fnv_stream(FC_FNV_INIT, f);
   alias_t al[MAXALIAS];
   int nal = 0;
   if (K->alias[0] && parse_alias(m, K->alias, al, &nal)) {
@@ -570,8 +570,8 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
   if (!L->seen_fit || !s->name[0]) { snprintf(err, errsz, "%s: missing [fit] name = NAME", path); goto out; }
   if (model) snprintf(s->model, sizeof s->model, "%s", model);
   {
-    FILE *ff = fopen(path, "rb");
-    if (ff) { s->checksum = fc_fnv_stream(FC_FNV_INIT, ff, NULL); fclose(ff); }
+    uint64_t h = FC_FNV_INIT;
+    if (fc_fnv_file(path, &h) == 0) s->checksum = h;
   }
   if (!s->nset) { snprintf(err, errsz, "%s: no [data NAME] section: a fit needs measurements", path); goto out; }
   if (!s->npar) { snprintf(err, errsz, "%s: no [free] parameters", path); goto out; }

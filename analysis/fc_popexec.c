@@ -121,26 +121,18 @@ static void values_header(FILE *f, const fc_prov *pv, const fc_population *p) {
   fprintf(f, "\n");
 }
 
-/* a file's bytes hashed on from h */
-static uint64_t fnv_file(uint64_t h, const char *path) {
-  FILE *f = fopen(path, "rb");
-  if (!f) return fc_fnv(h, "(unreadable)", 12);
-  h = fc_fnv_stream(h, f, NULL);
-  fclose(f);
-  return h;
-}
-
 /* the population's key: what its every value depends on. The population file's bytes, the
    specimens' values, each output's posture and design file, and the model's checksum: a shard,
    a checkpoint or a resumed run of another population (an edited file, other specimens, a
    posture or design file changed since) is refused instead of joined */
 static uint64_t pop_key(const fc_model *base, const fc_population *p) {
-  uint64_t h = fnv_file(FC_FNV_INIT, p->path);
+  uint64_t h = FC_FNV_INIT;
+  if (fc_fnv_file(p->path, &h)) h = fc_fnv(h, "(unreadable)", 12);
   if (p->spec) h = fc_fnv(h, p->spec, sizeof(double) * (size_t)p->fingers * (size_t)p->np);
   for (int k = 0; k < p->nout; k++) {
     h = fc_fnv(h, p->out[k].q, sizeof p->out[k].q);
-    char dp[1200];
-    if (p->out[k].design[0]) h = fc_path_beside(dp, sizeof dp, p->path, p->out[k].design) ? fc_fnv(h, "(long)", 6) : fnv_file(h, dp);
+    char dp[1200]; /* the loader read the design file from this path (one too long was refused there) */
+    if (p->out[k].design[0] && !fc_path_beside(dp, sizeof dp, p->path, p->out[k].design) && fc_fnv_file(dp, &h)) h = fc_fnv(h, "(unreadable)", 12);
   }
   return h ^ base->checksum;
 }

@@ -303,13 +303,7 @@ const char *fc_path(char *buf, size_t n, const char *dir, const char *name) {
   return buf;
 }
 
-static atomic_int progress_on;
-void fc_progress_enable(int on) { atomic_store(&progress_on, on); }
-
-/* the bar's state, drawn by one thread at a time: a thread that finds another drawing skips its
-   redraw (a bar is cosmetic), except the last one, which waits its turn */
-static atomic_flag progress_busy = ATOMIC_FLAG_INIT;
-static void progress_draw(const char *what, long done, long total);
+/* ---------------------------------------------------------------- checksums */
 
 uint64_t fc_fnv(uint64_t h, const void *bytes, size_t n) {
   const unsigned char *b = bytes;
@@ -317,15 +311,30 @@ uint64_t fc_fnv(uint64_t h, const void *bytes, size_t n) {
   return h;
 }
 
-uint64_t fc_fnv_stream(uint64_t h, FILE *f, int *ok) {
+uint64_t fc_fnv_stream(uint64_t h, FILE *f) {
   unsigned char b[4096];
   size_t n;
   rewind(f);
   while ((n = fread(b, 1, sizeof b, f)) > 0) h = fc_fnv(h, b, n);
-  if (ok) *ok = !ferror(f);
   rewind(f);
   return h;
 }
+
+int fc_fnv_file(const char *path, uint64_t *h) {
+  FILE *f = fopen(path, "rb");
+  if (!f) return -1;
+  *h = fc_fnv_stream(*h, f);
+  fclose(f);
+  return 0;
+}
+
+static atomic_int progress_on;
+void fc_progress_enable(int on) { atomic_store(&progress_on, on); }
+
+/* the bar's state, drawn by one thread at a time: a thread that finds another drawing skips its
+   redraw (a bar is cosmetic), except the last one, which waits its turn */
+static atomic_flag progress_busy = ATOMIC_FLAG_INIT;
+static void progress_draw(const char *what, long done, long total);
 
 void fc_progress(const char *what, long done, long total) {
   if (!atomic_load(&progress_on) || total <= 0) return;

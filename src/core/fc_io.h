@@ -65,11 +65,12 @@ int fc_mkdirs(const char *dir, char *err, size_t errsz);
 const char *fc_path(char *buf, size_t n, const char *dir, const char *name);
 
 /* FNV-1a 64, the checksum every provenance names: n bytes hashed on from h (FC_FNV_INIT to
-   begin), and a file's bytes from its start (rewound after); a stream that cannot be read hashes
-   as no bytes and sets *ok to 0 when ok is given */
+   begin); an open file's bytes from its start (rewound after); a file's by its path, into *h
+   (0, or -1 when it cannot be opened, *h as it was) */
 #define FC_FNV_INIT 1469598103934665603ULL
 uint64_t fc_fnv(uint64_t h, const void *bytes, size_t n);
-uint64_t fc_fnv_stream(uint64_t h, FILE *f, int *ok);
+uint64_t fc_fnv_stream(uint64_t h, FILE *f);
+int fc_fnv_file(const char *path, uint64_t *h);
 
 /* progress bar on stderr when it is a terminal; silent otherwise */
 void fc_progress(const char *what, long done, long total);
