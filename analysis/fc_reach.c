@@ -247,7 +247,18 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, cons
   fprintf(o.f, "| (ab, MCP) area | %.4g deg^2 | %.4g deg^2 (2 deg) |\n", r->area_am_deg2, r->occ_am_deg2);
   fprintf(o.f, "| fingertip workspace volume | %.4g mm^3 | %.4g mm^3 (2 mm) |\n", r->vol_tip_mm3, r->occ_tip_mm3);
   fprintf(o.f, "| fingertip sagittal area | %.4g mm^2 | %.4g mm^2 (1 mm) |\n\n", r->area_sag_mm2, r->occ_sag_mm2);
-  fprintf(o.f, "The occupancy estimate counts grid cells holding a sample: it does not fill in non-convex gaps, and it under-counts where samples are sparse.\n\n![reach](reach.png)\n");
+  fprintf(o.f, "The occupancy estimate counts grid cells holding a sample: it does not fill in non-convex gaps, it under-counts where samples are sparse, and it over-counts a set thinner than a cell (it measures the cells, not the set).");
+  /* where it exceeds the hull of the same samples, the set is thinner than a cell: the cells'
+     measure is no estimate of the set's there (a set of one posture is one cell's volume) */
+  const struct { const char *name; double hull, occ; } fig[6] = {
+    {"(MCP, PIP, DIP) volume", r->vol_mpd_deg3, r->occ_mpd_deg3}, {"(PIP, DIP) area", r->area_pd_deg2, r->occ_pd_deg2},
+    {"(MCP, PIP) area", r->area_mp_deg2, r->occ_mp_deg2},         {"(ab, MCP) area", r->area_am_deg2, r->occ_am_deg2},
+    {"fingertip workspace volume", r->vol_tip_mm3, r->occ_tip_mm3}, {"fingertip sagittal area", r->area_sag_mm2, r->occ_sag_mm2}};
+  int thin = 0;
+  for (int k = 0; k < 6; k++)
+    if (fig[k].occ > fig[k].hull) fprintf(o.f, "%s%s", thin++ ? ", " : " Here the occupancy estimate exceeds the convex hull of the same samples, so the set is thinner than a cell, for: ", fig[k].name);
+  if (thin) fprintf(o.f, "; there the hull is the figure to use.");
+  fprintf(o.f, "\n\n![reach](reach.png)\n");
   if (r->ext_ok[0] && r->ext_ok[1]) fprintf(o.f, "\nThe most flexed and the most extended samples (largest and smallest MCP + PIP + DIP):\n\n![most flexed](posture_flexed.png)\n\n![most extended](posture_extended.png)\n");
   if (fc_out_commit(&o)) goto bad;
   return 0;

@@ -108,6 +108,25 @@ static void test_outputs_carry_provenance(void **unused) {
   assert_int_equal(system(cmd), 0);
 }
 
+/* a reach with every tendon removed reaches the rest posture alone: its hulls have no measure, and
+   the report says that the occupancy estimate (one cell per figure) measures the cells there, not
+   the set, in each of its six figures; the full set's report says nothing of it */
+static void test_reach_thin_set_report(void **unused) {
+  (void)unused;
+  char buf[1 << 14], args[600], rep[300];
+  snprintf(args, sizeof args, "reach --samples 40 --without FDP,FDS,ED,LUM,DI,PI --out %s/thin", tmp);
+  assert_int_equal(run(args, buf, sizeof buf), 0);
+  snprintf(rep, sizeof rep, "%s/thin/report.md", tmp);
+  assert_true(fc_file_has(rep, "| (MCP, PIP, DIP) volume | 0 deg^3 | 125 deg^3 (5 deg) |"));
+  assert_true(fc_file_has(rep, "so the set is thinner than a cell, for: (MCP, PIP, DIP) volume, (PIP, DIP) area, (MCP, PIP) area, "
+                               "(ab, MCP) area, fingertip workspace volume, fingertip sagittal area; there the hull"));
+  snprintf(args, sizeof args, "reach --samples 400 --out %s/full", tmp);
+  assert_int_equal(run(args, buf, sizeof buf), 0);
+  snprintf(rep, sizeof rep, "%s/full/report.md", tmp);
+  assert_true(fc_file_has(rep, "over-counts a set thinner than a cell"));
+  assert_false(fc_file_has(rep, "so the set is thinner than a cell"));
+}
+
 /* the public API's typed solve gives the JSON call's numbers (angles, tensions, slack, excursions,
    the tip force with contact) and the same refusals */
 static void test_api_typed_solve(void **unused) {
@@ -166,6 +185,7 @@ int test_cli_group(int *n) {
       cmocka_unit_test(test_api_typed_solve),
       cmocka_unit_test(test_no_partial_output),
       cmocka_unit_test(test_outputs_carry_provenance),
+      cmocka_unit_test(test_reach_thin_set_report),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("command line", t, setup, teardown);
