@@ -539,6 +539,8 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
   fc_json_numf(j, "slope_p5", "%.9g", c.slope_p5);
   fc_json_numf(j, "slope_median", "%.9g", c.slope_med);
   fc_json_numf(j, "slope_p95", "%.9g", c.slope_p95);
+  fc_json_int(j, "fingers_arm_sign_turned", c.nflip_fingers);
+  fc_json_int(j, "fingers_stiffness_floored", c.nclip_fingers);
   fc_json_numf(j, "bin_deg", "%g", c.bin_deg);
   fc_json_arr(j, "envelope_flexion");
   for (int bin = 0; bin < c.nbins; bin++) {

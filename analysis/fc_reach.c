@@ -312,21 +312,31 @@ static int trace(const fc_model *m, double pull_fdp, double pull_ed, int steps, 
   return 0;
 }
 
+/* a moment arm and its perturbed value of opposite signs (the element now turns the joint the
+   other way) */
+static int flipped(double a, double b) { return (a > 0 && b < 0) || (a < 0 && b > 0); }
+
 /* every moment arm (the first parameter of each crossing: r, b, d) by U(-pm, pm), and every joint
-   stiffness by U(-spm, spm) */
-static void perturb(fc_model *f, gsl_rng *rng, double pm, double spm) {
+   stiffness by U(-spm, spm), floored at 1 N mm/rad. Counted into flips (ne x FC_NJ): the
+   crossings whose signed arm (r; b, the arm at zero angle; a table's points) the draw turned
+   over; into *clipped, the stiffnesses the floor held. 1 where either happened to this finger. */
+static int perturb(fc_model *f, gsl_rng *rng, double pm, double spm, int *flips, int *clipped) {
+  int any = 0;
   for (int e = 0; e < f->ne; e++)
     for (int j = 0; j < FC_NJ; j++) {
       fc_cross *c = &f->el[e].cross[j];
       if (c->form == FC_FORM_NONE) continue;
       double d = pm * (2 * gsl_rng_uniform(rng) - 1);
-      if (c->form == FC_FORM_TABLE) for (int k = 0; k < c->ntab; k++) c->tab_r[k] += d;
-      else c->p[0] += d;
+      int fl = 0;
+      if (c->form == FC_FORM_TABLE) for (int k = 0; k < c->ntab; k++) { fl |= flipped(c->tab_r[k], c->tab_r[k] + d); c->tab_r[k] += d; }
+      else { fl = (c->form == FC_FORM_CONST || c->form == FC_FORM_LINEAR) && flipped(c->p[0], c->p[0] + d); c->p[0] += d; }
+      if (fl) { flips[e * FC_NJ + j]++; any = 1; }
     }
   for (int j = 0; j < FC_NJ; j++) {
     f->kj[j] += spm * (2 * gsl_rng_uniform(rng) - 1);
-    if (f->kj[j] < 1) f->kj[j] = 1;
+    if (f->kj[j] < 1) { f->kj[j] = 1; ++*clipped; any = 1; }
   }
+  return any;
 }
 
 int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, double pull_fdp, double pull_ed,
@@ -347,9 +357,20 @@ int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, d
   // the population is drawn in order from one seeded generator: finger 0 is the nominal finger
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, (unsigned long)seed);
+  c->arm_pm = arm_pm; c->stiff_pm = stiff_pm;
   for (int i = 0; i < nf; i++) {
     fc_model_copy(&pop[i], m);
-    if (i > 0) { perturb(&pop[i], rng, arm_pm, stiff_pm); char e2[256]; if (fc_model_finish(&pop[i], e2, sizeof e2)) c->ok[i] = -1; }
+    if (i > 0) {
+      int cl = 0, fl0 = 0;
+      for (int k = 0; k < FC_MAXE * FC_NJ; k++) fl0 += c->flips[k];
+      perturb(&pop[i], rng, arm_pm, stiff_pm, c->flips, &cl);
+      int fl1 = 0;
+      for (int k = 0; k < FC_MAXE * FC_NJ; k++) fl1 += c->flips[k];
+      c->nflip_fingers += fl1 > fl0;
+      c->nclip_fingers += cl > 0;
+      char e2[256];
+      if (fc_model_finish(&pop[i], e2, sizeof e2)) c->ok[i] = -1;
+    }
   }
   gsl_rng_free(rng);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
@@ -520,7 +541,31 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) goto bad;
   fprintf(o.f, "# PIP:DIP coupling envelope: %s\n\n", name);
   fc_prov_write(o.f, pv, "    ");
-  fprintf(o.f, "\n%d virtual fingers of model `%s` (finger 0 nominal; the others with every moment arm and joint stiffness perturbed uniformly, seeded); %d completed the protocol.\n\n", c->nf, m->name, nok);
+  fprintf(o.f, "\n%d virtual fingers of model `%s` (finger 0 nominal; the others with every moment arm perturbed by U(-%g, %g) mm and every joint stiffness by U(-%g, %g) N mm/rad, seeded); %d completed the protocol (FDP pulled %g mm, then released while ED is pulled %g mm, %d steps each).\n\n",
+          c->nf, m->name, c->arm_pm, c->arm_pm, c->stiff_pm, c->stiff_pm, nok, c->pull_fdp, c->pull_ed, c->steps);
+  if (c->nflip_fingers) {
+    /* a perturbation larger than a moment arm turns it over: the element then turns its joint
+       the other way (an extensor slip that flexes the DIP), which no finger measured does */
+    fprintf(o.f, "In %d of the %d perturbed fingers the draw turned at least one moment arm over (the element then turns its joint the other way): ", c->nflip_fingers, c->nf - 1);
+    int listed = 0;
+    for (int e = 0; e < m->ne; e++)
+      for (int j = 0; j < FC_NJ; j++)
+        if (c->flips[e * FC_NJ + j]) fprintf(o.f, "%s%s at the %s in %d", listed++ ? ", " : "", m->el[e].name, fc_joint_name[j], c->flips[e * FC_NJ + j]);
+    /* the smallest signed arm of the model: a half-width below it keeps every sign */
+    double amin = INFINITY;
+    int ea = -1, ja = -1;
+    for (int e = 0; e < m->ne; e++)
+      for (int j = 0; j < FC_NJ; j++) {
+        const fc_cross *x = &m->el[e].cross[j];
+        if (x->form == FC_FORM_CONST || x->form == FC_FORM_LINEAR) { if (x->p[0] != 0 && fabs(x->p[0]) < amin) { amin = fabs(x->p[0]); ea = e; ja = j; } }
+        else if (x->form == FC_FORM_TABLE)
+          for (int k = 0; k < x->ntab; k++) if (x->tab_r[k] != 0 && fabs(x->tab_r[k]) < amin) { amin = fabs(x->tab_r[k]); ea = e; ja = j; }
+      }
+    fprintf(o.f, ". Their curves are in the envelope");
+    if (ea >= 0) fprintf(o.f, "; an `--arm-pm` below %g mm (the smallest arm, %s at the %s) keeps every sign", amin, m->el[ea].name, fc_joint_name[ja]);
+    fprintf(o.f, ".\n\n");
+  }
+  if (c->nclip_fingers) fprintf(o.f, "In %d of the perturbed fingers a joint stiffness drawn below 1 N mm/rad was held at 1 N mm/rad.\n\n", c->nclip_fingers);
   fprintf(o.f, "DIP:PIP slope of the flexion branch (least squares): nominal %.3f; population 5%% %.3f, median %.3f, 95%% %.3f.\n\n", c->slope_nominal, c->slope_p5, c->slope_med, c->slope_p95);
   fprintf(o.f, "![coupling](coupling.png)\n\nTables: curves.csv (every finger), envelope.csv (per %.0f-deg PIP bin).\n", c->bin_deg);
   if (drawn) fprintf(o.f, "\nThe nominal finger at the end of each branch:\n\n![end of flexion](posture_flexed.png)\n\n![end of extension](posture_extended.png)\n");

@@ -55,6 +55,10 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, cons
 typedef struct {
   int nf, steps;
   double pull_fdp, pull_ed;  /* the protocol, mm */
+  double arm_pm, stiff_pm;   /* the perturbations' half-widths, mm and N mm/rad */
+  /* the perturbed fingers in which a moment arm's sign turned over (flips: per element x joint,
+     the fingers in which that crossing's did), and in which a joint stiffness was floored */
+  int nflip_fingers, nclip_fingers, flips[FC_MAXE * FC_NJ];
   double *pip, *dip;     /* nf x 2 branches x (steps+1), rad (NAN where a step failed) */
   int *ok;               /* nf: the finger's protocol converged */
   double bin_deg;

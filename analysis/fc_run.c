@@ -170,6 +170,8 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
       fc_json_numf(&js, "slope_p5", "%.6g", c.slope_p5);
       fc_json_numf(&js, "slope_median", "%.6g", c.slope_med);
       fc_json_numf(&js, "slope_p95", "%.6g", c.slope_p95);
+      fc_json_int(&js, "fingers_arm_sign_turned", c.nflip_fingers);
+      fc_json_int(&js, "fingers_stiffness_floored", c.nclip_fingers);
       fc_json_end(&js);
     }
     fc_coupling_free(&c);

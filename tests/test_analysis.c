@@ -251,6 +251,24 @@ static void test_coupling_nominal_and_population(void **unused) {
     assert_int_equal(fc_solve_path(&M, &ld, &db, &dc, NULL, v, &inf), FC_CONVERGED);
     for (int j = 0; j < FC_NJ; j++) assert_float_equal(v[j], c.end_v[1][j], 1e-7);
   }
+  /* +-2 mm turns some of the model's arms over (the smallest, E at the ab, is 0.5 mm), and only
+     arms within 2 mm of zero; no stiffness (120 N mm/rad at least) comes near the floor at +-40 */
+  assert_true(c.nflip_fingers > 0 && c.nflip_fingers <= 11);
+  assert_int_equal(c.nclip_fingers, 0);
+  int nfl = 0;
+  for (int e = 0; e < M.ne; e++)
+    for (int j = 0; j < FC_NJ; j++) {
+      if (!c.flips[e * FC_NJ + j]) continue;
+      nfl++;
+      assert_int_equal(M.el[e].cross[j].form, FC_FORM_CONST);
+      assert_true(fabs(M.el[e].cross[j].p[0]) < 2);
+    }
+  assert_true(nfl > 0);
+  fc_coupling_free(&c);
+  /* a half-width below the smallest arm turns none over; one far above the stiffnesses floors some */
+  assert_int_equal(fc_coupling_run(&M, 12, 0.45, 1e4, 12, 6, 30, 3, 2, 300, &c, err, sizeof err), 0);
+  assert_int_equal(c.nflip_fingers, 0);
+  assert_true(c.nclip_fingers > 0);
   fc_coupling_free(&c);
 }
 

@@ -210,7 +210,9 @@ class Coupling:
     """The PIP:DIP coupling of a population of perturbed fingers under the coupling protocol (FDP
     pulled to flex, then released while the extensor pulls): the DIP:PIP slopes (nominal finger,
     5th, 50th and 95th percentiles) and the flexion branch's envelope (envelope: rows of PIP,
-    count, DIP min, p5, median, p95, max, in degrees)."""
+    count, DIP min, p5, median, p95, max, in degrees). arm_sign_turned: how many perturbed fingers
+    had a moment arm turned over by the draw (the element turning its joint the other way);
+    stiffness_floored: how many had a joint stiffness drawn below 1 N mm/rad and held there."""
 
     def __init__(self, doc):
         self.raw = doc
@@ -218,6 +220,8 @@ class Coupling:
         self.slope_p5, self.slope_median, self.slope_p95 = doc["slope_p5"], doc["slope_median"], doc["slope_p95"]
         self.envelope = np.array(doc["envelope_flexion"], dtype=float).reshape(-1, 7)
         self.fingers, self.converged = doc["fingers"], doc["converged"]
+        self.arm_sign_turned = doc["fingers_arm_sign_turned"]
+        self.stiffness_floored = doc["fingers_stiffness_floored"]
         self.command = doc["command"]
 
 

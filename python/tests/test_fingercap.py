@@ -89,6 +89,10 @@ def test_coupling_equals_cli():
     for k in ("slope_nominal", "slope_p5", "slope_median", "slope_p95"):
         assert getattr(c, k) == pytest.approx(ref[k], rel=1e-5)  # the command line prints 6 digits
     assert c.envelope.shape[1] == 7 and (c.envelope[:, 1] >= 1).all()
+    # +-2 mm turns some moment arms over (the smallest is 0.5 mm); +-0.4 mm none
+    assert c.arm_sign_turned == ref["fingers_arm_sign_turned"] and c.arm_sign_turned > 0
+    assert c.stiffness_floored == ref["fingers_stiffness_floored"] == 0
+    assert fingercap.Model.builtin("human").coupling(fingers=6, seed=3, arm_pm=0.4, steps=10).arm_sign_turned == 0
     # the envelope is ordered: min <= p5 <= median <= p95 <= max at every PIP
     e = c.envelope
     assert (e[:, 2] <= e[:, 3] + 1e-9).all() and (e[:, 3] <= e[:, 4] + 1e-9).all() and (e[:, 4] <= e[:, 5] + 1e-9).all() and (e[:, 5] <= e[:, 6] + 1e-9).all()
