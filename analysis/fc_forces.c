@@ -230,7 +230,16 @@ int fc_fmap_min_effort(const fc_fmap *fm, const double target[3], const double f
   for (int i = 0; i < fm->nt; i++) { A[m * n + i] = 1 / fmax[i]; A[m * n + FC_NT] = -1; rlo[m] = -1e30; rhi[m] = 0; m++; }
   fc_lp lp = {n, m, c, A, rlo, rhi, xlo, xhi, 0};
   int s = fc_lp_solve(&lp, x, val);
-  if (s == FC_LP_OPTIMAL) memcpy(t, x, sizeof(double) * FC_NT);
+  if (s == FC_LP_OPTIMAL) {
+    memcpy(t, x, sizeof(double) * FC_NT);
+    /* the minimum leaves the other tensions free below it: of those, the least sum t/Fmax (the
+       largest ratio held within 1e-9 of its minimum) */
+    double x2[FC_NT + 1], v2;
+    xhi[FC_NT] = *val * (1 + 1e-9) + 1e-12;
+    c[FC_NT] = 0;
+    for (int i = 0; i < fm->nt; i++) c[i] = 1 / fmax[i];
+    if (fc_lp_solve(&lp, x2, &v2) == FC_LP_OPTIMAL) memcpy(t, x2, sizeof(double) * FC_NT);
+  }
   return s == FC_LP_OPTIMAL ? 0 : s == FC_LP_INFEASIBLE ? 1 : -1;
 }
 

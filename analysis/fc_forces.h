@@ -127,7 +127,8 @@ int fc_fmap_support(const fc_fmap *fm, const double d[3], double *val, double t[
    reaches it only on the other side of zero, or only below 1 mN */
 int fc_fmap_strict(const fc_fmap *fm, const double d[3], double *val, double t[FC_NT]);
 /* tensions giving f = target with least effort: minimise sum t_i/Fmax_i (which = 0) or the
-   largest t_i/Fmax_i (which = 1) */
+   largest t_i/Fmax_i (which = 1; *val that minimum, and t, of the tensions that reach it, the
+   ones of least sum t_i/Fmax_i: the minimum alone leaves the others free below it) */
 int fc_fmap_min_effort(const fc_fmap *fm, const double target[3], const double fmax[FC_NT], int which, double *val, double t[FC_NT]);
 /* vertices of the image of the box (with the equality row, where the box's edges cross it) */
 int fc_fmap_vertices(const fc_fmap *fm, double **forces, double **tensions);

@@ -479,7 +479,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
         for (int k = 0; k < m->nt; k++) fprintf(f, " %.4g |", t[k]);
         fprintf(f, "\n");
       }
-    fprintf(f, "\n");
+    fprintf(f, "\nThe least largest ratio leaves the other tensions free below it: the min max rows give, of the tensions that reach it, those of least sum t/Fmax (a second LP).\n\n");
   }
   fprintf(f, "Compliant map (tangent of the tared force at uniform %g N tensions), f = G t + f0, N per N, columns", r->opt.t_lin);
   for (int t = 0; t < m->nt; t++) fprintf(f, " %s", m->tname[t]);

@@ -72,7 +72,7 @@ static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kep
   for (int k = 0; k < m->nn; k++) { xlo[var_x(c, k)] = -BIGX; xhi[var_x(c, k)] = BIGX; }
   for (int k = 0; k < s->ni; k++) { xlo[var_T(c, k)] = 0; xhi[var_T(c, k)] = assign[k] == 2 ? 0 : BIGT; }
   for (int a = 0; a < 3; a++) { xlo[var_f(c, a)] = g->target ? g->target[a] : -BIGF; xhi[var_f(c, a)] = g->target ? g->target[a] : BIGF; }
-  xlo[var_z(c)] = 0; xhi[var_z(c)] = g->effort == 2 ? 1e6 : 0;
+  xlo[var_z(c)] = 0; xhi[var_z(c)] = g->effort == 2 ? (g->zcap > 0 ? g->zcap : 1e6) : 0;
   for (int j = 0; j < 3; j++)
     for (int ng = 0; ng < 2; ng++) {
       xlo[var_a(c, j, ng)] = 0;
@@ -152,9 +152,9 @@ static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kep
   }
   if (g->effort) {
     const double *fm = c->m->fmax;
-    if (g->effort == 1) for (int i = 0; i < m->nt; i++) cc[var_t(i)] = -1 / fm[i]; /* maximise minus the effort */
-    else {
-      cc[var_z(c)] = -1;
+    if (g->effort == 1 || g->zcap > 0) for (int i = 0; i < m->nt; i++) cc[var_t(i)] = -1 / fm[i]; /* maximise minus the effort */
+    if (g->effort == 2) {
+      cc[var_z(c)] = g->zcap > 0 ? 0 : -1;
       for (int i = 0; i < m->nt; i++) {
         double *a = A + row * n;
         a[var_t(i)] = 1 / fm[i];
@@ -510,6 +510,16 @@ int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double
   g.effort = which ? 2 : 1;
   int st = fc_static_solve(m, s, &g, val, t, NULL, NULL, pattern);
   if (st == 0) *val = -*val;
+  if (st == 0 && which) {
+    /* the least sum t/fmax among the tensions whose largest ratio is the minimum's */
+    double v2, t2[FC_NT];
+    unsigned p2 = 0;
+    g.zcap = *val * (1 + 1e-9) + 1e-12;
+    if (fc_static_solve(m, s, &g, &v2, t2, NULL, NULL, &p2) == 0) {
+      memcpy(t, t2, sizeof t2);
+      if (pattern) *pattern = p2;
+    }
+  }
   return st;
 }
 

@@ -42,6 +42,8 @@ void fc_static_free(fc_static_set *s);
    d; d NULL: no force term), with f fixed at target when given, minus the effort (1: sum t/fmax,
    2: the largest t/fmax), minus sum_j w_j |a_j| for assist torques a at MCP, PIP, DIP (|a_j| <=
    lim_j) when assist, minus tie * sum t/fmax; the ab-ad balance within ab_tol (N mm, 0 exact).
+   With effort 2 and zcap > 0: the largest t/fmax at most zcap, and minus sum t/fmax the objective
+   (the least sum among a min-max optimum's tensions, zcap being that optimum).
    0 optimal (*val the objective; t, a, f, *pattern when not NULL), 1 infeasible, -1 error. */
 typedef struct {
   const double *d;
@@ -52,6 +54,7 @@ typedef struct {
   double w[3], lim[3];
   double ab_tol;
   double tie;
+  double zcap;
 } fc_static_goal;
 int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_goal *g, double *val, double t[FC_NT], double a[3],
                     double f[3], unsigned *pattern);
@@ -66,7 +69,9 @@ int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC
                    unsigned *pattern, int *lps);
 
 /* tensions giving the fingertip force target (base frame) with the least effort over the set:
-   which 0 minimises sum t_i/fmax_i, 1 the largest t_i/fmax_i. 0 optimal (*val the effort), 1
+   which 0 minimises sum t_i/fmax_i, 1 the largest t_i/fmax_i. The largest ratio's minimum leaves
+   the other tensions free below it: of those, t is the one with the least sum t_i/fmax_i (a second
+   LP, the largest ratio held within 1e-9 of its minimum). 0 optimal (*val the effort), 1
    infeasible, -1 error. */
 int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val, double t[FC_NT],
                          unsigned *pattern);

@@ -139,6 +139,54 @@ static void test_known_map_volume_and_flat_sets(void **unused) {
   assert_float_equal(v, 0.5, 1e-9);
   double far[3] = {5, 0, 0};
   assert_int_equal(fc_fmap_min_effort(&fm, far, fmax, 0, &v, t), 1);
+  /* a min-max optimum that is not unique: t2 = 0.8 sets the largest ratio, and t1 + t4 = 0.6 may
+     be shared any way below it; of those, the least sum t/Fmax puts it all on t4 (Fmax 2) */
+  fc_fmap g;
+  memset(&g, 0, sizeof g);
+  g.nt = 4;
+  g.F[0][0] = g.F[1][1] = g.F[2][2] = g.F[0][3] = 1;
+  for (int i = 0; i < 4; i++) { g.tlo[i] = 0; g.thi[i] = 1; }
+  double fmax2[FC_NT] = {1, 1, 1, 2, 1, 1}, tg[3] = {0.6, 0.8, 0};
+  assert_int_equal(fc_fmap_min_effort(&g, tg, fmax2, 1, &v, t), 0);
+  assert_float_equal(v, 0.8, 1e-9);
+  assert_float_equal(t[1], 0.8, 1e-9);
+  assert_float_equal(t[0], 0, 1e-9);
+  assert_float_equal(t[3], 0.6, 1e-9);
+  /* and the other way round: with t1 the cheaper, all of it on t1 */
+  fmax2[0] = 4;
+  assert_int_equal(fc_fmap_min_effort(&g, tg, fmax2, 1, &v, t), 0);
+  assert_float_equal(t[0], 0.6, 1e-9);
+  assert_float_equal(t[3], 0, 1e-9);
+}
+
+/* least-effort tensions on the human set's maps at the default posture, compliant and static (exact
+   over the slack patterns): the min-max tensions' largest ratio is the minimum reported, their sum
+   t/Fmax is never below the min-sum optimum, and where that optimum's own largest ratio is the
+   minimum (so it is one of the min-max optima), it is the one given */
+static void test_min_max_tensions_least_sum(void **unused) {
+  (void)unused;
+  const double targets[6][3] = {{0, 2, 0}, {1, 2, 0}, {-1, 1, 1}, {0, -3, 0}, {0, 1, 0.5}, {-2, 1, 0}};
+  int equal_cases = 0, solved = 0;
+  for (int k = 0; k < 6; k++)
+    for (int mode = 0; mode < 2; mode++) {
+      double vs, vm, ts[FC_NT], tm[FC_NT];
+      int a = mode ? fc_forces_static_min_effort(&M, &R, targets[k], 0, &vs, ts) : fc_fmap_min_effort(&R.compliant.map, targets[k], M.fmax, 0, &vs, ts);
+      int b = mode ? fc_forces_static_min_effort(&M, &R, targets[k], 1, &vm, tm) : fc_fmap_min_effort(&R.compliant.map, targets[k], M.fmax, 1, &vm, tm);
+      assert_int_equal(a, b);
+      if (a) continue;
+      solved++;
+      double smax = 0, ssum = 0, mmax = 0, msum = 0;
+      for (int t = 0; t < M.nt; t++) {
+        smax = fmax(smax, ts[t] / M.fmax[t]); ssum += ts[t] / M.fmax[t];
+        mmax = fmax(mmax, tm[t] / M.fmax[t]); msum += tm[t] / M.fmax[t];
+      }
+      assert_float_equal(ssum, vs, 1e-9 * (1 + vs));
+      assert_float_equal(mmax, vm, 1e-7 * (1 + vm));
+      assert_true(msum >= vs - 1e-9 * (1 + vs));
+      if (smax <= vm * (1 + 1e-7)) { equal_cases++; assert_float_equal(msum, vs, 1e-6 * (1 + vs)); }
+    }
+  assert_true(solved >= 10);
+  assert_true(equal_cases >= 2);
 }
 
 static void test_removing_a_tendon_never_grows(void **unused) {
@@ -325,6 +373,7 @@ int test_analysis_group(int *n) {
       cmocka_unit_test(test_static_vertices_satisfy_the_equality),
       cmocka_unit_test(test_small_box_linear_matches_full_model),
       cmocka_unit_test(test_known_map_volume_and_flat_sets),
+      cmocka_unit_test(test_min_max_tensions_least_sum),
       cmocka_unit_test(test_removing_a_tendon_never_grows),
       cmocka_unit_test(test_reach_same_for_any_thread_count),
       cmocka_unit_test(test_coupling_nominal_and_population),
