@@ -368,7 +368,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     size_t L = strlen(line);
     if (L == sizeof line - 1 && line[L - 1] != '\n') { snprintf(err, errsz, "%s:%d: line longer than %zu characters", path, ln, sizeof line - 2); goto out; }
     while (L && (line[L - 1] == '\n' || line[L - 1] == '\r')) line[--L] = 0;
-    char *p = line;
+    char *p = ln == 1 ? fc_skip_bom(line) : line;
     while (isspace((unsigned char)*p)) p++;
     if (!*p || *p == '#') continue;
     for (char *c = p; *c; c++)

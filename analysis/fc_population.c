@@ -211,12 +211,14 @@ static int load_specimens(popl *L, const fc_model *m, char *err, size_t errsz) {
   while (getline(&line, &cap, f) > 0) {
     ln++;
     line[strcspn(line, "\r\n")] = 0;
-    if (!line[0] || line[0] == '#') continue;
+    char *row = ln == 1 ? fc_skip_bom(line) : line;
+    if (!row[0] || row[0] == '#') continue;
     if (header) {
       header = 0;
       char *save = NULL;
-      for (char *t = strtok_r(line, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
+      for (char *t = strtok_r(row, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
         while (*t == ' ') t++;
+        for (size_t k = strlen(t); k > 0 && t[k - 1] == ' '; k--) t[k - 1] = 0;
         if (p->np == FC_POP_MAXP) { snprintf(err, errsz, "%s:%d: at most %d parameter columns", path, ln, FC_POP_MAXP); goto done; }
         fc_fitpar *q = &p->par[p->np];
         memset(q, 0, sizeof *q);
@@ -239,7 +241,7 @@ static int load_specimens(popl *L, const fc_model *m, char *err, size_t errsz) {
       if (!g) { snprintf(err, errsz, "out of memory"); goto done; }
       p->spec = g;
     }
-    char *c = line;
+    char *c = row;
     for (int k = 0; k < p->np; k++) {
       char *e;
       double v = strtod(c, &e);

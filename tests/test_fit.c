@@ -777,7 +777,14 @@ static void test_fit_bad_files(void **u) {
   f = fopen(csv, "w");
   fprintf(f, "tendon,load_kg,ab_deg,mcp_deg,pip_deg,dip_deg,X_N,Y_N,Z_N\nFDP,3,0,45,130,10,1,2,3\n");
   fclose(f);
+  /* a spreadsheet's CSV (a UTF-8 byte order mark, CRLF line ends): read as the plain file is, so
+     its first error is the plain file's, on the data row */
+  snprintf(csv, sizeof csv, "%s/bom.csv", d);
+  f = fopen(csv, "w");
+  fprintf(f, "\xef\xbb\xbftendon,load_kg,X_N,Y_N,Z_N\r\nFDP,3,1,2,3\r\n");
+  fclose(f);
   struct { const char *body; const char *expect; } cases[] = {
+      {"[fit]\nname = b\n[data a]\nfile = bom.csv\nkind = tipforce\nposture = flexed\n[free]\nP.mcp = 5..20\n", "bom.csv:2: no uncertainty for X_N"},
       {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nNOPE.mcp = 1..2\n", "bad.ini:9: [free] NOPE.mcp"},
       {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nP.mcp = 20..5\n", "bad.ini:9: [free] P.mcp = 20..5"},
       {"[fit]\nname = b\n[data a]\nfile = nox.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nP.mcp = 5..20\n", "nox.csv:1: missing column X_N"},

@@ -492,6 +492,28 @@ static void test_specimens_and_design(void **unused) {
   assert_true(fc_file_has("/tmp/fc_pop_err.txt", "s.ini:3: [population] fingers = 5: the specimens' file s.csv has 1 finger"));
   snprintf(p, sizeof p, "%s/bad", d);
   assert_false(fc_exists(p));
+  /* a spreadsheet's CSV: a UTF-8 byte order mark, CRLF line ends, a space after a name; the
+     same fingers as the plain file */
+  snprintf(p, sizeof p, "%s/s.ini", d);
+  fc_write_file(p, "[population]\nname = s\nspecimens = s.csv\n[output slope]\nkind = coupling_slope\n");
+  snprintf(p, sizeof p, "%s/s.csv", d);
+  fc_write_file(p, "P.mcp,ED.fmax\n12,88\n13.5,95\n");
+  snprintf(a, sizeof a, "population %s/s.ini --out %s/plain", d, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  fc_write_file(p, "\xef\xbb\xbfP.mcp ,ED.fmax\r\n12,88\r\n13.5,95\r\n");
+  snprintf(a, sizeof a, "population %s/s.ini --out %s/excel", d, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  {
+    char c1[300], c2[300], cmd[800];
+    snprintf(c1, sizeof c1, "%s/plain/fingers.csv", d);
+    snprintf(c2, sizeof c2, "%s/excel/fingers.csv", d);
+    assert_true(fc_file_has(c2, "finger,P.mcp,ED.fmax,slope\n0,12,88,"));
+    assert_true(fc_file_has(c2, "\n1,13.5,95,"));
+    snprintf(cmd, sizeof cmd, "cmp -s <(grep -v '^#' %s) <(grep -v '^#' %s)", c1, c2);
+    char sh[900];
+    snprintf(sh, sizeof sh, "bash -c \"%s\"", cmd);
+    assert_int_equal(system(sh), 0);
+  }
   fc_rmdir(d);
 }
 

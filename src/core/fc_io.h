@@ -72,6 +72,12 @@ uint64_t fc_fnv(uint64_t h, const void *bytes, size_t n);
 uint64_t fc_fnv_stream(uint64_t h, FILE *f);
 int fc_fnv_file(const char *path, uint64_t *h);
 
+/* a text line's start past a UTF-8 byte order mark, which spreadsheets write at a file's start
+   (a CSV saved as "CSV UTF-8"); the line itself where it has none */
+static inline char *fc_skip_bom(char *s) {
+  return (unsigned char)s[0] == 0xEF && (unsigned char)s[1] == 0xBB && (unsigned char)s[2] == 0xBF ? s + 3 : s;
+}
+
 /* progress bar on stderr when it is a terminal; silent otherwise */
 void fc_progress(const char *what, long done, long total);
 /* progress bars on (the command line turns them on; a library caller's process stays quiet) */
