@@ -88,12 +88,23 @@ static void test_copy_and_member_checksums(void **unused) {
   }
 }
 
-/* replace the first occurrence of `from` in the human set's text by `to`, write it, load it */
+/* a printed set's text under a name of its own (the same length, so that lines and offsets stay):
+   a changed copy that kept a built-in set's name is refused */
+static void rename_set(char *text, const char *builtin) {
+  char from[64];
+  snprintf(from, sizeof from, "\nname = %s\n", builtin);
+  char *p = strstr(text, from);
+  assert_non_null(p);
+  for (size_t k = 8; k < strlen(from) - 1; k++) p[k] = 'x';
+}
+
+/* replace the first occurrence of `from` in the human set's text (renamed) by `to`, write it, load it */
 static int load_edited(const char *from, const char *to, char *err, size_t n, int *line_of_edit) {
   fc_model m;
   load_builtin(&m, "human");
   char *t = fc_model_print(&m);
   fc_model_free(&m);
+  rename_set(t, "human");
   char *p = strstr(t, from);
   assert_non_null(p);
   size_t pre = (size_t)(p - t);
@@ -152,6 +163,32 @@ static void test_bad_files(void **unused) {
   assert_non_null(strstr(err, "cannot open"));
   assert_int_equal(fc_model_open(&m, "humanoid", err, sizeof err), -1);
   assert_non_null(strstr(err, "not a built-in set"));
+  /* a changed copy of a built-in set under its name: refused at the name's line, naming both
+     checksums; the unchanged copy is taken, and is the built-in set */
+  load_builtin(&m, "human");
+  char *t = fc_model_print(&m);
+  char path[300];
+  snprintf(path, sizeof path, "%s/copy.ini", tmpdir);
+  fc_write_file(path, t);
+  fc_model c;
+  assert_int_equal(fc_model_load(&c, path, err, sizeof err), 0);
+  assert_true(c.checksum == m.checksum);
+  fc_model_free(&c);
+  char *k = strstr(t, "stiffness_Nmm_per_rad = 290");
+  assert_non_null(k);
+  memcpy(k + strlen("stiffness_Nmm_per_rad = "), "291", 3);
+  fc_write_file(path, t);
+  assert_int_equal(fc_model_load(&c, path, err, sizeof err), -1);
+  assert_non_null(strstr(err, "copy.ini:3: [model] name = human: the name of a built-in set, but these are not its parameters"));
+  assert_non_null(strstr(err, "the built-in's fnv1a64:dbdd76fc08f8603d"));
+  /* under a name of its own it is taken */
+  rename_set(t, "human");
+  fc_write_file(path, t);
+  assert_int_equal(fc_model_load(&c, path, err, sizeof err), 0);
+  assert_true(c.checksum != m.checksum);
+  fc_model_free(&c);
+  free(t);
+  fc_model_free(&m);
 }
 
 static void test_topology_from_file(void **unused) {
@@ -166,7 +203,12 @@ static void test_topology_from_file(void **unused) {
   free(t);
   assert_int_equal(fc_model_load(&r, path, err, sizeof err), 0);
   assert_true(r.checksum == v.checksum);
-  /* and a file can add an element: a second lumbrical slip into the radial band */
+  /* and a file can add an element: a second lumbrical slip into the radial band (a set of its own
+     name: it is not vc1998 any more) */
+  t = fc_model_print(&v);
+  rename_set(t, "vc1998");
+  fc_write_file(path, t);
+  free(t);
   FILE *f = fopen(path, "a");
   fputs("\n[element L4]\nfrom = L23\nto = ed3\nstiffness_N_per_mm = 40\npip = const -2.54\n", f);
   fclose(f);
@@ -207,6 +249,7 @@ static void test_field_table(void **unused) {
   fc_model m;
   load_builtin(&m, "human");
   char *txt = fc_model_print(&m);
+  rename_set(txt, "human");
   char path[200], err[1200];
   snprintf(path, sizeof path, "/tmp/fc_params_table_%d.ini", (int)getpid());
   for (int k = 0; k < fc_npfields; k++) {

@@ -65,6 +65,7 @@ typedef struct {
   int el_line[FC_MAXE], el_has[FC_MAXE]; /* bit 0 from, 1 to, 2 stiffness */
   int cross_line[FC_MAXE][FC_NJ];
   char el_from[FC_MAXE][FC_NAMELEN], el_to[FC_MAXE][FC_NAMELEN], el_origin[FC_MAXE][FC_NAMELEN];
+  int name_line;
 } loader;
 
 static int fail(loader *L, const char *section, const char *name, const char *value, const char *what) {
@@ -124,7 +125,7 @@ static int handler(void *user, const char *section, const char *name, const char
   if (!strcmp(section, "model")) {
     L->seen_model = 1;
     int r = 0;
-    if (!strcmp(name, "name")) snprintf(m->name, sizeof m->name, "%s", value);
+    if (!strcmp(name, "name")) { snprintf(m->name, sizeof m->name, "%s", value); L->name_line = L->ini.line; }
     else if (!strcmp(name, "segments_mm")) {
       char *e; const char *s = value;
       for (int i = 0; i < 3; i++) {
@@ -306,6 +307,21 @@ int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz) {
     if (line) snprintf(err, errsz, "%s:%d: %s", path, line, msg);
     else snprintf(err, errsz, "%s: %s", path, msg);
     goto out;
+  }
+  /* a built-in set's name on other values: every output would call them that set (the checksum
+     beside the name the only sign), so a changed copy of a literature set needs a name of its own */
+  {
+    fc_model ref;
+    if (fc_model_builtin(&ref, m->name) == 0) {
+      int same = ref.checksum == m->checksum;
+      uint64_t rc = ref.checksum;
+      fc_model_free(&ref);
+      if (!same) {
+        snprintf(err, errsz, "%s:%d: [model] name = %s: the name of a built-in set, but these are not its parameters (fnv1a64:%016llx, the built-in's fnv1a64:%016llx), and every output would call them `%s`: give the set a name of its own",
+                 path, L->name_line, m->name, (unsigned long long)m->checksum, (unsigned long long)rc, m->name);
+        goto out;
+      }
+    }
   }
   ret = 0;
 out:
