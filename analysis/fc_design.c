@@ -612,7 +612,7 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
              "(|tau_j| up to the peak at each joint), projected on the x-y and x-z planes of the base frame; arrows: the "
              "required forces.\n\n![force sets with and without assist](polytopes_worst.png)\n\n",
           r->worst + 1, d->pname[r->worst]);
-  fprintf(f, "## Reachable path\n\nEach posture and %d on the straight line to the next must be held as a free-finger steady "
+  fprintf(f, "## Reachable path\n\nEach posture and the %d points between it and the next (on the straight line in joint angles) must be held as a free-finger steady "
              "state by the available tendons plus assist (LP, exact over the slack patterns: tau(t) + assist = K (q - q_rest), "
              "assist within the limits); the full model is then solved from rest with those tensions as hanging loads and the "
              "assist as joint torques, and the largest joint error of the posture it reaches is shown (the free finger's "
