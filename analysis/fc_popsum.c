@@ -13,6 +13,9 @@
 #include "fc_io.h"
 #include "fc_plot.h"
 
+/* an index for a three-decimal table: one that rounds to zero printed as 0.000, not -0.000 */
+static double z3(double x) { return fabs(x) < 5e-4 ? 0 : x; }
+
 static int cmp_nan_last(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
   int fx = isfinite(x), fy = isfinite(y);
@@ -275,7 +278,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     if (!f) { snprintf(err, errsz, "out of memory"); return -1; }
     if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "sobol.csv"))) { free(f); snprintf(err, errsz, "%s: cannot write", path); return -1; }
     fc_prov_write(fo.f, pv, "# ");
-    fprintf(fo.f, "# first-order (S1) and total (ST) Sobol indices of each output in each parameter: Saltelli sampling, %d base samples (%ld evaluations), Jansen estimators, %d bootstrap resamples (2.5..97.5 %% intervals); inputs independent\n",
+    fprintf(fo.f, "# first-order (S1) and total (ST) Sobol indices of each output in each parameter: Saltelli sampling, %d base samples (%ld evaluations), Saltelli's first-order and Jansen's total estimator, %d bootstrap resamples (2.5..97.5 %% intervals); inputs independent\n",
             p->sobol_n, sobol_rows, p->sobol_boot);
     fprintf(fo.f, "output,parameter,S1,S1_lo,S1_hi,ST,ST_lo,ST_hi,rows_used\n");
     for (int k = 0; k < no; k++) {
@@ -393,15 +396,16 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
       if (p->out[k].kind == FC_OUT_ALONE) fprintf(r, "\nThe tendons alone deliver every force of the design for %.1f %% of the fingers (`%s`).\n", 100 * st[k].mean * st[k].conv / (double)p->fingers, p->out[k].name);
   }
   if (sobol_rows) {
-    fprintf(r, "\n## Global sensitivity: Sobol indices\n\nFirst-order (S1) and total (ST) Sobol indices: Saltelli sampling with %d base samples (%ld evaluations), Jansen estimators, "
+    fprintf(r, "\n## Global sensitivity: Sobol indices\n\nFirst-order (S1) and total (ST) Sobol indices: Saltelli sampling with %d base samples (%ld evaluations), Saltelli's first-order and Jansen's total estimator "
+               "(an input the output does not depend on has S1 = ST = 0 exactly), "
                "%d bootstrap resamples for the 95 %% intervals (`sobol.csv`, `sobol_OUTPUT.png`). The inputs are independent here (the indices are of the distributions, not of any rank correlation).\n\n"
                "| output | parameter | S1 | ST |\n|---|---|---|---|\n",
             p->sobol_n, sobol_rows, p->sobol_boot);
     for (int k = 0; k < no; k++)
       for (int j = 0; j < np; j++) {
         if (!sobol_ok[k]) { fprintf(r, "| `%s` | `%s` | (too few rows with a value) | |\n", p->out[k].name, p->par[j].name); continue; }
-        fprintf(r, "| `%s` | `%s` | %.3f [%.3f, %.3f] | %.3f [%.3f, %.3f] |\n", p->out[k].name, p->par[j].name, sr[k].s1[j], sr[k].s1_lo[j], sr[k].s1_hi[j], sr[k].st[j],
-                sr[k].st_lo[j], sr[k].st_hi[j]);
+        fprintf(r, "| `%s` | `%s` | %.3f [%.3f, %.3f] | %.3f [%.3f, %.3f] |\n", p->out[k].name, p->par[j].name, z3(sr[k].s1[j]), z3(sr[k].s1_lo[j]), z3(sr[k].s1_hi[j]),
+                z3(sr[k].st[j]), z3(sr[k].st_lo[j]), z3(sr[k].st_hi[j]));
       }
   }
   if (mrows) {

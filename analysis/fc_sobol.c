@@ -72,10 +72,10 @@ static int estimate(int n, int k, const double *f, const int *idx, int m, double
     for (int t = 0; t < m; t++) {
       int j = idx[t];
       double fab = f[(size_t)(2 + i) * n + j];
-      sb += (f[n + j] - fab) * (f[n + j] - fab);
+      sb += (f[n + j] - mean) * (fab - f[j]);
       sa += (f[j] - fab) * (f[j] - fab);
     }
-    s1[i] = (v - sb / (2.0 * m)) / v;
+    s1[i] = sb / m / v;
     st[i] = sa / (2.0 * m) / v;
   }
   return 0;

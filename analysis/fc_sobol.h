@@ -1,13 +1,16 @@
-/* fc_sobol.h: variance-based global sensitivity (Sobol indices) by Saltelli's sampling and
- * Jansen's estimators, with bootstrap confidence intervals.
+/* fc_sobol.h: variance-based global sensitivity (Sobol indices) by Saltelli's sampling, Saltelli's
+ * first-order and Jansen's total estimator, with bootstrap confidence intervals.
  *
  * With A and B two N x k matrices of independent samples of the k inputs (rows of a 2k-dimensional
  * Sobol sequence, each mapped through its input's inverse distribution) and AB_i the matrix A with
  * column i taken from B, and f_A, f_B, f_AB_i the model's values on their rows:
  *   V    = the variance of f over the rows of A and B together;
- *   S_i  = (V - 1/(2N) sum_j (f_B,j - f_AB_i,j)^2) / V           first-order index (Jansen 1999)
+ *   S_i  = 1/N sum_j (f_B,j - mean) (f_AB_i,j - f_A,j) / V         first-order index (Saltelli 2010)
  *   ST_i = 1/(2N) sum_j (f_A,j - f_AB_i,j)^2 / V                 total index (Jansen 1999)
- * (Saltelli et al. 2010, table 2). A row where any of the k + 2 values is missing (NAN: a solve
+ * (Saltelli et al. 2010, table 2; the pair SALib uses; mean: of f on A and B). The
+ * first-order index of an input the output does not depend on is 0 exactly (f_AB_i = f_A), where
+ * Jansen's first-order form, V - 1/(2N) sum (f_B - f_AB_i)^2, compares f_B with f_A and gives
+ * every such input the same nonzero noise. A row where any of the k + 2 values is missing (NAN: a solve
  * that did not converge) is left out of every sum. The intervals: the estimators recomputed on
  * rows resampled with replacement (seeded), their 2.5 and 97.5 percentiles. */
 #ifndef FC_SOBOL_H

@@ -59,7 +59,7 @@ static void test_sobol_ishigami(void **unused) {
   free(u); free(f);
 }
 
-/* f = sum a_i x_i, x_i uniform on [0, 1): S_i = ST_i = a_i^2 / sum a_j^2 */
+/* f = sum a_i x_i, x_i uniform on [0, 1): S_i = ST_i = a_i^2 / sum a_j^2, an unused input's exactly 0 */
 static void test_sobol_linear(void **unused) {
   (void)unused;
   const int n = 2048, k = 4;
@@ -77,7 +77,12 @@ static void test_sobol_linear(void **unused) {
     assert_float_equal(r.st[j], e, 0.01);
     assert_true(e >= r.s1_lo[j] - 1e-3 && e <= r.s1_hi[j] + 1e-3);
   }
-  assert_float_equal(r.st[3], 0, 1e-12); /* an input the model does not use */
+  /* an input the model does not use: both indices and their intervals 0 (Jansen's first-order form
+     gave it the noise of f_B against f_A, the same for every such input) */
+  assert_float_equal(r.st[3], 0, 1e-12);
+  assert_float_equal(r.s1[3], 0, 1e-12);
+  assert_float_equal(r.s1_lo[3], 0, 1e-12);
+  assert_float_equal(r.s1_hi[3], 0, 1e-12);
   free(u); free(f);
 }
 
