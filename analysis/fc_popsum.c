@@ -6,12 +6,20 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <gsl/gsl_cdf.h>
 #include <gsl/gsl_sort.h>
 
 #include "fc_design.h"
 #include "fc_forces.h"
 #include "fc_io.h"
 #include "fc_plot.h"
+
+/* the exact (Clopper-Pearson) 95 % interval of a share: k of n fingers; the population is a sample
+   of n fingers, and a share of 54 % of 100 is 44..64 % */
+static void share_ci(long k, long n, double *lo, double *hi) {
+  *lo = k > 0 ? gsl_cdf_beta_Pinv(0.025, (double)k, (double)(n - k + 1)) : 0;
+  *hi = k < n ? gsl_cdf_beta_Pinv(0.975, (double)(k + 1), (double)(n - k)) : 1;
+}
 
 /* an index for a three-decimal table: one that rounds to zero printed as 0.000, not -0.000 */
 static double z3(double x) { return fabs(x) < 5e-4 ? 0 : x; }
@@ -258,14 +266,18 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
   if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "percentiles.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
   fc_prov_write(fo.f, pv, "# ");
   fprintf(fo.f, "# every output over the fingers whose analysis converged (failed: the others, left out; percentiles by linear interpolation between order statistics); "
-                "share_meeting: of all fingers, those reaching [require]\n");
-  fprintf(fo.f, "output,fingers,converged,failed,mean,sd,min,p1,p5,p25,p50,p75,p95,p99,max,required,share_meeting\n");
+                "share_meeting: of all fingers, those reaching [require], with its exact (Clopper-Pearson) 95 %% interval share_lo..share_hi\n");
+  fprintf(fo.f, "output,fingers,converged,failed,mean,sd,min,p1,p5,p25,p50,p75,p95,p99,max,required,share_meeting,share_lo,share_hi\n");
   for (int k = 0; k < no; k++) {
     fprintf(fo.f, "%s,%ld,%ld,%ld", p->out[k].name, p->fingers, st[k].conv, p->fingers - st[k].conv);
     fc_pop_csv_num(fo.f, st[k].mean); fc_pop_csv_num(fo.f, st[k].sd);
     for (int q = 0; q < 9; q++) fc_pop_csv_num(fo.f, st[k].q[q]);
-    if (p->out[k].has_req) { fc_pop_csv_num(fo.f, p->out[k].req); fc_pop_csv_num(fo.f, (double)st[k].meet / (double)p->fingers); }
-    else fprintf(fo.f, ",,");
+    if (p->out[k].has_req) {
+      double lo, hi;
+      share_ci(st[k].meet, p->fingers, &lo, &hi);
+      fc_pop_csv_num(fo.f, p->out[k].req); fc_pop_csv_num(fo.f, (double)st[k].meet / (double)p->fingers);
+      fc_pop_csv_num(fo.f, lo); fc_pop_csv_num(fo.f, hi);
+    } else fprintf(fo.f, ",,,,");
     fprintf(fo.f, "\n");
   }
   if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
@@ -352,7 +364,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
   }
   /* "with a value": a finger without one may have converged (a coupling branch short of the PIP
      angle asked); the reasons are listed below the table */
-  fprintf(r, "\n## Outputs\n\n| output | definition | fingers with a value | mean | sd | p5 | p50 | p95 | p99 | required | share meeting it |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
+  fprintf(r, "\n## Outputs\n\n| output | definition | fingers with a value | mean | sd | p5 | p50 | p95 | p99 | required | share meeting it [95 %% interval] |\n|---|---|---|---|---|---|---|---|---|---|---|\n");
   for (int k = 0; k < no; k++) {
     const fc_pop_out *o = &p->out[k];
     char def[300], c[6][32];
@@ -360,7 +372,11 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     const double v[6] = {st[k].mean, st[k].sd, st[k].q[2], st[k].q[4], st[k].q[6], st[k].q[7]};
     for (int i = 0; i < 6; i++) md_num(c[i], sizeof c[i], v[i], i == 1 ? 3 : 4);
     fprintf(r, "| `%s` | %s | %ld of %ld | %s | %s | %s | %s | %s | %s |", o->name, def, st[k].conv, p->fingers, c[0], c[1], c[2], c[3], c[4], c[5]);
-    if (o->has_req) fprintf(r, " >= %g | %.1f %% |\n", o->req, 100.0 * (double)st[k].meet / (double)p->fingers);
+    if (o->has_req) {
+      double lo, hi;
+      share_ci(st[k].meet, p->fingers, &lo, &hi);
+      fprintf(r, " >= %g | %.1f %% [%.1f, %.1f] |\n", o->req, 100.0 * (double)st[k].meet / (double)p->fingers, 100 * lo, 100 * hi);
+    }
     else fprintf(r, " | |\n");
   }
   /* the fingers that failed, by name: never silently left out */
@@ -377,6 +393,11 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
       fprintf(r, "%s\n", p->fingers - st[k].conv > 30 ? ", ... (every one in fingers.csv)" : "");
     }
   }
+  for (int k = 0; k < no; k++)
+    if (p->out[k].has_req) {
+      fprintf(r, "\nA share's interval is the exact (Clopper-Pearson) 95 %% interval of the share in the population the %ld fingers are drawn from: what a sample of that size leaves open.\n", p->fingers);
+      break;
+    }
   fprintf(r, "\nTables: `fingers.csv` (every finger), `percentiles.csv` (with p1, p25, p75, min and max). Figure: `distributions.png`");
   if (band) fprintf(r, ", `coupling_band.png` (the DIP angle's percentile bands over PIP)");
   fprintf(r, ".\n");
@@ -393,7 +414,14 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
         fprintf(r, "| `%s` | %s | %s | %s | %s | %ld of %ld |\n", p->out[k].name, c[0], c[1], c[2], c[3], p->fingers - st[k].conv, p->fingers);
       }
     for (int k = 0; k < no; k++)
-      if (p->out[k].kind == FC_OUT_ALONE) fprintf(r, "\nThe tendons alone deliver every force of the design for %.1f %% of the fingers (`%s`).\n", 100 * st[k].mean * st[k].conv / (double)p->fingers, p->out[k].name);
+      if (p->out[k].kind == FC_OUT_ALONE) {
+        /* the fingers served alone: the output is 1 for them, so its sum over the fingers with a value */
+        long served = lround(st[k].mean * (double)st[k].conv);
+        double lo, hi;
+        share_ci(served, p->fingers, &lo, &hi);
+        fprintf(r, "\nThe tendons alone deliver every force of the design for %.1f %% of the fingers (`%s`; 95 %% interval %.1f..%.1f %%).\n", 100.0 * (double)served / (double)p->fingers,
+                p->out[k].name, 100 * lo, 100 * hi);
+      }
   }
   if (sobol_rows) {
     fprintf(r, "\n## Global sensitivity: Sobol indices\n\nFirst-order (S1) and total (ST) Sobol indices: Saltelli sampling with %d base samples (%ld evaluations), Saltelli's first-order and Jansen's total estimator "

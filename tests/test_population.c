@@ -162,6 +162,37 @@ static void test_population_threads_and_errors(void **unused) {
   }
   snprintf(p, sizeof p, "%s/t1/percentiles.csv", d);
   assert_true(fc_file_has(p, "palmar,24,24,"));
+  {
+    /* the share meeting palmar >= 4 N and its exact 95 % interval: k of the 24 fingers, with the
+       binomial tails the interval is defined by, P(X >= k | lo) = P(X <= k | hi) = 0.025 */
+    FILE *g = fopen(p, "r");
+    assert_non_null(g);
+    char line[2048];
+    double share = NAN, lo = NAN, hi = NAN;
+    while (fgets(line, sizeof line, g))
+      if (!strncmp(line, "palmar,", 7)) {
+        char *f[20];
+        int nf = 0;
+        for (char *t = strtok(line, ",\n"); t && nf < 20; t = strtok(NULL, ",\n")) f[nf++] = t;
+        assert_int_equal(nf, 19);
+        share = atof(f[16]); lo = atof(f[17]); hi = atof(f[18]);
+      }
+    fclose(g);
+    const int n = 24, k = (int)lround(share * n);
+    assert_float_equal(share * n, k, 1e-9);
+    double up = 0, down = 0;
+    for (int j = 0; j <= n; j++) {
+      double c = exp(lgamma(n + 1.0) - lgamma(j + 1.0) - lgamma(n - j + 1.0));
+      if (j >= k) up += c * pow(lo, j) * pow(1 - lo, n - j);
+      if (j <= k) down += c * pow(hi, j) * pow(1 - hi, n - j);
+    }
+    if (k > 0) assert_float_equal(up, 0.025, 1e-6); else assert_float_equal(lo, 0, 0);
+    if (k < n) assert_float_equal(down, 0.025, 1e-6); else assert_float_equal(hi, 1, 0);
+    assert_true(lo < share && share < hi);
+    snprintf(p, sizeof p, "%s/t1/report.md", d);
+    assert_true(fc_file_has(p, "Clopper-Pearson"));
+    snprintf(p, sizeof p, "%s/t1/percentiles.csv", d);
+  }
   /* three shards (--shard I/3), merged in any order: the whole run's tables, byte for byte but
      the provenance */
   for (int i = 0; i < 3; i++) {
