@@ -37,7 +37,7 @@ int fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, si
   fc_model m;
   const fc_comm *comm = o->comm && o->comm->size > 1 ? o->comm : NULL;
   const int rank = comm ? comm->rank : 0;
-  int loaded = fc_population_load(file, pop, &m, err, errsz) == 0, ok = loaded, staged = 0, rc = 2;
+  int loaded = (o->design ? fc_population_load_fingers : fc_population_load)(file, pop, &m, err, errsz) == 0, ok = loaded, staged = 0, rc = 2;
   if (ok && o->design && design_outputs(pop, &m, o->design, err, errsz)) ok = 0;
   fc_pop_run_opts ro = {o->threads, o->shard, o->nshards > 1 ? o->nshards : 1, NULL, o->resume, o->every, comm, pv};
   char dir[700], ck[800];

@@ -79,7 +79,23 @@ static void out_text(const fc_pop_out *o, char *def, size_t n) {
 typedef struct {
   long conv, meet;
   double mean, sd, q[9]; /* min p1 p5 p25 p50 p75 p95 p99 max */
+  double ci[2][2];       /* the p95's and the p99's distribution-free 95 % intervals (NAN: no such end) */
 } ostat;
+
+/* a distribution-free 95 % interval of the p-quantile from the m sorted values x: the order
+   statistics x_(l) and x_(u) with l the largest and u the smallest index such that
+   P(B < l) <= 0.025 and P(B >= u) <= 0.025 for B ~ binomial(m, p), so that the interval holds the
+   population's quantile with probability at least 0.95 whatever the distribution. An end the
+   sample is too small for (the p99's upper end needs 368 values) is NAN. */
+static void quantile_ci(const double *x, long m, double p, double ci[2]) {
+  ci[0] = ci[1] = NAN;
+  if (m < 1) return;
+  long l = 0, u = m + 1;
+  for (long i = 1; i <= m; i++) if (gsl_cdf_binomial_P((unsigned)(i - 1), p, (unsigned)m) <= 0.025) l = i;
+  for (long i = m; i >= 1; i--) if (1 - gsl_cdf_binomial_P((unsigned)(i - 1), p, (unsigned)m) <= 0.025) u = i;
+  if (l >= 1) ci[0] = x[l - 1];
+  if (u <= m) ci[1] = x[u - 1];
+}
 
 static const double QS[9] = {0, 0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99, 1};
 
@@ -258,6 +274,8 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
       if (p->out[k].has_req && v >= p->out[k].req) s->meet++;
     }
     long m = s->conv = fc_popsum_sorted(tmp, p->fingers);
+    quantile_ci(tmp, m, 0.95, s->ci[0]);
+    quantile_ci(tmp, m, 0.99, s->ci[1]);
     s->mean = m ? sum / m : NAN;
     s->sd = m > 1 ? sqrt(fmax(0, (s2 - sum * sum / m) / (m - 1))) : m ? 0 : NAN;
     for (int q = 0; q < 9; q++) s->q[q] = fc_popsum_quantile(tmp, m, QS[q]);
@@ -405,13 +423,21 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
   for (int k = 0; k < no; k++) ndes += p->out[k].kind == FC_OUT_ASSIST;
   if (ndes) {
     fprintf(r, "\n## Assist the population needs\n\nThe peak assist torque per joint over the design's postures and forces, for the finger at each percentile of the "
-               "population (among the fingers some assist within the limits serves; the others are listed above):\n\n| output | p50 | p95 | p99 | max | not served even with assist |\n|---|---|---|---|---|---|\n");
+               "population (among the fingers some assist within the limits serves; the others are listed above), the 95th and 99th with their distribution-free 95 %% intervals "
+               "(order statistics; an end marked - is one this number of fingers cannot give: the 99th percentile's upper end needs 368 fingers, the 95th's 72):\n\n"
+               "| output | p50 | p95 [95 %% interval] | p99 [95 %% interval] | max | not served even with assist |\n|---|---|---|---|---|---|\n");
     for (int k = 0; k < no; k++)
       if (p->out[k].kind == FC_OUT_ASSIST) {
-        char c[4][32];
+        char c[4][32], ci[2][2][32];
         const double v[4] = {st[k].q[4], st[k].q[6], st[k].q[7], st[k].q[8]};
         for (int i = 0; i < 4; i++) md_num(c[i], sizeof c[i], v[i], 4);
-        fprintf(r, "| `%s` | %s | %s | %s | %s | %ld of %ld |\n", p->out[k].name, c[0], c[1], c[2], c[3], p->fingers - st[k].conv, p->fingers);
+        for (int a = 0; a < 2; a++)
+          for (int e = 0; e < 2; e++) {
+            if (isfinite(st[k].ci[a][e])) md_num(ci[a][e], sizeof ci[a][e], st[k].ci[a][e], 4);
+            else snprintf(ci[a][e], sizeof ci[a][e], "-");
+          }
+        fprintf(r, "| `%s` | %s | %s [%s, %s] | %s [%s, %s] | %s | %ld of %ld |\n", p->out[k].name, c[0], c[1], ci[0][0], ci[0][1], c[2], ci[1][0], ci[1][1], c[3],
+                p->fingers - st[k].conv, p->fingers);
       }
     for (int k = 0; k < no; k++)
       if (p->out[k].kind == FC_OUT_ALONE) {

@@ -298,7 +298,17 @@ static int correlations(popl *L, char *err, size_t errsz) {
   return 0;
 }
 
+static int load_file(const char *path, fc_population *p, fc_model *m, int need_outputs, char *err, size_t errsz);
+
 int fc_population_load(const char *path, fc_population *p, fc_model *m, char *err, size_t errsz) {
+  return load_file(path, p, m, 1, err, errsz);
+}
+
+int fc_population_load_fingers(const char *path, fc_population *p, fc_model *m, char *err, size_t errsz) {
+  return load_file(path, p, m, 0, err, errsz);
+}
+
+static int load_file(const char *path, fc_population *p, fc_model *m, int need_outputs, char *err, size_t errsz) {
   memset(p, 0, sizeof *p);
   snprintf(p->path, sizeof p->path, "%s", path);
   snprintf(p->name, sizeof p->name, "population");
@@ -329,7 +339,7 @@ int fc_population_load(const char *path, fc_population *p, fc_model *m, char *er
     }
   }
   if (!p->np) { snprintf(err, errsz, "%s: no [param NAME] section: a population varies at least one parameter", path); goto out; }
-  if (!p->nout) { snprintf(err, errsz, "%s: no [output NAME] section: nothing to compute", path); goto out; }
+  if (!p->nout && need_outputs) { snprintf(err, errsz, "%s: no [output NAME] section: nothing to compute", path); goto out; }
   for (int k = 0; k < p->np && !p->specimens[0]; k++) {
     if (!L->par_has_dist[k]) { snprintf(err, errsz, "%s:%d: [param %s]: missing dist", path, L->par_line[k], p->par[k].name); goto out; }
     char pname[64];

@@ -87,6 +87,9 @@ typedef struct {
 /* read a population file, resolving its names on the base model (opened into m, to be freed);
    0, or -1 with file:line: field: what was expected */
 int fc_population_load(const char *path, fc_population *p, fc_model *m, char *err, size_t errsz);
+/* the same for a file whose fingers alone are wanted (design --population, whose outputs are the
+   design's): no [output] section needed, and those given are read and checked as ever */
+int fc_population_load_fingers(const char *path, fc_population *p, fc_model *m, char *err, size_t errsz);
 
 /* what fc_population_load allocated */
 void fc_population_free(fc_population *p);

@@ -470,6 +470,18 @@ static void test_specimens_and_design(void **unused) {
   if (fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt")) fail_msg("design --population failed");
   snprintf(a, sizeof a, "design ../analysis/design_key_pinch.ini --out %s/d1", d);
   assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  {
+    /* a population file of fingers alone (no [output]: the design's outputs replace the file's)
+       serves design --population; population itself still needs an output */
+    char p2[300];
+    snprintf(p2, sizeof p2, "%s/fingers_only.ini", d);
+    fc_write_file(p2, "[population]\nname = f\nspecimens = s.csv\n");
+    snprintf(a, sizeof a, "design ../analysis/design_key_pinch.ini --population %s --out %s/dpf", p2, d);
+    if (fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt")) fail_msg("design --population with a file of fingers alone failed");
+    snprintf(a, sizeof a, "population %s --out %s/pf", p2, d);
+    assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
+    assert_true(fc_file_has("/tmp/fc_pop_err.txt", "no [output NAME] section"));
+  }
   /* the plain design's peak PIP assist: the largest assist_pip_Nmm of design.csv */
   char dcsv[300], fcsv[300];
   snprintf(dcsv, sizeof dcsv, "%s/d1/design.csv", d);
@@ -492,14 +504,35 @@ static void test_specimens_and_design(void **unused) {
   snprintf(fcsv, sizeof fcsv, "%s/dp/fingers.csv", d);
   f = fopen(fcsv, "r");
   assert_non_null(f);
-  double v[7] = {0};
+  double v[7] = {0}, pip[3] = {0};
   int row = 0;
   while (fgets(line, sizeof line, f)) {
     if (line[0] == '#' || !strncmp(line, "finger", 6)) continue;
-    if (row++ == 0) assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &v[6]), 7);
+    double w[7];
+    assert_int_equal(sscanf(line, "%lf,%lf,%lf,%lf,%lf,%lf,%lf", &w[0], &w[1], &w[2], &w[3], &w[4], &w[5], &w[6]), 7);
+    if (row == 0) memcpy(v, w, sizeof v);
+    if (row < 3) pip[row] = w[4];
+    row++;
   }
   fclose(f);
   assert_int_equal(row, 3);
+  {
+    /* the p95's and p99's distribution-free intervals from three fingers: both lower ends the
+       second order statistic (P(B <= 1) <= 0.025 < P(B <= 2) for B ~ binomial(3, 0.95) and
+       binomial(3, 0.99)), and no upper end (that needs 72 and 368 fingers) */
+    double s[3] = {pip[0], pip[1], pip[2]};
+    for (int i = 0; i < 3; i++) for (int j = i + 1; j < 3; j++) if (s[j] < s[i]) { double t = s[i]; s[i] = s[j]; s[j] = t; }
+    char want[100], rp[300];
+    snprintf(want, sizeof want, " [%.4g, -] |", s[1]);
+    snprintf(rp, sizeof rp, "%s/dp/report.md", d);
+    FILE *g = fopen(rp, "r");
+    assert_non_null(g);
+    int seen = 0;
+    while (fgets(line, sizeof line, g))
+      if (!strncmp(line, "| `assist_pip` |", 16) && strstr(line, want) && strstr(strstr(line, want) + 1, want)) seen = 1;
+    fclose(g);
+    if (!seen) fail_msg("no assist_pip row with two intervals '%s' in %s", want, rp);
+  }
   assert_float_equal(v[1], fp.base, 1e-9);
   assert_float_equal(v[2], 87.9, 1e-12);
   assert_float_equal(v[4], peak, 1e-4 * peak); /* finger, P.mcp, ED.fmax, assist_mcp, assist_pip */
