@@ -327,6 +327,11 @@ static int coupling_write(xctx *x, const coupres *e) {
   for (int i = 0; i < x->nm; i++)
     fprintf(f, "| %s | %d of %d | %.3f | %.3f | %.3f | %.3f |\n", x->m[i].name, nok[i], nf, slope[i][0], slope[i][1], slope[i][2], slope[i][3]);
   fprintf(f, "\n");
+  /* the perturbation can turn a small moment arm over (the set's report lists which) */
+  for (int i = 0; i < x->nm; i++)
+    if (e->c[i].nflip_fingers)
+      fprintf(f, "`%s`: in %d of the %d perturbed fingers the draw turned at least one moment arm over, so that its element turns the joint the other way (which crossings: `coupling_%s/report.md`).\n\n",
+              x->m[i].name, e->c[i].nflip_fingers, nf - 1, x->m[i].name);
   if (x->nm > 1)
     summary(x, "- **PIP:DIP coupling**: nominal DIP:PIP slope %.3f (`%s`) against %.3f (`%s`); population 5-95%% %.2f-%.2f against %.2f-%.2f.\n",
             slope[0][0], x->m[0].name, slope[1][0], x->m[1].name, slope[0][1], slope[0][3], slope[1][1], slope[1][3]);
