@@ -133,6 +133,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     else if (!strcmp(name, "contact")) {
       if (!strcmp(val, "pin")) j->contact = FC_CONTACT_PIN; else if (!strcmp(val, "weld")) j->contact = FC_CONTACT_WELD;
       else return jerr(L, sec, name, val, "expected pin or weld");
+      j->contact_given = 1; j->line_contact = L->ini.line;
     }
     else if (!strcmp(name, "kenv_N_per_mm")) { if (num(val, &x) || !(x >= 1e-6 && x <= 1e9)) return jerr(L, sec, name, val, "expected a stiffness of 1e-6..1e9 N/mm"); j->k_env = x; }
     else if (!strcmp(name, "passive")) { if (strcmp(val, "on") && strcmp(val, "off")) return jerr(L, sec, name, val, "expected on or off"); j->passive = !strcmp(val, "on"); }

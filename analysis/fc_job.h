@@ -51,6 +51,7 @@ typedef struct {
      analysis file and the line of each key (0: the command line), and the file of the bounds */
   char src[512], bsrc[512];
   int line_posture, line_grid, line_dip;
+  int contact_given, line_contact; /* contact named (by the file, at that line, or the command line) */
   int line_tlo[FC_NT], line_thi[FC_NT];
 } fc_job;
 

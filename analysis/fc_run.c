@@ -83,6 +83,14 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     if (rc == 0 && out) fprintf(out, "results in %s/\n", dir);
     goto out;
   }
+  if (j->type == FC_JOB_MAP && j->map_static && j->contact_given) {
+    /* a static map holds each posture: a contact there would be silently left out */
+    char at[600];
+    fc_job_where(j->src, j->line_contact, at, sizeof at);
+    snprintf(err, errsz, "%scontact %s: a static map holds each posture (J^T f = tau(t)) and has no contact; the contact is the compliant set's (set compliant)", at,
+             j->contact == FC_CONTACT_WELD ? "weld" : "pin");
+    goto out;
+  }
   if (j->type == FC_JOB_MAP) { /* the grid is checked, then computed, and only then the folder made */
     fc_forces_opts o;
     fc_forces_opts_default(&m, &o);

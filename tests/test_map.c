@@ -105,6 +105,11 @@ static void test_map_threads_and_agreement(void **u) {
   assert_int_equal(run_cli(args), 2);
   assert_true(fc_file_has(ERRF, "expected ratio:R"));
   assert_false(fc_exists(d));
+  /* a contact asked of a static map (which holds each posture) is refused, not left out */
+  snprintf(args, sizeof args, "map --set static --contact weld --step 30 --out %s", d);
+  assert_int_equal(run_cli(args), 2);
+  assert_true(fc_file_has(ERRF, "contact weld: a static map holds each posture"));
+  assert_false(fc_exists(d));
   /* a grid outside the range of motion is bad input, found before any work */
   fc_map c;
   assert_int_equal(fc_map_run(&m, &o, -40, 0, 0, 20, 10, 0, 0.5, 0, 0, 1, &c, err, sizeof err), -2);

@@ -651,7 +651,7 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
   if (fingers >= 0) j.fingers = (int)fingers;
   if (steps >= 0) j.steps = (int)steps;
   if (set) j.map_static = !strcmp(set, "static");
-  if (contact) j.contact = !strcmp(contact, "weld") ? FC_CONTACT_WELD : FC_CONTACT_PIN;
+  if (contact) { j.contact = !strcmp(contact, "weld") ? FC_CONTACT_WELD : FC_CONTACT_PIN; j.contact_given = 1; j.line_contact = 0; }
   if (space) j.space_excursion = !strcmp(space, "excursion");
   int rc = fc_job_run(&j, pv, stdout, err, sizeof err);
   if (rc == 2) return bad("%s%s", err, "");
