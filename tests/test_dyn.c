@@ -285,8 +285,9 @@ static void test_provenance_per_call(void **unused) {
 }
 
 /* a simulation computes its series apart from writing it: a sample every t_sample from 0 to t_end,
-   starting from the protocol's rest posture at zero node displacement; the CSV holds one row per
-   sample, the first and last as computed */
+   and the end state last whether or not the end is on that grid, starting from the protocol's rest
+   posture at zero node displacement; the CSV holds one row per sample, the first and last as
+   computed */
 static void test_simulate_series_then_table(void **unused) {
   (void)unused;
   fc_model m;
@@ -326,6 +327,16 @@ static void test_simulate_series_then_table(void **unused) {
   assert_int_equal(rows, s.n);
   assert_true(fabs(t_last - 0.2) < 1e-6);
   assert_true(fabs(a_last - s.v[(s.n - 1) * s.ncol + 2]) < 1e-6); /* the MCP column */
+  /* an end off the sampling grid (0.2 s by 0.03 s): the samples of the grid, then the end state,
+     which is the same state as the grid's run reaches at 0.2 s */
+  const double mcp_end = s.v[(s.n - 1) * s.ncol + 2];
+  fc_series_free(&s);
+  o.t_sample = 0.03;
+  assert_int_equal(fc_simulate_series(&m, &p, &o, &s, err, sizeof err), 0);
+  assert_int_equal(s.n, 8);
+  for (long i = 0; i < 7; i++) assert_true(fabs(s.v[i * s.ncol] - 0.03 * i) < 1e-9);
+  assert_float_equal(s.v[7 * s.ncol], 0.2, 1e-12);
+  assert_float_equal(s.v[7 * s.ncol + 2], mcp_end, 1e-6);
   fc_series_free(&s);
   fc_model_free(&m);
 }

@@ -355,7 +355,12 @@ int fc_simulate_series(const fc_model *m, const fc_protocol *p, const fc_sim_opt
       t_next += o->t_sample;
       fc_progress("simulate", out->n, ntot);
     }
-    if (t >= t_end - 1e-15) break;
+    if (t >= t_end - 1e-15) {
+      /* the end state is the series' last row, whether or not the end falls on the sampling grid */
+      if (!out->n || fabs(out->v[(size_t)(out->n - 1) * (size_t)out->ncol] - t) > 1e-12)
+        if (series_add(out, &s, t, y)) { snprintf(err, errsz, "out of memory"); ret = -1; goto done; }
+      break;
+    }
     double t1 = t_next < t_end ? t_next : t_end;
     /* the drive has kinks where a step starts and where its ramp ends: integrate up to each
        exactly and restart the multistep history there */
