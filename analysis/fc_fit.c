@@ -428,6 +428,7 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
   // cross-validation: the folds over the conditions (rows)
   int ngroups = s->nrow;
   if (s->cv_kfold == 0) { r->nfold = ngroups; for (int i = 0; i < s->nrow; i++) r->fold_of_row[i] = i; }
+  else if (s->cv_kfold == FC_CV_SETS) { r->nfold = s->nset; for (int i = 0; i < s->nrow; i++) r->fold_of_row[i] = s->row[i].set; }
   else {
     r->nfold = s->cv_kfold < ngroups ? s->cv_kfold : ngroups;
     int *perm = malloc(sizeof(int) * (size_t)ngroups);

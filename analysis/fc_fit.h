@@ -69,6 +69,9 @@ typedef enum {
 } fc_dkind;
 extern const char *const fc_dkind_name[5];
 
+/* cv = sets: each data set a fold (a prediction of a kind of measurement none of the others is) */
+#define FC_CV_SETS (-1)
+
 #define FC_ROW_MAXV 4
 typedef struct {
   int set;               /* index of its data set */
@@ -112,7 +115,8 @@ typedef struct {
   long seed;
   int global_evals;          /* evaluations of the global phase (0: local only) */
   int local_iters;           /* iterations of the local phase */
-  int cv_kfold;              /* 0: leave one condition out; K: K folds over the conditions */
+  int cv_kfold;              /* 0: leave one condition out; K: K folds over the conditions; FC_CV_SETS: leave one data set out */
+  int cv_line;               /* the fit file's line of cv (0: not given) */
   double prior_spread;       /* default prior sd, a fraction of |base| */
   int npar;
   fc_fitpar par[FC_FIT_MAXP];

@@ -318,6 +318,7 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
   else snprintf(aicc, sizeof aicc, "AICc undefined (needs more values than free parameters + 1)");
   char cvs[160];
   if (!s->cv_kfold) snprintf(cvs, sizeof cvs, "leave one condition out, %d folds", r->nfold);
+  else if (s->cv_kfold == FC_CV_SETS) snprintf(cvs, sizeof cvs, "leave one data set out: each set predicted by the fit to the others, %d folds", r->nfold);
   else if (r->nfold < s->cv_kfold) snprintf(cvs, sizeof cvs, "folds:%d asked of %d conditions: one condition a fold, %d folds", s->cv_kfold, r->nfold, r->nfold);
   else snprintf(cvs, sizeof cvs, "%d seeded folds of the conditions", r->nfold);
   fprintf(f, "S: %.4g at the base model, %.4g fitted (data part %.4g over %d values). RMS scaled residual: training %.3f, "

@@ -115,8 +115,10 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     else if (!strcmp(name, "prior_spread")) { if (fc_parse_number(val, &x) || !(x > 0 && x <= 100)) return ffail(L, sec, name, val, "expected a fraction of the base value, 0 < s <= 100"); s->prior_spread = x; }
     else if (!strcmp(name, "cv")) {
       if (!strcmp(val, "conditions")) s->cv_kfold = 0;
+      else if (!strcmp(val, "sets")) s->cv_kfold = FC_CV_SETS;
       else if (!strncmp(val, "folds:", 6) && !whole(val + 6, 2, 64, &n)) s->cv_kfold = (int)n;
-      else return ffail(L, sec, name, val, "expected conditions (leave one condition out) or folds:K with K 2..64");
+      else return ffail(L, sec, name, val, "expected conditions (leave one condition out), sets (leave one data set out) or folds:K with K 2..64");
+      s->cv_line = L->ini.line;
     } else if (!strcmp(name, "description")) {}
     else return ffail(L, sec, name, val, "unknown key (name, model, seed, cv, global_evals, local_iters, prior_spread, description)");
     return 1;
@@ -574,6 +576,7 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
     if (fc_fnv_file(path, &h) == 0) s->checksum = h;
   }
   if (!s->nset) { snprintf(err, errsz, "%s: no [data NAME] section: a fit needs measurements", path); goto out; }
+  if (s->cv_kfold == FC_CV_SETS && s->nset < 2) { snprintf(err, errsz, "%s:%d: [fit] cv = sets: leaving one data set out needs at least two (there is one)", path, s->cv_line); goto out; }
   if (!s->npar) { snprintf(err, errsz, "%s: no [free] parameters", path); goto out; }
   {
     char msg[700];

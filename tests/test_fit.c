@@ -435,6 +435,74 @@ static void test_fit_synthetic_recovery(void **u) {
   fc_rmdir(d);
 }
 
+/* cv = sets: each data set is one fold, and its rows are predicted by the fit to the other sets
+   alone: the same predictions as a fit file holding the other set only, fitted and asked for them */
+static void test_fit_cv_sets(void **u) {
+  (void)u;
+  char d[128], fit[300], err[1200];
+  fc_tmpdir(d, sizeof d, "fit", "cvsets");
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
+  fc_model truth;
+  load_builtin(&truth, "human");
+  set_param(&truth, "P.mcp", 14);
+  assert_int_equal(fc_model_finish(&truth, err, sizeof err), 0);
+  write_synthetic(d, "da", &truth, 0.4, 11);
+  write_synthetic(d, "db", &truth, 0.4, 12);
+  const char *head = "[fit]\nname = cvs\nmodel = human\nseed = 2\ncv = sets\nglobal_evals = 20\nlocal_iters = 15\n";
+  const char *tail = "[free]\nP.mcp = 6..20\nE.mcp = -14..-3\n";
+  snprintf(fit, sizeof fit, "%s/both.ini", d);
+  FILE *f = fopen(fit, "w");
+  fprintf(f, "%s[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n[data b]\nfile = db.csv\nkind = tipforce\ncontact = weld\n%s", head, tail);
+  fclose(f);
+  fc_fitspec s;
+  fc_model base;
+  assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), 0);
+  fc_fit_result r;
+  assert_int_equal(fc_fit_run(&base, &s, &r, err, sizeof err), 0);
+  assert_int_equal(r.nfold, 2);
+  for (int i = 0; i < s.nrow; i++) assert_int_equal(r.fold_of_row[i], s.row[i].set);
+  /* set a predicted by a fit to set b alone */
+  char fb[300];
+  snprintf(fb, sizeof fb, "%s/b_only.ini", d);
+  f = fopen(fb, "w");
+  fprintf(f, "%s[data b]\nfile = db.csv\nkind = tipforce\ncontact = weld\n%s", head, tail);
+  fclose(f);
+  fc_fitspec sb;
+  fc_model bb;
+  assert_int_equal(fc_fit_load_all(fb, NULL, &sb, &bb, err, sizeof err), -1); /* one set: cv = sets is refused */
+  assert_non_null(strstr(err, "b_only.ini:5: [fit] cv = sets: leaving one data set out needs at least two"));
+  f = fopen(fb, "w");
+  fprintf(f, "[fit]\nname = cvs\nmodel = human\nseed = 2\nglobal_evals = 20\nlocal_iters = 15\n[data b]\nfile = db.csv\nkind = tipforce\ncontact = weld\n%s", tail);
+  fclose(f);
+  assert_int_equal(fc_fit_load_all(fb, NULL, &sb, &bb, err, sizeof err), 0);
+  fc_fit_result rb;
+  assert_int_equal(fc_fit_run(&bb, &sb, &rb, err, sizeof err), 0);
+  fc_model mb;
+  assert_int_equal(fc_fit_model(&bb, &sb, rb.p, &mb, err, sizeof err), 0);
+  const int nv = fc_fit_nvalues(&s);
+  double *pred = malloc(sizeof(double) * (size_t)nv);
+  int *ok = malloc(sizeof(int) * (size_t)s.nrow);
+  assert_int_equal(fc_fit_predict(&mb, &s, pred, ok), 0);
+  int checked = 0;
+  for (int i = 0, o = 0; i < s.nrow; o += s.row[i].nv, i++) {
+    if (s.row[i].set != 0) continue;
+    assert_true(ok[i] && r.ok_cv[i]);
+    for (int v = 0; v < s.row[i].nv; v++) { assert_float_equal(r.pred_cv[o + v], pred[o + v], 1e-6 * (1 + fabs(pred[o + v]))); checked++; }
+  }
+  assert_int_equal(checked, 36);
+  char p[400];
+  fc_prov tp = fc_test_prov("fit", &base, s.seed);
+  assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, NULL, d, err, sizeof err), 0);
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "(leave one data set out: each set predicted by the fit to the others, 2 folds)"));
+  free(pred); free(ok);
+  fc_model_free(&mb);
+  fc_fit_result_free(&rb); fc_fitspec_free(&sb); fc_model_free(&bb);
+  fc_fit_result_free(&r); fc_fitspec_free(&s); fc_model_free(&base);
+  fc_model_free(&truth);
+  fc_rmdir(d);
+}
+
 /* ---- the topology variants' physics: a lumbrical drawing its force from FDP, and oblique
    retinacular ligaments coupling PIP extension to DIP extension */
 static double tension_of(const fc_model *m, const fc_state *st, const char *el) {
@@ -910,6 +978,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_static_max_dirs_is_one_at_a_time),
       cmocka_unit_test(test_kept_lp_equals_fresh),
       cmocka_unit_test(test_fit_synthetic_recovery),
+      cmocka_unit_test(test_fit_cv_sets),
       cmocka_unit_test(test_static_exact_polytope),
       cmocka_unit_test(test_topology_variants),
       cmocka_unit_test(test_seven_tendons),
