@@ -87,12 +87,25 @@ typedef struct {
    P(B < l) <= 0.025 and P(B >= u) <= 0.025 for B ~ binomial(m, p), so that the interval holds the
    population's quantile with probability at least 0.95 whatever the distribution. An end the
    sample is too small for (the p99's upper end needs 368 values) is NAN. */
+/* the largest k in -1..m with P(B <= k) <= a for B ~ binomial(m, p) (-1: none), by bisection on
+   the increasing CDF: O(log m) evaluations, for a population of millions of fingers */
+static long binom_floor(long m, double p, double a) {
+  long lo = -1, hi = m; /* P(B <= lo) <= a (taken as true at -1), P(B <= hi) = 1 > a */
+  while (hi - lo > 1) {
+    long mid = lo + (hi - lo) / 2;
+    if (gsl_cdf_binomial_P((unsigned)mid, p, (unsigned)m) <= a) lo = mid;
+    else hi = mid;
+  }
+  return lo;
+}
+
 static void quantile_ci(const double *x, long m, double p, double ci[2]) {
   ci[0] = ci[1] = NAN;
   if (m < 1) return;
-  long l = 0, u = m + 1;
-  for (long i = 1; i <= m; i++) if (gsl_cdf_binomial_P((unsigned)(i - 1), p, (unsigned)m) <= 0.025) l = i;
-  for (long i = m; i >= 1; i--) if (1 - gsl_cdf_binomial_P((unsigned)(i - 1), p, (unsigned)m) <= 0.025) u = i;
+  /* l: the largest with P(B <= l - 1) <= 0.025; u: the smallest with P(B >= u) <= 0.025, that is
+     P(B <= u - 1) >= 0.975 */
+  long l = binom_floor(m, p, 0.025) + 1;
+  long u = binom_floor(m, p, 0.975 - 1e-15) + 2; /* P(B <= u - 2) < 0.975 <= P(B <= u - 1) */
   if (l >= 1) ci[0] = x[l - 1];
   if (u <= m) ci[1] = x[u - 1];
 }
