@@ -319,9 +319,9 @@ static int flipped(double a, double b) { return (a > 0 && b < 0) || (a < 0 && b 
 /* every moment arm (the first parameter of each crossing: r, b, d) by U(-pm, pm), and every joint
    stiffness by U(-spm, spm), floored at 1 N mm/rad. Counted into flips (ne x FC_NJ): the
    crossings whose signed arm (r; b, the arm at zero angle; a table's points) the draw turned
-   over; into *clipped, the stiffnesses the floor held. 1 where either happened to this finger. */
-static int perturb(fc_model *f, gsl_rng *rng, double pm, double spm, int *flips, int *clipped) {
-  int any = 0;
+   over. Returns 1 where it turned one over, plus 2 where the floor held a stiffness. */
+static int perturb(fc_model *f, gsl_rng *rng, double pm, double spm, int *flips) {
+  int what = 0;
   for (int e = 0; e < f->ne; e++)
     for (int j = 0; j < FC_NJ; j++) {
       fc_cross *c = &f->el[e].cross[j];
@@ -330,13 +330,13 @@ static int perturb(fc_model *f, gsl_rng *rng, double pm, double spm, int *flips,
       int fl = 0;
       if (c->form == FC_FORM_TABLE) for (int k = 0; k < c->ntab; k++) { fl |= flipped(c->tab_r[k], c->tab_r[k] + d); c->tab_r[k] += d; }
       else { fl = (c->form == FC_FORM_CONST || c->form == FC_FORM_LINEAR) && flipped(c->p[0], c->p[0] + d); c->p[0] += d; }
-      if (fl) { flips[e * FC_NJ + j]++; any = 1; }
+      if (fl) { flips[e * FC_NJ + j]++; what |= 1; }
     }
   for (int j = 0; j < FC_NJ; j++) {
     f->kj[j] += spm * (2 * gsl_rng_uniform(rng) - 1);
-    if (f->kj[j] < 1) { f->kj[j] = 1; ++*clipped; any = 1; }
+    if (f->kj[j] < 1) { f->kj[j] = 1; what |= 2; }
   }
-  return any;
+  return what;
 }
 
 int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, double pull_fdp, double pull_ed,
@@ -361,13 +361,9 @@ int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, d
   for (int i = 0; i < nf; i++) {
     fc_model_copy(&pop[i], m);
     if (i > 0) {
-      int cl = 0, fl0 = 0;
-      for (int k = 0; k < FC_MAXE * FC_NJ; k++) fl0 += c->flips[k];
-      perturb(&pop[i], rng, arm_pm, stiff_pm, c->flips, &cl);
-      int fl1 = 0;
-      for (int k = 0; k < FC_MAXE * FC_NJ; k++) fl1 += c->flips[k];
-      c->nflip_fingers += fl1 > fl0;
-      c->nclip_fingers += cl > 0;
+      const int what = perturb(&pop[i], rng, arm_pm, stiff_pm, c->flips);
+      c->nflip_fingers += what & 1;
+      c->nclip_fingers += what >> 1 & 1;
       char e2[256];
       if (fc_model_finish(&pop[i], e2, sizeof e2)) c->ok[i] = -1;
     }
@@ -545,7 +541,7 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
           c->nf, m->name, c->arm_pm, c->arm_pm, c->stiff_pm, c->stiff_pm, nok, c->pull_fdp, c->pull_ed, c->steps);
   if (c->nflip_fingers) {
     /* a perturbation larger than a moment arm turns it over: the element then turns its joint
-       the other way (an extensor slip that flexes the DIP), which no finger measured does */
+       the other way (a terminal slip that flexes the DIP) */
     fprintf(o.f, "In %d of the %d perturbed fingers the draw turned at least one moment arm over (the element then turns its joint the other way): ", c->nflip_fingers, c->nf - 1);
     int listed = 0;
     for (int e = 0; e < m->ne; e++)
