@@ -82,11 +82,6 @@ typedef struct {
   double ci[2][2];       /* the p95's and the p99's distribution-free 95 % intervals (NAN: no such end) */
 } ostat;
 
-/* a distribution-free 95 % interval of the p-quantile from the m sorted values x: the order
-   statistics x_(l) and x_(u) with l the largest and u the smallest index such that
-   P(B < l) <= 0.025 and P(B >= u) <= 0.025 for B ~ binomial(m, p), so that the interval holds the
-   population's quantile with probability at least 0.95 whatever the distribution. An end the
-   sample is too small for (the p99's upper end needs 368 values) is NAN. */
 /* the largest k in -1..m with P(B <= k) <= a for B ~ binomial(m, p) (-1: none), by bisection on
    the increasing CDF: O(log m) evaluations, for a population of millions of fingers */
 static long binom_floor(long m, double p, double a) {
@@ -99,6 +94,11 @@ static long binom_floor(long m, double p, double a) {
   return lo;
 }
 
+/* a distribution-free 95 % interval of the p-quantile from the m sorted values x: the order
+   statistics x_(l) and x_(u) with l the largest and u the smallest index such that
+   P(B < l) <= 0.025 and P(B >= u) <= 0.025 for B ~ binomial(m, p), so that the interval holds the
+   population's quantile with probability at least 0.95 whatever the distribution. An end the
+   sample is too small for (the p99's upper end needs 368 values) is NAN. */
 static void quantile_ci(const double *x, long m, double p, double ci[2]) {
   ci[0] = ci[1] = NAN;
   if (m < 1) return;
