@@ -363,14 +363,21 @@ static void set_param(fc_model *m, const char *name, double value) {
   *m = out;
 }
 
+/* a synthetic fit's start: a scratch folder of its own (d, n bytes) and the human set to make the
+   truth from */
+static void synthetic_start(char *d, size_t n, const char *name, fc_model *truth) {
+  char err[256];
+  fc_tmpdir(d, n, "fit", name);
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
+  load_builtin(truth, "human");
+}
+
 /* ---- recovery: moment arms +-20 %, lateral bands x2, noise at the ACT file's SDs */
 static void test_fit_synthetic_recovery(void **u) {
   (void)u;
   char d[128], fit[300], err[1200];
-  fc_tmpdir(d, sizeof d, "fit", "recover");
-  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
   fc_model truth;
-  load_builtin(&truth, "human");
+  synthetic_start(d, sizeof d, "recover", &truth);
   const char *names[4] = {"P.mcp", "S.pip", "ID.mcp", "group.bands"};
   double tv[4] = {12 * 1.2, 5.85 * 0.8, 2.0 * 1.2, 2.0};
   set_param(&truth, "P.mcp", tv[0]);
@@ -440,10 +447,8 @@ static void test_fit_synthetic_recovery(void **u) {
 static void test_fit_cv_sets(void **u) {
   (void)u;
   char d[128], fit[300], err[1200];
-  fc_tmpdir(d, sizeof d, "fit", "cvsets");
-  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
   fc_model truth;
-  load_builtin(&truth, "human");
+  synthetic_start(d, sizeof d, "cvsets", &truth);
   set_param(&truth, "P.mcp", 14);
   assert_int_equal(fc_model_finish(&truth, err, sizeof err), 0);
   write_synthetic(d, "da", &truth, 0.4, 11);
