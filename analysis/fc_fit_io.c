@@ -267,6 +267,29 @@ static int write_proposals(const fc_model *m, const fc_fitspec *s, const fc_prop
   return 0;
 }
 
+/* the cross-validated mean squared scaled residual of b less a's, paired over the conditions both
+   predict: the mean of the per-condition differences (each condition's sum over its values, over
+   the mean values a condition has) and its standard error; the number of conditions */
+static int cv_paired(const fc_fitspec *s, const fc_fit_result *a, const fc_fit_result *b, double *mean, double *se) {
+  double sum = 0, sum2 = 0;
+  int n = 0, nv = 0;
+  for (int i = 0, off = 0; i < s->nrow; off += s->row[i].nv, i++) {
+    if (!a->ok_cv[i] || !b->ok_cv[i]) continue;
+    double d = 0;
+    for (int v = 0; v < s->row[i].nv; v++) {
+      double ea = (a->pred_cv[off + v] - s->row[i].y[v]) / s->row[i].sd[v], eb = (b->pred_cv[off + v] - s->row[i].y[v]) / s->row[i].sd[v];
+      d += eb * eb - ea * ea;
+    }
+    sum += d; sum2 += d * d; n++; nv += s->row[i].nv;
+  }
+  if (n < 2) return n;
+  const double per = (double)n / nv; /* a condition's sum into the mean over values */
+  const double md = sum / n, sd = sqrt(fmax(0, (sum2 - n * md * md) / (n - 1)));
+  *mean = md * per;
+  *se = sd / sqrt((double)n) * per;
+  return n;
+}
+
 int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_fit_topo *topo, int ntopo, const fc_prov *pv,
                  const fc_proposals *prop, const char *dir, char *err, size_t errsz) {
   fc_model fitted;
@@ -405,8 +428,12 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
              "parameter seen by one condition alone (a tendon's own moment arms under a single-tendon load) is not validated by "
              "the others.\n\n");
   if (ntopo > 0) {
-    fprintf(f, "## Topologies\n\nThe same fit (parameters, data, priors, seed) with each network, ranked by cross-validated error:\n\n"
-               "| rank | model | fnv1a64 | CV RMS | training RMS | free parameters | AICc |\n|---|---|---|---|---|---|---|\n");
+    fprintf(f, "## Topologies\n\nThe same fit (parameters, data, priors, seed) with each network, ranked by cross-validated error. "
+               "Beside each, how far its cross-validated mean squared scaled residual is above the best network's, with the standard "
+               "error of that difference paired over the conditions (each condition's squared residuals of the two networks "
+               "differenced, the mean and its SE over the conditions both predict): a difference within about two of its SEs is "
+               "one these data do not resolve.\n\n"
+               "| rank | model | fnv1a64 | CV RMS | CV MSE above the best (+- SE) | training RMS | free parameters | AICc |\n|---|---|---|---|---|---|---|---|\n");
     int order[16];
     for (int i = 0; i < ntopo; i++) order[i] = i;
     for (int i = 0; i < ntopo; i++)
@@ -414,10 +441,20 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
         double a = topo[order[i]].ok ? topo[order[i]].r.cv_rms : INFINITY, b = topo[order[j]].ok ? topo[order[j]].r.cv_rms : INFINITY;
         if (b < a) { int t = order[i]; order[i] = order[j]; order[j] = t; }
       }
+    const fc_fit_topo *best = topo[order[0]].ok ? &topo[order[0]] : NULL;
     for (int i = 0; i < ntopo; i++) {
       const fc_fit_topo *t = &topo[order[i]];
-      if (!t->ok) { fprintf(f, "| - | `%s` | | failed: %s | | | |\n", t->model, t->err); continue; }
-      fprintf(f, "| %d | `%s` | %016llx | %.3f | %.3f | %d | %.4g |\n", i + 1, t->model, (unsigned long long)t->checksum, t->r.cv_rms, t->r.train_rms, t->r.np, t->r.aicc);
+      if (!t->ok) { fprintf(f, "| - | `%s` | | failed: %s | | | | |\n", t->model, t->err); continue; }
+      char dmse[64] = "", aicc[32];
+      if (t != best && best) {
+        double m, se;
+        int n = cv_paired(s, &best->r, &t->r, &m, &se);
+        if (n > 1) snprintf(dmse, sizeof dmse, "%.3g +- %.2g (%d conditions)", m, se, n);
+      }
+      if (isfinite(t->r.aicc)) snprintf(aicc, sizeof aicc, "%.4g", t->r.aicc);
+      else snprintf(aicc, sizeof aicc, "undefined");
+      fprintf(f, "| %d | `%s` | %016llx | %.3f | %s | %.3f | %d | %s |\n", i + 1, t->model, (unsigned long long)t->checksum, t->r.cv_rms, dmse, t->r.train_rms,
+              t->r.np, aicc);
     }
     fprintf(f, "\nAICc = chi2 + 2k + 2k(k+1)/(n-k-1) with the data's chi2 at each optimum, k free parameters and n measured values.\n\n");
   }

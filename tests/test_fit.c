@@ -811,6 +811,9 @@ static void test_fit_topology_selection(void **u) {
                "[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n[free]\nE.mcp = -12..-4\nP.mcp = 8..16\n");
     fclose(f);
     double cv[3];
+    static fc_fit_topo topo[3];
+    fc_fitspec s0;
+    fc_model base0;
     for (int v = 0; v < 3; v++) {
       fc_fitspec s;
       fc_model base;
@@ -818,12 +821,32 @@ static void test_fit_topology_selection(void **u) {
       fc_fit_result r;
       assert_int_equal(fc_fit_run(&base, &s, &r, err, sizeof err), 0);
       cv[v] = r.cv_rms;
-      fc_fit_result_free(&r);
+      memset(&topo[v], 0, sizeof topo[v]);
+      snprintf(topo[v].model, sizeof topo[v].model, "%s", variants[v]);
+      topo[v].checksum = base.checksum; topo[v].ok = 1; topo[v].r = r;
+      if (v == 0) { s0 = s; base0 = base; continue; }
       fc_fitspec_free(&s);
       fc_model_free(&base);
     }
     for (int v = 0; v < 3; v++)
       if (v != g && !(cv[g] < cv[v])) fail_msg("data from %s: CV %g, but %s has %g", variants[g], cv[g], variants[v], cv[v]);
+    if (g == 2) {
+      /* the report's ranking: beside each network but the best, its CV mean squared residual above
+         the best's, which with every condition predicted is cv^2 - cv_best^2, and a paired SE */
+      fc_prov tp = fc_test_prov("fit", &base0, s0.seed);
+      assert_int_equal(fc_fit_write(&base0, &s0, &topo[0].r, topo, 3, &tp, NULL, d, err, sizeof err), 0);
+      char rp[300], want[200];
+      snprintf(rp, sizeof rp, "%s/report.md", d);
+      for (int v = 0; v < 2; v++) {
+        snprintf(want, sizeof want, "| `%s` | %016llx | %.3f | %.3g +- ", variants[v], (unsigned long long)topo[v].checksum, cv[v], cv[v] * cv[v] - cv[2] * cv[2]);
+        if (!fc_file_has(rp, want)) fail_msg("no ranking row '%s' in %s", want, rp);
+      }
+      snprintf(want, sizeof want, "| 1 | `%s` | %016llx | %.3f |  |", variants[2], (unsigned long long)topo[2].checksum, cv[2]);
+      if (!fc_file_has(rp, want)) fail_msg("no best row '%s' in %s", want, rp);
+    }
+    for (int v = 0; v < 3; v++) fc_fit_result_free(&topo[v].r);
+    fc_fitspec_free(&s0);
+    fc_model_free(&base0);
   }
   fc_rmdir(d);
 }
