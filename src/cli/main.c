@@ -265,7 +265,10 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   }
   if (render) {
     char title[160];
-    snprintf(title, sizeof title, "%s%s", m->name, lock ? " locked" : ld.contact ? " in contact" : "");
+    /* a plane pushes only: a finger that moved away from it is not in contact */
+    const double fn = sqrt(st.f_base[0] * st.f_base[0] + st.f_base[1] * st.f_base[1] + st.f_base[2] * st.f_base[2]);
+    snprintf(title, sizeof title, "%s%s", m->name,
+             lock ? " locked" : ld.contact == FC_CONTACT_PLANE && !(fn > 1e-9) ? " off the plane (no contact force)" : ld.contact ? " in contact" : "");
     fc_render_opts ro = {title, ld.contact ? st.f_base : NULL, 0};
     int r = fc_render_png(m, &st.net, st.v, &ro, pv, out, err, sizeof err);
     fc_model_free(m);
