@@ -429,7 +429,8 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   if (!U && r->have_exact_set)
     fprintf(f, "| the static column | | **exact over the extensor network's %d slack patterns**: the hull of the set's maxima along %d directions, each the best LP over the patterns (the torque map of uniform %g N, one pattern's, is compared below) |\n",
             r->exact_npat, r->exact_ndir, r->opt.t_lin);
-  fprintf(f, "| dimension | %d | %s |\n", r->compliant.hull.dim, SCOL("%d", ss->hull.dim));
+  /* dimension -1: no force at all (no tension of the box meets the set's equality) */
+  fprintf(f, "| dimension | %d | %s |\n", r->compliant.hull.dim, ss->hull.dim < 0 && !U ? "empty (no tension of the box balances the torques)" : SCOL("%d", ss->hull.dim));
   fprintf(f, "| volume (N^3) | %.4g | %s |\n", r->compliant.hull.volume, SCOL("%.4g", ss->hull.volume));
   fprintf(f, "| surface area (N^2; the polygon's area when flat) | %.4g | %s |\n", r->compliant.hull.area, SCOL("%.4g", ss->hull.area));
   fprintf(f, "| hull vertices / facets | %d / %d | %s |\n", r->compliant.hull.nv, r->compliant.hull.nf, SCOL("%d / %d", ss->hull.nv, ss->hull.nf));
@@ -495,7 +496,14 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   fprintf(f, "Finite-difference check of G (steps 0.01 and 0.1 N): largest difference %.2g N/N.\n\n", r->lin_step_check);
   fprintf(f, "Nonlinear set: %d full-model steady states (64 box corners and Sobol samples of the box): volume %.4g N^3, ", r->n_nonlinear, r->nonlinear.volume);
   if (r->compliant.hull.volume > 0) fprintf(f, "%.3g times the zonotope's.\n\n", r->nonlinear.volume / r->compliant.hull.volume);
-  else fprintf(f, "where the zonotope is flat (dimension %d): the linear map misses what the full model reaches.\n\n", r->compliant.hull.dim);
+  else if (r->nonlinear.volume > 0)
+    fprintf(f, "where the zonotope is flat (dimension %d): the linear map misses what the full model reaches.\n\n", r->compliant.hull.dim);
+  else {
+    int free_t = 0;
+    for (int t = 0; t < m->nt; t++) free_t += r->opt.thi[t] > r->opt.tlo[t];
+    fprintf(f, "and the zonotope is flat too (dimension %d): neither set has a volume here (%d tendon%s of the box %s room to vary).\n\n", r->compliant.hull.dim, free_t,
+            free_t == 1 ? "" : "s", free_t == 1 ? "has" : "have");
+  }
   fprintf(f, "![compliant projections](compliant/projections.png)\n\n![compliant 3-D](compliant/view3d.png)\n\n");
   if (!r->stat_undefined) fprintf(f, "![static projections](static/projections.png)\n\n![static 3-D](static/view3d.png)\n\n");
   fprintf(f, "Tables: `compliant/` and `static/` each hold vertices.csv, facets.csv, polytope.obj, directions.csv; nonlinear_forces.csv; summary.json.\n");

@@ -110,7 +110,8 @@ static void test_outputs_carry_provenance(void **unused) {
 
 /* a reach with every tendon removed reaches the rest posture alone: its hulls have no measure, and
    the report says that the occupancy estimate (one cell per figure) measures the cells there, not
-   the set, in each of its six figures; the full set's report says nothing of it */
+   the set, in each of its six figures; the full set's report says nothing of it. The force sets
+   with every tendon removed say what they are too. */
 static void test_reach_thin_set_report(void **unused) {
   (void)unused;
   char buf[1 << 14], args[600], rep[300];
@@ -125,6 +126,13 @@ static void test_reach_thin_set_report(void **unused) {
   snprintf(rep, sizeof rep, "%s/full/report.md", tmp);
   assert_true(fc_file_has(rep, "over-counts a set thinner than a cell"));
   assert_false(fc_file_has(rep, "so the set is thinner than a cell"));
+  /* the force sets with every tendon removed: the static set is empty (no tension balances the
+     torques) and says so, and both the zonotope and the full model's set are without volume */
+  snprintf(args, sizeof args, "forces --posture flexed --samples 10 --without FDP,FDS,ED,LUM,DI,PI --out %s/fthin", tmp);
+  assert_int_equal(run(args, buf, sizeof buf), 0);
+  snprintf(rep, sizeof rep, "%s/fthin/report.md", tmp);
+  assert_true(fc_file_has(rep, "| dimension | 0 | empty (no tension of the box balances the torques) |"));
+  assert_true(fc_file_has(rep, "volume 0 N^3, and the zonotope is flat too (dimension 0): neither set has a volume here (0 tendons of the box have room to vary)"));
 }
 
 /* the public API's typed solve gives the JSON call's numbers (angles, tensions, slack, excursions,
