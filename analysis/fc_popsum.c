@@ -209,7 +209,13 @@ static int fig_sobol(const fc_population *p, const fc_sobol_result *sr, const in
     for (int j = 0; j < p->np; j++) lab[j] = p->par[j].name;
     char title[160];
     snprintf(title, sizeof title, "Sobol indices of %s", p->out[k].name);
-    fc_plot_panel_rows(&pl, -0.05, 1.05, p->np, lab, 0.25, "index (bars: first-order S1, total ST; lines: 95 % bootstrap intervals)", title);
+    /* 0..1, widened to every interval (the bootstrap's can reach past either end) */
+    double x0 = -0.05, x1 = 1.05;
+    for (int j = 0; j < p->np; j++) {
+      const double e[4] = {sr[k].s1_lo[j], sr[k].s1_hi[j], sr[k].st_lo[j], sr[k].st_hi[j]};
+      for (int q = 0; q < 4; q++) if (isfinite(e[q])) { x0 = fmin(x0, e[q] - 0.05); x1 = fmax(x1, e[q] + 0.05); }
+    }
+    fc_plot_panel_rows(&pl, x0, x1, p->np, lab, 0.25, "index (bars: first-order S1, total ST; lines: 95 % bootstrap intervals)", title);
     for (int j = 0; j < p->np; j++) {
       double yc = p->np - j;
       const double v[2] = {sr[k].s1[j], sr[k].st[j]}, lo[2] = {sr[k].s1_lo[j], sr[k].st_lo[j]}, hi[2] = {sr[k].s1_hi[j], sr[k].st_hi[j]};
