@@ -311,6 +311,10 @@ int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *con
   int lock, friction;
   if (onoff(arg(n, k, v, "lock"), &lock)) { snprintf(err, errsz, "lock: expected 0 or 1"); return 400; }
   if (onoff(arg(n, k, v, "friction"), &friction)) { snprintf(err, errsz, "friction: expected 0 or 1"); return 400; }
+  if (friction && !fc_model_has_friction(m)) {
+    snprintf(err, errsz, "friction: model %s has no joint friction (every joint's values are 0), so the result would be the frictionless one; choose a set with friction (act)", m->name);
+    return 400;
+  }
   const char *from = arg(n, k, v, "from"), *contact = arg(n, k, v, "contact"), *kenv_s = arg(n, k, v, "kenv");
   if (contact && (!*contact || !strcmp(contact, "none"))) contact = NULL;
   if (lock && contact) { snprintf(err, errsz, "lock holds the posture; it does not combine with contact"); return 400; }

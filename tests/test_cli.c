@@ -54,6 +54,18 @@ static void test_bad_input_exit_2(void **unused) {
   expect_bad("frobnicate", "unknown command");
   expect_bad("simulate --integrator euler data/protocol_flex.ini", "expected rk4 or bdf");
   expect_bad("params --model humanoid", "not a built-in set");
+  /* friction asked of a set without friction values (the run would be the frictionless one) */
+  expect_bad("solve --friction FDP=pull:3", "--friction: model human has no joint friction");
+  expect_bad("sequence --friction data/sequence_three_pulls.ini", "--friction: model human has no joint friction");
+  expect_bad("simulate --friction data/protocol_flex.ini", "--friction: model human has no joint friction");
+}
+
+/* with a set that has friction values, --friction runs */
+static void test_friction_with_values(void **unused) {
+  (void)unused;
+  char buf[8192];
+  assert_int_equal(run("sequence --model act --friction data/sequence_three_pulls.ini", buf, sizeof buf), 0);
+  assert_non_null(strstr(buf, "friction on (stick-slip)"));
 }
 
 static void test_no_partial_output(void **unused) {
@@ -190,6 +202,7 @@ static void test_api_typed_solve(void **unused) {
 int test_cli_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_bad_input_exit_2),
+      cmocka_unit_test(test_friction_with_values),
       cmocka_unit_test(test_api_typed_solve),
       cmocka_unit_test(test_no_partial_output),
       cmocka_unit_test(test_outputs_carry_provenance),

@@ -183,6 +183,15 @@ static void print_sens_text(FILE *f, const fc_model *m, const fc_load *ld, const
 
 static int render_frames(const fc_prov *pv, const fc_model *m, const char *seqf, int friction, const char *dir, int force);
 
+/* --friction asked of a model without friction values: the run would be the frictionless one
+   under a header saying friction on. 0, or the exit status of the refusal. */
+static int friction_refused(const fc_model *m) {
+  if (fc_model_has_friction(m)) return 0;
+  return bad("--friction: model %s has no joint friction (friction_c_Nmm, friction_mus_mm and friction_muk_mm are 0 at every joint), so the run would be "
+             "the frictionless one; use a set with friction (act) or a parameter file that gives the values%s",
+             m->name, "");
+}
+
 /* solve, or (render != 0) solve and draw: `render` also takes --posture (a bare posture, nothing
    solved) and --frames SEQUENCE (every step of a sequence, into a folder) */
 static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
@@ -217,6 +226,7 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   fc_model *m = &c.m;
   fc_prov_model(pv, m->name, m->checksum, 0);
+  if (friction && friction_refused(m)) { fc_model_free(m); return EXIT_BADINPUT; }
   if (frames) {
     if (bare || lock || from || contact || nt) { fc_model_free(m); return bad("render --frames: the sequence file holds the posture and the loads; %s does not combine with it%s", bare ? "--posture" : lock ? "--lock" : from ? "--from" : contact ? "--contact" : "a tendon spec", ""); }
     int r = render_frames(pv, m, frames, friction || m->friction, out, force);
@@ -512,6 +522,7 @@ static int cmd_simulate(fc_prov *pv, int argc, char **argv, int a0) {
   if (integ) o.integrator = !strcmp(integ, "rk4") ? FC_RK4 : FC_BDF;
   if (!proto) return bad("simulate: missing PROTOCOL file (see fingercap simulate --help)%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
+  if (o.friction && friction_refused(&c.m)) { fc_model_free(&c.m); return EXIT_BADINPUT; }
   if (c.m.friction) o.friction = 1;
   fc_protocol p;
   if (fc_protocol_load(&c.m, proto, &p, err, sizeof err)) { fc_model_free(&c.m); return bad("%s%s", err, ""); }
@@ -542,6 +553,7 @@ static int cmd_sequence(fc_prov *pv, int argc, char **argv, int a0) {
   if (pr) return pr == 1 ? 0 : pr;
   if (!seqf) return bad("sequence: missing SEQUENCE file%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
+  if (friction == 1 && friction_refused(&c.m)) { fc_model_free(&c.m); return EXIT_BADINPUT; }
   if (friction < 0) friction = c.m.friction;
   fc_protocol p;
   if (fc_protocol_load(&c.m, seqf, &p, err, sizeof err)) { fc_model_free(&c.m); return bad("%s%s", err, ""); }

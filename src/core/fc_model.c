@@ -104,6 +104,12 @@ void fc_model_act_friction(fc_model *m) {
   for (int j = 0; j < FC_NJ; j++) { m->fric_c[j] = 1.0; m->fric_mus[j] = 0.6; m->fric_muk[j] = 0.4; }
 }
 
+int fc_model_has_friction(const fc_model *m) {
+  for (int j = 0; j < FC_NJ; j++)
+    if (m->fric_c[j] != 0 || m->fric_mus[j] != 0 || m->fric_muk[j] != 0) return 1;
+  return 0;
+}
+
 void fc_cross_scale(fc_cross *c, double s) {
   /* every form's excursion is linear in its parameters (brook: d q + 2 y (...)), so scaling them
      scales e, r and dr/dq exactly */

@@ -171,6 +171,9 @@ void fc_cross_scale(fc_cross *c, double s);
 /* the `act` set's illustrative joint friction (docs/model.md 4.3) switched on in m; the caller runs
    fc_model_finish again for the checksum */
 void fc_model_act_friction(fc_model *m);
+/* 1 where some joint has a friction value (Coulomb torque or a tension-proportional term): without
+   one, friction on changes nothing */
+int fc_model_has_friction(const fc_model *m);
 /* parse "const 12.0", "linear b h", "pulley d a", "brook d y", "table deg:r deg:r ..." */
 int fc_cross_parse(fc_cross *c, const char *s, char *err, size_t errsz);
 /* print in the same syntax */

@@ -198,6 +198,10 @@ async function run() {
   check(r.status === 400 && /no path/.test(r.body.error), 'a model path outside the folder: refused');
   r = await get('/api/solve?model=edc_eip&EDC=weight:5');
   check(r.status === 200 && r.body.converged === true, 'a model of the models folder by name');
+  r = await get('/api/solve?friction=1&FDP=weight:5');
+  check(r.status === 400 && /has no joint friction/.test(r.body.error), 'friction asked of a set without friction values: 400', JSON.stringify(r));
+  r = await get('/api/solve?model=act&friction=1&FDP=weight:5');
+  check(r.status === 200 && r.body.converged === true, 'friction with the act set: solved', JSON.stringify(r).slice(0, 200));
   for (const p of ['/vendor/addons/../../../../etc/passwd', '/vendor/addons/%2e%2e/%2e%2e/package.json', '/..%2f..%2fetc/passwd', '/web/index.html', '/api/nothing'])
     check((await get(p)).status === 404, 'refused: ' + p);
   r = await get('/api/solve?from=' + 'x'.repeat(100000));
