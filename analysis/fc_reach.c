@@ -240,20 +240,16 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, cons
   fc_prov_write(o.f, pv, "    ");
   fprintf(o.f, "\n%d Sobol samples of the %s box, model `%s`, free finger starting at rest; %d did not converge and are left out of every figure.\n\n",
           r->n, r->excursion ? "excursion" : "tension", m->name, r->nfail);
+  /* the six figures: the hull beside the occupancy estimate; where the estimate exceeds the hull
+     of the same samples, the set is thinner than a cell and the cells' measure is no estimate of
+     the set's (a set of one posture is one cell's volume) */
+  const struct { const char *name, *unit, *cell; double hull, occ; } fig[6] = {
+    {"(MCP, PIP, DIP) volume", "deg^3", "5 deg", r->vol_mpd_deg3, r->occ_mpd_deg3}, {"(PIP, DIP) area", "deg^2", "2 deg", r->area_pd_deg2, r->occ_pd_deg2},
+    {"(MCP, PIP) area", "deg^2", "2 deg", r->area_mp_deg2, r->occ_mp_deg2},         {"(ab, MCP) area", "deg^2", "2 deg", r->area_am_deg2, r->occ_am_deg2},
+    {"fingertip workspace volume", "mm^3", "2 mm", r->vol_tip_mm3, r->occ_tip_mm3}, {"fingertip sagittal area", "mm^2", "1 mm", r->area_sag_mm2, r->occ_sag_mm2}};
   fprintf(o.f, "| figure | convex hull | occupancy estimate (cell) |\n|---|---|---|\n");
-  fprintf(o.f, "| (MCP, PIP, DIP) volume | %.4g deg^3 | %.4g deg^3 (5 deg) |\n", r->vol_mpd_deg3, r->occ_mpd_deg3);
-  fprintf(o.f, "| (PIP, DIP) area | %.4g deg^2 | %.4g deg^2 (2 deg) |\n", r->area_pd_deg2, r->occ_pd_deg2);
-  fprintf(o.f, "| (MCP, PIP) area | %.4g deg^2 | %.4g deg^2 (2 deg) |\n", r->area_mp_deg2, r->occ_mp_deg2);
-  fprintf(o.f, "| (ab, MCP) area | %.4g deg^2 | %.4g deg^2 (2 deg) |\n", r->area_am_deg2, r->occ_am_deg2);
-  fprintf(o.f, "| fingertip workspace volume | %.4g mm^3 | %.4g mm^3 (2 mm) |\n", r->vol_tip_mm3, r->occ_tip_mm3);
-  fprintf(o.f, "| fingertip sagittal area | %.4g mm^2 | %.4g mm^2 (1 mm) |\n\n", r->area_sag_mm2, r->occ_sag_mm2);
-  fprintf(o.f, "The occupancy estimate counts grid cells holding a sample: it does not fill in non-convex gaps, it under-counts where samples are sparse, and it over-counts a set thinner than a cell (it measures the cells, not the set).");
-  /* where it exceeds the hull of the same samples, the set is thinner than a cell: the cells'
-     measure is no estimate of the set's there (a set of one posture is one cell's volume) */
-  const struct { const char *name; double hull, occ; } fig[6] = {
-    {"(MCP, PIP, DIP) volume", r->vol_mpd_deg3, r->occ_mpd_deg3}, {"(PIP, DIP) area", r->area_pd_deg2, r->occ_pd_deg2},
-    {"(MCP, PIP) area", r->area_mp_deg2, r->occ_mp_deg2},         {"(ab, MCP) area", r->area_am_deg2, r->occ_am_deg2},
-    {"fingertip workspace volume", r->vol_tip_mm3, r->occ_tip_mm3}, {"fingertip sagittal area", r->area_sag_mm2, r->occ_sag_mm2}};
+  for (int k = 0; k < 6; k++) fprintf(o.f, "| %s | %.4g %s | %.4g %s (%s) |\n", fig[k].name, fig[k].hull, fig[k].unit, fig[k].occ, fig[k].unit, fig[k].cell);
+  fprintf(o.f, "\nThe occupancy estimate counts grid cells holding a sample: it does not fill in non-convex gaps, it under-counts where samples are sparse, and it over-counts a set thinner than a cell (it measures the cells, not the set).");
   int thin = 0;
   for (int k = 0; k < 6; k++)
     if (fig[k].occ > fig[k].hull) fprintf(o.f, "%s%s", thin++ ? ", " : " Here the occupancy estimate exceeds the convex hull of the same samples, so the set is thinner than a cell, for: ", fig[k].name);
@@ -312,9 +308,13 @@ static int trace(const fc_model *m, double pull_fdp, double pull_ed, int steps, 
   return 0;
 }
 
-/* a moment arm and its perturbed value of opposite signs (the element now turns the joint the
-   other way) */
-static int flipped(double a, double b) { return (a > 0 && b < 0) || (a < 0 && b > 0); }
+/* a crossing's signed moment arms: const r, linear b (the arm at zero angle), a table's points;
+   none for the pulley and Brook forms, whose first parameter is a distance. Their count, *a the first. */
+static int signed_arms(const fc_cross *c, const double **a) {
+  if (c->form == FC_FORM_TABLE) { *a = c->tab_r; return c->ntab; }
+  if (c->form == FC_FORM_CONST || c->form == FC_FORM_LINEAR) { *a = c->p; return 1; }
+  return 0;
+}
 
 /* every moment arm (the first parameter of each crossing: r, b, d) by U(-pm, pm), and every joint
    stiffness by U(-spm, spm), floored at 1 N mm/rad. Counted into flips (ne x FC_NJ): the
@@ -327,9 +327,12 @@ static int perturb(fc_model *f, gsl_rng *rng, double pm, double spm, int *flips)
       fc_cross *c = &f->el[e].cross[j];
       if (c->form == FC_FORM_NONE) continue;
       double d = pm * (2 * gsl_rng_uniform(rng) - 1);
+      /* an arm and its perturbed value of opposite signs: the element now turns the joint the other way */
+      const double *a;
       int fl = 0;
-      if (c->form == FC_FORM_TABLE) for (int k = 0; k < c->ntab; k++) { fl |= flipped(c->tab_r[k], c->tab_r[k] + d); c->tab_r[k] += d; }
-      else { fl = (c->form == FC_FORM_CONST || c->form == FC_FORM_LINEAR) && flipped(c->p[0], c->p[0] + d); c->p[0] += d; }
+      for (int k = signed_arms(c, &a) - 1; k >= 0; k--) fl |= (a[k] > 0 && a[k] + d < 0) || (a[k] < 0 && a[k] + d > 0);
+      if (c->form == FC_FORM_TABLE) for (int k = 0; k < c->ntab; k++) c->tab_r[k] += d;
+      else c->p[0] += d;
       if (fl) { flips[e * FC_NJ + j]++; what |= 1; }
     }
   for (int j = 0; j < FC_NJ; j++) {
@@ -552,10 +555,9 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
     int ea = -1, ja = -1;
     for (int e = 0; e < m->ne; e++)
       for (int j = 0; j < FC_NJ; j++) {
-        const fc_cross *x = &m->el[e].cross[j];
-        if (x->form == FC_FORM_CONST || x->form == FC_FORM_LINEAR) { if (x->p[0] != 0 && fabs(x->p[0]) < amin) { amin = fabs(x->p[0]); ea = e; ja = j; } }
-        else if (x->form == FC_FORM_TABLE)
-          for (int k = 0; k < x->ntab; k++) if (x->tab_r[k] != 0 && fabs(x->tab_r[k]) < amin) { amin = fabs(x->tab_r[k]); ea = e; ja = j; }
+        const double *a;
+        for (int k = signed_arms(&m->el[e].cross[j], &a) - 1; k >= 0; k--)
+          if (a[k] != 0 && fabs(a[k]) < amin) { amin = fabs(a[k]); ea = e; ja = j; }
       }
     fprintf(o.f, ". Their curves are in the envelope");
     if (ea >= 0) fprintf(o.f, "; an `--arm-pm` below %g mm (the smallest arm, %s at the %s) keeps every sign", amin, m->el[ea].name, fc_joint_name[ja]);
