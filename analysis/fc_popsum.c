@@ -472,21 +472,37 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     fprintf(r, "\n## Global sensitivity: Sobol indices\n\nFirst-order (S1) and total (ST) Sobol indices: Saltelli sampling with %d base samples (%ld evaluations), Saltelli's first-order and Jansen's total estimator "
                "(an input the output does not depend on has S1 = ST = 0 exactly), "
                "%d bootstrap resamples for the 95 %% intervals (`sobol.csv`, `sobol_OUTPUT.png`). The inputs are independent here (the indices are of the distributions, not of any rank correlation).\n\n"
-               "| output | parameter | S1 | ST |\n|---|---|---|---|\n",
+               "| output | parameter | S1 | ST | base samples used |\n|---|---|---|---|---|\n",
             p->sobol_n, sobol_rows, p->sobol_boot);
+    int short_rows = 0;
     for (int k = 0; k < no; k++)
       for (int j = 0; j < np; j++) {
-        if (!sobol_ok[k]) { fprintf(r, "| `%s` | `%s` | (too few rows with a value) | |\n", p->out[k].name, p->par[j].name); continue; }
-        fprintf(r, "| `%s` | `%s` | %.3f [%.3f, %.3f] | %.3f [%.3f, %.3f] |\n", p->out[k].name, p->par[j].name, z3(sr[k].s1[j]), z3(sr[k].s1_lo[j]), z3(sr[k].s1_hi[j]),
-                z3(sr[k].st[j]), z3(sr[k].st_lo[j]), z3(sr[k].st_hi[j]));
+        if (!sobol_ok[k]) { fprintf(r, "| `%s` | `%s` | (too few rows with a value) | | %d of %d |\n", p->out[k].name, p->par[j].name, sr[k].n_used, p->sobol_n); short_rows = 1; continue; }
+        fprintf(r, "| `%s` | `%s` | %.3f [%.3f, %.3f] | %.3f [%.3f, %.3f] | %d of %d |\n", p->out[k].name, p->par[j].name, z3(sr[k].s1[j]), z3(sr[k].s1_lo[j]), z3(sr[k].s1_hi[j]),
+                z3(sr[k].st[j]), z3(sr[k].st_lo[j]), z3(sr[k].st_hi[j]), sr[k].n_used, p->sobol_n);
+        if (sr[k].n_used < p->sobol_n) short_rows = 1;
       }
+    if (short_rows)
+      fprintf(r, "\nA base sample is used only where the output has a value at all %d of its evaluations (A, B and one per parameter). Where fewer than the %d base samples are used, "
+                 "the indices are those of the fingers for which the output exists: if whether it exists depends on the parameters (a branch that stops short of the PIP angle asked), that "
+                 "is a sub-population, not the population drawn, and the indices can differ from the population's.\n",
+              np + 2, p->sobol_n);
   }
   if (mrows) {
     fprintf(r, "\n## Screening: Morris elementary effects\n\n%d trajectories on %d levels (%ld evaluations; `morris.csv`, `morris_OUTPUT.png`). mu*: the mean magnitude of the change of the output when "
-               "the parameter moves across half its distribution; sigma: how much that change varies (interactions, non-linearity).\n\n| output | parameter | mu* | mu | sigma |\n|---|---|---|---|---|\n",
+               "the parameter moves across half its distribution; sigma: how much that change varies (interactions, non-linearity).\n\n| output | parameter | mu* | mu | sigma | effects used |\n|---|---|---|---|---|---|\n",
             p->morris_r, p->morris_levels, mrows);
+    int short_eff = 0;
     for (int k = 0; k < no; k++)
-      for (int j = 0; j < np; j++) fprintf(r, "| `%s` | `%s` | %.4g | %.4g | %.4g |\n", p->out[k].name, p->par[j].name, mr[k].mu_star[j], mr[k].mu[j], mr[k].sigma[j]);
+      for (int j = 0; j < np; j++) {
+        if (mr[k].used[j] == 0) { fprintf(r, "| `%s` | `%s` | (no effect with both values) | | | 0 of %d |\n", p->out[k].name, p->par[j].name, p->morris_r); short_eff = 1; continue; }
+        fprintf(r, "| `%s` | `%s` | %.4g | %.4g | %.4g | %d of %d |\n", p->out[k].name, p->par[j].name, mr[k].mu_star[j], mr[k].mu[j], mr[k].sigma[j], mr[k].used[j], p->morris_r);
+        if (mr[k].used[j] < p->morris_r) short_eff = 1;
+      }
+    if (short_eff)
+      fprintf(r, "\nAn effect is used only where the output has a value on both sides of the step; where fewer than the %d trajectories' effects are used, the figures are those of the "
+                 "fingers for which the output exists.\n",
+              p->morris_r);
   }
   if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
   return 0;

@@ -682,12 +682,13 @@ static void test_mpi_ranks(void **unused) {
   fc_rmdir(d);
 }
 
-/* members whose model is invalid (a middle phalanx below the 1 mm the model takes) are reported
+/* members whose model is invalid (a middle phalanx of no positive length) are reported
    (empty values, the failed count, their numbers in the report) and left out of the statistics */
 static void test_failed_members(void **unused) {
   (void)unused;
   char d[128], p[300], a[1600];
-  scratch_with(d, sizeof d, p, sizeof p, "fail", "f.ini", "[population]\nname = f\nfingers = 12\nseed = 4\n[param segment.middle]\ndist = uniform -30..30\n[output slope]\nkind = coupling_slope\n");
+  scratch_with(d, sizeof d, p, sizeof p, "fail", "f.ini", "[population]\nname = f\nfingers = 12\nseed = 4\n[param segment.middle]\ndist = uniform -10..30\n[output slope]\nkind = coupling_slope\n"
+               "[sobol]\nsamples = 16\nbootstrap = 10\n[morris]\ntrajectories = 6\n");
   snprintf(a, sizeof a, "population %s --out %s/o", p, d);
   assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
   snprintf(p, sizeof p, "%s/o/fingers.csv", d);
@@ -700,7 +701,7 @@ static void test_failed_members(void **unused) {
     if (line[0] == '#' || !strncmp(line, "finger", 6)) continue;
     rows++;
     char *c = strrchr(line, ',');
-    if (sscanf(strchr(line, ',') + 1, "%lf", &x) == 1 && x < 1) { empty++; assert_true(c[1] == '\n'); }
+    if (sscanf(strchr(line, ',') + 1, "%lf", &x) == 1 && !(x > 0)) { empty++; assert_true(c[1] == '\n'); }
   }
   fclose(f);
   assert_int_equal(rows, 12);
@@ -711,6 +712,21 @@ static void test_failed_members(void **unused) {
   if (!fc_file_has(p, want)) fail_msg("percentiles.csv does not hold '%s'", want);
   snprintf(p, sizeof p, "%s/o/report.md", d);
   assert_true(fc_file_has(p, "### Fingers left out"));
+  /* the sensitivity tables say how many base samples and effects they rest on, and that fewer than
+     drawn make them the indices of the fingers the output exists for */
+  snprintf(p, sizeof p, "%s/o/sobol.csv", d);
+  f = fopen(p, "r");
+  assert_non_null(f);
+  int used = -1;
+  while (fgets(line, sizeof line, f))
+    if (!strncmp(line, "slope,segment.middle,", 21)) used = atoi(strrchr(line, ',') + 1);
+  fclose(f);
+  assert_true(used >= 0 && used < 16);
+  snprintf(p, sizeof p, "%s/o/report.md", d);
+  snprintf(want, sizeof want, "| %d of 16 |", used);
+  if (!fc_file_has(p, want)) fail_msg("report.md's Sobol table does not hold '%s'", want);
+  assert_true(fc_file_has(p, "the indices are those of the fingers for which the output exists"));
+  assert_true(fc_file_has(p, " of 6 |"));
   fc_rmdir(d);
 }
 
