@@ -79,7 +79,7 @@ static void out_text(const fc_pop_out *o, char *def, size_t n) {
 typedef struct {
   long conv, meet;
   double mean, sd, q[9]; /* min p1 p5 p25 p50 p75 p95 p99 max */
-  double ci[2][2];       /* the p95's and the p99's distribution-free 95 % intervals (NAN: no such end) */
+  double ci[4][2];       /* the p1's, p5's, p95's and p99's distribution-free 95 % intervals (NAN: no such end) */
 } ostat;
 
 /* the largest k in -1..m with P(B <= k) <= a for B ~ binomial(m, p) (-1: none), by bisection on
@@ -111,6 +111,13 @@ static void quantile_ci(const double *x, long m, double p, double ci[2]) {
 }
 
 static const double QS[9] = {0, 0.01, 0.05, 0.25, 0.5, 0.75, 0.95, 0.99, 1};
+static const int TAILQ[4] = {1, 2, 6, 7}; /* the tail percentiles given with intervals: p1 p5 p95 p99 */
+
+/* a tail percentile's interval end for a table: "-" where this number of fingers cannot give it */
+static void ci_text(char *c, size_t n, double x) {
+  if (isfinite(x)) md_num(c, n, x, 4);
+  else snprintf(c, n, "-");
+}
 
 /* ---------------------------------------------------------------- figures */
 
@@ -293,8 +300,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
       if (p->out[k].has_req && v >= p->out[k].req) s->meet++;
     }
     long m = s->conv = fc_popsum_sorted(tmp, p->fingers);
-    quantile_ci(tmp, m, 0.95, s->ci[0]);
-    quantile_ci(tmp, m, 0.99, s->ci[1]);
+    for (int t = 0; t < 4; t++) quantile_ci(tmp, m, QS[TAILQ[t]], s->ci[t]);
     s->mean = m ? sum / m : NAN;
     s->sd = m > 1 ? sqrt(fmax(0, (s2 - sum * sum / m) / (m - 1))) : m ? 0 : NAN;
     for (int q = 0; q < 9; q++) s->q[q] = fc_popsum_quantile(tmp, m, QS[q]);
@@ -303,8 +309,9 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
   if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "percentiles.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
   fc_prov_write(fo.f, pv, "# ");
   fprintf(fo.f, "# every output over the fingers whose analysis converged (failed: the others, left out; percentiles by linear interpolation between order statistics); "
-                "share_meeting: of all fingers, those reaching [require], with its exact (Clopper-Pearson) 95 %% interval share_lo..share_hi\n");
-  fprintf(fo.f, "output,fingers,converged,failed,mean,sd,min,p1,p5,p25,p50,p75,p95,p99,max,required,share_meeting,share_lo,share_hi\n");
+                "share_meeting: of all fingers, those reaching [require], with its exact (Clopper-Pearson) 95 %% interval share_lo..share_hi; "
+                "pQ_lo..pQ_hi: the distribution-free 95 %% interval of the Qth percentile (order statistics; empty where this number of fingers cannot give that end)\n");
+  fprintf(fo.f, "output,fingers,converged,failed,mean,sd,min,p1,p5,p25,p50,p75,p95,p99,max,required,share_meeting,share_lo,share_hi,p1_lo,p1_hi,p5_lo,p5_hi,p95_lo,p95_hi,p99_lo,p99_hi\n");
   for (int k = 0; k < no; k++) {
     fprintf(fo.f, "%s,%ld,%ld,%ld", p->out[k].name, p->fingers, st[k].conv, p->fingers - st[k].conv);
     fc_pop_csv_num(fo.f, st[k].mean); fc_pop_csv_num(fo.f, st[k].sd);
@@ -315,6 +322,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
       fc_pop_csv_num(fo.f, p->out[k].req); fc_pop_csv_num(fo.f, (double)st[k].meet / (double)p->fingers);
       fc_pop_csv_num(fo.f, lo); fc_pop_csv_num(fo.f, hi);
     } else fprintf(fo.f, ",,,,");
+    for (int t = 0; t < 4; t++) { fc_pop_csv_num(fo.f, st[k].ci[t][0]); fc_pop_csv_num(fo.f, st[k].ci[t][1]); }
     fprintf(fo.f, "\n");
   }
   if (fc_out_commit(&fo)) { snprintf(err, errsz, "%s: write failed", path); return -1; }
@@ -416,6 +424,22 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     }
     else fprintf(r, " | |\n");
   }
+  /* the tails, with what this number of fingers leaves open about them */
+  fprintf(r, "\nThe tail percentiles with their distribution-free 95 %% intervals (order statistics, whatever the distribution; an end marked - is one %ld fingers cannot give: "
+             "the 1st and 99th percentiles' outer ends need 368 fingers with a value, the 5th's and 95th's 72):\n\n"
+             "| output | p1 [95 %% interval] | p5 [95 %% interval] | p95 [95 %% interval] | p99 [95 %% interval] |\n|---|---|---|---|---|\n",
+          p->fingers);
+  for (int k = 0; k < no; k++) {
+    char c[4][32], ci[4][2][32];
+    for (int t = 0; t < 4; t++) {
+      md_num(c[t], sizeof c[t], st[k].q[TAILQ[t]], 4);
+      ci_text(ci[t][0], sizeof ci[t][0], st[k].ci[t][0]);
+      ci_text(ci[t][1], sizeof ci[t][1], st[k].ci[t][1]);
+    }
+    fprintf(r, "| `%s` |", p->out[k].name);
+    for (int t = 0; t < 4; t++) fprintf(r, " %s [%s, %s] |", c[t], ci[t][0], ci[t][1]);
+    fprintf(r, "\n");
+  }
   /* the fingers that failed, by name: never silently left out */
   int anyfail = 0;
   for (int k = 0; k < no; k++) if (st[k].conv < p->fingers) anyfail = 1;
@@ -451,10 +475,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
         const double v[4] = {st[k].q[4], st[k].q[6], st[k].q[7], st[k].q[8]};
         for (int i = 0; i < 4; i++) md_num(c[i], sizeof c[i], v[i], 4);
         for (int a = 0; a < 2; a++)
-          for (int e = 0; e < 2; e++) {
-            if (isfinite(st[k].ci[a][e])) md_num(ci[a][e], sizeof ci[a][e], st[k].ci[a][e], 4);
-            else snprintf(ci[a][e], sizeof ci[a][e], "-");
-          }
+          for (int e = 0; e < 2; e++) ci_text(ci[a][e], sizeof ci[a][e], st[k].ci[2 + a][e]);
         fprintf(r, "| `%s` | %s | %s [%s, %s] | %s [%s, %s] | %s | %ld of %ld |\n", p->out[k].name, c[0], c[1], ci[0][0], ci[0][1], c[2], ci[1][0], ci[1][1], c[3],
                 p->fingers - st[k].conv, p->fingers);
       }

@@ -171,11 +171,22 @@ static void test_population_threads_and_errors(void **unused) {
     double share = NAN, lo = NAN, hi = NAN;
     while (fgets(line, sizeof line, g))
       if (!strncmp(line, "palmar,", 7)) {
-        char *f[20];
+        char *f[40];
         int nf = 0;
-        for (char *t = strtok(line, ",\n"); t && nf < 20; t = strtok(NULL, ",\n")) f[nf++] = t;
-        assert_int_equal(nf, 19);
+        for (char *t = line, *e; t && nf < 40; t = e ? e + 1 : NULL) { /* every field, the empty ones too */
+          e = strpbrk(t, ",\n");
+          if (e) *e = 0;
+          f[nf++] = t;
+          if (!e) break;
+        }
+        assert_int_equal(nf, 28); /* the 27 columns and what follows the newline */
         share = atof(f[16]); lo = atof(f[17]); hi = atof(f[18]);
+        /* the tail percentiles' intervals: order statistics of the 24 values around the percentile
+           (p1 and p99 with no outer end at 24 fingers, p5 and p95 neither, below 72) */
+        const double p5 = atof(f[8]), p95 = atof(f[12]);
+        assert_true(!*f[19] && *f[20] && !*f[21] && *f[22] && *f[23] && !*f[24] && *f[25] && !*f[26]);
+        assert_true(atof(f[22]) >= p5 && atof(f[23]) <= p95);
+        assert_true(atof(f[20]) <= atof(f[22]) && atof(f[25]) >= atof(f[23]));
       }
     fclose(g);
     const int n = 24, k = (int)lround(share * n);
