@@ -247,7 +247,7 @@ static int lm_df(const gsl_vector *u, void *data, gsl_matrix *Jm) {
   return GSL_SUCCESS;
 }
 
-static int local_phase(fitctx *c, double *p, int maxiter, int *iters) {
+static int local_phase(fitctx *c, double *p, int maxiter, int *iters, const char **why) {
   const int np = c->np, n = c->nres;
   gsl_vector *u = gsl_vector_alloc((size_t)np);
   for (int k = 0; k < np; k++) {
@@ -266,10 +266,13 @@ static int local_phase(fitctx *c, double *p, int maxiter, int *iters) {
   gsl_multifit_nlinear_parameters prm = gsl_multifit_nlinear_default_parameters();
   gsl_multifit_nlinear_workspace *w = gsl_multifit_nlinear_alloc(gsl_multifit_nlinear_trust, &prm, (size_t)n, (size_t)np);
   int info = 0, rc = 0;
+  *why = "could not start";
   if (!w || gsl_multifit_nlinear_init(u, &fdf, w)) rc = -1;
   else {
     int st = gsl_multifit_nlinear_driver((size_t)maxiter, 1e-10, 1e-10, 1e-12, NULL, NULL, &info, w);
-    (void)st; /* the iteration cap or a stalled step still leaves the best point found */
+    /* the iteration cap or a stalled step still leaves the best point found; why, for the report */
+    *why = st == GSL_SUCCESS ? (info == 1 ? "the step fell below 1e-10 of the parameters" : "the gradient fell below 1e-10")
+         : st == GSL_EMAXITER ? "its iteration cap reached" : st == GSL_ENOPROG ? "no step it tried lowered S" : "a numerical failure";
     *iters = (int)gsl_multifit_nlinear_niter(w);
     u_to_p(c, gsl_multifit_nlinear_position(w), p);
   }
@@ -278,9 +281,25 @@ static int local_phase(fitctx *c, double *p, int maxiter, int *iters) {
   return rc;
 }
 
-/* global then local from the base values; p gets the optimum */
-static int optimise(fitctx *c, double *p, int *gevals, int *liters, char *err, size_t errsz) {
+/* what the local phases did (the whole fit's, for the report) */
+typedef struct {
+  int gevals, liters, pevals, capped;
+  const char *lm_stop, *polish_stop;
+  double cost_lm;
+} optinfo;
+
+/* global then local from the base values; p gets the optimum. The least-squares phase (GSL's
+   Levenberg-Marquardt on the Jacobian) is fast on smooth residuals, but the maximal forces are
+   LP optima, piecewise linear in the parameters, and on their kinks its model of S is wrong:
+   it can stall well short of a minimum (the human fit's stopped at S 15.00 after 20 iterations
+   and at 14.99 after 200, where single-parameter moves lower S to 14.90). A derivative-free
+   polish from where it stopped (NLopt's Sbplx, at ease with kinks) goes on until a step
+   changes S by less than 1e-4 (a move of about 1 % of a standard error: Delta S = (Delta p / SE)^2), or its
+   evaluation cap, which the report then states. */
+static int optimise(fitctx *c, double *p, optinfo *oi, char *err, size_t errsz) {
   const fc_fitspec *s = c->s;
+  memset(oi, 0, sizeof *oi);
+  oi->polish_stop = "not run";
   double *res = malloc(sizeof(double) * (size_t)c->nres);
   for (int k = 0; k < c->np; k++) p[k] = s->par[k].base;
   double S0 = cost_of(c, p, res);
@@ -293,10 +312,22 @@ static int optimise(fitctx *c, double *p, int *gevals, int *liters, char *err, s
     /* CRS2 keeps the base point in its population only by chance: never worse than the start */
     if (fx < S0) memcpy(p, x, sizeof(double) * (size_t)c->np);
   }
-  *gevals = c->evals - ev0;
-  int it = 0;
-  if (local_phase(c, p, s->local_iters, &it)) { free(res); snprintf(err, errsz, "the local least-squares phase could not start"); return -1; }
-  *liters = it;
+  oi->gevals = c->evals - ev0;
+  if (local_phase(c, p, s->local_iters, &oi->liters, &oi->lm_stop)) { free(res); snprintf(err, errsz, "the local least-squares phase could not start"); return -1; }
+  oi->cost_lm = cost_of(c, p, res);
+  if (s->polish_evals > 0) {
+    double lo[FC_FIT_MAXP], hi[FC_FIT_MAXP], step[FC_FIT_MAXP], x[FC_FIT_MAXP], fx;
+    for (int k = 0; k < c->np; k++) {
+      const fc_fitpar *pk = &s->par[k];
+      lo[k] = pk->lo; hi[k] = pk->hi; x[k] = p[k];
+      step[k] = 0.01 * (pk->has_prior ? pk->sd : 0.25 * (pk->hi - pk->lo)); /* a hundredth of its prior spread */
+      if (step[k] > 0.5 * (hi[k] - lo[k])) step[k] = 0.5 * (hi[k] - lo[k]);
+    }
+    gwrap g = {c, res};
+    if (fc_opt_local(c->np, lo, hi, step, x, global_fn, &g, s->polish_evals, 1e-4, &fx, &oi->pevals, &oi->polish_stop, err, errsz)) { free(res); return -1; }
+    oi->capped = !strcmp(oi->polish_stop, "maxeval");
+    if (fx < oi->cost_lm) memcpy(p, x, sizeof(double) * (size_t)c->np);
+  }
   free(res);
   return 0;
 }
@@ -332,6 +363,48 @@ static int svd_normal(const double *A, int n, int np, double *C, double *sv, dou
   return rank;
 }
 
+/* the kinks the optimum sits on. Maximal forces are LP optima, piecewise linear in the parameters:
+   where a limiting tendon changes, a prediction's slope jumps, and a fit pulled one way by the
+   data and the other by the priors comes to rest exactly there. Its central-difference column is
+   then an average of two slopes (or, with the kink just outside the step, one of them), and the
+   standard errors, which assume a smooth fit, do not hold. Each parameter's one-sided differences
+   of the data part of S (over a hundredth of its prior spread) tell: a jump of the slope of a value
+   by more than a tenth, and of more than 1e-3 scaled units per prior spread, is a kink; the two
+   one-sided derivatives of S_data say which side the data hold. */
+static void kinks(fitctx *c, fc_fit_result *r) {
+  const int np = c->np, nv = c->nv;
+  double *r0 = malloc(sizeof(double) * (size_t)c->nres * 3), *rb = r0 + c->nres, *ra = rb + c->nres;
+  if (!r0) return;
+  residuals(c, r->p, r0);
+  for (int k = 0; k < np; k++) {
+    const fc_fitpar *pk = &c->s->par[k];
+    double a, b, q[FC_FIT_MAXP];
+    r->kink[k] = 0;
+    r->kink_value[k] = -1;
+    r->dS_below[k] = r->dS_above[k] = NAN;
+    const double sc = pk->has_prior ? pk->sd : 0.25 * (pk->hi - pk->lo);
+    /* a hundredth of the prior spread each way: the polish stops within about that of a kink
+       (a change of S of 1e-4), and a smooth prediction's slope changes by far less than a tenth
+       over it */
+    fd_step(pk, r->p[k], &a, &b);
+    if (r->p[k] - a < 0.01 * sc) a = r->p[k] - 0.01 * sc;
+    if (b - r->p[k] < 0.01 * sc) b = r->p[k] + 0.01 * sc;
+    if (!(a < r->p[k]) || !(b > r->p[k]) || a < pk->lo || b > pk->hi) continue; /* at a bound: one side only */
+    memcpy(q, r->p, sizeof(double) * (size_t)np);
+    q[k] = b; residuals(c, q, rb);
+    q[k] = a; residuals(c, q, ra);
+    double gb = 0, ga = 0, worst = 0;
+    for (int i = 0; i < nv; i++) {
+      const double sf = (rb[i] - r0[i]) / (b - r->p[k]), sb = (r0[i] - ra[i]) / (r->p[k] - a);
+      gb += 2 * r0[i] * sb; ga += 2 * r0[i] * sf;
+      const double jump = fabs(sf - sb), big = fmax(fabs(sf), fabs(sb));
+      if (jump > 0.1 * big && big * sc > 1e-3 && jump * sc > worst) { worst = jump * sc; r->kink[k] = 1; r->kink_value[k] = i; }
+    }
+    r->dS_below[k] = gb; r->dS_above[k] = ga;
+  }
+  free(r0);
+}
+
 static void analyse(fitctx *c, fc_fit_result *r) {
   const int np = c->np, nv = c->nv, n = c->nres;
   double *J = malloc(sizeof(double) * (size_t)(n * np));
@@ -363,6 +436,7 @@ static void analyse(fitctx *c, fc_fit_result *r) {
   }
   free(Jd);
   free(J);
+  kinks(c, r);
 }
 
 /* ------------------------------------------------------------------ the run */
@@ -417,7 +491,10 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
   memcpy(r->pred0, c.pred, sizeof(double) * (size_t)nv);
   memcpy(r->ok0, c.ok, sizeof(int) * (size_t)s->nrow);
   // the fit on every row
-  if (optimise(&c, r->p, &r->global_evals, &r->local_iters, err, errsz)) goto fail;
+  optinfo oi;
+  if (optimise(&c, r->p, &oi, err, errsz)) goto fail;
+  r->global_evals = oi.gevals; r->local_iters = oi.liters; r->lm_stop = oi.lm_stop; r->cost_lm = oi.cost_lm;
+  r->polish_evals = oi.pevals; r->polish_stop = oi.polish_stop; r->polish_capped = oi.capped;
   r->cost = cost_of(&c, r->p, res);
   memcpy(r->pred, c.pred, sizeof(double) * (size_t)nv);
   memcpy(r->ok, c.ok, sizeof(int) * (size_t)s->nrow);
@@ -447,8 +524,9 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
     for (int i = 0; i < s->nrow; i++) active[i] = r->fold_of_row[i] != f;
     c.active = active;
     double pf[FC_FIT_MAXP];
-    int ge, li;
-    if (optimise(&c, pf, &ge, &li, err, errsz)) goto fail;
+    optinfo fi;
+    if (optimise(&c, pf, &fi, err, errsz)) goto fail;
+    r->cv_polish_capped += fi.capped;
     residuals(&c, pf, res);
     for (int i = 0; i < s->nrow; i++) {
       if (active[i]) continue;

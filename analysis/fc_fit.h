@@ -115,6 +115,7 @@ typedef struct {
   long seed;
   int global_evals;          /* evaluations of the global phase (0: local only) */
   int local_iters;           /* iterations of the local phase */
+  int polish_evals;          /* evaluations of the derivative-free polish after it (0: none) */
   int cv_kfold;              /* 0: leave one condition out; K: K folds over the conditions; FC_CV_SETS: leave one data set out */
   int cv_line;               /* the fit file's line of cv (0: not given) */
   double prior_spread;       /* default prior sd, a fraction of |base| */
@@ -170,9 +171,20 @@ typedef struct {
   double sv_vec[FC_FIT_MAXP][FC_FIT_MAXP]; /* right singular vectors (columns) */
   int unidentified[FC_FIT_MAXP]; /* the data cannot determine it */
   int at_bound[FC_FIT_MAXP];
+  /* the optimum on a kink of the data (a maximal force's limiting tendon changes there): the
+     value whose slope jumps most (index into the packed values, -1: none), and the one-sided
+     derivatives of the data part of S (per unit of the parameter) below and above it */
+  int kink[FC_FIT_MAXP], kink_value[FC_FIT_MAXP];
+  double dS_below[FC_FIT_MAXP], dS_above[FC_FIT_MAXP];
   double cost0, cost;        /* S at the start and at the optimum */
   double chi2_data;          /* data part at the optimum */
   int global_evals, local_iters;
+  const char *lm_stop;       /* why the least-squares phase stopped */
+  double cost_lm;            /* S where it stopped */
+  int polish_evals;          /* the polish's evaluations, and why it stopped */
+  const char *polish_stop;
+  int polish_capped;         /* it stopped at its evaluation cap */
+  int cv_polish_capped;      /* folds whose polish did */
   int ift;                   /* the local phase's Jacobians by the implicit function theorem (steady-state rows) */
   double *pred0, *pred;      /* nv: base model and fitted predictions */
   int *ok0, *ok;             /* per row */

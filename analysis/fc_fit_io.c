@@ -66,13 +66,16 @@ static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const fc_pr
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "parameters.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   fc_prov_write(o.f, pv, "# ");
-  fprintf(o.f, "# se: Gauss-Newton standard error with the priors; se_data: from the data alone (empty: not determined); shift in prior SDs\n");
-  fprintf(o.f, "name,unit,lo,hi,prior_mean,prior_sd,base,fitted,se,se_data,shift_prior_sd,determined_by_data,at_bound\n");
+  fprintf(o.f, "# se: Gauss-Newton standard error with the priors; se_data: from the data alone (empty: not determined); shift in prior SDs; "
+                "on_kink: the optimum sits where a prediction's slope jumps (se and determined_by_data do not hold there), dS_below and dS_above: the one-sided derivatives "
+                "of the data part of S there, per unit of the parameter\n");
+  fprintf(o.f, "name,unit,lo,hi,prior_mean,prior_sd,base,fitted,se,se_data,shift_prior_sd,determined_by_data,at_bound,on_kink,dS_below,dS_above\n");
   for (int k = 0; k < s->npar; k++) {
     const fc_fitpar *q = &s->par[k];
-    fprintf(o.f, "%s,%s,%.6g,%.6g,%.6g,%.6g,%.8g,%.8g,%.4g,%.4g,%.4g,%d,%d\n", q->name, pkind_unit(q->kind), q->lo, q->hi, q->has_prior ? q->mu : NAN,
+    fprintf(o.f, "%s,%s,%.6g,%.6g,%.6g,%.6g,%.8g,%.8g,%.4g,%.4g,%.4g,%d,%d,", q->name, pkind_unit(q->kind), q->lo, q->hi, q->has_prior ? q->mu : NAN,
             q->has_prior ? q->sd : NAN, r->p0[k], r->p[k], r->se[k], r->se_data[k], q->has_prior ? (r->p[k] - q->mu) / q->sd : NAN,
             !r->unidentified[k], r->at_bound[k]);
+    fprintf(o.f, "%d,%.4g,%.4g\n", r->kink[k], r->dS_below[k], r->dS_above[k]);
   }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "residuals.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
@@ -325,7 +328,8 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
   }
   fprintf(f, "\nThe fit minimises S = sum w ((prediction - measured) / sd)^2 + sum ((p - prior mean) / prior sd)^2 over the box of bounds: "
              "a global phase (NLopt CRS2-LM, %d evaluations, seeded %ld), then a local one (GSL trust-region Levenberg-Marquardt, in "
-             "variables that keep every parameter inside its bounds). %s %d local iterations. "
+             "variables that keep every parameter inside its bounds), then a derivative-free polish from where that stops (NLopt Sbplx, a Nelder-Mead variant "
+             "at ease with the kinks of the maximal forces, until a step changes S by less than 1e-4, about 1 %% of a standard error). %s "
              "Each prediction is a converged steady state (maximal forces: the best LP optimum over the network's slack "
              "patterns). Standard errors are the Gauss-Newton covariance at the optimum (data and priors); a parameter is **not "
              "determined by the data** when the data alone would pin it down less well than its prior spread (its standard error from the data rows alone, with directions the data do not see at all (singular value below 1e-10 of the largest) counted as infinite for every parameter loading on them by more than 0.1, exceeds its prior SD).\n\n",
@@ -334,8 +338,18 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
                    "equilibrium (the exact Hessian with the active limits; docs/model.md section 9), the maximal forces (LP optima, "
                    "piecewise linear in the parameters) and excursions by central differences of the residuals."
                  : "Jacobians are central differences of the residuals (a free parameter is also a group's member, so the "
-                   "model's value is a product of two free parameters).",
-          r->local_iters);
+                   "model's value is a product of two free parameters).");
+  /* how the local phases ended: a fit is a number only where its optimiser says it stopped at one */
+  fprintf(f, "Local phase: %d Levenberg-Marquardt iterations, stopped at S %.6g (%s); ", r->local_iters, r->cost_lm, r->lm_stop);
+  if (!s->polish_evals) fprintf(f, "no polish (`polish_evals = 0`): S's minimum is not checked beyond it.");
+  else if (r->polish_capped)
+    fprintf(f, "the polish lowered S to %.6g and **stopped at its cap of %d evaluations while still lowering it**: the fitted values are where the search stopped, "
+               "not a minimum it found (a larger `polish_evals` goes on).", r->cost, s->polish_evals);
+  else if (r->cost < r->cost_lm)
+    fprintf(f, "the polish lowered S further, to %.6g, and stopped after %d evaluations, its last step lowering it by less than 1e-4: a minimum to that tolerance.", r->cost, r->polish_evals);
+  else fprintf(f, "the polish found S no lower by 1e-4 in %d evaluations: the least-squares phase had reached a minimum to that tolerance.", r->polish_evals);
+  if (s->polish_evals && r->cv_polish_capped) fprintf(f, " In %d of the %d cross-validation folds the polish stopped at its cap.", r->cv_polish_capped, r->nfold);
+  fprintf(f, "\n\n");
   char aicc[64];
   if (isfinite(r->aicc)) snprintf(aicc, sizeof aicc, "AICc %.4g", r->aicc);
   else snprintf(aicc, sizeof aicc, "AICc undefined (needs more values than free parameters + 1)");
@@ -364,7 +378,7 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     if (q->has_prior) snprintf(pr, sizeof pr, "%.4g +- %.3g", q->mu, q->sd);
     char sh[32] = "";
     if (q->has_prior) snprintf(sh, sizeof sh, "%+.2f", (r->p[k] - q->mu) / q->sd);
-    const char *flag = r->unidentified[k] ? "not determined by the data" : "";
+    const char *flag = r->kink[k] ? "on a kink of the data (below)" : r->unidentified[k] ? "not determined by the data" : "";
     nunid += r->unidentified[k];
     fprintf(f, "| `%s` | %s | %.4g..%.4g | %s | %.4g | %.4g | %.3g | %.3g | %s | %s%s |\n", q->name, pkind_unit(q->kind), q->lo, q->hi, pr, r->p0[k], r->p[k],
             r->se[k], r->se_data[k], sh, flag, r->at_bound[k] ? (r->at_bound[k] < 0 ? " at lower bound" : " at upper bound") : "");
@@ -380,6 +394,32 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     for (int k = 0; k < s->npar; k++) if (fabs(r->sv_vec[k][kmin]) > 0.2) fprintf(f, " %+.2f `%s`", r->sv_vec[k][kmin], s->par[k].name);
     fprintf(f, ": there the fitted values are the priors' as much as the data's.\n\n");
   } else fprintf(f, "Every parameter is determined by the data.\n\n");
+  int nkink = 0;
+  for (int k = 0; k < s->npar; k++) nkink += r->kink[k];
+  if (nkink) {
+    fprintf(f, "**On a kink of the data.** %d parameter%s rest%s where a prediction's slope jumps: a maximal force is a linear program's optimum, piecewise linear in the parameters, "
+               "and where its limiting tendon changes the slope changes. A fit pulled one way by the data and the other by the priors comes to rest exactly there. Its standard "
+               "errors and the \"determined\" test above take the fit to be smooth and do not hold for %s; what the data say there is one-sided, in the derivatives of the data "
+               "part of S on either side (one-sided differences over a hundredth of its prior spread, within which the polish stops):\n\n",
+            nkink, nkink > 1 ? "s" : "", nkink > 1 ? "" : "s", nkink > 1 ? "them" : "it");
+    for (int k = 0; k < s->npar; k++) {
+      if (!r->kink[k]) continue;
+      const int i = r->kink_value[k];
+      int row = 0;
+      while (row + 1 < s->nrow && offset_of(s, row + 1) <= i) row++;
+      const fc_fitrow *w = &s->row[row];
+      const double lo = r->dS_below[k], hi = r->dS_above[k], big = fmax(fabs(lo), fabs(hi));
+      const char *side = "";
+      if (lo < 0 && fabs(hi) <= 0.01 * big) side = ": the data hold it from below only (S rises if it decreases, not if it increases), and the prior sets where it rests on that side";
+      else if (hi > 0 && fabs(lo) <= 0.01 * big) side = ": the data hold it from above only (S rises if it increases, not if it decreases), and the prior sets where it rests on that side";
+      else if (lo < 0 && hi > 0) side = ": the data hold it from both sides, at a corner";
+      else if (lo > 0 && hi > 0) side = ": the data pull it down on both sides, more steeply on one; its prior holds it";
+      else if (lo < 0 && hi < 0) side = ": the data pull it up on both sides, more steeply on one; its prior holds it";
+      fprintf(f, "- `%s`: the slope of %s %s (CSV line %d) %s jumps there; dS_data/d(%s) is %.4g per %s below and %.4g above%s.\n", s->par[k].name, s->set[w->set].name, w->label, w->line,
+              w->vname[i - offset_of(s, row)], s->par[k].name, lo, pkind_unit(s->par[k].kind), hi, side);
+    }
+    fprintf(f, "\n");
+  }
   fprintf(f, "Correlations (fitted, with priors):\n\n| |");
   for (int k = 0; k < s->npar; k++) fprintf(f, " %d |", k + 1);
   fprintf(f, "\n|---|");
@@ -533,7 +573,7 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
     if (fc_fit_load_all(file, nt ? tlist[k] : model, &specs[k], &models[k], err, errsz)) goto done_bad;
     loaded++;
     specs[k].threads = threads;
-    if (quick) { specs[k].quick = 1; specs[k].global_evals = specs[k].global_evals / 10; if (specs[k].local_iters > 20) specs[k].local_iters = 20; }
+    if (quick) { specs[k].quick = 1; specs[k].global_evals = specs[k].global_evals / 10; specs[k].polish_evals = specs[k].polish_evals / 10; if (specs[k].local_iters > 20) specs[k].local_iters = 20; }
   }
   char dir[700];
   if (out) snprintf(dir, sizeof dir, "%s", out);

@@ -112,6 +112,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     else if (!strcmp(name, "seed")) { if (whole(val, 0, 2147483647L, &n)) return ffail(L, sec, name, val, "expected a whole number 0..2^31-1"); s->seed = n; }
     else if (!strcmp(name, "global_evals")) { if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations"); s->global_evals = (int)n; }
     else if (!strcmp(name, "local_iters")) { if (whole(val, 1, 10000, &n)) return ffail(L, sec, name, val, "expected 1..10000 iterations"); s->local_iters = (int)n; }
+    else if (!strcmp(name, "polish_evals")) { if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations (0: no polish)"); s->polish_evals = (int)n; }
     else if (!strcmp(name, "prior_spread")) { if (fc_parse_number(val, &x) || !(x > 0 && x <= 100)) return ffail(L, sec, name, val, "expected a fraction of the base value, 0 < s <= 100"); s->prior_spread = x; }
     else if (!strcmp(name, "cv")) {
       if (!strcmp(val, "conditions")) s->cv_kfold = 0;
@@ -120,7 +121,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
       else return ffail(L, sec, name, val, "expected conditions (leave one condition out), sets (leave one data set out) or folds:K with K 2..64");
       s->cv_line = L->ini.line;
     } else if (!strcmp(name, "description")) {}
-    else return ffail(L, sec, name, val, "unknown key (name, model, seed, cv, global_evals, local_iters, prior_spread, description)");
+    else return ffail(L, sec, name, val, "unknown key (name, model, seed, cv, global_evals, local_iters, polish_evals, prior_spread, description)");
     return 1;
   }
   if (!strncmp(sec, "data ", 5)) {
@@ -554,6 +555,7 @@ static void fit_defaults(fc_fitspec *s, const char *path) {
   s->seed = 1;
   s->global_evals = -1;
   s->local_iters = 100;
+  s->polish_evals = -1;
   s->prior_spread = 0.25;
   s->threads = 1;
   s->prop_max_N = 30;
@@ -630,6 +632,7 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
   }
   if (!s->nrow) { snprintf(err, errsz, "%s: the data files hold no rows", path); goto bad_model; }
   if (s->global_evals < 0) s->global_evals = 60 * s->npar;
+  if (s->polish_evals < 0) s->polish_evals = 200 * s->npar;
   // the next experiment's postures: named, or the distinct postures of the force data
   if (L->prop_postures[0]) {
     char buf[1024], *save = NULL;

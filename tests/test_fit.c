@@ -466,6 +466,7 @@ static void test_fit_cv_sets(void **u) {
   assert_int_equal(fc_fit_run(&base, &s, &r, err, sizeof err), 0);
   assert_int_equal(r.nfold, 2);
   for (int i = 0; i < s.nrow; i++) assert_int_equal(r.fold_of_row[i], s.row[i].set);
+  for (int k = 0; k < s.npar; k++) assert_int_equal(r.kink[k], 0); /* fingertip forces: smooth in the moment arms */
   /* set a predicted by a fit to set b alone */
   char fb[300];
   snprintf(fb, sizeof fb, "%s/b_only.ini", d);
@@ -505,6 +506,80 @@ static void test_fit_cv_sets(void **u) {
   fc_fit_result_free(&rb); fc_fitspec_free(&sb); fc_model_free(&bb);
   fc_fit_result_free(&r); fc_fitspec_free(&s); fc_model_free(&base);
   fc_model_free(&truth);
+  fc_rmdir(d);
+}
+
+/* ---- a fit on a kink of the data. The human set's largest strictly palmar force at 0/45/45/10
+   (static definition) rises with ED's strength up to about 247.5 N, where ED stops limiting it,
+   and stays there (12.0 N, far below the measured 27.9 N); the dorsal maximum goes on rising
+   through 7.5 N there. So with a weak prior the palmar row pushes ED.fmax up to its kink and the
+   dorsal row pushes back beyond it: the optimum is the kink, a corner of S. The fit must say so
+   (one-sided derivatives of S of opposite signs, the palmar value named), the palmar prediction
+   must be flat just above the fitted value and lower just below it, and the report must give
+   how each local phase ended (the least-squares phase held to one iteration, the polish going
+   on to a minimum; without the polish, that it was not checked). */
+static void test_fit_on_a_kink(void **u) {
+  (void)u;
+  char d[128], fit[300], csv[300], err[1200];
+  fc_tmpdir(d, sizeof d, "fit", "kink");
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
+  snprintf(csv, sizeof csv, "%s/vc.csv", d);
+  fc_write_file(csv, "direction,max_force_N,sd_N\npalmar,27.9,4.1\ndorsal,7.5,1.5\n");
+  for (int polish = 1; polish >= 0; polish--) {
+    snprintf(fit, sizeof fit, "%s/kink.ini", d);
+    FILE *f = fopen(fit, "w");
+    fprintf(f, "[fit]\nname = kink\nmodel = human\nseed = 1\ncv = conditions\nprior_spread = 2\nglobal_evals = 0\nlocal_iters = 1\npolish_evals = %d\n"
+               "[data vc]\nfile = vc.csv\nkind = maxforce\nposture = 0,45,45,10\ndefinition = static\n[free]\nED.fmax = 30..300\n", polish ? 400 : 0);
+    fclose(f);
+    fc_fitspec s;
+    fc_model base;
+    assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), 0);
+    fc_fit_result r;
+    assert_int_equal(fc_fit_run(&base, &s, &r, err, sizeof err), 0);
+    fc_prov tp = fc_test_prov("fit", &base, s.seed);
+    assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, NULL, d, err, sizeof err), 0);
+    char rp[300];
+    snprintf(rp, sizeof rp, "%s/report.md", d);
+    assert_true(fc_file_has(rp, "Local phase: 1 Levenberg-Marquardt iterations, stopped at S"));
+    if (!polish) {
+      assert_true(fc_file_has(rp, "no polish (`polish_evals = 0`)"));
+      assert_true(r.cost == r.cost_lm);
+    } else {
+      assert_true(fc_file_has(rp, "(its iteration cap reached)"));
+      assert_true(fc_file_has(rp, "a minimum to that tolerance"));
+      assert_false(r.polish_capped);
+      assert_true(r.cost < r.cost_lm);
+      /* on the kink */
+      assert_int_equal(r.kink[0], 1);
+      assert_true(r.dS_below[0] < -1e-3 && r.dS_above[0] > 1e-3);
+      assert_true(r.p[0] > 150 && r.p[0] < 300); /* well above the base 87.9 */
+      assert_true(fc_file_has(rp, "on a kink of the data (below)"));
+      assert_true(fc_file_has(rp, "the slope of vc palmar (CSV line 2) max_force_N jumps there"));
+      assert_true(fc_file_has(rp, "the data hold it from both sides, at a corner"));
+      snprintf(rp, sizeof rp, "%s/parameters.csv", d);
+      assert_true(fc_file_has(rp, "on_kink,dS_below,dS_above"));
+      /* the dorsal maximum: flat above the fitted strength, lower below it */
+      const int nv = fc_fit_nvalues(&s);
+      double pr[3][8];
+      int ok[8];
+      const double at[3] = {r.p[0] * (1 - 1e-3), r.p[0], r.p[0] * (1 + 1e-3)};
+      for (int t = 0; t < 3; t++) {
+        fc_model m;
+        assert_int_equal(fc_fitpar_apply(&base, s.par, 1, &at[t], &m, err, sizeof err), 0);
+        assert_int_equal(fc_fit_predict(&m, &s, pr[t], ok), 0);
+        fc_model_free(&m);
+      }
+      assert_int_equal(nv, 2);
+      assert_int_equal(r.kink_value[0], 0); /* the palmar row */
+      assert_float_equal(pr[2][0], pr[1][0], 1e-9 * pr[1][0]);
+      assert_true(pr[0][0] < pr[1][0] - 1e-4 * pr[1][0]);
+      assert_true(pr[1][0] < 27.9);
+      /* the dorsal maximum is smooth there, above its measurement */
+      const double below = pr[1][1] - pr[0][1], above = pr[2][1] - pr[1][1];
+      assert_true(below > 0 && fabs(below - above) < 1e-3 * below && pr[1][1] > 7.5);
+    }
+    fc_fit_result_free(&r); fc_fitspec_free(&s); fc_model_free(&base);
+  }
   fc_rmdir(d);
 }
 
@@ -1007,6 +1082,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_kept_lp_equals_fresh),
       cmocka_unit_test(test_fit_synthetic_recovery),
       cmocka_unit_test(test_fit_cv_sets),
+      cmocka_unit_test(test_fit_on_a_kink),
       cmocka_unit_test(test_static_exact_polytope),
       cmocka_unit_test(test_topology_variants),
       cmocka_unit_test(test_seven_tendons),

@@ -38,3 +38,47 @@ int fc_opt_global(int n, const double *lo, const double *hi, double *x, fc_opt_f
   }
   return rc;
 }
+
+typedef struct { fc_opt_fn f; void *user; int n; } cwrap;
+
+static double ccall(unsigned n, const double *x, double *grad, void *u) {
+  (void)grad;
+  cwrap *w = u;
+  w->n++;
+  return w->f((int)n, x, w->user);
+}
+
+static const char *reason(nlopt_result r) {
+  switch (r) {
+  case NLOPT_SUCCESS: return "success";
+  case NLOPT_STOPVAL_REACHED: return "stopval";
+  case NLOPT_FTOL_REACHED: return "ftol";
+  case NLOPT_XTOL_REACHED: return "xtol";
+  case NLOPT_MAXEVAL_REACHED: return "maxeval";
+  case NLOPT_MAXTIME_REACHED: return "maxtime";
+  default: return "failure";
+  }
+}
+
+int fc_opt_local(int n, const double *lo, const double *hi, const double *step, double *x, fc_opt_fn f, void *user, int maxeval,
+                 double ftol_abs, double *fbest, int *evals, const char **why, char *err, unsigned long errsz) {
+  int rc = 0;
+  nlopt_opt o = nlopt_create(NLOPT_LN_SBPLX, (unsigned)n);
+  cwrap w = {f, user, 0};
+  *why = "failure";
+  if (!o) { snprintf(err, errsz, "NLopt: could not create the optimiser"); return -1; }
+  nlopt_set_lower_bounds(o, lo);
+  nlopt_set_upper_bounds(o, hi);
+  nlopt_set_min_objective(o, ccall, &w);
+  nlopt_set_initial_step(o, step);
+  nlopt_set_maxeval(o, maxeval);
+  nlopt_set_ftol_abs(o, ftol_abs);
+  double fx = 0;
+  nlopt_result r = nlopt_optimize(o, x, &fx);
+  *why = reason(r);
+  if (r < 0 && r != NLOPT_ROUNDOFF_LIMITED) { snprintf(err, errsz, "NLopt Sbplx failed (code %d)", (int)r); rc = -1; }
+  *fbest = fx;
+  *evals = w.n;
+  nlopt_destroy(o);
+  return rc;
+}
