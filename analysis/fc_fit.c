@@ -25,6 +25,7 @@ static int omp_get_thread_num(void) { return 0; } /* a build without OpenMP: one
 #include <gsl/gsl_rng.h>
 
 #include "fc_opt.h"
+#include "fc_io.h"
 #include "fc_sens.h"
 
 #define FAIL_RES 100.0 /* scaled residual of a row whose prediction failed */
@@ -491,8 +492,13 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
   memcpy(r->pred0, c.pred, sizeof(double) * (size_t)nv);
   memcpy(r->ok0, c.ok, sizeof(int) * (size_t)s->nrow);
   // the fit on every row
+  /* the folds to come, for the progress bar: the count the cross-validation below makes */
+  const int nfold_est = s->cv_kfold == 0 ? s->nrow : s->cv_kfold == FC_CV_SETS ? s->nset : s->cv_kfold < s->nrow ? s->cv_kfold : s->nrow;
+  const long nstage = 1 + (nfold_est > 64 ? 64 : nfold_est);
+  if (s->progress) fc_progress("fit", 0, nstage);
   optinfo oi;
   if (optimise(&c, r->p, &oi, err, errsz)) goto fail;
+  if (s->progress) fc_progress("fit", 1, nstage);
   r->global_evals = oi.gevals; r->local_iters = oi.liters; r->lm_stop = oi.lm_stop; r->cost_lm = oi.cost_lm;
   r->polish_evals = oi.pevals; r->polish_stop = oi.polish_stop; r->polish_capped = oi.capped;
   r->cost = cost_of(&c, r->p, res);
@@ -527,6 +533,7 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
     optinfo fi;
     if (optimise(&c, pf, &fi, err, errsz)) goto fail;
     r->cv_polish_capped += fi.capped;
+    if (s->progress) fc_progress("fit", 2 + f, nstage);
     residuals(&c, pf, res);
     for (int i = 0; i < s->nrow; i++) {
       if (active[i]) continue;

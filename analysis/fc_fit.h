@@ -127,6 +127,7 @@ typedef struct {
   fc_fitrow *row;            /* malloc'd */
   int threads;
   int quick;                 /* reduced effort (tests) */
+  int progress;              /* a progress bar over the fit and its folds (on a terminal) */
   /* the next experiment (fit --propose): [propose] postures, the largest tendon load, loadings
      scored per posture, contact, and parameter samples drawn from the fitted covariance */
   int nprop_post;

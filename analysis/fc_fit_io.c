@@ -398,7 +398,8 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
   for (int k = 0; k < s->npar; k++) nkink += r->kink[k];
   if (nkink) {
     fprintf(f, "**On a kink of the data.** %d parameter%s rest%s where a prediction's slope jumps: a maximal force is a linear program's optimum, piecewise linear in the parameters, "
-               "and where its limiting tendon changes the slope changes. A fit pulled one way by the data and the other by the priors comes to rest exactly there. Its standard "
+               "and its slope changes where its limiting tendon does; a steady state's changes where an element of the extensor goes slack or taut or a joint reaches a limit. "
+               "A fit pulled one way by the data and the other by the priors comes to rest exactly there. Its standard "
                "errors and the \"determined\" test above take the fit to be smooth and do not hold for %s; what the data say there is one-sided, in the derivatives of the data "
                "part of S on either side (one-sided differences over a hundredth of its prior spread, within which the polish stops):\n\n",
             nkink, nkink > 1 ? "s" : "", nkink > 1 ? "" : "s", nkink > 1 ? "them" : "it");
@@ -573,6 +574,7 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
     if (fc_fit_load_all(file, nt ? tlist[k] : model, &specs[k], &models[k], err, errsz)) goto done_bad;
     loaded++;
     specs[k].threads = threads;
+    specs[k].progress = !nt;
     if (quick) { specs[k].quick = 1; specs[k].global_evals = specs[k].global_evals / 10; specs[k].polish_evals = specs[k].polish_evals / 10; if (specs[k].local_iters > 20) specs[k].local_iters = 20; }
   }
   char dir[700];
