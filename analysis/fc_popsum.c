@@ -215,7 +215,8 @@ static int fig_sobol(const fc_population *p, const fc_sobol_result *sr, const in
     const char *lab[FC_POP_MAXP];
     for (int j = 0; j < p->np; j++) lab[j] = p->par[j].name;
     char title[160];
-    snprintf(title, sizeof title, "Sobol indices of %s", p->out[k].name);
+    if (sr[k].n_used < p->sobol_n) snprintf(title, sizeof title, "Sobol indices of %s (%d of %d base samples have a value)", p->out[k].name, sr[k].n_used, p->sobol_n);
+    else snprintf(title, sizeof title, "Sobol indices of %s", p->out[k].name);
     /* 0..1, widened to every interval (the bootstrap's can reach past either end) */
     double x0 = -0.05, x1 = 1.05;
     for (int j = 0; j < p->np; j++) {
@@ -257,7 +258,10 @@ static int fig_morris(const fc_population *p, const fc_morris_result *mr, const 
     fc_plot pl;
     if (fc_plot_begin(&pl, pv, 640, 480, 1, 1)) { snprintf(err, errsz, "PLplot: cannot start a plot"); return -1; }
     char title[160], xl[160];
-    snprintf(title, sizeof title, "Morris screening of %s (%d trajectories)", p->out[k].name, p->morris_r);
+    int umin = p->morris_r;
+    for (int j = 0; j < p->np; j++) if (mr[k].used[j] < umin) umin = mr[k].used[j];
+    if (umin < p->morris_r) snprintf(title, sizeof title, "Morris screening of %s (%d trajectories, %d+ effects valued)", p->out[k].name, p->morris_r, umin);
+    else snprintf(title, sizeof title, "Morris screening of %s (%d trajectories)", p->out[k].name, p->morris_r);
     snprintf(xl, sizeof xl, "mu* (mean |change| as the input moves across half its distribution)");
     fc_plot_panel(&pl, 0, xm * 1.25, 0, ym * 1.25, 0, xl, "sigma (interactions, non-linearity)", title);
     fc_plot_points(&pl, n, xs, ys, FC_C_BLUE, 1.2);
