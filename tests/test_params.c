@@ -84,6 +84,16 @@ static void test_copy_and_member_checksums(void **unused) {
     assert_int_equal(fc_solve(&a, &ld, 0, &sa), FC_CONVERGED);
     assert_int_equal(fc_solve(&c, &ld, 0, &sc), FC_CONVERGED);
     for (int k = 0; k < fc_nvars(&a); k++) assert_true(sa.v[k] == sc.v[k]);
+    /* a rest angle set outside its joint's range (a fit's or a population's value, not a file's)
+       makes the model invalid, with the joint and the range named; at the range's end it is taken */
+    fc_model_free(&c);
+    assert_int_equal(fc_model_copy(&c, &a), 0);
+    c.q0[FC_PIP] = c.qmax[FC_PIP] + 0.01;
+    assert_int_equal(fc_model_finish_member(&c, err, sizeof err), -1);
+    assert_non_null(strstr(err, "joint pip: rest angle"));
+    assert_non_null(strstr(err, "outside the joint's range"));
+    c.q0[FC_PIP] = c.qmax[FC_PIP];
+    assert_int_equal(fc_model_finish_member(&c, err, sizeof err), 0);
     fc_model_free(&a); fc_model_free(&b); fc_model_free(&c);
   }
 }

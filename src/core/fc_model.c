@@ -411,6 +411,11 @@ static int finish(fc_model *m, int checksum, char *err, size_t errsz) {
   /* joints */
   for (int j = 0; j < FC_NJ; j++) {
     if (!(m->qmin[j] < m->qmax[j])) { set_err(err, errsz, "joint %s: range min %g >= max %g deg", fc_joint_name[j], m->qmin[j] / DEG, m->qmax[j] / DEG); return -1; }
+    /* the rest posture inside the range of motion (a parameter file says so at its line; this
+       is for the values a fit or a population sets) */
+    if (m->q0[j] < m->qmin[j] - 1e-12 || m->q0[j] > m->qmax[j] + 1e-12) {
+      set_err(err, errsz, "joint %s: rest angle %g deg outside the joint's range %g..%g deg", fc_joint_name[j], m->q0[j] / DEG, m->qmin[j] / DEG, m->qmax[j] / DEG); return -1;
+    }
     if (!(m->kj[j] > 0)) { set_err(err, errsz, "joint %s: stiffness must be > 0 N mm/rad", fc_joint_name[j]); return -1; }
     if (!(m->bj[j] >= 0) || !(m->Ij[j] > 0)) { set_err(err, errsz, "joint %s: damping must be >= 0 and inertia > 0", fc_joint_name[j]); return -1; }
     if (!(m->fric_c[j] >= 0 && m->fric_mus[j] >= 0 && m->fric_muk[j] >= 0 && m->fric_muk[j] <= m->fric_mus[j] + 1e-15)) {
