@@ -94,6 +94,19 @@ static void test_copy_and_member_checksums(void **unused) {
     assert_non_null(strstr(err, "outside the joint's range"));
     c.q0[FC_PIP] = c.qmax[FC_PIP];
     assert_int_equal(fc_model_finish_member(&c, err, sizeof err), 0);
+    /* so is any value a parameter file could not hold (its set would not read back) */
+    const double K0 = c.el[0].K;
+    c.el[0].K = 2e6;
+    assert_int_equal(fc_model_finish_member(&c, err, sizeof err), -1);
+    char want[200];
+    snprintf(want, sizeof want, "element %s: stiffness_N_per_mm = 2e+06: outside 1e-09..1e+06 N/mm", c.el[0].name);
+    if (!strstr(err, want)) fail_msg("'%s' is not '%s'", err, want);
+    c.el[0].K = K0;
+    c.seg[1] = 0.7;
+    assert_int_equal(fc_model_finish_member(&c, err, sizeof err), -1);
+    assert_non_null(strstr(err, "segment 2 length 0.7 mm: outside 1..1000 mm"));
+    c.seg[1] = 1;
+    assert_int_equal(fc_model_finish_member(&c, err, sizeof err), 0);
     fc_model_free(&a); fc_model_free(&b); fc_model_free(&c);
   }
 }

@@ -693,7 +693,7 @@ static void test_mpi_ranks(void **unused) {
   fc_rmdir(d);
 }
 
-/* members whose model is invalid (a middle phalanx of no positive length) are reported
+/* members whose model is invalid (a middle phalanx below the 1 mm the model takes) are reported
    (empty values, the failed count, their numbers in the report) and left out of the statistics */
 static void test_failed_members(void **unused) {
   (void)unused;
@@ -712,7 +712,7 @@ static void test_failed_members(void **unused) {
     if (line[0] == '#' || !strncmp(line, "finger", 6)) continue;
     rows++;
     char *c = strrchr(line, ',');
-    if (sscanf(strchr(line, ',') + 1, "%lf", &x) == 1 && !(x > 0)) { empty++; assert_true(c[1] == '\n'); }
+    if (sscanf(strchr(line, ',') + 1, "%lf", &x) == 1 && x < 1) { empty++; assert_true(c[1] == '\n'); }
   }
   fclose(f);
   assert_int_equal(rows, 12);

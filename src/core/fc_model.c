@@ -425,7 +425,26 @@ static int finish(fc_model *m, int checksum, char *err, size_t errsz) {
   if (m->ab_coupling && !(m->ab_full_mcp < m->ab_end_mcp && m->ab_end_lim >= 0)) {
     set_err(err, errsz, "ab coupling: need full-range MCP angle < end MCP angle and end limit >= 0"); return -1;
   }
-  for (int j = 0; j < 3; j++) if (!(m->seg[j] > 0)) { set_err(err, errsz, "segment %d length must be > 0 mm", j + 1); return -1; }
+  /* a model is one a parameter file can hold: every value within the range the file's reader
+     takes, whoever set it (a fit, a population, a program), so that the set it is written as
+     reads back */
+  for (int j = 0; j < 3; j++)
+    if (!(m->seg[j] >= 1 && m->seg[j] <= 1000)) { set_err(err, errsz, "segment %d length %g mm: outside 1..1000 mm", j + 1, m->seg[j]); return -1; }
+  for (int k = 0; k < fc_npfields; k++) {
+    const fc_pfield *p = &fc_pfields[k];
+    if (p->type == FC_PF_ONOFF) continue;
+    const int item = !strcmp(p->section, "joint") ? 1 : !strcmp(p->section, "tendon") ? 2 : !strcmp(p->section, "element") ? 3 : 0;
+    const int n = item == 1 ? FC_NJ : item == 2 ? m->nt : item == 3 ? m->ne : 1;
+    const double tol = 1e-12 * fmax(1, fmax(fabs(p->lo), fabs(p->hi)));
+    for (int i = 0; i < n; i++) {
+      const char *at = (const char *)m + p->off + (size_t)i * p->stride;
+      const double x = p->type == FC_PF_INT ? (double)*(const int *)at : *(const double *)at / p->scale;
+      if (x >= p->lo - tol && x <= p->hi + tol) continue;
+      const char *who = item == 1 ? fc_joint_name[i] : item == 2 ? m->tname[i] : item == 3 ? m->el[i].name : "";
+      set_err(err, errsz, "%s%s%s: %s = %g: outside %g..%g %s", p->section, *who ? " " : "", who, p->key, x, p->lo, p->hi, p->unit);
+      return -1;
+    }
+  }
   for (int t = 0; t < m->nt; t++) if (!(m->fmax[t] > 0)) { set_err(err, errsz, "tendon %s: max force must be > 0 N", m->tname[t]); return -1; }
   if (!(m->fmin > 0) || !(m->K_soft > 0) || !(m->node_mass > 0) || !(m->node_damping >= 0) || !(m->k_env > 0) || !(m->k_rot > 0) || !(m->k_stop > 0)) {
     set_err(err, errsz, "model: min tension, soft stiffness, node mass, contact stiffnesses must be > 0"); return -1;
