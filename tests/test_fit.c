@@ -372,6 +372,17 @@ static void synthetic_start(char *d, size_t n, const char *name, fc_model *truth
   load_builtin(truth, "human");
 }
 
+/* a fit file written from text, loaded and run (every step must succeed) */
+static void fit_from_text(const char *path, const char *text, fc_fitspec *s, fc_model *base, fc_fit_result *r) {
+  char err[1200];
+  FILE *f = fopen(path, "w");
+  assert_non_null(f);
+  fputs(text, f);
+  fclose(f);
+  assert_int_equal(fc_fit_load_all(path, NULL, s, base, err, sizeof err), 0);
+  assert_int_equal(fc_fit_run(base, s, r, err, sizeof err), 0);
+}
+
 /* ---- recovery: moment arms +-20 %, lateral bands x2, noise at the ACT file's SDs */
 static void test_fit_synthetic_recovery(void **u) {
   (void)u;
@@ -388,18 +399,15 @@ static void test_fit_synthetic_recovery(void **u) {
   assert_int_equal(fc_model_finish(&truth, err, sizeof err), 0);
   write_synthetic(d, "data", &truth, 0.4, 7);
   snprintf(fit, sizeof fit, "%s/recover.ini", d);
-  FILE *f = fopen(fit, "w");
-  fprintf(f, "[fit]\nname = recover\nmodel = human\nseed = 3\ncv = folds:3\nglobal_evals = 150\nlocal_iters = 40\n"
-             "[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n"
-             "[group bands]\nmembers = EP3.K, ED3.K, IP3.K, ID3.K, L3.K\n"
-             "[free]\nP.mcp = 6..20 | prior none\nS.pip = 2..10 | prior none\nID.mcp = -2..6 | prior none\ngroup.bands = 0.3..5 | prior none\n"
-             "LUM.fmax = 5..30\n");
-  fclose(f);
   fc_fitspec s;
   fc_model base;
-  assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), 0);
   fc_fit_result r;
-  assert_int_equal(fc_fit_run(&base, &s, &r, err, sizeof err), 0);
+  fit_from_text(fit, "[fit]\nname = recover\nmodel = human\nseed = 3\ncv = folds:3\nglobal_evals = 150\nlocal_iters = 40\n"
+                     "[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n"
+                     "[group bands]\nmembers = EP3.K, ED3.K, IP3.K, ID3.K, L3.K\n"
+                     "[free]\nP.mcp = 6..20 | prior none\nS.pip = 2..10 | prior none\nID.mcp = -2..6 | prior none\ngroup.bands = 0.3..5 | prior none\n"
+                     "LUM.fmax = 5..30\n",
+                &s, &base, &r);
   for (int k = 0; k < 4; k++) {
     assert_string_equal(s.par[k].name, names[k]);
     assert_false(r.unidentified[k]);
@@ -526,16 +534,14 @@ static void test_fit_on_a_kink(void **u) {
   snprintf(csv, sizeof csv, "%s/vc.csv", d);
   fc_write_file(csv, "direction,max_force_N,sd_N\npalmar,27.9,4.1\ndorsal,7.5,1.5\n");
   for (int polish = 1; polish >= 0; polish--) {
+    char text[600];
     snprintf(fit, sizeof fit, "%s/kink.ini", d);
-    FILE *f = fopen(fit, "w");
-    fprintf(f, "[fit]\nname = kink\nmodel = human\nseed = 1\ncv = conditions\nprior_spread = 2\nglobal_evals = 0\nlocal_iters = 1\npolish_evals = %d\n"
-               "[data vc]\nfile = vc.csv\nkind = maxforce\nposture = 0,45,45,10\ndefinition = static\n[free]\nED.fmax = 30..300\n", polish ? 400 : 0);
-    fclose(f);
+    snprintf(text, sizeof text, "[fit]\nname = kink\nmodel = human\nseed = 1\ncv = conditions\nprior_spread = 2\nglobal_evals = 0\nlocal_iters = 1\npolish_evals = %d\n"
+             "[data vc]\nfile = vc.csv\nkind = maxforce\nposture = 0,45,45,10\ndefinition = static\n[free]\nED.fmax = 30..300\n", polish ? 400 : 0);
     fc_fitspec s;
     fc_model base;
-    assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), 0);
     fc_fit_result r;
-    assert_int_equal(fc_fit_run(&base, &s, &r, err, sizeof err), 0);
+    fit_from_text(fit, text, &s, &base, &r);
     fc_prov tp = fc_test_prov("fit", &base, s.seed);
     assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, NULL, d, err, sizeof err), 0);
     char rp[300];
