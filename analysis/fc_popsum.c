@@ -457,6 +457,33 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
       for (long j = 0; j < p->fingers && shown < 30; j++) if (!isfinite(all[(size_t)k * p->fingers + j])) fprintf(r, "%s %ld", shown++ ? "," : "", j);
       fprintf(r, "%s\n", p->fingers - st[k].conv > 30 ? ", ... (every one in fingers.csv)" : "");
     }
+    /* which of them the model refused, and why: their parameters drawn again and applied (no
+       solve), the first 10000 fingers without a value at most */
+    long nbad = 0, nchecked = 0, nfailed = 0;
+    int shown = 0;
+    char why[5][600];
+    long whofail[5];
+    for (long j = 0; j < p->fingers; j++) {
+      int failed = 0;
+      for (int k = 0; k < no && !failed; k++) failed = !isfinite(all[(size_t)k * p->fingers + j]);
+      if (!failed) continue;
+      nfailed++;
+      if (nchecked == 10000) continue;
+      nchecked++;
+      double x[FC_POP_MAXP];
+      fc_population_draw(p, j, x);
+      fc_model m;
+      char e[600];
+      if (fc_fitpar_member(base, p->par, np, x, &m, e, sizeof e) == 0) { fc_model_free(&m); continue; }
+      if (shown < 5) { snprintf(why[shown], sizeof why[shown], "%s", e); whofail[shown++] = j; }
+      nbad++;
+    }
+    if (nbad) {
+      fprintf(r, "\nOf these, %ld finger%s %s an invalid model (the first %d, with the model's reason):\n\n", nbad, nbad > 1 ? "s" : "",
+              nbad > 1 ? "make" : "makes", shown);
+      for (int i = 0; i < shown; i++) fprintf(r, "- finger %ld: %s\n", whofail[i], why[i]);
+      if (nchecked < nfailed) fprintf(r, "\n(counted among the first %ld of the %ld fingers without a value)\n", nchecked, nfailed);
+    }
   }
   for (int k = 0; k < no; k++)
     if (p->out[k].has_req) {

@@ -723,6 +723,11 @@ static void test_failed_members(void **unused) {
   if (!fc_file_has(p, want)) fail_msg("percentiles.csv does not hold '%s'", want);
   snprintf(p, sizeof p, "%s/o/report.md", d);
   assert_true(fc_file_has(p, "### Fingers left out"));
+  /* which of them the model refused, and its reason */
+  snprintf(want, sizeof want, "Of these, %d finger%s make", empty, empty > 1 ? "s" : "");
+  if (!fc_file_has(p, want)) fail_msg("report.md does not hold '%s'", want);
+  assert_true(fc_file_has(p, ": segment 2 length "));
+  assert_true(fc_file_has(p, " mm: outside 1..1000 mm"));
   /* the sensitivity tables say how many base samples and effects they rest on, and that fewer than
      drawn make them the indices of the fingers the output exists for */
   snprintf(p, sizeof p, "%s/o/sobol.csv", d);
