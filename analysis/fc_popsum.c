@@ -429,10 +429,10 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     else fprintf(r, " | |\n");
   }
   /* the tails, with what this number of fingers leaves open about them */
-  fprintf(r, "\nThe tail percentiles with their distribution-free 95 %% intervals (order statistics, whatever the distribution; an end marked - is one %ld fingers cannot give: "
+  fprintf(r, "\nThe tail percentiles with their distribution-free 95 %% intervals (order statistics, whatever the distribution; an end marked - is one %ld finger%s cannot give: "
              "the 1st and 99th percentiles' outer ends need 368 fingers with a value, the 5th's and 95th's 72):\n\n"
              "| output | p1 [95 %% interval] | p5 [95 %% interval] | p95 [95 %% interval] | p99 [95 %% interval] |\n|---|---|---|---|---|\n",
-          p->fingers);
+          p->fingers, p->fingers == 1 ? "" : "s");
   for (int k = 0; k < no; k++) {
     char c[4][32], ci[4][2][32];
     for (int t = 0; t < 4; t++) {
