@@ -486,18 +486,54 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
     goto fail;
   }
   for (int i = 0, o = 0; i < s->nrow; i++) { c.off[i] = o; o += s->row[i].nv; }
+  /* the rows fitted: all but the test sets' (use = test), which only the fitted model predicts */
+  int *train = malloc(sizeof(int) * (size_t)s->nrow), *tmask = malloc(sizeof(int) * (size_t)s->nrow);
+  if (!train || !tmask) { free(train); free(tmask); snprintf(err, errsz, "out of memory"); goto fail; }
+  int ntrain = 0, ntest_rows = 0;
+  for (int i = 0; i < s->nrow; i++) {
+    train[i] = !s->set[s->row[i].set].test;
+    tmask[i] = !train[i];
+    ntrain += train[i];
+    ntest_rows += tmask[i];
+    if (train[i]) r->nv_train += s->row[i].nv; else r->nv_test += s->row[i].nv;
+  }
+  const int *fitrows = ntest_rows ? train : NULL; /* NULL: every row, as without test sets */
+  c.active = fitrows;
   // the base model's predictions and cost
   for (int k = 0; k < np; k++) r->p0[k] = s->par[k].base;
   r->cost0 = cost_of(&c, r->p0, res);
   memcpy(r->pred0, c.pred, sizeof(double) * (size_t)nv);
   memcpy(r->ok0, c.ok, sizeof(int) * (size_t)s->nrow);
-  // the fit on every row
-  /* the folds to come, for the progress bar: the count the cross-validation below makes */
-  const int nfold_est = s->cv_kfold == 0 ? s->nrow : s->cv_kfold == FC_CV_SETS ? s->nset : s->cv_kfold < s->nrow ? s->cv_kfold : s->nrow;
-  const long nstage = 1 + (nfold_est > 64 ? 64 : nfold_est);
+  /* the cross-validation folds, over the fitted rows (a test row is in none: -1): each condition
+     (row) a fold, each fitted data set, or K seeded folds of the conditions */
+  if (ntrain < 2) { snprintf(err, errsz, "cross-validation needs at least two conditions (rows) to fit"); free(train); free(tmask); goto fail; }
+  {
+    int *tr = malloc(sizeof(int) * (size_t)ntrain), q = 0;
+    int setidx[8], nfitset = 0;
+    for (int k = 0; k < s->nset; k++) setidx[k] = s->set[k].test ? -1 : nfitset++;
+    for (int i = 0; i < s->nrow; i++) { r->fold_of_row[i] = -1; if (train[i]) tr[q++] = i; }
+    if (s->cv_kfold == 0) { r->nfold = ntrain; for (int t = 0; t < ntrain; t++) r->fold_of_row[tr[t]] = t; }
+    else if (s->cv_kfold == FC_CV_SETS) { r->nfold = nfitset; for (int t = 0; t < ntrain; t++) r->fold_of_row[tr[t]] = setidx[s->row[tr[t]].set]; }
+    else {
+      r->nfold = s->cv_kfold < ntrain ? s->cv_kfold : ntrain;
+      int *perm = malloc(sizeof(int) * (size_t)ntrain);
+      for (int t = 0; t < ntrain; t++) perm[t] = t;
+      gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+      gsl_rng_set(g, (unsigned long)s->seed);
+      for (int t = ntrain - 1; t > 0; t--) { int j = (int)gsl_rng_uniform_int(g, (unsigned long)(t + 1)); int x = perm[t]; perm[t] = perm[j]; perm[j] = x; }
+      gsl_rng_free(g);
+      for (int t = 0; t < ntrain; t++) r->fold_of_row[tr[perm[t]]] = t % r->nfold;
+      free(perm);
+    }
+    free(tr);
+    if (r->nfold > 64) r->nfold = 64; /* fold_rms has room for 64; more conditions share folds */
+    for (int i = 0; i < s->nrow; i++) if (r->fold_of_row[i] >= 0) r->fold_of_row[i] %= r->nfold;
+  }
+  const long nstage = 1 + r->nfold;
+  // the fit on every fitted row
   if (s->progress) fc_progress("fit", 0, nstage);
   optinfo oi;
-  if (optimise(&c, r->p, &oi, err, errsz)) goto fail;
+  if (optimise(&c, r->p, &oi, err, errsz)) { free(train); free(tmask); goto fail; }
   if (s->progress) fc_progress("fit", 1, nstage);
   r->global_evals = oi.gevals; r->local_iters = oi.liters; r->lm_stop = oi.lm_stop; r->cost_lm = oi.cost_lm;
   r->polish_evals = oi.pevals; r->polish_stop = oi.polish_stop; r->polish_capped = oi.capped;
@@ -507,50 +543,46 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
   r->chi2_data = 0;
   for (int i = 0; i < nv; i++) r->chi2_data += sqr(res[i]);
   analyse(&c, r);
-  r->train_rms = rms_rows(s, c.off, r->pred, r->ok, NULL);
-  // cross-validation: the folds over the conditions (rows)
-  int ngroups = s->nrow;
-  if (s->cv_kfold == 0) { r->nfold = ngroups; for (int i = 0; i < s->nrow; i++) r->fold_of_row[i] = i; }
-  else if (s->cv_kfold == FC_CV_SETS) { r->nfold = s->nset; for (int i = 0; i < s->nrow; i++) r->fold_of_row[i] = s->row[i].set; }
-  else {
-    r->nfold = s->cv_kfold < ngroups ? s->cv_kfold : ngroups;
-    int *perm = malloc(sizeof(int) * (size_t)ngroups);
-    for (int i = 0; i < ngroups; i++) perm[i] = i;
-    gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
-    gsl_rng_set(g, (unsigned long)s->seed);
-    for (int i = ngroups - 1; i > 0; i--) { int j = (int)gsl_rng_uniform_int(g, (unsigned long)(i + 1)); int t = perm[i]; perm[i] = perm[j]; perm[j] = t; }
-    gsl_rng_free(g);
-    for (int i = 0; i < ngroups; i++) r->fold_of_row[perm[i]] = i % r->nfold;
-    free(perm);
+  r->train_rms = rms_rows(s, c.off, r->pred, r->ok, fitrows);
+  /* the test sets: predicted by the fitted model, never fitted (their "cross-validated"
+     prediction is that one: made without them) */
+  r->test_rms = r->test_rms0 = NAN;
+  if (ntest_rows) {
+    r->test_rms = rms_rows(s, c.off, r->pred, r->ok, tmask);
+    r->test_rms0 = rms_rows(s, c.off, r->pred0, r->ok0, tmask);
+    for (int i = 0; i < s->nrow; i++) {
+      if (!tmask[i]) continue;
+      r->ok_cv[i] = r->ok[i];
+      for (int v = 0; v < s->row[i].nv; v++) r->pred_cv[c.off[i] + v] = r->pred[c.off[i] + v];
+    }
   }
-  if (r->nfold > 64) r->nfold = 64; /* fold_rms has room for 64; more conditions share folds */
-  for (int i = 0; i < s->nrow; i++) r->fold_of_row[i] %= r->nfold;
-  if (s->nrow < 2) { snprintf(err, errsz, "cross-validation needs at least two conditions (rows)"); goto fail; }
+  // cross-validation
   for (int f = 0; f < r->nfold; f++) {
-    for (int i = 0; i < s->nrow; i++) active[i] = r->fold_of_row[i] != f;
+    for (int i = 0; i < s->nrow; i++) active[i] = train[i] && r->fold_of_row[i] != f;
     c.active = active;
     double pf[FC_FIT_MAXP];
     optinfo fi;
-    if (optimise(&c, pf, &fi, err, errsz)) goto fail;
+    if (optimise(&c, pf, &fi, err, errsz)) { free(train); free(tmask); goto fail; }
     r->cv_polish_capped += fi.capped;
     if (s->progress) fc_progress("fit", 2 + f, nstage);
     residuals(&c, pf, res);
+    int *sel = malloc(sizeof(int) * (size_t)s->nrow);
     for (int i = 0; i < s->nrow; i++) {
-      if (active[i]) continue;
+      sel[i] = r->fold_of_row[i] == f;
+      if (!sel[i]) continue;
       r->ok_cv[i] = c.ok[i];
       for (int v = 0; v < s->row[i].nv; v++) r->pred_cv[c.off[i] + v] = c.pred[c.off[i] + v];
     }
-    int *sel = malloc(sizeof(int) * (size_t)s->nrow);
-    for (int i = 0; i < s->nrow; i++) sel[i] = !active[i];
     r->fold_rms[f] = rms_rows(s, c.off, r->pred_cv, r->ok_cv, sel);
     free(sel);
-    c.active = NULL;
   }
-  r->cv_rms = rms_rows(s, c.off, r->pred_cv, r->ok_cv, NULL);
+  c.active = NULL;
+  r->cv_rms = rms_rows(s, c.off, r->pred_cv, r->ok_cv, fitrows);
   {
-    double k = np, n = nv;
+    double k = np, n = r->nv_train;
     r->aicc = r->chi2_data + 2 * k + (n - k - 1 > 0 ? 2 * k * (k + 1) / (n - k - 1) : INFINITY);
   }
+  free(train); free(tmask);
   clock_gettime(CLOCK_MONOTONIC, &t1);
   r->seconds = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
   free(c.off); free(c.pred); free(c.ok); free(res); free(active);

@@ -103,6 +103,8 @@ typedef struct {
   int static_def;        /* maxforce: 1 static (posture held), 0 compliant */
   int without[FC_NT];    /* maxforce: tendons held at the floor */
   int line;              /* where the fit file declares it */
+  int test;              /* use = test: never fitted, predicted by the fitted model (an external test set) */
+  int use_line;          /* the line of its use key (0: none) */
 } fc_fitset;
 
 /* ------------------------------------------------------------------ the fit */
@@ -196,6 +198,8 @@ typedef struct {
   int *ok_cv;
   double fold_rms[64];       /* rms scaled residual of each fold's held-out rows */
   double cv_rms, train_rms;  /* rms scaled residual over all held-out / training values */
+  int nv_train, nv_test;     /* values fitted, and of the test sets (use = test) */
+  double test_rms, test_rms0; /* rms scaled residual of the test sets' values: fitted and base model */
   double aicc;
   double seconds;
 } fc_fit_result;

@@ -80,7 +80,8 @@ static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const fc_pr
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "residuals.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   fc_prov_write(o.f, pv, "# ");
-  fprintf(o.f, "# one line per measured value: base model, fitted model, and the cross-validated prediction (the fit without the value's fold); "
+  fprintf(o.f, "# one line per measured value: base model, fitted model, and the cross-validated prediction (the fit without the value's fold; for a test set's "
+               "value, fold test, the fitted model's, made without it); "
                "scaled residuals are (prediction - measured) / sd; empty where a solve did not converge\n");
   fprintf(o.f, "set,kind,csv_line,label,value,fold,measured,sd,base,fitted,cv,scaled_base,scaled_fitted,scaled_cv\n");
   for (int i = 0; i < s->nrow; i++) {
@@ -88,8 +89,11 @@ static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const fc_pr
     int off = offset_of(s, i);
     for (int v = 0; v < w->nv; v++) {
       double b = r->ok0[i] ? r->pred0[off + v] : NAN, f = r->ok[i] ? r->pred[off + v] : NAN, c = r->ok_cv[i] ? r->pred_cv[off + v] : NAN;
-      fprintf(o.f, "%s,%s,%d,%s,%s,%d,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g\n", s->set[w->set].name, fc_dkind_name[s->set[w->set].kind], w->line, w->label,
-              w->vname[v], r->fold_of_row[i], w->y[v], w->sd[v], b, f, c, (b - w->y[v]) / w->sd[v], (f - w->y[v]) / w->sd[v], (c - w->y[v]) / w->sd[v]);
+      char fold[16];
+      if (r->fold_of_row[i] < 0) snprintf(fold, sizeof fold, "test");
+      else snprintf(fold, sizeof fold, "%d", r->fold_of_row[i]);
+      fprintf(o.f, "%s,%s,%d,%s,%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g\n", s->set[w->set].name, fc_dkind_name[s->set[w->set].kind], w->line, w->label,
+              w->vname[v], fold, w->y[v], w->sd[v], b, f, c, (b - w->y[v]) / w->sd[v], (f - w->y[v]) / w->sd[v], (c - w->y[v]) / w->sd[v]);
     }
   }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
@@ -277,7 +281,7 @@ static int cv_paired(const fc_fitspec *s, const fc_fit_result *a, const fc_fit_r
   double sum = 0, sum2 = 0;
   int n = 0, nv = 0;
   for (int i = 0, off = 0; i < s->nrow; off += s->row[i].nv, i++) {
-    if (!a->ok_cv[i] || !b->ok_cv[i]) continue;
+    if (!a->ok_cv[i] || !b->ok_cv[i] || a->fold_of_row[i] < 0) continue; /* (a test set's rows are not cross-validated) */
     double d = 0;
     for (int v = 0; v < s->row[i].nv; v++) {
       double ea = (a->pred_cv[off + v] - s->row[i].y[v]) / s->row[i].sd[v], eb = (b->pred_cv[off + v] - s->row[i].y[v]) / s->row[i].sd[v];
@@ -313,7 +317,9 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
              "(fnv1a64:%016llx), usable as `--model %s/params.ini` by every command.\n\n",
           s->path, (unsigned long long)s->checksum, s->seed, base->name, (unsigned long long)base->checksum, (unsigned long long)fsum,
           fc_outdir_shown(dir));
-  fprintf(f, "## What it was fitted to\n\n| data set | kind | file | rows | values | weight | set-up | fnv1a64 |\n|---|---|---|---|---|---|---|---|\n");
+  int ntestsets = 0;
+  for (int k = 0; k < s->nset; k++) ntestsets += s->set[k].test;
+  fprintf(f, "## What it was fitted to%s\n\n| data set | kind | file | rows | values | weight | set-up | fnv1a64 |\n|---|---|---|---|---|---|---|---|\n", ntestsets ? " (and tested on)" : "");
   for (int k = 0; k < s->nset; k++) {
     const fc_fitset *d = &s->set[k];
     int nr = 0, nv = 0;
@@ -324,7 +330,8 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     else if (d->kind == FC_DK_ANGLES) snprintf(setup, sizeof setup, "free finger, change from the unloaded steady state");
     else if (d->kind == FC_DK_TENSION) snprintf(setup, sizeof setup, "posture locked");
     else snprintf(setup, sizeof setup, "tendon excursion over a joint motion");
-    fprintf(f, "| %s | %s | `%s` | %d | %d | %g | %s | %016llx |\n", d->name, fc_dkind_name[d->kind], d->file, nr, nv, d->weight, setup, (unsigned long long)d->checksum);
+    fprintf(f, "| %s%s | %s | `%s` | %d | %d | %g | %s | %016llx |\n", d->name, d->test ? " (**test set: not fitted**)" : "", fc_dkind_name[d->kind], d->file, nr, nv,
+            d->weight, setup, (unsigned long long)d->checksum);
   }
   fprintf(f, "\nThe fit minimises S = sum w ((prediction - measured) / sd)^2 + sum ((p - prior mean) / prior sd)^2 over the box of bounds: "
              "a global phase (NLopt CRS2-LM, %d evaluations, seeded %ld), then a local one (GSL trust-region Levenberg-Marquardt, in "
@@ -360,16 +367,31 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
   else snprintf(cvs, sizeof cvs, "%d seeded folds of the conditions", r->nfold);
   fprintf(f, "S: %.4g at the base model, %.4g fitted (data part %.4g over %d values). RMS scaled residual: training %.3f, "
              "**cross-validated %.3f** (%s). %s with %d free parameters. %.1f s.\n\n",
-          r->cost0, r->cost, r->chi2_data, r->nv, r->train_rms, r->cv_rms, cvs, aicc, r->np, r->seconds);
-  double e0[3], e1[3], e2[3];
-  if (force_summary(s, r->pred0, r->ok0, e0)) {
-    force_summary(s, r->pred, r->ok, e1);
-    force_summary(s, r->pred_cv, r->ok_cv, e2);
+          r->cost0, r->cost, r->chi2_data, r->nv_train, r->train_rms, r->cv_rms, cvs, aicc, r->np, r->seconds);
+  if (r->nv_test)
+    fprintf(f, "**Test sets (never fitted, predicted by the fitted model): RMS scaled residual %.3f over %d values** (the base model's %.3f). S, the training "
+               "and cross-validated errors and the AICc above are of the fitted sets alone.\n\n",
+            r->test_rms, r->nv_test, r->test_rms0);
+  double e0[3], e1[3], e2[3], e3[3];
+  /* the fitted rows' summaries, and the test sets' apart */
+  int *okm = malloc(sizeof(int) * (size_t)s->nrow * 4), *ok0m = okm + s->nrow, *okcm = ok0m + s->nrow, *oktm = okcm + s->nrow;
+  if (!okm) { fc_out_abort(&o); snprintf(err, errsz, "out of memory"); return -1; }
+  for (int i = 0; i < s->nrow; i++) {
+    const int fitted = r->fold_of_row[i] >= 0;
+    okm[i] = fitted && r->ok[i]; ok0m[i] = fitted && r->ok0[i]; okcm[i] = fitted && r->ok_cv[i]; oktm[i] = !fitted && r->ok[i];
+  }
+  if (force_summary(s, r->pred0, ok0m, e0)) {
+    force_summary(s, r->pred, okm, e1);
+    force_summary(s, r->pred_cv, okcm, e2);
     fprintf(f, "Fingertip force vectors, mean over the rows (angle between measured and predicted projections; magnitude error in %% of the measured):\n\n"
                "| model | X-Y angle (deg) | X-Z angle (deg) | magnitude (%%) |\n|---|---|---|---|\n"
-               "| base `%s` | %.1f | %.1f | %.1f |\n| fitted (on all rows) | %.1f | %.1f | %.1f |\n| cross-validated | %.1f | %.1f | %.1f |\n\n",
+               "| base `%s` | %.1f | %.1f | %.1f |\n| fitted (on all rows) | %.1f | %.1f | %.1f |\n| cross-validated | %.1f | %.1f | %.1f |\n",
             base->name, e0[0], e0[1], e0[2], e1[0], e1[1], e1[2], e2[0], e2[1], e2[2]);
-  }
+    if (force_summary(s, r->pred, oktm, e3)) fprintf(f, "| test sets, fitted model | %.1f | %.1f | %.1f |\n", e3[0], e3[1], e3[2]);
+    fprintf(f, "\n");
+  } else if (force_summary(s, r->pred, oktm, e3))
+    fprintf(f, "Fingertip force vectors of the test sets, fitted model, mean over the rows: X-Y angle %.1f deg, X-Z angle %.1f deg, magnitude %.1f %%.\n\n", e3[0], e3[1], e3[2]);
+  free(okm);
   fprintf(f, "## Parameters\n\n| parameter | unit | bounds | prior | base | fitted | SE | SE from data alone | shift (prior SDs) | |\n|---|---|---|---|---|---|---|---|---|---|\n");
   int nunid = 0;
   for (int k = 0; k < s->npar; k++) {
@@ -441,7 +463,10 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
       if (r->ok0[i]) snprintf(b, sizeof b, "%.4g", r->pred0[off + v]);
       if (r->ok[i]) snprintf(c1, sizeof c1, "%.4g", r->pred[off + v]);
       if (r->ok_cv[i]) snprintf(c2, sizeof c2, "%.4g", r->pred_cv[off + v]);
-      fprintf(f, "| %s | %s (%d) | %s | %.4g | %.3g | %s | %s | %s | %d |\n", s->set[w->set].name, w->label, w->line, w->vname[v], w->y[v], w->sd[v], b, c1, c2, r->fold_of_row[i] + 1);
+      char fold[16];
+      if (r->fold_of_row[i] < 0) snprintf(fold, sizeof fold, "test");
+      else snprintf(fold, sizeof fold, "%d", r->fold_of_row[i] + 1);
+      fprintf(f, "| %s | %s (%d) | %s | %.4g | %.3g | %s | %s | %s | %s |\n", s->set[w->set].name, w->label, w->line, w->vname[v], w->y[v], w->sd[v], b, c1, c2, fold);
     }
   }
   int any_force = 0;

@@ -151,6 +151,11 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
       for (int i = 0; i < 5; i++) if (!strcmp(val, fc_dkind_name[i])) f = i;
       if (f < 0) return ffail(L, sec, name, val, "expected tipforce, angles, tension, maxforce or excursion");
       d->kind = (fc_dkind)f;
+    } else if (!strcmp(name, "use")) {
+      if (!strcmp(val, "fit")) d->test = 0;
+      else if (!strcmp(val, "test")) d->test = 1;
+      else return ffail(L, sec, name, val, "expected fit (the default) or test (never fitted: predicted by the fitted model)");
+      d->use_line = L->ini.line;
     } else if (!strcmp(name, "weight")) { if (fc_parse_number(val, &x) || !(x > 0 && x <= 1e6)) return ffail(L, sec, name, val, "expected a weight 0 < w <= 1e6"); d->weight = x; }
     else if (!strcmp(name, "contact")) {
       if (!strcmp(val, "pin")) d->contact = FC_CONTACT_PIN;
@@ -169,7 +174,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     else if (!strcmp(name, "skip")) { if (fc_ini_copy(&L->ini, K->skip, sizeof K->skip, sec, name, val)) return 0; }
     else if (!strcmp(name, "alias")) { if (fc_ini_copy(&L->ini, K->alias, sizeof K->alias, sec, name, val)) return 0; K->line_alias = L->ini.line; }
     else if (!strcmp(name, "sd")) { if (fc_parse_number(val, &x) || !(x > 0)) return ffail(L, sec, name, val, "expected an uncertainty > 0 in the data's unit"); K->sd = x; }
-    else return ffail(L, sec, name, val, "unknown key (file, kind, weight, posture, start, from, to, contact, frame, definition, without, skip, alias, sd)");
+    else return ffail(L, sec, name, val, "unknown key (file, kind, use, weight, posture, start, from, to, contact, frame, definition, without, skip, alias, sd)");
     return 1;
   }
   if (!strcmp(sec, "free")) {
@@ -578,7 +583,15 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
     if (fc_fnv_file(path, &h) == 0) s->checksum = h;
   }
   if (!s->nset) { snprintf(err, errsz, "%s: no [data NAME] section: a fit needs measurements", path); goto out; }
-  if (s->cv_kfold == FC_CV_SETS && s->nset < 2) { snprintf(err, errsz, "%s:%d: [fit] cv = sets: leaving one data set out needs at least two (there is one)", path, s->cv_line); goto out; }
+  {
+    int nfit = 0;
+    for (int k = 0; k < s->nset; k++) nfit += !s->set[k].test;
+    if (!nfit) { snprintf(err, errsz, "%s:%d: [data %s] use = test: every data set is a test set; a fit needs one to fit", path, s->set[s->nset - 1].use_line, s->set[s->nset - 1].name); goto out; }
+    if (s->cv_kfold == FC_CV_SETS && nfit < 2) {
+      snprintf(err, errsz, "%s:%d: [fit] cv = sets: leaving one data set out needs at least two (there is one%s)", path, s->cv_line, nfit < s->nset ? " to fit; test sets are not fitted" : "");
+      goto out;
+    }
+  }
   if (!s->npar) { snprintf(err, errsz, "%s: no [free] parameters", path); goto out; }
   {
     char msg[700];

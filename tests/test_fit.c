@@ -517,6 +517,95 @@ static void test_fit_cv_sets(void **u) {
   fc_rmdir(d);
 }
 
+/* ---- a test set (use = test): never fitted, predicted by the fitted model. The fit is the one
+   of the other set alone (the same parameters), the test set's predictions are that model's, the
+   report and tables say which set is which and give the test set's error apart, and its rows are
+   in no cross-validation fold. A fit of test sets alone, and cv = sets with one set to fit, are
+   refused at the file's line. */
+static void test_fit_test_set(void **u) {
+  (void)u;
+  char d[128], fit[300], err[1200], text[900];
+  fc_model truth;
+  synthetic_start(d, sizeof d, "testset", &truth);
+  set_param(&truth, "P.mcp", 14);
+  assert_int_equal(fc_model_finish(&truth, err, sizeof err), 0);
+  write_synthetic(d, "da", &truth, 0.4, 11);
+  write_synthetic(d, "db", &truth, 0.4, 12);
+  const char *head = "[fit]\nname = tset\nmodel = human\nseed = 2\nglobal_evals = 20\nlocal_iters = 15\n";
+  const char *tail = "[free]\nP.mcp = 6..20\nE.mcp = -14..-3\n";
+  fc_fitspec s, sa;
+  fc_model base, ba;
+  fc_fit_result r, ra;
+  snprintf(fit, sizeof fit, "%s/with_test.ini", d);
+  snprintf(text, sizeof text, "%s[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n[data b]\nfile = db.csv\nkind = tipforce\ncontact = weld\nuse = test\n%s", head, tail);
+  fit_from_text(fit, text, &s, &base, &r);
+  snprintf(fit, sizeof fit, "%s/a_only.ini", d);
+  snprintf(text, sizeof text, "%s[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n%s", head, tail);
+  fit_from_text(fit, text, &sa, &ba, &ra);
+  for (int k = 0; k < s.npar; k++) assert_float_equal(r.p[k], ra.p[k], 1e-9 * (1 + fabs(ra.p[k])));
+  assert_float_equal(r.cv_rms, ra.cv_rms, 1e-9);
+  assert_int_equal(r.nfold, ra.nfold);
+  assert_int_equal(r.nv_train, ra.nv);
+  assert_int_equal(r.nv_test, 36);
+  /* the test rows: in no fold, predicted by the fitted model, their error apart */
+  double S = 0;
+  int n = 0;
+  for (int i = 0, o = 0; i < s.nrow; o += s.row[i].nv, i++) {
+    if (s.row[i].set != 1) { assert_true(r.fold_of_row[i] >= 0); continue; }
+    assert_int_equal(r.fold_of_row[i], -1);
+    assert_true(r.ok[i] && r.ok_cv[i]);
+    for (int v = 0; v < s.row[i].nv; v++) {
+      assert_true(r.pred_cv[o + v] == r.pred[o + v]);
+      const double e = (r.pred[o + v] - s.row[i].y[v]) / s.row[i].sd[v];
+      S += e * e; n++;
+    }
+  }
+  assert_int_equal(n, 36);
+  assert_float_equal(r.test_rms, sqrt(S / n), 1e-12);
+  fc_model mf;
+  assert_int_equal(fc_fit_model(&ba, &sa, ra.p, &mf, err, sizeof err), 0);
+  double *pred = malloc(sizeof(double) * (size_t)fc_fit_nvalues(&s));
+  int *ok = malloc(sizeof(int) * (size_t)s.nrow);
+  fc_fit_predict(&mf, &s, pred, ok);
+  for (int i = 0, o = 0; i < s.nrow; o += s.row[i].nv, i++)
+    if (s.row[i].set == 1) for (int v = 0; v < s.row[i].nv; v++) assert_float_equal(r.pred[o + v], pred[o + v], 1e-6 * (1 + fabs(pred[o + v])));
+  free(pred); free(ok);
+  fc_model_free(&mf);
+  fc_prov tp = fc_test_prov("fit", &base, s.seed);
+  assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, NULL, d, err, sizeof err), 0);
+  char p[400];
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "| b (**test set: not fitted**) | tipforce |"));
+  char want[200];
+  snprintf(want, sizeof want, "**Test sets (never fitted, predicted by the fitted model): RMS scaled residual %.3f over 36 values**", r.test_rms);
+  if (!fc_file_has(p, want)) fail_msg("report.md does not hold '%s'", want);
+  assert_true(fc_file_has(p, "| test sets, fitted model |"));
+  assert_true(fc_file_has(p, " | test |\n"));
+  snprintf(p, sizeof p, "%s/residuals.csv", d);
+  assert_true(fc_file_has(p, ",X_N,test,"));
+  fc_fit_result_free(&r); fc_fitspec_free(&s); fc_model_free(&base);
+  fc_fit_result_free(&ra); fc_fitspec_free(&sa); fc_model_free(&ba);
+  /* refused: test sets alone; cv = sets with one set to fit */
+  snprintf(fit, sizeof fit, "%s/bad.ini", d);
+  FILE *f = fopen(fit, "w");
+  fprintf(f, "%s[data b]\nfile = db.csv\nkind = tipforce\ncontact = weld\nuse = test\n%s", head, tail);
+  fclose(f);
+  assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), -1);
+  if (!strstr(err, "bad.ini:11: [data b] use = test: every data set is a test set")) fail_msg("%s", err);
+  f = fopen(fit, "w");
+  fprintf(f, "[fit]\nname = tset\ncv = sets\n[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n[data b]\nfile = db.csv\nkind = tipforce\ncontact = weld\nuse = test\n%s", tail);
+  fclose(f);
+  assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), -1);
+  if (!strstr(err, "bad.ini:3: [fit] cv = sets: leaving one data set out needs at least two (there is one to fit; test sets are not fitted)")) fail_msg("%s", err);
+  f = fopen(fit, "w");
+  fprintf(f, "%s[data b]\nfile = db.csv\nkind = tipforce\nuse = later\n%s", head, tail);
+  fclose(f);
+  assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), -1);
+  if (!strstr(err, "bad.ini:10: [data b] use = later: expected fit (the default) or test")) fail_msg("%s", err);
+  fc_model_free(&truth);
+  fc_rmdir(d);
+}
+
 /* ---- a fit on a kink of the data. The human set's largest strictly palmar force at 0/45/45/10
    (static definition) rises with ED's strength up to about 247.5 N, where ED stops limiting it,
    and stays there (12.0 N, far below the measured 27.9 N); the dorsal maximum goes on rising
@@ -1089,6 +1178,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_fit_synthetic_recovery),
       cmocka_unit_test(test_fit_cv_sets),
       cmocka_unit_test(test_fit_on_a_kink),
+      cmocka_unit_test(test_fit_test_set),
       cmocka_unit_test(test_static_exact_polytope),
       cmocka_unit_test(test_topology_variants),
       cmocka_unit_test(test_seven_tendons),
