@@ -416,6 +416,37 @@ static void analyse(fitctx *c, fc_fit_result *r) {
   for (int k = 0; k < np; k++) r->se[k] = sqrt(C[k * np + k]);
   for (int a = 0; a < np; a++)
     for (int b = 0; b < np; b++) r->corr[a][b] = C[a * np + b] / (r->se[a] * r->se[b]);
+  /* each fitted prediction's standard error from the parameters' covariance: sqrt(J_i C J_i^T)
+     in the value's unit (J's rows are scaled by sqrt(w) / sd). A test set's rows are not in the
+     fit's Jacobian: they get theirs from one of every row */
+  {
+    double *Ja = J;
+    if (c->active) {
+      const int *keep = c->active;
+      c->active = NULL;
+      Ja = malloc(sizeof(double) * (size_t)(n * np));
+      if (Ja) jacobian(c, r->p, Ja);
+      c->active = keep;
+    }
+    for (int row = 0, i = 0; row < c->s->nrow; row++) {
+      const fc_fitrow *w = &c->s->row[row];
+      const double sw = sqrt(c->s->set[w->set].weight);
+      for (int v = 0; v < w->nv; v++, i++) {
+        double var = 0;
+        int inf = 0;
+        for (int a = 0; a < np && Ja; a++) {
+          if (Ja[i * np + a] == 0) continue;
+          for (int b = 0; b < np; b++) {
+            if (Ja[i * np + b] == 0) continue;
+            if (!isfinite(C[a * np + b])) inf = 1;
+            else var += Ja[i * np + a] * C[a * np + b] * Ja[i * np + b];
+          }
+        }
+        r->pred_se[i] = !Ja ? NAN : inf ? INFINITY : sqrt(fmax(0, var)) * w->sd[v] / sw;
+      }
+    }
+    if (Ja != J) free(Ja);
+  }
   // the data alone, columns in units of each parameter's prior spread
   double *Jd = calloc((size_t)(nv * np) + 1, sizeof(double));
   for (int i = 0; i < nv; i++)
@@ -477,11 +508,12 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
   c.ok = malloc(sizeof(int) * (size_t)s->nrow);
   r->np = np; r->nv = nv;
   r->pred0 = malloc(sizeof(double) * (size_t)nv); r->pred = malloc(sizeof(double) * (size_t)nv); r->pred_cv = malloc(sizeof(double) * (size_t)nv);
+  r->pred_se = malloc(sizeof(double) * (size_t)nv);
   r->ok0 = malloc(sizeof(int) * (size_t)s->nrow); r->ok = malloc(sizeof(int) * (size_t)s->nrow); r->ok_cv = malloc(sizeof(int) * (size_t)s->nrow);
   r->fold_of_row = malloc(sizeof(int) * (size_t)s->nrow);
   double *res = malloc(sizeof(double) * (size_t)c.nres);
   int *active = malloc(sizeof(int) * (size_t)s->nrow);
-  if (!c.off || !c.pred || !c.ok || !r->pred0 || !r->pred || !r->pred_cv || !r->ok0 || !r->ok || !r->ok_cv || !r->fold_of_row || !res || !active) {
+  if (!c.off || !c.pred || !c.ok || !r->pred0 || !r->pred || !r->pred_cv || !r->pred_se || !r->ok0 || !r->ok || !r->ok_cv || !r->fold_of_row || !res || !active) {
     snprintf(err, errsz, "out of memory");
     goto fail;
   }
@@ -594,8 +626,8 @@ fail:
 }
 
 void fc_fit_result_free(fc_fit_result *r) {
-  free(r->pred0); free(r->pred); free(r->pred_cv);
+  free(r->pred0); free(r->pred); free(r->pred_cv); free(r->pred_se);
   free(r->ok0); free(r->ok); free(r->ok_cv); free(r->fold_of_row);
-  r->pred0 = r->pred = r->pred_cv = NULL;
+  r->pred0 = r->pred = r->pred_cv = r->pred_se = NULL;
   r->ok0 = r->ok = r->ok_cv = r->fold_of_row = NULL;
 }

@@ -190,6 +190,7 @@ typedef struct {
   int cv_polish_capped;      /* folds whose polish did */
   int ift;                   /* the local phase's Jacobians by the implicit function theorem (steady-state rows) */
   double *pred0, *pred;      /* nv: base model and fitted predictions */
+  double *pred_se;           /* nv: each fitted prediction's standard error from the parameters' covariance (inf: it loads on a direction neither data nor priors fix) */
   int *ok0, *ok;             /* per row */
   /* cross-validation */
   int nfold;

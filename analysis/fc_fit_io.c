@@ -82,8 +82,8 @@ static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const fc_pr
   fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# one line per measured value: base model, fitted model, and the cross-validated prediction (the fit without the value's fold; for a test set's "
                "value, fold test, the fitted model's, made without it); "
-               "scaled residuals are (prediction - measured) / sd; empty where a solve did not converge\n");
-  fprintf(o.f, "set,kind,csv_line,label,value,fold,measured,sd,base,fitted,cv,scaled_base,scaled_fitted,scaled_cv\n");
+               "scaled residuals are (prediction - measured) / sd; fitted_se: the fitted prediction's standard error from the parameters' Gauss-Newton covariance; empty where a solve did not converge\n");
+  fprintf(o.f, "set,kind,csv_line,label,value,fold,measured,sd,base,fitted,cv,scaled_base,scaled_fitted,scaled_cv,fitted_se\n");
   for (int i = 0; i < s->nrow; i++) {
     const fc_fitrow *w = &s->row[i];
     int off = offset_of(s, i);
@@ -92,8 +92,8 @@ static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const fc_pr
       char fold[16];
       if (r->fold_of_row[i] < 0) snprintf(fold, sizeof fold, "test");
       else snprintf(fold, sizeof fold, "%d", r->fold_of_row[i]);
-      fprintf(o.f, "%s,%s,%d,%s,%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g\n", s->set[w->set].name, fc_dkind_name[s->set[w->set].kind], w->line, w->label,
-              w->vname[v], fold, w->y[v], w->sd[v], b, f, c, (b - w->y[v]) / w->sd[v], (f - w->y[v]) / w->sd[v], (c - w->y[v]) / w->sd[v]);
+      fprintf(o.f, "%s,%s,%d,%s,%s,%s,%.6g,%.6g,%.6g,%.6g,%.6g,%.4g,%.4g,%.4g,%.4g\n", s->set[w->set].name, fc_dkind_name[s->set[w->set].kind], w->line, w->label,
+              w->vname[v], fold, w->y[v], w->sd[v], b, f, c, (b - w->y[v]) / w->sd[v], (f - w->y[v]) / w->sd[v], (c - w->y[v]) / w->sd[v], r->ok[i] ? r->pred_se[off + v] : NAN);
     }
   }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
@@ -453,7 +453,9 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     for (int b = 0; b < s->npar; b++) fprintf(f, " %.2f |", r->corr[a][b]);
     fprintf(f, "\n");
   }
-  fprintf(f, "\n## Residuals\n\nMeasured, base model, fitted, and cross-validated (predicted by the fit made without the row's fold).\n\n"
+  fprintf(f, "\n## Residuals\n\nMeasured, base model, fitted, and cross-validated (predicted by the fit made without the row's fold). The fitted value's +- is its "
+             "standard error from the parameters' Gauss-Newton covariance (data and priors: what the fit leaves open about the prediction, not the measurement's "
+             "uncertainty; inf where it depends on a direction neither the data nor the priors fix; for a parameter on a kink of the data it does not hold).\n\n"
              "| set | row (CSV line) | value | measured | sd | base | fitted | cross-validated | fold |\n|---|---|---|---|---|---|---|---|---|\n");
   for (int i = 0; i < s->nrow; i++) {
     const fc_fitrow *w = &s->row[i];
@@ -461,7 +463,7 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     for (int v = 0; v < w->nv; v++) {
       char b[32] = "not converged", c1[32] = "not converged", c2[32] = "not converged";
       if (r->ok0[i]) snprintf(b, sizeof b, "%.4g", r->pred0[off + v]);
-      if (r->ok[i]) snprintf(c1, sizeof c1, "%.4g", r->pred[off + v]);
+      if (r->ok[i]) snprintf(c1, sizeof c1, "%.4g +- %.2g", r->pred[off + v], r->pred_se[off + v]);
       if (r->ok_cv[i]) snprintf(c2, sizeof c2, "%.4g", r->pred_cv[off + v]);
       char fold[16];
       if (r->fold_of_row[i] < 0) snprintf(fold, sizeof fold, "test");

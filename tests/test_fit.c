@@ -562,6 +562,25 @@ static void test_fit_test_set(void **u) {
   }
   assert_int_equal(n, 36);
   assert_float_equal(r.test_rms, sqrt(S / n), 1e-12);
+  /* every fitted prediction's standard error, the test rows' too: sqrt(J_i C J_i^T) with C from
+     the standard errors and correlations, in the value's unit */
+  {
+    const int nvv = fc_fit_nvalues(&s), np = s.npar;
+    double *J = malloc(sizeof(double) * (size_t)(nvv + np) * (size_t)np);
+    assert_int_equal(fc_fit_jacobian(&base, &s, r.p, 1, J), 0);
+    int checked = 0;
+    for (int i = 0, o = 0; i < s.nrow; o += s.row[i].nv, i++)
+      for (int v = 0; v < s.row[i].nv; v++) {
+        double var = 0;
+        for (int a = 0; a < np; a++)
+          for (int b = 0; b < np; b++) var += J[(o + v) * np + a] * r.corr[a][b] * r.se[a] * r.se[b] * J[(o + v) * np + b];
+        const double want = sqrt(var) * s.row[i].sd[v];
+        assert_float_equal(r.pred_se[o + v], want, 1e-6 * want + 1e-12);
+        checked += want > 1e-3; /* the values that move with the moment arms fitted */
+      }
+    assert_true(checked >= 12); /* FDP's rows and ED's, in both sets: the tendons whose MCP arms are fitted */
+    free(J);
+  }
   fc_model mf;
   assert_int_equal(fc_fit_model(&ba, &sa, ra.p, &mf, err, sizeof err), 0);
   double *pred = malloc(sizeof(double) * (size_t)fc_fit_nvalues(&s));
