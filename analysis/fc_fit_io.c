@@ -31,6 +31,14 @@ static int offset_of(const fc_fitspec *s, int row) {
 }
 
 /* mean ACT-style errors over the tipforce rows: XY angle, XZ angle, magnitude % */
+/* a standard error in a report: %.Ng, or "unbounded" where no data or prior fixes it (a report's
+   words, never "inf") */
+static const char *se_text(char *b, size_t n, double x, int digits) {
+  if (isfinite(x)) snprintf(b, n, "%.*g", digits, x);
+  else snprintf(b, n, "unbounded");
+  return b;
+}
+
 static int force_summary(const fc_fitspec *s, const double *pred, const int *ok, double out[3]) {
   int n = 0;
   out[0] = out[1] = out[2] = 0;
@@ -402,8 +410,9 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     if (q->has_prior) snprintf(sh, sizeof sh, "%+.2f", (r->p[k] - q->mu) / q->sd);
     const char *flag = r->kink[k] ? "on a kink of the data (below)" : r->unidentified[k] ? "not determined by the data" : "";
     nunid += r->unidentified[k];
-    fprintf(f, "| `%s` | %s | %.4g..%.4g | %s | %.4g | %.4g | %.3g | %.3g | %s | %s%s |\n", q->name, pkind_unit(q->kind), q->lo, q->hi, pr, r->p0[k], r->p[k],
-            r->se[k], r->se_data[k], sh, flag, r->at_bound[k] ? (r->at_bound[k] < 0 ? " at lower bound" : " at upper bound") : "");
+    char se1[32], se2[32];
+    fprintf(f, "| `%s` | %s | %.4g..%.4g | %s | %.4g | %.4g | %s | %s | %s | %s%s |\n", q->name, pkind_unit(q->kind), q->lo, q->hi, pr, r->p0[k], r->p[k],
+            se_text(se1, sizeof se1, r->se[k], 3), se_text(se2, sizeof se2, r->se_data[k], 3), sh, flag, r->at_bound[k] ? (r->at_bound[k] < 0 ? " at lower bound" : " at upper bound") : "");
   }
   fprintf(f, "\n![parameter shifts](shifts.png)\n\n");
   fprintf(f, "Singular values of the data Jacobian (columns in prior SDs): ");
@@ -455,15 +464,16 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
   }
   fprintf(f, "\n## Residuals\n\nMeasured, base model, fitted, and cross-validated (predicted by the fit made without the row's fold). The fitted value's +- is its "
              "standard error from the parameters' Gauss-Newton covariance (data and priors: what the fit leaves open about the prediction, not the measurement's "
-             "uncertainty; inf where it depends on a direction neither the data nor the priors fix; for a parameter on a kink of the data it does not hold).\n\n"
+             "uncertainty; unbounded where it depends on a direction neither the data nor the priors fix; for a parameter on a kink of the data it does not hold).\n\n"
              "| set | row (CSV line) | value | measured | sd | base | fitted | cross-validated | fold |\n|---|---|---|---|---|---|---|---|---|\n");
   for (int i = 0; i < s->nrow; i++) {
     const fc_fitrow *w = &s->row[i];
     int off = offset_of(s, i);
     for (int v = 0; v < w->nv; v++) {
-      char b[32] = "not converged", c1[32] = "not converged", c2[32] = "not converged";
+      char b[32] = "not converged", c1[80] = "not converged", c2[32] = "not converged";
       if (r->ok0[i]) snprintf(b, sizeof b, "%.4g", r->pred0[off + v]);
-      if (r->ok[i]) snprintf(c1, sizeof c1, "%.4g +- %.2g", r->pred[off + v], r->pred_se[off + v]);
+      char pse[32];
+      if (r->ok[i]) snprintf(c1, sizeof c1, "%.4g +- %s", r->pred[off + v], se_text(pse, sizeof pse, r->pred_se[off + v], 2));
       if (r->ok_cv[i]) snprintf(c2, sizeof c2, "%.4g", r->pred_cv[off + v]);
       char fold[16];
       if (r->fold_of_row[i] < 0) snprintf(fold, sizeof fold, "test");
