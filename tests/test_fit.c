@@ -450,17 +450,24 @@ static void test_fit_synthetic_recovery(void **u) {
   fc_rmdir(d);
 }
 
+/* two synthetic tipforce sets of one truth (the human set with FDP's MCP arm at 14 mm), da.csv and
+   db.csv, with their own noise, in a scratch folder of their own */
+static void two_synthetic_sets(char *d, size_t n, const char *name, fc_model *truth) {
+  char err[300];
+  synthetic_start(d, n, name, truth);
+  set_param(truth, "P.mcp", 14);
+  assert_int_equal(fc_model_finish(truth, err, sizeof err), 0);
+  write_synthetic(d, "da", truth, 0.4, 11);
+  write_synthetic(d, "db", truth, 0.4, 12);
+}
+
 /* cv = sets: each data set is one fold, and its rows are predicted by the fit to the other sets
    alone: the same predictions as a fit file holding the other set only, fitted and asked for them */
 static void test_fit_cv_sets(void **u) {
   (void)u;
   char d[128], fit[300], err[1200];
   fc_model truth;
-  synthetic_start(d, sizeof d, "cvsets", &truth);
-  set_param(&truth, "P.mcp", 14);
-  assert_int_equal(fc_model_finish(&truth, err, sizeof err), 0);
-  write_synthetic(d, "da", &truth, 0.4, 11);
-  write_synthetic(d, "db", &truth, 0.4, 12);
+  two_synthetic_sets(d, sizeof d, "cvsets", &truth);
   const char *head = "[fit]\nname = cvs\nmodel = human\nseed = 2\ncv = sets\nglobal_evals = 20\nlocal_iters = 15\n";
   const char *tail = "[free]\nP.mcp = 6..20\nE.mcp = -14..-3\n";
   snprintf(fit, sizeof fit, "%s/both.ini", d);
@@ -526,11 +533,7 @@ static void test_fit_test_set(void **u) {
   (void)u;
   char d[128], fit[300], err[1200], text[900];
   fc_model truth;
-  synthetic_start(d, sizeof d, "testset", &truth);
-  set_param(&truth, "P.mcp", 14);
-  assert_int_equal(fc_model_finish(&truth, err, sizeof err), 0);
-  write_synthetic(d, "da", &truth, 0.4, 11);
-  write_synthetic(d, "db", &truth, 0.4, 12);
+  two_synthetic_sets(d, sizeof d, "testset", &truth);
   const char *head = "[fit]\nname = tset\nmodel = human\nseed = 2\nglobal_evals = 20\nlocal_iters = 15\n";
   const char *tail = "[free]\nP.mcp = 6..20\nE.mcp = -14..-3\n";
   fc_fitspec s, sa;
