@@ -511,7 +511,8 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
                "error of that difference paired over the conditions (each condition's squared residuals of the two networks "
                "differenced, the mean and its SE over the conditions both predict): a difference within about two of its SEs is "
                "one these data do not resolve.\n\n"
-               "| rank | model | fnv1a64 | CV RMS | CV MSE above the best (+- SE) | training RMS | free parameters | AICc |\n|---|---|---|---|---|---|---|---|\n");
+               "| rank | model | fnv1a64 | CV RMS | CV MSE above the best (+- SE) | training RMS | free parameters | AICc |%s\n|---|---|---|---|---|---|---|---|%s\n",
+            r->nv_test ? " test sets' RMS |" : "", r->nv_test ? "---|" : "");
     int order[16];
     for (int i = 0; i < ntopo; i++) order[i] = i;
     for (int i = 0; i < ntopo; i++)
@@ -522,7 +523,7 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     const fc_fit_topo *best = topo[order[0]].ok ? &topo[order[0]] : NULL;
     for (int i = 0; i < ntopo; i++) {
       const fc_fit_topo *t = &topo[order[i]];
-      if (!t->ok) { fprintf(f, "| - | `%s` | | failed: %s | | | | |\n", t->model, t->err); continue; }
+      if (!t->ok) { fprintf(f, "| - | `%s` | | failed: %s | | | | |%s\n", t->model, t->err, r->nv_test ? " |" : ""); continue; }
       char dmse[64] = "", aicc[32];
       if (t != best && best) {
         double m, se;
@@ -531,8 +532,10 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
       }
       if (isfinite(t->r.aicc)) snprintf(aicc, sizeof aicc, "%.4g", t->r.aicc);
       else snprintf(aicc, sizeof aicc, "undefined");
-      fprintf(f, "| %d | `%s` | %016llx | %.3f | %s | %.3f | %d | %s |\n", i + 1, t->model, (unsigned long long)t->checksum, t->r.cv_rms, dmse, t->r.train_rms,
+      fprintf(f, "| %d | `%s` | %016llx | %.3f | %s | %.3f | %d | %s |", i + 1, t->model, (unsigned long long)t->checksum, t->r.cv_rms, dmse, t->r.train_rms,
               t->r.np, aicc);
+      if (r->nv_test) fprintf(f, " %.3f |", t->r.test_rms);
+      fprintf(f, "\n");
     }
     fprintf(f, "\nAICc = chi2 + 2k + 2k(k+1)/(n-k-1) with the data's chi2 at each optimum, k free parameters and n measured values.\n\n");
   }
@@ -542,11 +545,11 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
   if (ntopo > 0) {
     if (fc_out_open(&o, fc_path(p, sizeof p, dir, "topologies.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
     fc_prov_write(o.f, pv, "# ");
-    fprintf(o.f, "model,checksum,ok,cv_rms,train_rms,free_parameters,aicc,chi2_data\n");
+    fprintf(o.f, "model,checksum,ok,cv_rms,train_rms,free_parameters,aicc,chi2_data,test_rms\n");
     for (int i = 0; i < ntopo; i++)
-      fprintf(o.f, "%s,fnv1a64:%016llx,%d,%.6g,%.6g,%d,%.6g,%.6g\n", topo[i].model, (unsigned long long)topo[i].checksum, topo[i].ok,
+      fprintf(o.f, "%s,fnv1a64:%016llx,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g\n", topo[i].model, (unsigned long long)topo[i].checksum, topo[i].ok,
               topo[i].ok ? topo[i].r.cv_rms : NAN, topo[i].ok ? topo[i].r.train_rms : NAN, topo[i].r.np, topo[i].ok ? topo[i].r.aicc : NAN,
-              topo[i].ok ? topo[i].r.chi2_data : NAN);
+              topo[i].ok ? topo[i].r.chi2_data : NAN, topo[i].ok ? topo[i].r.test_rms : NAN);
     if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
   }
   return 0;
