@@ -605,6 +605,22 @@ static void test_fit_test_set(void **u) {
   assert_true(fc_file_has(p, " | test |\n"));
   snprintf(p, sizeof p, "%s/residuals.csv", d);
   assert_true(fc_file_has(p, ",X_N,test,"));
+  /* ranked as a topology, each network's test-set RMS stands beside its cross-validated error */
+  {
+    static fc_fit_topo topo[1];
+    snprintf(topo[0].model, sizeof topo[0].model, "human");
+    topo[0].checksum = base.checksum;
+    topo[0].ok = 1;
+    topo[0].r = r;
+    assert_int_equal(fc_fit_write(&base, &s, &r, topo, 1, &tp, NULL, d, err, sizeof err), 0);
+    snprintf(p, sizeof p, "%s/report.md", d);
+    assert_true(fc_file_has(p, "| AICc | test sets' RMS |"));
+    snprintf(want, sizeof want, " | %.3f |\n", r.test_rms);
+    if (!fc_file_has(p, want)) fail_msg("report.md does not hold '%s'", want);
+    snprintf(p, sizeof p, "%s/topologies.csv", d);
+    snprintf(want, sizeof want, ",%.6g\n", r.test_rms);
+    if (!fc_file_has(p, want)) fail_msg("topologies.csv does not hold '%s'", want);
+  }
   fc_fit_result_free(&r); fc_fitspec_free(&s); fc_model_free(&base);
   fc_fit_result_free(&ra); fc_fitspec_free(&sa); fc_model_free(&ba);
   /* refused: test sets alone; cv = sets with one set to fit */
