@@ -155,17 +155,22 @@ static int fig_forces(const fc_fitspec *s, const fc_fit_result *r, const fc_prov
 
 static int fig_parity(const fc_fitspec *s, const fc_fit_result *r, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   int nv = r->nv;
-  double *x = malloc(sizeof(double) * (size_t)nv * 3), *yf = x + nv, *yc = x + 2 * nv;
-  int nf = 0, nc = 0;
+  double *x = malloc(sizeof(double) * (size_t)nv * 6), *yf = x + nv, *yc = x + 2 * nv, *xf = x + 3 * nv, *xc = x + 4 * nv, *xt = x + 5 * nv;
+  double *yt = malloc(sizeof(double) * (size_t)nv);
+  if (!x || !yt) { free(x); free(yt); snprintf(err, errsz, "out of memory"); return -1; }
+  int nf = 0, nc = 0, nt = 0;
   double lo = INFINITY, hi = -INFINITY;
-  double *xf = malloc(sizeof(double) * (size_t)nv * 2), *xc = xf + nv;
   for (int i = 0; i < s->nrow; i++) {
     int off = offset_of(s, i);
+    const int test = r->fold_of_row[i] < 0; /* a test set's row: its own marker, the fitted model's prediction */
     for (int v = 0; v < s->row[i].nv; v++) {
       /* in units of each value's uncertainty: one picture for forces, angles and lengths */
       double m = s->row[i].y[v] / s->row[i].sd[v];
-      if (r->ok[i]) { xf[nf] = m; yf[nf++] = r->pred[off + v] / s->row[i].sd[v]; }
-      if (r->ok_cv[i]) { xc[nc] = m; yc[nc++] = r->pred_cv[off + v] / s->row[i].sd[v]; }
+      if (test) { if (r->ok[i]) { xt[nt] = m; yt[nt++] = r->pred[off + v] / s->row[i].sd[v]; } }
+      else {
+        if (r->ok[i]) { xf[nf] = m; yf[nf++] = r->pred[off + v] / s->row[i].sd[v]; }
+        if (r->ok_cv[i]) { xc[nc] = m; yc[nc++] = r->pred_cv[off + v] / s->row[i].sd[v]; }
+      }
       double c[3] = {m, r->ok[i] ? r->pred[off + v] / s->row[i].sd[v] : m, r->ok_cv[i] ? r->pred_cv[off + v] / s->row[i].sd[v] : m};
       for (int a = 0; a < 3; a++) { if (c[a] < lo) lo = c[a]; if (c[a] > hi) hi = c[a]; }
     }
@@ -173,18 +178,19 @@ static int fig_parity(const fc_fitspec *s, const fc_fit_result *r, const fc_prov
   double pad = 0.08 * (hi - lo + 1e-9);
   lo -= pad; hi += pad;
   fc_plot pl;
-  if (fc_plot_begin(&pl, pv, 700, 660, 1, 1)) { free(x); free(xf); snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 700, 660, 1, 1)) { free(x); free(yt); snprintf(err, errsz, "out of memory"); return -1; }
   fc_plot_panel(&pl, lo, hi, lo, hi, 1, "measured / sd", "predicted / sd", "parity (every value, in its own sd)");
   double dx[2] = {lo, hi};
   fc_plot_line(&pl, 2, dx, dx, FC_C_GRAY, 1, 1);
   fc_plot_points(&pl, nf, xf, yf, FC_C_RED, 1.4);
   fc_plot_points(&pl, nc, xc, yc, FC_C_BLUE, 1.0);
-  const char *txt[2] = {"fitted", "cross-validated"};
-  int cols[2] = {FC_C_RED, FC_C_BLUE}, kind[2] = {1, 1};
-  fc_plot_legend(&pl, 2, txt, cols, kind, 2);
+  if (nt) fc_plot_points(&pl, nt, xt, yt, FC_C_GREEN, 1.4);
+  const char *txt[3] = {"fitted", "cross-validated", "test sets (never fitted)"};
+  int cols[3] = {FC_C_RED, FC_C_BLUE, FC_C_GREEN}, kind[3] = {1, 1, 1};
+  fc_plot_legend(&pl, nt ? 3 : 2, txt, cols, kind, 2);
   char p[1100];
   int rc = fc_plot_end(&pl, fc_path(p, sizeof p, dir, "parity.png"), err, errsz);
-  free(x); free(xf);
+  free(x); free(yt);
   return rc;
 }
 
