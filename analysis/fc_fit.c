@@ -372,11 +372,10 @@ static int svd_normal(const double *A, int n, int np, double *C, double *sv, dou
    of the data part of S (over a hundredth of its prior spread) tell: a jump of the slope of a value
    by more than a tenth, and of more than 1e-3 scaled units per prior spread, is a kink; the two
    one-sided derivatives of S_data say which side the data hold. */
-static void kinks(fitctx *c, fc_fit_result *r) {
+static void kinks(fitctx *c, fc_fit_result *r, const double *r0) {
   const int np = c->np, nv = c->nv;
-  double *r0 = malloc(sizeof(double) * (size_t)c->nres * 3), *rb = r0 + c->nres, *ra = rb + c->nres;
-  if (!r0) return;
-  residuals(c, r->p, r0);
+  double *rb = malloc(sizeof(double) * (size_t)c->nres * 2), *ra = rb + c->nres;
+  if (!rb) return;
   for (int k = 0; k < np; k++) {
     const fc_fitpar *pk = &c->s->par[k];
     double a, b, q[FC_FIT_MAXP];
@@ -403,13 +402,25 @@ static void kinks(fitctx *c, fc_fit_result *r) {
     }
     r->dS_below[k] = gb; r->dS_above[k] = ga;
   }
-  free(r0);
+  free(rb);
 }
 
-static void analyse(fitctx *c, fc_fit_result *r) {
+static void analyse(fitctx *c, fc_fit_result *r, const double *res) {
   const int np = c->np, nv = c->nv, n = c->nres;
-  double *J = malloc(sizeof(double) * (size_t)(n * np));
-  jacobian(c, r->p, J);
+  /* one Jacobian of every row (a test set's rows give its predictions' standard errors); the
+     fit's is it with the rows outside the fit zeroed, as their residuals are */
+  double *Ja = malloc(sizeof(double) * (size_t)(n * np)), *J = Ja;
+  const int *keep = c->active;
+  c->active = NULL;
+  jacobian(c, r->p, Ja);
+  c->active = keep;
+  if (keep) {
+    J = malloc(sizeof(double) * (size_t)(n * np));
+    memcpy(J, Ja, sizeof(double) * (size_t)(n * np));
+    for (int row = 0; row < c->s->nrow; row++)
+      if (!keep[row])
+        for (int v = 0; v < c->s->row[row].nv; v++) memset(J + (size_t)(c->off[row] + v) * np, 0, sizeof(double) * (size_t)np);
+  }
   double C[FC_FIT_MAXP * FC_FIT_MAXP], sv[FC_FIT_MAXP], V[FC_FIT_MAXP][FC_FIT_MAXP];
   // with the priors: the posterior covariance
   svd_normal(J, n, np, C, sv, V);
@@ -417,17 +428,8 @@ static void analyse(fitctx *c, fc_fit_result *r) {
   for (int a = 0; a < np; a++)
     for (int b = 0; b < np; b++) r->corr[a][b] = C[a * np + b] / (r->se[a] * r->se[b]);
   /* each fitted prediction's standard error from the parameters' covariance: sqrt(J_i C J_i^T)
-     in the value's unit (J's rows are scaled by sqrt(w) / sd). A test set's rows are not in the
-     fit's Jacobian: they get theirs from one of every row */
+     in the value's unit (J's rows are scaled by sqrt(w) / sd), every row's, the test sets' too */
   {
-    double *Ja = J;
-    if (c->active) {
-      const int *keep = c->active;
-      c->active = NULL;
-      Ja = malloc(sizeof(double) * (size_t)(n * np));
-      if (Ja) jacobian(c, r->p, Ja);
-      c->active = keep;
-    }
     for (int row = 0, i = 0; row < c->s->nrow; row++) {
       const fc_fitrow *w = &c->s->row[row];
       const double sw = sqrt(c->s->set[w->set].weight);
@@ -445,7 +447,6 @@ static void analyse(fitctx *c, fc_fit_result *r) {
         r->pred_se[i] = !Ja ? NAN : inf ? INFINITY : sqrt(fmax(0, var)) * w->sd[v] / sw;
       }
     }
-    if (Ja != J) free(Ja);
   }
   // the data alone, columns in units of each parameter's prior spread
   double *Jd = calloc((size_t)(nv * np) + 1, sizeof(double));
@@ -467,8 +468,9 @@ static void analyse(fitctx *c, fc_fit_result *r) {
     r->at_bound[k] = r->p[k] <= pk->lo + 1e-6 * (pk->hi - pk->lo) ? -1 : r->p[k] >= pk->hi - 1e-6 * (pk->hi - pk->lo) ? 1 : 0;
   }
   free(Jd);
-  free(J);
-  kinks(c, r);
+  if (J != Ja) free(J);
+  free(Ja);
+  kinks(c, r, res);
 }
 
 /* ------------------------------------------------------------------ the run */
@@ -574,7 +576,7 @@ int fc_fit_run(const fc_model *base, const fc_fitspec *s, fc_fit_result *r, char
   memcpy(r->ok, c.ok, sizeof(int) * (size_t)s->nrow);
   r->chi2_data = 0;
   for (int i = 0; i < nv; i++) r->chi2_data += sqr(res[i]);
-  analyse(&c, r);
+  analyse(&c, r, res); /* res: the residuals at the optimum, just computed */
   r->train_rms = rms_rows(s, c.off, r->pred, r->ok, fitrows);
   /* the test sets: predicted by the fitted model, never fitted (their "cross-validated"
      prediction is that one: made without them) */

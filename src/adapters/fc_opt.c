@@ -6,11 +6,12 @@
 
 #include <nlopt.h>
 
-typedef struct { fc_opt_fn f; void *user; } wrap;
+typedef struct { fc_opt_fn f; void *user; int n; } wrap; /* n: the evaluations made */
 
 static double call(unsigned n, const double *x, double *grad, void *u) {
   (void)grad; /* a derivative-free algorithm */
   wrap *w = u;
+  w->n++;
   return w->f((int)n, x, w->user);
 }
 
@@ -21,7 +22,7 @@ int fc_opt_global(int n, const double *lo, const double *hi, double *x, fc_opt_f
   {
     nlopt_srand(seed);
     nlopt_opt o = nlopt_create(NLOPT_GN_CRS2_LM, (unsigned)n);
-    wrap w = {f, user};
+    wrap w = {f, user, 0};
     if (!o) { snprintf(err, errsz, "NLopt: could not create the optimiser"); rc = -1; }
     else {
       nlopt_set_lower_bounds(o, lo);
@@ -37,15 +38,6 @@ int fc_opt_global(int n, const double *lo, const double *hi, double *x, fc_opt_f
     }
   }
   return rc;
-}
-
-typedef struct { fc_opt_fn f; void *user; int n; } cwrap;
-
-static double ccall(unsigned n, const double *x, double *grad, void *u) {
-  (void)grad;
-  cwrap *w = u;
-  w->n++;
-  return w->f((int)n, x, w->user);
 }
 
 static const char *reason(nlopt_result r) {
@@ -64,12 +56,12 @@ int fc_opt_local(int n, const double *lo, const double *hi, const double *step, 
                  double ftol_abs, double *fbest, int *evals, const char **why, char *err, unsigned long errsz) {
   int rc = 0;
   nlopt_opt o = nlopt_create(NLOPT_LN_SBPLX, (unsigned)n);
-  cwrap w = {f, user, 0};
+  wrap w = {f, user, 0};
   *why = "failure";
   if (!o) { snprintf(err, errsz, "NLopt: could not create the optimiser"); return -1; }
   nlopt_set_lower_bounds(o, lo);
   nlopt_set_upper_bounds(o, hi);
-  nlopt_set_min_objective(o, ccall, &w);
+  nlopt_set_min_objective(o, call, &w);
   nlopt_set_initial_step(o, step);
   nlopt_set_maxeval(o, maxeval);
   nlopt_set_ftol_abs(o, ftol_abs);
