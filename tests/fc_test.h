@@ -152,6 +152,15 @@ static inline void fc_write_file(const char *path, const char *text) {
 static inline void fc_tmpdir(char *buf, size_t n, const char *group, const char *tag) {
   snprintf(buf, n, "/tmp/fc_%s_%s_%d", group, tag, (int)getpid());
 }
+/* a scratch file's path of this process (two test runs at once do not share their message files);
+   a ring of eight, so that a call's arguments can name several */
+static inline const char *fc_tmp(const char *name) {
+  static char b[8][200];
+  static int i;
+  i = (i + 1) % 8;
+  snprintf(b[i], sizeof b[i], "/tmp/fc_%d_%s", (int)getpid(), name);
+  return b[i];
+}
 static inline void fc_rmdir(const char *d) {
   char c[600];
   snprintf(c, sizeof c, "rm -rf %s", d);

@@ -20,6 +20,9 @@ int main(int argc, char **argv) {
     failed += groups[g].run(&n);
     total += n;
   }
+  char rm[100]; /* the message files of this process (fc_tmp) */
+  snprintf(rm, sizeof rm, "rm -f /tmp/fc_%d_*", (int)getpid());
+  if (system(rm) != 0) fprintf(stderr, "run_tests: %s failed\n", rm);
   printf("\nall groups: %d passed, %d failed\n", total - failed, failed);
   return failed ? 1 : 0;
 }

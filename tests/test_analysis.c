@@ -320,7 +320,7 @@ static void test_coupling_nominal_and_population(void **unused) {
   fc_coupling_free(&c);
 }
 
-#define ERRF "/tmp/fc_analysis_err.txt"
+#define ERRF fc_tmp("analysis_err.txt")
 static int run_cli(const char *args) { return fc_run_cli(args, "/dev/null", ERRF); }
 static int err_has(const char *s) { return fc_file_has(ERRF, s); }
 

@@ -8,8 +8,8 @@
 #include "fc_static.h"
 #include "fc_io.h"
 
-#define ERRF "/tmp/fc_design_err.txt"
-static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_design_out.txt", ERRF); }
+#define ERRF fc_tmp("design_err.txt")
+static int run_cli(const char *args) { return fc_run_cli(args, fc_tmp("design_out.txt"), ERRF); }
 
 /* ---- design: every tendon removed, a push along the middle phalanx at MCP 0, PIP 30, DIP 0:
    its line passes through the PIP and DIP centres, so only the MCP needs assist, equal to the

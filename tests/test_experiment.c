@@ -8,8 +8,8 @@
 
 #include "fc_experiment.h"
 
-#define ERRF "/tmp/fc_experiment_err.txt"
-static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_experiment_out.txt", ERRF); }
+#define ERRF fc_tmp("experiment_err.txt")
+static int run_cli(const char *args) { return fc_run_cli(args, fc_tmp("experiment_out.txt"), ERRF); }
 
 /* rows of a CSV (comment lines skipped, header skipped): calls row(fields, n, user) */
 static int csv_rows(const char *path, void (*row)(char **fl, int n, void *u), void *u) {

@@ -6,8 +6,8 @@
 #include "fc_io.h"
 #include "fc_map.h"
 
-#define ERRF "/tmp/fc_map_err.txt"
-static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_map_out.txt", ERRF); }
+#define ERRF fc_tmp("map_err.txt")
+static int run_cli(const char *args) { return fc_run_cli(args, fc_tmp("map_out.txt"), ERRF); }
 
 /* ---- maps: thread count does not matter; a grid point equals `forces` at that posture */
 /* a map written into a new scratch folder d (tag: its name there and the map's) */

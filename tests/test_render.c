@@ -5,8 +5,8 @@
 
 #include "fc_render.h"
 
-#define ERRF "/tmp/fc_render_err.txt"
-static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_render_out.txt", ERRF); }
+#define ERRF fc_tmp("render_err.txt")
+static int run_cli(const char *args) { return fc_run_cli(args, fc_tmp("render_out.txt"), ERRF); }
 
 /* ---- render: a tendon crosses a joint at its moment arm, on the side its sign says */
 static void test_render_paths_and_cli(void **u) {

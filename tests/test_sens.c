@@ -194,7 +194,7 @@ static void test_sens_fit_jacobian(void **u) {
 /* the command line: `solve --sens` prints the library's numbers; a bad name is refused */
 static void test_sens_cli(void **u) {
   (void)u;
-  const char *outf = "/tmp/fc_sens_out.json", *errf = "/tmp/fc_sens_err.txt";
+  const char *outf = fc_tmp("sens_out.json"), *errf = fc_tmp("sens_err.txt");
   assert_int_equal(fc_run_cli("solve --json --from 0,45,45,10 --contact weld FDP=weight:10 --sens P.dip,contact.k_env", outf, errf), 0);
   assert_true(fc_file_has(outf, "\"sensitivities\""));
   assert_true(fc_file_has(outf, "\"P.dip\": {\"d_q_deg\""));

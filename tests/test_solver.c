@@ -403,11 +403,11 @@ static void test_hard_cases_converge(void **unused) {
 static void test_sweep_reduced(void **unused) {
   (void)unused;
   char cmd[1200];
-  snprintf(cmd, sizeof cmd, "%s --cases 2000 --seed 11 --min-pct 99.9 > /tmp/fc_sweep.txt 2>&1", getenv("SWEEP") ? getenv("SWEEP") : "./sweep");
+  snprintf(cmd, sizeof cmd, "%s --cases 2000 --seed 11 --min-pct 99.9 > %s 2>&1", getenv("SWEEP") ? getenv("SWEEP") : "./sweep", fc_tmp("sweep.txt"));
   int rc = system(cmd);
-  if (!(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)) { int r2 = system("cat /tmp/fc_sweep.txt >&2"); (void)r2; }
+  if (!(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)) { snprintf(cmd, sizeof cmd, "cat %s >&2", fc_tmp("sweep.txt")); int r2 = system(cmd); (void)r2; }
   assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
-  assert_true(fc_file_has("/tmp/fc_sweep.txt", "0 of 2000 cases did not converge"));
+  assert_true(fc_file_has(fc_tmp("sweep.txt"), "0 of 2000 cases did not converge"));
 }
 
 int test_solver_group(int *n) {
