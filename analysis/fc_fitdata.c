@@ -764,10 +764,10 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
     fc_forces fr;
     char e[256];
     int rc = fc_forces_run(m, &o, &fr, e, sizeof e);
-    int ok = rc == 0 && fr.compliant.sum.strict_ok[r->dir];
-    if (ok) out[0] = fr.compliant.sum.strict[r->dir];
+    /* no force strictly that way: the model's largest is 0 N (a prediction, not a failure) */
+    if (rc == 0) out[0] = fr.compliant.sum.strict_ok[r->dir] ? fr.compliant.sum.strict[r->dir] : 0;
     fc_forces_free(&fr);
-    return ok ? 0 : -1;
+    return rc == 0 ? 0 : -1;
   }
   case FC_DK_EXCURSION: {
     int path[FC_MAXE];
@@ -903,8 +903,9 @@ static void predict_static(const fc_model *m, const fc_fitspec *s, const int *of
     fc_kin_eval(m, w->q, &k);
     double dir[3], v;
     fc_strict_direction(k.R, w->dir, dir);
-    ok[r] = fc_static_max(m, &ss, dir, 1, &v, NULL, NULL, NULL) == 0;
-    pred[offs[r]] = ok[r] ? v : NAN;
+    const int st = fc_static_max(m, &ss, dir, 1, &v, NULL, NULL, NULL);
+    ok[r] = st >= 0; /* 1: no force strictly that way, the largest 0 N */
+    pred[offs[r]] = st == 0 ? v : st == 1 ? 0 : NAN;
   }
   if (have) fc_static_free(&ss);
 }

@@ -276,7 +276,11 @@ static int finish_set(fc_fset *s, const double R[9], char *err, size_t errsz) {
   for (int k = 0; k < 6; k++) {
     double d[3], e[3] = {0, 0, 0};
     fc_strict_direction(R, k, d);
-    sm->strict_ok[k] = fc_fmap_strict(&s->map, d, &sm->strict[k], sm->strict_t[k]) == 0;
+    /* 1: no force strictly along d (the line meets the set nowhere past 1 mN), a result; an LP
+       that fails is an error, never reported as that */
+    const int rc = fc_fmap_strict(&s->map, d, &sm->strict[k], sm->strict_t[k]);
+    if (rc < 0) { snprintf(err, errsz, "the LP of the %s strict maximum failed", fc_strict_name[k]); return -1; }
+    sm->strict_ok[k] = rc == 0;
     e[k / 2] = k % 2 ? -1 : 1;
     sm->support_ok[k] = fc_fmap_support(&s->map, e, &sm->support[k], sm->support_t[k]) == 0;
   }
@@ -544,7 +548,7 @@ int fc_forces_exact_strict(const fc_model *m, const fc_forces_opts *o_in, int k,
   fc_kin kin;
   fc_kin_eval(m, oo.q, &kin);
   double P[3][FC_NJ], d[3], t[FC_NT];
-  if (pinv_J(kin.J, P) != 0) return 1; /* no static set: a straight finger */
+  if (pinv_J(kin.J, P) != 0) return -2; /* no static set: a straight finger */
   /* one direction: the branch and bound, not the whole pattern search (the same maximum) */
   double tau_p[FC_NJ];
   passive_tau(m, &oo, tau_p);

@@ -43,7 +43,7 @@ typedef struct {
 
 /* the LP figures every output shows, computed once per set */
 typedef struct {
-  int strict_ok[6];
+  int strict_ok[6];                       /* 0: the finger exerts no force strictly that way (above 1 mN) */
   double strict[6], strict_t[6][FC_NT];   /* palmar dorsal radial ulnar distal proximal (distal frame) */
   int support_ok[6];
   double support[6], support_t[6][FC_NT]; /* +x -x +y -y +z -z (base frame) */
@@ -109,7 +109,8 @@ int fc_locked_torque(const fc_model *m, const double q[FC_NJ], const double t[FC
 
 /* the static set's strict maximum along direction k alone, exact over the slack patterns (what
    fc_forces_run gives as exact[k], for one direction and without the rest of the analysis):
-   0 with *val, 1 none (infeasible, or no static set at a straight finger), -1 error */
+   0 with *val, 1 none (no force strictly along it: the finger can exert none there), -2 no static
+   set (a straight finger), -1 error */
 int fc_forces_exact_strict(const fc_model *m, const fc_forces_opts *o, int k, double *val);
 
 /* the whole analysis at one posture; 0, or -1 with message */

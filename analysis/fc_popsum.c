@@ -62,7 +62,7 @@ static void md_num(char *b, size_t n, double v, int digits) {
 static void out_text(const fc_pop_out *o, char *def, size_t n) {
   switch (o->kind) {
   case FC_OUT_MAXFORCE:
-    snprintf(def, n, "largest strictly %s force at %s, N (%s)", fc_strict_name[o->dir], o->posture,
+    snprintf(def, n, "largest strictly %s force at %s, N (%s; 0 where it can exert none)", fc_strict_name[o->dir], o->posture,
              o->static_def ? "exact static set" : o->contact == FC_CONTACT_WELD ? "compliant, welded" : "compliant, pinned");
     break;
   case FC_OUT_VOLUME:
@@ -443,6 +443,16 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     fprintf(r, "| `%s` |", p->out[k].name);
     for (int t = 0; t < 4; t++) fprintf(r, " %s [%s, %s] |", c[t], ci[t][0], ci[t][1]);
     fprintf(r, "\n");
+  }
+  /* the fingers that can exert no force in an output's direction: 0 N, in the statistics */
+  for (int k = 0; k < no; k++) {
+    if (p->out[k].kind != FC_OUT_MAXFORCE) continue;
+    long nz = 0;
+    for (long j = 0; j < p->fingers; j++) nz += all[(size_t)k * p->fingers + j] == 0;
+    if (nz)
+      fprintf(r, "\n`%s`: %ld of %ld finger%s can exert no force strictly %s at %s (the line along it meets the force set at no force above 1 mN): their largest is 0 N, "
+                 "and they are in every statistic above, as the weakest.\n",
+              p->out[k].name, nz, p->fingers, p->fingers == 1 ? "" : "s", fc_strict_name[p->out[k].dir], p->out[k].posture);
   }
   /* the fingers that failed, by name: never silently left out */
   int anyfail = 0;

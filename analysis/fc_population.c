@@ -498,9 +498,14 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
       /* the maxima from the LPs alone; the static volume needs the whole exact set */
       fo.linear_only = !(o->kind == FC_OUT_VOLUME && o->static_def);
       fo.compliant_only = !o->static_def;
+      /* a finger that can exert no force strictly in the direction there (the line along it meets
+         its force set nowhere past 1 mN) has 0 N for its largest: a result, kept in the
+         statistics (the weakest finger is not to be left out of its percentiles) */
       if (o->kind == FC_OUT_MAXFORCE && o->static_def) { /* one direction's LPs alone */
         double v;
-        if (fc_forces_exact_strict(&m, &fo, o->dir, &v) == 0) y[k] = v;
+        const int rc = fc_forces_exact_strict(&m, &fo, o->dir, &v);
+        if (rc == 0) y[k] = v;
+        else if (rc == 1) y[k] = 0;
         continue;
       }
       fc_forces r;
@@ -508,8 +513,7 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
         if (o->kind == FC_OUT_VOLUME) {
           if (!o->static_def) y[k] = r.compliant.hull.volume;
           else if (!r.stat_undefined && r.have_exact_set) y[k] = r.stat_exact.hull.volume;
-        } else if (o->static_def) { if (!r.stat_undefined && r.exact_ok[o->dir]) y[k] = r.exact[o->dir]; }
-        else if (r.compliant.sum.strict_ok[o->dir]) y[k] = r.compliant.sum.strict[o->dir];
+        } else y[k] = r.compliant.sum.strict_ok[o->dir] ? r.compliant.sum.strict[o->dir] : 0;
       }
       fc_forces_free(&r);
     } else if (o->kind == FC_OUT_COUPLING || o->kind == FC_OUT_COUPLING_DIP) {

@@ -17,8 +17,8 @@
 #include "fc_lp.h"
 #include "fc_static.h"
 
-#define ERRF "/tmp/fc_fit_err.txt"
-static int run_cli(const char *args) { return fc_run_cli(args, "/tmp/fc_fit_out.txt", ERRF); }
+#define ERRF fc_tmp("fit_err.txt")
+static int run_cli(const char *args) { return fc_run_cli(args, fc_tmp("fit_out.txt"), ERRF); }
 
 /* f with J^T f = tau (least squares; exact when tau is in the range of J^T), and the residual */
 static double force_of_torque(const double J[3][FC_NJ], const double tau[FC_NJ], double f[3]) {
@@ -952,7 +952,7 @@ static void test_seven_tendons(void **u) {
   char d[128], cmd[900], p[300];
   fc_tmpdir(d, sizeof d, "fit", "seven");
   assert_int_equal(run_cli("solve --model edc_eip EIP=weight:5 FDP=weight:3 --json"), 0);
-  assert_true(fc_file_has("/tmp/fc_fit_out.txt", "\"EIP\": "));
+  assert_true(fc_file_has(fc_tmp("fit_out.txt"), "\"EIP\": "));
   snprintf(cmd, sizeof cmd, "forces --model edc_eip --posture flexed --samples 20 --out %s/f", d);
   assert_int_equal(run_cli(cmd), 0);
   snprintf(p, sizeof p, "%s/f/static/directions.csv", d);
@@ -1206,6 +1206,50 @@ static void test_fit_cli_act(void **u) {
   fc_rmdir(d2);
 }
 
+/* a maximal force the model cannot exert at all (no force strictly in that direction): its
+   prediction is 0 N, a value with a residual that says how far the measurement is from it, not a
+   failed row. The flexed posture without ED has no strict palmar force in either definition, and
+   keeps its distal one (the forces analysis's own figures) */
+static void test_fit_no_force_prediction(void **u) {
+  (void)u;
+  char d[128], fit[300], csv[300], err[1200];
+  fc_tmpdir(d, sizeof d, "fit", "noforce");
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
+  snprintf(csv, sizeof csv, "%s/f.csv", d);
+  fc_write_file(csv, "direction,max_force_N,sd_N\npalmar,10,2\ndistal,20,5\n");
+  snprintf(fit, sizeof fit, "%s/nf.ini", d);
+  fc_write_file(fit, "[fit]\nname = nf\nmodel = human\n"
+                     "[data s]\nfile = f.csv\nkind = maxforce\nposture = flexed\nwithout = ED\ndefinition = static\n"
+                     "[data c]\nfile = f.csv\nkind = maxforce\nposture = flexed\nwithout = ED\ndefinition = compliant\n[free]\nP.mcp = 4..20\n");
+  fc_fitspec s;
+  fc_model base;
+  assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), 0);
+  assert_int_equal(s.nrow, 4);
+  double pred[4];
+  int ok[4];
+  assert_int_equal(fc_fit_predict(&base, &s, pred, ok), 0); /* no row fails */
+  for (int r = 0; r < 4; r++) {
+    const int stat = s.set[s.row[r].set].static_def;
+    fc_forces_opts fo;
+    fc_forces_opts_default(&base, &fo);
+    memcpy(fo.q, s.row[r].q, sizeof fo.q);
+    fo.thi[2] = fo.tlo[2]; /* ED at its floor: removed */
+    fo.contact = s.set[s.row[r].set].contact;
+    fo.nsamples = 0; fo.threads = 1; fo.linear_only = 1; fo.compliant_only = !stat;
+    fc_forces fr;
+    assert_int_equal(fc_forces_run(&base, &fo, &fr, err, sizeof err), 0);
+    const int dir = s.row[r].dir, have = stat ? fr.exact_ok[dir] : fr.compliant.sum.strict_ok[dir];
+    const double v = stat ? fr.exact[dir] : fr.compliant.sum.strict[dir];
+    fc_forces_free(&fr);
+    assert_true(ok[r]);
+    if (dir == 0) { assert_false(have); assert_true(pred[r] == 0); } /* palmar: none, 0 N */
+    else { assert_true(have && v > 20); assert_float_equal(pred[r], v, 1e-9 * v); }
+  }
+  fc_fitspec_free(&s);
+  fc_model_free(&base);
+  fc_rmdir(d);
+}
+
 int test_fit_group(int *ntests) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_static_exact_vertices),
@@ -1217,6 +1261,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_fit_cv_sets),
       cmocka_unit_test(test_fit_on_a_kink),
       cmocka_unit_test(test_fit_test_set),
+      cmocka_unit_test(test_fit_no_force_prediction),
       cmocka_unit_test(test_static_exact_polytope),
       cmocka_unit_test(test_topology_variants),
       cmocka_unit_test(test_seven_tendons),

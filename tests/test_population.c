@@ -4,6 +4,7 @@
 #include "fc_test.h"
 
 #include "fc_fit.h"
+#include "fc_forces.h"
 #include "fc_population.h"
 #include "fc_reach.h"
 #include "fc_sobol.h"
@@ -132,11 +133,11 @@ static void test_population_threads_and_errors(void **unused) {
   scratch_with(d, sizeof d, p, sizeof p, "pop", "p.ini", POP);
   snprintf(a1, sizeof a1, "population %s --out %s/t1 --threads 1", p, d);
   snprintf(a2, sizeof a2, "population %s --out %s/t2 --threads 2", p, d);
-  assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
-  assert_int_equal(fc_run_cli(a2, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 0);
+  assert_int_equal(fc_run_cli(a2, "/dev/null", fc_tmp("pop_err.txt")), 0);
   /* quiet when stderr is not a terminal; a progress bar with the rate and the time left when it is */
   {
-    FILE *e = fopen("/tmp/fc_pop_err.txt", "r");
+    FILE *e = fopen(fc_tmp("pop_err.txt"), "r");
     assert_non_null(e);
     assert_int_equal(fgetc(e), EOF);
     fclose(e);
@@ -208,10 +209,10 @@ static void test_population_threads_and_errors(void **unused) {
      the provenance */
   for (int i = 0; i < 3; i++) {
     snprintf(a1, sizeof a1, "population %s/p.ini --out %s/s%d --shard %d/3", d, d, i, i);
-    assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+    assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 0);
   }
   snprintf(a1, sizeof a1, "merge %s/p.ini %s/s2 %s/s0 %s/s1 --out %s/m", d, d, d, d, d);
-  assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 0);
   for (int i = 0; i < 3; i++) {
     char sh[1200];
     snprintf(sh, sizeof sh, "bash -c \"cmp -s <(grep -v '^#' %s/t1/%s) <(grep -v '^#' %s/m/%s)\"", d, files[i], d, files[i]);
@@ -219,10 +220,10 @@ static void test_population_threads_and_errors(void **unused) {
   }
   /* a shard missing, or one given twice: refused */
   snprintf(a1, sizeof a1, "merge %s/p.ini %s/s0 %s/s2 --out %s/m2", d, d, d, d);
-  assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
-  assert_true(fc_file_has("/tmp/fc_pop_err.txt", "do not cover the fingers once each"));
+  assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 2);
+  assert_true(fc_file_has(fc_tmp("pop_err.txt"), "do not cover the fingers once each"));
   snprintf(a1, sizeof a1, "merge %s/p.ini %s/s0 %s/s1 %s/s1 %s/s2 --out %s/m2", d, d, d, d, d, d);
-  assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
+  assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 2);
   snprintf(p, sizeof p, "%s/m2", d);
   assert_false(fc_exists(p));
   /* a shard of another population (the same file but for its seed: the same fingers, sections
@@ -236,10 +237,10 @@ static void test_population_threads_and_errors(void **unused) {
     snprintf(p, sizeof p, "%s/q.ini", d);
     fc_write_file(p, other);
     snprintf(a1, sizeof a1, "population %s/q.ini --out %s/x1 --shard 1/3", d, d);
-    assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+    assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 0);
     snprintf(a1, sizeof a1, "merge %s/p.ini %s/s0 %s/x1 %s/s2 --out %s/m2", d, d, d, d, d);
-    assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
-    assert_true(fc_file_has("/tmp/fc_pop_err.txt", "x1: a shard of another population"));
+    assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 2);
+    assert_true(fc_file_has(fc_tmp("pop_err.txt"), "x1: a shard of another population"));
     snprintf(p, sizeof p, "%s/m2", d);
     assert_false(fc_exists(p));
   }
@@ -259,8 +260,8 @@ static void test_population_threads_and_errors(void **unused) {
     snprintf(p, sizeof p, "%s/p.ini", d);
     fc_write_file(p, bad[i].body);
     snprintf(a1, sizeof a1, "population %s --out %s/bad", p, d);
-    int rc = fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt");
-    if (rc != 2 || !fc_file_has("/tmp/fc_pop_err.txt", bad[i].must)) fail_msg("bad file %d: exit %d, expected 2 and '%s'", i, rc, bad[i].must);
+    int rc = fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt"));
+    if (rc != 2 || !fc_file_has(fc_tmp("pop_err.txt"), bad[i].must)) fail_msg("bad file %d: exit %d, expected 2 and '%s'", i, rc, bad[i].must);
     snprintf(p, sizeof p, "%s/bad", d);
     assert_false(fc_exists(p));
   }
@@ -324,8 +325,8 @@ static void test_reach_area_from_neighbour(void **unused) {
   char a1[700], a2[700], sh[1200];
   snprintf(a1, sizeof a1, "population %s --out %s/t1 --threads 1", p, d);
   snprintf(a2, sizeof a2, "population %s --out %s/t2 --threads 2", p, d);
-  assert_int_equal(fc_run_cli(a1, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
-  assert_int_equal(fc_run_cli(a2, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 0);
+  assert_int_equal(fc_run_cli(a2, "/dev/null", fc_tmp("pop_err.txt")), 0);
   snprintf(sh, sizeof sh, "bash -c \"cmp -s <(grep -v '^# command' %s/t1/fingers.csv) <(grep -v '^# command' %s/t2/fingers.csv)\"", d, d);
   if (system(sh) != 0) fail_msg("fingers.csv differs between one thread and two");
   /* brook's moment arms vary with the angles: no neighbour's states, solves from rest */
@@ -453,11 +454,11 @@ static void test_specimens_and_design(void **unused) {
   fc_write_file(p, "[population]\nname = s\nspecimens = s.csv\n[output slope]\nkind = coupling_slope\n[output vol]\nkind = volume\ndefinition = compliant\nposture = flexed\n");
   /* the base finger's compliant force set volume: the population's first finger and forces --json */
   snprintf(a, sizeof a, "population %s --out %s/pv", p, d);
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   {
     char fj[300], pv[300], buf[1 << 16];
     snprintf(fj, sizeof fj, "%s/f.json", d);
-    assert_int_equal(fc_run_cli("forces --posture flexed --json", fj, "/tmp/fc_pop_err.txt"), 0);
+    assert_int_equal(fc_run_cli("forces --posture flexed --json", fj, fc_tmp("pop_err.txt")), 0);
     snprintf(pv, sizeof pv, "%s/pv/fingers.csv", d);
     FILE *g = fopen(fj, "r");
     assert_non_null(g);
@@ -478,9 +479,9 @@ static void test_specimens_and_design(void **unused) {
     assert_float_equal(vp, vj, 1e-6 * vj);
   }
   snprintf(a, sizeof a, "design ../analysis/design_key_pinch.ini --population %s --out %s/dp", p, d);
-  if (fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt")) fail_msg("design --population failed");
+  if (fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt"))) fail_msg("design --population failed");
   snprintf(a, sizeof a, "design ../analysis/design_key_pinch.ini --out %s/d1", d);
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   {
     /* a population file of fingers alone (no [output]: the design's outputs replace the file's)
        serves design --population; population itself still needs an output */
@@ -488,10 +489,10 @@ static void test_specimens_and_design(void **unused) {
     snprintf(p2, sizeof p2, "%s/fingers_only.ini", d);
     fc_write_file(p2, "[population]\nname = f\nspecimens = s.csv\n");
     snprintf(a, sizeof a, "design ../analysis/design_key_pinch.ini --population %s --out %s/dpf", p2, d);
-    if (fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt")) fail_msg("design --population with a file of fingers alone failed");
+    if (fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt"))) fail_msg("design --population with a file of fingers alone failed");
     snprintf(a, sizeof a, "population %s --out %s/pf", p2, d);
-    assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
-    assert_true(fc_file_has("/tmp/fc_pop_err.txt", "no [output NAME] section"));
+    assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 2);
+    assert_true(fc_file_has(fc_tmp("pop_err.txt"), "no [output NAME] section"));
   }
   /* the plain design's peak PIP assist: the largest assist_pip_Nmm of design.csv */
   char dcsv[300], fcsv[300];
@@ -556,11 +557,11 @@ static void test_specimens_and_design(void **unused) {
   snprintf(p, sizeof p, "%s/s.csv", d);
   fc_write_file(p, "P.mcp, ED.fmax\n12, 88\n12, x\n");
   snprintf(a, sizeof a, "population %s/s.ini --out %s/bad", d, d);
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
-  assert_true(fc_file_has("/tmp/fc_pop_err.txt", "s.csv:3: column 2 (ED.fmax)"));
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 2);
+  assert_true(fc_file_has(fc_tmp("pop_err.txt"), "s.csv:3: column 2 (ED.fmax)"));
   fc_write_file(p, "P.nope\n12\n");
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
-  assert_true(fc_file_has("/tmp/fc_pop_err.txt", "s.csv:1: column 1 (P.nope)"));
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 2);
+  assert_true(fc_file_has(fc_tmp("pop_err.txt"), "s.csv:1: column 1 (P.nope)"));
   snprintf(p, sizeof p, "%s/bad", d);
   assert_false(fc_exists(p));
   /* a count of fingers the specimens' file does not have (it used to be taken over silently) */
@@ -568,8 +569,8 @@ static void test_specimens_and_design(void **unused) {
   fc_write_file(p, "P.mcp, ED.fmax\n12, 88\n");
   snprintf(p, sizeof p, "%s/s.ini", d);
   fc_write_file(p, "[population]\nname = s\nfingers = 5\nspecimens = s.csv\n[output slope]\nkind = coupling_slope\n");
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
-  assert_true(fc_file_has("/tmp/fc_pop_err.txt", "s.ini:3: [population] fingers = 5: the specimens' file s.csv has 1 finger"));
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 2);
+  assert_true(fc_file_has(fc_tmp("pop_err.txt"), "s.ini:3: [population] fingers = 5: the specimens' file s.csv has 1 finger"));
   snprintf(p, sizeof p, "%s/bad", d);
   assert_false(fc_exists(p));
   /* a spreadsheet's CSV: a UTF-8 byte order mark, CRLF line ends, a space after a name; the
@@ -579,10 +580,10 @@ static void test_specimens_and_design(void **unused) {
   snprintf(p, sizeof p, "%s/s.csv", d);
   fc_write_file(p, "P.mcp,ED.fmax\n12,88\n13.5,95\n");
   snprintf(a, sizeof a, "population %s/s.ini --out %s/plain", d, d);
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   fc_write_file(p, "\xef\xbb\xbfP.mcp ,ED.fmax\r\n12,88\r\n13.5,95\r\n");
   snprintf(a, sizeof a, "population %s/s.ini --out %s/excel", d, d);
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   {
     char c1[300], c2[300], cmd[800];
     snprintf(c1, sizeof c1, "%s/plain/fingers.csv", d);
@@ -622,12 +623,12 @@ static void test_resume_after_kill(void **unused) {
   scratch_with(d, sizeof d, p, sizeof p, "kill", "k.ini", POPK);
   const char *exe = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
   snprintf(a, sizeof a, "population %s --out %s/ref", p, d);
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   /* how long the whole run takes, to kill it within that */
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
   snprintf(a, sizeof a, "population %s --out %s/timing", p, d);
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   clock_gettime(CLOCK_MONOTONIC, &t1);
   double whole = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
   srand((unsigned)time(NULL) ^ (unsigned)getpid());
@@ -636,8 +637,8 @@ static void test_resume_after_kill(void **unused) {
     /* the i-th kill somewhere in the i-th third of what is left */
     double at = whole * (0.15 + 0.25 * i + 0.2 * rand() / (double)RAND_MAX);
     char sh[2400];
-    snprintf(sh, sizeof sh, "%s population %s --out %s/run --resume > /dev/null 2> /tmp/fc_pop_err.txt & pid=$!; sleep %.3f; kill -9 $pid 2> /dev/null && { wait $pid; exit 9; }; wait $pid",
-             exe, p, d, at * (i ? 0.5 : 1));
+    snprintf(sh, sizeof sh, "%s population %s --out %s/run --resume > /dev/null 2> %s & pid=$!; sleep %.3f; kill -9 $pid 2> /dev/null && { wait $pid; exit 9; }; wait $pid",
+             exe, p, d, fc_tmp("pop_err.txt"), at * (i ? 0.5 : 1));
     int rc = system(sh);
     if (WIFEXITED(rc) && WEXITSTATUS(rc) == 9) kills++;
   }
@@ -649,10 +650,10 @@ static void test_resume_after_kill(void **unused) {
     /* killed: without --resume the checkpoint is kept and the run refused */
     assert_true(fc_exists(ck));
     snprintf(a, sizeof a, "population %s --out %s/run", p, d);
-    assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 2);
-    assert_true(fc_file_has("/tmp/fc_pop_err.txt", "pass --resume to continue it"));
+    assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 2);
+    assert_true(fc_file_has(fc_tmp("pop_err.txt"), "pass --resume to continue it"));
     snprintf(a, sizeof a, "population %s --out %s/run --resume", p, d);
-    assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+    assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   }
   assert_false(fc_exists(ck)); /* gone with the finished run */
   snprintf(a, sizeof a, "%s/run", d);
@@ -675,7 +676,7 @@ static void test_mpi_ranks(void **unused) {
   char d[128], p[300], a[1600];
   scratch_with(d, sizeof d, p, sizeof p, "mpi", "k.ini", POPK);
   snprintf(a, sizeof a, "population %s --out %s/one --threads 1", p, d);
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   const char *exe = fc_test_exe();
   assert_non_null(exe);
   static const char *runs[] = {"-np 2 %s population %s --out %s/two --threads 1", "-np 3 %s population %s --out %s/three --threads 2 --checkpoint 3"};
@@ -683,8 +684,8 @@ static void test_mpi_ranks(void **unused) {
   for (int i = 0; i < 2; i++) {
     char args[1200], sh[1800];
     snprintf(args, sizeof args, runs[i], exe, p, d);
-    snprintf(sh, sizeof sh, "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe %s > /tmp/fc_pop_mpi.txt 2>&1", args);
-    if (system(sh) != 0) fail_msg("mpirun %s failed (see /tmp/fc_pop_mpi.txt)", args);
+    snprintf(sh, sizeof sh, "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe %s > %s 2>&1", args, fc_tmp("pop_mpi.txt"));
+    if (system(sh) != 0) fail_msg("mpirun %s failed (see %s)", args, fc_tmp("pop_mpi.txt"));
     char o1[300], o2[300];
     snprintf(o1, sizeof o1, "%s/one", d);
     snprintf(o2, sizeof o2, "%s/%s", d, outs[i]);
@@ -701,7 +702,7 @@ static void test_failed_members(void **unused) {
   scratch_with(d, sizeof d, p, sizeof p, "fail", "f.ini", "[population]\nname = f\nfingers = 12\nseed = 4\n[param segment.middle]\ndist = uniform -10..30\n[output slope]\nkind = coupling_slope\n"
                "[sobol]\nsamples = 16\nbootstrap = 10\n[morris]\ntrajectories = 6\n");
   snprintf(a, sizeof a, "population %s --out %s/o", p, d);
-  assert_int_equal(fc_run_cli(a, "/dev/null", "/tmp/fc_pop_err.txt"), 0);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   snprintf(p, sizeof p, "%s/o/fingers.csv", d);
   FILE *f = fopen(p, "r");
   assert_non_null(f);
@@ -746,6 +747,63 @@ static void test_failed_members(void **unused) {
   fc_rmdir(d);
 }
 
+/* a finger that can exert no force strictly in an output's direction has 0 N for its largest: a
+   value, in the statistics, counted in the report, not a finger left out. Near the straight
+   posture the compliant set's strict dorsal maximum exists for some extensor arms at the PIP and
+   not for others; each finger's value is checked against its own model's forces analysis */
+static void test_no_force_direction(void **unused) {
+  (void)unused;
+  char d[128], p[300], a[1600];
+  scratch_with(d, sizeof d, p, sizeof p, "nodir", "n.ini", "[population]\nname = n\nfingers = 16\nseed = 1\n[param P.mcp]\ndist = normal 12 1.2 9..15\n"
+               "[param E2.pip]\ndist = uniform -4..-1.5\n"
+               "[output dorsal]\nkind = maxforce\ndirection = dorsal\nposture = 0,0,3,1\ndefinition = compliant\n");
+  snprintf(a, sizeof a, "population %s --out %s/o", p, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
+  fc_model base;
+  fc_model_builtin(&base, "human");
+  fc_fitpar par[2];
+  memset(par, 0, sizeof par);
+  char err[300];
+  assert_int_equal(fc_fitpar_resolve(&base, "P.mcp", &par[0], err, sizeof err), 0);
+  assert_int_equal(fc_fitpar_resolve(&base, "E2.pip", &par[1], err, sizeof err), 0);
+  snprintf(p, sizeof p, "%s/o/fingers.csv", d);
+  FILE *f = fopen(p, "r");
+  assert_non_null(f);
+  char line[600];
+  int rows = 0, none = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (line[0] == '#' || !strncmp(line, "finger", 6)) continue;
+    int j;
+    double x[2], v;
+    assert_int_equal(sscanf(line, "%d,%lf,%lf,%lf", &j, &x[0], &x[1], &v), 4); /* every finger has a value */
+    rows++;
+    fc_model m;
+    assert_int_equal(fc_fitpar_apply(&base, par, 2, x, &m, err, sizeof err), 0);
+    fc_forces_opts fo;
+    fc_forces_opts_default(&m, &fo);
+    fo.q[FC_AB] = 0; fo.q[FC_MCP] = 0; fo.q[FC_PIP] = 3 * M_PI / 180; fo.q[FC_DIP] = 1 * M_PI / 180; /* 0,0,3,1 */
+    fo.contact = FC_CONTACT_PIN;
+    fo.nsamples = 0; fo.threads = 1; fo.linear_only = 1; fo.compliant_only = 1;
+    fc_forces r;
+    assert_int_equal(fc_forces_run(&m, &fo, &r, err, sizeof err), 0);
+    if (!r.compliant.sum.strict_ok[1]) { assert_true(v == 0); none++; }
+    else assert_true(v > 1e-3 && fabs(v - r.compliant.sum.strict[1]) <= 1e-8 * v);
+    fc_forces_free(&r);
+    fc_model_free(&m);
+  }
+  fclose(f);
+  fc_model_free(&base);
+  assert_int_equal(rows, 16);
+  assert_true(none > 0 && none < 16); /* both kinds of finger */
+  snprintf(p, sizeof p, "%s/o/report.md", d);
+  char want[200];
+  snprintf(want, sizeof want, "`dorsal`: %d of 16 fingers can exert no force strictly dorsal at 0,0,3,1", none);
+  if (!fc_file_has(p, want)) fail_msg("report.md does not hold '%s'", want);
+  assert_true(fc_file_has(p, "| 16 of 16 |"));
+  assert_false(fc_file_has(p, "### Fingers left out"));
+  fc_rmdir(d);
+}
+
 int test_population_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_sobol_ishigami),
@@ -759,6 +817,7 @@ int test_population_group(int *n) {
       cmocka_unit_test(test_resume_after_kill),
       cmocka_unit_test(test_mpi_ranks),
       cmocka_unit_test(test_failed_members),
+      cmocka_unit_test(test_no_force_direction),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("populations and global sensitivity", t, NULL, NULL);
