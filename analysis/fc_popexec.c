@@ -99,7 +99,7 @@ static void eval_chunk(const prun *R, long i0, int n, double *y, int threads, po
 /* a value as the tables print it (%.10g read back): what every summary is computed from, so that
    a merge of shards or a resumed run, which read the tables back, gives the same summaries */
 static double as_printed(double v) {
-  if (!isfinite(v)) return NAN;
+  if (!isfinite(v)) return v > 0 ? v : NAN; /* +inf printed "unserved" */
   char b[40];
   snprintf(b, sizeof b, "%.10g", v);
   return strtod(b, NULL);
@@ -107,7 +107,7 @@ static double as_printed(double v) {
 
 static void fingers_header(FILE *f, const fc_prov *pv, const fc_population *p) {
   fc_prov_write(f, pv, "# ");
-  fprintf(f, "# one finger a row: its parameters (%s) and outputs; empty where an analysis did not converge\nfinger",
+  fprintf(f, "# one finger a row: its parameters (%s) and outputs; empty where an analysis did not converge; unserved: an assist no assist within the design's limits gives\nfinger",
           p->specimens[0] ? "the specimens' file" : "drawn from the file's distributions");
   for (int k = 0; k < p->np; k++) fprintf(f, ",%s", p->par[k].name);
   for (int k = 0; k < p->nout; k++) fprintf(f, ",%s", p->out[k].name);
@@ -196,11 +196,12 @@ static void deliver(prun *R, long i0, int n, const double *y) {
   fc_progress("population", R->done, R->total);
 }
 
-/* the k-th comma field of a line as a number (NAN when empty) */
+/* the k-th comma field of a line as a number (NAN when empty, +inf for "unserved") */
 static double field_num(const char *line, int k) {
   const char *c = line;
   for (int i = 0; i < k && c; i++) { c = strchr(c, ','); if (c) c++; }
   if (!c || *c == ',' || *c == '\n' || !*c) return NAN;
+  if (!strncmp(c, "unserved", 8)) return INFINITY;
   return strtod(c, NULL);
 }
 

@@ -24,18 +24,20 @@ static void share_ci(long k, long n, double *lo, double *hi) {
 /* an index for a three-decimal table: one that rounds to zero printed as 0.000, not -0.000 */
 static double z3(double x) { return fabs(x) < 5e-4 ? 0 : x; }
 
+/* the order of the values: numbers, then +inf (an assist not served, above every served finger),
+   then NAN (no value) */
 static int cmp_nan_last(const void *a, const void *b) {
   double x = *(const double *)a, y = *(const double *)b;
-  int fx = isfinite(x), fy = isfinite(y);
-  if (fx != fy) return fy - fx;
-  if (!fx) return 0;
+  int nx = isnan(x), ny = isnan(y);
+  if (nx != ny) return nx - ny;
+  if (nx) return 0;
   return (x > y) - (x < y);
 }
 
 long fc_popsum_sorted(double *v, long n) {
   qsort(v, (size_t)n, sizeof *v, cmp_nan_last);
   long m = 0;
-  while (m < n && isfinite(v[m])) m++;
+  while (m < n && !isnan(v[m])) m++;
   return m;
 }
 
@@ -43,7 +45,9 @@ double fc_popsum_quantile(const double *s, long m, double q) {
   if (m <= 0) return NAN;
   double h = q * (double)(m - 1);
   long lo = (long)floor(h);
-  return lo + 1 < m ? s[lo] + (h - (double)lo) * (s[lo + 1] - s[lo]) : s[lo];
+  if (lo + 1 >= m || h == (double)lo) return s[lo];
+  if (isinf(s[lo + 1])) return s[lo + 1]; /* between a served finger and one not served: not served */
+  return s[lo] + (h - (double)lo) * (s[lo + 1] - s[lo]);
 }
 
 static const char *dist_text(const fc_dist *d, char *buf, size_t n) {
@@ -52,9 +56,12 @@ static const char *dist_text(const fc_dist *d, char *buf, size_t n) {
   return buf;
 }
 
-/* a statistic in a report table: %.Ng, or an empty cell where there is none (no finger with a value) */
+/* a statistic in a report table: %.Ng, "not served" for +inf (an assist percentile that falls
+   among the fingers no assist within the limits serves), or an empty cell where there is none
+   (no finger with a value) */
 static void md_num(char *b, size_t n, double v, int digits) {
   if (isfinite(v)) snprintf(b, n, "%.*g", digits, v);
+  else if (v > 0) snprintf(b, n, "not served");
   else b[0] = 0;
 }
 
@@ -71,13 +78,14 @@ static void out_text(const fc_pop_out *o, char *def, size_t n) {
   case FC_OUT_COUPLING: snprintf(def, n, "DIP:PIP slope of the coupling protocol's flexion branch"); break;
   case FC_OUT_COUPLING_DIP: snprintf(def, n, "DIP angle at PIP %g deg on the coupling protocol's flexion branch, deg (empty where the branch does not reach it)", o->pip_deg); break;
   case FC_OUT_REACH_AREA: snprintf(def, n, "area of the reachable (PIP, DIP) set, %d tension samples, deg^2", o->samples); break;
-  case FC_OUT_ASSIST: snprintf(def, n, "peak %s assist torque over design `%.200s`, N mm (empty: infeasible even with assist)", o->joint == 0 ? "MCP" : o->joint == 1 ? "PIP" : "DIP", o->design); break;
+  case FC_OUT_ASSIST: snprintf(def, n, "peak %s assist torque over design `%.180s`, N mm (unserved: no assist within its limits serves the finger)", o->joint == 0 ? "MCP" : o->joint == 1 ? "PIP" : "DIP", o->design); break;
   case FC_OUT_ALONE: snprintf(def, n, "1 when the tendons alone deliver every force of design `%.200s`, else 0", o->design); break;
   }
 }
 
 typedef struct {
-  long conv, meet;
+  long conv, meet, unserved; /* with a value (unserved among them: +inf), meeting the requirement */
+  double top;                /* the largest number (an assist's: of the fingers served) */
   double mean, sd, q[9]; /* min p1 p5 p25 p50 p75 p95 p99 max */
   double ci[4][2];       /* the p1's, p5's, p95's and p99's distribution-free 95 % intervals (NAN: no such end) */
 } ostat;
@@ -115,7 +123,7 @@ static const int TAILQ[4] = {1, 2, 6, 7}; /* the tail percentiles given with int
 
 /* a tail percentile's interval end for a table: "-" where this number of fingers cannot give it */
 static void ci_text(char *c, size_t n, double x) {
-  if (isfinite(x)) md_num(c, n, x, 4);
+  if (!isnan(x)) md_num(c, n, x, 4);
   else snprintf(c, n, "-");
 }
 
@@ -136,11 +144,12 @@ static int fig_distributions(const fc_population *p, const double *all, const os
   for (int k = 0; k < p->nout; k++) {
     const ostat *s = &st[k];
     char title[200], xl[200];
-    snprintf(title, sizeof title, "%s: %ld of %ld fingers", p->out[k].name, s->conv, p->fingers);
+    if (s->unserved) snprintf(title, sizeof title, "%s: %ld of %ld fingers served", p->out[k].name, s->conv - s->unserved, p->fingers);
+    else snprintf(title, sizeof title, "%s: %ld of %ld fingers", p->out[k].name, s->conv, p->fingers);
     static const char *const unit[] = {"force (N)", "DIP:PIP slope", "volume (N^3)", "DIP (deg)", "area (deg^2)", "assist torque (N mm)", "served alone (1) or not (0)"};
     snprintf(xl, sizeof xl, "%s", unit[p->out[k].kind]);
-    if (!s->conv) { fc_plot_blank_panel(&pl, title); fc_plot_text(&pl, 0.5, 0.5, 0.5, "no finger has a value (see report.md)"); continue; }
-    double lo = s->q[0], hi = s->q[8];
+    if (s->conv == s->unserved) { fc_plot_blank_panel(&pl, title); fc_plot_text(&pl, 0.5, 0.5, 0.5, s->conv ? "no finger is served (see report.md)" : "no finger has a value (see report.md)"); continue; }
+    double lo = s->q[0], hi = s->top; /* the largest number (past it, the fingers not served) */
     if (!(hi > lo)) { lo -= 0.5; hi += 0.5; }
     enum { NB = 30 };
     double cnt[NB] = {0}, w = (hi - lo) / NB, cmax = 0;
@@ -296,23 +305,30 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     ostat *s = &st[k];
     memset(s, 0, sizeof *s);
     double sum = 0, s2 = 0;
+    s->top = NAN;
     for (long i = 0; i < p->fingers; i++) {
       double v = all[(size_t)k * p->fingers + i];
       tmp[i] = v;
+      if (isinf(v)) s->unserved++;
       if (!isfinite(v)) continue;
       sum += v; s2 += v * v;
+      if (!(v <= s->top)) s->top = v;
       if (p->out[k].has_req && v >= p->out[k].req) s->meet++;
     }
     long m = s->conv = fc_popsum_sorted(tmp, p->fingers);
     for (int t = 0; t < 4; t++) quantile_ci(tmp, m, QS[TAILQ[t]], s->ci[t]);
-    s->mean = m ? sum / m : NAN;
-    s->sd = m > 1 ? sqrt(fmax(0, (s2 - sum * sum / m) / (m - 1))) : m ? 0 : NAN;
+    /* the mean and SD of the numbers (an assist's: of the fingers served); the percentiles of all
+       with a value */
+    const long mf = m - s->unserved;
+    s->mean = mf ? sum / mf : NAN;
+    s->sd = mf > 1 ? sqrt(fmax(0, (s2 - sum * sum / mf) / (mf - 1))) : mf ? 0 : NAN;
     for (int q = 0; q < 9; q++) s->q[q] = fc_popsum_quantile(tmp, m, QS[q]);
   }
   free(tmp);
   if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "percentiles.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
   fc_prov_write(fo.f, pv, "# ");
-  fprintf(fo.f, "# every output over the fingers whose analysis converged (failed: the others, left out; percentiles by linear interpolation between order statistics); "
+  fprintf(fo.f, "# every output over the fingers whose analysis converged (failed: the others, left out; percentiles by linear interpolation between order statistics; "
+                "an assist's fingers no assist within the limits serves, unserved in fingers.csv, rank above every served one: a percentile among them is unserved, and mean and sd are of the served); "
                 "share_meeting: of all fingers, those reaching [require], with its exact (Clopper-Pearson) 95 %% interval share_lo..share_hi; "
                 "pQ_lo..pQ_hi: the distribution-free 95 %% interval of the Qth percentile (order statistics; empty where this number of fingers cannot give that end)\n");
   fprintf(fo.f, "output,fingers,converged,failed,mean,sd,min,p1,p5,p25,p50,p75,p95,p99,max,required,share_meeting,share_lo,share_hi,p1_lo,p1_hi,p5_lo,p5_hi,p95_lo,p95_hi,p99_lo,p99_hi\n");
@@ -420,7 +436,9 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     out_text(o, def, sizeof def);
     const double v[6] = {st[k].mean, st[k].sd, st[k].q[2], st[k].q[4], st[k].q[6], st[k].q[7]};
     for (int i = 0; i < 6; i++) md_num(c[i], sizeof c[i], v[i], i == 1 ? 3 : 4);
-    fprintf(r, "| `%s` | %s | %ld of %ld | %s | %s | %s | %s | %s | %s |", o->name, def, st[k].conv, p->fingers, c[0], c[1], c[2], c[3], c[4], c[5]);
+    char nu[48] = "";
+    if (st[k].unserved) snprintf(nu, sizeof nu, " (%ld not served)", st[k].unserved);
+    fprintf(r, "| `%s` | %s | %ld of %ld%s | %s | %s | %s | %s | %s | %s |", o->name, def, st[k].conv, p->fingers, nu, c[0], c[1], c[2], c[3], c[4], c[5]);
     if (o->has_req) {
       double lo, hi;
       share_ci(st[k].meet, p->fingers, &lo, &hi);
@@ -458,13 +476,13 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
   int anyfail = 0;
   for (int k = 0; k < no; k++) if (st[k].conv < p->fingers) anyfail = 1;
   if (anyfail) {
-    fprintf(r, "\n### Fingers left out\n\nThese fingers' analyses gave no value: a solve did not converge, the drawn parameters made an invalid model (outside the limits the model takes), a coupling branch did not reach the PIP angle asked, or, for an assist output, no assist within the design's limits serves them; "
+    fprintf(r, "\n### Fingers left out\n\nThese fingers' analyses gave no value: a solve did not converge, the drawn parameters made an invalid model (outside the limits the model takes), or a coupling branch did not reach the PIP angle asked; "
                "their values are empty in `fingers.csv` and they are left out of every statistic above (the shares meeting a requirement count them as not meeting it).\n\n");
     for (int k = 0; k < no; k++) {
       if (st[k].conv == p->fingers) continue;
       fprintf(r, "- `%s`: %ld finger%s:", p->out[k].name, p->fingers - st[k].conv, p->fingers - st[k].conv > 1 ? "s" : "");
       int shown = 0;
-      for (long j = 0; j < p->fingers && shown < 30; j++) if (!isfinite(all[(size_t)k * p->fingers + j])) fprintf(r, "%s %ld", shown++ ? "," : "", j);
+      for (long j = 0; j < p->fingers && shown < 30; j++) if (isnan(all[(size_t)k * p->fingers + j])) fprintf(r, "%s %ld", shown++ ? "," : "", j);
       fprintf(r, "%s\n", p->fingers - st[k].conv > 30 ? ", ... (every one in fingers.csv)" : "");
     }
     /* which of them the model refused, and why: their parameters drawn again and applied (no
@@ -475,7 +493,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     long whofail[5];
     for (long j = 0; j < p->fingers; j++) {
       int failed = 0;
-      for (int k = 0; k < no && !failed; k++) failed = !isfinite(all[(size_t)k * p->fingers + j]);
+      for (int k = 0; k < no && !failed; k++) failed = isnan(all[(size_t)k * p->fingers + j]);
       if (!failed) continue;
       nfailed++;
       if (nchecked == 10000) continue;
@@ -507,18 +525,20 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
   for (int k = 0; k < no; k++) ndes += p->out[k].kind == FC_OUT_ASSIST;
   if (ndes) {
     fprintf(r, "\n## Assist the population needs\n\nThe peak assist torque per joint over the design's postures and forces, for the finger at each percentile of the "
-               "population (among the fingers some assist within the limits serves; the others are listed above), the 95th and 99th with their distribution-free 95 %% intervals "
-               "(order statistics; an end marked - is one this number of fingers cannot give: the 99th percentile's upper end needs 368 fingers, the 95th's 72):\n\n"
-               "| output | p50 | p95 [95 %% interval] | p99 [95 %% interval] | max | not served even with assist |\n|---|---|---|---|---|---|\n");
+               "population: a finger no assist within the design's limits serves needs more than any served one, so it ranks above them, and a percentile that falls among such fingers reads "
+               "*not served* (the design serves fewer than that share of the population); the 95th and 99th with their distribution-free 95 %% intervals "
+               "(order statistics; an end marked - is one this number of fingers cannot give: the 99th percentile's upper end needs 368 fingers, the 95th's 72). "
+               "Fingers whose analysis gave no value (listed above) are left out.\n\n"
+               "| output | p50 | p95 [95 %% interval] | p99 [95 %% interval] | largest served | not served even with assist |\n|---|---|---|---|---|---|\n");
     for (int k = 0; k < no; k++)
       if (p->out[k].kind == FC_OUT_ASSIST) {
         char c[4][32], ci[2][2][32];
-        const double v[4] = {st[k].q[4], st[k].q[6], st[k].q[7], st[k].q[8]};
+        const double v[4] = {st[k].q[4], st[k].q[6], st[k].q[7], st[k].top};
         for (int i = 0; i < 4; i++) md_num(c[i], sizeof c[i], v[i], 4);
         for (int a = 0; a < 2; a++)
           for (int e = 0; e < 2; e++) ci_text(ci[a][e], sizeof ci[a][e], st[k].ci[2 + a][e]);
         fprintf(r, "| `%s` | %s | %s [%s, %s] | %s [%s, %s] | %s | %ld of %ld |\n", p->out[k].name, c[0], c[1], ci[0][0], ci[0][1], c[2], ci[1][0], ci[1][1], c[3],
-                p->fingers - st[k].conv, p->fingers);
+                st[k].unserved, p->fingers);
       }
     for (int k = 0; k < no; k++)
       if (p->out[k].kind == FC_OUT_ALONE) {

@@ -404,6 +404,7 @@ out:
 
 void fc_pop_csv_num(FILE *f, double v) {
   if (isfinite(v)) fprintf(f, ",%.10g", v);
+  else if (v > 0) fprintf(f, ",unserved"); /* +inf: an assist no assist within the limits gives */
   else fputc(',', f);
 }
 
@@ -532,7 +533,7 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
           int alone = 1;
           for (int q = 0; q < o->des->np; q++) for (int f = 0; f < o->des->nf[q]; f++) alone &= r->fr[q][f].alone_ok;
           y[k] = alone;
-        } else if (r->ninfeasible == 0) y[k] = r->peak[o->joint];
+        } else y[k] = r->ninfeasible == 0 ? r->peak[o->joint] : INFINITY; /* not served: above every served finger */
       }
       free(r);
     }

@@ -98,7 +98,9 @@ void fc_population_free(fc_population *p);
    (seed, j), rank-correlated when asked */
 void fc_population_draw(const fc_population *p, long j, double *x);
 
-/* ",%.10g" of v, or "," alone when it is not finite (the population's tables and their parts) */
+/* ",%.10g" of v, ",unserved" for +inf (an assist no assist within the limits gives), or ","
+   alone for NAN (no value) (the
+   population's tables and their parts) */
 void fc_pop_csv_num(FILE *f, double v);
 
 /* the outputs' design files, freed (outputs may share one) */

@@ -3,6 +3,7 @@
  * distributions' quantiles, and a bad file refused with its line. */
 #include "fc_test.h"
 
+#include "fc_design.h"
 #include "fc_fit.h"
 #include "fc_forces.h"
 #include "fc_population.h"
@@ -804,6 +805,107 @@ static void test_no_force_direction(void **unused) {
   fc_rmdir(d);
 }
 
+/* an assist no assist within the design's limits gives is "unserved": a value that ranks above
+   every served finger (so the population's 95th percentile finger of a design that serves fewer
+   than 95 % reads "not served", not the 95th percentile of those it serves), kept apart from the
+   fingers whose analysis failed. Each finger checked against the design run on its own model;
+   the shards merged give the single run's tables */
+static void test_unserved_assist(void **unused) {
+  (void)unused;
+  char d[128], p[300], a[1600], err[600];
+  fc_tmpdir(d, sizeof d, "population", "unserved");
+  mkdir(d, 0777);
+  /* the key pinch design with every assist limited */
+  FILE *in = fopen("../analysis/design_key_pinch.ini", "r");
+  assert_non_null(in);
+  snprintf(p, sizeof p, "%s/dk.ini", d);
+  FILE *out = fopen(p, "w");
+  assert_non_null(out);
+  char line[600];
+  while (fgets(line, sizeof line, in)) fputs(!strncmp(line, "limit_Nmm", 9) ? "limit_Nmm = 60, 100, 60\n" : line, out);
+  fclose(in); fclose(out);
+  const char *pop = "[population]\nname = u\nfingers = 24\nseed = 3\n[param P.pip]\ndist = normal 6.5 1 4..9\n"
+                    "[output a_pip]\nkind = assist\ndesign = dk.ini\njoint = pip\n[sobol]\nsamples = 8\nbootstrap = 10\n[morris]\ntrajectories = 4\n";
+  snprintf(p, sizeof p, "%s/u.ini", d);
+  fc_write_file(p, pop);
+  snprintf(a, sizeof a, "population %s --out %s/o", p, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
+  fc_model base;
+  fc_model_builtin(&base, "human");
+  fc_design_in *des = calloc(1, sizeof *des);
+  fc_design_out *dr = malloc(sizeof *dr);
+  snprintf(p, sizeof p, "%s/dk.ini", d);
+  assert_int_equal(fc_design_load(p, &base, des, err, sizeof err), 0);
+  fc_fitpar par;
+  memset(&par, 0, sizeof par);
+  assert_int_equal(fc_fitpar_resolve(&base, "P.pip", &par, err, sizeof err), 0);
+  snprintf(p, sizeof p, "%s/o/fingers.csv", d);
+  FILE *f = fopen(p, "r");
+  assert_non_null(f);
+  double v[24];
+  int rows = 0, unserved = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (line[0] == '#' || !strncmp(line, "finger", 6)) continue;
+    int j;
+    double x;
+    char cell[64];
+    assert_int_equal(sscanf(line, "%d,%lf,%63s", &j, &x, cell), 3); /* every finger has a result */
+    fc_model m;
+    assert_int_equal(fc_fitpar_apply(&base, &par, 1, &x, &m, err, sizeof err), 0);
+    assert_int_equal(fc_design_run(&m, des, dr, err, sizeof err), 0);
+    if (!strcmp(cell, "unserved")) { assert_true(dr->ninfeasible > 0); v[rows] = INFINITY; unserved++; }
+    else { assert_int_equal(dr->ninfeasible, 0); v[rows] = atof(cell); assert_float_equal(v[rows], dr->peak[1], 1e-8 * (1 + dr->peak[1])); }
+    rows++;
+    fc_model_free(&m);
+  }
+  fclose(f);
+  assert_int_equal(rows, 24);
+  assert_true(unserved > 2 && unserved < 20); /* both kinds, and more than 5 % unserved */
+  /* the percentiles rank the unserved above every served finger: p50 from the sorted values,
+     p95 unserved; the report says so, and counts them apart from the failed (none) */
+  double sv[24];
+  memcpy(sv, v, sizeof sv);
+  for (int i = 1; i < 24; i++) for (int j = i; j > 0 && sv[j] < sv[j - 1]; j--) { double t = sv[j]; sv[j] = sv[j - 1]; sv[j - 1] = t; }
+  const double p50 = isinf(sv[12]) ? INFINITY : sv[11] + 0.5 * (sv[12] - sv[11]);
+  snprintf(p, sizeof p, "%s/o/percentiles.csv", d);
+  f = fopen(p, "r");
+  assert_non_null(f);
+  int seen = 0;
+  while (fgets(line, sizeof line, f)) {
+    if (strncmp(line, "a_pip,", 6)) continue;
+    char *c = line;
+    for (int k = 0; k < 10; k++) c = strchr(c, ',') + 1; /* p50 */
+    if (isinf(p50)) assert_true(!strncmp(c, "unserved,", 9));
+    else assert_float_equal(atof(c), p50, 1e-8 * (1 + p50));
+    c = strchr(strchr(c, ',') + 1, ',') + 1; /* p95 */
+    assert_true(!strncmp(c, "unserved,", 9));
+    assert_true(!strncmp(line, "a_pip,24,24,0,", 14)); /* no finger failed */
+    seen = 1;
+  }
+  fclose(f);
+  assert_true(seen);
+  snprintf(p, sizeof p, "%s/o/report.md", d);
+  char want[120];
+  snprintf(want, sizeof want, "| 24 of 24 (%d not served) |", unserved);
+  if (!fc_file_has(p, want)) fail_msg("report.md does not hold '%s'", want);
+  assert_false(fc_file_has(p, "### Fingers left out"));
+  /* shards merged: the single run's tables, "unserved" read back */
+  snprintf(p, sizeof p, "%s/u.ini", d);
+  for (int i = 0; i < 2; i++) {
+    snprintf(a, sizeof a, "population %s --shard %d/2 --out %s/s%d", p, i, d, i);
+    assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
+  }
+  snprintf(a, sizeof a, "merge %s %s/s0 %s/s1 --out %s/m", p, d, d, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
+  char o1[300], o2[300];
+  snprintf(o1, sizeof o1, "%s/o", d);
+  snprintf(o2, sizeof o2, "%s/m", d);
+  assert_true(same_tables(o1, o2));
+  free(des); free(dr);
+  fc_model_free(&base);
+  fc_rmdir(d);
+}
+
 int test_population_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_sobol_ishigami),
@@ -818,6 +920,7 @@ int test_population_group(int *n) {
       cmocka_unit_test(test_mpi_ranks),
       cmocka_unit_test(test_failed_members),
       cmocka_unit_test(test_no_force_direction),
+      cmocka_unit_test(test_unserved_assist),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("populations and global sensitivity", t, NULL, NULL);
