@@ -327,10 +327,12 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
   free(tmp);
   if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "percentiles.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
   fc_prov_write(fo.f, pv, "# ");
-  fprintf(fo.f, "# every output over the fingers whose analysis converged (failed: the others, left out; percentiles by linear interpolation between order statistics; "
-                "an assist's fingers no assist within the limits serves, unserved in fingers.csv, rank above every served one: a percentile among them is unserved, and mean and sd are of the served); "
+  int assist = 0;
+  for (int k = 0; k < no; k++) assist |= p->out[k].kind == FC_OUT_ASSIST;
+  fprintf(fo.f, "# every output over the fingers whose analysis converged (failed: the others, left out; percentiles by linear interpolation between order statistics%s); "
                 "share_meeting: of all fingers, those reaching [require], with its exact (Clopper-Pearson) 95 %% interval share_lo..share_hi; "
-                "pQ_lo..pQ_hi: the distribution-free 95 %% interval of the Qth percentile (order statistics; empty where this number of fingers cannot give that end)\n");
+                "pQ_lo..pQ_hi: the distribution-free 95 %% interval of the Qth percentile (order statistics; empty where this number of fingers cannot give that end)\n",
+          assist ? "; an assist's fingers no assist within the limits serves, unserved in fingers.csv, rank above every served one: a percentile among them is unserved, and mean and sd are of the served" : "");
   fprintf(fo.f, "output,fingers,converged,failed,mean,sd,min,p1,p5,p25,p50,p75,p95,p99,max,required,share_meeting,share_lo,share_hi,p1_lo,p1_hi,p5_lo,p5_hi,p95_lo,p95_hi,p99_lo,p99_hi\n");
   for (int k = 0; k < no; k++) {
     fprintf(fo.f, "%s,%ld,%ld,%ld", p->out[k].name, p->fingers, st[k].conv, p->fingers - st[k].conv);
