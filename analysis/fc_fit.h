@@ -224,6 +224,11 @@ typedef struct {
   double pred[16][3];        /* by topology: each model's force */
 } fc_proposal;
 
+/* the smallest spread a proposal needs (N): below it the candidates' forces differ by the steady
+   states' rounding alone */
+#define FC_PROP_MIN_SPREAD 1e-6
+#define FC_PROP_MIN_SPREAD_TEXT "1e-6"
+
 typedef struct {
   int n;                     /* proposals listed, largest spread first */
   fc_proposal p[FC_PROP_MAX];
@@ -231,6 +236,8 @@ typedef struct {
   int by_topology;           /* 1: the ranked topologies' fits; 0: samples from the fitted covariance */
   char model_name[16][64];
   int ncand, nskip;          /* loadings scored; left out because a candidate had no steady state */
+  double top;                /* the largest spread scored (N); loadings below FC_PROP_MIN_SPREAD are not listed */
+  int flat;                  /* 1: fewer listed than asked, the rest below FC_PROP_MIN_SPREAD */
   int contact;
   double max_N;
 } fc_proposals;

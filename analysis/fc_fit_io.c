@@ -239,7 +239,8 @@ static void prop_loading(const fc_model *m, const fc_proposal *p, char *buf, siz
     if (p->t[t] > 0) k += (size_t)snprintf(buf + k, n - k, "%s%s=weight:%.3g", k ? " " : "", m->tname[t], p->t[t]);
 }
 
-static int write_proposals(const fc_model *m, const fc_fitspec *s, const fc_proposals *pr, const fc_prov *pv, const char *dir, FILE *rep, char *err, size_t errsz) {
+static int write_proposals(const fc_model *m, const fc_fitspec *s, const fc_fit_result *r, const fc_proposals *pr, const fc_prov *pv, const char *dir, FILE *rep,
+                           char *err, size_t errsz) {
   fprintf(rep, "\n## Next experiment\n\n");
   fprintf(rep, "Candidate models: %s (%d). Candidate loadings: at each of the %d [propose] postures, each tendon alone at %g N (or its maximal force "
                "if lower) and %d Sobol combinations of all six within 0..%g N, the fingertip %s; %d scored, %d left out because a "
@@ -248,12 +249,28 @@ static int write_proposals(const fc_model *m, const fc_fitspec *s, const fc_prop
                "one posture. Measuring these tells the candidates apart best.\n\n",
           pr->by_topology ? "the ranked topologies' fitted sets" : "parameter vectors drawn from the fit's Gauss-Newton covariance (seeded, clipped to the bounds)",
           pr->nmodels, s->nprop_post, pr->max_N, s->prop_samples, pr->max_N, contact_word[pr->contact], pr->ncand, pr->nskip);
+  /* the covariance is the smooth fit's: along a parameter on a kink of the data it does not hold */
+  int nk = 0;
+  for (int k = 0; k < s->npar; k++) nk += !pr->by_topology && pr->n && r->kink[k];
+  if (nk) {
+    fprintf(rep, "The covariance takes the fit to be smooth, and %d parameter%s on a kink of the data (above): along ", nk, nk == 1 ? " rests" : "s rest");
+    for (int k = 0, i = 0; k < s->npar; k++) if (r->kink[k]) fprintf(rep, "%s`%s`", i++ ? ", " : "", s->par[k].name);
+    fprintf(rep, " the samples' spread is that approximation's, not what the data leave open, so the spreads below are indicative there.\n\n");
+  }
   if (pr->by_topology) {
     fprintf(rep, "Models: ");
     for (int m = 0; m < pr->nmodels && m < 16; m++) fprintf(rep, "%s%d `%s`", m ? ", " : "", m + 1, pr->model_name[m]);
     fprintf(rep, ".\n\n");
   }
-  fprintf(rep, "| rank | posture | loading | spread (N) | mean force x, y, z (N) | range x | range y | range z |\n|---|---|---|---|---|---|---|---|\n");
+  if (pr->n == 0)
+    fprintf(rep, "**No candidate loading tells the candidates apart**: the largest spread is %.2g N, below %s N, within the steady states' precision. The parameters they differ in "
+                 "do not act on the fingertip force of a tendon loading at these postures (a maximal force, for one, acts only on maximal forces): measure what they act on instead.\n",
+            pr->top, FC_PROP_MIN_SPREAD_TEXT);
+  else if (pr->flat)
+    fprintf(rep, "Only %d loading%s (no two nearly the same) spread%s the candidates' forces by more than %s N; the others differ within the steady states' precision.\n\n",
+            pr->n, pr->n == 1 ? "" : "s", pr->n == 1 ? "s" : "", FC_PROP_MIN_SPREAD_TEXT);
+  if (pr->n)
+    fprintf(rep, "| rank | posture | loading | spread (N) | mean force x, y, z (N) | range x | range y | range z |\n|---|---|---|---|---|---|---|---|\n");
   for (int i = 0; i < pr->n; i++) {
     const fc_proposal *p = &pr->p[i];
     char ld[256];
@@ -546,7 +563,7 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     fprintf(f, "\nAICc = chi2 + 2k + 2k(k+1)/(n-k-1) with the data's chi2 at each optimum, k free parameters and n measured values.\n\n");
   }
   fprintf(f, "Tables: `parameters.csv`, `residuals.csv`%s.\n", ntopo ? ", `topologies.csv`" : "");
-  if (prop && write_proposals(base, s, prop, pv, dir, f, err, errsz)) { fc_out_abort(&o); return -1; }
+  if (prop && write_proposals(base, s, r, prop, pv, dir, f, err, errsz)) { fc_out_abort(&o); return -1; }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
   if (ntopo > 0) {
     if (fc_out_open(&o, fc_path(p, sizeof p, dir, "topologies.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }

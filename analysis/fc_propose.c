@@ -121,7 +121,11 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
   out->nskip = nskip;
   out->contact = s->prop_contact;
   out->max_N = s->prop_max_N;
+  out->top = nsc ? sc[0].spread : NAN;
   for (int k = 0; k < nsc && out->n < nwant; k++) {
+    /* a spread within the steady states' precision tells the candidates apart by rounding alone:
+       not a proposal (parameters that do not act on a tendon loading's fingertip force) */
+    if (!(sc[k].spread >= FC_PROP_MIN_SPREAD)) { out->flat = 1; break; }
     const fc_fitrow *r = &c.row[sc[k].idx];
     int ip = sc[k].idx / nper;
     double t[FC_NT], nt = 0;

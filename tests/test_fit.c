@@ -710,6 +710,23 @@ static void test_fit_on_a_kink(void **u) {
       /* the dorsal maximum is smooth there, above its measurement */
       const double below = pr[1][1] - pr[0][1], above = pr[2][1] - pr[1][1];
       assert_true(below > 0 && fabs(below - above) < 1e-3 * below && pr[1][1] > 7.5);
+      /* the next experiment: a maximal force acts on no tendon loading's fingertip force, so the
+         candidates drawn along it differ by rounding alone, and nothing is proposed */
+      char cmd[600];
+      snprintf(cmd, sizeof cmd, "fit %s --propose 2 --out %s/p", fit, d);
+      assert_int_equal(fc_run_cli(cmd, "/dev/null", fc_tmp("fit_err.txt")), 0);
+      snprintf(rp, sizeof rp, "%s/p/report.md", d);
+      assert_true(fc_file_has(rp, "**No candidate loading tells the candidates apart**: the largest spread is "));
+      assert_false(fc_file_has(rp, "| rank | posture |"));
+      /* proposals drawn from the covariance say that it does not hold along a parameter on a kink */
+      fc_proposals *pp = calloc(1, sizeof *pp);
+      pp->n = 1; pp->nmodels = 24; pp->ncand = 1; pp->top = 1;
+      snprintf(pp->p[0].posture, sizeof pp->p[0].posture, "flexed");
+      pp->p[0].t[0] = 10; pp->p[0].spread = 1;
+      assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, pp, d, err, sizeof err), 0);
+      snprintf(rp, sizeof rp, "%s/report.md", d);
+      assert_true(fc_file_has(rp, "and 1 parameter rests on a kink of the data (above): along `ED.fmax` the samples' spread"));
+      free(pp);
     }
     fc_fit_result_free(&r); fc_fitspec_free(&s); fc_model_free(&base);
   }
