@@ -540,8 +540,12 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) goto bad;
   fprintf(o.f, "# PIP:DIP coupling envelope: %s\n\n", name);
   fc_prov_write(o.f, pv, "    ");
-  fprintf(o.f, "\n%d virtual fingers of model `%s` (finger 0 nominal; the others with every moment arm perturbed by U(-%g, %g) mm and every joint stiffness by U(-%g, %g) N mm/rad, seeded); %d completed the protocol (FDP pulled %g mm, then released while ED is pulled %g mm, %d steps each).\n\n",
-          c->nf, m->name, c->arm_pm, c->arm_pm, c->stiff_pm, c->stiff_pm, nok, c->pull_fdp, c->pull_ed, c->steps);
+  if (c->nf == 1)
+    fprintf(o.f, "\nThe nominal finger of model `%s` alone (no perturbed fingers: `--fingers 1`); %s the protocol (FDP pulled %g mm, then released while ED is pulled %g mm, %d steps each).\n\n",
+            m->name, nok ? "it completed" : "it did not complete", c->pull_fdp, c->pull_ed, c->steps);
+  else
+    fprintf(o.f, "\n%d virtual fingers of model `%s` (finger 0 nominal; the others with every moment arm perturbed by U(-%g, %g) mm and every joint stiffness by U(-%g, %g) N mm/rad, seeded); %d completed the protocol (FDP pulled %g mm, then released while ED is pulled %g mm, %d steps each).\n\n",
+            c->nf, m->name, c->arm_pm, c->arm_pm, c->stiff_pm, c->stiff_pm, nok, c->pull_fdp, c->pull_ed, c->steps);
   if (c->nflip_fingers) {
     /* a perturbation larger than a moment arm turns it over: the element then turns its joint
        the other way (a terminal slip that flexes the DIP) */
@@ -564,7 +568,8 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
     fprintf(o.f, ".\n\n");
   }
   if (c->nclip_fingers) fprintf(o.f, "In %d of the perturbed fingers a joint stiffness drawn below 1 N mm/rad was held at 1 N mm/rad.\n\n", c->nclip_fingers);
-  fprintf(o.f, "DIP:PIP slope of the flexion branch (least squares): nominal %.3f; population 5%% %.3f, median %.3f, 95%% %.3f.\n\n", c->slope_nominal, c->slope_p5, c->slope_med, c->slope_p95);
+  if (c->nf == 1) fprintf(o.f, "DIP:PIP slope of the flexion branch (least squares): %.3f.\n\n", c->slope_nominal);
+  else fprintf(o.f, "DIP:PIP slope of the flexion branch (least squares): nominal %.3f; population 5%% %.3f, median %.3f, 95%% %.3f.\n\n", c->slope_nominal, c->slope_p5, c->slope_med, c->slope_p95);
   fprintf(o.f, "![coupling](coupling.png)\n\nTables: curves.csv (every finger), envelope.csv (per %.0f-deg PIP bin).\n", c->bin_deg);
   if (drawn) fprintf(o.f, "\nThe nominal finger at the end of each branch:\n\n![end of flexion](posture_flexed.png)\n\n![end of extension](posture_extended.png)\n");
   if (fc_out_commit(&o)) goto bad;

@@ -363,6 +363,12 @@ static void test_analysis_bad_input(void **unused) {
   char cmd[600];
   snprintf(cmd, sizeof cmd, "grep -c 'fingercap params checksum' %s/static/projections.png > /dev/null", dir);
   assert_int_equal(system(cmd), 0);
+  /* a coupling of the nominal finger alone says so, with no population percentiles of one finger */
+  snprintf(args, sizeof args, "coupling --fingers 1 --steps 20 --out %s/c1", dir);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(f, sizeof f, "%s/c1/report.md", dir);
+  assert_true(fc_file_has(f, "The nominal finger of model `human` alone (no perturbed fingers: `--fingers 1`); it completed the protocol"));
+  assert_false(fc_file_has(f, "population 5%"));
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   assert_int_equal(system(cmd), 0);
 }
