@@ -373,6 +373,15 @@ static void synthetic_start(char *d, size_t n, const char *name, fc_model *truth
 }
 
 /* a fit file written from text, loaded and run (every step must succeed) */
+/* a scratch folder of the test (d) holding one data file with the text */
+static void scratch_with_csv(char *d, size_t dn, const char *tag, const char *name, const char *text) {
+  char err[300], csv[300];
+  fc_tmpdir(d, dn, "fit", tag);
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
+  snprintf(csv, sizeof csv, "%s/%s", d, name);
+  fc_write_file(csv, text);
+}
+
 static void fit_from_text(const char *path, const char *text, fc_fitspec *s, fc_model *base, fc_fit_result *r) {
   char err[1200];
   FILE *f = fopen(path, "w");
@@ -655,11 +664,8 @@ static void test_fit_test_set(void **u) {
    on to a minimum; without the polish, that it was not checked). */
 static void test_fit_on_a_kink(void **u) {
   (void)u;
-  char d[128], fit[300], csv[300], err[1200];
-  fc_tmpdir(d, sizeof d, "fit", "kink");
-  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
-  snprintf(csv, sizeof csv, "%s/vc.csv", d);
-  fc_write_file(csv, "direction,max_force_N,sd_N\npalmar,27.9,4.1\ndorsal,7.5,1.5\n");
+  char d[128], fit[300], err[1200];
+  scratch_with_csv(d, sizeof d, "kink", "vc.csv", "direction,max_force_N,sd_N\npalmar,27.9,4.1\ndorsal,7.5,1.5\n");
   for (int polish = 1; polish >= 0; polish--) {
     char text[600];
     snprintf(fit, sizeof fit, "%s/kink.ini", d);
@@ -1229,11 +1235,8 @@ static void test_fit_cli_act(void **u) {
    keeps its distal one (the forces analysis's own figures) */
 static void test_fit_no_force_prediction(void **u) {
   (void)u;
-  char d[128], fit[300], csv[300], err[1200];
-  fc_tmpdir(d, sizeof d, "fit", "noforce");
-  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
-  snprintf(csv, sizeof csv, "%s/f.csv", d);
-  fc_write_file(csv, "direction,max_force_N,sd_N\npalmar,10,2\ndistal,20,5\n");
+  char d[128], fit[300], err[1200];
+  scratch_with_csv(d, sizeof d, "noforce", "f.csv", "direction,max_force_N,sd_N\npalmar,10,2\ndistal,20,5\n");
   snprintf(fit, sizeof fit, "%s/nf.ini", d);
   fc_write_file(fit, "[fit]\nname = nf\nmodel = human\n"
                      "[data s]\nfile = f.csv\nkind = maxforce\nposture = flexed\nwithout = ED\ndefinition = static\n"
