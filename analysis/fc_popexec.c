@@ -107,10 +107,8 @@ static double as_printed(double v) {
 
 static void fingers_header(FILE *f, const fc_prov *pv, const fc_population *p) {
   fc_prov_write(f, pv, "# ");
-  int assist = 0;
-  for (int k = 0; k < p->nout; k++) assist |= p->out[k].kind == FC_OUT_ASSIST;
   fprintf(f, "# one finger a row: its parameters (%s) and outputs; empty where an analysis did not converge%s\nfinger",
-          p->specimens[0] ? "the specimens' file" : "drawn from the file's distributions", assist ? "; unserved: an assist no assist within the design's limits gives" : "");
+          p->specimens[0] ? "the specimens' file" : "drawn from the file's distributions", fc_pop_outputs_of(p, FC_OUT_ASSIST) ? "; unserved: an assist no assist within the design's limits gives" : "");
   for (int k = 0; k < p->np; k++) fprintf(f, ",%s", p->par[k].name);
   for (int k = 0; k < p->nout; k++) fprintf(f, ",%s", p->out[k].name);
   fprintf(f, "\n");

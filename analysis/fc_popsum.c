@@ -327,12 +327,11 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
   free(tmp);
   if (fc_out_open(&fo, fc_path(path, sizeof path, dir, "percentiles.csv"))) { snprintf(err, errsz, "%s: cannot write", path); return -1; }
   fc_prov_write(fo.f, pv, "# ");
-  int assist = 0;
-  for (int k = 0; k < no; k++) assist |= p->out[k].kind == FC_OUT_ASSIST;
+  const int ndes = fc_pop_outputs_of(p, FC_OUT_ASSIST);
   fprintf(fo.f, "# every output over the fingers whose analysis converged (failed: the others, left out; percentiles by linear interpolation between order statistics%s); "
                 "share_meeting: of all fingers, those reaching [require], with its exact (Clopper-Pearson) 95 %% interval share_lo..share_hi; "
                 "pQ_lo..pQ_hi: the distribution-free 95 %% interval of the Qth percentile (order statistics; empty where this number of fingers cannot give that end)\n",
-          assist ? "; an assist's fingers no assist within the limits serves, unserved in fingers.csv, rank above every served one: a percentile among them is unserved, and mean and sd are of the served" : "");
+          ndes ? "; an assist's fingers no assist within the limits serves, unserved in fingers.csv, rank above every served one: a percentile among them is unserved, and mean and sd are of the served" : "");
   fprintf(fo.f, "output,fingers,converged,failed,mean,sd,min,p1,p5,p25,p50,p75,p95,p99,max,required,share_meeting,share_lo,share_hi,p1_lo,p1_hi,p5_lo,p5_hi,p95_lo,p95_hi,p99_lo,p99_hi\n");
   for (int k = 0; k < no; k++) {
     fprintf(fo.f, "%s,%ld,%ld,%ld", p->out[k].name, p->fingers, st[k].conv, p->fingers - st[k].conv);
@@ -523,8 +522,6 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
   fprintf(r, "\nTables: `fingers.csv` (every finger), `percentiles.csv` (with p1, p25, p75, min and max). Figure: `distributions.png`");
   if (band) fprintf(r, ", `coupling_band.png` (the DIP angle's percentile bands over PIP)");
   fprintf(r, ".\n");
-  int ndes = 0;
-  for (int k = 0; k < no; k++) ndes += p->out[k].kind == FC_OUT_ASSIST;
   if (ndes) {
     fprintf(r, "\n## Assist the population needs\n\nThe peak assist torque per joint over the design's postures and forces, for the finger at each percentile of the "
                "population: a finger no assist within the design's limits serves needs more than any served one, so it ranks above them, and a percentile that falls among such fingers reads "

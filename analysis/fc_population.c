@@ -408,6 +408,12 @@ void fc_pop_csv_num(FILE *f, double v) {
   else fputc(',', f);
 }
 
+int fc_pop_outputs_of(const fc_population *p, int kind) {
+  int n = 0;
+  for (int k = 0; k < p->nout; k++) n += (int)p->out[k].kind == kind;
+  return n;
+}
+
 void fc_population_free_designs(fc_population *p) {
   for (int k = 0; k < p->nout; k++) {
     int shared = 0; /* outputs may share one design */

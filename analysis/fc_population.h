@@ -103,6 +103,9 @@ void fc_population_draw(const fc_population *p, long j, double *x);
    population's tables and their parts) */
 void fc_pop_csv_num(FILE *f, double v);
 
+/* how many of the population's outputs are of that kind (FC_OUT_...) */
+int fc_pop_outputs_of(const fc_population *p, int kind);
+
 /* the outputs' design files, freed (outputs may share one) */
 void fc_population_free_designs(fc_population *p);
 
