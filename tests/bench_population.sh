@@ -49,9 +49,13 @@ secs() { local t0 t1; t0=$(date +%s.%N); "$@" > /dev/null; t1=$(date +%s.%N); ca
 # shared machine differ by up to 1.8x, the reference runs as much as the parallel ones
 best2() { local a b; a=$(secs "$@"); b=$(secs "$@"); awk "BEGIN { a = $a; b = $b; print (a < b ? a : b) }"; }
 
-# enough fingers (about 15 s on one thread) that a run is at scale: mpirun's start, in the
-# two-rank time, is then a few per cent of it
-N=5000
+# enough fingers (about 15 s on one thread) that a run is at scale: mpirun's start (about 0.4 s),
+# in the two-rank time, is then a few per cent of it. The count comes from a 1000-finger run's rate
+# on this machine (5000 at least): a fixed count sized for a slower machine let the start weigh 10 %
+pop 1000 > "$D/p.ini"
+N=$(calc "int(15 * 1000 / $(secs "$FC" population "$D/p.ini" --out "$D/t0" --threads 1 --force) / 1000 + 0.5) * 1000")
+[ "$N" -ge 5000 ] || N=5000
+printf 'bench: population_fingers %s (about 15 s on one thread here)\n' "$N"
 pop $N > "$D/p.ini"
 t1=$(best2 "$FC" population "$D/p.ini" --out "$D/t1" --threads 1 --force)
 t2=$(best2 "$FC" population "$D/p.ini" --out "$D/t2" --threads 2 --force)
