@@ -748,6 +748,44 @@ static void test_failed_members(void **unused) {
   fc_rmdir(d);
 }
 
+/* the rows of a run's fingers.csv (in dir), each finger with its own model: its parameters (named,
+   in the table's order) applied to base */
+typedef struct {
+  FILE *f;
+  const fc_model *base;
+  fc_fitpar par[FC_POP_MAXP];
+  int np;
+  char line[600];
+} finger_rows;
+
+static void finger_rows_open(finger_rows *it, const char *dir, const fc_model *base, const char *const *names, int np) {
+  char p[300], err[300];
+  memset(it, 0, sizeof *it);
+  it->base = base;
+  it->np = np;
+  for (int k = 0; k < np; k++) assert_int_equal(fc_fitpar_resolve(base, names[k], &it->par[k], err, sizeof err), 0);
+  snprintf(p, sizeof p, "%s/fingers.csv", dir);
+  it->f = fopen(p, "r");
+  assert_non_null(it->f);
+}
+
+/* the next finger: its model in *m (to be freed) and *rest the fields after its parameters; 1, or
+   0 at the end of the table (closed then) */
+static int finger_rows_next(finger_rows *it, fc_model *m, const char **rest) {
+  while (fgets(it->line, sizeof it->line, it->f)) {
+    if (it->line[0] == '#' || !strncmp(it->line, "finger", 6)) continue;
+    double x[FC_POP_MAXP];
+    char *c = strchr(it->line, ','), err[300];
+    for (int k = 0; k < it->np; k++) { assert_non_null(c); x[k] = strtod(c + 1, &c); }
+    assert_true(c && *c == ',');
+    *rest = c + 1;
+    assert_int_equal(fc_fitpar_apply(it->base, it->par, it->np, x, m, err, sizeof err), 0);
+    return 1;
+  }
+  fclose(it->f);
+  return 0;
+}
+
 /* a finger that can exert no force strictly in an output's direction has 0 N for its largest: a
    value, in the statistics, counted in the report, not a finger left out. Near the straight
    posture the compliant set's strict dorsal maximum exists for some extensor arms at the PIP and
@@ -762,24 +800,18 @@ static void test_no_force_direction(void **unused) {
   assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   fc_model base;
   fc_model_builtin(&base, "human");
-  fc_fitpar par[2];
-  memset(par, 0, sizeof par);
   char err[300];
-  assert_int_equal(fc_fitpar_resolve(&base, "P.mcp", &par[0], err, sizeof err), 0);
-  assert_int_equal(fc_fitpar_resolve(&base, "E2.pip", &par[1], err, sizeof err), 0);
-  snprintf(p, sizeof p, "%s/o/fingers.csv", d);
-  FILE *f = fopen(p, "r");
-  assert_non_null(f);
-  char line[600];
+  static const char *const names[2] = {"P.mcp", "E2.pip"};
+  finger_rows it;
+  snprintf(p, sizeof p, "%s/o", d);
+  finger_rows_open(&it, p, &base, names, 2);
   int rows = 0, none = 0;
-  while (fgets(line, sizeof line, f)) {
-    if (line[0] == '#' || !strncmp(line, "finger", 6)) continue;
-    int j;
-    double x[2], v;
-    assert_int_equal(sscanf(line, "%d,%lf,%lf,%lf", &j, &x[0], &x[1], &v), 4); /* every finger has a value */
+  fc_model m;
+  const char *rest;
+  while (finger_rows_next(&it, &m, &rest)) {
+    double v;
+    assert_int_equal(sscanf(rest, "%lf", &v), 1); /* every finger has a value */
     rows++;
-    fc_model m;
-    assert_int_equal(fc_fitpar_apply(&base, par, 2, x, &m, err, sizeof err), 0);
     fc_forces_opts fo;
     fc_forces_opts_default(&m, &fo);
     fo.q[FC_AB] = 0; fo.q[FC_MCP] = 0; fo.q[FC_PIP] = 3 * M_PI / 180; fo.q[FC_DIP] = 1 * M_PI / 180; /* 0,0,3,1 */
@@ -792,7 +824,6 @@ static void test_no_force_direction(void **unused) {
     fc_forces_free(&r);
     fc_model_free(&m);
   }
-  fclose(f);
   fc_model_free(&base);
   assert_int_equal(rows, 16);
   assert_true(none > 0 && none < 16); /* both kinds of finger */
@@ -836,29 +867,23 @@ static void test_unserved_assist(void **unused) {
   fc_design_out *dr = malloc(sizeof *dr);
   snprintf(p, sizeof p, "%s/dk.ini", d);
   assert_int_equal(fc_design_load(p, &base, des, err, sizeof err), 0);
-  fc_fitpar par;
-  memset(&par, 0, sizeof par);
-  assert_int_equal(fc_fitpar_resolve(&base, "P.pip", &par, err, sizeof err), 0);
-  snprintf(p, sizeof p, "%s/o/fingers.csv", d);
-  FILE *f = fopen(p, "r");
-  assert_non_null(f);
+  static const char *const names[1] = {"P.pip"};
+  finger_rows it;
+  snprintf(p, sizeof p, "%s/o", d);
+  finger_rows_open(&it, p, &base, names, 1);
   double v[24];
   int rows = 0, unserved = 0;
-  while (fgets(line, sizeof line, f)) {
-    if (line[0] == '#' || !strncmp(line, "finger", 6)) continue;
-    int j;
-    double x;
+  fc_model m;
+  const char *rest;
+  while (finger_rows_next(&it, &m, &rest)) {
     char cell[64];
-    assert_int_equal(sscanf(line, "%d,%lf,%63s", &j, &x, cell), 3); /* every finger has a result */
-    fc_model m;
-    assert_int_equal(fc_fitpar_apply(&base, &par, 1, &x, &m, err, sizeof err), 0);
+    assert_int_equal(sscanf(rest, "%63s", cell), 1); /* every finger has a result */
     assert_int_equal(fc_design_run(&m, des, dr, err, sizeof err), 0);
     if (!strcmp(cell, "unserved")) { assert_true(dr->ninfeasible > 0); v[rows] = INFINITY; unserved++; }
     else { assert_int_equal(dr->ninfeasible, 0); v[rows] = atof(cell); assert_float_equal(v[rows], dr->peak[1], 1e-8 * (1 + dr->peak[1])); }
     rows++;
     fc_model_free(&m);
   }
-  fclose(f);
   assert_int_equal(rows, 24);
   assert_true(unserved > 2 && unserved < 20); /* both kinds, and more than 5 % unserved */
   /* the percentiles rank the unserved above every served finger: p50 from the sorted values,
@@ -868,7 +893,7 @@ static void test_unserved_assist(void **unused) {
   for (int i = 1; i < 24; i++) for (int j = i; j > 0 && sv[j] < sv[j - 1]; j--) { double t = sv[j]; sv[j] = sv[j - 1]; sv[j - 1] = t; }
   const double p50 = isinf(sv[12]) ? INFINITY : sv[11] + 0.5 * (sv[12] - sv[11]);
   snprintf(p, sizeof p, "%s/o/percentiles.csv", d);
-  f = fopen(p, "r");
+  FILE *f = fopen(p, "r");
   assert_non_null(f);
   int seen = 0;
   while (fgets(line, sizeof line, f)) {
