@@ -379,6 +379,19 @@ void fc_netlin_hess_taut(const fc_netlin *nl, uint64_t taut, double *H) {
   }
   for (int j = 0; j < FC_NJ; j++) H[j * nv + j] += m->kj[j];
 }
+void fc_netlin_hess_change(const fc_netlin *nl, uint64_t from, uint64_t to, double *H) {
+  const int nv = FC_NJ + nl->m->nn;
+  for (uint64_t ch = from ^ to; ch; ch &= ch - 1) {
+    const int k = __builtin_ctzll(ch);
+    const fc_linel *L = &nl->el[k];
+    const double K = (to >> k & 1) ? L->K : -L->K;
+    for (int s = 0; s < L->na; s++) {
+      double *row = H + L->idx[s] * nv;
+      const double ka = K * L->a[s];
+      for (int u = 0; u < L->na; u++) row[L->idx[u]] += ka * L->a[u];
+    }
+  }
+}
 
 void fc_netlin_grad_terms(const fc_netlin *nl, const double *v, const int *els, int nel, unsigned jmask, double *g) {
   const fc_model *m = nl->m;

@@ -105,6 +105,10 @@ double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H
 _Static_assert(FC_MAXE <= 64, "a set of elements is a 64-bit mask");
 double fc_netlin_grad_taut(const fc_netlin *nl, const double *v, double *g, uint64_t *taut);
 void fc_netlin_hess_taut(const fc_netlin *nl, uint64_t taut, double *H);
+/* H, the Hessian of the set from, made the set to's: the elements in one and not the other added
+   or taken out (their rank-one terms, in element order). The sums differ from fc_netlin_hess_taut's
+   of the set to in their last bits only. */
+void fc_netlin_hess_change(const fc_netlin *nl, uint64_t from, uint64_t to, double *H);
 
 /* the part of fc_netlin_eval's gradient that the elements els[nel] (in that order) and the springs
    (and external torques) of the joints in jmask (bit j) make; no contact term. A parameter's

@@ -276,6 +276,187 @@ void fc_solve_tolerances(const fc_model *m, const fc_load *ld, const fc_drive *d
   *tol_n = m->tol_node + 100 * DBL_EPSILON * fn + 1e-11 * Tmax;
 }
 
+/* which joints end on a limit (fc_info's on_limit) */
+static void limits_info(const fc_model *m, const int *fixed, const double *v, fc_info *info) {
+  for (int j = 0; j < FC_NJ; j++) {
+    info->on_limit[j] = 0;
+    if (fixed && fixed[j]) continue;
+    if (v[j] <= m->qmin[j] + 1e-9) info->on_limit[j] = -1;
+    else if (v[j] >= m->qmax[j] - 1e-9) info->on_limit[j] = 1;
+  }
+  /* ab on the narrowing limit (past its corner; at the corner ab is on its box limit too) */
+  if (on_ab_row(m, fixed, v) && v[FC_MCP] > m->ab_full_mcp && !info->on_limit[FC_AB]) info->on_limit[FC_AB] = 2;
+}
+
+/* solve_at's method where the energy is convex and no variable is fixed (constant moment arms, no
+   contact, nothing locked: the solves of a population, a fit, a map and the explorer), in the lean
+   form that case allows:
+   - the Hessian is a function of the taut set alone, and is updated by the rank-one terms of the
+     elements that turned taut or slack, not summed again;
+   - a free cluster of nodes (solve_at's slide) is found from the taut elements that hold each
+     node to a bone or an input (a node's row of H sums to the stiffness of those), without sums
+     over H;
+   - the curvature test is not needed: H is positive semidefinite and the shift makes it definite
+     on the working set.
+   What this form does not do, it hands over to solve_at from the iterate: a cluster that a force
+   pulls (the slide), a factorisation that fails, a working set ws_step leaves to the KKT system,
+   and the neighbourhood of the solution where solve_at changes its merit. Then -1, with v the
+   (feasible) iterate and the iterations made counted in *used; else the status. */
+static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used) {
+  const fc_model *m = nl->m;
+  const int nn = m->nn, nv = FC_NJ + nn;
+  int pos[FC_MAXV];
+  for (int i = 0; i < nv; i++) pos[i] = i;
+  cons c;
+  project(m, NULL, v);
+  build_cons(m, NULL, v, &c);
+  int act[MAXC];
+  for (int k = 0; k < c.n; k++) act[k] = c.b[k] - row_dot(&c, k, v) <= 1e-12;
+  double tol_j, tol_n;
+  fc_solve_tolerances(m, nl->ld, nl->dr, &tol_j, &tol_n);
+  /* the elements (not effort inputs) with one node end, which hold that node (hold), and those
+     between two nodes (link, ends e0 and e1) */
+  uint64_t hold[FC_MAXN] = {0}, link = 0;
+  int e0[FC_MAXE], e1[FC_MAXE];
+  for (int k = 0; k < m->ne; k++) {
+    const fc_linel *L = &nl->el[k];
+    if (L->effort) continue;
+    int a0 = -1, a1 = -1;
+    for (int s = 0; s < L->na; s++)
+      if (L->idx[s] >= FC_NJ) { if (a0 < 0) a0 = L->idx[s] - FC_NJ; else a1 = L->idx[s] - FC_NJ; }
+    if (a1 >= 0) { e0[k] = a0; e1[k] = a1; link |= (uint64_t)1 << k; }
+    else if (a0 >= 0) hold[a0] |= (uint64_t)1 << k;
+  }
+  double gbuf[2][FC_MAXV], H[FC_MAXV * FC_MAXV], Hr[FC_MAXV * FC_MAXV], d[FC_MAXV], mu[MAXC], vt[FC_MAXV];
+  double *g = gbuf[0], *gt = gbuf[1];
+  double U = 0, dmax = 0;
+  int have_next = 0;
+  uint64_t taut = 0, taut_t = 0, hmask = 0;
+  int have_h = 0;
+  unsigned clus[FC_MAXN];
+  int ncl = 0, code = -1, it;
+  for (it = 0; it < m->max_iter; it++) {
+    if (!have_next) U = fc_netlin_grad_taut(nl, v, g, &taut);
+    have_next = 0;
+    if (!have_h || taut != hmask) {
+      if (have_h) fc_netlin_hess_change(nl, hmask, taut, H);
+      else fc_netlin_hess_taut(nl, taut, H);
+      have_h = 1;
+      hmask = taut;
+      dmax = 0;
+      for (int i = 0; i < nv; i++) if (fabs(H[i * nv + i]) > dmax) dmax = fabs(H[i * nv + i]);
+      /* the free clusters: components, through taut links, of nodes nothing taut holds, with no
+         node held (a link out of one would put its other end in it) */
+      unsigned zm = 0, adj[FC_MAXN] = {0}, seen = 0;
+      for (int a = 0; a < nn; a++) if (!(taut & hold[a])) zm |= 1u << a;
+      ncl = 0;
+      if (zm) {
+        for (uint64_t lk = taut & link; lk; lk &= lk - 1) {
+          const int k = __builtin_ctzll(lk);
+          adj[e0[k]] |= 1u << e1[k];
+          adj[e1[k]] |= 1u << e0[k];
+        }
+        for (int a0 = 0; a0 < nn; a0++) {
+          if (!(zm >> a0 & 1) || (seen >> a0 & 1)) continue;
+          unsigned mk = 1u << a0, prev;
+          do { prev = mk; for (unsigned r = mk; r; r &= r - 1) mk |= adj[__builtin_ctz(r)]; } while (mk != prev);
+          seen |= mk;
+          if (!(mk & ~zm)) clus[ncl++] = mk;
+        }
+      }
+    }
+    for (int ci = 0; ci < ncl; ci++) {
+      double gs = 0;
+      for (unsigned r = clus[ci]; r; r &= r - 1) gs += g[FC_NJ + __builtin_ctz(r)];
+      if (fabs(gs) > tol_n) goto handover; /* pulled: solve_at slides it */
+    }
+    /* the step on the working set, from the shifted Hessian's factor on it */
+    const double tau = 1e-13 * (dmax > 1 ? dmax : 1);
+    int w[MAXC], nw;
+    if (!pd_on_working_set(&c, act, pos, nv, H, tau, dmax, Hr)) goto handover;
+    for (;;) {
+      nw = 0;
+      for (int k = 0; k < c.n; k++) if (act[k]) w[nw++] = k;
+      if (!nw) {
+        for (int a = 0; a < nv; a++) d[a] = -g[a];
+        fc_chol_solve(Hr, nv, d);
+        break;
+      }
+      if (ws_step(&c, w, nw, pos, nv, H, tau, dmax, g, v, Hr, d, mu)) goto handover;
+      int worst = -1;
+      double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
+      for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
+      if (worst < 0) break;
+      act[w[worst]] = 0;
+      if (!pd_on_working_set(&c, act, pos, nv, H, tau, dmax, Hr)) goto handover;
+    }
+    double rj, rn;
+    kkt_residual(&c, w, nw, mu, pos, pos, nv, g, &rj, &rn);
+    info->residual_joint = rj;
+    info->residual_node = rn;
+    if (rj <= tol_j && rn <= tol_n) { code = FC_CONVERGED; break; }
+    if (rj <= 1e6 * tol_j && rn <= 1e6 * tol_n) goto handover; /* near: solve_at's merit */
+    /* the largest step that keeps every inactive constraint, its node part cut back to 20 mm
+       (solve_at's safeguard) */
+    double big = 0;
+    for (int i = FC_NJ; i < nv; i++) { double r = fabs(d[i]) / 20.0; if (r > big) big = r; }
+    if (big > 1) for (int i = 0; i < nv; i++) d[i] /= big;
+    double amax = 1, gd = 0;
+    int block = -1;
+    for (int k = 0; k < c.n; k++) {
+      if (act[k]) continue;
+      double ad = row_dot(&c, k, d);
+      if (ad > 0) {
+        double t = (c.b[k] - row_dot(&c, k, v)) / ad;
+        if (t < 0) t = 0;
+        if (t < amax) { amax = t; block = k; }
+      }
+    }
+    for (int a = 0; a < nv; a++) gd += g[a] * d[a];
+    /* Armijo backtracking on the energy; the first trial's gradient for the next iteration */
+    double alpha = amax, Ut = 0;
+    int ok = 0, first = 0, have_gt = 0;
+    for (int ls = 0; ls < 40; ls++) {
+      for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * d[i];
+      const int whole = ls == 0 && alpha == 1;
+      if (whole) project(m, NULL, vt);
+      Ut = fc_netlin_grad_taut(nl, vt, ls == 0 ? gt : NULL, &taut_t);
+      if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; have_gt = whole; first = ls == 0; break; }
+      alpha *= 0.5;
+    }
+    if (!ok) { code = FC_LINE_SEARCH; break; }
+    memcpy(v, vt, sizeof(double) * (size_t)nv);
+    if (block >= 0 && alpha == amax) act[block] = 1;
+    project(m, NULL, v);
+    if (have_gt) { /* converged at the new point: solve_at's certificate */
+      double rj2, rn2;
+      kkt_residual(&c, w, nw, mu, pos, pos, nv, gt, &rj2, &rn2);
+      if (rj2 <= tol_j && rn2 <= tol_n) {
+        info->residual_joint = rj2;
+        info->residual_node = rn2;
+        code = FC_CONVERGED;
+        it++;
+        break;
+      }
+    }
+    if (first && !memcmp(v, vt, sizeof(double) * (size_t)nv)) {
+      double *t = g; g = gt; gt = t;
+      taut = taut_t;
+      U = Ut;
+      have_next = 1;
+    }
+  }
+  if (code < 0) code = FC_NOT_CONVERGED;
+  info->status = code;
+  info->iterations += it;
+  limits_info(m, NULL, v, info);
+  return code;
+handover:
+  *used = it;
+  info->iterations += it;
+  return -1;
+}
+
 /* fc_solve_at on the network's evaluated form nl (its model, load and drive) */
 static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *info) {
   const fc_model *m = nlp->m;
@@ -285,6 +466,11 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
   const int convex = m->convex && ld->contact == FC_CONTACT_NONE; /* the energy: one minimum */
   int fr[FC_MAXV], nf = 0, pos[FC_MAXV];
   for (int i = 0; i < nv; i++) { pos[i] = -1; if (!fixed || !fixed[i]) { pos[i] = nf; fr[nf++] = i; } }
+  int used = 0; /* iterations the convex path made before it handed over */
+  if (convex && nf == nv) {
+    int code = solve_convex(nlp, v, info, &used);
+    if (code >= 0) return code;
+  }
   cons c;
   project(m, fixed, v);
   build_cons(m, fixed, v, &c);
@@ -310,7 +496,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
   double dmax = 0; /* the largest diagonal entry of the free variables' H */
   info->status = FC_NOT_CONVERGED;
   int it;
-  for (it = 0; it < m->max_iter; it++) {
+  for (it = 0; it < m->max_iter - used; it++) {
     if (!have_next) U = convex ? fc_netlin_grad_taut(nlp, v, g, &taut) : fc_netlin_energy(nlp, v, g, H, NULL);
     have_next = 0;
     /* H is new at this iterate (every iterate where the energy is not convex); what depends on it
@@ -611,14 +797,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
   }
 done:
   info->iterations += it;
-  for (int j = 0; j < FC_NJ; j++) {
-    info->on_limit[j] = 0;
-    if (fixed && fixed[j]) continue;
-    if (v[j] <= m->qmin[j] + 1e-9) info->on_limit[j] = -1;
-    else if (v[j] >= m->qmax[j] - 1e-9) info->on_limit[j] = 1;
-  }
-  /* ab on the narrowing limit (past its corner; at the corner ab is on its box limit too) */
-  if (on_ab_row(m, fixed, v) && v[FC_MCP] > m->ab_full_mcp && !info->on_limit[FC_AB]) info->on_limit[FC_AB] = 2;
+  limits_info(m, fixed, v, info);
   return info->status;
 }
 
