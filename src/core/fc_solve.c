@@ -90,11 +90,20 @@ static void project(const fc_model *m, const int *fixed, double *v) {
    active bound holds is out; an active two-variable row (the ab-ad limit) enters as a penalty
    rho a a^T, which makes the test one on the row's null space (the curvature across the limit,
    often negative where the loads push into it, does not matter). The Cholesky factorisation is
-   the test; work holds nf * nf doubles. */
-static int pd_on_working_set(const cons *c, const int *act, const int *pos, int nf, const double *Hf, double tau, double dmax, double *work) {
-  int held[FC_MAXV] = {0}, sub[FC_MAXV], at[FC_MAXV], ns = 0;
-  for (int k = 0; k < c->n; k++) if (act[k] && c->i[k][1] < 0) held[pos[c->i[k][0]]] = 1;
-  for (int a = 0; a < nf; a++) { at[a] = -1; if (!held[a]) { at[a] = ns; sub[ns++] = a; } }
+   the test; work holds nf * nf doubles, x the free variables it is made on (for ws_step). */
+typedef struct {
+  int ns;           /* the free variables of a working set (no active bound holds them) */
+  int sub[FC_MAXV]; /* the t-th of them */
+  int at[FC_MAXV];  /* a variable's place among them, -1 for one held */
+} wsfree;
+
+static int pd_on_working_set(const cons *c, const int *act, const int *pos, int nf, const double *Hf, double tau, double dmax, double *work,
+                             wsfree *x) {
+  unsigned held = 0;
+  int ns = 0, *sub = x->sub, *at = x->at;
+  for (int k = 0; k < c->n; k++) if (act[k] && c->i[k][1] < 0) held |= 1u << pos[c->i[k][0]];
+  for (int a = 0; a < nf; a++) { if (held >> a & 1) at[a] = -1; else { at[a] = ns; sub[ns++] = a; } }
+  x->ns = ns;
   if (!ns) return 1;
   if (ns == nf) { /* nothing held: the free variables' Hessian as it is */
     memcpy(work, Hf, sizeof(double) * (size_t)(nf * nf));
@@ -124,20 +133,23 @@ static int pd_on_working_set(const cons *c, const int *act, const int *pos, int 
    the others solve (Hs + rho A^T A) d + A^T mu = -g + rho A^T r on the working two-variable rows A
    (the ab-ad limit; the penalty is the test's, and adding rho A^T times A d = r leaves the KKT
    solution as it is), whose multipliers come from their small Schur complement; the bounds'
-   multipliers from the held rows. The KKT system's step and multipliers to rounding. 0, or -1
-   for the KKT system to sort out (a variable held twice, more than two rows, dependent rows). */
+   multipliers from the held rows. The KKT system's step and multipliers to rounding. x: the
+   free variables the factor is made on. 0, or -1 for the KKT system to sort out (a variable held
+   twice, more than two rows, dependent rows). */
 static int ws_step(const cons *c, const int *w, int nw, const int *pos, int nf, const double *Hf, double tau, double dmax, const double *gr,
-                   const double *v, const double *L, double *d, double *mu) {
-  int held[FC_MAXV] = {0}, at[FC_MAXV], sub[FC_MAXV], ns = 0, pr[2], np = 0, hl[FC_MAXV], nh = 0;
+                   const double *v, const double *L, const wsfree *x, double *d, double *mu) {
+  int pr[2], np = 0, hl[FC_MAXV], nh = 0;
+  unsigned seen = 0;
   for (int p = 0; p < nw; p++) {
     int k = w[p];
     if (c->i[k][1] >= 0) { if (np == 2) return -1; pr[np++] = p; continue; }
     int a = pos[c->i[k][0]];
-    if (held[a]) return -1;
-    held[a] = 1;
+    if (seen >> a & 1) return -1;
+    seen |= 1u << a;
     hl[nh++] = a;
   }
-  for (int a = 0; a < nf; a++) { d[a] = 0; at[a] = -1; if (!held[a]) { at[a] = ns; sub[ns++] = a; } }
+  const int ns = x->ns, *sub = x->sub, *at = x->at;
+  for (int a = 0; a < nf; a++) d[a] = 0;
   for (int p = 0; p < nw; p++) { int k = w[p]; if (c->i[k][1] < 0) d[pos[c->i[k][0]]] = (c->b[k] - row_dot(c, k, v)) / c->a[k][0]; }
   double f[FC_MAXV], A[2][FC_MAXV], rr[2], Z[2][FC_MAXV];
   for (int t = 0; t < ns; t++) {
@@ -152,7 +164,7 @@ static int ws_step(const cons *c, const int *w, int nw, const int *pos, int nf, 
     rr[q] = c->b[k] - row_dot(c, k, v);
     for (int e = 0; e < 2; e++) {
       int a = pos[c->i[k][e]];
-      if (held[a]) rr[q] -= c->a[k][e] * d[a];
+      if (at[a] < 0) rr[q] -= c->a[k][e] * d[a];
       else A[q][at[a]] += c->a[k][e];
     }
     double rho = 1e3 * (dmax > 1 ? dmax : 1) / (c->a[k][0] * c->a[k][0] + c->a[k][1] * c->a[k][1]);
@@ -288,6 +300,91 @@ static void limits_info(const fc_model *m, const int *fixed, const double *v, fc
   if (on_ab_row(m, fixed, v) && v[FC_MCP] > m->ab_full_mcp && !info->on_limit[FC_AB]) info->on_limit[FC_AB] = 2;
 }
 
+/* the convex energy (constant moment arms, no contact) in the form its solve evaluates it at every
+   iterate: an effort input's term F delta is linear in v, so it is a constant u0 and a constant
+   part of the gradient g0 (with the springs' rest angles and the external torques); only the
+   other elements are walked, each elongation c + a . v with its offsets folded into c. The same energy as fc_netlin_eval's, summed in another order: its last bits differ. */
+typedef struct {
+  int ne, w;               /* elements walked (not effort inputs), and terms each (padded with 0 on v[0]) */
+  int k[FC_MAXE], idx[FC_MAXE][FC_NJ + 2];
+  double c[FC_MAXE], K[FC_MAXE], a[FC_MAXE][FC_NJ + 2];
+  double g0[FC_MAXV];      /* the gradient's constant part: effort inputs, springs' rest, torques */
+  double u0;               /* the energy at v = 0 */
+  double hk[FC_NJ];        /* the springs' stiffnesses, halved */
+} cvx;
+
+static void cvx_build(const fc_netlin *nl, cvx *x) {
+  const fc_model *m = nl->m;
+  const int nv = FC_NJ + m->nn;
+  memset(x->g0, 0, sizeof(double) * (size_t)nv);
+  x->ne = 0;
+  x->w = 1;
+  x->u0 = 0;
+  for (int k = 0; k < m->ne; k++) {
+    const fc_linel *L = &nl->el[k];
+    double c = L->c;
+    for (int s = 0; s < L->na; s++) c += L->o[s];
+    if (L->effort) {
+      x->u0 += L->T * c;
+      for (int s = 0; s < L->na; s++) x->g0[L->idx[s]] += L->T * L->a[s];
+      continue;
+    }
+    const int e = x->ne++;
+    x->k[e] = k; x->c[e] = c; x->K[e] = L->K;
+    for (int s = 0; s < FC_NJ + 2; s++) {
+      x->idx[e][s] = s < L->na ? L->idx[s] : 0;
+      x->a[e][s] = s < L->na ? L->a[s] : 0;
+    }
+    if (L->na > x->w) x->w = L->na;
+  }
+  /* a spring's kj/2 (q - qrest)^2 - tau q is kj/2 q^2 + (-kj qrest - tau) q + kj/2 qrest^2 */
+  for (int j = 0; j < FC_NJ; j++) {
+    const double qr = nl->ld->q_rest[j];
+    x->hk[j] = 0.5 * m->kj[j];
+    x->g0[j] -= m->kj[j] * qr + nl->ld->tau_ext[j];
+    x->u0 += x->hk[j] * qr * qr;
+  }
+}
+
+/* U at v, its gradient g (when not NULL), and the taut set (bit k: element k at delta >= 0), as
+   fc_netlin_grad_taut's; W: the terms of every element, a constant at each call */
+static inline __attribute__((always_inline)) double cvx_energy_w(const cvx *x, int nv, const double *v, double *g, uint64_t *taut,
+                                                                 const int W) {
+  double U = x->u0;
+  uint64_t t = 0;
+  for (int i = 0; i < nv; i++) U += x->g0[i] * v[i];
+  for (int j = 0; j < FC_NJ; j++) U += x->hk[j] * v[j] * v[j];
+  if (g) {
+    memcpy(g, x->g0, sizeof(double) * (size_t)nv);
+    for (int j = 0; j < FC_NJ; j++) g[j] += 2 * x->hk[j] * v[j];
+  }
+  for (int e = 0; e < x->ne; e++) {
+    const int *ix = x->idx[e];
+    const double *a = x->a[e];
+    double dl = x->c[e];
+    _Pragma("GCC unroll 6") for (int s = 0; s < W; s++) dl += a[s] * v[ix[s]];
+    if (dl >= 0) {
+      t |= (uint64_t)1 << x->k[e];
+      const double T = x->K[e] * dl;
+      U += 0.5 * T * dl;
+      if (g) _Pragma("GCC unroll 6") for (int s = 0; s < W; s++) g[ix[s]] += T * a[s];
+    }
+  }
+  *taut = t;
+  return U;
+}
+
+static double cvx_energy(const cvx *x, int nv, const double *v, double *g, uint64_t *taut) {
+  switch (x->w) {
+  case 1: return cvx_energy_w(x, nv, v, g, taut, 1);
+  case 2: return cvx_energy_w(x, nv, v, g, taut, 2);
+  case 3: return cvx_energy_w(x, nv, v, g, taut, 3);
+  case 4: return cvx_energy_w(x, nv, v, g, taut, 4);
+  case 5: return cvx_energy_w(x, nv, v, g, taut, 5);
+  default: return cvx_energy_w(x, nv, v, g, taut, FC_NJ + 2);
+  }
+}
+
 /* solve_at's method where the energy is convex and no variable is fixed (constant moment arms, no
    contact, nothing locked: the solves of a population, a fit, a map and the explorer), in the lean
    form that case allows:
@@ -328,6 +425,9 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
     else if (a0 >= 0) hold[a0] |= (uint64_t)1 << k;
   }
   double gbuf[2][FC_MAXV], H[FC_MAXV * FC_MAXV], Hr[FC_MAXV * FC_MAXV], d[FC_MAXV], mu[MAXC], vt[FC_MAXV];
+  wsfree hx; /* Hr's free variables */
+  cvx cx;
+  cvx_build(nl, &cx);
   double *g = gbuf[0], *gt = gbuf[1];
   double U = 0, dmax = 0;
   int have_next = 0;
@@ -336,7 +436,7 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
   unsigned clus[FC_MAXN];
   int ncl = 0, code = -1, it;
   for (it = 0; it < m->max_iter; it++) {
-    if (!have_next) U = fc_netlin_grad_taut(nl, v, g, &taut);
+    if (!have_next) U = cvx_energy(&cx, nv, v, g, &taut);
     have_next = 0;
     if (!have_h || taut != hmask) {
       if (have_h) fc_netlin_hess_change(nl, hmask, taut, H);
@@ -373,7 +473,7 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
     /* the step on the working set, from the shifted Hessian's factor on it */
     const double tau = 1e-13 * (dmax > 1 ? dmax : 1);
     int w[MAXC], nw;
-    if (!pd_on_working_set(&c, act, pos, nv, H, tau, dmax, Hr)) goto handover;
+    if (!pd_on_working_set(&c, act, pos, nv, H, tau, dmax, Hr, &hx)) goto handover;
     for (;;) {
       nw = 0;
       for (int k = 0; k < c.n; k++) if (act[k]) w[nw++] = k;
@@ -382,13 +482,13 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
         fc_chol_solve(Hr, nv, d);
         break;
       }
-      if (ws_step(&c, w, nw, pos, nv, H, tau, dmax, g, v, Hr, d, mu)) goto handover;
+      if (ws_step(&c, w, nw, pos, nv, H, tau, dmax, g, v, Hr, &hx, d, mu)) goto handover;
       int worst = -1;
       double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
       for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
       if (worst < 0) break;
       act[w[worst]] = 0;
-      if (!pd_on_working_set(&c, act, pos, nv, H, tau, dmax, Hr)) goto handover;
+      if (!pd_on_working_set(&c, act, pos, nv, H, tau, dmax, Hr, &hx)) goto handover;
     }
     double rj, rn;
     kkt_residual(&c, w, nw, mu, pos, pos, nv, g, &rj, &rn);
@@ -420,7 +520,7 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
       for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * d[i];
       const int whole = ls == 0 && alpha == 1;
       if (whole) project(m, NULL, vt);
-      Ut = fc_netlin_grad_taut(nl, vt, ls == 0 ? gt : NULL, &taut_t);
+      Ut = cvx_energy(&cx, nv, vt, ls == 0 ? gt : NULL, &taut_t);
       if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; have_gt = whole; first = ls == 0; break; }
       alpha *= 0.5;
     }
@@ -484,6 +584,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
   double gbuf[2][FC_MAXV], Hbuf[2][FC_MAXV * FC_MAXV];
   double *g = gbuf[0], *H = Hbuf[0], *gt = gbuf[1], *Ht = Hbuf[1];
   double Hr[FC_MAXV * FC_MAXV], d[FC_MAXV], mu[MAXC];
+  wsfree hx; /* Hr's free variables */
   double vt[FC_MAXV];
   double U = 0;
   int have_next = 0; /* U, g and H are already the energy's at v */
@@ -596,7 +697,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     int hr_act; /* Hr is the positive definite factor on the working set act (at this tau) */
   shifted:
     memcpy(act, act_in, sizeof act_in);
-    for (int tries = 0; !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr); tries++) {
+    for (int tries = 0; !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr, &hx); tries++) {
       if (tries > 60) { info->status = FC_LINE_SEARCH; goto done; }
       tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
     }
@@ -618,8 +719,8 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       }
       /* the reduced system, with the test's factor on the first pass (made on this working set)
          and a new one after a release (if it is positive definite; else the KKT system below) */
-      if (pass > 0) hr_act = pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr);
-      if (hr_act && ws_step(&c, w, nw, pos, nf, Hf, tau, dmax, gr, v, Hr, d, mu) == 0) {
+      if (pass > 0) hr_act = pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr, &hx);
+      if (hr_act && ws_step(&c, w, nw, pos, nf, Hf, tau, dmax, gr, v, Hr, &hx, d, mu) == 0) {
         int worst = -1;
         double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
         for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
@@ -695,7 +796,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
           dHd += d[a] * hd;
         }
       /* (the factor the step was made with, where it is the final working set's, is that test's) */
-      if ((released && !hr_act && !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr)) || (dd > 0 && !(dHd > 0))) {
+      if ((released && !hr_act && !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr, &hx)) || (dd > 0 && !(dHd > 0))) {
         if (++shifts > 40) { info->status = FC_LINE_SEARCH; break; }
         tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
         goto shifted;
