@@ -32,22 +32,27 @@
   }                                                                              \
   return 0;
 
-/* solve L L^T x = b in place (b becomes x) with fc_chol's factor */
-#define FC_CHOL_SOLVE_BODY(N)                                                    \
+/* solve L y = b in place (b becomes y), then L^T x = y: the two halves of L L^T x = b with
+   fc_chol's factor */
+#define FC_CHOL_FWD_BODY(N)                                                      \
   _Pragma("GCC unroll 16") for (int i = 0; i < (N); i++) {                       \
     double s = b[i];                                                             \
     _Pragma("GCC unroll 16") for (int k = 0; k < i; k++) s -= L[i * (N) + k] * b[k]; \
     b[i] = s * L[i * (N) + i];                                                   \
-  }                                                                              \
+  }
+#define FC_CHOL_BWD_BODY(N)                                                      \
   _Pragma("GCC unroll 16") for (int i = (N) - 1; i >= 0; i--) {                  \
     double s = b[i];                                                             \
     _Pragma("GCC unroll 16") for (int k = i + 1; k < (N); k++) s -= L[k * (N) + i] * b[k]; \
     b[i] = s * L[i * (N) + i];                                                   \
   }
+#define FC_CHOL_SOLVE_BODY(N) FC_CHOL_FWD_BODY(N) FC_CHOL_BWD_BODY(N)
 
 #define FC_DENSE_SIZED(N)                                                                        \
   static inline int fc_chol_##N(double *A) { FC_CHOL_BODY(N) }                                  \
-  static inline void fc_chol_solve_##N(const double *L, double *b) { FC_CHOL_SOLVE_BODY(N) }
+  static inline void fc_chol_solve_##N(const double *L, double *b) { FC_CHOL_SOLVE_BODY(N) }     \
+  static inline void fc_chol_fwd_##N(const double *L, double *b) { FC_CHOL_FWD_BODY(N) }         \
+  static inline void fc_chol_bwd_##N(const double *L, double *b) { FC_CHOL_BWD_BODY(N) }
 FC_DENSE_SIZED(1) FC_DENSE_SIZED(2) FC_DENSE_SIZED(3) FC_DENSE_SIZED(4) FC_DENSE_SIZED(5) FC_DENSE_SIZED(6)
 FC_DENSE_SIZED(7) FC_DENSE_SIZED(8) FC_DENSE_SIZED(9) FC_DENSE_SIZED(10) FC_DENSE_SIZED(11) FC_DENSE_SIZED(12)
 
@@ -70,6 +75,31 @@ static inline void fc_chol_solve(const double *L, int n, double *b) {
   case 9: fc_chol_solve_9(L, b); return; case 10: fc_chol_solve_10(L, b); return;
   case 11: fc_chol_solve_11(L, b); return; case 12: fc_chol_solve_12(L, b); return;
   default: { FC_CHOL_SOLVE_BODY(n) }
+  }
+}
+
+/* the halves of fc_chol_solve: L y = b, and L^T x = y, in place */
+static inline void fc_chol_fwd(const double *L, int n, double *b) {
+  switch (n) {
+  case 1: fc_chol_fwd_1(L, b); return; case 2: fc_chol_fwd_2(L, b); return;
+  case 3: fc_chol_fwd_3(L, b); return; case 4: fc_chol_fwd_4(L, b); return;
+  case 5: fc_chol_fwd_5(L, b); return; case 6: fc_chol_fwd_6(L, b); return;
+  case 7: fc_chol_fwd_7(L, b); return; case 8: fc_chol_fwd_8(L, b); return;
+  case 9: fc_chol_fwd_9(L, b); return; case 10: fc_chol_fwd_10(L, b); return;
+  case 11: fc_chol_fwd_11(L, b); return; case 12: fc_chol_fwd_12(L, b); return;
+  default: { FC_CHOL_FWD_BODY(n) }
+  }
+}
+
+static inline void fc_chol_bwd(const double *L, int n, double *b) {
+  switch (n) {
+  case 1: fc_chol_bwd_1(L, b); return; case 2: fc_chol_bwd_2(L, b); return;
+  case 3: fc_chol_bwd_3(L, b); return; case 4: fc_chol_bwd_4(L, b); return;
+  case 5: fc_chol_bwd_5(L, b); return; case 6: fc_chol_bwd_6(L, b); return;
+  case 7: fc_chol_bwd_7(L, b); return; case 8: fc_chol_bwd_8(L, b); return;
+  case 9: fc_chol_bwd_9(L, b); return; case 10: fc_chol_bwd_10(L, b); return;
+  case 11: fc_chol_bwd_11(L, b); return; case 12: fc_chol_bwd_12(L, b); return;
+  default: { FC_CHOL_BWD_BODY(n) }
   }
 }
 

@@ -93,6 +93,7 @@ static inline __attribute__((always_inline)) void build_el(fc_netlin *nl, int k)
   double c = 0;
   int na = 0, nvar = 0;
   L->effort = 0; L->T = 0;
+  memset(L->idx, 0, sizeof L->idx); memset(L->a, 0, sizeof L->a); memset(L->o, 0, sizeof L->o); /* the padding */
   for (int s = 0; s < el->ncross; s++) {
     const int j = el->cross_j[s];
     const fc_cross *cr = &el->cross[j];
@@ -105,6 +106,8 @@ static inline __attribute__((always_inline)) void build_el(fc_netlin *nl, int k)
   if (el->var_from >= 0) { L->idx[na] = el->var_from; L->a[na] = 1; L->o[na++] = 0; }
   if (el->var_to >= 0) { L->idx[na] = el->var_to; L->a[na] = -1; L->o[na++] = 0; }
   L->na = na; L->nvar = nvar;
+  double c0 = 0;
+  for (int s = 0; s < na; s++) c0 += L->o[s];
   L->K = el->K;
   if (el->from.kind == FC_END_INPUT) {
     const int t = el->from.idx;
@@ -114,6 +117,7 @@ static inline __attribute__((always_inline)) void build_el(fc_netlin *nl, int k)
     else { c += dr->X[t]; L->K = dr->K[t]; }
   }
   L->c = c;
+  L->c0 = c + c0;
 }
 
 void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, fc_netlin *nl) {

@@ -80,7 +80,9 @@ typedef struct {
                        a[s] v[idx[s]] + o[s] (o: a const crossing's excursion at qref, so that the
                        term is exactly 0 at qref; 0 for an end) */
   int idx[FC_NJ + 2];
-  double a[FC_NJ + 2], o[FC_NJ + 2];
+  double a[FC_NJ + 2], o[FC_NJ + 2]; /* past na: a 0 on variable 0 (a convex solve walks every
+                                        element at one width) */
+  double c0;        /* the constant part's elongation at v = 0: c + sum_s o[s] */
   int nvar;         /* crossings whose moment arm varies: their joints */
   int vj[FC_NJ];
 } fc_linel;

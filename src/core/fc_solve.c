@@ -248,20 +248,27 @@ static double pg_merit(const cons *c, const int *act, int extra, const int *pos,
 
 /* the equilibrium residual g + A^T mu on the free equations, its largest joint (N mm) and node (N)
    entry: with mu >= 0 on rows the point keeps, the point's KKT certificate to that residual */
-static void kkt_residual(const cons *c, const int *w, int nw, const double *mu, const int *pos, const int *fr, int nf,
-                         const double *g, double *rj, double *rn) {
+static inline __attribute__((always_inline)) void kkt_residual(const cons *c, const int *w, int nw, const double *mu, const int *pos,
+                                                              const int *fr, int nf, const double *g, double *rj, double *rn) {
+  /* pos and fr NULL: every variable free, in order */
   double res[FC_MAXV];
-  for (int a = 0; a < nf; a++) res[a] = g[fr[a]];
+  for (int a = 0; a < nf; a++) res[a] = g[fr ? fr[a] : a];
   for (int p = 0; p < nw; p++) {
-    int k = w[p];
-    res[pos[c->i[k][0]]] += c->a[k][0] * mu[p];
-    if (c->i[k][1] >= 0) res[pos[c->i[k][1]]] += c->a[k][1] * mu[p];
+    int k = w[p], i0 = c->i[k][0], i1 = c->i[k][1];
+    res[pos ? pos[i0] : i0] += c->a[k][0] * mu[p];
+    if (i1 >= 0) res[pos ? pos[i1] : i1] += c->a[k][1] * mu[p];
   }
-  *rj = *rn = 0;
-  for (int a = 0; a < nf; a++) {
-    double r = fabs(res[a]);
-    if (fr[a] < FC_NJ) { if (r > *rj) *rj = r; } else if (r > *rn) *rn = r;
-  }
+  double mj = 0, mn = 0;
+  if (!fr) {
+    for (int a = 0; a < FC_NJ; a++) if (fabs(res[a]) > mj) mj = fabs(res[a]);
+    for (int a = FC_NJ; a < nf; a++) if (fabs(res[a]) > mn) mn = fabs(res[a]);
+  } else
+    for (int a = 0; a < nf; a++) {
+      double r = fabs(res[a]);
+      if (fr[a] < FC_NJ) { if (r > mj) mj = r; } else if (r > mn) mn = r;
+    }
+  *rj = mj;
+  *rn = mn;
 }
 
 void fc_solve_tolerances(const fc_model *m, const fc_load *ld, const fc_drive *dr, double *tol_j, double *tol_n) {
@@ -305,37 +312,42 @@ static void limits_info(const fc_model *m, const int *fixed, const double *v, fc
    part of the gradient g0 (with the springs' rest angles and the external torques); only the
    other elements are walked, each elongation c + a . v with its offsets folded into c. The same energy as fc_netlin_eval's, summed in another order: its last bits differ. */
 typedef struct {
-  int ne, w;               /* elements walked (not effort inputs), and terms each (padded with 0 on v[0]) */
-  int k[FC_MAXE], idx[FC_MAXE][FC_NJ + 2];
-  double c[FC_MAXE], K[FC_MAXE], a[FC_MAXE][FC_NJ + 2];
+  const fc_netlin *nl;
+  int ne, w;               /* elements walked (not effort inputs), and terms each (fc_linel's padding) */
+  int k[FC_MAXE];
   double g0[FC_MAXV];      /* the gradient's constant part: effort inputs, springs' rest, torques */
   double u0;               /* the energy at v = 0 */
   double hk[FC_NJ];        /* the springs' stiffnesses, halved */
+  /* for the solve's free clusters: the elements (not effort inputs) with one node end, which hold
+     that node (hold), and those between two nodes (link, ends e0 and e1) */
+  uint64_t hold[FC_MAXN], link;
+  int e0[FC_MAXE], e1[FC_MAXE];
 } cvx;
 
 static void cvx_build(const fc_netlin *nl, cvx *x) {
   const fc_model *m = nl->m;
   const int nv = FC_NJ + m->nn;
   memset(x->g0, 0, sizeof(double) * (size_t)nv);
+  memset(x->hold, 0, sizeof x->hold);
+  x->nl = nl;
   x->ne = 0;
   x->w = 1;
   x->u0 = 0;
+  x->link = 0;
   for (int k = 0; k < m->ne; k++) {
     const fc_linel *L = &nl->el[k];
-    double c = L->c;
-    for (int s = 0; s < L->na; s++) c += L->o[s];
     if (L->effort) {
-      x->u0 += L->T * c;
+      x->u0 += L->T * L->c0;
       for (int s = 0; s < L->na; s++) x->g0[L->idx[s]] += L->T * L->a[s];
       continue;
     }
-    const int e = x->ne++;
-    x->k[e] = k; x->c[e] = c; x->K[e] = L->K;
-    for (int s = 0; s < FC_NJ + 2; s++) {
-      x->idx[e][s] = s < L->na ? L->idx[s] : 0;
-      x->a[e][s] = s < L->na ? L->a[s] : 0;
-    }
+    x->k[x->ne++] = k;
     if (L->na > x->w) x->w = L->na;
+    int a0 = -1, a1 = -1;
+    for (int s = 0; s < L->na; s++)
+      if (L->idx[s] >= FC_NJ) { if (a0 < 0) a0 = L->idx[s] - FC_NJ; else a1 = L->idx[s] - FC_NJ; }
+    if (a1 >= 0) { x->e0[k] = a0; x->e1[k] = a1; x->link |= (uint64_t)1 << k; }
+    else if (a0 >= 0) x->hold[a0] |= (uint64_t)1 << k;
   }
   /* a spring's kj/2 (q - qrest)^2 - tau q is kj/2 q^2 + (-kj qrest - tau) q + kj/2 qrest^2 */
   for (int j = 0; j < FC_NJ; j++) {
@@ -359,13 +371,15 @@ static inline __attribute__((always_inline)) double cvx_energy_w(const cvx *x, i
     for (int j = 0; j < FC_NJ; j++) g[j] += 2 * x->hk[j] * v[j];
   }
   for (int e = 0; e < x->ne; e++) {
-    const int *ix = x->idx[e];
-    const double *a = x->a[e];
-    double dl = x->c[e];
+    const int k = x->k[e];
+    const fc_linel *L = &x->nl->el[k];
+    const int *ix = L->idx;
+    const double *a = L->a;
+    double dl = L->c0;
     _Pragma("GCC unroll 6") for (int s = 0; s < W; s++) dl += a[s] * v[ix[s]];
     if (dl >= 0) {
-      t |= (uint64_t)1 << x->k[e];
-      const double T = x->K[e] * dl;
+      t |= (uint64_t)1 << k;
+      const double T = L->K * dl;
       U += 0.5 * T * dl;
       if (g) _Pragma("GCC unroll 6") for (int s = 0; s < W; s++) g[ix[s]] += T * a[s];
     }
@@ -402,8 +416,6 @@ static double cvx_energy(const cvx *x, int nv, const double *v, double *g, uint6
 static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used) {
   const fc_model *m = nl->m;
   const int nn = m->nn, nv = FC_NJ + nn;
-  int pos[FC_MAXV];
-  for (int i = 0; i < nv; i++) pos[i] = i;
   cons c;
   project(m, NULL, v);
   build_cons(m, NULL, v, &c);
@@ -411,21 +423,11 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
   for (int k = 0; k < c.n; k++) act[k] = c.b[k] - row_dot(&c, k, v) <= 1e-12;
   double tol_j, tol_n;
   fc_solve_tolerances(m, nl->ld, nl->dr, &tol_j, &tol_n);
-  /* the elements (not effort inputs) with one node end, which hold that node (hold), and those
-     between two nodes (link, ends e0 and e1) */
-  uint64_t hold[FC_MAXN] = {0}, link = 0;
-  int e0[FC_MAXE], e1[FC_MAXE];
-  for (int k = 0; k < m->ne; k++) {
-    const fc_linel *L = &nl->el[k];
-    if (L->effort) continue;
-    int a0 = -1, a1 = -1;
-    for (int s = 0; s < L->na; s++)
-      if (L->idx[s] >= FC_NJ) { if (a0 < 0) a0 = L->idx[s] - FC_NJ; else a1 = L->idx[s] - FC_NJ; }
-    if (a1 >= 0) { e0[k] = a0; e1[k] = a1; link |= (uint64_t)1 << k; }
-    else if (a0 >= 0) hold[a0] |= (uint64_t)1 << k;
-  }
-  double gbuf[2][FC_MAXV], H[FC_MAXV * FC_MAXV], Hr[FC_MAXV * FC_MAXV], d[FC_MAXV], mu[MAXC], vt[FC_MAXV];
-  wsfree hx; /* Hr's free variables */
+  double gbuf[2][FC_MAXV], H[FC_MAXV * FC_MAXV], M[FC_MAXV * FC_MAXV], Z[MAXC][FC_NJ], d[FC_MAXV], mu[MAXC], vt[FC_MAXV];
+  int P[FC_MAXV]; /* a variable's place in M: the nodes first, then the joints */
+  for (int a = 0; a < nv; a++) P[a] = a < FC_NJ ? nn + a : a - FC_NJ;
+  unsigned zc = 0; /* the rows whose column of Z is made with the current factor */
+  int have_m = 0;  /* M is the factor of the current H */
   cvx cx;
   cvx_build(nl, &cx);
   double *g = gbuf[0], *gt = gbuf[1];
@@ -442,19 +444,20 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
       if (have_h) fc_netlin_hess_change(nl, hmask, taut, H);
       else fc_netlin_hess_taut(nl, taut, H);
       have_h = 1;
+      have_m = 0;
       hmask = taut;
       dmax = 0;
       for (int i = 0; i < nv; i++) if (fabs(H[i * nv + i]) > dmax) dmax = fabs(H[i * nv + i]);
       /* the free clusters: components, through taut links, of nodes nothing taut holds, with no
          node held (a link out of one would put its other end in it) */
       unsigned zm = 0, adj[FC_MAXN] = {0}, seen = 0;
-      for (int a = 0; a < nn; a++) if (!(taut & hold[a])) zm |= 1u << a;
+      for (int a = 0; a < nn; a++) if (!(taut & cx.hold[a])) zm |= 1u << a;
       ncl = 0;
       if (zm) {
-        for (uint64_t lk = taut & link; lk; lk &= lk - 1) {
+        for (uint64_t lk = taut & cx.link; lk; lk &= lk - 1) {
           const int k = __builtin_ctzll(lk);
-          adj[e0[k]] |= 1u << e1[k];
-          adj[e1[k]] |= 1u << e0[k];
+          adj[cx.e0[k]] |= 1u << cx.e1[k];
+          adj[cx.e1[k]] |= 1u << cx.e0[k];
         }
         for (int a0 = 0; a0 < nn; a0++) {
           if (!(zm >> a0 & 1) || (seen >> a0 & 1)) continue;
@@ -470,37 +473,101 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
       for (unsigned r = clus[ci]; r; r &= r - 1) gs += g[FC_NJ + __builtin_ctz(r)];
       if (fabs(gs) > tol_n) goto handover; /* pulled: solve_at slides it */
     }
-    /* the step on the working set, from the shifted Hessian's factor on it */
-    const double tau = 1e-13 * (dmax > 1 ? dmax : 1);
+    /* the step on the working set: the Newton step d0 = -M^-1 g of the whole shifted Hessian
+       M = H + tau I = L L^T (positive definite, H being semidefinite), whose factor is made once
+       for each H, and the working rows A (a bound, the ab-ad limit) through their Schur
+       complement S = A M^-1 A^T = W^T W, W = L^-1 A^T: A d = r (the rows' gaps),
+       d = d0 - L^-T W mu, S mu = A d0 - r. M is factored with the joints last: the rows are on
+       joints only, so a column of W is the joints' block of L solved, four numbers, kept with the
+       factor for each row. A row whose multiplier is negative is released and only the small
+       system is solved again. The KKT system's step and multipliers to rounding. */
+    if (!have_m) {
+      const double tau = 1e-13 * (dmax > 1 ? dmax : 1);
+      /* the lower triangle (all the factorisation reads): the nodes' rows, then the joints' */
+      for (int a = 0; a < nn; a++) {
+        const double *row = H + (FC_NJ + a) * nv + FC_NJ;
+        double *mrow = M + a * nv;
+        for (int b = 0; b <= a; b++) mrow[b] = row[b];
+        mrow[a] += tau;
+      }
+      for (int j = 0; j < FC_NJ; j++) {
+        const double *row = H + j * nv;
+        double *mrow = M + (nn + j) * nv;
+        for (int b = 0; b < nn; b++) mrow[b] = row[FC_NJ + b];
+        for (int b = 0; b <= j; b++) mrow[nn + b] = row[b];
+        mrow[nn + j] += tau;
+      }
+      if (fc_chol(M, nv)) goto handover;
+      have_m = 1;
+      zc = 0;
+    }
+    {
+      double t[FC_MAXV];
+      for (int a = 0; a < nv; a++) t[P[a]] = -g[a];
+      fc_chol_solve(M, nv, t);
+      for (int a = 0; a < nv; a++) d[a] = t[P[a]];
+    }
     int w[MAXC], nw;
-    if (!pd_on_working_set(&c, act, pos, nv, H, tau, dmax, Hr, &hx)) goto handover;
     for (;;) {
       nw = 0;
       for (int k = 0; k < c.n; k++) if (act[k]) w[nw++] = k;
-      if (!nw) {
-        for (int a = 0; a < nv; a++) d[a] = -g[a];
-        fc_chol_solve(Hr, nv, d);
-        break;
+      if (!nw) break;
+      double S[MAXC * MAXC], y[MAXC];
+      for (int p = 0; p < nw; p++) {
+        const int k = w[p];
+        if (!(zc >> k & 1)) { /* L_JJ z = the row's joint entries */
+          double *z = Z[k];
+          for (int r = 0; r < FC_NJ; r++) z[r] = 0;
+          z[c.i[k][0]] += c.a[k][0];
+          if (c.i[k][1] >= 0) z[c.i[k][1]] += c.a[k][1];
+          for (int r = 0; r < FC_NJ; r++) {
+            const double *Lr = M + (nn + r) * nv + nn;
+            double sum = z[r];
+            for (int q = 0; q < r; q++) sum -= Lr[q] * z[q];
+            z[r] = sum * Lr[r];
+          }
+          zc |= 1u << k;
+        }
+        y[p] = row_dot(&c, k, d) - (c.b[k] - row_dot(&c, k, v));
+        for (int q = 0; q <= p; q++) {
+          const double *zp = Z[k], *zq = Z[w[q]];
+          S[p * nw + q] = zp[0] * zq[0] + zp[1] * zq[1] + zp[2] * zq[2] + zp[3] * zq[3];
+        }
       }
-      if (ws_step(&c, w, nw, pos, nv, H, tau, dmax, g, v, Hr, &hx, d, mu)) goto handover;
+      if (fc_chol(S, nw)) goto handover; /* dependent rows: the KKT system's */
+      memcpy(mu, y, sizeof(double) * (size_t)nw);
+      fc_chol_solve(S, nw, mu);
       int worst = -1;
       double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
       for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
       if (worst < 0) break;
       act[w[worst]] = 0;
-      if (!pd_on_working_set(&c, act, pos, nv, H, tau, dmax, Hr, &hx)) goto handover;
+    }
+    if (nw) {
+      double t[FC_MAXV] = {0};
+      for (int p = 0; p < nw; p++) {
+        const double *z = Z[w[p]];
+        for (int r = 0; r < FC_NJ; r++) t[nn + r] += mu[p] * z[r];
+      }
+      fc_chol_bwd(M, nv, t);
+      for (int a = 0; a < nv; a++) d[a] -= t[P[a]];
+    }
+    /* a bound's variable moves onto it exactly (A d = r holds to rounding only) */
+    for (int p = 0; p < nw; p++) {
+      const int k = w[p];
+      if (c.i[k][1] < 0) d[c.i[k][0]] = (c.b[k] - row_dot(&c, k, v)) / c.a[k][0];
     }
     double rj, rn;
-    kkt_residual(&c, w, nw, mu, pos, pos, nv, g, &rj, &rn);
+    kkt_residual(&c, w, nw, mu, NULL, NULL, nv, g, &rj, &rn);
     info->residual_joint = rj;
     info->residual_node = rn;
     if (rj <= tol_j && rn <= tol_n) { code = FC_CONVERGED; break; }
     if (rj <= 1e6 * tol_j && rn <= 1e6 * tol_n) goto handover; /* near: solve_at's merit */
     /* the largest step that keeps every inactive constraint, its node part cut back to 20 mm
        (solve_at's safeguard) */
-    double big = 0;
-    for (int i = FC_NJ; i < nv; i++) { double r = fabs(d[i]) / 20.0; if (r > big) big = r; }
-    if (big > 1) for (int i = 0; i < nv; i++) d[i] /= big;
+    double dn = 0;
+    for (int i = FC_NJ; i < nv; i++) if (fabs(d[i]) > dn) dn = fabs(d[i]);
+    if (dn > 20.0) { const double big = dn / 20.0; for (int i = 0; i < nv; i++) d[i] /= big; }
     double amax = 1, gd = 0;
     int block = -1;
     for (int k = 0; k < c.n; k++) {
@@ -530,7 +597,7 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
     project(m, NULL, v);
     if (have_gt) { /* converged at the new point: solve_at's certificate */
       double rj2, rn2;
-      kkt_residual(&c, w, nw, mu, pos, pos, nv, gt, &rj2, &rn2);
+      kkt_residual(&c, w, nw, mu, NULL, NULL, nv, gt, &rj2, &rn2);
       if (rj2 <= tol_j && rn2 <= tol_n) {
         info->residual_joint = rj2;
         info->residual_node = rn2;
