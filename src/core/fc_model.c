@@ -369,12 +369,11 @@ double fc_ab_limit(const fc_model *m, double q_mcp) {
   return full + s * (m->ab_end_lim - full);
 }
 
-int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[]) {
+int fc_rom_rows_sparse(const fc_model *m, int idx[][2], double a[][2], double b[]) {
   int n = 0;
   for (int j = 0; j < FC_NJ; j++)
     for (int s = -1; s <= 1; s += 2) {
-      memset(a[n], 0, sizeof(double) * FC_NJ);
-      a[n][j] = s;
+      idx[n][0] = j; a[n][0] = s; idx[n][1] = -1; a[n][1] = 0;
       b[n] = s < 0 ? -m->qmin[j] : m->qmax[j];
       n++;
     }
@@ -384,11 +383,22 @@ int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[]) {
     double full = m->qmax[FC_AB] < -m->qmin[FC_AB] ? m->qmax[FC_AB] : -m->qmin[FC_AB];
     double s = (m->ab_end_lim - full) / (m->ab_end_mcp - m->ab_full_mcp);
     for (int sg = 1; sg >= -1; sg -= 2) {
-      memset(a[n], 0, sizeof(double) * FC_NJ);
-      a[n][FC_AB] = sg; a[n][FC_MCP] = -s;
+      idx[n][0] = FC_AB; a[n][0] = sg;
+      idx[n][1] = s != 0 ? FC_MCP : -1; a[n][1] = s != 0 ? -s : 0;
       b[n] = full - s * m->ab_full_mcp;
       n++;
     }
+  }
+  return n;
+}
+
+int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[]) {
+  int idx[FC_MAXROM][2];
+  double as[FC_MAXROM][2];
+  int n = fc_rom_rows_sparse(m, idx, as, b);
+  for (int k = 0; k < n; k++) {
+    memset(a[k], 0, sizeof(double) * FC_NJ);
+    for (int e = 0; e < 2; e++) if (idx[k][e] >= 0) a[k][idx[k][e]] = as[k][e];
   }
   return n;
 }

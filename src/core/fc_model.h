@@ -193,6 +193,9 @@ int fc_joint_index(const char *name);
  * the number of rows (at most FC_MAXROM). */
 #define FC_MAXROM 10
 int fc_rom_rows(const fc_model *m, double a[][FC_NJ], double b[]);
+/* the same rows with their (at most two) nonzero entries: a[k][e] on joint idx[k][e], -1 for none
+   (the second entry) */
+int fc_rom_rows_sparse(const fc_model *m, int idx[][2], double a[][2], double b[]);
 /* flexion-dependent ab-ad limit (rad, symmetric) at an MCP angle */
 double fc_ab_limit(const fc_model *m, double q_mcp);
 

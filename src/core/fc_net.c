@@ -92,6 +92,7 @@ static inline __attribute__((always_inline)) void build_el(fc_netlin *nl, int k)
   /* delta = x_prox - x_dist - sum_j (e_j(q_j) - e_j(qref_j)); a const crossing's e_j is r q_j */
   double c = 0;
   int na = 0, nvar = 0;
+  double c0 = 0; /* the sum of the terms' offsets */
   L->effort = 0; L->T = 0;
   memset(L->idx, 0, sizeof L->idx); memset(L->a, 0, sizeof L->a); memset(L->o, 0, sizeof L->o); /* the padding */
   for (int s = 0; s < el->ncross; s++) {
@@ -99,15 +100,13 @@ static inline __attribute__((always_inline)) void build_el(fc_netlin *nl, int k)
     const fc_cross *cr = &el->cross[j];
     if (cr->form != FC_FORM_CONST) { L->vj[nvar++] = j; continue; }
     /* -(r q_j - r qref_j): exactly 0 at qref (r qref_j is e_ref, the same product) */
-    if (cr->p[0] != 0) { L->idx[na] = j; L->a[na] = -cr->p[0]; L->o[na++] = ld->e_ref[k][j]; }
+    if (cr->p[0] != 0) { L->idx[na] = j; L->a[na] = -cr->p[0]; L->o[na++] = ld->e_ref[k][j]; c0 += ld->e_ref[k][j]; }
   }
   /* the proximal end's variable (a node, or the node a tendon's muscle originates on) and the
      distal end's */
   if (el->var_from >= 0) { L->idx[na] = el->var_from; L->a[na] = 1; L->o[na++] = 0; }
   if (el->var_to >= 0) { L->idx[na] = el->var_to; L->a[na] = -1; L->o[na++] = 0; }
   L->na = na; L->nvar = nvar;
-  double c0 = 0;
-  for (int s = 0; s < na; s++) c0 += L->o[s];
   L->K = el->K;
   if (el->from.kind == FC_END_INPUT) {
     const int t = el->from.idx;

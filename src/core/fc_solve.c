@@ -40,16 +40,11 @@ static void add_row(cons *c, const int *fixed, const double *v, int i0, double a
 }
 
 static void build_cons(const fc_model *m, const int *fixed, const double *v, cons *c) {
-  double A[FC_MAXROM][FC_NJ], B[FC_MAXROM];
-  int n = fc_rom_rows(m, A, B);
+  int idx[FC_MAXROM][2];
+  double a[FC_MAXROM][2], B[FC_MAXROM];
+  int n = fc_rom_rows_sparse(m, idx, a, B);
   c->n = 0;
-  for (int k = 0; k < n; k++) {
-    int i0 = -1, i1 = -1;
-    double a0 = 0, a1 = 0;
-    for (int j = 0; j < FC_NJ; j++)
-      if (A[k][j] != 0) { if (i0 < 0) { i0 = j; a0 = A[k][j]; } else { i1 = j; a1 = A[k][j]; } }
-    add_row(c, fixed, v, i0, a0, i1, a1, B[k]);
-  }
+  for (int k = 0; k < n; k++) add_row(c, fixed, v, idx[k][0], a[k][0], idx[k][1], a[k][1], B[k]);
 }
 
 static double row_dot(const cons *c, int k, const double *x) {
@@ -424,8 +419,6 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
   double tol_j, tol_n;
   fc_solve_tolerances(m, nl->ld, nl->dr, &tol_j, &tol_n);
   double gbuf[2][FC_MAXV], H[FC_MAXV * FC_MAXV], M[FC_MAXV * FC_MAXV], Z[MAXC][FC_NJ], d[FC_MAXV], mu[MAXC], vt[FC_MAXV];
-  int P[FC_MAXV]; /* a variable's place in M: the nodes first, then the joints */
-  for (int a = 0; a < nv; a++) P[a] = a < FC_NJ ? nn + a : a - FC_NJ;
   unsigned zc = 0; /* the rows whose column of Z is made with the current factor */
   int have_m = 0;  /* M is the factor of the current H */
   cvx cx;
@@ -503,9 +496,11 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
     }
     {
       double t[FC_MAXV];
-      for (int a = 0; a < nv; a++) t[P[a]] = -g[a];
+      for (int a = 0; a < nn; a++) t[a] = -g[FC_NJ + a];
+      for (int r = 0; r < FC_NJ; r++) t[nn + r] = -g[r];
       fc_chol_solve(M, nv, t);
-      for (int a = 0; a < nv; a++) d[a] = t[P[a]];
+      for (int a = 0; a < nn; a++) d[FC_NJ + a] = t[a];
+      for (int r = 0; r < FC_NJ; r++) d[r] = t[nn + r];
     }
     int w[MAXC], nw;
     for (;;) {
@@ -550,7 +545,8 @@ static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used
         for (int r = 0; r < FC_NJ; r++) t[nn + r] += mu[p] * z[r];
       }
       fc_chol_bwd(M, nv, t);
-      for (int a = 0; a < nv; a++) d[a] -= t[P[a]];
+      for (int a = 0; a < nn; a++) d[FC_NJ + a] -= t[a];
+      for (int r = 0; r < FC_NJ; r++) d[r] -= t[nn + r];
     }
     /* a bound's variable moves onto it exactly (A d = r holds to rounding only) */
     for (int p = 0; p < nw; p++) {
