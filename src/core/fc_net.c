@@ -360,6 +360,25 @@ double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H
   return eval(nl, v, g, H, out, want_kin, NULL);
 }
 
+/* H += K a a^T on an element's terms (na of them, a constant at each call: the loops unrolled) */
+static inline __attribute__((always_inline)) void add_outer_na(double *H, int nv, const fc_linel *L, double K, const int na) {
+  _Pragma("GCC unroll 6") for (int s = 0; s < na; s++) {
+    double *row = H + L->idx[s] * nv;
+    const double ka = K * L->a[s];
+    _Pragma("GCC unroll 6") for (int u = 0; u < na; u++) row[L->idx[u]] += ka * L->a[u];
+  }
+}
+static void add_outer(double *H, int nv, const fc_linel *L, double K) {
+  switch (L->na) {
+  case 1: add_outer_na(H, nv, L, K, 1); return;
+  case 2: add_outer_na(H, nv, L, K, 2); return;
+  case 3: add_outer_na(H, nv, L, K, 3); return;
+  case 4: add_outer_na(H, nv, L, K, 4); return;
+  case 5: add_outer_na(H, nv, L, K, 5); return;
+  default: add_outer_na(H, nv, L, K, L->na); return;
+  }
+}
+
 double fc_netlin_grad_taut(const fc_netlin *nl, const double *v, double *g, uint64_t *taut) {
   *taut = 0;
   return eval(nl, v, g, NULL, NULL, 0, taut);
@@ -371,14 +390,9 @@ void fc_netlin_hess_taut(const fc_netlin *nl, uint64_t taut, double *H) {
   const fc_model *m = nl->m;
   const int nv = FC_NJ + m->nn;
   memset(H, 0, sizeof(double) * (size_t)(nv * nv));
-  for (int k = 0; k < m->ne; k++) {
-    if (!(taut >> k & 1)) continue;
-    const fc_linel *L = &nl->el[k];
-    for (int s = 0; s < L->na; s++) {
-      double *row = H + L->idx[s] * nv;
-      const double ka = L->K * L->a[s];
-      for (int u = 0; u < L->na; u++) row[L->idx[u]] += ka * L->a[u];
-    }
+  for (uint64_t t = taut & (m->ne < 64 ? ((uint64_t)1 << m->ne) - 1 : ~(uint64_t)0); t; t &= t - 1) {
+    const fc_linel *L = &nl->el[__builtin_ctzll(t)];
+    add_outer(H, nv, L, L->K);
   }
   for (int j = 0; j < FC_NJ; j++) H[j * nv + j] += m->kj[j];
 }
@@ -387,12 +401,7 @@ void fc_netlin_hess_change(const fc_netlin *nl, uint64_t from, uint64_t to, doub
   for (uint64_t ch = from ^ to; ch; ch &= ch - 1) {
     const int k = __builtin_ctzll(ch);
     const fc_linel *L = &nl->el[k];
-    const double K = (to >> k & 1) ? L->K : -L->K;
-    for (int s = 0; s < L->na; s++) {
-      double *row = H + L->idx[s] * nv;
-      const double ka = K * L->a[s];
-      for (int u = 0; u < L->na; u++) row[L->idx[u]] += ka * L->a[u];
-    }
+    add_outer(H, nv, L, (to >> k & 1) ? L->K : -L->K);
   }
 }
 

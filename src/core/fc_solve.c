@@ -408,9 +408,9 @@ static double cvx_energy(const cvx *x, int nv, const double *v, double *g, uint6
    pulls (the slide), a factorisation that fails, a working set ws_step leaves to the KKT system,
    and the neighbourhood of the solution where solve_at changes its merit. Then -1, with v the
    (feasible) iterate and the iterations made counted in *used; else the status. */
-static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used) {
+static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin *nl, double *v, fc_info *info, int *used, const int nv) {
   const fc_model *m = nl->m;
-  const int nn = m->nn, nv = FC_NJ + nn;
+  const int nn = nv - FC_NJ;
   cons c;
   project(m, NULL, v);
   build_cons(m, NULL, v, &c);
@@ -618,6 +618,28 @@ handover:
   *used = it;
   info->iterations += it;
   return -1;
+}
+
+/* solve_convex_nv with the number of variables a constant (the loops over them unrolled), for
+   every number a model can have */
+static int solve_convex(const fc_netlin *nl, double *v, fc_info *info, int *used) {
+  _Static_assert(FC_MAXV == 16, "an instance for every number of variables");
+  switch (FC_NJ + nl->m->nn) {
+  case 4: return solve_convex_nv(nl, v, info, used, 4);
+  case 5: return solve_convex_nv(nl, v, info, used, 5);
+  case 6: return solve_convex_nv(nl, v, info, used, 6);
+  case 7: return solve_convex_nv(nl, v, info, used, 7);
+  case 8: return solve_convex_nv(nl, v, info, used, 8);
+  case 9: return solve_convex_nv(nl, v, info, used, 9);
+  case 10: return solve_convex_nv(nl, v, info, used, 10);
+  case 11: return solve_convex_nv(nl, v, info, used, 11);
+  case 12: return solve_convex_nv(nl, v, info, used, 12);
+  case 13: return solve_convex_nv(nl, v, info, used, 13);
+  case 14: return solve_convex_nv(nl, v, info, used, 14);
+  case 15: return solve_convex_nv(nl, v, info, used, 15);
+  case 16: return solve_convex_nv(nl, v, info, used, 16);
+  default: *used = 0; return -1;
+  }
 }
 
 /* fc_solve_at on the network's evaluated form nl (its model, load and drive) */
