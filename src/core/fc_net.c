@@ -164,8 +164,10 @@ static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, 
   if (out) {
     out->delta[k] = delta; out->T[k] = T;
     for (int j = 0; j < FC_NJ; j++) out->r[k][j] = 0;
-    _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) if (ix[s] < FC_NJ) out->r[k][ix[s]] = -a[s];
-    for (int j = 0; j < FC_NJ; j++) out->tau_tendon[j] += out->r[k][j] * T;
+    /* the joints the element crosses: a joint it does not cross would add 0 T = +0 (T >= 0),
+       which leaves the sum as it is */
+    _Pragma("GCC unroll 8") for (int s = 0; s < na; s++)
+      if (ix[s] < FC_NJ) { out->r[k][ix[s]] = -a[s]; out->tau_tendon[ix[s]] += -a[s] * T; }
   }
   return Uk;
 }

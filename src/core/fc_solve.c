@@ -338,11 +338,10 @@ static void cvx_build(const fc_netlin *nl, cvx *x) {
     }
     x->k[x->ne++] = k;
     if (L->na > x->w) x->w = L->na;
-    int a0 = -1, a1 = -1;
-    for (int s = 0; s < L->na; s++)
-      if (L->idx[s] >= FC_NJ) { if (a0 < 0) a0 = L->idx[s] - FC_NJ; else a1 = L->idx[s] - FC_NJ; }
-    if (a1 >= 0) { x->e0[k] = a0; x->e1[k] = a1; x->link |= (uint64_t)1 << k; }
-    else if (a0 >= 0) x->hold[a0] |= (uint64_t)1 << k;
+    /* its node ends: the variables of its proximal and distal ends (fc_netlin_build's) */
+    const int a0 = m->el[k].var_from - FC_NJ, a1 = m->el[k].var_to - FC_NJ;
+    if (a0 >= 0 && a1 >= 0) { x->e0[k] = a0; x->e1[k] = a1; x->link |= (uint64_t)1 << k; }
+    else if (a0 >= 0 || a1 >= 0) x->hold[a0 >= 0 ? a0 : a1] |= (uint64_t)1 << k;
   }
   /* a spring's kj/2 (q - qrest)^2 - tau q is kj/2 q^2 + (-kj qrest - tau) q + kj/2 qrest^2 */
   for (int j = 0; j < FC_NJ; j++) {
@@ -414,8 +413,8 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
   cons c;
   project(m, NULL, v);
   build_cons(m, NULL, v, &c);
-  int act[MAXC];
-  for (int k = 0; k < c.n; k++) act[k] = c.b[k] - row_dot(&c, k, v) <= 1e-12;
+  unsigned act = 0; /* the working set, a bit a row */
+  for (int k = 0; k < c.n; k++) if (c.b[k] - row_dot(&c, k, v) <= 1e-12) act |= 1u << k;
   double tol_j, tol_n;
   fc_solve_tolerances(m, nl->ld, nl->dr, &tol_j, &tol_n);
   double gbuf[2][FC_MAXV], H[FC_MAXV * FC_MAXV], M[FC_MAXV * FC_MAXV], Z[MAXC][FC_NJ], d[FC_MAXV], mu[MAXC], vt[FC_MAXV];
@@ -476,19 +475,13 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
        system is solved again. The KKT system's step and multipliers to rounding. */
     if (!have_m) {
       const double tau = 1e-13 * (dmax > 1 ? dmax : 1);
-      /* the lower triangle (all the factorisation reads): the nodes' rows, then the joints' */
-      for (int a = 0; a < nn; a++) {
-        const double *row = H + (FC_NJ + a) * nv + FC_NJ;
+      /* the nodes' rows, then the joints', each as two contiguous blocks */
+      for (int a = 0; a < nv; a++) {
+        const double *row = H + (a < nn ? FC_NJ + a : a - nn) * nv;
         double *mrow = M + a * nv;
-        for (int b = 0; b <= a; b++) mrow[b] = row[b];
+        memcpy(mrow, row + FC_NJ, sizeof(double) * (size_t)nn);
+        memcpy(mrow + nn, row, sizeof(double) * FC_NJ);
         mrow[a] += tau;
-      }
-      for (int j = 0; j < FC_NJ; j++) {
-        const double *row = H + j * nv;
-        double *mrow = M + (nn + j) * nv;
-        for (int b = 0; b < nn; b++) mrow[b] = row[FC_NJ + b];
-        for (int b = 0; b <= j; b++) mrow[nn + b] = row[b];
-        mrow[nn + j] += tau;
       }
       if (fc_chol(M, nv)) goto handover;
       have_m = 1;
@@ -505,7 +498,7 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
     int w[MAXC], nw;
     for (;;) {
       nw = 0;
-      for (int k = 0; k < c.n; k++) if (act[k]) w[nw++] = k;
+      for (unsigned r = act; r; r &= r - 1) w[nw++] = __builtin_ctz(r);
       if (!nw) break;
       double S[MAXC * MAXC], y[MAXC];
       for (int p = 0; p < nw; p++) {
@@ -536,7 +529,7 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
       double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
       for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
       if (worst < 0) break;
-      act[w[worst]] = 0;
+      act &= ~(1u << w[worst]);
     }
     if (nw) {
       double t[FC_MAXV] = {0};
@@ -567,7 +560,7 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
     double amax = 1, gd = 0;
     int block = -1;
     for (int k = 0; k < c.n; k++) {
-      if (act[k]) continue;
+      if (act >> k & 1) continue;
       double ad = row_dot(&c, k, d);
       if (ad > 0) {
         double t = (c.b[k] - row_dot(&c, k, v)) / ad;
@@ -589,7 +582,7 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
     }
     if (!ok) { code = FC_LINE_SEARCH; break; }
     memcpy(v, vt, sizeof(double) * (size_t)nv);
-    if (block >= 0 && alpha == amax) act[block] = 1;
+    if (block >= 0 && alpha == amax) act |= 1u << block;
     project(m, NULL, v);
     if (have_gt) { /* converged at the new point: solve_at's certificate */
       double rj2, rn2;
