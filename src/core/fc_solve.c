@@ -469,7 +469,8 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
        M = H + tau I = L L^T (positive definite, H being semidefinite), whose factor is made once
        for each H, and the working rows A (a bound, the ab-ad limit) through their Schur
        complement S = A M^-1 A^T = W^T W, W = L^-1 A^T: A d = r (the rows' gaps),
-       d = d0 - L^-T W mu, S mu = A d0 - r. M is factored with the joints last: the rows are on
+       d = d0 - L^-T W mu = -L^-T (y + W mu) with y = L^-1 g, and S mu = A d0 - r = -W^T y - r
+       (one solve with L and one with L^T a step). M is factored with the joints last: the rows are on
        joints only, so a column of W is the joints' block of L solved, four numbers, kept with the
        factor for each row. A row whose multiplier is negative is released and only the small
        system is solved again. The KKT system's step and multipliers to rounding. */
@@ -487,20 +488,16 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
       have_m = 1;
       zc = 0;
     }
-    {
-      double t[FC_MAXV];
-      for (int a = 0; a < nn; a++) t[a] = -g[FC_NJ + a];
-      for (int r = 0; r < FC_NJ; r++) t[nn + r] = -g[r];
-      fc_chol_solve(M, nv, t);
-      for (int a = 0; a < nn; a++) d[FC_NJ + a] = t[a];
-      for (int r = 0; r < FC_NJ; r++) d[r] = t[nn + r];
-    }
+    double y[FC_MAXV]; /* L^-1 g, in M's order */
+    for (int a = 0; a < nn; a++) y[a] = g[FC_NJ + a];
+    for (int r = 0; r < FC_NJ; r++) y[nn + r] = g[r];
+    fc_chol_fwd(M, nv, y);
     int w[MAXC], nw;
     for (;;) {
       nw = 0;
       for (unsigned r = act; r; r &= r - 1) w[nw++] = __builtin_ctz(r);
       if (!nw) break;
-      double S[MAXC * MAXC], y[MAXC];
+      double S[MAXC * MAXC], rhs[MAXC];
       for (int p = 0; p < nw; p++) {
         const int k = w[p];
         if (!(zc >> k & 1)) { /* L_JJ z = the row's joint entries */
@@ -516,14 +513,16 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
           }
           zc |= 1u << k;
         }
-        y[p] = row_dot(&c, k, d) - (c.b[k] - row_dot(&c, k, v));
+        /* A d0 = -W^T y */
+        const double *zp = Z[k], *yj = y + nn;
+        rhs[p] = -(zp[0] * yj[0] + zp[1] * yj[1] + zp[2] * yj[2] + zp[3] * yj[3]) - (c.b[k] - row_dot(&c, k, v));
         for (int q = 0; q <= p; q++) {
-          const double *zp = Z[k], *zq = Z[w[q]];
+          const double *zq = Z[w[q]];
           S[p * nw + q] = zp[0] * zq[0] + zp[1] * zq[1] + zp[2] * zq[2] + zp[3] * zq[3];
         }
       }
       if (fc_chol(S, nw)) goto handover; /* dependent rows: the KKT system's */
-      memcpy(mu, y, sizeof(double) * (size_t)nw);
+      memcpy(mu, rhs, sizeof(double) * (size_t)nw);
       fc_chol_solve(S, nw, mu);
       int worst = -1;
       double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
@@ -531,16 +530,14 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
       if (worst < 0) break;
       act &= ~(1u << w[worst]);
     }
-    if (nw) {
-      double t[FC_MAXV] = {0};
-      for (int p = 0; p < nw; p++) {
-        const double *z = Z[w[p]];
-        for (int r = 0; r < FC_NJ; r++) t[nn + r] += mu[p] * z[r];
-      }
-      fc_chol_bwd(M, nv, t);
-      for (int a = 0; a < nn; a++) d[FC_NJ + a] -= t[a];
-      for (int r = 0; r < FC_NJ; r++) d[r] -= t[nn + r];
+    /* d = -L^-T (y + W mu) */
+    for (int p = 0; p < nw; p++) {
+      const double *z = Z[w[p]];
+      for (int r = 0; r < FC_NJ; r++) y[nn + r] += mu[p] * z[r];
     }
+    fc_chol_bwd(M, nv, y);
+    for (int a = 0; a < nn; a++) d[FC_NJ + a] = -y[a];
+    for (int r = 0; r < FC_NJ; r++) d[r] = -y[nn + r];
     /* a bound's variable moves onto it exactly (A d = r holds to rounding only) */
     for (int p = 0; p < nw; p++) {
       const int k = w[p];
@@ -575,7 +572,9 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
     for (int ls = 0; ls < 40; ls++) {
       for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * d[i];
       const int whole = ls == 0 && alpha == 1;
-      if (whole) project(m, NULL, vt);
+      /* the first trial (the whole step, or the step to the limit it meets) projected as the
+         accepted point will be: its gradient is then the next iteration's as it is */
+      if (ls == 0) project(m, NULL, vt);
       Ut = cvx_energy(&cx, nv, vt, ls == 0 ? gt : NULL, &taut_t);
       if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; have_gt = whole; first = ls == 0; break; }
       alpha *= 0.5;
