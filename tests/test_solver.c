@@ -231,6 +231,68 @@ static void test_warm_start_matches(void **unused) {
   fc_model_free(&m);
 }
 
+/* where the energy is convex and nothing is fixed, the solver takes a lean path (the working set
+   through the Schur complement of the whole Hessian's factor, the Hessian updated by the elements
+   that change, its own form of the energy). It must reach the equilibrium the general method
+   reaches: the same model marked not convex is solved by the general Newton (the full energy's
+   Hessian, the reduced working-set factorisation). 400 random loads, each tendon a weight or a
+   pull, each solved warm from the previous load's solution (a far start) both ways. */
+static void test_convex_path_matches_general(void **unused) {
+  (void)unused;
+  fc_model m, g;
+  load_builtin(&m, "human");
+  load_builtin(&g, "human");
+  assert_true(m.convex);
+  g.convex = 0;
+  fc_load ld;
+  fc_load_init(&m, &ld);
+  fc_state a, b;
+  assert_int_equal(fc_solve(&m, &ld, 0, &a), FC_CONVERGED);
+  b = a;
+  unsigned long z = 777;
+  int pulls = 0, limits = 0;
+  for (int i = 0; i < 400; i++) {
+    for (int t = 0; t < m.nt; t++) {
+      z = z * 6364136223846793005ul + 1442695040888963407ul;
+      const double u = (double)(z >> 11) / 9007199254740992.0;
+      if (t == i % m.nt && i % 3 == 0) { ld.in[t].kind = FC_IN_PULL; ld.in[t].value = -2 + 6 * u; pulls++; }
+      else { ld.in[t].kind = FC_IN_WEIGHT; ld.in[t].value = m.fmax[t] * u; }
+    }
+    int sa = fc_solve_warm(&m, &ld, &a), sb = fc_solve_warm(&g, &ld, &b);
+    if (sa != FC_CONVERGED || sb != FC_CONVERGED) { /* both from rest, then */
+      sa = fc_solve(&m, &ld, 0, &a);
+      sb = fc_solve(&g, &ld, 0, &b);
+    }
+    assert_int_equal(sa, FC_CONVERGED);
+    assert_int_equal(sb, FC_CONVERGED);
+    for (int j = 0; j < FC_NJ; j++) {
+      if (fabs(a.v[j] - b.v[j]) > 1e-9) fail_msg("load %d: %s %.12g (lean) vs %.12g (general) rad", i, fc_joint_name[j], a.v[j], b.v[j]);
+      assert_int_equal(a.info.on_limit[j], b.info.on_limit[j]);
+      limits += a.info.on_limit[j] != 0;
+    }
+    for (int k = 0; k < m.ne; k++) assert_true(fabs(a.net.T[k] - b.net.T[k]) <= 1e-7 * (1 + fabs(b.net.T[k])));
+    for (int j = 0; j < FC_NJ; j++) assert_true(fabs(a.reaction[j] - b.reaction[j]) <= 1e-6 * (1 + fabs(b.reaction[j])));
+    /* the lean path's equilibrium, recomputed from scratch: every node's force within its
+       tolerance, every joint's torque balanced or its reaction (a limit, or the ab-ad row at its
+       corner pushing the MCP) */
+    fc_drive d;
+    fc_drive_at(&m, ld.in, 1, &d);
+    double gg[FC_MAXV], tj, tn;
+    fc_solve_tolerances(&m, &ld, &d, &tj, &tn);
+    fc_net_energy(&m, &ld, &d, a.v, gg, NULL, NULL);
+    for (int k = FC_NJ; k < fc_nvars(&m); k++) assert_true(fabs(gg[k]) <= tn);
+    for (int j = 0; j < FC_NJ; j++) {
+      if (a.reaction[j] == 0) assert_true(fabs(gg[j]) <= tj);
+      else assert_true(a.reaction[j] == gg[j]);
+    }
+  }
+  /* the loads reach the limits and use the pulls the test is meant to cover */
+  assert_true(pulls > 100);
+  assert_true(limits > 400);
+  fc_model_free(&m);
+  fc_model_free(&g);
+}
+
 /* a solve may stop as soon as the new point's gradient, with the step's own multipliers, is
    within the tolerances (without the next iteration's Hessian and step). Whatever the way it
    stopped, the reported residuals are the tolerances' and the equations hold when recomputed:
@@ -417,6 +479,7 @@ int test_solver_group(int *n) {
       cmocka_unit_test(test_locked_reactions),
       cmocka_unit_test(test_contact_balance_and_convergence),
       cmocka_unit_test(test_warm_start_matches),
+      cmocka_unit_test(test_convex_path_matches_general),
       cmocka_unit_test(test_convergence_is_certified),
       cmocka_unit_test(test_vc1998_topology),
       cmocka_unit_test(test_unconverged_is_not_a_result),

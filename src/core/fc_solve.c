@@ -607,6 +607,9 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
   limits_info(m, NULL, v, info);
   return code;
 handover:
+#ifdef FC_SOLVE_DEBUG
+  fprintf(stderr, "convex path: handed over at iteration %d\n", it);
+#endif
   *used = it;
   info->iterations += it;
   return -1;
