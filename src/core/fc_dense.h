@@ -46,11 +46,9 @@
     _Pragma("GCC unroll 16") for (int k = i + 1; k < (N); k++) s -= L[k * (N) + i] * b[k]; \
     b[i] = s * L[i * (N) + i];                                                   \
   }
-#define FC_CHOL_SOLVE_BODY(N) FC_CHOL_FWD_BODY(N) FC_CHOL_BWD_BODY(N)
 
 #define FC_DENSE_SIZED(N)                                                                        \
   static inline int fc_chol_##N(double *A) { FC_CHOL_BODY(N) }                                  \
-  static inline void fc_chol_solve_##N(const double *L, double *b) { FC_CHOL_SOLVE_BODY(N) }     \
   static inline void fc_chol_fwd_##N(const double *L, double *b) { FC_CHOL_FWD_BODY(N) }         \
   static inline void fc_chol_bwd_##N(const double *L, double *b) { FC_CHOL_BWD_BODY(N) }
 FC_DENSE_SIZED(1) FC_DENSE_SIZED(2) FC_DENSE_SIZED(3) FC_DENSE_SIZED(4) FC_DENSE_SIZED(5) FC_DENSE_SIZED(6)
@@ -66,41 +64,27 @@ static inline int fc_chol(double *A, int n) {
   }
 }
 
+/* the halves of a solve with fc_chol's factor, fc_chol_fwd (L y = b) and fc_chol_bwd (L^T x = y),
+   in place, each dispatched to its size's instance */
+#define FC_CHOL_HALF(NAME, BODY)                                                                 \
+  static inline void fc_chol_##NAME(const double *L, int n, double *b) {                        \
+    switch (n) {                                                                                 \
+    case 1: fc_chol_##NAME##_1(L, b); return; case 2: fc_chol_##NAME##_2(L, b); return;         \
+    case 3: fc_chol_##NAME##_3(L, b); return; case 4: fc_chol_##NAME##_4(L, b); return;         \
+    case 5: fc_chol_##NAME##_5(L, b); return; case 6: fc_chol_##NAME##_6(L, b); return;         \
+    case 7: fc_chol_##NAME##_7(L, b); return; case 8: fc_chol_##NAME##_8(L, b); return;         \
+    case 9: fc_chol_##NAME##_9(L, b); return; case 10: fc_chol_##NAME##_10(L, b); return;       \
+    case 11: fc_chol_##NAME##_11(L, b); return; case 12: fc_chol_##NAME##_12(L, b); return;     \
+    default: { BODY(n) }                                                                         \
+    }                                                                                            \
+  }
+FC_CHOL_HALF(fwd, FC_CHOL_FWD_BODY)
+FC_CHOL_HALF(bwd, FC_CHOL_BWD_BODY)
+
+/* solve L L^T x = b in place (b becomes x) */
 static inline void fc_chol_solve(const double *L, int n, double *b) {
-  switch (n) {
-  case 1: fc_chol_solve_1(L, b); return; case 2: fc_chol_solve_2(L, b); return;
-  case 3: fc_chol_solve_3(L, b); return; case 4: fc_chol_solve_4(L, b); return;
-  case 5: fc_chol_solve_5(L, b); return; case 6: fc_chol_solve_6(L, b); return;
-  case 7: fc_chol_solve_7(L, b); return; case 8: fc_chol_solve_8(L, b); return;
-  case 9: fc_chol_solve_9(L, b); return; case 10: fc_chol_solve_10(L, b); return;
-  case 11: fc_chol_solve_11(L, b); return; case 12: fc_chol_solve_12(L, b); return;
-  default: { FC_CHOL_SOLVE_BODY(n) }
-  }
-}
-
-/* the halves of fc_chol_solve: L y = b, and L^T x = y, in place */
-static inline void fc_chol_fwd(const double *L, int n, double *b) {
-  switch (n) {
-  case 1: fc_chol_fwd_1(L, b); return; case 2: fc_chol_fwd_2(L, b); return;
-  case 3: fc_chol_fwd_3(L, b); return; case 4: fc_chol_fwd_4(L, b); return;
-  case 5: fc_chol_fwd_5(L, b); return; case 6: fc_chol_fwd_6(L, b); return;
-  case 7: fc_chol_fwd_7(L, b); return; case 8: fc_chol_fwd_8(L, b); return;
-  case 9: fc_chol_fwd_9(L, b); return; case 10: fc_chol_fwd_10(L, b); return;
-  case 11: fc_chol_fwd_11(L, b); return; case 12: fc_chol_fwd_12(L, b); return;
-  default: { FC_CHOL_FWD_BODY(n) }
-  }
-}
-
-static inline void fc_chol_bwd(const double *L, int n, double *b) {
-  switch (n) {
-  case 1: fc_chol_bwd_1(L, b); return; case 2: fc_chol_bwd_2(L, b); return;
-  case 3: fc_chol_bwd_3(L, b); return; case 4: fc_chol_bwd_4(L, b); return;
-  case 5: fc_chol_bwd_5(L, b); return; case 6: fc_chol_bwd_6(L, b); return;
-  case 7: fc_chol_bwd_7(L, b); return; case 8: fc_chol_bwd_8(L, b); return;
-  case 9: fc_chol_bwd_9(L, b); return; case 10: fc_chol_bwd_10(L, b); return;
-  case 11: fc_chol_bwd_11(L, b); return; case 12: fc_chol_bwd_12(L, b); return;
-  default: { FC_CHOL_BWD_BODY(n) }
-  }
+  fc_chol_fwd(L, n, b);
+  fc_chol_bwd(L, n, b);
 }
 
 /* P A = L U in place with partial pivoting (unit L below the diagonal, U on and above; perm[i] the
