@@ -32,6 +32,43 @@
   }                                                                              \
   return 0;
 
+/* A = L D L^T in place, the square-root-free form (Golub and Van Loan, algorithm 4.1.2): L, unit
+   lower triangular, below the diagonal, and on it the reciprocals 1 / D_jj; 0, or -1 when A is not
+   positive definite (a pivot that is not positive). A column's critical path holds one division
+   where fc_chol's holds a square root and a division: at the solver's sizes the factorisation is
+   that path. DD: a scratch of N doubles. */
+#define FC_LDL_BODY(N, DD)                                                       \
+  _Pragma("GCC unroll 16") for (int j = 0; j < (N); j++) {                       \
+    double w_[FC_LDL_MAXN]; /* L_jk D_k */                                       \
+    double s = A[j * (N) + j];                                                   \
+    _Pragma("GCC unroll 16") for (int k = 0; k < j; k++) { w_[k] = A[j * (N) + k] * DD[k]; s -= A[j * (N) + k] * w_[k]; } \
+    if (!(s > 0)) return -1;                                                     \
+    DD[j] = s;                                                                   \
+    const double inv = 1 / s;                                                    \
+    A[j * (N) + j] = inv;                                                        \
+    _Pragma("GCC unroll 16") for (int i = j + 1; i < (N); i++) {                 \
+      double t = A[i * (N) + j];                                                 \
+      _Pragma("GCC unroll 16") for (int k = 0; k < j; k++) t -= A[i * (N) + k] * w_[k]; \
+      A[i * (N) + j] = t * inv;                                                  \
+    }                                                                            \
+  }                                                                              \
+  return 0;
+#define FC_LDL_MAXN 16
+/* L y = b and L^T x = y in place with fc_ldl's unit factor (D^-1, on its diagonal, is applied
+   between them by the caller) */
+#define FC_LDL_FWD_BODY(N)                                                       \
+  _Pragma("GCC unroll 16") for (int i = 0; i < (N); i++) {                       \
+    double s = b[i];                                                             \
+    _Pragma("GCC unroll 16") for (int k = 0; k < i; k++) s -= L[i * (N) + k] * b[k]; \
+    b[i] = s;                                                                    \
+  }
+#define FC_LDL_BWD_BODY(N)                                                       \
+  _Pragma("GCC unroll 16") for (int i = (N) - 1; i >= 0; i--) {                  \
+    double s = b[i];                                                             \
+    _Pragma("GCC unroll 16") for (int k = i + 1; k < (N); k++) s -= L[k * (N) + i] * b[k]; \
+    b[i] = s;                                                                    \
+  }
+
 /* solve L y = b in place (b becomes y), then L^T x = y: the two halves of L L^T x = b with
    fc_chol's factor */
 #define FC_CHOL_FWD_BODY(N)                                                      \
@@ -50,9 +87,28 @@
 #define FC_DENSE_SIZED(N)                                                                        \
   static inline int fc_chol_##N(double *A) { FC_CHOL_BODY(N) }                                  \
   static inline void fc_chol_fwd_##N(const double *L, double *b) { FC_CHOL_FWD_BODY(N) }         \
-  static inline void fc_chol_bwd_##N(const double *L, double *b) { FC_CHOL_BWD_BODY(N) }
+  static inline void fc_chol_bwd_##N(const double *L, double *b) { FC_CHOL_BWD_BODY(N) }         \
+  static inline int fc_ldl_##N(double *A) { double dd[N]; FC_LDL_BODY(N, dd) }                  \
+  static inline void fc_ldl_fwd_##N(const double *L, double *b) { FC_LDL_FWD_BODY(N) }           \
+  static inline void fc_ldl_bwd_##N(const double *L, double *b) { FC_LDL_BWD_BODY(N) }
 FC_DENSE_SIZED(1) FC_DENSE_SIZED(2) FC_DENSE_SIZED(3) FC_DENSE_SIZED(4) FC_DENSE_SIZED(5) FC_DENSE_SIZED(6)
 FC_DENSE_SIZED(7) FC_DENSE_SIZED(8) FC_DENSE_SIZED(9) FC_DENSE_SIZED(10) FC_DENSE_SIZED(11) FC_DENSE_SIZED(12)
+
+/* fc_ldl and its halves for n up to FC_LDL_MAXN (a larger n fails): the instances above, else the
+   bodies with n */
+static inline int fc_ldl(double *A, int n) {
+  switch (n) {
+  case 1: return fc_ldl_1(A); case 2: return fc_ldl_2(A); case 3: return fc_ldl_3(A);
+  case 4: return fc_ldl_4(A); case 5: return fc_ldl_5(A); case 6: return fc_ldl_6(A);
+  case 7: return fc_ldl_7(A); case 8: return fc_ldl_8(A); case 9: return fc_ldl_9(A);
+  case 10: return fc_ldl_10(A); case 11: return fc_ldl_11(A); case 12: return fc_ldl_12(A);
+  default: {
+    if (n > FC_LDL_MAXN) return -1;
+    double dd[FC_LDL_MAXN];
+    FC_LDL_BODY(n, dd)
+  }
+  }
+}
 
 static inline int fc_chol(double *A, int n) {
   switch (n) {
@@ -66,20 +122,22 @@ static inline int fc_chol(double *A, int n) {
 
 /* the halves of a solve with fc_chol's factor, fc_chol_fwd (L y = b) and fc_chol_bwd (L^T x = y),
    in place, each dispatched to its size's instance */
-#define FC_CHOL_HALF(NAME, BODY)                                                                 \
-  static inline void fc_chol_##NAME(const double *L, int n, double *b) {                        \
+#define FC_CHOL_HALF(NAME, BODY) /* (and fc_ldl's halves) */                                                                 \
+  static inline void fc_##NAME(const double *L, int n, double *b) {                        \
     switch (n) {                                                                                 \
-    case 1: fc_chol_##NAME##_1(L, b); return; case 2: fc_chol_##NAME##_2(L, b); return;         \
-    case 3: fc_chol_##NAME##_3(L, b); return; case 4: fc_chol_##NAME##_4(L, b); return;         \
-    case 5: fc_chol_##NAME##_5(L, b); return; case 6: fc_chol_##NAME##_6(L, b); return;         \
-    case 7: fc_chol_##NAME##_7(L, b); return; case 8: fc_chol_##NAME##_8(L, b); return;         \
-    case 9: fc_chol_##NAME##_9(L, b); return; case 10: fc_chol_##NAME##_10(L, b); return;       \
-    case 11: fc_chol_##NAME##_11(L, b); return; case 12: fc_chol_##NAME##_12(L, b); return;     \
+    case 1: fc_##NAME##_1(L, b); return; case 2: fc_##NAME##_2(L, b); return;         \
+    case 3: fc_##NAME##_3(L, b); return; case 4: fc_##NAME##_4(L, b); return;         \
+    case 5: fc_##NAME##_5(L, b); return; case 6: fc_##NAME##_6(L, b); return;         \
+    case 7: fc_##NAME##_7(L, b); return; case 8: fc_##NAME##_8(L, b); return;         \
+    case 9: fc_##NAME##_9(L, b); return; case 10: fc_##NAME##_10(L, b); return;       \
+    case 11: fc_##NAME##_11(L, b); return; case 12: fc_##NAME##_12(L, b); return;     \
     default: { BODY(n) }                                                                         \
     }                                                                                            \
   }
-FC_CHOL_HALF(fwd, FC_CHOL_FWD_BODY)
-FC_CHOL_HALF(bwd, FC_CHOL_BWD_BODY)
+FC_CHOL_HALF(chol_fwd, FC_CHOL_FWD_BODY)
+FC_CHOL_HALF(chol_bwd, FC_CHOL_BWD_BODY)
+FC_CHOL_HALF(ldl_fwd, FC_LDL_FWD_BODY)
+FC_CHOL_HALF(ldl_bwd, FC_LDL_BWD_BODY)
 
 /* solve L L^T x = b in place (b becomes x) */
 static inline void fc_chol_solve(const double *L, int n, double *b) {

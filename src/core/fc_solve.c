@@ -484,14 +484,16 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
         memcpy(mrow + nn, row, sizeof(double) * FC_NJ);
         mrow[a] += tau;
       }
-      if (fc_chol(M, nv)) goto handover;
+      if (fc_ldl(M, nv)) goto handover;
       have_m = 1;
       zc = 0;
     }
+    double dinv[FC_NJ]; /* D^-1 on the joints */
+    for (int r = 0; r < FC_NJ; r++) dinv[r] = M[(nn + r) * nv + nn + r];
     double y[FC_MAXV]; /* L^-1 g, in M's order */
     for (int a = 0; a < nn; a++) y[a] = g[FC_NJ + a];
     for (int r = 0; r < FC_NJ; r++) y[nn + r] = g[r];
-    fc_chol_fwd(M, nv, y);
+    fc_ldl_fwd(M, nv, y);
     int w[MAXC], nw;
     for (;;) {
       nw = 0;
@@ -509,16 +511,18 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
             const double *Lr = M + (nn + r) * nv + nn;
             double sum = z[r];
             for (int q = 0; q < r; q++) sum -= Lr[q] * z[q];
-            z[r] = sum * Lr[r];
+            z[r] = sum;
           }
           zc |= 1u << k;
         }
         /* A d0 = -W^T y */
         const double *zp = Z[k], *yj = y + nn;
-        rhs[p] = -(zp[0] * yj[0] + zp[1] * yj[1] + zp[2] * yj[2] + zp[3] * yj[3]) - (c.b[k] - row_dot(&c, k, v));
+        double zd[FC_NJ]; /* D^-1 w_p on the joints */
+        for (int r = 0; r < FC_NJ; r++) zd[r] = zp[r] * dinv[r];
+        rhs[p] = -(zd[0] * yj[0] + zd[1] * yj[1] + zd[2] * yj[2] + zd[3] * yj[3]) - (c.b[k] - row_dot(&c, k, v));
         for (int q = 0; q <= p; q++) {
           const double *zq = Z[w[q]];
-          S[p * nw + q] = zp[0] * zq[0] + zp[1] * zq[1] + zp[2] * zq[2] + zp[3] * zq[3];
+          S[p * nw + q] = zd[0] * zq[0] + zd[1] * zq[1] + zd[2] * zq[2] + zd[3] * zq[3];
         }
       }
       if (fc_chol(S, nw)) goto handover; /* dependent rows: the KKT system's */
@@ -535,7 +539,8 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
       const double *z = Z[w[p]];
       for (int r = 0; r < FC_NJ; r++) y[nn + r] += mu[p] * z[r];
     }
-    fc_chol_bwd(M, nv, y);
+    for (int a = 0; a < nv; a++) y[a] *= M[a * nv + a];
+    fc_ldl_bwd(M, nv, y);
     for (int a = 0; a < nn; a++) d[FC_NJ + a] = -y[a];
     for (int r = 0; r < FC_NJ; r++) d[r] = -y[nn + r];
     /* a bound's variable moves onto it exactly (A d = r holds to rounding only) */
