@@ -197,7 +197,8 @@ static void eval_moved(fc_model *m, const pplan *P, double d, const fc_load *ld,
     fc_drive_at(m, lp->in, 1, &dr);
     static __thread fc_netlin nl;
     fc_netlin_build(m, lp, &dr, &nl);
-    fc_netlin_eval(&nl, v, g, NULL, o, 0);
+    if (g) fc_netlin_eval(&nl, v, g, NULL, o, 0);
+    else fc_netlin_tensions(&nl, v, o); /* the tangent's outputs: tensions, excursions, contact force */
     *lp = *ld;
   } else {
     for (int c = 0; c < P->nc; c++) {
@@ -225,7 +226,8 @@ static void eval_moved(fc_model *m, const pplan *P, double d, const fc_load *ld,
         if (!(P->elmask >> m->input_el[t] & 1)) kept[nk++] = m->input_el[t];
     for (int i = 0; i < nk; i++) { keep[i] = base->el[kept[i]]; fc_netlin_build_el(base, kept[i]); }
     if (terms && P->terms) fc_netlin_grad_terms(base, v, kept, nk, P->jmask, g);
-    else fc_netlin_eval(base, v, g, NULL, o, 0);
+    else if (g) fc_netlin_eval(base, v, g, NULL, o, 0);
+    else fc_netlin_tensions(base, v, o);
     for (int i = 0; i < nk; i++) base->el[kept[i]] = keep[i];
     base->ld = ld0; base->dr = dr0;
     for (int c = 0; c < P->nc; c++) lp->e_ref[P->ce[c]][P->cj[c]] = ld->e_ref[P->ce[c]][P->cj[c]];

@@ -131,7 +131,7 @@ void fc_netlin_build_el(fc_netlin *nl, int k) { build_el(nl, k); }
    its order (so the same bits), with na a constant at each call, which unrolls the loops over the
    element's variables. */
 static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, int k, const double *v, double *g, double *H, int nv,
-                                                           fc_netout *out, int na, uint64_t *taut) {
+                                                           fc_netout *out, int na, uint64_t *taut, const int tonly) {
   const fc_linel *L = &nl->el[k];
   double dl = L->c;
   _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) dl += L->a[s] * v[L->idx[s]] + L->o[s];
@@ -161,8 +161,8 @@ static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, 
         }
     }
   }
-  if (out) {
-    out->delta[k] = delta; out->T[k] = T;
+  if (out) out->delta[k] = delta, out->T[k] = T;
+  if (out && !tonly) {
     for (int j = 0; j < FC_NJ; j++) out->r[k][j] = 0;
     /* the joints the element crosses: a joint it does not cross would add 0 T = +0 (T >= 0),
        which leaves the sum as it is */
@@ -243,7 +243,7 @@ static double el_general(const fc_netlin *nl, int k, const double *v, double *g,
 }
 
 static inline __attribute__((always_inline)) double eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out,
-                                                         int want_kin, uint64_t *taut) {
+                                                         int want_kin, uint64_t *taut, const int tonly) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const int nv = FC_NJ + m->nn;
@@ -258,12 +258,12 @@ static inline __attribute__((always_inline)) double eval(const fc_netlin *nl, co
     const fc_linel *L = &nl->el[k];
     if (!L->nvar) { /* constant moment arms: the short form */
       switch (L->na) {
-      case 1: U += lin_el(nl, k, v, g, H, nv, out, 1, taut); continue;
-      case 2: U += lin_el(nl, k, v, g, H, nv, out, 2, taut); continue;
-      case 3: U += lin_el(nl, k, v, g, H, nv, out, 3, taut); continue;
-      case 4: U += lin_el(nl, k, v, g, H, nv, out, 4, taut); continue;
-      case 5: U += lin_el(nl, k, v, g, H, nv, out, 5, taut); continue;
-      case 6: U += lin_el(nl, k, v, g, H, nv, out, 6, taut); continue;
+      case 1: U += lin_el(nl, k, v, g, H, nv, out, 1, taut, tonly); continue;
+      case 2: U += lin_el(nl, k, v, g, H, nv, out, 2, taut, tonly); continue;
+      case 3: U += lin_el(nl, k, v, g, H, nv, out, 3, taut, tonly); continue;
+      case 4: U += lin_el(nl, k, v, g, H, nv, out, 4, taut, tonly); continue;
+      case 5: U += lin_el(nl, k, v, g, H, nv, out, 5, taut, tonly); continue;
+      case 6: U += lin_el(nl, k, v, g, H, nv, out, 6, taut, tonly); continue;
       default: break;
       }
     }
@@ -359,7 +359,11 @@ static inline __attribute__((always_inline)) double eval(const fc_netlin *nl, co
 }
 
 double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int want_kin) {
-  return eval(nl, v, g, H, out, want_kin, NULL);
+  return eval(nl, v, g, H, out, want_kin, NULL, 0);
+}
+
+void fc_netlin_tensions(const fc_netlin *nl, const double *v, fc_netout *out) {
+  eval(nl, v, NULL, NULL, out, 0, NULL, 1);
 }
 
 /* H += K a a^T on an element's terms (na of them, a constant at each call: the loops unrolled) */
@@ -383,7 +387,7 @@ static void add_outer(double *H, int nv, const fc_linel *L, double K) {
 
 double fc_netlin_grad_taut(const fc_netlin *nl, const double *v, double *g, uint64_t *taut) {
   *taut = 0;
-  return eval(nl, v, g, NULL, NULL, 0, taut);
+  return eval(nl, v, g, NULL, NULL, 0, taut, 0);
 }
 
 void fc_netlin_hess_taut(const fc_netlin *nl, uint64_t taut, double *H) {

@@ -100,6 +100,10 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
 /* the same; want_kin 0: out's kinematics (out->kin) not wanted, and not computed where there is
    no contact (a caller that reads only the elements' outputs) */
 double fc_netlin_eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out, int want_kin);
+/* the elements' outputs a tension's derivative needs: out's delta, T and xin (and, with contact,
+   f_env, m_env and kin) as fc_netlin_eval's, the same sums; out's moment arms and tendon torques
+   are not made where every crossing is `const` */
+void fc_netlin_tensions(const fc_netlin *nl, const double *v, fc_netout *out);
 /* where every crossing is `const` and there is no contact (the energy convex), the Hessian is a
    function of the set of taut elements alone: U and g (g may be NULL) with that set as a bit mask
    (bit k: element k, not an effort input, at delta >= 0); and the Hessian of a set, the same sums in
