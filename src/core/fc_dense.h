@@ -94,31 +94,20 @@
 FC_DENSE_SIZED(1) FC_DENSE_SIZED(2) FC_DENSE_SIZED(3) FC_DENSE_SIZED(4) FC_DENSE_SIZED(5) FC_DENSE_SIZED(6)
 FC_DENSE_SIZED(7) FC_DENSE_SIZED(8) FC_DENSE_SIZED(9) FC_DENSE_SIZED(10) FC_DENSE_SIZED(11) FC_DENSE_SIZED(12)
 
-/* fc_ldl and its halves for n up to FC_LDL_MAXN (a larger n fails): the instances above, else the
-   bodies with n */
-static inline int fc_ldl(double *A, int n) {
-  switch (n) {
-  case 1: return fc_ldl_1(A); case 2: return fc_ldl_2(A); case 3: return fc_ldl_3(A);
-  case 4: return fc_ldl_4(A); case 5: return fc_ldl_5(A); case 6: return fc_ldl_6(A);
-  case 7: return fc_ldl_7(A); case 8: return fc_ldl_8(A); case 9: return fc_ldl_9(A);
-  case 10: return fc_ldl_10(A); case 11: return fc_ldl_11(A); case 12: return fc_ldl_12(A);
-  default: {
-    if (n > FC_LDL_MAXN) return -1;
-    double dd[FC_LDL_MAXN];
-    FC_LDL_BODY(n, dd)
+/* a factorisation dispatched to its size's instance, else DEFAULT (the body with n) */
+#define FC_FACTOR(NAME, DEFAULT)                                                                 \
+  static inline int fc_##NAME(double *A, int n) {                                                \
+    switch (n) {                                                                                 \
+    case 1: return fc_##NAME##_1(A); case 2: return fc_##NAME##_2(A); case 3: return fc_##NAME##_3(A); \
+    case 4: return fc_##NAME##_4(A); case 5: return fc_##NAME##_5(A); case 6: return fc_##NAME##_6(A); \
+    case 7: return fc_##NAME##_7(A); case 8: return fc_##NAME##_8(A); case 9: return fc_##NAME##_9(A); \
+    case 10: return fc_##NAME##_10(A); case 11: return fc_##NAME##_11(A); case 12: return fc_##NAME##_12(A); \
+    default: { DEFAULT }                                                                         \
+    }                                                                                            \
   }
-  }
-}
-
-static inline int fc_chol(double *A, int n) {
-  switch (n) {
-  case 1: return fc_chol_1(A); case 2: return fc_chol_2(A); case 3: return fc_chol_3(A);
-  case 4: return fc_chol_4(A); case 5: return fc_chol_5(A); case 6: return fc_chol_6(A);
-  case 7: return fc_chol_7(A); case 8: return fc_chol_8(A); case 9: return fc_chol_9(A);
-  case 10: return fc_chol_10(A); case 11: return fc_chol_11(A); case 12: return fc_chol_12(A);
-  default: { FC_CHOL_BODY(n) }
-  }
-}
+FC_FACTOR(chol, FC_CHOL_BODY(n))
+/* (n up to FC_LDL_MAXN: a larger n fails) */
+FC_FACTOR(ldl, if (n > FC_LDL_MAXN) return -1; double dd[FC_LDL_MAXN]; FC_LDL_BODY(n, dd))
 
 /* the halves of a solve with fc_chol's factor, fc_chol_fwd (L y = b) and fc_chol_bwd (L^T x = y),
    in place, each dispatched to its size's instance */

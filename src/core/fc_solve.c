@@ -466,14 +466,15 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
       if (fabs(gs) > tol_n) goto handover; /* pulled: solve_at slides it */
     }
     /* the step on the working set: the Newton step d0 = -M^-1 g of the whole shifted Hessian
-       M = H + tau I = L L^T (positive definite, H being semidefinite), whose factor is made once
+       M = H + tau I = L D L^T (positive definite, H being semidefinite), whose factor is made once
        for each H, and the working rows A (a bound, the ab-ad limit) through their Schur
-       complement S = A M^-1 A^T = W^T W, W = L^-1 A^T: A d = r (the rows' gaps),
-       d = d0 - L^-T W mu = -L^-T (y + W mu) with y = L^-1 g, and S mu = A d0 - r = -W^T y - r
-       (one solve with L and one with L^T a step). M is factored with the joints last: the rows are on
-       joints only, so a column of W is the joints' block of L solved, four numbers, kept with the
-       factor for each row. A row whose multiplier is negative is released and only the small
-       system is solved again. The KKT system's step and multipliers to rounding. */
+       complement S = A M^-1 A^T = W^T D^-1 W, W = L^-1 A^T: A d = r (the rows' gaps),
+       d = d0 - M^-1 A^T mu = -L^-T D^-1 (y + W mu) with y = L^-1 g, and
+       S mu = A d0 - r = -W^T D^-1 y - r (one solve with L and one with L^T a step). M is factored
+       with the joints last: the rows are on joints only (fc_rom_rows_sparse's), so a column of W
+       is the joints' block of L solved, four numbers, kept with the factor for each row. A row
+       whose multiplier is negative is released and only the small system is solved again. The
+       KKT system's step and multipliers to rounding. */
     if (!have_m) {
       const double tau = 1e-13 * (dmax > 1 ? dmax : 1);
       /* the nodes' rows, then the joints', each as two contiguous blocks */
