@@ -235,62 +235,78 @@ static void test_warm_start_matches(void **unused) {
    through the Schur complement of the whole Hessian's factor, the Hessian updated by the elements
    that change, its own form of the energy). It must reach the equilibrium the general method
    reaches: the same model marked not convex is solved by the general Newton (the full energy's
-   Hessian, the reduced working-set factorisation). 400 random loads, each tendon a weight or a
-   pull, each solved warm from the previous load's solution (a far start) both ways. */
+   Hessian, the reduced working-set factorisation). Random loads, each tendon a weight, a pull or
+   slack, each solved warm from the previous load's solution (a far start) both ways, on the human
+   and vc1998 sets and the shipped variants with a moving muscle origin and with bands from a bone.
+   A load neither way can solve (a lumbrical on a slack FDP has nothing to pull against) must fail
+   both ways. */
 static void test_convex_path_matches_general(void **unused) {
   (void)unused;
-  fc_model m, g;
-  load_builtin(&m, "human");
-  load_builtin(&g, "human");
-  assert_true(m.convex);
-  g.convex = 0;
-  fc_load ld;
-  fc_load_init(&m, &ld);
-  fc_state a, b;
-  assert_int_equal(fc_solve(&m, &ld, 0, &a), FC_CONVERGED);
-  b = a;
-  unsigned long z = 777;
-  int pulls = 0, limits = 0;
-  for (int i = 0; i < 400; i++) {
-    for (int t = 0; t < m.nt; t++) {
-      z = z * 6364136223846793005ul + 1442695040888963407ul;
-      const double u = (double)(z >> 11) / 9007199254740992.0;
-      if (t == i % m.nt && i % 3 == 0) { ld.in[t].kind = FC_IN_PULL; ld.in[t].value = -2 + 6 * u; pulls++; }
-      else { ld.in[t].kind = FC_IN_WEIGHT; ld.in[t].value = m.fmax[t] * u; }
+  const char *sets[] = {"human", "vc1998", "lum_from_fdp", "orl"};
+  for (int si = 0; si < FC_N(sets); si++) {
+    fc_model m, g;
+    char err[300];
+    assert_int_equal(fc_model_open(&m, sets[si], err, sizeof err), 0);
+    assert_int_equal(fc_model_open(&g, sets[si], err, sizeof err), 0);
+    assert_true(m.convex);
+    g.convex = 0;
+    fc_load ld;
+    fc_load_init(&m, &ld);
+    fc_state a, b;
+    assert_int_equal(fc_solve(&m, &ld, 0, &a), FC_CONVERGED);
+    b = a;
+    unsigned long z = 777;
+    const int n = si == 0 ? 400 : 200;
+    int pulls = 0, limits = 0, solved = 0;
+    for (int i = 0; i < n; i++) {
+      for (int t = 0; t < m.nt; t++) {
+        z = z * 6364136223846793005ul + 1442695040888963407ul;
+        const double u = (double)(z >> 11) / 9007199254740992.0;
+        if (t == i % m.nt && i % 3 == 0) { ld.in[t].kind = FC_IN_PULL; ld.in[t].value = -2 + 6 * u; pulls++; }
+        else if (t == (i + 1) % m.nt && i % 7 == 0) { ld.in[t].kind = FC_IN_SOFT; ld.in[t].value = 0; }
+        else { ld.in[t].kind = FC_IN_WEIGHT; ld.in[t].value = m.fmax[t] * u; }
+      }
+      int sa = fc_solve_warm(&m, &ld, &a), sb = fc_solve_warm(&g, &ld, &b);
+      if (sa != FC_CONVERGED || sb != FC_CONVERGED) { /* both from rest, then */
+        sa = fc_solve(&m, &ld, 0, &a);
+        sb = fc_solve(&g, &ld, 0, &b);
+      }
+      if (sa != FC_CONVERGED || sb != FC_CONVERGED) {
+        if ((sa == FC_CONVERGED) != (sb == FC_CONVERGED))
+          fail_msg("%s load %d: %s (lean) but %s (general)", sets[si], i, fc_status_str(sa), fc_status_str(sb));
+        fc_solve(&m, &ld, 0, &a); /* a start for the next load */
+        b = a;
+        continue;
+      }
+      solved++;
+      for (int j = 0; j < FC_NJ; j++) {
+        if (fabs(a.v[j] - b.v[j]) > 1e-9) fail_msg("%s load %d: %s %.12g (lean) vs %.12g (general) rad", sets[si], i, fc_joint_name[j], a.v[j], b.v[j]);
+        assert_int_equal(a.info.on_limit[j], b.info.on_limit[j]);
+        limits += a.info.on_limit[j] != 0;
+      }
+      for (int k = 0; k < m.ne; k++) assert_true(fabs(a.net.T[k] - b.net.T[k]) <= 1e-7 * (1 + fabs(b.net.T[k])));
+      for (int j = 0; j < FC_NJ; j++) assert_true(fabs(a.reaction[j] - b.reaction[j]) <= 1e-6 * (1 + fabs(b.reaction[j])));
+      /* the lean path's equilibrium, recomputed from scratch: every node's force within its
+         tolerance, every joint's torque balanced or its reaction (a limit, or the ab-ad row at
+         its corner pushing the MCP) */
+      fc_drive d;
+      fc_drive_at(&m, ld.in, 1, &d);
+      double gg[FC_MAXV], tj, tn;
+      fc_solve_tolerances(&m, &ld, &d, &tj, &tn);
+      fc_net_energy(&m, &ld, &d, a.v, gg, NULL, NULL);
+      for (int k = FC_NJ; k < fc_nvars(&m); k++) assert_true(fabs(gg[k]) <= tn);
+      for (int j = 0; j < FC_NJ; j++) {
+        if (a.reaction[j] == 0) assert_true(fabs(gg[j]) <= tj);
+        else assert_true(a.reaction[j] == gg[j]);
+      }
     }
-    int sa = fc_solve_warm(&m, &ld, &a), sb = fc_solve_warm(&g, &ld, &b);
-    if (sa != FC_CONVERGED || sb != FC_CONVERGED) { /* both from rest, then */
-      sa = fc_solve(&m, &ld, 0, &a);
-      sb = fc_solve(&g, &ld, 0, &b);
-    }
-    assert_int_equal(sa, FC_CONVERGED);
-    assert_int_equal(sb, FC_CONVERGED);
-    for (int j = 0; j < FC_NJ; j++) {
-      if (fabs(a.v[j] - b.v[j]) > 1e-9) fail_msg("load %d: %s %.12g (lean) vs %.12g (general) rad", i, fc_joint_name[j], a.v[j], b.v[j]);
-      assert_int_equal(a.info.on_limit[j], b.info.on_limit[j]);
-      limits += a.info.on_limit[j] != 0;
-    }
-    for (int k = 0; k < m.ne; k++) assert_true(fabs(a.net.T[k] - b.net.T[k]) <= 1e-7 * (1 + fabs(b.net.T[k])));
-    for (int j = 0; j < FC_NJ; j++) assert_true(fabs(a.reaction[j] - b.reaction[j]) <= 1e-6 * (1 + fabs(b.reaction[j])));
-    /* the lean path's equilibrium, recomputed from scratch: every node's force within its
-       tolerance, every joint's torque balanced or its reaction (a limit, or the ab-ad row at its
-       corner pushing the MCP) */
-    fc_drive d;
-    fc_drive_at(&m, ld.in, 1, &d);
-    double gg[FC_MAXV], tj, tn;
-    fc_solve_tolerances(&m, &ld, &d, &tj, &tn);
-    fc_net_energy(&m, &ld, &d, a.v, gg, NULL, NULL);
-    for (int k = FC_NJ; k < fc_nvars(&m); k++) assert_true(fabs(gg[k]) <= tn);
-    for (int j = 0; j < FC_NJ; j++) {
-      if (a.reaction[j] == 0) assert_true(fabs(gg[j]) <= tj);
-      else assert_true(a.reaction[j] == gg[j]);
-    }
+    /* most loads solve, and they reach the limits and use the pulls the test is meant to cover */
+    if (solved < 0.9 * n) fail_msg("%s: %d of %d loads solved", sets[si], solved, n);
+    assert_true(pulls > n / 4);
+    assert_true(limits > n);
+    fc_model_free(&m);
+    fc_model_free(&g);
   }
-  /* the loads reach the limits and use the pulls the test is meant to cover */
-  assert_true(pulls > 100);
-  assert_true(limits > 400);
-  fc_model_free(&m);
-  fc_model_free(&g);
 }
 
 /* a solve may stop as soon as the new point's gradient, with the step's own multipliers, is
