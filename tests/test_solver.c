@@ -238,8 +238,8 @@ static void test_warm_start_matches(void **unused) {
    Hessian, the reduced working-set factorisation). Random loads, each tendon a weight, a pull or
    slack, each solved warm from the previous load's solution (a far start) both ways, on the human
    and vc1998 sets and the shipped variants with a moving muscle origin and with bands from a bone.
-   A load neither way can solve (a lumbrical on a slack FDP has nothing to pull against) must fail
-   both ways. */
+   A load neither way can solve must fail both ways (on lum_from_fdp a lumbrical that pulls harder
+   than the FDP it arises on has no equilibrium: it drags the FDP distally without end). */
 static void test_convex_path_matches_general(void **unused) {
   (void)unused;
   const char *sets[] = {"human", "vc1998", "lum_from_fdp", "orl"};
