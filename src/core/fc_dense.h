@@ -110,8 +110,9 @@ FC_FACTOR(chol, FC_CHOL_BODY(n))
 FC_FACTOR(ldl, if (n > FC_LDL_MAXN) return -1; double dd[FC_LDL_MAXN]; FC_LDL_BODY(n, dd))
 
 /* the halves of a solve with fc_chol's factor, fc_chol_fwd (L y = b) and fc_chol_bwd (L^T x = y),
-   in place, each dispatched to its size's instance */
-#define FC_CHOL_HALF(NAME, BODY) /* (and fc_ldl's halves) */                                                                 \
+   and with fc_ldl's (fc_ldl_fwd, fc_ldl_bwd: unit L), in place, each dispatched to its size's
+   instance */
+#define FC_SOLVE_HALF(NAME, BODY)                                                                 \
   static inline void fc_##NAME(const double *L, int n, double *b) {                        \
     switch (n) {                                                                                 \
     case 1: fc_##NAME##_1(L, b); return; case 2: fc_##NAME##_2(L, b); return;         \
@@ -123,10 +124,10 @@ FC_FACTOR(ldl, if (n > FC_LDL_MAXN) return -1; double dd[FC_LDL_MAXN]; FC_LDL_BO
     default: { BODY(n) }                                                                         \
     }                                                                                            \
   }
-FC_CHOL_HALF(chol_fwd, FC_CHOL_FWD_BODY)
-FC_CHOL_HALF(chol_bwd, FC_CHOL_BWD_BODY)
-FC_CHOL_HALF(ldl_fwd, FC_LDL_FWD_BODY)
-FC_CHOL_HALF(ldl_bwd, FC_LDL_BWD_BODY)
+FC_SOLVE_HALF(chol_fwd, FC_CHOL_FWD_BODY)
+FC_SOLVE_HALF(chol_bwd, FC_CHOL_BWD_BODY)
+FC_SOLVE_HALF(ldl_fwd, FC_LDL_FWD_BODY)
+FC_SOLVE_HALF(ldl_bwd, FC_LDL_BWD_BODY)
 
 /* solve L L^T x = b in place (b becomes x) */
 static inline void fc_chol_solve(const double *L, int n, double *b) {

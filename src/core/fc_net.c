@@ -126,6 +126,15 @@ void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, f
 
 void fc_netlin_build_el(fc_netlin *nl, int k) { build_el(nl, k); }
 
+/* H += K a a^T on an element's terms (na of them, a constant at each call: the loops unrolled) */
+static inline __attribute__((always_inline)) void add_outer_na(double *H, int nv, const fc_linel *L, double K, const int na) {
+  _Pragma("GCC unroll 6") for (int s = 0; s < na; s++) {
+    double *row = H + L->idx[s] * nv;
+    const double ka = K * L->a[s];
+    _Pragma("GCC unroll 6") for (int u = 0; u < na; u++) row[L->idx[u]] += ka * L->a[u];
+  }
+}
+
 /* one element of constant moment arms on na variables: its energy, added to g and H, and its
    outputs (element k of out) when out is not NULL. The operations of the general loop below, in
    its order (so the same bits), with na a constant at each call, which unrolls the loops over the
@@ -153,12 +162,7 @@ static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, 
       if (taut) *taut |= (uint64_t)1 << k;
       Uk = 0.5 * K * dl * dl;
       if (g) _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
-      if (H)
-        _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) {
-          double *row = H + ix[s] * nv;
-          const double ka = K * a[s];
-          _Pragma("GCC unroll 8") for (int u = 0; u < na; u++) row[ix[u]] += ka * a[u];
-        }
+      if (H) add_outer_na(H, nv, L, K, na);
     }
   }
   if (out) out->delta[k] = delta, out->T[k] = T;
@@ -366,14 +370,6 @@ void fc_netlin_tensions(const fc_netlin *nl, const double *v, fc_netout *out) {
   eval(nl, v, NULL, NULL, out, 0, NULL, 1);
 }
 
-/* H += K a a^T on an element's terms (na of them, a constant at each call: the loops unrolled) */
-static inline __attribute__((always_inline)) void add_outer_na(double *H, int nv, const fc_linel *L, double K, const int na) {
-  _Pragma("GCC unroll 6") for (int s = 0; s < na; s++) {
-    double *row = H + L->idx[s] * nv;
-    const double ka = K * L->a[s];
-    _Pragma("GCC unroll 6") for (int u = 0; u < na; u++) row[L->idx[u]] += ka * L->a[u];
-  }
-}
 static void add_outer(double *H, int nv, const fc_linel *L, double K) {
   switch (L->na) {
   case 1: add_outer_na(H, nv, L, K, 1); return;

@@ -425,17 +425,15 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
   double *g = gbuf[0], *gt = gbuf[1];
   double U = 0, dmax = 0;
   int have_next = 0;
-  uint64_t taut = 0, taut_t = 0, hmask = 0;
-  int have_h = 0;
+  uint64_t taut = 0, taut_t = 0, hmask = ~(uint64_t)0; /* H's taut set; at first none (no set has every bit) */
   unsigned clus[FC_MAXN];
   int ncl = 0, code = -1, it;
   for (it = 0; it < m->max_iter; it++) {
     if (!have_next) U = cvx_energy(&cx, nv, v, g, &taut);
     have_next = 0;
-    if (!have_h || taut != hmask) {
-      if (have_h) fc_netlin_hess_change(nl, hmask, taut, H);
-      else fc_netlin_hess_taut(nl, taut, H);
-      have_h = 1;
+    if (taut != hmask) {
+      if (hmask == ~(uint64_t)0) fc_netlin_hess_taut(nl, taut, H);
+      else fc_netlin_hess_change(nl, hmask, taut, H);
       have_m = 0;
       hmask = taut;
       dmax = 0;
@@ -588,7 +586,7 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
     if (!ok) { code = FC_LINE_SEARCH; break; }
     memcpy(v, vt, sizeof(double) * (size_t)nv);
     if (block >= 0 && alpha == amax) act |= 1u << block;
-    project(m, NULL, v);
+    if (!first) project(m, NULL, v); /* (the first trial is projected already) */
     if (have_gt) { /* converged at the new point: solve_at's certificate */
       double rj2, rn2;
       kkt_residual(&c, w, nw, mu, NULL, NULL, nv, gt, &rj2, &rn2);
@@ -600,7 +598,7 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
         break;
       }
     }
-    if (first && !memcmp(v, vt, sizeof(double) * (size_t)nv)) {
+    if (first) {
       double *t = g; g = gt; gt = t;
       taut = taut_t;
       U = Ut;
