@@ -8,6 +8,10 @@
 
 #include <math.h>
 
+/* the bodies' loops unrolled where their size is a constant (the instances below); the dispatchers'
+   fallbacks, whose size is known at run time only, are compiled after FC_UNROLL is made empty */
+#define FC_UNROLL _Pragma("GCC unroll 16")
+
 /* The Cholesky factorisation and its solves are written once, as bodies over a size N, and
    instantiated for every size up to 12 with N a constant (larger sizes take the body with n): the
    compiler unrolls the short loops completely (their trip counts of 0 to 9 cost more in loop
@@ -18,15 +22,15 @@
    reciprocals 1 / L_jj (the solves multiply by them: a division's latency, on the solves'
    dependency chain, is several multiplications'); 0, or -1 when A is not positive definite */
 #define FC_CHOL_BODY(N)                                                          \
-  _Pragma("GCC unroll 16") for (int j = 0; j < (N); j++) {                       \
+  FC_UNROLL for (int j = 0; j < (N); j++) {                       \
     double s = A[j * (N) + j];                                                   \
-    _Pragma("GCC unroll 16") for (int k = 0; k < j; k++) s -= A[j * (N) + k] * A[j * (N) + k]; \
+    FC_UNROLL for (int k = 0; k < j; k++) s -= A[j * (N) + k] * A[j * (N) + k]; \
     if (!(s > 0)) return -1;                                                     \
     const double inv = 1 / sqrt(s);                                              \
     A[j * (N) + j] = inv;                                                        \
-    _Pragma("GCC unroll 16") for (int i = j + 1; i < (N); i++) {                 \
+    FC_UNROLL for (int i = j + 1; i < (N); i++) {                 \
       double t = A[i * (N) + j];                                                 \
-      _Pragma("GCC unroll 16") for (int k = 0; k < j; k++) t -= A[i * (N) + k] * A[j * (N) + k]; \
+      FC_UNROLL for (int k = 0; k < j; k++) t -= A[i * (N) + k] * A[j * (N) + k]; \
       A[i * (N) + j] = t * inv;                                                  \
     }                                                                            \
   }                                                                              \
@@ -38,17 +42,17 @@
    where fc_chol's holds a square root and a division: at the solver's sizes the factorisation is
    that path. DD: a scratch of N doubles. */
 #define FC_LDL_BODY(N, DD)                                                       \
-  _Pragma("GCC unroll 16") for (int j = 0; j < (N); j++) {                       \
+  FC_UNROLL for (int j = 0; j < (N); j++) {                       \
     double w_[FC_LDL_MAXN]; /* L_jk D_k */                                       \
     double s = A[j * (N) + j];                                                   \
-    _Pragma("GCC unroll 16") for (int k = 0; k < j; k++) { w_[k] = A[j * (N) + k] * DD[k]; s -= A[j * (N) + k] * w_[k]; } \
+    FC_UNROLL for (int k = 0; k < j; k++) { w_[k] = A[j * (N) + k] * DD[k]; s -= A[j * (N) + k] * w_[k]; } \
     if (!(s > 0)) return -1;                                                     \
     DD[j] = s;                                                                   \
     const double inv = 1 / s;                                                    \
     A[j * (N) + j] = inv;                                                        \
-    _Pragma("GCC unroll 16") for (int i = j + 1; i < (N); i++) {                 \
+    FC_UNROLL for (int i = j + 1; i < (N); i++) {                 \
       double t = A[i * (N) + j];                                                 \
-      _Pragma("GCC unroll 16") for (int k = 0; k < j; k++) t -= A[i * (N) + k] * w_[k]; \
+      FC_UNROLL for (int k = 0; k < j; k++) t -= A[i * (N) + k] * w_[k]; \
       A[i * (N) + j] = t * inv;                                                  \
     }                                                                            \
   }                                                                              \
@@ -57,30 +61,30 @@
 /* L y = b and L^T x = y in place with fc_ldl's unit factor (D^-1, on its diagonal, is applied
    between them by the caller) */
 #define FC_LDL_FWD_BODY(N)                                                       \
-  _Pragma("GCC unroll 16") for (int i = 0; i < (N); i++) {                       \
+  FC_UNROLL for (int i = 0; i < (N); i++) {                       \
     double s = b[i];                                                             \
-    _Pragma("GCC unroll 16") for (int k = 0; k < i; k++) s -= L[i * (N) + k] * b[k]; \
+    FC_UNROLL for (int k = 0; k < i; k++) s -= L[i * (N) + k] * b[k]; \
     b[i] = s;                                                                    \
   }
 #define FC_LDL_BWD_BODY(N)                                                       \
-  _Pragma("GCC unroll 16") for (int i = (N) - 1; i >= 0; i--) {                  \
+  FC_UNROLL for (int i = (N) - 1; i >= 0; i--) {                  \
     double s = b[i];                                                             \
-    _Pragma("GCC unroll 16") for (int k = i + 1; k < (N); k++) s -= L[k * (N) + i] * b[k]; \
+    FC_UNROLL for (int k = i + 1; k < (N); k++) s -= L[k * (N) + i] * b[k]; \
     b[i] = s;                                                                    \
   }
 
 /* solve L y = b in place (b becomes y), then L^T x = y: the two halves of L L^T x = b with
    fc_chol's factor */
 #define FC_CHOL_FWD_BODY(N)                                                      \
-  _Pragma("GCC unroll 16") for (int i = 0; i < (N); i++) {                       \
+  FC_UNROLL for (int i = 0; i < (N); i++) {                       \
     double s = b[i];                                                             \
-    _Pragma("GCC unroll 16") for (int k = 0; k < i; k++) s -= L[i * (N) + k] * b[k]; \
+    FC_UNROLL for (int k = 0; k < i; k++) s -= L[i * (N) + k] * b[k]; \
     b[i] = s * L[i * (N) + i];                                                   \
   }
 #define FC_CHOL_BWD_BODY(N)                                                      \
-  _Pragma("GCC unroll 16") for (int i = (N) - 1; i >= 0; i--) {                  \
+  FC_UNROLL for (int i = (N) - 1; i >= 0; i--) {                  \
     double s = b[i];                                                             \
-    _Pragma("GCC unroll 16") for (int k = i + 1; k < (N); k++) s -= L[k * (N) + i] * b[k]; \
+    FC_UNROLL for (int k = i + 1; k < (N); k++) s -= L[k * (N) + i] * b[k]; \
     b[i] = s * L[i * (N) + i];                                                   \
   }
 
@@ -93,6 +97,9 @@
   static inline void fc_ldl_bwd_##N(const double *L, double *b) { FC_LDL_BWD_BODY(N) }
 FC_DENSE_SIZED(1) FC_DENSE_SIZED(2) FC_DENSE_SIZED(3) FC_DENSE_SIZED(4) FC_DENSE_SIZED(5) FC_DENSE_SIZED(6)
 FC_DENSE_SIZED(7) FC_DENSE_SIZED(8) FC_DENSE_SIZED(9) FC_DENSE_SIZED(10) FC_DENSE_SIZED(11) FC_DENSE_SIZED(12)
+
+#undef FC_UNROLL
+#define FC_UNROLL
 
 /* a factorisation dispatched to its size's instance, else DEFAULT (the body with n) */
 #define FC_FACTOR(NAME, DEFAULT)                                                                 \
@@ -172,5 +179,7 @@ static inline void fc_lu_solve(const double *LU, int n, const int *perm, const d
     x[i] = s / LU[i * n + i];
   }
 }
+
+#undef FC_UNROLL
 
 #endif
