@@ -65,6 +65,7 @@ LIB_SRC := $(wildcard src/core/*.c) $(filter-out src/adapters/fc_mpi.c,$(wildcar
 LIB_OBJ := $(addprefix $(B),$(LIB_SRC:.c=.o) src/adapters/fc_hull.o)
 TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
+.DEFAULT_GOAL := all
 -include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(B)src/adapters/fc_mpi.d $(patsubst %.c,$(B)%.d,$(wildcard src/cli/*.c)) $(B)tests/bench.d $(B)tests/sweep.d $(B)tests/fuzz/fuzz.d
 
 .PHONY: all lib install uninstall check-install python-check deps tool-deps install-pkgs check check-outputs bench bench-instr run validate calibrate clean sweep fuzz
