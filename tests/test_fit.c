@@ -878,7 +878,7 @@ static void test_static_exact_polytope(void **u) {
     gsl_rng_set(g, 7);
     int inside = 0, tried = 0;
     double far_out = 0;
-    for (int s = 0; s < 200; s++) {
+    for (int s = 0; s < 300; s++) {
       double t[FC_NT];
       /* box corners (the set's boundary comes from the box's edges), one tendon then moved */
       for (int i = 0; i < FC_STD_NT; i++) t[i] = gsl_rng_uniform(g) < 0.5 ? o.tlo[i] : o.thi[i];
@@ -1199,7 +1199,7 @@ static void test_fit_cli_act(void **u) {
   snprintf(p, sizeof p, "%s/forces.png", d);
   assert_true(fc_file_has(p, "act-fit.ini --quick"));
   snprintf(p, sizeof p, "%s/report.md", d);
-  assert_true(fc_file_has(p, "| base `human` | 16.4 | 20.4 | 23.0 |")); /* the literature set's errors on the ACT data */
+  assert_true(fc_file_has(p, "| base `human` | 17.8 | 19.3 | 24.9 |")); /* the literature set's errors on the ACT data */
   snprintf(cmd, sizeof cmd, "solve --model %s/params.ini --from flexed --contact weld FDP=weight:29.43 --json", d);
   assert_int_equal(run_cli(cmd), 0);
   /* a second run without --force is refused */

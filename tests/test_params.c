@@ -203,7 +203,9 @@ static void test_bad_files(void **unused) {
   fc_write_file(path, t);
   assert_int_equal(fc_model_load(&c, path, err, sizeof err), -1);
   assert_non_null(strstr(err, "copy.ini:3: [model] name = human: the name of a built-in set, but these are not its parameters"));
-  assert_non_null(strstr(err, "the built-in's fnv1a64:dbdd76fc08f8603d"));
+  char want[64];
+  snprintf(want, sizeof want, "the built-in's fnv1a64:%016llx", (unsigned long long)m.checksum);
+  assert_non_null(strstr(err, want));
   /* under a name of its own it is taken */
   rename_set(t, "human");
   fc_write_file(path, t);

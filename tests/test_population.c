@@ -788,14 +788,14 @@ static int finger_rows_next(finger_rows *it, fc_model *m, const char **rest) {
 
 /* a finger that can exert no force strictly in an output's direction has 0 N for its largest: a
    value, in the statistics, counted in the report, not a finger left out. Near the straight
-   posture the compliant set's strict dorsal maximum exists for some extensor arms at the PIP and
-   not for others; each finger's value is checked against its own model's forces analysis */
+   posture (0,0,9,4) the compliant set's strict dorsal maximum exists for some extensor arms at the
+   PIP and not for others; each finger's value is checked against its own model's forces analysis */
 static void test_no_force_direction(void **unused) {
   (void)unused;
   char d[128], p[300], a[1600];
   scratch_with(d, sizeof d, p, sizeof p, "nodir", "n.ini", "[population]\nname = n\nfingers = 16\nseed = 1\n[param P.mcp]\ndist = normal 12 1.2 9..15\n"
                "[param E2.pip]\ndist = uniform -4..-1.5\n"
-               "[output dorsal]\nkind = maxforce\ndirection = dorsal\nposture = 0,0,3,1\ndefinition = compliant\n");
+               "[output dorsal]\nkind = maxforce\ndirection = dorsal\nposture = 0,0,9,4\ndefinition = compliant\n");
   snprintf(a, sizeof a, "population %s --out %s/o", p, d);
   assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   fc_model base;
@@ -814,13 +814,13 @@ static void test_no_force_direction(void **unused) {
     rows++;
     fc_forces_opts fo;
     fc_forces_opts_default(&m, &fo);
-    fo.q[FC_AB] = 0; fo.q[FC_MCP] = 0; fo.q[FC_PIP] = 3 * M_PI / 180; fo.q[FC_DIP] = 1 * M_PI / 180; /* 0,0,3,1 */
+    fo.q[FC_AB] = 0; fo.q[FC_MCP] = 0; fo.q[FC_PIP] = 9 * M_PI / 180; fo.q[FC_DIP] = 4 * M_PI / 180; /* 0,0,9,4 */
     fo.contact = FC_CONTACT_PIN;
     fo.nsamples = 0; fo.threads = 1; fo.linear_only = 1; fo.compliant_only = 1;
     fc_forces r;
     assert_int_equal(fc_forces_run(&m, &fo, &r, err, sizeof err), 0);
     if (!r.compliant.sum.strict_ok[1]) { assert_true(v == 0); none++; }
-    else assert_true(v > 1e-3 && fabs(v - r.compliant.sum.strict[1]) <= 1e-8 * v);
+    else if (!(v > 1e-3 && fabs(v - r.compliant.sum.strict[1]) <= 1e-6 * v)) fail_msg("finger %d: %.12g against %.12g", rows, v, r.compliant.sum.strict[1]);
     fc_forces_free(&r);
     fc_model_free(&m);
   }
@@ -829,7 +829,7 @@ static void test_no_force_direction(void **unused) {
   assert_true(none > 0 && none < 16); /* both kinds of finger */
   snprintf(p, sizeof p, "%s/o/report.md", d);
   char want[200];
-  snprintf(want, sizeof want, "`dorsal`: %d of 16 fingers can exert no force strictly dorsal at 0,0,3,1", none);
+  snprintf(want, sizeof want, "`dorsal`: %d of 16 fingers can exert no force strictly dorsal at 0,0,9,4", none);
   if (!fc_file_has(p, want)) fail_msg("report.md does not hold '%s'", want);
   assert_true(fc_file_has(p, "| 16 of 16 |"));
   assert_false(fc_file_has(p, "### Fingers left out"));

@@ -151,6 +151,63 @@ static void test_locked_reactions(void **unused) {
   fc_model_free(&m);
 }
 
+/* the extensor network's stiffness classes reproduce the dissertation's reported tension
+   distribution (its section 3.3.1; docs/model.md section 4.3): locked at 45/45/10 with 40 N shared
+   between ED and DI = PI, the proximal-to-terminal slip ratio falls as IO:ED rises from 0.5:1 to
+   5:1, and changes trend above 5:1, where ED's own lateral bands EP3 and ED3 fall slack and ED
+   reaches the bones through its central slip alone. With every element into the central slip at
+   120 N/mm (the earlier class rule) the ratio rose over the whole range instead. */
+static double slip_ratio_at(const fc_model *m, double io, double *ep3, double *e2) {
+  fc_load ld;
+  fc_load_init(m, &ld);
+  double q[4] = {0, 45 * DEG, 45 * DEG, 10 * DEG};
+  memcpy(ld.q_ref, q, sizeof q);
+  char specs[160];
+  double ed = 40 / (1 + io), each = io > 0 ? (40 - ed) / 2 : 0.001;
+  snprintf(specs, sizeof specs, "ED=weight:%.17g DI=weight:%.17g PI=weight:%.17g FDP=free FDS=free LUM=free", ed, each, each);
+  set_inputs(&ld, specs);
+  fc_load_prepare(m, &ld);
+  fc_state st;
+  assert_int_equal(fc_solve(m, &ld, 1, &st), FC_CONVERGED);
+  double prox = 0, term = 0;
+  const char *ps[] = {"E2", "IP2", "ID2", "L2"}, *ts[] = {"TP3", "TD3"};
+  for (int i = 0; i < 4; i++) prox += st.net.T[fc_element_index(m, ps[i])];
+  for (int i = 0; i < 2; i++) term += st.net.T[fc_element_index(m, ts[i])];
+  if (ep3) *ep3 = st.net.T[fc_element_index(m, "EP3")] + st.net.T[fc_element_index(m, "ED3")];
+  if (e2) *e2 = st.net.T[fc_element_index(m, "E2")];
+  return prox / term;
+}
+
+static void test_slip_ratio_trend(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  const double io[] = {0.5, 1, 2, 3, 4, 5};
+  double prev = INFINITY;
+  for (int i = 0; i < FC_N(io); i++) {
+    double r = slip_ratio_at(&m, io[i], NULL, NULL);
+    if (!(r < prev)) fail_msg("slip ratio at %g:1 is %g, not below %g at the previous ratio", io[i], r, prev);
+    prev = r;
+  }
+  /* below 5:1 ED's lateral bands carry part of its tension; above it they are slack and E2 carries
+     all of ED's 40/(1+ratio) N: the network changes regime there */
+  double bands, e2;
+  slip_ratio_at(&m, 4, &bands, &e2);
+  assert_true(bands > 0.1);
+  slip_ratio_at(&m, 6, &bands, &e2);
+  assert_true(bands < 1e-9);
+  assert_float_equal(e2, 40.0 / 7, 1e-6);
+  /* the trend changes: the fall steepens again above 5:1 after flattening from 0.5:1 to 4:1 */
+  double r3 = slip_ratio_at(&m, 3, NULL, NULL), r4 = slip_ratio_at(&m, 4, NULL, NULL);
+  double r5 = slip_ratio_at(&m, 5, NULL, NULL), r6 = slip_ratio_at(&m, 6, NULL, NULL);
+  assert_true(r5 - r6 > 1.5 * (r3 - r4));
+  /* the stiffness classes themselves (docs/model.md 4.3) */
+  const char *k40[] = {"IP2", "ID2", "L2", "EP3", "ED3", "IP3", "ID3", "L3"}, *k120[] = {"E2", "TP3", "TD3"};
+  for (int i = 0; i < FC_N(k40); i++) assert_float_equal(m.el[fc_element_index(&m, k40[i])].K, 40, 0);
+  for (int i = 0; i < FC_N(k120); i++) assert_float_equal(m.el[fc_element_index(&m, k120[i])].K, 120, 0);
+  fc_model_free(&m);
+}
+
 static void contact_force(const fc_model *m, fc_contact_kind c, double kenv, const char *specs, fc_state *st) {
   fc_load ld;
   fc_load_init(m, &ld);
@@ -493,6 +550,7 @@ int test_solver_group(int *n) {
       cmocka_unit_test(test_anatomy),
       cmocka_unit_test(test_equilibrium_and_limits),
       cmocka_unit_test(test_locked_reactions),
+      cmocka_unit_test(test_slip_ratio_trend),
       cmocka_unit_test(test_contact_balance_and_convergence),
       cmocka_unit_test(test_warm_start_matches),
       cmocka_unit_test(test_convex_path_matches_general),

@@ -272,15 +272,15 @@ static void build_network(fc_model *m, const set_arms *a, int di_into_hood) {
   add_el(m, "TP3", ND(N_EP3), BN(2), KC, N_, N_, N_, a->terminal);
   add_el(m, "TD3", ND(N_ED3), BN(2), KC, N_, N_, N_, a->terminal);
   add_el(m, "IP", IN(FC_PI), ND(N_IP23), KI, a->ip[0], a->ip[1], N_, N_);
-  add_el(m, "IP2", ND(N_IP23), BN(1), KC, N_, N_, a->central, N_);
+  add_el(m, "IP2", ND(N_IP23), BN(1), KB, N_, N_, a->central, N_);
   add_el(m, "IP3", ND(N_IP23), ND(N_EP3), KB, N_, N_, a->ulnar, N_);
   if (di_into_hood) {
     add_el(m, "ID", IN(FC_DI), ND(N_ID23), KI, a->id[0], a->id[1], N_, N_);
-    add_el(m, "ID2", ND(N_ID23), BN(1), KC, N_, N_, a->central, N_);
+    add_el(m, "ID2", ND(N_ID23), BN(1), KB, N_, N_, a->central, N_);
     add_el(m, "ID3", ND(N_ID23), ND(N_ED3), KB, N_, N_, a->radial, N_);
   }
   add_el(m, "L", IN(FC_LUM), ND(N_L23), KI, a->l[0], a->l[1], N_, N_);
-  add_el(m, "L2", ND(N_L23), BN(1), KC, N_, N_, a->central, N_);
+  add_el(m, "L2", ND(N_L23), BN(1), KB, N_, N_, a->central, N_);
   add_el(m, "L3", ND(N_L23), ND(N_ED3), KB, N_, N_, a->radial, N_);
   if (!di_into_hood) {
     /* vc1998: DI inserts on the base of the proximal phalanx; node id23 removed */
