@@ -248,8 +248,14 @@ void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const d
     for (int k = 0; k < m->ne; k++) if (o->T[k] > tmax) tmax = o->T[k];
     if (tmax < 1e-3) tmax = 1;
   }
-  char t1[256], t2[256];
-  snprintf(t1, sizeof t1, "%s%sside view", ro->title ? ro->title : "", ro->title && ro->title[0] ? ": " : "");
+  char t1[640], t2[256], ov[400] = "";
+  unsigned over = fc_net_over_fmax(m, o->T);
+  if (over) {
+    char list[360];
+    fc_net_over_fmax_text(m, o->T, over, list, sizeof list);
+    snprintf(ov, sizeof ov, "; ABOVE MAXIMAL FORCE: %s", list);
+  }
+  snprintf(t1, sizeof t1, "%s%sside view%s", ro->title ? ro->title : "", ro->title && ro->title[0] ? ": " : "", ov);
   snprintf(t2, sizeof t2, "top view; ab %.1f, MCP %.1f, PIP %.1f, DIP %.1f deg; dashed: slack", q[0] / DEG, q[1] / DEG, q[2] / DEG, q[3] / DEG);
   view(p, m, o, &c, &L, ro, 1, -1, 1, t1, tmax);
   view(p, m, o, &c, &L, ro, 2, 1, 0, t2, tmax);

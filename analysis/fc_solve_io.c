@@ -128,6 +128,15 @@ void fc_state_json_fields(fc_json *j, const fc_model *m, const fc_load *ld, cons
   fc_json_obj(j, "tension_N");
   for (int k = 0; k < m->ne; k++) fc_json_num(j, m->el[k].name, o->T[k]);
   fc_json_end(j);
+  /* every input tendon's maximal force beside its tension, and those the load drives above it */
+  fc_json_obj(j, "fmax_N");
+  for (int t = 0; t < m->nt; t++) fc_json_num(j, m->tname[t], m->fmax[t]);
+  fc_json_end(j);
+  unsigned over = fc_net_over_fmax(m, o->T);
+  fc_json_arr(j, "over_fmax");
+  for (int t = 0; t < m->nt; t++)
+    if (over >> t & 1u) fc_json_str(j, NULL, m->tname[t]);
+  fc_json_end(j);
   double ps, ts;
   fc_net_slips(m, o, &ps, &ts);
   fc_json_num(j, "proximal_slip_N", ps);

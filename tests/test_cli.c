@@ -35,6 +35,30 @@ static void expect_bad(const char *args, const char *must) {
   if (!strstr(buf, must)) fail_msg("'%s': message '%s' does not contain '%s'", args, buf, must);
 }
 
+/* a tendon driven above its maximal force is flagged in the text, the JSON and (through the same
+   helper) the sequence table and the rendered figure: ED pulled 12 mm against the stops carries
+   about twice its 87.9 N; a 1 mm pull stays far below it and is not flagged */
+static void test_over_fmax_flagged(void **unused) {
+  (void)unused;
+  char buf[16384];
+  assert_int_equal(run("solve ED=pull:12", buf, sizeof buf), 0);
+  assert_non_null(strstr(buf, "ABOVE MAXIMAL FORCE: ED "));
+  assert_null(strstr(buf, "ABOVE MAXIMAL FORCE: FDP"));
+  assert_int_equal(run("solve ED=pull:12 --json", buf, sizeof buf), 0);
+  assert_non_null(strstr(buf, "\"over_fmax\": [\"ED\"]"));
+  assert_int_equal(run("solve ED=pull:1", buf, sizeof buf), 0);
+  assert_null(strstr(buf, "ABOVE MAXIMAL FORCE"));
+  assert_int_equal(run("solve ED=pull:1 --json", buf, sizeof buf), 0);
+  assert_non_null(strstr(buf, "\"over_fmax\": []"));
+  fc_model m;
+  load_builtin(&m, "human");
+  double T[FC_MAXE] = {0};
+  T[m.input_el[FC_ED]] = 88.0;
+  T[m.input_el[FC_FDP]] = 143.0;
+  assert_int_equal(fc_net_over_fmax(&m, T), 1u << FC_ED);
+  fc_model_free(&m);
+}
+
 static void test_bad_input_exit_2(void **unused) {
   (void)unused;
   expect_bad("solve FPL=pull:1", "unknown tendon 'FPL'");
@@ -202,6 +226,7 @@ static void test_api_typed_solve(void **unused) {
 int test_cli_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_bad_input_exit_2),
+      cmocka_unit_test(test_over_fmax_flagged),
       cmocka_unit_test(test_friction_with_values),
       cmocka_unit_test(test_api_typed_solve),
       cmocka_unit_test(test_no_partial_output),

@@ -81,11 +81,13 @@ static const char *USAGE =
     "  fingercap params [--model M] [--out FILE]\n"
     "  fingercap run ANALYSIS.ini [--out DIR] [--threads N] [--seed S] [--samples N] [--model M] [--force]\n"
     "  fingercap forces --posture P [--without T,...] [--bounds FILE] [--contact pin|weld] [--kenv K] [--passive]\n"
+    "                   [--ab free|held|tol:DEG]\n"
     "                   [--target FX,FY,FZ]\n"
     "                   [--samples N] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
     "  fingercap reach [--samples N] [--space tension|excursion] [--excursion-max MM] [--without T,...]\n"
     "                  [--bounds FILE] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
-    "  fingercap coupling [--fingers N] [--arm-pm MM] [--stiff-pm NMM] [--fdp-pull MM] [--ed-pull MM] [--steps N]\n"
+    "  fingercap coupling [--fingers N] [--arm-sd S] [--stiff-sd S] [--arm-pm MM] [--stiff-pm NMM] [--fdp-pull MM] [--ed-pull MM]\n"
+    "                     [--steps N]\n"
     "                     [--samples N] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
     "  fingercap map [--mcp LO..HI] [--pip LO..HI] [--step DEG] [--dip ratio:R|fixed:DEG] [--set compliant|static]\n"
     "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
@@ -143,6 +145,12 @@ static void print_state_text(FILE *f, const fc_prov *pv, const fc_model *m, cons
   double ps, ts;
   fc_net_slips(m, o, &ps, &ts);
   fprintf(f, "proximal slip %.6f N, terminal slip %.6f N\n", ps, ts);
+  unsigned over = fc_net_over_fmax(m, o->T);
+  if (over) {
+    char ov[512];
+    fc_net_over_fmax_text(m, o->T, over, ov, sizeof ov);
+    fprintf(f, "ABOVE MAXIMAL FORCE: %s: the load asks more of these muscles than they can give (the elastic model's answer, not a force this finger can make)\n", ov);
+  }
   fprintf(f, "input excursions (mm):");
   for (int t = 0; t < m->nt; t++) fprintf(f, " %s %.4f", m->tname[t], o->xin[t]);
   fprintf(f, "\nnode displacements (mm):");
@@ -586,6 +594,14 @@ static int job_dip(void *ctx, const char *v, char *err, unsigned long errsz) {
   snprintf(err, errsz, "expected ratio:R (DIP = R x PIP, 0..2) or fixed:DEG");
   return -1;
 }
+static int job_ab(void *ctx, const char *v, char *err, unsigned long errsz) {
+  fc_job *j = ctx;
+  fc_forces_opts fo;
+  memset(&fo, 0, sizeof fo);
+  if (fc_forces_ab_parse(v, &fo)) { snprintf(err, errsz, "expected free (the tendons balance ab-ad), held (a brace takes it) or tol:DEG (0 < DEG <= 40)"); return -1; }
+  j->ab_mode = fo.ab_mode; j->ab_deg = fo.ab_deg;
+  return 0;
+}
 static int job_without(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return fc_job_without(v, j->without, err, errsz); }
 static int job_bounds(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return fc_job_bounds(v, j, err, errsz); }
 static int job_target(void *ctx, const char *v, char *err, unsigned long errsz) {
@@ -629,6 +645,7 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
       FC_OPT_F("--force", &j.force),
       FC_OPT_F("--json", &j.json),
       FC_OPT_F(F ? "--passive" : "", &j.passive),
+      FC_OPT_CB(F ? "--ab" : "", job_ab),
       FC_OPT_S("--model", &model),
       FC_OPT_S("--out", &out),
       FC_OPT_W("--threads", &threads, 1, 256, "1..256"),
@@ -648,8 +665,10 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
       FC_OPT_C(R ? "--space" : "", &space, "tension|excursion"),
       FC_OPT_N(R ? "--excursion-max" : "", &j.exc_max, 1e-6, 50, "0 < mm <= 50"),
       FC_OPT_W(C ? "--fingers" : "", &fingers, 1, 1e6, "1..1e6"),
-      FC_OPT_N(C ? "--arm-pm" : "", &j.arm_pm, 0, 10, "0..10 mm"),
-      FC_OPT_N(C ? "--stiff-pm" : "", &j.stiff_pm, 0, 1e4, "0..1e4 N mm/rad"),
+      FC_OPT_N(C ? "--arm-pm" : "", &j.pert.arm_pm, 0, 10, "0..10 mm"),
+      FC_OPT_N(C ? "--stiff-pm" : "", &j.pert.stiff_pm, 0, 1e4, "0..1e4 N mm/rad"),
+      FC_OPT_N(C ? "--arm-sd" : "", &j.pert.arm_sd, 0, 2, "0..2 (SD of the log of each arm's scale)"),
+      FC_OPT_N(C ? "--stiff-sd" : "", &j.pert.stiff_sd, 0, 2, "0..2 (SD of the log of each stiffness's scale)"),
       FC_OPT_N(C ? "--fdp-pull" : "", &j.pull_fdp, 1e-6, 50, "0 < mm <= 50"),
       FC_OPT_N(C ? "--ed-pull" : "", &j.pull_ed, 1e-6, 50, "0 < mm <= 50"),
       FC_OPT_W(C ? "--steps" : "", &steps, 2, 10000, "2..10000"),

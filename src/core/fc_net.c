@@ -439,6 +439,24 @@ void fc_net_slips_of(const fc_model *m, const double *T, double *proximal, doubl
 
 void fc_net_slips(const fc_model *m, const fc_netout *o, double *proximal, double *terminal) { fc_net_slips_of(m, o->T, proximal, terminal); }
 
+unsigned fc_net_over_fmax(const fc_model *m, const double *T) {
+  unsigned mask = 0;
+  for (int t = 0; t < m->nt; t++) {
+    int k = m->input_el[t];
+    if (k >= 0 && m->fmax[t] > 0 && T[k] > m->fmax[t]) mask |= 1u << t;
+  }
+  return mask;
+}
+
+void fc_net_over_fmax_text(const fc_model *m, const double *T, unsigned mask, char *buf, size_t n) {
+  size_t o = 0;
+  if (n) buf[0] = 0;
+  for (int t = 0; t < m->nt && o < n; t++)
+    if (mask >> t & 1u)
+      o += (size_t)snprintf(buf + o, n - o, "%s%s %.1f N (%.2f x %.1f N)", o ? ", " : "", m->tname[t], T[m->input_el[t]],
+                            T[m->input_el[t]] / m->fmax[t], m->fmax[t]);
+}
+
 int fc_input_parse(const char *s, fc_input *in, char *err, size_t errsz) {
   char *e;
   in->value = 0;

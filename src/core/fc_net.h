@@ -127,6 +127,13 @@ void fc_net_slips(const fc_model *m, const fc_netout *o, double *proximal, doubl
 /* the same sums over any per-element array (tensions, or their derivatives) */
 void fc_net_slips_of(const fc_model *m, const double *T, double *proximal, double *terminal);
 
+/* the input tendons whose tension T[input element] exceeds the muscle's maximal force fmax: bit t
+   set in the returned mask (a load that asks more than the muscle can give: the steady state is
+   the elastic model's answer, not a force a finger can make) */
+unsigned fc_net_over_fmax(const fc_model *m, const double *T);
+/* "ED 184.4 N (2.10 x 87.9 N)" for each tendon of mask, comma-separated, into buf */
+void fc_net_over_fmax_text(const fc_model *m, const double *T, unsigned mask, char *buf, size_t n);
+
 /* parse a tendon spec "pull:MM | soft | hard | weight:N | free"; 0 or -1 with message */
 int fc_input_parse(const char *s, fc_input *in, char *err, size_t errsz);
 void fc_input_format(const fc_input *in, char *buf, size_t n);

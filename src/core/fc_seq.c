@@ -210,7 +210,7 @@ int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const
   for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%s_deg", fc_joint_name[j]);
   for (int k = 0; k < m->ne; k++) fprintf(out, ",T_%s_N", m->el[k].name);
   for (int j = 0; j < FC_NJ; j++) fprintf(out, ",stuck_%s", fc_joint_name[j]);
-  fprintf(out, ",residual_Nmm\n");
+  fprintf(out, ",residual_Nmm,over_fmax\n");
   for (int s = 0; s < p->nsteps; s++) {
     fc_drive db;
     fc_drive_at(m, p->in[s], 1, &db);
@@ -221,7 +221,13 @@ int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const
     for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%.6f", v[s][j] / DEG);
     for (int k = 0; k < m->ne; k++) fprintf(out, ",%.6f", o.T[k]);
     for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%d", stuck[s][j]);
-    fprintf(out, ",%.3g\n", resid[s]);
+    fprintf(out, ",%.3g,", resid[s]);
+    /* the tendons driven above their maximal force at this step ('+'-joined), or none */
+    unsigned over = fc_net_over_fmax(m, o.T);
+    if (!over) fprintf(out, "none");
+    for (int t = 0, first = 1; t < m->nt; t++)
+      if (over >> t & 1u) { fprintf(out, "%s%s", first ? "" : "+", m->tname[t]); first = 0; }
+    fputc('\n', out);
   }
   free(v); free(resid); free(stuck);
   return 0;
