@@ -39,7 +39,17 @@ typedef struct {
   int linear_only;              /* skip the full model at the corners and samples (maps, designs) */
   int exact_static;             /* the whole static set exact even with linear_only (static maps) */
   int compliant_only;           /* skip the static set (maps of the compliant set) */
+  /* the static set's MCP ab-ad balance: 0 free (the tendons balance it exactly, the classical
+     definition), 1 held (a brace or frame takes any ab-ad moment), 2 within ab_deg of the posture
+     (the ab-ad joint spring takes up to K_ab ab_deg of imbalance) */
+  int ab_mode;
+  double ab_deg;
 } fc_forces_opts;
+
+/* the ab-ad moment (N mm) the static LPs let the tendons miss by under o's ab_mode (INFINITY held) */
+double fc_forces_ab_tol(const fc_model *m, const fc_forces_opts *o);
+/* parse "free", "held" or "tol:DEG" into o's ab_mode and ab_deg: 0, or -1 */
+int fc_forces_ab_parse(const char *s, fc_forces_opts *o);
 
 /* the LP figures every output shows, computed once per set */
 typedef struct {
@@ -79,6 +89,8 @@ typedef struct {
   int exact_ok[6];
   double exact[6], exact_t[6][FC_NT];
   char exact_slack[6][160];
+  /* where a strict maximum does not exist: which balance fails and how to ask what is answerable */
+  char exact_why[6][400];
   /* the whole static set exact (not in maps, which set linear_only): the hull of its maxima along
      exact_ndir directions, each the best over every slack pattern; stat_exact.verts / vtens are
      those support points and their tensions, exact_vpat their patterns, stat_exact.sum the

@@ -340,6 +340,24 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
   }
 }
 
+void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r) {
+  (void)m;
+  if (r->stat_undefined) {
+    fprintf(f, "static set: undefined at this straight posture (fingertip Jacobian of rank 2); see the report for the compliant set\n");
+    return;
+  }
+  fprintf(f, "strict maxima, static set exact over the network's %d slack patterns%s (N):\n", r->exact_npat,
+          r->opt.ab_mode == 1 ? ", MCP ab-ad held" : r->opt.ab_mode == 2 ? ", MCP ab-ad within tolerance" : "");
+  for (int k = 0; k < 6; k++) {
+    if (r->exact_ok[k]) fprintf(f, "  %-8s %9.4g", fc_strict_name[k], r->exact[k]);
+    else fprintf(f, "  %-8s      none (%s)", fc_strict_name[k], r->exact_why[k]);
+    if (r->compliant.sum.strict_ok[k])
+      fprintf(f, "   [compliant tangent %.4g, corner deviation %.3g%s]", r->compliant.sum.strict[k], r->compliant.check_dev,
+              r->compliant.check_dev > 0.1 * r->compliant.sum.strict[k] ? ": > 10 %, not reliable" : "");
+    fputc('\n', f);
+  }
+}
+
 void fc_forces_json(FILE *f, const fc_model *m, const fc_forces *r) {
   fc_json js;
   fc_json_begin(&js, f, 1);
@@ -370,6 +388,13 @@ void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
     fc_json_end(j);
     fc_json_obj(j, "static_exact");
     fc_json_int(j, "patterns", r->exact_npat);
+    fc_json_str(j, "ab", r->opt.ab_mode == 1 ? "held" : r->opt.ab_mode == 2 ? "tol" : "free");
+    if (r->opt.ab_mode == 2) fc_json_numf(j, "ab_tol_deg", "%g", r->opt.ab_deg);
+    fc_json_numf(j, "ab_tol_Nmm", "%.6g", isfinite(fc_forces_ab_tol(m, &r->opt)) ? fc_forces_ab_tol(m, &r->opt) : -1);
+    fc_json_obj(j, "why_none");
+    for (int k = 0; k < 6; k++)
+      if (!r->exact_ok[k]) fc_json_str(j, fc_strict_name[k], r->exact_why[k]);
+    fc_json_end(j);
     fc_json_obj(j, "max_strict_N");
     for (int k = 0; k < 6; k++) {
       if (!r->exact_ok[k]) { fc_json_null(j, fc_strict_name[k]); continue; }
@@ -438,7 +463,8 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   const fc_forces_summary s0 = r->compliant.sum, s1 = r->stat.sum, s1x = ss->sum;
   for (int k = 0; k < 6; k++) {
     fprintf(f, "| max strictly %s (distal frame) | ", fc_strict_name[k]);
-    if (s0.strict_ok[k]) fprintf(f, "%.4g", s0.strict[k]); else fprintf(f, "infeasible");
+    if (s0.strict_ok[k]) fprintf(f, "%.4g%s", s0.strict[k], r->compliant.check_dev > 0.1 * s0.strict[k] ? " **(tangent: corner deviation > 10 %)**" : "");
+    else fprintf(f, "infeasible");
     fprintf(f, " | ");
     if (U) fprintf(f, "-");
     else if (s1x.strict_ok[k]) fprintf(f, "%.4g", s1x.strict[k]); else fprintf(f, "infeasible");
@@ -448,6 +474,13 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
           r->compliant.check_dev, SCOL(r->have_exact_set ? "%.3g (every support point's tensions, network re-solved)" : "%.3g (network re-solved at each vertex)", ss->check_dev));
 #undef SCOL
   if (!U) {
+    if (r->opt.ab_mode == 1)
+      fprintf(f, "**MCP ab-ad held** (`--ab held`): a brace or frame takes any ab-ad moment, so the strict maxima below balance MCP "
+                 "flexion, PIP and DIP only (the set's hull and volume above, and the torque map's column, are those of the free ab-ad).\n\n");
+    else if (r->opt.ab_mode == 2)
+      fprintf(f, "**MCP ab-ad within %g deg** (`--ab tol:%g`): the strict maxima below let the tendons' ab-ad moment miss balance by up "
+                 "to %.4g N mm, what the ab-ad joint spring (%g N mm/rad) takes in %g deg (the set's hull above is that of the free ab-ad).\n\n",
+              r->opt.ab_deg, r->opt.ab_deg, fc_forces_ab_tol(m, &r->opt), m->kj[FC_AB], r->opt.ab_deg);
     fprintf(f, "Static strict maxima **exact over the extensor network's slack patterns** (the union over the %d patterns the tension box "
                "reaches; each pattern's network is linear, so each maximum is the best of one LP per pattern), against the torque "
                "map of uniform %g N, which is one pattern's:\n\n"
@@ -455,7 +488,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
             r->exact_npat, r->opt.t_lin, r->opt.t_lin);
     for (int k = 0; k < 6; k++) {
       fprintf(f, "| %s | ", fc_strict_name[k]);
-      if (r->exact_ok[k]) fprintf(f, "%.4g", r->exact[k]); else fprintf(f, "infeasible");
+      if (r->exact_ok[k]) fprintf(f, "%.4g", r->exact[k]); else fprintf(f, "none: %s", r->exact_why[k]);
       fprintf(f, " | ");
       if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]); else fprintf(f, "infeasible");
       fprintf(f, " | %s |", r->exact_ok[k] ? r->exact_slack[k] : "");

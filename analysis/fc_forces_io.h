@@ -8,6 +8,9 @@
 #include "fc_io.h"
 #include "fc_json.h"
 
+/* the headline numbers on the terminal: the exact static strict maxima (or why none), each beside the
+   compliant tangent's and its corner deviation, marked where that exceeds 10 % of the value */
+void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r);
 void fc_forces_json(FILE *f, const fc_model *m, const fc_forces *r);
 /* the same fields into an object the writer j has open */
 void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r);

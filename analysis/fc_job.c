@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "fc_experiment.h"
+#include "fc_forces.h"
 #include "fc_ini.h"
 
 void fc_job_default(fc_job *j, fc_job_type type) {
@@ -22,8 +23,7 @@ void fc_job_default(fc_job *j, fc_job_type type) {
   j->seed = 1;
   j->exc_max = 10;
   j->fingers = 100;
-  j->arm_pm = 2;
-  j->stiff_pm = 40;
+  fc_perturb_default(&j->pert);
   j->pull_fdp = 12;
   j->pull_ed = 6;
   j->steps = 60;
@@ -33,6 +33,9 @@ void fc_job_default(fc_job *j, fc_job_type type) {
   j->mcp_lo = -30; j->mcp_hi = 90; j->pip_lo = 0; j->pip_hi = 110; j->step_deg = 5;
   j->dip_ratio = 2.0 / 3.0; j->dip_deg = 10;
   if (type == FC_JOB_MAP) j->threads = 2;
+  /* the exact static set leads: the compliant zonotope's corner deviation is as large as its
+     answers at many postures (docs/model.md section 7) */
+  if (type == FC_JOB_MAP) j->map_static = 1;
 }
 
 typedef struct {
@@ -136,12 +139,20 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       j->contact_given = 1; j->line_contact = L->ini.line;
     }
     else if (!strcmp(name, "kenv_N_per_mm")) { if (num(val, &x) || !(x >= 1e-6 && x <= 1e9)) return jerr(L, sec, name, val, "expected a stiffness of 1e-6..1e9 N/mm"); j->k_env = x; }
+    else if (!strcmp(name, "ab")) {
+      fc_forces_opts fo;
+      memset(&fo, 0, sizeof fo);
+      if (fc_forces_ab_parse(val, &fo)) return jerr(L, sec, name, val, "expected free (the tendons balance ab-ad), held (a brace takes it) or tol:DEG (the ab-ad joint may give up to DEG, 0 < DEG <= 40)");
+      j->ab_mode = fo.ab_mode; j->ab_deg = fo.ab_deg;
+    }
     else if (!strcmp(name, "passive")) { if (strcmp(val, "on") && strcmp(val, "off")) return jerr(L, sec, name, val, "expected on or off"); j->passive = !strcmp(val, "on"); }
     else if (!strcmp(name, "space")) { if (strcmp(val, "tension") && strcmp(val, "excursion")) return jerr(L, sec, name, val, "expected tension or excursion"); j->space_excursion = !strcmp(val, "excursion"); }
     else if (!strcmp(name, "excursion_max_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->exc_max = x; }
     else if (!strcmp(name, "fingers")) { if (num(val, &x) || x < 1 || x > 1e6 || x != floor(x)) return jerr(L, sec, name, val, "expected a whole number of fingers, 1..1e6"); j->fingers = (int)x; }
-    else if (!strcmp(name, "moment_arm_pm_mm")) { if (num(val, &x) || x < 0 || x > 10) return jerr(L, sec, name, val, "expected 0..10 mm"); j->arm_pm = x; }
-    else if (!strcmp(name, "stiffness_pm_Nmm_per_rad")) { if (num(val, &x) || x < 0 || x > 1e4) return jerr(L, sec, name, val, "expected 0..1e4 N mm/rad"); j->stiff_pm = x; }
+    else if (!strcmp(name, "moment_arm_pm_mm")) { if (num(val, &x) || x < 0 || x > 10) return jerr(L, sec, name, val, "expected 0..10 mm"); j->pert.arm_pm = x; }
+    else if (!strcmp(name, "stiffness_pm_Nmm_per_rad")) { if (num(val, &x) || x < 0 || x > 1e4) return jerr(L, sec, name, val, "expected 0..1e4 N mm/rad"); j->pert.stiff_pm = x; }
+    else if (!strcmp(name, "moment_arm_sd_log")) { if (num(val, &x) || x < 0 || x > 2) return jerr(L, sec, name, val, "expected 0..2 (the SD of the log of each arm's scale factor)"); j->pert.arm_sd = x; }
+    else if (!strcmp(name, "stiffness_sd_log")) { if (num(val, &x) || x < 0 || x > 2) return jerr(L, sec, name, val, "expected 0..2 (the SD of the log of each stiffness's scale factor)"); j->pert.stiff_sd = x; }
     else if (!strcmp(name, "fdp_pull_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->pull_fdp = x; }
     else if (!strcmp(name, "ed_pull_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->pull_ed = x; }
     else if (!strcmp(name, "steps")) { if (num(val, &x) || x < 2 || x > 10000 || x != floor(x)) return jerr(L, sec, name, val, "expected 2..10000 steps"); j->steps = (int)x; }

@@ -7,6 +7,7 @@
 #include <stddef.h>
 
 #include "fc_net.h"
+#include "fc_reach.h"
 
 typedef enum { FC_JOB_FORCES = 0, FC_JOB_REACH, FC_JOB_COUPLING, FC_JOB_EXPERIMENT, FC_JOB_MAP, FC_JOB_FIT, FC_JOB_POPULATION } fc_job_type;
 
@@ -21,12 +22,14 @@ typedef struct {
   fc_contact_kind contact;
   double k_env;                  /* 0 = the model's */
   int passive;
+  int ab_mode;                   /* forces: the static set's ab-ad balance, 0 free, 1 held, 2 tol (fc_forces_opts) */
+  double ab_deg;
   int samples, threads, force, json;
   long seed;
   int space_excursion;           /* reach: sample excursions instead of tensions */
   double exc_max;                /* reach: excursion box 0..exc_max mm */
   int fingers;                   /* coupling population */
-  double arm_pm, stiff_pm;       /* coupling: moment arms +-mm, joint stiffness +-N mm/rad */
+  fc_perturb pert;               /* coupling: how the population's fingers are drawn */
   double pull_fdp, pull_ed;      /* coupling protocol: FDP pull to flex, ED pull to extend (mm) */
   int steps;                     /* coupling: steady states per branch */
   int have_target;               /* forces: least-effort tensions for this fingertip force */

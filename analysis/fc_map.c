@@ -257,15 +257,29 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const ch
                   "facet has a support point beyond it), its strict maxima the best LP over the patterns; the condition number is the "
                   "torque map's of uniform 10 N (one pattern's linear map). The network is re-solved with the tensions of every support "
                   "point; the largest gap (as a force) is mapped.\n\n");
-  fprintf(o.f, "| quantity | largest | at MCP / PIP / DIP (deg) |\n|---|---|---|\n");
+  /* a compliant map's figures are the tangent's: beside each force its corner deviation there, and a
+     mark where that exceeds 10 % of the value (the answer is then within its own error) */
+  int marked = 0;
+  fprintf(o.f, "| quantity | largest | at MCP / PIP / DIP (deg) |%s\n|---|---|---|%s\n", r->use_static ? "" : " tangent's corner deviation there (N) |",
+          r->use_static ? "" : "---|");
   for (int q = 0; q < FC_MAP_NQ; q++) {
-    if (!mapped(r, q)) { fprintf(o.f, "| %s | (compliant maps only) | |\n", qtitle[q]); continue; }
-    if (best[q] < 0) { fprintf(o.f, "| %s | infeasible everywhere | |\n", qtitle[q]); continue; }
+    if (!mapped(r, q)) { fprintf(o.f, "| %s | (compliant maps only) | |%s\n", qtitle[q], r->use_static ? "" : " |"); continue; }
+    if (best[q] < 0) { fprintf(o.f, "| %s | infeasible everywhere | |%s\n", qtitle[q], r->use_static ? "" : " |"); continue; }
     int k = best[q];
-    fprintf(o.f, "| %s | %.4g | %g / %g / %.4g |\n", qtitle[q], r->val[(size_t)FC_MAP_NQ * k + q], r->mcp0 + (k / r->np) * r->step,
+    double val = r->val[(size_t)FC_MAP_NQ * k + q], dev = r->val[(size_t)FC_MAP_NQ * k + FC_MAP_DEV];
+    int force = q == FC_MAP_PALMAR || q == FC_MAP_DISTAL || q == FC_MAP_DORSAL;
+    int bad = !r->use_static && force && isfinite(dev) && dev > 0.1 * fabs(val);
+    marked += bad;
+    fprintf(o.f, "| %s | %.4g%s | %g / %g / %.4g |", qtitle[q], val, bad ? " **(deviation > 10 %)**" : "", r->mcp0 + (k / r->np) * r->step,
             r->pip0 + (k % r->np) * r->step, r->dip[k]);
+    if (!r->use_static) { if (force && isfinite(dev)) fprintf(o.f, " %.3g |", dev); else fprintf(o.f, " |"); }
+    fprintf(o.f, "\n");
   }
   fprintf(o.f, "\n");
+  if (marked)
+    fprintf(o.f, "**%d of these largest forces are within the tangent's own error** (its deviation from the full model at the box corners "
+                 "there exceeds 10 %% of the value): read them as the zonotope's, not the finger's; `set = static` (the default) maps "
+                 "the exact static set.\n\n", marked);
   for (int q = 0; q < FC_MAP_NQ; q++)
     if (mapped(r, q)) fprintf(o.f, "![%s](map_%s.png)\n\n", qtitle[q], fc_map_qname[q]);
   if (best[FC_MAP_PALMAR] >= 0) fprintf(o.f, "![the posture of the largest palmar force](best_palmar_posture.png)\n\n");

@@ -9,6 +9,7 @@
 #include <string.h>
 
 #include <gsl/gsl_qrng.h>
+#include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
 #include <gsl/gsl_statistics_double.h>
@@ -320,12 +321,33 @@ static int signed_arms(const fc_cross *c, const double **a) {
    stiffness by U(-spm, spm), floored at 1 N mm/rad. Counted into flips (ne x FC_NJ): the
    crossings whose signed arm (r; b, the arm at zero angle; a table's points) the draw turned
    over. Returns 1 where it turned one over, plus 2 where the floor held a stiffness. */
-static int perturb(fc_model *f, gsl_rng *rng, double pm, double spm, int *flips) {
+void fc_perturb_default(fc_perturb *p) {
+  p->arm_pm = 0; p->stiff_pm = 0;
+  p->arm_sd = 0.2;    /* about +-20 % (1 SD) on every moment arm */
+  p->stiff_sd = 0.14; /* about the dissertation's +-40 N mm/rad on the PIP's 290 */
+}
+
+void fc_perturb_text(const fc_perturb *p, char *buf, size_t n) {
+  char a[160], s[160];
+  if (p->arm_pm > 0) snprintf(a, sizeof a, "every moment arm perturbed by U(-%g, %g) mm (absolute: an arm smaller than that can turn over)", p->arm_pm, p->arm_pm);
+  else snprintf(a, sizeof a, "every moment arm scaled by exp(%g z) (log-normal, z standard normal: no arm changes sign)", p->arm_sd);
+  if (p->stiff_pm > 0) snprintf(s, sizeof s, "every joint stiffness perturbed by U(-%g, %g) N mm/rad", p->stiff_pm, p->stiff_pm);
+  else snprintf(s, sizeof s, "every joint stiffness scaled by exp(%g z)", p->stiff_sd);
+  snprintf(buf, n, "%s and %s", a, s);
+}
+
+int fc_perturb_apply(fc_model *f, void *rng_, const fc_perturb *pt, int *flips) {
+  gsl_rng *rng = rng_;
   int what = 0;
+  const double pm = pt->arm_pm, spm = pt->stiff_pm;
   for (int e = 0; e < f->ne; e++)
     for (int j = 0; j < FC_NJ; j++) {
       fc_cross *c = &f->el[e].cross[j];
       if (c->form == FC_FORM_NONE) continue;
+      if (!(pm > 0)) { /* relative: the whole curve scaled, every sign kept */
+        if (pt->arm_sd > 0) fc_cross_scale(c, exp(pt->arm_sd * gsl_ran_gaussian(rng, 1)));
+        continue;
+      }
       double d = pm * (2 * gsl_rng_uniform(rng) - 1);
       /* an arm and its perturbed value of opposite signs: the element now turns the joint the other way */
       const double *a;
@@ -336,13 +358,14 @@ static int perturb(fc_model *f, gsl_rng *rng, double pm, double spm, int *flips)
       if (fl) { flips[e * FC_NJ + j]++; what |= 1; }
     }
   for (int j = 0; j < FC_NJ; j++) {
+    if (!(spm > 0)) { if (pt->stiff_sd > 0) f->kj[j] *= exp(pt->stiff_sd * gsl_ran_gaussian(rng, 1)); continue; }
     f->kj[j] += spm * (2 * gsl_rng_uniform(rng) - 1);
     if (f->kj[j] < 1) { f->kj[j] = 1; what |= 2; }
   }
   return what;
 }
 
-int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, double pull_fdp, double pull_ed,
+int fc_coupling_run(const fc_model *m, int nf, const fc_perturb *pert, double pull_fdp, double pull_ed,
                     int steps, long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz) {
   memset(c, 0, sizeof *c);
   if (fc_tendon_index(m, "FDP") < 0 || (fc_tendon_index(m, "ED") < 0 && fc_tendon_index(m, "EDC") < 0)) {
@@ -360,11 +383,11 @@ int fc_coupling_run(const fc_model *m, int nf, double arm_pm, double stiff_pm, d
   // the population is drawn in order from one seeded generator: finger 0 is the nominal finger
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, (unsigned long)seed);
-  c->arm_pm = arm_pm; c->stiff_pm = stiff_pm;
+  c->pert = *pert;
   for (int i = 0; i < nf; i++) {
     fc_model_copy(&pop[i], m);
     if (i > 0) {
-      const int what = perturb(&pop[i], rng, arm_pm, stiff_pm, c->flips);
+      const int what = fc_perturb_apply(&pop[i], rng, pert, c->flips);
       c->nflip_fingers += what & 1;
       c->nclip_fingers += what >> 1 & 1;
       char e2[256];
@@ -543,9 +566,12 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
   if (c->nf == 1)
     fprintf(o.f, "\nThe nominal finger of model `%s` alone (no perturbed fingers: `--fingers 1`); %s the protocol (FDP pulled %g mm, then released while ED is pulled %g mm, %d steps each).\n\n",
             m->name, nok ? "it completed" : "it did not complete", c->pull_fdp, c->pull_ed, c->steps);
-  else
-    fprintf(o.f, "\n%d virtual fingers of model `%s` (finger 0 nominal; the others with every moment arm perturbed by U(-%g, %g) mm and every joint stiffness by U(-%g, %g) N mm/rad, seeded); %d completed the protocol (FDP pulled %g mm, then released while ED is pulled %g mm, %d steps each).\n\n",
-            c->nf, m->name, c->arm_pm, c->arm_pm, c->stiff_pm, c->stiff_pm, nok, c->pull_fdp, c->pull_ed, c->steps);
+  else {
+    char how[400];
+    fc_perturb_text(&c->pert, how, sizeof how);
+    fprintf(o.f, "\n%d virtual fingers of model `%s` (finger 0 nominal; the others with %s, seeded); %d completed the protocol (FDP pulled %g mm, then released while ED is pulled %g mm, %d steps each).\n\n",
+            c->nf, m->name, how, nok, c->pull_fdp, c->pull_ed, c->steps);
+  }
   if (c->nflip_fingers) {
     /* a perturbation larger than a moment arm turns it over: the element then turns its joint
        the other way (a terminal slip that flexes the DIP) */

@@ -52,10 +52,21 @@ int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double l
 void fc_reach_free(fc_reach *r);
 int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
 
+/* how a coupling population's fingers differ from the nominal one. By default relative and
+   log-normal: every moment arm (each crossing's whole curve) scaled by exp(arm_sd z) and every
+   joint stiffness by exp(stiff_sd z), z standard normal, so that no arm changes sign and no
+   stiffness reaches zero. arm_pm > 0 (mm) or stiff_pm > 0 (N mm/rad) instead adds U(-pm, pm) to
+   each arm or stiffness (the dissertation's +-2 mm and +-40 N mm/rad), which turns over any arm
+   smaller than pm: the report counts those fingers. */
+typedef struct {
+  double arm_pm, stiff_pm;   /* absolute half-widths, mm and N mm/rad (0: relative) */
+  double arm_sd, stiff_sd;   /* relative: SD of the log of the scale factor */
+} fc_perturb;
+
 typedef struct {
   int nf, steps;
   double pull_fdp, pull_ed;  /* the protocol, mm */
-  double arm_pm, stiff_pm;   /* the perturbations' half-widths, mm and N mm/rad */
+  fc_perturb pert;           /* how the fingers were drawn */
   /* the perturbed fingers in which a moment arm's sign turned over (flips: per element x joint,
      the fingers in which that crossing's did), and in which a joint stiffness was floored */
   int nflip_fingers, nclip_fingers, flips[FC_MAXE * FC_NJ];
@@ -74,7 +85,14 @@ typedef struct {
   fc_netout end_net[2];
 } fc_coupling;
 
-int fc_coupling_run(const fc_model *m, int nfingers, double arm_pm, double stiff_pm, double pull_fdp, double pull_ed,
+void fc_perturb_default(fc_perturb *p);
+/* the perturbation in words, for reports */
+void fc_perturb_text(const fc_perturb *p, char *buf, size_t n);
+/* one finger drawn: f (a copy of the nominal model; the caller runs fc_model_finish after) perturbed
+   from rng (a gsl_rng *). flips (FC_MAXE x FC_NJ counts) gains one where an absolute draw turned a
+   crossing's arm over. Returns bit 0: some arm turned over, bit 1: a stiffness was floored at 1. */
+int fc_perturb_apply(fc_model *f, void *rng, const fc_perturb *pt, int *flips);
+int fc_coupling_run(const fc_model *m, int nfingers, const fc_perturb *pert, double pull_fdp, double pull_ed,
                     int steps, long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz);
 void fc_coupling_free(fc_coupling *c);
 int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);

@@ -136,6 +136,7 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     o.contact = j->contact;
     if (j->k_env > 0) o.k_env = j->k_env;
     o.passive = j->passive;
+    o.ab_mode = j->ab_mode; o.ab_deg = j->ab_deg;
     o.nsamples = j->samples;
     o.seed = j->seed;
     o.threads = j->threads;
@@ -145,6 +146,7 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     if (fc_forces_run(&m, &o, &r, err, errsz)) { fc_forces_free(&r); goto out; }
     if (j->json && out) fc_forces_json(out, &m, &r);
     if (write_files && fc_forces_write(&m, &r, pv, sd, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
+    if (write_files && !j->json && out) fc_forces_headline(out, &m, &r);
     fc_forces_free(&r);
   } else if (j->type == FC_JOB_REACH) {
     fc_reach r;
@@ -167,7 +169,7 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
   } else {
     fc_coupling c;
     int rs = j->samples > 0 ? j->samples : 2000;
-    if (fc_coupling_run(&m, j->fingers, j->arm_pm, j->stiff_pm, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err, errsz)) { fc_coupling_free(&c); goto out; }
+    if (fc_coupling_run(&m, j->fingers, &j->pert, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err, errsz)) { fc_coupling_free(&c); goto out; }
     if (write_files && fc_coupling_write(&m, &c, pv, sd, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
     if (j->json && out) {
       fc_json js;

@@ -13,6 +13,8 @@
 #include "fc_forces.h"
 #include "fc_reach.h"
 
+#include <gsl/gsl_rng.h>
+
 static fc_model M;
 static fc_forces R;
 
@@ -262,7 +264,8 @@ static void test_coupling_nominal_and_population(void **unused) {
   (void)unused;
   fc_coupling c;
   char err[256];
-  assert_int_equal(fc_coupling_run(&M, 12, 2, 40, 12, 6, 30, 3, 2, 300, &c, err, sizeof err), 0);
+  const fc_perturb abs2 = {2, 40, 0, 0};
+  assert_int_equal(fc_coupling_run(&M, 12, &abs2, 12, 6, 30, 3, 2, 300, &c, err, sizeof err), 0);
   /* the nominal finger flexes PIP and DIP together: a positive DIP:PIP slope */
   assert_true(c.slope_nominal > 0.2);
   assert_true(c.slope_p5 <= c.slope_med && c.slope_med <= c.slope_p95);
@@ -314,9 +317,48 @@ static void test_coupling_nominal_and_population(void **unused) {
   assert_true(nfl > 0);
   fc_coupling_free(&c);
   /* a half-width below the smallest arm turns none over; one far above the stiffnesses floors some */
-  assert_int_equal(fc_coupling_run(&M, 12, 0.45, 1e4, 12, 6, 30, 3, 2, 300, &c, err, sizeof err), 0);
+  const fc_perturb small = {0.45, 1e4, 0, 0};
+  assert_int_equal(fc_coupling_run(&M, 12, &small, 12, 6, 30, 3, 2, 300, &c, err, sizeof err), 0);
   assert_int_equal(c.nflip_fingers, 0);
   assert_true(c.nclip_fingers > 0);
+  fc_coupling_free(&c);
+  /* the default draw is relative and log-normal: in 400 fingers every crossing keeps the sign of
+     its arm at every angle of the range and every stiffness stays positive, the log of each arm's
+     scale has the SD asked for, and the population's coupling has a spread around the nominal */
+  fc_perturb def;
+  fc_perturb_default(&def);
+  gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(g, 7);
+  double s1 = 0, s2 = 0;
+  int ns = 0, turned = 0;
+  for (int f = 0; f < 400; f++) {
+    fc_model P;
+    assert_int_equal(fc_model_copy(&P, &M), 0);
+    int flips[FC_MAXE * FC_NJ] = {0};
+    assert_int_equal(fc_perturb_apply(&P, g, &def, flips), 0);
+    char e2[256];
+    assert_int_equal(fc_model_finish(&P, e2, sizeof e2), 0);
+    for (int e = 0; e < M.ne; e++)
+      for (int j = 0; j < FC_NJ; j++) {
+        if (M.el[e].cross[j].form == FC_FORM_NONE) continue;
+        for (int a = 0; a <= 8; a++) {
+          double q = M.qmin[j] + (M.qmax[j] - M.qmin[j]) * a / 8, ex, r0, r1, dr;
+          fc_cross_eval(&M.el[e].cross[j], q, &ex, &r0, &dr);
+          fc_cross_eval(&P.el[e].cross[j], q, &ex, &r1, &dr);
+          if (r0 * r1 < 0) turned++;
+          if (a == 4 && fabs(r0) > 1e-9) { double l = log(r1 / r0); s1 += l; s2 += l * l; ns++; }
+        }
+      }
+    for (int j = 0; j < FC_NJ; j++) assert_true(P.kj[j] > 0);
+    fc_model_free(&P);
+  }
+  gsl_rng_free(g);
+  assert_int_equal(turned, 0);
+  double sd = sqrt(s2 / ns - (s1 / ns) * (s1 / ns));
+  assert_true(fabs(sd - def.arm_sd) < 0.02);
+  assert_int_equal(fc_coupling_run(&M, 12, &def, 12, 6, 30, 3, 2, 300, &c, err, sizeof err), 0);
+  assert_int_equal(c.nflip_fingers, 0);
+  assert_true(c.slope_p5 < c.slope_nominal && c.slope_nominal < c.slope_p95);
   fc_coupling_free(&c);
 }
 
@@ -324,6 +366,65 @@ static void test_coupling_nominal_and_population(void **unused) {
 static int run_cli(const char *args) { return fc_run_cli(args, "/dev/null", ERRF); }
 static int err_has(const char *s) { return fc_file_has(ERRF, s); }
 
+
+/* the intrinsic-minus finger (LUM, DI, PI paralysed) at 0,30,60,20: with the ab-ad joint free the
+   static set has no strictly palmar force, and the report and JSON say why (nothing balances the
+   extrinsic flexors' MCP adduction moment) and how to ask the answerable question; with the ab-ad
+   joint held by a brace the palmar maximum exists, and loosening the hold (an ab-ad tolerance of
+   2 deg against the joint spring) shrinks it */
+static void test_forces_ab_held_and_why(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  fc_forces_opts o;
+  fc_forces_opts_default(&m, &o);
+  const double q[4] = {0, 30 * M_PI / 180, 60 * M_PI / 180, 20 * M_PI / 180};
+  memcpy(o.q, q, sizeof q);
+  const int without[3] = {FC_LUM, FC_DI, FC_PI};
+  for (int i = 0; i < 3; i++) o.thi[without[i]] = o.tlo[without[i]];
+  o.linear_only = 1; o.nsamples = 0;
+  double palmar[3];
+  char why[400] = "", err[400];
+  for (int mode = 0; mode < 3; mode++) {
+    o.ab_mode = mode == 0 ? 0 : mode == 1 ? 1 : 2;
+    o.ab_deg = 2;
+    fc_forces r;
+    assert_int_equal(fc_forces_run(&m, &o, &r, err, sizeof err), 0);
+    palmar[mode] = r.exact_ok[0] ? r.exact[0] : 0;
+    if (mode == 0) snprintf(why, sizeof why, "%s", r.exact_why[0]);
+    /* held: a radial force loads the ab-ad joint alone, which the brace holds: no finger maximum */
+    if (mode == 1) { assert_false(r.exact_ok[2]); assert_non_null(strstr(r.exact_why[2], "unbounded")); }
+    fc_forces_free(&r);
+  }
+  assert_true(palmar[0] == 0);
+  assert_non_null(strstr(why, "MCP ab-ad balance fails"));
+  assert_non_null(strstr(why, "adduction"));
+  assert_non_null(strstr(why, "--ab held"));
+  assert_true(palmar[1] > 1);
+  assert_true(palmar[2] > 0 && palmar[2] < palmar[1]);
+  /* the held answer is quoted in the free answer's reason */
+  char want[64];
+  snprintf(want, sizeof want, "pushes %.4g N this way", palmar[1]);
+  assert_non_null(strstr(why, want));
+  fc_model_free(&m);
+  /* from the command line: the reason in the report and the JSON, the maximum with --ab held */
+  char dir[128], args[400], p[300];
+  snprintf(dir, sizeof dir, "/tmp/fc_forces_ab_%d", (int)getpid());
+  snprintf(args, sizeof args, "forces --posture 0,30,60,20 --without LUM,DI,PI --samples 1 --out %s", dir);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/report.md", dir);
+  assert_true(fc_file_has(p, "| palmar | none: the MCP ab-ad balance fails"));
+  snprintf(p, sizeof p, "%s/summary.json", dir);
+  assert_true(fc_file_has(p, "\"why_none\""));
+  fc_rmdir(dir);
+  snprintf(args, sizeof args, "forces --posture 0,30,60,20 --without LUM,DI,PI --ab held --samples 1 --out %s", dir);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/report.md", dir);
+  assert_true(fc_file_has(p, "**MCP ab-ad held**"));
+  snprintf(want, sizeof want, "| palmar | %.4g |", palmar[1]);
+  assert_true(fc_file_has(p, want));
+  fc_rmdir(dir);
+}
 
 static void test_analysis_bad_input(void **unused) {
   (void)unused;
@@ -340,6 +441,8 @@ static void test_analysis_bad_input(void **unused) {
       {"run data/does_not_exist.ini", "cannot open"},
       {"coupling --fingers 0", "--fingers 0"},
       {"reach --space velocity", "expected tension or excursion"},
+      {"forces --ab braced", "expected free (the tendons balance ab-ad), held"},
+      {"forces --ab tol:90", "tol:DEG (0 < DEG <= 40)"},
   };
   for (int i = 0; i < FC_N(bad); i++) {
     snprintf(args, sizeof args, "%s --out %s", bad[i].args, dir);
@@ -383,6 +486,7 @@ int test_analysis_group(int *n) {
       cmocka_unit_test(test_removing_a_tendon_never_grows),
       cmocka_unit_test(test_reach_same_for_any_thread_count),
       cmocka_unit_test(test_coupling_nominal_and_population),
+      cmocka_unit_test(test_forces_ab_held_and_why),
       cmocka_unit_test(test_analysis_bad_input),
   };
   *n = FC_N(t);

@@ -110,6 +110,21 @@ static void test_map_threads_and_agreement(void **u) {
   assert_int_equal(run_cli(args), 2);
   assert_true(fc_file_has(ERRF, "contact weld: a static map holds each posture"));
   assert_false(fc_exists(d));
+  /* the default map is the exact static set; a compliant map marks each largest force whose
+     tangent deviates from the full model there by more than 10 % of it (the coarse default grid's
+     palmar maximum does: its corners' deviation is several times the force) */
+  snprintf(args, sizeof args, "map --step 30 --out %s", d);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "exact over the extensor network's slack patterns"));
+  assert_false(fc_file_has(p, "deviation > 10 %"));
+  fc_rmdir(d);
+  snprintf(args, sizeof args, "map --set compliant --step 30 --out %s", d);
+  assert_int_equal(run_cli(args), 0);
+  assert_true(fc_file_has(p, "| largest strictly palmar force (N) | "));
+  assert_true(fc_file_has(p, "**(deviation > 10 %)**"));
+  assert_true(fc_file_has(p, "within the tangent's own error"));
+  fc_rmdir(d);
   /* a grid outside the range of motion is bad input, found before any work */
   fc_map c;
   assert_int_equal(fc_map_run(&m, &o, -40, 0, 0, 20, 10, 0, 0.5, 0, 0, 1, &c, err, sizeof err), -2);

@@ -276,10 +276,13 @@ class Model:
         """the feasible fingertip force sets at a posture (a name or four angles)"""
         return Forces(_call("forces", model=self.name, posture=_posture(posture), contact=contact, set=which))
 
-    def coupling(self, fingers=20, seed=1, arm_pm=2.0, stiff_pm=40.0, steps=60):
-        """the PIP:DIP coupling of fingers perturbed around this one (moment arms +-arm_pm mm,
-        joint stiffnesses +-stiff_pm N mm/rad, uniformly; finger 0 the nominal one)"""
-        return Coupling(_call("coupling", model=self.name, fingers=int(fingers), seed=int(seed), arm_pm=arm_pm, stiff_pm=stiff_pm, steps=int(steps)))
+    def coupling(self, fingers=20, seed=1, arm_sd=0.2, stiff_sd=0.14, arm_pm=0.0, stiff_pm=0.0, steps=60):
+        """the PIP:DIP coupling of fingers perturbed around this one (finger 0 the nominal one): by
+        default every moment arm scaled by exp(arm_sd z) and every joint stiffness by
+        exp(stiff_sd z), z standard normal, so that no arm changes sign; arm_pm > 0 (mm) or
+        stiff_pm > 0 (N mm/rad) adds U(-pm, pm) instead"""
+        return Coupling(_call("coupling", model=self.name, fingers=int(fingers), seed=int(seed), arm_sd=arm_sd, stiff_sd=stiff_sd,
+                              arm_pm=arm_pm, stiff_pm=stiff_pm, steps=int(steps)))
 
     def reach(self, samples=1000):
         """the reachable (PIP, DIP) region of the free finger from Sobol tension samples"""
