@@ -463,7 +463,96 @@ int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_
   return 0;
 }
 
-int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
+/* an assist counts as needed above 0.5 N mm (the LPs' optima are exact; below that is rounding) */
+#define NEED_NMM 0.5
+
+int fc_design_sets_sentence(const fc_design_in *d, const fc_design_sets *u, char *buf, size_t n) {
+  static const char *const jn[3] = {"MCP", "PIP", "DIP"};
+  size_t k = 0;
+  int holds = 1;
+  buf[0] = 0;
+  for (int j = 0; j < 3; j++) {
+    int yes = 0;
+    for (int s = 0; s < u->n; s++) yes += u->out[s]->peak[j] > NEED_NMM;
+    if (yes != 0 && yes != u->n) {
+      holds = 0;
+      k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s%s assist is needed with", k ? "; " : "", jn[j]);
+      for (int s = 0, first = 1; s < u->n; s++)
+        if (u->out[s]->peak[j] > NEED_NMM) { k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s `%s` (%.1f N mm)", first ? "" : ",", u->name[s], u->out[s]->peak[j]); first = 0; }
+      k += (size_t)snprintf(buf + k, k < n ? n - k : 0, " and not with");
+      for (int s = 0, first = 1; s < u->n; s++)
+        if (!(u->out[s]->peak[j] > NEED_NMM)) { k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s `%s`", first ? "" : ",", u->name[s]); first = 0; }
+    }
+  }
+  int flips = 0;
+  for (int p = 0; p < d->np; p++)
+    for (int i = 0; i < d->nf[p]; i++) {
+      int ok = 0;
+      for (int s = 0; s < u->n; s++) ok += u->out[s]->fr[p][i].alone_ok;
+      if (ok != 0 && ok != u->n) flips++;
+    }
+  if (flips) {
+    holds = 0;
+    k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s%d required force%s the finger delivers alone with some sets and not with others", k ? "; " : "", flips,
+                          flips == 1 ? "" : "s");
+  }
+  char head[160];
+  snprintf(head, sizeof head, "%s across the %d parameter sets", holds ? "**The conclusion holds**" : "**The conclusion does not hold**", u->n);
+  if (holds) {
+    char tail[300];
+    size_t t = 0;
+    for (int j = 0; j < 3; j++) {
+      int yes = u->out[0]->peak[j] > NEED_NMM;
+      t += (size_t)snprintf(tail + t, sizeof tail - t, "%s%s %s", j ? ", " : "", jn[j], yes ? "assisted" : "unassisted");
+    }
+    snprintf(buf, n, "%s: %s with every set, and every required force's feasibility alone is the same.", head, tail);
+  } else {
+    char body[2048];
+    snprintf(body, sizeof body, "%s", buf);
+    snprintf(buf, n, "%s: %s. Treat the assist as uncertain until the finger is measured (a fit to the user's own data).", head, body);
+  }
+  return holds;
+}
+
+int fc_design_sets_write(const fc_design_in *d, const fc_design_sets *u, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
+  char p[1200];
+  fc_out o;
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  FILE *f = o.f;
+  fc_prov_write(f, pv, "# ");
+  fprintf(f, "# the design on each parameter set (model), then the spread over the sets (min, max; with so few sets no percentiles)\n# sets:");
+  for (int s = 0; s < u->n; s++) fprintf(f, " %s fnv1a64:%016llx", u->name[s], u->checksum[s]);
+  fprintf(f, "\noutput,model,value\n");
+  static const char *const jn[3] = {"mcp", "pip", "dip"};
+  int nout = 3 + 2 * FC_DES_MAXP * FC_DES_MAXF;
+  for (int q = 0; q < nout; q++) {
+    char name[96];
+    double v[FC_DES_MAXSETS];
+    if (q < 3) {
+      snprintf(name, sizeof name, "peak_assist_%s_Nmm", jn[q]);
+      for (int s = 0; s < u->n; s++) v[s] = u->out[s]->peak[q];
+    } else {
+      int r = q - 3, cap = r % 2, pi = r / 2 / FC_DES_MAXF, fi = r / 2 % FC_DES_MAXF;
+      if (pi >= d->np || fi >= d->nf[pi]) continue;
+      snprintf(name, sizeof name, "posture%d_force%d_%s", pi + 1, fi + 1, cap ? "capacity_N" : "margin_N");
+      for (int s = 0; s < u->n; s++) {
+        const fc_design_force *x = &u->out[s]->fr[pi][fi];
+        v[s] = cap ? x->capacity : x->margin;
+      }
+    }
+    double lo = INFINITY, hi = -INFINITY;
+    for (int s = 0; s < u->n; s++) {
+      fprintf(f, "%s,%s,%.6g\n", name, u->name[s], v[s]);
+      lo = fmin(lo, v[s]); hi = fmax(hi, v[s]);
+    }
+    fprintf(f, "%s,min,%.6g\n%s,max,%.6g\n", name, lo, name, hi);
+  }
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  return 0;
+}
+
+int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g, const struct fc_design_sets *u,
+                    const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "design.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
@@ -573,6 +662,24 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   for (int t = 0; t < m->nt; t++) if (d->frac[t] > 0 && d->frac[t] < 1) fprintf(f, " %s at %.0f%% of %g N.", m->tname[t], 100 * d->frac[t], m->fmax[t]);
   fprintf(f, " Assist: weights %g, %g, %g (MCP, PIP, DIP) on |tau|; limits", d->w[0], d->w[1], d->w[2]);
   for (int j = 0; j < 3; j++) { if (isfinite(d->lim[j])) fprintf(f, " %g", d->lim[j]); else fprintf(f, " none"); fprintf(f, "%s", j < 2 ? "," : " N mm.\n\n"); }
+  if (u && u->n > 1) {
+    char sent[4096];
+    fc_design_sets_sentence(d, u, sent, sizeof sent);
+    fprintf(f, "## Does the answer hold across the model's uncertainty?\n\n%s\n\n| set |", sent);
+    for (int s = 0; s < u->n; s++) fprintf(f, " `%s` |", u->name[s]);
+    fprintf(f, "\n|---|");
+    for (int s = 0; s < u->n; s++) fprintf(f, "---|");
+    static const char *const jn[3] = {"MCP", "PIP", "DIP"};
+    for (int j = 0; j < 3; j++) {
+      fprintf(f, "\n| peak %s assist (N mm) |", jn[j]);
+      for (int s = 0; s < u->n; s++) fprintf(f, " %.1f |", u->out[s]->peak[j]);
+    }
+    fprintf(f, "\n| forces not feasible with any assist in the limits |");
+    for (int s = 0; s < u->n; s++) fprintf(f, " %d |", u->out[s]->ninfeasible);
+    fprintf(f, "\n\nThe same design file on each set (the first is this report's model; `human` is the literature set, `human-fit` "
+               "the set fitted to the shipped human data, see its report). Every value per set and the spread: `uncertainty.csv`. "
+               "The rest of this report is for `%s`.\n\n", m->name);
+  }
   int nex = 0;
   for (int k = 0; k < d->np; k++) nex += r->exact[k];
   fprintf(f, "For each required force: whether the tendons alone deliver it (LP over the tension box), the largest force "

@@ -59,7 +59,7 @@ static void test_design_known_answer(void **u) {
   static fc_design_figs g;
   assert_int_equal(fc_design_figures(&m, d, r, &g, err, sizeof err), 0);
   fc_prov tp = fc_test_prov("design", &m, 0);
-  assert_int_equal(fc_design_write(&m, d, r, &g, &tp, dir, err, sizeof err), 0);
+  assert_int_equal(fc_design_write(&m, d, r, &g, NULL, &tp, dir, err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/report.md", dir);
   assert_true(fc_file_has(p, "**infeasible within the limits**"));
   assert_true(fc_file_has(p, "1 required force(s) cannot be made feasible"));
@@ -140,11 +140,28 @@ static void test_design_cli(void **u) {
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "LUM removed, DI removed, PI removed"));
   assert_true(fc_file_has(p, "## Reachable path"));
+  /* the same design on the shipped sets side by side: the report says whether its conclusion
+     holds, and uncertainty.csv has every set's value and the spread of each output */
+  assert_true(fc_file_has(p, "## Does the answer hold across the model's uncertainty?"));
+  assert_true(fc_file_has(p, "| set | `human` | `human-fit` |"));
+  snprintf(p, sizeof p, "%s/uncertainty.csv", d);
+  assert_true(fc_file_has(p, "output,model,value"));
+  assert_true(fc_file_has(p, "peak_assist_pip_Nmm,human-fit,"));
+  assert_true(fc_file_has(p, "peak_assist_pip_Nmm,max,"));
   snprintf(p, sizeof p, "%s/polytopes_worst.png", d);
   assert_true(fc_exists(p));
   snprintf(p, sizeof p, "%s/posture_03.png", d);
   assert_true(fc_exists(p));
   fc_rmdir(d);
+  /* --compare none: the model alone, no comparison written */
+  snprintf(args, sizeof args, "design ../analysis/design_key_pinch.ini --compare none --out %s", d);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/uncertainty.csv", d);
+  assert_false(fc_exists(p));
+  fc_rmdir(d);
+  snprintf(args, sizeof args, "design ../analysis/design_key_pinch.ini --compare nosuchset --out %s", d);
+  assert_int_equal(run_cli(args), 2);
+  assert_false(fc_exists(d));
   snprintf(args, sizeof args, "design data/design_low_limits.ini --out %s", d);
   assert_int_equal(run_cli(args), 0);
   snprintf(p, sizeof p, "%s/report.md", d);
@@ -158,8 +175,35 @@ static void test_design_cli(void **u) {
   assert_false(fc_exists(d));
 }
 
+/* the robustness sentence: a joint assisted with one set and not another, or a force feasible alone
+   with one and not another, is a conclusion that does not hold; the same answer with every set is
+   one that does */
+static void test_design_sets_sentence(void **u) {
+  (void)u;
+  fc_design_in d;
+  memset(&d, 0, sizeof d);
+  d.np = 1; d.nf[0] = 1;
+  static fc_design_out a, b;
+  memset(&a, 0, sizeof a); memset(&b, 0, sizeof b);
+  a.peak[1] = 83.4; b.peak[1] = 70;
+  a.fr[0][0].alone_ok = b.fr[0][0].alone_ok = 0;
+  fc_design_sets s = {2, {"human", "human-fit"}, {1, 2}, {&a, &b}};
+  char buf[2048];
+  assert_int_equal(fc_design_sets_sentence(&d, &s, buf, sizeof buf), 1);
+  assert_non_null(strstr(buf, "**The conclusion holds**"));
+  assert_non_null(strstr(buf, "PIP assisted"));
+  b.peak[1] = 0;
+  assert_int_equal(fc_design_sets_sentence(&d, &s, buf, sizeof buf), 0);
+  assert_non_null(strstr(buf, "PIP assist is needed with `human` (83.4 N mm) and not with `human-fit`"));
+  b.peak[1] = 70;
+  b.fr[0][0].alone_ok = 1;
+  assert_int_equal(fc_design_sets_sentence(&d, &s, buf, sizeof buf), 0);
+  assert_non_null(strstr(buf, "1 required force the finger delivers alone with some sets and not with others"));
+}
+
 int test_design_group(int *n) {
-  const struct CMUnitTest t[] = {cmocka_unit_test(test_design_known_answer), cmocka_unit_test(test_design_exact), cmocka_unit_test(test_design_cli)};
+  const struct CMUnitTest t[] = {cmocka_unit_test(test_design_known_answer), cmocka_unit_test(test_design_exact), cmocka_unit_test(test_design_cli),
+                                     cmocka_unit_test(test_design_sets_sentence)};
   *n = FC_N(t);
   return cmocka_run_group_tests_name("design", t, NULL, NULL);
 }

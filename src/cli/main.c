@@ -91,7 +91,7 @@ static const char *USAGE =
     "                     [--samples N] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
     "  fingercap map [--mcp LO..HI] [--pip LO..HI] [--step DEG] [--dip ratio:R|fixed:DEG] [--set compliant|static]\n"
     "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
-    "  fingercap design DESIGN.ini [--model M] [--out DIR] [--force]\n"
+    "  fingercap design DESIGN.ini [--model M] [--compare M1,M2|none] [--out DIR] [--force]\n"
     "  fingercap design DESIGN.ini --population POP.ini [--out DIR] [--force] [--threads N] [--resume]\n"
     "  fingercap explore [--model M] [--port P] [--listen ADDR] [--models-dir DIR] [--open]\n"
     "  fingercap population POP.ini [--out DIR] [--force] [--threads N] [--shard I/N] [--resume] [--checkpoint K]\n"
@@ -734,10 +734,10 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   /* --population POP.ini: the design over a population's fingers */
   for (int i = a0; i < argc; i++)
     if (!strcmp(argv[i], "--population")) return cmd_population(pv, argc, argv, a0, 0, 1);
-  const char *file = NULL, *out = NULL, *model = NULL;
+  const char *file = NULL, *out = NULL, *model = NULL, *sets = NULL;
   int force = 0, npos;
   char err[1200];
-  const fc_opt opts[] = {FC_OPT_F("--force", &force), FC_OPT_S("--out", &out), FC_OPT_S("--model", &model), FC_OPT_END};
+  const fc_opt opts[] = {FC_OPT_F("--force", &force), FC_OPT_S("--out", &out), FC_OPT_S("--model", &model), FC_OPT_S("--compare", &sets), FC_OPT_END};
   int pr = fc_opts_parse("design", argc, argv, a0, opts, &file, 1, &npos, NULL, USAGE, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (!file) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
@@ -758,17 +758,68 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   }
   fc_prov_model(pv, m.name, m.checksum, 0);
   if (fc_design_run(&m, d, r, err, sizeof err)) { fc_model_free(&m); fprintf(stderr, "fingercap: design: %s\n", err); free(d); free(r); return EXIT_NOCONV; }
+  /* the same file on the other parameter sets (--compare A,B; default the shipped human and
+     human-fit; "none" for the model alone): the answer's spread over the model's uncertainty */
+  fc_design_sets u;
+  memset(&u, 0, sizeof u);
+  fc_design_out *ro[FC_DES_MAXSETS] = {0};
+  fc_design_in *dd = calloc(1, sizeof *dd);
+  u.n = 1;
+  snprintf(u.name[0], sizeof u.name[0], "%s", m.name);
+  u.checksum[0] = m.checksum;
+  u.out[0] = r;
+  {
+    char list[600];
+    snprintf(list, sizeof list, "%s", sets ? sets : "human,human-fit");
+    const int none = !strcmp(list, "none");
+    char *next = list;
+    while (!none && dd && next && *next) {
+      char *s = next, *comma = strchr(next, ',');
+      if (comma) { *comma = 0; next = comma + 1; } else next = NULL;
+      if (!*s) continue;
+      fc_model cm;
+      if (fc_model_open(&cm, s, err, sizeof err)) { fc_model_free(&m); free(dd); free(d); free(r); return bad("--compare %s: %s", s, err); }
+      int dup = 0;
+      for (int k = 0; k < u.n; k++) dup |= u.checksum[k] == cm.checksum;
+      if (dup || u.n == FC_DES_MAXSETS) { fc_model_free(&cm); continue; }
+      ro[u.n] = calloc(1, sizeof *ro[u.n]);
+      if (!ro[u.n] || fc_design_load(file, &cm, dd, err, sizeof err) || fc_design_run(&cm, dd, ro[u.n], err, sizeof err)) {
+        fprintf(stderr, "fingercap: design: on set %s: %s\n", s, err);
+        fc_model_free(&cm); fc_model_free(&m);
+        for (int k = 1; k <= u.n; k++) free(ro[k]);
+        free(dd); free(d); free(r);
+        return EXIT_NOCONV;
+      }
+      snprintf(u.name[u.n], sizeof u.name[0], "%s", cm.name);
+      u.checksum[u.n] = cm.checksum;
+      u.out[u.n] = ro[u.n];
+      u.n++;
+      fc_model_free(&cm);
+    }
+  }
+  free(dd);
   char dir[700];
   if (out) snprintf(dir, sizeof dir, "%s", out);
   else snprintf(dir, sizeof dir, "outputs/design/%s", d->name);
   fc_outdir od;
   if (fc_outdir_begin(&od, dir, force, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
   fc_design_figs *g = calloc(1, sizeof *g);
-  rc = !g || fc_design_figures(&m, d, r, g, err, sizeof err) || fc_design_write(&m, d, r, g, pv, od.stage, err, sizeof err) || fc_outdir_commit(&od, pv, err, sizeof err) ? EXIT_NOCONV : 0;
+  rc = !g || fc_design_figures(&m, d, r, g, err, sizeof err) || fc_design_write(&m, d, r, g, &u, pv, od.stage, err, sizeof err) ||
+               (u.n > 1 && fc_design_sets_write(d, &u, pv, od.stage, err, sizeof err)) || fc_outdir_commit(&od, pv, err, sizeof err)
+           ? EXIT_NOCONV
+           : 0;
   free(g);
   if (rc) { fprintf(stderr, "fingercap: design: %s\n", err); fc_out_cleanup_all(); fc_outdir_abort(&od); }
-  else printf("report in %s/report.md\n", dir);
- 
+  else {
+    if (u.n > 1) {
+      char sent[4096];
+      fc_design_sets_sentence(d, &u, sent, sizeof sent);
+      printf("%s\n", sent);
+    }
+    printf("report in %s/report.md\n", dir);
+  }
+  for (int k = 1; k < u.n; k++) free(ro[k]);
+
   fc_model_free(&m);
   free(d); free(r);
   return rc;
