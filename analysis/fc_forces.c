@@ -626,6 +626,7 @@ int fc_forces_exact_strict(const fc_model *m, const fc_forces_opts *o_in, int k,
   memset(&g, 0, sizeof g);
   g.d = d;
   g.strict = 1;
+  g.ab_tol = fc_forces_ab_tol(m, &oo);
   return fc_static_best(m, oo.q, oo.tlo, oo.thi, tau_p, &g, val, t, NULL, NULL, NULL, NULL);
 }
 

@@ -96,6 +96,12 @@ typedef struct {
      those support points and their tensions, exact_vpat their patterns, stat_exact.sum the
      strict and axis maxima, stat_exact.check_dev the largest gap between a support point and the
      network re-solved with its tensions (N). ss: the pattern search, kept for more LPs. */
+  /* the headline (the exact static strict maxima) on other parameter sets, side by side: the
+     model's uncertainty in the answer (set 0 is the analysis's own model); filled by the caller */
+  int nsets;
+  char set_name[4][64];
+  int set_ok[4][6];
+  double set_val[4][6];
   int have_exact_set;
   fc_fset stat_exact;
   unsigned *exact_vpat;

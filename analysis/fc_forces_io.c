@@ -356,6 +356,11 @@ void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r) {
               r->compliant.check_dev > 0.1 * r->compliant.sum.strict[k] ? ": > 10 %, not reliable" : "");
     fputc('\n', f);
   }
+  if (r->nsets > 1) {
+    fprintf(f, "the same across parameter sets (N):");
+    for (int s = 0; s < r->nsets; s++) fprintf(f, "%s %s palmar %.4g", s ? ";" : "", r->set_name[s], r->set_val[s][0]);
+    fprintf(f, " (every direction: report.md, uncertainty.csv)\n");
+  }
 }
 
 void fc_forces_json(FILE *f, const fc_model *m, const fc_forces *r) {
@@ -422,6 +427,20 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "summary.json"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   fc_forces_json(o.f, m, r);
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (r->nsets > 1) { /* the headline per parameter set, and its spread */
+    if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+    fc_prov_write(o.f, pv, "# ");
+    fprintf(o.f, "# static strict maxima (exact over the slack patterns) per parameter set (0: none), then min and max over the sets\noutput,model,value\n");
+    for (int k = 0; k < 6; k++) {
+      double lo = INFINITY, hi = -INFINITY;
+      for (int s = 0; s < r->nsets; s++) {
+        fprintf(o.f, "max_strict_%s_N,%s,%.6g\n", fc_strict_name[k], r->set_name[s], r->set_val[s][k]);
+        lo = fmin(lo, r->set_val[s][k]); hi = fmax(hi, r->set_val[s][k]);
+      }
+      fprintf(o.f, "max_strict_%s_N,min,%.6g\nmax_strict_%s_N,max,%.6g\n", fc_strict_name[k], lo, fc_strict_name[k], hi);
+    }
+    if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  }
   // the full model's forces (the nonlinear set)
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "nonlinear_forces.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   fc_prov_write(o.f, pv, "# ");
@@ -522,6 +541,25 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
     fprintf(f, "    f%c: ", "xyz"[c]);
     for (int t = 0; t < m->nt; t++) fprintf(f, "%9.5f ", r->compliant.map.F[c][t]);
     fprintf(f, "  f0 %.3g\n", r->compliant.map.f0[c]);
+  }
+  if (r->nsets > 1) {
+    fprintf(f, "## The headline across parameter sets\n\nThe static strict maxima (exact over the slack patterns) of the same question on the shipped "
+               "sets (`human` the literature's, `human-fit` fitted to the shipped human data; the same tendons removed, the others up "
+               "to each set's maximal forces), N (0: none). Every value and the spread: `uncertainty.csv`.\n\n| direction |");
+    for (int s = 0; s < r->nsets; s++) fprintf(f, " `%s` |", r->set_name[s]);
+    fprintf(f, " spread (max - min) |\n|---|");
+    for (int s = 0; s < r->nsets; s++) fprintf(f, "---|");
+    fprintf(f, "---|\n");
+    for (int k = 0; k < 6; k++) {
+      double lo = INFINITY, hi = -INFINITY;
+      fprintf(f, "| %s |", fc_strict_name[k]);
+      for (int s = 0; s < r->nsets; s++) {
+        fprintf(f, " %.4g |", r->set_val[s][k]);
+        lo = fmin(lo, r->set_val[s][k]); hi = fmax(hi, r->set_val[s][k]);
+      }
+      fprintf(f, " %.4g |\n", hi - lo);
+    }
+    fprintf(f, "\n");
   }
   fprintf(f, "\n![the finger at the linearisation point, every tendon at %g N, in contact](posture.png)\n", r->opt.t_lin);
   fprintf(f, "\nPosture reached under the pin at the linearisation point (deg): %.2f %.2f %.2f %.2f (a pinned four-joint finger drifts along its folding motion).\n",

@@ -144,6 +144,32 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     memcpy(o.target, j->target, sizeof o.target);
     fc_forces r;
     if (fc_forces_run(&m, &o, &r, err, errsz)) { fc_forces_free(&r); goto out; }
+    /* the headline on the shipped sets too (the literature's and the fitted one): its spread */
+    if (!r.stat_undefined) {
+      static const char *const cmp[2] = {"human", "human-fit"};
+      r.nsets = 1;
+      snprintf(r.set_name[0], sizeof r.set_name[0], "%s", m.name);
+      for (int k = 0; k < 6; k++) { r.set_ok[0][k] = r.exact_ok[k]; r.set_val[0][k] = r.exact_ok[k] ? r.exact[k] : 0; }
+      for (int c = 0; c < 2; c++) {
+        fc_model cm;
+        char e2[600];
+        if (fc_model_open(&cm, cmp[c], e2, sizeof e2)) continue;
+        if (cm.checksum != m.checksum && cm.nt == m.nt) {
+          const int s = r.nsets++;
+          snprintf(r.set_name[s], sizeof r.set_name[s], "%s", cm.name);
+          fc_forces_opts oc = o;
+          for (int t = 0; t < m.nt; t++) /* the same scenario: a removed tendon stays removed, the others up to this set's maxima */
+            if (oc.thi[t] > oc.tlo[t] && oc.thi[t] == m.fmax[t]) oc.thi[t] = cm.fmax[t];
+          for (int k = 0; k < 6; k++) {
+            double v = 0;
+            const int st = fc_forces_exact_strict(&cm, &oc, k, &v);
+            r.set_ok[s][k] = st == 0;
+            r.set_val[s][k] = st == 0 ? v : 0;
+          }
+        }
+        fc_model_free(&cm);
+      }
+    }
     if (j->json && out) fc_forces_json(out, &m, &r);
     if (write_files && fc_forces_write(&m, &r, pv, sd, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
     if (write_files && !j->json && out) fc_forces_headline(out, &m, &r);

@@ -426,6 +426,44 @@ static void test_forces_ab_held_and_why(void **unused) {
   fc_rmdir(dir);
 }
 
+/* forces puts its headline beside the same question on the shipped sets: uncertainty.csv has every
+   set's strict maxima, and human-fit's palmar there is what forces --model human-fit reports */
+static void test_forces_across_sets(void **unused) {
+  (void)unused;
+  char dir[128], args[400], p[300];
+  snprintf(dir, sizeof dir, "/tmp/fc_forces_sets_%d", (int)getpid());
+  snprintf(args, sizeof args, "forces --posture flexed --samples 1 --out %s", dir);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/uncertainty.csv", dir);
+  assert_true(fc_file_has(p, "max_strict_palmar_N,human,"));
+  FILE *f = fopen(p, "r");
+  assert_non_null(f);
+  char line[512];
+  double fit = -1;
+  while (fgets(line, sizeof line, f)) sscanf(line, "max_strict_palmar_N,human-fit,%lf", &fit);
+  fclose(f);
+  assert_true(fit > 0);
+  fc_rmdir(dir);
+  fc_model m;
+  char err[600];
+  assert_int_equal(fc_model_open(&m, "human-fit", err, sizeof err), 0);
+  fc_forces_opts o;
+  fc_forces_opts_default(&m, &o);
+  double v;
+  assert_int_equal(fc_forces_exact_strict(&m, &o, 0, &v), 0);
+  assert_true(fabs(v - fit) <= 1e-5 * v);
+  /* and the literature set's is far below it: the spread is the model's, not rounding */
+  fc_model h;
+  load_builtin(&h, "human");
+  fc_forces_opts oh;
+  fc_forces_opts_default(&h, &oh);
+  double vh;
+  assert_int_equal(fc_forces_exact_strict(&h, &oh, 0, &vh), 0);
+  assert_true(vh < 0.5 * v);
+  fc_model_free(&m);
+  fc_model_free(&h);
+}
+
 static void test_analysis_bad_input(void **unused) {
   (void)unused;
   char dir[128], args[600];
@@ -487,6 +525,7 @@ int test_analysis_group(int *n) {
       cmocka_unit_test(test_reach_same_for_any_thread_count),
       cmocka_unit_test(test_coupling_nominal_and_population),
       cmocka_unit_test(test_forces_ab_held_and_why),
+      cmocka_unit_test(test_forces_across_sets),
       cmocka_unit_test(test_analysis_bad_input),
   };
   *n = FC_N(t);
