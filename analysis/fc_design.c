@@ -234,9 +234,9 @@ static int hold_lp(const fc_model *m, const fc_tmap *fs, const double q[FC_NJ], 
   double tau_spring[FC_NJ], toff[FC_NJ], zero[3] = {0, 0, 0}, Jz[3][FC_NJ]; /* no tip force */
   memset(Jz, 0, sizeof Jz);
   for (int j = 0; j < FC_NJ; j++) {
-    tau_spring[j] = m->kj[j] * (q[j] - m->q0[j]);
+    tau_spring[j] = -fc_joint_passive_torque(m, j, q[j]);
     /* tau_off without the passive torques (they are the springs here) */
-    toff[j] = fs->tau_off[j] - (d->passive ? -m->kj[j] * (q[j] - m->q0[j]) : 0) - tau_spring[j];
+    toff[j] = fs->tau_off[j] - (d->passive ? fc_joint_passive_torque(m, j, q[j]) : 0) - tau_spring[j];
   }
   return fc_design_assist_lp(fs->M, toff, Jz, zero, fs->tlo, fs->thi, m->fmax, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, fs), a, t);
 }
@@ -331,7 +331,7 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
     r->feasible[k] = 1;
     /* the exact set (the torque map's LPs where it cannot be built: a straight finger) */
     double tau_p[FC_NJ];
-    for (int j = 0; j < FC_NJ; j++) tau_p[j] = d->passive ? -m->kj[j] * (d->q[k][j] - m->q0[j]) : 0;
+    for (int j = 0; j < FC_NJ; j++) tau_p[j] = d->passive ? fc_joint_passive_torque(m, j, d->q[k][j]) : 0;
     fc_static_set ss;
     r->exact[k] = exact_prepare(m, fs, tau_p, &ss) == 0;
     r->npat[k] = r->exact[k] ? ss.npat : 0;
@@ -393,7 +393,7 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       double t[FC_NT];
       /* held against the joint springs by tendons and assist, exact over the slack patterns */
       double tau_s[FC_NJ];
-      for (int j = 0; j < FC_NJ; j++) tau_s[j] = -m->kj[j] * (q[j] - m->q0[j]);
+      for (int j = 0; j < FC_NJ; j++) tau_s[j] = fc_joint_passive_torque(m, j, q[j]);
       /* one goal at this posture: its branch and bound, not the pattern list */
       static const double zf[3] = {0, 0, 0};
       int hs = exact_assist(m, NULL, &fs, tau_s, zf, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, &fs), r->pa[i], t);
@@ -430,7 +430,7 @@ int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_
     static const double none[3] = {0, 0, 0};
     double abt = d->ab_held ? INFINITY : fc_design_ab_tol(m, fw);
     double tau_p[FC_NJ];
-    for (int j = 0; j < FC_NJ; j++) tau_p[j] = d->passive ? -m->kj[j] * (fw->q[j] - m->q0[j]) : 0;
+    for (int j = 0; j < FC_NJ; j++) tau_p[j] = d->passive ? fc_joint_passive_torque(m, j, fw->q[j]) : 0;
     fc_static_set ss;
     int ex = r->exact[r->worst] && exact_prepare(m, fw, tau_p, &ss) == 0;
     for (int s = 0; s < ND; s++) {

@@ -24,6 +24,8 @@ typedef enum {
   FC_P_CROSS_SCALE, /* a multiplier of the crossing's moment arm at every angle (any form) */
   FC_P_JOINT_K,     /* joint stiffness, N mm/rad */
   FC_P_JOINT_REST,  /* joint rest angle (the value in deg) */
+  FC_P_JOINT_PAS,   /* a coefficient of the joint's double-exponential passive moment (idx 0..5: A N mm, B 1/rad,
+                       qa deg, C N mm, D 1/rad, qb deg) */
   FC_P_FMAX,        /* tendon maximal force, N */
   FC_P_SEGMENT,     /* segment length, mm */
   FC_P_KENV,        /* contact stiffness, N/mm */
@@ -65,9 +67,12 @@ typedef enum {
   FC_DK_ANGLES,       /* joint angles (changes) reached by a free finger under a loading */
   FC_DK_TENSION,      /* element or slip tensions (or their ratio) under a locked loading */
   FC_DK_MAXFORCE,     /* maximal strict-direction force at a posture */
-  FC_DK_EXCURSION     /* a tendon's excursion over a joint motion */
+  FC_DK_EXCURSION,    /* a tendon's excursion over a joint motion */
+  FC_DK_SHARED        /* a tendon's tension per newton of fingertip force when every available tendon shares a
+                         strict-direction force with least effort (static set, posture held) */
 } fc_dkind;
-extern const char *const fc_dkind_name[5];
+#define FC_NDKIND 6
+extern const char *const fc_dkind_name[FC_NDKIND];
 
 /* cv = sets: each data set a fold (a prediction of a kind of measurement none of the others is) */
 #define FC_CV_SETS (-1)
@@ -86,8 +91,9 @@ typedef struct {
   char vname[FC_ROW_MAXV][24]; /* "X_N", "mcp_extension_deg", ... */
   double vsign[FC_ROW_MAXV];   /* angles: +1 flexion column, -1 extension column */
   int vjoint[FC_ROW_MAXV];     /* angles: the joint of each value */
-  int dir;               /* maxforce: strict direction 0..5 (palmar dorsal radial ulnar distal proximal) */
-  int tendon;            /* excursion: the tendon */
+  int dir;               /* maxforce, shared: strict direction 0..5 (palmar dorsal radial ulnar distal proximal) */
+  int tendon;            /* excursion, shared: the tendon */
+  double force;          /* shared: the fingertip force's magnitude, N */
   char quantity[32];     /* tension: an element name, "proximal", "terminal" or "A/B" */
 } fc_fitrow;
 
@@ -101,7 +107,8 @@ typedef struct {
   double frame[9];       /* data vector = frame * base-frame vector (a rotation, row-major) */
   char frame_text[64];
   int static_def;        /* maxforce: 1 static (posture held), 0 compliant */
-  int without[FC_NT];    /* maxforce: tendons held at the floor */
+  int without[FC_NT];    /* maxforce, shared: tendons held at the floor */
+  int effort;            /* shared: 0 least sum t/fmax, 1 least largest t/fmax */
   int line;              /* where the fit file declares it */
   int test;              /* use = test: never fitted, predicted by the fitted model (an external test set) */
   int use_line;          /* the line of its use key (0: none) */

@@ -17,6 +17,7 @@ static const char *pkind_unit(fc_pkind k) {
   case FC_P_CROSS0: case FC_P_CROSS1: case FC_P_SEGMENT: return "mm";
   case FC_P_JOINT_K: return "N mm/rad";
   case FC_P_JOINT_REST: return "deg";
+  case FC_P_JOINT_PAS: return "N mm | 1/rad | deg";
   case FC_P_FMAX: return "N";
   case FC_P_KENV: return "N/mm";
   case FC_P_KROT: return "N mm/rad";
@@ -360,6 +361,7 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     else if (d->kind == FC_DK_MAXFORCE) snprintf(setup, sizeof setup, "%s definition%s", d->static_def ? "static (exact over slack patterns)" : "compliant (tangent zonotope)", d->static_def ? "" : "");
     else if (d->kind == FC_DK_ANGLES) snprintf(setup, sizeof setup, "free finger, change from the unloaded steady state");
     else if (d->kind == FC_DK_TENSION) snprintf(setup, sizeof setup, "posture locked");
+    else if (d->kind == FC_DK_SHARED) snprintf(setup, sizeof setup, "static set, the force shared by every available tendon with least %s t/fmax", d->effort ? "largest" : "sum of");
     else snprintf(setup, sizeof setup, "tendon excursion over a joint motion");
     fprintf(f, "| %s%s | %s | `%s` | %d | %d | %g | %s | %016llx |\n", d->name, d->test ? " (**test set: not fitted**)" : "", fc_dkind_name[d->kind], d->file, nr, nv,
             d->weight, setup, (unsigned long long)d->checksum);

@@ -54,7 +54,7 @@ static int tendon_path(const fc_model *m, int t, int *path) {
 static const double DEG = M_PI / 180.0;
 static const double G_ACC = 9.81;
 
-const char *const fc_dkind_name[5] = {"tipforce", "angles", "tension", "maxforce", "excursion"};
+const char *const fc_dkind_name[FC_NDKIND] = {"tipforce", "angles", "tension", "maxforce", "excursion", "shared"};
 
 /* ------------------------------------------------------------------ the fit file */
 
@@ -148,8 +148,8 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     if (!strcmp(name, "file")) { if (fc_ini_copy(&L->ini, d->file, sizeof d->file, sec, name, val)) return 0; }
     else if (!strcmp(name, "kind")) {
       int f = -1;
-      for (int i = 0; i < 5; i++) if (!strcmp(val, fc_dkind_name[i])) f = i;
-      if (f < 0) return ffail(L, sec, name, val, "expected tipforce, angles, tension, maxforce or excursion");
+      for (int i = 0; i < FC_NDKIND; i++) if (!strcmp(val, fc_dkind_name[i])) f = i;
+      if (f < 0) return ffail(L, sec, name, val, "expected tipforce, angles, tension, maxforce, excursion or shared");
       d->kind = (fc_dkind)f;
     } else if (!strcmp(name, "use")) {
       if (!strcmp(val, "fit")) d->test = 0;
@@ -165,6 +165,10 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
       if (!strcmp(val, "static")) d->static_def = 1;
       else if (!strcmp(val, "compliant")) d->static_def = 0;
       else return ffail(L, sec, name, val, "expected static or compliant");
+    } else if (!strcmp(name, "effort")) {
+      if (!strcmp(val, "sum")) d->effort = 0;
+      else if (!strcmp(val, "max")) d->effort = 1;
+      else return ffail(L, sec, name, val, "expected sum (least sum of t/fmax) or max (least largest t/fmax)");
     } else if (!strcmp(name, "posture")) { if (fc_ini_copy(&L->ini, K->posture, sizeof K->posture, sec, name, val)) return 0; K->line_posture = L->ini.line; }
     else if (!strcmp(name, "start")) { if (fc_ini_copy(&L->ini, K->start, sizeof K->start, sec, name, val)) return 0; K->line_posture = L->ini.line; }
     else if (!strcmp(name, "from")) { if (fc_ini_copy(&L->ini, K->from, sizeof K->from, sec, name, val)) return 0; K->line_from = L->ini.line; }
@@ -174,7 +178,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     else if (!strcmp(name, "skip")) { if (fc_ini_copy(&L->ini, K->skip, sizeof K->skip, sec, name, val)) return 0; }
     else if (!strcmp(name, "alias")) { if (fc_ini_copy(&L->ini, K->alias, sizeof K->alias, sec, name, val)) return 0; K->line_alias = L->ini.line; }
     else if (!strcmp(name, "sd")) { if (fc_parse_number(val, &x) || !(x > 0)) return ffail(L, sec, name, val, "expected an uncertainty > 0 in the data's unit"); K->sd = x; }
-    else return ffail(L, sec, name, val, "unknown key (file, kind, use, weight, posture, start, from, to, contact, frame, definition, without, skip, alias, sd)");
+    else return ffail(L, sec, name, val, "unknown key (file, kind, use, weight, posture, start, from, to, contact, frame, definition, effort, without, skip, alias, sd)");
     return 1;
   }
   if (!strcmp(sec, "free")) {
@@ -398,6 +402,11 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       if (d->kind == FC_DK_MAXFORCE) { if (col_index(&h, "direction") < 0) need = "direction"; else if (col_index(&h, "max_force_N") < 0) need = "max_force_N"; }
       if (d->kind == FC_DK_EXCURSION) { if (col_index(&h, "tendon") < 0) need = "tendon"; else if (col_index(&h, "excursion_mm") < 0) need = "excursion_mm"; }
       if (d->kind == FC_DK_TENSION) { if (col_index(&h, "quantity") < 0) need = "quantity"; else if (col_index(&h, "value") < 0) need = "value"; }
+      if (d->kind == FC_DK_SHARED) {
+        if (col_index(&h, "tendon") < 0) need = "tendon";
+        else if (col_index(&h, "direction") < 0) need = "direction";
+        else if (col_index(&h, "tension_per_N") < 0) need = "tension_per_N";
+      }
       if (need) { snprintf(err, errsz, "%s:%d: missing column %s (a %s file needs it)", path, ln, need, fc_dkind_name[d->kind]); goto out; }
       continue;
     }
@@ -439,7 +448,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     else if (d->kind != FC_DK_EXCURSION) { snprintf(err, errsz, "%s:%d: [data %s]: no posture (give posture = POSTURE or the *_deg columns)", s->path, d->line, d->name); goto out; }
     // loading
     int tc = col_index(&h, "tendon");
-    if (d->kind != FC_DK_MAXFORCE && d->kind != FC_DK_EXCURSION) {
+    if (d->kind != FC_DK_MAXFORCE && d->kind != FC_DK_EXCURSION && d->kind != FC_DK_SHARED) {
       int any = 0;
       for (int t = 0; t < m->nt; t++) {
         char nm[16];
@@ -481,6 +490,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     else if (d->kind == FC_DK_MAXFORCE) { names[0] = "max_force_N"; nvn = 1; }
     else if (d->kind == FC_DK_EXCURSION) { names[0] = "excursion_mm"; nvn = 1; }
     else if (d->kind == FC_DK_TENSION) { names[0] = "value"; nvn = 1; }
+    else if (d->kind == FC_DK_SHARED) { names[0] = "tension_per_N"; nvn = 1; }
     else {
       for (int j = 0; j < FC_NJ; j++) {
         snprintf(jn[j][0], sizeof jn[j][0], "%s_flexion_deg", fc_joint_name[j]);
@@ -524,6 +534,22 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       memcpy(r->q, qfrom, sizeof r->q);
       memcpy(r->q_to, qto, sizeof r->q_to);
       snprintf(r->label, sizeof r->label, "%s", cells[tc]);
+    }
+    if (d->kind == FC_DK_SHARED) {
+      int dc = col_index(&h, "direction");
+      r->dir = -1;
+      for (int i = 0; i < 6; i++) if (!strcmp(cells[dc], fc_strict_name[i])) r->dir = i;
+      if (!strcmp(cells[dc], "medial")) r->dir = 3;
+      if (!strcmp(cells[dc], "lateral")) r->dir = 2;
+      if (r->dir < 0) { char pr[64]; fc_escape(cells[dc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: direction = '%s': expected palmar, dorsal, radial, ulnar, distal or proximal", path, ln, pr); goto out; }
+      int t = fc_tendon_index(m, cells[tc]);
+      if (t < 0) { char pr[64]; fc_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected a tendon of model %s", path, ln, pr, m->name); goto out; }
+      if (d->without[t]) { snprintf(err, errsz, "%s:%d: tendon %s: the set's without = removes it", path, ln, cells[tc]); goto out; }
+      r->tendon = t;
+      r->force = 10;
+      int fcol = col_index(&h, "force_N");
+      if (fcol >= 0) { CELL_NUM(fcol, r->force, "a force in N"); if (!(r->force > 0 && r->force <= 1e3)) { snprintf(err, errsz, "%s:%d: force_N = %g: expected 0 < N <= 1000", path, ln, r->force); goto out; } }
+      snprintf(r->label, sizeof r->label, "%s %s %.3g N", cells[tc], fc_strict_name[r->dir], r->force);
     }
     if (d->kind == FC_DK_TENSION) {
       int qc = col_index(&h, "quantity");
@@ -628,7 +654,7 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
   // the data sets
   for (int k = 0; k < s->nset; k++) {
     fc_fitset *d = &s->set[k];
-    if ((int)d->kind < 0) { snprintf(err, errsz, "%s:%d: [data %s]: missing kind = tipforce | angles | tension | maxforce | excursion", path, d->line, d->name); goto bad_model; }
+    if ((int)d->kind < 0) { snprintf(err, errsz, "%s:%d: [data %s]: missing kind = tipforce | angles | tension | maxforce | excursion | shared", path, d->line, d->name); goto bad_model; }
     if (!d->file[0]) { snprintf(err, errsz, "%s:%d: [data %s]: missing file = CSV", path, d->line, d->name); goto bad_model; }
     if (L->keys[k].frame[0]) {
       if (parse_frame(L->keys[k].frame, d->frame)) {
@@ -769,6 +795,7 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
     fc_forces_free(&fr);
     return rc == 0 ? 0 : -1;
   }
+  case FC_DK_SHARED: return -1; /* predict_static's */
   case FC_DK_EXCURSION: {
     int path[FC_MAXE];
     int np = tendon_path(m, r->tendon, path);
@@ -890,7 +917,7 @@ static void predict_static(const fc_model *m, const fc_fitspec *s, const int *of
   for (int r = 0; r < s->nrow; r++) {
     const fc_fitrow *w = &s->row[r];
     const fc_fitset *d = &s->set[w->set];
-    if (d->kind != FC_DK_MAXFORCE || !d->static_def) continue;
+    if (!(d->kind == FC_DK_MAXFORCE && d->static_def) && d->kind != FC_DK_SHARED) continue;
     if (!have || hset != w->set || memcmp(ss.q, w->q, sizeof ss.q)) {
       if (have) fc_static_free(&ss);
       double tlo[FC_NT], thi[FC_NT];
@@ -903,6 +930,15 @@ static void predict_static(const fc_model *m, const fc_fitspec *s, const int *of
     fc_kin_eval(m, w->q, &k);
     double dir[3], v;
     fc_strict_direction(k.R, w->dir, dir);
+    if (d->kind == FC_DK_SHARED) {
+      /* the force shared with least effort over the set: the tendon's tension per newton; a force
+         the set cannot make has no such sharing (the row fails and the report says so) */
+      double target[3] = {w->force * dir[0], w->force * dir[1], w->force * dir[2]}, t[FC_NT];
+      const int st = fc_static_min_effort(m, &ss, target, d->effort, &v, t, NULL);
+      ok[r] = st == 0;
+      pred[offs[r]] = st == 0 ? t[w->tendon] / w->force : NAN;
+      continue;
+    }
     const int st = fc_static_max(m, &ss, dir, 1, &v, NULL, NULL, NULL);
     ok[r] = st >= 0; /* 1: no force strictly that way, the largest 0 N */
     pred[offs[r]] = st == 0 ? v : st == 1 ? 0 : NAN;
@@ -918,7 +954,7 @@ int fc_fit_predict(const fc_model *m, const fc_fitspec *s, double *pred, int *ok
 #pragma omp parallel for schedule(dynamic, 1) num_threads(s->threads > 0 ? s->threads : 1)
   for (int r = 0; r < s->nrow; r++) {
     const fc_fitset *d = &s->set[s->row[r].set];
-    if (d->kind == FC_DK_MAXFORCE && d->static_def) continue;
+    if ((d->kind == FC_DK_MAXFORCE && d->static_def) || d->kind == FC_DK_SHARED) continue;
     ok[r] = predict_row(m, s, &s->row[r], pred + offs[r]) == 0;
   }
   for (int r = 0; r < s->nrow; r++)

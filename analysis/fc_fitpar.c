@@ -1,7 +1,8 @@
 /* fc_fitpar.c: the parameters a fit can free, by name, and how a vector of their values is put
  * into a model. Names: ELEMENT.K (stiffness), ELEMENT.JOINT and ELEMENT.JOINT.2 (a crossing's
  * first and second coefficient), ELEMENT.JOINT.scale (its moment arm scaled at every angle),
- * joint.JOINT.K, joint.JOINT.rest_deg, TENDON.fmax, segment.proximal|middle|distal,
+ * joint.JOINT.K, joint.JOINT.rest_deg, joint.JOINT.pA|pB|pqa|pC|pD|pqb (the passive double exponential's
+ * coefficients: N mm, 1/rad, deg), TENDON.fmax, segment.proximal|middle|distal,
  * contact.k_env, contact.k_rot, and group.NAME (one multiplier of several of these). */
 #include "fc_fit.h"
 
@@ -19,6 +20,7 @@ static double value_of(const fc_model *m, fc_pkind k, int el, int j, int idx) {
   case FC_P_CROSS1: return m->el[el].cross[j].p[1];
   case FC_P_JOINT_K: return m->kj[j];
   case FC_P_JOINT_REST: return m->q0[j] / DEG;
+  case FC_P_JOINT_PAS: return (idx == 2 || idx == 5) ? m->pas[j][idx] / DEG : m->pas[j][idx];
   case FC_P_FMAX: return m->fmax[idx];
   case FC_P_SEGMENT: return m->seg[idx];
   case FC_P_KENV: return m->k_env;
@@ -43,7 +45,12 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
     if (*jt < 0) { snprintf(err, errsz, "'%s': unknown joint '%s' (ab, mcp, pip, dip)", name, b); return -1; }
     if (!strcmp(c, "K")) *kind = FC_P_JOINT_K;
     else if (!strcmp(c, "rest_deg")) *kind = FC_P_JOINT_REST;
-    else { snprintf(err, errsz, "'%s': a joint parameter is joint.JOINT.K or joint.JOINT.rest_deg", name); return -1; }
+    else {
+      static const char *const pn[6] = {"pA", "pB", "pqa", "pC", "pD", "pqb"};
+      for (int i = 0; i < 6; i++) if (!strcmp(c, pn[i])) { *kind = FC_P_JOINT_PAS; *idx = i; return 0; }
+      snprintf(err, errsz, "'%s': a joint parameter is joint.JOINT.K, joint.JOINT.rest_deg or a passive coefficient joint.JOINT.pA|pB|pqa|pC|pD|pqb", name);
+      return -1;
+    }
     return 0;
   }
   if (!strcmp(a, "segment")) {
@@ -97,7 +104,10 @@ int fc_fitpar_resolve(const fc_model *m, const char *name, fc_fitpar *p, char *e
     for (int i = 0; i < p->nmem; i++) {
       if (!strncmp(p->mem_name[i], "group.", 6)) { snprintf(err, errsz, "group %s: a member cannot be a group (%s)", name + 6, p->mem_name[i]); return -1; }
       if (resolve_plain(m, p->mem_name[i], &p->mem_kind[i], &p->mem_el[i], &p->mem_joint[i], &p->mem_idx[i], err, errsz)) return -1;
-      if (p->mem_kind[i] == FC_P_JOINT_REST) { snprintf(err, errsz, "group %s: a rest angle cannot be scaled (%s)", name + 6, p->mem_name[i]); return -1; }
+      if (p->mem_kind[i] == FC_P_JOINT_REST || (p->mem_kind[i] == FC_P_JOINT_PAS && (p->mem_idx[i] == 2 || p->mem_idx[i] == 5))) {
+        snprintf(err, errsz, "group %s: an angle cannot be scaled (%s)", name + 6, p->mem_name[i]);
+        return -1;
+      }
     }
     p->base = 1;
     return 0;
@@ -114,6 +124,7 @@ static void put(fc_model *m, fc_pkind k, int el, int j, int idx, double v) {
   case FC_P_CROSS1: m->el[el].cross[j].p[1] = v; break;
   case FC_P_JOINT_K: m->kj[j] = v; break;
   case FC_P_JOINT_REST: m->q0[j] = v * DEG; break;
+  case FC_P_JOINT_PAS: m->pas[j][idx] = (idx == 2 || idx == 5) ? v * DEG : v; break;
   case FC_P_FMAX: m->fmax[idx] = v; break;
   case FC_P_SEGMENT: m->seg[idx] = v; break;
   case FC_P_KENV: m->k_env = v; break;

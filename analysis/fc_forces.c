@@ -475,7 +475,7 @@ int fc_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int pa
   for (int j = 0; j < FC_NJ; j++) {
     double s = tau0[j];
     for (int i = 0; i < m->nt; i++) s -= tm->M[j][i] * t0[i];
-    tm->tau_off[j] = s + (passive ? -m->kj[j] * (q[j] - m->q0[j]) : 0);
+    tm->tau_off[j] = s + (passive ? fc_joint_passive_torque(m, j, q[j]) : 0);
   }
   return 0;
 }
@@ -516,7 +516,7 @@ static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, 
     if (fc_locked_torque(m, o->q, r->stat.vtens + FC_NT * v, tau)) continue;
     double dev = 0;
     for (int j = 0; j < FC_NJ; j++) {
-      double lin = tau_off[j] - (o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0);
+      double lin = tau_off[j] - (o->passive ? fc_joint_passive_torque(m, j, o->q[j]) : 0);
       for (int i = 0; i < m->nt; i++) lin += r->M[j][i] * r->stat.vtens[FC_NT * v + i];
       dev += (tau[j] - lin) * (tau[j] - lin);
     }
@@ -532,7 +532,7 @@ static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, 
 
 /* the passive joint torques at the posture when asked (else none) */
 static void passive_tau(const fc_model *m, const fc_forces_opts *o, double tau_p[FC_NJ]) {
-  for (int j = 0; j < FC_NJ; j++) tau_p[j] = o->passive ? -m->kj[j] * (o->q[j] - m->q0[j]) : 0;
+  for (int j = 0; j < FC_NJ; j++) tau_p[j] = o->passive ? fc_joint_passive_torque(m, j, o->q[j]) : 0;
 }
 
 /* the slack-pattern search of the static set at the posture, with the passive torques when asked */

@@ -18,13 +18,13 @@ typedef struct {
   fc_pkind kind;
   int el, joint, idx;
   fc_cross cross;
-  double K, kj, q0, fmax, seg, k_env, k_rot;
+  double K, kj, q0, fmax, seg, k_env, k_rot, pas[6];
 } saved;
 
 static void save(const fc_model *m, fc_pkind kind, int el, int joint, int idx, saved *s) {
   s->kind = kind; s->el = el; s->joint = joint; s->idx = idx;
   if (el >= 0) { s->K = m->el[el].K; if (joint >= 0) s->cross = m->el[el].cross[joint]; }
-  if (joint >= 0) { s->kj = m->kj[joint]; s->q0 = m->q0[joint]; }
+  if (joint >= 0) { s->kj = m->kj[joint]; s->q0 = m->q0[joint]; memcpy(s->pas, m->pas[joint], sizeof s->pas); }
   if (kind == FC_P_FMAX) s->fmax = m->fmax[idx];
   if (kind == FC_P_SEGMENT) s->seg = m->seg[idx];
   s->k_env = m->k_env;
@@ -45,7 +45,7 @@ static void restore(fc_model *m, const saved *s) {
       reinterp(&m->el[s->el].cross[s->joint]);
     }
   }
-  if (s->joint >= 0) { m->kj[s->joint] = s->kj; m->q0[s->joint] = s->q0; }
+  if (s->joint >= 0) { m->kj[s->joint] = s->kj; m->q0[s->joint] = s->q0; memcpy(m->pas[s->joint], s->pas, sizeof s->pas); }
   if (s->kind == FC_P_FMAX) m->fmax[s->idx] = s->fmax;
   if (s->kind == FC_P_SEGMENT) m->seg[s->idx] = s->seg;
   m->k_env = s->k_env;
@@ -64,6 +64,7 @@ static void perturb(fc_model *m, const saved *s, double d, int rel) {
     switch (s->kind) {
     case FC_P_ELEM_K: m->el[s->el].K = s->K * (1 + d); break;
     case FC_P_JOINT_K: m->kj[s->joint] = s->kj * (1 + d); break;
+    case FC_P_JOINT_PAS: m->pas[s->joint][s->idx] = s->pas[s->idx] * (1 + d); break;
     case FC_P_FMAX: m->fmax[s->idx] = s->fmax * (1 + d); break;
     case FC_P_SEGMENT: m->seg[s->idx] = s->seg * (1 + d); break;
     case FC_P_KENV: m->k_env = s->k_env * (1 + d); break;
@@ -78,6 +79,7 @@ static void perturb(fc_model *m, const saved *s, double d, int rel) {
   case FC_P_CROSS1: m->el[s->el].cross[s->joint].p[1] = s->cross.p[1] + d; break;
   case FC_P_JOINT_K: m->kj[s->joint] = s->kj + d; break;
   case FC_P_JOINT_REST: m->q0[s->joint] = s->q0 + d * DEG; break;
+  case FC_P_JOINT_PAS: m->pas[s->joint][s->idx] = s->pas[s->idx] + ((s->idx == 2 || s->idx == 5) ? d * DEG : d); break;
   case FC_P_FMAX: m->fmax[s->idx] = s->fmax + d; break;
   case FC_P_SEGMENT: m->seg[s->idx] = s->seg + d; break;
   case FC_P_KENV: m->k_env = s->k_env + d; break;
@@ -154,7 +156,7 @@ static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, 
     }
     if (s->kind == FC_P_SEGMENT) P->all = 1;
     if (s->kind == FC_P_KENV || s->kind == FC_P_KROT) P->terms = 0;
-    if (s->kind == FC_P_JOINT_K || s->kind == FC_P_JOINT_REST) P->jmask |= 1u << s->joint;
+    if (s->kind == FC_P_JOINT_K || s->kind == FC_P_JOINT_REST || s->kind == FC_P_JOINT_PAS) P->jmask |= 1u << s->joint;
     if (s->el >= 0) {
       el_in |= (uint64_t)1 << s->el;
       if (s->kind == FC_P_ELEM_K && m->el[s->el].from.kind == FC_END_INPUT) P->drive = 1;
@@ -273,6 +275,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
       case FC_P_CROSS0: base = A->a[0].cross.p[0]; break;
       case FC_P_CROSS1: base = A->a[0].cross.p[1]; break;
       case FC_P_JOINT_K: base = A->a[0].kj; break;
+      case FC_P_JOINT_PAS: base = (A->a[0].idx == 2 || A->a[0].idx == 5) ? A->a[0].pas[A->a[0].idx] / DEG : A->a[0].pas[A->a[0].idx]; break;
       case FC_P_FMAX: base = A->a[0].fmax; break;
       case FC_P_SEGMENT: base = A->a[0].seg; break;
       case FC_P_KENV: base = A->a[0].k_env; break;
@@ -281,7 +284,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
       }
     }
     double h = 1e-6 * (fabs(base) > 1e-3 ? fabs(base) : 1e-3);
-    if (p->kind == FC_P_JOINT_REST) h = 1e-4; /* deg */
+    if (p->kind == FC_P_JOINT_REST || (p->kind == FC_P_JOINT_PAS && (p->idx == 2 || p->idx == 5))) h = 1e-4; /* deg */
     out->step[k] = h;
     double gp[FC_MAXV], gm[FC_MAXV];
     eval_moved(m, &plan[k], h, ld, lp, &nl0, st->v, gp, NULL, 1);

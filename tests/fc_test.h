@@ -55,6 +55,16 @@ static inline fc_prov fc_test_prov(const char *test, const fc_model *m, long see
 
 static inline void load_builtin(fc_model *m, const char *name) { assert_int_equal(fc_model_builtin(m, name), 0); }
 
+/* m given double-exponential passive moments at MCP, PIP and DIP (illustrative test values, not
+   literature ones: steep toward both ends of each range, stiffer in flexion at the PIP) */
+static inline void with_passive(fc_model *m) {
+  static const double p[3][6] = {{20, 4, 60, 15, 4, 0}, {30, 5, 80, 10, 6, 10}, {8, 5, 60, 6, 5, 0}};
+  for (int j = 1; j < FC_NJ; j++)
+    for (int k = 0; k < 6; k++) m->pas[j][k] = (k == 2 || k == 5) ? p[j - 1][k] * DEG : p[j - 1][k];
+  char err[256];
+  if (fc_model_finish(m, err, sizeof err)) fail_msg("%s", err);
+}
+
 /* a load with the given specs ("FDP=pull:5 ED=soft ...") */
 static inline void set_inputs(fc_load *ld, const char *specs) {
   char buf[512];

@@ -147,20 +147,24 @@ static void test_direct_equals_long_time_limit(void **unused) {
       {"human", "FDP=weight:10 ED=free FDS=free LUM=free DI=free PI=free", "flexed", FC_CONTACT_PIN},
       {"human", "FDP=weight:8 DI=weight:5", "flexed", FC_CONTACT_WELD},
   };
-  for (int c = 0; c < FC_N(cases); c++) {
+  /* three cases again (free, on a stop, in contact) with double-exponential passive moments */
+  for (int c = 0; c < FC_N(cases) + 3; c++) {
+    const int cc = c < FC_N(cases) ? c : c == FC_N(cases) ? 0 : c == FC_N(cases) + 1 ? 2 : FC_N(cases) - 2;
     fc_model m;
-    load_builtin(&m, cases[c].set);
+    load_builtin(&m, cases[cc].set);
+    if (c >= FC_N(cases)) with_passive(&m);
     fc_load ld;
     fc_load_init(&m, &ld);
-    set_inputs(&ld, cases[c].specs);
+    set_inputs(&ld, cases[cc].specs);
     char err[256];
-    if (cases[c].posture) { assert_int_equal(fc_posture_parse(&m, cases[c].posture, ld.q_ref, err, sizeof err), 0); memcpy(ld.q_rest, ld.q_ref, sizeof ld.q_rest); }
-    ld.contact = (fc_contact_kind)cases[c].contact;
+    if (cases[cc].posture) { assert_int_equal(fc_posture_parse(&m, cases[cc].posture, ld.q_ref, err, sizeof err), 0); memcpy(ld.q_rest, ld.q_ref, sizeof ld.q_rest); }
+    ld.contact = (fc_contact_kind)cases[cc].contact;
     fc_load_prepare(&m, &ld);
     fc_state st;
     assert_int_equal(fc_solve(&m, &ld, 0, &st), FC_CONVERGED);
     for (int integ = 0; integ < 2; integ++) {
       if (getenv("FC_SKIP_RK4") && integ == FC_RK4) continue;
+      if (c > FC_N(cases) && integ == FC_RK4) continue; /* RK4 on the first passive case only (30 M steps a case) */
       double v[FC_MAXV], ts;
       long nr;
       int r = fc_sim_steady(&m, &ld, (fc_integrator)integ, 0, 0.03, 1e-5, 3.0, v, &ts, &nr);
@@ -173,7 +177,7 @@ static void test_direct_equals_long_time_limit(void **unused) {
       fc_netout o;
       fc_net_energy(&m, &ld, &d, v, NULL, NULL, &o);
       for (int k = 0; k < m.ne; k++) if (fabs(o.T[k] - st.net.T[k]) > dT) dT = fabs(o.T[k] - st.net.T[k]);
-      if (dq / DEG > 0.01 || dT > 1e-3) fail_msg("case %d (%s %s) %s: angle diff %.3g deg, tension diff %.3g N", c, cases[c].set, cases[c].specs, integ ? "bdf" : "rk4", dq / DEG, dT);
+      if (dq / DEG > 0.01 || dT > 1e-3) fail_msg("case %d (%s %s) %s: angle diff %.3g deg, tension diff %.3g N", c, cases[cc].set, cases[cc].specs, integ ? "bdf" : "rk4", dq / DEG, dT);
     }
     fc_model_free(&m);
   }

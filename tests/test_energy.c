@@ -73,6 +73,96 @@ static void test_gradient_hessian_fd(void **st) {
     fc_model_free(&m);
   }
   assert_true(checked >= 160); /* most states are away from kinks */
+  /* the double-exponential passive moments: the energy's gradient and Hessian are still its
+     derivatives (the joints' terms are its integral and its slope), on every contact */
+  fc_model m;
+  load_builtin(&m, "human");
+  with_passive(&m);
+  assert_int_equal(m.convex, 0); /* its curvature moves with q: the general Newton */
+  int pc = 0;
+  for (int c = 0; c < 4; c++)
+    for (int ii = 0; ii < FC_N(inputs); ii++) {
+      fc_load ld;
+      fc_load_init(&m, &ld);
+      ld.q_ref[FC_MCP] = 40 * DEG; ld.q_ref[FC_PIP] = 50 * DEG;
+      ld.contact = (fc_contact_kind)c;
+      ld.n[0] = 0; ld.n[1] = -1; ld.n[2] = 0;
+      set_inputs(&ld, inputs[ii]);
+      fc_load_prepare(&m, &ld);
+      fc_drive d;
+      fc_drive_at(&m, ld.in, 0.7, &d);
+      for (int s = 0; s < 6; s++) {
+        double v[FC_MAXV];
+        some_state(&m, &ld, s + 10 * ii, v);
+        if (c == FC_CONTACT_PLANE) v[FC_MCP] += 0.1;
+        pc += check_derivatives(&m, &ld, &d, v);
+      }
+    }
+  assert_true(pc >= 30);
+  fc_model_free(&m);
+}
+
+/* the passive moment itself: zero at the rest angle, the linear spring's where the exponentials
+   are flat, rising steeply toward both ends and unequal in flexion and extension; its energy's
+   derivative is the moment (central differences); with A = C = 0 it is the linear spring's, bit
+   for bit; a parameter file carries it (printed, read back, same checksum) and refuses bad ones */
+static void test_passive_moment(void **st) {
+  (void)st;
+  fc_model lin, m;
+  load_builtin(&lin, "human");
+  load_builtin(&m, "human");
+  with_passive(&m);
+  const int j = FC_PIP;
+  const double qr = m.q0[j];
+  double M, dM, Ml, dMl;
+  fc_joint_passive(&m, j, qr, qr, &M, &dM);
+  assert_float_equal(M, 0, 1e-12);
+  for (double q = m.qmin[j]; q <= m.qmax[j] + 1e-9; q += 5 * DEG) {
+    const double U = fc_joint_passive(&m, j, q, qr, &M, &dM), h = 1e-6;
+    double Mp, Mm, dd;
+    const double Up = fc_joint_passive(&m, j, q + h, qr, &Mp, &dd), Um = fc_joint_passive(&m, j, q - h, qr, &Mm, &dd);
+    if (fabs((Up - Um) / (2 * h) - M) > 1e-6 * (1 + fabs(M))) fail_msg("q %g: dU/dq %g, M %g", q / DEG, (Up - Um) / (2 * h), M);
+    if (fabs((Mp - Mm) / (2 * h) - dM) > 1e-5 * (1 + fabs(dM))) fail_msg("q %g: dM/dq %g, slope %g", q / DEG, (Mp - Mm) / (2 * h), dM);
+    assert_true(dM > 0); /* convex energy */
+    (void)U;
+  }
+  /* stiffer toward the ends than at rest, and flexion and extension differ */
+  double s0, s1, s2;
+  fc_joint_passive(&m, j, qr, qr, &M, &s0);
+  fc_joint_passive(&m, j, m.qmax[j], qr, &M, &s1);
+  fc_joint_passive(&m, j, m.qmin[j], qr, &Ml, &s2);
+  assert_true(s1 > 3 * s0 && s2 > 1.1 * s0);
+  assert_true(fabs(M - fabs(Ml)) > 0.2 * M);
+  /* the linear set: the spring alone, the same bits */
+  for (double q = -0.3; q < 2; q += 0.37) {
+    const double U = fc_joint_passive(&lin, j, q, qr, &Ml, &dMl), d = q - qr;
+    assert_true(U == 0.5 * lin.kj[j] * d * d && Ml == lin.kj[j] * d && dMl == lin.kj[j]);
+  }
+  /* in a parameter file: printed, read back the same */
+  char *t = fc_model_print(&m);
+  assert_non_null(strstr(t, "passive_double_exp = 30 5 80 10 6 10"));
+  char *tl = fc_model_print(&lin);
+  assert_null(strstr(tl, "passive_double_exp"));
+  free(tl);
+  const char *path = fc_tmp("passive.ini");
+  char *q = strstr(t, "name = human");
+  assert_non_null(q);
+  memcpy(q, "name = hpass", 12);
+  fc_write_file(path, t);
+  fc_model c;
+  char err[400];
+  assert_int_equal(fc_model_load(&c, path, err, sizeof err), 0);
+  for (int k = 0; k < 6; k++) assert_float_equal(c.pas[j][k], m.pas[j][k], 1e-12);
+  fc_model_free(&c);
+  char *b = strstr(t, "passive_double_exp = 30 5 80 10 6 10");
+  memcpy(b, "passive_double_exp = 30 0 80 10 6 10", 36);
+  fc_write_file(path, t);
+  assert_int_equal(fc_model_load(&c, path, err, sizeof err), -1);
+  assert_non_null(strstr(err, "passive_double_exp"));
+  assert_non_null(strstr(err, "B and D within 0 < x <= 100 per rad"));
+  free(t);
+  fc_model_free(&m);
+  fc_model_free(&lin);
 }
 
 /* at the zero-strain posture, the nodes at rest and no input pulled, every element's elongation
@@ -142,6 +232,7 @@ static void test_kinematics_fd(void **st) {
 int test_energy_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_gradient_hessian_fd),
+      cmocka_unit_test(test_passive_moment),
       cmocka_unit_test(test_unstrained_is_exact),
       cmocka_unit_test(test_kinematics_fd),
   };

@@ -89,9 +89,13 @@ def test_coupling_equals_cli():
     for k in ("slope_nominal", "slope_p5", "slope_median", "slope_p95"):
         assert getattr(c, k) == pytest.approx(ref[k], rel=1e-5)  # the command line prints 6 digits
     assert c.envelope.shape[1] == 7 and (c.envelope[:, 1] >= 1).all()
-    # +-2 mm turns some moment arms over (the smallest is 0.5 mm); +-0.4 mm none
-    assert c.arm_sign_turned == ref["fingers_arm_sign_turned"] and c.arm_sign_turned > 0
+    # the default draw scales every arm log-normally: no sign turns; an absolute +-2 mm turns some
+    # moment arms over (the smallest is 0.5 mm), and the command line agrees; +-0.4 mm none
+    assert c.arm_sign_turned == ref["fingers_arm_sign_turned"] == 0
     assert c.stiffness_floored == ref["fingers_stiffness_floored"] == 0
+    a = fingercap.Model.builtin("human").coupling(fingers=12, seed=3, arm_pm=2.0, stiff_pm=40.0, steps=10)
+    aref = cli("coupling", "--fingers", "12", "--seed", "3", "--arm-pm", "2", "--stiff-pm", "40", "--steps", "10", "--json")
+    assert a.arm_sign_turned == aref["fingers_arm_sign_turned"] and a.arm_sign_turned > 0
     assert fingercap.Model.builtin("human").coupling(fingers=6, seed=3, arm_pm=0.4, steps=10).arm_sign_turned == 0
     # the envelope is ordered: min <= p5 <= median <= p95 <= max at every PIP
     e = c.envelope

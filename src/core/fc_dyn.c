@@ -152,7 +152,7 @@ void fc_sys_energy(const fc_sys *s, double t, const double *y, double *E, double
     if (m->el[k].from.kind == FC_END_INPUT && !d.effort[m->el[k].from.idx]) K = d.K[m->el[k].from.idx];
     el += o.T[k] * o.T[k] / (2 * K);
   }
-  for (int j = 0; j < FC_NJ; j++) { double dq = y[j] - s->ld->q_rest[j]; el += 0.5 * m->kj[j] * dq * dq; }
+  for (int j = 0; j < FC_NJ; j++) { double M, dM; el += fc_joint_passive(m, j, y[j], s->ld->q_rest[j], &M, &dM); }
   for (int j = 0; j < FC_NJ; j++) { kin += 0.5 * m->Ij[j] * w[j] * w[j]; D += m->bj[j] * w[j] * w[j]; }
   for (int i = 0; i < m->nn; i++) { kin += 0.5 * m->node_mass * w[FC_NJ + i] * w[FC_NJ + i]; D += m->node_damping * w[FC_NJ + i] * w[FC_NJ + i]; }
   /* input power: flow inputs T X'; effort inputs F times the rate of their path length */
@@ -202,6 +202,12 @@ double fc_rk4_dt(const fc_model *m) {
   double rate = 0;
   for (int j = 0; j < FC_NJ; j++) {
     double K = m->kj[j];
+    if (fc_joint_nonlinear(m, j)) { /* the double exponential's steepest slope over the range */
+      double M, dM1, dM2;
+      fc_joint_passive(m, j, m->qmin[j], m->q0[j], &M, &dM1);
+      fc_joint_passive(m, j, m->qmax[j], m->q0[j], &M, &dM2);
+      K = fmax(dM1, dM2);
+    }
     for (int k = 0; k < m->ne; k++) {
       double r = fabs(m->el[k].cross[j].p[0]) + fabs(m->el[k].cross[j].p[1]) * 2;
       if (m->el[k].cross[j].form == FC_FORM_TABLE) { r = 0; for (int i = 0; i < m->el[k].cross[j].ntab; i++) if (fabs(m->el[k].cross[j].tab_r[i]) > r) r = fabs(m->el[k].cross[j].tab_r[i]); }

@@ -204,6 +204,59 @@ void fc_cross_format(const fc_cross *c, char *buf, size_t n) {
   }
 }
 
+/* ---------------------------------------------------------------- passive joint moments */
+
+double fc_joint_passive_torque(const fc_model *m, int j, double q) {
+  double M, dM;
+  fc_joint_passive(m, j, q, m->q0[j], &M, &dM);
+  return -M;
+}
+
+int fc_joint_nonlinear(const fc_model *m, int j) { return m->pas[j][0] != 0 || m->pas[j][3] != 0; }
+
+/* the double exponential's moment and slope at q (not offset) */
+static void dexp_moment(const double *p, double q, double *M, double *dM) {
+  const double e1 = p[0] != 0 ? exp(p[1] * (q - p[2])) : 1, e2 = p[3] != 0 ? exp(p[4] * (p[5] - q)) : 1;
+  *M = p[0] * (e1 - 1) - p[3] * (e2 - 1);
+  *dM = p[0] * p[1] * e1 + p[3] * p[4] * e2;
+}
+/* its energy, the integral of the moment, 0 at qa and qb for each term */
+static double dexp_energy(const double *p, double q) {
+  double U = 0;
+  if (p[0] != 0) U += p[0] / p[1] * (exp(p[1] * (q - p[2])) - 1) - p[0] * (q - p[2]);
+  if (p[3] != 0) U += p[3] / p[4] * (exp(p[4] * (p[5] - q)) - 1) + p[3] * (q - p[5]);
+  return U;
+}
+
+double fc_joint_passive(const fc_model *m, int j, double q, double qr, double *M, double *dM) {
+  const double K = m->kj[j], d = q - qr;
+  *M = K * d;
+  *dM = K;
+  double U = 0.5 * K * d * d;
+  if (!fc_joint_nonlinear(m, j)) return U;
+  double Mq, dMq, Mr, dMr;
+  dexp_moment(m->pas[j], q, &Mq, &dMq);
+  dexp_moment(m->pas[j], qr, &Mr, &dMr);
+  *M += Mq - Mr;
+  *dM += dMq;
+  return U + dexp_energy(m->pas[j], q) - dexp_energy(m->pas[j], qr) - Mr * d;
+}
+
+int fc_passive_parse(const char *s, double pas[6], char *err, size_t errsz) {
+  double v[6];
+  char tail;
+  if (sscanf(s, "%lf %lf %lf %lf %lf %lf %c", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &tail) != 6) {
+    snprintf(err, errsz, "expected six numbers: A_Nmm B_per_rad qa_deg C_Nmm D_per_rad qb_deg (the moment A (exp(B (q - qa)) - 1) - C (exp(D (qb - q)) - 1))");
+    return -1;
+  }
+  for (int k = 0; k < 6; k++) if (!isfinite(v[k])) { snprintf(err, errsz, "every number finite"); return -1; }
+  if (!(v[0] >= 0 && v[0] <= 1e4 && v[3] >= 0 && v[3] <= 1e4)) { snprintf(err, errsz, "A and C within 0..1e4 N mm"); return -1; }
+  if (!(v[1] > 0 && v[1] <= 100 && v[4] > 0 && v[4] <= 100)) { snprintf(err, errsz, "B and D within 0 < x <= 100 per rad"); return -1; }
+  if (!(fabs(v[2]) <= 180 && fabs(v[5]) <= 180)) { snprintf(err, errsz, "qa and qb within -180..180 deg"); return -1; }
+  for (int k = 0; k < 6; k++) pas[k] = (k == 2 || k == 5) ? v[k] * DEG : v[k];
+  return 0;
+}
+
 /* ---------------------------------------------------------------- built-in sets */
 
 static fc_cross K_(double r) { fc_cross c = {0}; c.form = FC_FORM_CONST; c.p[0] = r; return c; }
@@ -427,6 +480,14 @@ static int finish(fc_model *m, int checksum, char *err, size_t errsz) {
       set_err(err, errsz, "joint %s: rest angle %g deg outside the joint's range %g..%g deg", fc_joint_name[j], m->q0[j] / DEG, m->qmin[j] / DEG, m->qmax[j] / DEG); return -1;
     }
     if (!(m->kj[j] > 0)) { set_err(err, errsz, "joint %s: stiffness must be > 0 N mm/rad", fc_joint_name[j]); return -1; }
+    {
+      const double *p = m->pas[j];
+      if (!(p[0] >= 0 && p[0] <= 1e4 && p[3] >= 0 && p[3] <= 1e4 && (p[0] == 0 || (p[1] > 0 && p[1] <= 100)) && (p[3] == 0 || (p[4] > 0 && p[4] <= 100)) &&
+            fabs(p[2]) <= M_PI && fabs(p[5]) <= M_PI)) {
+        set_err(err, errsz, "joint %s: passive_double_exp needs A, C within 0..1e4 N mm, B, D within 0 < x <= 100 per rad, qa, qb within -180..180 deg", fc_joint_name[j]);
+        return -1;
+      }
+    }
     if (!(m->bj[j] >= 0) || !(m->Ij[j] > 0)) { set_err(err, errsz, "joint %s: damping must be >= 0 and inertia > 0", fc_joint_name[j]); return -1; }
     if (!(m->fric_c[j] >= 0 && m->fric_mus[j] >= 0 && m->fric_muk[j] >= 0 && m->fric_muk[j] <= m->fric_mus[j] + 1e-15)) {
       set_err(err, errsz, "joint %s: friction values must be >= 0 with mu_k <= mu_s", fc_joint_name[j]); return -1;
@@ -472,6 +533,9 @@ static int finish(fc_model *m, int checksum, char *err, size_t errsz) {
   }
   for (int t = 0; t < m->nt; t++) m->input_el[t] = -1;
   m->convex = 1;
+  /* the convex solver path's Hessian is a function of the taut set alone: not with a nonlinear
+     joint spring (whose energy is convex still, but its curvature moves with q) */
+  for (int j = 0; j < FC_NJ; j++) if (fc_joint_nonlinear(m, j)) m->convex = 0;
   free_interps(m);
   for (int e = 0; e < m->ne; e++) {
     fc_element *el = &m->el[e];
@@ -611,6 +675,10 @@ char *fc_model_print(const fc_model *m) {
   for (int j = 0; j < FC_NJ; j++) {
     sb_printf(&b, "\n[joint %s]\n", fc_joint_name[j]);
     print_fields(&b, m, "joint", j);
+    /* printed only where the joint has it (a linear set's text, and so its checksum, unchanged) */
+    if (fc_joint_nonlinear(m, j))
+      sb_printf(&b, "passive_double_exp = %.12g %.12g %.12g %.12g %.12g %.12g\n", m->pas[j][0], m->pas[j][1], m->pas[j][2] / DEG, m->pas[j][3],
+                m->pas[j][4], m->pas[j][5] / DEG);
   }
   for (int t = 0; t < m->nt; t++) {
     sb_printf(&b, "\n[tendon %s]\n", m->tname[t]);

@@ -79,6 +79,11 @@ typedef struct fc_model {
   /* joints */
   double q0[FC_NJ];   /* rest angles, rad */
   double kj[FC_NJ];   /* N mm/rad */
+  /* passive joint moment beyond the linear spring (docs/model.md 4, "Passive joint moments"): the
+     double exponential A (exp(B (q - qa)) - 1) - C (exp(D (qb - q)) - 1) added to kj (q - q_rest),
+     offset so that the whole moment vanishes at the rest angle. pas[j] = {A N mm, B 1/rad, qa rad,
+     C N mm, D 1/rad, qb rad}; A = C = 0 (the default) is the linear spring alone. */
+  double pas[FC_NJ][6];
   double bj[FC_NJ];   /* N mm s/rad */
   double Ij[FC_NJ];   /* N s^2 mm (inertia) */
   double qmin[FC_NJ], qmax[FC_NJ]; /* rad */
@@ -162,6 +167,19 @@ int fc_model_copy(fc_model *dst, const fc_model *src);
 void fc_model_free(fc_model *m); /* frees interpolators; the struct itself is the caller's */
 /* the complete set in the file format; returns a malloc'd string */
 char *fc_model_print(const fc_model *m);
+
+/* joint j's passive spring at angle q resting at qr: its energy (N mm), and *M its moment (N mm,
+   the torque it resists with: positive resists flexion) and *dM that moment's slope (N mm/rad).
+   The linear spring kj (q - qr) plus, where the joint has one, the double exponential of pas[j]
+   less its value at qr (so the moment vanishes at the rest angle). Convex in q. */
+double fc_joint_passive(const fc_model *m, int j, double q, double qr, double *M, double *dM);
+/* the passive torque joint j applies at q, about the model's rest angle q0 (N mm, + flexes): the
+   static sets' and designs' "passive joint torques" */
+double fc_joint_passive_torque(const fc_model *m, int j, double q);
+/* 1 where joint j has the double exponential (A or C nonzero) */
+int fc_joint_nonlinear(const fc_model *m, int j);
+/* parse "A B qa_deg C D qb_deg" into pas (rad inside): 0, or -1 with the reason */
+int fc_passive_parse(const char *s, double pas[6], char *err, size_t errsz);
 
 /* excursion e(q) (mm), moment arm r = de/dq (mm) and dr/dq (mm/rad) of one crossing */
 void fc_cross_eval(const fc_cross *c, double q, double *e, double *r, double *dr);

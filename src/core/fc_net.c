@@ -276,10 +276,10 @@ static inline __attribute__((always_inline)) double eval(const fc_netlin *nl, co
 
   // joint springs about their rest angles, and constant external torques
   for (int j = 0; j < FC_NJ; j++) {
-    double d = q[j] - ld->q_rest[j];
-    U += 0.5 * m->kj[j] * d * d - ld->tau_ext[j] * q[j];
-    if (g) g[j] += m->kj[j] * d - ld->tau_ext[j];
-    if (H) H[j * nv + j] += m->kj[j];
+    double M, dM;
+    U += fc_joint_passive(m, j, q[j], ld->q_rest[j], &M, &dM) - ld->tau_ext[j] * q[j];
+    if (g) g[j] += M - ld->tau_ext[j];
+    if (H) H[j * nv + j] += dM;
   }
 
   // fingertip contact
@@ -396,7 +396,7 @@ void fc_netlin_hess_taut(const fc_netlin *nl, uint64_t taut, double *H) {
     const fc_linel *L = &nl->el[__builtin_ctzll(t)];
     add_outer(H, nv, L, L->K);
   }
-  for (int j = 0; j < FC_NJ; j++) H[j * nv + j] += m->kj[j];
+  for (int j = 0; j < FC_NJ; j++) H[j * nv + j] += m->kj[j]; /* the convex path's: linear springs only (fc_model_finish) */
 }
 void fc_netlin_hess_change(const fc_netlin *nl, uint64_t from, uint64_t to, double *H) {
   const int nv = FC_NJ + nl->m->nn;
@@ -413,7 +413,11 @@ void fc_netlin_grad_terms(const fc_netlin *nl, const double *v, const int *els, 
   memset(g, 0, sizeof(double) * (size_t)nv);
   for (int i = 0; i < nel; i++) el_general(nl, els[i], v, g, NULL, nv, NULL, NULL);
   for (int j = 0; j < FC_NJ; j++)
-    if (jmask >> j & 1) g[j] += m->kj[j] * (v[j] - nl->ld->q_rest[j]) - nl->ld->tau_ext[j];
+    if (jmask >> j & 1) {
+      double M, dM;
+      fc_joint_passive(m, j, v[j], nl->ld->q_rest[j], &M, &dM);
+      g[j] += M - nl->ld->tau_ext[j];
+    }
 }
 
 double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out) {

@@ -164,6 +164,11 @@ static int handler(void *user, const char *section, const char *name, const char
     if (!L->seen_joint[j]) L->joint_line[j] = L->ini.line;
     L->seen_joint[j] = 1;
     if (!strcmp(name, "rest_deg")) L->rest_line[j] = L->ini.line;
+    if (!strcmp(name, "passive_double_exp")) {
+      char why[300];
+      if (fc_passive_parse(value, m->pas[j], why, sizeof why)) return fail(L, section, name, value, why);
+      return 1;
+    }
     int t = table_field(L, "joint", j, section, name, value);
     return t < 0 ? unknown(L, section, name, value) : t;
   }
