@@ -313,7 +313,8 @@ calibrate:
 	@$(MAKE) --no-print-directory fingercap
 	@for f in analysis/calibration/*.ini; do n=$$(basename $$f .ini); \
 	  echo "fit $$n"; ./fingercap fit $$f --force --threads 2 --out outputs/fit/$$n > /dev/null || exit 1; \
-	  mkdir -p analysis/models/$$n && cp outputs/fit/$$n/*.ini outputs/fit/$$n/*.md outputs/fit/$$n/*.csv outputs/fit/$$n/*.png analysis/models/$$n/ || exit 1; \
+	  mkdir -p analysis/models/$$n/posterior && cp outputs/fit/$$n/*.ini outputs/fit/$$n/*.md outputs/fit/$$n/*.csv outputs/fit/$$n/*.png analysis/models/$$n/ && \
+	  rm -f analysis/models/$$n/posterior/*.ini && cp outputs/fit/$$n/posterior/*.ini analysis/models/$$n/posterior/ || exit 1; \
 	done
 	@# the model classes compared on the same data (analysis/calibration/classes/SET-*.ini against SET-fit):
 	@# each fitted, then ranked by cross-validated error into analysis/models/SET-fit/classes.md
@@ -327,13 +328,15 @@ calibrate:
 	    echo "class that lowers training error but not the cross-validated one fits noise, not the finger; with fewer values than free"; \
 	    echo "parameters every class leaves most parameters to their priors (each report lists them)."; echo; \
 	    echo "| class | free parameters | training RMS | cross-validated RMS | report |"; echo "|---|---|---|---|---|"; \
-	    for r in outputs/fit/$$s-fit/report.md outputs/fit/classes/$$s-*/report.md; do \
+	    for r in outputs/fit/$$s-fit/report.md $$(for c in analysis/calibration/classes/$$s-*.ini; do echo outputs/fit/classes/$$(basename $$c .ini)/report.md; done); do \
 	      awk -v r="$$r" '/^S: /{ match($$0, /training [0-9.]+/); tr = substr($$0, RSTART + 9, RLENGTH - 9); \
 	        match($$0, /cross-validated [0-9.]+/); cv = substr($$0, RSTART + 16, RLENGTH - 16); \
 	        match($$0, /with [0-9]+ free/); np = substr($$0, RSTART + 5, RLENGTH - 10); \
 	        n = r; sub(/\/report.md$$/, "", n); sub(/.*\//, "", n); printf "%s|%s|%s|%s|%s\n", cv, n, np, tr, r }' "$$r"; \
 	    done | sort -t'|' -k1,1g | awk -F'|' '{ printf "| `%s` | %s | %s | %s | `%s` |\n", $$2, $$3, $$4, $$1, $$5 }'; \
-	  } > analysis/models/$$s-fit/classes.md; echo "ranked classes in analysis/models/$$s-fit/classes.md"; done
+	  } > analysis/models/$$s-fit/classes.md; \
+	  { echo; echo "## Model classes compared"; echo; tail -n +3 analysis/models/$$s-fit/classes.md; } >> analysis/models/$$s-fit/report.md; \
+	  echo "ranked classes in analysis/models/$$s-fit/classes.md (and at the end of its report.md)"; done
 
 clean:
 	rm -rf src/*.a src/*.so* src/*/*.o src/*/*.d analysis/*.o analysis/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/fuzz/fuzz tests/run_tests tests/bench tests/bench_instr tests/sweep fingercap build

@@ -466,50 +466,75 @@ int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_
 /* an assist counts as needed above 0.5 N mm (the LPs' optima are exact; below that is rounding) */
 #define NEED_NMM 0.5
 
+static int cmp_dbl(const void *a, const void *b) {
+  const double x = *(const double *)a, y = *(const double *)b;
+  return x < y ? -1 : x > y;
+}
+/* the p-th quantile (0..1) of v[n] (sorted in place), by linear interpolation */
+static double quantile(double *v, int n, double p) {
+  qsort(v, (size_t)n, sizeof *v, cmp_dbl);
+  const double h = p * (n - 1);
+  const int i = (int)floor(h);
+  return i + 1 < n ? v[i] + (h - i) * (v[i + 1] - v[i]) : v[n - 1];
+}
+
 int fc_design_sets_sentence(const fc_design_in *d, const fc_design_sets *u, char *buf, size_t n) {
   static const char *const jn[3] = {"MCP", "PIP", "DIP"};
+  const int ns = u->n - u->ndraw;
   size_t k = 0;
   int holds = 1;
-  buf[0] = 0;
+  char body[2048] = "";
   for (int j = 0; j < 3; j++) {
     int yes = 0;
-    for (int s = 0; s < u->n; s++) yes += u->out[s]->peak[j] > NEED_NMM;
-    if (yes != 0 && yes != u->n) {
+    for (int s = 0; s < ns; s++) yes += u->out[s]->peak[j] > NEED_NMM;
+    if (yes != 0 && yes != ns) {
       holds = 0;
-      k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s%s assist is needed with", k ? "; " : "", jn[j]);
-      for (int s = 0, first = 1; s < u->n; s++)
-        if (u->out[s]->peak[j] > NEED_NMM) { k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s `%s` (%.1f N mm)", first ? "" : ",", u->name[s], u->out[s]->peak[j]); first = 0; }
-      k += (size_t)snprintf(buf + k, k < n ? n - k : 0, " and not with");
-      for (int s = 0, first = 1; s < u->n; s++)
-        if (!(u->out[s]->peak[j] > NEED_NMM)) { k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s `%s`", first ? "" : ",", u->name[s]); first = 0; }
+      k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s%s assist is needed with", k ? "; " : "", jn[j]);
+      for (int s = 0, first = 1; s < ns; s++)
+        if (u->out[s]->peak[j] > NEED_NMM) { k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s `%s` (%.1f N mm)", first ? "" : ",", u->name[s], u->out[s]->peak[j]); first = 0; }
+      k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, " and not with");
+      for (int s = 0, first = 1; s < ns; s++)
+        if (!(u->out[s]->peak[j] > NEED_NMM)) { k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s `%s`", first ? "" : ",", u->name[s]); first = 0; }
     }
   }
   int flips = 0;
   for (int p = 0; p < d->np; p++)
     for (int i = 0; i < d->nf[p]; i++) {
       int ok = 0;
-      for (int s = 0; s < u->n; s++) ok += u->out[s]->fr[p][i].alone_ok;
-      if (ok != 0 && ok != u->n) flips++;
+      for (int s = 0; s < ns; s++) ok += u->out[s]->fr[p][i].alone_ok;
+      if (ok != 0 && ok != ns) flips++;
     }
   if (flips) {
     holds = 0;
-    k += (size_t)snprintf(buf + k, k < n ? n - k : 0, "%s%d required force%s the finger delivers alone with some sets and not with others", k ? "; " : "", flips,
+    k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s%d required force%s the finger delivers alone with some sets and not with others", k ? "; " : "", flips,
                           flips == 1 ? "" : "s");
   }
-  char head[160];
-  snprintf(head, sizeof head, "%s across the %d parameter sets", holds ? "**The conclusion holds**" : "**The conclusion does not hold**", u->n);
-  if (holds) {
-    char tail[300];
-    size_t t = 0;
+  size_t o = 0;
+  if (ns > 1) {
+    if (holds) {
+      o += (size_t)snprintf(buf + o, n - o, "**The conclusion holds** across the %d parameter sets:", ns);
+      for (int j = 0; j < 3; j++) o += (size_t)snprintf(buf + o, o < n ? n - o : 0, "%s %s %s", j ? "," : "", jn[j], u->out[0]->peak[j] > NEED_NMM ? "assisted" : "unassisted");
+      o += (size_t)snprintf(buf + o, o < n ? n - o : 0, " with every set, and every required force's feasibility alone is the same.");
+    } else
+      o += (size_t)snprintf(buf + o, n - o, "**The conclusion does not hold** across the %d parameter sets: %s. Treat the assist as uncertain until the finger is measured (a fit to the user's own data).",
+                            ns, body);
+  }
+  if (u->ndraw > 0 && o < n) {
+    int dh = 1;
+    char part[1024];
+    size_t q = 0;
     for (int j = 0; j < 3; j++) {
-      int yes = u->out[0]->peak[j] > NEED_NMM;
-      t += (size_t)snprintf(tail + t, sizeof tail - t, "%s%s %s", j ? ", " : "", jn[j], yes ? "assisted" : "unassisted");
+      int yes = 0;
+      double v[FC_DES_MAXSETS];
+      for (int s = ns; s < u->n; s++) { yes += u->out[s]->peak[j] > NEED_NMM; v[s - ns] = u->out[s]->peak[j]; }
+      if (yes != 0 && yes != u->ndraw) dh = 0;
+      const double p05 = quantile(v, u->ndraw, 0.05), p50 = quantile(v, u->ndraw, 0.5), p95 = quantile(v, u->ndraw, 0.95);
+      q += (size_t)snprintf(part + q, q < sizeof part ? sizeof part - q : 0, "%s%s assist needed in %d of %d (%.1f / %.1f / %.1f N mm at p05 / p50 / p95)", j ? "; " : "", jn[j], yes,
+                            u->ndraw, p05, p50, p95);
     }
-    snprintf(buf, n, "%s: %s with every set, and every required force's feasibility alone is the same.", head, tail);
-  } else {
-    char body[2048];
-    snprintf(body, sizeof body, "%s", buf);
-    snprintf(buf, n, "%s: %s. Treat the assist as uncertain until the finger is measured (a fit to the user's own data).", head, body);
+    o += (size_t)snprintf(buf + o, o < n ? n - o : 0, "%s%s over the %d draws of the posterior of `%s`: %s.", o ? " " : "",
+                          dh ? "**It holds**" : "**It does not hold**", u->ndraw, u->posterior, part);
+    holds = holds && dh;
   }
   return holds;
 }
@@ -520,7 +545,7 @@ int fc_design_sets_write(const fc_design_in *d, const fc_design_sets *u, const f
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   FILE *f = o.f;
   fc_prov_write(f, pv, "# ");
-  fprintf(f, "# the design on each parameter set (model), then the spread over the sets (min, max; with so few sets no percentiles)\n# sets:");
+  fprintf(f, "# the design on each parameter set (model) and posterior draw, then the spread: min and max over the named sets, p05, p50 and p95 over the draws\n# sets:");
   for (int s = 0; s < u->n; s++) fprintf(f, " %s fnv1a64:%016llx", u->name[s], u->checksum[s]);
   fprintf(f, "\noutput,model,value\n");
   static const char *const jn[3] = {"mcp", "pip", "dip"};
@@ -541,11 +566,17 @@ int fc_design_sets_write(const fc_design_in *d, const fc_design_sets *u, const f
       }
     }
     double lo = INFINITY, hi = -INFINITY;
+    const int ns = u->n - u->ndraw;
     for (int s = 0; s < u->n; s++) {
       fprintf(f, "%s,%s,%.6g\n", name, u->name[s], v[s]);
-      lo = fmin(lo, v[s]); hi = fmax(hi, v[s]);
+      if (s < ns) { lo = fmin(lo, v[s]); hi = fmax(hi, v[s]); }
     }
-    fprintf(f, "%s,min,%.6g\n%s,max,%.6g\n", name, lo, name, hi);
+    if (ns > 1) fprintf(f, "%s,min,%.6g\n%s,max,%.6g\n", name, lo, name, hi);
+    if (u->ndraw > 0) {
+      double w[FC_DES_MAXSETS];
+      for (int s = ns; s < u->n; s++) w[s - ns] = v[s];
+      fprintf(f, "%s,p05,%.6g\n%s,p50,%.6g\n%s,p95,%.6g\n", name, quantile(w, u->ndraw, 0.05), name, quantile(w, u->ndraw, 0.5), name, quantile(w, u->ndraw, 0.95));
+    }
   }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   return 0;
@@ -665,17 +696,19 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   if (u && u->n > 1) {
     char sent[4096];
     fc_design_sets_sentence(d, u, sent, sizeof sent);
+    const int ns = u->n - u->ndraw;
     fprintf(f, "## Does the answer hold across the model's uncertainty?\n\n%s\n\n| set |", sent);
-    for (int s = 0; s < u->n; s++) fprintf(f, " `%s` |", u->name[s]);
+    for (int s = 0; s < ns; s++) fprintf(f, " `%s` |", u->name[s]);
     fprintf(f, "\n|---|");
-    for (int s = 0; s < u->n; s++) fprintf(f, "---|");
+    for (int s = 0; s < ns; s++) fprintf(f, "---|");
     static const char *const jn[3] = {"MCP", "PIP", "DIP"};
     for (int j = 0; j < 3; j++) {
       fprintf(f, "\n| peak %s assist (N mm) |", jn[j]);
-      for (int s = 0; s < u->n; s++) fprintf(f, " %.1f |", u->out[s]->peak[j]);
+      for (int s = 0; s < ns; s++) fprintf(f, " %.1f |", u->out[s]->peak[j]);
     }
     fprintf(f, "\n| forces not feasible with any assist in the limits |");
-    for (int s = 0; s < u->n; s++) fprintf(f, " %d |", u->out[s]->ninfeasible);
+    for (int s = 0; s < ns; s++) fprintf(f, " %d |", u->out[s]->ninfeasible);
+    if (u->ndraw) fprintf(f, "\n\nThe %d posterior draws (`%s/posterior/`, parameter sets drawn from that fit's Gauss-Newton covariance) are in `uncertainty.csv`, each and as p05, p50, p95.", u->ndraw, u->posterior);
     fprintf(f, "\n\nThe same design file on each set (the first is this report's model; `human` is the literature set, `human-fit` "
                "the set fitted to the shipped human data, see its report). Every value per set and the spread: `uncertainty.csv`. "
                "The rest of this report is for `%s`.\n\n", m->name);

@@ -101,9 +101,11 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
 /* the same design on other parameter sets, side by side: the model's uncertainty in the answer.
    set 0 is the report's own model; the others (the shipped sets `human` and `human-fit` by default)
    are run with the same file. */
-#define FC_DES_MAXSETS 4
+#define FC_DES_MAXSETS 40
 typedef struct fc_design_sets {
-  int n;
+  int n;                         /* entries: the named sets first, then the posterior's draws */
+  int ndraw;                     /* of which draws (the last ndraw) */
+  char posterior[512];           /* the fit folder the draws come from */
   char name[FC_DES_MAXSETS][64];
   unsigned long long checksum[FC_DES_MAXSETS];
   const fc_design_out *out[FC_DES_MAXSETS];

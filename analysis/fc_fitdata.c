@@ -345,6 +345,13 @@ static int in_list(const char *list, const char *name) {
   return 0;
 }
 
+/* a strict direction's index (palmar dorsal radial ulnar distal proximal; the data's medial and
+   lateral, for an index finger, ulnar and radial), -1 for none */
+static int strict_of(const char *c) {
+  for (int i = 0; i < 6; i++) if (!strcmp(c, fc_strict_name[i])) return i;
+  return !strcmp(c, "medial") ? 3 : !strcmp(c, "lateral") ? 2 : -1;
+}
+
 /* read one data set's rows, appended to s->row */
 static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, char *err, size_t errsz) {
   fc_fitset *d = &s->set[k];
@@ -516,13 +523,9 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       if (!(r->sd[v] > 0)) { snprintf(err, errsz, "%s:%d: uncertainty of %s = %g: must be > 0", path, ln, names[v], r->sd[v]); goto out; }
     }
     r->nv = nvn;
-    if (d->kind == FC_DK_MAXFORCE) {
+    if (d->kind == FC_DK_MAXFORCE || d->kind == FC_DK_SHARED) {
       int dc = col_index(&h, "direction");
-      r->dir = -1;
-      for (int i = 0; i < 6; i++) if (!strcmp(cells[dc], fc_strict_name[i])) r->dir = i;
-      /* the data's medial / lateral for an index finger: ulnar / radial */
-      if (!strcmp(cells[dc], "medial")) r->dir = 3;
-      if (!strcmp(cells[dc], "lateral")) r->dir = 2;
+      r->dir = strict_of(cells[dc]);
       if (r->dir < 0) { char pr[64]; fc_escape(cells[dc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: direction = '%s': expected palmar, dorsal, radial, ulnar, distal or proximal", path, ln, pr); goto out; }
       snprintf(r->label, sizeof r->label, "%s", fc_strict_name[r->dir]);
     }
@@ -536,12 +539,6 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       snprintf(r->label, sizeof r->label, "%s", cells[tc]);
     }
     if (d->kind == FC_DK_SHARED) {
-      int dc = col_index(&h, "direction");
-      r->dir = -1;
-      for (int i = 0; i < 6; i++) if (!strcmp(cells[dc], fc_strict_name[i])) r->dir = i;
-      if (!strcmp(cells[dc], "medial")) r->dir = 3;
-      if (!strcmp(cells[dc], "lateral")) r->dir = 2;
-      if (r->dir < 0) { char pr[64]; fc_escape(cells[dc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: direction = '%s': expected palmar, dorsal, radial, ulnar, distal or proximal", path, ln, pr); goto out; }
       int t = fc_tendon_index(m, cells[tc]);
       if (t < 0) { char pr[64]; fc_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected a tendon of model %s", path, ln, pr, m->name); goto out; }
       if (d->without[t]) { snprintf(err, errsz, "%s:%d: tendon %s: the set's without = removes it", path, ln, cells[tc]); goto out; }

@@ -187,7 +187,13 @@ static void test_design_sets_sentence(void **u) {
   memset(&a, 0, sizeof a); memset(&b, 0, sizeof b);
   a.peak[1] = 83.4; b.peak[1] = 70;
   a.fr[0][0].alone_ok = b.fr[0][0].alone_ok = 0;
-  fc_design_sets s = {2, {"human", "human-fit"}, {1, 2}, {&a, &b}};
+  fc_design_sets s;
+  memset(&s, 0, sizeof s);
+  s.n = 2;
+  snprintf(s.name[0], sizeof s.name[0], "human");
+  snprintf(s.name[1], sizeof s.name[1], "human-fit");
+  s.out[0] = &a;
+  s.out[1] = &b;
   char buf[2048];
   assert_int_equal(fc_design_sets_sentence(&d, &s, buf, sizeof buf), 1);
   assert_non_null(strstr(buf, "**The conclusion holds**"));

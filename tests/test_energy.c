@@ -41,35 +41,42 @@ static int check_derivatives(const fc_model *m, const fc_load *ld, const fc_driv
   return 1;
 }
 
+/* every contact, three loadings, six states each: the states checked (away from kinks) */
+static int check_model(const fc_model *m) {
+  const char *inputs[] = {"FDP=pull:3 ED=pull:1 DI=hard", "FDP=weight:10 ED=weight:5 LUM=free PI=weight:2", "FDS=pull:2 LUM=pull:1 PI=soft DI=weight:4"};
+  int checked = 0;
+  for (int c = 0; c < 4; c++)
+    for (int ii = 0; ii < FC_N(inputs); ii++) {
+      fc_load ld;
+      fc_load_init(m, &ld);
+      ld.q_ref[FC_MCP] = 40 * DEG; ld.q_ref[FC_PIP] = 50 * DEG;
+      ld.contact = (fc_contact_kind)c;
+      ld.n[0] = 0; ld.n[1] = -1; ld.n[2] = 0; /* a surface below the palm side of the tip */
+      set_inputs(&ld, inputs[ii]);
+      fc_load_prepare(m, &ld);
+      fc_drive d;
+      fc_drive_at(m, ld.in, 0.7, &d);
+      for (int s = 0; s < 6; s++) {
+        double v[FC_MAXV];
+        some_state(m, &ld, s + 10 * ii, v);
+        if (c == FC_CONTACT_PLANE) v[FC_MCP] += 0.1; /* press into the plane */
+        checked += check_derivatives(m, &ld, &d, v);
+      }
+    }
+  return checked;
+}
+
 static void test_gradient_hessian_fd(void **st) {
   (void)st;
   /* the built-in sets and the shipped topology variants with a moving muscle origin and with
      bands from a bone */
   const char *sets[] = {"human", "brook", "vc1998", "lum_from_fdp", "orl"};
-  const char *inputs[] = {"FDP=pull:3 ED=pull:1 DI=hard", "FDP=weight:10 ED=weight:5 LUM=free PI=weight:2", "FDS=pull:2 LUM=pull:1 PI=soft DI=weight:4"};
   int checked = 0;
   for (int si = 0; si < FC_N(sets); si++) {
     fc_model m;
     char err[300];
     assert_int_equal(fc_model_open(&m, sets[si], err, sizeof err), 0);
-    for (int c = 0; c < 4; c++)
-      for (int ii = 0; ii < FC_N(inputs); ii++) {
-        fc_load ld;
-        fc_load_init(&m, &ld);
-        ld.q_ref[FC_MCP] = 40 * DEG; ld.q_ref[FC_PIP] = 50 * DEG;
-        ld.contact = (fc_contact_kind)c;
-        ld.n[0] = 0; ld.n[1] = -1; ld.n[2] = 0; /* a surface below the palm side of the tip */
-        set_inputs(&ld, inputs[ii]);
-        fc_load_prepare(&m, &ld);
-        fc_drive d;
-        fc_drive_at(&m, ld.in, 0.7, &d);
-        for (int s = 0; s < 6; s++) {
-          double v[FC_MAXV];
-          some_state(&m, &ld, s + 10 * ii, v);
-          if (c == FC_CONTACT_PLANE) v[FC_MCP] += 0.1; /* press into the plane */
-          checked += check_derivatives(&m, &ld, &d, v);
-        }
-      }
+    checked += check_model(&m);
     fc_model_free(&m);
   }
   assert_true(checked >= 160); /* most states are away from kinks */
@@ -79,26 +86,7 @@ static void test_gradient_hessian_fd(void **st) {
   load_builtin(&m, "human");
   with_passive(&m);
   assert_int_equal(m.convex, 0); /* its curvature moves with q: the general Newton */
-  int pc = 0;
-  for (int c = 0; c < 4; c++)
-    for (int ii = 0; ii < FC_N(inputs); ii++) {
-      fc_load ld;
-      fc_load_init(&m, &ld);
-      ld.q_ref[FC_MCP] = 40 * DEG; ld.q_ref[FC_PIP] = 50 * DEG;
-      ld.contact = (fc_contact_kind)c;
-      ld.n[0] = 0; ld.n[1] = -1; ld.n[2] = 0;
-      set_inputs(&ld, inputs[ii]);
-      fc_load_prepare(&m, &ld);
-      fc_drive d;
-      fc_drive_at(&m, ld.in, 0.7, &d);
-      for (int s = 0; s < 6; s++) {
-        double v[FC_MAXV];
-        some_state(&m, &ld, s + 10 * ii, v);
-        if (c == FC_CONTACT_PLANE) v[FC_MCP] += 0.1;
-        pc += check_derivatives(&m, &ld, &d, v);
-      }
-    }
-  assert_true(pc >= 30);
+  assert_true(check_model(&m) >= 30);
   fc_model_free(&m);
 }
 

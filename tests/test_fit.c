@@ -1260,6 +1260,31 @@ static void test_fit_cli_act(void **u) {
   assert_true(fc_file_has(p, "| base `human` | 17.8 | 19.3 | 24.9 |")); /* the literature set's errors on the ACT data */
   snprintf(cmd, sizeof cmd, "solve --model %s/params.ini --from flexed --contact weld FDP=weight:29.43 --json", d);
   assert_int_equal(run_cli(cmd), 0);
+  /* the posterior's draws: complete sets that differ from the fitted one, and a design over them
+     reports the spread of its answer (each draw's value, and p05, p50, p95) */
+  snprintf(p, sizeof p, "%s/posterior/draw_01.ini", d);
+  fc_model d1, fm;
+  char e2[600];
+  assert_int_equal(fc_model_load(&d1, p, e2, sizeof e2), 0);
+  snprintf(p, sizeof p, "%s/params.ini", d);
+  assert_int_equal(fc_model_load(&fm, p, e2, sizeof e2), 0);
+  assert_true(d1.checksum != fm.checksum);
+  fc_model_free(&d1);
+  fc_model_free(&fm);
+  char dd[200];
+  snprintf(dd, sizeof dd, "%s_design", d);
+  snprintf(cmd, sizeof cmd, "design ../analysis/design_key_pinch.ini --compare none --posterior %s --out %s", d, dd);
+  assert_int_equal(run_cli(cmd), 0);
+  snprintf(p, sizeof p, "%s/uncertainty.csv", dd);
+  assert_true(fc_file_has(p, "peak_assist_pip_Nmm,p05,"));
+  assert_true(fc_file_has(p, "peak_assist_pip_Nmm,p95,"));
+  assert_true(fc_file_has(p, "peak_assist_pip_Nmm,act-fit-d01,"));
+  snprintf(p, sizeof p, "%s/report.md", dd);
+  assert_true(fc_file_has(p, "over the 20 draws of the posterior of"));
+  fc_rmdir(dd);
+  snprintf(cmd, sizeof cmd, "design ../analysis/design_key_pinch.ini --posterior %s/nothing --out %s", d, dd);
+  assert_int_equal(run_cli(cmd), 2);
+  assert_false(fc_exists(dd));
   /* a second run without --force is refused */
   snprintf(cmd, sizeof cmd, "fit ../analysis/calibration/act-fit.ini --quick --out %s", d);
   assert_int_equal(run_cli(cmd), 2);

@@ -5,6 +5,7 @@
 #include <signal.h>
 #include <time.h>
 #include <unistd.h>
+#include <glob.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
@@ -91,7 +92,7 @@ static const char *USAGE =
     "                     [--samples N] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
     "  fingercap map [--mcp LO..HI] [--pip LO..HI] [--step DEG] [--dip ratio:R|fixed:DEG] [--set compliant|static]\n"
     "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
-    "  fingercap design DESIGN.ini [--model M] [--compare M1,M2|none] [--out DIR] [--force]\n"
+    "  fingercap design DESIGN.ini [--model M] [--compare M1,M2|none] [--posterior FIT_DIR] [--out DIR] [--force]\n"
     "  fingercap design DESIGN.ini --population POP.ini [--out DIR] [--force] [--threads N] [--resume]\n"
     "  fingercap explore [--model M] [--port P] [--listen ADDR] [--models-dir DIR] [--open]\n"
     "  fingercap population POP.ini [--out DIR] [--force] [--threads N] [--shard I/N] [--resume] [--checkpoint K]\n"
@@ -734,10 +735,10 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   /* --population POP.ini: the design over a population's fingers */
   for (int i = a0; i < argc; i++)
     if (!strcmp(argv[i], "--population")) return cmd_population(pv, argc, argv, a0, 0, 1);
-  const char *file = NULL, *out = NULL, *model = NULL, *sets = NULL;
+  const char *file = NULL, *out = NULL, *model = NULL, *sets = NULL, *post = NULL;
   int force = 0, npos;
   char err[1200];
-  const fc_opt opts[] = {FC_OPT_F("--force", &force), FC_OPT_S("--out", &out), FC_OPT_S("--model", &model), FC_OPT_S("--compare", &sets), FC_OPT_END};
+  const fc_opt opts[] = {FC_OPT_F("--force", &force), FC_OPT_S("--out", &out), FC_OPT_S("--model", &model), FC_OPT_S("--compare", &sets), FC_OPT_S("--posterior", &post), FC_OPT_END};
   int pr = fc_opts_parse("design", argc, argv, a0, opts, &file, 1, &npos, NULL, USAGE, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (!file) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
@@ -768,34 +769,68 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   snprintf(u.name[0], sizeof u.name[0], "%s", m.name);
   u.checksum[0] = m.checksum;
   u.out[0] = r;
-  {
-    char list[600];
-    snprintf(list, sizeof list, "%s", sets ? sets : "human,human-fit");
-    const int none = !strcmp(list, "none");
-    char *next = list;
-    while (!none && dd && next && *next) {
-      char *s = next, *comma = strchr(next, ',');
+  /* the sets: by name (--compare A,B; default the shipped human and human-fit; "none" for the
+     model alone), skipping one already there, then the fit's posterior draws (--posterior DIR) */
+  char list[600], pat[700];
+  snprintf(list, sizeof list, "%s", sets ? sets : "human,human-fit");
+  glob_t gl = {0};
+  int have_gl = 0, rcs = 0;
+  if (post) {
+    snprintf(pat, sizeof pat, "%s/posterior/draw_*.ini", post);
+    if (glob(pat, 0, NULL, &gl) || gl.gl_pathc == 0) { snprintf(err, sizeof err, "--posterior %s: no posterior/draw_*.ini there (a folder `fingercap fit` wrote)", post); rcs = EXIT_BADINPUT; }
+    have_gl = 1;
+    snprintf(u.posterior, sizeof u.posterior, "%s", post);
+  }
+  char *next = strcmp(list, "none") ? list : NULL;
+  size_t gi = 0;
+  while (!rcs && dd && u.n < FC_DES_MAXSETS) {
+    fc_model cm;
+    char what[700];
+    int draw = 0;
+    if (next && *next) {
+      char *nm = next, *comma = strchr(next, ',');
       if (comma) { *comma = 0; next = comma + 1; } else next = NULL;
-      if (!*s) continue;
-      fc_model cm;
-      if (fc_model_open(&cm, s, err, sizeof err)) { fc_model_free(&m); free(dd); free(d); free(r); return bad("--compare %s: %s", s, err); }
+      if (!*nm) continue;
+      snprintf(what, sizeof what, "set %s", nm);
+      if (fc_model_open(&cm, nm, err, sizeof err)) {
+        char e2[sizeof err];
+        snprintf(e2, sizeof e2, "--compare %.100s: %.900s", nm, err);
+        memcpy(err, e2, sizeof err);
+        rcs = EXIT_BADINPUT;
+        break;
+      }
       int dup = 0;
       for (int k = 0; k < u.n; k++) dup |= u.checksum[k] == cm.checksum;
-      if (dup || u.n == FC_DES_MAXSETS) { fc_model_free(&cm); continue; }
-      ro[u.n] = calloc(1, sizeof *ro[u.n]);
-      if (!ro[u.n] || fc_design_load(file, &cm, dd, err, sizeof err) || fc_design_run(&cm, dd, ro[u.n], err, sizeof err)) {
-        fprintf(stderr, "fingercap: design: on set %s: %s\n", s, err);
-        fc_model_free(&cm); fc_model_free(&m);
-        for (int k = 1; k <= u.n; k++) free(ro[k]);
-        free(dd); free(d); free(r);
-        return EXIT_NOCONV;
-      }
-      snprintf(u.name[u.n], sizeof u.name[0], "%s", cm.name);
-      u.checksum[u.n] = cm.checksum;
-      u.out[u.n] = ro[u.n];
-      u.n++;
+      if (dup) { fc_model_free(&cm); continue; }
+    } else if (have_gl && gi < gl.gl_pathc) {
+      snprintf(what, sizeof what, "%s", gl.gl_pathv[gi]);
+      if (fc_model_load(&cm, gl.gl_pathv[gi++], err, sizeof err)) { rcs = EXIT_BADINPUT; break; }
+      draw = 1;
+    } else break;
+    ro[u.n] = calloc(1, sizeof *ro[u.n]);
+    if (!ro[u.n] || fc_design_load(file, &cm, dd, err, sizeof err) || fc_design_run(&cm, dd, ro[u.n], err, sizeof err)) {
+      char e2[sizeof err];
+      snprintf(e2, sizeof e2, "on %.200s: %.900s", what, err);
+      memcpy(err, e2, sizeof err);
       fc_model_free(&cm);
+      rcs = EXIT_NOCONV;
+      break;
     }
+    snprintf(u.name[u.n], sizeof u.name[0], "%s", cm.name);
+    u.checksum[u.n] = cm.checksum;
+    u.out[u.n] = ro[u.n];
+    u.n++;
+    u.ndraw += draw;
+    fc_model_free(&cm);
+  }
+  if (have_gl) globfree(&gl);
+  if (rcs) {
+    fc_model_free(&m);
+    for (int k = 1; k < FC_DES_MAXSETS; k++) free(ro[k]);
+    free(dd); free(d); free(r);
+    if (rcs == EXIT_BADINPUT) return bad("%s%s", err, "");
+    fprintf(stderr, "fingercap: design: %s\n", err);
+    return EXIT_NOCONV;
   }
   free(dd);
   char dir[700];
@@ -818,7 +853,7 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
     }
     printf("report in %s/report.md\n", dir);
   }
-  for (int k = 1; k < u.n; k++) free(ro[k]);
+  for (int k = 1; k < FC_DES_MAXSETS; k++) free(ro[k]);
 
   fc_model_free(&m);
   free(d); free(r);
