@@ -8,6 +8,7 @@
 #include <string.h>
 
 #include "fc_ini.h"
+#include "fc_sets.h"
 #include "fc_io.h"
 #include "fc_lp.h"
 #include "fc_plot.h"
@@ -466,18 +467,6 @@ int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_
 /* an assist counts as needed above 0.5 N mm (the LPs' optima are exact; below that is rounding) */
 #define NEED_NMM 0.5
 
-static int cmp_dbl(const void *a, const void *b) {
-  const double x = *(const double *)a, y = *(const double *)b;
-  return x < y ? -1 : x > y;
-}
-/* the p-th quantile (0..1) of v[n] (sorted in place), by linear interpolation */
-static double quantile(double *v, int n, double p) {
-  qsort(v, (size_t)n, sizeof *v, cmp_dbl);
-  const double h = p * (n - 1);
-  const int i = (int)floor(h);
-  return i + 1 < n ? v[i] + (h - i) * (v[i + 1] - v[i]) : v[n - 1];
-}
-
 int fc_design_sets_sentence(const fc_design_in *d, const fc_design_sets *u, char *buf, size_t n) {
   static const char *const jn[3] = {"MCP", "PIP", "DIP"};
   const int ns = u->n - u->ndraw;
@@ -528,7 +517,7 @@ int fc_design_sets_sentence(const fc_design_in *d, const fc_design_sets *u, char
       double v[FC_DES_MAXSETS];
       for (int s = ns; s < u->n; s++) { yes += u->out[s]->peak[j] > NEED_NMM; v[s - ns] = u->out[s]->peak[j]; }
       if (yes != 0 && yes != u->ndraw) dh = 0;
-      const double p05 = quantile(v, u->ndraw, 0.05), p50 = quantile(v, u->ndraw, 0.5), p95 = quantile(v, u->ndraw, 0.95);
+      const double p05 = fc_quantile(v, u->ndraw, 0.05), p50 = fc_quantile(v, u->ndraw, 0.5), p95 = fc_quantile(v, u->ndraw, 0.95);
       q += (size_t)snprintf(part + q, q < sizeof part ? sizeof part - q : 0, "%s%s assist needed in %d of %d (%.1f / %.1f / %.1f N mm at p05 / p50 / p95)", j ? "; " : "", jn[j], yes,
                             u->ndraw, p05, p50, p95);
     }
@@ -575,7 +564,7 @@ int fc_design_sets_write(const fc_design_in *d, const fc_design_sets *u, const f
     if (u->ndraw > 0) {
       double w[FC_DES_MAXSETS];
       for (int s = ns; s < u->n; s++) w[s - ns] = v[s];
-      fprintf(f, "%s,p05,%.6g\n%s,p50,%.6g\n%s,p95,%.6g\n", name, quantile(w, u->ndraw, 0.05), name, quantile(w, u->ndraw, 0.5), name, quantile(w, u->ndraw, 0.95));
+      fprintf(f, "%s,p05,%.6g\n%s,p50,%.6g\n%s,p95,%.6g\n", name, fc_quantile(w, u->ndraw, 0.05), name, fc_quantile(w, u->ndraw, 0.5), name, fc_quantile(w, u->ndraw, 0.95));
     }
   }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }

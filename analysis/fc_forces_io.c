@@ -4,6 +4,8 @@
  * the JSON summary; report.md with the key figures and the images. */
 #include "fc_forces_io.h"
 
+#include "fc_sets.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -357,8 +359,15 @@ void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r) {
     fputc('\n', f);
   }
   if (r->nsets > 1) {
-    fprintf(f, "the same across parameter sets (N):");
-    for (int s = 0; s < r->nsets; s++) fprintf(f, "%s %s palmar %.4g", s ? ";" : "", r->set_name[s], r->set_val[s][0]);
+    const int ns = r->nsets - r->set_ndraw;
+    fprintf(f, "palmar on other parameter sets (N):");
+    for (int s = 0; s < ns; s++) fprintf(f, "%s %s %.4g", s ? ";" : "", r->set_name[s], r->set_val[s][0]);
+    if (r->set_ndraw) {
+      double w[41];
+      for (int s = ns; s < r->nsets; s++) w[s - ns] = r->set_val[s][0];
+      fprintf(f, "; %d posterior draws p05 %.4g, p50 %.4g, p95 %.4g", r->set_ndraw, fc_quantile(w, r->set_ndraw, 0.05), fc_quantile(w, r->set_ndraw, 0.5),
+              fc_quantile(w, r->set_ndraw, 0.95));
+    }
     fprintf(f, " (every direction: report.md, uncertainty.csv)\n");
   }
 }
@@ -428,16 +437,22 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   fc_forces_json(o.f, m, r);
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   if (r->nsets > 1) { /* the headline per parameter set, and its spread */
+    const int ns = r->nsets - r->set_ndraw;
     if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
     fc_prov_write(o.f, pv, "# ");
-    fprintf(o.f, "# static strict maxima (exact over the slack patterns) per parameter set (0: none), then min and max over the sets\noutput,model,value\n");
+    fprintf(o.f, "# static strict maxima (exact over the slack patterns) per parameter set and posterior draw (0: none), then min and max over the "
+                 "named sets and p05, p50, p95 over the draws\noutput,model,value\n");
     for (int k = 0; k < 6; k++) {
-      double lo = INFINITY, hi = -INFINITY;
+      double lo = INFINITY, hi = -INFINITY, w[41];
       for (int s = 0; s < r->nsets; s++) {
         fprintf(o.f, "max_strict_%s_N,%s,%.6g\n", fc_strict_name[k], r->set_name[s], r->set_val[s][k]);
-        lo = fmin(lo, r->set_val[s][k]); hi = fmax(hi, r->set_val[s][k]);
+        if (s < ns) { lo = fmin(lo, r->set_val[s][k]); hi = fmax(hi, r->set_val[s][k]); }
+        else w[s - ns] = r->set_val[s][k];
       }
-      fprintf(o.f, "max_strict_%s_N,min,%.6g\nmax_strict_%s_N,max,%.6g\n", fc_strict_name[k], lo, fc_strict_name[k], hi);
+      if (ns > 1) fprintf(o.f, "max_strict_%s_N,min,%.6g\nmax_strict_%s_N,max,%.6g\n", fc_strict_name[k], lo, fc_strict_name[k], hi);
+      if (r->set_ndraw)
+        fprintf(o.f, "max_strict_%s_N,p05,%.6g\nmax_strict_%s_N,p50,%.6g\nmax_strict_%s_N,p95,%.6g\n", fc_strict_name[k], fc_quantile(w, r->set_ndraw, 0.05),
+                fc_strict_name[k], fc_quantile(w, r->set_ndraw, 0.5), fc_strict_name[k], fc_quantile(w, r->set_ndraw, 0.95));
     }
     if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   }
@@ -543,21 +558,29 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
     fprintf(f, "  f0 %.3g\n", r->compliant.map.f0[c]);
   }
   if (r->nsets > 1) {
-    fprintf(f, "## The headline across parameter sets\n\nThe static strict maxima (exact over the slack patterns) of the same question on the shipped "
-               "sets (`human` the literature's, `human-fit` fitted to the shipped human data; the same tendons removed, the others up "
-               "to each set's maximal forces), N (0: none). Every value and the spread: `uncertainty.csv`.\n\n| direction |");
-    for (int s = 0; s < r->nsets; s++) fprintf(f, " `%s` |", r->set_name[s]);
-    fprintf(f, " spread (max - min) |\n|---|");
-    for (int s = 0; s < r->nsets; s++) fprintf(f, "---|");
-    fprintf(f, "---|\n");
+    const int ns = r->nsets - r->set_ndraw;
+    fprintf(f, "## The headline across parameter sets\n\nThe static strict maxima (exact over the slack patterns) of the same question on other "
+               "parameter sets (by default `human`, the literature's, and `human-fit`, fitted to the shipped human data; the same tendons "
+               "removed, the others up to each set's maximal forces), N (0: none)");
+    if (r->set_ndraw) fprintf(f, ", and over the %d posterior draws of `%s` (sets drawn from that fit's covariance)", r->set_ndraw, r->set_posterior);
+    fprintf(f, ". Every value: `uncertainty.csv`.\n\n| direction |");
+    for (int s = 0; s < ns; s++) fprintf(f, " `%s` |", r->set_name[s]);
+    fprintf(f, "%s%s\n|---|", ns > 1 ? " spread (max - min) |" : "", r->set_ndraw ? " draws p05 / p50 / p95 |" : "");
+    for (int s = 0; s < ns + (ns > 1) + (r->set_ndraw > 0); s++) fprintf(f, "---|");
+    fprintf(f, "\n");
     for (int k = 0; k < 6; k++) {
-      double lo = INFINITY, hi = -INFINITY;
+      double lo = INFINITY, hi = -INFINITY, w[41];
       fprintf(f, "| %s |", fc_strict_name[k]);
-      for (int s = 0; s < r->nsets; s++) {
+      for (int s = 0; s < ns; s++) {
         fprintf(f, " %.4g |", r->set_val[s][k]);
         lo = fmin(lo, r->set_val[s][k]); hi = fmax(hi, r->set_val[s][k]);
       }
-      fprintf(f, " %.4g |\n", hi - lo);
+      if (ns > 1) fprintf(f, " %.4g |", hi - lo);
+      if (r->set_ndraw) {
+        for (int s = ns; s < r->nsets; s++) w[s - ns] = r->set_val[s][k];
+        fprintf(f, " %.4g / %.4g / %.4g |", fc_quantile(w, r->set_ndraw, 0.05), fc_quantile(w, r->set_ndraw, 0.5), fc_quantile(w, r->set_ndraw, 0.95));
+      }
+      fprintf(f, "\n");
     }
     fprintf(f, "\n");
   }

@@ -139,6 +139,8 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       j->contact_given = 1; j->line_contact = L->ini.line;
     }
     else if (!strcmp(name, "kenv_N_per_mm")) { if (num(val, &x) || !(x >= 1e-6 && x <= 1e9)) return jerr(L, sec, name, val, "expected a stiffness of 1e-6..1e9 N/mm"); j->k_env = x; }
+    else if (!strcmp(name, "compare")) { if (strlen(val) >= sizeof j->compare) return jerr(L, sec, name, val, "expected set names separated by commas (or none)"); snprintf(j->compare, sizeof j->compare, "%s", val); }
+    else if (!strcmp(name, "posterior")) { if (strlen(val) >= sizeof j->posterior) return jerr(L, sec, name, val, "expected a fit's output folder"); snprintf(j->posterior, sizeof j->posterior, "%s", val); }
     else if (!strcmp(name, "ab")) {
       fc_forces_opts fo;
       memset(&fo, 0, sizeof fo);

@@ -1,6 +1,8 @@
 /* fc_map.c: force-capability maps over a grid of postures (see fc_map.h). */
 #include "fc_map.h"
 
+#include "fc_sets.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -40,6 +42,7 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
   r->np = (int)floor((pip_hi - pip_lo) / step + 1e-9) + 1;
   r->mcp0 = mcp_lo; r->pip0 = pip_lo; r->step = step;
   r->dip_fixed = dip_fixed; r->dip_ratio = dip_ratio; r->dip_deg = dip_deg; r->use_static = use_static;
+  r->opt = *base;
   /* the grid must lie in the range of motion: checked before any work */
   double chk[4][2] = {{mcp_lo, pip_lo}, {mcp_hi, pip_hi}, {mcp_lo, pip_hi}, {mcp_hi, pip_lo}};
   for (int c = 0; c < 4; c++) {
@@ -145,7 +148,66 @@ void fc_map_free(fc_map *r) {
 /* quantity q has values in this map: the full model at the box corners is the compliant maps' only */
 static int mapped(const fc_map *r, int q) { return !(q == FC_MAP_FULLVOL && r->use_static); }
 
-int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz) {
+/* a static map's headline postures asked again on other parameter sets: the table of the report's
+   section and uncertainty.csv (the same tendon scenario: the others up to each set's maxima) */
+static int map_sets(const fc_model *m, const fc_map *r, const int *best, const fc_sets *S, const fc_prov *pv, const char *dir, FILE *md, char *err,
+                    size_t errsz) {
+  static const int qs[3] = {FC_MAP_PALMAR, FC_MAP_DISTAL, FC_MAP_DORSAL}, dirs[3] = {0, 4, 1};
+  static const char *const qn[3] = {"palmar", "distal", "dorsal"};
+  double val[3][FC_SETS_MAX + 1];
+  int have[3] = {0, 0, 0};
+  for (int i = 0; i < 3; i++) {
+    const int k = best[qs[i]];
+    if (k < 0) continue;
+    have[i] = 1;
+    val[i][0] = r->val[(size_t)FC_MAP_NQ * k + qs[i]];
+    for (int s = 0; s < S->n; s++) {
+      fc_forces_opts o = r->opt;
+      o.q[FC_AB] = 0; o.q[FC_MCP] = (r->mcp0 + (k / r->np) * r->step) * DEG; o.q[FC_PIP] = (r->pip0 + (k % r->np) * r->step) * DEG; o.q[FC_DIP] = r->dip[k] * DEG;
+      for (int t = 0; t < m->nt; t++)
+        if (o.thi[t] > o.tlo[t] && o.thi[t] == m->fmax[t]) o.thi[t] = S->m[s].fmax[t];
+      double v = 0;
+      val[i][s + 1] = S->m[s].nt == m->nt && fc_forces_exact_strict(&S->m[s], &o, dirs[i], &v) == 0 ? v : 0;
+    }
+  }
+  const int ns = S->n - S->ndraw;
+  fprintf(md, "## The headline across parameter sets\n\nEach largest force above, asked again at its posture on other parameter sets (by default `human` "
+              "and `human-fit`; the same tendons removed, the others up to each set's maximal forces), exact static set, N (0: none)%s%s%s. "
+              "Every value: `uncertainty.csv`. (Each set's own largest over the grid can sit elsewhere: map it with `--model`.)\n\n| force at its posture | `%s` |",
+          S->ndraw ? "; and over the posterior draws of `" : "", S->ndraw ? S->posterior : "", S->ndraw ? "`" : "", m->name);
+  for (int s = 0; s < ns; s++) fprintf(md, " `%s` |", S->m[s].name);
+  if (S->ndraw) fprintf(md, " %d draws p05 / p50 / p95 |", S->ndraw);
+  fprintf(md, "\n|---|---|");
+  for (int s = 0; s < ns + (S->ndraw > 0); s++) fprintf(md, "---|");
+  fprintf(md, "\n");
+  char p[1200];
+  fc_out o;
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  fc_prov_write(o.f, pv, "# ");
+  fprintf(o.f, "# the map's largest forces asked again at their postures on each parameter set and posterior draw (0: none); p05, p50, p95 over the draws\noutput,model,value\n");
+  for (int i = 0; i < 3; i++) {
+    if (!have[i]) continue;
+    const int k = best[qs[i]];
+    fprintf(md, "| %s at %g / %g / %.4g | %.4g |", qn[i], r->mcp0 + (k / r->np) * r->step, r->pip0 + (k % r->np) * r->step, r->dip[k], val[i][0]);
+    fprintf(o.f, "largest_%s_N,%s,%.6g\n", qn[i], m->name, val[i][0]);
+    for (int s = 0; s < S->n; s++) fprintf(o.f, "largest_%s_N,%s,%.6g\n", qn[i], S->m[s].name, val[i][s + 1]);
+    for (int s = 0; s < ns; s++) fprintf(md, " %.4g |", val[i][s + 1]);
+    if (S->ndraw) {
+      double w[FC_SETS_MAX];
+      for (int s = ns; s < S->n; s++) w[s - ns] = val[i][s + 1];
+      const double a = fc_quantile(w, S->ndraw, 0.05), b = fc_quantile(w, S->ndraw, 0.5), c = fc_quantile(w, S->ndraw, 0.95);
+      fprintf(md, " %.4g / %.4g / %.4g |", a, b, c);
+      fprintf(o.f, "largest_%s_N,p05,%.6g\nlargest_%s_N,p50,%.6g\nlargest_%s_N,p95,%.6g\n", qn[i], a, qn[i], b, qn[i], c);
+    }
+    fprintf(md, "\n");
+  }
+  fprintf(md, "\n");
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  return 0;
+}
+
+int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const fc_prov *pv, const char *dir, const char *name, char *err,
+                 size_t errsz) {
   char p[1100];
   fc_out o;
   int n = r->nm * r->np;
@@ -280,6 +342,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_prov *pv, const ch
     fprintf(o.f, "**%d of these largest forces are within the tangent's own error** (its deviation from the full model at the box corners "
                  "there exceeds 10 %% of the value): read them as the zonotope's, not the finger's; `set = static` (the default) maps "
                  "the exact static set.\n\n", marked);
+  if (sets && sets->n > 0 && r->use_static && map_sets(m, r, best, sets, pv, dir, o.f, err, errsz)) { fc_out_abort(&o); return -1; }
   for (int q = 0; q < FC_MAP_NQ; q++)
     if (mapped(r, q)) fprintf(o.f, "![%s](map_%s.png)\n\n", qtitle[q], fc_map_qname[q]);
   if (best[FC_MAP_PALMAR] >= 0) fprintf(o.f, "![the posture of the largest palmar force](best_palmar_posture.png)\n\n");

@@ -15,6 +15,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "fc_io.h"
+#include "fc_sets.h"
 #include "fc_render.h"
 #include "fc_plot.h"
 
@@ -596,6 +597,27 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
   if (c->nclip_fingers) fprintf(o.f, "In %d of the perturbed fingers a joint stiffness drawn below 1 N mm/rad was held at 1 N mm/rad.\n\n", c->nclip_fingers);
   if (c->nf == 1) fprintf(o.f, "DIP:PIP slope of the flexion branch (least squares): %.3f.\n\n", c->slope_nominal);
   else fprintf(o.f, "DIP:PIP slope of the flexion branch (least squares): nominal %.3f; population 5%% %.3f, median %.3f, 95%% %.3f.\n\n", c->slope_nominal, c->slope_p5, c->slope_med, c->slope_p95);
+  if (c->set_n > 0) {
+    const int ns = c->set_n - c->set_ndraw;
+    fprintf(o.f, "The nominal finger's DIP:PIP slope on other parameter sets (by default `human` and `human-fit`%s%s%s; the same protocol): `%s` %.3f",
+            c->set_ndraw ? "; and the posterior draws of `" : "", c->set_ndraw ? c->set_posterior : "", c->set_ndraw ? "`" : "", m->name, c->slope_nominal);
+    for (int s = 0; s < ns; s++) fprintf(o.f, ", `%s` %.3f", c->set_name[s], c->set_slope[s]);
+    if (c->set_ndraw) {
+      double w[40];
+      int nw = 0;
+      for (int s = ns; s < c->set_n; s++) if (isfinite(c->set_slope[s])) w[nw++] = c->set_slope[s];
+      fprintf(o.f, "; %d draws p05 %.3f, p50 %.3f, p95 %.3f", nw, fc_quantile(w, nw, 0.05), fc_quantile(w, nw, 0.5), fc_quantile(w, nw, 0.95));
+    }
+    fprintf(o.f, " (every value: `uncertainty.csv`). The population above perturbs `%s` alone.\n\n", m->name);
+    fc_out u;
+    char up[1200];
+    if (fc_out_open(&u, fc_path(up, sizeof up, dir, "uncertainty.csv"))) goto bad;
+    fc_prov_write(u.f, pv, "# ");
+    fprintf(u.f, "# the nominal finger's DIP:PIP slope (flexion branch) per parameter set and posterior draw (nan: the protocol did not complete)\noutput,model,value\n");
+    fprintf(u.f, "slope_nominal,%s,%.6g\n", m->name, c->slope_nominal);
+    for (int s = 0; s < c->set_n; s++) fprintf(u.f, "slope_nominal,%s,%.6g\n", c->set_name[s], c->set_slope[s]);
+    if (fc_out_commit(&u)) goto bad;
+  }
   fprintf(o.f, "![coupling](coupling.png)\n\nTables: curves.csv (every finger), envelope.csv (per %.0f-deg PIP bin).\n", c->bin_deg);
   if (drawn) fprintf(o.f, "\nThe nominal finger at the end of each branch:\n\n![end of flexion](posture_flexed.png)\n\n![end of extension](posture_extended.png)\n");
   if (fc_out_commit(&o)) goto bad;

@@ -83,6 +83,12 @@ typedef struct {
   int end_ok[2];
   double end_v[2][FC_MAXV];
   fc_netout end_net[2];
+  /* the nominal finger's slope on other parameter sets (filled by the caller; the last set_ndraw of
+     set_n are a fit's posterior draws), for the report's spread and uncertainty.csv */
+  int set_n, set_ndraw;
+  char set_posterior[512];
+  char set_name[40][64];
+  double set_slope[40];          /* NAN where the protocol did not complete */
 } fc_coupling;
 
 void fc_perturb_default(fc_perturb *p);

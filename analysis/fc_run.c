@@ -1,6 +1,8 @@
 /* fc_run.c: the job runner behind `fingercap run`, `forces`, `reach` and `coupling`. */
 #include "fc_run.h"
 
+#include "fc_sets.h"
+
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -37,6 +39,13 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
   if (fc_model_open(&m, j->model, err, errsz)) return 2;
   fc_prov_model(pv, m.name, m.checksum, j->seed);
   int rc = 2;
+  /* the other parameter sets the headline is also given on (its spread over the model) */
+  fc_sets os;
+  memset(&os, 0, sizeof os);
+  if ((j->type == FC_JOB_FORCES || j->type == FC_JOB_MAP || j->type == FC_JOB_COUPLING) && fc_sets_open(&os, &m, j->compare, j->posterior, err, errsz)) {
+    fc_model_free(&m);
+    return 2;
+  }
   double q[FC_NJ];
   char msg[1024];
   // tension bounds: [1 mN, maximal force] unless given; a removed tendon is held at the floor
@@ -109,7 +118,7 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     if (r) { fc_map_free(&mp); rc = r == -2 ? 2 : 3; goto out; }
     if (fc_outdir_begin(&od, dir, j->force, err, errsz)) { fc_map_free(&mp); goto out; }
     rc = 3;
-    if (fc_map_write(&m, &mp, pv, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) { fc_map_free(&mp); goto out; }
+    if (fc_map_write(&m, &mp, &os, pv, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) { fc_map_free(&mp); goto out; }
     if (j->json && out) {
       fc_json js;
       fc_json_begin(&js, out, 0);
@@ -144,31 +153,28 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     memcpy(o.target, j->target, sizeof o.target);
     fc_forces r;
     if (fc_forces_run(&m, &o, &r, err, errsz)) { fc_forces_free(&r); goto out; }
-    /* the headline on the shipped sets too (the literature's and the fitted one): its spread */
+    /* the headline on the other sets too (the shipped ones, a fit's posterior draws): its spread */
     if (!r.stat_undefined) {
-      static const char *const cmp[2] = {"human", "human-fit"};
       r.nsets = 1;
       snprintf(r.set_name[0], sizeof r.set_name[0], "%s", m.name);
       for (int k = 0; k < 6; k++) { r.set_ok[0][k] = r.exact_ok[k]; r.set_val[0][k] = r.exact_ok[k] ? r.exact[k] : 0; }
-      for (int c = 0; c < 2; c++) {
-        fc_model cm;
-        char e2[600];
-        if (fc_model_open(&cm, cmp[c], e2, sizeof e2)) continue;
-        if (cm.checksum != m.checksum && cm.nt == m.nt) {
-          const int s = r.nsets++;
-          snprintf(r.set_name[s], sizeof r.set_name[s], "%s", cm.name);
-          fc_forces_opts oc = o;
-          for (int t = 0; t < m.nt; t++) /* the same scenario: a removed tendon stays removed, the others up to this set's maxima */
-            if (oc.thi[t] > oc.tlo[t] && oc.thi[t] == m.fmax[t]) oc.thi[t] = cm.fmax[t];
-          for (int k = 0; k < 6; k++) {
-            double v = 0;
-            const int st = fc_forces_exact_strict(&cm, &oc, k, &v);
-            r.set_ok[s][k] = st == 0;
-            r.set_val[s][k] = st == 0 ? v : 0;
-          }
+      for (int c = 0; c < os.n; c++) {
+        const fc_model *cm = &os.m[c];
+        if (cm->nt != m.nt) continue;
+        const int s = r.nsets++;
+        snprintf(r.set_name[s], sizeof r.set_name[s], "%s", cm->name);
+        r.set_ndraw += c >= os.n - os.ndraw;
+        fc_forces_opts oc = o;
+        for (int t = 0; t < m.nt; t++) /* the same scenario: a removed tendon stays removed, the others up to this set's maxima */
+          if (oc.thi[t] > oc.tlo[t] && oc.thi[t] == m.fmax[t]) oc.thi[t] = cm->fmax[t];
+        for (int k = 0; k < 6; k++) {
+          double v = 0;
+          const int st = fc_forces_exact_strict(cm, &oc, k, &v);
+          r.set_ok[s][k] = st == 0;
+          r.set_val[s][k] = st == 0 ? v : 0;
         }
-        fc_model_free(&cm);
       }
+      snprintf(r.set_posterior, sizeof r.set_posterior, "%s", os.posterior);
     }
     if (j->json && out) fc_forces_json(out, &m, &r);
     if (write_files && fc_forces_write(&m, &r, pv, sd, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
@@ -196,6 +202,18 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     fc_coupling c;
     int rs = j->samples > 0 ? j->samples : 2000;
     if (fc_coupling_run(&m, j->fingers, &j->pert, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err, errsz)) { fc_coupling_free(&c); goto out; }
+    /* the nominal finger of each other set through the same protocol */
+    for (int s = 0; s < os.n && s < 40; s++) {
+      const fc_perturb none = {0, 0, 0, 0};
+      fc_coupling cs;
+      char e2[600];
+      const int ok = fc_coupling_run(&os.m[s], 1, &none, j->pull_fdp, j->pull_ed, j->steps, j->seed, 1, 0, &cs, e2, sizeof e2) == 0 && cs.ok[0] == 1;
+      snprintf(c.set_name[c.set_n], sizeof c.set_name[0], "%s", os.m[s].name);
+      c.set_slope[c.set_n++] = ok ? cs.slope_nominal : NAN;
+      c.set_ndraw += s >= os.n - os.ndraw;
+      fc_coupling_free(&cs);
+    }
+    snprintf(c.set_posterior, sizeof c.set_posterior, "%s", os.posterior);
     if (write_files && fc_coupling_write(&m, &c, pv, sd, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
     if (j->json && out) {
       fc_json js;
@@ -217,6 +235,7 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
   rc = 0;
 out:
   if (rc) fc_outdir_abort(&od);
+  fc_sets_free(&os);
   fc_model_free(&m);
   return rc;
 }

@@ -462,6 +462,23 @@ static void test_forces_across_sets(void **unused) {
   assert_true(vh < 0.5 * v);
   fc_model_free(&m);
   fc_model_free(&h);
+  /* with the shipped fit's posterior draws: each draw's value and their percentiles */
+  snprintf(args, sizeof args, "forces --posture flexed --samples 1 --compare none --posterior ../analysis/models/human-fit --out %s", dir);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/uncertainty.csv", dir);
+  assert_true(fc_file_has(p, "max_strict_palmar_N,human-fit-d01,"));
+  assert_true(fc_file_has(p, "max_strict_palmar_N,p50,"));
+  assert_false(fc_file_has(p, "max_strict_palmar_N,human-fit,"));
+  fc_rmdir(dir);
+  /* coupling: the nominal finger's slope on each set */
+  snprintf(args, sizeof args, "coupling --fingers 2 --steps 10 --samples 50 --compare human-fit --out %s", dir);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/uncertainty.csv", dir);
+  assert_true(fc_file_has(p, "slope_nominal,human,"));
+  assert_true(fc_file_has(p, "slope_nominal,human-fit,"));
+  snprintf(p, sizeof p, "%s/report.md", dir);
+  assert_true(fc_file_has(p, "The nominal finger's DIP:PIP slope on other parameter sets"));
+  fc_rmdir(dir);
 }
 
 static void test_analysis_bad_input(void **unused) {

@@ -16,7 +16,7 @@ static void write_map(const fc_model *m, const fc_map *r, const char *tag, char 
   fc_tmpdir(d, dn, "map", tag);
   assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
   fc_prov tp = fc_test_prov("map", m, 0);
-  assert_int_equal(fc_map_write(m, r, &tp, d, tag, err, sizeof err), 0);
+  assert_int_equal(fc_map_write(m, r, NULL, &tp, d, tag, err, sizeof err), 0);
 }
 
 static void test_map_threads_and_agreement(void **u) {
@@ -118,7 +118,22 @@ static void test_map_threads_and_agreement(void **u) {
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "exact over the extensor network's slack patterns"));
   assert_false(fc_file_has(p, "deviation > 10 %"));
+  /* its headline asked again on the shipped sets: the report's table and uncertainty.csv */
+  assert_true(fc_file_has(p, "## The headline across parameter sets"));
+  assert_true(fc_file_has(p, "| force at its posture | `human` | `human-fit` |"));
+  snprintf(p, sizeof p, "%s/uncertainty.csv", d);
+  assert_true(fc_file_has(p, "largest_palmar_N,human-fit,"));
   fc_rmdir(d);
+  snprintf(args, sizeof args, "map --step 30 --compare none --out %s", d);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/uncertainty.csv", d);
+  assert_false(fc_exists(p));
+  fc_rmdir(d);
+  snprintf(args, sizeof args, "map --step 30 --posterior data --out %s", d);
+  assert_int_equal(run_cli(args), 2);
+  assert_true(fc_file_has(ERRF, "posterior data: no posterior/draw_*.ini there"));
+  assert_false(fc_exists(d));
+  snprintf(p, sizeof p, "%s/report.md", d);
   snprintf(args, sizeof args, "map --set compliant --step 30 --out %s", d);
   assert_int_equal(run_cli(args), 0);
   assert_true(fc_file_has(p, "| largest strictly palmar force (N) | "));

@@ -5,13 +5,13 @@
 #include <signal.h>
 #include <time.h>
 #include <unistd.h>
-#include <glob.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fc_dyn.h"
 #include "fc_design.h"
+#include "fc_sets.h"
 #include "fc_experiment.h"
 #include "fc_explore.h"
 #include "fc_fit.h"
@@ -595,6 +595,18 @@ static int job_dip(void *ctx, const char *v, char *err, unsigned long errsz) {
   snprintf(err, errsz, "expected ratio:R (DIP = R x PIP, 0..2) or fixed:DEG");
   return -1;
 }
+static int job_compare(void *ctx, const char *v, char *err, unsigned long errsz) {
+  fc_job *j = ctx;
+  if (strlen(v) >= sizeof j->compare) { snprintf(err, errsz, "expected set names separated by commas (or none)"); return -1; }
+  snprintf(j->compare, sizeof j->compare, "%s", v);
+  return 0;
+}
+static int job_posterior(void *ctx, const char *v, char *err, unsigned long errsz) {
+  fc_job *j = ctx;
+  if (strlen(v) >= sizeof j->posterior) { snprintf(err, errsz, "expected a fit's output folder"); return -1; }
+  snprintf(j->posterior, sizeof j->posterior, "%s", v);
+  return 0;
+}
 static int job_ab(void *ctx, const char *v, char *err, unsigned long errsz) {
   fc_job *j = ctx;
   fc_forces_opts fo;
@@ -647,6 +659,8 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
       FC_OPT_F("--json", &j.json),
       FC_OPT_F(F ? "--passive" : "", &j.passive),
       FC_OPT_CB(F ? "--ab" : "", job_ab),
+      FC_OPT_CB(F || M || C ? "--compare" : "", job_compare),
+      FC_OPT_CB(F || M || C ? "--posterior" : "", job_posterior),
       FC_OPT_S("--model", &model),
       FC_OPT_S("--out", &out),
       FC_OPT_W("--threads", &threads, 1, 256, "1..256"),
@@ -769,69 +783,27 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   snprintf(u.name[0], sizeof u.name[0], "%s", m.name);
   u.checksum[0] = m.checksum;
   u.out[0] = r;
-  /* the sets: by name (--compare A,B; default the shipped human and human-fit; "none" for the
-     model alone), skipping one already there, then the fit's posterior draws (--posterior DIR) */
-  char list[600], pat[700];
-  snprintf(list, sizeof list, "%s", sets ? sets : "human,human-fit");
-  glob_t gl = {0};
-  int have_gl = 0, rcs = 0;
-  if (post) {
-    snprintf(pat, sizeof pat, "%s/posterior/draw_*.ini", post);
-    if (glob(pat, 0, NULL, &gl) || gl.gl_pathc == 0) { snprintf(err, sizeof err, "--posterior %s: no posterior/draw_*.ini there (a folder `fingercap fit` wrote)", post); rcs = EXIT_BADINPUT; }
-    have_gl = 1;
-    snprintf(u.posterior, sizeof u.posterior, "%s", post);
-  }
-  char *next = strcmp(list, "none") ? list : NULL;
-  size_t gi = 0;
-  while (!rcs && dd && u.n < FC_DES_MAXSETS) {
-    fc_model cm;
-    char what[700];
-    int draw = 0;
-    if (next && *next) {
-      char *nm = next, *comma = strchr(next, ',');
-      if (comma) { *comma = 0; next = comma + 1; } else next = NULL;
-      if (!*nm) continue;
-      snprintf(what, sizeof what, "set %s", nm);
-      if (fc_model_open(&cm, nm, err, sizeof err)) {
-        char e2[sizeof err];
-        snprintf(e2, sizeof e2, "--compare %.100s: %.900s", nm, err);
-        memcpy(err, e2, sizeof err);
-        rcs = EXIT_BADINPUT;
-        break;
-      }
-      int dup = 0;
-      for (int k = 0; k < u.n; k++) dup |= u.checksum[k] == cm.checksum;
-      if (dup) { fc_model_free(&cm); continue; }
-    } else if (have_gl && gi < gl.gl_pathc) {
-      snprintf(what, sizeof what, "%s", gl.gl_pathv[gi]);
-      if (fc_model_load(&cm, gl.gl_pathv[gi++], err, sizeof err)) { rcs = EXIT_BADINPUT; break; }
-      draw = 1;
-    } else break;
+  /* the same file on the other sets: by name (--compare A,B; default the shipped human and
+     human-fit; "none" for the model alone), then the fit's posterior draws (--posterior DIR) */
+  fc_sets os;
+  if (fc_sets_open(&os, &m, sets, post, err, sizeof err)) { fc_model_free(&m); free(dd); free(d); free(r); return bad("%s%s", err, ""); }
+  snprintf(u.posterior, sizeof u.posterior, "%s", os.posterior);
+  for (int k = 0; k < os.n && dd && u.n < FC_DES_MAXSETS; k++) {
     ro[u.n] = calloc(1, sizeof *ro[u.n]);
-    if (!ro[u.n] || fc_design_load(file, &cm, dd, err, sizeof err) || fc_design_run(&cm, dd, ro[u.n], err, sizeof err)) {
-      char e2[sizeof err];
-      snprintf(e2, sizeof e2, "on %.200s: %.900s", what, err);
-      memcpy(err, e2, sizeof err);
-      fc_model_free(&cm);
-      rcs = EXIT_NOCONV;
-      break;
+    if (!ro[u.n] || fc_design_load(file, &os.m[k], dd, err, sizeof err) || fc_design_run(&os.m[k], dd, ro[u.n], err, sizeof err)) {
+      fprintf(stderr, "fingercap: design: on set %s: %s\n", os.m[k].name, err);
+      fc_sets_free(&os); fc_model_free(&m);
+      for (int i = 1; i < FC_DES_MAXSETS; i++) free(ro[i]);
+      free(dd); free(d); free(r);
+      return EXIT_NOCONV;
     }
-    snprintf(u.name[u.n], sizeof u.name[0], "%s", cm.name);
-    u.checksum[u.n] = cm.checksum;
+    snprintf(u.name[u.n], sizeof u.name[0], "%s", os.m[k].name);
+    u.checksum[u.n] = os.m[k].checksum;
     u.out[u.n] = ro[u.n];
     u.n++;
-    u.ndraw += draw;
-    fc_model_free(&cm);
+    u.ndraw += k >= os.n - os.ndraw;
   }
-  if (have_gl) globfree(&gl);
-  if (rcs) {
-    fc_model_free(&m);
-    for (int k = 1; k < FC_DES_MAXSETS; k++) free(ro[k]);
-    free(dd); free(d); free(r);
-    if (rcs == EXIT_BADINPUT) return bad("%s%s", err, "");
-    fprintf(stderr, "fingercap: design: %s\n", err);
-    return EXIT_NOCONV;
-  }
+  fc_sets_free(&os);
   free(dd);
   char dir[700];
   if (out) snprintf(dir, sizeof dir, "%s", out);
