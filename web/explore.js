@@ -189,6 +189,9 @@ function showNumbers(s) {
     names.map((n) => [n, fmt(s.tension_N[n], 3), fmt(s.slack_mm[n], 3), ...joints.map((j) => (j in s.moment_arm_mm[n]) ? fmt(s.moment_arm_mm[n][j], 2) : '')]),
     (i) => (s.slack_mm[names[i]] > 0 ? 'slack' : ''));
   $('slips').textContent = `proximal slip ${fmt(s.proximal_slip_N, 3)} N, terminal slip ${fmt(s.terminal_slip_N, 3)} N`;
+  // a tendon the load drives above its maximal force: the elastic model's answer, not a force the finger can make
+  const over = s.over_fmax || [];
+  $('overfmax').textContent = over.length ? `above maximal force: ${over.map((t) => `${t} (max ${fmt(s.fmax_N[t], 1)} N)`).join(', ')}` : '';
   table('t_exc', ['tendon', 'mm'], Object.entries(s.excursion_mm).map(([k, v]) => [k, fmt(v, 3)]));
   $('provenance').textContent = `fingercap ${s.fingercap} | model ${s.model} | params ${s.params_checksum}`;
 }

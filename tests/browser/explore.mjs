@@ -128,6 +128,11 @@ async function run() {
     check(cmd.startsWith('fingercap solve') && cmd.includes('FDP=weight:10'), 'the command box shows the solve', cmd);
     const words = cmd.split(/\s+/).slice(1);
     check(within(shown, cli(...words).q_deg, 0.01), 'the command box\'s command reproduces the angles');
+    // a tendon loaded above its maximal force is flagged on the page, and only then
+    check((await page.textContent('#overfmax')) === '', 'FDP 10 N: no tendon flagged above its maximal force');
+    await setTendon(page, 'FDP', 'weight', 200);
+    check(/above maximal force: FDP \(max 143\.5 N\)/.test(await page.textContent('#overfmax')), 'FDP 200 N: flagged above its 143.5 N', await page.textContent('#overfmax'));
+    await setTendon(page, 'FDP', 'weight', 10);
 
     // a slider dragged through several values: the page follows and ends where the last value is
     for (const v of [12, 18, 25, 31, 40, 55, 20]) await page.evaluate((x) => { const s = document.getElementById('slide_FDP'); s.value = x; s.dispatchEvent(new Event('input')); }, v);
