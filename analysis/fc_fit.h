@@ -24,6 +24,8 @@ typedef enum {
   FC_P_CROSS_SCALE, /* a multiplier of the crossing's moment arm at every angle (any form) */
   FC_P_JOINT_K,     /* joint stiffness, N mm/rad */
   FC_P_JOINT_REST,  /* joint rest angle (the value in deg) */
+  FC_P_ARM_RATIO,   /* ELEMENT.JOINT.per_JOINT2: the element's arm at JOINT over its arm at JOINT2 (each at the rest
+                       angle; idx JOINT2), set by scaling the JOINT crossing after every other parameter */
   FC_P_JOINT_PAS,   /* a coefficient of the joint's double-exponential passive moment (idx 0..5: A N mm, B 1/rad,
                        qa deg, C N mm, D 1/rad, qb deg) */
   FC_P_FMAX,        /* tendon maximal force, N */
@@ -51,6 +53,9 @@ typedef struct {
   int line;           /* where the fit file declares it */
 } fc_fitpar;
 
+/* an element's moment arm at joint j over its arm at joint j2, each at the joint's rest angle (NAN
+   where the second is 0) */
+double fc_fitpar_arm_ratio(const fc_model *m, int el, int j, int j2);
 /* resolve a parameter name against a model: fills kind, indices and base; 0, or -1 with a
    message saying what names are possible */
 int fc_fitpar_resolve(const fc_model *m, const char *name, fc_fitpar *p, char *err, size_t errsz);

@@ -12,6 +12,7 @@
 #include "fc_plot.h"
 
 static const char *pkind_unit_of(fc_pkind k, int idx) {
+  if (k == FC_P_ARM_RATIO) return "x";
   if (k == FC_P_JOINT_PAS) return idx == 0 || idx == 3 ? "N mm" : idx == 1 || idx == 4 ? "1/rad" : "deg";
   switch (k) {
   case FC_P_ELEM_K: return "N/mm";

@@ -817,6 +817,9 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
 /* ---- predictions with their parameter derivatives, by the implicit function theorem */
 
 int fc_fit_row_has_grad(const fc_fitspec *s, int row) {
+  /* an arm ratio ties one crossing to another that other parameters move: the sensitivities of
+     single atoms do not see that, so every row is differenced */
+  for (int p = 0; p < s->npar; p++) if (s->par[p].kind == FC_P_ARM_RATIO) return 0;
   fc_dkind k = s->set[s->row[row].set].kind;
   return k == FC_DK_TIPFORCE || k == FC_DK_ANGLES || k == FC_DK_TENSION;
 }

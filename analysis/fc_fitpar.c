@@ -3,7 +3,8 @@
  * first and second coefficient), ELEMENT.JOINT.scale (its moment arm scaled at every angle),
  * joint.JOINT.K, joint.JOINT.rest_deg, joint.JOINT.pA|pB|pqa|pC|pD|pqb (the passive double exponential's
  * coefficients: N mm, 1/rad, deg), TENDON.fmax, segment.proximal|middle|distal,
- * contact.k_env, contact.k_rot, and group.NAME (one multiplier of several of these). */
+ * contact.k_env, contact.k_rot, ELEMENT.JOINT.per_JOINT2 (the ratio of the element's arms at two joints, at
+ * their rest angles: FDP's P.dip.per_pip), and group.NAME (one multiplier of several of these). */
 #include "fc_fit.h"
 
 #include <math.h>
@@ -13,8 +14,21 @@
 static const double DEG = M_PI / 180.0;
 static const char *const seg_name[3] = {"proximal", "middle", "distal"};
 
+/* an element's moment arm at joint j's rest angle */
+static double arm_at_rest(const fc_model *m, int el, int j) {
+  double e, r, dr;
+  fc_cross_eval(&m->el[el].cross[j], m->q0[j], &e, &r, &dr);
+  return r;
+}
+
+double fc_fitpar_arm_ratio(const fc_model *m, int el, int j, int j2) {
+  const double b = arm_at_rest(m, el, j2);
+  return b != 0 ? arm_at_rest(m, el, j) / b : NAN;
+}
+
 static double value_of(const fc_model *m, fc_pkind k, int el, int j, int idx) {
   switch (k) {
+  case FC_P_ARM_RATIO: return fc_fitpar_arm_ratio(m, el, j, idx);
   case FC_P_ELEM_K: return m->el[el].K;
   case FC_P_CROSS0: return m->el[el].cross[j].p[0];
   case FC_P_CROSS1: return m->el[el].cross[j].p[1];
@@ -91,6 +105,16 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
     return 0;
   }
   if (!strcmp(c, "scale")) { *kind = FC_P_CROSS_SCALE; return 0; }
+  if (!strncmp(c, "per_", 4)) {
+    const int j2 = fc_joint_index(c + 4);
+    if (j2 < 0 || j2 == j || m->el[e].cross[j2].form == FC_FORM_NONE) {
+      snprintf(err, errsz, "'%s': a ratio %s.%s.per_JOINT2 needs another joint %s crosses", name, a, b, a); return -1;
+    }
+    if (!(fabs(fc_fitpar_arm_ratio(m, e, j, j2)) > 0)) { snprintf(err, errsz, "'%s': %s's arm at the %s is 0 at its rest angle: no ratio", name, a, c + 4); return -1; }
+    *kind = FC_P_ARM_RATIO;
+    *idx = j2;
+    return 0;
+  }
 bad:
   snprintf(err, errsz, "'%s': not a parameter name (ELEMENT.K, ELEMENT.JOINT[.2|.scale], joint.JOINT.K|rest_deg, TENDON.fmax, segment.S, contact.k_env|k_rot, group.NAME)", name);
   return -1;
@@ -161,6 +185,12 @@ static int apply(const fc_model *base, const fc_fitpar *par, int np, const doubl
     if (par[k].kind == FC_P_GROUP)
       for (int i = 0; i < par[k].nmem; i++) scale(dst, par[k].mem_kind[i], par[k].mem_el[i], par[k].mem_joint[i], par[k].mem_idx[i], p[k]);
   }
+  // last the arm ratios: the joint's crossing scaled to the ratio of the arms the others left
+  for (int k = 0; k < np; k++)
+    if (par[k].kind == FC_P_ARM_RATIO) {
+      const double cur = fc_fitpar_arm_ratio(dst, par[k].el, par[k].joint, par[k].idx);
+      if (isfinite(cur) && cur != 0) fc_cross_scale(&dst->el[par[k].el].cross[par[k].joint], p[k] / cur);
+    }
   if ((member ? fc_model_finish_member : fc_model_finish)(dst, err, errsz)) { fc_model_free(dst); return -1; }
   return 0;
 }

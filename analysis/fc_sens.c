@@ -54,6 +54,16 @@ static void restore(fc_model *m, const saved *s) {
 
 /* the atom's value set to its saved value + d, or (rel: a group member, a scale) times 1 + d */
 static void perturb(fc_model *m, const saved *s, double d, int rel) {
+  if (s->kind == FC_P_ARM_RATIO) { /* the joint's crossing scaled so that the ratio moves by d (by 1 + d relative) */
+    fc_cross *c = &m->el[s->el].cross[s->joint];
+    void *ip = c->interp;
+    *c = s->cross;
+    c->interp = ip;
+    const double R = fc_fitpar_arm_ratio(m, s->el, s->joint, s->idx);
+    fc_cross_scale(c, rel ? 1 + d : (R + d) / R);
+    reinterp(c);
+    return;
+  }
   if (rel || s->kind == FC_P_CROSS_SCALE) {
     if (s->kind == FC_P_CROSS0 || s->kind == FC_P_CROSS1 || s->kind == FC_P_CROSS_SCALE) {
       fc_cross *c = &m->el[s->el].cross[s->joint];
@@ -160,7 +170,7 @@ static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, 
     if (s->el >= 0) {
       el_in |= (uint64_t)1 << s->el;
       if (s->kind == FC_P_ELEM_K && m->el[s->el].from.kind == FC_END_INPUT) P->drive = 1;
-      if (s->kind == FC_P_CROSS0 || s->kind == FC_P_CROSS1 || s->kind == FC_P_CROSS_SCALE) cr[s->joint] |= (uint64_t)1 << s->el;
+      if (s->kind == FC_P_CROSS0 || s->kind == FC_P_CROSS1 || s->kind == FC_P_CROSS_SCALE || s->kind == FC_P_ARM_RATIO) cr[s->joint] |= (uint64_t)1 << s->el;
     }
   }
   if (P->qref)

@@ -517,6 +517,34 @@ static void test_fit_shared_load(void **u) {
   fc_rmdir(d);
 }
 
+/* FDP's DIP:PIP arm ratio as a parameter: its base value is the ratio of the arms at the rest
+   angles, and set with the PIP arm free it holds the DIP arm at that ratio of the fitted PIP arm
+   whatever the order the fit file names them in; names it cannot be are refused */
+static void test_fit_arm_ratio(void **u) {
+  (void)u;
+  fc_model m;
+  load_builtin(&m, "human");
+  char err[400];
+  fc_fitpar par[2];
+  memset(par, 0, sizeof par);
+  assert_int_equal(fc_fitpar_resolve(&m, "P.dip.per_pip", &par[0], err, sizeof err), 0);
+  assert_float_equal(par[0].base, 3.64 / 6.5, 1e-12);
+  assert_int_equal(fc_fitpar_resolve(&m, "P.pip", &par[1], err, sizeof err), 0);
+  const double v[2] = {0.45, 7.0};
+  fc_model out;
+  assert_int_equal(fc_fitpar_apply(&m, par, 2, v, &out, err, sizeof err), 0);
+  const int P = fc_element_index(&out, "P");
+  assert_float_equal(out.el[P].cross[FC_PIP].p[0], 7.0, 1e-12);
+  assert_float_equal(out.el[P].cross[FC_DIP].p[0], 0.45 * 7.0, 1e-12);
+  fc_model_free(&out);
+  fc_fitpar bad;
+  memset(&bad, 0, sizeof bad);
+  assert_int_equal(fc_fitpar_resolve(&m, "P.dip.per_dip", &bad, err, sizeof err), -1);
+  assert_non_null(strstr(err, "needs another joint P crosses"));
+  assert_int_equal(fc_fitpar_resolve(&m, "E.mcp.per_pip", &bad, err, sizeof err), -1);
+  fc_model_free(&m);
+}
+
 /* two synthetic tipforce sets of one truth (the human set with FDP's MCP arm at 14 mm), da.csv and
    db.csv, with their own noise, in a scratch folder of their own */
 static void two_synthetic_sets(char *d, size_t n, const char *name, fc_model *truth) {
@@ -1362,6 +1390,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_kept_lp_equals_fresh),
       cmocka_unit_test(test_fit_synthetic_recovery),
       cmocka_unit_test(test_fit_shared_load),
+      cmocka_unit_test(test_fit_arm_ratio),
       cmocka_unit_test(test_fit_cv_sets),
       cmocka_unit_test(test_fit_on_a_kink),
       cmocka_unit_test(test_fit_test_set),

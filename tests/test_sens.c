@@ -154,8 +154,25 @@ static void test_sens_locked(void **u) {
    excursions, which are differenced either way), away from the base values and with a group */
 static void test_sens_fit_jacobian(void **u) {
   (void)u;
-  const char *files[2] = {"../analysis/calibration/act-fit.ini", "../analysis/calibration/human-fit.ini"};
-  for (int fi = 0; fi < 2; fi++) {
+  /* and act-fit with FDP's DIP:PIP arm ratio free (P.dip.per_pip), read from a copy beside the tests */
+  char cwd[512], ratio[700];
+  assert_non_null(getcwd(cwd, sizeof cwd));
+  {
+    FILE *f = fopen("../analysis/calibration/act-fit.ini", "r");
+    assert_non_null(f);
+    static char text[16384], out[20000];
+    size_t n = fread(text, 1, sizeof text - 1, f);
+    fclose(f);
+    text[n] = 0;
+    char *at = strstr(text, "file = data/");
+    assert_non_null(at);
+    *at = 0;
+    snprintf(out, sizeof out, "%sfile = %s/../analysis/calibration/data/%s\nP.dip.per_pip = 0.2..1.2\n", text, cwd, at + strlen("file = data/"));
+    snprintf(ratio, sizeof ratio, "%s", fc_tmp("ratio_fit.ini"));
+    fc_write_file(ratio, out);
+  }
+  const char *files[3] = {"../analysis/calibration/act-fit.ini", "../analysis/calibration/human-fit.ini", ratio};
+  for (int fi = 0; fi < 3; fi++) {
     fc_fitspec s;
     fc_model b;
     char err[1000];
@@ -164,7 +181,11 @@ static void test_sens_fit_jacobian(void **u) {
     int n = fc_fit_nvalues(&s) + s.npar, np = s.npar, ngrad = 0, ngroup = 0;
     for (int r = 0; r < s.nrow; r++) ngrad += fc_fit_row_has_grad(&s, r);
     for (int k = 0; k < np; k++) ngroup += s.par[k].kind == FC_P_GROUP;
-    assert_true(ngrad >= (fi == 0 ? 6 : 1)); /* the ACT forces; the cadaver extension angles */
+    /* the ACT forces; the cadaver extension angles; with an arm ratio free, none (it ties the DIP
+       crossing to the PIP one, which single-atom sensitivities do not follow: every row differenced,
+       the IFT Jacobian then the differences' own) */
+    assert_true(fi == 2 ? ngrad == 0 : ngrad >= (fi == 0 ? 6 : 1));
+    if (fi == 2) assert_int_equal(s.par[np - 1].kind, FC_P_ARM_RATIO);
     double *J1 = malloc(sizeof(double) * (size_t)(n * np)), *J0 = malloc(sizeof(double) * (size_t)(n * np)), p[FC_FIT_MAXP];
     for (int k = 0; k < np; k++) {
       p[k] = s.par[k].base * (s.par[k].kind == FC_P_GROUP ? 1.1 : 1.05);
