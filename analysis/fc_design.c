@@ -478,12 +478,21 @@ int fc_design_sets_sentence(const fc_design_in *d, const fc_design_sets *u, char
     for (int s = 0; s < ns; s++) yes += u->out[s]->peak[j] > NEED_NMM;
     if (yes != 0 && yes != ns) {
       holds = 0;
-      k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s%s assist is needed with", k ? "; " : "", jn[j]);
+      k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s%s assist is needed with",
+                            k ? "; " : "", jn[j]);
       for (int s = 0, first = 1; s < ns; s++)
-        if (u->out[s]->peak[j] > NEED_NMM) { k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s `%s` (%.1f N mm)", first ? "" : ",", u->name[s], u->out[s]->peak[j]); first = 0; }
+        if (u->out[s]->peak[j] > NEED_NMM) {
+          k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s `%s` (%.1f N mm)",
+                                first ? "" : ",", u->name[s], u->out[s]->peak[j]);
+          first = 0;
+        }
       k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, " and not with");
       for (int s = 0, first = 1; s < ns; s++)
-        if (!(u->out[s]->peak[j] > NEED_NMM)) { k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s `%s`", first ? "" : ",", u->name[s]); first = 0; }
+        if (!(u->out[s]->peak[j] > NEED_NMM)) {
+          k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s `%s`", first ? "" : ",",
+                                u->name[s]);
+          first = 0;
+        }
     }
   }
   int flips = 0;
@@ -495,17 +504,23 @@ int fc_design_sets_sentence(const fc_design_in *d, const fc_design_sets *u, char
     }
   if (flips) {
     holds = 0;
-    k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0, "%s%d required force%s the finger delivers alone with some sets and not with others", k ? "; " : "", flips,
-                          flips == 1 ? "" : "s");
+    k += (size_t)snprintf(body + k, k < sizeof body ? sizeof body - k : 0,
+                          "%s%d required force%s the finger delivers alone with some sets and not with others",
+                          k ? "; " : "", flips, flips == 1 ? "" : "s");
   }
   size_t o = 0;
   if (ns > 1) {
     if (holds) {
       o += (size_t)snprintf(buf + o, n - o, "**The conclusion holds** across the %d parameter sets:", ns);
-      for (int j = 0; j < 3; j++) o += (size_t)snprintf(buf + o, o < n ? n - o : 0, "%s %s %s", j ? "," : "", jn[j], u->out[0]->peak[j] > NEED_NMM ? "assisted" : "unassisted");
-      o += (size_t)snprintf(buf + o, o < n ? n - o : 0, " with every set, and every required force's feasibility alone is the same.");
+      for (int j = 0; j < 3; j++)
+        o += (size_t)snprintf(buf + o, o < n ? n - o : 0, "%s %s %s", j ? "," : "", jn[j],
+                              u->out[0]->peak[j] > NEED_NMM ? "assisted" : "unassisted");
+      o += (size_t)snprintf(buf + o, o < n ? n - o : 0,
+                            " with every set, and every required force's feasibility alone is the same.");
     } else
-      o += (size_t)snprintf(buf + o, n - o, "**The conclusion does not hold** across the %d parameter sets: %s. Treat the assist as uncertain until the finger is measured (a fit to the user's own data).",
+      o += (size_t)snprintf(buf + o, n - o,
+                            "**The conclusion does not hold** across the %d parameter sets: %s. Treat the assist as "
+                            "uncertain until the finger is measured (a fit to the user's own data).",
                             ns, body);
   }
   if (u->ndraw > 0 && o < n) {
@@ -515,26 +530,36 @@ int fc_design_sets_sentence(const fc_design_in *d, const fc_design_sets *u, char
     for (int j = 0; j < 3; j++) {
       int yes = 0;
       double v[FC_DES_MAXSETS];
-      for (int s = ns; s < u->n; s++) { yes += u->out[s]->peak[j] > NEED_NMM; v[s - ns] = u->out[s]->peak[j]; }
+      for (int s = ns; s < u->n; s++) {
+        yes += u->out[s]->peak[j] > NEED_NMM;
+        v[s - ns] = u->out[s]->peak[j];
+      }
       if (yes != 0 && yes != u->ndraw) dh = 0;
-      const double p05 = fc_quantile(v, u->ndraw, 0.05), p50 = fc_quantile(v, u->ndraw, 0.5), p95 = fc_quantile(v, u->ndraw, 0.95);
-      q += (size_t)snprintf(part + q, q < sizeof part ? sizeof part - q : 0, "%s%s assist needed in %d of %d (%.1f / %.1f / %.1f N mm at p05 / p50 / p95)", j ? "; " : "", jn[j], yes,
-                            u->ndraw, p05, p50, p95);
+      const double p05 = fc_quantile(v, u->ndraw, 0.05), p50 = fc_quantile(v, u->ndraw, 0.5),
+                   p95 = fc_quantile(v, u->ndraw, 0.95);
+      q += (size_t)snprintf(part + q, q < sizeof part ? sizeof part - q : 0,
+                            "%s%s assist needed in %d of %d (%.1f / %.1f / %.1f N mm at p05 / p50 / p95)",
+                            j ? "; " : "", jn[j], yes, u->ndraw, p05, p50, p95);
     }
-    o += (size_t)snprintf(buf + o, o < n ? n - o : 0, "%s%s over the %d draws of the posterior of `%s`: %s.", o ? " " : "",
-                          dh ? "**It holds**" : "**It does not hold**", u->ndraw, u->posterior, part);
+    o += (size_t)snprintf(buf + o, o < n ? n - o : 0, "%s%s over the %d draws of the posterior of `%s`: %s.",
+                          o ? " " : "", dh ? "**It holds**" : "**It does not hold**", u->ndraw, u->posterior, part);
     holds = holds && dh;
   }
   return holds;
 }
 
-int fc_design_sets_write(const fc_design_in *d, const fc_design_sets *u, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
+int fc_design_sets_write(const fc_design_in *d, const fc_design_sets *u, const fc_prov *pv, const char *dir, char *err,
+                         size_t errsz) {
   char p[1200];
   fc_out o;
-  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   FILE *f = o.f;
   fc_prov_write(f, pv, "# ");
-  fprintf(f, "# the design on each parameter set (model) and posterior draw, then the spread: min and max over the named sets, p05, p50 and p95 over the draws\n# sets:");
+  fprintf(f, "# the design on each parameter set (model) and posterior draw, then the spread: min and max over the "
+             "named sets, p05, p50 and p95 over the draws\n# sets:");
   for (int s = 0; s < u->n; s++) fprintf(f, " %s fnv1a64:%016llx", u->name[s], u->checksum[s]);
   fprintf(f, "\noutput,model,value\n");
   static const char *const jn[3] = {"mcp", "pip", "dip"};
@@ -558,21 +583,28 @@ int fc_design_sets_write(const fc_design_in *d, const fc_design_sets *u, const f
     const int ns = u->n - u->ndraw;
     for (int s = 0; s < u->n; s++) {
       fprintf(f, "%s,%s,%.6g\n", name, u->name[s], v[s]);
-      if (s < ns) { lo = fmin(lo, v[s]); hi = fmax(hi, v[s]); }
+      if (s < ns) {
+        lo = fmin(lo, v[s]);
+        hi = fmax(hi, v[s]);
+      }
     }
     if (ns > 1) fprintf(f, "%s,min,%.6g\n%s,max,%.6g\n", name, lo, name, hi);
     if (u->ndraw > 0) {
       double w[FC_DES_MAXSETS];
       for (int s = ns; s < u->n; s++) w[s - ns] = v[s];
-      fprintf(f, "%s,p05,%.6g\n%s,p50,%.6g\n%s,p95,%.6g\n", name, fc_quantile(w, u->ndraw, 0.05), name, fc_quantile(w, u->ndraw, 0.5), name, fc_quantile(w, u->ndraw, 0.95));
+      fprintf(f, "%s,p05,%.6g\n%s,p50,%.6g\n%s,p95,%.6g\n", name, fc_quantile(w, u->ndraw, 0.05), name,
+              fc_quantile(w, u->ndraw, 0.5), name, fc_quantile(w, u->ndraw, 0.95));
     }
   }
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_commit(&o)) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   return 0;
 }
 
-int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g, const struct fc_design_sets *u,
-                    const fc_prov *pv, const char *dir, char *err, size_t errsz) {
+int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g,
+                    const struct fc_design_sets *u, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "design.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
@@ -697,10 +729,18 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     }
     fprintf(f, "\n| forces not feasible with any assist in the limits |");
     for (int s = 0; s < ns; s++) fprintf(f, " %d |", u->out[s]->ninfeasible);
-    if (u->ndraw) fprintf(f, "\n\nThe %d posterior draws (`%s/posterior/`, parameter sets drawn from that fit's Gauss-Newton covariance) are in `uncertainty.csv`, each and as p05, p50, p95.", u->ndraw, u->posterior);
-    fprintf(f, "\n\nThe same design file on each set (the first is this report's model; `human` is the literature set, `human-fit` "
-               "the set fitted to the shipped human data, see its report). Every value per set and the spread: `uncertainty.csv`. "
-               "The rest of this report is for `%s`.\n\n", m->name);
+    if (u->ndraw)
+      fprintf(f,
+              "\n\nThe %d posterior draws (`%s/posterior/`, parameter sets drawn from that fit's Gauss-Newton "
+              "covariance) are in `uncertainty.csv`, each and as p05, p50, p95.",
+              u->ndraw, u->posterior);
+    fprintf(f,
+            "\n\nThe same design file on each set (the first is this report's model; `human` is the literature set, "
+            "`human-fit` "
+            "the set fitted to the shipped human data, see its report). Every value per set and the spread: "
+            "`uncertainty.csv`. "
+            "The rest of this report is for `%s`.\n\n",
+            m->name);
   }
   int nex = 0;
   for (int k = 0; k < d->np; k++) nex += r->exact[k];

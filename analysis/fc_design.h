@@ -95,17 +95,17 @@ int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_
 /* the tables, figures and report from the results (writes only) */
 struct fc_design_sets;
 /* u (NULL for none): the same design on other parameter sets, for the report's first section */
-int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g, const struct fc_design_sets *u,
-                    const fc_prov *pv, const char *dir, char *err, size_t errsz);
+int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_out *r, const fc_design_figs *g,
+                    const struct fc_design_sets *u, const fc_prov *pv, const char *dir, char *err, size_t errsz);
 
 /* the same design on other parameter sets, side by side: the model's uncertainty in the answer.
    set 0 is the report's own model; the others (the shipped sets `human` and `human-fit` by default)
    are run with the same file. */
 #define FC_DES_MAXSETS 40
 typedef struct fc_design_sets {
-  int n;                         /* entries: the named sets first, then the posterior's draws */
-  int ndraw;                     /* of which draws (the last ndraw) */
-  char posterior[512];           /* the fit folder the draws come from */
+  int n;               /* entries: the named sets first, then the posterior's draws */
+  int ndraw;           /* of which draws (the last ndraw) */
+  char posterior[512]; /* the fit folder the draws come from */
   char name[FC_DES_MAXSETS][64];
   unsigned long long checksum[FC_DES_MAXSETS];
   const fc_design_out *out[FC_DES_MAXSETS];
@@ -114,6 +114,7 @@ typedef struct fc_design_sets {
    margin sign) into buf: 1 when it holds across the sets, 0 when it does not */
 int fc_design_sets_sentence(const fc_design_in *d, const fc_design_sets *u, char *buf, size_t n);
 /* uncertainty.csv: output, model, value rows for every set, then the spread (min, max) over them */
-int fc_design_sets_write(const fc_design_in *d, const fc_design_sets *u, const fc_prov *pv, const char *dir, char *err, size_t errsz);
+int fc_design_sets_write(const fc_design_in *d, const fc_design_sets *u, const fc_prov *pv, const char *dir, char *err,
+                         size_t errsz);
 
 #endif

@@ -293,8 +293,8 @@ static int coupling_compute(xctx *x, coupres *e) {
   e->steps = j->quick ? 12 : j->steps;
   int rs = j->quick ? 200 : (j->samples > 0 ? j->samples : 2000);
   for (e->n = 0; e->n < x->nm; e->n++)
-    if (fc_coupling_run(&x->m[e->n], e->nf, &j->pert, j->pull_fdp, j->pull_ed, e->steps, j->seed, j->threads, rs, &e->c[e->n], x->err,
-                        x->errsz)) {
+    if (fc_coupling_run(&x->m[e->n], e->nf, &j->pert, j->pull_fdp, j->pull_ed, e->steps, j->seed, j->threads, rs,
+                        &e->c[e->n], x->err, x->errsz)) {
       fc_coupling_free(&e->c[e->n]);
       return 3;
     }
@@ -320,9 +320,13 @@ static int coupling_write(xctx *x, const coupres *e) {
   fprintf(f, "## PIP:DIP coupling\n\n");
   char how[400];
   fc_perturb_text(&j->pert, how, sizeof how);
-  fprintf(f, "From rest, FDP pulled to %g mm (flexion), then released while ED is pulled to %g mm (extension), the others soft, %d "
-             "steady states per branch; a population of %d fingers (finger 0 nominal) with %s (seed %ld). Slope = least-squares "
-             "DIP:PIP on the flexion branch. ", j->pull_fdp, j->pull_ed, steps, nf, how, j->seed);
+  fprintf(f,
+          "From rest, FDP pulled to %g mm (flexion), then released while ED is pulled to %g mm (extension), the others "
+          "soft, %d "
+          "steady states per branch; a population of %d fingers (finger 0 nominal) with %s (seed %ld). Slope = "
+          "least-squares "
+          "DIP:PIP on the flexion branch. ",
+          j->pull_fdp, j->pull_ed, steps, nf, how, j->seed);
   md_models(x);
   fprintf(f, "| set | fingers completed | DIP:PIP nominal | population 5%% | median | 95%% |\n|---|---|---|---|---|---|\n");
   for (int i = 0; i < x->nm; i++)

@@ -515,7 +515,8 @@ static int num_arg(int n, const char *const *k, const char *const *v, const char
 }
 
 static void api_coupling(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
-  static const char *const known[] = {"model", "fingers", "seed", "arm_pm", "stiff_pm", "arm_sd", "stiff_sd", "steps", NULL};
+  static const char *const known[] = {"model",  "fingers",  "seed",  "arm_pm", "stiff_pm",
+                                      "arm_sd", "stiff_sd", "steps", NULL};
   const fc_model *m = api_model(x, n, k, v, known, 0, out);
   if (!m) return;
   double nf, seed, steps;
@@ -523,10 +524,22 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
   fc_perturb_default(&pt);
   if (num_arg(n, k, v, "fingers", 20, 1, 2000, 1, &nf)) { fc_http_error(out, 400, "fingers: expected a whole number 1..2000"); return; }
   if (num_arg(n, k, v, "seed", 1, 0, 2147483647.0, 1, &seed)) { fc_http_error(out, 400, "seed: expected a whole number >= 0"); return; }
-  if (num_arg(n, k, v, "arm_pm", 0, 0, 10, 0, &pt.arm_pm)) { fc_http_error(out, 400, "arm_pm: expected 0..10 mm (0: relative, arm_sd)"); return; }
-  if (num_arg(n, k, v, "stiff_pm", 0, 0, 1e4, 0, &pt.stiff_pm)) { fc_http_error(out, 400, "stiff_pm: expected 0..1e4 N mm/rad (0: relative, stiff_sd)"); return; }
-  if (num_arg(n, k, v, "arm_sd", pt.arm_sd, 0, 2, 0, &pt.arm_sd)) { fc_http_error(out, 400, "arm_sd: expected 0..2"); return; }
-  if (num_arg(n, k, v, "stiff_sd", pt.stiff_sd, 0, 2, 0, &pt.stiff_sd)) { fc_http_error(out, 400, "stiff_sd: expected 0..2"); return; }
+  if (num_arg(n, k, v, "arm_pm", 0, 0, 10, 0, &pt.arm_pm)) {
+    fc_http_error(out, 400, "arm_pm: expected 0..10 mm (0: relative, arm_sd)");
+    return;
+  }
+  if (num_arg(n, k, v, "stiff_pm", 0, 0, 1e4, 0, &pt.stiff_pm)) {
+    fc_http_error(out, 400, "stiff_pm: expected 0..1e4 N mm/rad (0: relative, stiff_sd)");
+    return;
+  }
+  if (num_arg(n, k, v, "arm_sd", pt.arm_sd, 0, 2, 0, &pt.arm_sd)) {
+    fc_http_error(out, 400, "arm_sd: expected 0..2");
+    return;
+  }
+  if (num_arg(n, k, v, "stiff_sd", pt.stiff_sd, 0, 2, 0, &pt.stiff_sd)) {
+    fc_http_error(out, 400, "stiff_sd: expected 0..2");
+    return;
+  }
   if (num_arg(n, k, v, "steps", 60, 2, 10000, 1, &steps)) { fc_http_error(out, 400, "steps: expected 2..10000"); return; }
   fc_coupling c;
   char err[1400];
@@ -565,8 +578,10 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
   size_t cl = 0;
   FILE *cf = cmd_open(&cmd, &cl, "coupling", arg(n, k, v, "model"));
   fprintf(cf, " --fingers %d --seed %ld", c.nf, (long)seed);
-  if (pt.arm_pm > 0) fprintf(cf, " --arm-pm %g", pt.arm_pm); else fprintf(cf, " --arm-sd %g", pt.arm_sd);
-  if (pt.stiff_pm > 0) fprintf(cf, " --stiff-pm %g", pt.stiff_pm); else fprintf(cf, " --stiff-sd %g", pt.stiff_sd);
+  if (pt.arm_pm > 0) fprintf(cf, " --arm-pm %g", pt.arm_pm);
+  else fprintf(cf, " --arm-sd %g", pt.arm_sd);
+  if (pt.stiff_pm > 0) fprintf(cf, " --stiff-pm %g", pt.stiff_pm);
+  else fprintf(cf, " --stiff-sd %g", pt.stiff_sd);
   fprintf(cf, " --steps %d --json", (int)steps);
   fclose(cf);
   static const char *const cols[] = {"pip_deg", "count", "dip_min_deg", "dip_p5_deg", "dip_median_deg", "dip_p95_deg", "dip_max_deg"};

@@ -75,33 +75,56 @@ static int write_params(const fc_model *fitted, const fc_fitspec *s, const fc_pr
    fit's seed), each a complete set any command reads, for answers with their spread over what the
    data leave open (design --posterior DIR) */
 #define POSTERIOR_DRAWS 20
-static int write_posterior(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_prov *pv, const char *dir, char *err,
-                           size_t errsz) {
+static int write_posterior(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_prov *pv,
+                           const char *dir, char *err, size_t errsz) {
   char sub[1100], p[1200];
   snprintf(sub, sizeof sub, "%s/posterior", dir);
   if (fc_mkdirs(sub, err, errsz)) return -1;
-  double (*pp)[FC_FIT_MAXP] = malloc(sizeof(double[FC_FIT_MAXP]) * POSTERIOR_DRAWS);
-  if (!pp || fc_fit_sample_params(s, r, POSTERIOR_DRAWS, s->seed, pp)) { free(pp); snprintf(err, errsz, "out of memory"); return -1; }
+  double(*pp)[FC_FIT_MAXP] = malloc(sizeof(double[FC_FIT_MAXP]) * POSTERIOR_DRAWS);
+  if (!pp || fc_fit_sample_params(s, r, POSTERIOR_DRAWS, s->seed, pp)) {
+    free(pp);
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   for (int i = 0; i < POSTERIOR_DRAWS; i++) {
     fc_model dm;
     char e2[400];
     if (fc_fit_model(base, s, pp[i], &dm, e2, sizeof e2)) continue; /* a draw the model class cannot hold is left out */
     snprintf(dm.name, sizeof dm.name, "%.24s-d%02d", s->name, i + 1);
-    if (fc_model_finish(&dm, e2, sizeof e2)) { fc_model_free(&dm); continue; }
+    if (fc_model_finish(&dm, e2, sizeof e2)) {
+      fc_model_free(&dm);
+      continue;
+    }
     char nm[32];
     snprintf(nm, sizeof nm, "draw_%02d.ini", i + 1);
     fc_out o;
-    if (fc_out_open(&o, fc_path(p, sizeof p, sub, nm))) { fc_model_free(&dm); free(pp); snprintf(err, errsz, "%s: cannot write", p); return -1; }
+    if (fc_out_open(&o, fc_path(p, sizeof p, sub, nm))) {
+      fc_model_free(&dm);
+      free(pp);
+      snprintf(err, errsz, "%s: cannot write", p);
+      return -1;
+    }
     fc_prov_write(o.f, pv, "# ");
-    fprintf(o.f, "# draw %d of %d from the Gauss-Newton covariance of the fit %s (fnv1a64:%016llx), seed %ld, clipped to the bounds;\n"
-                 "# ../params.ini is the fitted set, ../report.md says what the data leave open\n",
+    fprintf(o.f,
+            "# draw %d of %d from the Gauss-Newton covariance of the fit %s (fnv1a64:%016llx), seed %ld, clipped to "
+            "the bounds;\n"
+            "# ../params.ini is the fitted set, ../report.md says what the data leave open\n",
             i + 1, POSTERIOR_DRAWS, s->path, (unsigned long long)s->checksum, s->seed);
     char *txt = fc_model_print(&dm);
     fc_model_free(&dm);
-    if (!txt) { fc_out_abort(&o); free(pp); snprintf(err, errsz, "out of memory"); return -1; }
+    if (!txt) {
+      fc_out_abort(&o);
+      free(pp);
+      snprintf(err, errsz, "out of memory");
+      return -1;
+    }
     fputs(txt, o.f);
     free(txt);
-    if (fc_out_commit(&o)) { free(pp); snprintf(err, errsz, "%s: write failed", p); return -1; }
+    if (fc_out_commit(&o)) {
+      free(pp);
+      snprintf(err, errsz, "%s: write failed", p);
+      return -1;
+    }
   }
   free(pp);
   return 0;
@@ -118,9 +141,9 @@ static int write_tables(const fc_fitspec *s, const fc_fit_result *r, const fc_pr
   fprintf(o.f, "name,unit,lo,hi,prior_mean,prior_sd,base,fitted,se,se_data,shift_prior_sd,determined_by_data,at_bound,on_kink,dS_below,dS_above\n");
   for (int k = 0; k < s->npar; k++) {
     const fc_fitpar *q = &s->par[k];
-    fprintf(o.f, "%s,%s,%.6g,%.6g,%.6g,%.6g,%.8g,%.8g,%.4g,%.4g,%.4g,%d,%d,", q->name, pkind_unit_of(q->kind, q->idx), q->lo, q->hi, q->has_prior ? q->mu : NAN,
-            q->has_prior ? q->sd : NAN, r->p0[k], r->p[k], r->se[k], r->se_data[k], q->has_prior ? (r->p[k] - q->mu) / q->sd : NAN,
-            !r->unidentified[k], r->at_bound[k]);
+    fprintf(o.f, "%s,%s,%.6g,%.6g,%.6g,%.6g,%.8g,%.8g,%.4g,%.4g,%.4g,%d,%d,", q->name, pkind_unit_of(q->kind, q->idx),
+            q->lo, q->hi, q->has_prior ? q->mu : NAN, q->has_prior ? q->sd : NAN, r->p0[k], r->p[k], r->se[k],
+            r->se_data[k], q->has_prior ? (r->p[k] - q->mu) / q->sd : NAN, !r->unidentified[k], r->at_bound[k]);
     fprintf(o.f, "%d,%.4g,%.4g\n", r->kink[k], r->dS_below[k], r->dS_above[k]);
   }
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
@@ -398,7 +421,9 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     else if (d->kind == FC_DK_MAXFORCE) snprintf(setup, sizeof setup, "%s definition%s", d->static_def ? "static (exact over slack patterns)" : "compliant (tangent zonotope)", d->static_def ? "" : "");
     else if (d->kind == FC_DK_ANGLES) snprintf(setup, sizeof setup, "free finger, change from the unloaded steady state");
     else if (d->kind == FC_DK_TENSION) snprintf(setup, sizeof setup, "posture locked");
-    else if (d->kind == FC_DK_SHARED) snprintf(setup, sizeof setup, "static set, the force shared by every available tendon with least %s t/fmax", d->effort ? "largest" : "sum of");
+    else if (d->kind == FC_DK_SHARED)
+      snprintf(setup, sizeof setup, "static set, the force shared by every available tendon with least %s t/fmax",
+               d->effort ? "largest" : "sum of");
     else snprintf(setup, sizeof setup, "tendon excursion over a joint motion");
     fprintf(f, "| %s%s | %s | `%s` | %d | %d | %g | %s | %016llx |\n", d->name, d->test ? " (**test set: not fitted**)" : "", fc_dkind_name[d->kind], d->file, nr, nv,
             d->weight, setup, (unsigned long long)d->checksum);
@@ -473,8 +498,10 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
     const char *flag = r->kink[k] ? "on a kink of the data (below)" : r->unidentified[k] ? "not determined by the data" : "";
     nunid += r->unidentified[k];
     char se1[32], se2[32];
-    fprintf(f, "| `%s` | %s | %.4g..%.4g | %s | %.4g | %.4g | %s | %s | %s | %s%s |\n", q->name, pkind_unit_of(q->kind, q->idx), q->lo, q->hi, pr, r->p0[k], r->p[k],
-            se_text(se1, sizeof se1, r->se[k], 3), se_text(se2, sizeof se2, r->se_data[k], 3), sh, flag, r->at_bound[k] ? (r->at_bound[k] < 0 ? " at lower bound" : " at upper bound") : "");
+    fprintf(f, "| `%s` | %s | %.4g..%.4g | %s | %.4g | %.4g | %s | %s | %s | %s%s |\n", q->name,
+            pkind_unit_of(q->kind, q->idx), q->lo, q->hi, pr, r->p0[k], r->p[k], se_text(se1, sizeof se1, r->se[k], 3),
+            se_text(se2, sizeof se2, r->se_data[k], 3), sh, flag,
+            r->at_bound[k] ? (r->at_bound[k] < 0 ? " at lower bound" : " at upper bound") : "");
   }
   fprintf(f, "\n![parameter shifts](shifts.png)\n\n");
   fprintf(f, "Singular values of the data Jacobian (columns in prior SDs): ");
@@ -509,8 +536,11 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
       else if (lo < 0 && hi > 0) side = ": the data hold it from both sides, at a corner";
       else if (lo > 0 && hi > 0) side = ": the data pull it down on both sides, more steeply on one; its prior holds it";
       else if (lo < 0 && hi < 0) side = ": the data pull it up on both sides, more steeply on one; its prior holds it";
-      fprintf(f, "- `%s`: the slope of %s %s (CSV line %d) %s jumps there; dS_data/d(%s) is %.4g per %s below and %.4g above%s.\n", s->par[k].name, s->set[w->set].name, w->label, w->line,
-              w->vname[i - offset_of(s, row)], s->par[k].name, lo, pkind_unit_of(s->par[k].kind, s->par[k].idx), hi, side);
+      fprintf(f,
+              "- `%s`: the slope of %s %s (CSV line %d) %s jumps there; dS_data/d(%s) is %.4g per %s below and %.4g "
+              "above%s.\n",
+              s->par[k].name, s->set[w->set].name, w->label, w->line, w->vname[i - offset_of(s, row)], s->par[k].name,
+              lo, pkind_unit_of(s->par[k].kind, s->par[k].idx), hi, side);
     }
     fprintf(f, "\n");
   }

@@ -148,7 +148,8 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     if (!strcmp(name, "file")) { if (fc_ini_copy(&L->ini, d->file, sizeof d->file, sec, name, val)) return 0; }
     else if (!strcmp(name, "kind")) {
       int f = -1;
-      for (int i = 0; i < FC_NDKIND; i++) if (!strcmp(val, fc_dkind_name[i])) f = i;
+      for (int i = 0; i < FC_NDKIND; i++)
+        if (!strcmp(val, fc_dkind_name[i])) f = i;
       if (f < 0) return ffail(L, sec, name, val, "expected tipforce, angles, tension, maxforce, excursion or shared");
       d->kind = (fc_dkind)f;
     } else if (!strcmp(name, "use")) {
@@ -169,16 +170,36 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
       if (!strcmp(val, "sum")) d->effort = 0;
       else if (!strcmp(val, "max")) d->effort = 1;
       else return ffail(L, sec, name, val, "expected sum (least sum of t/fmax) or max (least largest t/fmax)");
-    } else if (!strcmp(name, "posture")) { if (fc_ini_copy(&L->ini, K->posture, sizeof K->posture, sec, name, val)) return 0; K->line_posture = L->ini.line; }
-    else if (!strcmp(name, "start")) { if (fc_ini_copy(&L->ini, K->start, sizeof K->start, sec, name, val)) return 0; K->line_posture = L->ini.line; }
-    else if (!strcmp(name, "from")) { if (fc_ini_copy(&L->ini, K->from, sizeof K->from, sec, name, val)) return 0; K->line_from = L->ini.line; }
-    else if (!strcmp(name, "to")) { if (fc_ini_copy(&L->ini, K->to, sizeof K->to, sec, name, val)) return 0; K->line_to = L->ini.line; }
-    else if (!strcmp(name, "frame")) { if (fc_ini_copy(&L->ini, K->frame, sizeof K->frame, sec, name, val)) return 0; K->line_frame = L->ini.line; }
-    else if (!strcmp(name, "without")) { if (fc_ini_copy(&L->ini, K->without, sizeof K->without, sec, name, val)) return 0; }
-    else if (!strcmp(name, "skip")) { if (fc_ini_copy(&L->ini, K->skip, sizeof K->skip, sec, name, val)) return 0; }
-    else if (!strcmp(name, "alias")) { if (fc_ini_copy(&L->ini, K->alias, sizeof K->alias, sec, name, val)) return 0; K->line_alias = L->ini.line; }
-    else if (!strcmp(name, "sd")) { if (fc_parse_number(val, &x) || !(x > 0)) return ffail(L, sec, name, val, "expected an uncertainty > 0 in the data's unit"); K->sd = x; }
-    else return ffail(L, sec, name, val, "unknown key (file, kind, use, weight, posture, start, from, to, contact, frame, definition, effort, without, skip, alias, sd)");
+    } else if (!strcmp(name, "posture")) {
+      if (fc_ini_copy(&L->ini, K->posture, sizeof K->posture, sec, name, val)) return 0;
+      K->line_posture = L->ini.line;
+    } else if (!strcmp(name, "start")) {
+      if (fc_ini_copy(&L->ini, K->start, sizeof K->start, sec, name, val)) return 0;
+      K->line_posture = L->ini.line;
+    } else if (!strcmp(name, "from")) {
+      if (fc_ini_copy(&L->ini, K->from, sizeof K->from, sec, name, val)) return 0;
+      K->line_from = L->ini.line;
+    } else if (!strcmp(name, "to")) {
+      if (fc_ini_copy(&L->ini, K->to, sizeof K->to, sec, name, val)) return 0;
+      K->line_to = L->ini.line;
+    } else if (!strcmp(name, "frame")) {
+      if (fc_ini_copy(&L->ini, K->frame, sizeof K->frame, sec, name, val)) return 0;
+      K->line_frame = L->ini.line;
+    } else if (!strcmp(name, "without")) {
+      if (fc_ini_copy(&L->ini, K->without, sizeof K->without, sec, name, val)) return 0;
+    } else if (!strcmp(name, "skip")) {
+      if (fc_ini_copy(&L->ini, K->skip, sizeof K->skip, sec, name, val)) return 0;
+    } else if (!strcmp(name, "alias")) {
+      if (fc_ini_copy(&L->ini, K->alias, sizeof K->alias, sec, name, val)) return 0;
+      K->line_alias = L->ini.line;
+    } else if (!strcmp(name, "sd")) {
+      if (fc_parse_number(val, &x) || !(x > 0))
+        return ffail(L, sec, name, val, "expected an uncertainty > 0 in the data's unit");
+      K->sd = x;
+    } else
+      return ffail(L, sec, name, val,
+                   "unknown key (file, kind, use, weight, posture, start, from, to, contact, frame, definition, "
+                   "effort, without, skip, alias, sd)");
     return 1;
   }
   if (!strcmp(sec, "free")) {
@@ -348,7 +369,8 @@ static int in_list(const char *list, const char *name) {
 /* a strict direction's index (palmar dorsal radial ulnar distal proximal; the data's medial and
    lateral, for an index finger, ulnar and radial), -1 for none */
 static int strict_of(const char *c) {
-  for (int i = 0; i < 6; i++) if (!strcmp(c, fc_strict_name[i])) return i;
+  for (int i = 0; i < 6; i++)
+    if (!strcmp(c, fc_strict_name[i])) return i;
   return !strcmp(c, "medial") ? 3 : !strcmp(c, "lateral") ? 2 : -1;
 }
 
@@ -496,9 +518,11 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     if (d->kind == FC_DK_TIPFORCE) { names[0] = "X_N"; names[1] = "Y_N"; names[2] = "Z_N"; nvn = 3; }
     else if (d->kind == FC_DK_MAXFORCE) { names[0] = "max_force_N"; nvn = 1; }
     else if (d->kind == FC_DK_EXCURSION) { names[0] = "excursion_mm"; nvn = 1; }
-    else if (d->kind == FC_DK_TENSION) { names[0] = "value"; nvn = 1; }
-    else if (d->kind == FC_DK_SHARED) { names[0] = "tension_per_N"; nvn = 1; }
-    else {
+    else if (d->kind == FC_DK_TENSION) { names[0] = "value"; nvn = 1;
+    } else if (d->kind == FC_DK_SHARED) {
+      names[0] = "tension_per_N";
+      nvn = 1;
+    } else {
       for (int j = 0; j < FC_NJ; j++) {
         snprintf(jn[j][0], sizeof jn[j][0], "%s_flexion_deg", fc_joint_name[j]);
         snprintf(jn[j][1], sizeof jn[j][1], "%s_extension_deg", fc_joint_name[j]);
@@ -540,12 +564,26 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     }
     if (d->kind == FC_DK_SHARED) {
       int t = fc_tendon_index(m, cells[tc]);
-      if (t < 0) { char pr[64]; fc_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected a tendon of model %s", path, ln, pr, m->name); goto out; }
-      if (d->without[t]) { snprintf(err, errsz, "%s:%d: tendon %s: the set's without = removes it", path, ln, cells[tc]); goto out; }
+      if (t < 0) {
+        char pr[64];
+        fc_escape(cells[tc], pr, sizeof pr);
+        snprintf(err, errsz, "%s:%d: tendon = '%s': expected a tendon of model %s", path, ln, pr, m->name);
+        goto out;
+      }
+      if (d->without[t]) {
+        snprintf(err, errsz, "%s:%d: tendon %s: the set's without = removes it", path, ln, cells[tc]);
+        goto out;
+      }
       r->tendon = t;
       r->force = 10;
       int fcol = col_index(&h, "force_N");
-      if (fcol >= 0) { CELL_NUM(fcol, r->force, "a force in N"); if (!(r->force > 0 && r->force <= 1e3)) { snprintf(err, errsz, "%s:%d: force_N = %g: expected 0 < N <= 1000", path, ln, r->force); goto out; } }
+      if (fcol >= 0) {
+        CELL_NUM(fcol, r->force, "a force in N");
+        if (!(r->force > 0 && r->force <= 1e3)) {
+          snprintf(err, errsz, "%s:%d: force_N = %g: expected 0 < N <= 1000", path, ln, r->force);
+          goto out;
+        }
+      }
       snprintf(r->label, sizeof r->label, "%s %s %.3g N", cells[tc], fc_strict_name[r->dir], r->force);
     }
     if (d->kind == FC_DK_TENSION) {
@@ -651,7 +689,12 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
   // the data sets
   for (int k = 0; k < s->nset; k++) {
     fc_fitset *d = &s->set[k];
-    if ((int)d->kind < 0) { snprintf(err, errsz, "%s:%d: [data %s]: missing kind = tipforce | angles | tension | maxforce | excursion | shared", path, d->line, d->name); goto bad_model; }
+    if ((int)d->kind < 0) {
+      snprintf(err, errsz,
+               "%s:%d: [data %s]: missing kind = tipforce | angles | tension | maxforce | excursion | shared", path,
+               d->line, d->name);
+      goto bad_model;
+    }
     if (!d->file[0]) { snprintf(err, errsz, "%s:%d: [data %s]: missing file = CSV", path, d->line, d->name); goto bad_model; }
     if (L->keys[k].frame[0]) {
       if (parse_frame(L->keys[k].frame, d->frame)) {
@@ -819,7 +862,8 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
 int fc_fit_row_has_grad(const fc_fitspec *s, int row) {
   /* an arm ratio ties one crossing to another that other parameters move: the sensitivities of
      single atoms do not see that, so every row is differenced */
-  for (int p = 0; p < s->npar; p++) if (s->par[p].kind == FC_P_ARM_RATIO) return 0;
+  for (int p = 0; p < s->npar; p++)
+    if (s->par[p].kind == FC_P_ARM_RATIO) return 0;
   fc_dkind k = s->set[s->row[row].set].kind;
   return k == FC_DK_TIPFORCE || k == FC_DK_ANGLES || k == FC_DK_TENSION;
 }

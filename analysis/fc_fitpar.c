@@ -61,8 +61,16 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
     else if (!strcmp(c, "rest_deg")) *kind = FC_P_JOINT_REST;
     else {
       static const char *const pn[6] = {"pA", "pB", "pqa", "pC", "pD", "pqb"};
-      for (int i = 0; i < 6; i++) if (!strcmp(c, pn[i])) { *kind = FC_P_JOINT_PAS; *idx = i; return 0; }
-      snprintf(err, errsz, "'%s': a joint parameter is joint.JOINT.K, joint.JOINT.rest_deg or a passive coefficient joint.JOINT.pA|pB|pqa|pC|pD|pqb", name);
+      for (int i = 0; i < 6; i++)
+        if (!strcmp(c, pn[i])) {
+          *kind = FC_P_JOINT_PAS;
+          *idx = i;
+          return 0;
+        }
+      snprintf(err, errsz,
+               "'%s': a joint parameter is joint.JOINT.K, joint.JOINT.rest_deg or a passive coefficient "
+               "joint.JOINT.pA|pB|pqa|pC|pD|pqb",
+               name);
       return -1;
     }
     return 0;
@@ -108,9 +116,13 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
   if (!strncmp(c, "per_", 4)) {
     const int j2 = fc_joint_index(c + 4);
     if (j2 < 0 || j2 == j || m->el[e].cross[j2].form == FC_FORM_NONE) {
-      snprintf(err, errsz, "'%s': a ratio %s.%s.per_JOINT2 needs another joint %s crosses", name, a, b, a); return -1;
+      snprintf(err, errsz, "'%s': a ratio %s.%s.per_JOINT2 needs another joint %s crosses", name, a, b, a);
+      return -1;
     }
-    if (!(fabs(fc_fitpar_arm_ratio(m, e, j, j2)) > 0)) { snprintf(err, errsz, "'%s': %s's arm at the %s is 0 at its rest angle: no ratio", name, a, c + 4); return -1; }
+    if (!(fabs(fc_fitpar_arm_ratio(m, e, j, j2)) > 0)) {
+      snprintf(err, errsz, "'%s': %s's arm at the %s is 0 at its rest angle: no ratio", name, a, c + 4);
+      return -1;
+    }
     *kind = FC_P_ARM_RATIO;
     *idx = j2;
     return 0;
@@ -128,7 +140,8 @@ int fc_fitpar_resolve(const fc_model *m, const char *name, fc_fitpar *p, char *e
     for (int i = 0; i < p->nmem; i++) {
       if (!strncmp(p->mem_name[i], "group.", 6)) { snprintf(err, errsz, "group %s: a member cannot be a group (%s)", name + 6, p->mem_name[i]); return -1; }
       if (resolve_plain(m, p->mem_name[i], &p->mem_kind[i], &p->mem_el[i], &p->mem_joint[i], &p->mem_idx[i], err, errsz)) return -1;
-      if (p->mem_kind[i] == FC_P_JOINT_REST || (p->mem_kind[i] == FC_P_JOINT_PAS && (p->mem_idx[i] == 2 || p->mem_idx[i] == 5))) {
+      if (p->mem_kind[i] == FC_P_JOINT_REST ||
+          (p->mem_kind[i] == FC_P_JOINT_PAS && (p->mem_idx[i] == 2 || p->mem_idx[i] == 5))) {
         snprintf(err, errsz, "group %s: an angle cannot be scaled (%s)", name + 6, p->mem_name[i]);
         return -1;
       }

@@ -549,13 +549,20 @@ double fc_forces_ab_tol(const fc_model *m, const fc_forces_opts *o) {
 }
 
 int fc_forces_ab_parse(const char *s, fc_forces_opts *o) {
-  if (!strcmp(s, "free")) { o->ab_mode = 0; return 0; }
-  if (!strcmp(s, "held")) { o->ab_mode = 1; return 0; }
+  if (!strcmp(s, "free")) {
+    o->ab_mode = 0;
+    return 0;
+  }
+  if (!strcmp(s, "held")) {
+    o->ab_mode = 1;
+    return 0;
+  }
   if (!strncmp(s, "tol:", 4)) {
     char *e;
     double d = strtod(s + 4, &e);
     if (e == s + 4 || *e || !(d > 0 && d <= 40)) return -1;
-    o->ab_mode = 2; o->ab_deg = d;
+    o->ab_mode = 2;
+    o->ab_deg = d;
     return 0;
   }
   return -1;
@@ -565,18 +572,24 @@ int fc_forces_ab_parse(const char *s, fc_forces_opts *o) {
    moment balance no tension of the box can meet (the moment a force along d needs there has a
    sign no available tendon combination reaches), or the ab-ad balance alone (feasible with the
    ab-ad joint held). ss: the pattern search, made without the torque balance. */
-static void strict_why(const fc_model *m, const fc_forces *r, const fc_static_set *ss, const double d[3], double ab_tol, char *why, size_t n) {
+static void strict_why(const fc_model *m, const fc_forces *r, const fc_static_set *ss, const double d[3], double ab_tol,
+                       char *why, size_t n) {
   static const char *const jname[FC_NJ] = {"MCP ab-ad", "MCP flexion", "PIP", "DIP"};
   const fc_forces_opts *o = &r->opt;
   double need[FC_NJ];
-  for (int j = 0; j < FC_NJ; j++) { need[j] = 0; for (int c = 0; c < 3; c++) need[j] += r->J[c][j] * d[c]; }
+  for (int j = 0; j < FC_NJ; j++) {
+    need[j] = 0;
+    for (int c = 0; c < 3; c++) need[j] += r->J[c][j] * d[c];
+  }
   size_t k = 0;
   why[0] = 0;
   /* a line that loads the ab-ad joint alone (radial or ulnar at ab 0: the flexion joints' axes are
      parallel to it) */
   const int ab_only = fabs(need[FC_MCP]) + fabs(need[FC_PIP]) + fabs(need[FC_DIP]) < 1e-9 * (1 + fabs(need[FC_AB]));
   if (ab_only && ab_tol > 0 && !isfinite(ab_tol)) {
-    snprintf(why, n, "unbounded: a force along this line loads the MCP ab-ad joint alone, which the brace holds, so the tendons do not limit it");
+    snprintf(why, n,
+             "unbounded: a force along this line loads the MCP ab-ad joint alone, which the brace holds, so the "
+             "tendons do not limit it");
     return;
   }
   for (int j = 0; j < FC_NJ && k < n; j++) {
@@ -586,28 +599,42 @@ static void strict_why(const fc_model *m, const fc_forces *r, const fc_static_se
     double cap = sg * r->tau_off[j];
     for (int i = 0; i < m->nt; i++) cap += fmax(sg * r->M[j][i] * o->tlo[i], sg * r->M[j][i] * o->thi[i]);
     if (cap <= 1e-6 * (1 + fabs(r->tau_off[j])))
-      k += (size_t)snprintf(why + k, n - k, "%sno available tendon can make the %s %s moment a force this way needs (the most the box gives that way is %.3g N mm)",
-                            k ? "; " : "", jname[j], j == FC_AB ? (sg > 0 ? "abduction" : "adduction") : (sg > 0 ? "flexion" : "extension"), cap);
+      k +=
+          (size_t)snprintf(why + k, n - k,
+                           "%sno available tendon can make the %s %s moment a force this way needs (the most the box "
+                           "gives that way is %.3g N mm)",
+                           k ? "; " : "", jname[j],
+                           j == FC_AB ? (sg > 0 ? "abduction" : "adduction") : (sg > 0 ? "flexion" : "extension"), cap);
   }
   if (k) return;
   if (ab_only) {
-    snprintf(why, n, "a force along this line needs an MCP ab-ad moment from the tendons while their MCP flexion, PIP and DIP moments all vanish: no tension of the box does both");
+    snprintf(why, n,
+             "a force along this line needs an MCP ab-ad moment from the tendons while their MCP flexion, PIP and DIP "
+             "moments all vanish: no tension of the box does both");
     return;
   }
   if (!(ab_tol > 0) && isfinite(ab_tol)) {
     fc_static_goal g;
     memset(&g, 0, sizeof g);
-    g.d = d; g.strict = 1; g.ab_tol = INFINITY;
+    g.d = d;
+    g.strict = 1;
+    g.ab_tol = INFINITY;
     double v, t[FC_NT];
     if (fc_static_solve(m, ss, &g, &v, t, NULL, NULL, NULL) == 0) {
       double ab = r->tau_off[FC_AB];
       for (int i = 0; i < m->nt; i++) ab += r->M[FC_AB][i] * t[i];
-      snprintf(why, n, "the MCP ab-ad balance fails: the tendons that push this way leave an %s moment (%.3g N mm at the best held answer) that no available tendon "
-                       "balances; with the ab-ad joint held (`--ab held`, a brace or the frame takes it) the finger pushes %.4g N this way", ab > 0 ? "abduction" : "adduction", fabs(ab), v);
+      snprintf(why, n,
+               "the MCP ab-ad balance fails: the tendons that push this way leave an %s moment (%.3g N mm at the best "
+               "held answer) that no available tendon "
+               "balances; with the ab-ad joint held (`--ab held`, a brace or the frame takes it) the finger pushes "
+               "%.4g N this way",
+               ab > 0 ? "abduction" : "adduction", fabs(ab), v);
       return;
     }
   }
-  snprintf(why, n, "every joint's moment can be met alone, but no tension of the box meets all of them with the force along this line%s",
+  snprintf(why, n,
+           "every joint's moment can be met alone, but no tension of the box meets all of them with the force along "
+           "this line%s",
            ab_tol > 0 ? "" : " (nor with the ab-ad joint held)");
 }
 
@@ -658,7 +685,8 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
       double tau_p[FC_NJ];
       passive_tau(m, o, tau_p);
       if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 1, &sr)) {
-        fc_static_free(&ss); fc_static_free(&sr);
+        fc_static_free(&ss);
+        fc_static_free(&sr);
         snprintf(err, errsz, "the slack-pattern search of the static set failed");
         return -1;
       }
@@ -670,11 +698,18 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
         fc_strict_direction(r->R, k, d);
         fc_static_goal g;
         memset(&g, 0, sizeof g);
-        g.d = d; g.strict = 1; g.ab_tol = abt;
+        g.d = d;
+        g.strict = 1;
+        g.ab_tol = abt;
         /* an ab-ad balance relaxed: over every pattern the box reaches */
         const fc_static_set *use = abt > 0 ? &sr : &ss;
         int st = fc_static_solve(m, use, &g, &r->exact[k], r->exact_t[k], NULL, NULL, &pat);
-        if (st < 0) { fc_static_free(&ss); fc_static_free(&sr); snprintf(err, errsz, "an LP of the exact static set failed"); return -1; }
+        if (st < 0) {
+          fc_static_free(&ss);
+          fc_static_free(&sr);
+          snprintf(err, errsz, "an LP of the exact static set failed");
+          return -1;
+        }
         r->exact_ok[k] = st == 0;
         /* held: a line on the ab-ad joint alone is the brace's, not the finger's (the LP's bound is
            its cap) */
@@ -683,9 +718,13 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
           for (int j = 0; j < FC_NJ; j++) {
             double u = 0;
             for (int c = 0; c < 3; c++) u += r->J[c][j] * d[c];
-            if (j == FC_AB) na = fabs(u); else nf += fabs(u);
+            if (j == FC_AB) na = fabs(u);
+            else nf += fabs(u);
           }
-          if (nf < 1e-9 * (1 + na)) { r->exact_ok[k] = 0; st = 1; }
+          if (nf < 1e-9 * (1 + na)) {
+            r->exact_ok[k] = 0;
+            st = 1;
+          }
         }
         if (st == 0) fc_static_pattern_text(m, use, pat, r->exact_slack[k], sizeof r->exact_slack[k]);
         else strict_why(m, r, &sr, d, abt, r->exact_why[k], sizeof r->exact_why[k]);

@@ -98,7 +98,7 @@ typedef struct {
      network re-solved with its tensions (N). ss: the pattern search, kept for more LPs. */
   /* the headline (the exact static strict maxima) on other parameter sets, side by side: the
      model's uncertainty in the answer (set 0 is the analysis's own model); filled by the caller */
-  int nsets, set_ndraw;         /* the last set_ndraw of the nsets are a fit's posterior draws */
+  int nsets, set_ndraw; /* the last set_ndraw of the nsets are a fit's posterior draws */
   char set_posterior[512];
   char set_name[41][64];
   int set_ok[41][6];

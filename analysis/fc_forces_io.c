@@ -345,16 +345,20 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
 void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r) {
   (void)m;
   if (r->stat_undefined) {
-    fprintf(f, "static set: undefined at this straight posture (fingertip Jacobian of rank 2); see the report for the compliant set\n");
+    fprintf(f, "static set: undefined at this straight posture (fingertip Jacobian of rank 2); see the report for the "
+               "compliant set\n");
     return;
   }
   fprintf(f, "strict maxima, static set exact over the network's %d slack patterns%s (N):\n", r->exact_npat,
-          r->opt.ab_mode == 1 ? ", MCP ab-ad held" : r->opt.ab_mode == 2 ? ", MCP ab-ad within tolerance" : "");
+          r->opt.ab_mode == 1   ? ", MCP ab-ad held"
+          : r->opt.ab_mode == 2 ? ", MCP ab-ad within tolerance"
+                                : "");
   for (int k = 0; k < 6; k++) {
     if (r->exact_ok[k]) fprintf(f, "  %-8s %9.4g", fc_strict_name[k], r->exact[k]);
     else fprintf(f, "  %-8s      none (%s)", fc_strict_name[k], r->exact_why[k]);
     if (r->compliant.sum.strict_ok[k])
-      fprintf(f, "   [compliant tangent %.4g, corner deviation %.3g%s]", r->compliant.sum.strict[k], r->compliant.check_dev,
+      fprintf(f, "   [compliant tangent %.4g, corner deviation %.3g%s]", r->compliant.sum.strict[k],
+              r->compliant.check_dev,
               r->compliant.check_dev > 0.1 * r->compliant.sum.strict[k] ? ": > 10 %, not reliable" : "");
     fputc('\n', f);
   }
@@ -365,8 +369,8 @@ void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r) {
     if (r->set_ndraw) {
       double w[41];
       for (int s = ns; s < r->nsets; s++) w[s - ns] = r->set_val[s][0];
-      fprintf(f, "; %d posterior draws p05 %.4g, p50 %.4g, p95 %.4g", r->set_ndraw, fc_quantile(w, r->set_ndraw, 0.05), fc_quantile(w, r->set_ndraw, 0.5),
-              fc_quantile(w, r->set_ndraw, 0.95));
+      fprintf(f, "; %d posterior draws p05 %.4g, p50 %.4g, p95 %.4g", r->set_ndraw, fc_quantile(w, r->set_ndraw, 0.05),
+              fc_quantile(w, r->set_ndraw, 0.5), fc_quantile(w, r->set_ndraw, 0.95));
     }
     fprintf(f, " (every direction: report.md, uncertainty.csv)\n");
   }
@@ -438,23 +442,35 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
   if (r->nsets > 1) { /* the headline per parameter set, and its spread */
     const int ns = r->nsets - r->set_ndraw;
-    if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+    if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) {
+      snprintf(err, errsz, "%s: cannot write", p);
+      return -1;
+    }
     fc_prov_write(o.f, pv, "# ");
-    fprintf(o.f, "# static strict maxima (exact over the slack patterns) per parameter set and posterior draw (0: none), then min and max over the "
+    fprintf(o.f, "# static strict maxima (exact over the slack patterns) per parameter set and posterior draw (0: "
+                 "none), then min and max over the "
                  "named sets and p05, p50, p95 over the draws\noutput,model,value\n");
     for (int k = 0; k < 6; k++) {
       double lo = INFINITY, hi = -INFINITY, w[41];
       for (int s = 0; s < r->nsets; s++) {
         fprintf(o.f, "max_strict_%s_N,%s,%.6g\n", fc_strict_name[k], r->set_name[s], r->set_val[s][k]);
-        if (s < ns) { lo = fmin(lo, r->set_val[s][k]); hi = fmax(hi, r->set_val[s][k]); }
-        else w[s - ns] = r->set_val[s][k];
+        if (s < ns) {
+          lo = fmin(lo, r->set_val[s][k]);
+          hi = fmax(hi, r->set_val[s][k]);
+        } else w[s - ns] = r->set_val[s][k];
       }
-      if (ns > 1) fprintf(o.f, "max_strict_%s_N,min,%.6g\nmax_strict_%s_N,max,%.6g\n", fc_strict_name[k], lo, fc_strict_name[k], hi);
+      if (ns > 1)
+        fprintf(o.f, "max_strict_%s_N,min,%.6g\nmax_strict_%s_N,max,%.6g\n", fc_strict_name[k], lo, fc_strict_name[k],
+                hi);
       if (r->set_ndraw)
-        fprintf(o.f, "max_strict_%s_N,p05,%.6g\nmax_strict_%s_N,p50,%.6g\nmax_strict_%s_N,p95,%.6g\n", fc_strict_name[k], fc_quantile(w, r->set_ndraw, 0.05),
-                fc_strict_name[k], fc_quantile(w, r->set_ndraw, 0.5), fc_strict_name[k], fc_quantile(w, r->set_ndraw, 0.95));
+        fprintf(o.f, "max_strict_%s_N,p05,%.6g\nmax_strict_%s_N,p50,%.6g\nmax_strict_%s_N,p95,%.6g\n",
+                fc_strict_name[k], fc_quantile(w, r->set_ndraw, 0.05), fc_strict_name[k],
+                fc_quantile(w, r->set_ndraw, 0.5), fc_strict_name[k], fc_quantile(w, r->set_ndraw, 0.95));
     }
-    if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+    if (fc_out_commit(&o)) {
+      snprintf(err, errsz, "%s: cannot write", p);
+      return -1;
+    }
   }
   // the full model's forces (the nonlinear set)
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "nonlinear_forces.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
@@ -497,7 +513,9 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   const fc_forces_summary s0 = r->compliant.sum, s1 = r->stat.sum, s1x = ss->sum;
   for (int k = 0; k < 6; k++) {
     fprintf(f, "| max strictly %s (distal frame) | ", fc_strict_name[k]);
-    if (s0.strict_ok[k]) fprintf(f, "%.4g%s", s0.strict[k], r->compliant.check_dev > 0.1 * s0.strict[k] ? " **(tangent: corner deviation > 10 %)**" : "");
+    if (s0.strict_ok[k])
+      fprintf(f, "%.4g%s", s0.strict[k],
+              r->compliant.check_dev > 0.1 * s0.strict[k] ? " **(tangent: corner deviation > 10 %)**" : "");
     else fprintf(f, "infeasible");
     fprintf(f, " | ");
     if (U) fprintf(f, "-");
@@ -509,11 +527,16 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
 #undef SCOL
   if (!U) {
     if (r->opt.ab_mode == 1)
-      fprintf(f, "**MCP ab-ad held** (`--ab held`): a brace or frame takes any ab-ad moment, so the strict maxima below balance MCP "
-                 "flexion, PIP and DIP only (the set's hull and volume above, and the torque map's column, are those of the free ab-ad).\n\n");
+      fprintf(f, "**MCP ab-ad held** (`--ab held`): a brace or frame takes any ab-ad moment, so the strict maxima "
+                 "below balance MCP "
+                 "flexion, PIP and DIP only (the set's hull and volume above, and the torque map's column, are those "
+                 "of the free ab-ad).\n\n");
     else if (r->opt.ab_mode == 2)
-      fprintf(f, "**MCP ab-ad within %g deg** (`--ab tol:%g`): the strict maxima below let the tendons' ab-ad moment miss balance by up "
-                 "to %.4g N mm, what the ab-ad joint spring (%g N mm/rad) takes in %g deg (the set's hull above is that of the free ab-ad).\n\n",
+      fprintf(f,
+              "**MCP ab-ad within %g deg** (`--ab tol:%g`): the strict maxima below let the tendons' ab-ad moment miss "
+              "balance by up "
+              "to %.4g N mm, what the ab-ad joint spring (%g N mm/rad) takes in %g deg (the set's hull above is that "
+              "of the free ab-ad).\n\n",
               r->opt.ab_deg, r->opt.ab_deg, fc_forces_ab_tol(m, &r->opt), m->kj[FC_AB], r->opt.ab_deg);
     fprintf(f, "Static strict maxima **exact over the extensor network's slack patterns** (the union over the %d patterns the tension box "
                "reaches; each pattern's network is linear, so each maximum is the best of one LP per pattern), against the torque "
@@ -522,7 +545,8 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
             r->exact_npat, r->opt.t_lin, r->opt.t_lin);
     for (int k = 0; k < 6; k++) {
       fprintf(f, "| %s | ", fc_strict_name[k]);
-      if (r->exact_ok[k]) fprintf(f, "%.4g", r->exact[k]); else fprintf(f, "none: %s", r->exact_why[k]);
+      if (r->exact_ok[k]) fprintf(f, "%.4g", r->exact[k]);
+      else fprintf(f, "none: %s", r->exact_why[k]);
       fprintf(f, " | ");
       if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]); else fprintf(f, "infeasible");
       fprintf(f, " | %s |", r->exact_ok[k] ? r->exact_slack[k] : "");
@@ -559,10 +583,14 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   }
   if (r->nsets > 1) {
     const int ns = r->nsets - r->set_ndraw;
-    fprintf(f, "## The headline across parameter sets\n\nThe static strict maxima (exact over the slack patterns) of the same question on other "
-               "parameter sets (by default `human`, the literature's, and `human-fit`, fitted to the shipped human data; the same tendons "
+    fprintf(f, "## The headline across parameter sets\n\nThe static strict maxima (exact over the slack patterns) of "
+               "the same question on other "
+               "parameter sets (by default `human`, the literature's, and `human-fit`, fitted to the shipped human "
+               "data; the same tendons "
                "removed, the others up to each set's maximal forces), N (0: none)");
-    if (r->set_ndraw) fprintf(f, ", and over the %d posterior draws of `%s` (sets drawn from that fit's covariance)", r->set_ndraw, r->set_posterior);
+    if (r->set_ndraw)
+      fprintf(f, ", and over the %d posterior draws of `%s` (sets drawn from that fit's covariance)", r->set_ndraw,
+              r->set_posterior);
     fprintf(f, ". Every value: `uncertainty.csv`.\n\n| direction |");
     for (int s = 0; s < ns; s++) fprintf(f, " `%s` |", r->set_name[s]);
     fprintf(f, "%s%s\n|---|", ns > 1 ? " spread (max - min) |" : "", r->set_ndraw ? " draws p05 / p50 / p95 |" : "");
@@ -573,12 +601,14 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
       fprintf(f, "| %s |", fc_strict_name[k]);
       for (int s = 0; s < ns; s++) {
         fprintf(f, " %.4g |", r->set_val[s][k]);
-        lo = fmin(lo, r->set_val[s][k]); hi = fmax(hi, r->set_val[s][k]);
+        lo = fmin(lo, r->set_val[s][k]);
+        hi = fmax(hi, r->set_val[s][k]);
       }
       if (ns > 1) fprintf(f, " %.4g |", hi - lo);
       if (r->set_ndraw) {
         for (int s = ns; s < r->nsets; s++) w[s - ns] = r->set_val[s][k];
-        fprintf(f, " %.4g / %.4g / %.4g |", fc_quantile(w, r->set_ndraw, 0.05), fc_quantile(w, r->set_ndraw, 0.5), fc_quantile(w, r->set_ndraw, 0.95));
+        fprintf(f, " %.4g / %.4g / %.4g |", fc_quantile(w, r->set_ndraw, 0.05), fc_quantile(w, r->set_ndraw, 0.5),
+                fc_quantile(w, r->set_ndraw, 0.95));
       }
       fprintf(f, "\n");
     }

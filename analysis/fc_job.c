@@ -136,63 +136,104 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     else if (!strcmp(name, "contact")) {
       if (!strcmp(val, "pin")) j->contact = FC_CONTACT_PIN; else if (!strcmp(val, "weld")) j->contact = FC_CONTACT_WELD;
       else return jerr(L, sec, name, val, "expected pin or weld");
-      j->contact_given = 1; j->line_contact = L->ini.line;
-    }
-    else if (!strcmp(name, "kenv_N_per_mm")) { if (num(val, &x) || !(x >= 1e-6 && x <= 1e9)) return jerr(L, sec, name, val, "expected a stiffness of 1e-6..1e9 N/mm"); j->k_env = x; }
-    else if (!strcmp(name, "compare")) { if (strlen(val) >= sizeof j->compare) return jerr(L, sec, name, val, "expected set names separated by commas (or none)"); snprintf(j->compare, sizeof j->compare, "%s", val); }
-    else if (!strcmp(name, "posterior")) { if (strlen(val) >= sizeof j->posterior) return jerr(L, sec, name, val, "expected a fit's output folder"); snprintf(j->posterior, sizeof j->posterior, "%s", val); }
-    else if (!strcmp(name, "ab")) {
+      j->contact_given = 1;
+      j->line_contact = L->ini.line;
+    } else if (!strcmp(name, "kenv_N_per_mm")) {
+      if (num(val, &x) || !(x >= 1e-6 && x <= 1e9))
+        return jerr(L, sec, name, val, "expected a stiffness of 1e-6..1e9 N/mm");
+      j->k_env = x;
+    } else if (!strcmp(name, "compare")) {
+      if (strlen(val) >= sizeof j->compare)
+        return jerr(L, sec, name, val, "expected set names separated by commas (or none)");
+      snprintf(j->compare, sizeof j->compare, "%s", val);
+    } else if (!strcmp(name, "posterior")) {
+      if (strlen(val) >= sizeof j->posterior) return jerr(L, sec, name, val, "expected a fit's output folder");
+      snprintf(j->posterior, sizeof j->posterior, "%s", val);
+    } else if (!strcmp(name, "ab")) {
       fc_forces_opts fo;
       memset(&fo, 0, sizeof fo);
-      if (fc_forces_ab_parse(val, &fo)) return jerr(L, sec, name, val, "expected free (the tendons balance ab-ad), held (a brace takes it) or tol:DEG (the ab-ad joint may give up to DEG, 0 < DEG <= 40)");
-      j->ab_mode = fo.ab_mode; j->ab_deg = fo.ab_deg;
-    }
-    else if (!strcmp(name, "passive")) { if (strcmp(val, "on") && strcmp(val, "off")) return jerr(L, sec, name, val, "expected on or off"); j->passive = !strcmp(val, "on"); }
-    else if (!strcmp(name, "space")) { if (strcmp(val, "tension") && strcmp(val, "excursion")) return jerr(L, sec, name, val, "expected tension or excursion"); j->space_excursion = !strcmp(val, "excursion"); }
-    else if (!strcmp(name, "excursion_max_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->exc_max = x; }
-    else if (!strcmp(name, "fingers")) { if (num(val, &x) || x < 1 || x > 1e6 || x != floor(x)) return jerr(L, sec, name, val, "expected a whole number of fingers, 1..1e6"); j->fingers = (int)x; }
-    else if (!strcmp(name, "moment_arm_pm_mm")) { if (num(val, &x) || x < 0 || x > 10) return jerr(L, sec, name, val, "expected 0..10 mm"); j->pert.arm_pm = x; }
-    else if (!strcmp(name, "stiffness_pm_Nmm_per_rad")) { if (num(val, &x) || x < 0 || x > 1e4) return jerr(L, sec, name, val, "expected 0..1e4 N mm/rad"); j->pert.stiff_pm = x; }
-    else if (!strcmp(name, "moment_arm_sd_log")) { if (num(val, &x) || x < 0 || x > 2) return jerr(L, sec, name, val, "expected 0..2 (the SD of the log of each arm's scale factor)"); j->pert.arm_sd = x; }
-    else if (!strcmp(name, "stiffness_sd_log")) { if (num(val, &x) || x < 0 || x > 2) return jerr(L, sec, name, val, "expected 0..2 (the SD of the log of each stiffness's scale factor)"); j->pert.stiff_sd = x; }
-    else if (!strcmp(name, "fdp_pull_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->pull_fdp = x; }
-    else if (!strcmp(name, "ed_pull_mm")) { if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50"); j->pull_ed = x; }
-    else if (!strcmp(name, "steps")) { if (num(val, &x) || x < 2 || x > 10000 || x != floor(x)) return jerr(L, sec, name, val, "expected 2..10000 steps"); j->steps = (int)x; }
-    else if (!strcmp(name, "target_N")) {
+      if (fc_forces_ab_parse(val, &fo))
+        return jerr(L, sec, name, val,
+                    "expected free (the tendons balance ab-ad), held (a brace takes it) or tol:DEG (the ab-ad joint "
+                    "may give up to DEG, 0 < DEG <= 40)");
+      j->ab_mode = fo.ab_mode;
+      j->ab_deg = fo.ab_deg;
+    } else if (!strcmp(name, "passive")) {
+      if (strcmp(val, "on") && strcmp(val, "off")) return jerr(L, sec, name, val, "expected on or off");
+      j->passive = !strcmp(val, "on");
+    } else if (!strcmp(name, "space")) {
+      if (strcmp(val, "tension") && strcmp(val, "excursion"))
+        return jerr(L, sec, name, val, "expected tension or excursion");
+      j->space_excursion = !strcmp(val, "excursion");
+    } else if (!strcmp(name, "excursion_max_mm")) {
+      if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50");
+      j->exc_max = x;
+    } else if (!strcmp(name, "fingers")) {
+      if (num(val, &x) || x < 1 || x > 1e6 || x != floor(x))
+        return jerr(L, sec, name, val, "expected a whole number of fingers, 1..1e6");
+      j->fingers = (int)x;
+    } else if (!strcmp(name, "moment_arm_pm_mm")) {
+      if (num(val, &x) || x < 0 || x > 10) return jerr(L, sec, name, val, "expected 0..10 mm");
+      j->pert.arm_pm = x;
+    } else if (!strcmp(name, "stiffness_pm_Nmm_per_rad")) {
+      if (num(val, &x) || x < 0 || x > 1e4) return jerr(L, sec, name, val, "expected 0..1e4 N mm/rad");
+      j->pert.stiff_pm = x;
+    } else if (!strcmp(name, "moment_arm_sd_log")) {
+      if (num(val, &x) || x < 0 || x > 2)
+        return jerr(L, sec, name, val, "expected 0..2 (the SD of the log of each arm's scale factor)");
+      j->pert.arm_sd = x;
+    } else if (!strcmp(name, "stiffness_sd_log")) {
+      if (num(val, &x) || x < 0 || x > 2)
+        return jerr(L, sec, name, val, "expected 0..2 (the SD of the log of each stiffness's scale factor)");
+      j->pert.stiff_sd = x;
+    } else if (!strcmp(name, "fdp_pull_mm")) {
+      if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50");
+      j->pull_fdp = x;
+    } else if (!strcmp(name, "ed_pull_mm")) {
+      if (num(val, &x) || x <= 0 || x > 50) return jerr(L, sec, name, val, "expected 0 < mm <= 50");
+      j->pull_ed = x;
+    } else if (!strcmp(name, "steps")) {
+      if (num(val, &x) || x < 2 || x > 10000 || x != floor(x))
+        return jerr(L, sec, name, val, "expected 2..10000 steps");
+      j->steps = (int)x;
+    } else if (!strcmp(name, "target_N")) {
       if (sscanf(val, "%lf , %lf , %lf", &j->target[0], &j->target[1], &j->target[2]) != 3 || !(fabs(j->target[0]) <= 1e4 && fabs(j->target[1]) <= 1e4 && fabs(j->target[2]) <= 1e4))
         return jerr(L, sec, name, val, "expected FX, FY, FZ in N (base frame), each within +-10000");
       j->have_target = 1;
-    }
-    else if (!strcmp(name, "experiment")) {
+    } else if (!strcmp(name, "experiment")) {
       int k = fc_exp_index(val);
       if (k < 0) return jerr(L, sec, name, val, "expected extensor, coupling, excursion, multi, tipforce, schemes or pinch");
       j->experiment = k;
-    }
-    else if (!strcmp(name, "models")) {
+    } else if (!strcmp(name, "models")) {
       char buf[512];
       snprintf(buf, sizeof buf, "%s", val);
       int n = 0;
       for (char *tok = strtok(buf, ", "); tok; tok = strtok(NULL, ", ")) n++;
       if (n < 1 || n > 4) return jerr(L, sec, name, val, "expected 1 to 4 parameter sets, comma-separated");
       snprintf(j->models, sizeof j->models, "%s", val);
-    }
-    else if (!strcmp(name, "quick")) { if (strcmp(val, "on") && strcmp(val, "off")) return jerr(L, sec, name, val, "expected on or off"); j->quick = !strcmp(val, "on"); }
-    else if (!strcmp(name, "mcp_deg") || !strcmp(name, "pip_deg")) {
+    } else if (!strcmp(name, "quick")) {
+      if (strcmp(val, "on") && strcmp(val, "off")) return jerr(L, sec, name, val, "expected on or off");
+      j->quick = !strcmp(val, "on");
+    } else if (!strcmp(name, "mcp_deg") || !strcmp(name, "pip_deg")) {
       double a, b;
       if (fc_parse_range(val, &a, &b)) return jerr(L, sec, name, val, "expected a range LO..HI in degrees with LO < HI");
       if (name[0] == 'm') { j->mcp_lo = a; j->mcp_hi = b; } else { j->pip_lo = a; j->pip_hi = b; }
       if (!j->line_grid) j->line_grid = L->ini.line;
-    }
-    else if (!strcmp(name, "step_deg")) { if (num(val, &x) || !(x >= 0.5 && x <= 60)) return jerr(L, sec, name, val, "expected a grid step of 0.5..60 degrees"); j->step_deg = x; }
-    else if (!strcmp(name, "dip")) {
+    } else if (!strcmp(name, "step_deg")) {
+      if (num(val, &x) || !(x >= 0.5 && x <= 60))
+        return jerr(L, sec, name, val, "expected a grid step of 0.5..60 degrees");
+      j->step_deg = x;
+    } else if (!strcmp(name, "dip")) {
       double r;
       char tail;
       if (sscanf(val, "ratio %lf %c", &r, &tail) == 1 && r >= 0 && r <= 2) { j->dip_fixed = 0; j->dip_ratio = r; }
       else if (sscanf(val, "fixed %lf %c", &r, &tail) == 1 && isfinite(r)) { j->dip_fixed = 1; j->dip_deg = r; j->line_dip = L->ini.line; }
       else return jerr(L, sec, name, val, "expected 'ratio R' (DIP = R x PIP, 0..2) or 'fixed DEG'");
-    }
-    else if (!strcmp(name, "set")) { if (strcmp(val, "compliant") && strcmp(val, "static")) return jerr(L, sec, name, val, "expected compliant or static"); j->map_static = !strcmp(val, "static"); }
-    else if (!strcmp(name, "description")) return 1;
+    } else if (!strcmp(name, "set")) {
+      if (strcmp(val, "compliant") && strcmp(val, "static"))
+        return jerr(L, sec, name, val, "expected compliant or static");
+      j->map_static = !strcmp(val, "static");
+    } else if (!strcmp(name, "description")) return 1;
     else return jerr(L, sec, name, val, "unknown key");
     return 1;
   }

@@ -150,8 +150,8 @@ static int mapped(const fc_map *r, int q) { return !(q == FC_MAP_FULLVOL && r->u
 
 /* a static map's headline postures asked again on other parameter sets: the table of the report's
    section and uncertainty.csv (the same tendon scenario: the others up to each set's maxima) */
-static int map_sets(const fc_model *m, const fc_map *r, const int *best, const fc_sets *S, const fc_prov *pv, const char *dir, FILE *md, char *err,
-                    size_t errsz) {
+static int map_sets(const fc_model *m, const fc_map *r, const int *best, const fc_sets *S, const fc_prov *pv,
+                    const char *dir, FILE *md, char *err, size_t errsz) {
   static const int qs[3] = {FC_MAP_PALMAR, FC_MAP_DISTAL, FC_MAP_DORSAL}, dirs[3] = {0, 4, 1};
   static const char *const qn[3] = {"palmar", "distal", "dorsal"};
   double val[3][FC_SETS_MAX + 1];
@@ -163,7 +163,10 @@ static int map_sets(const fc_model *m, const fc_map *r, const int *best, const f
     val[i][0] = r->val[(size_t)FC_MAP_NQ * k + qs[i]];
     for (int s = 0; s < S->n; s++) {
       fc_forces_opts o = r->opt;
-      o.q[FC_AB] = 0; o.q[FC_MCP] = (r->mcp0 + (k / r->np) * r->step) * DEG; o.q[FC_PIP] = (r->pip0 + (k % r->np) * r->step) * DEG; o.q[FC_DIP] = r->dip[k] * DEG;
+      o.q[FC_AB] = 0;
+      o.q[FC_MCP] = (r->mcp0 + (k / r->np) * r->step) * DEG;
+      o.q[FC_PIP] = (r->pip0 + (k % r->np) * r->step) * DEG;
+      o.q[FC_DIP] = r->dip[k] * DEG;
       for (int t = 0; t < m->nt; t++)
         if (o.thi[t] > o.tlo[t] && o.thi[t] == m->fmax[t]) o.thi[t] = S->m[s].fmax[t];
       double v = 0;
@@ -171,10 +174,15 @@ static int map_sets(const fc_model *m, const fc_map *r, const int *best, const f
     }
   }
   const int ns = S->n - S->ndraw;
-  fprintf(md, "## The headline across parameter sets\n\nEach largest force above, asked again at its posture on other parameter sets (by default `human` "
-              "and `human-fit`; the same tendons removed, the others up to each set's maximal forces), exact static set, N (0: none)%s%s%s. "
-              "Every value: `uncertainty.csv`. (Each set's own largest over the grid can sit elsewhere: map it with `--model`.)\n\n| force at its posture | `%s` |",
-          S->ndraw ? "; and over the posterior draws of `" : "", S->ndraw ? S->posterior : "", S->ndraw ? "`" : "", m->name);
+  fprintf(md,
+          "## The headline across parameter sets\n\nEach largest force above, asked again at its posture on other "
+          "parameter sets (by default `human` "
+          "and `human-fit`; the same tendons removed, the others up to each set's maximal forces), exact static set, N "
+          "(0: none)%s%s%s. "
+          "Every value: `uncertainty.csv`. (Each set's own largest over the grid can sit elsewhere: map it with "
+          "`--model`.)\n\n| force at its posture | `%s` |",
+          S->ndraw ? "; and over the posterior draws of `" : "", S->ndraw ? S->posterior : "", S->ndraw ? "`" : "",
+          m->name);
   for (int s = 0; s < ns; s++) fprintf(md, " `%s` |", S->m[s].name);
   if (S->ndraw) fprintf(md, " %d draws p05 / p50 / p95 |", S->ndraw);
   fprintf(md, "\n|---|---|");
@@ -182,32 +190,42 @@ static int map_sets(const fc_model *m, const fc_map *r, const int *best, const f
   fprintf(md, "\n");
   char p[1200];
   fc_out o;
-  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   fc_prov_write(o.f, pv, "# ");
-  fprintf(o.f, "# the map's largest forces asked again at their postures on each parameter set and posterior draw (0: none); p05, p50, p95 over the draws\noutput,model,value\n");
+  fprintf(o.f, "# the map's largest forces asked again at their postures on each parameter set and posterior draw (0: "
+               "none); p05, p50, p95 over the draws\noutput,model,value\n");
   for (int i = 0; i < 3; i++) {
     if (!have[i]) continue;
     const int k = best[qs[i]];
-    fprintf(md, "| %s at %g / %g / %.4g | %.4g |", qn[i], r->mcp0 + (k / r->np) * r->step, r->pip0 + (k % r->np) * r->step, r->dip[k], val[i][0]);
+    fprintf(md, "| %s at %g / %g / %.4g | %.4g |", qn[i], r->mcp0 + (k / r->np) * r->step,
+            r->pip0 + (k % r->np) * r->step, r->dip[k], val[i][0]);
     fprintf(o.f, "largest_%s_N,%s,%.6g\n", qn[i], m->name, val[i][0]);
     for (int s = 0; s < S->n; s++) fprintf(o.f, "largest_%s_N,%s,%.6g\n", qn[i], S->m[s].name, val[i][s + 1]);
     for (int s = 0; s < ns; s++) fprintf(md, " %.4g |", val[i][s + 1]);
     if (S->ndraw) {
       double w[FC_SETS_MAX];
       for (int s = ns; s < S->n; s++) w[s - ns] = val[i][s + 1];
-      const double a = fc_quantile(w, S->ndraw, 0.05), b = fc_quantile(w, S->ndraw, 0.5), c = fc_quantile(w, S->ndraw, 0.95);
+      const double a = fc_quantile(w, S->ndraw, 0.05), b = fc_quantile(w, S->ndraw, 0.5),
+                   c = fc_quantile(w, S->ndraw, 0.95);
       fprintf(md, " %.4g / %.4g / %.4g |", a, b, c);
-      fprintf(o.f, "largest_%s_N,p05,%.6g\nlargest_%s_N,p50,%.6g\nlargest_%s_N,p95,%.6g\n", qn[i], a, qn[i], b, qn[i], c);
+      fprintf(o.f, "largest_%s_N,p05,%.6g\nlargest_%s_N,p50,%.6g\nlargest_%s_N,p95,%.6g\n", qn[i], a, qn[i], b, qn[i],
+              c);
     }
     fprintf(md, "\n");
   }
   fprintf(md, "\n");
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_commit(&o)) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   return 0;
 }
 
-int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const fc_prov *pv, const char *dir, const char *name, char *err,
-                 size_t errsz) {
+int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const fc_prov *pv, const char *dir,
+                 const char *name, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   int n = r->nm * r->np;
@@ -322,27 +340,43 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
   /* a compliant map's figures are the tangent's: beside each force its corner deviation there, and a
      mark where that exceeds 10 % of the value (the answer is then within its own error) */
   int marked = 0;
-  fprintf(o.f, "| quantity | largest | at MCP / PIP / DIP (deg) |%s\n|---|---|---|%s\n", r->use_static ? "" : " tangent's corner deviation there (N) |",
-          r->use_static ? "" : "---|");
+  fprintf(o.f, "| quantity | largest | at MCP / PIP / DIP (deg) |%s\n|---|---|---|%s\n",
+          r->use_static ? "" : " tangent's corner deviation there (N) |", r->use_static ? "" : "---|");
   for (int q = 0; q < FC_MAP_NQ; q++) {
-    if (!mapped(r, q)) { fprintf(o.f, "| %s | (compliant maps only) | |%s\n", qtitle[q], r->use_static ? "" : " |"); continue; }
-    if (best[q] < 0) { fprintf(o.f, "| %s | infeasible everywhere | |%s\n", qtitle[q], r->use_static ? "" : " |"); continue; }
+    if (!mapped(r, q)) {
+      fprintf(o.f, "| %s | (compliant maps only) | |%s\n", qtitle[q], r->use_static ? "" : " |");
+      continue;
+    }
+    if (best[q] < 0) {
+      fprintf(o.f, "| %s | infeasible everywhere | |%s\n", qtitle[q], r->use_static ? "" : " |");
+      continue;
+    }
     int k = best[q];
     double val = r->val[(size_t)FC_MAP_NQ * k + q], dev = r->val[(size_t)FC_MAP_NQ * k + FC_MAP_DEV];
     int force = q == FC_MAP_PALMAR || q == FC_MAP_DISTAL || q == FC_MAP_DORSAL;
     int bad = !r->use_static && force && isfinite(dev) && dev > 0.1 * fabs(val);
     marked += bad;
-    fprintf(o.f, "| %s | %.4g%s | %g / %g / %.4g |", qtitle[q], val, bad ? " **(deviation > 10 %)**" : "", r->mcp0 + (k / r->np) * r->step,
-            r->pip0 + (k % r->np) * r->step, r->dip[k]);
-    if (!r->use_static) { if (force && isfinite(dev)) fprintf(o.f, " %.3g |", dev); else fprintf(o.f, " |"); }
+    fprintf(o.f, "| %s | %.4g%s | %g / %g / %.4g |", qtitle[q], val, bad ? " **(deviation > 10 %)**" : "",
+            r->mcp0 + (k / r->np) * r->step, r->pip0 + (k % r->np) * r->step, r->dip[k]);
+    if (!r->use_static) {
+      if (force && isfinite(dev)) fprintf(o.f, " %.3g |", dev);
+      else fprintf(o.f, " |");
+    }
     fprintf(o.f, "\n");
   }
   fprintf(o.f, "\n");
   if (marked)
-    fprintf(o.f, "**%d of these largest forces are within the tangent's own error** (its deviation from the full model at the box corners "
-                 "there exceeds 10 %% of the value): read them as the zonotope's, not the finger's; `set = static` (the default) maps "
-                 "the exact static set.\n\n", marked);
-  if (sets && sets->n > 0 && r->use_static && map_sets(m, r, best, sets, pv, dir, o.f, err, errsz)) { fc_out_abort(&o); return -1; }
+    fprintf(o.f,
+            "**%d of these largest forces are within the tangent's own error** (its deviation from the full model at "
+            "the box corners "
+            "there exceeds 10 %% of the value): read them as the zonotope's, not the finger's; `set = static` (the "
+            "default) maps "
+            "the exact static set.\n\n",
+            marked);
+  if (sets && sets->n > 0 && r->use_static && map_sets(m, r, best, sets, pv, dir, o.f, err, errsz)) {
+    fc_out_abort(&o);
+    return -1;
+  }
   for (int q = 0; q < FC_MAP_NQ; q++)
     if (mapped(r, q)) fprintf(o.f, "![%s](map_%s.png)\n\n", qtitle[q], fc_map_qname[q]);
   if (best[FC_MAP_PALMAR] >= 0) fprintf(o.f, "![the posture of the largest palmar force](best_palmar_posture.png)\n\n");

@@ -32,7 +32,7 @@ typedef struct {
   int nundef;                     /* static maps: postures with no static set (a straight finger:
                                      the fingertip Jacobian of rank 2); their values NAN, ok 1 */
   char first_undef[64];
-  fc_forces_opts opt;             /* the analysis's options (tension box) at every posture */
+  fc_forces_opts opt; /* the analysis's options (tension box) at every posture */
 } fc_map;
 
 /* grid from lo to hi (deg, inclusive) by step */
@@ -44,7 +44,7 @@ void fc_map_free(fc_map *r);
 /* sets (NULL or none): the other parameter sets on which a static map's headline postures are
    asked again (fc_sets.h), for the report's spread and uncertainty.csv */
 struct fc_sets_s;
-int fc_map_write(const fc_model *m, const fc_map *r, const struct fc_sets_s *sets, const fc_prov *pv, const char *dir, const char *name, char *err,
-                 size_t errsz);
+int fc_map_write(const fc_model *m, const fc_map *r, const struct fc_sets_s *sets, const fc_prov *pv, const char *dir,
+                 const char *name, char *err, size_t errsz);
 
 #endif

@@ -323,16 +323,23 @@ static int signed_arms(const fc_cross *c, const double **a) {
    crossings whose signed arm (r; b, the arm at zero angle; a table's points) the draw turned
    over. Returns 1 where it turned one over, plus 2 where the floor held a stiffness. */
 void fc_perturb_default(fc_perturb *p) {
-  p->arm_pm = 0; p->stiff_pm = 0;
+  p->arm_pm = 0;
+  p->stiff_pm = 0;
   p->arm_sd = 0.2;    /* about +-20 % (1 SD) on every moment arm */
   p->stiff_sd = 0.14; /* about the dissertation's +-40 N mm/rad on the PIP's 290 */
 }
 
 void fc_perturb_text(const fc_perturb *p, char *buf, size_t n) {
   char a[160], s[160];
-  if (p->arm_pm > 0) snprintf(a, sizeof a, "every moment arm perturbed by U(-%g, %g) mm (absolute: an arm smaller than that can turn over)", p->arm_pm, p->arm_pm);
-  else snprintf(a, sizeof a, "every moment arm scaled by exp(%g z) (log-normal, z standard normal: no arm changes sign)", p->arm_sd);
-  if (p->stiff_pm > 0) snprintf(s, sizeof s, "every joint stiffness perturbed by U(-%g, %g) N mm/rad", p->stiff_pm, p->stiff_pm);
+  if (p->arm_pm > 0)
+    snprintf(a, sizeof a,
+             "every moment arm perturbed by U(-%g, %g) mm (absolute: an arm smaller than that can turn over)",
+             p->arm_pm, p->arm_pm);
+  else
+    snprintf(a, sizeof a, "every moment arm scaled by exp(%g z) (log-normal, z standard normal: no arm changes sign)",
+             p->arm_sd);
+  if (p->stiff_pm > 0)
+    snprintf(s, sizeof s, "every joint stiffness perturbed by U(-%g, %g) N mm/rad", p->stiff_pm, p->stiff_pm);
   else snprintf(s, sizeof s, "every joint stiffness scaled by exp(%g z)", p->stiff_sd);
   snprintf(buf, n, "%s and %s", a, s);
 }
@@ -359,15 +366,18 @@ int fc_perturb_apply(fc_model *f, void *rng_, const fc_perturb *pt, int *flips) 
       if (fl) { flips[e * FC_NJ + j]++; what |= 1; }
     }
   for (int j = 0; j < FC_NJ; j++) {
-    if (!(spm > 0)) { if (pt->stiff_sd > 0) f->kj[j] *= exp(pt->stiff_sd * gsl_ran_gaussian(rng, 1)); continue; }
+    if (!(spm > 0)) {
+      if (pt->stiff_sd > 0) f->kj[j] *= exp(pt->stiff_sd * gsl_ran_gaussian(rng, 1));
+      continue;
+    }
     f->kj[j] += spm * (2 * gsl_rng_uniform(rng) - 1);
     if (f->kj[j] < 1) { f->kj[j] = 1; what |= 2; }
   }
   return what;
 }
 
-int fc_coupling_run(const fc_model *m, int nf, const fc_perturb *pert, double pull_fdp, double pull_ed,
-                    int steps, long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz) {
+int fc_coupling_run(const fc_model *m, int nf, const fc_perturb *pert, double pull_fdp, double pull_ed, int steps,
+                    long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz) {
   memset(c, 0, sizeof *c);
   if (fc_tendon_index(m, "FDP") < 0 || (fc_tendon_index(m, "ED") < 0 && fc_tendon_index(m, "EDC") < 0)) {
     snprintf(err, errsz, "the coupling protocol pulls FDP, then the extensor (ED, or EDC and EIP): model %s lacks them", m->name);
@@ -570,7 +580,9 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
   else {
     char how[400];
     fc_perturb_text(&c->pert, how, sizeof how);
-    fprintf(o.f, "\n%d virtual fingers of model `%s` (finger 0 nominal; the others with %s, seeded); %d completed the protocol (FDP pulled %g mm, then released while ED is pulled %g mm, %d steps each).\n\n",
+    fprintf(o.f,
+            "\n%d virtual fingers of model `%s` (finger 0 nominal; the others with %s, seeded); %d completed the "
+            "protocol (FDP pulled %g mm, then released while ED is pulled %g mm, %d steps each).\n\n",
             c->nf, m->name, how, nok, c->pull_fdp, c->pull_ed, c->steps);
   }
   if (c->nflip_fingers) {
@@ -599,21 +611,27 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
   else fprintf(o.f, "DIP:PIP slope of the flexion branch (least squares): nominal %.3f; population 5%% %.3f, median %.3f, 95%% %.3f.\n\n", c->slope_nominal, c->slope_p5, c->slope_med, c->slope_p95);
   if (c->set_n > 0) {
     const int ns = c->set_n - c->set_ndraw;
-    fprintf(o.f, "The nominal finger's DIP:PIP slope on other parameter sets (by default `human` and `human-fit`%s%s%s; the same protocol): `%s` %.3f",
-            c->set_ndraw ? "; and the posterior draws of `" : "", c->set_ndraw ? c->set_posterior : "", c->set_ndraw ? "`" : "", m->name, c->slope_nominal);
+    fprintf(o.f,
+            "The nominal finger's DIP:PIP slope on other parameter sets (by default `human` and `human-fit`%s%s%s; the "
+            "same protocol): `%s` %.3f",
+            c->set_ndraw ? "; and the posterior draws of `" : "", c->set_ndraw ? c->set_posterior : "",
+            c->set_ndraw ? "`" : "", m->name, c->slope_nominal);
     for (int s = 0; s < ns; s++) fprintf(o.f, ", `%s` %.3f", c->set_name[s], c->set_slope[s]);
     if (c->set_ndraw) {
       double w[40];
       int nw = 0;
-      for (int s = ns; s < c->set_n; s++) if (isfinite(c->set_slope[s])) w[nw++] = c->set_slope[s];
-      fprintf(o.f, "; %d draws p05 %.3f, p50 %.3f, p95 %.3f", nw, fc_quantile(w, nw, 0.05), fc_quantile(w, nw, 0.5), fc_quantile(w, nw, 0.95));
+      for (int s = ns; s < c->set_n; s++)
+        if (isfinite(c->set_slope[s])) w[nw++] = c->set_slope[s];
+      fprintf(o.f, "; %d draws p05 %.3f, p50 %.3f, p95 %.3f", nw, fc_quantile(w, nw, 0.05), fc_quantile(w, nw, 0.5),
+              fc_quantile(w, nw, 0.95));
     }
     fprintf(o.f, " (every value: `uncertainty.csv`). The population above perturbs `%s` alone.\n\n", m->name);
     fc_out u;
     char up[1200];
     if (fc_out_open(&u, fc_path(up, sizeof up, dir, "uncertainty.csv"))) goto bad;
     fc_prov_write(u.f, pv, "# ");
-    fprintf(u.f, "# the nominal finger's DIP:PIP slope (flexion branch) per parameter set and posterior draw (nan: the protocol did not complete)\noutput,model,value\n");
+    fprintf(u.f, "# the nominal finger's DIP:PIP slope (flexion branch) per parameter set and posterior draw (nan: the "
+                 "protocol did not complete)\noutput,model,value\n");
     fprintf(u.f, "slope_nominal,%s,%.6g\n", m->name, c->slope_nominal);
     for (int s = 0; s < c->set_n; s++) fprintf(u.f, "slope_nominal,%s,%.6g\n", c->set_name[s], c->set_slope[s]);
     if (fc_out_commit(&u)) goto bad;

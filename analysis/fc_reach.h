@@ -59,8 +59,8 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, cons
    each arm or stiffness (the dissertation's +-2 mm and +-40 N mm/rad), which turns over any arm
    smaller than pm: the report counts those fingers. */
 typedef struct {
-  double arm_pm, stiff_pm;   /* absolute half-widths, mm and N mm/rad (0: relative) */
-  double arm_sd, stiff_sd;   /* relative: SD of the log of the scale factor */
+  double arm_pm, stiff_pm; /* absolute half-widths, mm and N mm/rad (0: relative) */
+  double arm_sd, stiff_sd; /* relative: SD of the log of the scale factor */
 } fc_perturb;
 
 typedef struct {
@@ -88,7 +88,7 @@ typedef struct {
   int set_n, set_ndraw;
   char set_posterior[512];
   char set_name[40][64];
-  double set_slope[40];          /* NAN where the protocol did not complete */
+  double set_slope[40]; /* NAN where the protocol did not complete */
 } fc_coupling;
 
 void fc_perturb_default(fc_perturb *p);
@@ -98,8 +98,8 @@ void fc_perturb_text(const fc_perturb *p, char *buf, size_t n);
    from rng (a gsl_rng *). flips (FC_MAXE x FC_NJ counts) gains one where an absolute draw turned a
    crossing's arm over. Returns bit 0: some arm turned over, bit 1: a stiffness was floored at 1. */
 int fc_perturb_apply(fc_model *f, void *rng, const fc_perturb *pt, int *flips);
-int fc_coupling_run(const fc_model *m, int nfingers, const fc_perturb *pert, double pull_fdp, double pull_ed,
-                    int steps, long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz);
+int fc_coupling_run(const fc_model *m, int nfingers, const fc_perturb *pert, double pull_fdp, double pull_ed, int steps,
+                    long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz);
 void fc_coupling_free(fc_coupling *c);
 int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
 

@@ -42,7 +42,8 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
   /* the other parameter sets the headline is also given on (its spread over the model) */
   fc_sets os;
   memset(&os, 0, sizeof os);
-  if ((j->type == FC_JOB_FORCES || j->type == FC_JOB_MAP || j->type == FC_JOB_COUPLING) && fc_sets_open(&os, &m, j->compare, j->posterior, err, errsz)) {
+  if ((j->type == FC_JOB_FORCES || j->type == FC_JOB_MAP || j->type == FC_JOB_COUPLING) &&
+      fc_sets_open(&os, &m, j->compare, j->posterior, err, errsz)) {
     fc_model_free(&m);
     return 2;
   }
@@ -118,7 +119,10 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     if (r) { fc_map_free(&mp); rc = r == -2 ? 2 : 3; goto out; }
     if (fc_outdir_begin(&od, dir, j->force, err, errsz)) { fc_map_free(&mp); goto out; }
     rc = 3;
-    if (fc_map_write(&m, &mp, &os, pv, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) { fc_map_free(&mp); goto out; }
+    if (fc_map_write(&m, &mp, &os, pv, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) {
+      fc_map_free(&mp);
+      goto out;
+    }
     if (j->json && out) {
       fc_json js;
       fc_json_begin(&js, out, 0);
@@ -145,7 +149,8 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     o.contact = j->contact;
     if (j->k_env > 0) o.k_env = j->k_env;
     o.passive = j->passive;
-    o.ab_mode = j->ab_mode; o.ab_deg = j->ab_deg;
+    o.ab_mode = j->ab_mode;
+    o.ab_deg = j->ab_deg;
     o.nsamples = j->samples;
     o.seed = j->seed;
     o.threads = j->threads;
@@ -157,7 +162,10 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     if (!r.stat_undefined) {
       r.nsets = 1;
       snprintf(r.set_name[0], sizeof r.set_name[0], "%s", m.name);
-      for (int k = 0; k < 6; k++) { r.set_ok[0][k] = r.exact_ok[k]; r.set_val[0][k] = r.exact_ok[k] ? r.exact[k] : 0; }
+      for (int k = 0; k < 6; k++) {
+        r.set_ok[0][k] = r.exact_ok[k];
+        r.set_val[0][k] = r.exact_ok[k] ? r.exact[k] : 0;
+      }
       for (int c = 0; c < os.n; c++) {
         const fc_model *cm = &os.m[c];
         if (cm->nt != m.nt) continue;
@@ -165,7 +173,8 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
         snprintf(r.set_name[s], sizeof r.set_name[s], "%s", cm->name);
         r.set_ndraw += c >= os.n - os.ndraw;
         fc_forces_opts oc = o;
-        for (int t = 0; t < m.nt; t++) /* the same scenario: a removed tendon stays removed, the others up to this set's maxima */
+        for (int t = 0; t < m.nt;
+             t++) /* the same scenario: a removed tendon stays removed, the others up to this set's maxima */
           if (oc.thi[t] > oc.tlo[t] && oc.thi[t] == m.fmax[t]) oc.thi[t] = cm->fmax[t];
         for (int k = 0; k < 6; k++) {
           double v = 0;
@@ -201,13 +210,19 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
   } else {
     fc_coupling c;
     int rs = j->samples > 0 ? j->samples : 2000;
-    if (fc_coupling_run(&m, j->fingers, &j->pert, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err, errsz)) { fc_coupling_free(&c); goto out; }
+    if (fc_coupling_run(&m, j->fingers, &j->pert, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err,
+                        errsz)) {
+      fc_coupling_free(&c);
+      goto out;
+    }
     /* the nominal finger of each other set through the same protocol */
     for (int s = 0; s < os.n && s < 40; s++) {
       const fc_perturb none = {0, 0, 0, 0};
       fc_coupling cs;
       char e2[600];
-      const int ok = fc_coupling_run(&os.m[s], 1, &none, j->pull_fdp, j->pull_ed, j->steps, j->seed, 1, 0, &cs, e2, sizeof e2) == 0 && cs.ok[0] == 1;
+      const int ok = fc_coupling_run(&os.m[s], 1, &none, j->pull_fdp, j->pull_ed, j->steps, j->seed, 1, 0, &cs, e2,
+                                     sizeof e2) == 0 &&
+                     cs.ok[0] == 1;
       snprintf(c.set_name[c.set_n], sizeof c.set_name[0], "%s", os.m[s].name);
       c.set_slope[c.set_n++] = ok ? cs.slope_nominal : NAN;
       c.set_ndraw += s >= os.n - os.ndraw;

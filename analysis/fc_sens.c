@@ -24,7 +24,11 @@ typedef struct {
 static void save(const fc_model *m, fc_pkind kind, int el, int joint, int idx, saved *s) {
   s->kind = kind; s->el = el; s->joint = joint; s->idx = idx;
   if (el >= 0) { s->K = m->el[el].K; if (joint >= 0) s->cross = m->el[el].cross[joint]; }
-  if (joint >= 0) { s->kj = m->kj[joint]; s->q0 = m->q0[joint]; memcpy(s->pas, m->pas[joint], sizeof s->pas); }
+  if (joint >= 0) {
+    s->kj = m->kj[joint];
+    s->q0 = m->q0[joint];
+    memcpy(s->pas, m->pas[joint], sizeof s->pas);
+  }
   if (kind == FC_P_FMAX) s->fmax = m->fmax[idx];
   if (kind == FC_P_SEGMENT) s->seg = m->seg[idx];
   s->k_env = m->k_env;
@@ -45,7 +49,11 @@ static void restore(fc_model *m, const saved *s) {
       reinterp(&m->el[s->el].cross[s->joint]);
     }
   }
-  if (s->joint >= 0) { m->kj[s->joint] = s->kj; m->q0[s->joint] = s->q0; memcpy(m->pas[s->joint], s->pas, sizeof s->pas); }
+  if (s->joint >= 0) {
+    m->kj[s->joint] = s->kj;
+    m->q0[s->joint] = s->q0;
+    memcpy(m->pas[s->joint], s->pas, sizeof s->pas);
+  }
   if (s->kind == FC_P_FMAX) m->fmax[s->idx] = s->fmax;
   if (s->kind == FC_P_SEGMENT) m->seg[s->idx] = s->seg;
   m->k_env = s->k_env;
@@ -170,7 +178,8 @@ static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, 
     if (s->el >= 0) {
       el_in |= (uint64_t)1 << s->el;
       if (s->kind == FC_P_ELEM_K && m->el[s->el].from.kind == FC_END_INPUT) P->drive = 1;
-      if (s->kind == FC_P_CROSS0 || s->kind == FC_P_CROSS1 || s->kind == FC_P_CROSS_SCALE || s->kind == FC_P_ARM_RATIO) cr[s->joint] |= (uint64_t)1 << s->el;
+      if (s->kind == FC_P_CROSS0 || s->kind == FC_P_CROSS1 || s->kind == FC_P_CROSS_SCALE || s->kind == FC_P_ARM_RATIO)
+        cr[s->joint] |= (uint64_t)1 << s->el;
     }
   }
   if (P->qref)
@@ -285,7 +294,9 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
       case FC_P_CROSS0: base = A->a[0].cross.p[0]; break;
       case FC_P_CROSS1: base = A->a[0].cross.p[1]; break;
       case FC_P_JOINT_K: base = A->a[0].kj; break;
-      case FC_P_JOINT_PAS: base = (A->a[0].idx == 2 || A->a[0].idx == 5) ? A->a[0].pas[A->a[0].idx] / DEG : A->a[0].pas[A->a[0].idx]; break;
+      case FC_P_JOINT_PAS:
+        base = (A->a[0].idx == 2 || A->a[0].idx == 5) ? A->a[0].pas[A->a[0].idx] / DEG : A->a[0].pas[A->a[0].idx];
+        break;
       case FC_P_FMAX: base = A->a[0].fmax; break;
       case FC_P_SEGMENT: base = A->a[0].seg; break;
       case FC_P_KENV: base = A->a[0].k_env; break;

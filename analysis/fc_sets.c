@@ -15,10 +15,14 @@ static int add(fc_sets *s, const fc_model *self, fc_model *m) {
   return 1;
 }
 
-int fc_sets_open(fc_sets *s, const fc_model *self, const char *compare, const char *posterior, char *err, size_t errsz) {
+int fc_sets_open(fc_sets *s, const fc_model *self, const char *compare, const char *posterior, char *err,
+                 size_t errsz) {
   memset(s, 0, sizeof *s);
   s->m = calloc(FC_SETS_MAX, sizeof *s->m);
-  if (!s->m) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (!s->m) {
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   char list[600];
   snprintf(list, sizeof list, "%s", compare && compare[0] ? compare : FC_SETS_DEFAULT);
   if (strcmp(list, "none")) {
@@ -30,7 +34,11 @@ int fc_sets_open(fc_sets *s, const fc_model *self, const char *compare, const ch
       if (!*nm) continue;
       fc_model m;
       char e2[800];
-      if (fc_model_open(&m, nm, e2, sizeof e2)) { snprintf(err, errsz, "compare: %.100s: %.600s", nm, e2); fc_sets_free(s); return -1; }
+      if (fc_model_open(&m, nm, e2, sizeof e2)) {
+        snprintf(err, errsz, "compare: %.100s: %.600s", nm, e2);
+        fc_sets_free(s);
+        return -1;
+      }
       if (!add(s, self, &m)) fc_model_free(&m);
     }
   }
@@ -40,7 +48,8 @@ int fc_sets_open(fc_sets *s, const fc_model *self, const char *compare, const ch
     glob_t gl;
     if (glob(pat, 0, NULL, &gl) || gl.gl_pathc == 0) {
       globfree(&gl);
-      snprintf(err, errsz, "posterior %.400s: no posterior/draw_*.ini there (a folder `fingercap fit` wrote)", posterior);
+      snprintf(err, errsz, "posterior %.400s: no posterior/draw_*.ini there (a folder `fingercap fit` wrote)",
+               posterior);
       fc_sets_free(s);
       return -1;
     }
@@ -48,7 +57,12 @@ int fc_sets_open(fc_sets *s, const fc_model *self, const char *compare, const ch
     for (size_t g = 0; g < gl.gl_pathc && s->n < FC_SETS_MAX; g++) {
       fc_model m;
       char e2[800];
-      if (fc_model_load(&m, gl.gl_pathv[g], e2, sizeof e2)) { snprintf(err, errsz, "posterior: %.700s", e2); globfree(&gl); fc_sets_free(s); return -1; }
+      if (fc_model_load(&m, gl.gl_pathv[g], e2, sizeof e2)) {
+        snprintf(err, errsz, "posterior: %.700s", e2);
+        globfree(&gl);
+        fc_sets_free(s);
+        return -1;
+      }
       s->m[s->n++] = m; /* a draw is kept even where its parameters equal another's */
       s->ndraw++;
     }

@@ -12,9 +12,9 @@
 #define FC_SETS_DEFAULT "human,human-fit"
 
 typedef struct fc_sets_s {
-  int n, ndraw;              /* sets; the last ndraw of them are posterior draws */
-  char posterior[512];       /* the fit folder of the draws */
-  fc_model *m;               /* n models (malloc'd) */
+  int n, ndraw;        /* sets; the last ndraw of them are posterior draws */
+  char posterior[512]; /* the fit folder of the draws */
+  fc_model *m;         /* n models (malloc'd) */
 } fc_sets;
 
 /* open the sets of compare (names separated by commas, NULL or "" for FC_SETS_DEFAULT, "none" for

@@ -346,7 +346,12 @@ static void test_coupling_nominal_and_population(void **unused) {
           fc_cross_eval(&M.el[e].cross[j], q, &ex, &r0, &dr);
           fc_cross_eval(&P.el[e].cross[j], q, &ex, &r1, &dr);
           if (r0 * r1 < 0) turned++;
-          if (a == 4 && fabs(r0) > 1e-9) { double l = log(r1 / r0); s1 += l; s2 += l * l; ns++; }
+          if (a == 4 && fabs(r0) > 1e-9) {
+            double l = log(r1 / r0);
+            s1 += l;
+            s2 += l * l;
+            ns++;
+          }
         }
       }
     for (int j = 0; j < FC_NJ; j++) assert_true(P.kj[j] > 0);
@@ -366,7 +371,6 @@ static void test_coupling_nominal_and_population(void **unused) {
 static int run_cli(const char *args) { return fc_run_cli(args, "/dev/null", ERRF); }
 static int err_has(const char *s) { return fc_file_has(ERRF, s); }
 
-
 /* the intrinsic-minus finger (LUM, DI, PI paralysed) at 0,30,60,20: with the ab-ad joint free the
    static set has no strictly palmar force, and the report and JSON say why (nothing balances the
    extrinsic flexors' MCP adduction moment) and how to ask the answerable question; with the ab-ad
@@ -382,7 +386,8 @@ static void test_forces_ab_held_and_why(void **unused) {
   memcpy(o.q, q, sizeof q);
   const int without[3] = {FC_LUM, FC_DI, FC_PI};
   for (int i = 0; i < 3; i++) o.thi[without[i]] = o.tlo[without[i]];
-  o.linear_only = 1; o.nsamples = 0;
+  o.linear_only = 1;
+  o.nsamples = 0;
   double palmar[3];
   char why[400] = "", err[400];
   for (int mode = 0; mode < 3; mode++) {
@@ -393,7 +398,10 @@ static void test_forces_ab_held_and_why(void **unused) {
     palmar[mode] = r.exact_ok[0] ? r.exact[0] : 0;
     if (mode == 0) snprintf(why, sizeof why, "%s", r.exact_why[0]);
     /* held: a radial force loads the ab-ad joint alone, which the brace holds: no finger maximum */
-    if (mode == 1) { assert_false(r.exact_ok[2]); assert_non_null(strstr(r.exact_why[2], "unbounded")); }
+    if (mode == 1) {
+      assert_false(r.exact_ok[2]);
+      assert_non_null(strstr(r.exact_why[2], "unbounded"));
+    }
     fc_forces_free(&r);
   }
   assert_true(palmar[0] == 0);
@@ -463,7 +471,8 @@ static void test_forces_across_sets(void **unused) {
   fc_model_free(&m);
   fc_model_free(&h);
   /* with the shipped fit's posterior draws: each draw's value and their percentiles */
-  snprintf(args, sizeof args, "forces --posture flexed --samples 1 --compare none --posterior ../analysis/models/human-fit --out %s", dir);
+  snprintf(args, sizeof args,
+           "forces --posture flexed --samples 1 --compare none --posterior ../analysis/models/human-fit --out %s", dir);
   assert_int_equal(run_cli(args), 0);
   snprintf(p, sizeof p, "%s/uncertainty.csv", dir);
   assert_true(fc_file_has(p, "max_strict_palmar_N,human-fit-d01,"));
@@ -485,7 +494,8 @@ static void test_analysis_bad_input(void **unused) {
   (void)unused;
   char dir[128], args[600];
   snprintf(dir, sizeof dir, "/tmp/fc_analysis_out_%d", (int)getpid());
-  struct { const char *args; const char *msg; } bad[] = {
+  struct { const char *args; const char *msg;
+  } bad[] = {
       {"forces --posture no_such_posture", "cannot open"},
       {"forces --posture 0,45,45,130", "dip = 130 deg: outside"},
       {"forces --without FPL", "unknown tendon 'FPL'"},

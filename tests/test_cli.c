@@ -225,12 +225,9 @@ static void test_api_typed_solve(void **unused) {
 
 int test_cli_group(int *n) {
   const struct CMUnitTest t[] = {
-      cmocka_unit_test(test_bad_input_exit_2),
-      cmocka_unit_test(test_over_fmax_flagged),
-      cmocka_unit_test(test_friction_with_values),
-      cmocka_unit_test(test_api_typed_solve),
-      cmocka_unit_test(test_no_partial_output),
-      cmocka_unit_test(test_outputs_carry_provenance),
+      cmocka_unit_test(test_bad_input_exit_2),      cmocka_unit_test(test_over_fmax_flagged),
+      cmocka_unit_test(test_friction_with_values),  cmocka_unit_test(test_api_typed_solve),
+      cmocka_unit_test(test_no_partial_output),     cmocka_unit_test(test_outputs_carry_provenance),
       cmocka_unit_test(test_reach_thin_set_report),
   };
   *n = FC_N(t);

@@ -182,10 +182,13 @@ static void test_design_sets_sentence(void **u) {
   (void)u;
   fc_design_in d;
   memset(&d, 0, sizeof d);
-  d.np = 1; d.nf[0] = 1;
+  d.np = 1;
+  d.nf[0] = 1;
   static fc_design_out a, b;
-  memset(&a, 0, sizeof a); memset(&b, 0, sizeof b);
-  a.peak[1] = 83.4; b.peak[1] = 70;
+  memset(&a, 0, sizeof a);
+  memset(&b, 0, sizeof b);
+  a.peak[1] = 83.4;
+  b.peak[1] = 70;
   a.fr[0][0].alone_ok = b.fr[0][0].alone_ok = 0;
   fc_design_sets s;
   memset(&s, 0, sizeof s);
@@ -208,8 +211,8 @@ static void test_design_sets_sentence(void **u) {
 }
 
 int test_design_group(int *n) {
-  const struct CMUnitTest t[] = {cmocka_unit_test(test_design_known_answer), cmocka_unit_test(test_design_exact), cmocka_unit_test(test_design_cli),
-                                     cmocka_unit_test(test_design_sets_sentence)};
+  const struct CMUnitTest t[] = {cmocka_unit_test(test_design_known_answer), cmocka_unit_test(test_design_exact),
+                                 cmocka_unit_test(test_design_cli), cmocka_unit_test(test_design_sets_sentence)};
   *n = FC_N(t);
   return cmocka_run_group_tests_name("design", t, NULL, NULL);
 }

@@ -157,7 +157,10 @@ static void test_direct_equals_long_time_limit(void **unused) {
     fc_load_init(&m, &ld);
     set_inputs(&ld, cases[cc].specs);
     char err[256];
-    if (cases[cc].posture) { assert_int_equal(fc_posture_parse(&m, cases[cc].posture, ld.q_ref, err, sizeof err), 0); memcpy(ld.q_rest, ld.q_ref, sizeof ld.q_rest); }
+    if (cases[cc].posture) {
+      assert_int_equal(fc_posture_parse(&m, cases[cc].posture, ld.q_ref, err, sizeof err), 0);
+      memcpy(ld.q_rest, ld.q_ref, sizeof ld.q_rest);
+    }
     ld.contact = (fc_contact_kind)cases[cc].contact;
     fc_load_prepare(&m, &ld);
     fc_state st;
@@ -177,7 +180,9 @@ static void test_direct_equals_long_time_limit(void **unused) {
       fc_netout o;
       fc_net_energy(&m, &ld, &d, v, NULL, NULL, &o);
       for (int k = 0; k < m.ne; k++) if (fabs(o.T[k] - st.net.T[k]) > dT) dT = fabs(o.T[k] - st.net.T[k]);
-      if (dq / DEG > 0.01 || dT > 1e-3) fail_msg("case %d (%s %s) %s: angle diff %.3g deg, tension diff %.3g N", c, cases[cc].set, cases[cc].specs, integ ? "bdf" : "rk4", dq / DEG, dT);
+      if (dq / DEG > 0.01 || dT > 1e-3)
+        fail_msg("case %d (%s %s) %s: angle diff %.3g deg, tension diff %.3g N", c, cases[cc].set, cases[cc].specs,
+                 integ ? "bdf" : "rk4", dq / DEG, dT);
     }
     fc_model_free(&m);
   }

@@ -43,15 +43,19 @@ static int check_derivatives(const fc_model *m, const fc_load *ld, const fc_driv
 
 /* every contact, three loadings, six states each: the states checked (away from kinks) */
 static int check_model(const fc_model *m) {
-  const char *inputs[] = {"FDP=pull:3 ED=pull:1 DI=hard", "FDP=weight:10 ED=weight:5 LUM=free PI=weight:2", "FDS=pull:2 LUM=pull:1 PI=soft DI=weight:4"};
+  const char *inputs[] = {"FDP=pull:3 ED=pull:1 DI=hard", "FDP=weight:10 ED=weight:5 LUM=free PI=weight:2",
+                          "FDS=pull:2 LUM=pull:1 PI=soft DI=weight:4"};
   int checked = 0;
   for (int c = 0; c < 4; c++)
     for (int ii = 0; ii < FC_N(inputs); ii++) {
       fc_load ld;
       fc_load_init(m, &ld);
-      ld.q_ref[FC_MCP] = 40 * DEG; ld.q_ref[FC_PIP] = 50 * DEG;
+      ld.q_ref[FC_MCP] = 40 * DEG;
+      ld.q_ref[FC_PIP] = 50 * DEG;
       ld.contact = (fc_contact_kind)c;
-      ld.n[0] = 0; ld.n[1] = -1; ld.n[2] = 0; /* a surface below the palm side of the tip */
+      ld.n[0] = 0;
+      ld.n[1] = -1;
+      ld.n[2] = 0; /* a surface below the palm side of the tip */
       set_inputs(&ld, inputs[ii]);
       fc_load_prepare(m, &ld);
       fc_drive d;
@@ -109,8 +113,10 @@ static void test_passive_moment(void **st) {
     const double U = fc_joint_passive(&m, j, q, qr, &M, &dM), h = 1e-6;
     double Mp, Mm, dd;
     const double Up = fc_joint_passive(&m, j, q + h, qr, &Mp, &dd), Um = fc_joint_passive(&m, j, q - h, qr, &Mm, &dd);
-    if (fabs((Up - Um) / (2 * h) - M) > 1e-6 * (1 + fabs(M))) fail_msg("q %g: dU/dq %g, M %g", q / DEG, (Up - Um) / (2 * h), M);
-    if (fabs((Mp - Mm) / (2 * h) - dM) > 1e-5 * (1 + fabs(dM))) fail_msg("q %g: dM/dq %g, slope %g", q / DEG, (Mp - Mm) / (2 * h), dM);
+    if (fabs((Up - Um) / (2 * h) - M) > 1e-6 * (1 + fabs(M)))
+      fail_msg("q %g: dU/dq %g, M %g", q / DEG, (Up - Um) / (2 * h), M);
+    if (fabs((Mp - Mm) / (2 * h) - dM) > 1e-5 * (1 + fabs(dM)))
+      fail_msg("q %g: dM/dq %g, slope %g", q / DEG, (Mp - Mm) / (2 * h), dM);
     assert_true(dM > 0); /* convex energy */
     (void)U;
   }

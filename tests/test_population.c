@@ -793,7 +793,8 @@ static int finger_rows_next(finger_rows *it, fc_model *m, const char **rest) {
 static void test_no_force_direction(void **unused) {
   (void)unused;
   char d[128], p[300], a[1600];
-  scratch_with(d, sizeof d, p, sizeof p, "nodir", "n.ini", "[population]\nname = n\nfingers = 16\nseed = 1\n[param P.mcp]\ndist = normal 12 1.2 9..15\n"
+  scratch_with(d, sizeof d, p, sizeof p, "nodir", "n.ini",
+               "[population]\nname = n\nfingers = 16\nseed = 1\n[param P.mcp]\ndist = normal 12 1.2 9..15\n"
                "[param E2.pip]\ndist = uniform -4..-1.5\n"
                "[output dorsal]\nkind = maxforce\ndirection = dorsal\nposture = 0,0,9,4\ndefinition = compliant\n");
   snprintf(a, sizeof a, "population %s --out %s/o", p, d);
@@ -814,13 +815,17 @@ static void test_no_force_direction(void **unused) {
     rows++;
     fc_forces_opts fo;
     fc_forces_opts_default(&m, &fo);
-    fo.q[FC_AB] = 0; fo.q[FC_MCP] = 0; fo.q[FC_PIP] = 9 * M_PI / 180; fo.q[FC_DIP] = 4 * M_PI / 180; /* 0,0,9,4 */
+    fo.q[FC_AB] = 0;
+    fo.q[FC_MCP] = 0;
+    fo.q[FC_PIP] = 9 * M_PI / 180;
+    fo.q[FC_DIP] = 4 * M_PI / 180; /* 0,0,9,4 */
     fo.contact = FC_CONTACT_PIN;
     fo.nsamples = 0; fo.threads = 1; fo.linear_only = 1; fo.compliant_only = 1;
     fc_forces r;
     assert_int_equal(fc_forces_run(&m, &fo, &r, err, sizeof err), 0);
-    if (!r.compliant.sum.strict_ok[1]) { assert_true(v == 0); none++; }
-    else if (!(v > 1e-3 && fabs(v - r.compliant.sum.strict[1]) <= 1e-6 * v)) fail_msg("finger %d: %.12g against %.12g", rows, v, r.compliant.sum.strict[1]);
+    if (!r.compliant.sum.strict_ok[1]) { assert_true(v == 0); none++;
+    } else if (!(v > 1e-3 && fabs(v - r.compliant.sum.strict[1]) <= 1e-6 * v))
+      fail_msg("finger %d: %.12g against %.12g", rows, v, r.compliant.sum.strict[1]);
     fc_forces_free(&r);
     fc_model_free(&m);
   }

@@ -167,7 +167,8 @@ static void test_sens_fit_jacobian(void **u) {
     char *at = strstr(text, "file = data/");
     assert_non_null(at);
     *at = 0;
-    snprintf(out, sizeof out, "%sfile = %s/../analysis/calibration/data/%s\nP.dip.per_pip = 0.2..1.2\n", text, cwd, at + strlen("file = data/"));
+    snprintf(out, sizeof out, "%sfile = %s/../analysis/calibration/data/%s\nP.dip.per_pip = 0.2..1.2\n", text, cwd,
+             at + strlen("file = data/"));
     snprintf(ratio, sizeof ratio, "%s", fc_tmp("ratio_fit.ini"));
     fc_write_file(ratio, out);
   }

@@ -164,7 +164,8 @@ static double slip_ratio_at(const fc_model *m, double io, double *ep3, double *e
   memcpy(ld.q_ref, q, sizeof q);
   char specs[160];
   double ed = 40 / (1 + io), each = io > 0 ? (40 - ed) / 2 : 0.001;
-  snprintf(specs, sizeof specs, "ED=weight:%.17g DI=weight:%.17g PI=weight:%.17g FDP=free FDS=free LUM=free", ed, each, each);
+  snprintf(specs, sizeof specs, "ED=weight:%.17g DI=weight:%.17g PI=weight:%.17g FDP=free FDS=free LUM=free", ed, each,
+           each);
   set_inputs(&ld, specs);
   fc_load_prepare(m, &ld);
   fc_state st;

@@ -87,11 +87,13 @@ static const char *USAGE =
     "                   [--samples N] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
     "  fingercap reach [--samples N] [--space tension|excursion] [--excursion-max MM] [--without T,...]\n"
     "                  [--bounds FILE] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
-    "  fingercap coupling [--fingers N] [--arm-sd S] [--stiff-sd S] [--arm-pm MM] [--stiff-pm NMM] [--fdp-pull MM] [--ed-pull MM]\n"
+    "  fingercap coupling [--fingers N] [--arm-sd S] [--stiff-sd S] [--arm-pm MM] [--stiff-pm NMM] [--fdp-pull MM] "
+    "[--ed-pull MM]\n"
     "                     [--steps N]\n"
     "                     [--samples N] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
     "  fingercap map [--mcp LO..HI] [--pip LO..HI] [--step DEG] [--dip ratio:R|fixed:DEG] [--set compliant|static]\n"
-    "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] [--force]\n"
+    "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] "
+    "[--force]\n"
     "  fingercap design DESIGN.ini [--model M] [--compare M1,M2|none] [--posterior FIT_DIR] [--out DIR] [--force]\n"
     "  fingercap design DESIGN.ini --population POP.ini [--out DIR] [--force] [--threads N] [--resume]\n"
     "  fingercap explore [--model M] [--port P] [--listen ADDR] [--models-dir DIR] [--open]\n"
@@ -99,7 +101,8 @@ static const char *USAGE =
     "  mpirun -np N fingercap population POP.ini ...   (built with Open MPI: the ranks share the run)\n"
     "  fingercap merge POP.ini SHARD_DIR... [--out DIR] [--force]\n"
     "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
-    "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--propose N] [--out DIR] [--force] [--threads N] [--quick]\n"
+    "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--propose N] [--out DIR] [--force] [--threads N] "
+    "[--quick]\n"
     "  fingercap --help | CMD --help | --version\n"
     "TENDON is a tendon of the model (FDP FDS ED LUM DI PI in the built-in sets). M is a built-in set\n"
     "(human, brook, vc1998, act), a shipped set (analysis/models/) or a\n"
@@ -150,7 +153,10 @@ static void print_state_text(FILE *f, const fc_prov *pv, const fc_model *m, cons
   if (over) {
     char ov[512];
     fc_net_over_fmax_text(m, o->T, over, ov, sizeof ov);
-    fprintf(f, "ABOVE MAXIMAL FORCE: %s: the load asks more of these muscles than they can give (the elastic model's answer, not a force this finger can make)\n", ov);
+    fprintf(f,
+            "ABOVE MAXIMAL FORCE: %s: the load asks more of these muscles than they can give (the elastic model's "
+            "answer, not a force this finger can make)\n",
+            ov);
   }
   fprintf(f, "input excursions (mm):");
   for (int t = 0; t < m->nt; t++) fprintf(f, " %s %.4f", m->tname[t], o->xin[t]);
@@ -597,13 +603,19 @@ static int job_dip(void *ctx, const char *v, char *err, unsigned long errsz) {
 }
 static int job_compare(void *ctx, const char *v, char *err, unsigned long errsz) {
   fc_job *j = ctx;
-  if (strlen(v) >= sizeof j->compare) { snprintf(err, errsz, "expected set names separated by commas (or none)"); return -1; }
+  if (strlen(v) >= sizeof j->compare) {
+    snprintf(err, errsz, "expected set names separated by commas (or none)");
+    return -1;
+  }
   snprintf(j->compare, sizeof j->compare, "%s", v);
   return 0;
 }
 static int job_posterior(void *ctx, const char *v, char *err, unsigned long errsz) {
   fc_job *j = ctx;
-  if (strlen(v) >= sizeof j->posterior) { snprintf(err, errsz, "expected a fit's output folder"); return -1; }
+  if (strlen(v) >= sizeof j->posterior) {
+    snprintf(err, errsz, "expected a fit's output folder");
+    return -1;
+  }
   snprintf(j->posterior, sizeof j->posterior, "%s", v);
   return 0;
 }
@@ -611,8 +623,13 @@ static int job_ab(void *ctx, const char *v, char *err, unsigned long errsz) {
   fc_job *j = ctx;
   fc_forces_opts fo;
   memset(&fo, 0, sizeof fo);
-  if (fc_forces_ab_parse(v, &fo)) { snprintf(err, errsz, "expected free (the tendons balance ab-ad), held (a brace takes it) or tol:DEG (0 < DEG <= 40)"); return -1; }
-  j->ab_mode = fo.ab_mode; j->ab_deg = fo.ab_deg;
+  if (fc_forces_ab_parse(v, &fo)) {
+    snprintf(err, errsz,
+             "expected free (the tendons balance ab-ad), held (a brace takes it) or tol:DEG (0 < DEG <= 40)");
+    return -1;
+  }
+  j->ab_mode = fo.ab_mode;
+  j->ab_deg = fo.ab_deg;
   return 0;
 }
 static int job_without(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return fc_job_without(v, j->without, err, errsz); }
@@ -752,7 +769,8 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   const char *file = NULL, *out = NULL, *model = NULL, *sets = NULL, *post = NULL;
   int force = 0, npos;
   char err[1200];
-  const fc_opt opts[] = {FC_OPT_F("--force", &force), FC_OPT_S("--out", &out), FC_OPT_S("--model", &model), FC_OPT_S("--compare", &sets), FC_OPT_S("--posterior", &post), FC_OPT_END};
+  const fc_opt opts[] = {FC_OPT_F("--force", &force),  FC_OPT_S("--out", &out),        FC_OPT_S("--model", &model),
+                         FC_OPT_S("--compare", &sets), FC_OPT_S("--posterior", &post), FC_OPT_END};
   int pr = fc_opts_parse("design", argc, argv, a0, opts, &file, 1, &npos, NULL, USAGE, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (!file) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
@@ -786,15 +804,25 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   /* the same file on the other sets: by name (--compare A,B; default the shipped human and
      human-fit; "none" for the model alone), then the fit's posterior draws (--posterior DIR) */
   fc_sets os;
-  if (fc_sets_open(&os, &m, sets, post, err, sizeof err)) { fc_model_free(&m); free(dd); free(d); free(r); return bad("%s%s", err, ""); }
+  if (fc_sets_open(&os, &m, sets, post, err, sizeof err)) {
+    fc_model_free(&m);
+    free(dd);
+    free(d);
+    free(r);
+    return bad("%s%s", err, "");
+  }
   snprintf(u.posterior, sizeof u.posterior, "%s", os.posterior);
   for (int k = 0; k < os.n && dd && u.n < FC_DES_MAXSETS; k++) {
     ro[u.n] = calloc(1, sizeof *ro[u.n]);
-    if (!ro[u.n] || fc_design_load(file, &os.m[k], dd, err, sizeof err) || fc_design_run(&os.m[k], dd, ro[u.n], err, sizeof err)) {
+    if (!ro[u.n] || fc_design_load(file, &os.m[k], dd, err, sizeof err) ||
+        fc_design_run(&os.m[k], dd, ro[u.n], err, sizeof err)) {
       fprintf(stderr, "fingercap: design: on set %s: %s\n", os.m[k].name, err);
-      fc_sets_free(&os); fc_model_free(&m);
+      fc_sets_free(&os);
+      fc_model_free(&m);
       for (int i = 1; i < FC_DES_MAXSETS; i++) free(ro[i]);
-      free(dd); free(d); free(r);
+      free(dd);
+      free(d);
+      free(r);
       return EXIT_NOCONV;
     }
     snprintf(u.name[u.n], sizeof u.name[0], "%s", os.m[k].name);
@@ -811,13 +839,15 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   fc_outdir od;
   if (fc_outdir_begin(&od, dir, force, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
   fc_design_figs *g = calloc(1, sizeof *g);
-  rc = !g || fc_design_figures(&m, d, r, g, err, sizeof err) || fc_design_write(&m, d, r, g, &u, pv, od.stage, err, sizeof err) ||
-               (u.n > 1 && fc_design_sets_write(d, &u, pv, od.stage, err, sizeof err)) || fc_outdir_commit(&od, pv, err, sizeof err)
+  rc = !g || fc_design_figures(&m, d, r, g, err, sizeof err) ||
+               fc_design_write(&m, d, r, g, &u, pv, od.stage, err, sizeof err) ||
+               (u.n > 1 && fc_design_sets_write(d, &u, pv, od.stage, err, sizeof err)) ||
+               fc_outdir_commit(&od, pv, err, sizeof err)
            ? EXIT_NOCONV
            : 0;
   free(g);
-  if (rc) { fprintf(stderr, "fingercap: design: %s\n", err); fc_out_cleanup_all(); fc_outdir_abort(&od); }
-  else {
+  if (rc) { fprintf(stderr, "fingercap: design: %s\n", err); fc_out_cleanup_all(); fc_outdir_abort(&od);
+  } else {
     if (u.n > 1) {
       char sent[4096];
       fc_design_sets_sentence(d, &u, sent, sizeof sent);

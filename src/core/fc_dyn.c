@@ -152,7 +152,10 @@ void fc_sys_energy(const fc_sys *s, double t, const double *y, double *E, double
     if (m->el[k].from.kind == FC_END_INPUT && !d.effort[m->el[k].from.idx]) K = d.K[m->el[k].from.idx];
     el += o.T[k] * o.T[k] / (2 * K);
   }
-  for (int j = 0; j < FC_NJ; j++) { double M, dM; el += fc_joint_passive(m, j, y[j], s->ld->q_rest[j], &M, &dM); }
+  for (int j = 0; j < FC_NJ; j++) {
+    double M, dM;
+    el += fc_joint_passive(m, j, y[j], s->ld->q_rest[j], &M, &dM);
+  }
   for (int j = 0; j < FC_NJ; j++) { kin += 0.5 * m->Ij[j] * w[j] * w[j]; D += m->bj[j] * w[j] * w[j]; }
   for (int i = 0; i < m->nn; i++) { kin += 0.5 * m->node_mass * w[FC_NJ + i] * w[FC_NJ + i]; D += m->node_damping * w[FC_NJ + i] * w[FC_NJ + i]; }
   /* input power: flow inputs T X'; effort inputs F times the rate of their path length */

@@ -246,13 +246,28 @@ int fc_passive_parse(const char *s, double pas[6], char *err, size_t errsz) {
   double v[6];
   char tail;
   if (sscanf(s, "%lf %lf %lf %lf %lf %lf %c", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &tail) != 6) {
-    snprintf(err, errsz, "expected six numbers: A_Nmm B_per_rad qa_deg C_Nmm D_per_rad qb_deg (the moment A (exp(B (q - qa)) - 1) - C (exp(D (qb - q)) - 1))");
+    snprintf(err, errsz,
+             "expected six numbers: A_Nmm B_per_rad qa_deg C_Nmm D_per_rad qb_deg (the moment A (exp(B (q - qa)) - 1) "
+             "- C (exp(D (qb - q)) - 1))");
     return -1;
   }
-  for (int k = 0; k < 6; k++) if (!isfinite(v[k])) { snprintf(err, errsz, "every number finite"); return -1; }
-  if (!(v[0] >= 0 && v[0] <= 1e4 && v[3] >= 0 && v[3] <= 1e4)) { snprintf(err, errsz, "A and C within 0..1e4 N mm"); return -1; }
-  if (!(v[1] > 0 && v[1] <= 100 && v[4] > 0 && v[4] <= 100)) { snprintf(err, errsz, "B and D within 0 < x <= 100 per rad"); return -1; }
-  if (!(fabs(v[2]) <= 180 && fabs(v[5]) <= 180)) { snprintf(err, errsz, "qa and qb within -180..180 deg"); return -1; }
+  for (int k = 0; k < 6; k++)
+    if (!isfinite(v[k])) {
+      snprintf(err, errsz, "every number finite");
+      return -1;
+    }
+  if (!(v[0] >= 0 && v[0] <= 1e4 && v[3] >= 0 && v[3] <= 1e4)) {
+    snprintf(err, errsz, "A and C within 0..1e4 N mm");
+    return -1;
+  }
+  if (!(v[1] > 0 && v[1] <= 100 && v[4] > 0 && v[4] <= 100)) {
+    snprintf(err, errsz, "B and D within 0 < x <= 100 per rad");
+    return -1;
+  }
+  if (!(fabs(v[2]) <= 180 && fabs(v[5]) <= 180)) {
+    snprintf(err, errsz, "qa and qb within -180..180 deg");
+    return -1;
+  }
   for (int k = 0; k < 6; k++) pas[k] = (k == 2 || k == 5) ? v[k] * DEG : v[k];
   return 0;
 }
@@ -482,9 +497,12 @@ static int finish(fc_model *m, int checksum, char *err, size_t errsz) {
     if (!(m->kj[j] > 0)) { set_err(err, errsz, "joint %s: stiffness must be > 0 N mm/rad", fc_joint_name[j]); return -1; }
     {
       const double *p = m->pas[j];
-      if (!(p[0] >= 0 && p[0] <= 1e4 && p[3] >= 0 && p[3] <= 1e4 && (p[0] == 0 || (p[1] > 0 && p[1] <= 100)) && (p[3] == 0 || (p[4] > 0 && p[4] <= 100)) &&
-            fabs(p[2]) <= M_PI && fabs(p[5]) <= M_PI)) {
-        set_err(err, errsz, "joint %s: passive_double_exp needs A, C within 0..1e4 N mm, B, D within 0 < x <= 100 per rad, qa, qb within -180..180 deg", fc_joint_name[j]);
+      if (!(p[0] >= 0 && p[0] <= 1e4 && p[3] >= 0 && p[3] <= 1e4 && (p[0] == 0 || (p[1] > 0 && p[1] <= 100)) &&
+            (p[3] == 0 || (p[4] > 0 && p[4] <= 100)) && fabs(p[2]) <= M_PI && fabs(p[5]) <= M_PI)) {
+        set_err(err, errsz,
+                "joint %s: passive_double_exp needs A, C within 0..1e4 N mm, B, D within 0 < x <= 100 per rad, qa, qb "
+                "within -180..180 deg",
+                fc_joint_name[j]);
         return -1;
       }
     }
@@ -535,7 +553,8 @@ static int finish(fc_model *m, int checksum, char *err, size_t errsz) {
   m->convex = 1;
   /* the convex solver path's Hessian is a function of the taut set alone: not with a nonlinear
      joint spring (whose energy is convex still, but its curvature moves with q) */
-  for (int j = 0; j < FC_NJ; j++) if (fc_joint_nonlinear(m, j)) m->convex = 0;
+  for (int j = 0; j < FC_NJ; j++)
+    if (fc_joint_nonlinear(m, j)) m->convex = 0;
   free_interps(m);
   for (int e = 0; e < m->ne; e++) {
     fc_element *el = &m->el[e];
@@ -677,8 +696,8 @@ char *fc_model_print(const fc_model *m) {
     print_fields(&b, m, "joint", j);
     /* printed only where the joint has it (a linear set's text, and so its checksum, unchanged) */
     if (fc_joint_nonlinear(m, j))
-      sb_printf(&b, "passive_double_exp = %.12g %.12g %.12g %.12g %.12g %.12g\n", m->pas[j][0], m->pas[j][1], m->pas[j][2] / DEG, m->pas[j][3],
-                m->pas[j][4], m->pas[j][5] / DEG);
+      sb_printf(&b, "passive_double_exp = %.12g %.12g %.12g %.12g %.12g %.12g\n", m->pas[j][0], m->pas[j][1],
+                m->pas[j][2] / DEG, m->pas[j][3], m->pas[j][4], m->pas[j][5] / DEG);
   }
   for (int t = 0; t < m->nt; t++) {
     sb_printf(&b, "\n[tendon %s]\n", m->tname[t]);

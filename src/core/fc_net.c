@@ -396,7 +396,8 @@ void fc_netlin_hess_taut(const fc_netlin *nl, uint64_t taut, double *H) {
     const fc_linel *L = &nl->el[__builtin_ctzll(t)];
     add_outer(H, nv, L, L->K);
   }
-  for (int j = 0; j < FC_NJ; j++) H[j * nv + j] += m->kj[j]; /* the convex path's: linear springs only (fc_model_finish) */
+  for (int j = 0; j < FC_NJ; j++)
+    H[j * nv + j] += m->kj[j]; /* the convex path's: linear springs only (fc_model_finish) */
 }
 void fc_netlin_hess_change(const fc_netlin *nl, uint64_t from, uint64_t to, double *H) {
   const int nv = FC_NJ + nl->m->nn;
@@ -457,8 +458,8 @@ void fc_net_over_fmax_text(const fc_model *m, const double *T, unsigned mask, ch
   if (n) buf[0] = 0;
   for (int t = 0; t < m->nt && o < n; t++)
     if (mask >> t & 1u)
-      o += (size_t)snprintf(buf + o, n - o, "%s%s %.1f N (%.2f x %.1f N)", o ? ", " : "", m->tname[t], T[m->input_el[t]],
-                            T[m->input_el[t]] / m->fmax[t], m->fmax[t]);
+      o += (size_t)snprintf(buf + o, n - o, "%s%s %.1f N (%.2f x %.1f N)", o ? ", " : "", m->tname[t],
+                            T[m->input_el[t]], T[m->input_el[t]] / m->fmax[t], m->fmax[t]);
 }
 
 int fc_input_parse(const char *s, fc_input *in, char *err, size_t errsz) {

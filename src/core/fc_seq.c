@@ -226,7 +226,10 @@ int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const
     unsigned over = fc_net_over_fmax(m, o.T);
     if (!over) fprintf(out, "none");
     for (int t = 0, first = 1; t < m->nt; t++)
-      if (over >> t & 1u) { fprintf(out, "%s%s", first ? "" : "+", m->tname[t]); first = 0; }
+      if (over >> t & 1u) {
+        fprintf(out, "%s%s", first ? "" : "+", m->tname[t]);
+        first = 0;
+      }
     fputc('\n', out);
   }
   free(v); free(resid); free(stuck);

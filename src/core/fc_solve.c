@@ -525,7 +525,8 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
         }
       }
       if (fc_chol(S, nw)) goto handover; /* dependent rows: the KKT system's */
-      memcpy(mu, rhs, sizeof(double) * (size_t)(nw > 0 ? nw : 0)); /* nw >= 1 here; the bound tells the sanitized build so */
+      memcpy(mu, rhs,
+             sizeof(double) * (size_t)(nw > 0 ? nw : 0)); /* nw >= 1 here; the bound tells the sanitized build so */
       fc_chol_solve(S, nw, mu);
       int worst = -1;
       double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
