@@ -27,8 +27,8 @@ static void save(const fc_model *m, fc_pkind kind, int el, int joint, int idx, s
   if (joint >= 0) {
     s->kj = m->kj[joint];
     s->q0 = m->q0[joint];
-    memcpy(s->pas, m->pas[joint], sizeof s->pas);
   }
+  if (kind == FC_P_JOINT_PAS) memcpy(s->pas, m->pas[joint], sizeof s->pas); /* only what it moves: a solve's few microseconds */
   if (kind == FC_P_FMAX) s->fmax = m->fmax[idx];
   if (kind == FC_P_SEGMENT) s->seg = m->seg[idx];
   s->k_env = m->k_env;
@@ -52,8 +52,8 @@ static void restore(fc_model *m, const saved *s) {
   if (s->joint >= 0) {
     m->kj[s->joint] = s->kj;
     m->q0[s->joint] = s->q0;
-    memcpy(m->pas[s->joint], s->pas, sizeof s->pas);
   }
+  if (s->kind == FC_P_JOINT_PAS) memcpy(m->pas[s->joint], s->pas, sizeof s->pas);
   if (s->kind == FC_P_FMAX) m->fmax[s->idx] = s->fmax;
   if (s->kind == FC_P_SEGMENT) m->seg[s->idx] = s->seg;
   m->k_env = s->k_env;

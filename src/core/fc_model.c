@@ -228,12 +228,11 @@ static double dexp_energy(const double *p, double q) {
   return U;
 }
 
-double fc_joint_passive(const fc_model *m, int j, double q, double qr, double *M, double *dM) {
+double fc_joint_passive_dexp(const fc_model *m, int j, double q, double qr, double *M, double *dM) {
   const double K = m->kj[j], d = q - qr;
   *M = K * d;
   *dM = K;
   double U = 0.5 * K * d * d;
-  if (!fc_joint_nonlinear(m, j)) return U;
   double Mq, dMq, Mr, dMr;
   dexp_moment(m->pas[j], q, &Mq, &dMq);
   dexp_moment(m->pas[j], qr, &Mr, &dMr);

@@ -172,7 +172,14 @@ char *fc_model_print(const fc_model *m);
    the torque it resists with: positive resists flexion) and *dM that moment's slope (N mm/rad).
    The linear spring kj (q - qr) plus, where the joint has one, the double exponential of pas[j]
    less its value at qr (so the moment vanishes at the rest angle). Convex in q. */
-double fc_joint_passive(const fc_model *m, int j, double q, double qr, double *M, double *dM);
+double fc_joint_passive_dexp(const fc_model *m, int j, double q, double qr, double *M, double *dM);
+static inline double fc_joint_passive(const fc_model *m, int j, double q, double qr, double *M, double *dM) {
+  const double K = m->kj[j], d = q - qr;
+  if (m->pas[j][0] != 0 || m->pas[j][3] != 0) return fc_joint_passive_dexp(m, j, q, qr, M, dM);
+  *M = K * d; /* the linear spring alone (inline: the energy's and the sensitivities' inner loops) */
+  *dM = K;
+  return 0.5 * K * d * d;
+}
 /* the passive torque joint j applies at q, about the model's rest angle q0 (N mm, + flexes): the
    static sets' and designs' "passive joint torques" */
 double fc_joint_passive_torque(const fc_model *m, int j, double q);
