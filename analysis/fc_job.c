@@ -82,6 +82,18 @@ void fc_job_where(const char *file, int line, char *buf, size_t n) {
   else if (n) buf[0] = 0;
 }
 
+int fc_job_sets_opt(fc_job *j, const char *key, const char *val, char *err, size_t errsz) {
+  const int cmp = !strcmp(key, "compare");
+  char *dst = cmp ? j->compare : j->posterior;
+  const size_t n = cmp ? sizeof j->compare : sizeof j->posterior;
+  if (strlen(val) >= n) {
+    snprintf(err, errsz, cmp ? "expected set names separated by commas (or none)" : "expected a fit's output folder");
+    return -1;
+  }
+  snprintf(dst, n, "%s", val);
+  return 0;
+}
+
 static int handler(void *u, const char *sec, const char *name, const char *val) {
   jl *L = u;
   fc_job *j = L->j;
@@ -142,13 +154,9 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       if (num(val, &x) || !(x >= 1e-6 && x <= 1e9))
         return jerr(L, sec, name, val, "expected a stiffness of 1e-6..1e9 N/mm");
       j->k_env = x;
-    } else if (!strcmp(name, "compare")) {
-      if (strlen(val) >= sizeof j->compare)
-        return jerr(L, sec, name, val, "expected set names separated by commas (or none)");
-      snprintf(j->compare, sizeof j->compare, "%s", val);
-    } else if (!strcmp(name, "posterior")) {
-      if (strlen(val) >= sizeof j->posterior) return jerr(L, sec, name, val, "expected a fit's output folder");
-      snprintf(j->posterior, sizeof j->posterior, "%s", val);
+    } else if (!strcmp(name, "compare") || !strcmp(name, "posterior")) {
+      char why[200];
+      if (fc_job_sets_opt(j, name, val, why, sizeof why)) return jerr(L, sec, name, val, why);
     } else if (!strcmp(name, "ab")) {
       fc_forces_opts fo;
       memset(&fo, 0, sizeof fo);

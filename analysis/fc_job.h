@@ -22,7 +22,7 @@ typedef struct {
   fc_contact_kind contact;
   double k_env;                  /* 0 = the model's */
   int passive;
-  char compare[256];   /* forces, map, coupling, design: the other sets of the spread ("" the shipped ones, "none") */
+  char compare[256];             /* (fc_job_sets_opt sets these two) */   /* forces, map, coupling, design: the other sets of the spread ("" the shipped ones, "none") */
   char posterior[512]; /* and a fit folder whose posterior draws join them ("" none) */
   int ab_mode;         /* forces: the static set's ab-ad balance, 0 free, 1 held, 2 tol (fc_forces_opts) */
   double ab_deg;
@@ -73,5 +73,8 @@ int fc_job_without(const char *list, int without[FC_NT], char *err, size_t errsz
 int fc_parse_range(const char *s, double *lo, double *hi);
 /* a [bounds] file: FDP_min_N = ..., FDP_max_N = ... */
 int fc_job_bounds(const char *path, fc_job *j, char *err, size_t errsz);
+
+/* the job's compare or posterior setting (key) from val: 0, or -1 with what was expected */
+int fc_job_sets_opt(fc_job *j, const char *key, const char *val, char *err, size_t errsz);
 
 #endif

@@ -28,7 +28,8 @@ static void save(const fc_model *m, fc_pkind kind, int el, int joint, int idx, s
     s->kj = m->kj[joint];
     s->q0 = m->q0[joint];
   }
-  if (kind == FC_P_JOINT_PAS) memcpy(s->pas, m->pas[joint], sizeof s->pas); /* only what it moves: a solve's few microseconds */
+  /* only what it moves: a state's sensitivities take a few microseconds */
+  if (kind == FC_P_JOINT_PAS) memcpy(s->pas, m->pas[joint], sizeof s->pas);
   if (kind == FC_P_FMAX) s->fmax = m->fmax[idx];
   if (kind == FC_P_SEGMENT) s->seg = m->seg[idx];
   s->k_env = m->k_env;

@@ -602,22 +602,10 @@ static int job_dip(void *ctx, const char *v, char *err, unsigned long errsz) {
   return -1;
 }
 static int job_compare(void *ctx, const char *v, char *err, unsigned long errsz) {
-  fc_job *j = ctx;
-  if (strlen(v) >= sizeof j->compare) {
-    snprintf(err, errsz, "expected set names separated by commas (or none)");
-    return -1;
-  }
-  snprintf(j->compare, sizeof j->compare, "%s", v);
-  return 0;
+  return fc_job_sets_opt((fc_job *)ctx, "compare", v, err, errsz);
 }
 static int job_posterior(void *ctx, const char *v, char *err, unsigned long errsz) {
-  fc_job *j = ctx;
-  if (strlen(v) >= sizeof j->posterior) {
-    snprintf(err, errsz, "expected a fit's output folder");
-    return -1;
-  }
-  snprintf(j->posterior, sizeof j->posterior, "%s", v);
-  return 0;
+  return fc_job_sets_opt((fc_job *)ctx, "posterior", v, err, errsz);
 }
 static int job_ab(void *ctx, const char *v, char *err, unsigned long errsz) {
   fc_job *j = ctx;
