@@ -22,7 +22,9 @@ typedef struct {
   fc_contact_kind contact;
   double k_env;                  /* 0 = the model's */
   int passive;
-  char compare[256];             /* (fc_job_sets_opt sets these two) */   /* forces, map, coupling, design: the other sets of the spread ("" the shipped ones, "none") */
+  /* forces, map, coupling: the other sets of the spread ("" the shipped ones, "none"), and a fit
+     folder whose posterior draws join them ("" none); fc_job_sets_opt sets both */
+  char compare[256];
   char posterior[512]; /* and a fit folder whose posterior draws join them ("" none) */
   int ab_mode;         /* forces: the static set's ab-ad balance, 0 free, 1 held, 2 tol (fc_forces_opts) */
   double ab_deg;
