@@ -342,6 +342,24 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
   }
 }
 
+/* why the static set is flat (dimension 0..2), into buf; "" where it is not */
+static void flat_why(const fc_model *m, const fc_forces *r, char *buf, size_t n) {
+  const fc_fset *ss = fc_forces_static_shown(r);
+  buf[0] = 0;
+  if (r->stat_undefined || ss->hull.dim < 0 || ss->hull.dim >= 3) return;
+  int nf = 0;
+  for (int t = 0; t < m->nt; t++) nf += r->opt.thi[t] > r->opt.tlo[t];
+  if (nf - 1 < 3)
+    snprintf(buf, n, "the static set is %d-dimensional: %d tendon%s can vary, and their torques must meet one balance equation (the four joint "
+                     "moments must be those of a 3-D fingertip force, J^T f = tau), so the tensions span at most %d dimension%s; a force off that "
+                     "%s needs another tendon, or a brace that takes the balance (`--ab held`)",
+             ss->hull.dim, nf, nf == 1 ? "" : "s", nf - 1, nf - 1 == 1 ? "" : "s", ss->hull.dim == 2 ? "plane" : ss->hull.dim == 1 ? "line" : "point");
+  else
+    snprintf(buf, n, "the static set is %d-dimensional: the %d tendons that can vary move the joint torques in fewer independent ways than the "
+                     "balance leaves room for (their moment arms are dependent at this posture)",
+             ss->hull.dim, nf);
+}
+
 void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r) {
   (void)m;
   if (r->stat_undefined) {
@@ -404,6 +422,9 @@ void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
     fc_json_obj(j, "static");
     json_set(j, m, r, 1);
     fc_json_end(j);
+    char fw[600];
+    flat_why(m, r, fw, sizeof fw);
+    if (fw[0]) fc_json_str(j, "static_flat_why", fw);
     fc_json_obj(j, "static_exact");
     fc_json_int(j, "patterns", r->exact_npat);
     fc_json_str(j, "ab", r->opt.ab_mode == 1 ? "held" : r->opt.ab_mode == 2 ? "tol" : "free");
@@ -505,7 +526,10 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
     fprintf(f, "| the static column | | **exact over the extensor network's %d slack patterns**: the hull of the set's maxima along %d directions, each the best LP over the patterns (the torque map of uniform %g N, one pattern's, is compared below) |\n",
             r->exact_npat, r->exact_ndir, r->opt.t_lin);
   /* dimension -1: no force at all (no tension of the box meets the set's equality) */
-  fprintf(f, "| dimension | %d | %s |\n", r->compliant.hull.dim, ss->hull.dim < 0 && !U ? "empty (no tension of the box balances the torques)" : SCOL("%d", ss->hull.dim));
+  char fw[600];
+  flat_why(m, r, fw, sizeof fw);
+  fprintf(f, "| dimension | %d | %s%s%s |\n", r->compliant.hull.dim,
+          ss->hull.dim < 0 && !U ? "empty (no tension of the box balances the torques)" : SCOL("%d", ss->hull.dim), fw[0] ? ": " : "", fw);
   fprintf(f, "| volume (N^3) | %.4g | %s |\n", r->compliant.hull.volume, SCOL("%.4g", ss->hull.volume));
   fprintf(f, "| surface area (N^2; the polygon's area when flat) | %.4g | %s |\n", r->compliant.hull.area, SCOL("%.4g", ss->hull.area));
   fprintf(f, "| hull vertices / facets | %d / %d | %s |\n", r->compliant.hull.nv, r->compliant.hull.nf, SCOL("%d / %d", ss->hull.nv, ss->hull.nf));

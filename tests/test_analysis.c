@@ -422,6 +422,8 @@ static void test_forces_ab_held_and_why(void **unused) {
   assert_int_equal(run_cli(args), 0);
   snprintf(p, sizeof p, "%s/report.md", dir);
   assert_true(fc_file_has(p, "| palmar | none: the MCP ab-ad balance fails"));
+  /* and why the set is flat: three tendons and one balance equation span a plane */
+  assert_true(fc_file_has(p, "the static set is 2-dimensional: 3 tendons can vary"));
   snprintf(p, sizeof p, "%s/summary.json", dir);
   assert_true(fc_file_has(p, "\"why_none\""));
   fc_rmdir(dir);
