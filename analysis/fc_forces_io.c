@@ -350,13 +350,21 @@ static void flat_why(const fc_model *m, const fc_forces *r, char *buf, size_t n)
   int nf = 0;
   for (int t = 0; t < m->nt; t++) nf += r->opt.thi[t] > r->opt.tlo[t];
   if (nf - 1 < 3)
-    snprintf(buf, n, "the static set is %d-dimensional: %d tendon%s can vary, and their torques must meet one balance equation (the four joint "
-                     "moments must be those of a 3-D fingertip force, J^T f = tau), so the tensions span at most %d dimension%s; a force off that "
-                     "%s needs another tendon, or a brace that takes the balance (`--ab held`)",
-             ss->hull.dim, nf, nf == 1 ? "" : "s", nf - 1, nf - 1 == 1 ? "" : "s", ss->hull.dim == 2 ? "plane" : ss->hull.dim == 1 ? "line" : "point");
+    snprintf(buf, n,
+             "the static set is %d-dimensional: %d tendon%s can vary, and their torques must meet one balance equation "
+             "(the four joint "
+             "moments must be those of a 3-D fingertip force, J^T f = tau), so the tensions span at most %d "
+             "dimension%s; a force off that "
+             "%s needs another tendon, or a brace that takes the balance (`--ab held`)",
+             ss->hull.dim, nf, nf == 1 ? "" : "s", nf - 1, nf - 1 == 1 ? "" : "s",
+             ss->hull.dim == 2   ? "plane"
+             : ss->hull.dim == 1 ? "line"
+                                 : "point");
   else
-    snprintf(buf, n, "the static set is %d-dimensional: the %d tendons that can vary move the joint torques in fewer independent ways than the "
-                     "balance leaves room for (their moment arms are dependent at this posture)",
+    snprintf(buf, n,
+             "the static set is %d-dimensional: the %d tendons that can vary move the joint torques in fewer "
+             "independent ways than the "
+             "balance leaves room for (their moment arms are dependent at this posture)",
              ss->hull.dim, nf);
 }
 
@@ -529,7 +537,8 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   char fw[600];
   flat_why(m, r, fw, sizeof fw);
   fprintf(f, "| dimension | %d | %s%s%s |\n", r->compliant.hull.dim,
-          ss->hull.dim < 0 && !U ? "empty (no tension of the box balances the torques)" : SCOL("%d", ss->hull.dim), fw[0] ? ": " : "", fw);
+          ss->hull.dim < 0 && !U ? "empty (no tension of the box balances the torques)" : SCOL("%d", ss->hull.dim),
+          fw[0] ? ": " : "", fw);
   fprintf(f, "| volume (N^3) | %.4g | %s |\n", r->compliant.hull.volume, SCOL("%.4g", ss->hull.volume));
   fprintf(f, "| surface area (N^2; the polygon's area when flat) | %.4g | %s |\n", r->compliant.hull.area, SCOL("%.4g", ss->hull.area));
   fprintf(f, "| hull vertices / facets | %d / %d | %s |\n", r->compliant.hull.nv, r->compliant.hull.nf, SCOL("%d / %d", ss->hull.nv, ss->hull.nf));
