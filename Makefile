@@ -1,6 +1,6 @@
 # fingercap: build, install dependencies, test, benchmark, run.
 #   make deps   install the Debian packages the build and tests need (a no-op when present)
-#   make        build ./fingercap
+#   make        build (every object, library and binary under build/; ./fingercap a link to build/fingercap)
 #   make check  run the test suite (SANITIZE=1: on the ASan + UBSan build, leaks checked)
 #   make sweep  the solver over 20000 random loadings (SWEEP_CASES=100000 for more)
 #   make fuzz   every parser under AFL++ for FUZZ_SECONDS each
@@ -15,7 +15,8 @@ DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libg
 # the fuzzers (make fuzz) and the sanitizers' leak checker (make check SANITIZE=1)
 TOOL_PKGS   := afl++ clang libclang-rt-14-dev
 
-# B: where objects and binaries go. The plain build keeps them beside the sources (./fingercap);
+# B: where objects and binaries go. The plain build puts them under build/ (./fingercap is a link to
+# build/fingercap, so that the README's commands and make run find it);
 # SANITIZE=1 builds everything again with AddressSanitizer and UndefinedBehaviorSanitizer (leak
 # checking on) under build/sanitize/; the fuzzing build (make fuzz) is under build/fuzz/.
 SANITIZE ?= 0
@@ -25,7 +26,7 @@ SANFLAGS := -fsanitize=address,undefined -fno-sanitize-recover=undefined -fno-om
 CFLAGS   := -O1 -g $(SANFLAGS)
 CXXFLAGS := -O1 -g $(SANFLAGS)
 endif
-B       ?=
+B       ?= build/
 CC      ?= cc
 CFLAGS  ?= -O2 -g
 CXX     ?= g++
@@ -36,10 +37,10 @@ COMMON  := -Wall -Wextra $(OPENMP) -MMD -MP
 # each layer sees only its own headers and those below it, so that a wrong include fails to build:
 # the model core (src/core: model, parameters, kinematics, energy, solver, dynamics, postures, the
 # INI reader, outputs), the adapters of the outside libraries (src/adapters), the analyses
-# (analysis/, with the public header src/fingercap.h), the command line (src/cli)
+# (src/analysis, with the public header src/fingercap.h), the command line (src/cli)
 INC_CORE     := -Isrc/core
 INC_ADAPTERS := $(INC_CORE) -Isrc/adapters
-INC_ANALYSIS := $(INC_ADAPTERS) -Ianalysis -Isrc
+INC_ANALYSIS := $(INC_ADAPTERS) -Isrc/analysis -Isrc
 INC_ALL      := $(INC_ANALYSIS) -Isrc/cli
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -fPIC
@@ -61,7 +62,7 @@ ifeq ($(MPI),1)
 MPI_CFLAGS := -DFC_HAVE_MPI $(shell pkg-config --cflags ompi-c)
 MPI_LIBS   := $(shell pkg-config --libs ompi-c)
 endif
-LIB_SRC := $(wildcard src/core/*.c) $(filter-out src/adapters/fc_mpi.c,$(wildcard src/adapters/*.c)) $(wildcard analysis/*.c)
+LIB_SRC := $(wildcard src/core/*.c) $(filter-out src/adapters/fc_mpi.c,$(wildcard src/adapters/*.c)) $(wildcard src/analysis/*.c)
 LIB_OBJ := $(addprefix $(B),$(LIB_SRC:.c=.o) src/adapters/fc_hull.o)
 TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
@@ -70,7 +71,13 @@ TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
 
 .PHONY: all lib install uninstall check-install python-check deps tool-deps install-pkgs check check-outputs bench bench-instr run validate calibrate clean sweep fuzz
 
-all: $(B)fingercap $(B)src/libfingercap.so
+all: $(B)fingercap $(B)src/libfingercap.so $(if $(filter build/,$(B)),fingercap)
+
+# the top-level ./fingercap of the plain build: a link to build/fingercap
+ifeq ($(B),build/)
+fingercap: build/fingercap
+	ln -sf build/fingercap $@
+endif
 
 VERSION := $(shell sed -n 's/^\#define FC_VERSION "\(.*\)"/\1/p' src/core/fc_model.h)
 SOVER   := 0
@@ -110,7 +117,7 @@ $(B)src/adapters/fc_hull.o: src/adapters/fc_hull.cpp
 	@mkdir -p $(@D)
 	$(CXX) $(CXXFLAGS) $(INC_ADAPTERS) -c $< -o $@
 
-$(B)analysis/%.o: analysis/%.c
+$(B)src/analysis/%.o: src/analysis/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(INC_ANALYSIS) -c $< -o $@
 
@@ -166,11 +173,11 @@ PREFIX ?= /usr/local
 SHARE  := $(DESTDIR)$(PREFIX)/share/fingercap
 THREE_FILES := build/three.module.js examples/jsm/controls/OrbitControls.js examples/jsm/geometries/ConvexGeometry.js \
                examples/jsm/math/ConvexHull.js LICENSE package.json
-install: fingercap src/libfingercap.so
+install: $(B)fingercap $(B)src/libfingercap.so
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/share/man/man1 \
 	  $(SHARE)/postures $(SHARE)/models $(SHARE)/web
-	install -m 755 fingercap $(DESTDIR)$(PREFIX)/bin/fingercap
-	install -m 644 src/libfingercap.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/
+	install -m 755 $(B)fingercap $(DESTDIR)$(PREFIX)/bin/fingercap
+	install -m 644 $(B)src/libfingercap.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/
 	ln -sf libfingercap.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libfingercap.so.$(SOVER)
 	ln -sf libfingercap.so.$(SOVER) $(DESTDIR)$(PREFIX)/lib/libfingercap.so
 	install -m 644 src/fingercap.h $(DESTDIR)$(PREFIX)/include/fingercap.h
@@ -193,8 +200,8 @@ check-install:
 	@tests/install_test.sh
 
 # the Python package over the shared library: pytest compares every call with the command line
-python-check: src/libfingercap.so fingercap
-	@cd python && FINGERCAP=$(CURDIR)/fingercap FINGERCAP_LIB=$(CURDIR)/src/libfingercap.so /usr/bin/python3 -m pytest -q tests
+python-check: $(B)src/libfingercap.so $(B)fingercap
+	@cd python && FINGERCAP=$(CURDIR)/$(B)fingercap FINGERCAP_LIB=$(CURDIR)/$(B)src/libfingercap.so /usr/bin/python3 -m pytest -q tests
 
 # check and run install what is missing first, then build in a fresh make (so that pkg-config
 # sees the packages just installed). SANITIZE=1: the same suite on the sanitized build (every
@@ -207,7 +214,7 @@ check:
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(CURDIR)/$(B)tests/run_tests
 	@ASAN_OPTIONS=detect_leaks=1 node tests/browser/explore.mjs --fingercap $(CURDIR)/$(B)fingercap
-	@if [ "$(SANITIZE)" != 1 ]; then tests/layers.sh && $(MAKE) --no-print-directory src/libfingercap.so && tests/install_test.sh && $(MAKE) --no-print-directory python-check; fi
+	@if [ "$(SANITIZE)" != 1 ]; then tests/layers.sh && $(MAKE) --no-print-directory $(B)src/libfingercap.so && tests/install_test.sh && $(MAKE) --no-print-directory python-check; fi
 
 # the main job, then a scan of everything it wrote: no table, report or JSON file holds a
 # non-finite number (tests/scan_outputs.sh)
@@ -247,9 +254,9 @@ fuzz:
 
 bench:
 	@$(MAKE) --no-print-directory deps
-	@$(MAKE) --no-print-directory tests/bench tests/sweep fingercap
-	./tests/bench
-	./tests/sweep --cases $(SWEEP_CASES) --seed $(SWEEP_SEED) --bench
+	@$(MAKE) --no-print-directory $(B)tests/bench $(B)tests/sweep fingercap
+	./$(B)tests/bench
+	./$(B)tests/sweep --cases $(SWEEP_CASES) --seed $(SWEEP_SEED) --bench
 	FINGERCAP=./fingercap bash tests/bench_population.sh
 	node tests/browser/explore.mjs --bench
 
@@ -257,8 +264,8 @@ bench:
 bench-instr:
 	@$(MAKE) --no-print-directory deps
 	@$(MAKE) --no-print-directory install-pkgs PKGLIST="valgrind"
-	@$(MAKE) --no-print-directory tests/bench_instr
-	bash tests/bench_instr.sh
+	@$(MAKE) --no-print-directory $(B)tests/bench_instr
+	BENCH_INSTR=$(CURDIR)/$(B)tests/bench_instr bash tests/bench_instr.sh
 
 # the main job on the built-in default model: the example analyses of analysis/ (force polytopes,
 # reachable set, coupling envelope) into outputs/NAME/, and the core checks into outputs/core/:
@@ -339,4 +346,4 @@ calibrate:
 	  echo "ranked classes in analysis/models/$$s-fit/classes.md (and at the end of its report.md)"; done
 
 clean:
-	rm -rf src/*.a src/*.so* src/*/*.o src/*/*.d analysis/*.o analysis/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/fuzz/fuzz tests/run_tests tests/bench tests/bench_instr tests/sweep fingercap build
+	rm -rf src/*.a src/*/*.a src/*.so* src/*/*.o src/*/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/fuzz/fuzz tests/run_tests tests/bench tests/bench_instr tests/sweep fingercap build

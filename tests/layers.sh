@@ -2,7 +2,7 @@
 # layers.sh: every file includes headers of its own layer or of the layers below it only:
 #   src/core      the model core: the C library, GSL and inih, and its own headers
 #   src/adapters  the outside libraries' adapters: the core's headers and its own
-#   analysis      the analyses: the core's, the adapters' and its own (and the public fingercap.h)
+#   src/analysis  the analyses: the core's, the adapters' and its own (and the public fingercap.h)
 #   src/cli       the command line: everything
 # (the build compiles each layer with only these include paths, so a wrong include also fails
 # to build; this names it). Exit 1, listing each wrong include.
@@ -21,8 +21,8 @@ check() { # layer folder, allowed folders...
 }
 check src/core
 check src/adapters src/core
-check analysis src/core src/adapters src
-check src/cli src/core src/adapters analysis src
+check src/analysis src/core src/adapters src
+check src/cli src/core src/adapters src/analysis src
 # the core links the C library, GSL and inih only
 if grep -lE '#include <(glpk|plplot|png|nlopt|microhttpd|CGAL|omp)' src/core/* 2>/dev/null; then echo "layers: the core includes an outside library beyond GSL and inih"; bad=1; fi
 [ $bad = 0 ] && echo "layers: core <- adapters <- analysis <- cli, no include against the order"

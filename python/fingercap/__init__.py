@@ -18,7 +18,7 @@ numpy arrays.
 
 Errors of the library (a bad argument, a solve that does not converge) are raised as
 fingercap.Error with the library's message. The library is found from $FINGERCAP_LIB, beside this
-package in a source tree (src/libfingercap.so), or where the system keeps libraries. ctypes drops
+package in a source tree (build/src/libfingercap.so), or where the system keeps libraries. ctypes drops
 the GIL for the duration of every library call, so long calls (force sets, reachable regions) run
 in parallel from several Python threads.
 """
@@ -48,12 +48,13 @@ def _find_library():
     if env:
         return env
     here = os.path.dirname(os.path.abspath(__file__))
-    for p in (os.path.join(here, "..", "..", "src", "libfingercap.so"), os.path.join(here, "libfingercap.so")):
+    for p in (os.path.join(here, "..", "..", "build", "src", "libfingercap.so"), os.path.join(here, "..", "..", "src", "libfingercap.so"),
+              os.path.join(here, "libfingercap.so")):
         if os.path.exists(p):
             return p
     found = ctypes.util.find_library("fingercap")
     if not found:
-        raise ImportError("libfingercap not found: set FINGERCAP_LIB, build it (make src/libfingercap.so) or install it (make install)")
+        raise ImportError("libfingercap not found: set FINGERCAP_LIB, build it (make) or install it (make install)")
     return found
 
 
