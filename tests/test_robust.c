@@ -103,6 +103,26 @@ static void test_parameter_limits(void **unused) {
   expect_bad("solve --from post.ini FDP=weight:5", "post.ini:5: [posture] pip_deg = 50: pip_deg is given a second time", NULL);
 }
 
+/* a line longer than the INI reader's buffer is refused with its line, not split: before, the end
+   of a 209-character comment was read as a key of its own (here `mcp_deg = 80` would have moved the
+   posture); one within the buffer is read whole */
+static void test_long_lines(void **unused) {
+  (void)unused;
+  char p[600], text[1200];
+  snprintf(p, sizeof p, "%s/longpost.ini", tmp);
+  char pad[400];
+  memset(pad, 'x', 200);
+  pad[200] = 0;
+  snprintf(text, sizeof text, "# %s mcp_deg = 80\n[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\ndip_deg = 10\n", pad);
+  fc_write_file(p, text);
+  expect_bad("solve --from longpost.ini FDP=weight:5", "longpost.ini:1: the line is longer than 198 characters", NULL);
+  pad[190] = 0;
+  snprintf(text, sizeof text, "# %s\n[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\ndip_deg = 10\n", pad);
+  fc_write_file(p, text);
+  char buf[8192];
+  assert_int_equal(run("solve --from longpost.ini FDP=weight:5", buf, sizeof buf), 0);
+}
+
 static void test_protocol_steps(void **unused) {
   (void)unused;
   char p[600];
@@ -328,6 +348,7 @@ int test_robust_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_parameter_limits),
       cmocka_unit_test(test_json_writer),
+      cmocka_unit_test(test_long_lines),
       cmocka_unit_test(test_protocol_steps),
       cmocka_unit_test(test_analysis_limits),
       cmocka_unit_test(test_tables_have_no_nonfinite),

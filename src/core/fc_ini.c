@@ -17,6 +17,20 @@ static char *reader(char *s, int n, void *u) {
   char *r = fgets(s, n, c->f);
   if (r) {
     c->line++;
+    /* a line longer than the reader's buffer would be split and its end read as a line of its own
+       (a comment's tail taken for a key): refused, not read in part */
+    const size_t len = strlen(s);
+    if (len == (size_t)n - 1 && s[len - 1] != '\n') {
+      const int next = fgetc(c->f);
+      if (next != EOF) {
+        ungetc(next, c->f);
+        if (!c->err[0]) {
+          c->err_line = c->line;
+          snprintf(c->err, sizeof c->err, "the line is longer than %d characters, the most the reader takes: break it (a comment into several # lines)", n - 2);
+        }
+        return NULL;
+      }
+    }
     c->indented = (s[0] == ' ' || s[0] == '\t');
     const char *b = s;
     while (*b == ' ' || *b == '\t') b++;
