@@ -196,7 +196,7 @@ uninstall:
 
 # a staged install (DESTDIR), the example program built against it with pkg-config and run, the
 # installed program run from there (its data found relative to its prefix), then uninstalled
-check-install:
+check-install: $(if $(filter build/,$(B)),fingercap)
 	@tests/install_test.sh
 
 # the Python package over the shared library: pytest compares every call with the command line
@@ -209,7 +209,7 @@ python-check: $(B)src/libfingercap.so $(B)fingercap
 # one long RK4 integration (minutes under the sanitizers) is left to the plain run.
 check:
 	@$(MAKE) --no-print-directory deps
-	@$(MAKE) --no-print-directory $(B)fingercap $(B)tests/run_tests $(B)tests/sweep
+	@$(MAKE) --no-print-directory $(B)fingercap $(B)tests/run_tests $(B)tests/sweep $(if $(filter build/,$(B)),fingercap)
 	@cd tests && FINGERCAP=$(CURDIR)/$(B)fingercap SWEEP=$(CURDIR)/$(B)tests/sweep $(if $(filter 1,$(SANITIZE)),FC_SKIP_RK4=1) \
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(CURDIR)/$(B)tests/run_tests
