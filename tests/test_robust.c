@@ -113,7 +113,8 @@ static void test_long_lines(void **unused) {
   char pad[400];
   memset(pad, 'x', 200);
   pad[200] = 0;
-  snprintf(text, sizeof text, "# %s mcp_deg = 80\n[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\ndip_deg = 10\n", pad);
+  snprintf(text, sizeof text, "# %s mcp_deg = 80\n[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\ndip_deg = 10\n",
+           pad);
   fc_write_file(p, text);
   expect_bad("solve --from longpost.ini FDP=weight:5", "longpost.ini:1: the line is longer than 198 characters", NULL);
   pad[190] = 0;

@@ -26,7 +26,10 @@ static char *reader(char *s, int n, void *u) {
         ungetc(next, c->f);
         if (!c->err[0]) {
           c->err_line = c->line;
-          snprintf(c->err, sizeof c->err, "the line is longer than %d characters, the most the reader takes: break it (a comment into several # lines)", n - 2);
+          snprintf(c->err, sizeof c->err,
+                   "the line is longer than %d characters, the most the reader takes: break it (a comment into several "
+                   "# lines)",
+                   n - 2);
         }
         return NULL;
       }
