@@ -14,6 +14,7 @@
 #include <stddef.h>
 
 #include "fc_forces.h"
+#include "fc_sets.h"
 #include "fc_io.h"
 
 #define FC_DES_MAXP 16
@@ -101,7 +102,7 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
 /* the same design on other parameter sets, side by side: the model's uncertainty in the answer.
    set 0 is the report's own model; the others (the shipped sets `human` and `human-fit` by default)
    are run with the same file. */
-#define FC_DES_MAXSETS 40
+#define FC_DES_MAXSETS (FC_SETS_MAX + 1) /* the report's model and the sets of fc_sets */
 typedef struct fc_design_sets {
   int n;               /* entries: the named sets first, then the posterior's draws */
   int ndraw;           /* of which draws (the last ndraw) */

@@ -568,6 +568,17 @@ int fc_forces_ab_parse(const char *s, fc_forces_opts *o) {
   return -1;
 }
 
+/* 1 where a force along d loads the MCP ab-ad joint alone (J^T d zero at the flexion joints: a
+   radial or ulnar force at ab 0, the flexion axes being parallel to it) */
+static int ab_only_line(const double J[3][FC_NJ], const double d[3]) {
+  double need[FC_NJ];
+  for (int j = 0; j < FC_NJ; j++) {
+    need[j] = 0;
+    for (int c = 0; c < 3; c++) need[j] += J[c][j] * d[c];
+  }
+  return fabs(need[FC_MCP]) + fabs(need[FC_PIP]) + fabs(need[FC_DIP]) < 1e-9 * (1 + fabs(need[FC_AB]));
+}
+
 /* why no force exists strictly along d (k a strict direction) at the posture: the joint whose
    moment balance no tension of the box can meet (the moment a force along d needs there has a
    sign no available tendon combination reaches), or the ab-ad balance alone (feasible with the
@@ -583,9 +594,7 @@ static void strict_why(const fc_model *m, const fc_forces *r, const fc_static_se
   }
   size_t k = 0;
   why[0] = 0;
-  /* a line that loads the ab-ad joint alone (radial or ulnar at ab 0: the flexion joints' axes are
-     parallel to it) */
-  const int ab_only = fabs(need[FC_MCP]) + fabs(need[FC_PIP]) + fabs(need[FC_DIP]) < 1e-9 * (1 + fabs(need[FC_AB]));
+  const int ab_only = ab_only_line(r->J, d);
   if (ab_only && ab_tol > 0 && !isfinite(ab_tol)) {
     snprintf(why, n,
              "unbounded: a force along this line loads the MCP ab-ad joint alone, which the brace holds, so the "
@@ -713,18 +722,9 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
         r->exact_ok[k] = st == 0;
         /* held: a line on the ab-ad joint alone is the brace's, not the finger's (the LP's bound is
            its cap) */
-        if (st == 0 && !isfinite(abt)) {
-          double nf = 0, na = 0;
-          for (int j = 0; j < FC_NJ; j++) {
-            double u = 0;
-            for (int c = 0; c < 3; c++) u += r->J[c][j] * d[c];
-            if (j == FC_AB) na = fabs(u);
-            else nf += fabs(u);
-          }
-          if (nf < 1e-9 * (1 + na)) {
-            r->exact_ok[k] = 0;
-            st = 1;
-          }
+        if (st == 0 && !isfinite(abt) && ab_only_line(r->J, d)) {
+          r->exact_ok[k] = 0;
+          st = 1;
         }
         if (st == 0) fc_static_pattern_text(m, use, pat, r->exact_slack[k], sizeof r->exact_slack[k]);
         else strict_why(m, r, &sr, d, abt, r->exact_why[k], sizeof r->exact_why[k]);

@@ -12,6 +12,7 @@
 #define FC_FORCES_H
 
 #include "fc_hull.h"
+#include "fc_sets.h"
 #include "fc_static.h"
 #include "fc_solve.h"
 
@@ -100,9 +101,9 @@ typedef struct {
      model's uncertainty in the answer (set 0 is the analysis's own model); filled by the caller */
   int nsets, set_ndraw; /* the last set_ndraw of the nsets are a fit's posterior draws */
   char set_posterior[512];
-  char set_name[41][64];
-  int set_ok[41][6];
-  double set_val[41][6];
+  char set_name[FC_SETS_MAX + 1][64];
+  int set_ok[FC_SETS_MAX + 1][6];
+  double set_val[FC_SETS_MAX + 1][6];
   int have_exact_set;
   fc_fset stat_exact;
   unsigned *exact_vpat;

@@ -342,6 +342,22 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
   }
 }
 
+/* direction k's values over the named sets (min, max) and the posterior draws (p05, p50, p95; NAN
+   without draws) */
+static void set_spread(const fc_forces *r, int k, double *lo, double *hi, double q[3]) {
+  const int ns = r->nsets - r->set_ndraw;
+  double w[FC_SETS_MAX + 1];
+  *lo = INFINITY;
+  *hi = -INFINITY;
+  for (int s = 0; s < ns; s++) {
+    *lo = fmin(*lo, r->set_val[s][k]);
+    *hi = fmax(*hi, r->set_val[s][k]);
+  }
+  for (int s = ns; s < r->nsets; s++) w[s - ns] = r->set_val[s][k];
+  static const double at[3] = {0.05, 0.5, 0.95};
+  for (int i = 0; i < 3; i++) q[i] = r->set_ndraw ? fc_quantile(w, r->set_ndraw, at[i]) : NAN;
+}
+
 /* why the static set is flat (dimension 0..2), into buf; "" where it is not */
 static void flat_why(const fc_model *m, const fc_forces *r, char *buf, size_t n) {
   const fc_fset *ss = fc_forces_static_shown(r);
@@ -393,10 +409,9 @@ void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r) {
     fprintf(f, "palmar on other parameter sets (N):");
     for (int s = 0; s < ns; s++) fprintf(f, "%s %s %.4g", s ? ";" : "", r->set_name[s], r->set_val[s][0]);
     if (r->set_ndraw) {
-      double w[41];
-      for (int s = ns; s < r->nsets; s++) w[s - ns] = r->set_val[s][0];
-      fprintf(f, "; %d posterior draws p05 %.4g, p50 %.4g, p95 %.4g", r->set_ndraw, fc_quantile(w, r->set_ndraw, 0.05),
-              fc_quantile(w, r->set_ndraw, 0.5), fc_quantile(w, r->set_ndraw, 0.95));
+      double lo, hi, q[3];
+      set_spread(r, 0, &lo, &hi, q);
+      fprintf(f, "; %d posterior draws p05 %.4g, p50 %.4g, p95 %.4g", r->set_ndraw, q[0], q[1], q[2]);
     }
     fprintf(f, " (every direction: report.md, uncertainty.csv)\n");
   }
@@ -480,21 +495,16 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
                  "none), then min and max over the "
                  "named sets and p05, p50, p95 over the draws\noutput,model,value\n");
     for (int k = 0; k < 6; k++) {
-      double lo = INFINITY, hi = -INFINITY, w[41];
-      for (int s = 0; s < r->nsets; s++) {
+      double lo, hi, q[3];
+      set_spread(r, k, &lo, &hi, q);
+      for (int s = 0; s < r->nsets; s++)
         fprintf(o.f, "max_strict_%s_N,%s,%.6g\n", fc_strict_name[k], r->set_name[s], r->set_val[s][k]);
-        if (s < ns) {
-          lo = fmin(lo, r->set_val[s][k]);
-          hi = fmax(hi, r->set_val[s][k]);
-        } else w[s - ns] = r->set_val[s][k];
-      }
       if (ns > 1)
         fprintf(o.f, "max_strict_%s_N,min,%.6g\nmax_strict_%s_N,max,%.6g\n", fc_strict_name[k], lo, fc_strict_name[k],
                 hi);
       if (r->set_ndraw)
         fprintf(o.f, "max_strict_%s_N,p05,%.6g\nmax_strict_%s_N,p50,%.6g\nmax_strict_%s_N,p95,%.6g\n",
-                fc_strict_name[k], fc_quantile(w, r->set_ndraw, 0.05), fc_strict_name[k],
-                fc_quantile(w, r->set_ndraw, 0.5), fc_strict_name[k], fc_quantile(w, r->set_ndraw, 0.95));
+                fc_strict_name[k], q[0], fc_strict_name[k], q[1], fc_strict_name[k], q[2]);
     }
     if (fc_out_commit(&o)) {
       snprintf(err, errsz, "%s: cannot write", p);
@@ -630,19 +640,12 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
     for (int s = 0; s < ns + (ns > 1) + (r->set_ndraw > 0); s++) fprintf(f, "---|");
     fprintf(f, "\n");
     for (int k = 0; k < 6; k++) {
-      double lo = INFINITY, hi = -INFINITY, w[41];
+      double lo, hi, q[3];
+      set_spread(r, k, &lo, &hi, q);
       fprintf(f, "| %s |", fc_strict_name[k]);
-      for (int s = 0; s < ns; s++) {
-        fprintf(f, " %.4g |", r->set_val[s][k]);
-        lo = fmin(lo, r->set_val[s][k]);
-        hi = fmax(hi, r->set_val[s][k]);
-      }
+      for (int s = 0; s < ns; s++) fprintf(f, " %.4g |", r->set_val[s][k]);
       if (ns > 1) fprintf(f, " %.4g |", hi - lo);
-      if (r->set_ndraw) {
-        for (int s = ns; s < r->nsets; s++) w[s - ns] = r->set_val[s][k];
-        fprintf(f, " %.4g / %.4g / %.4g |", fc_quantile(w, r->set_ndraw, 0.05), fc_quantile(w, r->set_ndraw, 0.5),
-                fc_quantile(w, r->set_ndraw, 0.95));
-      }
+      if (r->set_ndraw) fprintf(f, " %.4g / %.4g / %.4g |", q[0], q[1], q[2]);
       fprintf(f, "\n");
     }
     fprintf(f, "\n");

@@ -618,7 +618,7 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
             c->set_ndraw ? "`" : "", m->name, c->slope_nominal);
     for (int s = 0; s < ns; s++) fprintf(o.f, ", `%s` %.3f", c->set_name[s], c->set_slope[s]);
     if (c->set_ndraw) {
-      double w[40];
+      double w[FC_SETS_MAX];
       int nw = 0;
       for (int s = ns; s < c->set_n; s++)
         if (isfinite(c->set_slope[s])) w[nw++] = c->set_slope[s];

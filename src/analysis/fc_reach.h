@@ -6,6 +6,7 @@
 #include <stdio.h>
 
 #include "fc_hull.h"
+#include "fc_sets.h"
 #include "fc_io.h"
 #include "fc_solve.h"
 
@@ -87,8 +88,8 @@ typedef struct {
      set_n are a fit's posterior draws), for the report's spread and uncertainty.csv */
   int set_n, set_ndraw;
   char set_posterior[512];
-  char set_name[40][64];
-  double set_slope[40]; /* NAN where the protocol did not complete */
+  char set_name[FC_SETS_MAX][64];
+  double set_slope[FC_SETS_MAX]; /* NAN where the protocol did not complete */
 } fc_coupling;
 
 void fc_perturb_default(fc_perturb *p);

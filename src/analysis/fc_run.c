@@ -216,7 +216,7 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
       goto out;
     }
     /* the nominal finger of each other set through the same protocol */
-    for (int s = 0; s < os.n && s < 40; s++) {
+    for (int s = 0; s < os.n && s < FC_SETS_MAX; s++) {
       const fc_perturb none = {0, 0, 0, 0};
       fc_coupling cs;
       char e2[600];
