@@ -271,7 +271,7 @@ int main(int argc, char **argv) {
       npat = ss.npat;
       fc_kin kk;
       fc_kin_eval(&m, q, &kk);
-      for (int k = 0; k < 6; k++) { double d[3], v; fc_strict_direction(kk.R, k, d); fc_static_max(&m, &ss, d, 1, &v, NULL, NULL, NULL); }
+      for (int k = 0; k < 6; k++) { double d[3], v; fc_kin_strict_direction(kk.R, k, d); fc_static_max(&m, &ss, d, 1, &v, NULL, NULL, NULL); }
       fc_static_free(&ss);
       dt = now() - t1;
       if (dt < te) te = dt;

@@ -91,7 +91,7 @@ static void test_design_exact(void **u) {
   fc_kin k;
   fc_kin_eval(&m, q, &k);
   double pal[3];
-  fc_strict_direction(k.R, 0, pal);
+  fc_kin_strict_direction(k.R, 0, pal);
   d->nf[0] = 1;
   for (int c = 0; c < 3; c++) d->f[0][0][c] = 20 * pal[c];
   char err[512];

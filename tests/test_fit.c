@@ -61,7 +61,7 @@ static void test_static_exact_vertices(void **u) {
       double dir[3], val, t[FC_NT], f[3];
       unsigned pat;
       int strict = d >= nd;
-      if (strict) fc_strict_direction(k.R, d - nd, dir); else memcpy(dir, dirs[d], sizeof dir);
+      if (strict) fc_kin_strict_direction(k.R, d - nd, dir); else memcpy(dir, dirs[d], sizeof dir);
       int rc = fc_static_max(&m, &s, dir, strict, &val, t, &pat, f);
       if (strict && rc == 1) continue;
       assert_int_equal(rc, 0);
@@ -138,7 +138,7 @@ static void test_static_best_is_the_search_maximum(void **u) {
         for (int strict = 0; strict < 2; strict++) {
           double d[3], v1 = 0, v2 = 0, t1[FC_NT] = {0}, t2[FC_NT] = {0}, f1[3] = {0}, f2[3] = {0};
           unsigned p1 = 0, p2 = 0;
-          fc_strict_direction(kin.R, k, d);
+          fc_kin_strict_direction(kin.R, k, d);
           int rc1 = fc_static_max(&m, &s, d, strict, &v1, t1, &p1, f1);
           fc_static_goal g;
           memset(&g, 0, sizeof g);

@@ -44,10 +44,10 @@ static int parse_forces(dl *L, int k, const char *val, char *msg, size_t n) {
     double mag;
     if (sscanf(tok, "%31[a-z]:%lf%c", name, &mag, &tail) == 2) {
       int dir = -1;
-      for (int s = 0; s < 6; s++) if (!strcmp(name, fc_strict_name[s])) dir = s;
+      for (int s = 0; s < 6; s++) if (!strcmp(name, fc_kin_strict_name[s])) dir = s;
       if (dir < 0 || !(mag >= 0 && mag <= 1e4)) { snprintf(msg, n, "'%s': expected DIRECTION:N with DIRECTION one of palmar dorsal radial ulnar distal proximal (the distal phalanx's frame) and N in 0..10000", tok); return -1; }
       double u[3];
-      fc_strict_direction(kin.R, dir, u);
+      fc_kin_strict_direction(kin.R, dir, u);
       for (int c = 0; c < 3; c++) f[c] = mag * u[c];
     } else if (sscanf(tok, "%lf , %lf , %lf %c", &f[0], &f[1], &f[2], &tail) == 3 && fabs(f[0]) <= 1e4 && fabs(f[1]) <= 1e4 && fabs(f[2]) <= 1e4) {
     } else {

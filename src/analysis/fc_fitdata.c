@@ -370,7 +370,7 @@ static int in_list(const char *list, const char *name) {
    lateral, for an index finger, ulnar and radial), -1 for none */
 static int strict_of(const char *c) {
   for (int i = 0; i < 6; i++)
-    if (!strcmp(c, fc_strict_name[i])) return i;
+    if (!strcmp(c, fc_kin_strict_name[i])) return i;
   return !strcmp(c, "medial") ? 3 : !strcmp(c, "lateral") ? 2 : -1;
 }
 
@@ -551,7 +551,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       int dc = col_index(&h, "direction");
       r->dir = strict_of(cells[dc]);
       if (r->dir < 0) { char pr[64]; fc_escape(cells[dc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: direction = '%s': expected palmar, dorsal, radial, ulnar, distal or proximal", path, ln, pr); goto out; }
-      snprintf(r->label, sizeof r->label, "%s", fc_strict_name[r->dir]);
+      snprintf(r->label, sizeof r->label, "%s", fc_kin_strict_name[r->dir]);
     }
     if (d->kind == FC_DK_EXCURSION) {
       int t = fc_tendon_index(m, cells[tc]);
@@ -584,7 +584,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
           goto out;
         }
       }
-      snprintf(r->label, sizeof r->label, "%s %s %.3g N", cells[tc], fc_strict_name[r->dir], r->force);
+      snprintf(r->label, sizeof r->label, "%s %s %.3g N", cells[tc], fc_kin_strict_name[r->dir], r->force);
     }
     if (d->kind == FC_DK_TENSION) {
       int qc = col_index(&h, "quantity");
@@ -973,7 +973,7 @@ static void predict_static(const fc_model *m, const fc_fitspec *s, const int *of
     fc_kin k;
     fc_kin_eval(m, w->q, &k);
     double dir[3], v;
-    fc_strict_direction(k.R, w->dir, dir);
+    fc_kin_strict_direction(k.R, w->dir, dir);
     if (d->kind == FC_DK_SHARED) {
       /* the force shared with least effort over the set: the tendon's tension per newton; a force
          the set cannot make has no such sharing (the row fails and the report says so) */

@@ -262,24 +262,17 @@ int fc_directions(double (*d)[3], int n_fib) {
   return n;
 }
 
-const char *const fc_strict_name[6] = {"palmar", "dorsal", "radial", "ulnar", "distal", "proximal"};
-
-void fc_strict_direction(const double R[9], int k, double d[3]) {
-  static const int axis[6] = {1, 1, 2, 2, 0, 0}, sign[6] = {1, -1, 1, -1, 1, -1};
-  for (int c = 0; c < 3; c++) d[c] = sign[k] * R[3 * c + axis[k]];
-}
-
 /* ------------------------------------------------------------------ the analysis */
 
 static int finish_set(fc_fset *s, const double R[9], char *err, size_t errsz) {
   fc_forces_summary *sm = &s->sum;
   for (int k = 0; k < 6; k++) {
     double d[3], e[3] = {0, 0, 0};
-    fc_strict_direction(R, k, d);
+    fc_kin_strict_direction(R, k, d);
     /* 1: no force strictly along d (the line meets the set nowhere past 1 mN), a result; an LP
        that fails is an error, never reported as that */
     const int rc = fc_fmap_strict(&s->map, d, &sm->strict[k], sm->strict_t[k]);
-    if (rc < 0) { snprintf(err, errsz, "the LP of the %s strict maximum failed", fc_strict_name[k]); return -1; }
+    if (rc < 0) { snprintf(err, errsz, "the LP of the %s strict maximum failed", fc_kin_strict_name[k]); return -1; }
     sm->strict_ok[k] = rc == 0;
     e[k / 2] = k % 2 ? -1 : 1;
     sm->support_ok[k] = fc_fmap_support(&s->map, e, &sm->support[k], sm->support_t[k]) == 0;
@@ -330,7 +323,7 @@ static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, c
   r->exact_vpat = malloc(sizeof(unsigned) * EXACT_MAXPTS);
   if (!dirs || !es->verts || !es->vtens || !r->exact_vpat) { free(dirs); snprintf(err, errsz, "out of memory"); return -1; }
   for (int a = 0; a < 6; a++) { memset(dirs[nd + a], 0, sizeof dirs[0]); dirs[nd + a][a / 2] = a % 2 ? -1 : 1; }
-  for (int a = 0; a < 6; a++) fc_strict_direction(r->R, a, dirs[nd + 6 + a]);
+  for (int a = 0; a < 6; a++) fc_kin_strict_direction(r->R, a, dirs[nd + 6 + a]);
   const int ntot = nd + 12;
   r->exact_ndir = ntot;
   int n = 0;
@@ -657,7 +650,7 @@ int fc_forces_exact_strict(const fc_model *m, const fc_forces_opts *o_in, int k,
   /* one direction: the branch and bound, not the whole pattern search (the same maximum) */
   double tau_p[FC_NJ];
   passive_tau(m, &oo, tau_p);
-  fc_strict_direction(kin.R, k, d);
+  fc_kin_strict_direction(kin.R, k, d);
   fc_static_goal g;
   memset(&g, 0, sizeof g);
   g.d = d;
@@ -704,7 +697,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
       for (int k = 0; k < 6; k++) {
         double d[3];
         unsigned pat = 0;
-        fc_strict_direction(r->R, k, d);
+        fc_kin_strict_direction(r->R, k, d);
         fc_static_goal g;
         memset(&g, 0, sizeof g);
         g.d = d;

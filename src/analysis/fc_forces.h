@@ -154,11 +154,6 @@ int fc_fmap_min_effort(const fc_fmap *fm, const double target[3], const double f
 /* vertices of the image of the box (with the equality row, where the box's edges cross it) */
 int fc_fmap_vertices(const fc_fmap *fm, double **forces, double **tensions);
 
-/* strict direction k (palmar, dorsal, radial, ulnar, distal, proximal: the distal frame's axes)
-   as a base-frame vector, for the distal frame R */
-extern const char *const fc_strict_name[6];
-void fc_strict_direction(const double R[9], int k, double d[3]);
-
 /* the static set's LPs, exact where the analysis has the whole set (have_exact_set), else over the
    torque map: max d . f (0 optimal, 1 infeasible, -1 error; *pattern -1 from the torque map) */
 int fc_forces_static_support(const fc_model *m, const fc_forces *r, const double d[3], double *val, double t[FC_NT], long *pattern);

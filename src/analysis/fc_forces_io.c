@@ -68,7 +68,7 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
       char nm[32];
       if (i < nd) { memcpy(d, dirs[i], sizeof d); set = i < 26 ? "axes_diagonals" : "fibonacci"; snprintf(nm, sizeof nm, "%d", i); name = nm; }
       else if (i < nd + 6) { int a = i - nd; d[0] = d[1] = d[2] = 0; d[a / 2] = a % 2 ? -1 : 1; set = "base_axes"; name = (const char *[]){"+x", "-x", "+y", "-y", "+z", "-z"}[a]; }
-      else { int a = i - nd - 6; fc_strict_direction(r->R, a, d); set = "distal_axes"; name = fc_strict_name[a]; }
+      else { int a = i - nd - 6; fc_kin_strict_direction(r->R, a, d); set = "distal_axes"; name = fc_kin_strict_name[a]; }
       double v, t[FC_NT];
       long pat = -1;
       int s = mode ? fc_forces_static_support(m, r, d, &v, t, &pat) : fc_fmap_support(&fs->map, d, &v, t);
@@ -87,8 +87,8 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
     const fc_forces_summary *sm = &fs->sum;
     for (int a = 0; a < 6; a++) {
       double d[3];
-      fc_strict_direction(r->R, a, d);
-      fprintf(o.f, "strict,%s,%.6f,%.6f,%.6f,", fc_strict_name[a], d[0], d[1], d[2]);
+      fc_kin_strict_direction(r->R, a, d);
+      fprintf(o.f, "strict,%s,%.6f,%.6f,%.6f,", fc_kin_strict_name[a], d[0], d[1], d[2]);
       if (sm->strict_ok[a]) fprintf(o.f, "%.9g,", sm->strict[a]); else fprintf(o.f, "infeasible,");
       fprintf(o.f, ",");
       for (int tt = 0; tt < m->nt; tt++) { if (sm->strict_ok[a]) fprintf(o.f, "%.6g", sm->strict_t[a][tt]); if (tt < m->nt - 1) fputc(',', o.f); }
@@ -281,8 +281,8 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
   fc_json_end(j);
   fc_json_obj(j, "max_strict_N");
   for (int k = 0; k < 6; k++) {
-    if (!s.strict_ok[k]) { fc_json_null(j, fc_strict_name[k]); continue; }
-    fc_json_obj(j, fc_strict_name[k]);
+    if (!s.strict_ok[k]) { fc_json_null(j, fc_kin_strict_name[k]); continue; }
+    fc_json_obj(j, fc_kin_strict_name[k]);
     fc_json_numf(j, "force", "%.9g", s.strict[k]);
     tensions(j, "tensions_N", m, s.strict_t[k]);
     fc_json_end(j);
@@ -396,8 +396,8 @@ void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r) {
           : r->opt.ab_mode == 2 ? ", MCP ab-ad within tolerance"
                                 : "");
   for (int k = 0; k < 6; k++) {
-    if (r->exact_ok[k]) fprintf(f, "  %-8s %9.4g", fc_strict_name[k], r->exact[k]);
-    else fprintf(f, "  %-8s      none (%s)", fc_strict_name[k], r->exact_why[k]);
+    if (r->exact_ok[k]) fprintf(f, "  %-8s %9.4g", fc_kin_strict_name[k], r->exact[k]);
+    else fprintf(f, "  %-8s      none (%s)", fc_kin_strict_name[k], r->exact_why[k]);
     if (r->compliant.sum.strict_ok[k])
       fprintf(f, "   [compliant tangent %.4g, corner deviation %.3g%s]", r->compliant.sum.strict[k],
               r->compliant.check_dev,
@@ -455,12 +455,12 @@ void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
     fc_json_numf(j, "ab_tol_Nmm", "%.6g", isfinite(fc_forces_ab_tol(m, &r->opt)) ? fc_forces_ab_tol(m, &r->opt) : -1);
     fc_json_obj(j, "why_none");
     for (int k = 0; k < 6; k++)
-      if (!r->exact_ok[k]) fc_json_str(j, fc_strict_name[k], r->exact_why[k]);
+      if (!r->exact_ok[k]) fc_json_str(j, fc_kin_strict_name[k], r->exact_why[k]);
     fc_json_end(j);
     fc_json_obj(j, "max_strict_N");
     for (int k = 0; k < 6; k++) {
-      if (!r->exact_ok[k]) { fc_json_null(j, fc_strict_name[k]); continue; }
-      fc_json_obj(j, fc_strict_name[k]);
+      if (!r->exact_ok[k]) { fc_json_null(j, fc_kin_strict_name[k]); continue; }
+      fc_json_obj(j, fc_kin_strict_name[k]);
       fc_json_numf(j, "force", "%.9g", r->exact[k]);
       fc_json_str(j, "slack", r->exact_slack[k]);
       tensions(j, "tensions_N", m, r->exact_t[k]);
@@ -498,13 +498,13 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
       double lo, hi, q[3];
       set_spread(r, k, &lo, &hi, q);
       for (int s = 0; s < r->nsets; s++)
-        fprintf(o.f, "max_strict_%s_N,%s,%.6g\n", fc_strict_name[k], r->set_name[s], r->set_val[s][k]);
+        fprintf(o.f, "max_strict_%s_N,%s,%.6g\n", fc_kin_strict_name[k], r->set_name[s], r->set_val[s][k]);
       if (ns > 1)
-        fprintf(o.f, "max_strict_%s_N,min,%.6g\nmax_strict_%s_N,max,%.6g\n", fc_strict_name[k], lo, fc_strict_name[k],
+        fprintf(o.f, "max_strict_%s_N,min,%.6g\nmax_strict_%s_N,max,%.6g\n", fc_kin_strict_name[k], lo, fc_kin_strict_name[k],
                 hi);
       if (r->set_ndraw)
         fprintf(o.f, "max_strict_%s_N,p05,%.6g\nmax_strict_%s_N,p50,%.6g\nmax_strict_%s_N,p95,%.6g\n",
-                fc_strict_name[k], q[0], fc_strict_name[k], q[1], fc_strict_name[k], q[2]);
+                fc_kin_strict_name[k], q[0], fc_kin_strict_name[k], q[1], fc_kin_strict_name[k], q[2]);
     }
     if (fc_out_commit(&o)) {
       snprintf(err, errsz, "%s: cannot write", p);
@@ -555,7 +555,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
   if (!U && r->have_exact_set) fprintf(f, "| static volume by the torque map of %g N (N^3) | | %.4g |\n", r->opt.t_lin, r->stat.hull.volume);
   const fc_forces_summary s0 = r->compliant.sum, s1 = r->stat.sum, s1x = ss->sum;
   for (int k = 0; k < 6; k++) {
-    fprintf(f, "| max strictly %s (distal frame) | ", fc_strict_name[k]);
+    fprintf(f, "| max strictly %s (distal frame) | ", fc_kin_strict_name[k]);
     if (s0.strict_ok[k])
       fprintf(f, "%.4g%s", s0.strict[k],
               r->compliant.check_dev > 0.1 * s0.strict[k] ? " **(tangent: corner deviation > 10 %)**" : "");
@@ -587,7 +587,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
                "| direction | exact (N) | torque map of %g N (N) | slack elements at the optimum | tensions at the optimum (N) |\n|---|---|---|---|---|\n",
             r->exact_npat, r->opt.t_lin, r->opt.t_lin);
     for (int k = 0; k < 6; k++) {
-      fprintf(f, "| %s | ", fc_strict_name[k]);
+      fprintf(f, "| %s | ", fc_kin_strict_name[k]);
       if (r->exact_ok[k]) fprintf(f, "%.4g", r->exact[k]);
       else fprintf(f, "none: %s", r->exact_why[k]);
       fprintf(f, " | ");
@@ -642,7 +642,7 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
     for (int k = 0; k < 6; k++) {
       double lo, hi, q[3];
       set_spread(r, k, &lo, &hi, q);
-      fprintf(f, "| %s |", fc_strict_name[k]);
+      fprintf(f, "| %s |", fc_kin_strict_name[k]);
       for (int s = 0; s < ns; s++) fprintf(f, " %.4g |", r->set_val[s][k]);
       if (ns > 1) fprintf(f, " %.4g |", hi - lo);
       if (r->set_ndraw) fprintf(f, " %.4g / %.4g / %.4g |", q[0], q[1], q[2]);

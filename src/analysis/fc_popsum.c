@@ -69,7 +69,7 @@ static void md_num(char *b, size_t n, double v, int digits) {
 static void out_text(const fc_pop_out *o, char *def, size_t n) {
   switch (o->kind) {
   case FC_OUT_MAXFORCE:
-    snprintf(def, n, "largest strictly %s force at %s, N (%s; 0 where it can exert none)", fc_strict_name[o->dir], o->posture,
+    snprintf(def, n, "largest strictly %s force at %s, N (%s; 0 where it can exert none)", fc_kin_strict_name[o->dir], o->posture,
              o->static_def ? "exact static set" : o->contact == FC_CONTACT_WELD ? "compliant, welded" : "compliant, pinned");
     break;
   case FC_OUT_VOLUME:
@@ -471,7 +471,7 @@ int fc_popsum_write(const fc_model *base, const fc_population *p, const fc_prov 
     if (nz)
       fprintf(r, "\n`%s`: %ld of %ld finger%s can exert no force strictly %s at %s (the line along it meets the force set at no force above 1 mN): their largest is 0 N, "
                  "and they are in every statistic above, as the weakest.\n",
-              p->out[k].name, nz, p->fingers, p->fingers == 1 ? "" : "s", fc_strict_name[p->out[k].dir], p->out[k].posture);
+              p->out[k].name, nz, p->fingers, p->fingers == 1 ? "" : "s", fc_kin_strict_name[p->out[k].dir], p->out[k].posture);
   }
   /* the fingers that failed, by name: never silently left out */
   int anyfail = 0;

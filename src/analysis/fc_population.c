@@ -146,7 +146,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       if (fc_ini_copy(&L->ini, o->design, sizeof o->design, sec, name, val)) return 0;
     } else if (!strcmp(name, "direction")) {
       o->dir = -1;
-      for (int d = 0; d < 6; d++) if (!strcmp(val, fc_strict_name[d])) o->dir = d;
+      for (int d = 0; d < 6; d++) if (!strcmp(val, fc_kin_strict_name[d])) o->dir = d;
       if (o->dir < 0) return pfail(L, sec, name, val, "expected palmar, dorsal, radial, ulnar, distal or proximal");
     } else if (!strcmp(name, "posture")) {
       char msg[600];

@@ -49,7 +49,7 @@ typedef struct {
 typedef struct {
   char name[64];
   fc_out_kind kind;
-  int dir;                 /* maxforce: fc_strict_name index */
+  int dir;                 /* maxforce: fc_kin_strict_name index */
   char posture[128];
   double q[4];
   int static_def;          /* 1 exact static set, 0 compliant */

@@ -144,6 +144,8 @@ struct fc_sens_ws {
   fc_model m;
   fc_load lp;                   /* the load the perturbed models follow, put back after each */
   pplan plan[FC_FIT_MAXP];      /* what each parameter moves */
+  fc_netlin nl0;                /* the unperturbed model's evaluated form */
+  fc_netlin nl;                 /* a perturbed model's, where everything may move */
 };
 
 fc_sens_ws *fc_sens_alloc(const fc_model *m) {
@@ -202,7 +204,7 @@ static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, 
    of the joints it is a stiffness or rest angle of), which is what a difference of two gradients
    at the same v needs; the whole gradient where everything may move. lp: a copy of ld, left as it
    was. */
-static void eval_moved(fc_model *m, const pplan *P, double d, const fc_load *ld, fc_load *lp, fc_netlin *base, const double *v,
+static void eval_moved(fc_sens_ws *ws, fc_model *m, const pplan *P, double d, const fc_load *ld, fc_load *lp, fc_netlin *base, const double *v,
                        double *g, fc_netout *o, int terms) {
   const atoms *A = &P->A;
   atoms_perturb(m, A, d);
@@ -217,10 +219,9 @@ static void eval_moved(fc_model *m, const pplan *P, double d, const fc_load *ld,
     fc_load_prepare(m, lp);
     fc_drive dr;
     fc_drive_at(m, lp->in, 1, &dr);
-    static __thread fc_netlin nl;
-    fc_netlin_build(m, lp, &dr, &nl);
-    if (g) fc_netlin_eval(&nl, v, g, NULL, o, 0);
-    else fc_netlin_tensions(&nl, v, o); /* the tangent's outputs: tensions, excursions, contact force */
+    fc_netlin_build(m, lp, &dr, &ws->nl);
+    if (g) fc_netlin_eval(&ws->nl, v, g, NULL, o, 0);
+    else fc_netlin_tensions(&ws->nl, v, o); /* the tangent's outputs: tensions, excursions, contact force */
     *lp = *ld;
   } else {
     for (int c = 0; c < P->nc; c++) {
@@ -277,8 +278,8 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
   double Gl[FC_FIT_MAXP * FC_MAXV], Dl[FC_FIT_MAXP * FC_MAXV];
   fc_drive dr0; /* the unperturbed model's drive and evaluated form */
   fc_drive_at(m, ld->in, 1, &dr0);
-  static __thread fc_netlin nl0;
-  fc_netlin_build(m, ld, &dr0, &nl0);
+  fc_netlin *nl0 = &ws->nl0;
+  fc_netlin_build(m, ld, &dr0, nl0);
   fc_load *lp = &ws->lp;
   *lp = *ld;
   pplan *plan = ws->plan;
@@ -309,11 +310,11 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     if (p->kind == FC_P_JOINT_REST || (p->kind == FC_P_JOINT_PAS && (p->idx == 2 || p->idx == 5))) h = 1e-4; /* deg */
     out->step[k] = h;
     double gp[FC_MAXV], gm[FC_MAXV];
-    eval_moved(m, &plan[k], h, ld, lp, &nl0, st->v, gp, NULL, 1);
-    eval_moved(m, &plan[k], -h, ld, lp, &nl0, st->v, gm, NULL, 1);
+    eval_moved(ws, m, &plan[k], h, ld, lp, nl0, st->v, gp, NULL, 1);
+    eval_moved(ws, m, &plan[k], -h, ld, lp, nl0, st->v, gm, NULL, 1);
     for (int i = 0; i < nv; i++) Gl[k * nv + i] = (gp[i] - gm[i]) / (2 * h);
   }
-  if (fc_state_sens_nl(&nl0, fixed, st->v, np, Gl, Dl)) {
+  if (fc_state_sens_nl(nl0, fixed, st->v, np, Gl, Dl)) {
     snprintf(err, errsz, "the equilibrium is singular here (a node whose elements are all slack): no sensitivity");
     return -1;
   }
@@ -324,7 +325,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     for (int side = 0; side < 2; side++) {
       double sg = side ? -1 : 1, vt[FC_MAXV];
       for (int i = 0; i < nv; i++) vt[i] = st->v[i] + sg * h * Dl[k * nv + i];
-      eval_moved(m, &plan[k], sg * h, ld, lp, &nl0, vt, NULL, &o[side], 0);
+      eval_moved(ws, m, &plan[k], sg * h, ld, lp, nl0, vt, NULL, &o[side], 0);
     }
     for (int i = 0; i < nv; i++) out->dv[k][i] = Dl[k * nv + i];
     for (int e = 0; e < m->ne; e++) out->dT[k][e] = (o[0].T[e] - o[1].T[e]) / (2 * h);

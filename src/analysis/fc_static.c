@@ -7,7 +7,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include "fc_forces.h"
 #include "fc_kin.h"
 #include "fc_lp.h"
 
@@ -528,7 +527,7 @@ int fc_static_strict(const fc_model *m, const double q[FC_NJ], const double tlo[
   fc_kin kin;
   fc_kin_eval(m, q, &kin);
   double d[3];
-  fc_strict_direction(kin.R, k, d);
+  fc_kin_strict_direction(kin.R, k, d);
   fc_static_goal g;
   memset(&g, 0, sizeof g);
   g.d = d;

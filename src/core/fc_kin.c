@@ -67,3 +67,10 @@ void fc_kin_hess(const fc_kin *k, double H[FC_NJ][FC_NJ][3]) {
 void fc_kin_to_distal(const fc_kin *k, const double vb[3], double vd[3]) {
   for (int c = 0; c < 3; c++) vd[c] = k->R[c] * vb[0] + k->R[3 + c] * vb[1] + k->R[6 + c] * vb[2];
 }
+
+const char *const fc_kin_strict_name[6] = {"palmar", "dorsal", "radial", "ulnar", "distal", "proximal"};
+
+void fc_kin_strict_direction(const double R[9], int k, double d[3]) {
+  static const int axis[6] = {1, 1, 2, 2, 0, 0}, sign[6] = {1, -1, 1, -1, 1, -1};
+  for (int c = 0; c < 3; c++) d[c] = sign[k] * R[3 * c + axis[k]];
+}

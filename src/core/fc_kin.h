@@ -21,5 +21,9 @@ void fc_kin_eval(const fc_model *m, const double q[FC_NJ], fc_kin *k);
 void fc_kin_hess(const fc_kin *k, double H[FC_NJ][FC_NJ][3]);
 /* base-frame vector into the distal-phalanx frame */
 void fc_kin_to_distal(const fc_kin *k, const double vb[3], double vd[3]);
+/* strict direction k (palmar, dorsal, radial, ulnar, distal, proximal: the distal frame's axes
+   with their signs) as a base-frame vector, for the distal frame R; fc_kin_strict_name its name */
+extern const char *const fc_kin_strict_name[6];
+void fc_kin_strict_direction(const double R[9], int k, double d[3]);
 
 #endif

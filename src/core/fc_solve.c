@@ -746,7 +746,7 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       double gs = 0;
       for (int a = 0; a < nn; a++) if (mk >> a & 1) { gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
       if (held || fabs(gs) <= tol_n) continue;
-      static __thread fc_netout o;
+      fc_netout o;
       fc_netlin_energy(nlp, v, NULL, NULL, &o);
       const double dir = gs > 0 ? -1 : 1; /* downhill */
       double t = INFINITY;
