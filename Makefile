@@ -40,7 +40,8 @@ COMMON  := -Wall -Wextra $(OPENMP) -MMD -MP
 # (src/analysis, with the public header src/fingercap.h), the command line (src/cli)
 INC_CORE     := -Isrc/core
 INC_ADAPTERS := $(INC_CORE) -Isrc/adapters
-INC_ANALYSIS := $(INC_ADAPTERS) -Isrc/analysis -Isrc
+ANALYSIS_DIRS := $(sort $(dir $(wildcard src/analysis/*/*.c)))
+INC_ANALYSIS := $(INC_ADAPTERS) $(patsubst %/,-I%,$(ANALYSIS_DIRS)) -Isrc
 INC_ALL      := $(INC_ANALYSIS) -Isrc/cli
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -fPIC
@@ -62,7 +63,7 @@ ifeq ($(MPI),1)
 MPI_CFLAGS := -DFC_HAVE_MPI $(shell pkg-config --cflags ompi-c)
 MPI_LIBS   := $(shell pkg-config --libs ompi-c)
 endif
-LIB_SRC := $(wildcard src/core/*.c) $(filter-out src/adapters/fc_mpi.c,$(wildcard src/adapters/*.c)) $(wildcard src/analysis/*.c)
+LIB_SRC := $(wildcard src/core/*.c) $(filter-out src/adapters/fc_mpi.c,$(wildcard src/adapters/*.c)) $(wildcard src/analysis/*/*.c) $(wildcard src/api/*.c)
 LIB_OBJ := $(addprefix $(B),$(LIB_SRC:.c=.o) src/adapters/fc_hull.o)
 TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
@@ -121,6 +122,10 @@ $(B)src/analysis/%.o: src/analysis/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(INC_ANALYSIS) -c $< -o $@
 
+$(B)src/api/%.o: src/api/%.c
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC_ANALYSIS) -c $< -o $@
+
 $(B)src/cli/%.o: src/cli/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(INC_ALL) -c $< -o $@
@@ -130,7 +135,7 @@ $(B)tests/%.o: tests/%.c
 	$(CC) $(CFLAGS) $(INC_ALL) -c $< -o $@
 
 $(B)src/libfingercap.a: $(LIB_OBJ)
-	ar rcs $@ $^
+	rm -f $@ && ar rcs $@ $^
 
 # the shared library: only fingercap.h's functions exported, soname libfingercap.so.0
 $(B)src/libfingercap.so.$(VERSION): $(LIB_OBJ) src/fingercap.map
@@ -157,7 +162,7 @@ $(B)tests/bench_instr: $(B)tests/bench_instr.o $(B)src/libfingercap.a
 CORE_OBJ := $(addprefix $(B),$(patsubst %.c,%.o,$(wildcard src/core/*.c)))
 CORE_LIBS := $(shell pkg-config --libs gsl inih 2>/dev/null || echo -lgsl -lgslcblas -linih) -lm -lpthread
 $(B)src/core/libfingercap-core.a: $(CORE_OBJ)
-	ar rcs $@ $^
+	rm -f $@ && ar rcs $@ $^
 
 $(B)tests/sweep: $(B)tests/sweep.o $(B)src/core/libfingercap-core.a
 	$(CC) $(CFLAGS) -o $@ $^ $(CORE_LIBS)
@@ -346,4 +351,4 @@ calibrate:
 	  echo "ranked classes in analysis/models/$$s-fit/classes.md (and at the end of its report.md)"; done
 
 clean:
-	rm -rf src/*.a src/*/*.a src/*.so* src/*/*.o src/*/*.d tests/*.o tests/*.d tests/fuzz/*.o tests/fuzz/*.d tests/fuzz/fuzz tests/run_tests tests/bench tests/bench_instr tests/sweep fingercap build
+	rm -rf build fingercap

@@ -194,20 +194,20 @@ int main(int argc, char **argv) {
     char err[256];
     if (fc_forces_run(&m, &o, &r, err, sizeof err)) { printf("forces failed: %s\n", err); return 1; }
     static double dirs[226][3];
-    int nd = fc_directions(dirs, 200);
+    int nd = fc_forces_directions(dirs, 200);
     double best = 1e300;
     for (int rep = 0; rep < 5; rep++) {
       double t1 = now();
       double *fv, *tv, v, t[FC_NT];
-      int nv = fc_fmap_vertices(&r.compliant.map, &fv, &tv);
+      int nv = fc_forces_fmap_vertices(&r.compliant.map, &fv, &tv);
       fc_hull h;
       fc_hull3(fv, nv, &h, err, sizeof err);
-      for (int k = 0; k < nd; k++) fc_fmap_support(&r.compliant.map, dirs[k], &v, t);
-      for (int k = 0; k < 12; k++) { double d[3] = {0, 0, 0}; d[(k / 2) % 3] = k % 2 ? -1 : 1; fc_fmap_support(&r.compliant.map, d, &v, t); }
-      for (int k = 0; k < 6; k++) { double d[3] = {0, 0, 0}; d[k / 2] = k % 2 ? -1 : 1; fc_fmap_strict(&r.compliant.map, d, &v, t); }
+      for (int k = 0; k < nd; k++) fc_forces_fmap_support(&r.compliant.map, dirs[k], &v, t);
+      for (int k = 0; k < 12; k++) { double d[3] = {0, 0, 0}; d[(k / 2) % 3] = k % 2 ? -1 : 1; fc_forces_fmap_support(&r.compliant.map, d, &v, t); }
+      for (int k = 0; k < 6; k++) { double d[3] = {0, 0, 0}; d[k / 2] = k % 2 ? -1 : 1; fc_forces_fmap_strict(&r.compliant.map, d, &v, t); }
       double target[3] = {0, 5, 0};
-      fc_fmap_min_effort(&r.compliant.map, target, m.fmax, 0, &v, t);
-      fc_fmap_min_effort(&r.compliant.map, target, m.fmax, 1, &v, t);
+      fc_forces_fmap_min_effort(&r.compliant.map, target, m.fmax, 0, &v, t);
+      fc_forces_fmap_min_effort(&r.compliant.map, target, m.fmax, 1, &v, t);
       double dt = now() - t1;
       if (dt < best) best = dt;
       fc_hull_free(&h); free(fv); free(tv);
@@ -262,7 +262,7 @@ int main(int argc, char **argv) {
     for (int rep = 0; rep < 3; rep++) {
       t1 = now();
       fc_tmap tmp;
-      fc_torque_map(&m, q, 10, 0, &tmp, err, sizeof err);
+      fc_forces_torque_map(&m, q, 10, 0, &tmp, err, sizeof err);
       double dt = now() - t1;
       if (dt < tl) tl = dt;
       t1 = now();
@@ -312,7 +312,7 @@ int main(int argc, char **argv) {
     {
       fc_fitpar par[6];
       memset(par, 0, sizeof par);
-      for (int k = 0; k < 6; k++) if (fc_fitpar_resolve(&m, bench_sens_params[k], &par[k], err, sizeof err)) { printf("sens: %s\n", err); return 1; }
+      for (int k = 0; k < 6; k++) if (fc_fit_par_resolve(&m, bench_sens_params[k], &par[k], err, sizeof err)) { printf("sens: %s\n", err); return 1; }
       fc_sens_ws *ws = fc_sens_alloc(&m);
       static fc_sens sv;
       double ts = 0, tp = 0;
@@ -349,7 +349,7 @@ int main(int argc, char **argv) {
     printf("fit: act-fit, %d free parameters, %d values, %d folds: %.1f s (target < 60 s on two cores); CV RMS %.3f\n", fs.npar, fr.nv, fr.nfold, tf, fr.cv_rms);
     printf("bench: fit_act_s %.1f s\n", tf);
     fc_fit_result_free(&fr);
-    fc_fitspec_free(&fs);
+    fc_fit_spec_free(&fs);
     fc_model_free(&fb);
   }
   fc_model_free(&m);

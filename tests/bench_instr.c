@@ -53,7 +53,7 @@ int main(int argc, char **argv) {
     fc_fitpar par[6];
     memset(par, 0, sizeof par);
     for (int k = 0; k < 6; k++)
-      if (fc_fitpar_resolve(&m, bench_sens_params[k], &par[k], err, sizeof err)) { fprintf(stderr, "bench_instr: %s\n", err); return 1; }
+      if (fc_fit_par_resolve(&m, bench_sens_params[k], &par[k], err, sizeof err)) { fprintf(stderr, "bench_instr: %s\n", err); return 1; }
     fc_sens_ws *ws = fc_sens_alloc(&m);
     static fc_sens sv;
     for (int i = 0; i < 200; i++) fc_sens_state(ws, &loads[i], 0, &st[i], par, 6, &sv, err, sizeof err);

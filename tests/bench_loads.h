@@ -46,10 +46,10 @@ static inline int bench_neighbour(const fc_model *m, int n, const fc_load *loads
   double x[5];
   char err[256];
   for (int k = 0; k < 5; k++) {
-    if (fc_fitpar_resolve(m, names[k], &par[k], err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return -1; }
+    if (fc_fit_par_resolve(m, names[k], &par[k], err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return -1; }
     x[k] = par[k].base * scale[k];
   }
-  if (fc_fitpar_member(m, par, 5, x, nb, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return -1; }
+  if (fc_fit_par_member(m, par, 5, x, nb, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return -1; }
   for (int i = 0; i < n; i++) {
     fc_load_init(nb, &nl[i]);
     for (int t = 0; t < nb->nt; t++) nl[i].in[t] = loads[i].in[t];

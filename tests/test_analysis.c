@@ -11,6 +11,7 @@
 #include <unistd.h>
 
 #include "fc_forces.h"
+#include "fc_coupling.h"
 #include "fc_reach.h"
 
 #include <gsl/gsl_rng.h>
@@ -37,7 +38,7 @@ static int teardown(void **st) {
 static void test_lp_equals_hull_support(void **unused) {
   (void)unused;
   static double d[226][3];
-  int nd = fc_directions(d, 200);
+  int nd = fc_forces_directions(d, 200);
   assert_int_equal(nd, 226);
   for (int mode = 0; mode < 2; mode++) {
     const fc_fset *s = mode ? &R.stat : &R.compliant;
@@ -46,7 +47,7 @@ static void test_lp_equals_hull_support(void **unused) {
     for (int i = 0; i < s->hull.nv; i++) for (int c = 0; c < 3; c++) scale = fmax(scale, fabs(s->hull.v[3 * i + c]));
     for (int k = 0; k < nd; k++) {
       double v, t[FC_NT];
-      assert_int_equal(fc_fmap_support(&s->map, d[k], &v, t), 0);
+      assert_int_equal(fc_forces_fmap_support(&s->map, d[k], &v, t), 0);
       double h = fc_hull_support(&s->hull, d[k]);
       if (fabs(v - h) > 1e-6 * scale) fail_msg("mode %d direction %d: LP %.12g, hull %.12g", mode, k, v, h);
       /* the optimal tensions lie in the box */
@@ -99,7 +100,7 @@ static void test_known_map_volume_and_flat_sets(void **unused) {
   fm.F[0][0] = 1; fm.F[1][1] = 1; fm.F[2][2] = 1;
   fm.thi[0] = 2; fm.thi[1] = 3; fm.thi[2] = 4;
   double *fv, *tv;
-  int n = fc_fmap_vertices(&fm, &fv, &tv);
+  int n = fc_forces_fmap_vertices(&fm, &fv, &tv);
   fc_hull h;
   char err[128];
   assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
@@ -109,20 +110,20 @@ static void test_known_map_volume_and_flat_sets(void **unused) {
   fc_hull_free(&h); free(fv); free(tv);
   /* a fourth generator along (1,1,1) on [0,1]: the zonotope grows by the box's projected area */
   fm.F[0][3] = fm.F[1][3] = fm.F[2][3] = 1; fm.thi[3] = 1;
-  n = fc_fmap_vertices(&fm, &fv, &tv);
+  n = fc_forces_fmap_vertices(&fm, &fv, &tv);
   assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
   assert_float_equal(h.volume, 24 + (3 * 4 + 2 * 4 + 2 * 3), 1e-9); /* |det| of each generator triple */
   fc_hull_free(&h); free(fv); free(tv);
   /* two generators only: a flat set, its dimension and area, not a crash */
   fm.thi[2] = 0; fm.thi[3] = 0;
-  n = fc_fmap_vertices(&fm, &fv, &tv);
+  n = fc_forces_fmap_vertices(&fm, &fv, &tv);
   assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
   assert_int_equal(h.dim, 2);
   assert_float_equal(h.area, 6, 1e-9);
   assert_float_equal(h.volume, 0, 0);
   fc_hull_free(&h); free(fv); free(tv);
   fm.thi[1] = 0;
-  n = fc_fmap_vertices(&fm, &fv, &tv);
+  n = fc_forces_fmap_vertices(&fm, &fv, &tv);
   assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
   assert_int_equal(h.dim, 1);
   assert_float_equal(h.length, 2, 1e-12);
@@ -131,16 +132,16 @@ static void test_known_map_volume_and_flat_sets(void **unused) {
   fm.thi[0] = 2; fm.thi[1] = 3; fm.thi[2] = 4; fm.thi[3] = 0;
   double v, t[FC_NT], fmax[FC_NT] = {2, 3, 4, 1, 1, 1};
   double neg[3] = {-1, 0, 0}, pos[3] = {1, 0, 0};
-  assert_int_equal(fc_fmap_strict(&fm, neg, &v, t), 1);
-  assert_int_equal(fc_fmap_strict(&fm, pos, &v, t), 0);
+  assert_int_equal(fc_forces_fmap_strict(&fm, neg, &v, t), 1);
+  assert_int_equal(fc_forces_fmap_strict(&fm, pos, &v, t), 0);
   assert_float_equal(v, 2, 1e-9);
   double target[3] = {1, 1.5, 2};
-  assert_int_equal(fc_fmap_min_effort(&fm, target, fmax, 0, &v, t), 0);
+  assert_int_equal(fc_forces_fmap_min_effort(&fm, target, fmax, 0, &v, t), 0);
   assert_float_equal(v, 1.5, 1e-9);
-  assert_int_equal(fc_fmap_min_effort(&fm, target, fmax, 1, &v, t), 0);
+  assert_int_equal(fc_forces_fmap_min_effort(&fm, target, fmax, 1, &v, t), 0);
   assert_float_equal(v, 0.5, 1e-9);
   double far[3] = {5, 0, 0};
-  assert_int_equal(fc_fmap_min_effort(&fm, far, fmax, 0, &v, t), 1);
+  assert_int_equal(fc_forces_fmap_min_effort(&fm, far, fmax, 0, &v, t), 1);
   /* a min-max optimum that is not unique: t2 = 0.8 sets the largest ratio, and t1 + t4 = 0.6 may
      be shared any way below it; of those, the least sum t/Fmax puts it all on t4 (Fmax 2) */
   fc_fmap g;
@@ -149,14 +150,14 @@ static void test_known_map_volume_and_flat_sets(void **unused) {
   g.F[0][0] = g.F[1][1] = g.F[2][2] = g.F[0][3] = 1;
   for (int i = 0; i < 4; i++) { g.tlo[i] = 0; g.thi[i] = 1; }
   double fmax2[FC_NT] = {1, 1, 1, 2, 1, 1}, tg[3] = {0.6, 0.8, 0};
-  assert_int_equal(fc_fmap_min_effort(&g, tg, fmax2, 1, &v, t), 0);
+  assert_int_equal(fc_forces_fmap_min_effort(&g, tg, fmax2, 1, &v, t), 0);
   assert_float_equal(v, 0.8, 1e-9);
   assert_float_equal(t[1], 0.8, 1e-9);
   assert_float_equal(t[0], 0, 1e-9);
   assert_float_equal(t[3], 0.6, 1e-9);
   /* and the other way round: with t1 the cheaper, all of it on t1 */
   fmax2[0] = 4;
-  assert_int_equal(fc_fmap_min_effort(&g, tg, fmax2, 1, &v, t), 0);
+  assert_int_equal(fc_forces_fmap_min_effort(&g, tg, fmax2, 1, &v, t), 0);
   assert_float_equal(t[0], 0.6, 1e-9);
   assert_float_equal(t[3], 0, 1e-9);
 }
@@ -172,8 +173,8 @@ static void test_min_max_tensions_least_sum(void **unused) {
   for (int k = 0; k < 6; k++)
     for (int mode = 0; mode < 2; mode++) {
       double vs, vm, ts[FC_NT], tm[FC_NT];
-      int a = mode ? fc_forces_static_min_effort(&M, &R, targets[k], 0, &vs, ts) : fc_fmap_min_effort(&R.compliant.map, targets[k], M.fmax, 0, &vs, ts);
-      int b = mode ? fc_forces_static_min_effort(&M, &R, targets[k], 1, &vm, tm) : fc_fmap_min_effort(&R.compliant.map, targets[k], M.fmax, 1, &vm, tm);
+      int a = mode ? fc_forces_static_min_effort(&M, &R, targets[k], 0, &vs, ts) : fc_forces_fmap_min_effort(&R.compliant.map, targets[k], M.fmax, 0, &vs, ts);
+      int b = mode ? fc_forces_static_min_effort(&M, &R, targets[k], 1, &vm, tm) : fc_forces_fmap_min_effort(&R.compliant.map, targets[k], M.fmax, 1, &vm, tm);
       assert_int_equal(a, b);
       if (a) continue;
       solved++;
@@ -207,11 +208,11 @@ static void test_removing_a_tendon_never_grows(void **unused) {
     if (!(sv <= R.stat.hull.volume * (1 + 1e-9))) fail_msg("without %s static %g > %g", fc_std_tendon[drop[k]], sv, R.stat.hull.volume);
     /* and every support value shrinks or stays */
     static double d[226][3];
-    int nd = fc_directions(d, 200);
+    int nd = fc_forces_directions(d, 200);
     for (int i = 0; i < nd; i++) {
       double a, b, t[FC_NT];
-      assert_int_equal(fc_fmap_support(&r.compliant.map, d[i], &a, t), 0);
-      assert_int_equal(fc_fmap_support(&R.compliant.map, d[i], &b, t), 0);
+      assert_int_equal(fc_forces_fmap_support(&r.compliant.map, d[i], &a, t), 0);
+      assert_int_equal(fc_forces_fmap_support(&R.compliant.map, d[i], &b, t), 0);
       assert_true(a <= b + 1e-9);
     }
     fc_forces_free(&r);
@@ -326,7 +327,7 @@ static void test_coupling_nominal_and_population(void **unused) {
      its arm at every angle of the range and every stiffness stays positive, the log of each arm's
      scale has the SD asked for, and the population's coupling has a spread around the nominal */
   fc_perturb def;
-  fc_perturb_default(&def);
+  fc_coupling_perturb_default(&def);
   gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(g, 7);
   double s1 = 0, s2 = 0;
@@ -335,7 +336,7 @@ static void test_coupling_nominal_and_population(void **unused) {
     fc_model P;
     assert_int_equal(fc_model_copy(&P, &M), 0);
     int flips[FC_MAXE * FC_NJ] = {0};
-    assert_int_equal(fc_perturb_apply(&P, g, &def, flips), 0);
+    assert_int_equal(fc_coupling_perturb_apply(&P, g, &def, flips), 0);
     char e2[256];
     assert_int_equal(fc_model_finish(&P, e2, sizeof e2), 0);
     for (int e = 0; e < M.ne; e++)

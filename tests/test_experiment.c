@@ -45,7 +45,7 @@ static void run_experiment(const char *file, const char *dir) {
   assert_int_equal(j.type, FC_JOB_EXPERIMENT);
   j.quick = 1;
   fc_prov tp = fc_test_prov("experiment", NULL, 0);
-  int rc = fc_validate(&j, 1, &tp, dir, 1, err, sizeof err);
+  int rc = fc_experiment_validate(&j, 1, &tp, dir, 1, err, sizeof err);
   if (rc) fail_msg("%s: %s", file, err);
   char p[400];
   snprintf(p, sizeof p, "%s/report.md", dir);
@@ -256,7 +256,7 @@ static void test_report_builder(void **u) {
   assert_int_equal(fc_job_load("../analysis/validate_7_pinch.ini", &j[1], err, sizeof err), 0);
   for (int i = 0; i < 2; i++) { j[i].quick = 1; snprintf(j[i].models, sizeof j[i].models, "human"); }
   fc_prov tp = fc_test_prov("experiment", NULL, 0);
-  assert_int_equal(fc_validate(j, 2, &tp, d, 0, err, sizeof err), 0);
+  assert_int_equal(fc_experiment_validate(j, 2, &tp, d, 0, err, sizeof err), 0);
   char p[300];
   snprintf(p, sizeof p, "%s/report.md", d);
   FILE *f = fopen(p, "r");
@@ -283,7 +283,7 @@ static void test_report_builder(void **u) {
   assert_true(links >= 4);
   assert_null(strstr(buf, "## How much the moment-arm model matters")); /* one set: nothing to compare */
   /* a second run into the same folder without force is refused */
-  assert_int_equal(fc_validate(j, 2, &tp, d, 0, err, sizeof err), 2);
+  assert_int_equal(fc_experiment_validate(j, 2, &tp, d, 0, err, sizeof err), 2);
   fc_rmdir(d);
 }
 

@@ -10,7 +10,6 @@
 #include <gsl/gsl_rng.h>
 
 #include "fc_fit.h"
-#include "fc_fit_io.h"
 #include "fc_forces.h"
 #include "fc_io.h"
 #include "fc_kin.h"
@@ -56,7 +55,7 @@ static void test_static_exact_vertices(void **u) {
     fc_kin k;
     fc_kin_eval(&m, q, &k);
     double dirs[32][3];
-    int nd = fc_directions(dirs, 0); /* the 26 axis and diagonal directions */
+    int nd = fc_forces_directions(dirs, 0); /* the 26 axis and diagonal directions */
     for (int d = 0; d < nd + 6; d++) {
       double dir[3], val, t[FC_NT], f[3];
       unsigned pat;
@@ -119,12 +118,12 @@ static void test_static_best_is_the_search_maximum(void **u) {
     load_builtin(&m0, sets[si]);
     fc_fitpar par[4];
     char err[256];
-    for (int k = 0; k < 4; k++) assert_int_equal(fc_fitpar_resolve(&m0, names[k], &par[k], err, sizeof err), 0);
+    for (int k = 0; k < 4; k++) assert_int_equal(fc_fit_par_resolve(&m0, names[k], &par[k], err, sizeof err), 0);
     for (int i = 0; i < 10; i++) {
       fc_model m;
       double x[4];
       for (int k = 0; k < 4; k++) x[k] = par[k].base * (0.7 + 0.6 * gsl_rng_uniform(r));
-      assert_int_equal(fc_fitpar_member(&m0, par, 4, x, &m, err, sizeof err), 0);
+      assert_int_equal(fc_fit_par_member(&m0, par, 4, x, &m, err, sizeof err), 0);
       double q[FC_NJ], lo[FC_NT] = {0}, hi[FC_NT] = {0}, tau[FC_NJ];
       for (int j = 0; j < FC_NJ; j++) q[j] = m.qmin[j] + (m.qmax[j] - m.qmin[j]) * gsl_rng_uniform(r);
       if (i % 3 == 0) q[FC_AB] = 0;
@@ -189,7 +188,7 @@ static void test_static_max_dirs_is_one_at_a_time(void **u) {
   const char *sets[2] = {"human", "brook"};
   const double post[2][FC_NJ] = {{0, 45 * DEG, 45 * DEG, 10 * DEG}, {0.1, 20 * DEG, 70 * DEG, 30 * DEG}};
   double dirs[138][3];
-  const int nd = fc_directions(dirs, 100);
+  const int nd = fc_forces_directions(dirs, 100);
   int optimal = 0;
   for (int si = 0; si < 2; si++)
     for (int pi = 0; pi < 2; pi++) {
@@ -349,16 +348,16 @@ static void write_synthetic(const char *dir, const char *name, const fc_model *t
   fclose(f);
   gsl_rng_free(g);
   free(pred); free(ok);
-  fc_fitspec_free(&s);
+  fc_fit_spec_free(&s);
   fc_model_free(&m);
 }
 
 static void set_param(fc_model *m, const char *name, double value) {
   fc_fitpar p = {0};
   char err[300];
-  assert_int_equal(fc_fitpar_resolve(m, name, &p, err, sizeof err), 0);
+  assert_int_equal(fc_fit_par_resolve(m, name, &p, err, sizeof err), 0);
   fc_model out;
-  assert_int_equal(fc_fitpar_apply(m, &p, 1, &value, &out, err, sizeof err), 0);
+  assert_int_equal(fc_fit_par_apply(m, &p, 1, &value, &out, err, sizeof err), 0);
   fc_model_free(m);
   *m = out;
 }
@@ -453,7 +452,7 @@ static void test_fit_synthetic_recovery(void **u) {
   s.cv_kfold = 3;
   fc_model_free(&fitted);
   fc_fit_result_free(&r);
-  fc_fitspec_free(&s);
+  fc_fit_spec_free(&s);
   fc_model_free(&base);
   fc_model_free(&truth);
   fc_rmdir(d);
@@ -498,7 +497,7 @@ static void test_fit_shared_load(void **u) {
     moved = fmax(moved, fabs(pred[i] - pb[i]));
   }
   assert_true(moved > 0.05); /* the data see the arm */
-  fc_fitspec_free(&s);
+  fc_fit_spec_free(&s);
   fc_model_free(&base);
   f = fopen(csv, "w");
   fputs(head, f);
@@ -509,7 +508,7 @@ static void test_fit_shared_load(void **u) {
   if (!(fabs(r.p[0] - tv) < 0.05 && r.se[0] > 0 && r.se[0] < 0.2))
     fail_msg("S.pip fitted %g +- %g, true %g", r.p[0], r.se[0], tv);
   fc_fit_result_free(&r);
-  fc_fitspec_free(&s);
+  fc_fit_spec_free(&s);
   fc_model_free(&base);
   /* a bad column is named */
   f = fopen(csv, "w");
@@ -532,21 +531,21 @@ static void test_fit_arm_ratio(void **u) {
   char err[400];
   fc_fitpar par[2];
   memset(par, 0, sizeof par);
-  assert_int_equal(fc_fitpar_resolve(&m, "P.dip.per_pip", &par[0], err, sizeof err), 0);
+  assert_int_equal(fc_fit_par_resolve(&m, "P.dip.per_pip", &par[0], err, sizeof err), 0);
   assert_float_equal(par[0].base, 3.64 / 6.5, 1e-12);
-  assert_int_equal(fc_fitpar_resolve(&m, "P.pip", &par[1], err, sizeof err), 0);
+  assert_int_equal(fc_fit_par_resolve(&m, "P.pip", &par[1], err, sizeof err), 0);
   const double v[2] = {0.45, 7.0};
   fc_model out;
-  assert_int_equal(fc_fitpar_apply(&m, par, 2, v, &out, err, sizeof err), 0);
+  assert_int_equal(fc_fit_par_apply(&m, par, 2, v, &out, err, sizeof err), 0);
   const int P = fc_element_index(&out, "P");
   assert_float_equal(out.el[P].cross[FC_PIP].p[0], 7.0, 1e-12);
   assert_float_equal(out.el[P].cross[FC_DIP].p[0], 0.45 * 7.0, 1e-12);
   fc_model_free(&out);
   fc_fitpar bad;
   memset(&bad, 0, sizeof bad);
-  assert_int_equal(fc_fitpar_resolve(&m, "P.dip.per_dip", &bad, err, sizeof err), -1);
+  assert_int_equal(fc_fit_par_resolve(&m, "P.dip.per_dip", &bad, err, sizeof err), -1);
   assert_non_null(strstr(err, "needs another joint P crosses"));
-  assert_int_equal(fc_fitpar_resolve(&m, "E.mcp.per_pip", &bad, err, sizeof err), -1);
+  assert_int_equal(fc_fit_par_resolve(&m, "E.mcp.per_pip", &bad, err, sizeof err), -1);
   fc_model_free(&m);
 }
 
@@ -618,8 +617,8 @@ static void test_fit_cv_sets(void **u) {
   assert_true(fc_file_has(p, "(leave one data set out: each set predicted by the fit to the others, 2 folds)"));
   free(pred); free(ok);
   fc_model_free(&mb);
-  fc_fit_result_free(&rb); fc_fitspec_free(&sb); fc_model_free(&bb);
-  fc_fit_result_free(&r); fc_fitspec_free(&s); fc_model_free(&base);
+  fc_fit_result_free(&rb); fc_fit_spec_free(&sb); fc_model_free(&bb);
+  fc_fit_result_free(&r); fc_fit_spec_free(&s); fc_model_free(&base);
   fc_model_free(&truth);
   fc_rmdir(d);
 }
@@ -721,8 +720,8 @@ static void test_fit_test_set(void **u) {
     snprintf(want, sizeof want, ",%.6g\n", r.test_rms);
     if (!fc_file_has(p, want)) fail_msg("topologies.csv does not hold '%s'", want);
   }
-  fc_fit_result_free(&r); fc_fitspec_free(&s); fc_model_free(&base);
-  fc_fit_result_free(&ra); fc_fitspec_free(&sa); fc_model_free(&ba);
+  fc_fit_result_free(&r); fc_fit_spec_free(&s); fc_model_free(&base);
+  fc_fit_result_free(&ra); fc_fit_spec_free(&sa); fc_model_free(&ba);
   /* refused: test sets alone; cv = sets with one set to fit */
   snprintf(fit, sizeof fit, "%s/bad.ini", d);
   FILE *f = fopen(fit, "w");
@@ -795,7 +794,7 @@ static void test_fit_on_a_kink(void **u) {
       const double at[3] = {r.p[0] * (1 - 1e-3), r.p[0], r.p[0] * (1 + 1e-3)};
       for (int t = 0; t < 3; t++) {
         fc_model m;
-        assert_int_equal(fc_fitpar_apply(&base, s.par, 1, &at[t], &m, err, sizeof err), 0);
+        assert_int_equal(fc_fit_par_apply(&base, s.par, 1, &at[t], &m, err, sizeof err), 0);
         assert_int_equal(fc_fit_predict(&m, &s, pr[t], ok), 0);
         fc_model_free(&m);
       }
@@ -825,7 +824,7 @@ static void test_fit_on_a_kink(void **u) {
       assert_true(fc_file_has(rp, "and 1 parameter rests on a kink of the data (above): along `ED.fmax` the samples' spread"));
       free(pp);
     }
-    fc_fit_result_free(&r); fc_fitspec_free(&s); fc_model_free(&base);
+    fc_fit_result_free(&r); fc_fit_spec_free(&s); fc_model_free(&base);
   }
   fc_rmdir(d);
 }
@@ -897,7 +896,7 @@ static void test_topology_variants(void **u) {
 /* ---- the whole static set exact: every hull vertex is the network's own state, no facet has a
    support point beyond it, and network states sampled at random all lie inside it */
 static void locked_torque(const fc_model *m, const double q[FC_NJ], const double t[FC_NT], double tau[FC_NJ]) {
-  assert_int_equal(fc_locked_torque(m, q, t, tau), 0);
+  assert_int_equal(fc_forces_locked_torque(m, q, t, tau), 0);
 }
 
 static void test_static_exact_polytope(void **u) {
@@ -1103,7 +1102,7 @@ static void test_seven_tendons(void **u) {
   assert_int_equal(s.row[0].in[fc_tendon_index(&b, "EDC")].kind, FC_IN_WEIGHT);
   assert_int_equal(s.row[1].in[fc_tendon_index(&b, "EIP")].kind, FC_IN_WEIGHT);
   assert_float_equal(s.row[1].in[fc_tendon_index(&b, "EIP")].value, 3.92, 1e-9); /* 10 % of the set's own 39.2 N */
-  fc_fitspec_free(&s);
+  fc_fit_spec_free(&s);
   fc_model_free(&b);
   snprintf(cmd, sizeof cmd, "fit %s --quick --out %s/fit", p, d);
   assert_int_equal(run_cli(cmd), 0);
@@ -1147,7 +1146,7 @@ static void test_fit_topology_selection(void **u) {
       snprintf(topo[v].model, sizeof topo[v].model, "%s", variants[v]);
       topo[v].checksum = base.checksum; topo[v].ok = 1; topo[v].r = r;
       if (v == 0) { s0 = s; base0 = base; continue; }
-      fc_fitspec_free(&s);
+      fc_fit_spec_free(&s);
       fc_model_free(&base);
     }
     for (int v = 0; v < 3; v++)
@@ -1167,7 +1166,7 @@ static void test_fit_topology_selection(void **u) {
       if (!fc_file_has(rp, want)) fail_msg("no best row '%s' in %s", want, rp);
     }
     for (int v = 0; v < 3; v++) fc_fit_result_free(&topo[v].r);
-    fc_fitspec_free(&s0);
+    fc_fit_spec_free(&s0);
     fc_model_free(&base0);
   }
   fc_rmdir(d);
@@ -1251,7 +1250,7 @@ static void test_fit_propose(void **u) {
   assert_int_equal(s.nprop_post, 2);
   double p1 = 3.0;
   fc_model other;
-  assert_int_equal(fc_fitpar_apply(&base, s.par, 1, &p1, &other, err, sizeof err), 0);
+  assert_int_equal(fc_fit_par_apply(&base, s.par, 1, &p1, &other, err, sizeof err), 0);
   const fc_model *cand[2] = {&base, &other};
   static fc_proposals pr;
   assert_int_equal(fc_fit_propose(cand, 2, &s, 12, &pr, err, sizeof err), 0);
@@ -1264,7 +1263,7 @@ static void test_fit_propose(void **u) {
   for (int i = 0; i < pr.n; i++) if (pr.p[i].t[FC_DI] == 0) assert_true(pr.p[i].spread < 1e-6);
   fc_model_free(&other);
   fc_model_free(&base);
-  fc_fitspec_free(&s);
+  fc_fit_spec_free(&s);
   /* a bad [propose] key names its line */
   f = fopen(fit, "w");
   fprintf(f, "[fit]\nname = p\n[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n[free]\nID.mcp = 1..4\n[propose]\npostures = flexed 0,30,160,20\n");
@@ -1382,7 +1381,7 @@ static void test_fit_no_force_prediction(void **u) {
     if (dir == 0) { assert_false(have); assert_true(pred[r] == 0); } /* palmar: none, 0 N */
     else { assert_true(have && v > 20); assert_float_equal(pred[r], v, 1e-9 * v); }
   }
-  fc_fitspec_free(&s);
+  fc_fit_spec_free(&s);
   fc_model_free(&base);
   fc_rmdir(d);
 }

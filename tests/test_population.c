@@ -8,7 +8,7 @@
 #include "fc_forces.h"
 #include "fc_population.h"
 #include "fc_reach.h"
-#include "fc_sobol.h"
+#include "fc_sample.h"
 #include "fc_solve.h"
 
 #include <time.h>
@@ -35,14 +35,14 @@ static void test_sobol_ishigami(void **unused) {
   (void)unused;
   const int n = 4096, k = 3;
   double *u = malloc(sizeof(double) * (size_t)n * (k + 2) * k), *f = malloc(sizeof(double) * (size_t)n * (k + 2));
-  fc_saltelli_design(n, k, 7, u);
+  fc_sample_saltelli_design(n, k, 7, u);
   for (int i = 0; i < n * (k + 2); i++) {
     double x[3];
     for (int c = 0; c < 3; c++) x[c] = -M_PI + 2 * M_PI * u[(size_t)i * k + c];
     f[i] = ishigami(x);
   }
   fc_sobol_result r;
-  assert_int_equal(fc_sobol_indices(n, k, f, 300, 7, &r), 0);
+  assert_int_equal(fc_sample_sobol_indices(n, k, f, 300, 7, &r), 0);
   const double a = 7, b = 0.1, p4 = pow(M_PI, 4), p8 = pow(M_PI, 8);
   const double V = a * a / 8 + b * p4 / 5 + b * b * p8 / 18 + 0.5;
   const double V1 = 0.5 * pow(1 + b * p4 / 5, 2), V2 = a * a / 8, V13 = 8 * b * b * p8 / 225;
@@ -56,7 +56,7 @@ static void test_sobol_ishigami(void **unused) {
   }
   /* a value missing (NAN) leaves its row out, and nothing else */
   f[5] = NAN;
-  assert_int_equal(fc_sobol_indices(n, k, f, 0, 7, &r), 0);
+  assert_int_equal(fc_sample_sobol_indices(n, k, f, 0, 7, &r), 0);
   assert_int_equal(r.n_used, n - 1);
   free(u); free(f);
 }
@@ -67,10 +67,10 @@ static void test_sobol_linear(void **unused) {
   const int n = 2048, k = 4;
   const double c[4] = {1, 2, 0.5, 0};
   double *u = malloc(sizeof(double) * (size_t)n * (k + 2) * k), *f = malloc(sizeof(double) * (size_t)n * (k + 2));
-  fc_saltelli_design(n, k, 1, u);
+  fc_sample_saltelli_design(n, k, 1, u);
   for (int i = 0; i < n * (k + 2); i++) { f[i] = 0; for (int j = 0; j < k; j++) f[i] += c[j] * u[(size_t)i * k + j]; }
   fc_sobol_result r;
-  assert_int_equal(fc_sobol_indices(n, k, f, 200, 1, &r), 0);
+  assert_int_equal(fc_sample_sobol_indices(n, k, f, 200, 1, &r), 0);
   double sum = 0;
   for (int j = 0; j < k; j++) sum += c[j] * c[j];
   for (int j = 0; j < k; j++) {
@@ -92,11 +92,11 @@ static void test_dist_quantiles(void **unused) {
   (void)unused;
   fc_dist u = {FC_DIST_UNIFORM, 2, 6, 2, 6}, nrm = {FC_DIST_NORMAL, 10, 2, -INFINITY, INFINITY}, tr = {FC_DIST_NORMAL, 10, 2, 9, 11},
           ln = {FC_DIST_LOGNORMAL, 5, 0.3, -INFINITY, INFINITY};
-  assert_float_equal(fc_dist_quantile(&u, 0.25), 3, 1e-12);
-  assert_float_equal(fc_dist_quantile(&nrm, 0.5), 10, 1e-9);
-  assert_float_equal(fc_dist_quantile(&nrm, 0.975), 10 + 2 * 1.959964, 1e-4);
-  for (double q = 0; q < 1; q += 0.05) { double x = fc_dist_quantile(&tr, q); assert_true(x >= 9 && x <= 11); }
-  assert_float_equal(fc_dist_quantile(&ln, 0.5), 5, 1e-9);
+  assert_float_equal(fc_population_dist_quantile(&u, 0.25), 3, 1e-12);
+  assert_float_equal(fc_population_dist_quantile(&nrm, 0.5), 10, 1e-9);
+  assert_float_equal(fc_population_dist_quantile(&nrm, 0.975), 10 + 2 * 1.959964, 1e-4);
+  for (double q = 0; q < 1; q += 0.05) { double x = fc_population_dist_quantile(&tr, q); assert_true(x >= 9 && x <= 11); }
+  assert_float_equal(fc_population_dist_quantile(&ln, 0.5), 5, 1e-9);
   /* a range far in a tail: every draw inside it, as many values as draws, and their mean the
      truncated distribution's (a standard normal cut at a: phi(a) / Q(a) above a, -phi(b) / Phi(b)
      below b). Phi near 1 had lost the digits of the upper tail: a range 8 SD above the mean
@@ -110,7 +110,7 @@ static void test_dist_quantiles(void **unused) {
     const int n = 4000;
     double sum = 0, prev = -INFINITY;
     for (int i = 0; i < n; i++) {
-      double x = fc_dist_quantile(&tails[t].d, (i + 0.5) / n); /* the quantile's midpoints, increasing */
+      double x = fc_population_dist_quantile(&tails[t].d, (i + 0.5) / n); /* the quantile's midpoints, increasing */
       if (!(x >= tails[t].d.lo && x <= tails[t].d.hi && x > prev)) fail_msg("tail %d: draw %d = %.17g after %.17g", t, i, x, prev);
       prev = x;
       sum += x;
@@ -293,7 +293,7 @@ static void test_reach_area_from_neighbour(void **unused) {
     fc_population_draw(&pop, j, x);
     assert_int_equal(fc_population_eval(&base, &pop, x, y), 0);
     fc_model m;
-    assert_int_equal(fc_fitpar_member(&base, pop.par, pop.np, x, &m, err, sizeof err), 0);
+    assert_int_equal(fc_fit_par_member(&base, pop.par, pop.np, x, &m, err, sizeof err), 0);
     double lo[FC_NT] = {0}, hi[FC_NT] = {0};
     for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
     fc_reach r;
@@ -354,7 +354,7 @@ static void test_morris(void **unused) {
   int order[24 * 4];
   for (long m = 0; m < (long)r * (k + 1); m++) {
     double u[4];
-    fc_morris_row(&p, m, u);
+    fc_population_morris_row(&p, m, u);
     for (int c = 0; c < 4; c++) assert_true(u[c] > 0 && u[c] < 1);
     f[m] = 0;
     for (int c = 0; c < 4; c++) f[m] += a[c] * u[c];
@@ -362,7 +362,7 @@ static void test_morris(void **unused) {
   }
   for (int t = 0; t < r; t++) {
     int b[4], sg[4];
-    fc_morris_trajectory(&p, t, b, sg, order + t * k);
+    fc_population_morris_trajectory(&p, t, b, sg, order + t * k);
     for (int c = 0; c < k; c++) step[t * k + c] = sg[c];
     /* every input stepped once */
     int seen = 0;
@@ -370,14 +370,14 @@ static void test_morris(void **unused) {
     assert_int_equal(seen, 15);
   }
   fc_morris_result mr;
-  assert_int_equal(fc_morris_effects(r, k, f, order, step, &mr), 0);
+  assert_int_equal(fc_sample_morris_effects(r, k, f, order, step, &mr), 0);
   for (int c = 0; c < 4; c++) {
     assert_float_equal(mr.mu_star[c], fabs(a[c]) / 2, 1e-12);
     assert_float_equal(mr.mu[c], a[c] / 2, 1e-12);
     assert_float_equal(mr.sigma[c], 0, 1e-12);
     assert_int_equal(mr.used[c], r);
   }
-  assert_int_equal(fc_morris_effects(r, k, g, order, step, &mr), 0);
+  assert_int_equal(fc_sample_morris_effects(r, k, g, order, step, &mr), 0);
   assert_true(mr.sigma[0] > 0.01 && mr.sigma[1] > 0.01 && mr.mu_star[0] > 0.1);
   assert_float_equal(mr.mu_star[2], 0, 1e-15);
   assert_float_equal(mr.mu_star[3], 0, 1e-15);
@@ -445,7 +445,7 @@ static void test_specimens_and_design(void **unused) {
   fc_model m;
   load_builtin(&m, "human");
   fc_fitpar fp;
-  assert_int_equal(fc_fitpar_resolve(&m, "P.mcp", &fp, err, sizeof err), 0);
+  assert_int_equal(fc_fit_par_resolve(&m, "P.mcp", &fp, err, sizeof err), 0);
   fc_model_free(&m);
   char csv[400];
   snprintf(csv, sizeof csv, "# measured\nP.mcp, ED.fmax\n%.17g, 87.9\n11.0, 80\n13.5, 95\n", fp.base);
@@ -763,7 +763,7 @@ static void finger_rows_open(finger_rows *it, const char *dir, const fc_model *b
   memset(it, 0, sizeof *it);
   it->base = base;
   it->np = np;
-  for (int k = 0; k < np; k++) assert_int_equal(fc_fitpar_resolve(base, names[k], &it->par[k], err, sizeof err), 0);
+  for (int k = 0; k < np; k++) assert_int_equal(fc_fit_par_resolve(base, names[k], &it->par[k], err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/fingers.csv", dir);
   it->f = fopen(p, "r");
   assert_non_null(it->f);
@@ -779,7 +779,7 @@ static int finger_rows_next(finger_rows *it, fc_model *m, const char **rest) {
     for (int k = 0; k < it->np; k++) { assert_non_null(c); x[k] = strtod(c + 1, &c); }
     assert_true(c && *c == ',');
     *rest = c + 1;
-    assert_int_equal(fc_fitpar_apply(it->base, it->par, it->np, x, m, err, sizeof err), 0);
+    assert_int_equal(fc_fit_par_apply(it->base, it->par, it->np, x, m, err, sizeof err), 0);
     return 1;
   }
   fclose(it->f);

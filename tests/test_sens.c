@@ -55,7 +55,7 @@ static void check_case(const sens_case *c, int expect_limit, int *moved) {
   fc_fitpar par[6];
   memset(par, 0, sizeof par);
   int np = 0;
-  for (; np < 6 && c->params[np]; np++) assert_int_equal(fc_fitpar_resolve(&m, c->params[np], &par[np], err, sizeof err), 0);
+  for (; np < 6 && c->params[np]; np++) assert_int_equal(fc_fit_par_resolve(&m, c->params[np], &par[np], err, sizeof err), 0);
   fc_load ld;
   build_load(&m, c, &ld);
   fc_state st;
@@ -72,7 +72,7 @@ static void check_case(const sens_case *c, int expect_limit, int *moved) {
     for (int side = 0; side < 2; side++) {
       double pv = p0 + (side ? -h : h);
       fc_model mp;
-      assert_int_equal(fc_fitpar_apply(&m, &par[k], 1, &pv, &mp, err, sizeof err), 0);
+      assert_int_equal(fc_fit_par_apply(&m, &par[k], 1, &pv, &mp, err, sizeof err), 0);
       fc_load lp;
       build_load(&mp, c, &lp);
       assert_int_equal(fc_solve(&mp, &lp, c->locked, &sp[side]), FC_CONVERGED);
@@ -208,7 +208,7 @@ static void test_sens_fit_jacobian(void **u) {
     assert_true(nonzero > np); /* the comparison is not between zeros */
     if (fi == 0) assert_true(ngroup >= 1);
     free(J1); free(J0);
-    fc_fitspec_free(&s);
+    fc_fit_spec_free(&s);
     fc_model_free(&b);
   }
 }
@@ -232,7 +232,7 @@ static void test_sens_cli(void **u) {
   fc_fitpar par;
   memset(&par, 0, sizeof par);
   char err[256];
-  assert_int_equal(fc_fitpar_resolve(&m, "P.dip", &par, err, sizeof err), 0);
+  assert_int_equal(fc_fit_par_resolve(&m, "P.dip", &par, err, sizeof err), 0);
   fc_sens_ws *ws = fc_sens_alloc(&m);
   static fc_sens s;
   assert_int_equal(fc_sens_state(ws, &ld, 0, &st, &par, 1, &s, err, sizeof err), 0);

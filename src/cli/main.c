@@ -15,19 +15,18 @@
 #include "fc_experiment.h"
 #include "fc_explore.h"
 #include "fc_fit.h"
-#include "fc_fit_io.h"
 #include "fc_ini.h"
 #include "fc_io.h"
 #include "fc_model.h"
 #include "fc_json.h"
 #include "fc_opts.h"
 #include "fc_mpi.h"
-#include "fc_popjob.h"
+#include "fc_population.h"
 #include "fc_posture.h"
 #include "fc_solve.h"
-#include "fc_solve_io.h"
+#include "fc_state.h"
 #include "fc_render.h"
-#include "fc_run.h"
+#include "fc_job.h"
 #include "fc_sens.h"
 
 static const double DEG = M_PI / 180.0;
@@ -263,7 +262,7 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   if (lock && (from || contact)) return bad("solve: --lock holds the posture; it does not combine with %s%s", from ? "--from" : "--contact", "");
   fc_load ld;
   fc_solve_req rq = {from, lock, contact, rest, kenv, krot, targs, nt};
-  if (fc_solve_req_load(m, &rq, &ld, err, sizeof err)) return bad("%s%s", err, "");
+  if (fc_state_req_load(m, &rq, &ld, err, sizeof err)) return bad("%s%s", err, "");
   fc_state st;
   int s;
   if (friction || m->friction) {
@@ -310,7 +309,7 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
     for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
       if (nsp == FC_FIT_MAXP) { fc_model_free(m); return bad("--sens: at most 32 parameters%s%s", "", ""); }
       memset(&spar[nsp], 0, sizeof spar[nsp]);
-      if (!strncmp(tok, "group.", 6) || fc_fitpar_resolve(m, tok, &spar[nsp], err, sizeof err)) {
+      if (!strncmp(tok, "group.", 6) || fc_fit_par_resolve(m, tok, &spar[nsp], err, sizeof err)) {
         if (!strncmp(tok, "group.", 6)) snprintf(err, sizeof err, "'%s': --sens takes plain parameter names (a group is defined in a fit file)", tok);
         fc_model_free(m);
         return bad("--sens: %s%s", err, "");
@@ -390,7 +389,7 @@ static int cmd_explore(int argc, char **argv, int a0) {
   if (pr) return pr == 1 ? 0 : pr;
   static fc_explore x;
   char err[1600];
-  if (fc_explore_init(&x, fc_web_dir(), models_dir, model, err, sizeof err)) return bad("explore: %s%s", err, "");
+  if (fc_explore_init(&x, fc_explore_web_dir(), models_dir, model, err, sizeof err)) return bad("explore: %s%s", err, "");
   fc_http *srv = fc_http_start(listen, (int)port, fc_explore_handle, &x, err, sizeof err);
   if (!srv) { fc_explore_free(&x); return bad("explore: %s%s", err, ""); }
   /* Ctrl-C (or SIGTERM) stops the server: the requests in flight finish, then it shuts down */
@@ -587,7 +586,7 @@ static int cmd_sequence(fc_prov *pv, int argc, char **argv, int a0) {
 
 /* the analysis options with a syntax of their own; ctx is the job */
 static int job_range(const char *v, double *lo, double *hi, char *err, unsigned long errsz) {
-  if (fc_parse_range(v, lo, hi)) { snprintf(err, errsz, "expected LO..HI in degrees, LO < HI"); return -1; }
+  if (fc_job_parse_range(v, lo, hi)) { snprintf(err, errsz, "expected LO..HI in degrees, LO < HI"); return -1; }
   return 0;
 }
 static int job_mcp_range(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return job_range(v, &j->mcp_lo, &j->mcp_hi, err, errsz); }
@@ -740,7 +739,7 @@ static int cmd_validate(fc_prov *pv, int argc, char **argv, int a0) {
     if (threads) jobs[i].threads = (int)threads;
   }
   fc_prov_model(pv, "validation", 0, jobs[0].seed);
-  int rc = fc_validate(jobs, nf, pv, out, force, err, sizeof err);
+  int rc = fc_experiment_validate(jobs, nf, pv, out, force, err, sizeof err);
   free(jobs);
   if (rc == 2) return bad("%s%s", err, "");
   if (rc) { fprintf(stderr, "fingercap: validate: %s\n", err); fc_out_cleanup_all(); return rc; }

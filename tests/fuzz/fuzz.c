@@ -76,7 +76,7 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
     memset(&c, 0, sizeof c);
     fc_cross_parse(&c, part[2], err, sizeof err);
     double lo, hi;
-    fc_parse_range(part[3], &lo, &hi);
+    fc_job_parse_range(part[3], &lo, &hi);
     int without[FC_NT] = {0};
     fc_job_without(part[4], without, err, sizeof err);
     return;
@@ -85,7 +85,7 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
     static fc_explore x;
     static int ready;
     if (!ready) {
-      if (fc_explore_init(&x, fc_web_dir(), fc_model_dir(), "human", err, sizeof err)) { fprintf(stderr, "fuzz: %s\n", err); exit(2); }
+      if (fc_explore_init(&x, fc_explore_web_dir(), fc_model_dir(), "human", err, sizeof err)) { fprintf(stderr, "fuzz: %s\n", err); exit(2); }
       ready = 1;
     }
     if (target[0] == 'r') {
@@ -160,7 +160,7 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
     fc_model m;
     const char *fit = path;
     if (!strcmp(target, "fitcsv")) fit = fitini;
-    if (fc_fit_load_all(fit, NULL, &s, &m, err, sizeof err) == 0) { fc_fitspec_free(&s); fc_model_free(&m); }
+    if (fc_fit_load_all(fit, NULL, &s, &m, err, sizeof err) == 0) { fc_fit_spec_free(&s); fc_model_free(&m); }
   } else {
     fprintf(stderr, "fuzz: unknown target %s (params posture analysis bounds protocol design fit fitcsv population spec request)\n", target);
     exit(2);
