@@ -41,6 +41,7 @@ int test_sens_group(int *ntests);
 int test_robust_group(int *ntests);
 int test_population_group(int *ntests);
 int test_http_group(int *ntests);
+int test_job_group(int *ntests);
 
 #define FC_N(a) ((int)(sizeof(a) / sizeof((a)[0])))
 

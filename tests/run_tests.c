@@ -10,7 +10,7 @@ int main(int argc, char **argv) {
       {"experiments", test_experiment_group}, {"map", test_map_group},
       {"design", test_design_group},   {"render", test_render_group},     {"dyn", test_dyn_group},
       {"fit", test_fit_group},     {"sens", test_sens_group},         {"robust", test_robust_group},     {"population", test_population_group},
-      {"http", test_http_group}};
+      {"http", test_http_group},   {"job", test_job_group}};
   int total = 0, failed = 0;
   for (int g = 0; g < FC_N(groups); g++) {
     int want = argc < 2;

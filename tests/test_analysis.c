@@ -510,7 +510,7 @@ static void test_analysis_bad_input(void **unused) {
       {"coupling --fingers 0", "--fingers 0"},
       {"reach --space velocity", "expected tension or excursion"},
       {"forces --ab braced", "expected free (the tendons balance ab-ad), held"},
-      {"forces --ab tol:90", "tol:DEG (0 < DEG <= 40)"},
+      {"forces --ab tol:90", "tol:DEG (the ab-ad joint may give up to DEG, 0 < DEG <= 40)"},
   };
   for (int i = 0; i < FC_N(bad); i++) {
     snprintf(args, sizeof args, "%s --out %s", bad[i].args, dir);

@@ -103,7 +103,7 @@ static void test_map_threads_and_agreement(void **u) {
   assert_false(fc_exists(d));
   snprintf(args, sizeof args, "map --dip sometimes --out %s", d);
   assert_int_equal(run_cli(args), 2);
-  assert_true(fc_file_has(ERRF, "expected ratio:R"));
+  assert_true(fc_file_has(ERRF, "expected 'ratio R' (DIP = R x PIP, 0..2) or 'fixed DEG'"));
   assert_false(fc_exists(d));
   /* a contact asked of a static map (which holds each posture) is refused, not left out */
   snprintf(args, sizeof args, "map --set static --contact weld --step 30 --out %s", d);

@@ -38,6 +38,7 @@ int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *
     for (const fc_opt *p = opts; p->name; p++) if (p->name[0] && !strcmp(p->name, a)) { o = p; break; }
     if (!o) { snprintf(msg, sizeof msg, "%s: unknown option ", cmd); return report("%s%s (see fingercap --help)", msg, a); }
     if (o->kind == FC_OPT_FLAG || o->kind == FC_OPT_UNFLAG) { *(int *)o->dst = o->kind == FC_OPT_FLAG; continue; }
+    if (o->kind == FC_OPT_KEY && o->key->type == FC_KEY_ONOFF) { *(int *)((char *)ctx + o->key->off) = 1; continue; }
     if (i + 1 >= argc) return report("%s: needs a value%s", a, "");
     const char *v = argv[++i];
     double x;
@@ -74,8 +75,28 @@ int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *
       if (o->call(ctx, v, e, sizeof e)) { snprintf(msg, sizeof msg, "%s %s: ", a, v); return report("%s%s", msg, e); }
       break;
     }
+    case FC_OPT_KEY: {
+      char e[1000] = "";
+      if (fc_keys_apply(o->key, ctx, v, e, sizeof e)) { snprintf(msg, sizeof msg, "%s %s: ", a, v); return report("%s%s", msg, e); }
+      if (o->key->line_off) *(int *)((char *)ctx + o->key->line_off) = 0; /* given here, not at a file's line */
+      break;
+    }
     default: break;
     }
   }
   return 0;
+}
+
+int fc_opts_from_keys(const fc_key *tab, unsigned scope, fc_opt *opts, int cap) {
+  int n = 0;
+  for (const fc_key *k = tab; k->key || k->opt; k++) {
+    if (!k->opt || !(k->scope & scope)) continue;
+    int dup = 0; /* a setting with a row per type: its first row within scope */
+    for (int i = 0; i < n; i++) dup |= !strcmp(opts[i].name, k->opt);
+    if (dup) continue;
+    if (n + 1 >= cap) return -1;
+    opts[n++] = (fc_opt){k->opt, FC_OPT_KEY, NULL, 0, 0, NULL, NULL, k};
+  }
+  opts[n] = (fc_opt)FC_OPT_END;
+  return n;
 }

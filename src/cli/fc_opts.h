@@ -5,6 +5,8 @@
 #ifndef FC_OPTS_H
 #define FC_OPTS_H
 
+#include "fc_keys.h"
+
 typedef enum {
   FC_OPT_FLAG = 0, /* int *: set to 1 */
   FC_OPT_UNFLAG,   /* int *: set to 0 (--no-friction) */
@@ -12,7 +14,9 @@ typedef enum {
   FC_OPT_WHOLE,    /* long *: a whole number in lo..hi */
   FC_OPT_NUM,      /* double *: a finite number in lo..hi */
   FC_OPT_CHOICE,   /* const char **: one of the |-separated words of what */
-  FC_OPT_CALL      /* a callback (the option's own syntax): call(ctx, value, err, errsz), 0 or -1 with err */
+  FC_OPT_CALL,     /* a callback (the option's own syntax): call(ctx, value, err, errsz), 0 or -1 with err */
+  FC_OPT_KEY       /* a row of a file type's key table (fc_keys.h) into ctx, the struct the table fills (an on/off
+                      row is a flag: it takes no value) */
 } fc_opt_kind;
 
 typedef struct {
@@ -22,17 +26,22 @@ typedef struct {
   double lo, hi;
   const char *what; /* what the value must be, for the message (CHOICE: "contact|anatomical") */
   int (*call)(void *ctx, const char *v, char *err, unsigned long errsz);
+  const fc_key *key; /* FC_OPT_KEY */
 } fc_opt;
 
 /* the table's entries */
-#define FC_OPT_F(n, d) {(n), FC_OPT_FLAG, (d), 0, 0, NULL, NULL}
-#define FC_OPT_UF(n, d) {(n), FC_OPT_UNFLAG, (d), 0, 0, NULL, NULL}
-#define FC_OPT_S(n, d) {(n), FC_OPT_STR, (d), 0, 0, NULL, NULL}
-#define FC_OPT_W(n, d, lo, hi, what) {(n), FC_OPT_WHOLE, (d), (lo), (hi), (what), NULL}
-#define FC_OPT_N(n, d, lo, hi, what) {(n), FC_OPT_NUM, (d), (lo), (hi), (what), NULL}
-#define FC_OPT_C(n, d, what) {(n), FC_OPT_CHOICE, (d), 0, 0, (what), NULL}
-#define FC_OPT_CB(n, fn) {(n), FC_OPT_CALL, NULL, 0, 0, NULL, (fn)}
-#define FC_OPT_END {NULL, FC_OPT_FLAG, NULL, 0, 0, NULL, NULL}
+#define FC_OPT_F(n, d) {(n), FC_OPT_FLAG, (d), 0, 0, NULL, NULL, NULL}
+#define FC_OPT_UF(n, d) {(n), FC_OPT_UNFLAG, (d), 0, 0, NULL, NULL, NULL}
+#define FC_OPT_S(n, d) {(n), FC_OPT_STR, (d), 0, 0, NULL, NULL, NULL}
+#define FC_OPT_W(n, d, lo, hi, what) {(n), FC_OPT_WHOLE, (d), (lo), (hi), (what), NULL, NULL}
+#define FC_OPT_N(n, d, lo, hi, what) {(n), FC_OPT_NUM, (d), (lo), (hi), (what), NULL, NULL}
+#define FC_OPT_C(n, d, what) {(n), FC_OPT_CHOICE, (d), 0, 0, (what), NULL, NULL}
+#define FC_OPT_CB(n, fn) {(n), FC_OPT_CALL, NULL, 0, 0, NULL, (fn), NULL}
+#define FC_OPT_END {NULL, FC_OPT_FLAG, NULL, 0, 0, NULL, NULL, NULL}
+
+/* the options of a key table's rows within scope into opts (room for cap entries, the end entry
+   included); returns their count, or -1 when they do not fit */
+int fc_opts_from_keys(const fc_key *tab, unsigned scope, fc_opt *opts, int cap);
 
 /* argv[a0..argc) against opts (ended by a NULL name): options set, the other words into pos (at
    most maxpos, more refused). --help prints usage. Returns 0, 1 (help shown), or what report

@@ -585,56 +585,6 @@ static int cmd_sequence(fc_prov *pv, int argc, char **argv, int a0) {
 
 
 /* the analysis options with a syntax of their own; ctx is the job */
-static int job_range(const char *v, double *lo, double *hi, char *err, unsigned long errsz) {
-  if (fc_job_parse_range(v, lo, hi)) { snprintf(err, errsz, "expected LO..HI in degrees, LO < HI"); return -1; }
-  return 0;
-}
-static int job_mcp_range(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return job_range(v, &j->mcp_lo, &j->mcp_hi, err, errsz); }
-static int job_pip_range(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return job_range(v, &j->pip_lo, &j->pip_hi, err, errsz); }
-static int job_dip(void *ctx, const char *v, char *err, unsigned long errsz) {
-  fc_job *j = ctx;
-  double r;
-  char tail;
-  if (sscanf(v, "ratio:%lf%c", &r, &tail) == 1 && r >= 0 && r <= 2) { j->dip_fixed = 0; j->dip_ratio = r; return 0; }
-  if (sscanf(v, "fixed:%lf%c", &r, &tail) == 1 && isfinite(r)) { j->dip_fixed = 1; j->dip_deg = r; return 0; }
-  snprintf(err, errsz, "expected ratio:R (DIP = R x PIP, 0..2) or fixed:DEG");
-  return -1;
-}
-static int job_compare(void *ctx, const char *v, char *err, unsigned long errsz) {
-  return fc_job_sets_opt((fc_job *)ctx, "compare", v, err, errsz);
-}
-static int job_posterior(void *ctx, const char *v, char *err, unsigned long errsz) {
-  return fc_job_sets_opt((fc_job *)ctx, "posterior", v, err, errsz);
-}
-static int job_ab(void *ctx, const char *v, char *err, unsigned long errsz) {
-  fc_job *j = ctx;
-  fc_forces_opts fo;
-  memset(&fo, 0, sizeof fo);
-  if (fc_forces_ab_parse(v, &fo)) {
-    snprintf(err, errsz,
-             "expected free (the tendons balance ab-ad), held (a brace takes it) or tol:DEG (0 < DEG <= 40)");
-    return -1;
-  }
-  j->ab_mode = fo.ab_mode;
-  j->ab_deg = fo.ab_deg;
-  return 0;
-}
-static int job_without(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return fc_job_without(v, j->without, err, errsz); }
-static int job_bounds(void *ctx, const char *v, char *err, unsigned long errsz) { fc_job *j = ctx; return fc_job_bounds(v, j, err, errsz); }
-static int job_target(void *ctx, const char *v, char *err, unsigned long errsz) {
-  fc_job *j = ctx;
-  char *e1, *e2, *e3;
-  j->target[0] = strtod(v, &e1);
-  if (*e1 == ',') j->target[1] = strtod(e1 + 1, &e2); else e2 = e1;
-  if (*e1 == ',' && *e2 == ',') j->target[2] = strtod(e2 + 1, &e3); else e3 = e2;
-  if (*e1 != ',' || *e2 != ',' || *e3 || !(fabs(j->target[0]) <= 1e4 && fabs(j->target[1]) <= 1e4 && fabs(j->target[2]) <= 1e4)) {
-    snprintf(err, errsz, "expected FX,FY,FZ in N (base frame), each within +-10000");
-    return -1;
-  }
-  j->have_target = 1;
-  return 0;
-}
-
 static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *cmd) {
   fc_job j;
   char err[1200];
@@ -650,62 +600,14 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
     if (fc_job_load(argv[i], &j, err, sizeof err)) return bad("%s%s", err, "");
     i++;
   }
-  /* the options every analysis takes, then each command's own (an analysis file holds its own:
-     run takes the common ones alone) */
-  const int F = type == FC_JOB_FORCES && !from_file, R = type == FC_JOB_REACH && !from_file, M = type == FC_JOB_MAP && !from_file,
-            C = type == FC_JOB_COUPLING && !from_file;
-  long threads = -1, seed = -1, samples = -1, fingers = -1, steps = -1;
-  const char *model = NULL, *out = NULL, *posture = NULL, *set = NULL, *contact = NULL, *space = NULL;
+  /* the options of the analysis's type: its rows of the key table (fc_job_keys) that have one; run
+     takes those of its file's type, which override the file's settings */
+  fc_opt opts[96];
   const char *pos[1];
   int npos;
-  const fc_opt opts[] = {
-      FC_OPT_F("--force", &j.force),
-      FC_OPT_F("--json", &j.json),
-      FC_OPT_F(F ? "--passive" : "", &j.passive),
-      FC_OPT_CB(F ? "--ab" : "", job_ab),
-      FC_OPT_CB(F || M || C ? "--compare" : "", job_compare),
-      FC_OPT_CB(F || M || C ? "--posterior" : "", job_posterior),
-      FC_OPT_S("--model", &model),
-      FC_OPT_S("--out", &out),
-      FC_OPT_W("--threads", &threads, 1, 256, "1..256"),
-      FC_OPT_W("--seed", &seed, 0, 2147483647.0, "a whole number >= 0"),
-      FC_OPT_W("--samples", &samples, 0, 1e8, "a whole number of samples, 0..1e8"),
-      FC_OPT_S(F ? "--posture" : "", &posture),
-      FC_OPT_CB(M ? "--mcp" : "", job_mcp_range),
-      FC_OPT_CB(M ? "--pip" : "", job_pip_range),
-      FC_OPT_N(M ? "--step" : "", &j.step_deg, 0.5, 60, "0.5..60 degrees"),
-      FC_OPT_CB(M ? "--dip" : "", job_dip),
-      FC_OPT_C(M ? "--set" : "", &set, "compliant|static"),
-      FC_OPT_C(M || F ? "--contact" : "", &contact, "pin|weld"),
-      FC_OPT_CB(F || R || M ? "--without" : "", job_without),
-      FC_OPT_CB(F || R || M ? "--bounds" : "", job_bounds),
-      FC_OPT_CB(F ? "--target" : "", job_target),
-      FC_OPT_N(F ? "--kenv" : "", &j.k_env, 1e-6, 1e9, "a stiffness in N/mm, 1e-6..1e9"),
-      FC_OPT_C(R ? "--space" : "", &space, "tension|excursion"),
-      FC_OPT_N(R ? "--excursion-max" : "", &j.exc_max, 1e-6, 50, "0 < mm <= 50"),
-      FC_OPT_W(C ? "--fingers" : "", &fingers, 1, 1e6, "1..1e6"),
-      FC_OPT_N(C ? "--arm-pm" : "", &j.pert.arm_pm, 0, 10, "0..10 mm"),
-      FC_OPT_N(C ? "--stiff-pm" : "", &j.pert.stiff_pm, 0, 1e4, "0..1e4 N mm/rad"),
-      FC_OPT_N(C ? "--arm-sd" : "", &j.pert.arm_sd, 0, 2, "0..2 (SD of the log of each arm's scale)"),
-      FC_OPT_N(C ? "--stiff-sd" : "", &j.pert.stiff_sd, 0, 2, "0..2 (SD of the log of each stiffness's scale)"),
-      FC_OPT_N(C ? "--fdp-pull" : "", &j.pull_fdp, 1e-6, 50, "0 < mm <= 50"),
-      FC_OPT_N(C ? "--ed-pull" : "", &j.pull_ed, 1e-6, 50, "0 < mm <= 50"),
-      FC_OPT_W(C ? "--steps" : "", &steps, 2, 10000, "2..10000"),
-      FC_OPT_END,
-  };
+  if (fc_opts_from_keys(fc_job_keys, fc_job_scope(j.type), opts, (int)(sizeof opts / sizeof *opts)) < 0) return bad("%s: too many options%s", cmd, "");
   int pr = fc_opts_parse(cmd, argc, argv, i, opts, pos, 0, &npos, &j, USAGE, bad);
   if (pr) return pr == 1 ? 0 : pr;
-  if (model) { snprintf(j.model, sizeof j.model, "%s", model); j.model_given = 1; }
-  if (out) snprintf(j.out, sizeof j.out, "%s", out);
-  if (posture) snprintf(j.posture, sizeof j.posture, "%s", posture);
-  if (threads >= 0) j.threads = (int)threads;
-  if (seed >= 0) j.seed = seed;
-  if (samples >= 0) j.samples = (int)samples;
-  if (fingers >= 0) j.fingers = (int)fingers;
-  if (steps >= 0) j.steps = (int)steps;
-  if (set) j.map_static = !strcmp(set, "static");
-  if (contact) { j.contact = !strcmp(contact, "weld") ? FC_CONTACT_WELD : FC_CONTACT_PIN; j.contact_given = 1; j.line_contact = 0; }
-  if (space) j.space_excursion = !strcmp(space, "excursion");
   int rc = fc_job_run(&j, pv, stdout, err, sizeof err);
   if (rc == 2) return bad("%s%s", err, "");
   if (rc) { fprintf(stderr, "fingercap: %s: %s\n", cmd, err); fc_out_cleanup_all(); }

@@ -9,6 +9,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fc_job.h"
 #include "fc_paths.h"
 #include <sys/stat.h>
 
@@ -507,43 +508,36 @@ static void api_reach(fc_explore *x, int n, const char *const *k, const char *co
 
 /* ---------------------------------------------------------------- /api/coupling */
 
-static int num_arg(int n, const char *const *k, const char *const *v, const char *key, double def, double lo, double hi, int whole, double *out) {
-  const char *s = arg(n, k, v, key);
-  *out = def;
-  if (!s) return 0;
-  return fc_parse_number(s, out) || !(*out >= lo && *out <= hi) || (whole && *out != floor(*out)) ? -1 : 0;
-}
-
 static void api_coupling(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
   static const char *const known[] = {"model",  "fingers",  "seed",  "arm_pm", "stiff_pm",
                                       "arm_sd", "stiff_sd", "steps", NULL};
   const fc_model *m = api_model(x, n, k, v, known, 0, out);
   if (!m) return;
-  double nf, seed, steps;
-  fc_perturb pt;
-  fc_coupling_perturb_default(&pt);
-  if (num_arg(n, k, v, "fingers", 20, 1, 2000, 1, &nf)) { fc_http_error(out, 400, "fingers: expected a whole number 1..2000"); return; }
-  if (num_arg(n, k, v, "seed", 1, 0, 2147483647.0, 1, &seed)) { fc_http_error(out, 400, "seed: expected a whole number >= 0"); return; }
-  if (num_arg(n, k, v, "arm_pm", 0, 0, 10, 0, &pt.arm_pm)) {
-    fc_http_error(out, 400, "arm_pm: expected 0..10 mm (0: relative, arm_sd)");
-    return;
+  /* the arguments are the coupling command's options (fc_job_keys: --arm-sd is arm_sd here), with their
+     ranges and defaults; the explorer's own: at most 2000 fingers, 20 by default (an answer within seconds) */
+  fc_job job;
+  fc_job_default(&job, FC_JOB_COUPLING);
+  job.fingers = 20;
+  for (int i = 0; i < n; i++) {
+    if (!strcmp(k[i], "model")) continue;
+    char opt[64], why[600];
+    snprintf(opt, sizeof opt, "--%s", k[i]);
+    for (char *p = opt + 2; *p; p++) if (*p == '_') *p = '-';
+    const fc_key *row = fc_keys_find(fc_job_keys, opt, 1, fc_job_scope(FC_JOB_COUPLING));
+    if (!row) continue; /* not one of the known arguments: check_args refused it */
+    if (fc_keys_apply(row, &job, v[i], why, sizeof why)) {
+      char msg[700];
+      snprintf(msg, sizeof msg, "%s: %s", k[i], why);
+      fc_http_error(out, 400, msg);
+      return;
+    }
   }
-  if (num_arg(n, k, v, "stiff_pm", 0, 0, 1e4, 0, &pt.stiff_pm)) {
-    fc_http_error(out, 400, "stiff_pm: expected 0..1e4 N mm/rad (0: relative, stiff_sd)");
-    return;
-  }
-  if (num_arg(n, k, v, "arm_sd", pt.arm_sd, 0, 2, 0, &pt.arm_sd)) {
-    fc_http_error(out, 400, "arm_sd: expected 0..2");
-    return;
-  }
-  if (num_arg(n, k, v, "stiff_sd", pt.stiff_sd, 0, 2, 0, &pt.stiff_sd)) {
-    fc_http_error(out, 400, "stiff_sd: expected 0..2");
-    return;
-  }
-  if (num_arg(n, k, v, "steps", 60, 2, 10000, 1, &steps)) { fc_http_error(out, 400, "steps: expected 2..10000"); return; }
+  if (job.fingers > 2000) { fc_http_error(out, 400, "fingers: expected a whole number 1..2000 (the explorer's limit)"); return; }
+  const fc_perturb pt = job.pert;
+  const double nf = job.fingers, seed = (double)job.seed, steps = job.steps;
   fc_coupling c;
   char err[1400];
-  if (fc_coupling_run(m, (int)nf, &pt, 12, 6, (int)steps, (long)seed, 1, 0, &c, err, sizeof err)) {
+  if (fc_coupling_run(m, (int)nf, &pt, job.pull_fdp, job.pull_ed, (int)steps, (long)seed, 1, 0, &c, err, sizeof err)) {
     fc_coupling_free(&c);
     fc_http_error(out, 422, err);
     return;

@@ -6,6 +6,7 @@
 
 #include <stddef.h>
 
+#include "fc_keys.h"
 #include "fc_net.h"
 #include "fc_coupling.h"
 #include "fc_reach.h"
@@ -68,6 +69,13 @@ typedef struct {
 /* "FILE:LINE: " for a setting read from a file at that line, "" for one from the command line */
 void fc_job_where(const char *file, int line, char *buf, size_t n);
 
+/* the [analysis] keys and the analysis commands' options (fc_keys.h), their scopes the types
+   (fc_job_scope); a command takes the rows with an option within its type's scope */
+extern const fc_key fc_job_keys[];
+/* a [bounds] section's keys: TENDON_min_N, TENDON_max_N for every known tendon */
+extern const fc_key fc_job_bounds_keys[];
+unsigned fc_job_scope(fc_job_type t);
+/* every setting at the type's default (the table's) */
 void fc_job_default(fc_job *j, fc_job_type type);
 /* read an analysis file; 0, or -1 with "file:line: field: message" */
 int fc_job_load(const char *path, fc_job *j, char *err, size_t errsz);

@@ -1,0 +1,170 @@
+/* test_job.c: analysis files and the analysis commands' options through their one key table
+ * (src/analysis/job/fc_job.c, fc_job_keys): the defaults a file gets are the command line's, each
+ * row's default and range hold, a setting another type reads is refused with the types that read it,
+ * and one spelling of a value is taken by the file and the command line alike. */
+#include "fc_test.h"
+
+#include "fc_job.h"
+
+static char tmp[300];
+
+static int setup(void **unused) {
+  (void)unused;
+  return fc_scratch_make(tmp, sizeof tmp, "job");
+}
+static int teardown(void **unused) {
+  (void)unused;
+  return fc_scratch_remove(tmp);
+}
+
+static const char *const TYPES[] = {"forces", "reach", "coupling", "experiment", "map", "fit", "population"};
+
+/* a file that names only its type (and what the type cannot go without) holds what the command
+   line's defaults hold for that type: one default, not a file's and a command's */
+static void test_file_defaults_are_the_commands(void **unused) {
+  (void)unused;
+  char p[400], err[1200];
+  snprintf(p, sizeof p, "%s/a.ini", tmp);
+  for (int t = 0; t <= FC_JOB_POPULATION; t++) {
+    char text[400];
+    snprintf(text, sizeof text, "[analysis]\ntype = %s\n%s%s", TYPES[t], t == FC_JOB_FIT ? "fit = f.ini\n" : "",
+             t == FC_JOB_POPULATION ? "population = p.ini\n" : "");
+    fc_write_file(p, text);
+    fc_job a, b;
+    assert_int_equal(fc_job_load(p, &a, err, sizeof err), 0);
+    fc_job_default(&b, (fc_job_type)t);
+    assert_int_equal(a.type, t);
+    assert_int_equal(a.samples, b.samples);
+    assert_int_equal(a.threads, b.threads);
+    assert_int_equal(a.fingers, b.fingers);
+    assert_int_equal(a.steps, b.steps);
+    assert_int_equal(a.map_static, b.map_static);
+    assert_int_equal(a.seed, b.seed);
+    assert_string_equal(a.name, b.name);
+    assert_string_equal(a.model, b.model);
+    assert_true(a.pert.arm_sd == b.pert.arm_sd && a.pert.stiff_sd == b.pert.stiff_sd);
+    assert_true(a.pull_fdp == b.pull_fdp && a.pull_ed == b.pull_ed);
+  }
+  /* the map's set: static by default from a file as from the command line (a file had left it
+     compliant) */
+  fc_job m;
+  fc_write_file(p, "[analysis]\ntype = map\n");
+  assert_int_equal(fc_job_load(p, &m, err, sizeof err), 0);
+  assert_int_equal(m.map_static, 1);
+  assert_int_equal(m.threads, 2);
+  /* a type's own default, whatever the order of the keys */
+  fc_write_file(p, "[analysis]\nsamples = 7\ntype = reach\n");
+  assert_int_equal(fc_job_load(p, &m, err, sizeof err), 0);
+  assert_int_equal(m.samples, 7);
+  fc_write_file(p, "[analysis]\ntype = reach\n");
+  assert_int_equal(fc_job_load(p, &m, err, sizeof err), 0);
+  assert_int_equal(m.samples, 20000);
+}
+
+/* every row: its default is a value it takes, and its range's ends are in and just past them out */
+static void test_rows_hold_their_ranges(void **unused) {
+  (void)unused;
+  int nrows = 0;
+  for (const fc_key *k = fc_job_keys; k->key || k->opt; k++, nrows++) {
+    fc_job j;
+    fc_job_default(&j, FC_JOB_FORCES);
+    char why[600];
+    if (k->def) assert_int_equal(fc_keys_apply(k, &j, k->def, why, sizeof why), 0);
+    assert_true(k->help && k->help[0]); /* the help and the manual print every row */
+    if (k->type != FC_KEY_NUM && k->type != FC_KEY_INT && k->type != FC_KEY_LONG) continue;
+    char v[64];
+    snprintf(v, sizeof v, "%.17g", k->lo);
+    assert_int_equal(fc_keys_apply(k, &j, v, why, sizeof why), 0);
+    snprintf(v, sizeof v, "%.17g", k->hi);
+    assert_int_equal(fc_keys_apply(k, &j, v, why, sizeof why), 0);
+    snprintf(v, sizeof v, "%.17g", k->hi * 1.01 + 1);
+    assert_int_equal(fc_keys_apply(k, &j, v, why, sizeof why), -1);
+    assert_non_null(strstr(why, "expected "));
+    snprintf(v, sizeof v, "%.17g", k->lo - 1);
+    assert_int_equal(fc_keys_apply(k, &j, v, why, sizeof why), -1);
+    assert_int_equal(fc_keys_apply(k, &j, "nan", why, sizeof why), -1);
+  }
+  assert_true(nrows > 30);
+  /* samples 0 (none) is a value in a file as on the command line (a file had refused it) */
+  fc_job j;
+  char p[400], err[1200];
+  snprintf(p, sizeof p, "%s/s.ini", tmp);
+  fc_write_file(p, "[analysis]\ntype = forces\nsamples = 0\n");
+  assert_int_equal(fc_job_load(p, &j, err, sizeof err), 0);
+  assert_int_equal(j.samples, 0);
+}
+
+/* a setting that the file's type does not read is refused at its line, naming the types that do */
+static void test_other_types_key_refused(void **unused) {
+  (void)unused;
+  char p[400], err[1200];
+  fc_job j;
+  snprintf(p, sizeof p, "%s/o.ini", tmp);
+  fc_write_file(p, "[analysis]\ntype = forces\nsteps = 30\n");
+  assert_int_equal(fc_job_load(p, &j, err, sizeof err), -1);
+  assert_non_null(strstr(err, "o.ini:3: [analysis] steps: not a setting of type = forces (it is one of coupling, experiment)"));
+  fc_write_file(p, "[analysis]\ntype = reach\nstep_deg = 5\n");
+  assert_int_equal(fc_job_load(p, &j, err, sizeof err), -1);
+  assert_non_null(strstr(err, "(it is one of map)"));
+  fc_write_file(p, "[analysis]\ntype = coupling\nsteps = 30\n");
+  assert_int_equal(fc_job_load(p, &j, err, sizeof err), 0);
+  assert_int_equal(j.steps, 30);
+}
+
+/* one spelling for a value: the DIP rule with a blank (the file's) or a colon (the command line's),
+   a target with blanks or without */
+static void test_one_spelling(void **unused) {
+  (void)unused;
+  const fc_key *dip = fc_keys_find(fc_job_keys, "dip", 0, 0), *opt = fc_keys_find(fc_job_keys, "--dip", 1, 0);
+  assert_ptr_equal(dip, opt);
+  fc_job j;
+  fc_job_default(&j, FC_JOB_MAP);
+  char why[600];
+  assert_int_equal(fc_keys_apply(dip, &j, "ratio 0.5", why, sizeof why), 0);
+  assert_true(j.dip_ratio == 0.5 && !j.dip_fixed);
+  assert_int_equal(fc_keys_apply(dip, &j, "ratio:0.25", why, sizeof why), 0);
+  assert_true(j.dip_ratio == 0.25);
+  assert_int_equal(fc_keys_apply(dip, &j, "fixed:12", why, sizeof why), 0);
+  assert_true(j.dip_fixed && j.dip_deg == 12);
+  assert_int_equal(fc_keys_apply(dip, &j, "ratio 3", why, sizeof why), -1);
+  assert_int_equal(fc_keys_apply(dip, &j, "ratios 1", why, sizeof why), -1);
+  const fc_key *tg = fc_keys_find(fc_job_keys, "--target", 1, 0);
+  assert_int_equal(fc_keys_apply(tg, &j, "1, -2, 3", why, sizeof why), 0);
+  assert_true(j.target[0] == 1 && j.target[1] == -2 && j.target[2] == 3 && j.have_target);
+  assert_int_equal(fc_keys_apply(tg, &j, "4,5,6", why, sizeof why), 0);
+  assert_true(j.target[2] == 6);
+  assert_int_equal(fc_keys_apply(tg, &j, "4,5", why, sizeof why), -1);
+  assert_int_equal(fc_keys_apply(tg, &j, "4,5,6,7", why, sizeof why), -1);
+  /* every file key with an option is the same row for both: one range */
+  for (const fc_key *k = fc_job_keys; k->key || k->opt; k++)
+    if (k->key && k->opt) assert_ptr_equal(fc_keys_find(fc_job_keys, k->key, 0, k->scope), fc_keys_find(fc_job_keys, k->opt, 1, k->scope));
+}
+
+/* the [bounds] keys: each known tendon's pair, refused past 10 kN, recorded with their line */
+static void test_bounds_table(void **unused) {
+  (void)unused;
+  char p[400], err[1200];
+  fc_job j;
+  snprintf(p, sizeof p, "%s/b.ini", tmp);
+  fc_write_file(p, "[bounds]\nEIP_max_N = 7\nFDP_min_N = 1\n");
+  fc_job_default(&j, FC_JOB_FORCES);
+  assert_int_equal(fc_job_bounds(p, &j, err, sizeof err), 0);
+  assert_true(j.thi[7] == 7 && j.tlo[0] == 1);
+  assert_int_equal(j.line_thi[7], 2);
+  assert_int_equal(j.line_tlo[0], 3);
+  fc_write_file(p, "[bounds]\nXYZ_max_N = 7\n");
+  assert_int_equal(fc_job_bounds(p, &j, err, sizeof err), -1);
+  assert_non_null(strstr(err, "b.ini:2: [bounds] XYZ_max_N = 7: unknown key (expected TENDON_min_N or TENDON_max_N)"));
+}
+
+int test_job_group(int *ntests) {
+  const struct CMUnitTest tests[] = {
+      cmocka_unit_test(test_file_defaults_are_the_commands),
+      cmocka_unit_test(test_rows_hold_their_ranges),
+      cmocka_unit_test(test_other_types_key_refused),
+      cmocka_unit_test(test_one_spelling),
+      cmocka_unit_test(test_bounds_table),
+  };
+  *ntests = FC_N(tests);
+  return cmocka_run_group_tests_name("job", tests, setup, teardown);
+}
