@@ -283,7 +283,7 @@ static void test_report_builder(void **u) {
   assert_true(links >= 4);
   assert_null(strstr(buf, "## How much the moment-arm model matters")); /* one set: nothing to compare */
   /* a second run into the same folder without force is refused */
-  assert_int_equal(fc_experiment_validate(j, 2, &tp, d, 0, err, sizeof err), 2);
+  assert_int_equal(fc_experiment_validate(j, 2, &tp, d, 0, err, sizeof err), FC_RC_BADINPUT);
   fc_rmdir(d);
 }
 

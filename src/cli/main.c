@@ -32,6 +32,20 @@
 static const double DEG = M_PI / 180.0;
 #define EXIT_BADINPUT 2
 #define EXIT_NOCONV 3
+#define EXIT_RESOURCE 4
+
+/* the library's status as the program's exit status (docs/fingercap.1, EXIT STATUS): the one place
+   that turns it into a number */
+static int exit_of(fc_rc rc) {
+  switch (rc) {
+  case FC_RC_OK: return 0;
+  case FC_RC_BADINPUT: return EXIT_BADINPUT;
+  case FC_RC_NOCONV: return EXIT_NOCONV;
+  case FC_RC_NOMEM:
+  case FC_RC_IO: return EXIT_RESOURCE;
+  }
+  return EXIT_NOCONV;
+}
 
 static int bad(const char *fmt, const char *a, const char *b) {
   /* the message quotes what the user gave: shown escaped, never raw bytes on the terminal */
@@ -466,8 +480,8 @@ static int cmd_population(fc_prov *pv, int argc, char **argv, int a0, int merge,
   char err[1600], shown[800];
   if (merge) {
     if (!nsh) return bad("merge: name the shards' folders after the population file%s%s", "", "");
-    int rc = fc_population_merge_job(file, shards, nsh, o.out, o.force, pv, shown, sizeof shown, err, sizeof err);
-    if (rc) { fprintf(stderr, "fingercap: merge: %s\n", err); return EXIT_BADINPUT; }
+    fc_rc rc = fc_population_merge_job(file, shards, nsh, o.out, o.force, pv, shown, sizeof shown, err, sizeof err);
+    if (rc) { fprintf(stderr, "fingercap: merge: %s\n", err); return exit_of(rc); }
     printf("results in %s/\n", shown);
     return 0;
   }
@@ -481,11 +495,12 @@ static int cmd_population(fc_prov *pv, int argc, char **argv, int a0, int merge,
   o.threads = (int)threads; o.shard = (int)shard; o.nshards = (int)nshards; o.every = every; o.design = design ? pos[0] : NULL; o.comm = comm;
   if (comm && nshards > 1) { fc_mpi_stop(); return bad("population: --shard is for separate processes; under mpirun the ranks share the run%s%s", "", ""); }
   o.prov = pv;
-  int rc = fc_population_job(file, &o, shown, sizeof shown, err, sizeof err);
+  fc_rc rc = fc_population_job(file, &o, shown, sizeof shown, err, sizeof err);
   if (rc && rank == 0) fprintf(stderr, "fingercap: %s: %s\n", design ? "design" : "population", err);
-  if (rc == 3 && comm && comm->size > 1) comm->abort(rc); /* a run that failed midway: the other ranks may wait for work */
+  /* a run that failed midway: the other ranks may wait for work */
+  if (rc && rc != FC_RC_BADINPUT && comm && comm->size > 1) comm->abort(exit_of(rc));
   fc_mpi_stop();
-  if (rc) return rc == 2 ? EXIT_BADINPUT : EXIT_NOCONV;
+  if (rc) return exit_of(rc);
   if (rank == 0) printf("results in %s/\n", shown);
   return 0;
 }
@@ -608,10 +623,10 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
   if (fc_opts_from_keys(fc_job_keys, fc_job_scope(j.type), opts, (int)(sizeof opts / sizeof *opts)) < 0) return bad("%s: too many options%s", cmd, "");
   int pr = fc_opts_parse(cmd, argc, argv, i, opts, pos, 0, &npos, &j, USAGE, bad);
   if (pr) return pr == 1 ? 0 : pr;
-  int rc = fc_job_run(&j, pv, stdout, err, sizeof err);
-  if (rc == 2) return bad("%s%s", err, "");
+  fc_rc rc = fc_job_run(&j, pv, stdout, err, sizeof err);
+  if (rc == FC_RC_BADINPUT) return bad("%s%s", err, "");
   if (rc) { fprintf(stderr, "fingercap: %s: %s\n", cmd, err); fc_out_cleanup_all(); }
-  return rc;
+  return exit_of(rc);
 }
 
 /* ------------------------------------------------------------------ validate */
@@ -641,10 +656,10 @@ static int cmd_validate(fc_prov *pv, int argc, char **argv, int a0) {
     if (threads) jobs[i].threads = (int)threads;
   }
   fc_prov_model(pv, "validation", 0, jobs[0].seed);
-  int rc = fc_experiment_validate(jobs, nf, pv, out, force, err, sizeof err);
+  fc_rc rc = fc_experiment_validate(jobs, nf, pv, out, force, err, sizeof err);
   free(jobs);
-  if (rc == 2) return bad("%s%s", err, "");
-  if (rc) { fprintf(stderr, "fingercap: validate: %s\n", err); fc_out_cleanup_all(); return rc; }
+  if (rc == FC_RC_BADINPUT) return bad("%s%s", err, "");
+  if (rc) { fprintf(stderr, "fingercap: validate: %s\n", err); fc_out_cleanup_all(); return exit_of(rc); }
   printf("report in %s/report.md\n", out);
   return 0;
 }
@@ -775,9 +790,9 @@ static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
   int pr = fc_opts_parse("fit", argc, argv, a0, opts, &file, 1, &npos, NULL, USAGE, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (!file) return bad("fit: missing FIT.ini (see fingercap --help)%s%s", "", "");
-  int rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, pv, stdout, err, sizeof err);
+  fc_rc rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, pv, stdout, err, sizeof err);
   if (rc) { fprintf(stderr, "fingercap: %s\n", err); fc_out_cleanup_all(); }
-  return rc;
+  return exit_of(rc);
 }
 
 int main(int argc, char **argv) {

@@ -131,12 +131,12 @@ int fc_coupling_perturb_apply(fc_model *f, void *rng_, const fc_perturb *pt, int
   return what;
 }
 
-int fc_coupling_run(const fc_model *m, int nf, const fc_perturb *pert, double pull_fdp, double pull_ed, int steps,
+fc_rc fc_coupling_run(const fc_model *m, int nf, const fc_perturb *pert, double pull_fdp, double pull_ed, int steps,
                     long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz) {
   memset(c, 0, sizeof *c);
   if (fc_tendon_index(m, "FDP") < 0 || (fc_tendon_index(m, "ED") < 0 && fc_tendon_index(m, "EDC") < 0)) {
     snprintf(err, errsz, "the coupling protocol pulls FDP, then the extensor (ED, or EDC and EIP): model %s lacks them", m->name);
-    return -2;
+    return FC_RC_BADINPUT;
   }
   c->nf = nf; c->steps = steps; c->bin_deg = 2;
   c->pull_fdp = pull_fdp; c->pull_ed = pull_ed;
@@ -145,7 +145,7 @@ int fc_coupling_run(const fc_model *m, int nf, const fc_perturb *pert, double pu
   c->dip = malloc(sizeof(double) * (size_t)(nf * per));
   c->ok = calloc((size_t)nf, sizeof(int));
   fc_model *pop = malloc(sizeof(fc_model) * (size_t)nf);
-  if (!c->pip || !c->dip || !c->ok || !pop) { free(pop); snprintf(err, errsz, "out of memory"); return -1; }
+  if (!c->pip || !c->dip || !c->ok || !pop) { free(pop); snprintf(err, errsz, "out of memory"); return FC_RC_NOMEM; }
   // the population is drawn in order from one seeded generator: finger 0 is the nominal finger
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, (unsigned long)seed);
@@ -168,7 +168,7 @@ int fc_coupling_run(const fc_model *m, int nf, const fc_perturb *pert, double pu
   }
   for (int i = 0; i < nf; i++) fc_model_free(&pop[i]);
   free(pop);
-  if (!c->ok[0]) { snprintf(err, errsz, "the nominal finger's flexion-extension protocol did not converge"); return -1; }
+  if (!c->ok[0]) { snprintf(err, errsz, "the nominal finger's flexion-extension protocol did not converge"); return FC_RC_NOCONV; }
   // envelope per PIP bin: every crossing of a bin centre by a finger's curve, linearly interpolated
   double pmax = 0;
   for (int i = 0; i < nf * per; i++) if (c->ok[i / per] && c->pip[i] * D > pmax) pmax = c->pip[i] * D;
@@ -236,7 +236,7 @@ int fc_coupling_run(const fc_model *m, int nf, const fc_perturb *pert, double pu
     }
     fc_reach_free(&r);
   }
-  return 0;
+  return FC_RC_OK;
 }
 
 void fc_coupling_free(fc_coupling *c) {

@@ -5,6 +5,7 @@
 
 #include <stdio.h>
 
+#include "fc_rc.h"
 #include "fc_io.h"
 #include "fc_sets.h"
 #include "fc_solve.h"
@@ -55,7 +56,7 @@ void fc_coupling_perturb_text(const fc_perturb *p, char *buf, size_t n);
    from rng (a gsl_rng *). flips (FC_MAXE x FC_NJ counts) gains one where an absolute draw turned a
    crossing's arm over. Returns bit 0: some arm turned over, bit 1: a stiffness was floored at 1. */
 int fc_coupling_perturb_apply(fc_model *f, void *rng, const fc_perturb *pt, int *flips);
-int fc_coupling_run(const fc_model *m, int nfingers, const fc_perturb *pert, double pull_fdp, double pull_ed, int steps,
+fc_rc fc_coupling_run(const fc_model *m, int nfingers, const fc_perturb *pert, double pull_fdp, double pull_ed, int steps,
                     long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz);
 void fc_coupling_free(fc_coupling *c);
 /* a crossing's signed moment arms (a table's points, or the constant or linear form's arm at zero

@@ -159,7 +159,7 @@ typedef struct {
   fc_state keep;
 } extres;
 
-static int extensor_compute(xctx *x, extres *e) {
+static fc_rc extensor_compute(xctx *x, extres *e) {
   static const double full[] = {0, 0.5, 1, 2, 3, 4, 5, 6, 8, 10, 12}, quick[] = {0, 1, 4, 12};
   const double *ratio = e->ratio = x->j->quick ? quick : full;
   int nr = e->nr = x->j->quick ? 4 : 11;
@@ -179,7 +179,7 @@ static int extensor_compute(xctx *x, extres *e) {
       fc_load_prepare(m, &ld);
       fc_state st;
       int s = fc_solve(m, &ld, 1, &st);
-      if (s != FC_CONVERGED) { snprintf(x->err, x->errsz, "extensor: %s, ratio %g: %s", m->name, ratio[r], fc_status_str(s)); return 3; }
+      if (s != FC_CONVERGED) { snprintf(x->err, x->errsz, "extensor: %s, ratio %g: %s", m->name, ratio[r], fc_status_str(s)); return FC_RC_NOCONV; }
       fc_net_slips(m, &st.net, &res[i][r][0], &res[i][r][1]);
       slack[i][r][0] = 0;
       for (int k = 0; k < m->ne; k++)
@@ -193,13 +193,13 @@ static int extensor_compute(xctx *x, extres *e) {
   return 0;
 }
 
-static int extensor_write(xctx *x, const extres *e) {
+static fc_rc extensor_write(xctx *x, const extres *e) {
   const double *ratio = e->ratio;
   const int nr = e->nr;
   const double (*res)[11][3] = e->res;
   const char (*slack)[11][160] = e->slack;
   fc_out o;
-  if (csv_open(x, &o, "extensor.csv", -1)) return 3;
+  if (csv_open(x, &o, "extensor.csv", -1)) return FC_RC_IO;
   fprintf(o.f, "# locked at ab 0, MCP 45, PIP 45, DIP 10 deg; ED = 40/(1+ratio) N, DI = PI = the rest halved (1 mN floor at 0:1); FDP, FDS, LUM free\n");
   fprintf(o.f, "model,io_ed_ratio,ED_N,DI_N,PI_N,proximal_slip_N,terminal_slip_N,proximal_over_terminal\n");
   for (int i = 0; i < x->nm; i++)
@@ -207,10 +207,10 @@ static int extensor_write(xctx *x, const extres *e) {
       double ed = 40.0 / (1 + ratio[r]), io = ratio[r] > 0 ? 0.5 * (40 - ed) : x->m[i].fmin;
       fprintf(o.f, "%s,%g,%.6g,%.6g,%.6g,%.6f,%.6f,%.6f\n", x->m[i].name, ratio[r], ed, io, io, res[i][r][0], res[i][r][1], res[i][r][2]);
     }
-  if (csv_close(x, &o)) return 3;
+  if (csv_close(x, &o)) return FC_RC_IO;
   /* figure */
   fc_plot p;
-  if (fc_plot_begin(&p, &x->pv, 900, 650, 1, 1)) return 3;
+  if (fc_plot_begin(&p, &x->pv, 900, 650, 1, 1)) return FC_RC_IO;
   double ymax = 0;
   for (int i = 0; i < x->nm; i++) for (int r = 0; r < nr; r++) if (res[i][r][2] > ymax) ymax = res[i][r][2];
   fc_plot_panel(&p, -0.3, ratio[nr - 1] + 0.5, 0, 1.1 * ymax + 0.1, 0, "(DI+PI) : ED tension ratio", "proximal slip / terminal slip",
@@ -225,7 +225,7 @@ static int extensor_write(xctx *x, const extres *e) {
     lt[i] = x->m[i].name; lc[i] = model_color[i]; lk[i] = 0;
   }
   fc_plot_legend(&p, x->nm, lt, lc, lk, 3);
-  if (plot_end(x, &p, "extensor.png", -1)) return 3;
+  if (plot_end(x, &p, "extensor.png", -1)) return FC_RC_IO;
   render_state(x, &x->m[0], &e->keep, NULL, "extensor 1:1", "extensor_posture.png");
   /* section */
   FILE *f = x->md;
@@ -271,10 +271,10 @@ static int extensor_write(xctx *x, const extres *e) {
   return 0;
 }
 
-static int x_extensor(xctx *x) {
+static fc_rc x_extensor(xctx *x) {
   extres *e = malloc(sizeof *e);
-  if (!e) return 3;
-  int rc = extensor_compute(x, e);
+  if (!e) return FC_RC_NOMEM;
+  fc_rc rc = extensor_compute(x, e);
   if (!rc) rc = extensor_write(x, e);
   free(e);
   return rc;
@@ -288,7 +288,7 @@ typedef struct {
   fc_coupling c[MAXM];
 } coupres;
 
-static int coupling_compute(xctx *x, coupres *e) {
+static fc_rc coupling_compute(xctx *x, coupres *e) {
   const fc_job *j = x->j;
   e->nf = j->quick ? (j->fingers < 4 ? j->fingers : 4) : j->fingers;
   e->steps = j->quick ? 12 : j->steps;
@@ -297,12 +297,12 @@ static int coupling_compute(xctx *x, coupres *e) {
     if (fc_coupling_run(&x->m[e->n], e->nf, &j->pert, j->pull_fdp, j->pull_ed, e->steps, j->seed, j->threads, rs,
                         &e->c[e->n], x->err, x->errsz)) {
       fc_coupling_free(&e->c[e->n]);
-      return 3;
+      return FC_RC_NOCONV;
     }
   return 0;
 }
 
-static int coupling_write(xctx *x, const coupres *e) {
+static fc_rc coupling_write(xctx *x, const coupres *e) {
   const fc_job *j = x->j;
   const int nf = e->nf, steps = e->steps;
   double slope[MAXM][4];
@@ -312,7 +312,7 @@ static int coupling_write(xctx *x, const coupres *e) {
     char sub[1100];
     snprintf(sub, sizeof sub, "%s/coupling_%s", x->dir, x->m[i].name);
     prov_for(x, i);
-    if (fc_mkdirs(sub, x->err, x->errsz) || fc_coupling_write(&x->m[i], c, &x->pv, sub, "coupling", x->err, x->errsz)) return 3;
+    if (fc_mkdirs(sub, x->err, x->errsz) || fc_coupling_write(&x->m[i], c, &x->pv, sub, "coupling", x->err, x->errsz)) return FC_RC_IO;
     slope[i][0] = c->slope_nominal; slope[i][1] = c->slope_p5; slope[i][2] = c->slope_med; slope[i][3] = c->slope_p95;
     nok[i] = 0;
     for (int k = 0; k < c->nf; k++) nok[i] += c->ok[k] == 1;
@@ -353,10 +353,10 @@ static int coupling_write(xctx *x, const coupres *e) {
   return 0;
 }
 
-static int x_coupling(xctx *x) {
+static fc_rc x_coupling(xctx *x) {
   coupres *e = calloc(1, sizeof *e);
-  if (!e) return 3;
-  int rc = coupling_compute(x, e);
+  if (!e) return FC_RC_NOMEM;
+  fc_rc rc = coupling_compute(x, e);
   if (!rc) rc = coupling_write(x, e);
   for (int i = 0; i < e->n; i++) fc_coupling_free(&e->c[i]);
   free(e);
@@ -374,13 +374,13 @@ typedef struct {
   char fails[2048];
 } excres;
 
-static int excursion_compute(xctx *x, excres *e) {
+static fc_rc excursion_compute(xctx *x, excres *e) {
   int nl = e->nl = x->j->quick ? 3 : 7;
   double dx = e->dx = x->j->quick ? 9 : 3;
   double (*q)[2][FC_NT][7][FC_NJ] = e->q = calloc((size_t)x->nm, sizeof *q);
   char *fails = e->fails;
   fails[0] = 0;
-  if (!q) return 3;
+  if (!q) return FC_RC_NOMEM;
   for (int i = 0; i < x->nm; i++)
     for (int fr = 0; fr < 2; fr++)
       for (int t = 0; t < NSTD; t++) {
@@ -400,13 +400,13 @@ static int excursion_compute(xctx *x, excres *e) {
   return 0;
 }
 
-static int excursion_write(xctx *x, const excres *e) {
+static fc_rc excursion_write(xctx *x, const excres *e) {
   const int nl = e->nl;
   const double dx = e->dx;
   double (*q)[2][FC_NT][7][FC_NJ] = e->q;
   const char *fails = e->fails;
   fc_out o;
-  if (csv_open(x, &o, "excursion.csv", -1)) return 3;
+  if (csv_open(x, &o, "excursion.csv", -1)) return FC_RC_IO;
   fprintf(o.f, "# from rest (0/27/26/10 deg), one tendon pulled in %g mm steps, the others soft; friction on = the act set's illustrative values (f_c 1 N mm, mu_s 0.6 mm, mu_k 0.4 mm), quasi-static stick-slip\n", dx);
   fprintf(o.f, "model,friction,tendon,excursion_mm,ab_deg,mcp_deg,pip_deg,dip_deg\n");
   for (int i = 0; i < x->nm; i++)
@@ -415,7 +415,7 @@ static int excursion_write(xctx *x, const excres *e) {
         for (int l = 0; l < nl; l++)
           fprintf(o.f, "%s,%s,%s,%g,%.5f,%.5f,%.5f,%.5f\n", x->m[i].name, fr ? "on" : "off", fc_std_tendon[t], dx * l,
                   q[i][fr][t][l][0] / DEG, q[i][fr][t][l][1] / DEG, q[i][fr][t][l][2] / DEG, q[i][fr][t][l][3] / DEG);
-  if (csv_close(x, &o)) return 3;
+  if (csv_close(x, &o)) return FC_RC_IO;
   FILE *f = x->md;
   fprintf(f, "## Single-tendon excursion\n\n");
   fprintf(f, "From rest, each tendon in turn pulled 0 to %g mm in %g mm steps (`pull`), the others `soft`, without friction and with "
@@ -425,7 +425,7 @@ static int excursion_write(xctx *x, const excres *e) {
   md_models(x);
   for (int i = 0; i < x->nm; i++) {
     fc_plot p;
-    if (fc_plot_begin(&p, &x->pv, 1200, 1150, 2, 3)) return 3;
+    if (fc_plot_begin(&p, &x->pv, 1200, 1150, 2, 3)) return FC_RC_IO;
     for (int t = 0; t < NSTD; t++) {
       double lo = 1e9, hi = -1e9;
       for (int fr = 0; fr < 2; fr++) for (int l = 0; l < nl; l++) for (int jj = 0; jj < FC_NJ; jj++) {
@@ -453,7 +453,7 @@ static int excursion_write(xctx *x, const excres *e) {
     }
     char file[96];
     snprintf(file, sizeof file, "excursion_%s.png", x->m[i].name);
-    if (plot_end(x, &p, file, i)) return 3;
+    if (plot_end(x, &p, file, i)) return FC_RC_IO;
     fprintf(f, "![single-tendon excursion, %s](%s)\n\n", x->m[i].name, file);
   }
   fprintf(f, "Angles at the largest excursion (deg, ab/MCP/PIP/DIP), without | with friction:\n\n| tendon |");
@@ -487,10 +487,10 @@ static int excursion_write(xctx *x, const excres *e) {
   return 0;
 }
 
-static int x_excursion(xctx *x) {
+static fc_rc x_excursion(xctx *x) {
   excres *e = calloc(1, sizeof *e);
-  if (!e) return 3;
-  int rc = excursion_compute(x, e);
+  if (!e) return FC_RC_NOMEM;
+  fc_rc rc = excursion_compute(x, e);
   if (!rc) rc = excursion_write(x, e);
   free(e->q);
   free(e);
@@ -516,12 +516,12 @@ typedef struct {
   char fails[2048];
 } multires;
 
-static int multi_compute(xctx *x, multires *e) {
+static fc_rc multi_compute(xctx *x, multires *e) {
   int nset = 3, per = e->per = x->j->quick ? 2 : 3;
   double (*q)[2][9][7][FC_NJ] = e->q = calloc((size_t)x->nm, sizeof *q);
   char *fails = e->fails;
   fails[0] = 0;
-  if (!q) return 3;
+  if (!q) return FC_RC_NOMEM;
   for (int i = 0; i < x->nm; i++)
     for (int fr = 0; fr < 2; fr++)
       for (int st = 0; st < nset; st++)
@@ -551,12 +551,12 @@ static int multi_compute(xctx *x, multires *e) {
   return 0;
 }
 
-static int multi_write(xctx *x, const multires *e) {
+static fc_rc multi_write(xctx *x, const multires *e) {
   const int nset = 3, per = e->per;
   double (*q)[2][9][7][FC_NJ] = e->q;
   const char *fails = e->fails;
   fc_out out;
-  if (csv_open(x, &out, "multi.csv", -1)) return 3;
+  if (csv_open(x, &out, "multi.csv", -1)) return FC_RC_IO;
   fprintf(out.f, "# from rest; each tendon of the order pulled 3 mm in turn, the sequence twice (six levels); a tendon of the set not yet pulled is soft, as are the other three\n");
   fprintf(out.f, "model,friction,order,level,ab_deg,mcp_deg,pip_deg,dip_deg\n");
   for (int i = 0; i < x->nm; i++)
@@ -570,7 +570,7 @@ static int multi_write(xctx *x, const multires *e) {
             fprintf(out.f, "%s,%s,\"%s\",%d,%.5f,%.5f,%.5f,%.5f\n", x->m[i].name, fr ? "on" : "off", on, l, q[i][fr][o][l][0] / DEG,
                     q[i][fr][o][l][1] / DEG, q[i][fr][o][l][2] / DEG, q[i][fr][o][l][3] / DEG);
         }
-  if (csv_close(x, &out)) return 3;
+  if (csv_close(x, &out)) return FC_RC_IO;
   FILE *f = x->md;
   fprintf(f, "## Multi-tendon excursion sequences\n\n");
   fprintf(f, "From rest, each tendon of the order pulled 3 mm in turn and the sequence done twice (six levels, 6 mm each at the "
@@ -582,7 +582,7 @@ static int multi_write(xctx *x, const multires *e) {
   for (int i = 0; i < x->nm; i++)
     for (int st = 0; st < nset; st++) {
       fc_plot p;
-      if (fc_plot_begin(&p, &x->pv, 1300, 480, 3, 1)) return 3;
+      if (fc_plot_begin(&p, &x->pv, 1300, 480, 3, 1)) return FC_RC_IO;
       for (int jj = 1; jj < FC_NJ; jj++) {
         double lo = 1e9, hi = -1e9;
         for (int fr = 0; fr < 2; fr++) for (int k = 0; k < per; k++) for (int l = 0; l < 7; l++) {
@@ -615,7 +615,7 @@ static int multi_write(xctx *x, const multires *e) {
       }
       char file[96];
       snprintf(file, sizeof file, "multi_%s_set%d.png", x->m[i].name, st + 1);
-      if (plot_end(x, &p, file, i)) return 3;
+      if (plot_end(x, &p, file, i)) return FC_RC_IO;
       fprintf(f, "### %s, set %d\n\n| order | friction | level | ab | MCP | PIP | DIP |\n|---|---|---|---|---|---|---|\n", x->m[i].name, st + 1);
       for (int k = 0; k < per; k++)
         for (int fr = 0; fr < 2; fr++)
@@ -650,10 +650,10 @@ static int multi_write(xctx *x, const multires *e) {
   return 0;
 }
 
-static int x_multi(xctx *x) {
+static fc_rc x_multi(xctx *x) {
   multires *e = calloc(1, sizeof *e);
-  if (!e) return 3;
-  int rc = multi_compute(x, e);
+  if (!e) return FC_RC_NOMEM;
+  fc_rc rc = multi_compute(x, e);
   if (!rc) rc = multi_write(x, e);
   free(e->q);
   free(e);
@@ -713,14 +713,14 @@ static const double tip_post[2][FC_NJ] = {{0, 45, 45, 10}, {0, -30, 95, 10}};
 static const char *const tip_pname[2] = {"flexed", "hook"};
 
 /* every case solved (computes only): 0, or 3 with the message */
-static int tip_compute(xctx *x, int schemes, tipres *res) {
+static fc_rc tip_compute(xctx *x, int schemes, tipres *res) {
   const double (*post)[FC_NJ] = tip_post;
   const char *const *pname = tip_pname;
   const char *tag = schemes ? "schemes" : "tipforce";
   lcase *cs = res->cs;
   int nc = res->nc = tip_cases(x, schemes, cs);
   double (*F)[2][2][MAXCASE][9] = res->F = calloc((size_t)x->nm, sizeof *F);
-  if (!F) return 3;
+  if (!F) return FC_RC_NOMEM;
   fc_state *keep = res->keep;
   for (int i = 0; i < x->nm; i++)
     for (int pp = 0; pp < 2; pp++)
@@ -740,7 +740,7 @@ static int tip_compute(xctx *x, int schemes, tipres *res) {
             snprintf(x->err, x->errsz, "%s: %s, %s posture, %s, %s: %s", tag, m->name, pname[pp], fc_contact_name[ld.contact], cs[c].label, fc_status_str(s));
             free(F);
             res->F = NULL;
-            return 3;
+            return FC_RC_NOCONV;
           }
           memcpy(F[i][pp][ct][c], st.ft_base, sizeof st.ft_base);
           memcpy(F[i][pp][ct][c] + 3, st.ft_dist, sizeof st.ft_dist);
@@ -751,7 +751,7 @@ static int tip_compute(xctx *x, int schemes, tipres *res) {
 }
 
 /* the table, the report's section and the figures from the results (writes only) */
-static int tip_write(xctx *x, int schemes, const tipres *res) {
+static fc_rc tip_write(xctx *x, int schemes, const tipres *res) {
   const char *const *pname = tip_pname;
   const char *tag = schemes ? "schemes" : "tipforce";
   const lcase *cs = res->cs;
@@ -761,7 +761,7 @@ static int tip_write(xctx *x, int schemes, const tipres *res) {
   fc_out o;
   char file[96];
   snprintf(file, sizeof file, "%s.csv", tag);
-  if (csv_open(x, &o, file, -1)) { return 3; }
+  if (csv_open(x, &o, file, -1)) { return FC_RC_IO; }
   fprintf(o.f, "# tared fingertip force the finger exerts on the environment (N); weld: also its moment about the tip (N mm, base frame; out-of-plane parts depend on k_env:k_rot); joint springs resting at the contact posture; k_env and k_rot of each set\n");
   fprintf(o.f, "model,posture,contact,load,fx_base_N,fy_base_N,fz_base_N,fx_distal_N,fy_distal_N,fz_distal_N,mx_base_Nmm,my_base_Nmm,mz_base_Nmm\n");
   for (int i = 0; i < x->nm; i++)
@@ -772,7 +772,7 @@ static int tip_write(xctx *x, int schemes, const tipres *res) {
           fprintf(o.f, "%s,%s,%s,\"%s\",%.6f,%.6f,%.6f,%.6f,%.6f,%.6f,%.6g,%.6g,%.6g\n", x->m[i].name, pname[pp], ct ? "weld" : "pin", cs[c].label, v[0], v[1],
                   v[2], v[3], v[4], v[5], v[6], v[7], v[8]);
         }
-  if (csv_close(x, &o)) { return 3; }
+  if (csv_close(x, &o)) { return FC_RC_IO; }
   FILE *f = x->md;
   if (!schemes) {
     fprintf(f, "## Fingertip force, single-tendon hanging loads\n\n");
@@ -798,7 +798,7 @@ static int tip_write(xctx *x, int schemes, const tipres *res) {
       }
       /* force-vector figure: x-y and x-z of the base frame; pin as arrows, weld as dots */
       fc_plot p;
-      if (fc_plot_begin(&p, &x->pv, 1200, 560, 2, 1)) { return 3; }
+      if (fc_plot_begin(&p, &x->pv, 1200, 560, 2, 1)) { return FC_RC_IO; }
       for (int pl = 0; pl < 2; pl++) {
         int b = pl ? 2 : 1;
         double xs[2 * MAXCASE + 1], ys[2 * MAXCASE + 1];
@@ -832,7 +832,7 @@ static int tip_write(xctx *x, int schemes, const tipres *res) {
         }
       }
       snprintf(file, sizeof file, "%s_%s_%s.png", tag, x->m[i].name, pname[pp]);
-      if (plot_end(x, &p, file, i)) { return 3; }
+      if (plot_end(x, &p, file, i)) { return FC_RC_IO; }
       fprintf(f, "\n![%s %s %s](%s)\n\n", tag, x->m[i].name, pname[pp], file);
     }
   for (int pp = 0; pp < 2; pp++) {
@@ -862,7 +862,7 @@ static int tip_write(xctx *x, int schemes, const tipres *res) {
   return 0;
 }
 
-static int x_tipforce(xctx *x, int schemes) {
+static fc_rc x_tipforce(xctx *x, int schemes) {
   tipres res;
   int rc = tip_compute(x, schemes, &res);
   if (!rc) rc = tip_write(x, schemes, &res);
@@ -886,22 +886,22 @@ typedef struct {
   int have_keep;
 } pinchres;
 
-static int pinch_compute(xctx *x, pinchres *e) {
+static fc_rc pinch_compute(xctx *x, pinchres *e) {
   const double *scale = pinch_scale;
   int nl = e->nl = x->j->quick ? 3 : 8;
   double dT = e->dT = x->j->quick ? 10 : 5;
   double *q = e->q;
   char msg[512];
-  if (fc_posture_parse(&x->m[0], x->j->posture, q, msg, sizeof msg)) { snprintf(x->err, x->errsz, "%s", msg); return 2; }
+  if (fc_posture_parse(&x->m[0], x->j->posture, q, msg, sizeof msg)) { snprintf(x->err, x->errsz, "%s", msg); return FC_RC_BADINPUT; }
   double (*T)[3][9] = e->T, (*Fn)[3][9] = e->Fn, (*slope)[3] = e->slope, (*icpt)[3] = e->icpt, (*r2)[3] = e->r2;
   e->have_keep = 0;
   for (int i = 0; i < x->nm; i++)
     for (int sc = 0; sc < 3; sc++) {
       fc_model m;
-      if (fc_model_copy(&m, &x->m[i])) return 3;
+      if (fc_model_copy(&m, &x->m[i])) return FC_RC_NOMEM;
       int fds = m.input_el[FC_FDS];
       for (int jj = 0; jj < FC_NJ; jj++) if (m.el[fds].cross[jj].form != FC_FORM_NONE) fc_cross_scale(&m.el[fds].cross[jj], scale[sc]);
-      if (fc_model_finish(&m, x->err, x->errsz)) { fc_model_free(&m); return 3; }
+      if (fc_model_finish(&m, x->err, x->errsz)) { fc_model_free(&m); return FC_RC_NOCONV; }
       fc_kin k;
       fc_kin_eval(&m, q, &k);
       double nrm[3] = {-k.R[1], -k.R[4], -k.R[7]}; /* minus the distal frame's palmar axis: the surface under the pad */
@@ -921,7 +921,7 @@ static int pinch_compute(xctx *x, pinchres *e) {
         if (s != FC_CONVERGED) {
           snprintf(x->err, x->errsz, "pinch: %s, FDS moment arms x%.1f, FDS %g N: %s", m.name, scale[sc], dT * l, fc_status_str(s));
           fc_model_free(&m);
-          return 3;
+          return FC_RC_NOCONV;
         }
         T[i][sc][l] = dT * l;
         Fn[i][sc][l] = -(st.ft_base[0] * nrm[0] + st.ft_base[1] * nrm[1] + st.ft_base[2] * nrm[2]);
@@ -938,7 +938,7 @@ static int pinch_compute(xctx *x, pinchres *e) {
   return 0;
 }
 
-static int pinch_write(xctx *x, const pinchres *e) {
+static fc_rc pinch_write(xctx *x, const pinchres *e) {
   const double *scale = pinch_scale;
   const int nl = e->nl;
   const double dT = e->dT;
@@ -946,15 +946,15 @@ static int pinch_write(xctx *x, const pinchres *e) {
   const double (*T)[3][9] = e->T, (*Fn)[3][9] = e->Fn, (*slope)[3] = e->slope, (*icpt)[3] = e->icpt, (*r2)[3] = e->r2;
   const int have_keep = e->have_keep;
   fc_out o;
-  if (csv_open(x, &o, "pinch.csv", -1)) return 3;
+  if (csv_open(x, &o, "pinch.csv", -1)) return FC_RC_IO;
   fprintf(o.f, "# posture %s; fingertip on a frictionless plane under the pad (normal = minus the distal frame's palmar axis); FDS a hanging load, the others free; normal force = tared force on the plane along its inward normal\n", x->j->posture);
   fprintf(o.f, "model,fds_arm_scale,fds_tension_N,normal_force_N\n");
   for (int i = 0; i < x->nm; i++)
     for (int sc = 0; sc < 3; sc++)
       for (int l = 0; l <= nl; l++) fprintf(o.f, "%s,%.1f,%g,%.6f\n", x->m[i].name, scale[sc], T[i][sc][l], Fn[i][sc][l]);
-  if (csv_close(x, &o)) return 3;
+  if (csv_close(x, &o)) return FC_RC_IO;
   fc_plot p;
-  if (fc_plot_begin(&p, &x->pv, 900, 650, 1, 1)) return 3;
+  if (fc_plot_begin(&p, &x->pv, 900, 650, 1, 1)) return FC_RC_IO;
   double fmax = 0;
   for (int i = 0; i < x->nm; i++) for (int sc = 0; sc < 3; sc++) for (int l = 0; l <= nl; l++) if (Fn[i][sc][l] > fmax) fmax = Fn[i][sc][l];
   fc_plot_panel(&p, 0, dT * nl * 1.05, 0, 1.1 * fmax + 0.1, 0, "FDS tension (N)", "fingertip normal force (N)", "FDS tension against pinch force");
@@ -970,7 +970,7 @@ static int pinch_write(xctx *x, const pinchres *e) {
       lt[nl2] = names[nl2]; lc[nl2] = scol[sc]; lk[nl2++] = i > 0 ? 3 : 0;
     }
   fc_plot_legend(&p, nl2, lt, lc, lk, 2);
-  if (plot_end(x, &p, "pinch.png", -1)) return 3;
+  if (plot_end(x, &p, "pinch.png", -1)) return FC_RC_IO;
   if (have_keep) render_state(x, &x->m[0], &e->keep, e->keep.f_base, "pinch", "pinch_posture.png");
   FILE *f = x->md;
   fprintf(f, "## FDS tension against fingertip force in a pinch\n\n");
@@ -992,10 +992,10 @@ static int pinch_write(xctx *x, const pinchres *e) {
   return 0;
 }
 
-static int x_pinch(xctx *x) {
+static fc_rc x_pinch(xctx *x) {
   pinchres *e = malloc(sizeof *e);
-  if (!e) return 3;
-  int rc = pinch_compute(x, e);
+  if (!e) return FC_RC_NOMEM;
+  fc_rc rc = pinch_compute(x, e);
   if (!rc) rc = pinch_write(x, e);
   free(e);
   return rc;
@@ -1003,14 +1003,14 @@ static int x_pinch(xctx *x) {
 
 /* ------------------------------------------------------------------ driver */
 
-int fc_experiment_run(const fc_job *j, const fc_prov *pv, const char *dir, FILE *md, char *sum, size_t sumsz, char *err, size_t errsz) {
+fc_rc fc_experiment_run(const fc_job *j, const fc_prov *pv, const char *dir, FILE *md, char *sum, size_t sumsz, char *err, size_t errsz) {
   xctx x;
   memset(&x, 0, sizeof x);
   x.j = j; x.dir = dir; x.md = md; x.err = err; x.errsz = errsz;
   x.pv = fc_prov_of(pv);
   x.sum = sum; x.sumsz = sumsz;
-  if (open_models(&x)) return 2;
-  int rc;
+  if (open_models(&x)) return FC_RC_BADINPUT;
+  fc_rc rc;
   switch (j->experiment) {
   case FC_EXP_EXTENSOR: rc = x_extensor(&x); break;
   case FC_EXP_COUPLING: rc = x_coupling(&x); break;
@@ -1024,14 +1024,14 @@ int fc_experiment_run(const fc_job *j, const fc_prov *pv, const char *dir, FILE 
   return rc;
 }
 
-int fc_experiment_validate(const fc_job *jobs, int n, const fc_prov *pv, const char *dir, int force, char *err, size_t errsz) {
+fc_rc fc_experiment_validate(const fc_job *jobs, int n, const fc_prov *pv, const char *dir, int force, char *err, size_t errsz) {
   /* every input first: the sets open, the postures parse */
   for (int i = 0; i < n; i++) {
-    if (jobs[i].type != FC_JOB_EXPERIMENT) { snprintf(err, errsz, "%s: not an experiment (type = experiment expected)", jobs[i].name); return 2; }
+    if (jobs[i].type != FC_JOB_EXPERIMENT) { snprintf(err, errsz, "%s: not an experiment (type = experiment expected)", jobs[i].name); return FC_RC_BADINPUT; }
     xctx x;
     memset(&x, 0, sizeof x);
     x.j = &jobs[i]; x.err = err; x.errsz = errsz;
-    if (open_models(&x)) return 2;
+    if (open_models(&x)) return FC_RC_BADINPUT;
     /* the protocols load the six tendons by their roles */
     for (int k = 0; k < x.nm; k++) {
       int std = x.m[k].nt == NSTD;
@@ -1040,21 +1040,21 @@ int fc_experiment_validate(const fc_job *jobs, int n, const fc_prov *pv, const c
         snprintf(err, errsz, "%s: model %s: the validation protocols are defined for the six tendons FDP FDS ED LUM DI PI in that order (this set has %d)",
                  jobs[i].name, x.m[k].name, x.m[k].nt);
         close_models(&x);
-        return 2;
+        return FC_RC_BADINPUT;
       }
     }
     double q[FC_NJ];
     char msg[512];
     int bad = jobs[i].experiment == FC_EXP_PINCH && fc_posture_parse(&x.m[0], jobs[i].posture, q, msg, sizeof msg);
     close_models(&x);
-    if (bad) { snprintf(err, errsz, "%s: %s", jobs[i].name, msg); return 2; }
+    if (bad) { snprintf(err, errsz, "%s: %s", jobs[i].name, msg); return FC_RC_BADINPUT; }
   }
   fc_outdir od;
-  if (fc_outdir_begin(&od, dir, force, err, errsz)) return 2;
+  if (fc_outdir_begin(&od, dir, force, err, errsz)) return FC_RC_BADINPUT;
   const char *sd = od.stage; /* written there, renamed to dir when complete */
   char path[1200];
   fc_out o;
-  if (fc_out_open(&o, fc_path(path, sizeof path, sd, "report.md"))) { snprintf(err, errsz, "%s: cannot write", path); fc_outdir_abort(&od); return 3; }
+  if (fc_out_open(&o, fc_path(path, sizeof path, sd, "report.md"))) { snprintf(err, errsz, "%s: cannot write", path); fc_outdir_abort(&od); return FC_RC_IO; }
   fprintf(o.f, "# fingercap validation report\n\n");
   fprintf(o.f, "The experiment protocols of the dissertation's validation set (docs/model.md section 8), each run with every parameter "
                "set named (by default `human`, constant moment arms, and `brook`, angle-dependent), so that one can see how much "
@@ -1065,12 +1065,12 @@ int fc_experiment_validate(const fc_job *jobs, int n, const fc_prov *pv, const c
   fprintf(o.f, ".\n\n");
   char sum[8192] = "";
   for (int i = 0; i < n; i++) {
-    int rc = fc_experiment_run(&jobs[i], pv, sd, o.f, sum, sizeof sum, err, errsz);
+    fc_rc rc = fc_experiment_run(&jobs[i], pv, sd, o.f, sum, sizeof sum, err, errsz);
     if (rc) { fc_out_abort(&o); fc_outdir_abort(&od); return rc; }
     fc_progress("validation", i + 1, n);
   }
   if (sum[0])
     fprintf(o.f, "## How much the moment-arm model matters\n\nThe first two parameter sets of each experiment against each other:\n\n%s\n", sum);
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", path); fc_outdir_abort(&od); return 3; }
-  return fc_outdir_commit(&od, pv, err, errsz) ? 3 : 0;
+  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", path); fc_outdir_abort(&od); return FC_RC_IO; }
+  return fc_outdir_commit(&od, pv, err, errsz) ? FC_RC_IO : FC_RC_OK;
 }

@@ -7,6 +7,7 @@
 
 #include <stdio.h>
 
+#include "fc_rc.h"
 #include "fc_io.h"
 #include "fc_job.h"
 
@@ -18,11 +19,11 @@ int fc_experiment_index(const char *name);
    (markdown, figures linked relative to dir) into md, and one line comparing its first two
    parameter sets appended to sum (when not NULL); every file carries pv's command line with the
    model and seed of what it shows. Each experiment computes all its cases first, then writes.
-   Returns 0, 2 bad input, 3 a solve failed. */
-int fc_experiment_run(const fc_job *j, const fc_prov *pv, const char *dir, FILE *md, char *sum, size_t sumsz, char *err, size_t errsz);
+   Returns FC_RC_OK, or the failure (fc_rc.h) with err. */
+fc_rc fc_experiment_run(const fc_job *j, const fc_prov *pv, const char *dir, FILE *md, char *sum, size_t sumsz, char *err, size_t errsz);
 
 /* the validation report: every job (experiments only) into dir, and dir/report.md with every
    section. Inputs are all checked before anything is written. Returns 0, 2 or 3. */
-int fc_experiment_validate(const fc_job *jobs, int n, const fc_prov *pv, const char *dir, int force, char *err, size_t errsz);
+fc_rc fc_experiment_validate(const fc_job *jobs, int n, const fc_prov *pv, const char *dir, int force, char *err, size_t errsz);
 
 #endif

@@ -680,7 +680,7 @@ static int propose(const fc_model *models, const fc_fitspec *specs, const fc_fit
   return rc;
 }
 
-int fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads, int quick,
+fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads, int quick,
                int nprop, const fc_prov *prov, FILE *msg, char *err, size_t errsz) {
   fc_prov pv[1] = {fc_prov_of(prov)}; /* with the base model and the seed */
   // the topologies to rank: every one is loaded (and its names resolved) before anything runs
@@ -690,17 +690,18 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
     char buf[4096];
     snprintf(buf, sizeof buf, "%s", topos);
     for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-      if (nt == 16) { snprintf(err, errsz, "--topologies: at most 16 models"); return 2; }
+      if (nt == 16) { snprintf(err, errsz, "--topologies: at most 16 models"); return FC_RC_BADINPUT; }
       snprintf(tlist[nt++], sizeof tlist[0], "%s", tok);
     }
-    if (nt < 2) { snprintf(err, errsz, "--topologies %s: name at least two models to rank", topos); return 2; }
+    if (nt < 2) { snprintf(err, errsz, "--topologies %s: name at least two models to rank", topos); return FC_RC_BADINPUT; }
   }
   fc_fitspec *specs = calloc((size_t)(nt ? nt : 1), sizeof *specs);
   fc_model *models = calloc((size_t)(nt ? nt : 1), sizeof *models);
   fc_fit_topo *tr = calloc((size_t)(nt ? nt : 1), sizeof *tr);
   fc_proposals *prp = calloc(1, sizeof *prp);
-  if (!specs || !models || !tr || !prp) { free(specs); free(models); free(tr); free(prp); snprintf(err, errsz, "out of memory"); return 2; }
-  int nload = nt ? nt : 1, rc = 2;
+  if (!specs || !models || !tr || !prp) { free(specs); free(models); free(tr); free(prp); snprintf(err, errsz, "out of memory"); return FC_RC_NOMEM; }
+  int nload = nt ? nt : 1;
+  fc_rc rc = FC_RC_BADINPUT;
   int loaded = 0;
   for (int k = 0; k < nload; k++) {
     if (fc_fit_load_all(file, nt ? tlist[k] : model, &specs[k], &models[k], err, errsz)) goto done_bad;
@@ -723,20 +724,20 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
     tr[k].checksum = models[k].checksum;
     if (nt) fc_progress("fit topologies", k, nt);
     tr[k].ok = fc_fit_run(&models[k], &specs[k], &tr[k].r, tr[k].err, sizeof tr[k].err) == 0;
-    if (!tr[k].ok && k == 0) { snprintf(err, errsz, "fit: %s", tr[k].err); rc = 3; goto done; }
+    if (!tr[k].ok && k == 0) { snprintf(err, errsz, "fit: %s", tr[k].err); rc = FC_RC_NOCONV; goto done; }
   }
   if (nt) fc_progress("fit topologies", nt, nt);
   fc_proposals *const pr = prp;
   if (nprop > 0) {
-    if (nt == 1 || (nt && !tr[0].ok)) { snprintf(err, errsz, "--propose: the topologies' fits failed"); rc = 3; goto done; }
-    if (propose(models, specs, tr, nt, nprop, pr, err, errsz)) { rc = 3; goto done; }
+    if (nt == 1 || (nt && !tr[0].ok)) { snprintf(err, errsz, "--propose: the topologies' fits failed"); rc = FC_RC_NOCONV; goto done; }
+    if (propose(models, specs, tr, nt, nprop, pr, err, errsz)) { rc = FC_RC_NOCONV; goto done; }
   }
   fc_outdir od;
   if (fc_outdir_begin(&od, dir, force, err, errsz)) goto done_bad;
   if (fc_fit_write(&models[0], &specs[0], &tr[0].r, nt ? tr : NULL, nt, pv, nprop > 0 ? pr : NULL, od.stage, err, errsz) ||
       fc_outdir_commit(&od, pv, err, errsz)) {
     fc_outdir_abort(&od);
-    rc = 3;
+    rc = FC_RC_IO;
     goto done;
   }
   if (msg) fprintf(msg, "report in %s/report.md\n", dir);
@@ -748,10 +749,10 @@ int fc_fit_job(const char *file, const char *model, const char *topos, const cha
       fprintf(msg, "%3d  %-16s %-60s spread %.3g N\n", i + 1, pr->p[i].posture, ld, pr->p[i].spread);
     }
   }
-  rc = 0;
+  rc = FC_RC_OK;
   goto done;
 done_bad:
-  rc = 2;
+  rc = FC_RC_BADINPUT;
 done:
   for (int k = 0; k < nload; k++) fc_fit_result_free(&tr[k].r);
   for (int k = 0; k < loaded; k++) { fc_fit_spec_free(&specs[k]); fc_model_free(&models[k]); }

@@ -7,6 +7,7 @@
 #include <stddef.h>
 
 #include "fc_keys.h"
+#include "fc_rc.h"
 #include "fc_net.h"
 #include "fc_coupling.h"
 #include "fc_reach.h"
@@ -95,10 +96,10 @@ int fc_job_sets_opt(fc_job *j, const char *key, const char *val, char *err, size
 
 
 
-/* returns an exit status: 0 done, 2 bad input (message in err), 3 the computation failed. The
+/* FC_RC_OK, or what failed (fc_rc.h: bad input, not converged, out of memory, I/O) with err. The
    job's JSON (with json) and what it did (the folder written) go to out (NULL: nowhere); the
    library itself prints nothing. The files record prov's command line (NULL: none) with the
    job's model and seed. */
-int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_t errsz);
+fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_t errsz);
 
 #endif

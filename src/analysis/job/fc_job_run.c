@@ -18,7 +18,7 @@
 #include "fc_coupling.h"
 #include "fc_reach.h"
 
-int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_t errsz) {
+fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_t errsz) {
   fc_prov pv[1] = {fc_prov_of(prov)}; /* the command line's, with the job's model and seed */
   if (j->type == FC_JOB_FIT) /* the fit file names its base model; model = replaces it */
     return fc_fit_job(j->fit, j->model_given ? j->model : NULL, j->topologies[0] ? j->topologies : NULL, j->out[0] ? j->out : NULL,
@@ -29,23 +29,23 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     o.force = j->force;
     o.prov = pv;
     char shown[800];
-    int rc = fc_population_job(j->population, &o, shown, sizeof shown, err, errsz);
+    fc_rc rc = fc_population_job(j->population, &o, shown, sizeof shown, err, errsz);
     if (!rc && out) fprintf(out, "results in %s/\n", shown);
     return rc;
   }
   fc_model m;
   fc_outdir od; /* the output folder, staged until complete */
   memset(&od, 0, sizeof od);
-  if (fc_model_open(&m, j->model, err, errsz)) return 2;
+  if (fc_model_open(&m, j->model, err, errsz)) return FC_RC_BADINPUT;
   fc_prov_model(pv, m.name, m.checksum, j->seed);
-  int rc = 2;
+  fc_rc rc = FC_RC_BADINPUT;
   /* the other parameter sets the headline is also given on (its spread over the model) */
   fc_sets os;
   memset(&os, 0, sizeof os);
   if ((j->type == FC_JOB_FORCES || j->type == FC_JOB_MAP || j->type == FC_JOB_COUPLING) &&
       fc_sets_open(&os, &m, j->compare, j->posterior, err, errsz)) {
     fc_model_free(&m);
-    return 2;
+    return FC_RC_BADINPUT;
   }
   double q[FC_NJ];
   char msg[1024];
@@ -109,16 +109,16 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     if (j->k_env > 0) o.k_env = j->k_env;
     o.passive = j->passive;
     fc_map mp;
-    int r = fc_map_run(&m, &o, j->mcp_lo, j->mcp_hi, j->pip_lo, j->pip_hi, j->step_deg, j->dip_fixed, j->dip_ratio, j->dip_deg, j->map_static, j->threads, &mp, err, errsz);
-    if (r == -2 && (j->line_grid || j->line_dip)) { /* the grid or the DIP rule: where it was given */
+    fc_rc r = fc_map_run(&m, &o, j->mcp_lo, j->mcp_hi, j->pip_lo, j->pip_hi, j->step_deg, j->dip_fixed, j->dip_ratio, j->dip_deg, j->map_static, j->threads, &mp, err, errsz);
+    if (r == FC_RC_BADINPUT && (j->line_grid || j->line_dip)) { /* the grid or the DIP rule: where it was given */
       char at[600], m2[1024];
       fc_job_where(j->src, strncmp(err, "dip", 3) ? j->line_grid : j->line_dip, at, sizeof at);
       snprintf(m2, sizeof m2, "%s%s", at, err);
       snprintf(err, errsz, "%s", m2);
     }
-    if (r) { fc_map_free(&mp); rc = r == -2 ? 2 : 3; goto out; }
+    if (r) { fc_map_free(&mp); rc = r; goto out; }
     if (fc_outdir_begin(&od, dir, j->force, err, errsz)) { fc_map_free(&mp); goto out; }
-    rc = 3;
+    rc = FC_RC_IO;
     if (fc_map_write(&m, &mp, &os, pv, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) {
       fc_map_free(&mp);
       goto out;
@@ -133,14 +133,14 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     }
     fc_map_free(&mp);
     if (out) fprintf(out, "results in %s/\n", dir);
-    rc = 0;
+    rc = FC_RC_OK;
     goto out;
   }
   int write_files = !(j->json && !j->out[0]);
   /* the folder is staged: it appears, complete, only at the end (an interrupted run leaves none) */
   if (write_files && fc_outdir_begin(&od, dir, j->force, err, errsz)) goto out;
   const char *sd = od.stage;
-  rc = 3;
+  rc = FC_RC_NOCONV;
   if (j->type == FC_JOB_FORCES) {
     fc_forces_opts o;
     fc_forces_opts_default(&m, &o);
@@ -186,6 +186,7 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
       snprintf(r.set_posterior, sizeof r.set_posterior, "%s", os.posterior);
     }
     if (j->json && out) fc_forces_json(out, &m, &r);
+    if (write_files) rc = FC_RC_IO;
     if (write_files && fc_forces_write(&m, &r, pv, sd, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
     if (write_files && !j->json && out) fc_forces_headline(out, &m, &r);
     fc_forces_free(&r);
@@ -194,6 +195,7 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     double elo[FC_NT], ehi[FC_NT];
     for (int t = 0; t < FC_NT; t++) { elo[t] = 0; ehi[t] = t < m.nt && !without[t] ? j->exc_max : 0; }
     if (fc_reach_run(&m, j->samples, j->space_excursion, j->space_excursion ? elo : lo, j->space_excursion ? ehi : hi, j->seed, j->threads, &r, err, errsz)) { fc_reach_free(&r); goto out; }
+    if (write_files) rc = FC_RC_IO;
     if (write_files && fc_reach_write(&m, &r, pv, sd, j->name, err, errsz)) { fc_reach_free(&r); goto out; }
     if (j->json && out) {
       fc_json js;
@@ -229,6 +231,7 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
       fc_coupling_free(&cs);
     }
     snprintf(c.set_posterior, sizeof c.set_posterior, "%s", os.posterior);
+    if (write_files) rc = FC_RC_IO;
     if (write_files && fc_coupling_write(&m, &c, pv, sd, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
     if (j->json && out) {
       fc_json js;
@@ -245,9 +248,10 @@ int fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_
     }
     fc_coupling_free(&c);
   }
+  rc = FC_RC_IO;
   if (write_files && fc_outdir_commit(&od, pv, err, errsz)) goto out;
   if (write_files && !j->json && out) fprintf(out, "results in %s/\n", dir);
-  rc = 0;
+  rc = FC_RC_OK;
 out:
   if (rc) fc_outdir_abort(&od);
   fc_sets_free(&os);

@@ -33,7 +33,7 @@ static double condition(const double F[3][FC_NT]) {
   return s2 > 1e-12 * s0 ? s0 / s2 : INFINITY;
 }
 
-int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, double mcp_hi, double pip_lo, double pip_hi,
+fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, double mcp_hi, double pip_lo, double pip_hi,
                double step, int dip_fixed, double dip_ratio, double dip_deg, int use_static, int threads, fc_map *r, char *err,
                size_t errsz) {
   (void)threads; /* used by the OpenMP pragmas only */
@@ -50,19 +50,19 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
     if (q[0] < m->qmin[FC_MCP] - 1e-9 || q[0] > m->qmax[FC_MCP] + 1e-9 || q[1] < m->qmin[FC_PIP] - 1e-9 || q[1] > m->qmax[FC_PIP] + 1e-9) {
       snprintf(err, errsz, "the grid MCP %g..%g, PIP %g..%g deg leaves the range of motion (MCP %g..%g, PIP %g..%g)", mcp_lo, mcp_hi, pip_lo, pip_hi,
                m->qmin[FC_MCP] / DEG, m->qmax[FC_MCP] / DEG, m->qmin[FC_PIP] / DEG, m->qmax[FC_PIP] / DEG);
-      return -2;
+      return FC_RC_BADINPUT;
     }
   }
   if (dip_fixed && (dip_deg * DEG < m->qmin[FC_DIP] - 1e-9 || dip_deg * DEG > m->qmax[FC_DIP] + 1e-9)) {
     snprintf(err, errsz, "dip = fixed %g: outside the DIP range %g..%g deg", dip_deg, m->qmin[FC_DIP] / DEG, m->qmax[FC_DIP] / DEG);
-    return -2;
+    return FC_RC_BADINPUT;
   }
   int n = r->nm * r->np;
   r->val = malloc(sizeof(double) * FC_MAP_NQ * (size_t)n);
   r->dip = malloc(sizeof(double) * (size_t)n);
   r->ok = calloc((size_t)n, sizeof(int));
   char (*msg)[256] = calloc((size_t)n, sizeof *msg), *undef = calloc((size_t)n, 1);
-  if (!r->val || !r->dip || !r->ok || !msg || !undef) { free(msg); free(undef); snprintf(err, errsz, "out of memory"); return -1; }
+  if (!r->val || !r->dip || !r->ok || !msg || !undef) { free(msg); free(undef); snprintf(err, errsz, "out of memory"); return FC_RC_NOMEM; }
   long done = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
   for (int k = 0; k < n; k++) {
@@ -137,7 +137,7 @@ int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, dou
   }
   free(msg);
   free(undef);
-  return 0;
+  return FC_RC_OK;
 }
 
 void fc_map_free(fc_map *r) {

@@ -11,6 +11,7 @@
 
 #include <stddef.h>
 
+#include "fc_rc.h"
 #include "fc_forces.h"
 #include "fc_io.h"
 
@@ -36,7 +37,7 @@ typedef struct {
 } fc_map;
 
 /* grid from lo to hi (deg, inclusive) by step */
-int fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, double mcp_hi, double pip_lo, double pip_hi,
+fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, double mcp_hi, double pip_lo, double pip_hi,
                double step, int dip_fixed, double dip_ratio, double dip_deg, int use_static, int threads, fc_map *r, char *err,
                size_t errsz);
 void fc_map_free(fc_map *r);

@@ -526,7 +526,11 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
       fc_forces_free(&r);
     } else if (o->kind == FC_OUT_COUPLING || o->kind == FC_OUT_COUPLING_DIP) {
       const fc_perturb none = {0, 0, 0, 0}; /* the nominal finger alone */
-      if (!have_c) have_c = fc_coupling_run(&m, 1, &none, 12, 6, 60, 1, 1, 0, &c, err, sizeof err) == 0 ? 1 : -1;
+      if (!have_c) { /* the coupling command's protocol, at its defaults */
+        fc_job cj;
+        fc_job_default(&cj, FC_JOB_COUPLING);
+        have_c = fc_coupling_run(&m, 1, &none, cj.pull_fdp, cj.pull_ed, cj.steps, 1, 1, 0, &c, err, sizeof err) == FC_RC_OK ? 1 : -1;
+      }
       if (have_c == 1 && c.ok[0] == 1) y[k] = o->kind == FC_OUT_COUPLING ? c.slope_nominal : dip_at(&c, o->pip_deg);
     } else if (o->kind == FC_OUT_REACH_AREA) {
       fc_reach r;

@@ -27,6 +27,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "fc_rc.h"
 #include "fc_comm.h"
 #include "fc_io.h"
 #include "fc_fit.h"
@@ -171,11 +172,11 @@ typedef struct {
   const fc_prov *prov;      /* the command line recorded in the outputs (NULL: none) */
 } fc_popjob_opts;
 
-/* 0 done (the folder into shown), 2 bad input (message), 3 the run failed (message). On a
-   rank other than 0 nothing is written and nothing is printed. */
-int fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, size_t shownsz, char *err, size_t errsz);
-/* the shards' folders joined into the whole run's tables: 0, 2 (message) */
-int fc_population_merge_job(const char *file, const char *const *shards, int nshards, const char *out, int force, const fc_prov *prov, char *shown,
+/* FC_RC_OK (the folder into shown), or what failed (fc_rc.h) with its message. On a rank other than
+   0 nothing is written and nothing is printed. */
+fc_rc fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, size_t shownsz, char *err, size_t errsz);
+/* the shards' folders joined into the whole run's tables: FC_RC_OK, or FC_RC_BADINPUT with the message */
+fc_rc fc_population_merge_job(const char *file, const char *const *shards, int nshards, const char *out, int force, const fc_prov *prov, char *shown,
                             size_t shownsz, char *err, size_t errsz);
 
 /* a population's summaries, from every finger's and design row's outputs as the

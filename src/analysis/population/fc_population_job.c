@@ -29,14 +29,15 @@ static int design_outputs(fc_population *p, const fc_model *m, const char *desig
   return 0;
 }
 
-int fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, size_t shownsz, char *err, size_t errsz) {
+fc_rc fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, size_t shownsz, char *err, size_t errsz) {
   fc_population *pop = calloc(1, sizeof *pop); /* large: not on the stack */
-  if (!pop) { snprintf(err, errsz, "out of memory"); return 2; }
+  if (!pop) { snprintf(err, errsz, "out of memory"); return FC_RC_NOMEM; }
   fc_prov pv[1] = {fc_prov_of(o->prov)}; /* the command line's, with the model and the seed */
   fc_model m;
   const fc_comm *comm = o->comm && o->comm->size > 1 ? o->comm : NULL;
   const int rank = comm ? comm->rank : 0;
-  int loaded = (o->design ? fc_population_load_fingers : fc_population_load)(file, pop, &m, err, errsz) == 0, ok = loaded, staged = 0, rc = 2;
+  int loaded = (o->design ? fc_population_load_fingers : fc_population_load)(file, pop, &m, err, errsz) == 0, ok = loaded, staged = 0;
+  fc_rc rc = FC_RC_BADINPUT;
   if (ok && o->design && design_outputs(pop, &m, o->design, err, errsz)) ok = 0;
   fc_pop_run_opts ro = {o->threads, o->shard, o->nshards > 1 ? o->nshards : 1, NULL, o->resume, o->every, comm, pv};
   char dir[700], ck[800];
@@ -71,38 +72,38 @@ int fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, si
     goto done;
   }
   if (!ok) goto done;
-  if (rank != 0) { rc = fc_population_run(&m, pop, NULL, &ro, err, errsz) ? 3 : 0; goto done; }
+  if (rank != 0) { rc = fc_population_run(&m, pop, NULL, &ro, err, errsz) ? FC_RC_NOCONV : FC_RC_OK; goto done; }
   if (fc_population_run(&m, pop, od.stage, &ro, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) {
     fc_outdir_abort(&od);
-    rc = 3;
+    rc = FC_RC_NOCONV;
     goto done;
   }
   fc_remove_tree(ck);
   snprintf(shown, shownsz, "%s", dir);
-  rc = 0;
+  rc = FC_RC_OK;
 done:
   if (loaded) { fc_population_free(pop); fc_model_free(&m); }
   free(pop);
   return rc;
 }
 
-int fc_population_merge_job(const char *file, const char *const *shards, int nshards, const char *out, int force, const fc_prov *prov, char *shown,
+fc_rc fc_population_merge_job(const char *file, const char *const *shards, int nshards, const char *out, int force, const fc_prov *prov, char *shown,
                             size_t shownsz, char *err, size_t errsz) {
   fc_population *pop = calloc(1, sizeof *pop); /* large: not on the stack */
-  if (!pop) { snprintf(err, errsz, "out of memory"); return 2; }
+  if (!pop) { snprintf(err, errsz, "out of memory"); return FC_RC_NOMEM; }
   fc_prov pv[1] = {fc_prov_of(prov)}; /* with the model and the seed */
   fc_model m;
-  if (fc_population_load(file, pop, &m, err, errsz)) { free(pop); return 2; }
+  if (fc_population_load(file, pop, &m, err, errsz)) { free(pop); return FC_RC_BADINPUT; }
   fc_prov_model(pv, m.name, m.checksum, pop->seed);
   char dir[700];
   if (out) snprintf(dir, sizeof dir, "%s", out);
   else snprintf(dir, sizeof dir, "outputs/population/%s", pop->name);
   fc_outdir od;
-  int rc = 2;
+  fc_rc rc = FC_RC_BADINPUT;
   if (fc_outdir_begin(&od, dir, force, err, errsz)) goto done;
   if (fc_population_merge(&m, pop, pv, shards, nshards, od.stage, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) { fc_outdir_abort(&od); goto done; }
   snprintf(shown, shownsz, "%s", dir);
-  rc = 0;
+  rc = FC_RC_OK;
 done:
   fc_population_free(pop);
   fc_model_free(&m);
