@@ -246,7 +246,7 @@ int main(int argc, char **argv) {
     for (int rep = 0; rep < 4; rep++) { /* 1, 2, 1, 2 threads: the best of two each */
       int th = 1 + rep % 2;
       t1 = now();
-      if (fc_map_run(&m, &mo, -30, 90, 0, 110, 5, 0, 2.0 / 3.0, 0, 0, th, &mp, err, sizeof err)) { printf("map failed: %s\n", err); return 1; }
+      if (fc_map_run(&m, &mo, &(fc_map_grid){-30, 90, 0, 110, 5, 0, 2.0 / 3.0, 0, 0, th}, &mp, err, sizeof err)) { printf("map failed: %s\n", err); return 1; }
       double dt = now() - t1;
       if (dt < tm[th - 1]) tm[th - 1] = dt;
       nfail = mp.nfail;

@@ -145,7 +145,7 @@ int main(int argc, char **argv) {
     else {
       failed++;
       if (!bench && !quiet)
-        printf("FAIL %s: %s after %d iterations, %d steps (residual %.3g N mm, %.3g N), %.2f ms\n  %s\n", models[k], fc_status_str(s),
+        printf("FAIL %s: %s after %d iterations, %d steps (residual %.3g N mm, %.3g N), %.2f ms\n  %s\n", models[k], fc_solve_status_str(s),
                st.info.iterations, st.info.steps, st.info.residual_joint, st.info.residual_node, dt, cmd);
     }
   }

@@ -266,7 +266,7 @@ static void test_coupling_nominal_and_population(void **unused) {
   fc_coupling c;
   char err[256];
   const fc_perturb abs2 = {2, 40, 0, 0};
-  assert_int_equal(fc_coupling_run(&M, 12, &abs2, 12, 6, 30, 3, 2, 300, &c, err, sizeof err), 0);
+  assert_int_equal(fc_coupling_run(&M, &(fc_coupling_opts){.fingers = 12, .pert = abs2, .pull_fdp = 12, .pull_ed = 6, .steps = 30, .seed = 3, .threads = 2, .reach_samples = 300}, &c, err, sizeof err), 0);
   /* the nominal finger flexes PIP and DIP together: a positive DIP:PIP slope */
   assert_true(c.slope_nominal > 0.2);
   assert_true(c.slope_p5 <= c.slope_med && c.slope_med <= c.slope_p95);
@@ -319,7 +319,7 @@ static void test_coupling_nominal_and_population(void **unused) {
   fc_coupling_free(&c);
   /* a half-width below the smallest arm turns none over; one far above the stiffnesses floors some */
   const fc_perturb small = {0.45, 1e4, 0, 0};
-  assert_int_equal(fc_coupling_run(&M, 12, &small, 12, 6, 30, 3, 2, 300, &c, err, sizeof err), 0);
+  assert_int_equal(fc_coupling_run(&M, &(fc_coupling_opts){.fingers = 12, .pert = small, .pull_fdp = 12, .pull_ed = 6, .steps = 30, .seed = 3, .threads = 2, .reach_samples = 300}, &c, err, sizeof err), 0);
   assert_int_equal(c.nflip_fingers, 0);
   assert_true(c.nclip_fingers > 0);
   fc_coupling_free(&c);
@@ -362,7 +362,7 @@ static void test_coupling_nominal_and_population(void **unused) {
   assert_int_equal(turned, 0);
   double sd = sqrt(s2 / ns - (s1 / ns) * (s1 / ns));
   assert_true(fabs(sd - def.arm_sd) < 0.02);
-  assert_int_equal(fc_coupling_run(&M, 12, &def, 12, 6, 30, 3, 2, 300, &c, err, sizeof err), 0);
+  assert_int_equal(fc_coupling_run(&M, &(fc_coupling_opts){.fingers = 12, .pert = def, .pull_fdp = 12, .pull_ed = 6, .steps = 30, .seed = 3, .threads = 2, .reach_samples = 300}, &c, err, sizeof err), 0);
   assert_int_equal(c.nflip_fingers, 0);
   assert_true(c.slope_p5 < c.slope_nominal && c.slope_nominal < c.slope_p95);
   fc_coupling_free(&c);

@@ -27,8 +27,8 @@ static void test_map_threads_and_agreement(void **u) {
   fc_forces_opts_default(&m, &o);
   fc_map a, b;
   char err[512];
-  assert_int_equal(fc_map_run(&m, &o, 0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 1, &a, err, sizeof err), 0);
-  assert_int_equal(fc_map_run(&m, &o, 0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 2, &b, err, sizeof err), 0);
+  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 1}, &a, err, sizeof err), 0);
+  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 2}, &b, err, sizeof err), 0);
   assert_int_equal(a.nm * a.np, 9);
   assert_int_equal(a.nfail, 0);
   assert_memory_equal(a.val, b.val, sizeof(double) * FC_MAP_NQ * 9);
@@ -47,8 +47,8 @@ static void test_map_threads_and_agreement(void **u) {
      the same on two threads */
   fc_map sa, sb;
   fc_forces_opts_default(&m, &o);
-  assert_int_equal(fc_map_run(&m, &o, 0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 1, 1, &sa, err, sizeof err), 0);
-  assert_int_equal(fc_map_run(&m, &o, 0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 1, 2, &sb, err, sizeof err), 0);
+  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 1, 1}, &sa, err, sizeof err), 0);
+  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 1, 2}, &sb, err, sizeof err), 0);
   assert_memory_equal(sa.val, sb.val, sizeof(double) * FC_MAP_NQ * 9);
   o.q[0] = 0; o.q[1] = 20 * DEG; o.q[2] = 40 * DEG; o.q[3] = 40 * (2.0 / 3.0) * DEG;
   o.nsamples = 0;
@@ -67,7 +67,7 @@ static void test_map_threads_and_agreement(void **u) {
   {
     fc_map su;
     fc_forces_opts_default(&m, &o);
-    assert_int_equal(fc_map_run(&m, &o, 0, 20, 0, 20, 20, 0, 2.0 / 3.0, 0, 1, 1, &su, err, sizeof err), 0);
+    assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 20, 0, 20, 20, 0, 2.0 / 3.0, 0, 1, 1}, &su, err, sizeof err), 0);
     assert_int_equal(su.nm * su.np, 4);
     assert_int_equal(su.nfail, 0);
     assert_int_equal(su.nundef, 2);
@@ -142,7 +142,7 @@ static void test_map_threads_and_agreement(void **u) {
   fc_rmdir(d);
   /* a grid outside the range of motion is bad input, found before any work */
   fc_map c;
-  assert_int_equal(fc_map_run(&m, &o, -40, 0, 0, 20, 10, 0, 0.5, 0, 0, 1, &c, err, sizeof err), -2);
+  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){-40, 0, 0, 20, 10, 0, 0.5, 0, 0, 1}, &c, err, sizeof err), FC_RC_BADINPUT);
   assert_non_null(strstr(err, "leaves the range of motion"));
   fc_map_free(&c);
   fc_map_free(&a);

@@ -277,8 +277,8 @@ static void test_field_table(void **unused) {
   rename_set(txt, "human");
   char path[200], err[1200];
   snprintf(path, sizeof path, "/tmp/fc_params_table_%d.ini", (int)getpid());
-  for (int k = 0; k < fc_npfields; k++) {
-    const fc_pfield *p = &fc_pfields[k];
+  for (int k = 0; k < fc_model_nfields; k++) {
+    const fc_pfield *p = &fc_model_fields[k];
     /* the key's first line in its section */
     char sec[40], *at = NULL;
     snprintf(sec, sizeof sec, "\n[%s", p->section);

@@ -86,7 +86,7 @@ static void test_equilibrium_and_limits(void **unused) {
       fc_load_prepare(&m, &ld);
       fc_state st;
       int r = fc_solve(&m, &ld, 0, &st);
-      if (r != FC_CONVERGED) fail_msg("%s %s: %s", sets[s], cases[c], fc_status_str(r));
+      if (r != FC_CONVERGED) fail_msg("%s %s: %s", sets[s], cases[c], fc_solve_status_str(r));
       assert_true(st.info.residual_joint < 1e-6 && st.info.residual_node < 1e-7);
       assert_equilibrium(&m, &ld, &st, 0);
       /* inside the range of motion */
@@ -220,7 +220,7 @@ static void contact_force(const fc_model *m, fc_contact_kind c, double kenv, con
   set_inputs(&ld, specs);
   fc_load_prepare(m, &ld);
   int r = fc_solve(m, &ld, 0, st);
-  if (r != FC_CONVERGED) fail_msg("contact %d k %g: %s", c, kenv, fc_status_str(r));
+  if (r != FC_CONVERGED) fail_msg("contact %d k %g: %s", c, kenv, fc_solve_status_str(r));
   assert_equilibrium(m, &ld, st, 0);
 }
 
@@ -331,7 +331,7 @@ static void test_convex_path_matches_general(void **unused) {
       }
       if (sa != FC_CONVERGED || sb != FC_CONVERGED) {
         if ((sa == FC_CONVERGED) != (sb == FC_CONVERGED))
-          fail_msg("%s load %d: %s (lean) but %s (general)", sets[si], i, fc_status_str(sa), fc_status_str(sb));
+          fail_msg("%s load %d: %s (lean) but %s (general)", sets[si], i, fc_solve_status_str(sa), fc_solve_status_str(sb));
         fc_solve(&m, &ld, 0, &a); /* a start for the next load */
         b = a;
         continue;
@@ -524,7 +524,7 @@ static void test_hard_cases_converge(void **unused) {
     fc_load ld;
     fc_state st;
     int s = solve_line(cases[c], &m, &ld, &st);
-    if (s != FC_CONVERGED) fprintf(stderr, "case %d: %s\n", c, fc_status_str(s));
+    if (s != FC_CONVERGED) fprintf(stderr, "case %d: %s\n", c, fc_solve_status_str(s));
     assert_int_equal(s, FC_CONVERGED);
     assert_true(st.info.iterations < 1000);
     assert_equilibrium(&m, &ld, &st, 0);

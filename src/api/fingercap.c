@@ -91,7 +91,7 @@ int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const 
   free(cmd);
   const fc_netout *o = &st.net;
   out->converged = status == FC_CONVERGED;
-  snprintf(out->status, sizeof out->status, "%s", fc_status_str(status));
+  snprintf(out->status, sizeof out->status, "%s", fc_solve_status_str(status));
   out->iterations = st.info.iterations;
   out->residual = st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node;
   for (int j = 0; j < 4; j++) out->q_deg[j] = st.v[j] * 180 / M_PI;

@@ -64,7 +64,7 @@ int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *
       break;
     case FC_OPT_WHOLE:
     case FC_OPT_NUM:
-      if (fc_parse_number(v, &x) || !(x >= o->lo && x <= o->hi) || (o->kind == FC_OPT_WHOLE && x != floor(x))) {
+      if (fc_ini_number(v, &x) || !(x >= o->lo && x <= o->hi) || (o->kind == FC_OPT_WHOLE && x != floor(x))) {
         snprintf(msg, sizeof msg, "%s %s: expected ", a, v);
         return report("%s%s", msg, o->what);
       }

@@ -51,7 +51,7 @@ static int bad(const char *fmt, const char *a, const char *b) {
   /* the message quotes what the user gave: shown escaped, never raw bytes on the terminal */
   char msg[4096], esc[8192];
   snprintf(msg, sizeof msg, fmt, a, b);
-  fc_escape(msg, esc, sizeof esc);
+  fc_ini_escape(msg, esc, sizeof esc);
   fprintf(stderr, "fingercap: %s\n", esc);
   fc_out_cleanup_all();
   return EXIT_BADINPUT;
@@ -142,7 +142,7 @@ static void print_state_text(FILE *f, const fc_prov *pv, const fc_model *m, cons
   const fc_netout *o = &st->net;
   fc_prov_write(f, pv, "# ");
   fprintf(f, "status: %s; iterations %d in %d continuation steps; largest residual %.3g N mm (joints), %.3g N (nodes)\n",
-          fc_status_str(st->info.status), st->info.iterations, st->info.steps, st->info.residual_joint, st->info.residual_node);
+          fc_solve_status_str(st->info.status), st->info.iterations, st->info.steps, st->info.residual_joint, st->info.residual_node);
   if (st->info.snap) fprintf(f, "snap-through: the posture jumped between branches at %.4g of the load\n", st->info.snap_lambda);
   fprintf(f, "inputs:");
   for (int t = 0; t < m->nt; t++) { char b[32]; fc_input_format(&ld->in[t], b, sizeof b); fprintf(f, " %s=%s", m->tname[t], b); }
@@ -287,13 +287,13 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   }
   if (s != FC_CONVERGED) {
     fprintf(stderr, "fingercap: solve: %s after %d iterations (largest residual %.3g N mm, %.3g N); no result is reported\n",
-            fc_status_str(s), st.info.iterations, st.info.residual_joint, st.info.residual_node);
+            fc_solve_status_str(s), st.info.iterations, st.info.residual_joint, st.info.residual_node);
     if (json) {
       fc_json j;
       fc_json_begin(&j, stdout, 0);
       fc_json_obj(&j, NULL);
       fc_json_bool(&j, "converged", 0);
-      fc_json_str(&j, "status", fc_status_str(s));
+      fc_json_str(&j, "status", fc_solve_status_str(s));
       fc_json_int(&j, "iterations", st.info.iterations);
       fc_json_numf(&j, "residual", "%.6g", st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node);
       fc_json_end(&j);

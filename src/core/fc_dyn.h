@@ -97,7 +97,7 @@ typedef struct {
   double tau_f[FC_NJ];  /* friction torque acting at the end, N mm */
   int iterations;
 } fc_seq_result;
-int fc_solve_path_friction(const fc_model *m, const fc_load *ld, const fc_drive *da, const fc_drive *db, double *v,
+int fc_sequence_path_friction(const fc_model *m, const fc_load *ld, const fc_drive *da, const fc_drive *db, double *v,
                            fc_info *info, fc_seq_result *sr);
 /* a single solve with friction: loading from the initial state with stick-slip */
 int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_state *st, fc_seq_result *sr);

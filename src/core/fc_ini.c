@@ -45,7 +45,7 @@ static char *reader(char *s, int n, void *u) {
       if (*p < 0x20 || *p == 0x7f || *p == 0xc0 || *p == 0xc1 || *p >= 0xf5) {
         if (!c->err[0]) {
           char esc[160];
-          fc_escape(s, esc, sizeof esc);
+          fc_ini_escape(s, esc, sizeof esc);
           c->err_line = c->line;
           snprintf(c->err, sizeof c->err, "not a text line (byte 0x%02x): %s", *p, esc);
         }
@@ -124,7 +124,7 @@ int fc_ini_parse(const char *path, fc_ini *c, ini_handler h, char *err, size_t e
   return 0;
 }
 
-void fc_escape(const char *s, char *out, size_t n) {
+void fc_ini_escape(const char *s, char *out, size_t n) {
   size_t k = 0;
   const unsigned char *p = (const unsigned char *)s;
   while (*p && k + 5 < n) {
@@ -168,7 +168,7 @@ int fc_ini_fail_section(fc_ini *c, const char *section, const char *what) {
   return 0;
 }
 
-int fc_parse_number(const char *s, double *x) {
+int fc_ini_number(const char *s, double *x) {
   char *e;
   errno = 0;
   *x = strtod(s, &e);
@@ -176,7 +176,7 @@ int fc_parse_number(const char *s, double *x) {
   return (e == s || *e || errno == ERANGE || !isfinite(*x)) ? -1 : 0;
 }
 
-int fc_path_beside(char *out, size_t n, const char *file, const char *rel) {
+int fc_ini_path_beside(char *out, size_t n, const char *file, const char *rel) {
   if (rel[0] == '/') return snprintf(out, n, "%s", rel) >= (int)n ? -1 : 0;
   const char *slash = strrchr(file, '/');
   if (!slash) return snprintf(out, n, "%s", rel) >= (int)n ? -1 : 0;

@@ -41,10 +41,10 @@ int fc_ini_copy(fc_ini *ctx, char *dst, size_t n, const char *section, const cha
 int fc_ini_fail_section(fc_ini *ctx, const char *section, const char *what);
 /* s with every control character and every byte that is not part of well-formed UTF-8 written
    as \xHH (line ends dropped), cut to fit out (n bytes) */
-void fc_escape(const char *s, char *out, size_t n);
+void fc_ini_escape(const char *s, char *out, size_t n);
 /* a finite number, surrounding blanks allowed: 0, or -1 */
-int fc_parse_number(const char *s, double *x);
+int fc_ini_number(const char *s, double *x);
 /* a file a file names: rel itself when absolute, else rel in the folder of `file`; -1 when too long */
-int fc_path_beside(char *out, size_t n, const char *file, const char *rel);
+int fc_ini_path_beside(char *out, size_t n, const char *file, const char *rel);
 
 #endif

@@ -69,7 +69,7 @@ int fc_keys_apply(const fc_key *k, void *obj, const char *val, char *why, size_t
   case FC_KEY_NUM:
   case FC_KEY_INT:
   case FC_KEY_LONG:
-    if (fc_parse_number(val, &x) || !(x >= k->lo && x <= k->hi) || (k->type != FC_KEY_NUM && x != floor(x))) return refuse(k, why, n);
+    if (fc_ini_number(val, &x) || !(x >= k->lo && x <= k->hi) || (k->type != FC_KEY_NUM && x != floor(x))) return refuse(k, why, n);
     if (k->type == FC_KEY_NUM) *(double *)f = x;
     else if (k->type == FC_KEY_INT) *(int *)f = (int)x;
     else *(long *)f = (long)x;

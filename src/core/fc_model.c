@@ -518,8 +518,8 @@ static int finish(fc_model *m, int checksum, char *err, size_t errsz) {
      reads back */
   for (int j = 0; j < 3; j++)
     if (!(m->seg[j] >= 1 && m->seg[j] <= 1000)) { set_err(err, errsz, "segment %d length %g mm: outside 1..1000 mm", j + 1, m->seg[j]); return -1; }
-  for (int k = 0; k < fc_npfields; k++) {
-    const fc_pfield *p = &fc_pfields[k];
+  for (int k = 0; k < fc_model_nfields; k++) {
+    const fc_pfield *p = &fc_model_fields[k];
     if (p->type == FC_PF_ONOFF) continue;
     const int item = !strcmp(p->section, "joint") ? 1 : !strcmp(p->section, "tendon") ? 2 : !strcmp(p->section, "element") ? 3 : 0;
     const int n = item == 1 ? FC_NJ : item == 2 ? m->nt : item == 3 ? m->ne : 1;
@@ -667,8 +667,8 @@ static const char *end_name(const fc_model *m, fc_end e) {
 
 /* the table's fields of section kind, item i, one a line */
 static void print_fields(sbuf *b, const fc_model *m, const char *kind, int item) {
-  for (int k = 0; k < fc_npfields; k++) {
-    const fc_pfield *p = &fc_pfields[k];
+  for (int k = 0; k < fc_model_nfields; k++) {
+    const fc_pfield *p = &fc_model_fields[k];
     if (strcmp(p->section, kind)) continue;
     const char *base = (const char *)m + p->off + (size_t)item * p->stride;
     if (p->type == FC_PF_ONOFF) sb_printf(b, "%s = %s\n", p->key, *(const int *)base ? "on" : "off");

@@ -154,8 +154,8 @@ typedef struct {
   double lo, hi;        /* in the file's unit */
   const char *unit;
 } fc_pfield;
-extern const fc_pfield fc_pfields[];
-extern const int fc_npfields;
+extern const fc_pfield fc_model_fields[];
+extern const int fc_model_nfields;
 /* GSL's default error handler aborts the process; fingercap checks the status of every GSL call
    instead, so a program calls this once before using it (the command line's main, the tests'
    mains, fingercap_open): GSL's handler turned off for the process. Not done behind a caller's

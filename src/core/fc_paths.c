@@ -59,7 +59,7 @@ static void find(void) {
   for (int i = 0; i < 3; i++) snprintf(dirs[i], sizeof dirs[i], "%s", src[i]); /* the working folder */
 }
 
-const char *fc_data_dir(const char *what) {
+const char *fc_paths_data_dir(const char *what) {
   pthread_once(&once, find);
   int i = !strcmp(what, "models") ? 1 : !strcmp(what, "web") ? 2 : 0;
   return dirs[i];

@@ -10,6 +10,6 @@
 #define FC_PATHS_H
 
 /* the folder (a static string, the same for the whole run) */
-const char *fc_data_dir(const char *what);
+const char *fc_paths_data_dir(const char *what);
 
 #endif

@@ -20,7 +20,7 @@ static const double DEG = M_PI / 180.0;
 
 const char *fc_posture_dir(void) {
   const char *e = getenv("FINGERCAP_POSTURES");
-  return e && *e ? e : fc_data_dir("postures");
+  return e && *e ? e : fc_paths_data_dir("postures");
 }
 
 typedef struct {
@@ -40,7 +40,7 @@ static int ph(void *u, const char *sec, const char *name, const char *value) {
     snprintf(key, sizeof key, "%s_deg", fc_joint_name[j]);
     if (!strcmp(name, key)) {
       double x;
-      if (fc_parse_number(value, &x)) return fc_ini_fail(&p->ini, sec, name, value, "expected an angle in degrees");
+      if (fc_ini_number(value, &x)) return fc_ini_fail(&p->ini, sec, name, value, "expected an angle in degrees");
       p->q[j] = x * DEG; p->seen[j] = 1; p->line_of[j] = p->ini.line;
       return 1;
     }

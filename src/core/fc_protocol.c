@@ -29,7 +29,7 @@ static int perr(pload *L, const char *sec, const char *name, const char *val, co
   return fc_ini_fail(&L->ini, sec, name, val, what);
 }
 
-static int pnum(const char *v, double *x) { return fc_parse_number(v, x) != 0; }
+static int pnum(const char *v, double *x) { return fc_ini_number(v, x) != 0; }
 
 static int phandler(void *u, const char *sec, const char *name, const char *val) {
   pload *L = u;

@@ -11,7 +11,7 @@
 
 #include "fc_dense.h"
 
-const char *fc_status_str(int s) {
+const char *fc_solve_status_str(int s) {
   switch (s) {
   case FC_CONVERGED: return "converged";
   case FC_NOT_CONVERGED: return "not converged (iteration limit)";
@@ -993,14 +993,14 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
   return solve_at(&nl, fixed, v, info);
 }
 
-int fc_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
+int fc_solve_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
                   int np, const double *G, double *D) {
   fc_netlin nl;
   fc_netlin_build(m, ld, dr, &nl);
-  return fc_state_sens_nl(&nl, fixed, v, np, G, D);
+  return fc_solve_state_sens_nl(&nl, fixed, v, np, G, D);
 }
 
-int fc_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *v, int np, const double *G, double *D) {
+int fc_solve_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *v, int np, const double *G, double *D) {
   const fc_model *m = nl->m;
   const int nv = fc_nvars(m);
   int fr[FC_MAXV], nf = 0, pos[FC_MAXV];
@@ -1068,7 +1068,7 @@ static void finish_forces(const fc_load *ld, fc_state *st) {
   fc_kin_to_distal(&st->net.kin, st->mt_base, st->mt_dist);
 }
 
-/* fc_state_finish with the network's evaluated form at the final drive */
+/* fc_solve_state_finish with the network's evaluated form at the final drive */
 static void state_finish(const fc_netlin *nl, const int *fixed, const double *v0, fc_state *st) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
@@ -1094,7 +1094,7 @@ static void state_finish(const fc_netlin *nl, const int *fixed, const double *v0
   finish_forces(ld, st);
 }
 
-void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st) {
+void fc_solve_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st) {
   fc_netlin nl;
   fc_netlin_build(m, ld, dr, &nl);
   state_finish(&nl, fixed, v0, st);

@@ -15,7 +15,7 @@ typedef enum {
   FC_LINE_SEARCH = -2,   /* no descent found */
   FC_CONT_FAILED = -3    /* continuation could not follow the loading */
 } fc_status;
-const char *fc_status_str(int status);
+const char *fc_solve_status_str(int status);
 
 typedef struct {
   int status;
@@ -70,12 +70,12 @@ int fc_solve_warm(const fc_model *m, const fc_load *ld, fc_state *st);
  * variables and A the range-of-motion constraints active at v (a fixed variable has D = 0; a
  * joint on a limit stays on it). Valid where no element sits exactly at its slack length.
  * Returns 0, or -1 when the system is singular (a node whose elements are all slack). */
-int fc_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
+int fc_solve_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
                   int np, const double *G, double *D);
 /* the same on the network's evaluated form (its model, load and drive) */
-int fc_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *v, int np, const double *G, double *D);
+int fc_solve_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *v, int np, const double *G, double *D);
 
 /* fill st->net, reactions and forces from st->v (and the tare from v0 when not NULL) */
-void fc_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st);
+void fc_solve_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st);
 
 #endif

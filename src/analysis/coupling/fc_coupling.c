@@ -131,8 +131,11 @@ int fc_coupling_perturb_apply(fc_model *f, void *rng_, const fc_perturb *pt, int
   return what;
 }
 
-fc_rc fc_coupling_run(const fc_model *m, int nf, const fc_perturb *pert, double pull_fdp, double pull_ed, int steps,
-                    long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz) {
+fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling *c, char *err, size_t errsz) {
+  const int nf = o->fingers, steps = o->steps, threads = o->threads, reach_samples = o->reach_samples;
+  const fc_perturb *pert = &o->pert;
+  const double pull_fdp = o->pull_fdp, pull_ed = o->pull_ed;
+  const long seed = o->seed;
   memset(c, 0, sizeof *c);
   if (fc_tendon_index(m, "FDP") < 0 || (fc_tendon_index(m, "ED") < 0 && fc_tendon_index(m, "EDC") < 0)) {
     snprintf(err, errsz, "the coupling protocol pulls FDP, then the extensor (ED, or EDC and EIP): model %s lacks them", m->name);

@@ -56,8 +56,17 @@ void fc_coupling_perturb_text(const fc_perturb *p, char *buf, size_t n);
    from rng (a gsl_rng *). flips (FC_MAXE x FC_NJ counts) gains one where an absolute draw turned a
    crossing's arm over. Returns bit 0: some arm turned over, bit 1: a stiffness was floored at 1. */
 int fc_coupling_perturb_apply(fc_model *f, void *rng, const fc_perturb *pt, int *flips);
-fc_rc fc_coupling_run(const fc_model *m, int nfingers, const fc_perturb *pert, double pull_fdp, double pull_ed, int steps,
-                    long seed, int threads, int reach_samples, fc_coupling *c, char *err, size_t errsz);
+/* the protocol on a population of perturbed fingers */
+typedef struct {
+  int fingers;       /* finger 0 the nominal one, the others drawn by pert */
+  fc_perturb pert;
+  double pull_fdp, pull_ed; /* mm: FDP pulled to flex, then released while ED is pulled to extend */
+  int steps;         /* steady states per branch */
+  long seed;
+  int threads;
+  int reach_samples; /* the nominal finger's reachable (PIP, DIP) region from this many samples (0: none) */
+} fc_coupling_opts;
+fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling *c, char *err, size_t errsz);
 void fc_coupling_free(fc_coupling *c);
 /* a crossing's signed moment arms (a table's points, or the constant or linear form's arm at zero
    angle) in *a: their count, 0 for a form without one */

@@ -66,7 +66,7 @@ static int triple(const char *v, double x[3], int allow_inf) {
   if (sscanf(v, " %31[^,] , %31[^,] , %31s %c", a[0], a[1], a[2], &tail) != 3) return -1;
   for (int i = 0; i < 3; i++) {
     if (allow_inf && (!strcmp(a[i], "none") || !strcmp(a[i], "inf"))) { x[i] = INFINITY; continue; }
-    if (fc_parse_number(a[i], &x[i]) || x[i] < 0 || x[i] > 1e6) return -1;
+    if (fc_ini_number(a[i], &x[i]) || x[i] < 0 || x[i] > 1e6) return -1;
   }
   return 0;
 }
@@ -92,7 +92,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     else if (!strcmp(name, "limit_Nmm")) { if (triple(val, d->lim, 1)) return fc_ini_fail(&L->ini, sec, name, val, "expected three torque limits of 0..1e6 N mm or none (MCP, PIP, DIP)"); }
     else if (!strcmp(name, "passive")) { if (strcmp(val, "on") && strcmp(val, "off")) return fc_ini_fail(&L->ini, sec, name, val, "expected on or off"); d->passive = !strcmp(val, "on"); }
     else if (!strcmp(name, "ab")) { if (strcmp(val, "free") && strcmp(val, "held")) return fc_ini_fail(&L->ini, sec, name, val, "expected free (the tendons balance ab-ad) or held (the exoskeleton's frame does)"); d->ab_held = !strcmp(val, "held"); }
-    else if (!strcmp(name, "between")) { if (fc_parse_number(val, &x) || x < 0 || x > 6 || x != floor(x)) return fc_ini_fail(&L->ini, sec, name, val, "expected 0..6 postures between consecutive ones"); d->between = (int)x; }
+    else if (!strcmp(name, "between")) { if (fc_ini_number(val, &x) || x < 0 || x > 6 || x != floor(x)) return fc_ini_fail(&L->ini, sec, name, val, "expected 0..6 postures between consecutive ones"); d->between = (int)x; }
     else if (!strcmp(name, "description")) return 1;
     else return fc_ini_fail(&L->ini, sec, name, val, "unknown key");
     return 1;
@@ -104,7 +104,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     fc_tendon_list(m, names, sizeof names);
     snprintf(msg, sizeof msg, "unknown tendon (expected %s)", names);
     if (t < 0) return fc_ini_fail(&L->ini, sec, name, val, msg);
-    if (fc_parse_number(val, &x) || x < 0 || x > 1) return fc_ini_fail(&L->ini, sec, name, val, "expected the fraction of the maximal force left, 0 (removed) .. 1");
+    if (fc_ini_number(val, &x) || x < 0 || x > 1) return fc_ini_fail(&L->ini, sec, name, val, "expected the fraction of the maximal force left, 0 (removed) .. 1");
     d->frac[t] = x;
     return 1;
   }

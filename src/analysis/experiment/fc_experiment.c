@@ -179,7 +179,7 @@ static fc_rc extensor_compute(xctx *x, extres *e) {
       fc_load_prepare(m, &ld);
       fc_state st;
       int s = fc_solve(m, &ld, 1, &st);
-      if (s != FC_CONVERGED) { snprintf(x->err, x->errsz, "extensor: %s, ratio %g: %s", m->name, ratio[r], fc_status_str(s)); return FC_RC_NOCONV; }
+      if (s != FC_CONVERGED) { snprintf(x->err, x->errsz, "extensor: %s, ratio %g: %s", m->name, ratio[r], fc_solve_status_str(s)); return FC_RC_NOCONV; }
       fc_net_slips(m, &st.net, &res[i][r][0], &res[i][r][1]);
       slack[i][r][0] = 0;
       for (int k = 0; k < m->ne; k++)
@@ -294,8 +294,7 @@ static fc_rc coupling_compute(xctx *x, coupres *e) {
   e->steps = j->quick ? 12 : j->steps;
   int rs = j->quick ? 200 : (j->samples > 0 ? j->samples : 2000);
   for (e->n = 0; e->n < x->nm; e->n++)
-    if (fc_coupling_run(&x->m[e->n], e->nf, &j->pert, j->pull_fdp, j->pull_ed, e->steps, j->seed, j->threads, rs,
-                        &e->c[e->n], x->err, x->errsz)) {
+    if (fc_coupling_run(&x->m[e->n], &(fc_coupling_opts){.fingers = e->nf, .pert = j->pert, .pull_fdp = j->pull_fdp, .pull_ed = j->pull_ed, .steps = e->steps, .seed = j->seed, .threads = j->threads, .reach_samples = rs}, &e->c[e->n], x->err, x->errsz)) {
       fc_coupling_free(&e->c[e->n]);
       return FC_RC_NOCONV;
     }
@@ -737,7 +736,7 @@ static fc_rc tip_compute(xctx *x, int schemes, tipres *res) {
           fc_state st;
           int s = fc_solve(m, &ld, 0, &st);
           if (s != FC_CONVERGED) {
-            snprintf(x->err, x->errsz, "%s: %s, %s posture, %s, %s: %s", tag, m->name, pname[pp], fc_contact_name[ld.contact], cs[c].label, fc_status_str(s));
+            snprintf(x->err, x->errsz, "%s: %s, %s posture, %s, %s: %s", tag, m->name, pname[pp], fc_contact_name[ld.contact], cs[c].label, fc_solve_status_str(s));
             free(F);
             res->F = NULL;
             return FC_RC_NOCONV;
@@ -919,7 +918,7 @@ static fc_rc pinch_compute(xctx *x, pinchres *e) {
         fc_state st;
         int s = fc_solve(&m, &ld, 0, &st);
         if (s != FC_CONVERGED) {
-          snprintf(x->err, x->errsz, "pinch: %s, FDS moment arms x%.1f, FDS %g N: %s", m.name, scale[sc], dT * l, fc_status_str(s));
+          snprintf(x->err, x->errsz, "pinch: %s, FDS moment arms x%.1f, FDS %g N: %s", m.name, scale[sc], dT * l, fc_solve_status_str(s));
           fc_model_free(&m);
           return FC_RC_NOCONV;
         }

@@ -30,7 +30,7 @@ static const char *const BUILTIN[] = {"human", "brook", "vc1998", "act"};
 
 const char *fc_explore_web_dir(void) {
   const char *e = getenv("FINGERCAP_WEB");
-  return e && *e ? e : fc_data_dir("web");
+  return e && *e ? e : fc_paths_data_dir("web");
 }
 
 /* ---------------------------------------------------------------- models */
@@ -154,7 +154,7 @@ static int check_args(int n, const char *const *k, const char *const *known, con
     for (int j = 0; j < i && ok; j++) if (!strcmp(k[i], k[j])) { snprintf(err, errsz, "argument %.60s given twice", k[i]); return -1; }
     if (!ok) {
       char esc[200];
-      fc_escape(k[i], esc, sizeof esc);
+      fc_ini_escape(k[i], esc, sizeof esc);
       snprintf(err, errsz, "unknown argument '%.100s'", esc);
       return -1;
     }
@@ -322,7 +322,7 @@ int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *con
   if (from && !*from) from = NULL;
   if (from && strchr(from, '/')) { snprintf(err, errsz, "from: a named posture or four angles ab,mcp,pip,dip (no file paths)"); return 400; }
   double kenv = -1;
-  if (kenv_s && (fc_parse_number(kenv_s, &kenv) || !(kenv >= 1e-6 && kenv <= 1e9))) { snprintf(err, errsz, "kenv: expected a stiffness in N/mm, 1e-6..1e9"); return 400; }
+  if (kenv_s && (fc_ini_number(kenv_s, &kenv) || !(kenv >= 1e-6 && kenv <= 1e9))) { snprintf(err, errsz, "kenv: expected a stiffness in N/mm, 1e-6..1e9"); return 400; }
   char specs[FC_NT][64];
   const char *sp[FC_NT];
   int ns = 0;
@@ -370,7 +370,7 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
   reply_open(&b, j, 1);
   if (s != FC_CONVERGED) {
     fc_json_bool(j, "converged", 0);
-    fc_json_str(j, "status", fc_status_str(s));
+    fc_json_str(j, "status", fc_solve_status_str(s));
     fc_json_int(j, "iterations", st.info.iterations);
     fc_json_numf(j, "residual", "%.6g", st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node);
     fc_json_str(j, "command", cmd);
@@ -468,7 +468,7 @@ static void api_reach(fc_explore *x, int n, const char *const *k, const char *co
   char err[1400];
   double ns = 1000;
   const char *s = arg(n, k, v, "samples");
-  if (s && (fc_parse_number(s, &ns) || ns != floor(ns) || ns < 16 || ns > 20000)) { fc_http_error(out, 400, "samples: expected a whole number 16..20000"); return; }
+  if (s && (fc_ini_number(s, &ns) || ns != floor(ns) || ns < 16 || ns > 20000)) { fc_http_error(out, 400, "samples: expected a whole number 16..20000"); return; }
   double lo[FC_NT] = {0}, hi[FC_NT] = {0};
   for (int t = 0; t < m->nt; t++) { lo[t] = m->fmin; hi[t] = m->fmax[t]; }
   fc_reach r;
@@ -537,7 +537,7 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
   const double nf = job.fingers, seed = (double)job.seed, steps = job.steps;
   fc_coupling c;
   char err[1400];
-  if (fc_coupling_run(m, (int)nf, &pt, job.pull_fdp, job.pull_ed, (int)steps, (long)seed, 1, 0, &c, err, sizeof err)) {
+  if (fc_coupling_run(m, &(fc_coupling_opts){.fingers = (int)nf, .pert = pt, .pull_fdp = job.pull_fdp, .pull_ed = job.pull_ed, .steps = (int)steps, .seed = (long)seed, .threads = 1, .reach_samples = 0}, &c, err, sizeof err)) {
     fc_coupling_free(&c);
     fc_http_error(out, 422, err);
     return;
@@ -642,7 +642,7 @@ void fc_explore_handle(void *cls, const char *method, const char *path, int narg
     else if (!strcmp(path, "/api/postures")) api_postures(x, out);
     else {
       char esc[300], msg[400];
-      fc_escape(path, esc, sizeof esc);
+      fc_ini_escape(path, esc, sizeof esc);
       snprintf(msg, sizeof msg, "no such call %.200s (the API: /api/solve, /api/forces, /api/reach, /api/coupling, /api/models, /api/postures)", esc);
       fc_http_error(out, 404, msg);
     }

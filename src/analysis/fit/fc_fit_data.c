@@ -85,7 +85,7 @@ static int ffail(fitloader *L, const char *sec, const char *name, const char *va
 
 static int whole(const char *v, long lo, long hi, long *out) {
   double x;
-  if (fc_parse_number(v, &x) || x != floor(x) || x < lo || x > hi) return -1;
+  if (fc_ini_number(v, &x) || x != floor(x) || x < lo || x > hi) return -1;
   *out = (long)x;
   return 0;
 }
@@ -113,7 +113,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     else if (!strcmp(name, "global_evals")) { if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations"); s->global_evals = (int)n; }
     else if (!strcmp(name, "local_iters")) { if (whole(val, 1, 10000, &n)) return ffail(L, sec, name, val, "expected 1..10000 iterations"); s->local_iters = (int)n; }
     else if (!strcmp(name, "polish_evals")) { if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations (0: no polish)"); s->polish_evals = (int)n; }
-    else if (!strcmp(name, "prior_spread")) { if (fc_parse_number(val, &x) || !(x > 0 && x <= 100)) return ffail(L, sec, name, val, "expected a fraction of the base value, 0 < s <= 100"); s->prior_spread = x; }
+    else if (!strcmp(name, "prior_spread")) { if (fc_ini_number(val, &x) || !(x > 0 && x <= 100)) return ffail(L, sec, name, val, "expected a fraction of the base value, 0 < s <= 100"); s->prior_spread = x; }
     else if (!strcmp(name, "cv")) {
       if (!strcmp(val, "conditions")) s->cv_kfold = 0;
       else if (!strcmp(val, "sets")) s->cv_kfold = FC_CV_SETS;
@@ -157,7 +157,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
       else if (!strcmp(val, "test")) d->test = 1;
       else return ffail(L, sec, name, val, "expected fit (the default) or test (never fitted: predicted by the fitted model)");
       d->use_line = L->ini.line;
-    } else if (!strcmp(name, "weight")) { if (fc_parse_number(val, &x) || !(x > 0 && x <= 1e6)) return ffail(L, sec, name, val, "expected a weight 0 < w <= 1e6"); d->weight = x; }
+    } else if (!strcmp(name, "weight")) { if (fc_ini_number(val, &x) || !(x > 0 && x <= 1e6)) return ffail(L, sec, name, val, "expected a weight 0 < w <= 1e6"); d->weight = x; }
     else if (!strcmp(name, "contact")) {
       if (!strcmp(val, "pin")) d->contact = FC_CONTACT_PIN;
       else if (!strcmp(val, "weld")) d->contact = FC_CONTACT_WELD;
@@ -193,7 +193,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
       if (fc_ini_copy(&L->ini, K->alias, sizeof K->alias, sec, name, val)) return 0;
       K->line_alias = L->ini.line;
     } else if (!strcmp(name, "sd")) {
-      if (fc_parse_number(val, &x) || !(x > 0))
+      if (fc_ini_number(val, &x) || !(x > 0))
         return ffail(L, sec, name, val, "expected an uncertainty > 0 in the data's unit");
       K->sd = x;
     } else
@@ -213,7 +213,7 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
   }
   if (!strcmp(sec, "propose")) {
     if (!strcmp(name, "postures")) { if (fc_ini_copy(&L->ini, L->prop_postures, sizeof L->prop_postures, sec, name, val)) return 0; L->prop_line = L->ini.line; }
-    else if (!strcmp(name, "max_N")) { if (fc_parse_number(val, &x) || !(x > 0 && x <= 1000)) return ffail(L, sec, name, val, "expected the largest tendon load, 0 < N <= 1000"); s->prop_max_N = x; }
+    else if (!strcmp(name, "max_N")) { if (fc_ini_number(val, &x) || !(x > 0 && x <= 1000)) return ffail(L, sec, name, val, "expected the largest tendon load, 0 < N <= 1000"); s->prop_max_N = x; }
     else if (!strcmp(name, "samples")) { if (whole(val, 0, 100000, &n)) return ffail(L, sec, name, val, "expected 0..100000 loadings per posture"); s->prop_samples = (int)n; }
     else if (!strcmp(name, "models")) { if (whole(val, 2, FC_PROP_MODELS, &n)) return ffail(L, sec, name, val, "expected 2..64 parameter samples"); s->prop_models = (int)n; }
     else if (!strcmp(name, "contact")) {
@@ -256,7 +256,7 @@ static int parse_free(const char *spec, fc_fitpar *p, double spread, char *what,
       char *pm = strstr(s, "+-");
       if (!pm) { snprintf(what, n, "expected prior MEAN +- SD"); return -1; }
       *pm = 0;
-      if (fc_parse_number(s, &p->mu) || fc_parse_number(pm + 2, &p->sd) || !(p->sd > 0)) { snprintf(what, n, "expected prior MEAN +- SD with SD > 0"); return -1; }
+      if (fc_ini_number(s, &p->mu) || fc_ini_number(pm + 2, &p->sd) || !(p->sd > 0)) { snprintf(what, n, "expected prior MEAN +- SD with SD > 0"); return -1; }
     }
   }
   if (!(p->base >= p->lo && p->base <= p->hi)) { snprintf(what, n, "the base value %g lies outside the bounds %g..%g", p->base, p->lo, p->hi); return -1; }
@@ -281,7 +281,7 @@ static int parse_frame(const char *s, double R[9]) {
       row++;
     } else {
       perm = 0;
-      if (nnum >= 9 || fc_parse_number(tok, &v[nnum])) return -1;
+      if (nnum >= 9 || fc_ini_number(tok, &v[nnum])) return -1;
       nnum++;
     }
   }
@@ -352,7 +352,7 @@ static int parse_alias(const fc_model *m, const char *s, alias_t *a, int *na) {
     snprintf(a[*na].name, sizeof a[*na].name, "%s", tok);
     a[*na].tendon = t;
     a[*na].fmax = NAN;
-    if (c2 && (fc_parse_number(c2 + 1, &a[*na].fmax) || !(a[*na].fmax > 0))) return -1;
+    if (c2 && (fc_ini_number(c2 + 1, &a[*na].fmax) || !(a[*na].fmax > 0))) return -1;
     (*na)++;
   }
   return 0;
@@ -378,7 +378,7 @@ static int strict_of(const char *c) {
 static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, char *err, size_t errsz) {
   fc_fitset *d = &s->set[k];
   char path[1024], msg[600];
-  if (fc_path_beside(path, sizeof path, s->path, d->file)) { snprintf(err, errsz, "%s:%d: [data %s] file: path too long", s->path, d->line, d->name); return -1; }
+  if (fc_ini_path_beside(path, sizeof path, s->path, d->file)) { snprintf(err, errsz, "%s:%d: [data %s] file: path too long", s->path, d->line, d->name); return -1; }
   FILE *f = fopen(path, "r");
   if (!f) { snprintf(err, errsz, "%s:%d: [data %s] file = %s: cannot open %s: %s", s->path, d->line, d->name, d->file, path, strerror(errno)); return -1; }
   d->checksum = fc_fnv_stream(FC_FNV_INIT, f);
@@ -413,7 +413,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     while (isspace((unsigned char)*p)) p++;
     if (!*p || *p == '#') continue;
     for (char *c = p; *c; c++)
-      if ((unsigned char)*c < 32 && *c != '\t') { char pr[200]; fc_escape(p, pr, sizeof pr); snprintf(err, errsz, "%s:%d: non-printable character in '%s'", path, ln, pr); goto out; }
+      if ((unsigned char)*c < 32 && *c != '\t') { char pr[200]; fc_ini_escape(p, pr, sizeof pr); snprintf(err, errsz, "%s:%d: non-printable character in '%s'", path, ln, pr); goto out; }
     char *cells[MAXCOL];
     int nc = split(p, cells, MAXCOL);
     if (nc < 0) { snprintf(err, errsz, "%s:%d: more than %d columns", path, ln, MAXCOL); goto out; }
@@ -457,8 +457,8 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     // a number cell, with its place in messages
 #define CELL_NUM(idx, dst, what)                                                                                           \
   do {                                                                                                                     \
-    if (fc_parse_number(cells[idx], &(dst))) {                                                                             \
-      char pr_[120]; fc_escape(cells[idx], pr_, sizeof pr_);                                                               \
+    if (fc_ini_number(cells[idx], &(dst))) {                                                                             \
+      char pr_[120]; fc_ini_escape(cells[idx], pr_, sizeof pr_);                                                               \
       snprintf(err, errsz, "%s:%d: %s = '%s': expected %s", path, ln, h.col[idx], pr_, what); goto out;                    \
     }                                                                                                                      \
   } while (0)
@@ -493,7 +493,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
         int t = fc_tendon_index(m, cells[tc]);
         double fmax_alias = NAN;
         for (int a = 0; a < nal; a++) if (!strcmp(al[a].name, cells[tc])) { t = al[a].tendon; fmax_alias = al[a].fmax; }
-        if (t < 0) { char pr[64]; fc_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI (or a name given in alias =)", path, ln, pr); goto out; }
+        if (t < 0) { char pr[64]; fc_ini_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI (or a name given in alias =)", path, ln, pr); goto out; }
         int ck = col_index(&h, "load_kg"), cn = col_index(&h, "load_N"), cf = col_index(&h, "load_fraction_of_max");
         double F = NAN, v;
         if (ck >= 0) { CELL_NUM(ck, v, "a mass in kg"); F = v * G_ACC; }
@@ -550,12 +550,12 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     if (d->kind == FC_DK_MAXFORCE || d->kind == FC_DK_SHARED) {
       int dc = col_index(&h, "direction");
       r->dir = strict_of(cells[dc]);
-      if (r->dir < 0) { char pr[64]; fc_escape(cells[dc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: direction = '%s': expected palmar, dorsal, radial, ulnar, distal or proximal", path, ln, pr); goto out; }
+      if (r->dir < 0) { char pr[64]; fc_ini_escape(cells[dc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: direction = '%s': expected palmar, dorsal, radial, ulnar, distal or proximal", path, ln, pr); goto out; }
       snprintf(r->label, sizeof r->label, "%s", fc_kin_strict_name[r->dir]);
     }
     if (d->kind == FC_DK_EXCURSION) {
       int t = fc_tendon_index(m, cells[tc]);
-      if (t < 0) { char pr[64]; fc_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI", path, ln, pr); goto out; }
+      if (t < 0) { char pr[64]; fc_ini_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI", path, ln, pr); goto out; }
       if (tendon_path(m, t, NULL) < 0) { snprintf(err, errsz, "%s:%d: tendon %s: its element %s ends in the extensor network; excursion data are taken only for tendons that run to a bone without branching", path, ln, cells[tc], m->el[m->input_el[t]].name); goto out; }
       r->tendon = t;
       memcpy(r->q, qfrom, sizeof r->q);
@@ -566,7 +566,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       int t = fc_tendon_index(m, cells[tc]);
       if (t < 0) {
         char pr[64];
-        fc_escape(cells[tc], pr, sizeof pr);
+        fc_ini_escape(cells[tc], pr, sizeof pr);
         snprintf(err, errsz, "%s:%d: tendon = '%s': expected a tendon of model %s", path, ln, pr, m->name);
         goto out;
       }
@@ -596,7 +596,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       for (int e = 0; e < (b[0] ? 2 : 1); e++) {
         const char *nm = e ? b : a;
         if (strcmp(nm, "proximal") && strcmp(nm, "terminal") && fc_element_index(m, nm) < 0) {
-          char pr[64]; fc_escape(nm, pr, sizeof pr);
+          char pr[64]; fc_ini_escape(nm, pr, sizeof pr);
           snprintf(err, errsz, "%s:%d: quantity = '%s': expected an element of model %s, proximal, terminal, or A/B", path, ln, pr, m->name); goto out;
         }
       }

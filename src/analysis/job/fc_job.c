@@ -142,7 +142,7 @@ static int p_dip(void *o, const char *v, char *why, size_t n) {
 static int p_population(void *o, const char *v, char *why, size_t n) {
   (void)why; (void)n;
   fc_job *j = o;
-  return fc_path_beside(j->population, sizeof j->population, j->src, v);
+  return fc_ini_path_beside(j->population, sizeof j->population, j->src, v);
 }
 
 #define J_(f) offsetof(fc_job, f)
@@ -189,7 +189,7 @@ const fc_key fc_job_keys[] = {
     INT_("steps", "--steps", steps, 2, 10000, "60", "2..10000 steps", "steady states per branch of the protocol", CO | EX),
     CALL_("experiment", NULL, p_experiment, NULL, "extensor, coupling, excursion, multi, tipforce, schemes or pinch", "the validation experiment", EX, 0),
     CALL_("models", NULL, p_models, "human, brook", "1 to 4 parameter sets, comma-separated", "the sets the experiment runs with", EX, 0),
-    {"quick", NULL, FC_KEY_ONOFF, J_(quick), 0, 0, 0, NULL, NULL, "off", NULL, "a reduced size (the test suite)", EX, 0},
+    {"quick", NULL, FC_KEY_ONOFF, J_(quick), 0, 0, 0, NULL, NULL, "off", NULL, "a reduced size (the test suite)", EX | FI, 0},
     CALL_("mcp_deg", "--mcp", p_mcp, "-30..90", "a range LO..HI in degrees with LO < HI", "the grid's MCP flexion", MA, J_(line_grid)),
     CALL_("pip_deg", "--pip", p_pip, "0..110", "a range LO..HI in degrees with LO < HI", "the grid's PIP flexion", MA, J_(line_grid)),
     NUM_("step_deg", "--step", step_deg, 0.5, 60, "5", "a grid step of 0.5..60 degrees", "the grid's step", MA),
@@ -250,7 +250,7 @@ int fc_job_parse_range(const char *s, double *lo, double *hi) {
   if (n >= sizeof a) return -1;
   memcpy(a, s, n);
   a[n] = 0;
-  if (fc_parse_number(a, lo) || fc_parse_number(dd + 2, hi) || !(*hi > *lo)) return -1;
+  if (fc_ini_number(a, lo) || fc_ini_number(dd + 2, hi) || !(*hi > *lo)) return -1;
   return 0;
 }
 

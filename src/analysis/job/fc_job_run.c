@@ -109,7 +109,8 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     if (j->k_env > 0) o.k_env = j->k_env;
     o.passive = j->passive;
     fc_map mp;
-    fc_rc r = fc_map_run(&m, &o, j->mcp_lo, j->mcp_hi, j->pip_lo, j->pip_hi, j->step_deg, j->dip_fixed, j->dip_ratio, j->dip_deg, j->map_static, j->threads, &mp, err, errsz);
+    const fc_map_grid g = {j->mcp_lo, j->mcp_hi, j->pip_lo, j->pip_hi, j->step_deg, j->dip_fixed, j->dip_ratio, j->dip_deg, j->map_static, j->threads};
+    fc_rc r = fc_map_run(&m, &o, &g, &mp, err, errsz);
     if (r == FC_RC_BADINPUT && (j->line_grid || j->line_dip)) { /* the grid or the DIP rule: where it was given */
       char at[600], m2[1024];
       fc_job_where(j->src, strncmp(err, "dip", 3) ? j->line_grid : j->line_dip, at, sizeof at);
@@ -212,8 +213,7 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
   } else {
     fc_coupling c;
     int rs = j->samples > 0 ? j->samples : 2000;
-    if (fc_coupling_run(&m, j->fingers, &j->pert, j->pull_fdp, j->pull_ed, j->steps, j->seed, j->threads, rs, &c, err,
-                        errsz)) {
+    if (fc_coupling_run(&m, &(fc_coupling_opts){.fingers = j->fingers, .pert = j->pert, .pull_fdp = j->pull_fdp, .pull_ed = j->pull_ed, .steps = j->steps, .seed = j->seed, .threads = j->threads, .reach_samples = rs}, &c, err, errsz)) {
       fc_coupling_free(&c);
       goto out;
     }
@@ -222,8 +222,7 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
       const fc_perturb none = {0, 0, 0, 0};
       fc_coupling cs;
       char e2[600];
-      const int ok = fc_coupling_run(&os.m[s], 1, &none, j->pull_fdp, j->pull_ed, j->steps, j->seed, 1, 0, &cs, e2,
-                                     sizeof e2) == 0 &&
+      const int ok = fc_coupling_run(&os.m[s], &(fc_coupling_opts){.fingers = 1, .pert = none, .pull_fdp = j->pull_fdp, .pull_ed = j->pull_ed, .steps = j->steps, .seed = j->seed, .threads = 1, .reach_samples = 0}, &cs, e2, sizeof e2) == 0 &&
                      cs.ok[0] == 1;
       snprintf(c.set_name[c.set_n], sizeof c.set_name[0], "%s", os.m[s].name);
       c.set_slope[c.set_n++] = ok ? cs.slope_nominal : NAN;

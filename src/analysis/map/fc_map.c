@@ -33,9 +33,10 @@ static double condition(const double F[3][FC_NT]) {
   return s2 > 1e-12 * s0 ? s0 / s2 : INFINITY;
 }
 
-fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, double mcp_hi, double pip_lo, double pip_hi,
-               double step, int dip_fixed, double dip_ratio, double dip_deg, int use_static, int threads, fc_map *r, char *err,
-               size_t errsz) {
+fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_grid *g, fc_map *r, char *err, size_t errsz) {
+  const double mcp_lo = g->mcp_lo, mcp_hi = g->mcp_hi, pip_lo = g->pip_lo, pip_hi = g->pip_hi, step = g->step_deg;
+  const double dip_ratio = g->dip_ratio, dip_deg = g->dip_deg;
+  const int dip_fixed = g->dip_fixed, use_static = g->use_static, threads = g->threads;
   (void)threads; /* used by the OpenMP pragmas only */
   memset(r, 0, sizeof *r);
   r->nm = (int)floor((mcp_hi - mcp_lo) / step + 1e-9) + 1;

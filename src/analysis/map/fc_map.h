@@ -36,10 +36,18 @@ typedef struct {
   fc_forces_opts opt; /* the analysis's options (tension box) at every posture */
 } fc_map;
 
-/* grid from lo to hi (deg, inclusive) by step */
-fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, double mcp_lo, double mcp_hi, double pip_lo, double pip_hi,
-               double step, int dip_fixed, double dip_ratio, double dip_deg, int use_static, int threads, fc_map *r, char *err,
-               size_t errsz);
+/* the grid of postures and what is mapped on it */
+typedef struct {
+  double mcp_lo, mcp_hi, pip_lo, pip_hi, step_deg; /* MCP and PIP from lo to hi (deg, inclusive) by step */
+  int dip_fixed;                                   /* 0: DIP = dip_ratio x PIP; 1: DIP = dip_deg */
+  double dip_ratio, dip_deg;
+  int use_static; /* 0: the compliant zonotope; 1: the exact static set */
+  int threads;
+} fc_map_grid;
+
+/* the map over the grid g: FC_RC_OK, FC_RC_BADINPUT (a grid outside the range of motion, found
+   before any work) or another failure, with err */
+fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_grid *g, fc_map *r, char *err, size_t errsz);
 void fc_map_free(fc_map *r);
 /* grid.csv, one heat map per quantity (contours, the maximum marked), report.md */
 /* sets (NULL or none): the other parameter sets on which a static map's headline postures are

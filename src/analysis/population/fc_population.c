@@ -42,7 +42,7 @@ static int pfail(popl *L, const char *s, const char *n, const char *v, const cha
 
 static int whole(const char *v, double lo, double hi, long *out) {
   double x;
-  if (fc_parse_number(v, &x) || x != floor(x) || x < lo || x > hi) return -1;
+  if (fc_ini_number(v, &x) || x != floor(x) || x < lo || x > hi) return -1;
   *out = (long)x;
   return 0;
 }
@@ -135,7 +135,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       L->out_has_kind[k] = 1;
     } else if (!strcmp(name, "pip")) {
       double x;
-      if (fc_parse_number(val, &x) || x < 0 || x > 120) return pfail(L, sec, name, val, "expected the PIP angle in degrees, 0..120");
+      if (fc_ini_number(val, &x) || x < 0 || x > 120) return pfail(L, sec, name, val, "expected the PIP angle in degrees, 0..120");
       o->pip_deg = x;
     } else if (!strcmp(name, "samples")) {
       if (whole(val, 16, 1e5, &n)) return pfail(L, sec, name, val, "expected 16..1e5 samples");
@@ -164,7 +164,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   }
   if (!strcmp(sec, "require")) {
     double x;
-    if (fc_parse_number(val, &x)) return pfail(L, sec, name, val, "expected the value an output must reach (at least)");
+    if (fc_ini_number(val, &x)) return pfail(L, sec, name, val, "expected the value an output must reach (at least)");
     if (L->nreq == FC_POP_MAXOUT) return pfail(L, sec, name, val, "at most 16 requirements");
     snprintf(L->req_name[L->nreq], sizeof L->req_name[0], "%.63s", name);
     L->req_val[L->nreq] = x;
@@ -175,7 +175,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     char a[64], b[64], tail;
     double x;
     if (sscanf(name, " %63[^, ] , %63[^, ] %c", a, b, &tail) != 2) return pfail(L, sec, name, val, "expected NAME1, NAME2 = RHO (two parameters of the file)");
-    if (fc_parse_number(val, &x) || !(x > -1 && x < 1)) return pfail(L, sec, name, val, "expected a rank correlation strictly between -1 and 1");
+    if (fc_ini_number(val, &x) || !(x > -1 && x < 1)) return pfail(L, sec, name, val, "expected a rank correlation strictly between -1 and 1");
     if (L->ncorr == 64) return pfail(L, sec, name, val, "at most 64 correlations");
     snprintf(L->corr_a[L->ncorr], 64, "%s", a);
     snprintf(L->corr_b[L->ncorr], 64, "%s", b);
@@ -203,7 +203,7 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
 static int load_specimens(popl *L, const fc_model *m, char *err, size_t errsz) {
   fc_population *p = L->p;
   char path[1100], msg[1200];
-  if (fc_path_beside(path, sizeof path, p->path, p->specimens)) { snprintf(err, errsz, "%s:%d: specimens: path too long", p->path, L->spec_line); return -1; }
+  if (fc_ini_path_beside(path, sizeof path, p->path, p->specimens)) { snprintf(err, errsz, "%s:%d: specimens: path too long", p->path, L->spec_line); return -1; }
   FILE *f = fopen(path, "r");
   if (!f) { snprintf(err, errsz, "%s:%d: [population] specimens = %s: cannot open %s: %s", p->path, L->spec_line, p->specimens, path, strerror(errno)); return -1; }
   char *line = NULL;
@@ -370,7 +370,7 @@ static int load_file(const char *path, fc_population *p, fc_model *m, int need_o
     if (o->kind == FC_OUT_ASSIST || o->kind == FC_OUT_ALONE) {
       if (!o->design[0]) { snprintf(err, errsz, "%s:%d: [output %s]: an %s output needs design = FILE (a design file)", path, L->out_line[k], o->name, o->kind == FC_OUT_ASSIST ? "assist" : "alone"); goto out; }
       char dp[1100];
-      if (fc_path_beside(dp, sizeof dp, path, o->design)) { snprintf(err, errsz, "%s:%d: [output %s] design: path too long", path, L->out_line[k], o->name); goto out; }
+      if (fc_ini_path_beside(dp, sizeof dp, path, o->design)) { snprintf(err, errsz, "%s:%d: [output %s] design: path too long", path, L->out_line[k], o->name); goto out; }
       o->des = calloc(1, sizeof *o->des);
       if (!o->des) { snprintf(err, errsz, "out of memory"); goto out; }
       if (fc_design_load(dp, m, o->des, msg, sizeof msg)) { snprintf(err, errsz, "%s:%d: [output %s] design = %s: %s", path, L->out_line[k], o->name, o->design, msg); goto out; }
@@ -529,7 +529,7 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
       if (!have_c) { /* the coupling command's protocol, at its defaults */
         fc_job cj;
         fc_job_default(&cj, FC_JOB_COUPLING);
-        have_c = fc_coupling_run(&m, 1, &none, cj.pull_fdp, cj.pull_ed, cj.steps, 1, 1, 0, &c, err, sizeof err) == FC_RC_OK ? 1 : -1;
+        have_c = fc_coupling_run(&m, &(fc_coupling_opts){.fingers = 1, .pert = none, .pull_fdp = cj.pull_fdp, .pull_ed = cj.pull_ed, .steps = cj.steps, .seed = 1, .threads = 1, .reach_samples = 0}, &c, err, sizeof err) == FC_RC_OK ? 1 : -1;
       }
       if (have_c == 1 && c.ok[0] == 1) y[k] = o->kind == FC_OUT_COUPLING ? c.slope_nominal : dip_at(&c, o->pip_deg);
     } else if (o->kind == FC_OUT_REACH_AREA) {

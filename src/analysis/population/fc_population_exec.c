@@ -131,7 +131,7 @@ static uint64_t pop_key(const fc_model *base, const fc_population *p) {
   for (int k = 0; k < p->nout; k++) {
     h = fc_fnv(h, p->out[k].q, sizeof p->out[k].q);
     char dp[1200]; /* the loader read the design file from this path (one too long was refused there) */
-    if (p->out[k].design[0] && !fc_path_beside(dp, sizeof dp, p->path, p->out[k].design) && fc_fnv_file(dp, &h)) h = fc_fnv(h, "(unreadable)", 12);
+    if (p->out[k].design[0] && !fc_ini_path_beside(dp, sizeof dp, p->path, p->out[k].design) && fc_fnv_file(dp, &h)) h = fc_fnv(h, "(unreadable)", 12);
   }
   return h ^ base->checksum;
 }

@@ -314,7 +314,7 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
     eval_moved(ws, m, &plan[k], -h, ld, lp, nl0, st->v, gm, NULL, 1);
     for (int i = 0; i < nv; i++) Gl[k * nv + i] = (gp[i] - gm[i]) / (2 * h);
   }
-  if (fc_state_sens_nl(nl0, fixed, st->v, np, Gl, Dl)) {
+  if (fc_solve_state_sens_nl(nl0, fixed, st->v, np, Gl, Dl)) {
     snprintf(err, errsz, "the equilibrium is singular here (a node whose elements are all slack): no sensitivity");
     return -1;
   }

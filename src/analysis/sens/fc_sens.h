@@ -3,7 +3,7 @@
  * k_rot, TENDON.fmax, group.NAME). A scale or a group is differentiated per unit of its relative
  * change (the model's current values times 1 + d): divide by the current multiplier for the
  * derivative per unit of the multiplier. The state's derivative dv/dp comes from the
- * implicit function theorem on the equilibrium (fc_state_sens: the exact Hessian and the active
+ * implicit function theorem on the equilibrium (fc_solve_state_sens: the exact Hessian and the active
  * range-of-motion constraints); the partial derivative of the equilibrium equations with respect
  * to the parameter, at the fixed state, is a central difference of the exact energy gradient (one
  * gradient evaluation per side, no solve). Derived quantities (tensions, tip force, excursions)

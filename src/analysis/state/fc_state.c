@@ -173,7 +173,7 @@ void fc_state_json_fields(fc_json *j, const fc_model *m, const fc_load *ld, cons
     fc_json_str(j, fc_joint_name[q], st->info.on_limit[q] == 0 ? "none" : st->info.on_limit[q] == 2 ? "ab_coupling" : st->info.on_limit[q] < 0 ? "lower" : "upper");
   fc_json_end(j);
   fc_json_bool(j, "converged", st->info.status == FC_CONVERGED);
-  fc_json_str(j, "status", fc_status_str(st->info.status));
+  fc_json_str(j, "status", fc_solve_status_str(st->info.status));
   fc_json_int(j, "iterations", st->info.iterations);
   fc_json_int(j, "continuation_steps", st->info.steps);
   fc_json_numf(j, "residual", "%.6g", st->info.residual_joint > st->info.residual_node ? st->info.residual_joint : st->info.residual_node);

@@ -1,4 +1,4 @@
-/* fc_params.c: reading a parameter file (the INI text that fc_model_print writes) through inih.
+/* fc_model_file.c: reading a parameter file (the INI text that fc_model_print writes) through inih.
  * The file holds a complete set, the network table included, so it can change the topology.
  * Errors name the file, the line and the field, and say what was expected. */
 #include "fc_model.h"
@@ -20,7 +20,7 @@ static const double DEG = M_PI / 180.0;
 
 #define M_(f) offsetof(fc_model, f)
 #define J_(f) offsetof(fc_model, f), sizeof(double)
-const fc_pfield fc_pfields[] = {
+const fc_pfield fc_model_fields[] = {
     {"model", "node_mass_mg", FC_PF_NUM, M_(node_mass), 0, 1e-9, 1e9, 1e-9, 1e9, "mg"},
     {"model", "node_damping_Ns_per_mm", FC_PF_NUM, M_(node_damping), 0, 1, 0, 0, 1e6, "N s/mm"},
     {"model", "soft_stiffness_N_per_mm", FC_PF_NUM, M_(K_soft), 0, 1, 0, 1e-9, 1e6, "N/mm"},
@@ -50,7 +50,7 @@ const fc_pfield fc_pfields[] = {
     {"tendon", "max_force_N", FC_PF_NUM, J_(fmax), 1, 0, 1e-6, 1e5, "N"},
     {"element", "stiffness_N_per_mm", FC_PF_NUM, offsetof(fc_model, el) + offsetof(fc_element, K), sizeof(fc_element), 1, 0, 1e-9, 1e6, "N/mm"},
 };
-const int fc_npfields = (int)(sizeof fc_pfields / sizeof fc_pfields[0]);
+const int fc_model_nfields = (int)(sizeof fc_model_fields / sizeof fc_model_fields[0]);
 #undef M_
 #undef J_
 
@@ -76,7 +76,7 @@ static int fail(loader *L, const char *section, const char *name, const char *va
 static int num(loader *L, const char *sec, const char *name, const char *v, double *out, double lo, double hi, const char *unit) {
   double x;
   char what[128];
-  if (fc_parse_number(v, &x)) {
+  if (fc_ini_number(v, &x)) {
     snprintf(what, sizeof what, "expected a finite number (%s)", unit);
     fail(L, sec, name, v, what);
     return -1;
@@ -101,8 +101,8 @@ static int unknown(loader *L, const char *sec, const char *name, const char *v) 
 /* a key of the table in section kind ("model", "joint", ...) for item i: 1 read, 0 failed (the
    message set), -1 not a key of the table */
 static int table_field(loader *L, const char *kind, int item, const char *sec, const char *name, const char *v) {
-  for (int k = 0; k < fc_npfields; k++) {
-    const fc_pfield *p = &fc_pfields[k];
+  for (int k = 0; k < fc_model_nfields; k++) {
+    const fc_pfield *p = &fc_model_fields[k];
     if (strcmp(p->section, kind) || strcmp(p->key, name)) continue;
     char *base = (char *)L->m + p->off + (size_t)item * p->stride;
     if (p->type == FC_PF_ONOFF) return onoff(L, sec, name, v, (int *)base) ? 0 : 1;
@@ -337,7 +337,7 @@ out:
 
 const char *fc_model_dir(void) {
   const char *e = getenv("FINGERCAP_MODELS");
-  return e && *e ? e : fc_data_dir("models");
+  return e && *e ? e : fc_paths_data_dir("models");
 }
 
 int fc_model_open(fc_model *m, const char *name_or_path, char *err, size_t errsz) {

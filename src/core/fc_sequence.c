@@ -1,4 +1,4 @@
-/* fc_seq.c: quasi-static sequences with joint friction: each step's stick-slip equilibrium (the
+/* fc_sequence.c: quasi-static sequences with joint friction: each step's stick-slip equilibrium (the
  * joints that stick held, the others sliding against the kinetic friction torque), the states
  * and postures of a protocol's steps, and their table. */
 #include "fc_dyn.h"
@@ -116,7 +116,7 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
   return FC_NOT_CONVERGED;
 }
 
-int fc_solve_path_friction(const fc_model *m, const fc_load *ld, const fc_drive *da, const fc_drive *db, double *v,
+int fc_sequence_path_friction(const fc_model *m, const fc_load *ld, const fc_drive *da, const fc_drive *db, double *v,
                            fc_info *info, fc_seq_result *sr) {
   /* quasi-static loading in equal increments; at the end of each increment every joint ends
      either stuck or in sliding equilibrium */
@@ -146,8 +146,8 @@ int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_s
   double v0[FC_MAXV];
   memcpy(v0, st->v, sizeof v0);
   memset(sr, 0, sizeof *sr);
-  int s = fc_solve_path_friction(m, ld, &d0, &d1, st->v, &st->info, sr);
-  fc_state_finish(m, ld, &d1, NULL, v0, st);
+  int s = fc_sequence_path_friction(m, ld, &d0, &d1, st->v, &st->info, sr);
+  fc_solve_state_finish(m, ld, &d1, NULL, v0, st);
   return s;
 }
 
@@ -160,7 +160,7 @@ int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, do
     fc_drive_at(m, p->in[s], 1, &db);
     fc_info inf = {0};
     fc_seq_result sr = {{0}, {0}, 0};
-    int r = friction ? fc_solve_path_friction(m, &p->load, &da, &db, v, &inf, &sr)
+    int r = friction ? fc_sequence_path_friction(m, &p->load, &da, &db, v, &inf, &sr)
                      : fc_solve_path(m, &p->load, &da, &db, NULL, v, &inf);
     if (r != FC_CONVERGED) return -1 - s;
     memcpy(vout[s], v, sizeof v);
