@@ -1,0 +1,16 @@
+# bench.mk: the benchmarks (make bench, make bench-instr).
+
+bench:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory $(B)tests/bench $(B)tests/sweep fingercap
+	./$(B)tests/bench
+	./$(B)tests/sweep --cases $(SWEEP_CASES) --seed $(SWEEP_SEED) --bench
+	FINGERCAP=./fingercap bash tests/bench_population.sh
+	node tests/browser/explore.mjs --bench
+
+# the solver's instructions a solve (valgrind's callgrind): steady where times on a shared machine are not
+bench-instr:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory install-pkgs PKGLIST="valgrind"
+	@$(MAKE) --no-print-directory $(B)tests/bench_instr
+	BENCH_INSTR=$(CURDIR)/$(B)tests/bench_instr bash tests/bench_instr.sh

@@ -1,0 +1,38 @@
+# tests.mk: the test suite (make check), the staged install test, the Python package's tests, the
+# output scan and the solver sweep.
+
+# a staged install (DESTDIR), the example program built against it with pkg-config and run, the
+# installed program run from there (its data found relative to its prefix), then uninstalled
+check-install: $(if $(filter build/,$(B)),fingercap)
+	@tests/install_test.sh
+
+# the Python package over the shared library: pytest compares every call with the command line
+python-check: $(B)src/libfingercap.so $(B)fingercap
+	@cd python && FINGERCAP=$(CURDIR)/$(B)fingercap FINGERCAP_LIB=$(CURDIR)/$(B)src/libfingercap.so /usr/bin/python3 -m pytest -q tests
+
+# check and run install what is missing first, then build in a fresh make (so that pkg-config
+# sees the packages just installed). SANITIZE=1: the same suite on the sanitized build (every
+# fingercap the tests start is the sanitized one too); a sanitizer report fails the test. The
+# one long RK4 integration (minutes under the sanitizers) is left to the plain run.
+check:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory $(B)fingercap $(B)tests/run_tests $(B)tests/sweep $(if $(filter build/,$(B)),fingercap)
+	@cd tests && FINGERCAP=$(CURDIR)/$(B)fingercap SWEEP=$(CURDIR)/$(B)tests/sweep $(if $(filter 1,$(SANITIZE)),FC_SKIP_RK4=1) \
+	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
+	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(CURDIR)/$(B)tests/run_tests
+	@ASAN_OPTIONS=detect_leaks=1 node tests/browser/explore.mjs --fingercap $(CURDIR)/$(B)fingercap
+	@if [ "$(SANITIZE)" != 1 ]; then tests/layers.sh && $(MAKE) --no-print-directory $(B)src/libfingercap.so && tests/install_test.sh && $(MAKE) --no-print-directory python-check; fi
+
+# the main job, then a scan of everything it wrote: no table, report or JSON file holds a
+# non-finite number (tests/scan_outputs.sh)
+check-outputs: run
+	@tests/scan_outputs.sh outputs
+
+# the solver over random loadings (tests/sweep.c): SWEEP_CASES cases from seed SWEEP_SEED; every
+# case that does not converge is listed with the command line that repeats it
+SWEEP_CASES ?= 20000
+SWEEP_SEED ?= 1
+sweep:
+	@$(MAKE) --no-print-directory deps
+	@$(MAKE) --no-print-directory $(B)tests/sweep
+	./$(B)tests/sweep --cases $(SWEEP_CASES) --seed $(SWEEP_SEED)
