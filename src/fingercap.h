@@ -34,11 +34,11 @@ extern "C" {
 /* return codes */
 enum {
   FINGERCAP_OK = 0,
-  FINGERCAP_EBADINPUT = 2,   /* an argument the model cannot use; the JSON says which and why */
-  FINGERCAP_ENOCONV = 3,     /* the computation did not converge (a solve's JSON has "converged": false) */
-  FINGERCAP_ENOTFOUND = 4,   /* no such call */
+  FINGERCAP_EBADINPUT = 2, /* an argument the model cannot use; the JSON says which and why */
+  FINGERCAP_ENOCONV = 3,   /* the computation did not converge (a solve's JSON has "converged": false) */
+  FINGERCAP_ENOTFOUND = 4, /* no such call */
   FINGERCAP_ENOMEM = 5,
-  FINGERCAP_EINVAL = 6       /* a NULL where a value is needed */
+  FINGERCAP_EINVAL = 6 /* a NULL where a value is needed */
 };
 
 /* "0.1.0" */
@@ -68,13 +68,13 @@ void fingercap_free(void *p);
 #define FINGERCAP_MAX_TENDONS 8
 #define FINGERCAP_MAX_ELEMENTS 40
 typedef struct {
-  int converged;                 /* 1; 0: the fields hold the last iterate (and the status says why) */
-  char status[32];               /* "converged", "line search failed", ... */
+  int converged;   /* 1; 0: the fields hold the last iterate (and the status says why) */
+  char status[32]; /* "converged", "line search failed", ... */
   int iterations;
-  double residual;               /* the largest equation residual (N mm at a joint, or N at a node) */
-  double q_deg[4];               /* ab, mcp, pip, dip */
-  double tip_mm[3];              /* the fingertip, base frame */
-  int contact;                   /* 1: tip_force_N is the tared force on the environment (base frame) */
+  double residual;  /* the largest equation residual (N mm at a joint, or N at a node) */
+  double q_deg[4];  /* ab, mcp, pip, dip */
+  double tip_mm[3]; /* the fingertip, base frame */
+  int contact;      /* 1: tip_force_N is the tared force on the environment (base frame) */
   double tip_force_N[3];
   int ntendons;
   char tendon[FINGERCAP_MAX_TENDONS][16];
@@ -87,8 +87,8 @@ typedef struct {
 
 /* one solve into *out: FINGERCAP_OK, FINGERCAP_ENOCONV (out holds the last iterate), or
    FINGERCAP_EBADINPUT with the reason in err (errsz bytes) */
-int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const char *const *values, fingercap_state *out, char *err,
-                    unsigned long errsz);
+int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const char *const *values,
+                    fingercap_state *out, char *err, unsigned long errsz);
 
 #ifdef __cplusplus
 }

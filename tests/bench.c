@@ -29,7 +29,10 @@ static double now(void) {
   clock_gettime(CLOCK_MONOTONIC, &t);
   return t.tv_sec + 1e-9 * t.tv_nsec;
 }
-static int cmpd(const void *a, const void *b) { double x = *(const double *)a, y = *(const double *)b; return (x > y) - (x < y); }
+static int cmpd(const void *a, const void *b) {
+  double x = *(const double *)a, y = *(const double *)b;
+  return (x > y) - (x < y);
+}
 
 int main(int argc, char **argv) {
   fc_gsl_errors_returned();
@@ -67,7 +70,10 @@ int main(int argc, char **argv) {
         double t0 = now();
         int s = fc_solve(&m, &loads[i], 0, &cold[i]);
         double dt = now() - t0;
-        if (round == 0 && rep == 0) { fails += s != FC_CONVERGED; iters += cold[i].info.iterations; }
+        if (round == 0 && rep == 0) {
+          fails += s != FC_CONVERGED;
+          iters += cold[i].info.iterations;
+        }
         if (dt < tcold[i]) tcold[i] = dt;
       }
     /* (b) */
@@ -81,7 +87,8 @@ int main(int argc, char **argv) {
         if (round == 0 && rep == 0) {
           wfails += s != FC_CONVERGED;
           witers += w.info.iterations;
-          for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - cold[i].v[j]) > wdiff) wdiff = fabs(w.v[j] - cold[i].v[j]);
+          for (int j = 0; j < FC_NJ; j++)
+            if (fabs(w.v[j] - cold[i].v[j]) > wdiff) wdiff = fabs(w.v[j] - cold[i].v[j]);
         }
         if (dt < twarm[i]) twarm[i] = dt;
       }
@@ -97,7 +104,10 @@ int main(int argc, char **argv) {
         int s = fc_solve_warm(&m, &path[i], &pw);
         double dt = now() - t1;
         if (dt < tpath[i]) tpath[i] = dt;
-        if (round == 0 && rep == 0) { pfails += s != FC_CONVERGED; piters += pw.info.iterations; }
+        if (round == 0 && rep == 0) {
+          pfails += s != FC_CONVERGED;
+          piters += pw.info.iterations;
+        }
       }
     }
     /* (b3) warm from a neighbouring finger: the same loads on a population member (five parameters
@@ -119,7 +129,8 @@ int main(int argc, char **argv) {
             nbiters += w.info.iterations;
             fc_state r;
             fc_solve(&nb, &nl[i], 0, &r);
-            for (int j = 0; j < FC_NJ; j++) if (fabs(w.v[j] - r.v[j]) > nbdiff) nbdiff = fabs(w.v[j] - r.v[j]);
+            for (int j = 0; j < FC_NJ; j++)
+              if (fabs(w.v[j] - r.v[j]) > nbdiff) nbdiff = fabs(w.v[j] - r.v[j]);
           }
         }
       fc_model_free(&nb);
@@ -145,39 +156,51 @@ int main(int argc, char **argv) {
     nc_fail += fc_sim_steady(&m, &loads[i], FC_RK4, 0, 0, 1e-3, 5.0, v, &ts, &nr) != 0;
     tc += now() - t1;
     rhs_c += nr;
-    for (int j = 0; j < FC_NJ; j++) if (fabs(v[j] - cold[i].v[j]) > diff_c) diff_c = fabs(v[j] - cold[i].v[j]);
+    for (int j = 0; j < FC_NJ; j++)
+      if (fabs(v[j] - cold[i].v[j]) > diff_c) diff_c = fabs(v[j] - cold[i].v[j]);
     t1 = now();
     nd_fail += fc_sim_steady(&m, &loads[i], FC_BDF, 0, 0, 1e-3, 5.0, v, &ts, &nr) != 0;
     td += now() - t1;
     rhs_d += nr;
-    for (int j = 0; j < FC_NJ; j++) if (fabs(v[j] - cold[i].v[j]) > diff_d) diff_d = fabs(v[j] - cold[i].v[j]);
+    for (int j = 0; j < FC_NJ; j++)
+      if (fabs(v[j] - cold[i].v[j]) > diff_d) diff_d = fabs(v[j] - cold[i].v[j]);
     fprintf(stderr, "dynamics %d/%d: cumulative rhs evaluations rk4 %ld, bdf %ld\n", i + 1, ndyn, rhs_c, rhs_d);
   }
   fprintf(stderr, "\n");
   double rate_a = n / total_a, rate_b = n / total_b, rate_c = ndyn / tc, rate_d = ndyn / td;
   const double D = 180 / M_PI;
-  printf("fingercap %s benchmark: model %s, %d random tension inputs (seed %lu), every tendon a hanging weight 0..Fmax\n", FC_VERSION, m.name, n, seed);
+  printf(
+      "fingercap %s benchmark: model %s, %d random tension inputs (seed %lu), every tendon a hanging weight 0..Fmax\n",
+      FC_VERSION, m.name, n, seed);
   printf("%-44s %14s %12s %10s\n", "method", "solves/s", "median_us", "failures");
   printf("%-44s %14.0f %12.2f %10d\n", "(a) direct, from rest", rate_a, 1e6 * med_a[n / 2], fails);
-  printf("%-44s %14.0f %12.2f %10d\n", "(b) direct, warm from the last random load", rate_b, 1e6 * med_b[n / 2], wfails);
+  printf("%-44s %14.0f %12.2f %10d\n", "(b) direct, warm from the last random load", rate_b, 1e6 * med_b[n / 2],
+         wfails);
   printf("%-44s %14s %12.2f %10d\n", "(b2) direct, warm along a path (1 % steps)", "", 1e6 * tpath[n / 2], pfails);
   printf("%-44s %14s %12.2f %10d\n", "(b3) direct, warm from a neighbouring finger", "", 1e6 * tnb[n / 2], nbfails);
   char lab[64];
   snprintf(lab, sizeof lab, "(c) RK4 to |dq/dt| < 1e-3 rad/s (first %d)", ndyn);
   printf("%-44s %14.3f %12.0f %10d\n", lab, rate_c, 1e6 * tc / ndyn, nc_fail);
   printf("%-44s %14.1f %12.0f %10d\n", "(d) BDF (GSL msbdf, analytic Jacobian)", rate_d, 1e6 * td / ndyn, nd_fail);
-  printf("mean Newton iterations: %.2f from rest, %.2f warm from the last random load, %.2f along a path, %.2f from a neighbouring finger; RK4 step %.3g s, %.0f rhs per run; BDF %.0f rhs per run\n",
-         (double)iters / n, (double)witers / n, (double)piters / n, (double)nbiters / n, fc_rk4_dt(&m), (double)rhs_c / ndyn, (double)rhs_d / ndyn);
+  printf("mean Newton iterations: %.2f from rest, %.2f warm from the last random load, %.2f along a path, %.2f from a "
+         "neighbouring finger; RK4 step %.3g s, %.0f rhs per run; BDF %.0f rhs per run\n",
+         (double)iters / n, (double)witers / n, (double)piters / n, (double)nbiters / n, fc_rk4_dt(&m),
+         (double)rhs_c / ndyn, (double)rhs_d / ndyn);
   printf("largest angle difference: (b3) vs the neighbour's solve from rest %.2g deg\n", nbdiff * 180 / M_PI);
-  printf("largest angle difference: (a) vs (c) %.2g deg, (a) vs (d) %.2g deg, (a) vs (b) %.2g deg\n", diff_c * D, diff_d * D, wdiff * D);
+  printf("largest angle difference: (a) vs (c) %.2g deg, (a) vs (d) %.2g deg, (a) vs (b) %.2g deg\n", diff_c * D,
+         diff_d * D, wdiff * D);
   printf("bench: direct_median_us %.2f us\n", 1e6 * med_a[n / 2]);
   printf("bench: direct_solves_per_s %.0f 1/s\n", rate_a);
   printf("bench: warm_median_us %.2f us\n", 1e6 * med_b[n / 2]);
   /* the same two figures under the names the population work tracks them by */
   printf("bench: solve_median_us %.2f us (target <= 5)\n", 1e6 * med_a[n / 2]);
-  printf("bench: solve_warm_median_us %.2f us (target <= 2; warm from the last of independent random loads)\n", 1e6 * med_b[n / 2]);
-  printf("bench: solve_warm_path_median_us %.2f us (target <= 2; warm along a path of 1 %% steps)\n", 1e6 * tpath[n / 2]);
-  printf("bench: solve_warm_neighbour_median_us %.2f us (warm from a neighbouring finger's solution of the same load, as a population's reach_area starts)\n", 1e6 * tnb[n / 2]);
+  printf("bench: solve_warm_median_us %.2f us (target <= 2; warm from the last of independent random loads)\n",
+         1e6 * med_b[n / 2]);
+  printf("bench: solve_warm_path_median_us %.2f us (target <= 2; warm along a path of 1 %% steps)\n",
+         1e6 * tpath[n / 2]);
+  printf("bench: solve_warm_neighbour_median_us %.2f us (warm from a neighbouring finger's solution of the same load, "
+         "as a population's reach_area starts)\n",
+         1e6 * tnb[n / 2]);
   printf("bench: warm_solves_per_s %.0f 1/s\n", rate_b);
   printf("bench: rk4_solves_per_s %.4g 1/s\n", rate_c);
   printf("bench: bdf_solves_per_s %.4g 1/s\n", rate_d);
@@ -192,7 +215,10 @@ int main(int argc, char **argv) {
     o.nsamples = 0;
     fc_forces r;
     char err[256];
-    if (fc_forces_run(&m, &o, &r, err, sizeof err)) { printf("forces failed: %s\n", err); return 1; }
+    if (fc_forces_run(&m, &o, &r, err, sizeof err)) {
+      printf("forces failed: %s\n", err);
+      return 1;
+    }
     static double dirs[226][3];
     int nd = fc_forces_directions(dirs, 200);
     double best = 1e300;
@@ -203,23 +229,40 @@ int main(int argc, char **argv) {
       fc_hull h;
       fc_hull3(fv, nv, &h, err, sizeof err);
       for (int k = 0; k < nd; k++) fc_forces_fmap_support(&r.compliant.map, dirs[k], &v, t);
-      for (int k = 0; k < 12; k++) { double d[3] = {0, 0, 0}; d[(k / 2) % 3] = k % 2 ? -1 : 1; fc_forces_fmap_support(&r.compliant.map, d, &v, t); }
-      for (int k = 0; k < 6; k++) { double d[3] = {0, 0, 0}; d[k / 2] = k % 2 ? -1 : 1; fc_forces_fmap_strict(&r.compliant.map, d, &v, t); }
+      for (int k = 0; k < 12; k++) {
+        double d[3] = {0, 0, 0};
+        d[(k / 2) % 3] = k % 2 ? -1 : 1;
+        fc_forces_fmap_support(&r.compliant.map, d, &v, t);
+      }
+      for (int k = 0; k < 6; k++) {
+        double d[3] = {0, 0, 0};
+        d[k / 2] = k % 2 ? -1 : 1;
+        fc_forces_fmap_strict(&r.compliant.map, d, &v, t);
+      }
       double target[3] = {0, 5, 0};
       fc_forces_fmap_min_effort(&r.compliant.map, target, m.fmax, 0, &v, t);
       fc_forces_fmap_min_effort(&r.compliant.map, target, m.fmax, 1, &v, t);
       double dt = now() - t1;
       if (dt < best) best = dt;
-      fc_hull_free(&h); free(fv); free(tv);
+      fc_hull_free(&h);
+      free(fv);
+      free(tv);
     }
     fc_forces_free(&r);
     double t1 = now();
-    o.nsamples = 10000; o.threads = 2;
-    if (fc_forces_run(&m, &o, &r, err, sizeof err)) { printf("forces failed: %s\n", err); return 1; }
+    o.nsamples = 10000;
+    o.threads = 2;
+    if (fc_forces_run(&m, &o, &r, err, sizeof err)) {
+      printf("forces failed: %s\n", err);
+      return 1;
+    }
     double tnl = now() - t1;
     fc_forces_free(&r);
     double lo[FC_NT], hi[FC_NT];
-    for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+    for (int t = 0; t < m.nt; t++) {
+      lo[t] = m.fmin;
+      hi[t] = m.fmax[t];
+    }
     fc_reach rr;
     t1 = now();
     fc_reach_run(&m, 20000, 0, lo, hi, 1, 1, &rr, err, sizeof err);
@@ -230,7 +273,8 @@ int main(int argc, char **argv) {
     double t2t = now() - t1;
     int rfail = rr.nfail;
     fc_reach_free(&rr);
-    printf("\nanalyses: zonotope hull + %d support LPs + 6 strict + 2 least-effort LPs %.3f ms; reach 20000 samples on 1 thread %.2f s, 1e5 on 2 threads %.2f s (%d failed); nonlinear set 1e4 samples %.2f s\n",
+    printf("\nanalyses: zonotope hull + %d support LPs + 6 strict + 2 least-effort LPs %.3f ms; reach 20000 samples on "
+           "1 thread %.2f s, 1e5 on 2 threads %.2f s (%d failed); nonlinear set 1e4 samples %.2f s\n",
            nd + 12, best * 1e3, t1t, t2t, rfail, tnl);
     printf("bench: polytope_ms %.3f ms\n", best * 1e3);
     printf("bench: reach_solves_per_s_1t %.0f 1/s\n", 20000 / t1t);
@@ -246,13 +290,18 @@ int main(int argc, char **argv) {
     for (int rep = 0; rep < 4; rep++) { /* 1, 2, 1, 2 threads: the best of two each */
       int th = 1 + rep % 2;
       t1 = now();
-      if (fc_map_run(&m, &mo, &(fc_map_grid){-30, 90, 0, 110, 5, 0, 2.0 / 3.0, 0, 0, th}, &mp, err, sizeof err)) { printf("map failed: %s\n", err); return 1; }
+      if (fc_map_run(&m, &mo, &(fc_map_grid){-30, 90, 0, 110, 5, 0, 2.0 / 3.0, 0, 0, th}, &mp, err, sizeof err)) {
+        printf("map failed: %s\n", err);
+        return 1;
+      }
       double dt = now() - t1;
       if (dt < tm[th - 1]) tm[th - 1] = dt;
       nfail = mp.nfail;
       fc_map_free(&mp);
     }
-    printf("\nmap: 25 x 23 postures, %d failed; best of two: %.2f s on 1 thread, %.2f s on 2 (speed-up %.2fx; target < 60 s on 2)\n", nfail, tm[0], tm[1], tm[0] / tm[1]);
+    printf("\nmap: 25 x 23 postures, %d failed; best of two: %.2f s on 1 thread, %.2f s on 2 (speed-up %.2fx; target < "
+           "60 s on 2)\n",
+           nfail, tm[0], tm[1], tm[0] / tm[1]);
     printf("bench: map_25x23_1t_s %.2f s\n", tm[0]);
     printf("bench: map_25x23_2t_s %.2f s\n", tm[1]);
     /* the static strict maxima: the torque map of uniform 10 N (one slack pattern) against the
@@ -271,12 +320,18 @@ int main(int argc, char **argv) {
       npat = ss.npat;
       fc_kin kk;
       fc_kin_eval(&m, q, &kk);
-      for (int k = 0; k < 6; k++) { double d[3], v; fc_kin_strict_direction(kk.R, k, d); fc_static_max(&m, &ss, d, 1, &v, NULL, NULL, NULL); }
+      for (int k = 0; k < 6; k++) {
+        double d[3], v;
+        fc_kin_strict_direction(kk.R, k, d);
+        fc_static_max(&m, &ss, d, 1, &v, NULL, NULL, NULL);
+      }
       fc_static_free(&ss);
       dt = now() - t1;
       if (dt < te) te = dt;
     }
-    printf("\nstatic set at 45/45/10: torque map %.3f ms; exact over %d slack patterns with its 6 strict maxima %.2f ms (%.0fx)\n", tl * 1e3, npat, te * 1e3, te / tl);
+    printf("\nstatic set at 45/45/10: torque map %.3f ms; exact over %d slack patterns with its 6 strict maxima %.2f "
+           "ms (%.0fx)\n",
+           tl * 1e3, npat, te * 1e3, te / tl);
     printf("bench: static_exact_ms %.2f ms\n", te * 1e3);
     printf("bench: static_exact_ratio %.0f x\n", te / tl);
     /* the whole forces analysis at 45/45/10 (no samples): with the exact static set (its convex
@@ -291,20 +346,28 @@ int main(int argc, char **argv) {
       for (int rep = 0; rep < 3; rep++) {
         fc_forces fr2;
         t1 = now();
-        if (fc_forces_run(&m, &fo, &fr2, err, sizeof err)) { printf("forces failed: %s\n", err); return 1; }
+        if (fc_forces_run(&m, &fo, &fr2, err, sizeof err)) {
+          printf("forces failed: %s\n", err);
+          return 1;
+        }
         double dt = now() - t1;
         if (dt < tx) tx = dt;
         nv = fr2.stat_exact.hull.nv;
         fc_forces_free(&fr2);
         fo.linear_only = 1;
         t1 = now();
-        if (fc_forces_run(&m, &fo, &fr2, err, sizeof err)) { printf("forces failed: %s\n", err); return 1; }
+        if (fc_forces_run(&m, &fo, &fr2, err, sizeof err)) {
+          printf("forces failed: %s\n", err);
+          return 1;
+        }
         dt = now() - t1;
         if (dt < tt) tt = dt;
         fc_forces_free(&fr2);
         fo.linear_only = 0;
       }
-      printf("forces at 45/45/10 without samples: %.0f ms with the exact static set (%d hull vertices), %.1f ms without it (linear_only: no exact static set, no full-model corner solves)\n", tx * 1e3, nv, tt * 1e3);
+      printf("forces at 45/45/10 without samples: %.0f ms with the exact static set (%d hull vertices), %.1f ms "
+             "without it (linear_only: no exact static set, no full-model corner solves)\n",
+             tx * 1e3, nv, tt * 1e3);
       printf("bench: forces_exact_static_ms %.0f ms\n", tx * 1e3);
     }
     /* parameter sensitivities (implicit function theorem) of a steady state, six parameters,
@@ -312,7 +375,11 @@ int main(int argc, char **argv) {
     {
       fc_fitpar par[6];
       memset(par, 0, sizeof par);
-      for (int k = 0; k < 6; k++) if (fc_fit_par_resolve(&m, bench_sens_params[k], &par[k], err, sizeof err)) { printf("sens: %s\n", err); return 1; }
+      for (int k = 0; k < 6; k++)
+        if (fc_fit_par_resolve(&m, bench_sens_params[k], &par[k], err, sizeof err)) {
+          printf("sens: %s\n", err);
+          return 1;
+        }
       fc_sens_ws *ws = fc_sens_alloc(&m);
       static fc_sens sv;
       double ts = 0, tp = 0;
@@ -330,10 +397,12 @@ int main(int argc, char **argv) {
           if (t2 - t1 < bs) bs = t2 - t1;
           if (t3 - t2 < bp) bp = t3 - t2;
         }
-        ts += bs; tp += bp;
+        ts += bs;
+        tp += bp;
       }
       fc_sens_free(ws);
-      printf("\nsensitivities: 6 parameters on 200 loads (%d singular): solve %.2f us, sensitivities %.2f us, ratio %.2f (target < 3)\n",
+      printf("\nsensitivities: 6 parameters on 200 loads (%d singular): solve %.2f us, sensitivities %.2f us, ratio "
+             "%.2f (target < 3)\n",
              nsf, 1e6 * ts / 200, 1e6 * tp / 200, (ts + tp) / ts);
       printf("bench: sensitivity_ratio %.2f x\n", (ts + tp) / ts);
     }
@@ -341,12 +410,19 @@ int main(int argc, char **argv) {
     fc_fitspec fs;
     fc_model fb;
     fc_fit_result fr;
-    if (fc_fit_load_all("analysis/calibration/act-fit.ini", NULL, &fs, &fb, err, sizeof err)) { printf("fit failed: %s\n", err); return 1; }
+    if (fc_fit_load_all("analysis/calibration/act-fit.ini", NULL, &fs, &fb, err, sizeof err)) {
+      printf("fit failed: %s\n", err);
+      return 1;
+    }
     fs.threads = 2;
     t1 = now();
-    if (fc_fit_run(&fb, &fs, &fr, err, sizeof err)) { printf("fit failed: %s\n", err); return 1; }
+    if (fc_fit_run(&fb, &fs, &fr, err, sizeof err)) {
+      printf("fit failed: %s\n", err);
+      return 1;
+    }
     double tf = now() - t1;
-    printf("fit: act-fit, %d free parameters, %d values, %d folds: %.1f s (target < 60 s on two cores); CV RMS %.3f\n", fs.npar, fr.nv, fr.nfold, tf, fr.cv_rms);
+    printf("fit: act-fit, %d free parameters, %d values, %d folds: %.1f s (target < 60 s on two cores); CV RMS %.3f\n",
+           fs.npar, fr.nv, fr.nfold, tf, fr.cv_rms);
     printf("bench: fit_act_s %.1f s\n", tf);
     fc_fit_result_free(&fr);
     fc_fit_spec_free(&fs);

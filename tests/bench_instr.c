@@ -31,7 +31,10 @@ int main(int argc, char **argv) {
   long iters = 0;
   char err[256];
   if (!strcmp(mode, "cold")) {
-    for (int i = 0; i < N; i++) { fc_solve(&m, &loads[i], 0, &st[i]); iters += st[i].info.iterations; }
+    for (int i = 0; i < N; i++) {
+      fc_solve(&m, &loads[i], 0, &st[i]);
+      iters += st[i].info.iterations;
+    }
     printf("solves %d, %.2f iterations\n", N, (double)iters / N);
     return 0;
   }
@@ -39,21 +42,34 @@ int main(int argc, char **argv) {
   for (int i = 0; i < N; i++) fc_solve(&m, &loads[i], 0, &st[i]);
   if (!strcmp(mode, "far")) {
     fc_state w = st[0];
-    for (int i = 0; i < N; i++) { fc_solve_warm(&m, &loads[i], &w); iters += w.info.iterations; }
+    for (int i = 0; i < N; i++) {
+      fc_solve_warm(&m, &loads[i], &w);
+      iters += w.info.iterations;
+    }
   } else if (!strcmp(mode, "path")) {
     bench_path(&m, 1, N, loads, other);
     fc_state w = st[0];
-    for (int i = 0; i < N; i++) { fc_solve_warm(&m, &other[i], &w); iters += w.info.iterations; }
+    for (int i = 0; i < N; i++) {
+      fc_solve_warm(&m, &other[i], &w);
+      iters += w.info.iterations;
+    }
   } else if (!strcmp(mode, "neighbour")) {
     fc_model nb;
     if (bench_neighbour(&m, N, loads, &nb, other)) return 1;
-    for (int i = 0; i < N; i++) { fc_state w = st[i]; fc_solve_warm(&nb, &other[i], &w); iters += w.info.iterations; }
+    for (int i = 0; i < N; i++) {
+      fc_state w = st[i];
+      fc_solve_warm(&nb, &other[i], &w);
+      iters += w.info.iterations;
+    }
     fc_model_free(&nb);
   } else if (!strcmp(mode, "sens")) {
     fc_fitpar par[6];
     memset(par, 0, sizeof par);
     for (int k = 0; k < 6; k++)
-      if (fc_fit_par_resolve(&m, bench_sens_params[k], &par[k], err, sizeof err)) { fprintf(stderr, "bench_instr: %s\n", err); return 1; }
+      if (fc_fit_par_resolve(&m, bench_sens_params[k], &par[k], err, sizeof err)) {
+        fprintf(stderr, "bench_instr: %s\n", err);
+        return 1;
+      }
     fc_sens_ws *ws = fc_sens_alloc(&m);
     static fc_sens sv;
     for (int i = 0; i < 200; i++) fc_sens_state(ws, &loads[i], 0, &st[i], par, 6, &sv, err, sizeof err);

@@ -16,7 +16,10 @@ static inline void bench_loads(const fc_model *m, unsigned long seed, int n, fc_
   gsl_rng_set(rng, seed);
   for (int i = 0; i < n; i++) {
     fc_load_init(m, &loads[i]);
-    for (int t = 0; t < m->nt; t++) { loads[i].in[t].kind = FC_IN_WEIGHT; loads[i].in[t].value = m->fmax[t] * gsl_rng_uniform(rng); }
+    for (int t = 0; t < m->nt; t++) {
+      loads[i].in[t].kind = FC_IN_WEIGHT;
+      loads[i].in[t].value = m->fmax[t] * gsl_rng_uniform(rng);
+    }
   }
   gsl_rng_free(rng);
 }
@@ -46,10 +49,16 @@ static inline int bench_neighbour(const fc_model *m, int n, const fc_load *loads
   double x[5];
   char err[256];
   for (int k = 0; k < 5; k++) {
-    if (fc_fit_par_resolve(m, names[k], &par[k], err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return -1; }
+    if (fc_fit_par_resolve(m, names[k], &par[k], err, sizeof err)) {
+      fprintf(stderr, "bench: %s\n", err);
+      return -1;
+    }
     x[k] = par[k].base * scale[k];
   }
-  if (fc_fit_par_member(m, par, 5, x, nb, err, sizeof err)) { fprintf(stderr, "bench: %s\n", err); return -1; }
+  if (fc_fit_par_member(m, par, 5, x, nb, err, sizeof err)) {
+    fprintf(stderr, "bench: %s\n", err);
+    return -1;
+  }
   for (int i = 0; i < n; i++) {
     fc_load_init(nb, &nl[i]);
     for (int t = 0; t < nb->nt; t++) nl[i].in[t] = loads[i].in[t];
@@ -58,6 +67,7 @@ static inline int bench_neighbour(const fc_model *m, int n, const fc_load *loads
 }
 
 /* the six parameters whose sensitivities the benchmark times */
-static const char *const bench_sens_params[6] = {"P.mcp", "P.pip", "E2.K", "EP3.K", "joint.pip.K", "joint.mcp.rest_deg"};
+static const char *const bench_sens_params[6] = {"P.mcp", "P.pip",       "E2.K",
+                                                 "EP3.K", "joint.pip.K", "joint.mcp.rest_deg"};
 
 #endif

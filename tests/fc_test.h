@@ -105,11 +105,15 @@ static inline int fc_file_has(const char *path, const char *s) {
   static char buf[1 << 21];
   size_t k = fread(buf, 1, sizeof buf, f), n = strlen(s);
   fclose(f);
-  for (size_t i = 0; i + n <= k; i++) if (!memcmp(buf + i, s, n)) return 1;
+  for (size_t i = 0; i + n <= k; i++)
+    if (!memcmp(buf + i, s, n)) return 1;
   return 0;
 }
 
-static inline int fc_exists(const char *p) { struct stat st; return stat(p, &st) == 0; }
+static inline int fc_exists(const char *p) {
+  struct stat st;
+  return stat(p, &st) == 0;
+}
 
 /* a scratch folder of its own for a test group ("/tmp/fc_test_NAME_XXXXXX" made in buf), and its
    removal; 0 or -1 (what cmocka's setup and teardown return) */
@@ -132,9 +136,11 @@ static inline int fc_scratch_remove(const char *dir) {
 
 /* "EXE ARGS" run in the folder cwd (NULL: here) with stdout and stderr into the file out, and read
    back into buf (n bytes); the exit status */
-static inline int fc_run_capture(const char *exe, const char *cwd, const char *args, const char *out, char *buf, size_t n) {
+static inline int fc_run_capture(const char *exe, const char *cwd, const char *args, const char *out, char *buf,
+                                 size_t n) {
   char cmd[8192];
-  snprintf(cmd, sizeof cmd, "%s%s%s%s %s > %s 2>&1 < /dev/null", cwd ? "cd " : "", cwd ? cwd : "", cwd ? " && " : "", exe, args, out);
+  snprintf(cmd, sizeof cmd, "%s%s%s%s %s > %s 2>&1 < /dev/null", cwd ? "cd " : "", cwd ? cwd : "", cwd ? " && " : "",
+           exe, args, out);
   int rc = system(cmd);
   FILE *f = fopen(out, "r");
   size_t k = f ? fread(buf, 1, n - 1, f) : 0;

@@ -4,17 +4,31 @@
 
 int main(int argc, char **argv) {
   fc_gsl_errors_returned();
-  struct { const char *name; int (*run)(int *); } groups[] = {
-      {"forms", test_forms_group},   {"energy", test_energy_group},     {"params", test_params_group},
-      {"solver", test_solver_group}, {"cli", test_cli_group},           {"analysis", test_analysis_group},
-      {"experiments", test_experiment_group}, {"map", test_map_group},
-      {"design", test_design_group},   {"render", test_render_group},     {"dyn", test_dyn_group},
-      {"fit", test_fit_group},     {"sens", test_sens_group},         {"robust", test_robust_group},     {"population", test_population_group},
-      {"http", test_http_group},   {"job", test_job_group}};
+  struct {
+    const char *name;
+    int (*run)(int *);
+  } groups[] = {{"forms", test_forms_group},
+                {"energy", test_energy_group},
+                {"params", test_params_group},
+                {"solver", test_solver_group},
+                {"cli", test_cli_group},
+                {"analysis", test_analysis_group},
+                {"experiments", test_experiment_group},
+                {"map", test_map_group},
+                {"design", test_design_group},
+                {"render", test_render_group},
+                {"dyn", test_dyn_group},
+                {"fit", test_fit_group},
+                {"sens", test_sens_group},
+                {"robust", test_robust_group},
+                {"population", test_population_group},
+                {"http", test_http_group},
+                {"job", test_job_group}};
   int total = 0, failed = 0;
   for (int g = 0; g < FC_N(groups); g++) {
     int want = argc < 2;
-    for (int a = 1; a < argc; a++) if (!strcmp(argv[a], groups[g].name)) want = 1;
+    for (int a = 1; a < argc; a++)
+      if (!strcmp(argv[a], groups[g].name)) want = 1;
     if (!want) continue;
     int n = 0;
     failed += groups[g].run(&n);

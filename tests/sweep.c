@@ -4,7 +4,8 @@
  * uniformly inside the range of motion (the ab-ad angle inside its flexion-dependent limit, every
  * angle rounded to 1e-3 degrees so that the printed command line is the case) and every tendon's
  * input drawn at random: pull U(0,15) mm, soft, hard, weight U(0,100) N or free, each kind with
- * probability 1/5 (values printed to 1e-4 and read back, so the printed command line is the case). The cases come from one seeded generator, in a fixed
+ * probability 1/5 (values printed to 1e-4 and read back, so the printed command line is the case).
+ * The cases come from one seeded generator, in a fixed
  * order, so a sweep is the same on every machine.
  *
  * Every case is solved as `fingercap solve` would solve it; the sweep prints, per model and
@@ -66,17 +67,29 @@ int main(int argc, char **argv) {
     else if (i + 1 < argc && !strcmp(a, "--min-pct")) min_pct = atof(argv[++i]);
     else if (i + 1 < argc && !strcmp(a, "--max-ms")) max_ms = atof(argv[++i]);
     else if (i + 1 < argc && !strcmp(a, "--slow")) slow_ms = atof(argv[++i]);
-    else { fprintf(stderr, "sweep: unknown argument %s\n", a); return 2; }
+    else {
+      fprintf(stderr, "sweep: unknown argument %s\n", a);
+      return 2;
+    }
   }
-  if (cases < 1) { fprintf(stderr, "sweep: --cases must be >= 1\n"); return 2; }
+  if (cases < 1) {
+    fprintf(stderr, "sweep: --cases must be >= 1\n");
+    return 2;
+  }
   static const char *models[] = {"human", "brook"};
   static const char *contacts[] = {"none", "pin", "weld"};
   fc_model mod[2];
   for (int k = 0; k < 2; k++)
-    if (fc_model_builtin(&mod[k], models[k])) { fprintf(stderr, "sweep: cannot build model %s\n", models[k]); return 2; }
+    if (fc_model_builtin(&mod[k], models[k])) {
+      fprintf(stderr, "sweep: cannot build model %s\n", models[k]);
+      return 2;
+    }
   group g[2][3];
   for (int k = 0; k < 2; k++)
-    for (int c = 0; c < 3; c++) { g[k][c].n = g[k][c].ok = 0; g[k][c].ms = malloc(sizeof(double) * (size_t)cases); }
+    for (int c = 0; c < 3; c++) {
+      g[k][c].n = g[k][c].ok = 0;
+      g[k][c].ms = malloc(sizeof(double) * (size_t)cases);
+    }
   double *all = malloc(sizeof(double) * (size_t)cases);
   gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(r, seed);
@@ -109,7 +122,10 @@ int main(int argc, char **argv) {
       op += snprintf(post + op, sizeof post - (size_t)op, "%s%.3f", j ? "," : "", d);
     }
     char err[512];
-    if (fc_posture_parse(m, post, ld.q_ref, err, sizeof err)) { fprintf(stderr, "sweep: case %ld: %s\n", i, err); return 2; }
+    if (fc_posture_parse(m, post, ld.q_ref, err, sizeof err)) {
+      fprintf(stderr, "sweep: case %ld: %s\n", i, err);
+      return 2;
+    }
     o += snprintf(cmd + o, sizeof cmd - (size_t)o, "%s", post);
     if (c) {
       ld.contact = c == 1 ? FC_CONTACT_PIN : FC_CONTACT_WELD;
@@ -125,7 +141,10 @@ int main(int argc, char **argv) {
       case 3: snprintf(spec, sizeof spec, "weight:%.4f", 100 * gsl_rng_uniform(r)); break;
       default: snprintf(spec, sizeof spec, "free"); break;
       }
-      if (fc_input_parse(spec, &ld.in[t], err, sizeof err)) { fprintf(stderr, "sweep: case %ld: %s\n", i, err); return 2; }
+      if (fc_input_parse(spec, &ld.in[t], err, sizeof err)) {
+        fprintf(stderr, "sweep: case %ld: %s\n", i, err);
+        return 2;
+      }
       o += snprintf(cmd + o, sizeof cmd - (size_t)o, " %s=%s", m->tname[t], spec);
     }
     fc_load_prepare(m, &ld);
@@ -140,17 +159,20 @@ int main(int argc, char **argv) {
     if (s == FC_CONVERGED) {
       gr->ok++;
       if (slow_ms > 0 && dt > slow_ms && !bench)
-        printf("SLOW %s: %.2f ms, %d iterations, %d steps\n  %s\n", models[k], dt, st.info.iterations, st.info.steps, cmd);
-    }
-    else {
+        printf("SLOW %s: %.2f ms, %d iterations, %d steps\n  %s\n", models[k], dt, st.info.iterations, st.info.steps,
+               cmd);
+    } else {
       failed++;
       if (!bench && !quiet)
-        printf("FAIL %s: %s after %d iterations, %d steps (residual %.3g N mm, %.3g N), %.2f ms\n  %s\n", models[k], fc_solve_status_str(s),
-               st.info.iterations, st.info.steps, st.info.residual_joint, st.info.residual_node, dt, cmd);
+        printf("FAIL %s: %s after %d iterations, %d steps (residual %.3g N mm, %.3g N), %.2f ms\n  %s\n", models[k],
+               fc_solve_status_str(s), st.info.iterations, st.info.steps, st.info.residual_joint, st.info.residual_node,
+               dt, cmd);
     }
   }
   int bad = 0;
-  if (!bench) printf("%-6s %-5s %7s %9s %9s %9s %9s\n", "model", "contact", "cases", "converged", "median_ms", "p99_ms", "max_ms");
+  if (!bench)
+    printf("%-6s %-5s %7s %9s %9s %9s %9s\n", "model", "contact", "cases", "converged", "median_ms", "p99_ms",
+           "max_ms");
   for (int k = 0; k < 2; k++)
     for (int c = 0; c < 3; c++) {
       group *gr = &g[k][c];
@@ -174,7 +196,10 @@ int main(int argc, char **argv) {
            all[cases / 2], p99, slowest);
     printf("seed %lu: %ld of %ld cases did not converge\n", seed, failed, cases);
   }
-  for (int k = 0; k < 2; k++) { for (int c = 0; c < 3; c++) free(g[k][c].ms); fc_model_free(&mod[k]); }
+  for (int k = 0; k < 2; k++) {
+    for (int c = 0; c < 3; c++) free(g[k][c].ms);
+    fc_model_free(&mod[k]);
+  }
   free(all);
   gsl_rng_free(r);
   return bad;

@@ -44,7 +44,8 @@ static void test_lp_equals_hull_support(void **unused) {
     const fc_fset *s = mode ? &R.stat : &R.compliant;
     assert_int_equal(s->hull.dim, 3);
     double scale = 0;
-    for (int i = 0; i < s->hull.nv; i++) for (int c = 0; c < 3; c++) scale = fmax(scale, fabs(s->hull.v[3 * i + c]));
+    for (int i = 0; i < s->hull.nv; i++)
+      for (int c = 0; c < 3; c++) scale = fmax(scale, fabs(s->hull.v[3 * i + c]));
     for (int k = 0; k < nd; k++) {
       double v, t[FC_NT];
       assert_int_equal(fc_forces_fmap_support(&s->map, d[k], &v, t), 0);
@@ -65,12 +66,17 @@ static void test_static_vertices_satisfy_the_equality(void **unused) {
   for (int v = 0; v < s->nverts; v++) {
     const double *t = s->vtens + FC_NT * v;
     double r = -s->map.e;
-    for (int i = 0; i < FC_STD_NT; i++) { r += s->map.E[i] * t[i]; assert_true(t[i] >= s->map.tlo[i] - 1e-9 && t[i] <= s->map.thi[i] + 1e-9); }
+    for (int i = 0; i < FC_STD_NT; i++) {
+      r += s->map.E[i] * t[i];
+      assert_true(t[i] >= s->map.tlo[i] - 1e-9 && t[i] <= s->map.thi[i] + 1e-9);
+    }
     assert_true(fabs(r) < 1e-9 * (1 + En));
     /* and J^T f equals the torque: f is a force the posture can hold exactly */
     double tau[FC_NJ] = {0}, jf[FC_NJ] = {0};
-    for (int j = 0; j < FC_NJ; j++) for (int i = 0; i < FC_STD_NT; i++) tau[j] += R.M[j][i] * t[i];
-    for (int j = 0; j < FC_NJ; j++) for (int c = 0; c < 3; c++) jf[j] += R.J[c][j] * s->verts[3 * v + c];
+    for (int j = 0; j < FC_NJ; j++)
+      for (int i = 0; i < FC_STD_NT; i++) tau[j] += R.M[j][i] * t[i];
+    for (int j = 0; j < FC_NJ; j++)
+      for (int c = 0; c < 3; c++) jf[j] += R.J[c][j] * s->verts[3 * v + c];
     for (int j = 0; j < FC_NJ; j++) assert_true(fabs(jf[j] - tau[j]) < 1e-6 * (1 + fabs(tau[j])));
   }
 }
@@ -79,15 +85,21 @@ static void test_small_box_linear_matches_full_model(void **unused) {
   (void)unused;
   fc_forces_opts o;
   fc_forces_opts_default(&M, &o);
-  for (int t = 0; t < FC_STD_NT; t++) { o.tlo[t] = 9.5; o.thi[t] = 10.5; }
+  for (int t = 0; t < FC_STD_NT; t++) {
+    o.tlo[t] = 9.5;
+    o.thi[t] = 10.5;
+  }
   o.nsamples = 0;
   fc_forces r;
   char err[256];
   assert_int_equal(fc_forces_run(&M, &o, &r, err, sizeof err), 0);
   double fmag = 0;
-  for (int v = 0; v < r.compliant.nverts; v++) fmag = fmax(fmag, sqrt(pow(r.compliant.verts[3 * v], 2) + pow(r.compliant.verts[3 * v + 1], 2) + pow(r.compliant.verts[3 * v + 2], 2)));
+  for (int v = 0; v < r.compliant.nverts; v++)
+    fmag = fmax(fmag, sqrt(pow(r.compliant.verts[3 * v], 2) + pow(r.compliant.verts[3 * v + 1], 2) +
+                           pow(r.compliant.verts[3 * v + 2], 2)));
   assert_true(fmag > 1);
-  if (!(r.compliant.check_dev < 0.01 * fmag)) fail_msg("largest corner deviation %g N of forces up to %g N", r.compliant.check_dev, fmag);
+  if (!(r.compliant.check_dev < 0.01 * fmag))
+    fail_msg("largest corner deviation %g N of forces up to %g N", r.compliant.check_dev, fmag);
   fc_forces_free(&r);
 }
 
@@ -96,9 +108,16 @@ static void test_known_map_volume_and_flat_sets(void **unused) {
   fc_fmap fm;
   memset(&fm, 0, sizeof fm);
   fm.nt = FC_STD_NT;
-  for (int i = 0; i < FC_STD_NT; i++) { fm.tlo[i] = 0; fm.thi[i] = 0; }
-  fm.F[0][0] = 1; fm.F[1][1] = 1; fm.F[2][2] = 1;
-  fm.thi[0] = 2; fm.thi[1] = 3; fm.thi[2] = 4;
+  for (int i = 0; i < FC_STD_NT; i++) {
+    fm.tlo[i] = 0;
+    fm.thi[i] = 0;
+  }
+  fm.F[0][0] = 1;
+  fm.F[1][1] = 1;
+  fm.F[2][2] = 1;
+  fm.thi[0] = 2;
+  fm.thi[1] = 3;
+  fm.thi[2] = 4;
   double *fv, *tv;
   int n = fc_forces_fmap_vertices(&fm, &fv, &tv);
   fc_hull h;
@@ -107,29 +126,42 @@ static void test_known_map_volume_and_flat_sets(void **unused) {
   assert_int_equal(h.dim, 3);
   assert_float_equal(h.volume, 24, 1e-9);
   assert_float_equal(h.area, 2 * (6 + 8 + 12), 1e-9);
-  fc_hull_free(&h); free(fv); free(tv);
+  fc_hull_free(&h);
+  free(fv);
+  free(tv);
   /* a fourth generator along (1,1,1) on [0,1]: the zonotope grows by the box's projected area */
-  fm.F[0][3] = fm.F[1][3] = fm.F[2][3] = 1; fm.thi[3] = 1;
+  fm.F[0][3] = fm.F[1][3] = fm.F[2][3] = 1;
+  fm.thi[3] = 1;
   n = fc_forces_fmap_vertices(&fm, &fv, &tv);
   assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
   assert_float_equal(h.volume, 24 + (3 * 4 + 2 * 4 + 2 * 3), 1e-9); /* |det| of each generator triple */
-  fc_hull_free(&h); free(fv); free(tv);
+  fc_hull_free(&h);
+  free(fv);
+  free(tv);
   /* two generators only: a flat set, its dimension and area, not a crash */
-  fm.thi[2] = 0; fm.thi[3] = 0;
+  fm.thi[2] = 0;
+  fm.thi[3] = 0;
   n = fc_forces_fmap_vertices(&fm, &fv, &tv);
   assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
   assert_int_equal(h.dim, 2);
   assert_float_equal(h.area, 6, 1e-9);
   assert_float_equal(h.volume, 0, 0);
-  fc_hull_free(&h); free(fv); free(tv);
+  fc_hull_free(&h);
+  free(fv);
+  free(tv);
   fm.thi[1] = 0;
   n = fc_forces_fmap_vertices(&fm, &fv, &tv);
   assert_int_equal(fc_hull3(fv, n, &h, err, sizeof err), 0);
   assert_int_equal(h.dim, 1);
   assert_float_equal(h.length, 2, 1e-12);
-  fc_hull_free(&h); free(fv); free(tv);
+  fc_hull_free(&h);
+  free(fv);
+  free(tv);
   /* LPs on the known map: a strict direction the set cannot reach, and least-effort tensions */
-  fm.thi[0] = 2; fm.thi[1] = 3; fm.thi[2] = 4; fm.thi[3] = 0;
+  fm.thi[0] = 2;
+  fm.thi[1] = 3;
+  fm.thi[2] = 4;
+  fm.thi[3] = 0;
   double v, t[FC_NT], fmax[FC_NT] = {2, 3, 4, 1, 1, 1};
   double neg[3] = {-1, 0, 0}, pos[3] = {1, 0, 0};
   assert_int_equal(fc_forces_fmap_strict(&fm, neg, &v, t), 1);
@@ -148,7 +180,10 @@ static void test_known_map_volume_and_flat_sets(void **unused) {
   memset(&g, 0, sizeof g);
   g.nt = 4;
   g.F[0][0] = g.F[1][1] = g.F[2][2] = g.F[0][3] = 1;
-  for (int i = 0; i < 4; i++) { g.tlo[i] = 0; g.thi[i] = 1; }
+  for (int i = 0; i < 4; i++) {
+    g.tlo[i] = 0;
+    g.thi[i] = 1;
+  }
   double fmax2[FC_NT] = {1, 1, 1, 2, 1, 1}, tg[3] = {0.6, 0.8, 0};
   assert_int_equal(fc_forces_fmap_min_effort(&g, tg, fmax2, 1, &v, t), 0);
   assert_float_equal(v, 0.8, 1e-9);
@@ -173,20 +208,27 @@ static void test_min_max_tensions_least_sum(void **unused) {
   for (int k = 0; k < 6; k++)
     for (int mode = 0; mode < 2; mode++) {
       double vs, vm, ts[FC_NT], tm[FC_NT];
-      int a = mode ? fc_forces_static_min_effort(&M, &R, targets[k], 0, &vs, ts) : fc_forces_fmap_min_effort(&R.compliant.map, targets[k], M.fmax, 0, &vs, ts);
-      int b = mode ? fc_forces_static_min_effort(&M, &R, targets[k], 1, &vm, tm) : fc_forces_fmap_min_effort(&R.compliant.map, targets[k], M.fmax, 1, &vm, tm);
+      int a = mode ? fc_forces_static_min_effort(&M, &R, targets[k], 0, &vs, ts)
+                   : fc_forces_fmap_min_effort(&R.compliant.map, targets[k], M.fmax, 0, &vs, ts);
+      int b = mode ? fc_forces_static_min_effort(&M, &R, targets[k], 1, &vm, tm)
+                   : fc_forces_fmap_min_effort(&R.compliant.map, targets[k], M.fmax, 1, &vm, tm);
       assert_int_equal(a, b);
       if (a) continue;
       solved++;
       double smax = 0, ssum = 0, mmax = 0, msum = 0;
       for (int t = 0; t < M.nt; t++) {
-        smax = fmax(smax, ts[t] / M.fmax[t]); ssum += ts[t] / M.fmax[t];
-        mmax = fmax(mmax, tm[t] / M.fmax[t]); msum += tm[t] / M.fmax[t];
+        smax = fmax(smax, ts[t] / M.fmax[t]);
+        ssum += ts[t] / M.fmax[t];
+        mmax = fmax(mmax, tm[t] / M.fmax[t]);
+        msum += tm[t] / M.fmax[t];
       }
       assert_float_equal(ssum, vs, 1e-9 * (1 + vs));
       assert_float_equal(mmax, vm, 1e-7 * (1 + vm));
       assert_true(msum >= vs - 1e-9 * (1 + vs));
-      if (smax <= vm * (1 + 1e-7)) { equal_cases++; assert_float_equal(msum, vs, 1e-6 * (1 + vs)); }
+      if (smax <= vm * (1 + 1e-7)) {
+        equal_cases++;
+        assert_float_equal(msum, vs, 1e-6 * (1 + vs));
+      }
     }
   assert_true(solved >= 10);
   assert_true(equal_cases >= 2);
@@ -203,9 +245,12 @@ static void test_removing_a_tendon_never_grows(void **unused) {
     fc_forces r;
     char err[256];
     assert_int_equal(fc_forces_run(&M, &o, &r, err, sizeof err), 0);
-    if (!(r.compliant.hull.volume <= R.compliant.hull.volume * (1 + 1e-9))) fail_msg("without %s compliant %g > %g", fc_std_tendon[drop[k]], r.compliant.hull.volume, R.compliant.hull.volume);
+    if (!(r.compliant.hull.volume <= R.compliant.hull.volume * (1 + 1e-9)))
+      fail_msg("without %s compliant %g > %g", fc_std_tendon[drop[k]], r.compliant.hull.volume,
+               R.compliant.hull.volume);
     double sv = r.stat.hull.dim == 3 ? r.stat.hull.volume : 0;
-    if (!(sv <= R.stat.hull.volume * (1 + 1e-9))) fail_msg("without %s static %g > %g", fc_std_tendon[drop[k]], sv, R.stat.hull.volume);
+    if (!(sv <= R.stat.hull.volume * (1 + 1e-9)))
+      fail_msg("without %s static %g > %g", fc_std_tendon[drop[k]], sv, R.stat.hull.volume);
     /* and every support value shrinks or stays */
     static double d[226][3];
     int nd = fc_forces_directions(d, 200);
@@ -222,7 +267,10 @@ static void test_removing_a_tendon_never_grows(void **unused) {
 static void test_reach_same_for_any_thread_count(void **unused) {
   (void)unused;
   double lo[FC_NT], hi[FC_NT];
-  for (int t = 0; t < FC_STD_NT; t++) { lo[t] = M.fmin; hi[t] = M.fmax[t]; }
+  for (int t = 0; t < FC_STD_NT; t++) {
+    lo[t] = M.fmin;
+    hi[t] = M.fmax[t];
+  }
   fc_reach a, b;
   char err[256];
   assert_int_equal(fc_reach_run(&M, 600, 0, lo, hi, 7, 1, &a, err, sizeof err), 0);
@@ -246,11 +294,15 @@ static void test_reach_same_for_any_thread_count(void **unused) {
   assert_true(d.area_pd_deg2 > 0);
   assert_float_equal(d.area_pd_deg2, a.area_pd_deg2, 0);
   assert_true(d.vol_mpd_deg3 == 0 && d.area_mp_deg2 == 0 && !d.ext_ok[0]);
-  fc_reach_free(&a); fc_reach_free(&b); fc_reach_free(&c); fc_reach_free(&d);
+  fc_reach_free(&a);
+  fc_reach_free(&b);
+  fc_reach_free(&c);
+  fc_reach_free(&d);
   /* the nonlinear force set too */
   fc_forces_opts o;
   fc_forces_opts_default(&M, &o);
-  o.nsamples = 80; o.seed = 5;
+  o.nsamples = 80;
+  o.seed = 5;
   fc_forces f1, f2;
   o.threads = 1;
   assert_int_equal(fc_forces_run(&M, &o, &f1, err, sizeof err), 0);
@@ -258,7 +310,8 @@ static void test_reach_same_for_any_thread_count(void **unused) {
   assert_int_equal(fc_forces_run(&M, &o, &f2, err, sizeof err), 0);
   assert_int_equal(f1.n_nonlinear, f2.n_nonlinear);
   assert_int_equal(memcmp(f1.nl_forces, f2.nl_forces, sizeof(double) * 3 * (size_t)f1.n_nonlinear), 0);
-  fc_forces_free(&f1); fc_forces_free(&f2);
+  fc_forces_free(&f1);
+  fc_forces_free(&f2);
 }
 
 static void test_coupling_nominal_and_population(void **unused) {
@@ -266,7 +319,17 @@ static void test_coupling_nominal_and_population(void **unused) {
   fc_coupling c;
   char err[256];
   const fc_perturb abs2 = {2, 40, 0, 0};
-  assert_int_equal(fc_coupling_run(&M, &(fc_coupling_opts){.fingers = 12, .pert = abs2, .pull_fdp = 12, .pull_ed = 6, .steps = 30, .seed = 3, .threads = 2, .reach_samples = 300}, &c, err, sizeof err), 0);
+  assert_int_equal(fc_coupling_run(&M,
+                                   &(fc_coupling_opts){.fingers = 12,
+                                                       .pert = abs2,
+                                                       .pull_fdp = 12,
+                                                       .pull_ed = 6,
+                                                       .steps = 30,
+                                                       .seed = 3,
+                                                       .threads = 2,
+                                                       .reach_samples = 300},
+                                   &c, err, sizeof err),
+                   0);
   /* the nominal finger flexes PIP and DIP together: a positive DIP:PIP slope */
   assert_true(c.slope_nominal > 0.2);
   assert_true(c.slope_p5 <= c.slope_med && c.slope_med <= c.slope_p95);
@@ -319,7 +382,17 @@ static void test_coupling_nominal_and_population(void **unused) {
   fc_coupling_free(&c);
   /* a half-width below the smallest arm turns none over; one far above the stiffnesses floors some */
   const fc_perturb small = {0.45, 1e4, 0, 0};
-  assert_int_equal(fc_coupling_run(&M, &(fc_coupling_opts){.fingers = 12, .pert = small, .pull_fdp = 12, .pull_ed = 6, .steps = 30, .seed = 3, .threads = 2, .reach_samples = 300}, &c, err, sizeof err), 0);
+  assert_int_equal(fc_coupling_run(&M,
+                                   &(fc_coupling_opts){.fingers = 12,
+                                                       .pert = small,
+                                                       .pull_fdp = 12,
+                                                       .pull_ed = 6,
+                                                       .steps = 30,
+                                                       .seed = 3,
+                                                       .threads = 2,
+                                                       .reach_samples = 300},
+                                   &c, err, sizeof err),
+                   0);
   assert_int_equal(c.nflip_fingers, 0);
   assert_true(c.nclip_fingers > 0);
   fc_coupling_free(&c);
@@ -362,7 +435,17 @@ static void test_coupling_nominal_and_population(void **unused) {
   assert_int_equal(turned, 0);
   double sd = sqrt(s2 / ns - (s1 / ns) * (s1 / ns));
   assert_true(fabs(sd - def.arm_sd) < 0.02);
-  assert_int_equal(fc_coupling_run(&M, &(fc_coupling_opts){.fingers = 12, .pert = def, .pull_fdp = 12, .pull_ed = 6, .steps = 30, .seed = 3, .threads = 2, .reach_samples = 300}, &c, err, sizeof err), 0);
+  assert_int_equal(fc_coupling_run(&M,
+                                   &(fc_coupling_opts){.fingers = 12,
+                                                       .pert = def,
+                                                       .pull_fdp = 12,
+                                                       .pull_ed = 6,
+                                                       .steps = 30,
+                                                       .seed = 3,
+                                                       .threads = 2,
+                                                       .reach_samples = 300},
+                                   &c, err, sizeof err),
+                   0);
   assert_int_equal(c.nflip_fingers, 0);
   assert_true(c.slope_p5 < c.slope_nominal && c.slope_nominal < c.slope_p95);
   fc_coupling_free(&c);
@@ -497,7 +580,9 @@ static void test_analysis_bad_input(void **unused) {
   (void)unused;
   char dir[128], args[600];
   snprintf(dir, sizeof dir, "/tmp/fc_analysis_out_%d", (int)getpid());
-  struct { const char *args; const char *msg;
+  struct {
+    const char *args;
+    const char *msg;
   } bad[] = {
       {"forces --posture no_such_posture", "cannot open"},
       {"forces --posture 0,45,45,130", "dip = 130 deg: outside"},
@@ -538,7 +623,8 @@ static void test_analysis_bad_input(void **unused) {
   snprintf(args, sizeof args, "coupling --fingers 1 --steps 20 --out %s/c1", dir);
   assert_int_equal(run_cli(args), 0);
   snprintf(f, sizeof f, "%s/c1/report.md", dir);
-  assert_true(fc_file_has(f, "The nominal finger of model `human` alone (no perturbed fingers: `--fingers 1`); it completed the protocol"));
+  assert_true(fc_file_has(
+      f, "The nominal finger of model `human` alone (no perturbed fingers: `--fingers 1`); it completed the protocol"));
   assert_false(fc_file_has(f, "population 5%"));
   snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
   assert_int_equal(system(cmd), 0);

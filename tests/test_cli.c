@@ -27,7 +27,6 @@ static int run(const char *args, char *buf, size_t n) {
   return fc_run_capture(exe, NULL, args, out, buf, n);
 }
 
-
 static void expect_bad(const char *args, const char *must) {
   char buf[8192];
   int rc = run(args, buf, sizeof buf);
@@ -140,7 +139,9 @@ static void test_outputs_carry_provenance(void **unused) {
   assert_int_equal(system(cmd), 0);
   assert_true(fc_file_has(p1, "# command: "));
   assert_true(fc_file_has(p1, "params --model brook --out "));
-  snprintf(cmd, sizeof cmd, "grep -v '^# command: ' %s > %s.a && grep -v '^# command: ' %s > %s.b && diff -q %s.a %s.b > /dev/null", p1, p1, p2, p2, p1, p2);
+  snprintf(cmd, sizeof cmd,
+           "grep -v '^# command: ' %s > %s.a && grep -v '^# command: ' %s > %s.b && diff -q %s.a %s.b > /dev/null", p1,
+           p1, p2, p2, p1, p2);
   assert_int_equal(system(cmd), 0);
 }
 
@@ -155,8 +156,9 @@ static void test_reach_thin_set_report(void **unused) {
   assert_int_equal(run(args, buf, sizeof buf), 0);
   snprintf(rep, sizeof rep, "%s/thin/report.md", tmp);
   assert_true(fc_file_has(rep, "| (MCP, PIP, DIP) volume | 0 deg^3 | 125 deg^3 (5 deg) |"));
-  assert_true(fc_file_has(rep, "so the set is thinner than a cell, for: (MCP, PIP, DIP) volume, (PIP, DIP) area, (MCP, PIP) area, "
-                               "(ab, MCP) area, fingertip workspace volume, fingertip sagittal area; there the hull"));
+  assert_true(fc_file_has(
+      rep, "so the set is thinner than a cell, for: (MCP, PIP, DIP) volume, (PIP, DIP) area, (MCP, PIP) area, "
+           "(ab, MCP) area, fingertip workspace volume, fingertip sagittal area; there the hull"));
   snprintf(args, sizeof args, "reach --samples 400 --out %s/full", tmp);
   assert_int_equal(run(args, buf, sizeof buf), 0);
   snprintf(rep, sizeof rep, "%s/full/report.md", tmp);
@@ -164,11 +166,13 @@ static void test_reach_thin_set_report(void **unused) {
   assert_false(fc_file_has(rep, "so the set is thinner than a cell"));
   /* the force sets with every tendon removed: the static set is empty (no tension balances the
      torques) and says so, and both the zonotope and the full model's set are without volume */
-  snprintf(args, sizeof args, "forces --posture flexed --samples 10 --without FDP,FDS,ED,LUM,DI,PI --out %s/fthin", tmp);
+  snprintf(args, sizeof args, "forces --posture flexed --samples 10 --without FDP,FDS,ED,LUM,DI,PI --out %s/fthin",
+           tmp);
   assert_int_equal(run(args, buf, sizeof buf), 0);
   snprintf(rep, sizeof rep, "%s/fthin/report.md", tmp);
   assert_true(fc_file_has(rep, "| dimension | 0 | empty (no tension of the box balances the torques) |"));
-  assert_true(fc_file_has(rep, "volume 0 N^3, and the zonotope is flat too (dimension 0): neither set has a volume here (0 tendons of the box have room to vary)"));
+  assert_true(fc_file_has(rep, "volume 0 N^3, and the zonotope is flat too (dimension 0): neither set has a volume "
+                               "here (0 tendons of the box have room to vary)"));
 }
 
 /* the public API's typed solve gives the JSON call's numbers (angles, tensions, slack, excursions,
@@ -209,7 +213,9 @@ static void test_api_typed_solve(void **unused) {
       assert_true(st.slack_mm[e] >= 0);
     }
     assert_int_equal(st.contact, withc);
-    if (withc) assert_true(sqrt(st.tip_force_N[0] * st.tip_force_N[0] + st.tip_force_N[1] * st.tip_force_N[1] + st.tip_force_N[2] * st.tip_force_N[2]) > 0.1);
+    if (withc)
+      assert_true(sqrt(st.tip_force_N[0] * st.tip_force_N[0] + st.tip_force_N[1] * st.tip_force_N[1] +
+                       st.tip_force_N[2] * st.tip_force_N[2]) > 0.1);
     fingercap_free(json);
   }
   /* refusals: an unknown tendon, a file path as a posture */

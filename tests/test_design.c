@@ -18,7 +18,10 @@ static void one_joint_design(fc_design_in *d, double lim_mcp) {
   memset(d, 0, sizeof *d);
   snprintf(d->name, sizeof d->name, "t");
   for (int t = 0; t < FC_STD_NT; t++) d->frac[t] = 0;
-  for (int j = 0; j < 3; j++) { d->w[j] = 1; d->lim[j] = INFINITY; }
+  for (int j = 0; j < 3; j++) {
+    d->w[j] = 1;
+    d->lim[j] = INFINITY;
+  }
   d->lim[0] = lim_mcp;
   d->between = 1;
   d->np = 1;
@@ -65,7 +68,8 @@ static void test_design_known_answer(void **u) {
   assert_true(fc_file_has(p, "1 required force(s) cannot be made feasible"));
   fc_rmdir(dir);
 
-  free(d); free(r);
+  free(d);
+  free(r);
   fc_model_free(&m);
 }
 
@@ -82,7 +86,10 @@ static void test_design_exact(void **u) {
   snprintf(d->name, sizeof d->name, "x");
   for (int t = 0; t < FC_STD_NT; t++) d->frac[t] = 1;
   d->frac[FC_LUM] = d->frac[FC_DI] = d->frac[FC_PI] = 0;
-  for (int j = 0; j < 3; j++) { d->w[j] = 1; d->lim[j] = INFINITY; }
+  for (int j = 0; j < 3; j++) {
+    d->w[j] = 1;
+    d->lim[j] = INFINITY;
+  }
   d->ab_held = 1;
   d->np = 1;
   snprintf(d->pname[0], sizeof d->pname[0], "0,45,45,10");
@@ -102,16 +109,22 @@ static void test_design_exact(void **u) {
   /* the capacity is the exact strict palmar maximum of the same tension box (ab-ad on the frame:
      the ab-ad row free, so compare with a set whose ab-ad torque is balanced by anything) */
   double lo[FC_NT], hi[FC_NT];
-  for (int t = 0; t < FC_STD_NT; t++) { lo[t] = m.fmin; hi[t] = d->frac[t] > 0 ? m.fmax[t] : m.fmin; }
+  for (int t = 0; t < FC_STD_NT; t++) {
+    lo[t] = m.fmin;
+    hi[t] = d->frac[t] > 0 ? m.fmax[t] : m.fmin;
+  }
   fc_static_set ss;
   assert_int_equal(fc_static_prepare_tau(&m, q, lo, hi, NULL, 1, &ss), 0);
   fc_static_goal g;
   memset(&g, 0, sizeof g);
-  g.d = pal; g.strict = 1; g.ab_tol = INFINITY;
+  g.d = pal;
+  g.strict = 1;
+  g.ab_tol = INFINITY;
   double cap;
   assert_int_equal(fc_static_solve(&m, &ss, &g, &cap, NULL, NULL, NULL, NULL), 0);
   fc_static_free(&ss);
-  if (fabs(cap - x->capacity) > 1e-6 * (1 + cap)) fail_msg("capacity %.9g, exact strict maximum %.9g", x->capacity, cap);
+  if (fabs(cap - x->capacity) > 1e-6 * (1 + cap))
+    fail_msg("capacity %.9g, exact strict maximum %.9g", x->capacity, cap);
   assert_true(x->capacity < 20); /* the finger alone falls short: assist is needed */
   /* the LP's tensions and assist hold the force as the network's own state */
   fc_load ld;
@@ -127,7 +140,8 @@ static void test_design_exact(void **u) {
     double rhs = st.net.tau_tendon[j] + x->assist[j - 1];
     if (fabs(jf - rhs) > 1e-6 * (1 + fabs(jf))) fail_msg("joint %d: J^T f %.9g, tendons + assist %.9g", j, jf, rhs);
   }
-  free(d); free(r);
+  free(d);
+  free(r);
   fc_model_free(&m);
 }
 

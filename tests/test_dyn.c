@@ -41,10 +41,18 @@ static void explicit_rhs(const fc_model *m, const double *q, const double *w, co
   dv[EP3] = (FF("EP3") + FF("IP3") - FF("TP3") - c * vn[EP3]) / mm;
   dv[ED3] = (FF("ED3") + FF("ID3") + FF("L3") - FF("TD3") - c * vn[ED3]) / mm;
   double re2 = R("E2", 2);
-  dw[FC_MCP] = (R("P", 1) * FF("P") + R("S", 1) * FF("S") + R("E", 1) * FF("E") + R("IP", 1) * FF("IP") + R("ID", 1) * FF("ID") + R("L", 1) * FF("L") - T[FC_MCP] - m->bj[FC_MCP] * w1) / m->Ij[FC_MCP];
-  dw[FC_AB] = (R("P", 0) * FF("P") + R("S", 0) * FF("S") + R("E", 0) * FF("E") + R("IP", 0) * FF("IP") + R("ID", 0) * FF("ID") + R("L", 0) * FF("L") - T[FC_AB] - m->bj[FC_AB] * w1ab) / m->Ij[FC_AB];
-  dw[FC_PIP] = (R("P", 2) * FF("P") + R("S", 2) * FF("S") + re2 * (FF("E2") + FF("IP2") + FF("ID2") + FF("L2")) + R("IP3", 2) * FF("IP3") + R("ID3", 2) * FF("ID3") + R("L3", 2) * FF("L3") + R("ED3", 2) * FF("ED3") + R("EP3", 2) * FF("EP3") - T[FC_PIP] - m->bj[FC_PIP] * w2) / m->Ij[FC_PIP];
-  dw[FC_DIP] = (R("P", 3) * FF("P") + R("TP3", 3) * (FF("TP3") + FF("TD3")) - T[FC_DIP] - m->bj[FC_DIP] * w3) / m->Ij[FC_DIP];
+  dw[FC_MCP] = (R("P", 1) * FF("P") + R("S", 1) * FF("S") + R("E", 1) * FF("E") + R("IP", 1) * FF("IP") +
+                R("ID", 1) * FF("ID") + R("L", 1) * FF("L") - T[FC_MCP] - m->bj[FC_MCP] * w1) /
+               m->Ij[FC_MCP];
+  dw[FC_AB] = (R("P", 0) * FF("P") + R("S", 0) * FF("S") + R("E", 0) * FF("E") + R("IP", 0) * FF("IP") +
+               R("ID", 0) * FF("ID") + R("L", 0) * FF("L") - T[FC_AB] - m->bj[FC_AB] * w1ab) /
+              m->Ij[FC_AB];
+  dw[FC_PIP] = (R("P", 2) * FF("P") + R("S", 2) * FF("S") + re2 * (FF("E2") + FF("IP2") + FF("ID2") + FF("L2")) +
+                R("IP3", 2) * FF("IP3") + R("ID3", 2) * FF("ID3") + R("L3", 2) * FF("L3") + R("ED3", 2) * FF("ED3") +
+                R("EP3", 2) * FF("EP3") - T[FC_PIP] - m->bj[FC_PIP] * w2) /
+               m->Ij[FC_PIP];
+  dw[FC_DIP] =
+      (R("P", 3) * FF("P") + R("TP3", 3) * (FF("TP3") + FF("TD3")) - T[FC_DIP] - m->bj[FC_DIP] * w3) / m->Ij[FC_DIP];
 #undef E_
 #undef K_
 #undef R
@@ -63,7 +71,9 @@ static void test_rhs_equals_explicit_35_state(void **unused) {
     fc_load_prepare(&m, &ld);
     fc_sys sys;
     memset(&sys, 0, sizeof sys);
-    sys.m = &m; sys.ld = &ld; sys.ramp_s = 0;
+    sys.m = &m;
+    sys.ld = &ld;
+    sys.ramp_s = 0;
     fc_drive_at(&m, ld.in, 1, &sys.drive);
     sys.drive0 = sys.drive;
     const int nv = fc_nvars(&m);
@@ -71,7 +81,10 @@ static void test_rhs_equals_explicit_35_state(void **unused) {
     double y[2 * FC_MAXV] = {0};
     double qq[4] = {0.03, 0.5, 0.47, 0.2}, xn[6] = {3, 3, 3, 3, 1, 1};
     for (int j = 0; j < 4; j++) y[j] = ld.q_ref[j] + (qq[j] - ld.q_ref[j]) * 0.02;
-    for (int i = 0; i < 6; i++) { y[FC_NJ + i] = xn[i]; y[nv + FC_NJ + i] = 0.1 * (i + 1) - 0.3; }
+    for (int i = 0; i < 6; i++) {
+      y[FC_NJ + i] = xn[i];
+      y[nv + FC_NJ + i] = 0.1 * (i + 1) - 0.3;
+    }
     for (int j = 0; j < 4; j++) y[nv + j] = 0.2 * (j + 1) - 0.5;
     double f[2 * FC_MAXV], dFn[FC_MAXE], Xd[FC_NT] = {1, -2, 0.5, 3, -1, 2};
     fc_sys_rhs(0, y, f, &sys);
@@ -88,8 +101,8 @@ static void test_rhs_equals_explicit_35_state(void **unused) {
     for (int i = 0; i < 6; i++) assert_float_equal(f[nv + FC_NJ + i], dv[i], 1e-9 * (1 + fabs(dv[i])));
     for (int j = 0; j < FC_NJ; j++) {
       assert_float_equal(f[nv + j], dw[j], 1e-9 * (1 + fabs(dw[j])));
-      assert_float_equal(f[j], y[nv + j], 0);                    /* dq/dt = w */
-      assert_float_equal(m.kj[j] * f[j], dT[j], 1e-12);          /* dT/dt = K_j w */
+      assert_float_equal(f[j], y[nv + j], 0);           /* dq/dt = w */
+      assert_float_equal(m.kj[j] * f[j], dT[j], 1e-12); /* dT/dt = K_j w */
     }
     fc_model_free(&m);
   }
@@ -106,7 +119,9 @@ static void test_power_balance(void **unused) {
   fc_load_prepare(&m, &ld);
   fc_sys sys;
   memset(&sys, 0, sizeof sys);
-  sys.m = &m; sys.ld = &ld; sys.ramp_s = 2e-3;
+  sys.m = &m;
+  sys.ld = &ld;
+  sys.ramp_s = 2e-3;
   fc_drive_at(&m, ld.in, 0, &sys.drive0);
   fc_drive_at(&m, ld.in, 1, &sys.drive);
   for (int j = 0; j < FC_NJ; j++) m.bj[j] = 0.01;
@@ -125,19 +140,22 @@ static void test_power_balance(void **unused) {
     Pprev = P - D;
   }
   (void)nv;
-  assert_true(fabs(work) > 0.1);                 /* the inputs did real work */
+  assert_true(fabs(work) > 0.1); /* the inputs did real work */
   if (!(fabs(E - E0 - work) < 2e-3 * fabs(work))) fail_msg("stored %g, work in %g", E - E0, work);
   fc_model_free(&m);
 }
 
-typedef struct { const char *set, *specs, *posture; int contact; } dcase;
+typedef struct {
+  const char *set, *specs, *posture;
+  int contact;
+} dcase;
 
 static void test_direct_equals_long_time_limit(void **unused) {
   (void)unused;
   const dcase cases[] = {
       {"human", "FDP=weight:10 ED=weight:5", NULL, 0},
-      {"human", "FDP=pull:5", NULL, 0},                        /* extensors slack */
-      {"human", "ED=pull:6", NULL, 0},                         /* PIP on its 0 deg stop */
+      {"human", "FDP=pull:5", NULL, 0}, /* extensors slack */
+      {"human", "ED=pull:6", NULL, 0},  /* PIP on its 0 deg stop */
       {"human", "FDS=weight:15 PI=weight:5 DI=free", NULL, 0},
       {"human", "LUM=weight:6 ED=weight:4 FDP=free", NULL, 0},
       {"human", "DI=weight:20 FDP=weight:5", NULL, 0},
@@ -172,14 +190,17 @@ static void test_direct_equals_long_time_limit(void **unused) {
       long nr;
       int r = fc_sim_steady(&m, &ld, (fc_integrator)integ, 0, 0.03, 1e-5, 3.0, v, &ts, &nr);
       if (r) fail_msg("case %d %s: no steady state by 3 s", c, integ ? "bdf" : "rk4");
-      if (getenv("FC_TEST_VERBOSE")) fprintf(stderr, "case %d %s: steady at %.3f s, %ld rhs\n", c, integ ? "bdf" : "rk4", ts, nr);
+      if (getenv("FC_TEST_VERBOSE"))
+        fprintf(stderr, "case %d %s: steady at %.3f s, %ld rhs\n", c, integ ? "bdf" : "rk4", ts, nr);
       double dq = 0, dT = 0;
-      for (int j = 0; j < FC_NJ; j++) if (fabs(v[j] - st.v[j]) > dq) dq = fabs(v[j] - st.v[j]);
+      for (int j = 0; j < FC_NJ; j++)
+        if (fabs(v[j] - st.v[j]) > dq) dq = fabs(v[j] - st.v[j]);
       fc_drive d;
       fc_drive_at(&m, ld.in, 1, &d);
       fc_netout o;
       fc_net_energy(&m, &ld, &d, v, NULL, NULL, &o);
-      for (int k = 0; k < m.ne; k++) if (fabs(o.T[k] - st.net.T[k]) > dT) dT = fabs(o.T[k] - st.net.T[k]);
+      for (int k = 0; k < m.ne; k++)
+        if (fabs(o.T[k] - st.net.T[k]) > dT) dT = fabs(o.T[k] - st.net.T[k]);
       if (dq / DEG > 0.01 || dT > 1e-3)
         fail_msg("case %d (%s %s) %s: angle diff %.3g deg, tension diff %.3g N", c, cases[cc].set, cases[cc].specs,
                  integ ? "bdf" : "rk4", dq / DEG, dT);
@@ -195,7 +216,8 @@ static void three_pulls(const fc_model *m, const int order[3], double q[FC_NJ]) 
   p.nsteps = 6;
   for (int s = 0; s < 6; s++) {
     if (s) memcpy(p.in[s], p.in[s - 1], sizeof p.in[0]);
-    else for (int t = 0; t < FC_STD_NT; t++) p.in[0][t].kind = FC_IN_SOFT;
+    else
+      for (int t = 0; t < FC_STD_NT; t++) p.in[0][t].kind = FC_IN_SOFT;
     p.in[s][order[s % 3]].kind = FC_IN_PULL;
     p.in[s][order[s % 3]].value = 3.0 * (s / 3 + 1);
   }
@@ -215,13 +237,15 @@ static void test_friction_order(void **unused) {
   three_pulls(&m, o1, a);
   three_pulls(&m, o2, b);
   double d = 0;
-  for (int j = 0; j < FC_NJ; j++) if (fabs(a[j] - b[j]) > d) d = fabs(a[j] - b[j]);
+  for (int j = 0; j < FC_NJ; j++)
+    if (fabs(a[j] - b[j]) > d) d = fabs(a[j] - b[j]);
   assert_true(d > 0.2 * DEG); /* with friction the history shows */
   m.friction = 0;
   three_pulls(&m, o1, a);
   three_pulls(&m, o2, b);
   d = 0;
-  for (int j = 0; j < FC_NJ; j++) if (fabs(a[j] - b[j]) > d) d = fabs(a[j] - b[j]);
+  for (int j = 0; j < FC_NJ; j++)
+    if (fabs(a[j] - b[j]) > d) d = fabs(a[j] - b[j]);
   assert_true(d < 1e-8); /* without it the final state is the unique minimum */
   fc_model_free(&m);
 }
@@ -244,7 +268,8 @@ static void test_friction_on_the_ab_limit(void **unused) {
   for (int s = 0; s < p.nsteps; s++) {
     assert_true(fabs(qf[s][FC_AB]) <= fc_ab_limit(&m, qf[s][FC_MCP]) + 1e-9);
     if (qf[s][FC_MCP] > above50) above50 = qf[s][FC_MCP];
-    for (int j = 0; j < FC_NJ; j++) if (fabs(qf[s][j] - q0[s][j]) > diff) diff = fabs(qf[s][j] - q0[s][j]);
+    for (int j = 0; j < FC_NJ; j++)
+      if (fabs(qf[s][j] - q0[s][j]) > diff) diff = fabs(qf[s][j] - q0[s][j]);
   }
   assert_true(above50 > 60 * DEG); /* the case arises: MCP well past the limit's onset */
   assert_true(diff > 0.1 * DEG);
@@ -274,7 +299,8 @@ static void test_provenance_per_call(void **unused) {
     fc_protocol p;
     snprintf(path, sizeof path, "%s/%d.csv", d, i);
     FILE *f = fopen(path, "w");
-    rc[i] = !f || fc_protocol_load(&m[i], "data/sequence_three_pulls.ini", &p, err, sizeof err) || fc_sequence_run(&m[i], &p, 0, &pv, f, err, sizeof err);
+    rc[i] = !f || fc_protocol_load(&m[i], "data/sequence_three_pulls.ini", &p, err, sizeof err) ||
+            fc_sequence_run(&m[i], &p, 0, &pv, f, err, sizeof err);
     if (f) fclose(f);
   }
   for (int i = 0; i < 2; i++) {
@@ -285,7 +311,8 @@ static void test_provenance_per_call(void **unused) {
     snprintf(other, sizeof other, "run_%c", 'B' - i);
     assert_true(fc_file_has(path, want));
     assert_false(fc_file_has(path, other));
-    snprintf(want, sizeof want, "| model %.60s | params fnv1a64:%016llx | seed %d\n", m[i].name, (unsigned long long)m[i].checksum, 11 * (i + 1));
+    snprintf(want, sizeof want, "| model %.60s | params fnv1a64:%016llx | seed %d\n", m[i].name,
+             (unsigned long long)m[i].checksum, 11 * (i + 1));
     assert_true(fc_file_has(path, want));
   }
   fc_rmdir(d);
@@ -330,7 +357,10 @@ static void test_simulate_series_then_table(void **unused) {
   long rows = 0;
   double t_last = -1, a_last = 0;
   while (fgets(line, sizeof line, f))
-    if (line[0] != '#' && strncmp(line, "t_s", 3)) { rows++; assert_int_equal(sscanf(line, "%lf,%*f,%lf", &t_last, &a_last), 2); }
+    if (line[0] != '#' && strncmp(line, "t_s", 3)) {
+      rows++;
+      assert_int_equal(sscanf(line, "%lf,%*f,%lf", &t_last, &a_last), 2);
+    }
   fclose(f);
   unlink(path);
   assert_int_equal(rows, s.n);

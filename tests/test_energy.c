@@ -20,7 +20,8 @@ static int check_derivatives(const fc_model *m, const fc_load *ld, const fc_driv
   fc_netout o;
   fc_net_energy(m, ld, d, v, g, H, &o);
   /* skip states within the step of a kink (an element exactly at delta = 0) */
-  for (int k = 0; k < m->ne; k++) if (fabs(o.delta[k]) < 1e-4) return 0;
+  for (int k = 0; k < m->ne; k++)
+    if (fabs(o.delta[k]) < 1e-4) return 0;
   for (int i = 0; i < nv; i++) {
     double h = 1e-6;
     v[i] = v0[i] + h;
@@ -29,10 +30,12 @@ static int check_derivatives(const fc_model *m, const fc_load *ld, const fc_driv
     double Um = fc_net_energy(m, ld, d, v, gm, NULL, NULL);
     v[i] = v0[i];
     double fd = (Up - Um) / (2 * h);
-    if (fabs(fd - g[i]) > 1e-5 * (1 + fabs(g[i]))) fail_msg("%s contact %d: dU/dv%d %g vs fd %g", m->name, ld->contact, i, g[i], fd);
+    if (fabs(fd - g[i]) > 1e-5 * (1 + fabs(g[i])))
+      fail_msg("%s contact %d: dU/dv%d %g vs fd %g", m->name, ld->contact, i, g[i], fd);
     for (int k = 0; k < nv; k++) {
       double fdh = (gp[k] - gm[k]) / (2 * h);
-      if (fabs(fdh - H[k * nv + i]) > 1e-5 * (1 + fabs(H[k * nv + i]))) fail_msg("%s contact %d: H[%d][%d] %g vs fd %g", m->name, ld->contact, k, i, H[k * nv + i], fdh);
+      if (fabs(fdh - H[k * nv + i]) > 1e-5 * (1 + fabs(H[k * nv + i])))
+        fail_msg("%s contact %d: H[%d][%d] %g vs fd %g", m->name, ld->contact, k, i, H[k * nv + i], fdh);
     }
   }
   /* symmetric */
@@ -172,7 +175,8 @@ static void test_unstrained_is_exact(void **st) {
     for (int r = 0; r < 3; r++) {
       fc_load ld;
       fc_load_init(&m, &ld);
-      for (int j = 0; j < FC_NJ; j++) ld.q_ref[j] = qrefs[r][j] < m.qmin[j] ? m.qmin[j] : qrefs[r][j] > m.qmax[j] ? m.qmax[j] : qrefs[r][j];
+      for (int j = 0; j < FC_NJ; j++)
+        ld.q_ref[j] = qrefs[r][j] < m.qmin[j] ? m.qmin[j] : qrefs[r][j] > m.qmax[j] ? m.qmax[j] : qrefs[r][j];
       fc_load_prepare(&m, &ld);
       fc_drive d;
       fc_drive_at(&m, ld.in, 1, &d);
@@ -180,7 +184,9 @@ static void test_unstrained_is_exact(void **st) {
       memcpy(v, ld.q_ref, sizeof ld.q_ref);
       fc_netout o;
       fc_net_energy(&m, &ld, &d, v, NULL, NULL, &o);
-      for (int k = 0; k < m.ne; k++) if (o.delta[k] != 0) fail_msg("%s, q_ref %d: %s elongation %.3g mm, not 0", sets[s], r, m.el[k].name, o.delta[k]);
+      for (int k = 0; k < m.ne; k++)
+        if (o.delta[k] != 0)
+          fail_msg("%s, q_ref %d: %s elongation %.3g mm, not 0", sets[s], r, m.el[k].name, o.delta[k]);
     }
     fc_model_free(&m);
   }
@@ -197,8 +203,12 @@ static void test_kinematics_fd(void **st) {
   fc_kin_hess(&k, Hq);
   for (int j = 0; j < FC_NJ; j++) {
     double h = 1e-6, qq[4];
-    memcpy(qq, q, sizeof qq); qq[j] += h; fc_kin_eval(&m, qq, &kp);
-    memcpy(qq, q, sizeof qq); qq[j] -= h; fc_kin_eval(&m, qq, &km);
+    memcpy(qq, q, sizeof qq);
+    qq[j] += h;
+    fc_kin_eval(&m, qq, &kp);
+    memcpy(qq, q, sizeof qq);
+    qq[j] -= h;
+    fc_kin_eval(&m, qq, &km);
     for (int c = 0; c < 3; c++) {
       assert_float_equal(k.J[c][j], (kp.tip[c] - km.tip[c]) / (2 * h), 1e-6);
       for (int i = 0; i < FC_NJ; i++) assert_float_equal(Hq[i][j][c], (kp.J[c][i] - km.J[c][i]) / (2 * h), 1e-5);

@@ -19,24 +19,38 @@ static int csv_rows(const char *path, void (*row)(char **fl, int n, void *u), vo
   int header = 1, n = 0;
   while (fgets(line, sizeof line, f)) {
     if (line[0] == '#') continue;
-    if (header) { header = 0; continue; }
+    if (header) {
+      header = 0;
+      continue;
+    }
     char *fl[64];
     int k = 0;
     char *p = line;
     while (k < 64 && p) {
-      if (*p == '"') { fl[k++] = ++p; p = strchr(p, '"'); if (p) { *p++ = 0; if (*p == ',') p++; else p = NULL; } continue; }
+      if (*p == '"') {
+        fl[k++] = ++p;
+        p = strchr(p, '"');
+        if (p) {
+          *p++ = 0;
+          if (*p == ',') p++;
+          else p = NULL;
+        }
+        continue;
+      }
       fl[k++] = p;
       p = strchr(p, ',');
       if (p) *p++ = 0;
     }
-    if (k) { char *nl = strchr(fl[k - 1], '\n'); if (nl) *nl = 0; }
+    if (k) {
+      char *nl = strchr(fl[k - 1], '\n');
+      if (nl) *nl = 0;
+    }
     row(fl, k, u);
     n++;
   }
   fclose(f);
   return n;
 }
-
 
 static void run_experiment(const char *file, const char *dir) {
   fc_job j;
@@ -53,7 +67,8 @@ static void run_experiment(const char *file, const char *dir) {
 }
 
 /* run an experiment file at reduced size into a scratch folder d and read one of its tables */
-static int run_table(const char *file, const char *tag, const char *table, char *d, size_t dn, void (*row)(char **fl, int n, void *u), void *u) {
+static int run_table(const char *file, const char *tag, const char *table, char *d, size_t dn,
+                     void (*row)(char **fl, int n, void *u), void *u) {
   fc_tmpdir(d, dn, "experiment", tag);
   run_experiment(file, d);
   char p[400];
@@ -64,7 +79,10 @@ static int run_table(const char *file, const char *tag, const char *table, char 
 /* ---- extensor: every newton put in leaves through one of the slips (the posture is locked, the
    nodes massless: the tensions into the network equal those onto the bones); with ED alone the
    split follows the stiffnesses: E2 against the two lateral chains EP3-TP3 and ED3-TD3 in series */
-typedef struct { double split0; int n, bad, have0; } ext;
+typedef struct {
+  double split0;
+  int n, bad, have0;
+} ext;
 static void ext_row(char **fl, int n, void *u) {
   ext *e = u;
   assert_true(n >= 8);
@@ -72,20 +90,28 @@ static void ext_row(char **fl, int n, void *u) {
   double ratio = atof(fl[1]), in = atof(fl[2]) + atof(fl[3]) + atof(fl[4]) + 0.001;
   double prox = atof(fl[5]), term = atof(fl[6]);
   if (fabs(prox + term - in) > 1e-4) e->bad++;
-  if (ratio == 0 && !strcmp(fl[0], "human")) { e->split0 = atof(fl[7]); e->have0 = 1; }
+  if (ratio == 0 && !strcmp(fl[0], "human")) {
+    e->split0 = atof(fl[7]);
+    e->have0 = 1;
+  }
   e->n++;
 }
 static void test_experiment_extensor(void **u) {
   (void)u;
   char d[128], p[300];
   ext e = {0, 0, 0, 0};
-  assert_true(run_table("../analysis/validate_1_extensor.ini", "ext", "extensor.csv", d, sizeof d, ext_row, &e) >= 8); /* 4 ratios x 2 sets */
+  assert_true(run_table("../analysis/validate_1_extensor.ini", "ext", "extensor.csv", d, sizeof d, ext_row, &e) >=
+              8); /* 4 ratios x 2 sets */
   assert_int_equal(e.bad, 0);
   fc_model m;
   load_builtin(&m, "human");
   double K[6];
   const char *nm[6] = {"E2", "EP3", "TP3", "ED3", "TD3", "E"};
-  for (int k = 0; k < 6; k++) { int i = fc_element_index(&m, nm[k]); assert_true(i >= 0); K[k] = m.el[i].K; }
+  for (int k = 0; k < 6; k++) {
+    int i = fc_element_index(&m, nm[k]);
+    assert_true(i >= 0);
+    K[k] = m.el[i].K;
+  }
   double chains = 1 / (1 / K[1] + 1 / K[2]) + 1 / (1 / K[3] + 1 / K[4]);
   assert_true(e.have0);
   assert_true(fabs(e.split0 - K[0] / chains) < 1e-3);
@@ -110,7 +136,11 @@ static void test_experiment_coupling(void **u) {
 }
 
 /* ---- excursion: FDP flexes PIP and DIP monotonically, ED extends MCP; friction changes something */
-typedef struct { double prev[2][2][FC_NT][2]; int bad, fr_diff, n; double nof[FC_NT][3][4]; } exc;
+typedef struct {
+  double prev[2][2][FC_NT][2];
+  int bad, fr_diff, n;
+  double nof[FC_NT][3][4];
+} exc;
 static void exc_row(char **fl, int n, void *u) {
   exc *e = u;
   assert_int_equal(n, 8);
@@ -121,10 +151,16 @@ static void exc_row(char **fl, int n, void *u) {
   if (isnan(pip)) return;
   if (t == FC_FDP && x > 0 && (pip < e->prev[0][fr][t][0] - 1e-6 || dip < e->prev[0][fr][t][1] - 1e-6)) e->bad++;
   if (t == FC_ED && x > 0 && mcp > e->prev[0][fr][t][0] + 1e-6) e->bad++;
-  if (t == FC_FDP) { e->prev[0][fr][t][0] = pip; e->prev[0][fr][t][1] = dip; }
+  if (t == FC_FDP) {
+    e->prev[0][fr][t][0] = pip;
+    e->prev[0][fr][t][1] = dip;
+  }
   if (t == FC_ED) e->prev[0][fr][t][0] = mcp;
-  if (!fr) { e->nof[t][lvl][1] = mcp; e->nof[t][lvl][2] = pip; e->nof[t][lvl][3] = dip; }
-  else if (lvl > 0 && (fabs(e->nof[t][lvl][2] - pip) > 0.01 || fabs(e->nof[t][lvl][1] - mcp) > 0.01)) e->fr_diff++;
+  if (!fr) {
+    e->nof[t][lvl][1] = mcp;
+    e->nof[t][lvl][2] = pip;
+    e->nof[t][lvl][3] = dip;
+  } else if (lvl > 0 && (fabs(e->nof[t][lvl][2] - pip) > 0.01 || fabs(e->nof[t][lvl][1] - mcp) > 0.01)) e->fr_diff++;
   e->n++;
 }
 static void test_experiment_excursion(void **u) {
@@ -132,7 +168,11 @@ static void test_experiment_excursion(void **u) {
   char d[128], p[300];
   exc e;
   memset(&e, 0, sizeof e);
-  for (int a = 0; a < 2; a++) for (int t = 0; t < FC_STD_NT; t++) { e.prev[0][a][t][0] = -1e9; e.prev[0][a][t][1] = -1e9; }
+  for (int a = 0; a < 2; a++)
+    for (int t = 0; t < FC_STD_NT; t++) {
+      e.prev[0][a][t][0] = -1e9;
+      e.prev[0][a][t][1] = -1e9;
+    }
   for (int a = 0; a < 2; a++) e.prev[0][a][FC_ED][0] = 1e9;
   assert_true(run_table("../analysis/validate_3_excursion.ini", "exc", "excursion.csv", d, sizeof d, exc_row, &e) > 0);
   assert_true(e.n >= 30);
@@ -144,7 +184,12 @@ static void test_experiment_excursion(void **u) {
 }
 
 /* ---- multi: without friction the final posture does not depend on the order */
-typedef struct { double fin[9][4]; char ord[9][32]; int no; double spread; } mlt;
+typedef struct {
+  double fin[9][4];
+  char ord[9][32];
+  int no;
+  double spread;
+} mlt;
 static void multi_row(char **fl, int n, void *u) {
   mlt *m = u;
   assert_int_equal(n, 8);
@@ -157,11 +202,19 @@ static void multi_row(char **fl, int n, void *u) {
     int same = 1;
     /* same set: same three names in any order */
     char a[32], b[32];
-    snprintf(a, sizeof a, "%s", m->ord[i]); snprintf(b, sizeof b, "%s", key);
-    for (char *tok = strtok(a, ","); tok; tok = strtok(NULL, ",")) if (!strstr(b, tok)) same = 0;
-    if (same) for (int j = 0; j < 4; j++) if (fabs(q[j] - m->fin[i][j]) > m->spread) m->spread = fabs(q[j] - m->fin[i][j]);
+    snprintf(a, sizeof a, "%s", m->ord[i]);
+    snprintf(b, sizeof b, "%s", key);
+    for (char *tok = strtok(a, ","); tok; tok = strtok(NULL, ","))
+      if (!strstr(b, tok)) same = 0;
+    if (same)
+      for (int j = 0; j < 4; j++)
+        if (fabs(q[j] - m->fin[i][j]) > m->spread) m->spread = fabs(q[j] - m->fin[i][j]);
   }
-  if (m->no < 9) { memcpy(m->fin[m->no], q, sizeof q); snprintf(m->ord[m->no], sizeof m->ord[0], "%s", key); m->no++; }
+  if (m->no < 9) {
+    memcpy(m->fin[m->no], q, sizeof q);
+    snprintf(m->ord[m->no], sizeof m->ord[0], "%s", key);
+    m->no++;
+  }
 }
 static void test_experiment_multi(void **u) {
   (void)u;
@@ -177,7 +230,11 @@ static void test_experiment_multi(void **u) {
 }
 
 /* ---- tip force: grows with the hanging load (pin), each tendon */
-typedef struct { double last[FC_NT]; double first[FC_NT]; int bad, n; } tipf;
+typedef struct {
+  double last[FC_NT];
+  double first[FC_NT];
+  int bad, n;
+} tipf;
 static void tip_row(char **fl, int n, void *u) {
   tipf *t = u;
   assert_int_equal(n, 13);
@@ -221,7 +278,9 @@ static void test_experiment_schemes(void **u) {
 }
 
 /* ---- pinch: a longer FDS moment arm gives more force per newton */
-typedef struct { double fmax[2][3]; } pin;
+typedef struct {
+  double fmax[2][3];
+} pin;
 static void pinch_row(char **fl, int n, void *u) {
   pin *p = u;
   assert_int_equal(n, 4);
@@ -254,7 +313,10 @@ static void test_report_builder(void **u) {
   fc_job j[2];
   assert_int_equal(fc_job_load("../analysis/validate_1_extensor.ini", &j[0], err, sizeof err), 0);
   assert_int_equal(fc_job_load("../analysis/validate_7_pinch.ini", &j[1], err, sizeof err), 0);
-  for (int i = 0; i < 2; i++) { j[i].quick = 1; snprintf(j[i].models, sizeof j[i].models, "human"); }
+  for (int i = 0; i < 2; i++) {
+    j[i].quick = 1;
+    snprintf(j[i].models, sizeof j[i].models, "human");
+  }
   fc_prov tp = fc_test_prov("experiment", NULL, 0);
   assert_int_equal(fc_experiment_validate(j, 2, &tp, d, 0, err, sizeof err), 0);
   char p[300];
@@ -265,7 +327,8 @@ static void test_report_builder(void **u) {
   size_t k = fread(buf, 1, sizeof buf - 1, f);
   buf[k] = 0;
   fclose(f);
-  char *a = strstr(buf, "## Extensor tension distribution"), *b = strstr(buf, "## FDS tension against fingertip force in a pinch");
+  char *a = strstr(buf, "## Extensor tension distribution"),
+       *b = strstr(buf, "## FDS tension against fingertip force in a pinch");
   assert_non_null(a);
   assert_non_null(b);
   assert_true(a < b);
@@ -306,14 +369,10 @@ static void test_validate_bad_input(void **u) {
 
 int test_experiment_group(int *n) {
   const struct CMUnitTest t[] = {
-      cmocka_unit_test(test_experiment_extensor),
-      cmocka_unit_test(test_experiment_coupling),
-      cmocka_unit_test(test_experiment_excursion),
-      cmocka_unit_test(test_experiment_multi),
-      cmocka_unit_test(test_experiment_tipforce),
-      cmocka_unit_test(test_experiment_schemes),
-      cmocka_unit_test(test_experiment_pinch),
-      cmocka_unit_test(test_report_builder),
+      cmocka_unit_test(test_experiment_extensor),  cmocka_unit_test(test_experiment_coupling),
+      cmocka_unit_test(test_experiment_excursion), cmocka_unit_test(test_experiment_multi),
+      cmocka_unit_test(test_experiment_tipforce),  cmocka_unit_test(test_experiment_schemes),
+      cmocka_unit_test(test_experiment_pinch),     cmocka_unit_test(test_report_builder),
       cmocka_unit_test(test_validate_bad_input),
   };
   *n = FC_N(t);

@@ -25,18 +25,28 @@ static double force_of_torque(const double J[3][FC_NJ], const double tau[FC_NJ],
   for (int a = 0; a < 3; a++) {
     b[a] = 0;
     for (int j = 0; j < FC_NJ; j++) b[a] += J[a][j] * tau[j];
-    for (int c = 0; c < 3; c++) { A[a][c] = 0; for (int j = 0; j < FC_NJ; j++) A[a][c] += J[a][j] * J[c][j]; }
+    for (int c = 0; c < 3; c++) {
+      A[a][c] = 0;
+      for (int j = 0; j < FC_NJ; j++) A[a][c] += J[a][j] * J[c][j];
+    }
   }
   /* Cramer's rule */
-  double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) + A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
   for (int k = 0; k < 3; k++) {
     double M[3][3];
     memcpy(M, A, sizeof M);
     for (int a = 0; a < 3; a++) M[a][k] = b[a];
-    f[k] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) + M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) / det;
+    f[k] = (M[0][0] * (M[1][1] * M[2][2] - M[1][2] * M[2][1]) - M[0][1] * (M[1][0] * M[2][2] - M[1][2] * M[2][0]) +
+            M[0][2] * (M[1][0] * M[2][1] - M[1][1] * M[2][0])) /
+           det;
   }
   double r = 0;
-  for (int j = 0; j < FC_NJ; j++) { double s = -tau[j]; for (int a = 0; a < 3; a++) s += J[a][j] * f[a]; r = fmax(r, fabs(s)); }
+  for (int j = 0; j < FC_NJ; j++) {
+    double s = -tau[j];
+    for (int a = 0; a < 3; a++) s += J[a][j] * f[a];
+    r = fmax(r, fabs(s));
+  }
   return r;
 }
 
@@ -48,7 +58,10 @@ static void test_static_exact_vertices(void **u) {
     fc_model m;
     load_builtin(&m, sets[si]);
     double q[FC_NJ] = {0, 45 * DEG, 45 * DEG, 10 * DEG}, lo[FC_NT], hi[FC_NT];
-    for (int t = 0; t < FC_STD_NT; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+    for (int t = 0; t < FC_STD_NT; t++) {
+      lo[t] = m.fmin;
+      hi[t] = m.fmax[t];
+    }
     fc_static_set s;
     assert_int_equal(fc_static_prepare(&m, q, lo, hi, &s), 0);
     assert_true(s.npat >= 2); /* slack patterns matter: more than the all-taut one */
@@ -60,7 +73,8 @@ static void test_static_exact_vertices(void **u) {
       double dir[3], val, t[FC_NT], f[3];
       unsigned pat;
       int strict = d >= nd;
-      if (strict) fc_kin_strict_direction(k.R, d - nd, dir); else memcpy(dir, dirs[d], sizeof dir);
+      if (strict) fc_kin_strict_direction(k.R, d - nd, dir);
+      else memcpy(dir, dirs[d], sizeof dir);
       int rc = fc_static_max(&m, &s, dir, strict, &val, t, &pat, f);
       if (strict && rc == 1) continue;
       assert_int_equal(rc, 0);
@@ -68,7 +82,10 @@ static void test_static_exact_vertices(void **u) {
       fc_load ld;
       fc_load_init(&m, &ld);
       memcpy(ld.q_ref, q, sizeof ld.q_ref);
-      for (int i = 0; i < FC_STD_NT; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
+      for (int i = 0; i < FC_STD_NT; i++) {
+        ld.in[i].kind = FC_IN_WEIGHT;
+        ld.in[i].value = t[i];
+      }
       fc_load_prepare(&m, &ld);
       fc_state st;
       assert_int_equal(fc_solve(&m, &ld, 1, &st), FC_CONVERGED);
@@ -127,7 +144,10 @@ static void test_static_best_is_the_search_maximum(void **u) {
       double q[FC_NJ], lo[FC_NT] = {0}, hi[FC_NT] = {0}, tau[FC_NJ];
       for (int j = 0; j < FC_NJ; j++) q[j] = m.qmin[j] + (m.qmax[j] - m.qmin[j]) * gsl_rng_uniform(r);
       if (i % 3 == 0) q[FC_AB] = 0;
-      for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = i % 4 == 1 && t == 2 ? m.fmin : m.fmax[t]; }
+      for (int t = 0; t < m.nt; t++) {
+        lo[t] = m.fmin;
+        hi[t] = i % 4 == 1 && t == 2 ? m.fmin : m.fmax[t];
+      }
       for (int j = 0; j < FC_NJ; j++) tau[j] = i % 2 ? -m.kj[j] * (q[j] - m.q0[j]) : 0;
       fc_static_set s;
       assert_int_equal(fc_static_prepare_tau(&m, q, lo, hi, tau, 0, &s), 0);
@@ -149,19 +169,26 @@ static void test_static_best_is_the_search_maximum(void **u) {
           assert_true(rc1 == 0 || rc1 == 1);
           if (rc1 == 0) {
             if (memcmp(&v1, &v2, sizeof v1) || memcmp(t1, t2, sizeof t1) || memcmp(f1, f2, sizeof f1) || p1 != p2)
-              fail_msg("%s finger %d direction %d strict %d: %.17g (pattern %#x) by the search, %.17g (%#x) by the branch and bound", sets[si], i, k,
-                       strict, v1, p1, v2, p2);
+              fail_msg("%s finger %d direction %d strict %d: %.17g (pattern %#x) by the search, %.17g (%#x) by the "
+                       "branch and bound",
+                       sets[si], i, k, strict, v1, p1, v2, p2);
             /* the patterns giving the same maximum (within the tolerance that keeps the first): none
                before the chosen one in the search's order, and counted where one comes after it */
             int before = 1, tie_after = 0;
             for (int pp = 0; pp < s.npat; pp++) {
-              if (s.pat[pp] == p1) { before = 0; continue; }
+              if (s.pat[pp] == p1) {
+                before = 0;
+                continue;
+              }
               fc_static_set one = s;
               one.pat = &s.pat[pp];
               one.npat = 1;
               double v;
-              if (fc_static_solve(&m, &one, &g, &v, NULL, NULL, NULL, NULL) == 0 && fabs(v - v1) <= 1e-9 * (1 + fabs(v1))) {
-                if (before) fail_msg("%s finger %d direction %d: pattern %#x, before the chosen %#x, ties with it", sets[si], i, k, s.pat[pp], p1);
+              if (fc_static_solve(&m, &one, &g, &v, NULL, NULL, NULL, NULL) == 0 &&
+                  fabs(v - v1) <= 1e-9 * (1 + fabs(v1))) {
+                if (before)
+                  fail_msg("%s finger %d direction %d: pattern %#x, before the chosen %#x, ties with it", sets[si], i,
+                           k, s.pat[pp], p1);
                 tie_after = 1;
               }
             }
@@ -177,7 +204,8 @@ static void test_static_best_is_the_search_maximum(void **u) {
     fc_model_free(&m0);
   }
   gsl_rng_free(r);
-  assert_true(optimal > 100 && infeasible > 0 && tied > 0); /* every branch met: maxima, strict ones that do not exist, ties */
+  assert_true(optimal > 100 && infeasible > 0 &&
+              tied > 0); /* every branch met: maxima, strict ones that do not exist, ties */
   assert_true(lps_bb < 0.7 * lps_search);
 }
 
@@ -195,7 +223,10 @@ static void test_static_max_dirs_is_one_at_a_time(void **u) {
       fc_model m;
       load_builtin(&m, sets[si]);
       double lo[FC_NT] = {0}, hi[FC_NT] = {0};
-      for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+      for (int t = 0; t < m.nt; t++) {
+        lo[t] = m.fmin;
+        hi[t] = m.fmax[t];
+      }
       fc_static_set s;
       assert_int_equal(fc_static_prepare(&m, post[pi], lo, hi, &s), 0);
       static double v2[138], t2[138][FC_NT], f2[138][3];
@@ -203,15 +234,17 @@ static void test_static_max_dirs_is_one_at_a_time(void **u) {
       int st2[138];
       memset(t2, 0, sizeof t2);
       memset(f2, 0, sizeof f2);
-      assert_int_equal(fc_static_max_dirs(&m, &s, nd, (const double (*)[3])dirs, v2, t2, p2, f2, st2), 0);
+      assert_int_equal(fc_static_max_dirs(&m, &s, nd, (const double(*)[3])dirs, v2, t2, p2, f2, st2), 0);
       for (int k = 0; k < nd; k++) {
         double v1 = 0, t1[FC_NT] = {0}, f1[3] = {0};
         unsigned p1 = 0;
         int st1 = fc_static_max(&m, &s, dirs[k], 0, &v1, t1, &p1, f1);
         assert_int_equal(st1, st2[k]);
         if (st1) continue;
-        if (memcmp(&v1, &v2[k], sizeof v1) || memcmp(t1, t2[k], sizeof t1) || memcmp(f1, f2[k], sizeof f1) || p1 != p2[k])
-          fail_msg("%s posture %d direction %d: %.17g (%#x) one at a time, %.17g (%#x) kept per pattern", sets[si], pi, k, v1, p1, v2[k], p2[k]);
+        if (memcmp(&v1, &v2[k], sizeof v1) || memcmp(t1, t2[k], sizeof t1) || memcmp(f1, f2[k], sizeof f1) ||
+            p1 != p2[k])
+          fail_msg("%s posture %d direction %d: %.17g (%#x) one at a time, %.17g (%#x) kept per pattern", sets[si], pi,
+                   k, v1, p1, v2[k], p2[k]);
         optimal++;
       }
       fc_static_free(&s);
@@ -231,7 +264,10 @@ static void test_static_search_finds_every_pattern(void **u) {
       fc_model m;
       load_builtin(&m, sets[si]);
       double lo[FC_NT], hi[FC_NT];
-      for (int t = 0; t < FC_STD_NT; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+      for (int t = 0; t < FC_STD_NT; t++) {
+        lo[t] = m.fmin;
+        hi[t] = m.fmax[t];
+      }
       fc_static_set s;
       assert_int_equal(fc_static_prepare(&m, post[pi], lo, hi, &s), 0);
       assert_true(s.ni <= 12);
@@ -247,7 +283,9 @@ static void test_static_search_finds_every_pattern(void **u) {
         assert_true(rc == 0 || rc == 1);
         int listed = 0;
         for (int k = 0; k < s.npat; k++) listed |= s.pat[k] == p;
-        if (listed != (rc == 0)) fail_msg("%s posture %d: pattern %#x feasible on its own %d, found by the search %d", sets[si], pi, p, rc == 0, listed);
+        if (listed != (rc == 0))
+          fail_msg("%s posture %d: pattern %#x feasible on its own %d, found by the search %d", sets[si], pi, p,
+                   rc == 0, listed);
         nfeas += rc == 0;
       }
       assert_int_equal(nfeas, s.npat);
@@ -267,18 +305,41 @@ static void test_kept_lp_equals_fresh(void **u) {
   enum { N = 8, M = 6 };
   double A[M * N], c[N], rlo[M], rhi[M], xlo[N], xhi[N];
   for (int i = 0; i < M * N; i++) A[i] = gsl_rng_uniform(r) < 0.6 ? 2 * gsl_rng_uniform(r) - 1 : 0;
-  for (int j = 0; j < N; j++) { c[j] = 2 * gsl_rng_uniform(r) - 1; xlo[j] = -1; xhi[j] = 1; }
-  for (int i = 0; i < M; i++) { rlo[i] = -0.5; rhi[i] = 0.5; }
+  for (int j = 0; j < N; j++) {
+    c[j] = 2 * gsl_rng_uniform(r) - 1;
+    xlo[j] = -1;
+    xhi[j] = 1;
+  }
+  for (int i = 0; i < M; i++) {
+    rlo[i] = -0.5;
+    rhi[i] = 0.5;
+  }
   fc_lp lp = {N, M, c, A, rlo, rhi, xlo, xhi, 1};
   fc_lpk *k = fc_lpk_new(&lp);
   assert_non_null(k);
   int kinds[4] = {0};
   for (int step = 0; step < 300; step++) {
     /* a row or a column rebounded: tighter, looser, fixed, one-sided or free */
-    int row = gsl_rng_uniform(r) < 0.5, i = (int)gsl_rng_uniform_int(r, row ? M : N), how = (int)gsl_rng_uniform_int(r, 5);
-    double a = 2 * gsl_rng_uniform(r) - 1, b = a + gsl_rng_uniform(r), lo = how == 2 ? a : how == 3 ? -HUGE_VAL : a, hi = how == 2 ? a : how == 4 ? HUGE_VAL : b;
-    if (row) { rlo[i] = lo; rhi[i] = hi; fc_lpk_row_bounds(k, i, lo, hi); }
-    else { if (!isfinite(lo)) lo = -5; if (!isfinite(hi)) hi = 5; xlo[i] = lo; xhi[i] = hi; fc_lpk_col_bounds(k, i, lo, hi); }
+    int row = gsl_rng_uniform(r) < 0.5, i = (int)gsl_rng_uniform_int(r, row ? M : N),
+        how = (int)gsl_rng_uniform_int(r, 5);
+    double a = 2 * gsl_rng_uniform(r) - 1, b = a + gsl_rng_uniform(r),
+           lo = how == 2   ? a
+                : how == 3 ? -HUGE_VAL
+                           : a,
+           hi = how == 2   ? a
+                : how == 4 ? HUGE_VAL
+                           : b;
+    if (row) {
+      rlo[i] = lo;
+      rhi[i] = hi;
+      fc_lpk_row_bounds(k, i, lo, hi);
+    } else {
+      if (!isfinite(lo)) lo = -5;
+      if (!isfinite(hi)) hi = 5;
+      xlo[i] = lo;
+      xhi[i] = hi;
+      fc_lpk_col_bounds(k, i, lo, hi);
+    }
     double x1[N], x2[N], o1 = 0, o2 = 0;
     int s2 = fc_lp_solve(&lp, x2, &o2), s1;
     if (step % 3 == 0) s1 = fc_lpk_solve(k, x1, &o1);
@@ -305,13 +366,15 @@ static void test_kept_lp_equals_fresh(void **u) {
     }
     kinds[s1 == FC_LP_OPTIMAL ? 0 : s1 == FC_LP_INFEASIBLE ? 1 : 2]++;
   }
-  assert_true(kinds[0] > 20 && kinds[1] > 20 && kinds[3] > 20); /* optimal and infeasible problems met, and stopped ones */
+  assert_true(kinds[0] > 20 && kinds[1] > 20 &&
+              kinds[3] > 20); /* optimal and infeasible problems met, and stopped ones */
   fc_lpk_free(k);
   gsl_rng_free(r);
 }
 
 /* ---- synthetic data: rows of a CSV template predicted by a model, plus seeded noise */
-static void write_synthetic(const char *dir, const char *name, const fc_model *truth, double noise_sd, unsigned long seed) {
+static void write_synthetic(const char *dir, const char *name, const fc_model *truth, double noise_sd,
+                            unsigned long seed) {
   char p[600], fit[600], err[1200];
   // the template: two postures, each single-tendon load, forces 0 for now
   snprintf(p, sizeof p, "%s/%s.csv", dir, name);
@@ -322,11 +385,13 @@ static void write_synthetic(const char *dir, const char *name, const fc_model *t
   static const double kg[6] = {3, 3, 2.5, 0.6, 3, 3};
   fprintf(f, "# synthetic\ntendon,load_kg,ab_deg,mcp_deg,pip_deg,dip_deg,X_N,Y_N,Z_N,X_sd_N,Y_sd_N,Z_sd_N\n");
   for (int a = 0; a < 2; a++)
-    for (int t = 0; t < 6; t++) fprintf(f, "%s,%g,%s,0,0,0,%g,%g,%g\n", ten[t], kg[t], post[a], noise_sd, noise_sd, noise_sd);
+    for (int t = 0; t < 6; t++)
+      fprintf(f, "%s,%g,%s,0,0,0,%g,%g,%g\n", ten[t], kg[t], post[a], noise_sd, noise_sd, noise_sd);
   fclose(f);
   snprintf(fit, sizeof fit, "%s/gen.ini", dir);
   f = fopen(fit, "w");
-  fprintf(f, "[fit]\nname = gen\n[data d]\nfile = %s.csv\nkind = tipforce\ncontact = weld\n[free]\nE.mcp = -14..-3\n", name);
+  fprintf(f, "[fit]\nname = gen\n[data d]\nfile = %s.csv\nkind = tipforce\ncontact = weld\n[free]\nE.mcp = -14..-3\n",
+          name);
   fclose(f);
   fc_fitspec s;
   fc_model m;
@@ -347,7 +412,8 @@ static void write_synthetic(const char *dir, const char *name, const fc_model *t
   }
   fclose(f);
   gsl_rng_free(g);
-  free(pred); free(ok);
+  free(pred);
+  free(ok);
   fc_fit_spec_free(&s);
   fc_model_free(&m);
 }
@@ -403,25 +469,30 @@ static void test_fit_synthetic_recovery(void **u) {
   set_param(&truth, "S.pip", tv[1]);
   set_param(&truth, "ID.mcp", tv[2]);
   for (int i = 0; i < truth.ne; i++) /* the lateral bands, twice as stiff */
-    if (!strcmp(truth.el[i].name, "EP3") || !strcmp(truth.el[i].name, "ED3") || !strcmp(truth.el[i].name, "IP3") || !strcmp(truth.el[i].name, "ID3") || !strcmp(truth.el[i].name, "L3")) truth.el[i].K *= 2;
+    if (!strcmp(truth.el[i].name, "EP3") || !strcmp(truth.el[i].name, "ED3") || !strcmp(truth.el[i].name, "IP3") ||
+        !strcmp(truth.el[i].name, "ID3") || !strcmp(truth.el[i].name, "L3"))
+      truth.el[i].K *= 2;
   assert_int_equal(fc_model_finish(&truth, err, sizeof err), 0);
   write_synthetic(d, "data", &truth, 0.4, 7);
   snprintf(fit, sizeof fit, "%s/recover.ini", d);
   fc_fitspec s;
   fc_model base;
   fc_fit_result r;
-  fit_from_text(fit, "[fit]\nname = recover\nmodel = human\nseed = 3\ncv = folds:3\nglobal_evals = 150\nlocal_iters = 40\n"
-                     "[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n"
-                     "[group bands]\nmembers = EP3.K, ED3.K, IP3.K, ID3.K, L3.K\n"
-                     "[free]\nP.mcp = 6..20 | prior none\nS.pip = 2..10 | prior none\nID.mcp = -2..6 | prior none\ngroup.bands = 0.3..5 | prior none\n"
-                     "LUM.fmax = 5..30\n",
+  fit_from_text(fit,
+                "[fit]\nname = recover\nmodel = human\nseed = 3\ncv = folds:3\nglobal_evals = 150\nlocal_iters = 40\n"
+                "[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n"
+                "[group bands]\nmembers = EP3.K, ED3.K, IP3.K, ID3.K, L3.K\n"
+                "[free]\nP.mcp = 6..20 | prior none\nS.pip = 2..10 | prior none\nID.mcp = -2..6 | prior "
+                "none\ngroup.bands = 0.3..5 | prior none\n"
+                "LUM.fmax = 5..30\n",
                 &s, &base, &r);
   for (int k = 0; k < 4; k++) {
     assert_string_equal(s.par[k].name, names[k]);
     assert_false(r.unidentified[k]);
     /* moment arms are seen directly; the bands' stiffness only through how the network shares load */
     double rel = k == 3 ? 0.5 : 0.25;
-    if (!(r.se[k] > 0 && r.se[k] < rel * fabs(tv[k]))) fail_msg("%s: SE %g of a true %g: not determined", names[k], r.se[k], tv[k]);
+    if (!(r.se[k] > 0 && r.se[k] < rel * fabs(tv[k])))
+      fail_msg("%s: SE %g of a true %g: not determined", names[k], r.se[k], tv[k]);
     if (fabs(r.p[k] - tv[k]) > 2 * r.se[k]) fail_msg("%s: fitted %g, true %g, SE %g", names[k], r.p[k], tv[k], r.se[k]);
   }
   /* a maximal force cannot show in tip forces under hanging loads: flagged, and left at its prior */
@@ -433,8 +504,12 @@ static void test_fit_synthetic_recovery(void **u) {
   fc_prov tp = fc_test_prov("fit", &base, s.seed);
   assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, NULL, d, err, sizeof err), 0);
   char p[400];
-  static const char *files[] = {"params.ini", "report.md", "parameters.csv", "residuals.csv", "forces.png", "parity.png", "shifts.png"};
-  for (int i = 0; i < FC_N(files); i++) { snprintf(p, sizeof p, "%s/%s", d, files[i]); assert_true(fc_exists(p)); }
+  static const char *files[] = {"params.ini", "report.md",  "parameters.csv", "residuals.csv",
+                                "forces.png", "parity.png", "shifts.png"};
+  for (int i = 0; i < FC_N(files); i++) {
+    snprintf(p, sizeof p, "%s/%s", d, files[i]);
+    assert_true(fc_exists(p));
+  }
   snprintf(p, sizeof p, "%s/params.ini", d);
   fc_model fitted;
   assert_int_equal(fc_model_load(&fitted, p, err, sizeof err), 0);
@@ -571,7 +646,10 @@ static void test_fit_cv_sets(void **u) {
   const char *tail = "[free]\nP.mcp = 6..20\nE.mcp = -14..-3\n";
   snprintf(fit, sizeof fit, "%s/both.ini", d);
   FILE *f = fopen(fit, "w");
-  fprintf(f, "%s[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n[data b]\nfile = db.csv\nkind = tipforce\ncontact = weld\n%s", head, tail);
+  fprintf(f,
+          "%s[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n[data b]\nfile = db.csv\nkind = "
+          "tipforce\ncontact = weld\n%s",
+          head, tail);
   fclose(f);
   fc_fitspec s;
   fc_model base;
@@ -592,7 +670,10 @@ static void test_fit_cv_sets(void **u) {
   assert_int_equal(fc_fit_load_all(fb, NULL, &sb, &bb, err, sizeof err), -1); /* one set: cv = sets is refused */
   assert_non_null(strstr(err, "b_only.ini:5: [fit] cv = sets: leaving one data set out needs at least two"));
   f = fopen(fb, "w");
-  fprintf(f, "[fit]\nname = cvs\nmodel = human\nseed = 2\nglobal_evals = 20\nlocal_iters = 15\n[data b]\nfile = db.csv\nkind = tipforce\ncontact = weld\n%s", tail);
+  fprintf(f,
+          "[fit]\nname = cvs\nmodel = human\nseed = 2\nglobal_evals = 20\nlocal_iters = 15\n[data b]\nfile = "
+          "db.csv\nkind = tipforce\ncontact = weld\n%s",
+          tail);
   fclose(f);
   assert_int_equal(fc_fit_load_all(fb, NULL, &sb, &bb, err, sizeof err), 0);
   fc_fit_result rb;
@@ -607,7 +688,10 @@ static void test_fit_cv_sets(void **u) {
   for (int i = 0, o = 0; i < s.nrow; o += s.row[i].nv, i++) {
     if (s.row[i].set != 0) continue;
     assert_true(ok[i] && r.ok_cv[i]);
-    for (int v = 0; v < s.row[i].nv; v++) { assert_float_equal(r.pred_cv[o + v], pred[o + v], 1e-6 * (1 + fabs(pred[o + v]))); checked++; }
+    for (int v = 0; v < s.row[i].nv; v++) {
+      assert_float_equal(r.pred_cv[o + v], pred[o + v], 1e-6 * (1 + fabs(pred[o + v])));
+      checked++;
+    }
   }
   assert_int_equal(checked, 36);
   char p[400];
@@ -615,10 +699,15 @@ static void test_fit_cv_sets(void **u) {
   assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, NULL, d, err, sizeof err), 0);
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "(leave one data set out: each set predicted by the fit to the others, 2 folds)"));
-  free(pred); free(ok);
+  free(pred);
+  free(ok);
   fc_model_free(&mb);
-  fc_fit_result_free(&rb); fc_fit_spec_free(&sb); fc_model_free(&bb);
-  fc_fit_result_free(&r); fc_fit_spec_free(&s); fc_model_free(&base);
+  fc_fit_result_free(&rb);
+  fc_fit_spec_free(&sb);
+  fc_model_free(&bb);
+  fc_fit_result_free(&r);
+  fc_fit_spec_free(&s);
+  fc_model_free(&base);
   fc_model_free(&truth);
   fc_rmdir(d);
 }
@@ -639,7 +728,10 @@ static void test_fit_test_set(void **u) {
   fc_model base, ba;
   fc_fit_result r, ra;
   snprintf(fit, sizeof fit, "%s/with_test.ini", d);
-  snprintf(text, sizeof text, "%s[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n[data b]\nfile = db.csv\nkind = tipforce\ncontact = weld\nuse = test\n%s", head, tail);
+  snprintf(text, sizeof text,
+           "%s[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n[data b]\nfile = db.csv\nkind = "
+           "tipforce\ncontact = weld\nuse = test\n%s",
+           head, tail);
   fit_from_text(fit, text, &s, &base, &r);
   snprintf(fit, sizeof fit, "%s/a_only.ini", d);
   snprintf(text, sizeof text, "%s[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n%s", head, tail);
@@ -653,13 +745,17 @@ static void test_fit_test_set(void **u) {
   double S = 0;
   int n = 0;
   for (int i = 0, o = 0; i < s.nrow; o += s.row[i].nv, i++) {
-    if (s.row[i].set != 1) { assert_true(r.fold_of_row[i] >= 0); continue; }
+    if (s.row[i].set != 1) {
+      assert_true(r.fold_of_row[i] >= 0);
+      continue;
+    }
     assert_int_equal(r.fold_of_row[i], -1);
     assert_true(r.ok[i] && r.ok_cv[i]);
     for (int v = 0; v < s.row[i].nv; v++) {
       assert_true(r.pred_cv[o + v] == r.pred[o + v]);
       const double e = (r.pred[o + v] - s.row[i].y[v]) / s.row[i].sd[v];
-      S += e * e; n++;
+      S += e * e;
+      n++;
     }
   }
   assert_int_equal(n, 36);
@@ -675,7 +771,8 @@ static void test_fit_test_set(void **u) {
       for (int v = 0; v < s.row[i].nv; v++) {
         double var = 0;
         for (int a = 0; a < np; a++)
-          for (int b = 0; b < np; b++) var += J[(o + v) * np + a] * r.corr[a][b] * r.se[a] * r.se[b] * J[(o + v) * np + b];
+          for (int b = 0; b < np; b++)
+            var += J[(o + v) * np + a] * r.corr[a][b] * r.se[a] * r.se[b] * J[(o + v) * np + b];
         const double want = sqrt(var) * s.row[i].sd[v];
         assert_float_equal(r.pred_se[o + v], want, 1e-6 * want + 1e-12);
         checked += want > 1e-3; /* the values that move with the moment arms fitted */
@@ -689,8 +786,11 @@ static void test_fit_test_set(void **u) {
   int *ok = malloc(sizeof(int) * (size_t)s.nrow);
   fc_fit_predict(&mf, &s, pred, ok);
   for (int i = 0, o = 0; i < s.nrow; o += s.row[i].nv, i++)
-    if (s.row[i].set == 1) for (int v = 0; v < s.row[i].nv; v++) assert_float_equal(r.pred[o + v], pred[o + v], 1e-6 * (1 + fabs(pred[o + v])));
-  free(pred); free(ok);
+    if (s.row[i].set == 1)
+      for (int v = 0; v < s.row[i].nv; v++)
+        assert_float_equal(r.pred[o + v], pred[o + v], 1e-6 * (1 + fabs(pred[o + v])));
+  free(pred);
+  free(ok);
   fc_model_free(&mf);
   fc_prov tp = fc_test_prov("fit", &base, s.seed);
   assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, NULL, d, err, sizeof err), 0);
@@ -698,7 +798,9 @@ static void test_fit_test_set(void **u) {
   snprintf(p, sizeof p, "%s/report.md", d);
   assert_true(fc_file_has(p, "| b (**test set: not fitted**) | tipforce |"));
   char want[200];
-  snprintf(want, sizeof want, "**Test sets (never fitted, predicted by the fitted model): RMS scaled residual %.3f over 36 values**", r.test_rms);
+  snprintf(want, sizeof want,
+           "**Test sets (never fitted, predicted by the fitted model): RMS scaled residual %.3f over 36 values**",
+           r.test_rms);
   if (!fc_file_has(p, want)) fail_msg("report.md does not hold '%s'", want);
   assert_true(fc_file_has(p, "| test sets, fitted model |"));
   assert_true(fc_file_has(p, " | test |\n"));
@@ -720,8 +822,12 @@ static void test_fit_test_set(void **u) {
     snprintf(want, sizeof want, ",%.6g\n", r.test_rms);
     if (!fc_file_has(p, want)) fail_msg("topologies.csv does not hold '%s'", want);
   }
-  fc_fit_result_free(&r); fc_fit_spec_free(&s); fc_model_free(&base);
-  fc_fit_result_free(&ra); fc_fit_spec_free(&sa); fc_model_free(&ba);
+  fc_fit_result_free(&r);
+  fc_fit_spec_free(&s);
+  fc_model_free(&base);
+  fc_fit_result_free(&ra);
+  fc_fit_spec_free(&sa);
+  fc_model_free(&ba);
   /* refused: test sets alone; cv = sets with one set to fit */
   snprintf(fit, sizeof fit, "%s/bad.ini", d);
   FILE *f = fopen(fit, "w");
@@ -730,10 +836,15 @@ static void test_fit_test_set(void **u) {
   assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), -1);
   if (!strstr(err, "bad.ini:11: [data b] use = test: every data set is a test set")) fail_msg("%s", err);
   f = fopen(fit, "w");
-  fprintf(f, "[fit]\nname = tset\ncv = sets\n[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n[data b]\nfile = db.csv\nkind = tipforce\ncontact = weld\nuse = test\n%s", tail);
+  fprintf(f,
+          "[fit]\nname = tset\ncv = sets\n[data a]\nfile = da.csv\nkind = tipforce\ncontact = weld\n[data b]\nfile = "
+          "db.csv\nkind = tipforce\ncontact = weld\nuse = test\n%s",
+          tail);
   fclose(f);
   assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), -1);
-  if (!strstr(err, "bad.ini:3: [fit] cv = sets: leaving one data set out needs at least two (there is one to fit; test sets are not fitted)")) fail_msg("%s", err);
+  if (!strstr(err, "bad.ini:3: [fit] cv = sets: leaving one data set out needs at least two (there is one to fit; test "
+                   "sets are not fitted)"))
+    fail_msg("%s", err);
   f = fopen(fit, "w");
   fprintf(f, "%s[data b]\nfile = db.csv\nkind = tipforce\nuse = later\n%s", head, tail);
   fclose(f);
@@ -759,8 +870,12 @@ static void test_fit_on_a_kink(void **u) {
   for (int polish = 1; polish >= 0; polish--) {
     char text[600];
     snprintf(fit, sizeof fit, "%s/kink.ini", d);
-    snprintf(text, sizeof text, "[fit]\nname = kink\nmodel = human\nseed = 1\ncv = conditions\nprior_spread = 2\nglobal_evals = 0\nlocal_iters = 1\npolish_evals = %d\n"
-             "[data vc]\nfile = vc.csv\nkind = maxforce\nposture = 0,45,45,10\ndefinition = static\n[free]\nED.fmax = 30..300\n", polish ? 400 : 0);
+    snprintf(text, sizeof text,
+             "[fit]\nname = kink\nmodel = human\nseed = 1\ncv = conditions\nprior_spread = 2\nglobal_evals = "
+             "0\nlocal_iters = 1\npolish_evals = %d\n"
+             "[data vc]\nfile = vc.csv\nkind = maxforce\nposture = 0,45,45,10\ndefinition = static\n[free]\nED.fmax = "
+             "30..300\n",
+             polish ? 400 : 0);
     fc_fitspec s;
     fc_model base;
     fc_fit_result r;
@@ -816,15 +931,22 @@ static void test_fit_on_a_kink(void **u) {
       assert_false(fc_file_has(rp, "| rank | posture |"));
       /* proposals drawn from the covariance say that it does not hold along a parameter on a kink */
       fc_proposals *pp = calloc(1, sizeof *pp);
-      pp->n = 1; pp->nmodels = 24; pp->ncand = 1; pp->top = 1;
+      pp->n = 1;
+      pp->nmodels = 24;
+      pp->ncand = 1;
+      pp->top = 1;
       snprintf(pp->p[0].posture, sizeof pp->p[0].posture, "flexed");
-      pp->p[0].t[0] = 10; pp->p[0].spread = 1;
+      pp->p[0].t[0] = 10;
+      pp->p[0].spread = 1;
       assert_int_equal(fc_fit_write(&base, &s, &r, NULL, 0, &tp, pp, d, err, sizeof err), 0);
       snprintf(rp, sizeof rp, "%s/report.md", d);
-      assert_true(fc_file_has(rp, "and 1 parameter rests on a kink of the data (above): along `ED.fmax` the samples' spread"));
+      assert_true(
+          fc_file_has(rp, "and 1 parameter rests on a kink of the data (above): along `ED.fmax` the samples' spread"));
       free(pp);
     }
-    fc_fit_result_free(&r); fc_fit_spec_free(&s); fc_model_free(&base);
+    fc_fit_result_free(&r);
+    fc_fit_spec_free(&s);
+    fc_model_free(&base);
   }
   fc_rmdir(d);
 }
@@ -875,16 +997,22 @@ static void test_topology_variants(void **u) {
   // the ORL: extending the PIP tightens it, and it extends the DIP further than without it
   fc_state sh, so;
   const char *ext = "FDP=free FDS=free LUM=free DI=free PI=free ED=weight:20";
-  fc_load_init(&hu, &ld); set_inputs(&ld, ext); fc_load_prepare(&hu, &ld);
+  fc_load_init(&hu, &ld);
+  set_inputs(&ld, ext);
+  fc_load_prepare(&hu, &ld);
   assert_int_equal(fc_solve(&hu, &ld, 0, &sh), FC_CONVERGED);
-  fc_load_init(&orl, &ld); set_inputs(&ld, ext); fc_load_prepare(&orl, &ld);
+  fc_load_init(&orl, &ld);
+  set_inputs(&ld, ext);
+  fc_load_prepare(&orl, &ld);
   assert_int_equal(fc_solve(&orl, &ld, 0, &so), FC_CONVERGED);
   assert_true(so.v[FC_PIP] < 26 * DEG); /* the PIP extended from its rest */
   assert_true(tension_of(&orl, &so, "ORLu") > 0.05 && tension_of(&orl, &so, "ORLr") > 0.05);
   assert_true(so.v[FC_DIP] < sh.v[FC_DIP] - 0.2 * DEG);
   // flexing the PIP slackens it
   const char *flex = "FDS=weight:10";
-  fc_load_init(&orl, &ld); set_inputs(&ld, flex); fc_load_prepare(&orl, &ld);
+  fc_load_init(&orl, &ld);
+  set_inputs(&ld, flex);
+  fc_load_prepare(&orl, &ld);
   assert_int_equal(fc_solve(&orl, &ld, 0, &so), FC_CONVERGED);
   assert_true(so.v[FC_PIP] > 30 * DEG);
   assert_true(so.net.delta[fc_element_index(&orl, "ORLu")] < 0);
@@ -927,7 +1055,8 @@ static void test_static_exact_polytope(void **u) {
         for (int c = 0; c < 3; c++) d += fabs(h->v[3 * i + c] - es->verts[3 * k + c]);
         if (d < 1e-9) {
           found = 1;
-          for (int t = 0; t < FC_STD_NT; t++) assert_true(es->vtens[FC_NT * k + t] >= o.tlo[t] - 1e-9 && es->vtens[FC_NT * k + t] <= o.thi[t] + 1e-9);
+          for (int t = 0; t < FC_STD_NT; t++)
+            assert_true(es->vtens[FC_NT * k + t] >= o.tlo[t] - 1e-9 && es->vtens[FC_NT * k + t] <= o.thi[t] + 1e-9);
         }
       }
       assert_true(found);
@@ -945,7 +1074,9 @@ static void test_static_exact_polytope(void **u) {
       double v, t[FC_NT];
       long pat;
       assert_int_equal(fc_forces_static_support(&m, &r, nn, &v, t, &pat), 0);
-      if (!(v <= nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2] + 1e-6 * scale)) fail_msg("%s facet %d of %d: support %.9g beyond the facet %.9g (scale %g)", sets[si], fi, h->nf, v, nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2], scale);
+      if (!(v <= nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2] + 1e-6 * scale))
+        fail_msg("%s facet %d of %d: support %.9g beyond the facet %.9g (scale %g)", sets[si], fi, h->nf, v,
+                 nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2], scale);
     }
     /* brute force: random tensions with one tendon's tension found by bisection so that the
        torque lies in the range of J^T (the static equality); each such network state's force
@@ -959,10 +1090,14 @@ static void test_static_exact_polytope(void **u) {
       gsl_matrix *A = gsl_matrix_alloc(FC_NJ, FC_NJ), *V = gsl_matrix_alloc(FC_NJ, FC_NJ);
       gsl_vector *S = gsl_vector_alloc(FC_NJ), *w = gsl_vector_alloc(FC_NJ);
       gsl_matrix_set_zero(A);
-      for (int a = 0; a < 3; a++) for (int j = 0; j < FC_NJ; j++) gsl_matrix_set(A, (size_t)a, (size_t)j, k.J[a][j]);
+      for (int a = 0; a < 3; a++)
+        for (int j = 0; j < FC_NJ; j++) gsl_matrix_set(A, (size_t)a, (size_t)j, k.J[a][j]);
       gsl_linalg_SV_decomp(A, V, S, w);
       for (int j = 0; j < FC_NJ; j++) nvec[j] = gsl_matrix_get(V, (size_t)j, FC_NJ - 1);
-      gsl_matrix_free(A); gsl_matrix_free(V); gsl_vector_free(S); gsl_vector_free(w);
+      gsl_matrix_free(A);
+      gsl_matrix_free(V);
+      gsl_vector_free(S);
+      gsl_vector_free(w);
     }
     gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(g, 7);
@@ -974,15 +1109,22 @@ static void test_static_exact_polytope(void **u) {
       for (int i = 0; i < FC_STD_NT; i++) t[i] = gsl_rng_uniform(g) < 0.5 ? o.tlo[i] : o.thi[i];
       int adj = (int)gsl_rng_uniform_int(g, FC_NT);
       double lo = o.tlo[adj], hi = o.thi[adj], tau[FC_NJ], glo, ghi;
-      t[adj] = lo; locked_torque(&m, q, t, tau); glo = 0; for (int j = 0; j < FC_NJ; j++) glo += nvec[j] * tau[j];
-      t[adj] = hi; locked_torque(&m, q, t, tau); ghi = 0; for (int j = 0; j < FC_NJ; j++) ghi += nvec[j] * tau[j];
+      t[adj] = lo;
+      locked_torque(&m, q, t, tau);
+      glo = 0;
+      for (int j = 0; j < FC_NJ; j++) glo += nvec[j] * tau[j];
+      t[adj] = hi;
+      locked_torque(&m, q, t, tau);
+      ghi = 0;
+      for (int j = 0; j < FC_NJ; j++) ghi += nvec[j] * tau[j];
       if ((glo > 0) == (ghi > 0)) continue;
       for (int it = 0; it < 60; it++) {
         t[adj] = 0.5 * (lo + hi);
         locked_torque(&m, q, t, tau);
         double gm = 0;
         for (int j = 0; j < FC_NJ; j++) gm += nvec[j] * tau[j];
-        if ((gm > 0) == (glo > 0)) lo = t[adj]; else hi = t[adj];
+        if ((gm > 0) == (glo > 0)) lo = t[adj];
+        else hi = t[adj];
       }
       double f[3];
       double res = force_of_torque(k.J, tau, f);
@@ -1002,7 +1144,9 @@ static void test_static_exact_polytope(void **u) {
       far_out = fmax(far_out, worst);
     }
     gsl_rng_free(g);
-    if (tried < 30 || inside != tried) fail_msg("%s: %d of %d sampled static states inside the exact hull (worst %.3g N outside)", sets[si], inside, tried, far_out);
+    if (tried < 30 || inside != tried)
+      fail_msg("%s: %d of %d sampled static states inside the exact hull (worst %.3g N outside)", sets[si], inside,
+               tried, far_out);
     fc_forces_free(&r);
     fc_model_free(&m);
   }
@@ -1031,8 +1175,12 @@ static void test_seven_tendons(void **u) {
     lh.in[FC_ED] = (fc_input){FC_IN_WEIGHT, 18.625};
     if (c) {
       double q[FC_NJ] = {0, 45 * DEG, 45 * DEG, 10 * DEG};
-      memcpy(l7.q_ref, q, sizeof q); memcpy(l7.q_rest, q, sizeof q); l7.contact = FC_CONTACT_WELD;
-      memcpy(lh.q_ref, q, sizeof q); memcpy(lh.q_rest, q, sizeof q); lh.contact = FC_CONTACT_WELD;
+      memcpy(l7.q_ref, q, sizeof q);
+      memcpy(l7.q_rest, q, sizeof q);
+      l7.contact = FC_CONTACT_WELD;
+      memcpy(lh.q_ref, q, sizeof q);
+      memcpy(lh.q_rest, q, sizeof q);
+      lh.contact = FC_CONTACT_WELD;
     }
     fc_load_prepare(&s7, &l7);
     fc_load_prepare(&hu, &lh);
@@ -1058,7 +1206,8 @@ static void test_seven_tendons(void **u) {
   assert_int_equal(fc_forces_run(&s7, &o, &r2, err, sizeof err), 0);
   assert_true(r2.stat_exact.hull.volume < r.stat_exact.hull.volume);
   assert_true(r2.compliant.hull.volume < r.compliant.hull.volume);
-  fc_forces_free(&r); fc_forces_free(&r2);
+  fc_forces_free(&r);
+  fc_forces_free(&r2);
   fc_model_free(&s7);
   fc_model_free(&hu);
   /* the commands */
@@ -1094,8 +1243,12 @@ static void test_seven_tendons(void **u) {
   char cwd[512];
   assert_non_null(getcwd(cwd, sizeof cwd));
   f = fopen(p, "w");
-  fprintf(f, "[fit]\nname = s7\nmodel = edc_eip\n[data ext]\nfile = %s/../analysis/calibration/data/nimbarte2008_extensor_loading.csv\n"
-             "kind = angles\nalias = EDC:ED:48.7, EIP:ED:39.2\nsd = 3\n[free]\nE.mcp = -14..-3\nEI.mcp = -14..-3\njoint.mcp.K = 20..1500\n", cwd);
+  fprintf(f,
+          "[fit]\nname = s7\nmodel = edc_eip\n[data ext]\nfile = "
+          "%s/../analysis/calibration/data/nimbarte2008_extensor_loading.csv\n"
+          "kind = angles\nalias = EDC:ED:48.7, EIP:ED:39.2\nsd = 3\n[free]\nE.mcp = -14..-3\nEI.mcp = "
+          "-14..-3\njoint.mcp.K = 20..1500\n",
+          cwd);
   fclose(f);
   assert_int_equal(fc_fit_load_all(p, NULL, &s, &b, err, sizeof err), 0);
   assert_int_equal(s.nrow, 2);
@@ -1144,13 +1297,20 @@ static void test_fit_topology_selection(void **u) {
       cv[v] = r.cv_rms;
       memset(&topo[v], 0, sizeof topo[v]);
       snprintf(topo[v].model, sizeof topo[v].model, "%s", variants[v]);
-      topo[v].checksum = base.checksum; topo[v].ok = 1; topo[v].r = r;
-      if (v == 0) { s0 = s; base0 = base; continue; }
+      topo[v].checksum = base.checksum;
+      topo[v].ok = 1;
+      topo[v].r = r;
+      if (v == 0) {
+        s0 = s;
+        base0 = base;
+        continue;
+      }
       fc_fit_spec_free(&s);
       fc_model_free(&base);
     }
     for (int v = 0; v < 3; v++)
-      if (v != g && !(cv[g] < cv[v])) fail_msg("data from %s: CV %g, but %s has %g", variants[g], cv[g], variants[v], cv[v]);
+      if (v != g && !(cv[g] < cv[v]))
+        fail_msg("data from %s: CV %g, but %s has %g", variants[g], cv[g], variants[v], cv[v]);
     if (g == 2) {
       /* the report's ranking: beside each network but the best, its CV mean squared residual above
          the best's, which with every condition predicted is cv^2 - cv_best^2, and a paired SE */
@@ -1159,10 +1319,12 @@ static void test_fit_topology_selection(void **u) {
       char rp[300], want[200];
       snprintf(rp, sizeof rp, "%s/report.md", d);
       for (int v = 0; v < 2; v++) {
-        snprintf(want, sizeof want, "| `%s` | %016llx | %.3f | %.3g +- ", variants[v], (unsigned long long)topo[v].checksum, cv[v], cv[v] * cv[v] - cv[2] * cv[2]);
+        snprintf(want, sizeof want, "| `%s` | %016llx | %.3f | %.3g +- ", variants[v],
+                 (unsigned long long)topo[v].checksum, cv[v], cv[v] * cv[v] - cv[2] * cv[2]);
         if (!fc_file_has(rp, want)) fail_msg("no ranking row '%s' in %s", want, rp);
       }
-      snprintf(want, sizeof want, "| 1 | `%s` | %016llx | %.3f |  |", variants[2], (unsigned long long)topo[2].checksum, cv[2]);
+      snprintf(want, sizeof want, "| 1 | `%s` | %016llx | %.3f |  |", variants[2], (unsigned long long)topo[2].checksum,
+               cv[2]);
       if (!fc_file_has(rp, want)) fail_msg("no best row '%s' in %s", want, rp);
     }
     for (int v = 0; v < 3; v++) fc_fit_result_free(&topo[v].r);
@@ -1200,15 +1362,27 @@ static void test_fit_bad_files(void **u) {
   f = fopen(csv, "w");
   fprintf(f, "\xef\xbb\xbftendon,load_kg,X_N,Y_N,Z_N\r\nFDP,3,1,2,3\r\n");
   fclose(f);
-  struct { const char *body; const char *expect; } cases[] = {
-      {"[fit]\nname = b\n[data a]\nfile = bom.csv\nkind = tipforce\nposture = flexed\n[free]\nP.mcp = 5..20\n", "bom.csv:2: no uncertainty for X_N"},
-      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nNOPE.mcp = 1..2\n", "bad.ini:9: [free] NOPE.mcp"},
-      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nP.mcp = 20..5\n", "bad.ini:9: [free] P.mcp = 20..5"},
-      {"[fit]\nname = b\n[data a]\nfile = nox.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nP.mcp = 5..20\n", "nox.csv:1: missing column X_N"},
-      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nframe = 1 0 0 0 2 0 0 0 1\nsd = 1\n[free]\nP.mcp = 5..20\n", "bad.ini:7: [data a] frame"},
-      {"[fit]\nname = b\n[data a]\nfile = badpost.csv\nkind = tipforce\nsd = 1\n[free]\nP.mcp = 5..20\n", "badpost.csv:2: posture"},
-      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\n[free]\nP.mcp = 5..20\n", "d.csv:3: no uncertainty for X_N"},
-      {"[fit]\nname = b\nname = c\n", "bad.ini:3: [fit] name = c: name is given a second time in [fit] (first at line 2)"},
+  struct {
+    const char *body;
+    const char *expect;
+  } cases[] = {
+      {"[fit]\nname = b\n[data a]\nfile = bom.csv\nkind = tipforce\nposture = flexed\n[free]\nP.mcp = 5..20\n",
+       "bom.csv:2: no uncertainty for X_N"},
+      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nNOPE.mcp = 1..2\n",
+       "bad.ini:9: [free] NOPE.mcp"},
+      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nP.mcp = 20..5\n",
+       "bad.ini:9: [free] P.mcp = 20..5"},
+      {"[fit]\nname = b\n[data a]\nfile = nox.csv\nkind = tipforce\nposture = flexed\nsd = 1\n[free]\nP.mcp = 5..20\n",
+       "nox.csv:1: missing column X_N"},
+      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\nframe = 1 0 0 0 2 0 0 0 1\nsd = "
+       "1\n[free]\nP.mcp = 5..20\n",
+       "bad.ini:7: [data a] frame"},
+      {"[fit]\nname = b\n[data a]\nfile = badpost.csv\nkind = tipforce\nsd = 1\n[free]\nP.mcp = 5..20\n",
+       "badpost.csv:2: posture"},
+      {"[fit]\nname = b\n[data a]\nfile = d.csv\nkind = tipforce\nposture = flexed\n[free]\nP.mcp = 5..20\n",
+       "d.csv:3: no uncertainty for X_N"},
+      {"[fit]\nname = b\nname = c\n",
+       "bad.ini:3: [fit] name = c: name is given a second time in [fit] (first at line 2)"},
   };
   for (int i = 0; i < FC_N(cases); i++) {
     snprintf(fit, sizeof fit, "%s/bad.ini", d);
@@ -1220,7 +1394,11 @@ static void test_fit_bad_files(void **u) {
     if (rc != 2 || !fc_file_has(ERRF, cases[i].expect)) {
       char buf[600] = "";
       FILE *e = fopen(ERRF, "r");
-      if (e) { size_t k = fread(buf, 1, sizeof buf - 1, e); buf[k] = 0; fclose(e); }
+      if (e) {
+        size_t k = fread(buf, 1, sizeof buf - 1, e);
+        buf[k] = 0;
+        fclose(e);
+      }
       fail_msg("case %d: exit %d, expected 2 and '%s', got: %s", i, rc, cases[i].expect, buf);
     }
     assert_false(fc_exists(out));
@@ -1257,16 +1435,19 @@ static void test_fit_propose(void **u) {
   assert_int_equal(pr.ncand, 12); /* six single tendons at two postures */
   assert_true(pr.n >= 1);
   assert_true(pr.p[0].t[FC_DI] == 20);
-  for (int t = 0; t < FC_STD_NT; t++) if (t != FC_DI) assert_true(pr.p[0].t[t] == 0);
+  for (int t = 0; t < FC_STD_NT; t++)
+    if (t != FC_DI) assert_true(pr.p[0].t[t] == 0);
   assert_true(pr.p[0].spread > 0.05);
   /* every other single-tendon loading predicts the same force in both models */
-  for (int i = 0; i < pr.n; i++) if (pr.p[i].t[FC_DI] == 0) assert_true(pr.p[i].spread < 1e-6);
+  for (int i = 0; i < pr.n; i++)
+    if (pr.p[i].t[FC_DI] == 0) assert_true(pr.p[i].spread < 1e-6);
   fc_model_free(&other);
   fc_model_free(&base);
   fc_fit_spec_free(&s);
   /* a bad [propose] key names its line */
   f = fopen(fit, "w");
-  fprintf(f, "[fit]\nname = p\n[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n[free]\nID.mcp = 1..4\n[propose]\npostures = flexed 0,30,160,20\n");
+  fprintf(f, "[fit]\nname = p\n[data d]\nfile = data.csv\nkind = tipforce\ncontact = weld\n[free]\nID.mcp = "
+             "1..4\n[propose]\npostures = flexed 0,30,160,20\n");
   fclose(f);
   assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), -1);
   assert_non_null(strstr(err, "p.ini:10: [propose] postures = 0,30,160,20"));
@@ -1326,7 +1507,8 @@ static void test_fit_cli_act(void **u) {
   snprintf(d2, sizeof d2, "%s_run", d);
   snprintf(a, sizeof a, "%s/fit.ini", d);
   FILE *f = fopen(a, "w");
-  fprintf(f, "[analysis]\ntype = fit\nfit = ../analysis/calibration/act-fit.ini\nquick = on\nthreads = 2\nout = %s\n", d2);
+  fprintf(f, "[analysis]\ntype = fit\nfit = ../analysis/calibration/act-fit.ini\nquick = on\nthreads = 2\nout = %s\n",
+          d2);
   fclose(f);
   snprintf(cmd, sizeof cmd, "run %s", a);
   assert_int_equal(run_cli(cmd), 0);
@@ -1356,7 +1538,8 @@ static void test_fit_no_force_prediction(void **u) {
   snprintf(fit, sizeof fit, "%s/nf.ini", d);
   fc_write_file(fit, "[fit]\nname = nf\nmodel = human\n"
                      "[data s]\nfile = f.csv\nkind = maxforce\nposture = flexed\nwithout = ED\ndefinition = static\n"
-                     "[data c]\nfile = f.csv\nkind = maxforce\nposture = flexed\nwithout = ED\ndefinition = compliant\n[free]\nP.mcp = 4..20\n");
+                     "[data c]\nfile = f.csv\nkind = maxforce\nposture = flexed\nwithout = ED\ndefinition = "
+                     "compliant\n[free]\nP.mcp = 4..20\n");
   fc_fitspec s;
   fc_model base;
   assert_int_equal(fc_fit_load_all(fit, NULL, &s, &base, err, sizeof err), 0);
@@ -1371,15 +1554,24 @@ static void test_fit_no_force_prediction(void **u) {
     memcpy(fo.q, s.row[r].q, sizeof fo.q);
     fo.thi[2] = fo.tlo[2]; /* ED at its floor: removed */
     fo.contact = s.set[s.row[r].set].contact;
-    fo.nsamples = 0; fo.threads = 1; fo.linear_only = 1; fo.compliant_only = !stat;
+    fo.nsamples = 0;
+    fo.threads = 1;
+    fo.linear_only = 1;
+    fo.compliant_only = !stat;
     fc_forces fr;
     assert_int_equal(fc_forces_run(&base, &fo, &fr, err, sizeof err), 0);
     const int dir = s.row[r].dir, have = stat ? fr.exact_ok[dir] : fr.compliant.sum.strict_ok[dir];
     const double v = stat ? fr.exact[dir] : fr.compliant.sum.strict[dir];
     fc_forces_free(&fr);
     assert_true(ok[r]);
-    if (dir == 0) { assert_false(have); assert_true(pred[r] == 0); } /* palmar: none, 0 N */
-    else { assert_true(have && v > 20); assert_float_equal(pred[r], v, 1e-9 * v); }
+    if (dir == 0) {
+      assert_false(have);
+      assert_true(pred[r] == 0);
+    } /* palmar: none, 0 N */
+    else {
+      assert_true(have && v > 20);
+      assert_float_equal(pred[r], v, 1e-9 * v);
+    }
   }
   fc_fit_spec_free(&s);
   fc_model_free(&base);

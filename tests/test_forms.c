@@ -66,7 +66,8 @@ static void test_table_monotone_cubic(void **st) {
   load_builtin(&m, "human");
   char err[256];
   fc_cross *c = &m.el[fc_element_index(&m, "P")].cross[FC_MCP];
-  assert_int_equal(fc_cross_parse(c, "table -30:9.6 0:9.6 15:9.3 30:10.5 45:12.0 60:13.3 75:14.2 90:14.4", err, sizeof err), 0);
+  assert_int_equal(
+      fc_cross_parse(c, "table -30:9.6 0:9.6 15:9.3 30:10.5 45:12.0 60:13.3 75:14.2 90:14.4", err, sizeof err), 0);
   assert_int_equal(fc_model_finish(&m, err, sizeof err), 0);
   check_form(c, m.qmin[FC_MCP] + 1e-4, m.qmax[FC_MCP] - 1e-4); /* a difference across the table's end is one-sided */
   /* through the points, and monotone between monotone points (Steffen) */

@@ -18,8 +18,14 @@ static size_t client_frame(unsigned char *out, int fin, int op, const void *data
   size_t h = 0;
   out[h++] = (unsigned char)((fin ? 0x80 : 0) | op);
   if (n < 126) out[h++] = (unsigned char)(0x80 | n);
-  else if (n < 65536) { out[h++] = 0x80 | 126; out[h++] = (unsigned char)(n >> 8); out[h++] = (unsigned char)n; }
-  else { out[h++] = 0x80 | 127; for (int i = 0; i < 8; i++) out[h++] = (unsigned char)((uint64_t)n >> (56 - 8 * i)); }
+  else if (n < 65536) {
+    out[h++] = 0x80 | 126;
+    out[h++] = (unsigned char)(n >> 8);
+    out[h++] = (unsigned char)n;
+  } else {
+    out[h++] = 0x80 | 127;
+    for (int i = 0; i < 8; i++) out[h++] = (unsigned char)((uint64_t)n >> (56 - 8 * i));
+  }
   memcpy(out + h, key, 4);
   h += 4;
   for (size_t i = 0; i < n; i++) out[h + i] = ((const unsigned char *)data)[i] ^ key[i & 3];
@@ -69,20 +75,28 @@ static void test_ws_frames_and_queries(void **u) {
   char q[] = "FDP=weight%3A10&ED=soft&&name=a+b%2&flag";
   const char *k[8], *v[8];
   assert_int_equal(fc_http_split_query(q, k, v, 8), 4);
-  assert_string_equal(k[0], "FDP"); assert_string_equal(v[0], "weight:10");
-  assert_string_equal(k[1], "ED"); assert_string_equal(v[1], "soft");
-  assert_string_equal(k[2], "name"); assert_string_equal(v[2], "a b%2");
-  assert_string_equal(k[3], "flag"); assert_string_equal(v[3], "");
+  assert_string_equal(k[0], "FDP");
+  assert_string_equal(v[0], "weight:10");
+  assert_string_equal(k[1], "ED");
+  assert_string_equal(v[1], "soft");
+  assert_string_equal(k[2], "name");
+  assert_string_equal(v[2], "a b%2");
+  assert_string_equal(k[3], "flag");
+  assert_string_equal(v[3], "");
   char q2[] = "a=1&b=2&c=3";
   assert_int_equal(fc_http_split_query(q2, k, v, 2), -1);
   assert_int_equal(fc_http_split_query(NULL, k, v, 2), 0);
 }
 
 /* the handler: echoes the path and its arguments; /api/slow takes 50 ms */
-static void echo(void *cls, const char *method, const char *path, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
+static void echo(void *cls, const char *method, const char *path, int n, const char *const *k, const char *const *v,
+                 fc_http_reply *out) {
   (void)cls;
   if (!strcmp(path, "/api/slow")) usleep(50000);
-  if (!strcmp(path, "/api/missing")) { fc_http_error(out, 404, "no such call"); return; }
+  if (!strcmp(path, "/api/missing")) {
+    fc_http_error(out, 404, "no such call");
+    return;
+  }
   char b[2000];
   size_t o = (size_t)snprintf(b, sizeof b, "%s %s", method, path);
   for (int i = 0; i < n && o < sizeof b; i++) o += (size_t)snprintf(b + o, sizeof b - o, " %s=%s", k[i], v[i]);
@@ -104,10 +118,12 @@ static int dial(int port) {
 }
 
 /* the handshake with an Origin (NULL: none); the status line's code and the reply's headers */
-static int handshake(int s, int port, const char *path, const char *origin, const char *version, char *head, size_t hn) {
+static int handshake(int s, int port, const char *path, const char *origin, const char *version, char *head,
+                     size_t hn) {
   char req[1000];
   snprintf(req, sizeof req,
-           "GET %s HTTP/1.1\r\nHost: 127.0.0.1:%d\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\n"
+           "GET %s HTTP/1.1\r\nHost: 127.0.0.1:%d\r\nUpgrade: websocket\r\nConnection: Upgrade\r\nSec-WebSocket-Key: "
+           "dGhlIHNhbXBsZSBub25jZQ==\r\n"
            "Sec-WebSocket-Version: %s\r\n%s%s%s\r\n",
            path, port, version, origin ? "Origin: " : "", origin ? origin : "", origin ? "\r\n" : "");
   assert_int_equal(send(s, req, strlen(req), 0), (ssize_t)strlen(req));
@@ -130,8 +146,14 @@ static int server_frame(int s, char *buf, size_t n) {
   if (recv(s, h, 2, MSG_WAITALL) != 2) return -1;
   assert_false(h[1] & 0x80); /* a server's frames are not masked */
   size_t len = h[1] & 127;
-  if (len == 126) { assert_int_equal(recv(s, h + 2, 2, MSG_WAITALL), 2); len = (size_t)h[2] << 8 | h[3]; }
-  else if (len == 127) { assert_int_equal(recv(s, h + 2, 8, MSG_WAITALL), 8); len = 0; for (int i = 0; i < 8; i++) len = len << 8 | h[2 + i]; }
+  if (len == 126) {
+    assert_int_equal(recv(s, h + 2, 2, MSG_WAITALL), 2);
+    len = (size_t)h[2] << 8 | h[3];
+  } else if (len == 127) {
+    assert_int_equal(recv(s, h + 2, 8, MSG_WAITALL), 8);
+    len = 0;
+    for (int i = 0; i < 8; i++) len = len << 8 | h[2 + i];
+  }
   assert_true(len < n);
   if (len && recv(s, buf, len, MSG_WAITALL) != (ssize_t)len) return -1;
   buf[len] = 0;

@@ -102,7 +102,8 @@ static void test_other_types_key_refused(void **unused) {
   snprintf(p, sizeof p, "%s/o.ini", tmp);
   fc_write_file(p, "[analysis]\ntype = forces\nsteps = 30\n");
   assert_int_equal(fc_job_load(p, &j, err, sizeof err), -1);
-  assert_non_null(strstr(err, "o.ini:3: [analysis] steps: not a setting of type = forces (it is one of coupling, experiment)"));
+  assert_non_null(
+      strstr(err, "o.ini:3: [analysis] steps: not a setting of type = forces (it is one of coupling, experiment)"));
   fc_write_file(p, "[analysis]\ntype = reach\nstep_deg = 5\n");
   assert_int_equal(fc_job_load(p, &j, err, sizeof err), -1);
   assert_non_null(strstr(err, "(it is one of map)"));
@@ -137,7 +138,8 @@ static void test_one_spelling(void **unused) {
   assert_int_equal(fc_keys_apply(tg, &j, "4,5,6,7", why, sizeof why), -1);
   /* every file key with an option is the same row for both: one range */
   for (const fc_key *k = fc_job_keys; k->key || k->opt; k++)
-    if (k->key && k->opt) assert_ptr_equal(fc_keys_find(fc_job_keys, k->key, 0, k->scope), fc_keys_find(fc_job_keys, k->opt, 1, k->scope));
+    if (k->key && k->opt)
+      assert_ptr_equal(fc_keys_find(fc_job_keys, k->key, 0, k->scope), fc_keys_find(fc_job_keys, k->opt, 1, k->scope));
 }
 
 /* the [bounds] keys: each known tendon's pair, refused past 10 kN, recorded with their line */

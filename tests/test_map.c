@@ -27,14 +27,19 @@ static void test_map_threads_and_agreement(void **u) {
   fc_forces_opts_default(&m, &o);
   fc_map a, b;
   char err[512];
-  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 1}, &a, err, sizeof err), 0);
-  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 2}, &b, err, sizeof err), 0);
+  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 1}, &a, err, sizeof err),
+                   0);
+  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 0, 2}, &b, err, sizeof err),
+                   0);
   assert_int_equal(a.nm * a.np, 9);
   assert_int_equal(a.nfail, 0);
   assert_memory_equal(a.val, b.val, sizeof(double) * FC_MAP_NQ * 9);
   /* the middle point, MCP 20, PIP 40, DIP 26.67 */
   fc_forces r;
-  o.q[0] = 0; o.q[1] = 20 * DEG; o.q[2] = 40 * DEG; o.q[3] = 40 * (2.0 / 3.0) * DEG;
+  o.q[0] = 0;
+  o.q[1] = 20 * DEG;
+  o.q[2] = 40 * DEG;
+  o.q[3] = 40 * (2.0 / 3.0) * DEG;
   o.nsamples = 0;
   o.linear_only = 1;
   assert_int_equal(fc_forces_run(&m, &o, &r, err, sizeof err), 0);
@@ -47,10 +52,15 @@ static void test_map_threads_and_agreement(void **u) {
      the same on two threads */
   fc_map sa, sb;
   fc_forces_opts_default(&m, &o);
-  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 1, 1}, &sa, err, sizeof err), 0);
-  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 1, 2}, &sb, err, sizeof err), 0);
+  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 1, 1}, &sa, err, sizeof err),
+                   0);
+  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 40, 20, 60, 20, 0, 2.0 / 3.0, 0, 1, 2}, &sb, err, sizeof err),
+                   0);
   assert_memory_equal(sa.val, sb.val, sizeof(double) * FC_MAP_NQ * 9);
-  o.q[0] = 0; o.q[1] = 20 * DEG; o.q[2] = 40 * DEG; o.q[3] = 40 * (2.0 / 3.0) * DEG;
+  o.q[0] = 0;
+  o.q[1] = 20 * DEG;
+  o.q[2] = 40 * DEG;
+  o.q[3] = 40 * (2.0 / 3.0) * DEG;
   o.nsamples = 0;
   assert_int_equal(fc_forces_run(&m, &o, &r, err, sizeof err), 0);
   assert_true(r.have_exact_set);
@@ -60,22 +70,27 @@ static void test_map_threads_and_agreement(void **u) {
   assert_true(fabs(v[FC_MAP_PALMAR] - r.exact[0]) < 1e-9);
   assert_true(v[FC_MAP_DEV] < 1e-6);
   fc_forces_free(&r);
-  fc_map_free(&sa); fc_map_free(&sb);
+  fc_map_free(&sa);
+  fc_map_free(&sb);
   /* a straight finger (PIP = DIP = 0) has no static set (its fingertip Jacobian has rank 2): the
      static map leaves those postures empty and says so, where it used to give them the empty
      set's zero volume; the bent ones have a set */
   {
     fc_map su;
     fc_forces_opts_default(&m, &o);
-    assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 20, 0, 20, 20, 0, 2.0 / 3.0, 0, 1, 1}, &su, err, sizeof err), 0);
+    assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){0, 20, 0, 20, 20, 0, 2.0 / 3.0, 0, 1, 1}, &su, err, sizeof err),
+                     0);
     assert_int_equal(su.nm * su.np, 4);
     assert_int_equal(su.nfail, 0);
     assert_int_equal(su.nundef, 2);
     for (int k = 0; k < 4; k++) {
       const double *w = su.val + FC_MAP_NQ * k;
       assert_true(su.ok[k]);
-      if (k % su.np == 0) { for (int q = 0; q < FC_MAP_NQ; q++) assert_true(isnan(w[q])); } /* PIP 0 */
-      else assert_true(w[FC_MAP_VOLUME] > 0);
+      if (k % su.np == 0) {
+        for (int q = 0; q < FC_MAP_NQ; q++) assert_true(isnan(w[q]));
+      } /* PIP 0 */
+      else
+        assert_true(w[FC_MAP_VOLUME] > 0);
     }
     char d2[128], p2[300];
     write_map(&m, &su, "static", d2, sizeof d2);
@@ -142,7 +157,8 @@ static void test_map_threads_and_agreement(void **u) {
   fc_rmdir(d);
   /* a grid outside the range of motion is bad input, found before any work */
   fc_map c;
-  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){-40, 0, 0, 20, 10, 0, 0.5, 0, 0, 1}, &c, err, sizeof err), FC_RC_BADINPUT);
+  assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){-40, 0, 0, 20, 10, 0, 0.5, 0, 0, 1}, &c, err, sizeof err),
+                   FC_RC_BADINPUT);
   assert_non_null(strstr(err, "leaves the range of motion"));
   fc_map_free(&c);
   fc_map_free(&a);

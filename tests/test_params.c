@@ -16,7 +16,6 @@ static int teardown(void **st) {
   return fc_scratch_remove(tmpdir);
 }
 
-
 static void test_round_trip(void **unused) {
   (void)unused;
   const char *sets[] = {"human", "brook", "vc1998", "act"};
@@ -42,15 +41,22 @@ static void test_round_trip(void **unused) {
         assert_float_equal(a.el[k].cross[j].p[1], b.el[k].cross[j].p[1], 1e-12);
       }
     }
-    for (int j = 0; j < FC_NJ; j++) { assert_float_equal(a.q0[j], b.q0[j], 1e-14); assert_float_equal(a.qmax[j], b.qmax[j], 1e-14); }
-    free(t1); free(t2);
-    fc_model_free(&a); fc_model_free(&b);
+    for (int j = 0; j < FC_NJ; j++) {
+      assert_float_equal(a.q0[j], b.q0[j], 1e-14);
+      assert_float_equal(a.qmax[j], b.qmax[j], 1e-14);
+    }
+    free(t1);
+    free(t2);
+    fc_model_free(&a);
+    fc_model_free(&b);
   }
   /* different sets have different checksums */
   fc_model h, v;
-  load_builtin(&h, "human"); load_builtin(&v, "vc1998");
+  load_builtin(&h, "human");
+  load_builtin(&v, "vc1998");
   assert_true(h.checksum != v.checksum);
-  fc_model_free(&h); fc_model_free(&v);
+  fc_model_free(&h);
+  fc_model_free(&v);
 }
 
 /* a copy carries its source's checksum without recomputing it, and that is the one a full finish
@@ -107,7 +113,9 @@ static void test_copy_and_member_checksums(void **unused) {
     assert_non_null(strstr(err, "segment 2 length 0.7 mm: outside 1..1000 mm"));
     c.seg[1] = 1;
     assert_int_equal(fc_model_finish_member(&c, err, sizeof err), 0);
-    fc_model_free(&a); fc_model_free(&b); fc_model_free(&c);
+    fc_model_free(&a);
+    fc_model_free(&b);
+    fc_model_free(&c);
   }
 }
 
@@ -136,12 +144,14 @@ static int load_edited(const char *from, const char *to, char *err, size_t n, in
   strcpy(out + pre, to);
   strcat(out, p + strlen(from));
   int line = 1;
-  for (size_t i = 0; i < pre; i++) if (t[i] == '\n') line++;
+  for (size_t i = 0; i < pre; i++)
+    if (t[i] == '\n') line++;
   if (line_of_edit) *line_of_edit = line;
   char path[300];
   snprintf(path, sizeof path, "%s/edited.ini", tmpdir);
   fc_write_file(path, out);
-  free(t); free(out);
+  free(t);
+  free(out);
   fc_model r;
   int rc = fc_model_load(&r, path, err, n);
   if (!rc) fc_model_free(&r);
@@ -158,7 +168,8 @@ static void expect_error(const char *from, const char *to, const char *must_cont
     char want2[64];
     snprintf(want, sizeof want, "edited.ini:%d:", line);
     snprintf(want2, sizeof want2, "edited.ini:%d:", line + 1);
-    if (!strstr(err, want) && !(to[0] == '[' && strstr(err, want2))) fail_msg("error '%s' does not name line %d", err, line);
+    if (!strstr(err, want) && !(to[0] == '[' && strstr(err, want2)))
+      fail_msg("error '%s' does not name line %d", err, line);
   }
 }
 
@@ -202,7 +213,8 @@ static void test_bad_files(void **unused) {
   memcpy(k + strlen("stiffness_Nmm_per_rad = "), "291", 3);
   fc_write_file(path, t);
   assert_int_equal(fc_model_load(&c, path, err, sizeof err), -1);
-  assert_non_null(strstr(err, "copy.ini:3: [model] name = human: the name of a built-in set, but these are not its parameters"));
+  assert_non_null(
+      strstr(err, "copy.ini:3: [model] name = human: the name of a built-in set, but these are not its parameters"));
   char want[64];
   snprintf(want, sizeof want, "the built-in's fnv1a64:%016llx", (unsigned long long)m.checksum);
   assert_non_null(strstr(err, want));
@@ -241,7 +253,8 @@ static void test_topology_from_file(void **unused) {
   assert_int_equal(fc_model_load(&r, path, err, sizeof err), 0);
   assert_int_equal(r.ne, 16);
   assert_true(r.checksum != v.checksum);
-  fc_model_free(&r); fc_model_free(&v);
+  fc_model_free(&r);
+  fc_model_free(&v);
 }
 
 static void test_postures(void **unused) {
@@ -287,7 +300,10 @@ static void test_field_table(void **unused) {
     char key[80];
     snprintf(key, sizeof key, "\n%s = ", p->key);
     at = strstr(s0, key);
-    if (!at) { fail_msg("%s: not printed in [%s]", p->key, p->section); return; }
+    if (!at) {
+      fail_msg("%s: not printed in [%s]", p->key, p->section);
+      return;
+    }
     char *eol = strchr(at + 1, '\n');
     int line = 1;
     for (char *c = txt; c <= at; c++) line += *c == '\n';
@@ -305,7 +321,8 @@ static void test_field_table(void **unused) {
         char want[200];
         snprintf(want, sizeof want, ":%d: ", line);
         if (rc == 0 || !strstr(err, want) || !strstr(err, p->key) || (p->type == FC_PF_NUM && !strstr(err, p->unit)))
-          fail_msg("%s = %s: expected a refusal at line %d naming the key and %s, got %d: %s", p->key, val, line, p->unit, rc, rc ? err : "");
+          fail_msg("%s = %s: expected a refusal at line %d naming the key and %s, got %d: %s", p->key, val, line,
+                   p->unit, rc, rc ? err : "");
       } else {
         /* at the limit: taken (the set may still be refused as a whole, e.g. a rest angle outside its range) */
         if (rc == 0) {
@@ -331,12 +348,9 @@ static void test_field_table(void **unused) {
 
 int test_params_group(int *n) {
   const struct CMUnitTest t[] = {
-      cmocka_unit_test(test_round_trip),
-      cmocka_unit_test(test_copy_and_member_checksums),
-      cmocka_unit_test(test_bad_files),
-      cmocka_unit_test(test_field_table),
-      cmocka_unit_test(test_topology_from_file),
-      cmocka_unit_test(test_postures),
+      cmocka_unit_test(test_round_trip),         cmocka_unit_test(test_copy_and_member_checksums),
+      cmocka_unit_test(test_bad_files),          cmocka_unit_test(test_field_table),
+      cmocka_unit_test(test_topology_from_file), cmocka_unit_test(test_postures),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("parameter files and postures", t, setup, teardown);

@@ -49,8 +49,10 @@ static void test_sobol_ishigami(void **unused) {
   const double S[3] = {V1 / V, V2 / V, 0}, ST[3] = {(V1 + V13) / V, V2 / V, V13 / V};
   assert_float_equal(r.var, V, 0.03 * V);
   for (int i = 0; i < 3; i++) {
-    if (!(S[i] >= r.s1_lo[i] - 1e-3 && S[i] <= r.s1_hi[i] + 1e-3)) fail_msg("S%d = %.4f outside [%.4f, %.4f]", i + 1, S[i], r.s1_lo[i], r.s1_hi[i]);
-    if (!(ST[i] >= r.st_lo[i] - 1e-3 && ST[i] <= r.st_hi[i] + 1e-3)) fail_msg("ST%d = %.4f outside [%.4f, %.4f]", i + 1, ST[i], r.st_lo[i], r.st_hi[i]);
+    if (!(S[i] >= r.s1_lo[i] - 1e-3 && S[i] <= r.s1_hi[i] + 1e-3))
+      fail_msg("S%d = %.4f outside [%.4f, %.4f]", i + 1, S[i], r.s1_lo[i], r.s1_hi[i]);
+    if (!(ST[i] >= r.st_lo[i] - 1e-3 && ST[i] <= r.st_hi[i] + 1e-3))
+      fail_msg("ST%d = %.4f outside [%.4f, %.4f]", i + 1, ST[i], r.st_lo[i], r.st_hi[i]);
     assert_float_equal(r.s1[i], S[i], 0.03);
     assert_float_equal(r.st[i], ST[i], 0.03);
   }
@@ -58,7 +60,8 @@ static void test_sobol_ishigami(void **unused) {
   f[5] = NAN;
   assert_int_equal(fc_sample_sobol_indices(n, k, f, 0, 7, &r), 0);
   assert_int_equal(r.n_used, n - 1);
-  free(u); free(f);
+  free(u);
+  free(f);
 }
 
 /* f = sum a_i x_i, x_i uniform on [0, 1): S_i = ST_i = a_i^2 / sum a_j^2, an unused input's exactly 0 */
@@ -68,7 +71,10 @@ static void test_sobol_linear(void **unused) {
   const double c[4] = {1, 2, 0.5, 0};
   double *u = malloc(sizeof(double) * (size_t)n * (k + 2) * k), *f = malloc(sizeof(double) * (size_t)n * (k + 2));
   fc_sample_saltelli_design(n, k, 1, u);
-  for (int i = 0; i < n * (k + 2); i++) { f[i] = 0; for (int j = 0; j < k; j++) f[i] += c[j] * u[(size_t)i * k + j]; }
+  for (int i = 0; i < n * (k + 2); i++) {
+    f[i] = 0;
+    for (int j = 0; j < k; j++) f[i] += c[j] * u[(size_t)i * k + j];
+  }
   fc_sobol_result r;
   assert_int_equal(fc_sample_sobol_indices(n, k, f, 200, 1, &r), 0);
   double sum = 0;
@@ -85,23 +91,30 @@ static void test_sobol_linear(void **unused) {
   assert_float_equal(r.s1[3], 0, 1e-12);
   assert_float_equal(r.s1_lo[3], 0, 1e-12);
   assert_float_equal(r.s1_hi[3], 0, 1e-12);
-  free(u); free(f);
+  free(u);
+  free(f);
 }
 
 static void test_dist_quantiles(void **unused) {
   (void)unused;
-  fc_dist u = {FC_DIST_UNIFORM, 2, 6, 2, 6}, nrm = {FC_DIST_NORMAL, 10, 2, -INFINITY, INFINITY}, tr = {FC_DIST_NORMAL, 10, 2, 9, 11},
-          ln = {FC_DIST_LOGNORMAL, 5, 0.3, -INFINITY, INFINITY};
+  fc_dist u = {FC_DIST_UNIFORM, 2, 6, 2, 6}, nrm = {FC_DIST_NORMAL, 10, 2, -INFINITY, INFINITY},
+          tr = {FC_DIST_NORMAL, 10, 2, 9, 11}, ln = {FC_DIST_LOGNORMAL, 5, 0.3, -INFINITY, INFINITY};
   assert_float_equal(fc_population_dist_quantile(&u, 0.25), 3, 1e-12);
   assert_float_equal(fc_population_dist_quantile(&nrm, 0.5), 10, 1e-9);
   assert_float_equal(fc_population_dist_quantile(&nrm, 0.975), 10 + 2 * 1.959964, 1e-4);
-  for (double q = 0; q < 1; q += 0.05) { double x = fc_population_dist_quantile(&tr, q); assert_true(x >= 9 && x <= 11); }
+  for (double q = 0; q < 1; q += 0.05) {
+    double x = fc_population_dist_quantile(&tr, q);
+    assert_true(x >= 9 && x <= 11);
+  }
   assert_float_equal(fc_population_dist_quantile(&ln, 0.5), 5, 1e-9);
   /* a range far in a tail: every draw inside it, as many values as draws, and their mean the
      truncated distribution's (a standard normal cut at a: phi(a) / Q(a) above a, -phi(b) / Phi(b)
      below b). Phi near 1 had lost the digits of the upper tail: a range 8 SD above the mean
      came out as six values, some below the range. */
-  const struct { fc_dist d; double mean; } tails[] = {
+  const struct {
+    fc_dist d;
+    double mean;
+  } tails[] = {
       {{FC_DIST_NORMAL, 12, 1, 20, 30}, 12 + gsl_ran_ugaussian_pdf(8) / gsl_cdf_ugaussian_Q(8)},
       {{FC_DIST_NORMAL, 12, 1, -INFINITY, 3}, 12 - gsl_ran_ugaussian_pdf(-9) / gsl_cdf_ugaussian_P(-9)},
       {{FC_DIST_NORMAL, 0, 1, 30, INFINITY}, gsl_ran_ugaussian_pdf(30) / gsl_cdf_ugaussian_Q(30)},
@@ -111,7 +124,8 @@ static void test_dist_quantiles(void **unused) {
     double sum = 0, prev = -INFINITY;
     for (int i = 0; i < n; i++) {
       double x = fc_population_dist_quantile(&tails[t].d, (i + 0.5) / n); /* the quantile's midpoints, increasing */
-      if (!(x >= tails[t].d.lo && x <= tails[t].d.hi && x > prev)) fail_msg("tail %d: draw %d = %.17g after %.17g", t, i, x, prev);
+      if (!(x >= tails[t].d.lo && x <= tails[t].d.hi && x > prev))
+        fail_msg("tail %d: draw %d = %.17g after %.17g", t, i, x, prev);
       prev = x;
       sum += x;
     }
@@ -150,14 +164,16 @@ static void test_population_threads_and_errors(void **unused) {
       assert_int_equal(system(sh), 0);
       char tt[300];
       snprintf(tt, sizeof tt, "%s/tty.txt", d);
-      if (!fc_file_has(tt, "population   [") || !fc_file_has(tt, "/s  in ")) fail_msg("no progress bar with its rate on a terminal (%s)", tt);
+      if (!fc_file_has(tt, "population   [") || !fc_file_has(tt, "/s  in "))
+        fail_msg("no progress bar with its rate on a terminal (%s)", tt);
     }
   }
   static const char *files[] = {"fingers.csv", "percentiles.csv", "sobol.csv"};
   for (int i = 0; i < 3; i++) {
     char c[900];
     /* byte for byte but the provenance's command line */
-    snprintf(c, sizeof c, "cmp -s <(grep -v '^# command' %s/t1/%s) <(grep -v '^# command' %s/t2/%s)", d, files[i], d, files[i]);
+    snprintf(c, sizeof c, "cmp -s <(grep -v '^# command' %s/t1/%s) <(grep -v '^# command' %s/t2/%s)", d, files[i], d,
+             files[i]);
     char sh[1000];
     snprintf(sh, sizeof sh, "bash -c \"%s\"", c);
     if (system(sh) != 0) fail_msg("%s differs between one thread and two", files[i]);
@@ -182,7 +198,9 @@ static void test_population_threads_and_errors(void **unused) {
           if (!e) break;
         }
         assert_int_equal(nf, 28); /* the 27 columns and what follows the newline */
-        share = atof(f[16]); lo = atof(f[17]); hi = atof(f[18]);
+        share = atof(f[16]);
+        lo = atof(f[17]);
+        hi = atof(f[18]);
         /* the tail percentiles' intervals: order statistics of the 24 values around the percentile
            (p1 and p99 with no outer end at 24 fingers, p5 and p95 neither, below 72) */
         const double p5 = atof(f[8]), p95 = atof(f[12]);
@@ -199,8 +217,10 @@ static void test_population_threads_and_errors(void **unused) {
       if (j >= k) up += c * pow(lo, j) * pow(1 - lo, n - j);
       if (j <= k) down += c * pow(hi, j) * pow(1 - hi, n - j);
     }
-    if (k > 0) assert_float_equal(up, 0.025, 1e-6); else assert_float_equal(lo, 0, 0);
-    if (k < n) assert_float_equal(down, 0.025, 1e-6); else assert_float_equal(hi, 1, 0);
+    if (k > 0) assert_float_equal(up, 0.025, 1e-6);
+    else assert_float_equal(lo, 0, 0);
+    if (k < n) assert_float_equal(down, 0.025, 1e-6);
+    else assert_float_equal(hi, 1, 0);
     assert_true(lo < share && share < hi);
     snprintf(p, sizeof p, "%s/t1/report.md", d);
     assert_true(fc_file_has(p, "Clopper-Pearson"));
@@ -216,7 +236,8 @@ static void test_population_threads_and_errors(void **unused) {
   assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 0);
   for (int i = 0; i < 3; i++) {
     char sh[1200];
-    snprintf(sh, sizeof sh, "bash -c \"cmp -s <(grep -v '^#' %s/t1/%s) <(grep -v '^#' %s/m/%s)\"", d, files[i], d, files[i]);
+    snprintf(sh, sizeof sh, "bash -c \"cmp -s <(grep -v '^#' %s/t1/%s) <(grep -v '^#' %s/m/%s)\"", d, files[i], d,
+             files[i]);
     if (system(sh) != 0) fail_msg("%s: the merged shards differ from the whole run", files[i]);
   }
   /* a shard missing, or one given twice: refused */
@@ -248,21 +269,30 @@ static void test_population_threads_and_errors(void **unused) {
   snprintf(p, sizeof p, "%s/t1/report.md", d);
   assert_true(fc_file_has(p, "## Global sensitivity"));
   /* bad files */
-  static const struct { const char *body, *must; } bad[] = {
+  static const struct {
+    const char *body, *must;
+  } bad[] = {
       {"[population]\nfingers = 0\n", "p.ini:2: [population] fingers = 0"},
-      {"[population]\n[param P.mcp]\ndist = uniform 14..10\n[output x]\nkind = coupling_slope\n", "p.ini:3: [param P.mcp] dist"},
-      {"[population]\n[param P.mcp]\ndist = normal 12 1 60..70\n[output x]\nkind = coupling_slope\n", "p.ini:3: [param P.mcp] dist = normal 12 1 60..70: the range holds no probability"},
-      {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = volume\nposture = 0,0,0,0\n", "p.ini:5: [output x] posture = 0,0,0,0: a straight finger has no static set"},
-      {"[population]\n[param P.nope]\ndist = uniform 1..2\n[output x]\nkind = coupling_slope\n", "p.ini:3: [param P.nope]"},
-      {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = maxforce\n", "[output x]: a maxforce output needs direction"},
-      {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = coupling_slope\n[require]\ny = 3\n", "[require] y: not an output"},
+      {"[population]\n[param P.mcp]\ndist = uniform 14..10\n[output x]\nkind = coupling_slope\n",
+       "p.ini:3: [param P.mcp] dist"},
+      {"[population]\n[param P.mcp]\ndist = normal 12 1 60..70\n[output x]\nkind = coupling_slope\n",
+       "p.ini:3: [param P.mcp] dist = normal 12 1 60..70: the range holds no probability"},
+      {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = volume\nposture = 0,0,0,0\n",
+       "p.ini:5: [output x] posture = 0,0,0,0: a straight finger has no static set"},
+      {"[population]\n[param P.nope]\ndist = uniform 1..2\n[output x]\nkind = coupling_slope\n",
+       "p.ini:3: [param P.nope]"},
+      {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = maxforce\n",
+       "[output x]: a maxforce output needs direction"},
+      {"[population]\n[param P.mcp]\ndist = uniform 10..14\n[output x]\nkind = coupling_slope\n[require]\ny = 3\n",
+       "[require] y: not an output"},
   };
   for (int i = 0; i < FC_N(bad); i++) {
     snprintf(p, sizeof p, "%s/p.ini", d);
     fc_write_file(p, bad[i].body);
     snprintf(a1, sizeof a1, "population %s --out %s/bad", p, d);
     int rc = fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt"));
-    if (rc != 2 || !fc_file_has(fc_tmp("pop_err.txt"), bad[i].must)) fail_msg("bad file %d: exit %d, expected 2 and '%s'", i, rc, bad[i].must);
+    if (rc != 2 || !fc_file_has(fc_tmp("pop_err.txt"), bad[i].must))
+      fail_msg("bad file %d: exit %d, expected 2 and '%s'", i, rc, bad[i].must);
     snprintf(p, sizeof p, "%s/bad", d);
     assert_false(fc_exists(p));
   }
@@ -275,10 +305,10 @@ static void test_population_threads_and_errors(void **unused) {
    the same table; a model whose energy is not convex keeps its solves from rest */
 static void test_reach_area_from_neighbour(void **unused) {
   (void)unused;
-  static const char *REACH =
-      "[population]\nname = r\nmodel = %s\nfingers = 6\nseed = 3\n"
-      "[param P.mcp]\ndist = uniform 10..14\n[param joint.pip.K]\ndist = lognormal 290 0.3\n[param ED.fmax]\ndist = normal 88 10 60..110\n"
-      "[output reach]\nkind = reach_area\nsamples = 64\n";
+  static const char *REACH = "[population]\nname = r\nmodel = %s\nfingers = 6\nseed = 3\n"
+                             "[param P.mcp]\ndist = uniform 10..14\n[param joint.pip.K]\ndist = lognormal 290 "
+                             "0.3\n[param ED.fmax]\ndist = normal 88 10 60..110\n"
+                             "[output reach]\nkind = reach_area\nsamples = 64\n";
   char d[128], p[300], text[600];
   snprintf(text, sizeof text, REACH, "human");
   scratch_with(d, sizeof d, p, sizeof p, "reach", "p.ini", text);
@@ -295,21 +325,31 @@ static void test_reach_area_from_neighbour(void **unused) {
     fc_model m;
     assert_int_equal(fc_fit_par_member(&base, pop.par, pop.np, x, &m, err, sizeof err), 0);
     double lo[FC_NT] = {0}, hi[FC_NT] = {0};
-    for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
+    for (int t = 0; t < m.nt; t++) {
+      lo[t] = m.fmin;
+      hi[t] = m.fmax[t];
+    }
     fc_reach r;
-    assert_int_equal(fc_reach_run_figures(&m, 64, 0, lo, hi, pop.seed, 1, FC_REACH_AREA_PD, NULL, &r, err, sizeof err), 0);
+    assert_int_equal(fc_reach_run_figures(&m, 64, 0, lo, hi, pop.seed, 1, FC_REACH_AREA_PD, NULL, &r, err, sizeof err),
+                     0);
     assert_int_equal(r.nfail, 0);
     assert_true(r.area_pd_deg2 > 100);
-    if (fabs(y[0] - r.area_pd_deg2) > 1e-8 * r.area_pd_deg2) fail_msg("finger %ld: area %.12g from the neighbour's states, %.12g from rest", j, y[0], r.area_pd_deg2);
+    if (fabs(y[0] - r.area_pd_deg2) > 1e-8 * r.area_pd_deg2)
+      fail_msg("finger %ld: area %.12g from the neighbour's states, %.12g from rest", j, y[0], r.area_pd_deg2);
     fc_reach rw; /* the output is the reach from those states, bit for bit */
-    assert_int_equal(fc_reach_run_figures(&m, 64, 0, lo, hi, pop.seed, 1, FC_REACH_AREA_PD, pop.out[0].warm, &rw, err, sizeof err), 0);
+    assert_int_equal(
+        fc_reach_run_figures(&m, 64, 0, lo, hi, pop.seed, 1, FC_REACH_AREA_PD, pop.out[0].warm, &rw, err, sizeof err),
+        0);
     assert_memory_equal(&rw.area_pd_deg2, &y[0], sizeof(double));
     fc_reach_free(&rw);
     /* the iterations of each sample's solve, from rest and from the base model's state */
     for (int i = 0; i < 64; i++) {
       fc_load ld;
       fc_load_init(&m, &ld);
-      for (int t = 0; t < m.nt; t++) { ld.in[t].kind = FC_IN_WEIGHT; ld.in[t].value = r.in[FC_NT * i + t]; }
+      for (int t = 0; t < m.nt; t++) {
+        ld.in[t].kind = FC_IN_WEIGHT;
+        ld.in[t].value = r.in[FC_NT * i + t];
+      }
       fc_state st;
       assert_int_equal(fc_solve(&m, &ld, 0, &st), FC_CONVERGED);
       it_cold += st.info.iterations;
@@ -320,7 +360,8 @@ static void test_reach_area_from_neighbour(void **unused) {
     fc_reach_free(&r);
     fc_model_free(&m);
   }
-  if (!(it_warm < 0.6 * it_cold)) fail_msg("iterations from the neighbour's states %ld, from rest %ld", it_warm, it_cold);
+  if (!(it_warm < 0.6 * it_cold))
+    fail_msg("iterations from the neighbour's states %ld, from rest %ld", it_warm, it_cold);
   fc_population_free(&pop);
   fc_model_free(&base);
   char a1[700], a2[700], sh[1200];
@@ -328,7 +369,9 @@ static void test_reach_area_from_neighbour(void **unused) {
   snprintf(a2, sizeof a2, "population %s --out %s/t2 --threads 2", p, d);
   assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 0);
   assert_int_equal(fc_run_cli(a2, "/dev/null", fc_tmp("pop_err.txt")), 0);
-  snprintf(sh, sizeof sh, "bash -c \"cmp -s <(grep -v '^# command' %s/t1/fingers.csv) <(grep -v '^# command' %s/t2/fingers.csv)\"", d, d);
+  snprintf(sh, sizeof sh,
+           "bash -c \"cmp -s <(grep -v '^# command' %s/t1/fingers.csv) <(grep -v '^# command' %s/t2/fingers.csv)\"", d,
+           d);
   if (system(sh) != 0) fail_msg("fingers.csv differs between one thread and two");
   /* brook's moment arms vary with the angles: no neighbour's states, solves from rest */
   snprintf(text, sizeof text, REACH, "brook");
@@ -347,10 +390,14 @@ static void test_morris(void **unused) {
   (void)unused;
   static fc_population p;
   memset(&p, 0, sizeof p);
-  p.np = 4; p.morris_r = 24; p.morris_levels = 4; p.seed = 3;
+  p.np = 4;
+  p.morris_r = 24;
+  p.morris_levels = 4;
+  p.seed = 3;
   const int r = p.morris_r, k = p.np;
   const double a[4] = {2, -1, 0.5, 0};
-  double *f = malloc(sizeof(double) * (size_t)r * (k + 1)), *g = malloc(sizeof(double) * (size_t)r * (k + 1)), step[24 * 4];
+  double *f = malloc(sizeof(double) * (size_t)r * (k + 1)), *g = malloc(sizeof(double) * (size_t)r * (k + 1)),
+         step[24 * 4];
   int order[24 * 4];
   for (long m = 0; m < (long)r * (k + 1); m++) {
     double u[4];
@@ -381,7 +428,8 @@ static void test_morris(void **unused) {
   assert_true(mr.sigma[0] > 0.01 && mr.sigma[1] > 0.01 && mr.mu_star[0] > 0.1);
   assert_float_equal(mr.mu_star[2], 0, 1e-15);
   assert_float_equal(mr.mu_star[3], 0, 1e-15);
-  free(f); free(g);
+  free(f);
+  free(g);
 }
 
 /* Spearman's rank correlation of two columns */
@@ -389,12 +437,21 @@ static double spearman(const double *x, const double *y, int n) {
   double *rx = malloc(sizeof(double) * n), *ry = malloc(sizeof(double) * n);
   for (int i = 0; i < n; i++) {
     int cx = 0, cy = 0;
-    for (int j = 0; j < n; j++) { cx += x[j] < x[i]; cy += y[j] < y[i]; }
-    rx[i] = cx; ry[i] = cy;
+    for (int j = 0; j < n; j++) {
+      cx += x[j] < x[i];
+      cy += y[j] < y[i];
+    }
+    rx[i] = cx;
+    ry[i] = cy;
   }
   double m = (n - 1) / 2.0, sxy = 0, sxx = 0, syy = 0;
-  for (int i = 0; i < n; i++) { sxy += (rx[i] - m) * (ry[i] - m); sxx += (rx[i] - m) * (rx[i] - m); syy += (ry[i] - m) * (ry[i] - m); }
-  free(rx); free(ry);
+  for (int i = 0; i < n; i++) {
+    sxy += (rx[i] - m) * (ry[i] - m);
+    sxx += (rx[i] - m) * (rx[i] - m);
+    syy += (ry[i] - m) * (ry[i] - m);
+  }
+  free(rx);
+  free(ry);
   return sxy / sqrt(sxx * syy);
 }
 
@@ -404,8 +461,10 @@ static double spearman(const double *x, const double *y, int n) {
 static void test_correlation(void **unused) {
   (void)unused;
   char d[128], p[300], err[1200];
-  scratch_with(d, sizeof d, p, sizeof p, "corr", "c.ini", "[population]\nfingers = 3000\n[param P.mcp]\ndist = uniform 10..14\n[param IP.mcp]\ndist = normal 4 0.4\n[param ED.fmax]\ndist = lognormal 88 0.2\n"
-                   "[correlation]\nP.mcp, IP.mcp = 0.6\nIP.mcp, ED.fmax = -0.3\n[output x]\nkind = coupling_slope\n");
+  scratch_with(d, sizeof d, p, sizeof p, "corr", "c.ini",
+               "[population]\nfingers = 3000\n[param P.mcp]\ndist = uniform 10..14\n[param IP.mcp]\ndist = normal 4 "
+               "0.4\n[param ED.fmax]\ndist = lognormal 88 0.2\n"
+               "[correlation]\nP.mcp, IP.mcp = 0.6\nIP.mcp, ED.fmax = -0.3\n[output x]\nkind = coupling_slope\n");
   static fc_population pop;
   fc_model m;
   assert_int_equal(fc_population_load(p, &pop, &m, err, sizeof err), 0);
@@ -413,22 +472,27 @@ static void test_correlation(void **unused) {
   double *x = malloc(sizeof(double) * 3 * n), c0[3000], c1[3000], c2[3000], mean0 = 0;
   for (int j = 0; j < n; j++) {
     fc_population_draw(&pop, j, x + 3 * j);
-    c0[j] = x[3 * j]; c1[j] = x[3 * j + 1]; c2[j] = x[3 * j + 2];
+    c0[j] = x[3 * j];
+    c1[j] = x[3 * j + 1];
+    c2[j] = x[3 * j + 2];
     assert_true(c0[j] >= 10 && c0[j] <= 14);
     mean0 += c0[j] / n;
   }
   assert_float_equal(spearman(c0, c1, n), 0.6, 0.04);
   assert_float_equal(spearman(c1, c2, n), -0.3, 0.04);
   assert_float_equal(spearman(c0, c2, n), 0, 0.08); /* implied through IP.mcp, about -0.18 */
-  assert_float_equal(mean0, 12, 0.06);               /* the marginal kept: uniform */
+  assert_float_equal(mean0, 12, 0.06);              /* the marginal kept: uniform */
   free(x);
   fc_population_free(&pop);
   fc_model_free(&m);
-  fc_write_file(p, "[population]\n[param P.mcp]\ndist = uniform 10..14\n[param IP.mcp]\ndist = uniform 3..5\n[param ED.fmax]\ndist = uniform 80..90\n"
-                   "[correlation]\nP.mcp, IP.mcp = 0.9\nP.mcp, ED.fmax = 0.9\nIP.mcp, ED.fmax = -0.9\n[output x]\nkind = coupling_slope\n");
+  fc_write_file(p, "[population]\n[param P.mcp]\ndist = uniform 10..14\n[param IP.mcp]\ndist = uniform 3..5\n[param "
+                   "ED.fmax]\ndist = uniform 80..90\n"
+                   "[correlation]\nP.mcp, IP.mcp = 0.9\nP.mcp, ED.fmax = 0.9\nIP.mcp, ED.fmax = -0.9\n[output x]\nkind "
+                   "= coupling_slope\n");
   assert_int_equal(fc_population_load(p, &pop, &m, err, sizeof err), -1);
   if (!strstr(err, "c.ini:9: [correlation]") || !strstr(err, "positive definite")) fail_msg("%s", err);
-  fc_write_file(p, "[population]\n[param P.mcp]\ndist = uniform 10..14\n[correlation]\nP.mcp, Q.mcp = 0.5\n[output x]\nkind = coupling_slope\n");
+  fc_write_file(p, "[population]\n[param P.mcp]\ndist = uniform 10..14\n[correlation]\nP.mcp, Q.mcp = 0.5\n[output "
+                   "x]\nkind = coupling_slope\n");
   assert_int_equal(fc_population_load(p, &pop, &m, err, sizeof err), -1);
   if (!strstr(err, "c.ini:5: [correlation] P.mcp, Q.mcp")) fail_msg("%s", err);
   fc_rmdir(d);
@@ -452,7 +516,8 @@ static void test_specimens_and_design(void **unused) {
   snprintf(p, sizeof p, "%s/s.csv", d);
   fc_write_file(p, csv);
   snprintf(p, sizeof p, "%s/s.ini", d);
-  fc_write_file(p, "[population]\nname = s\nspecimens = s.csv\n[output slope]\nkind = coupling_slope\n[output vol]\nkind = volume\ndefinition = compliant\nposture = flexed\n");
+  fc_write_file(p, "[population]\nname = s\nspecimens = s.csv\n[output slope]\nkind = coupling_slope\n[output "
+                   "vol]\nkind = volume\ndefinition = compliant\nposture = flexed\n");
   /* the base finger's compliant force set volume: the population's first finger and forces --json */
   snprintf(a, sizeof a, "population %s --out %s/pv", p, d);
   assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
@@ -474,7 +539,11 @@ static void test_specimens_and_design(void **unused) {
     g = fopen(pv, "r");
     assert_non_null(g);
     char ln[1000];
-    while (fgets(ln, sizeof ln, g)) if (!strncmp(ln, "0,", 2)) { char *q = strrchr(ln, ','); vp = atof(q + 1); }
+    while (fgets(ln, sizeof ln, g))
+      if (!strncmp(ln, "0,", 2)) {
+        char *q = strrchr(ln, ',');
+        vp = atof(q + 1);
+      }
     fclose(g);
     assert_true(vj > 1000);
     assert_float_equal(vp, vj, 1e-6 * vj);
@@ -490,7 +559,8 @@ static void test_specimens_and_design(void **unused) {
     snprintf(p2, sizeof p2, "%s/fingers_only.ini", d);
     fc_write_file(p2, "[population]\nname = f\nspecimens = s.csv\n");
     snprintf(a, sizeof a, "design ../analysis/design_key_pinch.ini --population %s --out %s/dpf", p2, d);
-    if (fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt"))) fail_msg("design --population with a file of fingers alone failed");
+    if (fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")))
+      fail_msg("design --population with a file of fingers alone failed");
     snprintf(a, sizeof a, "population %s --out %s/pf", p2, d);
     assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 2);
     assert_true(fc_file_has(fc_tmp("pop_err.txt"), "no [output NAME] section"));
@@ -534,7 +604,13 @@ static void test_specimens_and_design(void **unused) {
        second order statistic (P(B <= 1) <= 0.025 < P(B <= 2) for B ~ binomial(3, 0.95) and
        binomial(3, 0.99)), and no upper end (that needs 72 and 368 fingers) */
     double s[3] = {pip[0], pip[1], pip[2]};
-    for (int i = 0; i < 3; i++) for (int j = i + 1; j < 3; j++) if (s[j] < s[i]) { double t = s[i]; s[i] = s[j]; s[j] = t; }
+    for (int i = 0; i < 3; i++)
+      for (int j = i + 1; j < 3; j++)
+        if (s[j] < s[i]) {
+          double t = s[i];
+          s[i] = s[j];
+          s[j] = t;
+        }
     char want[100], rp[300];
     snprintf(want, sizeof want, " [%.4g, -] |", s[1]);
     snprintf(rp, sizeof rp, "%s/dp/report.md", d);
@@ -542,7 +618,8 @@ static void test_specimens_and_design(void **unused) {
     assert_non_null(g);
     int seen = 0;
     while (fgets(line, sizeof line, g))
-      if (!strncmp(line, "| `assist_pip` |", 16) && strstr(line, want) && strstr(strstr(line, want) + 1, want)) seen = 1;
+      if (!strncmp(line, "| `assist_pip` |", 16) && strstr(line, want) && strstr(strstr(line, want) + 1, want))
+        seen = 1;
     fclose(g);
     if (!seen) fail_msg("no assist_pip row with two intervals '%s' in %s", want, rp);
   }
@@ -571,7 +648,8 @@ static void test_specimens_and_design(void **unused) {
   snprintf(p, sizeof p, "%s/s.ini", d);
   fc_write_file(p, "[population]\nname = s\nfingers = 5\nspecimens = s.csv\n[output slope]\nkind = coupling_slope\n");
   assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 2);
-  assert_true(fc_file_has(fc_tmp("pop_err.txt"), "s.ini:3: [population] fingers = 5: the specimens' file s.csv has 1 finger"));
+  assert_true(
+      fc_file_has(fc_tmp("pop_err.txt"), "s.ini:3: [population] fingers = 5: the specimens' file s.csv has 1 finger"));
   snprintf(p, sizeof p, "%s/bad", d);
   assert_false(fc_exists(p));
   /* a spreadsheet's CSV: a UTF-8 byte order mark, CRLF line ends, a space after a name; the
@@ -602,15 +680,20 @@ static void test_specimens_and_design(void **unused) {
 static const char *POPK =
     "[population]\nname = k\nmodel = human\nfingers = 36\nseed = 9\nthreads = 2\ncheckpoint = 2\n"
     "[param P.mcp]\ndist = uniform 10..14\n[param ED.fmax]\ndist = lognormal 88 0.2\n"
-    "[output palmar]\nkind = maxforce\ndirection = palmar\nposture = flexed\n[output dip40]\nkind = coupling_dip\npip = 40\n"
+    "[output palmar]\nkind = maxforce\ndirection = palmar\nposture = flexed\n[output dip40]\nkind = coupling_dip\npip "
+    "= 40\n"
     "[output slope]\nkind = coupling_slope\n[morris]\ntrajectories = 6\n[sobol]\nsamples = 8\nbootstrap = 10\n";
 
 static int same_tables(const char *d1, const char *d2) {
   static const char *files[] = {"fingers.csv", "percentiles.csv", "sobol.csv", "morris.csv"};
   for (int i = 0; i < 4; i++) {
     char sh[1200];
-    snprintf(sh, sizeof sh, "bash -c \"cmp -s <(grep -v '^# command' %s/%s) <(grep -v '^# command' %s/%s)\"", d1, files[i], d2, files[i]);
-    if (system(sh) != 0) { fprintf(stderr, "%s differs between %s and %s\n", files[i], d1, d2); return 0; }
+    snprintf(sh, sizeof sh, "bash -c \"cmp -s <(grep -v '^# command' %s/%s) <(grep -v '^# command' %s/%s)\"", d1,
+             files[i], d2, files[i]);
+    if (system(sh) != 0) {
+      fprintf(stderr, "%s differs between %s and %s\n", files[i], d1, d2);
+      return 0;
+    }
   }
   return 1;
 }
@@ -638,7 +721,9 @@ static void test_resume_after_kill(void **unused) {
     /* the i-th kill somewhere in the i-th third of what is left */
     double at = whole * (0.15 + 0.25 * i + 0.2 * rand() / (double)RAND_MAX);
     char sh[2400];
-    snprintf(sh, sizeof sh, "%s population %s --out %s/run --resume > /dev/null 2> %s & pid=$!; sleep %.3f; kill -9 $pid 2> /dev/null && { wait $pid; exit 9; }; wait $pid",
+    snprintf(sh, sizeof sh,
+             "%s population %s --out %s/run --resume > /dev/null 2> %s & pid=$!; sleep %.3f; kill -9 $pid 2> /dev/null "
+             "&& { wait $pid; exit 9; }; wait $pid",
              exe, p, d, fc_tmp("pop_err.txt"), at * (i ? 0.5 : 1));
     int rc = system(sh);
     if (WIFEXITED(rc) && WEXITSTATUS(rc) == 9) kills++;
@@ -671,7 +756,8 @@ static void test_mpi_ranks(void **unused) {
   char probe[4200];
   snprintf(probe, sizeof probe, "%s --version | grep -q 'mpi yes'", fx ? fx : "false");
   if (getenv("FC_SKIP_MPI") || system("command -v mpirun > /dev/null 2>&1") != 0 || system(probe) != 0) {
-    fprintf(stderr, "    (skipped: this fingercap is built without MPI (the sanitizer build, or make MPI=0), or there is no mpirun)\n");
+    fprintf(stderr, "    (skipped: this fingercap is built without MPI (the sanitizer build, or make MPI=0), or there "
+                    "is no mpirun)\n");
     return;
   }
   char d[128], p[300], a[1600];
@@ -680,12 +766,16 @@ static void test_mpi_ranks(void **unused) {
   assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
   const char *exe = fc_test_exe();
   assert_non_null(exe);
-  static const char *runs[] = {"-np 2 %s population %s --out %s/two --threads 1", "-np 3 %s population %s --out %s/three --threads 2 --checkpoint 3"};
+  static const char *runs[] = {"-np 2 %s population %s --out %s/two --threads 1",
+                               "-np 3 %s population %s --out %s/three --threads 2 --checkpoint 3"};
   static const char *outs[] = {"two", "three"};
   for (int i = 0; i < 2; i++) {
     char args[1200], sh[1800];
     snprintf(args, sizeof args, runs[i], exe, p, d);
-    snprintf(sh, sizeof sh, "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none mpirun --oversubscribe %s > %s 2>&1", args, fc_tmp("pop_mpi.txt"));
+    snprintf(sh, sizeof sh,
+             "OMPI_ALLOW_RUN_AS_ROOT=1 OMPI_ALLOW_RUN_AS_ROOT_CONFIRM=1 OMPI_MCA_btl_vader_single_copy_mechanism=none "
+             "mpirun --oversubscribe %s > %s 2>&1",
+             args, fc_tmp("pop_mpi.txt"));
     if (system(sh) != 0) fail_msg("mpirun %s failed (see %s)", args, fc_tmp("pop_mpi.txt"));
     char o1[300], o2[300];
     snprintf(o1, sizeof o1, "%s/one", d);
@@ -700,7 +790,9 @@ static void test_mpi_ranks(void **unused) {
 static void test_failed_members(void **unused) {
   (void)unused;
   char d[128], p[300], a[1600];
-  scratch_with(d, sizeof d, p, sizeof p, "fail", "f.ini", "[population]\nname = f\nfingers = 12\nseed = 4\n[param segment.middle]\ndist = uniform -10..30\n[output slope]\nkind = coupling_slope\n"
+  scratch_with(d, sizeof d, p, sizeof p, "fail", "f.ini",
+               "[population]\nname = f\nfingers = 12\nseed = 4\n[param segment.middle]\ndist = uniform "
+               "-10..30\n[output slope]\nkind = coupling_slope\n"
                "[sobol]\nsamples = 16\nbootstrap = 10\n[morris]\ntrajectories = 6\n");
   snprintf(a, sizeof a, "population %s --out %s/o", p, d);
   assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
@@ -714,7 +806,10 @@ static void test_failed_members(void **unused) {
     if (line[0] == '#' || !strncmp(line, "finger", 6)) continue;
     rows++;
     char *c = strrchr(line, ',');
-    if (sscanf(strchr(line, ',') + 1, "%lf", &x) == 1 && x < 1) { empty++; assert_true(c[1] == '\n'); }
+    if (sscanf(strchr(line, ',') + 1, "%lf", &x) == 1 && x < 1) {
+      empty++;
+      assert_true(c[1] == '\n');
+    }
   }
   fclose(f);
   assert_int_equal(rows, 12);
@@ -776,7 +871,10 @@ static int finger_rows_next(finger_rows *it, fc_model *m, const char **rest) {
     if (it->line[0] == '#' || !strncmp(it->line, "finger", 6)) continue;
     double x[FC_POP_MAXP];
     char *c = strchr(it->line, ','), err[300];
-    for (int k = 0; k < it->np; k++) { assert_non_null(c); x[k] = strtod(c + 1, &c); }
+    for (int k = 0; k < it->np; k++) {
+      assert_non_null(c);
+      x[k] = strtod(c + 1, &c);
+    }
     assert_true(c && *c == ',');
     *rest = c + 1;
     assert_int_equal(fc_fit_par_apply(it->base, it->par, it->np, x, m, err, sizeof err), 0);
@@ -820,10 +918,15 @@ static void test_no_force_direction(void **unused) {
     fo.q[FC_PIP] = 9 * M_PI / 180;
     fo.q[FC_DIP] = 4 * M_PI / 180; /* 0,0,9,4 */
     fo.contact = FC_CONTACT_PIN;
-    fo.nsamples = 0; fo.threads = 1; fo.linear_only = 1; fo.compliant_only = 1;
+    fo.nsamples = 0;
+    fo.threads = 1;
+    fo.linear_only = 1;
+    fo.compliant_only = 1;
     fc_forces r;
     assert_int_equal(fc_forces_run(&m, &fo, &r, err, sizeof err), 0);
-    if (!r.compliant.sum.strict_ok[1]) { assert_true(v == 0); none++;
+    if (!r.compliant.sum.strict_ok[1]) {
+      assert_true(v == 0);
+      none++;
     } else if (!(v > 1e-3 && fabs(v - r.compliant.sum.strict[1]) <= 1e-6 * v))
       fail_msg("finger %d: %.12g against %.12g", rows, v, r.compliant.sum.strict[1]);
     fc_forces_free(&r);
@@ -859,9 +962,11 @@ static void test_unserved_assist(void **unused) {
   assert_non_null(out);
   char line[600];
   while (fgets(line, sizeof line, in)) fputs(!strncmp(line, "limit_Nmm", 9) ? "limit_Nmm = 60, 100, 60\n" : line, out);
-  fclose(in); fclose(out);
+  fclose(in);
+  fclose(out);
   const char *pop = "[population]\nname = u\nfingers = 24\nseed = 3\n[param P.pip]\ndist = normal 6.5 1 4..9\n"
-                    "[output a_pip]\nkind = assist\ndesign = dk.ini\njoint = pip\n[sobol]\nsamples = 8\nbootstrap = 10\n[morris]\ntrajectories = 4\n";
+                    "[output a_pip]\nkind = assist\ndesign = dk.ini\njoint = pip\n[sobol]\nsamples = 8\nbootstrap = "
+                    "10\n[morris]\ntrajectories = 4\n";
   snprintf(p, sizeof p, "%s/u.ini", d);
   fc_write_file(p, pop);
   snprintf(a, sizeof a, "population %s --out %s/o", p, d);
@@ -884,8 +989,15 @@ static void test_unserved_assist(void **unused) {
     char cell[64];
     assert_int_equal(sscanf(rest, "%63s", cell), 1); /* every finger has a result */
     assert_int_equal(fc_design_run(&m, des, dr, err, sizeof err), 0);
-    if (!strcmp(cell, "unserved")) { assert_true(dr->ninfeasible > 0); v[rows] = INFINITY; unserved++; }
-    else { assert_int_equal(dr->ninfeasible, 0); v[rows] = atof(cell); assert_float_equal(v[rows], dr->peak[1], 1e-8 * (1 + dr->peak[1])); }
+    if (!strcmp(cell, "unserved")) {
+      assert_true(dr->ninfeasible > 0);
+      v[rows] = INFINITY;
+      unserved++;
+    } else {
+      assert_int_equal(dr->ninfeasible, 0);
+      v[rows] = atof(cell);
+      assert_float_equal(v[rows], dr->peak[1], 1e-8 * (1 + dr->peak[1]));
+    }
     rows++;
     fc_model_free(&m);
   }
@@ -895,7 +1007,12 @@ static void test_unserved_assist(void **unused) {
      p95 unserved; the report says so, and counts them apart from the failed (none) */
   double sv[24];
   memcpy(sv, v, sizeof sv);
-  for (int i = 1; i < 24; i++) for (int j = i; j > 0 && sv[j] < sv[j - 1]; j--) { double t = sv[j]; sv[j] = sv[j - 1]; sv[j - 1] = t; }
+  for (int i = 1; i < 24; i++)
+    for (int j = i; j > 0 && sv[j] < sv[j - 1]; j--) {
+      double t = sv[j];
+      sv[j] = sv[j - 1];
+      sv[j - 1] = t;
+    }
   const double p50 = isinf(sv[12]) ? INFINITY : sv[11] + 0.5 * (sv[12] - sv[11]);
   snprintf(p, sizeof p, "%s/o/percentiles.csv", d);
   FILE *f = fopen(p, "r");
@@ -931,7 +1048,8 @@ static void test_unserved_assist(void **unused) {
   snprintf(o1, sizeof o1, "%s/o", d);
   snprintf(o2, sizeof o2, "%s/m", d);
   assert_true(same_tables(o1, o2));
-  free(des); free(dr);
+  free(des);
+  free(dr);
   fc_model_free(&base);
   fc_rmdir(d);
 }

@@ -20,11 +20,13 @@ static void test_render_paths_and_cli(void **u) {
   double pts[24][3];
   int n = fc_render_path(&m, &o, kp, pts);
   int found = 0;
-  for (int i = 0; i < n; i++) if (fabs(pts[i][0]) < 1e-9 && fabs(pts[i][1] - 12.0) < 1e-9) found = 1; /* FDP: 12 mm palmar at the MCP */
+  for (int i = 0; i < n; i++)
+    if (fabs(pts[i][0]) < 1e-9 && fabs(pts[i][1] - 12.0) < 1e-9) found = 1; /* FDP: 12 mm palmar at the MCP */
   assert_true(found);
   found = 0;
   n = fc_render_path(&m, &o, ke, pts);
-  for (int i = 0; i < n; i++) if (fabs(pts[i][0]) < 1e-9 && fabs(pts[i][1] + 7.77) < 1e-9) found = 1; /* ED: 7.77 mm dorsal */
+  for (int i = 0; i < n; i++)
+    if (fabs(pts[i][0]) < 1e-9 && fabs(pts[i][1] + 7.77) < 1e-9) found = 1; /* ED: 7.77 mm dorsal */
   assert_true(found);
   fc_model_free(&m);
   char d[128], args[500], p[300];

@@ -25,7 +25,6 @@ static int teardown(void **st) {
   return fc_scratch_remove(tmp);
 }
 
-
 /* "fingercap ARGS" with stdout+stderr into buf; the exit status */
 static int run(const char *args, char *buf, size_t n) {
   char out[300];
@@ -73,7 +72,8 @@ static void test_parameter_limits(void **unused) {
   (void)unused;
   human_with("seg.ini", "segments_mm = 50 31 16", "segments_mm = 1e308 31 16");
   expect_bad("solve --model seg.ini FDP=weight:5", "seg.ini:", NULL);
-  expect_bad("solve --model seg.ini FDP=weight:5", "segments_mm = 1e308 31 16: expected three bone lengths of 1..1000 mm", NULL);
+  expect_bad("solve --model seg.ini FDP=weight:5",
+             "segments_mm = 1e308 31 16: expected three bone lengths of 1..1000 mm", NULL);
   human_with("rest.ini", "rest_deg = 26", "rest_deg = 150");
   expect_bad("solve --model rest.ini FDP=weight:5", "rest_deg = 150: outside the joint's range", NULL);
   human_with("dupkey.ini", "rest_deg = 26", "rest_deg = 26\nrest_deg = 30");
@@ -90,9 +90,11 @@ static void test_parameter_limits(void **unused) {
   assert_int_equal(run("solve --model bin.ini FDP=weight:5", buf, sizeof buf), 2);
   assert_non_null(strstr(buf, "not a text line (byte 0x01)"));
   assert_non_null(strstr(buf, "\\x01\\x1b[31m"));
-  for (char *p = buf; *p; p++) if ((unsigned char)*p < 0x20 && *p != '\n') fail_msg("a raw control byte 0x%02x in: %s", *p, buf);
+  for (char *p = buf; *p; p++)
+    if ((unsigned char)*p < 0x20 && *p != '\n') fail_msg("a raw control byte 0x%02x in: %s", *p, buf);
   assert_int_equal(run("solve FDP=pull:\x02\x1b", buf, sizeof buf), 2);
-  for (char *p = buf; *p; p++) if ((unsigned char)*p < 0x20 && *p != '\n') fail_msg("a raw control byte 0x%02x in: %s", *p, buf);
+  for (char *p = buf; *p; p++)
+    if ((unsigned char)*p < 0x20 && *p != '\n') fail_msg("a raw control byte 0x%02x in: %s", *p, buf);
   assert_non_null(strstr(buf, "\\x02\\x1b"));
   /* a weight is capped like a pull */
   expect_bad("solve FDP=weight:1e9", "weight outside 0..10000 N", NULL);
@@ -100,7 +102,8 @@ static void test_parameter_limits(void **unused) {
   char p[600];
   snprintf(p, sizeof p, "%s/post.ini", tmp);
   fc_write_file(p, "[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\npip_deg = 50\ndip_deg = 10\n");
-  expect_bad("solve --from post.ini FDP=weight:5", "post.ini:5: [posture] pip_deg = 50: pip_deg is given a second time", NULL);
+  expect_bad("solve --from post.ini FDP=weight:5", "post.ini:5: [posture] pip_deg = 50: pip_deg is given a second time",
+             NULL);
 }
 
 /* a line longer than the INI reader's buffer is refused with its line, not split: before, the end
@@ -127,11 +130,15 @@ static void test_long_lines(void **unused) {
 static void test_protocol_steps(void **unused) {
   (void)unused;
   char p[600];
-  static const struct { const char *body, *must; } cases[] = {
+  static const struct {
+    const char *body, *must;
+  } cases[] = {
       {"[protocol]\n[step 0]\nFDP = pull:3\n", "prot.ini:2: [step 0]: a step numbered out of order (expected [step 1]"},
-      {"[protocol]\n[step 1]\nFDP = pull:3\n[step 100]\nFDP = pull:4\n", "prot.ini:4: [step 100]: a step numbered out of order (expected [step 2]"},
+      {"[protocol]\n[step 1]\nFDP = pull:3\n[step 100]\nFDP = pull:4\n",
+       "prot.ini:4: [step 100]: a step numbered out of order (expected [step 2]"},
       {"[protocol]\n[step -1]\nFDP = pull:3\n", "prot.ini:2: [step -1]"},
-      {"[protocol]\n[step 1]\nFDP = pull:3\n[step 2]\nED = pull:1\n[step 1]\nFDS = pull:2\n", "prot.ini:6: [step 1]: appears a second time (first at line 2)"},
+      {"[protocol]\n[step 1]\nFDP = pull:3\n[step 2]\nED = pull:1\n[step 1]\nFDS = pull:2\n",
+       "prot.ini:6: [step 1]: appears a second time (first at line 2)"},
       {"[protocol]\n[step 1]\nFDP = pull:3\nFDP = pull:4\n", "FDP is given a second time in [step 1]"},
       {"[protocol]\ncontact = glue\n[step 1]\nFDP = pull:3\n", "prot.ini:2: [protocol] contact = glue"},
       {"[protocol]\nstart = 0,45,45,300\n[step 1]\nFDP = pull:3\n", "prot.ini:2: [protocol] start:"},
@@ -200,7 +207,8 @@ static void test_tables_have_no_nonfinite(void **unused) {
    delay_ms, wait; the exit status as from a shell (128 + signal when killed) */
 static int run_and_signal(const char *args, int ignore_int, int delay_ms, int sig) {
   char cmd[4096];
-  snprintf(cmd, sizeof cmd, "cd %s && %s exec %s %s > /dev/null 2>&1 < /dev/null", tmp, ignore_int ? "trap '' INT;" : "", exe, args);
+  snprintf(cmd, sizeof cmd, "cd %s && %s exec %s %s > /dev/null 2>&1 < /dev/null", tmp,
+           ignore_int ? "trap '' INT;" : "", exe, args);
   pid_t pid = fork();
   if (pid == 0) {
     setpgid(0, 0);
@@ -231,7 +239,9 @@ static void assert_nothing_left(const char *dir) {
 static void test_interrupted_runs(void **unused) {
   (void)unused;
   /* a long reach, and the default map (its analysis file from the repository) */
-  static const struct { const char *args, *dir; } runs[] = {
+  static const struct {
+    const char *args, *dir;
+  } runs[] = {
       {"reach --samples 200000 --threads 1 --out r1", "r1"},
       {NULL, "m2"},
   };
@@ -328,7 +338,8 @@ static void test_json_writer(void **unused) {
   fc_json_end(&j);
   fc_json_end(&j);
   fclose(f);
-  assert_string_equal(buf, "{\"a\": 1.5, \"s\\\"k\": \"q\\\"\\\\\\n\\u0001\\u007f\", \"nan\": null, \"inf\": null, \"arr\": [1, [2.00, false], {}, null]}\n");
+  assert_string_equal(buf, "{\"a\": 1.5, \"s\\\"k\": \"q\\\"\\\\\\n\\u0001\\u007f\", \"nan\": null, \"inf\": null, "
+                           "\"arr\": [1, [2.00, false], {}, null]}\n");
   free(buf);
   /* the readable form: the top level's members one a line */
   f = open_memstream(&buf, &len);
@@ -347,14 +358,10 @@ static void test_json_writer(void **unused) {
 
 int test_robust_group(int *n) {
   const struct CMUnitTest t[] = {
-      cmocka_unit_test(test_parameter_limits),
-      cmocka_unit_test(test_json_writer),
-      cmocka_unit_test(test_long_lines),
-      cmocka_unit_test(test_protocol_steps),
-      cmocka_unit_test(test_analysis_limits),
-      cmocka_unit_test(test_tables_have_no_nonfinite),
-      cmocka_unit_test(test_interrupted_runs),
-      cmocka_unit_test(test_ignored_sigint),
+      cmocka_unit_test(test_parameter_limits), cmocka_unit_test(test_json_writer),
+      cmocka_unit_test(test_long_lines),       cmocka_unit_test(test_protocol_steps),
+      cmocka_unit_test(test_analysis_limits),  cmocka_unit_test(test_tables_have_no_nonfinite),
+      cmocka_unit_test(test_interrupted_runs), cmocka_unit_test(test_ignored_sigint),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("robustness: bad input, tables, interrupted runs", t, setup, teardown);

@@ -1,7 +1,8 @@
 /* test_sens.c: parameter sensitivities of steady states (fc_sens) against central finite
  * differences of full solves: a free finger (brook's nonlinear moment arms), a joint held on its
  * limit, a welded and a pinned tip, a locked posture, the topology variants (a moving muscle
- * origin, bands from a bone), and the fit's Jacobian built from them. The derivatives of the posture, the element tensions
+ * origin, bands from a bone), and the fit's Jacobian built from them. The derivatives of the
+ * posture, the element tensions
  * and the fingertip force must agree to 1e-5 of their size. */
 #include "fc_test.h"
 
@@ -11,7 +12,7 @@
 typedef struct {
   const char *model;
   const char *inputs;
-  const char *from;    /* NULL: the model's rest posture */
+  const char *from; /* NULL: the model's rest posture */
   fc_contact_kind contact;
   int locked;
   const char *params[6];
@@ -31,7 +32,11 @@ static void build_load(const fc_model *m, const sens_case *c, fc_load *ld) {
   fc_load_prepare(m, ld);
 }
 
-static double vmax(const double *a, int n) { double s = 0; for (int i = 0; i < n; i++) s = fmax(s, fabs(a[i])); return s; }
+static double vmax(const double *a, int n) {
+  double s = 0;
+  for (int i = 0; i < n; i++) s = fmax(s, fabs(a[i]));
+  return s;
+}
 
 /* |a - b|_inf <= 1e-5 |b|_inf (+ a floor for quantities that do not move) */
 static void agree(const char *what, const char *par, const double *ift, const double *fd, int n, double floor_abs) {
@@ -39,7 +44,8 @@ static void agree(const char *what, const char *par, const double *ift, const do
   for (int i = 0; i < n; i++) d[i] = ift[i] - fd[i];
   double err = vmax(d, n), ref = vmax(fd, n);
   if (err > 1e-5 * ref + floor_abs) {
-    fprintf(stderr, "sensitivity of %s to %s: IFT and finite differences differ by %.3g (size %.3g)\n", what, par, err, ref);
+    fprintf(stderr, "sensitivity of %s to %s: IFT and finite differences differ by %.3g (size %.3g)\n", what, par, err,
+            ref);
     for (int i = 0; i < n; i++) fprintf(stderr, "  [%d] ift %.10g fd %.10g\n", i, ift[i], fd[i]);
   }
   assert_true(err <= 1e-5 * ref + floor_abs);
@@ -55,7 +61,8 @@ static void check_case(const sens_case *c, int expect_limit, int *moved) {
   fc_fitpar par[6];
   memset(par, 0, sizeof par);
   int np = 0;
-  for (; np < 6 && c->params[np]; np++) assert_int_equal(fc_fit_par_resolve(&m, c->params[np], &par[np], err, sizeof err), 0);
+  for (; np < 6 && c->params[np]; np++)
+    assert_int_equal(fc_fit_par_resolve(&m, c->params[np], &par[np], err, sizeof err), 0);
   fc_load ld;
   build_load(&m, c, &ld);
   fc_state st;
@@ -94,8 +101,9 @@ static void check_case(const sens_case *c, int expect_limit, int *moved) {
 
 static void test_sens_free(void **u) {
   (void)u;
-  sens_case c = {"brook", "FDP=weight:8 ED=weight:3", NULL, FC_CONTACT_NONE, 0,
-                 {"P.pip", "P.pip.2", "E2.K", "joint.pip.K", "joint.dip.rest_deg", "L.mcp.scale"}};
+  sens_case c = {"brook", "FDP=weight:8 ED=weight:3",
+                 NULL,    FC_CONTACT_NONE,
+                 0,       {"P.pip", "P.pip.2", "E2.K", "joint.pip.K", "joint.dip.rest_deg", "L.mcp.scale"}};
   int moved = 0;
   check_case(&c, -1, &moved);
   assert_true(moved >= 4); /* the comparison is not between zeros */
@@ -103,8 +111,9 @@ static void test_sens_free(void **u) {
 
 static void test_sens_limited(void **u) {
   (void)u;
-  sens_case c = {"human", "FDP=free FDS=free LUM=free DI=free PI=free ED=weight:60", NULL, FC_CONTACT_NONE, 0,
-                 {"E.mcp", "joint.mcp.K", "EP3.K", "joint.dip.rest_deg", "TP3.dip", NULL}};
+  sens_case c = {"human", "FDP=free FDS=free LUM=free DI=free PI=free ED=weight:60",
+                 NULL,    FC_CONTACT_NONE,
+                 0,       {"E.mcp", "joint.mcp.K", "EP3.K", "joint.dip.rest_deg", "TP3.dip", NULL}};
   int moved = 0;
   check_case(&c, FC_PIP, &moved);
   assert_true(moved >= 3);
@@ -112,12 +121,20 @@ static void test_sens_limited(void **u) {
 
 static void test_sens_contact(void **u) {
   (void)u;
-  sens_case c = {"human", "FDP=weight:10 ED=weight:2", "0,45,45,10", FC_CONTACT_WELD, 0,
+  sens_case c = {"human",
+                 "FDP=weight:10 ED=weight:2",
+                 "0,45,45,10",
+                 FC_CONTACT_WELD,
+                 0,
                  {"contact.k_env", "contact.k_rot", "segment.middle", "P.dip", "joint.pip.K", "E2.K"}};
   int moved = 0;
   check_case(&c, -1, &moved);
   assert_true(moved >= 3);
-  sens_case pin = {"brook", "FDS=weight:10 DI=weight:3", "0,40,50,20", FC_CONTACT_PIN, 0,
+  sens_case pin = {"brook",
+                   "FDS=weight:10 DI=weight:3",
+                   "0,40,50,20",
+                   FC_CONTACT_PIN,
+                   0,
                    {"contact.k_env", "segment.distal", "S.pip", "ID.mcp", NULL, NULL}};
   moved = 0;
   check_case(&pin, -1, &moved);
@@ -129,21 +146,25 @@ static void test_sens_contact(void **u) {
 static void test_sens_variants(void **u) {
   (void)u;
   int moved = 0;
-  sens_case lf = {"lum_from_fdp", "FDP=weight:12 LUM=weight:5 ED=weight:3 DI=weight:2 PI=weight:2", NULL, FC_CONTACT_NONE, 0,
+  sens_case lf = {"lum_from_fdp",
+                  "FDP=weight:12 LUM=weight:5 ED=weight:3 DI=weight:2 PI=weight:2",
+                  NULL,
+                  FC_CONTACT_NONE,
+                  0,
                   {"L.mcp", "P0.K", "P.pip", "L.K", NULL, NULL}};
   check_case(&lf, -1, &moved);
   assert_true(moved >= 2);
   moved = 0;
-  sens_case orl = {"orl", "FDP=free FDS=free LUM=free DI=free PI=free ED=weight:20", NULL, FC_CONTACT_NONE, 0,
-                   {"ORLu.K", "ORLu.pip", "ORLr.K", "TP3.dip", NULL, NULL}};
+  sens_case orl = {"orl", "FDP=free FDS=free LUM=free DI=free PI=free ED=weight:20", NULL, FC_CONTACT_NONE,
+                   0,     {"ORLu.K", "ORLu.pip", "ORLr.K", "TP3.dip", NULL, NULL}};
   check_case(&orl, -1, &moved);
   assert_true(moved >= 2);
 }
 
 static void test_sens_locked(void **u) {
   (void)u;
-  sens_case c = {"human", "FDP=weight:10 ED=weight:5 LUM=weight:2", "0,45,45,10", FC_CONTACT_NONE, 1,
-                 {"EP3.K", "E2.pip", "TD3.K", "L.K", NULL, NULL}};
+  sens_case c = {"human", "FDP=weight:10 ED=weight:5 LUM=weight:2",       "0,45,45,10", FC_CONTACT_NONE,
+                 1,       {"EP3.K", "E2.pip", "TD3.K", "L.K", NULL, NULL}};
   int moved = 0;
   check_case(&c, -1, &moved);
   assert_true(moved >= 2);
@@ -187,7 +208,8 @@ static void test_sens_fit_jacobian(void **u) {
        the IFT Jacobian then the differences' own) */
     assert_true(fi == 2 ? ngrad == 0 : ngrad >= (fi == 0 ? 6 : 1));
     if (fi == 2) assert_int_equal(s.par[np - 1].kind, FC_P_ARM_RATIO);
-    double *J1 = malloc(sizeof(double) * (size_t)(n * np)), *J0 = malloc(sizeof(double) * (size_t)(n * np)), p[FC_FIT_MAXP];
+    double *J1 = malloc(sizeof(double) * (size_t)(n * np)), *J0 = malloc(sizeof(double) * (size_t)(n * np)),
+           p[FC_FIT_MAXP];
     for (int k = 0; k < np; k++) {
       p[k] = s.par[k].base * (s.par[k].kind == FC_P_GROUP ? 1.1 : 1.05);
       if (p[k] > s.par[k].hi) p[k] = s.par[k].hi;
@@ -202,12 +224,14 @@ static void test_sens_fit_jacobian(void **u) {
       for (int i = 0; i < n; i++) {
         if (fabs(J0[i * np + k]) > 1e-6 * sc) nonzero++;
         if (fabs(J1[i * np + k] - J0[i * np + k]) > 1e-5 * sc + 1e-12)
-          fail_msg("%s: d residual %d / d %s: IFT %.9g, differences %.9g (column scale %.3g)", files[fi], i, s.par[k].name, J1[i * np + k], J0[i * np + k], sc);
+          fail_msg("%s: d residual %d / d %s: IFT %.9g, differences %.9g (column scale %.3g)", files[fi], i,
+                   s.par[k].name, J1[i * np + k], J0[i * np + k], sc);
       }
     }
     assert_true(nonzero > np); /* the comparison is not between zeros */
     if (fi == 0) assert_true(ngroup >= 1);
-    free(J1); free(J0);
+    free(J1);
+    free(J0);
     fc_fit_spec_free(&s);
     fc_model_free(&b);
   }
@@ -217,7 +241,9 @@ static void test_sens_fit_jacobian(void **u) {
 static void test_sens_cli(void **u) {
   (void)u;
   const char *outf = fc_tmp("sens_out.json"), *errf = fc_tmp("sens_err.txt");
-  assert_int_equal(fc_run_cli("solve --json --from 0,45,45,10 --contact weld FDP=weight:10 --sens P.dip,contact.k_env", outf, errf), 0);
+  assert_int_equal(
+      fc_run_cli("solve --json --from 0,45,45,10 --contact weld FDP=weight:10 --sens P.dip,contact.k_env", outf, errf),
+      0);
   assert_true(fc_file_has(outf, "\"sensitivities\""));
   assert_true(fc_file_has(outf, "\"P.dip\": {\"d_q_deg\""));
   assert_true(fc_file_has(outf, "d_tip_force_measured_N"));
@@ -248,10 +274,10 @@ static void test_sens_cli(void **u) {
 }
 
 int test_sens_group(int *ntests) {
-  const struct CMUnitTest t[] = {
-      cmocka_unit_test(test_sens_free), cmocka_unit_test(test_sens_limited),
-      cmocka_unit_test(test_sens_contact), cmocka_unit_test(test_sens_locked), cmocka_unit_test(test_sens_variants), cmocka_unit_test(test_sens_fit_jacobian),
-      cmocka_unit_test(test_sens_cli)};
+  const struct CMUnitTest t[] = {cmocka_unit_test(test_sens_free),     cmocka_unit_test(test_sens_limited),
+                                 cmocka_unit_test(test_sens_contact),  cmocka_unit_test(test_sens_locked),
+                                 cmocka_unit_test(test_sens_variants), cmocka_unit_test(test_sens_fit_jacobian),
+                                 cmocka_unit_test(test_sens_cli)};
   *ntests = FC_N(t);
   return cmocka_run_group_tests_name("sens", t, NULL, NULL);
 }

@@ -18,7 +18,10 @@ static void assert_equilibrium(const fc_model *m, const fc_load *ld, const fc_st
   fc_net_energy(m, ld, &d, st->v, g, NULL, &o);
   for (int i = FC_NJ; i < fc_nvars(m); i++) assert_true(fabs(g[i]) < 1e-7);
   for (int j = 0; j < FC_NJ; j++) {
-    if (locked) { assert_float_equal(st->reaction[j], g[j], 1e-9); continue; }
+    if (locked) {
+      assert_float_equal(st->reaction[j], g[j], 1e-9);
+      continue;
+    }
     int coupled = j == FC_MCP && st->info.on_limit[FC_AB] == 2; /* the ab-ad limit also pushes the MCP */
     if (!st->info.on_limit[j] && !coupled) assert_true(fabs(g[j]) < 1e-6);
   }
@@ -74,8 +77,13 @@ static void test_anatomy(void **unused) {
 static void test_equilibrium_and_limits(void **unused) {
   (void)unused;
   const char *sets[] = {"human", "brook", "vc1998"};
-  const char *cases[] = {"FDP=pull:5", "ED=pull:8", "FDP=weight:20 FDS=weight:10 ED=weight:3", "DI=weight:40 FDP=weight:30",
-                         "LUM=pull:4 ED=hard", "FDS=pull:10 PI=weight:5 DI=free", "ED=weight:30 FDP=free FDS=free"};
+  const char *cases[] = {"FDP=pull:5",
+                         "ED=pull:8",
+                         "FDP=weight:20 FDS=weight:10 ED=weight:3",
+                         "DI=weight:40 FDP=weight:30",
+                         "LUM=pull:4 ED=hard",
+                         "FDS=pull:10 PI=weight:5 DI=free",
+                         "ED=weight:30 FDP=free FDS=free"};
   for (int s = 0; s < FC_N(sets); s++) {
     fc_model m;
     load_builtin(&m, sets[s]);
@@ -132,7 +140,8 @@ static void test_locked_reactions(void **unused) {
   for (int j = 0; j < FC_NJ; j++) assert_float_equal(st.v[j], q[j], 0);
   assert_equilibrium(&m, &ld, &st, 1);
   /* the lock holds what the tendons and the springs (about the anatomical rest) do not */
-  for (int j = 0; j < FC_NJ; j++) assert_float_equal(st.reaction[j], m.kj[j] * (q[j] - m.q0[j]) - st.net.tau_tendon[j], 1e-8);
+  for (int j = 0; j < FC_NJ; j++)
+    assert_float_equal(st.reaction[j], m.kj[j] * (q[j] - m.q0[j]) - st.net.tau_tendon[j], 1e-8);
   /* ED and the interossei all pull the hood: tension reaches both slips */
   double prox = 0, term = 0;
   const char *ps[] = {"E2", "IP2", "ID2", "L2"}, *ts[] = {"TP3", "TD3"};
@@ -237,8 +246,14 @@ static void test_contact_balance_and_convergence(void **unused) {
       memcpy(f[i], st.ft_base, sizeof f[i]);
     }
     double d01 = 0, d23 = 0, mag = 0;
-    for (int a = 0; a < 3; a++) { d01 += pow(f[1][a] - f[0][a], 2); d23 += pow(f[3][a] - f[2][a], 2); mag += f[3][a] * f[3][a]; }
-    d01 = sqrt(d01); d23 = sqrt(d23); mag = sqrt(mag);
+    for (int a = 0; a < 3; a++) {
+      d01 += pow(f[1][a] - f[0][a], 2);
+      d23 += pow(f[3][a] - f[2][a], 2);
+      mag += f[3][a] * f[3][a];
+    }
+    d01 = sqrt(d01);
+    d23 = sqrt(d23);
+    mag = sqrt(mag);
     assert_true(mag > 1);
     assert_true(d23 < d01);
     assert_true(d23 < 0.01 * mag);
@@ -252,7 +267,8 @@ static void test_contact_balance_and_convergence(void **unused) {
   for (int i = 0; i < 2; i++) {
     fc_load ld;
     fc_load_init(&m, &ld);
-    memcpy(ld.q_ref, q, sizeof q); memcpy(ld.q_rest, q, sizeof q);
+    memcpy(ld.q_ref, q, sizeof q);
+    memcpy(ld.q_rest, q, sizeof q);
     ld.contact = FC_CONTACT_PLANE;
     for (int c = 0; c < 3; c++) ld.n[c] = -k.R[3 * c + 1];
     set_inputs(&ld, press[i]);
@@ -262,7 +278,8 @@ static void test_contact_balance_and_convergence(void **unused) {
     assert_equilibrium(&m, &ld, &st, 0);
     /* the force is along the normal: no tangential part on a frictionless plane */
     double fn = -(st.f_base[0] * ld.n[0] + st.f_base[1] * ld.n[1] + st.f_base[2] * ld.n[2]);
-    double ft = sqrt(pow(st.f_base[0] + fn * ld.n[0], 2) + pow(st.f_base[1] + fn * ld.n[1], 2) + pow(st.f_base[2] + fn * ld.n[2], 2));
+    double ft = sqrt(pow(st.f_base[0] + fn * ld.n[0], 2) + pow(st.f_base[1] + fn * ld.n[1], 2) +
+                     pow(st.f_base[2] + fn * ld.n[2], 2));
     assert_true(ft < 1e-9);
     if (i == 0) assert_true(fn > 1);
     else assert_float_equal(fn, 0, 0);
@@ -320,9 +337,17 @@ static void test_convex_path_matches_general(void **unused) {
       for (int t = 0; t < m.nt; t++) {
         z = z * 6364136223846793005ul + 1442695040888963407ul;
         const double u = (double)(z >> 11) / 9007199254740992.0;
-        if (t == i % m.nt && i % 3 == 0) { ld.in[t].kind = FC_IN_PULL; ld.in[t].value = -2 + 6 * u; pulls++; }
-        else if (t == (i + 1) % m.nt && i % 7 == 0) { ld.in[t].kind = FC_IN_SOFT; ld.in[t].value = 0; }
-        else { ld.in[t].kind = FC_IN_WEIGHT; ld.in[t].value = m.fmax[t] * u; }
+        if (t == i % m.nt && i % 3 == 0) {
+          ld.in[t].kind = FC_IN_PULL;
+          ld.in[t].value = -2 + 6 * u;
+          pulls++;
+        } else if (t == (i + 1) % m.nt && i % 7 == 0) {
+          ld.in[t].kind = FC_IN_SOFT;
+          ld.in[t].value = 0;
+        } else {
+          ld.in[t].kind = FC_IN_WEIGHT;
+          ld.in[t].value = m.fmax[t] * u;
+        }
       }
       int sa = fc_solve_warm(&m, &ld, &a), sb = fc_solve_warm(&g, &ld, &b);
       if (sa != FC_CONVERGED || sb != FC_CONVERGED) { /* both from rest, then */
@@ -331,19 +356,22 @@ static void test_convex_path_matches_general(void **unused) {
       }
       if (sa != FC_CONVERGED || sb != FC_CONVERGED) {
         if ((sa == FC_CONVERGED) != (sb == FC_CONVERGED))
-          fail_msg("%s load %d: %s (lean) but %s (general)", sets[si], i, fc_solve_status_str(sa), fc_solve_status_str(sb));
+          fail_msg("%s load %d: %s (lean) but %s (general)", sets[si], i, fc_solve_status_str(sa),
+                   fc_solve_status_str(sb));
         fc_solve(&m, &ld, 0, &a); /* a start for the next load */
         b = a;
         continue;
       }
       solved++;
       for (int j = 0; j < FC_NJ; j++) {
-        if (fabs(a.v[j] - b.v[j]) > 1e-9) fail_msg("%s load %d: %s %.12g (lean) vs %.12g (general) rad", sets[si], i, fc_joint_name[j], a.v[j], b.v[j]);
+        if (fabs(a.v[j] - b.v[j]) > 1e-9)
+          fail_msg("%s load %d: %s %.12g (lean) vs %.12g (general) rad", sets[si], i, fc_joint_name[j], a.v[j], b.v[j]);
         assert_int_equal(a.info.on_limit[j], b.info.on_limit[j]);
         limits += a.info.on_limit[j] != 0;
       }
       for (int k = 0; k < m.ne; k++) assert_true(fabs(a.net.T[k] - b.net.T[k]) <= 1e-7 * (1 + fabs(b.net.T[k])));
-      for (int j = 0; j < FC_NJ; j++) assert_true(fabs(a.reaction[j] - b.reaction[j]) <= 1e-6 * (1 + fabs(b.reaction[j])));
+      for (int j = 0; j < FC_NJ; j++)
+        assert_true(fabs(a.reaction[j] - b.reaction[j]) <= 1e-6 * (1 + fabs(b.reaction[j])));
       /* the lean path's equilibrium, recomputed from scratch: every node's force within its
          tolerance, every joint's torque balanced or its reaction (a limit, or the ab-ad row at
          its corner pushing the MCP) */
@@ -399,7 +427,8 @@ static void test_convergence_is_certified(void **unused) {
     /* a joint no limit pushes has no reaction and its torques balance; one a limit pushes has
        the unbalanced torque as its reaction */
     for (int j = 0; j < FC_NJ; j++) {
-      if (st.reaction[j] == 0 && !(fabs(g[j]) <= tj)) fail_msg("load %d: the %s torque %.3e N mm is unbalanced with no reaction", i, fc_joint_name[j], g[j]);
+      if (st.reaction[j] == 0 && !(fabs(g[j]) <= tj))
+        fail_msg("load %d: the %s torque %.3e N mm is unbalanced with no reaction", i, fc_joint_name[j], g[j]);
       if (st.reaction[j] != 0) assert_true(st.reaction[j] == g[j]);
     }
     /* the last step's point was accepted on its own gradient when its residual is not that of a
@@ -481,7 +510,10 @@ static int solve_line(const char *line, fc_model *m, fc_load *ld, fc_state *st) 
     if (!strcmp(tok, "--model")) snprintf(model, sizeof model, "%s", strtok(NULL, " "));
     else if (!strcmp(tok, "--from")) snprintf(from, sizeof from, "%s", strtok(NULL, " "));
     else if (!strcmp(tok, "--contact")) snprintf(contact, sizeof contact, "%s", strtok(NULL, " "));
-    else { strcat(specs, specs[0] ? " " : ""); strcat(specs, tok); }
+    else {
+      strcat(specs, specs[0] ? " " : "");
+      strcat(specs, tok);
+    }
   }
   load_builtin(m, model);
   fc_load_init(m, ld);
@@ -507,16 +539,22 @@ static void test_hard_cases_converge(void **unused) {
   (void)unused;
   static const char *cases[] = {
       "--from 17.118,48.171,31.835,62.912 --contact weld FDP=free",
-      "--model brook --from 2.495,80.485,1.284,49.535 --contact pin FDP=weight:61.3055 FDS=pull:13.6490 ED=pull:2.6680 LUM=hard DI=free PI=free",
-      "--from 10.038,66.383,65.830,59.132 --contact weld FDP=hard FDS=pull:9.6294 ED=soft LUM=pull:12.2099 DI=weight:1.8465 PI=pull:14.4996",
-      "--from -18.670,37.118,68.423,87.629 --contact weld FDP=hard FDS=pull:13.6215 ED=free LUM=pull:4.3666 DI=free PI=hard",
-      "--model brook --from 5.539,80.141,14.529,21.379 --contact pin FDP=hard FDS=pull:13.9164 ED=soft LUM=hard DI=free PI=hard",
-      "--model brook --from 8.990,77.964,53.318,11.024 --contact weld FDP=soft FDS=soft ED=free LUM=weight:77.9734 DI=soft PI=pull:11.7610",
+      "--model brook --from 2.495,80.485,1.284,49.535 --contact pin FDP=weight:61.3055 FDS=pull:13.6490 ED=pull:2.6680 "
+      "LUM=hard DI=free PI=free",
+      "--from 10.038,66.383,65.830,59.132 --contact weld FDP=hard FDS=pull:9.6294 ED=soft LUM=pull:12.2099 "
+      "DI=weight:1.8465 PI=pull:14.4996",
+      "--from -18.670,37.118,68.423,87.629 --contact weld FDP=hard FDS=pull:13.6215 ED=free LUM=pull:4.3666 DI=free "
+      "PI=hard",
+      "--model brook --from 5.539,80.141,14.529,21.379 --contact pin FDP=hard FDS=pull:13.9164 ED=soft LUM=hard "
+      "DI=free PI=hard",
+      "--model brook --from 8.990,77.964,53.318,11.024 --contact weld FDP=soft FDS=soft ED=free LUM=weight:77.9734 "
+      "DI=soft PI=pull:11.7610",
       /* a cluster of nodes that nothing taut holds, pulled by a free tendon's 1 mN (it slides to
          where an element turns taut) */
       "--from -1.895,78.301,49.668,51.178 FDP=hard FDS=free ED=free LUM=free DI=hard PI=pull:4.7606",
       "--from -14.424,29.970,51.900,-5.610 FDP=pull:0.0619 FDS=hard ED=soft LUM=hard DI=free PI=weight:93.7343",
-      "--model brook --from -9.692,-13.411,99.763,63.028 FDP=soft FDS=pull:10.9274 ED=weight:74.1324 LUM=hard DI=free PI=free",
+      "--model brook --from -9.692,-13.411,99.763,63.028 FDP=soft FDS=pull:10.9274 ED=weight:74.1324 LUM=hard DI=free "
+      "PI=free",
       "--model brook --from 5.179,88.323,107.563,56.088 FDP=hard FDS=free ED=hard LUM=soft DI=weight:57.0193 PI=free",
   };
   for (int c = 0; c < FC_N(cases); c++) {
@@ -539,9 +577,14 @@ static void test_hard_cases_converge(void **unused) {
 static void test_sweep_reduced(void **unused) {
   (void)unused;
   char cmd[1200];
-  snprintf(cmd, sizeof cmd, "%s --cases 2000 --seed 11 --min-pct 99.9 > %s 2>&1", getenv("SWEEP") ? getenv("SWEEP") : "./sweep", fc_tmp("sweep.txt"));
+  snprintf(cmd, sizeof cmd, "%s --cases 2000 --seed 11 --min-pct 99.9 > %s 2>&1",
+           getenv("SWEEP") ? getenv("SWEEP") : "./sweep", fc_tmp("sweep.txt"));
   int rc = system(cmd);
-  if (!(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)) { snprintf(cmd, sizeof cmd, "cat %s >&2", fc_tmp("sweep.txt")); int r2 = system(cmd); (void)r2; }
+  if (!(WIFEXITED(rc) && WEXITSTATUS(rc) == 0)) {
+    snprintf(cmd, sizeof cmd, "cat %s >&2", fc_tmp("sweep.txt"));
+    int r2 = system(cmd);
+    (void)r2;
+  }
   assert_true(WIFEXITED(rc) && WEXITSTATUS(rc) == 0);
   assert_true(fc_file_has(fc_tmp("sweep.txt"), "0 of 2000 cases did not converge"));
 }

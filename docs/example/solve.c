@@ -24,22 +24,41 @@ static double field(const char *json, const char *key) {
 int main(void) {
   char err[512];
   fingercap_ctx *c = fingercap_open("human", NULL, err, sizeof err);
-  if (!c) { fprintf(stderr, "fingercap_open: %s\n", err); return 1; }
+  if (!c) {
+    fprintf(stderr, "fingercap_open: %s\n", err);
+    return 1;
+  }
   const char *keys[] = {"from", "FDP"}, *vals[] = {"flexed", "weight:10"};
   char *json = NULL;
   int rc = fingercap_call(c, "solve", 2, keys, vals, &json);
-  if (rc != FINGERCAP_OK) { fprintf(stderr, "solve: %s: %s\n", fingercap_strerror(rc), json ? json : ""); fingercap_free(json); fingercap_close(c); return 1; }
-  printf("fingercap %s: mcp %.4f pip %.4f dip %.4f deg\n", fingercap_version(), field(json, "mcp"), field(json, "pip"), field(json, "dip"));
+  if (rc != FINGERCAP_OK) {
+    fprintf(stderr, "solve: %s: %s\n", fingercap_strerror(rc), json ? json : "");
+    fingercap_free(json);
+    fingercap_close(c);
+    return 1;
+  }
+  printf("fingercap %s: mcp %.4f pip %.4f dip %.4f deg\n", fingercap_version(), field(json, "mcp"), field(json, "pip"),
+         field(json, "dip"));
   fingercap_free(json);
   const char *fk[] = {"posture", "contact"}, *fv[] = {"flexed", "pin"};
   rc = fingercap_call(c, "forces", 2, fk, fv, &json);
-  if (rc != FINGERCAP_OK) { fprintf(stderr, "forces: %s\n", fingercap_strerror(rc)); fingercap_free(json); fingercap_close(c); return 1; }
+  if (rc != FINGERCAP_OK) {
+    fprintf(stderr, "forces: %s\n", fingercap_strerror(rc));
+    fingercap_free(json);
+    fingercap_close(c);
+    return 1;
+  }
   printf("compliant force set at flexed: %.6g N^3\n", field(json, "volume_N3"));
   fingercap_free(json);
   fingercap_state st;
   rc = fingercap_solve(c, 2, keys, vals, &st, err, sizeof err);
-  if (rc != FINGERCAP_OK) { fprintf(stderr, "fingercap_solve: %s: %s\n", fingercap_strerror(rc), err); fingercap_close(c); return 1; }
-  printf("typed: mcp %.4f deg, %s after %d iterations; FDP's excursion %.4f mm\n", st.q_deg[1], st.status, st.iterations, st.excursion_mm[0]);
+  if (rc != FINGERCAP_OK) {
+    fprintf(stderr, "fingercap_solve: %s: %s\n", fingercap_strerror(rc), err);
+    fingercap_close(c);
+    return 1;
+  }
+  printf("typed: mcp %.4f deg, %s after %d iterations; FDP's excursion %.4f mm\n", st.q_deg[1], st.status,
+         st.iterations, st.excursion_mm[0]);
   fingercap_close(c);
   return 0;
 }

@@ -44,7 +44,10 @@ typedef struct {
 static enum MHD_Result collect(void *cls, enum MHD_ValueKind kind, const char *key, const char *value) {
   (void)kind;
   args *a = cls;
-  if (a->n == FC_HTTP_MAXARGS) { a->over = 1; return MHD_NO; }
+  if (a->n == FC_HTTP_MAXARGS) {
+    a->over = 1;
+    return MHD_NO;
+  }
   a->k[a->n] = key ? key : "";
   a->v[a->n] = value ? value : "";
   a->n++;
@@ -62,7 +65,12 @@ static void too_many_args(fc_http_reply *r) {
 
 /* ---------------------------------------------------------------- query strings */
 
-static int hexval(int c) { return c >= '0' && c <= '9' ? c - '0' : c >= 'a' && c <= 'f' ? c - 'a' + 10 : c >= 'A' && c <= 'F' ? c - 'A' + 10 : -1; }
+static int hexval(int c) {
+  return c >= '0' && c <= '9'   ? c - '0'
+         : c >= 'a' && c <= 'f' ? c - 'a' + 10
+         : c >= 'A' && c <= 'F' ? c - 'A' + 10
+                                : -1;
+}
 
 /* percent-decoding in place ("+" is a space, as in a form's query); a "%" not followed by two
    hexadecimal digits stays as it is (as libmicrohttpd leaves it) */
@@ -106,9 +114,18 @@ long fc_ws_frame(unsigned char *buf, size_t n, size_t max, fc_ws_frame_info *f) 
   const int b0 = buf[0], b1 = buf[1];
   f->fin = b0 >> 7;
   f->op = b0 & 15;
-  if (b0 & 0x70) { f->why = "reserved bits set (no extension was agreed)"; return -1; }
-  if (!(b1 & 0x80)) { f->why = "a client's frame must be masked"; return -1; }
-  if (f->op != 0 && f->op != 1 && f->op != 2 && f->op != 8 && f->op != 9 && f->op != 10) { f->why = "unknown opcode"; return -1; }
+  if (b0 & 0x70) {
+    f->why = "reserved bits set (no extension was agreed)";
+    return -1;
+  }
+  if (!(b1 & 0x80)) {
+    f->why = "a client's frame must be masked";
+    return -1;
+  }
+  if (f->op != 0 && f->op != 1 && f->op != 2 && f->op != 8 && f->op != 9 && f->op != 10) {
+    f->why = "unknown opcode";
+    return -1;
+  }
   size_t h = 2;
   uint64_t len = b1 & 127;
   if (len == 126) {
@@ -121,8 +138,15 @@ long fc_ws_frame(unsigned char *buf, size_t n, size_t max, fc_ws_frame_info *f) 
     for (int i = 0; i < 8; i++) len = len << 8 | buf[2 + i];
     h = 10;
   }
-  if (f->op >= 8 && (!f->fin || len > 125)) { f->why = "a control frame must be whole and at most 125 bytes"; return -1; }
-  if (len > max) { f->why = "message too large"; f->too_large = 1; return -1; }
+  if (f->op >= 8 && (!f->fin || len > 125)) {
+    f->why = "a control frame must be whole and at most 125 bytes";
+    return -1;
+  }
+  if (len > max) {
+    f->why = "message too large";
+    f->too_large = 1;
+    return -1;
+  }
   if (n < h + 4) return 0;
   const unsigned char *mask = buf + h;
   h += 4;
@@ -165,8 +189,16 @@ static int ws_send(MHD_socket sock, int op, const void *data, size_t len) {
   size_t hl = 2;
   h[0] = (unsigned char)(0x80 | op);
   if (len < 126) h[1] = (unsigned char)len;
-  else if (len < 65536) { h[1] = 126; h[2] = (unsigned char)(len >> 8); h[3] = (unsigned char)len; hl = 4; }
-  else { h[1] = 127; for (int i = 0; i < 8; i++) h[2 + i] = (unsigned char)((uint64_t)len >> (56 - 8 * i)); hl = 10; }
+  else if (len < 65536) {
+    h[1] = 126;
+    h[2] = (unsigned char)(len >> 8);
+    h[3] = (unsigned char)len;
+    hl = 4;
+  } else {
+    h[1] = 127;
+    for (int i = 0; i < 8; i++) h[2 + i] = (unsigned char)((uint64_t)len >> (56 - 8 * i));
+    hl = 10;
+  }
   /* header and payload in one segment: two sends would wait on Nagle and the peer's delayed ACK */
   struct iovec iov[2] = {{h, hl}, {(void *)data, len}};
   struct msghdr mh;
@@ -186,7 +218,8 @@ static void ws_close(MHD_socket sock, int code, const char *why) {
   unsigned char b[125];
   size_t n = strlen(why);
   if (n > 120) n = 120;
-  b[0] = (unsigned char)(code >> 8); b[1] = (unsigned char)code;
+  b[0] = (unsigned char)(code >> 8);
+  b[1] = (unsigned char)code;
   memcpy(b + 2, why, n);
   ws_send(sock, 8, b, n + 2);
 }
@@ -215,8 +248,11 @@ void fc_ws_call(fc_http_handler h, void *cls, char *msg, char **reply, size_t *r
   int hl = snprintf(head, sizeof head, "%s %d ", id, r.status);
   *rlen = (size_t)hl + r.len;
   *reply = malloc(*rlen + 1);
-  if (*reply) { memcpy(*reply, head, (size_t)hl); if (r.len) memcpy(*reply + hl, r.body, r.len); (*reply)[*rlen] = 0; }
-  else *rlen = 0;
+  if (*reply) {
+    memcpy(*reply, head, (size_t)hl);
+    if (r.len) memcpy(*reply + hl, r.body, r.len);
+    (*reply)[*rlen] = 0;
+  } else *rlen = 0;
   free(r.body);
 }
 
@@ -241,13 +277,17 @@ static void *ws_run(void *u) {
   while (ok) {
     fc_ws_frame_info f;
     long used = fc_ws_frame(w->buf, w->n, max, &f);
-    if (used < 0) { ws_close(w->sock, f.too_large ? 1009 : 1002, f.why); break; }
+    if (used < 0) {
+      ws_close(w->sock, f.too_large ? 1009 : 1002, f.why);
+      break;
+    }
     if (used == 0) { /* more bytes */
       if (w->n == w->cap) {
         size_t cap = w->cap * 2;
         unsigned char *b = realloc(w->buf, cap);
         if (!b) break;
-        w->buf = b; w->cap = cap;
+        w->buf = b;
+        w->cap = cap;
       }
       ssize_t k = recv(w->sock, w->buf + w->n, w->cap - w->n, 0);
       if (k < 0 && errno == EINTR) continue;
@@ -255,12 +295,24 @@ static void *ws_run(void *u) {
       w->n += (size_t)k;
       continue;
     }
-    if (f.op == 8) { ws_send(w->sock, 8, f.payload, f.len >= 2 ? 2 : 0); break; }
+    if (f.op == 8) {
+      ws_send(w->sock, 8, f.payload, f.len >= 2 ? 2 : 0);
+      break;
+    }
     if (f.op == 9) ok = ws_send(w->sock, 10, f.payload, f.len) == 0;
     else if (f.op == 1 || f.op == 2 || f.op == 0) {
-      if ((f.op == 0) != in_msg) { ws_close(w->sock, 1002, f.op ? "a new message inside a fragmented one" : "a continuation without a message"); break; }
-      if (f.op == 2) { ws_close(w->sock, 1003, "text messages only"); break; }
-      if (mlen + f.len > max) { ws_close(w->sock, 1009, "message too large"); break; }
+      if ((f.op == 0) != in_msg) {
+        ws_close(w->sock, 1002, f.op ? "a new message inside a fragmented one" : "a continuation without a message");
+        break;
+      }
+      if (f.op == 2) {
+        ws_close(w->sock, 1003, "text messages only");
+        break;
+      }
+      if (mlen + f.len > max) {
+        ws_close(w->sock, 1009, "message too large");
+        break;
+      }
       memcpy(msg + mlen, f.payload, f.len);
       mlen += f.len;
       in_msg = !f.fin;
@@ -268,7 +320,10 @@ static void *ws_run(void *u) {
         msg[mlen] = 0;
         char *rep;
         size_t rl;
-        if (memchr(msg, 0, mlen)) { ws_close(w->sock, 1007, "a NUL byte in a text message"); break; }
+        if (memchr(msg, 0, mlen)) {
+          ws_close(w->sock, 1007, "a NUL byte in a text message");
+          break;
+        }
         fc_ws_call(w->s->h, w->s->cls, msg, &rep, &rl);
         ok = rep && ws_send(w->sock, 1, rep, rl) == 0;
         free(rep);
@@ -291,9 +346,10 @@ static void *ws_run(void *u) {
   return NULL;
 }
 
-static void on_upgraded(void *cls, struct MHD_Connection *c, void *con_cls, const char *extra, size_t nextra, MHD_socket sock,
-                        struct MHD_UpgradeResponseHandle *urh) {
-  (void)c; (void)con_cls;
+static void on_upgraded(void *cls, struct MHD_Connection *c, void *con_cls, const char *extra, size_t nextra,
+                        MHD_socket sock, struct MHD_UpgradeResponseHandle *urh) {
+  (void)c;
+  (void)con_cls;
   fc_http *s = cls;
   ws_sess *w = calloc(1, sizeof *w);
   size_t cap = 4096;
@@ -301,10 +357,19 @@ static void on_upgraded(void *cls, struct MHD_Connection *c, void *con_cls, cons
   if (w) w->buf = malloc(cap);
   pthread_mutex_lock(&s->mu);
   int slot = -1;
-  for (int i = 0; i < WS_MAXSESS && !s->stopping; i++) if (s->ws_sock[i] == MHD_INVALID_SOCKET) { slot = i; break; }
+  for (int i = 0; i < WS_MAXSESS && !s->stopping; i++)
+    if (s->ws_sock[i] == MHD_INVALID_SOCKET) {
+      slot = i;
+      break;
+    }
   pthread_t th;
   if (!w || !w->buf || slot < 0) goto refuse;
-  w->s = s; w->urh = urh; w->sock = sock; w->cap = cap; w->n = nextra; w->slot = slot;
+  w->s = s;
+  w->urh = urh;
+  w->sock = sock;
+  w->cap = cap;
+  w->n = nextra;
+  w->slot = slot;
   if (nextra) memcpy(w->buf, extra, nextra);
   s->ws_sock[slot] = sock;
   s->nws++;
@@ -315,7 +380,11 @@ static void on_upgraded(void *cls, struct MHD_Connection *c, void *con_cls, cons
   pthread_sigmask(SIG_SETMASK, &all, &old);
   int bad = pthread_create(&th, NULL, ws_run, w);
   pthread_sigmask(SIG_SETMASK, &old, NULL);
-  if (bad) { s->ws_sock[slot] = MHD_INVALID_SOCKET; s->nws--; goto refuse; }
+  if (bad) {
+    s->ws_sock[slot] = MHD_INVALID_SOCKET;
+    s->nws--;
+    goto refuse;
+  }
   pthread_detach(th);
   pthread_mutex_unlock(&s->mu);
   return;
@@ -336,7 +405,9 @@ static enum MHD_Result upgrade(fc_http *s, struct MHD_Connection *c, const char 
   char accept[29], want[300];
   snprintf(want, sizeof want, "http://%.280s", host ? host : "");
   if (strcmp(url, "/api/ws")) fc_http_error(&r, 404, "the WebSocket is at /api/ws");
-  else if (origin && strcmp(origin, want)) fc_http_error(&r, 403, "a WebSocket from another origin is refused (only the page this server serves may open one)");
+  else if (origin && strcmp(origin, want))
+    fc_http_error(&r, 403,
+                  "a WebSocket from another origin is refused (only the page this server serves may open one)");
   else if (!ver || strcmp(ver, "13")) fc_http_error(&r, 426, "WebSocket version 13 expected (Sec-WebSocket-Version)");
   else if (fc_ws_accept_key(key, accept)) fc_http_error(&r, 400, "Sec-WebSocket-Key: expected the base64 of 16 bytes");
   else {
@@ -352,8 +423,12 @@ static enum MHD_Result upgrade(fc_http *s, struct MHD_Connection *c, const char 
 }
 
 static enum MHD_Result send_reply(struct MHD_Connection *c, fc_http_reply *r) {
-  struct MHD_Response *resp = MHD_create_response_from_buffer(r->len, r->body ? r->body : (void *)"", r->body ? MHD_RESPMEM_MUST_FREE : MHD_RESPMEM_PERSISTENT);
-  if (!resp) { free(r->body); return MHD_NO; }
+  struct MHD_Response *resp = MHD_create_response_from_buffer(r->len, r->body ? r->body : (void *)"",
+                                                              r->body ? MHD_RESPMEM_MUST_FREE : MHD_RESPMEM_PERSISTENT);
+  if (!resp) {
+    free(r->body);
+    return MHD_NO;
+  }
   MHD_add_response_header(resp, "Content-Type", r->ctype ? r->ctype : "text/plain; charset=utf-8");
   MHD_add_response_header(resp, "Cache-Control", r->cache ? r->cache : "no-store");
   MHD_add_response_header(resp, "X-Content-Type-Options", "nosniff");
@@ -362,12 +437,16 @@ static enum MHD_Result send_reply(struct MHD_Connection *c, fc_http_reply *r) {
   return ret;
 }
 
-static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const char *url, const char *method, const char *version,
-                                  const char *upload, size_t *upload_size, void **state) {
-  (void)version; (void)upload;
+static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const char *url, const char *method,
+                                  const char *version, const char *upload, size_t *upload_size, void **state) {
+  (void)version;
+  (void)upload;
   fc_http *s = cls;
   static int first;
-  if (*state == NULL) { *state = &first; return MHD_YES; } /* headers seen; wait for the body */
+  if (*state == NULL) {
+    *state = &first;
+    return MHD_YES;
+  } /* headers seen; wait for the body */
   fc_http_reply r = {0, NULL, NULL, 0, NULL};
   if (*upload_size) { /* a body: never expected (every call is a GET) */
     *upload_size = 0;
@@ -380,7 +459,8 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const cha
   const char *up = MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_UPGRADE);
   if (up && !strcasecmp(up, "websocket")) return upgrade(s, c, url);
   args a;
-  a.n = 0; a.over = 0;
+  a.n = 0;
+  a.over = 0;
   MHD_get_connection_values(c, MHD_GET_ARGUMENT_KIND, collect, &a);
   if (a.over) {
     too_many_args(&r);
@@ -391,8 +471,10 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const cha
 }
 
 /* every connection without Nagle's delay: a reply is small and wanted at once */
-static void on_connection(void *cls, struct MHD_Connection *c, void **socket_context, enum MHD_ConnectionNotificationCode toe) {
-  (void)cls; (void)socket_context;
+static void on_connection(void *cls, struct MHD_Connection *c, void **socket_context,
+                          enum MHD_ConnectionNotificationCode toe) {
+  (void)cls;
+  (void)socket_context;
   if (toe != MHD_CONNECTION_NOTIFY_STARTED) return;
   const union MHD_ConnectionInfo *ci = MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
   int one = 1;
@@ -404,20 +486,28 @@ fc_http *fc_http_start(const char *addr, int port, fc_http_handler h, void *cls,
   memset(&sa, 0, sizeof sa);
   sa.sin_family = AF_INET;
   sa.sin_port = htons((uint16_t)port);
-  if (inet_pton(AF_INET, addr, &sa.sin_addr) != 1) { snprintf(err, errsz, "--listen %s: expected an IPv4 address such as 127.0.0.1", addr); return NULL; }
+  if (inet_pton(AF_INET, addr, &sa.sin_addr) != 1) {
+    snprintf(err, errsz, "--listen %s: expected an IPv4 address such as 127.0.0.1", addr);
+    return NULL;
+  }
   fc_http *s = calloc(1, sizeof *s);
-  if (!s) { snprintf(err, errsz, "out of memory"); return NULL; }
-  s->h = h; s->cls = cls;
+  if (!s) {
+    snprintf(err, errsz, "out of memory");
+    return NULL;
+  }
+  s->h = h;
+  s->cls = cls;
   pthread_mutex_init(&s->mu, NULL);
   pthread_cond_init(&s->gone, NULL);
   for (int i = 0; i < WS_MAXSESS; i++) s->ws_sock[i] = MHD_INVALID_SOCKET;
   /* four threads on epoll (thread per connection cost the browser milliseconds a request); a
      request line with its headers in 32 kB; at most 64 connections, 16 from one address; idle
      connections closed after 60 s */
-  s->d = MHD_start_daemon(MHD_USE_EPOLL_INTERNAL_THREAD | MHD_USE_TURBO | MHD_ALLOW_UPGRADE, (uint16_t)port, NULL, NULL,
-                          on_request, s, MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa, MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)32768,
-                          MHD_OPTION_THREAD_POOL_SIZE, 4u, MHD_OPTION_CONNECTION_LIMIT, 64u, MHD_OPTION_PER_IP_CONNECTION_LIMIT, 16u, MHD_OPTION_CONNECTION_TIMEOUT, 60u,
-                          MHD_OPTION_NOTIFY_CONNECTION, on_connection, NULL, MHD_OPTION_END);
+  s->d = MHD_start_daemon(
+      MHD_USE_EPOLL_INTERNAL_THREAD | MHD_USE_TURBO | MHD_ALLOW_UPGRADE, (uint16_t)port, NULL, NULL, on_request, s,
+      MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa, MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)32768,
+      MHD_OPTION_THREAD_POOL_SIZE, 4u, MHD_OPTION_CONNECTION_LIMIT, 64u, MHD_OPTION_PER_IP_CONNECTION_LIMIT, 16u,
+      MHD_OPTION_CONNECTION_TIMEOUT, 60u, MHD_OPTION_NOTIFY_CONNECTION, on_connection, NULL, MHD_OPTION_END);
   if (!s->d) {
     snprintf(err, errsz, "cannot listen on %s:%d (in use, or not an address of this machine)", addr, port);
     pthread_mutex_destroy(&s->mu);
@@ -438,7 +528,8 @@ void fc_http_stop(fc_http *s) {
   /* the sessions first: their sockets shut, their threads gone, then the daemon */
   pthread_mutex_lock(&s->mu);
   s->stopping = 1;
-  for (int i = 0; i < WS_MAXSESS; i++) if (s->ws_sock[i] != MHD_INVALID_SOCKET) shutdown(s->ws_sock[i], SHUT_RDWR);
+  for (int i = 0; i < WS_MAXSESS; i++)
+    if (s->ws_sock[i] != MHD_INVALID_SOCKET) shutdown(s->ws_sock[i], SHUT_RDWR);
   while (s->nws > 0) pthread_cond_wait(&s->gone, &s->mu);
   pthread_mutex_unlock(&s->mu);
   MHD_stop_daemon(s->d);
@@ -460,7 +551,10 @@ void fc_http_error(fc_http_reply *out, int status, const char *msg) {
   char *body = NULL;
   size_t len = 0;
   FILE *f = open_memstream(&body, &len);
-  if (!f) { fc_http_text(out, 500, "application/json", "{\"error\": \"out of memory\", \"status\": 500}\n"); return; }
+  if (!f) {
+    fc_http_text(out, 500, "application/json", "{\"error\": \"out of memory\", \"status\": 500}\n");
+    return;
+  }
   fc_json j;
   fc_json_begin(&j, f, 0);
   fc_json_obj(&j, NULL);

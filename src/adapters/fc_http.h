@@ -11,11 +11,11 @@
 #define FC_HTTP_MAXARGS 64
 
 typedef struct {
-  int status;          /* HTTP status */
-  const char *ctype;   /* Content-Type */
-  char *body;          /* malloc'd (freed by the server), or NULL */
+  int status;        /* HTTP status */
+  const char *ctype; /* Content-Type */
+  char *body;        /* malloc'd (freed by the server), or NULL */
   size_t len;
-  const char *cache;   /* Cache-Control, or NULL */
+  const char *cache; /* Cache-Control, or NULL */
 } fc_http_reply;
 
 /* nargs query arguments (key, value; a key without value has ""); more than FC_HTTP_MAXARGS is a

@@ -16,7 +16,6 @@
 #include <map>
 #include <vector>
 
-
 extern "C" {
 #include "fc_hull.h"
 #include <gsl/gsl_linalg.h>
@@ -35,13 +34,19 @@ typedef CGAL::Surface_mesh<P3> Mesh;
 // fan from its smallest vertex; facets sorted; volume and area summed in that order. The result
 // depends on the point set alone.
 static int find_root(std::vector<int> &u, int i) {
-  while (u[i] != i) { u[i] = u[u[i]]; i = u[i]; }
+  while (u[i] != i) {
+    u[i] = u[u[i]];
+    i = u[i];
+  }
   return i;
 }
 
 static int canonical_hull(const Mesh &m, fc_hull *h) {
   std::vector<std::array<double, 3>> pv;
-  for (Mesh::Vertex_index vi : m.vertices()) { const P3 &p = m.point(vi); pv.push_back({p.x(), p.y(), p.z()}); }
+  for (Mesh::Vertex_index vi : m.vertices()) {
+    const P3 &p = m.point(vi);
+    pv.push_back({p.x(), p.y(), p.z()});
+  }
   std::vector<std::array<double, 3>> sorted = pv;
   std::sort(sorted.begin(), sorted.end());
   std::vector<int> vid(m.number_of_vertices() + 1, -1);
@@ -59,7 +64,10 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
   for (Mesh::Face_index f : m.faces()) {
     std::array<int, 3> t;
     int j = 0;
-    for (Mesh::Vertex_index vi : CGAL::vertices_around_face(m.halfedge(f), m)) { if (j < 3) t[j] = vid[(size_t)vi]; j++; }
+    for (Mesh::Vertex_index vi : CGAL::vertices_around_face(m.halfedge(f), m)) {
+      if (j < 3) t[j] = vid[(size_t)vi];
+      j++;
+    }
     if (j != 3) return -1;
     fidx[(size_t)f] = (int)tri3.size();
     tri3.push_back(t);
@@ -78,34 +86,52 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
   }
   std::map<int, std::vector<int>> groups; /* root -> faces */
   for (size_t i = 0; i < tri3.size(); i++) groups[find_root(uf, (int)i)].push_back((int)i);
-  struct Facet { std::vector<int> v; int face; };
+  struct Facet {
+    std::vector<int> v;
+    int face;
+  };
   std::vector<Facet> fac;
   for (auto &g : groups) {
     Facet F;
-    for (int fi : g.second) for (int k = 0; k < 3; k++) F.v.push_back(tri3[fi][k]);
+    for (int fi : g.second)
+      for (int k = 0; k < 3; k++) F.v.push_back(tri3[fi][k]);
     std::sort(F.v.begin(), F.v.end());
     F.v.erase(std::unique(F.v.begin(), F.v.end()), F.v.end());
     /* the face of the group with the smallest sorted triple, for the outward sense */
     int best = g.second[0];
     std::array<int, 3> bk = tri3[best];
     std::sort(bk.begin(), bk.end());
-    for (int fi : g.second) { std::array<int, 3> k = tri3[fi]; std::sort(k.begin(), k.end()); if (k < bk) { bk = k; best = fi; } }
+    for (int fi : g.second) {
+      std::array<int, 3> k = tri3[fi];
+      std::sort(k.begin(), k.end());
+      if (k < bk) {
+        bk = k;
+        best = fi;
+      }
+    }
     F.face = best;
     fac.push_back(F);
   }
   std::sort(fac.begin(), fac.end(), [](const Facet &a, const Facet &b) { return a.v < b.v; });
-  auto sub = [&](int a, int b, double d[3]) { for (int k = 0; k < 3; k++) d[k] = sorted[a][k] - sorted[b][k]; };
+  auto sub = [&](int a, int b, double d[3]) {
+    for (int k = 0; k < 3; k++) d[k] = sorted[a][k] - sorted[b][k];
+  };
   auto cross = [](const double a[3], const double b[3], double c[3]) {
-    c[0] = a[1] * b[2] - a[2] * b[1]; c[1] = a[2] * b[0] - a[0] * b[2]; c[2] = a[0] * b[1] - a[1] * b[0];
+    c[0] = a[1] * b[2] - a[2] * b[1];
+    c[1] = a[2] * b[0] - a[0] * b[2];
+    c[2] = a[0] * b[1] - a[1] * b[0];
   };
   std::vector<int> tri;
   for (const Facet &F : fac) {
     /* the facet's outward normal from its own triangle (CGAL orients faces outward) */
     const std::array<int, 3> &t = tri3[F.face];
     double e1[3], e2[3], nd[3];
-    sub(t[1], t[0], e1); sub(t[2], t[0], e2); cross(e1, e2, nd);
+    sub(t[1], t[0], e1);
+    sub(t[2], t[0], e2);
+    cross(e1, e2, nd);
     double c[3] = {0, 0, 0};
-    for (int v : F.v) for (int k = 0; k < 3; k++) c[k] += sorted[v][k] / F.v.size();
+    for (int v : F.v)
+      for (int k = 0; k < 3; k++) c[k] += sorted[v][k] / F.v.size();
     double u[3] = {sorted[F.v[0]][0] - c[0], sorted[F.v[0]][1] - c[1], sorted[F.v[0]][2] - c[2]}, w[3];
     cross(nd, u, w);
     std::vector<std::pair<double, int>> ang;
@@ -116,16 +142,24 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
       ang.push_back({v == F.v[0] ? -10.0 : a, v});
     }
     std::sort(ang.begin(), ang.end());
-    for (size_t k = 1; k + 1 < ang.size(); k++) { tri.push_back(ang[0].second); tri.push_back(ang[k].second); tri.push_back(ang[k + 1].second); }
+    for (size_t k = 1; k + 1 < ang.size(); k++) {
+      tri.push_back(ang[0].second);
+      tri.push_back(ang[k].second);
+      tri.push_back(ang[k + 1].second);
+    }
   }
   double vol = 0, area = 0;
   for (size_t k = 0; k < tri.size(); k += 3) {
     double a[3], b[3], cc[3], x[3];
-    sub(tri[k], 0, a); sub(tri[k + 1], 0, b); sub(tri[k + 2], 0, cc);
+    sub(tri[k], 0, a);
+    sub(tri[k + 1], 0, b);
+    sub(tri[k + 2], 0, cc);
     cross(b, cc, x);
     vol += a[0] * x[0] + a[1] * x[1] + a[2] * x[2];
     double e1[3], e2[3], n[3];
-    sub(tri[k + 1], tri[k], e1); sub(tri[k + 2], tri[k], e2); cross(e1, e2, n);
+    sub(tri[k + 1], tri[k], e1);
+    sub(tri[k + 2], tri[k], e2);
+    cross(e1, e2, n);
     area += 0.5 * std::sqrt(n[0] * n[0] + n[1] * n[1] + n[2] * n[2]);
   }
   h->volume = std::fabs(vol) / 6;
@@ -135,7 +169,8 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
   h->v = (double *)std::malloc(sizeof(double) * 3 * (nv ? nv : 1));
   h->f = (int *)std::malloc(sizeof(int) * (tri.empty() ? 1 : tri.size()));
   if (!h->v || !h->f) return -2;
-  for (int i = 0; i < nv; i++) for (int k = 0; k < 3; k++) h->v[3 * i + k] = sorted[i][k];
+  for (int i = 0; i < nv; i++)
+    for (int k = 0; k < 3; k++) h->v[3 * i + k] = sorted[i][k];
   for (size_t k = 0; k < tri.size(); k++) h->f[k] = tri[k];
   return 0;
 }
@@ -143,7 +178,8 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
 // principal axes of the centred points: singular values s[3], axes V (columns)
 static void principal(const double *pts, int n, double c[3], double s[3], double V[9]) {
   c[0] = c[1] = c[2] = 0;
-  for (int i = 0; i < n; i++) for (int k = 0; k < 3; k++) c[k] += pts[3 * i + k] / n;
+  for (int i = 0; i < n; i++)
+    for (int k = 0; k < 3; k++) c[k] += pts[3 * i + k] / n;
   double C[9] = {0};
   for (int i = 0; i < n; i++)
     for (int a = 0; a < 3; a++)
@@ -165,7 +201,8 @@ extern "C" int fc_hull2(const double *xy, int n, double *poly, double *area) {
     for (size_t i = 0; i < out.size(); i++) {
       const P2 &p = out[i], &q = out[(i + 1) % out.size()];
       a += p.x() * q.y() - q.x() * p.y();
-      poly[2 * i] = p.x(); poly[2 * i + 1] = p.y();
+      poly[2 * i] = p.x();
+      poly[2 * i + 1] = p.y();
     }
     *area = 0.5 * std::fabs(a);
     return (int)out.size();
@@ -177,13 +214,17 @@ extern "C" int fc_hull2(const double *xy, int n, double *poly, double *area) {
 
 extern "C" int fc_hull3(const double *pts, int n, fc_hull *h, char *err, size_t errsz) {
   std::memset(h, 0, sizeof *h);
-  if (n <= 0) { std::snprintf(err, errsz, "no points to hull"); return -1; }
+  if (n <= 0) {
+    std::snprintf(err, errsz, "no points to hull");
+    return -1;
+  }
   try {
     double c[3], s[3], V[9];
     principal(pts, n, c, s, V);
     double scale = s[0] > 0 ? s[0] : 1;
     int dim = 0;
-    for (int k = 0; k < 3; k++) if (s[k] > 1e-7 * scale && s[0] > 1e-300) dim = k + 1; /* thinner than 1e-7 of its size: flat */
+    for (int k = 0; k < 3; k++)
+      if (s[k] > 1e-7 * scale && s[0] > 1e-300) dim = k + 1; /* thinner than 1e-7 of its size: flat */
     h->dim = dim;
     if (dim == 3) {
       std::vector<P3> in;
@@ -191,7 +232,11 @@ extern "C" int fc_hull3(const double *pts, int n, fc_hull *h, char *err, size_t 
       Mesh m;
       CGAL::convex_hull_3(in.begin(), in.end(), m);
       int r = canonical_hull(m, h);
-      if (r) { fc_hull_free(h); std::snprintf(err, errsz, r == -2 ? "out of memory" : "the hull has a face that is not a triangle"); return -1; }
+      if (r) {
+        fc_hull_free(h);
+        std::snprintf(err, errsz, r == -2 ? "out of memory" : "the hull has a face that is not a triangle");
+        return -1;
+      }
       return 0;
     }
     // flat sets: the extreme points in the set's own plane or line
@@ -218,8 +263,14 @@ extern "C" int fc_hull3(const double *pts, int n, fc_hull *h, char *err, size_t 
     for (int i = 0; i < n; i++) {
       double d = 0;
       for (int k = 0; k < 3; k++) d += (pts[3 * i + k] - c[k]) * V[3 * k];
-      if (d < lo) { lo = d; ilo = i; }
-      if (d > hi) { hi = d; ihi = i; }
+      if (d < lo) {
+        lo = d;
+        ilo = i;
+      }
+      if (d > hi) {
+        hi = d;
+        ihi = i;
+      }
     }
     h->length = dim == 1 ? hi - lo : 0;
     h->nv = dim == 1 ? 2 : 1;
@@ -242,7 +293,8 @@ extern "C" void fc_hull_free(fc_hull *h) {
   if (!h) return;
   std::free(h->v);
   std::free(h->f);
-  h->v = nullptr; h->f = nullptr;
+  h->v = nullptr;
+  h->f = nullptr;
   h->nv = h->nf = 0;
 }
 

@@ -8,13 +8,13 @@
 #include <stddef.h>
 
 typedef struct {
-  int dim;           /* 0 point, 1 segment, 2 polygon, 3 polytope */
-  double volume;     /* N^3 (or the points' unit cubed); 0 below dim 3 */
-  double area;       /* surface area (dim 3) or polygon area (dim 2) */
-  double length;     /* dim 1: the segment's length */
+  int dim;       /* 0 point, 1 segment, 2 polygon, 3 polytope */
+  double volume; /* N^3 (or the points' unit cubed); 0 below dim 3 */
+  double area;   /* surface area (dim 3) or polygon area (dim 2) */
+  double length; /* dim 1: the segment's length */
   int nv, nf;
-  double *v;         /* nv x 3 hull vertices */
-  int *f;            /* nf x 3 triangles (indices into v), outward; dim 3 only */
+  double *v; /* nv x 3 hull vertices */
+  int *f;    /* nf x 3 triangles (indices into v), outward; dim 3 only */
 } fc_hull;
 
 /* 0, or -1 with a message (CGAL failure, memory) */

@@ -1,6 +1,7 @@
 /* fc_lp.c: the GLPK adapter: builds the problem, runs the primal simplex (terminal output off, an
  * iteration limit, no presolve: GLPK's presolver loses digits, up to 1e-4 N in a static set's
- * support points, where the plain simplex keeps them to 1e-10; a problem it wanders in is retried scaled with the dual simplex,
+ * support points, where the plain simplex keeps them to 1e-10; a problem it wanders in is retried
+ * scaled with the dual simplex,
  * then in exact arithmetic), and maps GLPK's status onto fc_lp's. A kept problem (fc_lpk) is solved
  * again after its bounds change from the basis of its last solve, by the dual simplex (a change of
  * bounds leaves an optimal basis dual feasible; GLPK falls back to the primal where it is not): a
@@ -14,7 +15,11 @@
 
 #include <glpk.h>
 
-static int silent(void *info, const char *s) { (void)info; (void)s; return 1; }
+static int silent(void *info, const char *s) {
+  (void)info;
+  (void)s;
+  return 1;
+}
 
 /* GLPK's bound type for lo <= v <= hi (infinite ends: one-sided or free) */
 static int bnd_type(double lo, double hi) {
@@ -37,15 +42,28 @@ static glp_prob *build(const fc_lp *p) {
   int nz = 0;
   int *ia = malloc(sizeof(int) * (size_t)(p->m * p->n + 1)), *ja = malloc(sizeof(int) * (size_t)(p->m * p->n + 1));
   double *ar = malloc(sizeof(double) * (size_t)(p->m * p->n + 1));
-  if (!ia || !ja || !ar) { free(ia); free(ja); free(ar); glp_delete_prob(lp); return NULL; }
+  if (!ia || !ja || !ar) {
+    free(ia);
+    free(ja);
+    free(ar);
+    glp_delete_prob(lp);
+    return NULL;
+  }
   if (p->m) glp_add_rows(lp, p->m);
   for (int i = 0; i < p->m; i++) {
     glp_set_row_bnds(lp, i + 1, bnd_type(p->rlo[i], p->rhi[i]), p->rlo[i], p->rhi[i]);
     for (int j = 0; j < p->n; j++)
-      if (p->A[i * p->n + j] != 0) { nz++; ia[nz] = i + 1; ja[nz] = j + 1; ar[nz] = p->A[i * p->n + j]; }
+      if (p->A[i * p->n + j] != 0) {
+        nz++;
+        ia[nz] = i + 1;
+        ja[nz] = j + 1;
+        ar[nz] = p->A[i * p->n + j];
+      }
   }
   if (nz) glp_load_matrix(lp, nz, ia, ja, ar);
-  free(ia); free(ja); free(ar);
+  free(ia);
+  free(ja);
+  free(ar);
   return lp;
 }
 
@@ -78,7 +96,8 @@ static int run(glp_prob *lp, int n, double *x, double *obj, int dual, double flo
     parm.meth = GLP_DUALP;
     parm.obj_ll = -DBL_MAX; /* to the optimum */
     r = glp_simplex(lp, &parm);
-    if (r != 0 || (glp_get_status(lp) != GLP_OPT && glp_get_status(lp) != GLP_NOFEAS && glp_get_status(lp) != GLP_UNBND)) {
+    if (r != 0 ||
+        (glp_get_status(lp) != GLP_OPT && glp_get_status(lp) != GLP_NOFEAS && glp_get_status(lp) != GLP_UNBND)) {
       glp_std_basis(lp);
       r = glp_exact(lp, &parm);
     }
@@ -125,12 +144,13 @@ static int reentrant_glpk(void) {
 
 /* a GLPK call on a GLPK without thread-local environments: one at a time (any call may use the
    process's one environment) */
-#define GLPK_SERIAL(stmt)                                       \
-  do {                                                          \
-    if (reentrant_glpk()) { stmt; }                             \
-    else {                                                      \
-      _Pragma("omp critical(fc_glpk)") { stmt; }                \
-    }                                                           \
+#define GLPK_SERIAL(stmt)                                                                                              \
+  do {                                                                                                                 \
+    if (reentrant_glpk()) {                                                                                            \
+      stmt;                                                                                                            \
+    } else {                                                                                                           \
+      _Pragma("omp critical(fc_glpk)") { stmt; }                                                                       \
+    }                                                                                                                  \
   } while (0)
 
 int fc_lp_solve(const fc_lp *p, double *x, double *obj) {
@@ -147,18 +167,24 @@ struct fc_lpk {
   int n;
 };
 
-
 fc_lpk *fc_lpk_new(const fc_lp *p) {
   fc_lpk *k = malloc(sizeof *k);
   if (!k) return NULL;
   k->n = p->n;
   GLPK_SERIAL(k->lp = build(p));
-  if (!k->lp) { free(k); return NULL; }
+  if (!k->lp) {
+    free(k);
+    return NULL;
+  }
   return k;
 }
 
-void fc_lpk_row_bounds(fc_lpk *k, int i, double lo, double hi) { GLPK_SERIAL(glp_set_row_bnds(k->lp, i + 1, bnd_type(lo, hi), lo, hi)); }
-void fc_lpk_col_bounds(fc_lpk *k, int j, double lo, double hi) { GLPK_SERIAL(glp_set_col_bnds(k->lp, j + 1, bnd_type(lo, hi), lo, hi)); }
+void fc_lpk_row_bounds(fc_lpk *k, int i, double lo, double hi) {
+  GLPK_SERIAL(glp_set_row_bnds(k->lp, i + 1, bnd_type(lo, hi), lo, hi));
+}
+void fc_lpk_col_bounds(fc_lpk *k, int j, double lo, double hi) {
+  GLPK_SERIAL(glp_set_col_bnds(k->lp, j + 1, bnd_type(lo, hi), lo, hi));
+}
 
 int fc_lpk_solve(fc_lpk *k, double *x, double *obj) { return fc_lpk_solve_above(k, -HUGE_VAL, x, obj); }
 

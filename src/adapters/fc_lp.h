@@ -5,9 +5,9 @@
 #define FC_LP_H
 
 typedef struct {
-  int n, m;          /* variables, rows */
-  const double *c;   /* n */
-  const double *A;   /* m x n, row-major */
+  int n, m;                /* variables, rows */
+  const double *c;         /* n */
+  const double *A;         /* m x n, row-major */
   const double *rlo, *rhi; /* m */
   const double *xlo, *xhi; /* n */
   int maximize;

@@ -25,7 +25,9 @@ int fc_mpi_launched(void) {
 
 static int started;
 
-static void c_send(int dest, int tag, const double *buf, int n) { MPI_Send(buf, n, MPI_DOUBLE, dest, tag, MPI_COMM_WORLD); }
+static void c_send(int dest, int tag, const double *buf, int n) {
+  MPI_Send(buf, n, MPI_DOUBLE, dest, tag, MPI_COMM_WORLD);
+}
 
 static int c_probe(int block, int *src, int *tag, int *n) {
   MPI_Status st;
@@ -39,7 +41,9 @@ static int c_probe(int block, int *src, int *tag, int *n) {
   return 1;
 }
 
-static void c_recv(int src, int tag, double *buf, int n) { MPI_Recv(buf, n, MPI_DOUBLE, src, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE); }
+static void c_recv(int src, int tag, double *buf, int n) {
+  MPI_Recv(buf, n, MPI_DOUBLE, src, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
+}
 
 static int c_all_ok(int ok) {
   int in = ok != 0, out = 0;
@@ -76,7 +80,11 @@ void fc_mpi_stop(void) {
 #else
 
 int fc_mpi_built(void) { return 0; }
-const fc_comm *fc_mpi_start(int *argc, char ***argv) { (void)argc; (void)argv; return NULL; }
+const fc_comm *fc_mpi_start(int *argc, char ***argv) {
+  (void)argc;
+  (void)argv;
+  return NULL;
+}
 void fc_mpi_stop(void) {}
 
 #endif

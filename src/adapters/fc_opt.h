@@ -16,7 +16,8 @@ int fc_opt_global(int n, const double *lo, const double *hi, double *x, fc_opt_f
    steps step[i]; it stops when a step changes f by less than ftol_abs or after maxeval
    evaluations. x gets the best point, *fbest its value, *evals the evaluations, *why the
    reason ("ftol", "xtol", "maxeval", ...). Deterministic. 0, or -1 (message in err). */
-int fc_opt_local(int n, const double *lo, const double *hi, const double *step, double *x, fc_opt_fn f, void *user, int maxeval,
-                 double ftol_abs, double *fbest, int *evals, const char **why, char *err, unsigned long errsz);
+int fc_opt_local(int n, const double *lo, const double *hi, const double *step, double *x, fc_opt_fn f, void *user,
+                 int maxeval, double ftol_abs, double *fbest, int *evals, const char **why, char *err,
+                 unsigned long errsz);
 
 #endif

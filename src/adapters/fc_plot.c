@@ -12,12 +12,15 @@
 #include "fc_io.h"
 #include "fc_png.h"
 
-static const int palette[10][3] = {{255, 255, 255}, {0, 0, 0}, {200, 30, 30}, {30, 70, 200}, {20, 140, 60},
+static const int palette[10][3] = {{255, 255, 255}, {0, 0, 0},      {200, 30, 30},  {30, 70, 200},   {20, 140, 60},
                                    {120, 120, 120}, {230, 130, 20}, {130, 40, 160}, {215, 215, 215}, {0, 160, 190}};
 
 int fc_plot_begin(fc_plot *p, const struct fc_prov *pv, int w, int h, int nx, int ny) {
   p->prov = pv;
-  p->w = w; p->h = h; p->nx = nx; p->ny = ny;
+  p->w = w;
+  p->h = h;
+  p->nx = nx;
+  p->ny = ny;
   /* RGBA, which the memcairo device draws on (white, opaque) */
   p->rgb = malloc((size_t)w * (size_t)h * 4);
   if (!p->rgb) return -1;
@@ -30,7 +33,8 @@ int fc_plot_begin(fc_plot *p, const struct fc_prov *pv, int w, int h, int nx, in
   return 0;
 }
 
-void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xl, const char *yl, const char *title) {
+void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xl, const char *yl,
+                   const char *title) {
   (void)p;
   plcol0(FC_C_BLACK);
   plwidth(1);
@@ -39,7 +43,8 @@ void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int e
   pllab(xl, yl, title);
 }
 
-void fc_plot_panel_rows(fc_plot *p, double x0, double x1, int n, const char *const *labels, double left, const char *xl, const char *title) {
+void fc_plot_panel_rows(fc_plot *p, double x0, double x1, int n, const char *const *labels, double left, const char *xl,
+                        const char *title) {
   (void)p;
   plcol0(FC_C_BLACK);
   plwidth(1);
@@ -107,7 +112,10 @@ void fc_plot_legend(fc_plot *p, int n, const char *const *text, const int *color
   plgchr(&cdef, &cht);
   double px_per_mm = (sx1 > sx0) ? ((double)p->w / p->nx) / (sx1 - sx0) : 1;
   double vp_px = (dx1 - dx0) * p->w, tmax = 0;
-  for (int i = 0; i < n; i++) { double l = 0.8 * cht * px_per_mm * (double)strlen(text[i]); if (l > tmax) tmax = l; }
+  for (int i = 0; i < n; i++) {
+    double l = 0.8 * cht * px_per_mm * (double)strlen(text[i]);
+    if (l > tmax) tmax = l;
+  }
   double boxw = 0.06 * W + sw + (vp_px > 0 ? tmax / vp_px * W : 0.5 * W);
   if (boxw > 0.96 * W) boxw = 0.96 * W;
   double boxh = lh * n + 0.03 * H;
@@ -126,7 +134,8 @@ void fc_plot_legend(fc_plot *p, int n, const char *const *text, const int *color
       double px[1] = {xs + 0.5 * sw}, py[1] = {yc};
       fc_plot_points(p, 1, px, py, color[i], 0.8);
     } else {
-      double fx[4] = {xs, xs + sw, xs + sw, xs}, fy[4] = {yc + 0.25 * lh, yc + 0.25 * lh, yc - 0.25 * lh, yc - 0.25 * lh};
+      double fx[4] = {xs, xs + sw, xs + sw, xs},
+             fy[4] = {yc + 0.25 * lh, yc + 0.25 * lh, yc - 0.25 * lh, yc - 0.25 * lh};
       const int *rgb = palette[color[i]];
       fc_plot_fill(p, 4, fx, fy, rgb[0], rgb[1], rgb[2]);
     }
@@ -146,7 +155,11 @@ int fc_plot_end(fc_plot *p, const char *path, char *err, size_t errsz) {
   plend();
   /* RGBA to RGB in place (the image is opaque) */
   const size_t n = (size_t)p->w * (size_t)p->h;
-  for (size_t i = 0; i < n; i++) { p->rgb[3 * i] = p->rgb[4 * i]; p->rgb[3 * i + 1] = p->rgb[4 * i + 1]; p->rgb[3 * i + 2] = p->rgb[4 * i + 2]; }
+  for (size_t i = 0; i < n; i++) {
+    p->rgb[3 * i] = p->rgb[4 * i];
+    p->rgb[3 * i + 1] = p->rgb[4 * i + 1];
+    p->rgb[3 * i + 2] = p->rgb[4 * i + 2];
+  }
   const char *keys[8], *vals[8];
   char bufs[8][512];
   int k = fc_prov_chunks(p->prov, keys, vals, bufs);
@@ -156,7 +169,8 @@ int fc_plot_end(fc_plot *p, const char *path, char *err, size_t errsz) {
   return r;
 }
 
-int fc_plot_best_corner(const double *x, const double *y, int n, double x0, double x1, double y0, double y1, int *count) {
+int fc_plot_best_corner(const double *x, const double *y, int n, double x0, double x1, double y0, double y1,
+                        int *count) {
   int cnt[4] = {0, 0, 0, 0};
   for (int i = 0; i < n; i++) {
     double u = (x[i] - x0) / (x1 - x0), v = (y[i] - y0) / (y1 - y0);
@@ -166,21 +180,31 @@ int fc_plot_best_corner(const double *x, const double *y, int n, double x0, doub
     }
   }
   int best = 0;
-  for (int c = 1; c < 4; c++) if (cnt[c] < cnt[best]) best = c;
+  for (int c = 1; c < 4; c++)
+    if (cnt[c] < cnt[best]) best = c;
   if (count) *count = cnt[best];
   return best;
 }
 
 void fc_plot_limits(const double *v, int n, int stride, double *lo, double *hi) {
   double a = 1e300, b = -1e300;
-  for (int i = 0; i < n; i++) { double x = v[(size_t)i * (size_t)stride]; if (x < a) a = x; if (x > b) b = x; }
-  if (n == 0) { a = 0; b = 1; }
+  for (int i = 0; i < n; i++) {
+    double x = v[(size_t)i * (size_t)stride];
+    if (x < a) a = x;
+    if (x > b) b = x;
+  }
+  if (n == 0) {
+    a = 0;
+    b = 1;
+  }
   double m = 0.08 * (b - a);
   if (m <= 0) m = fabs(a) > 0 ? 0.1 * fabs(a) : 1;
-  *lo = a - m; *hi = b + m;
+  *lo = a - m;
+  *hi = b + m;
 }
 
-void fc_plot_line_rgb(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b, double width, int dashed) {
+void fc_plot_line_rgb(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b, double width,
+                      int dashed) {
   (void)p;
   plscol0(15, r, g, b);
   plcol0(15);
@@ -200,7 +224,8 @@ void fc_plot_arrow(fc_plot *p, double x0, double y0, double x1, double y1, int c
   double sx = wx1 - wx0, sy = wy1 - wy0;
   double ux = (x1 - x0) / sx, uy = (y1 - y0) / sy, L = sqrt(ux * ux + uy * uy);
   if (L < 1e-9) return;
-  ux /= L; uy /= L;
+  ux /= L;
+  uy /= L;
   double h = 0.035 < 0.4 * L ? 0.035 : 0.4 * L;
   double hx[3] = {x1, x1 - (h * ux - 0.5 * h * uy) * sx, x1 - (h * ux + 0.5 * h * uy) * sx};
   double hy[3] = {y1, y1 - (h * uy + 0.5 * h * ux) * sy, y1 - (h * uy - 0.5 * h * ux) * sy};
@@ -210,7 +235,8 @@ void fc_plot_arrow(fc_plot *p, double x0, double y0, double x1, double y1, int c
 
 void fc_plot_ramp(double u, int rgb[3]) {
   /* a few stops of viridis, linearly interpolated */
-  static const double st[6][3] = {{68, 1, 84}, {59, 82, 139}, {33, 145, 140}, {94, 201, 98}, {190, 223, 38}, {253, 231, 37}};
+  static const double st[6][3] = {{68, 1, 84},   {59, 82, 139},  {33, 145, 140},
+                                  {94, 201, 98}, {190, 223, 38}, {253, 231, 37}};
   if (!(u >= 0)) u = 0;
   if (u > 1) u = 1;
   double s = u * 5;
@@ -220,7 +246,8 @@ void fc_plot_ramp(double u, int rgb[3]) {
   for (int c = 0; c < 3; c++) rgb[c] = (int)lround(st[i][c] + f * (st[i + 1][c] - st[i][c]));
 }
 
-void fc_plot_colorbar(fc_plot *p, double x0, double x1, double y0, double y1, double vmin, double vmax, const char *title) {
+void fc_plot_colorbar(fc_plot *p, double x0, double x1, double y0, double y1, double vmin, double vmax,
+                      const char *title) {
   int nb = 64;
   for (int i = 0; i < nb; i++) {
     double a = y0 + (y1 - y0) * i / nb, b = y0 + (y1 - y0) * (i + 1) / nb;
@@ -242,8 +269,8 @@ void fc_plot_colorbar(fc_plot *p, double x0, double x1, double y0, double y1, do
   plptex(0.5 * (x0 + x1), y1 + 0.04 * (y1 - y0), 1, 0, 0.5, title);
 }
 
-void fc_plot_heatmap(fc_plot *p, int nx, int ny, const double *z, double x0, double dx, double y0, double dy, double vmin,
-                     double vmax) {
+void fc_plot_heatmap(fc_plot *p, int nx, int ny, const double *z, double x0, double dx, double y0, double dy,
+                     double vmin, double vmax) {
   for (int i = 0; i < nx; i++)
     for (int j = 0; j < ny; j++) {
       double v = z[i * ny + j];
@@ -257,7 +284,9 @@ void fc_plot_heatmap(fc_plot *p, int nx, int ny, const double *z, double x0, dou
     }
 }
 
-typedef struct { double x0, dx, y0, dy; } grid_map;
+typedef struct {
+  double x0, dx, y0, dy;
+} grid_map;
 static void grid_tr(PLFLT x, PLFLT y, PLFLT *tx, PLFLT *ty, PLPointer d) {
   const grid_map *g = d;
   *tx = g->x0 + x * g->dx;
@@ -269,7 +298,8 @@ void fc_plot_contours(fc_plot *p, int nx, int ny, const double *z, double x0, do
   (void)p;
   if (nx < 2 || ny < 2 || nlev < 1) return;
   double vmin = 1e300;
-  for (int i = 0; i < nx * ny; i++) if (!isnan(z[i]) && z[i] < vmin) vmin = z[i];
+  for (int i = 0; i < nx * ny; i++)
+    if (!isnan(z[i]) && z[i] < vmin) vmin = z[i];
   PLFLT **f = malloc(sizeof(PLFLT *) * (size_t)nx);
   for (int i = 0; i < nx; i++) {
     f[i] = malloc(sizeof(PLFLT) * (size_t)ny);

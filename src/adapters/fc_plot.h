@@ -5,7 +5,18 @@
 
 #include <stddef.h>
 
-enum { FC_C_BG = 0, FC_C_BLACK, FC_C_RED, FC_C_BLUE, FC_C_GREEN, FC_C_GRAY, FC_C_ORANGE, FC_C_PURPLE, FC_C_LIGHT, FC_C_CYAN };
+enum {
+  FC_C_BG = 0,
+  FC_C_BLACK,
+  FC_C_RED,
+  FC_C_BLUE,
+  FC_C_GREEN,
+  FC_C_GRAY,
+  FC_C_ORANGE,
+  FC_C_PURPLE,
+  FC_C_LIGHT,
+  FC_C_CYAN
+};
 
 struct fc_prov;
 typedef struct {
@@ -22,8 +33,8 @@ void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int e
                    const char *ylabel, const char *title);
 /* a one-panel plot of n labelled rows (row k at y = n - k, top first): x axis with grid, the
    labels in the left margin (a fraction left of the width), no y axis */
-void fc_plot_panel_rows(fc_plot *p, double x0, double x1, int n, const char *const *labels, double left, const char *xlabel,
-                        const char *title);
+void fc_plot_panel_rows(fc_plot *p, double x0, double x1, int n, const char *const *labels, double left,
+                        const char *xlabel, const char *title);
 /* start the next panel with no axes, world coordinates 0..1: legends and text */
 void fc_plot_blank_panel(fc_plot *p, const char *title);
 void fc_plot_points(fc_plot *p, int n, const double *x, const double *y, int color, double size);
@@ -34,21 +45,24 @@ void fc_plot_fill(fc_plot *p, int n, const double *x, const double *y, int r, in
 void fc_plot_legend(fc_plot *p, int n, const char *const *text, const int *color, const int *kind, int corner);
 /* the corner of the panel [x0,x1]x[y0,y1] with the fewest points, for the legend; *count (when
    not NULL) gets how many points lie there, to choose between panels */
-int fc_plot_best_corner(const double *x, const double *y, int n, double x0, double x1, double y0, double y1, int *count);
+int fc_plot_best_corner(const double *x, const double *y, int n, double x0, double x1, double y0, double y1,
+                        int *count);
 void fc_plot_text(fc_plot *p, double x, double y, double just, const char *s);
 /* a line in any colour (0..255 each) */
-void fc_plot_line_rgb(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b, double width, int dashed);
+void fc_plot_line_rgb(fc_plot *p, int n, const double *x, const double *y, int r, int g, int b, double width,
+                      int dashed);
 /* an arrow from (x0,y0) to (x1,y1), head a fraction of the panel size */
 void fc_plot_arrow(fc_plot *p, double x0, double y0, double x1, double y1, int color, double width);
 /* the colour of u in [0,1] on a perceptually ordered ramp (dark blue - teal - yellow) */
 void fc_plot_ramp(double u, int rgb[3]);
 /* a vertical colour bar in the world rectangle [x0,x1]x[y0,y1] of the current panel, labelled
    vmin..vmax with five ticks and a title */
-void fc_plot_colorbar(fc_plot *p, double x0, double x1, double y0, double y1, double vmin, double vmax, const char *title);
+void fc_plot_colorbar(fc_plot *p, double x0, double x1, double y0, double y1, double vmin, double vmax,
+                      const char *title);
 /* a heat map of z (nx x ny, z[ix * ny + iy]) on cells centred at x0 + ix dx, y0 + iy dy, coloured
    on vmin..vmax (NAN cells left white); contour lines at the levels (NAN cells count as vmin) */
-void fc_plot_heatmap(fc_plot *p, int nx, int ny, const double *z, double x0, double dx, double y0, double dy, double vmin,
-                     double vmax);
+void fc_plot_heatmap(fc_plot *p, int nx, int ny, const double *z, double x0, double dx, double y0, double dy,
+                     double vmin, double vmax);
 void fc_plot_contours(fc_plot *p, int nx, int ny, const double *z, double x0, double dx, double y0, double dy,
                       const double *levels, int nlev, int color);
 /* finish and write the PNG (0, or -1 with message) */

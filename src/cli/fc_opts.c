@@ -19,13 +19,17 @@ static int choice_ok(const char *what, const char *v) {
   return 0;
 }
 
-int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *opts, const char **pos, int maxpos, int *npos,
-                  void *ctx, const char *usage, int (*report)(const char *fmt, const char *a, const char *b)) {
+int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *opts, const char **pos, int maxpos,
+                  int *npos, void *ctx, const char *usage,
+                  int (*report)(const char *fmt, const char *a, const char *b)) {
   *npos = 0;
   char msg[1200];
   for (int i = a0; i < argc; i++) {
     const char *a = argv[i];
-    if (!strcmp(a, "--help")) { fputs(usage, stdout); return 1; }
+    if (!strcmp(a, "--help")) {
+      fputs(usage, stdout);
+      return 1;
+    }
     if (strncmp(a, "--", 2)) {
       if (*npos >= maxpos) {
         snprintf(msg, sizeof msg, "%s: %s", cmd, maxpos ? "too many arguments: " : "takes no argument but options: ");
@@ -35,10 +39,23 @@ int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *
       continue;
     }
     const fc_opt *o = NULL;
-    for (const fc_opt *p = opts; p->name; p++) if (p->name[0] && !strcmp(p->name, a)) { o = p; break; }
-    if (!o) { snprintf(msg, sizeof msg, "%s: unknown option ", cmd); return report("%s%s (see fingercap --help)", msg, a); }
-    if (o->kind == FC_OPT_FLAG || o->kind == FC_OPT_UNFLAG) { *(int *)o->dst = o->kind == FC_OPT_FLAG; continue; }
-    if (o->kind == FC_OPT_KEY && o->key->type == FC_KEY_ONOFF) { *(int *)((char *)ctx + o->key->off) = 1; continue; }
+    for (const fc_opt *p = opts; p->name; p++)
+      if (p->name[0] && !strcmp(p->name, a)) {
+        o = p;
+        break;
+      }
+    if (!o) {
+      snprintf(msg, sizeof msg, "%s: unknown option ", cmd);
+      return report("%s%s (see fingercap --help)", msg, a);
+    }
+    if (o->kind == FC_OPT_FLAG || o->kind == FC_OPT_UNFLAG) {
+      *(int *)o->dst = o->kind == FC_OPT_FLAG;
+      continue;
+    }
+    if (o->kind == FC_OPT_KEY && o->key->type == FC_KEY_ONOFF) {
+      *(int *)((char *)ctx + o->key->off) = 1;
+      continue;
+    }
     if (i + 1 >= argc) return report("%s: needs a value%s", a, "");
     const char *v = argv[++i];
     double x;
@@ -52,7 +69,10 @@ int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *
         int nbar = 0;
         for (const char *p = o->what; *p; p++) nbar += *p == '|';
         for (const char *p = o->what; *p && k + 8 < sizeof words; p++) {
-          if (*p != '|') { words[k++] = *p; continue; }
+          if (*p != '|') {
+            words[k++] = *p;
+            continue;
+          }
           const char *sep = --nbar ? ", " : " or ";
           while (*sep) words[k++] = *sep++;
         }
@@ -68,16 +88,23 @@ int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *
         snprintf(msg, sizeof msg, "%s %s: expected ", a, v);
         return report("%s%s", msg, o->what);
       }
-      if (o->kind == FC_OPT_WHOLE) *(long *)o->dst = (long)x; else *(double *)o->dst = x;
+      if (o->kind == FC_OPT_WHOLE) *(long *)o->dst = (long)x;
+      else *(double *)o->dst = x;
       break;
     case FC_OPT_CALL: {
       char e[1000] = "";
-      if (o->call(ctx, v, e, sizeof e)) { snprintf(msg, sizeof msg, "%s %s: ", a, v); return report("%s%s", msg, e); }
+      if (o->call(ctx, v, e, sizeof e)) {
+        snprintf(msg, sizeof msg, "%s %s: ", a, v);
+        return report("%s%s", msg, e);
+      }
       break;
     }
     case FC_OPT_KEY: {
       char e[1000] = "";
-      if (fc_keys_apply(o->key, ctx, v, e, sizeof e)) { snprintf(msg, sizeof msg, "%s %s: ", a, v); return report("%s%s", msg, e); }
+      if (fc_keys_apply(o->key, ctx, v, e, sizeof e)) {
+        snprintf(msg, sizeof msg, "%s %s: ", a, v);
+        return report("%s%s", msg, e);
+      }
       if (o->key->line_off) *(int *)((char *)ctx + o->key->line_off) = 0; /* given here, not at a file's line */
       break;
     }

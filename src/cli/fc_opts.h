@@ -30,14 +30,22 @@ typedef struct {
 } fc_opt;
 
 /* the table's entries */
-#define FC_OPT_F(n, d) {(n), FC_OPT_FLAG, (d), 0, 0, NULL, NULL, NULL}
-#define FC_OPT_UF(n, d) {(n), FC_OPT_UNFLAG, (d), 0, 0, NULL, NULL, NULL}
-#define FC_OPT_S(n, d) {(n), FC_OPT_STR, (d), 0, 0, NULL, NULL, NULL}
-#define FC_OPT_W(n, d, lo, hi, what) {(n), FC_OPT_WHOLE, (d), (lo), (hi), (what), NULL, NULL}
-#define FC_OPT_N(n, d, lo, hi, what) {(n), FC_OPT_NUM, (d), (lo), (hi), (what), NULL, NULL}
-#define FC_OPT_C(n, d, what) {(n), FC_OPT_CHOICE, (d), 0, 0, (what), NULL, NULL}
-#define FC_OPT_CB(n, fn) {(n), FC_OPT_CALL, NULL, 0, 0, NULL, (fn), NULL}
-#define FC_OPT_END {NULL, FC_OPT_FLAG, NULL, 0, 0, NULL, NULL, NULL}
+#define FC_OPT_F(n, d)                                                                                                 \
+  { (n), FC_OPT_FLAG, (d), 0, 0, NULL, NULL, NULL }
+#define FC_OPT_UF(n, d)                                                                                                \
+  { (n), FC_OPT_UNFLAG, (d), 0, 0, NULL, NULL, NULL }
+#define FC_OPT_S(n, d)                                                                                                 \
+  { (n), FC_OPT_STR, (d), 0, 0, NULL, NULL, NULL }
+#define FC_OPT_W(n, d, lo, hi, what)                                                                                   \
+  { (n), FC_OPT_WHOLE, (d), (lo), (hi), (what), NULL, NULL }
+#define FC_OPT_N(n, d, lo, hi, what)                                                                                   \
+  { (n), FC_OPT_NUM, (d), (lo), (hi), (what), NULL, NULL }
+#define FC_OPT_C(n, d, what)                                                                                           \
+  { (n), FC_OPT_CHOICE, (d), 0, 0, (what), NULL, NULL }
+#define FC_OPT_CB(n, fn)                                                                                               \
+  { (n), FC_OPT_CALL, NULL, 0, 0, NULL, (fn), NULL }
+#define FC_OPT_END                                                                                                     \
+  { NULL, FC_OPT_FLAG, NULL, 0, 0, NULL, NULL, NULL }
 
 /* the options of a key table's rows within scope into opts (room for cap entries, the end entry
    included); returns their count, or -1 when they do not fit */
@@ -46,7 +54,8 @@ int fc_opts_from_keys(const fc_key *tab, unsigned scope, fc_opt *opts, int cap);
 /* argv[a0..argc) against opts (ended by a NULL name): options set, the other words into pos (at
    most maxpos, more refused). --help prints usage. Returns 0, 1 (help shown), or what report
    returns after reporting the error (the command line's bad(): its message, exit status 2). */
-int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *opts, const char **pos, int maxpos, int *npos,
-                  void *ctx, const char *usage, int (*report)(const char *fmt, const char *a, const char *b));
+int fc_opts_parse(const char *cmd, int argc, char **argv, int a0, const fc_opt *opts, const char **pos, int maxpos,
+                  int *npos, void *ctx, const char *usage,
+                  int (*report)(const char *fmt, const char *a, const char *b));
 
 #endif

@@ -138,19 +138,31 @@ static int load_model(common *c, char *err, size_t n) {
 
 /* ------------------------------------------------------------------ solve */
 
-static void print_state_text(FILE *f, const fc_prov *pv, const fc_model *m, const fc_load *ld, int locked, const fc_state *st) {
+static void print_state_text(FILE *f, const fc_prov *pv, const fc_model *m, const fc_load *ld, int locked,
+                             const fc_state *st) {
   const fc_netout *o = &st->net;
   fc_prov_write(f, pv, "# ");
-  fprintf(f, "status: %s; iterations %d in %d continuation steps; largest residual %.3g N mm (joints), %.3g N (nodes)\n",
-          fc_solve_status_str(st->info.status), st->info.iterations, st->info.steps, st->info.residual_joint, st->info.residual_node);
-  if (st->info.snap) fprintf(f, "snap-through: the posture jumped between branches at %.4g of the load\n", st->info.snap_lambda);
+  fprintf(f,
+          "status: %s; iterations %d in %d continuation steps; largest residual %.3g N mm (joints), %.3g N (nodes)\n",
+          fc_solve_status_str(st->info.status), st->info.iterations, st->info.steps, st->info.residual_joint,
+          st->info.residual_node);
+  if (st->info.snap)
+    fprintf(f, "snap-through: the posture jumped between branches at %.4g of the load\n", st->info.snap_lambda);
   fprintf(f, "inputs:");
-  for (int t = 0; t < m->nt; t++) { char b[32]; fc_input_format(&ld->in[t], b, sizeof b); fprintf(f, " %s=%s", m->tname[t], b); }
+  for (int t = 0; t < m->nt; t++) {
+    char b[32];
+    fc_input_format(&ld->in[t], b, sizeof b);
+    fprintf(f, " %s=%s", m->tname[t], b);
+  }
   fprintf(f, "\nposture (deg):");
   for (int j = 0; j < FC_NJ; j++) fprintf(f, " %s %.4f", fc_joint_name[j], st->v[j] / DEG);
   fprintf(f, "%s\n", locked ? "  (locked)" : "");
   for (int j = 0; j < FC_NJ; j++)
-    if (st->info.on_limit[j]) fprintf(f, "  %s rests on its %s limit\n", fc_joint_name[j], st->info.on_limit[j] == 2 ? "flexion-dependent ab-ad" : st->info.on_limit[j] < 0 ? "lower" : "upper");
+    if (st->info.on_limit[j])
+      fprintf(f, "  %s rests on its %s limit\n", fc_joint_name[j],
+              st->info.on_limit[j] == 2  ? "flexion-dependent ab-ad"
+              : st->info.on_limit[j] < 0 ? "lower"
+                                         : "upper");
   fprintf(f, "%-6s %12s %12s %12s", "elem", "tension_N", "elong_mm", "slack_mm");
   for (int j = 0; j < FC_NJ; j++) fprintf(f, "  r_%s_mm", fc_joint_name[j]);
   fputc('\n', f);
@@ -179,14 +191,16 @@ static void print_state_text(FILE *f, const fc_prov *pv, const fc_model *m, cons
   for (int j = 0; j < FC_NJ; j++) fprintf(f, " %s %.4f", fc_joint_name[j], o->tau_tendon[j]);
   fprintf(f, "\nfingertip (mm, base frame): %.4f %.4f %.4f\n", o->kin.tip[0], o->kin.tip[1], o->kin.tip[2]);
   if (ld->contact) {
-    fprintf(f, "contact %s, k_env %g N/mm%s\n", fc_contact_name[ld->contact], ld->k_env, ld->contact == FC_CONTACT_WELD ? "" : "");
+    fprintf(f, "contact %s, k_env %g N/mm%s\n", fc_contact_name[ld->contact], ld->k_env,
+            ld->contact == FC_CONTACT_WELD ? "" : "");
     if (ld->contact == FC_CONTACT_WELD) fprintf(f, "weld rotational stiffness %g N mm/rad\n", ld->k_rot);
     fprintf(f, "fingertip force on the environment (N), tared:    base %9.4f %9.4f %9.4f   distal %9.4f %9.4f %9.4f\n",
             st->ft_base[0], st->ft_base[1], st->ft_base[2], st->ft_dist[0], st->ft_dist[1], st->ft_dist[2]);
     fprintf(f, "fingertip force on the environment (N), measured: base %9.4f %9.4f %9.4f   distal %9.4f %9.4f %9.4f\n",
             st->f_base[0], st->f_base[1], st->f_base[2], st->f_dist[0], st->f_dist[1], st->f_dist[2]);
     if (ld->contact == FC_CONTACT_WELD)
-      fprintf(f, "weld moment on the environment (N mm, about the tip), tared: base %9.4f %9.4f %9.4f\n", st->mt_base[0], st->mt_base[1], st->mt_base[2]);
+      fprintf(f, "weld moment on the environment (N mm, about the tip), tared: base %9.4f %9.4f %9.4f\n",
+              st->mt_base[0], st->mt_base[1], st->mt_base[2]);
   }
   if (locked || st->info.on_limit[0] || st->info.on_limit[1] || st->info.on_limit[2] || st->info.on_limit[3]) {
     fprintf(f, "reaction torques applied by the %s (N mm, + flexes/abducts):", locked ? "lock" : "limits");
@@ -204,18 +218,21 @@ static void print_sens_text(FILE *f, const fc_model *m, const fc_load *ld, const
   for (int k = 0; k < sv->np; k++) {
     fprintf(f, "%-24s", par[k].name);
     for (int j = 0; j < FC_NJ; j++) fprintf(f, " %12.6g", sv->dv[k][j] / DEG);
-    if (ld->contact) for (int c = 0; c < 3; c++) fprintf(f, " %12.6g", sv->dtip[k][c]);
+    if (ld->contact)
+      for (int c = 0; c < 3; c++) fprintf(f, " %12.6g", sv->dtip[k][c]);
     fprintf(f, "\n");
   }
 }
 
-static int render_frames(const fc_prov *pv, const fc_model *m, const char *seqf, int friction, const char *dir, int force);
+static int render_frames(const fc_prov *pv, const fc_model *m, const char *seqf, int friction, const char *dir,
+                         int force);
 
 /* --friction asked of a model without friction values: the run would be the frictionless one
    under a header saying friction on. 0, or the exit status of the refusal. */
 static int friction_refused(const fc_model *m) {
   if (fc_model_has_friction(m)) return 0;
-  return bad("--friction: model %s has no joint friction (friction_c_Nmm, friction_mus_mm and friction_muk_mm are 0 at every joint), so the run would be "
+  return bad("--friction: model %s has no joint friction (friction_c_Nmm, friction_mus_mm and friction_muk_mm are 0 at "
+             "every joint), so the run would be "
              "the frictionless one; use a set with friction (act) or a parameter file that gives the values%s",
              m->name, "");
 }
@@ -254,17 +271,40 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   fc_model *m = &c.m;
   fc_prov_model(pv, m->name, m->checksum, 0);
-  if (friction && friction_refused(m)) { fc_model_free(m); return EXIT_BADINPUT; }
+  if (friction && friction_refused(m)) {
+    fc_model_free(m);
+    return EXIT_BADINPUT;
+  }
   if (frames) {
-    if (bare || lock || from || contact || nt) { fc_model_free(m); return bad("render --frames: the sequence file holds the posture and the loads; %s does not combine with it%s", bare ? "--posture" : lock ? "--lock" : from ? "--from" : contact ? "--contact" : "a tendon spec", ""); }
+    if (bare || lock || from || contact || nt) {
+      fc_model_free(m);
+      return bad("render --frames: the sequence file holds the posture and the loads; %s does not combine with it%s",
+                 bare      ? "--posture"
+                 : lock    ? "--lock"
+                 : from    ? "--from"
+                 : contact ? "--contact"
+                           : "a tendon spec",
+                 "");
+    }
     int r = render_frames(pv, m, frames, friction || m->friction, out, force);
     fc_model_free(m);
     return r;
   }
   if (bare) {
-    if (lock || from || contact || nt) { fc_model_free(m); return bad("render --posture draws a bare posture; it does not combine with %s%s", lock ? "--lock" : from ? "--from" : contact ? "--contact" : "tendon specs", ""); }
+    if (lock || from || contact || nt) {
+      fc_model_free(m);
+      return bad("render --posture draws a bare posture; it does not combine with %s%s",
+                 lock      ? "--lock"
+                 : from    ? "--from"
+                 : contact ? "--contact"
+                           : "tendon specs",
+                 "");
+    }
     double q[FC_NJ];
-    if (fc_posture_parse(m, bare, q, err, sizeof err)) { fc_model_free(m); return bad("%s%s", err, ""); }
+    if (fc_posture_parse(m, bare, q, err, sizeof err)) {
+      fc_model_free(m);
+      return bad("%s%s", err, "");
+    }
     fc_netout o;
     fc_render_bare(m, q, &o);
     fc_render_opts ro = {bare, NULL, 0};
@@ -273,7 +313,8 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
     if (r) return bad("render: %s%s", err, "");
     return 0;
   }
-  if (lock && (from || contact)) return bad("solve: --lock holds the posture; it does not combine with %s%s", from ? "--from" : "--contact", "");
+  if (lock && (from || contact))
+    return bad("solve: --lock holds the posture; it does not combine with %s%s", from ? "--from" : "--contact", "");
   fc_load ld;
   fc_solve_req rq = {from, lock, contact, rest, kenv, krot, targs, nt};
   if (fc_state_req_load(m, &rq, &ld, err, sizeof err)) return bad("%s%s", err, "");
@@ -281,12 +322,13 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   int s;
   if (friction || m->friction) {
     fc_seq_result sr;
-    s = fc_seq_solve_friction(m, &ld, lock != NULL, &st, &sr);
+    s = fc_sequence_solve_friction(m, &ld, lock != NULL, &st, &sr);
   } else {
     s = fc_solve(m, &ld, lock != NULL, &st);
   }
   if (s != FC_CONVERGED) {
-    fprintf(stderr, "fingercap: solve: %s after %d iterations (largest residual %.3g N mm, %.3g N); no result is reported\n",
+    fprintf(stderr,
+            "fingercap: solve: %s after %d iterations (largest residual %.3g N mm, %.3g N); no result is reported\n",
             fc_solve_status_str(s), st.info.iterations, st.info.residual_joint, st.info.residual_node);
     if (json) {
       fc_json j;
@@ -295,7 +337,8 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
       fc_json_bool(&j, "converged", 0);
       fc_json_str(&j, "status", fc_solve_status_str(s));
       fc_json_int(&j, "iterations", st.info.iterations);
-      fc_json_numf(&j, "residual", "%.6g", st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node);
+      fc_json_numf(&j, "residual", "%.6g",
+                   st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node);
       fc_json_end(&j);
     }
     fc_model_free(m);
@@ -306,7 +349,10 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
     /* a plane pushes only: a finger that moved away from it is not in contact */
     const double fn = sqrt(st.f_base[0] * st.f_base[0] + st.f_base[1] * st.f_base[1] + st.f_base[2] * st.f_base[2]);
     snprintf(title, sizeof title, "%s%s", m->name,
-             lock ? " locked" : ld.contact == FC_CONTACT_PLANE && !(fn > 1e-9) ? " off the plane (no contact force)" : ld.contact ? " in contact" : "");
+             lock                                             ? " locked"
+             : ld.contact == FC_CONTACT_PLANE && !(fn > 1e-9) ? " off the plane (no contact force)"
+             : ld.contact                                     ? " in contact"
+                                                              : "");
     fc_render_opts ro = {title, ld.contact ? st.f_base : NULL, 0};
     int r = fc_render_png(m, &st.net, st.v, &ro, pv, out, err, sizeof err);
     fc_model_free(m);
@@ -317,14 +363,21 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   static fc_sens sv;
   int nsp = 0;
   if (sens) {
-    if (friction || m->friction) { fc_model_free(m); return bad("--sens: sensitivities are of a frictionless steady state; drop --friction%s%s", "", ""); }
+    if (friction || m->friction) {
+      fc_model_free(m);
+      return bad("--sens: sensitivities are of a frictionless steady state; drop --friction%s%s", "", "");
+    }
     char buf[1024];
     snprintf(buf, sizeof buf, "%s", sens);
     for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
-      if (nsp == FC_FIT_MAXP) { fc_model_free(m); return bad("--sens: at most 32 parameters%s%s", "", ""); }
+      if (nsp == FC_FIT_MAXP) {
+        fc_model_free(m);
+        return bad("--sens: at most 32 parameters%s%s", "", "");
+      }
       memset(&spar[nsp], 0, sizeof spar[nsp]);
       if (!strncmp(tok, "group.", 6) || fc_fit_par_resolve(m, tok, &spar[nsp], err, sizeof err)) {
-        if (!strncmp(tok, "group.", 6)) snprintf(err, sizeof err, "'%s': --sens takes plain parameter names (a group is defined in a fit file)", tok);
+        if (!strncmp(tok, "group.", 6))
+          snprintf(err, sizeof err, "'%s': --sens takes plain parameter names (a group is defined in a fit file)", tok);
         fc_model_free(m);
         return bad("--sens: %s%s", err, "");
       }
@@ -333,10 +386,17 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
     fc_sens_ws *ws = fc_sens_alloc(m);
     int r = ws ? fc_sens_state(ws, &ld, lock != NULL, &st, spar, nsp, &sv, err, sizeof err) : -1;
     fc_sens_free(ws);
-    if (r) { fc_model_free(m); fprintf(stderr, "fingercap: solve --sens: %s\n", ws ? err : "out of memory"); return EXIT_NOCONV; }
+    if (r) {
+      fc_model_free(m);
+      fprintf(stderr, "fingercap: solve --sens: %s\n", ws ? err : "out of memory");
+      return EXIT_NOCONV;
+    }
   }
   fc_out fo;
-  if (fc_out_open(&fo, out)) { fc_model_free(m); return bad("--out %s: cannot write%s", out, ""); }
+  if (fc_out_open(&fo, out)) {
+    fc_model_free(m);
+    return bad("--out %s: cannot write%s", out, "");
+  }
   if (json) fc_state_json(fo.f, m, &ld, &st, pv->command, spar, sens ? &sv : NULL);
   else {
     print_state_text(fo.f, pv, m, &ld, lock != NULL, &st);
@@ -347,17 +407,23 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   return 0;
 }
 
-static int render_frames(const fc_prov *pv, const fc_model *m, const char *seqf, int friction, const char *dir, int force) {
+static int render_frames(const fc_prov *pv, const fc_model *m, const char *seqf, int friction, const char *dir,
+                         int force) {
   char err[1024];
   fc_protocol p;
   if (fc_protocol_load(m, seqf, &p, err, sizeof err)) return bad("%s%s", err, "");
   fc_outdir od;
   if (fc_outdir_begin(&od, dir, force, err, sizeof err)) return bad("%s%s", err, "");
-  double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p.nsteps + 1));
+  double(*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p.nsteps + 1));
   memset(v[0], 0, sizeof v[0]);
   memcpy(v[0], p.load.q_ref, sizeof p.load.q_ref);
   int r = fc_sequence_states(m, &p, friction, v + 1, NULL, NULL);
-  if (r) { free(v); fc_outdir_abort(&od); fprintf(stderr, "fingercap: render --frames: step %d of %s did not converge\n", -r, seqf); return EXIT_NOCONV; }
+  if (r) {
+    free(v);
+    fc_outdir_abort(&od);
+    fprintf(stderr, "fingercap: render --frames: step %d of %s did not converge\n", -r, seqf);
+    return EXIT_NOCONV;
+  }
   /* one colour scale for the whole motion */
   double tmax = 0;
   fc_netout o[FC_MAXSTEPS + 1];
@@ -365,14 +431,19 @@ static int render_frames(const fc_prov *pv, const fc_model *m, const char *seqf,
     fc_drive d;
     fc_drive_at(m, p.in[s > 0 ? s - 1 : 0], s > 0 ? 1 : 0, &d);
     fc_net_energy(m, &p.load, &d, v[s], NULL, NULL, &o[s]);
-    for (int k = 0; k < m->ne; k++) if (o[s].T[k] > tmax) tmax = o[s].T[k];
+    for (int k = 0; k < m->ne; k++)
+      if (o[s].T[k] > tmax) tmax = o[s].T[k];
   }
   for (int s = 0; s <= p.nsteps; s++) {
     char path[1200], title[160];
     snprintf(path, sizeof path, "%s/frame_%03d.png", od.stage, s);
     snprintf(title, sizeof title, "step %d of %d%s", s, p.nsteps, friction ? " (friction)" : "");
     fc_render_opts ro = {title, NULL, tmax};
-    if (fc_render_png(m, &o[s], v[s], &ro, pv, path, err, sizeof err)) { free(v); fc_outdir_abort(&od); return bad("render: %s%s", err, ""); }
+    if (fc_render_png(m, &o[s], v[s], &ro, pv, path, err, sizeof err)) {
+      free(v);
+      fc_outdir_abort(&od);
+      return bad("render: %s%s", err, "");
+    }
     fc_progress("frames", s + 1, p.nsteps + 1);
   }
   free(v);
@@ -384,7 +455,10 @@ static int render_frames(const fc_prov *pv, const fc_model *m, const char *seqf,
 /* ------------------------------------------------------------------ explore */
 
 static volatile sig_atomic_t explore_stop;
-static void on_stop(int sig) { (void)sig; explore_stop = 1; }
+static void on_stop(int sig) {
+  (void)sig;
+  explore_stop = 1;
+}
 
 static int cmd_explore(int argc, char **argv, int a0) {
   const char *model = "human", *listen = "127.0.0.1", *models_dir = fc_model_dir();
@@ -403,9 +477,13 @@ static int cmd_explore(int argc, char **argv, int a0) {
   if (pr) return pr == 1 ? 0 : pr;
   static fc_explore x;
   char err[1600];
-  if (fc_explore_init(&x, fc_explore_web_dir(), models_dir, model, err, sizeof err)) return bad("explore: %s%s", err, "");
+  if (fc_explore_init(&x, fc_explore_web_dir(), models_dir, model, err, sizeof err))
+    return bad("explore: %s%s", err, "");
   fc_http *srv = fc_http_start(listen, (int)port, fc_explore_handle, &x, err, sizeof err);
-  if (!srv) { fc_explore_free(&x); return bad("explore: %s%s", err, ""); }
+  if (!srv) {
+    fc_explore_free(&x);
+    return bad("explore: %s%s", err, "");
+  }
   /* Ctrl-C (or SIGTERM) stops the server: the requests in flight finish, then it shuts down */
   struct sigaction sa;
   memset(&sa, 0, sizeof sa);
@@ -414,7 +492,8 @@ static int cmd_explore(int argc, char **argv, int a0) {
   struct sigaction old;
   if (sigaction(SIGINT, NULL, &old) == 0 && old.sa_handler != SIG_IGN) sigaction(SIGINT, &sa, NULL);
   sigaction(SIGTERM, &sa, NULL);
-  printf("fingercap explore: http://%s:%d/ (model %s; models from %s; Ctrl-C stops)\n", listen, fc_http_port(srv), model, models_dir);
+  printf("fingercap explore: http://%s:%d/ (model %s; models from %s; Ctrl-C stops)\n", listen, fc_http_port(srv),
+         model, models_dir);
   fflush(stdout);
   if (open_page) {
     char cmd[600];
@@ -447,7 +526,8 @@ static int shard_arg(void *ctx, const char *v, char *err, unsigned long errsz) {
     snprintf(err, errsz, "expected I/N with 0 <= I < N (the I-th of N slices)");
     return -1;
   }
-  sh[0] = i; sh[1] = n;
+  sh[0] = i;
+  sh[1] = n;
   return 0;
 }
 
@@ -471,17 +551,27 @@ static int cmd_population(fc_prov *pv, int argc, char **argv, int a0, int merge,
   const char *cmd = merge ? "merge" : design ? "design" : "population";
   int pr = fc_opts_parse(cmd, argc, argv, a0, opts, pos, design ? 1 : merge ? 257 : 1, &npos, sh, USAGE, bad);
   if (pr) return pr == 1 ? 0 : pr;
-  shard = sh[0]; nshards = sh[1];
-  o.force = force; o.resume = resume;
+  shard = sh[0];
+  nshards = sh[1];
+  o.force = force;
+  o.resume = resume;
   if (!design && npos) file = pos[0];
   int nsh = npos > 1 ? npos - 1 : 0;
   if (design && !npos) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
-  if (!file) return bad("%s: needs a population file (%s)", merge ? "merge" : design ? "design" : "population", design ? "--population POP.ini" : "POP.ini");
+  if (!file)
+    return bad("%s: needs a population file (%s)",
+               merge    ? "merge"
+               : design ? "design"
+                        : "population",
+               design ? "--population POP.ini" : "POP.ini");
   char err[1600], shown[800];
   if (merge) {
     if (!nsh) return bad("merge: name the shards' folders after the population file%s%s", "", "");
     fc_rc rc = fc_population_merge_job(file, shards, nsh, o.out, o.force, pv, shown, sizeof shown, err, sizeof err);
-    if (rc) { fprintf(stderr, "fingercap: merge: %s\n", err); return exit_of(rc); }
+    if (rc) {
+      fprintf(stderr, "fingercap: merge: %s\n", err);
+      return exit_of(rc);
+    }
     printf("results in %s/\n", shown);
     return 0;
   }
@@ -489,11 +579,20 @@ static int cmd_population(fc_prov *pv, int argc, char **argv, int a0, int merge,
   int launched = fc_mpi_launched();
   const fc_comm *comm = fc_mpi_start(NULL, NULL);
   if (!comm && launched > 1)
-    return bad("population: started by an MPI launcher as %s processes, but this fingercap was built without MPI (make deps, then make: Open MPI is found by pkg-config)%s",
+    return bad("population: started by an MPI launcher as %s processes, but this fingercap was built without MPI (make "
+               "deps, then make: Open MPI is found by pkg-config)%s",
                (snprintf(err, sizeof err, "%d", launched), err), "");
   const int rank = comm ? comm->rank : 0;
-  o.threads = (int)threads; o.shard = (int)shard; o.nshards = (int)nshards; o.every = every; o.design = design ? pos[0] : NULL; o.comm = comm;
-  if (comm && nshards > 1) { fc_mpi_stop(); return bad("population: --shard is for separate processes; under mpirun the ranks share the run%s%s", "", ""); }
+  o.threads = (int)threads;
+  o.shard = (int)shard;
+  o.nshards = (int)nshards;
+  o.every = every;
+  o.design = design ? pos[0] : NULL;
+  o.comm = comm;
+  if (comm && nshards > 1) {
+    fc_mpi_stop();
+    return bad("population: --shard is for separate processes; under mpirun the ranks share the run%s%s", "", "");
+  }
   o.prov = pv;
   fc_rc rc = fc_population_job(file, &o, shown, sizeof shown, err, sizeof err);
   if (rc && rank == 0) fprintf(stderr, "fingercap: %s: %s\n", design ? "design" : "population", err);
@@ -517,7 +616,10 @@ static int cmd_params(const fc_prov *pv, int argc, char **argv, int a0) {
   if (pr) return pr == 1 ? 0 : pr;
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   fc_out fo;
-  if (fc_out_open(&fo, out)) { fc_model_free(&c.m); return bad("--out %s: cannot write%s", out, ""); }
+  if (fc_out_open(&fo, out)) {
+    fc_model_free(&c.m);
+    return bad("--out %s: cannot write%s", out, "");
+  }
   char *t = fc_model_print(&c.m);
   fputs(t, fo.f);
   fprintf(fo.f, "# checksum fnv1a64:%016llx\n# command: %s\n", (unsigned long long)c.m.checksum, pv->command);
@@ -551,17 +653,34 @@ static int cmd_simulate(fc_prov *pv, int argc, char **argv, int a0) {
   if (integ) o.integrator = !strcmp(integ, "rk4") ? FC_RK4 : FC_BDF;
   if (!proto) return bad("simulate: missing PROTOCOL file (see fingercap simulate --help)%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
-  if (o.friction && friction_refused(&c.m)) { fc_model_free(&c.m); return EXIT_BADINPUT; }
+  if (o.friction && friction_refused(&c.m)) {
+    fc_model_free(&c.m);
+    return EXIT_BADINPUT;
+  }
   if (c.m.friction) o.friction = 1;
   fc_protocol p;
-  if (fc_protocol_load(&c.m, proto, &p, err, sizeof err)) { fc_model_free(&c.m); return bad("%s%s", err, ""); }
+  if (fc_protocol_load(&c.m, proto, &p, err, sizeof err)) {
+    fc_model_free(&c.m);
+    return bad("%s%s", err, "");
+  }
   if (o.t_end <= 0) o.t_end = p.t_end;
   fc_prov_model(pv, c.m.name, c.m.checksum, 0);
   fc_out fo;
-  if (fc_out_open(&fo, out)) { fc_model_free(&c.m); return bad("--out %s: cannot write%s", out, ""); }
+  if (fc_out_open(&fo, out)) {
+    fc_model_free(&c.m);
+    return bad("--out %s: cannot write%s", out, "");
+  }
   int s = fc_simulate(&c.m, &p, &o, pv, fo.f, err, sizeof err);
-  if (s) { fc_out_abort(&fo); fc_model_free(&c.m); fprintf(stderr, "fingercap: simulate: %s\n", err); return EXIT_NOCONV; }
-  if (fc_out_commit(&fo)) { fc_model_free(&c.m); return bad("--out %s: write failed%s", out, ""); }
+  if (s) {
+    fc_out_abort(&fo);
+    fc_model_free(&c.m);
+    fprintf(stderr, "fingercap: simulate: %s\n", err);
+    return EXIT_NOCONV;
+  }
+  if (fc_out_commit(&fo)) {
+    fc_model_free(&c.m);
+    return bad("--out %s: write failed%s", out, "");
+  }
   fc_model_free(&c.m);
   return 0;
 }
@@ -582,34 +701,56 @@ static int cmd_sequence(fc_prov *pv, int argc, char **argv, int a0) {
   if (pr) return pr == 1 ? 0 : pr;
   if (!seqf) return bad("sequence: missing SEQUENCE file%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
-  if (friction == 1 && friction_refused(&c.m)) { fc_model_free(&c.m); return EXIT_BADINPUT; }
+  if (friction == 1 && friction_refused(&c.m)) {
+    fc_model_free(&c.m);
+    return EXIT_BADINPUT;
+  }
   if (friction < 0) friction = c.m.friction;
   fc_protocol p;
-  if (fc_protocol_load(&c.m, seqf, &p, err, sizeof err)) { fc_model_free(&c.m); return bad("%s%s", err, ""); }
+  if (fc_protocol_load(&c.m, seqf, &p, err, sizeof err)) {
+    fc_model_free(&c.m);
+    return bad("%s%s", err, "");
+  }
   fc_prov_model(pv, c.m.name, c.m.checksum, 0);
   fc_out fo;
-  if (fc_out_open(&fo, out)) { fc_model_free(&c.m); return bad("--out %s: cannot write%s", out, ""); }
+  if (fc_out_open(&fo, out)) {
+    fc_model_free(&c.m);
+    return bad("--out %s: cannot write%s", out, "");
+  }
   int s = fc_sequence_run(&c.m, &p, friction, pv, fo.f, err, sizeof err);
-  if (s) { fc_out_abort(&fo); fc_model_free(&c.m); fprintf(stderr, "fingercap: sequence: %s\n", err); return EXIT_NOCONV; }
-  if (fc_out_commit(&fo)) { fc_model_free(&c.m); return bad("--out %s: write failed%s", out, ""); }
+  if (s) {
+    fc_out_abort(&fo);
+    fc_model_free(&c.m);
+    fprintf(stderr, "fingercap: sequence: %s\n", err);
+    return EXIT_NOCONV;
+  }
+  if (fc_out_commit(&fo)) {
+    fc_model_free(&c.m);
+    return bad("--out %s: write failed%s", out, "");
+  }
   fc_model_free(&c.m);
   return 0;
 }
 
 /* ------------------------------------------------------------------ analyses */
 
-
 /* the analysis options with a syntax of their own; ctx is the job */
 static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *cmd) {
   fc_job j;
   char err[1200];
-  fc_job_type type = !strcmp(cmd, "forces") ? FC_JOB_FORCES : !strcmp(cmd, "reach") ? FC_JOB_REACH : !strcmp(cmd, "map") ? FC_JOB_MAP : FC_JOB_COUPLING;
+  fc_job_type type = !strcmp(cmd, "forces")  ? FC_JOB_FORCES
+                     : !strcmp(cmd, "reach") ? FC_JOB_REACH
+                     : !strcmp(cmd, "map")   ? FC_JOB_MAP
+                                             : FC_JOB_COUPLING;
   int from_file = !strcmp(cmd, "run");
   fc_job_default(&j, type);
   int i = a0;
   if (from_file) {
     if (i >= argc || !strncmp(argv[i], "--", 2)) {
-      if (i < argc && !strcmp(argv[i], "--help")) { fputs(USAGE, stdout); return 0; }
+      if (i < argc && !strcmp(argv[i], "--help")) {
+        fputs(USAGE, stdout);
+        return 0;
+      }
       return bad("run: missing ANALYSIS.ini (see fingercap --help)%s%s", "", "");
     }
     if (fc_job_load(argv[i], &j, err, sizeof err)) return bad("%s%s", err, "");
@@ -620,12 +761,16 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
   fc_opt opts[96];
   const char *pos[1];
   int npos;
-  if (fc_opts_from_keys(fc_job_keys, fc_job_scope(j.type), opts, (int)(sizeof opts / sizeof *opts)) < 0) return bad("%s: too many options%s", cmd, "");
+  if (fc_opts_from_keys(fc_job_keys, fc_job_scope(j.type), opts, (int)(sizeof opts / sizeof *opts)) < 0)
+    return bad("%s: too many options%s", cmd, "");
   int pr = fc_opts_parse(cmd, argc, argv, i, opts, pos, 0, &npos, &j, USAGE, bad);
   if (pr) return pr == 1 ? 0 : pr;
   fc_rc rc = fc_job_run(&j, pv, stdout, err, sizeof err);
   if (rc == FC_RC_BADINPUT) return bad("%s%s", err, "");
-  if (rc) { fprintf(stderr, "fingercap: %s: %s\n", cmd, err); fc_out_cleanup_all(); }
+  if (rc) {
+    fprintf(stderr, "fingercap: %s: %s\n", cmd, err);
+    fc_out_cleanup_all();
+  }
   return exit_of(rc);
 }
 
@@ -650,8 +795,14 @@ static int cmd_validate(fc_prov *pv, int argc, char **argv, int a0) {
   if (!nf) return bad("validate: no experiment files (make validate runs analysis/validate_*.ini)%s%s", "", "");
   fc_job *jobs = calloc((size_t)nf, sizeof *jobs);
   for (int i = 0; i < nf; i++) {
-    if (fc_job_load(files[i], &jobs[i], err, sizeof err)) { free(jobs); return bad("%s%s", err, ""); }
-    if (jobs[i].type != FC_JOB_EXPERIMENT) { free(jobs); return bad("%s: [analysis] type = experiment expected (validate runs experiments)%s", files[i], ""); }
+    if (fc_job_load(files[i], &jobs[i], err, sizeof err)) {
+      free(jobs);
+      return bad("%s%s", err, "");
+    }
+    if (jobs[i].type != FC_JOB_EXPERIMENT) {
+      free(jobs);
+      return bad("%s: [analysis] type = experiment expected (validate runs experiments)%s", files[i], "");
+    }
     if (quick) jobs[i].quick = 1;
     if (threads) jobs[i].threads = (int)threads;
   }
@@ -659,7 +810,11 @@ static int cmd_validate(fc_prov *pv, int argc, char **argv, int a0) {
   fc_rc rc = fc_experiment_validate(jobs, nf, pv, out, force, err, sizeof err);
   free(jobs);
   if (rc == FC_RC_BADINPUT) return bad("%s%s", err, "");
-  if (rc) { fprintf(stderr, "fingercap: validate: %s\n", err); fc_out_cleanup_all(); return exit_of(rc); }
+  if (rc) {
+    fprintf(stderr, "fingercap: validate: %s\n", err);
+    fc_out_cleanup_all();
+    return exit_of(rc);
+  }
   printf("report in %s/report.md\n", out);
   return 0;
 }
@@ -682,7 +837,11 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   fc_model m;
   fc_design_in *d = calloc(1, sizeof *d);
   fc_design_out *r = calloc(1, sizeof *r);
-  if (!d || !r) { free(d); free(r); return bad("out of memory%s%s", "", ""); }
+  if (!d || !r) {
+    free(d);
+    free(r);
+    return bad("out of memory%s%s", "", "");
+  }
   int rc = EXIT_BADINPUT;
   if (fc_design_load(file, NULL, d, err, sizeof err)) goto bad_in; /* the model's name only */
   if (model) snprintf(d->model, sizeof d->model, "%s", model);
@@ -690,11 +849,20 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
     char keep[512];
     snprintf(keep, sizeof keep, "%s", d->model);
     if (fc_model_open(&m, keep, err, sizeof err)) goto bad_in;
-    if (fc_design_load(file, &m, d, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
+    if (fc_design_load(file, &m, d, err, sizeof err)) {
+      fc_model_free(&m);
+      goto bad_in;
+    }
     snprintf(d->model, sizeof d->model, "%s", keep);
   }
   fc_prov_model(pv, m.name, m.checksum, 0);
-  if (fc_design_run(&m, d, r, err, sizeof err)) { fc_model_free(&m); fprintf(stderr, "fingercap: design: %s\n", err); free(d); free(r); return EXIT_NOCONV; }
+  if (fc_design_run(&m, d, r, err, sizeof err)) {
+    fc_model_free(&m);
+    fprintf(stderr, "fingercap: design: %s\n", err);
+    free(d);
+    free(r);
+    return EXIT_NOCONV;
+  }
   /* the same file on the other parameter sets (--compare A,B; default the shipped human and
      human-fit; "none" for the model alone): the answer's spread over the model's uncertainty */
   fc_design_sets u;
@@ -741,7 +909,10 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   if (out) snprintf(dir, sizeof dir, "%s", out);
   else snprintf(dir, sizeof dir, "outputs/design/%s", d->name);
   fc_outdir od;
-  if (fc_outdir_begin(&od, dir, force, err, sizeof err)) { fc_model_free(&m); goto bad_in; }
+  if (fc_outdir_begin(&od, dir, force, err, sizeof err)) {
+    fc_model_free(&m);
+    goto bad_in;
+  }
   fc_design_figs *g = calloc(1, sizeof *g);
   rc = !g || fc_design_figures(&m, d, r, g, err, sizeof err) ||
                fc_design_write(&m, d, r, g, &u, pv, od.stage, err, sizeof err) ||
@@ -750,7 +921,10 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
            ? EXIT_NOCONV
            : 0;
   free(g);
-  if (rc) { fprintf(stderr, "fingercap: design: %s\n", err); fc_out_cleanup_all(); fc_outdir_abort(&od);
+  if (rc) {
+    fprintf(stderr, "fingercap: design: %s\n", err);
+    fc_out_cleanup_all();
+    fc_outdir_abort(&od);
   } else {
     if (u.n > 1) {
       char sent[4096];
@@ -762,10 +936,12 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   for (int k = 1; k < FC_DES_MAXSETS; k++) free(ro[k]);
 
   fc_model_free(&m);
-  free(d); free(r);
+  free(d);
+  free(r);
   return rc;
 bad_in:
-  free(d); free(r);
+  free(d);
+  free(r);
   return bad("%s%s", err, "");
 }
 
@@ -791,7 +967,10 @@ static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
   if (pr) return pr == 1 ? 0 : pr;
   if (!file) return bad("fit: missing FIT.ini (see fingercap --help)%s%s", "", "");
   fc_rc rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, pv, stdout, err, sizeof err);
-  if (rc) { fprintf(stderr, "fingercap: %s\n", err); fc_out_cleanup_all(); }
+  if (rc) {
+    fprintf(stderr, "fingercap: %s\n", err);
+    fc_out_cleanup_all();
+  }
   return exit_of(rc);
 }
 
@@ -801,8 +980,14 @@ int main(int argc, char **argv) {
   install_signal_handlers();
   fc_gsl_errors_returned();
   fc_progress_enable(1); /* on stderr, when it is a terminal */
-  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) { fputs(USAGE, argc < 2 ? stderr : stdout); return argc < 2 ? EXIT_BADINPUT : 0; }
-  if (!strcmp(argv[1], "--version")) { printf("fingercap %s\nmpi %s\n", FC_VERSION, fc_mpi_built() ? "yes" : "no"); return 0; }
+  if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
+    fputs(USAGE, argc < 2 ? stderr : stdout);
+    return argc < 2 ? EXIT_BADINPUT : 0;
+  }
+  if (!strcmp(argv[1], "--version")) {
+    printf("fingercap %s\nmpi %s\n", FC_VERSION, fc_mpi_built() ? "yes" : "no");
+    return 0;
+  }
   if (!strcmp(argv[1], "solve")) return cmd_solve(&pv, argc, argv, 2, 0);
   if (!strcmp(argv[1], "render")) return cmd_solve(&pv, argc, argv, 2, 1);
   if (!strcmp(argv[1], "params")) return cmd_params(&pv, argc, argv, 2);
@@ -814,7 +999,10 @@ int main(int argc, char **argv) {
   if (!strcmp(argv[1], "explore")) return cmd_explore(argc, argv, 2);
   if (!strcmp(argv[1], "population")) return cmd_population(&pv, argc, argv, 2, 0, 0);
   if (!strcmp(argv[1], "merge")) return cmd_population(&pv, argc, argv, 2, 1, 0);
-  if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") || !strcmp(argv[1], "coupling"))
+  if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") ||
+      !strcmp(argv[1], "coupling"))
     return cmd_analysis(&pv, argc, argv, 2, argv[1]);
-  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, population, merge, sequence, params, run, forces, reach, coupling; see fingercap --help)%s", argv[1], "");
+  return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, population, "
+             "merge, sequence, params, run, forces, reach, coupling; see fingercap --help)%s",
+             argv[1], "");
 }

@@ -8,6 +8,10 @@
 
 #include <math.h>
 
+/* the file is macro bodies and their instances, aligned by hand: clang-format would reflow the
+   instances differently on each pass */
+/* clang-format off */
+
 /* the bodies' loops unrolled where their size is a constant (the instances below); the dispatchers'
    fallbacks, whose size is known at run time only, are compiled after FC_UNROLL is made empty */
 #define FC_UNROLL _Pragma("GCC unroll 16")
@@ -181,5 +185,7 @@ static inline void fc_lu_solve(const double *LU, int n, const int *perm, const d
 }
 
 #undef FC_UNROLL
+
+/* clang-format on */
 
 #endif

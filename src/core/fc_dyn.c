@@ -29,7 +29,10 @@ void fc_sim_opts_default(fc_sim_opts *o) {
 int fc_sys_dim(const fc_model *m) { return 2 * fc_nvars(m); }
 
 static void sys_drive(const fc_sys *s, double t, fc_drive *d) {
-  if (s->p) { fc_protocol_drive(s->m, s->p, t, d); return; }
+  if (s->p) {
+    fc_protocol_drive(s->m, s->p, t, d);
+    return;
+  }
   double lam = s->ramp_s > 0 ? t / s->ramp_s : 1;
   if (lam > 1) lam = 1;
   if (lam < 0) lam = 0;
@@ -55,7 +58,8 @@ static void stop_forces(const fc_model *m, const double *q, double *tau, double 
     double dF = s < s0 ? m->k_stop * s / s0 : m->k_stop;
     for (int j = 0; j < FC_NJ; j++) {
       if (tau) tau[j] -= F * A[k][j];
-      if (J) for (int i = 0; i < FC_NJ; i++) J[j * n + i] -= dF * A[k][j] * A[k][i];
+      if (J)
+        for (int i = 0; i < FC_NJ; i++) J[j * n + i] -= dF * A[k][j] * A[k][i];
     }
   }
 }
@@ -63,7 +67,8 @@ static void stop_forces(const fc_model *m, const double *q, double *tau, double 
 /* sum of the tensions of the elements crossing joint j (docs/model.md 6) */
 double fc_crossing_tension(const fc_model *m, const fc_netout *o, int j) {
   double s = 0;
-  for (int k = 0; k < m->ne; k++) if (m->el[k].cross[j].form != FC_FORM_NONE) s += o->T[k];
+  for (int k = 0; k < m->ne; k++)
+    if (m->el[k].cross[j].form != FC_FORM_NONE) s += o->T[k];
   return s;
 }
 
@@ -87,8 +92,12 @@ int fc_sys_rhs(double t, const double *y, double *f, void *vs) {
       double ts = m->fric_c[j] + m->fric_mus[j] * Ft, tk = m->fric_c[j] + m->fric_muk[j] * Ft;
       const double weps = 1e-7;
       if (fabs(w[j]) < weps) {
-        if (fabs(net) <= ts) { a = -m->bj[j] * w[j]; f[j] = 0; } /* stuck: static friction balances the net torque */
-        else a = net - (net > 0 ? tk : -tk) - m->bj[j] * w[j];
+        if (fabs(net) <= ts) {
+          a = -m->bj[j] * w[j];
+          f[j] = 0;
+        } /* stuck: static friction balances the net torque */
+        else
+          a = net - (net > 0 ? tk : -tk) - m->bj[j] * w[j];
       } else {
         a -= w[j] > 0 ? tk : -tk;
       }
@@ -121,7 +130,8 @@ int fc_sys_jac(double t, const double *y, double *J, double *dfdt, void *vs) {
     double inv = i < FC_NJ ? 1 / m->Ij[i] : 1 / m->node_mass;
     double c = i < FC_NJ ? m->bj[i] : m->node_damping;
     for (int k = 0; k < nv; k++) J[(nv + i) * n + k] = -H[i * nv + k] * inv;
-    if (i < FC_NJ) for (int k = 0; k < FC_NJ; k++) J[(nv + i) * n + k] += Hs[i * FC_NJ + k] * inv;
+    if (i < FC_NJ)
+      for (int k = 0; k < FC_NJ; k++) J[(nv + i) * n + k] += Hs[i * FC_NJ + k] * inv;
     J[(nv + i) * n + nv + i] = -c * inv;
   }
   /* df/dt: the drive is piecewise linear in time; a one-sided difference of the gradient */
@@ -156,14 +166,23 @@ void fc_sys_energy(const fc_sys *s, double t, const double *y, double *E, double
     double M, dM;
     el += fc_joint_passive(m, j, y[j], s->ld->q_rest[j], &M, &dM);
   }
-  for (int j = 0; j < FC_NJ; j++) { kin += 0.5 * m->Ij[j] * w[j] * w[j]; D += m->bj[j] * w[j] * w[j]; }
-  for (int i = 0; i < m->nn; i++) { kin += 0.5 * m->node_mass * w[FC_NJ + i] * w[FC_NJ + i]; D += m->node_damping * w[FC_NJ + i] * w[FC_NJ + i]; }
+  for (int j = 0; j < FC_NJ; j++) {
+    kin += 0.5 * m->Ij[j] * w[j] * w[j];
+    D += m->bj[j] * w[j] * w[j];
+  }
+  for (int i = 0; i < m->nn; i++) {
+    kin += 0.5 * m->node_mass * w[FC_NJ + i] * w[FC_NJ + i];
+    D += m->node_damping * w[FC_NJ + i] * w[FC_NJ + i];
+  }
   /* input power: flow inputs T X'; effort inputs F times the rate of their path length */
   double ht = 1e-7;
   sys_drive(s, t + ht, &d2);
   for (int tn = 0; tn < m->nt; tn++) {
     int k = m->input_el[tn];
-    if (!d.effort[tn]) { P += o.T[k] * (d2.X[tn] - d.X[tn]) / ht; continue; }
+    if (!d.effort[tn]) {
+      P += o.T[k] * (d2.X[tn] - d.X[tn]) / ht;
+      continue;
+    }
     /* d/dt (x_dist + excursion) = xdot_dist + sum r w */
     double rate = 0;
     if (m->el[k].to.kind == FC_END_NODE) rate += w[FC_NJ + m->el[k].to.idx];
@@ -213,7 +232,11 @@ double fc_rk4_dt(const fc_model *m) {
     }
     for (int k = 0; k < m->ne; k++) {
       double r = fabs(m->el[k].cross[j].p[0]) + fabs(m->el[k].cross[j].p[1]) * 2;
-      if (m->el[k].cross[j].form == FC_FORM_TABLE) { r = 0; for (int i = 0; i < m->el[k].cross[j].ntab; i++) if (fabs(m->el[k].cross[j].tab_r[i]) > r) r = fabs(m->el[k].cross[j].tab_r[i]); }
+      if (m->el[k].cross[j].form == FC_FORM_TABLE) {
+        r = 0;
+        for (int i = 0; i < m->el[k].cross[j].ntab; i++)
+          if (fabs(m->el[k].cross[j].tab_r[i]) > r) r = fabs(m->el[k].cross[j].tab_r[i]);
+      }
       K += m->el[k].K * r * r;
     }
     K += m->k_env * 100 * 100 + m->k_stop;
@@ -248,7 +271,9 @@ void fc_rk4_step(fc_sys *s, double t, double dt, double *y) {
 }
 
 static int gsl_rhs(double t, const double y[], double f[], void *p) { return fc_sys_rhs(t, y, f, p); }
-static int gsl_jac(double t, const double y[], double *dfdy, double dfdt[], void *p) { return fc_sys_jac(t, y, dfdy, dfdt, p); }
+static int gsl_jac(double t, const double y[], double *dfdy, double dfdt[], void *p) {
+  return fc_sys_jac(t, y, dfdy, dfdt, p);
+}
 
 typedef struct {
   gsl_odeiv2_system sys;
@@ -258,7 +283,10 @@ typedef struct {
 
 static int bdf_init(bdf *b, fc_sys *s, double atol, double rtol) {
   size_t n = (size_t)fc_sys_dim(s->m);
-  b->sys.function = gsl_rhs; b->sys.jacobian = gsl_jac; b->sys.dimension = n; b->sys.params = s;
+  b->sys.function = gsl_rhs;
+  b->sys.jacobian = gsl_jac;
+  b->sys.dimension = n;
+  b->sys.params = s;
   b->h = 1e-9;
   b->drv = gsl_odeiv2_driver_alloc_y_new(&b->sys, gsl_odeiv2_step_msbdf, b->h, atol, rtol);
   return b->drv ? 0 : -1;
@@ -282,7 +310,9 @@ int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, dou
                   double t_max, double *v, double *t_stop, long *nrhs) {
   fc_sys s;
   memset(&s, 0, sizeof s);
-  s.m = m; s.ld = ld; s.ramp_s = ramp_s;
+  s.m = m;
+  s.ld = ld;
+  s.ramp_s = ramp_s;
   fc_drive_at(m, ld->in, 0, &s.drive0);
   fc_drive_at(m, ld->in, 1, &s.drive);
   const int nv = fc_nvars(m);
@@ -295,14 +325,26 @@ int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, dou
   double t_min = ramp_s + 1e-3;
   bdf b;
   memset(&b, 0, sizeof b);
-  if (integ == FC_BDF && bdf_init(&b, &s, 1e-9, 1e-7)) { bdf_free(&b); return -2; }
+  if (integ == FC_BDF && bdf_init(&b, &s, 1e-9, 1e-7)) {
+    bdf_free(&b);
+    return -2;
+  }
   while (t < t_max) {
-    if (integ == FC_RK4) { fc_rk4_step(&s, t, dt, y); t += dt; }
-    else if (bdf_advance(&b, &t, t_max, y)) break;
+    if (integ == FC_RK4) {
+      fc_rk4_step(&s, t, dt, y);
+      t += dt;
+    } else if (bdf_advance(&b, &t, t_max, y)) break;
     if (t > t_min) {
       int steady = 1;
-      for (int j = 0; j < FC_NJ; j++) if (fabs(y[nv + j]) >= wtol) { steady = 0; break; }
-      if (steady) { ret = 0; break; }
+      for (int j = 0; j < FC_NJ; j++)
+        if (fabs(y[nv + j]) >= wtol) {
+          steady = 0;
+          break;
+        }
+      if (steady) {
+        ret = 0;
+        break;
+      }
     }
   }
   if (integ == FC_BDF) bdf_free(&b);
@@ -340,13 +382,20 @@ static int series_add(fc_series *s, const fc_sys *sys, double t, const double *y
   return 0;
 }
 
-int fc_simulate_series(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, fc_series *out, char *err, size_t errsz) {
+int fc_simulate_series(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, fc_series *out, char *err,
+                       size_t errsz) {
   memset(out, 0, sizeof *out);
   out->ncol = 1 + FC_NJ + m->ne + m->nn;
   fc_sys s;
   memset(&s, 0, sizeof s);
-  s.m = m; s.ld = &p->load; s.p = p; s.friction = o->friction;
-  if (o->friction && o->integrator == FC_BDF) { snprintf(err, errsz, "friction is integrated with --integrator rk4 (the stick-slip switch is not smooth)"); return -1; }
+  s.m = m;
+  s.ld = &p->load;
+  s.p = p;
+  s.friction = o->friction;
+  if (o->friction && o->integrator == FC_BDF) {
+    snprintf(err, errsz, "friction is integrated with --integrator rk4 (the stick-slip switch is not smooth)");
+    return -1;
+  }
   const int nv = fc_nvars(m);
   double y[2 * FC_MAXV];
   init_state(m, &p->load, y);
@@ -354,20 +403,32 @@ int fc_simulate_series(const fc_model *m, const fc_protocol *p, const fc_sim_opt
   double t_end = o->t_end > 0 ? o->t_end : p->t_end;
   bdf b;
   memset(&b, 0, sizeof b);
-  if (o->integrator == FC_BDF && bdf_init(&b, &s, o->atol, o->rtol)) { bdf_free(&b); snprintf(err, errsz, "out of memory"); return -1; }
+  if (o->integrator == FC_BDF && bdf_init(&b, &s, o->atol, o->rtol)) {
+    bdf_free(&b);
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   double t = 0, t_next = 0;
   long ntot = (long)(t_end / o->t_sample) + 1;
   int ret = 0;
   while (1) {
     if (t >= t_next - 1e-15) {
-      if (series_add(out, &s, t, y)) { snprintf(err, errsz, "out of memory"); ret = -1; goto done; }
+      if (series_add(out, &s, t, y)) {
+        snprintf(err, errsz, "out of memory");
+        ret = -1;
+        goto done;
+      }
       t_next += o->t_sample;
       fc_progress("simulate", out->n, ntot);
     }
     if (t >= t_end - 1e-15) {
       /* the end state is the series' last row, whether or not the end falls on the sampling grid */
       if (!out->n || fabs(out->v[(size_t)(out->n - 1) * (size_t)out->ncol] - t) > 1e-12)
-        if (series_add(out, &s, t, y)) { snprintf(err, errsz, "out of memory"); ret = -1; goto done; }
+        if (series_add(out, &s, t, y)) {
+          snprintf(err, errsz, "out of memory");
+          ret = -1;
+          goto done;
+        }
       break;
     }
     double t1 = t_next < t_end ? t_next : t_end;
@@ -377,28 +438,49 @@ int fc_simulate_series(const fc_model *m, const fc_protocol *p, const fc_sim_opt
     for (int k = 0; k < p->nsteps; k++) {
       double bk[2] = {p->t[k], p->t[k] + p->ramp_s};
       for (int e = 0; e < 2; e++)
-        if (bk[e] > t + 1e-15 && bk[e] <= t1) { t1 = bk[e]; at_break = 1; }
+        if (bk[e] > t + 1e-15 && bk[e] <= t1) {
+          t1 = bk[e];
+          at_break = 1;
+        }
     }
     if (o->integrator == FC_RK4) {
-      while (t < t1 - 1e-15) { double h = dt < t1 - t ? dt : t1 - t; fc_rk4_step(&s, t, h, y); t += h; }
+      while (t < t1 - 1e-15) {
+        double h = dt < t1 - t ? dt : t1 - t;
+        fc_rk4_step(&s, t, h, y);
+        t += h;
+      }
     } else {
       while (t < t1 - 1e-15) {
         int r = bdf_advance(&b, &t, t1, y);
-        if (r) { snprintf(err, errsz, "BDF integration failed at t = %g s (GSL: %s, step %.3g s)", t, gsl_strerror(r), b.h); ret = -1; goto done; }
+        if (r) {
+          snprintf(err, errsz, "BDF integration failed at t = %g s (GSL: %s, step %.3g s)", t, gsl_strerror(r), b.h);
+          ret = -1;
+          goto done;
+        }
       }
-      if (at_break) { gsl_odeiv2_driver_reset(b.drv); b.h = 1e-9; }
+      if (at_break) {
+        gsl_odeiv2_driver_reset(b.drv);
+        b.h = 1e-9;
+      }
     }
-    for (int i = 0; i < 2 * nv; i++) if (!isfinite(y[i])) { snprintf(err, errsz, "the state became non-finite at t = %g s (time step too large?)", t); ret = -1; goto done; }
+    for (int i = 0; i < 2 * nv; i++)
+      if (!isfinite(y[i])) {
+        snprintf(err, errsz, "the state became non-finite at t = %g s (time step too large?)", t);
+        ret = -1;
+        goto done;
+      }
   }
 done:
   if (o->integrator == FC_BDF) bdf_free(&b);
   return ret;
 }
 
-void fc_series_write(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_series *s, const fc_prov *pv, FILE *out) {
+void fc_series_write(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_series *s,
+                     const fc_prov *pv, FILE *out) {
   double dt = o->dt > 0 ? o->dt : fc_rk4_dt(m);
   fc_prov_write(out, pv, "# ");
-  fprintf(out, "# simulate %s, integrator %s, %s, friction %s; protocol %s\n", m->name, o->integrator == FC_RK4 ? "rk4" : "bdf (gsl msbdf, analytic Jacobian)",
+  fprintf(out, "# simulate %s, integrator %s, %s, friction %s; protocol %s\n", m->name,
+          o->integrator == FC_RK4 ? "rk4" : "bdf (gsl msbdf, analytic Jacobian)",
           o->integrator == FC_RK4 ? "fixed step" : "adaptive", o->friction ? "on" : "off", p->path);
   if (o->integrator == FC_RK4) fprintf(out, "# rk4 step %.4g s\n", dt);
   fprintf(out, "t_s");
@@ -414,11 +496,11 @@ void fc_series_write(const fc_model *m, const fc_protocol *p, const fc_sim_opts 
   }
 }
 
-int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_prov *pv, FILE *out, char *err, size_t errsz) {
+int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_prov *pv, FILE *out, char *err,
+                size_t errsz) {
   fc_series s;
   int r = fc_simulate_series(m, p, o, &s, err, errsz);
   if (!r) fc_series_write(m, p, o, &s, pv, out);
   fc_series_free(&s);
   return r;
 }
-

@@ -17,11 +17,11 @@
 
 typedef struct {
   int nsteps;
-  double t[FC_MAXSTEPS];              /* s */
-  fc_input in[FC_MAXSTEPS][FC_NT];    /* complete input set from each step on */
-  double ramp_s;                      /* changes ramp linearly over this time */
-  double t_end;                       /* s */
-  fc_load load;                       /* start posture, contact, rest angles */
+  double t[FC_MAXSTEPS];           /* s */
+  fc_input in[FC_MAXSTEPS][FC_NT]; /* complete input set from each step on */
+  double ramp_s;                   /* changes ramp linearly over this time */
+  double t_end;                    /* s */
+  fc_load load;                    /* start posture, contact, rest angles */
   char path[512];
 } fc_protocol;
 
@@ -33,9 +33,9 @@ void fc_protocol_drive(const fc_model *m, const fc_protocol *p, double t, fc_dri
 typedef enum { FC_RK4 = 0, FC_BDF } fc_integrator;
 typedef struct {
   fc_integrator integrator;
-  double dt;        /* RK4 step (s); 0 = from the model's fastest rate */
-  double t_end;     /* s; 0 = the protocol's */
-  double t_sample;  /* output interval (s) */
+  double dt;       /* RK4 step (s); 0 = from the model's fastest rate */
+  double t_end;    /* s; 0 = the protocol's */
+  double t_sample; /* output interval (s) */
   int friction;
   double atol, rtol; /* BDF tolerances */
 } fc_sim_opts;
@@ -47,7 +47,7 @@ typedef struct {
   const fc_load *ld;
   const fc_protocol *p; /* time-varying drive, or NULL for the constant drive below */
   fc_drive drive;
-  fc_drive drive0;      /* with p == NULL: ramp from drive0 to drive over ramp_s */
+  fc_drive drive0; /* with p == NULL: ramp from drive0 to drive over ramp_s */
   double ramp_s;
   int friction;
   long nrhs;
@@ -79,33 +79,38 @@ int fc_sim_steady(const fc_model *m, const fc_load *ld, fc_integrator integ, dou
 /* a protocol's time series, sampled every o->t_sample s: per sample t (s), the angles (deg), the
    element tensions (N) and the node displacements (mm) */
 typedef struct {
-  int ncol;     /* 1 + FC_NJ + ne + nn */
-  long n, cap;  /* samples, and room for them */
-  double *v;    /* n x ncol, row-major */
+  int ncol;    /* 1 + FC_NJ + ne + nn */
+  long n, cap; /* samples, and room for them */
+  double *v;   /* n x ncol, row-major */
 } fc_series;
 /* integrate (computes only): 0, or -1 with a message (the samples up to the failure kept) */
-int fc_simulate_series(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, fc_series *out, char *err, size_t errsz);
+int fc_simulate_series(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, fc_series *out, char *err,
+                       size_t errsz);
 void fc_series_free(fc_series *s);
 /* the series as CSV, with the provenance and the run's settings in comment lines */
-void fc_series_write(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_series *s, const fc_prov *pv, FILE *out);
+void fc_series_write(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_series *s,
+                     const fc_prov *pv, FILE *out);
 /* both: run a protocol and write its CSV time series */
-int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_prov *pv, FILE *out, char *err, size_t errsz);
+int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_prov *pv, FILE *out, char *err,
+                size_t errsz);
 
 /* quasi-static sequences: continuation between drives; friction as stick-slip (docs/model.md 6) */
 typedef struct {
   int stuck[FC_NJ];
-  double tau_f[FC_NJ];  /* friction torque acting at the end, N mm */
+  double tau_f[FC_NJ]; /* friction torque acting at the end, N mm */
   int iterations;
 } fc_seq_result;
 int fc_sequence_path_friction(const fc_model *m, const fc_load *ld, const fc_drive *da, const fc_drive *db, double *v,
-                           fc_info *info, fc_seq_result *sr);
+                              fc_info *info, fc_seq_result *sr);
 /* a single solve with friction: loading from the initial state with stick-slip */
-int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_state *st, fc_seq_result *sr);
+int fc_sequence_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_state *st, fc_seq_result *sr);
 /* run every step of a sequence file; one CSV row per step */
-int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const fc_prov *pv, FILE *out, char *err, size_t errsz);
+int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const fc_prov *pv, FILE *out, char *err,
+                    size_t errsz);
 /* the same, returning the state vector after each step (v[step], q then nodes) and which joints
    stuck (friction); 0, or -1 - step where a step failed */
-int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*v)[FC_MAXV], int (*stuck)[FC_NJ], double *resid);
+int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*v)[FC_MAXV], int (*stuck)[FC_NJ],
+                       double *resid);
 /* the same, returning the posture after each step (q[step][joint], rad) */
 int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]);
 /* the same, keeping the steps before a failure: 0 all converged, or the number (1-based) of the

@@ -67,7 +67,8 @@ static int seen_add(fc_ini *c, const char *sec, const char *key) {
     int cap = c->capseen ? 2 * c->capseen : 64;
     fc_ini_seen *t = realloc(c->seen, sizeof *t * (size_t)cap);
     if (!t) return -1;
-    c->seen = t; c->capseen = cap;
+    c->seen = t;
+    c->capseen = cap;
   }
   fc_ini_seen *e = &c->seen[c->nseen++];
   snprintf(e->sec, sizeof e->sec, "%s", sec);
@@ -82,7 +83,9 @@ static int checked(void *u, const char *sec, const char *name, const char *value
   if (c->err[0]) return 0;
   if (name && c->indented) {
     char msg[200];
-    snprintf(msg, sizeof msg, "an indented line (a continuation of %s for the INI reader); write every key on its own line, unindented", name);
+    snprintf(msg, sizeof msg,
+             "an indented line (a continuation of %s for the INI reader); write every key on its own line, unindented",
+             name);
     return fc_ini_fail(c, sec, name, value, msg);
   }
   if (strcmp(sec, c->cur)) {
@@ -100,7 +103,8 @@ static int checked(void *u, const char *sec, const char *name, const char *value
     int first = seen_find(c, sec, name);
     if (first) {
       char msg[160];
-      snprintf(msg, sizeof msg, "%s is given a second time in [%s] (first at line %d); each key once", name, sec, first);
+      snprintf(msg, sizeof msg, "%s is given a second time in [%s] (first at line %d); each key once", name, sec,
+               first);
       return fc_ini_fail(c, sec, name, value, msg);
     }
     if (seen_add(c, sec, name)) return fc_ini_fail(c, sec, name, value, "out of memory");
@@ -109,18 +113,38 @@ static int checked(void *u, const char *sec, const char *name, const char *value
 }
 
 int fc_ini_parse(const char *path, fc_ini *c, ini_handler h, char *err, size_t errsz) {
-  c->line = 0; c->err_line = 0; c->err[0] = 0;
-  c->h = h; c->seen = NULL; c->nseen = c->capseen = 0; c->cur[0] = 0; c->indented = 0; c->sec_line = 0;
+  c->line = 0;
+  c->err_line = 0;
+  c->err[0] = 0;
+  c->h = h;
+  c->seen = NULL;
+  c->nseen = c->capseen = 0;
+  c->cur[0] = 0;
+  c->indented = 0;
+  c->sec_line = 0;
   c->f = fopen(path, "r");
-  if (!c->f) { snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno)); return -1; }
+  if (!c->f) {
+    snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno));
+    return -1;
+  }
   int rc = ini_parse_stream(reader, c, checked, c);
   fclose(c->f);
   c->f = NULL;
   free(c->seen);
-  c->seen = NULL; c->nseen = c->capseen = 0;
-  if (c->err[0]) { snprintf(err, errsz, "%s:%d: %s", path, c->err_line, c->err); return -1; }
-  if (rc > 0) { snprintf(err, errsz, "%s:%d: not INI syntax (expected [section] or key = value)", path, rc); return -1; }
-  if (rc < 0) { snprintf(err, errsz, "%s: cannot read", path); return -1; }
+  c->seen = NULL;
+  c->nseen = c->capseen = 0;
+  if (c->err[0]) {
+    snprintf(err, errsz, "%s:%d: %s", path, c->err_line, c->err);
+    return -1;
+  }
+  if (rc > 0) {
+    snprintf(err, errsz, "%s:%d: not INI syntax (expected [section] or key = value)", path, rc);
+    return -1;
+  }
+  if (rc < 0) {
+    snprintf(err, errsz, "%s: cannot read", path);
+    return -1;
+  }
   return 0;
 }
 
@@ -128,13 +152,22 @@ void fc_ini_escape(const char *s, char *out, size_t n) {
   size_t k = 0;
   const unsigned char *p = (const unsigned char *)s;
   while (*p && k + 5 < n) {
-    if (*p == '\n' || *p == '\r') { p++; continue; }
-    if (*p >= 0x20 && *p < 0x7f) { out[k++] = (char)*p++; continue; }
+    if (*p == '\n' || *p == '\r') {
+      p++;
+      continue;
+    }
+    if (*p >= 0x20 && *p < 0x7f) {
+      out[k++] = (char)*p++;
+      continue;
+    }
     /* a well-formed UTF-8 sequence is kept (a name with accents), anything else escaped */
     int len = *p >= 0xc2 && *p <= 0xdf ? 2 : *p >= 0xe0 && *p <= 0xef ? 3 : *p >= 0xf0 && *p <= 0xf4 ? 4 : 0;
     int ok = len > 0 && k + (size_t)len < n;
     for (int i = 1; ok && i < len; i++) ok = (p[i] & 0xc0) == 0x80;
-    if (ok) { for (int i = 0; i < len; i++) out[k++] = (char)*p++; continue; }
+    if (ok) {
+      for (int i = 0; i < len; i++) out[k++] = (char)*p++;
+      continue;
+    }
     k += (size_t)snprintf(out + k, n - k, "\\x%02x", *p++);
   }
   if (n) out[k < n ? k : n - 1] = 0;

@@ -21,8 +21,8 @@ typedef struct {
   fc_ini_seen *seen;
   int nseen, capseen;
   char cur[128];
-  int indented;  /* the line being read starts with a blank */
-  int sec_line;  /* the line of the latest [section] header */
+  int indented; /* the line being read starts with a blank */
+  int sec_line; /* the line of the latest [section] header */
 } fc_ini;
 
 /* parse path with handler h, whose user pointer is the caller's struct beginning with an fc_ini.

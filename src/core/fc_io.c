@@ -44,11 +44,16 @@ void fc_prov_write(FILE *f, const fc_prov *p, const char *prefix) {
 
 int fc_prov_chunks(const fc_prov *p, const char *keys[], const char *values[], char bufs[][512]) {
   if (!p) p = &no_prov;
-  keys[0] = "Software"; snprintf(bufs[0], 512, "fingercap %s", FC_VERSION);
-  keys[1] = "fingercap model"; snprintf(bufs[1], 512, "%s", p->model);
-  keys[2] = "fingercap params checksum"; snprintf(bufs[2], 512, "fnv1a64:%016llx", (unsigned long long)p->checksum);
-  keys[3] = "fingercap seed"; snprintf(bufs[3], 512, "%ld", p->seed);
-  keys[4] = "fingercap command"; snprintf(bufs[4], 512, "%.500s", p->command);
+  keys[0] = "Software";
+  snprintf(bufs[0], 512, "fingercap %s", FC_VERSION);
+  keys[1] = "fingercap model";
+  snprintf(bufs[1], 512, "%s", p->model);
+  keys[2] = "fingercap params checksum";
+  snprintf(bufs[2], 512, "fnv1a64:%016llx", (unsigned long long)p->checksum);
+  keys[3] = "fingercap seed";
+  snprintf(bufs[3], 512, "%ld", p->seed);
+  keys[4] = "fingercap command";
+  snprintf(bufs[4], 512, "%.500s", p->command);
   for (int i = 0; i < 5; i++) values[i] = bufs[i];
   return 5;
 }
@@ -78,7 +83,10 @@ static void slot_free(_Atomic(void *) *list, int n, void *p) {
 int fc_out_open(fc_out *o, const char *path) {
   memset(o, 0, sizeof *o);
   snprintf(o->path, sizeof o->path, "%s", path);
-  if (!strcmp(path, "-")) { o->f = stdout; return 0; }
+  if (!strcmp(path, "-")) {
+    o->f = stdout;
+    return 0;
+  }
   snprintf(o->tmp, sizeof o->tmp, "%s.tmp%ld", path, (long)getpid());
   o->f = fopen(o->tmp, "w");
   if (!o->f) return -1;
@@ -86,13 +94,14 @@ int fc_out_open(fc_out *o, const char *path) {
   return 0;
 }
 
-static void unlist(fc_out *o) {
-  slot_free(open_list, MAXOPEN, o);
-}
+static void unlist(fc_out *o) { slot_free(open_list, MAXOPEN, o); }
 
 /* a table's field that is not a finite number ("nan", "-inf", ...) */
 static int nonfinite_field(const char *a, size_t n) {
-  while (n && (*a == ' ' || *a == '+' || *a == '-')) { a++; n--; }
+  while (n && (*a == ' ' || *a == '+' || *a == '-')) {
+    a++;
+    n--;
+  }
   while (n && a[n - 1] == ' ') n--;
   static const char *w[3] = {"nan", "inf", "infinity"};
   for (int i = 0; i < 3; i++)
@@ -105,12 +114,18 @@ static int nonfinite_field(const char *a, size_t n) {
    here, once for every writer, before the file is put in place. Comment lines stay as written. */
 static int csv_blank_nonfinite(const char *src, const char *dst) {
   FILE *in = fopen(src, "r"), *out = in ? fopen(dst, "w") : NULL;
-  if (!out) { if (in) fclose(in); return -1; }
+  if (!out) {
+    if (in) fclose(in);
+    return -1;
+  }
   char *line = NULL;
   size_t cap = 0;
   ssize_t len;
   while ((len = getline(&line, &cap, in)) > 0) {
-    if (line[0] == '#') { fwrite(line, 1, (size_t)len, out); continue; }
+    if (line[0] == '#') {
+      fwrite(line, 1, (size_t)len, out);
+      continue;
+    }
     size_t a = 0;
     int quoted = 0;
     for (size_t i = 0; i <= (size_t)len; i++) {
@@ -132,7 +147,10 @@ static int csv_blank_nonfinite(const char *src, const char *dst) {
 }
 
 int fc_out_commit(fc_out *o) {
-  if (o->f == stdout) { fflush(stdout); return ferror(stdout) ? -1 : 0; }
+  if (o->f == stdout) {
+    fflush(stdout);
+    return ferror(stdout) ? -1 : 0;
+  }
   int bad = ferror(o->f);
   bad |= fclose(o->f) != 0;
   o->f = NULL;
@@ -145,7 +163,10 @@ int fc_out_commit(fc_out *o) {
     if (bad) remove(t2);
     else bad = rename(t2, o->tmp) != 0;
   }
-  if (!bad && rename(o->tmp, o->path) == 0) { unlist(o); return 0; }
+  if (!bad && rename(o->tmp, o->path) == 0) {
+    unlist(o);
+    return 0;
+  }
   remove(o->tmp);
   unlist(o);
   return -1;
@@ -166,7 +187,10 @@ static void remove_tree_async(const char *path) {
     execl("/bin/rm", "rm", "-rf", "--", path, (char *)NULL);
     _exit(127);
   }
-  if (pid > 0) { int st; while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {} }
+  if (pid > 0) {
+    int st;
+    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
+  }
 }
 
 void fc_out_cleanup_all(void) {
@@ -181,7 +205,9 @@ void fc_out_cleanup_all(void) {
 }
 
 static int rm_entry(const char *p, const struct stat *sb, int flag, struct FTW *ftw) {
-  (void)sb; (void)flag; (void)ftw;
+  (void)sb;
+  (void)flag;
+  (void)ftw;
   return remove(p);
 }
 
@@ -193,10 +219,20 @@ int fc_mkdirs(const char *dir, char *err, size_t errsz) {
   char buf[1100];
   snprintf(buf, sizeof buf, "%s", dir);
   for (char *p = buf + 1; *p; p++)
-    if (*p == '/') { *p = 0; mkdir(buf, 0777); *p = '/'; }
-  if (mkdir(buf, 0777) && errno != EEXIST) { snprintf(err, errsz, "%s: cannot create: %s", dir, strerror(errno)); return -1; }
+    if (*p == '/') {
+      *p = 0;
+      mkdir(buf, 0777);
+      *p = '/';
+    }
+  if (mkdir(buf, 0777) && errno != EEXIST) {
+    snprintf(err, errsz, "%s: cannot create: %s", dir, strerror(errno));
+    return -1;
+  }
   struct stat st;
-  if (stat(buf, &st) || !S_ISDIR(st.st_mode)) { snprintf(err, errsz, "%s: exists and is not a folder", dir); return -1; }
+  if (stat(buf, &st) || !S_ISDIR(st.st_mode)) {
+    snprintf(err, errsz, "%s: exists and is not a folder", dir);
+    return -1;
+  }
   return 0;
 }
 
@@ -206,8 +242,13 @@ static const char MARK[] = ".fingercap-output";
 static void remove_stale_stages(const char *dir) {
   char parent[1100], base[1100];
   const char *sl = strrchr(dir, '/');
-  if (sl) { snprintf(parent, sizeof parent, "%.*s", (int)(sl - dir), dir); snprintf(base, sizeof base, "%s", sl + 1); }
-  else { snprintf(parent, sizeof parent, "."); snprintf(base, sizeof base, "%s", dir); }
+  if (sl) {
+    snprintf(parent, sizeof parent, "%.*s", (int)(sl - dir), dir);
+    snprintf(base, sizeof base, "%s", sl + 1);
+  } else {
+    snprintf(parent, sizeof parent, ".");
+    snprintf(base, sizeof base, "%s", dir);
+  }
   if (!parent[0]) snprintf(parent, sizeof parent, "/");
   DIR *d = opendir(parent);
   if (!d) return;
@@ -233,18 +274,31 @@ int fc_outdir_begin(fc_outdir *o, const char *dir, int force, char *err, size_t 
   snprintf(o->dir, sizeof o->dir, "%.*s", (int)n, dir);
   struct stat st;
   if (stat(o->dir, &st) == 0) {
-    if (!S_ISDIR(st.st_mode)) { snprintf(err, errsz, "%s: exists and is not a folder", o->dir); return -1; }
-    if (!force) { snprintf(err, errsz, "%s: the output folder exists; pass --force to replace it", o->dir); return -1; }
+    if (!S_ISDIR(st.st_mode)) {
+      snprintf(err, errsz, "%s: exists and is not a folder", o->dir);
+      return -1;
+    }
+    if (!force) {
+      snprintf(err, errsz, "%s: the output folder exists; pass --force to replace it", o->dir);
+      return -1;
+    }
     /* --force replaces a folder fingercap wrote (its mark inside), or an empty one; never another */
     char mk[1200];
     snprintf(mk, sizeof mk, "%s/%s", o->dir, MARK);
     DIR *d = opendir(o->dir);
     int empty = 1;
     struct dirent *e;
-    while (d && (e = readdir(d))) if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) { empty = 0; break; }
+    while (d && (e = readdir(d)))
+      if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) {
+        empty = 0;
+        break;
+      }
     if (d) closedir(d);
     if (!empty && access(mk, F_OK) != 0) {
-      snprintf(err, errsz, "%s: exists and is not a fingercap output folder (no %s in it); --force replaces only fingercap's own folders: remove it or choose another --out", o->dir, MARK);
+      snprintf(err, errsz,
+               "%s: exists and is not a fingercap output folder (no %s in it); --force replaces only fingercap's own "
+               "folders: remove it or choose another --out",
+               o->dir, MARK);
       return -1;
     }
     o->replace = 1;
@@ -265,20 +319,25 @@ const char *fc_outdir_shown(const char *dir) {
   return dir;
 }
 
-static void unstage(fc_outdir *o) {
-  slot_free(stage_list, MAXSTAGE, o);
-}
+static void unstage(fc_outdir *o) { slot_free(stage_list, MAXSTAGE, o); }
 
 int fc_outdir_commit(fc_outdir *o, const fc_prov *pv, char *err, size_t errsz) {
   char mk[1200];
   snprintf(mk, sizeof mk, "%s/%s", o->stage, MARK);
   FILE *f = fopen(mk, "w");
-  if (f) { fc_prov_write(f, pv, ""); fclose(f); }
+  if (f) {
+    fc_prov_write(f, pv, "");
+    fclose(f);
+  }
   char old[1200] = "";
   if (o->replace) {
     snprintf(old, sizeof old, "%s.old-%ld", o->dir, (long)getpid());
     remove_tree(old);
-    if (rename(o->dir, old)) { snprintf(err, errsz, "%s: cannot replace: %s", o->dir, strerror(errno)); fc_outdir_abort(o); return -1; }
+    if (rename(o->dir, old)) {
+      snprintf(err, errsz, "%s: cannot replace: %s", o->dir, strerror(errno));
+      fc_outdir_abort(o);
+      return -1;
+    }
   }
   if (rename(o->stage, o->dir)) {
     snprintf(err, errsz, "%s: cannot create: %s", o->dir, strerror(errno));
@@ -307,7 +366,10 @@ const char *fc_path(char *buf, size_t n, const char *dir, const char *name) {
 
 uint64_t fc_fnv(uint64_t h, const void *bytes, size_t n) {
   const unsigned char *b = bytes;
-  for (size_t i = 0; i < n; i++) { h ^= b[i]; h *= 1099511628211ULL; }
+  for (size_t i = 0; i < n; i++) {
+    h ^= b[i];
+    h *= 1099511628211ULL;
+  }
   return h;
 }
 
@@ -356,7 +418,9 @@ static void progress_draw(const char *what, long done, long total) {
   /* a new bar (another label, or counting from the start again): its rate from here */
   if (strncmp(label, what, sizeof label - 1) || done < last_done) {
     snprintf(label, sizeof label, "%s", what);
-    done0 = done; t0 = now; last.tv_sec = 0;
+    done0 = done;
+    t0 = now;
+    last.tv_sec = 0;
   }
   last_done = done;
   double since = (double)(now.tv_sec - last.tv_sec) + 1e-9 * (double)(now.tv_nsec - last.tv_nsec);
@@ -369,7 +433,8 @@ static void progress_draw(const char *what, long done, long total) {
   fprintf(stderr, "] %3d%% %ld/%ld", (int)(100 * done / total), done, total);
   if (done > done0 && el > 0 && (el > 0.5 || done >= total)) {
     double rate = (double)(done - done0) / el, eta = (double)(total - done) / rate;
-    if (done < total) fprintf(stderr, "  %.3g/s  ETA %ld:%02ld:%02ld ", rate, (long)eta / 3600, (long)eta / 60 % 60, (long)eta % 60);
+    if (done < total)
+      fprintf(stderr, "  %.3g/s  ETA %ld:%02ld:%02ld ", rate, (long)eta / 3600, (long)eta / 60 % 60, (long)eta % 60);
     else fprintf(stderr, "  %.3g/s  in %ld:%02ld:%02ld ", rate, (long)el / 3600, (long)el / 60 % 60, (long)el % 60);
   }
   if (done >= total) fputc('\n', stderr);

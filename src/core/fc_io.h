@@ -38,8 +38,8 @@ int fc_prov_chunks(const fc_prov *p, const char *keys[], const char *values[], c
 
 /* path "-" writes to stdout directly */
 int fc_out_open(fc_out *o, const char *path);
-int fc_out_commit(fc_out *o);  /* fclose + rename; -1 on any write error (the file is removed) */
-void fc_out_abort(fc_out *o);  /* remove the temporary file */
+int fc_out_commit(fc_out *o); /* fclose + rename; -1 on any write error (the file is removed) */
+void fc_out_abort(fc_out *o); /* remove the temporary file */
 /* remove every uncommitted temporary file and staging folder: async-signal-safe, for the
    command line's signal handlers (the library installs none) and its error exits */
 void fc_out_cleanup_all(void);
@@ -56,7 +56,7 @@ typedef struct {
 } fc_outdir;
 int fc_outdir_begin(fc_outdir *o, const char *dir, int force, char *err, size_t errsz);
 int fc_outdir_commit(fc_outdir *o, const fc_prov *pv, char *err, size_t errsz); /* the mark file records pv */
-void fc_outdir_abort(fc_outdir *o); /* remove the staging folder */
+void fc_outdir_abort(fc_outdir *o);                                             /* remove the staging folder */
 /* the folder a writer should name in what it writes: DIR for its staging folder, else dir */
 const char *fc_outdir_shown(const char *dir);
 /* a folder and its parents (a sub-folder of a staging folder); 0, or -1 with a message */

@@ -5,8 +5,10 @@
 
 void fc_json_escape(FILE *f, const char *s) {
   for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
-    if (*p == '"' || *p == '\\') { fputc('\\', f); fputc(*p, f); }
-    else if (*p == '\n') fputs("\\n", f);
+    if (*p == '"' || *p == '\\') {
+      fputc('\\', f);
+      fputc(*p, f);
+    } else if (*p == '\n') fputs("\\n", f);
     else if (*p == '\t') fputs("\\t", f);
     else if (*p == '\r') fputs("\\r", f);
     else if (*p < 0x20 || *p == 0x7f) fprintf(f, "\\u%04x", *p);
@@ -18,7 +20,11 @@ void fc_json_escape(FILE *f, const char *s) {
 static void lead(fc_json *j, const char *key) {
   int d = j->depth;
   if (d > 0 && j->count[d - 1]++) fputs(j->lines && d == 1 ? ",\n " : ", ", j->f);
-  if (key) { fputc('"', j->f); fc_json_escape(j->f, key); fputs("\": ", j->f); }
+  if (key) {
+    fputc('"', j->f);
+    fc_json_escape(j->f, key);
+    fputs("\": ", j->f);
+  }
 }
 
 void fc_json_begin(fc_json *j, FILE *f, int lines) {
@@ -31,7 +37,10 @@ void fc_json_begin(fc_json *j, FILE *f, int lines) {
 static void open_(fc_json *j, const char *key, char c) {
   lead(j, key);
   fputc(c, j->f);
-  if (j->depth < 32) { j->count[j->depth] = 0; j->kind[j->depth] = c == '['; }
+  if (j->depth < 32) {
+    j->count[j->depth] = 0;
+    j->kind[j->depth] = c == '[';
+  }
   j->depth++;
 }
 
@@ -53,7 +62,10 @@ void fc_json_numf(fc_json *j, const char *key, const char *fmt, double v) {
   else fputs("null", j->f);
 }
 
-void fc_json_int(fc_json *j, const char *key, long v) { lead(j, key); fprintf(j->f, "%ld", v); }
+void fc_json_int(fc_json *j, const char *key, long v) {
+  lead(j, key);
+  fprintf(j->f, "%ld", v);
+}
 
 void fc_json_str(fc_json *j, const char *key, const char *s) {
   lead(j, key);
@@ -62,8 +74,14 @@ void fc_json_str(fc_json *j, const char *key, const char *s) {
   fputc('"', j->f);
 }
 
-void fc_json_bool(fc_json *j, const char *key, int b) { lead(j, key); fputs(b ? "true" : "false", j->f); }
-void fc_json_null(fc_json *j, const char *key) { lead(j, key); fputs("null", j->f); }
+void fc_json_bool(fc_json *j, const char *key, int b) {
+  lead(j, key);
+  fputs(b ? "true" : "false", j->f);
+}
+void fc_json_null(fc_json *j, const char *key) {
+  lead(j, key);
+  fputs("null", j->f);
+}
 
 void fc_json_vec(fc_json *j, const char *key, const double *v, int n) {
   fc_json_arr(j, key);

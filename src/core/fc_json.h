@@ -15,7 +15,7 @@ typedef struct {
   FILE *f;
   int depth;
   int count[32]; /* values written at each level */
-  char kind[32];  /* 0 object, 1 array */
+  char kind[32]; /* 0 object, 1 array */
   int lines;     /* top-level object: each key on its own line */
 } fc_json;
 

@@ -35,7 +35,10 @@ static void choice_words(const char *w, char *buf, size_t n) {
   int nbar = 0;
   for (const char *p = w; *p; p++) nbar += *p == '|';
   for (const char *p = w; *p && k + 8 < n; p++) {
-    if (*p != '|') { buf[k++] = *p; continue; }
+    if (*p != '|') {
+      buf[k++] = *p;
+      continue;
+    }
     const char *sep = --nbar ? ", " : " or ";
     while (*sep) buf[k++] = *sep++;
   }
@@ -43,7 +46,10 @@ static void choice_words(const char *w, char *buf, size_t n) {
 }
 
 void fc_keys_expect(const fc_key *k, char *buf, size_t n) {
-  if (k->expect) { snprintf(buf, n, "%s", k->expect); return; }
+  if (k->expect) {
+    snprintf(buf, n, "%s", k->expect);
+    return;
+  }
   switch (k->type) {
   case FC_KEY_NUM: snprintf(buf, n, "a number %g..%g", k->lo, k->hi); break;
   case FC_KEY_INT:
@@ -69,7 +75,8 @@ int fc_keys_apply(const fc_key *k, void *obj, const char *val, char *why, size_t
   case FC_KEY_NUM:
   case FC_KEY_INT:
   case FC_KEY_LONG:
-    if (fc_ini_number(val, &x) || !(x >= k->lo && x <= k->hi) || (k->type != FC_KEY_NUM && x != floor(x))) return refuse(k, why, n);
+    if (fc_ini_number(val, &x) || !(x >= k->lo && x <= k->hi) || (k->type != FC_KEY_NUM && x != floor(x)))
+      return refuse(k, why, n);
     if (k->type == FC_KEY_NUM) *(double *)f = x;
     else if (k->type == FC_KEY_INT) *(int *)f = (int)x;
     else *(long *)f = (long)x;

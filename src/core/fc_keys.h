@@ -24,19 +24,19 @@ typedef enum {
 } fc_key_type;
 
 typedef struct fc_key {
-  const char *key;     /* in the file ("samples"); NULL: the command line only */
-  const char *opt;     /* on the command line ("--samples"); NULL: files only (both NULL: the table's end) */
+  const char *key; /* in the file ("samples"); NULL: the command line only */
+  const char *opt; /* on the command line ("--samples"); NULL: files only (both NULL: the table's end) */
   fc_key_type type;
-  size_t off;          /* offsetof the field in the struct */
-  size_t size;         /* FC_KEY_STR: the field's size */
-  double lo, hi;       /* FC_KEY_NUM, _INT, _LONG: the range */
-  const char *choices; /* FC_KEY_CHOICE: the words, |-separated */
+  size_t off;                                                  /* offsetof the field in the struct */
+  size_t size;                                                 /* FC_KEY_STR: the field's size */
+  double lo, hi;                                               /* FC_KEY_NUM, _INT, _LONG: the range */
+  const char *choices;                                         /* FC_KEY_CHOICE: the words, |-separated */
   int (*parse)(void *obj, const char *v, char *why, size_t n); /* FC_KEY_CALL: 0, or -1 with why */
-  const char *def;     /* the default, as the file would spell it (NULL: none, or set by code) */
-  const char *expect;  /* what the value must be, for messages and help */
-  const char *help;    /* what the setting does, one line */
-  unsigned scope;      /* who takes it: a mask the table's owner defines (for an analysis, its types) */
-  size_t line_off;     /* offsetof an int that records the line it was read from (0: none) */
+  const char *def;    /* the default, as the file would spell it (NULL: none, or set by code) */
+  const char *expect; /* what the value must be, for messages and help */
+  const char *help;   /* what the setting does, one line */
+  unsigned scope;     /* who takes it: a mask the table's owner defines (for an analysis, its types) */
+  size_t line_off;    /* offsetof an int that records the line it was read from (0: none) */
 } fc_key;
 
 /* the first row of key (or, opt not 0, of the command-line option key), within scope (0: any) */

@@ -7,7 +7,9 @@
 
 static void cross3(const double a[3], const double b[3], double c[3]) {
   double t0 = a[1] * b[2] - a[2] * b[1], t1 = a[2] * b[0] - a[0] * b[2], t2 = a[0] * b[1] - a[1] * b[0];
-  c[0] = t0; c[1] = t1; c[2] = t2;
+  c[0] = t0;
+  c[1] = t1;
+  c[2] = t2;
 }
 
 /* rotation matrices, row-major */
@@ -38,7 +40,9 @@ void fc_kin_eval(const fc_model *m, const double q[FC_NJ], fc_kin *k) {
   double p[3] = {0, 0, 0};
   for (int j = FC_MCP; j <= FC_DIP; j++) {
     /* flexion axis: the local z after the preceding rotations */
-    k->z[j][0] = R[2]; k->z[j][1] = R[5]; k->z[j][2] = R[8];
+    k->z[j][0] = R[2];
+    k->z[j][1] = R[5];
+    k->z[j][2] = R[8];
     memcpy(k->o[j], p, sizeof p);
     rot_z(q[j], Rz);
     matmul(R, Rz, R);
@@ -50,7 +54,10 @@ void fc_kin_eval(const fc_model *m, const double q[FC_NJ], fc_kin *k) {
   for (int j = 0; j < FC_NJ; j++) {
     double d[3] = {p[0] - k->o[j][0], p[1] - k->o[j][1], p[2] - k->o[j][2]}, c[3];
     cross3(k->z[j], d, c);
-    for (int r = 0; r < 3; r++) { k->J[r][j] = c[r]; k->Jw[r][j] = k->z[j][r]; }
+    for (int r = 0; r < 3; r++) {
+      k->J[r][j] = c[r];
+      k->Jw[r][j] = k->z[j][r];
+    }
   }
 }
 

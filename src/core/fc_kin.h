@@ -8,12 +8,12 @@
 #include "fc_model.h"
 
 typedef struct {
-  double tip[3];          /* fingertip, base frame, mm */
-  double o[FC_NJ][3];     /* joint centres */
-  double z[FC_NJ][3];     /* joint axes (unit), base frame */
-  double R[9];            /* distal-phalanx frame, row-major; columns x_d, y_d, z_d */
-  double J[3][FC_NJ];     /* d tip / d q, mm/rad */
-  double Jw[3][FC_NJ];    /* angular velocity Jacobian (the axes), 1/rad */
+  double tip[3];       /* fingertip, base frame, mm */
+  double o[FC_NJ][3];  /* joint centres */
+  double z[FC_NJ][3];  /* joint axes (unit), base frame */
+  double R[9];         /* distal-phalanx frame, row-major; columns x_d, y_d, z_d */
+  double J[3][FC_NJ];  /* d tip / d q, mm/rad */
+  double Jw[3][FC_NJ]; /* angular velocity Jacobian (the axes), 1/rad */
 } fc_kin;
 
 void fc_kin_eval(const fc_model *m, const double q[FC_NJ], fc_kin *k);

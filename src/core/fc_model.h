@@ -10,10 +10,10 @@
 
 #define FC_VERSION "0.1.0"
 
-#define FC_NJ 4      /* joints: ab, mcp, pip, dip */
-#define FC_NT 8      /* input tendons at most (a model has nt: six by default, seven with EDC and EIP) */
-#define FC_MAXN 12   /* nodes at most */
-#define FC_MAXE 40   /* elements at most */
+#define FC_NJ 4    /* joints: ab, mcp, pip, dip */
+#define FC_NT 8    /* input tendons at most (a model has nt: six by default, seven with EDC and EIP) */
+#define FC_MAXN 12 /* nodes at most */
+#define FC_MAXE 40 /* elements at most */
 #define FC_MAXV (FC_NJ + FC_MAXN)
 #define FC_MAXTAB 64 /* points of a `table` crossing */
 #define FC_NAMELEN 16
@@ -21,14 +21,14 @@
 enum { FC_AB = 0, FC_MCP, FC_PIP, FC_DIP };
 enum { FC_FDP = 0, FC_FDS, FC_ED, FC_LUM, FC_DI, FC_PI };
 
-extern const char *const fc_joint_name[FC_NJ];  /* "ab","mcp","pip","dip" */
-#define FC_NSTD 6    /* the built-in sets' tendons */
+extern const char *const fc_joint_name[FC_NJ];   /* "ab","mcp","pip","dip" */
+#define FC_NSTD 6                                /* the built-in sets' tendons */
 extern const char *const fc_std_tendon[FC_NSTD]; /* "FDP","FDS","ED","LUM","DI","PI" */
 /* the tendon names an analysis or bounds file may use before a model is open (the six, then EDC
    and EIP): jobs index their per-tendon settings by this list */
 extern const char *const fc_known_tendon[FC_NT];
 int fc_known_tendon_index(const char *name);
-extern const char *const fc_bone_name[3];       /* "proximal","middle","distal" */
+extern const char *const fc_bone_name[3]; /* "proximal","middle","distal" */
 
 /* crossing forms of docs/model.md section 3 */
 typedef enum {
@@ -77,27 +77,27 @@ typedef struct fc_model {
   char name[32];
   double seg[3]; /* proximal, middle, distal segment lengths, mm */
   /* joints */
-  double q0[FC_NJ];   /* rest angles, rad */
-  double kj[FC_NJ];   /* N mm/rad */
+  double q0[FC_NJ]; /* rest angles, rad */
+  double kj[FC_NJ]; /* N mm/rad */
   /* passive joint moment beyond the linear spring (docs/model.md 4, "Passive joint moments"): the
      double exponential A (exp(B (q - qa)) - 1) - C (exp(D (qb - q)) - 1) added to kj (q - q_rest),
      offset so that the whole moment vanishes at the rest angle. pas[j] = {A N mm, B 1/rad, qa rad,
      C N mm, D 1/rad, qb rad}; A = C = 0 (the default) is the linear spring alone. */
   double pas[FC_NJ][6];
-  double bj[FC_NJ];   /* N mm s/rad */
-  double Ij[FC_NJ];   /* N s^2 mm (inertia) */
-  double qmin[FC_NJ], qmax[FC_NJ]; /* rad */
-  int ab_coupling;    /* flexion-dependent ab-ad range (docs/model.md 4.3) */
+  double bj[FC_NJ];                           /* N mm s/rad */
+  double Ij[FC_NJ];                           /* N s^2 mm (inertia) */
+  double qmin[FC_NJ], qmax[FC_NJ];            /* rad */
+  int ab_coupling;                            /* flexion-dependent ab-ad range (docs/model.md 4.3) */
   double ab_full_mcp, ab_end_mcp, ab_end_lim; /* rad: full range below ab_full_mcp, +-ab_end_lim at ab_end_mcp */
   /* friction (docs/model.md section 6) */
-  int friction;       /* default on/off for this set */
+  int friction;                                           /* default on/off for this set */
   double fric_c[FC_NJ], fric_mus[FC_NJ], fric_muk[FC_NJ]; /* N mm, mm, mm */
   /* tendons */
-  int nt;                             /* input tendons */
-  char tname[FC_NT][FC_NAMELEN];      /* their names, in the order of the [tendon] sections */
-  double fmax[FC_NT]; /* N */
-  double fmin;        /* N, effort-input floor */
-  double K_soft;      /* N/mm, soft attachment */
+  int nt;                        /* input tendons */
+  char tname[FC_NT][FC_NAMELEN]; /* their names, in the order of the [tendon] sections */
+  double fmax[FC_NT];            /* N */
+  double fmin;                   /* N, effort-input floor */
+  double K_soft;                 /* N/mm, soft attachment */
   /* nodes */
   int nn;
   char node_name[FC_MAXN][FC_NAMELEN];
@@ -107,8 +107,8 @@ typedef struct fc_model {
   int ne;
   fc_element el[FC_MAXE];
   /* contact defaults */
-  double k_env; /* N/mm */
-  double k_rot; /* N mm/rad */
+  double k_env;  /* N/mm */
+  double k_rot;  /* N mm/rad */
   double k_stop; /* N mm/rad, the dynamic model's range-of-motion stops (penalty springs) */
   /* solver options */
   double tol_joint; /* N mm */
@@ -144,14 +144,14 @@ int fc_model_finish_member(fc_model *m, char *err, size_t errsz);
    are read and printed by their own code. The file's value times scale is the model's. */
 typedef enum { FC_PF_NUM = 0, FC_PF_INT, FC_PF_ONOFF } fc_pf_type;
 typedef struct {
-  const char *section;  /* "model", "solver", or per item "joint", "tendon", "element" */
+  const char *section; /* "model", "solver", or per item "joint", "tendon", "element" */
   const char *key;
   fc_pf_type type;
-  size_t off;           /* offsetof the field (a double, or an int) in fc_model; per item the first's */
-  size_t stride;        /* per item: bytes from one item's field to the next's */
-  double scale;         /* the model's unit per the file's */
-  double print_mul;     /* printed as the model's value times this (0: divided by scale) */
-  double lo, hi;        /* in the file's unit */
+  size_t off;       /* offsetof the field (a double, or an int) in fc_model; per item the first's */
+  size_t stride;    /* per item: bytes from one item's field to the next's */
+  double scale;     /* the model's unit per the file's */
+  double print_mul; /* printed as the model's value times this (0: divided by scale) */
+  double lo, hi;    /* in the file's unit */
   const char *unit;
 } fc_pfield;
 extern const fc_pfield fc_model_fields[];

@@ -15,7 +15,6 @@
 
 #include "fc_ini.h"
 
-
 static const double DEG = M_PI / 180.0;
 
 #define M_(f) offsetof(fc_model, f)
@@ -48,7 +47,8 @@ const fc_pfield fc_model_fields[] = {
     {"joint", "friction_mus_mm", FC_PF_NUM, J_(fric_mus), 1, 0, 0, 100, "mm"},
     {"joint", "friction_muk_mm", FC_PF_NUM, J_(fric_muk), 1, 0, 0, 100, "mm"},
     {"tendon", "max_force_N", FC_PF_NUM, J_(fmax), 1, 0, 1e-6, 1e5, "N"},
-    {"element", "stiffness_N_per_mm", FC_PF_NUM, offsetof(fc_model, el) + offsetof(fc_element, K), sizeof(fc_element), 1, 0, 1e-9, 1e6, "N/mm"},
+    {"element", "stiffness_N_per_mm", FC_PF_NUM, offsetof(fc_model, el) + offsetof(fc_element, K), sizeof(fc_element),
+     1, 0, 1e-9, 1e6, "N/mm"},
 };
 const int fc_model_nfields = (int)(sizeof fc_model_fields / sizeof fc_model_fields[0]);
 #undef M_
@@ -73,7 +73,8 @@ static int fail(loader *L, const char *section, const char *name, const char *va
 }
 
 /* a number within lo..hi (in the unit named) */
-static int num(loader *L, const char *sec, const char *name, const char *v, double *out, double lo, double hi, const char *unit) {
+static int num(loader *L, const char *sec, const char *name, const char *v, double *out, double lo, double hi,
+               const char *unit) {
   double x;
   char what[128];
   if (fc_ini_number(v, &x)) {
@@ -91,12 +92,20 @@ static int num(loader *L, const char *sec, const char *name, const char *v, doub
 }
 
 static int onoff(loader *L, const char *sec, const char *name, const char *v, int *out) {
-  if (!strcmp(v, "on") || !strcmp(v, "yes") || !strcmp(v, "true") || !strcmp(v, "1")) { *out = 1; return 0; }
-  if (!strcmp(v, "off") || !strcmp(v, "no") || !strcmp(v, "false") || !strcmp(v, "0")) { *out = 0; return 0; }
+  if (!strcmp(v, "on") || !strcmp(v, "yes") || !strcmp(v, "true") || !strcmp(v, "1")) {
+    *out = 1;
+    return 0;
+  }
+  if (!strcmp(v, "off") || !strcmp(v, "no") || !strcmp(v, "false") || !strcmp(v, "0")) {
+    *out = 0;
+    return 0;
+  }
   return fail(L, sec, name, v, "expected on or off") - 1;
 }
 
-static int unknown(loader *L, const char *sec, const char *name, const char *v) { return fail(L, sec, name, v, "unknown key"); }
+static int unknown(loader *L, const char *sec, const char *name, const char *v) {
+  return fail(L, sec, name, v, "unknown key");
+}
 
 /* a key of the table in section kind ("model", "joint", ...) for item i: 1 read, 0 failed (the
    message set), -1 not a key of the table */
@@ -125,33 +134,39 @@ static int handler(void *user, const char *section, const char *name, const char
   if (!strcmp(section, "model")) {
     L->seen_model = 1;
     int r = 0;
-    if (!strcmp(name, "name")) { snprintf(m->name, sizeof m->name, "%s", value); L->name_line = L->ini.line; }
-    else if (!strcmp(name, "segments_mm")) {
-      char *e; const char *s = value;
+    if (!strcmp(name, "name")) {
+      snprintf(m->name, sizeof m->name, "%s", value);
+      L->name_line = L->ini.line;
+    } else if (!strcmp(name, "segments_mm")) {
+      char *e;
+      const char *s = value;
       for (int i = 0; i < 3; i++) {
         errno = 0;
         m->seg[i] = strtod(s, &e);
-        if (e == s || !isfinite(m->seg[i]) || !(m->seg[i] >= 1 && m->seg[i] <= 1000)) return fail(L, section, name, value, "expected three bone lengths of 1..1000 mm");
+        if (e == s || !isfinite(m->seg[i]) || !(m->seg[i] >= 1 && m->seg[i] <= 1000))
+          return fail(L, section, name, value, "expected three bone lengths of 1..1000 mm");
         s = e;
       }
       while (isspace((unsigned char)*s)) s++;
       if (*s) return fail(L, section, name, value, "expected three bone lengths of 1..1000 mm");
       L->seen_segments = 1;
-    }
-    else if (!strcmp(name, "nodes")) {
+    } else if (!strcmp(name, "nodes")) {
       m->nn = 0;
       char buf[512];
       snprintf(buf, sizeof buf, "%s", value);
       for (char *tok = strtok(buf, " \t,"); tok; tok = strtok(NULL, " \t,")) {
         if (m->nn >= FC_MAXN) return fail(L, section, name, value, "too many nodes");
         if (strlen(tok) >= FC_NAMELEN) return fail(L, section, name, value, "node name too long");
-        if (fc_tendon_index(m, tok) >= 0 || !strcmp(tok, "proximal") || !strcmp(tok, "middle") || !strcmp(tok, "distal") || fc_node_index(m, tok) >= 0)
+        if (fc_tendon_index(m, tok) >= 0 || !strcmp(tok, "proximal") || !strcmp(tok, "middle") ||
+            !strcmp(tok, "distal") || fc_node_index(m, tok) >= 0)
           return fail(L, section, name, value, "node names must be unique and differ from tendon and bone names");
         snprintf(m->node_name[m->nn++], FC_NAMELEN, "%s", tok);
       }
       L->seen_nodes = 1;
+    } else {
+      int t = table_field(L, "model", 0, section, name, value);
+      return t < 0 ? unknown(L, section, name, value) : t;
     }
-    else { int t = table_field(L, "model", 0, section, name, value); return t < 0 ? unknown(L, section, name, value) : t; }
     return r ? 0 : 1;
   }
   if (!strcmp(section, "solver")) {
@@ -177,8 +192,10 @@ static int handler(void *user, const char *section, const char *name, const char
     if (t < 0) { /* a new tendon: the list is the [tendon] sections in their order */
       const char *tn = section + 7;
       if (m->nt >= FC_NT) return fail(L, section, name, value, "too many tendons (at most 8)");
-      if (!*tn || strlen(tn) >= FC_NAMELEN) return fail(L, section, name, value, "a tendon name of 1 to 15 letters or digits");
-      for (const char *q = tn; *q; q++) if (!isalnum((unsigned char)*q)) return fail(L, section, name, value, "a tendon name of letters or digits");
+      if (!*tn || strlen(tn) >= FC_NAMELEN)
+        return fail(L, section, name, value, "a tendon name of 1 to 15 letters or digits");
+      for (const char *q = tn; *q; q++)
+        if (!isalnum((unsigned char)*q)) return fail(L, section, name, value, "a tendon name of letters or digits");
       t = m->nt;
       snprintf(m->tname[m->nt++], FC_NAMELEN, "%s", tn);
       L->tendon_line[t] = L->ini.line;
@@ -210,7 +227,10 @@ static int handler(void *user, const char *section, const char *name, const char
       snprintf(L->el_origin[e], FC_NAMELEN, "%s", value);
       return 1;
     }
-    if (!strcmp(name, "stiffness_N_per_mm")) { L->el_has[e] |= 4; return table_field(L, "element", e, section, name, value); }
+    if (!strcmp(name, "stiffness_N_per_mm")) {
+      L->el_has[e] |= 4;
+      return table_field(L, "element", e, section, name, value);
+    }
     int j = fc_joint_index(name);
     if (j >= 0) {
       char msg[256];
@@ -225,64 +245,121 @@ static int handler(void *user, const char *section, const char *name, const char
 
 static int resolve_end(const fc_model *m, const char *s, fc_end *out) {
   int i;
-  if ((i = fc_tendon_index(m, s)) >= 0) { out->kind = FC_END_INPUT; out->idx = i; return 0; }
-  if ((i = fc_node_index(m, s)) >= 0) { out->kind = FC_END_NODE; out->idx = i; return 0; }
-  for (i = 0; i < 3; i++) if (!strcmp(fc_bone_name[i], s)) { out->kind = FC_END_BONE; out->idx = i; return 0; }
+  if ((i = fc_tendon_index(m, s)) >= 0) {
+    out->kind = FC_END_INPUT;
+    out->idx = i;
+    return 0;
+  }
+  if ((i = fc_node_index(m, s)) >= 0) {
+    out->kind = FC_END_NODE;
+    out->idx = i;
+    return 0;
+  }
+  for (i = 0; i < 3; i++)
+    if (!strcmp(fc_bone_name[i], s)) {
+      out->kind = FC_END_BONE;
+      out->idx = i;
+      return 0;
+    }
   return -1;
 }
 
 int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz) {
   loader *L = calloc(1, sizeof *L);
-  if (!L) { snprintf(err, errsz, "%s: out of memory", path); return -1; }
+  if (!L) {
+    snprintf(err, errsz, "%s: out of memory", path);
+    return -1;
+  }
   memset(m, 0, sizeof *m);
   /* solver options and the few model options a file may leave out take the built-in values */
   fc_model def;
   fc_model_builtin(&def, "human");
-  m->tol_joint = def.tol_joint; m->tol_node = def.tol_node; m->max_iter = def.max_iter;
-  m->cont_dq_max = def.cont_dq_max; m->cont_h_min = def.cont_h_min;
-  m->ab_full_mcp = def.ab_full_mcp; m->ab_end_mcp = def.ab_end_mcp; m->ab_end_lim = def.ab_end_lim;
-  m->node_damping = def.node_damping; m->k_rot = def.k_rot; m->k_env = def.k_env; m->k_stop = def.k_stop;
-  m->K_soft = def.K_soft; m->fmin = def.fmin; m->node_mass = def.node_mass;
+  m->tol_joint = def.tol_joint;
+  m->tol_node = def.tol_node;
+  m->max_iter = def.max_iter;
+  m->cont_dq_max = def.cont_dq_max;
+  m->cont_h_min = def.cont_h_min;
+  m->ab_full_mcp = def.ab_full_mcp;
+  m->ab_end_mcp = def.ab_end_mcp;
+  m->ab_end_lim = def.ab_end_lim;
+  m->node_damping = def.node_damping;
+  m->k_rot = def.k_rot;
+  m->k_env = def.k_env;
+  m->k_stop = def.k_stop;
+  m->K_soft = def.K_soft;
+  m->fmin = def.fmin;
+  m->node_mass = def.node_mass;
   fc_model_free(&def);
   snprintf(m->name, sizeof m->name, "file");
   L->m = m;
   int ret = -1;
   if (fc_ini_parse(path, &L->ini, handler, err, errsz)) goto out;
-  if (!L->seen_model || !L->seen_segments || !L->seen_nodes) { snprintf(err, errsz, "%s: [model] needs segments_mm and nodes", path); goto out; }
-  for (int j = 0; j < FC_NJ; j++) if (!L->seen_joint[j]) { snprintf(err, errsz, "%s: missing section [joint %s]", path, fc_joint_name[j]); goto out; }
-  if (m->nt < 1) { snprintf(err, errsz, "%s: no [tendon NAME] section (the input tendons, each with max_force_N)", path); goto out; }
-  for (int t = 0; t < m->nt; t++) if (!L->seen_tendon[t]) { snprintf(err, errsz, "%s: missing [tendon %s] max_force_N", path, m->tname[t]); goto out; }
-  if (m->ne == 0) { snprintf(err, errsz, "%s: no [element] sections", path); goto out; }
+  if (!L->seen_model || !L->seen_segments || !L->seen_nodes) {
+    snprintf(err, errsz, "%s: [model] needs segments_mm and nodes", path);
+    goto out;
+  }
+  for (int j = 0; j < FC_NJ; j++)
+    if (!L->seen_joint[j]) {
+      snprintf(err, errsz, "%s: missing section [joint %s]", path, fc_joint_name[j]);
+      goto out;
+    }
+  if (m->nt < 1) {
+    snprintf(err, errsz, "%s: no [tendon NAME] section (the input tendons, each with max_force_N)", path);
+    goto out;
+  }
+  for (int t = 0; t < m->nt; t++)
+    if (!L->seen_tendon[t]) {
+      snprintf(err, errsz, "%s: missing [tendon %s] max_force_N", path, m->tname[t]);
+      goto out;
+    }
+  if (m->ne == 0) {
+    snprintf(err, errsz, "%s: no [element] sections", path);
+    goto out;
+  }
   /* the rest posture inside the range of motion (where the joint springs are relaxed) */
   for (int j = 0; j < FC_NJ; j++)
     if (m->qmin[j] < m->qmax[j] && (m->q0[j] < m->qmin[j] - 1e-12 || m->q0[j] > m->qmax[j] + 1e-12)) {
       snprintf(err, errsz, "%s:%d: [joint %s] rest_deg = %g: outside the joint's range %g..%g deg", path,
-               L->rest_line[j] ? L->rest_line[j] : L->joint_line[j], fc_joint_name[j], m->q0[j] / DEG, m->qmin[j] / DEG, m->qmax[j] / DEG);
+               L->rest_line[j] ? L->rest_line[j] : L->joint_line[j], fc_joint_name[j], m->q0[j] / DEG, m->qmin[j] / DEG,
+               m->qmax[j] / DEG);
       goto out;
     }
   /* every tendon feeds an element (a misspelt section name shows here, at its line) */
   for (int t = 0; t < m->nt; t++) {
     int fed = 0;
-    for (int e = 0; e < m->ne; e++) if (!strcmp(L->el_from[e], m->tname[t])) fed = 1;
-    if (!fed) { snprintf(err, errsz, "%s:%d: [tendon %s]: unknown tendon: no element starts at it (from = %s)", path, L->tendon_line[t], m->tname[t], m->tname[t]); goto out; }
+    for (int e = 0; e < m->ne; e++)
+      if (!strcmp(L->el_from[e], m->tname[t])) fed = 1;
+    if (!fed) {
+      snprintf(err, errsz, "%s:%d: [tendon %s]: unknown tendon: no element starts at it (from = %s)", path,
+               L->tendon_line[t], m->tname[t], m->tname[t]);
+      goto out;
+    }
   }
   for (int e = 0; e < m->ne; e++) {
     static const char *need[3] = {"from", "to", "stiffness_N_per_mm"};
     for (int k = 0; k < 3; k++)
-      if (!(L->el_has[e] & (1 << k))) { snprintf(err, errsz, "%s:%d: [element %s]: missing %s", path, L->el_line[e], m->el[e].name, need[k]); goto out; }
+      if (!(L->el_has[e] & (1 << k))) {
+        snprintf(err, errsz, "%s:%d: [element %s]: missing %s", path, L->el_line[e], m->el[e].name, need[k]);
+        goto out;
+      }
     if (resolve_end(m, L->el_from[e], &m->el[e].from) || resolve_end(m, L->el_to[e], &m->el[e].to)) {
       char names[160];
       fc_tendon_list(m, names, sizeof names);
       int bad_from = resolve_end(m, L->el_from[e], &m->el[e].from) != 0;
-      snprintf(err, errsz, "%s:%d: [element %s]: %s = %s: expected a tendon (the [tendon] sections: %s), a node of [model] nodes, or a bone (proximal middle distal)",
-               path, L->el_line[e], m->el[e].name, bad_from ? "from" : "to", bad_from ? L->el_from[e] : L->el_to[e], names);
+      snprintf(err, errsz,
+               "%s:%d: [element %s]: %s = %s: expected a tendon (the [tendon] sections: %s), a node of [model] nodes, "
+               "or a bone (proximal middle distal)",
+               path, L->el_line[e], m->el[e].name, bad_from ? "from" : "to", bad_from ? L->el_from[e] : L->el_to[e],
+               names);
       goto out;
     }
     if (L->el_origin[e][0]) {
       int nd = fc_node_index(m, L->el_origin[e]);
       if (nd < 0 || m->el[e].from.kind != FC_END_INPUT) {
-        snprintf(err, errsz, "%s:%d: [element %s]: origin = %s: %s", path, L->el_line[e], m->el[e].name, L->el_origin[e],
-                 nd < 0 ? "expected a node of [model] nodes" : "only an element fed by a tendon (from = TENDON) has a moving origin");
+        snprintf(err, errsz, "%s:%d: [element %s]: origin = %s: %s", path, L->el_line[e], m->el[e].name,
+                 L->el_origin[e],
+                 nd < 0 ? "expected a node of [model] nodes"
+                        : "only an element fed by a tendon (from = TENDON) has a moving origin");
         goto out;
       }
       m->el[e].origin = nd + 1;
@@ -322,8 +399,11 @@ int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz) {
       uint64_t rc = ref.checksum;
       fc_model_free(&ref);
       if (!same) {
-        snprintf(err, errsz, "%s:%d: [model] name = %s: the name of a built-in set, but these are not its parameters (fnv1a64:%016llx, the built-in's fnv1a64:%016llx), and every output would call them `%s`: give the set a name of its own",
-                 path, L->name_line, m->name, (unsigned long long)m->checksum, (unsigned long long)rc, m->name);
+        snprintf(
+            err, errsz,
+            "%s:%d: [model] name = %s: the name of a built-in set, but these are not its parameters (fnv1a64:%016llx, "
+            "the built-in's fnv1a64:%016llx), and every output would call them `%s`: give the set a name of its own",
+            path, L->name_line, m->name, (unsigned long long)m->checksum, (unsigned long long)rc, m->name);
         goto out;
       }
     }
@@ -347,9 +427,17 @@ int fc_model_open(fc_model *m, const char *name_or_path, char *err, size_t errsz
     char p[1024];
     snprintf(p, sizeof p, "%s/%s/params.ini", fc_model_dir(), name_or_path);
     FILE *f = fopen(p, "r");
-    if (!f) { snprintf(p, sizeof p, "%s/%s.ini", fc_model_dir(), name_or_path); f = fopen(p, "r"); }
-    if (f) { fclose(f); return fc_model_load(m, p, err, errsz); }
-    snprintf(err, errsz, "--model %s: not a built-in set (human, brook, vc1998, act), a shipped set of %s, nor a file path", name_or_path, fc_model_dir());
+    if (!f) {
+      snprintf(p, sizeof p, "%s/%s.ini", fc_model_dir(), name_or_path);
+      f = fopen(p, "r");
+    }
+    if (f) {
+      fclose(f);
+      return fc_model_load(m, p, err, errsz);
+    }
+    snprintf(err, errsz,
+             "--model %s: not a built-in set (human, brook, vc1998, act), a shipped set of %s, nor a file path",
+             name_or_path, fc_model_dir());
     return -1;
   }
   return fc_model_load(m, name_or_path, err, errsz);

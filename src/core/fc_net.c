@@ -42,17 +42,24 @@ void fc_drive_at(const fc_model *m, const fc_input in[FC_NT], double lambda, fc_
   memset(d, 0, sizeof *d); /* the slots past the model's tendons stay zero */
   for (int t = 0; t < m->nt; t++) {
     double Kel = m->el[m->input_el[t]].K;
-    d->effort[t] = 0; d->X[t] = 0; d->K[t] = Kel; d->F[t] = 0;
+    d->effort[t] = 0;
+    d->X[t] = 0;
+    d->K[t] = Kel;
+    d->F[t] = 0;
     switch (in[t].kind) {
     case FC_IN_PULL: d->X[t] = lambda * in[t].value; break;
     case FC_IN_SOFT: d->K[t] = m->K_soft; break;
     case FC_IN_HARD: break;
     case FC_IN_WEIGHT: {
       double F = in[t].value > m->fmin ? in[t].value : m->fmin;
-      d->effort[t] = 1; d->F[t] = m->fmin + lambda * (F - m->fmin);
+      d->effort[t] = 1;
+      d->F[t] = m->fmin + lambda * (F - m->fmin);
       break;
     }
-    case FC_IN_FREE: d->effort[t] = 1; d->F[t] = m->fmin; break;
+    case FC_IN_FREE:
+      d->effort[t] = 1;
+      d->F[t] = m->fmin;
+      break;
     }
   }
 }
@@ -93,41 +100,69 @@ static inline __attribute__((always_inline)) void build_el(fc_netlin *nl, int k)
   double c = 0;
   int na = 0, nvar = 0;
   double c0 = 0; /* the sum of the terms' offsets */
-  L->effort = 0; L->T = 0;
-  memset(L->idx, 0, sizeof L->idx); memset(L->a, 0, sizeof L->a); memset(L->o, 0, sizeof L->o); /* the padding */
+  L->effort = 0;
+  L->T = 0;
+  memset(L->idx, 0, sizeof L->idx);
+  memset(L->a, 0, sizeof L->a);
+  memset(L->o, 0, sizeof L->o); /* the padding */
   for (int s = 0; s < el->ncross; s++) {
     const int j = el->cross_j[s];
     const fc_cross *cr = &el->cross[j];
-    if (cr->form != FC_FORM_CONST) { L->vj[nvar++] = j; continue; }
+    if (cr->form != FC_FORM_CONST) {
+      L->vj[nvar++] = j;
+      continue;
+    }
     /* -(r q_j - r qref_j): exactly 0 at qref (r qref_j is e_ref, the same product) */
-    if (cr->p[0] != 0) { L->idx[na] = j; L->a[na] = -cr->p[0]; L->o[na++] = ld->e_ref[k][j]; c0 += ld->e_ref[k][j]; }
+    if (cr->p[0] != 0) {
+      L->idx[na] = j;
+      L->a[na] = -cr->p[0];
+      L->o[na++] = ld->e_ref[k][j];
+      c0 += ld->e_ref[k][j];
+    }
   }
   /* the proximal end's variable (a node, or the node a tendon's muscle originates on) and the
      distal end's */
-  if (el->var_from >= 0) { L->idx[na] = el->var_from; L->a[na] = 1; L->o[na++] = 0; }
-  if (el->var_to >= 0) { L->idx[na] = el->var_to; L->a[na] = -1; L->o[na++] = 0; }
-  L->na = na; L->nvar = nvar;
+  if (el->var_from >= 0) {
+    L->idx[na] = el->var_from;
+    L->a[na] = 1;
+    L->o[na++] = 0;
+  }
+  if (el->var_to >= 0) {
+    L->idx[na] = el->var_to;
+    L->a[na] = -1;
+    L->o[na++] = 0;
+  }
+  L->na = na;
+  L->nvar = nvar;
   L->K = el->K;
   if (el->from.kind == FC_END_INPUT) {
     const int t = el->from.idx;
     /* an effort input's term is -F times its path (x_dist + excursion - x_origin), which is
        F times this delta; a flow input's end is its prescribed excursion on its own stiffness */
-    if (dr->effort[t]) { L->effort = 1; L->T = dr->F[t]; }
-    else { c += dr->X[t]; L->K = dr->K[t]; }
+    if (dr->effort[t]) {
+      L->effort = 1;
+      L->T = dr->F[t];
+    } else {
+      c += dr->X[t];
+      L->K = dr->K[t];
+    }
   }
   L->c = c;
   L->c0 = c + c0;
 }
 
 void fc_netlin_build(const fc_model *m, const fc_load *ld, const fc_drive *dr, fc_netlin *nl) {
-  nl->m = m; nl->ld = ld; nl->dr = dr;
+  nl->m = m;
+  nl->ld = ld;
+  nl->dr = dr;
   for (int k = 0; k < m->ne; k++) build_el(nl, k);
 }
 
 void fc_netlin_build_el(fc_netlin *nl, int k) { build_el(nl, k); }
 
 /* H += K a a^T on an element's terms (na of them, a constant at each call: the loops unrolled) */
-static inline __attribute__((always_inline)) void add_outer_na(double *H, int nv, const fc_linel *L, double K, const int na) {
+static inline __attribute__((always_inline)) void add_outer_na(double *H, int nv, const fc_linel *L, double K,
+                                                               const int na) {
   _Pragma("GCC unroll 6") for (int s = 0; s < na; s++) {
     double *row = H + L->idx[s] * nv;
     const double ka = K * L->a[s];
@@ -139,8 +174,9 @@ static inline __attribute__((always_inline)) void add_outer_na(double *H, int nv
    outputs (element k of out) when out is not NULL. The operations of the general loop below, in
    its order (so the same bits), with na a constant at each call, which unrolls the loops over the
    element's variables. */
-static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, int k, const double *v, double *g, double *H, int nv,
-                                                           fc_netout *out, int na, uint64_t *taut, const int tonly) {
+static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, int k, const double *v, double *g,
+                                                           double *H, int nv, fc_netout *out, int na, uint64_t *taut,
+                                                           const int tonly) {
   const fc_linel *L = &nl->el[k];
   double dl = L->c;
   _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) dl += L->a[s] * v[L->idx[s]] + L->o[s];
@@ -152,11 +188,15 @@ static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, 
     delta = T; /* replaced below where it is an output */
     Uk = T * dl;
     if (g) _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
-    if (out) { delta = T / L->K; out->xin[nl->m->el[k].from.idx] = delta - dl; }
+    if (out) {
+      delta = T / L->K;
+      out->xin[nl->m->el[k].from.idx] = delta - dl;
+    }
   } else {
     const double K = L->K;
     delta = dl;
-    if (out && nl->m->el[k].from.kind == FC_END_INPUT) out->xin[nl->m->el[k].from.idx] = nl->dr->X[nl->m->el[k].from.idx];
+    if (out && nl->m->el[k].from.kind == FC_END_INPUT)
+      out->xin[nl->m->el[k].from.idx] = nl->dr->X[nl->m->el[k].from.idx];
     T = dl > 0 ? K * dl : 0;
     if (dl >= 0) {
       if (taut) *taut |= (uint64_t)1 << k;
@@ -170,15 +210,18 @@ static inline __attribute__((always_inline)) double lin_el(const fc_netlin *nl, 
     for (int j = 0; j < FC_NJ; j++) out->r[k][j] = 0;
     /* the joints the element crosses: a joint it does not cross would add 0 T = +0 (T >= 0),
        which leaves the sum as it is */
-    _Pragma("GCC unroll 8") for (int s = 0; s < na; s++)
-      if (ix[s] < FC_NJ) { out->r[k][ix[s]] = -a[s]; out->tau_tendon[ix[s]] += -a[s] * T; }
+    _Pragma("GCC unroll 8") for (int s = 0; s < na; s++) if (ix[s] < FC_NJ) {
+      out->r[k][ix[s]] = -a[s];
+      out->tau_tendon[ix[s]] += -a[s] * T;
+    }
   }
   return Uk;
 }
 
 /* element k's terms of the energy (returned), of g and H (when not NULL) and of out, in the
    general form (the constant one is lin_el) */
-static double el_general(const fc_netlin *nl, int k, const double *v, double *g, double *H, int nv, fc_netout *out, uint64_t *taut) {
+static double el_general(const fc_netlin *nl, int k, const double *v, double *g, double *H, int nv, fc_netout *out,
+                         uint64_t *taut) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const fc_drive *dr = nl->dr;
@@ -201,9 +244,13 @@ static double el_general(const fc_netlin *nl, int k, const double *v, double *g,
       double e;
       fc_cross_eval(&m->el[k].cross[j], q[j], &e, &rv[s], &drv[s]);
       dl -= e - ld->e_ref[k][j];
-      if (rv[s] != 0 || drv[s] != 0) { ab[na] = -rv[s]; ib[na++] = j; }
+      if (rv[s] != 0 || drv[s] != 0) {
+        ab[na] = -rv[s];
+        ib[na++] = j;
+      }
     }
-    a = ab; ix = ib;
+    a = ab;
+    ix = ib;
   }
   double T, delta;
   if (L->effort) {
@@ -212,8 +259,10 @@ static double el_general(const fc_netlin *nl, int k, const double *v, double *g,
     delta = T / L->K;
     U += T * dl;
     if (out) out->xin[m->el[k].from.idx] = delta - dl;
-    if (g) for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
-    if (H) for (int s = 0; s < L->nvar; s++) H[L->vj[s] * nv + L->vj[s]] -= T * drv[s];
+    if (g)
+      for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
+    if (H)
+      for (int s = 0; s < L->nvar; s++) H[L->vj[s] * nv + L->vj[s]] -= T * drv[s];
   } else {
     const double K = L->K;
     delta = dl;
@@ -225,7 +274,8 @@ static double el_general(const fc_netlin *nl, int k, const double *v, double *g,
     if (delta >= 0) {
       if (taut) *taut |= (uint64_t)1 << k;
       U += 0.5 * K * delta * delta;
-      if (g) for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
+      if (g)
+        for (int s = 0; s < na; s++) g[ix[s]] += T * a[s];
       if (H) {
         for (int s = 0; s < na; s++) {
           double *row = H + ix[s] * nv;
@@ -237,17 +287,20 @@ static double el_general(const fc_netlin *nl, int k, const double *v, double *g,
     }
   }
   if (out) {
-    out->delta[k] = delta; out->T[k] = T;
+    out->delta[k] = delta;
+    out->T[k] = T;
     /* the moment arms: -a on the joints (an arm that is zero at q is not listed) */
     for (int j = 0; j < FC_NJ; j++) out->r[k][j] = 0;
-    for (int s = 0; s < na; s++) if (ix[s] < FC_NJ) out->r[k][ix[s]] = -a[s];
+    for (int s = 0; s < na; s++)
+      if (ix[s] < FC_NJ) out->r[k][ix[s]] = -a[s];
     for (int j = 0; j < FC_NJ; j++) out->tau_tendon[j] += out->r[k][j] * T;
   }
   return U;
 }
 
-static inline __attribute__((always_inline)) double eval(const fc_netlin *nl, const double *v, double *g, double *H, fc_netout *out,
-                                                         int want_kin, uint64_t *taut, const int tonly) {
+static inline __attribute__((always_inline)) double eval(const fc_netlin *nl, const double *v, double *g, double *H,
+                                                         fc_netout *out, int want_kin, uint64_t *taut,
+                                                         const int tonly) {
   const fc_model *m = nl->m;
   const fc_load *ld = nl->ld;
   const int nv = FC_NJ + m->nn;
@@ -283,7 +336,10 @@ static inline __attribute__((always_inline)) double eval(const fc_netlin *nl, co
   }
 
   // fingertip contact
-  if (out) { memset(out->f_env, 0, sizeof out->f_env); memset(out->m_env, 0, sizeof out->m_env); }
+  if (out) {
+    memset(out->f_env, 0, sizeof out->f_env);
+    memset(out->m_env, 0, sizeof out->m_env);
+  }
   if (ld->contact != FC_CONTACT_NONE || (out && want_kin)) {
     fc_kin kk;
     fc_kin *kin = out ? &out->kin : &kk;
@@ -297,18 +353,24 @@ static inline __attribute__((always_inline)) double eval(const fc_netlin *nl, co
         if (s > 0) {
           U += 0.5 * ld->k_env * s * s;
           for (int c = 0; c < 3; c++) fe[c] = -ld->k_env * s * ld->n[c];
-          for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) kp[a][b] = ld->k_env * ld->n[a] * ld->n[b];
+          for (int a = 0; a < 3; a++)
+            for (int b = 0; b < 3; b++) kp[a][b] = ld->k_env * ld->n[a] * ld->n[b];
         }
       } else {
         U += 0.5 * ld->k_env * (d[0] * d[0] + d[1] * d[1] + d[2] * d[2]);
-        for (int c = 0; c < 3; c++) { fe[c] = ld->k_env * d[c]; kp[c][c] = ld->k_env; }
+        for (int c = 0; c < 3; c++) {
+          fe[c] = ld->k_env * d[c];
+          kp[c][c] = ld->k_env;
+        }
       }
-      if (out) for (int c = 0; c < 3; c++) out->f_env[c] = -fe[c];
+      if (out)
+        for (int c = 0; c < 3; c++) out->f_env[c] = -fe[c];
       double Hp[FC_NJ][FC_NJ][3];
       int needH = H != NULL;
       if (needH) fc_kin_hess(kin, Hp);
       for (int i = 0; i < FC_NJ; i++) {
-        if (g) for (int c = 0; c < 3; c++) g[i] += kin->J[c][i] * fe[c];
+        if (g)
+          for (int c = 0; c < 3; c++) g[i] += kin->J[c][i] * fe[c];
         if (needH)
           for (int j = 0; j < FC_NJ; j++) {
             double h = 0;
@@ -339,19 +401,26 @@ static inline __attribute__((always_inline)) double eval(const fc_netlin *nl, co
           double zi_w = kin->z[i][0] * w[0] + kin->z[i][1] * w[1] + kin->z[i][2] * w[2];
           if (g) g[i] -= 0.5 * ld->k_rot * zi_w;
         }
-        if (out) for (int c = 0; c < 3; c++) out->m_env[c] = 0.5 * ld->k_rot * w[c];
+        if (out)
+          for (int c = 0; c < 3; c++) out->m_env[c] = 0.5 * ld->k_rot * w[c];
         if (H)
           for (int i = 0; i < FC_NJ; i++)
             for (int j = i; j < FC_NJ; j++) {
               /* d^2 tr(R0^T R) / dq_i dq_j = tr([z_i]x [z_j]x M) */
               double A[9], zi[3], zj[3];
-              memcpy(zi, kin->z[i], sizeof zi); memcpy(zj, kin->z[j], sizeof zj);
+              memcpy(zi, kin->z[i], sizeof zi);
+              memcpy(zj, kin->z[j], sizeof zj);
               double Si[9] = {0, -zi[2], zi[1], zi[2], 0, -zi[0], -zi[1], zi[0], 0};
               double Sj[9] = {0, -zj[2], zj[1], zj[2], 0, -zj[0], -zj[1], zj[0], 0};
               for (int a = 0; a < 3; a++)
-                for (int b = 0; b < 3; b++) { double s = 0; for (int c = 0; c < 3; c++) s += Si[3 * a + c] * Sj[3 * c + b]; A[3 * a + b] = s; }
+                for (int b = 0; b < 3; b++) {
+                  double s = 0;
+                  for (int c = 0; c < 3; c++) s += Si[3 * a + c] * Sj[3 * c + b];
+                  A[3 * a + b] = s;
+                }
               double t = 0;
-              for (int a = 0; a < 3; a++) for (int c = 0; c < 3; c++) t += A[3 * a + c] * M[3 * c + a];
+              for (int a = 0; a < 3; a++)
+                for (int c = 0; c < 3; c++) t += A[3 * a + c] * M[3 * c + a];
               double h = -0.5 * ld->k_rot * t;
               H[i * nv + j] += h;
               if (j != i) H[j * nv + i] += h;
@@ -425,8 +494,8 @@ double fc_netlin_energy(const fc_netlin *nl, const double *v, double *g, double 
   return fc_netlin_eval(nl, v, g, H, out, 1);
 }
 
-double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, const double *v,
-                     double *g, double *H, fc_netout *out) {
+double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, const double *v, double *g, double *H,
+                     fc_netout *out) {
   fc_netlin nl;
   fc_netlin_build(m, ld, dr, &nl);
   return fc_netlin_energy(&nl, v, g, H, out);
@@ -442,7 +511,9 @@ void fc_net_slips_of(const fc_model *m, const double *T, double *proximal, doubl
   }
 }
 
-void fc_net_slips(const fc_model *m, const fc_netout *o, double *proximal, double *terminal) { fc_net_slips_of(m, o->T, proximal, terminal); }
+void fc_net_slips(const fc_model *m, const fc_netout *o, double *proximal, double *terminal) {
+  fc_net_slips_of(m, o->T, proximal, terminal);
+}
 
 unsigned fc_net_over_fmax(const fc_model *m, const double *T) {
   unsigned mask = 0;
@@ -465,20 +536,36 @@ void fc_net_over_fmax_text(const fc_model *m, const double *T, unsigned mask, ch
 int fc_input_parse(const char *s, fc_input *in, char *err, size_t errsz) {
   char *e;
   in->value = 0;
-  if (!strcmp(s, "soft")) { in->kind = FC_IN_SOFT; return 0; }
-  if (!strcmp(s, "hard")) { in->kind = FC_IN_HARD; return 0; }
-  if (!strcmp(s, "free")) { in->kind = FC_IN_FREE; return 0; }
+  if (!strcmp(s, "soft")) {
+    in->kind = FC_IN_SOFT;
+    return 0;
+  }
+  if (!strcmp(s, "hard")) {
+    in->kind = FC_IN_HARD;
+    return 0;
+  }
+  if (!strcmp(s, "free")) {
+    in->kind = FC_IN_FREE;
+    return 0;
+  }
   if (!strncmp(s, "pull:", 5) || !strncmp(s, "weight:", 7)) {
     int pull = s[0] == 'p';
     const char *p = s + (pull ? 5 : 7);
     errno = 0;
     double v = strtod(p, &e);
     if (e == p || *e || errno || !isfinite(v) || (!pull && v < 0)) {
-      snprintf(err, errsz, "'%s': expected %s", s, pull ? "pull:MM with a finite number of mm" : "weight:N with a finite tension >= 0 N");
+      snprintf(err, errsz, "'%s': expected %s", s,
+               pull ? "pull:MM with a finite number of mm" : "weight:N with a finite tension >= 0 N");
       return -1;
     }
-    if (pull && fabs(v) > 100) { snprintf(err, errsz, "'%s': pull outside -100..100 mm", s); return -1; }
-    if (!pull && v > 1e4) { snprintf(err, errsz, "'%s': weight outside 0..10000 N", s); return -1; }
+    if (pull && fabs(v) > 100) {
+      snprintf(err, errsz, "'%s': pull outside -100..100 mm", s);
+      return -1;
+    }
+    if (!pull && v > 1e4) {
+      snprintf(err, errsz, "'%s': weight outside 0..10000 N", s);
+      return -1;
+    }
     in->kind = pull ? FC_IN_PULL : FC_IN_WEIGHT;
     in->value = v;
     return 0;

@@ -24,14 +24,14 @@ extern const char *const fc_contact_name[4];
 /* what loads the finger in one run (constant during a solve) */
 typedef struct {
   fc_input in[FC_NT];
-  double q_ref[FC_NJ];   /* zero-strain posture: excursions are measured from here (rad) */
-  double q_rest[FC_NJ];  /* joint-spring rest angles (rad) */
+  double q_ref[FC_NJ];  /* zero-strain posture: excursions are measured from here (rad) */
+  double q_rest[FC_NJ]; /* joint-spring rest angles (rad) */
   fc_contact_kind contact;
-  double k_env, k_rot;   /* N/mm, N mm/rad */
-  double n[3];           /* plane: outward unit normal (toward the finger), base frame */
-  double p0[3];          /* contact anchor (the tip at q_ref), mm */
-  double R0[9];          /* weld orientation */
-  double tau_ext[FC_NJ]; /* constant external joint torques, N mm (friction, assist) */
+  double k_env, k_rot;          /* N/mm, N mm/rad */
+  double n[3];                  /* plane: outward unit normal (toward the finger), base frame */
+  double p0[3];                 /* contact anchor (the tip at q_ref), mm */
+  double R0[9];                 /* weld orientation */
+  double tau_ext[FC_NJ];        /* constant external joint torques, N mm (friction, assist) */
   double e_ref[FC_MAXE][FC_NJ]; /* excursions at q_ref, filled by fc_load_prepare */
 } fc_load;
 
@@ -45,12 +45,12 @@ typedef struct {
 
 /* per-element results at a state */
 typedef struct {
-  double delta[FC_MAXE];       /* elongation, mm (negative = slack by that much) */
-  double T[FC_MAXE];           /* tension, N */
-  double r[FC_MAXE][FC_NJ];    /* moment arms at q, mm */
-  double xin[FC_NT];           /* input excursions, mm */
-  double tau_tendon[FC_NJ];    /* sum_k r_kj T_k, N mm */
-  double f_env[3], m_env[3];   /* force and moment the environment applies to the finger */
+  double delta[FC_MAXE];     /* elongation, mm (negative = slack by that much) */
+  double T[FC_MAXE];         /* tension, N */
+  double r[FC_MAXE][FC_NJ];  /* moment arms at q, mm */
+  double xin[FC_NT];         /* input excursions, mm */
+  double tau_tendon[FC_NJ];  /* sum_k r_kj T_k, N mm */
+  double f_env[3], m_env[3]; /* force and moment the environment applies to the finger */
   fc_kin kin;
 } fc_netout;
 
@@ -64,8 +64,8 @@ void fc_drive_lerp(const fc_drive *a, const fc_drive *b, double lambda, fc_drive
 
 int fc_nvars(const fc_model *m);
 /* energy (N mm); g[nv] and H[nv*nv] (row-major) when not NULL; out when not NULL */
-double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, const double *v,
-                     double *g, double *H, fc_netout *out);
+double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, const double *v, double *g, double *H,
+                     fc_netout *out);
 
 /* the network for one model, load and drive, in the form the energy is evaluated from: every
    element's elongation (an effort input's: its path term) is delta = c + sum_s (a_s v_s + o_s) over at most six
@@ -74,16 +74,16 @@ double fc_net_energy(const fc_model *m, const fc_load *ld, const fc_drive *dr, c
    lists only. fc_net_energy builds one per call; a solver builds it once per solve and evaluates
    it at every iterate with fc_netlin_energy (the same energy, gradient and Hessian). */
 typedef struct {
-  double c, K, T;   /* offset (mm); stiffness (N/mm); an effort input's tension (N) */
-  int effort;       /* 1: an effort input (tension T prescribed) */
-  int na;           /* the constant part of d delta / dv: a[s] on variable idx[s], the term being
+  double c, K, T; /* offset (mm); stiffness (N/mm); an effort input's tension (N) */
+  int effort;     /* 1: an effort input (tension T prescribed) */
+  int na;         /* the constant part of d delta / dv: a[s] on variable idx[s], the term being
                        a[s] v[idx[s]] + o[s] (o: a const crossing's excursion at qref, so that the
                        term is exactly 0 at qref; 0 for an end) */
   int idx[FC_NJ + 2];
   double a[FC_NJ + 2], o[FC_NJ + 2]; /* past na: a 0 on variable 0 (a convex solve walks every
                                         element at one width) */
-  double c0;        /* the constant part's elongation at v = 0: c + sum_s o[s] */
-  int nvar;         /* crossings whose moment arm varies: their joints */
+  double c0;                         /* the constant part's elongation at v = 0: c + sum_s o[s] */
+  int nvar;                          /* crossings whose moment arm varies: their joints */
   int vj[FC_NJ];
 } fc_linel;
 typedef struct {

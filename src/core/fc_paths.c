@@ -13,7 +13,10 @@
 static char dirs[3][PATH_MAX + 64];
 static pthread_once_t once = PTHREAD_ONCE_INIT;
 
-static int is_dir(const char *p) { struct stat st; return stat(p, &st) == 0 && S_ISDIR(st.st_mode); }
+static int is_dir(const char *p) {
+  struct stat st;
+  return stat(p, &st) == 0 && S_ISDIR(st.st_mode);
+}
 
 static void find(void) {
   static const char *const src[3] = {"postures", "analysis/models", "web"};
@@ -29,7 +32,10 @@ static void find(void) {
     char *sl = strrchr(self, '/');
     if (sl) *sl = 0; /* the folder of the program or library */
   } else if (!realpath("/proc/self/exe", self)) self[0] = 0;
-  else { char *sl = strrchr(self, '/'); if (sl) *sl = 0; }
+  else {
+    char *sl = strrchr(self, '/');
+    if (sl) *sl = 0;
+  }
   /* a source tree: the folder up to three levels up with postures/ and analysis/models/ */
   char up[PATH_MAX + 16];
   snprintf(up, sizeof up, "%s", self);
@@ -48,7 +54,10 @@ static void find(void) {
   /* an install: PREFIX/bin or PREFIX/lib (or lib/ARCH) */
   for (int lev = 1; lev <= 2; lev++) {
     snprintf(up, sizeof up, "%s", self);
-    for (int k = 0; k < lev; k++) { char *sl = strrchr(up, '/'); if (sl) *sl = 0; }
+    for (int k = 0; k < lev; k++) {
+      char *sl = strrchr(up, '/');
+      if (sl) *sl = 0;
+    }
     char a[PATH_MAX + 64];
     snprintf(a, sizeof a, "%s/share/fingercap/postures", up);
     if (is_dir(a)) {

@@ -15,7 +15,6 @@
 
 #include "fc_ini.h"
 
-
 static const double DEG = M_PI / 180.0;
 
 const char *fc_posture_dir(void) {
@@ -41,24 +40,33 @@ static int ph(void *u, const char *sec, const char *name, const char *value) {
     if (!strcmp(name, key)) {
       double x;
       if (fc_ini_number(value, &x)) return fc_ini_fail(&p->ini, sec, name, value, "expected an angle in degrees");
-      p->q[j] = x * DEG; p->seen[j] = 1; p->line_of[j] = p->ini.line;
+      p->q[j] = x * DEG;
+      p->seen[j] = 1;
+      p->line_of[j] = p->ini.line;
       return 1;
     }
   }
-  return fc_ini_fail(&p->ini, sec, name, value, "unknown key (expected ab_deg, mcp_deg, pip_deg, dip_deg, name, description)");
+  return fc_ini_fail(&p->ini, sec, name, value,
+                     "unknown key (expected ab_deg, mcp_deg, pip_deg, dip_deg, name, description)");
 }
 
-static int check_rom(const fc_model *m, const double q[FC_NJ], const char *where, const int *lines, char *err, size_t errsz) {
+static int check_rom(const fc_model *m, const double q[FC_NJ], const char *where, const int *lines, char *err,
+                     size_t errsz) {
   if (!m) return 0;
   for (int j = 0; j < FC_NJ; j++)
     if (q[j] < m->qmin[j] - 1e-9 || q[j] > m->qmax[j] + 1e-9) {
-      if (lines) snprintf(err, errsz, "%s:%d: %s_deg = %g: outside %g..%g deg", where, lines[j], fc_joint_name[j], q[j] / DEG, m->qmin[j] / DEG, m->qmax[j] / DEG);
-      else snprintf(err, errsz, "%s: %s = %g deg: outside %g..%g deg", where, fc_joint_name[j], q[j] / DEG, m->qmin[j] / DEG, m->qmax[j] / DEG);
+      if (lines)
+        snprintf(err, errsz, "%s:%d: %s_deg = %g: outside %g..%g deg", where, lines[j], fc_joint_name[j], q[j] / DEG,
+                 m->qmin[j] / DEG, m->qmax[j] / DEG);
+      else
+        snprintf(err, errsz, "%s: %s = %g deg: outside %g..%g deg", where, fc_joint_name[j], q[j] / DEG,
+                 m->qmin[j] / DEG, m->qmax[j] / DEG);
       return -1;
     }
   double lim = fc_ab_limit(m, q[FC_MCP]);
   if (fabs(q[FC_AB]) > lim + 1e-9) {
-    snprintf(err, errsz, "%s: ab = %g deg: outside +-%g deg allowed at MCP %g deg (flexion-dependent ab-ad range)", where, q[FC_AB] / DEG, lim / DEG, q[FC_MCP] / DEG);
+    snprintf(err, errsz, "%s: ab = %g deg: outside +-%g deg allowed at MCP %g deg (flexion-dependent ab-ad range)",
+             where, q[FC_AB] / DEG, lim / DEG, q[FC_MCP] / DEG);
     return -1;
   }
   return 0;
@@ -73,7 +81,8 @@ int fc_posture_parse(const fc_model *m, const char *spec, double q[FC_NJ], char 
       errno = 0;
       double x = strtod(s, &e);
       if (e == s || errno || !isfinite(x) || (j < 3 && *e != ',') || (j == 3 && *e)) {
-        snprintf(err, errsz, "posture '%s': expected four angles in degrees ab,mcp,pip,dip, a name from %s/, or a file", spec, fc_posture_dir());
+        snprintf(err, errsz, "posture '%s': expected four angles in degrees ab,mcp,pip,dip, a name from %s/, or a file",
+                 spec, fc_posture_dir());
         return -1;
       }
       q[j] = x * DEG;
@@ -87,12 +96,17 @@ int fc_posture_parse(const fc_model *m, const char *spec, double q[FC_NJ], char 
   pl p;
   memset(&p, 0, sizeof p);
   if (access(path, R_OK) != 0) {
-    snprintf(err, errsz, "posture '%s': cannot open %s: %s (expected ab,mcp,pip,dip in degrees, a name from %s/, or a file)", spec, path, strerror(errno), fc_posture_dir());
+    snprintf(err, errsz,
+             "posture '%s': cannot open %s: %s (expected ab,mcp,pip,dip in degrees, a name from %s/, or a file)", spec,
+             path, strerror(errno), fc_posture_dir());
     return -1;
   }
   if (fc_ini_parse(path, &p.ini, ph, err, errsz)) return -1;
   for (int j = 0; j < FC_NJ; j++)
-    if (!p.seen[j]) { snprintf(err, errsz, "%s: [posture] missing %s_deg", path, fc_joint_name[j]); return -1; }
+    if (!p.seen[j]) {
+      snprintf(err, errsz, "%s: [posture] missing %s_deg", path, fc_joint_name[j]);
+      return -1;
+    }
   memcpy(q, p.q, sizeof p.q);
   return check_rom(m, q, path, p.line_of, err, errsz);
 }

@@ -19,7 +19,8 @@ static const double DEG = M_PI / 180.0;
  * feel kinetic friction against their motion (an external torque, updated to the tensions by a
  * fixed-point iteration); a stuck joint whose lock torque exceeds the static torque slips; a
  * slipping joint that would move backwards sticks. */
-static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_drive *d, double *v, int *stuck, double *tauf, fc_info *inf) {
+static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_drive *d, double *v, int *stuck,
+                                double *tauf, fc_info *inf) {
   fc_load ld = *ld0;
   const int nv = fc_nvars(m);
   double vprev[FC_MAXV];
@@ -34,7 +35,8 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
     for (int fp = 0; fp < 30; fp++) {
       for (int j = 0; j < FC_NJ; j++) ld.tau_ext[j] = stuck[j] ? 0 : tauf[j];
       memcpy(vt, v, sizeof(double) * (size_t)nv);
-      for (int j = 0; j < FC_NJ; j++) if (stuck[j]) vt[j] = vprev[j];
+      for (int j = 0; j < FC_NJ; j++)
+        if (stuck[j]) vt[j] = vprev[j];
       s = fc_solve_at(m, &ld, d, fixed, vt, inf);
       if (s != FC_CONVERGED) return s;
       fc_netout o;
@@ -61,21 +63,29 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
        row a . q <= b, a = (sign ab, c), couples the locks of ab and MCP through its reaction
        lambda >= 0 (the collateral ligaments push ab inward and the MCP toward extension) */
     double ts[FC_NJ], L[FC_NJ], a_ab = 0, a_m = 0, lam = 0;
-    int row = m->ab_coupling && v[FC_AB] != 0 && v[FC_MCP] >= m->ab_full_mcp - 1e-9 && fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9;
-    for (int j = 0; j < FC_NJ; j++) { ts[j] = m->fric_c[j] + m->fric_mus[j] * fc_crossing_tension(m, &o, j); L[j] = g[j]; }
+    int row = m->ab_coupling && v[FC_AB] != 0 && v[FC_MCP] >= m->ab_full_mcp - 1e-9 &&
+              fabs(v[FC_AB]) >= fc_ab_limit(m, v[FC_MCP]) - 1e-9;
+    for (int j = 0; j < FC_NJ; j++) {
+      ts[j] = m->fric_c[j] + m->fric_mus[j] * fc_crossing_tension(m, &o, j);
+      L[j] = g[j];
+    }
     if (row) {
       a_ab = v[FC_AB] > 0 ? 1 : -1;
       a_m = (fc_ab_limit(m, m->ab_full_mcp) - m->ab_end_lim) / (m->ab_end_mcp - m->ab_full_mcp);
       if (stuck[FC_AB] && stuck[FC_MCP]) {
         /* both held: the lambda that best keeps both locks within static friction (the ends of
            the two feasible intervals are the candidates) */
-        double cand[5] = {0, (ts[FC_AB] - g[FC_AB]) / a_ab, (-ts[FC_AB] - g[FC_AB]) / a_ab, (ts[FC_MCP] - g[FC_MCP]) / a_m, (-ts[FC_MCP] - g[FC_MCP]) / a_m};
+        double cand[5] = {0, (ts[FC_AB] - g[FC_AB]) / a_ab, (-ts[FC_AB] - g[FC_AB]) / a_ab,
+                          (ts[FC_MCP] - g[FC_MCP]) / a_m, (-ts[FC_MCP] - g[FC_MCP]) / a_m};
         double bestx = INFINITY;
         for (int c = 0; c < 5; c++) {
           if (!(cand[c] >= 0)) continue;
           double e1 = fabs(g[FC_AB] + cand[c] * a_ab) - ts[FC_AB], e2 = fabs(g[FC_MCP] + cand[c] * a_m) - ts[FC_MCP];
           double x = e1 > e2 ? e1 : e2;
-          if (x < bestx - 1e-12) { bestx = x; lam = cand[c]; }
+          if (x < bestx - 1e-12) {
+            bestx = x;
+            lam = cand[c];
+          }
         }
       } else if (stuck[FC_AB]) {
         /* the MCP slides against the row: its reaction from the MCP's equation */
@@ -89,7 +99,10 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
       if (stuck[j]) {
         double excess = fabs(L[j]) - ts[j]; /* the lock must apply L_j; friction can give ts */
         int at_stop = (v[j] <= m->qmin[j] + 1e-12 && L[j] > 0) || (v[j] >= m->qmax[j] - 1e-12 && L[j] < 0);
-        if (excess > 1e-9 && !at_stop && excess > wexcess) { wexcess = excess; worst = j; }
+        if (excess > 1e-9 && !at_stop && excess > wexcess) {
+          wexcess = excess;
+          worst = j;
+        }
       } else if ((v[j] - vprev[j]) * dir[j] < -1e-9) {
         if (j == FC_AB && row && fabs(v[FC_AB]) < fabs(vprev[FC_AB])) {
           /* on the flexion-dependent limit and pushed inward by it: it slides that way, kinetic
@@ -99,17 +112,21 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
           changed = 1;
           continue;
         }
-        stuck[j] = 1; v[j] = vprev[j]; changed = 1;
+        stuck[j] = 1;
+        v[j] = vprev[j];
+        changed = 1;
       }
     }
     if (worst >= 0) {
       /* release the most overloaded joint first: releasing one changes the others' loads */
-      stuck[worst] = 0; dir[worst] = L[worst] > 0 ? -1 : 1;
+      stuck[worst] = 0;
+      dir[worst] = L[worst] > 0 ? -1 : 1;
       tauf[worst] = -dir[worst] * (m->fric_c[worst] + m->fric_muk[worst] * fc_crossing_tension(m, &o, worst));
       changed = 1;
     }
     if (!changed) {
-      for (int j = 0; j < FC_NJ; j++) if (stuck[j]) tauf[j] = L[j]; /* static friction holds the joint */
+      for (int j = 0; j < FC_NJ; j++)
+        if (stuck[j]) tauf[j] = L[j]; /* static friction holds the joint */
       return FC_CONVERGED;
     }
   }
@@ -117,7 +134,7 @@ static int friction_equilibrium(const fc_model *m, const fc_load *ld0, const fc_
 }
 
 int fc_sequence_path_friction(const fc_model *m, const fc_load *ld, const fc_drive *da, const fc_drive *db, double *v,
-                           fc_info *info, fc_seq_result *sr) {
+                              fc_info *info, fc_seq_result *sr) {
   /* quasi-static loading in equal increments; at the end of each increment every joint ends
      either stuck or in sliding equilibrium */
   const int nsub = 20;
@@ -127,7 +144,10 @@ int fc_sequence_path_friction(const fc_model *m, const fc_load *ld, const fc_dri
     fc_drive_lerp(da, db, (double)k / nsub, &d);
     for (int j = 0; j < FC_NJ; j++) sr->stuck[j] = 1; /* a quasi-static joint comes to rest after each increment */
     int s = friction_equilibrium(m, ld, &d, v, sr->stuck, tauf, info);
-    if (s != FC_CONVERGED) { info->status = s; return s; }
+    if (s != FC_CONVERGED) {
+      info->status = s;
+      return s;
+    }
     info->steps++;
   }
   memcpy(sr->tau_f, tauf, sizeof tauf);
@@ -135,7 +155,7 @@ int fc_sequence_path_friction(const fc_model *m, const fc_load *ld, const fc_dri
   return FC_CONVERGED;
 }
 
-int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_state *st, fc_seq_result *sr) {
+int fc_sequence_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_state *st, fc_seq_result *sr) {
   if (locked) return fc_solve(m, ld, 1, st); /* a locked posture has no motion for friction to resist */
   fc_drive d0, d1;
   fc_drive_at(m, ld->in, 0, &d0);
@@ -151,7 +171,8 @@ int fc_seq_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_s
   return s;
 }
 
-int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*vout)[FC_MAXV], int (*stuck)[FC_NJ], double *resid) {
+int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*vout)[FC_MAXV],
+                       int (*stuck)[FC_NJ], double *resid) {
   double v[FC_MAXV] = {0};
   memcpy(v, p->load.q_ref, sizeof p->load.q_ref);
   fc_drive da, db;
@@ -164,7 +185,8 @@ int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, do
                      : fc_solve_path(m, &p->load, &da, &db, NULL, v, &inf);
     if (r != FC_CONVERGED) return -1 - s;
     memcpy(vout[s], v, sizeof v);
-    if (stuck) for (int j = 0; j < FC_NJ; j++) stuck[s][j] = friction ? sr.stuck[j] : 0;
+    if (stuck)
+      for (int j = 0; j < FC_NJ; j++) stuck[s][j] = friction ? sr.stuck[j] : 0;
     if (resid) resid[s] = inf.residual_joint;
     fc_progress("sequence", s + 1, p->nsteps);
     da = db;
@@ -173,7 +195,7 @@ int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, do
 }
 
 int fc_sequence_postures_partial(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]) {
-  double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p->nsteps > 0 ? p->nsteps : 1));
+  double(*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p->nsteps > 0 ? p->nsteps : 1));
   if (!v) return 1;
   int r = fc_sequence_states(m, p, friction, v, NULL, NULL);
   int ok = r == 0 ? p->nsteps : -1 - r; /* steps that converged */
@@ -183,28 +205,39 @@ int fc_sequence_postures_partial(const fc_model *m, const fc_protocol *p, int fr
 }
 
 int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]) {
-  double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p->nsteps > 0 ? p->nsteps : 1));
+  double(*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)(p->nsteps > 0 ? p->nsteps : 1));
   if (!v) return -1;
   int r = fc_sequence_states(m, p, friction, v, NULL, NULL);
-  if (r == 0) for (int s = 0; s < p->nsteps; s++) memcpy(q[s], v[s], sizeof(double) * FC_NJ);
+  if (r == 0)
+    for (int s = 0; s < p->nsteps; s++) memcpy(q[s], v[s], sizeof(double) * FC_NJ);
   free(v);
   return r;
 }
 
-int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const fc_prov *pv, FILE *out, char *err, size_t errsz) {
+int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const fc_prov *pv, FILE *out, char *err,
+                    size_t errsz) {
   /* the steps traced first (fc_sequence_states), then their table */
   const int n = p->nsteps > 0 ? p->nsteps : 1;
-  double (*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)n), *resid = malloc(sizeof(double) * (size_t)n);
-  int (*stuck)[FC_NJ] = malloc(sizeof(int[FC_NJ]) * (size_t)n);
-  if (!v || !resid || !stuck) { free(v); free(resid); free(stuck); snprintf(err, errsz, "out of memory"); return -1; }
+  double(*v)[FC_MAXV] = malloc(sizeof(double[FC_MAXV]) * (size_t)n), *resid = malloc(sizeof(double) * (size_t)n);
+  int(*stuck)[FC_NJ] = malloc(sizeof(int[FC_NJ]) * (size_t)n);
+  if (!v || !resid || !stuck) {
+    free(v);
+    free(resid);
+    free(stuck);
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   int r = fc_sequence_states(m, p, friction, v, stuck, resid);
   if (r) {
     snprintf(err, errsz, "step %d: the quasi-static equilibrium did not converge", -r);
-    free(v); free(resid); free(stuck);
+    free(v);
+    free(resid);
+    free(stuck);
     return -1;
   }
   fc_prov_write(out, pv, "# ");
-  fprintf(out, "# sequence %s: quasi-static equilibria, friction %s; sequence %s\n", m->name, friction ? "on (stick-slip)" : "off", p->path);
+  fprintf(out, "# sequence %s: quasi-static equilibria, friction %s; sequence %s\n", m->name,
+          friction ? "on (stick-slip)" : "off", p->path);
   fprintf(out, "step");
   for (int t = 0; t < m->nt; t++) fprintf(out, ",%s", m->tname[t]);
   for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%s_deg", fc_joint_name[j]);
@@ -217,7 +250,11 @@ int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const
     fc_netout o;
     fc_net_energy(m, &p->load, &db, v[s], NULL, NULL, &o);
     fprintf(out, "%d", s + 1);
-    for (int t = 0; t < m->nt; t++) { char b[32]; fc_input_format(&p->in[s][t], b, sizeof b); fprintf(out, ",%s", b); }
+    for (int t = 0; t < m->nt; t++) {
+      char b[32];
+      fc_input_format(&p->in[s][t], b, sizeof b);
+      fprintf(out, ",%s", b);
+    }
     for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%.6f", v[s][j] / DEG);
     for (int k = 0; k < m->ne; k++) fprintf(out, ",%.6f", o.T[k]);
     for (int j = 0; j < FC_NJ; j++) fprintf(out, ",%d", stuck[s][j]);
@@ -232,6 +269,8 @@ int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const
       }
     fputc('\n', out);
   }
-  free(v); free(resid); free(stuck);
+  free(v);
+  free(resid);
+  free(stuck);
   return 0;
 }

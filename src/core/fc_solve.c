@@ -31,12 +31,27 @@ typedef struct {
 
 static void add_row(cons *c, const int *fixed, const double *v, int i0, double a0, int i1, double a1, double b) {
   /* fixed variables move to the right-hand side */
-  if (i0 >= 0 && fixed && fixed[i0]) { b -= a0 * v[i0]; i0 = -1; }
-  if (i1 >= 0 && fixed && fixed[i1]) { b -= a1 * v[i1]; i1 = -1; }
+  if (i0 >= 0 && fixed && fixed[i0]) {
+    b -= a0 * v[i0];
+    i0 = -1;
+  }
+  if (i1 >= 0 && fixed && fixed[i1]) {
+    b -= a1 * v[i1];
+    i1 = -1;
+  }
   if (i0 < 0 && i1 < 0) return;
-  if (i0 < 0) { i0 = i1; a0 = a1; i1 = -1; a1 = 0; }
+  if (i0 < 0) {
+    i0 = i1;
+    a0 = a1;
+    i1 = -1;
+    a1 = 0;
+  }
   int k = c->n++;
-  c->i[k][0] = i0; c->a[k][0] = a0; c->i[k][1] = i1; c->a[k][1] = a1; c->b[k] = b;
+  c->i[k][0] = i0;
+  c->a[k][0] = a0;
+  c->i[k][1] = i1;
+  c->a[k][1] = a1;
+  c->b[k] = b;
 }
 
 static void build_cons(const fc_model *m, const int *fixed, const double *v, cons *c) {
@@ -92,12 +107,19 @@ typedef struct {
   int at[FC_MAXV];  /* a variable's place among them, -1 for one held */
 } wsfree;
 
-static int pd_on_working_set(const cons *c, const int *act, const int *pos, int nf, const double *Hf, double tau, double dmax, double *work,
-                             wsfree *x) {
+static int pd_on_working_set(const cons *c, const int *act, const int *pos, int nf, const double *Hf, double tau,
+                             double dmax, double *work, wsfree *x) {
   unsigned held = 0;
   int ns = 0, *sub = x->sub, *at = x->at;
-  for (int k = 0; k < c->n; k++) if (act[k] && c->i[k][1] < 0) held |= 1u << pos[c->i[k][0]];
-  for (int a = 0; a < nf; a++) { if (held >> a & 1) at[a] = -1; else { at[a] = ns; sub[ns++] = a; } }
+  for (int k = 0; k < c->n; k++)
+    if (act[k] && c->i[k][1] < 0) held |= 1u << pos[c->i[k][0]];
+  for (int a = 0; a < nf; a++) {
+    if (held >> a & 1) at[a] = -1;
+    else {
+      at[a] = ns;
+      sub[ns++] = a;
+    }
+  }
   x->ns = ns;
   if (!ns) return 1;
   if (ns == nf) { /* nothing held: the free variables' Hessian as it is */
@@ -131,13 +153,18 @@ static int pd_on_working_set(const cons *c, const int *act, const int *pos, int 
    multipliers from the held rows. The KKT system's step and multipliers to rounding. x: the
    free variables the factor is made on. 0, or -1 for the KKT system to sort out (a variable held
    twice, more than two rows, dependent rows). */
-static int ws_step(const cons *c, const int *w, int nw, const int *pos, int nf, const double *Hf, double tau, double dmax, const double *gr,
-                   const double *v, const double *L, const wsfree *x, double *d, double *mu) {
+static int ws_step(const cons *c, const int *w, int nw, const int *pos, int nf, const double *Hf, double tau,
+                   double dmax, const double *gr, const double *v, const double *L, const wsfree *x, double *d,
+                   double *mu) {
   int pr[2], np = 0, hl[FC_MAXV], nh = 0;
   unsigned seen = 0;
   for (int p = 0; p < nw; p++) {
     int k = w[p];
-    if (c->i[k][1] >= 0) { if (np == 2) return -1; pr[np++] = p; continue; }
+    if (c->i[k][1] >= 0) {
+      if (np == 2) return -1;
+      pr[np++] = p;
+      continue;
+    }
     int a = pos[c->i[k][0]];
     if (seen >> a & 1) return -1;
     seen |= 1u << a;
@@ -145,7 +172,10 @@ static int ws_step(const cons *c, const int *w, int nw, const int *pos, int nf, 
   }
   const int ns = x->ns, *sub = x->sub, *at = x->at;
   for (int a = 0; a < nf; a++) d[a] = 0;
-  for (int p = 0; p < nw; p++) { int k = w[p]; if (c->i[k][1] < 0) d[pos[c->i[k][0]]] = (c->b[k] - row_dot(c, k, v)) / c->a[k][0]; }
+  for (int p = 0; p < nw; p++) {
+    int k = w[p];
+    if (c->i[k][1] < 0) d[pos[c->i[k][0]]] = (c->b[k] - row_dot(c, k, v)) / c->a[k][0];
+  }
   double f[FC_MAXV], A[2][FC_MAXV], rr[2], Z[2][FC_MAXV];
   for (int t = 0; t < ns; t++) {
     const double *row = Hf + sub[t] * nf;
@@ -176,7 +206,10 @@ static int ws_step(const cons *c, const int *w, int nw, const int *pos, int nf, 
     for (int q = 0; q < np; q++) {
       y[q] = -rr[q];
       for (int t = 0; t < ns; t++) y[q] += A[q][t] * f[t];
-      for (int u = 0; u < np; u++) { S[q][u] = 0; for (int t = 0; t < ns; t++) S[q][u] += A[q][t] * Z[u][t]; }
+      for (int u = 0; u < np; u++) {
+        S[q][u] = 0;
+        for (int t = 0; t < ns; t++) S[q][u] += A[q][t] * Z[u][t];
+      }
     }
     if (np == 1) {
       if (!(S[0][0] > 0)) return -1;
@@ -187,7 +220,8 @@ static int ws_step(const cons *c, const int *w, int nw, const int *pos, int nf, 
       muP[0] = (y[0] * S[1][1] - S[0][1] * y[1]) / det;
       muP[1] = (S[0][0] * y[1] - S[1][0] * y[0]) / det;
     }
-    for (int q = 0; q < np; q++) for (int t = 0; t < ns; t++) f[t] -= Z[q][t] * muP[q];
+    for (int q = 0; q < np; q++)
+      for (int t = 0; t < ns; t++) f[t] -= Z[q][t] * muP[q];
   }
   for (int t = 0; t < ns; t++) d[sub[t]] = f[t];
   for (int q = 0; q < np; q++) mu[pr[q]] = muP[q];
@@ -200,7 +234,8 @@ static int ws_step(const cons *c, const int *w, int nw, const int *pos, int nf, 
     for (int b = 0; b < nf; b++) r += row[b] * d[b];
     for (int q = 0; q < np; q++) {
       int kq = w[pr[q]];
-      for (int e = 0; e < 2; e++) if (pos[c->i[kq][e]] == a) r += c->a[kq][e] * muP[q];
+      for (int e = 0; e < 2; e++)
+        if (pos[c->i[kq][e]] == a) r += c->a[kq][e] * muP[q];
     }
     mu[p] = -r / c->a[k][0];
   }
@@ -227,7 +262,11 @@ static double pg_merit(const cons *c, const int *act, int extra, const int *pos,
     for (int p = 0; p < nw; p++) {
       y[p] = 0;
       for (int a = 0; a < nf; a++) y[p] += A[p][a] * r[a];
-      for (int q = 0; q < nw; q++) { double s = 0; for (int a = 0; a < nf; a++) s += A[p][a] * A[q][a]; M[p * nw + q] = s; }
+      for (int q = 0; q < nw; q++) {
+        double s = 0;
+        for (int a = 0; a < nf; a++) s += A[p][a] * A[q][a];
+        M[p * nw + q] = s;
+      }
     }
     /* dependent rows (both ab-ad limits at a straight MCP): the residual is left as it is */
     if (fc_chol(M, nw) == 0) {
@@ -237,14 +276,18 @@ static double pg_merit(const cons *c, const int *act, int extra, const int *pos,
     }
   }
   double m = 0;
-  for (int a = 0; a < nf; a++) { double x = r[a] / (fr[a] < FC_NJ ? tol_j : tol_n); m += x * x; }
+  for (int a = 0; a < nf; a++) {
+    double x = r[a] / (fr[a] < FC_NJ ? tol_j : tol_n);
+    m += x * x;
+  }
   return m;
 }
 
 /* the equilibrium residual g + A^T mu on the free equations, its largest joint (N mm) and node (N)
    entry: with mu >= 0 on rows the point keeps, the point's KKT certificate to that residual */
-static inline __attribute__((always_inline)) void kkt_residual(const cons *c, const int *w, int nw, const double *mu, const int *pos,
-                                                              const int *fr, int nf, const double *g, double *rj, double *rn) {
+static inline __attribute__((always_inline)) void kkt_residual(const cons *c, const int *w, int nw, const double *mu,
+                                                               const int *pos, const int *fr, int nf, const double *g,
+                                                               double *rj, double *rn) {
   /* pos and fr NULL: every variable free, in order */
   double res[FC_MAXV];
   for (int a = 0; a < nf; a++) res[a] = g[fr ? fr[a] : a];
@@ -255,12 +298,16 @@ static inline __attribute__((always_inline)) void kkt_residual(const cons *c, co
   }
   double mj = 0, mn = 0;
   if (!fr) {
-    for (int a = 0; a < FC_NJ; a++) if (fabs(res[a]) > mj) mj = fabs(res[a]);
-    for (int a = FC_NJ; a < nf; a++) if (fabs(res[a]) > mn) mn = fabs(res[a]);
+    for (int a = 0; a < FC_NJ; a++)
+      if (fabs(res[a]) > mj) mj = fabs(res[a]);
+    for (int a = FC_NJ; a < nf; a++)
+      if (fabs(res[a]) > mn) mn = fabs(res[a]);
   } else
     for (int a = 0; a < nf; a++) {
       double r = fabs(res[a]);
-      if (fr[a] < FC_NJ) { if (r > mj) mj = r; } else if (r > mn) mn = r;
+      if (fr[a] < FC_NJ) {
+        if (r > mj) mj = r;
+      } else if (r > mn) mn = r;
     }
   *rj = mj;
   *rn = mn;
@@ -274,14 +321,18 @@ void fc_solve_tolerances(const fc_model *m, const fc_load *ld, const fc_drive *d
      L / 5) */
   double L = m->seg[0] + m->seg[1] + m->seg[2];
   double Kmax = 0, Tmax = 0;
-  for (int e = 0; e < m->ne; e++) if (m->el[e].K > Kmax) Kmax = m->el[e].K;
+  for (int e = 0; e < m->ne; e++)
+    if (m->el[e].K > Kmax) Kmax = m->el[e].K;
   for (int t = 0; t < m->nt; t++) {
     if (!dr->effort[t] && dr->K[t] > Kmax) Kmax = dr->K[t];
     double T = dr->effort[t] ? dr->F[t] : dr->K[t] * fabs(dr->X[t]);
     if (T > Tmax) Tmax = T;
   }
   double fj = Kmax * L * L / 5, fn = Kmax * L;
-  if (ld->contact != FC_CONTACT_NONE) { fj += ld->k_env * L * L; fn += ld->k_env * L; }
+  if (ld->contact != FC_CONTACT_NONE) {
+    fj += ld->k_env * L * L;
+    fn += ld->k_env * L;
+  }
   if (ld->contact == FC_CONTACT_WELD) fj += ld->k_rot;
   /* the floor with a margin of 100 (a sum of tens of terms), on top of the set's absolute
      tolerances; and 1e-11 of the largest input tension (with its torque over a 20 mm arm),
@@ -305,14 +356,15 @@ static void limits_info(const fc_model *m, const int *fixed, const double *v, fc
 /* the convex energy (constant moment arms, no contact) in the form its solve evaluates it at every
    iterate: an effort input's term F delta is linear in v, so it is a constant u0 and a constant
    part of the gradient g0 (with the springs' rest angles and the external torques); only the
-   other elements are walked, each elongation c + a . v with its offsets folded into c. The same energy as fc_netlin_eval's, summed in another order: its last bits differ. */
+   other elements are walked, each elongation c + a . v with its offsets folded into c. The same
+   energy as fc_netlin_eval's, summed in another order: its last bits differ. */
 typedef struct {
   const fc_netlin *nl;
-  int ne, w;               /* elements walked (not effort inputs), and terms each (fc_linel's padding) */
+  int ne, w; /* elements walked (not effort inputs), and terms each (fc_linel's padding) */
   int k[FC_MAXE];
-  double g0[FC_MAXV];      /* the gradient's constant part: effort inputs, springs' rest, torques */
-  double u0;               /* the energy at v = 0 */
-  double hk[FC_NJ];        /* the springs' stiffnesses, halved */
+  double g0[FC_MAXV]; /* the gradient's constant part: effort inputs, springs' rest, torques */
+  double u0;          /* the energy at v = 0 */
+  double hk[FC_NJ];   /* the springs' stiffnesses, halved */
   /* for the solve's free clusters: the elements (not effort inputs) with one node end, which hold
      that node (hold), and those between two nodes (link, ends e0 and e1) */
   uint64_t hold[FC_MAXN], link;
@@ -340,8 +392,11 @@ static void cvx_build(const fc_netlin *nl, cvx *x) {
     if (L->na > x->w) x->w = L->na;
     /* its node ends: the variables of its proximal and distal ends (fc_netlin_build's) */
     const int a0 = m->el[k].var_from - FC_NJ, a1 = m->el[k].var_to - FC_NJ;
-    if (a0 >= 0 && a1 >= 0) { x->e0[k] = a0; x->e1[k] = a1; x->link |= (uint64_t)1 << k; }
-    else if (a0 >= 0 || a1 >= 0) x->hold[a0 >= 0 ? a0 : a1] |= (uint64_t)1 << k;
+    if (a0 >= 0 && a1 >= 0) {
+      x->e0[k] = a0;
+      x->e1[k] = a1;
+      x->link |= (uint64_t)1 << k;
+    } else if (a0 >= 0 || a1 >= 0) x->hold[a0 >= 0 ? a0 : a1] |= (uint64_t)1 << k;
   }
   /* a spring's kj/2 (q - qrest)^2 - tau q is kj/2 q^2 + (-kj qrest - tau) q + kj/2 qrest^2 */
   for (int j = 0; j < FC_NJ; j++) {
@@ -354,8 +409,8 @@ static void cvx_build(const fc_netlin *nl, cvx *x) {
 
 /* U at v, its gradient g (when not NULL), and the taut set (bit k: element k at delta >= 0), as
    fc_netlin_grad_taut's; W: the terms of every element, a constant at each call */
-static inline __attribute__((always_inline)) double cvx_energy_w(const cvx *x, int nv, const double *v, double *g, uint64_t *taut,
-                                                                 const int W) {
+static inline __attribute__((always_inline)) double cvx_energy_w(const cvx *x, int nv, const double *v, double *g,
+                                                                 uint64_t *taut, const int W) {
   double U = x->u0;
   uint64_t t = 0;
   for (int i = 0; i < nv; i++) U += x->g0[i] * v[i];
@@ -407,17 +462,20 @@ static double cvx_energy(const cvx *x, int nv, const double *v, double *g, uint6
    pulls (the slide), a factorisation that fails, a working set ws_step leaves to the KKT system,
    and the neighbourhood of the solution where solve_at changes its merit. Then -1, with v the
    (feasible) iterate and the iterations made counted in *used; else the status. */
-static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin *nl, double *v, fc_info *info, int *used, const int nv) {
+static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin *nl, double *v, fc_info *info,
+                                                                 int *used, const int nv) {
   const fc_model *m = nl->m;
   const int nn = nv - FC_NJ;
   cons c;
   project(m, NULL, v);
   build_cons(m, NULL, v, &c);
   unsigned act = 0; /* the working set, a bit a row */
-  for (int k = 0; k < c.n; k++) if (c.b[k] - row_dot(&c, k, v) <= 1e-12) act |= 1u << k;
+  for (int k = 0; k < c.n; k++)
+    if (c.b[k] - row_dot(&c, k, v) <= 1e-12) act |= 1u << k;
   double tol_j, tol_n;
   fc_solve_tolerances(m, nl->ld, nl->dr, &tol_j, &tol_n);
-  double gbuf[2][FC_MAXV], H[FC_MAXV * FC_MAXV], M[FC_MAXV * FC_MAXV], Z[MAXC][FC_NJ], d[FC_MAXV], mu[MAXC], vt[FC_MAXV];
+  double gbuf[2][FC_MAXV], H[FC_MAXV * FC_MAXV], M[FC_MAXV * FC_MAXV], Z[MAXC][FC_NJ], d[FC_MAXV], mu[MAXC],
+      vt[FC_MAXV];
   unsigned zc = 0; /* the rows whose column of Z is made with the current factor */
   int have_m = 0;  /* M is the factor of the current H */
   cvx cx;
@@ -437,11 +495,13 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
       have_m = 0;
       hmask = taut;
       dmax = 0;
-      for (int i = 0; i < nv; i++) if (fabs(H[i * nv + i]) > dmax) dmax = fabs(H[i * nv + i]);
+      for (int i = 0; i < nv; i++)
+        if (fabs(H[i * nv + i]) > dmax) dmax = fabs(H[i * nv + i]);
       /* the free clusters: components, through taut links, of nodes nothing taut holds, with no
          node held (a link out of one would put its other end in it) */
       unsigned zm = 0, adj[FC_MAXN] = {0}, seen = 0;
-      for (int a = 0; a < nn; a++) if (!(taut & cx.hold[a])) zm |= 1u << a;
+      for (int a = 0; a < nn; a++)
+        if (!(taut & cx.hold[a])) zm |= 1u << a;
       ncl = 0;
       if (zm) {
         for (uint64_t lk = taut & cx.link; lk; lk &= lk - 1) {
@@ -452,7 +512,10 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
         for (int a0 = 0; a0 < nn; a0++) {
           if (!(zm >> a0 & 1) || (seen >> a0 & 1)) continue;
           unsigned mk = 1u << a0, prev;
-          do { prev = mk; for (unsigned r = mk; r; r &= r - 1) mk |= adj[__builtin_ctz(r)]; } while (mk != prev);
+          do {
+            prev = mk;
+            for (unsigned r = mk; r; r &= r - 1) mk |= adj[__builtin_ctz(r)];
+          } while (mk != prev);
           seen |= mk;
           if (!(mk & ~zm)) clus[ncl++] = mk;
         }
@@ -530,7 +593,11 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
       fc_chol_solve(S, nw, mu);
       int worst = -1;
       double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
-      for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
+      for (int p = 0; p < nw; p++)
+        if (mu[p] < wmu) {
+          wmu = mu[p];
+          worst = p;
+        }
       if (worst < 0) break;
       act &= ~(1u << w[worst]);
     }
@@ -552,13 +619,20 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
     kkt_residual(&c, w, nw, mu, NULL, NULL, nv, g, &rj, &rn);
     info->residual_joint = rj;
     info->residual_node = rn;
-    if (rj <= tol_j && rn <= tol_n) { code = FC_CONVERGED; break; }
+    if (rj <= tol_j && rn <= tol_n) {
+      code = FC_CONVERGED;
+      break;
+    }
     if (rj <= 1e6 * tol_j && rn <= 1e6 * tol_n) goto handover; /* near: solve_at's merit */
     /* the largest step that keeps every inactive constraint, its node part cut back to 20 mm
        (solve_at's safeguard) */
     double dn = 0;
-    for (int i = FC_NJ; i < nv; i++) if (fabs(d[i]) > dn) dn = fabs(d[i]);
-    if (dn > 20.0) { const double big = dn / 20.0; for (int i = 0; i < nv; i++) d[i] /= big; }
+    for (int i = FC_NJ; i < nv; i++)
+      if (fabs(d[i]) > dn) dn = fabs(d[i]);
+    if (dn > 20.0) {
+      const double big = dn / 20.0;
+      for (int i = 0; i < nv; i++) d[i] /= big;
+    }
     double amax = 1, gd = 0;
     int block = -1;
     for (int k = 0; k < c.n; k++) {
@@ -567,7 +641,10 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
       if (ad > 0) {
         double t = (c.b[k] - row_dot(&c, k, v)) / ad;
         if (t < 0) t = 0;
-        if (t < amax) { amax = t; block = k; }
+        if (t < amax) {
+          amax = t;
+          block = k;
+        }
       }
     }
     for (int a = 0; a < nv; a++) gd += g[a] * d[a];
@@ -581,14 +658,22 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
          accepted point will be: its gradient is then the next iteration's as it is */
       if (ls == 0) project(m, NULL, vt);
       Ut = cvx_energy(&cx, nv, vt, ls == 0 ? gt : NULL, &taut_t);
-      if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; have_gt = whole; first = ls == 0; break; }
+      if (Ut <= U + 1e-4 * alpha * gd) {
+        ok = 1;
+        have_gt = whole;
+        first = ls == 0;
+        break;
+      }
       alpha *= 0.5;
     }
-    if (!ok) { code = FC_LINE_SEARCH; break; }
+    if (!ok) {
+      code = FC_LINE_SEARCH;
+      break;
+    }
     memcpy(v, vt, sizeof(double) * (size_t)nv);
     if (block >= 0 && alpha == amax) act |= 1u << block;
     if (!first) project(m, NULL, v); /* (the first trial is projected already) */
-    if (have_gt) { /* converged at the new point: solve_at's certificate */
+    if (have_gt) {                   /* converged at the new point: solve_at's certificate */
       double rj2, rn2;
       kkt_residual(&c, w, nw, mu, NULL, NULL, nv, gt, &rj2, &rn2);
       if (rj2 <= tol_j && rn2 <= tol_n) {
@@ -600,7 +685,9 @@ static inline __attribute__((always_inline)) int solve_convex_nv(const fc_netlin
       }
     }
     if (first) {
-      double *t = g; g = gt; gt = t;
+      double *t = g;
+      g = gt;
+      gt = t;
       taut = taut_t;
       U = Ut;
       have_next = 1;
@@ -650,7 +737,13 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
   const int nv = fc_nvars(m);
   const int convex = m->convex && ld->contact == FC_CONTACT_NONE; /* the energy: one minimum */
   int fr[FC_MAXV], nf = 0, pos[FC_MAXV];
-  for (int i = 0; i < nv; i++) { pos[i] = -1; if (!fixed || !fixed[i]) { pos[i] = nf; fr[nf++] = i; } }
+  for (int i = 0; i < nv; i++) {
+    pos[i] = -1;
+    if (!fixed || !fixed[i]) {
+      pos[i] = nf;
+      fr[nf++] = i;
+    }
+  }
   int used = 0; /* iterations the convex path made before it handed over */
   if (convex && nf == nv) {
     int code = solve_convex(nlp, v, info, &used);
@@ -688,7 +781,10 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     /* H is new at this iterate (every iterate where the energy is not convex); what depends on it
        alone (the free clusters below, the scale of its diagonal) is worked out again only then */
     const int hnew = !convex || taut != hmask;
-    if (convex && hnew) { fc_netlin_hess_taut(nlp, taut, H); hmask = taut; }
+    if (convex && hnew) {
+      fc_netlin_hess_taut(nlp, taut, H);
+      hmask = taut;
+    }
 
     /* a free cluster of nodes: taut elements may join them to each other, but nothing taut holds
        the cluster to a bone, an input or a joint (moving it rigidly is a null direction of H),
@@ -702,7 +798,8 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
          an input. Those nodes (zm) are the only ones a sliding cluster can be made of. */
       const int nn = nv - FC_NJ;
       double hmax = 0; /* the Hessian's scale, its largest diagonal entry */
-      for (int i = 0; i < nv; i++) if (fabs(H[i * nv + i]) > hmax) hmax = fabs(H[i * nv + i]);
+      for (int i = 0; i < nv; i++)
+        if (fabs(H[i * nv + i]) > hmax) hmax = fabs(H[i * nv + i]);
       const double hz = 1e-12 * (hmax > 1 ? hmax : 1);
       unsigned zm = 0;
       for (int a = 0; a < nn; a++) {
@@ -719,32 +816,46 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       if (zm)
         for (int a = 0; a < nn; a++) {
           const double *row = H + (FC_NJ + a) * nv + FC_NJ;
-          for (int b = a + 1; b < nn; b++) if (row[b] != 0) { adj[a] |= 1u << b; adj[b] |= 1u << a; }
+          for (int b = a + 1; b < nn; b++)
+            if (row[b] != 0) {
+              adj[a] |= 1u << b;
+              adj[b] |= 1u << a;
+            }
         }
       for (int a0 = 0; a0 < nn; a0++) {
         if (!(zm >> a0 & 1) || (seen >> a0 & 1)) continue;
         unsigned mk = 1u << a0, prev;
-        do { prev = mk; for (int b = 0; b < nn; b++) if (mk >> b & 1) mk |= adj[b]; } while (mk != prev);
+        do {
+          prev = mk;
+          for (int b = 0; b < nn; b++)
+            if (mk >> b & 1) mk |= adj[b];
+        } while (mk != prev);
         seen |= mk;
         if (mk & ~zm) continue; /* a node of it is held to a bone or an input */
-        int rigid = 1; /* the joints' rows */
+        int rigid = 1;          /* the joints' rows */
         for (int j = 0; j < FC_NJ && rigid; j++) {
           double h = 0;
-          for (int a = 0; a < nn; a++) if (mk >> a & 1) h += H[j * nv + FC_NJ + a];
+          for (int a = 0; a < nn; a++)
+            if (mk >> a & 1) h += H[j * nv + FC_NJ + a];
           if (fabs(h) > hz) rigid = 0;
         }
         if (rigid) clus[ncl++] = mk;
       }
       /* the scale of the free variables' Hessian */
       dmax = 0;
-      for (int a = 0; a < nf; a++) if (fabs(H[fr[a] * nv + fr[a]]) > dmax) dmax = fabs(H[fr[a] * nv + fr[a]]);
+      for (int a = 0; a < nf; a++)
+        if (fabs(H[fr[a] * nv + fr[a]]) > dmax) dmax = fabs(H[fr[a] * nv + fr[a]]);
     }
     for (int ci = 0; ci < ncl; ci++) {
       const int nn = nv - FC_NJ;
       const unsigned mk = clus[ci];
       int held = 0;
       double gs = 0;
-      for (int a = 0; a < nn; a++) if (mk >> a & 1) { gs += g[FC_NJ + a]; if (fixed && fixed[FC_NJ + a]) held = 1; }
+      for (int a = 0; a < nn; a++)
+        if (mk >> a & 1) {
+          gs += g[FC_NJ + a];
+          if (fixed && fixed[FC_NJ + a]) held = 1;
+        }
       if (held || fabs(gs) <= tol_n) continue;
       fc_netout o;
       fc_netlin_energy(nlp, v, NULL, NULL, &o);
@@ -755,12 +866,14 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
         if (el->from.kind == FC_END_INPUT && dr->effort[el->from.idx]) continue; /* a prescribed tension */
         /* d delta / d (rigid motion): +1 for a proximal end (or a moving origin) in the cluster, -1 for a distal one */
         double sg = 0;
-        if ((el->from.kind == FC_END_NODE && (mk >> el->from.idx & 1)) || (el->origin && (mk >> (el->origin - 1) & 1))) sg += 1;
+        if ((el->from.kind == FC_END_NODE && (mk >> el->from.idx & 1)) || (el->origin && (mk >> (el->origin - 1) & 1)))
+          sg += 1;
         if (el->to.kind == FC_END_NODE && (mk >> el->to.idx & 1)) sg -= 1;
         if (sg * dir > 0 && o.delta[e] < 0 && -o.delta[e] / fabs(sg) < t) t = -o.delta[e] / fabs(sg);
       }
       if (!(t < 1e3)) continue; /* nothing would stop it: left to Newton, reported if it fails */
-      for (int a = 0; a < nn; a++) if (mk >> a & 1) v[FC_NJ + a] += dir * (t * (1 + 1e-9) + 1e-12);
+      for (int a = 0; a < nn; a++)
+        if (mk >> a & 1) v[FC_NJ + a] += dir * (t * (1 + 1e-9) + 1e-12);
       slid = 1;
     }
     if (slid) continue;
@@ -769,12 +882,15 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     // bound is out), made positive definite by a diagonal shift where it is not: the Cholesky
     // factorisation is the test. Curvature along a held direction does not matter there.
     double tau = 1e-13 * (dmax > 1 ? dmax : 1);
-    double grb[FC_MAXV], Hfb[FC_MAXV * FC_MAXV]; /* g and H on the free variables: g and H themselves when none is fixed */
+    double grb[FC_MAXV],
+        Hfb[FC_MAXV * FC_MAXV]; /* g and H on the free variables: g and H themselves when none is fixed */
     const double *gr = g, *Hf = H;
     if (nf < nv) {
-      for (int a = 0; a < nf; a++) for (int b = 0; b < nf; b++) Hfb[a * nf + b] = H[fr[a] * nv + fr[b]];
+      for (int a = 0; a < nf; a++)
+        for (int b = 0; b < nf; b++) Hfb[a * nf + b] = H[fr[a] * nv + fr[b]];
       for (int a = 0; a < nf; a++) grb[a] = g[fr[a]];
-      gr = grb; Hf = Hfb;
+      gr = grb;
+      Hf = Hfb;
     }
     int act_in[MAXC];
     memcpy(act_in, act, sizeof act_in);
@@ -783,7 +899,10 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
   shifted:
     memcpy(act, act_in, sizeof act_in);
     for (int tries = 0; !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr, &hx); tries++) {
-      if (tries > 60) { info->status = FC_LINE_SEARCH; goto done; }
+      if (tries > 60) {
+        info->status = FC_LINE_SEARCH;
+        goto done;
+      }
       tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
     }
     hr_act = 1;
@@ -793,7 +912,8 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     // negative is released and the system solved again
     for (int pass = 0;; pass++) {
       nw = 0;
-      for (int k = 0; k < c.n; k++) if (act[k]) w[nw++] = k;
+      for (int k = 0; k < c.n; k++)
+        if (act[k]) w[nw++] = k;
       const int nk = nf + nw;
       if (nw == 0 && pass == 0) {
         /* no working constraint: the system is the shifted Hessian, whose Cholesky factor the
@@ -808,7 +928,11 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       if (hr_act && ws_step(&c, w, nw, pos, nf, Hf, tau, dmax, gr, v, Hr, &hx, d, mu) == 0) {
         int worst = -1;
         double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
-        for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
+        for (int p = 0; p < nw; p++)
+          if (mu[p] < wmu) {
+            wmu = mu[p];
+            worst = p;
+          }
         if (worst < 0) break;
         act[w[worst]] = 0;
         hr_act = 0;
@@ -834,7 +958,10 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       }
       if (fc_lu(KK, nk, perm_data)) {
         /* dependent working constraints: drop the newest and try again */
-        if (nw == 0) { info->status = FC_LINE_SEARCH; goto done; }
+        if (nw == 0) {
+          info->status = FC_LINE_SEARCH;
+          goto done;
+        }
         act[w[nw - 1]] = 0;
         hr_act = 0;
         continue;
@@ -844,7 +971,11 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       for (int p = 0; p < nw; p++) mu[p] = sol[nf + p];
       int worst = -1;
       double wmu = -1e-12 * (dmax > 1 ? dmax : 1);
-      for (int p = 0; p < nw; p++) if (mu[p] < wmu) { wmu = mu[p]; worst = p; }
+      for (int p = 0; p < nw; p++)
+        if (mu[p] < wmu) {
+          wmu = mu[p];
+          worst = p;
+        }
       if (worst < 0) break;
       act[w[worst]] = 0;
       hr_act = 0;
@@ -856,9 +987,13 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     info->residual_joint = rj;
     info->residual_node = rn;
 #ifdef FC_SOLVE_DEBUG
-    fprintf(stderr, "it %d U %.17g rj %.3e rn %.3e tol %.2e %.2e nw %d tau %.3e\n", it, U, rj, rn, tol_j, tol_n, nw, tau);
+    fprintf(stderr, "it %d U %.17g rj %.3e rn %.3e tol %.2e %.2e nw %d tau %.3e\n", it, U, rj, rn, tol_j, tol_n, nw,
+            tau);
 #endif
-    if (rj <= tol_j && rn <= tol_n) { info->status = FC_CONVERGED; break; }
+    if (rj <= tol_j && rn <= tol_n) {
+      info->status = FC_CONVERGED;
+      break;
+    }
 
     /* the step must see positive curvature: the shift made the Hessian positive definite on the
        variables the bounds active at the start leave free, but a bound released above, or the
@@ -871,7 +1006,10 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       if (!released) {
         /* (H + tau) d + A^T mu = -g with A d = r (the working rows' gaps): the curvature is
            -g . d - mu . r, no product with H needed */
-        for (int a = 0; a < nf; a++) { dd += d[a] * d[a]; dHd -= gr[a] * d[a]; }
+        for (int a = 0; a < nf; a++) {
+          dd += d[a] * d[a];
+          dHd -= gr[a] * d[a];
+        }
         for (int p = 0; p < nw; p++) dHd -= mu[p] * (c.b[w[p]] - row_dot(&c, w[p], v));
       } else
         for (int a = 0; a < nf; a++) {
@@ -881,8 +1019,12 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
           dHd += d[a] * hd;
         }
       /* (the factor the step was made with, where it is the final working set's, is that test's) */
-      if ((released && !hr_act && !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr, &hx)) || (dd > 0 && !(dHd > 0))) {
-        if (++shifts > 40) { info->status = FC_LINE_SEARCH; break; }
+      if ((released && !hr_act && !pd_on_working_set(&c, act, pos, nf, Hf, tau, dmax, Hr, &hx)) ||
+          (dd > 0 && !(dHd > 0))) {
+        if (++shifts > 40) {
+          info->status = FC_LINE_SEARCH;
+          break;
+        }
         tau = tau < 1e-6 * dmax ? 1e-6 * (dmax > 1 ? dmax : 1) : tau * 4;
         goto shifted;
       }
@@ -898,8 +1040,14 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
        other equilibrium to jump to; the step runs to the first limit it meets in one iteration
        instead of in 0.5 rad pieces */
     double big = 0;
-    for (int i = convex ? FC_NJ : 0; i < nv; i++) { double r = fabs(full[i]) / (i < FC_NJ ? 0.5 : 20.0); if (r > big) big = r; }
-    if (big > 1) { for (int i = 0; i < nv; i++) full[i] /= big; for (int a = 0; a < nf; a++) d[a] /= big; }
+    for (int i = convex ? FC_NJ : 0; i < nv; i++) {
+      double r = fabs(full[i]) / (i < FC_NJ ? 0.5 : 20.0);
+      if (r > big) big = r;
+    }
+    if (big > 1) {
+      for (int i = 0; i < nv; i++) full[i] /= big;
+      for (int a = 0; a < nf; a++) d[a] /= big;
+    }
     double amax = 1;
     int block = -1;
     for (int k = 0; k < c.n; k++) {
@@ -908,7 +1056,10 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       if (ad > 0) {
         double t = (c.b[k] - row_dot(&c, k, v)) / ad;
         if (t < 0) t = 0;
-        if (t < amax) { amax = t; block = k; }
+        if (t < amax) {
+          amax = t;
+          block = k;
+        }
       }
     }
     double gd = 0;
@@ -932,9 +1083,14 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
         for (int i = 0; i < nv; i++) vt[i] = v[i] + alpha * full[i];
         project(m, fixed, vt);
         /* the first trial, usually the one taken: its Hessian too, for the next iteration */
-        Ut = convex ? fc_netlin_grad_taut(nlp, vt, gt, &taut_t) : fc_netlin_energy(nlp, vt, gt, ls == 0 ? Ht : NULL, NULL);
+        Ut = convex ? fc_netlin_grad_taut(nlp, vt, gt, &taut_t)
+                    : fc_netlin_energy(nlp, vt, gt, ls == 0 ? Ht : NULL, NULL);
         double mt = pg_merit(&c, act, alpha == amax ? block : -1, pos, fr, nf, gt, tol_j, tol_n);
-        if (mt <= (1 - 1e-4 * alpha) * m0) { ok = have_gt = 1; first = ls == 0; break; }
+        if (mt <= (1 - 1e-4 * alpha) * m0) {
+          ok = have_gt = 1;
+          first = ls == 0;
+          break;
+        }
         alpha *= 0.5;
       }
       if (!ok) alpha = amax;
@@ -946,10 +1102,18 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
       if (whole) project(m, fixed, vt);
       Ut = convex ? fc_netlin_grad_taut(nlp, vt, ls == 0 ? gt : NULL, &taut_t)
                   : fc_netlin_energy(nlp, vt, ls == 0 ? gt : NULL, ls == 0 ? Ht : NULL, NULL);
-      if (Ut <= U + 1e-4 * alpha * gd) { ok = 1; have_gt = whole; first = ls == 0; break; }
+      if (Ut <= U + 1e-4 * alpha * gd) {
+        ok = 1;
+        have_gt = whole;
+        first = ls == 0;
+        break;
+      }
       alpha *= 0.5;
     }
-    if (!ok) { info->status = FC_LINE_SEARCH; break; }
+    if (!ok) {
+      info->status = FC_LINE_SEARCH;
+      break;
+    }
 #ifdef FC_SOLVE_DEBUG
     fprintf(stderr, "   amax %.3e block %d alpha %.3e gd %.3e near %d\n", amax, block, alpha, gd, near);
 #endif
@@ -974,9 +1138,15 @@ static int solve_at(const fc_netlin *nlp, const int *fixed, double *v, fc_info *
     /* the next iteration's energy, gradient and Hessian are the first trial's, if that was taken
        and the projection left it as it was */
     if (first && !memcmp(v, vt, sizeof(double) * (size_t)nv)) {
-      double *t = g; g = gt; gt = t;
+      double *t = g;
+      g = gt;
+      gt = t;
       if (convex) taut = taut_t; /* its Hessian made at the next iteration's start, if the set moved */
-      else { t = H; H = Ht; Ht = t; }
+      else {
+        t = H;
+        H = Ht;
+        Ht = t;
+      }
       U = Ut;
       have_next = 1;
     }
@@ -994,7 +1164,7 @@ int fc_solve_at(const fc_model *m, const fc_load *ld, const fc_drive *dr, const 
 }
 
 int fc_solve_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
-                  int np, const double *G, double *D) {
+                        int np, const double *G, double *D) {
   fc_netlin nl;
   fc_netlin_build(m, ld, dr, &nl);
   return fc_solve_state_sens_nl(&nl, fixed, v, np, G, D);
@@ -1013,7 +1183,8 @@ int fc_solve_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *
     hold[i] = fixed ? fixed[i] : 0;
     if (i < FC_NJ || hold[i]) continue;
     int any = 0;
-    for (int b = 0; b < nv; b++) if (H[i * nv + b] != 0) any = 1;
+    for (int b = 0; b < nv; b++)
+      if (H[i * nv + b] != 0) any = 1;
     hold[i] = !any;
   }
   /* a joint on a bound stays on it (D = 0 exactly); the two-variable ab-ad limit, when active,
@@ -1024,9 +1195,16 @@ int fc_solve_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *
     if (c.i[k][1] < 0 && c.b[k] - row_dot(&c, k, v) <= 1e-9) hold[c.i[k][0]] = 1;
   build_cons(m, hold, v, &c);
   nf = 0;
-  for (int i = 0; i < nv; i++) { pos[i] = -1; if (!hold[i]) { pos[i] = nf; fr[nf++] = i; } }
+  for (int i = 0; i < nv; i++) {
+    pos[i] = -1;
+    if (!hold[i]) {
+      pos[i] = nf;
+      fr[nf++] = i;
+    }
+  }
   int w[MAXC], nw = 0;
-  for (int k = 0; k < c.n; k++) if (c.b[k] - row_dot(&c, k, v) <= 1e-9) w[nw++] = k;
+  for (int k = 0; k < c.n; k++)
+    if (c.b[k] - row_dot(&c, k, v) <= 1e-9) w[nw++] = k;
   const int nk = nf + nw;
   double KK[(FC_MAXV + MAXC) * (FC_MAXV + MAXC)];
   memset(KK, 0, sizeof(double) * (size_t)(nk * nk));
@@ -1045,8 +1223,10 @@ int fc_solve_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *
   /* a (nearly) zero pivot: the equilibrium does not determine the state (the solver's tiny shift
      is not used here, so the answer is the system's, not the regularisation's) */
   double dmax = 0;
-  for (int a = 0; a < nk; a++) if (fabs(KK[a * nk + a]) > dmax) dmax = fabs(KK[a * nk + a]);
-  for (int a = 0; a < nk; a++) if (fabs(KK[a * nk + a]) <= 1e-14 * dmax) return -1;
+  for (int a = 0; a < nk; a++)
+    if (fabs(KK[a * nk + a]) > dmax) dmax = fabs(KK[a * nk + a]);
+  for (int a = 0; a < nk; a++)
+    if (fabs(KK[a * nk + a]) <= 1e-14 * dmax) return -1;
   for (int k = 0; k < np; k++) {
     double rhs[FC_MAXV + MAXC] = {0}, sol[FC_MAXV + MAXC];
     for (int a = 0; a < nf; a++) rhs[a] = -G[k * nv + fr[a]];
@@ -1057,11 +1237,18 @@ int fc_solve_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *
 }
 
 static void finish_forces(const fc_load *ld, fc_state *st) {
-  for (int c = 0; c < 3; c++) { st->f_base[c] = -st->net.f_env[c]; st->m_base[c] = -st->net.m_env[c]; }
-  if (ld->contact == FC_CONTACT_NONE) {
-    memset(st->f_base, 0, sizeof st->f_base); memset(st->m_base, 0, sizeof st->m_base);
+  for (int c = 0; c < 3; c++) {
+    st->f_base[c] = -st->net.f_env[c];
+    st->m_base[c] = -st->net.m_env[c];
   }
-  for (int c = 0; c < 3; c++) { st->ft_base[c] = st->f_base[c] - st->f0_base[c]; st->mt_base[c] = st->m_base[c] - st->m0_base[c]; }
+  if (ld->contact == FC_CONTACT_NONE) {
+    memset(st->f_base, 0, sizeof st->f_base);
+    memset(st->m_base, 0, sizeof st->m_base);
+  }
+  for (int c = 0; c < 3; c++) {
+    st->ft_base[c] = st->f_base[c] - st->f0_base[c];
+    st->mt_base[c] = st->m_base[c] - st->m0_base[c];
+  }
   fc_kin_to_distal(&st->net.kin, st->f_base, st->f_dist);
   fc_kin_to_distal(&st->net.kin, st->m_base, st->m_dist);
   fc_kin_to_distal(&st->net.kin, st->ft_base, st->ft_dist);
@@ -1074,7 +1261,8 @@ static void state_finish(const fc_netlin *nl, const int *fixed, const double *v0
   const fc_load *ld = nl->ld;
   double g[FC_MAXV];
   if (v0) memcpy(st->v0, v0, sizeof st->v0);
-  if (v0 && !ld->contact) for (int c = 0; c < 3; c++) st->f0_base[c] = st->m0_base[c] = 0; /* no contact, no tare */
+  if (v0 && !ld->contact)
+    for (int c = 0; c < 3; c++) st->f0_base[c] = st->m0_base[c] = 0; /* no contact, no tare */
   else if (v0) {
     fc_drive d0;
     fc_drive_at(m, ld->in, 0, &d0);
@@ -1094,7 +1282,8 @@ static void state_finish(const fc_netlin *nl, const int *fixed, const double *v0
   finish_forces(ld, st);
 }
 
-void fc_solve_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st) {
+void fc_solve_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0,
+                           fc_state *st) {
   fc_netlin nl;
   fc_netlin_build(m, ld, dr, &nl);
   state_finish(&nl, fixed, v0, st);
@@ -1114,18 +1303,25 @@ int fc_solve_path(const fc_model *m, const fc_load *ld, const fc_drive *da, cons
     int its0 = inf->iterations;
     int s = fc_solve_at(m, ld, &dt, fixed, vt, inf);
     double dq = 0;
-    for (int j = 0; j < FC_NJ; j++) if (fabs(vt[j] - v[j]) > dq) dq = fabs(vt[j] - v[j]);
+    for (int j = 0; j < FC_NJ; j++)
+      if (fabs(vt[j] - v[j]) > dq) dq = fabs(vt[j] - v[j]);
     /* a step that still moves the posture by more than the limit at 1e-3 of the load is a jump
        between branches (snap-through): taken, and reported */
     const double h_snap = 1e-3;
     if (s == FC_CONVERGED && (dq <= m->cont_dq_max || h <= h_snap)) {
-      if (dq > m->cont_dq_max) { inf->snap = 1; inf->snap_lambda = lt; }
+      if (dq > m->cont_dq_max) {
+        inf->snap = 1;
+        inf->snap_lambda = lt;
+      }
       memcpy(v, vt, sizeof(double) * (size_t)nv);
       lam = lt;
       inf->steps++;
       if (inf->iterations - its0 <= 6 && dq < 0.5 * m->cont_dq_max) h *= 2;
     } else {
-      if (h <= m->cont_h_min || ++tries > 4000) { code = s != FC_CONVERGED ? s : FC_CONT_FAILED; break; }
+      if (h <= m->cont_h_min || ++tries > 4000) {
+        code = s != FC_CONVERGED ? s : FC_CONT_FAILED;
+        break;
+      }
       h *= s == FC_CONVERGED ? 0.5 : 0.25;
       if (s == FC_CONVERGED && h < h_snap) h = h_snap;
       if (h < m->cont_h_min) h = m->cont_h_min;
@@ -1138,7 +1334,8 @@ int fc_solve_path(const fc_model *m, const fc_load *ld, const fc_drive *da, cons
 int fc_solve(const fc_model *m, const fc_load *ld, int locked, fc_state *st) {
   const int nv = fc_nvars(m);
   int fixed[FC_MAXV] = {0};
-  if (locked) for (int j = 0; j < FC_NJ; j++) fixed[j] = 1;
+  if (locked)
+    for (int j = 0; j < FC_NJ; j++) fixed[j] = 1;
   memset(&st->info, 0, sizeof st->info);
   double v[FC_MAXV] = {0}, v0[FC_MAXV];
   memcpy(v, ld->q_ref, sizeof ld->q_ref);

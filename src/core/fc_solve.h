@@ -19,25 +19,25 @@ const char *fc_solve_status_str(int status);
 
 typedef struct {
   int status;
-  int iterations;          /* Newton iterations, all continuation steps together */
-  int steps;               /* continuation steps accepted */
-  double residual_joint;   /* largest joint-equation residual, N mm */
-  double residual_node;    /* largest node-equation residual, N */
-  int snap;                /* a jump between branches during the ramp */
-  double snap_lambda;      /* where (fraction of the load) */
-  int on_limit[FC_NJ];     /* -1 lower, +1 upper, 2 on the flexion-dependent ab-ad limit */
+  int iterations;        /* Newton iterations, all continuation steps together */
+  int steps;             /* continuation steps accepted */
+  double residual_joint; /* largest joint-equation residual, N mm */
+  double residual_node;  /* largest node-equation residual, N */
+  int snap;              /* a jump between branches during the ramp */
+  double snap_lambda;    /* where (fraction of the load) */
+  int on_limit[FC_NJ];   /* -1 lower, +1 upper, 2 on the flexion-dependent ab-ad limit */
 } fc_info;
 
 typedef struct {
-  double v[FC_MAXV];       /* q (rad), then node displacements (mm) */
-  fc_netout net;           /* tensions, moment arms, kinematics at v */
-  double reaction[FC_NJ];  /* torque the lock or a limit applies to each joint, N mm */
-  double f_base[3], f_dist[3];         /* force the finger exerts on the environment, N, measured */
-  double m_base[3], m_dist[3];         /* weld: moment the finger exerts, N mm, about the tip */
-  double ft_base[3], ft_dist[3];       /* tared: minus the unloaded state's force */
+  double v[FC_MAXV];             /* q (rad), then node displacements (mm) */
+  fc_netout net;                 /* tensions, moment arms, kinematics at v */
+  double reaction[FC_NJ];        /* torque the lock or a limit applies to each joint, N mm */
+  double f_base[3], f_dist[3];   /* force the finger exerts on the environment, N, measured */
+  double m_base[3], m_dist[3];   /* weld: moment the finger exerts, N mm, about the tip */
+  double ft_base[3], ft_dist[3]; /* tared: minus the unloaded state's force */
   double mt_base[3], mt_dist[3];
-  double f0_base[3], m0_base[3];       /* the unloaded state's force and moment */
-  double v0[FC_MAXV];                  /* the unloaded state (the start of the loading, the tare) */
+  double f0_base[3], m0_base[3]; /* the unloaded state's force and moment */
+  double v0[FC_MAXV];            /* the unloaded state (the start of the loading, the tare) */
   fc_info info;
 } fc_state;
 
@@ -71,11 +71,12 @@ int fc_solve_warm(const fc_model *m, const fc_load *ld, fc_state *st);
  * joint on a limit stays on it). Valid where no element sits exactly at its slack length.
  * Returns 0, or -1 when the system is singular (a node whose elements are all slack). */
 int fc_solve_state_sens(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v,
-                  int np, const double *G, double *D);
+                        int np, const double *G, double *D);
 /* the same on the network's evaluated form (its model, load and drive) */
 int fc_solve_state_sens_nl(const fc_netlin *nl, const int *fixed, const double *v, int np, const double *G, double *D);
 
 /* fill st->net, reactions and forces from st->v (and the tare from v0 when not NULL) */
-void fc_solve_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0, fc_state *st);
+void fc_solve_state_finish(const fc_model *m, const fc_load *ld, const fc_drive *dr, const int *fixed, const double *v0,
+                           fc_state *st);
 
 #endif

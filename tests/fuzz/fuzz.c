@@ -2,7 +2,8 @@
  * afl-clang-fast by `make fuzz`), or, built with any compiler, a replay of one input from stdin
  * (`fuzz TARGET < FILE`), which is how a crash AFL++ finds is reproduced and debugged.
  *
- *   fuzz params | posture | analysis | bounds | protocol | design | fit | fitcsv | population | spec | request | wsframe
+ *   fuzz params | posture | analysis | bounds | protocol | design | fit | fitcsv | population |
+ *   spec | request | wsframe
  *
  * The file parsers read paths, so each input is written to a scratch file first (in /dev/shm
  * when there is one) and parsed from there. `spec` takes the input as the command line's
@@ -49,7 +50,10 @@ static fc_model human;
 
 static void write_input(const unsigned char *buf, size_t len) {
   FILE *f = fopen(path, "wb");
-  if (!f) { perror(path); exit(2); }
+  if (!f) {
+    perror(path);
+    exit(2);
+  }
   fwrite(buf, 1, len, f);
   fclose(f);
 }
@@ -85,7 +89,10 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
     static fc_explore x;
     static int ready;
     if (!ready) {
-      if (fc_explore_init(&x, fc_explore_web_dir(), fc_model_dir(), "human", err, sizeof err)) { fprintf(stderr, "fuzz: %s\n", err); exit(2); }
+      if (fc_explore_init(&x, fc_explore_web_dir(), fc_model_dir(), "human", err, sizeof err)) {
+        fprintf(stderr, "fuzz: %s\n", err);
+        exit(2);
+      }
       ready = 1;
     }
     if (target[0] == 'r') {
@@ -154,31 +161,51 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
   } else if (!strcmp(target, "population")) {
     static fc_population pp;
     fc_model m;
-    if (fc_population_load(path, &pp, &m, err, sizeof err) == 0) { fc_population_free(&pp); fc_model_free(&m); }
+    if (fc_population_load(path, &pp, &m, err, sizeof err) == 0) {
+      fc_population_free(&pp);
+      fc_model_free(&m);
+    }
   } else if (!strcmp(target, "fit") || !strcmp(target, "fitcsv")) {
     static fc_fitspec s;
     fc_model m;
     const char *fit = path;
     if (!strcmp(target, "fitcsv")) fit = fitini;
-    if (fc_fit_load_all(fit, NULL, &s, &m, err, sizeof err) == 0) { fc_fit_spec_free(&s); fc_model_free(&m); }
+    if (fc_fit_load_all(fit, NULL, &s, &m, err, sizeof err) == 0) {
+      fc_fit_spec_free(&s);
+      fc_model_free(&m);
+    }
   } else {
-    fprintf(stderr, "fuzz: unknown target %s (params posture analysis bounds protocol design fit fitcsv population spec request)\n", target);
+    fprintf(
+        stderr,
+        "fuzz: unknown target %s (params posture analysis bounds protocol design fit fitcsv population spec request)\n",
+        target);
     exit(2);
   }
 }
 
 int main(int argc, char **argv) {
   fc_gsl_errors_returned();
-  if (argc != 2) { fprintf(stderr, "usage: fuzz params|posture|analysis|bounds|protocol|design|fit|fitcsv|population|spec|request [< input]\n"); return 2; }
+  if (argc != 2) {
+    fprintf(
+        stderr,
+        "usage: fuzz params|posture|analysis|bounds|protocol|design|fit|fitcsv|population|spec|request [< input]\n");
+    return 2;
+  }
   if (fc_model_builtin(&human, "human")) return 2;
   const char *shm = access("/dev/shm", W_OK) == 0 ? "/dev/shm" : "/tmp";
-  snprintf(path, sizeof path, "%s/fc_fuzz_%s_%ld.%s", shm, argv[1], (long)getpid(), strcmp(argv[1], "fitcsv") ? "ini" : "csv");
+  snprintf(path, sizeof path, "%s/fc_fuzz_%s_%ld.%s", shm, argv[1], (long)getpid(),
+           strcmp(argv[1], "fitcsv") ? "ini" : "csv");
   if (!strcmp(argv[1], "fitcsv")) { /* a fixed fit file whose one data set is the input */
     snprintf(fitini, sizeof fitini, "%s.ini", path);
     FILE *f = fopen(fitini, "w");
-    if (!f) { perror(fitini); return 2; }
-    fprintf(f, "[fit]\nname = fz\nmodel = human\n[data d]\nfile = %s\nkind = tipforce\nposture = flexed\ncontact = weld\n"
-               "frame = -x,+z,-y\n[free]\nP.mcp = 5..20\n", strrchr(path, '/') + 1);
+    if (!f) {
+      perror(fitini);
+      return 2;
+    }
+    fprintf(f,
+            "[fit]\nname = fz\nmodel = human\n[data d]\nfile = %s\nkind = tipforce\nposture = flexed\ncontact = weld\n"
+            "frame = -x,+z,-y\n[free]\nP.mcp = 5..20\n",
+            strrchr(path, '/') + 1);
     fclose(f);
   }
 #ifdef __AFL_HAVE_MANUAL_CONTROL

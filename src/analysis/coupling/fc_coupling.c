@@ -26,11 +26,13 @@ static const double D = 180 / M_PI;
 /* one finger's protocol: FDP pulled from 0 to pull_fdp (others soft), then FDP released while ED
    is pulled to pull_ed, as successive steady states; (PIP, DIP) at every step */
 /* the protocol's three drives: rest (all soft), FDP pulled, ED pulled with FDP released */
-static void protocol_drives(const fc_model *m, double pull_fdp, double pull_ed, fc_drive *da, fc_drive *db, fc_drive *dc) {
+static void protocol_drives(const fc_model *m, double pull_fdp, double pull_ed, fc_drive *da, fc_drive *db,
+                            fc_drive *dc) {
   fc_input a[FC_NT], b[FC_NT], c[FC_NT];
   for (int t = 0; t < m->nt; t++) a[t] = b[t] = c[t] = (fc_input){FC_IN_SOFT, 0};
   /* by name: FDP, and the extensor (ED, or EDC and EIP together where the set has them apart) */
-  int fdp = fc_tendon_index(m, "FDP"), ed = fc_tendon_index(m, "ED"), edc = fc_tendon_index(m, "EDC"), eip = fc_tendon_index(m, "EIP");
+  int fdp = fc_tendon_index(m, "FDP"), ed = fc_tendon_index(m, "ED"), edc = fc_tendon_index(m, "EDC"),
+      eip = fc_tendon_index(m, "EIP");
   if (fdp >= 0) b[fdp] = (fc_input){FC_IN_PULL, pull_fdp};
   if (ed >= 0) c[ed] = (fc_input){FC_IN_PULL, pull_ed};
   if (edc >= 0) c[edc] = (fc_input){FC_IN_PULL, pull_ed};
@@ -42,7 +44,8 @@ static void protocol_drives(const fc_model *m, double pull_fdp, double pull_ed, 
 
 /* the protocol's two branches in steps, each step a continuation from the last; vend[2] (when
    not NULL) gets the state at each branch's end */
-static int trace(const fc_model *m, double pull_fdp, double pull_ed, int steps, double *pip, double *dip, double (*vend)[FC_MAXV]) {
+static int trace(const fc_model *m, double pull_fdp, double pull_ed, int steps, double *pip, double *dip,
+                 double (*vend)[FC_MAXV]) {
   fc_load ld;
   fc_load_init(m, &ld);
   fc_drive da, db, dc;
@@ -68,8 +71,14 @@ static int trace(const fc_model *m, double pull_fdp, double pull_ed, int steps, 
 /* a crossing's signed moment arms: const r, linear b (the arm at zero angle), a table's points;
    none for the pulley and Brook forms, whose first parameter is a distance. Their count, *a the first. */
 int fc_coupling_signed_arms(const fc_cross *c, const double **a) {
-  if (c->form == FC_FORM_TABLE) { *a = c->tab_r; return c->ntab; }
-  if (c->form == FC_FORM_CONST || c->form == FC_FORM_LINEAR) { *a = c->p; return 1; }
+  if (c->form == FC_FORM_TABLE) {
+    *a = c->tab_r;
+    return c->ntab;
+  }
+  if (c->form == FC_FORM_CONST || c->form == FC_FORM_LINEAR) {
+    *a = c->p;
+    return 1;
+  }
   return 0;
 }
 
@@ -115,10 +124,15 @@ int fc_coupling_perturb_apply(fc_model *f, void *rng_, const fc_perturb *pt, int
       /* an arm and its perturbed value of opposite signs: the element now turns the joint the other way */
       const double *a;
       int fl = 0;
-      for (int k = fc_coupling_signed_arms(c, &a) - 1; k >= 0; k--) fl |= (a[k] > 0 && a[k] + d < 0) || (a[k] < 0 && a[k] + d > 0);
-      if (c->form == FC_FORM_TABLE) for (int k = 0; k < c->ntab; k++) c->tab_r[k] += d;
+      for (int k = fc_coupling_signed_arms(c, &a) - 1; k >= 0; k--)
+        fl |= (a[k] > 0 && a[k] + d < 0) || (a[k] < 0 && a[k] + d > 0);
+      if (c->form == FC_FORM_TABLE)
+        for (int k = 0; k < c->ntab; k++) c->tab_r[k] += d;
       else c->p[0] += d;
-      if (fl) { flips[e * FC_NJ + j]++; what |= 1; }
+      if (fl) {
+        flips[e * FC_NJ + j]++;
+        what |= 1;
+      }
     }
   for (int j = 0; j < FC_NJ; j++) {
     if (!(spm > 0)) {
@@ -126,7 +140,10 @@ int fc_coupling_perturb_apply(fc_model *f, void *rng_, const fc_perturb *pt, int
       continue;
     }
     f->kj[j] += spm * (2 * gsl_rng_uniform(rng) - 1);
-    if (f->kj[j] < 1) { f->kj[j] = 1; what |= 2; }
+    if (f->kj[j] < 1) {
+      f->kj[j] = 1;
+      what |= 2;
+    }
   }
   return what;
 }
@@ -138,17 +155,25 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
   const long seed = o->seed;
   memset(c, 0, sizeof *c);
   if (fc_tendon_index(m, "FDP") < 0 || (fc_tendon_index(m, "ED") < 0 && fc_tendon_index(m, "EDC") < 0)) {
-    snprintf(err, errsz, "the coupling protocol pulls FDP, then the extensor (ED, or EDC and EIP): model %s lacks them", m->name);
+    snprintf(err, errsz, "the coupling protocol pulls FDP, then the extensor (ED, or EDC and EIP): model %s lacks them",
+             m->name);
     return FC_RC_BADINPUT;
   }
-  c->nf = nf; c->steps = steps; c->bin_deg = 2;
-  c->pull_fdp = pull_fdp; c->pull_ed = pull_ed;
+  c->nf = nf;
+  c->steps = steps;
+  c->bin_deg = 2;
+  c->pull_fdp = pull_fdp;
+  c->pull_ed = pull_ed;
   const int per = 2 * (steps + 1);
   c->pip = malloc(sizeof(double) * (size_t)(nf * per));
   c->dip = malloc(sizeof(double) * (size_t)(nf * per));
   c->ok = calloc((size_t)nf, sizeof(int));
   fc_model *pop = malloc(sizeof(fc_model) * (size_t)nf);
-  if (!c->pip || !c->dip || !c->ok || !pop) { free(pop); snprintf(err, errsz, "out of memory"); return FC_RC_NOMEM; }
+  if (!c->pip || !c->dip || !c->ok || !pop) {
+    free(pop);
+    snprintf(err, errsz, "out of memory");
+    return FC_RC_NOMEM;
+  }
   // the population is drawn in order from one seeded generator: finger 0 is the nominal finger
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, (unsigned long)seed);
@@ -166,15 +191,23 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
   gsl_rng_free(rng);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
   for (int i = 0; i < nf; i++) {
-    if (c->ok[i] < 0) { c->ok[i] = 0; continue; }
-    c->ok[i] = trace(&pop[i], pull_fdp, pull_ed, steps, c->pip + (size_t)i * per, c->dip + (size_t)i * per, i ? NULL : c->end_v) == 0;
+    if (c->ok[i] < 0) {
+      c->ok[i] = 0;
+      continue;
+    }
+    c->ok[i] = trace(&pop[i], pull_fdp, pull_ed, steps, c->pip + (size_t)i * per, c->dip + (size_t)i * per,
+                     i ? NULL : c->end_v) == 0;
   }
   for (int i = 0; i < nf; i++) fc_model_free(&pop[i]);
   free(pop);
-  if (!c->ok[0]) { snprintf(err, errsz, "the nominal finger's flexion-extension protocol did not converge"); return FC_RC_NOCONV; }
+  if (!c->ok[0]) {
+    snprintf(err, errsz, "the nominal finger's flexion-extension protocol did not converge");
+    return FC_RC_NOCONV;
+  }
   // envelope per PIP bin: every crossing of a bin centre by a finger's curve, linearly interpolated
   double pmax = 0;
-  for (int i = 0; i < nf * per; i++) if (c->ok[i / per] && c->pip[i] * D > pmax) pmax = c->pip[i] * D;
+  for (int i = 0; i < nf * per; i++)
+    if (c->ok[i / per] && c->pip[i] * D > pmax) pmax = c->pip[i] * D;
   c->nbins = (int)(pmax / c->bin_deg) + 1;
   c->env = calloc((size_t)(2 * c->nbins * 6), sizeof(double));
   double *vals = malloc(sizeof(double) * (size_t)(nf * 4 + 4));
@@ -184,19 +217,29 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
       int nv = 0;
       for (int i = 0; i < nf; i++) {
         if (!c->ok[i]) continue;
-        const double *pp = c->pip + (size_t)i * per + br * (steps + 1), *dd = c->dip + (size_t)i * per + br * (steps + 1);
+        const double *pp = c->pip + (size_t)i * per + br * (steps + 1),
+                     *dd = c->dip + (size_t)i * per + br * (steps + 1);
         for (int s = 0; s < steps; s++) {
           double x0 = pp[s] * D, x1 = pp[s + 1] * D;
-          if ((x0 - x) * (x1 - x) <= 0 && x0 != x1) { double w = (x - x0) / (x1 - x0); if (nv < nf * 4) vals[nv++] = (dd[s] + w * (dd[s + 1] - dd[s])) * D; break; }
+          if ((x0 - x) * (x1 - x) <= 0 && x0 != x1) {
+            double w = (x - x0) / (x1 - x0);
+            if (nv < nf * 4) vals[nv++] = (dd[s] + w * (dd[s + 1] - dd[s])) * D;
+            break;
+          }
         }
       }
       double *e = c->env + (size_t)(br * c->nbins + b) * 6;
       e[0] = nv;
-      if (!nv) { for (int k = 1; k < 6; k++) e[k] = NAN; continue; }
+      if (!nv) {
+        for (int k = 1; k < 6; k++) e[k] = NAN;
+        continue;
+      }
       gsl_sort(vals, 1, (size_t)nv);
-      e[1] = vals[0]; e[2] = gsl_stats_quantile_from_sorted_data(vals, 1, (size_t)nv, 0.05);
+      e[1] = vals[0];
+      e[2] = gsl_stats_quantile_from_sorted_data(vals, 1, (size_t)nv, 0.05);
       e[3] = gsl_stats_quantile_from_sorted_data(vals, 1, (size_t)nv, 0.5);
-      e[4] = gsl_stats_quantile_from_sorted_data(vals, 1, (size_t)nv, 0.95); e[5] = vals[nv - 1];
+      e[4] = gsl_stats_quantile_from_sorted_data(vals, 1, (size_t)nv, 0.95);
+      e[5] = vals[nv - 1];
     }
   // DIP:PIP slope of the flexion branch (least squares), nominal and across the population
   double *sl = malloc(sizeof(double) * (size_t)nf);
@@ -204,8 +247,12 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
   for (int i = 0; i < nf; i++) {
     if (!c->ok[i]) continue;
     const double *pp = c->pip + (size_t)i * per, *dd = c->dip + (size_t)i * per;
-    double cov = 0, var = 0, mp = gsl_stats_mean(pp, 1, (size_t)(steps + 1)), md = gsl_stats_mean(dd, 1, (size_t)(steps + 1));
-    for (int s = 0; s <= steps; s++) { cov += (pp[s] - mp) * (dd[s] - md); var += (pp[s] - mp) * (pp[s] - mp); }
+    double cov = 0, var = 0, mp = gsl_stats_mean(pp, 1, (size_t)(steps + 1)),
+           md = gsl_stats_mean(dd, 1, (size_t)(steps + 1));
+    for (int s = 0; s <= steps; s++) {
+      cov += (pp[s] - mp) * (dd[s] - md);
+      var += (pp[s] - mp) * (pp[s] - mp);
+    }
     double slope = var > 0 ? cov / var : NAN;
     if (i == 0) c->slope_nominal = slope;
     if (isfinite(slope)) sl[ns++] = slope;
@@ -214,7 +261,8 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
   c->slope_p5 = gsl_stats_quantile_from_sorted_data(sl, 1, (size_t)ns, 0.05);
   c->slope_med = gsl_stats_quantile_from_sorted_data(sl, 1, (size_t)ns, 0.5);
   c->slope_p95 = gsl_stats_quantile_from_sorted_data(sl, 1, (size_t)ns, 0.95);
-  free(sl); free(vals);
+  free(sl);
+  free(vals);
   /* the nominal finger at the end of each branch: its trace's last states */
   {
     fc_load ld;
@@ -229,11 +277,15 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
   if (reach_samples > 0) {
     fc_reach r;
     double lo[FC_NT], hi[FC_NT];
-    for (int t = 0; t < m->nt; t++) { lo[t] = m->fmin; hi[t] = m->fmax[t]; }
+    for (int t = 0; t < m->nt; t++) {
+      lo[t] = m->fmin;
+      hi[t] = m->fmax[t];
+    }
     if (fc_reach_run(m, reach_samples, 0, lo, hi, seed, threads, &r, err, errsz) == 0) {
       double *q = malloc(sizeof(double) * FC_NJ * (size_t)r.n);
       int k = 0;
-      for (int i = 0; i < r.n; i++) if (r.status[i] == FC_CONVERGED) memcpy(q + FC_NJ * k++, r.q + FC_NJ * i, sizeof(double) * FC_NJ);
+      for (int i = 0; i < r.n; i++)
+        if (r.status[i] == FC_CONVERGED) memcpy(q + FC_NJ * k++, r.q + FC_NJ * i, sizeof(double) * FC_NJ);
       fc_reach_hull2(q, k, FC_NJ, FC_PIP, FC_DIP, D, c->reach_poly, &c->reach_np);
       free(q);
     }
@@ -243,7 +295,9 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
 }
 
 void fc_coupling_free(fc_coupling *c) {
-  free(c->pip); free(c->dip); free(c->ok); free(c->env);
+  free(c->pip);
+  free(c->dip);
+  free(c->ok);
+  free(c->env);
   memset(c, 0, sizeof *c);
 }
-

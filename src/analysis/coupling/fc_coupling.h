@@ -23,16 +23,16 @@ typedef struct {
 
 typedef struct {
   int nf, steps;
-  double pull_fdp, pull_ed;  /* the protocol, mm */
-  fc_perturb pert;           /* how the fingers were drawn */
+  double pull_fdp, pull_ed; /* the protocol, mm */
+  fc_perturb pert;          /* how the fingers were drawn */
   /* the perturbed fingers in which a moment arm's sign turned over (flips: per element x joint,
      the fingers in which that crossing's did), and in which a joint stiffness was floored */
   int nflip_fingers, nclip_fingers, flips[FC_MAXE * FC_NJ];
-  double *pip, *dip;     /* nf x 2 branches x (steps+1), rad (NAN where a step failed) */
-  int *ok;               /* nf: the finger's protocol converged */
+  double *pip, *dip; /* nf x 2 branches x (steps+1), rad (NAN where a step failed) */
+  int *ok;           /* nf: the finger's protocol converged */
   double bin_deg;
   int nbins;
-  double *env;           /* 2 branches x nbins x 6: count, min, p5, median, p95, max (deg) */
+  double *env; /* 2 branches x nbins x 6: count, min, p5, median, p95, max (deg) */
   double slope_nominal, slope_p5, slope_med, slope_p95; /* DIP:PIP, flexion branch */
   double reach_poly[2 * 512];                           /* reachable (PIP, DIP) hull of the nominal finger, deg */
   int reach_np;
@@ -58,10 +58,10 @@ void fc_coupling_perturb_text(const fc_perturb *p, char *buf, size_t n);
 int fc_coupling_perturb_apply(fc_model *f, void *rng, const fc_perturb *pt, int *flips);
 /* the protocol on a population of perturbed fingers */
 typedef struct {
-  int fingers;       /* finger 0 the nominal one, the others drawn by pert */
+  int fingers; /* finger 0 the nominal one, the others drawn by pert */
   fc_perturb pert;
   double pull_fdp, pull_ed; /* mm: FDP pulled to flex, then released while ED is pulled to extend */
-  int steps;         /* steady states per branch */
+  int steps;                /* steady states per branch */
   long seed;
   int threads;
   int reach_samples; /* the nominal finger's reachable (PIP, DIP) region from this many samples (0: none) */
@@ -71,6 +71,7 @@ void fc_coupling_free(fc_coupling *c);
 /* a crossing's signed moment arms (a table's points, or the constant or linear form's arm at zero
    angle) in *a: their count, 0 for a form without one */
 int fc_coupling_signed_arms(const fc_cross *c, const double **a);
-int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
+int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv, const char *dir, const char *name,
+                      char *err, size_t errsz);
 
 #endif

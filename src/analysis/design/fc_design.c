@@ -38,26 +38,43 @@ static int parse_forces(dl *L, int k, const char *val, char *msg, size_t n) {
     while (*tok == ' ') tok++;
     size_t l = strlen(tok);
     while (l && tok[l - 1] == ' ') tok[--l] = 0;
-    if (d->nf[k] >= FC_DES_MAXF) { snprintf(msg, n, "at most %d forces per posture", FC_DES_MAXF); return -1; }
+    if (d->nf[k] >= FC_DES_MAXF) {
+      snprintf(msg, n, "at most %d forces per posture", FC_DES_MAXF);
+      return -1;
+    }
     double *f = d->f[k][d->nf[k]];
     char name[32], tail;
     double mag;
     if (sscanf(tok, "%31[a-z]:%lf%c", name, &mag, &tail) == 2) {
       int dir = -1;
-      for (int s = 0; s < 6; s++) if (!strcmp(name, fc_kin_strict_name[s])) dir = s;
-      if (dir < 0 || !(mag >= 0 && mag <= 1e4)) { snprintf(msg, n, "'%s': expected DIRECTION:N with DIRECTION one of palmar dorsal radial ulnar distal proximal (the distal phalanx's frame) and N in 0..10000", tok); return -1; }
+      for (int s = 0; s < 6; s++)
+        if (!strcmp(name, fc_kin_strict_name[s])) dir = s;
+      if (dir < 0 || !(mag >= 0 && mag <= 1e4)) {
+        snprintf(msg, n,
+                 "'%s': expected DIRECTION:N with DIRECTION one of palmar dorsal radial ulnar distal proximal (the "
+                 "distal phalanx's frame) and N in 0..10000",
+                 tok);
+        return -1;
+      }
       double u[3];
       fc_kin_strict_direction(kin.R, dir, u);
       for (int c = 0; c < 3; c++) f[c] = mag * u[c];
-    } else if (sscanf(tok, "%lf , %lf , %lf %c", &f[0], &f[1], &f[2], &tail) == 3 && fabs(f[0]) <= 1e4 && fabs(f[1]) <= 1e4 && fabs(f[2]) <= 1e4) {
+    } else if (sscanf(tok, "%lf , %lf , %lf %c", &f[0], &f[1], &f[2], &tail) == 3 && fabs(f[0]) <= 1e4 &&
+               fabs(f[1]) <= 1e4 && fabs(f[2]) <= 1e4) {
     } else {
-      snprintf(msg, n, "'%s': expected DIRECTION:N (e.g. palmar:10) or FX,FY,FZ in N (base frame, each within +-10000); several separated by |", tok);
+      snprintf(msg, n,
+               "'%s': expected DIRECTION:N (e.g. palmar:10) or FX,FY,FZ in N (base frame, each within +-10000); "
+               "several separated by |",
+               tok);
       return -1;
     }
     snprintf(d->fdesc[k][d->nf[k]], sizeof d->fdesc[k][0], "%.63s", tok);
     d->nf[k]++;
   }
-  if (!d->nf[k]) { snprintf(msg, n, "no force given (none: the posture is only held)"); return -1; }
+  if (!d->nf[k]) {
+    snprintf(msg, n, "no force given (none: the posture is only held)");
+    return -1;
+  }
   return 0;
 }
 
@@ -65,7 +82,10 @@ static int triple(const char *v, double x[3], int allow_inf) {
   char a[3][32], tail;
   if (sscanf(v, " %31[^,] , %31[^,] , %31s %c", a[0], a[1], a[2], &tail) != 3) return -1;
   for (int i = 0; i < 3; i++) {
-    if (allow_inf && (!strcmp(a[i], "none") || !strcmp(a[i], "inf"))) { x[i] = INFINITY; continue; }
+    if (allow_inf && (!strcmp(a[i], "none") || !strcmp(a[i], "inf"))) {
+      x[i] = INFINITY;
+      continue;
+    }
     if (fc_ini_number(a[i], &x[i]) || x[i] < 0 || x[i] > 1e6) return -1;
   }
   return 0;
@@ -84,16 +104,32 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   double x;
   if (!strcmp(sec, "design")) {
     if (!strcmp(name, "name")) {
-      for (const char *p = val; *p; p++) if (!(isalnum((unsigned char)*p) || *p == '_' || *p == '-')) return fc_ini_fail(&L->ini, sec, name, val, "expected letters, digits, _ or -");
+      for (const char *p = val; *p; p++)
+        if (!(isalnum((unsigned char)*p) || *p == '_' || *p == '-'))
+          return fc_ini_fail(&L->ini, sec, name, val, "expected letters, digits, _ or -");
       snprintf(d->name, sizeof d->name, "%s", val);
     } else if (!strcmp(name, "model")) snprintf(d->model, sizeof d->model, "%s", val);
     else if (!strcmp(name, "out")) snprintf(d->out, sizeof d->out, "%s", val);
-    else if (!strcmp(name, "weights")) { if (triple(val, d->w, 0)) return fc_ini_fail(&L->ini, sec, name, val, "expected three weights of 0..1e6 (MCP, PIP, DIP)"); }
-    else if (!strcmp(name, "limit_Nmm")) { if (triple(val, d->lim, 1)) return fc_ini_fail(&L->ini, sec, name, val, "expected three torque limits of 0..1e6 N mm or none (MCP, PIP, DIP)"); }
-    else if (!strcmp(name, "passive")) { if (strcmp(val, "on") && strcmp(val, "off")) return fc_ini_fail(&L->ini, sec, name, val, "expected on or off"); d->passive = !strcmp(val, "on"); }
-    else if (!strcmp(name, "ab")) { if (strcmp(val, "free") && strcmp(val, "held")) return fc_ini_fail(&L->ini, sec, name, val, "expected free (the tendons balance ab-ad) or held (the exoskeleton's frame does)"); d->ab_held = !strcmp(val, "held"); }
-    else if (!strcmp(name, "between")) { if (fc_ini_number(val, &x) || x < 0 || x > 6 || x != floor(x)) return fc_ini_fail(&L->ini, sec, name, val, "expected 0..6 postures between consecutive ones"); d->between = (int)x; }
-    else if (!strcmp(name, "description")) return 1;
+    else if (!strcmp(name, "weights")) {
+      if (triple(val, d->w, 0))
+        return fc_ini_fail(&L->ini, sec, name, val, "expected three weights of 0..1e6 (MCP, PIP, DIP)");
+    } else if (!strcmp(name, "limit_Nmm")) {
+      if (triple(val, d->lim, 1))
+        return fc_ini_fail(&L->ini, sec, name, val,
+                           "expected three torque limits of 0..1e6 N mm or none (MCP, PIP, DIP)");
+    } else if (!strcmp(name, "passive")) {
+      if (strcmp(val, "on") && strcmp(val, "off")) return fc_ini_fail(&L->ini, sec, name, val, "expected on or off");
+      d->passive = !strcmp(val, "on");
+    } else if (!strcmp(name, "ab")) {
+      if (strcmp(val, "free") && strcmp(val, "held"))
+        return fc_ini_fail(&L->ini, sec, name, val,
+                           "expected free (the tendons balance ab-ad) or held (the exoskeleton's frame does)");
+      d->ab_held = !strcmp(val, "held");
+    } else if (!strcmp(name, "between")) {
+      if (fc_ini_number(val, &x) || x < 0 || x > 6 || x != floor(x))
+        return fc_ini_fail(&L->ini, sec, name, val, "expected 0..6 postures between consecutive ones");
+      d->between = (int)x;
+    } else if (!strcmp(name, "description")) return 1;
     else return fc_ini_fail(&L->ini, sec, name, val, "unknown key");
     return 1;
   }
@@ -104,7 +140,8 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     fc_tendon_list(m, names, sizeof names);
     snprintf(msg, sizeof msg, "unknown tendon (expected %s)", names);
     if (t < 0) return fc_ini_fail(&L->ini, sec, name, val, msg);
-    if (fc_ini_number(val, &x) || x < 0 || x > 1) return fc_ini_fail(&L->ini, sec, name, val, "expected the fraction of the maximal force left, 0 (removed) .. 1");
+    if (fc_ini_number(val, &x) || x < 0 || x > 1)
+      return fc_ini_fail(&L->ini, sec, name, val, "expected the fraction of the maximal force left, 0 (removed) .. 1");
     d->frac[t] = x;
     return 1;
   }
@@ -117,14 +154,17 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       snprintf(d->pname[k], sizeof d->pname[k], "%.127s", val);
       L->seen[k] |= 1;
     } else if (!strcmp(name, "force")) {
-      if (!(L->seen[k] & 1)) return fc_ini_fail(&L->ini, sec, name, val, "give posture before force (the direction names use its distal frame)");
+      if (!(L->seen[k] & 1))
+        return fc_ini_fail(&L->ini, sec, name, val,
+                           "give posture before force (the direction names use its distal frame)");
       if (parse_forces(L, k, val, msg, sizeof msg)) return fc_ini_fail(&L->ini, sec, name, val, msg);
       L->seen[k] |= 2;
     } else return fc_ini_fail(&L->ini, sec, name, val, "unknown key (expected posture or force)");
     if (k + 1 > d->np) d->np = k + 1;
     return 1;
   }
-  return fc_ini_fail(&L->ini, sec, name, val, "unknown section (expected [design], [tendons] or [posture N], N = 1..16)");
+  return fc_ini_fail(&L->ini, sec, name, val,
+                     "unknown section (expected [design], [tendons] or [posture N], N = 1..16)");
 }
 
 int fc_design_load(const char *path, const fc_model *m, fc_design_in *d, char *err, size_t errsz) {
@@ -132,30 +172,45 @@ int fc_design_load(const char *path, const fc_model *m, fc_design_in *d, char *e
   snprintf(d->name, sizeof d->name, "design");
   snprintf(d->model, sizeof d->model, "human");
   for (int t = 0; m && t < m->nt; t++) d->frac[t] = 1;
-  for (int j = 0; j < 3; j++) { d->w[j] = 1; d->lim[j] = INFINITY; }
+  for (int j = 0; j < 3; j++) {
+    d->w[j] = 1;
+    d->lim[j] = INFINITY;
+  }
   d->between = 3;
   dl L;
   memset(&L, 0, sizeof L);
-  L.d = d; L.m = m;
+  L.d = d;
+  L.m = m;
   if (fc_ini_parse(path, &L.ini, handler, err, errsz)) return -1;
   if (!m) return 0; /* the model's name only (m NULL): read again with the model */
-  if (d->np < 1) { snprintf(err, errsz, "%s: no [posture N] sections", path); return -1; }
+  if (d->np < 1) {
+    snprintf(err, errsz, "%s: no [posture N] sections", path);
+    return -1;
+  }
   for (int k = 0; k < d->np; k++)
-    if (L.seen[k] != 3) { snprintf(err, errsz, "%s: [posture %d] is missing or lacks %s", path, k + 1, (L.seen[k] & 1) ? "force" : "posture"); return -1; }
+    if (L.seen[k] != 3) {
+      snprintf(err, errsz, "%s: [posture %d] is missing or lacks %s", path, k + 1,
+               (L.seen[k] & 1) ? "force" : "posture");
+      return -1;
+    }
   return 0;
 }
 
 /* ------------------------------------------------------------------ the LPs */
 
 /* variables: t (6), a+ (3), a- (3); rows: M t + [0; a+ - a-] = J^T f - tau_off (4) */
-int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ], const double J[3][FC_NJ], const double f[3],
-                        const double tlo[FC_NT], const double thi[FC_NT], const double fmax[FC_NT], const double w[3],
-                        const double lim[3], double ab_tol, double assist[3], double t[FC_NT]) {
+int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ], const double J[3][FC_NJ],
+                        const double f[3], const double tlo[FC_NT], const double thi[FC_NT], const double fmax[FC_NT],
+                        const double w[3], const double lim[3], double ab_tol, double assist[3], double t[FC_NT]) {
   enum { NV = FC_NT + 6 };
   double c[NV], A[FC_NJ * NV], rlo[FC_NJ], rhi[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
   memset(A, 0, sizeof A);
   /* least effort breaks ties; a slot past the model's tendons (fmax 0) is a variable fixed at 0 */
-  for (int i = 0; i < FC_NT; i++) { c[i] = fmax[i] > 0 ? 1e-6 / fmax[i] : 0; xlo[i] = fmax[i] > 0 ? tlo[i] : 0; xhi[i] = fmax[i] > 0 ? thi[i] : 0; }
+  for (int i = 0; i < FC_NT; i++) {
+    c[i] = fmax[i] > 0 ? 1e-6 / fmax[i] : 0;
+    xlo[i] = fmax[i] > 0 ? tlo[i] : 0;
+    xhi[i] = fmax[i] > 0 ? thi[i] : 0;
+  }
   for (int j = 0; j < 3; j++) {
     c[FC_NT + j] = c[FC_NT + 3 + j] = w[j] > 0 ? w[j] : 1e-9;
     xlo[FC_NT + j] = xlo[FC_NT + 3 + j] = 0;
@@ -163,7 +218,10 @@ int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ
   }
   for (int j = 0; j < FC_NJ; j++) {
     for (int i = 0; i < FC_NT; i++) A[j * NV + i] = M[j][i];
-    if (j >= 1) { A[j * NV + FC_NT + j - 1] = 1; A[j * NV + FC_NT + 3 + j - 1] = -1; }
+    if (j >= 1) {
+      A[j * NV + FC_NT + j - 1] = 1;
+      A[j * NV + FC_NT + 3 + j - 1] = -1;
+    }
     double jt = 0;
     for (int k = 0; k < 3; k++) jt += J[k][j] * f[k];
     rlo[j] = rhi[j] = jt - tau_off[j];
@@ -183,8 +241,13 @@ int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ
 static int capacity_lp(const fc_tmap *fs, const double u[3], double ab_tol, double *cap) {
   enum { NV = FC_NT + 1 };
   double c[NV] = {0}, A[FC_NJ * NV], rlo[FC_NJ], rhi[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
-  for (int i = 0; i < FC_NT; i++) { xlo[i] = fs->tlo[i]; xhi[i] = fs->thi[i]; } /* zero past the model's tendons */
-  xlo[FC_NT] = 0; xhi[FC_NT] = 1e5; c[FC_NT] = 1;
+  for (int i = 0; i < FC_NT; i++) {
+    xlo[i] = fs->tlo[i];
+    xhi[i] = fs->thi[i];
+  } /* zero past the model's tendons */
+  xlo[FC_NT] = 0;
+  xhi[FC_NT] = 1e5;
+  c[FC_NT] = 1;
   for (int j = 0; j < FC_NJ; j++) {
     double ju = 0;
     for (int k = 0; k < 3; k++) ju += fs->J[k][j] * u[k];
@@ -202,13 +265,24 @@ static int capacity_lp(const fc_tmap *fs, const double u[3], double ab_tol, doub
 }
 
 /* support of the force set with assist bounded by amax: max d . f over f, t, a */
-static int support_with_assist(const fc_tmap *fs, const double amax[3], double ab_tol, const double d[3], double fout[3]) {
+static int support_with_assist(const fc_tmap *fs, const double amax[3], double ab_tol, const double d[3],
+                               double fout[3]) {
   enum { NV = 3 + FC_NT + 3 };
   double c[NV] = {0}, A[FC_NJ * NV], rlo[FC_NJ], rhi[FC_NJ], xlo[NV], xhi[NV], x[NV], obj;
   memset(A, 0, sizeof A);
-  for (int k = 0; k < 3; k++) { c[k] = d[k]; xlo[k] = -1e5; xhi[k] = 1e5; }
-  for (int i = 0; i < FC_NT; i++) { xlo[3 + i] = fs->tlo[i]; xhi[3 + i] = fs->thi[i]; }
-  for (int j = 0; j < 3; j++) { xlo[3 + FC_NT + j] = -amax[j]; xhi[3 + FC_NT + j] = amax[j]; }
+  for (int k = 0; k < 3; k++) {
+    c[k] = d[k];
+    xlo[k] = -1e5;
+    xhi[k] = 1e5;
+  }
+  for (int i = 0; i < FC_NT; i++) {
+    xlo[3 + i] = fs->tlo[i];
+    xhi[3 + i] = fs->thi[i];
+  }
+  for (int j = 0; j < 3; j++) {
+    xlo[3 + FC_NT + j] = -amax[j];
+    xhi[3 + FC_NT + j] = amax[j];
+  }
   for (int j = 0; j < FC_NJ; j++) {
     for (int k = 0; k < 3; k++) A[j * NV + k] = fs->J[k][j];
     for (int i = 0; i < FC_NT; i++) A[j * NV + 3 + i] = -fs->M[j][i];
@@ -231,7 +305,8 @@ double fc_design_ab_tol(const fc_model *m, const fc_tmap *fs) {
 }
 
 /* hold q as a free-finger equilibrium: M t + tau_off + [0; a] = K (q - q0) */
-static int hold_lp(const fc_model *m, const fc_tmap *fs, const double q[FC_NJ], const fc_design_in *d, double a[3], double t[FC_NT]) {
+static int hold_lp(const fc_model *m, const fc_tmap *fs, const double q[FC_NJ], const fc_design_in *d, double a[3],
+                   double t[FC_NT]) {
   double tau_spring[FC_NJ], toff[FC_NJ], zero[3] = {0, 0, 0}, Jz[3][FC_NJ]; /* no tip force */
   memset(Jz, 0, sizeof Jz);
   for (int j = 0; j < FC_NJ; j++) {
@@ -239,7 +314,8 @@ static int hold_lp(const fc_model *m, const fc_tmap *fs, const double q[FC_NJ], 
     /* tau_off without the passive torques (they are the springs here) */
     toff[j] = fs->tau_off[j] - (d->passive ? fc_joint_passive_torque(m, j, q[j]) : 0) - tau_spring[j];
   }
-  return fc_design_assist_lp(fs->M, toff, Jz, zero, fs->tlo, fs->thi, m->fmax, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, fs), a, t);
+  return fc_design_assist_lp(fs->M, toff, Jz, zero, fs->tlo, fs->thi, m->fmax, d->w, d->lim,
+                             d->ab_held ? INFINITY : fc_design_ab_tol(m, fs), a, t);
 }
 
 /* ---- the same LPs exact over the network's slack patterns (fc_static): the best over every
@@ -255,20 +331,26 @@ static void assist_goal(const double f[3], const double w[3], const double lim[3
   memset(g, 0, sizeof *g);
   g->target = f;
   g->assist = lim[0] > 0 || lim[1] > 0 || lim[2] > 0;
-  for (int j = 0; j < 3; j++) { g->w[j] = w[j]; g->lim[j] = lim[j]; }
+  for (int j = 0; j < 3; j++) {
+    g->w[j] = w[j];
+    g->lim[j] = lim[j];
+  }
   g->ab_tol = ab_tol;
   g->tie = 1e-6; /* least effort breaks ties */
 }
 
 /* smallest weighted assist for force f over the set ss; or, ss NULL, at posture tm (tension box
    and torques tau_extra) by the branch and bound of that goal alone (the same answer) */
-static int exact_assist(const fc_model *m, const fc_static_set *ss, const fc_tmap *tm, const double tau_extra[FC_NJ], const double f[3],
-                        const double w[3], const double lim[3], double ab_tol, double assist[3], double t[FC_NT]) {
+static int exact_assist(const fc_model *m, const fc_static_set *ss, const fc_tmap *tm, const double tau_extra[FC_NJ],
+                        const double f[3], const double w[3], const double lim[3], double ab_tol, double assist[3],
+                        double t[FC_NT]) {
   fc_static_goal g;
   assist_goal(f, w, lim, ab_tol, &g);
   double v, a[3];
-  int st = ss ? fc_static_solve(m, ss, &g, &v, t, a, NULL, NULL) : fc_static_best(m, tm->q, tm->tlo, tm->thi, tau_extra, &g, &v, t, a, NULL, NULL, NULL);
-  if (st == 0) for (int j = 0; j < 3; j++) assist[j] = g.assist ? a[j] : 0;
+  int st = ss ? fc_static_solve(m, ss, &g, &v, t, a, NULL, NULL)
+              : fc_static_best(m, tm->q, tm->tlo, tm->thi, tau_extra, &g, &v, t, a, NULL, NULL, NULL);
+  if (st == 0)
+    for (int j = 0; j < 3; j++) assist[j] = g.assist ? a[j] : 0;
   return st;
 }
 
@@ -286,12 +368,16 @@ static int exact_capacity(const fc_model *m, const fc_static_set *ss, const doub
 }
 
 /* support of the force set with assist bounded by amax */
-static int exact_support(const fc_model *m, const fc_static_set *ss, const double amax[3], double ab_tol, const double d[3], double fout[3]) {
+static int exact_support(const fc_model *m, const fc_static_set *ss, const double amax[3], double ab_tol,
+                         const double d[3], double fout[3]) {
   fc_static_goal g;
   memset(&g, 0, sizeof g);
   g.d = d;
   g.assist = amax[0] > 0 || amax[1] > 0 || amax[2] > 0;
-  for (int j = 0; j < 3; j++) { g.w[j] = 1e-9; g.lim[j] = amax[j]; }
+  for (int j = 0; j < 3; j++) {
+    g.w[j] = 1e-9;
+    g.lim[j] = amax[j];
+  }
   g.ab_tol = ab_tol;
   double v;
   return fc_static_solve(m, ss, &g, &v, NULL, NULL, fout, NULL) == 0 ? 0 : -1;
@@ -299,8 +385,8 @@ static int exact_support(const fc_model *m, const fc_static_set *ss, const doubl
 
 /* the ab-ad torque the network leaves for the frame: J^T f - tau(t) - tau_extra at the ab-ad axis,
    tau(t) the network locked at q with those tensions */
-static double ab_residual(const fc_model *m, const double q[FC_NJ], const double J[3][FC_NJ], const double f[3], const double t[FC_NT],
-                          double tau_extra_ab) {
+static double ab_residual(const fc_model *m, const double q[FC_NJ], const double J[3][FC_NJ], const double f[3],
+                          const double t[FC_NT], double tau_extra_ab) {
   double tau[FC_NJ];
   if (fc_forces_locked_torque(m, q, t, tau)) return NAN;
   double res = -tau_extra_ab - tau[FC_AB];
@@ -309,7 +395,8 @@ static double ab_residual(const fc_model *m, const double q[FC_NJ], const double
 }
 
 /* the torque map at q with the scenario's tension box (a removed tendon held at the 1 mN floor) */
-static int map_at(const fc_model *m, const fc_design_in *d, const double q[FC_NJ], fc_tmap *tm, char *err, size_t errsz) {
+static int map_at(const fc_model *m, const fc_design_in *d, const double q[FC_NJ], fc_tmap *tm, char *err,
+                  size_t errsz) {
   fc_forces_opts o;
   fc_forces_opts_default(m, &o);
   if (fc_forces_torque_map(m, q, o.t_lin, d->passive, tm, err, errsz)) return -1;
@@ -327,7 +414,10 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
   r->worst = 0;
   for (int k = 0; k < d->np; k++) {
     char e2[512];
-    if (map_at(m, d, d->q[k], &r->at[k], e2, sizeof e2)) { snprintf(err, errsz, "posture %d (%s): %s", k + 1, d->pname[k], e2); return -1; }
+    if (map_at(m, d, d->q[k], &r->at[k], e2, sizeof e2)) {
+      snprintf(err, errsz, "posture %d (%s): %s", k + 1, d->pname[k], e2);
+      return -1;
+    }
     const fc_tmap *fs = &r->at[k];
     r->feasible[k] = 1;
     /* the exact set (the torque map's LPs where it cannot be built: a straight finger) */
@@ -342,28 +432,44 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       const double *f = d->f[k][i];
       double a[3], t[FC_NT];
       double abt = d->ab_held ? INFINITY : fc_design_ab_tol(m, fs);
-      int s = r->exact[k] ? exact_assist(m, &ss, NULL, NULL, f, d->w, zero, abt, a, t) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, zero, abt, a, t);
-      if (s < 0) { if (r->exact[k]) fc_static_free(&ss); snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
+      int s = r->exact[k]
+                  ? exact_assist(m, &ss, NULL, NULL, f, d->w, zero, abt, a, t)
+                  : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, zero, abt, a, t);
+      if (s < 0) {
+        if (r->exact[k]) fc_static_free(&ss);
+        snprintf(err, errsz, "posture %d: the LP failed", k + 1);
+        return -1;
+      }
       o->alone_ok = s == 0;
       double mag = sqrt(f[0] * f[0] + f[1] * f[1] + f[2] * f[2]), cap = 0;
       if (mag > 0) {
         double u[3] = {f[0] / mag, f[1] / mag, f[2] / mag};
-        if (r->exact[k]) exact_capacity(m, &ss, u, abt, &cap); else capacity_lp(fs, u, abt, &cap);
+        if (r->exact[k]) exact_capacity(m, &ss, u, abt, &cap);
+        else capacity_lp(fs, u, abt, &cap);
       }
       o->capacity = cap;
       o->margin = cap - mag;
-      s = r->exact[k] ? exact_assist(m, &ss, NULL, NULL, f, d->w, d->lim, abt, o->assist, o->t) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, d->lim, abt, o->assist, o->t);
-      if (s < 0) { if (r->exact[k]) fc_static_free(&ss); snprintf(err, errsz, "posture %d: the LP failed", k + 1); return -1; }
+      s = r->exact[k] ? exact_assist(m, &ss, NULL, NULL, f, d->w, d->lim, abt, o->assist, o->t)
+                      : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, d->lim, abt,
+                                            o->assist, o->t);
+      if (s < 0) {
+        if (r->exact[k]) fc_static_free(&ss);
+        snprintf(err, errsz, "posture %d: the LP failed", k + 1);
+        return -1;
+      }
       o->assist_ok = s == 0;
       if (!o->assist_ok) {
         double a2[3], t2[FC_NT];
-        o->ab_bound = (r->exact[k] ? exact_assist(m, &ss, NULL, NULL, f, d->w, inf3, abt, a2, t2) : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w, inf3, abt, a2, t2)) != 0;
+        o->ab_bound = (r->exact[k] ? exact_assist(m, &ss, NULL, NULL, f, d->w, inf3, abt, a2, t2)
+                                   : fc_design_assist_lp(fs->M, fs->tau_off, fs->J, f, fs->tlo, fs->thi, m->fmax, d->w,
+                                                         inf3, abt, a2, t2)) != 0;
         r->feasible[k] = 0;
         r->ninfeasible++;
         for (int j = 0; j < 3; j++) o->assist[j] = NAN;
         continue;
       }
-      for (int j = 0; j < 3; j++) if (fabs(o->assist[j]) > r->need[k][j]) r->need[k][j] = fabs(o->assist[j]);
+      for (int j = 0; j < 3; j++)
+        if (fabs(o->assist[j]) > r->need[k][j]) r->need[k][j] = fabs(o->assist[j]);
       if (r->exact[k]) o->ab_frame = ab_residual(m, d->q[k], fs->J, f, o->t, tau_p[FC_AB]);
       else {
         double res = 0;
@@ -375,8 +481,12 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
     }
     if (r->exact[k]) fc_static_free(&ss);
     double score = d->w[0] * r->need[k][0] + d->w[1] * r->need[k][1] + d->w[2] * r->need[k][2];
-    if (score > best) { best = score; r->worst = k; }
-    for (int j = 0; j < 3; j++) if (r->need[k][j] > r->peak[j]) r->peak[j] = r->need[k][j];
+    if (score > best) {
+      best = score;
+      r->worst = k;
+    }
+    for (int j = 0; j < 3; j++)
+      if (r->need[k][j] > r->peak[j]) r->peak[j] = r->need[k][j];
   }
   /* the path: each posture and `between` postures on the straight line to the next */
   r->npath = 0;
@@ -390,17 +500,26 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       char e2[512];
       int i = r->npath++;
       r->pdev[i] = NAN;
-      if (map_at(m, d, q, &fs, e2, sizeof e2)) { r->phold[i] = 0; r->path_ok = 0; continue; }
+      if (map_at(m, d, q, &fs, e2, sizeof e2)) {
+        r->phold[i] = 0;
+        r->path_ok = 0;
+        continue;
+      }
       double t[FC_NT];
       /* held against the joint springs by tendons and assist, exact over the slack patterns */
       double tau_s[FC_NJ];
       for (int j = 0; j < FC_NJ; j++) tau_s[j] = fc_joint_passive_torque(m, j, q[j]);
       /* one goal at this posture: its branch and bound, not the pattern list */
       static const double zf[3] = {0, 0, 0};
-      int hs = exact_assist(m, NULL, &fs, tau_s, zf, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, &fs), r->pa[i], t);
+      int hs = exact_assist(m, NULL, &fs, tau_s, zf, d->w, d->lim, d->ab_held ? INFINITY : fc_design_ab_tol(m, &fs),
+                            r->pa[i], t);
       if (hs >= 0) r->phold[i] = hs == 0;
       else r->phold[i] = hold_lp(m, &fs, q, d, r->pa[i], t) == 0;
-      if (!r->phold[i]) { r->path_ok = 0; for (int j = 0; j < 3; j++) r->pa[i][j] = NAN; continue; }
+      if (!r->phold[i]) {
+        r->path_ok = 0;
+        for (int j = 0; j < 3; j++) r->pa[i][j] = NAN;
+        continue;
+      }
       /* the full model: from rest, those tensions as hanging loads and the assist as joint torques */
       fc_load ld;
       fc_load_init(m, &ld);
@@ -410,7 +529,8 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
       fc_state st;
       if (fc_solve(m, &ld, 0, &st) == FC_CONVERGED) {
         double dev = 0;
-        for (int j = 0; j < FC_NJ; j++) if (fabs(st.v[j] - q[j]) > dev) dev = fabs(st.v[j] - q[j]);
+        for (int j = 0; j < FC_NJ; j++)
+          if (fabs(st.v[j] - q[j]) > dev) dev = fabs(st.v[j] - q[j]);
         r->pdev[i] = dev / DEG;
       }
     }
@@ -420,7 +540,8 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
 
 /* ------------------------------------------------------------------ the report */
 
-int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_out *r, fc_design_figs *g, char *err, size_t errsz) {
+int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_out *r, fc_design_figs *g, char *err,
+                      size_t errsz) {
   memset(g, 0, sizeof *g);
   /* the force sets with and without the peak assist at the worst posture: support points in ND
      directions of the x-y and x-z planes */
@@ -436,12 +557,17 @@ int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_
     int ex = r->exact[r->worst] && exact_prepare(m, fw, tau_p, &ss) == 0;
     for (int s = 0; s < ND; s++) {
       double a = 2 * M_PI * s / ND, dd[3] = {0, 0, 0}, f[3];
-      dd[0] = cos(a); dd[b] = sin(a);
+      dd[0] = cos(a);
+      dd[b] = sin(a);
       if ((ex ? exact_support(m, &ss, r->peak, abt, dd, f) : support_with_assist(fw, r->peak, abt, dd, f)) == 0) {
-        g->with[pv][2 * g->nwith[pv]] = f[0]; g->with[pv][2 * g->nwith[pv] + 1] = f[b]; g->nwith[pv]++;
+        g->with[pv][2 * g->nwith[pv]] = f[0];
+        g->with[pv][2 * g->nwith[pv] + 1] = f[b];
+        g->nwith[pv]++;
       }
       if ((ex ? exact_support(m, &ss, none, abt, dd, f) : support_with_assist(fw, none, abt, dd, f)) == 0) {
-        g->without[pv][2 * g->nwithout[pv]] = f[0]; g->without[pv][2 * g->nwithout[pv] + 1] = f[b]; g->nwithout[pv]++;
+        g->without[pv][2 * g->nwithout[pv]] = f[0];
+        g->without[pv][2 * g->nwithout[pv] + 1] = f[b];
+        g->nwithout[pv]++;
       }
     }
     if (ex) fc_static_free(&ss);
@@ -456,11 +582,15 @@ int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_
       for (int t = 0; t < m->nt; t++) ld.in[t] = (fc_input){FC_IN_WEIGHT, r->fr[k][0].t[t]};
       fc_load_prepare(m, &ld);
       fc_state st;
-      if (fc_solve(m, &ld, 1, &st) == FC_CONVERGED) { g->net[k] = st.net; g->tensed[k] = 1; }
+      if (fc_solve(m, &ld, 1, &st) == FC_CONVERGED) {
+        g->net[k] = st.net;
+        g->tensed[k] = 1;
+      }
     }
     if (!g->tensed[k]) fc_render_bare(m, d->q[k], &g->net[k]);
   }
-  (void)err; (void)errsz;
+  (void)err;
+  (void)errsz;
   return 0;
 }
 
@@ -607,48 +737,80 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
                     const struct fc_design_sets *u, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
   char p[1100];
   fc_out o;
-  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "design.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "design.csv"))) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   fc_prov_write(o.f, pv, "# ");
-  fprintf(o.f, "posture,name,force,fx_N,fy_N,fz_N,alone_feasible,capacity_N,margin_N,assist_feasible,assist_mcp_Nmm,assist_pip_Nmm,assist_dip_Nmm,ab_frame_Nmm");
+  fprintf(o.f, "posture,name,force,fx_N,fy_N,fz_N,alone_feasible,capacity_N,margin_N,assist_feasible,assist_mcp_Nmm,"
+               "assist_pip_Nmm,assist_dip_Nmm,ab_frame_Nmm");
   for (int t = 0; t < m->nt; t++) fprintf(o.f, ",T_%s_N", m->tname[t]);
   fprintf(o.f, "\n");
   for (int k = 0; k < d->np; k++)
     for (int i = 0; i < d->nf[k]; i++) {
       const fc_design_force *x = &r->fr[k][i];
-      fprintf(o.f, "%d,%s,\"%s\",%.6g,%.6g,%.6g,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g", k + 1, d->pname[k], d->fdesc[k][i], d->f[k][i][0], d->f[k][i][1], d->f[k][i][2],
-              x->alone_ok, x->capacity, x->margin, x->assist_ok, x->assist[0], x->assist[1], x->assist[2], x->assist_ok ? x->ab_frame : NAN);
+      fprintf(o.f, "%d,%s,\"%s\",%.6g,%.6g,%.6g,%d,%.6g,%.6g,%d,%.6g,%.6g,%.6g,%.6g", k + 1, d->pname[k],
+              d->fdesc[k][i], d->f[k][i][0], d->f[k][i][1], d->f[k][i][2], x->alone_ok, x->capacity, x->margin,
+              x->assist_ok, x->assist[0], x->assist[1], x->assist[2], x->assist_ok ? x->ab_frame : NAN);
       for (int t = 0; t < m->nt; t++) fprintf(o.f, ",%.6g", x->assist_ok ? x->t[t] : NAN);
       fprintf(o.f, "\n");
     }
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
-  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "path.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_commit(&o)) {
+    snprintf(err, errsz, "%s: write failed", p);
+    return -1;
+  }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "path.csv"))) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   fc_prov_write(o.f, pv, "# ");
-  fprintf(o.f, "point,ab_deg,mcp_deg,pip_deg,dip_deg,held,hold_mcp_Nmm,hold_pip_Nmm,hold_dip_Nmm,full_model_error_deg\n");
+  fprintf(o.f,
+          "point,ab_deg,mcp_deg,pip_deg,dip_deg,held,hold_mcp_Nmm,hold_pip_Nmm,hold_dip_Nmm,full_model_error_deg\n");
   for (int i = 0; i < r->npath; i++)
-    fprintf(o.f, "%d,%.4f,%.4f,%.4f,%.4f,%d,%.6g,%.6g,%.6g,%.6g\n", i, r->pq[i][0] / DEG, r->pq[i][1] / DEG, r->pq[i][2] / DEG, r->pq[i][3] / DEG, r->phold[i],
-            r->pa[i][0], r->pa[i][1], r->pa[i][2], r->pdev[i]);
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+    fprintf(o.f, "%d,%.4f,%.4f,%.4f,%.4f,%d,%.6g,%.6g,%.6g,%.6g\n", i, r->pq[i][0] / DEG, r->pq[i][1] / DEG,
+            r->pq[i][2] / DEG, r->pq[i][3] / DEG, r->phold[i], r->pa[i][0], r->pa[i][1], r->pa[i][2], r->pdev[i]);
+  if (fc_out_commit(&o)) {
+    snprintf(err, errsz, "%s: write failed", p);
+    return -1;
+  }
   /* assist along the sequence */
   fc_plot pl;
-  if (fc_plot_begin(&pl, pv, 900, 600, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 900, 600, 1, 1)) {
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   double amax = 1;
-  for (int k = 0; k < d->np; k++) for (int j = 0; j < 3; j++) if (r->need[k][j] > amax) amax = r->need[k][j];
-  fc_plot_panel(&pl, 0.5, d->np + 0.5, 0, 1.15 * amax, 0, "posture in the sequence", "assist torque |tau| (N mm)", "Smallest assist per joint along the sequence");
+  for (int k = 0; k < d->np; k++)
+    for (int j = 0; j < 3; j++)
+      if (r->need[k][j] > amax) amax = r->need[k][j];
+  fc_plot_panel(&pl, 0.5, d->np + 0.5, 0, 1.15 * amax, 0, "posture in the sequence", "assist torque |tau| (N mm)",
+                "Smallest assist per joint along the sequence");
   static const int jc[3] = {FC_C_RED, FC_C_BLUE, FC_C_GREEN};
   for (int j = 0; j < 3; j++) {
     double xs[FC_DES_MAXP], ys[FC_DES_MAXP];
     int n = 0;
-    for (int k = 0; k < d->np; k++) { xs[n] = k + 1; ys[n++] = r->need[k][j]; }
+    for (int k = 0; k < d->np; k++) {
+      xs[n] = k + 1;
+      ys[n++] = r->need[k][j];
+    }
     fc_plot_line(&pl, n, xs, ys, jc[j], 2, 0);
     fc_plot_points(&pl, n, xs, ys, jc[j], 0.9);
   }
-  for (int k = 0; k < d->np; k++) if (!r->feasible[k]) { double xs[1] = {k + 1}, ys[1] = {0.05 * amax}; fc_plot_points(&pl, 1, xs, ys, FC_C_BLACK, 1.5); fc_plot_text(&pl, k + 1, 0.09 * amax, 0.5, "a force infeasible"); }
+  for (int k = 0; k < d->np; k++)
+    if (!r->feasible[k]) {
+      double xs[1] = {k + 1}, ys[1] = {0.05 * amax};
+      fc_plot_points(&pl, 1, xs, ys, FC_C_BLACK, 1.5);
+      fc_plot_text(&pl, k + 1, 0.09 * amax, 0.5, "a force infeasible");
+    }
   const char *lt[3] = {"MCP", "PIP", "DIP"};
   int lc[3] = {FC_C_RED, FC_C_BLUE, FC_C_GREEN}, lk[3] = {0, 0, 0};
   fc_plot_legend(&pl, 3, lt, lc, lk, 2);
   if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "assist.png"), err, errsz)) return -1;
   /* force sets with and without assist at the worst posture, x-y and x-z */
-  if (fc_plot_begin(&pl, pv, 1200, 560, 2, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 1200, 560, 2, 1)) {
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   for (int pv = 0; pv < 2; pv++) {
     int b = pv ? 2 : 1;
     enum { ND = FC_DES_ND };
@@ -657,9 +819,18 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     const int nw = g->nwith[pv], nwo = g->nwithout[pv];
     double all[2 * (2 * ND) + 16];
     int na = 0;
-    for (int i = 0; i < nw; i++) { all[na++] = with[2 * i]; all[na++] = with[2 * i + 1]; }
-    for (int i = 0; i < nwo; i++) { all[na++] = without[2 * i]; all[na++] = without[2 * i + 1]; }
-    for (int i = 0; i < d->nf[r->worst]; i++) { all[na++] = d->f[r->worst][i][0]; all[na++] = d->f[r->worst][i][b]; }
+    for (int i = 0; i < nw; i++) {
+      all[na++] = with[2 * i];
+      all[na++] = with[2 * i + 1];
+    }
+    for (int i = 0; i < nwo; i++) {
+      all[na++] = without[2 * i];
+      all[na++] = without[2 * i + 1];
+    }
+    for (int i = 0; i < d->nf[r->worst]; i++) {
+      all[na++] = d->f[r->worst][i][0];
+      all[na++] = d->f[r->worst][i][b];
+    }
     double x0, x1, y0, y1;
     fc_plot_limits(all, na / 2, 2, &x0, &x1);
     fc_plot_limits(all + 1, na / 2, 2, &y0, &y1);
@@ -669,24 +840,36 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     if (nw >= 3) {
       int nh = fc_hull2(with, nw, poly, &area);
       double px[2 * ND + 1], py[2 * ND + 1];
-      for (int i = 0; i < nh; i++) { px[i] = poly[2 * i]; py[i] = poly[2 * i + 1]; }
+      for (int i = 0; i < nh; i++) {
+        px[i] = poly[2 * i];
+        py[i] = poly[2 * i + 1];
+      }
       fc_plot_fill(&pl, nh, px, py, 190, 215, 245);
-      px[nh] = px[0]; py[nh] = py[0];
+      px[nh] = px[0];
+      py[nh] = py[0];
       fc_plot_line(&pl, nh + 1, px, py, FC_C_BLUE, 1, 0);
     }
     if (nwo >= 3) {
       int nh = fc_hull2(without, nwo, poly, &area);
       double px[ND + 1], py[ND + 1];
-      for (int i = 0; i < nh; i++) { px[i] = poly[2 * i]; py[i] = poly[2 * i + 1]; }
+      for (int i = 0; i < nh; i++) {
+        px[i] = poly[2 * i];
+        py[i] = poly[2 * i + 1];
+      }
       fc_plot_fill(&pl, nh, px, py, 250, 200, 170);
-      px[nh] = px[0]; py[nh] = py[0];
+      px[nh] = px[0];
+      py[nh] = py[0];
       fc_plot_line(&pl, nh + 1, px, py, FC_C_RED, 1, 0);
     } else if (nwo >= 1) {
       double px[ND], py[ND];
-      for (int i = 0; i < nwo; i++) { px[i] = without[2 * i]; py[i] = without[2 * i + 1]; }
+      for (int i = 0; i < nwo; i++) {
+        px[i] = without[2 * i];
+        py[i] = without[2 * i + 1];
+      }
       fc_plot_line(&pl, nwo, px, py, FC_C_RED, 2, 0);
     }
-    for (int i = 0; i < d->nf[r->worst]; i++) fc_plot_arrow(&pl, 0, 0, d->f[r->worst][i][0], d->f[r->worst][i][b], FC_C_BLACK, 1.5);
+    for (int i = 0; i < d->nf[r->worst]; i++)
+      fc_plot_arrow(&pl, 0, 0, d->f[r->worst][i][0], d->f[r->worst][i][b], FC_C_BLACK, 1.5);
     if (pv == 0) {
       const char *t2[3] = {"tendons alone", "with the peak assist", "required force"};
       int c2[3] = {FC_C_RED, FC_C_BLUE, FC_C_BLACK}, k2[3] = {2, 2, 0};
@@ -704,16 +887,33 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     if (fc_render_png(m, &g->net[k], d->q[k], &ro, pv, fc_path(p, sizeof p, dir, file), err, errsz)) return -1;
   }
   /* report */
-  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   FILE *f = o.f;
   fprintf(f, "# Exoskeleton design report `%s`\n\n```\n", d->name);
   fc_prov_write(f, pv, "");
-  fprintf(f, "```\n\nModel `%s`. Static force definition (docs/model.md 7: the posture held, J^T f = tau(t), tau from the extensor "
-             "network solved at the locked posture; passive joint torques %s). Tendon scenario:", m->name, d->passive ? "included" : "left out");
-  for (int t = 0; t < m->nt; t++) fprintf(f, " %s %s%s", m->tname[t], d->frac[t] == 0 ? "removed" : d->frac[t] == 1 ? "full" : "", t + 1 < m->nt ? "," : ".");
-  for (int t = 0; t < m->nt; t++) if (d->frac[t] > 0 && d->frac[t] < 1) fprintf(f, " %s at %.0f%% of %g N.", m->tname[t], 100 * d->frac[t], m->fmax[t]);
+  fprintf(f,
+          "```\n\nModel `%s`. Static force definition (docs/model.md 7: the posture held, J^T f = tau(t), tau from the "
+          "extensor "
+          "network solved at the locked posture; passive joint torques %s). Tendon scenario:",
+          m->name, d->passive ? "included" : "left out");
+  for (int t = 0; t < m->nt; t++)
+    fprintf(f, " %s %s%s", m->tname[t],
+            d->frac[t] == 0   ? "removed"
+            : d->frac[t] == 1 ? "full"
+                              : "",
+            t + 1 < m->nt ? "," : ".");
+  for (int t = 0; t < m->nt; t++)
+    if (d->frac[t] > 0 && d->frac[t] < 1)
+      fprintf(f, " %s at %.0f%% of %g N.", m->tname[t], 100 * d->frac[t], m->fmax[t]);
   fprintf(f, " Assist: weights %g, %g, %g (MCP, PIP, DIP) on |tau|; limits", d->w[0], d->w[1], d->w[2]);
-  for (int j = 0; j < 3; j++) { if (isfinite(d->lim[j])) fprintf(f, " %g", d->lim[j]); else fprintf(f, " none"); fprintf(f, "%s", j < 2 ? "," : " N mm.\n\n"); }
+  for (int j = 0; j < 3; j++) {
+    if (isfinite(d->lim[j])) fprintf(f, " %g", d->lim[j]);
+    else fprintf(f, " none");
+    fprintf(f, "%s", j < 2 ? "," : " N mm.\n\n");
+  }
   if (u && u->n > 1) {
     char sent[4096];
     fc_design_sets_sentence(d, u, sent, sizeof sent);
@@ -744,57 +944,92 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   }
   int nex = 0;
   for (int k = 0; k < d->np; k++) nex += r->exact[k];
-  fprintf(f, "For each required force: whether the tendons alone deliver it (LP over the tension box), the largest force "
-             "the finger can push along that direction (strict maximum) and the margin (positive) or deficit (negative), "
-             "and the smallest assistive torques (N mm, positive flexing) that make it feasible: an LP with the assist as "
-             "extra variables minimising their weighted magnitudes. ");
+  fprintf(f,
+          "For each required force: whether the tendons alone deliver it (LP over the tension box), the largest force "
+          "the finger can push along that direction (strict maximum) and the margin (positive) or deficit (negative), "
+          "and the smallest assistive torques (N mm, positive flexing) that make it feasible: an LP with the assist as "
+          "extra variables minimising their weighted magnitudes. ");
   if (nex == d->np)
-    fprintf(f, "Every LP is **exact over the extensor network's slack patterns** (the network is linear on each; the answer "
-               "is the best over every pattern the tension box reaches, searched without the torque balance that the assist "
-               "relaxes):");
-  else fprintf(f, "The LPs are exact over the network's slack patterns at %d of %d postures; the others (a straight finger, where "
-                  "the pattern search needs a rank-3 Jacobian) use the torque map of uniform 10 N:", nex, d->np);
-  for (int k = 0; k < d->np; k++) if (r->exact[k]) fprintf(f, " posture %d, %d patterns%s", k + 1, r->npat[k], k + 1 < d->np ? ";" : ".");
+    fprintf(
+        f,
+        "Every LP is **exact over the extensor network's slack patterns** (the network is linear on each; the answer "
+        "is the best over every pattern the tension box reaches, searched without the torque balance that the assist "
+        "relaxes):");
+  else
+    fprintf(f,
+            "The LPs are exact over the network's slack patterns at %d of %d postures; the others (a straight finger, "
+            "where "
+            "the pattern search needs a rank-3 Jacobian) use the torque map of uniform 10 N:",
+            nex, d->np);
+  for (int k = 0; k < d->np; k++)
+    if (r->exact[k]) fprintf(f, " posture %d, %d patterns%s", k + 1, r->npat[k], k + 1 < d->np ? ";" : ".");
   fprintf(f, " The exoskeleton assists MCP, PIP and DIP flexion; ");
   if (d->ab_held)
-    fprintf(f, "its frame holds ab-ad (`ab = held`), so the ab-ad equation is not a constraint. A capacity is then the finger's with a frame "
-               "of any strength: along a direction the flexion joints barely resist (radial, ulnar) only their torques limit it, and it "
-               "can come out in kilonewtons, carried as ab-ad torque by the frame (the last column gives that torque at the required force).\n\n");
-  else fprintf(f, "ab-ad is free (`ab = free`): the tendons must balance it, within the torque their 1 mN floors make there "
-                  "(about 0.02 N mm, the model's resolution), so a force needing more ab-ad torque than they give stays "
-                  "infeasible whatever the assist.\n\n");
-  fprintf(f, "| # | posture | force | alone | capacity (N) | margin (N) | assist MCP | PIP | DIP | ab-ad %s (N mm) |\n|---|---|---|---|---|---|---|---|---|---|\n",
+    fprintf(f, "its frame holds ab-ad (`ab = held`), so the ab-ad equation is not a constraint. A capacity is then the "
+               "finger's with a frame "
+               "of any strength: along a direction the flexion joints barely resist (radial, ulnar) only their torques "
+               "limit it, and it "
+               "can come out in kilonewtons, carried as ab-ad torque by the frame (the last column gives that torque "
+               "at the required force).\n\n");
+  else
+    fprintf(f,
+            "ab-ad is free (`ab = free`): the tendons must balance it, within the torque their 1 mN floors make there "
+            "(about 0.02 N mm, the model's resolution), so a force needing more ab-ad torque than they give stays "
+            "infeasible whatever the assist.\n\n");
+  fprintf(f,
+          "| # | posture | force | alone | capacity (N) | margin (N) | assist MCP | PIP | DIP | ab-ad %s (N mm) "
+          "|\n|---|---|---|---|---|---|---|---|---|---|\n",
           d->ab_held ? "on the frame" : "residual");
   for (int k = 0; k < d->np; k++)
     for (int i = 0; i < d->nf[k]; i++) {
       const fc_design_force *x = &r->fr[k][i];
       if (x->capacity >= 0.999e5) /* the frame carries it: no tendon limit along this direction */
-        fprintf(f, "| %d | %s | %s | %s | unbounded (the frame) | | ", k + 1, d->pname[k], d->fdesc[k][i], x->alone_ok ? "yes" : "no");
-      else fprintf(f, "| %d | %s | %s | %s | %.2f | %+.2f |", k + 1, d->pname[k], d->fdesc[k][i], x->alone_ok ? "yes" : "no", x->capacity, x->margin);
-      if (x->assist_ok) fprintf(f, " %.1f | %.1f | %.1f | %.3g |\n", x->assist[0], x->assist[1], x->assist[2], x->ab_frame);
-      else fprintf(f, " **infeasible %s** | | | |\n", x->ab_bound ? "at any assist: the tendons cannot balance ab-ad" : "within the limits");
+        fprintf(f, "| %d | %s | %s | %s | unbounded (the frame) | | ", k + 1, d->pname[k], d->fdesc[k][i],
+                x->alone_ok ? "yes" : "no");
+      else
+        fprintf(f, "| %d | %s | %s | %s | %.2f | %+.2f |", k + 1, d->pname[k], d->fdesc[k][i],
+                x->alone_ok ? "yes" : "no", x->capacity, x->margin);
+      if (x->assist_ok)
+        fprintf(f, " %.1f | %.1f | %.1f | %.3g |\n", x->assist[0], x->assist[1], x->assist[2], x->ab_frame);
+      else
+        fprintf(f, " **infeasible %s** | | | |\n",
+                x->ab_bound ? "at any assist: the tendons cannot balance ab-ad" : "within the limits");
     }
-  fprintf(f, "\nPeak assist over the sequence (N mm): MCP %.1f, PIP %.1f, DIP %.1f.", r->peak[0], r->peak[1], r->peak[2]);
-  if (r->ninfeasible) fprintf(f, " **%d required force(s) cannot be made feasible**; the peak is over the others.", r->ninfeasible);
+  fprintf(f, "\nPeak assist over the sequence (N mm): MCP %.1f, PIP %.1f, DIP %.1f.", r->peak[0], r->peak[1],
+          r->peak[2]);
+  if (r->ninfeasible)
+    fprintf(f, " **%d required force(s) cannot be made feasible**; the peak is over the others.", r->ninfeasible);
   fprintf(f, "\n\n![assist along the sequence](assist.png)\n\n");
-  fprintf(f, "Force sets at posture %d (%s, the largest weighted assist), tendons alone (static set) and with the peak assist "
-             "(|tau_j| up to the peak at each joint), projected on the x-y and x-z planes of the base frame; arrows: the "
-             "required forces.\n\n![force sets with and without assist](polytopes_worst.png)\n\n",
-          r->worst + 1, d->pname[r->worst]);
-  fprintf(f, "## Reachable path\n\nEach posture and the %d points between it and the next (on the straight line in joint angles) must be held as a free-finger steady "
-             "state by the available tendons plus assist (LP, exact over the slack patterns: tau(t) + assist = K (q - q_rest), "
-             "assist within the limits); the full model is then solved from rest with those tensions as hanging loads and the "
-             "assist as joint torques, and the largest joint error of the posture it reaches is shown (the free finger's "
-             "network strains from rest, not from the held posture, and the LP's optimum is one of many tension sets).\n\n",
-          d->between);
-  fprintf(f, "| point | ab / MCP / PIP / DIP (deg) | held | hold assist MCP / PIP / DIP (N mm) | full model error (deg) |\n|---|---|---|---|---|\n");
+  fprintf(
+      f,
+      "Force sets at posture %d (%s, the largest weighted assist), tendons alone (static set) and with the peak assist "
+      "(|tau_j| up to the peak at each joint), projected on the x-y and x-z planes of the base frame; arrows: the "
+      "required forces.\n\n![force sets with and without assist](polytopes_worst.png)\n\n",
+      r->worst + 1, d->pname[r->worst]);
+  fprintf(
+      f,
+      "## Reachable path\n\nEach posture and the %d points between it and the next (on the straight line in joint "
+      "angles) must be held as a free-finger steady "
+      "state by the available tendons plus assist (LP, exact over the slack patterns: tau(t) + assist = K (q - "
+      "q_rest), "
+      "assist within the limits); the full model is then solved from rest with those tensions as hanging loads and the "
+      "assist as joint torques, and the largest joint error of the posture it reaches is shown (the free finger's "
+      "network strains from rest, not from the held posture, and the LP's optimum is one of many tension sets).\n\n",
+      d->between);
+  fprintf(f, "| point | ab / MCP / PIP / DIP (deg) | held | hold assist MCP / PIP / DIP (N mm) | full model error "
+             "(deg) |\n|---|---|---|---|---|\n");
   for (int i = 0; i < r->npath; i++)
-    fprintf(f, "| %d | %.1f / %.1f / %.1f / %.1f | %s | %.1f / %.1f / %.1f | %.3g |\n", i, r->pq[i][0] / DEG, r->pq[i][1] / DEG, r->pq[i][2] / DEG,
-            r->pq[i][3] / DEG, r->phold[i] ? "yes" : "**no**", r->pa[i][0], r->pa[i][1], r->pa[i][2], r->pdev[i]);
+    fprintf(f, "| %d | %.1f / %.1f / %.1f / %.1f | %s | %.1f / %.1f / %.1f | %.3g |\n", i, r->pq[i][0] / DEG,
+            r->pq[i][1] / DEG, r->pq[i][2] / DEG, r->pq[i][3] / DEG, r->phold[i] ? "yes" : "**no**", r->pa[i][0],
+            r->pa[i][1], r->pa[i][2], r->pdev[i]);
   fprintf(f, "\nPath %s.\n\n", r->path_ok ? "reachable: every point held" : "**not reachable within the limits**");
-  fprintf(f, "## Postures\n\nEach posture with its first required force (the arrow) and, where that force is feasible, the tendon tensions of the assisted solution (the network solved at the locked posture).\n\n");
+  fprintf(f, "## Postures\n\nEach posture with its first required force (the arrow) and, where that force is feasible, "
+             "the tendon tensions of the assisted solution (the network solved at the locked posture).\n\n");
   for (int k = 0; k < d->np; k++) fprintf(f, "![posture %d, %s](posture_%02d.png)\n\n", k + 1, d->pname[k], k + 1);
   fprintf(f, "Tables: `design.csv`, `path.csv`.\n");
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  if (fc_out_commit(&o)) {
+    snprintf(err, errsz, "%s: write failed", p);
+    return -1;
+  }
   return 0;
 }

@@ -24,15 +24,15 @@ typedef struct fc_design_in {
   char name[64];
   char model[512];
   char out[512];
-  double frac[FC_NT];            /* tendon scenario: fraction of the maximal force (1 all, 0 removed) */
-  double w[3];                   /* weights of |assist| at MCP, PIP, DIP */
-  double lim[3];                 /* |assist| limits, N mm (INFINITY: none) */
-  int passive;                   /* include the passive joint torques in the force LPs */
-  int between;                   /* postures checked between consecutive ones (path check) */
-  int ab_held;                   /* the exoskeleton's frame holds ab-ad (else the tendons must balance it) */
+  double frac[FC_NT]; /* tendon scenario: fraction of the maximal force (1 all, 0 removed) */
+  double w[3];        /* weights of |assist| at MCP, PIP, DIP */
+  double lim[3];      /* |assist| limits, N mm (INFINITY: none) */
+  int passive;        /* include the passive joint torques in the force LPs */
+  int between;        /* postures checked between consecutive ones (path check) */
+  int ab_held;        /* the exoskeleton's frame holds ab-ad (else the tendons must balance it) */
   int np;
   char pname[FC_DES_MAXP][128];
-  double q[FC_DES_MAXP][FC_NJ];  /* rad */
+  double q[FC_DES_MAXP][FC_NJ]; /* rad */
   int nf[FC_DES_MAXP];
   double f[FC_DES_MAXP][FC_DES_MAXF][3]; /* required forces, base frame, N */
   char fdesc[FC_DES_MAXP][FC_DES_MAXF][64];
@@ -40,33 +40,34 @@ typedef struct fc_design_in {
 } fc_design_in;
 
 typedef struct {
-  int alone_ok;                  /* the finger alone delivers it */
-  double capacity;               /* largest force along the required direction (N; 0 when none) */
-  double margin;                 /* capacity - required magnitude (negative: deficit) */
-  int assist_ok;                 /* feasible with assist within the limits */
-  int ab_bound;                  /* infeasible even with unlimited assist: the ab-ad equation */
-  double assist[3];              /* MCP, PIP, DIP, N mm (+ flexes) */
-  double t[FC_NT];               /* tensions of that solution */
-  double ab_frame;               /* ab-ad torque left to the frame (ab held) or the residual within the resolution, N mm */
+  int alone_ok;     /* the finger alone delivers it */
+  double capacity;  /* largest force along the required direction (N; 0 when none) */
+  double margin;    /* capacity - required magnitude (negative: deficit) */
+  int assist_ok;    /* feasible with assist within the limits */
+  int ab_bound;     /* infeasible even with unlimited assist: the ab-ad equation */
+  double assist[3]; /* MCP, PIP, DIP, N mm (+ flexes) */
+  double t[FC_NT];  /* tensions of that solution */
+  double ab_frame;  /* ab-ad torque left to the frame (ab held) or the residual within the resolution, N mm */
 } fc_design_force;
 
 typedef struct {
   fc_design_force fr[FC_DES_MAXP][FC_DES_MAXF];
-  double need[FC_DES_MAXP][3];   /* per posture, the largest |assist| over its forces */
-  int feasible[FC_DES_MAXP];     /* every force of the posture feasible with assist */
-  double peak[3];                /* over every feasible force of the sequence */
-  int ninfeasible;               /* forces that no assist within the limits makes feasible */
-  int worst;                     /* posture with the largest weighted assist (or the first infeasible) */
+  double need[FC_DES_MAXP][3]; /* per posture, the largest |assist| over its forces */
+  int feasible[FC_DES_MAXP];   /* every force of the posture feasible with assist */
+  double peak[3];              /* over every feasible force of the sequence */
+  int ninfeasible;             /* forces that no assist within the limits makes feasible */
+  int worst;                   /* posture with the largest weighted assist (or the first infeasible) */
   /* path: postures and the ones between */
   int npath;
   double pq[FC_DES_MAXP * 8][FC_NJ];
   int phold[FC_DES_MAXP * 8];    /* held (LP feasible) */
   double pa[FC_DES_MAXP * 8][3]; /* hold assist, N mm */
-  double pdev[FC_DES_MAXP * 8];  /* full model's posture from rest under those inputs: largest joint error, deg (NAN: not solved) */
+  double pdev[FC_DES_MAXP *
+              8]; /* full model's posture from rest under those inputs: largest joint error, deg (NAN: not solved) */
   int path_ok;
-  fc_tmap at[FC_DES_MAXP];       /* torque maps at each posture, with the scenario's tension box */
-  int exact[FC_DES_MAXP];        /* the posture's LPs exact over the network's slack patterns (else the torque map's) */
-  int npat[FC_DES_MAXP];         /* slack patterns the box reaches there */
+  fc_tmap at[FC_DES_MAXP]; /* torque maps at each posture, with the scenario's tension box */
+  int exact[FC_DES_MAXP];  /* the posture's LPs exact over the network's slack patterns (else the torque map's) */
+  int npat[FC_DES_MAXP];   /* slack patterns the box reaches there */
 } fc_design_out;
 
 /* read a design file; with m NULL only its model's name (d->model), to open that model and read
@@ -76,9 +77,9 @@ int fc_design_load(const char *path, const fc_model *m_for_postures, fc_design_i
    returns 0 feasible (assist and tensions filled), 1 infeasible, -1 error; lim may hold INFINITY.
    With lim all zero it is the finger-alone feasibility. The ab-ad equation holds within ab_tol
    (N mm; INFINITY when the exoskeleton's frame holds ab-ad). */
-int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ], const double J[3][FC_NJ], const double f[3],
-                        const double tlo[FC_NT], const double thi[FC_NT], const double fmax[FC_NT], const double w[3],
-                        const double lim[3], double ab_tol, double assist[3], double t[FC_NT]);
+int fc_design_assist_lp(const double M[FC_NJ][FC_NT], const double tau_off[FC_NJ], const double J[3][FC_NJ],
+                        const double f[3], const double tlo[FC_NT], const double thi[FC_NT], const double fmax[FC_NT],
+                        const double w[3], const double lim[3], double ab_tol, double assist[3], double t[FC_NT]);
 /* the resolution of the ab-ad equation: the torque the 1 mN floors of every tendon can make there */
 double fc_design_ab_tol(const fc_model *m, const fc_tmap *tm);
 int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, char *err, size_t errsz);
@@ -89,10 +90,11 @@ int fc_design_run(const fc_model *m, const fc_design_in *d, fc_design_out *r, ch
 typedef struct {
   int nwith[2], nwithout[2];
   double with[2][2 * FC_DES_ND], without[2][2 * FC_DES_ND]; /* (fx, fy) or (fx, fz) pairs, N */
-  int tensed[FC_DES_MAXP];                                   /* net[k] under assisted tensions (else bare) */
+  int tensed[FC_DES_MAXP];                                  /* net[k] under assisted tensions (else bare) */
   fc_netout net[FC_DES_MAXP];
 } fc_design_figs;
-int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_out *r, fc_design_figs *g, char *err, size_t errsz);
+int fc_design_figures(const fc_model *m, const fc_design_in *d, const fc_design_out *r, fc_design_figs *g, char *err,
+                      size_t errsz);
 /* the tables, figures and report from the results (writes only) */
 struct fc_design_sets;
 /* u (NULL for none): the same design on other parameter sets, for the report's first section */

@@ -11,7 +11,16 @@
 #include "fc_io.h"
 #include "fc_job.h"
 
-enum { FC_EXP_EXTENSOR = 0, FC_EXP_COUPLING, FC_EXP_EXCURSION, FC_EXP_MULTI, FC_EXP_TIPFORCE, FC_EXP_SCHEMES, FC_EXP_PINCH, FC_EXP_N };
+enum {
+  FC_EXP_EXTENSOR = 0,
+  FC_EXP_COUPLING,
+  FC_EXP_EXCURSION,
+  FC_EXP_MULTI,
+  FC_EXP_TIPFORCE,
+  FC_EXP_SCHEMES,
+  FC_EXP_PINCH,
+  FC_EXP_N
+};
 extern const char *const fc_experiment_name[FC_EXP_N];
 int fc_experiment_index(const char *name);
 
@@ -20,10 +29,12 @@ int fc_experiment_index(const char *name);
    parameter sets appended to sum (when not NULL); every file carries pv's command line with the
    model and seed of what it shows. Each experiment computes all its cases first, then writes.
    Returns FC_RC_OK, or the failure (fc_rc.h) with err. */
-fc_rc fc_experiment_run(const fc_job *j, const fc_prov *pv, const char *dir, FILE *md, char *sum, size_t sumsz, char *err, size_t errsz);
+fc_rc fc_experiment_run(const fc_job *j, const fc_prov *pv, const char *dir, FILE *md, char *sum, size_t sumsz,
+                        char *err, size_t errsz);
 
 /* the validation report: every job (experiments only) into dir, and dir/report.md with every
    section. Inputs are all checked before anything is written. Returns 0, 2 or 3. */
-fc_rc fc_experiment_validate(const fc_job *jobs, int n, const fc_prov *pv, const char *dir, int force, char *err, size_t errsz);
+fc_rc fc_experiment_validate(const fc_job *jobs, int n, const fc_prov *pv, const char *dir, int force, char *err,
+                             size_t errsz);
 
 #endif

@@ -24,7 +24,6 @@
 #include "fc_render.h"
 #include "fc_state.h"
 
-
 static const double DEG = M_PI / 180.0;
 static const char *const BUILTIN[] = {"human", "brook", "vc1998", "act"};
 
@@ -44,7 +43,8 @@ static int plain_name(const char *s) {
 }
 
 static int is_builtin(const char *s) {
-  for (size_t i = 0; i < sizeof BUILTIN / sizeof *BUILTIN; i++) if (!strcmp(s, BUILTIN[i])) return 1;
+  for (size_t i = 0; i < sizeof BUILTIN / sizeof *BUILTIN; i++)
+    if (!strcmp(s, BUILTIN[i])) return 1;
   return 0;
 }
 
@@ -63,22 +63,40 @@ static const fc_model *get_model(fc_explore *x, const char *name, char *err, siz
   if (!name || !*name) name = x->default_model;
   const fc_model *found = NULL;
   pthread_mutex_lock(&x->lock);
-  for (int i = 0; i < x->nm; i++) if (!strcmp(x->mname[i], name)) found = x->m[i];
+  for (int i = 0; i < x->nm; i++)
+    if (!strcmp(x->mname[i], name)) found = x->m[i];
   pthread_mutex_unlock(&x->lock);
   if (found) return found;
   fc_model *m = calloc(1, sizeof *m);
-  if (!m) { snprintf(err, errsz, "out of memory"); return NULL; }
+  if (!m) {
+    snprintf(err, errsz, "out of memory");
+    return NULL;
+  }
   char path[1400], msg[1024];
   int rc;
   if (is_builtin(name)) rc = fc_model_builtin(m, name);
   else if (!strcmp(name, x->default_model) && !plain_name(name)) rc = fc_model_open(m, name, msg, sizeof msg) ? -2 : 0;
-  else if (!plain_name(name)) { snprintf(err, errsz, "model '%.200s': expected a built-in set or a model name of the models folder (no path)", name); free(m); return NULL; }
-  else if (model_file(x, name, path, sizeof path)) { snprintf(err, errsz, "model '%.200s': no such model (see /api/models)", name); free(m); return NULL; }
-  else rc = fc_model_load(m, path, msg, sizeof msg) ? -2 : 0;
-  if (rc) { snprintf(err, errsz, "model '%.200s': %s", name, rc == -2 ? msg : "cannot build"); free(m); return NULL; }
+  else if (!plain_name(name)) {
+    snprintf(err, errsz, "model '%.200s': expected a built-in set or a model name of the models folder (no path)",
+             name);
+    free(m);
+    return NULL;
+  } else if (model_file(x, name, path, sizeof path)) {
+    snprintf(err, errsz, "model '%.200s': no such model (see /api/models)", name);
+    free(m);
+    return NULL;
+  } else rc = fc_model_load(m, path, msg, sizeof msg) ? -2 : 0;
+  if (rc) {
+    snprintf(err, errsz, "model '%.200s': %s", name, rc == -2 ? msg : "cannot build");
+    free(m);
+    return NULL;
+  }
   pthread_mutex_lock(&x->lock);
   for (int i = 0; i < x->nm; i++)
-    if (!strcmp(x->mname[i], name)) { found = x->m[i]; break; } /* another request was quicker */
+    if (!strcmp(x->mname[i], name)) {
+      found = x->m[i];
+      break;
+    } /* another request was quicker */
   if (!found && x->nm < FC_EXPLORE_MAXMODELS) {
     snprintf(x->mname[x->nm], sizeof x->mname[0], "%s", name);
     x->m[x->nm++] = m;
@@ -86,12 +104,16 @@ static const fc_model *get_model(fc_explore *x, const char *name, char *err, siz
     m = NULL;
   }
   pthread_mutex_unlock(&x->lock);
-  if (m) { fc_model_free(m); free(m); }
+  if (m) {
+    fc_model_free(m);
+    free(m);
+  }
   if (!found) snprintf(err, errsz, "too many models open (at most %d)", FC_EXPLORE_MAXMODELS);
   return found;
 }
 
-int fc_explore_init(fc_explore *x, const char *web_dir, const char *models_dir, const char *default_model, char *err, size_t errsz) {
+int fc_explore_init(fc_explore *x, const char *web_dir, const char *models_dir, const char *default_model, char *err,
+                    size_t errsz) {
   memset(x, 0, sizeof *x);
   pthread_mutex_init(&x->lock, NULL);
   snprintf(x->web_dir, sizeof x->web_dir, "%s", web_dir ? web_dir : "");
@@ -101,17 +123,29 @@ int fc_explore_init(fc_explore *x, const char *web_dir, const char *models_dir, 
     char p[1200];
     snprintf(p, sizeof p, "%s/index.html", web_dir);
     struct stat st;
-    if (stat(p, &st)) { snprintf(err, errsz, "%s: the explorer's page is missing (FINGERCAP_WEB names its folder)", p); return -1; }
+    if (stat(p, &st)) {
+      snprintf(err, errsz, "%s: the explorer's page is missing (FINGERCAP_WEB names its folder)", p);
+      return -1;
+    }
     snprintf(p, sizeof p, "%s/node_modules/three/build/three.module.js", web_dir);
-    if (stat(p, &st)) { snprintf(err, errsz, "%s: three.js is not installed (make deps installs it)", p); return -1; }
+    if (stat(p, &st)) {
+      snprintf(err, errsz, "%s: three.js is not installed (make deps installs it)", p);
+      return -1;
+    }
   }
   char msg[1200];
-  if (!get_model(x, default_model, msg, sizeof msg)) { snprintf(err, errsz, "%s", msg); return -1; }
+  if (!get_model(x, default_model, msg, sizeof msg)) {
+    snprintf(err, errsz, "%s", msg);
+    return -1;
+  }
   return 0;
 }
 
 void fc_explore_free(fc_explore *x) {
-  for (int i = 0; i < x->nm; i++) { fc_model_free(x->m[i]); free(x->m[i]); }
+  for (int i = 0; i < x->nm; i++) {
+    fc_model_free(x->m[i]);
+    free(x->m[i]);
+  }
   x->nm = 0;
   pthread_mutex_destroy(&x->lock);
 }
@@ -124,7 +158,12 @@ typedef struct {
   FILE *f;
 } mem;
 
-static FILE *mem_open(mem *b) { b->buf = NULL; b->len = 0; b->f = open_memstream(&b->buf, &b->len); return b->f; }
+static FILE *mem_open(mem *b) {
+  b->buf = NULL;
+  b->len = 0;
+  b->f = open_memstream(&b->buf, &b->len);
+  return b->f;
+}
 
 /* a JSON reply begun: the memory stream, the writer on it, the top-level object open */
 static void reply_open(mem *b, fc_json *j, int lines) {
@@ -141,17 +180,24 @@ static void mem_reply(mem *b, fc_http_reply *out, int status) {
 }
 
 static const char *arg(int n, const char *const *k, const char *const *v, const char *key) {
-  for (int i = 0; i < n; i++) if (!strcmp(k[i], key)) return v[i];
+  for (int i = 0; i < n; i++)
+    if (!strcmp(k[i], key)) return v[i];
   return NULL;
 }
 
 /* every argument must be one the call knows (or a tendon of the model, where tendons is set) */
-static int check_args(int n, const char *const *k, const char *const *known, const fc_model *tendons, char *err, size_t errsz) {
+static int check_args(int n, const char *const *k, const char *const *known, const fc_model *tendons, char *err,
+                      size_t errsz) {
   for (int i = 0; i < n; i++) {
     int ok = 0;
-    for (int j = 0; known[j]; j++) if (!strcmp(k[i], known[j])) ok = 1;
+    for (int j = 0; known[j]; j++)
+      if (!strcmp(k[i], known[j])) ok = 1;
     if (!ok && tendons && fc_tendon_index(tendons, k[i]) >= 0) ok = 1;
-    for (int j = 0; j < i && ok; j++) if (!strcmp(k[i], k[j])) { snprintf(err, errsz, "argument %.60s given twice", k[i]); return -1; }
+    for (int j = 0; j < i && ok; j++)
+      if (!strcmp(k[i], k[j])) {
+        snprintf(err, errsz, "argument %.60s given twice", k[i]);
+        return -1;
+      }
     if (!ok) {
       char esc[200];
       fc_ini_escape(k[i], esc, sizeof esc);
@@ -163,9 +209,18 @@ static int check_args(int n, const char *const *k, const char *const *known, con
 }
 
 static int onoff(const char *v, int *out) {
-  if (!v) { *out = 0; return 0; }
-  if (!strcmp(v, "1") || !strcmp(v, "on") || !strcmp(v, "true")) { *out = 1; return 0; }
-  if (!strcmp(v, "0") || !strcmp(v, "off") || !strcmp(v, "false") || !*v) { *out = 0; return 0; }
+  if (!v) {
+    *out = 0;
+    return 0;
+  }
+  if (!strcmp(v, "1") || !strcmp(v, "on") || !strcmp(v, "true")) {
+    *out = 1;
+    return 0;
+  }
+  if (!strcmp(v, "0") || !strcmp(v, "off") || !strcmp(v, "false") || !*v) {
+    *out = 0;
+    return 0;
+  }
   return -1;
 }
 
@@ -179,21 +234,34 @@ static void vec9(fc_json *j, const char *key, const double *v) {
 /* the command line argument as the shell reads it: quoted when it holds anything but plain characters */
 static void shell_word(FILE *f, const char *s) {
   int plain = *s != 0;
-  for (const char *p = s; *p; p++) if (!isalnum((unsigned char)*p) && !strchr(",.:=_-/+", *p)) plain = 0;
-  if (plain) { fputs(s, f); return; }
+  for (const char *p = s; *p; p++)
+    if (!isalnum((unsigned char)*p) && !strchr(",.:=_-/+", *p)) plain = 0;
+  if (plain) {
+    fputs(s, f);
+    return;
+  }
   fputc('\'', f);
-  for (const char *p = s; *p; p++) { if (*p == '\'') fputs("'\\''", f); else fputc(*p, f); }
+  for (const char *p = s; *p; p++) {
+    if (*p == '\'') fputs("'\\''", f);
+    else fputc(*p, f);
+  }
   fputc('\'', f);
 }
 
 /* the call's model, every argument checked against the call's (and, with tendons, the model's
    tendon names); NULL with the 400 reply made */
-static const fc_model *api_model(fc_explore *x, int n, const char *const *k, const char *const *v, const char *const *known, int tendons,
-                                 fc_http_reply *out) {
+static const fc_model *api_model(fc_explore *x, int n, const char *const *k, const char *const *v,
+                                 const char *const *known, int tendons, fc_http_reply *out) {
   char err[1400];
   const fc_model *m = get_model(x, arg(n, k, v, "model"), err, sizeof err);
-  if (!m) { fc_http_error(out, 400, err); return NULL; }
-  if (check_args(n, k, known, tendons ? m : NULL, err, sizeof err)) { fc_http_error(out, 400, err); return NULL; }
+  if (!m) {
+    fc_http_error(out, 400, err);
+    return NULL;
+  }
+  if (check_args(n, k, known, tendons ? m : NULL, err, sizeof err)) {
+    fc_http_error(out, 400, err);
+    return NULL;
+  }
   return m;
 }
 
@@ -201,7 +269,10 @@ static const fc_model *api_model(fc_explore *x, int n, const char *const *k, con
 static FILE *cmd_open(char **buf, size_t *len, const char *sub, const char *model) {
   FILE *cf = open_memstream(buf, len);
   fprintf(cf, "fingercap %s", sub);
-  if (model && *model && strcmp(model, "human")) { fprintf(cf, " --model "); shell_word(cf, model); }
+  if (model && *model && strcmp(model, "human")) {
+    fprintf(cf, " --model ");
+    shell_word(cf, model);
+  }
   return cf;
 }
 
@@ -229,13 +300,19 @@ static void api_models(fc_explore *x, fc_http_reply *out) {
     if (l > 4 && !strcmp(nm + l - 4, ".ini")) nm[l - 4] = 0;
     if (!plain_name(nm) || is_builtin(nm) || !strcmp(nm, x->default_model) || model_file(x, nm, p, sizeof p)) continue;
     int dup = 0;
-    for (int i = 0; i < nf; i++) if (!strcmp(found[i], nm)) dup = 1;
+    for (int i = 0; i < nf; i++)
+      if (!strcmp(found[i], nm)) dup = 1;
     if (!dup) snprintf(found[nf++], sizeof found[0], "%s", nm);
   }
   if (d) closedir(d);
   /* the folder's in name order, so the list is the same on every machine */
   for (int i = 1; i < nf; i++)
-    for (int j = i; j > 0 && strcmp(found[j - 1], found[j]) > 0; j--) { char t[256]; memcpy(t, found[j], 256); memcpy(found[j], found[j - 1], 256); memcpy(found[j - 1], t, 256); }
+    for (int j = i; j > 0 && strcmp(found[j - 1], found[j]) > 0; j--) {
+      char t[256];
+      memcpy(t, found[j], 256);
+      memcpy(found[j], found[j - 1], 256);
+      memcpy(found[j - 1], t, 256);
+    }
   for (int i = 0; i < nf && n < 64; i++) memcpy(names[n++], found[i], sizeof names[0]);
   for (int i = 0; i < n; i++) {
     char err[1200];
@@ -248,10 +325,20 @@ static void api_models(fc_explore *x, fc_http_reply *out) {
     fc_json_str(j, "kind", is_builtin(names[i]) ? "built-in" : "file");
     fc_json_str(j, "checksum", sum);
     fc_json_arr(j, "tendons");
-    for (int t = 0; t < m->nt; t++) { fc_json_obj(j, NULL); fc_json_str(j, "name", m->tname[t]); fc_json_numf(j, "max_force_N", "%.6g", m->fmax[t]); fc_json_end(j); }
+    for (int t = 0; t < m->nt; t++) {
+      fc_json_obj(j, NULL);
+      fc_json_str(j, "name", m->tname[t]);
+      fc_json_numf(j, "max_force_N", "%.6g", m->fmax[t]);
+      fc_json_end(j);
+    }
     fc_json_end(j);
     fc_json_obj(j, "range_deg");
-    for (int q = 0; q < FC_NJ; q++) { fc_json_arr(j, fc_joint_name[q]); fc_json_numf(j, NULL, "%.6g", m->qmin[q] / DEG); fc_json_numf(j, NULL, "%.6g", m->qmax[q] / DEG); fc_json_end(j); }
+    for (int q = 0; q < FC_NJ; q++) {
+      fc_json_arr(j, fc_joint_name[q]);
+      fc_json_numf(j, NULL, "%.6g", m->qmin[q] / DEG);
+      fc_json_numf(j, NULL, "%.6g", m->qmax[q] / DEG);
+      fc_json_end(j);
+    }
     fc_json_end(j);
     fc_json_obj(j, "rest_deg");
     for (int q = 0; q < FC_NJ; q++) fc_json_numf(j, fc_joint_name[q], "%.6g", m->q0[q] / DEG);
@@ -282,7 +369,12 @@ static void api_postures(fc_explore *x, fc_http_reply *out) {
   }
   if (d) closedir(d);
   for (int i = 1; i < n; i++)
-    for (int j = i; j > 0 && strcmp(names[j - 1], names[j]) > 0; j--) { char t[256]; memcpy(t, names[j], 256); memcpy(names[j], names[j - 1], 256); memcpy(names[j - 1], t, 256); }
+    for (int j = i; j > 0 && strcmp(names[j - 1], names[j]) > 0; j--) {
+      char t[256];
+      memcpy(t, names[j], 256);
+      memcpy(names[j], names[j - 1], 256);
+      memcpy(names[j - 1], t, 256);
+    }
   for (int i = 0; i < n && m; i++) {
     double q[FC_NJ];
     char msg[1200];
@@ -301,8 +393,8 @@ static void api_postures(fc_explore *x, fc_http_reply *out) {
 
 /* ---------------------------------------------------------------- /api/solve */
 
-int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *const *v, const fc_model **mout, fc_load *ld, fc_state *st, int *status,
-                     char **cmdout, char *err, size_t errsz) {
+int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *const *v, const fc_model **mout,
+                     fc_load *ld, fc_state *st, int *status, char **cmdout, char *err, size_t errsz) {
   static const char *const known[] = {"model", "from", "lock", "contact", "friction", "kenv", NULL};
   *cmdout = NULL;
   const fc_model *m = get_model(x, arg(n, k, v, "model"), err, errsz);
@@ -310,19 +402,37 @@ int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *con
   if (check_args(n, k, known, m, err, errsz)) return 400;
   *mout = m;
   int lock, friction;
-  if (onoff(arg(n, k, v, "lock"), &lock)) { snprintf(err, errsz, "lock: expected 0 or 1"); return 400; }
-  if (onoff(arg(n, k, v, "friction"), &friction)) { snprintf(err, errsz, "friction: expected 0 or 1"); return 400; }
+  if (onoff(arg(n, k, v, "lock"), &lock)) {
+    snprintf(err, errsz, "lock: expected 0 or 1");
+    return 400;
+  }
+  if (onoff(arg(n, k, v, "friction"), &friction)) {
+    snprintf(err, errsz, "friction: expected 0 or 1");
+    return 400;
+  }
   if (friction && !fc_model_has_friction(m)) {
-    snprintf(err, errsz, "friction: model %s has no joint friction (every joint's values are 0), so the result would be the frictionless one; choose a set with friction (act)", m->name);
+    snprintf(err, errsz,
+             "friction: model %s has no joint friction (every joint's values are 0), so the result would be the "
+             "frictionless one; choose a set with friction (act)",
+             m->name);
     return 400;
   }
   const char *from = arg(n, k, v, "from"), *contact = arg(n, k, v, "contact"), *kenv_s = arg(n, k, v, "kenv");
   if (contact && (!*contact || !strcmp(contact, "none"))) contact = NULL;
-  if (lock && contact) { snprintf(err, errsz, "lock holds the posture; it does not combine with contact"); return 400; }
+  if (lock && contact) {
+    snprintf(err, errsz, "lock holds the posture; it does not combine with contact");
+    return 400;
+  }
   if (from && !*from) from = NULL;
-  if (from && strchr(from, '/')) { snprintf(err, errsz, "from: a named posture or four angles ab,mcp,pip,dip (no file paths)"); return 400; }
+  if (from && strchr(from, '/')) {
+    snprintf(err, errsz, "from: a named posture or four angles ab,mcp,pip,dip (no file paths)");
+    return 400;
+  }
   double kenv = -1;
-  if (kenv_s && (fc_ini_number(kenv_s, &kenv) || !(kenv >= 1e-6 && kenv <= 1e9))) { snprintf(err, errsz, "kenv: expected a stiffness in N/mm, 1e-6..1e9"); return 400; }
+  if (kenv_s && (fc_ini_number(kenv_s, &kenv) || !(kenv >= 1e-6 && kenv <= 1e9))) {
+    snprintf(err, errsz, "kenv: expected a stiffness in N/mm, 1e-6..1e9");
+    return 400;
+  }
   char specs[FC_NT][64];
   const char *sp[FC_NT];
   int ns = 0;
@@ -339,18 +449,30 @@ int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *con
   char *cmd = NULL;
   size_t cl = 0;
   FILE *cf = cmd_open(&cmd, &cl, "solve", arg(n, k, v, "model"));
-  if (rq.lock) { fprintf(cf, " --lock "); shell_word(cf, rq.lock); }
-  if (rq.from) { fprintf(cf, " --from "); shell_word(cf, rq.from); }
-  if (contact) { fprintf(cf, " --contact "); shell_word(cf, contact); }
+  if (rq.lock) {
+    fprintf(cf, " --lock ");
+    shell_word(cf, rq.lock);
+  }
+  if (rq.from) {
+    fprintf(cf, " --from ");
+    shell_word(cf, rq.from);
+  }
+  if (contact) {
+    fprintf(cf, " --contact ");
+    shell_word(cf, contact);
+  }
   if (kenv > 0) fprintf(cf, " --kenv %g", kenv);
   if (friction) fprintf(cf, " --friction");
-  for (int i = 0; i < ns; i++) { fputc(' ', cf); shell_word(cf, sp[i]); }
+  for (int i = 0; i < ns; i++) {
+    fputc(' ', cf);
+    shell_word(cf, sp[i]);
+  }
   fprintf(cf, " --json");
   fclose(cf);
   *cmdout = cmd;
   if (friction || m->friction) {
     fc_seq_result sr;
-    *status = fc_seq_solve_friction(m, ld, lock, st, &sr);
+    *status = fc_sequence_solve_friction(m, ld, lock, st, &sr);
   } else {
     *status = fc_solve(m, ld, lock, st);
   }
@@ -364,7 +486,10 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
   fc_state st;
   int s;
   char *cmd;
-  if (fc_explore_solve(x, n, k, v, &m, &ld, &st, &s, &cmd, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  if (fc_explore_solve(x, n, k, v, &m, &ld, &st, &s, &cmd, err, sizeof err)) {
+    fc_http_error(out, 400, err);
+    return;
+  }
   mem b;
   fc_json js, *j = &js;
   reply_open(&b, j, 1);
@@ -372,7 +497,8 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
     fc_json_bool(j, "converged", 0);
     fc_json_str(j, "status", fc_solve_status_str(s));
     fc_json_int(j, "iterations", st.info.iterations);
-    fc_json_numf(j, "residual", "%.6g", st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node);
+    fc_json_numf(j, "residual", "%.6g",
+                 st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node);
     fc_json_str(j, "command", cmd);
     fc_json_end(j);
     free(cmd);
@@ -423,21 +549,42 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   if (!m) return;
   char err[1400];
   const char *post = arg(n, k, v, "posture"), *contact = arg(n, k, v, "contact"), *set = arg(n, k, v, "set");
-  if (!post || !*post) { fc_http_error(out, 400, "posture: needed (a named posture or four angles ab,mcp,pip,dip)"); return; }
-  if (strchr(post, '/')) { fc_http_error(out, 400, "posture: a named posture or four angles ab,mcp,pip,dip (no file paths)"); return; }
+  if (!post || !*post) {
+    fc_http_error(out, 400, "posture: needed (a named posture or four angles ab,mcp,pip,dip)");
+    return;
+  }
+  if (strchr(post, '/')) {
+    fc_http_error(out, 400, "posture: a named posture or four angles ab,mcp,pip,dip (no file paths)");
+    return;
+  }
   fc_forces_opts o;
   fc_forces_opts_default(m, &o);
-  if (fc_posture_parse(m, post, o.q, err, sizeof err)) { fc_http_error(out, 400, err); return; }
+  if (fc_posture_parse(m, post, o.q, err, sizeof err)) {
+    fc_http_error(out, 400, err);
+    return;
+  }
   if (!contact || !strcmp(contact, "pin")) o.contact = FC_CONTACT_PIN;
   else if (!strcmp(contact, "weld")) o.contact = FC_CONTACT_WELD;
-  else { fc_http_error(out, 400, "contact: expected pin or weld"); return; }
-  if (set && strcmp(set, "compliant") && strcmp(set, "static") && strcmp(set, "both")) { fc_http_error(out, 400, "set: expected compliant, static or both"); return; }
-  o.linear_only = 1; /* the tangent sets: what follows a slider; `fingercap forces` gives the nonlinear and exact ones */
+  else {
+    fc_http_error(out, 400, "contact: expected pin or weld");
+    return;
+  }
+  if (set && strcmp(set, "compliant") && strcmp(set, "static") && strcmp(set, "both")) {
+    fc_http_error(out, 400, "set: expected compliant, static or both");
+    return;
+  }
+  o.linear_only =
+      1; /* the tangent sets: what follows a slider; `fingercap forces` gives the nonlinear and exact ones */
   o.compliant_only = set && !strcmp(set, "compliant");
   o.nsamples = 0;
   o.threads = 1;
   fc_forces r;
-  if (fc_forces_run(m, &o, &r, err, sizeof err)) { fc_forces_free(&r); fc_lp_thread_release(); fc_http_error(out, 422, err); return; }
+  if (fc_forces_run(m, &o, &r, err, sizeof err)) {
+    fc_forces_free(&r);
+    fc_lp_thread_release();
+    fc_http_error(out, 422, err);
+    return;
+  }
   mem b;
   fc_json js, *j = &js;
   reply_open(&b, j, 1);
@@ -446,12 +593,15 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   char *c = NULL;
   size_t cl = 0;
   FILE *cf = cmd_open(&c, &cl, "forces", arg(n, k, v, "model"));
-  fprintf(cf, " --posture "); shell_word(cf, post);
+  fprintf(cf, " --posture ");
+  shell_word(cf, post);
   fprintf(cf, " --contact %s --json", o.contact == FC_CONTACT_WELD ? "weld" : "pin");
   fclose(cf);
   snprintf(cmd, sizeof cmd, "%s", c);
   free(c);
-  fc_json_str(j, "definition", "the tangent sets at the posture: the compliant zonotope and the static set of the torque map (fingercap forces adds the full model's corners and samples and the exact static set)");
+  fc_json_str(j, "definition",
+              "the tangent sets at the posture: the compliant zonotope and the static set of the torque map (fingercap "
+              "forces adds the full model's corners and samples and the exact static set)");
   fc_json_str(j, "command", cmd);
   fc_json_end(j);
   fc_forces_free(&r);
@@ -468,15 +618,29 @@ static void api_reach(fc_explore *x, int n, const char *const *k, const char *co
   char err[1400];
   double ns = 1000;
   const char *s = arg(n, k, v, "samples");
-  if (s && (fc_ini_number(s, &ns) || ns != floor(ns) || ns < 16 || ns > 20000)) { fc_http_error(out, 400, "samples: expected a whole number 16..20000"); return; }
+  if (s && (fc_ini_number(s, &ns) || ns != floor(ns) || ns < 16 || ns > 20000)) {
+    fc_http_error(out, 400, "samples: expected a whole number 16..20000");
+    return;
+  }
   double lo[FC_NT] = {0}, hi[FC_NT] = {0};
-  for (int t = 0; t < m->nt; t++) { lo[t] = m->fmin; hi[t] = m->fmax[t]; }
+  for (int t = 0; t < m->nt; t++) {
+    lo[t] = m->fmin;
+    hi[t] = m->fmax[t];
+  }
   fc_reach r;
-  if (fc_reach_run(m, (int)ns, 0, lo, hi, 1, 1, &r, err, sizeof err)) { fc_reach_free(&r); fc_http_error(out, 422, err); return; }
+  if (fc_reach_run(m, (int)ns, 0, lo, hi, 1, 1, &r, err, sizeof err)) {
+    fc_reach_free(&r);
+    fc_http_error(out, 422, err);
+    return;
+  }
   double *xy = malloc(sizeof(double) * 2 * (size_t)r.n), *poly = malloc(sizeof(double) * 2 * (size_t)(r.n + 1));
   int np = 0;
   for (int i = 0; i < r.n; i++)
-    if (r.status[i] == FC_CONVERGED) { xy[2 * np] = r.q[4 * i + FC_PIP] / DEG; xy[2 * np + 1] = r.q[4 * i + FC_DIP] / DEG; np++; }
+    if (r.status[i] == FC_CONVERGED) {
+      xy[2 * np] = r.q[4 * i + FC_PIP] / DEG;
+      xy[2 * np + 1] = r.q[4 * i + FC_DIP] / DEG;
+      np++;
+    }
   double area = 0;
   int nh = np >= 3 ? fc_hull2(xy, np, poly, &area) : 0;
   mem b;
@@ -487,10 +651,20 @@ static void api_reach(fc_explore *x, int n, const char *const *k, const char *co
   fc_json_int(j, "converged", np);
   fc_json_str(j, "space", "tension (every tendon a weight between 1 mN and its maximal force; Sobol, seed 1)");
   fc_json_arr(j, "pip_dip_deg");
-  for (int i = 0; i < np; i++) { fc_json_arr(j, NULL); fc_json_numf(j, NULL, "%.4f", xy[2 * i]); fc_json_numf(j, NULL, "%.4f", xy[2 * i + 1]); fc_json_end(j); }
+  for (int i = 0; i < np; i++) {
+    fc_json_arr(j, NULL);
+    fc_json_numf(j, NULL, "%.4f", xy[2 * i]);
+    fc_json_numf(j, NULL, "%.4f", xy[2 * i + 1]);
+    fc_json_end(j);
+  }
   fc_json_end(j);
   fc_json_arr(j, "hull_deg");
-  for (int i = 0; i < nh; i++) { fc_json_arr(j, NULL); fc_json_numf(j, NULL, "%.4f", poly[2 * i]); fc_json_numf(j, NULL, "%.4f", poly[2 * i + 1]); fc_json_end(j); }
+  for (int i = 0; i < nh; i++) {
+    fc_json_arr(j, NULL);
+    fc_json_numf(j, NULL, "%.4f", poly[2 * i]);
+    fc_json_numf(j, NULL, "%.4f", poly[2 * i + 1]);
+    fc_json_end(j);
+  }
   fc_json_end(j);
   char *c = NULL;
   size_t cl = 0;
@@ -501,7 +675,8 @@ static void api_reach(fc_explore *x, int n, const char *const *k, const char *co
   fc_json_str(j, "command", c);
   fc_json_end(j);
   free(c);
-  free(xy); free(poly);
+  free(xy);
+  free(poly);
   fc_reach_free(&r);
   mem_reply(&b, out, 200);
 }
@@ -522,7 +697,8 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
     if (!strcmp(k[i], "model")) continue;
     char opt[64], why[600];
     snprintf(opt, sizeof opt, "--%s", k[i]);
-    for (char *p = opt + 2; *p; p++) if (*p == '_') *p = '-';
+    for (char *p = opt + 2; *p; p++)
+      if (*p == '_') *p = '-';
     const fc_key *row = fc_keys_find(fc_job_keys, opt, 1, fc_job_scope(FC_JOB_COUPLING));
     if (!row) continue; /* not one of the known arguments: check_args refused it */
     if (fc_keys_apply(row, &job, v[i], why, sizeof why)) {
@@ -532,12 +708,24 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
       return;
     }
   }
-  if (job.fingers > 2000) { fc_http_error(out, 400, "fingers: expected a whole number 1..2000 (the explorer's limit)"); return; }
+  if (job.fingers > 2000) {
+    fc_http_error(out, 400, "fingers: expected a whole number 1..2000 (the explorer's limit)");
+    return;
+  }
   const fc_perturb pt = job.pert;
   const double nf = job.fingers, seed = (double)job.seed, steps = job.steps;
   fc_coupling c;
   char err[1400];
-  if (fc_coupling_run(m, &(fc_coupling_opts){.fingers = (int)nf, .pert = pt, .pull_fdp = job.pull_fdp, .pull_ed = job.pull_ed, .steps = (int)steps, .seed = (long)seed, .threads = 1, .reach_samples = 0}, &c, err, sizeof err)) {
+  if (fc_coupling_run(m,
+                      &(fc_coupling_opts){.fingers = (int)nf,
+                                          .pert = pt,
+                                          .pull_fdp = job.pull_fdp,
+                                          .pull_ed = job.pull_ed,
+                                          .steps = (int)steps,
+                                          .seed = (long)seed,
+                                          .threads = 1,
+                                          .reach_samples = 0},
+                      &c, err, sizeof err)) {
     fc_coupling_free(&c);
     fc_http_error(out, 422, err);
     return;
@@ -578,7 +766,8 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
   else fprintf(cf, " --stiff-sd %g", pt.stiff_sd);
   fprintf(cf, " --steps %d --json", (int)steps);
   fclose(cf);
-  static const char *const cols[] = {"pip_deg", "count", "dip_min_deg", "dip_p5_deg", "dip_median_deg", "dip_p95_deg", "dip_max_deg"};
+  static const char *const cols[] = {"pip_deg",        "count",       "dip_min_deg", "dip_p5_deg",
+                                     "dip_median_deg", "dip_p95_deg", "dip_max_deg"};
   fc_json_arr(j, "envelope_columns");
   for (int q = 0; q < 7; q++) fc_json_str(j, NULL, cols[q]);
   fc_json_end(j);
@@ -603,11 +792,18 @@ static const char *ctype_of(const char *path) {
 
 static void send_file(const char *path, fc_http_reply *out) {
   FILE *f = fopen(path, "rb");
-  if (!f) { fc_http_error(out, 404, "not found"); return; }
+  if (!f) {
+    fc_http_error(out, 404, "not found");
+    return;
+  }
   fseek(f, 0, SEEK_END);
   long n = ftell(f);
   fseek(f, 0, SEEK_SET);
-  if (n < 0 || n > 16 * 1024 * 1024) { fclose(f); fc_http_error(out, 500, "file too large"); return; }
+  if (n < 0 || n > 16 * 1024 * 1024) {
+    fclose(f);
+    fc_http_error(out, 500, "file too large");
+    return;
+  }
   out->body = malloc((size_t)n + 1);
   out->len = out->body ? fread(out->body, 1, (size_t)n, f) : 0;
   fclose(f);
@@ -618,19 +814,23 @@ static void send_file(const char *path, fc_http_reply *out) {
 
 /* /vendor/three.module.js and /vendor/addons/DIR/FILE.js: three.js's own files, by checked name */
 static int vendor_path(const fc_explore *x, const char *url, char *p, size_t n) {
-  if (!strcmp(url, "/vendor/three.module.js")) { snprintf(p, n, "%s/node_modules/three/build/three.module.js", x->web_dir); return 0; }
+  if (!strcmp(url, "/vendor/three.module.js")) {
+    snprintf(p, n, "%s/node_modules/three/build/three.module.js", x->web_dir);
+    return 0;
+  }
   const char *pre = "/vendor/addons/";
   if (strncmp(url, pre, strlen(pre))) return -1;
   const char *rel = url + strlen(pre);
   size_t l = strlen(rel);
   if (l < 4 || l > 120 || strcmp(rel + l - 3, ".js") || strstr(rel, "..") || rel[0] == '/') return -1;
-  for (const char *c = rel; *c; c++) if (!isalnum((unsigned char)*c) && !strchr("_-./", *c)) return -1;
+  for (const char *c = rel; *c; c++)
+    if (!isalnum((unsigned char)*c) && !strchr("_-./", *c)) return -1;
   snprintf(p, n, "%s/node_modules/three/examples/jsm/%s", x->web_dir, rel);
   return 0;
 }
 
-void fc_explore_handle(void *cls, const char *method, const char *path, int nargs, const char *const *keys, const char *const *vals,
-                       fc_http_reply *out) {
+void fc_explore_handle(void *cls, const char *method, const char *path, int nargs, const char *const *keys,
+                       const char *const *vals, fc_http_reply *out) {
   (void)method;
   fc_explore *x = cls;
   if (!strncmp(path, "/api/", 5)) {
@@ -643,17 +843,30 @@ void fc_explore_handle(void *cls, const char *method, const char *path, int narg
     else {
       char esc[300], msg[400];
       fc_ini_escape(path, esc, sizeof esc);
-      snprintf(msg, sizeof msg, "no such call %.200s (the API: /api/solve, /api/forces, /api/reach, /api/coupling, /api/models, /api/postures)", esc);
+      snprintf(msg, sizeof msg,
+               "no such call %.200s (the API: /api/solve, /api/forces, /api/reach, /api/coupling, /api/models, "
+               "/api/postures)",
+               esc);
       fc_http_error(out, 404, msg);
     }
     return;
   }
-  if (!x->web_dir[0]) { fc_http_error(out, 404, "not found (no page: the API only)"); return; }
+  if (!x->web_dir[0]) {
+    fc_http_error(out, 404, "not found (no page: the API only)");
+    return;
+  }
   static const char *const page[] = {"/index.html", "/explore.js", "/style.css"};
   char p[1400];
   if (!strcmp(path, "/")) path = "/index.html";
   for (size_t i = 0; i < sizeof page / sizeof *page; i++)
-    if (!strcmp(path, page[i])) { snprintf(p, sizeof p, "%s%s", x->web_dir, page[i]); send_file(p, out); return; }
-  if (!vendor_path(x, path, p, sizeof p)) { send_file(p, out); return; }
+    if (!strcmp(path, page[i])) {
+      snprintf(p, sizeof p, "%s%s", x->web_dir, page[i]);
+      send_file(p, out);
+      return;
+    }
+  if (!vendor_path(x, path, p, sizeof p)) {
+    send_file(p, out);
+    return;
+  }
   fc_http_error(out, 404, "not found");
 }

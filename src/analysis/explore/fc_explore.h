@@ -30,10 +30,10 @@
 #define FC_EXPLORE_MAXMODELS 32
 
 typedef struct {
-  char web_dir[1024];      /* index.html, explore.js, style.css, node_modules/three */
-  char models_dir[1024];   /* parameter files offered by name */
+  char web_dir[1024];    /* index.html, explore.js, style.css, node_modules/three */
+  char models_dir[1024]; /* parameter files offered by name */
   char default_model[256];
-  pthread_mutex_t lock;    /* the model cache */
+  pthread_mutex_t lock; /* the model cache */
   int nm;
   char mname[FC_EXPLORE_MAXMODELS][256];
   fc_model *m[FC_EXPLORE_MAXMODELS];
@@ -41,17 +41,18 @@ typedef struct {
 
 /* 0, or -1 with a message (the default model does not open, the page's files are missing);
    web_dir NULL serves the API only */
-int fc_explore_init(fc_explore *x, const char *web_dir, const char *models_dir, const char *default_model, char *err, size_t errsz);
+int fc_explore_init(fc_explore *x, const char *web_dir, const char *models_dir, const char *default_model, char *err,
+                    size_t errsz);
 void fc_explore_free(fc_explore *x);
 
 /* the request handler (an fc_http_handler, cls the fc_explore) */
 /* the solve call's arguments (model, from, lock, contact, friction, kenv, TENDON=SPEC) checked and
    solved: 0 with the model, load, state, the solver's status and the equivalent command line
    (malloc'd, the caller's), or 400 with the message (nothing to free) */
-int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *const *v, const fc_model **m, fc_load *ld, fc_state *st, int *status,
-                     char **cmd, char *err, size_t errsz);
-void fc_explore_handle(void *cls, const char *method, const char *path, int nargs, const char *const *keys, const char *const *vals,
-                       fc_http_reply *out);
+int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *const *v, const fc_model **m, fc_load *ld,
+                     fc_state *st, int *status, char **cmd, char *err, size_t errsz);
+void fc_explore_handle(void *cls, const char *method, const char *path, int nargs, const char *const *keys,
+                       const char *const *vals, fc_http_reply *out);
 
 /* the page's folder: $FINGERCAP_WEB, else the build's web/ */
 const char *fc_explore_web_dir(void);

@@ -42,18 +42,18 @@ typedef enum {
 #define FC_GROUP_MAX 16
 
 typedef struct {
-  char name[64];      /* as the user writes it: "P.mcp", "EP3.K", "joint.pip.K", "group.bands" */
+  char name[64]; /* as the user writes it: "P.mcp", "EP3.K", "joint.pip.K", "group.bands" */
   fc_pkind kind;
   int el, joint, idx; /* element, joint, tendon or segment index, as the kind needs */
   int nmem;           /* group: member parameters (kinds other than group) */
   char mem_name[FC_GROUP_MAX][64];
   fc_pkind mem_kind[FC_GROUP_MAX];
   int mem_el[FC_GROUP_MAX], mem_joint[FC_GROUP_MAX], mem_idx[FC_GROUP_MAX];
-  double base;        /* value in the base model (1 for multipliers) */
-  double lo, hi;      /* bounds */
+  double base;   /* value in the base model (1 for multipliers) */
+  double lo, hi; /* bounds */
   int has_prior;
-  double mu, sd;      /* prior */
-  int line;           /* where the fit file declares it */
+  double mu, sd; /* prior */
+  int line;      /* where the fit file declares it */
 } fc_fitpar;
 
 /* an element's moment arm at joint j over its arm at joint j2, each at the joint's rest angle (NAN
@@ -64,9 +64,11 @@ double fc_fit_par_arm_ratio(const fc_model *m, int el, int j, int j2);
 int fc_fit_par_resolve(const fc_model *m, const char *name, fc_fitpar *p, char *err, size_t errsz);
 /* the model with parameter values p[np] applied to a copy of base (direct values first, then
    multipliers); dst is finished (validated). 0, or -1 with message. dst must be freed. */
-int fc_fit_par_apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err, size_t errsz);
+int fc_fit_par_apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err,
+                     size_t errsz);
 /* the same for a population's member: its checksum is not computed (fc_model_finish_member) */
-int fc_fit_par_member(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err, size_t errsz);
+int fc_fit_par_member(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err,
+                      size_t errsz);
 
 /* ------------------------------------------------------------------ measurements */
 
@@ -87,64 +89,64 @@ extern const char *const fc_fit_dkind_name[FC_NDKIND];
 
 #define FC_ROW_MAXV 4
 typedef struct {
-  int set;               /* index of its data set */
-  int line;              /* line in the CSV */
-  char label[48];        /* "FDP 3 kg", "palmar", ... */
-  int group;             /* cross-validation group (a condition) */
-  double q[FC_NJ];       /* posture (tipforce, tension, maxforce) or start posture (angles, excursion), rad */
-  double q_to[FC_NJ];    /* excursion: end posture, rad */
-  fc_input in[FC_NT];    /* the loading */
-  int nv;                /* values in this row */
+  int set;            /* index of its data set */
+  int line;           /* line in the CSV */
+  char label[48];     /* "FDP 3 kg", "palmar", ... */
+  int group;          /* cross-validation group (a condition) */
+  double q[FC_NJ];    /* posture (tipforce, tension, maxforce) or start posture (angles, excursion), rad */
+  double q_to[FC_NJ]; /* excursion: end posture, rad */
+  fc_input in[FC_NT]; /* the loading */
+  int nv;             /* values in this row */
   double y[FC_ROW_MAXV], sd[FC_ROW_MAXV];
   char vname[FC_ROW_MAXV][24]; /* "X_N", "mcp_extension_deg", ... */
   double vsign[FC_ROW_MAXV];   /* angles: +1 flexion column, -1 extension column */
   int vjoint[FC_ROW_MAXV];     /* angles: the joint of each value */
-  int dir;               /* maxforce, shared: strict direction 0..5 (palmar dorsal radial ulnar distal proximal) */
-  int tendon;            /* excursion, shared: the tendon */
-  double force;          /* shared: the fingertip force's magnitude, N */
-  char quantity[32];     /* tension: an element name, "proximal", "terminal" or "A/B" */
+  int dir;           /* maxforce, shared: strict direction 0..5 (palmar dorsal radial ulnar distal proximal) */
+  int tendon;        /* excursion, shared: the tendon */
+  double force;      /* shared: the fingertip force's magnitude, N */
+  char quantity[32]; /* tension: an element name, "proximal", "terminal" or "A/B" */
 } fc_fitrow;
 
 typedef struct {
   char name[48];
   char file[512];
-  uint64_t checksum;     /* FNV-1a of the file's bytes */
+  uint64_t checksum; /* FNV-1a of the file's bytes */
   fc_dkind kind;
   double weight;
   fc_contact_kind contact;
-  double frame[9];       /* data vector = frame * base-frame vector (a rotation, row-major) */
+  double frame[9]; /* data vector = frame * base-frame vector (a rotation, row-major) */
   char frame_text[64];
-  int static_def;        /* maxforce: 1 static (posture held), 0 compliant */
-  int without[FC_NT];    /* maxforce, shared: tendons held at the floor */
-  int effort;            /* shared: 0 least sum t/fmax, 1 least largest t/fmax */
-  int line;              /* where the fit file declares it */
-  int test;              /* use = test: never fitted, predicted by the fitted model (an external test set) */
-  int use_line;          /* the line of its use key (0: none) */
+  int static_def;     /* maxforce: 1 static (posture held), 0 compliant */
+  int without[FC_NT]; /* maxforce, shared: tendons held at the floor */
+  int effort;         /* shared: 0 least sum t/fmax, 1 least largest t/fmax */
+  int line;           /* where the fit file declares it */
+  int test;           /* use = test: never fitted, predicted by the fitted model (an external test set) */
+  int use_line;       /* the line of its use key (0: none) */
 } fc_fitset;
 
 /* ------------------------------------------------------------------ the fit */
 
 typedef struct {
   char name[64];
-  char path[512];            /* the fit file */
-  uint64_t checksum;         /* of the fit file */
-  char model[512];           /* base model (built-in name or file) */
+  char path[512];    /* the fit file */
+  uint64_t checksum; /* of the fit file */
+  char model[512];   /* base model (built-in name or file) */
   long seed;
-  int global_evals;          /* evaluations of the global phase (0: local only) */
-  int local_iters;           /* iterations of the local phase */
-  int polish_evals;          /* evaluations of the derivative-free polish after it (0: none) */
-  int cv_kfold;              /* 0: leave one condition out; K: K folds over the conditions; FC_CV_SETS: leave one data set out */
-  int cv_line;               /* the fit file's line of cv (0: not given) */
-  double prior_spread;       /* default prior sd, a fraction of |base| */
+  int global_evals; /* evaluations of the global phase (0: local only) */
+  int local_iters;  /* iterations of the local phase */
+  int polish_evals; /* evaluations of the derivative-free polish after it (0: none) */
+  int cv_kfold;     /* 0: leave one condition out; K: K folds over the conditions; FC_CV_SETS: leave one data set out */
+  int cv_line;      /* the fit file's line of cv (0: not given) */
+  double prior_spread; /* default prior sd, a fraction of |base| */
   int npar;
   fc_fitpar par[FC_FIT_MAXP];
   int nset;
   fc_fitset set[8];
   int nrow;
-  fc_fitrow *row;            /* malloc'd */
+  fc_fitrow *row; /* malloc'd */
   int threads;
-  int quick;                 /* reduced effort (tests) */
-  int progress;              /* a progress bar over the fit and its folds (on a terminal) */
+  int quick;    /* reduced effort (tests) */
+  int progress; /* a progress bar over the fit and its folds (on a terminal) */
   /* the next experiment (fit --propose): [propose] postures, the largest tendon load, loadings
      scored per posture, contact, and parameter samples drawn from the fitted covariance */
   int nprop_post;
@@ -152,7 +154,7 @@ typedef struct {
   char prop_post[16][48];
   double prop_max_N;
   int prop_samples;
-  int prop_contact;          /* -1: the first tipforce set's, else weld */
+  int prop_contact; /* -1: the first tipforce set's, else weld */
   int prop_models;
 } fc_fitspec;
 
@@ -170,7 +172,8 @@ int fc_fit_predict(const fc_model *m, const fc_fitspec *s, double *pred, int *ok
    m from fc_sens_alloc, one per thread). 0, 1 (no
    derivative there: a singular equilibrium or another kind), -1 (no steady state). */
 int fc_fit_row_has_grad(const fc_fitspec *s, int row);
-int fc_fit_predict_grad(const fc_model *m, fc_sens_ws *ws, const fc_fitspec *s, int row, const double *p, double *out, double *d);
+int fc_fit_predict_grad(const fc_model *m, fc_sens_ws *ws, const fc_fitspec *s, int row, const double *p, double *out,
+                        double *d);
 /* the Jacobian of the scaled residuals (data values, then one prior row per parameter) at p:
    ift != 0 takes the steady-state rows' derivatives from fc_fit_predict_grad and central
    differences for the rest (LP maxima, excursions); ift == 0 central differences for all */
@@ -180,41 +183,43 @@ int fc_fit_nvalues(const fc_fitspec *s);
 
 typedef struct {
   int np, nv;
-  double p0[FC_FIT_MAXP];    /* start (base values) */
-  double p[FC_FIT_MAXP];     /* fitted */
-  double se[FC_FIT_MAXP];    /* standard errors (Gauss-Newton covariance, data and priors) */
+  double p0[FC_FIT_MAXP];      /* start (base values) */
+  double p[FC_FIT_MAXP];       /* fitted */
+  double se[FC_FIT_MAXP];      /* standard errors (Gauss-Newton covariance, data and priors) */
   double se_data[FC_FIT_MAXP]; /* from the data rows alone (inf where the data cannot determine it) */
   double corr[FC_FIT_MAXP][FC_FIT_MAXP];
-  double sv[FC_FIT_MAXP];    /* singular values of the data Jacobian (columns scaled by the prior sd) */
+  double sv[FC_FIT_MAXP];                  /* singular values of the data Jacobian (columns scaled by the prior sd) */
   double sv_vec[FC_FIT_MAXP][FC_FIT_MAXP]; /* right singular vectors (columns) */
-  int unidentified[FC_FIT_MAXP]; /* the data cannot determine it */
+  int unidentified[FC_FIT_MAXP];           /* the data cannot determine it */
   int at_bound[FC_FIT_MAXP];
   /* the optimum on a kink of the data (a maximal force's limiting tendon changes there): the
      value whose slope jumps most (index into the packed values, -1: none), and the one-sided
      derivatives of the data part of S (per unit of the parameter) below and above it */
   int kink[FC_FIT_MAXP], kink_value[FC_FIT_MAXP];
   double dS_below[FC_FIT_MAXP], dS_above[FC_FIT_MAXP];
-  double cost0, cost;        /* S at the start and at the optimum */
-  double chi2_data;          /* data part at the optimum */
+  double cost0, cost; /* S at the start and at the optimum */
+  double chi2_data;   /* data part at the optimum */
   int global_evals, local_iters;
-  const char *lm_stop;       /* why the least-squares phase stopped */
-  double cost_lm;            /* S where it stopped */
-  int polish_evals;          /* the polish's evaluations, and why it stopped */
+  const char *lm_stop; /* why the least-squares phase stopped */
+  double cost_lm;      /* S where it stopped */
+  int polish_evals;    /* the polish's evaluations, and why it stopped */
   const char *polish_stop;
-  int polish_capped;         /* it stopped at its evaluation cap */
-  int cv_polish_capped;      /* folds whose polish did */
-  int ift;                   /* the local phase's Jacobians by the implicit function theorem (steady-state rows) */
-  double *pred0, *pred;      /* nv: base model and fitted predictions */
-  double *pred_se;           /* nv: each fitted prediction's standard error from the parameters' covariance (inf: it loads on a direction neither data nor priors fix) */
-  int *ok0, *ok;             /* per row */
+  int polish_capped;    /* it stopped at its evaluation cap */
+  int cv_polish_capped; /* folds whose polish did */
+  int ift;              /* the local phase's Jacobians by the implicit function theorem (steady-state rows) */
+  double *pred0, *pred; /* nv: base model and fitted predictions */
+  /* nv: each fitted prediction's standard error from the parameters' covariance (inf: it loads on a
+     direction neither data nor priors fix) */
+  double *pred_se;
+  int *ok0, *ok; /* per row */
   /* cross-validation */
   int nfold;
-  int *fold_of_row;          /* nrow */
-  double *pred_cv;           /* nv: each row predicted by the fit without its fold */
+  int *fold_of_row; /* nrow */
+  double *pred_cv;  /* nv: each row predicted by the fit without its fold */
   int *ok_cv;
-  double fold_rms[64];       /* rms scaled residual of each fold's held-out rows */
-  double cv_rms, train_rms;  /* rms scaled residual over all held-out / training values */
-  int nv_train, nv_test;     /* values fitted, and of the test sets (use = test) */
+  double fold_rms[64];        /* rms scaled residual of each fold's held-out rows */
+  double cv_rms, train_rms;   /* rms scaled residual over all held-out / training values */
+  int nv_train, nv_test;      /* values fitted, and of the test sets (use = test) */
   double test_rms, test_rms0; /* rms scaled residual of the test sets' values: fitted and base model */
   double aicc;
   double seconds;
@@ -233,10 +238,10 @@ int fc_fit_model(const fc_model *base, const fc_fitspec *s, const double *p, fc_
 typedef struct {
   char posture[48];
   double q[FC_NJ];
-  double t[FC_NT];           /* tendon loads, N (0: free) */
-  double spread;             /* rms distance of the candidate models' forces from their mean, N */
+  double t[FC_NT];              /* tendon loads, N (0: free) */
+  double spread;                /* rms distance of the candidate models' forces from their mean, N */
   double mean[3], lo[3], hi[3]; /* base frame, N: mean and the candidates' range per axis */
-  double pred[16][3];        /* by topology: each model's force */
+  double pred[16][3];           /* by topology: each model's force */
 } fc_proposal;
 
 /* the smallest spread a proposal needs (N): below it the candidates' forces differ by the steady
@@ -245,14 +250,14 @@ typedef struct {
 #define FC_PROP_MIN_SPREAD_TEXT "1e-6"
 
 typedef struct {
-  int n;                     /* proposals listed, largest spread first */
+  int n; /* proposals listed, largest spread first */
   fc_proposal p[FC_PROP_MAX];
-  int nmodels;               /* candidate models */
-  int by_topology;           /* 1: the ranked topologies' fits; 0: samples from the fitted covariance */
+  int nmodels;     /* candidate models */
+  int by_topology; /* 1: the ranked topologies' fits; 0: samples from the fitted covariance */
   char model_name[16][64];
-  int ncand, nskip;          /* loadings scored; left out because a candidate had no steady state */
-  double top;                /* the largest spread scored (N); loadings below FC_PROP_MIN_SPREAD are not listed */
-  int flat;                  /* 1: fewer listed than asked, the rest below FC_PROP_MIN_SPREAD */
+  int ncand, nskip; /* loadings scored; left out because a candidate had no steady state */
+  double top;       /* the largest spread scored (N); loadings below FC_PROP_MIN_SPREAD are not listed */
+  int flat;         /* 1: fewer listed than asked, the rest below FC_PROP_MIN_SPREAD */
   int contact;
   double max_N;
 } fc_proposals;
@@ -263,7 +268,8 @@ int fc_fit_sample_params(const fc_fitspec *s, const fc_fit_result *r, int k, lon
 /* the loadings (single tendons at the largest load, then Sobol combinations within it, at each
    [propose] posture) where the candidate models' fingertip forces disagree most; the nwant
    largest, no two nearly the same loading at one posture. 0, or -1 with message. */
-int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec *s, int nwant, fc_proposals *out, char *err, size_t errsz);
+int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec *s, int nwant, fc_proposals *out,
+                   char *err, size_t errsz);
 
 /* ACT-style force errors of a tipforce row: angle between measured and predicted projections on
    the data's X-Y and X-Z planes (deg) and the magnitude error in % of the measured magnitude */
@@ -272,8 +278,6 @@ void fc_fit_force_errors(const double *y, const double *pred, double *ang_xy, do
 /* writing a fit's results (fc_fit.h) into a folder: params.ini (the fitted set, with
  * the fit file's and data files' checksums), report.md, parameters.csv, residuals.csv,
  * topologies.csv (with --topologies) and the figures forces.png, parity.png, shifts.png. */
-
-
 
 /* one topology's fit, for the ranking */
 typedef struct {
@@ -285,16 +289,17 @@ typedef struct {
 } fc_fit_topo;
 
 /* prop: the next experiment (NULL: none): a report section and proposals.csv */
-int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_fit_topo *topo, int ntopo, const fc_prov *pv,
-                 const fc_proposals *prop, const char *dir, char *err, size_t errsz);
+int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result *r, const fc_fit_topo *topo, int ntopo,
+                 const fc_prov *pv, const fc_proposals *prop, const char *dir, char *err, size_t errsz);
 
 /* the whole of `fingercap fit`: load the fit file against the base model (or model, or each of
    the comma-separated topologies), fit, cross-validate, rank, and write the folder (out, or
    outputs/fit/NAME; refused when it exists unless force); with nprop > 0 also the nprop loadings
    where the candidate models disagree most. What it did (the report's path, the proposals) goes
-   to msg (NULL: nowhere); the files carry pv's command line with the base model and the seed. Returns FC_RC_OK, or what failed (fc_rc.h; bad input: nothing written; not converged:
+   to msg (NULL: nowhere); the files carry pv's command line with the base model and the seed.
+   Returns FC_RC_OK, or what failed (fc_rc.h; bad input: nothing written; not converged:
    the base fit failed) with a message in err. */
-fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads, int quick,
-               int nprop, const fc_prov *pv, FILE *msg, char *err, size_t errsz);
+fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads,
+                 int quick, int nprop, const fc_prov *pv, FILE *msg, char *err, size_t errsz);
 
 #endif

@@ -28,10 +28,10 @@
 #include "fc_solve.h"
 #include "fc_static.h"
 
-
 /* the elements a tendon runs through to its bone when it does not branch: its input element,
    then through each node that only passes it on (one element arriving, one leaving; a muscle
-   that originates there does not change the tendon's path) to the next, ending on a bone. Returns their count (path may be NULL), or -1 where the
+   that originates there does not change the tendon's path) to the next, ending on a bone. Returns
+   their count (path may be NULL), or -1 where the
    tendon ends in the network. */
 static int tendon_path(const fc_model *m, int t, int *path) {
   int e = m->input_el[t], n = 0;
@@ -42,7 +42,10 @@ static int tendon_path(const fc_model *m, int t, int *path) {
     if (el->to.kind == FC_END_BONE) return n;
     int nd = el->to.idx, next = -1, count = 0;
     for (int k = 0; k < m->ne; k++) {
-      if (m->el[k].from.kind == FC_END_NODE && m->el[k].from.idx == nd) { next = k; count++; }
+      if (m->el[k].from.kind == FC_END_NODE && m->el[k].from.idx == nd) {
+        next = k;
+        count++;
+      }
       if (m->el[k].to.kind == FC_END_NODE && m->el[k].to.idx == nd && k != e) count += 2; /* something joins here */
     }
     if (count != 1) return -1;
@@ -61,12 +64,12 @@ const char *const fc_fit_dkind_name[FC_NDKIND] = {"tipforce", "angles", "tension
 #define MAXALIAS 8
 typedef struct {
   char posture[256], start[256], from[256], to[256], frame[64], without[128], skip[256], alias[256];
-  double sd;           /* default uncertainty (NAN: none) */
+  double sd; /* default uncertainty (NAN: none) */
   int line_posture, line_frame, line_from, line_to, line_alias;
 } setkeys;
 
 typedef struct {
-  fc_ini ini;          /* first: the handler's user pointer */
+  fc_ini ini; /* first: the handler's user pointer */
   fc_fitspec *s;
   setkeys keys[8];
   char par_spec[FC_FIT_MAXP][256];
@@ -96,7 +99,10 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
   char val[1024];
   snprintf(val, sizeof val, "%s", raw ? raw : "");
   for (char *h = val; (h = strchr(h, '#')); h++)
-    if (h == val || isspace((unsigned char)h[-1])) { *h = 0; break; }
+    if (h == val || isspace((unsigned char)h[-1])) {
+      *h = 0;
+      break;
+    }
   for (size_t n = strlen(val); n && isspace((unsigned char)val[n - 1]);) val[--n] = 0;
   fc_fitspec *s = L->s;
   if (L->ini.err[0]) return 0;
@@ -106,27 +112,47 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
   if (!strcmp(sec, "fit")) {
     L->seen_fit = 1;
     if (!strcmp(name, "name")) {
-      if (!*val || strlen(val) >= sizeof s->name || strpbrk(val, "/ \t")) return ffail(L, sec, name, val, "expected a name without blanks or '/'");
+      if (!*val || strlen(val) >= sizeof s->name || strpbrk(val, "/ \t"))
+        return ffail(L, sec, name, val, "expected a name without blanks or '/'");
       if (fc_ini_copy(&L->ini, s->name, sizeof s->name, sec, name, val)) return 0;
-    } else if (!strcmp(name, "model")) { if (fc_ini_copy(&L->ini, s->model, sizeof s->model, sec, name, val)) return 0; }
-    else if (!strcmp(name, "seed")) { if (whole(val, 0, 2147483647L, &n)) return ffail(L, sec, name, val, "expected a whole number 0..2^31-1"); s->seed = n; }
-    else if (!strcmp(name, "global_evals")) { if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations"); s->global_evals = (int)n; }
-    else if (!strcmp(name, "local_iters")) { if (whole(val, 1, 10000, &n)) return ffail(L, sec, name, val, "expected 1..10000 iterations"); s->local_iters = (int)n; }
-    else if (!strcmp(name, "polish_evals")) { if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations (0: no polish)"); s->polish_evals = (int)n; }
-    else if (!strcmp(name, "prior_spread")) { if (fc_ini_number(val, &x) || !(x > 0 && x <= 100)) return ffail(L, sec, name, val, "expected a fraction of the base value, 0 < s <= 100"); s->prior_spread = x; }
-    else if (!strcmp(name, "cv")) {
+    } else if (!strcmp(name, "model")) {
+      if (fc_ini_copy(&L->ini, s->model, sizeof s->model, sec, name, val)) return 0;
+    } else if (!strcmp(name, "seed")) {
+      if (whole(val, 0, 2147483647L, &n)) return ffail(L, sec, name, val, "expected a whole number 0..2^31-1");
+      s->seed = n;
+    } else if (!strcmp(name, "global_evals")) {
+      if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations");
+      s->global_evals = (int)n;
+    } else if (!strcmp(name, "local_iters")) {
+      if (whole(val, 1, 10000, &n)) return ffail(L, sec, name, val, "expected 1..10000 iterations");
+      s->local_iters = (int)n;
+    } else if (!strcmp(name, "polish_evals")) {
+      if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations (0: no polish)");
+      s->polish_evals = (int)n;
+    } else if (!strcmp(name, "prior_spread")) {
+      if (fc_ini_number(val, &x) || !(x > 0 && x <= 100))
+        return ffail(L, sec, name, val, "expected a fraction of the base value, 0 < s <= 100");
+      s->prior_spread = x;
+    } else if (!strcmp(name, "cv")) {
       if (!strcmp(val, "conditions")) s->cv_kfold = 0;
       else if (!strcmp(val, "sets")) s->cv_kfold = FC_CV_SETS;
       else if (!strncmp(val, "folds:", 6) && !whole(val + 6, 2, 64, &n)) s->cv_kfold = (int)n;
-      else return ffail(L, sec, name, val, "expected conditions (leave one condition out), sets (leave one data set out) or folds:K with K 2..64");
+      else
+        return ffail(
+            L, sec, name, val,
+            "expected conditions (leave one condition out), sets (leave one data set out) or folds:K with K 2..64");
       s->cv_line = L->ini.line;
-    } else if (!strcmp(name, "description")) {}
-    else return ffail(L, sec, name, val, "unknown key (name, model, seed, cv, global_evals, local_iters, polish_evals, prior_spread, description)");
+    } else if (!strcmp(name, "description")) {
+    } else
+      return ffail(
+          L, sec, name, val,
+          "unknown key (name, model, seed, cv, global_evals, local_iters, polish_evals, prior_spread, description)");
     return 1;
   }
   if (!strncmp(sec, "data ", 5)) {
     int k;
-    for (k = 0; k < s->nset; k++) if (!strcmp(s->set[k].name, sec + 5)) break;
+    for (k = 0; k < s->nset; k++)
+      if (!strcmp(s->set[k].name, sec + 5)) break;
     if (k == s->nset) {
       if (s->nset == 8) return ffail(L, sec, name, val, "at most 8 data sets");
       k = s->nset++;
@@ -145,8 +171,9 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     }
     fc_fitset *d = &s->set[k];
     setkeys *K = &L->keys[k];
-    if (!strcmp(name, "file")) { if (fc_ini_copy(&L->ini, d->file, sizeof d->file, sec, name, val)) return 0; }
-    else if (!strcmp(name, "kind")) {
+    if (!strcmp(name, "file")) {
+      if (fc_ini_copy(&L->ini, d->file, sizeof d->file, sec, name, val)) return 0;
+    } else if (!strcmp(name, "kind")) {
       int f = -1;
       for (int i = 0; i < FC_NDKIND; i++)
         if (!strcmp(val, fc_fit_dkind_name[i])) f = i;
@@ -155,10 +182,15 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     } else if (!strcmp(name, "use")) {
       if (!strcmp(val, "fit")) d->test = 0;
       else if (!strcmp(val, "test")) d->test = 1;
-      else return ffail(L, sec, name, val, "expected fit (the default) or test (never fitted: predicted by the fitted model)");
+      else
+        return ffail(L, sec, name, val,
+                     "expected fit (the default) or test (never fitted: predicted by the fitted model)");
       d->use_line = L->ini.line;
-    } else if (!strcmp(name, "weight")) { if (fc_ini_number(val, &x) || !(x > 0 && x <= 1e6)) return ffail(L, sec, name, val, "expected a weight 0 < w <= 1e6"); d->weight = x; }
-    else if (!strcmp(name, "contact")) {
+    } else if (!strcmp(name, "weight")) {
+      if (fc_ini_number(val, &x) || !(x > 0 && x <= 1e6))
+        return ffail(L, sec, name, val, "expected a weight 0 < w <= 1e6");
+      d->weight = x;
+    } else if (!strcmp(name, "contact")) {
       if (!strcmp(val, "pin")) d->contact = FC_CONTACT_PIN;
       else if (!strcmp(val, "weld")) d->contact = FC_CONTACT_WELD;
       else return ffail(L, sec, name, val, "expected pin or weld");
@@ -212,11 +244,20 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     return 1;
   }
   if (!strcmp(sec, "propose")) {
-    if (!strcmp(name, "postures")) { if (fc_ini_copy(&L->ini, L->prop_postures, sizeof L->prop_postures, sec, name, val)) return 0; L->prop_line = L->ini.line; }
-    else if (!strcmp(name, "max_N")) { if (fc_ini_number(val, &x) || !(x > 0 && x <= 1000)) return ffail(L, sec, name, val, "expected the largest tendon load, 0 < N <= 1000"); s->prop_max_N = x; }
-    else if (!strcmp(name, "samples")) { if (whole(val, 0, 100000, &n)) return ffail(L, sec, name, val, "expected 0..100000 loadings per posture"); s->prop_samples = (int)n; }
-    else if (!strcmp(name, "models")) { if (whole(val, 2, FC_PROP_MODELS, &n)) return ffail(L, sec, name, val, "expected 2..64 parameter samples"); s->prop_models = (int)n; }
-    else if (!strcmp(name, "contact")) {
+    if (!strcmp(name, "postures")) {
+      if (fc_ini_copy(&L->ini, L->prop_postures, sizeof L->prop_postures, sec, name, val)) return 0;
+      L->prop_line = L->ini.line;
+    } else if (!strcmp(name, "max_N")) {
+      if (fc_ini_number(val, &x) || !(x > 0 && x <= 1000))
+        return ffail(L, sec, name, val, "expected the largest tendon load, 0 < N <= 1000");
+      s->prop_max_N = x;
+    } else if (!strcmp(name, "samples")) {
+      if (whole(val, 0, 100000, &n)) return ffail(L, sec, name, val, "expected 0..100000 loadings per posture");
+      s->prop_samples = (int)n;
+    } else if (!strcmp(name, "models")) {
+      if (whole(val, 2, FC_PROP_MODELS, &n)) return ffail(L, sec, name, val, "expected 2..64 parameter samples");
+      s->prop_models = (int)n;
+    } else if (!strcmp(name, "contact")) {
       if (!strcmp(val, "pin")) s->prop_contact = FC_CONTACT_PIN;
       else if (!strcmp(val, "weld")) s->prop_contact = FC_CONTACT_WELD;
       else return ffail(L, sec, name, val, "expected pin or weld");
@@ -240,7 +281,10 @@ static int parse_free(const char *spec, fc_fitpar *p, double spread, char *what,
   snprintf(buf, sizeof buf, "%s", spec);
   bar = strchr(buf, '|');
   if (bar) *bar = 0;
-  if (fc_job_parse_range(buf, &p->lo, &p->hi)) { snprintf(what, n, "expected LO..HI with LO < HI, then optionally | prior MEAN +- SD or | prior none"); return -1; }
+  if (fc_job_parse_range(buf, &p->lo, &p->hi)) {
+    snprintf(what, n, "expected LO..HI with LO < HI, then optionally | prior MEAN +- SD or | prior none");
+    return -1;
+  }
   p->has_prior = 1;
   p->mu = p->base;
   p->sd = fabs(p->base) * spread;
@@ -248,18 +292,30 @@ static int parse_free(const char *spec, fc_fitpar *p, double spread, char *what,
   if (bar) {
     char *s = bar + 1;
     while (isspace((unsigned char)*s)) s++;
-    if (strncmp(s, "prior", 5)) { snprintf(what, n, "after '|' expected prior MEAN +- SD or prior none"); return -1; }
+    if (strncmp(s, "prior", 5)) {
+      snprintf(what, n, "after '|' expected prior MEAN +- SD or prior none");
+      return -1;
+    }
     s += 5;
     while (isspace((unsigned char)*s)) s++;
     if (!strcmp(s, "none")) p->has_prior = 0;
     else {
       char *pm = strstr(s, "+-");
-      if (!pm) { snprintf(what, n, "expected prior MEAN +- SD"); return -1; }
+      if (!pm) {
+        snprintf(what, n, "expected prior MEAN +- SD");
+        return -1;
+      }
       *pm = 0;
-      if (fc_ini_number(s, &p->mu) || fc_ini_number(pm + 2, &p->sd) || !(p->sd > 0)) { snprintf(what, n, "expected prior MEAN +- SD with SD > 0"); return -1; }
+      if (fc_ini_number(s, &p->mu) || fc_ini_number(pm + 2, &p->sd) || !(p->sd > 0)) {
+        snprintf(what, n, "expected prior MEAN +- SD with SD > 0");
+        return -1;
+      }
     }
   }
-  if (!(p->base >= p->lo && p->base <= p->hi)) { snprintf(what, n, "the base value %g lies outside the bounds %g..%g", p->base, p->lo, p->hi); return -1; }
+  if (!(p->base >= p->lo && p->base <= p->hi)) {
+    snprintf(what, n, "the base value %g lies outside the bounds %g..%g", p->base, p->lo, p->hi);
+    return -1;
+  }
   return 0;
 }
 
@@ -286,7 +342,10 @@ static int parse_frame(const char *s, double R[9]) {
     }
   }
   if (perm && row != 3) return -1;
-  if (!perm) { if (nnum != 9 || row) return -1; memcpy(R, v, sizeof v); }
+  if (!perm) {
+    if (nnum != 9 || row) return -1;
+    memcpy(R, v, sizeof v);
+  }
   // orthogonal: R R^T = I
   for (int a = 0; a < 3; a++)
     for (int b = 0; b < 3; b++) {
@@ -326,12 +385,17 @@ static int split(char *line, char **cells, int max) {
 }
 
 static int col_index(const csvhead *h, const char *name) {
-  for (int i = 0; i < h->ncol; i++) if (!strcmp(h->col[i], name)) return i;
+  for (int i = 0; i < h->ncol; i++)
+    if (!strcmp(h->col[i], name)) return i;
   return -1;
 }
 
 /* a printable copy of untrusted text, for messages */
-typedef struct { char name[16]; int tendon; double fmax; } alias_t;
+typedef struct {
+  char name[16];
+  int tendon;
+  double fmax;
+} alias_t;
 
 static int parse_alias(const fc_model *m, const char *s, alias_t *a, int *na) {
   char buf[256];
@@ -362,7 +426,8 @@ static int in_list(const char *list, const char *name) {
   char buf[256];
   snprintf(buf, sizeof buf, "%s", list);
   char *save = NULL;
-  for (char *tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save)) if (!strcmp(tok, name)) return 1;
+  for (char *tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save))
+    if (!strcmp(tok, name)) return 1;
   return 0;
 }
 
@@ -378,28 +443,57 @@ static int strict_of(const char *c) {
 static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, char *err, size_t errsz) {
   fc_fitset *d = &s->set[k];
   char path[1024], msg[600];
-  if (fc_ini_path_beside(path, sizeof path, s->path, d->file)) { snprintf(err, errsz, "%s:%d: [data %s] file: path too long", s->path, d->line, d->name); return -1; }
+  if (fc_ini_path_beside(path, sizeof path, s->path, d->file)) {
+    snprintf(err, errsz, "%s:%d: [data %s] file: path too long", s->path, d->line, d->name);
+    return -1;
+  }
   FILE *f = fopen(path, "r");
-  if (!f) { snprintf(err, errsz, "%s:%d: [data %s] file = %s: cannot open %s: %s", s->path, d->line, d->name, d->file, path, strerror(errno)); return -1; }
+  if (!f) {
+    snprintf(err, errsz, "%s:%d: [data %s] file = %s: cannot open %s: %s", s->path, d->line, d->name, d->file, path,
+             strerror(errno));
+    return -1;
+  }
   d->checksum = fc_fnv_stream(FC_FNV_INIT, f);
   alias_t al[MAXALIAS];
   int nal = 0;
   if (K->alias[0] && parse_alias(m, K->alias, al, &nal)) {
     fclose(f);
-    snprintf(err, errsz, "%s:%d: [data %s] alias = %s: expected NAME:TENDON[:MAX_N], ... (e.g. EDC:ED:48.7)", s->path, K->line_alias, d->name, K->alias);
+    snprintf(err, errsz, "%s:%d: [data %s] alias = %s: expected NAME:TENDON[:MAX_N], ... (e.g. EDC:ED:48.7)", s->path,
+             K->line_alias, d->name, K->alias);
     return -1;
   }
   double qset[FC_NJ], qfrom[FC_NJ], qto[FC_NJ];
   int have_qset = 0;
   const char *pspec = d->kind == FC_DK_ANGLES ? K->start : K->posture;
   if (pspec[0]) {
-    if (fc_posture_parse(m, pspec, qset, msg, sizeof msg)) { fclose(f); snprintf(err, errsz, "%s:%d: [data %s] %s = %s: %s", s->path, K->line_posture, d->name, d->kind == FC_DK_ANGLES ? "start" : "posture", pspec, msg); return -1; }
+    if (fc_posture_parse(m, pspec, qset, msg, sizeof msg)) {
+      fclose(f);
+      snprintf(err, errsz, "%s:%d: [data %s] %s = %s: %s", s->path, K->line_posture, d->name,
+               d->kind == FC_DK_ANGLES ? "start" : "posture", pspec, msg);
+      return -1;
+    }
     have_qset = 1;
-  } else if (d->kind == FC_DK_ANGLES) { memcpy(qset, m->q0, sizeof qset); have_qset = 1; }
+  } else if (d->kind == FC_DK_ANGLES) {
+    memcpy(qset, m->q0, sizeof qset);
+    have_qset = 1;
+  }
   if (d->kind == FC_DK_EXCURSION) {
-    if (!K->from[0] || !K->to[0]) { fclose(f); snprintf(err, errsz, "%s:%d: [data %s]: an excursion set needs from = POSTURE and to = POSTURE", s->path, d->line, d->name); return -1; }
-    if (fc_posture_parse(m, K->from, qfrom, msg, sizeof msg)) { fclose(f); snprintf(err, errsz, "%s:%d: [data %s] from = %s: %s", s->path, K->line_from, d->name, K->from, msg); return -1; }
-    if (fc_posture_parse(m, K->to, qto, msg, sizeof msg)) { fclose(f); snprintf(err, errsz, "%s:%d: [data %s] to = %s: %s", s->path, K->line_to, d->name, K->to, msg); return -1; }
+    if (!K->from[0] || !K->to[0]) {
+      fclose(f);
+      snprintf(err, errsz, "%s:%d: [data %s]: an excursion set needs from = POSTURE and to = POSTURE", s->path, d->line,
+               d->name);
+      return -1;
+    }
+    if (fc_posture_parse(m, K->from, qfrom, msg, sizeof msg)) {
+      fclose(f);
+      snprintf(err, errsz, "%s:%d: [data %s] from = %s: %s", s->path, K->line_from, d->name, K->from, msg);
+      return -1;
+    }
+    if (fc_posture_parse(m, K->to, qto, msg, sizeof msg)) {
+      fclose(f);
+      snprintf(err, errsz, "%s:%d: [data %s] to = %s: %s", s->path, K->line_to, d->name, K->to, msg);
+      return -1;
+    }
   }
   char line[2048];
   int ln = 0, have_head = 0, rc = -1;
@@ -407,45 +501,86 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
   while (fgets(line, sizeof line, f)) {
     ln++;
     size_t L = strlen(line);
-    if (L == sizeof line - 1 && line[L - 1] != '\n') { snprintf(err, errsz, "%s:%d: line longer than %zu characters", path, ln, sizeof line - 2); goto out; }
+    if (L == sizeof line - 1 && line[L - 1] != '\n') {
+      snprintf(err, errsz, "%s:%d: line longer than %zu characters", path, ln, sizeof line - 2);
+      goto out;
+    }
     while (L && (line[L - 1] == '\n' || line[L - 1] == '\r')) line[--L] = 0;
     char *p = ln == 1 ? fc_skip_bom(line) : line;
     while (isspace((unsigned char)*p)) p++;
     if (!*p || *p == '#') continue;
     for (char *c = p; *c; c++)
-      if ((unsigned char)*c < 32 && *c != '\t') { char pr[200]; fc_ini_escape(p, pr, sizeof pr); snprintf(err, errsz, "%s:%d: non-printable character in '%s'", path, ln, pr); goto out; }
+      if ((unsigned char)*c < 32 && *c != '\t') {
+        char pr[200];
+        fc_ini_escape(p, pr, sizeof pr);
+        snprintf(err, errsz, "%s:%d: non-printable character in '%s'", path, ln, pr);
+        goto out;
+      }
     char *cells[MAXCOL];
     int nc = split(p, cells, MAXCOL);
-    if (nc < 0) { snprintf(err, errsz, "%s:%d: more than %d columns", path, ln, MAXCOL); goto out; }
+    if (nc < 0) {
+      snprintf(err, errsz, "%s:%d: more than %d columns", path, ln, MAXCOL);
+      goto out;
+    }
     if (!have_head) {
       h.ncol = nc;
       for (int i = 0; i < nc; i++) {
-        if (strlen(cells[i]) >= sizeof h.col[0] || !cells[i][0]) { snprintf(err, errsz, "%s:%d: column %d: empty or too long a name", path, ln, i + 1); goto out; }
+        if (strlen(cells[i]) >= sizeof h.col[0] || !cells[i][0]) {
+          snprintf(err, errsz, "%s:%d: column %d: empty or too long a name", path, ln, i + 1);
+          goto out;
+        }
         snprintf(h.col[i], sizeof h.col[i], "%s", cells[i]);
-        for (int j = 0; j < i; j++) if (!strcmp(h.col[j], h.col[i])) { snprintf(err, errsz, "%s:%d: column %s named twice", path, ln, h.col[i]); goto out; }
+        for (int j = 0; j < i; j++)
+          if (!strcmp(h.col[j], h.col[i])) {
+            snprintf(err, errsz, "%s:%d: column %s named twice", path, ln, h.col[i]);
+            goto out;
+          }
       }
       have_head = 1;
       // the columns each kind needs
       const char *need = NULL;
-      if (d->kind == FC_DK_TIPFORCE) { if (col_index(&h, "X_N") < 0) need = "X_N"; else if (col_index(&h, "Y_N") < 0) need = "Y_N"; else if (col_index(&h, "Z_N") < 0) need = "Z_N"; }
-      if (d->kind == FC_DK_MAXFORCE) { if (col_index(&h, "direction") < 0) need = "direction"; else if (col_index(&h, "max_force_N") < 0) need = "max_force_N"; }
-      if (d->kind == FC_DK_EXCURSION) { if (col_index(&h, "tendon") < 0) need = "tendon"; else if (col_index(&h, "excursion_mm") < 0) need = "excursion_mm"; }
-      if (d->kind == FC_DK_TENSION) { if (col_index(&h, "quantity") < 0) need = "quantity"; else if (col_index(&h, "value") < 0) need = "value"; }
+      if (d->kind == FC_DK_TIPFORCE) {
+        if (col_index(&h, "X_N") < 0) need = "X_N";
+        else if (col_index(&h, "Y_N") < 0) need = "Y_N";
+        else if (col_index(&h, "Z_N") < 0) need = "Z_N";
+      }
+      if (d->kind == FC_DK_MAXFORCE) {
+        if (col_index(&h, "direction") < 0) need = "direction";
+        else if (col_index(&h, "max_force_N") < 0) need = "max_force_N";
+      }
+      if (d->kind == FC_DK_EXCURSION) {
+        if (col_index(&h, "tendon") < 0) need = "tendon";
+        else if (col_index(&h, "excursion_mm") < 0) need = "excursion_mm";
+      }
+      if (d->kind == FC_DK_TENSION) {
+        if (col_index(&h, "quantity") < 0) need = "quantity";
+        else if (col_index(&h, "value") < 0) need = "value";
+      }
       if (d->kind == FC_DK_SHARED) {
         if (col_index(&h, "tendon") < 0) need = "tendon";
         else if (col_index(&h, "direction") < 0) need = "direction";
         else if (col_index(&h, "tension_per_N") < 0) need = "tension_per_N";
       }
-      if (need) { snprintf(err, errsz, "%s:%d: missing column %s (a %s file needs it)", path, ln, need, fc_fit_dkind_name[d->kind]); goto out; }
+      if (need) {
+        snprintf(err, errsz, "%s:%d: missing column %s (a %s file needs it)", path, ln, need,
+                 fc_fit_dkind_name[d->kind]);
+        goto out;
+      }
       continue;
     }
-    if (nc != h.ncol) { snprintf(err, errsz, "%s:%d: %d cells, the header names %d columns", path, ln, nc, h.ncol); goto out; }
+    if (nc != h.ncol) {
+      snprintf(err, errsz, "%s:%d: %d cells, the header names %d columns", path, ln, nc, h.ncol);
+      goto out;
+    }
     int ci = col_index(&h, "tendon");
     if (ci < 0) ci = col_index(&h, "direction");
     if (ci < 0) ci = col_index(&h, "quantity");
     if (K->skip[0] && ci >= 0 && in_list(K->skip, cells[ci])) continue;
     fc_fitrow *rows = realloc(s->row, sizeof *rows * (size_t)(s->nrow + 1));
-    if (!rows) { snprintf(err, errsz, "out of memory"); goto out; }
+    if (!rows) {
+      snprintf(err, errsz, "out of memory");
+      goto out;
+    }
     s->row = rows;
     fc_fitrow *r = &s->row[s->nrow];
     memset(r, 0, sizeof *r);
@@ -454,27 +589,47 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     r->group = s->nrow;
     r->tendon = -1;
     for (int t = 0; t < m->nt; t++) r->in[t].kind = FC_IN_FREE;
-    // a number cell, with its place in messages
-#define CELL_NUM(idx, dst, what)                                                                                           \
-  do {                                                                                                                     \
-    if (fc_ini_number(cells[idx], &(dst))) {                                                                             \
-      char pr_[120]; fc_ini_escape(cells[idx], pr_, sizeof pr_);                                                               \
-      snprintf(err, errsz, "%s:%d: %s = '%s': expected %s", path, ln, h.col[idx], pr_, what); goto out;                    \
-    }                                                                                                                      \
+      // a number cell, with its place in messages
+#define CELL_NUM(idx, dst, what)                                                                                       \
+  do {                                                                                                                 \
+    if (fc_ini_number(cells[idx], &(dst))) {                                                                           \
+      char pr_[120];                                                                                                   \
+      fc_ini_escape(cells[idx], pr_, sizeof pr_);                                                                      \
+      snprintf(err, errsz, "%s:%d: %s = '%s': expected %s", path, ln, h.col[idx], pr_, what);                          \
+      goto out;                                                                                                        \
+    }                                                                                                                  \
   } while (0)
     // posture: columns or the set's
     int pc[FC_NJ], npc = 0;
-    for (int j = 0; j < FC_NJ; j++) { char nm[16]; snprintf(nm, sizeof nm, "%s_deg", fc_joint_name[j]); pc[j] = col_index(&h, nm); npc += pc[j] >= 0; }
+    for (int j = 0; j < FC_NJ; j++) {
+      char nm[16];
+      snprintf(nm, sizeof nm, "%s_deg", fc_joint_name[j]);
+      pc[j] = col_index(&h, nm);
+      npc += pc[j] >= 0;
+    }
     if (npc == FC_NJ) {
-      for (int j = 0; j < FC_NJ; j++) { double a; CELL_NUM(pc[j], a, "an angle in degrees"); r->q[j] = a * DEG; }
+      for (int j = 0; j < FC_NJ; j++) {
+        double a;
+        CELL_NUM(pc[j], a, "an angle in degrees");
+        r->q[j] = a * DEG;
+      }
       char where[1100];
       snprintf(where, sizeof where, "%s:%d", path, ln);
       char ps[128];
       snprintf(ps, sizeof ps, "%g,%g,%g,%g", r->q[0] / DEG, r->q[1] / DEG, r->q[2] / DEG, r->q[3] / DEG);
-      if (fc_posture_parse(m, ps, r->q, msg, sizeof msg)) { snprintf(err, errsz, "%s: posture: %s", where, msg); goto out; }
-    } else if (npc) { snprintf(err, errsz, "%s:%d: a posture needs all four columns ab_deg, mcp_deg, pip_deg, dip_deg", path, ln); goto out; }
-    else if (have_qset) memcpy(r->q, qset, sizeof r->q);
-    else if (d->kind != FC_DK_EXCURSION) { snprintf(err, errsz, "%s:%d: [data %s]: no posture (give posture = POSTURE or the *_deg columns)", s->path, d->line, d->name); goto out; }
+      if (fc_posture_parse(m, ps, r->q, msg, sizeof msg)) {
+        snprintf(err, errsz, "%s: posture: %s", where, msg);
+        goto out;
+      }
+    } else if (npc) {
+      snprintf(err, errsz, "%s:%d: a posture needs all four columns ab_deg, mcp_deg, pip_deg, dip_deg", path, ln);
+      goto out;
+    } else if (have_qset) memcpy(r->q, qset, sizeof r->q);
+    else if (d->kind != FC_DK_EXCURSION) {
+      snprintf(err, errsz, "%s:%d: [data %s]: no posture (give posture = POSTURE or the *_deg columns)", s->path,
+               d->line, d->name);
+      goto out;
+    }
     // loading
     int tc = col_index(&h, "tendon");
     if (d->kind != FC_DK_MAXFORCE && d->kind != FC_DK_EXCURSION && d->kind != FC_DK_SHARED) {
@@ -486,39 +641,91 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
         if (c < 0) continue;
         double F;
         CELL_NUM(c, F, "a tension in N");
-        if (!(F >= 0 && F <= 10 * m->fmax[t])) { snprintf(err, errsz, "%s:%d: %s = %g: outside 0..%g N (ten times the maximal force)", path, ln, nm, F, 10 * m->fmax[t]); goto out; }
-        r->in[t].kind = FC_IN_WEIGHT; r->in[t].value = F; any = 1;
+        if (!(F >= 0 && F <= 10 * m->fmax[t])) {
+          snprintf(err, errsz, "%s:%d: %s = %g: outside 0..%g N (ten times the maximal force)", path, ln, nm, F,
+                   10 * m->fmax[t]);
+          goto out;
+        }
+        r->in[t].kind = FC_IN_WEIGHT;
+        r->in[t].value = F;
+        any = 1;
       }
       if (tc >= 0) {
         int t = fc_tendon_index(m, cells[tc]);
         double fmax_alias = NAN;
-        for (int a = 0; a < nal; a++) if (!strcmp(al[a].name, cells[tc])) { t = al[a].tendon; fmax_alias = al[a].fmax; }
-        if (t < 0) { char pr[64]; fc_ini_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI (or a name given in alias =)", path, ln, pr); goto out; }
+        for (int a = 0; a < nal; a++)
+          if (!strcmp(al[a].name, cells[tc])) {
+            t = al[a].tendon;
+            fmax_alias = al[a].fmax;
+          }
+        if (t < 0) {
+          char pr[64];
+          fc_ini_escape(cells[tc], pr, sizeof pr);
+          snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI (or a name given in alias =)", path,
+                   ln, pr);
+          goto out;
+        }
         int ck = col_index(&h, "load_kg"), cn = col_index(&h, "load_N"), cf = col_index(&h, "load_fraction_of_max");
         double F = NAN, v;
-        if (ck >= 0) { CELL_NUM(ck, v, "a mass in kg"); F = v * G_ACC; }
-        else if (cn >= 0) { CELL_NUM(cn, v, "a tension in N"); F = v; }
-        else if (cf >= 0) { CELL_NUM(cf, v, "a fraction 0..1"); if (!(v >= 0 && v <= 1)) { snprintf(err, errsz, "%s:%d: load_fraction_of_max = %g: expected 0..1", path, ln, v); goto out; } F = v * (isnan(fmax_alias) ? m->fmax[t] : fmax_alias); }
-        else { snprintf(err, errsz, "%s:%d: missing column load_kg, load_N or load_fraction_of_max for the tendon's load", path, ln); goto out; }
-        if (!(F >= 0 && F <= 10 * m->fmax[t])) { snprintf(err, errsz, "%s:%d: load %g N on %s: outside 0..%g N", path, ln, F, m->tname[t], 10 * m->fmax[t]); goto out; }
-        r->in[t].kind = FC_IN_WEIGHT; r->in[t].value = F; any = 1;
+        if (ck >= 0) {
+          CELL_NUM(ck, v, "a mass in kg");
+          F = v * G_ACC;
+        } else if (cn >= 0) {
+          CELL_NUM(cn, v, "a tension in N");
+          F = v;
+        } else if (cf >= 0) {
+          CELL_NUM(cf, v, "a fraction 0..1");
+          if (!(v >= 0 && v <= 1)) {
+            snprintf(err, errsz, "%s:%d: load_fraction_of_max = %g: expected 0..1", path, ln, v);
+            goto out;
+          }
+          F = v * (isnan(fmax_alias) ? m->fmax[t] : fmax_alias);
+        } else {
+          snprintf(err, errsz, "%s:%d: missing column load_kg, load_N or load_fraction_of_max for the tendon's load",
+                   path, ln);
+          goto out;
+        }
+        if (!(F >= 0 && F <= 10 * m->fmax[t])) {
+          snprintf(err, errsz, "%s:%d: load %g N on %s: outside 0..%g N", path, ln, F, m->tname[t], 10 * m->fmax[t]);
+          goto out;
+        }
+        r->in[t].kind = FC_IN_WEIGHT;
+        r->in[t].value = F;
+        any = 1;
         snprintf(r->label, sizeof r->label, "%s %.3g N", cells[tc], F);
       }
-      if (!any) { snprintf(err, errsz, "%s:%d: no loading (a tendon with load_kg/load_N/load_fraction_of_max, or TENDON_N columns)", path, ln); goto out; }
+      if (!any) {
+        snprintf(err, errsz,
+                 "%s:%d: no loading (a tendon with load_kg/load_N/load_fraction_of_max, or TENDON_N columns)", path,
+                 ln);
+        goto out;
+      }
       if (!r->label[0]) {
         size_t q = 0;
         for (int t = 0; t < FC_NT && q < sizeof r->label; t++)
-          if (r->in[t].kind == FC_IN_WEIGHT) q += (size_t)snprintf(r->label + q, sizeof r->label - q, "%s%s %.3g", q ? " " : "", m->tname[t], r->in[t].value);
+          if (r->in[t].kind == FC_IN_WEIGHT)
+            q += (size_t)snprintf(r->label + q, sizeof r->label - q, "%s%s %.3g", q ? " " : "", m->tname[t],
+                                  r->in[t].value);
       }
     }
     // the values and their uncertainties
     const char *names[FC_ROW_MAXV] = {0};
     char jn[FC_NJ][2][32];
     int nvn = 0;
-    if (d->kind == FC_DK_TIPFORCE) { names[0] = "X_N"; names[1] = "Y_N"; names[2] = "Z_N"; nvn = 3; }
-    else if (d->kind == FC_DK_MAXFORCE) { names[0] = "max_force_N"; nvn = 1; }
-    else if (d->kind == FC_DK_EXCURSION) { names[0] = "excursion_mm"; nvn = 1; }
-    else if (d->kind == FC_DK_TENSION) { names[0] = "value"; nvn = 1;
+    if (d->kind == FC_DK_TIPFORCE) {
+      names[0] = "X_N";
+      names[1] = "Y_N";
+      names[2] = "Z_N";
+      nvn = 3;
+    } else if (d->kind == FC_DK_MAXFORCE) {
+      names[0] = "max_force_N";
+      nvn = 1;
+    } else if (d->kind == FC_DK_EXCURSION) {
+      names[0] = "excursion_mm";
+      nvn = 1;
+    } else if (d->kind == FC_DK_TENSION) {
+      names[0] = "value";
+      nvn = 1;
     } else if (d->kind == FC_DK_SHARED) {
       names[0] = "tension_per_N";
       nvn = 1;
@@ -527,9 +734,17 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
         snprintf(jn[j][0], sizeof jn[j][0], "%s_flexion_deg", fc_joint_name[j]);
         snprintf(jn[j][1], sizeof jn[j][1], "%s_extension_deg", fc_joint_name[j]);
         for (int e = 0; e < 2; e++)
-          if (col_index(&h, jn[j][e]) >= 0 && nvn < FC_ROW_MAXV) { names[nvn] = jn[j][e]; r->vjoint[nvn] = j; r->vsign[nvn] = e ? -1 : 1; nvn++; }
+          if (col_index(&h, jn[j][e]) >= 0 && nvn < FC_ROW_MAXV) {
+            names[nvn] = jn[j][e];
+            r->vjoint[nvn] = j;
+            r->vsign[nvn] = e ? -1 : 1;
+            nvn++;
+          }
       }
-      if (!nvn) { snprintf(err, errsz, "%s:%d: an angles file needs JOINT_flexion_deg or JOINT_extension_deg columns", path, ln); goto out; }
+      if (!nvn) {
+        snprintf(err, errsz, "%s:%d: an angles file needs JOINT_flexion_deg or JOINT_extension_deg columns", path, ln);
+        goto out;
+      }
     }
     for (int v = 0; v < nvn; v++) {
       int c = col_index(&h, names[v]);
@@ -539,24 +754,55 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       char sdn[48];
       const char *us = strrchr(names[v], '_');
       int sc = -1;
-      if (us) { snprintf(sdn, sizeof sdn, "%.*s_sd%s", (int)(us - names[v]), names[v], us); sc = col_index(&h, sdn); }
-      if (sc < 0 && nvn == 1) { sc = col_index(&h, "sd_N"); if (sc < 0) sc = col_index(&h, "sd_mm"); if (sc < 0) sc = col_index(&h, "sd"); }
+      if (us) {
+        snprintf(sdn, sizeof sdn, "%.*s_sd%s", (int)(us - names[v]), names[v], us);
+        sc = col_index(&h, sdn);
+      }
+      if (sc < 0 && nvn == 1) {
+        sc = col_index(&h, "sd_N");
+        if (sc < 0) sc = col_index(&h, "sd_mm");
+        if (sc < 0) sc = col_index(&h, "sd");
+      }
       if (sc >= 0) CELL_NUM(sc, r->sd[v], "an uncertainty > 0");
       else if (!isnan(K->sd)) r->sd[v] = K->sd;
-      else { snprintf(err, errsz, "%s:%d: no uncertainty for %s (a column %s, or sd = in [data %s] of %s)", path, ln, names[v], us ? sdn : "sd", d->name, s->path); goto out; }
-      if (!(r->sd[v] > 0)) { snprintf(err, errsz, "%s:%d: uncertainty of %s = %g: must be > 0", path, ln, names[v], r->sd[v]); goto out; }
+      else {
+        snprintf(err, errsz, "%s:%d: no uncertainty for %s (a column %s, or sd = in [data %s] of %s)", path, ln,
+                 names[v], us ? sdn : "sd", d->name, s->path);
+        goto out;
+      }
+      if (!(r->sd[v] > 0)) {
+        snprintf(err, errsz, "%s:%d: uncertainty of %s = %g: must be > 0", path, ln, names[v], r->sd[v]);
+        goto out;
+      }
     }
     r->nv = nvn;
     if (d->kind == FC_DK_MAXFORCE || d->kind == FC_DK_SHARED) {
       int dc = col_index(&h, "direction");
       r->dir = strict_of(cells[dc]);
-      if (r->dir < 0) { char pr[64]; fc_ini_escape(cells[dc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: direction = '%s': expected palmar, dorsal, radial, ulnar, distal or proximal", path, ln, pr); goto out; }
+      if (r->dir < 0) {
+        char pr[64];
+        fc_ini_escape(cells[dc], pr, sizeof pr);
+        snprintf(err, errsz, "%s:%d: direction = '%s': expected palmar, dorsal, radial, ulnar, distal or proximal",
+                 path, ln, pr);
+        goto out;
+      }
       snprintf(r->label, sizeof r->label, "%s", fc_kin_strict_name[r->dir]);
     }
     if (d->kind == FC_DK_EXCURSION) {
       int t = fc_tendon_index(m, cells[tc]);
-      if (t < 0) { char pr[64]; fc_ini_escape(cells[tc], pr, sizeof pr); snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI", path, ln, pr); goto out; }
-      if (tendon_path(m, t, NULL) < 0) { snprintf(err, errsz, "%s:%d: tendon %s: its element %s ends in the extensor network; excursion data are taken only for tendons that run to a bone without branching", path, ln, cells[tc], m->el[m->input_el[t]].name); goto out; }
+      if (t < 0) {
+        char pr[64];
+        fc_ini_escape(cells[tc], pr, sizeof pr);
+        snprintf(err, errsz, "%s:%d: tendon = '%s': expected FDP FDS ED LUM DI PI", path, ln, pr);
+        goto out;
+      }
+      if (tendon_path(m, t, NULL) < 0) {
+        snprintf(err, errsz,
+                 "%s:%d: tendon %s: its element %s ends in the extensor network; excursion data are taken only for "
+                 "tendons that run to a bone without branching",
+                 path, ln, cells[tc], m->el[m->input_el[t]].name);
+        goto out;
+      }
       r->tendon = t;
       memcpy(r->q, qfrom, sizeof r->q);
       memcpy(r->q_to, qto, sizeof r->q_to);
@@ -591,13 +837,18 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       snprintf(r->quantity, sizeof r->quantity, "%s", cells[qc]);
       char a[32], b[32] = "";
       char *sl = strchr(r->quantity, '/');
-      if (sl) { snprintf(a, sizeof a, "%.*s", (int)(sl - r->quantity), r->quantity); snprintf(b, sizeof b, "%s", sl + 1); }
-      else snprintf(a, sizeof a, "%s", r->quantity);
+      if (sl) {
+        snprintf(a, sizeof a, "%.*s", (int)(sl - r->quantity), r->quantity);
+        snprintf(b, sizeof b, "%s", sl + 1);
+      } else snprintf(a, sizeof a, "%s", r->quantity);
       for (int e = 0; e < (b[0] ? 2 : 1); e++) {
         const char *nm = e ? b : a;
         if (strcmp(nm, "proximal") && strcmp(nm, "terminal") && fc_element_index(m, nm) < 0) {
-          char pr[64]; fc_ini_escape(nm, pr, sizeof pr);
-          snprintf(err, errsz, "%s:%d: quantity = '%s': expected an element of model %s, proximal, terminal, or A/B", path, ln, pr, m->name); goto out;
+          char pr[64];
+          fc_ini_escape(nm, pr, sizeof pr);
+          snprintf(err, errsz, "%s:%d: quantity = '%s': expected an element of model %s, proximal, terminal, or A/B",
+                   path, ln, pr, m->name);
+          goto out;
         }
       }
       char lb[128];
@@ -607,7 +858,10 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
 #undef CELL_NUM
     s->nrow++;
   }
-  if (!have_head) { snprintf(err, errsz, "%s: no header line (every line is a comment or blank)", path); goto out; }
+  if (!have_head) {
+    snprintf(err, errsz, "%s: no header line (every line is a comment or blank)", path);
+    goto out;
+  }
   rc = 0;
 out:
   fclose(f);
@@ -632,59 +886,99 @@ static void fit_defaults(fc_fitspec *s, const char *path) {
 
 int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model *m, char *err, size_t errsz) {
   fitloader *L = calloc(1, sizeof *L);
-  if (!L) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (!L) {
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   fit_defaults(s, path);
   L->s = s;
   int rc = -1;
   if (fc_ini_parse(path, &L->ini, fit_handler, err, errsz)) goto out;
-  if (!L->seen_fit || !s->name[0]) { snprintf(err, errsz, "%s: missing [fit] name = NAME", path); goto out; }
+  if (!L->seen_fit || !s->name[0]) {
+    snprintf(err, errsz, "%s: missing [fit] name = NAME", path);
+    goto out;
+  }
   if (model) snprintf(s->model, sizeof s->model, "%s", model);
   {
     uint64_t h = FC_FNV_INIT;
     if (fc_fnv_file(path, &h) == 0) s->checksum = h;
   }
-  if (!s->nset) { snprintf(err, errsz, "%s: no [data NAME] section: a fit needs measurements", path); goto out; }
+  if (!s->nset) {
+    snprintf(err, errsz, "%s: no [data NAME] section: a fit needs measurements", path);
+    goto out;
+  }
   {
     int nfit = 0;
     for (int k = 0; k < s->nset; k++) nfit += !s->set[k].test;
-    if (!nfit) { snprintf(err, errsz, "%s:%d: [data %s] use = test: every data set is a test set; a fit needs one to fit", path, s->set[s->nset - 1].use_line, s->set[s->nset - 1].name); goto out; }
+    if (!nfit) {
+      snprintf(err, errsz, "%s:%d: [data %s] use = test: every data set is a test set; a fit needs one to fit", path,
+               s->set[s->nset - 1].use_line, s->set[s->nset - 1].name);
+      goto out;
+    }
     if (s->cv_kfold == FC_CV_SETS && nfit < 2) {
-      snprintf(err, errsz, "%s:%d: [fit] cv = sets: leaving one data set out needs at least two (there is one%s)", path, s->cv_line, nfit < s->nset ? " to fit; test sets are not fitted" : "");
+      snprintf(err, errsz, "%s:%d: [fit] cv = sets: leaving one data set out needs at least two (there is one%s)", path,
+               s->cv_line, nfit < s->nset ? " to fit; test sets are not fitted" : "");
       goto out;
     }
   }
-  if (!s->npar) { snprintf(err, errsz, "%s: no [free] parameters", path); goto out; }
+  if (!s->npar) {
+    snprintf(err, errsz, "%s: no [free] parameters", path);
+    goto out;
+  }
   {
     char msg[700];
-    if (fc_model_open(m, s->model, msg, sizeof msg)) { snprintf(err, errsz, "%s: model = %s: %s", path, s->model, msg); goto out; }
+    if (fc_model_open(m, s->model, msg, sizeof msg)) {
+      snprintf(err, errsz, "%s: model = %s: %s", path, s->model, msg);
+      goto out;
+    }
   }
   // parameters: groups' members, names, bounds and priors
   for (int k = 0; k < s->npar; k++) {
     fc_fitpar *p = &s->par[k];
     char what[300], name[64];
     snprintf(name, sizeof name, "%s", p->name);
-    for (int i = 0; i < k; i++) if (!strcmp(s->par[i].name, name)) { snprintf(err, errsz, "%s:%d: [free] %s: freed twice", path, p->line, name); goto bad_model; }
+    for (int i = 0; i < k; i++)
+      if (!strcmp(s->par[i].name, name)) {
+        snprintf(err, errsz, "%s:%d: [free] %s: freed twice", path, p->line, name);
+        goto bad_model;
+      }
     if (!strncmp(name, "group.", 6)) {
       int g;
-      for (g = 0; g < L->ngroup; g++) if (!strcmp(L->group_name[g], name + 6)) break;
+      for (g = 0; g < L->ngroup; g++)
+        if (!strcmp(L->group_name[g], name + 6)) break;
       if (g < L->ngroup) {
         char buf[512];
         snprintf(buf, sizeof buf, "%s", L->group_members[g]);
         char *save = NULL;
         for (char *tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save)) {
-          if (p->nmem == FC_GROUP_MAX) { snprintf(err, errsz, "%s:%d: [group %s] members: at most %d", path, L->group_line[g], L->group_name[g], FC_GROUP_MAX); goto bad_model; }
+          if (p->nmem == FC_GROUP_MAX) {
+            snprintf(err, errsz, "%s:%d: [group %s] members: at most %d", path, L->group_line[g], L->group_name[g],
+                     FC_GROUP_MAX);
+            goto bad_model;
+          }
           snprintf(p->mem_name[p->nmem++], sizeof p->mem_name[0], "%s", tok);
         }
       }
     }
-    if (fc_fit_par_resolve(m, name, p, what, sizeof what)) { snprintf(err, errsz, "%s:%d: [free] %s: %s", path, p->line, name, what); goto bad_model; }
-    if (parse_free(L->par_spec[k], p, s->prior_spread, what, sizeof what)) { snprintf(err, errsz, "%s:%d: [free] %s = %s: %s", path, p->line, name, L->par_spec[k], what); goto bad_model; }
+    if (fc_fit_par_resolve(m, name, p, what, sizeof what)) {
+      snprintf(err, errsz, "%s:%d: [free] %s: %s", path, p->line, name, what);
+      goto bad_model;
+    }
+    if (parse_free(L->par_spec[k], p, s->prior_spread, what, sizeof what)) {
+      snprintf(err, errsz, "%s:%d: [free] %s = %s: %s", path, p->line, name, L->par_spec[k], what);
+      goto bad_model;
+    }
   }
   // a group nobody frees is a mistake worth naming
   for (int g = 0; g < L->ngroup; g++) {
     int used = 0;
-    for (int k = 0; k < s->npar; k++) if (!strncmp(s->par[k].name, "group.", 6) && !strcmp(s->par[k].name + 6, L->group_name[g])) used = 1;
-    if (!used) { snprintf(err, errsz, "%s:%d: [group %s]: not freed in [free] (add group.%s = LO..HI)", path, L->group_line[g], L->group_name[g], L->group_name[g]); goto bad_model; }
+    for (int k = 0; k < s->npar; k++)
+      if (!strncmp(s->par[k].name, "group.", 6) && !strcmp(s->par[k].name + 6, L->group_name[g])) used = 1;
+    if (!used) {
+      snprintf(err, errsz, "%s:%d: [group %s]: not freed in [free] (add group.%s = LO..HI)", path, L->group_line[g],
+               L->group_name[g], L->group_name[g]);
+      goto bad_model;
+    }
   }
   // the data sets
   for (int k = 0; k < s->nset; k++) {
@@ -695,21 +989,33 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
                d->line, d->name);
       goto bad_model;
     }
-    if (!d->file[0]) { snprintf(err, errsz, "%s:%d: [data %s]: missing file = CSV", path, d->line, d->name); goto bad_model; }
+    if (!d->file[0]) {
+      snprintf(err, errsz, "%s:%d: [data %s]: missing file = CSV", path, d->line, d->name);
+      goto bad_model;
+    }
     if (L->keys[k].frame[0]) {
       if (parse_frame(L->keys[k].frame, d->frame)) {
-        snprintf(err, errsz, "%s:%d: [data %s] frame = %s: not a rotation (expected a signed axis permutation such as -x,+z,-y, or nine numbers of an orthogonal matrix, row-major)", path, L->keys[k].line_frame, d->name, L->keys[k].frame);
+        snprintf(err, errsz,
+                 "%s:%d: [data %s] frame = %s: not a rotation (expected a signed axis permutation such as -x,+z,-y, or "
+                 "nine numbers of an orthogonal matrix, row-major)",
+                 path, L->keys[k].line_frame, d->name, L->keys[k].frame);
         goto bad_model;
       }
       snprintf(d->frame_text, sizeof d->frame_text, "%s", L->keys[k].frame);
     }
     if (L->keys[k].without[0]) {
       char msg[200];
-      if (fc_tendon_set(m, L->keys[k].without, d->without, msg, sizeof msg)) { snprintf(err, errsz, "%s: [data %s] without = %s: %s", path, d->name, L->keys[k].without, msg); goto bad_model; }
+      if (fc_tendon_set(m, L->keys[k].without, d->without, msg, sizeof msg)) {
+        snprintf(err, errsz, "%s: [data %s] without = %s: %s", path, d->name, L->keys[k].without, msg);
+        goto bad_model;
+      }
     }
     if (read_set(m, s, k, &L->keys[k], err, errsz)) goto bad_model;
   }
-  if (!s->nrow) { snprintf(err, errsz, "%s: the data files hold no rows", path); goto bad_model; }
+  if (!s->nrow) {
+    snprintf(err, errsz, "%s: the data files hold no rows", path);
+    goto bad_model;
+  }
   if (s->global_evals < 0) s->global_evals = 60 * s->npar;
   if (s->polish_evals < 0) s->polish_evals = 200 * s->npar;
   // the next experiment's postures: named, or the distinct postures of the force data
@@ -718,8 +1024,14 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
     snprintf(buf, sizeof buf, "%s", L->prop_postures);
     for (char *tok = strtok_r(buf, " \t", &save); tok; tok = strtok_r(NULL, " \t", &save)) {
       char msg[300];
-      if (s->nprop_post == 16) { snprintf(err, errsz, "%s:%d: [propose] postures: at most 16", path, L->prop_line); goto bad_model; }
-      if (fc_posture_parse(m, tok, s->prop_q[s->nprop_post], msg, sizeof msg)) { snprintf(err, errsz, "%s:%d: [propose] postures = %s: %s", path, L->prop_line, tok, msg); goto bad_model; }
+      if (s->nprop_post == 16) {
+        snprintf(err, errsz, "%s:%d: [propose] postures: at most 16", path, L->prop_line);
+        goto bad_model;
+      }
+      if (fc_posture_parse(m, tok, s->prop_q[s->nprop_post], msg, sizeof msg)) {
+        snprintf(err, errsz, "%s:%d: [propose] postures = %s: %s", path, L->prop_line, tok, msg);
+        goto bad_model;
+      }
       snprintf(s->prop_post[s->nprop_post++], sizeof s->prop_post[0], "%.47s", tok);
     }
   } else {
@@ -727,16 +1039,25 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
       fc_dkind k = s->set[s->row[r].set].kind;
       if (k != FC_DK_TIPFORCE && k != FC_DK_MAXFORCE) continue;
       int seen = 0;
-      for (int i = 0; i < s->nprop_post; i++) if (!memcmp(s->prop_q[i], s->row[r].q, sizeof s->prop_q[i])) seen = 1;
+      for (int i = 0; i < s->nprop_post; i++)
+        if (!memcmp(s->prop_q[i], s->row[r].q, sizeof s->prop_q[i])) seen = 1;
       if (seen) continue;
       memcpy(s->prop_q[s->nprop_post], s->row[r].q, sizeof s->prop_q[0]);
-      snprintf(s->prop_post[s->nprop_post++], sizeof s->prop_post[0], "%.0f,%.0f,%.0f,%.0f", s->row[r].q[0] / DEG, s->row[r].q[1] / DEG, s->row[r].q[2] / DEG, s->row[r].q[3] / DEG);
+      snprintf(s->prop_post[s->nprop_post++], sizeof s->prop_post[0], "%.0f,%.0f,%.0f,%.0f", s->row[r].q[0] / DEG,
+               s->row[r].q[1] / DEG, s->row[r].q[2] / DEG, s->row[r].q[3] / DEG);
     }
-    if (!s->nprop_post) { fc_posture_parse(m, "flexed", s->prop_q[0], err, errsz); snprintf(s->prop_post[s->nprop_post++], sizeof s->prop_post[0], "flexed"); }
+    if (!s->nprop_post) {
+      fc_posture_parse(m, "flexed", s->prop_q[0], err, errsz);
+      snprintf(s->prop_post[s->nprop_post++], sizeof s->prop_post[0], "flexed");
+    }
   }
   if (s->prop_contact < 0) {
     s->prop_contact = FC_CONTACT_WELD;
-    for (int k = 0; k < s->nset; k++) if (s->set[k].kind == FC_DK_TIPFORCE) { s->prop_contact = s->set[k].contact; break; }
+    for (int k = 0; k < s->nset; k++)
+      if (s->set[k].kind == FC_DK_TIPFORCE) {
+        s->prop_contact = s->set[k].contact;
+        break;
+      }
   }
   rc = 0;
   goto out;
@@ -744,7 +1065,11 @@ bad_model:
   fc_model_free(m);
 out:
   free(L);
-  if (rc) { free(s->row); s->row = NULL; s->nrow = 0; }
+  if (rc) {
+    free(s->row);
+    s->row = NULL;
+    s->nrow = 0;
+  }
   return rc;
 }
 
@@ -778,7 +1103,10 @@ static void row_load(const fc_model *m, const fc_fitspec *s, const fc_fitrow *r,
   const fc_fitset *d = &s->set[r->set];
   fc_load_init(m, ld);
   memcpy(ld->q_ref, r->q, sizeof ld->q_ref);
-  if (d->kind == FC_DK_TIPFORCE) { memcpy(ld->q_rest, r->q, sizeof ld->q_rest); ld->contact = d->contact; }
+  if (d->kind == FC_DK_TIPFORCE) {
+    memcpy(ld->q_rest, r->q, sizeof ld->q_rest);
+    ld->contact = d->contact;
+  }
   if (loaded) memcpy(ld->in, r->in, sizeof ld->in);
   fc_load_prepare(m, ld);
 }
@@ -791,7 +1119,9 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
   case FC_DK_TIPFORCE: {
     row_load(m, s, r, 1, &ld);
     if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) return -1;
-    for (int a = 0; a < 3; a++) out[a] = d->frame[3 * a] * st.ft_base[0] + d->frame[3 * a + 1] * st.ft_base[1] + d->frame[3 * a + 2] * st.ft_base[2];
+    for (int a = 0; a < 3; a++)
+      out[a] =
+          d->frame[3 * a] * st.ft_base[0] + d->frame[3 * a + 1] * st.ft_base[1] + d->frame[3 * a + 2] * st.ft_base[2];
     return 0;
   }
   case FC_DK_ANGLES: {
@@ -820,13 +1150,18 @@ static int predict_row(const fc_model *m, const fc_fitspec *s, const fc_fitrow *
   case FC_DK_MAXFORCE: {
     /* the compliant definition (static rows are predicted by predict_static, one pattern search a posture) */
     double tlo[FC_NT], thi[FC_NT];
-    for (int t = 0; t < m->nt; t++) { tlo[t] = m->fmin; thi[t] = d->without[t] ? m->fmin : m->fmax[t]; }
+    for (int t = 0; t < m->nt; t++) {
+      tlo[t] = m->fmin;
+      thi[t] = d->without[t] ? m->fmin : m->fmax[t];
+    }
     fc_forces_opts o;
     fc_forces_opts_default(m, &o);
     memcpy(o.q, r->q, sizeof o.q);
-    memcpy(o.tlo, tlo, sizeof tlo); memcpy(o.thi, thi, sizeof thi);
+    memcpy(o.tlo, tlo, sizeof tlo);
+    memcpy(o.thi, thi, sizeof thi);
     o.contact = d->contact;
-    o.linear_only = 1; o.compliant_only = 1;
+    o.linear_only = 1;
+    o.compliant_only = 1;
     fc_forces fr;
     char e[256];
     int rc = fc_forces_run(m, &o, &fr, e, sizeof e);
@@ -878,12 +1213,14 @@ static double dquantity(const fc_model *m, const double *dT, const char *q) {
   return e >= 0 ? dT[e] : NAN;
 }
 
-int fc_fit_predict_grad(const fc_model *m, fc_sens_ws *ws, const fc_fitspec *s, int row, const double *p, double *out, double *d) {
+int fc_fit_predict_grad(const fc_model *m, fc_sens_ws *ws, const fc_fitspec *s, int row, const double *p, double *out,
+                        double *d) {
   const fc_fitrow *r = &s->row[row];
   const fc_fitset *ds = &s->set[r->set];
   const int np = s->npar;
   double conv[FC_FIT_MAXP];
-  for (int k = 0; k < np; k++) conv[k] = (s->par[k].kind == FC_P_CROSS_SCALE || s->par[k].kind == FC_P_GROUP) ? 1 / p[k] : 1;
+  for (int k = 0; k < np; k++)
+    conv[k] = (s->par[k].kind == FC_P_CROSS_SCALE || s->par[k].kind == FC_P_GROUP) ? 1 / p[k] : 1;
   fc_sens *S1 = malloc(sizeof *S1), *S0 = malloc(sizeof *S0);
   int rc = -1;
   char err[200];
@@ -898,10 +1235,19 @@ int fc_fit_predict_grad(const fc_model *m, fc_sens_ws *ws, const fc_fitspec *s, 
     l0 = ld;
     for (int t = 0; t < m->nt; t++) l0.in[t] = (fc_input){FC_IN_FREE, 0};
     if (fc_solve(m, &l0, 0, &s0) != FC_CONVERGED) goto done;
-    for (int a = 0; a < 3; a++) if (fabs(s0.f_base[a] - st.f0_base[a]) > 1e-7 * (1 + fabs(st.f0_base[a]))) { rc = 1; goto done; }
-    if (fc_sens_state(ws, &ld, 0, &st, s->par, np, S1, err, sizeof err) || fc_sens_state(ws, &l0, 0, &s0, s->par, np, S0, err, sizeof err)) { rc = 1; goto done; }
+    for (int a = 0; a < 3; a++)
+      if (fabs(s0.f_base[a] - st.f0_base[a]) > 1e-7 * (1 + fabs(st.f0_base[a]))) {
+        rc = 1;
+        goto done;
+      }
+    if (fc_sens_state(ws, &ld, 0, &st, s->par, np, S1, err, sizeof err) ||
+        fc_sens_state(ws, &l0, 0, &s0, s->par, np, S0, err, sizeof err)) {
+      rc = 1;
+      goto done;
+    }
     for (int a = 0; a < 3; a++) {
-      out[a] = ds->frame[3 * a] * st.ft_base[0] + ds->frame[3 * a + 1] * st.ft_base[1] + ds->frame[3 * a + 2] * st.ft_base[2];
+      out[a] = ds->frame[3 * a] * st.ft_base[0] + ds->frame[3 * a + 1] * st.ft_base[1] +
+               ds->frame[3 * a + 2] * st.ft_base[2];
       for (int k = 0; k < np; k++) {
         double v = 0;
         for (int b = 0; b < 3; b++) v += ds->frame[3 * a + b] * (S1->dtip[k][b] - S0->dtip[k][b]);
@@ -916,7 +1262,11 @@ int fc_fit_predict_grad(const fc_model *m, fc_sens_ws *ws, const fc_fitspec *s, 
     if (fc_solve(m, &l0, 0, &s0) != FC_CONVERGED) goto done;
     row_load(m, s, r, 1, &ld);
     if (fc_solve(m, &ld, 0, &st) != FC_CONVERGED) goto done;
-    if (fc_sens_state(ws, &ld, 0, &st, s->par, np, S1, err, sizeof err) || fc_sens_state(ws, &l0, 0, &s0, s->par, np, S0, err, sizeof err)) { rc = 1; goto done; }
+    if (fc_sens_state(ws, &ld, 0, &st, s->par, np, S1, err, sizeof err) ||
+        fc_sens_state(ws, &l0, 0, &s0, s->par, np, S0, err, sizeof err)) {
+      rc = 1;
+      goto done;
+    }
     for (int v = 0; v < r->nv; v++) {
       int j = r->vjoint[v];
       out[v] = r->vsign[v] * (st.v[j] - s0.v[j]) / DEG;
@@ -928,7 +1278,10 @@ int fc_fit_predict_grad(const fc_model *m, fc_sens_ws *ws, const fc_fitspec *s, 
   case FC_DK_TENSION: {
     row_load(m, s, r, 1, &ld);
     if (fc_solve(m, &ld, 1, &st) != FC_CONVERGED) goto done;
-    if (fc_sens_state(ws, &ld, 1, &st, s->par, np, S1, err, sizeof err)) { rc = 1; goto done; }
+    if (fc_sens_state(ws, &ld, 1, &st, s->par, np, S1, err, sizeof err)) {
+      rc = 1;
+      goto done;
+    }
     const char *sl = strchr(r->quantity, '/');
     if (sl) {
       char a[32];
@@ -950,7 +1303,8 @@ int fc_fit_predict_grad(const fc_model *m, fc_sens_ws *ws, const fc_fitspec *s, 
   default: rc = 1;
   }
 done:
-  free(S1); free(S0);
+  free(S1);
+  free(S0);
   return rc;
 }
 
@@ -965,9 +1319,16 @@ static void predict_static(const fc_model *m, const fc_fitspec *s, const int *of
     if (!have || hset != w->set || memcmp(ss.q, w->q, sizeof ss.q)) {
       if (have) fc_static_free(&ss);
       double tlo[FC_NT], thi[FC_NT];
-      for (int t = 0; t < m->nt; t++) { tlo[t] = m->fmin; thi[t] = d->without[t] ? m->fmin : m->fmax[t]; }
+      for (int t = 0; t < m->nt; t++) {
+        tlo[t] = m->fmin;
+        thi[t] = d->without[t] ? m->fmin : m->fmax[t];
+      }
       have = fc_static_prepare(m, w->q, tlo, thi, &ss) == 0;
-      if (!have) { fc_static_free(&ss); ok[r] = 0; continue; }
+      if (!have) {
+        fc_static_free(&ss);
+        ok[r] = 0;
+        continue;
+      }
       hset = w->set;
     }
     fc_kin k;
@@ -993,7 +1354,10 @@ static void predict_static(const fc_model *m, const fc_fitspec *s, const int *of
 int fc_fit_predict(const fc_model *m, const fc_fitspec *s, double *pred, int *ok) {
   int off[1024], nfail = 0, o = 0;
   int *offs = s->nrow <= 1024 ? off : malloc(sizeof(int) * (size_t)s->nrow);
-  for (int r = 0; r < s->nrow; r++) { offs[r] = o; o += s->row[r].nv; }
+  for (int r = 0; r < s->nrow; r++) {
+    offs[r] = o;
+    o += s->row[r].nv;
+  }
   predict_static(m, s, offs, pred, ok);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(s->threads > 0 ? s->threads : 1)
   for (int r = 0; r < s->nrow; r++) {
@@ -1002,7 +1366,10 @@ int fc_fit_predict(const fc_model *m, const fc_fitspec *s, double *pred, int *ok
     ok[r] = predict_row(m, s, &s->row[r], pred + offs[r]) == 0;
   }
   for (int r = 0; r < s->nrow; r++)
-    if (!ok[r]) { for (int v = 0; v < s->row[r].nv; v++) pred[offs[r] + v] = NAN; nfail++; }
+    if (!ok[r]) {
+      for (int v = 0; v < s->row[r].nv; v++) pred[offs[r] + v] = NAN;
+      nfail++;
+    }
   if (offs != off) free(offs);
   return nfail;
 }
@@ -1012,7 +1379,8 @@ void fc_fit_force_errors(const double *y, const double *p, double *ang_xy, doubl
   double d = fabs(a1 - a2);
   if (d > M_PI) d = 2 * M_PI - d;
   *ang_xy = d / DEG;
-  a1 = atan2(y[2], y[0]); a2 = atan2(p[2], p[0]);
+  a1 = atan2(y[2], y[0]);
+  a2 = atan2(p[2], p[0]);
   d = fabs(a1 - a2);
   if (d > M_PI) d = 2 * M_PI - d;
   *ang_xz = d / DEG;

@@ -44,19 +44,25 @@ static double value_of(const fc_model *m, fc_pkind k, int el, int j, int idx) {
 }
 
 /* one plain (non-group) name */
-static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, int *el, int *jt, int *idx, char *err, size_t errsz) {
+static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, int *el, int *jt, int *idx, char *err,
+                         size_t errsz) {
   char a[64] = "", b[64] = "", c[64] = "";
   *el = *jt = *idx = -1;
   const char *d1 = strchr(name, '.');
   if (!d1 || strlen(name) >= 64) goto bad;
   snprintf(a, sizeof a, "%.*s", (int)(d1 - name), name);
   const char *d2 = strchr(d1 + 1, '.');
-  if (d2) { snprintf(b, sizeof b, "%.*s", (int)(d2 - d1 - 1), d1 + 1); snprintf(c, sizeof c, "%s", d2 + 1); }
-  else snprintf(b, sizeof b, "%s", d1 + 1);
+  if (d2) {
+    snprintf(b, sizeof b, "%.*s", (int)(d2 - d1 - 1), d1 + 1);
+    snprintf(c, sizeof c, "%s", d2 + 1);
+  } else snprintf(b, sizeof b, "%s", d1 + 1);
   if (strchr(c, '.')) goto bad;
   if (!strcmp(a, "joint")) {
     *jt = fc_joint_index(b);
-    if (*jt < 0) { snprintf(err, errsz, "'%s': unknown joint '%s' (ab, mcp, pip, dip)", name, b); return -1; }
+    if (*jt < 0) {
+      snprintf(err, errsz, "'%s': unknown joint '%s' (ab, mcp, pip, dip)", name, b);
+      return -1;
+    }
     if (!strcmp(c, "K")) *kind = FC_P_JOINT_K;
     else if (!strcmp(c, "rest_deg")) *kind = FC_P_JOINT_REST;
     else {
@@ -76,43 +82,76 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
     return 0;
   }
   if (!strcmp(a, "segment")) {
-    for (int i = 0; i < 3; i++) if (!strcmp(b, seg_name[i]) && !c[0]) { *kind = FC_P_SEGMENT; *idx = i; return 0; }
+    for (int i = 0; i < 3; i++)
+      if (!strcmp(b, seg_name[i]) && !c[0]) {
+        *kind = FC_P_SEGMENT;
+        *idx = i;
+        return 0;
+      }
     snprintf(err, errsz, "'%s': expected segment.proximal, segment.middle or segment.distal", name);
     return -1;
   }
   if (!strcmp(a, "contact")) {
-    if (!strcmp(b, "k_env") && !c[0]) { *kind = FC_P_KENV; return 0; }
-    if (!strcmp(b, "k_rot") && !c[0]) { *kind = FC_P_KROT; return 0; }
+    if (!strcmp(b, "k_env") && !c[0]) {
+      *kind = FC_P_KENV;
+      return 0;
+    }
+    if (!strcmp(b, "k_rot") && !c[0]) {
+      *kind = FC_P_KROT;
+      return 0;
+    }
     snprintf(err, errsz, "'%s': expected contact.k_env or contact.k_rot", name);
     return -1;
   }
   int t = fc_tendon_index(m, a);
-  if (t >= 0 && !strcmp(b, "fmax") && !c[0]) { *kind = FC_P_FMAX; *idx = t; return 0; }
+  if (t >= 0 && !strcmp(b, "fmax") && !c[0]) {
+    *kind = FC_P_FMAX;
+    *idx = t;
+    return 0;
+  }
   int e = fc_element_index(m, a);
   if (e < 0) {
-    snprintf(err, errsz, "'%s': '%s' is no element of model %s, tendon (with .fmax), joint, segment, contact or group", name, a, m->name);
+    snprintf(err, errsz, "'%s': '%s' is no element of model %s, tendon (with .fmax), joint, segment, contact or group",
+             name, a, m->name);
     return -1;
   }
   *el = e;
-  if (!strcmp(b, "K") && !c[0]) { *kind = FC_P_ELEM_K; return 0; }
+  if (!strcmp(b, "K") && !c[0]) {
+    *kind = FC_P_ELEM_K;
+    return 0;
+  }
   int j = fc_joint_index(b);
-  if (j < 0) { snprintf(err, errsz, "'%s': expected %s.K or %s.JOINT[.2|.scale] with JOINT ab, mcp, pip or dip", name, a, a); return -1; }
+  if (j < 0) {
+    snprintf(err, errsz, "'%s': expected %s.K or %s.JOINT[.2|.scale] with JOINT ab, mcp, pip or dip", name, a, a);
+    return -1;
+  }
   *jt = j;
   const fc_cross *cr = &m->el[e].cross[j];
-  if (cr->form == FC_FORM_NONE) { snprintf(err, errsz, "'%s': element %s does not cross joint %s in model %s", name, a, b, m->name); return -1; }
+  if (cr->form == FC_FORM_NONE) {
+    snprintf(err, errsz, "'%s': element %s does not cross joint %s in model %s", name, a, b, m->name);
+    return -1;
+  }
   if (!c[0]) {
-    if (cr->form == FC_FORM_TABLE) { snprintf(err, errsz, "'%s': a table crossing has no coefficient; free %s.%s.scale", name, a, b); return -1; }
+    if (cr->form == FC_FORM_TABLE) {
+      snprintf(err, errsz, "'%s': a table crossing has no coefficient; free %s.%s.scale", name, a, b);
+      return -1;
+    }
     *kind = FC_P_CROSS0;
     return 0;
   }
   if (!strcmp(c, "2")) {
     if (cr->form == FC_FORM_CONST || cr->form == FC_FORM_TABLE) {
-      snprintf(err, errsz, "'%s': the crossing of %s at %s has one coefficient (use %s.%s or .scale)", name, a, b, a, b); return -1;
+      snprintf(err, errsz, "'%s': the crossing of %s at %s has one coefficient (use %s.%s or .scale)", name, a, b, a,
+               b);
+      return -1;
     }
     *kind = FC_P_CROSS1;
     return 0;
   }
-  if (!strcmp(c, "scale")) { *kind = FC_P_CROSS_SCALE; return 0; }
+  if (!strcmp(c, "scale")) {
+    *kind = FC_P_CROSS_SCALE;
+    return 0;
+  }
   if (!strncmp(c, "per_", 4)) {
     const int j2 = fc_joint_index(c + 4);
     if (j2 < 0 || j2 == j || m->el[e].cross[j2].form == FC_FORM_NONE) {
@@ -128,18 +167,29 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
     return 0;
   }
 bad:
-  snprintf(err, errsz, "'%s': not a parameter name (ELEMENT.K, ELEMENT.JOINT[.2|.scale], joint.JOINT.K|rest_deg, TENDON.fmax, segment.S, contact.k_env|k_rot, group.NAME)", name);
+  snprintf(err, errsz,
+           "'%s': not a parameter name (ELEMENT.K, ELEMENT.JOINT[.2|.scale], joint.JOINT.K|rest_deg, TENDON.fmax, "
+           "segment.S, contact.k_env|k_rot, group.NAME)",
+           name);
   return -1;
 }
 
 int fc_fit_par_resolve(const fc_model *m, const char *name, fc_fitpar *p, char *err, size_t errsz) {
   snprintf(p->name, sizeof p->name, "%s", name);
   if (!strncmp(name, "group.", 6)) {
-    if (p->nmem < 1) { snprintf(err, errsz, "'%s': no [group %s] section lists its members", name, name + 6); return -1; }
+    if (p->nmem < 1) {
+      snprintf(err, errsz, "'%s': no [group %s] section lists its members", name, name + 6);
+      return -1;
+    }
     p->kind = FC_P_GROUP;
     for (int i = 0; i < p->nmem; i++) {
-      if (!strncmp(p->mem_name[i], "group.", 6)) { snprintf(err, errsz, "group %s: a member cannot be a group (%s)", name + 6, p->mem_name[i]); return -1; }
-      if (resolve_plain(m, p->mem_name[i], &p->mem_kind[i], &p->mem_el[i], &p->mem_joint[i], &p->mem_idx[i], err, errsz)) return -1;
+      if (!strncmp(p->mem_name[i], "group.", 6)) {
+        snprintf(err, errsz, "group %s: a member cannot be a group (%s)", name + 6, p->mem_name[i]);
+        return -1;
+      }
+      if (resolve_plain(m, p->mem_name[i], &p->mem_kind[i], &p->mem_el[i], &p->mem_joint[i], &p->mem_idx[i], err,
+                        errsz))
+        return -1;
       if (p->mem_kind[i] == FC_P_JOINT_REST ||
           (p->mem_kind[i] == FC_P_JOINT_PAS && (p->mem_idx[i] == 2 || p->mem_idx[i] == 5))) {
         snprintf(err, errsz, "group %s: an angle cannot be scaled (%s)", name + 6, p->mem_name[i]);
@@ -172,31 +222,43 @@ static void put(fc_model *m, fc_pkind k, int el, int j, int idx, double v) {
 
 /* multiply one plain parameter by s */
 static void scale(fc_model *m, fc_pkind k, int el, int j, int idx, double s) {
-  if (k == FC_P_CROSS_SCALE) { fc_cross_scale(&m->el[el].cross[j], s); return; }
-  if (k == FC_P_CROSS0 || k == FC_P_CROSS1) { fc_cross_scale(&m->el[el].cross[j], s); return; } /* the arm, both coefficients */
+  if (k == FC_P_CROSS_SCALE) {
+    fc_cross_scale(&m->el[el].cross[j], s);
+    return;
+  }
+  if (k == FC_P_CROSS0 || k == FC_P_CROSS1) {
+    fc_cross_scale(&m->el[el].cross[j], s);
+    return;
+  } /* the arm, both coefficients */
   put(m, k, el, j, idx, s * value_of(m, k, el, j, idx));
 }
 
-static int apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, int member, char *err, size_t errsz);
-int fc_fit_par_apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err, size_t errsz) {
+static int apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, int member,
+                 char *err, size_t errsz);
+int fc_fit_par_apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err,
+                     size_t errsz) {
   return apply(base, par, np, p, dst, 0, err, errsz);
 }
-int fc_fit_par_member(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err, size_t errsz) {
+int fc_fit_par_member(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, char *err,
+                      size_t errsz) {
   return apply(base, par, np, p, dst, 1, err, errsz);
 }
 
-static int apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, int member, char *err, size_t errsz) {
+static int apply(const fc_model *base, const fc_fitpar *par, int np, const double *p, fc_model *dst, int member,
+                 char *err, size_t errsz) {
   memcpy(dst, base, sizeof *dst);
   for (int e = 0; e < dst->ne; e++)
     for (int j = 0; j < FC_NJ; j++) dst->el[e].cross[j].interp = NULL;
   // direct values first
   for (int k = 0; k < np; k++)
-    if (par[k].kind != FC_P_GROUP && par[k].kind != FC_P_CROSS_SCALE) put(dst, par[k].kind, par[k].el, par[k].joint, par[k].idx, p[k]);
+    if (par[k].kind != FC_P_GROUP && par[k].kind != FC_P_CROSS_SCALE)
+      put(dst, par[k].kind, par[k].el, par[k].joint, par[k].idx, p[k]);
   // then the multipliers
   for (int k = 0; k < np; k++) {
     if (par[k].kind == FC_P_CROSS_SCALE) scale(dst, par[k].kind, par[k].el, par[k].joint, par[k].idx, p[k]);
     if (par[k].kind == FC_P_GROUP)
-      for (int i = 0; i < par[k].nmem; i++) scale(dst, par[k].mem_kind[i], par[k].mem_el[i], par[k].mem_joint[i], par[k].mem_idx[i], p[k]);
+      for (int i = 0; i < par[k].nmem; i++)
+        scale(dst, par[k].mem_kind[i], par[k].mem_el[i], par[k].mem_joint[i], par[k].mem_idx[i], p[k]);
   }
   // last the arm ratios: the joint's crossing scaled to the ratio of the arms the others left
   for (int k = 0; k < np; k++)
@@ -204,6 +266,9 @@ static int apply(const fc_model *base, const fc_fitpar *par, int np, const doubl
       const double cur = fc_fit_par_arm_ratio(dst, par[k].el, par[k].joint, par[k].idx);
       if (isfinite(cur) && cur != 0) fc_cross_scale(&dst->el[par[k].el].cross[par[k].joint], p[k] / cur);
     }
-  if ((member ? fc_model_finish_member : fc_model_finish)(dst, err, errsz)) { fc_model_free(dst); return -1; }
+  if ((member ? fc_model_finish_member : fc_model_finish)(dst, err, errsz)) {
+    fc_model_free(dst);
+    return -1;
+  }
   return 0;
 }

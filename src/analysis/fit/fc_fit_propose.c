@@ -31,7 +31,8 @@ int fc_fit_sample_params(const fc_fitspec *s, const fc_fit_result *r, int k, lon
   int ok = 0;
   for (int tries = 0; tries < 8 && !ok; tries++, ridge *= 100) {
     gsl_matrix_memcpy(L, C);
-    for (int a = 0; a < np; a++) gsl_matrix_set(L, (size_t)a, (size_t)a, gsl_matrix_get(C, (size_t)a, (size_t)a) + ridge);
+    for (int a = 0; a < np; a++)
+      gsl_matrix_set(L, (size_t)a, (size_t)a, gsl_matrix_get(C, (size_t)a, (size_t)a) + ridge);
     gsl_error_handler_t *h = gsl_set_error_handler_off();
     ok = gsl_linalg_cholesky_decomp1(L) == GSL_SUCCESS;
     gsl_set_error_handler(h);
@@ -43,7 +44,8 @@ int fc_fit_sample_params(const fc_fitspec *s, const fc_fit_result *r, int k, lon
     for (int a = 0; a < np; a++) z[a] = gsl_ran_ugaussian(g);
     for (int a = 0; a < np; a++) {
       double v = r->p[a];
-      if (ok) for (int b = 0; b <= a; b++) v += gsl_matrix_get(L, (size_t)a, (size_t)b) * z[b];
+      if (ok)
+        for (int b = 0; b <= a; b++) v += gsl_matrix_get(L, (size_t)a, (size_t)b) * z[b];
       else v += r->se[a] * z[a];
       if (v < s->par[a].lo) v = s->par[a].lo;
       if (v > s->par[a].hi) v = s->par[a].hi;
@@ -56,15 +58,22 @@ int fc_fit_sample_params(const fc_fitspec *s, const fc_fit_result *r, int k, lon
   return 0;
 }
 
-typedef struct { int idx; double spread; } scored;
+typedef struct {
+  int idx;
+  double spread;
+} scored;
 static int by_spread(const void *a, const void *b) {
   const scored *x = a, *y = b;
   if (x->spread != y->spread) return x->spread < y->spread ? 1 : -1;
   return x->idx - y->idx; /* ties in a fixed order */
 }
 
-int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec *s, int nwant, fc_proposals *out, char *err, size_t errsz) {
-  if (nmodels < 2) { snprintf(err, errsz, "--propose needs at least two candidate models"); return -1; }
+int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec *s, int nwant, fc_proposals *out,
+                   char *err, size_t errsz) {
+  if (nmodels < 2) {
+    snprintf(err, errsz, "--propose needs at least two candidate models");
+    return -1;
+  }
   if (nwant > FC_PROP_MAX) nwant = FC_PROP_MAX;
   const fc_model *m = models[0];
   const int nt = m->nt;
@@ -87,7 +96,15 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
   double *pred = malloc(sizeof(double) * 3 * (size_t)nc * (size_t)nmodels);
   int *ok = malloc(sizeof(int) * (size_t)nc * (size_t)nmodels);
   scored *sc = malloc(sizeof(scored) * (size_t)nc);
-  if (!c.row || !u || !pred || !ok || !sc) { free(c.row); free(u); free(pred); free(ok); free(sc); snprintf(err, errsz, "out of memory"); return -1; }
+  if (!c.row || !u || !pred || !ok || !sc) {
+    free(c.row);
+    free(u);
+    free(pred);
+    free(ok);
+    free(sc);
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   if (s->prop_samples > 0) fc_sample_sobol_points(s->prop_samples, nt, s->seed, u);
   for (int ip = 0; ip < s->nprop_post; ip++)
     for (int k = 0; k < nper; k++) {
@@ -101,17 +118,28 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
         r->in[t].value = w;
       }
       r->nv = 3;
-      for (int a = 0; a < 3; a++) { r->sd[a] = 1; snprintf(r->vname[a], sizeof r->vname[a], "%c_N", 'X' + a); }
+      for (int a = 0; a < 3; a++) {
+        r->sd[a] = 1;
+        snprintf(r->vname[a], sizeof r->vname[a], "%c_N", 'X' + a);
+      }
     }
   for (int mi = 0; mi < nmodels; mi++) fc_fit_predict(models[mi], &c, pred + 3 * (size_t)nc * mi, ok + (size_t)nc * mi);
   int nsc = 0, nskip = 0;
   for (int i = 0; i < nc; i++) {
     int all = 1;
     for (int mi = 0; mi < nmodels; mi++) all &= ok[(size_t)nc * mi + i];
-    if (!all) { nskip++; continue; }
+    if (!all) {
+      nskip++;
+      continue;
+    }
     double mean[3] = {0, 0, 0}, v = 0;
-    for (int mi = 0; mi < nmodels; mi++) for (int a = 0; a < 3; a++) mean[a] += pred[3 * ((size_t)nc * mi + i) + a] / nmodels;
-    for (int mi = 0; mi < nmodels; mi++) for (int a = 0; a < 3; a++) { double d = pred[3 * ((size_t)nc * mi + i) + a] - mean[a]; v += d * d / nmodels; }
+    for (int mi = 0; mi < nmodels; mi++)
+      for (int a = 0; a < 3; a++) mean[a] += pred[3 * ((size_t)nc * mi + i) + a] / nmodels;
+    for (int mi = 0; mi < nmodels; mi++)
+      for (int a = 0; a < 3; a++) {
+        double d = pred[3 * ((size_t)nc * mi + i) + a] - mean[a];
+        v += d * d / nmodels;
+      }
     sc[nsc].idx = i;
     sc[nsc++].spread = sqrt(v);
   }
@@ -126,17 +154,26 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
   for (int k = 0; k < nsc && out->n < nwant; k++) {
     /* a spread within the steady states' precision tells the candidates apart by rounding alone:
        not a proposal (parameters that do not act on a tendon loading's fingertip force) */
-    if (!(sc[k].spread >= FC_PROP_MIN_SPREAD)) { out->flat = 1; break; }
+    if (!(sc[k].spread >= FC_PROP_MIN_SPREAD)) {
+      out->flat = 1;
+      break;
+    }
     const fc_fitrow *r = &c.row[sc[k].idx];
     int ip = sc[k].idx / nper;
     double t[FC_NT], nt = 0;
-    for (int i = 0; i < m->nt; i++) { t[i] = r->in[i].kind == FC_IN_WEIGHT ? r->in[i].value : 0; nt += t[i] * t[i]; }
+    for (int i = 0; i < m->nt; i++) {
+      t[i] = r->in[i].kind == FC_IN_WEIGHT ? r->in[i].value : 0;
+      nt += t[i] * t[i];
+    }
     /* not nearly the loading of one already listed at the same posture */
     int dup = 0;
     for (int j = 0; j < out->n && !dup; j++) {
       if (strcmp(out->p[j].posture, s->prop_post[ip])) continue;
       double d = 0, nj = 0;
-      for (int i = 0; i < m->nt; i++) { d += t[i] * out->p[j].t[i]; nj += out->p[j].t[i] * out->p[j].t[i]; }
+      for (int i = 0; i < m->nt; i++) {
+        d += t[i] * out->p[j].t[i];
+        nj += out->p[j].t[i] * out->p[j].t[i];
+      }
       if (d > 0.98 * sqrt(nt * nj)) dup = 1;
     }
     if (dup) continue;
@@ -145,7 +182,11 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
     memcpy(p->q, r->q, sizeof p->q);
     memcpy(p->t, t, sizeof t);
     p->spread = sc[k].spread;
-    for (int a = 0; a < 3; a++) { p->lo[a] = INFINITY; p->hi[a] = -INFINITY; p->mean[a] = 0; }
+    for (int a = 0; a < 3; a++) {
+      p->lo[a] = INFINITY;
+      p->hi[a] = -INFINITY;
+      p->mean[a] = 0;
+    }
     for (int mi = 0; mi < nmodels; mi++)
       for (int a = 0; a < 3; a++) {
         double f = pred[3 * ((size_t)nc * mi + sc[k].idx) + a];
@@ -155,6 +196,10 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
         if (mi < 16) p->pred[mi][a] = f;
       }
   }
-  free(c.row); free(u); free(pred); free(ok); free(sc);
+  free(c.row);
+  free(u);
+  free(pred);
+  free(ok);
+  free(sc);
   return 0;
 }

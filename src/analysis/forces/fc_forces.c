@@ -8,7 +8,6 @@
 #include <stdlib.h>
 #include <string.h>
 
-
 #include "fc_lp.h"
 #include "fc_reach.h"
 #include "fc_sample.h"
@@ -16,8 +15,13 @@
 
 void fc_forces_opts_default(const fc_model *m, fc_forces_opts *o) {
   memset(o, 0, sizeof *o);
-  for (int t = 0; t < m->nt; t++) { o->tlo[t] = m->fmin; o->thi[t] = m->fmax[t]; }
-  o->q[FC_MCP] = 45 * M_PI / 180; o->q[FC_PIP] = 45 * M_PI / 180; o->q[FC_DIP] = 10 * M_PI / 180;
+  for (int t = 0; t < m->nt; t++) {
+    o->tlo[t] = m->fmin;
+    o->thi[t] = m->fmax[t];
+  }
+  o->q[FC_MCP] = 45 * M_PI / 180;
+  o->q[FC_PIP] = 45 * M_PI / 180;
+  o->q[FC_DIP] = 10 * M_PI / 180;
   o->contact = FC_CONTACT_PIN;
   o->k_env = m->k_env;
   o->t_lin = 10;
@@ -32,7 +36,10 @@ int fc_forces_locked_torque(const fc_model *m, const double q[FC_NJ], const doub
   fc_load ld;
   fc_load_init(m, &ld);
   memcpy(ld.q_ref, q, sizeof ld.q_ref);
-  for (int i = 0; i < m->nt; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
+  for (int i = 0; i < m->nt; i++) {
+    ld.in[i].kind = FC_IN_WEIGHT;
+    ld.in[i].value = t[i];
+  }
   fc_load_prepare(m, &ld);
   fc_state st;
   if (fc_solve(m, &ld, 1, &st) != FC_CONVERGED) return -1;
@@ -49,12 +56,16 @@ int fc_forces_contact_state(const fc_model *m, const fc_forces_opts *o, const do
   memcpy(ld.q_rest, o->q, sizeof ld.q_rest);
   ld.contact = o->contact;
   ld.k_env = o->k_env;
-  for (int i = 0; i < m->nt; i++) { ld.in[i].kind = FC_IN_WEIGHT; ld.in[i].value = t[i]; }
+  for (int i = 0; i < m->nt; i++) {
+    ld.in[i].kind = FC_IN_WEIGHT;
+    ld.in[i].value = t[i];
+  }
   fc_load_prepare(m, &ld);
   return fc_solve(m, &ld, 0, st) == FC_CONVERGED ? 0 : -1;
 }
 
-static int contact_force(const fc_model *m, const fc_forces_opts *o, const double t[FC_NT], double f[3], double q_out[FC_NJ]) {
+static int contact_force(const fc_model *m, const fc_forces_opts *o, const double t[FC_NT], double f[3],
+                         double q_out[FC_NJ]) {
   fc_state st;
   if (fc_forces_contact_state(m, o, t, &st)) return -1;
   memcpy(f, st.ft_base, sizeof(double) * 3);
@@ -74,7 +85,9 @@ static void null_of_J(const double J[3][FC_NJ], double n[FC_NJ]) {
   double s = 0;
   for (int k = 0; k < FC_NJ; k++) {
     double A[3][3];
-    for (int r = 0; r < 3; r++) for (int c = 0, cc = 0; c < FC_NJ; c++) if (c != k) A[r][cc++] = J[r][c];
+    for (int r = 0; r < 3; r++)
+      for (int c = 0, cc = 0; c < FC_NJ; c++)
+        if (c != k) A[r][cc++] = J[r][c];
     n[k] = (k % 2 ? -1 : 1) * det3(A);
     s += n[k] * n[k];
   }
@@ -85,7 +98,12 @@ static void null_of_J(const double J[3][FC_NJ], double n[FC_NJ]) {
 /* P = (J J^T)^-1 J: the force whose J^T f is a torque in the range of J^T */
 static int pinv_J(const double J[3][FC_NJ], double P[3][FC_NJ]) {
   double A[3][3], B[3][3];
-  for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) { double s = 0; for (int k = 0; k < FC_NJ; k++) s += J[a][k] * J[b][k]; A[a][b] = s; }
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      double s = 0;
+      for (int k = 0; k < FC_NJ; k++) s += J[a][k] * J[b][k];
+      A[a][b] = s;
+    }
   double d = det3(A), tr = A[0][0] + A[1][1] + A[2][2];
   /* singular relative to the Jacobian's own scale: det(J J^T) is the product of the squared
      singular values, tr^3 bounds it; below 1e-15 of that the straight finger's rank 2 shows */
@@ -95,12 +113,21 @@ static int pinv_J(const double J[3][FC_NJ], double P[3][FC_NJ]) {
       int a1 = (b + 1) % 3, a2 = (b + 2) % 3, b1 = (a + 1) % 3, b2 = (a + 2) % 3;
       B[a][b] = (A[a1][b1] * A[a2][b2] - A[a1][b2] * A[a2][b1]) / d;
     }
-  for (int a = 0; a < 3; a++) for (int k = 0; k < FC_NJ; k++) { double s = 0; for (int b = 0; b < 3; b++) s += B[a][b] * J[b][k]; P[a][k] = s; }
+  for (int a = 0; a < 3; a++)
+    for (int k = 0; k < FC_NJ; k++) {
+      double s = 0;
+      for (int b = 0; b < 3; b++) s += B[a][b] * J[b][k];
+      P[a][k] = s;
+    }
   return 0;
 }
 
 static void fmap_eval(const fc_fmap *fm, const double t[FC_NT], double f[3]) {
-  for (int c = 0; c < 3; c++) { double s = fm->f0[c]; for (int i = 0; i < fm->nt; i++) s += fm->F[c][i] * t[i]; f[c] = s; }
+  for (int c = 0; c < 3; c++) {
+    double s = fm->f0[c];
+    for (int i = 0; i < fm->nt; i++) s += fm->F[c][i] * t[i];
+    f[c] = s;
+  }
 }
 
 /* ------------------------------------------------------------------ vertices */
@@ -109,7 +136,11 @@ int fc_forces_fmap_vertices(const fc_fmap *fm, double **forces, double **tension
   const int nc = 1 << fm->nt;
   double *fv = malloc(sizeof(double) * 3 * (size_t)(FC_NT * nc));
   double *tv = malloc(sizeof(double) * FC_NT * (size_t)(FC_NT * nc));
-  if (!fv || !tv) { free(fv); free(tv); return -1; }
+  if (!fv || !tv) {
+    free(fv);
+    free(tv);
+    return -1;
+  }
   int n = 0;
   if (fm->nE == 0) {
     // a zonotope: the images of the box's corners
@@ -126,7 +157,11 @@ int fc_forces_fmap_vertices(const fc_fmap *fm, double **forces, double **tension
       for (int k = 0; k < nc; k++) {
         if ((k >> i) & 1) continue;
         double t[FC_NT], s = fm->e;
-        for (int j = 0; j < fm->nt; j++) if (j != i) { t[j] = (k >> j) & 1 ? fm->thi[j] : fm->tlo[j]; s -= fm->E[j] * t[j]; }
+        for (int j = 0; j < fm->nt; j++)
+          if (j != i) {
+            t[j] = (k >> j) & 1 ? fm->thi[j] : fm->tlo[j];
+            s -= fm->E[j] * t[j];
+          }
         if (fm->thi[i] == fm->tlo[i]) {
           /* a fixed tendon: its "edge" is a point, on the plane only if the residual vanishes */
           t[i] = fm->tlo[i];
@@ -152,16 +187,24 @@ int fc_forces_fmap_vertices(const fc_fmap *fm, double **forces, double **tension
 /* ------------------------------------------------------------------ LPs */
 
 /* variables t (6) and, when extra, one more; rows: the equality E, then caller rows on f */
-static int lp_over_box(const fc_fmap *fm, const double c_t[FC_NT], int nrows, const double (*rows_f)[3], const double *rhs_f,
-                       int maximize, double *obj, double t[FC_NT]) {
+static int lp_over_box(const fc_fmap *fm, const double c_t[FC_NT], int nrows, const double (*rows_f)[3],
+                       const double *rhs_f, int maximize, double *obj, double t[FC_NT]) {
   double A[8 * FC_NT] = {0}, rlo[8], rhi[8]; /* columns past the model's tendons stay zero */
   int m = 0;
-  if (fm->nE) { for (int i = 0; i < fm->nt; i++) A[m * FC_NT + i] = fm->E[i]; rlo[m] = rhi[m] = fm->e; m++; }
+  if (fm->nE) {
+    for (int i = 0; i < fm->nt; i++) A[m * FC_NT + i] = fm->E[i];
+    rlo[m] = rhi[m] = fm->e;
+    m++;
+  }
   for (int r = 0; r < nrows; r++) {
     /* row . f = rhs  ->  (row F) t = rhs - row . f0 */
     double b = rhs_f[r];
     for (int c = 0; c < 3; c++) b -= rows_f[r][c] * fm->f0[c];
-    for (int i = 0; i < fm->nt; i++) { double s = 0; for (int c = 0; c < 3; c++) s += rows_f[r][c] * fm->F[c][i]; A[m * FC_NT + i] = s; }
+    for (int i = 0; i < fm->nt; i++) {
+      double s = 0;
+      for (int c = 0; c < 3; c++) s += rows_f[r][c] * fm->F[c][i];
+      A[m * FC_NT + i] = s;
+    }
     rlo[m] = rhi[m] = b;
     m++;
   }
@@ -183,7 +226,10 @@ int fc_forces_fmap_support(const fc_fmap *fm, const double d[3], double *val, do
 
 static void orthonormal_pair(const double d[3], double u1[3], double u2[3]) {
   double a[3] = {1, 0, 0};
-  if (fabs(d[0]) > 0.6) { a[0] = 0; a[1] = 1; }
+  if (fabs(d[0]) > 0.6) {
+    a[0] = 0;
+    a[1] = 1;
+  }
   double s = a[0] * d[0] + a[1] * d[1] + a[2] * d[2];
   for (int c = 0; c < 3; c++) u1[c] = a[c] - s * d[c];
   double n = sqrt(u1[0] * u1[0] + u1[1] * u1[1] + u1[2] * u1[2]);
@@ -208,7 +254,8 @@ int fc_forces_fmap_strict(const fc_fmap *fm, const double d[3], double *val, dou
   return 0;
 }
 
-int fc_forces_fmap_min_effort(const fc_fmap *fm, const double target[3], const double fmax[FC_NT], int which, double *val, double t[FC_NT]) {
+int fc_forces_fmap_min_effort(const fc_fmap *fm, const double target[3], const double fmax[FC_NT], int which,
+                              double *val, double t[FC_NT]) {
   static const double I3[3][3] = {{1, 0, 0}, {0, 1, 0}, {0, 0, 1}};
   if (which == 0) {
     double c[FC_NT] = {0};
@@ -217,18 +264,34 @@ int fc_forces_fmap_min_effort(const fc_fmap *fm, const double target[3], const d
   }
   /* minimise s with t_i / Fmax_i <= s: variables (t, s) */
   const int n = FC_NT + 1;
-  double A[(FC_NT + 4) * (FC_NT + 1)], rlo[FC_NT + 4], rhi[FC_NT + 4], c[FC_NT + 1] = {0}, xlo[FC_NT + 1] = {0}, xhi[FC_NT + 1] = {0}, x[FC_NT + 1];
+  double A[(FC_NT + 4) * (FC_NT + 1)], rlo[FC_NT + 4], rhi[FC_NT + 4], c[FC_NT + 1] = {0}, xlo[FC_NT + 1] = {0},
+                                                                                 xhi[FC_NT + 1] = {0}, x[FC_NT + 1];
   int m = 0;
-  for (int i = 0; i < fm->nt; i++) { xlo[i] = fm->tlo[i]; xhi[i] = fm->thi[i]; }
-  xlo[FC_NT] = 0; xhi[FC_NT] = 1e6; c[FC_NT] = 1;
+  for (int i = 0; i < fm->nt; i++) {
+    xlo[i] = fm->tlo[i];
+    xhi[i] = fm->thi[i];
+  }
+  xlo[FC_NT] = 0;
+  xhi[FC_NT] = 1e6;
+  c[FC_NT] = 1;
   memset(A, 0, sizeof A);
-  if (fm->nE) { for (int i = 0; i < fm->nt; i++) A[m * n + i] = fm->E[i]; rlo[m] = rhi[m] = fm->e; m++; }
+  if (fm->nE) {
+    for (int i = 0; i < fm->nt; i++) A[m * n + i] = fm->E[i];
+    rlo[m] = rhi[m] = fm->e;
+    m++;
+  }
   for (int r = 0; r < 3; r++) {
     for (int i = 0; i < fm->nt; i++) A[m * n + i] = fm->F[r][i];
     rlo[m] = rhi[m] = target[r] - fm->f0[r];
     m++;
   }
-  for (int i = 0; i < fm->nt; i++) { A[m * n + i] = 1 / fmax[i]; A[m * n + FC_NT] = -1; rlo[m] = -1e30; rhi[m] = 0; m++; }
+  for (int i = 0; i < fm->nt; i++) {
+    A[m * n + i] = 1 / fmax[i];
+    A[m * n + FC_NT] = -1;
+    rlo[m] = -1e30;
+    rhi[m] = 0;
+    m++;
+  }
   fc_lp lp = {n, m, c, A, rlo, rhi, xlo, xhi, 0};
   int s = fc_lp_solve(&lp, x, val);
   if (s == FC_LP_OPTIMAL) {
@@ -251,13 +314,17 @@ int fc_forces_directions(double (*d)[3], int n_fib) {
       for (int c = -1; c <= 1; c++) {
         if (!a && !b && !c) continue;
         double s = sqrt((double)(a * a + b * b + c * c));
-        d[n][0] = a / s; d[n][1] = b / s; d[n][2] = c / s;
+        d[n][0] = a / s;
+        d[n][1] = b / s;
+        d[n][2] = c / s;
         n++;
       }
   const double ga = M_PI * (3 - sqrt(5.0));
   for (int i = 0; i < n_fib; i++) {
     double z = 1 - 2 * (i + 0.5) / n_fib, r = sqrt(1 - z * z);
-    d[n][0] = r * cos(ga * i); d[n][1] = r * sin(ga * i); d[n][2] = z;
+    d[n][0] = r * cos(ga * i);
+    d[n][1] = r * sin(ga * i);
+    d[n][2] = z;
     n++;
   }
   return n;
@@ -273,14 +340,24 @@ static int finish_set(fc_fset *s, const double R[9], char *err, size_t errsz) {
     /* 1: no force strictly along d (the line meets the set nowhere past 1 mN), a result; an LP
        that fails is an error, never reported as that */
     const int rc = fc_forces_fmap_strict(&s->map, d, &sm->strict[k], sm->strict_t[k]);
-    if (rc < 0) { snprintf(err, errsz, "the LP of the %s strict maximum failed", fc_kin_strict_name[k]); return -1; }
+    if (rc < 0) {
+      snprintf(err, errsz, "the LP of the %s strict maximum failed", fc_kin_strict_name[k]);
+      return -1;
+    }
     sm->strict_ok[k] = rc == 0;
     e[k / 2] = k % 2 ? -1 : 1;
     sm->support_ok[k] = fc_forces_fmap_support(&s->map, e, &sm->support[k], sm->support_t[k]) == 0;
   }
   s->nverts = fc_forces_fmap_vertices(&s->map, &s->verts, &s->vtens);
-  if (s->nverts < 0) { snprintf(err, errsz, "out of memory"); return -1; }
-  if (s->nverts == 0) { memset(&s->hull, 0, sizeof s->hull); s->hull.dim = -1; return 0; } /* empty: no tension satisfies the equality */
+  if (s->nverts < 0) {
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
+  if (s->nverts == 0) {
+    memset(&s->hull, 0, sizeof s->hull);
+    s->hull.dim = -1;
+    return 0;
+  } /* empty: no tension satisfies the equality */
   return fc_hull3(s->verts, s->nverts, &s->hull, err, errsz);
 }
 
@@ -297,7 +374,16 @@ typedef struct {
   unsigned *pat;
   int *st;
 } dmax_t;
-static void dmax_free(dmax_t *D) { free(D->dir); free(D->off); free(D->v); free(D->t); free(D->f); free(D->pat); free(D->st); memset(D, 0, sizeof *D); }
+static void dmax_free(dmax_t *D) {
+  free(D->dir);
+  free(D->off);
+  free(D->v);
+  free(D->t);
+  free(D->f);
+  free(D->pat);
+  free(D->st);
+  memset(D, 0, sizeof *D);
+}
 static int dmax_resize(dmax_t *D, int cap) {
   void *p[7] = {realloc(D->dir, sizeof(double[3]) * (size_t)cap), NULL, NULL, NULL, NULL, NULL, NULL};
   if (p[0]) D->dir = p[0];
@@ -307,36 +393,61 @@ static int dmax_resize(dmax_t *D, int cap) {
   if ((p[4] = realloc(D->f, sizeof(double[3]) * (size_t)cap))) D->f = p[4];
   if ((p[5] = realloc(D->pat, sizeof(unsigned) * (size_t)cap))) D->pat = p[5];
   if ((p[6] = realloc(D->st, sizeof(int) * (size_t)cap))) D->st = p[6];
-  for (int i = 0; i < 7; i++) if (!p[i]) return -1;
+  for (int i = 0; i < 7; i++)
+    if (!p[i]) return -1;
   D->cap = cap;
   return 0;
 }
-static int dmax_alloc(dmax_t *D, int cap) { memset(D, 0, sizeof *D); return dmax_resize(D, cap); }
+static int dmax_alloc(dmax_t *D, int cap) {
+  memset(D, 0, sizeof *D);
+  return dmax_resize(D, cap);
+}
 static int dmax_grow(dmax_t *D) { return dmax_resize(D, 2 * D->cap); }
 static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, char *err, size_t errsz) {
   static const int NFIB = 100;
-  double (*dirs)[3] = malloc(sizeof(double[3]) * (26 + 100 + 12));
+  double(*dirs)[3] = malloc(sizeof(double[3]) * (26 + 100 + 12));
   fc_fset *es = &r->stat_exact;
   memset(es, 0, sizeof *es);
   int nd = dirs ? fc_forces_directions(dirs, NFIB) : 0;
   es->verts = malloc(sizeof(double) * 3 * EXACT_MAXPTS);
   es->vtens = malloc(sizeof(double) * FC_NT * EXACT_MAXPTS);
   r->exact_vpat = malloc(sizeof(unsigned) * EXACT_MAXPTS);
-  if (!dirs || !es->verts || !es->vtens || !r->exact_vpat) { free(dirs); snprintf(err, errsz, "out of memory"); return -1; }
-  for (int a = 0; a < 6; a++) { memset(dirs[nd + a], 0, sizeof dirs[0]); dirs[nd + a][a / 2] = a % 2 ? -1 : 1; }
+  if (!dirs || !es->verts || !es->vtens || !r->exact_vpat) {
+    free(dirs);
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
+  for (int a = 0; a < 6; a++) {
+    memset(dirs[nd + a], 0, sizeof dirs[0]);
+    dirs[nd + a][a / 2] = a % 2 ? -1 : 1;
+  }
   for (int a = 0; a < 6; a++) fc_kin_strict_direction(r->R, a, dirs[nd + 6 + a]);
   const int ntot = nd + 12;
   r->exact_ndir = ntot;
   int n = 0;
   /* the maxima along every direction, each pattern's LP kept across them (fc_static_max_dirs) */
   dmax_t D;
-  if (dmax_alloc(&D, EXACT_MAXPTS * 2)) { dmax_free(&D); free(dirs); snprintf(err, errsz, "out of memory"); return -1; }
-  if (fc_static_max_dirs(m, &r->ss, ntot, (const double (*)[3])dirs, D.v, D.t, D.pat, D.f, D.st)) {
-    dmax_free(&D); free(dirs); snprintf(err, errsz, "an LP of the exact static set failed"); return -1;
+  if (dmax_alloc(&D, EXACT_MAXPTS * 2)) {
+    dmax_free(&D);
+    free(dirs);
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
+  if (fc_static_max_dirs(m, &r->ss, ntot, (const double(*)[3])dirs, D.v, D.t, D.pat, D.f, D.st)) {
+    dmax_free(&D);
+    free(dirs);
+    snprintf(err, errsz, "an LP of the exact static set failed");
+    return -1;
   }
   for (int k = 0; k < ntot; k++) {
     const int st = D.st[k];
-    if (k >= nd && k < nd + 6) { es->sum.support_ok[k - nd] = st == 0; if (st == 0) { es->sum.support[k - nd] = D.v[k]; memcpy(es->sum.support_t[k - nd], D.t[k], sizeof D.t[k]); } }
+    if (k >= nd && k < nd + 6) {
+      es->sum.support_ok[k - nd] = st == 0;
+      if (st == 0) {
+        es->sum.support[k - nd] = D.v[k];
+        memcpy(es->sum.support_t[k - nd], D.t[k], sizeof D.t[k]);
+      }
+    }
     if (st) continue;
     memcpy(es->verts + 3 * n, D.f[k], sizeof D.f[k]);
     memcpy(es->vtens + FC_NT * n, D.t[k], sizeof D.t[k]);
@@ -349,13 +460,24 @@ static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, c
   double scale = 0;
   for (int i = 0; i < 3 * n; i++) scale = fmax(scale, fabs(es->verts[i]));
   /* facets that survive a round were checked already: their normals are remembered */
-  double (*seen)[4] = malloc(sizeof(double[4]) * 4 * EXACT_MAXPTS);
+  double(*seen)[4] = malloc(sizeof(double[4]) * 4 * EXACT_MAXPTS);
   int nseen = 0;
-  if (!seen) { dmax_free(&D); snprintf(err, errsz, "out of memory"); return -1; }
+  if (!seen) {
+    dmax_free(&D);
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   for (int round = 0; round < 30 && n >= 4; round++) {
     fc_hull h;
-    if (fc_hull3(es->verts, n, &h, err, errsz)) { free(seen); dmax_free(&D); return -1; }
-    if (h.dim < 3) { fc_hull_free(&h); break; }
+    if (fc_hull3(es->verts, n, &h, err, errsz)) {
+      free(seen);
+      dmax_free(&D);
+      return -1;
+    }
+    if (h.dim < 3) {
+      fc_hull_free(&h);
+      break;
+    }
     /* the round's new facet normals (a facet split into triangles once), then their maxima at once */
     int nc = 0;
     for (int fi = 0; fi < h.nf; fi++) {
@@ -368,16 +490,29 @@ static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, c
       double off = nn[0] * a[0] + nn[1] * a[1] + nn[2] * a[2];
       int known = 0;
       for (int k = 0; k < nseen && !known; k++)
-        known = fabs(seen[k][0] - nn[0]) < 1e-12 && fabs(seen[k][1] - nn[1]) < 1e-12 && fabs(seen[k][2] - nn[2]) < 1e-12 && fabs(seen[k][3] - off) < 1e-9 * (1 + scale);
+        known = fabs(seen[k][0] - nn[0]) < 1e-12 && fabs(seen[k][1] - nn[1]) < 1e-12 &&
+                fabs(seen[k][2] - nn[2]) < 1e-12 && fabs(seen[k][3] - off) < 1e-9 * (1 + scale);
       if (known) continue;
-      if (nseen < 4 * EXACT_MAXPTS) { memcpy(seen[nseen], nn, sizeof nn); seen[nseen++][3] = off; }
-      if (nc == D.cap && dmax_grow(&D)) { free(seen); fc_hull_free(&h); dmax_free(&D); snprintf(err, errsz, "out of memory"); return -1; }
+      if (nseen < 4 * EXACT_MAXPTS) {
+        memcpy(seen[nseen], nn, sizeof nn);
+        seen[nseen++][3] = off;
+      }
+      if (nc == D.cap && dmax_grow(&D)) {
+        free(seen);
+        fc_hull_free(&h);
+        dmax_free(&D);
+        snprintf(err, errsz, "out of memory");
+        return -1;
+      }
       memcpy(D.dir[nc], nn, sizeof nn);
       D.off[nc++] = off;
     }
     fc_hull_free(&h);
-    if (fc_static_max_dirs(m, &r->ss, nc, (const double (*)[3])D.dir, D.v, D.t, D.pat, D.f, D.st)) {
-      free(seen); dmax_free(&D); snprintf(err, errsz, "an LP of the exact static set failed"); return -1;
+    if (fc_static_max_dirs(m, &r->ss, nc, (const double(*)[3])D.dir, D.v, D.t, D.pat, D.f, D.st)) {
+      free(seen);
+      dmax_free(&D);
+      snprintf(err, errsz, "an LP of the exact static set failed");
+      return -1;
     }
     int added = 0;
     for (int k = 0; k < nc && n < EXACT_MAXPTS; k++) {
@@ -408,15 +543,22 @@ static int exact_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, c
   pinv_J(r->J, P);
   for (int v = 0; v < n; v++) {
     double tau[FC_NJ];
-    if (fc_forces_locked_torque(m, o->q, es->vtens + FC_NT * v, tau)) { es->check_dev = INFINITY; continue; }
+    if (fc_forces_locked_torque(m, o->q, es->vtens + FC_NT * v, tau)) {
+      es->check_dev = INFINITY;
+      continue;
+    }
     double fr[3] = {0, 0, 0}, dev = 0;
     for (int j = 0; j < FC_NJ; j++) tau[j] += r->ss.tau_extra[j];
-    for (int c = 0; c < 3; c++) for (int j = 0; j < FC_NJ; j++) fr[c] += P[c][j] * tau[j];
+    for (int c = 0; c < 3; c++)
+      for (int j = 0; j < FC_NJ; j++) fr[c] += P[c][j] * tau[j];
     for (int c = 0; c < 3; c++) dev += (fr[c] - es->verts[3 * v + c]) * (fr[c] - es->verts[3 * v + c]);
     if (sqrt(dev) > es->check_dev) es->check_dev = sqrt(dev);
   }
   r->have_exact_set = 1;
-  if (n == 0) { es->hull.dim = -1; return 0; }
+  if (n == 0) {
+    es->hull.dim = -1;
+    return 0;
+  }
   return fc_hull3(es->verts, n, &es->hull, err, errsz);
 }
 
@@ -429,7 +571,8 @@ int fc_forces_static_exists(const fc_model *m, const double q[FC_NJ]) {
   return pinv_J(k.J, P) == 0;
 }
 
-int fc_forces_static_support(const fc_model *m, const fc_forces *r, const double d[3], double *val, double t[FC_NT], long *pattern) {
+int fc_forces_static_support(const fc_model *m, const fc_forces *r, const double d[3], double *val, double t[FC_NT],
+                             long *pattern) {
   if (pattern) *pattern = -1;
   if (!r->have_exact_set) return fc_forces_fmap_support(&r->stat.map, d, val, t);
   unsigned p = 0;
@@ -438,12 +581,14 @@ int fc_forces_static_support(const fc_model *m, const fc_forces *r, const double
   return st;
 }
 
-int fc_forces_static_min_effort(const fc_model *m, const fc_forces *r, const double target[3], int which, double *val, double t[FC_NT]) {
+int fc_forces_static_min_effort(const fc_model *m, const fc_forces *r, const double target[3], int which, double *val,
+                                double t[FC_NT]) {
   if (!r->have_exact_set) return fc_forces_fmap_min_effort(&r->stat.map, target, m->fmax, which, val, t);
   return fc_static_min_effort(m, &r->ss, target, which, val, t, NULL);
 }
 
-int fc_forces_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int passive, fc_tmap *tm, char *err, size_t errsz) {
+int fc_forces_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int passive, fc_tmap *tm, char *err,
+                         size_t errsz) {
   memset(tm, 0, sizeof *tm); /* the columns past the model's tendons stay zero */
   memcpy(tm->q, q, sizeof tm->q);
   fc_kin k;
@@ -451,8 +596,15 @@ int fc_forces_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin,
   memcpy(tm->J, k.J, sizeof tm->J);
   memcpy(tm->R, k.R, sizeof tm->R);
   double t0[FC_NT] = {0}, tau0[FC_NJ];
-  for (int i = 0; i < m->nt; i++) { t0[i] = t_lin; tm->tlo[i] = m->fmin; tm->thi[i] = m->fmax[i]; }
-  if (fc_forces_locked_torque(m, q, t0, tau0)) { snprintf(err, errsz, "the locked network did not converge at the linearisation point"); return -1; }
+  for (int i = 0; i < m->nt; i++) {
+    t0[i] = t_lin;
+    tm->tlo[i] = m->fmin;
+    tm->thi[i] = m->fmax[i];
+  }
+  if (fc_forces_locked_torque(m, q, t0, tau0)) {
+    snprintf(err, errsz, "the locked network did not converge at the linearisation point");
+    return -1;
+  }
   for (int i = 0; i < m->nt; i++) {
     double t1[FC_NT], tau1[FC_NJ], h = 1e-3 * t_lin;
     memcpy(t1, t0, sizeof t1);
@@ -462,7 +614,10 @@ int fc_forces_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin,
     if (fc_forces_locked_torque(m, q, t1, tau1)) {
       t1[i] = t0[i] - h;
       h = -h;
-      if (fc_forces_locked_torque(m, q, t1, tau1)) { snprintf(err, errsz, "the locked network did not converge"); return -1; }
+      if (fc_forces_locked_torque(m, q, t1, tau1)) {
+        snprintf(err, errsz, "the locked network did not converge");
+        return -1;
+      }
     }
     for (int j = 0; j < FC_NJ; j++) tm->M[j][i] = (tau1[j] - tau0[j]) / h;
   }
@@ -500,9 +655,17 @@ static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, 
     double s = 0;
     for (int j = 0; j < FC_NJ; j++) s += n[j] * r->M[j][i];
     sm->E[i] = s;
-    for (int c = 0; c < 3; c++) { double u = 0; for (int j = 0; j < FC_NJ; j++) u += P[c][j] * r->M[j][i]; sm->F[c][i] = u; }
+    for (int c = 0; c < 3; c++) {
+      double u = 0;
+      for (int j = 0; j < FC_NJ; j++) u += P[c][j] * r->M[j][i];
+      sm->F[c][i] = u;
+    }
   }
-  for (int c = 0; c < 3; c++) { double u = 0; for (int j = 0; j < FC_NJ; j++) u += P[c][j] * tau_off[j]; sm->f0[c] = u; }
+  for (int c = 0; c < 3; c++) {
+    double u = 0;
+    for (int j = 0; j < FC_NJ; j++) u += P[c][j] * tau_off[j];
+    sm->f0[c] = u;
+  }
   if (finish_set(&r->stat, r->R, err, errsz)) return -1;
   // the network at every static vertex against the linear map (slack changes the sharing)
   for (int v = 0; v < r->stat.nverts; v++) {
@@ -516,7 +679,8 @@ static int static_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, 
     }
     /* as a force: the torque error through the pseudo-inverse's scale (N per N mm) */
     double pn = 0;
-    for (int c = 0; c < 3; c++) for (int j = 0; j < FC_NJ; j++) pn += P[c][j] * P[c][j];
+    for (int c = 0; c < 3; c++)
+      for (int j = 0; j < FC_NJ; j++) pn += P[c][j] * P[c][j];
     dev = sqrt(dev) * sqrt(pn);
     if (dev > r->stat.check_dev) r->stat.check_dev = dev;
   }
@@ -684,7 +848,11 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
     if (!r->stat_undefined) {
       // the strict maxima exact over the slack patterns (the linear map above is one pattern's)
       fc_static_set ss, sr; /* sr: every pattern the box reaches, whatever the torque balance */
-      if (exact_prepare(m, o, &ss)) { fc_static_free(&ss); snprintf(err, errsz, "the slack-pattern search of the static set failed"); return -1; }
+      if (exact_prepare(m, o, &ss)) {
+        fc_static_free(&ss);
+        snprintf(err, errsz, "the slack-pattern search of the static set failed");
+        return -1;
+      }
       double tau_p[FC_NJ];
       passive_tau(m, o, tau_p);
       if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 1, &sr)) {
@@ -732,7 +900,10 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
   }
   // compliant: tangent of the full contact steady state at t0, through the tare
   double f0[3], fp[3], fm_[3];
-  if (fc_forces_contact_state(m, o, t0, &r->lin_state)) { snprintf(err, errsz, "the contact steady state did not converge at the linearisation point"); return -1; }
+  if (fc_forces_contact_state(m, o, t0, &r->lin_state)) {
+    snprintf(err, errsz, "the contact steady state did not converge at the linearisation point");
+    return -1;
+  }
   memcpy(f0, r->lin_state.ft_base, sizeof f0);
   memcpy(r->q_reached, r->lin_state.v, sizeof r->q_reached);
   fc_fmap *cm = &r->compliant.map;
@@ -752,17 +923,31 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
       int bm = contact_force(m, o, t1, fm_, NULL) != 0;
       /* one side only where the other has no steady state (a lumbrical drawing its force from
          FDP cannot exceed it): a one-sided difference */
-      if (bp && bm) { snprintf(err, errsz, "the contact steady state did not converge"); return -1; }
+      if (bp && bm) {
+        snprintf(err, errsz, "the contact steady state did not converge");
+        return -1;
+      }
       double hs = 2 * h;
-      if (bp) { memcpy(fp, f0, sizeof fp); hs = h; }
-      if (bm) { memcpy(fm_, f0, sizeof fm_); hs = h; }
+      if (bp) {
+        memcpy(fp, f0, sizeof fp);
+        hs = h;
+      }
+      if (bm) {
+        memcpy(fm_, f0, sizeof fm_);
+        hs = h;
+      }
       for (int c = 0; c < 3; c++) (pass ? G2 : cm->F)[c][i] = (fp[c] - fm_[c]) / hs;
     }
   }
   for (int c = 0; c < 3; c++)
-    for (int i = 0; i < m->nt; i++) if (fabs(G2[c][i] - cm->F[c][i]) > r->lin_step_check) r->lin_step_check = fabs(G2[c][i] - cm->F[c][i]);
+    for (int i = 0; i < m->nt; i++)
+      if (fabs(G2[c][i] - cm->F[c][i]) > r->lin_step_check) r->lin_step_check = fabs(G2[c][i] - cm->F[c][i]);
   /* the tangent of the tared force: f(t) = f_tared(t0) + G (t - t0) */
-  for (int c = 0; c < 3; c++) { double s = f0[c]; for (int i = 0; i < m->nt; i++) s -= cm->F[c][i] * t0[i]; cm->f0[c] = s; }
+  for (int c = 0; c < 3; c++) {
+    double s = f0[c];
+    for (int i = 0; i < m->nt; i++) s -= cm->F[c][i] * t0[i];
+    cm->f0[c] = s;
+  }
   if (finish_set(&r->compliant, r->R, err, errsz)) return -1;
 
   if (o->linear_only) return 0;
@@ -771,14 +956,25 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
   double *tens = malloc(sizeof(double) * FC_NT * (size_t)(nc + ns));
   r->nl_forces = malloc(sizeof(double) * 3 * (size_t)(nc + ns));
   int *ok = calloc((size_t)(nc + ns), sizeof(int));
-  if (!tens || !r->nl_forces || !ok) { free(tens); free(ok); snprintf(err, errsz, "out of memory"); return -1; }
+  if (!tens || !r->nl_forces || !ok) {
+    free(tens);
+    free(ok);
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   memcpy(tens, r->compliant.vtens, sizeof(double) * FC_NT * (size_t)nc);
   if (ns > 0) {
     double *u = malloc(sizeof(double) * FC_NT * (size_t)ns);
-    if (!u) { free(tens); free(ok); snprintf(err, errsz, "out of memory"); return -1; }
+    if (!u) {
+      free(tens);
+      free(ok);
+      snprintf(err, errsz, "out of memory");
+      return -1;
+    }
     fc_sample_sobol_points(ns, FC_NT, o->seed, u);
     for (int s = 0; s < ns; s++)
-      for (int i = 0; i < m->nt; i++) tens[FC_NT * (nc + s) + i] = o->tlo[i] + u[FC_NT * s + i] * (o->thi[i] - o->tlo[i]);
+      for (int i = 0; i < m->nt; i++)
+        tens[FC_NT * (nc + s) + i] = o->tlo[i] + u[FC_NT * s + i] * (o->thi[i] - o->tlo[i]);
     free(u);
   }
   const int ntot = nc + ns;
@@ -787,7 +983,11 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
   /* compact the converged ones; every sample must converge, or it is reported */
   int nok = 0, nbad = 0, first_bad = -1;
   for (int s = 0; s < ntot; s++) {
-    if (!ok[s]) { if (first_bad < 0) first_bad = s; nbad++; continue; }
+    if (!ok[s]) {
+      if (first_bad < 0) first_bad = s;
+      nbad++;
+      continue;
+    }
     if (s < nc) {
       double lin[3], dv = 0;
       fmap_eval(cm, tens + FC_NT * s, lin);
@@ -799,13 +999,18 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
   }
   r->n_nonlinear = nok;
   if (nbad) {
-    size_t k = (size_t)snprintf(err, errsz, "%d of %d full-model contact solves did not converge; the first at", nbad, ntot);
-    for (int i = 0; i < m->nt && k < errsz; i++) k += (size_t)snprintf(err + k, errsz - k, " %s=weight:%g", m->tname[i], tens[FC_NT * first_bad + i]);
+    size_t k =
+        (size_t)snprintf(err, errsz, "%d of %d full-model contact solves did not converge; the first at", nbad, ntot);
+    for (int i = 0; i < m->nt && k < errsz; i++)
+      k += (size_t)snprintf(err + k, errsz - k, " %s=weight:%g", m->tname[i], tens[FC_NT * first_bad + i]);
     for (int e = 0; e < m->ne && k < errsz; e++)
       if (m->el[e].origin) {
         const char *tn = m->tname[m->el[e].from.idx];
-        k += (size_t)snprintf(err + k, errsz - k, " (%s's muscle originates on node %s of the network: a loading where it pulls harder than the tendon it arises from has no steady state; bound that tendon's minimum at least to %s's maximum with --bounds)",
-                              tn, m->node_name[m->el[e].origin - 1], tn);
+        k += (size_t)snprintf(
+            err + k, errsz - k,
+            " (%s's muscle originates on node %s of the network: a loading where it pulls harder than the tendon it "
+            "arises from has no steady state; bound that tendon's minimum at least to %s's maximum with --bounds)",
+            tn, m->node_name[m->el[e].origin - 1], tn);
         break;
       }
   }
@@ -819,11 +1024,15 @@ void fc_forces_free(fc_forces *r) {
   fc_hull_free(&r->compliant.hull);
   fc_hull_free(&r->stat.hull);
   fc_hull_free(&r->stat_exact.hull);
-  free(r->stat_exact.verts); free(r->stat_exact.vtens); free(r->exact_vpat);
+  free(r->stat_exact.verts);
+  free(r->stat_exact.vtens);
+  free(r->exact_vpat);
   fc_static_free(&r->ss);
   fc_hull_free(&r->nonlinear);
-  free(r->compliant.verts); free(r->compliant.vtens);
-  free(r->stat.verts); free(r->stat.vtens);
+  free(r->compliant.verts);
+  free(r->compliant.vtens);
+  free(r->stat.verts);
+  free(r->stat.vtens);
   free(r->nl_forces);
   memset(r, 0, sizeof *r);
 }

@@ -29,20 +29,20 @@ typedef struct {
 } fc_fmap;
 
 typedef struct {
-  double q[FC_NJ];              /* posture, rad */
-  double tlo[FC_NT], thi[FC_NT];/* tension bounds, N (a removed tendon: lo = hi = floor) */
-  fc_contact_kind contact;      /* compliant mode: pin or weld */
+  double q[FC_NJ];               /* posture, rad */
+  double tlo[FC_NT], thi[FC_NT]; /* tension bounds, N (a removed tendon: lo = hi = floor) */
+  fc_contact_kind contact;       /* compliant mode: pin or weld */
   double k_env;
-  int passive;                  /* static mode: include the passive joint torques */
-  double t_lin;                 /* tension of the linearisation point, N */
-  int nsamples;                 /* nonlinear set: Sobol samples (0: corners only) */
-  long seed;                    /* shifts the Sobol samples (0: the plain sequence) */
+  int passive;  /* static mode: include the passive joint torques */
+  double t_lin; /* tension of the linearisation point, N */
+  int nsamples; /* nonlinear set: Sobol samples (0: corners only) */
+  long seed;    /* shifts the Sobol samples (0: the plain sequence) */
   int threads;
-  int have_target;              /* least-effort tensions for this force (base frame, N) */
+  int have_target; /* least-effort tensions for this force (base frame, N) */
   double target[3];
-  int linear_only;              /* skip the full model at the corners and samples (maps, designs) */
-  int exact_static;             /* the whole static set exact even with linear_only (static maps) */
-  int compliant_only;           /* skip the static set (maps of the compliant set) */
+  int linear_only;    /* skip the full model at the corners and samples (maps, designs) */
+  int exact_static;   /* the whole static set exact even with linear_only (static maps) */
+  int compliant_only; /* skip the static set (maps of the compliant set) */
   /* the static set's MCP ab-ad balance: 0 free (the tendons balance it exactly, the classical
      definition), 1 held (a brace or frame takes any ab-ad moment), 2 within ab_deg of the posture
      (the ab-ad joint spring takes up to K_ab ab_deg of imbalance) */
@@ -57,8 +57,8 @@ int fc_forces_ab_parse(const char *s, fc_forces_opts *o);
 
 /* the LP figures every output shows, computed once per set */
 typedef struct {
-  int strict_ok[6];                       /* 0: the finger exerts no force strictly that way (above 1 mN) */
-  double strict[6], strict_t[6][FC_NT];   /* palmar dorsal radial ulnar distal proximal (distal frame) */
+  int strict_ok[6];                     /* 0: the finger exerts no force strictly that way (above 1 mN) */
+  double strict[6], strict_t[6][FC_NT]; /* palmar dorsal radial ulnar distal proximal (distal frame) */
   int support_ok[6];
   double support[6], support_t[6][FC_NT]; /* +x -x +y -y +z -z (base frame) */
 } fc_forces_summary;
@@ -67,29 +67,29 @@ typedef struct {
   fc_fmap map;
   fc_hull hull;
   fc_forces_summary sum;
-  int nverts;                   /* polytope vertices before hulling */
-  double *verts;                /* nverts x 3 forces, N */
-  double *vtens;                /* nverts x 6 tensions, N */
-  double check_dev;             /* largest deviation of the map from the full model at its vertices (N) */
+  int nverts;       /* polytope vertices before hulling */
+  double *verts;    /* nverts x 3 forces, N */
+  double *vtens;    /* nverts x 6 tensions, N */
+  double check_dev; /* largest deviation of the map from the full model at its vertices (N) */
 } fc_fset;
 
 typedef struct {
   fc_forces_opts opt;
   fc_fset compliant, stat;
-  double M[FC_NJ][FC_NT];       /* locked-network torque map, N mm per N */
-  double tau_off[FC_NJ];        /* tau(t) = M t + tau_off (passive torques in it when asked), N mm */
-  double J[3][FC_NJ];           /* tip Jacobian at the posture, mm/rad */
-  double R[9];                  /* distal frame at the posture */
-  double q_reached[FC_NJ];      /* compliant: posture reached at the linearisation point */
-  fc_state lin_state;           /* compliant: the contact steady state there (tensions for pictures) */
-  fc_hull nonlinear;            /* hull of the full model's forces (corners + samples) */
+  double M[FC_NJ][FC_NT];  /* locked-network torque map, N mm per N */
+  double tau_off[FC_NJ];   /* tau(t) = M t + tau_off (passive torques in it when asked), N mm */
+  double J[3][FC_NJ];      /* tip Jacobian at the posture, mm/rad */
+  double R[9];             /* distal frame at the posture */
+  double q_reached[FC_NJ]; /* compliant: posture reached at the linearisation point */
+  fc_state lin_state;      /* compliant: the contact steady state there (tensions for pictures) */
+  fc_hull nonlinear;       /* hull of the full model's forces (corners + samples) */
   int n_nonlinear;
-  double *nl_forces;            /* n_nonlinear x 3 */
-  double lin_step_check;        /* |G(h) - G(10 h)|, the finite-difference check of G (N/N) */
-  int stat_undefined;           /* the static set does not exist here: J has rank 2 (a straight finger) */
+  double *nl_forces;     /* n_nonlinear x 3 */
+  double lin_step_check; /* |G(h) - G(10 h)|, the finite-difference check of G (N/N) */
+  int stat_undefined;    /* the static set does not exist here: J has rank 2 (a straight finger) */
   /* the static set's strict maxima made exact over the network's slack patterns (fc_static.h):
      the largest per-pattern LP optimum, its tensions and the pattern (slack elements) bounding it */
-  int exact_npat;               /* slack patterns the tension box reaches */
+  int exact_npat; /* slack patterns the tension box reaches */
   int exact_ok[6];
   double exact[6], exact_t[6][FC_NT];
   char exact_slack[6][160];
@@ -118,13 +118,14 @@ typedef struct {
    network solved locked there (exact in the slack pattern of uniform t_lin), and the tip Jacobian */
 typedef struct {
   double q[FC_NJ];
-  double M[FC_NJ][FC_NT];       /* N mm per N */
-  double tau_off[FC_NJ];        /* N mm (passive joint torques in it when asked) */
-  double J[3][FC_NJ];           /* mm/rad */
-  double R[9];                  /* distal frame */
-  double tlo[FC_NT], thi[FC_NT];/* the tension box it is used with, N */
+  double M[FC_NJ][FC_NT];        /* N mm per N */
+  double tau_off[FC_NJ];         /* N mm (passive joint torques in it when asked) */
+  double J[3][FC_NJ];            /* mm/rad */
+  double R[9];                   /* distal frame */
+  double tlo[FC_NT], thi[FC_NT]; /* the tension box it is used with, N */
 } fc_tmap;
-int fc_forces_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int passive, fc_tmap *tm, char *err, size_t errsz);
+int fc_forces_torque_map(const fc_model *m, const double q[FC_NJ], double t_lin, int passive, fc_tmap *tm, char *err,
+                         size_t errsz);
 
 /* the tendons' joint torques with the network locked at q and tensions t as hanging weights (the
    network's own state): 0, or -1 when it does not converge */
@@ -153,14 +154,17 @@ int fc_forces_fmap_strict(const fc_fmap *fm, const double d[3], double *val, dou
 /* tensions giving f = target with least effort: minimise sum t_i/Fmax_i (which = 0) or the
    largest t_i/Fmax_i (which = 1; *val that minimum, and t, of the tensions that reach it, the
    ones of least sum t_i/Fmax_i: the minimum alone leaves the others free below it) */
-int fc_forces_fmap_min_effort(const fc_fmap *fm, const double target[3], const double fmax[FC_NT], int which, double *val, double t[FC_NT]);
+int fc_forces_fmap_min_effort(const fc_fmap *fm, const double target[3], const double fmax[FC_NT], int which,
+                              double *val, double t[FC_NT]);
 /* vertices of the image of the box (with the equality row, where the box's edges cross it) */
 int fc_forces_fmap_vertices(const fc_fmap *fm, double **forces, double **tensions);
 
 /* the static set's LPs, exact where the analysis has the whole set (have_exact_set), else over the
    torque map: max d . f (0 optimal, 1 infeasible, -1 error; *pattern -1 from the torque map) */
-int fc_forces_static_support(const fc_model *m, const fc_forces *r, const double d[3], double *val, double t[FC_NT], long *pattern);
-int fc_forces_static_min_effort(const fc_model *m, const fc_forces *r, const double target[3], int which, double *val, double t[FC_NT]);
+int fc_forces_static_support(const fc_model *m, const fc_forces *r, const double d[3], double *val, double t[FC_NT],
+                             long *pattern);
+int fc_forces_static_min_effort(const fc_model *m, const fc_forces *r, const double target[3], int which, double *val,
+                                double t[FC_NT]);
 /* the static set as shown: the exact one when computed, else the torque map's */
 const fc_fset *fc_forces_static_shown(const fc_forces *r);
 /* 1 where the static set exists at posture q: the fingertip Jacobian has rank 3 (J^T f = tau
@@ -172,8 +176,6 @@ int fc_forces_directions(double (*d)[3], int n_fib);
 
 /* writing a force-polytope analysis (tables, mesh, plots, JSON, report). */
 
-
-
 /* the headline numbers on the terminal: the exact static strict maxima (or why none), each beside the
    compliant tangent's and its corner deviation, marked where that exceeds 10 % of the value */
 void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r);
@@ -181,6 +183,7 @@ void fc_forces_json(FILE *f, const fc_model *m, const fc_forces *r);
 /* the same fields into an object the writer j has open */
 void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r);
 /* everything into dir (which must exist): compliant/, static/, summary.json, report.md */
-int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
+int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, const char *dir, const char *name,
+                    char *err, size_t errsz);
 
 #endif

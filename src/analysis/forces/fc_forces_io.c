@@ -18,7 +18,8 @@
 
 /* ------------------------------------------------------------------ tables */
 
-static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
+static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, const fc_prov *pv, const char *dir,
+                             char *err, size_t errsz) {
   const fc_fset *fs = mode ? fc_forces_static_shown(r) : &r->compliant;
   const fc_hull *h = &fs->hull;
   char p[1100];
@@ -29,7 +30,9 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "vertices.csv"))) goto bad;
   fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# %s feasible force set: hull vertices (force the finger exerts on the environment, tared)\n",
-          !mode ? "compliant" : r->have_exact_set ? "static (exact over the slack patterns: the hull of the maxima along every direction)" : "static (torque map)");
+          !mode               ? "compliant"
+          : r->have_exact_set ? "static (exact over the slack patterns: the hull of the maxima along every direction)"
+                              : "static (torque map)");
   fprintf(o.f, "fx_base_N,fy_base_N,fz_base_N,fx_distal_N,fy_distal_N,fz_distal_N\n");
   for (int i = 0; i < h->nv; i++) {
     double vd[3];
@@ -48,12 +51,15 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
   fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# %s feasible force set, N, base frame\n", mode ? "static" : "compliant");
   for (int i = 0; i < h->nv; i++) fprintf(o.f, "v %.9g %.9g %.9g\n", h->v[3 * i], h->v[3 * i + 1], h->v[3 * i + 2]);
-  for (int i = 0; i < h->nf; i++) fprintf(o.f, "f %d %d %d\n", h->f[3 * i] + 1, h->f[3 * i + 1] + 1, h->f[3 * i + 2] + 1);
+  for (int i = 0; i < h->nf; i++)
+    fprintf(o.f, "f %d %d %d\n", h->f[3 * i] + 1, h->f[3 * i + 1] + 1, h->f[3 * i + 2] + 1);
   if (fc_out_commit(&o)) goto bad;
   // every direction's maximal force and its tensions
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "directions.csv"))) goto bad;
   fc_prov_write(o.f, pv, "# ");
-  fprintf(o.f, "# maximal force along each direction (GLPK over the tension box%s); 'strict' rows: all orthogonal components zero\n",
+  fprintf(o.f,
+          "# maximal force along each direction (GLPK over the tension box%s); 'strict' rows: all orthogonal "
+          "components zero\n",
           mode && r->have_exact_set ? ", the best LP over the slack patterns" : "");
   fprintf(o.f, "set,name,dx_base,dy_base,dz_base,max_force_N,hull_support_N");
   for (int t = 0; t < m->nt; t++) fprintf(o.f, ",%s_N", m->tname[t]);
@@ -66,9 +72,23 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
       double d[3];
       const char *set, *name = "";
       char nm[32];
-      if (i < nd) { memcpy(d, dirs[i], sizeof d); set = i < 26 ? "axes_diagonals" : "fibonacci"; snprintf(nm, sizeof nm, "%d", i); name = nm; }
-      else if (i < nd + 6) { int a = i - nd; d[0] = d[1] = d[2] = 0; d[a / 2] = a % 2 ? -1 : 1; set = "base_axes"; name = (const char *[]){"+x", "-x", "+y", "-y", "+z", "-z"}[a]; }
-      else { int a = i - nd - 6; fc_kin_strict_direction(r->R, a, d); set = "distal_axes"; name = fc_kin_strict_name[a]; }
+      if (i < nd) {
+        memcpy(d, dirs[i], sizeof d);
+        set = i < 26 ? "axes_diagonals" : "fibonacci";
+        snprintf(nm, sizeof nm, "%d", i);
+        name = nm;
+      } else if (i < nd + 6) {
+        int a = i - nd;
+        d[0] = d[1] = d[2] = 0;
+        d[a / 2] = a % 2 ? -1 : 1;
+        set = "base_axes";
+        name = (const char *[]){"+x", "-x", "+y", "-y", "+z", "-z"}[a];
+      } else {
+        int a = i - nd - 6;
+        fc_kin_strict_direction(r->R, a, d);
+        set = "distal_axes";
+        name = fc_kin_strict_name[a];
+      }
       double v, t[FC_NT];
       long pat = -1;
       int s = mode ? fc_forces_static_support(m, r, d, &v, t, &pat) : fc_forces_fmap_support(&fs->map, d, &v, t);
@@ -89,9 +109,13 @@ static int write_mode_tables(const fc_model *m, const fc_forces *r, int mode, co
       double d[3];
       fc_kin_strict_direction(r->R, a, d);
       fprintf(o.f, "strict,%s,%.6f,%.6f,%.6f,", fc_kin_strict_name[a], d[0], d[1], d[2]);
-      if (sm->strict_ok[a]) fprintf(o.f, "%.9g,", sm->strict[a]); else fprintf(o.f, "infeasible,");
+      if (sm->strict_ok[a]) fprintf(o.f, "%.9g,", sm->strict[a]);
+      else fprintf(o.f, "infeasible,");
       fprintf(o.f, ",");
-      for (int tt = 0; tt < m->nt; tt++) { if (sm->strict_ok[a]) fprintf(o.f, "%.6g", sm->strict_t[a][tt]); if (tt < m->nt - 1) fputc(',', o.f); }
+      for (int tt = 0; tt < m->nt; tt++) {
+        if (sm->strict_ok[a]) fprintf(o.f, "%.6g", sm->strict_t[a][tt]);
+        if (tt < m->nt - 1) fputc(',', o.f);
+      }
       fputc('\n', o.f);
     }
   }
@@ -105,13 +129,17 @@ bad:
 
 /* ------------------------------------------------------------------ plots */
 
-static int plot_projections(const fc_forces *r, int mode, const fc_prov *pv, const char *path, char *err, size_t errsz) {
+static int plot_projections(const fc_forces *r, int mode, const fc_prov *pv, const char *path, char *err,
+                            size_t errsz) {
   const fc_fset *fs = mode ? fc_forces_static_shown(r) : &r->compliant;
   const fc_hull *h = &fs->hull;
   static const char *ax[3] = {"f#dx#u (N, distal +)", "f#dy#u (N, palmar +)", "f#dz#u (N, radial +)"};
   static const int pr[3][2] = {{0, 1}, {0, 2}, {1, 2}};
   fc_plot pl;
-  if (fc_plot_begin(&pl, pv, 1200, 1150, 2, 2)) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 1200, 1150, 2, 2)) {
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   int npts = h->nv + (mode ? 0 : r->n_nonlinear);
   double *xy = malloc(sizeof(double) * 2 * (size_t)(npts + 1)), *poly = malloc(sizeof(double) * 2 * (size_t)(npts + 2));
   double *px = malloc(sizeof(double) * (size_t)(npts + 2)), *py = malloc(sizeof(double) * (size_t)(npts + 2));
@@ -119,11 +147,24 @@ static int plot_projections(const fc_forces *r, int mode, const fc_prov *pv, con
   double plo[3], phi[3];
   for (int p = 0; p < 3; p++) {
     double lo = 1e300, hi = -1e300;
-    for (int i = 0; i < h->nv; i++) for (int c = 0; c < 2; c++) { lo = fmin(lo, h->v[3 * i + pr[p][c]]); hi = fmax(hi, h->v[3 * i + pr[p][c]]); }
-    if (!mode) for (int i = 0; i < r->n_nonlinear; i++) for (int c = 0; c < 2; c++) { lo = fmin(lo, r->nl_forces[3 * i + pr[p][c]]); hi = fmax(hi, r->nl_forces[3 * i + pr[p][c]]); }
-    if (!(hi > lo)) { lo = -1; hi = 1; }
+    for (int i = 0; i < h->nv; i++)
+      for (int c = 0; c < 2; c++) {
+        lo = fmin(lo, h->v[3 * i + pr[p][c]]);
+        hi = fmax(hi, h->v[3 * i + pr[p][c]]);
+      }
+    if (!mode)
+      for (int i = 0; i < r->n_nonlinear; i++)
+        for (int c = 0; c < 2; c++) {
+          lo = fmin(lo, r->nl_forces[3 * i + pr[p][c]]);
+          hi = fmax(hi, r->nl_forces[3 * i + pr[p][c]]);
+        }
+    if (!(hi > lo)) {
+      lo = -1;
+      hi = 1;
+    }
     double mg = 0.08 * (hi - lo);
-    plo[p] = lo - mg; phi[p] = hi + mg;
+    plo[p] = lo - mg;
+    phi[p] = hi + mg;
   }
   for (int p = 0; p < 3; p++) {
     int a = pr[p][0], b = pr[p][1];
@@ -132,28 +173,47 @@ static int plot_projections(const fc_forces *r, int mode, const fc_prov *pv, con
     snprintf(title, sizeof title, "%s: %c-%c (base frame)", mode ? "static" : "compliant", "xyz"[a], "xyz"[b]);
     fc_plot_panel(&pl, lo, hi, lo, hi, 1, ax[a], ax[b], title);
     if (!mode && r->n_nonlinear > 2) {
-      for (int i = 0; i < r->n_nonlinear; i++) { px[i] = r->nl_forces[3 * i + a]; py[i] = r->nl_forces[3 * i + b]; }
+      for (int i = 0; i < r->n_nonlinear; i++) {
+        px[i] = r->nl_forces[3 * i + a];
+        py[i] = r->nl_forces[3 * i + b];
+      }
       fc_plot_points(&pl, r->n_nonlinear, px, py, FC_C_GRAY, 0.35);
-      for (int i = 0; i < r->n_nonlinear; i++) { xy[2 * i] = px[i]; xy[2 * i + 1] = py[i]; }
+      for (int i = 0; i < r->n_nonlinear; i++) {
+        xy[2 * i] = px[i];
+        xy[2 * i + 1] = py[i];
+      }
       double ar;
       int np = fc_hull2(xy, r->n_nonlinear, poly, &ar);
-      for (int i = 0; i <= np; i++) { px[i] = poly[2 * (i % np)]; py[i] = poly[2 * (i % np) + 1]; }
+      for (int i = 0; i <= np; i++) {
+        px[i] = poly[2 * (i % np)];
+        py[i] = poly[2 * (i % np) + 1];
+      }
       fc_plot_line(&pl, np + 1, px, py, FC_C_ORANGE, 2, 1);
     }
-    for (int i = 0; i < h->nv; i++) { xy[2 * i] = h->v[3 * i + a]; xy[2 * i + 1] = h->v[3 * i + b]; }
+    for (int i = 0; i < h->nv; i++) {
+      xy[2 * i] = h->v[3 * i + a];
+      xy[2 * i + 1] = h->v[3 * i + b];
+    }
     double ar;
     int np = h->nv > 2 ? fc_hull2(xy, h->nv, poly, &ar) : 0;
-    for (int i = 0; i < h->nv; i++) { px[i] = xy[2 * i]; py[i] = xy[2 * i + 1]; }
+    for (int i = 0; i < h->nv; i++) {
+      px[i] = xy[2 * i];
+      py[i] = xy[2 * i + 1];
+    }
     fc_plot_points(&pl, h->nv, px, py, FC_C_BLUE, 0.6);
     if (np > 1) {
-      for (int i = 0; i <= np; i++) { px[i] = poly[2 * (i % np)]; py[i] = poly[2 * (i % np) + 1]; }
+      for (int i = 0; i <= np; i++) {
+        px[i] = poly[2 * (i % np)];
+        py[i] = poly[2 * (i % np) + 1];
+      }
       fc_plot_line(&pl, np + 1, px, py, FC_C_BLUE, 2, 0);
     }
     double ox[1] = {0}, oy[1] = {0};
     fc_plot_points(&pl, 1, ox, oy, FC_C_BLACK, 1.0);
   }
   /* the fourth panel: the legend and the set's figures */
-  fc_plot_blank_panel(&pl, mode ? "static set: J#uT#d f = #gt(t), posture held" : "compliant set: fingertip in contact, joints free");
+  fc_plot_blank_panel(&pl, mode ? "static set: J#uT#d f = #gt(t), posture held"
+                                : "compliant set: fingertip in contact, joints free");
   if (!mode) {
     const char *lt[3] = {"linear map: zonotope", "full model: hull", "full model: steady states"};
     const int lc[3] = {FC_C_BLUE, FC_C_ORANGE, FC_C_GRAY}, lk[3] = {0, 0, 1};
@@ -166,7 +226,8 @@ static int plot_projections(const fc_forces *r, int mode, const fc_prov *pv, con
   char line[160];
   snprintf(line, sizeof line, "dimension %d, %d vertices", h->dim, h->nv);
   fc_plot_text(&pl, 0.04, 0.58, 0, line);
-  snprintf(line, sizeof line, "volume %.4g N#u3#d, %s %.4g N#u2#d", h->volume, h->dim == 3 ? "surface area" : "area", h->area);
+  snprintf(line, sizeof line, "volume %.4g N#u3#d, %s %.4g N#u2#d", h->volume, h->dim == 3 ? "surface area" : "area",
+           h->area);
   fc_plot_text(&pl, 0.04, 0.51, 0, line);
   if (!mode) {
     snprintf(line, sizeof line, "full model: %d steady states", r->n_nonlinear);
@@ -178,21 +239,28 @@ static int plot_projections(const fc_forces *r, int mode, const fc_prov *pv, con
   }
   fc_plot_text(&pl, 0.04, 0.17, 0, "forces on the environment, tared");
   fc_plot_text(&pl, 0.04, 0.10, 0, "black dot: zero force");
-  free(xy); free(poly); free(px); free(py);
+  free(xy);
+  free(poly);
+  free(px);
+  free(py);
   return fc_plot_end(&pl, path, err, errsz);
 }
 
 static int plot_view3d(const fc_forces *r, int mode, const fc_prov *pv, const char *path, char *err, size_t errsz) {
   const fc_hull *h = mode ? &fc_forces_static_shown(r)->hull : &r->compliant.hull;
   fc_plot pl;
-  if (fc_plot_begin(&pl, pv, 800, 700, 1, 1)) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (fc_plot_begin(&pl, pv, 800, 700, 1, 1)) {
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   /* view: azimuth 35 deg about z, elevation 25 deg; screen u right, w up, depth toward the eye */
   double az = 35 * M_PI / 180, el = 25 * M_PI / 180;
   double U[3] = {-sin(az), cos(az), 0};
   double E[3] = {cos(el) * cos(az), cos(el) * sin(az), sin(el)};
   double W[3] = {E[1] * U[2] - E[2] * U[1], E[2] * U[0] - E[0] * U[2], E[0] * U[1] - E[1] * U[0]};
   double lo = 1e300, hi = -1e300;
-  double *su = malloc(sizeof(double) * (size_t)(h->nv + 1)), *sw = malloc(sizeof(double) * (size_t)(h->nv + 1)), *sd = malloc(sizeof(double) * (size_t)(h->nv + 1));
+  double *su = malloc(sizeof(double) * (size_t)(h->nv + 1)), *sw = malloc(sizeof(double) * (size_t)(h->nv + 1)),
+         *sd = malloc(sizeof(double) * (size_t)(h->nv + 1));
   for (int i = 0; i < h->nv; i++) {
     const double *v = h->v + 3 * i;
     su[i] = U[0] * v[0] + U[1] * v[1] + U[2] * v[2];
@@ -201,17 +269,33 @@ static int plot_view3d(const fc_forces *r, int mode, const fc_prov *pv, const ch
     lo = fmin(lo, fmin(su[i], sw[i]));
     hi = fmax(hi, fmax(su[i], sw[i]));
   }
-  if (!(hi > lo)) { lo = -1; hi = 1; }
+  if (!(hi > lo)) {
+    lo = -1;
+    hi = 1;
+  }
   double mg = 0.1 * (hi - lo);
   char title[160];
-  snprintf(title, sizeof title, "%s feasible force set (N)%s, view azimuth 35#uo#d, elevation 25#uo#d", mode ? "static" : "compliant",
-           h->dim == 2 ? ", flat" : h->dim == 1 ? ", a segment" : "");
+  snprintf(title, sizeof title, "%s feasible force set (N)%s, view azimuth 35#uo#d, elevation 25#uo#d",
+           mode ? "static" : "compliant",
+           h->dim == 2   ? ", flat"
+           : h->dim == 1 ? ", a segment"
+                         : "");
   fc_plot_panel(&pl, lo - mg, hi + mg, lo - mg, hi + mg, 1, "screen horizontal (N)", "screen vertical (N)", title);
   /* painter's algorithm: far facets first, shaded by the light from the eye's upper left */
   int *ord = malloc(sizeof(int) * (size_t)(h->nf + 1));
   double *depth = malloc(sizeof(double) * (size_t)(h->nf + 1));
-  for (int f = 0; f < h->nf; f++) { ord[f] = f; depth[f] = sd[h->f[3 * f]] + sd[h->f[3 * f + 1]] + sd[h->f[3 * f + 2]]; }
-  for (int i = 1; i < h->nf; i++) { int o = ord[i], j = i; while (j > 0 && depth[ord[j - 1]] > depth[o]) { ord[j] = ord[j - 1]; j--; } ord[j] = o; }
+  for (int f = 0; f < h->nf; f++) {
+    ord[f] = f;
+    depth[f] = sd[h->f[3 * f]] + sd[h->f[3 * f + 1]] + sd[h->f[3 * f + 2]];
+  }
+  for (int i = 1; i < h->nf; i++) {
+    int o = ord[i], j = i;
+    while (j > 0 && depth[ord[j - 1]] > depth[o]) {
+      ord[j] = ord[j - 1];
+      j--;
+    }
+    ord[j] = o;
+  }
   double L[3] = {E[0] + 0.4 * W[0] - 0.3 * U[0], E[1] + 0.4 * W[1] - 0.3 * U[1], E[2] + 0.4 * W[2] - 0.3 * U[2]};
   double ln = sqrt(L[0] * L[0] + L[1] * L[1] + L[2] * L[2]);
   for (int c = 0; c < 3; c++) L[c] /= ln;
@@ -233,10 +317,14 @@ static int plot_view3d(const fc_forces *r, int mode, const fc_prov *pv, const ch
      segment is drawn instead */
   if (h->dim < 3 && h->nv >= 2) {
     double *x = malloc(sizeof(double) * (size_t)(h->nv + 1)), *y = malloc(sizeof(double) * (size_t)(h->nv + 1));
-    for (int i = 0; i <= h->nv; i++) { x[i] = su[i % h->nv]; y[i] = sw[i % h->nv]; }
+    for (int i = 0; i <= h->nv; i++) {
+      x[i] = su[i % h->nv];
+      y[i] = sw[i % h->nv];
+    }
     if (h->nv >= 3) fc_plot_fill(&pl, h->nv, x, y, 110, 160, 230);
     fc_plot_line(&pl, h->nv >= 3 ? h->nv + 1 : 2, x, y, FC_C_BLACK, 1.5, 0);
-    free(x); free(y);
+    free(x);
+    free(y);
   }
   /* the base axes from the origin, 25% of the extent */
   double len = 0.25 * (hi - lo);
@@ -246,7 +334,11 @@ static int plot_view3d(const fc_forces *r, int mode, const fc_prov *pv, const ch
     fc_plot_line(&pl, 2, x, y, FC_C_RED, 2, 0);
     fc_plot_text(&pl, x[1] * 1.1, y[1] * 1.1, 0.5, an[a]);
   }
-  free(ord); free(depth); free(su); free(sw); free(sd);
+  free(ord);
+  free(depth);
+  free(su);
+  free(sw);
+  free(sd);
   return fc_plot_end(&pl, path, err, errsz);
 }
 
@@ -281,7 +373,10 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
   fc_json_end(j);
   fc_json_obj(j, "max_strict_N");
   for (int k = 0; k < 6; k++) {
-    if (!s.strict_ok[k]) { fc_json_null(j, fc_kin_strict_name[k]); continue; }
+    if (!s.strict_ok[k]) {
+      fc_json_null(j, fc_kin_strict_name[k]);
+      continue;
+    }
     fc_json_obj(j, fc_kin_strict_name[k]);
     fc_json_numf(j, "force", "%.9g", s.strict[k]);
     tensions(j, "tensions_N", m, s.strict_t[k]);
@@ -290,7 +385,10 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
   fc_json_end(j);
   static const char *sn[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
   fc_json_obj(j, "support_N");
-  for (int k = 0; k < 6; k++) { if (s.support_ok[k]) fc_json_numf(j, sn[k], "%.9g", s.support[k]); else fc_json_null(j, sn[k]); }
+  for (int k = 0; k < 6; k++) {
+    if (s.support_ok[k]) fc_json_numf(j, sn[k], "%.9g", s.support[k]);
+    else fc_json_null(j, sn[k]);
+  }
   fc_json_end(j);
   fc_json_numf(j, "map_check_N", "%.6g", fs->check_dev);
   if (r->opt.have_target) {
@@ -301,8 +399,12 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
     fc_json_end(j);
     for (int w = 0; w < 2; w++) {
       double v, t[FC_NT];
-      int st = mode ? fc_forces_static_min_effort(m, r, r->opt.target, w, &v, t) : fc_forces_fmap_min_effort(&fs->map, r->opt.target, m->fmax, w, &v, t);
-      if (st) { fc_json_null(j, obj[w]); continue; }
+      int st = mode ? fc_forces_static_min_effort(m, r, r->opt.target, w, &v, t)
+                    : fc_forces_fmap_min_effort(&fs->map, r->opt.target, m->fmax, w, &v, t);
+      if (st) {
+        fc_json_null(j, obj[w]);
+        continue;
+      }
       fc_json_obj(j, obj[w]);
       fc_json_numf(j, "objective", "%.9g", v);
       tensions(j, "tensions_N", m, t);
@@ -440,7 +542,8 @@ void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
   fc_json_end(j);
   if (r->stat_undefined) {
     fc_json_null(j, "static");
-    fc_json_str(j, "static_undefined", "the fingertip Jacobian has rank 2 at this posture (J^T f = tau has no solution for a general tau)");
+    fc_json_str(j, "static_undefined",
+                "the fingertip Jacobian has rank 2 at this posture (J^T f = tau has no solution for a general tau)");
   } else {
     fc_json_obj(j, "static");
     json_set(j, m, r, 1);
@@ -459,7 +562,10 @@ void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
     fc_json_end(j);
     fc_json_obj(j, "max_strict_N");
     for (int k = 0; k < 6; k++) {
-      if (!r->exact_ok[k]) { fc_json_null(j, fc_kin_strict_name[k]); continue; }
+      if (!r->exact_ok[k]) {
+        fc_json_null(j, fc_kin_strict_name[k]);
+        continue;
+      }
       fc_json_obj(j, fc_kin_strict_name[k]);
       fc_json_numf(j, "force", "%.9g", r->exact[k]);
       fc_json_str(j, "slack", r->exact_slack[k]);
@@ -471,7 +577,8 @@ void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
   }
 }
 
-int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz) {
+int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, const char *dir, const char *name,
+                    char *err, size_t errsz) {
   char sub[1100], p[1200];
   for (int mode = 0; mode < 2 - r->stat_undefined; mode++) {
     snprintf(sub, sizeof sub, "%s/%s", dir, mode ? "static" : "compliant");
@@ -481,9 +588,15 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
     if (plot_view3d(r, mode, pv, fc_path(p, sizeof p, sub, "view3d.png"), err, errsz)) return -1;
   }
   fc_out o;
-  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "summary.json"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "summary.json"))) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   fc_forces_json(o.f, m, r);
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_commit(&o)) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   if (r->nsets > 1) { /* the headline per parameter set, and its spread */
     const int ns = r->nsets - r->set_ndraw;
     if (fc_out_open(&o, fc_path(p, sizeof p, dir, "uncertainty.csv"))) {
@@ -500,8 +613,8 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
       for (int s = 0; s < r->nsets; s++)
         fprintf(o.f, "max_strict_%s_N,%s,%.6g\n", fc_kin_strict_name[k], r->set_name[s], r->set_val[s][k]);
       if (ns > 1)
-        fprintf(o.f, "max_strict_%s_N,min,%.6g\nmax_strict_%s_N,max,%.6g\n", fc_kin_strict_name[k], lo, fc_kin_strict_name[k],
-                hi);
+        fprintf(o.f, "max_strict_%s_N,min,%.6g\nmax_strict_%s_N,max,%.6g\n", fc_kin_strict_name[k], lo,
+                fc_kin_strict_name[k], hi);
       if (r->set_ndraw)
         fprintf(o.f, "max_strict_%s_N,p05,%.6g\nmax_strict_%s_N,p50,%.6g\nmax_strict_%s_N,p95,%.6g\n",
                 fc_kin_strict_name[k], q[0], fc_kin_strict_name[k], q[1], fc_kin_strict_name[k], q[2]);
@@ -512,36 +625,59 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
     }
   }
   // the full model's forces (the nonlinear set)
-  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "nonlinear_forces.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "nonlinear_forces.csv"))) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   fc_prov_write(o.f, pv, "# ");
-  fprintf(o.f, "# full-model contact steady states at the box corners and at Sobol samples (tared, base frame)\nfx_N,fy_N,fz_N\n");
-  for (int i = 0; i < r->n_nonlinear; i++) fprintf(o.f, "%.9g,%.9g,%.9g\n", r->nl_forces[3 * i], r->nl_forces[3 * i + 1], r->nl_forces[3 * i + 2]);
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  fprintf(o.f, "# full-model contact steady states at the box corners and at Sobol samples (tared, base "
+               "frame)\nfx_N,fy_N,fz_N\n");
+  for (int i = 0; i < r->n_nonlinear; i++)
+    fprintf(o.f, "%.9g,%.9g,%.9g\n", r->nl_forces[3 * i], r->nl_forces[3 * i + 1], r->nl_forces[3 * i + 2]);
+  if (fc_out_commit(&o)) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   // the posture, drawn at the linearisation point (every tension at t_lin, tip in contact)
   {
     char title[96];
     snprintf(title, sizeof title, "%s, all %g N", name, r->opt.t_lin);
     fc_render_opts ro = {title, r->lin_state.f_base, 0};
-    if (fc_render_png(m, &r->lin_state.net, r->lin_state.v, &ro, pv, fc_path(p, sizeof p, dir, "posture.png"), err, errsz)) return -1;
+    if (fc_render_png(m, &r->lin_state.net, r->lin_state.v, &ro, pv, fc_path(p, sizeof p, dir, "posture.png"), err,
+                      errsz))
+      return -1;
   }
   // report
-  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   FILE *f = o.f;
   fprintf(f, "# Feasible fingertip forces: %s\n\n", name);
   fc_prov_write(f, pv, "    ");
-  fprintf(f, "\nPosture (deg): ab %.1f, MCP %.1f, PIP %.1f, DIP %.1f. Model `%s`. Tension bounds (N):", r->opt.q[0] * 180 / M_PI,
-          r->opt.q[1] * 180 / M_PI, r->opt.q[2] * 180 / M_PI, r->opt.q[3] * 180 / M_PI, m->name);
-  for (int t = 0; t < m->nt; t++) fprintf(f, " %s %.3g..%.4g%s", m->tname[t], r->opt.tlo[t], r->opt.thi[t], r->opt.tlo[t] == r->opt.thi[t] ? " (removed)" : "");
+  fprintf(f, "\nPosture (deg): ab %.1f, MCP %.1f, PIP %.1f, DIP %.1f. Model `%s`. Tension bounds (N):",
+          r->opt.q[0] * 180 / M_PI, r->opt.q[1] * 180 / M_PI, r->opt.q[2] * 180 / M_PI, r->opt.q[3] * 180 / M_PI,
+          m->name);
+  for (int t = 0; t < m->nt; t++)
+    fprintf(f, " %s %.3g..%.4g%s", m->tname[t], r->opt.tlo[t], r->opt.thi[t],
+            r->opt.tlo[t] == r->opt.thi[t] ? " (removed)" : "");
   fprintf(f, ". Forces are what the finger exerts on the environment, tared, in N.\n\n");
-  fprintf(f, "| | compliant (%s, k_env %g N/mm%s) | static (J^T f = tau(t)%s) |\n|---|---|---|\n", fc_contact_name[r->opt.contact], r->opt.k_env,
-          r->opt.contact == FC_CONTACT_WELD ? ", k_rot 5e4 N mm/rad" : "", r->opt.passive ? ", passive torques included" : "");
+  fprintf(f, "| | compliant (%s, k_env %g N/mm%s) | static (J^T f = tau(t)%s) |\n|---|---|---|\n",
+          fc_contact_name[r->opt.contact], r->opt.k_env,
+          r->opt.contact == FC_CONTACT_WELD ? ", k_rot 5e4 N mm/rad" : "",
+          r->opt.passive ? ", passive torques included" : "");
   const int U = r->stat_undefined;
-  if (U) fprintf(f, "| the static set | (see the left) | **undefined here**: the fingertip Jacobian has rank 2 (the straight finger), so J^T f = tau has no solution for a general tau |\n");
+  if (U)
+    fprintf(f, "| the static set | (see the left) | **undefined here**: the fingertip Jacobian has rank 2 (the "
+               "straight finger), so J^T f = tau has no solution for a general tau |\n");
   char b1[64];
 #define SCOL(...) (U ? "-" : (snprintf(b1, sizeof b1, __VA_ARGS__), b1))
   const fc_fset *ss = fc_forces_static_shown(r);
   if (!U && r->have_exact_set)
-    fprintf(f, "| the static column | | **exact over the extensor network's %d slack patterns**: the hull of the set's maxima along %d directions, each the best LP over the patterns (the torque map of uniform %g N, one pattern's, is compared below) |\n",
+    fprintf(f,
+            "| the static column | | **exact over the extensor network's %d slack patterns**: the hull of the set's "
+            "maxima along %d directions, each the best LP over the patterns (the torque map of uniform %g N, one "
+            "pattern's, is compared below) |\n",
             r->exact_npat, r->exact_ndir, r->opt.t_lin);
   /* dimension -1: no force at all (no tension of the box meets the set's equality) */
   char fw[600];
@@ -550,9 +686,12 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
           ss->hull.dim < 0 && !U ? "empty (no tension of the box balances the torques)" : SCOL("%d", ss->hull.dim),
           fw[0] ? ": " : "", fw);
   fprintf(f, "| volume (N^3) | %.4g | %s |\n", r->compliant.hull.volume, SCOL("%.4g", ss->hull.volume));
-  fprintf(f, "| surface area (N^2; the polygon's area when flat) | %.4g | %s |\n", r->compliant.hull.area, SCOL("%.4g", ss->hull.area));
-  fprintf(f, "| hull vertices / facets | %d / %d | %s |\n", r->compliant.hull.nv, r->compliant.hull.nf, SCOL("%d / %d", ss->hull.nv, ss->hull.nf));
-  if (!U && r->have_exact_set) fprintf(f, "| static volume by the torque map of %g N (N^3) | | %.4g |\n", r->opt.t_lin, r->stat.hull.volume);
+  fprintf(f, "| surface area (N^2; the polygon's area when flat) | %.4g | %s |\n", r->compliant.hull.area,
+          SCOL("%.4g", ss->hull.area));
+  fprintf(f, "| hull vertices / facets | %d / %d | %s |\n", r->compliant.hull.nv, r->compliant.hull.nf,
+          SCOL("%d / %d", ss->hull.nv, ss->hull.nf));
+  if (!U && r->have_exact_set)
+    fprintf(f, "| static volume by the torque map of %g N (N^3) | | %.4g |\n", r->opt.t_lin, r->stat.hull.volume);
   const fc_forces_summary s0 = r->compliant.sum, s1 = r->stat.sum, s1x = ss->sum;
   for (int k = 0; k < 6; k++) {
     fprintf(f, "| max strictly %s (distal frame) | ", fc_kin_strict_name[k]);
@@ -562,11 +701,17 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
     else fprintf(f, "infeasible");
     fprintf(f, " | ");
     if (U) fprintf(f, "-");
-    else if (s1x.strict_ok[k]) fprintf(f, "%.4g", s1x.strict[k]); else fprintf(f, "infeasible");
+    else if (s1x.strict_ok[k]) fprintf(f, "%.4g", s1x.strict[k]);
+    else fprintf(f, "infeasible");
     fprintf(f, " |\n");
   }
-  fprintf(f, "| largest deviation of the linear map from the full model at its vertices (N) | %.3g (box corners) | %s |\n\n",
-          r->compliant.check_dev, SCOL(r->have_exact_set ? "%.3g (every support point's tensions, network re-solved)" : "%.3g (network re-solved at each vertex)", ss->check_dev));
+  fprintf(
+      f,
+      "| largest deviation of the linear map from the full model at its vertices (N) | %.3g (box corners) | %s |\n\n",
+      r->compliant.check_dev,
+      SCOL(r->have_exact_set ? "%.3g (every support point's tensions, network re-solved)"
+                             : "%.3g (network re-solved at each vertex)",
+           ss->check_dev));
 #undef SCOL
   if (!U) {
     if (r->opt.ab_mode == 1)
@@ -581,25 +726,34 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
               "to %.4g N mm, what the ab-ad joint spring (%g N mm/rad) takes in %g deg (the set's hull above is that "
               "of the free ab-ad).\n\n",
               r->opt.ab_deg, r->opt.ab_deg, fc_forces_ab_tol(m, &r->opt), m->kj[FC_AB], r->opt.ab_deg);
-    fprintf(f, "Static strict maxima **exact over the extensor network's slack patterns** (the union over the %d patterns the tension box "
-               "reaches; each pattern's network is linear, so each maximum is the best of one LP per pattern), against the torque "
-               "map of uniform %g N, which is one pattern's:\n\n"
-               "| direction | exact (N) | torque map of %g N (N) | slack elements at the optimum | tensions at the optimum (N) |\n|---|---|---|---|---|\n",
+    fprintf(f,
+            "Static strict maxima **exact over the extensor network's slack patterns** (the union over the %d patterns "
+            "the tension box "
+            "reaches; each pattern's network is linear, so each maximum is the best of one LP per pattern), against "
+            "the torque "
+            "map of uniform %g N, which is one pattern's:\n\n"
+            "| direction | exact (N) | torque map of %g N (N) | slack elements at the optimum | tensions at the "
+            "optimum (N) |\n|---|---|---|---|---|\n",
             r->exact_npat, r->opt.t_lin, r->opt.t_lin);
     for (int k = 0; k < 6; k++) {
       fprintf(f, "| %s | ", fc_kin_strict_name[k]);
       if (r->exact_ok[k]) fprintf(f, "%.4g", r->exact[k]);
       else fprintf(f, "none: %s", r->exact_why[k]);
       fprintf(f, " | ");
-      if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]); else fprintf(f, "infeasible");
+      if (s1.strict_ok[k]) fprintf(f, "%.4g", s1.strict[k]);
+      else fprintf(f, "infeasible");
       fprintf(f, " | %s |", r->exact_ok[k] ? r->exact_slack[k] : "");
-      if (r->exact_ok[k]) for (int t = 0; t < m->nt; t++) fprintf(f, " %s %.4g", m->tname[t], r->exact_t[k][t]);
+      if (r->exact_ok[k])
+        for (int t = 0; t < m->nt; t++) fprintf(f, " %s %.4g", m->tname[t], r->exact_t[k][t]);
       fprintf(f, " |\n");
     }
     fprintf(f, "\n");
   }
   if (r->opt.have_target) {
-    fprintf(f, "Least-effort tensions for the fingertip force (%.4g, %.4g, %.4g) N (base frame), GLPK:\n\n| definition | objective | value |", r->opt.target[0], r->opt.target[1], r->opt.target[2]);
+    fprintf(f,
+            "Least-effort tensions for the fingertip force (%.4g, %.4g, %.4g) N (base frame), GLPK:\n\n| definition | "
+            "objective | value |",
+            r->opt.target[0], r->opt.target[1], r->opt.target[2]);
     for (int t = 0; t < m->nt; t++) fprintf(f, " %s (N) |", m->tname[t]);
     fprintf(f, "\n|---|---|---|");
     for (int t = 0; t < m->nt; t++) fprintf(f, "---|");
@@ -607,16 +761,24 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
     for (int mode = 0; mode < 2 - U; mode++)
       for (int w = 0; w < 2; w++) {
         double v, t[FC_NT];
-        int st = mode ? fc_forces_static_min_effort(m, r, r->opt.target, w, &v, t) : fc_forces_fmap_min_effort(&r->compliant.map, r->opt.target, m->fmax, w, &v, t);
+        int st = mode ? fc_forces_static_min_effort(m, r, r->opt.target, w, &v, t)
+                      : fc_forces_fmap_min_effort(&r->compliant.map, r->opt.target, m->fmax, w, &v, t);
         fprintf(f, "| %s | %s | ", mode ? "static" : "compliant", w ? "min max t/Fmax" : "min sum t/Fmax");
-        if (st) { fprintf(f, "infeasible |"); for (int k = 0; k < m->nt; k++) fprintf(f, " |"); fprintf(f, "\n"); continue; }
+        if (st) {
+          fprintf(f, "infeasible |");
+          for (int k = 0; k < m->nt; k++) fprintf(f, " |");
+          fprintf(f, "\n");
+          continue;
+        }
         fprintf(f, "%.4g |", v);
         for (int k = 0; k < m->nt; k++) fprintf(f, " %.4g |", t[k]);
         fprintf(f, "\n");
       }
-    fprintf(f, "\nThe least largest ratio leaves the other tensions free below it: the min max rows give, of the tensions that reach it, those of least sum t/Fmax (a second LP).\n\n");
+    fprintf(f, "\nThe least largest ratio leaves the other tensions free below it: the min max rows give, of the "
+               "tensions that reach it, those of least sum t/Fmax (a second LP).\n\n");
   }
-  fprintf(f, "Compliant map (tangent of the tared force at uniform %g N tensions), f = G t + f0, N per N, columns", r->opt.t_lin);
+  fprintf(f, "Compliant map (tangent of the tared force at uniform %g N tensions), f = G t + f0, N per N, columns",
+          r->opt.t_lin);
   for (int t = 0; t < m->nt; t++) fprintf(f, " %s", m->tname[t]);
   fprintf(f, ":\n\n");
   for (int c = 0; c < 3; c++) {
@@ -650,23 +812,39 @@ int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, co
     }
     fprintf(f, "\n");
   }
-  fprintf(f, "\n![the finger at the linearisation point, every tendon at %g N, in contact](posture.png)\n", r->opt.t_lin);
-  fprintf(f, "\nPosture reached under the pin at the linearisation point (deg): %.2f %.2f %.2f %.2f (a pinned four-joint finger drifts along its folding motion).\n",
-          r->q_reached[0] * 180 / M_PI, r->q_reached[1] * 180 / M_PI, r->q_reached[2] * 180 / M_PI, r->q_reached[3] * 180 / M_PI);
-  fprintf(f, "Finite-difference check of G (steps 0.01 and 0.1 N): largest difference %.2g N/N.\n\n", r->lin_step_check);
-  fprintf(f, "Nonlinear set: %d full-model steady states (64 box corners and Sobol samples of the box): volume %.4g N^3, ", r->n_nonlinear, r->nonlinear.volume);
-  if (r->compliant.hull.volume > 0) fprintf(f, "%.3g times the zonotope's.\n\n", r->nonlinear.volume / r->compliant.hull.volume);
+  fprintf(f, "\n![the finger at the linearisation point, every tendon at %g N, in contact](posture.png)\n",
+          r->opt.t_lin);
+  fprintf(f,
+          "\nPosture reached under the pin at the linearisation point (deg): %.2f %.2f %.2f %.2f (a pinned four-joint "
+          "finger drifts along its folding motion).\n",
+          r->q_reached[0] * 180 / M_PI, r->q_reached[1] * 180 / M_PI, r->q_reached[2] * 180 / M_PI,
+          r->q_reached[3] * 180 / M_PI);
+  fprintf(f, "Finite-difference check of G (steps 0.01 and 0.1 N): largest difference %.2g N/N.\n\n",
+          r->lin_step_check);
+  fprintf(f,
+          "Nonlinear set: %d full-model steady states (64 box corners and Sobol samples of the box): volume %.4g N^3, ",
+          r->n_nonlinear, r->nonlinear.volume);
+  if (r->compliant.hull.volume > 0)
+    fprintf(f, "%.3g times the zonotope's.\n\n", r->nonlinear.volume / r->compliant.hull.volume);
   else if (r->nonlinear.volume > 0)
-    fprintf(f, "where the zonotope is flat (dimension %d): the linear map misses what the full model reaches.\n\n", r->compliant.hull.dim);
+    fprintf(f, "where the zonotope is flat (dimension %d): the linear map misses what the full model reaches.\n\n",
+            r->compliant.hull.dim);
   else {
     int free_t = 0;
     for (int t = 0; t < m->nt; t++) free_t += r->opt.thi[t] > r->opt.tlo[t];
-    fprintf(f, "and the zonotope is flat too (dimension %d): neither set has a volume here (%d tendon%s of the box %s room to vary).\n\n", r->compliant.hull.dim, free_t,
-            free_t == 1 ? "" : "s", free_t == 1 ? "has" : "have");
+    fprintf(f,
+            "and the zonotope is flat too (dimension %d): neither set has a volume here (%d tendon%s of the box %s "
+            "room to vary).\n\n",
+            r->compliant.hull.dim, free_t, free_t == 1 ? "" : "s", free_t == 1 ? "has" : "have");
   }
   fprintf(f, "![compliant projections](compliant/projections.png)\n\n![compliant 3-D](compliant/view3d.png)\n\n");
-  if (!r->stat_undefined) fprintf(f, "![static projections](static/projections.png)\n\n![static 3-D](static/view3d.png)\n\n");
-  fprintf(f, "Tables: `compliant/` and `static/` each hold vertices.csv, facets.csv, polytope.obj, directions.csv; nonlinear_forces.csv; summary.json.\n");
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (!r->stat_undefined)
+    fprintf(f, "![static projections](static/projections.png)\n\n![static 3-D](static/view3d.png)\n\n");
+  fprintf(f, "Tables: `compliant/` and `static/` each hold vertices.csv, facets.csv, polytope.obj, directions.csv; "
+             "nonlinear_forces.csv; summary.json.\n");
+  if (fc_out_commit(&o)) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   return 0;
 }

@@ -14,7 +14,15 @@
 #include <stdio.h>
 #include "fc_io.h"
 
-typedef enum { FC_JOB_FORCES = 0, FC_JOB_REACH, FC_JOB_COUPLING, FC_JOB_EXPERIMENT, FC_JOB_MAP, FC_JOB_FIT, FC_JOB_POPULATION } fc_job_type;
+typedef enum {
+  FC_JOB_FORCES = 0,
+  FC_JOB_REACH,
+  FC_JOB_COUPLING,
+  FC_JOB_EXPERIMENT,
+  FC_JOB_MAP,
+  FC_JOB_FIT,
+  FC_JOB_POPULATION
+} fc_job_type;
 
 typedef struct {
   fc_job_type type;
@@ -25,7 +33,7 @@ typedef struct {
   double tlo[FC_NT], thi[FC_NT]; /* N; NAN = the model's default */
   int without[FC_NT];
   fc_contact_kind contact;
-  double k_env;                  /* 0 = the model's */
+  double k_env; /* 0 = the model's */
   int passive;
   /* forces, map, coupling: the other sets of the spread ("" the shipped ones, "none"), and a fit
      folder whose posterior draws join them ("" none); fc_job_sets_opt sets both */
@@ -35,30 +43,30 @@ typedef struct {
   double ab_deg;
   int samples, threads, force, json;
   long seed;
-  int space_excursion;           /* reach: sample excursions instead of tensions */
-  double exc_max;                /* reach: excursion box 0..exc_max mm */
-  int fingers;                   /* coupling population */
-  fc_perturb pert;               /* coupling: how the population's fingers are drawn */
-  double pull_fdp, pull_ed;      /* coupling protocol: FDP pull to flex, ED pull to extend (mm) */
-  int steps;                     /* coupling: steady states per branch */
-  int have_target;               /* forces: least-effort tensions for this fingertip force */
-  double target[3];              /* N, base frame */
+  int space_excursion;      /* reach: sample excursions instead of tensions */
+  double exc_max;           /* reach: excursion box 0..exc_max mm */
+  int fingers;              /* coupling population */
+  fc_perturb pert;          /* coupling: how the population's fingers are drawn */
+  double pull_fdp, pull_ed; /* coupling protocol: FDP pull to flex, ED pull to extend (mm) */
+  int steps;                /* coupling: steady states per branch */
+  int have_target;          /* forces: least-effort tensions for this fingertip force */
+  double target[3];         /* N, base frame */
   /* experiment (a protocol of docs/model.md section 8) */
-  int experiment;                /* FC_EXP_* of fc_experiment.h */
-  char models[512];              /* comma-separated sets it runs with */
-  int quick;                     /* reduced size (the test suite) */
+  int experiment;   /* FC_EXP_* of fc_experiment.h */
+  char models[512]; /* comma-separated sets it runs with */
+  int quick;        /* reduced size (the test suite) */
   /* map: posture grid */
   double mcp_lo, mcp_hi, pip_lo, pip_hi, step_deg; /* deg */
-  int dip_fixed;                 /* 0: DIP = dip_ratio x PIP; 1: DIP = dip_deg */
+  int dip_fixed;                                   /* 0: DIP = dip_ratio x PIP; 1: DIP = dip_deg */
   double dip_ratio, dip_deg;
-  int map_static;                /* 0: the compliant zonotope; 1: the static set */
+  int map_static; /* 0: the compliant zonotope; 1: the static set */
   /* fit: a fit file, optionally its base model replaced (model_given) or topologies ranked */
   char fit[512];
   /* population: a population file (beside the analysis file when relative) */
   char population[1100];
   char topologies[1024];
   int model_given;
-  int propose;                   /* fit: the next experiment's loadings to list (0: none) */
+  int propose; /* fit: the next experiment's loadings to list (0: none) */
   /* where the settings came from, for the messages of checks made once the model is open: the
      analysis file and the line of each key (0: the command line), and the file of the bounds */
   char src[512], bsrc[512];
@@ -93,8 +101,6 @@ int fc_job_sets_opt(fc_job *j, const char *key, const char *val, char *err, size
 
 /* running an analysis job: every input checked first (model, posture, bounds,
  * counts), the output folder prepared only then, the analysis run and its files written. */
-
-
 
 /* FC_RC_OK, or what failed (fc_rc.h: bad input, not converged, out of memory, I/O) with err. The
    job's JSON (with json) and what it did (the folder written) go to out (NULL: nowhere); the

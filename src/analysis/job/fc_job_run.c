@@ -20,9 +20,9 @@
 
 fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_t errsz) {
   fc_prov pv[1] = {fc_prov_of(prov)}; /* the command line's, with the job's model and seed */
-  if (j->type == FC_JOB_FIT) /* the fit file names its base model; model = replaces it */
-    return fc_fit_job(j->fit, j->model_given ? j->model : NULL, j->topologies[0] ? j->topologies : NULL, j->out[0] ? j->out : NULL,
-                      j->force, j->threads, j->quick, j->propose, pv, out, err, errsz);
+  if (j->type == FC_JOB_FIT)          /* the fit file names its base model; model = replaces it */
+    return fc_fit_job(j->fit, j->model_given ? j->model : NULL, j->topologies[0] ? j->topologies : NULL,
+                      j->out[0] ? j->out : NULL, j->force, j->threads, j->quick, j->propose, pv, out, err, errsz);
   if (j->type == FC_JOB_POPULATION) {
     fc_popjob_opts o = {0};
     o.out = j->out[0] ? j->out : NULL;
@@ -58,7 +58,8 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     if (fc_tendon_index(&m, fc_known_tendon[k]) < 0) {
       char names[160];
       fc_tendon_list(&m, names, sizeof names);
-      snprintf(err, errsz, "tendon %s (in the bounds or without) is not a tendon of model %s (%s)", fc_known_tendon[k], m.name, names);
+      snprintf(err, errsz, "tendon %s (in the bounds or without) is not a tendon of model %s (%s)", fc_known_tendon[k],
+               m.name, names);
       goto out;
     }
   }
@@ -70,8 +71,10 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     hi[t] = isnan(jhi) ? m.fmax[t] : jhi;
     if (!(hi[t] >= lo[t])) {
       char at[600];
-      fc_job_where(j->bsrc, k >= 0 ? (j->line_tlo[k] > j->line_thi[k] ? j->line_tlo[k] : j->line_thi[k]) : 0, at, sizeof at);
-      snprintf(err, errsz, "%sbounds of %s: %g..%g N is empty or reversed (the floor is %g N)", at, m.tname[t], lo[t], hi[t], m.fmin);
+      fc_job_where(j->bsrc, k >= 0 ? (j->line_tlo[k] > j->line_thi[k] ? j->line_tlo[k] : j->line_thi[k]) : 0, at,
+                   sizeof at);
+      snprintf(err, errsz, "%sbounds of %s: %g..%g N is empty or reversed (the floor is %g N)", at, m.tname[t], lo[t],
+               hi[t], m.fmin);
       goto out;
     }
     if (without[t]) lo[t] = hi[t] = m.fmin;
@@ -82,9 +85,18 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     snprintf(err, errsz, "%s%s%s", at, at[0] ? "[analysis] posture: " : "", msg);
     goto out;
   }
-  if (j->type == FC_JOB_REACH && j->samples < 3) { snprintf(err, errsz, "samples = %d: a reachable set needs at least 3", j->samples); goto out; }
-  if (j->type == FC_JOB_FORCES && j->samples < 1) { snprintf(err, errsz, "samples = %d: the nonlinear force set needs at least 1 sample", j->samples); goto out; }
-  if (j->type == FC_JOB_COUPLING && j->fingers < 1) { snprintf(err, errsz, "fingers = %d: need at least 1", j->fingers); goto out; }
+  if (j->type == FC_JOB_REACH && j->samples < 3) {
+    snprintf(err, errsz, "samples = %d: a reachable set needs at least 3", j->samples);
+    goto out;
+  }
+  if (j->type == FC_JOB_FORCES && j->samples < 1) {
+    snprintf(err, errsz, "samples = %d: the nonlinear force set needs at least 1 sample", j->samples);
+    goto out;
+  }
+  if (j->type == FC_JOB_COUPLING && j->fingers < 1) {
+    snprintf(err, errsz, "fingers = %d: need at least 1", j->fingers);
+    goto out;
+  }
   char dir[600];
   if (j->out[0]) snprintf(dir, sizeof dir, "%s", j->out);
   else snprintf(dir, sizeof dir, "outputs/%s", j->name);
@@ -97,19 +109,23 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     /* a static map holds each posture: a contact there would be silently left out */
     char at[600];
     fc_job_where(j->src, j->line_contact, at, sizeof at);
-    snprintf(err, errsz, "%scontact %s: a static map holds each posture (J^T f = tau(t)) and has no contact; the contact is the compliant set's (set compliant)", at,
-             j->contact == FC_CONTACT_WELD ? "weld" : "pin");
+    snprintf(err, errsz,
+             "%scontact %s: a static map holds each posture (J^T f = tau(t)) and has no contact; the contact is the "
+             "compliant set's (set compliant)",
+             at, j->contact == FC_CONTACT_WELD ? "weld" : "pin");
     goto out;
   }
   if (j->type == FC_JOB_MAP) { /* the grid is checked, then computed, and only then the folder made */
     fc_forces_opts o;
     fc_forces_opts_default(&m, &o);
-    memcpy(o.tlo, lo, sizeof lo); memcpy(o.thi, hi, sizeof hi);
+    memcpy(o.tlo, lo, sizeof lo);
+    memcpy(o.thi, hi, sizeof hi);
     o.contact = j->contact;
     if (j->k_env > 0) o.k_env = j->k_env;
     o.passive = j->passive;
     fc_map mp;
-    const fc_map_grid g = {j->mcp_lo, j->mcp_hi, j->pip_lo, j->pip_hi, j->step_deg, j->dip_fixed, j->dip_ratio, j->dip_deg, j->map_static, j->threads};
+    const fc_map_grid g = {j->mcp_lo,    j->mcp_hi,    j->pip_lo,  j->pip_hi,     j->step_deg,
+                           j->dip_fixed, j->dip_ratio, j->dip_deg, j->map_static, j->threads};
     fc_rc r = fc_map_run(&m, &o, &g, &mp, err, errsz);
     if (r == FC_RC_BADINPUT && (j->line_grid || j->line_dip)) { /* the grid or the DIP rule: where it was given */
       char at[600], m2[1024];
@@ -117,8 +133,15 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
       snprintf(m2, sizeof m2, "%s%s", at, err);
       snprintf(err, errsz, "%s", m2);
     }
-    if (r) { fc_map_free(&mp); rc = r; goto out; }
-    if (fc_outdir_begin(&od, dir, j->force, err, errsz)) { fc_map_free(&mp); goto out; }
+    if (r) {
+      fc_map_free(&mp);
+      rc = r;
+      goto out;
+    }
+    if (fc_outdir_begin(&od, dir, j->force, err, errsz)) {
+      fc_map_free(&mp);
+      goto out;
+    }
     rc = FC_RC_IO;
     if (fc_map_write(&m, &mp, &os, pv, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) {
       fc_map_free(&mp);
@@ -146,7 +169,8 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     fc_forces_opts o;
     fc_forces_opts_default(&m, &o);
     memcpy(o.q, q, sizeof q);
-    memcpy(o.tlo, lo, sizeof lo); memcpy(o.thi, hi, sizeof hi);
+    memcpy(o.tlo, lo, sizeof lo);
+    memcpy(o.thi, hi, sizeof hi);
     o.contact = j->contact;
     if (j->k_env > 0) o.k_env = j->k_env;
     o.passive = j->passive;
@@ -158,7 +182,10 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     o.have_target = j->have_target;
     memcpy(o.target, j->target, sizeof o.target);
     fc_forces r;
-    if (fc_forces_run(&m, &o, &r, err, errsz)) { fc_forces_free(&r); goto out; }
+    if (fc_forces_run(&m, &o, &r, err, errsz)) {
+      fc_forces_free(&r);
+      goto out;
+    }
     /* the headline on the other sets too (the shipped ones, a fit's posterior draws): its spread */
     if (!r.stat_undefined) {
       r.nsets = 1;
@@ -188,24 +215,40 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     }
     if (j->json && out) fc_forces_json(out, &m, &r);
     if (write_files) rc = FC_RC_IO;
-    if (write_files && fc_forces_write(&m, &r, pv, sd, j->name, err, errsz)) { fc_forces_free(&r); goto out; }
+    if (write_files && fc_forces_write(&m, &r, pv, sd, j->name, err, errsz)) {
+      fc_forces_free(&r);
+      goto out;
+    }
     if (write_files && !j->json && out) fc_forces_headline(out, &m, &r);
     fc_forces_free(&r);
   } else if (j->type == FC_JOB_REACH) {
     fc_reach r;
     double elo[FC_NT], ehi[FC_NT];
-    for (int t = 0; t < FC_NT; t++) { elo[t] = 0; ehi[t] = t < m.nt && !without[t] ? j->exc_max : 0; }
-    if (fc_reach_run(&m, j->samples, j->space_excursion, j->space_excursion ? elo : lo, j->space_excursion ? ehi : hi, j->seed, j->threads, &r, err, errsz)) { fc_reach_free(&r); goto out; }
+    for (int t = 0; t < FC_NT; t++) {
+      elo[t] = 0;
+      ehi[t] = t < m.nt && !without[t] ? j->exc_max : 0;
+    }
+    if (fc_reach_run(&m, j->samples, j->space_excursion, j->space_excursion ? elo : lo, j->space_excursion ? ehi : hi,
+                     j->seed, j->threads, &r, err, errsz)) {
+      fc_reach_free(&r);
+      goto out;
+    }
     if (write_files) rc = FC_RC_IO;
-    if (write_files && fc_reach_write(&m, &r, pv, sd, j->name, err, errsz)) { fc_reach_free(&r); goto out; }
+    if (write_files && fc_reach_write(&m, &r, pv, sd, j->name, err, errsz)) {
+      fc_reach_free(&r);
+      goto out;
+    }
     if (j->json && out) {
       fc_json js;
       fc_json_begin(&js, out, 0);
       fc_json_obj(&js, NULL);
       fc_json_int(&js, "samples", r.n);
       fc_json_int(&js, "failed", r.nfail);
-      const char *const key[7] = {"hull_mcp_pip_dip_deg3", "occupancy_mcp_pip_dip_deg3", "area_pip_dip_deg2", "area_mcp_pip_deg2", "area_ab_mcp_deg2", "tip_volume_mm3", "tip_sagittal_mm2"};
-      const double val[7] = {r.vol_mpd_deg3, r.occ_mpd_deg3, r.area_pd_deg2, r.area_mp_deg2, r.area_am_deg2, r.vol_tip_mm3, r.area_sag_mm2};
+      const char *const key[7] = {"hull_mcp_pip_dip_deg3", "occupancy_mcp_pip_dip_deg3", "area_pip_dip_deg2",
+                                  "area_mcp_pip_deg2",     "area_ab_mcp_deg2",           "tip_volume_mm3",
+                                  "tip_sagittal_mm2"};
+      const double val[7] = {r.vol_mpd_deg3, r.occ_mpd_deg3, r.area_pd_deg2, r.area_mp_deg2,
+                             r.area_am_deg2, r.vol_tip_mm3,  r.area_sag_mm2};
       for (int q = 0; q < 7; q++) fc_json_numf(&js, key[q], "%.6g", val[q]);
       fc_json_end(&js);
     }
@@ -213,7 +256,16 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
   } else {
     fc_coupling c;
     int rs = j->samples > 0 ? j->samples : 2000;
-    if (fc_coupling_run(&m, &(fc_coupling_opts){.fingers = j->fingers, .pert = j->pert, .pull_fdp = j->pull_fdp, .pull_ed = j->pull_ed, .steps = j->steps, .seed = j->seed, .threads = j->threads, .reach_samples = rs}, &c, err, errsz)) {
+    if (fc_coupling_run(&m,
+                        &(fc_coupling_opts){.fingers = j->fingers,
+                                            .pert = j->pert,
+                                            .pull_fdp = j->pull_fdp,
+                                            .pull_ed = j->pull_ed,
+                                            .steps = j->steps,
+                                            .seed = j->seed,
+                                            .threads = j->threads,
+                                            .reach_samples = rs},
+                        &c, err, errsz)) {
       fc_coupling_free(&c);
       goto out;
     }
@@ -222,7 +274,16 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
       const fc_perturb none = {0, 0, 0, 0};
       fc_coupling cs;
       char e2[600];
-      const int ok = fc_coupling_run(&os.m[s], &(fc_coupling_opts){.fingers = 1, .pert = none, .pull_fdp = j->pull_fdp, .pull_ed = j->pull_ed, .steps = j->steps, .seed = j->seed, .threads = 1, .reach_samples = 0}, &cs, e2, sizeof e2) == 0 &&
+      const int ok = fc_coupling_run(&os.m[s],
+                                     &(fc_coupling_opts){.fingers = 1,
+                                                         .pert = none,
+                                                         .pull_fdp = j->pull_fdp,
+                                                         .pull_ed = j->pull_ed,
+                                                         .steps = j->steps,
+                                                         .seed = j->seed,
+                                                         .threads = 1,
+                                                         .reach_samples = 0},
+                                     &cs, e2, sizeof e2) == 0 &&
                      cs.ok[0] == 1;
       snprintf(c.set_name[c.set_n], sizeof c.set_name[0], "%s", os.m[s].name);
       c.set_slope[c.set_n++] = ok ? cs.slope_nominal : NAN;
@@ -231,7 +292,10 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     }
     snprintf(c.set_posterior, sizeof c.set_posterior, "%s", os.posterior);
     if (write_files) rc = FC_RC_IO;
-    if (write_files && fc_coupling_write(&m, &c, pv, sd, j->name, err, errsz)) { fc_coupling_free(&c); goto out; }
+    if (write_files && fc_coupling_write(&m, &c, pv, sd, j->name, err, errsz)) {
+      fc_coupling_free(&c);
+      goto out;
+    }
     if (j->json && out) {
       fc_json js;
       fc_json_begin(&js, out, 0);

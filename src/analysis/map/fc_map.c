@@ -15,25 +15,39 @@
 #include "fc_render.h"
 
 static const double DEG = M_PI / 180.0;
-const char *const fc_map_qname[FC_MAP_NQ] = {"volume_N3", "palmar_N", "distal_N", "dorsal_N", "condition", "full_volume_N3", "deviation_N"};
-static const char *const qtitle[FC_MAP_NQ] = {"force-set volume (N^3)", "largest strictly palmar force (N)",
-                                              "largest strictly distal force (N)", "largest strictly dorsal force (N)",
-                                              "condition number of the force map", "full model at the box corners: hull volume (N^3)",
+const char *const fc_map_qname[FC_MAP_NQ] = {"volume_N3", "palmar_N",       "distal_N",   "dorsal_N",
+                                             "condition", "full_volume_N3", "deviation_N"};
+static const char *const qtitle[FC_MAP_NQ] = {"force-set volume (N^3)",
+                                              "largest strictly palmar force (N)",
+                                              "largest strictly distal force (N)",
+                                              "largest strictly dorsal force (N)",
+                                              "condition number of the force map",
+                                              "full model at the box corners: hull volume (N^3)",
                                               "largest deviation of the linear map from the full model (N)"};
-static const char *const qshort[FC_MAP_NQ] = {"set volume (N^3)", "max strictly palmar (N)", "max strictly distal (N)", "max strictly dorsal (N)",
-                                              "condition of the map", "full model, corner hull volume (N^3)", "linear vs full model, corners (N)"};
+static const char *const qshort[FC_MAP_NQ] = {"set volume (N^3)",
+                                              "max strictly palmar (N)",
+                                              "max strictly distal (N)",
+                                              "max strictly dorsal (N)",
+                                              "condition of the map",
+                                              "full model, corner hull volume (N^3)",
+                                              "linear vs full model, corners (N)"};
 
 static double condition(const double F[3][FC_NT]) {
   gsl_matrix *A = gsl_matrix_alloc(FC_NT, 3), *V = gsl_matrix_alloc(3, 3);
   gsl_vector *S = gsl_vector_alloc(3), *w = gsl_vector_alloc(3);
-  for (int i = 0; i < FC_NT; i++) for (int c = 0; c < 3; c++) gsl_matrix_set(A, i, c, F[c][i]); /* zero past the model's tendons */
+  for (int i = 0; i < FC_NT; i++)
+    for (int c = 0; c < 3; c++) gsl_matrix_set(A, i, c, F[c][i]); /* zero past the model's tendons */
   gsl_linalg_SV_decomp(A, V, S, w);
   double s0 = gsl_vector_get(S, 0), s2 = gsl_vector_get(S, 2);
-  gsl_matrix_free(A); gsl_matrix_free(V); gsl_vector_free(S); gsl_vector_free(w);
+  gsl_matrix_free(A);
+  gsl_matrix_free(V);
+  gsl_vector_free(S);
+  gsl_vector_free(w);
   return s2 > 1e-12 * s0 ? s0 / s2 : INFINITY;
 }
 
-fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_grid *g, fc_map *r, char *err, size_t errsz) {
+fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_grid *g, fc_map *r, char *err,
+                 size_t errsz) {
   const double mcp_lo = g->mcp_lo, mcp_hi = g->mcp_hi, pip_lo = g->pip_lo, pip_hi = g->pip_hi, step = g->step_deg;
   const double dip_ratio = g->dip_ratio, dip_deg = g->dip_deg;
   const int dip_fixed = g->dip_fixed, use_static = g->use_static, threads = g->threads;
@@ -41,29 +55,42 @@ fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_gri
   memset(r, 0, sizeof *r);
   r->nm = (int)floor((mcp_hi - mcp_lo) / step + 1e-9) + 1;
   r->np = (int)floor((pip_hi - pip_lo) / step + 1e-9) + 1;
-  r->mcp0 = mcp_lo; r->pip0 = pip_lo; r->step = step;
-  r->dip_fixed = dip_fixed; r->dip_ratio = dip_ratio; r->dip_deg = dip_deg; r->use_static = use_static;
+  r->mcp0 = mcp_lo;
+  r->pip0 = pip_lo;
+  r->step = step;
+  r->dip_fixed = dip_fixed;
+  r->dip_ratio = dip_ratio;
+  r->dip_deg = dip_deg;
+  r->use_static = use_static;
   r->opt = *base;
   /* the grid must lie in the range of motion: checked before any work */
   double chk[4][2] = {{mcp_lo, pip_lo}, {mcp_hi, pip_hi}, {mcp_lo, pip_hi}, {mcp_hi, pip_lo}};
   for (int c = 0; c < 4; c++) {
     double q[2] = {chk[c][0] * DEG, chk[c][1] * DEG};
-    if (q[0] < m->qmin[FC_MCP] - 1e-9 || q[0] > m->qmax[FC_MCP] + 1e-9 || q[1] < m->qmin[FC_PIP] - 1e-9 || q[1] > m->qmax[FC_PIP] + 1e-9) {
-      snprintf(err, errsz, "the grid MCP %g..%g, PIP %g..%g deg leaves the range of motion (MCP %g..%g, PIP %g..%g)", mcp_lo, mcp_hi, pip_lo, pip_hi,
-               m->qmin[FC_MCP] / DEG, m->qmax[FC_MCP] / DEG, m->qmin[FC_PIP] / DEG, m->qmax[FC_PIP] / DEG);
+    if (q[0] < m->qmin[FC_MCP] - 1e-9 || q[0] > m->qmax[FC_MCP] + 1e-9 || q[1] < m->qmin[FC_PIP] - 1e-9 ||
+        q[1] > m->qmax[FC_PIP] + 1e-9) {
+      snprintf(err, errsz, "the grid MCP %g..%g, PIP %g..%g deg leaves the range of motion (MCP %g..%g, PIP %g..%g)",
+               mcp_lo, mcp_hi, pip_lo, pip_hi, m->qmin[FC_MCP] / DEG, m->qmax[FC_MCP] / DEG, m->qmin[FC_PIP] / DEG,
+               m->qmax[FC_PIP] / DEG);
       return FC_RC_BADINPUT;
     }
   }
   if (dip_fixed && (dip_deg * DEG < m->qmin[FC_DIP] - 1e-9 || dip_deg * DEG > m->qmax[FC_DIP] + 1e-9)) {
-    snprintf(err, errsz, "dip = fixed %g: outside the DIP range %g..%g deg", dip_deg, m->qmin[FC_DIP] / DEG, m->qmax[FC_DIP] / DEG);
+    snprintf(err, errsz, "dip = fixed %g: outside the DIP range %g..%g deg", dip_deg, m->qmin[FC_DIP] / DEG,
+             m->qmax[FC_DIP] / DEG);
     return FC_RC_BADINPUT;
   }
   int n = r->nm * r->np;
   r->val = malloc(sizeof(double) * FC_MAP_NQ * (size_t)n);
   r->dip = malloc(sizeof(double) * (size_t)n);
   r->ok = calloc((size_t)n, sizeof(int));
-  char (*msg)[256] = calloc((size_t)n, sizeof *msg), *undef = calloc((size_t)n, 1);
-  if (!r->val || !r->dip || !r->ok || !msg || !undef) { free(msg); free(undef); snprintf(err, errsz, "out of memory"); return FC_RC_NOMEM; }
+  char(*msg)[256] = calloc((size_t)n, sizeof *msg), *undef = calloc((size_t)n, 1);
+  if (!r->val || !r->dip || !r->ok || !msg || !undef) {
+    free(msg);
+    free(undef);
+    snprintf(err, errsz, "out of memory");
+    return FC_RC_NOMEM;
+  }
   long done = 0;
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
   for (int k = 0; k < n; k++) {
@@ -74,7 +101,10 @@ fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_gri
     if (dip * DEG < m->qmin[FC_DIP]) dip = m->qmin[FC_DIP] / DEG;
     r->dip[k] = dip;
     fc_forces_opts o = *base;
-    o.q[FC_AB] = 0; o.q[FC_MCP] = mcp * DEG; o.q[FC_PIP] = pip * DEG; o.q[FC_DIP] = dip * DEG;
+    o.q[FC_AB] = 0;
+    o.q[FC_MCP] = mcp * DEG;
+    o.q[FC_PIP] = pip * DEG;
+    o.q[FC_DIP] = dip * DEG;
     o.nsamples = 0;
     o.linear_only = 1;
     o.compliant_only = !use_static;
@@ -109,15 +139,24 @@ fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_gri
         int nc = 0, bad = 0;
         for (int c = 0; c < s->nverts && c < 256; c++) {
           fc_state st;
-          if (fc_forces_contact_state(m, &o, s->vtens + FC_NT * c, &st)) { bad++; continue; }
+          if (fc_forces_contact_state(m, &o, s->vtens + FC_NT * c, &st)) {
+            bad++;
+            continue;
+          }
           double d2 = 0;
-          for (int a3 = 0; a3 < 3; a3++) { fc[3 * nc + a3] = st.ft_base[a3]; d2 += (st.ft_base[a3] - s->verts[3 * c + a3]) * (st.ft_base[a3] - s->verts[3 * c + a3]); }
+          for (int a3 = 0; a3 < 3; a3++) {
+            fc[3 * nc + a3] = st.ft_base[a3];
+            d2 += (st.ft_base[a3] - s->verts[3 * c + a3]) * (st.ft_base[a3] - s->verts[3 * c + a3]);
+          }
           if (sqrt(d2) > dev) dev = sqrt(d2);
           nc++;
         }
         fc_hull h;
         char e2[128];
-        if (nc >= 4 && fc_hull3(fc, nc, &h, e2, sizeof e2) == 0) { v[FC_MAP_FULLVOL] = h.volume; fc_hull_free(&h); }
+        if (nc >= 4 && fc_hull3(fc, nc, &h, e2, sizeof e2) == 0) {
+          v[FC_MAP_FULLVOL] = h.volume;
+          fc_hull_free(&h);
+        }
         v[FC_MAP_DEV] = nc ? dev : NAN;
 #pragma omp atomic
         r->ncorner_fail += bad;
@@ -131,10 +170,14 @@ fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_gri
   }
   for (int k = 0; k < n; k++) {
     if (!r->ok[k]) {
-      if (!r->nfail) snprintf(r->first_fail, sizeof r->first_fail, "MCP %g, PIP %g: %.200s", mcp_lo + (k / r->np) * step, pip_lo + (k % r->np) * step, msg[k]);
+      if (!r->nfail)
+        snprintf(r->first_fail, sizeof r->first_fail, "MCP %g, PIP %g: %.200s", mcp_lo + (k / r->np) * step,
+                 pip_lo + (k % r->np) * step, msg[k]);
       r->nfail++;
     }
-    if (undef[k] && !r->nundef++) snprintf(r->first_undef, sizeof r->first_undef, "MCP %g, PIP %g, DIP %.4g", mcp_lo + (k / r->np) * step, pip_lo + (k % r->np) * step, r->dip[k]);
+    if (undef[k] && !r->nundef++)
+      snprintf(r->first_undef, sizeof r->first_undef, "MCP %g, PIP %g, DIP %.4g", mcp_lo + (k / r->np) * step,
+               pip_lo + (k % r->np) * step, r->dip[k]);
   }
   free(msg);
   free(undef);
@@ -142,8 +185,12 @@ fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_gri
 }
 
 void fc_map_free(fc_map *r) {
-  free(r->val); free(r->dip); free(r->ok);
-  r->val = NULL; r->dip = NULL; r->ok = NULL;
+  free(r->val);
+  free(r->dip);
+  free(r->ok);
+  r->val = NULL;
+  r->dip = NULL;
+  r->ok = NULL;
 }
 
 /* quantity q has values in this map: the full model at the box corners is the compliant maps' only */
@@ -230,10 +277,13 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
   char p[1100];
   fc_out o;
   int n = r->nm * r->np;
-  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "grid.csv"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "grid.csv"))) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   fc_prov_write(o.f, pv, "# ");
-  fprintf(o.f, "# force capability per posture, %s set; ab 0; DIP %s; strict maxima empty where infeasible\n", r->use_static ? "static" : "compliant",
-          r->dip_fixed ? "fixed" : "from the coupling rule");
+  fprintf(o.f, "# force capability per posture, %s set; ab 0; DIP %s; strict maxima empty where infeasible\n",
+          r->use_static ? "static" : "compliant", r->dip_fixed ? "fixed" : "from the coupling rule");
   fprintf(o.f, "mcp_deg,pip_deg,dip_deg,ok");
   for (int q = 0; q < FC_MAP_NQ; q++) fprintf(o.f, ",%s", fc_map_qname[q]);
   fprintf(o.f, "\n");
@@ -242,7 +292,10 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
     for (int q = 0; q < FC_MAP_NQ; q++) fprintf(o.f, ",%.6g", r->val[(size_t)FC_MAP_NQ * k + q]);
     fprintf(o.f, "\n");
   }
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  if (fc_out_commit(&o)) {
+    snprintf(err, errsz, "%s: write failed", p);
+    return -1;
+  }
   /* heat maps: MCP across, PIP up */
   int best[FC_MAP_NQ];
   double *z = malloc(sizeof(double) * (size_t)n);
@@ -256,16 +309,27 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       z[k] = isfinite(v) ? v : NAN;
       if (!isfinite(v)) continue;
       if (v < lo) lo = v;
-      if (v > hi) { hi = v; best[q] = k; }
+      if (v > hi) {
+        hi = v;
+        best[q] = k;
+      }
     }
-    if (!(hi >= lo)) { lo = 0; hi = 1; }
+    if (!(hi >= lo)) {
+      lo = 0;
+      hi = 1;
+    }
     if (hi == lo) hi = lo + 1;
     fc_plot pl;
-    if (fc_plot_begin(&pl, pv, 900, 760, 1, 1)) { free(z); snprintf(err, errsz, "out of memory"); return -1; }
+    if (fc_plot_begin(&pl, pv, 900, 760, 1, 1)) {
+      free(z);
+      snprintf(err, errsz, "out of memory");
+      return -1;
+    }
     double x0 = r->mcp0 - 0.5 * r->step, x1 = r->mcp0 + (r->nm - 0.5) * r->step;
     double y0 = r->pip0 - 0.5 * r->step, y1 = r->pip0 + (r->np - 0.5) * r->step;
     char title[160];
-    snprintf(title, sizeof title, "%s%s, %s (white: none)", q == FC_MAP_COND ? "log10 " : "", qshort[q], r->use_static ? "static" : "compliant");
+    snprintf(title, sizeof title, "%s%s, %s (white: none)", q == FC_MAP_COND ? "log10 " : "", qshort[q],
+             r->use_static ? "static" : "compliant");
     double W = x1 - x0;
     fc_plot_panel(&pl, x0, x1 + 0.25 * W, y0, y1, 0, "MCP flexion (deg)", "PIP flexion (deg)", title);
     fc_plot_heatmap(&pl, r->nm, r->np, z, r->mcp0, r->step, r->pip0, r->step, lo, hi);
@@ -278,11 +342,13 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       if (!isnan(z[k])) continue;
       int a = k / r->np, b = k % r->np, c = 0;
       double s = 0;
-      for (int da = -1; da <= 1; da++) for (int db = -1; db <= 1; db++) {
-        int aa = a + da, bb = b + db;
-        if (aa < 0 || bb < 0 || aa >= r->nm || bb >= r->np || isnan(z[aa * r->np + bb])) continue;
-        s += z[aa * r->np + bb]; c++;
-      }
+      for (int da = -1; da <= 1; da++)
+        for (int db = -1; db <= 1; db++) {
+          int aa = a + da, bb = b + db;
+          if (aa < 0 || bb < 0 || aa >= r->nm || bb >= r->np || isnan(z[aa * r->np + bb])) continue;
+          s += z[aa * r->np + bb];
+          c++;
+        }
       zc[k] = c ? s / c : lo;
     }
     fc_plot_contours(&pl, r->nm, r->np, zc, r->mcp0, r->step, r->pip0, r->step, lev, 6, FC_C_BLACK);
@@ -293,51 +359,77 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       char lab[96];
       snprintf(lab, sizeof lab, "max %.3g at %g/%g", hi, bx[0], by[0]);
       int right = bx[0] > 0.5 * (x0 + x1);
-      fc_plot_text(&pl, bx[0] + (right ? -1 : 1) * 0.02 * W, by[0] + (by[0] > 0.5 * (y0 + y1) ? -0.05 : 0.03) * (y1 - y0), right ? 1 : 0, lab);
+      fc_plot_text(&pl, bx[0] + (right ? -1 : 1) * 0.02 * W,
+                   by[0] + (by[0] > 0.5 * (y0 + y1) ? -0.05 : 0.03) * (y1 - y0), right ? 1 : 0, lab);
     }
-    fc_plot_colorbar(&pl, x1 + 0.06 * W, x1 + 0.1 * W, y0 + 0.1 * (y1 - y0), y1 - 0.15 * (y1 - y0), lo, hi, q == FC_MAP_COND ? "log10" : "");
+    fc_plot_colorbar(&pl, x1 + 0.06 * W, x1 + 0.1 * W, y0 + 0.1 * (y1 - y0), y1 - 0.15 * (y1 - y0), lo, hi,
+                     q == FC_MAP_COND ? "log10" : "");
     char file[64];
     snprintf(file, sizeof file, "map_%s.png", fc_map_qname[q]);
-    if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, file), err, errsz)) { free(z); return -1; }
+    if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, file), err, errsz)) {
+      free(z);
+      return -1;
+    }
   }
   free(z);
   /* the posture of the largest palmar force, drawn */
   if (best[FC_MAP_PALMAR] >= 0) {
     int k = best[FC_MAP_PALMAR];
-    double q[FC_NJ] = {0, (r->mcp0 + (k / r->np) * r->step) * DEG, (r->pip0 + (k % r->np) * r->step) * DEG, r->dip[k] * DEG};
+    double q[FC_NJ] = {0, (r->mcp0 + (k / r->np) * r->step) * DEG, (r->pip0 + (k % r->np) * r->step) * DEG,
+                       r->dip[k] * DEG};
     fc_netout no;
     fc_render_bare(m, q, &no);
     fc_render_opts ro = {"largest palmar force", NULL, 0};
     if (fc_render_png(m, &no, q, &ro, pv, fc_path(p, sizeof p, dir, "best_palmar_posture.png"), err, errsz)) return -1;
   }
-  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) { snprintf(err, errsz, "%s: cannot write", p); return -1; }
+  if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) {
+    snprintf(err, errsz, "%s: cannot write", p);
+    return -1;
+  }
   fprintf(o.f, "# Force capability map `%s`\n\n```\n", name);
   fc_prov_write(o.f, pv, "");
-  fprintf(o.f, "```\n\nModel `%s`. Grid: MCP %g..%g, PIP %g..%g by %g deg (%d x %d postures), ab 0, DIP %s. At each posture the %s "
-               "force set of `fingercap forces` (tension box [1 mN, maximal force] unless bounds were given; compliant: the tangent "
-               "of the pinned steady state at uniform 10 N, whose deviation from the full model at the box corners `fingercap forces` reports for one posture and the map does not recompute), its volume, the largest strictly palmar, distal and dorsal forces (LPs; "
-               "white where the direction's line misses the set) and the condition number (largest / smallest singular value) of "
-               "its 3x6 force map.\n\n",
-          m->name, r->mcp0, r->mcp0 + (r->nm - 1) * r->step, r->pip0, r->pip0 + (r->np - 1) * r->step, r->step, r->nm, r->np,
-          r->dip_fixed ? "fixed" : "= ratio x PIP (the coupling rule)", r->use_static ? "static" : "compliant");
+  fprintf(o.f,
+          "```\n\nModel `%s`. Grid: MCP %g..%g, PIP %g..%g by %g deg (%d x %d postures), ab 0, DIP %s. At each posture "
+          "the %s "
+          "force set of `fingercap forces` (tension box [1 mN, maximal force] unless bounds were given; compliant: the "
+          "tangent "
+          "of the pinned steady state at uniform 10 N, whose deviation from the full model at the box corners "
+          "`fingercap forces` reports for one posture and the map does not recompute), its volume, the largest "
+          "strictly palmar, distal and dorsal forces (LPs; "
+          "white where the direction's line misses the set) and the condition number (largest / smallest singular "
+          "value) of "
+          "its 3x6 force map.\n\n",
+          m->name, r->mcp0, r->mcp0 + (r->nm - 1) * r->step, r->pip0, r->pip0 + (r->np - 1) * r->step, r->step, r->nm,
+          r->np, r->dip_fixed ? "fixed" : "= ratio x PIP (the coupling rule)", r->use_static ? "static" : "compliant");
   if (r->dip_fixed) fprintf(o.f, "DIP fixed at %g deg.\n\n", r->dip_deg);
   else fprintf(o.f, "DIP = %.3f x PIP, clipped to the DIP range.\n\n", r->dip_ratio);
   if (r->nfail) fprintf(o.f, "**%d postures failed** (left blank); the first: %s\n\n", r->nfail, r->first_fail);
   if (r->nundef)
-    fprintf(o.f, "**No static set at %d postures** (white in the maps, empty in `grid.csv`; the first: %s): there the finger is straight and its "
-                 "fingertip Jacobian has rank 2, so J^T f = tau has no solution for a general tau. The compliant map has a set there.\n\n",
+    fprintf(o.f,
+            "**No static set at %d postures** (white in the maps, empty in `grid.csv`; the first: %s): there the "
+            "finger is straight and its "
+            "fingertip Jacobian has rank 2, so J^T f = tau has no solution for a general tau. The compliant map has a "
+            "set there.\n\n",
             r->nundef, r->first_undef);
   if (!r->use_static)
-    fprintf(o.f, "How good the linear map is: at every posture the full model is solved at the 64 corners of the tension box "
-                 "(%d of %d solves did not converge and are left out); the hull of those forces and the largest distance of a "
-                 "corner from the zonotope's vertex are mapped too. Where the deviation is large, read the zonotope's figures as "
-                 "the tangent's, not the finger's (run `fingercap forces` there for the nonlinear set).\n\n",
-            r->ncorner_fail, 64 * (r->nm * r->np - r->nfail));
-  else fprintf(o.f, "The static set is **exact over the extensor network's slack patterns** at every posture that has one: its volume is that of its "
-                  "convex hull (the maxima along 138 directions, each the best LP over the patterns the box reaches, refined until no "
-                  "facet has a support point beyond it), its strict maxima the best LP over the patterns; the condition number is the "
-                  "torque map's of uniform 10 N (one pattern's linear map). The network is re-solved with the tensions of every support "
-                  "point; the largest gap (as a force) is mapped.\n\n");
+    fprintf(
+        o.f,
+        "How good the linear map is: at every posture the full model is solved at the 64 corners of the tension box "
+        "(%d of %d solves did not converge and are left out); the hull of those forces and the largest distance of a "
+        "corner from the zonotope's vertex are mapped too. Where the deviation is large, read the zonotope's figures "
+        "as "
+        "the tangent's, not the finger's (run `fingercap forces` there for the nonlinear set).\n\n",
+        r->ncorner_fail, 64 * (r->nm * r->np - r->nfail));
+  else
+    fprintf(o.f, "The static set is **exact over the extensor network's slack patterns** at every posture that has "
+                 "one: its volume is that of its "
+                 "convex hull (the maxima along 138 directions, each the best LP over the patterns the box reaches, "
+                 "refined until no "
+                 "facet has a support point beyond it), its strict maxima the best LP over the patterns; the condition "
+                 "number is the "
+                 "torque map's of uniform 10 N (one pattern's linear map). The network is re-solved with the tensions "
+                 "of every support "
+                 "point; the largest gap (as a force) is mapped.\n\n");
   /* a compliant map's figures are the tangent's: beside each force its corner deviation there, and a
      mark where that exceeds 10 % of the value (the answer is then within its own error) */
   int marked = 0;
@@ -382,6 +474,9 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
     if (mapped(r, q)) fprintf(o.f, "![%s](map_%s.png)\n\n", qtitle[q], fc_map_qname[q]);
   if (best[FC_MAP_PALMAR] >= 0) fprintf(o.f, "![the posture of the largest palmar force](best_palmar_posture.png)\n\n");
   fprintf(o.f, "Every posture: `grid.csv`.\n");
-  if (fc_out_commit(&o)) { snprintf(err, errsz, "%s: write failed", p); return -1; }
+  if (fc_out_commit(&o)) {
+    snprintf(err, errsz, "%s: write failed", p);
+    return -1;
+  }
   return 0;
 }

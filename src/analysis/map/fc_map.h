@@ -15,22 +15,31 @@
 #include "fc_forces.h"
 #include "fc_io.h"
 
-enum { FC_MAP_VOLUME = 0, FC_MAP_PALMAR, FC_MAP_DISTAL, FC_MAP_DORSAL, FC_MAP_COND, FC_MAP_FULLVOL, FC_MAP_DEV, FC_MAP_NQ };
+enum {
+  FC_MAP_VOLUME = 0,
+  FC_MAP_PALMAR,
+  FC_MAP_DISTAL,
+  FC_MAP_DORSAL,
+  FC_MAP_COND,
+  FC_MAP_FULLVOL,
+  FC_MAP_DEV,
+  FC_MAP_NQ
+};
 extern const char *const fc_map_qname[FC_MAP_NQ];
 
 typedef struct {
-  int nm, np;                     /* MCP and PIP grid sizes */
-  double mcp0, pip0, step;        /* deg */
+  int nm, np;              /* MCP and PIP grid sizes */
+  double mcp0, pip0, step; /* deg */
   int dip_fixed;
   double dip_ratio, dip_deg;
   int use_static;
-  double *val;                    /* (nm * np) x FC_MAP_NQ; NAN where infeasible (strict) or failed */
-  double *dip;                    /* DIP used at each posture, deg */
-  int *ok;                        /* the posture's analysis succeeded */
+  double *val; /* (nm * np) x FC_MAP_NQ; NAN where infeasible (strict) or failed */
+  double *dip; /* DIP used at each posture, deg */
+  int *ok;     /* the posture's analysis succeeded */
   int nfail;
   char first_fail[256];
-  int ncorner_fail;               /* full-model corner solves that did not converge (left out) */
-  int nundef;                     /* static maps: postures with no static set (a straight finger:
+  int ncorner_fail; /* full-model corner solves that did not converge (left out) */
+  int nundef;       /* static maps: postures with no static set (a straight finger:
                                      the fingertip Jacobian of rank 2); their values NAN, ok 1 */
   char first_undef[64];
   fc_forces_opts opt; /* the analysis's options (tension box) at every posture */
@@ -47,7 +56,8 @@ typedef struct {
 
 /* the map over the grid g: FC_RC_OK, FC_RC_BADINPUT (a grid outside the range of motion, found
    before any work) or another failure, with err */
-fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_grid *g, fc_map *r, char *err, size_t errsz);
+fc_rc fc_map_run(const fc_model *m, const fc_forces_opts *base, const fc_map_grid *g, fc_map *r, char *err,
+                 size_t errsz);
 void fc_map_free(fc_map *r);
 /* grid.csv, one heat map per quantity (contours, the maximum marked), report.md */
 /* sets (NULL or none): the other parameter sets on which a static map's headline postures are

@@ -38,7 +38,9 @@ typedef struct {
   int fingers_line; /* where fingers = was given (0: not) */
 } popl;
 
-static int pfail(popl *L, const char *s, const char *n, const char *v, const char *what) { return fc_ini_fail(&L->ini, s, n, v, what); }
+static int pfail(popl *L, const char *s, const char *n, const char *v, const char *what) {
+  return fc_ini_fail(&L->ini, s, n, v, what);
+}
 
 static int whole(const char *v, double lo, double hi, long *out) {
   double x;
@@ -52,21 +54,29 @@ static double range_mass(const fc_dist *d);
 static int parse_dist(const char *v, fc_dist *d) {
   char kind[16], range[128] = "", tail;
   double a, b;
-  d->lo = -INFINITY; d->hi = INFINITY;
+  d->lo = -INFINITY;
+  d->hi = INFINITY;
   int n = sscanf(v, "%15s %lf %lf %127s %c", kind, &a, &b, range, &tail);
   if (!strcmp(kind, "uniform")) {
     double lo, hi;
     char r[128];
     if (sscanf(v, "uniform %127s %c", r, &tail) != 1 || fc_job_parse_range(r, &lo, &hi)) return -1;
     if (!(isfinite(lo) && isfinite(hi) && lo < hi)) return -1;
-    d->kind = FC_DIST_UNIFORM; d->a = lo; d->b = hi; d->lo = lo; d->hi = hi;
+    d->kind = FC_DIST_UNIFORM;
+    d->a = lo;
+    d->b = hi;
+    d->lo = lo;
+    d->hi = hi;
     return 0;
   }
   if (n < 3 || n > 4 || !isfinite(a) || !isfinite(b) || !(b > 0)) return -1;
   if (!strcmp(kind, "normal")) d->kind = FC_DIST_NORMAL;
-  else if (!strcmp(kind, "lognormal")) { if (!(a > 0)) return -1; d->kind = FC_DIST_LOGNORMAL; }
-  else return -1;
-  d->a = a; d->b = b;
+  else if (!strcmp(kind, "lognormal")) {
+    if (!(a > 0)) return -1;
+    d->kind = FC_DIST_LOGNORMAL;
+  } else return -1;
+  d->a = a;
+  d->b = b;
   if (n == 4 && fc_job_parse_range(range, &d->lo, &d->hi)) return -1;
   if (n == 4 && !(range_mass(d) > 0)) return -2;
   return 0;
@@ -79,26 +89,46 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   if (!name) return 1;
   long n;
   if (L->model_only) {
-    if (!strcmp(sec, "population") && !strcmp(name, "model") && fc_ini_copy(&L->ini, p->model, sizeof p->model, sec, name, val)) return 0;
+    if (!strcmp(sec, "population") && !strcmp(name, "model") &&
+        fc_ini_copy(&L->ini, p->model, sizeof p->model, sec, name, val))
+      return 0;
     return 1;
   }
   if (!strcmp(sec, "population")) {
     if (!strcmp(name, "name")) {
-      for (const char *c = val; *c; c++) if (!(*c == '_' || *c == '-' || (*c >= '0' && *c <= '9') || (*c >= 'a' && *c <= 'z') || (*c >= 'A' && *c <= 'Z'))) return pfail(L, sec, name, val, "expected letters, digits, _ or -");
+      for (const char *c = val; *c; c++)
+        if (!(*c == '_' || *c == '-' || (*c >= '0' && *c <= '9') || (*c >= 'a' && *c <= 'z') ||
+              (*c >= 'A' && *c <= 'Z')))
+          return pfail(L, sec, name, val, "expected letters, digits, _ or -");
       if (fc_ini_copy(&L->ini, p->name, sizeof p->name, sec, name, val)) return 0;
-    } else if (!strcmp(name, "model")) { if (fc_ini_copy(&L->ini, p->model, sizeof p->model, sec, name, val)) return 0; }
-    else if (!strcmp(name, "fingers")) { if (whole(val, 1, 1e7, &n)) return pfail(L, sec, name, val, "expected a whole number of fingers, 1..1e7"); p->fingers = n; L->fingers_line = L->ini.line; }
-    else if (!strcmp(name, "seed")) { if (whole(val, 0, 2147483647.0, &n)) return pfail(L, sec, name, val, "expected a whole number >= 0"); p->seed = n; }
-    else if (!strcmp(name, "threads")) { if (whole(val, 1, 256, &n)) return pfail(L, sec, name, val, "expected 1..256 threads"); p->threads = (int)n; }
-    else if (!strcmp(name, "checkpoint")) { if (whole(val, 1, 1e9, &n)) return pfail(L, sec, name, val, "expected the rows between checkpoints, 1..1e9"); p->checkpoint = n; }
-    else if (!strcmp(name, "specimens")) { if (fc_ini_copy(&L->ini, p->specimens, sizeof p->specimens, sec, name, val)) return 0; L->spec_line = L->ini.line; }
-    else if (!strcmp(name, "description")) return 1;
-    else return pfail(L, sec, name, val, "unknown key (name, model, fingers, seed, threads, checkpoint, specimens, description)");
+    } else if (!strcmp(name, "model")) {
+      if (fc_ini_copy(&L->ini, p->model, sizeof p->model, sec, name, val)) return 0;
+    } else if (!strcmp(name, "fingers")) {
+      if (whole(val, 1, 1e7, &n)) return pfail(L, sec, name, val, "expected a whole number of fingers, 1..1e7");
+      p->fingers = n;
+      L->fingers_line = L->ini.line;
+    } else if (!strcmp(name, "seed")) {
+      if (whole(val, 0, 2147483647.0, &n)) return pfail(L, sec, name, val, "expected a whole number >= 0");
+      p->seed = n;
+    } else if (!strcmp(name, "threads")) {
+      if (whole(val, 1, 256, &n)) return pfail(L, sec, name, val, "expected 1..256 threads");
+      p->threads = (int)n;
+    } else if (!strcmp(name, "checkpoint")) {
+      if (whole(val, 1, 1e9, &n)) return pfail(L, sec, name, val, "expected the rows between checkpoints, 1..1e9");
+      p->checkpoint = n;
+    } else if (!strcmp(name, "specimens")) {
+      if (fc_ini_copy(&L->ini, p->specimens, sizeof p->specimens, sec, name, val)) return 0;
+      L->spec_line = L->ini.line;
+    } else if (!strcmp(name, "description")) return 1;
+    else
+      return pfail(L, sec, name, val,
+                   "unknown key (name, model, fingers, seed, threads, checkpoint, specimens, description)");
     return 1;
   }
   if (!strncmp(sec, "param ", 6)) {
     int k = -1;
-    for (int i = 0; i < p->np; i++) if (!strcmp(p->par[i].name, sec + 6)) k = i;
+    for (int i = 0; i < p->np; i++)
+      if (!strcmp(p->par[i].name, sec + 6)) k = i;
     if (k < 0) {
       if (p->np == FC_POP_MAXP) return pfail(L, sec, name, val, "at most 20 parameters");
       k = p->np++;
@@ -108,34 +138,48 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     }
     if (strcmp(name, "dist")) return pfail(L, sec, name, val, "unknown key (dist)");
     int pd = parse_dist(val, &p->dist[k]);
-    if (pd == -2) return pfail(L, sec, name, val, "the range holds no probability under that distribution (too many SD from its mean for any double to tell)");
-    if (pd) return pfail(L, sec, name, val, "expected uniform LO..HI, normal MEAN SD [LO..HI] or lognormal MEDIAN SIGMA [LO..HI] (SD, SIGMA > 0)");
+    if (pd == -2)
+      return pfail(
+          L, sec, name, val,
+          "the range holds no probability under that distribution (too many SD from its mean for any double to tell)");
+    if (pd)
+      return pfail(
+          L, sec, name, val,
+          "expected uniform LO..HI, normal MEAN SD [LO..HI] or lognormal MEDIAN SIGMA [LO..HI] (SD, SIGMA > 0)");
     L->par_has_dist[k] = 1;
     return 1;
   }
   if (!strncmp(sec, "output ", 7)) {
     int k = -1;
-    for (int i = 0; i < p->nout; i++) if (!strcmp(p->out[i].name, sec + 7)) k = i;
+    for (int i = 0; i < p->nout; i++)
+      if (!strcmp(p->out[i].name, sec + 7)) k = i;
     if (k < 0) {
       if (p->nout == FC_POP_MAXOUT) return pfail(L, sec, name, val, "at most 16 outputs");
       k = p->nout++;
       memset(&p->out[k], 0, sizeof p->out[k]);
-      p->out[k].static_def = 1; p->out[k].contact = FC_CONTACT_PIN; p->out[k].dir = -1;
+      p->out[k].static_def = 1;
+      p->out[k].contact = FC_CONTACT_PIN;
+      p->out[k].dir = -1;
       snprintf(p->out[k].posture, sizeof p->out[k].posture, "flexed");
       if (fc_ini_copy(&L->ini, p->out[k].name, sizeof p->out[k].name, sec, "name", sec + 7)) return 0;
       L->out_line[k] = L->ini.line;
     }
     fc_pop_out *o = &p->out[k];
     if (!strcmp(name, "kind")) {
-      static const char *const kinds[] = {"maxforce", "coupling_slope", "volume", "coupling_dip", "reach_area", "assist", "alone"};
+      static const char *const kinds[] = {"maxforce",   "coupling_slope", "volume", "coupling_dip",
+                                          "reach_area", "assist",         "alone"};
       int kk = -1;
-      for (int q = 0; q < 7; q++) if (!strcmp(val, kinds[q])) kk = q;
-      if (kk < 0) return pfail(L, sec, name, val, "expected maxforce, volume, coupling_slope, coupling_dip, reach_area, assist or alone");
+      for (int q = 0; q < 7; q++)
+        if (!strcmp(val, kinds[q])) kk = q;
+      if (kk < 0)
+        return pfail(L, sec, name, val,
+                     "expected maxforce, volume, coupling_slope, coupling_dip, reach_area, assist or alone");
       o->kind = (fc_out_kind)kk;
       L->out_has_kind[k] = 1;
     } else if (!strcmp(name, "pip")) {
       double x;
-      if (fc_ini_number(val, &x) || x < 0 || x > 120) return pfail(L, sec, name, val, "expected the PIP angle in degrees, 0..120");
+      if (fc_ini_number(val, &x) || x < 0 || x > 120)
+        return pfail(L, sec, name, val, "expected the PIP angle in degrees, 0..120");
       o->pip_deg = x;
     } else if (!strcmp(name, "samples")) {
       if (whole(val, 16, 1e5, &n)) return pfail(L, sec, name, val, "expected 16..1e5 samples");
@@ -147,19 +191,24 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       if (fc_ini_copy(&L->ini, o->design, sizeof o->design, sec, name, val)) return 0;
     } else if (!strcmp(name, "direction")) {
       o->dir = -1;
-      for (int d = 0; d < 6; d++) if (!strcmp(val, fc_kin_strict_name[d])) o->dir = d;
+      for (int d = 0; d < 6; d++)
+        if (!strcmp(val, fc_kin_strict_name[d])) o->dir = d;
       if (o->dir < 0) return pfail(L, sec, name, val, "expected palmar, dorsal, radial, ulnar, distal or proximal");
     } else if (!strcmp(name, "posture")) {
       char msg[600];
       if (fc_posture_parse(L->m, val, o->q, msg, sizeof msg)) return pfail(L, sec, name, val, msg);
       if (fc_ini_copy(&L->ini, o->posture, sizeof o->posture, sec, name, val)) return 0;
     } else if (!strcmp(name, "definition")) {
-      if (strcmp(val, "static") && strcmp(val, "compliant")) return pfail(L, sec, name, val, "expected static or compliant");
+      if (strcmp(val, "static") && strcmp(val, "compliant"))
+        return pfail(L, sec, name, val, "expected static or compliant");
       o->static_def = !strcmp(val, "static");
     } else if (!strcmp(name, "contact")) {
-      if (!strcmp(val, "pin")) o->contact = FC_CONTACT_PIN; else if (!strcmp(val, "weld")) o->contact = FC_CONTACT_WELD;
+      if (!strcmp(val, "pin")) o->contact = FC_CONTACT_PIN;
+      else if (!strcmp(val, "weld")) o->contact = FC_CONTACT_WELD;
       else return pfail(L, sec, name, val, "expected pin or weld");
-    } else return pfail(L, sec, name, val, "unknown key (kind, direction, posture, definition, contact, pip, samples, joint, design)");
+    } else
+      return pfail(L, sec, name, val,
+                   "unknown key (kind, direction, posture, definition, contact, pip, samples, joint, design)");
     return 1;
   }
   if (!strcmp(sec, "require")) {
@@ -174,8 +223,10 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   if (!strcmp(sec, "correlation")) {
     char a[64], b[64], tail;
     double x;
-    if (sscanf(name, " %63[^, ] , %63[^, ] %c", a, b, &tail) != 2) return pfail(L, sec, name, val, "expected NAME1, NAME2 = RHO (two parameters of the file)");
-    if (fc_ini_number(val, &x) || !(x > -1 && x < 1)) return pfail(L, sec, name, val, "expected a rank correlation strictly between -1 and 1");
+    if (sscanf(name, " %63[^, ] , %63[^, ] %c", a, b, &tail) != 2)
+      return pfail(L, sec, name, val, "expected NAME1, NAME2 = RHO (two parameters of the file)");
+    if (fc_ini_number(val, &x) || !(x > -1 && x < 1))
+      return pfail(L, sec, name, val, "expected a rank correlation strictly between -1 and 1");
     if (L->ncorr == 64) return pfail(L, sec, name, val, "at most 64 correlations");
     snprintf(L->corr_a[L->ncorr], 64, "%s", a);
     snprintf(L->corr_b[L->ncorr], 64, "%s", b);
@@ -184,18 +235,28 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     return 1;
   }
   if (!strcmp(sec, "morris")) {
-    if (!strcmp(name, "trajectories")) { if (whole(val, 2, 1e6, &n)) return pfail(L, sec, name, val, "expected 2..1e6 trajectories"); p->morris_r = (int)n; }
-    else if (!strcmp(name, "levels")) { if (whole(val, 2, 100, &n) || n % 2) return pfail(L, sec, name, val, "expected an even number of levels, 2..100"); p->morris_levels = (int)n; }
-    else return pfail(L, sec, name, val, "unknown key (trajectories, levels)");
+    if (!strcmp(name, "trajectories")) {
+      if (whole(val, 2, 1e6, &n)) return pfail(L, sec, name, val, "expected 2..1e6 trajectories");
+      p->morris_r = (int)n;
+    } else if (!strcmp(name, "levels")) {
+      if (whole(val, 2, 100, &n) || n % 2) return pfail(L, sec, name, val, "expected an even number of levels, 2..100");
+      p->morris_levels = (int)n;
+    } else return pfail(L, sec, name, val, "unknown key (trajectories, levels)");
     return 1;
   }
   if (!strcmp(sec, "sobol")) {
-    if (!strcmp(name, "samples")) { if (whole(val, 8, 1e6, &n)) return pfail(L, sec, name, val, "expected a whole number of base samples, 8..1e6"); p->sobol_n = (int)n; }
-    else if (!strcmp(name, "bootstrap")) { if (whole(val, 0, 10000, &n)) return pfail(L, sec, name, val, "expected 0..10000 resamples"); p->sobol_boot = (int)n; }
-    else return pfail(L, sec, name, val, "unknown key (samples, bootstrap)");
+    if (!strcmp(name, "samples")) {
+      if (whole(val, 8, 1e6, &n)) return pfail(L, sec, name, val, "expected a whole number of base samples, 8..1e6");
+      p->sobol_n = (int)n;
+    } else if (!strcmp(name, "bootstrap")) {
+      if (whole(val, 0, 10000, &n)) return pfail(L, sec, name, val, "expected 0..10000 resamples");
+      p->sobol_boot = (int)n;
+    } else return pfail(L, sec, name, val, "unknown key (samples, bootstrap)");
     return 1;
   }
-  return pfail(L, sec, name, val, "unknown section (expected [population], [param NAME], [correlation], [output NAME], [require], [sobol], [morris])");
+  return pfail(L, sec, name, val,
+               "unknown section (expected [population], [param NAME], [correlation], [output NAME], [require], "
+               "[sobol], [morris])");
 }
 
 /* the specimens' CSV: a header of parameter names (resolved on the model), then a finger a row;
@@ -203,9 +264,16 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
 static int load_specimens(popl *L, const fc_model *m, char *err, size_t errsz) {
   fc_population *p = L->p;
   char path[1100], msg[1200];
-  if (fc_ini_path_beside(path, sizeof path, p->path, p->specimens)) { snprintf(err, errsz, "%s:%d: specimens: path too long", p->path, L->spec_line); return -1; }
+  if (fc_ini_path_beside(path, sizeof path, p->path, p->specimens)) {
+    snprintf(err, errsz, "%s:%d: specimens: path too long", p->path, L->spec_line);
+    return -1;
+  }
   FILE *f = fopen(path, "r");
-  if (!f) { snprintf(err, errsz, "%s:%d: [population] specimens = %s: cannot open %s: %s", p->path, L->spec_line, p->specimens, path, strerror(errno)); return -1; }
+  if (!f) {
+    snprintf(err, errsz, "%s:%d: [population] specimens = %s: cannot open %s: %s", p->path, L->spec_line, p->specimens,
+             path, strerror(errno));
+    return -1;
+  }
   char *line = NULL;
   size_t cap = 0, n = 0, alloc = 0;
   int ln = 0, rc = -1, header = 1;
@@ -220,26 +288,40 @@ static int load_specimens(popl *L, const fc_model *m, char *err, size_t errsz) {
       for (char *t = strtok_r(row, ",", &save); t; t = strtok_r(NULL, ",", &save)) {
         while (*t == ' ') t++;
         for (size_t k = strlen(t); k > 0 && t[k - 1] == ' '; k--) t[k - 1] = 0;
-        if (p->np == FC_POP_MAXP) { snprintf(err, errsz, "%s:%d: at most %d parameter columns", path, ln, FC_POP_MAXP); goto done; }
+        if (p->np == FC_POP_MAXP) {
+          snprintf(err, errsz, "%s:%d: at most %d parameter columns", path, ln, FC_POP_MAXP);
+          goto done;
+        }
         fc_fitpar *q = &p->par[p->np];
         memset(q, 0, sizeof *q);
         snprintf(q->name, sizeof q->name, "%.63s", t);
         char nm[64];
         snprintf(nm, sizeof nm, "%s", q->name);
         if (fc_fit_par_resolve(m, nm, q, msg, sizeof msg) || q->kind == FC_P_GROUP) {
-          snprintf(err, errsz, "%s:%d: column %d (%s): %s", path, ln, p->np + 1, nm, q->kind == FC_P_GROUP ? "groups are for fits; name each parameter" : msg);
+          snprintf(err, errsz, "%s:%d: column %d (%s): %s", path, ln, p->np + 1, nm,
+                   q->kind == FC_P_GROUP ? "groups are for fits; name each parameter" : msg);
           goto done;
         }
-        for (int k = 0; k < p->np; k++) if (!strcmp(p->par[k].name, nm)) { snprintf(err, errsz, "%s:%d: column %s appears twice", path, ln, nm); goto done; }
+        for (int k = 0; k < p->np; k++)
+          if (!strcmp(p->par[k].name, nm)) {
+            snprintf(err, errsz, "%s:%d: column %s appears twice", path, ln, nm);
+            goto done;
+          }
         p->np++;
       }
-      if (!p->np) { snprintf(err, errsz, "%s:%d: expected a header of parameter names", path, ln); goto done; }
+      if (!p->np) {
+        snprintf(err, errsz, "%s:%d: expected a header of parameter names", path, ln);
+        goto done;
+      }
       continue;
     }
     if (n == alloc) {
       alloc = alloc ? 2 * alloc : 64;
       double *g = realloc(p->spec, sizeof(double) * alloc * (size_t)p->np);
-      if (!g) { snprintf(err, errsz, "out of memory"); goto done; }
+      if (!g) {
+        snprintf(err, errsz, "out of memory");
+        goto done;
+      }
       p->spec = g;
     }
     char *c = row;
@@ -248,16 +330,23 @@ static int load_specimens(popl *L, const fc_model *m, char *err, size_t errsz) {
       double v = strtod(c, &e);
       while (*e == ' ') e++;
       if (e == c || !isfinite(v) || (k + 1 < p->np ? *e != ',' : *e != 0)) {
-        snprintf(err, errsz, "%s:%d: column %d (%s): expected %s", path, ln, k + 1, p->par[k].name, k + 1 < p->np ? "a number followed by a comma" : "a number ending the row");
+        snprintf(err, errsz, "%s:%d: column %d (%s): expected %s", path, ln, k + 1, p->par[k].name,
+                 k + 1 < p->np ? "a number followed by a comma" : "a number ending the row");
         goto done;
       }
       p->spec[n * (size_t)p->np + k] = v;
       c = e + 1;
     }
     n++;
-    if (n > 10000000) { snprintf(err, errsz, "%s:%d: at most 1e7 specimens", path, ln); goto done; }
+    if (n > 10000000) {
+      snprintf(err, errsz, "%s:%d: at most 1e7 specimens", path, ln);
+      goto done;
+    }
   }
-  if (!n) { snprintf(err, errsz, "%s: no specimen rows", path); goto done; }
+  if (!n) {
+    snprintf(err, errsz, "%s: no specimen rows", path);
+    goto done;
+  }
   p->fingers = (long)n;
   rc = 0;
 done:
@@ -271,29 +360,44 @@ done:
 static int correlations(popl *L, char *err, size_t errsz) {
   fc_population *p = L->p;
   const int np = p->np;
-  for (int i = 0; i < np; i++) for (int j = 0; j < np; j++) p->corr[i][j] = i == j;
+  for (int i = 0; i < np; i++)
+    for (int j = 0; j < np; j++) p->corr[i][j] = i == j;
   for (int c = 0; c < L->ncorr; c++) {
     int a = -1, b = -1;
-    for (int k = 0; k < np; k++) { if (!strcmp(p->par[k].name, L->corr_a[c])) a = k; if (!strcmp(p->par[k].name, L->corr_b[c])) b = k; }
+    for (int k = 0; k < np; k++) {
+      if (!strcmp(p->par[k].name, L->corr_a[c])) a = k;
+      if (!strcmp(p->par[k].name, L->corr_b[c])) b = k;
+    }
     if (a < 0 || b < 0 || a == b) {
-      snprintf(err, errsz, "%s:%d: [correlation] %s, %s: expected two different parameters of the file's [param] sections", p->path, L->corr_line[c], L->corr_a[c], L->corr_b[c]);
+      snprintf(err, errsz,
+               "%s:%d: [correlation] %s, %s: expected two different parameters of the file's [param] sections", p->path,
+               L->corr_line[c], L->corr_a[c], L->corr_b[c]);
       return -1;
     }
-    if (p->corr[a][b] != 0) { snprintf(err, errsz, "%s:%d: [correlation] %s, %s: given twice", p->path, L->corr_line[c], L->corr_a[c], L->corr_b[c]); return -1; }
+    if (p->corr[a][b] != 0) {
+      snprintf(err, errsz, "%s:%d: [correlation] %s, %s: given twice", p->path, L->corr_line[c], L->corr_a[c],
+               L->corr_b[c]);
+      return -1;
+    }
     p->corr[a][b] = p->corr[b][a] = L->corr_v[c];
   }
   gsl_matrix *A = gsl_matrix_alloc((size_t)np, (size_t)np);
   for (int i = 0; i < np; i++)
-    for (int j = 0; j < np; j++) gsl_matrix_set(A, (size_t)i, (size_t)j, i == j ? 1 : 2 * sin(M_PI * p->corr[i][j] / 6));
+    for (int j = 0; j < np; j++)
+      gsl_matrix_set(A, (size_t)i, (size_t)j, i == j ? 1 : 2 * sin(M_PI * p->corr[i][j] / 6));
   gsl_error_handler_t *h = gsl_set_error_handler_off();
   int st = gsl_linalg_cholesky_decomp1(A);
   gsl_set_error_handler(h);
   if (st) {
     gsl_matrix_free(A);
-    snprintf(err, errsz, "%s:%d: [correlation]: the rank correlations are not those of any joint distribution (their matrix is not positive definite)", p->path, L->corr_line[0]);
+    snprintf(err, errsz,
+             "%s:%d: [correlation]: the rank correlations are not those of any joint distribution (their matrix is not "
+             "positive definite)",
+             p->path, L->corr_line[0]);
     return -1;
   }
-  for (int i = 0; i < np; i++) for (int j = 0; j < np; j++) p->chol[i][j] = j <= i ? gsl_matrix_get(A, (size_t)i, (size_t)j) : 0;
+  for (int i = 0; i < np; i++)
+    for (int j = 0; j < np; j++) p->chol[i][j] = j <= i ? gsl_matrix_get(A, (size_t)i, (size_t)j) : 0;
   gsl_matrix_free(A);
   p->has_corr = 1;
   return 0;
@@ -314,39 +418,77 @@ static int load_file(const char *path, fc_population *p, fc_model *m, int need_o
   snprintf(p->path, sizeof p->path, "%s", path);
   snprintf(p->name, sizeof p->name, "population");
   snprintf(p->model, sizeof p->model, "human");
-  p->fingers = 100; p->seed = 1; p->threads = 1; p->sobol_boot = 200; p->checkpoint = 1000;
+  p->fingers = 100;
+  p->seed = 1;
+  p->threads = 1;
+  p->sobol_boot = 200;
+  p->checkpoint = 1000;
   popl *L = calloc(1, sizeof *L);
-  if (!L) { snprintf(err, errsz, "out of memory"); return -1; }
+  if (!L) {
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
   L->p = p;
   /* the model first (the postures of the outputs are checked against it): a pass of the reader
      that takes [population] model alone, then the whole file */
   L->model_only = 1;
-  if (fc_ini_parse(path, &L->ini, handler, err, errsz)) { free(L); return -1; }
+  if (fc_ini_parse(path, &L->ini, handler, err, errsz)) {
+    free(L);
+    return -1;
+  }
   char msg[1200];
-  if (fc_model_open(m, p->model, msg, sizeof msg)) { snprintf(err, errsz, "%s: model = %s: %s", path, p->model, msg); free(L); return -1; }
+  if (fc_model_open(m, p->model, msg, sizeof msg)) {
+    snprintf(err, errsz, "%s: model = %s: %s", path, p->model, msg);
+    free(L);
+    return -1;
+  }
   L->model_only = 0;
   L->m = m;
   int rc = -1;
   if (fc_ini_parse(path, &L->ini, handler, err, errsz)) goto out;
   if (p->specimens[0]) {
-    if (p->np) { snprintf(err, errsz, "%s:%d: [param %s]: a population of specimens takes its parameters from their file's columns; leave out [param] sections", path, L->par_line[0], p->par[0].name); goto out; }
-    if (p->sobol_n || p->morris_r || L->ncorr) { snprintf(err, errsz, "%s:%d: [population] specimens: [sobol], [morris] and [correlation] need distributions, not measured specimens", path, L->spec_line); goto out; }
+    if (p->np) {
+      snprintf(err, errsz,
+               "%s:%d: [param %s]: a population of specimens takes its parameters from their file's columns; leave out "
+               "[param] sections",
+               path, L->par_line[0], p->par[0].name);
+      goto out;
+    }
+    if (p->sobol_n || p->morris_r || L->ncorr) {
+      snprintf(err, errsz,
+               "%s:%d: [population] specimens: [sobol], [morris] and [correlation] need distributions, not measured "
+               "specimens",
+               path, L->spec_line);
+      goto out;
+    }
     const long asked = p->fingers;
     if (load_specimens(L, m, err, errsz)) goto out;
     if (L->fingers_line && asked != p->fingers) {
-      snprintf(err, errsz, "%s:%d: [population] fingers = %ld: the specimens' file %s has %ld finger%s (leave fingers out with specimens, or give their count)", path,
-               L->fingers_line, asked, p->specimens, p->fingers, p->fingers == 1 ? "" : "s");
+      snprintf(err, errsz,
+               "%s:%d: [population] fingers = %ld: the specimens' file %s has %ld finger%s (leave fingers out with "
+               "specimens, or give their count)",
+               path, L->fingers_line, asked, p->specimens, p->fingers, p->fingers == 1 ? "" : "s");
       goto out;
     }
   }
-  if (!p->np) { snprintf(err, errsz, "%s: no [param NAME] section: a population varies at least one parameter", path); goto out; }
-  if (!p->nout && need_outputs) { snprintf(err, errsz, "%s: no [output NAME] section: nothing to compute", path); goto out; }
+  if (!p->np) {
+    snprintf(err, errsz, "%s: no [param NAME] section: a population varies at least one parameter", path);
+    goto out;
+  }
+  if (!p->nout && need_outputs) {
+    snprintf(err, errsz, "%s: no [output NAME] section: nothing to compute", path);
+    goto out;
+  }
   for (int k = 0; k < p->np && !p->specimens[0]; k++) {
-    if (!L->par_has_dist[k]) { snprintf(err, errsz, "%s:%d: [param %s]: missing dist", path, L->par_line[k], p->par[k].name); goto out; }
+    if (!L->par_has_dist[k]) {
+      snprintf(err, errsz, "%s:%d: [param %s]: missing dist", path, L->par_line[k], p->par[k].name);
+      goto out;
+    }
     char pname[64];
     snprintf(pname, sizeof pname, "%s", p->par[k].name);
     if (fc_fit_par_resolve(m, pname, &p->par[k], msg, sizeof msg) || p->par[k].kind == FC_P_GROUP) {
-      snprintf(err, errsz, "%s:%d: [param %s]: %s", path, L->par_line[k], pname, p->par[k].kind == FC_P_GROUP ? "groups are for fits; name each parameter" : msg);
+      snprintf(err, errsz, "%s:%d: [param %s]: %s", path, L->par_line[k], pname,
+               p->par[k].kind == FC_P_GROUP ? "groups are for fits; name each parameter" : msg);
       goto out;
     }
   }
@@ -354,33 +496,66 @@ static int load_file(const char *path, fc_population *p, fc_model *m, int need_o
   if (p->morris_r && !p->morris_levels) p->morris_levels = 4;
   for (int k = 0; k < p->nout; k++) {
     fc_pop_out *o = &p->out[k];
-    if (!L->out_has_kind[k]) { snprintf(err, errsz, "%s:%d: [output %s]: missing kind (maxforce, volume, coupling_slope, coupling_dip, reach_area, assist or alone)", path, L->out_line[k], o->name); goto out; }
-    if (o->kind == FC_OUT_MAXFORCE && o->dir < 0) { snprintf(err, errsz, "%s:%d: [output %s]: a maxforce output needs direction", path, L->out_line[k], o->name); goto out; }
-    if ((o->kind == FC_OUT_MAXFORCE || o->kind == FC_OUT_VOLUME) && !strcmp(o->posture, "flexed")) {
-      if (fc_posture_parse(m, "flexed", o->q, msg, sizeof msg)) { snprintf(err, errsz, "%s: %s", path, msg); goto out; }
+    if (!L->out_has_kind[k]) {
+      snprintf(err, errsz,
+               "%s:%d: [output %s]: missing kind (maxforce, volume, coupling_slope, coupling_dip, reach_area, assist "
+               "or alone)",
+               path, L->out_line[k], o->name);
+      goto out;
     }
-    if ((o->kind == FC_OUT_MAXFORCE || o->kind == FC_OUT_VOLUME) && o->static_def && !fc_forces_static_exists(m, o->q)) {
+    if (o->kind == FC_OUT_MAXFORCE && o->dir < 0) {
+      snprintf(err, errsz, "%s:%d: [output %s]: a maxforce output needs direction", path, L->out_line[k], o->name);
+      goto out;
+    }
+    if ((o->kind == FC_OUT_MAXFORCE || o->kind == FC_OUT_VOLUME) && !strcmp(o->posture, "flexed")) {
+      if (fc_posture_parse(m, "flexed", o->q, msg, sizeof msg)) {
+        snprintf(err, errsz, "%s: %s", path, msg);
+        goto out;
+      }
+    }
+    if ((o->kind == FC_OUT_MAXFORCE || o->kind == FC_OUT_VOLUME) && o->static_def &&
+        !fc_forces_static_exists(m, o->q)) {
       /* every finger's value would be empty: said once, here */
-      snprintf(err, errsz, "%s:%d: [output %s] posture = %s: a straight finger has no static set (its fingertip Jacobian has rank 2, so J^T f = tau has no solution for a general tau): give a bent posture, or definition = compliant",
+      snprintf(err, errsz,
+               "%s:%d: [output %s] posture = %s: a straight finger has no static set (its fingertip Jacobian has rank "
+               "2, so J^T f = tau has no solution for a general tau): give a bent posture, or definition = compliant",
                path, L->out_line[k], o->name, o->posture);
       goto out;
     }
     if (o->kind == FC_OUT_COUPLING_DIP && !(o->pip_deg > 0)) o->pip_deg = 60;
     if (o->kind == FC_OUT_REACH_AREA && !o->samples) o->samples = 256;
     if (o->kind == FC_OUT_ASSIST || o->kind == FC_OUT_ALONE) {
-      if (!o->design[0]) { snprintf(err, errsz, "%s:%d: [output %s]: an %s output needs design = FILE (a design file)", path, L->out_line[k], o->name, o->kind == FC_OUT_ASSIST ? "assist" : "alone"); goto out; }
+      if (!o->design[0]) {
+        snprintf(err, errsz, "%s:%d: [output %s]: an %s output needs design = FILE (a design file)", path,
+                 L->out_line[k], o->name, o->kind == FC_OUT_ASSIST ? "assist" : "alone");
+        goto out;
+      }
       char dp[1100];
-      if (fc_ini_path_beside(dp, sizeof dp, path, o->design)) { snprintf(err, errsz, "%s:%d: [output %s] design: path too long", path, L->out_line[k], o->name); goto out; }
+      if (fc_ini_path_beside(dp, sizeof dp, path, o->design)) {
+        snprintf(err, errsz, "%s:%d: [output %s] design: path too long", path, L->out_line[k], o->name);
+        goto out;
+      }
       o->des = calloc(1, sizeof *o->des);
-      if (!o->des) { snprintf(err, errsz, "out of memory"); goto out; }
-      if (fc_design_load(dp, m, o->des, msg, sizeof msg)) { snprintf(err, errsz, "%s:%d: [output %s] design = %s: %s", path, L->out_line[k], o->name, o->design, msg); goto out; }
+      if (!o->des) {
+        snprintf(err, errsz, "out of memory");
+        goto out;
+      }
+      if (fc_design_load(dp, m, o->des, msg, sizeof msg)) {
+        snprintf(err, errsz, "%s:%d: [output %s] design = %s: %s", path, L->out_line[k], o->name, o->design, msg);
+        goto out;
+      }
     }
   }
   for (int r = 0; r < L->nreq; r++) {
     int k = -1;
-    for (int i = 0; i < p->nout; i++) if (!strcmp(p->out[i].name, L->req_name[r])) k = i;
-    if (k < 0) { snprintf(err, errsz, "%s:%d: [require] %s: not an output of the file", path, L->req_line[r], L->req_name[r]); goto out; }
-    p->out[k].has_req = 1; p->out[k].req = L->req_val[r];
+    for (int i = 0; i < p->nout; i++)
+      if (!strcmp(p->out[i].name, L->req_name[r])) k = i;
+    if (k < 0) {
+      snprintf(err, errsz, "%s:%d: [require] %s: not an output of the file", path, L->req_line[r], L->req_name[r]);
+      goto out;
+    }
+    p->out[k].has_req = 1;
+    p->out[k].req = L->req_val[r];
   }
   /* a reach_area output: the base model's samples solved once, so that every finger's solves start
      from these neighbouring states instead of from rest (where the energy is convex: the same
@@ -390,15 +565,24 @@ static int load_file(const char *path, fc_population *p, fc_model *m, int need_o
     if (o->kind != FC_OUT_REACH_AREA || !m->convex) continue;
     fc_reach r;
     double lo[FC_NT], hi[FC_NT];
-    for (int t = 0; t < m->nt; t++) { lo[t] = m->fmin; hi[t] = m->fmax[t]; }
-    if (fc_reach_run_figures(m, o->samples, 0, lo, hi, p->seed, 1, FC_REACH_STATES, NULL, &r, err, errsz)) { fc_reach_free(&r); goto out; }
+    for (int t = 0; t < m->nt; t++) {
+      lo[t] = m->fmin;
+      hi[t] = m->fmax[t];
+    }
+    if (fc_reach_run_figures(m, o->samples, 0, lo, hi, p->seed, 1, FC_REACH_STATES, NULL, &r, err, errsz)) {
+      fc_reach_free(&r);
+      goto out;
+    }
     o->warm = r.v;
     r.v = NULL;
     fc_reach_free(&r);
   }
   rc = 0;
 out:
-  if (rc) { fc_population_free(p); fc_model_free(m); }
+  if (rc) {
+    fc_population_free(p);
+    fc_model_free(m);
+  }
   free(L);
   return rc;
 }
@@ -426,7 +610,10 @@ void fc_population_free_designs(fc_population *p) {
 
 void fc_population_free(fc_population *p) {
   fc_population_free_designs(p);
-  for (int k = 0; k < p->nout; k++) { free(p->out[k].warm); p->out[k].warm = NULL; }
+  for (int k = 0; k < p->nout; k++) {
+    free(p->out[k].warm);
+    p->out[k].warm = NULL;
+  }
   free(p->spec);
   p->spec = NULL;
 }
@@ -435,8 +622,13 @@ void fc_population_free(fc_population *p) {
 
 /* a normal or log-normal distribution's truncation in standard units */
 static void std_range(const fc_dist *d, double *za, double *zb) {
-  if (d->kind == FC_DIST_NORMAL) { *za = (d->lo - d->a) / d->b; *zb = (d->hi - d->a) / d->b; }
-  else { *za = d->lo > 0 ? (log(d->lo) - log(d->a)) / d->b : -INFINITY; *zb = isfinite(d->hi) ? (log(d->hi) - log(d->a)) / d->b : INFINITY; }
+  if (d->kind == FC_DIST_NORMAL) {
+    *za = (d->lo - d->a) / d->b;
+    *zb = (d->hi - d->a) / d->b;
+  } else {
+    *za = d->lo > 0 ? (log(d->lo) - log(d->a)) / d->b : -INFINITY;
+    *zb = isfinite(d->hi) ? (log(d->hi) - log(d->a)) / d->b : INFINITY;
+  }
 }
 
 /* the probability of a normal or log-normal distribution's range, from the tail it lies in (the
@@ -483,7 +675,10 @@ static double dip_at(const fc_coupling *c, double pip_deg) {
   for (int s = 0; s < c->steps; s++) {
     double a = c->pip[s] * D, b = c->pip[s + 1] * D;
     if (!isfinite(a) || !isfinite(b)) return NAN;
-    if ((a - pip_deg) * (b - pip_deg) <= 0 && a != b) { double w = (pip_deg - a) / (b - a); return (c->dip[s] + w * (c->dip[s + 1] - c->dip[s])) * D; }
+    if ((a - pip_deg) * (b - pip_deg) <= 0 && a != b) {
+      double w = (pip_deg - a) / (b - a);
+      return (c->dip[s] + w * (c->dip[s + 1] - c->dip[s])) * D;
+    }
   }
   return NAN;
 }
@@ -502,7 +697,8 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
       fc_forces_opts_default(&m, &fo);
       memcpy(fo.q, o->q, sizeof fo.q);
       fo.contact = o->contact;
-      fo.nsamples = 0; fo.threads = 1;
+      fo.nsamples = 0;
+      fo.threads = 1;
       /* the maxima from the LPs alone; the static volume needs the whole exact set */
       fo.linear_only = !(o->kind == FC_OUT_VOLUME && o->static_def);
       fo.compliant_only = !o->static_def;
@@ -526,24 +722,42 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
       fc_forces_free(&r);
     } else if (o->kind == FC_OUT_COUPLING || o->kind == FC_OUT_COUPLING_DIP) {
       const fc_perturb none = {0, 0, 0, 0}; /* the nominal finger alone */
-      if (!have_c) { /* the coupling command's protocol, at its defaults */
+      if (!have_c) {                        /* the coupling command's protocol, at its defaults */
         fc_job cj;
         fc_job_default(&cj, FC_JOB_COUPLING);
-        have_c = fc_coupling_run(&m, &(fc_coupling_opts){.fingers = 1, .pert = none, .pull_fdp = cj.pull_fdp, .pull_ed = cj.pull_ed, .steps = cj.steps, .seed = 1, .threads = 1, .reach_samples = 0}, &c, err, sizeof err) == FC_RC_OK ? 1 : -1;
+        have_c = fc_coupling_run(&m,
+                                 &(fc_coupling_opts){.fingers = 1,
+                                                     .pert = none,
+                                                     .pull_fdp = cj.pull_fdp,
+                                                     .pull_ed = cj.pull_ed,
+                                                     .steps = cj.steps,
+                                                     .seed = 1,
+                                                     .threads = 1,
+                                                     .reach_samples = 0},
+                                 &c, err, sizeof err) == FC_RC_OK
+                     ? 1
+                     : -1;
       }
       if (have_c == 1 && c.ok[0] == 1) y[k] = o->kind == FC_OUT_COUPLING ? c.slope_nominal : dip_at(&c, o->pip_deg);
     } else if (o->kind == FC_OUT_REACH_AREA) {
       fc_reach r;
       double lo[FC_NT], hi[FC_NT];
-      for (int t = 0; t < m.nt; t++) { lo[t] = m.fmin; hi[t] = m.fmax[t]; }
-      if (fc_reach_run_figures(&m, o->samples, 0, lo, hi, p->seed, 1, FC_REACH_AREA_PD, o->warm, &r, err, sizeof err) == 0 && r.nfail * 10 <= r.n) y[k] = r.area_pd_deg2;
+      for (int t = 0; t < m.nt; t++) {
+        lo[t] = m.fmin;
+        hi[t] = m.fmax[t];
+      }
+      if (fc_reach_run_figures(&m, o->samples, 0, lo, hi, p->seed, 1, FC_REACH_AREA_PD, o->warm, &r, err, sizeof err) ==
+              0 &&
+          r.nfail * 10 <= r.n)
+        y[k] = r.area_pd_deg2;
       fc_reach_free(&r);
     } else {
       fc_design_out *r = malloc(sizeof *r);
       if (r && fc_design_run(&m, o->des, r, err, sizeof err) == 0) {
         if (o->kind == FC_OUT_ALONE) {
           int alone = 1;
-          for (int q = 0; q < o->des->np; q++) for (int f = 0; f < o->des->nf[q]; f++) alone &= r->fr[q][f].alone_ok;
+          for (int q = 0; q < o->des->np; q++)
+            for (int f = 0; f < o->des->nf[q]; f++) alone &= r->fr[q][f].alone_ok;
           y[k] = alone;
         } else y[k] = r->ninfeasible == 0 ? r->peak[o->joint] : INFINITY; /* not served: above every served finger */
       }
@@ -558,7 +772,8 @@ int fc_population_eval(const fc_model *base, const fc_population *p, const doubl
 /* the u in [0,1) of finger j's parameter k: a hash of (seed, j, k) (splitmix64), so that any
    finger can be drawn on its own (a shard draws its fingers only, the same as the whole run) */
 static double unit_of(long seed, long j, int k) {
-  uint64_t z = (uint64_t)seed * 0x9E3779B97F4A7C15ull ^ ((uint64_t)j + 1) * 0xBF58476D1CE4E5B9ull ^ ((uint64_t)k + 1) * 0x94D049BB133111EBull;
+  uint64_t z = (uint64_t)seed * 0x9E3779B97F4A7C15ull ^ ((uint64_t)j + 1) * 0xBF58476D1CE4E5B9ull ^
+               ((uint64_t)k + 1) * 0x94D049BB133111EBull;
   for (int r = 0; r < 2; r++) {
     z += 0x9E3779B97F4A7C15ull;
     z = (z ^ (z >> 30)) * 0xBF58476D1CE4E5B9ull;
@@ -570,14 +785,20 @@ static double unit_of(long seed, long j, int k) {
 
 void fc_population_draw(const fc_population *p, long j, double *x) {
   const int np = p->np;
-  if (p->spec) { memcpy(x, p->spec + (size_t)j * np, sizeof(double) * (size_t)np); return; }
+  if (p->spec) {
+    memcpy(x, p->spec + (size_t)j * np, sizeof(double) * (size_t)np);
+    return;
+  }
   double u[FC_POP_MAXP];
   for (int k = 0; k < np; k++) u[k] = unit_of(p->seed, j, k);
   if (p->has_corr) {
     /* Gaussian copula: z = L Phi^-1(u), u' = Phi(z) */
     double z[FC_POP_MAXP], w[FC_POP_MAXP];
     for (int k = 0; k < np; k++) z[k] = gsl_cdf_ugaussian_Pinv(u[k] > 0 ? u[k] : 0x1.0p-54);
-    for (int i = 0; i < np; i++) { w[i] = 0; for (int k = 0; k <= i; k++) w[i] += p->chol[i][k] * z[k]; }
+    for (int i = 0; i < np; i++) {
+      w[i] = 0;
+      for (int k = 0; k <= i; k++) w[i] += p->chol[i][k] * z[k];
+    }
     for (int k = 0; k < np; k++) u[k] = gsl_cdf_ugaussian_P(w[k]);
   }
   for (int k = 0; k < np; k++) x[k] = fc_population_dist_quantile(&p->dist[k], u[k]);
@@ -597,7 +818,9 @@ void fc_population_morris_trajectory(const fc_population *p, long t, int *base, 
   for (int k = np - 1; k > 0; k--) {
     int r = (int)(unit_of(salt, t, FC_POP_MAXP + k) * (k + 1));
     if (r > k) r = k;
-    int tmp = order[k]; order[k] = order[r]; order[r] = tmp;
+    int tmp = order[k];
+    order[k] = order[r];
+    order[r] = tmp;
   }
 }
 

@@ -37,33 +37,41 @@
 #define FC_POP_MAXOUT 16
 
 typedef enum { FC_DIST_UNIFORM = 0, FC_DIST_NORMAL, FC_DIST_LOGNORMAL } fc_dist_kind;
-typedef enum { FC_OUT_MAXFORCE = 0, FC_OUT_COUPLING, FC_OUT_VOLUME, FC_OUT_COUPLING_DIP, FC_OUT_REACH_AREA, FC_OUT_ASSIST, FC_OUT_ALONE } fc_out_kind;
+typedef enum {
+  FC_OUT_MAXFORCE = 0,
+  FC_OUT_COUPLING,
+  FC_OUT_VOLUME,
+  FC_OUT_COUPLING_DIP,
+  FC_OUT_REACH_AREA,
+  FC_OUT_ASSIST,
+  FC_OUT_ALONE
+} fc_out_kind;
 
 struct fc_design_in;
 
 typedef struct {
   fc_dist_kind kind;
-  double a, b;      /* uniform: lo, hi; normal: mean, sd; lognormal: median, sigma of the log */
-  double lo, hi;    /* truncation (-inf, inf: none) */
+  double a, b;   /* uniform: lo, hi; normal: mean, sd; lognormal: median, sigma of the log */
+  double lo, hi; /* truncation (-inf, inf: none) */
 } fc_dist;
 
 typedef struct {
   char name[64];
   fc_out_kind kind;
-  int dir;                 /* maxforce: fc_kin_strict_name index */
+  int dir; /* maxforce: fc_kin_strict_name index */
   char posture[128];
   double q[4];
-  int static_def;          /* 1 exact static set, 0 compliant */
-  int contact;             /* compliant: FC_CONTACT_PIN or WELD */
-  double pip_deg;          /* coupling_dip: the PIP angle the DIP angle is read at */
-  int samples;             /* reach_area: Sobol samples of the tension box */
-  double *warm;            /* reach_area: the base model's state at each sample (owned; NULL where
+  int static_def;           /* 1 exact static set, 0 compliant */
+  int contact;              /* compliant: FC_CONTACT_PIN or WELD */
+  double pip_deg;           /* coupling_dip: the PIP angle the DIP angle is read at */
+  int samples;              /* reach_area: Sobol samples of the tension box */
+  double *warm;             /* reach_area: the base model's state at each sample (owned; NULL where
                               its energy is not convex): every finger's solves start from them */
-  int joint;               /* assist: 0 MCP, 1 PIP, 2 DIP */
-  char design[1024];       /* assist, alone: the design file */
-  struct fc_design_in *des;/* read at load, on the base model (owned) */
+  int joint;                /* assist: 0 MCP, 1 PIP, 2 DIP */
+  char design[1024];        /* assist, alone: the design file */
+  struct fc_design_in *des; /* read at load, on the base model (owned) */
   int has_req;
-  double req;              /* at least this much */
+  double req; /* at least this much */
 } fc_pop_out;
 
 typedef struct {
@@ -76,13 +84,13 @@ typedef struct {
   int nout;
   fc_pop_out out[FC_POP_MAXOUT];
   int sobol_n, sobol_boot;
-  int morris_r, morris_levels;       /* [morris]: trajectories (0: none), grid levels */
+  int morris_r, morris_levels; /* [morris]: trajectories (0: none), grid levels */
   int has_corr;
-  double corr[FC_POP_MAXP][FC_POP_MAXP];   /* Spearman rank correlations asked for */
-  double chol[FC_POP_MAXP][FC_POP_MAXP];   /* the Gaussian copula's Cholesky factor (lower) */
-  long checkpoint;                   /* fingers between checkpoints */
-  char specimens[1024];              /* a CSV of measured fingers ("" none) */
-  double *spec;                      /* fingers x np values from it (owned) */
+  double corr[FC_POP_MAXP][FC_POP_MAXP]; /* Spearman rank correlations asked for */
+  double chol[FC_POP_MAXP][FC_POP_MAXP]; /* the Gaussian copula's Cholesky factor (lower) */
+  long checkpoint;                       /* fingers between checkpoints */
+  char specimens[1024];                  /* a CSV of measured fingers ("" none) */
+  double *spec;                          /* fingers x np values from it (owned) */
 } fc_population;
 
 /* read a population file, resolving its names on the base model (opened into m, to be freed);
@@ -124,13 +132,13 @@ double fc_population_dist_quantile(const fc_dist *d, double u);
 int fc_population_eval(const fc_model *base, const fc_population *p, const double *x, double *y);
 
 typedef struct {
-  int threads;             /* > 0 overrides the file's */
-  int shard, nshards;      /* the shard-th of nshards slices (0 and 1: the whole run) */
-  const char *checkpoint;  /* a folder kept between runs, holding the checkpoint (NULL: none) */
-  int resume;              /* continue from the checkpoint in it */
-  long every;              /* fingers between checkpoints (0: the file's) */
-  const fc_comm *comm;     /* ranks sharing the work (NULL: this process alone) */
-  const fc_prov *prov;     /* the provenance of the tables (rank 0; NULL on the others) */
+  int threads;            /* > 0 overrides the file's */
+  int shard, nshards;     /* the shard-th of nshards slices (0 and 1: the whole run) */
+  const char *checkpoint; /* a folder kept between runs, holding the checkpoint (NULL: none) */
+  int resume;             /* continue from the checkpoint in it */
+  long every;             /* fingers between checkpoints (0: the file's) */
+  const fc_comm *comm;    /* ranks sharing the work (NULL: this process alone) */
+  const fc_prov *prov;    /* the provenance of the tables (rank 0; NULL on the others) */
 } fc_pop_run_opts;
 
 /* run it and write fingers.csv, percentiles.csv, sobol.csv / morris.csv (with [sobol] /
@@ -142,58 +150,60 @@ typedef struct {
    the uninterrupted run's, byte for byte (their provenance the run that began them). With comm,
    rank 0 (dir given) hands out chunks of rows to every rank on request and writes them in order;
    the other ranks (dir NULL) evaluate what they are given. 0, or -1 with message */
-int fc_population_run(const fc_model *base, const fc_population *p, const char *dir, const fc_pop_run_opts *o, char *err, size_t errsz);
+int fc_population_run(const fc_model *base, const fc_population *p, const char *dir, const fc_pop_run_opts *o,
+                      char *err, size_t errsz);
 
 /* the checkpoint in folder ck: 1 with the fingers and rows done (*done of *total) when it is
    this population's, 0 when there is none, -1 (with message) when it belongs to another run */
-int fc_population_checkpoint_info(const fc_model *base, const fc_population *p, const fc_pop_run_opts *o, long *done, long *total, char *err, size_t errsz);
+int fc_population_checkpoint_info(const fc_model *base, const fc_population *p, const fc_pop_run_opts *o, long *done,
+                                  long *total, char *err, size_t errsz);
 
 /* join the shards' folders (any order; together every finger and Sobol row exactly once) into dir:
    the whole run's fingers.csv, percentiles.csv, sobol.csv and report.md, the same values to the
    last digit. 0, or -1 with message (a missing, repeated or foreign shard) */
-int fc_population_merge(const fc_model *base, const fc_population *p, const fc_prov *pv, const char *const *shards, int nshards, const char *dir, char *err, size_t errsz);
+int fc_population_merge(const fc_model *base, const fc_population *p, const fc_prov *pv, const char *const *shards,
+                        int nshards, const char *dir, char *err, size_t errsz);
 
 /* a population run as a whole job: read the file, stage the output folder, keep the
  * checkpoint beside it, run (on this process, or as a rank of a distributed run), commit; the
  * same for `fingercap population`, `fingercap design --population`, `fingercap merge` and an
  * analysis file's `[analysis] type = population`. */
 
-
-
 typedef struct {
-  const char *out;          /* output folder (NULL: outputs/population/NAME[.shardIofN]) */
-  int force;                /* replace an output folder, discard a checkpoint */
-  int threads;              /* > 0 overrides the file's */
-  int shard, nshards;       /* --shard I/N (nshards 0 or 1: the whole run) */
-  int resume;               /* continue the checkpoint beside the output folder (none: start) */
-  long every;               /* rows between checkpoints (0: the file's, 1000 by default) */
-  const char *design;       /* a design file: the population's outputs are its assist torques */
-  const fc_comm *comm;      /* ranks (NULL: this process alone) */
-  const fc_prov *prov;      /* the command line recorded in the outputs (NULL: none) */
+  const char *out;     /* output folder (NULL: outputs/population/NAME[.shardIofN]) */
+  int force;           /* replace an output folder, discard a checkpoint */
+  int threads;         /* > 0 overrides the file's */
+  int shard, nshards;  /* --shard I/N (nshards 0 or 1: the whole run) */
+  int resume;          /* continue the checkpoint beside the output folder (none: start) */
+  long every;          /* rows between checkpoints (0: the file's, 1000 by default) */
+  const char *design;  /* a design file: the population's outputs are its assist torques */
+  const fc_comm *comm; /* ranks (NULL: this process alone) */
+  const fc_prov *prov; /* the command line recorded in the outputs (NULL: none) */
 } fc_popjob_opts;
 
 /* FC_RC_OK (the folder into shown), or what failed (fc_rc.h) with its message. On a rank other than
    0 nothing is written and nothing is printed. */
-fc_rc fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, size_t shownsz, char *err, size_t errsz);
+fc_rc fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, size_t shownsz, char *err,
+                        size_t errsz);
 /* the shards' folders joined into the whole run's tables: FC_RC_OK, or FC_RC_BADINPUT with the message */
-fc_rc fc_population_merge_job(const char *file, const char *const *shards, int nshards, const char *out, int force, const fc_prov *prov, char *shown,
-                            size_t shownsz, char *err, size_t errsz);
+fc_rc fc_population_merge_job(const char *file, const char *const *shards, int nshards, const char *out, int force,
+                              const fc_prov *prov, char *shown, size_t shownsz, char *err, size_t errsz);
 
 /* a population's summaries, from every finger's and design row's outputs as the
  * tables print them: percentiles.csv (percentiles, the converged and failed counts, the share
  * meeting each requirement), sobol.csv, morris.csv, the figures (distributions.png,
  * sobol_OUTPUT.png, morris_OUTPUT.png) and report.md (which names the fingers that failed). */
 
-
 typedef struct {
-  int resumed;      /* the run was resumed from a checkpoint */
-  long resumed_at;  /* at this row */
+  int resumed;     /* the run was resumed from a checkpoint */
+  long resumed_at; /* at this row */
 } fc_popsum_info;
 
 /* all: fingers x nout (output-major: all[k * fingers + j]); ys: Sobol rows x nout (NULL without);
    ym: Morris rows x nout (NULL without). 0, or -1 with message */
-int fc_population_sum_write(const fc_model *base, const fc_population *p, const fc_prov *pv, const char *dir, const double *all, const double *ys, const double *ym,
-                    const fc_popsum_info *info, char *err, size_t errsz);
+int fc_population_sum_write(const fc_model *base, const fc_population *p, const fc_prov *pv, const char *dir,
+                            const double *all, const double *ys, const double *ym, const fc_popsum_info *info,
+                            char *err, size_t errsz);
 
 /* the percentiles of the finite values v[n] (sorted in place; NAN last): q in [0,1], linear
    interpolation between order statistics; returns the count of finite values */

@@ -10,19 +10,19 @@
 #include "fc_solve.h"
 
 typedef struct {
-  int n;                 /* samples */
-  int excursion;         /* sampled space: 0 tensions (weights), 1 excursions (pulls) */
+  int n;         /* samples */
+  int excursion; /* sampled space: 0 tensions (weights), 1 excursions (pulls) */
   double lo[FC_NT], hi[FC_NT];
-  double *in;            /* n x 6 inputs (N or mm) */
-  double *q;             /* n x 4 angles, rad */
-  double *tip;           /* n x 3 fingertip, mm */
-  int *status;           /* n solver statuses */
-  double *v;             /* n x FC_MAXV whole states (FC_REACH_STATES only; else NULL) */
+  double *in;  /* n x 6 inputs (N or mm) */
+  double *q;   /* n x 4 angles, rad */
+  double *tip; /* n x 3 fingertip, mm */
+  int *status; /* n solver statuses */
+  double *v;   /* n x FC_MAXV whole states (FC_REACH_STATES only; else NULL) */
   int nfail;
   /* figures */
-  double vol_mpd_deg3, occ_mpd_deg3;        /* convex hull of (MCP, PIP, DIP) and its 5-deg occupancy estimate */
-  double area_pd_deg2, area_mp_deg2, area_am_deg2;   /* 2-D hulls (PIP,DIP), (MCP,PIP), (ab,MCP) */
-  double occ_pd_deg2, occ_mp_deg2, occ_am_deg2;      /* 2-deg occupancy estimates */
+  double vol_mpd_deg3, occ_mpd_deg3;               /* convex hull of (MCP, PIP, DIP) and its 5-deg occupancy estimate */
+  double area_pd_deg2, area_mp_deg2, area_am_deg2; /* 2-D hulls (PIP,DIP), (MCP,PIP), (ab,MCP) */
+  double occ_pd_deg2, occ_mp_deg2, occ_am_deg2;    /* 2-deg occupancy estimates */
   double vol_tip_mm3, occ_tip_mm3, area_sag_mm2, occ_sag_mm2; /* fingertip workspace; sagittal (x, y) */
   /* the most flexed and the most extended samples (sum of MCP, PIP, DIP), solved again for their
      networks (the pictures') */
@@ -43,12 +43,13 @@ int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT]
    of it), used where the model's energy is convex (one equilibrium, whatever the start) and
    tensions are sampled; a solve from one that does not converge is done again from rest. */
 enum { FC_REACH_ALL = 0, FC_REACH_AREA_PD = 1, FC_REACH_STATES = 2 };
-int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
-                         int threads, int figures, const double *warm, fc_reach *r, char *err, size_t errsz);
+int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT],
+                         long seed, int threads, int figures, const double *warm, fc_reach *r, char *err, size_t errsz);
 void fc_reach_free(fc_reach *r);
 /* the 2-D convex hull of columns a and b of n points (stride doubles apart), both times scale: its
    area, and (poly not NULL) its vertices, at most 512, into poly (x, y pairs) and their count *np */
 double fc_reach_hull2(const double *pts, int n, int stride, int a, int b, double scale, double *poly, int *np);
-int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz);
+int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name,
+                   char *err, size_t errsz);
 
 #endif

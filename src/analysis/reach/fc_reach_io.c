@@ -19,37 +19,50 @@
 
 static const double D = 180 / M_PI;
 
-static void scatter_panel(fc_plot *pl, const double *x, const double *y, int n, const char *xl, const char *yl, const char *title, int equal) {
+static void scatter_panel(fc_plot *pl, const double *x, const double *y, int n, const char *xl, const char *yl,
+                          const char *title, int equal) {
   double x0, x1, y0, y1;
   fc_plot_limits(x, n, 1, &x0, &x1);
   fc_plot_limits(y, n, 1, &y0, &y1);
   fc_plot_panel(pl, x0, x1, y0, y1, equal, xl, yl, title);
   fc_plot_points(pl, n, x, y, FC_C_BLUE, 0.25);
   double *xy = malloc(sizeof(double) * 2 * (size_t)(n ? n : 1)), *poly = malloc(sizeof(double) * 2 * (size_t)(n + 2));
-  for (int i = 0; i < n; i++) { xy[2 * i] = x[i]; xy[2 * i + 1] = y[i]; }
+  for (int i = 0; i < n; i++) {
+    xy[2 * i] = x[i];
+    xy[2 * i + 1] = y[i];
+  }
   double a;
   int np = n > 2 ? fc_hull2(xy, n, poly, &a) : 0;
   double *px = malloc(sizeof(double) * (size_t)(np + 1)), *py = malloc(sizeof(double) * (size_t)(np + 1));
-  for (int i = 0; i <= np && np; i++) { px[i] = poly[2 * (i % np)]; py[i] = poly[2 * (i % np) + 1]; }
+  for (int i = 0; i <= np && np; i++) {
+    px[i] = poly[2 * (i % np)];
+    py[i] = poly[2 * (i % np) + 1];
+  }
   if (np) fc_plot_line(pl, np + 1, px, py, FC_C_RED, 2, 0);
   const char *lt[2] = {"steady states", "convex hull"};
   const int lc[2] = {FC_C_BLUE, FC_C_RED}, lk[2] = {1, 0};
   fc_plot_legend(pl, 2, lt, lc, lk, fc_plot_best_corner(x, y, n, x0, x1, y0, y1, NULL));
-  free(xy); free(poly); free(px); free(py);
+  free(xy);
+  free(poly);
+  free(px);
+  free(py);
 }
 
-int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name, char *err, size_t errsz) {
+int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name,
+                   char *err, size_t errsz) {
   char p[1100];
   fc_out o;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "samples.csv"))) goto bad;
   fc_prov_write(o.f, pv, "# ");
-  fprintf(o.f, "# reachable set: Sobol samples of the %s box (shifted by the seed), free finger from rest\n", r->excursion ? "excursion (pull, mm)" : "tension (hanging weight, N)");
+  fprintf(o.f, "# reachable set: Sobol samples of the %s box (shifted by the seed), free finger from rest\n",
+          r->excursion ? "excursion (pull, mm)" : "tension (hanging weight, N)");
   for (int t = 0; t < m->nt; t++) fprintf(o.f, "%s_%s,", m->tname[t], r->excursion ? "mm" : "N");
   fprintf(o.f, "ab_deg,mcp_deg,pip_deg,dip_deg,tip_x_mm,tip_y_mm,tip_z_mm,converged\n");
   for (int i = 0; i < r->n; i++) {
     for (int t = 0; t < m->nt; t++) fprintf(o.f, "%.6f,", r->in[FC_NT * i + t]);
     for (int j = 0; j < FC_NJ; j++) fprintf(o.f, "%.6f,", r->q[FC_NJ * i + j] * D);
-    fprintf(o.f, "%.5f,%.5f,%.5f,%d\n", r->tip[3 * i], r->tip[3 * i + 1], r->tip[3 * i + 2], r->status[i] == FC_CONVERGED);
+    fprintf(o.f, "%.5f,%.5f,%.5f,%d\n", r->tip[3 * i], r->tip[3 * i + 1], r->tip[3 * i + 2],
+            r->status[i] == FC_CONVERGED);
   }
   if (fc_out_commit(&o)) goto bad;
   // plots: (PIP, DIP), (MCP, PIP), (ab, MCP), fingertip sagittal
@@ -59,45 +72,79 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, cons
     fc_plot pl;
     fc_plot_begin(&pl, pv, 1400, 1200, 2, 2);
     static const int pairs[3][2] = {{FC_PIP, FC_DIP}, {FC_MCP, FC_PIP}, {FC_AB, FC_MCP}};
-    static const char *lab[4] = {"ab-ad (deg, abduction +)", "MCP flexion (deg)", "PIP flexion (deg)", "DIP flexion (deg)"};
+    static const char *lab[4] = {"ab-ad (deg, abduction +)", "MCP flexion (deg)", "PIP flexion (deg)",
+                                 "DIP flexion (deg)"};
     for (int k = 0; k < 3; k++) {
       int c = 0;
-      for (int i = 0; i < n; i++) if (r->status[i] == FC_CONVERGED) { a[c] = r->q[FC_NJ * i + pairs[k][0]] * D; b[c] = r->q[FC_NJ * i + pairs[k][1]] * D; c++; }
+      for (int i = 0; i < n; i++)
+        if (r->status[i] == FC_CONVERGED) {
+          a[c] = r->q[FC_NJ * i + pairs[k][0]] * D;
+          b[c] = r->q[FC_NJ * i + pairs[k][1]] * D;
+          c++;
+        }
       char t[128];
-      snprintf(t, sizeof t, "reachable %s-%s (%d steady states)", fc_joint_name[pairs[k][0]], fc_joint_name[pairs[k][1]], c);
+      snprintf(t, sizeof t, "reachable %s-%s (%d steady states)", fc_joint_name[pairs[k][0]],
+               fc_joint_name[pairs[k][1]], c);
       scatter_panel(&pl, a, b, c, lab[pairs[k][0]], lab[pairs[k][1]], t, 0);
     }
     int c = 0;
-    for (int i = 0; i < n; i++) if (r->status[i] == FC_CONVERGED) { a[c] = r->tip[3 * i]; b[c] = r->tip[3 * i + 1]; c++; }
-    scatter_panel(&pl, a, b, c, "fingertip x (mm, distal)", "fingertip y (mm, palmar)", "fingertip workspace, sagittal", 1);
-    free(a); free(b);
+    for (int i = 0; i < n; i++)
+      if (r->status[i] == FC_CONVERGED) {
+        a[c] = r->tip[3 * i];
+        b[c] = r->tip[3 * i + 1];
+        c++;
+      }
+    scatter_panel(&pl, a, b, c, "fingertip x (mm, distal)", "fingertip y (mm, palmar)", "fingertip workspace, sagittal",
+                  1);
+    free(a);
+    free(b);
     if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "reach.png"), err, errsz)) return -1;
   }
   for (int e = 0; e < 2 && r->ext_ok[0] && r->ext_ok[1]; e++) {
     fc_render_opts ro = {e ? "most extended sample" : "most flexed sample", NULL, 0};
-    if (fc_render_png(m, &r->ext_net[e], r->ext_v[e], &ro, pv, fc_path(p, sizeof p, dir, e ? "posture_extended.png" : "posture_flexed.png"), err, errsz)) return -1;
+    if (fc_render_png(m, &r->ext_net[e], r->ext_v[e], &ro, pv,
+                      fc_path(p, sizeof p, dir, e ? "posture_extended.png" : "posture_flexed.png"), err, errsz))
+      return -1;
   }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) goto bad;
   fprintf(o.f, "# Reachable joint set: %s\n\n", name);
   fc_prov_write(o.f, pv, "    ");
-  fprintf(o.f, "\n%d Sobol samples of the %s box, model `%s`, free finger starting at rest; %d did not converge and are left out of every figure.\n\n",
+  fprintf(o.f,
+          "\n%d Sobol samples of the %s box, model `%s`, free finger starting at rest; %d did not converge and are "
+          "left out of every figure.\n\n",
           r->n, r->excursion ? "excursion" : "tension", m->name, r->nfail);
   /* the six figures: the hull beside the occupancy estimate; where the estimate exceeds the hull
      of the same samples, the set is thinner than a cell and the cells' measure is no estimate of
      the set's (a set of one posture is one cell's volume) */
-  const struct { const char *name, *unit, *cell; double hull, occ; } fig[6] = {
-    {"(MCP, PIP, DIP) volume", "deg^3", "5 deg", r->vol_mpd_deg3, r->occ_mpd_deg3}, {"(PIP, DIP) area", "deg^2", "2 deg", r->area_pd_deg2, r->occ_pd_deg2},
-    {"(MCP, PIP) area", "deg^2", "2 deg", r->area_mp_deg2, r->occ_mp_deg2},         {"(ab, MCP) area", "deg^2", "2 deg", r->area_am_deg2, r->occ_am_deg2},
-    {"fingertip workspace volume", "mm^3", "2 mm", r->vol_tip_mm3, r->occ_tip_mm3}, {"fingertip sagittal area", "mm^2", "1 mm", r->area_sag_mm2, r->occ_sag_mm2}};
+  const struct {
+    const char *name, *unit, *cell;
+    double hull, occ;
+  } fig[6] = {{"(MCP, PIP, DIP) volume", "deg^3", "5 deg", r->vol_mpd_deg3, r->occ_mpd_deg3},
+              {"(PIP, DIP) area", "deg^2", "2 deg", r->area_pd_deg2, r->occ_pd_deg2},
+              {"(MCP, PIP) area", "deg^2", "2 deg", r->area_mp_deg2, r->occ_mp_deg2},
+              {"(ab, MCP) area", "deg^2", "2 deg", r->area_am_deg2, r->occ_am_deg2},
+              {"fingertip workspace volume", "mm^3", "2 mm", r->vol_tip_mm3, r->occ_tip_mm3},
+              {"fingertip sagittal area", "mm^2", "1 mm", r->area_sag_mm2, r->occ_sag_mm2}};
   fprintf(o.f, "| figure | convex hull | occupancy estimate (cell) |\n|---|---|---|\n");
-  for (int k = 0; k < 6; k++) fprintf(o.f, "| %s | %.4g %s | %.4g %s (%s) |\n", fig[k].name, fig[k].hull, fig[k].unit, fig[k].occ, fig[k].unit, fig[k].cell);
-  fprintf(o.f, "\nThe occupancy estimate counts grid cells holding a sample: it does not fill in non-convex gaps, it under-counts where samples are sparse, and it over-counts a set thinner than a cell (it measures the cells, not the set).");
+  for (int k = 0; k < 6; k++)
+    fprintf(o.f, "| %s | %.4g %s | %.4g %s (%s) |\n", fig[k].name, fig[k].hull, fig[k].unit, fig[k].occ, fig[k].unit,
+            fig[k].cell);
+  fprintf(o.f, "\nThe occupancy estimate counts grid cells holding a sample: it does not fill in non-convex gaps, it "
+               "under-counts where samples are sparse, and it over-counts a set thinner than a cell (it measures the "
+               "cells, not the set).");
   int thin = 0;
   for (int k = 0; k < 6; k++)
-    if (fig[k].occ > fig[k].hull) fprintf(o.f, "%s%s", thin++ ? ", " : " Here the occupancy estimate exceeds the convex hull of the same samples, so the set is thinner than a cell, for: ", fig[k].name);
+    if (fig[k].occ > fig[k].hull)
+      fprintf(o.f, "%s%s",
+              thin++ ? ", "
+                     : " Here the occupancy estimate exceeds the convex hull of the same samples, so the set is "
+                       "thinner than a cell, for: ",
+              fig[k].name);
   if (thin) fprintf(o.f, "; there the hull is the figure to use.");
   fprintf(o.f, "\n\n![reach](reach.png)\n");
-  if (r->ext_ok[0] && r->ext_ok[1]) fprintf(o.f, "\nThe most flexed and the most extended samples (largest and smallest MCP + PIP + DIP):\n\n![most flexed](posture_flexed.png)\n\n![most extended](posture_extended.png)\n");
+  if (r->ext_ok[0] && r->ext_ok[1])
+    fprintf(o.f, "\nThe most flexed and the most extended samples (largest and smallest MCP + PIP + DIP):\n\n![most "
+                 "flexed](posture_flexed.png)\n\n![most extended](posture_extended.png)\n");
   if (fc_out_commit(&o)) goto bad;
   return 0;
 bad:
@@ -105,4 +152,3 @@ bad:
   snprintf(err, errsz, "%s: cannot write", p);
   return -1;
 }
-

@@ -22,7 +22,8 @@ static void cross3(const double a[3], const double b[3], double c[3]) {
 }
 static void unit3(double a[3]) {
   double l = sqrt(a[0] * a[0] + a[1] * a[1] + a[2] * a[2]);
-  if (l > 0) for (int i = 0; i < 3; i++) a[i] /= l;
+  if (l > 0)
+    for (int i = 0; i < 3; i++) a[i] /= l;
 }
 
 static void chain_make(const fc_kin *k, chain *c) {
@@ -48,10 +49,18 @@ static void chain_point(const chain *c, double s, double d, double w, double p[3
     for (int i = 0; i < 3; i++) b[i] = c->o[0][i] + s * META_MM * X[i];
     base = b;
     if (s > -0.05) { /* at the MCP: between the metacarpal's and the phalanx's normals */
-      for (int i = 0; i < 3; i++) { nb[i] = Y[i] + c->n[0][i]; wb[i] = Z[i] + c->w[0][i]; }
-      unit3(nb); unit3(wb);
-      n = nb; r = wb;
-    } else { n = Y; r = Z; }
+      for (int i = 0; i < 3; i++) {
+        nb[i] = Y[i] + c->n[0][i];
+        wb[i] = Z[i] + c->w[0][i];
+      }
+      unit3(nb);
+      unit3(wb);
+      n = nb;
+      r = wb;
+    } else {
+      n = Y;
+      r = Z;
+    }
   } else {
     int i = s >= 3 ? 2 : (int)floor(s);
     double f = s - i;
@@ -59,14 +68,27 @@ static void chain_point(const chain *c, double s, double d, double w, double p[3
     base = b;
     int at_joint = f < 0.05 && s > 0.01;
     if (s < 0.05) {
-      for (int a = 0; a < 3; a++) { nb[a] = Y[a] + c->n[0][a]; wb[a] = Z[a] + c->w[0][a]; }
-      unit3(nb); unit3(wb);
-      n = nb; r = wb;
+      for (int a = 0; a < 3; a++) {
+        nb[a] = Y[a] + c->n[0][a];
+        wb[a] = Z[a] + c->w[0][a];
+      }
+      unit3(nb);
+      unit3(wb);
+      n = nb;
+      r = wb;
     } else if (at_joint) {
-      for (int a = 0; a < 3; a++) { nb[a] = c->n[i - 1][a] + c->n[i][a]; wb[a] = c->w[i - 1][a] + c->w[i][a]; }
-      unit3(nb); unit3(wb);
-      n = nb; r = wb;
-    } else { n = c->n[i]; r = c->w[i]; }
+      for (int a = 0; a < 3; a++) {
+        nb[a] = c->n[i - 1][a] + c->n[i][a];
+        wb[a] = c->w[i - 1][a] + c->w[i][a];
+      }
+      unit3(nb);
+      unit3(wb);
+      n = nb;
+      r = wb;
+    } else {
+      n = c->n[i];
+      r = c->w[i];
+    }
   }
   for (int a = 0; a < 3; a++) p[a] = base[a] + d * n[a] + w * r[a];
 }
@@ -77,17 +99,23 @@ typedef struct {
 } layout;
 
 static int first_cross(const fc_element *e) {
-  for (int j = FC_MCP; j <= FC_DIP; j++) if (e->cross[j].form != FC_FORM_NONE) return j;
+  for (int j = FC_MCP; j <= FC_DIP; j++)
+    if (e->cross[j].form != FC_FORM_NONE) return j;
   return -1;
 }
 static int last_cross(const fc_element *e) {
-  for (int j = FC_DIP; j >= FC_MCP; j--) if (e->cross[j].form != FC_FORM_NONE) return j;
+  for (int j = FC_DIP; j >= FC_MCP; j--)
+    if (e->cross[j].form != FC_FORM_NONE) return j;
   return -1;
 }
 static double jstation(int j) { return (double)(j - FC_MCP); }
 
 static void layout_make(const fc_model *m, const fc_netout *o, layout *L) {
-  for (int n = 0; n < m->nn; n++) { L->ns[n] = 0.5; L->nd[n] = -3; L->nw[n] = 0; }
+  for (int n = 0; n < m->nn; n++) {
+    L->ns[n] = 0.5;
+    L->nd[n] = -3;
+    L->nw[n] = 0;
+  }
   for (int pass = 0; pass < 8; pass++) {
     for (int n = 0; n < m->nn; n++) {
       double cand = -1e9, ub = 1e9, dsum = 0, wsum = 0;
@@ -98,13 +126,26 @@ static void layout_make(const fc_model *m, const fc_netout *o, layout *L) {
           int lc = last_cross(e);
           double c = lc >= 0 ? jstation(lc) + 0.45 : (e->from.kind == FC_END_NODE ? L->ns[e->from.idx] + 0.25 : 0.45);
           if (c > cand) cand = c;
-          if (lc >= 0) { dsum += o->r[k][lc]; dn++; }
-          if (e->cross[FC_AB].form != FC_FORM_NONE) { wsum += 0.5 * o->r[k][FC_AB]; wn++; }
-          else if (e->from.kind == FC_END_NODE) { wsum += 0.5 * L->nw[e->from.idx]; wn++; }
+          if (lc >= 0) {
+            dsum += o->r[k][lc];
+            dn++;
+          }
+          if (e->cross[FC_AB].form != FC_FORM_NONE) {
+            wsum += 0.5 * o->r[k][FC_AB];
+            wn++;
+          } else if (e->from.kind == FC_END_NODE) {
+            wsum += 0.5 * L->nw[e->from.idx];
+            wn++;
+          }
         }
         if (e->from.kind == FC_END_NODE && e->from.idx == n) {
           int fc = first_cross(e);
-          if (fc >= 0) { double u = jstation(fc) - 0.2; if (u < ub) ub = u; dsum += o->r[k][fc]; dn++; }
+          if (fc >= 0) {
+            double u = jstation(fc) - 0.2;
+            if (u < ub) ub = u;
+            dsum += o->r[k][fc];
+            dn++;
+          }
         }
       }
       double s = cand > -1e8 ? cand : 0.5;
@@ -116,7 +157,9 @@ static void layout_make(const fc_model *m, const fc_netout *o, layout *L) {
   }
 }
 
-typedef struct { double s, d, w; } knot;
+typedef struct {
+  double s, d, w;
+} knot;
 
 static void end_knot(const fc_model *m, const fc_netout *o, const layout *L, int k, int proximal, knot *kn) {
   const fc_element *e = &m->el[k];
@@ -124,9 +167,19 @@ static void end_knot(const fc_model *m, const fc_netout *o, const layout *L, int
   int c = proximal ? first_cross(e) : last_cross(e);
   double dnear = c >= 0 ? o->r[k][c] : -3;
   double wab = e->cross[FC_AB].form != FC_FORM_NONE ? o->r[k][FC_AB] : 0;
-  if (end->kind == FC_END_NODE) { kn->s = L->ns[end->idx]; kn->d = L->nd[end->idx]; kn->w = L->nw[end->idx]; }
-  else if (end->kind == FC_END_INPUT) { kn->s = -1.0; kn->d = dnear; kn->w = wab; }
-  else { kn->s = end->idx + 0.3; kn->d = 0.6 * dnear; kn->w = 0; }
+  if (end->kind == FC_END_NODE) {
+    kn->s = L->ns[end->idx];
+    kn->d = L->nd[end->idx];
+    kn->w = L->nw[end->idx];
+  } else if (end->kind == FC_END_INPUT) {
+    kn->s = -1.0;
+    kn->d = dnear;
+    kn->w = wab;
+  } else {
+    kn->s = end->idx + 0.3;
+    kn->d = 0.6 * dnear;
+    kn->w = 0;
+  }
 }
 
 static int path_with(const fc_model *m, const fc_netout *o, const chain *c, const layout *L, int k, double pts[][3]) {
@@ -182,27 +235,42 @@ void fc_render_bare(const fc_model *m, const double q[FC_NJ], fc_netout *o) {
 }
 
 /* one view: axis a horizontal, axis b vertical with sign sb */
-static void view(fc_plot *p, const fc_model *m, const fc_netout *o, const chain *c, const layout *L, const fc_render_opts *ro,
-                 int b, double sb, int colorbar, const char *title, double tmax) {
+static void view(fc_plot *p, const fc_model *m, const fc_netout *o, const chain *c, const layout *L,
+                 const fc_render_opts *ro, int b, double sb, int colorbar, const char *title, double tmax) {
   double P[FC_MAXE][24][3];
   int np[FC_MAXE];
   double xs[FC_MAXE * 24 + 16], ys[FC_MAXE * 24 + 16];
   int n = 0;
   for (int k = 0; k < m->ne; k++) {
     np[k] = path_with(m, o, c, L, k, P[k]);
-    for (int i = 0; i < np[k]; i++) { xs[n] = P[k][i][0]; ys[n] = sb * P[k][i][b]; n++; }
+    for (int i = 0; i < np[k]; i++) {
+      xs[n] = P[k][i][0];
+      ys[n] = sb * P[k][i][b];
+      n++;
+    }
   }
-  xs[n] = -META_MM; ys[n++] = 0;
-  for (int i = 0; i < 4; i++) { xs[n] = c->o[i][0]; ys[n] = sb * c->o[i][b]; n++; }
+  xs[n] = -META_MM;
+  ys[n++] = 0;
+  for (int i = 0; i < 4; i++) {
+    xs[n] = c->o[i][0];
+    ys[n] = sb * c->o[i][b];
+    n++;
+  }
   double alen = 25.0, fnorm = 0;
   if (ro->force) fnorm = sqrt(ro->force[0] * ro->force[0] + ro->force[1] * ro->force[1] + ro->force[2] * ro->force[2]);
   if (fnorm > 1e-9) {
-    xs[n] = c->o[3][0] + alen * ro->force[0] / fnorm; ys[n] = sb * (c->o[3][b] + alen * ro->force[b] / fnorm); n++;
+    xs[n] = c->o[3][0] + alen * ro->force[0] / fnorm;
+    ys[n] = sb * (c->o[3][b] + alen * ro->force[b] / fnorm);
+    n++;
   }
   double x0, x1, y0, y1;
   fc_plot_limits(xs, n, 1, &x0, &x1);
   fc_plot_limits(ys, n, 1, &y0, &y1);
-  if (y1 - y0 < 30) { double mid = 0.5 * (y0 + y1); y0 = mid - 15; y1 = mid + 15; }
+  if (y1 - y0 < 30) {
+    double mid = 0.5 * (y0 + y1);
+    y0 = mid - 15;
+    y1 = mid + 15;
+  }
   if (colorbar) x1 += 0.22 * (x1 - x0);
   fc_plot_panel(p, x0, x1, y0, y1, 1, "x, distal (mm)", b == 1 ? "-y, dorsal (mm)" : "z, radial (mm)", title);
   /* bones and joints */
@@ -216,7 +284,10 @@ static void view(fc_plot *p, const fc_model *m, const fc_netout *o, const chain 
       int slack = !(o->T[k] > 0);
       if (slack != (pass == 0)) continue;
       double lx[24], ly[24];
-      for (int i = 0; i < np[k]; i++) { lx[i] = P[k][i][0]; ly[i] = sb * P[k][i][b]; }
+      for (int i = 0; i < np[k]; i++) {
+        lx[i] = P[k][i][0];
+        ly[i] = sb * P[k][i][b];
+      }
       if (slack) fc_plot_line(p, np[k], lx, ly, FC_C_GRAY, 1.5, 1);
       else {
         int rgb[3];
@@ -237,7 +308,8 @@ static void view(fc_plot *p, const fc_model *m, const fc_netout *o, const chain 
   }
 }
 
-void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro) {
+void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const double q[FC_NJ],
+                      const fc_render_opts *ro) {
   chain c;
   layout L;
   chain_make(&o->kin, &c);
@@ -245,7 +317,8 @@ void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const d
   double tmax = ro->tmax;
   if (!(tmax > 0)) {
     tmax = 0;
-    for (int k = 0; k < m->ne; k++) if (o->T[k] > tmax) tmax = o->T[k];
+    for (int k = 0; k < m->ne; k++)
+      if (o->T[k] > tmax) tmax = o->T[k];
     if (tmax < 1e-3) tmax = 1;
   }
   char t1[640], t2[256], ov[400] = "";
@@ -256,15 +329,19 @@ void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const d
     snprintf(ov, sizeof ov, "; ABOVE MAXIMAL FORCE: %s", list);
   }
   snprintf(t1, sizeof t1, "%s%sside view%s", ro->title ? ro->title : "", ro->title && ro->title[0] ? ": " : "", ov);
-  snprintf(t2, sizeof t2, "top view; ab %.1f, MCP %.1f, PIP %.1f, DIP %.1f deg; dashed: slack", q[0] / DEG, q[1] / DEG, q[2] / DEG, q[3] / DEG);
+  snprintf(t2, sizeof t2, "top view; ab %.1f, MCP %.1f, PIP %.1f, DIP %.1f deg; dashed: slack", q[0] / DEG, q[1] / DEG,
+           q[2] / DEG, q[3] / DEG);
   view(p, m, o, &c, &L, ro, 1, -1, 1, t1, tmax);
   view(p, m, o, &c, &L, ro, 2, 1, 0, t2, tmax);
 }
 
-int fc_render_png(const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro, const fc_prov *pv,
-                  const char *path, char *err, size_t errsz) {
+int fc_render_png(const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro,
+                  const fc_prov *pv, const char *path, char *err, size_t errsz) {
   fc_plot p;
-  if (fc_plot_begin(&p, pv, 900, 1100, 1, 2)) { snprintf(err, errsz, "%s: out of memory", path); return -1; }
+  if (fc_plot_begin(&p, pv, 900, 1100, 1, 2)) {
+    snprintf(err, errsz, "%s: out of memory", path);
+    return -1;
+  }
   fc_render_panels(&p, m, o, q, ro);
   return fc_plot_end(&p, path, err, errsz);
 }

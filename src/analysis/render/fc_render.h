@@ -19,16 +19,17 @@
 
 typedef struct {
   const char *title;
-  const double *force;   /* the force the finger exerts on the environment, base frame, N (NULL: none) */
-  double tmax;           /* tension of the top of the colour scale, N (0: the largest in the state) */
+  const double *force; /* the force the finger exerts on the environment, base frame, N (NULL: none) */
+  double tmax;         /* tension of the top of the colour scale, N (0: the largest in the state) */
 } fc_render_opts;
 
 /* draw into the next two panels of p (side view, then top view) */
-void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro);
+void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const double q[FC_NJ],
+                      const fc_render_opts *ro);
 
 /* one picture (1 column, 2 rows) written to path; 0 or -1 with message */
-int fc_render_png(const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro, const fc_prov *pv,
-                  const char *path, char *err, size_t errsz);
+int fc_render_png(const fc_model *m, const fc_netout *o, const double q[FC_NJ], const fc_render_opts *ro,
+                  const fc_prov *pv, const char *path, char *err, size_t errsz);
 
 /* the unloaded network at a posture (zero tensions), for drawing a bare posture */
 void fc_render_bare(const fc_model *m, const double q[FC_NJ], fc_netout *o);

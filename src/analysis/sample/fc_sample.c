@@ -9,7 +9,6 @@
 #include <gsl/gsl_rng.h>
 #include <gsl/gsl_sort.h>
 
-
 /* Sobol points with a seeded random shift (Cranley-Patterson): reproducible, seed-dependent */
 void fc_sample_sobol_points(int n, int dim, long seed, double *u) {
   gsl_qrng *q = gsl_qrng_alloc(gsl_qrng_sobol, (unsigned)dim);
@@ -19,7 +18,10 @@ void fc_sample_sobol_points(int n, int dim, long seed, double *u) {
   for (int k = 0; k < dim; k++) shift[k] = seed ? gsl_rng_uniform(r) : 0;
   for (int i = 0; i < n; i++) {
     gsl_qrng_get(q, u + (size_t)dim * i);
-    for (int k = 0; k < dim; k++) { double v = u[(size_t)dim * i + k] + shift[k]; u[(size_t)dim * i + k] = v - floor(v); }
+    for (int k = 0; k < dim; k++) {
+      double v = u[(size_t)dim * i + k] + shift[k];
+      u[(size_t)dim * i + k] = v - floor(v);
+    }
   }
   gsl_rng_free(r);
   gsl_qrng_free(q);
@@ -46,7 +48,8 @@ void fc_sample_saltelli_design(int n, int k, long seed, double *u) {
   free(ab);
 }
 
-int fc_sample_morris_effects(int r, int k, const double *f, const int *order, const double *step, fc_morris_result *out) {
+int fc_sample_morris_effects(int r, int k, const double *f, const int *order, const double *step,
+                             fc_morris_result *out) {
   memset(out, 0, sizeof *out);
   out->k = k;
   for (int i = 0; i < k; i++) {
@@ -55,20 +58,28 @@ int fc_sample_morris_effects(int r, int k, const double *f, const int *order, co
     for (int t = 0; t < r; t++) {
       /* the trajectory's move that changed input i: its step s (1..k) */
       int st = -1;
-      for (int q = 0; q < k; q++) if (order[(size_t)t * k + q] == i) st = q + 1;
+      for (int q = 0; q < k; q++)
+        if (order[(size_t)t * k + q] == i) st = q + 1;
       if (st < 0) continue;
       double y0 = f[(size_t)t * (k + 1) + st - 1], y1 = f[(size_t)t * (k + 1) + st];
       if (!isfinite(y0) || !isfinite(y1)) continue;
       double ee = (y1 - y0) / step[(size_t)t * k + i];
-      s += ee; sa += fabs(ee); s2 += ee * ee; m++;
+      s += ee;
+      sa += fabs(ee);
+      s2 += ee * ee;
+      m++;
     }
     out->used[i] = m;
-    if (!m) { out->mu[i] = out->mu_star[i] = out->sigma[i] = NAN; continue; }
+    if (!m) {
+      out->mu[i] = out->mu_star[i] = out->sigma[i] = NAN;
+      continue;
+    }
     out->mu[i] = s / m;
     out->mu_star[i] = sa / m;
     out->sigma[i] = m > 1 ? sqrt(fmax(0, (s2 - s * s / m) / (m - 1))) : 0;
   }
-  for (int i = 0; i < k; i++) if (out->used[i] >= 2) return 0;
+  for (int i = 0; i < k; i++)
+    if (out->used[i] >= 2) return 0;
   return -1;
 }
 
@@ -78,7 +89,10 @@ static int estimate(int n, int k, const double *f, const int *idx, int m, double
   for (int t = 0; t < m; t++) mean += f[idx[t]] + f[n + idx[t]];
   mean /= 2.0 * m;
   double v = 0;
-  for (int t = 0; t < m; t++) { double a = f[idx[t]] - mean, b = f[n + idx[t]] - mean; v += a * a + b * b; }
+  for (int t = 0; t < m; t++) {
+    double a = f[idx[t]] - mean, b = f[n + idx[t]] - mean;
+    v += a * a + b * b;
+  }
   v /= 2.0 * m - 1;
   if (!(v > 0)) return -1;
   *var = v;
@@ -106,8 +120,14 @@ int fc_sample_sobol_indices(int n, int k, const double *f, int nboot, long seed,
     if (ok) idx[m++] = j;
   }
   r->n_used = m;
-  if (m < 8 || k > 32 || estimate(n, k, f, idx, m, &r->var, r->s1, r->st)) { free(idx); return -1; }
-  for (int i = 0; i < k; i++) { r->s1_lo[i] = r->s1_hi[i] = r->s1[i]; r->st_lo[i] = r->st_hi[i] = r->st[i]; }
+  if (m < 8 || k > 32 || estimate(n, k, f, idx, m, &r->var, r->s1, r->st)) {
+    free(idx);
+    return -1;
+  }
+  for (int i = 0; i < k; i++) {
+    r->s1_lo[i] = r->s1_hi[i] = r->s1[i];
+    r->st_lo[i] = r->st_hi[i] = r->st[i];
+  }
   if (nboot > 0) {
     gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
     gsl_rng_set(g, (unsigned long)seed + 1);
@@ -118,7 +138,10 @@ int fc_sample_sobol_indices(int n, int k, const double *f, int nboot, long seed,
       for (int t = 0; t < m; t++) bi[t] = idx[gsl_rng_uniform_int(g, (unsigned long)m)];
       double v, s1[32], st[32];
       if (estimate(n, k, f, bi, m, &v, s1, st)) continue;
-      for (int i = 0; i < k; i++) { bs1[(size_t)i * nboot + nb] = s1[i]; bst[(size_t)i * nboot + nb] = st[i]; }
+      for (int i = 0; i < k; i++) {
+        bs1[(size_t)i * nboot + nb] = s1[i];
+        bst[(size_t)i * nboot + nb] = st[i];
+      }
       nb++;
     }
     for (int i = 0; i < k && nb > 1; i++) {
@@ -126,10 +149,14 @@ int fc_sample_sobol_indices(int n, int k, const double *f, int nboot, long seed,
       gsl_sort(a, 1, (size_t)nb);
       gsl_sort(c, 1, (size_t)nb);
       int lo = (int)floor(0.025 * (nb - 1)), hi = (int)ceil(0.975 * (nb - 1));
-      r->s1_lo[i] = a[lo]; r->s1_hi[i] = a[hi];
-      r->st_lo[i] = c[lo]; r->st_hi[i] = c[hi];
+      r->s1_lo[i] = a[lo];
+      r->s1_hi[i] = a[hi];
+      r->st_lo[i] = c[lo];
+      r->st_hi[i] = c[hi];
     }
-    free(bi); free(bs1); free(bst);
+    free(bi);
+    free(bs1);
+    free(bst);
     gsl_rng_free(g);
   }
   free(idx);

@@ -1,5 +1,6 @@
-/* fc_sample.h: quasi-random samples (Sobol points), and variance-based global sensitivity (Sobol indices) by Saltelli's sampling, Saltelli's
- * first-order and Jansen's total estimator, with bootstrap confidence intervals.
+/* fc_sample.h: quasi-random samples (Sobol points), and variance-based global sensitivity (Sobol
+ * indices) by Saltelli's sampling, Saltelli's first-order and Jansen's total estimator, with
+ * bootstrap confidence intervals.
  *
  * With A and B two N x k matrices of independent samples of the k inputs (rows of a 2k-dimensional
  * Sobol sequence, each mapped through its input's inverse distribution) and AB_i the matrix A with
@@ -31,8 +32,8 @@ void fc_sample_saltelli_row(int n, int k, const double *ab, long r, double *u);
 void fc_sample_saltelli_design(int n, int k, long seed, double *u);
 
 typedef struct {
-  int k, n_used;                 /* inputs; rows with every value */
-  double var;                    /* V */
+  int k, n_used; /* inputs; rows with every value */
+  double var;    /* V */
   double s1[32], s1_lo[32], s1_hi[32];
   double st[32], st_lo[32], st_hi[32];
 } fc_sobol_result;
@@ -49,13 +50,14 @@ int fc_sample_sobol_indices(int n, int k, const double *f, int nboot, long seed,
  * missing (NAN) leaves that effect out. */
 typedef struct {
   int k;
-  int used[32];                  /* effects that went into each input's figures */
+  int used[32]; /* effects that went into each input's figures */
   double mu_star[32], mu[32], sigma[32];
 } fc_morris_result;
 
 /* f: r (k + 1) values, trajectory by trajectory; order[t k + q]: the input stepped at move q + 1
    of trajectory t; step[t k + i]: that step of input i (signed, in the units the effects are per).
    0, or -1 when no input has two effects */
-int fc_sample_morris_effects(int r, int k, const double *f, const int *order, const double *step, fc_morris_result *out);
+int fc_sample_morris_effects(int r, int k, const double *f, const int *order, const double *step,
+                             fc_morris_result *out);
 
 #endif

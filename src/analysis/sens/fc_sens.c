@@ -11,7 +11,6 @@
 
 static const double DEG = M_PI / 180.0;
 
-
 /* what one plain parameter (an atom: a group's member, or the parameter itself) touches, saved
    before a perturbation and put back after it */
 typedef struct {
@@ -22,8 +21,14 @@ typedef struct {
 } saved;
 
 static void save(const fc_model *m, fc_pkind kind, int el, int joint, int idx, saved *s) {
-  s->kind = kind; s->el = el; s->joint = joint; s->idx = idx;
-  if (el >= 0) { s->K = m->el[el].K; if (joint >= 0) s->cross = m->el[el].cross[joint]; }
+  s->kind = kind;
+  s->el = el;
+  s->joint = joint;
+  s->idx = idx;
+  if (el >= 0) {
+    s->K = m->el[el].K;
+    if (joint >= 0) s->cross = m->el[el].cross[joint];
+  }
   if (joint >= 0) {
     s->kj = m->kj[joint];
     s->q0 = m->q0[joint];
@@ -108,16 +113,28 @@ static void perturb(fc_model *m, const saved *s, double d, int rel) {
 }
 
 /* a parameter's atoms: itself, or a group's members (each scaled) */
-typedef struct { int n, rel; saved a[FC_GROUP_MAX]; } atoms;
+typedef struct {
+  int n, rel;
+  saved a[FC_GROUP_MAX];
+} atoms;
 
 static void atoms_save(const fc_model *m, const fc_fitpar *p, atoms *A) {
   if (p->kind == FC_P_GROUP) {
-    A->n = p->nmem; A->rel = 1;
+    A->n = p->nmem;
+    A->rel = 1;
     for (int i = 0; i < p->nmem; i++) save(m, p->mem_kind[i], p->mem_el[i], p->mem_joint[i], p->mem_idx[i], &A->a[i]);
-  } else { A->n = 1; A->rel = 0; save(m, p->kind, p->el, p->joint, p->idx, &A->a[0]); }
+  } else {
+    A->n = 1;
+    A->rel = 0;
+    save(m, p->kind, p->el, p->joint, p->idx, &A->a[0]);
+  }
 }
-static void atoms_perturb(fc_model *m, const atoms *A, double d) { for (int i = 0; i < A->n; i++) perturb(m, &A->a[i], d, A->rel); }
-static void atoms_restore(fc_model *m, const atoms *A) { for (int i = A->n - 1; i >= 0; i--) restore(m, &A->a[i]); }
+static void atoms_perturb(fc_model *m, const atoms *A, double d) {
+  for (int i = 0; i < A->n; i++) perturb(m, &A->a[i], d, A->rel);
+}
+static void atoms_restore(fc_model *m, const atoms *A) {
+  for (int i = A->n - 1; i >= 0; i--) restore(m, &A->a[i]);
+}
 
 /* what a parameter moves, worked out once for a state. The load for the perturbed model: what
    followed the base model follows it (a rest angle, the zero-strain posture, the contact's
@@ -130,28 +147,31 @@ static void atoms_restore(fc_model *m, const atoms *A) { for (int i = A->n - 1; 
    it). */
 typedef struct {
   atoms A;
-  int all;                     /* the load prepared again whole, the evaluated form made whole */
-  unsigned qref;               /* the joints whose q_ref follows the zero-strain posture (bit j) */
-  int drive;                   /* the drive may move */
-  int terms;                   /* the gradient's difference from the moved terms alone (no contact stiffness) */
-  int els[FC_MAXE], nel;       /* elements whose evaluated form moves (the inputs a moved drive moves apart) */
-  uint64_t elmask;             /* the same as a set (bit e) */
+  int all;               /* the load prepared again whole, the evaluated form made whole */
+  unsigned qref;         /* the joints whose q_ref follows the zero-strain posture (bit j) */
+  int drive;             /* the drive may move */
+  int terms;             /* the gradient's difference from the moved terms alone (no contact stiffness) */
+  int els[FC_MAXE], nel; /* elements whose evaluated form moves (the inputs a moved drive moves apart) */
+  uint64_t elmask;       /* the same as a set (bit e) */
   int ce[FC_MAXE * FC_NJ], cj[FC_MAXE * FC_NJ], nc; /* the load's excursions derived again (element, joint) */
-  unsigned jmask;              /* joints whose spring moves (a stiffness, a rest angle) */
+  unsigned jmask;                                   /* joints whose spring moves (a stiffness, a rest angle) */
 } pplan;
 
 struct fc_sens_ws {
   fc_model m;
-  fc_load lp;                   /* the load the perturbed models follow, put back after each */
-  pplan plan[FC_FIT_MAXP];      /* what each parameter moves */
-  fc_netlin nl0;                /* the unperturbed model's evaluated form */
-  fc_netlin nl;                 /* a perturbed model's, where everything may move */
+  fc_load lp;              /* the load the perturbed models follow, put back after each */
+  pplan plan[FC_FIT_MAXP]; /* what each parameter moves */
+  fc_netlin nl0;           /* the unperturbed model's evaluated form */
+  fc_netlin nl;            /* a perturbed model's, where everything may move */
 };
 
 fc_sens_ws *fc_sens_alloc(const fc_model *m) {
   fc_sens_ws *ws = malloc(sizeof *ws);
   if (!ws) return NULL;
-  if (fc_model_copy(&ws->m, m)) { free(ws); return NULL; }
+  if (fc_model_copy(&ws->m, m)) {
+    free(ws);
+    return NULL;
+  }
   return ws;
 }
 
@@ -167,8 +187,8 @@ static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, 
   P->all = P->drive = P->nel = P->nc = 0;
   P->jmask = P->qref = 0;
   P->terms = 1;
-  uint64_t el_in = 0;         /* elements whose form moves */
-  uint64_t cr[FC_NJ] = {0};   /* per joint, the elements whose excursion there is derived again */
+  uint64_t el_in = 0;       /* elements whose form moves */
+  uint64_t cr[FC_NJ] = {0}; /* per joint, the elements whose excursion there is derived again */
   for (int i = 0; i < P->A.n; i++) {
     const saved *s = &P->A.a[i];
     if (s->kind == FC_P_JOINT_REST && ld->q_ref[s->joint] == s->q0) {
@@ -189,13 +209,20 @@ static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, 
     for (int e = 0; e < m->ne; e++)
       for (int c = 0; c < m->el[e].ncross; c++) {
         const int j = m->el[e].cross_j[c];
-        if (P->qref >> j & 1) { cr[j] |= (uint64_t)1 << e; el_in |= (uint64_t)1 << e; }
+        if (P->qref >> j & 1) {
+          cr[j] |= (uint64_t)1 << e;
+          el_in |= (uint64_t)1 << e;
+        }
       }
   P->elmask = el_in;
   for (int e = 0; e < m->ne; e++) {
     if (!(el_in >> e & 1)) continue;
     P->els[P->nel++] = e;
-    for (int j = 0; j < FC_NJ; j++) if (cr[j] >> e & 1) { P->ce[P->nc] = e; P->cj[P->nc++] = j; }
+    for (int j = 0; j < FC_NJ; j++)
+      if (cr[j] >> e & 1) {
+        P->ce[P->nc] = e;
+        P->cj[P->nc++] = j;
+      }
   }
 }
 
@@ -204,8 +231,8 @@ static void plan_make(const fc_model *m, const fc_fitpar *p, const fc_load *ld, 
    of the joints it is a stiffness or rest angle of), which is what a difference of two gradients
    at the same v needs; the whole gradient where everything may move. lp: a copy of ld, left as it
    was. */
-static void eval_moved(fc_sens_ws *ws, fc_model *m, const pplan *P, double d, const fc_load *ld, fc_load *lp, fc_netlin *base, const double *v,
-                       double *g, fc_netout *o, int terms) {
+static void eval_moved(fc_sens_ws *ws, fc_model *m, const pplan *P, double d, const fc_load *ld, fc_load *lp,
+                       fc_netlin *base, const double *v, double *g, fc_netout *o, int terms) {
   const atoms *A = &P->A;
   atoms_perturb(m, A, d);
   for (int i = 0; i < A->n; i++) {
@@ -247,15 +274,23 @@ static void eval_moved(fc_sens_ws *ws, fc_model *m, const pplan *P, double d, co
     if (moved)
       for (int t = 0; t < m->nt; t++)
         if (!(P->elmask >> m->input_el[t] & 1)) kept[nk++] = m->input_el[t];
-    for (int i = 0; i < nk; i++) { keep[i] = base->el[kept[i]]; fc_netlin_build_el(base, kept[i]); }
+    for (int i = 0; i < nk; i++) {
+      keep[i] = base->el[kept[i]];
+      fc_netlin_build_el(base, kept[i]);
+    }
     if (terms && P->terms) fc_netlin_grad_terms(base, v, kept, nk, P->jmask, g);
     else if (g) fc_netlin_eval(base, v, g, NULL, o, 0);
     else fc_netlin_tensions(base, v, o);
     for (int i = 0; i < nk; i++) base->el[kept[i]] = keep[i];
-    base->ld = ld0; base->dr = dr0;
+    base->ld = ld0;
+    base->dr = dr0;
     for (int c = 0; c < P->nc; c++) lp->e_ref[P->ce[c]][P->cj[c]] = ld->e_ref[P->ce[c]][P->cj[c]];
-    for (int j = 0; j < FC_NJ; j++) { lp->q_rest[j] = ld->q_rest[j]; lp->q_ref[j] = ld->q_ref[j]; }
-    lp->k_env = ld->k_env; lp->k_rot = ld->k_rot;
+    for (int j = 0; j < FC_NJ; j++) {
+      lp->q_rest[j] = ld->q_rest[j];
+      lp->q_ref[j] = ld->q_ref[j];
+    }
+    lp->k_env = ld->k_env;
+    lp->k_rot = ld->k_rot;
   }
   atoms_restore(m, A);
 }
@@ -264,13 +299,19 @@ int fc_sens_state(fc_sens_ws *ws, const fc_load *ld, int locked, const fc_state 
                   fc_sens *out, char *err, size_t errsz) {
   fc_model *m = &ws->m;
   const int nv = fc_nvars(m);
-  if (np > FC_FIT_MAXP) { snprintf(err, errsz, "at most %d parameters", FC_FIT_MAXP); return -1; }
+  if (np > FC_FIT_MAXP) {
+    snprintf(err, errsz, "at most %d parameters", FC_FIT_MAXP);
+    return -1;
+  }
   int fixed[FC_MAXV] = {0};
-  if (locked) for (int j = 0; j < FC_NJ; j++) fixed[j] = 1;
+  if (locked)
+    for (int j = 0; j < FC_NJ; j++) fixed[j] = 1;
   /* the np parameters' rows (the rows past them are left as they were) */
   for (int k = 0; k < np; k++) {
-    memset(out->dv[k], 0, sizeof out->dv[k]); memset(out->dT[k], 0, sizeof out->dT[k]);
-    memset(out->dxin[k], 0, sizeof out->dxin[k]); memset(out->dtip[k], 0, sizeof out->dtip[k]);
+    memset(out->dv[k], 0, sizeof out->dv[k]);
+    memset(out->dT[k], 0, sizeof out->dT[k]);
+    memset(out->dxin[k], 0, sizeof out->dxin[k]);
+    memset(out->dtip[k], 0, sizeof out->dtip[k]);
     out->step[k] = 0;
   }
   out->np = np;

@@ -20,12 +20,12 @@
 
 typedef struct {
   int np, nv;
-  double dv[FC_FIT_MAXP][FC_MAXV];  /* dv/dp: rad (joints) or mm (nodes) per unit of the parameter */
-  double dT[FC_FIT_MAXP][FC_MAXE];  /* element tensions, N per unit */
-  double dxin[FC_FIT_MAXP][FC_NT];  /* input excursions, mm per unit */
-  double dtip[FC_FIT_MAXP][3];      /* measured fingertip force on the environment (base frame), N per unit */
-  double step[FC_FIT_MAXP];         /* the difference step used for the partial derivatives */
-} fc_sens; /* rows 0 .. np - 1 filled; the rows past them are left as they were */
+  double dv[FC_FIT_MAXP][FC_MAXV]; /* dv/dp: rad (joints) or mm (nodes) per unit of the parameter */
+  double dT[FC_FIT_MAXP][FC_MAXE]; /* element tensions, N per unit */
+  double dxin[FC_FIT_MAXP][FC_NT]; /* input excursions, mm per unit */
+  double dtip[FC_FIT_MAXP][3];     /* measured fingertip force on the environment (base frame), N per unit */
+  double step[FC_FIT_MAXP];        /* the difference step used for the partial derivatives */
+} fc_sens;                         /* rows 0 .. np - 1 filled; the rows past them are left as they were */
 
 /* a mutable copy of the model, reused across calls (it is perturbed and restored in place) */
 fc_sens_ws *fc_sens_alloc(const fc_model *m);

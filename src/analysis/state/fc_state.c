@@ -16,17 +16,30 @@ static int tendon_arg(const fc_model *m, const char *arg, fc_input in[FC_NT], in
   char names[160];
   fc_tendon_list(m, names, sizeof names);
   const char *eq = strchr(arg, '=');
-  if (!eq) { snprintf(err, n, "'%s': expected TENDON=SPEC (TENDON one of %s)", arg, names); return -1; }
+  if (!eq) {
+    snprintf(err, n, "'%s': expected TENDON=SPEC (TENDON one of %s)", arg, names);
+    return -1;
+  }
   char name[16];
   size_t k = (size_t)(eq - arg);
   if (k >= sizeof name) k = sizeof name - 1;
-  memcpy(name, arg, k); name[k] = 0;
+  memcpy(name, arg, k);
+  name[k] = 0;
   int t = fc_tendon_index(m, name);
-  if (t < 0) { snprintf(err, n, "'%s': unknown tendon '%s' (expected %s)", arg, name, names); return -1; }
-  if (seen[t]) { snprintf(err, n, "'%s': tendon %s given twice", arg, name); return -1; }
+  if (t < 0) {
+    snprintf(err, n, "'%s': unknown tendon '%s' (expected %s)", arg, name, names);
+    return -1;
+  }
+  if (seen[t]) {
+    snprintf(err, n, "'%s': tendon %s given twice", arg, name);
+    return -1;
+  }
   seen[t] = 1;
   char msg[200];
-  if (fc_input_parse(eq + 1, &in[t], msg, sizeof msg)) { snprintf(err, n, "%s: %s", name, msg); return -1; }
+  if (fc_input_parse(eq + 1, &in[t], msg, sizeof msg)) {
+    snprintf(err, n, "%s: %s", name, msg);
+    return -1;
+  }
   return 0;
 }
 
@@ -47,7 +60,10 @@ int fc_state_contact_parse(const char *s, fc_load *ld, char *err, size_t n) {
       p = e + 1;
     }
     double norm = sqrt(v[0] * v[0] + v[1] * v[1] + v[2] * v[2]);
-    if (!(norm > 1e-12)) { snprintf(err, n, "contact %s: the normal must not be zero", s); return -1; }
+    if (!(norm > 1e-12)) {
+      snprintf(err, n, "contact %s: the normal must not be zero", s);
+      return -1;
+    }
     for (int i = 0; i < 3; i++) ld->n[i] = v[i] / norm;
     ld->contact = FC_CONTACT_PLANE;
   } else {
@@ -62,7 +78,10 @@ int fc_state_req_load(const fc_model *m, const fc_solve_req *r, fc_load *ld, cha
   fc_load_init(m, ld);
   for (int t = 0; t < r->nspec; t++)
     if (tendon_arg(m, r->specs[t], ld->in, seen, err, errsz)) return -1;
-  if (r->lock && (r->from || r->contact)) { snprintf(err, errsz, "solve: lock holds the posture; it does not combine with %s", r->from ? "from" : "contact"); return -1; }
+  if (r->lock && (r->from || r->contact)) {
+    snprintf(err, errsz, "solve: lock holds the posture; it does not combine with %s", r->from ? "from" : "contact");
+    return -1;
+  }
   const char *post = r->lock ? r->lock : r->from;
   if (post && fc_posture_parse(m, post, ld->q_ref, err, errsz)) return -1;
   if (r->contact) {
@@ -78,7 +97,9 @@ int fc_state_req_load(const fc_model *m, const fc_solve_req *r, fc_load *ld, cha
 /* the sensitivities of --sens: d(angle)/dp in deg per unit, d(tip force)/dp, d(tension)/dp */
 static void sens_json(fc_json *j, const fc_model *m, const fc_load *ld, const fc_fitpar *par, const fc_sens *sv) {
   fc_json_obj(j, "sensitivities");
-  fc_json_str(j, "method", "implicit function theorem (exact Hessian, active limits); partial derivatives of the equilibrium equations by central differences at the fixed state");
+  fc_json_str(j, "method",
+              "implicit function theorem (exact Hessian, active limits); partial derivatives of the equilibrium "
+              "equations by central differences at the fixed state");
   for (int k = 0; k < sv->np; k++) {
     fc_json_obj(j, par[k].name);
     fc_json_obj(j, "d_q_deg");
@@ -104,8 +125,8 @@ static void frames(fc_json *j, const char *key, const double *base, const double
   fc_json_end(j);
 }
 
-void fc_state_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command, const fc_fitpar *par,
-                   const fc_sens *sv) {
+void fc_state_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command,
+                   const fc_fitpar *par, const fc_sens *sv) {
   fc_json js;
   fc_json_begin(&js, f, 1);
   fc_json_obj(&js, NULL);
@@ -113,8 +134,8 @@ void fc_state_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_state
   fc_json_end(&js);
 }
 
-void fc_state_json_fields(fc_json *j, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command, const fc_fitpar *par,
-                          const fc_sens *sv) {
+void fc_state_json_fields(fc_json *j, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command,
+                          const fc_fitpar *par, const fc_sens *sv) {
   const fc_netout *o = &st->net;
   char sum[40];
   snprintf(sum, sizeof sum, "fnv1a64:%016llx", (unsigned long long)m->checksum);
@@ -163,23 +184,26 @@ void fc_state_json_fields(fc_json *j, const fc_model *m, const fc_load *ld, cons
     frames(j, "tip_force_N", st->ft_base, st->ft_dist);
     frames(j, "tip_force_measured_N", st->f_base, st->f_dist);
     if (ld->contact == FC_CONTACT_WELD) frames(j, "tip_moment_Nmm", st->mt_base, st->mt_dist);
-  } else
-    fc_json_null(j, "tip_force_N");
+  } else fc_json_null(j, "tip_force_N");
   fc_json_obj(j, "reaction_Nmm");
   for (int q = 0; q < FC_NJ; q++) fc_json_num(j, fc_joint_name[q], st->reaction[q]);
   fc_json_end(j);
   fc_json_obj(j, "on_limit");
   for (int q = 0; q < FC_NJ; q++)
-    fc_json_str(j, fc_joint_name[q], st->info.on_limit[q] == 0 ? "none" : st->info.on_limit[q] == 2 ? "ab_coupling" : st->info.on_limit[q] < 0 ? "lower" : "upper");
+    fc_json_str(j, fc_joint_name[q],
+                st->info.on_limit[q] == 0   ? "none"
+                : st->info.on_limit[q] == 2 ? "ab_coupling"
+                : st->info.on_limit[q] < 0  ? "lower"
+                                            : "upper");
   fc_json_end(j);
   fc_json_bool(j, "converged", st->info.status == FC_CONVERGED);
   fc_json_str(j, "status", fc_solve_status_str(st->info.status));
   fc_json_int(j, "iterations", st->info.iterations);
   fc_json_int(j, "continuation_steps", st->info.steps);
-  fc_json_numf(j, "residual", "%.6g", st->info.residual_joint > st->info.residual_node ? st->info.residual_joint : st->info.residual_node);
+  fc_json_numf(j, "residual", "%.6g",
+               st->info.residual_joint > st->info.residual_node ? st->info.residual_joint : st->info.residual_node);
   fc_json_numf(j, "residual_joint_Nmm", "%.6g", st->info.residual_joint);
   fc_json_numf(j, "residual_node_N", "%.6g", st->info.residual_node);
   fc_json_bool(j, "snap_through", st->info.snap);
   if (sv && sv->np > 0) sens_json(j, m, ld, par, sv);
 }
-

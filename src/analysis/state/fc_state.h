@@ -13,11 +13,11 @@
 
 /* a solve's description: every field may be NULL / 0 (the defaults of `fingercap solve`) */
 typedef struct {
-  const char *from;      /* start posture: four angles, a name or a file */
-  const char *lock;      /* a held posture (excludes from and contact) */
-  const char *contact;   /* pin, weld or plane:NX,NY,NZ */
-  const char *rest;      /* with contact: "contact" (default, the springs rest where the tip is held) or "anatomical" */
-  double kenv, krot;     /* > 0: the contact's stiffnesses instead of the model's */
+  const char *from;    /* start posture: four angles, a name or a file */
+  const char *lock;    /* a held posture (excludes from and contact) */
+  const char *contact; /* pin, weld or plane:NX,NY,NZ */
+  const char *rest;    /* with contact: "contact" (default, the springs rest where the tip is held) or "anatomical" */
+  double kenv, krot;   /* > 0: the contact's stiffnesses instead of the model's */
   const char *const *specs; /* TENDON=SPEC, nspec of them */
   int nspec;
 } fc_solve_req;
@@ -32,8 +32,8 @@ int fc_state_contact_parse(const char *s, fc_load *ld, char *err, size_t errsz);
    angles, tensions, slips, slack, moment arms, excursions, tip, contact forces, reactions, limits,
    convergence; with par and sv (np > 0) the sensitivities too */
 /* the same fields into an object the writer j has open (for replies that add their own) */
-void fc_state_json_fields(fc_json *j, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command, const fc_fitpar *par,
-                          const fc_sens *sv);
+void fc_state_json_fields(fc_json *j, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command,
+                          const fc_fitpar *par, const fc_sens *sv);
 void fc_state_json(FILE *f, const fc_model *m, const fc_load *ld, const fc_state *st, const char *command,
                    const fc_fitpar *par, const fc_sens *sv);
 

@@ -20,28 +20,44 @@ typedef struct {
   const fc_static_set *s;
   double r[FC_MAXE][FC_NJ]; /* moment arms at q */
   double J[3][FC_NJ];
-  int ntot;                 /* variables: t, x, T (internal), f */
+  int ntot; /* variables: t, x, T (internal), f */
 } lpctx;
 
 static int var_t(int i) { return i; }
-static int var_x(const lpctx *c, int n) { (void)c; return FC_NT + n; }
+static int var_x(const lpctx *c, int n) {
+  (void)c;
+  return FC_NT + n;
+}
 static int var_T(const lpctx *c, int k) { return FC_NT + c->m->nn + k; }
 static int var_f(const lpctx *c, int a) { return FC_NT + c->m->nn + c->s->ni + a; }
 static int var_z(const lpctx *c) { return FC_NT + c->m->nn + c->s->ni + 3; } /* the largest t/Fmax */
-static int var_a(const lpctx *c, int j, int neg) { return FC_NT + c->m->nn + c->s->ni + 4 + j + 3 * neg; } /* assist a+ / a- */
+static int var_a(const lpctx *c, int j, int neg) {
+  return FC_NT + c->m->nn + c->s->ni + 4 + j + 3 * neg;
+} /* assist a+ / a- */
 #define NXTRA 10 /* f (3), z, a+ (3), a- (3) */
 
 typedef fc_static_goal lpgoal;
-
 
 /* the bounds that decide an element in the kept layout: its row T - K delta, its row delta, and
    the upper bound of its tension (a: 0 undecided, T >= K delta with delta free; 1 taut, T = K
    delta with delta >= 0; 2 slack, T = 0 with delta <= 0 and the first row free) */
 static void decision_bounds(int a, double *lo1, double *hi1, double *lo2, double *hi2, double *thi) {
   *thi = a == 2 ? 0 : BIGT;
-  if (a == 1) { *lo1 = *hi1 = 0; *lo2 = 0; *hi2 = 2 * BIGX; }
-  else if (a == 2) { *lo1 = -HUGE_VAL; *hi1 = HUGE_VAL; *lo2 = -2 * BIGX; *hi2 = 0; }
-  else { *lo1 = 0; *hi1 = BIGT * 10; *lo2 = -HUGE_VAL; *hi2 = HUGE_VAL; }
+  if (a == 1) {
+    *lo1 = *hi1 = 0;
+    *lo2 = 0;
+    *hi2 = 2 * BIGX;
+  } else if (a == 2) {
+    *lo1 = -HUGE_VAL;
+    *hi1 = HUGE_VAL;
+    *lo2 = -2 * BIGX;
+    *hi2 = 0;
+  } else {
+    *lo1 = 0;
+    *hi1 = BIGT * 10;
+    *lo2 = -HUGE_VAL;
+    *hi2 = HUGE_VAL;
+  }
 }
 
 #define MAXROWS (FC_MAXE * 2 + FC_MAXN + FC_NJ + 2 + FC_NT)
@@ -67,18 +83,33 @@ static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kep
   if (!L->A) return -1;
   double *A = L->A, *rlo = L->rlo, *rhi = L->rhi, *xlo = L->xlo, *xhi = L->xhi, *cc = L->cc;
   memset(cc, 0, sizeof L->cc);
-  for (int i = 0; i < FC_NT; i++) { xlo[i] = s->tlo[i]; xhi[i] = s->thi[i]; } /* zero past the model's tendons */
-  for (int k = 0; k < m->nn; k++) { xlo[var_x(c, k)] = -BIGX; xhi[var_x(c, k)] = BIGX; }
-  for (int k = 0; k < s->ni; k++) { xlo[var_T(c, k)] = 0; xhi[var_T(c, k)] = assign[k] == 2 ? 0 : BIGT; }
-  for (int a = 0; a < 3; a++) { xlo[var_f(c, a)] = g->target ? g->target[a] : -BIGF; xhi[var_f(c, a)] = g->target ? g->target[a] : BIGF; }
-  xlo[var_z(c)] = 0; xhi[var_z(c)] = g->effort == 2 ? (g->zcap > 0 ? g->zcap : 1e6) : 0;
+  for (int i = 0; i < FC_NT; i++) {
+    xlo[i] = s->tlo[i];
+    xhi[i] = s->thi[i];
+  } /* zero past the model's tendons */
+  for (int k = 0; k < m->nn; k++) {
+    xlo[var_x(c, k)] = -BIGX;
+    xhi[var_x(c, k)] = BIGX;
+  }
+  for (int k = 0; k < s->ni; k++) {
+    xlo[var_T(c, k)] = 0;
+    xhi[var_T(c, k)] = assign[k] == 2 ? 0 : BIGT;
+  }
+  for (int a = 0; a < 3; a++) {
+    xlo[var_f(c, a)] = g->target ? g->target[a] : -BIGF;
+    xhi[var_f(c, a)] = g->target ? g->target[a] : BIGF;
+  }
+  xlo[var_z(c)] = 0;
+  xhi[var_z(c)] = g->effort == 2 ? (g->zcap > 0 ? g->zcap : 1e6) : 0;
   for (int j = 0; j < 3; j++)
     for (int ng = 0; ng < 2; ng++) {
       xlo[var_a(c, j, ng)] = 0;
-      xhi[var_a(c, j, ng)] = g->assist ? (isfinite(g->lim[j]) && g->lim[j] < 1e6 ? g->lim[j] : 1e6) : 0; /* 1 kN m: no limit, and a scale GLPK keeps accurate */
+      xhi[var_a(c, j, ng)] = g->assist ? (isfinite(g->lim[j]) && g->lim[j] < 1e6 ? g->lim[j] : 1e6)
+                                       : 0; /* 1 kN m: no limit, and a scale GLPK keeps accurate */
       cc[var_a(c, j, ng)] = g->assist ? -(g->w[j] > 0 ? g->w[j] : 1e-9) : 0; /* maximise minus the weighted assist */
     }
-  if (g->tie > 0) for (int i = 0; i < m->nt; i++) cc[var_t(i)] -= g->tie / m->fmax[i];
+  if (g->tie > 0)
+    for (int i = 0; i < m->nt; i++) cc[var_t(i)] -= g->tie / m->fmax[i];
   int row = 0;
   // the internal index of each element (-1 for input elements)
   int inner[FC_MAXE];
@@ -117,15 +148,25 @@ static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kep
       row += 2;
       continue;
     }
-    if (assign[k] == 1) { rlo[row] = rhi[row] = 0; row++; }
-    else if (assign[k] == 0) { rlo[row] = 0; rhi[row] = BIGT * 10; row++; }
-    else memset(a, 0, sizeof(double) * (size_t)n); /* slack: T fixed at 0 by its bounds */
+    if (assign[k] == 1) {
+      rlo[row] = rhi[row] = 0;
+      row++;
+    } else if (assign[k] == 0) {
+      rlo[row] = 0;
+      rhi[row] = BIGT * 10;
+      row++;
+    } else memset(a, 0, sizeof(double) * (size_t)n); /* slack: T fixed at 0 by its bounds */
     if (assign[k]) {
       double *b = A + row * n;
       if (el->from.kind == FC_END_NODE) b[var_x(c, el->from.idx)] = 1;
       if (el->to.kind == FC_END_NODE) b[var_x(c, el->to.idx)] = -1;
-      if (assign[k] == 1) { rlo[row] = 0; rhi[row] = 2 * BIGX; }
-      else { rlo[row] = -2 * BIGX; rhi[row] = 0; }
+      if (assign[k] == 1) {
+        rlo[row] = 0;
+        rhi[row] = 2 * BIGX;
+      } else {
+        rlo[row] = -2 * BIGX;
+        rhi[row] = 0;
+      }
       row++;
     }
   }
@@ -140,25 +181,32 @@ static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kep
     }
     for (int q = 0; q < 3; q++) a[var_f(c, q)] = -c->J[q][j];
     /* J^T f = tau(t, T) + the passive torques when asked + the assist at MCP, PIP, DIP */
-    if (j >= 1) { a[var_a(c, j - 1, 0)] = 1; a[var_a(c, j - 1, 1)] = -1; }
+    if (j >= 1) {
+      a[var_a(c, j - 1, 0)] = 1;
+      a[var_a(c, j - 1, 1)] = -1;
+    }
     rlo[row] = rhi[row] = -s->tau_extra[j];
     if (j == FC_AB && g->ab_tol > 0) { /* the ab-ad balance may miss by ab_tol (a frame takes it) */
       double tol = isfinite(g->ab_tol) && g->ab_tol < 1e6 ? g->ab_tol : 1e6;
-      rlo[row] -= tol; rhi[row] += tol;
+      rlo[row] -= tol;
+      rhi[row] += tol;
     }
-    if (s->torque_free) memset(a, 0, sizeof(double) * (size_t)n), rlo[row] = rhi[row] = 0; /* the pattern search of a torque-free set */
+    if (s->torque_free)
+      memset(a, 0, sizeof(double) * (size_t)n), rlo[row] = rhi[row] = 0; /* the pattern search of a torque-free set */
     row++;
   }
   if (g->effort) {
     const double *fm = c->m->fmax;
-    if (g->effort == 1 || g->zcap > 0) for (int i = 0; i < m->nt; i++) cc[var_t(i)] = -1 / fm[i]; /* maximise minus the effort */
+    if (g->effort == 1 || g->zcap > 0)
+      for (int i = 0; i < m->nt; i++) cc[var_t(i)] = -1 / fm[i]; /* maximise minus the effort */
     if (g->effort == 2) {
       cc[var_z(c)] = g->zcap > 0 ? 0 : -1;
       for (int i = 0; i < m->nt; i++) {
         double *a = A + row * n;
         a[var_t(i)] = 1 / fm[i];
         a[var_z(c)] = -1;
-        rlo[row] = -2 * BIGT; rhi[row] = 0;
+        rlo[row] = -2 * BIGT;
+        rhi[row] = 0;
         row++;
       }
     }
@@ -168,12 +216,17 @@ static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kep
     if (strict) {
       /* two unit vectors orthogonal to d */
       double u1[3], u2[3], e[3] = {1, 0, 0};
-      if (fabs(d[0]) > 0.6) { e[0] = 0; e[1] = 1; }
+      if (fabs(d[0]) > 0.6) {
+        e[0] = 0;
+        e[1] = 1;
+      }
       double sd = e[0] * d[0] + e[1] * d[1] + e[2] * d[2];
       for (int a = 0; a < 3; a++) u1[a] = e[a] - sd * d[a];
       double nu = sqrt(u1[0] * u1[0] + u1[1] * u1[1] + u1[2] * u1[2]);
       for (int a = 0; a < 3; a++) u1[a] /= nu;
-      u2[0] = d[1] * u1[2] - d[2] * u1[1]; u2[1] = d[2] * u1[0] - d[0] * u1[2]; u2[2] = d[0] * u1[1] - d[1] * u1[0];
+      u2[0] = d[1] * u1[2] - d[2] * u1[1];
+      u2[1] = d[2] * u1[0] - d[0] * u1[2];
+      u2[2] = d[0] * u1[1] - d[1] * u1[0];
       for (int q = 0; q < 2; q++) {
         double *a = A + row * n;
         for (int b = 0; b < 3; b++) a[var_f(c, b)] = q ? u2[b] : u1[b];
@@ -212,7 +265,8 @@ static fc_lpk *kept_goal(const lpctx *c, const int *assign, const lpgoal *g) {
 }
 
 static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
-  c->m = m; c->s = s;
+  c->m = m;
+  c->s = s;
   for (int e = 0; e < m->ne; e++)
     for (int j = 0; j < FC_NJ; j++) {
       double ex, dr;
@@ -225,8 +279,14 @@ static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
   c->ntot = FC_NT + m->nn + s->ni + NXTRA;
   /* rank of J: det(J J^T) against its scale */
   double A[3][3];
-  for (int a = 0; a < 3; a++) for (int b = 0; b < 3; b++) { double v = 0; for (int j = 0; j < FC_NJ; j++) v += k.J[a][j] * k.J[b][j]; A[a][b] = v; }
-  double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) + A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
+  for (int a = 0; a < 3; a++)
+    for (int b = 0; b < 3; b++) {
+      double v = 0;
+      for (int j = 0; j < FC_NJ; j++) v += k.J[a][j] * k.J[b][j];
+      A[a][b] = v;
+    }
+  double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
+               A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
   double tr = A[0][0] + A[1][1] + A[2][2];
   return fabs(det) > 1e-15 * tr * tr * tr ? 0 : -2;
 }
@@ -262,7 +322,9 @@ typedef struct {
 static double replace_above(const bestpat *B) { return B->found ? B->best + 1e-9 * (1 + fabs(B->best)) : -HUGE_VAL; }
 static void offer(bestpat *B, double v, unsigned p, const double *x) {
   if (B->found && !(v > replace_above(B))) return;
-  B->best = v; B->bp = p; B->found = 1;
+  B->best = v;
+  B->bp = p;
+  B->found = 1;
   memcpy(B->xb, x, sizeof B->xb);
 }
 
@@ -307,15 +369,22 @@ static void search(search_t *S, int k, const double *xp, double objp) {
     if (st == FC_LP_CUTOFF) return;
     st = settle(st, S->c, S->assign, S->goal, &obj, x);
     if (st == FC_LP_INFEASIBLE) return;
-    if (st != FC_LP_OPTIMAL) { S->err = 1; return; }
+    if (st != FC_LP_OPTIMAL) {
+      S->err = 1;
+      return;
+    }
   }
   if (!S->s && S->B.found && !(obj > replace_above(&S->B))) return; /* nothing below can replace the best */
   const int ni = S->c->s->ni;
   if (k == ni) {
     unsigned p = 0;
-    for (int i = 0; i < ni; i++) if (S->assign[i] == 2) p |= 1u << i;
+    for (int i = 0; i < ni; i++)
+      if (S->assign[i] == 2) p |= 1u << i;
     if (S->s) {
-      if (S->s->npat == FC_STATIC_MAXPAT) { S->err = 1; return; }
+      if (S->s->npat == FC_STATIC_MAXPAT) {
+        S->err = 1;
+        return;
+      }
       S->s->pat[S->s->npat++] = p;
       return;
     }
@@ -332,8 +401,8 @@ static void search(search_t *S, int k, const double *xp, double objp) {
 }
 
 /* a set's posture, box, torques and elements (no patterns yet); -1 past 30 elements */
-static int set_init(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], const double tau_extra[FC_NJ],
-                    int torque_free, fc_static_set *s) {
+static int set_init(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                    const double tau_extra[FC_NJ], int torque_free, fc_static_set *s) {
   memset(s, 0, sizeof *s);
   if (tau_extra) memcpy(s->tau_extra, tau_extra, sizeof s->tau_extra);
   s->torque_free = torque_free;
@@ -341,11 +410,13 @@ static int set_init(const fc_model *m, const double q[FC_NJ], const double tlo[F
   memcpy(s->tlo, tlo, sizeof s->tlo);
   memcpy(s->thi, thi, sizeof s->thi);
   for (int t = m->nt; t < FC_NT; t++) s->tlo[t] = s->thi[t] = 0; /* no tendon there: fixed at zero */
-  for (int e = 0; e < m->ne; e++) if (m->el[e].from.kind != FC_END_INPUT) s->el[s->ni++] = e;
+  for (int e = 0; e < m->ne; e++)
+    if (m->el[e].from.kind != FC_END_INPUT) s->el[s->ni++] = e;
   return s->ni > 30 ? -1 : 0;
 }
 
-int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s) {
+int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                      fc_static_set *s) {
   return fc_static_prepare_tau(m, q, tlo, thi, NULL, 0, s);
 }
 
@@ -365,14 +436,25 @@ int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double
   memset(&none, 0, sizeof none);
   search_t S;
   memset(&S, 0, sizeof S);
-  S.c = &c; S.goal = &none; S.s = s;
+  S.c = &c;
+  S.goal = &none;
+  S.s = s;
   S.lp = kept_goal(&c, D0, &none);
-  if (!S.lp) { free(s->pat); s->pat = NULL; return -1; }
+  if (!S.lp) {
+    free(s->pat);
+    s->pat = NULL;
+    return -1;
+  }
   search(&S, 0, NULL, 0);
   fc_lpk_free(S.lp);
   s->lps = S.lps;
   s->torque_free = 0; /* the search is done: the LPs over the patterns keep their torque rows */
-  if (S.err) { free(s->pat); s->pat = NULL; s->npat = 0; return -1; }
+  if (S.err) {
+    free(s->pat);
+    s->pat = NULL;
+    s->npat = 0;
+    return -1;
+  }
   return 0;
 }
 
@@ -382,8 +464,8 @@ void fc_static_free(fc_static_set *s) {
   s->npat = 0;
 }
 
-int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], int strict, double *val, double t[FC_NT],
-                  unsigned *pattern, double f[3]) {
+int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], int strict, double *val,
+                  double t[FC_NT], unsigned *pattern, double f[3]) {
   fc_static_goal g;
   memset(&g, 0, sizeof g);
   g.d = d;
@@ -395,23 +477,28 @@ int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], 
    again on its own, so that its optimum (the vertex, where the optimum is not unique) is the one a
    single solve of it gives, whatever came before (the kept LP's where that solve fails);
    fc_static_solve's returns */
-static int best_answer(const lpctx *c, const lpgoal *g, bestpat *B, double *val, double t[FC_NT], double a[3], double f[3],
-                       unsigned *pattern) {
+static int best_answer(const lpctx *c, const lpgoal *g, bestpat *B, double *val, double t[FC_NT], double a[3],
+                       double f[3], unsigned *pattern) {
   int assign[FC_MAXE];
   double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], v1;
   for (int i = 0; i < c->s->ni; i++) assign[i] = (B->bp >> i) & 1u ? 2 : 1;
-  if (solve_goal(c, assign, g, &v1, x) == FC_LP_OPTIMAL) { B->best = v1; memcpy(B->xb, x, sizeof x); }
+  if (solve_goal(c, assign, g, &v1, x) == FC_LP_OPTIMAL) {
+    B->best = v1;
+    memcpy(B->xb, x, sizeof x);
+  }
   if (g->strict && B->best <= 1e-3) return 1;
   *val = B->best;
   if (t) memcpy(t, B->xb, sizeof(double) * FC_NT);
-  if (a) for (int j = 0; j < 3; j++) a[j] = B->xb[var_a(c, j, 0)] - B->xb[var_a(c, j, 1)];
-  if (f) for (int k = 0; k < 3; k++) f[k] = B->xb[var_f(c, k)];
+  if (a)
+    for (int j = 0; j < 3; j++) a[j] = B->xb[var_a(c, j, 0)] - B->xb[var_a(c, j, 1)];
+  if (f)
+    for (int k = 0; k < 3; k++) f[k] = B->xb[var_f(c, k)];
   if (pattern) *pattern = B->bp;
   return 0;
 }
 
-int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_goal *g, double *val, double t[FC_NT], double a[3],
-                    double f[3], unsigned *pattern) {
+int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_goal *g, double *val, double t[FC_NT],
+                    double a[3], double f[3], unsigned *pattern) {
   lpctx c;
   if (ctx_init(&c, m, s)) return -1;
   bestpat B = {0};
@@ -427,12 +514,18 @@ int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_g
   for (int p = 0; p < s->npat; p++) {
     for (int i = 0; i < s->ni; i++) {
       assign[i] = (s->pat[p] >> i) & 1u ? 2 : 1;
-      if (assign[i] != cur[i]) { set_decision(lp, &c, i, assign[i]); cur[i] = assign[i]; }
+      if (assign[i] != cur[i]) {
+        set_decision(lp, &c, i, assign[i]);
+        cur[i] = assign[i];
+      }
     }
     double v;
     int st = settle(fc_lpk_solve(lp, x, &v), &c, assign, g, &v, x);
     if (st == FC_LP_INFEASIBLE) continue;
-    if (st != FC_LP_OPTIMAL) { fc_lpk_free(lp); return -1; }
+    if (st != FC_LP_OPTIMAL) {
+      fc_lpk_free(lp);
+      return -1;
+    }
     offer(&B, v, s->pat[p], x);
   }
   fc_lpk_free(lp);
@@ -440,8 +533,8 @@ int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_g
   return best_answer(&c, g, &B, val, t, a, f, pattern);
 }
 
-int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const double (*dirs)[3], double *val, double (*t)[FC_NT],
-                       unsigned *pattern, double (*f)[3], int *st) {
+int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const double (*dirs)[3], double *val,
+                       double (*t)[FC_NT], unsigned *pattern, double (*f)[3], int *st) {
   enum { MAXKEPT = 64 };
   if (s->npat > MAXKEPT) { /* many patterns: one direction at a time */
     for (int k = 0; k < nd; k++)
@@ -457,7 +550,10 @@ int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const 
   for (int p = 0; p < s->npat; p++) {
     for (int i = 0; i < s->ni; i++) assign[p][i] = (s->pat[p] >> i) & 1u ? 2 : 1;
     g.d = dirs[0];
-    if (!(lp[p] = kept_goal(&c, assign[p], &g))) { for (int q = 0; q < p; q++) fc_lpk_free(lp[q]); return -1; }
+    if (!(lp[p] = kept_goal(&c, assign[p], &g))) {
+      for (int q = 0; q < p; q++) fc_lpk_free(lp[q]);
+      return -1;
+    }
   }
   double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
   for (int k = 0; k < nd && !rc; k++) {
@@ -470,7 +566,10 @@ int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const 
       double v;
       int sp = settle(fc_lpk_solve_primal(lp[p], x, &v), &c, assign[p], &g, &v, x);
       if (sp == FC_LP_INFEASIBLE) continue;
-      if (sp != FC_LP_OPTIMAL) { rc = -1; break; }
+      if (sp != FC_LP_OPTIMAL) {
+        rc = -1;
+        break;
+      }
       offer(&B, v, s->pat[p], x);
     }
     if (rc) break;
@@ -481,8 +580,8 @@ int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const 
 }
 
 int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
-                   const double tau_extra[FC_NJ], const fc_static_goal *g, double *val, double t[FC_NT], double a[3], double f[3],
-                   unsigned *pattern, int *lps) {
+                   const double tau_extra[FC_NJ], const fc_static_goal *g, double *val, double t[FC_NT], double a[3],
+                   double f[3], unsigned *pattern, int *lps) {
   fc_static_set s;
   if (set_init(m, q, tlo, thi, tau_extra, 0, &s)) return -1;
   lpctx c;
@@ -490,7 +589,8 @@ int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC
   static const int D0[FC_MAXE] = {0};
   search_t S;
   memset(&S, 0, sizeof S);
-  S.c = &c; S.goal = g;
+  S.c = &c;
+  S.goal = g;
   S.lp = kept_goal(&c, D0, g);
   if (!S.lp) return -1;
   search(&S, 0, NULL, 0);
@@ -501,8 +601,8 @@ int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC
   return best_answer(&c, g, &S.B, val, t, a, f, pattern);
 }
 
-int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val, double t[FC_NT],
-                         unsigned *pattern) {
+int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val,
+                         double t[FC_NT], unsigned *pattern) {
   fc_static_goal g;
   memset(&g, 0, sizeof g);
   g.target = target;

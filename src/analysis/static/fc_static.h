@@ -17,19 +17,20 @@
 typedef struct {
   double q[FC_NJ];
   double tlo[FC_NT], thi[FC_NT];
-  int ni;                       /* elements from a node (the ones that can go slack) */
-  int el[FC_MAXE];              /* their indices */
+  int ni;          /* elements from a node (the ones that can go slack) */
+  int el[FC_MAXE]; /* their indices */
   int npat;
-  unsigned *pat;                /* feasible patterns: bit i set = internal element el[i] slack */
-  int lps;                      /* LPs solved to find them */
-  int rank_ok;                  /* J has rank 3 (the set exists) */
-  double tau_extra[FC_NJ];      /* torques added to the tendons' (the passive joint torques), N mm */
-  int torque_free;              /* during the search only: patterns reachable whatever the torque balance */
+  unsigned *pat;           /* feasible patterns: bit i set = internal element el[i] slack */
+  int lps;                 /* LPs solved to find them */
+  int rank_ok;             /* J has rank 3 (the set exists) */
+  double tau_extra[FC_NJ]; /* torques added to the tendons' (the passive joint torques), N mm */
+  int torque_free;         /* during the search only: patterns reachable whatever the torque balance */
 } fc_static_set;
 
 /* the feasible patterns at a posture for a tension box: 0, -1 (out of memory or LP error), -2
    (J has rank 2: no static set at this posture) */
-int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT], fc_static_set *s);
+int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                      fc_static_set *s);
 /* the same with torques added to the tendons' at every point (J^T f = tau(t) + tau_extra: the
    passive joint torques of the posture; tau_extra NULL for none). torque_free: keep every pattern
    the box reaches whatever the torque balance, for LPs that relax it (assist torques, an ab-ad
@@ -56,8 +57,8 @@ typedef struct {
   double tie;
   double zcap;
 } fc_static_goal;
-int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_goal *g, double *val, double t[FC_NT], double a[3],
-                    double f[3], unsigned *pattern);
+int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_goal *g, double *val, double t[FC_NT],
+                    double a[3], double f[3], unsigned *pattern);
 
 /* fc_static_solve's answer for one goal at a posture (fc_static_prepare_tau's with torque_free 0,
    then fc_static_solve) without the list of patterns: a branch and bound over the same search,
@@ -65,29 +66,29 @@ int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_g
    (when not NULL) the LPs solved. The same returns as fc_static_solve, and -1 where the posture
    has no static set (J of rank 2) too. */
 int fc_static_best(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
-                   const double tau_extra[FC_NJ], const fc_static_goal *g, double *val, double t[FC_NT], double a[3], double f[3],
-                   unsigned *pattern, int *lps);
+                   const double tau_extra[FC_NJ], const fc_static_goal *g, double *val, double t[FC_NT], double a[3],
+                   double f[3], unsigned *pattern, int *lps);
 
 /* tensions giving the fingertip force target (base frame) with the least effort over the set:
    which 0 minimises sum t_i/fmax_i, 1 the largest t_i/fmax_i. The largest ratio's minimum leaves
    the other tensions free below it: of those, t is the one with the least sum t_i/fmax_i (a second
    LP, the largest ratio held within 1e-9 of its minimum). 0 optimal (*val the effort), 1
    infeasible, -1 error. */
-int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val, double t[FC_NT],
-                         unsigned *pattern);
+int fc_static_min_effort(const fc_model *m, const fc_static_set *s, const double target[3], int which, double *val,
+                         double t[FC_NT], unsigned *pattern);
 
 /* max d . f over the set; strict != 0 also asks f parallel to d. 0 optimal, 1 infeasible (for
    strict: no force along d above 1 mN), -1 error. t (tensions) and *pattern where the optimum
    lies (when not NULL), f the force (base frame, when not NULL). */
-int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], int strict, double *val, double t[FC_NT],
-                  unsigned *pattern, double f[3]);
+int fc_static_max(const fc_model *m, const fc_static_set *s, const double d[3], int strict, double *val,
+                  double t[FC_NT], unsigned *pattern, double f[3]);
 
 /* fc_static_max (not strict) along each of nd directions: val, t, pattern, f and the status st of
    direction k as fc_static_max gives them. Each pattern's LP is kept across the directions, only
    its objective changed, and solved again by the primal simplex from its last basis: a few steps
    each where fc_static_max walks its one LP through every pattern. 0, or -1 (an LP error) */
-int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const double (*dirs)[3], double *val, double (*t)[FC_NT],
-                       unsigned *pattern, double (*f)[3], int *st);
+int fc_static_max_dirs(const fc_model *m, const fc_static_set *s, int nd, const double (*dirs)[3], double *val,
+                       double (*t)[FC_NT], unsigned *pattern, double (*f)[3], int *st);
 
 /* one call: the strict maximum in distal-frame direction k (palmar, dorsal, radial, ulnar,
    distal, proximal) at q over [tlo, thi] */
