@@ -12,7 +12,7 @@ int main(int argc, char **argv) {
                 {"params", test_params_group},
                 {"solver", test_solver_group},
                 {"cli", test_cli_group},
-                {"analysis", test_analysis_group},
+                {"forces", test_forces_group}, {"reach", test_reach_group}, {"coupling", test_coupling_group},
                 {"experiments", test_experiment_group},
                 {"map", test_map_group},
                 {"design", test_design_group},

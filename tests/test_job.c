@@ -6,6 +6,12 @@
 
 #include "fc_job.h"
 
+#include <unistd.h>
+
+#define ERRF fc_tmp("job_err.txt")
+static int run_cli(const char *args) { return fc_run_cli(args, "/dev/null", ERRF); }
+static int err_has(const char *s) { return fc_file_has(ERRF, s); }
+
 static char tmp[300];
 
 static int setup(void **unused) {
@@ -159,6 +165,61 @@ static void test_bounds_table(void **unused) {
   assert_non_null(strstr(err, "b.ini:2: [bounds] XYZ_max_N = 7: unknown key (expected TENDON_min_N or TENDON_max_N)"));
 }
 
+/* every analysis command refuses bad input with exit status 2 and its message, and writes nothing */
+static void test_analysis_bad_input(void **unused) {
+  (void)unused;
+  char dir[128], args[600];
+  snprintf(dir, sizeof dir, "/tmp/fc_analysis_out_%d", (int)getpid());
+  struct {
+    const char *args;
+    const char *msg;
+  } bad[] = {
+      {"forces --posture no_such_posture", "cannot open"},
+      {"forces --posture 0,45,45,130", "dip = 130 deg: outside"},
+      {"forces --without FPL", "unknown tendon 'FPL'"},
+      {"forces --bounds data/bounds_reversed.ini", "FDS: 30..10 N is empty or reversed"},
+      {"reach --samples 0", "needs at least 3"},
+      {"forces --samples 0", "at least 1 sample"},
+      {"run data/analysis_bad_key.ini", "data/analysis_bad_key.ini:5: [analysis] sample_count = 100: unknown key"},
+      {"run data/does_not_exist.ini", "cannot open"},
+      {"coupling --fingers 0", "--fingers 0"},
+      {"reach --space velocity", "expected tension or excursion"},
+      {"forces --ab braced", "expected free (the tendons balance ab-ad), held"},
+      {"forces --ab tol:90", "tol:DEG (the ab-ad joint may give up to DEG, 0 < DEG <= 40)"},
+  };
+  for (int i = 0; i < FC_N(bad); i++) {
+    snprintf(args, sizeof args, "%s --out %s", bad[i].args, dir);
+    int rc = run_cli(args);
+    if (rc != 2 || !err_has(bad[i].msg)) fail_msg("'%s': exit %d, message lacks '%s'", args, rc, bad[i].msg);
+    assert_false(fc_exists(dir)); /* nothing written */
+  }
+  /* an existing folder is not overwritten without --force */
+  snprintf(args, sizeof args, "run data/analysis_small_forces.ini --out %s", dir);
+  assert_int_equal(run_cli(args), 0);
+  char f[300];
+  snprintf(f, sizeof f, "%s/compliant/vertices.csv", dir);
+  assert_true(fc_exists(f));
+  snprintf(f, sizeof f, "%s/static/projections.png", dir);
+  assert_true(fc_exists(f));
+  assert_int_equal(run_cli(args), 2);
+  assert_true(err_has("pass --force"));
+  snprintf(args, sizeof args, "run data/analysis_small_forces.ini --out %s --force", dir);
+  assert_int_equal(run_cli(args), 0);
+  /* the PNG carries the provenance in text chunks */
+  char cmd[600];
+  snprintf(cmd, sizeof cmd, "grep -c 'fingercap params checksum' %s/static/projections.png > /dev/null", dir);
+  assert_int_equal(system(cmd), 0);
+  /* a coupling of the nominal finger alone says so, with no population percentiles of one finger */
+  snprintf(args, sizeof args, "coupling --fingers 1 --steps 20 --out %s/c1", dir);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(f, sizeof f, "%s/c1/report.md", dir);
+  assert_true(fc_file_has(
+      f, "The nominal finger of model `human` alone (no perturbed fingers: `--fingers 1`); it completed the protocol"));
+  assert_false(fc_file_has(f, "population 5%"));
+  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
+  assert_int_equal(system(cmd), 0);
+}
+
 int test_job_group(int *ntests) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_file_defaults_are_the_commands),
@@ -166,6 +227,7 @@ int test_job_group(int *ntests) {
       cmocka_unit_test(test_other_types_key_refused),
       cmocka_unit_test(test_one_spelling),
       cmocka_unit_test(test_bounds_table),
+      cmocka_unit_test(test_analysis_bad_input),
   };
   *ntests = FC_N(tests);
   return cmocka_run_group_tests_name("job", tests, setup, teardown);

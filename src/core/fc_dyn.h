@@ -10,6 +10,7 @@
 
 #include <stdio.h>
 
+#include "fc_keys.h"
 #include "fc_io.h"
 #include "fc_solve.h"
 
@@ -25,7 +26,9 @@ typedef struct {
   char path[512];
 } fc_protocol;
 
-/* protocol / sequence file: [protocol] start, contact, rest, ramp_s, end_s; [step N] t_s, TENDON = SPEC */
+/* protocol / sequence file: [protocol] start, contact, rest, ramp_s, end_s (fc_protocol_keys);
+   [step N] t_s (fc_protocol_step_keys), TENDON = SPEC */
+extern const fc_key fc_protocol_keys[], fc_protocol_step_keys[];
 int fc_protocol_load(const fc_model *m, const char *path, fc_protocol *p, char *err, size_t errsz);
 /* drive at time t (inputs ramped between steps) */
 void fc_protocol_drive(const fc_model *m, const fc_protocol *p, double t, fc_drive *d);

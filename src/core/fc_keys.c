@@ -118,3 +118,14 @@ void fc_keys_defaults(const fc_key *tab, void *obj, unsigned scope) {
   for (const fc_key *k = tab; k->key || k->opt; k++)
     if (k->def && (k->scope & scope)) fc_keys_apply(k, obj, k->def, why, sizeof why);
 }
+
+void fc_keys_list(const fc_key *tab, char *buf, size_t n) {
+  size_t k = 0;
+  if (n) buf[0] = 0;
+  for (const fc_key *r = tab; r->key || r->opt; r++) {
+    if (!r->key || fc_keys_find(tab, r->key, 0, 0) != r) continue; /* a key's later rows: listed once */
+    int w = snprintf(buf + k, n > k ? n - k : 0, "%s%s", k ? ", " : "", r->key);
+    if (w < 0 || (size_t)w >= n - k) break;
+    k += (size_t)w;
+  }
+}

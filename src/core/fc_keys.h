@@ -47,6 +47,8 @@ int fc_keys_apply(const fc_key *k, void *obj, const char *val, char *why, size_t
 int fc_keys_set(const fc_key *tab, void *obj, const char *key, const char *val, char *why, size_t n);
 /* every row within scope that has a default: its default applied (rows later in the table win) */
 void fc_keys_defaults(const fc_key *tab, void *obj, unsigned scope);
+/* the table's file keys, comma-separated, each once ("start, contact, rest") */
+void fc_keys_list(const fc_key *tab, char *buf, size_t n);
 /* what a row's value must be, in words ("a whole number 1..1e8", "pin or weld") */
 void fc_keys_expect(const fc_key *k, char *buf, size_t n);
 

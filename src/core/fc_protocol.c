@@ -3,12 +3,14 @@
 #include "fc_dyn.h"
 
 #include <ctype.h>
+#include <stddef.h>
 #include <errno.h>
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fc_ini.h"
+#include "fc_keys.h"
 #include "fc_posture.h"
 
 /* ------------------------------------------------------------------ protocol files */
@@ -23,45 +25,75 @@ typedef struct {
   char contact[64], start[256], rest[32];
   int contact_line, start_line;
   double kenv;
+  double ramp_s, t_end; /* [protocol] ramp_s, end_s */
+  double t_s;           /* the step's t_s, as read */
 } pload;
+
+static int p_ignore(void *o, const char *v, char *why, size_t n) {
+  (void)o;
+  (void)v;
+  (void)why;
+  (void)n;
+  return 0;
+}
+static int p_rest(void *o, const char *v, char *why, size_t n) {
+  (void)why;
+  (void)n;
+  pload *L = o;
+  if (strcmp(v, "contact") && strcmp(v, "anatomical")) return -1;
+  snprintf(L->rest, sizeof L->rest, "%s", v);
+  return 0;
+}
+
+#define P_(f) offsetof(pload, f)
+/* a protocol file's [protocol] keys */
+const fc_key fc_protocol_keys[] = {
+    {"start", NULL, FC_KEY_STR, P_(start), sizeof(((pload *)0)->start), 0, 0, NULL, NULL, NULL,
+     "a posture's name, file or angles", "the posture the run starts from (default the model's rest)", 1,
+     P_(start_line)},
+    {"contact", NULL, FC_KEY_STR, P_(contact), sizeof(((pload *)0)->contact), 0, 0, NULL, NULL, "none",
+     "none, pin, weld or plane:NX,NY,NZ", "the fingertip contact", 1, P_(contact_line)},
+    {"rest", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_rest, NULL, "contact or anatomical",
+     "the springs' rest angles: the contact's posture or the anatomical ones", 1, 0},
+    {"ramp_s", NULL, FC_KEY_NUM, P_(ramp_s), 0, 0, 1e4, NULL, NULL, "0.02", "a ramp time >= 0 s",
+     "how long each step's change is ramped over", 1, 0},
+    {"end_s", NULL, FC_KEY_NUM, P_(t_end), 0, 1e-12, 1e4, NULL, NULL, NULL, "an end time > 0 s",
+     "when the run ends (default: settled after the last step)", 1, 0},
+    {"kenv_N_per_mm", NULL, FC_KEY_NUM, P_(kenv), 0, 1e-6, 1e9, NULL, NULL, NULL, "a stiffness of 1e-6..1e9 N/mm",
+     "the contact's stiffness (default the model's)", 1, 0},
+    {"description", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_ignore, NULL, "text", "what the protocol is for (not used)",
+     1, 0},
+    {"name", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_ignore, NULL, "text", "the protocol's name (not used)", 1, 0},
+    {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
+};
+/* a [step N] section's keys beside its tendons' inputs */
+const fc_key fc_protocol_step_keys[] = {
+    {"t_s", NULL, FC_KEY_NUM, P_(t_s), 0, 0, 1e12, NULL, NULL, NULL, "a time >= 0 s",
+     "when the step's inputs are reached (default: the previous step's time plus ten ramps)", 1, 0},
+    {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
+};
+#undef P_
 
 static int perr(pload *L, const char *sec, const char *name, const char *val, const char *what) {
   return fc_ini_fail(&L->ini, sec, name, val, what);
 }
-
-static int pnum(const char *v, double *x) { return fc_ini_number(v, x) != 0; }
 
 static int phandler(void *u, const char *sec, const char *name, const char *val) {
   pload *L = u;
   fc_protocol *p = L->p;
   if (L->ini.err[0]) return 0;
   if (!name) return 1;
-  double x;
+  char why[400];
   if (!strcmp(sec, "protocol")) {
-    if (!strcmp(name, "start")) {
-      snprintf(L->start, sizeof L->start, "%s", val);
-      L->start_line = L->ini.line;
-    } else if (!strcmp(name, "contact")) {
-      snprintf(L->contact, sizeof L->contact, "%s", val);
-      L->contact_line = L->ini.line;
-    } else if (!strcmp(name, "rest")) {
-      if (strcmp(val, "contact") && strcmp(val, "anatomical"))
-        return perr(L, sec, name, val, "expected contact or anatomical");
-      snprintf(L->rest, sizeof L->rest, "%s", val);
-    } else if (!strcmp(name, "ramp_s")) {
-      if (pnum(val, &x) || x < 0 || x > 1e4) return perr(L, sec, name, val, "expected a ramp time >= 0 s");
-      p->ramp_s = x;
-    } else if (!strcmp(name, "end_s")) {
-      if (pnum(val, &x) || x <= 0 || x > 1e4) return perr(L, sec, name, val, "expected an end time > 0 s");
-      p->t_end = x;
-    } else if (!strcmp(name, "kenv_N_per_mm")) {
-      if (pnum(val, &x) || !(x >= 1e-6 && x <= 1e9))
-        return perr(L, sec, name, val, "expected a stiffness of 1e-6..1e9 N/mm");
-      L->kenv = x;
-    } else if (!strcmp(name, "description") || !strcmp(name, "name")) return 1;
-    else
-      return perr(L, sec, name, val,
-                  "unknown key (expected start, contact, rest, ramp_s, end_s, kenv_N_per_mm, description)");
+    const fc_key *k = fc_keys_find(fc_protocol_keys, name, 0, 0);
+    if (!k) {
+      char keys[300], what[400];
+      fc_keys_list(fc_protocol_keys, keys, sizeof keys);
+      snprintf(what, sizeof what, "unknown key (expected %s)", keys);
+      return perr(L, sec, name, val, what);
+    }
+    if (fc_keys_apply(k, L, val, why, sizeof why)) return perr(L, sec, name, val, why);
+    if (k->line_off) *(int *)((char *)L + k->line_off) = L->ini.line;
     return 1;
   }
   if (!strncmp(sec, "step ", 5)) {
@@ -85,10 +117,11 @@ static int phandler(void *u, const char *sec, const char *name, const char *val)
         for (int t = 0; t < FC_NT; t++) p->in[0][t].kind = FC_IN_SOFT, p->in[0][t].value = 0;
     }
     int s = L->cur;
-    if (!strcmp(name, "t_s")) {
-      if (pnum(val, &x) || x < 0) return perr(L, sec, name, val, "expected a time >= 0 s");
-      if (s > 0 && x < p->t[s - 1]) return perr(L, sec, name, val, "step times must not decrease");
-      p->t[s] = x;
+    const fc_key *k = fc_keys_find(fc_protocol_step_keys, name, 0, 0);
+    if (k) {
+      if (fc_keys_apply(k, L, val, why, sizeof why)) return perr(L, sec, name, val, why);
+      if (s > 0 && L->t_s < p->t[s - 1]) return perr(L, sec, name, val, "step times must not decrease");
+      p->t[s] = L->t_s;
       L->step_has_t[s] = 1;
       return 1;
     }
@@ -113,9 +146,12 @@ int fc_protocol_load(const fc_model *m, const char *path, fc_protocol *p, char *
   L.m = m;
   L.p = p;
   L.cur = -1;
-  p->ramp_s = 0.02;
+  fc_keys_defaults(fc_protocol_keys, &L, 1);
+  L.contact[0] = 0; /* none: the default, told apart from a contact the file names */
   snprintf(p->path, sizeof p->path, "%s", path);
   if (fc_ini_parse(path, &L.ini, phandler, err, errsz)) return -1;
+  p->ramp_s = L.ramp_s;
+  p->t_end = L.t_end;
   if (p->nsteps == 0) {
     snprintf(err, errsz, "%s: no [step] sections (expected at least one step with TENDON = SPEC)", path);
     return -1;

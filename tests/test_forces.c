@@ -1,9 +1,8 @@
-/* test_analysis.c: the analyses. Every LP optimum equals the hull's support value;
- * static vertices satisfy the equality; the linear map matches the full model on a small box; a
- * known linear map of a box gives the known volume and flat sets their dimension; removing a
- * tendon never grows a set; infeasible strict directions and targets are reported as such; the
- * reachable set is the same whatever the thread count; bad analysis input exits 2 and writes
- * nothing. */
+/* test_forces.c: the force sets at a posture (src/analysis/forces, static). Every LP optimum equals
+ * the hull's support value; static vertices satisfy the equality; the linear map matches the full
+ * model on a small box; a known linear map of a box gives the known volume and flat sets their
+ * dimension; removing a tendon never grows a set; infeasible strict directions and targets are
+ * reported as such; the ab-ad balance and the other parameter sets' spread. */
 #include "fc_test.h"
 
 #include <sys/stat.h>
@@ -264,196 +263,8 @@ static void test_removing_a_tendon_never_grows(void **unused) {
   }
 }
 
-static void test_reach_same_for_any_thread_count(void **unused) {
-  (void)unused;
-  double lo[FC_NT], hi[FC_NT];
-  for (int t = 0; t < FC_STD_NT; t++) {
-    lo[t] = M.fmin;
-    hi[t] = M.fmax[t];
-  }
-  fc_reach a, b;
-  char err[256];
-  assert_int_equal(fc_reach_run(&M, 600, 0, lo, hi, 7, 1, &a, err, sizeof err), 0);
-  assert_int_equal(fc_reach_run(&M, 600, 0, lo, hi, 7, 2, &b, err, sizeof err), 0);
-  assert_int_equal(memcmp(a.q, b.q, sizeof(double) * FC_NJ * 600), 0);
-  assert_int_equal(memcmp(a.in, b.in, sizeof(double) * FC_NT * 600), 0);
-  assert_float_equal(a.vol_mpd_deg3, b.vol_mpd_deg3, 0);
-  assert_int_equal(a.nfail, 0);
-  assert_true(a.vol_mpd_deg3 > 1000);
-  /* the occupancy estimate never exceeds the convex hull by more than the cells' rim */
-  assert_true(a.occ_pd_deg2 <= a.area_pd_deg2 * 1.5 + 400);
-  /* another seed gives another sample set */
-  fc_reach c;
-  assert_int_equal(fc_reach_run(&M, 600, 0, lo, hi, 8, 2, &c, err, sizeof err), 0);
-  assert_int_not_equal(memcmp(a.in, c.in, sizeof(double) * FC_NT * 600), 0);
-  /* the (PIP, DIP) area alone (a population's output): the same samples, states and area, and no
-     other figure made */
-  fc_reach d;
-  assert_int_equal(fc_reach_run_figures(&M, 600, 0, lo, hi, 7, 1, FC_REACH_AREA_PD, NULL, &d, err, sizeof err), 0);
-  assert_int_equal(memcmp(a.q, d.q, sizeof(double) * FC_NJ * 600), 0);
-  assert_true(d.area_pd_deg2 > 0);
-  assert_float_equal(d.area_pd_deg2, a.area_pd_deg2, 0);
-  assert_true(d.vol_mpd_deg3 == 0 && d.area_mp_deg2 == 0 && !d.ext_ok[0]);
-  fc_reach_free(&a);
-  fc_reach_free(&b);
-  fc_reach_free(&c);
-  fc_reach_free(&d);
-  /* the nonlinear force set too */
-  fc_forces_opts o;
-  fc_forces_opts_default(&M, &o);
-  o.nsamples = 80;
-  o.seed = 5;
-  fc_forces f1, f2;
-  o.threads = 1;
-  assert_int_equal(fc_forces_run(&M, &o, &f1, err, sizeof err), 0);
-  o.threads = 2;
-  assert_int_equal(fc_forces_run(&M, &o, &f2, err, sizeof err), 0);
-  assert_int_equal(f1.n_nonlinear, f2.n_nonlinear);
-  assert_int_equal(memcmp(f1.nl_forces, f2.nl_forces, sizeof(double) * 3 * (size_t)f1.n_nonlinear), 0);
-  fc_forces_free(&f1);
-  fc_forces_free(&f2);
-}
-
-static void test_coupling_nominal_and_population(void **unused) {
-  (void)unused;
-  fc_coupling c;
-  char err[256];
-  const fc_perturb abs2 = {2, 40, 0, 0};
-  assert_int_equal(fc_coupling_run(&M,
-                                   &(fc_coupling_opts){.fingers = 12,
-                                                       .pert = abs2,
-                                                       .pull_fdp = 12,
-                                                       .pull_ed = 6,
-                                                       .steps = 30,
-                                                       .seed = 3,
-                                                       .threads = 2,
-                                                       .reach_samples = 300},
-                                   &c, err, sizeof err),
-                   0);
-  /* the nominal finger flexes PIP and DIP together: a positive DIP:PIP slope */
-  assert_true(c.slope_nominal > 0.2);
-  assert_true(c.slope_p5 <= c.slope_med && c.slope_med <= c.slope_p95);
-  int any = 0;
-  for (int b = 0; b < c.nbins; b++) {
-    const double *e = c.env + (size_t)b * 6;
-    if (e[0] == 0) continue;
-    any++;
-    assert_true(e[1] <= e[2] + 1e-12 && e[2] <= e[3] + 1e-12 && e[3] <= e[4] + 1e-12 && e[4] <= e[5] + 1e-12);
-  }
-  assert_true(any > 5);
-  /* the end states are the nominal trace's last: the same equilibria as one continuation from
-     the start to each branch's end */
-  assert_true(c.end_ok[0] && c.end_ok[1]);
-  assert_float_equal(c.end_v[0][FC_PIP], c.pip[30], 0);
-  assert_float_equal(c.end_v[1][FC_DIP], c.dip[61], 0);
-  {
-    fc_load ld;
-    fc_load_init(&M, &ld);
-    fc_drive da, db, dc;
-    fc_input in[FC_NT];
-    memcpy(in, ld.in, sizeof in);
-    in[fc_tendon_index(&M, "FDP")] = (fc_input){FC_IN_PULL, 12};
-    fc_drive_at(&M, ld.in, 0, &da);
-    fc_drive_at(&M, in, 1, &db);
-    in[fc_tendon_index(&M, "FDP")] = (fc_input){FC_IN_SOFT, 0};
-    in[fc_tendon_index(&M, "ED")] = (fc_input){FC_IN_PULL, 6};
-    fc_drive_at(&M, in, 1, &dc);
-    double v[FC_MAXV] = {0};
-    memcpy(v, ld.q_ref, sizeof ld.q_ref);
-    fc_info inf = {0};
-    assert_int_equal(fc_solve_path(&M, &ld, &da, &db, NULL, v, &inf), FC_CONVERGED);
-    for (int j = 0; j < FC_NJ; j++) assert_float_equal(v[j], c.end_v[0][j], 1e-7);
-    assert_int_equal(fc_solve_path(&M, &ld, &db, &dc, NULL, v, &inf), FC_CONVERGED);
-    for (int j = 0; j < FC_NJ; j++) assert_float_equal(v[j], c.end_v[1][j], 1e-7);
-  }
-  /* +-2 mm turns some of the model's arms over (the smallest, E at the ab, is 0.5 mm), and only
-     arms within 2 mm of zero; no stiffness (120 N mm/rad at least) comes near the floor at +-40 */
-  assert_true(c.nflip_fingers > 0 && c.nflip_fingers <= 11);
-  assert_int_equal(c.nclip_fingers, 0);
-  int nfl = 0;
-  for (int e = 0; e < M.ne; e++)
-    for (int j = 0; j < FC_NJ; j++) {
-      if (!c.flips[e * FC_NJ + j]) continue;
-      nfl++;
-      assert_int_equal(M.el[e].cross[j].form, FC_FORM_CONST);
-      assert_true(fabs(M.el[e].cross[j].p[0]) < 2);
-    }
-  assert_true(nfl > 0);
-  fc_coupling_free(&c);
-  /* a half-width below the smallest arm turns none over; one far above the stiffnesses floors some */
-  const fc_perturb small = {0.45, 1e4, 0, 0};
-  assert_int_equal(fc_coupling_run(&M,
-                                   &(fc_coupling_opts){.fingers = 12,
-                                                       .pert = small,
-                                                       .pull_fdp = 12,
-                                                       .pull_ed = 6,
-                                                       .steps = 30,
-                                                       .seed = 3,
-                                                       .threads = 2,
-                                                       .reach_samples = 300},
-                                   &c, err, sizeof err),
-                   0);
-  assert_int_equal(c.nflip_fingers, 0);
-  assert_true(c.nclip_fingers > 0);
-  fc_coupling_free(&c);
-  /* the default draw is relative and log-normal: in 400 fingers every crossing keeps the sign of
-     its arm at every angle of the range and every stiffness stays positive, the log of each arm's
-     scale has the SD asked for, and the population's coupling has a spread around the nominal */
-  fc_perturb def;
-  fc_coupling_perturb_default(&def);
-  gsl_rng *g = gsl_rng_alloc(gsl_rng_mt19937);
-  gsl_rng_set(g, 7);
-  double s1 = 0, s2 = 0;
-  int ns = 0, turned = 0;
-  for (int f = 0; f < 400; f++) {
-    fc_model P;
-    assert_int_equal(fc_model_copy(&P, &M), 0);
-    int flips[FC_MAXE * FC_NJ] = {0};
-    assert_int_equal(fc_coupling_perturb_apply(&P, g, &def, flips), 0);
-    char e2[256];
-    assert_int_equal(fc_model_finish(&P, e2, sizeof e2), 0);
-    for (int e = 0; e < M.ne; e++)
-      for (int j = 0; j < FC_NJ; j++) {
-        if (M.el[e].cross[j].form == FC_FORM_NONE) continue;
-        for (int a = 0; a <= 8; a++) {
-          double q = M.qmin[j] + (M.qmax[j] - M.qmin[j]) * a / 8, ex, r0, r1, dr;
-          fc_cross_eval(&M.el[e].cross[j], q, &ex, &r0, &dr);
-          fc_cross_eval(&P.el[e].cross[j], q, &ex, &r1, &dr);
-          if (r0 * r1 < 0) turned++;
-          if (a == 4 && fabs(r0) > 1e-9) {
-            double l = log(r1 / r0);
-            s1 += l;
-            s2 += l * l;
-            ns++;
-          }
-        }
-      }
-    for (int j = 0; j < FC_NJ; j++) assert_true(P.kj[j] > 0);
-    fc_model_free(&P);
-  }
-  gsl_rng_free(g);
-  assert_int_equal(turned, 0);
-  double sd = sqrt(s2 / ns - (s1 / ns) * (s1 / ns));
-  assert_true(fabs(sd - def.arm_sd) < 0.02);
-  assert_int_equal(fc_coupling_run(&M,
-                                   &(fc_coupling_opts){.fingers = 12,
-                                                       .pert = def,
-                                                       .pull_fdp = 12,
-                                                       .pull_ed = 6,
-                                                       .steps = 30,
-                                                       .seed = 3,
-                                                       .threads = 2,
-                                                       .reach_samples = 300},
-                                   &c, err, sizeof err),
-                   0);
-  assert_int_equal(c.nflip_fingers, 0);
-  assert_true(c.slope_p5 < c.slope_nominal && c.slope_nominal < c.slope_p95);
-  fc_coupling_free(&c);
-}
-
 #define ERRF fc_tmp("analysis_err.txt")
 static int run_cli(const char *args) { return fc_run_cli(args, "/dev/null", ERRF); }
-static int err_has(const char *s) { return fc_file_has(ERRF, s); }
 
 /* the intrinsic-minus finger (LUM, DI, PI paralysed) at 0,30,60,20: with the ab-ad joint free the
    static set has no strictly palmar force, and the report and JSON say why (nothing balances the
@@ -576,61 +387,7 @@ static void test_forces_across_sets(void **unused) {
   fc_rmdir(dir);
 }
 
-static void test_analysis_bad_input(void **unused) {
-  (void)unused;
-  char dir[128], args[600];
-  snprintf(dir, sizeof dir, "/tmp/fc_analysis_out_%d", (int)getpid());
-  struct {
-    const char *args;
-    const char *msg;
-  } bad[] = {
-      {"forces --posture no_such_posture", "cannot open"},
-      {"forces --posture 0,45,45,130", "dip = 130 deg: outside"},
-      {"forces --without FPL", "unknown tendon 'FPL'"},
-      {"forces --bounds data/bounds_reversed.ini", "FDS: 30..10 N is empty or reversed"},
-      {"reach --samples 0", "needs at least 3"},
-      {"forces --samples 0", "at least 1 sample"},
-      {"run data/analysis_bad_key.ini", "data/analysis_bad_key.ini:5: [analysis] sample_count = 100: unknown key"},
-      {"run data/does_not_exist.ini", "cannot open"},
-      {"coupling --fingers 0", "--fingers 0"},
-      {"reach --space velocity", "expected tension or excursion"},
-      {"forces --ab braced", "expected free (the tendons balance ab-ad), held"},
-      {"forces --ab tol:90", "tol:DEG (the ab-ad joint may give up to DEG, 0 < DEG <= 40)"},
-  };
-  for (int i = 0; i < FC_N(bad); i++) {
-    snprintf(args, sizeof args, "%s --out %s", bad[i].args, dir);
-    int rc = run_cli(args);
-    if (rc != 2 || !err_has(bad[i].msg)) fail_msg("'%s': exit %d, message lacks '%s'", args, rc, bad[i].msg);
-    assert_false(fc_exists(dir)); /* nothing written */
-  }
-  /* an existing folder is not overwritten without --force */
-  snprintf(args, sizeof args, "run data/analysis_small_forces.ini --out %s", dir);
-  assert_int_equal(run_cli(args), 0);
-  char f[300];
-  snprintf(f, sizeof f, "%s/compliant/vertices.csv", dir);
-  assert_true(fc_exists(f));
-  snprintf(f, sizeof f, "%s/static/projections.png", dir);
-  assert_true(fc_exists(f));
-  assert_int_equal(run_cli(args), 2);
-  assert_true(err_has("pass --force"));
-  snprintf(args, sizeof args, "run data/analysis_small_forces.ini --out %s --force", dir);
-  assert_int_equal(run_cli(args), 0);
-  /* the PNG carries the provenance in text chunks */
-  char cmd[600];
-  snprintf(cmd, sizeof cmd, "grep -c 'fingercap params checksum' %s/static/projections.png > /dev/null", dir);
-  assert_int_equal(system(cmd), 0);
-  /* a coupling of the nominal finger alone says so, with no population percentiles of one finger */
-  snprintf(args, sizeof args, "coupling --fingers 1 --steps 20 --out %s/c1", dir);
-  assert_int_equal(run_cli(args), 0);
-  snprintf(f, sizeof f, "%s/c1/report.md", dir);
-  assert_true(fc_file_has(
-      f, "The nominal finger of model `human` alone (no perturbed fingers: `--fingers 1`); it completed the protocol"));
-  assert_false(fc_file_has(f, "population 5%"));
-  snprintf(cmd, sizeof cmd, "rm -rf %s", dir);
-  assert_int_equal(system(cmd), 0);
-}
-
-int test_analysis_group(int *n) {
+int test_forces_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_lp_equals_hull_support),
       cmocka_unit_test(test_static_vertices_satisfy_the_equality),
@@ -638,12 +395,9 @@ int test_analysis_group(int *n) {
       cmocka_unit_test(test_known_map_volume_and_flat_sets),
       cmocka_unit_test(test_min_max_tensions_least_sum),
       cmocka_unit_test(test_removing_a_tendon_never_grows),
-      cmocka_unit_test(test_reach_same_for_any_thread_count),
-      cmocka_unit_test(test_coupling_nominal_and_population),
       cmocka_unit_test(test_forces_ab_held_and_why),
       cmocka_unit_test(test_forces_across_sets),
-      cmocka_unit_test(test_analysis_bad_input),
   };
   *n = FC_N(t);
-  return cmocka_run_group_tests_name("analyses", t, setup, teardown);
+  return cmocka_run_group_tests_name("forces", t, setup, teardown);
 }
