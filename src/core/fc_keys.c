@@ -1,6 +1,7 @@
 /* fc_keys.c: fc_keys.h. */
 #include "fc_keys.h"
 
+#include <ctype.h>
 #include <math.h>
 #include <stdio.h>
 #include <string.h>
@@ -57,6 +58,7 @@ void fc_keys_expect(const fc_key *k, char *buf, size_t n) {
   case FC_KEY_ONOFF: snprintf(buf, n, "on or off"); break;
   case FC_KEY_CHOICE: choice_words(k->choices, buf, n); break;
   case FC_KEY_STR: snprintf(buf, n, "text of at most %zu characters", k->size - 1); break;
+  case FC_KEY_NAME: snprintf(buf, n, "letters, digits, _ or - (at most %zu)", k->size - 1); break;
   default: snprintf(buf, n, "a value"); break;
   }
 }
@@ -92,6 +94,11 @@ int fc_keys_apply(const fc_key *k, void *obj, const char *val, char *why, size_t
     *(int *)f = i;
     return 0;
   }
+  case FC_KEY_NAME:
+    if (!*val) return refuse(k, why, n);
+    for (const char *p = val; *p; p++)
+      if (!isalnum((unsigned char)*p) && *p != '_' && *p != '-') return refuse(k, why, n);
+    /* fall through */
   case FC_KEY_STR:
     if (strlen(val) >= k->size) return refuse(k, why, n);
     memcpy(f, val, strlen(val) + 1);

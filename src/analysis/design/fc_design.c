@@ -3,11 +3,13 @@
 
 #include <ctype.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fc_ini.h"
+#include "fc_keys.h"
 #include "fc_sets.h"
 #include "fc_io.h"
 #include "fc_lp.h"
@@ -91,6 +93,50 @@ static int triple(const char *v, double x[3], int allow_inf) {
   return 0;
 }
 
+static int p_weights(void *o, const char *v, char *why, size_t n) {
+  (void)why;
+  (void)n;
+  return triple(v, ((fc_design_in *)o)->w, 0);
+}
+static int p_limits(void *o, const char *v, char *why, size_t n) {
+  (void)why;
+  (void)n;
+  return triple(v, ((fc_design_in *)o)->lim, 1);
+}
+static int p_ignore(void *o, const char *v, char *why, size_t n) {
+  (void)o;
+  (void)v;
+  (void)why;
+  (void)n;
+  return 0;
+}
+
+#define D_(f) offsetof(fc_design_in, f)
+#define DS_(f) D_(f), sizeof(((fc_design_in *)0)->f)
+/* a design file's [design] keys */
+const fc_key fc_design_keys[] = {
+    {"name", NULL, FC_KEY_NAME, DS_(name), 0, 0, NULL, NULL, "design", NULL, "the output folder's name", 1, 0},
+    {"model", NULL, FC_KEY_STR, DS_(model), 0, 0, NULL, NULL, "human", "a parameter set's name or file",
+     "the parameter set", 1, 0},
+    {"out", NULL, FC_KEY_STR, DS_(out), 0, 0, NULL, NULL, NULL, "a folder",
+     "the output folder (default outputs/design/NAME)", 1, 0},
+    {"weights", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_weights, "1, 1, 1", "three weights of 0..1e6 (MCP, PIP, DIP)",
+     "the weights of the assist torques' magnitudes in the least-effort objective", 1, 0},
+    {"limit_Nmm", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_limits, "none, none, none",
+     "three torque limits of 0..1e6 N mm or none (MCP, PIP, DIP)", "the assist torques' limits", 1, 0},
+    {"passive", NULL, FC_KEY_ONOFF, D_(passive), 0, 0, 0, NULL, NULL, "off", NULL,
+     "the passive joint torques in the force LPs", 1, 0},
+    {"ab", NULL, FC_KEY_CHOICE, D_(ab_held), 0, 0, 0, "free|held", NULL, "free",
+     "free (the tendons balance ab-ad) or held (the exoskeleton's frame does)", "who balances the ab-ad joint", 1, 0},
+    {"between", NULL, FC_KEY_INT, D_(between), 0, 0, 6, NULL, NULL, "3", "0..6 postures between consecutive ones",
+     "postures checked on the way between consecutive ones", 1, 0},
+    {"description", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_ignore, NULL, "text", "what the design is for (not used)", 1,
+     0},
+    {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
+};
+#undef D_
+#undef DS_
+
 static int handler(void *u, const char *sec, const char *name, const char *val) {
   dl *L = u;
   if (!L->m) { /* the first reading: only the model's name */
@@ -103,34 +149,9 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   char msg[400];
   double x;
   if (!strcmp(sec, "design")) {
-    if (!strcmp(name, "name")) {
-      for (const char *p = val; *p; p++)
-        if (!(isalnum((unsigned char)*p) || *p == '_' || *p == '-'))
-          return fc_ini_fail(&L->ini, sec, name, val, "expected letters, digits, _ or -");
-      snprintf(d->name, sizeof d->name, "%s", val);
-    } else if (!strcmp(name, "model")) snprintf(d->model, sizeof d->model, "%s", val);
-    else if (!strcmp(name, "out")) snprintf(d->out, sizeof d->out, "%s", val);
-    else if (!strcmp(name, "weights")) {
-      if (triple(val, d->w, 0))
-        return fc_ini_fail(&L->ini, sec, name, val, "expected three weights of 0..1e6 (MCP, PIP, DIP)");
-    } else if (!strcmp(name, "limit_Nmm")) {
-      if (triple(val, d->lim, 1))
-        return fc_ini_fail(&L->ini, sec, name, val,
-                           "expected three torque limits of 0..1e6 N mm or none (MCP, PIP, DIP)");
-    } else if (!strcmp(name, "passive")) {
-      if (strcmp(val, "on") && strcmp(val, "off")) return fc_ini_fail(&L->ini, sec, name, val, "expected on or off");
-      d->passive = !strcmp(val, "on");
-    } else if (!strcmp(name, "ab")) {
-      if (strcmp(val, "free") && strcmp(val, "held"))
-        return fc_ini_fail(&L->ini, sec, name, val,
-                           "expected free (the tendons balance ab-ad) or held (the exoskeleton's frame does)");
-      d->ab_held = !strcmp(val, "held");
-    } else if (!strcmp(name, "between")) {
-      if (fc_ini_number(val, &x) || x < 0 || x > 6 || x != floor(x))
-        return fc_ini_fail(&L->ini, sec, name, val, "expected 0..6 postures between consecutive ones");
-      d->between = (int)x;
-    } else if (!strcmp(name, "description")) return 1;
-    else return fc_ini_fail(&L->ini, sec, name, val, "unknown key");
+    const fc_key *k = fc_keys_find(fc_design_keys, name, 0, 0);
+    if (!k) return fc_ini_fail(&L->ini, sec, name, val, "unknown key");
+    if (fc_keys_apply(k, d, val, msg, sizeof msg)) return fc_ini_fail(&L->ini, sec, name, val, msg);
     return 1;
   }
   if (!strcmp(sec, "tendons")) {
@@ -169,14 +190,8 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
 
 int fc_design_load(const char *path, const fc_model *m, fc_design_in *d, char *err, size_t errsz) {
   memset(d, 0, sizeof *d);
-  snprintf(d->name, sizeof d->name, "design");
-  snprintf(d->model, sizeof d->model, "human");
+  fc_keys_defaults(fc_design_keys, d, 1);
   for (int t = 0; m && t < m->nt; t++) d->frac[t] = 1;
-  for (int j = 0; j < 3; j++) {
-    d->w[j] = 1;
-    d->lim[j] = INFINITY;
-  }
-  d->between = 3;
   dl L;
   memset(&L, 0, sizeof L);
   L.d = d;

@@ -13,6 +13,7 @@
 
 #include <stddef.h>
 
+#include "fc_keys.h"
 #include "fc_forces.h"
 #include "fc_sets.h"
 #include "fc_io.h"
@@ -72,6 +73,8 @@ typedef struct {
 
 /* read a design file; with m NULL only its model's name (d->model), to open that model and read
    the file again with it (the postures and tendons are the model's) */
+/* a design file's [design] keys (fc_keys.h) */
+extern const fc_key fc_design_keys[];
 int fc_design_load(const char *path, const fc_model *m_for_postures, fc_design_in *d, char *err, size_t errsz);
 /* the smallest weighted assist for force f at a posture with torque map M, tau_off and Jacobian J:
    returns 0 feasible (assist and tensions filled), 1 infeasible, -1 error; lim may hold INFINITY.

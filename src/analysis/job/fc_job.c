@@ -35,16 +35,6 @@ static int p_type(void *o, const char *v, char *why, size_t n) {
   j->type = (fc_job_type)t;
   return 0;
 }
-static int p_name(void *o, const char *v, char *why, size_t n) {
-  (void)why;
-  (void)n;
-  fc_job *j = o;
-  if (!*v || strlen(v) >= sizeof j->name) return -1;
-  for (const char *p = v; *p; p++)
-    if (!isalnum((unsigned char)*p) && *p != '_' && *p != '-') return -1;
-  snprintf(j->name, sizeof j->name, "%s", v);
-  return 0;
-}
 static int p_ignore(void *o, const char *v, char *why, size_t n) {
   (void)o;
   (void)v;
@@ -188,8 +178,8 @@ static int p_population(void *o, const char *v, char *why, size_t n) {
 const fc_key fc_job_keys[] = {
     CALL_("type", NULL, p_type, NULL, "forces, reach, coupling, experiment, map, fit or population",
           "what the analysis computes", ANY, 0),
-    CALL_("name", NULL, p_name, NULL, "letters, digits, _ or - (at most 63)",
-          "the output folder's name (default: the type)", ANY, 0),
+    {"name", NULL, FC_KEY_NAME, J_(name), sizeof(((fc_job *)0)->name), 0, 0, NULL, NULL, NULL, NULL,
+     "the output folder's name (default: the type)", ANY, 0},
     CALL_("description", NULL, p_ignore, NULL, "text", "what the analysis is for, for its reader (not used)", ANY, 0),
     CALL_("model", "--model", p_model, "human", "a parameter set's name or file", "the parameter set", ANY, 0),
     {"out", "--out", FC_KEY_STR, J_(out), sizeof(((fc_job *)0)->out), 0, 0, NULL, NULL, NULL, "a folder",
