@@ -4,6 +4,7 @@
 #include <errno.h>
 #include <float.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdint.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -15,6 +16,7 @@
 #include "fc_design.h"
 #include "fc_forces.h"
 #include "fc_ini.h"
+#include "fc_keys.h"
 #include "fc_io.h"
 #include "fc_job.h"
 #include "fc_posture.h"
@@ -40,13 +42,6 @@ typedef struct {
 
 static int pfail(popl *L, const char *s, const char *n, const char *v, const char *what) {
   return fc_ini_fail(&L->ini, s, n, v, what);
-}
-
-static int whole(const char *v, double lo, double hi, long *out) {
-  double x;
-  if (fc_ini_number(v, &x) || x != floor(x) || x < lo || x > hi) return -1;
-  *out = (long)x;
-  return 0;
 }
 
 static double range_mass(const fc_dist *d);
@@ -82,12 +77,110 @@ static int parse_dist(const char *v, fc_dist *d) {
   return 0;
 }
 
+static int p_ignore(void *o, const char *v, char *why, size_t n) {
+  (void)o;
+  (void)v;
+  (void)why;
+  (void)n;
+  return 0;
+}
+static int p_levels(void *o, const char *v, char *why, size_t n) {
+  (void)why;
+  (void)n;
+  double x;
+  if (fc_ini_number(v, &x) || x < 2 || x > 100 || x != floor(x) || (long)x % 2) return -1;
+  ((fc_population *)o)->morris_levels = (int)x;
+  return 0;
+}
+static int p_out_contact(void *o, const char *v, char *why, size_t n) {
+  (void)why;
+  (void)n;
+  fc_pop_out *out = o;
+  if (!strcmp(v, "pin")) out->contact = FC_CONTACT_PIN;
+  else if (!strcmp(v, "weld")) out->contact = FC_CONTACT_WELD;
+  else return -1;
+  return 0;
+}
+
+#define P_(f) offsetof(fc_population, f)
+#define PS_(f) P_(f), sizeof(((fc_population *)0)->f)
+/* a population file's [population] keys (sc 1), [sobol] (2) and [morris] (4) */
+const fc_key fc_population_keys[] = {
+    {"name", NULL, FC_KEY_NAME, PS_(name), 0, 0, NULL, NULL, "population", NULL, "the output folder's name", 1, 0},
+    {"model", NULL, FC_KEY_STR, PS_(model), 0, 0, NULL, NULL, "human", "a parameter set's name or file",
+     "the base model the fingers are drawn around", 1, 0},
+    {"fingers", NULL, FC_KEY_LONG, P_(fingers), 0, 1, 1e7, NULL, NULL, "100", "a whole number of fingers, 1..1e7",
+     "fingers drawn", 1, 0},
+    {"seed", NULL, FC_KEY_LONG, P_(seed), 0, 0, 2147483647.0, NULL, NULL, "1", "a whole number >= 0", "the random seed",
+     1, 0},
+    {"threads", NULL, FC_KEY_INT, P_(threads), 0, 1, 256, NULL, NULL, "1", "1..256 threads",
+     "OpenMP threads (results do not depend on them)", 1, 0},
+    {"checkpoint", NULL, FC_KEY_LONG, P_(checkpoint), 0, 1, 1e9, NULL, NULL, "1000",
+     "the rows between checkpoints, 1..1e9", "rows between checkpoints of a long run", 1, 0},
+    {"specimens", NULL, FC_KEY_STR, PS_(specimens), 0, 0, NULL, NULL, NULL,
+     "a CSV file (beside the population file when relative)", "measured fingers instead of drawn ones", 1, 0},
+    {"description", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_ignore, NULL, "text",
+     "what the population is for (not used)", 1, 0},
+    {"samples", NULL, FC_KEY_INT, P_(sobol_n), 0, 8, 1e6, NULL, NULL, NULL, "a whole number of base samples, 8..1e6",
+     "Sobol indices' base samples", 2, 0},
+    {"bootstrap", NULL, FC_KEY_INT, P_(sobol_boot), 0, 0, 10000, NULL, NULL, "200", "0..10000 resamples",
+     "the indices' bootstrap resamples (0: no intervals)", 2, 0},
+    {"trajectories", NULL, FC_KEY_INT, P_(morris_r), 0, 2, 1e6, NULL, NULL, NULL, "2..1e6 trajectories",
+     "Morris trajectories", 4, 0},
+    {"levels", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_levels, NULL, "an even number of levels, 2..100",
+     "Morris grid levels", 4, 0},
+    {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
+};
+#undef P_
+#undef PS_
+#define O_(f) offsetof(fc_pop_out, f)
+/* an [output NAME] section's keys (its posture, read against the model, by the reader itself) */
+const fc_key fc_population_output_keys[] = {
+    {"kind", NULL, FC_KEY_CHOICE, O_(kind), 0, 0, 0,
+     "maxforce|coupling_slope|volume|coupling_dip|reach_area|assist|alone", NULL, NULL,
+     "maxforce, volume, coupling_slope, coupling_dip, reach_area, assist or alone", "what the output is", 1, 0},
+    {"direction", NULL, FC_KEY_CHOICE, O_(dir), 0, 0, 0, "palmar|dorsal|radial|ulnar|distal|proximal", NULL, NULL, NULL,
+     "maxforce: the strict direction", 1, 0},
+    {"posture", NULL, FC_KEY_STR, O_(posture), sizeof(((fc_pop_out *)0)->posture), 0, 0, NULL, NULL, "flexed",
+     "a posture's name, file or angles", "maxforce, volume: the posture", 1, 0},
+    {"definition", NULL, FC_KEY_CHOICE, O_(static_def), 0, 0, 0, "compliant|static", NULL, "static", NULL,
+     "maxforce, volume: the force set", 1, 0},
+    {"contact", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_out_contact, NULL, "pin or weld",
+     "compliant: the fingertip contact (default pin)", 1, 0},
+    {"pip", NULL, FC_KEY_NUM, O_(pip_deg), 0, 0, 120, NULL, NULL, NULL, "the PIP angle in degrees, 0..120",
+     "coupling_dip: the PIP angle the DIP angle is read at", 1, 0},
+    {"samples", NULL, FC_KEY_INT, O_(samples), 0, 16, 1e5, NULL, NULL, NULL, "16..1e5 samples",
+     "reach_area: Sobol samples of the tension box", 1, 0},
+    {"joint", NULL, FC_KEY_CHOICE, O_(joint), 0, 0, 0, "mcp|pip|dip", NULL, NULL, NULL, "assist: the joint", 1, 0},
+    {"design", NULL, FC_KEY_STR, O_(design), sizeof(((fc_pop_out *)0)->design), 0, 0, NULL, NULL, NULL, "a design file",
+     "assist, alone: the design file", 1, 0},
+    {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
+};
+#undef O_
+
+/* key = val of a section through its table (scope sc): 1 read, 0 refused (recorded), the unknown
+   key's message listing the table's keys of that scope */
+static int by_table(popl *L, const fc_key *tab, unsigned sc, void *obj, const char *sec, const char *name,
+                    const char *val) {
+  const fc_key *k = fc_keys_find(tab, name, 0, sc);
+  char why[600];
+  if (!k) {
+    char keys[300] = "";
+    for (const fc_key *r = tab; r->key; r++)
+      if ((r->scope & sc) && strlen(keys) + strlen(r->key) + 3 < sizeof keys)
+        snprintf(keys + strlen(keys), sizeof keys - strlen(keys), "%s%s", keys[0] ? ", " : "", r->key);
+    snprintf(why, sizeof why, "unknown key (%s)", keys);
+    return pfail(L, sec, name, val, why);
+  }
+  if (fc_keys_apply(k, obj, val, why, sizeof why)) return pfail(L, sec, name, val, why);
+  return 1;
+}
+
 static int handler(void *u, const char *sec, const char *name, const char *val) {
   popl *L = u;
   fc_population *p = L->p;
   if (L->ini.err[0]) return 0;
   if (!name) return 1;
-  long n;
   if (L->model_only) {
     if (!strcmp(sec, "population") && !strcmp(name, "model") &&
         fc_ini_copy(&L->ini, p->model, sizeof p->model, sec, name, val))
@@ -95,34 +188,9 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     return 1;
   }
   if (!strcmp(sec, "population")) {
-    if (!strcmp(name, "name")) {
-      for (const char *c = val; *c; c++)
-        if (!(*c == '_' || *c == '-' || (*c >= '0' && *c <= '9') || (*c >= 'a' && *c <= 'z') ||
-              (*c >= 'A' && *c <= 'Z')))
-          return pfail(L, sec, name, val, "expected letters, digits, _ or -");
-      if (fc_ini_copy(&L->ini, p->name, sizeof p->name, sec, name, val)) return 0;
-    } else if (!strcmp(name, "model")) {
-      if (fc_ini_copy(&L->ini, p->model, sizeof p->model, sec, name, val)) return 0;
-    } else if (!strcmp(name, "fingers")) {
-      if (whole(val, 1, 1e7, &n)) return pfail(L, sec, name, val, "expected a whole number of fingers, 1..1e7");
-      p->fingers = n;
-      L->fingers_line = L->ini.line;
-    } else if (!strcmp(name, "seed")) {
-      if (whole(val, 0, 2147483647.0, &n)) return pfail(L, sec, name, val, "expected a whole number >= 0");
-      p->seed = n;
-    } else if (!strcmp(name, "threads")) {
-      if (whole(val, 1, 256, &n)) return pfail(L, sec, name, val, "expected 1..256 threads");
-      p->threads = (int)n;
-    } else if (!strcmp(name, "checkpoint")) {
-      if (whole(val, 1, 1e9, &n)) return pfail(L, sec, name, val, "expected the rows between checkpoints, 1..1e9");
-      p->checkpoint = n;
-    } else if (!strcmp(name, "specimens")) {
-      if (fc_ini_copy(&L->ini, p->specimens, sizeof p->specimens, sec, name, val)) return 0;
-      L->spec_line = L->ini.line;
-    } else if (!strcmp(name, "description")) return 1;
-    else
-      return pfail(L, sec, name, val,
-                   "unknown key (name, model, fingers, seed, threads, checkpoint, specimens, description)");
+    if (!by_table(L, fc_population_keys, 1, p, sec, name, val)) return 0;
+    if (!strcmp(name, "fingers")) L->fingers_line = L->ini.line;
+    if (!strcmp(name, "specimens")) L->spec_line = L->ini.line;
     return 1;
   }
   if (!strncmp(sec, "param ", 6)) {
@@ -157,58 +225,19 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
       if (p->nout == FC_POP_MAXOUT) return pfail(L, sec, name, val, "at most 16 outputs");
       k = p->nout++;
       memset(&p->out[k], 0, sizeof p->out[k]);
-      p->out[k].static_def = 1;
+      fc_keys_defaults(fc_population_output_keys, &p->out[k], 1);
       p->out[k].contact = FC_CONTACT_PIN;
       p->out[k].dir = -1;
-      snprintf(p->out[k].posture, sizeof p->out[k].posture, "flexed");
       if (fc_ini_copy(&L->ini, p->out[k].name, sizeof p->out[k].name, sec, "name", sec + 7)) return 0;
       L->out_line[k] = L->ini.line;
     }
     fc_pop_out *o = &p->out[k];
-    if (!strcmp(name, "kind")) {
-      static const char *const kinds[] = {"maxforce",   "coupling_slope", "volume", "coupling_dip",
-                                          "reach_area", "assist",         "alone"};
-      int kk = -1;
-      for (int q = 0; q < 7; q++)
-        if (!strcmp(val, kinds[q])) kk = q;
-      if (kk < 0)
-        return pfail(L, sec, name, val,
-                     "expected maxforce, volume, coupling_slope, coupling_dip, reach_area, assist or alone");
-      o->kind = (fc_out_kind)kk;
-      L->out_has_kind[k] = 1;
-    } else if (!strcmp(name, "pip")) {
-      double x;
-      if (fc_ini_number(val, &x) || x < 0 || x > 120)
-        return pfail(L, sec, name, val, "expected the PIP angle in degrees, 0..120");
-      o->pip_deg = x;
-    } else if (!strcmp(name, "samples")) {
-      if (whole(val, 16, 1e5, &n)) return pfail(L, sec, name, val, "expected 16..1e5 samples");
-      o->samples = (int)n;
-    } else if (!strcmp(name, "joint")) {
-      o->joint = !strcmp(val, "mcp") ? 0 : !strcmp(val, "pip") ? 1 : !strcmp(val, "dip") ? 2 : -1;
-      if (o->joint < 0) return pfail(L, sec, name, val, "expected mcp, pip or dip");
-    } else if (!strcmp(name, "design")) {
-      if (fc_ini_copy(&L->ini, o->design, sizeof o->design, sec, name, val)) return 0;
-    } else if (!strcmp(name, "direction")) {
-      o->dir = -1;
-      for (int d = 0; d < 6; d++)
-        if (!strcmp(val, fc_kin_strict_name[d])) o->dir = d;
-      if (o->dir < 0) return pfail(L, sec, name, val, "expected palmar, dorsal, radial, ulnar, distal or proximal");
-    } else if (!strcmp(name, "posture")) {
+    if (!strcmp(name, "posture")) { /* checked against the model now */
       char msg[600];
       if (fc_posture_parse(L->m, val, o->q, msg, sizeof msg)) return pfail(L, sec, name, val, msg);
-      if (fc_ini_copy(&L->ini, o->posture, sizeof o->posture, sec, name, val)) return 0;
-    } else if (!strcmp(name, "definition")) {
-      if (strcmp(val, "static") && strcmp(val, "compliant"))
-        return pfail(L, sec, name, val, "expected static or compliant");
-      o->static_def = !strcmp(val, "static");
-    } else if (!strcmp(name, "contact")) {
-      if (!strcmp(val, "pin")) o->contact = FC_CONTACT_PIN;
-      else if (!strcmp(val, "weld")) o->contact = FC_CONTACT_WELD;
-      else return pfail(L, sec, name, val, "expected pin or weld");
-    } else
-      return pfail(L, sec, name, val,
-                   "unknown key (kind, direction, posture, definition, contact, pip, samples, joint, design)");
+    }
+    if (!by_table(L, fc_population_output_keys, 1, o, sec, name, val)) return 0;
+    if (!strcmp(name, "kind")) L->out_has_kind[k] = 1;
     return 1;
   }
   if (!strcmp(sec, "require")) {
@@ -234,26 +263,8 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     L->corr_line[L->ncorr++] = L->ini.line;
     return 1;
   }
-  if (!strcmp(sec, "morris")) {
-    if (!strcmp(name, "trajectories")) {
-      if (whole(val, 2, 1e6, &n)) return pfail(L, sec, name, val, "expected 2..1e6 trajectories");
-      p->morris_r = (int)n;
-    } else if (!strcmp(name, "levels")) {
-      if (whole(val, 2, 100, &n) || n % 2) return pfail(L, sec, name, val, "expected an even number of levels, 2..100");
-      p->morris_levels = (int)n;
-    } else return pfail(L, sec, name, val, "unknown key (trajectories, levels)");
-    return 1;
-  }
-  if (!strcmp(sec, "sobol")) {
-    if (!strcmp(name, "samples")) {
-      if (whole(val, 8, 1e6, &n)) return pfail(L, sec, name, val, "expected a whole number of base samples, 8..1e6");
-      p->sobol_n = (int)n;
-    } else if (!strcmp(name, "bootstrap")) {
-      if (whole(val, 0, 10000, &n)) return pfail(L, sec, name, val, "expected 0..10000 resamples");
-      p->sobol_boot = (int)n;
-    } else return pfail(L, sec, name, val, "unknown key (samples, bootstrap)");
-    return 1;
-  }
+  if (!strcmp(sec, "morris")) return by_table(L, fc_population_keys, 4, p, sec, name, val);
+  if (!strcmp(sec, "sobol")) return by_table(L, fc_population_keys, 2, p, sec, name, val);
   return pfail(L, sec, name, val,
                "unknown section (expected [population], [param NAME], [correlation], [output NAME], [require], "
                "[sobol], [morris])");
@@ -416,13 +427,7 @@ int fc_population_load_fingers(const char *path, fc_population *p, fc_model *m, 
 static int load_file(const char *path, fc_population *p, fc_model *m, int need_outputs, char *err, size_t errsz) {
   memset(p, 0, sizeof *p);
   snprintf(p->path, sizeof p->path, "%s", path);
-  snprintf(p->name, sizeof p->name, "population");
-  snprintf(p->model, sizeof p->model, "human");
-  p->fingers = 100;
-  p->seed = 1;
-  p->threads = 1;
-  p->sobol_boot = 200;
-  p->checkpoint = 1000;
+  fc_keys_defaults(fc_population_keys, p, 1 | 2 | 4);
   popl *L = calloc(1, sizeof *L);
   if (!L) {
     snprintf(err, errsz, "out of memory");

@@ -27,6 +27,7 @@
 #include <stddef.h>
 #include <stdio.h>
 
+#include "fc_keys.h"
 #include "fc_rc.h"
 #include "fc_comm.h"
 #include "fc_io.h"
@@ -209,5 +210,9 @@ int fc_population_sum_write(const fc_model *base, const fc_population *p, const 
    interpolation between order statistics; returns the count of finite values */
 long fc_population_sum_sorted(double *v, long n);
 double fc_population_sum_quantile(const double *sorted, long m, double q);
+
+/* a population file's [population] (scope 1), [sobol] (2) and [morris] (4) keys, and an [output
+   NAME] section's (fc_keys.h) */
+extern const fc_key fc_population_keys[], fc_population_output_keys[];
 
 #endif
