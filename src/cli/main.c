@@ -93,7 +93,7 @@ static const char *USAGE =
     "                     [--out FILE] PROTOCOL\n"
     "  fingercap sequence [--model M] [--friction|--no-friction] [--out FILE] SEQUENCE\n"
     "  fingercap params [--model M] [--out FILE]\n"
-    "  fingercap run ANALYSIS.ini [--out DIR] [--threads N] [--seed S] [--samples N] [--model M] [--force]\n"
+    "  fingercap run ANALYSIS.ini [--out DIR] [--force] [any option of the command of its type, overriding the file]\n"
     "  fingercap forces --posture P [--without T,...] [--bounds FILE] [--contact pin|weld] [--kenv K] [--passive]\n"
     "                   [--ab free|held|tol:DEG]\n"
     "                   [--target FX,FY,FZ]\n"

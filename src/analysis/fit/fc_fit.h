@@ -11,6 +11,7 @@
 #include <stddef.h>
 #include <stdint.h>
 
+#include "fc_keys.h"
 #include "fc_rc.h"
 #include "fc_net.h"
 #include <stdio.h>
@@ -301,5 +302,8 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
    the base fit failed) with a message in err. */
 fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads,
                  int quick, int nprop, const fc_prov *pv, FILE *msg, char *err, size_t errsz);
+
+/* a fit file's [fit] (scope 1) and [propose] (2) keys, and a [data NAME] section's (fc_keys.h) */
+extern const fc_key fc_fit_keys[], fc_fit_data_keys[];
 
 #endif

@@ -14,12 +14,14 @@
 #include <ctype.h>
 #include <errno.h>
 #include <math.h>
+#include <stddef.h>
 #include <stdio.h>
 #include <stdlib.h>
 #include <string.h>
 
 #include "fc_forces.h"
 #include "fc_ini.h"
+#include "fc_keys.h"
 #include "fc_io.h"
 #include "fc_job.h"
 #include "fc_sens.h"
@@ -93,6 +95,150 @@ static int whole(const char *v, long lo, long hi, long *out) {
   return 0;
 }
 
+static int p_ignore(void *o, const char *v, char *why, size_t n) {
+  (void)o;
+  (void)v;
+  (void)why;
+  (void)n;
+  return 0;
+}
+static int p_fit_name(void *o, const char *v, char *why, size_t n) {
+  (void)why;
+  (void)n;
+  fc_fitspec *s = o;
+  if (!*v || strlen(v) >= sizeof s->name || strpbrk(v, "/ \t")) return -1;
+  snprintf(s->name, sizeof s->name, "%s", v);
+  return 0;
+}
+static int p_cv(void *o, const char *v, char *why, size_t n) {
+  (void)why;
+  (void)n;
+  fc_fitspec *s = o;
+  long k;
+  if (!strcmp(v, "conditions")) s->cv_kfold = 0;
+  else if (!strcmp(v, "sets")) s->cv_kfold = FC_CV_SETS;
+  else if (!strncmp(v, "folds:", 6) && !whole(v + 6, 2, 64, &k)) s->cv_kfold = (int)k;
+  else return -1;
+  return 0;
+}
+static int p_contact(int *dst, const char *v) {
+  if (!strcmp(v, "pin")) *dst = FC_CONTACT_PIN;
+  else if (!strcmp(v, "weld")) *dst = FC_CONTACT_WELD;
+  else return -1;
+  return 0;
+}
+static int p_set_contact(void *o, const char *v, char *why, size_t n) {
+  (void)why;
+  (void)n;
+  int c;
+  if (p_contact(&c, v)) return -1;
+  ((fc_fitset *)o)->contact = (fc_contact_kind)c;
+  return 0;
+}
+static int p_prop_contact(void *o, const char *v, char *why, size_t n) {
+  (void)why;
+  (void)n;
+  return p_contact(&((fc_fitspec *)o)->prop_contact, v);
+}
+
+#define S_(f) offsetof(fc_fitspec, f)
+/* a fit file's [fit] keys (scope 1) and [propose] keys (scope 2, its postures read by the loader) */
+const fc_key fc_fit_keys[] = {
+    {"name", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_fit_name, NULL, "a name without blanks or '/'",
+     "the fit's name (its output folder)", 1, 0},
+    {"model", NULL, FC_KEY_STR, S_(model), sizeof(((fc_fitspec *)0)->model), 0, 0, NULL, NULL, "human",
+     "a parameter set's name or file", "the base model", 1, 0},
+    {"seed", NULL, FC_KEY_LONG, S_(seed), 0, 0, 2147483647.0, NULL, NULL, "1", "a whole number 0..2^31-1",
+     "the random seed of the global phase", 1, 0},
+    {"cv", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_cv, NULL,
+     "conditions (leave one condition out), sets (leave one data set out) or folds:K with K 2..64",
+     "how the cross-validated error is made", 1, S_(cv_line)},
+    {"global_evals", NULL, FC_KEY_INT, S_(global_evals), 0, 0, 1e6, NULL, NULL, NULL, "0..1e6 evaluations",
+     "evaluations of the global phase (0: local only; default by the free parameters)", 1, 0},
+    {"local_iters", NULL, FC_KEY_INT, S_(local_iters), 0, 1, 10000, NULL, NULL, "100", "1..10000 iterations",
+     "iterations of the local phase", 1, 0},
+    {"polish_evals", NULL, FC_KEY_INT, S_(polish_evals), 0, 0, 1e6, NULL, NULL, NULL,
+     "0..1e6 evaluations (0: no polish)", "evaluations of the derivative-free polish", 1, 0},
+    {"prior_spread", NULL, FC_KEY_NUM, S_(prior_spread), 0, 1e-300, 100, NULL, NULL, "0.25",
+     "a fraction of the base value, 0 < s <= 100", "the default prior SD", 1, 0},
+    {"description", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_ignore, NULL, "text", "what the fit is for (not used)", 1,
+     0},
+    {"max_N", NULL, FC_KEY_NUM, S_(prop_max_N), 0, 1e-300, 1000, NULL, NULL, "30",
+     "the largest tendon load, 0 < N <= 1000", "the next experiment's largest tendon load", 2, 0},
+    {"samples", NULL, FC_KEY_INT, S_(prop_samples), 0, 0, 100000, NULL, NULL, "128", "0..100000 loadings per posture",
+     "loadings scored per posture", 2, 0},
+    {"models", NULL, FC_KEY_INT, S_(prop_models), 0, 2, FC_PROP_MODELS, NULL, NULL, "24", "2..64 parameter samples",
+     "parameter samples from the fitted covariance", 2, 0},
+    {"contact", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_prop_contact, NULL, "pin or weld",
+     "the next experiment's contact (default the first tipforce set's, else weld)", 2, 0},
+    {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
+};
+#undef S_
+_Static_assert(sizeof(fc_dkind) == sizeof(int), "a choice row writes an int");
+#define D_(f) offsetof(fc_fitset, f)
+#define K_(f) offsetof(setkeys, f)
+#define KS_(f) K_(f), sizeof(((setkeys *)0)->f)
+/* a [data NAME] section's keys: on the data set (scope 1), and the texts resolved once the file is
+   read (scope 2, into the loader's setkeys) */
+const fc_key fc_fit_data_keys[] = {
+    {"file", NULL, FC_KEY_STR, D_(file), sizeof(((fc_fitset *)0)->file), 0, 0, NULL, NULL, NULL,
+     "a CSV file (beside the fit file when relative)", "the measurements", 1, 0},
+    {"kind", NULL, FC_KEY_CHOICE, D_(kind), 0, 0, 0, "tipforce|angles|tension|maxforce|excursion|shared", NULL, NULL,
+     "tipforce, angles, tension, maxforce, excursion or shared", "what the rows measure", 1, 0},
+    {"use", NULL, FC_KEY_CHOICE, D_(test), 0, 0, 0, "fit|test", NULL, "fit",
+     "fit (the default) or test (never fitted: predicted by the fitted model)", "fitted, or an external test set", 1,
+     D_(use_line)},
+    {"weight", NULL, FC_KEY_NUM, D_(weight), 0, 1e-300, 1e6, NULL, NULL, "1", "a weight 0 < w <= 1e6",
+     "the set's weight in the objective", 1, 0},
+    {"contact", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_set_contact, NULL, "pin or weld",
+     "tipforce: the fingertip contact (default pin)", 1, 0},
+    {"definition", NULL, FC_KEY_CHOICE, D_(static_def), 0, 0, 0, "compliant|static", NULL, "static",
+     "static or compliant", "maxforce: the force set", 1, 0},
+    {"effort", NULL, FC_KEY_CHOICE, D_(effort), 0, 0, 0, "sum|max", NULL, "sum",
+     "sum (least sum of t/fmax) or max (least largest t/fmax)", "shared: how the load is shared", 1, 0},
+    {"posture", NULL, FC_KEY_STR, KS_(posture), 0, 0, NULL, NULL, NULL, "a posture's name, file or angles",
+     "the posture the rows are taken at", 2, K_(line_posture)},
+    {"start", NULL, FC_KEY_STR, KS_(start), 0, 0, NULL, NULL, NULL, "a posture's name, file or angles",
+     "angles: the posture the finger starts from", 2, K_(line_posture)},
+    {"from", NULL, FC_KEY_STR, KS_(from), 0, 0, NULL, NULL, NULL, "a node or tendon",
+     "tension: where the measured element starts", 2, K_(line_from)},
+    {"to", NULL, FC_KEY_STR, KS_(to), 0, 0, NULL, NULL, NULL, "a node or bone", "tension: where it ends", 2,
+     K_(line_to)},
+    {"frame", NULL, FC_KEY_STR, KS_(frame), 0, 0, NULL, NULL, NULL, "the measured axes in the base frame (+x,+y,+z)",
+     "the data's frame", 2, K_(line_frame)},
+    {"without", NULL, FC_KEY_STR, KS_(without), 0, 0, NULL, NULL, NULL, "tendon names", "tendons taken out", 2, 0},
+    {"skip", NULL, FC_KEY_STR, KS_(skip), 0, 0, NULL, NULL, NULL, "columns", "columns not read", 2, 0},
+    {"alias", NULL, FC_KEY_STR, KS_(alias), 0, 0, NULL, NULL, NULL, "COLUMN=NAME pairs",
+     "the data's names for the model's", 2, K_(line_alias)},
+    {"sd", NULL, FC_KEY_NUM, K_(sd), 0, 1e-300, 1e300, NULL, NULL, NULL, "an uncertainty > 0 in the data's unit",
+     "the rows' default uncertainty", 2, 0},
+    {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
+};
+#undef D_
+#undef K_
+#undef KS_
+
+/* key = val through the rows of scope sc: 1 read, 0 refused (recorded), -1 not a key there */
+static int by_table(fitloader *L, const fc_key *tab, unsigned sc, void *obj, const char *sec, const char *name,
+                    const char *val) {
+  const fc_key *k = fc_keys_find(tab, name, 0, sc);
+  char why[600];
+  if (!k) return -1;
+  if (fc_keys_apply(k, obj, val, why, sizeof why)) return ffail(L, sec, name, val, why);
+  if (k->line_off) *(int *)((char *)obj + k->line_off) = L->ini.line;
+  return 1;
+}
+/* "unknown key (a, b, c)": the keys of scope sc */
+static int unknown(fitloader *L, const fc_key *tab, unsigned sc, const char *extra, const char *sec, const char *name,
+                   const char *val) {
+  char keys[400] = "", why[500];
+  for (const fc_key *r = tab; r->key; r++)
+    if ((r->scope & sc) && strlen(keys) + strlen(r->key) + 3 < sizeof keys)
+      snprintf(keys + strlen(keys), sizeof keys - strlen(keys), "%s%s", keys[0] ? ", " : "", r->key);
+  snprintf(why, sizeof why, "unknown key (%s%s)", extra, keys);
+  return ffail(L, sec, name, val, why);
+}
+
 static int fit_handler(void *user, const char *sec, const char *name, const char *raw) {
   fitloader *L = user;
   /* an inline comment: '#' after a blank ends the value */
@@ -107,47 +253,10 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
   fc_fitspec *s = L->s;
   if (L->ini.err[0]) return 0;
   if (!name) return 1;
-  long n;
-  double x;
   if (!strcmp(sec, "fit")) {
     L->seen_fit = 1;
-    if (!strcmp(name, "name")) {
-      if (!*val || strlen(val) >= sizeof s->name || strpbrk(val, "/ \t"))
-        return ffail(L, sec, name, val, "expected a name without blanks or '/'");
-      if (fc_ini_copy(&L->ini, s->name, sizeof s->name, sec, name, val)) return 0;
-    } else if (!strcmp(name, "model")) {
-      if (fc_ini_copy(&L->ini, s->model, sizeof s->model, sec, name, val)) return 0;
-    } else if (!strcmp(name, "seed")) {
-      if (whole(val, 0, 2147483647L, &n)) return ffail(L, sec, name, val, "expected a whole number 0..2^31-1");
-      s->seed = n;
-    } else if (!strcmp(name, "global_evals")) {
-      if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations");
-      s->global_evals = (int)n;
-    } else if (!strcmp(name, "local_iters")) {
-      if (whole(val, 1, 10000, &n)) return ffail(L, sec, name, val, "expected 1..10000 iterations");
-      s->local_iters = (int)n;
-    } else if (!strcmp(name, "polish_evals")) {
-      if (whole(val, 0, 1000000, &n)) return ffail(L, sec, name, val, "expected 0..1e6 evaluations (0: no polish)");
-      s->polish_evals = (int)n;
-    } else if (!strcmp(name, "prior_spread")) {
-      if (fc_ini_number(val, &x) || !(x > 0 && x <= 100))
-        return ffail(L, sec, name, val, "expected a fraction of the base value, 0 < s <= 100");
-      s->prior_spread = x;
-    } else if (!strcmp(name, "cv")) {
-      if (!strcmp(val, "conditions")) s->cv_kfold = 0;
-      else if (!strcmp(val, "sets")) s->cv_kfold = FC_CV_SETS;
-      else if (!strncmp(val, "folds:", 6) && !whole(val + 6, 2, 64, &n)) s->cv_kfold = (int)n;
-      else
-        return ffail(
-            L, sec, name, val,
-            "expected conditions (leave one condition out), sets (leave one data set out) or folds:K with K 2..64");
-      s->cv_line = L->ini.line;
-    } else if (!strcmp(name, "description")) {
-    } else
-      return ffail(
-          L, sec, name, val,
-          "unknown key (name, model, seed, cv, global_evals, local_iters, polish_evals, prior_spread, description)");
-    return 1;
+    int r = by_table(L, fc_fit_keys, 1, s, sec, name, val);
+    return r >= 0 ? r : unknown(L, fc_fit_keys, 1, "", sec, name, val);
   }
   if (!strncmp(sec, "data ", 5)) {
     int k;
@@ -158,10 +267,9 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
       k = s->nset++;
       memset(&s->set[k], 0, sizeof s->set[k]);
       snprintf(s->set[k].name, sizeof s->set[k].name, "%s", sec + 5);
-      s->set[k].weight = 1;
+      fc_keys_defaults(fc_fit_data_keys, &s->set[k], 1);
       s->set[k].kind = (fc_dkind)-1;
       s->set[k].contact = FC_CONTACT_PIN;
-      s->set[k].static_def = 1;
       s->set[k].line = L->ini.line;
       memset(&L->keys[k], 0, sizeof L->keys[k]);
       L->keys[k].sd = NAN;
@@ -171,68 +279,9 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     }
     fc_fitset *d = &s->set[k];
     setkeys *K = &L->keys[k];
-    if (!strcmp(name, "file")) {
-      if (fc_ini_copy(&L->ini, d->file, sizeof d->file, sec, name, val)) return 0;
-    } else if (!strcmp(name, "kind")) {
-      int f = -1;
-      for (int i = 0; i < FC_NDKIND; i++)
-        if (!strcmp(val, fc_fit_dkind_name[i])) f = i;
-      if (f < 0) return ffail(L, sec, name, val, "expected tipforce, angles, tension, maxforce, excursion or shared");
-      d->kind = (fc_dkind)f;
-    } else if (!strcmp(name, "use")) {
-      if (!strcmp(val, "fit")) d->test = 0;
-      else if (!strcmp(val, "test")) d->test = 1;
-      else
-        return ffail(L, sec, name, val,
-                     "expected fit (the default) or test (never fitted: predicted by the fitted model)");
-      d->use_line = L->ini.line;
-    } else if (!strcmp(name, "weight")) {
-      if (fc_ini_number(val, &x) || !(x > 0 && x <= 1e6))
-        return ffail(L, sec, name, val, "expected a weight 0 < w <= 1e6");
-      d->weight = x;
-    } else if (!strcmp(name, "contact")) {
-      if (!strcmp(val, "pin")) d->contact = FC_CONTACT_PIN;
-      else if (!strcmp(val, "weld")) d->contact = FC_CONTACT_WELD;
-      else return ffail(L, sec, name, val, "expected pin or weld");
-    } else if (!strcmp(name, "definition")) {
-      if (!strcmp(val, "static")) d->static_def = 1;
-      else if (!strcmp(val, "compliant")) d->static_def = 0;
-      else return ffail(L, sec, name, val, "expected static or compliant");
-    } else if (!strcmp(name, "effort")) {
-      if (!strcmp(val, "sum")) d->effort = 0;
-      else if (!strcmp(val, "max")) d->effort = 1;
-      else return ffail(L, sec, name, val, "expected sum (least sum of t/fmax) or max (least largest t/fmax)");
-    } else if (!strcmp(name, "posture")) {
-      if (fc_ini_copy(&L->ini, K->posture, sizeof K->posture, sec, name, val)) return 0;
-      K->line_posture = L->ini.line;
-    } else if (!strcmp(name, "start")) {
-      if (fc_ini_copy(&L->ini, K->start, sizeof K->start, sec, name, val)) return 0;
-      K->line_posture = L->ini.line;
-    } else if (!strcmp(name, "from")) {
-      if (fc_ini_copy(&L->ini, K->from, sizeof K->from, sec, name, val)) return 0;
-      K->line_from = L->ini.line;
-    } else if (!strcmp(name, "to")) {
-      if (fc_ini_copy(&L->ini, K->to, sizeof K->to, sec, name, val)) return 0;
-      K->line_to = L->ini.line;
-    } else if (!strcmp(name, "frame")) {
-      if (fc_ini_copy(&L->ini, K->frame, sizeof K->frame, sec, name, val)) return 0;
-      K->line_frame = L->ini.line;
-    } else if (!strcmp(name, "without")) {
-      if (fc_ini_copy(&L->ini, K->without, sizeof K->without, sec, name, val)) return 0;
-    } else if (!strcmp(name, "skip")) {
-      if (fc_ini_copy(&L->ini, K->skip, sizeof K->skip, sec, name, val)) return 0;
-    } else if (!strcmp(name, "alias")) {
-      if (fc_ini_copy(&L->ini, K->alias, sizeof K->alias, sec, name, val)) return 0;
-      K->line_alias = L->ini.line;
-    } else if (!strcmp(name, "sd")) {
-      if (fc_ini_number(val, &x) || !(x > 0))
-        return ffail(L, sec, name, val, "expected an uncertainty > 0 in the data's unit");
-      K->sd = x;
-    } else
-      return ffail(L, sec, name, val,
-                   "unknown key (file, kind, use, weight, posture, start, from, to, contact, frame, definition, "
-                   "effort, without, skip, alias, sd)");
-    return 1;
+    int r = by_table(L, fc_fit_data_keys, 1, d, sec, name, val);
+    if (r < 0) r = by_table(L, fc_fit_data_keys, 2, K, sec, name, val);
+    return r >= 0 ? r : unknown(L, fc_fit_data_keys, 3, "", sec, name, val);
   }
   if (!strcmp(sec, "free")) {
     if (s->npar == FC_FIT_MAXP) return ffail(L, sec, name, val, "at most 32 free parameters");
@@ -244,25 +293,13 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     return 1;
   }
   if (!strcmp(sec, "propose")) {
-    if (!strcmp(name, "postures")) {
+    if (!strcmp(name, "postures")) { /* resolved on the model once the file is read */
       if (fc_ini_copy(&L->ini, L->prop_postures, sizeof L->prop_postures, sec, name, val)) return 0;
       L->prop_line = L->ini.line;
-    } else if (!strcmp(name, "max_N")) {
-      if (fc_ini_number(val, &x) || !(x > 0 && x <= 1000))
-        return ffail(L, sec, name, val, "expected the largest tendon load, 0 < N <= 1000");
-      s->prop_max_N = x;
-    } else if (!strcmp(name, "samples")) {
-      if (whole(val, 0, 100000, &n)) return ffail(L, sec, name, val, "expected 0..100000 loadings per posture");
-      s->prop_samples = (int)n;
-    } else if (!strcmp(name, "models")) {
-      if (whole(val, 2, FC_PROP_MODELS, &n)) return ffail(L, sec, name, val, "expected 2..64 parameter samples");
-      s->prop_models = (int)n;
-    } else if (!strcmp(name, "contact")) {
-      if (!strcmp(val, "pin")) s->prop_contact = FC_CONTACT_PIN;
-      else if (!strcmp(val, "weld")) s->prop_contact = FC_CONTACT_WELD;
-      else return ffail(L, sec, name, val, "expected pin or weld");
-    } else return ffail(L, sec, name, val, "unknown key (postures, max_N, samples, models, contact)");
-    return 1;
+      return 1;
+    }
+    int r = by_table(L, fc_fit_keys, 2, s, sec, name, val);
+    return r >= 0 ? r : unknown(L, fc_fit_keys, 2, "postures, ", sec, name, val);
   }
   if (!strncmp(sec, "group ", 6)) {
     if (strcmp(name, "members")) return ffail(L, sec, name, val, "unknown key (members = NAME, NAME, ...)");
@@ -871,17 +908,11 @@ out:
 static void fit_defaults(fc_fitspec *s, const char *path) {
   memset(s, 0, sizeof *s);
   snprintf(s->path, sizeof s->path, "%s", path);
-  snprintf(s->model, sizeof s->model, "human");
-  s->seed = 1;
-  s->global_evals = -1;
-  s->local_iters = 100;
+  fc_keys_defaults(fc_fit_keys, s, 1 | 2);
+  s->global_evals = -1; /* by the free parameters (fc_fit.c) */
   s->polish_evals = -1;
-  s->prior_spread = 0.25;
   s->threads = 1;
-  s->prop_max_N = 30;
-  s->prop_samples = 128;
-  s->prop_contact = -1;
-  s->prop_models = 24;
+  s->prop_contact = -1; /* the first tipforce set's, else weld */
 }
 
 int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model *m, char *err, size_t errsz) {

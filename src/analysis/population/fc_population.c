@@ -133,6 +133,7 @@ const fc_key fc_population_keys[] = {
 };
 #undef P_
 #undef PS_
+_Static_assert(sizeof(fc_out_kind) == sizeof(int), "a choice row writes an int");
 #define O_(f) offsetof(fc_pop_out, f)
 /* an [output NAME] section's keys (its posture, read against the model, by the reader itself) */
 const fc_key fc_population_output_keys[] = {
