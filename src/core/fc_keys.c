@@ -58,6 +58,7 @@ void fc_keys_expect(const fc_key *k, char *buf, size_t n) {
   case FC_KEY_ONOFF: snprintf(buf, n, "on or off"); break;
   case FC_KEY_CHOICE: choice_words(k->choices, buf, n); break;
   case FC_KEY_STR: snprintf(buf, n, "text of at most %zu characters", k->size - 1); break;
+  case FC_KEY_IGNORE: snprintf(buf, n, "text"); break;
   case FC_KEY_NAME: snprintf(buf, n, "letters, digits, _ or - (at most %zu)", k->size - 1); break;
   default: snprintf(buf, n, "a value"); break;
   }
@@ -103,6 +104,7 @@ int fc_keys_apply(const fc_key *k, void *obj, const char *val, char *why, size_t
     if (strlen(val) >= k->size) return refuse(k, why, n);
     memcpy(f, val, strlen(val) + 1);
     return 0;
+  case FC_KEY_IGNORE: return 0;
   case FC_KEY_CALL:
     if (k->parse(obj, val, why, n)) {
       if (!why[0]) refuse(k, why, n);
@@ -126,13 +128,31 @@ void fc_keys_defaults(const fc_key *tab, void *obj, unsigned scope) {
     if (k->def && (k->scope & scope)) fc_keys_apply(k, obj, k->def, why, sizeof why);
 }
 
-void fc_keys_list(const fc_key *tab, char *buf, size_t n) {
+void fc_keys_list(const fc_key *tab, unsigned scope, char *buf, size_t n) {
   size_t k = 0;
   if (n) buf[0] = 0;
   for (const fc_key *r = tab; r->key || r->opt; r++) {
-    if (!r->key || fc_keys_find(tab, r->key, 0, 0) != r) continue; /* a key's later rows: listed once */
+    if (!r->key || (scope && !(r->scope & scope)) || fc_keys_find(tab, r->key, 0, scope) != r) continue; /* once */
     int w = snprintf(buf + k, n > k ? n - k : 0, "%s%s", k ? ", " : "", r->key);
     if (w < 0 || (size_t)w >= n - k) break;
     k += (size_t)w;
   }
+}
+
+int fc_keys_read(const fc_key *tab, unsigned scope, void *obj, fc_ini *ini, const char *sec, const char *name,
+                 const char *val) {
+  const fc_key *k = fc_keys_find(tab, name, 0, scope);
+  if (!k) return -1;
+  char why[600] = "";
+  if (fc_keys_apply(k, obj, val, why, sizeof why)) return fc_ini_fail(ini, sec, name, val, why);
+  if (k->line_off) *(int *)((char *)obj + k->line_off) = ini->line;
+  return 1;
+}
+
+int fc_keys_unknown(const fc_key *tab, unsigned scope, const char *extra, fc_ini *ini, const char *sec,
+                    const char *name, const char *val) {
+  char keys[400], why[500];
+  fc_keys_list(tab, scope, keys, sizeof keys);
+  snprintf(why, sizeof why, "unknown key (%s%s)", extra, keys);
+  return fc_ini_fail(ini, sec, name, val, why);
 }

@@ -13,6 +13,8 @@
 
 #include <stddef.h>
 
+#include "fc_ini.h"
+
 typedef enum {
   FC_KEY_NUM = 0, /* double: a finite number in lo..hi */
   FC_KEY_INT,     /* int: a whole number in lo..hi */
@@ -21,7 +23,8 @@ typedef enum {
   FC_KEY_CHOICE,  /* int: the index of the value among choices ("pin|weld": 0, 1) */
   FC_KEY_STR,     /* char[size]: the value, refused when it does not fit */
   FC_KEY_NAME,    /* char[size]: a name of letters, digits, _ and - (an output folder's) */
-  FC_KEY_CALL     /* its own syntax: parse(obj, value, why, n) */
+  FC_KEY_CALL,    /* its own syntax: parse(obj, value, why, n) */
+  FC_KEY_IGNORE   /* a text for the file's reader (a description): taken, not used */
 } fc_key_type;
 
 typedef struct fc_key {
@@ -48,8 +51,15 @@ int fc_keys_apply(const fc_key *k, void *obj, const char *val, char *why, size_t
 int fc_keys_set(const fc_key *tab, void *obj, const char *key, const char *val, char *why, size_t n);
 /* every row within scope that has a default: its default applied (rows later in the table win) */
 void fc_keys_defaults(const fc_key *tab, void *obj, unsigned scope);
-/* the table's file keys, comma-separated, each once ("start, contact, rest") */
-void fc_keys_list(const fc_key *tab, char *buf, size_t n);
+/* the table's file keys within scope (0: any), comma-separated, each once ("start, contact, rest") */
+void fc_keys_list(const fc_key *tab, unsigned scope, char *buf, size_t n);
+/* an INI handler's key = val through the rows within scope into obj: 1 read (its line recorded where
+   the row has a line field), 0 refused (the error recorded in ini), -1 not a key of those rows */
+int fc_keys_read(const fc_key *tab, unsigned scope, void *obj, fc_ini *ini, const char *sec, const char *name,
+                 const char *val);
+/* the error "unknown key (EXTRA and the keys within scope)" recorded in ini; returns 0 */
+int fc_keys_unknown(const fc_key *tab, unsigned scope, const char *extra, fc_ini *ini, const char *sec,
+                    const char *name, const char *val);
 /* what a row's value must be, in words ("a whole number 1..1e8", "pin or weld") */
 void fc_keys_expect(const fc_key *k, char *buf, size_t n);
 

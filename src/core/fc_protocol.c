@@ -29,13 +29,6 @@ typedef struct {
   double t_s;           /* the step's t_s, as read */
 } pload;
 
-static int p_ignore(void *o, const char *v, char *why, size_t n) {
-  (void)o;
-  (void)v;
-  (void)why;
-  (void)n;
-  return 0;
-}
 static int p_rest(void *o, const char *v, char *why, size_t n) {
   (void)why;
   (void)n;
@@ -61,9 +54,9 @@ const fc_key fc_protocol_keys[] = {
      "when the run ends (default: settled after the last step)", 1, 0},
     {"kenv_N_per_mm", NULL, FC_KEY_NUM, P_(kenv), 0, 1e-6, 1e9, NULL, NULL, NULL, "a stiffness of 1e-6..1e9 N/mm",
      "the contact's stiffness (default the model's)", 1, 0},
-    {"description", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_ignore, NULL, "text", "what the protocol is for (not used)",
-     1, 0},
-    {"name", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_ignore, NULL, "text", "the protocol's name (not used)", 1, 0},
+    {"description", NULL, FC_KEY_IGNORE, 0, 0, 0, 0, NULL, NULL, NULL, "text", "what the protocol is for (not used)", 1,
+     0},
+    {"name", NULL, FC_KEY_IGNORE, 0, 0, 0, 0, NULL, NULL, NULL, "text", "the protocol's name (not used)", 1, 0},
     {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
 };
 /* a [step N] section's keys beside its tendons' inputs */
@@ -83,18 +76,9 @@ static int phandler(void *u, const char *sec, const char *name, const char *val)
   fc_protocol *p = L->p;
   if (L->ini.err[0]) return 0;
   if (!name) return 1;
-  char why[400];
   if (!strcmp(sec, "protocol")) {
-    const fc_key *k = fc_keys_find(fc_protocol_keys, name, 0, 0);
-    if (!k) {
-      char keys[300], what[400];
-      fc_keys_list(fc_protocol_keys, keys, sizeof keys);
-      snprintf(what, sizeof what, "unknown key (expected %s)", keys);
-      return perr(L, sec, name, val, what);
-    }
-    if (fc_keys_apply(k, L, val, why, sizeof why)) return perr(L, sec, name, val, why);
-    if (k->line_off) *(int *)((char *)L + k->line_off) = L->ini.line;
-    return 1;
+    const int r = fc_keys_read(fc_protocol_keys, 0, L, &L->ini, sec, name, val);
+    return r >= 0 ? r : fc_keys_unknown(fc_protocol_keys, 0, "expected ", &L->ini, sec, name, val);
   }
   if (!strncmp(sec, "step ", 5)) {
     /* a new step section starts a new step, carrying the previous inputs forward */
@@ -117,9 +101,8 @@ static int phandler(void *u, const char *sec, const char *name, const char *val)
         for (int t = 0; t < FC_NT; t++) p->in[0][t].kind = FC_IN_SOFT, p->in[0][t].value = 0;
     }
     int s = L->cur;
-    const fc_key *k = fc_keys_find(fc_protocol_step_keys, name, 0, 0);
-    if (k) {
-      if (fc_keys_apply(k, L, val, why, sizeof why)) return perr(L, sec, name, val, why);
+    if (fc_keys_find(fc_protocol_step_keys, name, 0, 0)) {
+      if (!fc_keys_read(fc_protocol_step_keys, 0, L, &L->ini, sec, name, val)) return 0;
       if (s > 0 && L->t_s < p->t[s - 1]) return perr(L, sec, name, val, "step times must not decrease");
       p->t[s] = L->t_s;
       L->step_has_t[s] = 1;

@@ -103,13 +103,6 @@ static int p_limits(void *o, const char *v, char *why, size_t n) {
   (void)n;
   return triple(v, ((fc_design_in *)o)->lim, 1);
 }
-static int p_ignore(void *o, const char *v, char *why, size_t n) {
-  (void)o;
-  (void)v;
-  (void)why;
-  (void)n;
-  return 0;
-}
 
 #define D_(f) offsetof(fc_design_in, f)
 #define DS_(f) D_(f), sizeof(((fc_design_in *)0)->f)
@@ -130,7 +123,7 @@ const fc_key fc_design_keys[] = {
      "free (the tendons balance ab-ad) or held (the exoskeleton's frame does)", "who balances the ab-ad joint", 1, 0},
     {"between", NULL, FC_KEY_INT, D_(between), 0, 0, 6, NULL, NULL, "3", "0..6 postures between consecutive ones",
      "postures checked on the way between consecutive ones", 1, 0},
-    {"description", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_ignore, NULL, "text", "what the design is for (not used)", 1,
+    {"description", NULL, FC_KEY_IGNORE, 0, 0, 0, 0, NULL, NULL, NULL, "text", "what the design is for (not used)", 1,
      0},
     {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
 };
@@ -149,10 +142,8 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   char msg[400];
   double x;
   if (!strcmp(sec, "design")) {
-    const fc_key *k = fc_keys_find(fc_design_keys, name, 0, 0);
-    if (!k) return fc_ini_fail(&L->ini, sec, name, val, "unknown key");
-    if (fc_keys_apply(k, d, val, msg, sizeof msg)) return fc_ini_fail(&L->ini, sec, name, val, msg);
-    return 1;
+    const int r = fc_keys_read(fc_design_keys, 0, d, &L->ini, sec, name, val);
+    return r >= 0 ? r : fc_keys_unknown(fc_design_keys, 0, "", &L->ini, sec, name, val);
   }
   if (!strcmp(sec, "tendons")) {
     const fc_model *m = L->m;

@@ -95,13 +95,6 @@ static int whole(const char *v, long lo, long hi, long *out) {
   return 0;
 }
 
-static int p_ignore(void *o, const char *v, char *why, size_t n) {
-  (void)o;
-  (void)v;
-  (void)why;
-  (void)n;
-  return 0;
-}
 static int p_fit_name(void *o, const char *v, char *why, size_t n) {
   (void)why;
   (void)n;
@@ -161,8 +154,7 @@ const fc_key fc_fit_keys[] = {
      "0..1e6 evaluations (0: no polish)", "evaluations of the derivative-free polish", 1, 0},
     {"prior_spread", NULL, FC_KEY_NUM, S_(prior_spread), 0, 1e-300, 100, NULL, NULL, "0.25",
      "a fraction of the base value, 0 < s <= 100", "the default prior SD", 1, 0},
-    {"description", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_ignore, NULL, "text", "what the fit is for (not used)", 1,
-     0},
+    {"description", NULL, FC_KEY_IGNORE, 0, 0, 0, 0, NULL, NULL, NULL, "text", "what the fit is for (not used)", 1, 0},
     {"max_N", NULL, FC_KEY_NUM, S_(prop_max_N), 0, 1e-300, 1000, NULL, NULL, "30",
      "the largest tendon load, 0 < N <= 1000", "the next experiment's largest tendon load", 2, 0},
     {"samples", NULL, FC_KEY_INT, S_(prop_samples), 0, 0, 100000, NULL, NULL, "128", "0..100000 loadings per posture",
@@ -218,27 +210,6 @@ const fc_key fc_fit_data_keys[] = {
 #undef K_
 #undef KS_
 
-/* key = val through the rows of scope sc: 1 read, 0 refused (recorded), -1 not a key there */
-static int by_table(fitloader *L, const fc_key *tab, unsigned sc, void *obj, const char *sec, const char *name,
-                    const char *val) {
-  const fc_key *k = fc_keys_find(tab, name, 0, sc);
-  char why[600];
-  if (!k) return -1;
-  if (fc_keys_apply(k, obj, val, why, sizeof why)) return ffail(L, sec, name, val, why);
-  if (k->line_off) *(int *)((char *)obj + k->line_off) = L->ini.line;
-  return 1;
-}
-/* "unknown key (a, b, c)": the keys of scope sc */
-static int unknown(fitloader *L, const fc_key *tab, unsigned sc, const char *extra, const char *sec, const char *name,
-                   const char *val) {
-  char keys[400] = "", why[500];
-  for (const fc_key *r = tab; r->key; r++)
-    if ((r->scope & sc) && strlen(keys) + strlen(r->key) + 3 < sizeof keys)
-      snprintf(keys + strlen(keys), sizeof keys - strlen(keys), "%s%s", keys[0] ? ", " : "", r->key);
-  snprintf(why, sizeof why, "unknown key (%s%s)", extra, keys);
-  return ffail(L, sec, name, val, why);
-}
-
 static int fit_handler(void *user, const char *sec, const char *name, const char *raw) {
   fitloader *L = user;
   /* an inline comment: '#' after a blank ends the value */
@@ -255,8 +226,8 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
   if (!name) return 1;
   if (!strcmp(sec, "fit")) {
     L->seen_fit = 1;
-    int r = by_table(L, fc_fit_keys, 1, s, sec, name, val);
-    return r >= 0 ? r : unknown(L, fc_fit_keys, 1, "", sec, name, val);
+    int r = fc_keys_read(fc_fit_keys, 1, s, &L->ini, sec, name, val);
+    return r >= 0 ? r : fc_keys_unknown(fc_fit_keys, 1, "", &L->ini, sec, name, val);
   }
   if (!strncmp(sec, "data ", 5)) {
     int k;
@@ -279,9 +250,9 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     }
     fc_fitset *d = &s->set[k];
     setkeys *K = &L->keys[k];
-    int r = by_table(L, fc_fit_data_keys, 1, d, sec, name, val);
-    if (r < 0) r = by_table(L, fc_fit_data_keys, 2, K, sec, name, val);
-    return r >= 0 ? r : unknown(L, fc_fit_data_keys, 3, "", sec, name, val);
+    int r = fc_keys_read(fc_fit_data_keys, 1, d, &L->ini, sec, name, val);
+    if (r < 0) r = fc_keys_read(fc_fit_data_keys, 2, K, &L->ini, sec, name, val);
+    return r >= 0 ? r : fc_keys_unknown(fc_fit_data_keys, 3, "", &L->ini, sec, name, val);
   }
   if (!strcmp(sec, "free")) {
     if (s->npar == FC_FIT_MAXP) return ffail(L, sec, name, val, "at most 32 free parameters");
@@ -298,8 +269,8 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
       L->prop_line = L->ini.line;
       return 1;
     }
-    int r = by_table(L, fc_fit_keys, 2, s, sec, name, val);
-    return r >= 0 ? r : unknown(L, fc_fit_keys, 2, "postures, ", sec, name, val);
+    int r = fc_keys_read(fc_fit_keys, 2, s, &L->ini, sec, name, val);
+    return r >= 0 ? r : fc_keys_unknown(fc_fit_keys, 2, "postures, ", &L->ini, sec, name, val);
   }
   if (!strncmp(sec, "group ", 6)) {
     if (strcmp(name, "members")) return ffail(L, sec, name, val, "unknown key (members = NAME, NAME, ...)");

@@ -35,13 +35,6 @@ static int p_type(void *o, const char *v, char *why, size_t n) {
   j->type = (fc_job_type)t;
   return 0;
 }
-static int p_ignore(void *o, const char *v, char *why, size_t n) {
-  (void)o;
-  (void)v;
-  (void)why;
-  (void)n;
-  return 0;
-}
 static int p_model(void *o, const char *v, char *why, size_t n) {
   (void)why;
   (void)n;
@@ -180,7 +173,8 @@ const fc_key fc_job_keys[] = {
           "what the analysis computes", ANY, 0),
     {"name", NULL, FC_KEY_NAME, J_(name), sizeof(((fc_job *)0)->name), 0, 0, NULL, NULL, NULL, NULL,
      "the output folder's name (default: the type)", ANY, 0},
-    CALL_("description", NULL, p_ignore, NULL, "text", "what the analysis is for, for its reader (not used)", ANY, 0),
+    {"description", NULL, FC_KEY_IGNORE, 0, 0, 0, 0, NULL, NULL, NULL, "text",
+     "what the analysis is for, for its reader (not used)", ANY, 0},
     CALL_("model", "--model", p_model, "human", "a parameter set's name or file", "the parameter set", ANY, 0),
     {"out", "--out", FC_KEY_STR, J_(out), sizeof(((fc_job *)0)->out), 0, 0, NULL, NULL, NULL, "a folder",
      "the output folder (default outputs/NAME)", ANY, 0},
@@ -350,12 +344,8 @@ _Static_assert(FC_NT == 8, "a [bounds] row pair for each known tendon");
 
 /* a [bounds] key: 1 read, 0 refused (the error recorded) */
 static int bound_key(jl *L, const char *sec, const char *name, const char *val) {
-  const fc_key *k = fc_keys_find(fc_job_bounds_keys, name, 0, 0);
-  char why[200];
-  if (!k) return jerr(L, sec, name, val, "unknown key (expected TENDON_min_N or TENDON_max_N)");
-  if (fc_keys_apply(k, L->j, val, why, sizeof why)) return jerr(L, sec, name, val, why);
-  *(int *)((char *)L->j + k->line_off) = L->ini.line;
-  return 1;
+  const int r = fc_keys_read(fc_job_bounds_keys, 0, L->j, &L->ini, sec, name, val);
+  return r >= 0 ? r : jerr(L, sec, name, val, "unknown key (expected TENDON_min_N or TENDON_max_N)");
 }
 
 void fc_job_where(const char *file, int line, char *buf, size_t n) {
@@ -387,9 +377,9 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
   if (!strcmp(sec, "analysis")) {
     const fc_key *k = fc_keys_find(fc_job_keys, name, 0, 0);
     if (!k) return jerr(L, sec, name, val, "unknown key");
-    char why[600] = "";
-    if (fc_keys_apply(k, j, val, why, sizeof why)) return jerr(L, sec, name, val, why);
-    if (k->line_off && !*(int *)((char *)j + k->line_off)) *(int *)((char *)j + k->line_off) = L->ini.line;
+    const int first = k->line_off ? *(int *)((char *)j + k->line_off) : 0; /* mcp and pip: the grid's first line */
+    if (!fc_keys_read(fc_job_keys, 0, j, &L->ini, sec, name, val)) return 0;
+    if (first) *(int *)((char *)j + k->line_off) = first;
     L->seen[k - fc_job_keys] = L->ini.line;
     return 1;
   }

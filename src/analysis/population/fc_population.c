@@ -77,13 +77,6 @@ static int parse_dist(const char *v, fc_dist *d) {
   return 0;
 }
 
-static int p_ignore(void *o, const char *v, char *why, size_t n) {
-  (void)o;
-  (void)v;
-  (void)why;
-  (void)n;
-  return 0;
-}
 static int p_levels(void *o, const char *v, char *why, size_t n) {
   (void)why;
   (void)n;
@@ -119,8 +112,8 @@ const fc_key fc_population_keys[] = {
      "the rows between checkpoints, 1..1e9", "rows between checkpoints of a long run", 1, 0},
     {"specimens", NULL, FC_KEY_STR, PS_(specimens), 0, 0, NULL, NULL, NULL,
      "a CSV file (beside the population file when relative)", "measured fingers instead of drawn ones", 1, 0},
-    {"description", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_ignore, NULL, "text",
-     "what the population is for (not used)", 1, 0},
+    {"description", NULL, FC_KEY_IGNORE, 0, 0, 0, 0, NULL, NULL, NULL, "text", "what the population is for (not used)",
+     1, 0},
     {"samples", NULL, FC_KEY_INT, P_(sobol_n), 0, 8, 1e6, NULL, NULL, NULL, "a whole number of base samples, 8..1e6",
      "Sobol indices' base samples", 2, 0},
     {"bootstrap", NULL, FC_KEY_INT, P_(sobol_boot), 0, 0, 10000, NULL, NULL, "200", "0..10000 resamples",
@@ -159,22 +152,12 @@ const fc_key fc_population_output_keys[] = {
 };
 #undef O_
 
-/* key = val of a section through its table (scope sc): 1 read, 0 refused (recorded), the unknown
-   key's message listing the table's keys of that scope */
+/* key = val of a section through its table's rows of scope sc: 1 read, 0 refused or not a key there
+   (recorded, the unknown key's message listing that scope's keys) */
 static int by_table(popl *L, const fc_key *tab, unsigned sc, void *obj, const char *sec, const char *name,
                     const char *val) {
-  const fc_key *k = fc_keys_find(tab, name, 0, sc);
-  char why[600];
-  if (!k) {
-    char keys[300] = "";
-    for (const fc_key *r = tab; r->key; r++)
-      if ((r->scope & sc) && strlen(keys) + strlen(r->key) + 3 < sizeof keys)
-        snprintf(keys + strlen(keys), sizeof keys - strlen(keys), "%s%s", keys[0] ? ", " : "", r->key);
-    snprintf(why, sizeof why, "unknown key (%s)", keys);
-    return pfail(L, sec, name, val, why);
-  }
-  if (fc_keys_apply(k, obj, val, why, sizeof why)) return pfail(L, sec, name, val, why);
-  return 1;
+  const int r = fc_keys_read(tab, sc, obj, &L->ini, sec, name, val);
+  return r >= 0 ? r : fc_keys_unknown(tab, sc, "", &L->ini, sec, name, val);
 }
 
 static int handler(void *u, const char *sec, const char *name, const char *val) {
