@@ -8,7 +8,7 @@ check-install: $(if $(filter build/,$(B)),fingercap)
 
 # the Python package over the shared library: pytest compares every call with the command line
 python-check: $(B)src/libfingercap.so $(B)fingercap
-	@cd python && FINGERCAP=$(CURDIR)/$(B)fingercap FINGERCAP_LIB=$(CURDIR)/$(B)src/libfingercap.so /usr/bin/python3 -m pytest -q tests
+	@cd python && FINGERCAP=$(CURDIR)/$(B)fingercap FINGERCAP_LIB=$(CURDIR)/$(B)src/libfingercap.so /usr/bin/python3 -m pytest -q -p no:cacheprovider tests
 
 # check and run install what is missing first, then build in a fresh make (so that pkg-config
 # sees the packages just installed). SANITIZE=1: the same suite on the sanitized build (every
