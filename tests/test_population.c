@@ -266,6 +266,24 @@ static void test_population_threads_and_errors(void **unused) {
     snprintf(p, sizeof p, "%s/m2", d);
     assert_false(fc_exists(p));
   }
+  /* shards whose shard.txt claims fingers past the run's (0..N+20, then N+20..N: they join end to
+     end and end at N) are refused before a row is placed by them (a heap write past the table had
+     followed), and nothing is written */
+  {
+    char sh[2000];
+    snprintf(sh, sizeof sh,
+             "set -e; cd %s; rm -rf c0 c1; cp -r s0 c0; cp -r s1 c1; n=$(sed -n 's/^fingers [0-9]* [0-9]* of //p' "
+             "s0/shard.txt); sed -i \"s/^fingers .*/fingers 0 $((n + 20)) of $n/\" c0/shard.txt; "
+             "sed -i \"s/^fingers .*/fingers $((n + 20)) $n of $n/\" c1/shard.txt",
+             d);
+    assert_int_equal(system(sh), 0);
+    snprintf(a1, sizeof a1, "merge %s/p.ini %s/c0 %s/c1 --out %s/m3", d, d, d, d);
+    assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 2);
+    assert_true(fc_file_has(fc_tmp("pop_err.txt"), "c0/shard.txt: its fingers, Sobol or Morris rows"));
+    assert_true(fc_file_has(fc_tmp("pop_err.txt"), "are not a range within the run"));
+    snprintf(p, sizeof p, "%s/m3", d);
+    assert_false(fc_exists(p));
+  }
   snprintf(p, sizeof p, "%s/t1/report.md", d);
   assert_true(fc_file_has(p, "## Global sensitivity"));
   /* bad files */

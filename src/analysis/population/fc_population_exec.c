@@ -713,14 +713,14 @@ typedef struct {
   const fc_population *p;
   FILE *out;
   double *dst;
-  long next, lo, hi, nall;
+  long next, lo, hi, nall; /* nall: the rows the table dst holds */
   int fingers;
 } mergectx;
 
 static int merge_row(void *u, char *line) {
   mergectx *m = u;
   long j = strtol(line, NULL, 10);
-  if (j != m->next || j < m->lo || j >= m->hi) return -1;
+  if (j != m->next || j < m->lo || j >= m->hi || j < 0 || j >= m->nall) return -1;
   m->next++;
   if (m->fingers) {
     fputs(line, m->out);
@@ -757,7 +757,7 @@ static int each_row(const char *path, int (*fn)(void *, char *), void *cls, char
 /* a design's rows from every shard, which must join end to end */
 static int merge_values(const fc_population *p, shardinfo *si, int nshards, const char *file, int morris, double *dst,
                         long rows, char *err, size_t errsz) {
-  mergectx m = {p, NULL, dst, 0, 0, 0, 0, 0};
+  mergectx m = {p, NULL, dst, 0, 0, 0, rows, 0};
   for (int i = 0; i < nshards; i++) {
     long a = morris ? si[i].m0 : si[i].r0, b = morris ? si[i].m1 : si[i].r1;
     if (a != m.next) {
@@ -804,14 +804,25 @@ int fc_population_merge(const fc_model *base, const fc_population *p, const fc_p
     char line[512];
     long nf = -1, nr = -1, nm = -1;
     unsigned long long key = 0;
-    int has_key = 0;
+    int has_key = 0, have = 0;
     while (fgets(line, sizeof line, f)) {
       if (sscanf(line, "population %llx", &key) == 1) has_key = 1;
-      sscanf(line, "fingers %ld %ld of %ld", &si[i].f0, &si[i].f1, &nf);
-      sscanf(line, "sobol_rows %ld %ld of %ld", &si[i].r0, &si[i].r1, &nr);
-      sscanf(line, "morris_rows %ld %ld of %ld", &si[i].m0, &si[i].m1, &nm);
+      if (sscanf(line, "fingers %ld %ld of %ld", &si[i].f0, &si[i].f1, &nf) == 3) have |= 1;
+      if (sscanf(line, "sobol_rows %ld %ld of %ld", &si[i].r0, &si[i].r1, &nr) == 3) have |= 2;
+      if (sscanf(line, "morris_rows %ld %ld of %ld", &si[i].m0, &si[i].m1, &nm) == 3) have |= 4;
     }
     fclose(f);
+    /* the ranges a shard claims, checked before any row is placed by them */
+    if (have != 7 || !(0 <= si[i].f0 && si[i].f0 <= si[i].f1 && si[i].f1 <= nf) ||
+        !(0 <= si[i].r0 && si[i].r0 <= si[i].r1 && si[i].r1 <= nr) ||
+        !(0 <= si[i].m0 && si[i].m0 <= si[i].m1 && si[i].m1 <= nm)) {
+      snprintf(
+          err, errsz,
+          "%s/shard.txt: its fingers, Sobol or Morris rows (%ld..%ld of %ld, %ld..%ld of %ld, %ld..%ld of %ld) are "
+          "not a range within the run",
+          shards[i], si[i].f0, si[i].f1, nf, si[i].r0, si[i].r1, nr, si[i].m0, si[i].m1, nm);
+      goto out;
+    }
     if (!has_key || key != pop_key(base, p)) {
       snprintf(err, errsz,
                "%s: a shard of another population (%s): the population file, its specimens, an output's posture or "
