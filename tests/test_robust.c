@@ -140,6 +140,13 @@ static void test_protocol_steps(void **unused) {
       {"[protocol]\n[step 1]\nFDP = pull:3\n[step 2]\nED = pull:1\n[step 1]\nFDS = pull:2\n",
        "prot.ini:6: [step 1]: appears a second time (first at line 2)"},
       {"[protocol]\n[step 1]\nFDP = pull:3\nFDP = pull:4\n", "FDP is given a second time in [step 1]"},
+      /* a section right after itself (inih would go on in the same section), or after an empty one */
+      {"[protocol]\n[step 1]\nFDP = pull:3\n[step 1]\nED = pull:2\n",
+       "prot.ini:4: [step 1]: appears a second time (first at line 2)"},
+      {"[protocol]\n[step 1]\nFDP = pull:3\n[step 2]\n[step 1]\nED = pull:2\n",
+       "prot.ini:5: [step 1]: appears a second time (first at line 2)"},
+      {"[protocol]\n[protocol]\n[step 1]\nFDP = pull:3\n",
+       "prot.ini:2: [protocol]: appears a second time (first at line 1)"},
       {"[protocol]\ncontact = glue\n[step 1]\nFDP = pull:3\n", "prot.ini:2: [protocol] contact = glue"},
       {"[protocol]\nstart = 0,45,45,300\n[step 1]\nFDP = pull:3\n", "prot.ini:2: [protocol] start:"},
   };

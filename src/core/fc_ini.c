@@ -12,6 +12,9 @@ struct fc_ini_seen {
   int line;
 };
 
+static int seen_find(const fc_ini *c, const char *sec, const char *key);
+static int seen_add(fc_ini *c, const char *sec, const char *key);
+
 static char *reader(char *s, int n, void *u) {
   fc_ini *c = u;
   char *r = fgets(s, n, c->f);
@@ -37,7 +40,33 @@ static char *reader(char *s, int n, void *u) {
     c->indented = (s[0] == ' ' || s[0] == '\t');
     const char *b = s;
     while (*b == ' ' || *b == '\t') b++;
-    if (*b == '[') c->sec_line = c->line;
+    if (*b == '[') {
+      c->sec_line = c->line;
+      /* a section header: each section once, wherever it appears again (right after itself too,
+         where inih would go on in the same section: its keys merged silently) */
+      const char *e = strchr(b + 1, ']');
+      if (e && (size_t)(e - b - 1) < sizeof c->seen[0].sec) {
+        char name[sizeof c->seen[0].sec];
+        memcpy(name, b + 1, (size_t)(e - b - 1));
+        name[e - b - 1] = 0;
+        const int first = seen_find(c, name, "");
+        if (first && !c->err[0]) {
+          char esc[160];
+          fc_ini_escape(name, esc, sizeof esc);
+          c->err_line = c->line;
+          snprintf(c->err, sizeof c->err, "[%s]: appears a second time (first at line %d); each section once", esc,
+                   first);
+          return NULL;
+        }
+        if (!first && seen_add(c, name, "")) {
+          if (!c->err[0]) {
+            c->err_line = c->line;
+            snprintf(c->err, sizeof c->err, "out of memory");
+          }
+          return NULL;
+        }
+      }
+    }
     /* text only: a control character (other than tab and the line end) or a byte that is not
        part of UTF-8 stops the read here, reported with the bytes escaped */
     for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
@@ -88,17 +117,7 @@ static int checked(void *u, const char *sec, const char *name, const char *value
              name);
     return fc_ini_fail(c, sec, name, value, msg);
   }
-  if (strcmp(sec, c->cur)) {
-    int first = seen_find(c, sec, "");
-    if (first) {
-      char msg[160];
-      snprintf(msg, sizeof msg, "appears a second time (first at line %d); each section once", first);
-      return fc_ini_fail_section(c, sec, msg);
-    }
-    if (seen_add(c, sec, "")) return fc_ini_fail(c, sec, "", "", "out of memory");
-    c->seen[c->nseen - 1].line = c->sec_line;
-    snprintf(c->cur, sizeof c->cur, "%s", sec);
-  }
+  if (strcmp(sec, c->cur)) snprintf(c->cur, sizeof c->cur, "%s", sec); /* each header once: the reader checks it */
   if (name) {
     int first = seen_find(c, sec, name);
     if (first) {
