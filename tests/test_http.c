@@ -10,6 +10,7 @@
 #include <netinet/tcp.h>
 #include <sys/socket.h>
 
+#include "fc_explore.h"
 #include "fc_http.h"
 
 /* a client's frame: FIN, opcode, masked with a fixed key */
@@ -228,8 +229,48 @@ static void test_ws_live_server(void **u) {
   close(s);
 }
 
+/* the explorer takes a posture as a shipped name or four angles, never as a file: a name that the
+   reader would open as a path (".ini" in it, a '/', a '.') is refused before anything is opened, so
+   a file in the server's working folder is never read nor echoed */
+static void test_explorer_opens_no_file(void **u) {
+  (void)u;
+  fc_explore x;
+  char err[1400], cwd[600], dir[300];
+  assert_int_equal(fc_explore_init(&x, NULL, fc_model_dir(), "human", err, sizeof err), 0);
+  assert_non_null(getcwd(cwd, sizeof cwd));
+  assert_int_equal(fc_scratch_make(dir, sizeof dir, "explore_files"), 0);
+  assert_int_equal(chdir(dir), 0);
+  fc_write_file("secret.ini", "[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\ndip_deg = 10\n");
+  static const struct {
+    const char *from;
+    int ok;
+  } cases[] = {{"secret.ini", 0}, {"secret.ini.bak", 0}, {"./secret", 0},   {"../x", 0},
+               {"se.cret", 0},    {"flexed", 1},         {"0,45,45,10", 1}, {"0,-30,95,10", 1}};
+  for (int i = 0; i < FC_N(cases); i++) {
+    const char *k[2] = {"from", "FDP"}, *v[2] = {cases[i].from, "weight:5"};
+    const fc_model *m;
+    fc_load ld;
+    fc_state st;
+    int status;
+    char *cmd = NULL;
+    err[0] = 0;
+    int rc = fc_explore_solve(&x, 2, k, v, &m, &ld, &st, &status, &cmd, err, sizeof err);
+    free(cmd);
+    if (cases[i].ok && rc) fail_msg("from=%s refused: %s", cases[i].from, err);
+    if (!cases[i].ok) {
+      assert_int_equal(rc, 400);
+      assert_non_null(strstr(err, "no file paths"));
+      assert_null(strstr(err, "mcp_deg")); /* nothing of the file echoed */
+    }
+  }
+  assert_int_equal(chdir(cwd), 0);
+  fc_scratch_remove(dir);
+  fc_explore_free(&x);
+}
+
 int test_http_group(int *n) {
-  const struct CMUnitTest t[] = {cmocka_unit_test(test_ws_frames_and_queries), cmocka_unit_test(test_ws_live_server)};
+  const struct CMUnitTest t[] = {cmocka_unit_test(test_ws_frames_and_queries), cmocka_unit_test(test_ws_live_server),
+                                 cmocka_unit_test(test_explorer_opens_no_file)};
   *n = FC_N(t);
   return cmocka_run_group_tests_name("http", t, NULL, NULL);
 }

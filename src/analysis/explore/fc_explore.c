@@ -276,6 +276,23 @@ static FILE *cmd_open(char **buf, size_t *len, const char *sub, const char *mode
   return cf;
 }
 
+/* a posture the explorer takes: a shipped posture's name (letters, digits, _ and -) or four angles
+   ab,mcp,pip,dip; never a file (a name with '/', a '.' or ".ini" would be opened as a path from the
+   server's working folder) */
+static int posture_arg_ok(const char *s) {
+  if (!*s) return 0;
+  int comma = 0;
+  for (const char *p = s; *p; p++) comma += *p == ',';
+  if (comma == 3) {
+    for (const char *p = s; *p; p++)
+      if (!isdigit((unsigned char)*p) && !strchr(",.+-eE ", *p)) return 0;
+    return 1;
+  }
+  for (const char *p = s; *p; p++)
+    if (!isalnum((unsigned char)*p) && *p != '_' && *p != '-') return 0;
+  return 1;
+}
+
 /* ---------------------------------------------------------------- /api/models, /api/postures */
 
 static void api_models(fc_explore *x, fc_http_reply *out) {
@@ -424,7 +441,7 @@ int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *con
     return 400;
   }
   if (from && !*from) from = NULL;
-  if (from && strchr(from, '/')) {
+  if (from && !posture_arg_ok(from)) {
     snprintf(err, errsz, "from: a named posture or four angles ab,mcp,pip,dip (no file paths)");
     return 400;
   }
@@ -553,7 +570,7 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
     fc_http_error(out, 400, "posture: needed (a named posture or four angles ab,mcp,pip,dip)");
     return;
   }
-  if (strchr(post, '/')) {
+  if (!posture_arg_ok(post)) {
     fc_http_error(out, 400, "posture: a named posture or four angles ab,mcp,pip,dip (no file paths)");
     return;
   }
