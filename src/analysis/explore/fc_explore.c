@@ -300,7 +300,6 @@ static void api_models(fc_explore *x, fc_http_reply *out) {
   fc_json js, *j = &js;
   reply_open(&b, j, 0);
   fc_json_str(j, "default", x->default_model);
-  fc_json_str(j, "models_dir", x->models_dir);
   fc_json_arr(j, "models");
   char names[64][256];
   int n = 0;
