@@ -223,6 +223,36 @@ static void test_ws_live_server(void **u) {
   s3 = dial(port);
   assert_int_equal(handshake(s3, port, "/elsewhere", origin, "13", head, sizeof head), 404);
   close(s3);
+  /* a page on another name (a rebinding site: Host and Origin both evil.example, a WebSocket
+     upgrade or a plain GET), a foreign Origin, a cross-site fetch: 403; by address and as
+     localhost: served */
+  static const struct {
+    const char *fmt;
+    int status;
+  } req[] = {
+      {"GET /api/ws HTTP/1.1\r\nHost: evil.example:%d\r\nUpgrade: websocket\r\nConnection: Upgrade\r\n"
+       "Sec-WebSocket-Key: dGhlIHNhbXBsZSBub25jZQ==\r\nSec-WebSocket-Version: 13\r\nOrigin: "
+       "http://evil.example:%d\r\n\r\n",
+       403},
+      {"GET /api/x HTTP/1.1\r\nHost: evil.example:%d\r\n\r\n", 403},
+      {"GET /api/x HTTP/1.1\r\nHost: 127.0.0.1:%d\r\nOrigin: http://evil.example:%d\r\n\r\n", 403},
+      {"GET /api/x HTTP/1.1\r\nHost: 127.0.0.1:%d\r\nSec-Fetch-Site: cross-site\r\n\r\n", 403},
+      {"GET /api/x HTTP/1.1\r\nHost: 127.0.0.1:%d\r\nOrigin: http://127.0.0.1:%d\r\nSec-Fetch-Site: "
+       "same-origin\r\n\r\n",
+       200},
+      {"GET /api/x HTTP/1.1\r\nHost: localhost:%d\r\n\r\n", 200},
+  };
+  for (int i = 0; i < FC_N(req); i++) {
+    char q[600];
+    snprintf(q, sizeof q, req[i].fmt, port, port); /* a second port where the request names none: unused */
+    s3 = dial(port);
+    assert_int_equal(send(s3, q, strlen(q), 0), (ssize_t)strlen(q));
+    ssize_t k = recv(s3, head, 12, MSG_WAITALL);
+    assert_true(k == 12);
+    head[12] = 0;
+    if (atoi(head + 9) != req[i].status) fail_msg("request %d: %s (expected %d)", i, head, req[i].status);
+    close(s3);
+  }
   /* stopped with the first session still open: its socket is closed, the stop returns */
   fc_http_stop(srv);
   assert_true(server_frame(s, buf, sizeof buf) < 0 || recv(s, buf, 1, 0) <= 0);

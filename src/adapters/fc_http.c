@@ -396,6 +396,45 @@ refuse:
 }
 
 /* GET /api/ws with the WebSocket handshake's headers: 101 and the session, or the reason why not */
+/* a request for this server by a name that cannot be another site's: localhost or an IP address,
+   with this server's port (a DNS name that resolves here, as a rebinding page's does, is refused) */
+static int host_ok(const fc_http *s, const char *host) {
+  if (!host) return 0;
+  const char *colon = strrchr(host, ':');
+  const int port = fc_http_port(s);
+  char name[128];
+  size_t n = colon ? (size_t)(colon - host) : strlen(host);
+  if (n == 0 || n >= sizeof name) return 0;
+  if (colon) {
+    char *e;
+    long p = strtol(colon + 1, &e, 10);
+    if (e == colon + 1 || *e || p != port) return 0;
+  } else if (port != 80) return 0;
+  memcpy(name, host, n);
+  name[n] = 0;
+  if (name[0] == '[' && name[n - 1] == ']') { /* [::1] */
+    memmove(name, name + 1, n - 2);
+    name[n - 2] = 0;
+  }
+  unsigned char a[16];
+  return !strcmp(name, "localhost") || inet_pton(AF_INET, name, a) == 1 || inet_pton(AF_INET6, name, a) == 1;
+}
+
+/* a request a page made: from this server's own page only (a request without Origin, or one a user
+   typed, is not a page's) */
+static const char *foreign(const fc_http *s, struct MHD_Connection *c) {
+  const char *host = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Host");
+  if (!host_ok(s, host))
+    return "the explorer answers requests for localhost or this machine's address only (Host names another site)";
+  const char *origin = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Origin");
+  if (origin && (strncmp(origin, "http://", 7) || !host_ok(s, origin + 7)))
+    return "a request from another origin is refused (only the page this server serves may call it)";
+  const char *site = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Sec-Fetch-Site");
+  if (site && strcmp(site, "same-origin") && strcmp(site, "none"))
+    return "a request from another site is refused (only the page this server serves may call it)";
+  return NULL;
+}
+
 static enum MHD_Result upgrade(fc_http *s, struct MHD_Connection *c, const char *url) {
   fc_http_reply r = {0, NULL, NULL, 0, NULL};
   const char *ver = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Sec-WebSocket-Version");
@@ -454,6 +493,11 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const cha
   }
   if (strcmp(method, "GET") && strcmp(method, "HEAD")) {
     fc_http_error(&r, 405, "only GET requests are served");
+    return send_reply(c, &r);
+  }
+  const char *why = foreign(s, c);
+  if (why) {
+    fc_http_error(&r, 403, why);
     return send_reply(c, &r);
   }
   const char *up = MHD_lookup_connection_value(c, MHD_HEADER_KIND, MHD_HTTP_HEADER_UPGRADE);
