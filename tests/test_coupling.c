@@ -16,6 +16,20 @@ static int setup(void **st) {
   (void)st;
   return fc_model_builtin(&M, "human") ? -1 : 0;
 }
+/* the protocol on 12 fingers drawn by pert (30 steps a branch, seed 3, two threads, the nominal
+   finger's reach from 300 samples) */
+static int run12(fc_perturb pert, fc_coupling *c, char *err, size_t errsz) {
+  const fc_coupling_opts o = {.fingers = 12,
+                              .pert = pert,
+                              .pull_fdp = 12,
+                              .pull_ed = 6,
+                              .steps = 30,
+                              .seed = 3,
+                              .threads = 2,
+                              .reach_samples = 300};
+  return fc_coupling_run(&M, &o, c, err, errsz);
+}
+
 static int teardown(void **st) {
   (void)st;
   fc_model_free(&M);
@@ -27,17 +41,7 @@ static void test_coupling_nominal_and_population(void **unused) {
   fc_coupling c;
   char err[256];
   const fc_perturb abs2 = {2, 40, 0, 0};
-  assert_int_equal(fc_coupling_run(&M,
-                                   &(fc_coupling_opts){.fingers = 12,
-                                                       .pert = abs2,
-                                                       .pull_fdp = 12,
-                                                       .pull_ed = 6,
-                                                       .steps = 30,
-                                                       .seed = 3,
-                                                       .threads = 2,
-                                                       .reach_samples = 300},
-                                   &c, err, sizeof err),
-                   0);
+  assert_int_equal(run12(abs2, &c, err, sizeof err), 0);
   /* the nominal finger flexes PIP and DIP together: a positive DIP:PIP slope */
   assert_true(c.slope_nominal > 0.2);
   assert_true(c.slope_p5 <= c.slope_med && c.slope_med <= c.slope_p95);
@@ -90,17 +94,7 @@ static void test_coupling_nominal_and_population(void **unused) {
   fc_coupling_free(&c);
   /* a half-width below the smallest arm turns none over; one far above the stiffnesses floors some */
   const fc_perturb small = {0.45, 1e4, 0, 0};
-  assert_int_equal(fc_coupling_run(&M,
-                                   &(fc_coupling_opts){.fingers = 12,
-                                                       .pert = small,
-                                                       .pull_fdp = 12,
-                                                       .pull_ed = 6,
-                                                       .steps = 30,
-                                                       .seed = 3,
-                                                       .threads = 2,
-                                                       .reach_samples = 300},
-                                   &c, err, sizeof err),
-                   0);
+  assert_int_equal(run12(small, &c, err, sizeof err), 0);
   assert_int_equal(c.nflip_fingers, 0);
   assert_true(c.nclip_fingers > 0);
   fc_coupling_free(&c);
@@ -143,17 +137,7 @@ static void test_coupling_nominal_and_population(void **unused) {
   assert_int_equal(turned, 0);
   double sd = sqrt(s2 / ns - (s1 / ns) * (s1 / ns));
   assert_true(fabs(sd - def.arm_sd) < 0.02);
-  assert_int_equal(fc_coupling_run(&M,
-                                   &(fc_coupling_opts){.fingers = 12,
-                                                       .pert = def,
-                                                       .pull_fdp = 12,
-                                                       .pull_ed = 6,
-                                                       .steps = 30,
-                                                       .seed = 3,
-                                                       .threads = 2,
-                                                       .reach_samples = 300},
-                                   &c, err, sizeof err),
-                   0);
+  assert_int_equal(run12(def, &c, err, sizeof err), 0);
   assert_int_equal(c.nflip_fingers, 0);
   assert_true(c.slope_p5 < c.slope_nominal && c.slope_nominal < c.slope_p95);
   fc_coupling_free(&c);

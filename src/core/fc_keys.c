@@ -92,7 +92,7 @@ int fc_keys_apply(const fc_key *k, void *obj, const char *val, char *why, size_t
   case FC_KEY_CHOICE: {
     int i = choice_index(k->choices, val);
     if (i < 0) return refuse(k, why, n);
-    *(int *)f = i;
+    *(int *)f = i + (int)k->lo;
     return 0;
   }
   case FC_KEY_NAME:

@@ -20,7 +20,7 @@ typedef enum {
   FC_KEY_INT,     /* int: a whole number in lo..hi */
   FC_KEY_LONG,    /* long: a whole number in lo..hi */
   FC_KEY_ONOFF,   /* int: on or off (1, 0) */
-  FC_KEY_CHOICE,  /* int: the index of the value among choices ("pin|weld": 0, 1) */
+  FC_KEY_CHOICE,  /* int: lo plus the index of the value among choices ("pin|weld": lo, lo + 1) */
   FC_KEY_STR,     /* char[size]: the value, refused when it does not fit */
   FC_KEY_NAME,    /* char[size]: a name of letters, digits, _ and - (an output folder's) */
   FC_KEY_CALL,    /* its own syntax: parse(obj, value, why, n) */

@@ -114,25 +114,6 @@ static int p_cv(void *o, const char *v, char *why, size_t n) {
   else return -1;
   return 0;
 }
-static int p_contact(int *dst, const char *v) {
-  if (!strcmp(v, "pin")) *dst = FC_CONTACT_PIN;
-  else if (!strcmp(v, "weld")) *dst = FC_CONTACT_WELD;
-  else return -1;
-  return 0;
-}
-static int p_set_contact(void *o, const char *v, char *why, size_t n) {
-  (void)why;
-  (void)n;
-  int c;
-  if (p_contact(&c, v)) return -1;
-  ((fc_fitset *)o)->contact = (fc_contact_kind)c;
-  return 0;
-}
-static int p_prop_contact(void *o, const char *v, char *why, size_t n) {
-  (void)why;
-  (void)n;
-  return p_contact(&((fc_fitspec *)o)->prop_contact, v);
-}
 
 #define S_(f) offsetof(fc_fitspec, f)
 /* a fit file's [fit] keys (scope 1) and [propose] keys (scope 2, its postures read by the loader) */
@@ -161,12 +142,12 @@ const fc_key fc_fit_keys[] = {
      "loadings scored per posture", 2, 0},
     {"models", NULL, FC_KEY_INT, S_(prop_models), 0, 2, FC_PROP_MODELS, NULL, NULL, "24", "2..64 parameter samples",
      "parameter samples from the fitted covariance", 2, 0},
-    {"contact", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_prop_contact, NULL, "pin or weld",
+    {"contact", NULL, FC_KEY_CHOICE, S_(prop_contact), 0, FC_CONTACT_PIN, 0, "pin|weld", NULL, NULL, NULL,
      "the next experiment's contact (default the first tipforce set's, else weld)", 2, 0},
     {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
 };
 #undef S_
-_Static_assert(sizeof(fc_dkind) == sizeof(int), "a choice row writes an int");
+_Static_assert(sizeof(fc_dkind) == sizeof(int) && sizeof(fc_contact_kind) == sizeof(int), "a choice row writes an int");
 #define D_(f) offsetof(fc_fitset, f)
 #define K_(f) offsetof(setkeys, f)
 #define KS_(f) K_(f), sizeof(((setkeys *)0)->f)
@@ -182,7 +163,7 @@ const fc_key fc_fit_data_keys[] = {
      D_(use_line)},
     {"weight", NULL, FC_KEY_NUM, D_(weight), 0, 1e-300, 1e6, NULL, NULL, "1", "a weight 0 < w <= 1e6",
      "the set's weight in the objective", 1, 0},
-    {"contact", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_set_contact, NULL, "pin or weld",
+    {"contact", NULL, FC_KEY_CHOICE, D_(contact), 0, FC_CONTACT_PIN, 0, "pin|weld", NULL, NULL, NULL,
      "tipforce: the fingertip contact (default pin)", 1, 0},
     {"definition", NULL, FC_KEY_CHOICE, D_(static_def), 0, 0, 0, "compliant|static", NULL, "static",
      "static or compliant", "maxforce: the force set", 1, 0},

@@ -85,16 +85,6 @@ static int p_levels(void *o, const char *v, char *why, size_t n) {
   ((fc_population *)o)->morris_levels = (int)x;
   return 0;
 }
-static int p_out_contact(void *o, const char *v, char *why, size_t n) {
-  (void)why;
-  (void)n;
-  fc_pop_out *out = o;
-  if (!strcmp(v, "pin")) out->contact = FC_CONTACT_PIN;
-  else if (!strcmp(v, "weld")) out->contact = FC_CONTACT_WELD;
-  else return -1;
-  return 0;
-}
-
 #define P_(f) offsetof(fc_population, f)
 #define PS_(f) P_(f), sizeof(((fc_population *)0)->f)
 /* a population file's [population] keys (sc 1), [sobol] (2) and [morris] (4) */
@@ -139,7 +129,7 @@ const fc_key fc_population_output_keys[] = {
      "a posture's name, file or angles", "maxforce, volume: the posture", 1, 0},
     {"definition", NULL, FC_KEY_CHOICE, O_(static_def), 0, 0, 0, "compliant|static", NULL, "static", NULL,
      "maxforce, volume: the force set", 1, 0},
-    {"contact", NULL, FC_KEY_CALL, 0, 0, 0, 0, NULL, p_out_contact, NULL, "pin or weld",
+    {"contact", NULL, FC_KEY_CHOICE, O_(contact), 0, FC_CONTACT_PIN, 0, "pin|weld", NULL, NULL, NULL,
      "compliant: the fingertip contact (default pin)", 1, 0},
     {"pip", NULL, FC_KEY_NUM, O_(pip_deg), 0, 0, 120, NULL, NULL, NULL, "the PIP angle in degrees, 0..120",
      "coupling_dip: the PIP angle the DIP angle is read at", 1, 0},
