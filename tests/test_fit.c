@@ -624,6 +624,60 @@ static void test_fit_arm_ratio(void **u) {
   fc_model_free(&m);
 }
 
+/* one name space: a parameter named as the parameter file spells it (SECTION.ITEM.KEY) is the same
+   parameter as its short name, and a value set through it lands where the file would put it (read back
+   through the printed file); a misspelt key is refused naming the file's spelling */
+static void test_fit_par_file_spelling(void **u) {
+  (void)u;
+  fc_model m;
+  load_builtin(&m, "human");
+  char err[400];
+  static const char *const pair[][2] = {{"joint.pip.stiffness_Nmm_per_rad", "joint.pip.K"},
+                                        {"joint.mcp.rest_deg", "joint.mcp.rest_deg"},
+                                        {"tendon.FDP.max_force_N", "FDP.fmax"},
+                                        {"FDS.max_force_N", "FDS.fmax"},
+                                        {"element.EP3.stiffness_N_per_mm", "EP3.K"},
+                                        {"element.P.mcp", "P.mcp"},
+                                        {"model.contact_stiffness_N_per_mm", "contact.k_env"},
+                                        {"model.weld_rot_stiffness_Nmm_per_rad", "contact.k_rot"}};
+  static const char *const printed[] = {"stiffness_Nmm_per_rad = 12.5",
+                                        "rest_deg = 12.5",
+                                        "max_force_N = 12.5",
+                                        "max_force_N = 12.5",
+                                        "stiffness_N_per_mm = 12.5",
+                                        NULL,
+                                        "contact_stiffness_N_per_mm = 12.5",
+                                        "weld_rot_stiffness_Nmm_per_rad = 12.5"};
+  for (int i = 0; i < 8; i++) {
+    fc_fitpar a, b;
+    memset(&a, 0, sizeof a);
+    memset(&b, 0, sizeof b);
+    assert_int_equal(fc_fit_par_resolve(&m, pair[i][0], &a, err, sizeof err), 0);
+    assert_int_equal(fc_fit_par_resolve(&m, pair[i][1], &b, err, sizeof err), 0);
+    assert_int_equal(a.kind, b.kind);
+    assert_int_equal(a.el, b.el);
+    assert_int_equal(a.joint, b.joint);
+    assert_int_equal(a.idx, b.idx);
+    assert_float_equal(a.base, b.base, 0);
+    assert_string_equal(a.name, pair[i][0]); /* reported as written */
+    if (!printed[i]) continue;
+    const double v = 12.5;
+    fc_model out;
+    assert_int_equal(fc_fit_par_apply(&m, &a, 1, &v, &out, err, sizeof err), 0);
+    char *txt = fc_model_print(&out);
+    assert_non_null(strstr(txt, printed[i]));
+    free(txt);
+    fc_model_free(&out);
+  }
+  fc_fitpar bad;
+  memset(&bad, 0, sizeof bad);
+  assert_int_equal(fc_fit_par_resolve(&m, "joint.pip.stiffness", &bad, err, sizeof err), -1);
+  assert_non_null(strstr(err, "stiffness_Nmm_per_rad"));
+  assert_int_equal(fc_fit_par_resolve(&m, "tendon.XYZ.max_force_N", &bad, err, sizeof err), -1);
+  assert_non_null(strstr(err, "tendon.XYZ.max_force_N"));
+  fc_model_free(&m);
+}
+
 /* two synthetic tipforce sets of one truth (the human set with FDP's MCP arm at 14 mm), da.csv and
    db.csv, with their own noise, in a scratch folder of their own */
 static void two_synthetic_sets(char *d, size_t n, const char *name, fc_model *truth) {
@@ -1588,6 +1642,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_fit_synthetic_recovery),
       cmocka_unit_test(test_fit_shared_load),
       cmocka_unit_test(test_fit_arm_ratio),
+      cmocka_unit_test(test_fit_par_file_spelling),
       cmocka_unit_test(test_fit_cv_sets),
       cmocka_unit_test(test_fit_on_a_kink),
       cmocka_unit_test(test_fit_test_set),

@@ -153,6 +153,9 @@ typedef struct {
   double print_mul; /* printed as the model's value times this (0: divided by scale) */
   double lo, hi;    /* in the file's unit */
   const char *unit;
+  const char *par; /* its short name as a model parameter of fits, populations and --sens, where it is one
+                      ("K": joint.pip.K is joint.pip.stiffness_Nmm_per_rad; a [model] key's whole name,
+                      "contact.k_env"); NULL where none. Both spellings name the same parameter. */
 } fc_pfield;
 extern const fc_pfield fc_model_fields[];
 extern const int fc_model_nfields;

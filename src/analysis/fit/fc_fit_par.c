@@ -4,7 +4,11 @@
  * joint.JOINT.K, joint.JOINT.rest_deg, joint.JOINT.pA|pB|pqa|pC|pD|pqb (the passive double exponential's
  * coefficients: N mm, 1/rad, deg), TENDON.fmax, segment.proximal|middle|distal,
  * contact.k_env, contact.k_rot, ELEMENT.JOINT.per_JOINT2 (the ratio of the element's arms at two joints, at
- * their rest angles: FDP's P.dip.per_pip), and group.NAME (one multiplier of several of these). */
+ * their rest angles: FDP's P.dip.per_pip), and group.NAME (one multiplier of several of these).
+ * A parameter is also named as the parameter file spells it, SECTION.ITEM.KEY: joint.pip.stiffness_Nmm_per_rad
+ * is joint.pip.K, tendon.FDP.max_force_N is FDP.fmax, element.EP3.stiffness_N_per_mm is EP3.K, element.P.mcp
+ * is P.mcp, model.contact_stiffness_N_per_mm is contact.k_env: the short names are declared in the file's
+ * field table (fc_model_fields' par), beside the key they stand for. */
 #include "fc_fit.h"
 
 #include <math.h>
@@ -43,9 +47,40 @@ static double value_of(const fc_model *m, fc_pkind k, int el, int j, int idx) {
   }
 }
 
+/* the short name of a key of the parameter file's field table in section sec (NULL: not one, or none) */
+static const char *short_of(const char *sec, const char *key) {
+  for (int k = 0; k < fc_model_nfields; k++)
+    if (!strcmp(fc_model_fields[k].section, sec) && !strcmp(fc_model_fields[k].key, key)) return fc_model_fields[k].par;
+  return NULL;
+}
+
+/* a name in the parameter file's spelling (SECTION.ITEM.KEY) rewritten to its short name; others copied */
+static void from_file_spelling(const char *name, char *out, size_t n) {
+  snprintf(out, n, "%s", name);
+  const int elem = !strncmp(name, "element.", 8), tend = !strncmp(name, "tendon.", 7);
+  const char *rest = elem ? name + 8 : tend ? name + 7 : name;
+  const char *d1 = strchr(rest, '.');
+  if (!d1) return;
+  const char *par;
+  if (!strncmp(name, "model.", 6)) {
+    if ((par = short_of("model", name + 6))) snprintf(out, n, "%s", par);
+    return;
+  }
+  if (!strncmp(name, "joint.", 6)) {
+    const char *d2 = strchr(d1 + 1, '.');
+    if (d2 && (par = short_of("joint", d2 + 1))) snprintf(out, n, "%.*s%s", (int)(d2 + 1 - name), name, par);
+    return;
+  }
+  if ((par = short_of(tend ? "tendon" : "element", d1 + 1)) || (!elem && (par = short_of("tendon", d1 + 1))))
+    snprintf(out, n, "%.*s%s", (int)(d1 + 1 - rest), rest, par);
+  else if (elem || tend) snprintf(out, n, "%s", rest);
+}
+
 /* one plain (non-group) name */
-static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, int *el, int *jt, int *idx, char *err,
+static int resolve_plain(const fc_model *m, const char *given, fc_pkind *kind, int *el, int *jt, int *idx, char *err,
                          size_t errsz) {
+  char name[128];
+  from_file_spelling(given, name, sizeof name);
   char a[64] = "", b[64] = "", c[64] = "";
   *el = *jt = *idx = -1;
   const char *d1 = strchr(name, '.');
@@ -60,7 +95,7 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
   if (!strcmp(a, "joint")) {
     *jt = fc_joint_index(b);
     if (*jt < 0) {
-      snprintf(err, errsz, "'%s': unknown joint '%s' (ab, mcp, pip, dip)", name, b);
+      snprintf(err, errsz, "'%s': unknown joint '%s' (ab, mcp, pip, dip)", given, b);
       return -1;
     }
     if (!strcmp(c, "K")) *kind = FC_P_JOINT_K;
@@ -74,9 +109,9 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
           return 0;
         }
       snprintf(err, errsz,
-               "'%s': a joint parameter is joint.JOINT.K, joint.JOINT.rest_deg or a passive coefficient "
-               "joint.JOINT.pA|pB|pqa|pC|pD|pqb",
-               name);
+               "'%s': a joint parameter is joint.JOINT.K (stiffness_Nmm_per_rad), joint.JOINT.rest_deg or a passive "
+               "coefficient joint.JOINT.pA|pB|pqa|pC|pD|pqb",
+               given);
       return -1;
     }
     return 0;
@@ -88,7 +123,7 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
         *idx = i;
         return 0;
       }
-    snprintf(err, errsz, "'%s': expected segment.proximal, segment.middle or segment.distal", name);
+    snprintf(err, errsz, "'%s': expected segment.proximal, segment.middle or segment.distal", given);
     return -1;
   }
   if (!strcmp(a, "contact")) {
@@ -100,7 +135,7 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
       *kind = FC_P_KROT;
       return 0;
     }
-    snprintf(err, errsz, "'%s': expected contact.k_env or contact.k_rot", name);
+    snprintf(err, errsz, "'%s': expected contact.k_env or contact.k_rot", given);
     return -1;
   }
   int t = fc_tendon_index(m, a);
@@ -112,7 +147,7 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
   int e = fc_element_index(m, a);
   if (e < 0) {
     snprintf(err, errsz, "'%s': '%s' is no element of model %s, tendon (with .fmax), joint, segment, contact or group",
-             name, a, m->name);
+             given, a, m->name);
     return -1;
   }
   *el = e;
@@ -122,18 +157,18 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
   }
   int j = fc_joint_index(b);
   if (j < 0) {
-    snprintf(err, errsz, "'%s': expected %s.K or %s.JOINT[.2|.scale] with JOINT ab, mcp, pip or dip", name, a, a);
+    snprintf(err, errsz, "'%s': expected %s.K or %s.JOINT[.2|.scale] with JOINT ab, mcp, pip or dip", given, a, a);
     return -1;
   }
   *jt = j;
   const fc_cross *cr = &m->el[e].cross[j];
   if (cr->form == FC_FORM_NONE) {
-    snprintf(err, errsz, "'%s': element %s does not cross joint %s in model %s", name, a, b, m->name);
+    snprintf(err, errsz, "'%s': element %s does not cross joint %s in model %s", given, a, b, m->name);
     return -1;
   }
   if (!c[0]) {
     if (cr->form == FC_FORM_TABLE) {
-      snprintf(err, errsz, "'%s': a table crossing has no coefficient; free %s.%s.scale", name, a, b);
+      snprintf(err, errsz, "'%s': a table crossing has no coefficient; free %s.%s.scale", given, a, b);
       return -1;
     }
     *kind = FC_P_CROSS0;
@@ -141,7 +176,7 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
   }
   if (!strcmp(c, "2")) {
     if (cr->form == FC_FORM_CONST || cr->form == FC_FORM_TABLE) {
-      snprintf(err, errsz, "'%s': the crossing of %s at %s has one coefficient (use %s.%s or .scale)", name, a, b, a,
+      snprintf(err, errsz, "'%s': the crossing of %s at %s has one coefficient (use %s.%s or .scale)", given, a, b, a,
                b);
       return -1;
     }
@@ -155,11 +190,11 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
   if (!strncmp(c, "per_", 4)) {
     const int j2 = fc_joint_index(c + 4);
     if (j2 < 0 || j2 == j || m->el[e].cross[j2].form == FC_FORM_NONE) {
-      snprintf(err, errsz, "'%s': a ratio %s.%s.per_JOINT2 needs another joint %s crosses", name, a, b, a);
+      snprintf(err, errsz, "'%s': a ratio %s.%s.per_JOINT2 needs another joint %s crosses", given, a, b, a);
       return -1;
     }
     if (!(fabs(fc_fit_par_arm_ratio(m, e, j, j2)) > 0)) {
-      snprintf(err, errsz, "'%s': %s's arm at the %s is 0 at its rest angle: no ratio", name, a, c + 4);
+      snprintf(err, errsz, "'%s': %s's arm at the %s is 0 at its rest angle: no ratio", given, a, c + 4);
       return -1;
     }
     *kind = FC_P_ARM_RATIO;
@@ -169,8 +204,9 @@ static int resolve_plain(const fc_model *m, const char *name, fc_pkind *kind, in
 bad:
   snprintf(err, errsz,
            "'%s': not a parameter name (ELEMENT.K, ELEMENT.JOINT[.2|.scale], joint.JOINT.K|rest_deg, TENDON.fmax, "
-           "segment.S, contact.k_env|k_rot, group.NAME)",
-           name);
+           "segment.S, contact.k_env|k_rot, group.NAME, or as the parameter file spells it: "
+           "joint.JOINT.stiffness_Nmm_per_rad, tendon.T.max_force_N, element.E.stiffness_N_per_mm ...)",
+           given);
   return -1;
 }
 
