@@ -40,7 +40,8 @@ int test_design_group(int *ntests);
 int test_render_group(int *ntests);
 int test_fit_group(int *ntests);
 int test_sens_group(int *ntests);
-int test_robust_group(int *ntests);
+int test_protocol_group(int *ntests);
+int test_io_group(int *ntests);
 int test_population_group(int *ntests);
 int test_http_group(int *ntests);
 int test_job_group(int *ntests);
@@ -157,6 +158,47 @@ static inline const char *fc_test_exe(void) {
   static char abs_exe[4096];
   const char *e = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
   return realpath(e, abs_exe) ? abs_exe : NULL;
+}
+
+/* "EXE ARGS" run in the folder dir: exit 2, the message names what it must, and the output folder or
+   file not_made (in dir; NULL: none) was not made */
+static inline void fc_expect_bad(const char *exe, const char *dir, const char *args, const char *must,
+                                 const char *not_made) {
+  char buf[8192], out[600];
+  snprintf(out, sizeof out, "%s/out.txt", dir);
+  int rc = fc_run_capture(exe, dir, args, out, buf, sizeof buf);
+  if (rc != 2) fail_msg("'%s': exit %d, expected 2; output: %s", args, rc, buf);
+  if (!strstr(buf, must)) fail_msg("'%s': message '%s' does not contain '%s'", args, buf, must);
+  if (not_made) {
+    char p[600];
+    snprintf(p, sizeof p, "%s/%s", dir, not_made);
+    struct stat st;
+    if (stat(p, &st) == 0) fail_msg("'%s': %s was written", args, not_made);
+  }
+}
+
+/* a copy of the built-in human set (as EXE prints it) with one line replaced (old -> new), as FILE in dir */
+static inline void fc_human_with(const char *exe, const char *dir, const char *file, const char *old,
+                                 const char *new_text) {
+  char p[600], buf[8192], cmd[700];
+  snprintf(cmd, sizeof cmd, "%s params --out %s/base.ini > /dev/null", exe, dir);
+  assert_int_equal(system(cmd), 0);
+  snprintf(p, sizeof p, "%s/base.ini", dir);
+  static char text[1 << 17];
+  FILE *f = fopen(p, "r");
+  assert_non_null(f);
+  size_t k = fread(text, 1, sizeof text - 1, f);
+  text[k] = 0;
+  fclose(f);
+  char *at = strstr(text, old);
+  if (!at) fail_msg("'%s' not in the printed set", old);
+  snprintf(buf, sizeof buf, "%s/%s", dir, file);
+  f = fopen(buf, "w");
+  assert_non_null(f);
+  fwrite(text, 1, (size_t)(at - text), f);
+  fputs(new_text, f);
+  fputs(at + strlen(old), f);
+  fclose(f);
 }
 
 /* a file with that text */

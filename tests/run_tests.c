@@ -22,7 +22,8 @@ int main(int argc, char **argv) {
                 {"dyn", test_dyn_group},
                 {"fit", test_fit_group},
                 {"sens", test_sens_group},
-                {"robust", test_robust_group},
+                {"protocol", test_protocol_group},
+                {"io", test_io_group},
                 {"population", test_population_group},
                 {"http", test_http_group},
                 {"job", test_job_group}};

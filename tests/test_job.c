@@ -220,6 +220,36 @@ static void test_analysis_bad_input(void **unused) {
   assert_int_equal(system(cmd), 0);
 }
 
+/* the command line's bad-input checks, run in this group's scratch folder */
+static void expect_bad(const char *args, const char *must, const char *not_made) {
+  fc_expect_bad(fc_test_exe(), tmp, args, must, not_made);
+}
+
+static void test_analysis_limits(void **unused) {
+  (void)unused;
+  char p[600];
+  snprintf(p, sizeof p, "%s/a.ini", tmp);
+  fc_write_file(p, "[analysis]\ntype = forces\nposture = flexed\n[bounds]\nFDP_max_N = 1e308\n");
+  expect_bad("run a.ini --out res", "a.ini:5: [bounds] FDP_max_N = 1e308: expected a tension of 0..10000 N", "res");
+  fc_write_file(p, "[analysis]\ntype = forces\nposture = flexed\n[bounds]\nFDP_min_N = 30\nFDP_max_N = 10\n");
+  expect_bad("run a.ini --out res", "a.ini:6: bounds of FDP: 30..10 N is empty or reversed", "res");
+  fc_write_file(p, "[analysis]\ntype = forces\nposture = 0,45,45,300\n");
+  expect_bad("run a.ini --out res", "a.ini:3: [analysis] posture:", "res");
+  fc_write_file(p, "[analysis]\ntype = map\nmcp_deg = -60..90\npip_deg = 0..100\n");
+  expect_bad("run a.ini --out res", "a.ini:3: the grid MCP -60..90", "res");
+  fc_write_file(p, "[analysis]\ntype = forces\ntype = reach\n");
+  expect_bad("run a.ini --out res", "type is given a second time in [analysis]", "res");
+  snprintf(p, sizeof p, "%s/b.ini", tmp);
+  fc_write_file(p, "[bounds]\nDI_max_N = 1e308\n");
+  expect_bad("forces --posture flexed --bounds b.ini --out res", "b.ini:2: [bounds] DI_max_N = 1e308", "res");
+  fc_write_file(p, "[bounds]\nDI_min_N = 20\nDI_max_N = 5\n");
+  expect_bad("forces --posture flexed --bounds b.ini --out res", "b.ini:3: bounds of DI: 20..5 N", "res");
+  /* a design force beyond 10 kN */
+  snprintf(p, sizeof p, "%s/d.ini", tmp);
+  fc_write_file(p, "[design]\nname = x\n[posture 1]\nposture = flexed\nforce = palmar:1e308\n");
+  expect_bad("design d.ini --out res", "d.ini:5: [posture 1] force = palmar:1e308", "res");
+}
+
 int test_job_group(int *ntests) {
   const struct CMUnitTest tests[] = {
       cmocka_unit_test(test_file_defaults_are_the_commands),
@@ -228,6 +258,7 @@ int test_job_group(int *ntests) {
       cmocka_unit_test(test_one_spelling),
       cmocka_unit_test(test_bounds_table),
       cmocka_unit_test(test_analysis_bad_input),
+      cmocka_unit_test(test_analysis_limits),
   };
   *ntests = FC_N(tests);
   return cmocka_run_group_tests_name("job", tests, setup, teardown);

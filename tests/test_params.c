@@ -1,6 +1,7 @@
 /* test_params.c: the parameter file format: every built-in set survives print -> load -> print
  * unchanged (values and checksum), a file can change the topology, and every bad file is
- * rejected with its file, line and field named. */
+ * rejected with its file, line and field named: limits on every field (exit 2, nothing written), a key
+ * or section twice, raw bytes shown escaped, a line longer than the reader's buffer. */
 #include "fc_test.h"
 
 #include <unistd.h>
@@ -346,11 +347,84 @@ static void test_field_table(void **unused) {
   fc_model_free(&m);
 }
 
+/* the command line's bad-input checks, run in this group's scratch folder */
+static void expect_bad(const char *args, const char *must, const char *not_made) {
+  fc_expect_bad(fc_test_exe(), tmpdir, args, must, not_made);
+}
+static int run(const char *args, char *buf, size_t n) {
+  char out[600];
+  snprintf(out, sizeof out, "%s/out.txt", tmpdir);
+  return fc_run_capture(fc_test_exe(), tmpdir, args, out, buf, n);
+}
+static void human_with(const char *file, const char *old, const char *new_text) {
+  fc_human_with(fc_test_exe(), tmpdir, file, old, new_text);
+}
+
+static void test_parameter_limits(void **unused) {
+  (void)unused;
+  human_with("seg.ini", "segments_mm = 50 31 16", "segments_mm = 1e308 31 16");
+  expect_bad("solve --model seg.ini FDP=weight:5", "seg.ini:", NULL);
+  expect_bad("solve --model seg.ini FDP=weight:5",
+             "segments_mm = 1e308 31 16: expected three bone lengths of 1..1000 mm", NULL);
+  human_with("rest.ini", "rest_deg = 26", "rest_deg = 150");
+  expect_bad("solve --model rest.ini FDP=weight:5", "rest_deg = 150: outside the joint's range", NULL);
+  human_with("dupkey.ini", "rest_deg = 26", "rest_deg = 26\nrest_deg = 30");
+  expect_bad("solve --model dupkey.ini FDP=weight:5", "rest_deg is given a second time in [joint pip]", NULL);
+  human_with("dupsec.ini", "[joint dip]", "[joint mcp]\nmin_deg = 0\n[joint dip]");
+  expect_bad("solve --model dupsec.ini FDP=weight:5", "[joint mcp]: appears a second time (first at line", NULL);
+  human_with("indent.ini", "rest_deg = 26", "  rest_deg = 26");
+  expect_bad("solve --model indent.ini FDP=weight:5", "an indented line", NULL);
+  human_with("k.ini", "stiffness_N_per_mm = 120", "stiffness_N_per_mm = 1e300");
+  expect_bad("solve --model k.ini FDP=weight:5", "outside 1e-09..1e+06 N/mm", NULL);
+  /* raw bytes: refused, and shown escaped (no raw control character reaches the terminal) */
+  human_with("bin.ini", "rest_deg = 26", "rest_deg = 2\x01\x1b[31m6");
+  char buf[8192];
+  assert_int_equal(run("solve --model bin.ini FDP=weight:5", buf, sizeof buf), 2);
+  assert_non_null(strstr(buf, "not a text line (byte 0x01)"));
+  assert_non_null(strstr(buf, "\\x01\\x1b[31m"));
+  for (char *p = buf; *p; p++)
+    if ((unsigned char)*p < 0x20 && *p != '\n') fail_msg("a raw control byte 0x%02x in: %s", *p, buf);
+  assert_int_equal(run("solve FDP=pull:\x02\x1b", buf, sizeof buf), 2);
+  for (char *p = buf; *p; p++)
+    if ((unsigned char)*p < 0x20 && *p != '\n') fail_msg("a raw control byte 0x%02x in: %s", *p, buf);
+  assert_non_null(strstr(buf, "\\x02\\x1b"));
+  /* a weight is capped like a pull */
+  expect_bad("solve FDP=weight:1e9", "weight outside 0..10000 N", NULL);
+  /* a posture file with a key twice */
+  char p[600];
+  snprintf(p, sizeof p, "%s/post.ini", tmpdir);
+  fc_write_file(p, "[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\npip_deg = 50\ndip_deg = 10\n");
+  expect_bad("solve --from post.ini FDP=weight:5", "post.ini:5: [posture] pip_deg = 50: pip_deg is given a second time",
+             NULL);
+}
+
+/* a line longer than the INI reader's buffer is refused with its line, not split: before, the end
+   of a 209-character comment was read as a key of its own (here `mcp_deg = 80` would have moved the
+   posture); one within the buffer is read whole */
+static void test_long_lines(void **unused) {
+  (void)unused;
+  char p[600], text[1200];
+  snprintf(p, sizeof p, "%s/longpost.ini", tmpdir);
+  char pad[400];
+  memset(pad, 'x', 200);
+  pad[200] = 0;
+  snprintf(text, sizeof text, "# %s mcp_deg = 80\n[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\ndip_deg = 10\n",
+           pad);
+  fc_write_file(p, text);
+  expect_bad("solve --from longpost.ini FDP=weight:5", "longpost.ini:1: the line is longer than 198 characters", NULL);
+  pad[190] = 0;
+  snprintf(text, sizeof text, "# %s\n[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\ndip_deg = 10\n", pad);
+  fc_write_file(p, text);
+  char buf[8192];
+  assert_int_equal(run("solve --from longpost.ini FDP=weight:5", buf, sizeof buf), 0);
+}
+
 int test_params_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_round_trip),         cmocka_unit_test(test_copy_and_member_checksums),
       cmocka_unit_test(test_bad_files),          cmocka_unit_test(test_field_table),
       cmocka_unit_test(test_topology_from_file), cmocka_unit_test(test_postures),
+      cmocka_unit_test(test_parameter_limits),   cmocka_unit_test(test_long_lines),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("parameter files and postures", t, setup, teardown);

@@ -740,7 +740,9 @@ static void test_resume_after_kill(void **unused) {
     double at = whole * (0.15 + 0.25 * i + 0.2 * rand() / (double)RAND_MAX);
     char sh[2400];
     snprintf(sh, sizeof sh,
-             "%s population %s --out %s/run --resume > /dev/null 2> %s & pid=$!; sleep %.3f; kill -9 $pid 2> /dev/null "
+             /* the shell's own stderr closed: its "Killed" report of the job would read as a crash */
+             "exec 2> /dev/null; %s population %s --out %s/run --resume > /dev/null 2> %s & pid=$!; sleep %.3f; "
+             "kill -9 $pid 2> /dev/null "
              "&& { wait $pid; exit 9; }; wait $pid",
              exe, p, d, fc_tmp("pop_err.txt"), at * (i ? 0.5 : 1));
     int rc = system(sh);
