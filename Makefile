@@ -65,9 +65,9 @@ TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
 .DEFAULT_GOAL := all
 -include $(LIB_OBJ:.o=.d) $(TEST_OBJ:.o=.d) $(B)src/adapters/fc_mpi.d $(patsubst %.c,$(B)%.d,$(wildcard src/cli/*.c)) $(B)tests/bench.d $(B)tests/sweep.d $(B)tests/fuzz/fuzz.d
 
-.PHONY: all lib install uninstall check-install python-check deps tool-deps install-pkgs check check-outputs bench bench-instr run validate calibrate clean sweep fuzz
+.PHONY: all lib install uninstall check-install python-check deps web-deps tool-deps install-pkgs check check-outputs bench bench-instr run validate calibrate clean sweep fuzz
 
-all: $(B)fingercap $(B)src/libfingercap.so $(if $(filter build/,$(B)),fingercap)
+all: $(B)fingercap $(B)src/libfingercap.so $(B)fingercap.1 $(if $(filter build/,$(B)),fingercap)
 
 # the top-level ./fingercap of the plain build: a link to build/fingercap
 ifeq ($(B),build/)

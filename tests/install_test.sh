@@ -14,9 +14,20 @@ make -s -C "$top" install DESTDIR="$stage" PREFIX="$prefix" > "$stage/install.lo
 root="$stage$prefix"
 for f in bin/fingercap lib/libfingercap.so lib/libfingercap.so.0 include/fingercap.h lib/pkgconfig/fingercap.pc \
          share/man/man1/fingercap.1 share/fingercap/postures/flexed.ini share/fingercap/models/edc_eip.ini \
-         share/fingercap/models/act-fit/params.ini share/fingercap/web/index.html share/fingercap/web/node_modules/three/build/three.module.js; do
+         share/fingercap/models/act-fit/params.ini share/fingercap/web/index.html share/fingercap/web/node_modules/three/build/three.module.js \
+         share/doc/fingercap/model.md share/doc/fingercap/population.md share/doc/fingercap/README.md; do
   [ -e "$root/$f" ] || fail "$f not installed"
 done
+# the man page documents every command the program lists, each with its options, and groff reads it without a warning
+man1="$root/share/man/man1/fingercap.1"
+for c in $("$top/fingercap" --help | sed -n 's/^  fingercap \([a-z]*\) .*/\1/p'); do
+  grep -q "^\.SS $c\$" "$man1" || fail "the man page has no section for $c"
+done
+[ "$(grep -c '^\.TP' "$man1")" -gt 100 ] || fail "the man page lists fewer than 100 options"
+if command -v groff > /dev/null; then
+  w=$(groff -man -Tutf8 -ww -z "$man1" 2>&1) || fail "groff: $w"
+  [ -z "$w" ] || fail "groff warns about the man page: $w"
+fi
 # the soname
 readelf -d "$root/lib/libfingercap.so" | grep -q 'SONAME.*libfingercap.so.0' || fail "no soname libfingercap.so.0"
 # the example, built as a user builds it

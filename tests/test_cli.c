@@ -229,12 +229,70 @@ static void test_api_typed_solve(void **unused) {
   fingercap_close(c);
 }
 
+/* help from the option tables: fingercap --help lists every command; each command's --help lists each
+   of its options with what it does (a description line under every option line), the defaults of its
+   table's rows (forces: --samples 1000, map: --step 5), and an example; an unknown option points to the
+   command's help; the manual has a section per command with the same options */
+static void test_help_from_tables(void **unused) {
+  (void)unused;
+  static char buf[1 << 16], man[1 << 18];
+  assert_int_equal(run("--help", buf, sizeof buf), 0);
+  char cmds[32][32];
+  int nc = 0;
+  for (char *l = buf; l && *l; l = strchr(l, '\n') ? strchr(l, '\n') + 1 : NULL)
+    if (!strncmp(l, "  fingercap ", 12) && l[12] != '-' && nc < 32) sscanf(l + 12, "%31s", cmds[nc++]);
+  assert_true(nc >= 16);
+  assert_int_equal(run("--manual", man, sizeof man), 0);
+  for (int c = 0; c < nc; c++) {
+    char args[128];
+    snprintf(args, sizeof args, "%.31s --help", cmds[c]);
+    if (run(args, buf, sizeof buf) != 0) fail_msg("'%s' failed: %s", args, buf);
+    char head[128];
+    snprintf(head, sizeof head, "fingercap %.31s: ", cmds[c]);
+    if (strncmp(buf, head, strlen(head))) fail_msg("'%s' does not start with its summary: %.200s", args, buf);
+    if (!strstr(buf, "\nexample:\n  fingercap ")) fail_msg("'%s' has no example", args);
+    char sec[128];
+    snprintf(sec, sizeof sec, "\n.SS %.31s\n", cmds[c]);
+    const char *in_man = strstr(man, sec);
+    if (!in_man) fail_msg("the manual has no section for %s", cmds[c]);
+    const char *next = strstr(in_man + 1, "\n.SS ");
+    int nopt = 0;
+    for (char *l = buf; l && *l; l = strchr(l, '\n') ? strchr(l, '\n') + 1 : NULL) {
+      if (strncmp(l, "  --", 4)) continue;
+      nopt++;
+      char *nl = strchr(l, '\n');
+      assert_non_null(nl);
+      if (strncmp(nl + 1, "      ", 6) || nl[7] == ' ' || nl[7] == '\n')
+        fail_msg("'%s': option %.*s has no description", args, (int)(nl - l), l);
+      /* the same option in the manual's section, as roff (--out as \-\-out) */
+      char opt[64], roff[160] = ".B ";
+      sscanf(l + 2, "%63s", opt);
+      size_t k = 3;
+      for (char *p = opt; *p && k + 3 < sizeof roff; p++) {
+        if (*p == '-') roff[k++] = '\\';
+        roff[k++] = *p;
+      }
+      roff[k] = 0;
+      const char *at = strstr(in_man, roff);
+      if (!at || (next && at > next)) fail_msg("the manual's %s section lacks %s", cmds[c], opt);
+    }
+    if (nopt < 2) fail_msg("'%s' lists %d options", args, nopt);
+  }
+  assert_int_equal(run("forces --help", buf, sizeof buf), 0);
+  assert_non_null(strstr(buf, "  --samples N\n      tension samples of the full model's force set"));
+  assert_non_null(strstr(buf, "default 1000"));
+  assert_non_null(strstr(buf, "  --without T,...\n"));
+  assert_int_equal(run("map --help", buf, sizeof buf), 0);
+  assert_non_null(strstr(buf, "a grid step of 0.5..60 degrees; default 5"));
+  expect_bad("forces --posture flexed --bogus 1", "fingercap forces --help lists the options");
+}
+
 int test_cli_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_bad_input_exit_2),      cmocka_unit_test(test_over_fmax_flagged),
       cmocka_unit_test(test_friction_with_values),  cmocka_unit_test(test_api_typed_solve),
       cmocka_unit_test(test_no_partial_output),     cmocka_unit_test(test_outputs_carry_provenance),
-      cmocka_unit_test(test_reach_thin_set_report),
+      cmocka_unit_test(test_reach_thin_set_report), cmocka_unit_test(test_help_from_tables),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("command line", t, setup, teardown);

@@ -79,47 +79,109 @@ static void install_signal_handlers(void) {
   }
 }
 
-static const char *USAGE =
-    "usage:\n"
-    "  fingercap solve [--model M] [--from POSTURE] [--lock POSTURE] [--contact weld|pin|plane:NX,NY,NZ]\n"
-    "                  [--kenv N_PER_MM] [--krot NMM_PER_RAD] [--rest contact|anatomical] [--friction] [--json]\n"
-    "                  [--sens PARAM,...] [--out FILE]\n"
-    "                  TENDON=SPEC ...\n"
-    "      SPEC: pull:MM | soft | hard | weight:N | free      (tendons not named are soft)\n"
-    "  fingercap render [the options and TENDON=SPEC of solve] --out FILE.png\n"
-    "  fingercap render --posture POSTURE [--model M] --out FILE.png\n"
-    "  fingercap render --frames SEQUENCE [--model M] [--friction] --out DIR [--force]\n"
-    "  fingercap simulate [--model M] [--integrator rk4|bdf] [--dt S] [--until S] [--sample S] [--friction]\n"
-    "                     [--out FILE] PROTOCOL\n"
-    "  fingercap sequence [--model M] [--friction|--no-friction] [--out FILE] SEQUENCE\n"
-    "  fingercap params [--model M] [--out FILE]\n"
-    "  fingercap run ANALYSIS.ini [--out DIR] [--force] [any option of the command of its type, overriding the file]\n"
-    "  fingercap forces --posture P [--without T,...] [--bounds FILE] [--contact pin|weld] [--kenv K] [--passive]\n"
-    "                   [--ab free|held|tol:DEG]\n"
-    "                   [--target FX,FY,FZ]\n"
-    "                   [--samples N] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
-    "  fingercap reach [--samples N] [--space tension|excursion] [--excursion-max MM] [--without T,...]\n"
-    "                  [--bounds FILE] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
-    "  fingercap coupling [--fingers N] [--arm-sd S] [--stiff-sd S] [--arm-pm MM] [--stiff-pm NMM] [--fdp-pull MM] "
-    "[--ed-pull MM]\n"
-    "                     [--steps N]\n"
-    "                     [--samples N] [--seed S] [--threads N] [--model M] [--out DIR] [--force] [--json]\n"
-    "  fingercap map [--mcp LO..HI] [--pip LO..HI] [--step DEG] [--dip ratio:R|fixed:DEG] [--set compliant|static]\n"
-    "                [--without T,...] [--bounds FILE] [--contact pin|weld] [--threads N] [--model M] [--out DIR] "
-    "[--force]\n"
-    "  fingercap design DESIGN.ini [--model M] [--compare M1,M2|none] [--posterior FIT_DIR] [--out DIR] [--force]\n"
-    "  fingercap design DESIGN.ini --population POP.ini [--out DIR] [--force] [--threads N] [--resume]\n"
-    "  fingercap explore [--model M] [--port P] [--listen ADDR] [--models-dir DIR] [--open]\n"
-    "  fingercap population POP.ini [--out DIR] [--force] [--threads N] [--shard I/N] [--resume] [--checkpoint K]\n"
-    "  mpirun -np N fingercap population POP.ini ...   (built with Open MPI: the ranks share the run)\n"
-    "  fingercap merge POP.ini SHARD_DIR... [--out DIR] [--force]\n"
-    "  fingercap validate [--quick] [--out DIR] [--force] [--threads N] EXPERIMENT.ini ...\n"
-    "  fingercap fit FIT.ini [--model M] [--topologies M1,M2,...] [--propose N] [--out DIR] [--force] [--threads N] "
-    "[--quick]\n"
-    "  fingercap --help | CMD --help | --version\n"
-    "TENDON is a tendon of the model (FDP FDS ED LUM DI PI in the built-in sets). M is a built-in set\n"
-    "(human, brook, vc1998, act), a shipped set (analysis/models/) or a\n"
-    "parameter file. POSTURE is ab,mcp,pip,dip in degrees, a name from postures/, or a file.\n";
+/* what several options say */
+#define MODEL_NAMES "human, brook, vc1998, act, a shipped set of analysis/models/, or a parameter file"
+#define MODEL_HELP "the parameter set (" MODEL_NAMES ")"
+#define POSTURE_HELP "ab,mcp,pip,dip in degrees, a name from postures/, or a posture file"
+
+static FILE *manual; /* fingercap --manual: where the commands' help goes, as the manual's roff */
+
+/* the commands: what their --help and the manual say around their options (each command's options are its
+   option table, in its function below) */
+static const fc_cmd CMD_SOLVE = {
+    "solve", "[OPTION]... TENDON=SPEC...", "the finger's steady state under tendon inputs, and its fingertip force",
+    "TENDON=SPEC sets a tendon's input (tendons not named are soft): pull:MM (a displacement of the tendon's end), "
+    "soft, hard (held), weight:N (a force) or free. TENDON is a tendon of the model (FDP FDS ED LUM DI PI in the "
+    "built-in sets).",
+    "fingercap solve --from flexed FDP=weight:10\nfingercap solve --lock flexed --contact pin FDP=weight:10 --json"};
+static const fc_cmd CMD_RENDER = {
+    "render",
+    "[the options and TENDON=SPEC of solve] --out FILE.png | --posture P --out FILE.png | --frames SEQ --out DIR",
+    "a picture of the finger: a solved state, a bare posture, or every step of a sequence", "TENDON=SPEC as for solve.",
+    "fingercap render --posture flexed --out flexed.png"};
+static const fc_cmd CMD_SIMULATE = {"simulate", "[OPTION]... PROTOCOL.ini",
+                                    "the finger's motion over time under a protocol's tendon inputs (a CSV table)",
+                                    "PROTOCOL.ini: a protocol file ([protocol] and its [step N] sections).",
+                                    "fingercap simulate --until 0.5 analysis/flex_extend.ini --out motion.csv"};
+static const fc_cmd CMD_SEQUENCE = {"sequence", "[OPTION]... SEQUENCE.ini",
+                                    "the steady states of a sequence of loads, one after another (a CSV table)",
+                                    "SEQUENCE.ini: a protocol file whose steps are read as steady states.",
+                                    "fingercap sequence analysis/flex_extend.ini --out steps.csv"};
+static const fc_cmd CMD_PARAMS = {"params", "[OPTION]...",
+                                  "a parameter set as a parameter file (every value, the network included)", NULL,
+                                  "fingercap params --model brook --out brook.ini"};
+static const fc_cmd CMD_RUN = {
+    "run", "ANALYSIS.ini [OPTION]...", "the analysis a file describes",
+    "ANALYSIS.ini: an analysis file ([analysis] type = forces, reach, coupling, experiment, map, fit or population; "
+    "examples in analysis/). The options are those of the command of its type (fingercap TYPE --help), and override "
+    "the file's settings.",
+    "fingercap run analysis/forces_flexed.ini\nfingercap run analysis/reach_tension.ini --samples 5000"};
+static const fc_cmd CMD_FORCES = {
+    "forces", "--posture P [OPTION]...",
+    "the feasible fingertip force sets at a posture (compliant, exact static, torque-map tangent), with the spread "
+    "over the other parameter sets",
+    "P is ab,mcp,pip,dip in degrees, a name from postures/ (flexed, hook, key_pinch, rest, straight, vc_45_45_10) or "
+    "a posture file.",
+    "fingercap forces --posture flexed\nfingercap forces --posture 0,45,45,10 --without LUM,DI,PI --contact weld"};
+static const fc_cmd CMD_REACH = {"reach", "[OPTION]...",
+                                 "the postures the tendons can reach: Sobol samples of tension (or excursion) space",
+                                 NULL, "fingercap reach --samples 5000\nfingercap reach --without FDS --samples 5000"};
+static const fc_cmd CMD_COUPLING = {
+    "coupling", "[OPTION]...",
+    "the PIP:DIP coupling envelope of a population of perturbed fingers under an FDP pull and an ED pull", NULL,
+    "fingercap coupling --fingers 50 --arm-sd 0.2"};
+static const fc_cmd CMD_MAP = {
+    "map", "[OPTION]...", "the largest palmar, dorsal, lateral and distal fingertip forces over a grid of postures",
+    NULL, "fingercap map --step 10 --without FDS"};
+static const fc_cmd CMD_DESIGN = {
+    "design", "DESIGN.ini [OPTION]...",
+    "an exoskeleton design report: the assistance each posture of a task needs, over the parameter sets",
+    "DESIGN.ini: a design file ([design] and its [posture N] sections with the required forces).",
+    "fingercap design analysis/design_key_pinch.ini"};
+static const fc_cmd CMD_EXPLORE = {"explore", "[OPTION]...",
+                                   "a local web page to move the finger and see its force sets (Ctrl-C stops it)", NULL,
+                                   "fingercap explore --port 8080 --open"};
+static const fc_cmd CMD_POPULATION = {
+    "population", "POP.ini [OPTION]...",
+    "a population of fingers: percentiles, required-force shares, Sobol indices or Morris screening",
+    "POP.ini: a population file ([population], [sobol] or [morris], with its distributions or specimens). Under "
+    "mpirun -np N (built with Open MPI) the ranks share the run; the tables are the same whatever the ranks or "
+    "threads.",
+    "fingercap population analysis/population_default.ini --threads 2"};
+static const fc_cmd CMD_MERGE = {"merge", "POP.ini SHARD_DIR... [OPTION]...",
+                                 "the shards of a population run (--shard I/N) joined into the whole run's tables",
+                                 "POP.ini: the population file the shards ran; SHARD_DIR: their output folders.",
+                                 "fingercap merge analysis/population_default.ini s0 s1 --out whole"};
+static const fc_cmd CMD_VALIDATE = {"validate", "[OPTION]... EXPERIMENT.ini...",
+                                    "the validation experiments, and a report comparing the moment-arm models",
+                                    "EXPERIMENT.ini: analysis files of type experiment (analysis/validate_*.ini).",
+                                    "fingercap validate --quick analysis/validate_1_extensor.ini"};
+static const fc_cmd CMD_FIT = {
+    "fit", "FIT.ini [OPTION]...",
+    "a parameter set fitted to measurements, with its posterior and cross-validated error",
+    "FIT.ini: a fit file (the free parameters, their bounds and priors, and the data files).",
+    "fingercap fit analysis/calibration/human-fit.ini --out outputs/my-fit"};
+
+static const fc_cmd *const COMMANDS[] = {
+    &CMD_FORCES,   &CMD_REACH,    &CMD_COUPLING,   &CMD_MAP,   &CMD_DESIGN,   &CMD_RUN, &CMD_SOLVE,   &CMD_RENDER,
+    &CMD_SIMULATE, &CMD_SEQUENCE, &CMD_POPULATION, &CMD_MERGE, &CMD_VALIDATE, &CMD_FIT, &CMD_EXPLORE, &CMD_PARAMS};
+#define NCOMMANDS ((int)(sizeof COMMANDS / sizeof *COMMANDS))
+
+/* fingercap --help: every command with what it does */
+static void usage(FILE *f) {
+  fprintf(f,
+          "fingercap %s: workspace and fingertip force capability of a tendon model of the index finger\n\n"
+          "usage:\n",
+          FC_VERSION);
+  for (int i = 0; i < NCOMMANDS; i++) {
+    fprintf(f, "  fingercap %s %s\n", COMMANDS[i]->name, COMMANDS[i]->args);
+    fc_opts_wrap(f, COMMANDS[i]->summary, 6);
+  }
+  fprintf(f,
+          "  fingercap --help | --version | --manual (the manual page, roff)\n\n"
+          "fingercap COMMAND --help lists the command's options, each with what it does, its range and its default.\n"
+          "M (a parameter set): " MODEL_NAMES ".\nP (a posture): " POSTURE_HELP ".\n");
+}
 
 /* ------------------------------------------------------------------ common options */
 
@@ -249,23 +311,34 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   int nt = 0;
   char err[1024];
   const fc_opt opts[] = {
-      FC_OPT_F(render ? "" : "--json", &json),
-      FC_OPT_F("--friction", &friction),
-      FC_OPT_F(render ? "--force" : "", &force),
-      FC_OPT_S("--model", &c.model),
-      FC_OPT_S(render ? "--posture" : "", &bare),
-      FC_OPT_S(render ? "--frames" : "", &frames),
-      FC_OPT_S("--from", &from),
-      FC_OPT_S("--lock", &lock),
-      FC_OPT_S("--contact", &contact),
-      FC_OPT_S("--out", &out),
-      FC_OPT_S(render ? "" : "--sens", &sens),
-      FC_OPT_C("--rest", &rest, "contact|anatomical"),
-      FC_OPT_N("--kenv", &kenv, 1e-6, 1e9, "a stiffness in N/mm, 1e-6..1e9"),
-      FC_OPT_N("--krot", &krot, 1e-6, 1e12, "a stiffness in N mm/rad, 1e-6..1e12"),
+      FC_OPT_S("--model", &c.model, "M", "human", MODEL_HELP),
+      FC_OPT_S("--from", &from, "P", "the model's rest posture",
+               "the posture the solver starts from (" POSTURE_HELP ")"),
+      FC_OPT_S("--lock", &lock, "P", NULL,
+               "hold the joints at a posture: the reaction torques that hold it are reported (" POSTURE_HELP ")"),
+      FC_OPT_S("--contact", &contact, "pin|weld|plane:NX,NY,NZ", NULL,
+               "the fingertip held: pin (a point, free to rotate), weld (fixed) or plane:NX,NY,NZ (sliding on a plane "
+               "of that normal)"),
+      FC_OPT_N("--kenv", &kenv, 1e-6, 1e9, "a stiffness in N/mm, 1e-6..1e9", "the model's",
+               "the contact's stiffness, N/mm"),
+      FC_OPT_N("--krot", &krot, 1e-6, 1e12, "a stiffness in N mm/rad, 1e-6..1e12", "the model's",
+               "the weld's rotational stiffness, N mm/rad"),
+      FC_OPT_C("--rest", &rest, "contact|anatomical", "contact",
+               "the contact's rest point: where the tip is at the start (contact) or at the anatomical rest posture"),
+      FC_OPT_F("--friction", &friction, "joint friction (a set with friction values: act); solved as a sequence"),
+      FC_OPT_F(render ? "" : "--json", &json, "the state as JSON"),
+      FC_OPT_S(render ? "" : "--sens", &sens, "PARAM,...", NULL,
+               "the state's sensitivities to parameters (fit names or the parameter file's, joint.pip.K or "
+               "joint.pip.stiffness_Nmm_per_rad), by the implicit function theorem"),
+      FC_OPT_S(render ? "--posture" : "", &bare, "P", NULL, "draw a bare posture, nothing solved (" POSTURE_HELP ")"),
+      FC_OPT_S(render ? "--frames" : "", &frames, "SEQ", NULL,
+               "draw every step of a sequence file, into the folder --out"),
+      FC_OPT_S("--out", &out, render ? "FILE.png" : "FILE", render ? NULL : "- (standard output)",
+               render ? "the picture (a folder with --frames)" : "the state's text or JSON"),
+      FC_OPT_F(render ? "--force" : "", &force, "replace a frames folder fingercap wrote before"),
       FC_OPT_END,
   };
-  int pr = fc_opts_parse(render ? "render" : "solve", argc, argv, a0, opts, targs, 64, &nt, NULL, USAGE, bad);
+  int pr = fc_opts_parse(render ? &CMD_RENDER : &CMD_SOLVE, argc, argv, a0, opts, targs, 64, &nt, NULL, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (render && !out) return bad("render: --out FILE.png is needed (--out DIR with --frames)%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
@@ -466,14 +539,16 @@ static int cmd_explore(int argc, char **argv, int a0) {
   int open_page = 0, npos;
   const char *pos[1];
   const fc_opt opts[] = {
-      FC_OPT_F("--open", &open_page),
-      FC_OPT_S("--model", &model),
-      FC_OPT_S("--listen", &listen),
-      FC_OPT_S("--models-dir", &models_dir),
-      FC_OPT_W("--port", &port, 0, 65535, "a port 0..65535 (0: any free one)"),
+      FC_OPT_S("--model", &model, "M", "human", "the parameter set the page starts with (" MODEL_NAMES ")"),
+      FC_OPT_W("--port", &port, 0, 65535, "a port 0..65535 (0: any free one)", "8080", "the port it listens on"),
+      FC_OPT_S("--listen", &listen, "ADDR", "127.0.0.1",
+               "the address it listens on (another than localhost exposes the page to the network)"),
+      FC_OPT_S("--models-dir", &models_dir, "DIR", "the shipped sets' folder",
+               "the folder of parameter sets the page offers"),
+      FC_OPT_F("--open", &open_page, "open the page in the desktop's browser"),
       FC_OPT_END,
   };
-  int pr = fc_opts_parse("explore", argc, argv, a0, opts, pos, 0, &npos, NULL, USAGE, bad);
+  int pr = fc_opts_parse(&CMD_EXPLORE, argc, argv, a0, opts, pos, 0, &npos, NULL, bad);
   if (pr) return pr == 1 ? 0 : pr;
   static fc_explore x;
   char err[1600];
@@ -539,17 +614,26 @@ static int cmd_population(fc_prov *pv, int argc, char **argv, int a0, int merge,
   long sh[2] = {0, 1};
   fc_popjob_opts o = {0};
   const fc_opt opts[] = {
-      FC_OPT_F("--force", &force),
-      FC_OPT_F(merge ? "" : "--resume", &resume),
-      FC_OPT_S("--out", &o.out),
-      FC_OPT_S(design ? "--population" : "", &file),
-      FC_OPT_W(merge ? "" : "--threads", &threads, 1, 256, "1..256"),
-      FC_OPT_W(merge ? "" : "--checkpoint", &every, 1, 1e9, "the rows between checkpoints, 1..1e9"),
-      FC_OPT_CB(merge || design ? "" : "--shard", shard_arg),
+      FC_OPT_S(design ? "--population" : "", &file, "POP.ini", NULL, "the design over a population file's fingers"),
+      FC_OPT_W(merge ? "" : "--threads", &threads, 1, 256, "1..256", "the file's, else 1",
+               "OpenMP threads (the tables do not depend on them)"),
+      FC_OPT_CB(merge || design ? "" : "--shard", shard_arg, "I/N", "I/N with 0 <= I < N",
+                "run only the I-th of N slices (join the shards with fingercap merge)"),
+      FC_OPT_W(merge ? "" : "--checkpoint", &every, 1, 1e9, "the rows between checkpoints, 1..1e9", "the file's",
+               "rows between checkpoints"),
+      FC_OPT_F(merge ? "" : "--resume", &resume, "go on from the checkpoint a killed run left"),
+      FC_OPT_S("--out", &o.out, "DIR", "outputs/NAME", "the output folder"),
+      FC_OPT_F("--force", &force, "replace an output folder fingercap wrote before"),
       FC_OPT_END,
   };
-  const char *cmd = merge ? "merge" : design ? "design" : "population";
-  int pr = fc_opts_parse(cmd, argc, argv, a0, opts, pos, design ? 1 : merge ? 257 : 1, &npos, sh, USAGE, bad);
+  int pr = fc_opts_parse(merge    ? &CMD_MERGE
+                         : design ? &CMD_DESIGN
+                                  : &CMD_POPULATION,
+                         argc, argv, a0, opts, pos,
+                         design  ? 1
+                         : merge ? 257
+                                 : 1,
+                         &npos, sh, bad);
   if (pr) return pr == 1 ? 0 : pr;
   shard = sh[0];
   nshards = sh[1];
@@ -611,8 +695,10 @@ static int cmd_params(const fc_prov *pv, int argc, char **argv, int a0) {
   char err[1024];
   const char *out = "-", *pos[1];
   int npos;
-  const fc_opt opts[] = {FC_OPT_S("--model", &c.model), FC_OPT_S("--out", &out), FC_OPT_END};
-  int pr = fc_opts_parse("params", argc, argv, a0, opts, pos, 0, &npos, NULL, USAGE, bad);
+  const fc_opt opts[] = {FC_OPT_S("--model", &c.model, "M", "human", MODEL_HELP),
+                         FC_OPT_S("--out", &out, "FILE", "- (standard output)", "the parameter file written"),
+                         FC_OPT_END};
+  int pr = fc_opts_parse(&CMD_PARAMS, argc, argv, a0, opts, pos, 0, &npos, NULL, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   fc_out fo;
@@ -639,16 +725,18 @@ static int cmd_simulate(fc_prov *pv, int argc, char **argv, int a0) {
   char err[1024];
   int npos;
   const fc_opt opts[] = {
-      FC_OPT_F("--friction", &o.friction),
-      FC_OPT_S("--model", &c.model),
-      FC_OPT_C("--integrator", &integ, "rk4|bdf"),
-      FC_OPT_N("--dt", &o.dt, 1e-12, 1, "a time step in s, 1e-12..1"),
-      FC_OPT_N("--until", &o.t_end, 1e-9, 1e4, "an end time in s, 1e-9..1e4"),
-      FC_OPT_N("--sample", &o.t_sample, 1e-9, 1e4, "an output interval in s, 1e-9..1e4"),
-      FC_OPT_S("--out", &out),
+      FC_OPT_S("--model", &c.model, "M", "human", MODEL_HELP),
+      FC_OPT_C("--integrator", &integ, "rk4|bdf", "rk4",
+               "the time integrator: fixed-step Runge-Kutta, or GSL's implicit BDF for stiff sets"),
+      FC_OPT_N("--dt", &o.dt, 1e-12, 1, "a time step in s, 1e-12..1", "the stable step of the set", "rk4's step, s"),
+      FC_OPT_N("--until", &o.t_end, 1e-9, 1e4, "an end time in s, 1e-9..1e4", "the protocol's end", "the end time, s"),
+      FC_OPT_N("--sample", &o.t_sample, 1e-9, 1e4, "an output interval in s, 1e-9..1e4", "0.001",
+               "the interval between the table's rows, s"),
+      FC_OPT_F("--friction", &o.friction, "joint friction (a set with friction values: act)"),
+      FC_OPT_S("--out", &out, "FILE", "- (standard output)", "the CSV table"),
       FC_OPT_END,
   };
-  int pr = fc_opts_parse("simulate", argc, argv, a0, opts, &proto, 1, &npos, NULL, USAGE, bad);
+  int pr = fc_opts_parse(&CMD_SIMULATE, argc, argv, a0, opts, &proto, 1, &npos, NULL, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (integ) o.integrator = !strcmp(integ, "rk4") ? FC_RK4 : FC_BDF;
   if (!proto) return bad("simulate: missing PROTOCOL file (see fingercap simulate --help)%s%s", "", "");
@@ -691,13 +779,13 @@ static int cmd_sequence(fc_prov *pv, int argc, char **argv, int a0) {
   const char *out = "-", *seqf = NULL;
   char err[1024];
   const fc_opt opts[] = {
-      FC_OPT_F("--friction", &friction),
-      FC_OPT_UF("--no-friction", &friction),
-      FC_OPT_S("--model", &c.model),
-      FC_OPT_S("--out", &out),
+      FC_OPT_S("--model", &c.model, "M", "human", MODEL_HELP),
+      FC_OPT_F("--friction", &friction, "joint friction on (default: the set's own setting)"),
+      FC_OPT_UF("--no-friction", &friction, "joint friction off"),
+      FC_OPT_S("--out", &out, "FILE", "- (standard output)", "the CSV table"),
       FC_OPT_END,
   };
-  int pr = fc_opts_parse("sequence", argc, argv, a0, opts, &seqf, 1, &npos, NULL, USAGE, bad);
+  int pr = fc_opts_parse(&CMD_SEQUENCE, argc, argv, a0, opts, &seqf, 1, &npos, NULL, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (!seqf) return bad("sequence: missing SEQUENCE file%s%s", "", "");
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
@@ -748,7 +836,16 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
   if (from_file) {
     if (i >= argc || !strncmp(argv[i], "--", 2)) {
       if (i < argc && !strcmp(argv[i], "--help")) {
-        fputs(USAGE, stdout);
+        /* the options every type takes; the others are the type's command's */
+        fc_opt opts[96];
+        unsigned all = 0;
+        for (int t = 0; t <= FC_JOB_POPULATION; t++) all |= fc_job_scope((fc_job_type)t);
+        fc_opts_from_keys(fc_job_keys, all, opts, 96);
+        int n = 0;
+        for (int k = 0; opts[k].name; k++)
+          if ((opts[k].key->scope & all) == all) opts[n++] = opts[k];
+        opts[n] = (fc_opt)FC_OPT_END;
+        fc_opts_help(manual ? manual : stdout, &CMD_RUN, opts, manual != NULL);
         return 0;
       }
       return bad("run: missing ANALYSIS.ini (see fingercap --help)%s%s", "", "");
@@ -763,7 +860,12 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
   int npos;
   if (fc_opts_from_keys(fc_job_keys, fc_job_scope(j.type), opts, (int)(sizeof opts / sizeof *opts)) < 0)
     return bad("%s: too many options%s", cmd, "");
-  int pr = fc_opts_parse(cmd, argc, argv, i, opts, pos, 0, &npos, &j, USAGE, bad);
+  const fc_cmd *c = from_file                ? &CMD_RUN
+                    : !strcmp(cmd, "forces") ? &CMD_FORCES
+                    : !strcmp(cmd, "reach")  ? &CMD_REACH
+                    : !strcmp(cmd, "map")    ? &CMD_MAP
+                                             : &CMD_COUPLING;
+  int pr = fc_opts_parse(c, argc, argv, i, opts, pos, 0, &npos, &j, bad);
   if (pr) return pr == 1 ? 0 : pr;
   fc_rc rc = fc_job_run(&j, pv, stdout, err, sizeof err);
   if (rc == FC_RC_BADINPUT) return bad("%s%s", err, "");
@@ -784,13 +886,13 @@ static int cmd_validate(fc_prov *pv, int argc, char **argv, int a0) {
   int nf = 0;
   char err[1200];
   const fc_opt opts[] = {
-      FC_OPT_F("--quick", &quick),
-      FC_OPT_F("--force", &force),
-      FC_OPT_S("--out", &out),
-      FC_OPT_W("--threads", &threads, 1, 256, "1..256"),
+      FC_OPT_F("--quick", &quick, "a reduced size of every experiment (the test suite's)"),
+      FC_OPT_W("--threads", &threads, 1, 256, "1..256", "the files'", "OpenMP threads (results do not depend on them)"),
+      FC_OPT_S("--out", &out, "DIR", "outputs/validation", "the output folder"),
+      FC_OPT_F("--force", &force, "replace an output folder fingercap wrote before"),
       FC_OPT_END,
   };
-  int pr = fc_opts_parse("validate", argc, argv, a0, opts, files, 64, &nf, NULL, USAGE, bad);
+  int pr = fc_opts_parse(&CMD_VALIDATE, argc, argv, a0, opts, files, 64, &nf, NULL, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (!nf) return bad("validate: no experiment files (make validate runs analysis/validate_*.ini)%s%s", "", "");
   fc_job *jobs = calloc((size_t)nf, sizeof *jobs);
@@ -828,9 +930,20 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   const char *file = NULL, *out = NULL, *model = NULL, *sets = NULL, *post = NULL;
   int force = 0, npos;
   char err[1200];
-  const fc_opt opts[] = {FC_OPT_F("--force", &force),  FC_OPT_S("--out", &out),        FC_OPT_S("--model", &model),
-                         FC_OPT_S("--compare", &sets), FC_OPT_S("--posterior", &post), FC_OPT_END};
-  int pr = fc_opts_parse("design", argc, argv, a0, opts, &file, 1, &npos, NULL, USAGE, bad);
+  const char *pop = NULL; /* --population: handled above, listed here for the help */
+  const fc_opt opts[] = {
+      FC_OPT_S("--model", &model, "M", "the file's, else human", MODEL_HELP),
+      FC_OPT_S("--compare", &sets, "M1,M2|none", "human, human-fit",
+               "the other parameter sets of the answer's spread (none: the model alone)"),
+      FC_OPT_S("--posterior", &post, "FIT_DIR", NULL, "a fit's output folder whose posterior draws join the spread"),
+      FC_OPT_S(
+          "--population", &pop, "POP.ini", NULL,
+          "the design over a population's fingers (then --threads, --resume, --out and --force as for population)"),
+      FC_OPT_S("--out", &out, "DIR", "outputs/design/NAME", "the output folder"),
+      FC_OPT_F("--force", &force, "replace an output folder fingercap wrote before"),
+      FC_OPT_END};
+  int pr = fc_opts_parse(&CMD_DESIGN, argc, argv, a0, opts, &file, 1, &npos, NULL, bad);
+  (void)pop;
   if (pr) return pr == 1 ? 0 : pr;
   if (!file) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
   /* the file names its model, and its postures are read with it: read once for the name */
@@ -954,16 +1067,18 @@ static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
   char err[1500];
   int npos;
   const fc_opt opts[] = {
-      FC_OPT_F("--force", &force),
-      FC_OPT_F("--quick", &quick),
-      FC_OPT_S("--out", &out),
-      FC_OPT_S("--model", &model),
-      FC_OPT_S("--topologies", &topos),
-      FC_OPT_W("--propose", &nprop, 1, 64, "1..64 loadings"),
-      FC_OPT_W("--threads", &threads, 1, 256, "1..256"),
+      FC_OPT_S("--model", &model, "M", "the fit file's", "the set the fit starts from"),
+      FC_OPT_S("--topologies", &topos, "M1,M2,...", NULL,
+               "other network topologies fitted to the same data and ranked by cross-validated error"),
+      FC_OPT_W("--propose", &nprop, 1, 64, "1..64 loadings", NULL,
+               "list the next experiment's N most informative loadings"),
+      FC_OPT_W("--threads", &threads, 1, 256, "1..256", "1", "OpenMP threads (results do not depend on them)"),
+      FC_OPT_F("--quick", &quick, "a reduced fit (the test suite's)"),
+      FC_OPT_S("--out", &out, "DIR", "outputs/fit/NAME", "the output folder"),
+      FC_OPT_F("--force", &force, "replace an output folder fingercap wrote before"),
       FC_OPT_END,
   };
-  int pr = fc_opts_parse("fit", argc, argv, a0, opts, &file, 1, &npos, NULL, USAGE, bad);
+  int pr = fc_opts_parse(&CMD_FIT, argc, argv, a0, opts, &file, 1, &npos, NULL, bad);
   if (pr) return pr == 1 ? 0 : pr;
   if (!file) return bad("fit: missing FIT.ini (see fingercap --help)%s%s", "", "");
   fc_rc rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, pv, stdout, err, sizeof err);
@@ -974,6 +1089,66 @@ static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
   return exit_of(rc);
 }
 
+/* ------------------------------------------------------------------ the manual */
+
+static int dispatch(fc_prov *pv, int argc, char **argv);
+
+/* fingercap --manual: the manual page (roff), its COMMANDS section made of every command's --help in
+   the manual's form, so the page says what the program's tables say */
+static int write_manual(fc_prov *pv) {
+  FILE *f = stdout;
+  fprintf(f, ".TH FINGERCAP 1 \"2026\" \"fingercap %s\" \"User Commands\"\n", FC_VERSION);
+  fputs(".SH NAME\nfingercap \\- workspace and fingertip force capability of a tendon model of the index finger\n"
+        ".SH SYNOPSIS\n",
+        f);
+  for (int i = 0; i < NCOMMANDS; i++) {
+    fprintf(f, "%s.B fingercap %s\n", i ? ".br\n" : "", COMMANDS[i]->name);
+    fc_opts_roff(f, COMMANDS[i]->args);
+    fputc('\n', f);
+  }
+  fputs(".SH DESCRIPTION\n"
+        "fingercap implements a bond graph tendon model of the index finger (six tendons, the extensor mechanism as "
+        "a network of elastic elements, slack, joint stiffness, range limits, friction, fingertip contact), finds its "
+        "steady states directly, and computes reachable joint sets, PIP:DIP coupling envelopes and feasible fingertip "
+        "force sets. It fits the model to a finger's own measurements and reports cross\\-validated error, and runs "
+        "populations of fingers for percentiles, required\\-force shares, Sobol indices and Morris screening.\n"
+        ".PP\n"
+        "An answer that depends on uncertain parameters is given with its spread over the other parameter sets "
+        "(\\fB\\-\\-compare\\fR) or a fit's posterior (\\fB\\-\\-posterior\\fR). Every output records the "
+        "fingercap version, the parameter set's checksum, the command line and the seed. Output folders appear only "
+        "when complete.\n"
+        ".PP\n"
+        "A parameter set \\fIM\\fR is " MODEL_NAMES ". A posture \\fIP\\fR is " POSTURE_HELP ".\n"
+        ".SH COMMANDS\n",
+        f);
+  fflush(f);
+  fc_opts_help_to(f);
+  manual = f;
+  for (int i = 0; i < NCOMMANDS; i++) {
+    char *av[3] = {(char *)"fingercap", (char *)COMMANDS[i]->name, (char *)"--help"};
+    if (dispatch(pv, 3, av)) return EXIT_BADINPUT;
+  }
+  fc_opts_help_to(NULL);
+  manual = NULL;
+  fputs(".SH EXIT STATUS\n"
+        "0 success; 2 bad input (the message names the file, line and field, and nothing is written); 3 a "
+        "computation did not converge (nothing is written); 4 out of memory, or a file could not be read or written "
+        "(nothing is left half\\-written).\n"
+        ".SH ENVIRONMENT\n.TP\n.B FINGERCAP_DATA\n"
+        "the folder holding postures/, models/ and web/ (default: found beside the program, in a source tree or in "
+        "PREFIX/share/fingercap).\n.TP\n.B FINGERCAP_POSTURES\\fR, \\fBFINGERCAP_MODELS\\fR, \\fBFINGERCAP_WEB\n"
+        "each folder on its own.\n"
+        ".SH FILES\n.I PREFIX/share/fingercap/\n"
+        "the named postures, the shipped parameter sets (topology variants and calibrated sets with their fit "
+        "reports) and the explorer's page.\n.br\n.I PREFIX/share/doc/fingercap/\n"
+        "the model (model.md), populations (population.md) and the README.\n"
+        ".SH SEE ALSO\n"
+        "The model and its equations: PREFIX/share/doc/fingercap/model.md; populations: population.md; the C "
+        "library: fingercap.h and pkg\\-config fingercap.\n",
+        f);
+  return 0;
+}
+
 int main(int argc, char **argv) {
   fc_prov pv; /* what every output records: the command line, then the model and seed */
   fc_prov_init(&pv, argc, argv);
@@ -981,27 +1156,32 @@ int main(int argc, char **argv) {
   fc_gsl_errors_returned();
   fc_progress_enable(1); /* on stderr, when it is a terminal */
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
-    fputs(USAGE, argc < 2 ? stderr : stdout);
+    usage(argc < 2 ? stderr : stdout);
     return argc < 2 ? EXIT_BADINPUT : 0;
   }
   if (!strcmp(argv[1], "--version")) {
     printf("fingercap %s\nmpi %s\n", FC_VERSION, fc_mpi_built() ? "yes" : "no");
     return 0;
   }
-  if (!strcmp(argv[1], "solve")) return cmd_solve(&pv, argc, argv, 2, 0);
-  if (!strcmp(argv[1], "render")) return cmd_solve(&pv, argc, argv, 2, 1);
-  if (!strcmp(argv[1], "params")) return cmd_params(&pv, argc, argv, 2);
-  if (!strcmp(argv[1], "simulate")) return cmd_simulate(&pv, argc, argv, 2);
-  if (!strcmp(argv[1], "sequence")) return cmd_sequence(&pv, argc, argv, 2);
-  if (!strcmp(argv[1], "validate")) return cmd_validate(&pv, argc, argv, 2);
-  if (!strcmp(argv[1], "design")) return cmd_design(&pv, argc, argv, 2);
-  if (!strcmp(argv[1], "fit")) return cmd_fit(&pv, argc, argv, 2);
+  if (!strcmp(argv[1], "--manual")) return write_manual(&pv);
+  return dispatch(&pv, argc, argv);
+}
+
+static int dispatch(fc_prov *pv, int argc, char **argv) {
+  if (!strcmp(argv[1], "solve")) return cmd_solve(pv, argc, argv, 2, 0);
+  if (!strcmp(argv[1], "render")) return cmd_solve(pv, argc, argv, 2, 1);
+  if (!strcmp(argv[1], "params")) return cmd_params(pv, argc, argv, 2);
+  if (!strcmp(argv[1], "simulate")) return cmd_simulate(pv, argc, argv, 2);
+  if (!strcmp(argv[1], "sequence")) return cmd_sequence(pv, argc, argv, 2);
+  if (!strcmp(argv[1], "validate")) return cmd_validate(pv, argc, argv, 2);
+  if (!strcmp(argv[1], "design")) return cmd_design(pv, argc, argv, 2);
+  if (!strcmp(argv[1], "fit")) return cmd_fit(pv, argc, argv, 2);
   if (!strcmp(argv[1], "explore")) return cmd_explore(argc, argv, 2);
-  if (!strcmp(argv[1], "population")) return cmd_population(&pv, argc, argv, 2, 0, 0);
-  if (!strcmp(argv[1], "merge")) return cmd_population(&pv, argc, argv, 2, 1, 0);
+  if (!strcmp(argv[1], "population")) return cmd_population(pv, argc, argv, 2, 0, 0);
+  if (!strcmp(argv[1], "merge")) return cmd_population(pv, argc, argv, 2, 1, 0);
   if (!strcmp(argv[1], "run") || !strcmp(argv[1], "map") || !strcmp(argv[1], "forces") || !strcmp(argv[1], "reach") ||
       !strcmp(argv[1], "coupling"))
-    return cmd_analysis(&pv, argc, argv, 2, argv[1]);
+    return cmd_analysis(pv, argc, argv, 2, argv[1]);
   return bad("unknown command '%s' (expected solve, render, simulate, validate, map, design, fit, explore, population, "
              "merge, sequence, params, run, forces, reach, coupling; see fingercap --help)%s",
              argv[1], "");

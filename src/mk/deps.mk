@@ -9,7 +9,10 @@ TOOL_PKGS   := afl++ clang libclang-rt-14-dev
 
 deps:
 	@$(MAKE) --no-print-directory install-pkgs PKGLIST="$(DEBIAN_PKGS)"
-	@# the explorer's browser side (three.js) and its test driver (playwright-core), pinned in web/package-lock.json
+	@$(MAKE) --no-print-directory web-deps
+
+# the explorer's browser side (three.js) and its test driver (playwright-core), pinned in web/package-lock.json
+web-deps:
 	@command -v npm > /dev/null || $(MAKE) --no-print-directory install-pkgs PKGLIST="nodejs npm"
 	@if [ ! -f web/node_modules/three/build/three.module.js ] || [ ! -d web/node_modules/playwright-core ]; then \
 	  echo "installing web/node_modules (npm ci)"; cd web && npm ci --no-audit --no-fund --loglevel=error; fi
