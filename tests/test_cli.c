@@ -4,6 +4,7 @@
 
 #include "fingercap.h"
 
+#include <dirent.h>
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -229,6 +230,42 @@ static void test_api_typed_solve(void **unused) {
   fingercap_close(c);
 }
 
+/* fingercap run takes every file of analysis/, whatever its kind (analysis, design, population, fit,
+   timed protocol, sequence), and writes its results (a complete folder, or a table); a file of another
+   kind than a command takes is refused with the command that takes it */
+static void test_run_every_example(void **unused) {
+  (void)unused;
+  DIR *d = opendir("../analysis");
+  assert_non_null(d);
+  struct dirent *e;
+  int nrun = 0;
+  char buf[8192];
+  while ((e = readdir(d))) {
+    size_t l = strlen(e->d_name);
+    if (l < 5 || strcmp(e->d_name + l - 4, ".ini")) continue;
+    char path[600], out[700], args[1600];
+    snprintf(path, sizeof path, "../analysis/%s", e->d_name);
+    snprintf(out, sizeof out, "%s/run_%.*s", tmp, (int)(l - 4), e->d_name);
+    /* the default map's grid is coarser here (its 5 deg grid takes 20 s) */
+    snprintf(args, sizeof args, "run %s --out %s%s", path, out, fc_file_has(path, "type = map") ? " --step 30" : "");
+    if (run(args, buf, sizeof buf) != 0) fail_msg("'%s' failed: %s", args, buf);
+    char mark[800];
+    snprintf(mark, sizeof mark, "%s/.fingercap-output", out);
+    struct stat st;
+    if (!fc_exists(mark) && !(stat(out, &st) == 0 && S_ISREG(st.st_mode) && st.st_size > 100))
+      fail_msg("'%s' wrote neither a complete folder nor a table", args);
+    nrun++;
+  }
+  closedir(d);
+  assert_true(nrun >= 20);
+  expect_bad("design ../analysis/population_default.ini",
+             "is a population file, not a design file; run it with: fingercap population");
+  expect_bad("run ../postures/flexed.ini", "is a posture file, not an analysis file; run it with: fingercap forces");
+  expect_bad("simulate ../analysis/design_key_pinch.ini",
+             "is a design file, not a protocol file; run it with: fingercap design");
+  expect_bad("validate ../analysis/flex_extend.ini", "is a timed protocol file, not an analysis file");
+}
+
 /* help from the option tables: fingercap --help lists every command; each command's --help lists each
    of its options with what it does (a description line under every option line), the defaults of its
    table's rows (forces: --samples 1000, map: --step 5), and an example; an unknown option points to the
@@ -293,6 +330,7 @@ int test_cli_group(int *n) {
       cmocka_unit_test(test_friction_with_values),  cmocka_unit_test(test_api_typed_solve),
       cmocka_unit_test(test_no_partial_output),     cmocka_unit_test(test_outputs_carry_provenance),
       cmocka_unit_test(test_reach_thin_set_report), cmocka_unit_test(test_help_from_tables),
+      cmocka_unit_test(test_run_every_example),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("command line", t, setup, teardown);

@@ -5,6 +5,8 @@
  * network first; bad fit files exit 2 naming file and line and write nothing. */
 #include "fc_test.h"
 
+#include <limits.h>
+
 #include <gsl/gsl_linalg.h>
 #include <gsl/gsl_randist.h>
 #include <gsl/gsl_rng.h>
@@ -1561,8 +1563,10 @@ static void test_fit_cli_act(void **u) {
   snprintf(d2, sizeof d2, "%s_run", d);
   snprintf(a, sizeof a, "%s/fit.ini", d);
   FILE *f = fopen(a, "w");
-  fprintf(f, "[analysis]\ntype = fit\nfit = ../analysis/calibration/act-fit.ini\nquick = on\nthreads = 2\nout = %s\n",
-          d2);
+  /* a relative fit file is beside the analysis file: this one is elsewhere, so named whole */
+  char actfit[PATH_MAX];
+  assert_non_null(realpath("../analysis/calibration/act-fit.ini", actfit));
+  fprintf(f, "[analysis]\ntype = fit\nfit = %s\nquick = on\nthreads = 2\nout = %s\n", actfit, d2);
   fclose(f);
   snprintf(cmd, sizeof cmd, "run %s", a);
   assert_int_equal(run_cli(cmd), 0);

@@ -183,6 +183,78 @@ static void usage(FILE *f) {
           "M (a parameter set): " MODEL_NAMES ".\nP (a posture): " POSTURE_HELP ".\n");
 }
 
+static int dispatch(fc_prov *pv, int argc, char **argv);
+
+/* ------------------------------------------------------------------ file kinds */
+
+/* what a file is, by its first section: "analysis", "design", "population" ([population], [sobol] or
+   [morris]), "fit", "simulate" (a [protocol] with times: end_s or a step's t_s), "sequence" (a
+   [protocol] without), "posture", "bounds", "parameters" ([model]); NULL when it cannot be read or has
+   no section (the command's own reader then says what is wrong) */
+static const char *file_kind(const char *path) {
+  FILE *f = fopen(path, "r");
+  if (!f) return NULL;
+  char line[512], first[64] = "";
+  int timed = 0;
+  while (fgets(line, sizeof line, f)) {
+    const char *p = line;
+    while (*p == ' ' || *p == '\t') p++;
+    if (!first[0] && *p == '[') {
+      size_t k = 0;
+      for (p++; *p && *p != ']' && *p != ' ' && k + 1 < sizeof first; p++) first[k++] = *p;
+      first[k] = 0;
+      if (strcmp(first, "protocol")) break;
+    } else if (!strncmp(p, "end_s", 5) || !strncmp(p, "t_s", 3)) {
+      const char *q = p + (p[1] == 'n' ? 5 : 3);
+      while (*q == ' ' || *q == '\t') q++;
+      timed |= *q == '=';
+    }
+  }
+  fclose(f);
+  static const char *const kinds[][2] = {
+      {"analysis", "analysis"}, {"design", "design"},     {"population", "population"},
+      {"sobol", "population"},  {"morris", "population"}, {"fit", "fit"},
+      {"posture", "posture"},   {"bounds", "bounds"},     {"model", "parameters"}};
+  if (!strcmp(first, "protocol")) return timed ? "simulate" : "sequence";
+  for (size_t i = 0; i < sizeof kinds / sizeof *kinds; i++)
+    if (!strcmp(first, kinds[i][0])) return kinds[i][1];
+  return NULL;
+}
+
+/* the command that takes a file of that kind, as the user would type it */
+static void command_for(const char *kind, const char *path, char *buf, size_t n) {
+  if (!strcmp(kind, "analysis")) snprintf(buf, n, "fingercap run %s", path);
+  else if (!strcmp(kind, "posture")) snprintf(buf, n, "fingercap forces --posture %s (or solve --from %s)", path, path);
+  else if (!strcmp(kind, "bounds")) snprintf(buf, n, "fingercap forces --posture P --bounds %s", path);
+  else if (!strcmp(kind, "parameters")) snprintf(buf, n, "fingercap forces --posture P --model %s", path);
+  else snprintf(buf, n, "fingercap %s %s", kind, path);
+}
+
+/* cmd given a file of another kind than want (a |-separated list): refused, naming the command that
+   takes it; 0 when it is of the kind (or unknown: the command's reader speaks) */
+static int wrong_kind(const char *cmd, const char *path, const char *want) {
+  const char *k = path ? file_kind(path) : NULL;
+  if (!k) return 0;
+  char words[64];
+  snprintf(words, sizeof words, "|%s|", want);
+  char key[40];
+  snprintf(key, sizeof key, "|%s|", k);
+  if (strstr(words, key)) return 0;
+  char use[1200], msg[2000];
+  command_for(k, path, use, sizeof use);
+  const char *what = !strcmp(k, "simulate") ? "timed protocol" : k;
+  if (strstr(want, "simulate")) want = "protocol";
+  char wants[64];
+  size_t n = 0;
+  for (const char *p = want; *p && n + 5 < sizeof wants; p++)
+    if (*p == '|') n += (size_t)snprintf(wants + n, sizeof wants - n, " or ");
+    else wants[n++] = *p;
+  wants[n] = 0;
+  snprintf(msg, sizeof msg, "%s: %s is %s %s file, not %s %s file; run it with: %s", cmd, path,
+           strchr("aeiou", what[0]) ? "an" : "a", what, strchr("aeiou", wants[0]) ? "an" : "a", wants, use);
+  return bad("%s%s", msg, "");
+}
+
 /* ------------------------------------------------------------------ common options */
 
 typedef struct {
@@ -648,6 +720,9 @@ static int cmd_population(fc_prov *pv, int argc, char **argv, int a0, int merge,
                : design ? "design"
                         : "population",
                design ? "--population POP.ini" : "POP.ini");
+  int wk = wrong_kind(merge ? "merge" : design ? "design --population" : "population", file, "population");
+  if (!wk && design) wk = wrong_kind("design", pos[0], "design");
+  if (wk) return wk;
   char err[1600], shown[800];
   if (merge) {
     if (!nsh) return bad("merge: name the shards' folders after the population file%s%s", "", "");
@@ -740,6 +815,8 @@ static int cmd_simulate(fc_prov *pv, int argc, char **argv, int a0) {
   if (pr) return pr == 1 ? 0 : pr;
   if (integ) o.integrator = !strcmp(integ, "rk4") ? FC_RK4 : FC_BDF;
   if (!proto) return bad("simulate: missing PROTOCOL file (see fingercap simulate --help)%s%s", "", "");
+  int wk = wrong_kind("simulate", proto, "simulate|sequence");
+  if (wk) return wk;
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   if (o.friction && friction_refused(&c.m)) {
     fc_model_free(&c.m);
@@ -787,7 +864,9 @@ static int cmd_sequence(fc_prov *pv, int argc, char **argv, int a0) {
   };
   int pr = fc_opts_parse(&CMD_SEQUENCE, argc, argv, a0, opts, &seqf, 1, &npos, NULL, bad);
   if (pr) return pr == 1 ? 0 : pr;
-  if (!seqf) return bad("sequence: missing SEQUENCE file%s%s", "", "");
+  if (!seqf) return bad("sequence: missing SEQUENCE file (see fingercap sequence --help)%s%s", "", "");
+  int wk = wrong_kind("sequence", seqf, "sequence|simulate");
+  if (wk) return wk;
   if (load_model(&c, err, sizeof err)) return bad("%s%s", err, "");
   if (friction == 1 && friction_refused(&c.m)) {
     fc_model_free(&c.m);
@@ -850,6 +929,23 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
       }
       return bad("run: missing ANALYSIS.ini (see fingercap --help)%s%s", "", "");
     }
+    /* a design, population, fit or protocol file: the command of its kind, with the options given */
+    const char *kind = file_kind(argv[i]);
+    static const char *const runs[] = {"design", "population", "fit", "simulate", "sequence"};
+    for (int k = 0; kind && k < (int)(sizeof runs / sizeof *runs); k++)
+      if (!strcmp(kind, runs[k])) {
+        char **av = malloc(sizeof *av * (size_t)(argc + 1));
+        if (!av) return bad("out of memory%s%s", "", "");
+        av[0] = argv[0];
+        av[1] = (char *)runs[k];
+        for (int x = i; x < argc; x++) av[2 + x - i] = argv[x];
+        av[2 + argc - i] = NULL;
+        int r = dispatch(pv, 2 + argc - i, av);
+        free(av);
+        return r;
+      }
+    int w = wrong_kind("run", argv[i], "analysis");
+    if (w) return w;
     if (fc_job_load(argv[i], &j, err, sizeof err)) return bad("%s%s", err, "");
     i++;
   }
@@ -897,6 +993,11 @@ static int cmd_validate(fc_prov *pv, int argc, char **argv, int a0) {
   if (!nf) return bad("validate: no experiment files (make validate runs analysis/validate_*.ini)%s%s", "", "");
   fc_job *jobs = calloc((size_t)nf, sizeof *jobs);
   for (int i = 0; i < nf; i++) {
+    int wk = wrong_kind("validate", files[i], "analysis");
+    if (wk) {
+      free(jobs);
+      return wk;
+    }
     if (fc_job_load(files[i], &jobs[i], err, sizeof err)) {
       free(jobs);
       return bad("%s%s", err, "");
@@ -945,7 +1046,9 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   int pr = fc_opts_parse(&CMD_DESIGN, argc, argv, a0, opts, &file, 1, &npos, NULL, bad);
   (void)pop;
   if (pr) return pr == 1 ? 0 : pr;
-  if (!file) return bad("design: missing DESIGN.ini (see fingercap --help)%s%s", "", "");
+  if (!file) return bad("design: missing DESIGN.ini (see fingercap design --help)%s%s", "", "");
+  int wk = wrong_kind("design", file, "design");
+  if (wk) return wk;
   /* the file names its model, and its postures are read with it: read once for the name */
   fc_model m;
   fc_design_in *d = calloc(1, sizeof *d);
@@ -1080,7 +1183,9 @@ static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
   };
   int pr = fc_opts_parse(&CMD_FIT, argc, argv, a0, opts, &file, 1, &npos, NULL, bad);
   if (pr) return pr == 1 ? 0 : pr;
-  if (!file) return bad("fit: missing FIT.ini (see fingercap --help)%s%s", "", "");
+  if (!file) return bad("fit: missing FIT.ini (see fingercap fit --help)%s%s", "", "");
+  int wk = wrong_kind("fit", file, "fit");
+  if (wk) return wk;
   fc_rc rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, pv, stdout, err, sizeof err);
   if (rc) {
     fprintf(stderr, "fingercap: %s\n", err);
@@ -1091,7 +1196,6 @@ static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
 
 /* ------------------------------------------------------------------ the manual */
 
-static int dispatch(fc_prov *pv, int argc, char **argv);
 
 /* fingercap --manual: the manual page (roff), its COMMANDS section made of every command's --help in
    the manual's form, so the page says what the program's tables say */

@@ -157,6 +157,13 @@ static int p_population(void *o, const char *v, char *why, size_t n) {
   return fc_ini_path_beside(j->population, sizeof j->population, j->src, v);
 }
 
+static int p_fit(void *o, const char *v, char *why, size_t n) {
+  (void)why;
+  (void)n;
+  fc_job *j = o;
+  return fc_ini_path_beside(j->fit, sizeof j->fit, j->src, v);
+}
+
 #define J_(f) offsetof(fc_job, f)
 #define NUM_(k, o, f, lo, hi, def, ex, help, sc)                                                                       \
   { k, o, FC_KEY_NUM, J_(f), 0, lo, hi, NULL, NULL, def, ex, help, sc, 0 }
@@ -250,8 +257,7 @@ const fc_key fc_job_keys[] = {
           "the DIP angle at each grid posture (default ratio 2/3)", MA, J_(line_dip)),
     {"set", "--set", FC_KEY_CHOICE, J_(map_static), 0, 0, 0, "compliant|static", NULL, "static", NULL,
      "the force set mapped", MA, 0},
-    {"fit", NULL, FC_KEY_STR, J_(fit), sizeof(((fc_job *)0)->fit), 0, 0, NULL, NULL, NULL, "a fit file", "the fit file",
-     FI, 0},
+    CALL_("fit", NULL, p_fit, NULL, "a fit file (beside the analysis file when relative)", "the fit file", FI, 0),
     {"topologies", NULL, FC_KEY_STR, J_(topologies), sizeof(((fc_job *)0)->topologies), 0, 0, NULL, NULL, NULL,
      "topology files separated by commas", "topologies fitted and ranked", FI, 0},
     INT_("propose", NULL, propose, 0, 64, "0", "0..64 loadings", "the next experiment's loadings to list", FI),
