@@ -1196,7 +1196,6 @@ static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
 
 /* ------------------------------------------------------------------ the manual */
 
-
 /* fingercap --manual: the manual page (roff), its COMMANDS section made of every command's --help in
    the manual's form, so the page says what the program's tables say */
 static int write_manual(fc_prov *pv) {
