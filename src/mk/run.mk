@@ -37,7 +37,10 @@ run:
 	@for p in analysis/population_*.ini; do echo "population $$p"; ./fingercap population $$p --force > /dev/null || exit 1; done
 	./fingercap render --from flexed --contact pin FDP=weight:20 DI=weight:10 --out $(OUT)/render_flexed_pin.png
 	./fingercap render --frames analysis/multi_ED_FDS_PI.ini --out outputs/frames_multi_ED_FDS_PI --force > /dev/null
-	@echo "results in outputs/"
+	@echo "results in outputs/ (outputs/README.md lists them); open first:"
+	@echo "  outputs/forces_flexed/report.md   the fingertip force sets at the flexed posture, with their spread over the sets"
+	@echo "  outputs/coupling_population/report.md   the PIP:DIP coupling envelope of 200 perturbed fingers"
+	@echo "  outputs/design/key_pinch_paralysed_intrinsics/report.md   an exoskeleton design with its uncertainty"
 
 # the validation experiments of docs/model.md section 8 (analysis/validate_*.ini), with the human and
 # brook sets, into outputs/validation/report.md

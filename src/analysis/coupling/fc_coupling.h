@@ -71,6 +71,8 @@ void fc_coupling_free(fc_coupling *c);
 /* a crossing's signed moment arms (a table's points, or the constant or linear form's arm at zero
    angle) in *a: their count, 0 for a form without one */
 int fc_coupling_signed_arms(const fc_cross *c, const double **a);
+/* the headline numbers for the terminal: the slopes over the fingers and on the other sets */
+void fc_coupling_headline(FILE *f, const fc_model *m, const fc_coupling *c);
 int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv, const char *dir, const char *name,
                       char *err, size_t errsz);
 

@@ -254,3 +254,22 @@ bad:
   snprintf(err, errsz, "%s: cannot write", p);
   return -1;
 }
+
+void fc_coupling_headline(FILE *f, const fc_model *m, const fc_coupling *c) {
+  int nok = 0;
+  for (int i = 0; i < c->nf; i++) nok += c->ok[i] == 1;
+  fprintf(f, "PIP:DIP coupling (FDP %.3g mm, then ED %.3g mm), %d perturbed fingers of %s (%d completed):\n",
+          c->pull_fdp, c->pull_ed, c->nf, m->name, nok);
+  fprintf(f, "  DIP:PIP slope of the flexion: nominal %.3f; fingers p5 %.3f, median %.3f, p95 %.3f\n", c->slope_nominal,
+          c->slope_p5, c->slope_med, c->slope_p95);
+  if (c->set_n) {
+    fprintf(f, "  nominal slope on other parameter sets:");
+    const int ns = c->set_n - c->set_ndraw;
+    for (int s = 0; s < ns; s++) fprintf(f, "%s %s %.3f", s ? ";" : "", c->set_name[s], c->set_slope[s]);
+    if (c->set_ndraw) fprintf(f, "; %d posterior draws (uncertainty.csv)", c->set_ndraw);
+    fputc('\n', f);
+  }
+  if (c->nflip_fingers || c->nclip_fingers)
+    fprintf(f, "  %d fingers had a moment arm turn sign, %d a joint stiffness floored (report.md)\n", c->nflip_fingers,
+            c->nclip_fingers);
+}

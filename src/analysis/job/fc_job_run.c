@@ -155,6 +155,7 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
       fc_json_int(&js, "failed", mp.nfail);
       fc_json_end(&js);
     }
+    if (out && !j->json) fc_map_headline(out, &m, &mp);
     fc_map_free(&mp);
     if (out) fprintf(out, "results in %s/\n", dir);
     rc = FC_RC_OK;
@@ -252,6 +253,7 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
       for (int q = 0; q < 7; q++) fc_json_numf(&js, key[q], "%.6g", val[q]);
       fc_json_end(&js);
     }
+    if (write_files && !j->json && out) fc_reach_headline(out, &m, &r);
     fc_reach_free(&r);
   } else {
     fc_coupling c;
@@ -309,6 +311,7 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
       fc_json_int(&js, "fingers_stiffness_floored", c.nclip_fingers);
       fc_json_end(&js);
     }
+    if (write_files && !j->json && out) fc_coupling_headline(out, &m, &c);
     fc_coupling_free(&c);
   }
   rc = FC_RC_IO;

@@ -63,6 +63,8 @@ void fc_map_free(fc_map *r);
 /* sets (NULL or none): the other parameter sets on which a static map's headline postures are
    asked again (fc_sets.h), for the report's spread and uncertainty.csv */
 struct fc_sets_s;
+/* the headline numbers for the terminal: the largest palmar, dorsal and distal forces and where */
+void fc_map_headline(FILE *f, const fc_model *m, const fc_map *r);
 int fc_map_write(const fc_model *m, const fc_map *r, const struct fc_sets_s *sets, const fc_prov *pv, const char *dir,
                  const char *name, char *err, size_t errsz);
 

@@ -315,3 +315,25 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
   }
   return 0;
 }
+
+void fc_map_headline(FILE *f, const fc_model *m, const fc_map *r) {
+  const int n = r->nm * r->np;
+  fprintf(f, "%s force set over %d postures (MCP %g..%g, PIP %g..%g by %g deg; %s) of %s:\n",
+          r->use_static ? "static" : "compliant", n, r->mcp0, r->mcp0 + (r->nm - 1) * r->step, r->pip0,
+          r->pip0 + (r->np - 1) * r->step, r->step, r->dip_fixed ? "DIP fixed" : "DIP from PIP", m->name);
+  static const int qs[3] = {FC_MAP_PALMAR, FC_MAP_DORSAL, FC_MAP_DISTAL};
+  static const char *const qn[3] = {"palmar", "dorsal", "distal"};
+  for (int k = 0; k < 3; k++) {
+    int best = -1;
+    for (int i = 0; i < n; i++) {
+      const double v = r->val[i * FC_MAP_NQ + qs[k]];
+      if (r->ok[i] && isfinite(v) && (best < 0 || v > r->val[best * FC_MAP_NQ + qs[k]])) best = i;
+    }
+    if (best < 0) fprintf(f, "  largest %-7s none over the grid\n", qn[k]);
+    else
+      fprintf(f, "  largest %-7s %8.4g N at MCP %g, PIP %g, DIP %.4g deg\n", qn[k],
+              r->val[best * FC_MAP_NQ + qs[k]], r->mcp0 + (best / r->np) * r->step, r->pip0 + (best % r->np) * r->step,
+              r->dip[best]);
+  }
+  if (r->nfail) fprintf(f, "  %d postures failed (report.md)\n", r->nfail);
+}

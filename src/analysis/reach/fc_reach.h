@@ -49,6 +49,8 @@ void fc_reach_free(fc_reach *r);
 /* the 2-D convex hull of columns a and b of n points (stride doubles apart), both times scale: its
    area, and (poly not NULL) its vertices, at most 512, into poly (x, y pairs) and their count *np */
 double fc_reach_hull2(const double *pts, int n, int stride, int a, int b, double scale, double *poly, int *np);
+/* the headline numbers for the terminal: the joint ranges reached, the hulls' areas and volumes */
+void fc_reach_headline(FILE *f, const fc_model *m, const fc_reach *r);
 int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name,
                    char *err, size_t errsz);
 

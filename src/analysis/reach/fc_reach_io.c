@@ -152,3 +152,29 @@ bad:
   snprintf(err, errsz, "%s: cannot write", p);
   return -1;
 }
+
+void fc_reach_headline(FILE *f, const fc_model *m, const fc_reach *r) {
+  (void)m;
+  double lo[FC_NJ], hi[FC_NJ];
+  int nok = 0;
+  for (int j = 0; j < FC_NJ; j++) {
+    lo[j] = INFINITY;
+    hi[j] = -INFINITY;
+  }
+  for (int i = 0; i < r->n; i++) {
+    if (r->status[i] != FC_CONVERGED) continue;
+    nok++;
+    for (int j = 0; j < FC_NJ; j++) {
+      const double d = r->q[4 * i + j] * 180.0 / M_PI;
+      lo[j] = fmin(lo[j], d);
+      hi[j] = fmax(hi[j], d);
+    }
+  }
+  fprintf(f, "reachable set of %d %s samples (%d converged):\n", r->n, r->excursion ? "excursion" : "tension", nok);
+  if (!nok) return;
+  fprintf(f, "  joint ranges (deg): ab %.1f..%.1f, MCP %.1f..%.1f, PIP %.1f..%.1f, DIP %.1f..%.1f\n", lo[0], hi[0],
+          lo[1], hi[1], lo[2], hi[2], lo[3], hi[3]);
+  fprintf(f, "  PIP:DIP hull %.4g deg^2, MCP:PIP hull %.4g deg^2, MCP-PIP-DIP hull %.4g deg^3\n", r->area_pd_deg2,
+          r->area_mp_deg2, r->vol_mpd_deg3);
+  fprintf(f, "  fingertip workspace %.4g mm^3 (sagittal %.4g mm^2)\n", r->vol_tip_mm3, r->area_sag_mm2);
+}
