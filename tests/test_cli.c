@@ -249,6 +249,16 @@ static void test_run_every_example(void **unused) {
     /* the default map's grid is coarser here (its 5 deg grid takes 20 s) */
     snprintf(args, sizeof args, "run %s --out %s%s", path, out, fc_file_has(path, "type = map") ? " --step 30" : "");
     if (run(args, buf, sizeof buf) != 0) fail_msg("'%s' failed: %s", args, buf);
+    /* an analysis's headline numbers come before where its results are */
+    static const char *const head[][2] = {{"type = forces", "strict maxima, static set exact"},
+                                          {"type = reach", "  joint ranges (deg): ab "},
+                                          {"type = coupling", "  DIP:PIP slope of the flexion: nominal "},
+                                          {"type = map", "  largest palmar "}};
+    for (int h = 0; h < FC_N(head); h++) {
+      if (!fc_file_has(path, head[h][0])) continue;
+      const char *at = strstr(buf, head[h][1]), *res = strstr(buf, "results in ");
+      if (!at || !res || at > res) fail_msg("'%s': no headline '%s' before its results: %s", args, head[h][1], buf);
+    }
     char mark[800];
     snprintf(mark, sizeof mark, "%s/.fingercap-output", out);
     struct stat st;
