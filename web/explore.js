@@ -129,7 +129,7 @@ function drawSets() {
   const tip = V(state.geometry.tip_mm);
   // the sets drawn at a scale that makes the larger one 60 mm across (printed beside them)
   let fmax = 0;
-  for (const set of [forcesState.compliant, forcesState.static])
+  for (const set of [forcesState.compliant, forcesState.torque_map])
     if (set && set.vertices_N) for (const v of set.vertices_N) fmax = Math.max(fmax, Math.hypot(v[0], v[1], v[2]));
   const scale = fmax > 0 ? 60 / fmax : 1;
   $('forces_scale').textContent = `force sets drawn at ${scale.toPrecision(2)} mm per N from the fingertip`;
@@ -153,7 +153,7 @@ function drawSets() {
     }
   };
   if ($('show_compliant').checked) add(forcesState.compliant, 0x1565c0);
-  if ($('show_static').checked) add(forcesState.static, 0xef6c00);
+  if ($('show_static').checked) add(forcesState.torque_map, 0xef6c00);
 }
 
 function draw() { renderer.render(scene, camera); }
@@ -318,21 +318,24 @@ async function forces(t0) {
     const q = ['ab', 'mcp', 'pip', 'dip'].map((j) => state.q_deg[j].toFixed(6)).join(',');
     const c = $('contact').value === 'weld' ? 'weld' : 'pin';
     const set = $('show_static').checked ? 'both' : 'compliant';
-    forcesState = await getJSON(`/api/forces?model=${encodeURIComponent($('model').value)}&posture=${q}&contact=${c}&set=${set}`);
+    const wo = $('without').value.trim();
+    forcesState = await getJSON(`/api/forces?model=${encodeURIComponent($('model').value)}&posture=${q}&contact=${c}&set=${set}` +
+      (wo ? `&without=${encodeURIComponent(wo)}` : ''));
     drawSets();
     draw();
     await afterFrame();
     window.fcTimings.forces.push(performance.now() - t0);
     const lines = [];
     const maxima = (m) => Object.entries(m).map(([k, v]) => `${k} ${v ? v.force.toFixed(2) : 'none'}`).join(', ');
-    for (const [label, s] of [['compliant', forcesState.compliant], ['static', forcesState.static]]) {
+    if (wo) lines.push(`without ${wo}`);
+    for (const [label, s] of [['compliant', forcesState.compliant], ['static', forcesState.torque_map]]) {
       if (!s || (label === 'static' && !$('show_static').checked) || (label === 'compliant' && !$('show_compliant').checked)) continue;
       /* the static set drawn is the torque map's (one slack pattern's linear map, a tangent that
          follows the sliders); its strict maxima can miss the exact ones, listed beside it */
       const name = label === 'static' ? 'static (torque map of 10 N)' : label;
       lines.push(`${name}: volume ${Number(s.volume_N3).toPrecision(4)} N^3; strict maxima (N): ${maxima(s.max_strict_N)}`);
-      if (label === 'static' && forcesState.static_exact)
-        lines.push(`static strict maxima exact over the slack patterns (N): ${maxima(forcesState.static_exact.max_strict_N)}`);
+      if (label === 'static' && forcesState.exact)
+        lines.push(`exact static strict maxima over the slack patterns (N): ${maxima(forcesState.exact.max_strict_N)}`);
     }
     $('forces_info').textContent = lines.join(' | ');
     $('cmdline_forces').value = forcesState.command;
@@ -451,6 +454,7 @@ async function start() {
   $('posture').onchange = () => { anglesFromPosture(); solve(performance.now()); };
   for (const j of ['ab', 'mcp', 'pip', 'dip']) $('q_' + j).onchange = () => { $('posture').value = '(angles)'; solve(performance.now()); };
   for (const id of ['lock', 'contact', 'friction']) $(id).onchange = () => solve(performance.now());
+  $('without').onchange = () => { if ($('show_compliant').checked || $('show_static').checked) forces(performance.now()); };
   $('show_compliant').onchange = $('show_static').onchange = () => { if (!$('show_compliant').checked && !$('show_static').checked) { forcesState = null; drawSets(); draw(); } else forces(performance.now()); };
   $('show_reach').onchange = () => reach();
   await solve(performance.now());

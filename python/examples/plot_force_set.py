@@ -35,7 +35,7 @@ m = fingercap.Model.builtin("human")
 f = m.forces("flexed", contact="pin")
 fig, axes = plt.subplots(1, 3, figsize=(12, 4))
 for ax, (i, j, name) in zip(axes, [(0, 1, "x-y"), (0, 2, "x-z"), (1, 2, "y-z")]):
-    for s, colour, label in [(f.compliant, "tab:blue", "compliant"), (f.static, "tab:orange", "static")]:
+    for s, colour, label in [(f.compliant, "tab:blue", "compliant"), (f.torque_map, "tab:orange", "static (torque map)")]:
         if s is None:
             continue
         h = hull2(s.vertices_N[:, [i, j]])

@@ -11,8 +11,10 @@ numpy arrays.
     w = m.solve(FDP="weight:20", start="flexed", contact="pin")
     w.tip_force_N                                       # tared, base frame
     f = m.forces("flexed", contact="pin")
-    f.compliant.vertices_N, f.compliant.volume_N3, f.static_exact.max_strict_N["palmar"]
-    f.static.vertices_N                                 # the torque map's static set (tangent)
+    f.compliant.vertices_N, f.compliant.volume_N3      # the compliant zonotope (tangent)
+    f.exact.max_strict_N["palmar"]                      # the static set exact over the slack patterns
+    f.torque_map.vertices_N                             # the static set's torque-map tangent
+    p = m.forces("flexed", without="LUM,DI,PI")         # the intrinsics paralysed
     r = m.reach(samples=1000)                           # the reachable (PIP, DIP) region
     c = m.coupling(fingers=20)                          # PIP:DIP slopes and envelope
 
@@ -164,15 +166,20 @@ class ForceSet:
         self.support_N = dict(doc["support_N"])
 
 
-class StaticExact:
-    """The static set's strict maxima exact over the extensor network's slack patterns (the
-    figures `fingercap forces` reports as the static set's): max_strict_N (direction -> N, None
-    where there is none), slack (direction -> the slack elements at the optimum), tensions_N
-    (direction -> tendon -> N) and patterns (how many slack patterns the tension box reaches)."""
+class ExactSet:
+    """The static set exact over the extensor network's slack patterns (the figures `fingercap
+    forces` reports as the static set's): max_strict_N (direction -> N, None where there is none),
+    slack (direction -> the slack elements at the optimum), tensions_N (direction -> tendon -> N),
+    patterns (how many slack patterns the tension box reaches), why_none (direction -> why there is
+    no maximum). Here (a tangent answer, the same as the explorer's) only the maxima are computed:
+    polytope is False and the whole set is `fingercap forces`'."""
 
     def __init__(self, doc):
         self.raw = doc
         self.patterns = doc.get("patterns")
+        self.polytope = doc.get("polytope", False)
+        self.why_none = dict(doc.get("why_none", {}))
+        self.vertices_N = np.array(doc["vertices_N"], dtype=float).reshape(-1, 3) if "vertices_N" in doc else None
         m = doc["max_strict_N"]
         self.max_strict_N = {k: (v["force"] if v else None) for k, v in m.items()}
         self.slack = {k: (v["slack"] if v else None) for k, v in m.items()}
@@ -180,19 +187,19 @@ class StaticExact:
 
 
 class Forces:
-    """The force sets at a posture, as `fingercap forces --json` prints them: compliant (the
-    zonotope of the tangent map) and static (the torque map of uniform 10 N, one slack pattern's
-    linear map; None where the static set does not exist: a straight finger), and static_exact
-    (the static strict maxima exact over the slack patterns; None where there is no static set).
-    The torque map's maxima can miss the exact ones by up to a newton: static_exact.max_strict_N
-    is the static maximum a report names."""
+    """The force sets at a posture, named as `fingercap forces --json` and the explorer name them:
+    compliant (the zonotope of the tangent map, ForceSet), exact (the static set exact over the
+    slack patterns, ExactSet; None where the static set does not exist: a straight finger) and
+    torque_map (the static set's tangent, the torque map of uniform 10 N: one slack pattern's linear
+    map, ForceSet; None where there is no static set). The torque map's maxima can miss the exact
+    ones by up to a newton: exact.max_strict_N is the static maximum a report names."""
 
     def __init__(self, doc):
         self.raw = doc
         self.posture_deg = np.array([doc["posture_deg"][j] for j in JOINTS])
         self.compliant = ForceSet(doc["compliant"])
-        self.static = ForceSet(doc["static"]) if doc.get("static") else None
-        self.static_exact = StaticExact(doc["static_exact"]) if doc.get("static_exact") else None
+        self.exact = ExactSet(doc["exact"]) if doc.get("exact") else None
+        self.torque_map = ForceSet(doc["torque_map"]) if doc.get("torque_map") else None
         self.command = doc["command"]
 
 
@@ -273,9 +280,15 @@ class Model:
             raise NotConverged("solve did not converge (%s, residual %g): no result is reported" % (doc.get("status"), doc.get("residual", float("nan"))))
         return State(doc)
 
-    def forces(self, posture, contact="pin", which="both"):
-        """the feasible fingertip force sets at a posture (a name or four angles)"""
-        return Forces(_call("forces", model=self.name, posture=_posture(posture), contact=contact, set=which))
+    def forces(self, posture, contact="pin", which="both", without=None):
+        """the feasible fingertip force sets at a posture (a name or four angles), in newtons, base
+        frame: contact "pin" (default) or "weld"; which "both" (default), "compliant" or "torque_map"
+        (the exact static maxima always come); without: tendons taken out (paralysed: their tension
+        held at the 1 mN floor), a list or "LUM,DI,PI", as `fingercap forces --without`"""
+        args = {"model": self.name, "posture": _posture(posture), "contact": contact, "set": which}
+        if without:
+            args["without"] = without if isinstance(without, str) else ",".join(without)
+        return Forces(_call("forces", **args))
 
     def coupling(self, fingers=20, seed=1, arm_sd=0.2, stiff_sd=0.14, arm_pm=0.0, stiff_pm=0.0, steps=60):
         """the PIP:DIP coupling of fingers perturbed around this one (finger 0 the nominal one): by

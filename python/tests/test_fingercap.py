@@ -65,15 +65,35 @@ def test_forces_equal_cli():
     assert f.compliant.vertices_N.shape[1] == 3 and len(f.compliant.vertices_N) >= 8
     # every vertex of the compliant set is inside its own support bounds
     assert f.compliant.vertices_N[:, 0].max() <= f.compliant.support_N["+x"] + 1e-9
-    assert f.static is not None and f.static.volume_N3 > 0
+    assert f.torque_map is not None and f.torque_map.volume_N3 > 0
     # the exact static maxima are the command line's, with their slack elements and tensions; at
-    # this posture the exact palmar maximum is above the torque map's (4.25 against 4.01 N)
-    ex = ref["static_exact"]["max_strict_N"]
+    # this posture the exact palmar maximum is above the torque map's
+    ex = ref["exact"]["max_strict_N"]
     for d in ("palmar", "dorsal", "radial", "ulnar", "distal", "proximal"):
-        assert f.static_exact.max_strict_N[d] == pytest.approx(ex[d]["force"], rel=1e-9)
-        assert f.static_exact.slack[d] == ex[d]["slack"]
-        assert f.static_exact.tensions_N[d]["ED"] == pytest.approx(ex[d]["tensions_N"]["ED"], rel=1e-9)
-    assert f.static_exact.max_strict_N["palmar"] > f.static.max_strict_N["palmar"] + 0.1
+        assert f.exact.max_strict_N[d] == pytest.approx(ex[d]["force"], rel=1e-9)
+        assert f.exact.slack[d] == ex[d]["slack"]
+        assert f.exact.tensions_N[d]["ED"] == pytest.approx(ex[d]["tensions_N"]["ED"], rel=1e-9)
+    assert f.exact.max_strict_N["palmar"] > f.torque_map.max_strict_N["palmar"] + 0.1
+    assert ref["exact"]["polytope"] and not f.exact.polytope and f.exact.vertices_N is None
+
+
+def test_forces_paralysed_equal_cli():
+    """the intrinsics paralysed: the same sets as fingercap forces --without, and smaller than the whole finger's"""
+    m = fingercap.Model.builtin("human")
+    whole = m.forces("flexed")
+    f = m.forces("flexed", without=["LUM", "DI", "PI"])
+    ref = cli("forces", "--posture", "flexed", "--samples", "1", "--without", "LUM,DI,PI", "--json")
+    assert f.compliant.volume_N3 == pytest.approx(ref["compliant"]["volume_N3"], rel=1e-9)
+    assert f.compliant.volume_N3 < 0.8 * whole.compliant.volume_N3
+    for d in ("palmar", "distal"):
+        r = ref["exact"]["max_strict_N"][d]
+        assert (f.exact.max_strict_N[d] is None) == (r is None)
+        if r:
+            assert f.exact.max_strict_N[d] == pytest.approx(r["force"], rel=1e-9)
+            assert f.exact.tensions_N[d]["LUM"] == pytest.approx(0.001, abs=1e-9)
+    assert "--without LUM,DI,PI" in f.command
+    with pytest.raises(fingercap.Error, match="XYZ"):
+        m.forces("flexed", without="XYZ")
 
 
 def test_example_plots(tmp_path):

@@ -9,7 +9,7 @@ PREFIX ?= /usr/local
 SHARE  := $(DESTDIR)$(PREFIX)/share/fingercap
 THREE_FILES := build/three.module.js examples/jsm/controls/OrbitControls.js examples/jsm/geometries/ConvexGeometry.js \
                examples/jsm/math/ConvexHull.js LICENSE package.json
-DOCS := README.md docs/model.md docs/population.md LICENSE
+DOCS := README.md docs/model.md docs/population.md docs/glossary.md LICENSE
 $(B)fingercap.1: $(B)fingercap
 	$(B)fingercap --manual > $@.tmp && mv $@.tmp $@
 

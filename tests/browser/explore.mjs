@@ -155,8 +155,29 @@ async function run() {
     {
       /* beside the torque map's maxima, the exact static ones (above it at this posture's palmar) */
       const t = await page.textContent('#forces_info');
-      const ex = /exact over the slack patterns \(N\): palmar ([0-9.]+)/.exec(t), tm = /torque map of 10 N\): volume [^;]*; strict maxima \(N\): palmar ([0-9.]+)/.exec(t);
+      const ex = /exact static strict maxima over the slack patterns \(N\): palmar ([0-9.]+)/.exec(t), tm = /torque map of 10 N\): volume [^;]*; strict maxima \(N\): palmar ([0-9.]+)/.exec(t);
       check(ex && tm && Number(ex[1]) > 0 && Number(tm[1]) > 0, `the exact static maxima shown beside the torque map's (${t})`);
+    }
+    {
+      /* paralysis: the intrinsics taken out, as fingercap forces --without takes them out; the exact palmar
+         maximum the page shows is the command line's */
+      await page.fill('#without', 'LUM,DI,PI');
+      await page.dispatchEvent('#without', 'change');
+      await page.waitForFunction(() => /without LUM,DI,PI/.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });
+      await page.waitForFunction(() => /exact static strict maxima/.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });
+      const t = await page.textContent('#forces_info');
+      const ref = cli('forces', '--posture', post, '--contact', 'pin', '--samples', '1', '--without', 'LUM,DI,PI', '--json');
+      const pv = Number(/compliant: volume ([0-9.e+]+)/.exec(t)[1]);
+      check(Math.abs(pv - ref.compliant.volume_N3) <= 2e-3 * ref.compliant.volume_N3,
+        'paralysed: the compliant volume is fingercap forces --without\'s', `${pv} vs ${ref.compliant.volume_N3}`);
+      const ex = /exact static strict maxima over the slack patterns \(N\): palmar ([0-9.]+|none)/.exec(t);
+      const rp = ref.exact.max_strict_N.palmar;
+      check(ex && (rp ? Math.abs(Number(ex[1]) - rp.force) < 0.006 : ex[1] === 'none'),
+        'paralysed: the exact palmar maximum is the command line\'s', `${ex && ex[1]} vs ${rp && rp.force}`);
+      check((await page.inputValue('#cmdline_forces')).includes('--without LUM,DI,PI'), 'the forces command box names the paralysis');
+      await page.fill('#without', '');
+      await page.dispatchEvent('#without', 'change');
+      await page.waitForFunction(() => !/without /.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });
     }
     await page.check('#show_reach');
     await page.waitForFunction(() => !document.getElementById('reach').hidden, null, { timeout: 20000 });

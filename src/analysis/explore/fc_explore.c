@@ -560,11 +560,12 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
 /* ---------------------------------------------------------------- /api/forces */
 
 static void api_forces(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
-  static const char *const known[] = {"model", "posture", "contact", "set", NULL};
+  static const char *const known[] = {"model", "posture", "contact", "set", "without", NULL};
   const fc_model *m = api_model(x, n, k, v, known, 0, out);
   if (!m) return;
   char err[1400];
-  const char *post = arg(n, k, v, "posture"), *contact = arg(n, k, v, "contact"), *set = arg(n, k, v, "set");
+  const char *post = arg(n, k, v, "posture"), *contact = arg(n, k, v, "contact"), *set = arg(n, k, v, "set"),
+             *wo = arg(n, k, v, "without");
   if (!post || !*post) {
     fc_http_error(out, 400, "posture: needed (a named posture or four angles ab,mcp,pip,dip)");
     return;
@@ -579,14 +580,39 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
     fc_http_error(out, 400, err);
     return;
   }
-  if (!contact || !strcmp(contact, "pin")) o.contact = FC_CONTACT_PIN;
-  else if (!strcmp(contact, "weld")) o.contact = FC_CONTACT_WELD;
-  else {
-    fc_http_error(out, 400, "contact: expected pin or weld");
-    return;
+  /* contact and without: the forces command's rows (fc_job_keys), their spellings and messages */
+  fc_job job;
+  fc_job_default(&job, FC_JOB_FORCES);
+  static const char *const rowarg[2][2] = {{"contact", "--contact"}, {"without", "--without"}};
+  const char *given[2] = {contact && *contact ? contact : NULL, wo && *wo ? wo : NULL};
+  for (int i = 0; i < 2; i++) {
+    if (!given[i]) continue;
+    char why[600];
+    const fc_key *row = fc_keys_find(fc_job_keys, rowarg[i][1], 1, fc_job_scope(FC_JOB_FORCES));
+    if (!row || fc_keys_apply(row, &job, given[i], why, sizeof why)) {
+      char msg[800];
+      snprintf(msg, sizeof msg, "%s: %s", rowarg[i][0], row ? why : "unknown");
+      fc_http_error(out, 400, msg);
+      return;
+    }
   }
-  if (set && strcmp(set, "compliant") && strcmp(set, "static") && strcmp(set, "both")) {
-    fc_http_error(out, 400, "set: expected compliant, static or both");
+  o.contact = job.contact;
+  for (int t = 0; t < m->nt; t++) {
+    const int kt = fc_known_tendon_index(m->tname[t]);
+    if (kt >= 0 && job.without[kt]) o.tlo[t] = o.thi[t] = m->fmin; /* held at the floor, as fingercap forces does */
+  }
+  for (int kt = 0; kt < FC_NT; kt++)
+    if (job.without[kt] && fc_tendon_index(m, fc_known_tendon[kt]) < 0) {
+      char names[160], msg[400];
+      fc_tendon_list(m, names, sizeof names);
+      snprintf(msg, sizeof msg, "without: %s is not a tendon of model %s (%s)", fc_known_tendon[kt], m->name, names);
+      fc_http_error(out, 400, msg);
+      return;
+    }
+  if (set && strcmp(set, "compliant") && strcmp(set, "torque_map") && strcmp(set, "both")) {
+    fc_http_error(out, 400,
+                  "set: expected compliant, torque_map or both (the explorer's static set is the torque map's tangent; "
+                  "fingercap forces gives the exact one)");
     return;
   }
   o.linear_only =
@@ -611,13 +637,19 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   FILE *cf = cmd_open(&c, &cl, "forces", arg(n, k, v, "model"));
   fprintf(cf, " --posture ");
   shell_word(cf, post);
-  fprintf(cf, " --contact %s --json", o.contact == FC_CONTACT_WELD ? "weld" : "pin");
+  fprintf(cf, " --contact %s", o.contact == FC_CONTACT_WELD ? "weld" : "pin");
+  if (given[1]) {
+    fprintf(cf, " --without ");
+    shell_word(cf, given[1]);
+  }
+  fprintf(cf, " --json");
   fclose(cf);
   snprintf(cmd, sizeof cmd, "%s", c);
   free(c);
   fc_json_str(j, "definition",
-              "the tangent sets at the posture: the compliant zonotope and the static set of the torque map (fingercap "
-              "forces adds the full model's corners and samples and the exact static set)");
+              "the tangent sets at the posture: the compliant zonotope and the torque map's static set, with the exact "
+              "static set's strict maxima (fingercap forces adds the full model's corners and samples and the whole "
+              "exact set)");
   fc_json_str(j, "command", cmd);
   fc_json_end(j);
   fc_forces_free(&r);

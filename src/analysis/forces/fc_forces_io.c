@@ -357,8 +357,10 @@ static void posture_deg(fc_json *j, const char *key, const double *q) {
   fc_json_end(j);
 }
 
-static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode) {
-  const fc_fset *fs = mode ? fc_forces_static_shown(r) : &r->compliant;
+/* the polytope fields of one set: which 0 the compliant zonotope, 1 the exact static set, 2 the torque
+   map's tangent static set */
+static void json_polytope(fc_json *j, const fc_model *m, const fc_forces *r, int which) {
+  const fc_fset *fs = which == 0 ? &r->compliant : which == 1 ? &r->stat_exact : &r->stat;
   const fc_forces_summary s = fs->sum;
   fc_json_numf(j, "volume_N3", "%.9g", fs->hull.volume);
   fc_json_numf(j, "area_N2", "%.9g", fs->hull.area);
@@ -371,18 +373,20 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
     fc_json_end(j);
   }
   fc_json_end(j);
-  fc_json_obj(j, "max_strict_N");
-  for (int k = 0; k < 6; k++) {
-    if (!s.strict_ok[k]) {
-      fc_json_null(j, fc_kin_strict_name[k]);
-      continue;
+  if (which != 1) { /* the exact set's maxima are the slack patterns' (below) */
+    fc_json_obj(j, "max_strict_N");
+    for (int k = 0; k < 6; k++) {
+      if (!s.strict_ok[k]) {
+        fc_json_null(j, fc_kin_strict_name[k]);
+        continue;
+      }
+      fc_json_obj(j, fc_kin_strict_name[k]);
+      fc_json_numf(j, "force", "%.9g", s.strict[k]);
+      tensions(j, "tensions_N", m, s.strict_t[k]);
+      fc_json_end(j);
     }
-    fc_json_obj(j, fc_kin_strict_name[k]);
-    fc_json_numf(j, "force", "%.9g", s.strict[k]);
-    tensions(j, "tensions_N", m, s.strict_t[k]);
     fc_json_end(j);
   }
-  fc_json_end(j);
   static const char *sn[6] = {"+x", "-x", "+y", "-y", "+z", "-z"};
   fc_json_obj(j, "support_N");
   for (int k = 0; k < 6; k++) {
@@ -399,8 +403,8 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
     fc_json_end(j);
     for (int w = 0; w < 2; w++) {
       double v, t[FC_NT];
-      int st = mode ? fc_forces_static_min_effort(m, r, r->opt.target, w, &v, t)
-                    : fc_forces_fmap_min_effort(&fs->map, r->opt.target, m->fmax, w, &v, t);
+      int st = which == 1 ? fc_forces_static_min_effort(m, r, r->opt.target, w, &v, t)
+                          : fc_forces_fmap_min_effort(&fs->map, r->opt.target, m->fmax, w, &v, t);
       if (st) {
         fc_json_null(j, obj[w]);
         continue;
@@ -412,16 +416,7 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
     }
     fc_json_end(j);
   }
-  if (mode) {
-    fc_json_bool(j, "exact", r->have_exact_set);
-    if (r->have_exact_set) {
-      fc_json_int(j, "directions", r->exact_ndir);
-      fc_json_obj(j, "torque_map");
-      fc_json_numf(j, "volume_N3", "%.9g", r->stat.hull.volume);
-      fc_json_int(j, "vertices", r->stat.hull.nv);
-      fc_json_end(j);
-    }
-  } else {
+  if (which == 0) {
     fc_json_obj(j, "map");
     fc_json_arr(j, "G");
     for (int c = 0; c < 3; c++) {
@@ -442,6 +437,41 @@ static void json_set(fc_json *j, const fc_model *m, const fc_forces *r, int mode
     fc_json_numf(j, "largest_corner_deviation_N", "%.6g", fs->check_dev);
     fc_json_end(j);
   }
+}
+
+/* the exact static set: its strict maxima over the network's slack patterns (always), and the whole
+   polytope where it was computed (fingercap forces; not the explorer's or a compliant map's tangent
+   answers) */
+static void json_exact(fc_json *j, const fc_model *m, const fc_forces *r) {
+  fc_json_int(j, "patterns", r->exact_npat);
+  fc_json_str(j, "ab", r->opt.ab_mode == 1 ? "held" : r->opt.ab_mode == 2 ? "tol" : "free");
+  if (r->opt.ab_mode == 2) fc_json_numf(j, "ab_tol_deg", "%g", r->opt.ab_deg);
+  fc_json_numf(j, "ab_tol_Nmm", "%.6g", isfinite(fc_forces_ab_tol(m, &r->opt)) ? fc_forces_ab_tol(m, &r->opt) : -1);
+  fc_json_obj(j, "why_none");
+  for (int k = 0; k < 6; k++)
+    if (!r->exact_ok[k]) fc_json_str(j, fc_kin_strict_name[k], r->exact_why[k]);
+  fc_json_end(j);
+  fc_json_obj(j, "max_strict_N");
+  for (int k = 0; k < 6; k++) {
+    if (!r->exact_ok[k]) {
+      fc_json_null(j, fc_kin_strict_name[k]);
+      continue;
+    }
+    fc_json_obj(j, fc_kin_strict_name[k]);
+    fc_json_numf(j, "force", "%.9g", r->exact[k]);
+    fc_json_str(j, "slack", r->exact_slack[k]);
+    tensions(j, "tensions_N", m, r->exact_t[k]);
+    fc_json_end(j);
+  }
+  fc_json_end(j);
+  fc_json_bool(j, "polytope", r->have_exact_set);
+  if (r->have_exact_set) {
+    fc_json_int(j, "directions", r->exact_ndir);
+    json_polytope(j, m, r, 1);
+  } else
+    fc_json_str(j, "polytope_why",
+                "only the strict maxima were computed here (a tangent answer: the explorer's, a design's); fingercap "
+                "forces gives the whole exact set");
 }
 
 /* direction k's values over the named sets (min, max) and the posterior draws (p05, p50, p95; NAN
@@ -538,43 +568,24 @@ void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
   fc_json_numf(j, "k_env_N_per_mm", "%g", r->opt.k_env);
   fc_json_numf(j, "k_rot_Nmm_per_rad", "%g", m->k_rot);
   fc_json_obj(j, "compliant");
-  json_set(j, m, r, 0);
+  json_polytope(j, m, r, 0);
   fc_json_end(j);
   if (r->stat_undefined) {
-    fc_json_null(j, "static");
+    fc_json_null(j, "exact");
+    fc_json_null(j, "torque_map");
     fc_json_str(j, "static_undefined",
                 "the fingertip Jacobian has rank 2 at this posture (J^T f = tau has no solution for a general tau)");
-  } else {
-    fc_json_obj(j, "static");
-    json_set(j, m, r, 1);
-    fc_json_end(j);
-    char fw[600];
-    flat_why(m, r, fw, sizeof fw);
-    if (fw[0]) fc_json_str(j, "static_flat_why", fw);
-    fc_json_obj(j, "static_exact");
-    fc_json_int(j, "patterns", r->exact_npat);
-    fc_json_str(j, "ab", r->opt.ab_mode == 1 ? "held" : r->opt.ab_mode == 2 ? "tol" : "free");
-    if (r->opt.ab_mode == 2) fc_json_numf(j, "ab_tol_deg", "%g", r->opt.ab_deg);
-    fc_json_numf(j, "ab_tol_Nmm", "%.6g", isfinite(fc_forces_ab_tol(m, &r->opt)) ? fc_forces_ab_tol(m, &r->opt) : -1);
-    fc_json_obj(j, "why_none");
-    for (int k = 0; k < 6; k++)
-      if (!r->exact_ok[k]) fc_json_str(j, fc_kin_strict_name[k], r->exact_why[k]);
-    fc_json_end(j);
-    fc_json_obj(j, "max_strict_N");
-    for (int k = 0; k < 6; k++) {
-      if (!r->exact_ok[k]) {
-        fc_json_null(j, fc_kin_strict_name[k]);
-        continue;
-      }
-      fc_json_obj(j, fc_kin_strict_name[k]);
-      fc_json_numf(j, "force", "%.9g", r->exact[k]);
-      fc_json_str(j, "slack", r->exact_slack[k]);
-      tensions(j, "tensions_N", m, r->exact_t[k]);
-      fc_json_end(j);
-    }
-    fc_json_end(j);
-    fc_json_end(j);
+    return;
   }
+  fc_json_obj(j, "exact");
+  json_exact(j, m, r);
+  fc_json_end(j);
+  fc_json_obj(j, "torque_map");
+  json_polytope(j, m, r, 2);
+  fc_json_end(j);
+  char fw[600];
+  flat_why(m, r, fw, sizeof fw);
+  if (fw[0]) fc_json_str(j, "static_flat_why", fw);
 }
 
 int fc_forces_write(const fc_model *m, const fc_forces *r, const fc_prov *pv, const char *dir, const char *name,
