@@ -1049,116 +1049,14 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
   if (!file) return bad("design: missing DESIGN.ini (see fingercap design --help)%s%s", "", "");
   int wk = wrong_kind("design", file, "design");
   if (wk) return wk;
-  /* the file names its model, and its postures are read with it: read once for the name */
-  fc_model m;
-  fc_design_in *d = calloc(1, sizeof *d);
-  fc_design_out *r = calloc(1, sizeof *r);
-  if (!d || !r) {
-    free(d);
-    free(r);
-    return bad("out of memory%s%s", "", "");
-  }
-  int rc = EXIT_BADINPUT;
-  if (fc_design_load(file, NULL, d, err, sizeof err)) goto bad_in; /* the model's name only */
-  if (model) snprintf(d->model, sizeof d->model, "%s", model);
-  {
-    char keep[512];
-    snprintf(keep, sizeof keep, "%s", d->model);
-    if (fc_model_open(&m, keep, err, sizeof err)) goto bad_in;
-    if (fc_design_load(file, &m, d, err, sizeof err)) {
-      fc_model_free(&m);
-      goto bad_in;
-    }
-    snprintf(d->model, sizeof d->model, "%s", keep);
-  }
-  fc_prov_model(pv, m.name, m.checksum, 0);
-  if (fc_design_run(&m, d, r, err, sizeof err)) {
-    fc_model_free(&m);
-    fprintf(stderr, "fingercap: design: %s\n", err);
-    free(d);
-    free(r);
-    return EXIT_NOCONV;
-  }
-  /* the same file on the other parameter sets (--compare A,B; default the shipped human and
-     human-fit; "none" for the model alone): the answer's spread over the model's uncertainty */
-  fc_design_sets u;
-  memset(&u, 0, sizeof u);
-  fc_design_out *ro[FC_DES_MAXSETS] = {0};
-  fc_design_in *dd = calloc(1, sizeof *dd);
-  u.n = 1;
-  snprintf(u.name[0], sizeof u.name[0], "%s", m.name);
-  u.checksum[0] = m.checksum;
-  u.out[0] = r;
-  /* the same file on the other sets: by name (--compare A,B; default the shipped human and
-     human-fit; "none" for the model alone), then the fit's posterior draws (--posterior DIR) */
-  fc_sets os;
-  if (fc_sets_open(&os, &m, sets, post, err, sizeof err)) {
-    fc_model_free(&m);
-    free(dd);
-    free(d);
-    free(r);
-    return bad("%s%s", err, "");
-  }
-  snprintf(u.posterior, sizeof u.posterior, "%s", os.posterior);
-  for (int k = 0; k < os.n && dd && u.n < FC_DES_MAXSETS; k++) {
-    ro[u.n] = calloc(1, sizeof *ro[u.n]);
-    if (!ro[u.n] || fc_design_load(file, &os.m[k], dd, err, sizeof err) ||
-        fc_design_run(&os.m[k], dd, ro[u.n], err, sizeof err)) {
-      fprintf(stderr, "fingercap: design: on set %s: %s\n", os.m[k].name, err);
-      fc_sets_free(&os);
-      fc_model_free(&m);
-      for (int i = 1; i < FC_DES_MAXSETS; i++) free(ro[i]);
-      free(dd);
-      free(d);
-      free(r);
-      return EXIT_NOCONV;
-    }
-    snprintf(u.name[u.n], sizeof u.name[0], "%s", os.m[k].name);
-    u.checksum[u.n] = os.m[k].checksum;
-    u.out[u.n] = ro[u.n];
-    u.n++;
-    u.ndraw += k >= os.n - os.ndraw;
-  }
-  fc_sets_free(&os);
-  free(dd);
   char dir[700];
-  if (out) snprintf(dir, sizeof dir, "%s", out);
-  else snprintf(dir, sizeof dir, "outputs/design/%s", d->name);
-  fc_outdir od;
-  if (fc_outdir_begin(&od, dir, force, err, sizeof err)) {
-    fc_model_free(&m);
-    goto bad_in;
-  }
-  fc_design_figs *g = calloc(1, sizeof *g);
-  rc = !g || fc_design_figures(&m, d, r, g, err, sizeof err) ||
-               fc_design_write(&m, d, r, g, &u, pv, od.stage, err, sizeof err) ||
-               (u.n > 1 && fc_design_sets_write(d, &u, pv, od.stage, err, sizeof err)) ||
-               fc_outdir_commit(&od, pv, err, sizeof err)
-           ? EXIT_NOCONV
-           : 0;
-  free(g);
+  fc_rc rc = fc_design_job(file, model, sets, post, out, force, pv, stdout, dir, sizeof dir, err, sizeof err);
+  if (rc == FC_RC_BADINPUT) return bad("%s%s", err, "");
   if (rc) {
     fprintf(stderr, "fingercap: design: %s\n", err);
     fc_out_cleanup_all();
-    fc_outdir_abort(&od);
-  } else {
-    if (u.n > 1) {
-      char sent[4096];
-      fc_design_sets_sentence(d, &u, sent, sizeof sent);
-      printf("%s\n", sent);
-    }
-    printf("report in %s/report.md\n", dir);
   }
-  for (int k = 1; k < FC_DES_MAXSETS; k++) free(ro[k]);
-
-  fc_model_free(&m);
-  free(d);
-  free(r);
-  return rc;
-bad_in:
-  free(d);
-  free(r);
-  return bad("%s%s", err, "");
+  return exit_of(rc);
 }
 
 /* ------------------------------------------------------------------ fit */

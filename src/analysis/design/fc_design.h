@@ -12,8 +12,10 @@
 #define FC_DESIGN_H
 
 #include <stddef.h>
+#include <stdio.h>
 
 #include "fc_keys.h"
+#include "fc_rc.h"
 #include "fc_forces.h"
 #include "fc_sets.h"
 #include "fc_io.h"
@@ -122,5 +124,12 @@ int fc_design_sets_sentence(const fc_design_in *d, const fc_design_sets *u, char
 /* uncertainty.csv: output, model, value rows for every set, then the spread (min, max) over them */
 int fc_design_sets_write(const fc_design_in *d, const fc_design_sets *u, const fc_prov *pv, const char *dir, char *err,
                          size_t errsz);
+
+/* a design file run whole (fc_design_job.c): read with its model (model: another), computed on it and on the
+   other parameter sets (compare, posterior: fc_sets_open's), written into out (NULL: outputs/design/NAME; the
+   folder's name into dir) with its figures and report; the spread's sentence and the report's path on log
+   (NULL: nothing). FC_RC_OK, or a status with err. */
+fc_rc fc_design_job(const char *file, const char *model, const char *compare, const char *posterior, const char *out,
+                    int force, const fc_prov *pv, FILE *log, char *dir, size_t dirsz, char *err, size_t errsz);
 
 #endif

@@ -597,18 +597,13 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
     }
   }
   o.contact = job.contact;
-  for (int t = 0; t < m->nt; t++) {
-    const int kt = fc_known_tendon_index(m->tname[t]);
-    if (kt >= 0 && job.without[kt]) o.tlo[t] = o.thi[t] = m->fmin; /* held at the floor, as fingercap forces does */
+  int without[FC_NT];
+  if (fc_job_tensions(&job, m, o.tlo, o.thi, without, err, sizeof err)) { /* as fingercap forces takes them out */
+    char msg[1500];
+    snprintf(msg, sizeof msg, "without: %s", err);
+    fc_http_error(out, 400, msg);
+    return;
   }
-  for (int kt = 0; kt < FC_NT; kt++)
-    if (job.without[kt] && fc_tendon_index(m, fc_known_tendon[kt]) < 0) {
-      char names[160], msg[400];
-      fc_tendon_list(m, names, sizeof names);
-      snprintf(msg, sizeof msg, "without: %s is not a tendon of model %s (%s)", fc_known_tendon[kt], m->name, names);
-      fc_http_error(out, 400, msg);
-      return;
-    }
   if (set && strcmp(set, "compliant") && strcmp(set, "torque_map") && strcmp(set, "both")) {
     fc_http_error(out, 400,
                   "set: expected compliant, torque_map or both (the explorer's static set is the torque map's tangent; "

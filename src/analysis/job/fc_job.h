@@ -102,6 +102,11 @@ int fc_job_sets_opt(fc_job *j, const char *key, const char *val, char *err, size
 /* running an analysis job: every input checked first (model, posture, bounds,
  * counts), the output folder prepared only then, the analysis run and its files written. */
 
+/* the tension box of a job on model m: [floor, maximal force] unless its bounds say otherwise, a tendon
+   taken out (without) held at the floor (without[t] set); FC_RC_BADINPUT with err where a bound or a
+   removed tendon names no tendon of m, or a box is empty */
+fc_rc fc_job_tensions(const fc_job *j, const fc_model *m, double lo[FC_NT], double hi[FC_NT], int without[FC_NT],
+                      char *err, size_t errsz);
 /* FC_RC_OK, or what failed (fc_rc.h: bad input, not converged, out of memory, I/O) with err. The
    job's JSON (with json) and what it did (the folder written) go to out (NULL: nowhere); the
    library itself prints nothing. The files record prov's command line (NULL: none) with the

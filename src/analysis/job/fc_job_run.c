@@ -18,6 +18,42 @@
 #include "fc_coupling.h"
 #include "fc_reach.h"
 
+fc_rc fc_job_tensions(const fc_job *j, const fc_model *m, double lo[FC_NT], double hi[FC_NT], int without[FC_NT],
+                      char *err, size_t errsz) {
+  /* the job's settings are by known tendon name: each must name one of the model's tendons */
+  for (int k = 0; k < FC_NT; k++) {
+    if (isnan(j->tlo[k]) && isnan(j->thi[k]) && !j->without[k]) continue;
+    if (fc_tendon_index(m, fc_known_tendon[k]) < 0) {
+      char names[160];
+      fc_tendon_list(m, names, sizeof names);
+      snprintf(err, errsz, "tendon %s (in the bounds or without) is not a tendon of model %s (%s)", fc_known_tendon[k],
+               m->name, names);
+      return FC_RC_BADINPUT;
+    }
+  }
+  for (int t = 0; t < FC_NT; t++) {
+    lo[t] = hi[t] = 0;
+    without[t] = 0;
+  }
+  for (int t = 0; t < m->nt; t++) {
+    int k = fc_known_tendon_index(m->tname[t]);
+    double jlo = k >= 0 ? j->tlo[k] : NAN, jhi = k >= 0 ? j->thi[k] : NAN;
+    without[t] = k >= 0 && j->without[k];
+    lo[t] = isnan(jlo) ? m->fmin : (jlo < m->fmin ? m->fmin : jlo);
+    hi[t] = isnan(jhi) ? m->fmax[t] : jhi;
+    if (!(hi[t] >= lo[t])) {
+      char at[600];
+      fc_job_where(j->bsrc, k >= 0 ? (j->line_tlo[k] > j->line_thi[k] ? j->line_tlo[k] : j->line_thi[k]) : 0, at,
+                   sizeof at);
+      snprintf(err, errsz, "%sbounds of %s: %g..%g N is empty or reversed (the floor is %g N)", at, m->tname[t], lo[t],
+               hi[t], m->fmin);
+      return FC_RC_BADINPUT;
+    }
+    if (without[t]) lo[t] = hi[t] = m->fmin;
+  }
+  return FC_RC_OK;
+}
+
 fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, size_t errsz) {
   fc_prov pv[1] = {fc_prov_of(prov)}; /* the command line's, with the job's model and seed */
   if (j->type == FC_JOB_FIT)          /* the fit file names its base model; model = replaces it */
@@ -49,36 +85,9 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
   }
   double q[FC_NJ];
   char msg[1024];
-  // tension bounds: [1 mN, maximal force] unless given; a removed tendon is held at the floor
   double lo[FC_NT] = {0}, hi[FC_NT] = {0};
   int without[FC_NT] = {0};
-  /* the job's settings are by known tendon name: each must name one of the model's tendons */
-  for (int k = 0; k < FC_NT; k++) {
-    if (isnan(j->tlo[k]) && isnan(j->thi[k]) && !j->without[k]) continue;
-    if (fc_tendon_index(&m, fc_known_tendon[k]) < 0) {
-      char names[160];
-      fc_tendon_list(&m, names, sizeof names);
-      snprintf(err, errsz, "tendon %s (in the bounds or without) is not a tendon of model %s (%s)", fc_known_tendon[k],
-               m.name, names);
-      goto out;
-    }
-  }
-  for (int t = 0; t < m.nt; t++) {
-    int k = fc_known_tendon_index(m.tname[t]);
-    double jlo = k >= 0 ? j->tlo[k] : NAN, jhi = k >= 0 ? j->thi[k] : NAN;
-    without[t] = k >= 0 && j->without[k];
-    lo[t] = isnan(jlo) ? m.fmin : (jlo < m.fmin ? m.fmin : jlo);
-    hi[t] = isnan(jhi) ? m.fmax[t] : jhi;
-    if (!(hi[t] >= lo[t])) {
-      char at[600];
-      fc_job_where(j->bsrc, k >= 0 ? (j->line_tlo[k] > j->line_thi[k] ? j->line_tlo[k] : j->line_thi[k]) : 0, at,
-                   sizeof at);
-      snprintf(err, errsz, "%sbounds of %s: %g..%g N is empty or reversed (the floor is %g N)", at, m.tname[t], lo[t],
-               hi[t], m.fmin);
-      goto out;
-    }
-    if (without[t]) lo[t] = hi[t] = m.fmin;
-  }
+  if (fc_job_tensions(j, &m, lo, hi, without, err, errsz)) goto out;
   if (j->type == FC_JOB_FORCES && fc_posture_parse(&m, j->posture, q, msg, sizeof msg)) {
     char at[600];
     fc_job_where(j->src, j->line_posture, at, sizeof at);
