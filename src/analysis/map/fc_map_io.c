@@ -331,9 +331,8 @@ void fc_map_headline(FILE *f, const fc_model *m, const fc_map *r) {
     }
     if (best < 0) fprintf(f, "  largest %-7s none over the grid\n", qn[k]);
     else
-      fprintf(f, "  largest %-7s %8.4g N at MCP %g, PIP %g, DIP %.4g deg\n", qn[k],
-              r->val[best * FC_MAP_NQ + qs[k]], r->mcp0 + (best / r->np) * r->step, r->pip0 + (best % r->np) * r->step,
-              r->dip[best]);
+      fprintf(f, "  largest %-7s %8.4g N at MCP %g, PIP %g, DIP %.4g deg\n", qn[k], r->val[best * FC_MAP_NQ + qs[k]],
+              r->mcp0 + (best / r->np) * r->step, r->pip0 + (best % r->np) * r->step, r->dip[best]);
   }
   if (r->nfail) fprintf(f, "  %d postures failed (report.md)\n", r->nfail);
 }
