@@ -7,11 +7,23 @@
  * there, with the same field names as `fingercap solve --json` and `fingercap forces --json`:
  *
  *   "solve"    model, from, lock, contact, friction, kenv, TENDON=SPEC...  the steady state
- *   "forces"   model, posture, contact, set                                 the force sets
+ *   "forces"   model, posture, contact, set, without                        the force sets (compliant,
+ *                                                                           exact maxima, torque_map)
  *   "reach"    model, samples                                               the (PIP, DIP) region
  *   "coupling" model, fingers, seed, arm_pm, stiff_pm, steps                PIP:DIP slopes, envelope
  *   "models"                                                                the parameter sets
+ *   "model"    model                                                        one set (a name or a path)
  *   "postures"                                                              the named postures
+ *
+ * and the calls that write an output folder, as the command of the same name does (the answer: the
+ * folder, its files and what the command would print; the tables are the command's CSV files):
+ *
+ *   "map"        out, model, mcp, pip, step, dip, set, without, contact, ...  (fingercap map's options)
+ *   "design"     file, out, model, compare, posterior, force
+ *   "fit"        file, out, model, topologies, threads, quick, propose, force
+ *   "population" file, out, threads, force
+ *
+ * A model may be a parameter file's path wherever a model is named (the params.ini a fit writes).
  *
  * (docs/model.md describes the model; README.md, section explore, every argument.)
  *

@@ -26,13 +26,15 @@ in parallel from several Python threads.
 """
 import ctypes
 import ctypes.util
+import csv
 import json
 import os
+import tempfile
 import threading
 
 import numpy as np
 
-__all__ = ["Error", "NotConverged", "Model", "version"]
+__all__ = ["Error", "NotConverged", "Model", "Table", "design", "fit", "population", "version"]
 
 JOINTS = ("ab", "mcp", "pip", "dip")
 
@@ -233,16 +235,161 @@ class Coupling:
         self.command = doc["command"]
 
 
+class Table:
+    """A table the command line writes (CSV), as numpy arrays by column: table["palmar_N"] is a float
+    array (NaN where the field is empty), a column of words an array of str. columns lists them in the
+    file's order, path is the file, comments its header lines (the provenance: version, checksum,
+    command line, seed). to_pandas() gives a DataFrame where pandas is installed."""
+
+    def __init__(self, path):
+        self.path = path
+        self.comments = []
+        with open(path, newline="") as f:
+            lines = []
+            for line in f:
+                if line.startswith("#"):
+                    self.comments.append(line.rstrip("\n"))
+                else:
+                    lines.append(line)
+        rows = list(csv.reader(lines))
+        self.columns = rows[0] if rows else []
+        body = rows[1:]
+        self._cols = {}
+        for i, name in enumerate(self.columns):
+            vals = [r[i] if i < len(r) else "" for r in body]
+            try:
+                self._cols[name] = np.array([float(v) if v != "" else np.nan for v in vals])
+            except ValueError:
+                self._cols[name] = np.array(vals, dtype=str)
+
+    def __getitem__(self, name):
+        return self._cols[name]
+
+    def __len__(self):
+        return len(next(iter(self._cols.values()))) if self._cols else 0
+
+    def to_pandas(self):
+        import pandas as pd  # only where installed
+        return pd.DataFrame({c: self._cols[c] for c in self.columns})
+
+
+class Folder:
+    """What a call wrote: out (the folder), files (their names), said (what it printed: the headline,
+    the report's path), and its tables: tables["design.csv"] is a Table, report the report's text."""
+
+    def __init__(self, doc):
+        self.raw = doc
+        self.out = doc["out"]
+        self.files = list(doc["files"])
+        self.said = doc.get("said", "")
+        self.tables = {f: Table(os.path.join(self.out, f)) for f in self.files if f.endswith(".csv")}
+        rp = os.path.join(self.out, "report.md")
+        self.report = open(rp).read() if os.path.exists(rp) else None
+
+
+def _out(out, call):
+    """the output folder: the one given, or a new temporary one (kept: the results are there)"""
+    if out is None:
+        return os.path.join(tempfile.mkdtemp(prefix="fingercap_%s_" % call), call)
+    return os.fspath(out)
+
+
+class MapResult(Folder):
+    """A force map (`fingercap map`): mcp_deg and pip_deg (the grid's axes), and per quantity a 2-D
+    array (MCP x PIP, NaN where infeasible): palmar_N, distal_N, dorsal_N, volume_N3, and dip_deg
+    (the DIP angle at each posture); grid is the whole grid.csv Table."""
+
+    def __init__(self, doc):
+        super().__init__(doc)
+        g = self.grid = self.tables["grid.csv"]
+        self.mcp_deg = np.unique(g["mcp_deg"])
+        self.pip_deg = np.unique(g["pip_deg"])
+        shape = (len(self.mcp_deg), len(self.pip_deg))
+        for q in ("palmar_N", "distal_N", "dorsal_N", "volume_N3", "dip_deg"):
+            setattr(self, q, g[q].reshape(shape))
+
+
+class DesignResult(Folder):
+    """An exoskeleton design (`fingercap design`): design (the design.csv Table: per posture and
+    required force, whether the finger makes it alone, its capacity and margin, the assist torques
+    and tensions), uncertainty (the same on every parameter set, uncertainty.csv), report."""
+
+    def __init__(self, doc):
+        super().__init__(doc)
+        self.design = self.tables.get("design.csv")
+        self.uncertainty = self.tables.get("uncertainty.csv")
+
+
+class FitResult(Folder):
+    """A fit (`fingercap fit`): model (the fitted set, a Model), params (its parameter file),
+    parameters (parameters.csv: each free parameter's prior, fitted value and standard error),
+    residuals (residuals.csv: every measured value, predicted by the base, the fit and the
+    cross-validation), report."""
+
+    def __init__(self, doc):
+        super().__init__(doc)
+        self.params = os.path.join(self.out, "params.ini")
+        self.model = Model.load(self.params)
+        self.parameters = self.tables.get("parameters.csv")
+        self.residuals = self.tables.get("residuals.csv")
+
+
+class PopulationResult(Folder):
+    """A population (`fingercap population`): percentiles (percentiles.csv: per output its
+    percentiles with their confidence bounds and the share meeting a requirement), fingers
+    (fingers.csv: every finger's parameters and outputs), sobol and morris where the file asks."""
+
+    def __init__(self, doc):
+        super().__init__(doc)
+        self.percentiles = self.tables.get("percentiles.csv")
+        self.fingers = self.tables.get("fingers.csv")
+        self.sobol = self.tables.get("sobol.csv")
+        self.morris = self.tables.get("morris.csv")
+
+
+def design(file, out=None, model=None, compare=None, posterior=None, force=False):
+    """run a design file (`fingercap design FILE`): on its model (or model), and on the other
+    parameter sets (compare "human,human-fit" by default, "none": the model alone) and a fit's
+    posterior draws (posterior: a fit's folder), into out (default: a new temporary folder)"""
+    args = {"file": os.fspath(file), "out": _out(out, "design"), "force": int(bool(force))}
+    for k, v in (("model", model), ("compare", compare), ("posterior", posterior)):
+        if v is not None:
+            args[k] = v.path if isinstance(v, Model) else v
+    return DesignResult(_call("design", **args))
+
+
+def fit(file, out=None, model=None, quick=False, threads=1, topologies=None, propose=0, force=False):
+    """fit a fit file (`fingercap fit FILE`): the free parameters of its base model (or model) to its
+    data, cross-validated, into out (default: a new temporary folder); quick: a reduced fit"""
+    args = {"file": os.fspath(file), "out": _out(out, "fit"), "force": int(bool(force)), "quick": int(bool(quick)),
+            "threads": int(threads), "propose": int(propose)}
+    if model is not None:
+        args["model"] = model.path if isinstance(model, Model) else model
+    if topologies:
+        args["topologies"] = topologies if isinstance(topologies, str) else ",".join(topologies)
+    return FitResult(_call("fit", **args))
+
+
+def population(file, out=None, threads=0, force=False):
+    """run a population file (`fingercap population FILE`) into out (default: a new temporary
+    folder); threads 0: the file's; the tables do not depend on the threads"""
+    return PopulationResult(_call("population", file=os.fspath(file), out=_out(out, "population"),
+                                  force=int(bool(force)), threads=int(threads)))
+
+
 class Model:
-    """A parameter set: a built-in one (human, brook, vc1998, act) or a shipped one by name
-    (edc_eip, act-fit, ...)."""
+    """A parameter set: a built-in one (human, brook, vc1998, act), a shipped one by name (edc_eip,
+    act-fit, ...) or any parameter file by its path (the params.ini a fit writes)."""
 
     def __init__(self, name):
+        name = os.fspath(name)
+        if os.sep in name or name.endswith(".ini"):
+            if not os.path.exists(name):
+                raise Error("model '%s': no such parameter file" % name)
+            name = os.path.abspath(name)
         self.name = name
-        info = [m for m in _call("models")["models"] if m["name"] == name]
-        if not info:
-            raise Error("model '%s': not a built-in set nor a shipped one" % name)
-        self.info = info[0]
+        self.path = name
+        self.info = _call("model", model=name)["model"]
         self.tendons = [t["name"] for t in self.info["tendons"]]
         self.max_force_N = np.array([t["max_force_N"] for t in self.info["tendons"]])
         self.checksum = self.info["checksum"]
@@ -252,9 +399,31 @@ class Model:
         return cls(name)
 
     @classmethod
-    def load(cls, name):
-        """a parameter set shipped with fingercap (its models folder), by name"""
-        return cls(name)
+    def load(cls, name_or_path):
+        """a parameter set: a shipped one by name, or any parameter file by its path"""
+        return cls(name_or_path)
+
+    def map(self, out=None, mcp=None, pip=None, step=None, dip=None, set=None, without=None, contact=None,
+            threads=None, compare=None, force=False):
+        """the force map over a grid of postures (`fingercap map`), into out (default: a new temporary
+        folder): mcp and pip ranges "LO..HI" or (lo, hi) in degrees (default -30..90, 0..110), step in
+        degrees (5), dip "ratio:R" or "fixed:DEG" (ratio 2/3), set "static" (the exact static set,
+        default) or "compliant", without the tendons taken out, contact "pin" or "weld" (compliant)"""
+        args = {"model": self.name, "out": _out(out, "map"), "force": int(bool(force))}
+        for k, v in (("mcp", mcp), ("pip", pip)):
+            if v is not None:
+                args[k] = v if isinstance(v, str) else "%g..%g" % tuple(v)
+        for k, v in (("step", step), ("dip", dip), ("set", set), ("contact", contact), ("threads", threads),
+                     ("compare", compare)):
+            if v is not None:
+                args[k] = v
+        if without:
+            args["without"] = without if isinstance(without, str) else ",".join(without)
+        return MapResult(_call("map", **args))
+
+    def design(self, file, **kw):
+        """fingercap.design(file) on this model"""
+        return design(file, model=self, **kw)
 
     def params(self):
         """the model's tendons, their maximal forces, the ranges and rest angles (degrees)"""

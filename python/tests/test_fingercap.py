@@ -168,3 +168,75 @@ def test_threads_in_parallel_give_the_same_answers():
         t.join()
     for a, b in zip(seq, par):
         np.testing.assert_array_equal(a, b)
+
+
+TOP = os.path.join(os.path.dirname(__file__), "..", "..")
+
+
+def rows(path):
+    """a table's rows without its comment (provenance) lines"""
+    with open(path) as f:
+        return [line for line in f if not line.startswith("#")]
+
+
+def test_load_a_parameter_file_and_paralyse(tmp_path):
+    """Model.load takes any parameter file (here the human set printed, then one joint stiffer): its
+    answers are the command line's for the same file, paralysed force sets included"""
+    p = tmp_path / "mine.ini"
+    subprocess.run([EXE, "params", "--out", str(p)], check=True)
+    text = p.read_text().replace("stiffness_Nmm_per_rad = 290", "stiffness_Nmm_per_rad = 400", 1)
+    text = text.replace("name = human", "name = mine", 1)
+    p.write_text(text)
+    m = fingercap.Model.load(str(p))
+    assert m.checksum != fingercap.Model.builtin("human").checksum
+    s = m.solve(start="flexed", FDP="weight:10")
+    ref = cli("solve", "--model", str(p), "--from", "flexed", "FDP=weight:10", "--json")
+    np.testing.assert_allclose(s.angles_deg, [ref["q_deg"][j] for j in fingercap.JOINTS], atol=1e-9)
+    f = m.forces("flexed", without="LUM,DI,PI")
+    rf = cli("forces", "--model", str(p), "--posture", "flexed", "--samples", "1", "--without", "LUM,DI,PI", "--json")
+    assert f.compliant.volume_N3 == pytest.approx(rf["compliant"]["volume_N3"], rel=1e-9)
+    with pytest.raises(fingercap.Error, match="no such parameter file"):
+        fingercap.Model.load(str(tmp_path / "none.ini"))
+
+
+def test_fit_then_use_the_fitted_set(tmp_path):
+    """fingercap.fit writes what fingercap fit writes, and its fitted set is a Model at once"""
+    src = os.path.join(TOP, "analysis", "calibration", "act-fit.ini")
+    r = fingercap.fit(src, out=tmp_path / "py", quick=True, threads=2)
+    subprocess.run([EXE, "fit", src, "--quick", "--threads", "2", "--out", str(tmp_path / "cli")], check=True,
+                   capture_output=True)
+    assert rows(r.params) == rows(tmp_path / "cli" / "params.ini")
+    assert "fitted" in r.parameters.columns and len(r.parameters) >= 1
+    np.testing.assert_allclose(r.parameters["fitted"], fingercap.Table(str(tmp_path / "cli" / "parameters.csv"))["fitted"])
+    f = r.model.forces("key_pinch", without=["LUM", "DI", "PI"])
+    assert f.exact is not None and f.compliant.volume_N3 > 0
+    assert r.model.checksum.startswith("fnv1a64:")
+
+
+def test_map_design_population_equal_cli(tmp_path):
+    m = fingercap.Model.builtin("human")
+    mp = m.map(out=tmp_path / "map", step=30, without="LUM")
+    subprocess.run([EXE, "map", "--step", "30", "--without", "LUM", "--out", str(tmp_path / "cmap")], check=True,
+                   capture_output=True)
+    assert rows(os.path.join(mp.out, "grid.csv")) == rows(tmp_path / "cmap" / "grid.csv")
+    assert mp.palmar_N.shape == (len(mp.mcp_deg), len(mp.pip_deg)) == (5, 4)
+    assert np.nanmax(mp.palmar_N) > 0
+    dfile = os.path.join(TOP, "analysis", "design_key_pinch.ini")
+    d = fingercap.design(dfile, out=tmp_path / "des")
+    subprocess.run([EXE, "design", dfile, "--out", str(tmp_path / "cdes")], check=True, capture_output=True)
+    assert rows(os.path.join(d.out, "design.csv")) == rows(tmp_path / "cdes" / "design.csv")
+    assert "does not hold" in d.said and d.report
+    assert set(d.design["alone_feasible"]) <= {0.0, 1.0}
+    pfile = os.path.join(TOP, "analysis", "population_default.ini")
+    p = fingercap.population(pfile, out=tmp_path / "pop")
+    subprocess.run([EXE, "population", pfile, "--out", str(tmp_path / "cpop")], check=True, capture_output=True)
+    assert rows(os.path.join(p.out, "percentiles.csv")) == rows(tmp_path / "cpop" / "percentiles.csv")
+    assert "palmar_flexed" in list(p.percentiles["output"])
+    with pytest.raises(fingercap.Error, match="out|file"):
+        fingercap.population(os.path.join(TOP, "analysis", "design_key_pinch.ini"), out=tmp_path / "bad")
+
+
+def test_help_says_units_and_defaults():
+    doc = fingercap.Model.forces.__doc__
+    assert "newtons" in doc and "default" in doc and "without" in doc
+    assert "degrees" in fingercap.Model.map.__doc__

@@ -6,8 +6,17 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <dirent.h>
+
+#include "fc_design.h"
 #include "fc_explore.h"
+#include "fc_fit.h"
+#include "fc_io.h"
+#include "fc_job.h"
+#include "fc_json.h"
+#include "fc_keys.h"
 #include "fc_model.h"
+#include "fc_population.h"
 
 /* the typed state holds every tendon and element a model can have, by their names' length */
 _Static_assert(FC_NT <= FINGERCAP_MAX_TENDONS && FC_MAXE <= FINGERCAP_MAX_ELEMENTS && FC_NAMELEN <= 16,
@@ -24,7 +33,8 @@ const char *fingercap_strerror(int code) {
   case FINGERCAP_OK: return "success";
   case FINGERCAP_EBADINPUT: return "bad input (the answer's \"error\" says which argument and why)";
   case FINGERCAP_ENOCONV: return "the computation did not converge";
-  case FINGERCAP_ENOTFOUND: return "no such call (solve, forces, reach, coupling, models, postures)";
+  case FINGERCAP_ENOTFOUND:
+    return "no such call (solve, forces, reach, coupling, models, postures, model, map, design, fit, population)";
   case FINGERCAP_ENOMEM: return "out of memory";
   case FINGERCAP_EINVAL: return "a required argument is NULL";
   default: return "unknown return code";
@@ -46,6 +56,7 @@ fingercap_ctx *fingercap_open(const char *default_model, const char *models_dir,
     free(c);
     return NULL;
   }
+  c->x.files = 1; /* the library's caller may name parameter files by path */
   return c;
 }
 
@@ -57,6 +68,222 @@ void fingercap_close(fingercap_ctx *c) {
 
 void fingercap_free(void *p) { free(p); }
 
+/* ------------------------------------------------------------------ the calls that write a folder */
+
+static const char *arg(int n, const char *const *k, const char *const *v, const char *key) {
+  for (int i = 0; i < n; i++)
+    if (!strcmp(k[i], key)) return v[i];
+  return NULL;
+}
+
+static int onoff(const char *v) { return v && (!strcmp(v, "1") || !strcmp(v, "on") || !strcmp(v, "true")); }
+
+/* a whole number argument in lo..hi (absent: def); 0, or -1 with err */
+static int whole(const char *name, const char *v, long lo, long hi, long def, long *out, char *err, size_t errsz) {
+  double x;
+  *out = def;
+  if (!v) return 0;
+  if (fc_ini_number(v, &x) || x != (double)(long)x || x < lo || x > hi) {
+    snprintf(err, errsz, "%s: expected a whole number %ld..%ld", name, lo, hi);
+    return -1;
+  }
+  *out = (long)x;
+  return 0;
+}
+
+/* the answer of a call that wrote the folder dir: its name, its files (name order) and what it said */
+static char *folder_reply(const char *call, const char *dir, const char *said) {
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f) return NULL;
+  fc_json j;
+  fc_json_begin(&j, f, 1);
+  fc_json_obj(&j, NULL);
+  fc_json_str(&j, "fingercap", FC_VERSION);
+  fc_json_str(&j, "call", call);
+  fc_json_str(&j, "out", dir);
+  fc_json_arr(&j, "files");
+  struct dirent **names = NULL;
+  int nn = scandir(dir, &names, NULL, alphasort);
+  for (int i = 0; i < nn; i++) {
+    if (names[i]->d_name[0] != '.') fc_json_str(&j, NULL, names[i]->d_name);
+    free(names[i]);
+  }
+  free(names);
+  fc_json_end(&j);
+  fc_json_str(&j, "said", said ? said : "");
+  fc_json_end(&j);
+  fclose(f);
+  return buf;
+}
+
+static char *error_reply(const char *msg) {
+  char *buf = NULL;
+  size_t len = 0;
+  FILE *f = open_memstream(&buf, &len);
+  if (!f) return NULL;
+  fc_json j;
+  fc_json_begin(&j, f, 0);
+  fc_json_obj(&j, NULL);
+  fc_json_str(&j, "error", msg);
+  fc_json_end(&j);
+  fclose(f);
+  return buf;
+}
+
+static int code_of(fc_rc rc) {
+  switch (rc) {
+  case FC_RC_OK: return FINGERCAP_OK;
+  case FC_RC_BADINPUT: return FINGERCAP_EBADINPUT;
+  case FC_RC_NOCONV: return FINGERCAP_ENOCONV;
+  case FC_RC_NOMEM:
+  case FC_RC_IO: return FINGERCAP_ENOMEM;
+  }
+  return FINGERCAP_ENOCONV;
+}
+
+/* every argument one the call knows */
+static int known_args(const char *call, int n, const char *const *k, const char *const *known, char *err,
+                      size_t errsz) {
+  for (int i = 0; i < n; i++) {
+    int ok = 0;
+    for (int j = 0; known[j]; j++) ok |= !strcmp(k[i], known[j]);
+    if (!ok) {
+      char esc[200];
+      fc_ini_escape(k[i], esc, sizeof esc);
+      snprintf(err, errsz, "%s: unknown argument '%.100s'", call, esc);
+      return -1;
+    }
+  }
+  return 0;
+}
+
+/* map: the map command's options (fc_job_keys: --without is without, --kenv kenv), into out */
+static fc_rc call_map(int n, const char *const *k, const char *const *v, const fc_prov *pv, FILE *said, char *dir,
+                      size_t dirsz, char *err, size_t errsz) {
+  fc_job j;
+  fc_job_default(&j, FC_JOB_MAP);
+  for (int i = 0; i < n; i++) {
+    if (!strcmp(k[i], "out")) continue;
+    char opt[64], why[800];
+    snprintf(opt, sizeof opt, "--%.60s", k[i]);
+    for (char *p = opt + 2; *p; p++)
+      if (*p == '_') *p = '-';
+    const fc_key *row = fc_keys_find(fc_job_keys, opt, 1, fc_job_scope(FC_JOB_MAP));
+    if (!row || !strcmp(opt, "--out") || !strcmp(opt, "--json")) {
+      char esc[200];
+      fc_ini_escape(k[i], esc, sizeof esc);
+      snprintf(err, errsz, "map: unknown argument '%.100s' (the options of fingercap map, without their dashes)", esc);
+      return FC_RC_BADINPUT;
+    }
+    if (row->type == FC_KEY_ONOFF) {
+      *(int *)((char *)&j + row->off) = onoff(v[i]);
+      continue;
+    }
+    if (fc_keys_apply(row, &j, v[i], why, sizeof why)) {
+      snprintf(err, errsz, "map: %s: %s", k[i], why);
+      return FC_RC_BADINPUT;
+    }
+    if (row->line_off) *(int *)((char *)&j + row->line_off) = 0;
+  }
+  snprintf(j.out, sizeof j.out, "%s", arg(n, k, v, "out"));
+  snprintf(dir, dirsz, "%s", j.out);
+  return fc_job_run(&j, pv, said, err, errsz);
+}
+
+/* design, fit, population and map: their runs whole, into the folder out (needed: a library call writes
+   where its caller says), answered with the folder's files */
+static int job_call(const char *call, int n, const char *const *k, const char *const *v, char **json_out) {
+  static const char *const kd[] = {"file", "out", "force", "model", "compare", "posterior", NULL};
+  static const char *const kf[] = {"file", "out", "force", "model", "topologies", "threads", "quick", "propose", NULL};
+  static const char *const kp[] = {"file", "out", "force", "threads", NULL};
+  char err[2000] = "", dir[1200] = "";
+  const char *file = arg(n, k, v, "file"), *out = arg(n, k, v, "out");
+  const int is_map = !strcmp(call, "map");
+  const char *const *known = !strcmp(call, "design") ? kd : !strcmp(call, "fit") ? kf : kp;
+  fc_rc rc = FC_RC_BADINPUT;
+  if (!is_map && known_args(call, n, k, known, err, sizeof err)) goto reply;
+  if (!out || !*out) {
+    snprintf(err, sizeof err, "%s: out (the output folder) is needed", call);
+    goto reply;
+  }
+  if (!is_map && (!file || !*file)) {
+    snprintf(err, sizeof err, "%s: file (the %s file) is needed", call, call);
+    goto reply;
+  }
+  /* the provenance: the call as a command line of its own */
+  char *argv[2 + 2 * 16] = {(char *)"libfingercap", (char *)call};
+  char words[16][600];
+  int argc = 2;
+  for (int i = 0; i < n && i < 16; i++) {
+    snprintf(words[i], sizeof words[i], "%.200s=%.390s", k[i], v[i]);
+    argv[argc++] = words[i];
+  }
+  fc_prov pv;
+  fc_prov_init(&pv, argc, argv);
+  char *said = NULL;
+  size_t sl = 0;
+  FILE *sf = open_memstream(&said, &sl);
+  const int force = onoff(arg(n, k, v, "force"));
+  long threads = 0, nprop = 0;
+  if (!strcmp(call, "design")) {
+    rc = fc_design_job(file, arg(n, k, v, "model"), arg(n, k, v, "compare"), arg(n, k, v, "posterior"), out, force, &pv,
+                       sf, dir, sizeof dir, err, sizeof err);
+  } else if (!strcmp(call, "fit")) {
+    if (whole("threads", arg(n, k, v, "threads"), 1, 256, 1, &threads, err, sizeof err) ||
+        whole("propose", arg(n, k, v, "propose"), 0, 64, 0, &nprop, err, sizeof err))
+      rc = FC_RC_BADINPUT;
+    else
+      rc = fc_fit_job(file, arg(n, k, v, "model"), arg(n, k, v, "topologies"), out, force, (int)threads,
+                      onoff(arg(n, k, v, "quick")), (int)nprop, &pv, sf, err, sizeof err);
+    snprintf(dir, sizeof dir, "%s", out);
+  } else if (!strcmp(call, "population")) {
+    if (whole("threads", arg(n, k, v, "threads"), 0, 256, 0, &threads, err, sizeof err)) rc = FC_RC_BADINPUT;
+    else {
+      fc_popjob_opts o = {0};
+      o.out = out;
+      o.force = force;
+      o.threads = (int)threads;
+      o.prov = &pv;
+      rc = fc_population_job(file, &o, dir, sizeof dir, err, sizeof err);
+    }
+  } else {
+    rc = call_map(n, k, v, &pv, sf, dir, sizeof dir, err, sizeof err);
+  }
+  fclose(sf);
+  fc_out_cleanup_all(); /* a failed run's staging folder */
+  if (!rc) {
+    *json_out = folder_reply(call, dir, said);
+    free(said);
+    return *json_out ? FINGERCAP_OK : FINGERCAP_ENOMEM;
+  }
+  free(said);
+reply:
+  *json_out = error_reply(err[0] ? err : "failed");
+  return *json_out ? code_of(rc) : FINGERCAP_ENOMEM;
+}
+
+/* model: one parameter set's description (a name, or a parameter file's path): the models call's entry */
+static int model_call(fingercap_ctx *c, int n, const char *const *k, const char *const *v, char **json_out) {
+  const char *name = arg(n, k, v, "model");
+  if (n != 1 || !name) {
+    *json_out = error_reply("model: takes one argument, model (a set's name or a parameter file's path)");
+    return *json_out ? FINGERCAP_EBADINPUT : FINGERCAP_ENOMEM;
+  }
+  fc_http_reply r = {0, NULL, NULL, 0, NULL};
+  fc_explore_handle(&c->x, "GET", "/api/model", n, k, v, &r);
+  if (!r.body) return FINGERCAP_ENOMEM;
+  char *s = realloc(r.body, r.len + 1);
+  if (!s) {
+    free(r.body);
+    return FINGERCAP_ENOMEM;
+  }
+  s[r.len] = 0;
+  *json_out = s;
+  return r.status == 200 ? FINGERCAP_OK : FINGERCAP_EBADINPUT;
+}
+
 int fingercap_call(fingercap_ctx *c, const char *call, int nargs, const char *const *keys, const char *const *values,
                    char **json_out) {
   if (!json_out) return FINGERCAP_EINVAL;
@@ -64,6 +291,9 @@ int fingercap_call(fingercap_ctx *c, const char *call, int nargs, const char *co
   if (!c || !call || (nargs > 0 && (!keys || !values)) || nargs < 0) return FINGERCAP_EINVAL;
   for (int i = 0; i < nargs; i++)
     if (!keys[i] || !values[i]) return FINGERCAP_EINVAL;
+  if (!strcmp(call, "design") || !strcmp(call, "fit") || !strcmp(call, "population") || !strcmp(call, "map"))
+    return job_call(call, nargs, keys, values, json_out);
+  if (!strcmp(call, "model")) return model_call(c, nargs, keys, values, json_out);
   char path[80];
   snprintf(path, sizeof path, "/api/%.60s", call);
   fc_http_reply r = {0, NULL, NULL, 0, NULL};

@@ -39,7 +39,23 @@ void fc_prov_write(FILE *f, const fc_prov *p, const char *prefix) {
   if (!p) p = &no_prov;
   fprintf(f, "%sfingercap %s | model %s | params fnv1a64:%016llx | seed %ld\n", prefix, FC_VERSION, p->model,
           (unsigned long long)p->checksum, p->seed);
-  fprintf(f, "%scommand: %s\n", prefix, p->command);
+  /* a long command line in several comment lines, broken at blanks (an INI reader takes lines of up to 198
+     characters: a fit's params.ini is read back) */
+  const char *c = p->command;
+  int first = 1;
+  do {
+    size_t n = strlen(c);
+    if (n > 140) {
+      size_t cut = 140;
+      while (cut > 40 && c[cut] != ' ') cut--;
+      if (c[cut] != ' ') cut = 140;
+      n = cut;
+    }
+    fprintf(f, "%s%s%.*s\n", prefix, first ? "command: " : "  ", (int)n, c);
+    first = 0;
+    c += n;
+    while (*c == ' ') c++;
+  } while (*c);
 }
 
 int fc_prov_chunks(const fc_prov *p, const char *keys[], const char *values[], char bufs[][512]) {

@@ -75,7 +75,10 @@ static const fc_model *get_model(fc_explore *x, const char *name, char *err, siz
   char path[1400], msg[1024];
   int rc;
   if (is_builtin(name)) rc = fc_model_builtin(m, name);
-  else if (!strcmp(name, x->default_model) && !plain_name(name)) rc = fc_model_open(m, name, msg, sizeof msg) ? -2 : 0;
+  else if ((!strcmp(name, x->default_model) || x->files) && !plain_name(name))
+    rc = fc_model_open(m, name, msg, sizeof msg) ? -2 : 0;
+  else if (x->files && model_file(x, name, path, sizeof path)) /* the library: a file by name, here or as named */
+    rc = fc_model_open(m, name, msg, sizeof msg) ? -2 : 0;
   else if (!plain_name(name)) {
     snprintf(err, errsz, "model '%.200s': expected a built-in set or a model name of the models folder (no path)",
              name);
@@ -295,6 +298,36 @@ static int posture_arg_ok(const char *s) {
 
 /* ---------------------------------------------------------------- /api/models, /api/postures */
 
+/* one parameter set's entry of /api/models: its name, kind, checksum, tendons, ranges and rest angles */
+static void model_entry(fc_json *j, const char *key, const char *name, const char *kind, const fc_model *m) {
+  char sum[40];
+  snprintf(sum, sizeof sum, "fnv1a64:%016llx", (unsigned long long)m->checksum);
+  fc_json_obj(j, key);
+  fc_json_str(j, "name", name);
+  fc_json_str(j, "kind", kind);
+  fc_json_str(j, "checksum", sum);
+  fc_json_arr(j, "tendons");
+  for (int t = 0; t < m->nt; t++) {
+    fc_json_obj(j, NULL);
+    fc_json_str(j, "name", m->tname[t]);
+    fc_json_numf(j, "max_force_N", "%.6g", m->fmax[t]);
+    fc_json_end(j);
+  }
+  fc_json_end(j);
+  fc_json_obj(j, "range_deg");
+  for (int q = 0; q < FC_NJ; q++) {
+    fc_json_arr(j, fc_joint_name[q]);
+    fc_json_numf(j, NULL, "%.6g", m->qmin[q] / DEG);
+    fc_json_numf(j, NULL, "%.6g", m->qmax[q] / DEG);
+    fc_json_end(j);
+  }
+  fc_json_end(j);
+  fc_json_obj(j, "rest_deg");
+  for (int q = 0; q < FC_NJ; q++) fc_json_numf(j, fc_joint_name[q], "%.6g", m->q0[q] / DEG);
+  fc_json_end(j);
+  fc_json_end(j);
+}
+
 static void api_models(fc_explore *x, fc_http_reply *out) {
   mem b;
   fc_json js, *j = &js;
@@ -334,34 +367,24 @@ static void api_models(fc_explore *x, fc_http_reply *out) {
     char err[1200];
     const fc_model *m = get_model(x, names[i], err, sizeof err);
     if (!m) continue; /* a file that does not load is not offered */
-    char sum[40];
-    snprintf(sum, sizeof sum, "fnv1a64:%016llx", (unsigned long long)m->checksum);
-    fc_json_obj(j, NULL);
-    fc_json_str(j, "name", names[i]);
-    fc_json_str(j, "kind", is_builtin(names[i]) ? "built-in" : "file");
-    fc_json_str(j, "checksum", sum);
-    fc_json_arr(j, "tendons");
-    for (int t = 0; t < m->nt; t++) {
-      fc_json_obj(j, NULL);
-      fc_json_str(j, "name", m->tname[t]);
-      fc_json_numf(j, "max_force_N", "%.6g", m->fmax[t]);
-      fc_json_end(j);
-    }
-    fc_json_end(j);
-    fc_json_obj(j, "range_deg");
-    for (int q = 0; q < FC_NJ; q++) {
-      fc_json_arr(j, fc_joint_name[q]);
-      fc_json_numf(j, NULL, "%.6g", m->qmin[q] / DEG);
-      fc_json_numf(j, NULL, "%.6g", m->qmax[q] / DEG);
-      fc_json_end(j);
-    }
-    fc_json_end(j);
-    fc_json_obj(j, "rest_deg");
-    for (int q = 0; q < FC_NJ; q++) fc_json_numf(j, fc_joint_name[q], "%.6g", m->q0[q] / DEG);
-    fc_json_end(j);
-    fc_json_end(j);
+    model_entry(j, NULL, names[i], is_builtin(names[i]) ? "built-in" : "file", m);
   }
   fc_json_end(j);
+  fc_json_end(j);
+  mem_reply(&b, out, 200);
+}
+
+/* /api/model?model=M: one set's entry (the library's context: M may be a parameter file's path) */
+static void api_model_one(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
+  static const char *const known[] = {"model", NULL};
+  const fc_model *m = api_model(x, n, k, v, known, 0, out);
+  if (!m) return;
+  const char *name = arg(n, k, v, "model");
+  if (!name || !*name) name = x->default_model;
+  mem b;
+  fc_json js, *j = &js;
+  reply_open(&b, j, 0);
+  model_entry(j, "model", name, is_builtin(name) ? "built-in" : "file", m);
   fc_json_end(j);
   mem_reply(&b, out, 200);
 }
@@ -882,6 +905,7 @@ void fc_explore_handle(void *cls, const char *method, const char *path, int narg
     else if (!strcmp(path, "/api/reach")) api_reach(x, nargs, keys, vals, out);
     else if (!strcmp(path, "/api/coupling")) api_coupling(x, nargs, keys, vals, out);
     else if (!strcmp(path, "/api/models")) api_models(x, out);
+    else if (!strcmp(path, "/api/model")) api_model_one(x, nargs, keys, vals, out);
     else if (!strcmp(path, "/api/postures")) api_postures(x, out);
     else {
       char esc[300], msg[400];

@@ -8,15 +8,15 @@
  *                  &kenv=K&TENDON=SPEC...
  *                                   the fields of `fingercap solve --json`, the equivalent command
  *                                   line, and the geometry to draw (joints, tip, element paths)
- *   GET /api/forces?model=M&posture=P&contact=pin|weld&set=compliant|static|both
+ *   GET /api/forces?model=M&posture=P&contact=pin|weld&set=compliant|torque_map|both&without=T,...
  *                                   the fields of `fingercap forces --json` (the tangent sets: the
- *                                   compliant zonotope and the static set of the torque map)
+ *                                   compliant zonotope, the static set's torque-map tangent and the exact static maxima)
  *   GET /api/reach?model=M&samples=N    the reachable (PIP, DIP) region: the samples and their hull
  *
  * Anything else under /api/ is 404; a bad argument is 400 with {"error": ...}; the page's files
  * come from a fixed list (no path from the request reaches the file system but the three.js files,
  * whose names are checked). Models are the built-ins and the NAME.ini / NAME/params.ini files of
- * the models folder, by name only. */
+ * the models folder, by name only (the library's context, files set, also takes a parameter file's path). */
 #ifndef FC_EXPLORE_H
 #define FC_EXPLORE_H
 
@@ -37,6 +37,8 @@ typedef struct {
   int nm;
   char mname[FC_EXPLORE_MAXMODELS][256];
   fc_model *m[FC_EXPLORE_MAXMODELS];
+  int files; /* the library's context (fingercap.h), never the HTTP server's: a model may also be a parameter
+                file's path */
 } fc_explore;
 
 /* 0, or -1 with a message (the default model does not open, the page's files are missing);
