@@ -20,7 +20,9 @@ numpy arrays.
 
 Errors of the library (a bad argument, a solve that does not converge) are raised as
 fingercap.Error with the library's message. The library is found from $FINGERCAP_LIB, beside this
-package in a source tree (build/src/libfingercap.so), or where the system keeps libraries. ctypes drops
+package in a source tree (build/src/libfingercap.so), in the source tree `pip install ./python` was
+run from, or where the system keeps libraries (make install; a prefix outside the linker's path needs
+FINGERCAP_LIB=PREFIX/lib/libfingercap.so). ctypes drops
 the GIL for the duration of every library call, so long calls (force sets, reachable regions) run
 in parallel from several Python threads.
 """
@@ -56,6 +58,12 @@ def _find_library():
               os.path.join(here, "libfingercap.so")):
         if os.path.exists(p):
             return p
+    try:  # installed with pip from a source tree: that tree's library
+        from . import _where
+        if _where.TREE_LIB and os.path.exists(_where.TREE_LIB):
+            return _where.TREE_LIB
+    except ImportError:
+        pass
     found = ctypes.util.find_library("fingercap")
     if not found:
         raise ImportError("libfingercap not found: set FINGERCAP_LIB, build it (make) or install it (make install)")
