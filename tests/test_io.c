@@ -54,6 +54,45 @@ static void test_tables_have_no_nonfinite(void **unused) {
   assert_string_equal(buf, "# nan in a comment stays\na,b,c,d\n1,,\"x,nan\",\n,2,3,\n");
 }
 
+/* on a terminal (a pseudo-terminal by script(1)), every bar says what it is doing: a validation's parts
+   on one line each under "validate: EXPERIMENT i/n" (not a bar per sequence), and a run is never silent
+   after its bar's end (the writing phase says so) */
+static void test_progress_bars_named(void **unused) {
+  (void)unused;
+  if (system("command -v script > /dev/null 2>&1")) {
+    skip(); /* util-linux's script: Debian's bsdutils, always there */
+  }
+  char cmd[3000], p[600], cwd[600];
+  assert_non_null(getcwd(cwd, sizeof cwd));
+  snprintf(p, sizeof p, "%s/pty.txt", tmp);
+  snprintf(cmd, sizeof cmd,
+           "cd %s && script -qec \"%s validate --quick --out v2 %s/../analysis/validate_1_extensor.ini "
+           "%s/../analysis/validate_2_coupling.ini\" /dev/null > %s",
+           tmp, exe, cwd, cwd, p);
+  assert_int_equal(system(cmd), 0);
+  FILE *f = fopen(p, "rb");
+  assert_non_null(f);
+  static char text[1 << 16];
+  size_t k = fread(text, 1, sizeof text - 1, f);
+  text[k] = 0;
+  fclose(f);
+  int lines = 0, named = 0;
+  for (char *l = strtok(text, "\n"); l; l = strtok(NULL, "\n")) {
+    char *last = l, *r; /* what the line shows last: after its final carriage return */
+    while ((r = strchr(last, '\r')) && r[1]) last = r + 1;
+    if (!*last || *last == '\r') continue;
+    lines++;
+    if (!strncmp(last, "validate: ", 10) || !strncmp(last, "report in ", 10)) named++;
+    else fail_msg("a progress line that does not say what it is doing: '%s'", last);
+  }
+  assert_true(lines >= 3 && lines <= 5); /* two experiments, the writing, the report's path */
+  assert_int_equal(named, lines);
+  snprintf(cmd, sizeof cmd, "cd %s && script -qec \"%s reach --samples 3000 --threads 1 --out r9\" /dev/null > %s", tmp,
+           exe, p);
+  assert_int_equal(system(cmd), 0);
+  assert_true(fc_file_has(p, "reach: writing the tables and figures"));
+}
+
 /* ------------------------------------------------------------------ interrupted runs */
 
 /* start "fingercap ARGS" in tmp (SIGINT ignored first when ignore_int), signal it after
@@ -214,10 +253,9 @@ static void test_json_writer(void **unused) {
 
 int test_io_group(int *n) {
   const struct CMUnitTest t[] = {
-      cmocka_unit_test(test_json_writer),
-      cmocka_unit_test(test_tables_have_no_nonfinite),
-      cmocka_unit_test(test_interrupted_runs),
-      cmocka_unit_test(test_ignored_sigint),
+      cmocka_unit_test(test_json_writer),         cmocka_unit_test(test_tables_have_no_nonfinite),
+      cmocka_unit_test(test_interrupted_runs),    cmocka_unit_test(test_ignored_sigint),
+      cmocka_unit_test(test_progress_bars_named),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("outputs: tables, JSON, interrupted runs", t, setup, teardown);

@@ -413,6 +413,45 @@ void fc_progress_enable(int on) { atomic_store(&progress_on, on); }
    redraw (a bar is cosmetic), except the last one, which waits its turn */
 static atomic_flag progress_busy = ATOMIC_FLAG_INIT;
 static void progress_draw(const char *what, long done, long total);
+static char progress_held[96]; /* the label of a hold (fc_progress_hold), "" when none */
+static int progress_drawn;     /* a held line was drawn and not yet ended */
+
+static int progress_tty(void) {
+  static int tty = -1;
+  if (tty < 0) tty = isatty(2);
+  return tty && atomic_load(&progress_on);
+}
+
+static int progress_depth; /* holds within holds: the outermost's label stays */
+
+void fc_progress_hold(const char *label) {
+  while (atomic_flag_test_and_set(&progress_busy)) {}
+  if (progress_depth++ == 0) {
+    snprintf(progress_held, sizeof progress_held, "%s", label);
+    if (progress_tty()) { /* the run's line at once, before any part draws on it */
+      fprintf(stderr, "\r%s\033[K", progress_held);
+      fflush(stderr);
+      progress_drawn = 1;
+    }
+  }
+  atomic_flag_clear(&progress_busy);
+}
+
+void fc_progress_release(void) {
+  while (atomic_flag_test_and_set(&progress_busy)) {}
+  if (progress_depth > 0 && --progress_depth == 0) {
+    if (progress_drawn && progress_tty()) fputc('\n', stderr);
+    progress_held[0] = 0;
+    progress_drawn = 0;
+  }
+  atomic_flag_clear(&progress_busy);
+}
+
+void fc_progress_note(const char *what) {
+  if (!progress_tty()) return;
+  fprintf(stderr, "%s\n", what);
+  fflush(stderr);
+}
 
 void fc_progress(const char *what, long done, long total) {
   if (!atomic_load(&progress_on) || total <= 0) return;
@@ -423,12 +462,10 @@ void fc_progress(const char *what, long done, long total) {
 }
 
 static void progress_draw(const char *what, long done, long total) {
-  static int tty = -1;
   static char label[32];
   static long done0, last_done;
   static struct timespec t0, last;
-  if (tty < 0) tty = isatty(2);
-  if (!tty) return;
+  if (!progress_tty()) return;
   struct timespec now;
   clock_gettime(CLOCK_MONOTONIC, &now);
   /* a new bar (another label, or counting from the start again): its rate from here */
@@ -444,7 +481,9 @@ static void progress_draw(const char *what, long done, long total) {
   last = now;
   double el = (double)(now.tv_sec - t0.tv_sec) + 1e-9 * (double)(now.tv_nsec - t0.tv_nsec);
   int w = 30, k = (int)(w * done / total);
-  fprintf(stderr, "\r%-12s [", what);
+  const int held = progress_held[0] != 0;
+  if (held) fprintf(stderr, "\r%s: %s [", progress_held, what); /* the part's bar on the run's line */
+  else fprintf(stderr, "\r%-12s [", what);
   for (int i = 0; i < w; i++) fputc(i < k ? '#' : '.', stderr);
   fprintf(stderr, "] %3d%% %ld/%ld", (int)(100 * done / total), done, total);
   if (done > done0 && el > 0 && (el > 0.5 || done >= total)) {
@@ -453,6 +492,8 @@ static void progress_draw(const char *what, long done, long total) {
       fprintf(stderr, "  %.3g/s  ETA %ld:%02ld:%02ld ", rate, (long)eta / 3600, (long)eta / 60 % 60, (long)eta % 60);
     else fprintf(stderr, "  %.3g/s  in %ld:%02ld:%02ld ", rate, (long)el / 3600, (long)el / 60 % 60, (long)el % 60);
   }
-  if (done >= total) fputc('\n', stderr);
+  fputs("\033[K", stderr); /* the rest of a longer line before it */
+  if (done >= total && !held) fputc('\n', stderr);
+  progress_drawn = held;
   fflush(stderr);
 }

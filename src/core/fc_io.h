@@ -82,6 +82,14 @@ static inline char *fc_skip_bom(char *s) {
 void fc_progress(const char *what, long done, long total);
 /* progress bars on (the command line turns them on; a library caller's process stays quiet) */
 void fc_progress_enable(int on);
+/* one bar for a run of many parts: until fc_progress_release, every bar is drawn on one line under
+   this label ("validate: extensor 3/7"), the part's own bar beside it, and none ends its line (the
+   release does); a hold within a hold keeps the outer label */
+void fc_progress_hold(const char *label);
+void fc_progress_release(void);
+/* what a long run does after its bar reached its end ("reach: writing the tables and figures"), on a
+   line of its own, so that it is never silent at 100 % */
+void fc_progress_note(const char *what);
 /* remove a folder and everything in it (0, or -1) */
 int fc_remove_tree(const char *path);
 

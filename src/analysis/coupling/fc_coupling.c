@@ -281,7 +281,10 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
       lo[t] = m->fmin;
       hi[t] = m->fmax[t];
     }
-    if (fc_reach_run(m, reach_samples, 0, lo, hi, seed, threads, &r, err, errsz) == 0) {
+    fc_progress_hold("coupling: the nominal finger's reachable set");
+    const int rr = fc_reach_run(m, reach_samples, 0, lo, hi, seed, threads, &r, err, errsz);
+    fc_progress_release();
+    if (rr == 0) {
       double *q = malloc(sizeof(double) * FC_NJ * (size_t)r.n);
       int k = 0;
       for (int i = 0; i < r.n; i++)

@@ -526,14 +526,18 @@ fc_rc fc_experiment_validate(const fc_job *jobs, int n, const fc_prov *pv, const
   fprintf(o.f, ".\n\n");
   char sum[8192] = "";
   for (int i = 0; i < n; i++) {
+    char lbl[96];
+    snprintf(lbl, sizeof lbl, "validate: %s %d/%d", fc_experiment_name[jobs[i].experiment], i + 1, n);
+    fc_progress_hold(lbl); /* the experiment's sequences on this one line */
     fc_rc rc = fc_experiment_run(&jobs[i], pv, sd, o.f, sum, sizeof sum, err, errsz);
+    fc_progress_release();
     if (rc) {
       fc_out_abort(&o);
       fc_outdir_abort(&od);
       return rc;
     }
-    fc_progress("validation", i + 1, n);
   }
+  fc_progress_note("validate: writing the report");
   if (sum[0])
     fprintf(o.f,
             "## How much the moment-arm model matters\n\nThe first two parameter sets of each experiment against each "

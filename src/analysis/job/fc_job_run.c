@@ -151,6 +151,7 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
       fc_map_free(&mp);
       goto out;
     }
+    fc_progress_note("map: writing the grid and the heat maps");
     rc = FC_RC_IO;
     if (fc_map_write(&m, &mp, &os, pv, od.stage, j->name, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) {
       fc_map_free(&mp);
@@ -244,6 +245,7 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
       goto out;
     }
     if (write_files) rc = FC_RC_IO;
+    if (write_files) fc_progress_note("reach: writing the tables and figures");
     if (write_files && fc_reach_write(&m, &r, pv, sd, j->name, err, errsz)) {
       fc_reach_free(&r);
       goto out;
