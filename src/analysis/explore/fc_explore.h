@@ -10,7 +10,8 @@
  *                                   line, and the geometry to draw (joints, tip, element paths)
  *   GET /api/forces?model=M&posture=P&contact=pin|weld&set=compliant|torque_map|both&without=T,...
  *                                   the fields of `fingercap forces --json` (the tangent sets: the
- *                                   compliant zonotope, the static set's torque-map tangent and the exact static maxima)
+ *                                   compliant zonotope, the static set's torque-map tangent; and
+ *                                   the exact static maxima)
  *   GET /api/reach?model=M&samples=N    the reachable (PIP, DIP) region: the samples and their hull
  *
  * Anything else under /api/ is 404; a bad argument is 400 with {"error": ...}; the page's files
