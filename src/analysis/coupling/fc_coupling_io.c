@@ -54,40 +54,9 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
   // band plot: 5-95% band, min/max dashed, nominal curve, reachable region
   {
     fc_plot pl;
-    fc_plot_begin(&pl, pv, 1400, 650, 2, 1);
+    fc_plot_begin(&pl, pv, 1800, 650, 3, 1); /* the two branches, and the legend beside them (off the data) */
     double *x = malloc(sizeof(double) * (size_t)(2 * c->nbins + 2)),
            *y = malloc(sizeof(double) * (size_t)(2 * c->nbins + 2));
-    /* one legend, in the panel and corner the curves leave most free */
-    int leg_panel = 0, leg_corner = 0, leg_count = 1 << 30;
-    for (int br = 0; br < 2; br++) {
-      int k3 = 0, cnt;
-      double *cx = malloc(sizeof(double) * (size_t)(c->steps + 1 + 2 * c->nbins)),
-             *cy = malloc(sizeof(double) * (size_t)(c->steps + 1 + 2 * c->nbins));
-      for (int s = 0; s <= c->steps; s++) {
-        cx[k3] = c->pip[br * (c->steps + 1) + s] * D;
-        cy[k3] = c->dip[br * (c->steps + 1) + s] * D;
-        k3++;
-      }
-      for (int b = 0; b < c->nbins; b++) {
-        const double *e = c->env + (size_t)(br * c->nbins + b) * 6;
-        if (e[0] > 0) {
-          cx[k3] = (b + 0.5) * c->bin_deg;
-          cy[k3] = e[1];
-          k3++;
-          cx[k3] = (b + 0.5) * c->bin_deg;
-          cy[k3] = e[5];
-          k3++;
-        }
-      }
-      int corner = fc_plot_best_corner(cx, cy, k3, 0, 110, -10, 90, &cnt);
-      if (cnt < leg_count) {
-        leg_count = cnt;
-        leg_panel = br;
-        leg_corner = corner;
-      }
-      free(cx);
-      free(cy);
-    }
     for (int br = 0; br < 2; br++) {
       char t[128];
       snprintf(t, sizeof t, "PIP:DIP, %s branch, %d fingers", bn[br], c->nf);
@@ -143,7 +112,10 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
       free(py);
       const char *lt[4] = {"nominal finger", "population 5-95%", "population min/max", "reachable (tension sampling)"};
       const int lc[4] = {FC_C_BLACK, FC_C_ORANGE, FC_C_ORANGE, FC_C_CYAN}, lk[4] = {0, 2, 0, 0};
-      if (br == leg_panel) fc_plot_legend(&pl, 4, lt, lc, lk, leg_corner);
+      if (br == 1) {
+        fc_plot_blank_panel(&pl, "");
+        fc_plot_legend(&pl, 4, lt, lc, lk, 2);
+      }
     }
     free(x);
     free(y);

@@ -199,38 +199,57 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     snprintf(err, errsz, "%s: write failed", p);
     return -1;
   }
-  /* assist along the sequence */
+  /* assist per posture: a bar per joint (the postures are discrete: no line joins them), and where the
+     design was run on other parameter sets the range over them as a whisker */
   fc_plot pl;
   if (fc_plot_begin(&pl, pv, 900, 600, 1, 1)) {
     snprintf(err, errsz, "out of memory");
     return -1;
   }
+  const int nsets = u ? u->n : 0;
   double amax = 1;
   for (int k = 0; k < d->np; k++)
-    for (int j = 0; j < 3; j++)
+    for (int j = 0; j < 3; j++) {
       if (r->need[k][j] > amax) amax = r->need[k][j];
-  fc_plot_panel(&pl, 0.5, d->np + 0.5, 0, 1.15 * amax, 0, "posture in the sequence", "assist torque |tau| (N mm)",
-                "Smallest assist per joint along the sequence");
+      for (int s2 = 0; s2 < nsets; s2++)
+        if (u->out[s2]->need[k][j] > amax) amax = u->out[s2]->need[k][j];
+    }
+  char ttl[160];
+  if (nsets > 1) snprintf(ttl, sizeof ttl, "Smallest assist per joint (bars: %s; dots: the other sets)", m->name);
+  else snprintf(ttl, sizeof ttl, "Smallest assist per joint at each posture (%s)", m->name);
+  fc_plot_panel(&pl, 0.5, d->np + 0.5, 0, 1.3 * amax, 0, "posture in the sequence", "assist torque |tau| (N mm)", ttl);
   static const int jc[3] = {FC_C_RED, FC_C_BLUE, FC_C_GREEN};
-  for (int j = 0; j < 3; j++) {
-    double xs[FC_DES_MAXP], ys[FC_DES_MAXP];
-    int n = 0;
-    for (int k = 0; k < d->np; k++) {
-      xs[n] = k + 1;
-      ys[n++] = r->need[k][j];
-    }
-    fc_plot_line(&pl, n, xs, ys, jc[j], 2, 0);
-    fc_plot_points(&pl, n, xs, ys, jc[j], 0.9);
-  }
+  static const int rgb[3][3] = {{220, 60, 50}, {40, 80, 200}, {40, 150, 60}};
   for (int k = 0; k < d->np; k++)
-    if (!r->feasible[k]) {
-      double xs[1] = {k + 1}, ys[1] = {0.05 * amax};
-      fc_plot_points(&pl, 1, xs, ys, FC_C_BLACK, 1.5);
-      fc_plot_text(&pl, k + 1, 0.09 * amax, 0.5, "a force infeasible");
+    for (int j = 0; j < 3; j++) {
+      const double xc = k + 1 + (j - 1) * 0.25, hw = 0.1, v = r->need[k][j];
+      if (v > 0) {
+        const double bx[4] = {xc - hw, xc + hw, xc + hw, xc - hw}, by[4] = {0, 0, v, v};
+        fc_plot_fill(&pl, 4, bx, by, rgb[j][0], rgb[j][1], rgb[j][2]);
+      } else { /* none needed: a mark on the axis, so a zero reads as a zero */
+        const double bx[2] = {xc - hw, xc + hw}, by[2] = {0, 0};
+        fc_plot_line(&pl, 2, bx, by, jc[j], 3, 0);
+      }
+      for (int s2 = 1; s2 < nsets; s2++) { /* the other parameter sets' values: a dot each */
+        const double px[1] = {xc}, py[1] = {u->out[s2]->need[k][j]};
+        fc_plot_points(&pl, 1, px, py, FC_C_BLACK, 1.3);
+      }
     }
-  const char *lt[3] = {"MCP", "PIP", "DIP"};
-  int lc[3] = {FC_C_RED, FC_C_BLUE, FC_C_GREEN}, lk[3] = {0, 0, 0};
-  fc_plot_legend(&pl, 3, lt, lc, lk, 2);
+  for (int k = 0; k < d->np; k++)
+    if (!r->feasible[k]) fc_plot_text(&pl, k + 1, 1.2 * amax, 0.5, "a force infeasible");
+  const char *lt[4] = {"MCP", "PIP", "DIP", "other parameter sets"};
+  int lc[4] = {FC_C_RED, FC_C_BLUE, FC_C_GREEN, FC_C_BLACK}, lk[4] = {2, 2, 2, 1};
+  {
+    double bx[3 * FC_DES_MAXP], by[3 * FC_DES_MAXP];
+    int nb = 0;
+    for (int k = 0; k < d->np; k++)
+      for (int j = 0; j < 3; j++) {
+        bx[nb] = k + 1 + (j - 1) * 0.25;
+        by[nb++] = r->need[k][j];
+      }
+    fc_plot_legend(&pl, nsets > 1 ? 4 : 3, lt, lc, lk,
+                   fc_plot_best_corner(bx, by, nb, 0.5, d->np + 0.5, 0, 1.3 * amax, NULL));
+  }
   if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "assist.png"), err, errsz)) return -1;
   /* force sets with and without assist at the worst posture, x-y and x-z */
   if (fc_plot_begin(&pl, pv, 1200, 560, 2, 1)) {

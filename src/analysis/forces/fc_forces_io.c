@@ -539,7 +539,10 @@ void fc_forces_headline(FILE *f, const fc_model *m, const fc_forces *r) {
   if (r->nsets > 1) {
     const int ns = r->nsets - r->set_ndraw;
     fprintf(f, "palmar on other parameter sets (N):");
-    for (int s = 0; s < ns; s++) fprintf(f, "%s %s %.4g", s ? ";" : "", r->set_name[s], r->set_val[s][0]);
+    for (int s = 0; s < ns; s++) {
+      if (r->set_ok[s][0]) fprintf(f, "%s %s %.4g", s ? ";" : "", r->set_name[s], r->set_val[s][0]);
+      else fprintf(f, "%s %s none", s ? ";" : "", r->set_name[s]);
+    }
     if (r->set_ndraw) {
       double lo, hi, q[3];
       set_spread(r, 0, &lo, &hi, q);
