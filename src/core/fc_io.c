@@ -40,7 +40,8 @@ void fc_prov_write(FILE *f, const fc_prov *p, const char *prefix) {
   fprintf(f, "%sfingercap %s | model %s | params fnv1a64:%016llx | seed %ld\n", prefix, FC_VERSION, p->model,
           (unsigned long long)p->checksum, p->seed);
   /* a long command line in several comment lines, broken at blanks (an INI reader takes lines of up to 198
-     characters: a fit's params.ini is read back) */
+     characters: a fit's params.ini is read back); each line starts "command" (what a comparison of
+     outputs leaves out) */
   const char *c = p->command;
   int first = 1;
   do {
@@ -51,7 +52,7 @@ void fc_prov_write(FILE *f, const fc_prov *p, const char *prefix) {
       if (c[cut] != ' ') cut = 140;
       n = cut;
     }
-    fprintf(f, "%s%s%.*s\n", prefix, first ? "command: " : "  ", (int)n, c);
+    fprintf(f, "%s%s%.*s\n", prefix, first ? "command: " : "command, continued: ", (int)n, c);
     first = 0;
     c += n;
     while (*c == ' ') c++;
