@@ -1,7 +1,7 @@
 #!/bin/bash
 # names.sh: every function (and object) the library exports starts with its file's first word
 # (fc_forces_write in src/analysis/forces/fc_forces_io.c starts with fc_forces; in src/analysis/
-# that word is the folder's name), or is one of the families the README's "Names" section lists
+# that word is the folder's name), or is one of the families the "Names" section of docs/layout.md lists
 # with a reason (its lines "- `FILE`: `PATTERN`, `PATTERN` ..."). Reads the objects of the plain
 # build (build/, or $1). Exit 1, naming each other export.
 cd "$(dirname "$0")/.." || exit 2
@@ -11,7 +11,7 @@ while IFS= read -r line; do
   f=$(sed -n 's/^- `\(src\/[^`]*\)`: .*/\1/p' <<<"$line")
   [ -n "$f" ] || continue
   allow[$f]="${allow[$f]} $(grep -o '`fc_[a-z0-9_]*\*\?`\|`fingercap_\*`' <<<"${line#*: }" | tr -d '`' | tr '\n' ' ')"
-done < <(sed -n '/^### Names/,/^## /p' README.md)
+done < <(sed -n '/^### Names/,/^## /p' docs/layout.md)
 bad=0
 n=0
 for src in src/core/*.c src/adapters/*.c src/adapters/*.cpp src/analysis/*/*.c src/api/*.c; do
@@ -27,7 +27,7 @@ for src in src/core/*.c src/adapters/*.c src/adapters/*.cpp src/analysis/*/*.c s
     [[ $s == "$w" || $s == "$w"_* ]] && continue
     ok=0
     for p in ${allow[$src]}; do [[ $s == $p ]] && ok=1; done
-    [ $ok = 1 ] || { echo "names: $src exports $s, which neither starts with ${w}_ nor is listed in the README's Names section"; bad=1; }
+    [ $ok = 1 ] || { echo "names: $src exports $s, which neither starts with ${w}_ nor is listed in the Names section of docs/layout.md"; bad=1; }
   done
 done
 [ $bad = 0 ] && echo "names: the $n exports start with their file's first word or are listed families"

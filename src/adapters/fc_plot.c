@@ -43,6 +43,65 @@ void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int e
   pllab(xl, yl, title);
 }
 
+/* the current subpage's extent in normalized device coordinates (plgvpd's), to turn a viewport that
+   plgvpd reports into the subpage coordinates plvpor takes */
+static void subpage_ndc(double *x0, double *x1, double *y0, double *y1) {
+  double vx0, vx1, vy0, vy1, wx0, wx1, wy0, wy1;
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  plgvpw(&wx0, &wx1, &wy0, &wy1);
+  plvpor(0, 1, 0, 1);
+  plgvpd(x0, x1, y0, y1);
+  const double w = *x1 - *x0, h = *y1 - *y0;
+  plvpor((vx0 - *x0) / w, (vx1 - *x0) / w, (vy0 - *y0) / h, (vy1 - *y0) / h); /* as it was */
+  if (wx1 != wx0 && wy1 != wy0) plwind(wx0, wx1, wy0, wy1);
+}
+
+void fc_plot_panel_cbar(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xl,
+                        const char *yl, const char *title) {
+  plcol0(FC_C_BLACK);
+  plwidth(1);
+  plschr(0, p->nx * p->ny > 2 ? 0.8 : p->nx * p->ny > 1 ? 0.9 : 1.0);
+  pladv(0);
+  plvsta(); /* the standard margins for the labels, then the right 16 % of the subpage kept for the bar */
+  double s0, s1, t0, t1, vx0, vx1, vy0, vy1;
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  subpage_ndc(&s0, &s1, &t0, &t1);
+  const double u0 = (vx0 - s0) / (s1 - s0), u1 = (vx1 - s0) / (s1 - s0) - 0.16, w0 = (vy0 - t0) / (t1 - t0),
+               w1 = (vy1 - t0) / (t1 - t0);
+  if (equal) plvpas(u0, u1, w0, w1, (y1 - y0) / (x1 - x0)); /* the largest box of the data's aspect */
+  else plvpor(u0, u1, w0, w1);
+  plwind(x0, x1, y0, y1);
+  plbox("bcgnst", 0, 0, "bcgnstv", 0, 0);
+  pllab(xl, yl, title);
+}
+
+void fc_plot_colorbar_right(fc_plot *p, double vmin, double vmax, const char *title) {
+  (void)p;
+  double vx0, vx1, vy0, vy1, wx0, wx1, wy0, wy1, s0, s1, t0, t1;
+  plgvpd(&vx0, &vx1, &vy0, &vy1);
+  plgvpw(&wx0, &wx1, &wy0, &wy1);
+  subpage_ndc(&s0, &s1, &t0, &t1);
+  const double sw = s1 - s0, sh = t1 - t0;
+  const double u1 = (vx1 - s0) / sw, w0 = (vy0 - t0) / sh, w1 = (vy1 - t0) / sh;
+  if (!(vmax > vmin)) vmax = vmin + 1;
+  plvpor(u1 + 0.03, u1 + 0.06, w0 + 0.1 * (w1 - w0), w1 - 0.1 * (w1 - w0));
+  plwind(0, 1, vmin, vmax);
+  const int nb = 64;
+  for (int i = 0; i < nb; i++) {
+    double a = vmin + (vmax - vmin) * i / nb, b = vmin + (vmax - vmin) * (i + 1) / nb;
+    double fx[4] = {0, 1, 1, 0}, fy[4] = {a, a, b, b};
+    int c[3];
+    fc_plot_ramp((i + 0.5) / nb, c);
+    fc_plot_fill(p, 4, fx, fy, c[0], c[1], c[2]);
+  }
+  plcol0(FC_C_BLACK);
+  plschr(0, 0.7);
+  plbox("bc", 0, 0, "bcmstv", 0, 0);
+  plmtex("t", 1.8, 0.5, 0.5, title);
+  plvpor((vx0 - s0) / sw, u1, w0, w1); /* the panel's own, for what is drawn after */
+  plwind(wx0, wx1, wy0, wy1);
+}
+
 void fc_plot_panel_rows(fc_plot *p, double x0, double x1, int n, const char *const *labels, double left, const char *xl,
                         const char *title) {
   (void)p;

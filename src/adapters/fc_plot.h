@@ -31,6 +31,13 @@ int fc_plot_begin(fc_plot *p, const struct fc_prov *pv, int w, int h, int nx, in
    the aspect ratio 1 */
 void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xlabel,
                    const char *ylabel, const char *title);
+/* the same, with the right of the panel's subpage kept free for fc_plot_colorbar_right (the data
+   area ends before it: a colour bar never covers data) */
+void fc_plot_panel_cbar(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xlabel,
+                        const char *ylabel, const char *title);
+/* a vertical colour bar vmin..vmax (ticks and labels on its right, the title above) beside the current
+   panel's axes, outside them (a panel begun by fc_plot_panel_cbar) */
+void fc_plot_colorbar_right(fc_plot *p, double vmin, double vmax, const char *title);
 /* a one-panel plot of n labelled rows (row k at y = n - k, top first): x axis with grid, the
    labels in the left margin (a fraction left of the width), no y axis */
 void fc_plot_panel_rows(fc_plot *p, double x0, double x1, int n, const char *const *labels, double left,

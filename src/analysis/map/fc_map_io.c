@@ -29,6 +29,12 @@ static const char *const qshort[FC_MAP_NQ] = {"set volume (N^3)",
                                               "full model, corner hull volume (N^3)",
                                               "linear vs full model, corners (N)"};
 
+/* the colour bar's title: the quantity's unit */
+static const char *qunit(int q) {
+  static const char *const u[FC_MAP_NQ] = {"N^3", "N", "N", "N", "", "N^3", "N"};
+  return u[q];
+}
+
 static int mapped(const fc_map *r, int q) { return !(q == FC_MAP_FULLVOL && r->use_static); }
 
 /* a static map's headline postures asked again on other parameter sets: the table of the report's
@@ -166,7 +172,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
     snprintf(title, sizeof title, "%s%s, %s (white: none)", q == FC_MAP_COND ? "log10 " : "", qshort[q],
              r->use_static ? "static" : "compliant");
     double W = x1 - x0;
-    fc_plot_panel(&pl, x0, x1 + 0.25 * W, y0, y1, 0, "MCP flexion (deg)", "PIP flexion (deg)", title);
+    fc_plot_panel_cbar(&pl, x0, x1, y0, y1, 0, "MCP flexion (deg)", "PIP flexion (deg)", title);
     fc_plot_heatmap(&pl, r->nm, r->np, z, r->mcp0, r->step, r->pip0, r->step, lo, hi);
     double lev[6];
     for (int l = 0; l < 6; l++) lev[l] = lo + (hi - lo) * (l + 1) / 7.0;
@@ -197,8 +203,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       fc_plot_text(&pl, bx[0] + (right ? -1 : 1) * 0.02 * W,
                    by[0] + (by[0] > 0.5 * (y0 + y1) ? -0.05 : 0.03) * (y1 - y0), right ? 1 : 0, lab);
     }
-    fc_plot_colorbar(&pl, x1 + 0.06 * W, x1 + 0.1 * W, y0 + 0.1 * (y1 - y0), y1 - 0.15 * (y1 - y0), lo, hi,
-                     q == FC_MAP_COND ? "log10" : "");
+    fc_plot_colorbar_right(&pl, lo, hi, q == FC_MAP_COND ? "log10" : qunit(q));
     char file[64];
     snprintf(file, sizeof file, "map_%s.png", fc_map_qname[q]);
     if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, file), err, errsz)) {

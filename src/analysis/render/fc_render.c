@@ -271,8 +271,9 @@ static void view(fc_plot *p, const fc_model *m, const fc_netout *o, const chain 
     y0 = mid - 15;
     y1 = mid + 15;
   }
-  if (colorbar) x1 += 0.22 * (x1 - x0);
-  fc_plot_panel(p, x0, x1, y0, y1, 1, "x, distal (mm)", b == 1 ? "-y, dorsal (mm)" : "z, radial (mm)", title);
+  if (colorbar)
+    fc_plot_panel_cbar(p, x0, x1, y0, y1, 1, "x, distal (mm)", b == 1 ? "-y, dorsal (mm)" : "z, radial (mm)", title);
+  else fc_plot_panel(p, x0, x1, y0, y1, 1, "x, distal (mm)", b == 1 ? "-y, dorsal (mm)" : "z, radial (mm)", title);
   /* bones and joints */
   double bx[5] = {-META_MM, c->o[0][0], c->o[1][0], c->o[2][0], c->o[3][0]};
   double by[5] = {0, sb * c->o[0][b], sb * c->o[1][b], sb * c->o[2][b], sb * c->o[3][b]};
@@ -295,6 +296,13 @@ static void view(fc_plot *p, const fc_model *m, const fc_netout *o, const chain 
         fc_plot_line_rgb(p, np[k], lx, ly, rgb[0], rgb[1], rgb[2], 3.5, 0);
       }
     }
+  /* each tendon named at its proximal end in the top view, where their paths lie apart */
+  if (b == 2)
+    for (int t = 0; t < m->nt; t++) {
+      const int k = m->input_el[t];
+      if (k < 0 || k >= m->ne || np[k] < 1) continue;
+      fc_plot_text(p, P[k][0][0] + 0.01 * (x1 - x0), sb * P[k][0][b] + 0.012 * (y1 - y0), 0, m->tname[t]);
+    }
   if (fnorm > 1e-9) {
     double ax = c->o[3][0] + alen * ro->force[0] / fnorm, ay = sb * (c->o[3][b] + alen * ro->force[b] / fnorm);
     fc_plot_arrow(p, c->o[3][0], sb * c->o[3][b], ax, ay, FC_C_RED, 2.5);
@@ -302,10 +310,7 @@ static void view(fc_plot *p, const fc_model *m, const fc_netout *o, const chain 
     snprintf(buf, sizeof buf, "%.2f N", fnorm);
     fc_plot_text(p, ax, ay + 0.03 * (y1 - y0), 0.5, buf);
   }
-  if (colorbar) {
-    double W = x1 - x0, H = y1 - y0;
-    fc_plot_colorbar(p, x1 - 0.15 * W, x1 - 0.12 * W, y0 + 0.12 * H, y1 - 0.22 * H, 0, tmax, "tension (N)");
-  }
+  if (colorbar) fc_plot_colorbar_right(p, 0, tmax, "tension (N)");
 }
 
 void fc_render_panels(fc_plot *p, const fc_model *m, const fc_netout *o, const double q[FC_NJ],
