@@ -279,8 +279,21 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
     double x0, x1, y0, y1;
     fc_plot_limits(all, na / 2, 2, &x0, &x1);
     fc_plot_limits(all + 1, na / 2, 2, &y0, &y1);
+    /* a direction the tendons barely limit (the frame holding ab-ad carries a radial load) reaches
+       kilonewtons: the panel keeps to the scale of the required forces, and says where the set goes */
+    double req = 0;
+    for (int i = 0; i < d->nf[r->worst]; i++)
+      for (int c = 0; c < 3; c++) req = fmax(req, fabs(d->f[r->worst][i][c]));
+    const double cap = fmax(100, 4 * req);
+    char clip[160] = "";
+    if (x0 < -cap || x1 > cap || y0 < -cap || y1 > cap)
+      snprintf(clip, sizeof clip, " (to +-%.0f N of %.2g)", cap, fmax(fmax(-x0, x1), fmax(-y0, y1)));
+    x0 = fmax(x0, -cap);
+    x1 = fmin(x1, cap);
+    y0 = fmax(y0, -cap);
+    y1 = fmin(y1, cap);
     char title[128];
-    snprintf(title, sizeof title, "posture %d (%s), x-%c", r->worst + 1, d->pname[r->worst], pv ? 'z' : 'y');
+    snprintf(title, sizeof title, "posture %d (%s), x-%c%s", r->worst + 1, d->pname[r->worst], pv ? 'z' : 'y', clip);
     fc_plot_panel(&pl, x0, x1, y0, y1, 0, "fx, distal (N)", pv ? "fz, radial (N)" : "fy, palmar (N)", title);
     if (nw >= 3) {
       int nh = fc_hull2(with, nw, poly, &area);
@@ -428,8 +441,8 @@ int fc_design_write(const fc_model *m, const fc_design_in *d, const fc_design_ou
   for (int k = 0; k < d->np; k++)
     for (int i = 0; i < d->nf[k]; i++) {
       const fc_design_force *x = &r->fr[k][i];
-      if (x->capacity >= 0.999e5) /* the frame carries it: no tendon limit along this direction */
-        fprintf(f, "| %d | %s | %s | %s | unbounded (the frame) | | ", k + 1, d->pname[k], d->fdesc[k][i],
+      if (x->capacity >= 1000) /* above what a finger pushes: the frame carries it, the tendons barely limit it */
+        fprintf(f, "| %d | %s | %s | %s | > 1000: the frame carries it | | ", k + 1, d->pname[k], d->fdesc[k][i],
                 x->alone_ok ? "yes" : "no");
       else
         fprintf(f, "| %d | %s | %s | %s | %.2f | %+.2f |", k + 1, d->pname[k], d->fdesc[k][i],
