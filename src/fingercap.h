@@ -25,7 +25,7 @@
  *
  * A model may be a parameter file's path wherever a model is named (the params.ini a fit writes).
  *
- * (docs/model.md describes the model; README.md, section explore, every argument.)
+ * (docs/model.md describes the model; docs/commands/explore.md every argument.)
  *
  * Ownership: a context is made by fingercap_open and freed by fingercap_close; a result string is
  * the caller's, freed with fingercap_free. Thread safety: one context may serve calls from several

@@ -21,7 +21,7 @@ check:
 	  ASAN_OPTIONS=detect_leaks=1:abort_on_error=0 UBSAN_OPTIONS=print_stacktrace=1:halt_on_error=1 \
 	  LSAN_OPTIONS=suppressions=$(CURDIR)/tests/lsan.supp:print_suppressions=0 $(CURDIR)/$(B)tests/run_tests
 	@ASAN_OPTIONS=detect_leaks=1 node tests/browser/explore.mjs --fingercap $(CURDIR)/$(B)fingercap
-	@if [ "$(SANITIZE)" != 1 ]; then tests/layers.sh && tests/format.sh && tests/names.sh $(B) && $(MAKE) --no-print-directory $(B)src/libfingercap.so && tests/install_test.sh && $(MAKE) --no-print-directory python-check && tests/python_install.sh; fi
+	@if [ "$(SANITIZE)" != 1 ]; then tests/layers.sh && tests/format.sh && tests/names.sh $(B) && tests/readme_examples.sh && $(MAKE) --no-print-directory $(B)src/libfingercap.so && tests/install_test.sh && $(MAKE) --no-print-directory python-check && tests/python_install.sh; fi
 
 # the main job, then a scan of everything it wrote: no table, report or JSON file holds a
 # non-finite number (tests/scan_outputs.sh)
