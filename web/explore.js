@@ -8,7 +8,9 @@ import { ConvexGeometry } from 'three/addons/geometries/ConvexGeometry.js';
 
 const $ = (id) => document.getElementById(id);
 const KINDS = ['pull', 'soft', 'hard', 'weight', 'free'];
-const N_TO_MM = 1.0; // the fingertip force arrow: 1 mm per N (the force sets get their own scale, shown)
+// the fingertip force arrow: 8 mm per N, kept between 15 and 90 mm so that any force reads, its value
+// written at its head (the force sets get their own scale, shown)
+const N_TO_MM = 8.0, ARROW_MIN = 15, ARROW_MAX = 90;
 
 // timings for the benchmark: input event -> solve -> JSON -> frame drawn (ms)
 window.fcTimings = { solve: [], forces: [], fetch: [], draw: [] };
@@ -31,6 +33,36 @@ const fingerGroup = new THREE.Group(), setsGroup = new THREE.Group();
 scene.add(fingerGroup, setsGroup);
 // base frame (x distal, y palmar, z radial) -> view (x right, y up): palmar is drawn downward
 const V = (p) => new THREE.Vector3(p[0], -p[1], p[2]);
+
+// a text label in the scene (a sprite that faces the camera), height h mm
+function textSprite(text, colour = '#263238', h = 5) {
+  const c = document.createElement('canvas'), g = c.getContext('2d'), px = 48;
+  g.font = `${px}px system-ui, sans-serif`;
+  c.width = Math.ceil(g.measureText(text).width) + 8;
+  c.height = px + 12;
+  g.font = `${px}px system-ui, sans-serif`;
+  g.fillStyle = colour;
+  g.textBaseline = 'middle';
+  g.fillText(text, 4, c.height / 2);
+  const tex = new THREE.CanvasTexture(c);
+  const sp = new THREE.Sprite(new THREE.SpriteMaterial({ map: tex, depthTest: false, transparent: true }));
+  sp.scale.set(h * c.width / c.height, h, 1);
+  sp.userData.text = text;
+  return sp;
+}
+
+// the base frame's axes at its origin (the MCP joint's centre), named as the outputs name them
+const triad = new THREE.Group();
+for (const [d, name, hex] of [[[1, 0, 0], 'x distal', 0xc62828], [[0, 1, 0], 'y palmar', 0x2e7d32], [[0, 0, 1], 'z radial', 0x1565c0]]) {
+  const dir = V(d).normalize();
+  triad.add(new THREE.ArrowHelper(dir, new THREE.Vector3(), 25, hex, 5, 3));
+  const lab = textSprite(name, '#' + hex.toString(16).padStart(6, '0'), 4.5);
+  lab.position.copy(dir.clone().multiplyScalar(33));
+  lab.name = 'axis:' + name;
+  triad.add(lab);
+}
+triad.name = 'triad: the base frame';
+scene.add(triad);
 
 function resize() {
   const el = $('canvas');
@@ -74,6 +106,7 @@ for (let i = 0; i < 4; i++) { bones.push(new THREE.Mesh(new THREE.CylinderGeomet
 for (let j = 0; j < 3; j++) { joints.push(new THREE.Mesh(new THREE.SphereGeometry(5, 16, 12), jointMat)); fingerGroup.add(joints[j]); }
 const arrow = new THREE.ArrowHelper(new THREE.Vector3(1, 0, 0), new THREE.Vector3(), 1, 0x6a1b9a, 6, 3);
 fingerGroup.add(arrow);
+let arrowLabel = null, tendonLabels = {};
 let lines = {}; // element name -> { line, taut material }
 
 function drawFinger(s) {
@@ -114,13 +147,73 @@ function drawFinger(s) {
   }
   for (const [name, L] of Object.entries(lines))
     if (!seen[name]) { fingerGroup.remove(L.line); L.line.geometry.dispose(); L.taut.dispose(); delete lines[name]; }
+  // each tendon named at its proximal end
+  const named = {};
+  for (const e of g.elements) {
+    if (!e.tendon || !e.path_mm.length) continue;
+    named[e.tendon] = 1;
+    let lab = tendonLabels[e.tendon];
+    if (!lab) { lab = tendonLabels[e.tendon] = textSprite(e.tendon, '#37474f', 4); lab.name = 'tendon:' + e.tendon; fingerGroup.add(lab); }
+    lab.position.copy(V(e.path_mm[0])).add(new THREE.Vector3(-8, 0, 0));
+  }
+  for (const [t, lab] of Object.entries(tendonLabels))
+    if (!named[t]) { fingerGroup.remove(lab); lab.material.map.dispose(); lab.material.dispose(); delete tendonLabels[t]; }
   arrow.visible = false;
+  if (arrowLabel) { fingerGroup.remove(arrowLabel); arrowLabel.material.map.dispose(); arrowLabel.material.dispose(); arrowLabel = null; }
   if (g.force_base_N) {
     const f = new THREE.Vector3(g.force_base_N[0], -g.force_base_N[1], g.force_base_N[2]);
     const len = f.length();
-    if (len > 1e-9) { arrow.position.copy(V(g.tip_mm)); arrow.setDirection(f.normalize()); arrow.setLength(len * N_TO_MM, 6, 3); arrow.visible = true; }
+    if (len > 1e-9) {
+      const shown = Math.min(ARROW_MAX, Math.max(ARROW_MIN, len * N_TO_MM));
+      const dir = f.clone().normalize();
+      arrow.position.copy(V(g.tip_mm)); arrow.setDirection(dir); arrow.setLength(shown, 6, 3); arrow.visible = true;
+      arrowLabel = textSprite(`${len.toPrecision(3)} N`, '#6a1b9a', 5);
+      arrowLabel.name = 'tipforce';
+      arrowLabel.position.copy(V(g.tip_mm)).add(dir.multiplyScalar(shown + 8));
+      fingerGroup.add(arrowLabel);
+    }
   }
 }
+
+// an element under the pointer: its name (its tendon's), tension and slack, in a tooltip
+const ray = new THREE.Raycaster();
+ray.params.Line.threshold = 2.5;
+function elementAt(clientX, clientY) {
+  const r = renderer.domElement.getBoundingClientRect();
+  const p = new THREE.Vector2(((clientX - r.left) / r.width) * 2 - 1, -((clientY - r.top) / r.height) * 2 + 1);
+  ray.setFromCamera(p, camera);
+  const hits = ray.intersectObjects(Object.values(lines).map((L) => L.line), false);
+  if (!hits.length || !state) return null;
+  const name = hits[0].object.name.slice('element:'.length);
+  const e = state.geometry.elements.find((x) => x.name === name);
+  if (!e) return null;
+  return `${e.tendon ? e.tendon + ' (element ' + e.name + ')' : 'element ' + e.name}: ${Number(e.tension_N).toFixed(2)} N` +
+    (e.slack ? `, slack ${fmt(state.slack_mm[e.name], 2)} mm` : '');
+}
+renderer.domElement.addEventListener('pointermove', (ev) => {
+  const t = elementAt(ev.clientX, ev.clientY), tip = $('tooltip');
+  if (!t) { tip.hidden = true; return; }
+  const r = $('view').getBoundingClientRect();
+  tip.textContent = t;
+  tip.style.left = `${ev.clientX - r.left + 12}px`;
+  tip.style.top = `${ev.clientY - r.top + 12}px`;
+  tip.hidden = false;
+});
+renderer.domElement.addEventListener('pointerleave', () => { $('tooltip').hidden = true; });
+// for the browser test: the scene's labels (tendons, axes, the tip force) and where an element's middle is
+window.fcLabels = () => {
+  const out = {};
+  scene.traverse((o) => { if (o.isSprite && o.visible && o.userData.text) out[o.name] = o.userData.text; });
+  return out;
+};
+window.fcScreenOf = (name, frac = 0.5) => {
+  const L = lines[name];
+  if (!L) return null;
+  const n = L.line.geometry.drawRange.count, a = L.line.geometry.attributes.position.array, k = Math.floor((n - 1) * frac);
+  const v = new THREE.Vector3(a[3 * k], a[3 * k + 1], a[3 * k + 2]).project(camera);
+  const r = renderer.domElement.getBoundingClientRect();
+  return { x: r.left + (v.x + 1) / 2 * r.width, y: r.top + (1 - v.y) / 2 * r.height };
+};
 
 const setMat = { 0x1565c0: null, 0xef6c00: null };
 function drawSets() {
@@ -177,6 +270,8 @@ function showNumbers(s) {
   const joints = ['ab', 'mcp', 'pip', 'dip'];
   table('t_angles', ['joint', 'deg', 'limit', 'reaction N mm'], joints.map((j) => [j, fmt(s.q_deg[j]), s.on_limit[j], fmt(s.reaction_Nmm[j], 3)]));
   joints.forEach((j, i) => { $('t_angles').rows[i + 1].cells[1].id = 'ang_' + j; });
+  const deg1 = (x) => fmt(Math.abs(x) < 0.05 ? 0 : x, 1); /* no "-0.0" */
+  $('reached').textContent = 'reached: ' + joints.map((j) => `${j} ${deg1(s.q_deg[j])}`).join(', ') + ' deg';
   $('convergence').textContent = `${s.status}: ${s.iterations} iterations in ${s.continuation_steps} continuation steps; largest residual ` +
     `${Number(s.residual_joint_Nmm).toExponential(2)} N mm (joints), ${Number(s.residual_node_N).toExponential(2)} N (nodes)` + (s.snap_through ? '; snap-through on the way' : '');
   if (s.tip_force_N) {
@@ -438,7 +533,8 @@ $('dl_png').onclick = () => { draw(); save('fingercap_view.png', 'image/png', re
 // ---------------------------------------------------------------- start
 async function start() {
   resize();
-  preset('side');
+  preset('side'); /* a first frame (the axes) before the first answer arrives */
+  draw();
   await openSocket();
   const ms = await getJSON('/api/models');
   models = ms.models;

@@ -141,6 +141,36 @@ async function run() {
     const ref20 = cli('solve', '--from', 'flexed', 'FDP=weight:20', '--json').q_deg;
     check(within(after, ref20, 0.01), 'after a drag through 12..55 N the page shows the last value (20 N)', JSON.stringify({ after, ref20 }));
 
+    {
+      /* the posture reached is shown as the posture (the start posture is its own, labelled input),
+         the tendons are named in the scene, the base frame's axes are drawn and named, and an
+         element under the pointer says what it is */
+      const reached = await page.textContent('#reached');
+      const r = /reached: ab ([-0-9.]+), mcp ([-0-9.]+), pip ([-0-9.]+), dip ([-0-9.]+) deg/.exec(reached);
+      check(r && Math.abs(Number(r[2]) - ref20.mcp) < 0.06 && Math.abs(Number(r[3]) - ref20.pip) < 0.06,
+        'the reached posture is shown, as the command line reaches it', `${reached} vs ${JSON.stringify(ref20)}`);
+      check(Number(await page.inputValue('#q_mcp')) !== Number(r && r[2]), 'the start angles are not the reached ones (their own input)');
+      const labels = await page.evaluate(() => window.fcLabels());
+      check(['FDP', 'FDS', 'ED', 'LUM', 'DI', 'PI'].every((t) => labels['tendon:' + t] === t), 'every tendon is named in the scene', JSON.stringify(labels));
+      check(labels['axis:x distal'] && labels['axis:y palmar'] && labels['axis:z radial'], 'the base frame\'s axes are named', JSON.stringify(labels));
+      const at = await page.evaluate(() => window.fcScreenOf('E', 0.1)); /* ED's, where no other runs */
+      await page.mouse.move(at.x, at.y);
+      await page.waitForFunction(() => !document.getElementById('tooltip').hidden, null, { timeout: 5000 }).catch(() => {});
+      const tip = await page.textContent('#tooltip');
+      check(/^ED \(element E\): [0-9.]+ N/.test(tip), 'hovering ED\'s element names it with its tension', tip);
+      await page.mouse.move(1, 1);
+    }
+    {
+      /* in contact the tip force is drawn with its value, the command line's */
+      await page.selectOption('#contact', 'pin');
+      await idle(page);
+      const labels = await page.evaluate(() => window.fcLabels());
+      const ref = cli('solve', '--from', 'flexed', '--contact', 'pin', 'FDP=weight:20', '--json');
+      const f = ref.tip_force_N.base, norm = Math.hypot(f[0], f[1], f[2]);
+      check(labels.tipforce === `${norm.toPrecision(3)} N`, 'the tip force is labelled with the command line\'s value', `${labels.tipforce} vs ${norm}`);
+      await page.selectOption('#contact', 'none');
+      await idle(page);
+    }
     // the force set at the current posture: its volume is the command line's
     await page.check('#show_compliant');
     await page.waitForFunction(() => /volume/.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });

@@ -567,6 +567,11 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
     int np = fc_render_path(m, o, e, pts);
     fc_json_obj(j, NULL);
     fc_json_str(j, "name", m->el[e].name);
+    const char *tendon = NULL; /* the tendon whose input this element is, for the page's labels */
+    for (int t = 0; t < m->nt; t++)
+      if (m->input_el[t] == e) tendon = m->tname[t];
+    if (tendon) fc_json_str(j, "tendon", tendon);
+    else fc_json_null(j, "tendon");
     fc_json_numf(j, "tension_N", "%.9g", o->T[e]);
     fc_json_bool(j, "slack", o->delta[e] < 0);
     fc_json_arr(j, "path_mm");
