@@ -8,7 +8,7 @@
 #   make check-outputs  make run, then no output may hold a non-finite number
 #   make bench  run the benchmarks
 #   make run    deps + build + the main job (results under outputs/)
-#   make validate  the validation experiments and their report (outputs/validation/report.md)
+#   make validate  the validation experiments and their report (outputs/moment_arm_study/report.md)
 
 # B: where objects and binaries go. The plain build puts them under build/ (./fingercap is a link to
 # build/fingercap, so that the README's commands and make run find it);

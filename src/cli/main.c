@@ -153,7 +153,8 @@ static const fc_cmd CMD_MERGE = {"merge", "POP.ini SHARD_DIR... [OPTION]...",
                                  "POP.ini: the population file the shards ran; SHARD_DIR: their output folders.",
                                  "fingercap merge analysis/population_default.ini s0 s1 --out whole"};
 static const fc_cmd CMD_VALIDATE = {"validate", "[OPTION]... EXPERIMENT.ini...",
-                                    "the validation experiments, and a report comparing the moment-arm models",
+                                    "the validation experiments as a sensitivity study of the moment-arm model (no "
+                                    "measurement: the fits' reports have those)",
                                     "EXPERIMENT.ini: analysis files of type experiment (analysis/validate_*.ini).",
                                     "fingercap validate --quick analysis/validate_1_extensor.ini"};
 static const fc_cmd CMD_FIT = {
@@ -975,7 +976,7 @@ static int cmd_analysis(fc_prov *pv, int argc, char **argv, int a0, const char *
 /* ------------------------------------------------------------------ validate */
 
 static int cmd_validate(fc_prov *pv, int argc, char **argv, int a0) {
-  const char *out = "outputs/validation";
+  const char *out = "outputs/moment_arm_study";
   int quick = 0, force = 0;
   long threads = 0;
   const char *files[64];
@@ -984,7 +985,7 @@ static int cmd_validate(fc_prov *pv, int argc, char **argv, int a0) {
   const fc_opt opts[] = {
       FC_OPT_F("--quick", &quick, "a reduced size of every experiment (the test suite's)"),
       FC_OPT_W("--threads", &threads, 1, 256, "1..256", "the files'", "OpenMP threads (results do not depend on them)"),
-      FC_OPT_S("--out", &out, "DIR", "outputs/validation", "the output folder"),
+      FC_OPT_S("--out", &out, "DIR", "outputs/moment_arm_study", "the output folder"),
       FC_OPT_F("--force", &force, "replace an output folder fingercap wrote before"),
       FC_OPT_END,
   };

@@ -29,7 +29,7 @@ run:
 	  ./fingercap sequence --out $(OUT)/$${n}_nofriction.csv $$s || exit 1; \
 	  ./fingercap sequence --model act --friction --out $(OUT)/$${n}_friction.csv $$s || exit 1; \
 	done
-	./fingercap validate --force --out outputs/validation analysis/validate_*.ini
+	./fingercap validate --force --out outputs/moment_arm_study analysis/validate_*.ini
 	@for a in analysis/forces_*.ini analysis/reach_*.ini analysis/coupling_*.ini analysis/map_*.ini analysis/fit_*.ini; do \
 	  echo "analysis $$a"; ./fingercap run $$a --force > /dev/null || exit 1; \
 	done
@@ -43,11 +43,11 @@ run:
 	@echo "  outputs/design/key_pinch_paralysed_intrinsics/report.md   an exoskeleton design with its uncertainty"
 
 # the validation experiments of docs/model.md section 8 (analysis/validate_*.ini), with the human and
-# brook sets, into outputs/validation/report.md
+# brook sets, into outputs/moment_arm_study/report.md
 validate:
 	@$(MAKE) --no-print-directory deps
 	@$(MAKE) --no-print-directory fingercap
-	./fingercap validate --force --out outputs/validation analysis/validate_*.ini
+	./fingercap validate --force --out outputs/moment_arm_study analysis/validate_*.ini
 
 # the shipped calibrated sets: each fit file of analysis/calibration/ (with its data in
 # analysis/calibration/data/) fitted into outputs/fit/NAME/, and its parameter file, report,

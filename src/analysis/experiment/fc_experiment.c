@@ -509,7 +509,12 @@ fc_rc fc_experiment_validate(const fc_job *jobs, int n, const fc_prov *pv, const
     fc_outdir_abort(&od);
     return FC_RC_IO;
   }
-  fprintf(o.f, "# fingercap validation report\n\n");
+  fprintf(o.f, "# The validation experiments as a sensitivity study of the moment-arm model\n\n"
+               "No measurement is shown in this report: each experiment of the validation set is run with two "
+               "moment-arm models (by default `human`, constant arms, and `brook`, angle-dependent), so that one "
+               "sees how much each conclusion depends on that choice. The model against measured data is in the "
+               "fitted sets' reports (`analysis/models/human-fit/report.md`, `act-fit/report.md`), judged by "
+               "cross-validated error.\n\n");
   fprintf(o.f,
           "The experiment protocols of the dissertation's validation set (docs/model.md section 8), each run with "
           "every parameter "
