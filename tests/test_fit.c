@@ -1497,6 +1497,27 @@ static void test_fit_propose(void **u) {
   /* every other single-tendon loading predicts the same force in both models */
   for (int i = 0; i < pr.n; i++)
     if (pr.p[i].t[FC_DI] == 0) assert_true(pr.p[i].spread < 1e-6);
+  /* single: single-tendon loads at round weights only (1, 2, 5, 10, 20 N under max_N = 20); DI's still first */
+  s.prop_single = 1;
+  assert_int_equal(fc_fit_propose(cand, 2, &s, 12, &pr, err, sizeof err), 0);
+  assert_int_equal(pr.ncand, 2 * (5 * 5 + 4)); /* LUM's maximal force, 12.6 N, leaves out its 20 N */
+  assert_true(pr.n >= 1 && pr.p[0].t[FC_DI] > 0);
+  for (int i = 0; i < pr.n; i++) {
+    int loaded = 0;
+    for (int t = 0; t < FC_STD_NT; t++) {
+      const double w = pr.p[i].t[t];
+      if (w == 0) continue;
+      loaded++;
+      assert_true(w == 1 || w == 2 || w == 5 || w == 10 || w == 20);
+    }
+    assert_int_equal(loaded, 1);
+  }
+  /* mixtures: every weight a multiple of 0.5 N */
+  s.prop_single = 0;
+  s.prop_samples = 16;
+  assert_int_equal(fc_fit_propose(cand, 2, &s, 12, &pr, err, sizeof err), 0);
+  for (int i = 0; i < pr.n; i++)
+    for (int t = 0; t < FC_STD_NT; t++) assert_float_equal(2 * pr.p[i].t[t], round(2 * pr.p[i].t[t]), 1e-12);
   fc_model_free(&other);
   fc_model_free(&base);
   fc_fit_spec_free(&s);

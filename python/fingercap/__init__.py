@@ -366,11 +366,12 @@ def design(file, out=None, model=None, compare=None, posterior=None, force=False
     return DesignResult(_call("design", **args))
 
 
-def fit(file, out=None, model=None, quick=False, threads=1, topologies=None, propose=0, force=False):
+def fit(file, out=None, model=None, quick=False, threads=1, topologies=None, propose=0, single=False, force=False):
     """fit a fit file (`fingercap fit FILE`): the free parameters of its base model (or model) to its
-    data, cross-validated, into out (default: a new temporary folder); quick: a reduced fit"""
+    data, cross-validated, into out (default: a new temporary folder); quick: a reduced fit; propose N:
+    the next experiment's N most informative loadings (single: single-tendon loads at round weights)"""
     args = {"file": os.fspath(file), "out": _out(out, "fit"), "force": int(bool(force)), "quick": int(bool(quick)),
-            "threads": int(threads), "propose": int(propose)}
+            "threads": int(threads), "propose": int(propose), "single": int(bool(single))}
     if model is not None:
         args["model"] = model.path if isinstance(model, Model) else model
     if topologies:

@@ -196,7 +196,8 @@ static fc_rc call_map(int n, const char *const *k, const char *const *v, const f
    where its caller says), answered with the folder's files */
 static int job_call(const char *call, int n, const char *const *k, const char *const *v, char **json_out) {
   static const char *const kd[] = {"file", "out", "force", "model", "compare", "posterior", NULL};
-  static const char *const kf[] = {"file", "out", "force", "model", "topologies", "threads", "quick", "propose", NULL};
+  static const char *const kf[] = {"file",    "out",   "force",   "model",  "topologies",
+                                   "threads", "quick", "propose", "single", NULL};
   static const char *const kp[] = {"file", "out", "force", "threads", NULL};
   char err[2000] = "", dir[1200] = "";
   const char *file = arg(n, k, v, "file"), *out = arg(n, k, v, "out");
@@ -235,8 +236,9 @@ static int job_call(const char *call, int n, const char *const *k, const char *c
         whole("propose", arg(n, k, v, "propose"), 0, 64, 0, &nprop, err, sizeof err))
       rc = FC_RC_BADINPUT;
     else
-      rc = fc_fit_job(file, arg(n, k, v, "model"), arg(n, k, v, "topologies"), out, force, (int)threads,
-                      onoff(arg(n, k, v, "quick")), (int)nprop, &pv, sf, err, sizeof err);
+      rc =
+          fc_fit_job(file, arg(n, k, v, "model"), arg(n, k, v, "topologies"), out, force, (int)threads,
+                     onoff(arg(n, k, v, "quick")), (int)nprop, onoff(arg(n, k, v, "single")), &pv, sf, err, sizeof err);
     snprintf(dir, sizeof dir, "%s", out);
   } else if (!strcmp(call, "population")) {
     if (whole("threads", arg(n, k, v, "threads"), 0, 256, 0, &threads, err, sizeof err)) rc = FC_RC_BADINPUT;

@@ -1064,7 +1064,7 @@ static int cmd_design(fc_prov *pv, int argc, char **argv, int a0) {
 
 static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
   const char *file = NULL, *out = NULL, *model = NULL, *topos = NULL;
-  int force = 0, quick = 0;
+  int force = 0, quick = 0, single = 0;
   long threads = 1, nprop = 0;
   char err[1500];
   int npos;
@@ -1074,6 +1074,8 @@ static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
                "other network topologies fitted to the same data and ranked by cross-validated error"),
       FC_OPT_W("--propose", &nprop, 1, 64, "1..64 loadings", NULL,
                "list the next experiment's N most informative loadings"),
+      FC_OPT_F("--single", &single,
+               "with --propose: single-tendon loads at round weights only (1, 2, 5, 10, 20, 50, 100, 200 N)"),
       FC_OPT_W("--threads", &threads, 1, 256, "1..256", "1", "OpenMP threads (results do not depend on them)"),
       FC_OPT_F("--quick", &quick, "a reduced fit (the test suite's)"),
       FC_OPT_S("--out", &out, "DIR", "outputs/fit/NAME", "the output folder"),
@@ -1085,7 +1087,8 @@ static int cmd_fit(fc_prov *pv, int argc, char **argv, int a0) {
   if (!file) return bad("fit: missing FIT.ini (see fingercap fit --help)%s%s", "", "");
   int wk = wrong_kind("fit", file, "fit");
   if (wk) return wk;
-  fc_rc rc = fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, pv, stdout, err, sizeof err);
+  fc_rc rc =
+      fc_fit_job(file, model, topos, out, force, (int)threads, quick, (int)nprop, single, pv, stdout, err, sizeof err);
   if (rc) {
     fprintf(stderr, "fingercap: %s\n", err);
     fc_out_cleanup_all();

@@ -157,6 +157,7 @@ typedef struct {
   int prop_samples;
   int prop_contact; /* -1: the first tipforce set's, else weld */
   int prop_models;
+  int prop_single; /* single-tendon loads only, at round weights (1, 2, 5, 10, 20, 50, 100, 200 N): what a lab hangs */
 } fc_fitspec;
 
 /* read a fit file and its data files, open its base model (or model, when not NULL) into m and
@@ -296,12 +297,12 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
 /* the whole of `fingercap fit`: load the fit file against the base model (or model, or each of
    the comma-separated topologies), fit, cross-validate, rank, and write the folder (out, or
    outputs/fit/NAME; refused when it exists unless force); with nprop > 0 also the nprop loadings
-   where the candidate models disagree most. What it did (the report's path, the proposals) goes
+   where the candidate models disagree most (single: single-tendon loads at round weights only). What it did (the report's path, the proposals) goes
    to msg (NULL: nowhere); the files carry pv's command line with the base model and the seed.
    Returns FC_RC_OK, or what failed (fc_rc.h; bad input: nothing written; not converged:
    the base fit failed) with a message in err. */
 fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads,
-                 int quick, int nprop, const fc_prov *pv, FILE *msg, char *err, size_t errsz);
+                 int quick, int nprop, int single, const fc_prov *pv, FILE *msg, char *err, size_t errsz);
 
 /* a fit file's [fit] (scope 1) and [propose] (2) keys, and a [data NAME] section's (fc_keys.h) */
 extern const fc_key fc_fit_keys[], fc_fit_data_keys[];

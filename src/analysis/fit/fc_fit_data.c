@@ -144,6 +144,8 @@ const fc_key fc_fit_keys[] = {
      "parameter samples from the fitted covariance", 2, 0},
     {"contact", NULL, FC_KEY_CHOICE, S_(prop_contact), 0, FC_CONTACT_PIN, 0, "pin|weld", NULL, NULL, NULL,
      "the next experiment's contact (default the first tipforce set's, else weld)", 2, 0},
+    {"single", NULL, FC_KEY_ONOFF, S_(prop_single), 0, 0, 0, NULL, NULL, "off", NULL,
+     "single-tendon loads at round weights only (1, 2, 5, ... N), what a lab hangs", 2, 0},
     {NULL, NULL, FC_KEY_NUM, 0, 0, 0, 0, NULL, NULL, NULL, NULL, NULL, 0, 0},
 };
 #undef S_

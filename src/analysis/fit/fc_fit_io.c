@@ -387,10 +387,16 @@ static void prop_loading(const fc_model *m, const fc_proposal *p, char *buf, siz
 static int write_proposals(const fc_model *m, const fc_fitspec *s, const fc_fit_result *r, const fc_proposals *pr,
                            const fc_prov *pv, const char *dir, FILE *rep, char *err, size_t errsz) {
   fprintf(rep, "\n## Next experiment\n\n");
+  if (s->prop_single)
+    fprintf(rep,
+            "Single-tendon loads only (`--single`): each tendon alone at the round weights 1, 2, 5, 10, 20, 50, 100 "
+            "and 200 N up to %g N (or its maximal force), what a lab hangs.\n\n",
+            pr->max_N);
   fprintf(rep,
           "Candidate models: %s (%d). Candidate loadings: at each of the %d [propose] postures, each tendon alone at "
           "%g N (or its maximal force "
-          "if lower) and %d Sobol combinations of all six within 0..%g N, the fingertip %s; %d scored, %d left out "
+          "if lower) and %d Sobol combinations of all six within 0..%g N (each weight to 0.5 N), the fingertip %s; %d "
+          "scored, %d left out "
           "because a "
           "candidate model has no steady state there. Listed: the loadings where the candidates' predicted fingertip "
           "forces "
@@ -929,7 +935,7 @@ static int propose(const fc_model *models, const fc_fitspec *specs, const fc_fit
 }
 
 fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads,
-                 int quick, int nprop, const fc_prov *prov, FILE *msg, char *err, size_t errsz) {
+                 int quick, int nprop, int single, const fc_prov *prov, FILE *msg, char *err, size_t errsz) {
   fc_prov pv[1] = {fc_prov_of(prov)}; /* with the base model and the seed */
   // the topologies to rank: every one is loaded (and its names resolved) before anything runs
   char tlist[16][512];
@@ -969,6 +975,7 @@ fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const c
     loaded++;
     specs[k].threads = threads;
     specs[k].progress = !nt;
+    if (single) specs[k].prop_single = 1;
     if (quick) {
       specs[k].quick = 1;
       specs[k].global_evals = specs[k].global_evals / 10;

@@ -77,7 +77,21 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
   if (nwant > FC_PROP_MAX) nwant = FC_PROP_MAX;
   const fc_model *m = models[0];
   const int nt = m->nt;
-  const int nper = nt + s->prop_samples;
+  /* single: each tendon alone at the round weights up to its cap; else each alone at its cap and Sobol
+     mixtures, every weight to 0.5 N (a weight that can be hung) */
+  static const double ROUND[] = {1, 2, 5, 10, 20, 50, 100, 200};
+  enum { NROUND = sizeof ROUND / sizeof *ROUND };
+  int single_t[FC_NT * NROUND];
+  double single_w[FC_NT * NROUND];
+  int nsingle = 0;
+  if (s->prop_single)
+    for (int t = 0; t < nt; t++)
+      for (int l = 0; l < NROUND; l++)
+        if (ROUND[l] <= fmin(s->prop_max_N, m->fmax[t]) + 1e-9) {
+          single_t[nsingle] = t;
+          single_w[nsingle++] = ROUND[l];
+        }
+  const int nper = s->prop_single ? nsingle : nt + s->prop_samples;
   const int nc = nper * s->nprop_post;
   // the candidate loadings as rows of a tipforce data set (identity frame, the chosen contact)
   fc_fitspec c = *s;
@@ -105,7 +119,7 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
     snprintf(err, errsz, "out of memory");
     return -1;
   }
-  if (s->prop_samples > 0) fc_sample_sobol_points(s->prop_samples, nt, s->seed, u);
+  if (s->prop_samples > 0 && !s->prop_single) fc_sample_sobol_points(s->prop_samples, nt, s->seed, u);
   for (int ip = 0; ip < s->nprop_post; ip++)
     for (int k = 0; k < nper; k++) {
       fc_fitrow *r = &c.row[ip * nper + k];
@@ -113,7 +127,10 @@ int fc_fit_propose(const fc_model *const *models, int nmodels, const fc_fitspec 
       memcpy(r->q, s->prop_q[ip], sizeof r->q);
       for (int t = 0; t < m->nt; t++) {
         double hi = fmin(s->prop_max_N, m->fmax[t]);
-        double w = k < nt ? (t == k ? hi : 0) : u[nt * (k - nt) + t] * hi;
+        double w;
+        if (s->prop_single) w = single_t[k] == t ? single_w[k] : 0;
+        else if (k < nt) w = t == k ? hi : 0;
+        else w = fmin(hi, 0.5 * round(2 * u[nt * (k - nt) + t] * hi));
         r->in[t].kind = w > 0 ? FC_IN_WEIGHT : FC_IN_FREE;
         r->in[t].value = w;
       }

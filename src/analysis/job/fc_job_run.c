@@ -58,7 +58,7 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
   fc_prov pv[1] = {fc_prov_of(prov)}; /* the command line's, with the job's model and seed */
   if (j->type == FC_JOB_FIT)          /* the fit file names its base model; model = replaces it */
     return fc_fit_job(j->fit, j->model_given ? j->model : NULL, j->topologies[0] ? j->topologies : NULL,
-                      j->out[0] ? j->out : NULL, j->force, j->threads, j->quick, j->propose, pv, out, err, errsz);
+                      j->out[0] ? j->out : NULL, j->force, j->threads, j->quick, j->propose, 0, pv, out, err, errsz);
   if (j->type == FC_JOB_POPULATION) {
     fc_popjob_opts o = {0};
     o.out = j->out[0] ? j->out : NULL;
