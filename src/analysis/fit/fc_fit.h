@@ -298,7 +298,8 @@ int fc_fit_write(const fc_model *base, const fc_fitspec *s, const fc_fit_result 
    the comma-separated topologies), fit, cross-validate, rank, and write the folder (out, or
    outputs/fit/NAME; refused when it exists unless force); with nprop > 0 also the nprop loadings
    where the candidate models disagree most (single: single-tendon loads at round weights only). What
-   it did (the report's path, the proposals) goes to msg (NULL: nowhere); the files carry pv's command line with the base model and the seed.
+   it did (the report's path, the proposals) goes to msg (NULL: nowhere); the files carry pv's command
+   line with the base model and the seed.
    Returns FC_RC_OK, or what failed (fc_rc.h; bad input: nothing written; not converged:
    the base fit failed) with a message in err. */
 fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const char *out, int force, int threads,
