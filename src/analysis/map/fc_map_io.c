@@ -1,5 +1,7 @@
 /* fc_map_io.c: a map written: grid.csv, a heat map per quantity and the report (fc_map.h). */
 #include "fc_map.h"
+#include "fc_kin.h"
+#include "fc_solve.h"
 
 #include "fc_sets.h"
 
@@ -217,9 +219,44 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
     int k = best[FC_MAP_PALMAR];
     double q[FC_NJ] = {0, (r->mcp0 + (k / r->np) * r->step) * DEG, (r->pip0 + (k % r->np) * r->step) * DEG,
                        r->dip[k] * DEG};
+    /* the network at the optimum's tensions (solved locked, as the static definition holds the
+       posture), and the force it makes: the picture shows what the number is */
     fc_netout no;
-    fc_render_bare(m, q, &no);
-    fc_render_opts ro = {"largest palmar force", NULL, 0};
+    double fvec[3], *fp = NULL;
+    char ttl[160];
+    snprintf(ttl, sizeof ttl, "largest palmar force over the grid, %.3g N", r->val[k * FC_MAP_NQ + FC_MAP_PALMAR]);
+    fc_forces_opts o = r->opt;
+    memcpy(o.q, q, sizeof o.q);
+    o.linear_only = 1;
+    o.exact_static = 0;
+    o.nsamples = 0;
+    o.threads = 1;
+    fc_forces fr;
+    int drawn = 0;
+    char e2[600];
+    if (r->use_static && fc_forces_run(m, &o, &fr, e2, sizeof e2) == 0 && fr.exact_ok[0]) {
+      fc_load ld;
+      fc_load_init(m, &ld);
+      memcpy(ld.q_ref, q, sizeof ld.q_ref);
+      for (int t = 0; t < m->nt; t++) ld.in[t] = (fc_input){FC_IN_WEIGHT, fr.exact_t[0][t]};
+      fc_load_prepare(m, &ld);
+      fc_state st;
+      if (fc_solve(m, &ld, 1, &st) == FC_CONVERGED) {
+        no = st.net;
+        double dir3[3];
+        fc_kin_strict_direction(st.net.kin.R, 0, dir3);
+        for (int c = 0; c < 3; c++) fvec[c] = fr.exact[0] * dir3[c];
+        fp = fvec;
+        drawn = 1;
+      }
+    }
+    if (r->use_static) fc_forces_free(&fr);
+    if (!drawn) { /* the compliant map's value is the zonotope's: the posture alone */
+      fc_render_bare(m, q, &no);
+      snprintf(ttl, sizeof ttl, "largest palmar force over the grid (%.3g N): the posture",
+               r->val[k * FC_MAP_NQ + FC_MAP_PALMAR]);
+    }
+    fc_render_opts ro = {ttl, fp, 0};
     if (fc_render_png(m, &no, q, &ro, pv, fc_path(p, sizeof p, dir, "best_palmar_posture.png"), err, errsz)) return -1;
   }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "report.md"))) {
