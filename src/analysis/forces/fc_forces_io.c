@@ -253,8 +253,37 @@ static int plot_view3d(const fc_forces *r, int mode, const fc_prov *pv, const ch
     snprintf(err, errsz, "out of memory");
     return -1;
   }
-  /* view: azimuth 35 deg about z, elevation 25 deg; screen u right, w up, depth toward the eye */
+  /* view: azimuth 35 deg about z, elevation 25 deg; screen u right, w up, depth toward the eye; a flat
+     set (a polygon in space) is seen face-on, along its plane's normal, not edge-on */
   double az = 35 * M_PI / 180, el = 25 * M_PI / 180;
+  int faceon = 0;
+  if (h->dim == 2 && h->nv >= 3) {
+    const double *a = h->v, *b = NULL;
+    double best = 0, n[3] = {0, 0, 0};
+    for (int i = 1; i < h->nv; i++) { /* the farthest vertex from the first, then the largest triangle */
+      const double *v = h->v + 3 * i, d = hypot(hypot(v[0] - a[0], v[1] - a[1]), v[2] - a[2]);
+      if (d > best) best = d, b = v;
+    }
+    best = 0;
+    for (int i = 1; b && i < h->nv; i++) {
+      const double *v = h->v + 3 * i;
+      const double e1[3] = {b[0] - a[0], b[1] - a[1], b[2] - a[2]}, e2[3] = {v[0] - a[0], v[1] - a[1], v[2] - a[2]};
+      const double c[3] = {e1[1] * e2[2] - e1[2] * e2[1], e1[2] * e2[0] - e1[0] * e2[2], e1[0] * e2[1] - e1[1] * e2[0]};
+      const double l = hypot(hypot(c[0], c[1]), c[2]);
+      if (l > best) {
+        best = l;
+        for (int k = 0; k < 3; k++) n[k] = c[k] / l;
+      }
+    }
+    if (best > 0) {
+      const double E0[3] = {cos(el) * cos(az), cos(el) * sin(az), sin(el)};
+      if (n[0] * E0[0] + n[1] * E0[1] + n[2] * E0[2] < 0)
+        for (int k = 0; k < 3; k++) n[k] = -n[k];
+      el = asin(fmax(-1, fmin(1, n[2])));
+      if (fabs(n[2]) < 1 - 1e-9) az = atan2(n[1], n[0]);
+      faceon = 1;
+    }
+  }
   double U[3] = {-sin(az), cos(az), 0};
   double E[3] = {cos(el) * cos(az), cos(el) * sin(az), sin(el)};
   double W[3] = {E[1] * U[2] - E[2] * U[1], E[2] * U[0] - E[0] * U[2], E[0] * U[1] - E[1] * U[0]};
@@ -275,11 +304,12 @@ static int plot_view3d(const fc_forces *r, int mode, const fc_prov *pv, const ch
   }
   double mg = 0.1 * (hi - lo);
   char title[160];
-  snprintf(title, sizeof title, "%s feasible force set (N)%s, view azimuth 35#uo#d, elevation 25#uo#d",
+  snprintf(title, sizeof title, "%s force set (N)%s, view azimuth %.0f#uo#d, elevation %.0f#uo#d",
            mode ? "static" : "compliant",
-           h->dim == 2   ? ", flat"
+           h->dim == 2   ? (faceon ? ", flat, face-on" : ", flat")
            : h->dim == 1 ? ", a segment"
-                         : "");
+                         : "",
+           az * 180 / M_PI, el * 180 / M_PI);
   fc_plot_panel(&pl, lo - mg, hi + mg, lo - mg, hi + mg, 1, "screen horizontal (N)", "screen vertical (N)", title);
   /* painter's algorithm: far facets first, shaded by the light from the eye's upper left */
   int *ord = malloc(sizeof(int) * (size_t)(h->nf + 1));
