@@ -282,7 +282,7 @@ fc_rc fc_experiment_write_excursion(xctx *x, const excres *e) {
   md_models(x);
   for (int i = 0; i < x->nm; i++) {
     fc_plot p;
-    if (fc_plot_begin(&p, &x->pv, 1200, 1150, 2, 3)) return FC_RC_IO;
+    if (fc_plot_begin(&p, &x->pv, 1200, 1500, 2, 4)) return FC_RC_IO; /* six tendons, and the legend's panel */
     for (int t = 0; t < NSTD; t++) {
       double lo = 1e9, hi = -1e9;
       for (int fr = 0; fr < 2; fr++)
@@ -307,12 +307,13 @@ fc_rc fc_experiment_write_excursion(xctx *x, const excres *e) {
           fc_plot_line(&p, nv, xs, ys, joint_color[jj], 2, fr);
           if (!fr) fc_plot_points(&p, nv, xs, ys, joint_color[jj], 0.6);
         }
-      if (t == 0) {
-        const char *lt[6] = {"ab", "MCP", "PIP", "DIP", "solid: no friction", "dashed: friction"};
-        int lc[6] = {joint_color[0], joint_color[1], joint_color[2], joint_color[3], FC_C_BLACK, FC_C_BLACK},
-            lk[6] = {0, 0, 0, 0, 0, 3};
-        fc_plot_legend(&p, 6, lt, lc, lk, 2);
-      }
+    }
+    { /* the legend in a panel of its own, off the curves */
+      const char *lt[6] = {"ab", "MCP", "PIP", "DIP", "solid: no friction", "dashed: friction"};
+      int lc[6] = {joint_color[0], joint_color[1], joint_color[2], joint_color[3], FC_C_BLACK, FC_C_BLACK},
+          lk[6] = {0, 0, 0, 0, 0, 3};
+      fc_plot_blank_panel(&p, "");
+      fc_plot_legend(&p, 6, lt, lc, lk, 2);
     }
     char file[96];
     snprintf(file, sizeof file, "excursion_%s.png", x->m[i].name);

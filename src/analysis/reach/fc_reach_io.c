@@ -39,9 +39,7 @@ static void scatter_panel(fc_plot *pl, const double *x, const double *y, int n, 
     py[i] = poly[2 * (i % np) + 1];
   }
   if (np) fc_plot_line(pl, np + 1, px, py, FC_C_RED, 2, 0);
-  const char *lt[2] = {"steady states", "convex hull"};
-  const int lc[2] = {FC_C_BLUE, FC_C_RED}, lk[2] = {1, 0};
-  fc_plot_legend(pl, 2, lt, lc, lk, fc_plot_best_corner(x, y, n, x0, x1, y0, y1, NULL));
+  /* no legend over the data: the titles say it (dots the steady states, red their hull) */
   free(xy);
   free(poly);
   free(px);
@@ -83,7 +81,7 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, cons
           c++;
         }
       char t[128];
-      snprintf(t, sizeof t, "reachable %s-%s (%d steady states)", fc_joint_name[pairs[k][0]],
+      snprintf(t, sizeof t, "%s-%s: %d steady states (dots), hull (red)", fc_joint_name[pairs[k][0]],
                fc_joint_name[pairs[k][1]], c);
       scatter_panel(&pl, a, b, c, lab[pairs[k][0]], lab[pairs[k][1]], t, 0);
     }
@@ -94,8 +92,8 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, cons
         b[c] = r->tip[3 * i + 1];
         c++;
       }
-    scatter_panel(&pl, a, b, c, "fingertip x (mm, distal)", "fingertip y (mm, palmar)", "fingertip workspace, sagittal",
-                  1);
+    scatter_panel(&pl, a, b, c, "fingertip x (mm, distal)", "fingertip y (mm, palmar)",
+                  "fingertip, sagittal: states (dots), hull (red)", 1);
     free(a);
     free(b);
     if (fc_plot_end(&pl, fc_path(p, sizeof p, dir, "reach.png"), err, errsz)) return -1;
