@@ -75,6 +75,14 @@ void fc_plot_panel_cbar(fc_plot *p, double x0, double x1, double y0, double y1, 
   pllab(xl, yl, title);
 }
 
+void fc_plot_frame(fc_plot *p) {
+  (void)p;
+  plcol0(FC_C_BLACK);
+  plwidth(2);
+  plbox("bc", 0, 0, "bc", 0, 0);
+  plwidth(1);
+}
+
 void fc_plot_colorbar_right(fc_plot *p, double vmin, double vmax, const char *title) {
   (void)p;
   double vx0, vx1, vy0, vy1, wx0, wx1, wy0, wy1, s0, s1, t0, t1;

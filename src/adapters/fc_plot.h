@@ -35,6 +35,8 @@ void fc_plot_panel(fc_plot *p, double x0, double x1, double y0, double y1, int e
    area ends before it: a colour bar never covers data) */
 void fc_plot_panel_cbar(fc_plot *p, double x0, double x1, double y0, double y1, int equal, const char *xlabel,
                         const char *ylabel, const char *title);
+/* the current panel's frame drawn again, over what filled it (a heat map's cells cover the axes' box) */
+void fc_plot_frame(fc_plot *p);
 /* a vertical colour bar vmin..vmax (ticks and labels on its right, the title above) beside the current
    panel's axes, outside them (a panel begun by fc_plot_panel_cbar) */
 void fc_plot_colorbar_right(fc_plot *p, double vmin, double vmax, const char *title);

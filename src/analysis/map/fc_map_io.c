@@ -205,6 +205,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       fc_plot_text(&pl, bx[0] + (right ? -1 : 1) * 0.02 * W,
                    by[0] + (by[0] > 0.5 * (y0 + y1) ? -0.05 : 0.03) * (y1 - y0), right ? 1 : 0, lab);
     }
+    fc_plot_frame(&pl); /* the axes' box over the cells */
     fc_plot_colorbar_right(&pl, lo, hi, q == FC_MAP_COND ? "log10" : qunit(q));
     char file[64];
     snprintf(file, sizeof file, "map_%s.png", fc_map_qname[q]);
