@@ -12,6 +12,7 @@
 
 #include "fc_explore.h"
 #include "fc_http.h"
+#include "fingercap.h"
 
 /* a client's frame: FIN, opcode, masked with a fixed key */
 static size_t client_frame(unsigned char *out, int fin, int op, const void *data, size_t n) {
@@ -298,9 +299,83 @@ static void test_explorer_opens_no_file(void **u) {
   fc_explore_free(&x);
 }
 
+/* the palmar maximum of the exact static set at a posture, read from a forces answer's JSON text */
+static double exact_palmar(const char *json) {
+  const char *e = strstr(json, "\"exact\": {");
+  assert_non_null(e);
+  const char *p = strstr(e, "\"palmar\": {\"force\": ");
+  assert_non_null(p);
+  return atof(p + strlen("\"palmar\": {\"force\": "));
+}
+
+/* one set, one name: the exact static palmar maximum at the flexed posture (paralysed DI and PI too) is
+   the same number from the command line's JSON, the explorer's /api/forces and the C library's forces
+   call (which Python calls); the explorer takes no parameter file by path, the library does */
+static void test_same_palmar_everywhere(void **u) {
+  (void)u;
+  static const char *const withouts[2] = {NULL, "DI,PI"};
+  fc_explore x;
+  char err[1400];
+  assert_int_equal(fc_explore_init(&x, NULL, fc_model_dir(), "human", err, sizeof err), 0);
+  fingercap_ctx *c = fingercap_open("human", NULL, err, sizeof err);
+  assert_non_null(c);
+  for (int w = 0; w < 2; w++) {
+    char args[300], out[200], e2[200];
+    snprintf(out, sizeof out, "%s", fc_tmp("palmar.json"));
+    snprintf(e2, sizeof e2, "%s", fc_tmp("palmar.err"));
+    snprintf(args, sizeof args, "forces --posture flexed --samples 1 --json%s%s", withouts[w] ? " --without " : "",
+             withouts[w] ? withouts[w] : "");
+    assert_int_equal(fc_run_cli(args, out, e2), 0);
+    FILE *f = fopen(out, "r");
+    static char cli[1 << 20];
+    size_t k = fread(cli, 1, sizeof cli - 1, f);
+    cli[k] = 0;
+    fclose(f);
+    const double ref = exact_palmar(cli);
+    const char *keys[3] = {"posture", "set", "without"}, *vals[3] = {"flexed", "both", withouts[w]};
+    const int n = withouts[w] ? 3 : 2;
+    fc_http_reply r = {0, NULL, NULL, 0, NULL};
+    fc_explore_handle(&x, "GET", "/api/forces", n, keys, vals, &r);
+    assert_int_equal(r.status, 200);
+    char *body = realloc(r.body, r.len + 1);
+    body[r.len] = 0;
+    assert_float_equal(exact_palmar(body), ref, 1e-9 * (1 + ref));
+    assert_non_null(strstr(body, "\"torque_map\": {"));
+    assert_null(strstr(body, "\"static\"")); /* one key per set */
+    free(body);
+    char *json = NULL;
+    assert_int_equal(fingercap_call(c, "forces", n, keys, vals, &json), FINGERCAP_OK);
+    assert_float_equal(exact_palmar(json), ref, 1e-9 * (1 + ref));
+    fingercap_free(json);
+  }
+  /* a model by path: refused by the server's context, taken by the library's */
+  char dir[300], path[400];
+  assert_int_equal(fc_scratch_make(dir, sizeof dir, "model_path"), 0);
+  snprintf(path, sizeof path, "%s/mine.ini", dir);
+  fc_model m;
+  load_builtin(&m, "brook");
+  char *text = fc_model_print(&m);
+  fc_write_file(path, text);
+  free(text);
+  fc_model_free(&m);
+  const char *keys[2] = {"model", "FDP"}, *vals[2] = {path, "weight:5"};
+  fc_http_reply r = {0, NULL, NULL, 0, NULL};
+  fc_explore_handle(&x, "GET", "/api/solve", 2, keys, vals, &r);
+  assert_int_equal(r.status, 400);
+  free(r.body);
+  char *json = NULL;
+  assert_int_equal(fingercap_call(c, "solve", 2, keys, vals, &json), FINGERCAP_OK);
+  assert_non_null(strstr(json, "\"model\": \"brook\""));
+  fingercap_free(json);
+  fc_rmdir(dir);
+  fingercap_close(c);
+  fc_explore_free(&x);
+}
+
 int test_http_group(int *n) {
   const struct CMUnitTest t[] = {cmocka_unit_test(test_ws_frames_and_queries), cmocka_unit_test(test_ws_live_server),
-                                 cmocka_unit_test(test_explorer_opens_no_file)};
+                                 cmocka_unit_test(test_explorer_opens_no_file),
+                                 cmocka_unit_test(test_same_palmar_everywhere)};
   *n = FC_N(t);
   return cmocka_run_group_tests_name("http", t, NULL, NULL);
 }
