@@ -754,6 +754,7 @@ static int cmd_population(fc_prov *pv, int argc, char **argv, int a0, int merge,
     return bad("population: --shard is for separate processes; under mpirun the ranks share the run%s%s", "", "");
   }
   o.prov = pv;
+  o.log = rank == 0 ? stdout : NULL;
   fc_rc rc = fc_population_job(file, &o, shown, sizeof shown, err, sizeof err);
   if (rc && rank == 0) fprintf(stderr, "fingercap: %s: %s\n", design ? "design" : "population", err);
   /* a run that failed midway: the other ranks may wait for work */

@@ -64,6 +64,7 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     o.out = j->out[0] ? j->out : NULL;
     o.force = j->force;
     o.prov = pv;
+    o.log = out;
     char shown[800];
     fc_rc rc = fc_population_job(j->population, &o, shown, sizeof shown, err, errsz);
     if (!rc && out) fprintf(out, "results in %s/\n", shown);

@@ -140,6 +140,7 @@ typedef struct {
   long every;             /* fingers between checkpoints (0: the file's) */
   const fc_comm *comm;    /* ranks sharing the work (NULL: this process alone) */
   const fc_prov *prov;    /* the provenance of the tables (rank 0; NULL on the others) */
+  FILE *log;              /* the headline numbers, a line per output (NULL: none) */
 } fc_pop_run_opts;
 
 /* run it and write fingers.csv, percentiles.csv, sobol.csv / morris.csv (with [sobol] /
@@ -180,6 +181,7 @@ typedef struct {
   const char *design;  /* a design file: the population's outputs are its assist torques */
   const fc_comm *comm; /* ranks (NULL: this process alone) */
   const fc_prov *prov; /* the command line recorded in the outputs (NULL: none) */
+  FILE *log;           /* the headline numbers on the terminal (NULL: none) */
 } fc_popjob_opts;
 
 /* FC_RC_OK (the folder into shown), or what failed (fc_rc.h) with its message. On a rank other than
@@ -198,6 +200,8 @@ fc_rc fc_population_merge_job(const char *file, const char *const *shards, int n
 typedef struct {
   int resumed;     /* the run was resumed from a checkpoint */
   long resumed_at; /* at this row */
+  FILE *log;       /* the headline: each output's p5, median and p95, and the share meeting its requirement
+                      (NULL: none) */
 } fc_popsum_info;
 
 /* all: fingers x nout (output-major: all[k * fingers + j]); ys: Sobol rows x nout (NULL without);

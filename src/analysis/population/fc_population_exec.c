@@ -679,7 +679,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
     }
     rc = 0;
   } else {
-    fc_popsum_info info = {resumed, resumed ? st.rows : 0};
+    fc_popsum_info info = {resumed, resumed ? st.rows : 0, o->log};
     rc = fc_population_sum_write(base, p, &R.pv, dir, R.all, R.ys, R.ym, &info, err, errsz);
   }
   if (!rc && !R.ck)
@@ -882,7 +882,7 @@ int fc_population_merge(const fc_model *base, const fc_population *p, const fc_p
     snprintf(err, errsz, "%s: write failed", path);
     goto out;
   }
-  fc_popsum_info info = {0, 0};
+  fc_popsum_info info = {0, 0, NULL};
   rc = fc_population_sum_write(base, p, pv, dir, all, ys, ym, &info, err, errsz);
 out:
   free(all);

@@ -59,7 +59,8 @@ fc_rc fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, 
       ok = loaded, staged = 0;
   fc_rc rc = FC_RC_BADINPUT;
   if (ok && o->design && design_outputs(pop, &m, o->design, err, errsz)) ok = 0;
-  fc_pop_run_opts ro = {o->threads, o->shard, o->nshards > 1 ? o->nshards : 1, NULL, o->resume, o->every, comm, pv};
+  fc_pop_run_opts ro = {o->threads, o->shard, o->nshards > 1 ? o->nshards : 1, NULL, o->resume, o->every, comm,
+                        pv,         o->log};
   char dir[700], ck[800];
   fc_outdir od;
   if (ok && rank == 0) {

@@ -460,6 +460,20 @@ int fc_population_sum_write(const fc_model *base, const fc_population *p, const 
     snprintf(err, errsz, "%s: write failed", path);
     return -1;
   }
+  if (info && info->log) { /* the headline: each output's spread over the fingers */
+    fprintf(info->log, "%ld fingers of %s:\n", p->fingers, base->name);
+    for (int k = 0; k < no; k++) {
+      fprintf(info->log, "  %-20s p5 %.4g, median %.4g, p95 %.4g (%ld converged)", p->out[k].name, st[k].q[2],
+              st[k].q[4], st[k].q[6], st[k].conv);
+      if (p->out[k].has_req) {
+        double lo, hi;
+        share_ci(st[k].meet, p->fingers, &lo, &hi);
+        fprintf(info->log, "; %.0f %% reach %g (95 %% interval %.0f..%.0f %%)", 100.0 * st[k].meet / p->fingers,
+                p->out[k].req, 100 * lo, 100 * hi);
+      }
+      fputc('\n', info->log);
+    }
+  }
   // Sobol indices
   fc_sobol_result sr[FC_POP_MAXOUT];
   int sobol_ok[FC_POP_MAXOUT] = {0};
