@@ -414,8 +414,11 @@ async function forces(t0) {
     const c = $('contact').value === 'weld' ? 'weld' : 'pin';
     const set = $('show_static').checked ? 'both' : 'compliant';
     const wo = $('without').value.trim();
+    /* bounds as the [bounds] keys, "FDP_max_N=20 DI_min_N=2" (blanks or commas between) */
+    const bq = $('bounds').value.trim().split(/[\s,]+/).filter((w) => w.includes('='))
+      .map((w) => { const [k, v] = w.split('='); return `&${encodeURIComponent(k)}=${encodeURIComponent(v)}`; }).join('');
     forcesState = await getJSON(`/api/forces?model=${encodeURIComponent($('model').value)}&posture=${q}&contact=${c}&set=${set}` +
-      (wo ? `&without=${encodeURIComponent(wo)}` : ''));
+      (wo ? `&without=${encodeURIComponent(wo)}` : '') + bq);
     drawSets();
     draw();
     await afterFrame();
@@ -423,6 +426,7 @@ async function forces(t0) {
     const lines = [];
     const maxima = (m) => Object.entries(m).map(([k, v]) => `${k} ${v ? v.force.toFixed(2) : 'none'}`).join(', ');
     if (wo) lines.push(`without ${wo}`);
+    if (bq) lines.push(`bounds ${$('bounds').value.trim()}`);
     for (const [label, s] of [['compliant', forcesState.compliant], ['static', forcesState.torque_map]]) {
       if (!s || (label === 'static' && !$('show_static').checked) || (label === 'compliant' && !$('show_compliant').checked)) continue;
       /* the static set drawn is the torque map's (one slack pattern's linear map, a tangent that
@@ -550,7 +554,7 @@ async function start() {
   $('posture').onchange = () => { anglesFromPosture(); solve(performance.now()); };
   for (const j of ['ab', 'mcp', 'pip', 'dip']) $('q_' + j).onchange = () => { $('posture').value = '(angles)'; solve(performance.now()); };
   for (const id of ['lock', 'contact', 'friction']) $(id).onchange = () => solve(performance.now());
-  $('without').onchange = () => { if ($('show_compliant').checked || $('show_static').checked) forces(performance.now()); };
+  $('without').onchange = $('bounds').onchange = () => { if ($('show_compliant').checked || $('show_static').checked) forces(performance.now()); };
   $('show_compliant').onchange = $('show_static').onchange = () => { if (!$('show_compliant').checked && !$('show_static').checked) { forcesState = null; drawSets(); draw(); } else forces(performance.now()); };
   $('show_reach').onchange = () => reach();
   await solve(performance.now());

@@ -458,14 +458,21 @@ class Model:
             raise NotConverged("solve did not converge (%s, residual %g): no result is reported" % (doc.get("status"), doc.get("residual", float("nan"))))
         return State(doc)
 
-    def forces(self, posture, contact="pin", which="both", without=None):
+    def forces(self, posture, contact="pin", which="both", without=None, bounds=None):
         """the feasible fingertip force sets at a posture (a name or four angles), in newtons, base
         frame: contact "pin" (default) or "weld"; which "both" (default), "compliant" or "torque_map"
         (the exact static maxima always come); without: tendons taken out (paralysed: their tension
-        held at the 1 mN floor), a list or "LUM,DI,PI", as `fingercap forces --without`"""
+        held at the 1 mN floor), a list or "LUM,DI,PI", as `fingercap forces --without`; bounds: each
+        tendon's tension range in N, {"FDP": (0, 20), "DI": (None, 5)} (None: the floor, or the maximal
+        force), as a `--bounds` file's TENDON_min_N and TENDON_max_N"""
         args = {"model": self.name, "posture": _posture(posture), "contact": contact, "set": which}
         if without:
             args["without"] = without if isinstance(without, str) else ",".join(without)
+        for t, (lo, hi) in (bounds or {}).items():
+            if lo is not None:
+                args["%s_min_N" % t] = lo
+            if hi is not None:
+                args["%s_max_N" % t] = hi
         return Forces(_call("forces", **args))
 
     def coupling(self, fingers=20, seed=1, arm_sd=0.2, stiff_sd=0.14, arm_pm=0.0, stiff_pm=0.0, steps=60):

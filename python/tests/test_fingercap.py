@@ -96,6 +96,20 @@ def test_forces_paralysed_equal_cli():
         m.forces("flexed", without="XYZ")
 
 
+def test_forces_bounds_equal_cli(tmp_path):
+    """tension bounds: the same sets as a --bounds file gives"""
+    m = fingercap.Model.builtin("human")
+    b = tmp_path / "b.ini"
+    b.write_text("[bounds]\nFDP_max_N = 20\nDI_min_N = 2\nDI_max_N = 10\n")
+    f = m.forces("flexed", bounds={"FDP": (None, 20), "DI": (2, 10)})
+    ref = cli("forces", "--posture", "flexed", "--samples", "1", "--bounds", str(b), "--json")
+    assert f.compliant.volume_N3 == pytest.approx(ref["compliant"]["volume_N3"], rel=1e-9)
+    assert f.exact.max_strict_N["palmar"] == pytest.approx(ref["exact"]["max_strict_N"]["palmar"]["force"], rel=1e-9)
+    assert f.compliant.volume_N3 < m.forces("flexed").compliant.volume_N3
+    with pytest.raises(fingercap.Error, match="FDP_max_N"):
+        m.forces("flexed", bounds={"FDP": (None, 1e9)})
+
+
 def test_example_plots(tmp_path):
     out = tmp_path / "force_set.png"
     ex = os.path.join(os.path.dirname(__file__), "..", "examples", "plot_force_set.py")

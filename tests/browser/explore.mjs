@@ -13,7 +13,7 @@
 // force set's and prints `bench: explore_solve_roundtrip_ms` and `bench: explore_forces_ms`.
 import { spawn, execFileSync } from 'node:child_process';
 import net from 'node:net';
-import { mkdirSync, existsSync, statSync } from 'node:fs';
+import { mkdirSync, existsSync, statSync, writeFileSync } from 'node:fs';
 import { createRequire } from 'node:module';
 import path from 'node:path';
 
@@ -208,6 +208,20 @@ async function run() {
       await page.fill('#without', '');
       await page.dispatchEvent('#without', 'change');
       await page.waitForFunction(() => !/without /.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });
+      /* tension bounds: the same compliant set as a --bounds file */
+      await page.fill('#bounds', 'FDP_max_N=20 DI_min_N=2');
+      await page.dispatchEvent('#bounds', 'change');
+      await page.waitForFunction(() => /bounds FDP_max_N=20/.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });
+      const tb = await page.textContent('#forces_info');
+      const bfile = path.join(out, 'b.ini');
+      writeFileSync(bfile, '[bounds]\nFDP_max_N = 20\nDI_min_N = 2\n');
+      const rb = cli('forces', '--posture', post, '--contact', 'pin', '--samples', '1', '--bounds', bfile, '--json');
+      const bv = Number(/compliant: volume ([0-9.e+]+)/.exec(tb)[1]);
+      check(Math.abs(bv - rb.compliant.volume_N3) <= 2e-3 * rb.compliant.volume_N3,
+        'bounded: the compliant volume is fingercap forces --bounds\'s', `${bv} vs ${rb.compliant.volume_N3}`);
+      await page.fill('#bounds', '');
+      await page.dispatchEvent('#bounds', 'change');
+      await page.waitForFunction(() => !/bounds /.test(document.getElementById('forces_info').textContent), null, { timeout: 20000 });
     }
     await page.check('#show_reach');
     await page.waitForFunction(() => !document.getElementById('reach').hidden, null, { timeout: 20000 });

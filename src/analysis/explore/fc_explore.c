@@ -588,7 +588,9 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
 /* ---------------------------------------------------------------- /api/forces */
 
 static void api_forces(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
-  static const char *const known[] = {"model", "posture", "contact", "set", "without", NULL};
+  /* the forces command's [bounds] keys too (TENDON_min_N, TENDON_max_N: fc_job_bounds_keys) */
+  static const char *known[8 + 2 * FC_NT] = {"model", "posture", "contact", "set", "without"};
+  for (int i = 0; fc_job_bounds_keys[i].key; i++) known[5 + i] = fc_job_bounds_keys[i].key;
   const fc_model *m = api_model(x, n, k, v, known, 0, out);
   if (!m) return;
   char err[1400];
@@ -620,6 +622,16 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
     if (!row || fc_keys_apply(row, &job, given[i], why, sizeof why)) {
       char msg[800];
       snprintf(msg, sizeof msg, "%s: %s", rowarg[i][0], row ? why : "unknown");
+      fc_http_error(out, 400, msg);
+      return;
+    }
+  }
+  for (int i = 0; i < n; i++) { /* tension bounds, each through its row (its range and message) */
+    char why[600];
+    const int r = fc_keys_set(fc_job_bounds_keys, &job, k[i], v[i], why, sizeof why);
+    if (r == 0) {
+      char msg[800];
+      snprintf(msg, sizeof msg, "%s: %s", k[i], why);
       fc_http_error(out, 400, msg);
       return;
     }
@@ -665,6 +677,9 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
     fprintf(cf, " --without ");
     shell_word(cf, given[1]);
   }
+  int nb = 0;
+  for (int i = 0; i < n; i++) nb += fc_keys_find(fc_job_bounds_keys, k[i], 0, 0) != NULL;
+  if (nb) fprintf(cf, " --bounds BOUNDS.ini"); /* a [bounds] file with the page's TENDON_min_N / TENDON_max_N */
   fprintf(cf, " --json");
   fclose(cf);
   snprintf(cmd, sizeof cmd, "%s", c);
