@@ -458,14 +458,17 @@ class Model:
             raise NotConverged("solve did not converge (%s, residual %g): no result is reported" % (doc.get("status"), doc.get("residual", float("nan"))))
         return State(doc)
 
-    def forces(self, posture, contact="pin", which="both", without=None, bounds=None):
+    def forces(self, posture, contact="pin", which="both", without=None, bounds=None, kenv=None):
         """the feasible fingertip force sets at a posture (a name or four angles), in newtons, base
         frame: contact "pin" (default) or "weld"; which "both" (default), "compliant" or "torque_map"
         (the exact static maxima always come); without: tendons taken out (paralysed: their tension
         held at the 1 mN floor), a list or "LUM,DI,PI", as `fingercap forces --without`; bounds: each
         tendon's tension range in N, {"FDP": (0, 20), "DI": (None, 5)} (None: the floor, or the maximal
-        force), as a `--bounds` file's TENDON_min_N and TENDON_max_N"""
+        force), as a `--bounds` file's TENDON_min_N and TENDON_max_N; kenv: the contact's stiffness in
+        N/mm (default the model's), as `--kenv`"""
         args = {"model": self.name, "posture": _posture(posture), "contact": contact, "set": which}
+        if kenv is not None:
+            args["kenv"] = kenv
         if without:
             args["without"] = without if isinstance(without, str) else ",".join(without)
         for t, (lo, hi) in (bounds or {}).items():

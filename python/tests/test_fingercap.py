@@ -108,6 +108,10 @@ def test_forces_bounds_equal_cli(tmp_path):
     assert f.compliant.volume_N3 < m.forces("flexed").compliant.volume_N3
     with pytest.raises(fingercap.Error, match="FDP_max_N"):
         m.forces("flexed", bounds={"FDP": (None, 1e9)})
+    k = m.forces("flexed", kenv=5)
+    rk = cli("forces", "--posture", "flexed", "--samples", "1", "--kenv", "5", "--json")
+    assert k.compliant.volume_N3 == pytest.approx(rk["compliant"]["volume_N3"], rel=1e-9)
+    assert "--kenv 5" in k.command
 
 
 def test_example_plots(tmp_path):

@@ -589,8 +589,8 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
 
 static void api_forces(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
   /* the forces command's [bounds] keys too (TENDON_min_N, TENDON_max_N: fc_job_bounds_keys) */
-  static const char *known[8 + 2 * FC_NT] = {"model", "posture", "contact", "set", "without"};
-  for (int i = 0; fc_job_bounds_keys[i].key; i++) known[5 + i] = fc_job_bounds_keys[i].key;
+  static const char *known[8 + 2 * FC_NT] = {"model", "posture", "contact", "set", "without", "kenv"};
+  for (int i = 0; fc_job_bounds_keys[i].key; i++) known[6 + i] = fc_job_bounds_keys[i].key;
   const fc_model *m = api_model(x, n, k, v, known, 0, out);
   if (!m) return;
   char err[1400];
@@ -613,9 +613,10 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   /* contact and without: the forces command's rows (fc_job_keys), their spellings and messages */
   fc_job job;
   fc_job_default(&job, FC_JOB_FORCES);
-  static const char *const rowarg[2][2] = {{"contact", "--contact"}, {"without", "--without"}};
-  const char *given[2] = {contact && *contact ? contact : NULL, wo && *wo ? wo : NULL};
-  for (int i = 0; i < 2; i++) {
+  static const char *const rowarg[3][2] = {{"contact", "--contact"}, {"without", "--without"}, {"kenv", "--kenv"}};
+  const char *kenv = arg(n, k, v, "kenv");
+  const char *given[3] = {contact && *contact ? contact : NULL, wo && *wo ? wo : NULL, kenv && *kenv ? kenv : NULL};
+  for (int i = 0; i < 3; i++) {
     if (!given[i]) continue;
     char why[600];
     const fc_key *row = fc_keys_find(fc_job_keys, rowarg[i][1], 1, fc_job_scope(FC_JOB_FORCES));
@@ -637,6 +638,7 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
     }
   }
   o.contact = job.contact;
+  if (job.k_env > 0) o.k_env = job.k_env;
   int without[FC_NT];
   if (fc_job_tensions(&job, m, o.tlo, o.thi, without, err, sizeof err)) { /* as fingercap forces takes them out */
     char msg[1500];
@@ -673,6 +675,7 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   fprintf(cf, " --posture ");
   shell_word(cf, post);
   fprintf(cf, " --contact %s", o.contact == FC_CONTACT_WELD ? "weld" : "pin");
+  if (given[2]) fprintf(cf, " --kenv %g", o.k_env);
   if (given[1]) {
     fprintf(cf, " --without ");
     shell_word(cf, given[1]);
