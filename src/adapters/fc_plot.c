@@ -140,6 +140,33 @@ void fc_plot_blank_panel(fc_plot *p, const char *title) {
 void fc_plot_points(fc_plot *p, int n, const double *x, const double *y, int color, double size) {
   (void)p;
   plcol0(color);
+  if (n > 2000) { /* many points: a dot each (a round-capped pen stroke), not a text glyph laid out per point, and
+                     one dot per pixel of the panel (a second there draws nothing new): the figure's cost stops
+                     growing with the points once they fill the panel */
+    double wx0, wx1, wy0, wy1, vx0, vx1, vy0, vy1;
+    plgvpw(&wx0, &wx1, &wy0, &wy1);
+    plgvpd(&vx0, &vx1, &vy0, &vy1);
+    const int W = (int)((vx1 - vx0) * p->w) + 2, H = (int)((vy1 - vy0) * p->h) + 2;
+    unsigned char *seen = W > 0 && H > 0 && wx1 != wx0 && wy1 != wy0 ? calloc((size_t)W * (size_t)H, 1) : NULL;
+    double *kx = seen ? malloc(sizeof(double) * (size_t)n) : NULL,
+           *ky = seen ? malloc(sizeof(double) * (size_t)n) : NULL;
+    int nk = 0;
+    for (int i = 0; kx && ky && i < n; i++) {
+      const int a = (int)((x[i] - wx0) / (wx1 - wx0) * (W - 2)), b = (int)((y[i] - wy0) / (wy1 - wy0) * (H - 2));
+      if (a < 0 || b < 0 || a >= W || b >= H || seen[(size_t)b * W + a]) continue;
+      seen[(size_t)b * W + a] = 1;
+      kx[nk] = x[i];
+      ky[nk++] = y[i];
+    }
+    plwidth(2.5 * size + 0.5);
+    if (kx && ky) plpoin(nk, kx, ky, -1);
+    else plpoin(n, x, y, -1);
+    plwidth(1);
+    free(seen);
+    free(kx);
+    free(ky);
+    return;
+  }
   plssym(0, size);
   plpoin(n, x, y, 17); /* filled dot */
   plssym(0, 1);
