@@ -6,6 +6,7 @@ bench:
 	./$(B)tests/bench
 	./$(B)tests/sweep --cases $(SWEEP_CASES) --seed $(SWEEP_SEED) --bench
 	FINGERCAP=./fingercap bash tests/bench_population.sh
+	FINGERCAP=./fingercap bash tests/bench_commands.sh
 	node tests/browser/explore.mjs --bench
 
 # the solver's instructions a solve (valgrind's callgrind): steady where times on a shared machine are not
