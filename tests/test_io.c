@@ -196,6 +196,56 @@ static void test_interrupted_runs(void **unused) {
   assert_true(fc_exists(p));
 }
 
+/* SIGINT or SIGTERM at any moment of a long run, its writing phase included, ends it within a second,
+   killed by that signal, with nothing left behind: the cleanup runs in a thread of its own, never in a
+   handler (one that took malloc's lock or forked could hang for ever when the signal landed in malloc) */
+static void test_signals_end_promptly(void **unused) {
+  (void)unused;
+  srand((unsigned)time(NULL) ^ (unsigned)getpid());
+  for (int r = 0; r < 8; r++) {
+    const int sig = r % 2 ? SIGTERM : SIGINT, delay = 50 + rand() % 2200;
+    char cmd[1200];
+    snprintf(cmd, sizeof cmd,
+             "cd %s && exec %s reach --samples 200000 --threads 1 --out s%d > /dev/null 2>&1 < /dev/null", tmp, exe, r);
+    pid_t pid = fork();
+    if (pid == 0) {
+      setpgid(0, 0);
+      signal(SIGINT, SIG_DFL);
+      execl("/bin/sh", "sh", "-c", cmd, (char *)NULL);
+      _exit(127);
+    }
+    assert_true(pid > 0);
+    struct timespec ts = {delay / 1000, (long)(delay % 1000) * 1000000L};
+    nanosleep(&ts, NULL);
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    kill(pid, sig);
+    int st = 0, done = 0;
+    double waited = 0;
+    while (waited < 10) {
+      if (waitpid(pid, &st, WNOHANG) == pid) {
+        done = 1;
+        break;
+      }
+      struct timespec tick = {0, 5000000L};
+      nanosleep(&tick, NULL);
+      clock_gettime(CLOCK_MONOTONIC, &t1);
+      waited = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    }
+    if (!done) {
+      kill(pid, SIGKILL);
+      waitpid(pid, &st, 0);
+      fail_msg("run %d: still alive %.1f s after signal %d at %d ms", r, waited, sig, delay);
+    }
+    if (WIFEXITED(st) && WEXITSTATUS(st) == 0) continue; /* it finished before the signal */
+    if (waited > 1.0) fail_msg("run %d: %.2f s from signal %d (at %d ms) to its end", r, waited, sig, delay);
+    if (!WIFSIGNALED(st) || WTERMSIG(st) != sig) fail_msg("run %d: ended with status %d, not of signal %d", r, st, sig);
+    char dir[16];
+    snprintf(dir, sizeof dir, "s%d", r);
+    assert_nothing_left(dir);
+  }
+}
+
 /* a SIGINT ignored when fingercap starts (nohup, a background job) stays ignored: the run
    finishes and writes its results */
 static void test_ignored_sigint(void **unused) {
@@ -253,9 +303,9 @@ static void test_json_writer(void **unused) {
 
 int test_io_group(int *n) {
   const struct CMUnitTest t[] = {
-      cmocka_unit_test(test_json_writer),         cmocka_unit_test(test_tables_have_no_nonfinite),
-      cmocka_unit_test(test_interrupted_runs),    cmocka_unit_test(test_ignored_sigint),
-      cmocka_unit_test(test_progress_bars_named),
+      cmocka_unit_test(test_json_writer),          cmocka_unit_test(test_tables_have_no_nonfinite),
+      cmocka_unit_test(test_interrupted_runs),     cmocka_unit_test(test_ignored_sigint),
+      cmocka_unit_test(test_signals_end_promptly), cmocka_unit_test(test_progress_bars_named),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("outputs: tables, JSON, interrupted runs", t, setup, teardown);

@@ -2,6 +2,7 @@
  * status: 0 success, 2 bad input (message names the place), 3 the solver did not converge. */
 #include <errno.h>
 #include <math.h>
+#include <pthread.h>
 #include <signal.h>
 #include <time.h>
 #include <unistd.h>
@@ -57,26 +58,49 @@ static int bad(const char *fmt, const char *a, const char *b) {
   return EXIT_BADINPUT;
 }
 
-/* SIGINT, SIGTERM, SIGHUP: remove what is half-written (temporary files, staging folders), then
-   die of the signal as the shell expects. A signal ignored when fingercap started (nohup, a
-   background job) stays ignored. */
-static void on_signal(int sig) {
-  fc_out_cleanup_all();
-  signal(sig, SIG_DFL);
-  raise(sig);
+/* SIGINT, SIGTERM, SIGHUP: remove what is half-written (temporary files, staging folders), then die of
+   the signal as the shell expects. No handler runs: the signals are blocked in every thread (set before any
+   other thread starts, so OpenMP's and the server's inherit it) and one thread waits for them with
+   sigwait, so the cleanup runs in an ordinary thread, where taking malloc's lock or removing a folder
+   cannot deadlock (a handler that did either could, when the signal landed inside malloc). A signal
+   ignored when fingercap started (nohup, a background job) stays ignored. While the explorer serves, the
+   first signal asks it to stop (stop_on_signal), the next one ends the process. */
+static sigset_t handled_signals;
+static volatile sig_atomic_t *stop_on_signal;
+
+static void *signal_thread(void *unused) {
+  (void)unused;
+  for (;;) {
+    int sig;
+    if (sigwait(&handled_signals, &sig)) continue;
+    if (stop_on_signal && !*stop_on_signal) {
+      *stop_on_signal = 1;
+      continue;
+    }
+    fc_out_cleanup_all();
+    signal(sig, SIG_DFL);
+    sigset_t one;
+    sigemptyset(&one);
+    sigaddset(&one, sig);
+    pthread_sigmask(SIG_UNBLOCK, &one, NULL);
+    raise(sig); /* this thread, the signal unblocked and its default action: the process ends of it */
+    _exit(128 + sig);
+  }
+  return NULL;
 }
 
 static void install_signal_handlers(void) {
   const int sigs[3] = {SIGINT, SIGTERM, SIGHUP};
+  sigemptyset(&handled_signals);
   for (int i = 0; i < 3; i++) {
     struct sigaction old;
     if (sigaction(sigs[i], NULL, &old) == 0 && old.sa_handler == SIG_IGN) continue;
-    struct sigaction sa;
-    memset(&sa, 0, sizeof sa);
-    sa.sa_handler = on_signal;
-    sigemptyset(&sa.sa_mask);
-    sigaction(sigs[i], &sa, NULL);
+    sigaddset(&handled_signals, sigs[i]);
   }
+  pthread_sigmask(SIG_BLOCK, &handled_signals, NULL);
+  pthread_t t;
+  if (pthread_create(&t, NULL, signal_thread, NULL) == 0) pthread_detach(t);
+  else pthread_sigmask(SIG_UNBLOCK, &handled_signals, NULL); /* no thread: the default actions */
 }
 
 /* what several options say */
@@ -601,10 +625,6 @@ static int render_frames(const fc_prov *pv, const fc_model *m, const char *seqf,
 /* ------------------------------------------------------------------ explore */
 
 static volatile sig_atomic_t explore_stop;
-static void on_stop(int sig) {
-  (void)sig;
-  explore_stop = 1;
-}
 
 static int cmd_explore(int argc, char **argv, int a0) {
   const char *model = "human", *listen = "127.0.0.1", *models_dir = fc_model_dir();
@@ -632,14 +652,9 @@ static int cmd_explore(int argc, char **argv, int a0) {
     fc_explore_free(&x);
     return bad("explore: %s%s", err, "");
   }
-  /* Ctrl-C (or SIGTERM) stops the server: the requests in flight finish, then it shuts down */
-  struct sigaction sa;
-  memset(&sa, 0, sizeof sa);
-  sa.sa_handler = on_stop;
-  sigemptyset(&sa.sa_mask);
-  struct sigaction old;
-  if (sigaction(SIGINT, NULL, &old) == 0 && old.sa_handler != SIG_IGN) sigaction(SIGINT, &sa, NULL);
-  sigaction(SIGTERM, &sa, NULL);
+  /* Ctrl-C (or SIGTERM) stops the server: the requests in flight finish, then it shuts down (the signal
+     thread sets the flag; a second signal ends the process) */
+  stop_on_signal = &explore_stop;
   printf("fingercap explore: http://%s:%d/ (model %s; models from %s; Ctrl-C stops)\n", listen, fc_http_port(srv),
          model, models_dir);
   fflush(stdout);

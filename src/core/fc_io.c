@@ -198,18 +198,6 @@ void fc_out_abort(fc_out *o) {
 }
 
 /* rm -rf from a signal handler: fork, exec and wait are async-signal-safe, a directory walk is not */
-static void remove_tree_async(const char *path) {
-  pid_t pid = fork();
-  if (pid == 0) {
-    execl("/bin/rm", "rm", "-rf", "--", path, (char *)NULL);
-    _exit(127);
-  }
-  if (pid > 0) {
-    int st;
-    while (waitpid(pid, &st, 0) < 0 && errno == EINTR) {}
-  }
-}
-
 void fc_out_cleanup_all(void) {
   for (int i = 0; i < MAXOPEN; i++) {
     fc_out *o = atomic_exchange(&open_list[i], NULL);
@@ -217,7 +205,7 @@ void fc_out_cleanup_all(void) {
   }
   for (int i = 0; i < MAXSTAGE; i++) {
     fc_outdir *o = atomic_exchange(&stage_list[i], NULL);
-    if (o) remove_tree_async(o->stage);
+    if (o) fc_remove_tree(o->stage); /* an ordinary thread's call (the command line's signal thread, an error path) */
   }
 }
 

@@ -40,8 +40,8 @@ int fc_prov_chunks(const fc_prov *p, const char *keys[], const char *values[], c
 int fc_out_open(fc_out *o, const char *path);
 int fc_out_commit(fc_out *o); /* fclose + rename; -1 on any write error (the file is removed) */
 void fc_out_abort(fc_out *o); /* remove the temporary file */
-/* remove every uncommitted temporary file and staging folder: async-signal-safe, for the
-   command line's signal handlers (the library installs none) and its error exits */
+/* remove every uncommitted temporary file and staging folder, for the command line's signal thread (it
+   is not async-signal-safe: no signal handler may call it; the library installs none) and its error exits */
 void fc_out_cleanup_all(void);
 
 /* an output folder that appears only when complete: its files are written into a staging folder
