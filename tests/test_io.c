@@ -202,11 +202,13 @@ static void test_interrupted_runs(void **unused) {
 static void test_signals_end_promptly(void **unused) {
   (void)unused;
   srand((unsigned)time(NULL) ^ (unsigned)getpid());
-  for (int r = 0; r < 8; r++) {
-    const int sig = r % 2 ? SIGTERM : SIGINT, delay = 50 + rand() % 2200;
+  /* FC_SIGNAL_RUNS=200 for the long form (about two minutes) */
+  const int runs = getenv("FC_SIGNAL_RUNS") ? atoi(getenv("FC_SIGNAL_RUNS")) : 16;
+  for (int r = 0; r < runs; r++) {
+    const int sig = r % 2 ? SIGTERM : SIGINT, delay = 20 + rand() % 1100;
     char cmd[1200];
     snprintf(cmd, sizeof cmd,
-             "cd %s && exec %s reach --samples 200000 --threads 1 --out s%d > /dev/null 2>&1 < /dev/null", tmp, exe, r);
+             "cd %s && exec %s reach --samples 100000 --threads 1 --out s%d > /dev/null 2>&1 < /dev/null", tmp, exe, r);
     pid_t pid = fork();
     if (pid == 0) {
       setpgid(0, 0);
@@ -240,7 +242,7 @@ static void test_signals_end_promptly(void **unused) {
     if (WIFEXITED(st) && WEXITSTATUS(st) == 0) continue; /* it finished before the signal */
     if (waited > 1.0) fail_msg("run %d: %.2f s from signal %d (at %d ms) to its end", r, waited, sig, delay);
     if (!WIFSIGNALED(st) || WTERMSIG(st) != sig) fail_msg("run %d: ended with status %d, not of signal %d", r, st, sig);
-    char dir[16];
+    char dir[24];
     snprintf(dir, sizeof dir, "s%d", r);
     assert_nothing_left(dir);
   }
