@@ -388,6 +388,12 @@ static void test_parameter_limits(void **unused) {
   for (char *p = buf; *p; p++)
     if ((unsigned char)*p < 0x20 && *p != '\n') fail_msg("a raw control byte 0x%02x in: %s", *p, buf);
   assert_non_null(strstr(buf, "\\x02\\x1b"));
+  /* a number is decimal: a hexadecimal float, inf or nan is refused wherever a number is read */
+  expect_bad("solve FDP=weight:0x1p2", "expected weight:N", NULL);
+  expect_bad("solve --from 0,45,45,0x10 FDP=weight:5", "expected four angles", NULL);
+  human_with("hex.ini", "rest_deg = 26", "rest_deg = 0x1A");
+  expect_bad("solve --model hex.ini FDP=weight:5", "rest_deg = 0x1A: expected a finite number", NULL);
+  expect_bad("reach --samples 0x10 --out hx", "--samples 0x10", "hx");
   /* a weight is capped like a pull */
   expect_bad("solve FDP=weight:1e9", "weight outside 0..10000 N", NULL);
   /* a posture file with a key twice */

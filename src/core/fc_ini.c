@@ -220,7 +220,23 @@ int fc_ini_fail_section(fc_ini *c, const char *section, const char *what) {
   return 0;
 }
 
+double fc_strtod(const char *s, char **end) {
+  const char *c = s;
+  while (isspace((unsigned char)*c)) c++;
+  if (*c == '+' || *c == '-') c++;
+  /* a decimal number only: hexadecimal floats (0x1p2), inf and nan are not read */
+  if ((c[0] == '0' && (c[1] == 'x' || c[1] == 'X')) || isalpha((unsigned char)*c)) {
+    if (end) *end = (char *)s;
+    return 0;
+  }
+  return strtod(s, end);
+}
+
 int fc_ini_number(const char *s, double *x) {
+  /* a decimal number only: strtod also reads hexadecimal floats (0x1p2), inf and nan, none of which a
+     scientist's file means as a number here */
+  for (const char *c = s; *c; c++)
+    if (!isdigit((unsigned char)*c) && !strchr("+-.eE \t", *c)) return -1;
   char *e;
   errno = 0;
   *x = strtod(s, &e);

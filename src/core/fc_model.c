@@ -2,6 +2,7 @@
  * derivative, and the moment arm's derivative for the Hessian), the built-in parameter sets of
  * section 4 (human, brook, vc1998, act), validation over the range of motion, and the canonical
  * text form of a set with its checksum. */
+#include "fc_ini.h"
 #include "fc_model.h"
 
 #include <ctype.h>
@@ -142,7 +143,7 @@ static void set_err(char *err, size_t n, const char *fmt, ...) {
 static int parse_num(const char *s, double *v, const char **end) {
   char *e;
   errno = 0;
-  *v = strtod(s, &e);
+  *v = fc_strtod(s, &e);
   if (e == s || errno == ERANGE || !isfinite(*v)) return -1;
   *end = e;
   return 0;

@@ -1,6 +1,7 @@
 /* fc_forces.c: the two feasible-force definitions at a posture as affine maps of the tension box,
  * their vertices and hulls, the full model at the box corners and at Sobol samples, and the LPs
  * (maximal force along a direction, strictly in a direction, least effort for a target). */
+#include "fc_ini.h"
 #include "fc_forces.h"
 
 #include <math.h>
@@ -717,7 +718,7 @@ int fc_forces_ab_parse(const char *s, fc_forces_opts *o) {
   }
   if (!strncmp(s, "tol:", 4)) {
     char *e;
-    double d = strtod(s + 4, &e);
+    double d = fc_strtod(s + 4, &e);
     if (e == s + 4 || *e || !(d > 0 && d <= 40)) return -1;
     o->ab_mode = 2;
     o->ab_deg = d;
