@@ -348,6 +348,17 @@ static void test_same_palmar_everywhere(void **u) {
     assert_float_equal(exact_palmar(json), ref, 1e-9 * (1 + ref));
     fingercap_free(json);
   }
+  /* a request's work is capped, the limit named: fingers x steps */
+  {
+    const char *ck[2] = {"fingers", "steps"}, *cv[2] = {"2000", "10000"};
+    fc_http_reply cr = {0, NULL, NULL, 0, NULL};
+    fc_explore_handle(&x, "GET", "/api/coupling", 2, ck, cv, &cr);
+    assert_int_equal(cr.status, 400);
+    char *b = realloc(cr.body, cr.len + 1);
+    b[cr.len] = 0;
+    assert_non_null(strstr(b, "at most 120000 steady states a request"));
+    free(b);
+  }
   /* a model by path: refused by the server's context, taken by the library's */
   char dir[300], path[400];
   assert_int_equal(fc_scratch_make(dir, sizeof dir, "model_path"), 0);

@@ -801,6 +801,17 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
     fc_http_error(out, 400, "fingers: expected a whole number 1..2000 (the explorer's limit)");
     return;
   }
+  /* the work of one request: fingers x steps steady states, at most 2000 x 60 (seconds of one thread;
+     a larger study is `fingercap coupling`, whose limits are the machine's) */
+  if ((double)job.fingers * job.steps > 120000) {
+    char msg[300];
+    snprintf(msg, sizeof msg,
+             "fingers x steps = %d x %d: at most 120000 steady states a request (the explorer's work limit; run "
+             "fingercap coupling for more)",
+             job.fingers, job.steps);
+    fc_http_error(out, 400, msg);
+    return;
+  }
   const fc_perturb pt = job.pert;
   const double nf = job.fingers, seed = (double)job.seed, steps = job.steps;
   fc_coupling c;
