@@ -17,12 +17,14 @@
 #include "fc_fit.h"
 #include "fc_forces.h"
 #include "fc_kin.h"
+#include "fc_posture.h"
 #include "fc_static.h"
 #include "fc_map.h"
 #include "fc_reach.h"
 #include "fc_sens.h"
 
 #include "bench_loads.h"
+#include "fingercap.h"
 
 static double now(void) {
   struct timespec t;
@@ -427,6 +429,43 @@ int main(int argc, char **argv) {
     fc_fit_result_free(&fr);
     fc_fit_spec_free(&fs);
     fc_model_free(&fb);
+  }
+  {
+    /* the public API beside the internal solve, the same load (from flexed, FDP 10 N), medians of 2000:
+       the typed solve and the JSON call */
+    char err[1400];
+    fingercap_ctx *c = fingercap_open("human", NULL, err, sizeof err);
+    const char *k[2] = {"from", "FDP"}, *v[2] = {"flexed", "weight:10"};
+    static double ti[2000], tt[2000], tj[2000];
+    fc_load ld;
+    fc_load_init(&m, &ld);
+    fc_posture_parse(&m, "flexed", ld.q_ref, err, sizeof err);
+    ld.in[FC_FDP] = (fc_input){FC_IN_WEIGHT, 10};
+    fc_load_prepare(&m, &ld);
+    fingercap_state fs;
+    for (int i = 0; c && i < 2000; i++) {
+      fc_state st;
+      double t0 = now();
+      fc_solve(&m, &ld, 0, &st);
+      double t1 = now();
+      fingercap_solve(c, 2, k, v, &fs, err, sizeof err);
+      double t2 = now();
+      char *json = NULL;
+      fingercap_call(c, "solve", 2, k, v, &json);
+      double t3 = now();
+      fingercap_free(json);
+      ti[i] = t1 - t0;
+      tt[i] = t2 - t1;
+      tj[i] = t3 - t2;
+    }
+    qsort(ti, 2000, sizeof(double), cmpd);
+    qsort(tt, 2000, sizeof(double), cmpd);
+    qsort(tj, 2000, sizeof(double), cmpd);
+    printf("bench: api_typed_solve_us %.2f us (internal %.2f us: ratio %.2f; target 1.5)\n", 1e6 * tt[1000],
+           1e6 * ti[1000], tt[1000] / ti[1000]);
+    printf("bench: api_json_solve_us %.1f us (ratio to the typed %.1f; target 5)\n", 1e6 * tj[1000],
+           tj[1000] / tt[1000]);
+    fingercap_close(c);
   }
   fc_model_free(&m);
   return fails || wfails ? 1 : 0;

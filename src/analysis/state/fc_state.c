@@ -14,10 +14,10 @@
 static const double DEG = M_PI / 180.0;
 
 static int tendon_arg(const fc_model *m, const char *arg, fc_input in[FC_NT], int seen[FC_NT], char *err, size_t n) {
-  char names[160];
-  fc_tendon_list(m, names, sizeof names);
+  char names[160]; /* the model's tendons, listed only for a message (a solve's cost otherwise) */
   const char *eq = strchr(arg, '=');
   if (!eq) {
+    fc_tendon_list(m, names, sizeof names);
     snprintf(err, n, "'%s': expected TENDON=SPEC (TENDON one of %s)", arg, names);
     return -1;
   }
@@ -28,6 +28,7 @@ static int tendon_arg(const fc_model *m, const char *arg, fc_input in[FC_NT], in
   name[k] = 0;
   int t = fc_tendon_index(m, name);
   if (t < 0) {
+    fc_tendon_list(m, names, sizeof names);
     snprintf(err, n, "'%s': unknown tendon '%s' (expected %s)", arg, name, names);
     return -1;
   }
