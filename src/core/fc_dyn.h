@@ -1,37 +1,18 @@
 /* fc_dyn.h: the dynamic model (docs/model.md section 2: joint inertias, node masses, damping, joint
  * friction of section 6, range-of-motion stops) integrated by fixed-step RK4 (the dissertation's)
- * or GSL's multistep BDF with the analytic Jacobian; protocols (at time t tendon X goes to
- * condition C); and loading sequences run as successive quasi-static equilibria with stick-slip
- * friction. States are positions (joint angles, node displacements) and their rates; elongations
- * follow from them exactly, so slack is exact (the elongation-state form of the appendix is this
- * system's time derivative). */
+ * or GSL's multistep BDF with the analytic Jacobian, driven by a protocol (fc_protocol.h); the
+ * quasi-static sequences are fc_sequence.h's. States are positions (joint angles, node
+ * displacements) and their rates; elongations follow from them exactly, so slack is exact (the
+ * elongation-state form of the appendix is this system's time derivative). */
 #ifndef FC_DYN_H
 #define FC_DYN_H
 
 #include <stdio.h>
 
-#include "fc_keys.h"
 #include "fc_io.h"
+#include "fc_protocol.h" /* what drives the dynamics */
+#include "fc_sequence.h" /* the quasi-static counterpart, for the units that use both */
 #include "fc_solve.h"
-
-#define FC_MAXSTEPS 64
-
-typedef struct {
-  int nsteps;
-  double t[FC_MAXSTEPS];           /* s */
-  fc_input in[FC_MAXSTEPS][FC_NT]; /* complete input set from each step on */
-  double ramp_s;                   /* changes ramp linearly over this time */
-  double t_end;                    /* s */
-  fc_load load;                    /* start posture, contact, rest angles */
-  char path[512];
-} fc_protocol;
-
-/* protocol / sequence file: [protocol] start, contact, rest, ramp_s, end_s (fc_protocol_keys);
-   [step N] t_s (fc_protocol_step_keys), TENDON = SPEC */
-extern const fc_key fc_protocol_keys[], fc_protocol_step_keys[];
-int fc_protocol_load(const fc_model *m, const char *path, fc_protocol *p, char *err, size_t errsz);
-/* drive at time t (inputs ramped between steps) */
-void fc_protocol_drive(const fc_model *m, const fc_protocol *p, double t, fc_drive *d);
 
 typedef enum { FC_RK4 = 0, FC_BDF } fc_integrator;
 typedef struct {
@@ -96,29 +77,6 @@ void fc_series_write(const fc_model *m, const fc_protocol *p, const fc_sim_opts 
 /* both: run a protocol and write its CSV time series */
 int fc_simulate(const fc_model *m, const fc_protocol *p, const fc_sim_opts *o, const fc_prov *pv, FILE *out, char *err,
                 size_t errsz);
-
-/* quasi-static sequences: continuation between drives; friction as stick-slip (docs/model.md 6) */
-typedef struct {
-  int stuck[FC_NJ];
-  double tau_f[FC_NJ]; /* friction torque acting at the end, N mm */
-  int iterations;
-} fc_seq_result;
-int fc_sequence_path_friction(const fc_model *m, const fc_load *ld, const fc_drive *da, const fc_drive *db, double *v,
-                              fc_info *info, fc_seq_result *sr);
-/* a single solve with friction: loading from the initial state with stick-slip */
-int fc_sequence_solve_friction(const fc_model *m, const fc_load *ld, int locked, fc_state *st, fc_seq_result *sr);
-/* run every step of a sequence file; one CSV row per step */
-int fc_sequence_run(const fc_model *m, const fc_protocol *p, int friction, const fc_prov *pv, FILE *out, char *err,
-                    size_t errsz);
-/* the same, returning the state vector after each step (v[step], q then nodes) and which joints
-   stuck (friction); 0, or -1 - step where a step failed */
-int fc_sequence_states(const fc_model *m, const fc_protocol *p, int friction, double (*v)[FC_MAXV], int (*stuck)[FC_NJ],
-                       double *resid);
-/* the same, returning the posture after each step (q[step][joint], rad) */
-int fc_sequence_postures(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]);
-/* the same, keeping the steps before a failure: 0 all converged, or the number (1-based) of the
-   first step that did not */
-int fc_sequence_postures_partial(const fc_model *m, const fc_protocol *p, int friction, double q[][FC_NJ]);
 
 /* the tension an element pulls with across joint j (for the friction's normal load) */
 double fc_crossing_tension(const fc_model *m, const fc_netout *o, int j);

@@ -220,7 +220,7 @@ int fc_ini_fail_section(fc_ini *c, const char *section, const char *what) {
   return 0;
 }
 
-double fc_strtod(const char *s, char **end) {
+double fc_ini_strtod(const char *s, char **end) {
   const char *c = s;
   while (isspace((unsigned char)*c)) c++;
   if (*c == '+' || *c == '-') c++;

@@ -45,7 +45,7 @@ void fc_ini_escape(const char *s, char *out, size_t n);
 /* a finite number, surrounding blanks allowed: 0, or -1 */
 int fc_ini_number(const char *s, double *x);
 /* strtod of a decimal number only: at a hexadecimal float, inf or nan it reads nothing (*end = s) */
-double fc_strtod(const char *s, char **end);
+double fc_ini_strtod(const char *s, char **end);
 /* a file a file names: rel itself when absolute, else rel in the folder of `file`; -1 when too long */
 int fc_ini_path_beside(char *out, size_t n, const char *file, const char *rel);
 

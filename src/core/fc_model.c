@@ -143,7 +143,7 @@ static void set_err(char *err, size_t n, const char *fmt, ...) {
 static int parse_num(const char *s, double *v, const char **end) {
   char *e;
   errno = 0;
-  *v = fc_strtod(s, &e);
+  *v = fc_ini_strtod(s, &e);
   if (e == s || errno == ERANGE || !isfinite(*v)) return -1;
   *end = e;
   return 0;

@@ -142,7 +142,7 @@ static int handler(void *user, const char *section, const char *name, const char
       const char *s = value;
       for (int i = 0; i < 3; i++) {
         errno = 0;
-        m->seg[i] = fc_strtod(s, &e);
+        m->seg[i] = fc_ini_strtod(s, &e);
         if (e == s || !isfinite(m->seg[i]) || !(m->seg[i] >= 1 && m->seg[i] <= 1000))
           return fail(L, section, name, value, "expected three bone lengths of 1..1000 mm");
         s = e;

@@ -553,7 +553,7 @@ int fc_input_parse(const char *s, fc_input *in, char *err, size_t errsz) {
     int pull = s[0] == 'p';
     const char *p = s + (pull ? 5 : 7);
     errno = 0;
-    double v = fc_strtod(p, &e);
+    double v = fc_ini_strtod(p, &e);
     if (e == p || *e || errno || !isfinite(v) || (!pull && v < 0)) {
       snprintf(err, errsz, "'%s': expected %s", s,
                pull ? "pull:MM with a finite number of mm" : "weight:N with a finite tension >= 0 N");

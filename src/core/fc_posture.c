@@ -79,7 +79,7 @@ int fc_posture_parse(const fc_model *m, const char *spec, double q[FC_NJ], char 
     for (int j = 0; j < FC_NJ; j++) {
       char *e;
       errno = 0;
-      double x = fc_strtod(s, &e);
+      double x = fc_ini_strtod(s, &e);
       if (e == s || errno || !isfinite(x) || (j < 3 && *e != ',') || (j == 3 && *e)) {
         snprintf(err, errsz, "posture '%s': expected four angles in degrees ab,mcp,pip,dip, a name from %s/, or a file",
                  spec, fc_posture_dir());

@@ -1,6 +1,6 @@
 /* fc_protocol.c: protocol files (a timed sequence of tendon inputs, contact and start posture),
  * read through the INI layer with file:line errors, and the drive they prescribe at a time. */
-#include "fc_dyn.h"
+#include "fc_protocol.h"
 
 #include <ctype.h>
 #include <stddef.h>

@@ -1,6 +1,8 @@
 /* fc_sequence.c: quasi-static sequences with joint friction: each step's stick-slip equilibrium (the
  * joints that stick held, the others sliding against the kinetic friction torque), the states
  * and postures of a protocol's steps, and their table. */
+#include "fc_sequence.h"
+
 #include "fc_dyn.h"
 
 #include <ctype.h>

@@ -1,6 +1,6 @@
 /* fc_sequence_io.c: a sequence's steps traced (fc_sequence_states, fc_sequence.c), then written as
  * its table: the step's inputs, posture, tensions, stuck joints, residual and over-maximal tendons. */
-#include "fc_dyn.h"
+#include "fc_sequence.h"
 
 #include <math.h>
 #include <stdio.h>

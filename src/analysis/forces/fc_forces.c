@@ -718,7 +718,7 @@ int fc_forces_ab_parse(const char *s, fc_forces_opts *o) {
   }
   if (!strncmp(s, "tol:", 4)) {
     char *e;
-    double d = fc_strtod(s + 4, &e);
+    double d = fc_ini_strtod(s + 4, &e);
     if (e == s + 4 || *e || !(d > 0 && d <= 40)) return -1;
     o->ab_mode = 2;
     o->ab_deg = d;

@@ -84,7 +84,7 @@ static int p_target(void *o, const char *v, char *why, size_t n) {
   const char *s = v;
   for (int c = 0; c < 3; c++) {
     char *e;
-    t[c] = fc_strtod(s, &e);
+    t[c] = fc_ini_strtod(s, &e);
     if (e == s || !(fabs(t[c]) <= 1e4)) return -1;
     while (isspace((unsigned char)*e)) e++;
     if (c < 2 && *e++ != ',') return -1;

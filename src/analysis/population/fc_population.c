@@ -312,7 +312,7 @@ static int load_specimens(popl *L, const fc_model *m, char *err, size_t errsz) {
     char *c = row;
     for (int k = 0; k < p->np; k++) {
       char *e;
-      double v = fc_strtod(c, &e);
+      double v = fc_ini_strtod(c, &e);
       while (*e == ' ') e++;
       if (e == c || !isfinite(v) || (k + 1 < p->np ? *e != ',' : *e != 0)) {
         snprintf(err, errsz, "%s:%d: column %d (%s): expected %s", path, ln, k + 1, p->par[k].name,

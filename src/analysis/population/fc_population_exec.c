@@ -104,7 +104,7 @@ static double as_printed(double v) {
   if (!isfinite(v)) return v > 0 ? v : NAN; /* +inf printed "unserved" */
   char b[40];
   snprintf(b, sizeof b, "%.10g", v);
-  return fc_strtod(b, NULL);
+  return fc_ini_strtod(b, NULL);
 }
 
 static void fingers_header(FILE *f, const fc_prov *pv, const fc_population *p) {
@@ -221,7 +221,7 @@ static double field_num(const char *line, int k) {
   }
   if (!c || *c == ',' || *c == '\n' || !*c) return NAN;
   if (!strncmp(c, "unserved", 8)) return INFINITY;
-  return fc_strtod(c, NULL);
+  return fc_ini_strtod(c, NULL);
 }
 
 /* ---------------------------------------------------------------- the checkpoint */

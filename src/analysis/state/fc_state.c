@@ -54,7 +54,7 @@ int fc_state_contact_parse(const char *s, fc_load *ld, char *err, size_t n) {
     for (int i = 0; i < 3; i++) {
       char *e;
       errno = 0;
-      v[i] = fc_strtod(p, &e);
+      v[i] = fc_ini_strtod(p, &e);
       if (e == p || errno || !isfinite(v[i]) || (i < 2 && *e != ',') || (i == 2 && *e)) {
         snprintf(err, n, "contact %s: expected plane:NX,NY,NZ (the surface's outward normal, base frame)", s);
         return -1;
