@@ -394,6 +394,11 @@ static void test_parameter_limits(void **unused) {
   human_with("hex.ini", "rest_deg = 26", "rest_deg = 0x1A");
   expect_bad("solve --model hex.ini FDP=weight:5", "rest_deg = 0x1A: expected a finite number", NULL);
   expect_bad("reach --samples 0x10 --out hx", "--samples 0x10", "hx");
+  /* network names: a letter, then letters, digits or _ (a comma would break a table's columns) */
+  human_with("elname.ini", "[element EP3]", "[element EP,3]");
+  expect_bad("solve --model elname.ini FDP=weight:5", "an element name is a letter, then letters, digits or _", NULL);
+  human_with("nodename.ini", "nodes = t ip23", "nodes = t.1 ip23");
+  expect_bad("solve --model nodename.ini FDP=weight:5", "a node name is a letter", NULL);
   /* a weight is capped like a pull */
   expect_bad("solve FDP=weight:1e9", "weight outside 0..10000 N", NULL);
   /* a posture file with a key twice */

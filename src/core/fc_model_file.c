@@ -103,6 +103,15 @@ static int onoff(loader *L, const char *sec, const char *name, const char *v, in
   return fail(L, sec, name, v, "expected on or off") - 1;
 }
 
+/* a name of the network (element, node): a letter, then letters, digits or _ (a name with a comma would
+   break the tables' columns, one with = or . the parameter names P.mcp, FDP=weight:5) */
+static int network_name(const char *s) {
+  if (!isalpha((unsigned char)*s)) return 0;
+  for (const char *c = s; *c; c++)
+    if (!isalnum((unsigned char)*c) && *c != '_') return 0;
+  return 1;
+}
+
 static int unknown(loader *L, const char *sec, const char *name, const char *v) {
   return fail(L, sec, name, v, "unknown key");
 }
@@ -157,6 +166,8 @@ static int handler(void *user, const char *section, const char *name, const char
       for (char *tok = strtok(buf, " \t,"); tok; tok = strtok(NULL, " \t,")) {
         if (m->nn >= FC_MAXN) return fail(L, section, name, value, "too many nodes");
         if (strlen(tok) >= FC_NAMELEN) return fail(L, section, name, value, "node name too long");
+        if (!network_name(tok))
+          return fail(L, section, name, value, "a node name is a letter, then letters, digits or _");
         if (fc_tendon_index(m, tok) >= 0 || !strcmp(tok, "proximal") || !strcmp(tok, "middle") ||
             !strcmp(tok, "distal") || fc_node_index(m, tok) >= 0)
           return fail(L, section, name, value, "node names must be unique and differ from tendon and bone names");
@@ -195,7 +206,8 @@ static int handler(void *user, const char *section, const char *name, const char
       if (!*tn || strlen(tn) >= FC_NAMELEN)
         return fail(L, section, name, value, "a tendon name of 1 to 15 letters or digits");
       for (const char *q = tn; *q; q++)
-        if (!isalnum((unsigned char)*q)) return fail(L, section, name, value, "a tendon name of letters or digits");
+        if (!isalnum((unsigned char)*q) || !isalpha((unsigned char)tn[0]))
+          return fail(L, section, name, value, "a tendon name of letters or digits, a letter first");
       t = m->nt;
       snprintf(m->tname[m->nt++], FC_NAMELEN, "%s", tn);
       L->tendon_line[t] = L->ini.line;
@@ -210,6 +222,8 @@ static int handler(void *user, const char *section, const char *name, const char
     if (e < 0) {
       if (m->ne >= FC_MAXE) return fail(L, section, name, value, "too many elements");
       if (strlen(en) >= FC_NAMELEN || !*en) return fail(L, section, name, value, "element name empty or too long");
+      if (!network_name(en))
+        return fail(L, section, name, value, "an element name is a letter, then letters, digits or _ (at most 15)");
       e = m->ne++;
       memset(&m->el[e], 0, sizeof m->el[e]);
       snprintf(m->el[e].name, FC_NAMELEN, "%s", en);
