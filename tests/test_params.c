@@ -399,6 +399,10 @@ static void test_parameter_limits(void **unused) {
   expect_bad("solve --model elname.ini FDP=weight:5", "an element name is a letter, then letters, digits or _", NULL);
   human_with("nodename.ini", "nodes = t ip23", "nodes = t.1 ip23");
   expect_bad("solve --model nodename.ini FDP=weight:5", "a node name is a letter", NULL);
+  /* a list option: no empty item, no name twice */
+  expect_bad("solve --sens '' FDP=weight:5", "none empty", NULL);
+  expect_bad("solve --sens P.mcp,,P.pip FDP=weight:5", "none empty", NULL);
+  expect_bad("solve --sens P.mcp,P.mcp FDP=weight:5", "P.mcp is named twice", NULL);
   /* a weight is capped like a pull */
   expect_bad("solve FDP=weight:1e9", "weight outside 0..10000 N", NULL);
   /* a posture file with a key twice */

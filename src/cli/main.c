@@ -539,7 +539,18 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
     }
     char buf[1024];
     snprintf(buf, sizeof buf, "%s", sens);
+    /* a list of names: no empty item, no name twice */
+    const size_t sl = strlen(buf);
+    if (!sl || buf[0] == ',' || buf[sl - 1] == ',' || strstr(buf, ",,")) {
+      fc_model_free(m);
+      return bad("--sens '%s': expected parameter names separated by commas, none empty%s", sens, "");
+    }
     for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+      for (int i = 0; i < nsp; i++)
+        if (!strcmp(spar[i].name, tok)) {
+          fc_model_free(m);
+          return bad("--sens: %s is named twice%s", tok, "");
+        }
       if (nsp == FC_FIT_MAXP) {
         fc_model_free(m);
         return bad("--sens: at most 32 parameters%s%s", "", "");
