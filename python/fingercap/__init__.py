@@ -106,6 +106,9 @@ class _Context:
 
 
 def _call(call, **args):
+    for k, v in args.items():  # a NUL would end the C string early: the library would see less than given
+        if "\0" in k or "\0" in str(v):
+            raise ValueError("%s: a NUL character in %r" % (call, k if "\0" in k else v))
     keys = [k.encode() for k in args]
     vals = [str(v).encode() for v in args.values()]
     K = (ctypes.c_char_p * max(1, len(keys)))(*keys)
@@ -442,6 +445,14 @@ class Model:
         """the steady state: TENDON=SPEC for each tendon given ("pull:5", "weight:10", "soft",
         "hard", "free"); start a posture name or four angles; contact None, "pin", "weld" or
         "plane:NX,NY,NZ"; lock holds the posture at start"""
+        for name, flag in (("lock", lock), ("friction", friction)):
+            if not isinstance(flag, bool):
+                raise TypeError("%s: expected True or False, not %r" % (name, flag))
+        unknown = [t for t in tendons if t not in self.tendons]
+        if unknown:
+            raise TypeError("solve: %s %s not a tendon of model %s (%s); the model is the Model's: "
+                            "Model.load(...) for another" % (", ".join(unknown), "is" if len(unknown) == 1 else "are",
+                                                             self.name, " ".join(self.tendons)))
         args = {"model": self.name}
         if start is not None:
             args["from"] = _posture(start)

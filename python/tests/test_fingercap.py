@@ -162,7 +162,7 @@ def test_errors_are_raised_with_the_message():
     m = fingercap.Model.builtin("human")
     with pytest.raises(fingercap.Error, match="expected weight:N"):
         m.solve(FDP="weight:abc")
-    with pytest.raises(fingercap.Error, match="unknown tendon|unknown argument"):
+    with pytest.raises(TypeError, match="FPL is not a tendon of model human"):
         m.solve(FPL="pull:1")
     with pytest.raises(fingercap.Error, match="outside"):
         m.forces("0,45,45,300")
@@ -258,3 +258,15 @@ def test_help_says_units_and_defaults():
     doc = fingercap.Model.forces.__doc__
     assert "newtons" in doc and "default" in doc and "without" in doc
     assert "degrees" in fingercap.Model.map.__doc__
+
+
+def test_arguments_checked():
+    """an argument the call does not take is refused, not silently used: a model= among the tendons, a
+    lock that is not a bool, a NUL in a value"""
+    m = fingercap.Model.builtin("human")
+    with pytest.raises(TypeError, match="not a tendon of model human"):
+        m.solve(model="brook", FDP="weight:5")
+    with pytest.raises(TypeError, match="lock: expected True or False"):
+        m.solve(lock="no", FDP="weight:5")
+    with pytest.raises(ValueError, match="NUL"):
+        m.solve(FDP="weight:5\0junk")
