@@ -1531,6 +1531,29 @@ static void test_fit_propose(void **u) {
   fc_rmdir(d);
 }
 
+/* ---- a fit that ends at a non-finite S, or worse than the base model it started from, failed: exit 3, nothing
+   written (a prior mean of 1e308 made S infinite, and the fit wrote its folder with inf and nan cells) */
+static void test_fit_nonfinite_refused(void **u) {
+  (void)u;
+  char d[128], cmd[1600], cwd[600];
+  fc_tmpdir(d, sizeof d, "fit", "inf");
+  char err[300];
+  assert_int_equal(fc_mkdirs(d, err, sizeof err), 0);
+  assert_non_null(getcwd(cwd, sizeof cwd));
+  snprintf(cmd, sizeof cmd,
+           "sed -e 's|^file = data/|file = %s/../analysis/calibration/data/|' -e 's/^P.mcp = .*/P.mcp = 4..20 | prior "
+           "1e308 +- 1/' ../analysis/calibration/act-fit.ini > %s/f.ini",
+           cwd, d);
+  assert_int_equal(system(cmd), 0);
+  snprintf(cmd, sizeof cmd, "fit %s/f.ini --quick --out %s/out", d, d);
+  assert_int_equal(run_cli(cmd), 3);
+  assert_true(fc_file_has(ERRF, "not a finite number"));
+  char p[300];
+  snprintf(p, sizeof p, "%s/out", d);
+  assert_false(fc_exists(p));
+  fc_rmdir(d);
+}
+
 /* ---- the shipped ACT fit runs from the command line (reduced) and its set is usable */
 static void test_fit_cli_act(void **u) {
   (void)u;
@@ -1668,6 +1691,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_fit_shared_load),
       cmocka_unit_test(test_fit_arm_ratio),
       cmocka_unit_test(test_fit_par_file_spelling),
+      cmocka_unit_test(test_fit_nonfinite_refused),
       cmocka_unit_test(test_fit_cv_sets),
       cmocka_unit_test(test_fit_on_a_kink),
       cmocka_unit_test(test_fit_test_set),

@@ -1001,6 +1001,20 @@ fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const c
     tr[k].checksum = models[k].checksum;
     if (nt) fc_progress("fit topologies", k, nt);
     tr[k].ok = fc_fit_run(&models[k], &specs[k], &tr[k].r, tr[k].err, sizeof tr[k].err) == 0;
+    /* an answer is finite and no worse than the start it came from (the base model): else the search
+       failed, whatever it said, and nothing is written */
+    if (tr[k].ok) {
+      const fc_fit_result *fr = &tr[k].r;
+      int bad = !isfinite(fr->cost) || !(fr->cost <= fr->cost0 * (1 + 1e-9) + 1e-12);
+      for (int a = 0; a < fr->np && !bad; a++) bad = !isfinite(fr->p[a]);
+      if (bad) {
+        tr[k].ok = 0;
+        snprintf(tr[k].err, sizeof tr[k].err,
+                 "the fit ended at S = %g against %g at the base model%s: no minimum was found (bounds or data "
+                 "far outside what the model can take?); nothing written",
+                 fr->cost, fr->cost0, isfinite(fr->cost) ? "" : " (not a finite number)");
+      }
+    }
     if (!tr[k].ok && k == 0) {
       snprintf(err, errsz, "fit: %s", tr[k].err);
       rc = FC_RC_NOCONV;
