@@ -486,7 +486,7 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   if (lock && (from || contact))
     return bad("solve: --lock holds the posture; it does not combine with %s%s", from ? "--from" : "--contact", "");
   fc_load ld;
-  fc_solve_req rq = {from, lock, contact, rest, kenv, krot, targs, nt};
+  fc_solve_req rq = {from, lock, contact, rest, kenv, krot, targs, nt, NULL};
   if (fc_state_req_load(m, &rq, &ld, err, sizeof err)) return bad("%s%s", err, "");
   fc_state st;
   int s;

@@ -482,7 +482,32 @@ int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *con
     sp[ns] = specs[ns];
     ns++;
   }
-  fc_solve_req rq = {lock ? NULL : from, lock ? (from ? from : "flexed") : NULL, contact, "contact", kenv, -1, sp, ns};
+  fc_solve_req rq = {
+      lock ? NULL : from, lock ? (from ? from : "flexed") : NULL, contact, "contact", kenv, -1, sp, ns, NULL};
+  /* a named posture: read once per model (the file is the shipped one; a name is never a path here) */
+  const char *pname = rq.lock ? rq.lock : rq.from;
+  double qn[FC_NJ];
+  if (pname && !strchr(pname, ',') && strlen(pname) < 64) {
+    int found = 0;
+    pthread_mutex_lock(&x->lock);
+    for (int i = 0; i < x->np && !found; i++)
+      if (x->post_model[i] == m && !strcmp(x->post_name[i], pname)) {
+        memcpy(qn, x->post_q[i], sizeof qn);
+        found = 1;
+      }
+    pthread_mutex_unlock(&x->lock);
+    if (!found) {
+      if (fc_posture_parse(m, pname, qn, err, errsz)) return 400;
+      pthread_mutex_lock(&x->lock);
+      if (x->np < FC_EXPLORE_MAXPOST) {
+        x->post_model[x->np] = m;
+        snprintf(x->post_name[x->np], sizeof x->post_name[0], "%s", pname);
+        memcpy(x->post_q[x->np++], qn, sizeof qn);
+      }
+      pthread_mutex_unlock(&x->lock);
+    }
+    rq.q = qn;
+  }
   if (fc_state_req_load(m, &rq, ld, err, errsz)) return 400;
   /* the equivalent command line */
   char *cmd = NULL;

@@ -29,6 +29,7 @@
 #include "fc_solve.h"
 
 #define FC_EXPLORE_MAXMODELS 32
+#define FC_EXPLORE_MAXPOST 64
 
 typedef struct {
   char web_dir[1024];    /* index.html, explore.js, style.css, node_modules/three */
@@ -40,6 +41,12 @@ typedef struct {
   fc_model *m[FC_EXPLORE_MAXMODELS];
   int files; /* the library's context (fingercap.h), never the HTTP server's: a model may also be a parameter
                 file's path */
+  /* the named postures read so far, per model (their range checked on it), under lock: a solve from a
+     name does not read its file again */
+  int np;
+  const fc_model *post_model[FC_EXPLORE_MAXPOST];
+  char post_name[FC_EXPLORE_MAXPOST][64];
+  double post_q[FC_EXPLORE_MAXPOST][FC_NJ];
 } fc_explore;
 
 /* 0, or -1 with a message (the default model does not open, the page's files are missing);

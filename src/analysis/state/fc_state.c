@@ -85,7 +85,8 @@ int fc_state_req_load(const fc_model *m, const fc_solve_req *r, fc_load *ld, cha
     return -1;
   }
   const char *post = r->lock ? r->lock : r->from;
-  if (post && fc_posture_parse(m, post, ld->q_ref, err, errsz)) return -1;
+  if (post && r->q) memcpy(ld->q_ref, r->q, sizeof ld->q_ref);
+  else if (post && fc_posture_parse(m, post, ld->q_ref, err, errsz)) return -1;
   if (r->contact) {
     if (fc_state_contact_parse(r->contact, ld, err, errsz)) return -1;
     if (!r->rest || !strcmp(r->rest, "contact")) memcpy(ld->q_rest, ld->q_ref, sizeof ld->q_rest);

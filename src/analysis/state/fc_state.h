@@ -20,6 +20,7 @@ typedef struct {
   double kenv, krot;   /* > 0: the contact's stiffnesses instead of the model's */
   const char *const *specs; /* TENDON=SPEC, nspec of them */
   int nspec;
+  const double *q; /* the posture of from or lock already read (rad; NULL: read it from its text) */
 } fc_solve_req;
 
 /* the load of a request on model m; 0, or -1 with a message naming the bad part */
