@@ -166,12 +166,9 @@ static fc_rc call_map(int n, const char *const *k, const char *const *v, const f
   fc_job_default(&j, FC_JOB_MAP);
   for (int i = 0; i < n; i++) {
     if (!strcmp(k[i], "out")) continue;
-    char opt[64], why[800];
-    snprintf(opt, sizeof opt, "--%.60s", k[i]);
-    for (char *p = opt + 2; *p; p++)
-      if (*p == '_') *p = '-';
-    const fc_key *row = fc_keys_find(fc_job_keys, opt, 1, fc_job_scope(FC_JOB_MAP));
-    if (!row || !strcmp(opt, "--out") || !strcmp(opt, "--json")) {
+    char why[800];
+    const fc_key *row = fc_job_arg_row(k[i], FC_JOB_MAP);
+    if (!row || !strcmp(k[i], "json")) {
       char esc[200];
       fc_ini_escape(k[i], esc, sizeof esc);
       snprintf(err, errsz, "map: unknown argument '%.100s' (the options of fingercap map, without their dashes)", esc);

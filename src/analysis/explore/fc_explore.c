@@ -638,13 +638,13 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   /* contact and without: the forces command's rows (fc_job_keys), their spellings and messages */
   fc_job job;
   fc_job_default(&job, FC_JOB_FORCES);
-  static const char *const rowarg[3][2] = {{"contact", "--contact"}, {"without", "--without"}, {"kenv", "--kenv"}};
+  static const char *const rowarg[3][1] = {{"contact"}, {"without"}, {"kenv"}};
   const char *kenv = arg(n, k, v, "kenv");
   const char *given[3] = {contact && *contact ? contact : NULL, wo && *wo ? wo : NULL, kenv && *kenv ? kenv : NULL};
   for (int i = 0; i < 3; i++) {
     if (!given[i]) continue;
     char why[600];
-    const fc_key *row = fc_keys_find(fc_job_keys, rowarg[i][1], 1, fc_job_scope(FC_JOB_FORCES));
+    const fc_key *row = fc_job_arg_row(rowarg[i][0], FC_JOB_FORCES);
     if (!row || fc_keys_apply(row, &job, given[i], why, sizeof why)) {
       char msg[800];
       snprintf(msg, sizeof msg, "%s: %s", rowarg[i][0], row ? why : "unknown");
@@ -809,11 +809,8 @@ static void api_coupling(fc_explore *x, int n, const char *const *k, const char 
   job.fingers = 20;
   for (int i = 0; i < n; i++) {
     if (!strcmp(k[i], "model")) continue;
-    char opt[64], why[600];
-    snprintf(opt, sizeof opt, "--%s", k[i]);
-    for (char *p = opt + 2; *p; p++)
-      if (*p == '_') *p = '-';
-    const fc_key *row = fc_keys_find(fc_job_keys, opt, 1, fc_job_scope(FC_JOB_COUPLING));
+    char why[600];
+    const fc_key *row = fc_job_arg_row(k[i], FC_JOB_COUPLING);
     if (!row) continue; /* not one of the known arguments: check_args refused it */
     if (fc_keys_apply(row, &job, v[i], why, sizeof why)) {
       char msg[700];

@@ -274,6 +274,15 @@ const fc_key fc_job_keys[] = {
 
 unsigned fc_job_scope(fc_job_type t) { return T_(t); }
 
+const fc_key *fc_job_arg_row(const char *arg, fc_job_type t) {
+  char opt[72];
+  if (strlen(arg) > 60) return NULL;
+  snprintf(opt, sizeof opt, "--%s", arg);
+  for (char *p = opt + 2; *p; p++)
+    if (*p == '_') *p = '-';
+  return fc_keys_find(fc_job_keys, opt, 1, T_(t));
+}
+
 static const char *type_name(fc_job_type t) {
   static const char *const n[] = {"forces", "reach", "coupling", "experiment", "map", "fit", "population"};
   return n[t];

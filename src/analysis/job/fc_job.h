@@ -81,6 +81,9 @@ void fc_job_where(const char *file, int line, char *buf, size_t n);
 /* the [analysis] keys and the analysis commands' options (fc_keys.h), their scopes the types
    (fc_job_scope); a command takes the rows with an option within its type's scope */
 extern const fc_key fc_job_keys[];
+/* the row of an API argument (the option's name without its dashes, - as _: arm_sd is --arm-sd) among
+   the options of an analysis type; NULL: none */
+const fc_key *fc_job_arg_row(const char *arg, fc_job_type t);
 /* a [bounds] section's keys: TENDON_min_N, TENDON_max_N for every known tendon */
 extern const fc_key fc_job_bounds_keys[];
 unsigned fc_job_scope(fc_job_type t);
