@@ -253,10 +253,12 @@ static void test_run_every_example(void **unused) {
     static const char *const head[][2] = {{"type = forces", "strict maxima, static set exact"},
                                           {"type = reach", "  joint ranges (deg): ab "},
                                           {"type = coupling", "  DIP:PIP slope of the flexion: nominal "},
-                                          {"type = map", "  largest palmar "}};
+                                          {"type = map", "  largest palmar "},
+                                          {"type = fit", "  RMS scaled residual: training "}};
     for (int h = 0; h < FC_N(head); h++) {
       if (!fc_file_has(path, head[h][0])) continue;
       const char *at = strstr(buf, head[h][1]), *res = strstr(buf, "results in ");
+      if (!res) res = strstr(buf, "report in ");
       if (!at || !res || at > res) fail_msg("'%s': no headline '%s' before its results: %s", args, head[h][1], buf);
     }
     char mark[800];

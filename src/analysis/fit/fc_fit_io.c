@@ -1043,7 +1043,14 @@ fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const c
     rc = FC_RC_IO;
     goto done;
   }
-  if (msg) fprintf(msg, "report in %s/report.md\n", dir);
+  if (msg) { /* the headline: how far the fit moved S, and the error on data it did not see */
+    const fc_fit_result *r0 = &tr[0].r;
+    fprintf(msg, "fit %s: %d free parameters, %d values; S %.4g at the base model, %.4g fitted\n", specs[0].name,
+            r0->np, r0->nv, r0->cost0, r0->cost);
+    fprintf(msg, "  RMS scaled residual: training %.3f, cross-validated %.3f (%d folds)\n", r0->train_rms, r0->cv_rms,
+            r0->nfold);
+    fprintf(msg, "report in %s/report.md\n", dir);
+  }
   if (nprop > 0 && msg) {
     fprintf(msg, "next experiment (%s): the loadings where the candidates disagree most\n",
             pr->by_topology ? "topologies" : "covariance samples");
