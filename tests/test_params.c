@@ -394,6 +394,9 @@ static void test_parameter_limits(void **unused) {
   human_with("hex.ini", "rest_deg = 26", "rest_deg = 0x1A");
   expect_bad("solve --model hex.ini FDP=weight:5", "rest_deg = 0x1A: expected a finite number", NULL);
   expect_bad("reach --samples 0x10 --out hx", "--samples 0x10", "hx");
+  expect_bad("map --dip ratio:0x1p-1 --out hx", "--dip ratio:0x1p-1", "hx");
+  human_with("hexpas.ini", "[joint mcp]", "[joint mcp]\npassive_double_exp = 2 5 60 2 5 0x0");
+  expect_bad("solve --model hexpas.ini FDP=weight:5", "passive_double_exp", NULL);
   /* network names: a letter, then letters, digits or _ (a comma would break a table's columns) */
   human_with("elname.ini", "[element EP3]", "[element EP,3]");
   expect_bad("solve --model elname.ini FDP=weight:5", "an element name is a letter, then letters, digits or _", NULL);

@@ -6,6 +6,7 @@
 #include <math.h>
 #include <stdlib.h>
 #include <string.h>
+#include <strings.h>
 
 struct fc_ini_seen {
   char sec[128], key[64]; /* key "" for the section itself */
@@ -216,6 +217,20 @@ int fc_ini_fail_section(fc_ini *c, const char *section, const char *what) {
   if (!c->err[0]) {
     c->err_line = c->sec_line ? c->sec_line : c->line;
     snprintf(c->err, sizeof c->err, "[%s]: %s", section, what);
+  }
+  return 0;
+}
+
+int fc_ini_nondecimal(const char *s) {
+  for (const char *c = s; *c;) {
+    while (*c && !isalnum((unsigned char)*c)) c++;
+    const char *t = c;
+    while (*c && (isalnum((unsigned char)*c) || *c == '.')) c++;
+    const size_t l = (size_t)(c - t);
+    if (l >= 2 && t[0] == '0' && (t[1] == 'x' || t[1] == 'X')) return 1;
+    if ((l == 3 && (!strncasecmp(t, "inf", 3) || !strncasecmp(t, "nan", 3))) ||
+        (l == 8 && !strncasecmp(t, "infinity", 8)))
+      return 1;
   }
   return 0;
 }

@@ -44,6 +44,8 @@ int fc_ini_fail_section(fc_ini *ctx, const char *section, const char *what);
 void fc_ini_escape(const char *s, char *out, size_t n);
 /* a finite number, surrounding blanks allowed: 0, or -1 */
 int fc_ini_number(const char *s, double *x);
+/* the text holds a hexadecimal float, inf or nan (what sscanf's %lf would read): 1, else 0 */
+int fc_ini_nondecimal(const char *s);
 /* strtod of a decimal number only: at a hexadecimal float, inf or nan it reads nothing (*end = s) */
 double fc_ini_strtod(const char *s, char **end);
 /* a file a file names: rel itself when absolute, else rel in the folder of `file`; -1 when too long */

@@ -280,7 +280,8 @@ double fc_joint_passive_dexp(const fc_model *m, int j, double q, double qr, doub
 int fc_passive_parse(const char *s, double pas[6], char *err, size_t errsz) {
   double v[6];
   char tail;
-  if (sscanf(s, "%lf %lf %lf %lf %lf %lf %c", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &tail) != 6) {
+  if (fc_ini_nondecimal(s) ||
+      sscanf(s, "%lf %lf %lf %lf %lf %lf %c", &v[0], &v[1], &v[2], &v[3], &v[4], &v[5], &tail) != 6) {
     snprintf(err, errsz,
              "expected six numbers: A_Nmm B_per_rad qa_deg C_Nmm D_per_rad qb_deg (the moment A (exp(B (q - qa)) - 1) "
              "- C (exp(D (qb - q)) - 1))");

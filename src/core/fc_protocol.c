@@ -156,7 +156,7 @@ int fc_protocol_load(const fc_model *m, const char *path, fc_protocol *p, char *
     else if (!strcmp(L.contact, "weld")) p->load.contact = FC_CONTACT_WELD;
     else if (!strncmp(L.contact, "plane:", 6)) {
       double n[3];
-      if (sscanf(L.contact + 6, "%lf,%lf,%lf", &n[0], &n[1], &n[2]) != 3) {
+      if (fc_ini_nondecimal(L.contact + 6) || sscanf(L.contact + 6, "%lf,%lf,%lf", &n[0], &n[1], &n[2]) != 3) {
         snprintf(err, errsz, "%s:%d: [protocol] contact = %s: expected plane:NX,NY,NZ", path, L.contact_line,
                  L.contact);
         return -1;

@@ -47,6 +47,10 @@ static int parse_forces(dl *L, int k, const char *val, char *msg, size_t n) {
     double *f = d->f[k][d->nf[k]];
     char name[32], tail;
     double mag;
+    if (fc_ini_nondecimal(tok)) {
+      snprintf(msg, n, "'%s': a force's numbers are decimal (no hexadecimal, inf or nan)", tok);
+      return -1;
+    }
     if (sscanf(tok, "%31[a-z]:%lf%c", name, &mag, &tail) == 2) {
       int dir = -1;
       for (int s = 0; s < 6; s++)

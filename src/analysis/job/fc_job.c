@@ -139,7 +139,7 @@ static int p_dip(void *o, const char *v, char *why, size_t n) {
   if (!fixed && strncmp(v, "ratio", 5)) return -1;
   const char *s = v + 5;
   if (*s != ' ' && *s != ':') return -1;
-  if (sscanf(s + 1, "%lf %c", &r, &tail) != 1 || !isfinite(r)) return -1;
+  if (fc_ini_nondecimal(s + 1) || sscanf(s + 1, "%lf %c", &r, &tail) != 1 || !isfinite(r)) return -1;
   if (fixed) {
     j->dip_fixed = 1;
     j->dip_deg = r;

@@ -51,6 +51,7 @@ static int parse_dist(const char *v, fc_dist *d) {
   double a, b;
   d->lo = -INFINITY;
   d->hi = INFINITY;
+  if (fc_ini_nondecimal(v)) return -1; /* a distribution's numbers are decimal */
   int n = sscanf(v, "%15s %lf %lf %127s %c", kind, &a, &b, range, &tail);
   if (!strcmp(kind, "uniform")) {
     double lo, hi;
