@@ -402,6 +402,14 @@ static void test_parameter_limits(void **unused) {
   expect_bad("solve --model elname.ini FDP=weight:5", "an element name is a letter, then letters, digits or _", NULL);
   human_with("nodename.ini", "nodes = t ip23", "nodes = t.1 ip23");
   expect_bad("solve --model nodename.ini FDP=weight:5", "a node name is a letter", NULL);
+  /* a path is refused when too long, never cut */
+  {
+    char longout[700] = "design ../analysis/design_key_pinch.ini --out ";
+    size_t l = strlen(longout);
+    memset(longout + l, 'a', 600);
+    longout[l + 600] = 0;
+    expect_bad(longout, "--out: longer than 511 characters", NULL);
+  }
   /* a list option: no empty item, no name twice */
   expect_bad("solve --sens '' FDP=weight:5", "none empty", NULL);
   expect_bad("solve --sens P.mcp,,P.pip FDP=weight:5", "none empty", NULL);

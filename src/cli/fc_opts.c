@@ -65,7 +65,13 @@ int fc_opts_parse(const fc_cmd *c, int argc, char **argv, int a0, const fc_opt *
     const char *v = argv[++i];
     double x;
     switch (o->kind) {
-    case FC_OPT_STR: *(const char **)o->dst = v; break;
+    case FC_OPT_STR:
+      if (strlen(v) > 511) { /* the buffers a path or a list goes into: refused, never cut */
+        snprintf(msg, sizeof msg, "%s: ", a);
+        return report("%s%s", msg, "longer than 511 characters");
+      }
+      *(const char **)o->dst = v;
+      break;
     case FC_OPT_CHOICE:
       if (!choice_ok(o->what, v)) {
         /* "a|b|c" said as "a, b or c" */
