@@ -284,6 +284,23 @@ static void test_population_threads_and_errors(void **unused) {
     snprintf(p, sizeof p, "%s/m3", d);
     assert_false(fc_exists(p));
   }
+  /* a shard whose table holds a value that is not a number the tables print (abc, nan, 1e308): refused,
+     never read as 0 or joined */
+  static const char *const junk[] = {"abc", "nan", "1e308", "0x1p3"};
+  for (int i = 0; i < FC_N(junk); i++) {
+    char sh[2000];
+    snprintf(sh, sizeof sh,
+             "set -e; cd %s; rm -rf c0; cp -r s0 c0; awk -F, -v OFS=, 'BEGIN { done = 0 } /^#/ || NR == 1 || "
+             "/^finger/ { print; next } !done { $NF = \"%s\"; done = 1 } { print }' s0/fingers.csv > c0/fingers.csv",
+             d, junk[i]);
+    assert_int_equal(system(sh), 0);
+    snprintf(a1, sizeof a1, "merge %s/p.ini %s/c0 %s/s1 %s/s2 --out %s/m4", d, d, d, d, d);
+    assert_int_equal(fc_run_cli(a1, "/dev/null", fc_tmp("pop_err.txt")), 2);
+    if (!fc_file_has(fc_tmp("pop_err.txt"), "not a number the tables print"))
+      fail_msg("merge read %s from a shard's table", junk[i]);
+    snprintf(p, sizeof p, "%s/m4", d);
+    assert_false(fc_exists(p));
+  }
   snprintf(p, sizeof p, "%s/t1/report.md", d);
   assert_true(fc_file_has(p, "## Global sensitivity"));
   /* bad files */

@@ -212,16 +212,20 @@ static void deliver(prun *R, long i0, int n, const double *y) {
   fc_progress("population", R->done, R->total);
 }
 
-/* the k-th comma field of a line as a number (NAN when empty, +inf for "unserved") */
-static double field_num(const char *line, int k) {
+/* the k-th comma field of a line as a number (NAN when empty, +inf for "unserved"); a field that is
+   none of these, a decimal number the tables print, sets *bad (abc was read as 0, nan and 1e308 taken) */
+static double field_num(const char *line, int k, int *bad) {
   const char *c = line;
   for (int i = 0; i < k && c; i++) {
     c = strchr(c, ',');
     if (c) c++;
   }
-  if (!c || *c == ',' || *c == '\n' || !*c) return NAN;
-  if (!strncmp(c, "unserved", 8)) return INFINITY;
-  return fc_ini_strtod(c, NULL);
+  if (!c || *c == ',' || *c == '\n' || *c == '\r' || !*c) return NAN;
+  if (!strncmp(c, "unserved", 8) && (c[8] == ',' || c[8] == '\n' || c[8] == '\r' || !c[8])) return INFINITY;
+  char *e;
+  const double v = fc_ini_strtod(c, &e);
+  if (e == c || (*e != ',' && *e != '\n' && *e != '\r' && *e) || !isfinite(v) || fabs(v) > 1e300) *bad = 1;
+  return v;
 }
 
 /* ---------------------------------------------------------------- the checkpoint */
@@ -322,7 +326,12 @@ static int resume_parts(prun *R, const ckstate *s, char *err, size_t errsz) {
           n = -1;
           break;
         }
-        for (int q = 0; q < p->nout; q++) R->all[(size_t)q * R->nf + n] = field_num(line, 1 + p->np + q);
+        int bad = 0;
+        for (int q = 0; q < p->nout; q++) R->all[(size_t)q * R->nf + n] = field_num(line, 1 + p->np + q, &bad);
+        if (bad) {
+          n = -1;
+          break;
+        }
       } else {
         long base = k == PART_SOBOL ? R->r0 : R->m0, lim = k == PART_SOBOL ? R->nr : R->nm;
         double *dst = k == PART_SOBOL ? R->ys : R->ym;
@@ -330,7 +339,12 @@ static int resume_parts(prun *R, const ckstate *s, char *err, size_t errsz) {
           n = -1;
           break;
         }
-        for (int q = 0; q < p->nout; q++) dst[(size_t)n * p->nout + q] = field_num(line, 1 + q);
+        int bad = 0;
+        for (int q = 0; q < p->nout; q++) dst[(size_t)n * p->nout + q] = field_num(line, 1 + q, &bad);
+        if (bad) {
+          n = -1;
+          break;
+        }
       }
       n++;
     }
@@ -722,12 +736,13 @@ static int merge_row(void *u, char *line) {
   long j = strtol(line, NULL, 10);
   if (j != m->next || j < m->lo || j >= m->hi || j < 0 || j >= m->nall) return -1;
   m->next++;
+  int bad = 0;
   if (m->fingers) {
-    fputs(line, m->out);
-    for (int k = 0; k < m->p->nout; k++) m->dst[(size_t)k * m->nall + j] = field_num(line, 1 + m->p->np + k);
+    for (int k = 0; k < m->p->nout; k++) m->dst[(size_t)k * m->nall + j] = field_num(line, 1 + m->p->np + k, &bad);
+    if (!bad) fputs(line, m->out);
   } else
-    for (int k = 0; k < m->p->nout; k++) m->dst[(size_t)j * m->p->nout + k] = field_num(line, 1 + k);
-  return 0;
+    for (int k = 0; k < m->p->nout; k++) m->dst[(size_t)j * m->p->nout + k] = field_num(line, 1 + k, &bad);
+  return bad ? -1 : 0;
 }
 
 /* the data lines of a shard's table (comments and the header skipped), each handed to fn */
@@ -750,7 +765,11 @@ static int each_row(const char *path, int (*fn)(void *, char *), void *cls, char
   }
   free(line);
   fclose(f);
-  if (rc) snprintf(err, errsz, "%s: a row that is not this population's", path);
+  if (rc)
+    snprintf(err, errsz,
+             "%s: a row that is not this population's (out of order, or a value that is not a number the "
+             "tables print)",
+             path);
   return rc;
 }
 
