@@ -58,6 +58,14 @@ static int bad(const char *fmt, const char *a, const char *b) {
   return EXIT_BADINPUT;
 }
 
+/* a result that could not be written whole (a full disk): the I/O status, as every command gives it
+   (the temporary file is already removed) */
+static int write_failed(const char *out) {
+  fprintf(stderr, "fingercap: --out %s: write failed (a full disk?): nothing written\n", out);
+  fc_out_cleanup_all();
+  return EXIT_RESOURCE;
+}
+
 /* SIGINT, SIGTERM, SIGHUP: remove what is half-written (temporary files, staging folders), then die of
    the signal as the shell expects. No handler runs: the signals are blocked in every thread (set before any
    other thread starts, so OpenMP's and the server's inherit it) and one thread waits for them with
@@ -584,7 +592,7 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
     if (sens) print_sens_text(fo.f, m, &ld, spar, &sv);
   }
   fc_model_free(m);
-  if (fc_out_commit(&fo)) return bad("--out %s: write failed%s", out, "");
+  if (fc_out_commit(&fo)) return write_failed(out);
   return 0;
 }
 
@@ -814,7 +822,7 @@ static int cmd_params(const fc_prov *pv, int argc, char **argv, int a0) {
   fprintf(fo.f, "# checksum fnv1a64:%016llx\n# command: %s\n", (unsigned long long)c.m.checksum, pv->command);
   free(t);
   fc_model_free(&c.m);
-  if (fc_out_commit(&fo)) return bad("--out %s: write failed%s", out, "");
+  if (fc_out_commit(&fo)) return write_failed(out);
   return 0;
 }
 
@@ -872,7 +880,7 @@ static int cmd_simulate(fc_prov *pv, int argc, char **argv, int a0) {
   }
   if (fc_out_commit(&fo)) {
     fc_model_free(&c.m);
-    return bad("--out %s: write failed%s", out, "");
+    return write_failed(out);
   }
   fc_model_free(&c.m);
   return 0;
@@ -921,7 +929,7 @@ static int cmd_sequence(fc_prov *pv, int argc, char **argv, int a0) {
   }
   if (fc_out_commit(&fo)) {
     fc_model_free(&c.m);
-    return bad("--out %s: write failed%s", out, "");
+    return write_failed(out);
   }
   fc_model_free(&c.m);
   return 0;
