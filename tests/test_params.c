@@ -410,6 +410,11 @@ static void test_parameter_limits(void **unused) {
     longout[l + 600] = 0;
     expect_bad(longout, "--out: longer than 511 characters", NULL);
   }
+  /* the network as a graph: a muscle arising on the node it feeds, an element joining a place to itself */
+  human_with("loop.ini", "from = LUM\nto = L23\n", "from = LUM\nto = L23\norigin = L23\n");
+  expect_bad("solve --model loop.ini FDP=weight:5", "origin = L23: the node this element feeds", NULL);
+  human_with("self.ini", "from = t\nto = middle\n", "from = middle\nto = middle\n");
+  expect_bad("solve --model self.ini FDP=weight:5", "from = to = middle: an element joins two different places", NULL);
   /* a list option: no empty item, no name twice */
   expect_bad("solve --sens '' FDP=weight:5", "none empty", NULL);
   expect_bad("solve --sens P.mcp,,P.pip FDP=weight:5", "none empty", NULL);

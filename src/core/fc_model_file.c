@@ -376,7 +376,21 @@ int fc_model_load(fc_model *m, const char *path, char *err, size_t errsz) {
                         : "only an element fed by a tendon (from = TENDON) has a moving origin");
         goto out;
       }
+      /* the muscle cannot arise on the node it feeds (a loop: the element would pull its own origin) */
+      if (m->el[e].to.kind == FC_END_NODE && m->el[e].to.idx == nd) {
+        snprintf(err, errsz,
+                 "%s:%d: [element %s]: origin = %s: the node this element feeds (to = %s); a muscle arises "
+                 "proximal to what it pulls",
+                 path, L->el_line[e], m->el[e].name, L->el_origin[e], L->el_to[e]);
+        goto out;
+      }
       m->el[e].origin = nd + 1;
+    }
+    /* an element's two ends are two places */
+    if (m->el[e].from.kind == m->el[e].to.kind && m->el[e].from.idx == m->el[e].to.idx) {
+      snprintf(err, errsz, "%s:%d: [element %s]: from = to = %s: an element joins two different places", path,
+               L->el_line[e], m->el[e].name, L->el_to[e]);
+      goto out;
     }
   }
   char msg[400];
