@@ -416,6 +416,9 @@ static void test_parameter_limits(void **unused) {
   human_with("self.ini", "from = t\nto = middle\n", "from = middle\nto = middle\n");
   expect_bad("solve --model self.ini FDP=weight:5", "from = to = middle: an element joins two different places", NULL);
   /* a list option: no empty item, no name twice */
+  expect_bad("forces --posture flexed --without LUM,,DI --out wo", "none empty", "wo");
+  expect_bad("forces --posture flexed --without LUM,DI, --out wo", "none empty", "wo");
+  expect_bad("forces --posture flexed --without LUM,LUM --out wo", "LUM is named twice", "wo");
   expect_bad("solve --sens '' FDP=weight:5", "none empty", NULL);
   expect_bad("solve --sens P.mcp,,P.pip FDP=weight:5", "none empty", NULL);
   expect_bad("solve --sens P.mcp,P.mcp FDP=weight:5", "P.mcp is named twice", NULL);

@@ -468,11 +468,33 @@ int fc_job_bounds(const char *path, fc_job *j, char *err, size_t errsz) {
 
 int fc_job_without(const char *list, int without[FC_NT], char *err, size_t errsz) {
   char buf[256];
+  if (strlen(list) >= sizeof buf) {
+    snprintf(err, errsz, "a list of at most %d characters", (int)sizeof buf - 1);
+    return -1;
+  }
   snprintf(buf, sizeof buf, "%s", list);
-  for (char *tok = strtok(buf, ", "); tok; tok = strtok(NULL, ", ")) {
+  /* no empty item: nothing at all, a comma first or last, or two commas with only blanks between */
+  int last = 0, any = 0; /* last: 1 after a comma, 2 after a name */
+  for (const char *c = buf; *c; c++) {
+    if (*c == ' ' || *c == '\t') continue;
+    if (*c == ',') {
+      if (last != 2) break;
+      last = 1;
+    } else last = 2, any = 1;
+  }
+  if (!any || last != 2) {
+    snprintf(err, errsz, "expected tendon names separated by commas, none empty");
+    return -1;
+  }
+  int seen[FC_NT] = {0};
+  for (char *tok = strtok(buf, ", \t"); tok; tok = strtok(NULL, ", \t")) {
     int t = fc_known_tendon_index(tok);
     if (t < 0) {
       snprintf(err, errsz, "unknown tendon '%s' (expected FDP FDS ED LUM DI PI, or EDC, EIP)", tok);
+      return -1;
+    }
+    if (seen[t]++) {
+      snprintf(err, errsz, "%s is named twice", tok);
       return -1;
     }
     without[t] = 1;
