@@ -205,7 +205,8 @@ static int fig_distributions(const fc_population *p, const double *all, const os
     }
     for (int b = 0; b < NB; b++)
       if (cnt[b] > cmax) cmax = cnt[b];
-    fc_plot_panel(&pl, lo - w, hi + w, 0, cmax * 1.15, 0, xl, "fingers", title);
+    /* headroom above the tallest bar and the percentile lines (1.1): the legend sits there, off the data */
+    fc_plot_panel(&pl, lo - w, hi + w, 0, cmax * 1.6, 0, xl, "fingers", title);
     for (int b = 0; b < NB; b++) {
       if (!cnt[b]) continue;
       double bx[4] = {lo + b * w, lo + (b + 1) * w, lo + (b + 1) * w, lo + b * w}, by[4] = {0, 0, cnt[b], cnt[b]};
