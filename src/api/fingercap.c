@@ -92,14 +92,23 @@ static int whole(const char *name, const char *v, long lo, long hi, long def, lo
 }
 
 /* the answer of a call that wrote the folder dir: its name, its files (name order) and what it said */
-static char *folder_reply(const char *call, const char *dir, const char *said) {
-  char *buf = NULL;
-  size_t len = 0;
-  FILE *f = open_memstream(&buf, &len);
+/* a JSON answer begun in memory: its top-level object open on j; NULL when out of memory */
+static FILE *answer_open(char **buf, size_t *len, fc_json *j, int lines) {
+  *buf = NULL;
+  *len = 0;
+  FILE *f = open_memstream(buf, len);
   if (!f) return NULL;
+  fc_json_begin(j, f, lines);
+  fc_json_obj(j, NULL);
+  return f;
+}
+
+static char *folder_reply(const char *call, const char *dir, const char *said) {
+  char *buf;
+  size_t len;
   fc_json j;
-  fc_json_begin(&j, f, 1);
-  fc_json_obj(&j, NULL);
+  FILE *f = answer_open(&buf, &len, &j, 1);
+  if (!f) return NULL;
   fc_json_str(&j, "fingercap", FC_VERSION);
   fc_json_str(&j, "call", call);
   fc_json_str(&j, "out", dir);
@@ -119,13 +128,11 @@ static char *folder_reply(const char *call, const char *dir, const char *said) {
 }
 
 static char *error_reply(const char *msg) {
-  char *buf = NULL;
-  size_t len = 0;
-  FILE *f = open_memstream(&buf, &len);
-  if (!f) return NULL;
+  char *buf;
+  size_t len;
   fc_json j;
-  fc_json_begin(&j, f, 0);
-  fc_json_obj(&j, NULL);
+  FILE *f = answer_open(&buf, &len, &j, 0);
+  if (!f) return NULL;
   fc_json_str(&j, "error", msg);
   fc_json_end(&j);
   fclose(f);
