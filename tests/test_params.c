@@ -402,6 +402,13 @@ static void test_parameter_limits(void **unused) {
   expect_bad("solve --model elname.ini FDP=weight:5", "an element name is a letter, then letters, digits or _", NULL);
   human_with("nodename.ini", "nodes = t ip23", "nodes = t.1 ip23");
   expect_bad("solve --model nodename.ini FDP=weight:5", "a node name is a letter", NULL);
+  /* an output never replaces a device (as root, --out /dev/null was renamed over) */
+  expect_bad("solve FDP=weight:5 --out /dev/null", "--out /dev/null: not a regular file", NULL);
+  {
+    struct stat st;
+    assert_int_equal(stat("/dev/null", &st), 0);
+    assert_true(S_ISCHR(st.st_mode));
+  }
   /* a path is refused when too long, never cut */
   {
     char longout[700] = "design ../analysis/design_key_pinch.ini --out ";

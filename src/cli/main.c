@@ -5,6 +5,7 @@
 #include <pthread.h>
 #include <signal.h>
 #include <time.h>
+#include <sys/stat.h>
 #include <unistd.h>
 #include <stdio.h>
 #include <stdlib.h>
@@ -56,6 +57,16 @@ static int bad(const char *fmt, const char *a, const char *b) {
   fprintf(stderr, "fingercap: %s\n", esc);
   fc_out_cleanup_all();
   return EXIT_BADINPUT;
+}
+
+/* an output that cannot be opened: why, in words */
+static int out_refused(const char *out) {
+  struct stat st;
+  if (stat(out, &st) == 0 && !S_ISREG(st.st_mode))
+    return bad("--out %s: not a regular file (a device, folder or pipe is never replaced; --out - writes to "
+               "standard output)%s",
+               out, "");
+  return bad("--out %s: cannot write (a folder that does not exist, or no permission)%s", out, "");
 }
 
 /* a result that could not be written whole (a full disk): the I/O status, as every command gives it
@@ -584,7 +595,7 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
   fc_out fo;
   if (fc_out_open(&fo, out)) {
     fc_model_free(m);
-    return bad("--out %s: cannot write%s", out, "");
+    return out_refused(out);
   }
   if (json) fc_state_json(fo.f, m, &ld, &st, pv->command, spar, sens ? &sv : NULL);
   else {
@@ -815,7 +826,7 @@ static int cmd_params(const fc_prov *pv, int argc, char **argv, int a0) {
   fc_out fo;
   if (fc_out_open(&fo, out)) {
     fc_model_free(&c.m);
-    return bad("--out %s: cannot write%s", out, "");
+    return out_refused(out);
   }
   char *t = fc_model_print(&c.m);
   fputs(t, fo.f);
@@ -869,7 +880,7 @@ static int cmd_simulate(fc_prov *pv, int argc, char **argv, int a0) {
   fc_out fo;
   if (fc_out_open(&fo, out)) {
     fc_model_free(&c.m);
-    return bad("--out %s: cannot write%s", out, "");
+    return out_refused(out);
   }
   int s = fc_simulate(&c.m, &p, &o, pv, fo.f, err, sizeof err);
   if (s) {
@@ -918,7 +929,7 @@ static int cmd_sequence(fc_prov *pv, int argc, char **argv, int a0) {
   fc_out fo;
   if (fc_out_open(&fo, out)) {
     fc_model_free(&c.m);
-    return bad("--out %s: cannot write%s", out, "");
+    return out_refused(out);
   }
   int s = fc_sequence_run(&c.m, &p, friction, pv, fo.f, err, sizeof err);
   if (s) {

@@ -104,6 +104,13 @@ int fc_out_open(fc_out *o, const char *path) {
     o->f = stdout;
     return 0;
   }
+  /* the result replaces a regular file or is a new one: a device, a pipe or a folder given as the output
+     (--out /dev/null) is refused, never renamed over */
+  struct stat st;
+  if (stat(path, &st) == 0 && !S_ISREG(st.st_mode)) {
+    errno = EEXIST;
+    return -1;
+  }
   snprintf(o->tmp, sizeof o->tmp, "%s.tmp%ld", path, (long)getpid());
   o->f = fopen(o->tmp, "w");
   if (!o->f) return -1;
