@@ -429,6 +429,9 @@ static void test_parameter_limits(void **unused) {
   expect_bad("solve --sens '' FDP=weight:5", "none empty", NULL);
   expect_bad("solve --sens P.mcp,,P.pip FDP=weight:5", "none empty", NULL);
   expect_bad("solve --sens P.mcp,P.mcp FDP=weight:5", "P.mcp is named twice", NULL);
+  /* a parameter the run does not have */
+  expect_bad("solve --sens contact.k_env FDP=weight:5", "acts only in contact", NULL);
+  expect_bad("solve --contact pin --sens contact.k_rot FDP=weight:5", "only with --contact weld", NULL);
   /* a weight is capped like a pull */
   expect_bad("solve FDP=weight:1e9", "weight outside 0..10000 N", NULL);
   /* a posture file with a key twice */

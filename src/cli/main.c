@@ -581,6 +581,14 @@ static int cmd_solve(fc_prov *pv, int argc, char **argv, int a0, int render) {
         fc_model_free(m);
         return bad("--sens: %s%s", err, "");
       }
+      /* a parameter the run does not have: refused, not given a zero derivative */
+      const int k = spar[nsp].kind;
+      if ((k == FC_P_KENV && !ld.contact) || (k == FC_P_KROT && ld.contact != FC_CONTACT_WELD)) {
+        fc_model_free(m);
+        return bad("--sens %s: %s", tok,
+                   k == FC_P_KENV ? "the contact's stiffness acts only in contact (--contact)"
+                                  : "the weld's rotational stiffness acts only with --contact weld");
+      }
       nsp++;
     }
     fc_sens_ws *ws = fc_sens_alloc(m);
