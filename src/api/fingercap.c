@@ -270,26 +270,6 @@ reply:
   return *json_out ? code_of(rc) : FINGERCAP_ENOMEM;
 }
 
-/* model: one parameter set's description (a name, or a parameter file's path): the models call's entry */
-static int model_call(fingercap_ctx *c, int n, const char *const *k, const char *const *v, char **json_out) {
-  const char *name = arg(n, k, v, "model");
-  if (n != 1 || !name) {
-    *json_out = error_reply("model: takes one argument, model (a set's name or a parameter file's path)");
-    return *json_out ? FINGERCAP_EBADINPUT : FINGERCAP_ENOMEM;
-  }
-  fc_http_reply r = {0, NULL, NULL, 0, NULL};
-  fc_explore_handle(&c->x, "GET", "/api/model", n, k, v, &r);
-  if (!r.body) return FINGERCAP_ENOMEM;
-  char *s = realloc(r.body, r.len + 1);
-  if (!s) {
-    free(r.body);
-    return FINGERCAP_ENOMEM;
-  }
-  s[r.len] = 0;
-  *json_out = s;
-  return r.status == 200 ? FINGERCAP_OK : FINGERCAP_EBADINPUT;
-}
-
 int fingercap_call(fingercap_ctx *c, const char *call, int nargs, const char *const *keys, const char *const *values,
                    char **json_out) {
   if (!json_out) return FINGERCAP_EINVAL;
@@ -299,7 +279,6 @@ int fingercap_call(fingercap_ctx *c, const char *call, int nargs, const char *co
     if (!keys[i] || !values[i]) return FINGERCAP_EINVAL;
   if (!strcmp(call, "design") || !strcmp(call, "fit") || !strcmp(call, "population") || !strcmp(call, "map"))
     return job_call(call, nargs, keys, values, json_out);
-  if (!strcmp(call, "model")) return model_call(c, nargs, keys, values, json_out);
   char path[80];
   snprintf(path, sizeof path, "/api/%.60s", call);
   fc_http_reply r = {0, NULL, NULL, 0, NULL};
