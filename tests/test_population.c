@@ -786,6 +786,66 @@ static void test_resume_after_kill(void **unused) {
   fc_rmdir(d);
 }
 
+/* a damaged checkpoint (its state, its parts' lengths, a row's number, a value) is refused with
+   exit 2 and the part it found damaged, before --resume changes anything in it; the whole one
+   resumes to the uninterrupted run's tables */
+static void test_resume_damaged_checkpoint(void **unused) {
+  (void)unused;
+  char d[128], p[300], a[1600], sh[3000];
+  scratch_with(d, sizeof d, p, sizeof p, "damaged", "k.ini", POPK);
+  const char *exe = getenv("FINGERCAP") ? getenv("FINGERCAP") : "../fingercap";
+  snprintf(a, sizeof a, "population %s --out %s/ref", p, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
+  /* killed as soon as its first checkpoint with rows is on disk */
+  snprintf(sh, sizeof sh,
+           "exec 2> /dev/null; %s population %s --out %s/run --threads 1 > /dev/null & pid=$!; "
+           "for i in $(seq 4000); do grep -qs 'rows [1-9]' %s/run.checkpoint/checkpoint.txt && break; sleep 0.001; "
+           "done; kill -9 $pid; wait $pid; cp -a %s/run.checkpoint %s/whole",
+           exe, p, d, d, d, d);
+  assert_int_equal(system(sh), 0);
+  snprintf(a, sizeof a, "%s/whole/checkpoint.txt", d);
+  if (!fc_file_has(a, "rows ")) fail_msg("no checkpoint was left to damage");
+  static const struct {
+    const char *damage, *says;
+  } cases[] = {
+      {"sed -i 's/^rows [0-9]* of/rows 9999 of/' C/checkpoint.txt", "checkpoint.txt: damaged: rows 9999 of 86"},
+      {"sed -i 's/^rows [0-9]* of [0-9]*/rows 1 of 5/' C/checkpoint.txt", "where this run has 86 rows"},
+      {"truncate -s 300 C/fingers.part", "fingers.part: damaged: 300 bytes long, where its checkpoint says"},
+      {"rm C/sobol.part", "sobol.part: damaged: missing"},
+      {"sed -i 's/^1,/7,/' C/fingers.part", "fingers.part: damaged: its first"},
+      {"sed -i 's/^bytes \\([0-9]*\\)/bytes 430/' C/checkpoint.txt", "do not hold the"},
+      {"sed -i 's/^\\(0,[^,]*,[^,]*,\\)[0-9]/\\1x/' C/fingers.part", "fingers.part: damaged"},
+      {"sed -i 's/^bytes \\([0-9]*\\) [0-9]*/bytes \\1 -5/' C/checkpoint.txt", "-5"},
+  };
+  for (size_t i = 0; i < sizeof cases / sizeof cases[0]; i++) {
+    char damage[600];
+    snprintf(damage, sizeof damage, "%s", cases[i].damage);
+    char *c = strstr(damage, "C/");
+    char cmdline[900];
+    snprintf(cmdline, sizeof cmdline, "%.*s%s/run.checkpoint/%s", (int)(c - damage), damage, d, c + 2);
+    snprintf(sh, sizeof sh, "rm -rf %s/run.checkpoint && cp -a %s/whole %s/run.checkpoint && %s && cp -a "
+             "%s/run.checkpoint %s/before", d, d, d, cmdline, d, d);
+    assert_int_equal(system(sh), 0);
+    snprintf(a, sizeof a, "population %s --out %s/run --threads 1 --resume", p, d);
+    int rc = fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt"));
+    if (rc != 2 || !fc_file_has(fc_tmp("pop_err.txt"), cases[i].says))
+      fail_msg("damage '%s': exit %d, expected 2 and \"%s\" on stderr", cases[i].damage, rc, cases[i].says);
+    snprintf(sh, sizeof sh, "diff -r %s/before %s/run.checkpoint > /dev/null && rm -rf %s/before", d, d, d);
+    if (system(sh) != 0) fail_msg("damage '%s': --resume changed the checkpoint it refused", cases[i].damage);
+    snprintf(a, sizeof a, "%s/run", d);
+    assert_false(fc_exists(a));
+  }
+  snprintf(sh, sizeof sh, "rm -rf %s/run.checkpoint && cp -a %s/whole %s/run.checkpoint", d, d, d);
+  assert_int_equal(system(sh), 0);
+  snprintf(a, sizeof a, "population %s --out %s/run --threads 1 --resume", p, d);
+  assert_int_equal(fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt")), 0);
+  char r[300];
+  snprintf(r, sizeof r, "%s/ref", d);
+  snprintf(a, sizeof a, "%s/run", d);
+  if (!same_tables(r, a)) fail_msg("the resumed run differs from the uninterrupted one");
+  fc_rmdir(d);
+}
+
 /* two MPI ranks (and three, on two threads) give the one process's tables byte for byte */
 static void test_mpi_ranks(void **unused) {
   (void)unused;
@@ -1102,6 +1162,7 @@ int test_population_group(int *n) {
       cmocka_unit_test(test_correlation),
       cmocka_unit_test(test_specimens_and_design),
       cmocka_unit_test(test_resume_after_kill),
+      cmocka_unit_test(test_resume_damaged_checkpoint),
       cmocka_unit_test(test_mpi_ranks),
       cmocka_unit_test(test_failed_members),
       cmocka_unit_test(test_no_force_direction),

@@ -272,6 +272,98 @@ static void slice(const fc_population *p, const fc_pop_run_opts *o, long *f0, lo
   *nm = mrows * (s + 1) / ns - *m0;
 }
 
+/* the rows a part holds at a checkpoint of `rows` rows */
+static long part_want(int k, long rows, long nf, long nr) {
+  long w = k == PART_FINGERS ? rows : k == PART_SOBOL ? rows - nf : rows - nf - nr;
+  long lim = k == PART_FINGERS ? nf : k == PART_SOBOL ? nr : -1;
+  if (w < 0) w = 0;
+  if (lim >= 0 && w > lim) w = lim;
+  return w;
+}
+
+/* part k's rows within its first `bytes` bytes: each numbered in order from `base` (at most
+   `lim` of them), each value a number the tables print; the values into dst (the run's layout)
+   when it is not NULL. The rows read, or -1 when the part is not what its checkpoint says. */
+static long read_part(const fc_population *p, int k, const char *path, long bytes, long base, long lim, long nf,
+                      double *dst) {
+  FILE *f = fopen(path, "r");
+  if (!f) return -1;
+  char *line = NULL;
+  size_t cap = 0;
+  long n = 0, at = 0;
+  ssize_t len;
+  int header = 1;
+  while (at < bytes && (len = getline(&line, &cap, f)) > 0) {
+    at += len;
+    if (at > bytes || line[len - 1] != '\n') { /* a row cut at the checkpoint's length */
+      n = -1;
+      break;
+    }
+    if (line[0] == '#') continue;
+    if (header) {
+      header = 0;
+      continue;
+    }
+    char *e;
+    long j = strtol(line, &e, 10);
+    if (e == line || *e != ',' || j != base + n || n >= lim) {
+      n = -1;
+      break;
+    }
+    int bad = 0;
+    const int first = k == PART_FINGERS ? 1 + p->np : 1;
+    for (int q = 0; q < p->nout; q++) {
+      double v = field_num(line, first + q, &bad);
+      if (dst && k == PART_FINGERS) dst[(size_t)q * nf + n] = v;
+      else if (dst) dst[(size_t)n * p->nout + q] = v;
+    }
+    if (bad) {
+      n = -1;
+      break;
+    }
+    n++;
+  }
+  free(line);
+  fclose(f);
+  return at == bytes ? n : -1;
+}
+
+/* a checkpoint's state and parts checked against the run it is to continue, before anything is
+   changed: 0 when it is whole, -1 (with why) otherwise */
+static int check_state(const char *ck, const fc_population *p, const fc_pop_run_opts *o, const ckstate *s,
+                       char *err, size_t errsz) {
+  long f0, nf, r0, nr, m0, nm;
+  slice(p, o, &f0, &nf, &r0, &nr, &m0, &nm);
+  const long total = nf + nr + nm, base[3] = {f0, r0, m0}, lim[3] = {nf, nr, nm};
+  if (s->total != total || s->rows < 0 || s->rows > total) {
+    snprintf(err, errsz, "%s/checkpoint.txt: damaged: rows %ld of %ld, where this run has %ld rows", ck, s->rows,
+             s->total, total);
+    return -1;
+  }
+  for (int k = 0; k < 3; k++) {
+    if (!lim[k]) continue;
+    char path[1200];
+    snprintf(path, sizeof path, "%s/%s", ck, part_name[k]);
+    struct stat st;
+    const long want = part_want(k, s->rows, nf, nr);
+    if (stat(path, &st)) {
+      snprintf(err, errsz, "%s: damaged: missing", path);
+      return -1;
+    }
+    if (s->bytes[k] < 0 || (long)st.st_size < s->bytes[k]) {
+      snprintf(err, errsz, "%s: damaged: %ld bytes long, where its checkpoint says %ld", path, (long)st.st_size,
+               s->bytes[k]);
+      return -1;
+    }
+    if (read_part(p, k, path, s->bytes[k], base[k], lim[k], nf, NULL) != want) {
+      snprintf(err, errsz, "%s: damaged: its first %ld bytes do not hold the %ld rows its checkpoint says", path,
+               s->bytes[k], want);
+      return -1;
+    }
+  }
+  return 0;
+}
+
 int fc_population_checkpoint_info(const fc_model *base, const fc_population *p, const fc_pop_run_opts *o, long *done,
                                   long *total, char *err, size_t errsz) {
   ckstate s;
@@ -287,12 +379,13 @@ int fc_population_checkpoint_info(const fc_model *base, const fc_population *p, 
              o->checkpoint, s.command);
     return -1;
   }
+  if (check_state(o->checkpoint, p, o, &s, err, errsz)) return -1;
   *done = s.rows;
   *total = s.total;
   return 1;
 }
 
-/* cut the parts back to the checkpoint and read their values back */
+/* cut the parts back to the checkpoint (checked whole by check_state first) and read their values back */
 static int resume_parts(prun *R, const ckstate *s, char *err, size_t errsz) {
   const fc_population *p = R->p;
   for (int k = 0; k < 3; k++) {
@@ -305,57 +398,11 @@ static int resume_parts(prun *R, const ckstate *s, char *err, size_t errsz) {
       snprintf(err, errsz, "%s: cannot cut back to the checkpoint: %s", path, strerror(errno));
       return -1;
     }
-    FILE *f = fopen(path, "r");
-    if (!f) {
-      snprintf(err, errsz, "%s: cannot open", path);
-      return -1;
-    }
-    char *line = NULL;
-    size_t cap = 0;
-    long n = 0;
-    int header = 1;
-    while (getline(&line, &cap, f) > 0) {
-      if (line[0] == '#') continue;
-      if (header) {
-        header = 0;
-        continue;
-      }
-      long j = strtol(line, NULL, 10);
-      if (k == PART_FINGERS) {
-        if (j != R->f0 + n || n >= R->nf) {
-          n = -1;
-          break;
-        }
-        int bad = 0;
-        for (int q = 0; q < p->nout; q++) R->all[(size_t)q * R->nf + n] = field_num(line, 1 + p->np + q, &bad);
-        if (bad) {
-          n = -1;
-          break;
-        }
-      } else {
-        long base = k == PART_SOBOL ? R->r0 : R->m0, lim = k == PART_SOBOL ? R->nr : R->nm;
-        double *dst = k == PART_SOBOL ? R->ys : R->ym;
-        if (j != base + n || n >= lim) {
-          n = -1;
-          break;
-        }
-        int bad = 0;
-        for (int q = 0; q < p->nout; q++) dst[(size_t)n * p->nout + q] = field_num(line, 1 + q, &bad);
-        if (bad) {
-          n = -1;
-          break;
-        }
-      }
-      n++;
-    }
-    free(line);
-    fclose(f);
-    long want = k == PART_FINGERS ? (s->rows < R->nf ? s->rows : R->nf)
-                : k == PART_SOBOL ? (s->rows - R->nf < 0       ? 0
-                                     : s->rows - R->nf < R->nr ? s->rows - R->nf
-                                                               : R->nr)
-                                  : (s->rows - R->nf - R->nr < 0 ? 0 : s->rows - R->nf - R->nr);
-    if (n != want) {
+    const long base = k == PART_FINGERS ? R->f0 : k == PART_SOBOL ? R->r0 : R->m0,
+               lim = k == PART_FINGERS ? R->nf : k == PART_SOBOL ? R->nr : R->nm,
+               want = part_want(k, s->rows, R->nf, R->nr);
+    double *dst = k == PART_FINGERS ? R->all : k == PART_SOBOL ? R->ys : R->ym;
+    if (read_part(p, k, path, s->bytes[k], base, lim, R->nf, dst) != want) {
       snprintf(err, errsz, "%s: does not hold the %ld rows its checkpoint says", path, want);
       return -1;
     }
@@ -608,6 +655,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
       snprintf(err, errsz, "%s: the checkpoint of another run (%s)", o->checkpoint, st.command);
       goto out;
     }
+    if (k > 0 && check_state(o->checkpoint, p, o, &st, err, errsz)) goto out;
     if (k > 0) {
       resumed = 1;
       /* the tables are the run's that began them: its command line in their provenance */
