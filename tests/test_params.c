@@ -442,25 +442,49 @@ static void test_parameter_limits(void **unused) {
              NULL);
 }
 
-/* a line longer than the INI reader's buffer is refused with its line, not split: before, the end
-   of a 209-character comment was read as a key of its own (here `mcp_deg = 80` would have moved the
-   posture); one within the buffer is read whole */
+/* lines are read whole up to 1000 characters, past inih's own 200-byte buffer: a 209-character
+   comment ending in `mcp_deg = 80` stays a comment (before, its end was read as a key and moved
+   the posture), a 300-character value reaches the reader whole (leading zeros: still 40), an
+   inline comment after a value is dropped as on a short line; a longer line, and a header or
+   key's name that does not fit inih's buffer, are refused with the line */
 static void test_long_lines(void **unused) {
   (void)unused;
-  char p[600], text[1200];
+  char p[600], text[4000], ref[8192], buf[8192];
   snprintf(p, sizeof p, "%s/longpost.ini", tmpdir);
-  char pad[400];
-  memset(pad, 'x', 200);
-  pad[200] = 0;
-  snprintf(text, sizeof text, "# %s mcp_deg = 80\n[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\ndip_deg = 10\n",
+  const char *post = "[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\ndip_deg = 10\n";
+  fc_write_file(p, post);
+  assert_int_equal(run("solve --from longpost.ini FDP=weight:5", ref, sizeof ref), 0);
+  char pad[1100];
+  memset(pad, 'x', sizeof pad - 1);
+  pad[sizeof pad - 1] = 0;
+  snprintf(text, sizeof text, "# %.200s mcp_deg = 80\n%s", pad, post);
+  fc_write_file(p, text);
+  assert_int_equal(run("solve --from longpost.ini FDP=weight:5", buf, sizeof buf), 0);
+  assert_string_equal(buf, ref);
+  snprintf(text, sizeof text, "# %.996s\n%s", pad, post); /* 998 characters */
+  fc_write_file(p, text);
+  assert_int_equal(run("solve --from longpost.ini FDP=weight:5", buf, sizeof buf), 0);
+  assert_string_equal(buf, ref);
+  char zeros[400];
+  memset(zeros, '0', 300);
+  zeros[300] = 0;
+  snprintf(text, sizeof text, "[posture]\nab_deg = 0\nmcp_deg = %s40   ; %.250s\npip_deg = 40\ndip_deg = 10\n", zeros,
            pad);
   fc_write_file(p, text);
-  expect_bad("solve --from longpost.ini FDP=weight:5", "longpost.ini:1: the line is longer than 198 characters", NULL);
-  pad[190] = 0;
-  snprintf(text, sizeof text, "# %s\n[posture]\nab_deg = 0\nmcp_deg = 40\npip_deg = 40\ndip_deg = 10\n", pad);
-  fc_write_file(p, text);
-  char buf[8192];
   assert_int_equal(run("solve --from longpost.ini FDP=weight:5", buf, sizeof buf), 0);
+  assert_string_equal(buf, ref);
+  snprintf(text, sizeof text, "[posture]\nab_deg = 0\nmcp_deg = %s80\npip_deg = 40\ndip_deg = 10\n", zeros);
+  fc_write_file(p, text);
+  assert_int_equal(run("solve --from longpost.ini FDP=weight:5", buf, sizeof buf), 0);
+  assert_string_not_equal(buf, ref);                      /* the long value is read, not dropped */
+  snprintf(text, sizeof text, "# %.999s\n%s", pad, post); /* 1001 characters */
+  fc_write_file(p, text);
+  expect_bad("solve --from longpost.ini FDP=weight:5",
+             "longpost.ini:1: the line is 1001 characters long, longer than the 1000 the reader takes", NULL);
+  snprintf(text, sizeof text, "[posture]\n%.300s = 4\n", pad);
+  fc_write_file(p, text);
+  expect_bad("solve --from longpost.ini FDP=weight:5", "longpost.ini:2: the line is 304 characters long: a section",
+             NULL);
 }
 
 int test_params_group(int *n) {

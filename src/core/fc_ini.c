@@ -16,27 +16,71 @@ struct fc_ini_seen {
 static int seen_find(const fc_ini *c, const char *sec, const char *key);
 static int seen_add(fc_ini *c, const char *sec, const char *key);
 
+/* a line longer than inih's buffer, given to inih as it would read it: a comment as an empty
+   line, KEY = VALUE as KEY = (a stand-in), its value (after the delimiter, without an inline
+   ';' comment, trimmed as inih trims) kept for the handler; 0, or -1 when it cannot be (a header
+   or a key that long) */
+#define LONG_STANDIN "\x01"
+static int shorten(fc_ini *c, const char *l, char *s, int n) {
+  const char *b = l;
+  while (*b == ' ' || *b == '\t') b++;
+  if (*b == ';' || *b == '#' || *b == '\n' || *b == '\r' || !*b) {
+    snprintf(s, (size_t)n, "\n");
+    return 0;
+  }
+  if (*b == '[' || b != l) return -1; /* a header, or an indented (continued) line: refused as too long */
+  const char *d = b + strcspn(b, "=:");
+  if (!*d || d - b > 128) return -1;
+  const char *v = d + 1;
+  while (*v == ' ' || *v == '\t') v++;
+  size_t vl = strcspn(v, "\r\n");
+  for (const char *q = v + 1; q < v + vl; q++) /* an inline comment: ';' after a blank */
+    if (*q == ';' && (q[-1] == ' ' || q[-1] == '\t')) {
+      vl = (size_t)(q - v);
+      break;
+    }
+  while (vl && (v[vl - 1] == ' ' || v[vl - 1] == '\t')) vl--;
+  free(c->longval);
+  if (!(c->longval = malloc(vl + 1))) return -1;
+  memcpy(c->longval, v, vl);
+  c->longval[vl] = 0;
+  snprintf(s, (size_t)n, "%.*s= " LONG_STANDIN "\n", (int)(d - b), b);
+  return 0;
+}
+
 static char *reader(char *s, int n, void *u) {
   fc_ini *c = u;
-  char *r = fgets(s, n, c->f);
-  if (r) {
+  free(c->longval);
+  c->longval = NULL;
+  ssize_t got = getline(&c->lbuf, &c->lcap, c->f);
+  if (got <= 0) return NULL;
+  char *r = s;
+  const char *l = c->lbuf;
+  {
     c->line++;
-    /* a line longer than the reader's buffer would be split and its end read as a line of its own
-       (a comment's tail taken for a key): refused, not read in part */
-    const size_t len = strlen(s);
-    if (len == (size_t)n - 1 && s[len - 1] != '\n') {
-      const int next = fgetc(c->f);
-      if (next != EOF) {
-        ungetc(next, c->f);
-        if (!c->err[0]) {
-          c->err_line = c->line;
+    /* a line longer than the most fingercap takes: refused, never read in part (inih alone would
+       split it and read its end as a line of its own: a comment's tail taken for a key) */
+    const size_t len = (size_t)got - (c->lbuf[got - 1] == '\n') - (got > 1 && c->lbuf[got - 2] == '\r');
+    if (len > FC_INI_MAX_LINE || strlen(l) != (size_t)got) {
+      if (!c->err[0]) {
+        c->err_line = c->line;
+        if (strlen(l) != (size_t)got) snprintf(c->err, sizeof c->err, "not a text line (byte 0x00)");
+        else
           snprintf(c->err, sizeof c->err,
-                   "the line is longer than %d characters, the most the reader takes: break it (a comment into several "
-                   "# lines)",
-                   n - 2);
-        }
-        return NULL;
+                   "the line is %zu characters long, longer than the %d the reader takes: break it (a comment into "
+                   "several # lines)",
+                   len, FC_INI_MAX_LINE);
       }
+      return NULL;
+    }
+    if ((size_t)got < (size_t)n - 1) memcpy(s, l, (size_t)got + 1);
+    else if (shorten(c, l, s, n)) {
+      if (!c->err[0]) {
+        c->err_line = c->line;
+        snprintf(c->err, sizeof c->err,
+                 "the line is %zu characters long: a section header or a key's name that long is not read", len);
+      }
+      return NULL;
     }
     c->indented = (s[0] == ' ' || s[0] == '\t');
     const char *b = s;
@@ -70,12 +114,12 @@ static char *reader(char *s, int n, void *u) {
     }
     /* text only: a control character (other than tab and the line end) or a byte that is not
        part of UTF-8 stops the read here, reported with the bytes escaped */
-    for (const unsigned char *p = (const unsigned char *)s; *p; p++) {
+    for (const unsigned char *p = (const unsigned char *)l; *p; p++) {
       if (*p == '\n' || *p == '\r' || *p == '\t') continue;
       if (*p < 0x20 || *p == 0x7f || *p == 0xc0 || *p == 0xc1 || *p >= 0xf5) {
         if (!c->err[0]) {
           char esc[160];
-          fc_ini_escape(s, esc, sizeof esc);
+          fc_ini_escape(l, esc, sizeof esc);
           c->err_line = c->line;
           snprintf(c->err, sizeof c->err, "not a text line (byte 0x%02x): %s", *p, esc);
         }
@@ -111,6 +155,7 @@ static int seen_add(fc_ini *c, const char *sec, const char *key) {
 static int checked(void *u, const char *sec, const char *name, const char *value) {
   fc_ini *c = u;
   if (c->err[0]) return 0;
+  if (value && c->longval && !strcmp(value, LONG_STANDIN)) value = c->longval; /* a long line's value */
   if (name && c->indented) {
     char msg[200];
     snprintf(msg, sizeof msg,
@@ -142,6 +187,8 @@ int fc_ini_parse(const char *path, fc_ini *c, ini_handler h, char *err, size_t e
   c->cur[0] = 0;
   c->indented = 0;
   c->sec_line = 0;
+  c->lbuf = c->longval = NULL;
+  c->lcap = 0;
   c->f = fopen(path, "r");
   if (!c->f) {
     snprintf(err, errsz, "%s: cannot open: %s", path, strerror(errno));
@@ -150,6 +197,9 @@ int fc_ini_parse(const char *path, fc_ini *c, ini_handler h, char *err, size_t e
   int rc = ini_parse_stream(reader, c, checked, c);
   fclose(c->f);
   c->f = NULL;
+  free(c->lbuf);
+  free(c->longval);
+  c->lbuf = c->longval = NULL;
   free(c->seen);
   c->seen = NULL;
   c->nseen = c->capseen = 0;

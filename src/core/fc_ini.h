@@ -23,11 +23,19 @@ typedef struct {
   char cur[128];
   int indented; /* the line being read starts with a blank */
   int sec_line; /* the line of the latest [section] header */
+  /* the physical line (up to FC_INI_MAX_LINE characters; inih's own buffer is shorter) and the
+     value of a line too long for inih, handed to the handler in place of its stand-in */
+  char *lbuf, *longval;
+  size_t lcap;
 } fc_ini;
+
+/* the longest line a file may have (its newline aside) */
+#define FC_INI_MAX_LINE 1000
 
 /* parse path with handler h, whose user pointer is the caller's struct beginning with an fc_ini.
    0, or -1 with "path: cannot open", "path:line: message" or "path:line: not INI syntax".
-   Refused before the handler sees them: a section that appears twice, a key given twice in a
+   Lines of up to FC_INI_MAX_LINE characters are read whole (a longer one is refused with its
+   line, never split). Refused before the handler sees them: a section that appears twice, a key given twice in a
    section (the last value would silently win), an indented line (inih would take it as the
    previous value's continuation), a control character or a byte that is not UTF-8 text (shown
    escaped, never echoed raw). */
