@@ -91,13 +91,17 @@ static void test_rows_hold_their_ranges(void **unused) {
     assert_int_equal(fc_keys_apply(k, &j, "nan", why, sizeof why), -1);
   }
   assert_true(nrows > 30);
-  /* samples 0 (none) is a value in a file as on the command line (a file had refused it) */
+  /* a forces run's samples 0 is refused in a file at its line, as on the command line (the run
+     had refused it later, without the line, while the help said "0: none") */
   fc_job j;
   char p[400], err[1200];
   snprintf(p, sizeof p, "%s/s.ini", tmp);
   fc_write_file(p, "[analysis]\ntype = forces\nsamples = 0\n");
+  assert_int_equal(fc_job_load(p, &j, err, sizeof err), -1);
+  assert_non_null(strstr(err, "s.ini:3: [analysis] samples = 0: expected a whole number of samples, 1..1e8"));
+  fc_write_file(p, "[analysis]\ntype = forces\nsamples = 1\n");
   assert_int_equal(fc_job_load(p, &j, err, sizeof err), 0);
-  assert_int_equal(j.samples, 0);
+  assert_int_equal(j.samples, 1);
 }
 
 /* a setting that the file's type does not read is refused at its line, naming the types that do */
@@ -178,8 +182,8 @@ static void test_analysis_bad_input(void **unused) {
       {"forces --posture 0,45,45,130", "dip = 130 deg: outside"},
       {"forces --without FPL", "unknown tendon 'FPL'"},
       {"forces --bounds data/bounds_reversed.ini", "FDS: 30..10 N is empty or reversed"},
-      {"reach --samples 0", "needs at least 3"},
-      {"forces --samples 0", "at least 1 sample"},
+      {"reach --samples 2", "--samples 2: expected a whole number of samples, 3..1e8"},
+      {"forces --samples 0", "--samples 0: expected a whole number of samples, 1..1e8"},
       {"run data/analysis_bad_key.ini", "data/analysis_bad_key.ini:5: [analysis] sample_count = 100: unknown key"},
       {"run data/does_not_exist.ini", "cannot open"},
       {"coupling --fingers 0", "--fingers 0"},

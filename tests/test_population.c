@@ -823,8 +823,10 @@ static void test_resume_damaged_checkpoint(void **unused) {
     char *c = strstr(damage, "C/");
     char cmdline[900];
     snprintf(cmdline, sizeof cmdline, "%.*s%s/run.checkpoint/%s", (int)(c - damage), damage, d, c + 2);
-    snprintf(sh, sizeof sh, "rm -rf %s/run.checkpoint && cp -a %s/whole %s/run.checkpoint && %s && cp -a "
-             "%s/run.checkpoint %s/before", d, d, d, cmdline, d, d);
+    snprintf(sh, sizeof sh,
+             "rm -rf %s/run.checkpoint && cp -a %s/whole %s/run.checkpoint && %s && cp -a "
+             "%s/run.checkpoint %s/before",
+             d, d, d, cmdline, d, d);
     assert_int_equal(system(sh), 0);
     snprintf(a, sizeof a, "population %s --out %s/run --threads 1 --resume", p, d);
     int rc = fc_run_cli(a, "/dev/null", fc_tmp("pop_err.txt"));

@@ -144,6 +144,15 @@ static int handler(void *user, const char *section, const char *name, const char
     L->seen_model = 1;
     int r = 0;
     if (!strcmp(name, "name")) {
+      /* a set's name names folders and tables: letters, digits, _ or - (and a letter or digit first) */
+      int ok = isalnum((unsigned char)value[0]) && strlen(value) < sizeof m->name;
+      for (const char *p = value; ok && *p; p++) ok = isalnum((unsigned char)*p) || *p == '_' || *p == '-';
+      if (!ok) {
+        char why[120];
+        snprintf(why, sizeof why, "expected a name of letters, digits, _ or - (a letter or digit first; at most %zu)",
+                 sizeof m->name - 1);
+        return fail(L, section, name, value, why);
+      }
       snprintf(m->name, sizeof m->name, "%s", value);
       L->name_line = L->ini.line;
     } else if (!strcmp(name, "segments_mm")) {

@@ -74,6 +74,7 @@ typedef struct {
   fc_ini ini; /* first: the handler's user pointer */
   fc_fitspec *s;
   setkeys keys[8];
+  int key_line[8][24]; /* the line each data set's key was given on (0: not given) */
   char par_spec[FC_FIT_MAXP][256];
   char group_members[FC_FIT_MAXP][512];
   char group_name[FC_FIT_MAXP][48];
@@ -193,6 +194,23 @@ const fc_key fc_fit_data_keys[] = {
 #undef K_
 #undef KS_
 
+/* NULL when a data set's key applies to its kind, else the sets it applies to: a key that does not
+   apply is refused rather than ignored */
+static const char *set_key_applies(const fc_fitset *d, const char *key) {
+  if (!strcmp(key, "contact"))
+    return d->kind == FC_DK_TIPFORCE || (d->kind == FC_DK_MAXFORCE && !d->static_def)
+               ? NULL
+               : "tipforce sets and maxforce sets of definition = compliant";
+  if (!strcmp(key, "definition")) return d->kind == FC_DK_MAXFORCE ? NULL : "maxforce sets";
+  if (!strcmp(key, "effort")) return d->kind == FC_DK_SHARED ? NULL : "shared sets";
+  if (!strcmp(key, "start")) return d->kind == FC_DK_ANGLES ? NULL : "angles sets";
+  if (!strcmp(key, "posture"))
+    return d->kind != FC_DK_ANGLES ? NULL : "sets other than angles (an angles set starts from start =)";
+  if (!strcmp(key, "from") || !strcmp(key, "to"))
+    return d->kind == FC_DK_TENSION || d->kind == FC_DK_EXCURSION ? NULL : "tension and excursion sets";
+  return NULL;
+}
+
 static int fit_handler(void *user, const char *sec, const char *name, const char *raw) {
   fitloader *L = user;
   /* an inline comment: '#' after a blank ends the value */
@@ -235,6 +253,8 @@ static int fit_handler(void *user, const char *sec, const char *name, const char
     setkeys *K = &L->keys[k];
     int r = fc_keys_read(fc_fit_data_keys, 1, d, &L->ini, sec, name, val);
     if (r < 0) r = fc_keys_read(fc_fit_data_keys, 2, K, &L->ini, sec, name, val);
+    const fc_key *row = fc_keys_find(fc_fit_data_keys, name, 0, 0);
+    if (r > 0 && row && row - fc_fit_data_keys < 24) L->key_line[k][row - fc_fit_data_keys] = L->ini.line;
     return r >= 0 ? r : fc_keys_unknown(fc_fit_data_keys, 3, "", &L->ini, sec, name, val);
   }
   if (!strcmp(sec, "free")) {
@@ -977,6 +997,14 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
     if (!d->file[0]) {
       snprintf(err, errsz, "%s:%d: [data %s]: missing file = CSV", path, d->line, d->name);
       goto bad_model;
+    }
+    for (int i = 0; fc_fit_data_keys[i].key && i < 24; i++) {
+      const char *where = L->key_line[k][i] ? set_key_applies(d, fc_fit_data_keys[i].key) : NULL;
+      if (where) {
+        snprintf(err, errsz, "%s:%d: [data %s] %s: does not apply to a %s set (only to %s); remove it", path,
+                 L->key_line[k][i], d->name, fc_fit_data_keys[i].key, fc_fit_dkind_name[d->kind], where);
+        goto bad_model;
+      }
     }
     if (L->keys[k].frame[0]) {
       if (parse_frame(L->keys[k].frame, d->frame)) {

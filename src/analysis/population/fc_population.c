@@ -31,6 +31,7 @@ typedef struct {
   const fc_model *m;
   int model_only; /* the first pass: [population] model alone (the postures need the model) */
   int par_has_dist[FC_POP_MAXP], par_line[FC_POP_MAXP], out_line[FC_POP_MAXOUT], out_has_kind[FC_POP_MAXOUT];
+  int out_key_line[FC_POP_MAXOUT][16]; /* the line each output key was given on (0: not given) */
   char req_name[FC_POP_MAXOUT][64];
   double req_val[FC_POP_MAXOUT];
   int req_line[FC_POP_MAXOUT], nreq;
@@ -143,6 +144,22 @@ const fc_key fc_population_output_keys[] = {
 };
 #undef O_
 
+/* NULL when an output's key applies to it, else the outputs it applies to: a key that does not
+   apply is refused rather than ignored */
+static const char *out_key_applies(const fc_pop_out *o, const char *key) {
+  const int force = o->kind == FC_OUT_MAXFORCE || o->kind == FC_OUT_VOLUME;
+  if (!strcmp(key, "direction")) return o->kind == FC_OUT_MAXFORCE ? NULL : "maxforce outputs";
+  if (!strcmp(key, "posture") || !strcmp(key, "definition")) return force ? NULL : "maxforce and volume outputs";
+  if (!strcmp(key, "contact"))
+    return force && !o->static_def ? NULL : "maxforce and volume outputs of definition = compliant";
+  if (!strcmp(key, "pip")) return o->kind == FC_OUT_COUPLING_DIP ? NULL : "coupling_dip outputs";
+  if (!strcmp(key, "samples")) return o->kind == FC_OUT_REACH_AREA ? NULL : "reach_area outputs";
+  if (!strcmp(key, "joint")) return o->kind == FC_OUT_ASSIST ? NULL : "assist outputs";
+  if (!strcmp(key, "design"))
+    return o->kind == FC_OUT_ASSIST || o->kind == FC_OUT_ALONE ? NULL : "assist and alone outputs";
+  return NULL;
+}
+
 /* key = val of a section through its table's rows of scope sc: 1 read, 0 refused or not a key there
    (recorded, the unknown key's message listing that scope's keys) */
 static int by_table(popl *L, const fc_key *tab, unsigned sc, void *obj, const char *sec, const char *name,
@@ -213,6 +230,8 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     }
     if (!by_table(L, fc_population_output_keys, 1, o, sec, name, val)) return 0;
     if (!strcmp(name, "kind")) L->out_has_kind[k] = 1;
+    const fc_key *row = fc_keys_find(fc_population_output_keys, name, 0, 1);
+    if (row && row - fc_population_output_keys < 16) L->out_key_line[k][row - fc_population_output_keys] = L->ini.line;
     return 1;
   }
   if (!strcmp(sec, "require")) {
@@ -482,6 +501,14 @@ static int load_file(const char *path, fc_population *p, fc_model *m, int need_o
                "or alone)",
                path, L->out_line[k], o->name);
       goto out;
+    }
+    for (int i = 0; fc_population_output_keys[i].key && i < 16; i++) {
+      const char *where = L->out_key_line[k][i] ? out_key_applies(o, fc_population_output_keys[i].key) : NULL;
+      if (where) {
+        snprintf(err, errsz, "%s:%d: [output %s] %s: does not apply to this output (only to %s); remove it", path,
+                 L->out_key_line[k][i], o->name, fc_population_output_keys[i].key, where);
+        goto out;
+      }
     }
     if (o->kind == FC_OUT_MAXFORCE && o->dir < 0) {
       snprintf(err, errsz, "%s:%d: [output %s]: a maxforce output needs direction", path, L->out_line[k], o->name);

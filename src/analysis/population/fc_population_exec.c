@@ -330,8 +330,8 @@ static long read_part(const fc_population *p, int k, const char *path, long byte
 
 /* a checkpoint's state and parts checked against the run it is to continue, before anything is
    changed: 0 when it is whole, -1 (with why) otherwise */
-static int check_state(const char *ck, const fc_population *p, const fc_pop_run_opts *o, const ckstate *s,
-                       char *err, size_t errsz) {
+static int check_state(const char *ck, const fc_population *p, const fc_pop_run_opts *o, const ckstate *s, char *err,
+                       size_t errsz) {
   long f0, nf, r0, nr, m0, nm;
   slice(p, o, &f0, &nf, &r0, &nr, &m0, &nm);
   const long total = nf + nr + nm, base[3] = {f0, r0, m0}, lim[3] = {nf, nr, nm};
@@ -398,8 +398,12 @@ static int resume_parts(prun *R, const ckstate *s, char *err, size_t errsz) {
       snprintf(err, errsz, "%s: cannot cut back to the checkpoint: %s", path, strerror(errno));
       return -1;
     }
-    const long base = k == PART_FINGERS ? R->f0 : k == PART_SOBOL ? R->r0 : R->m0,
-               lim = k == PART_FINGERS ? R->nf : k == PART_SOBOL ? R->nr : R->nm,
+    const long base = k == PART_FINGERS ? R->f0
+                      : k == PART_SOBOL ? R->r0
+                                        : R->m0,
+               lim = k == PART_FINGERS ? R->nf
+                     : k == PART_SOBOL ? R->nr
+                                       : R->nm,
                want = part_want(k, s->rows, R->nf, R->nr);
     double *dst = k == PART_FINGERS ? R->all : k == PART_SOBOL ? R->ys : R->ym;
     if (read_part(p, k, path, s->bytes[k], base, lim, R->nf, dst) != want) {
