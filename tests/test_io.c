@@ -6,7 +6,9 @@
 #include "fc_io.h"
 #include "fc_json.h"
 
+#include <dirent.h>
 #include <signal.h>
+#include <sys/stat.h>
 #include <sys/types.h>
 #include <time.h>
 
@@ -303,11 +305,255 @@ static void test_json_writer(void **unused) {
   free(buf);
 }
 
+/* ------------------------------------------------------------ the bad-input matrix */
+
+/* the kinds of file fingercap reads; each needs cases in tests/data/bad_inputs.txt (the INI ones
+   a valid file too, from which the INI layer's rules are checked on that kind's reader) */
+static const char *const KINDS[] = {"posture",  "params", "analysis",   "bounds", "simulate",
+                                    "sequence", "design", "population", "fit",    "fitcsv"};
+#define MAXF 3
+typedef struct {
+  char kind[32], args[400], expect[300];
+  int valid, nfile;
+  char name[MAXF][64];
+  char *text[MAXF];
+} mcase;
+
+static int matrix_failures;
+
+static int count_entries(const char *dir) {
+  DIR *d = opendir(dir);
+  if (!d) return -1;
+  int n = 0;
+  struct dirent *e;
+  while ((e = readdir(d)))
+    if (strcmp(e->d_name, ".") && strcmp(e->d_name, "..")) n++;
+  closedir(d);
+  return n;
+}
+
+static char *slurp(const char *path) {
+  FILE *f = fopen(path, "r");
+  if (!f) return NULL;
+  fseek(f, 0, SEEK_END);
+  long n = ftell(f);
+  fseek(f, 0, SEEK_SET);
+  char *b = malloc((size_t)n + 1);
+  if (b && fread(b, 1, (size_t)n, f) != (size_t)n) n = 0;
+  if (b) b[n] = 0;
+  fclose(f);
+  return b;
+}
+
+static void subst(char *out, size_t n, const char *s, const char *file) {
+  size_t k = 0;
+  for (; *s && k + 1 < n; s++) {
+    if (!strncmp(s, "FILE", 4)) {
+      k += (size_t)snprintf(out + k, n - k, "%s", file);
+      s += 3;
+      if (k >= n) k = n - 1;
+    } else out[k++] = *s;
+  }
+  out[k] = 0;
+}
+
+/* the case's files written into a fresh folder, fingercap run there: its exit and message */
+static int run_case(const mcase *c, const char *main_text, int idx, const char *tag, char *msg, size_t msgsz,
+                    int *made) {
+  char dir[400], path[600], args[800], out[600];
+  snprintf(dir, sizeof dir, "%s/matrix_%d_%s", tmp, idx, tag);
+  fc_rmdir(dir);
+  assert_int_equal(mkdir(dir, 0755), 0);
+  const char *fname = "bad.ini";
+  for (int f = 0; f < c->nfile; f++) {
+    snprintf(path, sizeof path, "%s/%s", dir, f ? c->name[f] : fname);
+    fc_write_file(path, f ? c->text[f] : main_text);
+  }
+  subst(args, sizeof args, c->args, fname);
+  snprintf(out, sizeof out, "%s.out", dir);
+  int rc = fc_run_capture(exe, dir, args, out, msg, msgsz);
+  *made = count_entries(dir) - c->nfile;
+  return rc;
+}
+
+static void expect_refused(const mcase *c, const char *text, int idx, const char *tag, const char *expect) {
+  char msg[8192], want[400];
+  int made;
+  int rc = run_case(c, text, idx, tag, msg, sizeof msg, &made);
+  subst(want, sizeof want, expect, "bad.ini");
+  if (rc != 2 || !strstr(msg, want)) {
+    fprintf(stderr, "matrix case %d (%s, %s) '%s': exit %d, expected 2 with \"%s\"; said: %s\n", idx, c->kind, tag,
+            c->args, rc, want, msg);
+    matrix_failures++;
+  } else if (made != 0) {
+    fprintf(stderr, "matrix case %d (%s, %s) '%s': refused, but wrote %d files\n", idx, c->kind, tag, c->args, made);
+    matrix_failures++;
+  }
+}
+
+/* the rules every INI reader applies, on a valid file of the kind */
+static void derived_cases(const mcase *c, int idx) {
+  const char *t = c->text[0];
+  size_t n = strlen(t);
+  char *v = malloc(n + 2000);
+  assert_non_null(v);
+  /* the first section header, repeated right after itself */
+  const char *h = t[0] == '[' ? t : strstr(t, "\n[");
+  assert_non_null(h);
+  if (*h == '\n') h++;
+  const char *he = strchr(h, '\n');
+  int hline = 1;
+  for (const char *q = t; q < h; q++) hline += *q == '\n';
+  snprintf(v, n + 2000, "%.*s%.*s%s", (int)(he + 1 - t), t, (int)(he + 1 - h), h, he + 1);
+  char want[300];
+  snprintf(want, sizeof want, "FILE:%d: [", hline + 1);
+  expect_refused(c, v, idx, "repeated", want);
+  expect_refused(c, v, idx, "repeated", "appears a second time");
+  /* a 1001-character line */
+  snprintf(v, n + 2000, "# %0999d\n%s", 0, t);
+  expect_refused(c, v, idx, "long", "FILE:1: the line is 1001 characters long");
+  /* a key the kind does not have, in its first section */
+  snprintf(v, n + 2000, "%.*sno_such_key = 1\n%s", (int)(he + 1 - t), t, he + 1);
+  snprintf(want, sizeof want, "FILE:%d:", hline + 1);
+  expect_refused(c, v, idx, "unknown", want);
+  expect_refused(c, v, idx, "unknown", "no_such_key");
+  /* a hexadecimal number for the first decimal value */
+  int line = 1;
+  for (const char *q = t; *q; line++) {
+    const char *e = strchr(q, '\n');
+    if (!e) break;
+    const char *eq = memchr(q, '=', (size_t)(e - q));
+    if (eq && q[0] != '#' && q[0] != ';') {
+      const char *w = eq + 1;
+      while (*w == ' ') w++;
+      char *end;
+      strtod(w, &end);
+      if (end > w && (*end == '\n' || *end == ' ' || *end == '#')) {
+        snprintf(v, n + 2000, "%.*s0x1p2%s", (int)(w - t), t, end);
+        snprintf(want, sizeof want, "FILE:%d:", line);
+        expect_refused(c, v, idx, "hex", want);
+        break;
+      }
+    }
+    q = e + 1;
+  }
+  free(v);
+}
+
+/* every case of tests/data/bad_inputs.txt: a bad file refused (exit 2, its message, nothing written),
+   a valid one accepted, and on each valid INI file the INI layer's rules */
+static void test_bad_input_matrix(void **unused) {
+  (void)unused;
+  char *all = slurp("data/bad_inputs.txt");
+  if (!all) fail_msg("tests/data/bad_inputs.txt: cannot read (run from tests/)");
+  static mcase cs[128];
+  int nc = 0;
+  char *save = NULL;
+  mcase *c = NULL;
+  size_t cap[MAXF] = {0}, len[MAXF] = {0};
+  for (char *l = strtok_r(all, "\n", &save); l; l = strtok_r(NULL, "\n", &save)) {
+    if (!strncmp(l, "@@ ", 3)) {
+      assert_non_null(c);
+      assert_true(c->nfile < MAXF);
+      snprintf(c->name[c->nfile], sizeof c->name[0], "%s", l + 3);
+      c->text[c->nfile] = calloc(1, cap[c->nfile] = 1 << 14);
+      len[c->nfile] = 0;
+      c->nfile++;
+      continue;
+    }
+    if (!strncmp(l, "@ ", 2)) {
+      assert_true(nc < 128);
+      c = &cs[nc++];
+      memset(c, 0, sizeof *c);
+      char *p = l + 2, *bar1 = strchr(p, '|'), *bar2 = bar1 ? strchr(bar1 + 1, '|') : NULL;
+      if (!bar1) fail_msg("bad_inputs.txt: '%s': expected @ KIND | ARGS | FRAGMENT", l);
+      *bar1 = 0;
+      if (bar2) *bar2 = 0;
+      if (!strncmp(p, "valid ", 6)) {
+        c->valid = 1;
+        p += 6;
+      }
+      sscanf(p, "%31s", c->kind);
+      snprintf(c->args, sizeof c->args, "%s", bar1 + 1);
+      if (bar2) snprintf(c->expect, sizeof c->expect, "%s", bar2 + 2);
+      if (!c->valid && !bar2) fail_msg("bad_inputs.txt: a bad %s case without its FRAGMENT", c->kind);
+      c->text[0] = calloc(1, cap[0] = 1 << 16);
+      len[0] = 0;
+      c->nfile = 1;
+      continue;
+    }
+    if (!c) continue; /* the comments above the first case */
+    const int f = c->nfile - 1;
+    if (!strncmp(l, "<< ", 3)) {
+      char path[600];
+      char *old = strstr(l, " :: "), *new_text = old ? strstr(old + 4, " :: ") : NULL;
+      if (old) *old = 0;
+      if (new_text) *new_text = 0;
+      snprintf(path, sizeof path, "../%s", l + 3);
+      char *b = slurp(path);
+      if (!b) fail_msg("bad_inputs.txt: << %s: cannot read", l + 3);
+      if (old && new_text) {
+        char *at = strstr(b, old + 4);
+        if (!at) fail_msg("bad_inputs.txt: << %s: '%s' is not in it", l + 3, old + 4);
+        const size_t ol = strlen(old + 4), nl = strlen(new_text + 4), bl = strlen(b);
+        char *r = malloc(bl + nl + 1);
+        assert_non_null(r);
+        snprintf(r, bl + nl + 1, "%.*s%s%s", (int)(at - b), b, new_text + 4, at + ol);
+        free(b);
+        b = r;
+      }
+      free(c->text[f]);
+      c->text[f] = b;
+      len[f] = strlen(b);
+      cap[f] = len[f] + 1;
+      continue;
+    }
+    size_t k = strlen(l);
+    if (len[f] + k + 2 > cap[f]) fail_msg("bad_inputs.txt: a case's file is too long");
+    memcpy(c->text[f] + len[f], l, k);
+    len[f] += k;
+    c->text[f][len[f]++] = '\n';
+  }
+  free(all);
+  for (size_t k = 0; k < sizeof KINDS / sizeof *KINDS; k++) {
+    int bad = 0, valid = 0;
+    for (int i = 0; i < nc; i++)
+      if (!strcmp(cs[i].kind, KINDS[k])) *(cs[i].valid ? &valid : &bad) += 1;
+    if (bad < 2) fail_msg("bad_inputs.txt: the %s kind has %d bad cases (at least 2)", KINDS[k], bad);
+    if (!valid && strcmp(KINDS[k], "fitcsv")) fail_msg("bad_inputs.txt: the %s kind has no valid file", KINDS[k]);
+  }
+  int ran = 0;
+  for (int i = 0; i < nc; i++) {
+    c = &cs[i];
+    int known = 0;
+    for (size_t k = 0; k < sizeof KINDS / sizeof *KINDS; k++) known |= !strcmp(c->kind, KINDS[k]);
+    if (!known) fail_msg("bad_inputs.txt: case %d: %s is not a kind of KINDS", i, c->kind);
+    if (c->valid) {
+      char msg[8192];
+      int made;
+      int rc = run_case(c, c->text[0], i, "valid", msg, sizeof msg, &made);
+      if (rc != 0) {
+        fprintf(stderr, "matrix case %d: the valid %s file was refused (exit %d): %s\n", i, c->kind, rc, msg);
+        matrix_failures++;
+      }
+      derived_cases(c, i);
+      ran += 5;
+    } else {
+      expect_refused(c, c->text[0], i, "bad", c->expect);
+      ran++;
+    }
+    for (int f = 0; f < c->nfile; f++) free(c->text[f]);
+  }
+  fprintf(stderr, "    %d cases from %d blocks\n", ran, nc);
+  if (matrix_failures) fail_msg("%d of the bad-input matrix's cases failed (above)", matrix_failures);
+}
+
 int test_io_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_json_writer),          cmocka_unit_test(test_tables_have_no_nonfinite),
       cmocka_unit_test(test_interrupted_runs),     cmocka_unit_test(test_ignored_sigint),
       cmocka_unit_test(test_signals_end_promptly), cmocka_unit_test(test_progress_bars_named),
+      cmocka_unit_test(test_bad_input_matrix),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("outputs: tables, JSON, interrupted runs", t, setup, teardown);
