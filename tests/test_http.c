@@ -9,6 +9,9 @@
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
+#include <sys/time.h>
+#include <time.h>
+#include <unistd.h>
 
 #include "fc_explore.h"
 #include "fc_http.h"
@@ -260,6 +263,77 @@ static void test_ws_live_server(void **u) {
   close(s);
 }
 
+/* a plain GET on a fresh connection: its status, and the time to its answer in ms */
+static int probe(int port, double *ms) {
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  int s = dial(port);
+  char q[200], head[16];
+  snprintf(q, sizeof q, "GET /api/x HTTP/1.1\r\nHost: 127.0.0.1:%d\r\n\r\n", port);
+  assert_int_equal(send(s, q, strlen(q), 0), (ssize_t)strlen(q));
+  ssize_t k = recv(s, head, 12, MSG_WAITALL);
+  close(s);
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  *ms = 1e3 * (double)(t1.tv_sec - t0.tv_sec) + 1e-6 * (double)(t1.tv_nsec - t0.tv_nsec);
+  if (k != 12) return -1;
+  head[12] = 0;
+  return atoi(head + 9);
+}
+
+/* one local client cannot lock the others out: 40 half-open connections and 32 idle sessions
+   leave the server answering a plain request within 50 ms; a 33rd session is refused with 503
+   (the page falls back to plain requests); an idle session is closed (1001) and its slot reused */
+static void test_server_limits(void **u) {
+  (void)u;
+  char err[300], head[2000], buf[4096];
+  fc_http *srv = fc_http_start("127.0.0.1", 0, echo, NULL, err, sizeof err);
+  assert_non_null(srv);
+  const int port = fc_http_port(srv);
+  char origin[64];
+  snprintf(origin, sizeof origin, "http://127.0.0.1:%d", port);
+  double ms;
+  int half[40], ws[33];
+  for (int i = 0; i < 40; i++) {
+    half[i] = dial(port);
+    assert_int_equal(send(half[i], "GET /api/x HTTP/1.1\r\nHo", 23, 0), 23); /* never finished */
+  }
+  assert_int_equal(probe(port, &ms), 200);
+  if (ms > 50) fail_msg("with 40 half-open connections a request took %.1f ms", ms);
+  for (int i = 0; i < 32; i++) {
+    ws[i] = dial(port);
+    if (handshake(ws[i], port, "/api/ws", origin, "13", head, sizeof head) != 101) fail_msg("session %d refused", i);
+  }
+  ws[32] = dial(port);
+  assert_int_equal(handshake(ws[32], port, "/api/ws", origin, "13", head, sizeof head), 503);
+  close(ws[32]);
+  assert_int_equal(probe(port, &ms), 200);
+  if (ms > 50) fail_msg("with 32 sessions and 40 half-open connections a request took %.1f ms", ms);
+  for (int i = 0; i < 32; i++) close(ws[i]);
+  for (int i = 0; i < 40; i++) close(half[i]);
+  /* an idle session closed with 1001, and a new one served in its place */
+  fc_http_set_ws_idle(srv, 0.3);
+  int s = dial(port);
+  assert_int_equal(handshake(s, port, "/api/ws", origin, "13", head, sizeof head), 101);
+  struct timeval tv = {3, 0};
+  setsockopt(s, SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  assert_int_equal(server_frame(s, buf, sizeof buf), 8);
+  assert_int_equal(((unsigned char)buf[0] << 8) | (unsigned char)buf[1], 1001);
+  close(s);
+  s = dial(port);
+  for (int tries = 0; tries < 50; tries++) { /* the closed session's slot is given back by its thread */
+    int st = handshake(s, port, "/api/ws", origin, "13", head, sizeof head);
+    if (st == 101) break;
+    close(s);
+    usleep(20000);
+    s = dial(port);
+  }
+  say(s, 1, 1, "5 /api/solve?FDP=weight%3A10");
+  assert_int_equal(server_frame(s, buf, sizeof buf), 1);
+  assert_string_equal(buf, "5 200 GET /api/solve FDP=weight:10");
+  close(s);
+  fc_http_stop(srv);
+}
+
 /* the explorer takes a posture as a shipped name or four angles, never as a file: a name that the
    reader would open as a path (".ini" in it, a '/', a '.') is refused before anything is opened, so
    a file in the server's working folder is never read nor echoed */
@@ -385,7 +459,7 @@ static void test_same_palmar_everywhere(void **u) {
 
 int test_http_group(int *n) {
   const struct CMUnitTest t[] = {cmocka_unit_test(test_ws_frames_and_queries), cmocka_unit_test(test_ws_live_server),
-                                 cmocka_unit_test(test_explorer_opens_no_file),
+                                 cmocka_unit_test(test_server_limits), cmocka_unit_test(test_explorer_opens_no_file),
                                  cmocka_unit_test(test_same_palmar_everywhere)};
   *n = FC_N(t);
   return cmocka_run_group_tests_name("http", t, NULL, NULL);

@@ -19,11 +19,20 @@
 #include <sys/socket.h>
 #include <sys/uio.h>
 
+#include <malloc.h>
+#include <time.h>
+#include <sys/time.h>
+
 #include <microhttpd.h>
 #include <nettle/base64.h>
 #include <nettle/sha1.h>
 
-#define WS_MAXSESS 64 /* the daemon's connection limit */
+#define WS_MAXSESS 64    /* slots for sessions */
+#define WS_SESSIONS 32   /* sessions open at once: well below the connections one address may hold */
+#define CONNECTIONS 512u /* the daemon's connection limit, and one address's */
+#define PER_IP 384u
+#define IDLE_S 15u      /* a connection that sends nothing for this long is closed */
+#define WS_IDLE_S 600.0 /* a session that sends nothing for this long is closed (1001) */
 
 struct fc_http {
   struct MHD_Daemon *d;
@@ -34,7 +43,19 @@ struct fc_http {
   pthread_cond_t gone;
   int nws, stopping;
   MHD_socket ws_sock[WS_MAXSESS];
+  double ws_idle; /* seconds */
 };
+
+/* the handler, and afterwards, when the call was long (a large coupling or reach), the heap's
+   free pages given back to the system, so that the server's memory returns near its baseline */
+static void call(fc_http_handler h, void *cls, const char *method, const char *path, int n, const char *const *k,
+                 const char *const *v, fc_http_reply *r) {
+  struct timespec t0, t1;
+  clock_gettime(CLOCK_MONOTONIC, &t0);
+  h(cls, method, path, n, k, v, r);
+  clock_gettime(CLOCK_MONOTONIC, &t1);
+  if ((double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec) > 0.02) malloc_trim(0);
+}
 
 typedef struct {
   int n, over;
@@ -242,7 +263,7 @@ void fc_ws_call(fc_http_handler h, void *cls, char *msg, char **reply, size_t *r
     int n = fc_http_split_query(q, k, v, FC_HTTP_MAXARGS);
     if (strncmp(path, "/api/", 5)) fc_http_error(&r, 400, "only the /api/ calls are answered over the socket");
     else if (n < 0) too_many_args(&r);
-    else h(cls, "GET", path, n, k, v, &r);
+    else call(h, cls, "GET", path, n, k, v, &r);
   }
   char head[48];
   int hl = snprintf(head, sizeof head, "%s %d ", id, r.status);
@@ -274,6 +295,8 @@ static void *ws_run(void *u) {
   int fl = fcntl(w->sock, F_GETFL), one = 1;
   if (fl != -1) fcntl(w->sock, F_SETFL, fl & ~O_NONBLOCK);
   setsockopt(w->sock, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  struct timeval idle = {(time_t)w->s->ws_idle, (suseconds_t)((w->s->ws_idle - (double)(time_t)w->s->ws_idle) * 1e6)};
+  setsockopt(w->sock, SOL_SOCKET, SO_RCVTIMEO, &idle, sizeof idle);
   while (ok) {
     fc_ws_frame_info f;
     long used = fc_ws_frame(w->buf, w->n, max, &f);
@@ -291,6 +314,10 @@ static void *ws_run(void *u) {
       }
       ssize_t k = recv(w->sock, w->buf + w->n, w->cap - w->n, 0);
       if (k < 0 && errno == EINTR) continue;
+      if (k < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) { /* idle: the slot back for another tab */
+        ws_close(w->sock, 1001, "idle for too long");
+        break;
+      }
       if (k <= 0) break;
       w->n += (size_t)k;
       continue;
@@ -443,7 +470,11 @@ static enum MHD_Result upgrade(fc_http *s, struct MHD_Connection *c, const char 
   const char *host = MHD_lookup_connection_value(c, MHD_HEADER_KIND, "Host");
   char accept[29], want[300];
   snprintf(want, sizeof want, "http://%.280s", host ? host : "");
+  pthread_mutex_lock(&s->mu);
+  const int full = s->nws >= WS_SESSIONS;
+  pthread_mutex_unlock(&s->mu);
   if (strcmp(url, "/api/ws")) fc_http_error(&r, 404, "the WebSocket is at /api/ws");
+  else if (full) fc_http_error(&r, 503, "too many WebSocket sessions open (32): the page falls back to plain requests");
   else if (origin && strcmp(origin, want))
     fc_http_error(&r, 403,
                   "a WebSocket from another origin is refused (only the page this server serves may open one)");
@@ -510,7 +541,7 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const cha
     too_many_args(&r);
     return send_reply(c, &r);
   }
-  s->h(s->cls, method, url, a.n, a.k, a.v, &r);
+  call(s->h, s->cls, method, url, a.n, a.k, a.v, &r);
   return send_reply(c, &r);
 }
 
@@ -544,14 +575,16 @@ fc_http *fc_http_start(const char *addr, int port, fc_http_handler h, void *cls,
   pthread_mutex_init(&s->mu, NULL);
   pthread_cond_init(&s->gone, NULL);
   for (int i = 0; i < WS_MAXSESS; i++) s->ws_sock[i] = MHD_INVALID_SOCKET;
+  s->ws_idle = WS_IDLE_S;
   /* four threads on epoll (thread per connection cost the browser milliseconds a request); a
-     request line with its headers in 32 kB; at most 64 connections, 16 from one address; idle
-     connections closed after 60 s */
+     request line with its headers in 32 kB; every client is on this machine, so one address may
+     hold most of the connections (idle ones, half-open ones, sessions: a few tens cannot lock out
+     another tab); idle connections closed after 15 s */
   s->d = MHD_start_daemon(
       MHD_USE_EPOLL_INTERNAL_THREAD | MHD_USE_TURBO | MHD_ALLOW_UPGRADE, (uint16_t)port, NULL, NULL, on_request, s,
       MHD_OPTION_SOCK_ADDR, (struct sockaddr *)&sa, MHD_OPTION_CONNECTION_MEMORY_LIMIT, (size_t)32768,
-      MHD_OPTION_THREAD_POOL_SIZE, 4u, MHD_OPTION_CONNECTION_LIMIT, 64u, MHD_OPTION_PER_IP_CONNECTION_LIMIT, 16u,
-      MHD_OPTION_CONNECTION_TIMEOUT, 60u, MHD_OPTION_NOTIFY_CONNECTION, on_connection, NULL, MHD_OPTION_END);
+      MHD_OPTION_THREAD_POOL_SIZE, 4u, MHD_OPTION_CONNECTION_LIMIT, CONNECTIONS, MHD_OPTION_PER_IP_CONNECTION_LIMIT,
+      PER_IP, MHD_OPTION_CONNECTION_TIMEOUT, IDLE_S, MHD_OPTION_NOTIFY_CONNECTION, on_connection, NULL, MHD_OPTION_END);
   if (!s->d) {
     snprintf(err, errsz, "cannot listen on %s:%d (in use, or not an address of this machine)", addr, port);
     pthread_mutex_destroy(&s->mu);
@@ -560,6 +593,12 @@ fc_http *fc_http_start(const char *addr, int port, fc_http_handler h, void *cls,
     return NULL;
   }
   return s;
+}
+
+void fc_http_set_ws_idle(fc_http *s, double seconds) {
+  pthread_mutex_lock(&s->mu);
+  s->ws_idle = seconds > 0.001 ? seconds : 0.001;
+  pthread_mutex_unlock(&s->mu);
 }
 
 int fc_http_port(const fc_http *s) {

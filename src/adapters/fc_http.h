@@ -29,6 +29,8 @@ typedef struct fc_http fc_http;
    free port); NULL with a message on failure */
 fc_http *fc_http_start(const char *addr, int port, fc_http_handler h, void *cls, char *err, size_t errsz);
 int fc_http_port(const fc_http *s);
+/* a WebSocket session that sends nothing for this long is closed (1001; default 600 s) */
+void fc_http_set_ws_idle(fc_http *s, double seconds);
 void fc_http_stop(fc_http *s);
 
 /* the WebSocket at /api/ws (RFC 6455; only from the page's own origin): each text message
