@@ -334,6 +334,57 @@ static void test_server_limits(void **u) {
   fc_http_stop(srv);
 }
 
+static long rss_kb(void) {
+  FILE *f = fopen("/proc/self/status", "r");
+  char line[256];
+  long kb = -1;
+  while (f && fgets(line, sizeof line, f))
+    if (!strncmp(line, "VmRSS:", 6)) kb = atol(line + 6);
+  if (f) fclose(f);
+  return kb;
+}
+
+/* the server's memory comes back near its baseline after rounds of expensive calls on concurrent
+   sessions (each session a thread, each thread its own heap arena: 10 MB had grown to 471 MB and
+   stayed), and a plain request is answered within 50 ms after them */
+static void test_memory_after_expensive_calls(void **u) {
+  (void)u;
+  static fc_explore x;
+  char err[600], head[2000], buf[1 << 16];
+  assert_int_equal(fc_explore_init(&x, fc_explore_web_dir(), fc_model_dir(), "human", err, sizeof err), 0);
+  fc_http *srv = fc_http_start("127.0.0.1", 0, fc_explore_handle, &x, err, sizeof err);
+  assert_non_null(srv);
+  const int port = fc_http_port(srv);
+  char origin[64];
+  snprintf(origin, sizeof origin, "http://127.0.0.1:%d", port);
+  long base = -1, peak = 0;
+  for (int round = 0; round < 4; round++) {
+    int s[4];
+    for (int i = 0; i < 4; i++) {
+      s[i] = dial(port);
+      assert_int_equal(handshake(s[i], port, "/api/ws", origin, "13", head, sizeof head), 101);
+      say(s[i], 1, 1, "1 /api/coupling?fingers=300&steps=200");
+    }
+    for (int i = 0; i < 4; i++) {
+      assert_int_equal(server_frame(s[i], buf, sizeof buf), 1);
+      assert_true(!strncmp(buf, "1 200 ", 6));
+      close(s[i]);
+    }
+    usleep(100000);
+    long now = rss_kb();
+    if (base < 0) base = now; /* after the first round: the libraries and the page loaded */
+    if (now > peak) peak = now;
+  }
+  double ms;
+  assert_int_equal(probe(port, &ms), 404);
+  fprintf(stderr, "    resident after the first round %ld kB, at most %ld kB over three more (%.1f ms a request)\n", base,
+          peak, ms);
+  if (peak > base + 40000) fail_msg("resident memory grew from %ld kB to %ld kB over the rounds", base, peak);
+  if (ms > 50) fail_msg("a request took %.1f ms after the rounds", ms);
+  fc_http_stop(srv);
+  fc_explore_free(&x);
+}
+
 /* the explorer takes a posture as a shipped name or four angles, never as a file: a name that the
    reader would open as a path (".ini" in it, a '/', a '.') is refused before anything is opened, so
    a file in the server's working folder is never read nor echoed */
@@ -459,7 +510,7 @@ static void test_same_palmar_everywhere(void **u) {
 
 int test_http_group(int *n) {
   const struct CMUnitTest t[] = {cmocka_unit_test(test_ws_frames_and_queries), cmocka_unit_test(test_ws_live_server),
-                                 cmocka_unit_test(test_server_limits), cmocka_unit_test(test_explorer_opens_no_file),
+                                 cmocka_unit_test(test_server_limits), cmocka_unit_test(test_memory_after_expensive_calls), cmocka_unit_test(test_explorer_opens_no_file),
                                  cmocka_unit_test(test_same_palmar_everywhere)};
   *n = FC_N(t);
   return cmocka_run_group_tests_name("http", t, NULL, NULL);
