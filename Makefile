@@ -144,7 +144,7 @@ $(B)src/core/libfingercap-core.a: $(CORE_OBJ)
 $(B)tests/sweep: $(B)tests/sweep.o $(B)src/core/libfingercap-core.a
 	$(CC) $(CFLAGS) -o $@ $^ $(CORE_LIBS)
 
-$(B)tests/fuzz/fuzz: $(B)tests/fuzz/fuzz.o $(B)src/libfingercap.a
+$(B)tests/fuzz/fuzz: $(B)tests/fuzz/fuzz.o $(B)src/cli/fc_opts.o $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 clean:
