@@ -377,8 +377,8 @@ static void test_memory_after_expensive_calls(void **u) {
   }
   double ms;
   assert_int_equal(probe(port, &ms), 404);
-  fprintf(stderr, "    resident after the first round %ld kB, at most %ld kB over three more (%.1f ms a request)\n", base,
-          peak, ms);
+  fprintf(stderr, "    resident after the first round %ld kB, at most %ld kB over three more (%.1f ms a request)\n",
+          base, peak, ms);
   if (peak > base + 40000) fail_msg("resident memory grew from %ld kB to %ld kB over the rounds", base, peak);
   if (ms > 50) fail_msg("a request took %.1f ms after the rounds", ms);
   fc_http_stop(srv);
@@ -509,9 +509,10 @@ static void test_same_palmar_everywhere(void **u) {
 }
 
 int test_http_group(int *n) {
-  const struct CMUnitTest t[] = {cmocka_unit_test(test_ws_frames_and_queries), cmocka_unit_test(test_ws_live_server),
-                                 cmocka_unit_test(test_server_limits), cmocka_unit_test(test_memory_after_expensive_calls), cmocka_unit_test(test_explorer_opens_no_file),
-                                 cmocka_unit_test(test_same_palmar_everywhere)};
+  const struct CMUnitTest t[] = {
+      cmocka_unit_test(test_ws_frames_and_queries),  cmocka_unit_test(test_ws_live_server),
+      cmocka_unit_test(test_server_limits),          cmocka_unit_test(test_memory_after_expensive_calls),
+      cmocka_unit_test(test_explorer_opens_no_file), cmocka_unit_test(test_same_palmar_everywhere)};
   *n = FC_N(t);
   return cmocka_run_group_tests_name("http", t, NULL, NULL);
 }
