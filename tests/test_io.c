@@ -440,6 +440,60 @@ static void derived_cases(const mcase *c, int idx) {
   free(v);
 }
 
+/* a full disk (a file-size limit of 0 or 8 kB, SIGXFSZ ignored: every write past it fails as on a
+   full disk): every command exits 4 (I/O) and names the write, and leaves nothing (no staged
+   folder, no population checkpoint: its parts would keep the disk full) */
+static void test_full_disk(void **unused) {
+  (void)unused;
+  static const struct {
+    const char *args;
+    int kb;
+  } runs[] = {
+      {"solve FDP=weight:5 --out s.csv", 0},
+      {"params --out p.ini", 0},
+      {"sequence ../../tests/data/sequence_three_pulls.ini --out q", 0},
+      {"simulate ../../analysis/flex_extend.ini --out sim", 8},
+      {"design ../../analysis/design_key_pinch.ini --out d", 0},
+      {"reach --samples 2000 --out r", 8},
+      {"map --out m", 8},
+      {"forces --posture flexed --out f", 8},
+      {"coupling --out c", 8},
+      {"population ../../analysis/population_default.ini --out pop", 8},
+  };
+  char dir[400], repo[4096];
+  assert_non_null(realpath("..", repo));
+  snprintf(dir, sizeof dir, "%s/full_disk", tmp);
+  for (size_t i = 0; i < sizeof runs / sizeof *runs; i++) {
+    fc_rmdir(dir);
+    assert_int_equal(mkdir(dir, 0755), 0);
+    char args[600], sh[6000], out[500];
+    snprintf(args, sizeof args, "%s", runs[i].args);
+    for (char *r; (r = strstr(args, "../../"));) { /* the repository's files by absolute path */
+      char rest[600];
+      snprintf(rest, sizeof rest, "%s", r + 6);
+      snprintf(r, sizeof args - (size_t)(r - args), "%s/%s", repo, rest);
+    }
+    snprintf(out, sizeof out, "%s.out", dir);
+    /* the messages through a pipe (a file would be cut by the limit too); the exit status fingercap's */
+    snprintf(sh, sizeof sh,
+             "bash -o pipefail -c 'cd %s && (trap \"\" XFSZ; ulimit -f %d; exec %s %s) 2>&1 < /dev/null | cat > %s'",
+             dir, runs[i].kb, exe, args, out);
+    int rc = system(sh);
+    const int status = WIFEXITED(rc) ? WEXITSTATUS(rc) : -1;
+    char *msg = slurp(out);
+    if (status != 4) fail_msg("'%s' on a full disk: exit %d, expected 4 (I/O); said: %s", runs[i].args, status, msg);
+    if (!msg || !(strstr(msg, "write failed") || strstr(msg, "cannot write")))
+      fail_msg("'%s' on a full disk: the message does not name the write: %s", runs[i].args, msg ? msg : "");
+    free(msg);
+    if (count_entries(dir) != 0) {
+      snprintf(sh, sizeof sh, "ls -la %s >&2", dir);
+      rc = system(sh);
+      fail_msg("'%s' on a full disk left files behind (above)", runs[i].args);
+    }
+  }
+  fc_rmdir(dir);
+}
+
 /* every case of tests/data/bad_inputs.txt: a bad file refused (exit 2, its message, nothing written),
    a valid one accepted, and on each valid INI file the INI layer's rules */
 static void test_bad_input_matrix(void **unused) {
@@ -553,7 +607,7 @@ int test_io_group(int *n) {
       cmocka_unit_test(test_json_writer),          cmocka_unit_test(test_tables_have_no_nonfinite),
       cmocka_unit_test(test_interrupted_runs),     cmocka_unit_test(test_ignored_sigint),
       cmocka_unit_test(test_signals_end_promptly), cmocka_unit_test(test_progress_bars_named),
-      cmocka_unit_test(test_bad_input_matrix),
+      cmocka_unit_test(test_bad_input_matrix),     cmocka_unit_test(test_full_disk),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("outputs: tables, JSON, interrupted runs", t, setup, teardown);

@@ -151,7 +151,8 @@ typedef struct {
    written atomically every `every` fingers), and resume continues from it: the tables are then
    the uninterrupted run's, byte for byte (their provenance the run that began them). With comm,
    rank 0 (dir given) hands out chunks of rows to every rank on request and writes them in order;
-   the other ranks (dir NULL) evaluate what they are given. 0, or -1 with message */
+   the other ranks (dir NULL) evaluate what they are given. 0, or -1 with message (-4 when a write
+   failed: a full disk) */
 int fc_population_run(const fc_model *base, const fc_population *p, const char *dir, const fc_pop_run_opts *o,
                       char *err, size_t errsz);
 

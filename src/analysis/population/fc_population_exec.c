@@ -680,6 +680,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
     }
     if (!(R.part[k] = fopen(path, "w"))) {
       snprintf(err, errsz, "%s: cannot write: %s", path, strerror(errno));
+      R.ioerr = 1;
       goto out;
     }
     if (k == PART_FINGERS) fingers_header(R.part[k], &R.pv, p);
@@ -688,6 +689,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
   if (resumed && resume_parts(&R, &st, err, errsz)) goto out;
   if (R.ck && !resumed && write_state(&R)) {
     snprintf(err, errsz, "%s: cannot write the checkpoint", R.ck);
+    R.ioerr = 1;
     goto out;
   }
   fc_progress("population", R.done, R.total); /* the bar's start, for its rate */
@@ -709,6 +711,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
   snprintf(from, sizeof from, "%s/%s", R.work, part_name[PART_FINGERS]);
   if (R.nf && link_or_copy(from, fc_path(to, sizeof to, dir, "fingers.csv"))) {
     snprintf(err, errsz, "%s: cannot write", to);
+    R.ioerr = 1;
     goto out;
   }
   if (o->nshards > 1) {
@@ -726,12 +729,14 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
       }
       if (link_or_copy(from, fc_path(to, sizeof to, dir, vname[k]))) {
         snprintf(err, errsz, "%s: cannot write", to);
+        R.ioerr = 1;
         goto out;
       }
     }
     fc_out fo;
     if (fc_out_open(&fo, fc_path(to, sizeof to, dir, "shard.txt"))) {
       snprintf(err, errsz, "%s: cannot write", to);
+      R.ioerr = 1;
       goto out;
     }
     fc_prov_write(fo.f, &R.pv, "# ");
@@ -741,6 +746,7 @@ int fc_population_run(const fc_model *base, const fc_population *p, const char *
             p->sobol_n > 0 ? (long)p->sobol_n * (p->np + 2) : 0, R.m0, R.m0 + R.nm, (long)p->morris_r * (p->np + 1));
     if (fc_out_commit(&fo)) {
       snprintf(err, errsz, "%s: write failed", to);
+      R.ioerr = 1;
       goto out;
     }
     rc = 0;
@@ -760,7 +766,7 @@ out:
   free(R.all);
   free(R.ys);
   free(R.ym);
-  return rc;
+  return rc && R.ioerr ? -4 : rc; /* -4: a write failed (a full disk) */
 }
 
 /* ---------------------------------------------------------------- merging shards */

@@ -103,9 +103,18 @@ fc_rc fc_population_job(const char *file, const fc_popjob_opts *o, char *shown, 
     rc = fc_population_run(&m, pop, NULL, &ro, err, errsz) ? FC_RC_NOCONV : FC_RC_OK;
     goto done;
   }
-  if (fc_population_run(&m, pop, od.stage, &ro, err, errsz) || fc_outdir_commit(&od, pv, err, errsz)) {
+  int run = fc_population_run(&m, pop, od.stage, &ro, err, errsz);
+  if (run == -4) { /* a full disk: the checkpoint's parts go too, or they would keep it full */
     fc_outdir_abort(&od);
-    rc = FC_RC_NOCONV;
+    fc_remove_tree(ck);
+    size_t n = strlen(err);
+    snprintf(err + n, errsz - n, "; nothing written (the checkpoint removed, so as not to keep the disk full)");
+    rc = FC_RC_IO;
+    goto done;
+  }
+  if (run || fc_outdir_commit(&od, pv, err, errsz)) {
+    fc_outdir_abort(&od);
+    rc = run ? FC_RC_NOCONV : FC_RC_IO;
     goto done;
   }
   fc_remove_tree(ck);
