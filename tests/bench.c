@@ -229,7 +229,12 @@ int main(int argc, char **argv) {
       double *fv, *tv, v, t[FC_NT];
       int nv = fc_forces_fmap_vertices(&r.compliant.map, &fv, &tv);
       fc_hull h;
-      fc_hull3(fv, nv, &h, err, sizeof err);
+      double g[FC_NT][3];
+      for (int i = 0; i < r.compliant.map.nt; i++)
+        for (int c = 0; c < 3; c++)
+          g[i][c] = r.compliant.map.F[c][i] * (r.compliant.map.thi[i] - r.compliant.map.tlo[i]);
+      fc_zonotope3(fv, r.compliant.map.nt, (const double(*)[3])g, &h, err, sizeof err);
+      (void)nv;
       for (int k = 0; k < nd; k++) fc_forces_fmap_support(&r.compliant.map, dirs[k], &v, t);
       for (int k = 0; k < 12; k++) {
         double d[3] = {0, 0, 0};
@@ -250,6 +255,36 @@ int main(int argc, char **argv) {
       free(fv);
       free(tv);
     }
+    /* the compliant zonotope from its generators against the general (CGAL) hull of its 64
+       corners, the same polytope: best of 200 each, in this run */
+    double tz = 1e300, tg = 1e300;
+    {
+      double *fv, *tv, g[FC_NT][3];
+      int nv = fc_forces_fmap_vertices(&r.compliant.map, &fv, &tv);
+      for (int i = 0; i < r.compliant.map.nt; i++)
+        for (int c = 0; c < 3; c++)
+          g[i][c] = r.compliant.map.F[c][i] * (r.compliant.map.thi[i] - r.compliant.map.tlo[i]);
+      for (int rep = 0; rep < 200; rep++) {
+        fc_hull h;
+        double t0 = now();
+        fc_zonotope3(fv, r.compliant.map.nt, (const double(*)[3])g, &h, err, sizeof err);
+        double t1z = now();
+        fc_hull_free(&h);
+        fc_hull3(fv, nv, &h, err, sizeof err);
+        double t2z = now();
+        fc_hull_free(&h);
+        if (t1z - t0 < tz) tz = t1z - t0;
+        if (t2z - t1z < tg) tg = t2z - t1z;
+      }
+      free(fv);
+      free(tv);
+    }
+    printf("\ncompliant zonotope at the flexed posture: from its generators %.1f us, general hull of its corners "
+           "%.1f us (%.1f x)\n",
+           tz * 1e6, tg * 1e6, tg / tz);
+    printf("bench: zonotope_us %.1f us\n", tz * 1e6);
+    printf("bench: zonotope_general_hull_us %.1f us\n", tg * 1e6);
+    printf("bench: ratio_general_hull_to_zonotope %.1f x\n", tg / tz);
     fc_forces_free(&r);
     double t1 = now();
     o.nsamples = 10000;

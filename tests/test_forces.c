@@ -5,6 +5,8 @@
  * reported as such; the ab-ad balance and the other parameter sets' spread. */
 #include "fc_test.h"
 
+#include "fc_hull.h"
+
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -387,6 +389,70 @@ static void test_forces_across_sets(void **unused) {
   fc_rmdir(dir);
 }
 
+/* the compliant zonotope from its generators (fc_zonotope3) is the general hull of its corners
+   (CGAL, exact predicates) on every posture of the default map's grid (MCP -30..90, PIP 0..110
+   by 5 deg, DIP 2/3 of PIP), both contacts, the full finger and one without its intrinsics: the
+   same vertices, facets and volume to 1e-9 N (in fact to the bit, as both put the polytope in one
+   canonical form); and a degenerate set (parallel generators) is passed to the general hull */
+static void test_zonotope_is_the_hull(void **unused) {
+  (void)unused;
+  fc_model m;
+  load_builtin(&m, "human");
+  int n = 0, same_bits = 0;
+  double worst = 0;
+  char err[400];
+  for (int without = 0; without < 2; without++)
+    for (int ct = 0; ct < 2; ct++)
+      for (int mcp = -30; mcp <= 90; mcp += 5)
+        for (int pip = 0; pip <= 110; pip += 5) {
+          fc_forces_opts o;
+          fc_forces_opts_default(&m, &o);
+          const double q[4] = {0, mcp * M_PI / 180, pip * M_PI / 180, pip * (2.0 / 3.0) * M_PI / 180};
+          memcpy(o.q, q, sizeof q);
+          o.contact = ct ? FC_CONTACT_WELD : FC_CONTACT_PIN;
+          if (without) o.thi[FC_LUM] = o.thi[FC_DI] = o.thi[FC_PI] = o.tlo[FC_LUM];
+          o.linear_only = 1;
+          o.compliant_only = 1;
+          o.nsamples = 0;
+          fc_forces r;
+          assert_int_equal(fc_forces_run(&m, &o, &r, err, sizeof err), 0);
+          const fc_fset *z = &r.compliant;
+          fc_hull h;
+          assert_int_equal(fc_hull3(z->verts, z->nverts, &h, err, sizeof err), 0);
+          if (h.dim != z->hull.dim || h.nv != z->hull.nv || h.nf != z->hull.nf)
+            fail_msg("MCP %d PIP %d contact %d without %d: the zonotope has dim %d, %d vertices, %d triangles; the "
+                     "hull %d, %d, %d",
+                     mcp, pip, ct, without, z->hull.dim, z->hull.nv, z->hull.nf, h.dim, h.nv, h.nf);
+          double d = fabs(h.volume - z->hull.volume);
+          for (int i = 0; i < 3 * h.nv; i++) d = fmax(d, fabs(h.v[i] - z->hull.v[i]));
+          int tri = 0;
+          for (int i = 0; i < 3 * h.nf; i++) tri += h.f[i] != z->hull.f[i];
+          if (tri) d = fmax(d, 1);
+          worst = fmax(worst, d);
+          same_bits += d == 0;
+          n++;
+          fc_hull_free(&h);
+          fc_forces_free(&r);
+        }
+  fprintf(stderr, "    %d sets: %d identical to the bit, largest difference %.3g N\n", n, same_bits, worst);
+  if (worst > 1e-9) fail_msg("the zonotope differs from the hull by %.3g", worst);
+  /* parallel generators: the general hull's answer */
+  double g[3][3] = {{1, 0, 0}, {2, 0, 0}, {0, 1, 0}}, c[8 * 3];
+  for (int k = 0; k < 8; k++)
+    for (int a = 0; a < 3; a++) {
+      c[3 * k + a] = 0;
+      for (int i = 0; i < 3; i++) c[3 * k + a] += (k >> i & 1) * g[i][a];
+    }
+  fc_hull z, h;
+  assert_int_equal(fc_zonotope3(c, 3, (const double(*)[3])g, &z, err, sizeof err), 0);
+  assert_int_equal(fc_hull3(c, 8, &h, err, sizeof err), 0);
+  assert_int_equal(z.dim, 2);
+  assert_int_equal(z.dim, h.dim);
+  assert_float_equal(z.area, h.area, 1e-12);
+  fc_hull_free(&z);
+  fc_hull_free(&h);
+}
+
 int test_forces_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_lp_equals_hull_support),
@@ -397,6 +463,7 @@ int test_forces_group(int *n) {
       cmocka_unit_test(test_removing_a_tendon_never_grows),
       cmocka_unit_test(test_forces_ab_held_and_why),
       cmocka_unit_test(test_forces_across_sets),
+      cmocka_unit_test(test_zonotope_is_the_hull),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("forces", t, setup, teardown);

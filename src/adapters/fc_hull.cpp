@@ -41,6 +41,12 @@ static int find_root(std::vector<int> &u, int i) {
   return i;
 }
 
+struct Facet {
+  std::vector<int> v; /* the vertices' indices, sorted */
+  double nd[3];       /* an outward normal */
+};
+static int canonical_facets(const std::vector<std::array<double, 3>> &sorted, std::vector<Facet> &fac, fc_hull *h);
+
 static int canonical_hull(const Mesh &m, fc_hull *h) {
   std::vector<std::array<double, 3>> pv;
   for (Mesh::Vertex_index vi : m.vertices()) {
@@ -57,7 +63,6 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
       k++;
     }
   }
-  const int nv = (int)sorted.size();
   /* faces, and the union of coplanar neighbours */
   std::vector<std::array<int, 3>> tri3;
   std::vector<int> fidx(m.number_of_faces() + 1, -1);
@@ -86,10 +91,6 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
   }
   std::map<int, std::vector<int>> groups; /* root -> faces */
   for (size_t i = 0; i < tri3.size(); i++) groups[find_root(uf, (int)i)].push_back((int)i);
-  struct Facet {
-    std::vector<int> v;
-    int face;
-  };
   std::vector<Facet> fac;
   for (auto &g : groups) {
     Facet F;
@@ -97,7 +98,7 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
       for (int k = 0; k < 3; k++) F.v.push_back(tri3[fi][k]);
     std::sort(F.v.begin(), F.v.end());
     F.v.erase(std::unique(F.v.begin(), F.v.end()), F.v.end());
-    /* the face of the group with the smallest sorted triple, for the outward sense */
+    /* the face of the group with the smallest sorted triple: its normal, the outward sense */
     int best = g.second[0];
     std::array<int, 3> bk = tri3[best];
     std::sort(bk.begin(), bk.end());
@@ -109,9 +110,26 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
         best = fi;
       }
     }
-    F.face = best;
+    /* the facet's outward normal from that triangle (CGAL orients faces outward) */
+    const std::array<int, 3> &t = tri3[best];
+    double e1[3], e2[3];
+    for (int k = 0; k < 3; k++) {
+      e1[k] = sorted[t[1]][k] - sorted[t[0]][k];
+      e2[k] = sorted[t[2]][k] - sorted[t[0]][k];
+    }
+    F.nd[0] = e1[1] * e2[2] - e1[2] * e2[1];
+    F.nd[1] = e1[2] * e2[0] - e1[0] * e2[2];
+    F.nd[2] = e1[0] * e2[1] - e1[1] * e2[0];
     fac.push_back(F);
   }
+  return canonical_facets(sorted, fac, h);
+}
+
+/* the polytope from its sorted vertices and its facets (each: its vertices' indices, sorted, and
+   an outward normal of any length): facets sorted, each triangulated as a fan from its first
+   vertex counter-clockwise seen from outside, volume and area summed in that order */
+static int canonical_facets(const std::vector<std::array<double, 3>> &sorted, std::vector<Facet> &fac, fc_hull *h) {
+  const int nv = (int)sorted.size();
   std::sort(fac.begin(), fac.end(), [](const Facet &a, const Facet &b) { return a.v < b.v; });
   auto sub = [&](int a, int b, double d[3]) {
     for (int k = 0; k < 3; k++) d[k] = sorted[a][k] - sorted[b][k];
@@ -123,12 +141,7 @@ static int canonical_hull(const Mesh &m, fc_hull *h) {
   };
   std::vector<int> tri;
   for (const Facet &F : fac) {
-    /* the facet's outward normal from its own triangle (CGAL orients faces outward) */
-    const std::array<int, 3> &t = tri3[F.face];
-    double e1[3], e2[3], nd[3];
-    sub(t[1], t[0], e1);
-    sub(t[2], t[0], e2);
-    cross(e1, e2, nd);
+    const double *nd = F.nd;
     double c[3] = {0, 0, 0};
     for (int v : F.v)
       for (int k = 0; k < 3; k++) c[k] += sorted[v][k] / F.v.size();
@@ -305,4 +318,153 @@ extern "C" double fc_hull_support(const fc_hull *h, const double d[3]) {
     if (s > best) best = s;
   }
   return best;
+}
+
+// The zonotope {sum_i b_i g_i : b in [0, 1]^n} + corner 0 from its generators, without a general
+// hull. Each pair of generators spans a plane; the generators in that plane (to 1e-12 of their
+// directions) are the facet's free ones, every other generator is fixed at the sign of its
+// component along the normal: so the facet with outward normal +n (and its twin, -n) is the
+// zonogon of the free generators at those fixed signs, and its vertices are the corners whose
+// free bits follow the signs of u . g as u turns in the plane. The vertices are the given corner
+// points themselves (the same arithmetic as a hull of them) and the polytope is put in the same
+// canonical form, so the result is the general hull's: a parallelogram facet whose four corners are
+// not exactly coplanar (rounding) is split along the diagonal the exact orientation predicate
+// keeps convex, as the exact hull splits it. Degenerate generator sets (parallel generators, a
+// set flat to 1e-12, a generator within 1e-8 of a plane without lying in it, three generators in
+// one plane) go to the general hull.
+extern "C" int fc_zonotope3(const double *corners, int n, const double (*g)[3], fc_hull *h, char *err, size_t errsz) {
+  std::memset(h, 0, sizeof *h);
+  const int nc = 1 << n;
+  if (n < 3 || n > 16) return fc_hull3(corners, nc, h, err, errsz);
+  try {
+    std::vector<int> nz;
+    double u[16][3];
+    for (int i = 0; i < n; i++) {
+      double l = std::sqrt(g[i][0] * g[i][0] + g[i][1] * g[i][1] + g[i][2] * g[i][2]);
+      if (l == 0) continue; /* a fixed tendon: no extent */
+      for (int k = 0; k < 3; k++) u[i][k] = g[i][k] / l;
+      nz.push_back(i);
+    }
+    const int m = (int)nz.size();
+    auto general = [&]() { return fc_hull3(corners, nc, h, err, errsz); };
+    if (m < 3) return general();
+    struct Plane {
+      unsigned free;
+      double nrm[3];
+    };
+    std::vector<Plane> planes;
+    for (int a = 0; a < m; a++)
+      for (int b = a + 1; b < m; b++) {
+        const double *p = u[nz[a]], *q = u[nz[b]];
+        double nn[3] = {p[1] * q[2] - p[2] * q[1], p[2] * q[0] - p[0] * q[2], p[0] * q[1] - p[1] * q[0]};
+        double l = std::sqrt(nn[0] * nn[0] + nn[1] * nn[1] + nn[2] * nn[2]);
+        if (l < 1e-9) return general(); /* parallel generators */
+        for (int k = 0; k < 3; k++) nn[k] /= l;
+        unsigned fr = 0;
+        for (int c = 0; c < m; c++) {
+          const double sc = nn[0] * u[nz[c]][0] + nn[1] * u[nz[c]][1] + nn[2] * u[nz[c]][2];
+          if (std::fabs(sc) <= 1e-12) fr |= 1u << nz[c];
+          else if (std::fabs(sc) < 1e-8) return general(); /* nearly in the plane: the exact hull decides */
+        }
+        bool seen = false;
+        for (const Plane &pl : planes) seen |= pl.free == fr;
+        if (!seen) planes.push_back({fr, {nn[0], nn[1], nn[2]}});
+      }
+    unsigned all = 0;
+    for (int i : nz) all |= 1u << i;
+    for (const Plane &pl : planes)
+      if (pl.free == all) return general(); /* every generator in one plane: a flat set */
+    /* the facets as corner masks */
+    std::vector<std::vector<unsigned>> fmask;
+    std::vector<std::array<double, 3>> fnorm;
+    for (const Plane &pl : planes)
+      for (int side = 0; side < 2; side++) {
+        const double sg = side ? -1 : 1;
+        double nd[3] = {sg * pl.nrm[0], sg * pl.nrm[1], sg * pl.nrm[2]};
+        unsigned base = 0;
+        std::vector<int> fr;
+        for (int i : nz) {
+          if (pl.free >> i & 1u) {
+            fr.push_back(i);
+            continue;
+          }
+          if (nd[0] * g[i][0] + nd[1] * g[i][1] + nd[2] * g[i][2] > 0) base |= 1u << i;
+        }
+        /* an in-plane basis (a, b) and the directions where a free generator's sign changes */
+        const double *a = u[fr[0]];
+        double bb[3] = {nd[1] * a[2] - nd[2] * a[1], nd[2] * a[0] - nd[0] * a[2], nd[0] * a[1] - nd[1] * a[0]};
+        std::vector<double> ang;
+        for (int i : fr) {
+          double pa = a[0] * u[i][0] + a[1] * u[i][1] + a[2] * u[i][2];
+          double pb = bb[0] * u[i][0] + bb[1] * u[i][1] + bb[2] * u[i][2];
+          double t = std::atan2(pb, pa) + M_PI / 2; /* u . g_i = 0 there, and half a turn on */
+          for (int r = 0; r < 2; r++) {
+            double x = std::fmod(t + r * M_PI + 4 * M_PI, 2 * M_PI);
+            ang.push_back(x);
+          }
+        }
+        std::sort(ang.begin(), ang.end());
+        std::vector<unsigned> vm;
+        for (size_t k = 0; k < ang.size(); k++) {
+          double t = k + 1 < ang.size() ? 0.5 * (ang[k] + ang[k + 1]) : 0.5 * (ang[k] + ang[0] + 2 * M_PI);
+          double dir[3];
+          for (int c = 0; c < 3; c++) dir[c] = std::cos(t) * a[c] + std::sin(t) * bb[c];
+          unsigned mk = base;
+          for (int i : fr)
+            if (dir[0] * g[i][0] + dir[1] * g[i][1] + dir[2] * g[i][2] > 0) mk |= 1u << i;
+          vm.push_back(mk);
+        }
+        if (vm.size() != 4) return general(); /* three generators or more in a plane: the hull decides */
+        /* a parallelogram (vm counter-clockwise seen from outside) whose corners, as computed, are
+           not exactly coplanar is two triangles for the exact hull: the diagonal that keeps it convex */
+        P3 c4[4];
+        for (int k = 0; k < 4; k++) c4[k] = P3(corners[3 * vm[k]], corners[3 * vm[k] + 1], corners[3 * vm[k] + 2]);
+        if (CGAL::coplanar(c4[0], c4[1], c4[2], c4[3])) {
+          fmask.push_back(vm);
+          fnorm.push_back({nd[0], nd[1], nd[2]});
+        } else if (CGAL::orientation(c4[0], c4[1], c4[2], c4[3]) == CGAL::POSITIVE) {
+          fmask.push_back({vm[0], vm[1], vm[3]}); /* the fourth corner is outside (0, 1, 2) */
+          fmask.push_back({vm[1], vm[2], vm[3]});
+          fnorm.push_back({nd[0], nd[1], nd[2]});
+          fnorm.push_back({nd[0], nd[1], nd[2]});
+        } else {
+          fmask.push_back({vm[0], vm[1], vm[2]});
+          fmask.push_back({vm[0], vm[2], vm[3]});
+          fnorm.push_back({nd[0], nd[1], nd[2]});
+          fnorm.push_back({nd[0], nd[1], nd[2]});
+        }
+      }
+    /* the vertices, sorted as the general hull sorts them, and the facets on them */
+    std::vector<unsigned> vmask;
+    for (auto &f : fmask) vmask.insert(vmask.end(), f.begin(), f.end());
+    std::sort(vmask.begin(), vmask.end());
+    vmask.erase(std::unique(vmask.begin(), vmask.end()), vmask.end());
+    std::vector<std::array<double, 3>> sorted;
+    for (unsigned mk : vmask) sorted.push_back({corners[3 * mk], corners[3 * mk + 1], corners[3 * mk + 2]});
+    std::sort(sorted.begin(), sorted.end());
+    if (std::adjacent_find(sorted.begin(), sorted.end()) != sorted.end()) return general();
+    std::vector<Facet> fac;
+    for (size_t f = 0; f < fmask.size(); f++) {
+      Facet F;
+      for (unsigned mk : fmask[f]) {
+        std::array<double, 3> p = {corners[3 * mk], corners[3 * mk + 1], corners[3 * mk + 2]};
+        F.v.push_back((int)(std::lower_bound(sorted.begin(), sorted.end(), p) - sorted.begin()));
+      }
+      std::sort(F.v.begin(), F.v.end());
+      for (int k = 0; k < 3; k++) F.nd[k] = fnorm[f][k];
+      fac.push_back(F);
+    }
+    h->dim = 3;
+    int r = canonical_facets(sorted, fac, h);
+    if (r) {
+      fc_hull_free(h);
+      std::snprintf(err, errsz, "out of memory");
+      return -1;
+    }
+    return 0;
+  } catch (const std::exception &e) {
+    fc_hull_free(h);
+    std::snprintf(err, errsz, "zonotope: %s", e.what());
+    return -1;
+  }
 }

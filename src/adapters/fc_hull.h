@@ -19,6 +19,11 @@ typedef struct {
 
 /* 0, or -1 with a message (CGAL failure, memory) */
 int fc_hull3(const double *pts, int n, fc_hull *h, char *err, size_t errsz);
+/* the zonotope of n generators g (a corner's bit i set adds g[i]) from its structure: corners are
+   its 2^n corner points (index: the bit mask). The same polytope as fc_hull3 of the corners, in the
+   same canonical form, without the general hull's exact arithmetic; degenerate generator sets
+   (parallel, flat, nearly coplanar) are passed to fc_hull3. 0, or -1 with a message */
+int fc_zonotope3(const double *corners, int n, const double (*g)[3], fc_hull *h, char *err, size_t errsz);
 void fc_hull_free(fc_hull *h);
 /* max over the hull's vertices of d . v */
 double fc_hull_support(const fc_hull *h, const double d[3]);

@@ -359,6 +359,12 @@ static int finish_set(fc_fset *s, const double R[9], char *err, size_t errsz) {
     s->hull.dim = -1;
     return 0;
   } /* empty: no tension satisfies the equality */
+  if (s->map.nE == 0) { /* a zonotope (its vertices the box's corners in mask order): from its generators */
+    double g[FC_NT][3];
+    for (int i = 0; i < s->map.nt; i++)
+      for (int c = 0; c < 3; c++) g[i][c] = s->map.F[c][i] * (s->map.thi[i] - s->map.tlo[i]);
+    return fc_zonotope3(s->verts, s->map.nt, (const double(*)[3])g, &s->hull, err, errsz);
+  }
   return fc_hull3(s->verts, s->nverts, &s->hull, err, errsz);
 }
 
