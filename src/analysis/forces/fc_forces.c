@@ -358,7 +358,7 @@ static int finish_set(fc_fset *s, const double R[9], char *err, size_t errsz) {
     memset(&s->hull, 0, sizeof s->hull);
     s->hull.dim = -1;
     return 0;
-  } /* empty: no tension satisfies the equality */
+  }                     /* empty: no tension satisfies the equality */
   if (s->map.nE == 0) { /* a zonotope (its vertices the box's corners in mask order): from its generators */
     double g[FC_NT][3];
     for (int i = 0; i < s->map.nt; i++)
