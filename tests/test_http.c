@@ -473,6 +473,30 @@ static void test_same_palmar_everywhere(void **u) {
     assert_float_equal(exact_palmar(json), ref, 1e-9 * (1 + ref));
     fingercap_free(json);
   }
+  /* what was asked, no more: the sets left out have no key; exact=0 leaves out the exact maxima */
+  {
+    static const struct {
+      const char *set, *exact;
+      int compliant, torque_map, exact_key, status;
+    } cases[] = {{"compliant", NULL, 1, 0, 0, 200},  {"torque_map", "0", 0, 1, 0, 200},
+                 {"torque_map", NULL, 0, 1, 1, 200}, {"both", "0", 1, 1, 0, 200},
+                 {"both", "1", 1, 1, 1, 200},        {"both", "yes", 0, 0, 0, 400}};
+    for (size_t i = 0; i < sizeof cases / sizeof *cases; i++) {
+      const char *ck[4] = {"model", "posture", "set", "exact"},
+                 *cv[4] = {"human", "flexed", cases[i].set, cases[i].exact};
+      fc_http_reply cr = {0, NULL, NULL, 0, NULL};
+      fc_explore_handle(&x, "GET", "/api/forces", cases[i].exact ? 4 : 3, ck, cv, &cr);
+      char *b = realloc(cr.body, cr.len + 1);
+      b[cr.len] = 0;
+      if (cr.status != cases[i].status) fail_msg("set=%s exact=%s: status %d", cases[i].set, cases[i].exact, cr.status);
+      if (cr.status == 200 && ((strstr(b, "\"compliant\": {") != NULL) != cases[i].compliant ||
+                               (strstr(b, "\"torque_map\": {") != NULL) != cases[i].torque_map ||
+                               (strstr(b, "\"exact\": {") != NULL) != cases[i].exact_key))
+        fail_msg("set=%s exact=%s: the sets in the reply are not those asked for: %.300s", cases[i].set,
+                 cases[i].exact ? cases[i].exact : "(default)", b);
+      free(b);
+    }
+  }
   /* a request's work is capped, the limit named: fingers x steps */
   {
     const char *ck[2] = {"fingers", "steps"}, *cv[2] = {"2000", "10000"};

@@ -210,7 +210,7 @@ class Forces:
     def __init__(self, doc):
         self.raw = doc
         self.posture_deg = np.array([doc["posture_deg"][j] for j in JOINTS])
-        self.compliant = ForceSet(doc["compliant"])
+        self.compliant = ForceSet(doc["compliant"]) if doc.get("compliant") else None
         self.exact = ExactSet(doc["exact"]) if doc.get("exact") else None
         self.torque_map = ForceSet(doc["torque_map"]) if doc.get("torque_map") else None
         self.command = doc["command"]
@@ -469,15 +469,20 @@ class Model:
             raise NotConverged("solve did not converge (%s, residual %g): no result is reported" % (doc.get("status"), doc.get("residual", float("nan"))))
         return State(doc)
 
-    def forces(self, posture, contact="pin", which="both", without=None, bounds=None, kenv=None):
+    def forces(self, posture, contact="pin", which="both", without=None, bounds=None, kenv=None, exact=True):
         """the feasible fingertip force sets at a posture (a name or four angles), in newtons, base
         frame: contact "pin" (default) or "weld"; which "both" (default), "compliant" or "torque_map"
-        (the exact static maxima always come); without: tendons taken out (paralysed: their tension
+        (only the sets asked for are computed; the others are None); exact: the static set's strict
+        maxima exact over the slack patterns (True, the default: most of the call's time; they come
+        with "both" and "torque_map"); without: tendons taken out (paralysed: their tension
         held at the 1 mN floor), a list or "LUM,DI,PI", as `fingercap forces --without`; bounds: each
         tendon's tension range in N, {"FDP": (0, 20), "DI": (None, 5)} (None: the floor, or the maximal
         force), as a `--bounds` file's TENDON_min_N and TENDON_max_N; kenv: the contact's stiffness in
         N/mm (default the model's), as `--kenv`"""
-        args = {"model": self.name, "posture": _posture(posture), "contact": contact, "set": which}
+        if not isinstance(exact, bool):
+            raise TypeError("exact: expected True or False")
+        args = {"model": self.name, "posture": _posture(posture), "contact": contact, "set": which,
+                "exact": 1 if exact else 0}
         if kenv is not None:
             args["kenv"] = kenv
         if without:

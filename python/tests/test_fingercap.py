@@ -77,6 +77,34 @@ def test_forces_equal_cli():
     assert ref["exact"]["polytope"] and not f.exact.polytope and f.exact.vertices_N is None
 
 
+def test_forces_computes_what_was_asked():
+    """which and exact select the sets computed: each one asked for alone is the full call's, the
+    others are None; the compliant set alone costs a fraction of the default call"""
+    import time
+    m = fingercap.Model.builtin("human")
+    full = m.forces("flexed")
+    comp = m.forces("flexed", which="compliant")
+    assert comp.torque_map is None and comp.exact is None
+    assert comp.compliant.volume_N3 == full.compliant.volume_N3
+    tm = m.forces("flexed", which="torque_map", exact=False)
+    assert tm.compliant is None and tm.exact is None
+    assert tm.torque_map.volume_N3 == full.torque_map.volume_N3
+    both = m.forces("flexed", exact=False)
+    assert both.exact is None and both.compliant.volume_N3 == full.compliant.volume_N3
+    assert m.forces("flexed", which="torque_map").exact.max_strict_N == full.exact.max_strict_N
+    with pytest.raises(TypeError):
+        m.forces("flexed", exact="no")
+    def best(**kw):
+        t = []
+        for _ in range(5):
+            t0 = time.perf_counter()
+            m.forces("flexed", **kw)
+            t.append(time.perf_counter() - t0)
+        return min(t)
+    print("forces per call: default %.2f ms, compliant alone %.2f ms, sets without exact maxima %.2f ms"
+          % (1e3 * best(), 1e3 * best(which="compliant"), 1e3 * best(exact=False)))
+
+
 def test_forces_paralysed_equal_cli():
     """the intrinsics paralysed: the same sets as fingercap forces --without, and smaller than the whole finger's"""
     m = fingercap.Model.builtin("human")

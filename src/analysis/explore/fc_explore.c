@@ -614,8 +614,8 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
 
 static void api_forces(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
   /* the forces command's [bounds] keys too (TENDON_min_N, TENDON_max_N: fc_job_bounds_keys) */
-  static const char *known[8 + 2 * FC_NT] = {"model", "posture", "contact", "set", "without", "kenv"};
-  for (int i = 0; fc_job_bounds_keys[i].key; i++) known[6 + i] = fc_job_bounds_keys[i].key;
+  static const char *known[9 + 2 * FC_NT] = {"model", "posture", "contact", "set", "without", "kenv", "exact"};
+  for (int i = 0; fc_job_bounds_keys[i].key; i++) known[7 + i] = fc_job_bounds_keys[i].key;
   const fc_model *m = api_model(x, n, k, v, known, 0, out);
   if (!m) return;
   char err[1400];
@@ -677,9 +677,19 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
                   "fingercap forces gives the exact one)");
     return;
   }
+  const char *ex = arg(n, k, v, "exact");
+  if (ex && strcmp(ex, "0") && strcmp(ex, "1")) {
+    fc_http_error(out, 400,
+                  "exact: expected 1 (the exact static strict maxima too, the default) or 0 (the sets alone)");
+    return;
+  }
   o.linear_only =
       1; /* the tangent sets: what follows a slider; `fingercap forces` gives the nonlinear and exact ones */
+  /* what was asked, no more: set = compliant, torque_map or both; exact = 0 leaves out the
+     static maxima over the slack patterns (most of a default call's time) */
   o.compliant_only = set && !strcmp(set, "compliant");
+  o.static_only = set && !strcmp(set, "torque_map");
+  o.no_exact = (ex && !strcmp(ex, "0")) || o.compliant_only;
   o.nsamples = 0;
   o.threads = 1;
   fc_forces r;

@@ -852,7 +852,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
   if (!o->compliant_only) {
     if (torque_map(m, o, r, err, errsz)) return -1;
     if (!r->stat_undefined && static_set(m, o, r, err, errsz)) return -1;
-    if (!r->stat_undefined) {
+    if (!r->stat_undefined && !o->no_exact) {
       // the strict maxima exact over the slack patterns (the linear map above is one pattern's)
       fc_static_set ss, sr; /* sr: every pattern the box reaches, whatever the torque balance */
       if (exact_prepare(m, o, &ss)) {
@@ -862,15 +862,21 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
       }
       double tau_p[FC_NJ];
       passive_tau(m, o, tau_p);
-      if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 1, &sr)) {
-        fc_static_free(&ss);
-        fc_static_free(&sr);
-        snprintf(err, errsz, "the slack-pattern search of the static set failed");
-        return -1;
-      }
       r->exact_npat = ss.npat;
       const double abt = fc_forces_ab_tol(m, o);
+      /* sr's search only where it is used: a relaxed ab-ad balance, or a direction to explain */
+      memset(&sr, 0, sizeof sr);
+      int have_sr = 0;
       for (int k = 0; k < 6; k++) {
+        if (!have_sr && abt > 0) {
+          if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 1, &sr)) {
+            fc_static_free(&ss);
+            fc_static_free(&sr);
+            snprintf(err, errsz, "the slack-pattern search of the static set failed");
+            return -1;
+          }
+          have_sr = 1;
+        }
         double d[3];
         unsigned pat = 0;
         fc_kin_strict_direction(r->R, k, d);
@@ -896,7 +902,18 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
           st = 1;
         }
         if (st == 0) fc_static_pattern_text(m, use, pat, r->exact_slack[k], sizeof r->exact_slack[k]);
-        else strict_why(m, r, &sr, d, abt, r->exact_why[k], sizeof r->exact_why[k]);
+        else {
+          if (!have_sr) {
+            if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 1, &sr)) {
+              fc_static_free(&ss);
+              fc_static_free(&sr);
+              snprintf(err, errsz, "the slack-pattern search of the static set failed");
+              return -1;
+            }
+            have_sr = 1;
+          }
+          strict_why(m, r, &sr, d, abt, r->exact_why[k], sizeof r->exact_why[k]);
+        }
       }
       fc_static_free(&sr);
       if (!o->linear_only || o->exact_static) {
@@ -904,6 +921,10 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
         if (exact_set(m, o, r, err, errsz)) return -1;
       } else fc_static_free(&ss);
     }
+  }
+  if (o->static_only && o->linear_only) {
+    r->compliant.hull.dim = -1; /* not computed */
+    return 0;
   }
   // compliant: tangent of the full contact steady state at t0, through the tare
   double f0[3], fp[3], fm_[3];

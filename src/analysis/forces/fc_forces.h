@@ -43,6 +43,8 @@ typedef struct {
   int linear_only;    /* skip the full model at the corners and samples (maps, designs) */
   int exact_static;   /* the whole static set exact even with linear_only (static maps) */
   int compliant_only; /* skip the static set (maps of the compliant set) */
+  int static_only;    /* with linear_only: skip the compliant set (a call that asks for the torque map alone) */
+  int no_exact;       /* skip the exact static strict maxima over the slack patterns (the tangent sets alone) */
   /* the static set's MCP ab-ad balance: 0 free (the tendons balance it exactly, the classical
      definition), 1 held (a brace or frame takes any ab-ad moment), 2 within ab_deg of the posture
      (the ab-ad joint spring takes up to K_ab ab_deg of imbalance) */

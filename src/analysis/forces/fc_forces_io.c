@@ -600,9 +600,13 @@ void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
   fc_json_str(j, "contact", fc_contact_name[r->opt.contact]);
   fc_json_numf(j, "k_env_N_per_mm", "%g", r->opt.k_env);
   fc_json_numf(j, "k_rot_Nmm_per_rad", "%g", m->k_rot);
-  fc_json_obj(j, "compliant");
-  json_polytope(j, m, r, 0);
-  fc_json_end(j);
+  /* the sets computed (a library call may ask for some only): the others have no key */
+  if (!(r->opt.static_only && r->opt.linear_only)) {
+    fc_json_obj(j, "compliant");
+    json_polytope(j, m, r, 0);
+    fc_json_end(j);
+  }
+  if (r->opt.compliant_only) return;
   if (r->stat_undefined) {
     fc_json_null(j, "exact");
     fc_json_null(j, "torque_map");
@@ -610,9 +614,11 @@ void fc_forces_json_fields(fc_json *j, const fc_model *m, const fc_forces *r) {
                 "the fingertip Jacobian has rank 2 at this posture (J^T f = tau has no solution for a general tau)");
     return;
   }
-  fc_json_obj(j, "exact");
-  json_exact(j, m, r);
-  fc_json_end(j);
+  if (!r->opt.no_exact) {
+    fc_json_obj(j, "exact");
+    json_exact(j, m, r);
+    fc_json_end(j);
+  }
   fc_json_obj(j, "torque_map");
   json_polytope(j, m, r, 2);
   fc_json_end(j);
