@@ -299,6 +299,14 @@ int fingercap_call(fingercap_ctx *c, const char *call, int nargs, const char *co
   return FINGERCAP_EBADINPUT;
 }
 
+/* src into dst (n bytes, cut to fit): the names of every solve, without printf's machinery */
+static void copy_text(char *dst, size_t n, const char *src) {
+  size_t k = strlen(src);
+  if (k >= n) k = n - 1;
+  memcpy(dst, src, k);
+  dst[k] = 0;
+}
+
 int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const char *const *values,
                     fingercap_state *out, char *err, unsigned long errsz) {
   if (!c || !out || nargs < 0 || (nargs > 0 && (!keys || !values))) return FINGERCAP_EINVAL;
@@ -310,15 +318,13 @@ int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const 
   fc_load ld;
   fc_state st;
   int status;
-  char *cmd = NULL;
-  if (fc_explore_solve(&c->x, nargs, keys, values, &m, &ld, &st, &status, &cmd, msg, sizeof msg)) {
+  if (fc_explore_solve(&c->x, nargs, keys, values, &m, &ld, &st, &status, NULL, msg, sizeof msg)) {
     if (err && errsz) snprintf(err, errsz, "%s", msg);
     return FINGERCAP_EBADINPUT;
   }
-  free(cmd);
   const fc_netout *o = &st.net;
   out->converged = status == FC_CONVERGED;
-  snprintf(out->status, sizeof out->status, "%s", fc_solve_status_str(status));
+  copy_text(out->status, sizeof out->status, fc_solve_status_str(status));
   out->iterations = st.info.iterations;
   out->residual = st.info.residual_joint > st.info.residual_node ? st.info.residual_joint : st.info.residual_node;
   for (int j = 0; j < 4; j++) out->q_deg[j] = st.v[j] * 180 / M_PI;
@@ -327,12 +333,12 @@ int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const 
   for (int a = 0; a < 3; a++) out->tip_force_N[a] = out->contact ? st.ft_base[a] : 0;
   out->ntendons = m->nt < FINGERCAP_MAX_TENDONS ? m->nt : FINGERCAP_MAX_TENDONS;
   for (int t = 0; t < out->ntendons; t++) {
-    snprintf(out->tendon[t], sizeof out->tendon[t], "%s", m->tname[t]);
+    copy_text(out->tendon[t], sizeof out->tendon[t], m->tname[t]);
     out->excursion_mm[t] = o->xin[t];
   }
   out->nelements = m->ne < FINGERCAP_MAX_ELEMENTS ? m->ne : FINGERCAP_MAX_ELEMENTS;
   for (int e = 0; e < out->nelements; e++) {
-    snprintf(out->element[e], sizeof out->element[e], "%s", m->el[e].name);
+    copy_text(out->element[e], sizeof out->element[e], m->el[e].name);
     out->tension_N[e] = o->T[e];
     out->slack_mm[e] = o->delta[e] < 0 ? -o->delta[e] : 0;
   }

@@ -435,7 +435,7 @@ static void api_postures(fc_explore *x, fc_http_reply *out) {
 int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *const *v, const fc_model **mout,
                      fc_load *ld, fc_state *st, int *status, char **cmdout, char *err, size_t errsz) {
   static const char *const known[] = {"model", "from", "lock", "contact", "friction", "kenv", NULL};
-  *cmdout = NULL;
+  if (cmdout) *cmdout = NULL;
   const fc_model *m = get_model(x, arg(n, k, v, "model"), err, errsz);
   if (!m) return 400;
   if (check_args(n, k, known, m, err, errsz)) return 400;
@@ -478,7 +478,13 @@ int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *con
   for (int t = 0; t < m->nt; t++) {
     const char *s = arg(n, k, v, m->tname[t]);
     if (!s) continue;
-    snprintf(specs[ns], sizeof specs[0], "%s=%.48s", m->tname[t], s);
+    /* TENDON=SPEC (the spec cut at 48 characters), built without printf: it is on every solve */
+    size_t a = strlen(m->tname[t]), b = strnlen(s, 48);
+    if (a + 1 + b >= sizeof specs[0]) a = sizeof specs[0] - 2 - b;
+    memcpy(specs[ns], m->tname[t], a);
+    specs[ns][a] = '=';
+    memcpy(specs[ns] + a + 1, s, b);
+    specs[ns][a + 1 + b] = 0;
     sp[ns] = specs[ns];
     ns++;
   }
@@ -509,6 +515,7 @@ int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *con
     rq.q = qn;
   }
   if (fc_state_req_load(m, &rq, ld, err, errsz)) return 400;
+  if (!cmdout) goto solve; /* the typed call: no command line to show */
   /* the equivalent command line */
   char *cmd = NULL;
   size_t cl = 0;
@@ -534,6 +541,7 @@ int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *con
   fprintf(cf, " --json");
   fclose(cf);
   *cmdout = cmd;
+solve:
   if (friction || m->friction) {
     fc_seq_result sr;
     *status = fc_sequence_solve_friction(m, ld, lock, st, &sr);
