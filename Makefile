@@ -41,9 +41,14 @@ INC_ALL      := $(INC_ANALYSIS) -Isrc/cli
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -fPIC
 CXXFLAGS += -std=c++17 $(COMMON) -fPIC -DCGAL_DISABLE_ROUNDING_MATH_CHECK
+# libmicrohttpd is compiled against but not linked: the server opens it (dlopen, by its soname)
+# when it starts, so that no other command pays for GnuTLS, which it brings (fc_http.c)
 PKGS    := gsl inih plplot libpng nlopt libmicrohttpd nettle
-LDLIBS  := $(shell pkg-config --libs $(PKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt -lmicrohttpd -lnettle) -lglpk -lgmp -lmpfr -lm -lpthread
+LINKPKGS := gsl inih plplot libpng nlopt nettle
+LDLIBS  := $(shell pkg-config --libs $(LINKPKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt -lnettle) -lglpk -lgmp -lmpfr -lm -lpthread -ldl
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
+MHD_SONAME := $(shell objdump -p $$(pkg-config --variable=libdir libmicrohttpd 2>/dev/null)/libmicrohttpd.so 2>/dev/null | sed -n 's/^ *SONAME *//p')
+MHD_SONAME := $(if $(MHD_SONAME),$(MHD_SONAME),libmicrohttpd.so.12)
 LINK    ?= $(CXX)
 LDFLAGS += $(OPENMP) $(SANFLAGS)
 
@@ -86,6 +91,10 @@ $(B)src/core/%.o: src/core/%.c
 $(B)src/adapters/%.o: src/adapters/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(INC_ADAPTERS) -c $< -o $@
+
+$(B)src/adapters/fc_http.o: src/adapters/fc_http.c Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC_ADAPTERS) -DFC_MHD_SONAME='"$(MHD_SONAME)"' -c $< -o $@
 
 $(B)src/adapters/fc_mpi.o: src/adapters/fc_mpi.c Makefile
 	@mkdir -p $(@D)

@@ -23,9 +23,76 @@
 #include <time.h>
 #include <sys/time.h>
 
+#include <dlfcn.h>
 #include <microhttpd.h>
 #include <nettle/base64.h>
 #include <nettle/sha1.h>
+
+/* libmicrohttpd is opened when a server starts, not when fingercap does: linked, it brings GnuTLS,
+   whose start-up cost every command about 10 ms (the explorer is the one command that serves).
+   Its calls go through these pointers, named as the library names them. */
+#ifndef FC_MHD_SONAME
+#define FC_MHD_SONAME "libmicrohttpd.so.12"
+#endif
+static struct {
+  struct MHD_Daemon *(*start_daemon)(unsigned int, uint16_t, MHD_AcceptPolicyCallback, void *,
+                                     MHD_AccessHandlerCallback, void *, ...);
+  void (*stop_daemon)(struct MHD_Daemon *);
+  const union MHD_DaemonInfo *(*get_daemon_info)(struct MHD_Daemon *, enum MHD_DaemonInfoType, ...);
+  const char *(*lookup_connection_value)(struct MHD_Connection *, enum MHD_ValueKind, const char *);
+  int (*get_connection_values)(struct MHD_Connection *, enum MHD_ValueKind, MHD_KeyValueIterator, void *);
+  const union MHD_ConnectionInfo *(*get_connection_info)(struct MHD_Connection *, enum MHD_ConnectionInfoType, ...);
+  struct MHD_Response *(*create_response_from_buffer)(size_t, void *, enum MHD_ResponseMemoryMode);
+  struct MHD_Response *(*create_response_for_upgrade)(MHD_UpgradeHandler, void *);
+  enum MHD_Result (*add_response_header)(struct MHD_Response *, const char *, const char *);
+  enum MHD_Result (*queue_response)(struct MHD_Connection *, unsigned int, struct MHD_Response *);
+  void (*destroy_response)(struct MHD_Response *);
+  enum MHD_Result (*upgrade_action)(struct MHD_UpgradeResponseHandle *, enum MHD_UpgradeAction, ...);
+} mhd;
+static pthread_once_t mhd_once = PTHREAD_ONCE_INIT;
+static char mhd_err[300];
+
+static void mhd_open(void) {
+  void *h = dlopen(FC_MHD_SONAME, RTLD_NOW | RTLD_LOCAL);
+  if (!h) h = dlopen("libmicrohttpd.so", RTLD_NOW | RTLD_LOCAL);
+  if (!h) {
+    snprintf(mhd_err, sizeof mhd_err, "cannot load libmicrohttpd (%s): install libmicrohttpd12", dlerror());
+    return;
+  }
+  struct {
+    void **fn;
+    const char *name;
+  } sym[] = {{(void **)&mhd.start_daemon, "MHD_start_daemon"},
+             {(void **)&mhd.stop_daemon, "MHD_stop_daemon"},
+             {(void **)&mhd.get_daemon_info, "MHD_get_daemon_info"},
+             {(void **)&mhd.lookup_connection_value, "MHD_lookup_connection_value"},
+             {(void **)&mhd.get_connection_values, "MHD_get_connection_values"},
+             {(void **)&mhd.get_connection_info, "MHD_get_connection_info"},
+             {(void **)&mhd.create_response_from_buffer, "MHD_create_response_from_buffer"},
+             {(void **)&mhd.create_response_for_upgrade, "MHD_create_response_for_upgrade"},
+             {(void **)&mhd.add_response_header, "MHD_add_response_header"},
+             {(void **)&mhd.queue_response, "MHD_queue_response"},
+             {(void **)&mhd.destroy_response, "MHD_destroy_response"},
+             {(void **)&mhd.upgrade_action, "MHD_upgrade_action"}};
+  for (size_t i = 0; i < sizeof sym / sizeof *sym; i++)
+    if (!(*sym[i].fn = dlsym(h, sym[i].name))) {
+      snprintf(mhd_err, sizeof mhd_err, "libmicrohttpd has no %s", sym[i].name);
+      mhd.start_daemon = NULL;
+      return;
+    }
+}
+#define MHD_start_daemon mhd.start_daemon
+#define MHD_stop_daemon mhd.stop_daemon
+#define MHD_get_daemon_info mhd.get_daemon_info
+#define MHD_lookup_connection_value mhd.lookup_connection_value
+#define MHD_get_connection_values mhd.get_connection_values
+#define MHD_get_connection_info mhd.get_connection_info
+#define MHD_create_response_from_buffer mhd.create_response_from_buffer
+#define MHD_create_response_for_upgrade mhd.create_response_for_upgrade
+#define MHD_add_response_header mhd.add_response_header
+#define MHD_queue_response mhd.queue_response
+#define MHD_destroy_response mhd.destroy_response
+#define MHD_upgrade_action mhd.upgrade_action
 
 #define WS_MAXSESS 64    /* slots for sessions */
 #define WS_SESSIONS 32   /* sessions open at once: well below the connections one address may hold */
@@ -557,6 +624,11 @@ static void on_connection(void *cls, struct MHD_Connection *c, void **socket_con
 }
 
 fc_http *fc_http_start(const char *addr, int port, fc_http_handler h, void *cls, char *err, size_t errsz) {
+  pthread_once(&mhd_once, mhd_open);
+  if (!mhd.start_daemon) {
+    snprintf(err, errsz, "%s", mhd_err);
+    return NULL;
+  }
   struct sockaddr_in sa;
   memset(&sa, 0, sizeof sa);
   sa.sin_family = AF_INET;
