@@ -41,20 +41,24 @@ INC_ALL      := $(INC_ANALYSIS) -Isrc/cli
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -fPIC
 CXXFLAGS += -std=c++17 $(COMMON) -fPIC -DCGAL_DISABLE_ROUNDING_MATH_CHECK
-# libmicrohttpd is compiled against but not linked: the server opens it (dlopen, by its soname)
-# when it starts, so that no other command pays for GnuTLS, which it brings (fc_http.c)
+# libmicrohttpd and PLplot are compiled against but not linked: the server opens the one (dlopen,
+# by its soname) when it starts, a figure the other when it is begun, so that no other command
+# pays for GnuTLS, which libmicrohttpd brings, nor for PLplot's fonts and drivers (fc_http.c, fc_plot.c)
 PKGS    := gsl inih plplot libpng nlopt libmicrohttpd nettle
-LINKPKGS := gsl inih plplot libpng nlopt nettle
-LDLIBS  := $(shell pkg-config --libs $(LINKPKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lplplot -lpng16 -lnlopt -lnettle) -lglpk -lgmp -lmpfr -lm -lpthread -ldl
+LINKPKGS := gsl inih libpng nlopt nettle
+LDLIBS  := $(shell pkg-config --libs $(LINKPKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lpng16 -lnlopt -lnettle) -lglpk -lgmp -lmpfr -lm -lpthread -ldl
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 MHD_SONAME := $(shell objdump -p $$(pkg-config --variable=libdir libmicrohttpd 2>/dev/null)/libmicrohttpd.so 2>/dev/null | sed -n 's/^ *SONAME *//p')
 MHD_SONAME := $(if $(MHD_SONAME),$(MHD_SONAME),libmicrohttpd.so.12)
+PLPLOT_SONAME := $(shell objdump -p $$(pkg-config --variable=libdir plplot 2>/dev/null)/libplplot.so 2>/dev/null | sed -n 's/^ *SONAME *//p')
+PLPLOT_SONAME := $(if $(PLPLOT_SONAME),$(PLPLOT_SONAME),libplplot.so.17)
 LINK    ?= $(CXX)
 LDFLAGS += $(OPENMP) $(SANFLAGS)
 
 # Open MPI (distributed population runs): used when pkg-config finds it (make deps installs it),
 # MPI=0 to build without; never in the sanitizer build (its leaks are Open MPI's). Its adapter is
-# linked into the command line only, so the library and its users never load MPI.
+# a module of its own (fingercap-mpi.so, beside the program), which the command line opens only
+# when an MPI launcher started it: neither the library nor a plain command ever loads MPI.
 ifeq ($(SANITIZE),1)
 MPI ?= 0
 endif
@@ -63,7 +67,9 @@ ifeq ($(MPI),1)
 MPI_CFLAGS := -DFC_HAVE_MPI $(shell pkg-config --cflags ompi-c)
 MPI_LIBS   := $(shell pkg-config --libs ompi-c)
 endif
-LIB_SRC := $(wildcard src/core/*.c) $(filter-out src/adapters/fc_mpi.c,$(wildcard src/adapters/*.c)) $(wildcard src/analysis/*/*.c) $(wildcard src/api/*.c)
+LIB_SRC := $(wildcard src/core/*.c) $(filter-out src/adapters/fc_mpi.c src/adapters/fc_mpi_module.c,$(wildcard src/adapters/*.c)) $(wildcard src/analysis/*/*.c) $(wildcard src/api/*.c)
+# the MPI module, opened by the program only under an MPI launcher (fc_mpi.c)
+MPI_MODULE := $(if $(filter 1,$(MPI)),$(B)fingercap-mpi.so)
 LIB_OBJ := $(addprefix $(B),$(LIB_SRC:.c=.o) src/adapters/fc_hull.o)
 TEST_SRC := $(wildcard tests/test_*.c) tests/run_tests.c
 TEST_OBJ := $(addprefix $(B),$(TEST_SRC:.c=.o))
@@ -92,13 +98,17 @@ $(B)src/adapters/%.o: src/adapters/%.c
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(INC_ADAPTERS) -c $< -o $@
 
+$(B)src/adapters/fc_plot.o: src/adapters/fc_plot.c Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC_ADAPTERS) -DFC_PLPLOT_SONAME='"$(PLPLOT_SONAME)"' -c $< -o $@
+
 $(B)src/adapters/fc_http.o: src/adapters/fc_http.c Makefile
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(INC_ADAPTERS) -DFC_MHD_SONAME='"$(MHD_SONAME)"' -c $< -o $@
 
-$(B)src/adapters/fc_mpi.o: src/adapters/fc_mpi.c Makefile
+$(B)fingercap-mpi.so: src/adapters/fc_mpi_module.c src/adapters/fc_comm.h Makefile
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(INC_ADAPTERS) $(MPI_CFLAGS) -c $< -o $@
+	$(CC) $(CFLAGS) $(INC_ADAPTERS) $(MPI_CFLAGS) -shared -o $@ $< $(MPI_LIBS)
 
 $(B)src/adapters/fc_hull.o: src/adapters/fc_hull.cpp
 	@mkdir -p $(@D)
@@ -132,8 +142,8 @@ $(B)src/libfingercap.so: $(B)src/libfingercap.so.$(VERSION)
 	ln -sf libfingercap.so.$(SOVER) $@
 
 CLI_OBJ := $(addprefix $(B),$(patsubst %.c,%.o,$(wildcard src/cli/*.c)))
-$(B)fingercap: $(CLI_OBJ) $(B)src/adapters/fc_mpi.o $(B)src/libfingercap.a
-	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS) $(MPI_LIBS)
+$(B)fingercap: $(CLI_OBJ) $(B)src/adapters/fc_mpi.o $(B)src/libfingercap.a | $(MPI_MODULE)
+	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
 
 $(B)tests/run_tests: $(TEST_OBJ) $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka

@@ -1,11 +1,14 @@
-/* fc_mpi.c: fc_mpi.h. */
+/* fc_mpi.c: fc_mpi.h. The MPI calls are in a module of their own (fc_mpi_module.c, built as
+ * fingercap-mpi.so beside the program, installed in PREFIX/lib/fingercap/), opened with dlopen
+ * only when a launcher started the process: Open MPI's libraries cost every command's start-up. */
 #include "fc_mpi.h"
 
+#include <dlfcn.h>
+#include <limits.h>
+#include <stdio.h>
 #include <stdlib.h>
-
-#ifdef FC_HAVE_MPI
-#include <mpi.h>
-#endif
+#include <string.h>
+#include <unistd.h>
 
 int fc_mpi_launched(void) {
   /* Open MPI's mpirun, then PMIx and Slurm's launchers */
@@ -21,70 +24,49 @@ int fc_mpi_launched(void) {
   return 1;
 }
 
-#ifdef FC_HAVE_MPI
-
-static int started;
-
-static void c_send(int dest, int tag, const double *buf, int n) {
-  MPI_Send(buf, n, MPI_DOUBLE, dest, tag, MPI_COMM_WORLD);
+/* the module's path: beside the program (the build tree), or PREFIX/lib/fingercap/ (installed);
+   NULL when there is none (built without MPI) */
+static const char *module_path(void) {
+  static char path[PATH_MAX + 64];
+  char exe[PATH_MAX];
+  ssize_t n = readlink("/proc/self/exe", exe, sizeof exe - 1);
+  if (n <= 0) return NULL;
+  exe[n] = 0;
+  char *slash = strrchr(exe, '/');
+  if (!slash) return NULL;
+  *slash = 0;
+  static const char *const rel[] = {"fingercap-mpi.so", "../lib/fingercap/fingercap-mpi.so"};
+  for (int i = 0; i < 2; i++) {
+    snprintf(path, sizeof path, "%s/%s", exe, rel[i]);
+    if (access(path, R_OK) == 0) return path;
+  }
+  return NULL;
 }
 
-static int c_probe(int block, int *src, int *tag, int *n) {
-  MPI_Status st;
-  int flag = 1;
-  if (block) MPI_Probe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &st);
-  else MPI_Iprobe(MPI_ANY_SOURCE, MPI_ANY_TAG, MPI_COMM_WORLD, &flag, &st);
-  if (!flag) return 0;
-  *src = st.MPI_SOURCE;
-  *tag = st.MPI_TAG;
-  MPI_Get_count(&st, MPI_DOUBLE, n);
-  return 1;
-}
+int fc_mpi_built(void) { return module_path() != NULL; }
 
-static void c_recv(int src, int tag, double *buf, int n) {
-  MPI_Recv(buf, n, MPI_DOUBLE, src, tag, MPI_COMM_WORLD, MPI_STATUS_IGNORE);
-}
-
-static int c_all_ok(int ok) {
-  int in = ok != 0, out = 0;
-  MPI_Allreduce(&in, &out, 1, MPI_INT, MPI_MIN, MPI_COMM_WORLD);
-  return out;
-}
-
-static void c_abort(int code) {
-  MPI_Abort(MPI_COMM_WORLD, code);
-  exit(code);
-}
-
-static fc_comm comm = {0, 1, c_send, c_probe, c_recv, c_all_ok, c_abort};
-
-int fc_mpi_built(void) { return 1; }
+static void (*module_stop)(void);
 
 const fc_comm *fc_mpi_start(int *argc, char ***argv) {
   if (fc_mpi_launched() <= 1 && !getenv("OMPI_COMM_WORLD_SIZE")) return NULL;
-  if (!started) {
-    int provided;
-    MPI_Init_thread(argc, argv, MPI_THREAD_FUNNELED, &provided);
-    started = 1;
-    MPI_Comm_rank(MPI_COMM_WORLD, &comm.rank);
-    MPI_Comm_size(MPI_COMM_WORLD, &comm.size);
+  const char *p = module_path();
+  if (!p) return NULL;
+  /* global: Open MPI opens its own components, which look for libmpi's symbols */
+  void *h = dlopen(p, RTLD_NOW | RTLD_GLOBAL);
+  if (!h) {
+    fprintf(stderr, "fingercap: cannot load %s: %s\n", p, dlerror());
+    return NULL;
   }
-  return &comm;
+  const fc_comm *(*start)(int *, char ***) = (const fc_comm *(*)(int *, char ***))dlsym(h, "fc_mpi_module_start");
+  module_stop = (void (*)(void))dlsym(h, "fc_mpi_module_stop");
+  if (!start || !module_stop) {
+    fprintf(stderr, "fingercap: %s is not fingercap's MPI module\n", p);
+    module_stop = NULL;
+    return NULL;
+  }
+  return start(argc, argv);
 }
 
 void fc_mpi_stop(void) {
-  if (started) MPI_Finalize();
-  started = 0;
+  if (module_stop) module_stop();
 }
-
-#else
-
-int fc_mpi_built(void) { return 0; }
-const fc_comm *fc_mpi_start(int *argc, char ***argv) {
-  (void)argc;
-  (void)argv;
-  return NULL;
-}
-void fc_mpi_stop(void) {}
-
-#endif

@@ -7,7 +7,114 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include <dlfcn.h>
+#include <pthread.h>
+
 #include <plplot.h>
+
+/* PLplot is opened (dlopen, by its soname) when a figure is begun, not when fingercap starts: it
+   brings its fonts' and drivers' libraries, a start-up cost for every command, most of which draw
+   nothing. Its calls go through these pointers, under PLplot's own names. */
+#ifndef FC_PLPLOT_SONAME
+#define FC_PLPLOT_SONAME "libplplot.so.17"
+#endif
+static struct {
+  __typeof__(c_plcol0) *c_plcol0;
+  __typeof__(c_plwidth) *c_plwidth;
+  __typeof__(c_plschr) *c_plschr;
+  __typeof__(c_plvpor) *c_plvpor;
+  __typeof__(c_plwind) *c_plwind;
+  __typeof__(c_plgvpd) *c_plgvpd;
+  __typeof__(c_plmtex) *c_plmtex;
+  __typeof__(c_plgvpw) *c_plgvpw;
+  __typeof__(c_plptex) *c_plptex;
+  __typeof__(c_pllsty) *c_pllsty;
+  __typeof__(c_plbox) *c_plbox;
+  __typeof__(c_plscol0) *c_plscol0;
+  __typeof__(c_plpoin) *c_plpoin;
+  __typeof__(c_pladv) *c_pladv;
+  __typeof__(c_plssym) *c_plssym;
+  __typeof__(c_plline) *c_plline;
+  __typeof__(c_pllab) *c_pllab;
+  __typeof__(c_plvsta) *c_plvsta;
+  __typeof__(c_plvpas) *c_plvpas;
+  __typeof__(c_plssub) *c_plssub;
+  __typeof__(c_plsmema) *c_plsmema;
+  __typeof__(c_plsdev) *c_plsdev;
+  __typeof__(c_plpsty) *c_plpsty;
+  __typeof__(c_plinit) *c_plinit;
+  __typeof__(c_plgspa) *c_plgspa;
+  __typeof__(c_plgchr) *c_plgchr;
+  __typeof__(c_plfill) *c_plfill;
+  __typeof__(c_plenv) *c_plenv;
+  __typeof__(c_plend) *c_plend;
+  __typeof__(c_plcont) *c_plcont;
+} fcpl;
+static pthread_once_t fcpl_once = PTHREAD_ONCE_INIT;
+static int fcpl_ok;
+
+static void fcpl_open(void) {
+  void *h = dlopen(FC_PLPLOT_SONAME, RTLD_NOW | RTLD_GLOBAL);
+  if (!h) h = dlopen("libplplot.so", RTLD_NOW | RTLD_GLOBAL);
+  if (!h) {
+    fprintf(stderr, "fingercap: cannot load PLplot (%s): install libplplot17\n", dlerror());
+    return;
+  }
+  struct {
+    void **fn;
+    const char *name;
+  } sym[] = {{(void **)&fcpl.c_plcol0, "c_plcol0"},   {(void **)&fcpl.c_plwidth, "c_plwidth"},
+             {(void **)&fcpl.c_plschr, "c_plschr"},   {(void **)&fcpl.c_plvpor, "c_plvpor"},
+             {(void **)&fcpl.c_plwind, "c_plwind"},   {(void **)&fcpl.c_plgvpd, "c_plgvpd"},
+             {(void **)&fcpl.c_plmtex, "c_plmtex"},   {(void **)&fcpl.c_plgvpw, "c_plgvpw"},
+             {(void **)&fcpl.c_plptex, "c_plptex"},   {(void **)&fcpl.c_pllsty, "c_pllsty"},
+             {(void **)&fcpl.c_plbox, "c_plbox"},     {(void **)&fcpl.c_plscol0, "c_plscol0"},
+             {(void **)&fcpl.c_plpoin, "c_plpoin"},   {(void **)&fcpl.c_pladv, "c_pladv"},
+             {(void **)&fcpl.c_plssym, "c_plssym"},   {(void **)&fcpl.c_plline, "c_plline"},
+             {(void **)&fcpl.c_pllab, "c_pllab"},     {(void **)&fcpl.c_plvsta, "c_plvsta"},
+             {(void **)&fcpl.c_plvpas, "c_plvpas"},   {(void **)&fcpl.c_plssub, "c_plssub"},
+             {(void **)&fcpl.c_plsmema, "c_plsmema"}, {(void **)&fcpl.c_plsdev, "c_plsdev"},
+             {(void **)&fcpl.c_plpsty, "c_plpsty"},   {(void **)&fcpl.c_plinit, "c_plinit"},
+             {(void **)&fcpl.c_plgspa, "c_plgspa"},   {(void **)&fcpl.c_plgchr, "c_plgchr"},
+             {(void **)&fcpl.c_plfill, "c_plfill"},   {(void **)&fcpl.c_plenv, "c_plenv"},
+             {(void **)&fcpl.c_plend, "c_plend"},     {(void **)&fcpl.c_plcont, "c_plcont"}};
+  for (size_t i = 0; i < sizeof sym / sizeof *sym; i++)
+    if (!(*sym[i].fn = dlsym(h, sym[i].name))) {
+      fprintf(stderr, "fingercap: PLplot has no %s\n", sym[i].name);
+      return;
+    }
+  fcpl_ok = 1;
+}
+#define c_plcol0 (*fcpl.c_plcol0)
+#define c_plwidth (*fcpl.c_plwidth)
+#define c_plschr (*fcpl.c_plschr)
+#define c_plvpor (*fcpl.c_plvpor)
+#define c_plwind (*fcpl.c_plwind)
+#define c_plgvpd (*fcpl.c_plgvpd)
+#define c_plmtex (*fcpl.c_plmtex)
+#define c_plgvpw (*fcpl.c_plgvpw)
+#define c_plptex (*fcpl.c_plptex)
+#define c_pllsty (*fcpl.c_pllsty)
+#define c_plbox (*fcpl.c_plbox)
+#define c_plscol0 (*fcpl.c_plscol0)
+#define c_plpoin (*fcpl.c_plpoin)
+#define c_pladv (*fcpl.c_pladv)
+#define c_plssym (*fcpl.c_plssym)
+#define c_plline (*fcpl.c_plline)
+#define c_pllab (*fcpl.c_pllab)
+#define c_plvsta (*fcpl.c_plvsta)
+#define c_plvpas (*fcpl.c_plvpas)
+#define c_plssub (*fcpl.c_plssub)
+#define c_plsmema (*fcpl.c_plsmema)
+#define c_plsdev (*fcpl.c_plsdev)
+#define c_plpsty (*fcpl.c_plpsty)
+#define c_plinit (*fcpl.c_plinit)
+#define c_plgspa (*fcpl.c_plgspa)
+#define c_plgchr (*fcpl.c_plgchr)
+#define c_plfill (*fcpl.c_plfill)
+#define c_plenv (*fcpl.c_plenv)
+#define c_plend (*fcpl.c_plend)
+#define c_plcont (*fcpl.c_plcont)
 
 #include "fc_io.h"
 #include "fc_png.h"
@@ -16,6 +123,8 @@ static const int palette[10][3] = {{255, 255, 255}, {0, 0, 0},      {200, 30, 30
                                    {120, 120, 120}, {230, 130, 20}, {130, 40, 160}, {215, 215, 215}, {0, 160, 190}};
 
 int fc_plot_begin(fc_plot *p, const struct fc_prov *pv, int w, int h, int nx, int ny) {
+  pthread_once(&fcpl_once, fcpl_open);
+  if (!fcpl_ok) return -1;
   p->prov = pv;
   p->w = w;
   p->h = h;

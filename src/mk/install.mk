@@ -21,6 +21,7 @@ install: $(B)fingercap $(B)src/libfingercap.so $(B)fingercap.1
 	install -d $(DESTDIR)$(PREFIX)/bin $(DESTDIR)$(PREFIX)/lib/pkgconfig $(DESTDIR)$(PREFIX)/include $(DESTDIR)$(PREFIX)/share/man/man1 \
 	  $(SHARE)/postures $(SHARE)/models $(SHARE)/web
 	install -m 755 $(B)fingercap $(DESTDIR)$(PREFIX)/bin/fingercap
+	if [ -f $(B)fingercap-mpi.so ]; then install -D -m 644 $(B)fingercap-mpi.so $(DESTDIR)$(PREFIX)/lib/fingercap/fingercap-mpi.so; fi
 	install -m 644 $(B)src/libfingercap.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/
 	ln -sf libfingercap.so.$(VERSION) $(DESTDIR)$(PREFIX)/lib/libfingercap.so.$(SOVER)
 	ln -sf libfingercap.so.$(SOVER) $(DESTDIR)$(PREFIX)/lib/libfingercap.so
@@ -36,4 +37,4 @@ uninstall:
 	rm -f $(DESTDIR)$(PREFIX)/bin/fingercap $(DESTDIR)$(PREFIX)/lib/libfingercap.so $(DESTDIR)$(PREFIX)/lib/libfingercap.so.$(SOVER) \
 	  $(DESTDIR)$(PREFIX)/lib/libfingercap.so.$(VERSION) $(DESTDIR)$(PREFIX)/include/fingercap.h \
 	  $(DESTDIR)$(PREFIX)/lib/pkgconfig/fingercap.pc $(DESTDIR)$(PREFIX)/share/man/man1/fingercap.1
-	rm -rf $(SHARE) $(DESTDIR)$(PREFIX)/share/doc/fingercap
+	rm -rf $(SHARE) $(DESTDIR)$(PREFIX)/share/doc/fingercap $(DESTDIR)$(PREFIX)/lib/fingercap
