@@ -102,6 +102,17 @@ typedef struct {
 int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const char *const *values,
                     fingercap_state *out, char *err, unsigned long errsz);
 
+/* n steady states in one call, on threads (the kernel's speed from a language that would pay a
+   call's overhead per solve): row i hangs weights_N[i * nt + t] newtons on tendon t (nt the
+   model's tendons, in its order; NAN leaves the tendon soft), the finger free, starting from
+   `from` (a posture's name or "ab,mcp,pip,dip" in degrees; NULL: the model's rest posture).
+   Outputs, each NULL to leave out: q_deg[n][4] (ab, mcp, pip, dip), tip_mm[n][3] (base frame),
+   converged[n]. Every row's numbers are those of fingercap_solve with the same load, whatever
+   the number of threads. FINGERCAP_OK when every row converged, FINGERCAP_ENOCONV when one did
+   not (its row holds the last iterate), FINGERCAP_EBADINPUT with the reason in err. */
+int fingercap_solve_many(fingercap_ctx *c, const char *model, const char *from, int n, int nt, const double *weights_N,
+                         int threads, double *q_deg, double *tip_mm, int *converged, char *err, unsigned long errsz);
+
 #ifdef __cplusplus
 }
 #endif

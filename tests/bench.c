@@ -500,6 +500,35 @@ int main(int argc, char **argv) {
            1e6 * ti[1000], tt[1000] / ti[1000]);
     printf("bench: api_json_solve_us %.1f us (ratio to the typed %.1f; target 5)\n", 1e6 * tj[1000],
            tj[1000] / tt[1000]);
+    /* the batched solve: 10^4 loads (FDP 1..30 N, ED 2 N, from flexed) in one call against 10^4
+       internal solves of the same loads, best of 3 each */
+    {
+      enum { NB = 10000 };
+      double *w = malloc(sizeof(double) * NB * m.nt), *qo = malloc(sizeof(double) * NB * 4);
+      double tm = 1e300, ts = 1e300;
+      for (int i = 0; w && i < NB; i++)
+        for (int t = 0; t < m.nt; t++) w[(size_t)i * m.nt + t] = t == FC_FDP ? 1 + 29.0 * i / NB : t == FC_ED ? 2 : NAN;
+      for (int rep = 0; c && w && qo && rep < 3; rep++) {
+        double t0 = now();
+        fingercap_solve_many(c, NULL, "flexed", NB, m.nt, w, 1, qo, NULL, NULL, err, sizeof err);
+        double t1 = now();
+        for (int i = 0; i < NB; i++) {
+          fc_load l2 = ld;
+          l2.in[FC_FDP] = (fc_input){FC_IN_WEIGHT, w[(size_t)i * m.nt + FC_FDP]};
+          l2.in[FC_ED] = (fc_input){FC_IN_WEIGHT, 2};
+          fc_load_prepare(&m, &l2);
+          fc_state st;
+          fc_solve(&m, &l2, 0, &st);
+        }
+        double t2 = now();
+        if (t1 - t0 < tm) tm = t1 - t0;
+        if (t2 - t1 < ts) ts = t2 - t1;
+      }
+      printf("bench: api_solve_many_us %.2f us a row (10^4 rows, 1 thread; internal %.2f us: ratio %.2f; target 1.3)\n",
+             1e6 * tm / NB, 1e6 * ts / NB, tm / ts);
+      free(w);
+      free(qo);
+    }
     fingercap_close(c);
   }
   fc_model_free(&m);

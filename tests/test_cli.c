@@ -230,6 +230,59 @@ static void test_api_typed_solve(void **unused) {
   fingercap_close(c);
 }
 
+/* the batched solve: each row the typed solve's answer to the bit (weights as weight:W, NAN soft),
+   the same on 1 and 2 threads, every row flagged converged; bad arguments refused with the row
+   and tendon */
+static void test_api_solve_many(void **unused) {
+  (void)unused;
+  char err[1500];
+  fingercap_ctx *c = fingercap_open("human", NULL, err, sizeof err);
+  assert_non_null(c);
+  enum { N = 40, NT = 6 };
+  double w[N * NT], q1[N * 4], q2[N * 4], tip[N * 3];
+  int conv[N];
+  for (int i = 0; i < N; i++)
+    for (int t = 0; t < NT; t++) /* FDP and ED loaded, FDS now and then, the intrinsics soft */
+      w[i * NT + t] = t == FC_FDP ? 1 + i : t == FC_ED ? 0.5 * (i % 7) : t == FC_FDS && i % 3 == 0 ? 2.0 : NAN;
+  assert_int_equal(fingercap_solve_many(c, NULL, "flexed", N, NT, w, 1, q1, tip, conv, err, sizeof err), FINGERCAP_OK);
+  assert_int_equal(fingercap_solve_many(c, NULL, "flexed", N, NT, w, 2, q2, NULL, NULL, err, sizeof err), FINGERCAP_OK);
+  assert_memory_equal(q1, q2, sizeof q1);
+  static const char *const tn[NT] = {"FDP", "FDS", "ED", "LUM", "DI", "PI"};
+  for (int i = 0; i < N; i += 7) {
+    const char *k[1 + NT], *v[1 + NT];
+    char spec[NT][32];
+    int n = 0;
+    k[n] = "from";
+    v[n++] = "flexed";
+    for (int t = 0; t < NT; t++)
+      if (!isnan(w[i * NT + t])) {
+        snprintf(spec[t], sizeof spec[t], "weight:%.17g", w[i * NT + t]);
+        k[n] = tn[t];
+        v[n++] = spec[t];
+      }
+    fingercap_state st;
+    assert_int_equal(fingercap_solve(c, n, k, v, &st, err, sizeof err), FINGERCAP_OK);
+    for (int j = 0; j < 4; j++) assert_true(st.q_deg[j] == q1[i * 4 + j]);
+    for (int a = 0; a < 3; a++) assert_true(st.tip_mm[a] == tip[i * 3 + a]);
+    assert_true(conv[i]);
+  }
+  /* refusals */
+  assert_int_equal(fingercap_solve_many(c, NULL, NULL, N, 5, w, 1, q1, NULL, NULL, err, sizeof err),
+                   FINGERCAP_EBADINPUT);
+  assert_non_null(strstr(err, "has 6 tendons"));
+  w[3 * NT + FC_ED] = -1;
+  assert_int_equal(fingercap_solve_many(c, NULL, NULL, N, NT, w, 1, q1, NULL, NULL, err, sizeof err),
+                   FINGERCAP_EBADINPUT);
+  assert_non_null(strstr(err, "row 3, tendon ED"));
+  assert_int_equal(fingercap_solve_many(c, NULL, "/etc/passwd", 1, NT, w, 1, q1, NULL, NULL, err, sizeof err),
+                   FINGERCAP_EBADINPUT);
+  assert_int_equal(fingercap_solve_many(c, "nosuchmodel", NULL, 1, NT, w, 1, q1, NULL, NULL, err, sizeof err),
+                   FINGERCAP_EBADINPUT);
+  assert_int_equal(fingercap_solve_many(c, NULL, NULL, 1, NT, NULL, 1, q1, NULL, NULL, err, sizeof err),
+                   FINGERCAP_EINVAL);
+  fingercap_close(c);
+}
+
 /* fingercap run takes every file of analysis/, whatever its kind (analysis, design, population, fit,
    timed protocol, sequence), and writes its results (a complete folder, or a table); a file of another
    kind than a command takes is refused with the command that takes it */
@@ -338,11 +391,11 @@ static void test_help_from_tables(void **unused) {
 
 int test_cli_group(int *n) {
   const struct CMUnitTest t[] = {
-      cmocka_unit_test(test_bad_input_exit_2),      cmocka_unit_test(test_over_fmax_flagged),
-      cmocka_unit_test(test_friction_with_values),  cmocka_unit_test(test_api_typed_solve),
-      cmocka_unit_test(test_no_partial_output),     cmocka_unit_test(test_outputs_carry_provenance),
-      cmocka_unit_test(test_reach_thin_set_report), cmocka_unit_test(test_help_from_tables),
-      cmocka_unit_test(test_run_every_example),
+      cmocka_unit_test(test_bad_input_exit_2),         cmocka_unit_test(test_over_fmax_flagged),
+      cmocka_unit_test(test_friction_with_values),     cmocka_unit_test(test_api_typed_solve),
+      cmocka_unit_test(test_api_solve_many),           cmocka_unit_test(test_no_partial_output),
+      cmocka_unit_test(test_outputs_carry_provenance), cmocka_unit_test(test_reach_thin_set_report),
+      cmocka_unit_test(test_help_from_tables),         cmocka_unit_test(test_run_every_example),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("command line", t, setup, teardown);

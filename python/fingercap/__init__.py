@@ -78,6 +78,10 @@ _lib.fingercap_open.restype = ctypes.c_void_p
 _lib.fingercap_open.argtypes = [ctypes.c_char_p, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_ulong]
 _lib.fingercap_close.argtypes = [ctypes.c_void_p]
 _lib.fingercap_free.argtypes = [ctypes.c_void_p]
+_lib.fingercap_solve_many.restype = ctypes.c_int
+_lib.fingercap_solve_many.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_char_p, ctypes.c_int, ctypes.c_int,
+                                      ctypes.c_void_p, ctypes.c_int, ctypes.c_void_p, ctypes.c_void_p, ctypes.c_void_p,
+                                      ctypes.c_char_p, ctypes.c_ulong]
 _lib.fingercap_call.restype = ctypes.c_int
 _lib.fingercap_call.argtypes = [ctypes.c_void_p, ctypes.c_char_p, ctypes.c_int, ctypes.POINTER(ctypes.c_char_p),
                                 ctypes.POINTER(ctypes.c_char_p), ctypes.POINTER(ctypes.c_void_p)]
@@ -468,6 +472,47 @@ class Model:
         if not doc.get("converged", False):
             raise NotConverged("solve did not converge (%s, residual %g): no result is reported" % (doc.get("status"), doc.get("residual", float("nan"))))
         return State(doc)
+
+    def solve_many(self, weights, start=None, threads=1):
+        """many steady states in one call, on threads inside the library (the solver's speed, with
+        no call per solve): weights is an (n, len(self.tendons)) array of hanging weights in N, in
+        the model's tendon order, NaN leaving a tendon soft, or a dict {tendon: n values} (the
+        tendons not named soft); the finger free, from start (a posture name or four angles;
+        None: the model's rest). Returns (q_deg (n, 4): ab, mcp, pip, dip; tip_mm (n, 3), base
+        frame; converged (n,) bools), each row the same numbers as solve(TENDON="weight:W", ...)
+        whatever the number of threads"""
+        if isinstance(weights, dict):
+            unknown = [t for t in weights if t not in self.tendons]
+            if unknown:
+                raise TypeError("solve_many: %s not a tendon of model %s (%s)" % (", ".join(unknown), self.name,
+                                                                                 " ".join(self.tendons)))
+            cols = {t: np.asarray(v, dtype=float).ravel() for t, v in weights.items()}
+            n = max((len(v) for v in cols.values()), default=0)
+            if any(len(v) != n for v in cols.values()):
+                raise ValueError("solve_many: every tendon's weights need the same length")
+            w = np.full((n, len(self.tendons)), np.nan)
+            for t, v in cols.items():
+                w[:, self.tendons.index(t)] = v
+        else:
+            w = np.array(weights, dtype=float, order="C", copy=True)
+            if w.ndim != 2 or w.shape[1] != len(self.tendons):
+                raise ValueError("solve_many: weights must be (n, %d), one column a tendon (%s)" % (
+                    len(self.tendons), " ".join(self.tendons)))
+        if not isinstance(threads, int) or isinstance(threads, bool) or not 1 <= threads <= 256:
+            raise TypeError("threads: expected a whole number 1..256")
+        w = np.ascontiguousarray(w, dtype=float)
+        n = w.shape[0]
+        q = np.zeros((n, 4))
+        tip = np.zeros((n, 3))
+        conv = np.zeros(n, dtype=np.intc)
+        err = ctypes.create_string_buffer(1500)
+        start_arg = _posture(start).encode() if start is not None else None
+        rc = _lib.fingercap_solve_many(_Context.get(), self.name.encode(), start_arg, n, len(self.tendons),
+                                       w.ctypes.data, threads, q.ctypes.data, tip.ctypes.data, conv.ctypes.data,
+                                       err, len(err))
+        if rc not in (0, 3):  # FINGERCAP_OK, FINGERCAP_ENOCONV (the rows say which)
+            raise Error(err.value.decode() or _lib.fingercap_strerror(rc).decode())
+        return q, tip, conv.astype(bool)
 
     def forces(self, posture, contact="pin", which="both", without=None, bounds=None, kenv=None, exact=True):
         """the feasible fingertip force sets at a posture (a name or four angles), in newtons, base

@@ -105,6 +105,40 @@ def test_forces_computes_what_was_asked():
           % (1e3 * best(), 1e3 * best(which="compliant"), 1e3 * best(exact=False)))
 
 
+def test_solve_many_equals_solve():
+    """the batched solve: each row the single solve's angles to the bit, on 1 and 2 threads, as an
+    array or a dict; its throughput beside the single call's"""
+    import time
+    m = fingercap.Model.builtin("human")
+    n = 200
+    w = np.full((n, len(m.tendons)), np.nan)
+    w[:, m.tendons.index("FDP")] = np.linspace(1, 30, n)
+    w[:, m.tendons.index("ED")] = 2.0
+    q1, tip, conv = m.solve_many(w, start="flexed")
+    q2, _, _ = m.solve_many(w, start="flexed", threads=2)
+    assert conv.all() and (q1 == q2).all()
+    q3, _, _ = m.solve_many({"FDP": w[:, 0], "ED": w[:, 2]}, start="flexed")
+    assert (q3 == q1).all()
+    for i in (0, 57, 199):
+        s = m.solve(start="flexed", FDP="weight:%.17g" % w[i, 0], ED="weight:2")
+        assert list(s.angles_deg) == pytest.approx(list(q1[i]), abs=1e-6)  # the JSON's digits; to the bit in C
+    with pytest.raises(ValueError):
+        m.solve_many(np.zeros((3, 5)))
+    with pytest.raises(TypeError):
+        m.solve_many({"XYZ": [1.0]})
+    with pytest.raises(fingercap.Error, match="row 1, tendon FDP"):
+        m.solve_many([[0, 0, 0, 0, 0, 0], [-1, 0, 0, 0, 0, 0]])
+    big = np.tile(w, (50, 1))  # 10^4 rows
+    t0 = time.perf_counter()
+    m.solve_many(big, start="flexed", threads=1)
+    t_many = (time.perf_counter() - t0) / len(big)
+    t0 = time.perf_counter()
+    for i in range(200):
+        m.solve(start="flexed", FDP="weight:%g" % w[i, 0], ED="weight:2")
+    t_one = (time.perf_counter() - t0) / 200
+    print("solve_many %.2f us a row (10^4 rows, 1 thread); solve from Python %.0f us a call" % (1e6 * t_many, 1e6 * t_one))
+
+
 def test_forces_paralysed_equal_cli():
     """the intrinsics paralysed: the same sets as fingercap forces --without, and smaller than the whole finger's"""
     m = fingercap.Model.builtin("human")

@@ -344,3 +344,61 @@ int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const 
   }
   return out->converged ? FINGERCAP_OK : FINGERCAP_ENOCONV;
 }
+
+int fingercap_solve_many(fingercap_ctx *c, const char *model, const char *from, int n, int nt, const double *weights_N,
+                         int threads, double *q_deg, double *tip_mm, int *converged, char *err, unsigned long errsz) {
+  if (!c || n < 0 || nt < 0 || (n > 0 && !weights_N) || threads < 0 || threads > 256) return FINGERCAP_EINVAL;
+  /* the model and the start through the solve call's checks (its one solve is the unloaded finger's) */
+  const char *k[2], *v[2];
+  int na = 0;
+  if (model) {
+    k[na] = "model";
+    v[na++] = model;
+  }
+  if (from) {
+    k[na] = "from";
+    v[na++] = from;
+  }
+  char msg[1400];
+  const fc_model *m = NULL;
+  fc_load base;
+  fc_state st0;
+  int status;
+  if (fc_explore_solve(&c->x, na, k, v, &m, &base, &st0, &status, NULL, msg, sizeof msg)) {
+    if (err && errsz) snprintf(err, errsz, "%s", msg);
+    return FINGERCAP_EBADINPUT;
+  }
+  if (nt != m->nt) {
+    if (err && errsz) snprintf(err, errsz, "nt = %d: model %s has %d tendons", nt, m->name, m->nt);
+    return FINGERCAP_EBADINPUT;
+  }
+  for (long i = 0; i < (long)n * nt; i++) {
+    const double w = weights_N[i];
+    if (!isnan(w) && !(w >= 0 && w <= 1e5)) {
+      if (err && errsz)
+        snprintf(err, errsz, "row %ld, tendon %s: %g N: expected a weight 0..1e5 N, or NAN (soft)", i / (nt ? nt : 1),
+                 m->tname[i % nt], w);
+      return FINGERCAP_EBADINPUT;
+    }
+  }
+  int bad = 0;
+  (void)threads; /* used by the OpenMP pragma only */
+#pragma omp parallel for schedule(dynamic, 16) num_threads(threads > 0 ? threads : 1) reduction(+ : bad)
+  for (int i = 0; i < n; i++) {
+    fc_load ld = base;
+    for (int t = 0; t < nt; t++) {
+      const double w = weights_N[(size_t)i * nt + t];
+      if (!isnan(w)) ld.in[t] = (fc_input){FC_IN_WEIGHT, w};
+    }
+    fc_load_prepare(m, &ld);
+    fc_state st;
+    const int s = fc_solve(m, &ld, 0, &st);
+    if (q_deg)
+      for (int j = 0; j < 4; j++) q_deg[(size_t)i * 4 + j] = st.v[j] * 180 / M_PI;
+    if (tip_mm)
+      for (int a = 0; a < 3; a++) tip_mm[(size_t)i * 3 + a] = st.net.kin.tip[a];
+    if (converged) converged[i] = s == FC_CONVERGED;
+    bad += s != FC_CONVERGED;
+  }
+  return bad ? FINGERCAP_ENOCONV : FINGERCAP_OK;
+}
