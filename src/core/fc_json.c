@@ -4,15 +4,21 @@
 #include <math.h>
 
 void fc_json_escape(FILE *f, const char *s) {
-  for (const unsigned char *p = (const unsigned char *)(s ? s : ""); *p; p++) {
-    if (*p == '"' || *p == '\\') {
+  /* runs of plain characters written at once (a name is written whole), escapes one by one */
+  const unsigned char *p = (const unsigned char *)(s ? s : "");
+  while (*p) {
+    const unsigned char *q = p;
+    while (*q && *q != '"' && *q != '\\' && *q >= 0x20 && *q != 0x7f) q++;
+    if (q > p) fwrite(p, 1, (size_t)(q - p), f);
+    if (!*q) break;
+    if (*q == '"' || *q == '\\') {
       fputc('\\', f);
-      fputc(*p, f);
-    } else if (*p == '\n') fputs("\\n", f);
-    else if (*p == '\t') fputs("\\t", f);
-    else if (*p == '\r') fputs("\\r", f);
-    else if (*p < 0x20 || *p == 0x7f) fprintf(f, "\\u%04x", *p);
-    else fputc(*p, f);
+      fputc(*q, f);
+    } else if (*q == '\n') fputs("\\n", f);
+    else if (*q == '\t') fputs("\\t", f);
+    else if (*q == '\r') fputs("\\r", f);
+    else fprintf(f, "\\u%04x", *q);
+    p = q + 1;
   }
 }
 

@@ -6,6 +6,7 @@
 #include <errno.h>
 #include <math.h>
 #include <stdio.h>
+#include <stdio_ext.h>
 #include <stdlib.h>
 #include <string.h>
 
@@ -165,6 +166,7 @@ static FILE *mem_open(mem *b) {
   b->buf = NULL;
   b->len = 0;
   b->f = open_memstream(&b->buf, &b->len);
+  if (b->f) __fsetlocking(b->f, FSETLOCKING_BYCALLER); /* one thread writes it: no lock a character */
   return b->f;
 }
 
@@ -595,9 +597,12 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
   if (ld.contact) vec9(j, "force_base_N", st.f_base);
   else fc_json_null(j, "force_base_N");
   fc_json_arr(j, "elements");
+  double paths[FC_MAXE][24][3];
+  int npath[FC_MAXE];
+  fc_render_paths(m, o, paths, npath);
   for (int e = 0; e < m->ne; e++) {
-    double pts[24][3];
-    int np = fc_render_path(m, o, e, pts);
+    double(*pts)[3] = paths[e];
+    int np = npath[e];
     fc_json_obj(j, NULL);
     fc_json_str(j, "name", m->el[e].name);
     const char *tendon = NULL; /* the tendon whose input this element is, for the page's labels */

@@ -222,6 +222,14 @@ int fc_render_path(const fc_model *m, const fc_netout *o, int k, double pts[][3]
   return path_with(m, o, &c, &L, k, pts);
 }
 
+void fc_render_paths(const fc_model *m, const fc_netout *o, double (*pts)[24][3], int *np) {
+  chain c;
+  layout L;
+  chain_make(&o->kin, &c);
+  layout_make(m, o, &L);
+  for (int k = 0; k < m->ne; k++) np[k] = path_with(m, o, &c, &L, k, pts[k]);
+}
+
 void fc_render_bare(const fc_model *m, const double q[FC_NJ], fc_netout *o) {
   fc_load ld;
   fc_load_init(m, &ld);

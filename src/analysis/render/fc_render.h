@@ -36,5 +36,7 @@ void fc_render_bare(const fc_model *m, const double q[FC_NJ], fc_netout *o);
 
 /* the schematic path of element k: up to 24 points (base frame, mm); returns the count */
 int fc_render_path(const fc_model *m, const fc_netout *o, int k, double pts[][3]);
+/* every element's path at once (the layout made once): pts[e], np[e] points for e < m->ne */
+void fc_render_paths(const fc_model *m, const fc_netout *o, double (*pts)[24][3], int *np);
 
 #endif
