@@ -5,8 +5,11 @@
 
 #include "fc_io.h"
 #include "fc_json.h"
+#include "fc_num.h"
 
 #include <dirent.h>
+#include <math.h>
+#include <stdint.h>
 #include <signal.h>
 #include <sys/stat.h>
 #include <sys/types.h>
@@ -303,6 +306,74 @@ static void test_json_writer(void **unused) {
   fclose(f);
   assert_string_equal(buf, "{\"x\": 1,\n \"y\": {\"z\": 2, \"w\": 3}}\n");
   free(buf);
+}
+
+/* the number formatter is printf's "%.*g" and "%.*f" byte for byte: random bit patterns, dyadic values,
+   decimal ones, exact ties (d.5 times a power of ten: glibc rounds them to even), powers of ten
+   and their neighbours, the fast path's range edges, for every precision 0..12 */
+static uint64_t num_rng = 88172645463325252ULL;
+static uint64_t num_rnd(void) {
+  num_rng ^= num_rng << 13;
+  num_rng ^= num_rng >> 7;
+  num_rng ^= num_rng << 17;
+  return num_rng;
+}
+static void test_num_matches_printf(void **unused) {
+  (void)unused;
+  long n = 0, bad = 0;
+  char a[64], b[64];
+  double edges[] = {0,           -0.0,        1,           0.5,    0.125,   0.25, 2.5,
+                    123456789.5, 123456788.5, 999999999.5, 1e-10,  9.9e-11, 1e15, 999999999999999.9,
+                    0.0001,      0.00001,     9.9999e-5,   123456, 1e6,     1e9,  1e10,
+                    0.1,         0.2,         1.0 / 3,     -7.25,  99999.95};
+  for (int i = 0; i < 150000 + (int)(sizeof edges / sizeof *edges); i++) {
+    double v;
+    const int kind = i % 5;
+    if (i >= 150000) v = edges[i - 150000];
+    else if (kind == 0) {
+      uint64_t r = num_rnd();
+      memcpy(&v, &r, sizeof v);
+      if (!isfinite(v)) continue;
+    } else if (kind == 1) v = ldexp((double)(num_rnd() >> 11), -(int)(num_rnd() % 80)) * (num_rnd() & 1 ? 1 : -1);
+    else if (kind == 2) v = (double)(num_rnd() % 2000000000) / 1000.0;
+    else if (kind == 3) v = pow(10.0, (double)((int)(num_rnd() % 30) - 12)) * (1 + (double)(num_rnd() % 1000) / 1000.0);
+    else v = ((double)(num_rnd() % 1000000000) + 0.5) * pow(10.0, (double)((int)(num_rnd() % 20) - 10));
+    for (int d = 0; d < 3; d++) {
+      const double w = d == 0 ? v : nextafter(v, d == 1 ? 1e300 : -1e300);
+      for (int p = 0; p <= 12; p++) {
+        fc_num_g(a, sizeof a, w, p);
+        snprintf(b, sizeof b, "%.*g", p ? p : 1, w);
+        if (strcmp(a, b)) {
+          if (bad < 10) fprintf(stderr, "    %.17g at %d: %s, printf %s\n", w, p, a, b);
+          bad++;
+        }
+        n++;
+        if (p > 9) continue;
+        fc_num_f(a, sizeof a, w, p); /* and as %.Nf */
+        snprintf(b, sizeof b, "%.*f", p, w);
+        if (strcmp(a, b)) {
+          if (bad < 10) fprintf(stderr, "    %.17g as %%.%df: %s, printf %s\n", w, p, a, b);
+          bad++;
+        }
+        n++;
+      }
+    }
+  }
+  fprintf(stderr, "    %ld numbers compared with printf, %ld differ\n", n, bad);
+  assert_int_equal(bad, 0);
+  assert_int_equal(fc_num_g_format("%.9g"), 9);
+  assert_int_equal(fc_num_g_format("%g"), 6);
+  assert_int_equal(fc_num_g_format("%.4f"), -1);
+  assert_int_equal(fc_num_g_format("%.9gx"), -1);
+  char *mb = NULL;
+  size_t ml = 0;
+  FILE *mf = open_memstream(&mb, &ml);
+  fc_num_put(mf, "%.6f", -0.0000004);
+  fc_num_put(mf, " %.9g", 123456789.5);
+  fc_num_put(mf, " %5.2f", 3.14159); /* another format: fprintf's */
+  fclose(mf);
+  assert_string_equal(mb, "-0.000000 123456790  3.14");
+  free(mb);
 }
 
 /* ------------------------------------------------------------ the bad-input matrix */
@@ -604,10 +675,15 @@ static void test_bad_input_matrix(void **unused) {
 
 int test_io_group(int *n) {
   const struct CMUnitTest t[] = {
-      cmocka_unit_test(test_json_writer),          cmocka_unit_test(test_tables_have_no_nonfinite),
-      cmocka_unit_test(test_interrupted_runs),     cmocka_unit_test(test_ignored_sigint),
-      cmocka_unit_test(test_signals_end_promptly), cmocka_unit_test(test_progress_bars_named),
-      cmocka_unit_test(test_bad_input_matrix),     cmocka_unit_test(test_full_disk),
+      cmocka_unit_test(test_json_writer),
+      cmocka_unit_test(test_tables_have_no_nonfinite),
+      cmocka_unit_test(test_interrupted_runs),
+      cmocka_unit_test(test_ignored_sigint),
+      cmocka_unit_test(test_signals_end_promptly),
+      cmocka_unit_test(test_progress_bars_named),
+      cmocka_unit_test(test_num_matches_printf),
+      cmocka_unit_test(test_bad_input_matrix),
+      cmocka_unit_test(test_full_disk),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("outputs: tables, JSON, interrupted runs", t, setup, teardown);

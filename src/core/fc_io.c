@@ -8,6 +8,7 @@
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdio.h>
+#include <stdio_ext.h>
 #include <stdlib.h>
 #include <string.h>
 #include <strings.h>
@@ -114,6 +115,10 @@ int fc_out_open(fc_out *o, const char *path) {
   snprintf(o->tmp, sizeof o->tmp, "%s.tmp%ld", path, (long)getpid());
   o->f = fopen(o->tmp, "w");
   if (!o->f) return -1;
+  /* one thread writes a result (its writer, after the computing): no lock taken a character, and a
+     larger buffer for tables of a million rows */
+  __fsetlocking(o->f, FSETLOCKING_BYCALLER);
+  setvbuf(o->f, NULL, _IOFBF, 1 << 16);
   slot_take(open_list, MAXOPEN, o);
   return 0;
 }

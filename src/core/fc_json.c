@@ -3,6 +3,8 @@
 
 #include <math.h>
 
+#include "fc_num.h"
+
 void fc_json_escape(FILE *f, const char *s) {
   /* runs of plain characters written at once (a name is written whole), escapes one by one */
   const unsigned char *p = (const unsigned char *)(s ? s : "");
@@ -64,8 +66,17 @@ void fc_json_num(fc_json *j, const char *key, double v) { fc_json_numf(j, key, "
 
 void fc_json_numf(fc_json *j, const char *key, const char *fmt, double v) {
   lead(j, key);
-  if (isfinite(v)) fprintf(j->f, fmt, v);
-  else fputs("null", j->f);
+  if (!isfinite(v)) {
+    fputs("null", j->f);
+    return;
+  }
+  const int p = fc_num_g_format(fmt); /* %g and %.Ng without printf (the same bytes, fc_num.h) */
+  if (p < 0) {
+    fprintf(j->f, fmt, v);
+    return;
+  }
+  char b[64];
+  fwrite(b, 1, (size_t)fc_num_g(b, sizeof b, v, p), j->f);
 }
 
 void fc_json_int(fc_json *j, const char *key, long v) {

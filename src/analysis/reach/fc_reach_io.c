@@ -13,6 +13,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "fc_io.h"
+#include "fc_num.h"
 #include "fc_sets.h"
 #include "fc_render.h"
 #include "fc_plot.h"
@@ -57,10 +58,20 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, cons
   for (int t = 0; t < m->nt; t++) fprintf(o.f, "%s_%s,", m->tname[t], r->excursion ? "mm" : "N");
   fprintf(o.f, "ab_deg,mcp_deg,pip_deg,dip_deg,tip_x_mm,tip_y_mm,tip_z_mm,converged\n");
   for (int i = 0; i < r->n; i++) {
-    for (int t = 0; t < m->nt; t++) fprintf(o.f, "%.6f,", r->in[FC_NT * i + t]);
-    for (int j = 0; j < FC_NJ; j++) fprintf(o.f, "%.6f,", r->q[FC_NJ * i + j] * D);
-    fprintf(o.f, "%.5f,%.5f,%.5f,%d\n", r->tip[3 * i], r->tip[3 * i + 1], r->tip[3 * i + 2],
-            r->status[i] == FC_CONVERGED);
+    /* the numbers without printf (fc_num: the same bytes), a million rows being common */
+    for (int t = 0; t < m->nt; t++) {
+      fc_num_put(o.f, "%.6f", r->in[FC_NT * i + t]);
+      fputc(',', o.f);
+    }
+    for (int j = 0; j < FC_NJ; j++) {
+      fc_num_put(o.f, "%.6f", r->q[FC_NJ * i + j] * D);
+      fputc(',', o.f);
+    }
+    for (int a = 0; a < 3; a++) {
+      fc_num_put(o.f, "%.5f", r->tip[3 * i + a]);
+      fputc(',', o.f);
+    }
+    fprintf(o.f, "%d\n", r->status[i] == FC_CONVERGED);
   }
   if (fc_out_commit(&o)) goto bad;
   // plots: (PIP, DIP), (MCP, PIP), (ab, MCP), fingertip sagittal
