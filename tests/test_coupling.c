@@ -2,6 +2,8 @@
  * population of perturbed ones. */
 #include "fc_test.h"
 
+#include "fc_io.h"
+
 #include <sys/stat.h>
 #include <sys/wait.h>
 #include <unistd.h>
@@ -143,9 +145,41 @@ static void test_coupling_nominal_and_population(void **unused) {
   fc_coupling_free(&c);
 }
 
+/* a coupling whose caller has gone (the probe says so from its third question) stops between
+   fingers and says why, rather than tracing the rest; without a probe it runs whole */
+static int probe_calls;
+static int gone_after_two(void *arg) {
+  (void)arg;
+  return ++probe_calls > 2;
+}
+static void test_coupling_cancelled(void **unused) {
+  (void)unused;
+  fc_coupling c;
+  char err[400];
+  const fc_coupling_opts o = {.fingers = 40,
+                              .pert = {0},
+                              .pull_fdp = 12,
+                              .pull_ed = 6,
+                              .steps = 30,
+                              .seed = 3,
+                              .threads = 1,
+                              .reach_samples = 0};
+  probe_calls = 0;
+  fc_cancel_set(gone_after_two, NULL);
+  int rc = fc_coupling_run(&M, &o, &c, err, sizeof err);
+  fc_cancel_set(NULL, NULL);
+  assert_int_not_equal(rc, 0);
+  assert_non_null(strstr(err, "cancelled"));
+  int traced = 0;
+  for (int i = 0; i < c.nf; i++) traced += c.ok[i] == 1;
+  assert_true(traced <= 2);
+  fc_coupling_free(&c);
+}
+
 int test_coupling_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_coupling_nominal_and_population),
+      cmocka_unit_test(test_coupling_cancelled),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("coupling", t, setup, teardown);

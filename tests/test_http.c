@@ -14,6 +14,7 @@
 #include <unistd.h>
 
 #include "fc_explore.h"
+#include "fc_io.h"
 #include "fc_http.h"
 #include "fingercap.h"
 
@@ -94,10 +95,23 @@ static void test_ws_frames_and_queries(void **u) {
 }
 
 /* the handler: echoes the path and its arguments; /api/slow takes 50 ms */
+static double wait_s;
+static int wait_cancelled, wait_done;
+
 static void echo(void *cls, const char *method, const char *path, int n, const char *const *k, const char *const *v,
                  fc_http_reply *out) {
   (void)cls;
   if (!strcmp(path, "/api/slow")) usleep(50000);
+  if (!strcmp(path, "/api/wait")) { /* a long call that asks whether to go on: up to 5 s */
+    struct timespec t0, t1;
+    clock_gettime(CLOCK_MONOTONIC, &t0);
+    int cancelled = 0;
+    for (int i = 0; i < 5000 && !(cancelled = fc_cancel_requested()); i++) usleep(1000);
+    clock_gettime(CLOCK_MONOTONIC, &t1);
+    wait_s = (double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec);
+    wait_cancelled = cancelled;
+    __atomic_store_n(&wait_done, 1, __ATOMIC_SEQ_CST);
+  }
   if (!strcmp(path, "/api/missing")) {
     fc_http_error(out, 404, "no such call");
     return;
@@ -261,6 +275,48 @@ static void test_ws_live_server(void **u) {
   fc_http_stop(srv);
   assert_true(server_frame(s, buf, sizeof buf) < 0 || recv(s, buf, 1, 0) <= 0);
   close(s);
+}
+
+/* the client's side of the wait call for 100 ms, then gone: the call learns it (fc_cancel_requested)
+   and stops at once, over the WebSocket and over a plain request alike */
+static void test_work_cancelled_when_client_leaves(void **u) {
+  (void)u;
+  char err[300], head[2000];
+  fc_http *srv = fc_http_start("127.0.0.1", 0, echo, NULL, err, sizeof err);
+  assert_non_null(srv);
+  const int port = fc_http_port(srv);
+  char origin[64];
+  snprintf(origin, sizeof origin, "http://127.0.0.1:%d", port);
+  for (int ws = 1; ws >= 0; ws--) {
+    __atomic_store_n(&wait_done, 0, __ATOMIC_SEQ_CST);
+    int s = dial(port);
+    if (ws) {
+      assert_int_equal(handshake(s, port, "/api/ws", origin, "13", head, sizeof head), 101);
+      say(s, 1, 1, "1 /api/wait");
+    } else {
+      char q[200];
+      snprintf(q, sizeof q, "GET /api/wait HTTP/1.1\r\nHost: 127.0.0.1:%d\r\n\r\n", port);
+      assert_int_equal(send(s, q, strlen(q), 0), (ssize_t)strlen(q));
+    }
+    usleep(100000);
+    close(s);
+    for (int i = 0; i < 6000 && !__atomic_load_n(&wait_done, __ATOMIC_SEQ_CST); i++) usleep(1000);
+    assert_int_equal(__atomic_load_n(&wait_done, __ATOMIC_SEQ_CST), 1);
+    if (!wait_cancelled || wait_s > 1.0)
+      fail_msg("%s: the call went on for %.2f s after its client left (cancelled %d)", ws ? "WebSocket" : "plain GET",
+               wait_s, wait_cancelled);
+  }
+  /* a client that stays gets its whole answer: not cancelled */
+  __atomic_store_n(&wait_done, 0, __ATOMIC_SEQ_CST);
+  fc_cancel_set(NULL, NULL);
+  int s = dial(port);
+  assert_int_equal(handshake(s, port, "/api/ws", origin, "13", head, sizeof head), 101);
+  say(s, 1, 1, "2 /api/slow");
+  char buf[4096];
+  assert_int_equal(server_frame(s, buf, sizeof buf), 1);
+  assert_string_equal(buf, "2 200 GET /api/slow");
+  close(s);
+  fc_http_stop(srv);
 }
 
 /* a plain GET on a fresh connection: its status, and the time to its answer in ms */
@@ -533,10 +589,13 @@ static void test_same_palmar_everywhere(void **u) {
 }
 
 int test_http_group(int *n) {
-  const struct CMUnitTest t[] = {
-      cmocka_unit_test(test_ws_frames_and_queries),  cmocka_unit_test(test_ws_live_server),
-      cmocka_unit_test(test_server_limits),          cmocka_unit_test(test_memory_after_expensive_calls),
-      cmocka_unit_test(test_explorer_opens_no_file), cmocka_unit_test(test_same_palmar_everywhere)};
+  const struct CMUnitTest t[] = {cmocka_unit_test(test_ws_frames_and_queries),
+                                 cmocka_unit_test(test_ws_live_server),
+                                 cmocka_unit_test(test_server_limits),
+                                 cmocka_unit_test(test_work_cancelled_when_client_leaves),
+                                 cmocka_unit_test(test_memory_after_expensive_calls),
+                                 cmocka_unit_test(test_explorer_opens_no_file),
+                                 cmocka_unit_test(test_same_palmar_everywhere)};
   *n = FC_N(t);
   return cmocka_run_group_tests_name("http", t, NULL, NULL);
 }

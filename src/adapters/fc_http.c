@@ -1,6 +1,8 @@
 /* fc_http.c: libmicrohttpd behind fc_http.h. */
+#define _GNU_SOURCE /* POLLRDHUP: a client that closed its side */
 #include "fc_http.h"
 
+#include "fc_io.h"
 #include "fc_json.h"
 
 #include <arpa/inet.h>
@@ -9,6 +11,7 @@
 #include <fcntl.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
+#include <poll.h>
 #include <pthread.h>
 #include <signal.h>
 #include <stdint.h>
@@ -113,13 +116,23 @@ struct fc_http {
   double ws_idle; /* seconds */
 };
 
-/* the handler, and afterwards, when the call was long (a large coupling or reach), the heap's
-   free pages given back to the system, so that the server's memory returns near its baseline */
-static void call(fc_http_handler h, void *cls, const char *method, const char *path, int n, const char *const *k,
-                 const char *const *v, fc_http_reply *r) {
+/* has the client of socket fd gone (closed its side, or the connection broken)? */
+static int client_gone(void *arg) {
+  struct pollfd p = {(int)(intptr_t)arg, POLLRDHUP, 0};
+  return poll(&p, 1, 0) > 0 && (p.revents & (POLLRDHUP | POLLHUP | POLLERR | POLLNVAL));
+}
+
+/* the handler (its work cancelled if the client of socket fd, when fd >= 0, goes away meanwhile:
+   fc_cancel_requested), and afterwards, when the call was long (a large coupling or reach), the
+   heap's free pages given back to the system, so that the server's memory returns near its
+   baseline */
+static void call(fc_http_handler h, void *cls, int fd, const char *method, const char *path, int n,
+                 const char *const *k, const char *const *v, fc_http_reply *r) {
   struct timespec t0, t1;
   clock_gettime(CLOCK_MONOTONIC, &t0);
+  if (fd >= 0) fc_cancel_set(client_gone, (void *)(intptr_t)fd);
   h(cls, method, path, n, k, v, r);
+  fc_cancel_set(NULL, NULL);
   clock_gettime(CLOCK_MONOTONIC, &t1);
   if ((double)(t1.tv_sec - t0.tv_sec) + 1e-9 * (double)(t1.tv_nsec - t0.tv_nsec) > 0.02) malloc_trim(0);
 }
@@ -312,7 +325,12 @@ static void ws_close(MHD_socket sock, int code, const char *why) {
   ws_send(sock, 8, b, n + 2);
 }
 
+static void ws_call_fd(fc_http_handler h, void *cls, int fd, char *msg, char **reply, size_t *rlen);
 void fc_ws_call(fc_http_handler h, void *cls, char *msg, char **reply, size_t *rlen) {
+  ws_call_fd(h, cls, -1, msg, reply, rlen);
+}
+
+static void ws_call_fd(fc_http_handler h, void *cls, int fd, char *msg, char **reply, size_t *rlen) {
   /* "ID PATH[?QUERY]": the reply "ID STATUS BODY" */
   char *sp = strchr(msg, ' ');
   size_t il = sp ? (size_t)(sp - msg) : 0;
@@ -330,7 +348,7 @@ void fc_ws_call(fc_http_handler h, void *cls, char *msg, char **reply, size_t *r
     int n = fc_http_split_query(q, k, v, FC_HTTP_MAXARGS);
     if (strncmp(path, "/api/", 5)) fc_http_error(&r, 400, "only the /api/ calls are answered over the socket");
     else if (n < 0) too_many_args(&r);
-    else call(h, cls, "GET", path, n, k, v, &r);
+    else call(h, cls, fd, "GET", path, n, k, v, &r);
   }
   char head[48];
   int hl = snprintf(head, sizeof head, "%s %d ", id, r.status);
@@ -418,7 +436,7 @@ static void *ws_run(void *u) {
           ws_close(w->sock, 1007, "a NUL byte in a text message");
           break;
         }
-        fc_ws_call(w->s->h, w->s->cls, msg, &rep, &rl);
+        ws_call_fd(w->s->h, w->s->cls, (int)w->sock, msg, &rep, &rl);
         ok = rep && ws_send(w->sock, 1, rep, rl) == 0;
         free(rep);
         mlen = 0;
@@ -608,7 +626,8 @@ static enum MHD_Result on_request(void *cls, struct MHD_Connection *c, const cha
     too_many_args(&r);
     return send_reply(c, &r);
   }
-  call(s->h, s->cls, method, url, a.n, a.k, a.v, &r);
+  const union MHD_ConnectionInfo *ci = MHD_get_connection_info(c, MHD_CONNECTION_INFO_CONNECTION_FD);
+  call(s->h, s->cls, ci ? (int)ci->connect_fd : -1, method, url, a.n, a.k, a.v, &r);
   return send_reply(c, &r);
 }
 

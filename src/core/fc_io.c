@@ -498,3 +498,18 @@ static void progress_draw(const char *what, long done, long total) {
   progress_drawn = held;
   fflush(stderr);
 }
+
+static _Thread_local int (*cancel_probe)(void *);
+static _Thread_local void *cancel_arg;
+static _Thread_local int cancel_seen;
+
+void fc_cancel_set(int (*probe)(void *), void *arg) {
+  cancel_probe = probe;
+  cancel_arg = arg;
+  cancel_seen = 0;
+}
+
+int fc_cancel_requested(void) {
+  if (!cancel_seen && cancel_probe) cancel_seen = cancel_probe(cancel_arg) != 0;
+  return cancel_seen;
+}

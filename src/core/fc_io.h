@@ -90,6 +90,12 @@ void fc_progress_release(void);
 /* what a long run does after its bar reached its end ("reach: writing the tables and figures"), on a
    line of its own, so that it is never silent at 100 % */
 void fc_progress_note(const char *what);
+
+/* a long computation cancelled when whoever asked for it has gone: a probe set for the calling
+   thread (the explorer's server: has the client closed its connection?), which loops ask between
+   their items; 1 (and from then on) when the work is to stop, 0 without a probe */
+void fc_cancel_set(int (*probe)(void *), void *arg);
+int fc_cancel_requested(void);
 /* remove a folder and everything in it (0, or -1) */
 int fc_remove_tree(const char *path);
 

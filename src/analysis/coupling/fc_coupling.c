@@ -191,7 +191,7 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
   gsl_rng_free(rng);
 #pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
   for (int i = 0; i < nf; i++) {
-    if (c->ok[i] < 0) {
+    if (c->ok[i] < 0 || fc_cancel_requested()) { /* a finger that failed, or the caller gone */
       c->ok[i] = 0;
       continue;
     }
@@ -200,6 +200,10 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
   }
   for (int i = 0; i < nf; i++) fc_model_free(&pop[i]);
   free(pop);
+  if (fc_cancel_requested()) {
+    snprintf(err, errsz, "cancelled: whoever asked for the coupling has gone");
+    return FC_RC_IO;
+  }
   if (!c->ok[0]) {
     snprintf(err, errsz, "the nominal finger's flexion-extension protocol did not converge");
     return FC_RC_NOCONV;
