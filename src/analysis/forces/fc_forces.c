@@ -831,6 +831,21 @@ int fc_forces_exact_strict(const fc_model *m, const fc_forces_opts *o_in, int k,
   return fc_static_best(m, oo.q, oo.tlo, oo.thi, tau_p, &g, val, t, NULL, NULL, NULL, NULL);
 }
 
+/* sr, every slack pattern the box reaches whatever the torque balance, searched the first time it
+   is needed: 0, or -1 with both sets freed and the message */
+static int sr_ready(const fc_model *m, const fc_forces_opts *o, const double tau_p[FC_NJ], fc_static_set *ss,
+                    fc_static_set *sr, int *have, char *err, size_t errsz) {
+  if (*have) return 0;
+  if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 1, sr)) {
+    fc_static_free(ss);
+    fc_static_free(sr);
+    snprintf(err, errsz, "the slack-pattern search of the static set failed");
+    return -1;
+  }
+  *have = 1;
+  return 0;
+}
+
 int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, char *err, size_t errsz) {
   memset(r, 0, sizeof *r);
   fc_forces_opts oo = *o_in;
@@ -868,15 +883,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
       memset(&sr, 0, sizeof sr);
       int have_sr = 0;
       for (int k = 0; k < 6; k++) {
-        if (!have_sr && abt > 0) {
-          if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 1, &sr)) {
-            fc_static_free(&ss);
-            fc_static_free(&sr);
-            snprintf(err, errsz, "the slack-pattern search of the static set failed");
-            return -1;
-          }
-          have_sr = 1;
-        }
+        if (abt > 0 && sr_ready(m, o, tau_p, &ss, &sr, &have_sr, err, errsz)) return -1;
         double d[3];
         unsigned pat = 0;
         fc_kin_strict_direction(r->R, k, d);
@@ -903,15 +910,7 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
         }
         if (st == 0) fc_static_pattern_text(m, use, pat, r->exact_slack[k], sizeof r->exact_slack[k]);
         else {
-          if (!have_sr) {
-            if (fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 1, &sr)) {
-              fc_static_free(&ss);
-              fc_static_free(&sr);
-              snprintf(err, errsz, "the slack-pattern search of the static set failed");
-              return -1;
-            }
-            have_sr = 1;
-          }
+          if (sr_ready(m, o, tau_p, &ss, &sr, &have_sr, err, errsz)) return -1;
           strict_why(m, r, &sr, d, abt, r->exact_why[k], sizeof r->exact_why[k]);
         }
       }
