@@ -221,8 +221,6 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
     static const fc_cmd cmd = {"fuzz", "[OPTION]...", "the options", "words", ""};
     const char *pos[8];
     int npos = 0;
-    FILE *keep = stdout;
-    (void)keep;
     said(target, fc_opts_parse(&cmd, argc, argv, 1, opts, pos, 8, &npos, &j, no_report), "refused");
     return;
   }
