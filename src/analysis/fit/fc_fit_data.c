@@ -1029,6 +1029,17 @@ int fc_fit_load_all(const char *path, const char *model, fc_fitspec *s, fc_model
     snprintf(err, errsz, "%s: the data files hold no rows", path);
     goto bad_model;
   }
+  if (s->cv_kfold > 0) { /* K folds of the fitted conditions: no more folds than conditions */
+    int nfit = 0;
+    for (int i = 0; i < s->nrow; i++) nfit += !s->set[s->row[i].set].test;
+    if (s->cv_kfold > nfit) {
+      snprintf(err, errsz,
+               "%s:%d: [fit] cv = folds:%d: the fit has %d conditions (rows) to fit, so at most folds:%d (or cv = "
+               "conditions)",
+               path, s->cv_line, s->cv_kfold, nfit, nfit);
+      goto bad_model;
+    }
+  }
   if (s->global_evals < 0) s->global_evals = 60 * s->npar;
   if (s->polish_evals < 0) s->polish_evals = 200 * s->npar;
   // the next experiment's postures: named, or the distinct postures of the force data

@@ -941,14 +941,27 @@ fc_rc fc_fit_job(const char *file, const char *model, const char *topos, const c
   char tlist[16][512];
   int nt = 0;
   if (topos) {
-    char buf[4096];
-    snprintf(buf, sizeof buf, "%s", topos);
-    for (char *tok = strtok(buf, ","); tok; tok = strtok(NULL, ",")) {
+    /* a comma-separated list: no empty item, no model twice */
+    for (const char *p = topos;;) {
+      const size_t len = strcspn(p, ",");
       if (nt == 16) {
         snprintf(err, errsz, "--topologies: at most 16 models");
         return FC_RC_BADINPUT;
       }
-      snprintf(tlist[nt++], sizeof tlist[0], "%s", tok);
+      if (len == 0 || len >= sizeof tlist[0]) {
+        snprintf(err, errsz, "--topologies %s: an empty item (or a name too long); expected M1,M2,...", topos);
+        return FC_RC_BADINPUT;
+      }
+      memcpy(tlist[nt], p, len);
+      tlist[nt][len] = 0;
+      for (int i = 0; i < nt; i++)
+        if (!strcmp(tlist[i], tlist[nt])) {
+          snprintf(err, errsz, "--topologies %s: %s is named twice", topos, tlist[nt]);
+          return FC_RC_BADINPUT;
+        }
+      nt++;
+      if (!p[len]) break;
+      p += len + 1;
     }
     if (nt < 2) {
       snprintf(err, errsz, "--topologies %s: name at least two models to rank", topos);
