@@ -67,7 +67,7 @@ const char *const fc_fit_dkind_name[FC_NDKIND] = {"tipforce", "angles", "tension
 typedef struct {
   char posture[256], start[256], from[256], to[256], frame[64], without[128], skip[256], alias[256];
   double sd; /* default uncertainty (NAN: none) */
-  int line_posture, line_frame, line_from, line_to, line_alias;
+  int line_posture, line_frame, line_from, line_to, line_alias, line_skip;
 } setkeys;
 
 typedef struct {
@@ -183,7 +183,7 @@ const fc_key fc_fit_data_keys[] = {
     {"frame", NULL, FC_KEY_STR, KS_(frame), 0, 0, NULL, NULL, NULL, "the measured axes in the base frame (+x,+y,+z)",
      "the data's frame", 2, K_(line_frame)},
     {"without", NULL, FC_KEY_STR, KS_(without), 0, 0, NULL, NULL, NULL, "tendon names", "tendons taken out", 2, 0},
-    {"skip", NULL, FC_KEY_STR, KS_(skip), 0, 0, NULL, NULL, NULL, "columns", "columns not read", 2, 0},
+    {"skip", NULL, FC_KEY_STR, KS_(skip), 0, 0, NULL, NULL, NULL, "columns", "columns not read", 2, K_(line_skip)},
     {"alias", NULL, FC_KEY_STR, KS_(alias), 0, 0, NULL, NULL, NULL, "COLUMN=NAME pairs",
      "the data's names for the model's", 2, K_(line_alias)},
     {"sd", NULL, FC_KEY_NUM, K_(sd), 0, 1e-300, 1e300, NULL, NULL, NULL, "an uncertainty > 0 in the data's unit",
@@ -506,7 +506,7 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
       return -1;
     }
   }
-  char line[2048];
+  char line[2048], skipped[512] = ""; /* the skip items' rows met, for a skip that names none */
   int ln = 0, have_head = 0, rc = -1;
   csvhead h = {0};
   while (fgets(line, sizeof line, f)) {
@@ -586,7 +586,18 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
     int ci = col_index(&h, "tendon");
     if (ci < 0) ci = col_index(&h, "direction");
     if (ci < 0) ci = col_index(&h, "quantity");
-    if (K->skip[0] && ci >= 0 && in_list(K->skip, cells[ci])) continue;
+    if (K->skip[0] && ci < 0) {
+      snprintf(err, errsz, "%s:%d: [data %s] skip = %s: %s has no tendon, direction or quantity column to skip by",
+               s->path, K->line_skip, d->name, K->skip, path);
+      goto out;
+    }
+    if (K->skip[0] && in_list(K->skip, cells[ci])) {
+      if (strlen(skipped) + strlen(cells[ci]) + 2 < sizeof skipped) {
+        strcat(skipped, cells[ci]);
+        strcat(skipped, ",");
+      }
+      continue;
+    }
     fc_fitrow *rows = realloc(s->row, sizeof *rows * (size_t)(s->nrow + 1));
     if (!rows) {
       snprintf(err, errsz, "out of memory");
@@ -872,6 +883,21 @@ static int read_set(const fc_model *m, fc_fitspec *s, int k, const setkeys *K, c
   if (!have_head) {
     snprintf(err, errsz, "%s: no header line (every line is a comment or blank)", path);
     goto out;
+  }
+  if (K->skip[0]) { /* every item of skip names a row: a misspelt one would skip nothing, silently */
+    char buf[256], *save = NULL;
+    snprintf(buf, sizeof buf, "%s", K->skip);
+    for (char *tok = strtok_r(buf, ", ", &save); tok; tok = strtok_r(NULL, ", ", &save)) {
+      char want[80];
+      snprintf(want, sizeof want, ",%.70s,", tok);
+      char have[520];
+      snprintf(have, sizeof have, ",%s", skipped);
+      if (!strstr(have, want)) {
+        snprintf(err, errsz, "%s:%d: [data %s] skip = %s: %s names no row of %s", s->path, K->line_skip, d->name,
+                 K->skip, tok, path);
+        goto out;
+      }
+    }
   }
   rc = 0;
 out:

@@ -251,6 +251,14 @@ static int handler(void *u, const char *sec, const char *name, const char *val) 
     if (fc_ini_number(val, &x) || !(x > -1 && x < 1))
       return pfail(L, sec, name, val, "expected a rank correlation strictly between -1 and 1");
     if (L->ncorr == 64) return pfail(L, sec, name, val, "at most 64 correlations");
+    for (int i = 0; i < L->ncorr; i++) /* a pair once, in either order (the later would win silently) */
+      if ((!strcmp(L->corr_a[i], a) && !strcmp(L->corr_b[i], b)) ||
+          (!strcmp(L->corr_a[i], b) && !strcmp(L->corr_b[i], a))) {
+        char why[200];
+        snprintf(why, sizeof why, "the pair %s, %s is given a second time (first at line %d); each pair once", a, b,
+                 L->corr_line[i]);
+        return pfail(L, sec, name, val, why);
+      }
     snprintf(L->corr_a[L->ncorr], 64, "%s", a);
     snprintf(L->corr_b[L->ncorr], 64, "%s", b);
     L->corr_v[L->ncorr] = x;
