@@ -48,10 +48,10 @@ PKGS    := gsl inih plplot libpng nlopt libmicrohttpd nettle
 LINKPKGS := gsl inih libpng nlopt nettle
 LDLIBS  := $(shell pkg-config --libs $(LINKPKGS) 2>/dev/null || echo -lgsl -lgslcblas -linih -lpng16 -lnlopt -lnettle) -lglpk -lgmp -lmpfr -lm -lpthread -ldl
 CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
-MHD_SONAME := $(shell objdump -p $$(pkg-config --variable=libdir libmicrohttpd 2>/dev/null)/libmicrohttpd.so 2>/dev/null | sed -n 's/^ *SONAME *//p')
-MHD_SONAME := $(if $(MHD_SONAME),$(MHD_SONAME),libmicrohttpd.so.12)
-PLPLOT_SONAME := $(shell objdump -p $$(pkg-config --variable=libdir plplot 2>/dev/null)/libplplot.so 2>/dev/null | sed -n 's/^ *SONAME *//p')
-PLPLOT_SONAME := $(if $(PLPLOT_SONAME),$(PLPLOT_SONAME),libplplot.so.17)
+# the soname of package $(1)'s library $(2) (lib$(2).so), or $(3) when it cannot be read
+soname = $(or $(shell objdump -p $$(pkg-config --variable=libdir $(1) 2>/dev/null)/lib$(2).so 2>/dev/null | sed -n 's/^ *SONAME *//p'),$(3))
+MHD_SONAME := $(call soname,libmicrohttpd,microhttpd,libmicrohttpd.so.12)
+PLPLOT_SONAME := $(call soname,plplot,plplot,libplplot.so.17)
 LINK    ?= $(CXX)
 LDFLAGS += $(OPENMP) $(SANFLAGS)
 

@@ -348,7 +348,7 @@ int fingercap_solve(fingercap_ctx *c, int nargs, const char *const *keys, const 
 int fingercap_solve_many(fingercap_ctx *c, const char *model, const char *from, int n, int nt, const double *weights_N,
                          int threads, double *q_deg, double *tip_mm, int *converged, char *err, unsigned long errsz) {
   if (!c || n < 0 || nt < 0 || (n > 0 && !weights_N) || threads < 0 || threads > 256) return FINGERCAP_EINVAL;
-  /* the model and the start through the solve call's checks (its one solve is the unloaded finger's) */
+  /* the model and the start through the solve call's checks, the load made but not solved */
   const char *k[2], *v[2];
   int na = 0;
   if (model) {
@@ -362,9 +362,7 @@ int fingercap_solve_many(fingercap_ctx *c, const char *model, const char *from, 
   char msg[1400];
   const fc_model *m = NULL;
   fc_load base;
-  fc_state st0;
-  int status;
-  if (fc_explore_solve(&c->x, na, k, v, &m, &base, &st0, &status, NULL, msg, sizeof msg)) {
+  if (fc_explore_solve(&c->x, na, k, v, &m, &base, NULL, NULL, NULL, msg, sizeof msg)) {
     if (err && errsz) snprintf(err, errsz, "%s", msg);
     return FINGERCAP_EBADINPUT;
   }

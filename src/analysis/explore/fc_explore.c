@@ -544,6 +544,7 @@ int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *con
   fclose(cf);
   *cmdout = cmd;
 solve:
+  if (!status) return 0; /* the load alone (the batched solve makes its own from it) */
   if (friction || m->friction) {
     fc_seq_result sr;
     *status = fc_sequence_solve_friction(m, ld, lock, st, &sr);

@@ -58,8 +58,8 @@ void fc_explore_free(fc_explore *x);
 /* the request handler (an fc_http_handler, cls the fc_explore) */
 /* the solve call's arguments (model, from, lock, contact, friction, kenv, TENDON=SPEC) checked and
    solved: 0 with the model, load, state, the solver's status and the equivalent command line
-   (malloc'd, the caller's; cmd NULL: not made, as for the typed call), or 400 with the message
-   (nothing to free) */
+   (malloc'd, the caller's; cmd NULL: not made, as for the typed call; status NULL: the load
+   checked and made, not solved), or 400 with the message (nothing to free) */
 int fc_explore_solve(fc_explore *x, int n, const char *const *k, const char *const *v, const fc_model **m, fc_load *ld,
                      fc_state *st, int *status, char **cmd, char *err, size_t errsz);
 void fc_explore_handle(void *cls, const char *method, const char *path, int nargs, const char *const *keys,
