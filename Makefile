@@ -52,6 +52,8 @@ CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 soname = $(or $(shell objdump -p $$(pkg-config --variable=libdir $(1) 2>/dev/null)/lib$(2).so 2>/dev/null | sed -n 's/^ *SONAME *//p'),$(3))
 MHD_SONAME := $(call soname,libmicrohttpd,microhttpd,libmicrohttpd.so.12)
 PLPLOT_SONAME := $(call soname,plplot,plplot,libplplot.so.17)
+# wslay has no pkg-config file: its library as the compiler finds it
+WSLAY_SONAME := $(or $(shell objdump -p $$($(CC) -print-file-name=libwslay.so) 2>/dev/null | sed -n 's/^ *SONAME *//p'),libwslay.so.1)
 LINK    ?= $(CXX)
 LDFLAGS += $(OPENMP) $(SANFLAGS)
 
@@ -104,7 +106,7 @@ $(B)src/adapters/fc_plot.o: src/adapters/fc_plot.c Makefile
 
 $(B)src/adapters/fc_http.o: src/adapters/fc_http.c Makefile
 	@mkdir -p $(@D)
-	$(CC) $(CFLAGS) $(INC_ADAPTERS) -DFC_MHD_SONAME='"$(MHD_SONAME)"' -c $< -o $@
+	$(CC) $(CFLAGS) $(INC_ADAPTERS) -DFC_MHD_SONAME='"$(MHD_SONAME)"' -DFC_WSLAY_SONAME='"$(WSLAY_SONAME)"' -c $< -o $@
 
 $(B)fingercap-mpi.so: src/adapters/fc_mpi_module.c src/adapters/fc_comm.h Makefile
 	@mkdir -p $(@D)

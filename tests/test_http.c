@@ -1,11 +1,12 @@
-/* test_http.c: the explorer's server adapter. The WebSocket's pieces against RFC 6455 (its
- * handshake example, frames of every length form, masking, fragments, the protocol errors) and the
- * query splitting; then a live server on a free port: a session's calls answered as the handler
+/* test_http.c: the explorer's server adapter. The WebSocket's handshake against RFC 6455's example,
+ * the query splitting, and a session on a socket pair (frames of every length form, fragments,
+ * pings, the protocol errors and their close codes); then a live server on a free port: a session's calls answered as the handler
  * answers them, a foreign origin and bad handshakes refused, and the server stopped cleanly while
  * a session is open. */
 #include "fc_test.h"
 
 #include <arpa/inet.h>
+#include <pthread.h>
 #include <netinet/in.h>
 #include <netinet/tcp.h>
 #include <sys/socket.h>
@@ -38,7 +39,7 @@ static size_t client_frame(unsigned char *out, int fin, int op, const void *data
   return h + n;
 }
 
-static void test_ws_frames_and_queries(void **u) {
+static void test_ws_accept_and_queries(void **u) {
   (void)u;
   char acc[29];
   /* RFC 6455 section 1.3's example */
@@ -46,37 +47,6 @@ static void test_ws_frames_and_queries(void **u) {
   assert_string_equal(acc, "s3pPLMBiTxaQ9kYGzzhZRbK+xOo=");
   assert_int_equal(fc_ws_accept_key("short", acc), -1);
   assert_int_equal(fc_ws_accept_key(NULL, acc), -1);
-  /* every length form, unmasked in place; a partial frame asks for more at every cut */
-  static unsigned char f[70000 + 16], text[70000];
-  for (size_t i = 0; i < sizeof text; i++) text[i] = (unsigned char)('a' + i % 26);
-  const size_t lens[4] = {0, 125, 300, 70000};
-  for (int c = 0; c < 4; c++) {
-    size_t n = client_frame(f, 1, 1, text, lens[c]);
-    fc_ws_frame_info fi;
-    for (size_t cut = 0; cut < n; cut += cut < 20 ? 1 : 997) assert_int_equal(fc_ws_frame(f, cut, 1 << 20, &fi), 0);
-    assert_int_equal(fc_ws_frame(f, n, 1 << 20, &fi), (long)n);
-    assert_int_equal(fi.len, lens[c]);
-    assert_true(fi.fin && fi.op == 1);
-    assert_memory_equal(fi.payload, text, lens[c]);
-  }
-  /* the protocol's errors */
-  fc_ws_frame_info fi;
-  size_t n = client_frame(f, 1, 1, "abc", 3);
-  f[1] &= 0x7f; /* unmasked */
-  assert_int_equal(fc_ws_frame(f, n, 100, &fi), -1);
-  assert_non_null(strstr(fi.why, "masked"));
-  n = client_frame(f, 1, 1, "abc", 3);
-  f[0] |= 0x40; /* a reserved bit */
-  assert_int_equal(fc_ws_frame(f, n, 100, &fi), -1);
-  n = client_frame(f, 1, 3, "abc", 3); /* opcode 3 */
-  assert_int_equal(fc_ws_frame(f, n, 100, &fi), -1);
-  n = client_frame(f, 0, 9, "abc", 3); /* a fragmented ping */
-  assert_int_equal(fc_ws_frame(f, n, 100, &fi), -1);
-  n = client_frame(f, 1, 9, text, 126); /* a ping over 125 bytes */
-  assert_int_equal(fc_ws_frame(f, n, 1000, &fi), -1);
-  n = client_frame(f, 1, 1, text, 300); /* over the limit: refused from the header alone */
-  assert_int_equal(fc_ws_frame(f, 4, 299, &fi), -1);
-  assert_true(fi.too_large);
   /* a query split and decoded */
   char q[] = "FDP=weight%3A10&ED=soft&&name=a+b%2&flag";
   const char *k[8], *v[8];
@@ -183,6 +153,122 @@ static void say(int s, int fin, int op, const char *text) {
   static unsigned char f[70016];
   size_t n = client_frame(f, fin, op, text, strlen(text));
   assert_int_equal(send(s, f, n, 0), (ssize_t)n);
+}
+
+/* a session (fc_ws_session, wslay's framing) on one end of a socket pair, run on a thread */
+typedef struct {
+  int fd;
+  const void *extra;
+  size_t nextra;
+  int rc;
+} sess_arg;
+static void *sess_run(void *u) {
+  sess_arg *a = u;
+  a->rc = fc_ws_session(a->fd, a->extra, a->nextra, echo, NULL, 5.0);
+  return NULL;
+}
+
+/* bytes sent to a fresh session (in one write, or byte by byte), and its frames read until it
+   closes: the close frame's code (0: a close without one; -1: no close frame), the text replies
+   before it in texts (joined by newlines) */
+static int ws_exchange(const unsigned char *b, size_t n, int bytewise, const void *extra, size_t nextra, char *texts,
+                       size_t tn) {
+  int sv[2];
+  assert_int_equal(socketpair(AF_UNIX, SOCK_STREAM, 0, sv), 0);
+  struct timeval tv = {10, 0};
+  setsockopt(sv[0], SOL_SOCKET, SO_RCVTIMEO, &tv, sizeof tv);
+  sess_arg a = {sv[1], extra, nextra, 99};
+  pthread_t th;
+  assert_int_equal(pthread_create(&th, NULL, sess_run, &a), 0);
+  for (size_t at = 0; at < n;) {
+    size_t k = bytewise ? 1 : n - at;
+    ssize_t w = send(sv[0], b + at, k, MSG_NOSIGNAL);
+    if (w <= 0) break; /* the session closed before taking it all */
+    at += (size_t)w;
+  }
+  static char buf[70000];
+  int code = -1, op;
+  size_t o = 0;
+  texts[0] = 0;
+  while ((buf[1] = 0, op = server_frame(sv[0], buf, sizeof buf)) >= 0) { /* an empty close leaves buf[1] 0 */
+    if (op == 1) o += (size_t)snprintf(texts + o, o < tn ? tn - o : 0, "%s%s", o ? "\n" : "", buf);
+    if (op == 8) {
+      code = buf[0] || buf[1] ? ((unsigned char)buf[0] << 8) | (unsigned char)buf[1] : 0;
+      break;
+    }
+    if (op == 1 && strchr(texts, '#')) break; /* the last call of a case that ends open */
+  }
+  close(sv[0]); /* the client gone: the session ends */
+  pthread_join(th, NULL);
+  close(sv[1]);
+  assert_int_equal(a.rc, 0);
+  return code;
+}
+
+/* the WebSocket's framing on a socket pair: every length form (in one write and byte by byte),
+   fragments joined, a ping answered, the bytes read with the handshake taken first, and each
+   protocol error closing the session with its code */
+static void test_ws_session_framing(void **u) {
+  (void)u;
+  static unsigned char f[3 * 70016];
+  static char text[70001], texts[8000], want[3000];
+  const size_t lens[3] = {100, 300, 60000};
+  for (int c = 0; c < 3; c++)
+    for (int bytewise = 0; bytewise <= (lens[c] < 1000); bytewise++) {
+      memset(text, 'a' + c, lens[c]);
+      memcpy(text, "7 /api/e?x=", 11);
+      text[lens[c]] = 0;
+      size_t n = client_frame(f, 1, 1, text, lens[c]);
+      n += client_frame(f + n, 1, 1, "8 /api/e?last=#", 15);
+      assert_int_equal(ws_exchange(f, n, bytewise, NULL, 0, texts, sizeof texts), -1);
+      snprintf(want, sizeof want, "7 200 GET /api/e x=%.*s", (int)(lens[c] - 11 < 1900 ? lens[c] - 11 : 1900),
+               text + 11);
+      if (strncmp(texts, want, strlen(want) < 1900 ? strlen(want) : 1900))
+        fail_msg("length %zu (bytewise %d): %.80s", lens[c], bytewise, texts);
+      assert_non_null(strstr(texts, "\n8 200 GET /api/e last=#"));
+    }
+  /* fragments with a ping between them; the first bytes already read with the handshake */
+  size_t n = client_frame(f, 0, 1, "9 /api/mo", 9);
+  size_t pre = n;
+  n += client_frame(f + n, 1, 9, "ping!", 5);
+  n += client_frame(f + n, 1, 0, "dels?x=#", 8);
+  assert_int_equal(ws_exchange(f + pre, n - pre, 0, f, pre, texts, sizeof texts), -1);
+  assert_string_equal(texts, "9 200 GET /api/models x=#");
+  /* the protocol's errors, each closing the session with its code */
+  static const struct {
+    const char *what;
+    int code;
+  } bad[] = {{"unmasked", 1002},         {"reserved bit", 1002}, {"opcode 3", 1002},  {"over 64 kB", 1009},
+             {"binary", 1003},           {"NUL byte", 1007},     {"bad UTF-8", 1007}, {"continuation first", 1002},
+             {"text inside text", 1002}, {"close", 1000}};
+  for (int i = 0; i < FC_N(bad); i++) {
+    n = client_frame(f, 1, 1, "1 /api/e", 8);
+    switch (i) {
+    case 0: f[1] &= 0x7f; break;
+    case 1: f[0] |= 0x40; break;
+    case 2: f[0] = (unsigned char)((f[0] & 0xf0) | 3); break;
+    case 3: memset(text, 'x', 70000), n = client_frame(f, 1, 1, text, 70000); break;
+    case 4: n = client_frame(f, 1, 2, "x", 1); break;
+    case 5: n = client_frame(f, 1, 1, "1 /api/e\0x", 10); break;
+    case 6: n = client_frame(f, 1, 1, "1 /api/\xc3\x28", 9); break;
+    case 7: n = client_frame(f, 1, 0, "1 /api/e", 8); break;
+    case 8: n = client_frame(f, 0, 1, "1 /a", 4), n += client_frame(f + n, 1, 1, "1 /b", 4); break;
+    case 9:
+      n = client_frame(f, 1, 8,
+                       "\x03\xe8"
+                       "bye",
+                       5);
+      break;
+    }
+    int code = ws_exchange(f, n, 0, NULL, 0, texts, sizeof texts);
+    if (code != bad[i].code) fail_msg("%s: closed with %d, expected %d", bad[i].what, code, bad[i].code);
+    assert_string_equal(texts, ""); /* nothing answered */
+  }
+  /* a control frame fragmented or over 125 bytes: closed, without a code (wslay's frame layer) */
+  n = client_frame(f, 0, 9, "abc", 3);
+  assert_int_equal(ws_exchange(f, n, 0, NULL, 0, texts, sizeof texts), 0);
+  n = client_frame(f, 1, 9, text, 126);
+  assert_int_equal(ws_exchange(f, n, 0, NULL, 0, texts, sizeof texts), 0);
 }
 
 static void test_ws_live_server(void **u) {
@@ -589,7 +675,8 @@ static void test_same_palmar_everywhere(void **u) {
 }
 
 int test_http_group(int *n) {
-  const struct CMUnitTest t[] = {cmocka_unit_test(test_ws_frames_and_queries),
+  const struct CMUnitTest t[] = {cmocka_unit_test(test_ws_accept_and_queries),
+                                 cmocka_unit_test(test_ws_session_framing),
                                  cmocka_unit_test(test_ws_live_server),
                                  cmocka_unit_test(test_server_limits),
                                  cmocka_unit_test(test_work_cancelled_when_client_leaves),

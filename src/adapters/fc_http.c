@@ -20,7 +20,6 @@
 #include <string.h>
 #include <strings.h>
 #include <sys/socket.h>
-#include <sys/uio.h>
 
 #include <malloc.h>
 #include <time.h>
@@ -28,6 +27,7 @@
 
 #include <dlfcn.h>
 #include <microhttpd.h>
+#include <wslay/wslay.h>
 #include <nettle/base64.h>
 #include <nettle/sha1.h>
 
@@ -209,53 +209,55 @@ int fc_http_split_query(char *q, const char **keys, const char **vals, int max) 
 
 /* ---------------------------------------------------------------- WebSocket (RFC 6455) */
 
-long fc_ws_frame(unsigned char *buf, size_t n, size_t max, fc_ws_frame_info *f) {
-  memset(f, 0, sizeof *f);
-  if (n < 2) return 0;
-  const int b0 = buf[0], b1 = buf[1];
-  f->fin = b0 >> 7;
-  f->op = b0 & 15;
-  if (b0 & 0x70) {
-    f->why = "reserved bits set (no extension was agreed)";
-    return -1;
+/* The framing is wslay's (its event API: frames parsed and checked, masks, fragments joined,
+   pings answered, close codes); this file does the handshake, the poll loop and the calls.
+   wslay is opened with libmicrohttpd, when a server starts, by its soname. */
+#ifndef FC_WSLAY_SONAME
+#define FC_WSLAY_SONAME "libwslay.so.1"
+#endif
+static struct {
+  int (*server_init)(wslay_event_context_ptr *, const struct wslay_event_callbacks *, void *);
+  void (*context_free)(wslay_event_context_ptr);
+  void (*set_max_recv)(wslay_event_context_ptr, uint64_t);
+  int (*recv)(wslay_event_context_ptr);
+  int (*send)(wslay_event_context_ptr);
+  int (*queue_msg)(wslay_event_context_ptr, const struct wslay_event_msg *);
+  int (*queue_close)(wslay_event_context_ptr, uint16_t, const uint8_t *, size_t);
+  void (*set_error)(wslay_event_context_ptr, int);
+  int (*want_read)(wslay_event_context_ptr);
+  int (*want_write)(wslay_event_context_ptr);
+  int (*close_sent)(wslay_event_context_ptr);
+} wsl;
+static pthread_once_t wsl_once = PTHREAD_ONCE_INIT;
+static char wsl_err[300];
+
+static void wsl_open(void) {
+  void *h = dlopen(FC_WSLAY_SONAME, RTLD_NOW | RTLD_LOCAL);
+  if (!h) h = dlopen("libwslay.so", RTLD_NOW | RTLD_LOCAL);
+  if (!h) {
+    snprintf(wsl_err, sizeof wsl_err, "cannot load wslay (%s): install libwslay1", dlerror());
+    return;
   }
-  if (!(b1 & 0x80)) {
-    f->why = "a client's frame must be masked";
-    return -1;
-  }
-  if (f->op != 0 && f->op != 1 && f->op != 2 && f->op != 8 && f->op != 9 && f->op != 10) {
-    f->why = "unknown opcode";
-    return -1;
-  }
-  size_t h = 2;
-  uint64_t len = b1 & 127;
-  if (len == 126) {
-    if (n < 4) return 0;
-    len = (uint64_t)buf[2] << 8 | buf[3];
-    h = 4;
-  } else if (len == 127) {
-    if (n < 10) return 0;
-    len = 0;
-    for (int i = 0; i < 8; i++) len = len << 8 | buf[2 + i];
-    h = 10;
-  }
-  if (f->op >= 8 && (!f->fin || len > 125)) {
-    f->why = "a control frame must be whole and at most 125 bytes";
-    return -1;
-  }
-  if (len > max) {
-    f->why = "message too large";
-    f->too_large = 1;
-    return -1;
-  }
-  if (n < h + 4) return 0;
-  const unsigned char *mask = buf + h;
-  h += 4;
-  if (n - h < len) return 0;
-  f->payload = buf + h;
-  f->len = (size_t)len;
-  for (size_t i = 0; i < f->len; i++) f->payload[i] ^= mask[i & 3];
-  return (long)(h + len);
+  struct {
+    void **fn;
+    const char *name;
+  } sym[] = {{(void **)&wsl.server_init, "wslay_event_context_server_init"},
+             {(void **)&wsl.context_free, "wslay_event_context_free"},
+             {(void **)&wsl.set_max_recv, "wslay_event_config_set_max_recv_msg_length"},
+             {(void **)&wsl.recv, "wslay_event_recv"},
+             {(void **)&wsl.send, "wslay_event_send"},
+             {(void **)&wsl.queue_msg, "wslay_event_queue_msg"},
+             {(void **)&wsl.queue_close, "wslay_event_queue_close"},
+             {(void **)&wsl.set_error, "wslay_event_set_error"},
+             {(void **)&wsl.want_read, "wslay_event_want_read"},
+             {(void **)&wsl.want_write, "wslay_event_want_write"},
+             {(void **)&wsl.close_sent, "wslay_event_get_close_sent"}};
+  for (size_t i = 0; i < sizeof sym / sizeof *sym; i++)
+    if (!(*sym[i].fn = dlsym(h, sym[i].name))) {
+      snprintf(wsl_err, sizeof wsl_err, "wslay has no %s", sym[i].name);
+      wsl.server_init = NULL;
+      return;
+    }
 }
 
 int fc_ws_accept_key(const char *key, char out[29]) {
@@ -271,63 +273,6 @@ int fc_ws_accept_key(const char *key, char out[29]) {
   base64_encode_raw(out, sizeof d, d);
   out[BASE64_ENCODE_RAW_LENGTH(SHA1_DIGEST_SIZE)] = 0;
   return 0;
-}
-
-static int send_all(MHD_socket sock, const void *buf, size_t len) {
-  const char *p = buf;
-  while (len) {
-    ssize_t k = send(sock, p, len, MSG_NOSIGNAL);
-    if (k < 0 && errno == EINTR) continue;
-    if (k <= 0) return -1;
-    p += k;
-    len -= (size_t)k;
-  }
-  return 0;
-}
-
-static int ws_send(MHD_socket sock, int op, const void *data, size_t len) {
-  unsigned char h[10];
-  size_t hl = 2;
-  h[0] = (unsigned char)(0x80 | op);
-  if (len < 126) h[1] = (unsigned char)len;
-  else if (len < 65536) {
-    h[1] = 126;
-    h[2] = (unsigned char)(len >> 8);
-    h[3] = (unsigned char)len;
-    hl = 4;
-  } else {
-    h[1] = 127;
-    for (int i = 0; i < 8; i++) h[2 + i] = (unsigned char)((uint64_t)len >> (56 - 8 * i));
-    hl = 10;
-  }
-  /* header and payload in one segment: two sends would wait on Nagle and the peer's delayed ACK */
-  struct iovec iov[2] = {{h, hl}, {(void *)data, len}};
-  struct msghdr mh;
-  memset(&mh, 0, sizeof mh);
-  mh.msg_iov = iov;
-  mh.msg_iovlen = len ? 2 : 1;
-  ssize_t k;
-  while ((k = sendmsg(sock, &mh, MSG_NOSIGNAL)) < 0 && errno == EINTR) {}
-  if (k < 0) return -1;
-  size_t sent = (size_t)k;
-  if (sent < hl) return send_all(sock, h + sent, hl - sent) || (len && send_all(sock, data, len)) ? -1 : 0;
-  sent -= hl;
-  return sent < len ? send_all(sock, (const char *)data + sent, len - sent) : 0;
-}
-
-static void ws_close(MHD_socket sock, int code, const char *why) {
-  unsigned char b[125];
-  size_t n = strlen(why);
-  if (n > 120) n = 120;
-  b[0] = (unsigned char)(code >> 8);
-  b[1] = (unsigned char)code;
-  memcpy(b + 2, why, n);
-  ws_send(sock, 8, b, n + 2);
-}
-
-static void ws_call_fd(fc_http_handler h, void *cls, int fd, char *msg, char **reply, size_t *rlen);
-void fc_ws_call(fc_http_handler h, void *cls, char *msg, char **reply, size_t *rlen) {
-  ws_call_fd(h, cls, -1, msg, reply, rlen);
 }
 
 static void ws_call_fd(fc_http_handler h, void *cls, int fd, char *msg, char **reply, size_t *rlen) {
@@ -362,90 +307,124 @@ static void ws_call_fd(fc_http_handler h, void *cls, int fd, char *msg, char **r
   free(r.body);
 }
 
+/* one session's state, as wslay's callbacks see it */
+typedef struct {
+  int fd;
+  fc_http_handler h;
+  void *cls;
+  const unsigned char *pre; /* what the client sent after its handshake, read with it */
+  size_t npre;
+} ws_io;
+
+static ssize_t ws_recv_cb(wslay_event_context_ptr ctx, uint8_t *buf, size_t len, int flags, void *u) {
+  (void)flags;
+  ws_io *io = u;
+  if (io->npre) {
+    size_t k = io->npre < len ? io->npre : len;
+    memcpy(buf, io->pre, k);
+    io->pre += k;
+    io->npre -= k;
+    return (ssize_t)k;
+  }
+  ssize_t k;
+  while ((k = recv(io->fd, buf, len, MSG_DONTWAIT)) < 0 && errno == EINTR) {}
+  if (k < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) wsl.set_error(ctx, WSLAY_ERR_WOULDBLOCK);
+  else if (k <= 0) wsl.set_error(ctx, WSLAY_ERR_CALLBACK_FAILURE); /* closed, or broken */
+  return k > 0 ? k : -1;
+}
+
+/* blocking: a reply is written whole before the next message is read */
+static ssize_t ws_send_cb(wslay_event_context_ptr ctx, const uint8_t *data, size_t len, int flags, void *u) {
+  const ws_io *io = u;
+  ssize_t k;
+  /* a frame's header held for its payload: one segment (two would wait on the peer's delayed ACK) */
+  const int more = (flags & WSLAY_MSG_MORE) ? MSG_MORE : 0;
+  while ((k = send(io->fd, data, len, MSG_NOSIGNAL | more)) < 0 && errno == EINTR) {}
+  if (k < 0)
+    wsl.set_error(ctx, errno == EAGAIN || errno == EWOULDBLOCK ? WSLAY_ERR_WOULDBLOCK : WSLAY_ERR_CALLBACK_FAILURE);
+  return k;
+}
+
+static void ws_close(wslay_event_context_ptr ctx, int code, const char *why) {
+  wsl.queue_close(ctx, (uint16_t)code, (const uint8_t *)why, strlen(why));
+}
+
+static void ws_on_msg(wslay_event_context_ptr ctx, const struct wslay_event_on_msg_recv_arg *m, void *u) {
+  const ws_io *io = u;
+  if (m->opcode == WSLAY_BINARY_FRAME) ws_close(ctx, 1003, "text messages only");
+  if (m->opcode != WSLAY_TEXT_FRAME) return; /* close, ping and pong: wslay answers */
+  if (memchr(m->msg, 0, m->msg_length)) {
+    ws_close(ctx, 1007, "a NUL byte in a text message");
+    return;
+  }
+  char *msg = malloc(m->msg_length + 1), *rep = NULL;
+  size_t rl = 0;
+  if (msg) {
+    memcpy(msg, m->msg, m->msg_length);
+    msg[m->msg_length] = 0;
+    ws_call_fd(io->h, io->cls, io->fd, msg, &rep, &rl);
+  }
+  struct wslay_event_msg out = {WSLAY_TEXT_FRAME, (const uint8_t *)rep, rl};
+  if (!rep || wsl.queue_msg(ctx, &out)) ws_close(ctx, 1011, "out of memory");
+  free(rep);
+  free(msg);
+}
+
+static double now_s(void) {
+  struct timespec t;
+  clock_gettime(CLOCK_MONOTONIC, &t);
+  return (double)t.tv_sec + 1e-9 * (double)t.tv_nsec;
+}
+
+int fc_ws_session(int fd, const void *extra, size_t nextra, fc_http_handler h, void *cls, double idle_s) {
+  pthread_once(&wsl_once, wsl_open);
+  if (!wsl.server_init) return -1;
+  ws_io io = {fd, h, cls, extra, nextra};
+  struct wslay_event_callbacks cb = {ws_recv_cb, ws_send_cb, NULL, NULL, NULL, NULL, ws_on_msg};
+  wslay_event_context_ptr ctx;
+  if (wsl.server_init(&ctx, &cb, &io)) return -1;
+  wsl.set_max_recv(ctx, FC_WS_MAXMSG);
+  int fl = fcntl(fd, F_GETFL), one = 1;
+  if (fl != -1) fcntl(fd, F_SETFL, fl & ~O_NONBLOCK);
+  setsockopt(fd, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
+  double last = now_s();
+  int idle_closed = 0;
+  while (wsl.want_read(ctx) || wsl.want_write(ctx)) {
+    if (wsl.want_write(ctx) && wsl.send(ctx)) break;
+    if (wsl.close_sent(ctx)) break; /* ours, or the answer to the client's: the connection ends */
+    double left = idle_s - (now_s() - last);
+    if (left <= 0) { /* idle: the slot back for another tab */
+      if (idle_closed++) break;
+      ws_close(ctx, 1001, "idle for too long");
+      continue;
+    }
+    struct pollfd p = {fd, POLLIN, 0};
+    int r = io.npre ? 1 : poll(&p, 1, (int)(left * 1000) + 1);
+    if (r < 0 && errno == EINTR) continue;
+    if (r < 0) break;
+    if (r == 0) continue;
+    last = now_s();
+    if (wsl.recv(ctx)) { /* broken by the client (its close queued, sent if the socket takes it), or gone */
+      if (wsl.want_write(ctx)) wsl.send(ctx);
+      break;
+    }
+  }
+  wsl.context_free(ctx);
+  return 0;
+}
+
 typedef struct {
   fc_http *s;
   struct MHD_UpgradeResponseHandle *urh;
   MHD_socket sock;
-  unsigned char *buf; /* what has been read and not yet taken as frames */
-  size_t n, cap;
   int slot;
+  size_t nextra;
+  unsigned char extra[]; /* what came after the handshake */
 } ws_sess;
 
 static void *ws_run(void *u) {
   ws_sess *w = u;
-  const size_t max = FC_WS_MAXMSG;
-  char *msg = malloc(max + 1); /* the message being assembled from its fragments */
-  size_t mlen = 0;
-  int in_msg = 0, ok = msg != NULL;
-  int fl = fcntl(w->sock, F_GETFL), one = 1;
-  if (fl != -1) fcntl(w->sock, F_SETFL, fl & ~O_NONBLOCK);
-  setsockopt(w->sock, IPPROTO_TCP, TCP_NODELAY, &one, sizeof one);
-  struct timeval idle = {(time_t)w->s->ws_idle, (suseconds_t)((w->s->ws_idle - (double)(time_t)w->s->ws_idle) * 1e6)};
-  setsockopt(w->sock, SOL_SOCKET, SO_RCVTIMEO, &idle, sizeof idle);
-  while (ok) {
-    fc_ws_frame_info f;
-    long used = fc_ws_frame(w->buf, w->n, max, &f);
-    if (used < 0) {
-      ws_close(w->sock, f.too_large ? 1009 : 1002, f.why);
-      break;
-    }
-    if (used == 0) { /* more bytes */
-      if (w->n == w->cap) {
-        size_t cap = w->cap * 2;
-        unsigned char *b = realloc(w->buf, cap);
-        if (!b) break;
-        w->buf = b;
-        w->cap = cap;
-      }
-      ssize_t k = recv(w->sock, w->buf + w->n, w->cap - w->n, 0);
-      if (k < 0 && errno == EINTR) continue;
-      if (k < 0 && (errno == EAGAIN || errno == EWOULDBLOCK)) { /* idle: the slot back for another tab */
-        ws_close(w->sock, 1001, "idle for too long");
-        break;
-      }
-      if (k <= 0) break;
-      w->n += (size_t)k;
-      continue;
-    }
-    if (f.op == 8) {
-      ws_send(w->sock, 8, f.payload, f.len >= 2 ? 2 : 0);
-      break;
-    }
-    if (f.op == 9) ok = ws_send(w->sock, 10, f.payload, f.len) == 0;
-    else if (f.op == 1 || f.op == 2 || f.op == 0) {
-      if ((f.op == 0) != in_msg) {
-        ws_close(w->sock, 1002, f.op ? "a new message inside a fragmented one" : "a continuation without a message");
-        break;
-      }
-      if (f.op == 2) {
-        ws_close(w->sock, 1003, "text messages only");
-        break;
-      }
-      if (mlen + f.len > max) {
-        ws_close(w->sock, 1009, "message too large");
-        break;
-      }
-      memcpy(msg + mlen, f.payload, f.len);
-      mlen += f.len;
-      in_msg = !f.fin;
-      if (f.fin) {
-        msg[mlen] = 0;
-        char *rep;
-        size_t rl;
-        if (memchr(msg, 0, mlen)) {
-          ws_close(w->sock, 1007, "a NUL byte in a text message");
-          break;
-        }
-        ws_call_fd(w->s->h, w->s->cls, (int)w->sock, msg, &rep, &rl);
-        ok = rep && ws_send(w->sock, 1, rep, rl) == 0;
-        free(rep);
-        mlen = 0;
-      }
-    }
-    memmove(w->buf, w->buf + used, w->n - (size_t)used);
-    w->n -= (size_t)used;
-  }
-  free(msg);
+  fc_ws_session((int)w->sock, w->extra, w->nextra, w->s->h, w->s->cls, w->s->ws_idle);
   MHD_upgrade_action(w->urh, MHD_UPGRADE_ACTION_CLOSE);
   fc_http *s = w->s;
   pthread_mutex_lock(&s->mu);
@@ -453,7 +432,6 @@ static void *ws_run(void *u) {
   s->nws--;
   pthread_cond_broadcast(&s->gone);
   pthread_mutex_unlock(&s->mu);
-  free(w->buf);
   free(w);
   return NULL;
 }
@@ -463,10 +441,7 @@ static void on_upgraded(void *cls, struct MHD_Connection *c, void *con_cls, cons
   (void)c;
   (void)con_cls;
   fc_http *s = cls;
-  ws_sess *w = calloc(1, sizeof *w);
-  size_t cap = 4096;
-  while (cap < nextra) cap *= 2;
-  if (w) w->buf = malloc(cap);
+  ws_sess *w = calloc(1, sizeof *w + nextra);
   pthread_mutex_lock(&s->mu);
   int slot = -1;
   for (int i = 0; i < WS_MAXSESS && !s->stopping; i++)
@@ -475,14 +450,13 @@ static void on_upgraded(void *cls, struct MHD_Connection *c, void *con_cls, cons
       break;
     }
   pthread_t th;
-  if (!w || !w->buf || slot < 0) goto refuse;
+  if (!w || slot < 0) goto refuse;
   w->s = s;
   w->urh = urh;
   w->sock = sock;
-  w->cap = cap;
-  w->n = nextra;
+  w->nextra = nextra;
   w->slot = slot;
-  if (nextra) memcpy(w->buf, extra, nextra);
+  if (nextra) memcpy(w->extra, extra, nextra);
   s->ws_sock[slot] = sock;
   s->nws++;
   /* the session's thread takes no signals (it inherits the mask): they go to the program's own
@@ -502,7 +476,6 @@ static void on_upgraded(void *cls, struct MHD_Connection *c, void *con_cls, cons
   return;
 refuse:
   pthread_mutex_unlock(&s->mu);
-  if (w) free(w->buf);
   free(w);
   MHD_upgrade_action(urh, MHD_UPGRADE_ACTION_CLOSE);
 }

@@ -43,20 +43,14 @@ void fc_http_stop(fc_http *s);
    when there are more than max */
 int fc_http_split_query(char *q, const char **keys, const char **vals, int max);
 
-/* one frame of a client at buf[0..n), its payload unmasked in place: the frame's length in bytes,
-   0 when more bytes are needed, -1 when it breaks the protocol (why says how) */
-typedef struct {
-  int fin, op, too_large;
-  unsigned char *payload;
-  size_t len;
-  const char *why;
-} fc_ws_frame_info;
-long fc_ws_frame(unsigned char *buf, size_t n, size_t max, fc_ws_frame_info *f);
 /* Sec-WebSocket-Accept for a Sec-WebSocket-Key (base64 of SHA-1 of it and the RFC's GUID): 0, or
    -1 when the key is not 24 characters */
 int fc_ws_accept_key(const char *key, char out[29]);
-/* one message handled: the reply text (malloc'd, NUL-terminated; NULL when out of memory) */
-void fc_ws_call(fc_http_handler h, void *cls, char *msg, char **reply, size_t *rlen);
+/* a WebSocket session on the connected socket fd, after its handshake (extra: the bytes the
+   client sent after it, already read), until either side closes it or it is idle for idle_s
+   seconds (1001): the framing by wslay, each text message answered as above. 0, or -1 when wslay
+   cannot be loaded. */
+int fc_ws_session(int fd, const void *extra, size_t nextra, fc_http_handler h, void *cls, double idle_s);
 
 /* a reply: body copied from text (status, type) */
 void fc_http_text(fc_http_reply *out, int status, const char *ctype, const char *text);

@@ -14,8 +14,8 @@
  * as a fit's measurement table (the data file of a fixed fit file, fingertip forces). `request`
  * takes it as the explorer's request: PATH?KEY=VALUE&... (split and decoded as the server's
  * WebSocket splits a message), handled by the explorer's API with the repository's page.
- * `wsframe` takes it as the bytes a client sends on the explorer's WebSocket: frames decoded one
- * after another as the server decodes them, each whole text message answered by the API.
+ * `wsframe` takes it as the bytes a client sends on the explorer's WebSocket, sent on a socket
+ * pair to a session (wslay's framing) whose text messages the API answers.
  *
  * `fitcsv` takes a first line "# KIND" (tipforce, angles, tension, maxforce, excursion, shared)
  * choosing the fit file's data set kind, and the measurement table after it. `specimens` takes
@@ -36,6 +36,7 @@
 #include <string.h>
 #include <unistd.h>
 #include <arpa/inet.h>
+#include <pthread.h>
 #include <netinet/in.h>
 #include <stdint.h>
 #include <sys/socket.h>
@@ -70,6 +71,25 @@ __AFL_FUZZ_INIT();
 static char dir[256], path[320], fitini[6][320];
 static fc_model human;
 static fc_explore ex; /* request, wsframe, http */
+
+/* wsframe's client: the input sent, its side shut, and what the session answers read and dropped */
+typedef struct {
+  int fd;
+  const unsigned char *b;
+  size_t n;
+} client_arg;
+static void *client_run(void *u) {
+  client_arg *c = u;
+  for (size_t at = 0; at < c->n;) {
+    ssize_t w = send(c->fd, c->b + at, c->n - at, MSG_NOSIGNAL);
+    if (w <= 0) break;
+    at += (size_t)w;
+  }
+  shutdown(c->fd, SHUT_WR);
+  char sink[4096];
+  while (recv(c->fd, sink, sizeof sink, 0) > 0) {}
+  return NULL;
+}
 static fc_http *server;
 static int port;
 static fc_population pop; /* checkpoint, shards */
@@ -243,33 +263,19 @@ static void one(const char *target, const unsigned char *buf, size_t len) {
       free(r.body);
       return;
     }
-    /* the frames, as ws_run takes them (a copy: the payload is unmasked in place) */
-    unsigned char *b = malloc(len ? len : 1);
-    char *msg = malloc(FC_WS_MAXMSG + 1);
-    size_t at = 0, mlen = 0;
-    if (b && msg) {
-      memcpy(b, buf, len);
-      fc_ws_frame_info f;
-      long used;
-      while ((used = fc_ws_frame(b + at, len - at, FC_WS_MAXMSG, &f)) > 0) {
-        at += (size_t)used;
-        if (f.op == 8) break;
-        if (f.op != 0 && f.op != 1) continue;
-        if (mlen + f.len > FC_WS_MAXMSG) break;
-        memcpy(msg + mlen, f.payload, f.len);
-        mlen += f.len;
-        if (!f.fin) continue;
-        msg[mlen] = 0;
-        if (memchr(msg, 0, mlen)) break; /* the server closes the session */
-        mlen = 0;
-        char *rep;
-        size_t rl;
-        fc_ws_call(fc_explore_handle, &ex, msg, &rep, &rl);
-        free(rep);
-      }
+    /* the bytes, sent as a client would on one end of a socket pair (then its side shut), to a
+       session on the other end: wslay's framing and the explorer's answers, as the server runs them */
+    int sv[2];
+    if (socketpair(AF_UNIX, SOCK_STREAM, 0, sv)) return;
+    client_arg c = {sv[0], buf, len};
+    pthread_t th;
+    if (pthread_create(&th, NULL, client_run, &c) == 0) {
+      fc_ws_session(sv[1], NULL, 0, fc_explore_handle, &ex, 5.0);
+      shutdown(sv[1], SHUT_RDWR); /* the client's reading ends */
+      pthread_join(th, NULL);
     }
-    free(b);
-    free(msg);
+    close(sv[0]);
+    close(sv[1]);
     return;
   }
   if (!strcmp(target, "checkpoint")) {
