@@ -73,9 +73,38 @@ static void test_reach_same_for_any_thread_count(void **unused) {
   fc_forces_free(&f2);
 }
 
+/* a reach whose caller has gone (the probe says so from its fourth question, asked every 256
+   samples) stops there and says why: at most 3 x 256 + 64 samples solved, the rest not; without a
+   probe it runs whole (the test above) */
+static int probe_calls;
+static int gone_after_three(void *arg) {
+  (void)arg;
+  return ++probe_calls > 3;
+}
+static void test_reach_cancelled(void **unused) {
+  (void)unused;
+  double lo[FC_NT], hi[FC_NT];
+  for (int t = 0; t < FC_STD_NT; t++) {
+    lo[t] = M.fmin;
+    hi[t] = M.fmax[t];
+  }
+  fc_reach r;
+  char err[256];
+  fc_cancel_set(gone_after_three, NULL);
+  const int rc = fc_reach_run(&M, 20000, 0, lo, hi, 7, 1, &r, err, sizeof err);
+  fc_cancel_set(NULL, NULL);
+  assert_int_not_equal(rc, 0);
+  assert_non_null(strstr(err, "cancelled"));
+  int solved = 0;
+  for (int i = 0; i < r.n; i++) solved += r.status[i] == FC_CONVERGED;
+  if (solved < 256 || solved > 3 * 256 + 64) fail_msg("%d of 20000 samples solved after the caller left", solved);
+  fc_reach_free(&r);
+}
+
 int test_reach_group(int *n) {
   const struct CMUnitTest t[] = {
       cmocka_unit_test(test_reach_same_for_any_thread_count),
+      cmocka_unit_test(test_reach_cancelled),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("reach", t, setup, teardown);

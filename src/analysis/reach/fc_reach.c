@@ -3,6 +3,9 @@
  * of perturbed fingers, each traced through the flexion-extension protocol of docs/model.md 8). */
 #include "fc_reach.h"
 
+#include "fc_io.h"
+#include "fc_rc.h"
+
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -92,6 +95,9 @@ int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double l
   for (int i = 0; i < n; i++)
     for (int t = 0; t < m->nt; t++) r->in[FC_NT * i + t] = lo[t] + r->in[FC_NT * i + t] * (hi[t] - lo[t]);
   long done = 0;
+  /* the caller gone (fc_cancel_requested: asked on the calling thread, whose probe it is, every
+     256 samples it takes): the rest skipped */
+  int stop = fc_cancel_requested();
 #pragma omp parallel num_threads(threads > 0 ? threads : 1)
   {
     fc_load ld, ld0;
@@ -99,6 +105,17 @@ int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double l
     fc_load_init(m, &ld0); /* the rest state's load, prepared once: a sample sets its inputs only */
 #pragma omp for schedule(dynamic, 64)
     for (int i = 0; i < n; i++) {
+      int stopped;
+#pragma omp atomic read
+      stopped = stop;
+      if (stopped) {
+        r->status[i] = FC_NOT_CONVERGED;
+        continue;
+      }
+      if ((i & 255) == 0 && fc_cancel_requested()) {
+#pragma omp atomic write
+        stop = 1;
+      }
       ld = ld0;
       for (int t = 0; t < m->nt; t++) {
         ld.in[t].kind = excursion ? FC_IN_PULL : FC_IN_WEIGHT;
@@ -125,6 +142,10 @@ int fc_reach_run_figures(const fc_model *m, int n, int excursion, const double l
     }
   }
   fc_progress("reach", n, n);
+  if (stop || fc_cancel_requested()) {
+    snprintf(err, errsz, "cancelled: whoever asked for the reachable set has gone");
+    return FC_RC_IO;
+  }
   /* figures from the converged samples only (a failed one is counted and reported) */
   int nok = 0;
   double *q = malloc(sizeof(double) * FC_NJ * (size_t)n), *tp = malloc(sizeof(double) * 3 * (size_t)n);

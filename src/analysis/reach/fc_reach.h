@@ -33,7 +33,8 @@ typedef struct {
 
 /* sample with a Sobol sequence (skipping `seed` points, so seeds give different but reproducible
    sets), solve every steady state (OpenMP over samples, one state per thread); byte-identical
-   results whatever the thread count */
+   results whatever the thread count. A caller gone (fc_cancel_requested, asked every 256 samples)
+   stops the run: FC_RC_IO, and err says it was cancelled. */
 int fc_reach_run(const fc_model *m, int n, int excursion, const double lo[FC_NT], const double hi[FC_NT], long seed,
                  int threads, fc_reach *r, char *err, size_t errsz);
 /* the same with a choice of figures: FC_REACH_ALL (fc_reach_run's); FC_REACH_AREA_PD, the (PIP,
