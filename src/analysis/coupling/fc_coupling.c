@@ -148,6 +148,31 @@ int fc_coupling_perturb_apply(fc_model *f, void *rng_, const fc_perturb *pt, int
   return what;
 }
 
+/* the numbers fc_coupling_perturb_apply changes (every crossing's parameters and table arms, the
+   joint stiffnesses, in m's order): copied from src into out (put 0), or from out into dst (put
+   1); their count */
+static size_t perturbed_numbers(const fc_model *src, fc_model *dst, double *out, int put) {
+  size_t n = 0;
+  for (int e = 0; e < src->ne; e++)
+    for (int j = 0; j < FC_NJ; j++) {
+      const fc_cross *c = &src->el[e].cross[j];
+      if (c->form == FC_FORM_NONE) continue;
+      fc_cross *d = dst ? &dst->el[e].cross[j] : NULL;
+      for (int k = 0; k < 2 + c->ntab; k++, n++) {
+        const double *from = k < 2 ? &c->p[k] : &c->tab_r[k - 2];
+        if (!out) continue;
+        if (put) *(k < 2 ? &d->p[k] : &d->tab_r[k - 2]) = out[n];
+        else out[n] = *from;
+      }
+    }
+  for (int j = 0; j < FC_NJ; j++, n++)
+    if (out) {
+      if (put) dst->kj[j] = out[n];
+      else out[n] = src->kj[j];
+    }
+  return n;
+}
+
 fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling *c, char *err, size_t errsz) {
   const int nf = o->fingers, steps = o->steps, threads = o->threads, reach_samples = o->reach_samples;
   const fc_perturb *pert = &o->pert;
@@ -168,38 +193,50 @@ fc_rc fc_coupling_run(const fc_model *m, const fc_coupling_opts *o, fc_coupling 
   c->pip = malloc(sizeof(double) * (size_t)(nf * per));
   c->dip = malloc(sizeof(double) * (size_t)(nf * per));
   c->ok = calloc((size_t)nf, sizeof(int));
-  fc_model *pop = malloc(sizeof(fc_model) * (size_t)nf);
-  if (!c->pip || !c->dip || !c->ok || !pop) {
-    free(pop);
+  /* the population is drawn in order from one seeded generator (finger 0 is the nominal finger),
+     and each finger kept as the numbers its perturbation changed, not as a model: a model is
+     170 kB, a finger's numbers about a kilobyte. Each thread rebuilds a finger's model from them. */
+  const size_t np = perturbed_numbers(m, NULL, NULL, 0);
+  double *num = malloc(sizeof(double) * np * (size_t)nf);
+  fc_model *scratch = malloc(sizeof *scratch);
+  if (!c->pip || !c->dip || !c->ok || !num || !scratch) {
+    free(num);
+    free(scratch);
     snprintf(err, errsz, "out of memory");
     return FC_RC_NOMEM;
   }
-  // the population is drawn in order from one seeded generator: finger 0 is the nominal finger
   gsl_rng *rng = gsl_rng_alloc(gsl_rng_mt19937);
   gsl_rng_set(rng, (unsigned long)seed);
   c->pert = *pert;
   for (int i = 0; i < nf; i++) {
-    fc_model_copy(&pop[i], m);
+    memcpy(scratch, m, sizeof *scratch); /* numbers only: its interpolators are m's, and unused here */
     if (i > 0) {
-      const int what = fc_coupling_perturb_apply(&pop[i], rng, pert, c->flips);
+      const int what = fc_coupling_perturb_apply(scratch, rng, pert, c->flips);
       c->nflip_fingers += what & 1;
       c->nclip_fingers += what >> 1 & 1;
-      char e2[256];
-      if (fc_model_finish(&pop[i], e2, sizeof e2)) c->ok[i] = -1;
     }
+    perturbed_numbers(scratch, NULL, num + np * (size_t)i, 0);
   }
   gsl_rng_free(rng);
-#pragma omp parallel for schedule(dynamic, 1) num_threads(threads > 0 ? threads : 1)
-  for (int i = 0; i < nf; i++) {
-    if (c->ok[i] < 0 || fc_cancel_requested()) { /* a finger that failed, or the caller gone */
+  free(scratch);
+#pragma omp parallel num_threads(threads > 0 ? threads : 1)
+  {
+    fc_model *f = malloc(sizeof *f);
+#pragma omp for schedule(dynamic, 1)
+    for (int i = 0; i < nf; i++) {
+      char e2[256];
       c->ok[i] = 0;
-      continue;
+      if (!f || fc_cancel_requested()) continue; /* the caller gone */
+      if (fc_model_copy(f, m)) continue;
+      if (i > 0) perturbed_numbers(m, f, num + np * (size_t)i, 1);
+      if (i == 0 || fc_model_finish(f, e2, sizeof e2) == 0) /* a finger that failed is left out */
+        c->ok[i] = trace(f, pull_fdp, pull_ed, steps, c->pip + (size_t)i * per, c->dip + (size_t)i * per,
+                         i ? NULL : c->end_v) == 0;
+      fc_model_free(f);
     }
-    c->ok[i] = trace(&pop[i], pull_fdp, pull_ed, steps, c->pip + (size_t)i * per, c->dip + (size_t)i * per,
-                     i ? NULL : c->end_v) == 0;
+    free(f);
   }
-  for (int i = 0; i < nf; i++) fc_model_free(&pop[i]);
-  free(pop);
+  free(num);
   if (fc_cancel_requested()) {
     snprintf(err, errsz, "cancelled: whoever asked for the coupling has gone");
     return FC_RC_IO;
