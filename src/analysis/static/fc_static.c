@@ -361,6 +361,9 @@ static int keeps(const lpctx *c, const double *x, int k, int a) {
 static void search(search_t *S, int k, const double *xp, double objp) {
   if (S->err) return;
   double x[FC_NT + FC_MAXN + FC_MAXE + NXTRA], obj = objp;
+  /* the node's LP is its parent's with one more condition: its optimum is at most the parent's,
+     objp, so that a node below a parent that cannot beat the best needs no LP of its own */
+  if (!S->s && S->B.found && !(objp > replace_above(&S->B))) return;
   if (xp) memcpy(x, xp, sizeof x);
   else {
     S->lps++;
@@ -520,7 +523,10 @@ int fc_static_solve(const fc_model *m, const fc_static_set *s, const fc_static_g
       }
     }
     double v;
-    int st = settle(fc_lpk_solve(lp, x, &v), &c, assign, g, &v, x);
+    /* a maximisation stops as soon as its pattern cannot replace the best (offer would not take it) */
+    int st = fc_lpk_solve_above(lp, replace_above(&B), x, &v);
+    if (st == FC_LP_CUTOFF) continue;
+    st = settle(st, &c, assign, g, &v, x);
     if (st == FC_LP_INFEASIBLE) continue;
     if (st != FC_LP_OPTIMAL) {
       fc_lpk_free(lp);
