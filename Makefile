@@ -56,6 +56,22 @@ PLPLOT_SONAME := $(call soname,plplot,plplot,libplplot.so.17)
 WSLAY_SONAME := $(or $(shell objdump -p $$($(CC) -print-file-name=libwslay.so) 2>/dev/null | sed -n 's/^ *SONAME *//p'),libwslay.so.1)
 LINK    ?= $(CXX)
 LDFLAGS += $(OPENMP) $(SANFLAGS)
+# the program links the libraries whose static archives Debian's -dev packages ship (GSL, GLPK
+# with its SuiteSparse parts, GMP, MPFR, inih, libpng, zlib, nettle, libstdc++), so that a command
+# does not spend its start loading a dozen shared objects: solve end to end 4.4 ms instead of 7 ms
+# (STATIC_DEPS=0: all shared; a library without its archive, such as NLopt, stays shared). The
+# shared library libfingercap.so, which Python loads, links them all shared.
+ifeq ($(SANITIZE),1)
+STATIC_DEPS ?= 0
+endif
+STATIC_DEPS ?= 1
+PROG_LIBS := gsl gslcblas inih png16 nlopt nettle glpk colamd amd suitesparseconfig ltdl mpfr gmp z
+ifeq ($(STATIC_DEPS),1)
+static_or_shared = $(if $(filter /%,$(shell $(CC) -print-file-name=lib$(1).a)),$(shell $(CC) -print-file-name=lib$(1).a),-l$(1))
+PROG_LDLIBS := -static-libstdc++ -static-libgcc $(foreach l,$(PROG_LIBS),$(call static_or_shared,$(l))) -lm -lpthread -ldl
+else
+PROG_LDLIBS := $(LDLIBS)
+endif
 
 # Open MPI (distributed population runs): used when pkg-config finds it (make deps installs it),
 # MPI=0 to build without; never in the sanitizer build (its leaks are Open MPI's). Its adapter is
@@ -145,13 +161,17 @@ $(B)src/libfingercap.so: $(B)src/libfingercap.so.$(VERSION)
 
 CLI_OBJ := $(addprefix $(B),$(patsubst %.c,%.o,$(wildcard src/cli/*.c)))
 $(B)fingercap: $(CLI_OBJ) $(B)src/adapters/fc_mpi.o $(B)src/libfingercap.a | $(MPI_MODULE)
-	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+	$(LINK) $(LDFLAGS) -o $@ $^ $(PROG_LDLIBS)
 
 $(B)tests/run_tests: $(TEST_OBJ) $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lcmocka
 
 $(B)tests/bench: $(B)tests/bench.o $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
+
+# MuJoCo beside the solve (make bench, where Debian's libmujoco-dev is installed)
+$(B)tests/bench_mujoco: $(B)tests/bench_mujoco.o $(B)src/libfingercap.a
+	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS) -lmujoco
 
 $(B)tests/bench_instr: $(B)tests/bench_instr.o $(B)src/libfingercap.a
 	$(LINK) $(LDFLAGS) -o $@ $^ $(LDLIBS)
