@@ -1,8 +1,8 @@
 /* test_http.c: the explorer's server adapter. The WebSocket's handshake against RFC 6455's example,
  * the query splitting, and a session on a socket pair (frames of every length form, fragments,
- * pings, the protocol errors and their close codes); then a live server on a free port: a session's calls answered as the handler
- * answers them, a foreign origin and bad handshakes refused, and the server stopped cleanly while
- * a session is open. */
+ * pings, the protocol errors and their close codes); then a live server on a free port: a
+ * session's calls answered as the handler answers them, a foreign origin and bad handshakes
+ * refused, and the server stopped cleanly while a session is open. */
 #include "fc_test.h"
 
 #include <arpa/inet.h>
