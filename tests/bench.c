@@ -470,8 +470,8 @@ int main(int argc, char **argv) {
        the typed solve and the JSON call */
     char err[1400];
     fingercap_ctx *c = fingercap_open("human", NULL, err, sizeof err);
-    const char *k[2] = {"from", "FDP"}, *v[2] = {"flexed", "weight:10"};
-    static double ti[2000], tt[2000], tj[2000];
+    const char *k[3] = {"from", "FDP", "geometry"}, *v[3] = {"flexed", "weight:10", "0"};
+    static double ti[2000], tt[2000], tj[2000], tg[2000];
     fc_load ld;
     fc_load_init(&m, &ld);
     fc_posture_parse(&m, "flexed", ld.q_ref, err, sizeof err);
@@ -486,20 +486,30 @@ int main(int argc, char **argv) {
       fingercap_solve(c, 2, k, v, &fs, err, sizeof err);
       double t2 = now();
       char *json = NULL;
-      fingercap_call(c, "solve", 2, k, v, &json);
+      fingercap_call(c, "solve", 3, k, v, &json); /* the state alone, as the typed call answers */
       double t3 = now();
+      fingercap_free(json);
+      json = NULL;
+      fingercap_call(c, "solve", 2, k, v, &json); /* with the page's geometry */
+      double t4 = now();
       fingercap_free(json);
       ti[i] = t1 - t0;
       tt[i] = t2 - t1;
       tj[i] = t3 - t2;
+      tg[i] = t4 - t3;
     }
     qsort(ti, 2000, sizeof(double), cmpd);
     qsort(tt, 2000, sizeof(double), cmpd);
     qsort(tj, 2000, sizeof(double), cmpd);
+    qsort(tg, 2000, sizeof(double), cmpd);
     printf("bench: api_typed_solve_us %.2f us (internal %.2f us: ratio %.2f; target 1.5)\n", 1e6 * tt[1000],
            1e6 * ti[1000], tt[1000] / ti[1000]);
-    printf("bench: api_json_solve_us %.1f us (ratio to the typed %.1f; target 5)\n", 1e6 * tj[1000],
-           tj[1000] / tt[1000]);
+    printf("bench: api_json_solve_us %.1f us (geometry=0, the state as the typed call has it: ratio to the typed "
+           "%.1f; target 5)\n",
+           1e6 * tj[1000], tj[1000] / tt[1000]);
+    printf("bench: api_json_solve_geometry_us %.1f us (the page's answer, with every element's path: ratio to the "
+           "typed %.1f)\n",
+           1e6 * tg[1000], tg[1000] / tt[1000]);
     /* the batched solve: 10^4 loads (FDP 1..30 N, ED 2 N, from flexed) in one call against 10^4
        internal solves of the same loads, best of 3 each */
     {

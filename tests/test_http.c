@@ -669,6 +669,24 @@ static void test_same_palmar_everywhere(void **u) {
   assert_int_equal(fingercap_call(c, "solve", 2, keys, vals, &json), FINGERCAP_OK);
   assert_non_null(strstr(json, "\"model\": \"brook\""));
   fingercap_free(json);
+  /* geometry=0: the state's fields, the same bytes as with the geometry up to it, and no geometry;
+     a value that is not 0 or 1 refused */
+  const char *gk[3] = {"from", "FDP", "geometry"}, *gv[3] = {"flexed", "weight:10", "0"};
+  char *with = NULL, *without = NULL;
+  assert_int_equal(fingercap_call(c, "solve", 2, gk, gv, &with), FINGERCAP_OK);
+  assert_int_equal(fingercap_call(c, "solve", 3, gk, gv, &without), FINGERCAP_OK);
+  const char *g = strstr(with, ",\n \"geometry\"");
+  assert_non_null(g);
+  assert_null(strstr(without, "\"geometry\""));
+  assert_int_equal(strncmp(with, without, (size_t)(g - with)), 0);
+  assert_string_equal(without + (g - with), "}\n");
+  assert_true(strlen(without) * 3 < strlen(with));
+  fingercap_free(with);
+  fingercap_free(without);
+  gv[2] = "2";
+  assert_int_not_equal(fingercap_call(c, "solve", 3, gk, gv, &without), FINGERCAP_OK);
+  assert_non_null(strstr(without, "geometry: expected 1"));
+  fingercap_free(without);
   fc_rmdir(dir);
   fingercap_close(c);
   fc_explore_free(&x);

@@ -457,7 +457,7 @@ class Model:
             raise TypeError("solve: %s %s not a tendon of model %s (%s); the model is the Model's: "
                             "Model.load(...) for another" % (", ".join(unknown), "is" if len(unknown) == 1 else "are",
                                                              self.name, " ".join(self.tendons)))
-        args = {"model": self.name}
+        args = {"model": self.name, "geometry": 0}  # the state alone: not the page's drawing data
         if start is not None:
             args["from"] = _posture(start)
         if lock:

@@ -56,11 +56,15 @@ int fc_num_g(char *buf, size_t n, double v, int prec) {
   double a = fabs(v);
   if (a == 0) return snprintf(buf, n, neg ? "-0" : "0");
   if (a < 1e-10 || a >= 1e15) return snprintf(buf, n, "%.*g", P, v);
-  int ex;
-  const double f = frexp(a, &ex); /* a = f 2^ex, f in [0.5, 1) */
-  const uint64_t m = (uint64_t)ldexp(f, 53);
-  const int e = ex - 53;
-  int k = (int)floor(log10(a)); /* the first digit's exponent, corrected below */
+  /* a = m 2^e exactly, m of 53 bits (a normal double: a >= 1e-10), read off its bits */
+  uint64_t bits;
+  memcpy(&bits, &a, sizeof bits);
+  const int be = (int)(bits >> 52);
+  const uint64_t m = (bits & ((1ULL << 52) - 1)) | (1ULL << 52);
+  const int e = be - 1075;
+  /* the first digit's exponent: a in [2^(be-1023), 2^(be-1022)), so floor(log10 a) is this or one
+     more (corrected below) */
+  int k = (int)floor((double)(be - 1023) * 0.30102999566398120);
   uint64_t q = 0;
   for (int tries = 0; tries < 3; tries++) {
     q = scaled(m, e, P - 1 - k);
@@ -130,9 +134,9 @@ int fc_num_f(char *buf, size_t n, double v, int prec) {
   if (neg) *o++ = '-';
   uint64_t q = 0; /* v 10^prec, rounded (ties to even); a value below 1e-10 rounds to 0 */
   if (a >= 1e-10) {
-    int ex;
-    const double f = frexp(a, &ex);
-    q = scaled((uint64_t)ldexp(f, 53), ex - 53, prec);
+    uint64_t bits;
+    memcpy(&bits, &a, sizeof bits);
+    q = scaled((bits & ((1ULL << 52) - 1)) | (1ULL << 52), (int)(bits >> 52) - 1075, prec);
   }
   const uint64_t ip = q / P10[prec], fp = q % P10[prec];
   char d[24];

@@ -561,7 +561,19 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
   fc_state st;
   int s;
   char *cmd;
-  if (fc_explore_solve(x, n, k, v, &m, &ld, &st, &s, &cmd, err, sizeof err)) {
+  /* geometry=0: the state's fields alone, without what the page draws (joint centres, axes, every
+     element's path: most of the answer's bytes) */
+  const char *kk[FC_HTTP_MAXARGS], *vv[FC_HTTP_MAXARGS];
+  int nn = 0, geometry = 1;
+  for (int i = 0; i < n && i < FC_HTTP_MAXARGS; i++)
+    if (strcmp(k[i], "geometry")) kk[nn] = k[i], vv[nn++] = v[i];
+  const char *g = arg(n, k, v, "geometry");
+  if (g && onoff(g, &geometry)) {
+    fc_http_error(out, 400, "geometry: expected 1 (the page's drawing data, the default) or 0 (the state alone)");
+    return;
+  }
+  if (!g) geometry = 1;
+  if (fc_explore_solve(x, nn, kk, vv, &m, &ld, &st, &s, &cmd, err, sizeof err)) {
     fc_http_error(out, 400, err);
     return;
   }
@@ -583,6 +595,11 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
   /* the fields of solve --json, then what the page draws */
   fc_state_json_fields(j, m, &ld, &st, cmd, NULL, NULL);
   free(cmd);
+  if (!geometry) {
+    fc_json_end(j);
+    mem_reply(&b, out, 200);
+    return;
+  }
   const fc_netout *o = &st.net;
   fc_json_obj(j, "geometry");
   fc_json_arr(j, "joints_mm");
