@@ -96,6 +96,12 @@ static void test_progress_bars_named(void **unused) {
            exe, p);
   assert_int_equal(system(cmd), 0);
   assert_true(fc_file_has(p, "reach: writing the tables and figures"));
+  /* a table of more than 16384 rows shows how far its writing is */
+  snprintf(cmd, sizeof cmd, "cd %s && script -qec \"%s reach --samples 40000 --threads 2 --out r10\" /dev/null > %s",
+           tmp, exe, p);
+  assert_int_equal(system(cmd), 0);
+  assert_true(fc_file_has(p, "reach: writing samples.csv"));
+  assert_true(fc_file_has(p, "reach: writing samples.csv [##############################] 100% 40000/40000"));
 }
 
 /* ------------------------------------------------------------------ interrupted runs */

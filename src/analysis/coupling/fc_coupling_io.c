@@ -13,6 +13,7 @@
 #include <gsl/gsl_statistics_double.h>
 
 #include "fc_io.h"
+#include "fc_num.h"
 #include "fc_sets.h"
 #include "fc_render.h"
 #include "fc_plot.h"
@@ -30,12 +31,18 @@ int fc_coupling_write(const fc_model *m, const fc_coupling *c, const fc_prov *pv
   fprintf(o.f, "# PIP:DIP curves; finger 0 is the nominal finger; flexion: FDP pulled, others soft; extension: FDP "
                "released, ED pulled\nfinger,branch,step,pip_deg,dip_deg\n");
   for (int i = 0; i < c->nf; i++) {
+    if ((i & 255) == 255) fc_progress("coupling: writing curves.csv", i, c->nf); /* a long write is not silent */
     if (!c->ok[i]) continue;
     for (int br = 0; br < 2; br++)
-      for (int s = 0; s <= c->steps; s++)
-        fprintf(o.f, "%d,%s,%d,%.5f,%.5f\n", i, bn[br], s, c->pip[(size_t)i * per + br * (c->steps + 1) + s] * D,
-                c->dip[(size_t)i * per + br * (c->steps + 1) + s] * D);
+      for (int s = 0; s <= c->steps; s++) {
+        fprintf(o.f, "%d,%s,%d,", i, bn[br], s); /* the numbers without printf (fc_num: the same bytes) */
+        fc_num_put(o.f, "%.5f", c->pip[(size_t)i * per + br * (c->steps + 1) + s] * D);
+        fputc(',', o.f);
+        fc_num_put(o.f, "%.5f", c->dip[(size_t)i * per + br * (c->steps + 1) + s] * D);
+        fputc('\n', o.f);
+      }
   }
+  if (c->nf > 255) fc_progress("coupling: writing curves.csv", c->nf, c->nf);
   if (fc_out_commit(&o)) goto bad;
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "envelope.csv"))) goto bad;
   fc_prov_write(o.f, pv, "# ");

@@ -71,8 +71,10 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, cons
       fc_num_put(o.f, "%.5f", r->tip[3 * i + a]);
       fputc(',', o.f);
     }
-    fprintf(o.f, "%d\n", r->status[i] == FC_CONVERGED);
+    fputs(r->status[i] == FC_CONVERGED ? "1\n" : "0\n", o.f);
+    if ((i & 16383) == 16383) fc_progress("reach: writing samples.csv", i + 1, r->n); /* a long write is not silent */
   }
+  if (r->n > 16383) fc_progress("reach: writing samples.csv", r->n, r->n);
   if (fc_out_commit(&o)) goto bad;
   // plots: (PIP, DIP), (MCP, PIP), (ab, MCP), fingertip sagittal
   {
