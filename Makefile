@@ -41,7 +41,7 @@ INC_ALL      := $(INC_ANALYSIS) -Isrc/cli
 CFLAGS  += -std=c11 -D_DEFAULT_SOURCE $(COMMON) -Werror=implicit-function-declaration \
            -fPIC
 CXXFLAGS += -std=c++17 $(COMMON) -fPIC -DCGAL_DISABLE_ROUNDING_MATH_CHECK
-# libmicrohttpd and PLplot are compiled against but not linked: the server opens the one (dlopen,
+# libmicrohttpd, wslay, PLplot and libhdf5 are compiled against but not linked: the server opens the one (dlopen,
 # by its soname) when it starts, a figure the other when it is begun, so that no other command
 # pays for GnuTLS, which libmicrohttpd brings, nor for PLplot's fonts and drivers (fc_http.c, fc_plot.c)
 PKGS    := gsl inih plplot libpng nlopt libmicrohttpd nettle
@@ -52,6 +52,7 @@ CFLAGS  += $(shell pkg-config --cflags $(PKGS) 2>/dev/null)
 soname = $(or $(shell objdump -p $$(pkg-config --variable=libdir $(1) 2>/dev/null)/lib$(2).so 2>/dev/null | sed -n 's/^ *SONAME *//p'),$(3))
 MHD_SONAME := $(call soname,libmicrohttpd,microhttpd,libmicrohttpd.so.12)
 PLPLOT_SONAME := $(call soname,plplot,plplot,libplplot.so.17)
+HDF5_SONAME := $(call soname,hdf5,hdf5,libhdf5_serial.so.103)
 # wslay has no pkg-config file: its library as the compiler finds it
 WSLAY_SONAME := $(or $(shell objdump -p $$($(CC) -print-file-name=libwslay.so) 2>/dev/null | sed -n 's/^ *SONAME *//p'),libwslay.so.1)
 LINK    ?= $(CXX)
@@ -119,6 +120,11 @@ $(B)src/adapters/%.o: src/adapters/%.c
 $(B)src/adapters/fc_plot.o: src/adapters/fc_plot.c Makefile
 	@mkdir -p $(@D)
 	$(CC) $(CFLAGS) $(INC_ADAPTERS) -DFC_PLPLOT_SONAME='"$(PLPLOT_SONAME)"' -c $< -o $@
+
+# HDF5 tables: compiled against libhdf5's headers, the library opened when a table is written
+$(B)src/adapters/fc_h5.o: src/adapters/fc_h5.c Makefile
+	@mkdir -p $(@D)
+	$(CC) $(CFLAGS) $(INC_ADAPTERS) $(shell pkg-config --cflags hdf5 2>/dev/null || echo -I/usr/include/hdf5/serial) -DFC_HDF5_SONAME='"$(HDF5_SONAME)"' -c $< -o $@
 
 $(B)src/adapters/fc_http.o: src/adapters/fc_http.c Makefile
 	@mkdir -p $(@D)

@@ -19,6 +19,8 @@ for th in 1 2; do
       $n $th "$full" "$kern" "$(echo "100 * $kern / $full" | bc -l)" "$(echo "$full / $kern" | bc -l)"
   done
 done
+full=$(t "$exe" reach --samples 1000000 --threads 1 --table hdf5 --out "$tmp/rh" --force)
+printf 'bench: reach_1000000_1t_hdf5_end_to_end_s %.2f s (the samples as samples.h5)\n' "$full"
 fk=$(for i in 1 2 3; do t "$exe" forces --json --samples 0; done | median)
 fj=$(for i in 1 2 3; do t "$exe" forces --json; done | median)
 fo=$(for i in 1 2 3; do t "$exe" forces --out "$tmp/f" --force; done | median)

@@ -532,6 +532,7 @@ static void test_full_disk(void **unused) {
       {"simulate ../../analysis/flex_extend.ini --out sim", 8},
       {"design ../../analysis/design_key_pinch.ini --out d", 0},
       {"reach --samples 2000 --out r", 8},
+      {"reach --samples 20000 --table hdf5 --out rh", 100},
       {"map --out m", 8},
       {"forces --posture flexed --out f", 8},
       {"coupling --out c", 8},

@@ -332,3 +332,29 @@ def test_arguments_checked():
         m.solve(lock="no", FDP="weight:5")
     with pytest.raises(ValueError, match="NUL"):
         m.solve(FDP="weight:5\0junk")
+
+
+def test_reach_hdf5_table_equals_csv(tmp_path):
+    """reach --table hdf5: samples.h5 read with h5py holds the CSV's columns (the same values to the
+    CSV's printed digits, in its order), their units, and the run's provenance"""
+    import h5py  # Debian's python3-h5py (make deps)
+    for table in ("csv", "hdf5"):
+        subprocess.run([EXE, "reach", "--samples", "3000", "--table", table, "--out", str(tmp_path / table)],
+                       check=True, capture_output=True)
+    assert not (tmp_path / "hdf5" / "samples.csv").exists()
+    lines = [l for l in open(tmp_path / "csv" / "samples.csv") if not l.startswith("#")]
+    header = lines[0].strip().split(",")
+    data = np.array([[float(x) for x in l.split(",")] for l in lines[1:]])
+    with h5py.File(tmp_path / "hdf5" / "samples.h5", "r") as f:
+        g = f["samples"]
+        assert sorted(g.keys()) == sorted(header)
+        for i, name in enumerate(header):
+            col = g[name][:]
+            assert col.shape == (3000,)
+            digits = 5 if name.startswith("tip_") else 6  # the CSV's %.6f and %.5f
+            assert np.max(np.abs(col - data[:, i])) <= 0.51 * 10.0 ** -digits, name
+        assert g["pip_deg"].attrs["units"] == b"deg" or g["pip_deg"].attrs["units"] == "deg"
+        attrs = {k: (v.decode() if isinstance(v, bytes) else v) for k, v in f.attrs.items()}
+        assert attrs["model"] == "human" and attrs["seed"] == 1
+        assert attrs["params_checksum"].startswith("fnv1a64:")
+        assert "--table hdf5" in attrs["command"]

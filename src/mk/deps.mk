@@ -2,8 +2,8 @@
 # make tool-deps), and the explorer's browser side from the npm registry.
 
 DEBIAN_PKGS := gcc g++ make pkg-config libgsl-dev libinih-dev libcmocka-dev libglpk-dev libcgal-dev libgmp-dev \
-               libmpfr-dev libplplot-dev plplot-driver-cairo fonts-dejavu-core libpng-dev libnlopt-dev libmicrohttpd-dev libwslay-dev nettle-dev libopenmpi-dev openmpi-bin chromium python3-numpy \
-               python3-pytest python3-matplotlib python3-venv python3-pip clang-format
+               libmpfr-dev libplplot-dev plplot-driver-cairo fonts-dejavu-core libpng-dev libnlopt-dev libmicrohttpd-dev libwslay-dev libhdf5-dev nettle-dev libopenmpi-dev openmpi-bin chromium python3-numpy \
+               python3-pytest python3-h5py python3-matplotlib python3-venv python3-pip clang-format
 # the fuzzers (make fuzz) and the sanitizers' leak checker (make check SANITIZE=1)
 TOOL_PKGS   := afl++ clang libclang-rt-14-dev
 

@@ -221,6 +221,10 @@ const fc_key fc_job_keys[] = {
           "a fingertip force: its least-effort tensions", FO, 0),
     {"space", "--space", FC_KEY_CHOICE, J_(space_excursion), 0, 0, 0, "tension|excursion", NULL, "tension", NULL,
      "the sampled space", RE, 0},
+    {"table", "--table", FC_KEY_CHOICE, J_(table_hdf5), 0, 0, 0, "csv|hdf5", NULL, "csv", NULL,
+     "the samples' table: samples.csv, or samples.h5 (HDF5: the same columns as 1-D datasets in /samples, the "
+     "provenance as attributes; for large runs)",
+     RE, 0},
     NUM_("excursion_max_mm", "--excursion-max", exc_max, 1e-6, 50, "10", "0 < mm <= 50", "the excursion box's side",
          RE),
     INT_("fingers", "--fingers", fingers, 1, 1e6, "100", "a whole number of fingers, 1..1e6",

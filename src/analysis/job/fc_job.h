@@ -44,6 +44,7 @@ typedef struct {
   int samples, threads, force, json;
   long seed;
   int space_excursion;      /* reach: sample excursions instead of tensions */
+  int table_hdf5;           /* reach: the samples as samples.h5 instead of samples.csv */
   double exc_max;           /* reach: excursion box 0..exc_max mm */
   int fingers;              /* coupling population */
   fc_perturb pert;          /* coupling: how the population's fingers are drawn */

@@ -247,7 +247,7 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     }
     if (write_files) rc = FC_RC_IO;
     if (write_files) fc_progress_note("reach: writing the tables and figures");
-    if (write_files && fc_reach_write(&m, &r, pv, sd, j->name, err, errsz)) {
+    if (write_files && fc_reach_write(&m, &r, pv, sd, j->name, j->table_hdf5, err, errsz)) {
       fc_reach_free(&r);
       goto out;
     }

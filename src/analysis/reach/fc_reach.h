@@ -52,7 +52,7 @@ void fc_reach_free(fc_reach *r);
 double fc_reach_hull2(const double *pts, int n, int stride, int a, int b, double scale, double *poly, int *np);
 /* the headline numbers for the terminal: the joint ranges reached, the hulls' areas and volumes */
 void fc_reach_headline(FILE *f, const fc_model *m, const fc_reach *r);
-int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name,
+int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name, int hdf5,
                    char *err, size_t errsz);
 
 #endif

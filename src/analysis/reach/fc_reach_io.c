@@ -1,6 +1,8 @@
 /* fc_reach_io.c: a reachable set written: its samples, figures and report. */
 #include "fc_reach.h"
 
+#include "fc_h5.h"
+
 #include <math.h>
 #include <stdint.h>
 #include <stdlib.h>
@@ -47,10 +49,44 @@ static void scatter_panel(fc_plot *pl, const double *x, const double *y, int n, 
   free(py);
 }
 
-int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name,
+/* the samples as samples.h5: the CSV's columns, the same values (in double precision, not rounded
+   to the CSV's digits) */
+static int write_h5(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, char *err, size_t errsz) {
+  fc_h5_col c[FC_NT + FC_NJ + 4];
+  char names[FC_NT][FC_NAMELEN + 4];
+  int nc = 0;
+  for (int t = 0; t < m->nt; t++) {
+    snprintf(names[t], sizeof names[t], "%s_%s", m->tname[t], r->excursion ? "mm" : "N");
+    c[nc++] = (fc_h5_col){names[t], r->excursion ? "mm" : "N", r->in + t, FC_NT, 1, 0};
+  }
+  static const char *const qn[FC_NJ] = {"ab_deg", "mcp_deg", "pip_deg", "dip_deg"};
+  for (int j = 0; j < FC_NJ; j++) c[nc++] = (fc_h5_col){qn[j], "deg", r->q + j, FC_NJ, D, 0};
+  static const char *const tn[3] = {"tip_x_mm", "tip_y_mm", "tip_z_mm"};
+  for (int a = 0; a < 3; a++) c[nc++] = (fc_h5_col){tn[a], "mm", r->tip + a, 3, 1, 0};
+  double *conv = malloc(sizeof(double) * (size_t)(r->n > 0 ? r->n : 1));
+  if (!conv) {
+    snprintf(err, errsz, "out of memory");
+    return -1;
+  }
+  for (int i = 0; i < r->n; i++) conv[i] = r->status[i] == FC_CONVERGED;
+  c[nc++] = (fc_h5_col){"converged", "1 converged, 0 not", conv, 1, 1, 1};
+  char desc[200], p[1100];
+  snprintf(desc, sizeof desc, "reachable set: Sobol samples of the %s box (shifted by the seed), free finger from rest",
+           r->excursion ? "excursion (pull, mm)" : "tension (hanging weight, N)");
+  const int rc =
+      fc_h5_write_table(fc_path(p, sizeof p, dir, "samples.h5"), "samples", desc, pv, nc, c, r->n, err, errsz);
+  free(conv);
+  return rc;
+}
+
+int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, const char *dir, const char *name, int hdf5,
                    char *err, size_t errsz) {
   char p[1100];
   fc_out o;
+  if (hdf5) {
+    if (write_h5(m, r, pv, dir, err, errsz)) return -1;
+    goto figures;
+  }
   if (fc_out_open(&o, fc_path(p, sizeof p, dir, "samples.csv"))) goto bad;
   fc_prov_write(o.f, pv, "# ");
   fprintf(o.f, "# reachable set: Sobol samples of the %s box (shifted by the seed), free finger from rest\n",
@@ -76,6 +112,7 @@ int fc_reach_write(const fc_model *m, const fc_reach *r, const fc_prov *pv, cons
   }
   if (r->n > 16383) fc_progress("reach: writing samples.csv", r->n, r->n);
   if (fc_out_commit(&o)) goto bad;
+figures:
   // plots: (PIP, DIP), (MCP, PIP), (ab, MCP), fingertip sagittal
   {
     int n = r->n;
