@@ -28,5 +28,21 @@ printf 'bench: forces_json_end_to_end_ms %.0f ms (the sets alone, --samples 0: %
   "$(echo "$fj * 1000" | bc -l)" "$(echo "$fk * 1000" | bc -l)"
 printf 'bench: forces_out_end_to_end_ms %.0f ms (ratio to --json %.2f: the tables, report and figures)\n' \
   "$(echo "$fo * 1000" | bc -l)" "$(echo "$fo / $fj" | bc -l)"
+# the solve command end to end as a program starts it (posix_spawn, as Python's subprocess and
+# most launchers do), and from this shell's loop, whose fork of itself comes on top
+spawn=$(/usr/bin/python3 - "$exe" <<'PY'
+import os, statistics, sys, time
+null = os.open(os.devnull, os.O_WRONLY)
+ts = []
+for _ in range(20):
+    t0 = time.perf_counter()
+    pid = os.posix_spawn(sys.argv[1], [sys.argv[1], "solve", "FDP=weight:10"], os.environ,
+                         file_actions=[(os.POSIX_SPAWN_DUP2, null, 1), (os.POSIX_SPAWN_DUP2, null, 2)])
+    os.waitpid(pid, 0)
+    ts.append(time.perf_counter() - t0)
+print(statistics.median(ts))
+PY
+)
 solve=$(for i in $(seq 20); do t "$exe" solve FDP=weight:10; done | median)
-printf 'bench: solve_command_ms %.1f ms (median of 20, process start included)\n' "$(echo "$solve * 1000" | bc -l)"
+printf 'bench: solve_command_ms %.1f ms (median of 20, started by posix_spawn, process start included; target 5; from a bash loop %.1f ms)\n' \
+  "$(echo "$spawn * 1000" | bc -l)" "$(echo "$solve * 1000" | bc -l)"

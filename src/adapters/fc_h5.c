@@ -1,10 +1,10 @@
 /* fc_h5.c: libhdf5 behind fc_h5.h, opened when the first table is written. */
 #include "fc_h5.h"
 
+#include "fc_dl.h"
 #include "fc_io.h"
 #include "fc_model.h" /* FC_VERSION */
 
-#include <dlfcn.h>
 #include <pthread.h>
 #include <stdint.h>
 #include <stdio.h>
@@ -47,44 +47,32 @@ static pthread_once_t h5_once = PTHREAD_ONCE_INIT;
 static char h5_err[300];
 
 static void h5_load(void) {
-  void *h = dlopen(FC_HDF5_SONAME, RTLD_NOW | RTLD_LOCAL);
-  if (!h) h = dlopen("libhdf5_serial.so", RTLD_NOW | RTLD_LOCAL);
-  if (!h) {
-    snprintf(h5_err, sizeof h5_err, "cannot load libhdf5 (%s): install libhdf5-103-1", dlerror());
+  const fc_dl_sym sym[] = {{(void **)&h5.dont_atexit, "H5dont_atexit"},
+                           {(void **)&h5.open, "H5open"},
+                           {(void **)&h5.eset_auto, "H5Eset_auto2"},
+                           {(void **)&h5.fcreate, "H5Fcreate"},
+                           {(void **)&h5.fclose, "H5Fclose"},
+                           {(void **)&h5.gcreate, "H5Gcreate2"},
+                           {(void **)&h5.gclose, "H5Gclose"},
+                           {(void **)&h5.screate_simple, "H5Screate_simple"},
+                           {(void **)&h5.screate, "H5Screate"},
+                           {(void **)&h5.sclose, "H5Sclose"},
+                           {(void **)&h5.dcreate, "H5Dcreate2"},
+                           {(void **)&h5.dwrite, "H5Dwrite"},
+                           {(void **)&h5.dclose, "H5Dclose"},
+                           {(void **)&h5.acreate, "H5Acreate2"},
+                           {(void **)&h5.awrite, "H5Awrite"},
+                           {(void **)&h5.aclose, "H5Aclose"},
+                           {(void **)&h5.tcopy, "H5Tcopy"},
+                           {(void **)&h5.tset_size, "H5Tset_size"},
+                           {(void **)&h5.tclose, "H5Tclose"},
+                           {(void **)&h5.native_double, "H5T_NATIVE_DOUBLE_g"},
+                           {(void **)&h5.native_uchar, "H5T_NATIVE_UCHAR_g"},
+                           {(void **)&h5.c_s1, "H5T_C_S1_g"},
+                           {(void **)&h5.std_i64le, "H5T_STD_I64LE_g"}};
+  if (fc_dl_open(FC_HDF5_SONAME, "libhdf5_serial.so", 0, "libhdf5", "libhdf5-103-1", sym,
+                 (int)(sizeof sym / sizeof *sym), h5_err, sizeof h5_err))
     return;
-  }
-  struct {
-    void **fn;
-    const char *name;
-  } sym[] = {{(void **)&h5.dont_atexit, "H5dont_atexit"},
-             {(void **)&h5.open, "H5open"},
-             {(void **)&h5.eset_auto, "H5Eset_auto2"},
-             {(void **)&h5.fcreate, "H5Fcreate"},
-             {(void **)&h5.fclose, "H5Fclose"},
-             {(void **)&h5.gcreate, "H5Gcreate2"},
-             {(void **)&h5.gclose, "H5Gclose"},
-             {(void **)&h5.screate_simple, "H5Screate_simple"},
-             {(void **)&h5.screate, "H5Screate"},
-             {(void **)&h5.sclose, "H5Sclose"},
-             {(void **)&h5.dcreate, "H5Dcreate2"},
-             {(void **)&h5.dwrite, "H5Dwrite"},
-             {(void **)&h5.dclose, "H5Dclose"},
-             {(void **)&h5.acreate, "H5Acreate2"},
-             {(void **)&h5.awrite, "H5Awrite"},
-             {(void **)&h5.aclose, "H5Aclose"},
-             {(void **)&h5.tcopy, "H5Tcopy"},
-             {(void **)&h5.tset_size, "H5Tset_size"},
-             {(void **)&h5.tclose, "H5Tclose"},
-             {(void **)&h5.native_double, "H5T_NATIVE_DOUBLE_g"},
-             {(void **)&h5.native_uchar, "H5T_NATIVE_UCHAR_g"},
-             {(void **)&h5.c_s1, "H5T_C_S1_g"},
-             {(void **)&h5.std_i64le, "H5T_STD_I64LE_g"}};
-  for (size_t i = 0; i < sizeof sym / sizeof *sym; i++)
-    if (!(*sym[i].fn = dlsym(h, sym[i].name))) {
-      snprintf(h5_err, sizeof h5_err, "libhdf5 has no %s", sym[i].name);
-      h5.open = NULL;
-      return;
-    }
   /* no exit handler: after a failed write (a full disk) the file stays open inside the library,
      and its handler's close of it at exit crashes; every file is closed here, and the process's
      exit frees the rest */

@@ -2,6 +2,7 @@
 #define _GNU_SOURCE /* POLLRDHUP: a client that closed its side */
 #include "fc_http.h"
 
+#include "fc_dl.h"
 #include "fc_io.h"
 #include "fc_json.h"
 
@@ -25,7 +26,6 @@
 #include <time.h>
 #include <sys/time.h>
 
-#include <dlfcn.h>
 #include <microhttpd.h>
 #include <wslay/wslay.h>
 #include <nettle/base64.h>
@@ -56,33 +56,20 @@ static pthread_once_t mhd_once = PTHREAD_ONCE_INIT;
 static char mhd_err[300];
 
 static void mhd_open(void) {
-  void *h = dlopen(FC_MHD_SONAME, RTLD_NOW | RTLD_LOCAL);
-  if (!h) h = dlopen("libmicrohttpd.so", RTLD_NOW | RTLD_LOCAL);
-  if (!h) {
-    snprintf(mhd_err, sizeof mhd_err, "cannot load libmicrohttpd (%s): install libmicrohttpd12", dlerror());
-    return;
-  }
-  struct {
-    void **fn;
-    const char *name;
-  } sym[] = {{(void **)&mhd.start_daemon, "MHD_start_daemon"},
-             {(void **)&mhd.stop_daemon, "MHD_stop_daemon"},
-             {(void **)&mhd.get_daemon_info, "MHD_get_daemon_info"},
-             {(void **)&mhd.lookup_connection_value, "MHD_lookup_connection_value"},
-             {(void **)&mhd.get_connection_values, "MHD_get_connection_values"},
-             {(void **)&mhd.get_connection_info, "MHD_get_connection_info"},
-             {(void **)&mhd.create_response_from_buffer, "MHD_create_response_from_buffer"},
-             {(void **)&mhd.create_response_for_upgrade, "MHD_create_response_for_upgrade"},
-             {(void **)&mhd.add_response_header, "MHD_add_response_header"},
-             {(void **)&mhd.queue_response, "MHD_queue_response"},
-             {(void **)&mhd.destroy_response, "MHD_destroy_response"},
-             {(void **)&mhd.upgrade_action, "MHD_upgrade_action"}};
-  for (size_t i = 0; i < sizeof sym / sizeof *sym; i++)
-    if (!(*sym[i].fn = dlsym(h, sym[i].name))) {
-      snprintf(mhd_err, sizeof mhd_err, "libmicrohttpd has no %s", sym[i].name);
-      mhd.start_daemon = NULL;
-      return;
-    }
+  const fc_dl_sym sym[] = {{(void **)&mhd.start_daemon, "MHD_start_daemon"},
+                           {(void **)&mhd.stop_daemon, "MHD_stop_daemon"},
+                           {(void **)&mhd.get_daemon_info, "MHD_get_daemon_info"},
+                           {(void **)&mhd.lookup_connection_value, "MHD_lookup_connection_value"},
+                           {(void **)&mhd.get_connection_values, "MHD_get_connection_values"},
+                           {(void **)&mhd.get_connection_info, "MHD_get_connection_info"},
+                           {(void **)&mhd.create_response_from_buffer, "MHD_create_response_from_buffer"},
+                           {(void **)&mhd.create_response_for_upgrade, "MHD_create_response_for_upgrade"},
+                           {(void **)&mhd.add_response_header, "MHD_add_response_header"},
+                           {(void **)&mhd.queue_response, "MHD_queue_response"},
+                           {(void **)&mhd.destroy_response, "MHD_destroy_response"},
+                           {(void **)&mhd.upgrade_action, "MHD_upgrade_action"}};
+  fc_dl_open(FC_MHD_SONAME, "libmicrohttpd.so", 0, "libmicrohttpd", "libmicrohttpd12", sym,
+             (int)(sizeof sym / sizeof *sym), mhd_err, sizeof mhd_err);
 }
 #define MHD_start_daemon mhd.start_daemon
 #define MHD_stop_daemon mhd.stop_daemon
@@ -232,32 +219,19 @@ static pthread_once_t wsl_once = PTHREAD_ONCE_INIT;
 static char wsl_err[300];
 
 static void wsl_open(void) {
-  void *h = dlopen(FC_WSLAY_SONAME, RTLD_NOW | RTLD_LOCAL);
-  if (!h) h = dlopen("libwslay.so", RTLD_NOW | RTLD_LOCAL);
-  if (!h) {
-    snprintf(wsl_err, sizeof wsl_err, "cannot load wslay (%s): install libwslay1", dlerror());
-    return;
-  }
-  struct {
-    void **fn;
-    const char *name;
-  } sym[] = {{(void **)&wsl.server_init, "wslay_event_context_server_init"},
-             {(void **)&wsl.context_free, "wslay_event_context_free"},
-             {(void **)&wsl.set_max_recv, "wslay_event_config_set_max_recv_msg_length"},
-             {(void **)&wsl.recv, "wslay_event_recv"},
-             {(void **)&wsl.send, "wslay_event_send"},
-             {(void **)&wsl.queue_msg, "wslay_event_queue_msg"},
-             {(void **)&wsl.queue_close, "wslay_event_queue_close"},
-             {(void **)&wsl.set_error, "wslay_event_set_error"},
-             {(void **)&wsl.want_read, "wslay_event_want_read"},
-             {(void **)&wsl.want_write, "wslay_event_want_write"},
-             {(void **)&wsl.close_sent, "wslay_event_get_close_sent"}};
-  for (size_t i = 0; i < sizeof sym / sizeof *sym; i++)
-    if (!(*sym[i].fn = dlsym(h, sym[i].name))) {
-      snprintf(wsl_err, sizeof wsl_err, "wslay has no %s", sym[i].name);
-      wsl.server_init = NULL;
-      return;
-    }
+  const fc_dl_sym sym[] = {{(void **)&wsl.server_init, "wslay_event_context_server_init"},
+                           {(void **)&wsl.context_free, "wslay_event_context_free"},
+                           {(void **)&wsl.set_max_recv, "wslay_event_config_set_max_recv_msg_length"},
+                           {(void **)&wsl.recv, "wslay_event_recv"},
+                           {(void **)&wsl.send, "wslay_event_send"},
+                           {(void **)&wsl.queue_msg, "wslay_event_queue_msg"},
+                           {(void **)&wsl.queue_close, "wslay_event_queue_close"},
+                           {(void **)&wsl.set_error, "wslay_event_set_error"},
+                           {(void **)&wsl.want_read, "wslay_event_want_read"},
+                           {(void **)&wsl.want_write, "wslay_event_want_write"},
+                           {(void **)&wsl.close_sent, "wslay_event_get_close_sent"}};
+  fc_dl_open(FC_WSLAY_SONAME, "libwslay.so", 0, "wslay", "libwslay1", sym, (int)(sizeof sym / sizeof *sym), wsl_err,
+             sizeof wsl_err);
 }
 
 int fc_ws_accept_key(const char *key, char out[29]) {

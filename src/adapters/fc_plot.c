@@ -7,7 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
-#include <dlfcn.h>
+#include "fc_dl.h"
 #include <pthread.h>
 
 #include <plplot.h>
@@ -54,35 +54,28 @@ static pthread_once_t fcpl_once = PTHREAD_ONCE_INIT;
 static int fcpl_ok;
 
 static void fcpl_open(void) {
-  void *h = dlopen(FC_PLPLOT_SONAME, RTLD_NOW | RTLD_GLOBAL);
-  if (!h) h = dlopen("libplplot.so", RTLD_NOW | RTLD_GLOBAL);
-  if (!h) {
-    fprintf(stderr, "fingercap: cannot load PLplot (%s): install libplplot17\n", dlerror());
+  const fc_dl_sym sym[] = {{(void **)&fcpl.c_plcol0, "c_plcol0"},   {(void **)&fcpl.c_plwidth, "c_plwidth"},
+                           {(void **)&fcpl.c_plschr, "c_plschr"},   {(void **)&fcpl.c_plvpor, "c_plvpor"},
+                           {(void **)&fcpl.c_plwind, "c_plwind"},   {(void **)&fcpl.c_plgvpd, "c_plgvpd"},
+                           {(void **)&fcpl.c_plmtex, "c_plmtex"},   {(void **)&fcpl.c_plgvpw, "c_plgvpw"},
+                           {(void **)&fcpl.c_plptex, "c_plptex"},   {(void **)&fcpl.c_pllsty, "c_pllsty"},
+                           {(void **)&fcpl.c_plbox, "c_plbox"},     {(void **)&fcpl.c_plscol0, "c_plscol0"},
+                           {(void **)&fcpl.c_plpoin, "c_plpoin"},   {(void **)&fcpl.c_pladv, "c_pladv"},
+                           {(void **)&fcpl.c_plssym, "c_plssym"},   {(void **)&fcpl.c_plline, "c_plline"},
+                           {(void **)&fcpl.c_pllab, "c_pllab"},     {(void **)&fcpl.c_plvsta, "c_plvsta"},
+                           {(void **)&fcpl.c_plvpas, "c_plvpas"},   {(void **)&fcpl.c_plssub, "c_plssub"},
+                           {(void **)&fcpl.c_plsmema, "c_plsmema"}, {(void **)&fcpl.c_plsdev, "c_plsdev"},
+                           {(void **)&fcpl.c_plpsty, "c_plpsty"},   {(void **)&fcpl.c_plinit, "c_plinit"},
+                           {(void **)&fcpl.c_plgspa, "c_plgspa"},   {(void **)&fcpl.c_plgchr, "c_plgchr"},
+                           {(void **)&fcpl.c_plfill, "c_plfill"},   {(void **)&fcpl.c_plenv, "c_plenv"},
+                           {(void **)&fcpl.c_plend, "c_plend"},     {(void **)&fcpl.c_plcont, "c_plcont"}};
+  char err[400];
+  /* global: PLplot's drivers, which it opens in turn, find its symbols */
+  if (fc_dl_open(FC_PLPLOT_SONAME, "libplplot.so", 1, "PLplot", "libplplot17", sym, (int)(sizeof sym / sizeof *sym),
+                 err, sizeof err)) {
+    fprintf(stderr, "fingercap: %s\n", err);
     return;
   }
-  struct {
-    void **fn;
-    const char *name;
-  } sym[] = {{(void **)&fcpl.c_plcol0, "c_plcol0"},   {(void **)&fcpl.c_plwidth, "c_plwidth"},
-             {(void **)&fcpl.c_plschr, "c_plschr"},   {(void **)&fcpl.c_plvpor, "c_plvpor"},
-             {(void **)&fcpl.c_plwind, "c_plwind"},   {(void **)&fcpl.c_plgvpd, "c_plgvpd"},
-             {(void **)&fcpl.c_plmtex, "c_plmtex"},   {(void **)&fcpl.c_plgvpw, "c_plgvpw"},
-             {(void **)&fcpl.c_plptex, "c_plptex"},   {(void **)&fcpl.c_pllsty, "c_pllsty"},
-             {(void **)&fcpl.c_plbox, "c_plbox"},     {(void **)&fcpl.c_plscol0, "c_plscol0"},
-             {(void **)&fcpl.c_plpoin, "c_plpoin"},   {(void **)&fcpl.c_pladv, "c_pladv"},
-             {(void **)&fcpl.c_plssym, "c_plssym"},   {(void **)&fcpl.c_plline, "c_plline"},
-             {(void **)&fcpl.c_pllab, "c_pllab"},     {(void **)&fcpl.c_plvsta, "c_plvsta"},
-             {(void **)&fcpl.c_plvpas, "c_plvpas"},   {(void **)&fcpl.c_plssub, "c_plssub"},
-             {(void **)&fcpl.c_plsmema, "c_plsmema"}, {(void **)&fcpl.c_plsdev, "c_plsdev"},
-             {(void **)&fcpl.c_plpsty, "c_plpsty"},   {(void **)&fcpl.c_plinit, "c_plinit"},
-             {(void **)&fcpl.c_plgspa, "c_plgspa"},   {(void **)&fcpl.c_plgchr, "c_plgchr"},
-             {(void **)&fcpl.c_plfill, "c_plfill"},   {(void **)&fcpl.c_plenv, "c_plenv"},
-             {(void **)&fcpl.c_plend, "c_plend"},     {(void **)&fcpl.c_plcont, "c_plcont"}};
-  for (size_t i = 0; i < sizeof sym / sizeof *sym; i++)
-    if (!(*sym[i].fn = dlsym(h, sym[i].name))) {
-      fprintf(stderr, "fingercap: PLplot has no %s\n", sym[i].name);
-      return;
-    }
   fcpl_ok = 1;
 }
 #define c_plcol0 (*fcpl.c_plcol0)
