@@ -96,7 +96,7 @@ static void *signal_thread(void *unused) {
       *stop_on_signal = 1;
       continue;
     }
-    fc_out_cleanup_all();
+    fc_out_cleanup_final();
     signal(sig, SIG_DFL);
     sigset_t one;
     sigemptyset(&one);

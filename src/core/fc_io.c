@@ -5,6 +5,7 @@
 #include <dirent.h>
 #include <errno.h>
 #include <ftw.h>
+#include <pthread.h>
 #include <signal.h>
 #include <stdatomic.h>
 #include <stdio.h>
@@ -84,6 +85,11 @@ int fc_prov_chunks(const fc_prov *p, const char *keys[], const char *values[], c
 static _Atomic(void *) open_list[MAXOPEN];   /* fc_out * */
 static _Atomic(void *) stage_list[MAXSTAGE]; /* fc_outdir * */
 
+/* a file or folder is made and listed under this lock, and the cleanup holds it while it removes
+   them: nothing is made between a listing and its removal (the final cleanup, before the process
+   dies of a signal, keeps it: nothing more is made at all) */
+static pthread_mutex_t make_mu = PTHREAD_MUTEX_INITIALIZER;
+
 static void slot_take(_Atomic(void *) *list, int n, void *p) {
   for (int i = 0; i < n; i++) {
     void *none = NULL;
@@ -113,13 +119,15 @@ int fc_out_open(fc_out *o, const char *path) {
     return -1;
   }
   snprintf(o->tmp, sizeof o->tmp, "%s.tmp%ld", path, (long)getpid());
+  pthread_mutex_lock(&make_mu);
   o->f = fopen(o->tmp, "w");
+  if (o->f) slot_take(open_list, MAXOPEN, o);
+  pthread_mutex_unlock(&make_mu);
   if (!o->f) return -1;
   /* one thread writes a result (its writer, after the computing): no lock taken a character, and a
      larger buffer for tables of a million rows */
   __fsetlocking(o->f, FSETLOCKING_BYCALLER);
   setvbuf(o->f, NULL, _IOFBF, 1 << 16);
-  slot_take(open_list, MAXOPEN, o);
   return 0;
 }
 
@@ -210,15 +218,36 @@ void fc_out_abort(fc_out *o) {
 }
 
 /* rm -rf from a signal handler: fork, exec and wait are async-signal-safe, a directory walk is not */
-void fc_out_cleanup_all(void) {
+static int remove_tree(const char *path);
+
+/* every listed file and folder removed (an ordinary thread's call: the command line's signal
+   thread, an error path), with make_mu held. A writer that makes a file of its own in a stage (a
+   table's second pass, a library's file) may still do so meanwhile: a stage is removed again
+   until it is gone, for at most a second. */
+static void cleanup_locked(void) {
   for (int i = 0; i < MAXOPEN; i++) {
     fc_out *o = atomic_exchange(&open_list[i], NULL);
     if (o && o->tmp[0]) unlink(o->tmp);
   }
   for (int i = 0; i < MAXSTAGE; i++) {
     fc_outdir *o = atomic_exchange(&stage_list[i], NULL);
-    if (o) fc_remove_tree(o->stage); /* an ordinary thread's call (the command line's signal thread, an error path) */
+    if (!o) continue;
+    struct stat st;
+    const struct timespec ms = {0, 1000000L};
+    for (int k = 0; k < 1000 && lstat(o->stage, &st) == 0; k++)
+      if (remove_tree(o->stage) != 0) nanosleep(&ms, NULL); /* a file made meanwhile: again */
   }
+}
+
+void fc_out_cleanup_all(void) {
+  pthread_mutex_lock(&make_mu);
+  cleanup_locked();
+  pthread_mutex_unlock(&make_mu);
+}
+
+void fc_out_cleanup_final(void) {
+  pthread_mutex_lock(&make_mu); /* kept: the process ends next, and nothing more is made */
+  cleanup_locked();
 }
 
 static int rm_entry(const char *p, const struct stat *sb, int flag, struct FTW *ftw) {
@@ -323,9 +352,11 @@ int fc_outdir_begin(fc_outdir *o, const char *dir, int force, char *err, size_t 
   remove_stale_stages(o->dir);
   snprintf(o->stage, sizeof o->stage, "%s.partial-%ld", o->dir, (long)getpid());
   remove_tree(o->stage);
-  if (fc_mkdirs(o->stage, err, errsz)) return -1;
-  slot_take(stage_list, MAXSTAGE, o);
-  return 0;
+  pthread_mutex_lock(&make_mu);
+  const int bad = fc_mkdirs(o->stage, err, errsz);
+  if (!bad) slot_take(stage_list, MAXSTAGE, o);
+  pthread_mutex_unlock(&make_mu);
+  return bad ? -1 : 0;
 }
 
 const char *fc_outdir_shown(const char *dir) {

@@ -43,6 +43,9 @@ void fc_out_abort(fc_out *o); /* remove the temporary file */
 /* remove every uncommitted temporary file and staging folder, for the command line's signal thread (it
    is not async-signal-safe: no signal handler may call it; the library installs none) and its error exits */
 void fc_out_cleanup_all(void);
+/* the same before the process dies of a signal: nothing is made after it (fc_out_open and
+   fc_outdir_begin wait for ever) */
+void fc_out_cleanup_final(void);
 
 /* an output folder that appears only when complete: its files are written into a staging folder
    DIR.partial-PID beside it (stage), renamed to DIR by fc_outdir_commit. An existing DIR is
