@@ -10,6 +10,7 @@
 #include "fc_experiment.h"
 #include "fc_fit.h"
 #include "fc_forces.h"
+#include "fc_h5.h"
 #include "fc_io.h"
 #include "fc_json.h"
 #include "fc_map.h"
@@ -234,6 +235,11 @@ fc_rc fc_job_run(const fc_job *j, const fc_prov *prov, FILE *out, char *err, siz
     if (write_files && !j->json && out) fc_forces_headline(out, &m, &r);
     fc_forces_free(&r);
   } else if (j->type == FC_JOB_REACH) {
+    char why[400];
+    if (write_files && j->table_hdf5 && !fc_h5_available(why, sizeof why)) { /* known before the solves */
+      snprintf(err, errsz, "--table hdf5: %s", why);
+      goto out;
+    }
     fc_reach r;
     double elo[FC_NT], ehi[FC_NT];
     for (int t = 0; t < FC_NT; t++) {
