@@ -521,7 +521,13 @@ static void test_memory_after_expensive_calls(void **u) {
   assert_int_equal(probe(port, &ms), 404);
   fprintf(stderr, "    resident after the first round %ld kB, at most %ld kB over three more (%.1f ms a request)\n",
           base, peak, ms);
+#if defined(__SANITIZE_ADDRESS__)
+  /* AddressSanitizer keeps freed memory in its quarantine (256 MB) by design, so the resident size
+     says nothing here (its leak checker covers leaks): the plain build checks the growth */
+  (void)base;
+#else
   if (peak > base + 40000) fail_msg("resident memory grew from %ld kB to %ld kB over the rounds", base, peak);
+#endif
   if (ms > 50) fail_msg("a request took %.1f ms after the rounds", ms);
   fc_http_stop(srv);
   fc_explore_free(&x);
