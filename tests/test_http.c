@@ -693,6 +693,13 @@ static void test_same_palmar_everywhere(void **u) {
   assert_int_not_equal(fingercap_call(c, "solve", 3, gk, gv, &without), FINGERCAP_OK);
   assert_non_null(strstr(without, "geometry: expected 1"));
   fingercap_free(without);
+  /* more arguments than a request may have: refused, not cut (one past the limit would go unread) */
+  const char *mk[FC_HTTP_MAXARGS + 1], *mv[FC_HTTP_MAXARGS + 1];
+  for (int i = 0; i <= FC_HTTP_MAXARGS; i++) mk[i] = "FDP", mv[i] = "weight:1";
+  mk[FC_HTTP_MAXARGS] = "bogus";
+  assert_int_not_equal(fingercap_call(c, "solve", FC_HTTP_MAXARGS + 1, mk, mv, &without), FINGERCAP_OK);
+  assert_non_null(strstr(without, "too many arguments"));
+  fingercap_free(without);
   fc_rmdir(dir);
   fingercap_close(c);
   fc_explore_free(&x);

@@ -565,7 +565,13 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
      element's path: most of the answer's bytes) */
   const char *kk[FC_HTTP_MAXARGS], *vv[FC_HTTP_MAXARGS];
   int nn = 0, geometry = 1;
-  for (int i = 0; i < n && i < FC_HTTP_MAXARGS; i++)
+  if (n > FC_HTTP_MAXARGS) { /* a library caller's: none left out unread */
+    char m[80];
+    snprintf(m, sizeof m, "too many arguments (at most %d)", FC_HTTP_MAXARGS);
+    fc_http_error(out, 400, m);
+    return;
+  }
+  for (int i = 0; i < n; i++)
     if (strcmp(k[i], "geometry")) kk[nn] = k[i], vv[nn++] = v[i];
   const char *g = arg(n, k, v, "geometry");
   if (g && onoff(g, &geometry)) {
