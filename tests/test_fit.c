@@ -255,6 +255,89 @@ static void test_static_max_dirs_is_one_at_a_time(void **u) {
   assert_true(optimal > 400);
 }
 
+/* ---- the six strict maxima from the pattern search's own patterns on their small LPs
+   (fc_static_prepare_strict) are fc_static_solve's over the same set: the same patterns listed,
+   the same status and maximising pattern in every direction, the same maximum to 1e-9 of it and
+   the same tensions to 1e-6 N, over fingers a few tenths off each shipped set's, random postures,
+   with and without the passive torques and with a tendon's box shut; and the Lagrangian bounds
+   leave out most of the patterns' LPs */
+static void test_static_prepare_strict_is_the_solve(void **u) {
+  (void)u;
+  const char *sets[3] = {"human", "brook", "vc1998"};
+  static const char *names[4] = {"P.mcp", "IP.mcp", "joint.mcp.K", "joint.pip.K"};
+  gsl_rng *r = gsl_rng_alloc(gsl_rng_mt19937);
+  gsl_rng_set(r, 11);
+  long pairs = 0, lps = 0;
+  int optimal = 0, none = 0;
+  for (int si = 0; si < 3; si++) {
+    fc_model m0;
+    load_builtin(&m0, sets[si]);
+    fc_fitpar par[4];
+    char err[256];
+    for (int k = 0; k < 4; k++) assert_int_equal(fc_fit_par_resolve(&m0, names[k], &par[k], err, sizeof err), 0);
+    for (int i = 0; i < 12; i++) {
+      fc_model m;
+      double x[4];
+      for (int k = 0; k < 4; k++) x[k] = par[k].base * (0.7 + 0.6 * gsl_rng_uniform(r));
+      assert_int_equal(fc_fit_par_member(&m0, par, 4, x, &m, err, sizeof err), 0);
+      double q[FC_NJ], lo[FC_NT] = {0}, hi[FC_NT] = {0}, tau[FC_NJ];
+      for (int j = 0; j < FC_NJ; j++) q[j] = m.qmin[j] + (m.qmax[j] - m.qmin[j]) * gsl_rng_uniform(r);
+      if (i % 3 == 0) q[FC_AB] = 0;
+      for (int t = 0; t < m.nt; t++) {
+        lo[t] = m.fmin;
+        hi[t] = i % 4 == 1 && t == 2 ? m.fmin : m.fmax[t];
+      }
+      for (int j = 0; j < FC_NJ; j++) tau[j] = i % 2 ? -m.kj[j] * (q[j] - m.q0[j]) : 0;
+      fc_static_set s1, s2;
+      double v2[6], t2[6][FC_NT];
+      unsigned p2[6];
+      int st2[6];
+      const int rc1 = fc_static_prepare_tau(&m, q, lo, hi, tau, 0, &s1);
+      const int rc2 = fc_static_prepare_strict(&m, q, lo, hi, tau, &s2, v2, t2, p2, st2);
+      assert_int_equal(rc1, rc2);
+      if (rc1) { /* a straight finger: no static set */
+        fc_model_free(&m);
+        continue;
+      }
+      assert_int_equal(s1.npat, s2.npat);
+      assert_memory_equal(s1.pat, s2.pat, sizeof(unsigned) * (size_t)s1.npat);
+      fc_kin kin;
+      fc_kin_eval(&m, q, &kin);
+      for (int k = 0; k < 6; k++) {
+        double d[3], v1 = 0, t1[FC_NT] = {0};
+        unsigned p1 = 0;
+        fc_kin_strict_direction(kin.R, k, d);
+        fc_static_goal g;
+        memset(&g, 0, sizeof g);
+        g.d = d;
+        g.strict = 1;
+        const int st1 = fc_static_solve(&m, &s1, &g, &v1, t1, NULL, NULL, &p1);
+        assert_int_equal(st1, st2[k]);
+        if (st1) {
+          none++;
+          continue;
+        }
+        double dt = 0;
+        for (int t = 0; t < FC_NT; t++) dt = fmax(dt, fabs(t1[t] - t2[k][t]));
+        if (p1 != p2[k] || !(fabs(v1 - v2[k]) <= 1e-9 * (1 + fabs(v1))) || !(dt <= 1e-6))
+          fail_msg("%s finger %d direction %d: %.17g N (pattern %#x) by the solve, %.17g N (%#x) by the small LPs, "
+                   "tensions %.3g N apart",
+                   sets[si], i, k, v1, p1, v2[k], p2[k], dt);
+        optimal++;
+      }
+      pairs += 6L * s1.npat;
+      lps += s2.lps_strict;
+      fc_static_free(&s1);
+      fc_static_free(&s2);
+      fc_model_free(&m);
+    }
+    fc_model_free(&m0);
+  }
+  gsl_rng_free(r);
+  assert_true(optimal > 120 && none > 0);
+  assert_true(lps < 0.7 * pairs); /* the bounds leave out a third of the pattern-direction LPs at least */
+}
+
 /* ---- the pattern search (one kept LP, each solve from the basis of the one before) finds
    exactly the feasible patterns: every one of the 2^ni slack patterns decided on its own */
 static void test_static_search_finds_every_pattern(void **u) {
@@ -1686,6 +1769,7 @@ int test_fit_group(int *ntests) {
       cmocka_unit_test(test_static_search_finds_every_pattern),
       cmocka_unit_test(test_static_best_is_the_search_maximum),
       cmocka_unit_test(test_static_max_dirs_is_one_at_a_time),
+      cmocka_unit_test(test_static_prepare_strict_is_the_solve),
       cmocka_unit_test(test_kept_lp_equals_fresh),
       cmocka_unit_test(test_fit_synthetic_recovery),
       cmocka_unit_test(test_fit_shared_load),

@@ -202,6 +202,10 @@ int fc_lpk_solve_above(fc_lpk *k, double floor, double *x, double *obj) {
   return r;
 }
 
+void fc_lpk_row_duals(fc_lpk *k, int m, double *y) {
+  GLPK_SERIAL(for (int i = 0; i < m; i++) y[i] = glp_get_row_dual(k->lp, i + 1));
+}
+
 void fc_lpk_free(fc_lpk *k) {
   if (!k) return;
   GLPK_SERIAL(glp_delete_prob(k->lp));

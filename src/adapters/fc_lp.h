@@ -33,6 +33,9 @@ int fc_lpk_solve_above(fc_lpk *k, double floor, double *x, double *obj);
    from its last basis (still primal feasible, where only the objective changed) */
 void fc_lpk_obj(fc_lpk *k, int j, double c);
 int fc_lpk_solve_primal(fc_lpk *k, double *x, double *obj);
+/* the dual values of rows 0..m-1 at the last solve's optimum (GLPK's: the objective's rate of
+   change with each row's value there) */
+void fc_lpk_row_duals(fc_lpk *k, int m, double *y);
 void fc_lpk_free(fc_lpk *k);
 
 /* free the calling thread's GLPK environment (GLPK keeps one per thread until freed): for a

@@ -700,13 +700,6 @@ static void passive_tau(const fc_model *m, const fc_forces_opts *o, double tau_p
   for (int j = 0; j < FC_NJ; j++) tau_p[j] = o->passive ? fc_joint_passive_torque(m, j, o->q[j]) : 0;
 }
 
-/* the slack-pattern search of the static set at the posture, with the passive torques when asked */
-static int exact_prepare(const fc_model *m, const fc_forces_opts *o, fc_static_set *ss) {
-  double tau_p[FC_NJ];
-  passive_tau(m, o, tau_p);
-  return fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 0, ss);
-}
-
 double fc_forces_ab_tol(const fc_model *m, const fc_forces_opts *o) {
   if (o->ab_mode == 1) return INFINITY;
   if (o->ab_mode == 2) return m->kj[FC_AB] * o->ab_deg * M_PI / 180;
@@ -870,15 +863,21 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
     if (!r->stat_undefined && !o->no_exact) {
       // the strict maxima exact over the slack patterns (the linear map above is one pattern's)
       fc_static_set ss, sr; /* sr: every pattern the box reaches, whatever the torque balance */
-      if (exact_prepare(m, o, &ss)) {
+      double tau_p[FC_NJ];
+      passive_tau(m, o, tau_p);
+      const double abt = fc_forces_ab_tol(m, o);
+      /* the ab-ad balance exact: the six maxima from the pattern search's own patterns, each on its
+         small LP (fc_static_prepare_strict); relaxed, over sr below */
+      double sv[6], stt[6][FC_NT];
+      unsigned spat[6];
+      int sst[6];
+      if (abt > 0 ? fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 0, &ss)
+                  : fc_static_prepare_strict(m, o->q, o->tlo, o->thi, tau_p, &ss, sv, stt, spat, sst)) {
         fc_static_free(&ss);
         snprintf(err, errsz, "the slack-pattern search of the static set failed");
         return -1;
       }
-      double tau_p[FC_NJ];
-      passive_tau(m, o, tau_p);
       r->exact_npat = ss.npat;
-      const double abt = fc_forces_ab_tol(m, o);
       /* sr's search only where it is used: a relaxed ab-ad balance, or a direction to explain */
       memset(&sr, 0, sizeof sr);
       int have_sr = 0;
@@ -894,7 +893,13 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
         g.ab_tol = abt;
         /* an ab-ad balance relaxed: over every pattern the box reaches */
         const fc_static_set *use = abt > 0 ? &sr : &ss;
-        int st = fc_static_solve(m, use, &g, &r->exact[k], r->exact_t[k], NULL, NULL, &pat);
+        int st = sst[k];
+        if (abt > 0) st = fc_static_solve(m, use, &g, &r->exact[k], r->exact_t[k], NULL, NULL, &pat);
+        else if (st == 0) {
+          r->exact[k] = sv[k];
+          memcpy(r->exact_t[k], stt[k], sizeof stt[k]);
+          pat = spat[k];
+        }
         if (st < 0) {
           fc_static_free(&ss);
           fc_static_free(&sr);

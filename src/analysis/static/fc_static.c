@@ -7,6 +7,7 @@
 #include <stdlib.h>
 #include <string.h>
 
+#include "fc_dense.h"
 #include "fc_kin.h"
 #include "fc_lp.h"
 
@@ -20,7 +21,9 @@ typedef struct {
   const fc_static_set *s;
   double r[FC_MAXE][FC_NJ]; /* moment arms at q */
   double J[3][FC_NJ];
-  int ntot; /* variables: t, x, T (internal), f */
+  double nJ[FC_NJ]; /* a unit vector spanning J's null space */
+  double R[9];      /* the distal frame (columns: its axes in the base frame) */
+  int ntot;         /* variables: t, x, T (internal), f */
 } lpctx;
 
 static int var_t(int i) { return i; }
@@ -38,26 +41,14 @@ static int var_a(const lpctx *c, int j, int neg) {
 
 typedef fc_static_goal lpgoal;
 
-/* the bounds that decide an element in the kept layout: its row T - K delta, its row delta, and
-   the upper bound of its tension (a: 0 undecided, T >= K delta with delta free; 1 taut, T = K
-   delta with delta >= 0; 2 slack, T = 0 with delta <= 0 and the first row free) */
-static void decision_bounds(int a, double *lo1, double *hi1, double *lo2, double *hi2, double *thi) {
+/* the bounds that decide an element in the kept layout, one row per element, T - K delta, and
+   the bounds of its tension T: a 0 undecided, T >= 0 and T >= K delta (the row's lower bound 0);
+   1 taut, T = K delta (the row fixed at 0), whose delta >= 0 follows from T >= 0 (K > 0); 2 slack,
+   T = 0, whose delta <= 0 is the row's T - K delta >= 0 */
+static void decision_bounds(int a, double *lo, double *hi, double *thi) {
   *thi = a == 2 ? 0 : BIGT;
-  if (a == 1) {
-    *lo1 = *hi1 = 0;
-    *lo2 = 0;
-    *hi2 = 2 * BIGX;
-  } else if (a == 2) {
-    *lo1 = -HUGE_VAL;
-    *hi1 = HUGE_VAL;
-    *lo2 = -2 * BIGX;
-    *hi2 = 0;
-  } else {
-    *lo1 = 0;
-    *hi1 = BIGT * 10;
-    *lo2 = -HUGE_VAL;
-    *hi2 = HUGE_VAL;
-  }
+  *lo = 0;
+  *hi = a == 1 ? 0 : BIGT * 10;
 }
 
 #define MAXROWS (FC_MAXE * 2 + FC_MAXN + FC_NJ + 2 + FC_NT)
@@ -68,10 +59,10 @@ typedef struct {
   int rows;
 } lprows;
 
-/* the LP of an assignment and a goal. kept: every element's two rows always there (row nn + 2k:
-   T_k - K delta_k; the next: delta_k), a decision made by their bounds and T_k's alone
-   (set_decision), so that one problem serves every assignment; else only the rows the assignment
-   needs. 0, or -1 out of memory. */
+/* the LP of an assignment and a goal. kept: every element's row always there (row nn + k:
+   T_k - K delta_k), a decision made by its bounds and T_k's alone (set_decision), so that one
+   problem serves every assignment; else only the rows the assignment needs. 0, or -1 out of
+   memory. */
 static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kept, lprows *L) {
   const double *d = g->d;
   const int strict = g->strict;
@@ -141,11 +132,8 @@ static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kep
     if (el->from.kind == FC_END_NODE) a[var_x(c, el->from.idx)] -= K; /* a bone end does not move */
     if (el->to.kind == FC_END_NODE) a[var_x(c, el->to.idx)] += K;
     if (kept) {
-      double *b = A + (row + 1) * n;
-      if (el->from.kind == FC_END_NODE) b[var_x(c, el->from.idx)] = 1;
-      if (el->to.kind == FC_END_NODE) b[var_x(c, el->to.idx)] = -1;
-      decision_bounds(assign[k], &rlo[row], &rhi[row], &rlo[row + 1], &rhi[row + 1], &xhi[var_T(c, k)]);
-      row += 2;
+      decision_bounds(assign[k], &rlo[row], &rhi[row], &xhi[var_T(c, k)]);
+      row++;
       continue;
     }
     if (assign[k] == 1) {
@@ -170,8 +158,28 @@ static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kep
       row++;
     }
   }
-  // J^T f = tau(t, T)
-  for (int j = 0; j < FC_NJ; j++) {
+  /* J^T f = tau(t, T). A feasibility LP (no force term, no goal) asks only that some f exists: tau
+     on the range of J^T, one row n . tau with n spanning J's null space, f fixed at 0. A torque-free
+     search has no torque row. */
+  const int feas_only = !g->d && !g->target && !g->effort && !g->assist && !(g->ab_tol > 0);
+  if (s->torque_free) {
+    for (int a = 0; a < 3; a++) xlo[var_f(c, a)] = xhi[var_f(c, a)] = 0;
+  } else if (feas_only) {
+    double *a = A + row * n, rhs = 0;
+    for (int j = 0; j < FC_NJ; j++) {
+      for (int e = 0; e < m->ne; e++) {
+        double r = c->r[e][j] * c->nJ[j];
+        if (r == 0) continue;
+        if (m->el[e].from.kind == FC_END_INPUT) a[var_t(m->el[e].from.idx)] += r;
+        else a[var_T(c, inner[e])] += r;
+      }
+      rhs -= c->nJ[j] * s->tau_extra[j];
+    }
+    for (int a2 = 0; a2 < 3; a2++) xlo[var_f(c, a2)] = xhi[var_f(c, a2)] = 0;
+    rlo[row] = rhi[row] = rhs;
+    row++;
+  }
+  for (int j = 0; j < FC_NJ && !s->torque_free && !feas_only; j++) {
     double *a = A + row * n;
     for (int e = 0; e < m->ne; e++) {
       double r = c->r[e][j];
@@ -191,8 +199,6 @@ static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kep
       rlo[row] -= tol;
       rhi[row] += tol;
     }
-    if (s->torque_free)
-      memset(a, 0, sizeof(double) * (size_t)n), rlo[row] = rhi[row] = 0; /* the pattern search of a torque-free set */
     row++;
   }
   if (g->effort) {
@@ -276,6 +282,7 @@ static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
   fc_kin k;
   fc_kin_eval(m, s->q, &k);
   memcpy(c->J, k.J, sizeof c->J);
+  memcpy(c->R, k.R, sizeof c->R);
   c->ntot = FC_NT + m->nn + s->ni + NXTRA;
   /* rank of J: det(J J^T) against its scale */
   double A[3][3];
@@ -288,16 +295,28 @@ static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
   double det = A[0][0] * (A[1][1] * A[2][2] - A[1][2] * A[2][1]) - A[0][1] * (A[1][0] * A[2][2] - A[1][2] * A[2][0]) +
                A[0][2] * (A[1][0] * A[2][1] - A[1][1] * A[2][0]);
   double tr = A[0][0] + A[1][1] + A[2][2];
+  /* the null vector: the signed 3 x 3 minors of J, column j left out */
+  double nn2 = 0;
+  for (int j = 0; j < FC_NJ; j++) {
+    int col[3], q = 0;
+    for (int i = 0; i < FC_NJ; i++)
+      if (i != j) col[q++] = i;
+    double(*M)[FC_NJ] = k.J;
+    double dm = M[0][col[0]] * (M[1][col[1]] * M[2][col[2]] - M[1][col[2]] * M[2][col[1]]) -
+                M[0][col[1]] * (M[1][col[0]] * M[2][col[2]] - M[1][col[2]] * M[2][col[0]]) +
+                M[0][col[2]] * (M[1][col[0]] * M[2][col[1]] - M[1][col[1]] * M[2][col[0]]);
+    c->nJ[j] = j % 2 ? -dm : dm;
+    nn2 += dm * dm;
+  }
+  for (int j = 0; j < FC_NJ; j++) c->nJ[j] = nn2 > 0 ? c->nJ[j] / sqrt(nn2) : 0;
   return fabs(det) > 1e-15 * tr * tr * tr ? 0 : -2;
 }
 
 /* element k decided (a: 1 taut, 2 slack) or undecided again (0) in a kept problem */
 static void set_decision(fc_lpk *lp, const lpctx *c, int k, int a) {
-  const int r = c->m->nn + 2 * k;
-  double lo1, hi1, lo2, hi2, thi;
-  decision_bounds(a, &lo1, &hi1, &lo2, &hi2, &thi);
-  fc_lpk_row_bounds(lp, r, lo1, hi1);
-  fc_lpk_row_bounds(lp, r + 1, lo2, hi2);
+  double lo, hi, thi;
+  decision_bounds(a, &lo, &hi, &thi);
+  fc_lpk_row_bounds(lp, c->m->nn + k, lo, hi);
   fc_lpk_col_bounds(lp, var_T(c, k), 0, thi);
 }
 
@@ -423,8 +442,285 @@ int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo
   return fc_static_prepare_tau(m, q, tlo, thi, NULL, 0, s);
 }
 
-int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
-                          const double tau_extra[FC_NJ], int torque_free, fc_static_set *s) {
+static int best_answer(const lpctx *c, const lpgoal *g, bestpat *B, double *val, double t[FC_NT], double a[3],
+                       double f[3], unsigned *pattern);
+
+/* the strict maxima along the six distal axes over each pattern's own small LP. On a pattern the
+   taut elements' tensions are K delta and the slack ones' zero, so that the node balances are
+   linear in the displacements: L x = -B t. Where L is regular (every node held through taut
+   elements, as in every pattern of the shipped sets) x = X t, each element's elongation is G t
+   and the joint torques M t: the pattern's LP is in t and f's distal components g alone (9
+   columns; 4 torque rows and one row per element, its elongation, whose sign is the pattern's),
+   where the kept layout has 33 columns and 23 rows. */
+/* the distal axis (0 distal x, 1 y, 2 z) and sign of fc_kin_strict_direction's direction d */
+static void strict_axis(int d, int *axis, double *sign) {
+  static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
+  double e[3];
+  fc_kin_strict_direction(I, d, e);
+  *axis = 0;
+  *sign = 1;
+  for (int q = 0; q < 3; q++)
+    if (e[q] != 0) {
+      *axis = q;
+      *sign = e[q];
+    }
+}
+enum { SMALL_NC = FC_NT + 3, SMALL_MAXR = FC_NJ + FC_MAXE };
+typedef struct {
+  double A[SMALL_MAXR * SMALL_NC], rlo[SMALL_MAXR], rhi[SMALL_MAXR], xlo[SMALL_NC], xhi[SMALL_NC];
+  double X[FC_MAXN][FC_NT]; /* x = X t */
+  double G[FC_MAXE][FC_NT]; /* delta = G t */
+  int nr;
+} small_lp;
+
+/* pattern p's small LP (no direction yet: g fixed at 0, no objective); 0, or 1 where L is singular */
+static int small_make(const lpctx *c, unsigned p, small_lp *S) {
+  const fc_model *m = c->m;
+  const fc_static_set *s = c->s;
+  const int nn = m->nn, ni = s->ni;
+  int inner[FC_MAXE];
+  for (int e = 0; e < m->ne; e++) inner[e] = -1;
+  for (int k = 0; k < ni; k++) inner[s->el[k]] = k;
+  double L[FC_MAXN * FC_MAXN], B[FC_MAXN][FC_NT];
+  memset(L, 0, sizeof L);
+  memset(B, 0, sizeof B);
+  /* goal_rows' node balance, the taut tensions K (x_from - x_to) written out */
+  for (int nd = 0; nd < nn; nd++)
+    for (int e = 0; e < m->ne; e++) {
+      const fc_element *el = &m->el[e];
+      double sg = 0;
+      if (el->to.kind == FC_END_NODE && el->to.idx == nd) sg += 1;
+      if (el->from.kind == FC_END_NODE && el->from.idx == nd) sg -= 1;
+      if (el->origin == nd + 1) sg -= 1;
+      if (sg == 0) continue;
+      if (el->from.kind == FC_END_INPUT) {
+        B[nd][el->from.idx] += sg;
+        continue;
+      }
+      if ((p >> inner[e]) & 1u) continue; /* slack: no tension */
+      if (el->from.kind == FC_END_NODE) L[nd * nn + el->from.idx] += sg * el->K;
+      if (el->to.kind == FC_END_NODE) L[nd * nn + el->to.idx] -= sg * el->K;
+    }
+  int perm[FC_MAXN];
+  double scale = 0;
+  for (int i = 0; i < nn * nn; i++) scale = fmax(scale, fabs(L[i]));
+  if (fc_lu(L, nn, perm)) return 1;
+  for (int i = 0; i < nn; i++)
+    if (!(fabs(L[i * nn + i]) > 1e-12 * scale)) return 1;
+  for (int i = 0; i < FC_NT; i++) {
+    double b[FC_MAXN], x[FC_MAXN];
+    for (int nd = 0; nd < nn; nd++) b[nd] = -B[nd][i];
+    fc_lu_solve(L, nn, perm, b, x);
+    for (int nd = 0; nd < nn; nd++) S->X[nd][i] = x[nd];
+  }
+  S->nr = FC_NJ + ni;
+  memset(S->A, 0, sizeof(double) * (size_t)(S->nr * SMALL_NC));
+  for (int k = 0; k < ni; k++) {
+    const fc_element *el = &m->el[s->el[k]];
+    for (int i = 0; i < FC_NT; i++) {
+      double dl = 0;
+      if (el->from.kind == FC_END_NODE) dl += S->X[el->from.idx][i];
+      if (el->to.kind == FC_END_NODE) dl -= S->X[el->to.idx][i];
+      S->G[k][i] = dl;
+      S->A[(FC_NJ + k) * SMALL_NC + i] = dl;
+    }
+    const int slack = (p >> k) & 1u;
+    S->rlo[FC_NJ + k] = slack ? -2 * BIGX : 0;
+    S->rhi[FC_NJ + k] = slack ? 0 : fmin(2 * BIGX, BIGT / el->K);
+  }
+  for (int j = 0; j < FC_NJ; j++) {
+    double *a = S->A + j * SMALL_NC;
+    for (int e = 0; e < m->ne; e++) {
+      const double r = c->r[e][j];
+      if (r == 0) continue;
+      if (m->el[e].from.kind == FC_END_INPUT) a[m->el[e].from.idx] += r;
+      else if (!((p >> inner[e]) & 1u))
+        for (int i = 0; i < FC_NT; i++) a[i] += r * m->el[e].K * S->G[inner[e]][i];
+    }
+    for (int q = 0; q < 3; q++) {
+      double jr = 0;
+      for (int b = 0; b < 3; b++) jr += c->J[b][j] * c->R[3 * b + q];
+      a[FC_NT + q] = -jr;
+    }
+    S->rlo[j] = S->rhi[j] = -s->tau_extra[j];
+  }
+  for (int i = 0; i < FC_NT; i++) {
+    S->xlo[i] = s->tlo[i];
+    S->xhi[i] = s->thi[i];
+  }
+  return 0;
+}
+
+/* the small LP along direction d (fc_kin_strict_direction's k): maximise sign g_axis, the other
+   two components fixed at 0 */
+static fc_lp small_dir(small_lp *S, int d, double xlo[SMALL_NC], double xhi[SMALL_NC], double cc[SMALL_NC]) {
+  memcpy(xlo, S->xlo, sizeof(double) * FC_NT);
+  memcpy(xhi, S->xhi, sizeof(double) * FC_NT);
+  memset(cc, 0, sizeof(double) * SMALL_NC);
+  int ax;
+  double sg;
+  strict_axis(d, &ax, &sg);
+  for (int q = 0; q < 3; q++) {
+    xlo[FC_NT + q] = q == ax ? -BIGF : 0;
+    xhi[FC_NT + q] = q == ax ? BIGF : 0;
+    cc[FC_NT + q] = q == ax ? sg : 0;
+  }
+  fc_lp lp = {SMALL_NC, S->nr, cc, S->A, S->rlo, S->rhi, xlo, xhi, 1};
+  return lp;
+}
+
+/* the full layout's point of the small LP's solution y (t, g); 0, or 1 where it breaks a bound the
+   small LP leaves out (a displacement or force past BIGX or BIGF) */
+static int small_point(const lpctx *c, unsigned p, const small_lp *S, const double *y, double *x) {
+  const fc_model *m = c->m;
+  int rc = 0;
+  memset(x, 0, sizeof(double) * (size_t)c->ntot);
+  memcpy(x, y, sizeof(double) * FC_NT);
+  for (int nd = 0; nd < m->nn; nd++) {
+    double v = 0;
+    for (int i = 0; i < FC_NT; i++) v += S->X[nd][i] * y[i];
+    x[var_x(c, nd)] = v;
+    if (!(fabs(v) < BIGX)) rc = 1;
+  }
+  for (int q = 0; q < c->s->ni; q++) {
+    double dl = 0;
+    for (int i = 0; i < FC_NT; i++) dl += S->G[q][i] * y[i];
+    x[var_T(c, q)] = (p >> q) & 1u ? 0 : m->el[c->s->el[q]].K * dl;
+  }
+  for (int b = 0; b < 3; b++) {
+    double f = 0;
+    for (int q = 0; q < 3; q++) f += c->R[3 * b + q] * y[FC_NT + q];
+    x[var_f(c, b)] = f;
+    if (!(fabs(f) < BIGF)) rc = 1;
+  }
+  return rc;
+}
+
+/* the Lagrangian bound of pattern S's maximum along direction d from the torque rows' duals pi of
+   another pattern's optimum along d: every pattern's LP has the same objective and the same g
+   columns, so that for any feasible (t, g) of S, s g_a = sum_i dc_i t_i + dg g_a + pi . r with dc = -M^T pi, dg
+   = s + pi . (J^T R)_a (zero where g_a was basic there), r the torque rows' right-hand side, and the
+   elongation rows' multipliers taken as zero (those rows dropped: a relaxation). Its largest value
+   over the box bounds S's maximum. */
+static double small_bound(const small_lp *S, int d, const double pi[FC_NJ]) {
+  double b = 0;
+  for (int j = 0; j < FC_NJ; j++) b += pi[j] * S->rlo[j];
+  for (int i = 0; i < FC_NT; i++) {
+    double dc = 0;
+    for (int j = 0; j < FC_NJ; j++) dc -= pi[j] * S->A[j * SMALL_NC + i];
+    b += fmax(dc * S->xlo[i], dc * S->xhi[i]);
+  }
+  int ax;
+  double dg;
+  strict_axis(d, &ax, &dg);
+  const int g = FC_NT + ax;
+  for (int j = 0; j < FC_NJ; j++) dg -= pi[j] * S->A[j * SMALL_NC + g];
+  return b + fabs(dg) * BIGF;
+}
+
+/* the six maxima over the patterns in the list's order, offered to Bd[0..5] as fc_static_solve's
+   loop would. A pattern whose bound along d (small_bound, the least over the duals of the
+   direction's optima so far) is below what would replace the best, by more than GLPK's
+   tolerances could lift its LP's optimum (1e-6 of it), cannot replace it: its LP is not solved,
+   and a pattern none of whose six can is not made an LP at all. The others: the pattern's small LP
+   solved along its open directions one after the other, each from the basis of the one before,
+   each stopped as soon as it cannot replace its direction's best. 0; 1 where a pattern's L is
+   singular or a bound the small LP leaves out binds (the caller then takes fc_static_solve); -1 an
+   LP error or out of memory. */
+enum { MAXDUALS = 16 };
+static int strict6_small(const lpctx *c, bestpat *Bd, int *lps) {
+  const fc_static_set *s = c->s;
+  small_lp *S = malloc(sizeof *S);
+  double(*pi)[MAXDUALS][FC_NJ] = malloc(sizeof(double[6][MAXDUALS][FC_NJ]));
+  int npi[6] = {0};
+  if (!S || !pi) {
+    free(S);
+    free(pi);
+    return -1;
+  }
+  int rc = 0;
+  for (int p = 0; p < s->npat && !rc; p++) {
+    if ((rc = small_make(c, s->pat[p], S))) break;
+    int open[6], nopen = 0;
+    for (int d = 0; d < 6; d++) {
+      double bnd = HUGE_VAL;
+      for (int u = 0; u < npi[d]; u++) bnd = fmin(bnd, small_bound(S, d, pi[d][u]));
+      open[d] = !Bd[d].found || !(bnd + 1e-6 * (1 + fabs(bnd)) < replace_above(&Bd[d]));
+      nopen += open[d];
+    }
+    if (!nopen) continue;
+    double xlo[SMALL_NC], xhi[SMALL_NC], cc[SMALL_NC];
+    fc_lp lp = small_dir(S, 0, xlo, xhi, cc);
+    fc_lpk *k = fc_lpk_new(&lp);
+    if (!k) {
+      rc = -1;
+      break;
+    }
+    for (int d = 0; d < 6 && !rc; d++) {
+      if (!open[d]) continue;
+      int ax;
+      double sg;
+      strict_axis(d, &ax, &sg);
+      for (int q = 0; q < 3; q++) {
+        fc_lpk_col_bounds(k, FC_NT + q, q == ax ? -BIGF : 0, q == ax ? BIGF : 0);
+        fc_lpk_obj(k, FC_NT + q, q == ax ? sg : 0);
+      }
+      double y[SMALL_NC], v, x[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
+      *lps += 1;
+      const int st = fc_lpk_solve_above(k, replace_above(&Bd[d]), y, &v);
+      if (st == FC_LP_CUTOFF || st == FC_LP_INFEASIBLE) continue;
+      if (st != FC_LP_OPTIMAL || small_point(c, s->pat[p], S, y, x)) {
+        rc = 1; /* the full layout decides */
+        break;
+      }
+      if (npi[d] < MAXDUALS) fc_lpk_row_duals(k, FC_NJ, pi[d][npi[d]++]);
+      offer(&Bd[d], v, s->pat[p], x);
+    }
+    fc_lpk_free(k);
+  }
+  free(S);
+  free(pi);
+  return rc;
+}
+
+/* direction d's answer from its best pattern B->bp: the pattern's small LP along d solved on its
+   own (from GLPK's standard basis), so that its optimum (the vertex, where the optimum is not
+   unique) is the one a single solve of it gives, whatever the patterns before; fc_static_solve's
+   returns. Where the small LP cannot be made or solved, best_answer's full one. */
+static int small_answer(const lpctx *c, int d, bestpat *B, double *val, double t[FC_NT], unsigned *pattern) {
+  small_lp *S = malloc(sizeof *S);
+  int done = 0;
+  if (S && !small_make(c, B->bp, S)) {
+    double xlo[SMALL_NC], xhi[SMALL_NC], cc[SMALL_NC], y[SMALL_NC], v, x[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
+    fc_lp lp = small_dir(S, d, xlo, xhi, cc);
+    if (fc_lp_solve(&lp, y, &v) == FC_LP_OPTIMAL && !small_point(c, B->bp, S, y, x)) {
+      B->best = v;
+      memcpy(B->xb, x, sizeof x);
+      done = 1;
+    }
+  }
+  free(S);
+  double dd[3];
+  fc_kin_strict_direction(c->R, d, dd);
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  g.d = dd;
+  g.strict = 1;
+  if (!done) return best_answer(c, &g, B, val, t, NULL, NULL, pattern);
+  if (B->best <= 1e-3) return 1;
+  *val = B->best;
+  memcpy(t, B->xb, sizeof(double) * FC_NT);
+  *pattern = B->bp;
+  return 0;
+}
+
+/* the pattern search of prepare_tau; with strict6 (val, t, pattern, st: six each) the strict
+   maxima along the distal axes over its patterns too: each pattern's on its own small LP
+   (strict6_pattern), in the list's order, or, where one pattern's cannot be made so, each
+   direction by fc_static_solve. */
+static int prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                   const double tau_extra[FC_NJ], int torque_free, fc_static_set *s, int strict6, double *val,
+                   double (*t)[FC_NT], unsigned *pattern, int *st) {
   if (set_init(m, q, tlo, thi, tau_extra, torque_free, s)) return -1;
   lpctx c;
   static const int D0[FC_MAXE] = {0}; /* every element undecided */
@@ -452,6 +748,23 @@ int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double
   fc_lpk_free(S.lp);
   s->lps = S.lps;
   s->torque_free = 0; /* the search is done: the LPs over the patterns keep their torque rows */
+  if (!S.err && strict6) {
+    bestpat Bd[6];
+    memset(Bd, 0, sizeof Bd);
+    int small = strict6_small(&c, Bd, &s->lps_strict);
+    for (int k = 0; k < 6 && small >= 0; k++) {
+      double d[3];
+      fc_kin_strict_direction(c.R, k, d);
+      fc_static_goal g;
+      memset(&g, 0, sizeof g);
+      g.d = d;
+      g.strict = 1;
+      if (small) st[k] = fc_static_solve(m, s, &g, &val[k], t[k], NULL, NULL, &pattern[k]);
+      else st[k] = Bd[k].found ? small_answer(&c, k, &Bd[k], &val[k], t[k], &pattern[k]) : 1;
+      if (st[k] < 0) small = -1;
+    }
+    if (small < 0) S.err = 1;
+  }
   if (S.err) {
     free(s->pat);
     s->pat = NULL;
@@ -459,6 +772,17 @@ int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double
     return -1;
   }
   return 0;
+}
+
+int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                          const double tau_extra[FC_NJ], int torque_free, fc_static_set *s) {
+  return prepare(m, q, tlo, thi, tau_extra, torque_free, s, 0, NULL, NULL, NULL, NULL);
+}
+
+int fc_static_prepare_strict(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                             const double tau_extra[FC_NJ], fc_static_set *s, double val[6], double t[6][FC_NT],
+                             unsigned pattern[6], int st[6]) {
+  return prepare(m, q, tlo, thi, tau_extra, 0, s, 1, val, t, pattern, st);
 }
 
 void fc_static_free(fc_static_set *s) {

@@ -22,6 +22,7 @@ typedef struct {
   int npat;
   unsigned *pat;           /* feasible patterns: bit i set = internal element el[i] slack */
   int lps;                 /* LPs solved to find them */
+  int lps_strict;          /* fc_static_prepare_strict: its six maxima's LPs over the patterns */
   int rank_ok;             /* J has rank 3 (the set exists) */
   double tau_extra[FC_NJ]; /* torques added to the tendons' (the passive joint torques), N mm */
   int torque_free;         /* during the search only: patterns reachable whatever the torque balance */
@@ -37,6 +38,18 @@ int fc_static_prepare(const fc_model *m, const double q[FC_NJ], const double tlo
    tolerance) */
 int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
                           const double tau_extra[FC_NJ], int torque_free, fc_static_set *s);
+/* fc_static_prepare_tau's set (torque_free 0) and the six strict maxima along the distal axes
+   (fc_kin_strict_direction's k: palmar, dorsal, radial, ulnar, distal, proximal) over it with
+   ab_tol 0: fc_static_solve's answers with strict 1 (the same patterns chosen, the values to 1e-9
+   of them, the tensions to 1e-6 N), from far fewer and smaller LPs. On each pattern the node
+   displacements are linear in the tensions, so that its LP needs only the tensions and the
+   force's three distal components; a pattern whose Lagrangian bound (from the duals of the
+   direction's optima so far) cannot replace the direction's best is not solved; the best pattern's
+   LP is then solved again on its own. st[k] its status (0 optimal, 1 none above 1 mN); val, t and
+   pattern where 0. The returns of fc_static_prepare. */
+int fc_static_prepare_strict(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
+                             const double tau_extra[FC_NJ], fc_static_set *s, double val[6], double t[6][FC_NT],
+                             unsigned pattern[6], int st[6]);
 void fc_static_free(fc_static_set *s);
 
 /* one LP family over the set, the best over the patterns: maximise d . f (strict: f parallel to
