@@ -155,6 +155,16 @@ static void test_map_threads_and_agreement(void **u) {
   assert_true(fc_file_has(p, "**(deviation > 10 %)**"));
   assert_true(fc_file_has(p, "within the tangent's own error"));
   fc_rmdir(d);
+  /* a plateau: at PIP 5 the strict palmar maximum is the same at every MCP flexion of the grid (its
+     limits are at PIP and DIP), its LP answers equal to their last digits; the report names the
+     first posture of the plateau in the grid's order and counts the others, whatever those digits */
+  snprintf(args, sizeof args, "map --mcp -30..0 --pip 5..10 --step 5 --compare none --out %s", d);
+  assert_int_equal(run_cli(args), 0);
+  snprintf(p, sizeof p, "%s/report.md", d);
+  assert_true(fc_file_has(p, "| largest strictly palmar force (N) | 8.746 | -30 / 5 / 3.333 (and 6 more within 1e-6 "
+                             "of it) |"));
+  assert_true(fc_file_has(p, "the first of them in the grid's order"));
+  fc_rmdir(d);
   /* a grid outside the range of motion is bad input, found before any work */
   fc_map c;
   assert_int_equal(fc_map_run(&m, &o, &(fc_map_grid){-40, 0, 0, 20, 10, 0, 0.5, 0, 0, 1}, &c, err, sizeof err),

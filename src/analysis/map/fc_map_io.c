@@ -39,6 +39,29 @@ static const char *qunit(int q) {
 
 static int mapped(const fc_map *r, int q) { return !(q == FC_MAP_FULLVOL && r->use_static); }
 
+/* the grid point of quantity q's largest value (over the ok points when need_ok), -1 for none:
+   the first in the grid's order (MCP, then PIP) of the points within 1e-6 of the largest, so that
+   a plateau (the same maximum at several postures, as an LP's optimum is where MCP flexion leaves
+   it unchanged) names one posture whatever the last digits of the LPs' answers; *ties (when not
+   NULL) the other points within 1e-6 of it */
+static int map_best(const fc_map *r, int q, int need_ok, int *ties) {
+  const int n = r->nm * r->np;
+  double hi = -INFINITY;
+  for (int k = 0; k < n; k++) {
+    const double v = r->val[(size_t)FC_MAP_NQ * k + q];
+    if (isfinite(v) && (!need_ok || r->ok[k]) && v > hi) hi = v;
+  }
+  int best = -1, nt = 0;
+  for (int k = 0; k < n && isfinite(hi); k++) {
+    const double v = r->val[(size_t)FC_MAP_NQ * k + q];
+    if (!isfinite(v) || (need_ok && !r->ok[k]) || !(v >= hi - 1e-6 * fabs(hi))) continue;
+    if (best < 0) best = k;
+    else nt++;
+  }
+  if (ties) *ties = nt;
+  return best;
+}
+
 /* a static map's headline postures asked again on other parameter sets: the table of the report's
    section and uncertainty.csv (the same tendon scenario: the others up to each set's maxima) */
 static int map_sets(const fc_model *m, const fc_map *r, const int *best, const fc_sets *S, const fc_prov *pv,
@@ -152,11 +175,9 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       z[k] = isfinite(v) ? v : NAN;
       if (!isfinite(v)) continue;
       if (v < lo) lo = v;
-      if (v > hi) {
-        hi = v;
-        best[q] = k;
-      }
+      if (v > hi) hi = v;
     }
+    best[q] = map_best(r, q, 0, NULL);
     if (!(hi >= lo)) {
       lo = 0;
       hi = 1;
@@ -310,7 +331,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
                  "point; the largest gap (as a force) is mapped.\n\n");
   /* a compliant map's figures are the tangent's: beside each force its corner deviation there, and a
      mark where that exceeds 10 % of the value (the answer is then within its own error) */
-  int marked = 0;
+  int marked = 0, anyties = 0;
   fprintf(o.f, "| quantity | largest | at MCP / PIP / DIP (deg) |%s\n|---|---|---|%s\n",
           r->use_static ? "" : " tangent's corner deviation there (N) |", r->use_static ? "" : "---|");
   for (int q = 0; q < FC_MAP_NQ; q++) {
@@ -322,13 +343,17 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       fprintf(o.f, "| %s | infeasible everywhere | |%s\n", qtitle[q], r->use_static ? "" : " |");
       continue;
     }
-    int k = best[q];
+    int k = best[q], ties = 0;
+    map_best(r, q, 0, &ties);
     double val = r->val[(size_t)FC_MAP_NQ * k + q], dev = r->val[(size_t)FC_MAP_NQ * k + FC_MAP_DEV];
     int force = q == FC_MAP_PALMAR || q == FC_MAP_DISTAL || q == FC_MAP_DORSAL;
     int bad = !r->use_static && force && isfinite(dev) && dev > 0.1 * fabs(val);
     marked += bad;
-    fprintf(o.f, "| %s | %.4g%s | %g / %g / %.4g |", qtitle[q], val, bad ? " **(deviation > 10 %)**" : "",
-            r->mcp0 + (k / r->np) * r->step, r->pip0 + (k % r->np) * r->step, r->dip[k]);
+    char tie[80] = "";
+    if (ties) snprintf(tie, sizeof tie, " (and %d more within 1e-6 of it)", ties);
+    anyties += ties > 0;
+    fprintf(o.f, "| %s | %.4g%s | %g / %g / %.4g%s |", qtitle[q], val, bad ? " **(deviation > 10 %)**" : "",
+            r->mcp0 + (k / r->np) * r->step, r->pip0 + (k % r->np) * r->step, r->dip[k], tie);
     if (!r->use_static) {
       if (force && isfinite(dev)) fprintf(o.f, " %.3g |", dev);
       else fprintf(o.f, " |");
@@ -336,6 +361,10 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
     fprintf(o.f, "\n");
   }
   fprintf(o.f, "\n");
+  if (anyties)
+    fprintf(o.f, "Where the largest value is the same to 1e-6 of it at several postures (a plateau: the maximum "
+                 "does not change with one of the angles there), the first of them in the grid's order (MCP, then "
+                 "PIP, from the smallest) is named, and the others are counted.\n\n");
   if (marked)
     fprintf(o.f,
             "**%d of these largest forces are within the tangent's own error** (its deviation from the full model at "
@@ -367,11 +396,7 @@ void fc_map_headline(FILE *f, const fc_model *m, const fc_map *r) {
   static const int qs[3] = {FC_MAP_PALMAR, FC_MAP_DORSAL, FC_MAP_DISTAL};
   static const char *const qn[3] = {"palmar", "dorsal", "distal"};
   for (int k = 0; k < 3; k++) {
-    int best = -1;
-    for (int i = 0; i < n; i++) {
-      const double v = r->val[i * FC_MAP_NQ + qs[k]];
-      if (r->ok[i] && isfinite(v) && (best < 0 || v > r->val[best * FC_MAP_NQ + qs[k]])) best = i;
-    }
+    const int best = map_best(r, qs[k], 1, NULL);
     if (best < 0) fprintf(f, "  largest %-7s none over the grid\n", qn[k]);
     else
       fprintf(f, "  largest %-7s %8.4g N at MCP %g, PIP %g, DIP %.4g deg\n", qn[k], r->val[best * FC_MAP_NQ + qs[k]],
