@@ -3,12 +3,14 @@
 bench:
 	@$(MAKE) --no-print-directory deps
 	@$(MAKE) --no-print-directory $(B)tests/bench $(B)tests/sweep fingercap
-	./$(B)tests/bench
+	FC_BENCH_ZONOTOPE=$(B)bench_zonotope.txt ./$(B)tests/bench
 	./$(B)tests/sweep --cases $(SWEEP_CASES) --seed $(SWEEP_SEED) --bench
 	FINGERCAP=./fingercap bash tests/bench_population.sh
 	FINGERCAP=./fingercap bash tests/bench_commands.sh
 	@$(MAKE) --no-print-directory $(B)src/libfingercap.so
-	FINGERCAP_LIB=$(CURDIR)/$(B)src/libfingercap.so /usr/bin/python3 tests/bench_python.py python
+	@$(MAKE) --no-print-directory install-pkgs PKGLIST="python3-scipy python3-cvxopt" > /dev/null 2>&1 || true
+	FC_BENCH_ZONOTOPE=$(B)bench_zonotope.txt FINGERCAP_LIB=$(CURDIR)/$(B)src/libfingercap.so \
+	  /usr/bin/python3 tests/bench_python.py python
 	@$(MAKE) --no-print-directory install-pkgs PKGLIST="libmujoco-dev" > /dev/null 2>&1 || true
 	@if [ -f /usr/include/mujoco/mujoco.h ] && $(MAKE) --no-print-directory $(B)tests/bench_mujoco > /dev/null; then \
 	  ./$(B)tests/bench_mujoco; else echo "bench: mujoco skipped (libmujoco-dev is not installed, or did not build)"; fi

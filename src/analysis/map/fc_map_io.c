@@ -221,7 +221,10 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       double bx[1] = {r->mcp0 + (best[q] / r->np) * r->step}, by[1] = {r->pip0 + (best[q] % r->np) * r->step};
       fc_plot_points(&pl, 1, bx, by, FC_C_RED, 2.0);
       char lab[96];
-      snprintf(lab, sizeof lab, "max %.3g at %g/%g", hi, bx[0], by[0]);
+      int ties = 0;
+      map_best(r, q, 0, &ties);
+      if (ties) snprintf(lab, sizeof lab, "max %.3g at %g/%g (the same at %d more)", hi, bx[0], by[0], ties);
+      else snprintf(lab, sizeof lab, "max %.3g at %g/%g", hi, bx[0], by[0]);
       int right = bx[0] > 0.5 * (x0 + x1);
       fc_plot_text(&pl, bx[0] + (right ? -1 : 1) * 0.02 * W,
                    by[0] + (by[0] > 0.5 * (y0 + y1) ? -0.05 : 0.03) * (y1 - y0), right ? 1 : 0, lab);

@@ -6,7 +6,8 @@
  * (slack), J^T f = sum_k r_k T_k. The set is the union over the patterns the tension box can
  * reach; a maximum over it is the largest of the per-pattern LP optima. The patterns are found by
  * a depth-first search that prunes with the relaxation T >= 0, T >= K delta of the undecided
- * elements. */
+ * elements; a node that bound propagation over its LP's rows proves infeasible (most of the
+ * infeasible ones) needs no LP. */
 #ifndef FC_STATIC_H
 #define FC_STATIC_H
 
@@ -22,6 +23,7 @@ typedef struct {
   int npat;
   unsigned *pat;           /* feasible patterns: bit i set = internal element el[i] slack */
   int lps;                 /* LPs solved to find them */
+  int proved;              /* the search's nodes proved infeasible by bound propagation, no LP */
   int lps_strict;          /* fc_static_prepare_strict: its six maxima's LPs over the patterns */
   int rank_ok;             /* J has rank 3 (the set exists) */
   double tau_extra[FC_NJ]; /* torques added to the tendons' (the passive joint torques), N mm */
