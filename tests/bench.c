@@ -285,6 +285,35 @@ int main(int argc, char **argv) {
     printf("bench: zonotope_us %.1f us\n", tz * 1e6);
     printf("bench: zonotope_general_hull_us %.1f us\n", tg * 1e6);
     printf("bench: ratio_general_hull_to_zonotope %.1f x\n", tg / tz);
+    /* the zonotope's map, box, time and hull vertices for bench_python.py, which times pycapacity's
+       method (the hyperplane shift method, then the vertices from the half-spaces) on the same map
+       where pycapacity can be imported, and checks that it gives the same polytope */
+    const char *zfile = getenv("FC_BENCH_ZONOTOPE");
+    if (zfile) {
+      FILE *zf = fopen(zfile, "w");
+      fc_hull h;
+      double *fv, *tv, g[FC_NT][3];
+      const fc_fmap *cm = &r.compliant.map;
+      fc_forces_fmap_vertices(cm, &fv, &tv);
+      for (int i = 0; i < cm->nt; i++)
+        for (int c = 0; c < 3; c++) g[i][c] = cm->F[c][i] * (cm->thi[i] - cm->tlo[i]);
+      if (zf && fc_zonotope3(fv, cm->nt, (const double(*)[3])g, &h, err, sizeof err) == 0) {
+        fprintf(zf,
+                "# fingercap bench: the compliant force map at the flexed posture (N per N), its box (N), the "
+                "offset f0 (N), the zonotope's time (s) and its hull's vertices (N)\n%d\n",
+                cm->nt);
+        for (int c = 0; c < 3; c++)
+          for (int i = 0; i < cm->nt; i++) fprintf(zf, "%.17g%c", cm->F[c][i], i + 1 < cm->nt ? ' ' : '\n');
+        for (int i = 0; i < cm->nt; i++) fprintf(zf, "%.17g%c", cm->tlo[i], i + 1 < cm->nt ? ' ' : '\n');
+        for (int i = 0; i < cm->nt; i++) fprintf(zf, "%.17g%c", cm->thi[i], i + 1 < cm->nt ? ' ' : '\n');
+        fprintf(zf, "%.17g %.17g %.17g\n%.17g\n%d\n", cm->f0[0], cm->f0[1], cm->f0[2], tz, h.nv);
+        for (int v = 0; v < h.nv; v++) fprintf(zf, "%.17g %.17g %.17g\n", h.v[3 * v], h.v[3 * v + 1], h.v[3 * v + 2]);
+        fc_hull_free(&h);
+      }
+      if (zf) fclose(zf);
+      free(fv);
+      free(tv);
+    }
     fc_forces_free(&r);
     double t1 = now();
     o.nsamples = 10000;
