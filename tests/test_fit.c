@@ -119,6 +119,24 @@ static void test_static_exact_vertices(void **u) {
   }
 }
 
+/* case i of a sweep of static sets: a finger of m0 whose four parameters par are a few tenths off
+   m0's, a random posture (ab 0 every third case), the box [fmin, fmax] (the third tendon's shut at
+   fmin every fourth) and the passive torques every second case */
+static void static_case(gsl_rng *r, const fc_model *m0, const fc_fitpar par[4], int i, fc_model *m, double q[FC_NJ],
+                        double lo[FC_NT], double hi[FC_NT], double tau[FC_NJ]) {
+  double x[4];
+  char err[256];
+  for (int k = 0; k < 4; k++) x[k] = par[k].base * (0.7 + 0.6 * gsl_rng_uniform(r));
+  assert_int_equal(fc_fit_par_member(m0, par, 4, x, m, err, sizeof err), 0);
+  for (int j = 0; j < FC_NJ; j++) q[j] = m->qmin[j] + (m->qmax[j] - m->qmin[j]) * gsl_rng_uniform(r);
+  if (i % 3 == 0) q[FC_AB] = 0;
+  for (int t = 0; t < FC_NT; t++) {
+    lo[t] = t < m->nt ? m->fmin : 0;
+    hi[t] = t < m->nt ? (i % 4 == 1 && t == 2 ? m->fmin : m->fmax[t]) : 0;
+  }
+  for (int j = 0; j < FC_NJ; j++) tau[j] = i % 2 ? -m->kj[j] * (q[j] - m->q0[j]) : 0;
+}
+
 /* ---- one goal's branch and bound gives the pattern search's answer bit for bit: the same
    maximum, tensions, force and pattern (ties keep the search's first) or the same status, over
    fingers a few tenths off the set's, random postures, the strict and plain directions, with and
@@ -140,17 +158,8 @@ static void test_static_best_is_the_search_maximum(void **u) {
     for (int k = 0; k < 4; k++) assert_int_equal(fc_fit_par_resolve(&m0, names[k], &par[k], err, sizeof err), 0);
     for (int i = 0; i < 10; i++) {
       fc_model m;
-      double x[4];
-      for (int k = 0; k < 4; k++) x[k] = par[k].base * (0.7 + 0.6 * gsl_rng_uniform(r));
-      assert_int_equal(fc_fit_par_member(&m0, par, 4, x, &m, err, sizeof err), 0);
-      double q[FC_NJ], lo[FC_NT] = {0}, hi[FC_NT] = {0}, tau[FC_NJ];
-      for (int j = 0; j < FC_NJ; j++) q[j] = m.qmin[j] + (m.qmax[j] - m.qmin[j]) * gsl_rng_uniform(r);
-      if (i % 3 == 0) q[FC_AB] = 0;
-      for (int t = 0; t < m.nt; t++) {
-        lo[t] = m.fmin;
-        hi[t] = i % 4 == 1 && t == 2 ? m.fmin : m.fmax[t];
-      }
-      for (int j = 0; j < FC_NJ; j++) tau[j] = i % 2 ? -m.kj[j] * (q[j] - m.q0[j]) : 0;
+      double q[FC_NJ], lo[FC_NT], hi[FC_NT], tau[FC_NJ];
+      static_case(r, &m0, par, i, &m, q, lo, hi, tau);
       fc_static_set s;
       assert_int_equal(fc_static_prepare_tau(&m, q, lo, hi, tau, 0, &s), 0);
       fc_kin kin;
@@ -277,17 +286,8 @@ static void test_static_prepare_strict_is_the_solve(void **u) {
     for (int k = 0; k < 4; k++) assert_int_equal(fc_fit_par_resolve(&m0, names[k], &par[k], err, sizeof err), 0);
     for (int i = 0; i < 12; i++) {
       fc_model m;
-      double x[4];
-      for (int k = 0; k < 4; k++) x[k] = par[k].base * (0.7 + 0.6 * gsl_rng_uniform(r));
-      assert_int_equal(fc_fit_par_member(&m0, par, 4, x, &m, err, sizeof err), 0);
-      double q[FC_NJ], lo[FC_NT] = {0}, hi[FC_NT] = {0}, tau[FC_NJ];
-      for (int j = 0; j < FC_NJ; j++) q[j] = m.qmin[j] + (m.qmax[j] - m.qmin[j]) * gsl_rng_uniform(r);
-      if (i % 3 == 0) q[FC_AB] = 0;
-      for (int t = 0; t < m.nt; t++) {
-        lo[t] = m.fmin;
-        hi[t] = i % 4 == 1 && t == 2 ? m.fmin : m.fmax[t];
-      }
-      for (int j = 0; j < FC_NJ; j++) tau[j] = i % 2 ? -m.kj[j] * (q[j] - m.q0[j]) : 0;
+      double q[FC_NJ], lo[FC_NT], hi[FC_NT], tau[FC_NJ];
+      static_case(r, &m0, par, i, &m, q, lo, hi, tau);
       fc_static_set s1, s2;
       double v2[6], t2[6][FC_NT];
       unsigned p2[6];

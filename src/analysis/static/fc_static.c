@@ -646,6 +646,17 @@ static int small_make(const lpctx *c, unsigned p, small_lp *S) {
   return 0;
 }
 
+/* the goal of the strict maximum along fc_kin_strict_direction's direction k of the frame R (d:
+   room for the direction, which the goal points to) */
+static fc_static_goal strict_goal(const double R[9], int k, double d[3]) {
+  fc_static_goal g;
+  memset(&g, 0, sizeof g);
+  fc_kin_strict_direction(R, k, d);
+  g.d = d;
+  g.strict = 1;
+  return g;
+}
+
 /* the small LP along direction d (fc_kin_strict_direction's k): maximise sign g_axis, the other
    two components fixed at 0 */
 static fc_lp small_dir(small_lp *S, int d, double xlo[SMALL_NC], double xhi[SMALL_NC], double cc[SMALL_NC]) {
@@ -796,11 +807,7 @@ static int small_answer(const lpctx *c, int d, bestpat *B, double *val, double t
   }
   free(S);
   double dd[3];
-  fc_kin_strict_direction(c->R, d, dd);
-  fc_static_goal g;
-  memset(&g, 0, sizeof g);
-  g.d = dd;
-  g.strict = 1;
+  const fc_static_goal g = strict_goal(c->R, d, dd);
   if (!done) return best_answer(c, &g, B, val, t, NULL, NULL, pattern);
   if (B->best <= 1e-3) return 1;
   *val = B->best;
@@ -853,11 +860,7 @@ static int prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC
     int small = strict6_small(&c, Bd, &s->lps_strict);
     for (int k = 0; k < 6 && small >= 0; k++) {
       double d[3];
-      fc_kin_strict_direction(c.R, k, d);
-      fc_static_goal g;
-      memset(&g, 0, sizeof g);
-      g.d = d;
-      g.strict = 1;
+      const fc_static_goal g = strict_goal(c.R, k, d);
       if (small) st[k] = fc_static_solve(m, s, &g, &val[k], t[k], NULL, NULL, &pattern[k]);
       else st[k] = Bd[k].found ? small_answer(&c, k, &Bd[k], &val[k], t[k], &pattern[k]) : 1;
       if (st[k] < 0) small = -1;
@@ -1061,11 +1064,7 @@ int fc_static_strict(const fc_model *m, const double q[FC_NJ], const double tlo[
   fc_kin kin;
   fc_kin_eval(m, q, &kin);
   double d[3];
-  fc_kin_strict_direction(kin.R, k, d);
-  fc_static_goal g;
-  memset(&g, 0, sizeof g);
-  g.d = d;
-  g.strict = 1;
+  const fc_static_goal g = strict_goal(kin.R, k, d);
   return fc_static_best(m, q, tlo, thi, NULL, &g, val, t, NULL, NULL, pattern, NULL);
 }
 
