@@ -893,9 +893,8 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
         g.ab_tol = abt;
         /* an ab-ad balance relaxed: over every pattern the box reaches */
         const fc_static_set *use = abt > 0 ? &sr : &ss;
-        int st = sst[k];
-        if (abt > 0) st = fc_static_solve(m, use, &g, &r->exact[k], r->exact_t[k], NULL, NULL, &pat);
-        else if (st == 0) {
+        int st = abt > 0 ? fc_static_solve(m, use, &g, &r->exact[k], r->exact_t[k], NULL, NULL, &pat) : sst[k];
+        if (!(abt > 0) && st == 0) {
           r->exact[k] = sv[k];
           memcpy(r->exact_t[k], stt[k], sizeof stt[k]);
           pat = spat[k];
