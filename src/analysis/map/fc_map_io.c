@@ -163,7 +163,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
     return -1;
   }
   /* heat maps: MCP across, PIP up */
-  int best[FC_MAP_NQ];
+  int best[FC_MAP_NQ], ties[FC_MAP_NQ] = {0};
   double *z = malloc(sizeof(double) * (size_t)n);
   for (int q = 0; q < FC_MAP_NQ; q++) {
     double lo = INFINITY, hi = -INFINITY;
@@ -177,7 +177,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       if (v < lo) lo = v;
       if (v > hi) hi = v;
     }
-    best[q] = map_best(r, q, 0, NULL);
+    best[q] = map_best(r, q, 0, &ties[q]);
     if (!(hi >= lo)) {
       lo = 0;
       hi = 1;
@@ -221,9 +221,7 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       double bx[1] = {r->mcp0 + (best[q] / r->np) * r->step}, by[1] = {r->pip0 + (best[q] % r->np) * r->step};
       fc_plot_points(&pl, 1, bx, by, FC_C_RED, 2.0);
       char lab[96];
-      int ties = 0;
-      map_best(r, q, 0, &ties);
-      if (ties) snprintf(lab, sizeof lab, "max %.3g at %g/%g (the same at %d more)", hi, bx[0], by[0], ties);
+      if (ties[q]) snprintf(lab, sizeof lab, "max %.3g at %g/%g (the same at %d more)", hi, bx[0], by[0], ties[q]);
       else snprintf(lab, sizeof lab, "max %.3g at %g/%g", hi, bx[0], by[0]);
       int right = bx[0] > 0.5 * (x0 + x1);
       fc_plot_text(&pl, bx[0] + (right ? -1 : 1) * 0.02 * W,
@@ -346,15 +344,14 @@ int fc_map_write(const fc_model *m, const fc_map *r, const fc_sets *sets, const 
       fprintf(o.f, "| %s | infeasible everywhere | |%s\n", qtitle[q], r->use_static ? "" : " |");
       continue;
     }
-    int k = best[q], ties = 0;
-    map_best(r, q, 0, &ties);
+    const int k = best[q];
     double val = r->val[(size_t)FC_MAP_NQ * k + q], dev = r->val[(size_t)FC_MAP_NQ * k + FC_MAP_DEV];
     int force = q == FC_MAP_PALMAR || q == FC_MAP_DISTAL || q == FC_MAP_DORSAL;
     int bad = !r->use_static && force && isfinite(dev) && dev > 0.1 * fabs(val);
     marked += bad;
     char tie[80] = "";
-    if (ties) snprintf(tie, sizeof tie, " (and %d more within 1e-6 of it)", ties);
-    anyties += ties > 0;
+    if (ties[q]) snprintf(tie, sizeof tie, " (and %d more within 1e-6 of it)", ties[q]);
+    anyties += ties[q] > 0;
     fprintf(o.f, "| %s | %.4g%s | %g / %g / %.4g%s |", qtitle[q], val, bad ? " **(deviation > 10 %)**" : "",
             r->mcp0 + (k / r->np) * r->step, r->pip0 + (k % r->np) * r->step, r->dip[k], tie);
     if (!r->use_static) {

@@ -21,9 +21,10 @@ typedef struct {
   const fc_static_set *s;
   double r[FC_MAXE][FC_NJ]; /* moment arms at q */
   double J[3][FC_NJ];
-  double nJ[FC_NJ]; /* a unit vector spanning J's null space */
-  double R[9];      /* the distal frame (columns: its axes in the base frame) */
-  int ntot;         /* variables: t, x, T (internal), f */
+  double nJ[FC_NJ];   /* a unit vector spanning J's null space */
+  double R[9];        /* the distal frame (columns: its axes in the base frame) */
+  int inner[FC_MAXE]; /* each element's index among the internal ones, -1 for an input element */
+  int ntot;           /* variables: t, x, T (internal), f */
 } lpctx;
 
 static int var_t(int i) { return i; }
@@ -40,6 +41,16 @@ static int var_a(const lpctx *c, int j, int neg) {
 #define NXTRA 10 /* f (3), z, a+ (3), a- (3) */
 
 typedef fc_static_goal lpgoal;
+
+/* element el's tension's sign in node nd's balance: what arrives minus what leaves (a muscle
+   originating on the node pulls it distally) */
+static double node_sign(const fc_element *el, int nd) {
+  double sg = 0;
+  if (el->to.kind == FC_END_NODE && el->to.idx == nd) sg += 1;
+  if (el->from.kind == FC_END_NODE && el->from.idx == nd) sg -= 1;
+  if (el->origin == nd + 1) sg -= 1;
+  return sg;
+}
 
 /* the bounds that decide an element in the kept layout, one row per element, T - K delta, and
    the bounds of its tension T: a 0 undecided, T >= 0 and T >= K delta (the row's lower bound 0);
@@ -103,18 +114,13 @@ static int goal_rows(const lpctx *c, const int *assign, const lpgoal *g, int kep
     for (int i = 0; i < m->nt; i++) cc[var_t(i)] -= g->tie / m->fmax[i];
   int row = 0;
   // the internal index of each element (-1 for input elements)
-  int inner[FC_MAXE];
-  for (int e = 0; e < m->ne; e++) inner[e] = -1;
-  for (int k = 0; k < s->ni; k++) inner[s->el[k]] = k;
+  const int *inner = c->inner;
   // node balance: what arrives minus what leaves
   for (int nd = 0; nd < m->nn; nd++) {
     double *a = A + row * n;
     for (int e = 0; e < m->ne; e++) {
       const fc_element *el = &m->el[e];
-      double sg = 0;
-      if (el->to.kind == FC_END_NODE && el->to.idx == nd) sg += 1;
-      if (el->from.kind == FC_END_NODE && el->from.idx == nd) sg -= 1;
-      if (el->origin == nd + 1) sg -= 1; /* a muscle originating on this node pulls it distally */
+      const double sg = node_sign(el, nd);
       if (sg == 0) continue;
       if (el->from.kind == FC_END_INPUT) a[var_t(el->from.idx)] += sg;
       else a[var_T(c, inner[e])] += sg;
@@ -361,6 +367,8 @@ static int ctx_init(lpctx *c, const fc_model *m, const fc_static_set *s) {
   fc_kin_eval(m, s->q, &k);
   memcpy(c->J, k.J, sizeof c->J);
   memcpy(c->R, k.R, sizeof c->R);
+  for (int e = 0; e < m->ne; e++) c->inner[e] = -1;
+  for (int q = 0; q < s->ni; q++) c->inner[s->el[q]] = q;
   c->ntot = FC_NT + m->nn + s->ni + NXTRA;
   /* rank of J: det(J J^T) against its scale */
   double A[3][3];
@@ -573,9 +581,7 @@ static int small_make(const lpctx *c, unsigned p, small_lp *S) {
   const fc_model *m = c->m;
   const fc_static_set *s = c->s;
   const int nn = m->nn, ni = s->ni;
-  int inner[FC_MAXE];
-  for (int e = 0; e < m->ne; e++) inner[e] = -1;
-  for (int k = 0; k < ni; k++) inner[s->el[k]] = k;
+  const int *inner = c->inner;
   double L[FC_MAXN * FC_MAXN], B[FC_MAXN][FC_NT];
   memset(L, 0, sizeof L);
   memset(B, 0, sizeof B);
@@ -583,10 +589,7 @@ static int small_make(const lpctx *c, unsigned p, small_lp *S) {
   for (int nd = 0; nd < nn; nd++)
     for (int e = 0; e < m->ne; e++) {
       const fc_element *el = &m->el[e];
-      double sg = 0;
-      if (el->to.kind == FC_END_NODE && el->to.idx == nd) sg += 1;
-      if (el->from.kind == FC_END_NODE && el->from.idx == nd) sg -= 1;
-      if (el->origin == nd + 1) sg -= 1;
+      const double sg = node_sign(el, nd);
       if (sg == 0) continue;
       if (el->from.kind == FC_END_INPUT) {
         B[nd][el->from.idx] += sg;
@@ -657,20 +660,26 @@ static fc_static_goal strict_goal(const double R[9], int k, double d[3]) {
   return g;
 }
 
+/* direction d's bounds and objective of the force's distal components g: the direction's
+   component free (to BIGF), its objective the direction's sign, the other two fixed at 0 */
+static void small_dir_g(int d, double lo[3], double hi[3], double c[3]) {
+  int ax;
+  double sg;
+  strict_axis(d, &ax, &sg);
+  for (int q = 0; q < 3; q++) {
+    lo[q] = q == ax ? -BIGF : 0;
+    hi[q] = q == ax ? BIGF : 0;
+    c[q] = q == ax ? sg : 0;
+  }
+}
+
 /* the small LP along direction d (fc_kin_strict_direction's k): maximise sign g_axis, the other
    two components fixed at 0 */
 static fc_lp small_dir(small_lp *S, int d, double xlo[SMALL_NC], double xhi[SMALL_NC], double cc[SMALL_NC]) {
   memcpy(xlo, S->xlo, sizeof(double) * FC_NT);
   memcpy(xhi, S->xhi, sizeof(double) * FC_NT);
   memset(cc, 0, sizeof(double) * SMALL_NC);
-  int ax;
-  double sg;
-  strict_axis(d, &ax, &sg);
-  for (int q = 0; q < 3; q++) {
-    xlo[FC_NT + q] = q == ax ? -BIGF : 0;
-    xhi[FC_NT + q] = q == ax ? BIGF : 0;
-    cc[FC_NT + q] = q == ax ? sg : 0;
-  }
+  small_dir_g(d, xlo + FC_NT, xhi + FC_NT, cc + FC_NT);
   fc_lp lp = {SMALL_NC, S->nr, cc, S->A, S->rlo, S->rhi, xlo, xhi, 1};
   return lp;
 }
@@ -764,12 +773,11 @@ static int strict6_small(const lpctx *c, bestpat *Bd, int *lps) {
     }
     for (int d = 0; d < 6 && !rc; d++) {
       if (!open[d]) continue;
-      int ax;
-      double sg;
-      strict_axis(d, &ax, &sg);
+      double glo[3], ghi[3], gc[3];
+      small_dir_g(d, glo, ghi, gc);
       for (int q = 0; q < 3; q++) {
-        fc_lpk_col_bounds(k, FC_NT + q, q == ax ? -BIGF : 0, q == ax ? BIGF : 0);
-        fc_lpk_obj(k, FC_NT + q, q == ax ? sg : 0);
+        fc_lpk_col_bounds(k, FC_NT + q, glo[q], ghi[q]);
+        fc_lpk_obj(k, FC_NT + q, gc[q]);
       }
       double y[SMALL_NC], v, x[FC_NT + FC_MAXN + FC_MAXE + NXTRA];
       *lps += 1;
