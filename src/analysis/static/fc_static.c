@@ -552,9 +552,9 @@ static int best_answer(const lpctx *c, const lpgoal *g, bestpat *B, double *val,
    taut elements' tensions are K delta and the slack ones' zero, so that the node balances are
    linear in the displacements: L x = -B t. Where L is regular (every node held through taut
    elements, as in all 1877 patterns met at 120 random postures of the shipped sets) x = X t,
-   each element's elongation is G t and the joint torques M t: the pattern's LP is in t and f's distal components g alone (9
-   columns; 4 torque rows and one row per element, its elongation, whose sign is the pattern's),
-   where the kept layout has 33 columns and 23 rows. */
+   each element's elongation is G t and the joint torques M t: the pattern's LP is in t and f's
+   distal components g alone (9 columns; 4 torque rows and one row per element, its elongation,
+   whose sign is the pattern's), where the kept layout has 33 columns and 23 rows. */
 /* the distal axis (0 distal x, 1 y, 2 z) and sign of fc_kin_strict_direction's direction d */
 static void strict_axis(int d, int *axis, double *sign) {
   static const double I[9] = {1, 0, 0, 0, 1, 0, 0, 0, 1};
