@@ -569,13 +569,14 @@ int main(int argc, char **argv) {
       free(qo);
     }
     /* the library's forces call at the flexed posture (what Python's Model.forces makes), medians
-       of 40, beside its kernel (fc_forces_run with the same options, nothing rendered): the
-       default (both tangent sets and the exact strict maxima), exact=0, set=compliant and
-       set=torque_map */
+       of 40, beside its kernel (fc_forces_run with the same options and threads, nothing
+       rendered): the default (both tangent sets and the exact strict maxima, on two threads), the
+       same on one thread, exact=0, set=compliant and set=torque_map */
     {
-      static const char *const kv[4][2] = {{NULL, NULL}, {"exact", "0"}, {"set", "compliant"}, {"set", "torque_map"}};
-      static const char *const what[4] = {"default", "exact0", "compliant", "torque_map"};
-      for (int w = 0; c && w < 4; w++) {
+      static const char *const kv[5][2] = {
+          {NULL, NULL}, {"threads", "1"}, {"exact", "0"}, {"set", "compliant"}, {"set", "torque_map"}};
+      static const char *const what[5] = {"default", "1thread", "exact0", "compliant", "torque_map"};
+      for (int w = 0; c && w < 5; w++) {
         const char *k2[2] = {"posture", kv[w][0]}, *v2[2] = {"flexed", kv[w][1]};
         const int na = kv[w][0] ? 2 : 1;
         enum { NF = 40 };
@@ -591,10 +592,10 @@ int main(int argc, char **argv) {
           fc_posture_parse(&m, "flexed", fo.q, err, sizeof err);
           fo.linear_only = 1;
           fo.nsamples = 0;
-          fo.threads = 1;
-          fo.compliant_only = w == 2;
-          fo.static_only = w == 3;
-          fo.no_exact = w == 1 || w == 2;
+          fo.threads = w == 1 ? 1 : 2;
+          fo.compliant_only = w == 3;
+          fo.static_only = w == 4;
+          fo.no_exact = w == 2 || w == 3;
           fc_forces fr;
           t0 = now();
           fc_forces_run(&m, &fo, &fr, err, sizeof err);
@@ -605,7 +606,9 @@ int main(int argc, char **argv) {
         qsort(tk, NF, sizeof(double), cmpd);
         printf("bench: api_forces_%s_ms %.3f ms (its kernel %.3f ms: ratio %.2f%s)\n", what[w], 1e3 * tc[NF / 2],
                1e3 * tk[NF / 2], tc[NF / 2] / tk[NF / 2],
-               w == 0 ? "; target 1.3 ms, 6.7-7.1 ms when the target was set" : "; target ratio 2");
+               w == 0   ? "; target 1.3 ms, 6.7-7.1 ms when the target was set"
+               : w == 1 ? "; the default's work on the calling thread alone"
+                        : "; target ratio 2");
       }
     }
     fingercap_close(c);

@@ -389,6 +389,68 @@ static void test_forces_across_sets(void **unused) {
   fc_rmdir(dir);
 }
 
+/* the same answers whatever the threads: fc_forces_run runs its linear sets beside the slack-pattern
+   search and the exact maxima in two halves on two threads; every number it gives (both sets'
+   maps, hulls and LP figures, the exact maxima, their tensions, patterns and reasons) equals the
+   one-thread run's bit for bit, at postures of the three sets, with the ab-ad balance exact, held
+   and within a tolerance, and at a straight finger (no static set) */
+static void set_equal(const fc_fset *a, const fc_fset *b) {
+  assert_memory_equal(&a->map, &b->map, sizeof a->map);
+  assert_memory_equal(&a->sum, &b->sum, sizeof a->sum);
+  assert_int_equal(a->hull.dim, b->hull.dim);
+  assert_true(a->hull.volume == b->hull.volume);
+  assert_int_equal(a->hull.nv, b->hull.nv);
+  if (a->hull.nv) assert_memory_equal(a->hull.v, b->hull.v, sizeof(double) * 3 * (size_t)a->hull.nv);
+  assert_int_equal(a->nverts, b->nverts);
+  if (a->nverts) assert_memory_equal(a->vtens, b->vtens, sizeof(double) * FC_NT * (size_t)a->nverts);
+  assert_true(a->check_dev == b->check_dev);
+}
+static void test_forces_threads_do_not_change_it(void **unused) {
+  (void)unused;
+  static const char *const sets[3] = {"human", "brook", "vc1998"};
+  static const double qd[4][4] = {{0, 45, 45, 10}, {5, 20, 70, 30}, {-5, 60, 20, 5}, {0, 0, 0, 0}};
+  int compared = 0, exact = 0;
+  for (int si = 0; si < 3; si++) {
+    fc_model m;
+    load_builtin(&m, sets[si]);
+    for (int pi = 0; pi < 4; pi++)
+      for (int ab = 0; ab < 3; ab++) {
+        fc_forces r[2];
+        for (int th = 0; th < 2; th++) {
+          fc_forces_opts o;
+          fc_forces_opts_default(&m, &o);
+          for (int j = 0; j < FC_NJ; j++) o.q[j] = qd[pi][j] * M_PI / 180;
+          o.linear_only = 1;
+          o.nsamples = 0;
+          o.ab_mode = ab;
+          o.ab_deg = 2;
+          o.threads = th ? 2 : 1;
+          char err[400];
+          if (fc_forces_run(&m, &o, &r[th], err, sizeof err)) fail_msg("%s posture %d: %s", sets[si], pi, err);
+        }
+        assert_int_equal(r[0].stat_undefined, r[1].stat_undefined);
+        set_equal(&r[0].compliant, &r[1].compliant);
+        if (!r[0].stat_undefined) set_equal(&r[0].stat, &r[1].stat);
+        assert_memory_equal(r[0].M, r[1].M, sizeof r[0].M);
+        assert_int_equal(r[0].exact_npat, r[1].exact_npat);
+        assert_memory_equal(r[0].exact_ok, r[1].exact_ok, sizeof r[0].exact_ok);
+        assert_memory_equal(r[0].exact, r[1].exact, sizeof r[0].exact);
+        assert_memory_equal(r[0].exact_t, r[1].exact_t, sizeof r[0].exact_t);
+        for (int k = 0; k < 6; k++) {
+          assert_string_equal(r[0].exact_slack[k], r[1].exact_slack[k]);
+          assert_string_equal(r[0].exact_why[k], r[1].exact_why[k]);
+          exact += r[0].exact_ok[k];
+        }
+        compared++;
+        fc_forces_free(&r[0]);
+        fc_forces_free(&r[1]);
+      }
+    fc_model_free(&m);
+  }
+  assert_int_equal(compared, 36);
+  assert_true(exact > 100); /* most of the 216 maxima exist: the comparison is of answers */
+}
+
 /* the compliant zonotope from its generators (fc_zonotope3) is the general hull of its corners
    (CGAL, exact predicates) on every posture of the default map's grid (MCP -30..90, PIP 0..110
    by 5 deg, DIP 2/3 of PIP), both contacts, the full finger and one without its intrinsics: the
@@ -464,6 +526,7 @@ int test_forces_group(int *n) {
       cmocka_unit_test(test_forces_ab_held_and_why),
       cmocka_unit_test(test_forces_across_sets),
       cmocka_unit_test(test_zonotope_is_the_hull),
+      cmocka_unit_test(test_forces_threads_do_not_change_it),
   };
   *n = FC_N(t);
   return cmocka_run_group_tests_name("forces", t, setup, teardown);

@@ -514,7 +514,8 @@ class Model:
             raise Error(err.value.decode() or _lib.fingercap_strerror(rc).decode())
         return q, tip, conv.astype(bool)
 
-    def forces(self, posture, contact="pin", which="both", without=None, bounds=None, kenv=None, exact=True):
+    def forces(self, posture, contact="pin", which="both", without=None, bounds=None, kenv=None, exact=True,
+               threads=2):
         """the feasible fingertip force sets at a posture (a name or four angles), in newtons, base
         frame: contact "pin" (default) or "weld"; which "both" (default), "compliant" or "torque_map"
         (only the sets asked for are computed; the others are None); exact: the static set's strict
@@ -523,11 +524,13 @@ class Model:
         held at the 1 mN floor), a list or "LUM,DI,PI", as `fingercap forces --without`; bounds: each
         tendon's tension range in N, {"FDP": (0, 20), "DI": (None, 5)} (None: the floor, or the maximal
         force), as a `--bounds` file's TENDON_min_N and TENDON_max_N; kenv: the contact's stiffness in
-        N/mm (default the model's), as `--kenv`"""
+        N/mm (default the model's), as `--kenv`; threads: 2 (default) runs the call's independent parts
+        side by side (the linear sets beside the slack-pattern search, then half the exact maxima
+        each), 1 on the calling thread alone; the answers are the same to the bit"""
         if not isinstance(exact, bool):
             raise TypeError("exact: expected True or False")
         args = {"model": self.name, "posture": _posture(posture), "contact": contact, "set": which,
-                "exact": 1 if exact else 0}
+                "exact": 1 if exact else 0, "threads": int(threads)}
         if kenv is not None:
             args["kenv"] = kenv
         if without:

@@ -92,8 +92,15 @@ def test_forces_computes_what_was_asked():
     both = m.forces("flexed", exact=False)
     assert both.exact is None and both.compliant.volume_N3 == full.compliant.volume_N3
     assert m.forces("flexed", which="torque_map").exact.max_strict_N == full.exact.max_strict_N
+    # one thread or two (the default): the same answers to the bit
+    one = m.forces("flexed", threads=1)
+    assert one.exact.max_strict_N == full.exact.max_strict_N and one.exact.slack == full.exact.slack
+    assert (one.compliant.vertices_N == full.compliant.vertices_N).all()
+    assert (one.torque_map.vertices_N == full.torque_map.vertices_N).all()
     with pytest.raises(TypeError):
         m.forces("flexed", exact="no")
+    with pytest.raises(fingercap.Error, match="threads"):
+        m.forces("flexed", threads=0)
     def best(**kw):
         t = []
         for _ in range(5):

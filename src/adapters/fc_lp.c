@@ -206,6 +206,26 @@ void fc_lpk_row_duals(fc_lpk *k, int m, double *y) {
   GLPK_SERIAL(for (int i = 0; i < m; i++) y[i] = glp_get_row_dual(k->lp, i + 1));
 }
 
+/* a nonbasic variable that is not fixed, with a reduced cost within tol of zero: the optimum may
+   not be the only one (a dual degenerate basis) */
+static int dual_degenerate(glp_prob *lp, double tol) {
+  for (int i = 1; i <= glp_get_num_rows(lp); i++) {
+    const int st = glp_get_row_stat(lp, i);
+    if (st != GLP_BS && st != GLP_NS && !(fabs(glp_get_row_dual(lp, i)) > tol)) return 1;
+  }
+  for (int j = 1; j <= glp_get_num_cols(lp); j++) {
+    const int st = glp_get_col_stat(lp, j);
+    if (st != GLP_BS && st != GLP_NS && !(fabs(glp_get_col_dual(lp, j)) > tol)) return 1;
+  }
+  return 0;
+}
+
+int fc_lpk_unique(fc_lpk *k, double tol) {
+  int r;
+  GLPK_SERIAL(r = !dual_degenerate(k->lp, tol));
+  return r;
+}
+
 void fc_lpk_free(fc_lpk *k) {
   if (!k) return;
   GLPK_SERIAL(glp_delete_prob(k->lp));

@@ -36,6 +36,10 @@ int fc_lpk_solve_primal(fc_lpk *k, double *x, double *obj);
 /* the dual values of rows 0..m-1 at the last solve's optimum (GLPK's: the objective's rate of
    change with each row's value there) */
 void fc_lpk_row_duals(fc_lpk *k, int m, double *y);
+/* is the last solve's optimum the only one? 1 where every nonbasic variable that is not fixed has a
+   reduced cost beyond tol (no other basis reaches the optimum: any solve of the problem ends at
+   this point), 0 where one is within tol of zero */
+int fc_lpk_unique(fc_lpk *k, double tol);
 void fc_lpk_free(fc_lpk *k);
 
 /* free the calling thread's GLPK environment (GLPK keeps one per thread until freed): for a

@@ -651,8 +651,9 @@ static void api_solve(fc_explore *x, int n, const char *const *k, const char *co
 
 static void api_forces(fc_explore *x, int n, const char *const *k, const char *const *v, fc_http_reply *out) {
   /* the forces command's [bounds] keys too (TENDON_min_N, TENDON_max_N: fc_job_bounds_keys) */
-  static const char *known[9 + 2 * FC_NT] = {"model", "posture", "contact", "set", "without", "kenv", "exact"};
-  for (int i = 0; fc_job_bounds_keys[i].key; i++) known[7 + i] = fc_job_bounds_keys[i].key;
+  static const char *known[9 + 2 * FC_NT] = {"model",   "posture", "contact", "set",
+                                             "without", "kenv",    "exact",   "threads"};
+  for (int i = 0; fc_job_bounds_keys[i].key; i++) known[8 + i] = fc_job_bounds_keys[i].key;
   const fc_model *m = api_model(x, n, k, v, known, 0, out);
   if (!m) return;
   char err[1400];
@@ -675,10 +676,14 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   /* contact and without: the forces command's rows (fc_job_keys), their spellings and messages */
   fc_job job;
   fc_job_default(&job, FC_JOB_FORCES);
-  static const char *const rowarg[3][1] = {{"contact"}, {"without"}, {"kenv"}};
-  const char *kenv = arg(n, k, v, "kenv");
-  const char *given[3] = {contact && *contact ? contact : NULL, wo && *wo ? wo : NULL, kenv && *kenv ? kenv : NULL};
-  for (int i = 0; i < 3; i++) {
+  /* threads: the call's two independent parts (the linear sets beside the slack-pattern search,
+     then half the exact maxima each) on two threads by default; the answers do not depend on it */
+  job.threads = 2;
+  static const char *const rowarg[4][1] = {{"contact"}, {"without"}, {"kenv"}, {"threads"}};
+  const char *kenv = arg(n, k, v, "kenv"), *th = arg(n, k, v, "threads");
+  const char *given[4] = {contact && *contact ? contact : NULL, wo && *wo ? wo : NULL, kenv && *kenv ? kenv : NULL,
+                          th && *th ? th : NULL};
+  for (int i = 0; i < 4; i++) {
     if (!given[i]) continue;
     char why[600];
     const fc_key *row = fc_job_arg_row(rowarg[i][0], FC_JOB_FORCES);
@@ -728,7 +733,7 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   o.static_only = set && !strcmp(set, "torque_map");
   o.no_exact = (ex && !strcmp(ex, "0")) || o.compliant_only;
   o.nsamples = 0;
-  o.threads = 1;
+  o.threads = job.threads;
   fc_forces r;
   if (fc_forces_run(m, &o, &r, err, sizeof err)) {
     fc_forces_free(&r);

@@ -13,6 +13,11 @@
 #include "fc_reach.h"
 #include "fc_sample.h"
 #include "fc_static.h"
+#ifdef _OPENMP
+#include <omp.h>
+#else
+static int omp_get_thread_num(void) { return 0; }
+#endif
 
 void fc_forces_opts_default(const fc_model *m, fc_forces_opts *o) {
   memset(o, 0, sizeof *o);
@@ -839,97 +844,10 @@ static int sr_ready(const fc_model *m, const fc_forces_opts *o, const double tau
   return 0;
 }
 
-int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, char *err, size_t errsz) {
-  memset(r, 0, sizeof *r);
-  fc_forces_opts oo = *o_in;
-  for (int t = m->nt; t < FC_NT; t++) oo.tlo[t] = oo.thi[t] = 0; /* no tendon past the model's */
-  const fc_forces_opts *o = &oo;
-  r->opt = *o;
-  fc_kin k;
-  fc_kin_eval(m, o->q, &k);
-  memcpy(r->J, k.J, sizeof r->J);
-  memcpy(r->R, k.R, sizeof r->R);
-  double t0[FC_NT] = {0};
-  /* the linearisation point is uniform t_lin whatever the bounds: the maps are the finger's at
-     this posture, the bounds only the box they are applied to (so a smaller box, a removed
-     tendon, can never give a larger set) */
-  for (int i = 0; i < m->nt; i++) t0[i] = o->t_lin;
-
-  r->stat_undefined = !o->compliant_only && !fc_forces_static_exists(m, o->q);
-  if (r->stat_undefined) r->stat.hull.dim = -1;
-  if (!o->compliant_only) {
-    if (torque_map(m, o, r, err, errsz)) return -1;
-    if (!r->stat_undefined && static_set(m, o, r, err, errsz)) return -1;
-    if (!r->stat_undefined && !o->no_exact) {
-      // the strict maxima exact over the slack patterns (the linear map above is one pattern's)
-      fc_static_set ss, sr; /* sr: every pattern the box reaches, whatever the torque balance */
-      double tau_p[FC_NJ];
-      passive_tau(m, o, tau_p);
-      const double abt = fc_forces_ab_tol(m, o);
-      /* the ab-ad balance exact: the six maxima from the pattern search's own patterns, each on its
-         small LP (fc_static_prepare_strict); relaxed, over sr below */
-      double sv[6], stt[6][FC_NT];
-      unsigned spat[6];
-      int sst[6];
-      if (abt > 0 ? fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 0, &ss)
-                  : fc_static_prepare_strict(m, o->q, o->tlo, o->thi, tau_p, &ss, sv, stt, spat, sst)) {
-        fc_static_free(&ss);
-        snprintf(err, errsz, "the slack-pattern search of the static set failed");
-        return -1;
-      }
-      r->exact_npat = ss.npat;
-      /* sr's search only where it is used: a relaxed ab-ad balance, or a direction to explain */
-      memset(&sr, 0, sizeof sr);
-      int have_sr = 0;
-      for (int k = 0; k < 6; k++) {
-        if (abt > 0 && sr_ready(m, o, tau_p, &ss, &sr, &have_sr, err, errsz)) return -1;
-        double d[3];
-        unsigned pat = 0;
-        fc_kin_strict_direction(r->R, k, d);
-        fc_static_goal g;
-        memset(&g, 0, sizeof g);
-        g.d = d;
-        g.strict = 1;
-        g.ab_tol = abt;
-        /* an ab-ad balance relaxed: over every pattern the box reaches */
-        const fc_static_set *use = abt > 0 ? &sr : &ss;
-        int st = abt > 0 ? fc_static_solve(m, use, &g, &r->exact[k], r->exact_t[k], NULL, NULL, &pat) : sst[k];
-        if (!(abt > 0) && st == 0) {
-          r->exact[k] = sv[k];
-          memcpy(r->exact_t[k], stt[k], sizeof stt[k]);
-          pat = spat[k];
-        }
-        if (st < 0) {
-          fc_static_free(&ss);
-          fc_static_free(&sr);
-          snprintf(err, errsz, "an LP of the exact static set failed");
-          return -1;
-        }
-        r->exact_ok[k] = st == 0;
-        /* held: a line on the ab-ad joint alone is the brace's, not the finger's (the LP's bound is
-           its cap) */
-        if (st == 0 && !isfinite(abt) && ab_only_line(r->J, d)) {
-          r->exact_ok[k] = 0;
-          st = 1;
-        }
-        if (st == 0) fc_static_pattern_text(m, use, pat, r->exact_slack[k], sizeof r->exact_slack[k]);
-        else {
-          if (sr_ready(m, o, tau_p, &ss, &sr, &have_sr, err, errsz)) return -1;
-          strict_why(m, r, &sr, d, abt, r->exact_why[k], sizeof r->exact_why[k]);
-        }
-      }
-      fc_static_free(&sr);
-      if (!o->linear_only || o->exact_static) {
-        r->ss = ss;
-        if (exact_set(m, o, r, err, errsz)) return -1;
-      } else fc_static_free(&ss);
-    }
-  }
-  if (o->static_only && o->linear_only) {
-    r->compliant.hull.dim = -1; /* not computed */
-    return 0;
-  }
-  // compliant: tangent of the full contact steady state at t0, through the tare
+/* the compliant set: the tangent of the full contact steady state at t0 (uniform t_lin), through
+   the tare */
+static int compliant_set(const fc_model *m, const fc_forces_opts *o, fc_forces *r, const double t0[FC_NT], char *err,
+                         size_t errsz) {
   double f0[3], fp[3], fm_[3];
   if (fc_forces_contact_state(m, o, t0, &r->lin_state)) {
     snprintf(err, errsz, "the contact steady state did not converge at the linearisation point");
@@ -979,9 +897,140 @@ int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, c
     for (int i = 0; i < m->nt; i++) s -= cm->F[c][i] * t0[i];
     cm->f0[c] = s;
   }
-  if (finish_set(&r->compliant, r->R, err, errsz)) return -1;
+  return finish_set(&r->compliant, r->R, err, errsz);
+}
 
+int fc_forces_run(const fc_model *m, const fc_forces_opts *o_in, fc_forces *r, char *err, size_t errsz) {
+  memset(r, 0, sizeof *r);
+  fc_forces_opts oo = *o_in;
+  for (int t = m->nt; t < FC_NT; t++) oo.tlo[t] = oo.thi[t] = 0; /* no tendon past the model's */
+  const fc_forces_opts *o = &oo;
+  r->opt = *o;
+  fc_kin k;
+  fc_kin_eval(m, o->q, &k);
+  memcpy(r->J, k.J, sizeof r->J);
+  memcpy(r->R, k.R, sizeof r->R);
+  double t0[FC_NT] = {0};
+  /* the linearisation point is uniform t_lin whatever the bounds: the maps are the finger's at
+     this posture, the bounds only the box they are applied to (so a smaller box, a removed
+     tendon, can never give a larger set) */
+  for (int i = 0; i < m->nt; i++) t0[i] = o->t_lin;
+
+  r->stat_undefined = !o->compliant_only && !fc_forces_static_exists(m, o->q);
+  if (r->stat_undefined) r->stat.hull.dim = -1;
+  const int want_exact = !o->compliant_only && !r->stat_undefined && !o->no_exact;
+  const int want_compliant = !(o->static_only && o->linear_only);
+  double tau_p[FC_NJ];
+  passive_tau(m, o, tau_p);
+  const double abt = want_exact ? fc_forces_ab_tol(m, o) : 0;
+  /* independent parts: the torque map's static set, the compliant set, the slack-pattern search
+     and, the search done, the six exact strict maxima in two parts. With threads > 1 they run on
+     two threads (the linear sets beside the search, then one part each); each part is the same
+     computation whatever the threads, so that the results are too. The messages are taken in the
+     sequential order: the torque map's, the search's, then the compliant set's. */
+  fc_static_set ss, sr; /* sr: every pattern the box reaches, whatever the torque balance */
+  memset(&ss, 0, sizeof ss);
+  memset(&sr, 0, sizeof sr);
+  double sv[6], stt[6][FC_NT];
+  unsigned spat[6];
+  int sst[6], rc_lin = 0, rc_cmp = 0, rc_ss = 0, rc_h[2] = {0, 0}, lps_h[2] = {0, 0};
+  char err_lin[512] = "", err_cmp[512] = "";
+  const int nth = o->threads > 1 && !o->compliant_only + want_compliant + want_exact > 1 ? 2 : 1;
+#pragma omp parallel num_threads(nth) if (nth > 1)
+  {
+#pragma omp single
+    {
+#pragma omp task
+      if (!o->compliant_only) {
+        rc_lin = torque_map(m, o, r, err_lin, sizeof err_lin);
+        if (!rc_lin && !r->stat_undefined) rc_lin = static_set(m, o, r, err_lin, sizeof err_lin);
+      }
+#pragma omp task
+      if (want_compliant) rc_cmp = compliant_set(m, o, r, t0, err_cmp, sizeof err_cmp);
+      if (want_exact) {
+        /* the ab-ad balance exact: the six maxima from the search's own patterns, each on its small
+           LP (fc_static_strict_part); relaxed, over sr below */
+        rc_ss = fc_static_prepare_tau(m, o->q, o->tlo, o->thi, tau_p, 0, &ss);
+        if (!rc_ss && !(abt > 0)) {
+#pragma omp task
+          rc_h[1] = fc_static_strict_part(m, &ss, 1, sv, stt, spat, sst, &lps_h[1]);
+          rc_h[0] = fc_static_strict_part(m, &ss, 0, sv, stt, spat, sst, &lps_h[0]);
+        }
+      }
+#pragma omp taskwait
+    }
+    /* a thread of this team other than the caller's may end with it: its GLPK environment freed */
+    if (nth > 1 && omp_get_thread_num() != 0) fc_lp_thread_release();
+  }
+  ss.lps_strict = lps_h[0] + lps_h[1];
+  if (rc_lin) {
+    fc_static_free(&ss);
+    snprintf(err, errsz, "%s", err_lin);
+    return -1;
+  }
+  if (want_exact) {
+    if (rc_ss || rc_h[0] || rc_h[1]) {
+      fc_static_free(&ss);
+      snprintf(err, errsz,
+               rc_ss ? "the slack-pattern search of the static set failed" : "an LP of the exact static set failed");
+      return -1;
+    }
+    r->exact_npat = ss.npat;
+    /* sr's search only where it is used: a relaxed ab-ad balance, or a direction to explain */
+    int have_sr = 0;
+    for (int k = 0; k < 6; k++) {
+      if (abt > 0 && sr_ready(m, o, tau_p, &ss, &sr, &have_sr, err, errsz)) return -1;
+      double d[3];
+      unsigned pat = 0;
+      fc_kin_strict_direction(r->R, k, d);
+      fc_static_goal g;
+      memset(&g, 0, sizeof g);
+      g.d = d;
+      g.strict = 1;
+      g.ab_tol = abt;
+      /* an ab-ad balance relaxed: over every pattern the box reaches */
+      const fc_static_set *use = abt > 0 ? &sr : &ss;
+      int st = abt > 0 ? fc_static_solve(m, use, &g, &r->exact[k], r->exact_t[k], NULL, NULL, &pat) : sst[k];
+      if (!(abt > 0) && st == 0) {
+        r->exact[k] = sv[k];
+        memcpy(r->exact_t[k], stt[k], sizeof stt[k]);
+        pat = spat[k];
+      }
+      if (st < 0) {
+        fc_static_free(&ss);
+        fc_static_free(&sr);
+        snprintf(err, errsz, "an LP of the exact static set failed");
+        return -1;
+      }
+      r->exact_ok[k] = st == 0;
+      /* held: a line on the ab-ad joint alone is the brace's, not the finger's (the LP's bound is
+         its cap) */
+      if (st == 0 && !isfinite(abt) && ab_only_line(r->J, d)) {
+        r->exact_ok[k] = 0;
+        st = 1;
+      }
+      if (st == 0) fc_static_pattern_text(m, use, pat, r->exact_slack[k], sizeof r->exact_slack[k]);
+      else {
+        if (sr_ready(m, o, tau_p, &ss, &sr, &have_sr, err, errsz)) return -1;
+        strict_why(m, r, &sr, d, abt, r->exact_why[k], sizeof r->exact_why[k]);
+      }
+    }
+    fc_static_free(&sr);
+    if (!o->linear_only || o->exact_static) {
+      r->ss = ss;
+      if (exact_set(m, o, r, err, errsz)) return -1;
+    } else fc_static_free(&ss);
+  }
+  if (!want_compliant) {
+    r->compliant.hull.dim = -1; /* not computed */
+    return 0;
+  }
+  if (rc_cmp) {
+    snprintf(err, errsz, "%s", err_cmp);
+    return -1;
+  }
   if (o->linear_only) return 0;
+  const fc_fmap *cm = &r->compliant.map;
   // the full model at the corners and at Sobol samples of the box: the nonlinear set
   const int nc = r->compliant.nverts, ns = o->nsamples;
   double *tens = malloc(sizeof(double) * FC_NT * (size_t)(nc + ns));

@@ -422,6 +422,7 @@ typedef struct {
   double best;
   unsigned bp;
   double xb[FC_NT + FC_MAXN + FC_MAXE + NXTRA]; /* its LP's solution */
+  int unique;                                   /* strict6_small: the best's optimum is its LP's only one */
 } bestpat;
 /* what a value must exceed to replace the best (-HUGE_VAL before there is one) */
 static double replace_above(const bestpat *B) { return B->found ? B->best + 1e-9 * (1 + fabs(B->best)) : -HUGE_VAL; }
@@ -743,7 +744,10 @@ static double small_bound(const small_lp *S, int d, const double pi[FC_NJ]) {
    singular or a bound the small LP leaves out binds (the caller then takes fc_static_solve); -1 an
    LP error or out of memory. */
 enum { MAXDUALS = 16 };
-static int strict6_small(const lpctx *c, bestpat *Bd, int *lps) {
+/* a reduced cost beyond this (N of force per unit of the variable) makes the optimum the only one:
+   ten times GLPK's optimality tolerance, so that no solve of the LP stops at another vertex */
+#define UNIQUE_DJ 1e-6
+static int strict6_small(const lpctx *c, unsigned dirs, bestpat *Bd, int *lps) {
   const fc_static_set *s = c->s;
   small_lp *S = malloc(sizeof *S);
   double(*pi)[MAXDUALS][FC_NJ] = malloc(sizeof(double[6][MAXDUALS][FC_NJ]));
@@ -756,8 +760,9 @@ static int strict6_small(const lpctx *c, bestpat *Bd, int *lps) {
   int rc = 0;
   for (int p = 0; p < s->npat && !rc; p++) {
     if ((rc = small_make(c, s->pat[p], S))) break;
-    int open[6], nopen = 0;
+    int open[6] = {0}, nopen = 0;
     for (int d = 0; d < 6; d++) {
+      if (!((dirs >> d) & 1u)) continue;
       double bnd = HUGE_VAL;
       for (int u = 0; u < npi[d]; u++) bnd = fmin(bnd, small_bound(S, d, pi[d][u]));
       open[d] = !Bd[d].found || !(bnd + 1e-6 * (1 + fabs(bnd)) < replace_above(&Bd[d]));
@@ -765,13 +770,15 @@ static int strict6_small(const lpctx *c, bestpat *Bd, int *lps) {
     }
     if (!nopen) continue;
     double xlo[SMALL_NC], xhi[SMALL_NC], cc[SMALL_NC];
-    fc_lp lp = small_dir(S, 0, xlo, xhi, cc);
+    int first = 0;
+    while (!open[first]) first++;
+    fc_lp lp = small_dir(S, first, xlo, xhi, cc);
     fc_lpk *k = fc_lpk_new(&lp);
     if (!k) {
       rc = -1;
       break;
     }
-    for (int d = 0; d < 6 && !rc; d++) {
+    for (int d = first; d < 6 && !rc; d++) {
       if (!open[d]) continue;
       double glo[3], ghi[3], gc[3];
       small_dir_g(d, glo, ghi, gc);
@@ -788,7 +795,9 @@ static int strict6_small(const lpctx *c, bestpat *Bd, int *lps) {
         break;
       }
       if (npi[d] < MAXDUALS) fc_lpk_row_duals(k, FC_NJ, pi[d][npi[d]++]);
+      if (Bd[d].found && !(v > replace_above(&Bd[d]))) continue;
       offer(&Bd[d], v, s->pat[p], x);
+      Bd[d].unique = fc_lpk_unique(k, UNIQUE_DJ);
     }
     fc_lpk_free(k);
   }
@@ -797,11 +806,22 @@ static int strict6_small(const lpctx *c, bestpat *Bd, int *lps) {
   return rc;
 }
 
-/* direction d's answer from its best pattern B->bp: the pattern's small LP along d solved on its
-   own (from GLPK's standard basis), so that its optimum (the vertex, where the optimum is not
-   unique) is the one a single solve of it gives, whatever the patterns before; fc_static_solve's
-   returns. Where the small LP cannot be made or solved, best_answer's full one. */
+/* the best's answer as it stands: fc_static_solve's returns (1: none above 1 mN) */
+static int best_take(const bestpat *B, double *val, double t[FC_NT], unsigned *pattern) {
+  if (B->best <= 1e-3) return 1;
+  *val = B->best;
+  memcpy(t, B->xb, sizeof(double) * FC_NT);
+  *pattern = B->bp;
+  return 0;
+}
+
+/* direction d's answer from its best pattern B->bp. Where the optimum met is its LP's only one
+   (B->unique), that point; else the pattern's small LP along d solved on its own (from GLPK's
+   standard basis), so that its optimum (the vertex, where the optimum is not unique) is the one a
+   single solve of it gives, whatever the patterns before; fc_static_solve's returns. Where the
+   small LP cannot be made or solved, best_answer's full one. */
 static int small_answer(const lpctx *c, int d, bestpat *B, double *val, double t[FC_NT], unsigned *pattern) {
+  if (B->unique) return best_take(B, val, t, pattern);
   small_lp *S = malloc(sizeof *S);
   int done = 0;
   if (S && !small_make(c, B->bp, S)) {
@@ -817,17 +837,36 @@ static int small_answer(const lpctx *c, int d, bestpat *B, double *val, double t
   double dd[3];
   const fc_static_goal g = strict_goal(c->R, d, dd);
   if (!done) return best_answer(c, &g, B, val, t, NULL, NULL, pattern);
-  if (B->best <= 1e-3) return 1;
-  *val = B->best;
-  memcpy(t, B->xb, sizeof(double) * FC_NT);
-  *pattern = B->bp;
-  return 0;
+  return best_take(B, val, t, pattern);
+}
+
+/* the strict maxima along the directions of part h (FC_STATIC_PART0, 1) over s's patterns, each
+   pattern's on its own small LP (strict6_small) in the list's order, or, where one pattern's cannot
+   be made so, each direction by fc_static_solve; *lps += the small LPs solved. 0, or -1 (an LP
+   error, out of memory) */
+int fc_static_strict_part(const fc_model *m, const fc_static_set *s, int h, double val[6], double t[6][FC_NT],
+                          unsigned pattern[6], int st[6], int *lps) {
+  if (h < 0 || h > 1 || !s->pat) return -1;
+  const unsigned dirs = h ? FC_STATIC_PART1 : FC_STATIC_PART0;
+  lpctx c;
+  if (ctx_init(&c, m, s)) return -1;
+  bestpat *Bd = calloc(6, sizeof *Bd);
+  if (!Bd) return -1;
+  int small = strict6_small(&c, dirs, Bd, lps);
+  for (int k = 0; k < 6 && small >= 0; k++) {
+    if (!((dirs >> k) & 1u)) continue;
+    double d[3];
+    const fc_static_goal g = strict_goal(c.R, k, d);
+    if (small) st[k] = fc_static_solve(m, s, &g, &val[k], t[k], NULL, NULL, &pattern[k]);
+    else st[k] = Bd[k].found ? small_answer(&c, k, &Bd[k], &val[k], t[k], &pattern[k]) : 1;
+    if (st[k] < 0) small = -1;
+  }
+  free(Bd);
+  return small < 0 ? -1 : 0;
 }
 
 /* the pattern search of prepare_tau; with strict6 (val, t, pattern, st: six each) the strict
-   maxima along the distal axes over its patterns too: each pattern's on its own small LP
-   (strict6_pattern), in the list's order, or, where one pattern's cannot be made so, each
-   direction by fc_static_solve. */
+   maxima along the distal axes over its patterns too, in two parts (fc_static_strict_part) */
 static int prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
                    const double tau_extra[FC_NJ], int torque_free, fc_static_set *s, int strict6, double *val,
                    double (*t)[FC_NT], unsigned *pattern, int *st) {
@@ -862,19 +901,8 @@ static int prepare(const fc_model *m, const double q[FC_NJ], const double tlo[FC
   s->lps = S.lps;
   s->proved = S.proved;
   s->torque_free = 0; /* the search is done: the LPs over the patterns keep their torque rows */
-  if (!S.err && strict6) {
-    bestpat Bd[6];
-    memset(Bd, 0, sizeof Bd);
-    int small = strict6_small(&c, Bd, &s->lps_strict);
-    for (int k = 0; k < 6 && small >= 0; k++) {
-      double d[3];
-      const fc_static_goal g = strict_goal(c.R, k, d);
-      if (small) st[k] = fc_static_solve(m, s, &g, &val[k], t[k], NULL, NULL, &pattern[k]);
-      else st[k] = Bd[k].found ? small_answer(&c, k, &Bd[k], &val[k], t[k], &pattern[k]) : 1;
-      if (st[k] < 0) small = -1;
-    }
-    if (small < 0) S.err = 1;
-  }
+  for (int h = 0; h < 2 && !S.err && strict6; h++)
+    if (fc_static_strict_part(m, s, h, val, t, pattern, st, &s->lps_strict)) S.err = 1;
   if (S.err) {
     free(s->pat);
     s->pat = NULL;

@@ -47,11 +47,23 @@ int fc_static_prepare_tau(const fc_model *m, const double q[FC_NJ], const double
    displacements are linear in the tensions, so that its LP needs only the tensions and the
    force's three distal components; a pattern whose Lagrangian bound (from the duals of the
    direction's optima so far) cannot replace the direction's best is not solved; the best pattern's
-   LP is then solved again on its own. st[k] its status (0 optimal, 1 none above 1 mN); val, t and
+   LP is then solved again on its own where its optimum may not be the only one (a reduced cost
+   near zero). st[k] its status (0 optimal, 1 none above 1 mN); val, t and
    pattern where 0. The returns of fc_static_prepare. */
 int fc_static_prepare_strict(const fc_model *m, const double q[FC_NJ], const double tlo[FC_NT], const double thi[FC_NT],
                              const double tau_extra[FC_NJ], fc_static_set *s, double val[6], double t[6][FC_NT],
                              unsigned pattern[6], int st[6]);
+/* part h (0 or 1) of fc_static_prepare_strict's six maxima, over a set made by
+   fc_static_prepare_tau: val, t, pattern and st of the part's directions (bit k of
+   FC_STATIC_PART0 or 1: direction k), the same as fc_static_prepare_strict's; *lps += its LPs. The
+   two parts read s only, so that they can run on two threads at once: the distal maximum (its
+   maxima over the patterns lie close together, so that no pattern's bound leaves it out) with the
+   dorsal one, and the other four, about as many LPs (29 and 29 at 0/45/45/10). 0, or -1 (an LP
+   error) */
+#define FC_STATIC_PART0 ((1u << 1) | (1u << 4))
+#define FC_STATIC_PART1 ((1u << 0) | (1u << 2) | (1u << 3) | (1u << 5))
+int fc_static_strict_part(const fc_model *m, const fc_static_set *s, int h, double val[6], double t[6][FC_NT],
+                          unsigned pattern[6], int st[6], int *lps);
 void fc_static_free(fc_static_set *s);
 
 /* one LP family over the set, the best over the patterns: maximise d . f (strict: f parallel to
