@@ -122,6 +122,17 @@ static void install_signal_handlers(void) {
   else pthread_sigmask(SIG_UNBLOCK, &handled_signals, NULL); /* no thread: the default actions */
 }
 
+/* solve to standard output (no --out), --version, --help: a command that writes no file and starts no
+   thread, so that an interrupt leaves nothing behind whatever it hits. The signals keep their default
+   actions there, and no thread is started to wait for them (0.2 ms of the solve command's 4.5) */
+static int writes_nothing(int argc, char **argv) {
+  if (argc < 2 || !strcmp(argv[1], "--version") || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) return 1;
+  if (strcmp(argv[1], "solve")) return 0;
+  for (int i = 2; i < argc; i++)
+    if (!strcmp(argv[i], "--out")) return 0;
+  return 1;
+}
+
 /* what several options say */
 #define MODEL_NAMES "human, brook, vc1998, act, a shipped set of analysis/models/, or a parameter file"
 #define MODEL_HELP "the parameter set (" MODEL_NAMES ")"
@@ -1211,7 +1222,7 @@ static int write_manual(fc_prov *pv) {
 int main(int argc, char **argv) {
   fc_prov pv; /* what every output records: the command line, then the model and seed */
   fc_prov_init(&pv, argc, argv);
-  install_signal_handlers();
+  if (!writes_nothing(argc, argv)) install_signal_handlers();
   fc_gsl_errors_returned();
   fc_progress_enable(1); /* on stderr, when it is a terminal */
   if (argc < 2 || !strcmp(argv[1], "--help") || !strcmp(argv[1], "-h")) {
