@@ -7,8 +7,9 @@
  * there, with the same field names as `fingercap solve --json` and `fingercap forces --json`:
  *
  *   "solve"    model, from, lock, contact, friction, kenv, TENDON=SPEC...  the steady state
- *   "forces"   model, posture, contact, set, without                        the force sets (compliant,
- *                                                                           exact maxima, torque_map)
+ *   "forces"   model, posture, contact, set, exact, without, kenv, threads  the force sets (compliant,
+ *                                                                           exact maxima, torque_map;
+ *                                                                           threads 2 by default)
  *   "reach"    model, samples                                               the (PIP, DIP) region
  *   "coupling" model, fingers, seed, arm_pm, stiff_pm, steps                PIP:DIP slopes, envelope
  *   "models"                                                                the parameter sets

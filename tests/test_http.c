@@ -645,6 +645,26 @@ static void test_same_palmar_everywhere(void **u) {
       free(b);
     }
   }
+  /* threads: 1 gives the default's (two threads') reply to the byte; 0 is refused, the key named */
+  {
+    char *body[2] = {NULL, NULL};
+    for (int t = 0; t < 3; t++) {
+      const char *ck[2] = {"posture", "threads"}, *cv[2] = {"flexed", t == 1 ? "1" : "0"};
+      fc_http_reply cr = {0, NULL, NULL, 0, NULL};
+      fc_explore_handle(&x, "GET", "/api/forces", t == 0 ? 1 : 2, ck, cv, &cr);
+      char *b = realloc(cr.body, cr.len + 1);
+      b[cr.len] = 0;
+      assert_int_equal(cr.status, t == 2 ? 400 : 200);
+      if (t == 2) {
+        assert_non_null(strstr(b, "threads"));
+        free(b);
+      } else body[t] = b;
+    }
+    /* the replies' command lines name the same call; every number is the same */
+    assert_string_equal(body[0], body[1]);
+    free(body[0]);
+    free(body[1]);
+  }
   /* a request's work is capped, the limit named: fingers x steps */
   {
     const char *ck[2] = {"fingers", "steps"}, *cv[2] = {"2000", "10000"};
