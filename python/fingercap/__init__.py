@@ -525,8 +525,8 @@ class Model:
         tendon's tension range in N, {"FDP": (0, 20), "DI": (None, 5)} (None: the floor, or the maximal
         force), as a `--bounds` file's TENDON_min_N and TENDON_max_N; kenv: the contact's stiffness in
         N/mm (default the model's), as `--kenv`; threads: 2 (default) runs the call's independent parts
-        side by side (the linear sets beside the slack-pattern search, then half the exact maxima
-        each), 1 on the calling thread alone; the answers are the same to the bit"""
+        side by side (the linear sets beside the slack-pattern search, then one part of the exact
+        maxima each), 1 on the calling thread alone; the answers are the same to the bit"""
         if not isinstance(exact, bool):
             raise TypeError("exact: expected True or False")
         args = {"model": self.name, "posture": _posture(posture), "contact": contact, "set": which,

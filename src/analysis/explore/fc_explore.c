@@ -677,7 +677,7 @@ static void api_forces(fc_explore *x, int n, const char *const *k, const char *c
   fc_job job;
   fc_job_default(&job, FC_JOB_FORCES);
   /* threads: the call's two independent parts (the linear sets beside the slack-pattern search,
-     then half the exact maxima each) on two threads by default; the answers do not depend on it */
+     then one part of the exact maxima each) on two threads by default; the answers do not depend on it */
   job.threads = 2;
   static const char *const rowarg[4][1] = {{"contact"}, {"without"}, {"kenv"}, {"threads"}};
   const char *kenv = arg(n, k, v, "kenv"), *th = arg(n, k, v, "threads");

@@ -426,12 +426,14 @@ typedef struct {
 } bestpat;
 /* what a value must exceed to replace the best (-HUGE_VAL before there is one) */
 static double replace_above(const bestpat *B) { return B->found ? B->best + 1e-9 * (1 + fabs(B->best)) : -HUGE_VAL; }
-static void offer(bestpat *B, double v, unsigned p, const double *x) {
-  if (B->found && !(v > replace_above(B))) return;
+/* 1 where it replaced the best */
+static int offer(bestpat *B, double v, unsigned p, const double *x) {
+  if (B->found && !(v > replace_above(B))) return 0;
   B->best = v;
   B->bp = p;
   B->found = 1;
   memcpy(B->xb, x, sizeof B->xb);
+  return 1;
 }
 
 /* a kept LP's status for a pattern's (or node's) problem, solved again on its own where the kept
@@ -734,8 +736,9 @@ static double small_bound(const small_lp *S, int d, const double pi[FC_NJ]) {
   return b + fabs(dg) * BIGF;
 }
 
-/* the six maxima over the patterns in the list's order, offered to Bd[0..5] as fc_static_solve's
-   loop would. A pattern whose bound along d (small_bound, the least over the duals of the
+/* the maxima along the directions of dirs (bit d: direction d) over the patterns in the list's
+   order, offered to Bd[d] as fc_static_solve's loop would; Bd[d].unique where the best's optimum is
+   its LP's only one. A pattern whose bound along d (small_bound, the least over the duals of the
    direction's optima so far) is below what would replace the best, by more than GLPK's
    tolerances could lift its LP's optimum (1e-6 of it), cannot replace it: its LP is not solved,
    and a pattern none of whose six can is not made an LP at all. The others: the pattern's small LP
@@ -795,9 +798,7 @@ static int strict6_small(const lpctx *c, unsigned dirs, bestpat *Bd, int *lps) {
         break;
       }
       if (npi[d] < MAXDUALS) fc_lpk_row_duals(k, FC_NJ, pi[d][npi[d]++]);
-      if (Bd[d].found && !(v > replace_above(&Bd[d]))) continue;
-      offer(&Bd[d], v, s->pat[p], x);
-      Bd[d].unique = fc_lpk_unique(k, UNIQUE_DJ);
+      if (offer(&Bd[d], v, s->pat[p], x)) Bd[d].unique = fc_lpk_unique(k, UNIQUE_DJ);
     }
     fc_lpk_free(k);
   }

@@ -56,9 +56,9 @@ int fc_static_prepare_strict(const fc_model *m, const double q[FC_NJ], const dou
 /* part h (0 or 1) of fc_static_prepare_strict's six maxima, over a set made by
    fc_static_prepare_tau: val, t, pattern and st of the part's directions (bit k of
    FC_STATIC_PART0 or 1: direction k), the same as fc_static_prepare_strict's; *lps += its LPs. The
-   two parts read s only, so that they can run on two threads at once: the distal maximum (its
-   maxima over the patterns lie close together, so that no pattern's bound leaves it out) with the
-   dorsal one, and the other four, about as many LPs (29 and 29 at 0/45/45/10). 0, or -1 (an LP
+   two parts read s only, so that they can run on two threads at once: the distal maximum (whose
+   bounds left out no pattern at 0/45/45/10 and at most one at four other postures) with the
+   dorsal one, and the other four, as many LPs at 0/45/45/10 (29 and 29). 0, or -1 (an LP
    error) */
 #define FC_STATIC_PART0 ((1u << 1) | (1u << 4))
 #define FC_STATIC_PART1 ((1u << 0) | (1u << 2) | (1u << 3) | (1u << 5))
